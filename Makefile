@@ -1,0 +1,127 @@
+# cablemgr: one non-recursive Makefile. Each area adds its sources and tests in
+# its own fragment (firmware/build.mk, sim/build.mk, ...); this file holds the
+# shared rules. Everything is built out of tree in $(BUILD).
+
+.DEFAULT_GOAL := all
+.DELETE_ON_ERROR:
+.SUFFIXES:
+SHELL := /bin/bash
+
+BUILD   ?= build
+BIN     := $(BUILD)/bin
+VENV    := .venv
+PY      := $(CURDIR)/$(VENV)/bin/python
+LCMGEN  := $(CURDIR)/$(VENV)/bin/lcm-gen
+STAMP   := $(BUILD)/.bootstrap-stamp
+
+CC      ?= cc
+WARN    := -Wall -Wextra -Werror
+HOST_STD := -std=c11 -D_POSIX_C_SOURCE=200809L
+CFLAGS_COMMON = -g $(WARN) -MMD -MP $(INCLUDES)
+CFLAGS_rel := -O2
+CFLAGS_san := -O1 -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+LDFLAGS_rel :=
+LDFLAGS_san := -fsanitize=address,undefined
+VARIANTS := rel san
+INCLUDES = -Ifirmware/include -Ifirmware/port/host -Isim/include -I$(BUILD)/gen/c
+
+# $(call objs,VARIANT,SRCS): the object files of SRCS in VARIANT
+objs = $(patsubst %.c,$(BUILD)/$(1)/%.o,$(2))
+
+# Areas append to these.
+ALL_SRCS      :=
+HOST_PROGRAMS :=
+UNIT_TESTS_rel :=
+UNIT_TESTS_san :=
+TEST_GOALS    :=
+BENCH_GOALS   :=
+LINT_SRCS      = $(shell find firmware sim tests tools -name '*.[ch]' 2>/dev/null)
+GEN_HEADERS   :=
+
+# ---- bootstrap: apt packages and the pinned venv -------------------------
+$(STAMP): tools/bootstrap.sh tools/apt-packages.txt tools/requirements.txt
+	@bash tools/bootstrap.sh
+	@mkdir -p $(@D) && touch $@
+.PHONY: bootstrap
+bootstrap:
+	@bash tools/bootstrap.sh
+	@mkdir -p $(BUILD) && touch $(STAMP)
+
+# ---- compile rules (one per variant) --------------------------------------
+# CSTD can be overridden per object (the firmware core is C99 freestanding).
+CSTD = $(HOST_STD)
+define variant_rules
+$(BUILD)/$(1)/%.o: %.c | $(STAMP) gen-headers
+	@mkdir -p $$(@D)
+	$$(CC) $$(CSTD) $$(CFLAGS_COMMON) $$(CFLAGS_$(1)) -c $$< -o $$@
+	@printf '{"directory":"%s","file":"%s","command":"%s"},\n' "$$(CURDIR)" "$$<" \
+	  "$$(CC) $$(CSTD) $$(CFLAGS_COMMON) $$(CFLAGS_$(1)) -c $$< -o $$@" > $$@.json
+$(BUILD)/$(1)/gen/%.o: $(BUILD)/gen/%.c | $(STAMP) gen-headers
+	@mkdir -p $$(@D)
+	$$(CC) $$(HOST_STD) $$(CFLAGS_COMMON) $$(CFLAGS_$(1)) -c $$< -o $$@
+endef
+$(foreach v,$(VARIANTS),$(eval $(call variant_rules,$(v))))
+
+# $(call static_lib,NAME,SRCS): lib$(NAME).a in each variant
+define static_lib_tmpl
+$(BUILD)/$(2)/lib$(1).a: $(call objs,$(2),$(3))
+	@mkdir -p $$(@D)
+	$$(AR) rcs $$@ $$^
+endef
+static_lib = $(foreach v,$(VARIANTS),$(eval $(call static_lib_tmpl,$(1),$(v),$(2))))$(eval ALL_SRCS += $(2))
+
+# $(call cmocka_test,NAME,SRCS,LIBS,LDLIBS): a CMocka test built plain and sanitized
+define cmocka_test_tmpl
+$(BUILD)/$(2)/tests/$(1): $(call objs,$(2),$(3)) $(foreach l,$(4),$(BUILD)/$(2)/lib$(l).a)
+	@mkdir -p $$(@D)
+	$$(CC) $$(LDFLAGS_$(2)) -o $$@ $$(filter %.o,$$^) $$(filter %.a,$$^) -lcmocka $(5) -lm
+UNIT_TESTS_$(2) += $(BUILD)/$(2)/tests/$(1)
+endef
+cmocka_test = $(foreach v,$(VARIANTS),$(eval $(call cmocka_test_tmpl,$(1),$(v),$(2),$(3),$(4))))$(eval ALL_SRCS += $(2))
+
+# $(call host_program,NAME,SRCS,LIBS,LDLIBS): $(BIN)/NAME from the plain variant
+define host_program_tmpl
+$(BIN)/$(1): $(call objs,rel,$(2)) $(foreach l,$(3),$(BUILD)/rel/lib$(l).a)
+	@mkdir -p $$(@D)
+	$$(CC) $$(LDFLAGS_rel) -o $$@ $$(filter %.o,$$^) $$(filter %.a,$$^) $(4) -lm
+HOST_PROGRAMS += $(BIN)/$(1)
+endef
+host_program = $(eval $(call host_program_tmpl,$(1),$(2),$(3),$(4)))$(eval ALL_SRCS += $(2))
+
+# ---- the areas -------------------------------------------------------------
+include $(sort $(wildcard lcmtypes/build.mk firmware/build.mk sim/build.mk tools/build.mk tests/*/build.mk))
+
+.PHONY: gen-headers
+gen-headers: $(GEN_HEADERS)
+
+# ---- top-level goals --------------------------------------------------------
+.PHONY: all test test-unit run bench lint clean arm compile-commands
+all: $(HOST_PROGRAMS) $(UNIT_TESTS_rel) $(UNIT_TESTS_san) $(BUILD)/compile_commands.json
+
+$(BUILD)/compile_commands.json: $(call objs,rel,$(ALL_SRCS))
+	@{ echo '['; cat $(addsuffix .json,$(call objs,rel,$(ALL_SRCS))) | sed '$$ s/,$$//'; echo ']'; } > $@
+compile-commands: $(BUILD)/compile_commands.json
+
+# Every unit test runs plain and sanitized; a failure anywhere fails the goal,
+# but all of them run so the summary is complete.
+test-unit: $(UNIT_TESTS_rel) $(UNIT_TESTS_san)
+	@fail=0; for t in $^; do echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; done; \
+	  [ $$fail -eq 0 ] || { echo "test-unit: some unit tests failed"; exit 1; }
+
+test: test-unit $(TEST_GOALS)
+
+bench: $(BENCH_GOALS)
+
+lint: | $(STAMP)
+	clang-format --dry-run -Werror $(sort $(LINT_SRCS))
+	cppcheck --quiet --error-exitcode=1 --enable=warning,portability --inline-suppr \
+	  --suppress=missingIncludeSystem -Ifirmware/include -Isim/include $(sort $(LINT_SRCS))
+
+# The main job: a deployment run that writes CSV and plots to runs/deploy/.
+run: all | $(STAMP)
+	@bash tools/run_deploy.sh
+
+clean:
+	rm -rf $(BUILD)
+
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
