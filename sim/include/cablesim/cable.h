@@ -1,0 +1,98 @@
+/* The variable-length cable: n rigid rods of equal length L = scope/n, 2-DOF
+ * hinges (no torsion), first hinge at the ship's tow point, tip P at the end of
+ * rod n. Model (immutable) and state (evolving) are separate structs; all
+ * scratch memory lives in a work struct allocated once per n, so a derivative
+ * evaluation never allocates. SI units, inertial frame x forward along the
+ * ship's track, y to port, z up.
+ *
+ * The order-n recursion (paper Eqs. 1-22) is split in two so that the tip force
+ * lambda (force of the vehicle on the cable, applied at P) stays symbolic:
+ *   cs_cable_aba()     backward + forward pass: a_P = G + H lambda
+ *   cs_cable_aba_qdd() the hinge accelerations for a given lambda.
+ * cs_cable_dense_qdd() is the O(n^3) oracle (assembled mass matrix, Cholesky)
+ * for tests and benchmarks only. */
+#ifndef CABLESIM_CABLE_H
+#define CABLESIM_CABLE_H
+
+#include <stddef.h>
+
+/* Flags that switch force terms off (analytic test cases). */
+enum {
+    CS_CABLE_NO_DRAG = 1u << 0,
+    CS_CABLE_NO_ADDED_MASS = 1u << 1,
+    CS_CABLE_NO_WEIGHT = 1u << 2, /* neither gravity nor buoyancy */
+    CS_CABLE_NO_MASS_FLUX = 1u << 3,
+    CS_CABLE_NO_BUOYANCY = 1u << 4, /* in vacuum: full weight, no buoyancy */
+};
+
+typedef struct {
+    int n;                            /* number of rods, 1..1000 */
+    double diameter_m;                /* D */
+    double cable_density_kgpm3;       /* rho_c: mass per length m = rho_c pi D^2 / 4 */
+    double water_density_kgpm3;       /* rho_w */
+    double gravity_mps2;              /* g, acting along -z */
+    double axial_friction_coeff;      /* C_f, Eq. 23 */
+    double normal_drag_coeff;         /* C_dn, Eq. 23 */
+    double added_mass_coeff;          /* C_m, Eq. 24 */
+    double hinge_stiffness_nm_per_rad; /* soft rotational spring at each hinge (not the first) */
+    double hinge_damping_nms_per_rad;  /* rotational damper at each hinge (not the first) */
+    unsigned flags;                   /* CS_CABLE_NO_* */
+} cs_cable_model_t;
+
+/* Generalized coordinates: 2 hinge angles per rod; plus the scope and its rate
+ * and acceleration, which come from the winch (prescribed, not dynamic here). */
+typedef struct {
+    double *q_rad;        /* 2n */
+    double *qd_radps;     /* 2n */
+    double scope_m;       /* total deployed length; L = scope_m / n */
+    double scope_rate_mps; /* > 0 paying out */
+    double scope_acc_mps2;
+} cs_cable_state_t;
+
+/* Water velocity at a point (current profile), inertial. */
+typedef void (*cs_current_fn)(void *ctx, const double pos_m[3], double t_s, double vel_mps[3]);
+
+/* Everything outside the cable that a derivative evaluation needs. */
+typedef struct {
+    double t_s;
+    double tow_pos_m[3];    /* ship tow point (hinge 1), inertial */
+    double tow_vel_mps[3];
+    double tow_acc_mps2[3];
+    cs_current_fn current;  /* NULL = still water */
+    void *current_ctx;
+} cs_cable_env_t;
+
+typedef struct cs_cable_work cs_cable_work_t;
+
+/* Returns NULL (and a message) when the model is invalid. */
+int cs_cable_model_check(const cs_cable_model_t *m, char *err, size_t err_len);
+cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m);
+void cs_cable_work_free(cs_cable_work_t *w);
+
+/* Node positions/velocities, n + 1 points (hinge 1 .. tip), 3 doubles each. */
+void cs_cable_kinematics(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
+                         double *node_pos_m, double *node_vel_mps);
+
+/* Sets q from rod unit directions (3n doubles, need not be normalized) and
+ * zeroes qd. Inverse of the kinematics for a cable at rest. */
+void cs_cable_set_shape(const cs_cable_model_t *m, cs_cable_state_t *s, const double *rod_dir);
+
+/* Order-n pass: tip acceleration a_P = G + H lambda (H row-major 3x3). Leaves
+ * what cs_cable_aba_qdd needs in w. */
+void cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
+                  cs_cable_work_t *w, double G[3], double H[9]);
+/* Hinge accelerations (2n) for a tip force lambda, after cs_cable_aba. */
+void cs_cable_aba_qdd(const cs_cable_model_t *m, cs_cable_work_t *w, const double lambda_n[3], double *qdd);
+
+/* Dense oracle: the same hinge accelerations by M(q) qdd = rhs (Cholesky). */
+typedef struct cs_cable_dense cs_cable_dense_t;
+cs_cable_dense_t *cs_cable_dense_new(const cs_cable_model_t *m);
+void cs_cable_dense_free(cs_cable_dense_t *d);
+int cs_cable_dense_qdd(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
+                       cs_cable_dense_t *d, const double lambda_n[3], double *qdd);
+
+/* Total mechanical energy (kinetic + potential of the wet/dry weight + hinge
+ * springs), for conservation tests. */
+double cs_cable_energy(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env);
+
+#endif
