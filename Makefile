@@ -99,7 +99,9 @@ gen-headers: $(GEN_HEADERS)
 all: $(HOST_PROGRAMS) $(UNIT_TESTS_rel) $(UNIT_TESTS_san) $(BUILD)/compile_commands.json
 
 $(BUILD)/compile_commands.json: $(call objs,rel,$(ALL_SRCS))
-	@{ echo '['; cat $(addsuffix .json,$(call objs,rel,$(ALL_SRCS))) | sed '$$ s/,$$//'; echo ']'; } > $@
+	@mkdir -p $(@D)
+	@f="$(addsuffix .json,$(call objs,rel,$(ALL_SRCS)))"; \
+	  { echo '['; [ -z "$${f// }" ] || cat $$f | sed '$$ s/,$$//'; echo ']'; } > $@
 compile-commands: $(BUILD)/compile_commands.json
 
 # Every unit test runs plain and sanitized; a failure anywhere fails the goal,
