@@ -1,0 +1,171 @@
+/* The firmware CAN codec over stdin/stdout, one request per line, so a test in
+ * another language can check it against the DBC:
+ *   PS seq tension valid fresh scope ship depth lateral op_seq mode ovs ovt fr sgoal tgoal manual
+ *      -> "OK ID:HEX ..." (the 7 frames of the tick) or "ERR range"
+ *   PC seq payout vehicle mode status sgoal tgoal rej0..rej5
+ *      -> "OK ID:HEX ..." (the 4 frames) or "ERR range"
+ *   US ID:HEX ...   frames into a fresh controller receiver
+ *      -> "TICK <the 16 numbers of PS>" or "REJ <kind> <frame index>" or "NONE"
+ *   UC ID:HEX ...   frames into a fresh ship receiver
+ *      -> "TICK seq payout vehicle mode status sgoal tgoal HB r0..r5" or "REJ ..." or "NONE"
+ * A frame of another length is written ID:HEX with fewer or more bytes. */
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cablemgr/cm_can.h"
+
+static const char *kind_name[CM_CAN_REJ_KINDS] = {"dlc", "crc", "counter", "range", "stale", "unknown"};
+
+static int parse_ll(char **save, long long *v)
+{
+    char *tok = strtok_r(NULL, " \t\n", save);
+    char *end;
+    if (!tok) {
+        return -1;
+    }
+    *v = strtoll(tok, &end, 0);
+    return *end ? -1 : 0;
+}
+
+static int parse_frame(const char *tok, cm_can_frame_t *f)
+{
+    char *end;
+    size_t n;
+    unsigned long id = strtoul(tok, &end, 16);
+    if (*end != ':' || id > 0x7FF) {
+        return -1;
+    }
+    end++;
+    n = strlen(end);
+    if (n % 2 || n > 16) {
+        return -1;
+    }
+    memset(f, 0, sizeof *f);
+    f->id = (uint16_t)id;
+    f->dlc = (uint8_t)(n / 2);
+    for (size_t i = 0; i < n / 2; i++) {
+        unsigned b;
+        if (sscanf(end + 2 * i, "%2x", &b) != 1) {
+            return -1;
+        }
+        f->data[i] = (uint8_t)b;
+    }
+    return 0;
+}
+
+static void print_frames(const cm_can_frame_t *f, unsigned n)
+{
+    printf("OK");
+    for (unsigned i = 0; i < n; i++) {
+        printf(" %03X:", f[i].id);
+        for (unsigned b = 0; b < f[i].dlc; b++) {
+            printf("%02X", f[i].data[b]);
+        }
+    }
+    printf("\n");
+}
+
+int main(void)
+{
+    char line[1024];
+    while (fgets(line, sizeof line, stdin)) {
+        char *save;
+        char *cmd = strtok_r(line, " \t\n", &save);
+        long long v[16];
+        int n = 0;
+        if (!cmd) {
+            continue;
+        }
+        if (!strcmp(cmd, "PS") || !strcmp(cmd, "PC")) {
+            int want = !strcmp(cmd, "PS") ? 16 : 13;
+            cm_can_tx_t tx;
+            while (n < want && parse_ll(&save, &v[n]) == 0) {
+                n++;
+            }
+            if (n != want) {
+                printf("ERR syntax\n");
+            } else if (want == 16) {
+                cm_sensor_t s = {(uint32_t)v[0], (int32_t)v[1], (uint8_t)v[2], (uint8_t)v[3],
+                                 (int32_t)v[4],  (int32_t)v[5], (int32_t)v[6], (int32_t)v[7]};
+                cm_operator_t op = {(uint32_t)v[8], (uint8_t)v[9],  (uint8_t)v[10], (uint8_t)v[11],
+                                    (uint8_t)v[12], (int32_t)v[13], (int32_t)v[14], (int32_t)v[15]};
+                cm_can_frame_t f[CM_CAN_SIM_FRAMES];
+                cm_can_tx_init(&tx);
+                if (cm_can_encode_sim(&tx, &s, &op, f) != 0) {
+                    printf("ERR range\n");
+                } else {
+                    print_frames(f, CM_CAN_SIM_FRAMES);
+                }
+            } else {
+                cm_command_t c = {(uint32_t)v[0], (int32_t)v[1], (int32_t)v[2], (uint8_t)v[3],
+                                  (uint16_t)v[4], (int32_t)v[5], (int32_t)v[6]};
+                uint32_t rej[CM_CAN_REJ_KINDS];
+                cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
+                for (int k = 0; k < CM_CAN_REJ_KINDS; k++) {
+                    rej[k] = (uint32_t)v[7 + k];
+                }
+                cm_can_tx_init(&tx);
+                if (cm_can_encode_ctrl(&tx, &c, rej, f) != 0) {
+                    printf("ERR range\n");
+                } else {
+                    print_frames(f, CM_CAN_CTRL_FRAMES);
+                }
+            }
+        } else if (!strcmp(cmd, "US") || !strcmp(cmd, "UC")) {
+            int ctrl = !strcmp(cmd, "US");
+            cm_can_ctrl_rx_t crx;
+            cm_can_sim_rx_t srx;
+            cm_sensor_t s;
+            cm_operator_t op;
+            cm_command_t c;
+            int result = 0, idx = 0, bad = 0;
+            enum cm_can_reject why = CM_CAN_REJ_KINDS;
+            char *tok;
+            cm_can_ctrl_rx_init(&crx);
+            cm_can_sim_rx_init(&srx);
+            while ((tok = strtok_r(NULL, " \t\n", &save)) != NULL) {
+                cm_can_frame_t f;
+                if (parse_frame(tok, &f) != 0) {
+                    bad = 1;
+                    break;
+                }
+                result = ctrl ? cm_can_ctrl_rx(&crx, &f, &s, &op, &why) : cm_can_sim_rx(&srx, &f, &c, &why);
+                if (result == CM_CAN_RX_REJECTED) {
+                    break;
+                }
+                idx++;
+                if (result == CM_CAN_RX_TICK && ctrl) {
+                    break;
+                }
+            }
+            if (bad) {
+                printf("ERR syntax\n");
+            } else if (result == CM_CAN_RX_REJECTED) {
+                printf("REJ %s %d\n", kind_name[why], idx);
+            } else if (ctrl && result == CM_CAN_RX_TICK) {
+                printf("TICK %" PRIu32 " %" PRId32 " %u %u %" PRId32 " %" PRId32 " %" PRId32 " %" PRId32
+                       " %" PRIu32 " %u %u %u %u %" PRId32 " %" PRId32 " %" PRId32 "\n",
+                       s.seq, s.tension_cn, s.tension_valid, s.tension_fresh, s.scope_mm, s.ship_speed_mmps,
+                       s.vehicle_depth_cm, s.lateral_offset_dm, op.op_seq, op.mode_request, op.override_scope,
+                       op.override_tension, op.fault_reset, op.scope_goal_mm, op.tension_goal_cn,
+                       op.manual_payout_umps);
+            } else if (!ctrl && srx.cmd.seq == c.seq && result != CM_CAN_RX_REJECTED && idx >= 3) {
+                printf("TICK %" PRIu32 " %" PRId32 " %" PRId32 " %u %u %" PRId32 " %" PRId32 " HB", c.seq,
+                       c.payout_rate_cmd_umps, c.vehicle_speed_cmd_umps, c.mode, c.status, c.scope_goal_mm,
+                       c.tension_goal_cn);
+                for (int k = 0; k < CM_CAN_REJ_KINDS; k++) {
+                    printf(" %u", srx.peer_rejects[k]);
+                }
+                printf("\n");
+            } else {
+                printf("NONE\n");
+            }
+        } else {
+            printf("ERR syntax\n");
+        }
+        fflush(stdout);
+    }
+    return 0;
+}

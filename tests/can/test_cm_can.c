@@ -1,0 +1,370 @@
+/* The CAN codec: round trips at the signals' edges, every reject kind, and
+ * that a rejected frame never reaches the controller. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "cablemgr/cm_can.h"
+
+static cm_sensor_t sensor_max(uint32_t seq)
+{
+    cm_sensor_t s = {seq,           CM_CAN_U24_MAX, 1, 1, CM_CAN_U23_MAX, CM_CAN_S16_MAX, CM_CAN_U16_MAX,
+                     CM_CAN_S16_MIN};
+    return s;
+}
+
+static cm_operator_t op_edge(void)
+{
+    cm_operator_t op = {0xFFFFFFFFu, CM_MODE_ESTOP, 1, 0, 1, CM_CAN_U23_MAX, CM_CAN_U24_MAX, CM_CAN_S24_MIN};
+    return op;
+}
+
+static void assert_sensor_eq(const cm_sensor_t *a, const cm_sensor_t *b)
+{
+    assert_int_equal(a->seq, b->seq);
+    assert_int_equal(a->tension_cn, b->tension_cn);
+    assert_int_equal(a->tension_valid, b->tension_valid);
+    assert_int_equal(a->tension_fresh, b->tension_fresh);
+    assert_int_equal(a->scope_mm, b->scope_mm);
+    assert_int_equal(a->ship_speed_mmps, b->ship_speed_mmps);
+    assert_int_equal(a->vehicle_depth_cm, b->vehicle_depth_cm);
+    assert_int_equal(a->lateral_offset_dm, b->lateral_offset_dm);
+}
+
+static void assert_op_eq(const cm_operator_t *a, const cm_operator_t *b)
+{
+    assert_int_equal(a->op_seq, b->op_seq);
+    assert_int_equal(a->mode_request, b->mode_request);
+    assert_int_equal(a->override_scope, b->override_scope);
+    assert_int_equal(a->override_tension, b->override_tension);
+    assert_int_equal(a->fault_reset, b->fault_reset);
+    assert_int_equal(a->scope_goal_mm, b->scope_goal_mm);
+    assert_int_equal(a->tension_goal_cn, b->tension_goal_cn);
+    assert_int_equal(a->manual_payout_umps, b->manual_payout_umps);
+}
+
+/* Feeds frames; returns the result of the last one. */
+static int feed_ctrl(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, unsigned n, cm_sensor_t *s,
+                     cm_operator_t *op)
+{
+    int r = CM_CAN_RX_REJECTED;
+    unsigned i;
+    for (i = 0; i < n; i++) {
+        r = cm_can_ctrl_rx(rx, &f[i], s, op, NULL);
+    }
+    return r;
+}
+
+static void reseal(cm_can_frame_t *f)
+{
+    f->data[0] = cm_can_frame_crc(f);
+}
+
+static void test_crc8_check_value(void **state)
+{
+    (void)state;
+    /* The catalogue check value of CRC-8/SAE-J1850. */
+    assert_int_equal(cm_can_crc8((const uint8_t *)"123456789", 9), 0x4B);
+}
+
+static void test_bits_sign_extension(void **state)
+{
+    uint8_t d[8] = {0};
+    (void)state;
+    cm_can_put_bits(d, 40, 24, (uint32_t)CM_CAN_S24_MIN);
+    assert_int_equal(cm_can_get_sbits(d, 40, 24), CM_CAN_S24_MIN);
+    cm_can_put_bits(d, 40, 24, (uint32_t)-1);
+    assert_int_equal(cm_can_get_sbits(d, 40, 24), -1);
+    cm_can_put_bits(d, 40, 24, (uint32_t)CM_CAN_S24_MAX);
+    assert_int_equal(cm_can_get_sbits(d, 40, 24), CM_CAN_S24_MAX);
+    assert_int_equal(d[0], 0);
+    assert_int_equal(d[4], 0);
+}
+
+static void test_sim_round_trip_edges(void **state)
+{
+    cm_can_tx_t tx;
+    cm_can_ctrl_rx_t rx;
+    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
+    cm_sensor_t s_in = sensor_max(0xFFFFFFFFu), s_out;
+    cm_operator_t op_in = op_edge(), op_out;
+    cm_sensor_t s_min = {0, 0, 0, 0, 0, CM_CAN_S16_MIN, 0, CM_CAN_S16_MAX};
+    cm_operator_t op_min = {0, 0, 0, 0, 0, 0, 0, CM_CAN_S24_MAX};
+    (void)state;
+    cm_can_tx_init(&tx);
+    cm_can_ctrl_rx_init(&rx);
+    assert_int_equal(cm_can_encode_sim(&tx, &s_in, &op_in, f), 0);
+    assert_int_equal(f[CM_CAN_SIM_FRAMES - 1].id, CM_CAN_ID_SYNC);
+    assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &s_out, &op_out), CM_CAN_RX_TICK);
+    assert_sensor_eq(&s_in, &s_out);
+    assert_op_eq(&op_in, &op_out);
+
+    assert_int_equal(cm_can_encode_sim(&tx, &s_min, &op_min, f), 0);
+    assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &s_out, &op_out), CM_CAN_RX_TICK);
+    assert_sensor_eq(&s_min, &s_out);
+    assert_op_eq(&op_min, &op_out);
+    for (unsigned k = 0; k < CM_CAN_REJ_KINDS; k++) {
+        assert_int_equal(rx.rejects[k], 0);
+    }
+}
+
+static void test_ctrl_round_trip_and_heartbeat(void **state)
+{
+    cm_can_tx_t tx;
+    cm_can_sim_rx_t rx;
+    cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
+    cm_command_t in = {70000u, CM_CAN_S24_MIN, CM_CAN_S24_MAX, CM_MODE_MANUAL, 0xFFFF, CM_CAN_U23_MAX, 0};
+    cm_command_t out;
+    uint32_t rej[CM_CAN_REJ_KINDS] = {0, 1, 254, 255, 256, 100000};
+    (void)state;
+    cm_can_tx_init(&tx);
+    cm_can_sim_rx_init(&rx);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &in, rej, f), 0);
+    assert_int_equal(cm_can_sim_rx(&rx, &f[0], &out, NULL), CM_CAN_RX_ACCEPTED);
+    assert_int_equal(cm_can_sim_rx(&rx, &f[1], &out, NULL), CM_CAN_RX_ACCEPTED);
+    assert_int_equal(cm_can_sim_rx(&rx, &f[2], &out, NULL), CM_CAN_RX_TICK);
+    assert_int_equal(cm_can_sim_rx(&rx, &f[3], &out, NULL), CM_CAN_RX_ACCEPTED);
+    assert_int_equal(out.seq, in.seq);
+    assert_int_equal(out.payout_rate_cmd_umps, in.payout_rate_cmd_umps);
+    assert_int_equal(out.vehicle_speed_cmd_umps, in.vehicle_speed_cmd_umps);
+    assert_int_equal(out.mode, in.mode);
+    assert_int_equal(out.status, in.status);
+    assert_int_equal(out.scope_goal_mm, in.scope_goal_mm);
+    assert_int_equal(out.tension_goal_cn, in.tension_goal_cn);
+    assert_int_equal(rx.heartbeats, 1);
+    assert_int_equal(rx.peer_rejects[0], 0);
+    assert_int_equal(rx.peer_rejects[1], 1);
+    assert_int_equal(rx.peer_rejects[2], 254);
+    assert_int_equal(rx.peer_rejects[3], 255);
+    assert_int_equal(rx.peer_rejects[4], 255); /* saturated, not wrapped */
+    assert_int_equal(rx.peer_rejects[5], 255);
+}
+
+static void test_encode_rejects_out_of_range(void **state)
+{
+    cm_can_tx_t tx;
+    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
+    cm_can_frame_t c[CM_CAN_CTRL_FRAMES];
+    cm_sensor_t s = sensor_max(1);
+    cm_operator_t op = op_edge();
+    cm_command_t cmd = {1, 0, CM_CAN_S24_MAX + 1, 0, 0, 0, 0};
+    uint32_t rej[CM_CAN_REJ_KINDS] = {0};
+    (void)state;
+    cm_can_tx_init(&tx);
+    s.scope_mm = CM_CAN_U23_MAX + 1;
+    assert_int_equal(cm_can_encode_sim(&tx, &s, &op, f), -1);
+    s = sensor_max(1);
+    s.tension_cn = -1;
+    assert_int_equal(cm_can_encode_sim(&tx, &s, &op, f), -1);
+    s = sensor_max(1);
+    s.tension_valid = 2;
+    assert_int_equal(cm_can_encode_sim(&tx, &s, &op, f), -1);
+    s = sensor_max(1);
+    op.mode_request = 4;
+    assert_int_equal(cm_can_encode_sim(&tx, &s, &op, f), -1);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &cmd, rej, c), -1);
+    for (unsigned i = 0; i < sizeof tx.counter; i++) {
+        assert_int_equal(tx.counter[i], 0); /* nothing sent, nothing counted */
+    }
+}
+
+/* A good tick, then the frames of tick 1 with one of them tampered. */
+static void tick1(cm_can_ctrl_rx_t *rx, cm_can_tx_t *tx, cm_can_frame_t f[CM_CAN_SIM_FRAMES], cm_sensor_t *s1)
+{
+    cm_sensor_t s0 = sensor_max(0), out;
+    cm_operator_t op = op_edge(), opo;
+    cm_can_tx_init(tx);
+    cm_can_ctrl_rx_init(rx);
+    assert_int_equal(cm_can_encode_sim(tx, &s0, &op, f), 0);
+    assert_int_equal(feed_ctrl(rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
+    *s1 = s0;
+    s1->seq = 1;
+    s1->tension_cn = 12345;
+    s1->scope_mm = 487680;
+    assert_int_equal(cm_can_encode_sim(tx, s1, &op, f), 0);
+}
+
+static void expect_reject(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, enum cm_can_reject why)
+{
+    cm_sensor_t s;
+    cm_operator_t op;
+    enum cm_can_reject got = CM_CAN_REJ_KINDS;
+    uint32_t before = rx->rejects[why];
+    assert_int_equal(cm_can_ctrl_rx(rx, f, &s, &op, &got), CM_CAN_RX_REJECTED);
+    assert_int_equal(got, why);
+    assert_int_equal(rx->rejects[why], before + 1);
+}
+
+static void test_reject_dlc(void **state)
+{
+    cm_can_ctrl_rx_t rx;
+    cm_can_tx_t tx;
+    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
+    cm_sensor_t s1, out;
+    cm_operator_t op;
+    (void)state;
+    tick1(&rx, &tx, f, &s1);
+    f[0].dlc = 7;
+    expect_reject(&rx, &f[0], CM_CAN_REJ_DLC);
+    /* The tick cannot complete without the tension frame: Sync is stale. */
+    assert_int_equal(feed_ctrl(&rx, &f[1], CM_CAN_SIM_FRAMES - 2, &out, &op), CM_CAN_RX_ACCEPTED);
+    expect_reject(&rx, &f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
+}
+
+static void test_reject_crc_and_value_not_used(void **state)
+{
+    cm_can_ctrl_rx_t rx;
+    cm_can_tx_t tx;
+    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
+    cm_sensor_t s1, out;
+    cm_operator_t op;
+    (void)state;
+    tick1(&rx, &tx, f, &s1);
+    f[0].data[3] ^= 0x10; /* corrupt the tension */
+    expect_reject(&rx, &f[0], CM_CAN_REJ_CRC);
+    assert_int_equal(rx.sensor.tension_cn, CM_CAN_U24_MAX); /* still the last good value */
+    /* A frame moved to another ID fails the CRC too (the ID is protected). */
+    f[1].id = CM_CAN_ID_SENSOR_VEHICLE;
+    expect_reject(&rx, &f[1], CM_CAN_REJ_CRC);
+    (void)out;
+    (void)op;
+}
+
+static void test_reject_counter_repeat_and_skip(void **state)
+{
+    cm_can_ctrl_rx_t rx;
+    cm_can_tx_t tx;
+    cm_can_frame_t f[CM_CAN_SIM_FRAMES], g[CM_CAN_SIM_FRAMES];
+    cm_sensor_t s1, out;
+    cm_operator_t op = op_edge();
+    (void)state;
+    tick1(&rx, &tx, f, &s1);
+    assert_int_equal(cm_can_ctrl_rx(&rx, &f[0], &out, &op, NULL), CM_CAN_RX_ACCEPTED);
+    expect_reject(&rx, &f[0], CM_CAN_REJ_COUNTER); /* repeated */
+    /* Skip: tick 2's winch frame without tick 1's. */
+    s1.seq = 2;
+    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, g), 0);
+    expect_reject(&rx, &g[1], CM_CAN_REJ_COUNTER);
+    /* Resynchronised: the next one of that ID is good again. */
+    s1.seq = 3;
+    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, g), 0);
+    assert_int_equal(cm_can_ctrl_rx(&rx, &g[1], &out, &op, NULL), CM_CAN_RX_ACCEPTED);
+}
+
+static void test_reject_range_and_reserved(void **state)
+{
+    cm_can_ctrl_rx_t rx;
+    cm_can_tx_t tx;
+    cm_can_frame_t f[CM_CAN_SIM_FRAMES], g;
+    cm_sensor_t s1;
+    (void)state;
+    tick1(&rx, &tx, f, &s1);
+    g = f[1];
+    cm_can_put_bits(g.data, 16, 24, (uint32_t)CM_CAN_U23_MAX + 1u); /* scope beyond its range */
+    reseal(&g);
+    expect_reject(&rx, &g, CM_CAN_REJ_RANGE);
+    assert_int_equal(rx.sensor.scope_mm, CM_CAN_U23_MAX);
+    g = f[3];
+    cm_can_put_bits(g.data, 48, 4, 4); /* mode 4 does not exist */
+    reseal(&g);
+    expect_reject(&rx, &g, CM_CAN_REJ_RANGE);
+    g = f[2];
+    g.data[7] |= 0x80; /* reserved bit */
+    reseal(&g);
+    expect_reject(&rx, &g, CM_CAN_REJ_RANGE);
+}
+
+static void test_reject_stale_seqlo(void **state)
+{
+    cm_can_ctrl_rx_t rx;
+    cm_can_tx_t tx;
+    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
+    cm_sensor_t s1, out = {0};
+    cm_operator_t op;
+    (void)state;
+    tick1(&rx, &tx, f, &s1);
+    cm_can_put_bits(f[2].data, 12, 4, 0); /* vehicle frame claims tick 0 */
+    reseal(&f[2]);
+    assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES - 1, &out, &op), CM_CAN_RX_ACCEPTED);
+    expect_reject(&rx, &f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
+    assert_int_equal(out.seq, 0); /* nothing delivered */
+}
+
+static void test_retransmission_delivers_same_tick(void **state)
+{
+    cm_can_ctrl_rx_t rx;
+    cm_can_tx_t tx;
+    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
+    cm_sensor_t s1, out;
+    cm_operator_t op = op_edge(), opo;
+    (void)state;
+    tick1(&rx, &tx, f, &s1);
+    assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
+    assert_sensor_eq(&s1, &out);
+    /* The answer was lost; the ship sends tick 1 again with fresh counters. */
+    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, f), 0);
+    assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
+    assert_sensor_eq(&s1, &out);
+    /* A lone repeated Sync (no data frames) is not a tick. */
+    f[CM_CAN_SIM_FRAMES - 1].data[1] = (uint8_t)((f[CM_CAN_SIM_FRAMES - 1].data[1] & 0xF0u) |
+                                                 ((f[CM_CAN_SIM_FRAMES - 1].data[1] + 1u) & 0x0Fu));
+    reseal(&f[CM_CAN_SIM_FRAMES - 1]);
+    expect_reject(&rx, &f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
+}
+
+static void test_reject_unknown_id(void **state)
+{
+    cm_can_ctrl_rx_t rx;
+    cm_can_sim_rx_t srx;
+    cm_can_frame_t f = {CM_CAN_ID_STATUS, 8, {0}};
+    cm_command_t cmd;
+    (void)state;
+    cm_can_ctrl_rx_init(&rx);
+    expect_reject(&rx, &f, CM_CAN_REJ_UNKNOWN); /* the controller's own frame */
+    cm_can_sim_rx_init(&srx);
+    f.id = CM_CAN_ID_SYNC;
+    assert_int_equal(cm_can_sim_rx(&srx, &f, &cmd, NULL), CM_CAN_RX_REJECTED);
+    assert_int_equal(srx.rejects[CM_CAN_REJ_UNKNOWN], 1);
+}
+
+static void test_sim_rx_stale_status(void **state)
+{
+    cm_can_tx_t tx;
+    cm_can_sim_rx_t rx;
+    cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
+    cm_command_t in = {5, 100, -100, CM_MODE_AUTO, 3, 487680, 31138}, out = {0};
+    uint32_t rej[CM_CAN_REJ_KINDS] = {0};
+    (void)state;
+    cm_can_tx_init(&tx);
+    cm_can_sim_rx_init(&rx);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &in, rej, f), 0);
+    assert_int_equal(cm_can_sim_rx(&rx, &f[0], &out, NULL), CM_CAN_RX_ACCEPTED);
+    /* GoalsInForce lost: Status alone does not complete the command. */
+    assert_int_equal(cm_can_sim_rx(&rx, &f[2], &out, NULL), CM_CAN_RX_REJECTED);
+    assert_int_equal(rx.rejects[CM_CAN_REJ_STALE], 1);
+    assert_int_equal(out.seq, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_crc8_check_value),
+        cmocka_unit_test(test_bits_sign_extension),
+        cmocka_unit_test(test_sim_round_trip_edges),
+        cmocka_unit_test(test_ctrl_round_trip_and_heartbeat),
+        cmocka_unit_test(test_encode_rejects_out_of_range),
+        cmocka_unit_test(test_reject_dlc),
+        cmocka_unit_test(test_reject_crc_and_value_not_used),
+        cmocka_unit_test(test_reject_counter_repeat_and_skip),
+        cmocka_unit_test(test_reject_range_and_reserved),
+        cmocka_unit_test(test_reject_stale_seqlo),
+        cmocka_unit_test(test_retransmission_delivers_same_tick),
+        cmocka_unit_test(test_reject_unknown_id),
+        cmocka_unit_test(test_sim_rx_stale_status),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
