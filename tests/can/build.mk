@@ -8,3 +8,18 @@ $(call cmocka_test,test_cm_can,tests/can/test_cm_can.c,cmcan)
 
 # Packs/unpacks frames over stdin/stdout for the cantools conformance test.
 $(call host_program,cm_can_codec_cli,tests/can/cm_can_codec_cli.c,cmcan)
+
+# ---- pytest: conformance on the host, SocketCAN tests where vcan0 exists ----
+CAN_PYTEST := $(PY) -m pytest -q -p no:cacheprovider
+.PHONY: test-can test-can-conformance test-can-socket
+test-can-conformance: $(BIN)/cm_can_codec_cli | $(STAMP)
+	$(CAN_PYTEST) tests/can/test_conformance.py
+
+# One guest boot for the whole SocketCAN suite (tools/vm_run.sh runs on the host
+# kernel instead where it has vcan). The guest prints its kernel version and
+# the pytest summary, so the log shows the tests ran on real SocketCAN.
+test-can-socket: $(CAN_SOCKET_DEPS) | $(STAMP)
+	tools/vm_run.sh bash tests/can/run_socket_suite.sh
+
+test-can: test-can-conformance test-can-socket
+TEST_GOALS += test-can

@@ -1,0 +1,146 @@
+"""The lockstep loop's CAN frames in Python: cantools against the DBC
+(firmware/can/cablemgr.dbc) plus the E2E layer (rolling counter, CRC-8
+SAE-J1850 over the ID and bytes 1..7). Field names are those of cm_io.h; raw
+signal values are those integers unchanged."""
+
+import os
+
+import cantools
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DBC_PATH = os.path.join(ROOT, "firmware", "can", "cablemgr.dbc")
+DB = cantools.database.load_file(DBC_PATH)
+
+# cm_io.h field -> (message, signal)
+SENSOR_SIGNALS = {
+    "tension_cn": ("SensorTension", "TensionCn"),
+    "tension_valid": ("SensorTension", "TensionValid"),
+    "tension_fresh": ("SensorTension", "TensionFresh"),
+    "scope_mm": ("SensorWinch", "ScopeMm"),
+    "ship_speed_mmps": ("SensorWinch", "ShipSpeedMmps"),
+    "vehicle_depth_cm": ("SensorVehicle", "VehicleDepthCm"),
+    "lateral_offset_dm": ("SensorVehicle", "LateralOffsetDm"),
+}
+OPERATOR_SIGNALS = {
+    "op_seq": ("OperatorMode", "OpSeq"),
+    "mode_request": ("OperatorMode", "ModeRequest"),
+    "override_scope": ("OperatorMode", "OverrideScope"),
+    "override_tension": ("OperatorMode", "OverrideTension"),
+    "fault_reset": ("OperatorMode", "FaultReset"),
+    "scope_goal_mm": ("OperatorGoals", "OpScopeGoalMm"),
+    "tension_goal_cn": ("OperatorGoals", "OpTensionGoalCn"),
+    "manual_payout_umps": ("OperatorManual", "ManualPayoutUmps"),
+}
+COMMAND_SIGNALS = {
+    "payout_rate_cmd_umps": ("WinchVehicleCmd", "PayoutRateCmdUmps"),
+    "vehicle_speed_cmd_umps": ("WinchVehicleCmd", "VehicleSpeedCmdUmps"),
+    "scope_goal_mm": ("GoalsInForce", "ScopeGoalMm"),
+    "tension_goal_cn": ("GoalsInForce", "TensionGoalCn"),
+    "mode": ("Status", "Mode"),
+    "status": ("Status", "StatusWord"),
+    "seq": ("Status", "Status_Seq"),
+}
+SENSOR_FIELDS = ["seq"] + list(SENSOR_SIGNALS)
+OPERATOR_FIELDS = list(OPERATOR_SIGNALS)
+COMMAND_FIELDS = ["seq", "payout_rate_cmd_umps", "vehicle_speed_cmd_umps", "mode", "status",
+                  "scope_goal_mm", "tension_goal_cn"]
+REJECT_KINDS = ["dlc", "crc", "counter", "range", "stale", "unknown"]
+HEARTBEAT_SIGNALS = ["RejDlc", "RejCrc", "RejCounter", "RejRange", "RejStale", "RejUnknown"]
+
+SIM_ORDER = ["SensorTension", "SensorWinch", "SensorVehicle", "OperatorMode", "OperatorGoals",
+             "OperatorManual", "Sync"]
+CTRL_ORDER = ["WinchVehicleCmd", "GoalsInForce", "Status", "Heartbeat"]
+SIM_IDS = {DB.get_message_by_name(n).frame_id for n in SIM_ORDER}
+CTRL_IDS = {DB.get_message_by_name(n).frame_id for n in CTRL_ORDER}
+
+
+def crc8_sae_j1850(data):
+    crc = 0xFF
+    for b in data:
+        crc ^= b
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return crc ^ 0xFF
+
+
+def frame_crc(frame_id, data):
+    return crc8_sae_j1850(bytes([frame_id & 0xFF, frame_id >> 8]) + bytes(data[1:8]))
+
+
+def e2e_ok(frame_id, data):
+    return len(data) == 8 and data[0] == frame_crc(frame_id, data)
+
+
+def _e2e_names(msg):
+    return msg.name + "_CRC", msg.name + "_Counter", msg.name + "_SeqLo"
+
+
+def encode(name, signals, counter, seq=None, scaling=False, strict=True):
+    """Encodes message `name` from its signals (raw ints unless scaling),
+    fills SeqLo from seq, the counter and the CRC; returns (id, bytes)."""
+    msg = DB.get_message_by_name(name)
+    crc_name, ctr_name, seqlo_name = _e2e_names(msg)
+    values = {s.name: 0 for s in msg.signals}
+    values.update(signals)
+    values[crc_name] = 0
+    values[ctr_name] = counter & 0x0F
+    if seqlo_name in values and seq is not None:
+        values[seqlo_name] = seq & 0x0F
+    data = bytearray(msg.encode(values, scaling=scaling, strict=strict))
+    data[0] = frame_crc(msg.frame_id, data)
+    return msg.frame_id, bytes(data)
+
+
+def decode(frame_id, data, scaling=False):
+    return DB.decode_message(frame_id, bytes(data), scaling=scaling, decode_choices=False)
+
+
+class Tx:
+    """Per-ID rolling counters of one sender."""
+
+    def __init__(self):
+        self.counter = {}
+
+    def next(self, name):
+        c = self.counter.get(name, 0)
+        self.counter[name] = (c + 1) & 0x0F
+        return c
+
+
+def _group(fields, mapping):
+    out = {}
+    for field, (msg, sig) in mapping.items():
+        if field in fields:
+            out.setdefault(msg, {})[sig] = fields[field]
+    return out
+
+
+def sim_tick_frames(tx, sensor, op):
+    """The 7 frames of tick sensor['seq'] in sending order (raw ints in)."""
+    groups = _group(sensor, SENSOR_SIGNALS)
+    groups.update(_group(op, OPERATOR_SIGNALS))
+    groups["Sync"] = {"Sync_Seq": sensor["seq"]}
+    return [encode(n, groups[n], tx.next(n), seq=sensor["seq"]) for n in SIM_ORDER]
+
+
+def ctrl_tick_frames(tx, cmd, rejects=(0,) * 6):
+    groups = _group(cmd, COMMAND_SIGNALS)
+    groups["Heartbeat"] = {s: min(r, 255) for s, r in zip(HEARTBEAT_SIGNALS, rejects)}
+    return [encode(n, groups[n], tx.next(n), seq=cmd["seq"]) for n in CTRL_ORDER]
+
+
+def command_from_frames(frames):
+    """Decodes the controller's answer (a list of (id, bytes)); raises on E2E errors."""
+    cmd, hb = {}, None
+    for fid, data in frames:
+        if not e2e_ok(fid, data):
+            raise ValueError("bad CRC/DLC on 0x%03X" % fid)
+        msg = DB.get_message_by_frame_id(fid)
+        sig = decode(fid, data)
+        if msg.name == "Heartbeat":
+            hb = dict(zip(REJECT_KINDS, (sig[s] for s in HEARTBEAT_SIGNALS)))
+            continue
+        for field, (m, s) in COMMAND_SIGNALS.items():
+            if m == msg.name:
+                cmd[field] = sig[s]
+    return cmd, hb
