@@ -4,6 +4,12 @@ CM_CAN_SRCS := $(sort $(wildcard firmware/src/can/*.c))
 $(call static_lib,cmcan,$(CM_CAN_SRCS))
 $(call objs,rel,$(CM_CAN_SRCS)) $(call objs,san,$(CM_CAN_SRCS)): CSTD := -std=c99 -ffreestanding
 
+# SocketCAN I/O of both ends (host only).
+CM_CAN_HOST_SRCS := firmware/port/host/can_socket.c firmware/port/host/node_can.c sim/src/link/link_can.c
+$(call static_lib,cmcanhost,$(CM_CAN_HOST_SRCS))
+$(call host_program,can_loop_peer,tests/can/can_loop_peer.c,cmcanhost cmcan)
+CAN_SOCKET_DEPS := $(BIN)/can_loop_peer $(BIN)/cm_can_codec_cli
+
 $(call cmocka_test,test_cm_can,tests/can/test_cm_can.c,cmcan)
 
 # Packs/unpacks frames over stdin/stdout for the cantools conformance test.

@@ -1,0 +1,143 @@
+/* Raw SocketCAN I/O shared by cablemgr-node and cablesim. */
+#include "can_socket.h"
+
+#include <errno.h>
+#include <net/if.h>
+#include <poll.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/raw.h>
+
+int can_socket_open(const char *ifname, const uint16_t *ids, unsigned n_ids, char *err, size_t err_len)
+{
+    struct sockaddr_can addr;
+    struct can_filter filters[16];
+    can_err_mask_t err_mask = CAN_ERR_MASK;
+    unsigned ifindex;
+    int fd;
+
+    if (n_ids > 16) {
+        snprintf(err, err_len, "too many CAN receive filters");
+        return -1;
+    }
+    fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+    if (fd < 0) {
+        snprintf(err, err_len,
+                 "cannot open a CAN socket: %s (no SocketCAN in this kernel? try tools/vm_run.sh)",
+                 strerror(errno));
+        return -1;
+    }
+    ifindex = if_nametoindex(ifname);
+    if (ifindex == 0) {
+        snprintf(err, err_len, "no CAN interface '%s': %s (ip link add dev %s type vcan)", ifname,
+                 strerror(errno), ifname);
+        close(fd);
+        return -1;
+    }
+    for (unsigned i = 0; i < n_ids; i++) {
+        filters[i].can_id = ids[i];
+        filters[i].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
+    }
+    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters, (socklen_t)(n_ids * sizeof filters[0])) != 0 ||
+        setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0) {
+        snprintf(err, err_len, "cannot set CAN filters on %s: %s", ifname, strerror(errno));
+        close(fd);
+        return -1;
+    }
+    memset(&addr, 0, sizeof addr);
+    addr.can_family = AF_CAN;
+    addr.can_ifindex = (int)ifindex;
+    if (bind(fd, (struct sockaddr *)&addr, sizeof addr) != 0) {
+        snprintf(err, err_len, "cannot bind to CAN interface %s: %s", ifname, strerror(errno));
+        close(fd);
+        return -1;
+    }
+    return fd;
+}
+
+int can_socket_send(int fd, const cm_can_frame_t *f, char *err, size_t err_len)
+{
+    struct can_frame cf;
+    ssize_t n;
+    memset(&cf, 0, sizeof cf);
+    cf.can_id = f->id;
+    cf.can_dlc = f->dlc;
+    memcpy(cf.data, f->data, 8);
+    for (;;) {
+        n = write(fd, &cf, sizeof cf);
+        if (n == (ssize_t)sizeof cf) {
+            return 0;
+        }
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        if (n < 0 && errno == ENOBUFS) {
+            /* Transmit queue full (a real bus under load): wait for room. */
+            struct pollfd p = {fd, POLLOUT, 0};
+            if (poll(&p, 1, 100) >= 0) {
+                continue;
+            }
+        }
+        snprintf(err, err_len, "CAN write of 0x%03X failed: %s", f->id,
+                 n < 0 ? strerror(errno) : "short write");
+        return -1;
+    }
+}
+
+static void describe_error(const struct can_frame *cf, int *bus_off, char *err, size_t err_len)
+{
+    *bus_off = (cf->can_id & CAN_ERR_BUSOFF) != 0;
+    snprintf(err, err_len, "CAN error frame 0x%08X%s%s%s%s%s", (unsigned)(cf->can_id & CAN_ERR_MASK),
+             *bus_off ? " bus-off" : "", (cf->can_id & CAN_ERR_CRTL) ? " controller" : "",
+             (cf->can_id & CAN_ERR_PROT) ? " protocol" : "", (cf->can_id & CAN_ERR_ACK) ? " no-ack" : "",
+             (cf->can_id & CAN_ERR_TX_TIMEOUT) ? " tx-timeout" : "");
+}
+
+int can_socket_recv(int fd, int timeout_ms, cm_can_frame_t *f, int *bus_off, char *err, size_t err_len)
+{
+    struct pollfd p = {fd, POLLIN, 0};
+    struct can_frame cf;
+    ssize_t n;
+    int r;
+    *bus_off = 0;
+    do {
+        r = poll(&p, 1, timeout_ms);
+    } while (r < 0 && errno == EINTR);
+    if (r < 0) {
+        snprintf(err, err_len, "poll on CAN socket: %s", strerror(errno));
+        return -1;
+    }
+    if (r == 0) {
+        return 0;
+    }
+    n = read(fd, &cf, sizeof cf);
+    if (n < 0) {
+        if (errno == EINTR || errno == EAGAIN) {
+            return 0;
+        }
+        snprintf(err, err_len, "CAN read: %s", strerror(errno));
+        return -1;
+    }
+    if (n != (ssize_t)sizeof cf) {
+        snprintf(err, err_len, "CAN read: short frame (%zd bytes)", n);
+        return -1;
+    }
+    if (cf.can_id & CAN_ERR_FLAG) {
+        describe_error(&cf, bus_off, err, err_len);
+        return 2;
+    }
+    f->id = (uint16_t)(cf.can_id & ((cf.can_id & CAN_EFF_FLAG) ? 0xFFFFu : CAN_SFF_MASK));
+    if (cf.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG)) {
+        f->id = 0xFFFF; /* not one of ours: the codec counts it as unknown */
+    }
+    f->dlc = cf.can_dlc;
+    memset(f->data, 0, 8);
+    memcpy(f->data, cf.data, cf.can_dlc > 8 ? 8 : cf.can_dlc);
+    return 1;
+}

@@ -1,0 +1,33 @@
+/* cablemgr-node's SocketCAN transport (--transport can --can-if IF): assembles
+ * ticks from the ship's frames with the firmware codec and sends the answer.
+ * Transport only: repeated-seq caching and the stale watchdog are node_core's. */
+#ifndef CABLEMGR_NODE_CAN_H
+#define CABLEMGR_NODE_CAN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "cablemgr/cm_can.h"
+
+typedef struct {
+    int fd;
+    char ifname[32];
+    cm_can_ctrl_rx_t rx;
+    cm_can_tx_t tx;
+    uint32_t error_frames;
+    uint32_t ticks;
+} node_can_t;
+
+/* 0 ok; -1 with a message in err. */
+int node_can_open(node_can_t *n, const char *ifname, char *err, size_t err_len);
+/* Waits up to timeout_ms (-1: forever) for a complete valid tick.
+ * 1: *s and *op hold it; 0: timeout (nothing acted on); -1: socket error or
+ * bus-off (message in err). Rejected frames are counted in n->rx.rejects and
+ * never delivered; error frames are reported on stderr and counted. */
+int node_can_recv(node_can_t *n, int timeout_ms, cm_sensor_t *s, cm_operator_t *op, char *err,
+                  size_t err_len);
+/* Sends the answer to cmd->seq and the heartbeat. 0 ok; -1 with err. */
+int node_can_send(node_can_t *n, const cm_command_t *cmd, char *err, size_t err_len);
+void node_can_close(node_can_t *n);
+
+#endif
