@@ -1,0 +1,97 @@
+/* cablemgr firmware core: the cable management law of Section III of the
+ * reference paper (PI tension loop on the winch payout rate, proportional
+ * scope loop on the vehicle speed) and the supervisor a winch needs.
+ *
+ * One step function at a fixed period; C99, freestanding, integer only, no
+ * heap, no globals. The core knows nothing about LCM or CAN: a HAL fills
+ * cm_sensor_t / cm_operator_t and carries cm_command_t (cm_io.h).
+ *
+ * Scaling of the internal signals (inputs/outputs: see cm_io.h):
+ *   tension error e = T - T_c    LSB 0.01 N,      |e| <= 16777215
+ *   P = K_T e, u = P + I         LSB 1e-8 m/s,    saturating int32 (+-21 m/s)
+ *   integrator I                 LSB 1e-8 m/s,    |I| <= L_s <= 8.388607 m/s,
+ *                                plus a remainder (LSB 1e-17 m/s) so that the
+ *                                integration K_I e dt loses nothing
+ *   payout command               LSB 1e-6 m/s,    |u| <= rate_max_umps
+ *   scope error L_c - L          LSB 1 mm,        |.| <= 8388607
+ *   scope-loop correction        LSB 1e-6 m/s,    |.| <= speed_limit_umps
+ *   vehicle speed command        LSB 1e-6 m/s,    -8388608..8388607 (saturates)
+ */
+#ifndef CABLEMGR_CABLEMGR_H
+#define CABLEMGR_CABLEMGR_H
+
+#include <stdint.h>
+#include "cablemgr/cm_io.h"
+#include "cablemgr/cm_params.h"
+#include "cablemgr/cm_status.h"
+#include "cablemgr/cm_goal.h"
+
+/* Control period. 10 Hz: the tension loop's bandwidth is K_T times the cable's
+ * tension-per-payout stiffness (a few 0.1 rad/s for the paper's gains) and the
+ * scope loop's is K_V = 0.01 rad/s, so 10 Hz samples the faster loop at least
+ * 30 times per time constant; the winch (2.5 ft/s max) moves 76 mm per period,
+ * fine against a 1600 ft scope; and 100 ms leaves a CAN bus and an M0+ idle
+ * most of the time. The integration step K_I e dt uses this constant. */
+#define CM_PERIOD_MS 100
+
+/* Sensor/output ranges of cm_io.h, as used by the validation. */
+#define CM_TENSION_MAX_CN 16777215
+#define CM_SCOPE_MAX_MM 8388607
+#define CM_RATE_MAX_UMPS 8388607
+#define CM_RATE_MIN_UMPS (-8388608)
+#define CM_SHIP_SPEED_MIN_MMPS (-32768)
+#define CM_SHIP_SPEED_MAX_MMPS 32767
+#define CM_DEPTH_MAX_CM 65535
+#define CM_LATERAL_MIN_DM (-32768)
+#define CM_LATERAL_MAX_DM 32767
+
+/* Controller state (the data). Treat as opaque; read through the accessors. */
+typedef struct {
+    const cm_params_t *p;         /* the model; must outlive the controller, unchanged */
+    uint32_t last_op_seq;         /* op_seq of the last operator command seen */
+    cm_operator_t op;             /* last accepted operator command */
+    int32_t integ;                /* I, LSB 1e-8 m/s */
+    int32_t integ_rem;            /* integration remainder, LSB 1e-17 m/s, |.| < 1e9 */
+    int32_t tension_cn;           /* last accepted tension sample */
+    int32_t prev_scope_mm;        /* last in-range payout counter reading */
+    int32_t ship_mmps;            /* last in-range ship speed */
+    int32_t payout_umps;          /* payout command of the previous period */
+    int32_t scope_goal_mm;        /* L_c in force */
+    int32_t tension_goal_cn;      /* T_c in force */
+    uint16_t stale_count;         /* periods since the last fresh tension sample */
+    uint16_t good_count;          /* consecutive good fresh samples */
+    uint16_t faults;              /* fault bits kept between periods */
+    uint16_t status;              /* status word of the last period */
+    uint8_t mode;                 /* enum cm_mode in force */
+    uint8_t law_running;          /* 1 if the auto law produced the last payout command */
+    uint8_t have_scope;           /* prev_scope_mm is valid */
+    uint8_t op_rejected;          /* the latest operator command was rejected */
+    uint32_t count[CM_STB_COUNT]; /* periods each status bit was set (saturating) */
+} cm_ctrl_t;
+
+/* The paper's gains and limiters converted to SI, and the default goal table
+ * (see firmware/README.md). */
+void cm_params_default(cm_params_t *p);
+
+/* Validates every parameter and the goal table: 0 if p is usable, else the
+ * enum cm_err of the first offending parameter. */
+int cm_params_check(const cm_params_t *p);
+
+/* A short English name for a cm_err code ("kt_nmps_per_n out of range", ...). */
+const char *cm_strerror(int err);
+
+/* Validates p (cm_params_check) and resets c to mode OFF, no faults except
+ * TENSION_STALE (no sample yet), integrator 0. c keeps a pointer to p: p must
+ * stay valid and unchanged while c is used. On error c is left in mode OFF with
+ * c->p = NULL and cm_step emits the safe output. */
+int cm_init(cm_ctrl_t *c, const cm_params_t *p);
+
+/* One control period. op may be NULL (no operator input this period). Always
+ * writes a complete *out. */
+void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *out);
+
+/* Periods in which status bit `bit` (enum cm_status_bit) was set since cm_init;
+ * 0 for an unknown bit. */
+uint32_t cm_status_count(const cm_ctrl_t *c, unsigned bit);
+
+#endif

@@ -1,0 +1,67 @@
+/* The status word (cm_command_t.status): one bit per fault or active limit.
+ * Each bit has a counter (cm_status_count) of the control periods in which it
+ * was set. Clear rules are in firmware/README.md and repeated here. */
+#ifndef CABLEMGR_CM_STATUS_H
+#define CABLEMGR_CM_STATUS_H
+
+enum cm_status_bit {
+    /* Tension sample flagged bad or outside 0..CM_TENSION_MAX_CN. Auto holds.
+     * Clears after clear_periods consecutive good fresh samples. */
+    CM_STB_TENSION_INVALID = 0,
+    /* No fresh tension sample for stale_periods periods (also set from reset
+     * until the first sample). Auto holds. Clears on the next good fresh sample. */
+    CM_STB_TENSION_STALE = 1,
+    /* Payout counter outside 0..CM_SCOPE_MAX_MM or a jump larger than
+     * scope_jump_max_mm in one period. Latched: clears on an operator fault
+     * reset (a new op_seq with fault_reset = 1) with a plausible sample. */
+    CM_STB_SCOPE_IMPLAUSIBLE = 2,
+    /* Ship speed, depth or lateral offset outside its cm_io.h range. Auto
+     * holds, goals keep their last value. Clears with the first sample in range. */
+    CM_STB_AUX_INVALID = 3,
+    /* Tension >= render_cn: pay out at rate_max_umps whatever the law says
+     * (auto and manual). Clears below render_cn - render_hyst_cn. */
+    CM_STB_RENDER = 4,
+    /* Scope below scope_min_mm: reel-in blocked. Clears at scope >= scope_min_mm. */
+    CM_STB_SCOPE_MIN = 5,
+    /* Scope above scope_max_mm: payout blocked (render excepted). */
+    CM_STB_SCOPE_MAX = 6,
+    /* The payout command is held at +-rate_max_umps. */
+    CM_STB_RATE_LIMIT = 7,
+    /* The tension-loop integrator did not integrate: its output was held by a
+     * limit or an override. */
+    CM_STB_INT_FROZEN = 8,
+    /* The scope-loop limiter (+-speed_limit_umps) is active. */
+    CM_STB_SPEED_LIMIT = 9,
+    /* The operating point is outside the goal table; goals clamped at the edge. */
+    CM_STB_GOAL_CLAMPED = 10,
+    /* The vehicle speed command saturated at the cm_io.h output range. */
+    CM_STB_OUTPUT_SAT = 11,
+    /* The outputs are the safe state (winch held, vehicle speed = ship speed)
+     * because a fault prevents the requested mode from running. */
+    CM_STB_SAFE_HOLD = 12,
+    /* The latest operator command was rejected (bad mode or goal or rate); the
+     * previous accepted command stays in force. Clears with an accepted one. */
+    CM_STB_OP_REJECTED = 13,
+    /* An operator goal override (scope or tension) is in force. */
+    CM_STB_OVERRIDE = 14,
+    CM_STB_COUNT = 15
+};
+
+#define CM_ST(bit) ((uint16_t)(1u << (bit)))
+#define CM_ST_TENSION_INVALID CM_ST(CM_STB_TENSION_INVALID)
+#define CM_ST_TENSION_STALE CM_ST(CM_STB_TENSION_STALE)
+#define CM_ST_SCOPE_IMPLAUSIBLE CM_ST(CM_STB_SCOPE_IMPLAUSIBLE)
+#define CM_ST_AUX_INVALID CM_ST(CM_STB_AUX_INVALID)
+#define CM_ST_RENDER CM_ST(CM_STB_RENDER)
+#define CM_ST_SCOPE_MIN CM_ST(CM_STB_SCOPE_MIN)
+#define CM_ST_SCOPE_MAX CM_ST(CM_STB_SCOPE_MAX)
+#define CM_ST_RATE_LIMIT CM_ST(CM_STB_RATE_LIMIT)
+#define CM_ST_INT_FROZEN CM_ST(CM_STB_INT_FROZEN)
+#define CM_ST_SPEED_LIMIT CM_ST(CM_STB_SPEED_LIMIT)
+#define CM_ST_GOAL_CLAMPED CM_ST(CM_STB_GOAL_CLAMPED)
+#define CM_ST_OUTPUT_SAT CM_ST(CM_STB_OUTPUT_SAT)
+#define CM_ST_SAFE_HOLD CM_ST(CM_STB_SAFE_HOLD)
+#define CM_ST_OP_REJECTED CM_ST(CM_STB_OP_REJECTED)
+#define CM_ST_OVERRIDE CM_ST(CM_STB_OVERRIDE)
+
+#endif

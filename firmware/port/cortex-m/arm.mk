@@ -1,0 +1,1 @@
+# Cortex-M images (make arm) and on-target tests (make test-target): in progress

@@ -1,0 +1,46 @@
+/* Host-only controller configuration from INI scenario files (libinih; link
+ * with -linih). Values are SI with the unit in the key name and are converted
+ * to the firmware's integer LSBs (rounded to nearest) after validation.
+ *
+ * [controller]
+ *   kt_mps_per_n          K_T, (m/s)/N            (0, 1]
+ *   ki_mps_per_ns         K_I, (m/s)/(N s)        [0, 1e-3]
+ *   integrator_limit_mps  L_s, m/s                [0, rate_max_mps]
+ *   rate_max_mps          max winch rate, m/s     (0, 8.388607]
+ *   kv_per_s              K_V, 1/s                (0, 1]
+ *   speed_limit_mps       scope limiter, m/s      (0, 8.388607]
+ *   render_n              render threshold, N     (0, 167772.15]
+ *   render_hysteresis_n   release below render, N [0, render_n)
+ *   scope_min_m           no reel-in below, m     [0, scope_max_m)
+ *   scope_max_m           no payout above, m      (0, 8388.607]
+ *   scope_jump_max_m      payout counter plausibility per period, m
+ *   stale_periods         integer 1..1000
+ *   clear_periods         integer 1..1000
+ * [goal_table]  (comma-separated lists; a long list may continue on indented lines)
+ *   speed_mps             ship speed axis, strictly increasing
+ *   depth_m               vehicle depth axis, strictly increasing
+ *   lateral_m             lateral offset axis (optional, default one point 0)
+ *   scope_m               L_c, row-major: speed slowest, then depth, then lateral
+ *   tension_n             T_c, same order
+ * Cross-key rules (axis order, counts, ranges against the limits) are checked
+ * by cm_params_check at the end of cm_config_load. */
+#ifndef CABLEMGR_CM_CONFIG_H
+#define CABLEMGR_CM_CONFIG_H
+
+#include <stddef.h>
+#include "cablemgr/cablemgr.h"
+
+/* Applies one key. Returns 0 if applied, 1 if section is neither
+ * "controller" nor "goal_table" (not ours, ignored), -1 on an unknown key in
+ * our sections or a bad value, with "[section] key: reason" in err. A list
+ * key replaces the whole list (cm_config_load joins continuation lines). */
+int cm_config_set(cm_params_t *p, const char *section, const char *key, const char *value, char *err,
+                  size_t err_len);
+
+/* Reads [controller] and [goal_table] of the INI file at path into p (which
+ * should hold defaults first, cm_params_default), ignoring other sections.
+ * Returns 0 if every key was valid and the result passes cm_params_check,
+ * else -1 with "path:line: [section] key: reason" in err. */
+int cm_config_load(const char *path, cm_params_t *p, char *err, size_t err_len);
+
+#endif

@@ -1,0 +1,282 @@
+/* The supervisor: operator commands, sensor validation and faults, modes,
+ * goal states, and the law's outputs limited by the winch's protections. */
+#include "cablemgr/cablemgr.h"
+#include "cablemgr/cm_fixed.h"
+#include "cablemgr/cm_law.h"
+
+int cm_init(cm_ctrl_t *c, const cm_params_t *p)
+{
+    if (!c)
+        return CM_E_NULL;
+    cm_ctrl_t z = {0};
+    *c = z;
+    c->mode = CM_MODE_OFF;
+    c->faults = CM_ST_TENSION_STALE; /* no tension sample yet */
+    int err = cm_params_check(p);
+    if (err != CM_OK)
+        return err;
+    c->p = p;
+    c->scope_goal_mm = p->goal.scope_mm[0];
+    c->tension_goal_cn = p->goal.tension_cn[0];
+    return CM_OK;
+}
+
+uint32_t cm_status_count(const cm_ctrl_t *c, unsigned bit)
+{
+    if (!c || bit >= CM_STB_COUNT)
+        return 0;
+    return c->count[bit];
+}
+
+static uint16_t inc16(uint16_t x)
+{
+    return x == UINT16_MAX ? x : (uint16_t)(x + 1u);
+}
+
+static int32_t ship_umps(int32_t ship_mmps)
+{
+    return cm_clamp32(cm_sat32((int64_t)ship_mmps * 1000), CM_RATE_MIN_UMPS, CM_RATE_MAX_UMPS);
+}
+
+/* An operator command is accepted whole or not at all. */
+static int op_valid(const cm_params_t *p, const cm_operator_t *op)
+{
+    if (op->mode_request > CM_MODE_ESTOP)
+        return 0;
+    if (op->override_scope > 1 || op->override_tension > 1 || op->fault_reset > 1)
+        return 0;
+    if (op->override_scope && (op->scope_goal_mm < p->scope_min_mm || op->scope_goal_mm > p->scope_max_mm))
+        return 0;
+    if (op->override_tension &&
+        (op->tension_goal_cn < 1 || op->tension_goal_cn >= p->render_cn - p->render_hyst_cn))
+        return 0;
+    if (op->manual_payout_umps < CM_RATE_MIN_UMPS || op->manual_payout_umps > CM_RATE_MAX_UMPS)
+        return 0;
+    return 1;
+}
+
+/* Tension: invalid samples and staleness. Returns 1 if c->tension_cn is usable. */
+static int supervise_tension(cm_ctrl_t *c, const cm_sensor_t *s)
+{
+    const cm_params_t *p = c->p;
+    if (s->tension_fresh) {
+        c->stale_count = 0;
+        if (!s->tension_valid || s->tension_cn < 0 || s->tension_cn > CM_TENSION_MAX_CN) {
+            c->faults |= CM_ST_TENSION_INVALID;
+            c->good_count = 0;
+        } else {
+            c->tension_cn = s->tension_cn;
+            c->good_count = inc16(c->good_count);
+            c->faults &= (uint16_t)~CM_ST_TENSION_STALE;
+            if (c->good_count >= p->clear_periods)
+                c->faults &= (uint16_t)~CM_ST_TENSION_INVALID;
+        }
+    } else {
+        c->stale_count = inc16(c->stale_count);
+        if (c->stale_count >= p->stale_periods)
+            c->faults |= CM_ST_TENSION_STALE;
+    }
+    return !(c->faults & (CM_ST_TENSION_INVALID | CM_ST_TENSION_STALE));
+}
+
+/* Payout counter: range and per-period jump; latched until a fault reset. */
+static int supervise_scope(cm_ctrl_t *c, const cm_sensor_t *s, int reset)
+{
+    const cm_params_t *p = c->p;
+    int bad = s->scope_mm < 0 || s->scope_mm > CM_SCOPE_MAX_MM;
+    if (!bad && c->have_scope && cm_abs32(cm_sub32(s->scope_mm, c->prev_scope_mm)) > p->scope_jump_max_mm)
+        bad = 1;
+    if (s->scope_mm >= 0 && s->scope_mm <= CM_SCOPE_MAX_MM) {
+        /* the next jump is judged against this reading */
+        c->prev_scope_mm = s->scope_mm;
+        c->have_scope = 1;
+    }
+    if (bad)
+        c->faults |= CM_ST_SCOPE_IMPLAUSIBLE;
+    else if (reset)
+        c->faults &= (uint16_t)~CM_ST_SCOPE_IMPLAUSIBLE;
+    return !(c->faults & CM_ST_SCOPE_IMPLAUSIBLE);
+}
+
+static uint8_t next_mode(const cm_ctrl_t *c, int reset)
+{
+    uint8_t req = c->op.op_seq ? c->op.mode_request : (uint8_t)CM_MODE_OFF;
+    if (req == CM_MODE_ESTOP)
+        return CM_MODE_ESTOP;
+    if (c->mode == CM_MODE_ESTOP && !reset)
+        return CM_MODE_ESTOP; /* latched: only a fault reset leaves it */
+    return req;
+}
+
+/* The winch's protections on a payout command u, in priority order: render
+ * (pay out at full rate), then the scope window. *held = 1 if u changed. */
+static int32_t protect(const cm_params_t *p, int32_t u, int render, int scope_ok, int32_t scope_mm,
+                       uint16_t *st, uint8_t *held)
+{
+    int32_t v = u;
+    if (render)
+        v = p->rate_max_umps;
+    if (scope_ok && scope_mm < p->scope_min_mm) {
+        *st |= CM_ST_SCOPE_MIN;
+        if (v < 0)
+            v = 0;
+    }
+    if (scope_ok && scope_mm > p->scope_max_mm) {
+        *st |= CM_ST_SCOPE_MAX;
+        if (v > 0 && !render)
+            v = 0;
+    }
+    *held = (uint8_t)(v != u);
+    return v;
+}
+
+/* The auto law's payout command (tension loop, limits, protections,
+ * conditional integration). */
+static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal, int render, int32_t scope_mm, uint16_t *st)
+{
+    const cm_params_t *p = c->p;
+    int32_t e_cn = cm_sub32(c->tension_cn, tension_goal);
+    if (!c->law_running) {
+        /* bumpless transfer: preload I so that P + I equals the last command
+         * (within +-L_s), remainder cleared */
+        int64_t want_e8 = (int64_t)c->payout_umps * 100 - cm_law_p_e8(p, e_cn);
+        int32_t lim_e8 = p->int_limit_umps * 100;
+        c->integ = cm_clamp32(cm_sat32(want_e8), -lim_e8, lim_e8);
+        c->integ_rem = 0;
+    }
+    int32_t u_raw = cm_law_pi_umps(p, c->integ, e_cn);
+    uint8_t rate_held = 0, prot_held = 0;
+    int32_t u = cm_law_limit(u_raw, p->rate_max_umps, &rate_held);
+    if (rate_held)
+        *st |= CM_ST_RATE_LIMIT;
+    int32_t payout = protect(p, u, render, 1, scope_mm, st, &prot_held);
+    if (rate_held || prot_held)
+        *st |= CM_ST_INT_FROZEN; /* no windup while the output is held */
+    else
+        cm_law_integrate(p, &c->integ, &c->integ_rem, e_cn);
+    return payout;
+}
+
+static void step_safe(const cm_ctrl_t *c, const cm_sensor_t *s, cm_command_t *out)
+{
+    /* not initialised, or no sample: winch held, vehicle at the ship's speed
+     * when it is known */
+    int ship_ok =
+        s && s->ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS && s->ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS;
+    out->seq = s ? s->seq : 0;
+    out->payout_rate_cmd_umps = 0;
+    out->vehicle_speed_cmd_umps = ship_ok ? ship_umps(s->ship_speed_mmps) : 0;
+    out->mode = (c && c->mode == CM_MODE_ESTOP) ? CM_MODE_ESTOP : CM_MODE_OFF;
+    out->status = CM_ST_SAFE_HOLD;
+    out->scope_goal_mm = 0;
+    out->tension_goal_cn = 0;
+}
+
+void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *out)
+{
+    if (!out)
+        return;
+    if (!c || !c->p || !s) {
+        step_safe(c, s, out);
+        return;
+    }
+    const cm_params_t *p = c->p;
+    uint16_t st = 0;
+
+    /* operator: a new op_seq is validated once; fault_reset acts on that edge only */
+    int reset = 0;
+    if (op && op->op_seq != c->last_op_seq) {
+        c->last_op_seq = op->op_seq;
+        if (op_valid(p, op)) {
+            c->op = *op;
+            c->op_rejected = 0;
+            reset = op->fault_reset;
+        } else {
+            c->op_rejected = 1;
+        }
+    }
+    if (c->op_rejected)
+        st |= CM_ST_OP_REJECTED;
+
+    int tension_ok = supervise_tension(c, s);
+    int scope_ok = supervise_scope(c, s, reset);
+
+    int aux_ok = s->ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS &&
+                 s->ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS && s->vehicle_depth_cm >= 0 &&
+                 s->vehicle_depth_cm <= CM_DEPTH_MAX_CM && s->lateral_offset_dm >= CM_LATERAL_MIN_DM &&
+                 s->lateral_offset_dm <= CM_LATERAL_MAX_DM;
+    if (aux_ok) {
+        c->ship_mmps = s->ship_speed_mmps;
+        cm_goal_t g = cm_goal_lookup(&p->goal, s->ship_speed_mmps, s->vehicle_depth_cm, s->lateral_offset_dm);
+        c->scope_goal_mm = g.scope_mm;
+        c->tension_goal_cn = g.tension_cn;
+        if (g.clamped)
+            st |= CM_ST_GOAL_CLAMPED;
+    } else {
+        st |= CM_ST_AUX_INVALID;
+    }
+    int32_t scope_goal = c->op.override_scope ? c->op.scope_goal_mm : c->scope_goal_mm;
+    int32_t tension_goal = c->op.override_tension ? c->op.tension_goal_cn : c->tension_goal_cn;
+    if (c->op.override_scope || c->op.override_tension)
+        st |= CM_ST_OVERRIDE;
+
+    /* render with hysteresis, only on a tension we trust */
+    if (!tension_ok)
+        c->faults &= (uint16_t)~CM_ST_RENDER;
+    else if (c->tension_cn >= p->render_cn)
+        c->faults |= CM_ST_RENDER;
+    else if (c->tension_cn < p->render_cn - p->render_hyst_cn)
+        c->faults &= (uint16_t)~CM_ST_RENDER;
+    int render = (c->faults & CM_ST_RENDER) != 0;
+
+    c->mode = next_mode(c, reset);
+
+    int32_t payout = 0;
+    int running = 0; /* the mode's own output is in force (not the safe hold) */
+    int law = 0;
+    if (c->mode == CM_MODE_AUTO && tension_ok && scope_ok && aux_ok) {
+        running = law = 1;
+        payout = auto_payout(c, tension_goal, render, s->scope_mm, &st);
+    } else if (c->mode == CM_MODE_MANUAL && aux_ok) {
+        /* the operator's fallback: runs on faulted sensors, with the
+         * protections whose sensor is still trusted */
+        running = 1;
+        uint8_t rate_held = 0, held = 0;
+        int32_t u = cm_law_limit(c->op.manual_payout_umps, p->rate_max_umps, &rate_held);
+        if (rate_held)
+            st |= CM_ST_RATE_LIMIT;
+        payout = protect(p, u, render, scope_ok, s->scope_mm, &st, &held);
+    }
+    int32_t vehicle;
+    if (running && scope_ok) {
+        uint8_t lim = 0, sat = 0;
+        vehicle = cm_law_vehicle_umps(p, c->ship_mmps, scope_goal, s->scope_mm, &lim, &sat);
+        if (lim)
+            st |= CM_ST_SPEED_LIMIT;
+        if (sat)
+            st |= CM_ST_OUTPUT_SAT;
+    } else {
+        vehicle = ship_umps(c->ship_mmps);
+    }
+    if (running && render)
+        st |= CM_ST_RENDER;
+    if (!running && (c->mode == CM_MODE_AUTO || c->mode == CM_MODE_MANUAL))
+        st |= CM_ST_SAFE_HOLD;
+    st |= (uint16_t)(c->faults & (CM_ST_TENSION_INVALID | CM_ST_TENSION_STALE | CM_ST_SCOPE_IMPLAUSIBLE));
+
+    c->law_running = (uint8_t)law;
+    c->payout_umps = payout;
+    c->status = st;
+    for (unsigned b = 0; b < CM_STB_COUNT; b++) {
+        if ((st & CM_ST(b)) && c->count[b] != UINT32_MAX)
+            c->count[b]++;
+    }
+
+    out->seq = s->seq;
+    out->payout_rate_cmd_umps = payout;
+    out->vehicle_speed_cmd_umps = vehicle;
+    out->mode = c->mode;
+    out->status = st;
+    out->scope_goal_mm = scope_goal;
+    out->tension_goal_cn = tension_goal;
+}
