@@ -23,28 +23,49 @@ enum {
     CS_CABLE_NO_WEIGHT = 1u << 2, /* neither gravity nor buoyancy */
     CS_CABLE_NO_MASS_FLUX = 1u << 3,
     CS_CABLE_NO_BUOYANCY = 1u << 4, /* in vacuum: full weight, no buoyancy */
+    /* Eq. 24 taken literally: the added mass accelerates with the whole rod
+     * acceleration. Default: only the acceleration normal to the rod carries
+     * added mass (slender-body strip theory; the paper notes Eq. 24's
+     * simplification itself). */
+    CS_CABLE_ISOTROPIC_ADDED_MASS = 1u << 5,
 };
+#define CS_CABLE_FLAGS_ALL 0x3fu
 
 typedef struct {
-    int n;                            /* number of rods, 1..1000 */
-    double diameter_m;                /* D */
-    double cable_density_kgpm3;       /* rho_c: mass per length m = rho_c pi D^2 / 4 */
-    double water_density_kgpm3;       /* rho_w */
-    double gravity_mps2;              /* g, acting along -z */
-    double axial_friction_coeff;      /* C_f, Eq. 23 */
-    double normal_drag_coeff;         /* C_dn, Eq. 23 */
-    double added_mass_coeff;          /* C_m, Eq. 24 */
+    int n;                             /* number of rods, 1..1000 */
+    double diameter_m;                 /* D */
+    double cable_density_kgpm3;        /* rho_c: mass per length m = rho_c pi D^2 / 4 */
+    double water_density_kgpm3;        /* rho_w */
+    double gravity_mps2;               /* g, acting along -z */
+    double axial_friction_coeff;       /* C_f, Eq. 23 */
+    double normal_drag_coeff;          /* C_dn, Eq. 23 */
+    double added_mass_coeff;           /* C_m, Eq. 24 */
     double hinge_stiffness_nm_per_rad; /* soft rotational spring at each hinge (not the first) */
     double hinge_damping_nms_per_rad;  /* rotational damper at each hinge (not the first) */
-    unsigned flags;                   /* CS_CABLE_NO_* */
+    unsigned flags;                    /* CS_CABLE_NO_* */
 } cs_cable_model_t;
 
-/* Generalized coordinates: 2 hinge angles per rod; plus the scope and its rate
- * and acceleration, which come from the winch (prescribed, not dynamic here). */
+/* Generalized coordinates: 2 hinge angles per rod, q[2j], q[2j+1] for rod j
+ * (0-based), plus the scope and its rate and acceleration, which come from the
+ * winch (prescribed, not dynamic here).
+ *
+ * Hinge parametrization (a universal joint per hinge). Each rod carries a frame
+ * (e1, e2, e3) with e3 along the rod, from its hinge toward the tip. The frame
+ * of rod j is that of rod j-1 rotated by q[2j] about e1 of rod j-1, then by
+ * q[2j+1] about the rotated e2; both axes are perpendicular to rod j-1 at the
+ * first rotation and to rod j at the second, so there is no torsion degree of
+ * freedom. Rod "-1" is the fixed tow frame e1 = -y (horizontal, normal to the
+ * towing x-z plane), e2 = -x, e3 = -z: q[0] is the angle of rod 1 from the
+ * vertical, positive toward +x (the vehicle leads the ship, so the operating
+ * cable streams forward and down with q[0] between 0 and 90 deg), q[1] its
+ * lateral deflection. The parametrization is singular only where a rod would
+ * lie along its parent's e1: a rod leaving the ship horizontally sideways, or a
+ * 90 deg lateral kink between neighbouring rods, neither of which a towed cable
+ * reaches. A planar cable has q[2j+1] = 0 for all j. */
 typedef struct {
-    double *q_rad;        /* 2n */
-    double *qd_radps;     /* 2n */
-    double scope_m;       /* total deployed length; L = scope_m / n */
+    double *q_rad;         /* 2n */
+    double *qd_radps;      /* 2n */
+    double scope_m;        /* total deployed length; L = scope_m / n */
     double scope_rate_mps; /* > 0 paying out */
     double scope_acc_mps2;
 } cs_cable_state_t;
@@ -55,17 +76,20 @@ typedef void (*cs_current_fn)(void *ctx, const double pos_m[3], double t_s, doub
 /* Everything outside the cable that a derivative evaluation needs. */
 typedef struct {
     double t_s;
-    double tow_pos_m[3];    /* ship tow point (hinge 1), inertial */
+    double tow_pos_m[3]; /* ship tow point (hinge 1), inertial */
     double tow_vel_mps[3];
     double tow_acc_mps2[3];
-    cs_current_fn current;  /* NULL = still water */
+    cs_current_fn current; /* NULL = still water */
     void *current_ctx;
 } cs_cable_env_t;
 
 typedef struct cs_cable_work cs_cable_work_t;
 
-/* Returns NULL (and a message) when the model is invalid. */
+/* 0 when the model is valid; -1 and a message naming the field otherwise. */
 int cs_cable_model_check(const cs_cable_model_t *m, char *err, size_t err_len);
+/* 0 when the state is usable (scope > 0, every value finite); -1 and a message. */
+int cs_cable_state_check(const cs_cable_model_t *m, const cs_cable_state_t *s, char *err, size_t err_len);
+/* NULL when the model is invalid or memory is short. */
 cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m);
 void cs_cable_work_free(cs_cable_work_t *w);
 
@@ -83,16 +107,26 @@ void cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs
                   cs_cable_work_t *w, double G[3], double H[9]);
 /* Hinge accelerations (2n) for a tip force lambda, after cs_cable_aba. */
 void cs_cable_aba_qdd(const cs_cable_model_t *m, cs_cable_work_t *w, const double lambda_n[3], double *qdd);
+/* Tip position and velocity of the state last passed to cs_cable_aba. */
+void cs_cable_work_tip(const cs_cable_work_t *w, double pos_m[3], double vel_mps[3]);
 
 /* Dense oracle: the same hinge accelerations by M(q) qdd = rhs (Cholesky). */
 typedef struct cs_cable_dense cs_cable_dense_t;
 cs_cable_dense_t *cs_cable_dense_new(const cs_cable_model_t *m);
 void cs_cable_dense_free(cs_cable_dense_t *d);
+/* 0 ok, -1 when the mass matrix is not positive definite. */
 int cs_cable_dense_qdd(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
                        cs_cable_dense_t *d, const double lambda_n[3], double *qdd);
+/* The tip's affine acceleration from the dense formulation: G = J_P M^-1 rhs0 +
+ * a_P0 and H = J_P M^-1 J_P^T (the tip's inverse apparent mass), for checking
+ * cs_cable_aba. 0 ok, -1 as above. */
+int cs_cable_dense_tip(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
+                       cs_cable_dense_t *d, double G[3], double H[9]);
 
-/* Total mechanical energy (kinetic + potential of the wet/dry weight + hinge
- * springs), for conservation tests. */
+/* Total mechanical energy (kinetic including the added mass + potential of the
+ * wet/dry weight + hinge springs), for conservation tests. Conserved exactly by
+ * the equations only without added mass or with the isotropic one: the normal
+ * (Morison) added mass force is not derived from a fluid Lagrangian. */
 double cs_cable_energy(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env);
 
 #endif

@@ -1,0 +1,417 @@
+/* The order-n recursion with the tip force lambda kept symbolic.
+ *
+ * Every vector is in inertial components. Body j (0-based) has hinge point
+ * Q_j, unit axis u_j, spatial acceleration A_j = (a_Qj, alpha_j) and
+ *   A_j = X_j A_{j-1} + S_j qdd_j + zeta_j,  X_j = [I, -L u~_{j-1}; 0, I],
+ *   S_j = [0; a1 a2],  A_{-1} = (a_tow, 0), X_0 = I.
+ * Its equation about Q_j: f_j - X_{j+1}^T f_{j+1} + e_j = M_j A_j + c_j with
+ * f_j the force/moment through hinge j and S_j^T f_j = tau_j. The backward pass
+ * writes f_j = Mh_j A_j + bh_j + K_j lambda (K_{n-1} = -[I; L u~]); the forward
+ * pass gives qdd_j = f1_j + c1_j lambda and the tip a_P = G + H lambda. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "cable_internal.h"
+
+struct cs_cable_work {
+    int n;
+    double *u;    /* 3n rod axes */
+    double *ax;   /* 6n hinge axes a1, a2 */
+    double *zeta; /* 6n kinematic bias of A_j: (nu_{j-1}, beta_j) */
+    double *bias; /* 6n c_j - e_j */
+    double *tau;  /* 2n */
+    double *U;    /* 12n  Mh_j S_j, 6x2 row-major */
+    double *Dinv; /* 4n */
+    double *Stb;  /* 2n  S^T bh */
+    double *StK;  /* 6n  S^T K, 2x3 */
+    double *f1;   /* 2n */
+    double *c1;   /* 6n  2x3 */
+    double tip_pos[3], tip_vel[3], tip_nu[3];
+    double len_m;
+    void *block;
+};
+
+cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m)
+{
+    if (cs_cable_model_check(m, NULL, 0) != 0)
+        return NULL;
+    cs_cable_work_t *w = calloc(1, sizeof *w);
+    if (!w)
+        return NULL;
+    const size_t n = (size_t)m->n;
+    const size_t per = 3 + 6 + 6 + 6 + 2 + 12 + 4 + 2 + 6 + 2 + 6;
+    double *b = calloc(per * n, sizeof *b);
+    if (!b) {
+        free(w);
+        return NULL;
+    }
+    w->n = m->n;
+    w->block = b;
+    w->u = b, b += 3 * n;
+    w->ax = b, b += 6 * n;
+    w->zeta = b, b += 6 * n;
+    w->bias = b, b += 6 * n;
+    w->tau = b, b += 2 * n;
+    w->U = b, b += 12 * n;
+    w->Dinv = b, b += 4 * n;
+    w->Stb = b, b += 2 * n;
+    w->StK = b, b += 6 * n;
+    w->f1 = b, b += 2 * n;
+    w->c1 = b;
+    return w;
+}
+
+void cs_cable_work_free(cs_cable_work_t *w)
+{
+    if (!w)
+        return;
+    free(w->block);
+    free(w);
+}
+
+void cs_cable_work_tip(const cs_cable_work_t *w, double pos_m[3], double vel_mps[3])
+{
+    if (pos_m)
+        v3_copy(w->tip_pos, pos_m);
+    if (vel_mps)
+        v3_copy(w->tip_vel, vel_mps);
+}
+
+static void skew(const double u[3], double s, double out[3][3])
+{
+    out[0][0] = 0.0, out[0][1] = -s * u[2], out[0][2] = s * u[1];
+    out[1][0] = s * u[2], out[1][1] = 0.0, out[1][2] = -s * u[0];
+    out[2][0] = -s * u[1], out[2][1] = s * u[0], out[2][2] = 0.0;
+}
+
+/* Spatial inertia of rod j about its hinge point, with the apparent mass
+ * Lambda = mu_axial u u^T + mu_normal (I - u u^T) per length:
+ * [L Lambda, -(L^2/2) mu_n u~; (L^2/2) mu_n u~, (L^3/3) mu_n (I - u u^T)]. */
+static void rod_inertia(const cs__cable_derived_t *d, const double u[3], double M[6][6])
+{
+    const double L = d->len_m, mn = d->mu_normal_kgpm, ma = d->mu_axial_kgpm;
+    double sk[3][3];
+    skew(u, 0.5 * L * L * mn, sk);
+    for (int r = 0; r < 3; r++) {
+        for (int c = 0; c < 3; c++) {
+            const double uu = u[r] * u[c], id = (r == c) ? 1.0 : 0.0;
+            M[r][c] = L * (mn * (id - uu) + ma * uu);
+            M[r][c + 3] = -sk[r][c];
+            M[r + 3][c] = sk[r][c];
+            M[r + 3][c + 3] = L * L * L / 3.0 * mn * (id - uu);
+        }
+    }
+}
+
+/* T^T M T for T = [I, E; 0, I], E = -L u~: moves an articulated inertia from
+ * Q_j to Q_{j-1}. Written out by blocks (A, B; B^T, C) of the symmetric M. */
+static void shift_inertia(const double M[6][6], const double u[3], double L, double out[6][6])
+{
+    double E[3][3], AE[3][3];
+    skew(u, -L, E);
+    for (int r = 0; r < 3; r++) {
+        for (int c = 0; c < 3; c++) {
+            double s1 = 0.0;
+            for (int k = 0; k < 3; k++)
+                s1 += M[r][k] * E[k][c];
+            AE[r][c] = s1;
+        }
+    }
+    for (int r = 0; r < 3; r++) {
+        for (int c = 0; c < 3; c++) {
+            out[r][c] = M[r][c];
+            out[r][c + 3] = AE[r][c] + M[r][c + 3];
+        }
+    }
+    for (int r = 0; r < 3; r++) {
+        for (int c = 0; c < 3; c++) {
+            out[r + 3][c] = out[c][r + 3];
+            /* E^T A E + E^T B + B^T E + C */
+            double s = M[r + 3][c + 3];
+            for (int k = 0; k < 3; k++)
+                s += E[k][r] * (AE[k][c] + M[k][c + 3]) + M[r + 3][k] * E[k][c];
+            out[r + 3][c + 3] = s;
+        }
+    }
+}
+
+/* X^T v for the 6-vector (F, T): (F, T + L u x F). */
+static void shift_force(const double v[6], const double u[3], double L, double out[6])
+{
+    double ux[3];
+    v3_cross(u, v, ux);
+    out[0] = v[0], out[1] = v[1], out[2] = v[2];
+    out[3] = v[3] + L * ux[0], out[4] = v[4] + L * ux[1], out[5] = v[5] + L * ux[2];
+}
+
+/* X a for the acceleration (a, alpha): (a + L alpha x u, alpha). */
+static void shift_accel(const double a[6], const double u[3], double L, double out[6])
+{
+    double au[3];
+    v3_cross(a + 3, u, au);
+    out[0] = a[0] + L * au[0], out[1] = a[1] + L * au[1], out[2] = a[2] + L * au[2];
+    out[3] = a[3], out[4] = a[4], out[5] = a[5];
+}
+
+/* Forward kinematics, per-rod bias and external forces. */
+static void kinematic_pass(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
+                           const cs__cable_derived_t *d, cs_cable_work_t *w)
+{
+    const int n = m->n;
+    const double L = d->len_m, Ld = d->len_rate_mps, Ldd = d->len_acc_mps2;
+    const double *q = s->q_rad, *qd = s->qd_radps;
+    double frame[3][3], omega[3] = {0.0, 0.0, 0.0}, pos[3], vel[3], nu_prev[3] = {0.0, 0.0, 0.0};
+    memcpy(frame, cs__tow_frame, sizeof frame);
+    v3_copy(env->tow_pos_m, pos);
+    v3_copy(env->tow_vel_mps, vel);
+    for (int j = 0; j < n; j++) {
+        double *a1 = w->ax + 6 * j, *a2 = a1 + 3, *u = w->u + 3 * j, *z = w->zeta + 6 * j;
+        double child[3][3];
+        cs__hinge_frame(frame, q[2 * j], q[2 * j + 1], a1, a2, child);
+        memcpy(frame, child, sizeof frame);
+        v3_copy(frame[2], u);
+        /* beta_j: a1 turns with the parent, a2 with the intermediate frame */
+        double om_mid[3], t1[3], t2[3];
+        v3_axpy(omega, qd[2 * j], a1, om_mid);
+        v3_cross(omega, a1, t1);
+        v3_cross(om_mid, a2, t2);
+        v3_copy(nu_prev, z);
+        for (int i = 0; i < 3; i++) {
+            z[3 + i] = t1[i] * qd[2 * j] + t2[i] * qd[2 * j + 1];
+            omega[i] = om_mid[i] + a2[i] * qd[2 * j + 1];
+        }
+        double ou[3], oou[3];
+        v3_cross(omega, u, ou);
+        v3_cross(omega, ou, oou);
+        /* point accelerations a(s) = a_Q - s u~ alpha + s wv, s = arc length */
+        double wv[3];
+        for (int i = 0; i < 3; i++)
+            wv[i] = Ldd / L * u[i] + 2.0 * Ld / L * ou[i] + oou[i];
+        double lw[3], uw[3];
+        cs__lambda_apply(d, u, wv, lw);
+        v3_cross(u, wv, uw);
+        double mid_pos[3], mid_vel[3], F[3], uF[3];
+        for (int i = 0; i < 3; i++) {
+            mid_pos[i] = pos[i] + 0.5 * L * u[i];
+            mid_vel[i] = vel[i] + 0.5 * (Ld * u[i] + L * ou[i]);
+        }
+        cs__rod_force(m, d, env, j, u, mid_pos, mid_vel, F);
+        v3_cross(u, F, uF);
+        double *b = w->bias + 6 * j;
+        for (int i = 0; i < 3; i++) {
+            b[i] = 0.5 * L * L * lw[i] - F[i];
+            b[3 + i] = L * L * L / 3.0 * d->mu_normal_kgpm * uw[i] - 0.5 * L * uF[i];
+        }
+        cs__hinge_torque(d, j, q, qd, w->tau + 2 * j);
+        /* on to Q_{j+1} */
+        for (int i = 0; i < 3; i++) {
+            nu_prev[i] = Ldd * u[i] + 2.0 * Ld * ou[i] + L * oou[i];
+            pos[i] += L * u[i];
+            vel[i] += Ld * u[i] + L * ou[i];
+        }
+    }
+    v3_copy(pos, w->tip_pos);
+    v3_copy(vel, w->tip_vel);
+    v3_copy(nu_prev, w->tip_nu);
+}
+
+static void inv2(const double D[2][2], double out[4])
+{
+    const double det = D[0][0] * D[1][1] - D[0][1] * D[1][0];
+    out[0] = D[1][1] / det;
+    out[1] = -D[0][1] / det;
+    out[2] = -D[1][0] / det;
+    out[3] = D[0][0] / det;
+}
+
+void cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
+                  cs_cable_work_t *w, double G[3], double H[9])
+{
+    const int n = m->n;
+    cs__cable_derived_t d;
+    cs__cable_derive(m, s, &d);
+    const double L = d.len_m;
+    w->len_m = L;
+    kinematic_pass(m, s, env, &d, w);
+
+    /* backward pass */
+    double Mh[6][6], bh[6], K[6][3];
+    rod_inertia(&d, w->u + 3 * (n - 1), Mh);
+    memcpy(bh, w->bias + 6 * (n - 1), sizeof bh);
+    {
+        double sk[3][3];
+        skew(w->u + 3 * (n - 1), -L, sk);
+        for (int r = 0; r < 3; r++)
+            for (int c = 0; c < 3; c++) {
+                K[r][c] = (r == c) ? -1.0 : 0.0;
+                K[r + 3][c] = sk[r][c];
+            }
+    }
+    for (int j = n - 1; j >= 0; j--) {
+        const double *a = w->ax + 6 * j; /* a1 = a[0..2], a2 = a[3..5] */
+        double *U = w->U + 12 * j, *Di = w->Dinv + 4 * j, *Stb = w->Stb + 2 * j, *StK = w->StK + 6 * j;
+        for (int r = 0; r < 6; r++)
+            for (int k = 0; k < 2; k++)
+                U[2 * r + k] = Mh[r][3] * a[3 * k] + Mh[r][4] * a[3 * k + 1] + Mh[r][5] * a[3 * k + 2];
+        double D[2][2];
+        for (int i = 0; i < 2; i++) {
+            for (int k = 0; k < 2; k++)
+                D[i][k] = a[3 * i] * U[6 + k] + a[3 * i + 1] * U[8 + k] + a[3 * i + 2] * U[10 + k];
+            Stb[i] = a[3 * i] * bh[3] + a[3 * i + 1] * bh[4] + a[3 * i + 2] * bh[5];
+            for (int c = 0; c < 3; c++)
+                StK[3 * i + c] = a[3 * i] * K[3][c] + a[3 * i + 1] * K[4][c] + a[3 * i + 2] * K[5][c];
+        }
+        inv2(D, Di);
+        if (j == 0)
+            break;
+
+        /* articulated quantities seen from Q_{j-1} */
+        const double *z = w->zeta + 6 * j, *tau = w->tau + 2 * j, *up = w->u + 3 * (j - 1);
+        double UD[6][2]; /* U Dinv */
+        for (int r = 0; r < 6; r++) {
+            UD[r][0] = U[2 * r] * Di[0] + U[2 * r + 1] * Di[2];
+            UD[r][1] = U[2 * r] * Di[1] + U[2 * r + 1] * Di[3];
+        }
+        /* Through hinge j the outboard chain acts on body j-1 like through a
+         * spherical joint: rod j has no inertia about its own axis, so the
+         * articulated inertia is purely translational, the tip-force map K a
+         * pure force, and the moment passed on is fixed by the hinge torques.
+         * These are exact identities; imposing them keeps round-off out of the
+         * null directions, where the recursion would otherwise amplify it
+         * (about x6 per rod in practice). */
+        double Mp[6][6];
+        memset(Mp, 0, sizeof Mp);
+        for (int r = 0; r < 3; r++)
+            for (int c = 0; c < 3; c++)
+                Mp[r][c] = Mh[r][c] - UD[r][0] * U[2 * c] - UD[r][1] * U[2 * c + 1];
+        for (int r = 0; r < 3; r++)
+            for (int c = 0; c < r; c++)
+                Mp[r][c] = Mp[c][r] = 0.5 * (Mp[r][c] + Mp[c][r]);
+        /* x = Mh zeta + bh;  y = x + U D^-1 (tau - S^T x) */
+        double x[6], y[6], Stx[2];
+        for (int r = 0; r < 6; r++) {
+            double acc = bh[r];
+            for (int c = 0; c < 6; c++)
+                acc += Mh[r][c] * z[c];
+            x[r] = acc;
+        }
+        for (int i = 0; i < 2; i++)
+            Stx[i] = tau[i] - (a[3 * i] * x[3] + a[3 * i + 1] * x[4] + a[3 * i + 2] * x[5]);
+        for (int r = 0; r < 3; r++)
+            y[r] = x[r] + UD[r][0] * Stx[0] + UD[r][1] * Stx[1];
+        {
+            /* moment: a1.y = tau1, a2.y = tau2, u.y = u.bh (dual basis of a1, a2, u) */
+            const double *uj = w->u + 3 * j;
+            const double t3 = v3_dot(uj, bh + 3);
+            double c23[3], c31[3], c12[3];
+            v3_cross(a + 3, uj, c23);
+            v3_cross(uj, a, c31);
+            v3_cross(a, a + 3, c12);
+            const double det = v3_dot(a, c23);
+            for (int i = 0; i < 3; i++)
+                y[3 + i] = (tau[0] * c23[i] + tau[1] * c31[i] + t3 * c12[i]) / det;
+        }
+        double Kp[6][3];
+        for (int r = 0; r < 3; r++)
+            for (int c = 0; c < 3; c++) {
+                Kp[r][c] = K[r][c] - UD[r][0] * StK[c] - UD[r][1] * StK[3 + c];
+                Kp[r + 3][c] = 0.0;
+            }
+
+        /* body j-1 plus what hangs from it */
+        double Ms[6][6], by[6];
+        shift_inertia(Mp, up, L, Ms);
+        rod_inertia(&d, up, Mh);
+        for (int r = 0; r < 6; r++)
+            for (int c = 0; c < 6; c++)
+                Mh[r][c] += Ms[r][c];
+        shift_force(y, up, L, by);
+        const double *bj = w->bias + 6 * (j - 1);
+        for (int r = 0; r < 6; r++)
+            bh[r] = bj[r] + by[r];
+        for (int c = 0; c < 3; c++) {
+            double col[6], sc[6];
+            for (int r = 0; r < 6; r++)
+                col[r] = Kp[r][c];
+            shift_force(col, up, L, sc);
+            for (int r = 0; r < 6; r++)
+                K[r][c] = sc[r];
+        }
+    }
+
+    /* forward pass: A_j = g + h lambda */
+    double g[6] = {env->tow_acc_mps2[0], env->tow_acc_mps2[1], env->tow_acc_mps2[2], 0.0, 0.0, 0.0};
+    double h[6][3];
+    memset(h, 0, sizeof h);
+    for (int j = 0; j < n; j++) {
+        const double *a = w->ax + 6 * j, *z = w->zeta + 6 * j, *U = w->U + 12 * j, *Di = w->Dinv + 4 * j;
+        const double *tau = w->tau + 2 * j, *Stb = w->Stb + 2 * j, *StK = w->StK + 6 * j;
+        double ge[6], he[6][3];
+        if (j == 0) {
+            memcpy(ge, g, sizeof ge);
+            memcpy(he, h, sizeof he);
+        } else {
+            const double *up = w->u + 3 * (j - 1);
+            shift_accel(g, up, L, ge);
+            for (int c = 0; c < 3; c++) {
+                double col[6], sc[6];
+                for (int r = 0; r < 6; r++)
+                    col[r] = h[r][c];
+                shift_accel(col, up, L, sc);
+                for (int r = 0; r < 6; r++)
+                    he[r][c] = sc[r];
+            }
+        }
+        for (int r = 0; r < 6; r++)
+            ge[r] += z[r];
+        /* qdd = D^-1 (tau - U^T A_pre - S^T bh) - D^-1 (U^T h_pre + S^T K) lambda */
+        double rb[2], rc[2][3];
+        for (int i = 0; i < 2; i++) {
+            double acc = tau[i] - Stb[i];
+            for (int r = 0; r < 6; r++)
+                acc -= U[2 * r + i] * ge[r];
+            rb[i] = acc;
+            for (int c = 0; c < 3; c++) {
+                double s2 = StK[3 * i + c];
+                for (int r = 0; r < 6; r++)
+                    s2 += U[2 * r + i] * he[r][c];
+                rc[i][c] = -s2;
+            }
+        }
+        double *f1 = w->f1 + 2 * j, *c1 = w->c1 + 6 * j;
+        f1[0] = Di[0] * rb[0] + Di[1] * rb[1];
+        f1[1] = Di[2] * rb[0] + Di[3] * rb[1];
+        for (int c = 0; c < 3; c++) {
+            c1[c] = Di[0] * rc[0][c] + Di[1] * rc[1][c];
+            c1[3 + c] = Di[2] * rc[0][c] + Di[3] * rc[1][c];
+        }
+        for (int i = 0; i < 3; i++) {
+            ge[3 + i] += a[i] * f1[0] + a[3 + i] * f1[1];
+            for (int c = 0; c < 3; c++)
+                he[3 + i][c] += a[i] * c1[c] + a[3 + i] * c1[3 + c];
+        }
+        memcpy(g, ge, sizeof g);
+        memcpy(h, he, sizeof h);
+    }
+    /* tip P = Q_n: a_P = a_Q + L alpha x u + nu */
+    const double *un = w->u + 3 * (n - 1);
+    double au[3];
+    v3_cross(g + 3, un, au);
+    for (int i = 0; i < 3; i++)
+        G[i] = g[i] + L * au[i] + w->tip_nu[i];
+    for (int c = 0; c < 3; c++) {
+        double al[3] = {h[3][c], h[4][c], h[5][c]}, alu[3];
+        v3_cross(al, un, alu);
+        for (int i = 0; i < 3; i++)
+            H[3 * i + c] = h[i][c] + L * alu[i];
+    }
+}
+
+void cs_cable_aba_qdd(const cs_cable_model_t *m, cs_cable_work_t *w, const double lambda_n[3], double *qdd)
+{
+    for (int j = 0; j < m->n; j++) {
+        const double *f1 = w->f1 + 2 * j, *c1 = w->c1 + 6 * j;
+        qdd[2 * j] = f1[0] + c1[0] * lambda_n[0] + c1[1] * lambda_n[1] + c1[2] * lambda_n[2];
+        qdd[2 * j + 1] = f1[1] + c1[3] * lambda_n[0] + c1[4] * lambda_n[1] + c1[5] * lambda_n[2];
+    }
+}

@@ -1,0 +1,257 @@
+/* Cable model: validation, derived quantities, hinge frames, external forces,
+ * kinematics and energy. */
+#include <math.h>
+#include <stdio.h>
+
+#include "cable_internal.h"
+
+const double cs__tow_frame[3][3] = {{0.0, -1.0, 0.0}, {-1.0, 0.0, 0.0}, {0.0, 0.0, -1.0}};
+
+static int fail(char *err, size_t err_len, const char *field, const char *why)
+{
+    if (err && err_len)
+        snprintf(err, err_len, "cable model: %s %s", field, why);
+    return -1;
+}
+
+int cs_cable_model_check(const cs_cable_model_t *m, char *err, size_t err_len)
+{
+    if (!m)
+        return fail(err, err_len, "model", "is NULL");
+    if (m->n < 1 || m->n > 1000)
+        return fail(err, err_len, "n", "must be 1..1000");
+    struct {
+        const char *name;
+        double v;
+        int positive; /* 1: > 0, 0: >= 0 */
+    } f[] = {
+        {"diameter_m", m->diameter_m, 1},
+        {"cable_density_kgpm3", m->cable_density_kgpm3, 1},
+        {"water_density_kgpm3", m->water_density_kgpm3, 0},
+        {"gravity_mps2", m->gravity_mps2, 0},
+        {"axial_friction_coeff", m->axial_friction_coeff, 0},
+        {"normal_drag_coeff", m->normal_drag_coeff, 0},
+        {"added_mass_coeff", m->added_mass_coeff, 0},
+        {"hinge_stiffness_nm_per_rad", m->hinge_stiffness_nm_per_rad, 0},
+        {"hinge_damping_nms_per_rad", m->hinge_damping_nms_per_rad, 0},
+    };
+    for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
+        if (!isfinite(f[i].v))
+            return fail(err, err_len, f[i].name, "must be finite");
+        if (f[i].positive ? !(f[i].v > 0.0) : !(f[i].v >= 0.0))
+            return fail(err, err_len, f[i].name, f[i].positive ? "must be > 0" : "must be >= 0");
+    }
+    if (m->flags & ~CS_CABLE_FLAGS_ALL)
+        return fail(err, err_len, "flags", "has unknown bits");
+    return 0;
+}
+
+int cs_cable_state_check(const cs_cable_model_t *m, const cs_cable_state_t *s, char *err, size_t err_len)
+{
+    if (!s || !s->q_rad || !s->qd_radps) {
+        if (err && err_len)
+            snprintf(err, err_len, "cable state: missing arrays");
+        return -1;
+    }
+    if (!isfinite(s->scope_m) || !(s->scope_m > 0.0)) {
+        if (err && err_len)
+            snprintf(err, err_len, "cable state: scope_m must be finite and > 0 (got %g)", s->scope_m);
+        return -1;
+    }
+    if (!isfinite(s->scope_rate_mps) || !isfinite(s->scope_acc_mps2)) {
+        if (err && err_len)
+            snprintf(err, err_len, "cable state: scope rate/acceleration must be finite");
+        return -1;
+    }
+    for (int i = 0; i < 2 * m->n; i++) {
+        if (!isfinite(s->q_rad[i]) || !isfinite(s->qd_radps[i])) {
+            if (err && err_len)
+                snprintf(err, err_len, "cable state: hinge coordinate %d is not finite", i);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void cs__cable_derive(const cs_cable_model_t *m, const cs_cable_state_t *s, cs__cable_derived_t *d)
+{
+    const double area = CS_PI * m->diameter_m * m->diameter_m / 4.0;
+    d->len_m = s->scope_m / m->n;
+    d->len_rate_mps = s->scope_rate_mps / m->n;
+    d->len_acc_mps2 = s->scope_acc_mps2 / m->n;
+    d->scope_rate_mps = s->scope_rate_mps;
+    d->mu_kgpm = m->cable_density_kgpm3 * area;
+    double added =
+        (m->flags & CS_CABLE_NO_ADDED_MASS) ? 0.0 : m->added_mass_coeff * m->water_density_kgpm3 * area;
+    d->mu_normal_kgpm = d->mu_kgpm + added;
+    d->mu_axial_kgpm = d->mu_kgpm + ((m->flags & CS_CABLE_ISOTROPIC_ADDED_MASS) ? added : 0.0);
+    if (m->flags & CS_CABLE_NO_WEIGHT)
+        d->wet_weight_npm = 0.0;
+    else if (m->flags & CS_CABLE_NO_BUOYANCY)
+        d->wet_weight_npm = m->cable_density_kgpm3 * area * m->gravity_mps2;
+    else /* Eq. 25 with the cross-section area (the printed pi D L is a typo for pi D^2 L / 4) */
+        d->wet_weight_npm = (m->cable_density_kgpm3 - m->water_density_kgpm3) * area * m->gravity_mps2;
+    d->hinge_k = m->hinge_stiffness_nm_per_rad;
+    d->hinge_c = m->hinge_damping_nms_per_rad;
+}
+
+void cs__hinge_frame(const double parent[3][3], double q1, double q2, double a1[3], double a2[3],
+                     double child[3][3])
+{
+    const double c1 = cos(q1), s1 = sin(q1), c2 = cos(q2), s2 = sin(q2);
+    double mid1[3], mid2[3]; /* intermediate frame e2', e3' (e1' = parent e1) */
+    for (int i = 0; i < 3; i++) {
+        mid1[i] = c1 * parent[1][i] + s1 * parent[2][i];
+        mid2[i] = -s1 * parent[1][i] + c1 * parent[2][i];
+    }
+    v3_copy(parent[0], a1);
+    v3_copy(mid1, a2);
+    for (int i = 0; i < 3; i++) {
+        child[0][i] = c2 * parent[0][i] - s2 * mid2[i];
+        child[1][i] = mid1[i];
+        child[2][i] = s2 * parent[0][i] + c2 * mid2[i];
+    }
+}
+
+void cs__rod_force(const cs_cable_model_t *m, const cs__cable_derived_t *d, const cs_cable_env_t *env, int j,
+                   const double u[3], const double mid_pos[3], const double mid_vel[3], double force_n[3])
+{
+    const double L = d->len_m;
+    force_n[0] = 0.0;
+    force_n[1] = 0.0;
+    force_n[2] = -d->wet_weight_npm * L;
+    if (!(m->flags & CS_CABLE_NO_DRAG)) {
+        double water[3] = {0.0, 0.0, 0.0};
+        if (env->current)
+            env->current(env->current_ctx, mid_pos, env->t_s, water);
+        double vr[3], vn[3];
+        for (int i = 0; i < 3; i++)
+            vr[i] = mid_vel[i] - water[i];
+        const double v1 = v3_dot(vr, u);
+        v3_axpy(vr, -v1, u, vn);
+        const double vn_mag = sqrt(v3_dot(vn, vn));
+        const double ka = 0.5 * m->water_density_kgpm3 * CS_PI * m->diameter_m * L * m->axial_friction_coeff;
+        const double kn = 0.5 * m->water_density_kgpm3 * m->diameter_m * L * m->normal_drag_coeff;
+        for (int i = 0; i < 3; i++)
+            force_n[i] -= ka * fabs(v1) * v1 * u[i] + kn * vn_mag * vn[i];
+    }
+    if (j == 0 && !(m->flags & CS_CABLE_NO_MASS_FLUX)) {
+        /* Material leaves the tow point with the ship's velocity plus the
+         * payout rate along the rod; the force is the momentum it brings
+         * relative to rod 1 (Eq. 26 with velocities relative to the ship). */
+        const double sd = d->scope_rate_mps;
+        for (int i = 0; i < 3; i++)
+            force_n[i] -= d->mu_kgpm * sd * (mid_vel[i] - env->tow_vel_mps[i] - sd * u[i]);
+    }
+}
+
+/* Forward kinematics shared by the public kinematics, energy and set_shape
+ * callers: rod j's frame, angular velocity and hinge point/velocity. */
+typedef struct {
+    double frame[3][3];
+    double omega[3];
+    double pos[3], vel[3]; /* hinge point Q_j */
+} kin_cursor_t;
+
+static void kin_start(const cs_cable_env_t *env, kin_cursor_t *k)
+{
+    for (int a = 0; a < 3; a++)
+        v3_copy(cs__tow_frame[a], k->frame[a]);
+    k->omega[0] = k->omega[1] = k->omega[2] = 0.0;
+    v3_copy(env->tow_pos_m, k->pos);
+    v3_copy(env->tow_vel_mps, k->vel);
+}
+
+/* Advances to rod j: updates frame and omega to rod j's (pos/vel stay at Q_j). */
+static void kin_rod(kin_cursor_t *k, const double *q, const double *qd, int j)
+{
+    double a1[3], a2[3], child[3][3];
+    cs__hinge_frame(k->frame, q[2 * j], q[2 * j + 1], a1, a2, child);
+    for (int a = 0; a < 3; a++)
+        v3_copy(child[a], k->frame[a]);
+    for (int i = 0; i < 3; i++)
+        k->omega[i] += a1[i] * qd[2 * j] + a2[i] * qd[2 * j + 1];
+}
+
+/* Moves from Q_j to Q_{j+1}; returns u_dot of rod j in udot. */
+static void kin_next(kin_cursor_t *k, const cs__cable_derived_t *d, double udot[3])
+{
+    const double *u = k->frame[2];
+    v3_cross(k->omega, u, udot);
+    for (int i = 0; i < 3; i++) {
+        k->pos[i] += d->len_m * u[i];
+        k->vel[i] += d->len_rate_mps * u[i] + d->len_m * udot[i];
+    }
+}
+
+void cs_cable_kinematics(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
+                         double *node_pos_m, double *node_vel_mps)
+{
+    cs__cable_derived_t d;
+    cs__cable_derive(m, s, &d);
+    kin_cursor_t k;
+    kin_start(env, &k);
+    for (int j = 0; j <= m->n; j++) {
+        if (node_pos_m)
+            v3_copy(k.pos, node_pos_m + 3 * j);
+        if (node_vel_mps)
+            v3_copy(k.vel, node_vel_mps + 3 * j);
+        if (j == m->n)
+            break;
+        double udot[3];
+        kin_rod(&k, s->q_rad, s->qd_radps, j);
+        kin_next(&k, &d, udot);
+    }
+}
+
+void cs_cable_set_shape(const cs_cable_model_t *m, cs_cable_state_t *s, const double *rod_dir)
+{
+    double frame[3][3];
+    for (int a = 0; a < 3; a++)
+        v3_copy(cs__tow_frame[a], frame[a]);
+    for (int j = 0; j < m->n; j++) {
+        const double *dv = rod_dir + 3 * j;
+        /* direction in the parent frame: (sin q2, -sin q1 cos q2, cos q1 cos q2) */
+        const double b0 = v3_dot(frame[0], dv), b1 = v3_dot(frame[1], dv), b2 = v3_dot(frame[2], dv);
+        const double q2 = atan2(b0, hypot(b1, b2));
+        const double q1 = (b1 == 0.0 && b2 == 0.0) ? 0.0 : atan2(-b1, b2);
+        s->q_rad[2 * j] = q1;
+        s->q_rad[2 * j + 1] = q2;
+        s->qd_radps[2 * j] = 0.0;
+        s->qd_radps[2 * j + 1] = 0.0;
+        double a1[3], a2[3], child[3][3];
+        cs__hinge_frame(frame, q1, q2, a1, a2, child);
+        for (int a = 0; a < 3; a++)
+            v3_copy(child[a], frame[a]);
+    }
+}
+
+double cs_cable_energy(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env)
+{
+    cs__cable_derived_t d;
+    cs__cable_derive(m, s, &d);
+    /* two-point Gauss rule: exact for the kinetic energy, quadratic along a rod */
+    const double g[2] = {0.5 - 0.5 / sqrt(3.0), 0.5 + 0.5 / sqrt(3.0)};
+    kin_cursor_t k;
+    kin_start(env, &k);
+    double kinetic = 0.0, potential = 0.0;
+    for (int j = 0; j < m->n; j++) {
+        kin_rod(&k, s->q_rad, s->qd_radps, j);
+        const double *u = k.frame[2];
+        double udot[3];
+        v3_cross(k.omega, u, udot);
+        for (int p = 0; p < 2; p++) {
+            double v[3], lv[3];
+            for (int i = 0; i < 3; i++)
+                v[i] = k.vel[i] + g[p] * (d.len_rate_mps * u[i] + d.len_m * udot[i]);
+            cs__lambda_apply(&d, u, v, lv);
+            kinetic += 0.5 * 0.5 * d.len_m * v3_dot(v, lv);
+        }
+        potential += d.wet_weight_npm * d.len_m * (k.pos[2] + 0.5 * d.len_m * u[2]);
+        if (j > 0)
+            potential += 0.5 * d.hinge_k *
+                         (s->q_rad[2 * j] * s->q_rad[2 * j] + s->q_rad[2 * j + 1] * s->q_rad[2 * j + 1]);
+        kin_next(&k, &d, udot);
+    }
+    return kinetic + potential;
+}

@@ -1,0 +1,2 @@
+# Cable dynamics against physics and against the dense oracle.
+$(call cmocka_test,test_sim_cable,tests/sim_cable/test_cable.c tests/sim_cable/cable_fixture.c,cablesim_cable)

@@ -1,0 +1,114 @@
+#include "cable_fixture.h"
+
+#include <math.h>
+#include <string.h>
+
+void fx_model_default(cs_cable_model_t *m, int n)
+{
+    memset(m, 0, sizeof *m);
+    m->n = n;
+    m->diameter_m = 0.008;
+    m->cable_density_kgpm3 = 2200.0;
+    m->water_density_kgpm3 = 1025.0;
+    m->gravity_mps2 = 9.80665;
+    m->axial_friction_coeff = 0.01;
+    m->normal_drag_coeff = 1.2;
+    m->added_mass_coeff = 1.0;
+    m->hinge_stiffness_nm_per_rad = 0.5;
+    m->hinge_damping_nms_per_rad = 0.05;
+    m->flags = 0;
+}
+
+void fx_init(fx_t *f, int n, double scope_m)
+{
+    memset(f, 0, sizeof *f);
+    fx_model_default(&f->m, n);
+    f->s.q_rad = f->q;
+    f->s.qd_radps = f->qd;
+    f->s.scope_m = scope_m;
+}
+
+uint64_t fx_rand_u64(uint64_t *st)
+{
+    uint64_t x = *st;
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    *st = x;
+    return x;
+}
+
+double fx_uniform(uint64_t *st, double lo, double hi)
+{
+    return lo + (hi - lo) * (double)(fx_rand_u64(st) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+void fx_randomize(fx_t *f, uint64_t *st)
+{
+    const int n = f->m.n;
+    for (int j = 0; j < n; j++) {
+        f->q[2 * j] = (j == 0 ? 0.8 : 0.0) + fx_uniform(st, -0.5, 0.5);
+        f->q[2 * j + 1] = fx_uniform(st, -0.4, 0.4);
+        f->qd[2 * j] = fx_uniform(st, -0.5, 0.5);
+        f->qd[2 * j + 1] = fx_uniform(st, -0.5, 0.5);
+    }
+    f->s.scope_m = fx_uniform(st, 20.0, 600.0);
+    f->s.scope_rate_mps = fx_uniform(st, -0.76, 0.76);
+    f->s.scope_acc_mps2 = fx_uniform(st, -0.3, 0.3);
+    for (int i = 0; i < 3; i++) {
+        f->env.tow_pos_m[i] = fx_uniform(st, -10.0, 10.0);
+        f->env.tow_vel_mps[i] = fx_uniform(st, -0.3, 0.3) + (i == 0 ? 1.8 : 0.0);
+        f->env.tow_acc_mps2[i] = fx_uniform(st, -0.2, 0.2);
+    }
+    f->env.t_s = fx_uniform(st, 0.0, 100.0);
+}
+
+void fx_current(void *ctx, const double pos_m[3], double t_s, double vel_mps[3])
+{
+    const fx_current_t *c = ctx;
+    const double depth = -pos_m[2];
+    vel_mps[0] = 0.3 + 0.002 * depth + 0.05 * sin(0.01 * t_s);
+    vel_mps[1] = c->planar ? 0.0 : 0.2 - 0.001 * depth;
+    vel_mps[2] = 0.02 * cos(0.003 * pos_m[0]);
+}
+
+static void deriv(fx_t *f, cs_cable_work_t *w, const double lambda_n[3], const double *q, const double *qd,
+                  double *dq, double *dqd)
+{
+    const int N = 2 * f->m.n;
+    cs_cable_state_t s = f->s;
+    s.q_rad = (double *)q;
+    s.qd_radps = (double *)qd;
+    double G[3], H[9];
+    cs_cable_aba(&f->m, &s, &f->env, w, G, H);
+    cs_cable_aba_qdd(&f->m, w, lambda_n, dqd);
+    memcpy(dq, qd, sizeof(double) * (size_t)N);
+}
+
+void fx_rk4_step(fx_t *f, cs_cable_work_t *w, const double lambda_n[3], double dt_s)
+{
+    const int N = 2 * f->m.n;
+    double(*k)[2][2000] = f->rk_k, *tq = f->rk_q, *tqd = f->rk_qd;
+    const double c[4] = {0.0, 0.5, 0.5, 1.0};
+    for (int stage = 0; stage < 4; stage++) {
+        for (int i = 0; i < N; i++) {
+            tq[i] = f->q[i] + (stage ? c[stage] * dt_s * k[stage - 1][0][i] : 0.0);
+            tqd[i] = f->qd[i] + (stage ? c[stage] * dt_s * k[stage - 1][1][i] : 0.0);
+        }
+        deriv(f, w, lambda_n, tq, tqd, k[stage][0], k[stage][1]);
+    }
+    for (int i = 0; i < N; i++) {
+        f->q[i] += dt_s / 6.0 * (k[0][0][i] + 2.0 * k[1][0][i] + 2.0 * k[2][0][i] + k[3][0][i]);
+        f->qd[i] += dt_s / 6.0 * (k[0][1][i] + 2.0 * k[1][1][i] + 2.0 * k[2][1][i] + k[3][1][i]);
+    }
+}
+
+double fx_rel_err(const double *a, const double *b, int len)
+{
+    double num = 0.0, den = 0.0;
+    for (int i = 0; i < len; i++) {
+        num = fmax(num, fabs(a[i] - b[i]));
+        den = fmax(den, fabs(b[i]));
+    }
+    return den > 0.0 ? num / den : num;
+}

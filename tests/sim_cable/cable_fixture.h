@@ -1,0 +1,41 @@
+/* Shared set-up for the cable tests: a thin tow cable, random states, a
+ * current profile and a fixed-step RK4 integrator of the free (or given-lambda)
+ * cable. */
+#ifndef TESTS_SIM_CABLE_FIXTURE_H
+#define TESTS_SIM_CABLE_FIXTURE_H
+
+#include <stdint.h>
+
+#include "cablesim/cable.h"
+
+typedef struct {
+    cs_cable_model_t m;
+    cs_cable_state_t s;
+    cs_cable_env_t env;
+    double q[2000], qd[2000];
+    double rk_k[4][2][2000], rk_q[2000], rk_qd[2000]; /* RK4 scratch */
+} fx_t;
+
+/* 8 mm cable, sea water, every force on. */
+void fx_model_default(cs_cable_model_t *m, int n);
+/* Binds s to fx's arrays, straight cable at q0 (rad) from the vertical, at rest. */
+void fx_init(fx_t *f, int n, double scope_m);
+
+uint64_t fx_rand_u64(uint64_t *st);
+double fx_uniform(uint64_t *st, double lo, double hi);
+/* A random 3-D state: bends, rates, scope rate and acceleration, tow motion. */
+void fx_randomize(fx_t *f, uint64_t *st);
+
+/* Sheared current with a lateral component (planar = 0 drops it). */
+typedef struct {
+    int planar;
+} fx_current_t;
+void fx_current(void *ctx, const double pos_m[3], double t_s, double vel_mps[3]);
+
+/* One RK4 step of q, qd with the tow point and the length held fixed, tip
+ * force lambda (constant over the step). */
+void fx_rk4_step(fx_t *f, cs_cable_work_t *w, const double lambda_n[3], double dt_s);
+
+double fx_rel_err(const double *a, const double *b, int len);
+
+#endif
