@@ -2,7 +2,8 @@
  * tip is constrained to the UUV with stabilization (paper Eq. 30); lambda is
  * solved each derivative evaluation (Newton on the 3x3 system by default, the
  * paper's Eq. 33 fixed-point iteration as an option). SI units, inertial frame
- * x forward, y to port, z up (depth = -z). */
+ * x forward, y to port, z up (depth = -z). Parameter choices and their reasons:
+ * sim/PARAMETERS.md. */
 #ifndef CABLESIM_SYSTEM_H
 #define CABLESIM_SYSTEM_H
 
@@ -15,35 +16,54 @@ typedef struct {
     double tow_point_m[3];        /* tow point relative to the ship's reference point */
 } cs_ship_model_t;
 
+/* Fig. 5: a speed channel along the track (x, heading held) and a depth channel
+ * (z), each a PI(D) loop whose actuator saturates, with back-calculation
+ * anti-reset windup; the cable force on the vehicle (-lambda) enters each channel
+ * as a disturbance and, through tension_feedforward, the demand before the
+ * limiter: that is what makes the vehicle's acceleration nonlinear in lambda. The
+ * lateral channel (y) is uncontrolled (drag only). */
 typedef struct {
-    double mass_kg, added_mass_kg;       /* surge/heave inertia */
-    double max_thrust_n;                 /* propulsion saturation (speed channel) */
+    double mass_kg, added_mass_kg;       /* surge/heave/sway inertia = mass + added mass */
+    double max_thrust_n;                 /* propulsion saturation (speed channel), forward */
+    double max_reverse_thrust_n;         /* propulsion saturation, astern (>= 0) */
     double drag_coeff_n_per_mps2;        /* quadratic hull drag along track */
     double speed_kp, speed_ki;           /* speed loop (N per m/s, N per m) with anti-reset windup */
-    double max_vertical_force_n;         /* depth channel saturation */
-    double depth_kp, depth_kd, depth_ki; /* depth loop */
+    double max_vertical_force_n;         /* depth channel saturation (symmetric) */
+    double depth_kp, depth_kd, depth_ki; /* depth loop (N/m, N per m/s, N per m s) */
     double vertical_drag_coeff_n_per_mps2;
+    double lateral_drag_coeff_n_per_mps2;
+    double tension_feedforward; /* 0..1: fraction of the measured cable force fed forward */
+    double antiwindup_time_s;   /* back-calculation tracking time constant (> 0) */
 } cs_uuv_model_t;
 
 typedef struct {
-    double max_rate_mps;      /* 2.5 ft/s in the paper */
+    double max_rate_mps; /* 2.5 ft/s in the paper */
     double max_accel_mps2;
-    double time_constant_s;   /* rate follows its command through first-order lag */
+    double time_constant_s; /* rate follows its command through first-order lag */
 } cs_winch_model_t;
 
 typedef struct {
-    int n_points;             /* piecewise-linear current profile vs depth; 0 = still water */
+    int n_points; /* piecewise-linear current profile vs depth; 0 = still water */
     double depth_m[16];
     double vel_mps[16][3];
 } cs_current_model_t;
 
 enum cs_lambda_solver { CS_LAMBDA_NEWTON = 0, CS_LAMBDA_EQ33 = 1 };
 
+/* What the cable's tip is attached to. VEHICLE is the product; the other two are
+ * the analytic test cases and the steady-state relaxation. */
+enum cs_tip_mode {
+    CS_TIP_VEHICLE = 0, /* constrained to the UUV model */
+    CS_TIP_HELD = 1,    /* constrained to a point at a fixed offset from the tow point */
+    CS_TIP_FREE = 2,    /* lambda = 0 */
+};
+
 typedef struct {
-    double k1, k2, k3;        /* e'' + k1 e' + k2 e + k3 int e = 0 */
-    int solver;               /* enum cs_lambda_solver */
-    double tol_n;             /* convergence on lambda (and residual) */
+    double k1, k2, k3; /* e'' + k1 e' + k2 e + k3 int e = 0 */
+    int solver;        /* enum cs_lambda_solver */
+    double tol_n;      /* convergence: force-equivalent residual |J^-1 F| (Newton), |dlambda| (Eq. 33) */
     int max_iter;
+    int tip_mode; /* enum cs_tip_mode */
 } cs_constraint_model_t;
 
 typedef struct {
@@ -53,8 +73,12 @@ typedef struct {
     cs_winch_model_t winch;
     cs_current_model_t current;
     cs_constraint_model_t constraint;
-    double dt_s;              /* fixed integration step */
+    double dt_s;        /* fixed integration step (RK4) */
+    double min_scope_m; /* the run fails below this scope (winch emptied) */
 } cs_system_model_t;
+
+/* Fills m with the documented defaults (sim/PARAMETERS.md) for n rods. */
+void cs_system_model_default(cs_system_model_t *m, int n);
 
 /* Commands held between controller ticks (zero-order hold). */
 typedef struct {
@@ -68,15 +92,17 @@ typedef struct {
 typedef struct {
     double t_s;
     double scope_m, payout_rate_mps;
-    double tension_n;              /* |lambda| at the vehicle end */
+    double tension_n; /* |lambda| at the vehicle end */
     double lambda_n[3];
     double ship_pos_m[3], ship_speed_mps;
     double uuv_pos_m[3], uuv_vel_mps[3];
-    double constraint_error_m;     /* |e| of Eq. 29 */
-    int lambda_iterations;         /* in the last step (sum over its evaluations) */
-    int lambda_failures;           /* cumulative non-converged solves */
+    double constraint_error_m;                 /* |e| of Eq. 29 */
+    int lambda_iterations;                     /* in the last step (sum over its evaluations) */
+    int lambda_failures;                       /* cumulative non-converged solves */
+    long lambda_solves;                        /* cumulative solves */
+    double uuv_thrust_n, uuv_vertical_force_n; /* actuator outputs after saturation */
     int n_nodes;
-    const double *node_pos_m;      /* 3 * n_nodes, valid until the next step */
+    const double *node_pos_m; /* 3 * n_nodes, valid until the next step */
 } cs_system_obs_t;
 
 typedef struct cs_system cs_system_t;
@@ -86,15 +112,35 @@ cs_system_t *cs_system_new(const cs_system_model_t *m, char *err, size_t err_len
 void cs_system_free(cs_system_t *s);
 
 /* Initial condition: ship at the origin moving at ship_speed, cable of the given
- * scope, vehicle at the cable's tip. straight: rods along the given direction;
- * steady: the simulator relaxes to the steady shape for these commands first. */
+ * scope, vehicle at the cable's tip. shape: rods along rod_dir (3n, as
+ * cs_cable_set_shape), at rest in the ship's frame; straight: all rods along dir;
+ * steady: the simulator relaxes to the steady shape for these commands first
+ * (tension at the vehicle end, vehicle depth below the surface). Both set the
+ * commands to hold that state (winch stopped, vehicle speed = ship speed, depth
+ * held). 0 ok, < 0 on error (message in err for steady). */
+int cs_system_init_shape(cs_system_t *s, double scope_m, double ship_speed_mps, const double *rod_dir);
 int cs_system_init_straight(cs_system_t *s, double scope_m, double ship_speed_mps, const double dir[3]);
 int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
                           double tension_n, char *err, size_t err_len);
 
+/* Relaxes the cable at the current state to rest in the ship's frame with the
+ * tip held where it is (kinetic damping: velocities zeroed at kinetic-energy
+ * peaks). Used by init_steady and by the analytic tests. Returns the number of
+ * steps taken or < 0 on error / no convergence within max_time_s. */
+int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char *err, size_t err_len);
+
 void cs_system_set_cmd(cs_system_t *s, const cs_system_cmd_t *cmd);
-/* One fixed step; < 0 on a failure that ends the run (message in err). */
+/* One fixed step; < 0 on a failure that ends the run (message in err),
+ * including a lambda solve that did not converge. */
 int cs_system_step(cs_system_t *s, char *err, size_t err_len);
 void cs_system_observe(const cs_system_t *s, cs_system_obs_t *obs);
+
+/* For tests and benchmarks. */
+const cs_system_model_t *cs_system_model(const cs_system_t *s);
+cs_cable_state_t *cs_system_cable_state(cs_system_t *s);
+/* Tip held: the offset of the held point from the tow point. */
+void cs_system_set_tip_offset(cs_system_t *s, const double offset_m[3]);
+/* One derivative evaluation at the current state (bench: per-evaluation time). */
+int cs_system_eval(cs_system_t *s, char *err, size_t err_len);
 
 #endif

@@ -1,0 +1,76 @@
+/* The pieces of the system that do not need the cable: ship (Fig. 4), winch
+ * (Fig. 6) and UUV (Fig. 5) right-hand sides, the lambda solve of the tip
+ * constraint (Eqs. 30-33) on a given G, H, and the continuum steady-tow shape
+ * used to start the steady-state relaxation. Pure functions, no allocation. */
+#ifndef CABLESIM_SYS_PARTS_H
+#define CABLESIM_SYS_PARTS_H
+
+#include "cablesim/system.h"
+
+/* Ship speed derivative: first-order lag to the command. */
+double cs_ship_accel(const cs_ship_model_t *m, double speed_mps, double speed_cmd_mps);
+
+/* Winch: payout acceleration for the current rate and command; the command is
+ * limited to the rate limit, the lag's output to the acceleration limit. */
+double cs_winch_accel(const cs_winch_model_t *m, double rate_mps, double rate_cmd_mps);
+
+typedef struct {
+    double pos_m[3], vel_mps[3];
+    double speed_int_m;  /* integral of the speed error */
+    double depth_int_ms; /* integral of the depth error */
+} cs_uuv_state_t;
+
+typedef struct {
+    double acc_mps2[3];                /* vehicle acceleration */
+    double dacc_dlambda[3];            /* diagonal of d acc / d lambda (the Jacobian is diagonal) */
+    double speed_int_rate;             /* d speed_int_m / dt (anti-reset windup included) */
+    double depth_int_rate;             /* d depth_int_ms / dt */
+    double thrust_n, vertical_force_n; /* after saturation */
+    int thrust_saturated, vertical_saturated;
+} cs_uuv_out_t;
+
+/* The vehicle's response to the cable force lambda (the force of the vehicle
+ * on the cable; the vehicle feels -lambda). depth_cmd_m > 0 below the surface. */
+void cs_uuv_eval(const cs_uuv_model_t *m, const cs_uuv_state_t *s, double speed_cmd_mps, double depth_cmd_m,
+                 const double lambda_n[3], cs_uuv_out_t *out);
+
+/* Steady state of the speed channel alone: the speed at which the vehicle
+ * settles under a constant along-track pull (N, > 0 pulls back) with full
+ * thrust demand (command above reach). For the calibration check. */
+double cs_uuv_top_speed(const cs_uuv_model_t *m, double pull_n);
+
+/* The acceleration of whatever holds the tip, as a function of lambda, with
+ * the diagonal of its Jacobian. */
+typedef void (*cs_tip_accel_fn)(void *ctx, const double lambda_n[3], double acc_mps2[3], double dacc_diag[3]);
+
+typedef struct {
+    int iterations;
+    int converged;     /* 1 yes, 0 no */
+    double residual_n; /* force-equivalent residual at the returned lambda */
+    const char *why;   /* on failure: "singular", "diverged", "max_iter", "non-finite" */
+} cs_lambda_result_t;
+
+/* Solves G + H lambda - a(lambda) + kterm = 0 for lambda (in: warm start for
+ * Newton; Eq. 33 starts from lambda = 0 as the paper does). kterm = k1 e' + k2 e +
+ * k3 int e. Returns 0 when converged, -1 otherwise (lambda then holds the last
+ * iterate; never silently accepted by the caller). */
+int cs_lambda_solve(const cs_constraint_model_t *c, const double G[3], const double H[9],
+                    const double kterm[3], cs_tip_accel_fn accel, void *ctx, double lambda_n[3],
+                    cs_lambda_result_t *res);
+
+/* 3x3 solve with partial pivoting, A row-major; -1 if singular relative to
+ * its own scale. */
+int cs_solve3(const double A[9], const double b[3], double x[3]);
+
+/* Continuum steady shape of a planar tow (x-z), in the ship's frame: cable of
+ * length scope from the vehicle (s = 0) to the tow point, water flowing past at
+ * water_vel_x (relative to the ship, < 0 when the ship moves forward), end
+ * tension tension_n at the vehicle. Finds the tip angle such that the vehicle is
+ * depth_below_tow_m below the tow point. Out: node positions relative to the
+ * tow point for n rods (n + 1 points, tow point first, 3 doubles each) and the
+ * stand-off (vehicle x ahead of the tow point). Static balance of drag (Eq. 23,
+ * its continuum form), wet weight and tension. 0 ok, -1 no solution. */
+int cs_steady_tow_shape(const cs_cable_model_t *cm, double scope_m, double water_vel_x_mps, double tension_n,
+                        double depth_below_tow_m, int n, double *node_rel_m, double *standoff_m);
+
+#endif

@@ -1,0 +1,292 @@
+/* Initial conditions: a given shape at rest in the ship's frame, and the
+ * steady state found by the simulator itself (continuum shape, then dynamic
+ * relaxation of the discrete model with kinetic damping, then a secant on the
+ * stand-off until the tension at the vehicle is the one asked for). */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "system_internal.h"
+
+static void set_err(char *err, size_t len, const char *fmt, ...)
+{
+    if (!err || !len)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, len, fmt, ap);
+    va_end(ap);
+}
+
+static void tow_pos(const cs_system_t *s, double p[3])
+{
+    p[0] = s->x[IX_SHIP_X] + s->m.ship.tow_point_m[0];
+    p[1] = s->m.ship.tow_point_m[1];
+    p[2] = s->m.ship.tow_point_m[2];
+}
+
+int cs_system_init_shape(cs_system_t *s, double scope_m, double ship_speed_mps, const double *rod_dir)
+{
+    const int n = s->n;
+    if (!(scope_m > 0.0) || !isfinite(scope_m) || !isfinite(ship_speed_mps))
+        return -1;
+    memset(s->x, 0, (size_t)s->nx * sizeof(double));
+    s->t = 0.0;
+    s->x[IX_SHIP_V] = ship_speed_mps;
+    s->x[IX_SCOPE] = scope_m;
+    s->tip_mode = s->m.constraint.tip_mode;
+    cs_cable_set_shape(&s->m.cable, cs_system_cable_state(s), rod_dir);
+
+    cs_cable_env_t env = {.t_s = 0.0};
+    tow_pos(s, env.tow_pos_m);
+    env.tow_vel_mps[0] = ship_speed_mps;
+    cs_cable_kinematics(&s->m.cable, cs_system_cable_state(s), &env, s->node_pos, s->node_vel);
+    const double *P = s->node_pos + 3 * n;
+    memcpy(s->x + IX_UPOS(n), P, 3 * sizeof(double));
+    memcpy(s->x + IX_UVEL(n), s->node_vel + 3 * n, 3 * sizeof(double));
+    for (int i = 0; i < 3; i++)
+        s->tip_offset[i] = P[i] - env.tow_pos_m[i];
+    /* Thrust balancing hull drag at the ship's speed, the cable not yet felt. */
+    const cs_uuv_model_t *u = &s->m.uuv;
+    if (u->speed_ki > 0.0)
+        s->x[IX_SINT(n)] = u->drag_coeff_n_per_mps2 * ship_speed_mps * fabs(ship_speed_mps) / u->speed_ki;
+    s->cmd = (cs_system_cmd_t){.ship_speed_cmd_mps = ship_speed_mps,
+                               .payout_rate_cmd_mps = 0.0,
+                               .vehicle_speed_cmd_mps = ship_speed_mps,
+                               .vehicle_depth_cmd_m = -P[2]};
+    memset(s->lambda_warm, 0, sizeof s->lambda_warm);
+    s->failures = 0;
+    s->solves = 0;
+    s->iters_step = 0;
+    s->have_k1 = 0;
+    return cs_system_eval_here_(s);
+}
+
+int cs_system_init_straight(cs_system_t *s, double scope_m, double ship_speed_mps, const double dir[3])
+{
+    for (int j = 0; j < s->n; j++)
+        memcpy(s->rod_dir + 3 * j, dir, 3 * sizeof(double));
+    return cs_system_init_shape(s, scope_m, ship_speed_mps, s->rod_dir);
+}
+
+/* Sets the vehicle's integrators so that, at the current lambda and with the
+ * vehicle riding on the tip, both channels are in equilibrium. */
+static int trim_vehicle(cs_system_t *s, char *err, size_t err_len)
+{
+    const int n = s->n;
+    const cs_uuv_model_t *u = &s->m.uuv;
+    const double *v = s->x + IX_UVEL(n), *p = s->x + IX_UPOS(n);
+    const double fx = -s->lambda[0], fz = -s->lambda[2], ff = u->tension_feedforward;
+    double thrust = u->drag_coeff_n_per_mps2 * v[0] * fabs(v[0]) - fx;
+    double vert = u->vertical_drag_coeff_n_per_mps2 * v[2] * fabs(v[2]) - fz;
+    if (thrust > u->max_thrust_n || thrust < -u->max_reverse_thrust_n) {
+        set_err(err, err_len, "the steady state needs %.1f N of thrust; the vehicle has %.1f..%.1f N", thrust,
+                -u->max_reverse_thrust_n, u->max_thrust_n);
+        return -1;
+    }
+    if (fabs(vert) > u->max_vertical_force_n) {
+        set_err(err, err_len, "the steady state needs %.1f N of vertical force; the vehicle has %.1f N", vert,
+                u->max_vertical_force_n);
+        return -1;
+    }
+    if (!(u->speed_ki > 0.0) || !(u->depth_ki > 0.0)) {
+        set_err(err, err_len, "a steady state needs integral action (uuv.speed_ki, uuv.depth_ki > 0)");
+        return -1;
+    }
+    double ev = s->cmd.vehicle_speed_cmd_mps - v[0];
+    s->x[IX_SINT(n)] = (thrust - u->speed_kp * ev + ff * fx) / u->speed_ki;
+    double ez = -s->cmd.vehicle_depth_cmd_m - p[2];
+    s->x[IX_DINT(n)] = (vert - u->depth_kp * ez + u->depth_kd * v[2] + ff * fz) / u->depth_ki;
+    return 0;
+}
+
+static double rel_kinetic(const cs_system_t *s)
+{
+    /* Sum of squared node speeds relative to the tow point: a kinetic-energy
+     * proxy, enough to find its peaks. */
+    double k = 0.0, vt = s->x[IX_SHIP_V];
+    for (int i = 1; i <= s->n; i++) {
+        const double *v = s->node_vel + 3 * i;
+        k += (v[0] - vt) * (v[0] - vt) + v[1] * v[1] + v[2] * v[2];
+    }
+    return k;
+}
+
+int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char *err, size_t err_len)
+{
+    const int n = s->n;
+    const int was_vehicle = s->tip_mode == CS_TIP_VEHICLE;
+    if (was_vehicle) {
+        double tp[3];
+        tow_pos(s, tp);
+        for (int i = 0; i < 3; i++)
+            s->tip_offset[i] = s->x[IX_UPOS(n) + i] - tp[i];
+        s->tip_mode = CS_TIP_HELD;
+        s->have_k1 = 0;
+    }
+    double t0 = s->t, kprev = 0.0;
+    int steps = 0, done = 0, rc = 0;
+    while (s->t - t0 < max_time_s) {
+        if (cs_system_step(s, err, err_len) != 0) {
+            rc = -1;
+            break;
+        }
+        steps++;
+        double k = rel_kinetic(s);
+        if (k < kprev) {
+            /* Past a kinetic-energy peak: stop the cable where it is. The tip
+             * then moves with the tow point, as its held point does. */
+            memset(s->x + IX_QD(n), 0, 2 * (size_t)n * sizeof(double));
+            s->have_k1 = 0;
+            if (cs_system_eval_here_(s) != 0) {
+                set_err(err, err_len, "%s", s->fail_msg);
+                rc = -1;
+                break;
+            }
+            if (sqrt(kprev / n) < vel_tol_mps) {
+                done = 1;
+                break;
+            }
+            k = 0.0;
+        }
+        kprev = k;
+    }
+    if (rc == 0 && !done) {
+        set_err(err, err_len, "relaxation did not settle to %.3g m/s within %.1f s", vel_tol_mps, max_time_s);
+        rc = -1;
+    }
+    if (was_vehicle) {
+        s->tip_mode = CS_TIP_VEHICLE;
+        memset(s->x + IX_EINT(n), 0, 3 * sizeof(double));
+        s->have_k1 = 0;
+        if (rc == 0)
+            rc = trim_vehicle(s, err, err_len);
+        if (rc == 0 && cs_system_eval_here_(s) != 0) {
+            set_err(err, err_len, "%s", s->fail_msg);
+            rc = -1;
+        }
+    }
+    return rc == 0 ? steps : -1;
+}
+
+static double norm3(const double v[3])
+{
+    return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
+                          double tension_n, char *err, size_t err_len)
+{
+    const int n = s->n;
+    const cs_system_model_t *m = &s->m;
+    if (!(scope_m > 0.0) || !isfinite(scope_m) || !isfinite(ship_speed_mps) || !isfinite(depth_m) ||
+        !(tension_n > 0.0) || !isfinite(tension_n)) {
+        set_err(err, err_len, "init_steady: need scope > 0, finite speed and depth, tension > 0");
+        return -1;
+    }
+    if (m->constraint.tip_mode == CS_TIP_FREE) {
+        set_err(err, err_len, "init_steady: a free tip carries no tension");
+        return -1;
+    }
+    /* The water past the cable in the ship's frame, from the current at the
+     * vehicle's depth (the relaxation then feels the whole profile). */
+    double wx = -ship_speed_mps;
+    if (m->current.n_points > 0) {
+        double p[3] = {0, 0, -depth_m}, c[3];
+        cs_system_current_at_((void *)&m->current, p, 0.0, c);
+        wx += c[0];
+    }
+    double below = depth_m + m->ship.tow_point_m[2];
+    double *nodes = malloc(3 * (size_t)(n + 1) * sizeof(double)), standoff;
+    if (!nodes) {
+        set_err(err, err_len, "out of memory");
+        return -1;
+    }
+    if (cs_steady_tow_shape(&m->cable, scope_m, wx, tension_n, below, n, nodes, &standoff) != 0) {
+        free(nodes);
+        set_err(
+            err, err_len,
+            "no steady tow shape with %.1f N at the vehicle %.1f m below the tow point on %.1f m of cable",
+            tension_n, below, scope_m);
+        return -1;
+    }
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < 3; i++)
+            s->rod_dir[3 * j + i] = nodes[3 * (j + 1) + i] - nodes[3 * j + i];
+    free(nodes);
+
+    const int mode = m->constraint.tip_mode;
+    s->m.constraint.tip_mode = CS_TIP_HELD;
+    int rc = cs_system_init_shape(s, scope_m, ship_speed_mps, s->rod_dir);
+    if (rc != 0)
+        set_err(err, err_len, "init_steady: %s", s->fail_msg);
+    s->cmd.vehicle_depth_cmd_m = depth_m;
+    /* Secant on the stand-off: more stand-off, more tension. */
+    double x_prev = 0.0, t_prev = 0.0;
+    int have_prev = 0;
+    for (int it = 0; rc == 0 && it < 12; it++) {
+        if (cs_system_relax(s, 3000.0, 1e-4, err, err_len) < 0) {
+            rc = -1;
+            break;
+        }
+        double T = norm3(s->lambda), x = s->tip_offset[0];
+        if (fabs(T - tension_n) <= 1e-3 * tension_n)
+            break;
+        double dx;
+        if (!have_prev) {
+            dx = 1e-3 * scope_m * (T < tension_n ? 1.0 : -1.0);
+        } else {
+            double slope = (T - t_prev) / (x - x_prev);
+            if (!(slope > 0.0)) {
+                set_err(err, err_len, "init_steady: tension does not grow with stand-off here (%.3g N/m)",
+                        slope);
+                rc = -1;
+                break;
+            }
+            dx = (tension_n - T) / slope;
+            double cap = 0.02 * scope_m;
+            dx = dx > cap ? cap : (dx < -cap ? -cap : dx);
+        }
+        x_prev = x;
+        t_prev = T;
+        have_prev = 1;
+        double off[3] = {x + dx, s->tip_offset[1], s->tip_offset[2]};
+        cs_system_set_tip_offset(s, off);
+        if (it == 11) {
+            set_err(err, err_len, "init_steady: tension %.2f N, wanted %.2f N after 12 relaxations", T,
+                    tension_n);
+            rc = -1;
+        }
+    }
+    s->m.constraint.tip_mode = mode;
+    if (rc != 0)
+        return -1;
+
+    /* Ship back to the origin, clock to zero, vehicle on the tip and trimmed. */
+    double shift = s->x[IX_SHIP_X];
+    s->x[IX_SHIP_X] = 0.0;
+    s->x[IX_UPOS(n)] -= shift;
+    s->t = 0.0;
+    s->tip_mode = mode;
+    s->have_k1 = 0;
+    if (cs_system_eval_here_(s) != 0) {
+        set_err(err, err_len, "init_steady: %s", s->fail_msg);
+        return -1;
+    }
+    memcpy(s->x + IX_UPOS(n), s->node_pos + 3 * n, 3 * sizeof(double));
+    memcpy(s->x + IX_UVEL(n), s->node_vel + 3 * n, 3 * sizeof(double));
+    memset(s->x + IX_EINT(n), 0, 3 * sizeof(double));
+    s->cmd.vehicle_depth_cmd_m = -s->x[IX_UPOS(n) + 2];
+    if (mode == CS_TIP_VEHICLE && trim_vehicle(s, err, err_len) != 0)
+        return -1;
+    s->have_k1 = 0;
+    s->failures = 0;
+    s->solves = 0;
+    if (cs_system_eval_here_(s) != 0) {
+        set_err(err, err_len, "init_steady: %s", s->fail_msg);
+        return -1;
+    }
+    return 0;
+}

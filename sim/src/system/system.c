@@ -1,0 +1,422 @@
+/* Ship + winch + cable + UUV: one flat state vector, one derivative function,
+ * classical RK4 at a fixed step with the lambda solve in every stage. The
+ * derivative at the end of a step is kept as the first stage of the next one
+ * (and gives the observation its lambda, constraint error and node positions),
+ * so a step costs four cable evaluations. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "system_internal.h"
+
+static void set_err(char *err, size_t len, const char *fmt, ...)
+{
+    if (!err || !len)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, len, fmt, ap);
+    va_end(ap);
+}
+
+/* ---- current profile ------------------------------------------------------ */
+
+void cs_system_current_at_(void *ctx, const double pos[3], double t_s, double vel[3])
+{
+    (void)t_s;
+    const cs_current_model_t *c = ctx;
+    double d = -pos[2];
+    int k = c->n_points;
+    if (k == 1 || d <= c->depth_m[0]) {
+        memcpy(vel, c->vel_mps[0], 3 * sizeof(double));
+        return;
+    }
+    if (d >= c->depth_m[k - 1]) {
+        memcpy(vel, c->vel_mps[k - 1], 3 * sizeof(double));
+        return;
+    }
+    int i = 0;
+    while (d > c->depth_m[i + 1])
+        i++;
+    double f = (d - c->depth_m[i]) / (c->depth_m[i + 1] - c->depth_m[i]);
+    for (int j = 0; j < 3; j++)
+        vel[j] = (1 - f) * c->vel_mps[i][j] + f * c->vel_mps[i + 1][j];
+}
+
+/* ---- validation ----------------------------------------------------------- */
+
+#define CHECK(cond, ...)                                                                                     \
+    do {                                                                                                     \
+        if (!(cond)) {                                                                                       \
+            set_err(err, err_len, __VA_ARGS__);                                                              \
+            return -1;                                                                                       \
+        }                                                                                                    \
+    } while (0)
+
+static int pos_finite(double v)
+{
+    return isfinite(v) && v > 0.0;
+}
+
+static int nonneg_finite(double v)
+{
+    return isfinite(v) && v >= 0.0;
+}
+
+static int model_check(const cs_system_model_t *m, char *err, size_t err_len)
+{
+    char cerr[200];
+    if (cs_cable_model_check(&m->cable, cerr, sizeof cerr) != 0) {
+        set_err(err, err_len, "cable: %s", cerr);
+        return -1;
+    }
+    CHECK(pos_finite(m->dt_s) && m->dt_s <= 1.0, "dt_s must be in (0, 1] s, got %g", m->dt_s);
+    CHECK(nonneg_finite(m->min_scope_m), "min_scope_m must be >= 0, got %g", m->min_scope_m);
+    CHECK(pos_finite(m->ship.speed_time_constant_s), "ship.speed_time_constant_s must be > 0, got %g",
+          m->ship.speed_time_constant_s);
+    for (int i = 0; i < 3; i++)
+        CHECK(isfinite(m->ship.tow_point_m[i]), "ship.tow_point_m[%d] is not finite", i);
+    CHECK(m->ship.tow_point_m[2] <= 0.0, "ship.tow_point_m[2] must be <= 0 (the cable is all submerged)");
+    const cs_uuv_model_t *u = &m->uuv;
+    CHECK(pos_finite(u->mass_kg), "uuv.mass_kg must be > 0, got %g", u->mass_kg);
+    CHECK(nonneg_finite(u->added_mass_kg), "uuv.added_mass_kg must be >= 0, got %g", u->added_mass_kg);
+    CHECK(pos_finite(u->max_thrust_n), "uuv.max_thrust_n must be > 0, got %g", u->max_thrust_n);
+    CHECK(nonneg_finite(u->max_reverse_thrust_n), "uuv.max_reverse_thrust_n must be >= 0, got %g",
+          u->max_reverse_thrust_n);
+    CHECK(pos_finite(u->drag_coeff_n_per_mps2), "uuv.drag_coeff_n_per_mps2 must be > 0, got %g",
+          u->drag_coeff_n_per_mps2);
+    CHECK(nonneg_finite(u->speed_kp), "uuv.speed_kp must be >= 0, got %g", u->speed_kp);
+    CHECK(nonneg_finite(u->speed_ki), "uuv.speed_ki must be >= 0, got %g", u->speed_ki);
+    CHECK(pos_finite(u->max_vertical_force_n), "uuv.max_vertical_force_n must be > 0, got %g",
+          u->max_vertical_force_n);
+    CHECK(nonneg_finite(u->depth_kp), "uuv.depth_kp must be >= 0, got %g", u->depth_kp);
+    CHECK(nonneg_finite(u->depth_kd), "uuv.depth_kd must be >= 0, got %g", u->depth_kd);
+    CHECK(nonneg_finite(u->depth_ki), "uuv.depth_ki must be >= 0, got %g", u->depth_ki);
+    CHECK(nonneg_finite(u->vertical_drag_coeff_n_per_mps2),
+          "uuv.vertical_drag_coeff_n_per_mps2 must be >= 0");
+    CHECK(nonneg_finite(u->lateral_drag_coeff_n_per_mps2), "uuv.lateral_drag_coeff_n_per_mps2 must be >= 0");
+    CHECK(isfinite(u->tension_feedforward) && u->tension_feedforward >= 0.0 && u->tension_feedforward < 1.0,
+          "uuv.tension_feedforward must be in [0, 1) (1 makes the vehicle rigid and lambda indeterminate "
+          "on a straight cable), got %g",
+          u->tension_feedforward);
+    CHECK(pos_finite(u->antiwindup_time_s), "uuv.antiwindup_time_s must be > 0, got %g",
+          u->antiwindup_time_s);
+    const cs_winch_model_t *wm = &m->winch;
+    CHECK(pos_finite(wm->max_rate_mps), "winch.max_rate_mps must be > 0, got %g", wm->max_rate_mps);
+    CHECK(pos_finite(wm->max_accel_mps2), "winch.max_accel_mps2 must be > 0, got %g", wm->max_accel_mps2);
+    CHECK(pos_finite(wm->time_constant_s), "winch.time_constant_s must be > 0, got %g", wm->time_constant_s);
+    const cs_current_model_t *c = &m->current;
+    CHECK(c->n_points >= 0 && c->n_points <= 16, "current.n_points must be 0..16, got %d", c->n_points);
+    for (int i = 0; i < c->n_points; i++) {
+        CHECK(nonneg_finite(c->depth_m[i]), "current.depth_m[%d] must be >= 0", i);
+        CHECK(i == 0 || c->depth_m[i] > c->depth_m[i - 1], "current.depth_m must increase (point %d)", i);
+        for (int j = 0; j < 3; j++)
+            CHECK(isfinite(c->vel_mps[i][j]), "current.vel_mps[%d][%d] is not finite", i, j);
+    }
+    const cs_constraint_model_t *k = &m->constraint;
+    CHECK(nonneg_finite(k->k1) && nonneg_finite(k->k2) && nonneg_finite(k->k3),
+          "constraint.k1, k2, k3 must be >= 0");
+    /* Routh-Hurwitz for s^3 + k1 s^2 + k2 s + k3: the error must decay. */
+    CHECK(k->k1 > 0.0 && k->k2 > 0.0 && k->k1 * k->k2 > k->k3,
+          "constraint gains make e'' + k1 e' + k2 e + k3 int e = 0 unstable (need k1, k2 > 0, k1 k2 > k3)");
+    CHECK(k->solver == CS_LAMBDA_NEWTON || k->solver == CS_LAMBDA_EQ33, "constraint.solver must be 0 or 1");
+    CHECK(pos_finite(k->tol_n), "constraint.tol_n must be > 0, got %g", k->tol_n);
+    CHECK(k->max_iter >= 1 && k->max_iter <= 10000, "constraint.max_iter must be 1..10000, got %d",
+          k->max_iter);
+    CHECK(k->tip_mode >= CS_TIP_VEHICLE && k->tip_mode <= CS_TIP_FREE, "constraint.tip_mode must be 0..2");
+    return 0;
+}
+
+/* ---- life cycle ----------------------------------------------------------- */
+
+cs_system_t *cs_system_new(const cs_system_model_t *m, char *err, size_t err_len)
+{
+    if (model_check(m, err, err_len) != 0)
+        return NULL;
+    cs_system_t *s = calloc(1, sizeof *s);
+    if (!s) {
+        set_err(err, err_len, "out of memory");
+        return NULL;
+    }
+    s->m = *m;
+    s->n = m->cable.n;
+    s->nx = NX(s->n);
+    s->tip_mode = m->constraint.tip_mode;
+    size_t nx = (size_t)s->nx, nn = 3 * (size_t)(s->n + 1);
+    s->x = calloc(6 * nx + 2 * nn + 3 * (size_t)s->n, sizeof(double));
+    s->w = cs_cable_work_new(&m->cable);
+    if (!s->x || !s->w) {
+        set_err(err, err_len, "out of memory");
+        cs_system_free(s);
+        return NULL;
+    }
+    s->xs = s->x + nx;
+    for (int i = 0; i < 4; i++)
+        s->k[i] = s->xs + (size_t)(i + 1) * nx;
+    s->node_pos = s->x + 6 * nx;
+    s->node_vel = s->node_pos + nn;
+    s->rod_dir = s->node_vel + nn;
+    return s;
+}
+
+void cs_system_free(cs_system_t *s)
+{
+    if (!s)
+        return;
+    cs_cable_work_free(s->w);
+    free(s->x);
+    free(s);
+}
+
+const cs_system_model_t *cs_system_model(const cs_system_t *s)
+{
+    return &s->m;
+}
+
+/* ---- the derivative ------------------------------------------------------- */
+
+typedef struct {
+    const cs_system_t *s;
+    const cs_uuv_state_t *u;
+    const double *held_acc; /* HELD: the target's acceleration */
+    cs_uuv_out_t out;
+} tip_ctx_t;
+
+static void tip_accel(void *vctx, const double l[3], double a[3], double da[3])
+{
+    tip_ctx_t *c = vctx;
+    if (c->held_acc) {
+        memcpy(a, c->held_acc, 3 * sizeof(double));
+        da[0] = da[1] = da[2] = 0.0;
+        return;
+    }
+    cs_uuv_eval(&c->s->m.uuv, c->u, c->s->cmd.vehicle_speed_cmd_mps, c->s->cmd.vehicle_depth_cmd_m, l,
+                &c->out);
+    memcpy(a, c->out.acc_mps2, 3 * sizeof(double));
+    memcpy(da, c->out.dacc_dlambda, 3 * sizeof(double));
+}
+
+static void cable_views(const cs_system_t *s, double *x, cs_cable_state_t *cs, double *scope_acc)
+{
+    cs->q_rad = x + IX_Q;
+    cs->qd_radps = x + IX_QD(s->n);
+    cs->scope_m = x[IX_SCOPE];
+    cs->scope_rate_mps = x[IX_RATE];
+    cs->scope_acc_mps2 = *scope_acc;
+}
+
+static void make_env(const cs_system_t *s, const double *x, double t, double ship_acc, cs_cable_env_t *env)
+{
+    const double *tp = s->m.ship.tow_point_m;
+    env->t_s = t;
+    env->tow_pos_m[0] = x[IX_SHIP_X] + tp[0];
+    env->tow_pos_m[1] = tp[1];
+    env->tow_pos_m[2] = tp[2];
+    env->tow_vel_mps[0] = x[IX_SHIP_V];
+    env->tow_vel_mps[1] = env->tow_vel_mps[2] = 0.0;
+    env->tow_acc_mps2[0] = ship_acc;
+    env->tow_acc_mps2[1] = env->tow_acc_mps2[2] = 0.0;
+    env->current = s->m.current.n_points > 0 ? cs_system_current_at_ : NULL;
+    env->current_ctx = (void *)&s->m.current;
+}
+
+/* dx = f(t, x). Fills lambda, e and (if uo) the vehicle's outputs. -1 when the
+ * lambda solve fails (message in s->fail_msg). */
+static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[3], double e[3], int *iters,
+                 cs_uuv_out_t *uo)
+{
+    const int n = s->n;
+    const cs_system_model_t *m = &s->m;
+    double ship_acc = cs_ship_accel(&m->ship, x[IX_SHIP_V], s->cmd.ship_speed_cmd_mps);
+    double scope_acc = cs_winch_accel(&m->winch, x[IX_RATE], s->cmd.payout_rate_cmd_mps);
+    cs_cable_state_t cs;
+    cs_cable_env_t env;
+    cable_views(s, x, &cs, &scope_acc);
+    make_env(s, x, t, ship_acc, &env);
+    cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
+    const double *P = s->node_pos + 3 * n, *vP = s->node_vel + 3 * n;
+
+    double G[3], H[9];
+    cs_cable_aba(&m->cable, &cs, &env, s->w, G, H);
+
+    cs_uuv_state_t u;
+    memcpy(u.pos_m, x + IX_UPOS(n), sizeof u.pos_m);
+    memcpy(u.vel_mps, x + IX_UVEL(n), sizeof u.vel_mps);
+    u.speed_int_m = x[IX_SINT(n)];
+    u.depth_int_ms = x[IX_DINT(n)];
+    tip_ctx_t ctx = {.s = s, .u = &u, .held_acc = NULL};
+    memset(&ctx.out, 0, sizeof ctx.out);
+
+    double tgt[3], vtgt[3];
+    if (s->tip_mode == CS_TIP_VEHICLE) {
+        memcpy(tgt, u.pos_m, sizeof tgt);
+        memcpy(vtgt, u.vel_mps, sizeof vtgt);
+    } else {
+        for (int i = 0; i < 3; i++) {
+            tgt[i] = env.tow_pos_m[i] + s->tip_offset[i];
+            vtgt[i] = env.tow_vel_mps[i];
+        }
+        ctx.held_acc = env.tow_acc_mps2;
+    }
+    const double *ei = x + IX_EINT(n);
+    double kterm[3], ed[3];
+    for (int i = 0; i < 3; i++) {
+        e[i] = P[i] - tgt[i];
+        ed[i] = vP[i] - vtgt[i];
+        kterm[i] = m->constraint.k1 * ed[i] + m->constraint.k2 * e[i] + m->constraint.k3 * ei[i];
+    }
+
+    int rc = 0;
+    if (s->tip_mode == CS_TIP_FREE) {
+        lambda[0] = lambda[1] = lambda[2] = 0.0;
+        e[0] = e[1] = e[2] = 0.0;
+    } else {
+        cs_lambda_result_t res;
+        memcpy(lambda, s->lambda_warm, 3 * sizeof(double));
+        rc = cs_lambda_solve(&m->constraint, G, H, kterm, tip_accel, &ctx, lambda, &res);
+        *iters += res.iterations;
+        s->solves++;
+        if (rc != 0) {
+            s->failures++;
+            snprintf(
+                s->fail_msg, sizeof s->fail_msg,
+                "lambda solve (%s) did not converge at t=%.4f s: %s after %d iterations, residual %.3g N",
+                m->constraint.solver == CS_LAMBDA_EQ33 ? "Eq. 33" : "Newton", t, res.why, res.iterations,
+                res.residual_n);
+        } else {
+            memcpy(s->lambda_warm, lambda, 3 * sizeof(double));
+        }
+        /* The vehicle's outputs at the solution (the solver's last evaluation
+         * may have been a trial point). */
+        double a[3], da[3];
+        tip_accel(&ctx, lambda, a, da);
+    }
+
+    dx[IX_SHIP_X] = x[IX_SHIP_V];
+    dx[IX_SHIP_V] = ship_acc;
+    dx[IX_SCOPE] = x[IX_RATE];
+    dx[IX_RATE] = scope_acc;
+    memcpy(dx + IX_Q, x + IX_QD(n), 2 * (size_t)n * sizeof(double));
+    cs_cable_aba_qdd(&m->cable, s->w, lambda, dx + IX_QD(n));
+    if (s->tip_mode == CS_TIP_VEHICLE) {
+        memcpy(dx + IX_UPOS(n), u.vel_mps, 3 * sizeof(double));
+        memcpy(dx + IX_UVEL(n), ctx.out.acc_mps2, 3 * sizeof(double));
+        dx[IX_SINT(n)] = ctx.out.speed_int_rate;
+        dx[IX_DINT(n)] = ctx.out.depth_int_rate;
+    } else {
+        memset(dx + IX_UPOS(n), 0, 8 * sizeof(double));
+    }
+    for (int i = 0; i < 3; i++)
+        dx[IX_EINT(n) + i] = s->tip_mode == CS_TIP_FREE ? 0.0 : e[i];
+    if (uo)
+        *uo = ctx.out;
+    return rc;
+}
+
+/* Evaluates at x and caches it as the next step's first stage. */
+int cs_system_eval_here_(cs_system_t *s)
+{
+    int iters = 0;
+    int rc = deriv(s, s->t, s->x, s->k[0], s->lambda, s->e, &iters, &s->uuv);
+    s->iters_step += iters;
+    s->have_k1 = rc == 0;
+    /* Outside the vehicle mode the vehicle rides on the tip. */
+    if (s->tip_mode != CS_TIP_VEHICLE) {
+        memcpy(s->x + IX_UPOS(s->n), s->node_pos + 3 * s->n, 3 * sizeof(double));
+        memcpy(s->x + IX_UVEL(s->n), s->node_vel + 3 * s->n, 3 * sizeof(double));
+    }
+    return rc;
+}
+
+int cs_system_eval(cs_system_t *s, char *err, size_t err_len)
+{
+    s->iters_step = 0;
+    if (cs_system_eval_here_(s) != 0) {
+        set_err(err, err_len, "%s", s->fail_msg);
+        return -1;
+    }
+    return 0;
+}
+
+int cs_system_step(cs_system_t *s, char *err, size_t err_len)
+{
+    const double h = s->m.dt_s;
+    const int nx = s->nx;
+    double l[3], e[3];
+    s->iters_step = 0;
+    if (!s->have_k1 && cs_system_eval_here_(s) != 0)
+        goto failed;
+    static const double c[3] = {0.5, 0.5, 1.0};
+    for (int st = 1; st < 4; st++) {
+        for (int i = 0; i < nx; i++)
+            s->xs[i] = s->x[i] + c[st - 1] * h * s->k[st - 1][i];
+        if (deriv(s, s->t + c[st - 1] * h, s->xs, s->k[st], l, e, &s->iters_step, NULL) != 0)
+            goto failed;
+    }
+    for (int i = 0; i < nx; i++)
+        s->x[i] += h / 6.0 * (s->k[0][i] + 2.0 * (s->k[1][i] + s->k[2][i]) + s->k[3][i]);
+    s->t += h;
+    if (s->x[IX_SCOPE] < s->m.min_scope_m || !(s->x[IX_SCOPE] > 0.0)) {
+        set_err(err, err_len, "scope %.3f m fell below the minimum %.3f m at t=%.3f s", s->x[IX_SCOPE],
+                s->m.min_scope_m, s->t);
+        return -1;
+    }
+    if (cs_system_eval_here_(s) != 0)
+        goto failed;
+    for (int i = 0; i < nx; i++)
+        if (!isfinite(s->x[i])) {
+            set_err(err, err_len, "state became non-finite at t=%.3f s (index %d)", s->t, i);
+            return -1;
+        }
+    return 0;
+failed:
+    s->have_k1 = 0;
+    set_err(err, err_len, "%s", s->fail_msg);
+    return -1;
+}
+
+void cs_system_set_cmd(cs_system_t *s, const cs_system_cmd_t *cmd)
+{
+    if (memcmp(&s->cmd, cmd, sizeof *cmd) != 0)
+        s->have_k1 = 0;
+    s->cmd = *cmd;
+}
+
+cs_cable_state_t *cs_system_cable_state(cs_system_t *s)
+{
+    double acc = 0.0;
+    cable_views(s, s->x, &s->cview, &acc);
+    return &s->cview;
+}
+
+void cs_system_set_tip_offset(cs_system_t *s, const double offset_m[3])
+{
+    memcpy(s->tip_offset, offset_m, sizeof s->tip_offset);
+    s->have_k1 = 0;
+}
+
+void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
+{
+    const int n = s->n;
+    memset(o, 0, sizeof *o);
+    o->t_s = s->t;
+    o->scope_m = s->x[IX_SCOPE];
+    o->payout_rate_mps = s->x[IX_RATE];
+    memcpy(o->lambda_n, s->lambda, sizeof o->lambda_n);
+    o->tension_n =
+        sqrt(s->lambda[0] * s->lambda[0] + s->lambda[1] * s->lambda[1] + s->lambda[2] * s->lambda[2]);
+    o->ship_pos_m[0] = s->x[IX_SHIP_X];
+    o->ship_speed_mps = s->x[IX_SHIP_V];
+    memcpy(o->uuv_pos_m, s->x + IX_UPOS(n), sizeof o->uuv_pos_m);
+    memcpy(o->uuv_vel_mps, s->x + IX_UVEL(n), sizeof o->uuv_vel_mps);
+    o->constraint_error_m = sqrt(s->e[0] * s->e[0] + s->e[1] * s->e[1] + s->e[2] * s->e[2]);
+    o->lambda_iterations = s->iters_step;
+    o->lambda_failures = s->failures;
+    o->lambda_solves = s->solves;
+    o->uuv_thrust_n = s->uuv.thrust_n;
+    o->uuv_vertical_force_n = s->uuv.vertical_force_n;
+    o->n_nodes = n + 1;
+    o->node_pos_m = s->node_pos;
+}

@@ -1,0 +1,44 @@
+/* The system's internals shared by its files (step, initial conditions). */
+#ifndef CABLESIM_SYSTEM_INTERNAL_H
+#define CABLESIM_SYSTEM_INTERNAL_H
+
+#include "cablesim/sys_parts.h"
+#include "cablesim/system.h"
+
+/* State layout. */
+enum { IX_SHIP_X = 0, IX_SHIP_V = 1, IX_SCOPE = 2, IX_RATE = 3, IX_Q = 4 };
+#define IX_QD(n) (IX_Q + 2 * (n))
+#define IX_UPOS(n) (IX_Q + 4 * (n))
+#define IX_UVEL(n) (IX_UPOS(n) + 3)
+#define IX_SINT(n) (IX_UPOS(n) + 6)
+#define IX_DINT(n) (IX_UPOS(n) + 7)
+#define IX_EINT(n) (IX_UPOS(n) + 8)
+#define NX(n) (IX_UPOS(n) + 11)
+
+struct cs_system {
+    cs_system_model_t m;
+    int n, nx;
+    int tip_mode; /* in force (relaxation switches VEHICLE to HELD) */
+    double t;
+    double *x, *xs, *k[4];
+    double *node_pos, *node_vel, *rod_dir;
+    cs_cable_work_t *w;
+    cs_system_cmd_t cmd;
+    double tip_offset[3];
+    double lambda_warm[3];
+    int have_k1;
+    /* results of the evaluation at x (end of the last step) */
+    double lambda[3], e[3];
+    cs_uuv_out_t uuv;
+    int iters_step, failures;
+    long solves;
+    char fail_msg[200];
+    cs_cable_state_t cview; /* cable view of x for callers */
+};
+
+/* Evaluates the derivative at the current state and keeps it as the next
+ * step's first stage; updates lambda, e, node positions. */
+int cs_system_eval_here_(cs_system_t *s);
+void cs_system_current_at_(void *ctx, const double pos[3], double t_s, double vel[3]);
+
+#endif
