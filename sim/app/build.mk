@@ -1,0 +1,23 @@
+# cablesim: the simulator program. Its parts (scenario parser, run log,
+# summary, loop) are a library so the tests link the same code.
+$(call static_lib,cablesim_app,sim/app/scenario.c sim/app/runlog.c sim/app/summary.c sim/app/loop.c)
+
+# The program needs the firmware core and the system library; until both are
+# in the tree only the parts above are built.
+CS_HAVE_FW := $(and $(wildcard firmware/include/cablemgr/cablemgr.h),$(wildcard firmware/port/host/cm_config.h))
+CS_HAVE_SYS := $(shell grep -rls --include=build.mk -e cablesim_sys sim/src 2>/dev/null)
+CS_APP_LIBS := cablesim_app cablesim_link cablemgr_host cablemgr cablesim_sys cablesim_cable
+ifneq ($(and $(CS_HAVE_FW),$(CS_HAVE_SYS)),)
+CS_HAVE_PROGRAM := 1
+$(call host_program,cablesim,sim/app/main.c sim/app/transport.c,$(CS_APP_LIBS),-linih)
+
+# Real-time factor of the deployment case at n = 50, in process.
+.PHONY: bench-app
+bench-app: $(BIN)/cablesim
+	@$(BIN)/cablesim run sim/scenarios/deploy.ini --out $(BUILD)/bench/deploy --n 50 --quiet
+	@printf 'bench-app: deploy, n = 50, in process: '; \
+	  grep -o 'Wall time [^,]*, real-time factor [0-9.]*x' $(BUILD)/bench/deploy/summary.txt; \
+	  rtf=$$(grep -o 'real-time factor [0-9.]*' $(BUILD)/bench/deploy/summary.txt | grep -o '[0-9.]*$$'); \
+	  awk -v r="$$rtf" 'BEGIN { printf "bench-app: goal >= 100x: %s\n", (r >= 100 ? "met" : "NOT met") }'
+BENCH_GOALS += bench-app
+endif

@@ -1,0 +1,210 @@
+#include "cablesim/loop.h"
+
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cablesim/quantize.h"
+#include "cablesim/runlog.h"
+#include "cablesim/summary.h"
+#include "cablesim/system.h"
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* Apply one [commands] line to the operator message and the held
+ * ship/vehicle set points. op_seq moves only when the operator message changes. */
+static void apply_event(const cs_op_event_t *ev, cm_operator_t *op, double *ship_speed_mps, double *depth_m)
+{
+    const unsigned op_bits =
+        CS_OP_MODE | CS_OP_SCOPE_GOAL | CS_OP_TENSION_GOAL | CS_OP_MANUAL_RATE | CS_OP_FAULT_RESET;
+    if (ev->have & CS_OP_MODE)
+        op->mode_request = (uint8_t)ev->mode;
+    if (ev->have & CS_OP_SCOPE_GOAL) {
+        op->override_scope = (uint8_t)ev->scope_override;
+        if (ev->scope_override)
+            cs_quantize(ev->scope_goal_m, 1e-3, 0, 8388607, &op->scope_goal_mm); /* range checked at parse */
+    }
+    if (ev->have & CS_OP_TENSION_GOAL) {
+        op->override_tension = (uint8_t)ev->tension_override;
+        if (ev->tension_override)
+            cs_quantize(ev->tension_goal_n, 1e-2, 0, 16777215, &op->tension_goal_cn);
+    }
+    if (ev->have & CS_OP_MANUAL_RATE)
+        cs_quantize(ev->manual_payout_mps, 1e-6, -8388608, 8388607, &op->manual_payout_umps);
+    if (ev->have & op_bits) {
+        op->fault_reset = (uint8_t)((ev->have & CS_OP_FAULT_RESET) != 0);
+        op->op_seq++;
+    }
+    if (ev->have & CS_OP_SHIP_SPEED)
+        *ship_speed_mps = ev->ship_speed_mps;
+    if (ev->have & CS_OP_VEHICLE_DEPTH)
+        *depth_m = ev->vehicle_depth_m;
+}
+
+static int init_system(cs_system_t *sys, const cs_scenario_t *sc, char *err, size_t err_len)
+{
+    if (sc->initial == CS_INITIAL_STRAIGHT) {
+        if (cs_system_init_straight(sys, sc->initial_scope_m, sc->ship_speed_cmd_mps, sc->initial_dir) != 0) {
+            snprintf(err, err_len, "cannot set up the straight initial cable");
+            return -1;
+        }
+        return 0;
+    }
+    return cs_system_init_steady(sys, sc->initial_scope_m, sc->ship_speed_cmd_mps, sc->vehicle_depth_cmd_m,
+                                 sc->initial_tension_n, err, err_len);
+}
+
+static void write_summary(const char *dir, const char *text, int quiet)
+{
+    char path[PATH_MAX];
+    snprintf(path, sizeof path, "%s/summary.txt", dir);
+    FILE *f = fopen(path, "w");
+    if (!f || fprintf(f, "%s\n", text) < 0 || fclose(f) != 0)
+        fprintf(stderr, "cablesim: %s: cannot write: %s\n", path, strerror(errno));
+    if (!quiet) {
+        printf("%s\n", text);
+        fflush(stdout);
+    }
+}
+
+int cs_run_loop(const cs_loop_args_t *a)
+{
+    const cs_scenario_t *sc = a->scenario;
+    char err[512] = "";
+    int failed = 0;
+    cs_system_t *sys = cs_system_new(&sc->model, err, sizeof err);
+    if (!sys) {
+        fprintf(stderr, "cablesim: %s: %s\n", a->scenario_path, err);
+        return 1;
+    }
+    if (init_system(sys, sc, err, sizeof err) != 0) {
+        fprintf(stderr, "cablesim: %s: initial condition: %s\n", a->scenario_path, err);
+        cs_system_free(sys);
+        return 1;
+    }
+    cs_runlog_t log;
+    if (cs_runlog_open(&log, a->out_dir, err, sizeof err) != 0) {
+        fprintf(stderr, "cablesim: %s\n", err);
+        cs_system_free(sys);
+        return 1;
+    }
+
+    const long n_ticks = lround(sc->duration_s / CS_TICK_S);
+    const long steps_per_tick = lround(CS_TICK_S / sc->model.dt_s);
+    const long snap_every = lround(sc->snapshot_interval_s / CS_TICK_S);
+    const int progress = !a->quiet && isatty(STDERR_FILENO);
+    cs_summary_t sum;
+    cs_summary_init(&sum, sc->transient_s);
+    cm_operator_t op;
+    memset(&op, 0, sizeof op);
+    double ship_speed_mps = sc->ship_speed_cmd_mps, depth_m = sc->vehicle_depth_cmd_m;
+    int next_event = 0;
+    const double t0_wall = now_s();
+    double last_progress = t0_wall;
+
+    for (long k = 0; k <= n_ticks; k++) {
+        const double t_s = k * CS_TICK_S;
+        while (next_event < sc->n_events && sc->events[next_event].t_s <= t_s + 1e-9)
+            apply_event(&sc->events[next_event++], &op, &ship_speed_mps, &depth_m);
+
+        cs_system_obs_t obs;
+        cs_system_observe(sys, &obs);
+        cm_sensor_t sensor;
+        cm_command_t cmd;
+        if (cs_quantize_sensor(&obs, (uint32_t)k, &sensor, err, sizeof err) != 0) {
+            failed = 1;
+            break;
+        }
+        if (a->link->exchange(a->link->ctx, &sensor, &op, &cmd, err, sizeof err) != 0) {
+            failed = 1;
+            break;
+        }
+        cs_command_si_t si;
+        cs_command_to_si(&cmd, &si);
+        const cs_system_cmd_t scmd = {ship_speed_mps, si.payout_rate_cmd_mps, si.vehicle_speed_cmd_mps,
+                                      depth_m};
+        cs_system_set_cmd(sys, &scmd);
+
+        const cs_row_t row = {obs.t_s,
+                              obs.scope_m,
+                              si.scope_goal_m,
+                              obs.tension_n,
+                              si.tension_goal_n,
+                              obs.payout_rate_mps,
+                              si.payout_rate_cmd_mps,
+                              obs.ship_pos_m[0],
+                              obs.ship_speed_mps,
+                              obs.uuv_pos_m[0],
+                              obs.uuv_pos_m[1],
+                              obs.uuv_pos_m[2],
+                              obs.uuv_vel_mps[0],
+                              si.vehicle_speed_cmd_mps,
+                              obs.constraint_error_m,
+                              obs.lambda_iterations,
+                              cmd.mode,
+                              cmd.status};
+        if (cs_runlog_row(&log, &row) != 0 ||
+            (k % snap_every == 0 && cs_runlog_shape(&log, obs.t_s, obs.n_nodes, obs.node_pos_m) != 0)) {
+            snprintf(err, sizeof err, "%s: cannot write the output: %s", a->out_dir, strerror(errno));
+            failed = 1;
+            break;
+        }
+        if (a->link->publish_state) {
+            const cs_link_state_t st = {obs.t_s,
+                                        obs.n_nodes,
+                                        obs.node_pos_m,
+                                        {obs.lambda_n[0], obs.lambda_n[1], obs.lambda_n[2]},
+                                        obs.constraint_error_m,
+                                        obs.lambda_iterations};
+            a->link->publish_state(a->link->ctx, &st);
+        }
+        cs_summary_add(&sum, obs.t_s, obs.scope_m, si.scope_goal_m, obs.tension_n, si.tension_goal_n,
+                       obs.constraint_error_m, obs.lambda_iterations, obs.lambda_failures);
+        if (progress) {
+            double w = now_s();
+            if (w - last_progress >= 0.25 || k == n_ticks) {
+                last_progress = w;
+                fprintf(stderr, "\rt %7.1f/%.1f s  scope %8.2f m  tension %7.1f N  RTF %6.1fx  ", obs.t_s,
+                        sc->duration_s, obs.scope_m, obs.tension_n,
+                        w > t0_wall ? obs.t_s / (w - t0_wall) : 0.0);
+            }
+        }
+        if (*a->stop_signal || k == n_ticks)
+            break;
+        for (long i = 0; i < steps_per_tick; i++)
+            if (cs_system_step(sys, err, sizeof err) != 0) {
+                failed = 1;
+                break;
+            }
+        if (failed)
+            break;
+    }
+    if (progress)
+        fputc('\n', stderr);
+    const double wall_s = now_s() - t0_wall;
+    if (cs_runlog_close(&log) != 0 && !failed) {
+        snprintf(err, sizeof err, "%s: cannot write the output: %s", a->out_dir, strerror(errno));
+        failed = 1;
+    }
+    if (failed)
+        fprintf(stderr, "cablesim: %s\n", err);
+    const int sig = *a->stop_signal;
+    const cs_summary_meta_t meta = {a->scenario_path, sc->duration_s, wall_s, failed ? 0 : sig,
+                                    failed ? err : NULL};
+    char text[2048];
+    cs_summary_format(&sum, &meta, text, sizeof text);
+    write_summary(a->out_dir, text, a->quiet);
+    cs_system_free(sys);
+    if (failed)
+        return 1;
+    return sig ? 128 + sig : 0;
+}

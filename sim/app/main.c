@@ -1,0 +1,180 @@
+/* cablesim: command line, scenario, transport; the loop lives in loop.c. */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cm_config.h"
+
+#include "cablemgr/cablemgr.h"
+#include "cablesim/loop.h"
+#include "cablesim/scenario.h"
+#include "transport.h"
+
+static volatile sig_atomic_t stop_signal;
+
+static void on_signal(int sig)
+{
+    stop_signal = sig;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--duration S] [--quiet]\n"
+               "       cablesim --help\n"
+               "\n"
+               "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
+               "Writes DIR/timeseries.csv, DIR/shapes.csv and DIR/summary.txt.\n"
+               "\n"
+               "  SCENARIO         INI scenario file (see sim/scenarios/)\n"
+               "  --out DIR        output directory (created if missing)\n"
+               "  --transport T    how the controller is reached:\n");
+    for (int i = 0; i < CS_N_TRANSPORTS; i++) {
+        fprintf(f, "                     %-8s %s\n", CS_TRANSPORTS[i].name, CS_TRANSPORTS[i].help);
+        for (int j = 0; CS_TRANSPORTS[i].flags[j]; j++)
+            fprintf(f, "                       %s %s\n", CS_TRANSPORTS[i].flags[j],
+                    CS_TRANSPORTS[i].flag_help[j]);
+    }
+    fprintf(f, "  --n N            number of cable rods, 1..1000 (overrides [run] n)\n"
+               "  --duration S     simulated time in s, > 0 (overrides [run] duration_s)\n"
+               "  --quiet          no progress line and no summary on stdout\n"
+               "\n"
+               "Exit status: 0 done, 1 error, 2 bad command line, 130/143 stopped by SIGINT/SIGTERM.\n");
+}
+
+static int bad_usage(const char *fmt, const char *arg)
+{
+    fprintf(stderr, "cablesim: ");
+    fprintf(stderr, fmt, arg);
+    fprintf(stderr, "\n(cablesim --help for usage)\n");
+    return 2;
+}
+
+static int parse_double(const char *s, double *out)
+{
+    char *e;
+    double v = strtod(s, &e);
+    if (e == s || *e || v != v)
+        return -1;
+    *out = v;
+    return 0;
+}
+
+/* [controller] and [goal_table] belong to the firmware's config code. */
+static int controller_key(void *ctx, const char *section, const char *key, const char *value, char *err,
+                          size_t err_len)
+{
+    return cm_config_set(ctx, section, key, value, err, err_len);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc >= 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
+        usage(stdout);
+        return 0;
+    }
+    if (argc < 2)
+        return bad_usage("no command given (expected 'run')%s", "");
+    if (strcmp(argv[1], "run"))
+        return bad_usage("unknown command '%s' (expected 'run')", argv[1]);
+
+    const char *scenario_path = NULL, *out_dir = NULL, *transport_name = "inproc";
+    const char *n_arg = NULL, *duration_arg = NULL;
+    int quiet = 0;
+    cs_transport_args_t targs;
+    memset(&targs, 0, sizeof targs);
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return 0;
+        }
+        if (!strcmp(a, "--quiet")) {
+            quiet = 1;
+            continue;
+        }
+        if (a[0] != '-') {
+            if (scenario_path)
+                return bad_usage("more than one scenario given ('%s')", a);
+            scenario_path = a;
+            continue;
+        }
+        const char **slot = NULL;
+        if (!strcmp(a, "--out"))
+            slot = &out_dir;
+        else if (!strcmp(a, "--transport"))
+            slot = &transport_name;
+        else if (!strcmp(a, "--n"))
+            slot = &n_arg;
+        else if (!strcmp(a, "--duration"))
+            slot = &duration_arg;
+        else {
+            int known = 0;
+            for (int t = 0; t < CS_N_TRANSPORTS && !known; t++)
+                for (int j = 0; CS_TRANSPORTS[t].flags[j]; j++)
+                    known |= !strcmp(CS_TRANSPORTS[t].flags[j], a);
+            if (!known)
+                return bad_usage("unknown option '%s'", a);
+            if (targs.n_opts >= CS_TRANSPORT_MAX_OPTS)
+                return bad_usage("too many transport options at '%s'", a);
+            targs.opt_name[targs.n_opts] = a;
+            slot = &targs.opt_value[targs.n_opts++];
+        }
+        if (i + 1 >= argc)
+            return bad_usage("option '%s' needs a value", a);
+        *slot = argv[++i];
+    }
+    if (!scenario_path)
+        return bad_usage("no scenario file given%s", "");
+    if (!out_dir)
+        return bad_usage("no output directory given (--out DIR)%s", "");
+    const cs_transport_t *tr = cs_transport_find(transport_name);
+    if (!tr)
+        return bad_usage("unknown transport '%s'", transport_name);
+    for (int i = 0; i < targs.n_opts; i++) {
+        int ok = 0;
+        for (int j = 0; tr->flags[j]; j++)
+            ok |= !strcmp(tr->flags[j], targs.opt_name[i]);
+        if (!ok)
+            return bad_usage("option '%s' does not apply to this transport", targs.opt_name[i]);
+    }
+
+    static cs_scenario_t sc;
+    cm_params_t params;
+    cm_params_default(&params);
+    char err[512];
+    if (cs_scenario_load(scenario_path, &sc, controller_key, &params, err, sizeof err) != 0) {
+        fprintf(stderr, "cablesim: %s\n", err);
+        return 1;
+    }
+    double v;
+    if (n_arg) {
+        if (parse_double(n_arg, &v) || v != (int)v || v < 1 || v > 1000)
+            return bad_usage("--n '%s' is not an integer in 1..1000", n_arg);
+        sc.model.cable.n = (int)v;
+    }
+    if (duration_arg) {
+        if (parse_double(duration_arg, &v) || !(v > 0 && v <= 1e6))
+            return bad_usage("--duration '%s' is not a time in s in (0, 1e6]", duration_arg);
+        sc.duration_s = v;
+    }
+
+    targs.params = &params;
+    cs_link_t *link = tr->open(&targs, err, sizeof err);
+    if (!link) {
+        fprintf(stderr, "cablesim: transport %s: %s\n", tr->name, err);
+        return 1;
+    }
+
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    const cs_loop_args_t args = {scenario_path, &sc, link, out_dir, quiet, &stop_signal};
+    int rc = cs_run_loop(&args);
+    link->close(link->ctx);
+    return rc;
+}

@@ -1,0 +1,507 @@
+/* Scenario files (INI, libinih). Table-driven: every simulator key has a type,
+ * a range and a place in cs_scenario_t, so validation and "missing required
+ * key" checks are uniform. A counting line reader gives the handler the
+ * current line, because Debian's libinih is built without INI_HANDLER_LINENO. */
+#include "cablesim/scenario.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <ini.h>
+
+#include "cablemgr/cm_io.h"
+
+enum key_type { K_DOUBLE, K_INT, K_VEC3, K_INITIAL, K_SOLVER };
+
+typedef struct {
+    const char *section;
+    const char *key;
+    enum key_type type;
+    size_t offset;
+    double min, max;
+    int min_open; /* the minimum itself is not allowed */
+    int required;
+} key_spec_t;
+
+#define SC(f) offsetof(cs_scenario_t, f)
+#define REQ 1
+#define OPT 0
+#define OPEN 1
+#define CLOSED 0
+
+static const key_spec_t KEYS[] = {
+    {"run", "n", K_INT, SC(model.cable.n), 1, 1000, CLOSED, REQ},
+    {"run", "dt_s", K_DOUBLE, SC(model.dt_s), 0, 0.1, OPEN, REQ},
+    {"run", "duration_s", K_DOUBLE, SC(duration_s), 0, 1e6, OPEN, REQ},
+    {"run", "snapshot_interval_s", K_DOUBLE, SC(snapshot_interval_s), 0.1, 1e6, CLOSED, OPT},
+    {"run", "transient_s", K_DOUBLE, SC(transient_s), 0, 1e6, CLOSED, OPT},
+    {"run", "initial", K_INITIAL, SC(initial), 0, 0, CLOSED, REQ},
+    /* the payout counter's range (cm_io.h: 0..8388607 mm) */
+    {"run", "initial_scope_m", K_DOUBLE, SC(initial_scope_m), 0, 8388.607, OPEN, REQ},
+    {"run", "initial_dir", K_VEC3, SC(initial_dir), -1e3, 1e3, CLOSED, OPT},
+    {"run", "initial_tension_n", K_DOUBLE, SC(initial_tension_n), 0, 167772.15, CLOSED, OPT},
+
+    {"cable", "diameter_m", K_DOUBLE, SC(model.cable.diameter_m), 0, 0.5, OPEN, REQ},
+    {"cable", "density_kgpm3", K_DOUBLE, SC(model.cable.cable_density_kgpm3), 0, 2e4, OPEN, REQ},
+    {"cable", "water_density_kgpm3", K_DOUBLE, SC(model.cable.water_density_kgpm3), 0, 2000, OPEN, REQ},
+    {"cable", "gravity_mps2", K_DOUBLE, SC(model.cable.gravity_mps2), 0, 20, CLOSED, REQ},
+    {"cable", "axial_friction_coeff", K_DOUBLE, SC(model.cable.axial_friction_coeff), 0, 1, CLOSED, REQ},
+    {"cable", "normal_drag_coeff", K_DOUBLE, SC(model.cable.normal_drag_coeff), 0, 10, CLOSED, REQ},
+    {"cable", "added_mass_coeff", K_DOUBLE, SC(model.cable.added_mass_coeff), 0, 10, CLOSED, REQ},
+    {"cable", "hinge_stiffness_nm_per_rad", K_DOUBLE, SC(model.cable.hinge_stiffness_nm_per_rad), 0, 1e6,
+     CLOSED, REQ},
+    {"cable", "hinge_damping_nms_per_rad", K_DOUBLE, SC(model.cable.hinge_damping_nms_per_rad), 0, 1e6,
+     CLOSED, REQ},
+
+    {"ship", "speed_time_constant_s", K_DOUBLE, SC(model.ship.speed_time_constant_s), 0, 1e4, OPEN, REQ},
+    {"ship", "tow_point_m", K_VEC3, SC(model.ship.tow_point_m), -1e3, 1e3, CLOSED, REQ},
+    /* the ship speed sensor's range (cm_io.h: +-32767 mm/s) */
+    {"ship", "speed_cmd_mps", K_DOUBLE, SC(ship_speed_cmd_mps), -32.767, 32.767, CLOSED, REQ},
+
+    {"uuv", "mass_kg", K_DOUBLE, SC(model.uuv.mass_kg), 0, 1e6, OPEN, REQ},
+    {"uuv", "added_mass_kg", K_DOUBLE, SC(model.uuv.added_mass_kg), 0, 1e6, CLOSED, REQ},
+    {"uuv", "max_thrust_n", K_DOUBLE, SC(model.uuv.max_thrust_n), 0, 1e6, OPEN, REQ},
+    {"uuv", "drag_coeff_n_per_mps2", K_DOUBLE, SC(model.uuv.drag_coeff_n_per_mps2), 0, 1e6, OPEN, REQ},
+    {"uuv", "speed_kp", K_DOUBLE, SC(model.uuv.speed_kp), 0, 1e7, CLOSED, REQ},
+    {"uuv", "speed_ki", K_DOUBLE, SC(model.uuv.speed_ki), 0, 1e7, CLOSED, REQ},
+    {"uuv", "max_vertical_force_n", K_DOUBLE, SC(model.uuv.max_vertical_force_n), 0, 1e6, OPEN, REQ},
+    {"uuv", "depth_kp", K_DOUBLE, SC(model.uuv.depth_kp), 0, 1e7, CLOSED, REQ},
+    {"uuv", "depth_kd", K_DOUBLE, SC(model.uuv.depth_kd), 0, 1e7, CLOSED, REQ},
+    {"uuv", "depth_ki", K_DOUBLE, SC(model.uuv.depth_ki), 0, 1e7, CLOSED, REQ},
+    {"uuv", "vertical_drag_coeff_n_per_mps2", K_DOUBLE, SC(model.uuv.vertical_drag_coeff_n_per_mps2), 0, 1e6,
+     CLOSED, REQ},
+    /* the depth sensor's range (cm_io.h: 0..65535 cm) */
+    {"uuv", "depth_cmd_m", K_DOUBLE, SC(vehicle_depth_cmd_m), 0, 655.35, CLOSED, REQ},
+
+    {"winch", "max_rate_mps", K_DOUBLE, SC(model.winch.max_rate_mps), 0, 8.388607, OPEN, REQ},
+    {"winch", "max_accel_mps2", K_DOUBLE, SC(model.winch.max_accel_mps2), 0, 100, OPEN, REQ},
+    {"winch", "time_constant_s", K_DOUBLE, SC(model.winch.time_constant_s), 0, 100, CLOSED, REQ},
+
+    {"constraint", "k1", K_DOUBLE, SC(model.constraint.k1), 0, 1e6, CLOSED, REQ},
+    {"constraint", "k2", K_DOUBLE, SC(model.constraint.k2), 0, 1e6, CLOSED, REQ},
+    {"constraint", "k3", K_DOUBLE, SC(model.constraint.k3), 0, 1e6, CLOSED, REQ},
+    {"constraint", "solver", K_SOLVER, SC(model.constraint.solver), 0, 0, CLOSED, OPT},
+    {"constraint", "tol_n", K_DOUBLE, SC(model.constraint.tol_n), 0, 1e3, OPEN, REQ},
+    {"constraint", "max_iter", K_INT, SC(model.constraint.max_iter), 1, 1000, CLOSED, REQ},
+};
+#define N_KEYS (sizeof KEYS / sizeof KEYS[0])
+
+/* Sections handled here beyond the table: repeated keys. */
+static const char *const OWN_SECTIONS[] = {"run",   "cable",   "ship",       "uuv",
+                                           "winch", "current", "constraint", "commands"};
+/* Sections that belong to the controller's config. */
+static const char *const FOREIGN_SECTIONS[] = {"controller", "goal_table"};
+
+typedef struct {
+    FILE *f;
+    int line;
+    int too_long; /* first line that did not fit inih's buffer, 0 = none */
+} line_reader_t;
+
+typedef struct {
+    const char *path;
+    cs_scenario_t *sc;
+    cs_foreign_key_fn foreign;
+    void *foreign_ctx;
+    line_reader_t rd;
+    int seen[N_KEYS]; /* line where each key was given, 0 = not given */
+    int section_line[sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]]; /* last line seen in each section */
+    int failed;
+    int fail_line;
+    char *err;
+    size_t err_len;
+} parse_t;
+
+static char *count_lines(char *buf, int size, void *stream)
+{
+    line_reader_t *rd = stream;
+    char *r = fgets(buf, size, rd->f);
+    if (!r)
+        return NULL;
+    rd->line++;
+    size_t len = strlen(buf);
+    if (len > 0 && buf[len - 1] != '\n' && !feof(rd->f)) {
+        /* inih would read the rest as a new line: refuse instead */
+        if (!rd->too_long)
+            rd->too_long = rd->line;
+        return NULL;
+    }
+    return r;
+}
+
+static int fail(parse_t *p, const char *section, const char *key, const char *fmt, ...)
+{
+    if (p->failed)
+        return 0;
+    p->failed = 1;
+    p->fail_line = p->rd.line;
+    int k = snprintf(p->err, p->err_len, "%s:%d: [%s] %s: ", p->path, p->rd.line, section, key);
+    if (k >= 0 && (size_t)k < p->err_len) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(p->err + k, p->err_len - (size_t)k, fmt, ap);
+        va_end(ap);
+    }
+    return 0;
+}
+
+/* strtod that rejects empty input, trailing garbage, NaN and infinities. */
+static int parse_number(const char *s, double *out, const char **end)
+{
+    errno = 0;
+    char *e;
+    double v = strtod(s, &e);
+    if (e == s || errno == ERANGE || !isfinite(v))
+        return -1;
+    *out = v;
+    if (end)
+        *end = e;
+    else {
+        while (isspace((unsigned char)*e))
+            e++;
+        if (*e)
+            return -1;
+    }
+    return 0;
+}
+
+static int check_range(parse_t *p, const key_spec_t *k, double v)
+{
+    if ((k->min_open ? v <= k->min : v < k->min) || v > k->max)
+        return fail(p, k->section, k->key, "%.9g is out of range %s%.9g, %.9g]", v, k->min_open ? "(" : "[",
+                    k->min, k->max);
+    return 1;
+}
+
+static int set_key(parse_t *p, const key_spec_t *k, const char *value)
+{
+    char *base = (char *)p->sc + k->offset;
+    double v;
+    switch (k->type) {
+    case K_DOUBLE:
+        if (parse_number(value, &v, NULL))
+            return fail(p, k->section, k->key, "'%s' is not a number", value);
+        if (!check_range(p, k, v))
+            return 0;
+        *(double *)base = v;
+        return 1;
+    case K_INT:
+        if (parse_number(value, &v, NULL) || v != floor(v))
+            return fail(p, k->section, k->key, "'%s' is not an integer", value);
+        if (!check_range(p, k, v))
+            return 0;
+        *(int *)base = (int)v;
+        return 1;
+    case K_VEC3: {
+        const char *s = value;
+        double *out = (double *)base;
+        for (int i = 0; i < 3; i++) {
+            const char *e;
+            if (parse_number(s, &v, &e))
+                return fail(p, k->section, k->key, "'%s' is not three numbers", value);
+            if (!check_range(p, k, v))
+                return 0;
+            out[i] = v;
+            s = e;
+        }
+        while (isspace((unsigned char)*s))
+            s++;
+        if (*s)
+            return fail(p, k->section, k->key, "'%s' is not three numbers", value);
+        return 1;
+    }
+    case K_INITIAL:
+        if (!strcmp(value, "straight"))
+            *(int *)base = CS_INITIAL_STRAIGHT;
+        else if (!strcmp(value, "steady"))
+            *(int *)base = CS_INITIAL_STEADY;
+        else
+            return fail(p, k->section, k->key, "'%s' is not one of straight, steady", value);
+        return 1;
+    case K_SOLVER:
+        if (!strcmp(value, "newton"))
+            *(int *)base = CS_LAMBDA_NEWTON;
+        else if (!strcmp(value, "eq33"))
+            *(int *)base = CS_LAMBDA_EQ33;
+        else
+            return fail(p, k->section, k->key, "'%s' is not one of newton, eq33", value);
+        return 1;
+    }
+    return 0;
+}
+
+/* [current] point = <depth_m> <vx_mps> <vy_mps> <vz_mps>, depths increasing. */
+static int add_current_point(parse_t *p, const char *value)
+{
+    cs_current_model_t *c = &p->sc->model.current;
+    if (c->n_points >= 16)
+        return fail(p, "current", "point", "more than 16 points");
+    double v[4];
+    const char *s = value;
+    for (int i = 0; i < 4; i++) {
+        const char *e;
+        if (parse_number(s, &v[i], &e))
+            return fail(p, "current", "point", "'%s' is not <depth_m> <vx_mps> <vy_mps> <vz_mps>", value);
+        s = e;
+    }
+    while (isspace((unsigned char)*s))
+        s++;
+    if (*s)
+        return fail(p, "current", "point", "'%s' is not <depth_m> <vx_mps> <vy_mps> <vz_mps>", value);
+    if (v[0] < 0 || v[0] > 1e4)
+        return fail(p, "current", "point", "depth %.9g is out of range [0, 10000]", v[0]);
+    if (c->n_points > 0 && v[0] <= c->depth_m[c->n_points - 1])
+        return fail(p, "current", "point", "depth %.9g is not greater than the previous point's", v[0]);
+    for (int i = 1; i < 4; i++)
+        if (fabs(v[i]) > 10)
+            return fail(p, "current", "point", "velocity %.9g is out of range [-10, 10]", v[i]);
+    c->depth_m[c->n_points] = v[0];
+    for (int i = 0; i < 3; i++)
+        c->vel_mps[c->n_points][i] = v[i + 1];
+    c->n_points++;
+    return 1;
+}
+
+static int cmd_number(parse_t *p, const char *name, const char *val, double lo, double hi, double *out)
+{
+    if (parse_number(val, out, NULL))
+        return fail(p, "commands", "at", "%s='%s' is not a number", name, val);
+    if (*out < lo || *out > hi)
+        return fail(p, "commands", "at", "%s=%.9g is out of range [%.9g, %.9g]", name, *out, lo, hi);
+    return 1;
+}
+
+/* One assignment of a [commands] line. */
+static int cmd_assign(parse_t *p, cs_op_event_t *ev, const char *name, const char *val)
+{
+    if (!strcmp(name, "mode")) {
+        static const char *const modes[] = {"off", "auto", "manual", "estop"};
+        for (int i = 0; i < 4; i++)
+            if (!strcmp(val, modes[i])) {
+                ev->have |= CS_OP_MODE;
+                ev->mode = i;
+                return 1;
+            }
+        return fail(p, "commands", "at", "mode='%s' is not one of off, auto, manual, estop", val);
+    }
+    if (!strcmp(name, "scope_goal_m")) {
+        ev->have |= CS_OP_SCOPE_GOAL;
+        if (!strcmp(val, "table"))
+            return ev->scope_override = 0, 1;
+        ev->scope_override = 1;
+        return cmd_number(p, name, val, 0, 8388.607, &ev->scope_goal_m);
+    }
+    if (!strcmp(name, "tension_goal_n")) {
+        ev->have |= CS_OP_TENSION_GOAL;
+        if (!strcmp(val, "table"))
+            return ev->tension_override = 0, 1;
+        ev->tension_override = 1;
+        return cmd_number(p, name, val, 0, 167772.15, &ev->tension_goal_n);
+    }
+    if (!strcmp(name, "manual_payout_mps")) {
+        ev->have |= CS_OP_MANUAL_RATE;
+        return cmd_number(p, name, val, -8.388608, 8.388607, &ev->manual_payout_mps);
+    }
+    if (!strcmp(name, "fault_reset")) {
+        if (strcmp(val, "1"))
+            return fail(p, "commands", "at", "fault_reset='%s': only 1 is meaningful", val);
+        ev->have |= CS_OP_FAULT_RESET;
+        ev->fault_reset = 1;
+        return 1;
+    }
+    if (!strcmp(name, "ship_speed_mps")) {
+        ev->have |= CS_OP_SHIP_SPEED;
+        return cmd_number(p, name, val, -32.767, 32.767, &ev->ship_speed_mps);
+    }
+    if (!strcmp(name, "vehicle_depth_m")) {
+        ev->have |= CS_OP_VEHICLE_DEPTH;
+        return cmd_number(p, name, val, 0, 655.35, &ev->vehicle_depth_m);
+    }
+    return fail(p, "commands", "at",
+                "unknown command '%s' (mode, scope_goal_m, tension_goal_n, "
+                "manual_payout_mps, fault_reset, ship_speed_mps, vehicle_depth_m)",
+                name);
+}
+
+/* [commands] at = <t_s> name=value ... */
+static int add_command(parse_t *p, const char *key, const char *value)
+{
+    if (strcmp(key, "at"))
+        return fail(p, "commands", key, "unknown key (each line is 'at = <t_s> name=value ...')");
+    cs_scenario_t *sc = p->sc;
+    if (sc->n_events >= CS_SCENARIO_MAX_EVENTS)
+        return fail(p, "commands", "at", "more than %d command lines", CS_SCENARIO_MAX_EVENTS);
+    cs_op_event_t *ev = &sc->events[sc->n_events];
+    memset(ev, 0, sizeof *ev);
+    ev->line = p->rd.line;
+    char buf[256];
+    if (strlen(value) >= sizeof buf)
+        return fail(p, "commands", "at", "line too long");
+    strcpy(buf, value);
+    char *save = NULL;
+    char *tok = strtok_r(buf, " \t", &save);
+    if (!tok || parse_number(tok, &ev->t_s, NULL) || ev->t_s < 0 || ev->t_s > 1e6)
+        return fail(p, "commands", "at", "'%s' does not start with a time in s in [0, 1e6]", value);
+    if (sc->n_events > 0 && ev->t_s < sc->events[sc->n_events - 1].t_s)
+        return fail(p, "commands", "at", "time %.9g s is before the previous line's", ev->t_s);
+    int n = 0;
+    while ((tok = strtok_r(NULL, " \t", &save))) {
+        char *eq = strchr(tok, '=');
+        if (!eq || eq == tok || !eq[1])
+            return fail(p, "commands", "at", "'%s' is not name=value", tok);
+        *eq = '\0';
+        if (!cmd_assign(p, ev, tok, eq + 1))
+            return 0;
+        n++;
+    }
+    if (n == 0)
+        return fail(p, "commands", "at", "'%s' changes nothing", value);
+    sc->n_events++;
+    return 1;
+}
+
+static int in_list(const char *s, const char *const *list, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!strcmp(s, list[i]))
+            return (int)i;
+    return -1;
+}
+
+static int handler(void *user, const char *section, const char *key, const char *value)
+{
+    parse_t *p = user;
+    if (p->failed)
+        return 0;
+    int own = in_list(section, OWN_SECTIONS, sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]);
+    if (own >= 0) {
+        p->section_line[own] = p->rd.line;
+        if (!strcmp(section, "current")) {
+            if (strcmp(key, "point"))
+                return fail(p, section, key, "unknown key (each line is 'point = <depth_m> <vx> <vy> <vz>')");
+            return add_current_point(p, value);
+        }
+        if (!strcmp(section, "commands"))
+            return add_command(p, key, value);
+        for (size_t i = 0; i < N_KEYS; i++) {
+            if (strcmp(KEYS[i].section, section) || strcmp(KEYS[i].key, key))
+                continue;
+            if (p->seen[i])
+                return fail(p, section, key, "given twice");
+            p->seen[i] = p->rd.line;
+            return set_key(p, &KEYS[i], value);
+        }
+        return fail(p, section, key, "unknown key");
+    }
+    if (in_list(section, FOREIGN_SECTIONS, sizeof FOREIGN_SECTIONS / sizeof FOREIGN_SECTIONS[0]) >= 0) {
+        if (!p->foreign)
+            return fail(p, section, key, "controller sections are not read by this program");
+        char why[200] = "";
+        int r = p->foreign(p->foreign_ctx, section, key, value, why, sizeof why);
+        if (r == 1)
+            return fail(p, section, key, "unknown key");
+        if (r != 0)
+            return fail(p, section, key, "%s", why[0] ? why : "bad value");
+        return 1;
+    }
+    if (section[0] == '\0')
+        return fail(p, "", key, "key outside any section");
+    return fail(p, section, key, "unknown section [%s]", section);
+}
+
+static void defaults(cs_scenario_t *sc)
+{
+    memset(sc, 0, sizeof *sc);
+    sc->snapshot_interval_s = 10.0;
+    sc->transient_s = 0.0;
+    sc->model.constraint.solver = CS_LAMBDA_NEWTON;
+}
+
+static size_t key_index(const char *key)
+{
+    size_t i;
+    for (i = 0; i < N_KEYS - 1 && strcmp(KEYS[i].key, key); i++)
+        ;
+    return i;
+}
+
+/* Cross-key rules, checked once the whole file is read. */
+static int check_whole(parse_t *p)
+{
+    cs_scenario_t *sc = p->sc;
+    for (size_t i = 0; i < N_KEYS; i++) {
+        if (KEYS[i].required && !p->seen[i]) {
+            int own = in_list(KEYS[i].section, OWN_SECTIONS, sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]);
+            p->rd.line = p->section_line[own] ? p->section_line[own] : p->rd.line;
+            return fail(p, KEYS[i].section, KEYS[i].key, "missing required key");
+        }
+    }
+    /* the control period must be a whole number of integration steps */
+    double steps = 0.1 / sc->model.dt_s;
+    p->rd.line = p->seen[key_index("dt_s")];
+    if (fabs(steps - floor(steps + 0.5)) > 1e-9 * steps)
+        return fail(p, "run", "dt_s", "%.9g s does not divide the 0.1 s control period", sc->model.dt_s);
+    double snaps = sc->snapshot_interval_s / 0.1;
+    if (p->seen[key_index("snapshot_interval_s")])
+        p->rd.line = p->seen[key_index("snapshot_interval_s")];
+    if (fabs(snaps - floor(snaps + 0.5)) > 1e-9 * snaps)
+        return fail(p, "run", "snapshot_interval_s", "%.9g s is not a multiple of the 0.1 s control period",
+                    sc->snapshot_interval_s);
+    int run = 0;
+    if (sc->initial == CS_INITIAL_STRAIGHT) {
+        size_t i = key_index("initial_dir");
+        double *d = sc->initial_dir;
+        if (!p->seen[i] || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < 1e-12) {
+            p->rd.line = p->section_line[run] ? p->section_line[run] : p->rd.line;
+            return fail(p, "run", "initial_dir", "a straight start needs a nonzero direction");
+        }
+    } else {
+        size_t i = key_index("initial_tension_n");
+        if (!p->seen[i]) {
+            p->rd.line = p->section_line[run] ? p->section_line[run] : p->rd.line;
+            return fail(p, "run", "initial_tension_n", "a steady start needs the tension it is relaxed for");
+        }
+    }
+    return 1;
+}
+
+int cs_scenario_load(const char *path, cs_scenario_t *sc, cs_foreign_key_fn foreign, void *foreign_ctx,
+                     char *err, size_t err_len)
+{
+    parse_t p;
+    memset(&p, 0, sizeof p);
+    p.path = path;
+    p.sc = sc;
+    p.foreign = foreign;
+    p.foreign_ctx = foreign_ctx;
+    p.err = err;
+    p.err_len = err_len;
+    defaults(sc);
+    p.rd.f = fopen(path, "r");
+    if (!p.rd.f) {
+        snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    int r = ini_parse_stream(count_lines, &p.rd, handler, &p);
+    fclose(p.rd.f);
+    if (p.rd.too_long) {
+        snprintf(err, err_len, "%s:%d: line longer than %d characters", path, p.rd.too_long,
+                 INI_MAX_LINE - 1);
+        return -1;
+    }
+    if (p.failed && (r == 0 || r >= p.fail_line))
+        return -1;
+    if (r != 0) {
+        snprintf(err, err_len,
+                 "%s:%d: syntax error (expected [section] or key = value, at most 199 characters)", path, r);
+        return -1;
+    }
+    if (!check_whole(&p))
+        return -1;
+    return 0;
+}

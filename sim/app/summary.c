@@ -1,0 +1,134 @@
+#include "cablesim/summary.h"
+
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#define M_PER_FT 0.3048
+#define N_PER_LBF 4.448222
+
+void cs_summary_init(cs_summary_t *s, double transient_s)
+{
+    memset(s, 0, sizeof *s);
+    s->transient_s = transient_s;
+    s->last_out_of_band_s = -1;
+    s->peak_constraint_error_t_s = -1;
+}
+
+void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_goal_m, double tension_n,
+                    double tension_goal_n, double constraint_error_m, int lambda_iterations,
+                    int lambda_failures)
+{
+    if (s->ticks == 0 || scope_goal_m != s->scope_goal_m) {
+        s->step_start_scope_m = scope_m;
+        s->step_goal_m = scope_goal_m;
+        s->overshoot_m = 0;
+    }
+    if (s->ticks == 0)
+        s->first_t_s = t_s;
+    s->ticks++;
+    s->t_s = t_s;
+    s->scope_m = scope_m;
+    s->scope_goal_m = scope_goal_m;
+    s->tension_n = tension_n;
+    s->tension_goal_n = tension_goal_n;
+    int in_band = fabs(scope_m - scope_goal_m) <= CS_SETTLE_SCOPE_FRAC * fabs(scope_goal_m) &&
+                  fabs(tension_n - tension_goal_n) <= CS_SETTLE_TENSION_FRAC * fabs(tension_goal_n);
+    if (!in_band) {
+        s->last_out_of_band_s = t_s;
+        s->ever_out_of_band = 1;
+    }
+    double dir = s->step_goal_m >= s->step_start_scope_m ? 1.0 : -1.0;
+    double past = dir * (scope_m - s->step_goal_m);
+    if (past > s->overshoot_m)
+        s->overshoot_m = past;
+    if (t_s >= s->transient_s && constraint_error_m > s->peak_constraint_error_m) {
+        s->peak_constraint_error_m = constraint_error_m;
+        s->peak_constraint_error_t_s = t_s;
+    }
+    s->lambda_iterations += lambda_iterations;
+    if (lambda_iterations > s->max_lambda_iterations)
+        s->max_lambda_iterations = lambda_iterations;
+    s->lambda_failures = lambda_failures;
+}
+
+double cs_summary_settling_time(const cs_summary_t *s)
+{
+    if (s->ticks == 0 || s->last_out_of_band_s >= s->t_s)
+        return -1;
+    if (!s->ever_out_of_band)
+        return s->first_t_s;
+    /* the first tick after the last one outside the bands (0.1 s period) */
+    return s->last_out_of_band_s + 0.1;
+}
+
+typedef struct {
+    char *p;
+    size_t left;
+} out_t;
+
+static void put(out_t *o, const char *fmt, ...)
+{
+    if (o->left <= 1)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    int k = vsnprintf(o->p, o->left, fmt, ap);
+    va_end(ap);
+    if (k < 0)
+        return;
+    size_t n = (size_t)k < o->left ? (size_t)k : o->left - 1;
+    o->p += n;
+    o->left -= n;
+}
+
+static double pct(double x, double ref)
+{
+    return ref != 0 ? 100.0 * (x - ref) / ref : 0.0;
+}
+
+void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *buf, size_t len)
+{
+    out_t o = {buf, len};
+    buf[0] = '\0';
+    put(&o, "%s: ", m->scenario);
+    if (m->error)
+        put(&o, "STOPPED BY AN ERROR at t = %.1f s of %.1f s (%s). ", s->t_s, m->duration_s, m->error);
+    else if (m->interrupted_by)
+        put(&o, "INTERRUPTED by %s at t = %.1f s of %.1f s. ",
+            m->interrupted_by == SIGINT ? "SIGINT" : "SIGTERM", s->t_s, m->duration_s);
+    else
+        put(&o, "completed %.1f s. ", s->t_s);
+    if (s->ticks == 0) {
+        put(&o, "No control tick was completed. Wall time %.2f s.", m->wall_s);
+        return;
+    }
+    put(&o,
+        "Final scope %.2f m (%.1f ft) vs goal %.2f m (%.1f ft), %+.3f %%; final tension %.1f N (%.2f lb) vs "
+        "goal "
+        "%.1f N (%.2f lb), %+.2f %%. ",
+        s->scope_m, s->scope_m / M_PER_FT, s->scope_goal_m, s->scope_goal_m / M_PER_FT,
+        pct(s->scope_m, s->scope_goal_m), s->tension_n, s->tension_n / N_PER_LBF, s->tension_goal_n,
+        s->tension_goal_n / N_PER_LBF, pct(s->tension_n, s->tension_goal_n));
+    double ts = cs_summary_settling_time(s);
+    if (ts >= 0)
+        put(&o, "Settled (scope within %.1f %%, tension within %.0f %%) at t = %.1f s. ",
+            100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC, ts);
+    else
+        put(&o, "Not settled (scope within %.1f %%, tension within %.0f %%) by the end. ",
+            100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC);
+    double step = fabs(s->step_goal_m - s->step_start_scope_m);
+    put(&o, "Scope overshoot %.3f m", s->overshoot_m);
+    if (step > 1.0)
+        put(&o, " (%.2f %% of the %.1f m step)", 100 * s->overshoot_m / step, step);
+    put(&o, ". ");
+    if (s->peak_constraint_error_t_s >= 0)
+        put(&o, "Peak constraint error after t = %.1f s: %.3g mm (at t = %.1f s). ", s->transient_s,
+            1e3 * s->peak_constraint_error_m, s->peak_constraint_error_t_s);
+    put(&o, "Lambda solve: %ld iterations (%.2f per tick, max %d), %d failures. ", s->lambda_iterations,
+        (double)s->lambda_iterations / s->ticks, s->max_lambda_iterations, s->lambda_failures);
+    double sim_s = s->t_s - s->first_t_s;
+    put(&o, "Wall time %.2f s, real-time factor %.1fx.", m->wall_s, m->wall_s > 0 ? sim_s / m->wall_s : 0.0);
+}

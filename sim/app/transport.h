@@ -1,0 +1,37 @@
+/* The transports cablesim can close its loop over, by --transport name. A
+ * transport declares the extra command-line flags it takes (each with one
+ * value); main collects them and hands them to the chosen transport's open. */
+#ifndef CABLESIM_APP_TRANSPORT_H
+#define CABLESIM_APP_TRANSPORT_H
+
+#include <stddef.h>
+
+#include "cablemgr/cablemgr.h"
+#include "cablesim/link.h"
+
+#define CS_TRANSPORT_MAX_OPTS 8
+
+typedef struct {
+    const cm_params_t *params; /* the scenario's controller parameters */
+    int n_opts;
+    const char *opt_name[CS_TRANSPORT_MAX_OPTS]; /* e.g. "--lcm-url" */
+    const char *opt_value[CS_TRANSPORT_MAX_OPTS];
+} cs_transport_args_t;
+
+/* The value given for flag, or NULL. */
+const char *cs_transport_opt(const cs_transport_args_t *a, const char *flag);
+
+typedef struct {
+    const char *name;
+    const char *help;           /* one line for --help */
+    const char *const flags[4]; /* value flags this transport takes, NULL-terminated */
+    const char *const flag_help[4];
+    cs_link_t *(*open)(const cs_transport_args_t *a, char *err, size_t err_len);
+} cs_transport_t;
+
+extern const cs_transport_t CS_TRANSPORTS[];
+extern const int CS_N_TRANSPORTS;
+
+const cs_transport_t *cs_transport_find(const char *name);
+
+#endif

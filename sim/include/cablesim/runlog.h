@@ -1,0 +1,47 @@
+/* The run's output files: timeseries.csv (one row per control tick) and
+ * shapes.csv (cable node positions at each snapshot). Each row is flushed as
+ * it is written, so a run killed at any point leaves complete rows. */
+#ifndef CABLESIM_RUNLOG_H
+#define CABLESIM_RUNLOG_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#define CS_TIMESERIES_HEADER                                                                                 \
+    "t_s,scope_m,scope_cmd_m,tension_n,tension_cmd_n,payout_rate_mps,payout_rate_cmd_mps,ship_x_m,ship_"     \
+    "speed_"                                                                                                 \
+    "mps,uuv_x_m,uuv_y_m,uuv_z_m,uuv_speed_mps,vehicle_speed_cmd_mps,constraint_error_m,lambda_iterations,"  \
+    "mode,status"
+#define CS_SHAPES_HEADER "t_s,node,x_m,y_m,z_m"
+
+typedef struct {
+    double t_s;
+    double scope_m, scope_cmd_m;
+    double tension_n, tension_cmd_n;
+    double payout_rate_mps, payout_rate_cmd_mps;
+    double ship_x_m, ship_speed_mps;
+    double uuv_x_m, uuv_y_m, uuv_z_m, uuv_speed_mps;
+    double vehicle_speed_cmd_mps;
+    double constraint_error_m;
+    int lambda_iterations;
+    int mode;
+    unsigned status;
+} cs_row_t;
+
+typedef struct {
+    FILE *timeseries;
+    FILE *shapes;
+} cs_runlog_t;
+
+/* Creates dir (and its parents) if needed and both files with their headers. */
+int cs_runlog_open(cs_runlog_t *log, const char *dir, char *err, size_t err_len);
+/* 0 ok, -1 on a write error. */
+int cs_runlog_row(cs_runlog_t *log, const cs_row_t *row);
+int cs_runlog_shape(cs_runlog_t *log, double t_s, int n_nodes, const double *node_pos_m);
+/* Closes both; -1 if anything failed to reach the disk. */
+int cs_runlog_close(cs_runlog_t *log);
+
+/* mkdir -p. 0 ok, -1 with errno set. */
+int cs_mkdir_p(const char *dir);
+
+#endif

@@ -1,0 +1,72 @@
+/* A scenario file: the system model, the run settings and the operator's
+ * commands over time, read from an INI file with libinih. Every value is
+ * range-checked; the first error stops the parse and names file, line, key
+ * and reason. Sections the simulator does not own ([controller], [goal_table])
+ * are handed to a caller-supplied hook so the firmware's own config code
+ * decides what its keys mean. */
+#ifndef CABLESIM_SCENARIO_H
+#define CABLESIM_SCENARIO_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "cablesim/system.h"
+
+enum cs_initial { CS_INITIAL_STRAIGHT = 0, CS_INITIAL_STEADY = 1 };
+
+/* What one [commands] line changes; a field applies only if its have_ bit is set. */
+enum {
+    CS_OP_MODE = 1u << 0,
+    CS_OP_SCOPE_GOAL = 1u << 1,   /* scope_goal_m=<m> or scope_goal_m=table */
+    CS_OP_TENSION_GOAL = 1u << 2, /* tension_goal_n=<N> or tension_goal_n=table */
+    CS_OP_MANUAL_RATE = 1u << 3,
+    CS_OP_FAULT_RESET = 1u << 4,
+    CS_OP_SHIP_SPEED = 1u << 5,
+    CS_OP_VEHICLE_DEPTH = 1u << 6,
+};
+
+typedef struct {
+    double t_s;
+    unsigned have;
+    int mode;           /* enum cm_mode */
+    int scope_override; /* 0 = back to the goal table */
+    double scope_goal_m;
+    int tension_override;
+    double tension_goal_n;
+    double manual_payout_mps;
+    int fault_reset;
+    double ship_speed_mps;
+    double vehicle_depth_m;
+    int line; /* where it was written, for messages */
+} cs_op_event_t;
+
+#define CS_SCENARIO_MAX_EVENTS 64
+
+typedef struct {
+    cs_system_model_t model;
+    /* [run] */
+    double duration_s;
+    double snapshot_interval_s;
+    double transient_s; /* constraint error is judged after this */
+    int initial;        /* enum cs_initial */
+    double initial_scope_m;
+    double initial_dir[3];    /* straight start: direction of the rods */
+    double initial_tension_n; /* steady start: tension the shape is relaxed for */
+    /* initial commands, held until a [commands] line changes them */
+    double ship_speed_cmd_mps;  /* [ship] speed_cmd_mps */
+    double vehicle_depth_cmd_m; /* [uuv] depth_cmd_m */
+    int n_events;
+    cs_op_event_t events[CS_SCENARIO_MAX_EVENTS];
+} cs_scenario_t;
+
+/* Keys of sections the simulator does not own: 0 ok, 1 not mine, -1 bad value
+ * (reason in err). The signature of cm_config_set, minus the params. */
+typedef int (*cs_foreign_key_fn)(void *ctx, const char *section, const char *key, const char *value,
+                                 char *err, size_t err_len);
+
+/* 0 ok; -1 with "FILE:LINE: [section] key: reason" in err. foreign may be
+ * NULL (then every non-simulator section is an error). */
+int cs_scenario_load(const char *path, cs_scenario_t *sc, cs_foreign_key_fn foreign, void *foreign_ctx,
+                     char *err, size_t err_len);
+
+#endif

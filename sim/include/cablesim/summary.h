@@ -1,0 +1,48 @@
+/* The run's one-paragraph summary, accumulated tick by tick: final scope and
+ * tension against their goals, settling time (scope within 0.5 % and tension
+ * within 5 % of their goals from then on), scope overshoot past the goal after
+ * the last goal change, peak constraint error after the transient, lambda
+ * solver statistics, wall time and real-time factor. */
+#ifndef CABLESIM_SUMMARY_H
+#define CABLESIM_SUMMARY_H
+
+#include <stddef.h>
+
+#define CS_SETTLE_SCOPE_FRAC 0.005
+#define CS_SETTLE_TENSION_FRAC 0.05
+
+typedef struct {
+    double transient_s;
+    int ticks;
+    double t_s, scope_m, scope_goal_m, tension_n, tension_goal_n;
+    double last_out_of_band_s; /* < 0: never */
+    int ever_out_of_band;
+    double first_t_s;
+    double step_start_scope_m, step_goal_m; /* at the last goal change */
+    double overshoot_m;
+    double peak_constraint_error_m;
+    double peak_constraint_error_t_s;
+    long lambda_iterations;
+    int max_lambda_iterations;
+    int lambda_failures;
+} cs_summary_t;
+
+void cs_summary_init(cs_summary_t *s, double transient_s);
+void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_goal_m, double tension_n,
+                    double tension_goal_n, double constraint_error_m, int lambda_iterations,
+                    int lambda_failures);
+
+/* Settling time, or < 0 if the run ends outside the bands. */
+double cs_summary_settling_time(const cs_summary_t *s);
+
+typedef struct {
+    const char *scenario;
+    double duration_s;
+    double wall_s;
+    int interrupted_by; /* signal number, 0 = none */
+    const char *error;  /* NULL = none */
+} cs_summary_meta_t;
+
+void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *buf, size_t len);
+
+#endif

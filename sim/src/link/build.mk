@@ -1,0 +1,7 @@
+# cablesim_link: quantization shared by every transport, and the in-process
+# link (the firmware core linked in) once the core is in the tree.
+CS_LINK_SRCS := sim/src/link/quantize.c
+ifneq ($(wildcard firmware/include/cablemgr/cablemgr.h),)
+CS_LINK_SRCS += sim/src/link/link_inproc.c
+endif
+$(call static_lib,cablesim_link,$(CS_LINK_SRCS))

@@ -1,0 +1,133 @@
+/* Run output: the CSV headers are exactly the shared contract, rows are
+ * complete and "%.9g", and the summary's settling/overshoot/constraint
+ * figures follow their definitions. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cablesim/runlog.h"
+#include "cablesim/summary.h"
+
+/* The contract, typed out independently of runlog.h. */
+static const char *const CONTRACT_HEADER = "t_s,scope_m,scope_cmd_m,tension_n,tension_cmd_n,payout_rate_mps,"
+                                           "payout_rate_cmd_mps,ship_x_m,ship_speed_mps,"
+                                           "uuv_x_m,uuv_y_m,uuv_z_m,uuv_speed_mps,vehicle_speed_cmd_mps,"
+                                           "constraint_error_m,lambda_iterations,mode,status";
+
+static char dir[64];
+
+static void read_file(const char *name, char *buf, size_t len)
+{
+    char p[128];
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    FILE *f = fopen(p, "r");
+    assert_non_null(f);
+    size_t n = fread(buf, 1, len - 1, f);
+    buf[n] = '\0';
+    fclose(f);
+    unlink(p);
+}
+
+static void test_files(void **state)
+{
+    (void)state;
+    strcpy(dir, "/tmp/test_runlog_XXXXXX");
+    assert_non_null(mkdtemp(dir));
+    char sub[96];
+    snprintf(sub, sizeof sub, "%s/a/b", dir);
+    char err[256];
+    cs_runlog_t log;
+    assert_int_equal(cs_runlog_open(&log, sub, err, sizeof err), 0); /* parents are created */
+    cs_row_t r;
+    memset(&r, 0, sizeof r);
+    r.t_s = 0.1;
+    r.scope_m = 487.680001234;
+    r.tension_n = 1.0 / 3.0;
+    r.lambda_iterations = 3;
+    r.mode = 1;
+    r.status = 65535;
+    assert_int_equal(cs_runlog_row(&log, &r), 0);
+    const double nodes[6] = {0, 0, 0, 1.5, -2, -1e-10};
+    assert_int_equal(cs_runlog_shape(&log, 10, 2, nodes), 0);
+    assert_int_equal(cs_runlog_close(&log), 0);
+
+    char buf[4096];
+    char saved[sizeof dir];
+    strcpy(saved, dir);
+    strcpy(dir, sub);
+    read_file("timeseries.csv", buf, sizeof buf);
+    char expect[1024];
+    snprintf(expect, sizeof expect, "%s\n0.1,487.680001,0,0.333333333,0,0,0,0,0,0,0,0,0,0,0,3,1,65535\n",
+             CONTRACT_HEADER);
+    assert_string_equal(buf, expect);
+    read_file("shapes.csv", buf, sizeof buf);
+    assert_string_equal(buf, "t_s,node,x_m,y_m,z_m\n10,0,0,0,0\n10,1,1.5,-2,-1e-10\n");
+    rmdir(sub);
+    strcpy(dir, saved);
+    snprintf(sub, sizeof sub, "%s/a", dir);
+    rmdir(sub);
+    rmdir(dir);
+}
+
+static void test_unwritable_dir(void **state)
+{
+    (void)state;
+    cs_runlog_t log;
+    char err[256];
+    assert_int_equal(cs_runlog_open(&log, "/proc/no/such/dir", err, sizeof err), -1);
+    assert_non_null(strstr(err, "/proc/no/such/dir"));
+}
+
+static void test_summary_settling(void **state)
+{
+    (void)state;
+    cs_summary_t s;
+    cs_summary_init(&s, 5.0);
+    /* scope ramps 100 -> 111 (goal 110, i.e. overshoot 1 m), then back to 110.2 */
+    for (int k = 0; k <= 300; k++) {
+        double t = 0.1 * k;
+        double scope = k <= 110 ? 100 + 0.1 * k : (k <= 150 ? 111 - 0.02 * (k - 110) : 110.2);
+        double tension = k < 200 ? 50 : 70; /* in the 5 % band from t = 20 s */
+        double cerr = t < 5 ? 0.5 : (k == 120 ? 0.004 : 0.001);
+        cs_summary_add(&s, t, scope, 110, tension, 70, cerr, 2, 0);
+    }
+    assert_true(s.overshoot_m > 0.999 && s.overshoot_m < 1.001);
+    double ts = cs_summary_settling_time(&s);
+    assert_true(ts > 19.99 && ts < 20.01);
+    assert_true(s.peak_constraint_error_m == 0.004);
+    assert_int_equal(s.lambda_iterations, 602);
+    char text[2048];
+    const cs_summary_meta_t m = {"x.ini", 30, 0.3, 2, NULL};
+    cs_summary_format(&s, &m, text, sizeof text);
+    assert_non_null(strstr(text, "INTERRUPTED by SIGINT"));
+    assert_non_null(strstr(text, "at t = 20.0 s"));
+    assert_non_null(strstr(text, "real-time factor 100.0x"));
+}
+
+static void test_summary_not_settled(void **state)
+{
+    (void)state;
+    cs_summary_t s;
+    cs_summary_init(&s, 0);
+    for (int k = 0; k < 10; k++)
+        cs_summary_add(&s, 0.1 * k, 100, 200, 70, 70, 0, 1, 0);
+    assert_true(cs_summary_settling_time(&s) < 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_files),
+        cmocka_unit_test(test_unwritable_dir),
+        cmocka_unit_test(test_summary_settling),
+        cmocka_unit_test(test_summary_not_settled),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,256 @@
+/* Scenario parser: a valid file loads into the model, and each kind of bad
+ * input is refused with file:line, the key and the reason. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cablesim/scenario.h"
+
+static const char *const BASE[] = {
+    "; a complete scenario",
+    "[run]",
+    "n = 20",
+    "dt_s = 0.01",
+    "duration_s = 60",
+    "snapshot_interval_s = 5",
+    "initial = steady",
+    "initial_scope_m = 487.68 ; 1600 ft",
+    "initial_tension_n = 311.38",
+    "[cable]",
+    "diameter_m = 0.01",
+    "density_kgpm3 = 1800",
+    "water_density_kgpm3 = 1025",
+    "gravity_mps2 = 9.81",
+    "axial_friction_coeff = 0.01",
+    "normal_drag_coeff = 1.2",
+    "added_mass_coeff = 1",
+    "hinge_stiffness_nm_per_rad = 0.1",
+    "hinge_damping_nms_per_rad = 0.1",
+    "[ship]",
+    "speed_time_constant_s = 20",
+    "tow_point_m = 0 0 0",
+    "speed_cmd_mps = 1.8288",
+    "[uuv]",
+    "mass_kg = 500",
+    "added_mass_kg = 100",
+    "max_thrust_n = 800",
+    "drag_coeff_n_per_mps2 = 10",
+    "speed_kp = 500",
+    "speed_ki = 50",
+    "max_vertical_force_n = 500",
+    "depth_kp = 200",
+    "depth_kd = 400",
+    "depth_ki = 5",
+    "vertical_drag_coeff_n_per_mps2 = 50",
+    "depth_cmd_m = 100",
+    "[winch]",
+    "max_rate_mps = 0.762",
+    "max_accel_mps2 = 0.5",
+    "time_constant_s = 0.5",
+    "[current]",
+    "point = 0 0.1 0 0",
+    "point = 200 0 0 0",
+    "[constraint]",
+    "k1 = 2",
+    "k2 = 1",
+    "k3 = 0.1",
+    "solver = newton",
+    "tol_n = 1e-6",
+    "max_iter = 50",
+    "[commands]",
+    "at = 0 mode=auto scope_goal_m=670.56 tension_goal_n=311.38",
+    "at = 30 ship_speed_mps=2 vehicle_depth_m=120",
+    "at = 40 tension_goal_n=table",
+};
+#define N_BASE ((int)(sizeof BASE / sizeof BASE[0]))
+
+static char path[64];
+static char err[512];
+static cs_scenario_t sc;
+
+/* Writes BASE with line `skip` (1-based) replaced by `repl` (NULL: dropped),
+ * then `extra` appended; returns the loader's result. */
+static int load_variant(int skip, const char *repl, const char *extra)
+{
+    strcpy(path, "/tmp/test_scenario_XXXXXX");
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    for (int i = 0; i < N_BASE; i++) {
+        if (i + 1 == skip) {
+            if (repl)
+                fprintf(f, "%s\n", repl);
+        } else {
+            fprintf(f, "%s\n", BASE[i]);
+        }
+    }
+    if (extra)
+        fprintf(f, "%s\n", extra);
+    fclose(f);
+    err[0] = '\0';
+    int r = cs_scenario_load(path, &sc, NULL, NULL, err, sizeof err);
+    unlink(path);
+    return r;
+}
+
+static int line_of(const char *text)
+{
+    for (int i = 0; i < N_BASE; i++)
+        if (!strcmp(BASE[i], text))
+            return i + 1;
+    fail_msg("no such base line: %s", text);
+    return 0;
+}
+
+/* err must name the file and line, and contain each of the given words. */
+static void expect_error(int line, const char *key, const char *reason)
+{
+    char where[96];
+    snprintf(where, sizeof where, "%s:%d:", path, line);
+    if (!strstr(err, where) || !strstr(err, key) || !strstr(err, reason))
+        fail_msg("error '%s' lacks '%s', '%s' or '%s'", err, where, key, reason);
+}
+
+static void test_valid(void **state)
+{
+    (void)state;
+    assert_int_equal(load_variant(0, NULL, NULL), 0);
+    assert_int_equal(sc.model.cable.n, 20);
+    assert_true(sc.model.dt_s == 0.01);
+    assert_int_equal(sc.initial, CS_INITIAL_STEADY);
+    assert_true(sc.initial_scope_m == 487.68);
+    assert_true(sc.model.cable.diameter_m == 0.01);
+    assert_true(sc.model.uuv.depth_kd == 400);
+    assert_true(sc.vehicle_depth_cmd_m == 100);
+    assert_int_equal(sc.model.current.n_points, 2);
+    assert_true(sc.model.current.depth_m[1] == 200);
+    assert_true(sc.model.current.vel_mps[0][0] == 0.1);
+    assert_int_equal(sc.model.constraint.solver, CS_LAMBDA_NEWTON);
+    assert_int_equal(sc.n_events, 3);
+    assert_true(sc.events[0].have == (CS_OP_MODE | CS_OP_SCOPE_GOAL | CS_OP_TENSION_GOAL));
+    assert_int_equal(sc.events[0].mode, 1);
+    assert_true(sc.events[0].scope_goal_m == 670.56);
+    assert_true(sc.events[1].have == (CS_OP_SHIP_SPEED | CS_OP_VEHICLE_DEPTH));
+    assert_true(sc.events[1].t_s == 30);
+    assert_true(sc.events[2].have == CS_OP_TENSION_GOAL);
+    assert_int_equal(sc.events[2].tension_override, 0);
+}
+
+static void test_bad_number(void **state)
+{
+    (void)state;
+    int line = line_of("diameter_m = 0.01");
+    assert_int_equal(load_variant(line, "diameter_m = 0.01x", NULL), -1);
+    expect_error(line, "diameter_m", "not a number");
+    assert_int_equal(load_variant(line, "diameter_m = nan", NULL), -1);
+    expect_error(line, "diameter_m", "not a number");
+    line = line_of("n = 20");
+    assert_int_equal(load_variant(line, "n = 2.5", NULL), -1);
+    expect_error(line, "n", "not an integer");
+    line = line_of("tow_point_m = 0 0 0");
+    assert_int_equal(load_variant(line, "tow_point_m = 0 0", NULL), -1);
+    expect_error(line, "tow_point_m", "three numbers");
+}
+
+static void test_out_of_range(void **state)
+{
+    (void)state;
+    int line = line_of("n = 20");
+    assert_int_equal(load_variant(line, "n = 0", NULL), -1);
+    expect_error(line, "n", "out of range");
+    assert_int_equal(load_variant(line, "n = 1001", NULL), -1);
+    expect_error(line, "n", "out of range");
+    line = line_of("diameter_m = 0.01");
+    assert_int_equal(load_variant(line, "diameter_m = 0", NULL), -1); /* open at 0 */
+    expect_error(line, "diameter_m", "out of range (0");
+    line = line_of("dt_s = 0.01");
+    assert_int_equal(load_variant(line, "dt_s = 0.03", NULL), -1);
+    expect_error(line, "dt_s", "does not divide");
+    line = line_of("point = 200 0 0 0");
+    assert_int_equal(load_variant(line, "point = 0 0 0 0", NULL), -1);
+    expect_error(line, "point", "not greater");
+}
+
+static void test_unknown_key_and_section(void **state)
+{
+    (void)state;
+    int line = line_of("density_kgpm3 = 1800");
+    assert_int_equal(load_variant(line, "colour = red", NULL), -1);
+    expect_error(line, "colour", "unknown key");
+    assert_int_equal(load_variant(0, NULL, "[boat]\nlength_m = 3"), -1);
+    expect_error(N_BASE + 2, "length_m", "unknown section [boat]");
+    /* without the controller's config hook, its sections are refused too */
+    assert_int_equal(load_variant(0, NULL, "[controller]\nk_t = 0.1"), -1);
+    expect_error(N_BASE + 2, "k_t", "controller");
+    line = line_of("k1 = 2");
+    assert_int_equal(load_variant(line, "k1 = 2\nk1 = 3", NULL), -1);
+    expect_error(line + 1, "k1", "given twice");
+}
+
+static void test_missing_required(void **state)
+{
+    (void)state;
+    int line = line_of("max_accel_mps2 = 0.5");
+    assert_int_equal(load_variant(line, NULL, NULL), -1);
+    /* reported at the last line read of its section */
+    expect_error(line, "max_accel_mps2", "missing required key");
+    line = line_of("initial_tension_n = 311.38");
+    assert_int_equal(load_variant(line, NULL, NULL), -1);
+    expect_error(line - 1, "initial_tension_n", "steady start");
+}
+
+static void test_commands(void **state)
+{
+    (void)state;
+    int line = line_of("at = 40 tension_goal_n=table");
+    assert_int_equal(load_variant(line, "at = 20 tension_goal_n=table", NULL), -1);
+    expect_error(line, "at", "before the previous");
+    assert_int_equal(load_variant(line, "at = 40 speed=3", NULL), -1);
+    expect_error(line, "at", "unknown command 'speed'");
+    assert_int_equal(load_variant(line, "at = 40 mode=fast", NULL), -1);
+    expect_error(line, "at", "mode='fast'");
+    assert_int_equal(load_variant(line, "at = 40 scope_goal_m=-1", NULL), -1);
+    expect_error(line, "at", "out of range");
+    assert_int_equal(load_variant(line, "at = 40", NULL), -1);
+    expect_error(line, "at", "changes nothing");
+    assert_int_equal(load_variant(line, "when = 40 mode=off", NULL), -1);
+    expect_error(line, "when", "unknown key");
+}
+
+static void test_syntax_and_missing_file(void **state)
+{
+    (void)state;
+    int line = line_of("k2 = 1");
+    assert_int_equal(load_variant(line, "this line has no equals sign", NULL), -1);
+    expect_error(line, "", "syntax error");
+    assert_int_equal(cs_scenario_load("/nonexistent/x.ini", &sc, NULL, NULL, err, sizeof err), -1);
+    assert_non_null(strstr(err, "/nonexistent/x.ini: cannot open"));
+    char longline[400];
+    memset(longline, 'x', sizeof longline - 1);
+    longline[sizeof longline - 1] = '\0';
+    memcpy(longline, "at = 1 mode=auto ", 17);
+    line = line_of("at = 40 tension_goal_n=table");
+    assert_int_equal(load_variant(line, longline, NULL), -1);
+    expect_error(line, "", "longer than");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_valid),
+        cmocka_unit_test(test_bad_number),
+        cmocka_unit_test(test_out_of_range),
+        cmocka_unit_test(test_unknown_key_and_section),
+        cmocka_unit_test(test_missing_required),
+        cmocka_unit_test(test_commands),
+        cmocka_unit_test(test_syntax_and_missing_file),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
