@@ -3,6 +3,10 @@ $(call cmocka_test,test_sim_scenario,tests/sim_app/test_scenario.c,cablesim_app,
 $(call cmocka_test,test_sim_quantize,tests/sim_app/test_quantize.c,cablesim_link,)
 $(call cmocka_test,test_sim_runlog,tests/sim_app/test_runlog.c,cablesim_app,)
 
+ifneq ($(CS_HAVE_FW),)
+$(call cmocka_test,test_sim_link_inproc,tests/sim_app/test_link_inproc.c,cablesim_link cablemgr,)
+endif
+
 ifneq ($(CS_HAVE_PROGRAM),)
 # The controller's sections go through the firmware's own config code.
 $(call cmocka_test,test_sim_scenario_ctrl,tests/sim_app/test_scenario_ctrl.c,cablesim_app cablemgr_host cablemgr,-linih)

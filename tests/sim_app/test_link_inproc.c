@@ -1,0 +1,81 @@
+/* The in-process link runs the real firmware core: a repeated seq is answered
+ * from the cache without stepping again, so retransmission never changes a run
+ * (the reference is a second controller fed the same samples once each). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <string.h>
+
+#include "cablesim/link_inproc.h"
+
+static cm_sensor_t sample(uint32_t seq, int32_t tension_cn)
+{
+    cm_sensor_t s;
+    memset(&s, 0, sizeof s);
+    s.seq = seq;
+    s.tension_cn = tension_cn;
+    s.tension_valid = 1;
+    s.tension_fresh = 1;
+    s.scope_mm = 487680;
+    s.ship_speed_mmps = 1829;
+    s.vehicle_depth_cm = 10000;
+    return s;
+}
+
+/* field by field: padding bytes carry no meaning */
+static void assert_cmd_equal(const cm_command_t *a, const cm_command_t *b)
+{
+    assert_int_equal(a->seq, b->seq);
+    assert_int_equal(a->payout_rate_cmd_umps, b->payout_rate_cmd_umps);
+    assert_int_equal(a->vehicle_speed_cmd_umps, b->vehicle_speed_cmd_umps);
+    assert_int_equal(a->mode, b->mode);
+    assert_int_equal(a->status, b->status);
+    assert_int_equal(a->scope_goal_mm, b->scope_goal_mm);
+    assert_int_equal(a->tension_goal_cn, b->tension_goal_cn);
+}
+
+static void test_repeated_seq_is_cached(void **state)
+{
+    (void)state;
+    cm_params_t p;
+    cm_params_default(&p);
+    char err[256];
+    cs_link_t *link = cs_link_inproc_open(&p, err, sizeof err);
+    assert_non_null(link);
+    cm_ctrl_t ref;
+    assert_int_equal(cm_init(&ref, &p), 0);
+
+    cm_operator_t op;
+    memset(&op, 0, sizeof op);
+    op.op_seq = 1;
+    op.mode_request = CM_MODE_AUTO;
+    op.override_scope = op.override_tension = 1;
+    op.scope_goal_mm = 670560;
+    op.tension_goal_cn = 31138;
+
+    for (uint32_t k = 0; k < 50; k++) {
+        /* a tension that moves, so every step changes the controller's state */
+        cm_sensor_t s = sample(k, 30000 + 100 * (int32_t)k);
+        cm_command_t got, again, want;
+        assert_int_equal(link->exchange(link->ctx, &s, &op, &got, err, sizeof err), 0);
+        /* the retransmission carries the same seq; even with other data it must not step */
+        cm_sensor_t s2 = sample(k, 1);
+        assert_int_equal(link->exchange(link->ctx, &s2, &op, &again, err, sizeof err), 0);
+        cm_step(&ref, &s, &op, &want);
+        assert_int_equal(got.seq, k);
+        assert_cmd_equal(&got, &want);
+        assert_cmd_equal(&again, &want);
+    }
+    link->close(link->ctx);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_repeated_seq_is_cached),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
