@@ -178,9 +178,14 @@ static int check_range(parse_t *p, const key_spec_t *k, double v)
     return 1;
 }
 
+static void set_int(unsigned char *base, int v)
+{
+    memcpy(base, &v, sizeof v);
+}
+
 static int set_key(parse_t *p, const key_spec_t *k, const char *value)
 {
-    char *base = (char *)p->sc + k->offset;
+    unsigned char *base = (unsigned char *)p->sc + k->offset;
     double v;
     switch (k->type) {
     case K_DOUBLE:
@@ -188,18 +193,19 @@ static int set_key(parse_t *p, const key_spec_t *k, const char *value)
             return fail(p, k->section, k->key, "'%s' is not a number", value);
         if (!check_range(p, k, v))
             return 0;
-        *(double *)base = v;
+        memcpy(base, &v, sizeof v);
         return 1;
     case K_INT:
         if (parse_number(value, &v, NULL) || v != floor(v))
             return fail(p, k->section, k->key, "'%s' is not an integer", value);
         if (!check_range(p, k, v))
             return 0;
-        *(int *)base = (int)v;
+        int iv = (int)v;
+        memcpy(base, &iv, sizeof iv);
         return 1;
     case K_VEC3: {
         const char *s = value;
-        double *out = (double *)base;
+        double out[3];
         for (int i = 0; i < 3; i++) {
             const char *e;
             if (parse_number(s, &v, &e))
@@ -213,21 +219,22 @@ static int set_key(parse_t *p, const key_spec_t *k, const char *value)
             s++;
         if (*s)
             return fail(p, k->section, k->key, "'%s' is not three numbers", value);
+        memcpy(base, out, sizeof out);
         return 1;
     }
     case K_INITIAL:
         if (!strcmp(value, "straight"))
-            *(int *)base = CS_INITIAL_STRAIGHT;
+            set_int(base, CS_INITIAL_STRAIGHT);
         else if (!strcmp(value, "steady"))
-            *(int *)base = CS_INITIAL_STEADY;
+            set_int(base, CS_INITIAL_STEADY);
         else
             return fail(p, k->section, k->key, "'%s' is not one of straight, steady", value);
         return 1;
     case K_SOLVER:
         if (!strcmp(value, "newton"))
-            *(int *)base = CS_LAMBDA_NEWTON;
+            set_int(base, CS_LAMBDA_NEWTON);
         else if (!strcmp(value, "eq33"))
-            *(int *)base = CS_LAMBDA_EQ33;
+            set_int(base, CS_LAMBDA_EQ33);
         else
             return fail(p, k->section, k->key, "'%s' is not one of newton, eq33", value);
         return 1;
