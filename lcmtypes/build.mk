@@ -1,0 +1,30 @@
+# LCM message types of the lockstep loop (package cablemgr). C and Python are
+# generated into $(BUILD)/gen by the venv's lcm-gen (1.5.3: its C is clean
+# under -Wextra); generated code is never committed.
+LCM_TYPES    := $(sort $(wildcard lcmtypes/*.lcm))
+LCM_NAMES    := $(patsubst lcmtypes/%.lcm,%,$(LCM_TYPES))
+LCM_GEN_C    := $(patsubst %,$(BUILD)/gen/c/cablemgr_%.c,$(LCM_NAMES))
+LCM_GEN_H    := $(patsubst %,$(BUILD)/gen/c/cablemgr_%.h,$(LCM_NAMES))
+LCM_GEN_PY   := $(BUILD)/gen/py/cablemgr/__init__.py
+# Debian's liblcm-dev 1.3.1 (pkg-config needs glib for its cflags).
+LCM_CFLAGS   := $(shell pkg-config --cflags lcm 2>/dev/null)
+LCM_LDLIBS   := $(or $(shell pkg-config --libs lcm 2>/dev/null),-llcm)
+
+# One lcm-gen run writes a type's .c and .h (a grouped pattern rule).
+$(BUILD)/gen/c/cablemgr_%.c $(BUILD)/gen/c/cablemgr_%.h: lcmtypes/%.lcm | $(STAMP)
+	@mkdir -p $(@D)
+	$(LCMGEN) -c --c-cpath $(@D) --c-hpath $(@D) --use-quotes-for-includes $<
+
+# Python: all types in one run so __init__.py lists every one of them.
+$(LCM_GEN_PY): $(LCM_TYPES) | $(STAMP)
+	@rm -rf $(BUILD)/gen/py/cablemgr && mkdir -p $(BUILD)/gen/py
+	$(LCMGEN) -p --ppath $(BUILD)/gen/py $(LCM_TYPES)
+
+.PHONY: gen-py
+gen-py: $(LCM_GEN_PY)
+all: $(LCM_GEN_PY)
+
+# Keep them: make would delete the .c files as intermediates.
+.SECONDARY: $(LCM_GEN_C) $(LCM_GEN_H)
+GEN_HEADERS += $(LCM_GEN_H)
+$(call static_lib,cablemgr_lcm,$(LCM_GEN_C))
