@@ -14,7 +14,8 @@
 
 static int heard;
 
-static void on_sensor(const lcm_recv_buf_t *rbuf, const char *channel, const cablemgr_sensor_t *msg, void *user)
+static void on_sensor(const lcm_recv_buf_t *rbuf, const char *channel, const cablemgr_sensor_t *msg,
+                      void *user)
 {
     (void)rbuf;
     (void)channel;

@@ -1,0 +1,166 @@
+#include "cm_lcm.h"
+
+#include <arpa/inet.h>
+#include <errno.h>
+#include <netinet/in.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include "cablemgr/cablemgr.h"
+
+const char *cm_lcm_resolve_url(const char *url)
+{
+    if (url && *url)
+        return url;
+    const char *env = getenv("LCM_DEFAULT_URL");
+    return env && *env ? env : CM_LCM_FALLBACK_URL;
+}
+
+/* For udpm://ADDR:PORT?...: can a datagram to the group be routed? */
+static int udpm_route_ok(const char *url, char *why, size_t why_len)
+{
+    const char *p = strstr(url, "://");
+    if (strncmp(url, "udpm", 4) != 0 || !p)
+        return 1; /* another provider: let LCM judge it */
+    p += 3;
+    char host[64];
+    size_t n = strcspn(p, ":?");
+    if (n == 0 || n >= sizeof host)
+        return 1;
+    memcpy(host, p, n);
+    host[n] = 0;
+    int port = p[n] == ':' ? atoi(p + n + 1) : 7667;
+    struct sockaddr_in a = {.sin_family = AF_INET, .sin_port = htons((uint16_t)port)};
+    if (inet_pton(AF_INET, host, &a.sin_addr) != 1)
+        return 1;
+    int fd = socket(AF_INET, SOCK_DGRAM, 0);
+    if (fd < 0)
+        return 1;
+    int ok = connect(fd, (struct sockaddr *)&a, sizeof a) == 0;
+    if (!ok)
+        snprintf(why, why_len, "%s", strerror(errno));
+    close(fd);
+    return ok;
+}
+
+lcm_t *cm_lcm_open(const char *url, char *err, size_t err_len)
+{
+    url = cm_lcm_resolve_url(url);
+    char why[128];
+    if (!udpm_route_ok(url, why, sizeof why)) {
+        snprintf(err, err_len,
+                 "cannot use LCM URL %s: no route to its multicast group (%s). Run inside "
+                 "tools/netns_run.sh, or add a route: ip route add 224.0.0.0/4 dev lo",
+                 url, why);
+        return NULL;
+    }
+    lcm_t *lcm = lcm_create(url);
+    if (!lcm)
+        snprintf(err, err_len,
+                 "cannot open LCM URL %s (bad URL, or no multicast route: run inside "
+                 "tools/netns_run.sh, or ip route add 224.0.0.0/4 dev lo)",
+                 url);
+    return lcm;
+}
+
+void cm_lcm_sensor_to_msg(uint64_t run_id, const cm_sensor_t *s, const cm_operator_t *op,
+                          cablemgr_sensor_t *m)
+{
+    memset(m, 0, sizeof *m);
+    m->run_id = (int64_t)run_id;
+    m->seq = s->seq;
+    /* The simulator ticks at the control period: tick k is at k periods. */
+    m->sim_time_us = (int64_t)s->seq * CM_PERIOD_MS * 1000;
+    m->tension_cn = s->tension_cn;
+    m->tension_valid = s->tension_valid;
+    m->tension_fresh = s->tension_fresh;
+    m->scope_mm = s->scope_mm;
+    m->ship_speed_mmps = s->ship_speed_mmps;
+    m->vehicle_depth_cm = s->vehicle_depth_cm;
+    m->lateral_offset_dm = s->lateral_offset_dm;
+    m->op.op_seq = op->op_seq;
+    m->op.mode_request = op->mode_request;
+    m->op.override_scope = op->override_scope;
+    m->op.override_tension = op->override_tension;
+    m->op.fault_reset = op->fault_reset;
+    m->op.scope_goal_mm = op->scope_goal_mm;
+    m->op.tension_goal_cn = op->tension_goal_cn;
+    m->op.manual_payout_umps = op->manual_payout_umps;
+}
+
+static int u32_ok(int64_t v)
+{
+    return v >= 0 && v <= (int64_t)UINT32_MAX;
+}
+
+int cm_lcm_sensor_from_msg(const cablemgr_sensor_t *m, uint64_t *run_id, cm_sensor_t *s, cm_operator_t *op,
+                           char *err, size_t err_len)
+{
+    if (!u32_ok(m->seq) || !u32_ok(m->op.op_seq)) {
+        snprintf(err, err_len, "sensor_t seq %lld / op_seq %lld outside 0..4294967295", (long long)m->seq,
+                 (long long)m->op.op_seq);
+        return -1;
+    }
+    if (m->sim_time_us != m->seq * CM_PERIOD_MS * 1000) {
+        snprintf(err, err_len, "sensor_t seq %lld: sim_time_us %lld is not seq * %d ms", (long long)m->seq,
+                 (long long)m->sim_time_us, CM_PERIOD_MS);
+        return -1;
+    }
+    *run_id = (uint64_t)m->run_id;
+    /* Field values are the firmware's to judge (it rejects and reports);
+     * here only what the cm_io types can hold is checked. */
+    s->seq = (uint32_t)m->seq;
+    s->tension_cn = m->tension_cn;
+    s->tension_valid = m->tension_valid;
+    s->tension_fresh = m->tension_fresh;
+    s->scope_mm = m->scope_mm;
+    s->ship_speed_mmps = m->ship_speed_mmps;
+    s->vehicle_depth_cm = m->vehicle_depth_cm;
+    s->lateral_offset_dm = m->lateral_offset_dm;
+    op->op_seq = (uint32_t)m->op.op_seq;
+    op->mode_request = m->op.mode_request;
+    op->override_scope = m->op.override_scope;
+    op->override_tension = m->op.override_tension;
+    op->fault_reset = m->op.fault_reset;
+    op->scope_goal_mm = m->op.scope_goal_mm;
+    op->tension_goal_cn = m->op.tension_goal_cn;
+    op->manual_payout_umps = m->op.manual_payout_umps;
+    return 0;
+}
+
+void cm_lcm_command_to_msg(uint64_t run_id, int watchdog, const cm_command_t *c, cablemgr_command_t *m)
+{
+    memset(m, 0, sizeof *m);
+    m->run_id = (int64_t)run_id;
+    m->seq = c->seq;
+    m->watchdog = watchdog ? 1 : 0;
+    m->payout_rate_cmd_umps = c->payout_rate_cmd_umps;
+    m->vehicle_speed_cmd_umps = c->vehicle_speed_cmd_umps;
+    m->mode = c->mode;
+    m->status = c->status;
+    m->scope_goal_mm = c->scope_goal_mm;
+    m->tension_goal_cn = c->tension_goal_cn;
+}
+
+int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *watchdog, cm_command_t *c,
+                            char *err, size_t err_len)
+{
+    if (!u32_ok(m->seq) || m->status < 0 || m->status > UINT16_MAX || m->watchdog > 1) {
+        snprintf(err, err_len, "command_t seq %lld: seq, status %ld or watchdog %u out of range",
+                 (long long)m->seq, (long)m->status, m->watchdog);
+        return -1;
+    }
+    *run_id = (uint64_t)m->run_id;
+    *watchdog = m->watchdog;
+    c->seq = (uint32_t)m->seq;
+    c->payout_rate_cmd_umps = m->payout_rate_cmd_umps;
+    c->vehicle_speed_cmd_umps = m->vehicle_speed_cmd_umps;
+    c->mode = m->mode;
+    c->status = (uint16_t)m->status;
+    c->scope_goal_mm = m->scope_goal_mm;
+    c->tension_goal_cn = m->tension_goal_cn;
+    return 0;
+}

@@ -1,0 +1,45 @@
+/* The LCM wire mapping of the lockstep loop, shared by cablemgr-node and
+ * cablesim's LCM link: channel names, cm_io structs <-> generated LCM types
+ * (with the range checks the wider LCM integers need), and opening LCM with
+ * one clear message when it cannot work. */
+#ifndef CABLEMGR_CM_LCM_H
+#define CABLEMGR_CM_LCM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include <lcm/lcm.h>
+
+#include "cablemgr/cm_io.h"
+#include "cablemgr_command_t.h"
+#include "cablemgr_sensor_t.h"
+#include "cablemgr_state_t.h"
+
+#define CM_LCM_SENSOR_CHANNEL "CABLEMGR_SENSOR"
+#define CM_LCM_COMMAND_CHANNEL "CABLEMGR_COMMAND"
+#define CM_LCM_STATE_CHANNEL "CABLEMGR_STATE"
+/* LCM's own default, used when neither --lcm-url nor LCM_DEFAULT_URL is set. */
+#define CM_LCM_FALLBACK_URL "udpm://239.255.76.67:7667?ttl=0"
+/* Receive queue capacity per subscription: large enough that the loop's
+ * messages are never dropped (udpm drops the newest when a queue is full). */
+#define CM_LCM_QUEUE_CAPACITY 4096
+
+/* The URL actually used: url, else $LCM_DEFAULT_URL, else the fallback. */
+const char *cm_lcm_resolve_url(const char *url);
+
+/* lcm_create with a check first that a udpm group is routable, so the user
+ * gets one message saying what to do instead of LCM's warnings. NULL on error
+ * (message in err). */
+lcm_t *cm_lcm_open(const char *url, char *err, size_t err_len);
+
+void cm_lcm_sensor_to_msg(uint64_t run_id, const cm_sensor_t *s, const cm_operator_t *op,
+                          cablemgr_sensor_t *m);
+/* 0 ok; -1 if a field does not fit its cm_io type (message in err). */
+int cm_lcm_sensor_from_msg(const cablemgr_sensor_t *m, uint64_t *run_id, cm_sensor_t *s, cm_operator_t *op,
+                           char *err, size_t err_len);
+
+void cm_lcm_command_to_msg(uint64_t run_id, int watchdog, const cm_command_t *c, cablemgr_command_t *m);
+int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *watchdog, cm_command_t *c,
+                            char *err, size_t err_len);
+
+#endif

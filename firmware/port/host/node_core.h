@@ -1,0 +1,79 @@
+/* The transport-independent heart of cablemgr-node: the firmware core plus the
+ * host-side lockstep rules around it.
+ *  - Seq cache: a repeated (run, seq) gets the cached reply and the core is not
+ *    stepped again, so retransmission never changes a run.
+ *  - A sample of a new run (new run id) re-initializes the core.
+ *  - Samples older than the last one of the run are dropped and counted.
+ *  - Stale-sensor watchdog on the wall clock: when no sample has arrived for
+ *    stale_ms, the core is stepped every CM_PERIOD_MS with the last sample
+ *    marked tension_fresh = 0, so the firmware's own supervision takes it to
+ *    its safe state (winch hold); the node says so in its log.
+ * A transport (node_lcm.c, node_can.c, ...) decodes and validates its wire
+ * format, calls node_core_on_sensor() and sends what it returns, and calls
+ * node_core_poll() whenever node_core_next_deadline_ms() passes. */
+#ifndef CABLEMGR_NODE_CORE_H
+#define CABLEMGR_NODE_CORE_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "cablemgr/cablemgr.h"
+#include "cablemgr/cm_io.h"
+
+enum node_verdict {
+    NODE_REPLY_NEW = 0,    /* the core was stepped; send *out */
+    NODE_REPLY_CACHED = 1, /* a retransmission; send *out (the cached reply) */
+    NODE_DROP_OLD = 2,     /* older than the run's last sample: send nothing */
+};
+
+typedef struct {
+    uint64_t steps;          /* core steps on received samples */
+    uint64_t cached_replies; /* retransmissions answered from the cache */
+    uint64_t dropped_old;    /* out-of-order samples dropped */
+    uint64_t skipped_seqs;   /* gaps in seq (a sample never seen) */
+    uint64_t runs;           /* run ids seen */
+    uint64_t watchdog_steps; /* core steps with tension_fresh = 0 */
+    uint64_t stale_episodes; /* times the sensor stream went stale */
+} node_counters_t;
+
+typedef struct {
+    cm_params_t params;
+    cm_ctrl_t ctrl;
+    int64_t stale_ms;
+    FILE *log; /* may be NULL */
+
+    int have_run;
+    uint64_t run_id;
+    cm_sensor_t last_sensor;
+    cm_operator_t last_op;
+    cm_command_t last_reply; /* the cached reply to last_sensor.seq */
+    int64_t last_sample_ms;  /* wall clock of the last accepted sample */
+    int stale;               /* watchdog active */
+    int64_t next_watchdog_ms;
+    uint64_t stale_periods; /* watchdog steps in the current episode */
+    cm_command_t last_watchdog_cmd;
+    node_counters_t n;
+} node_core_t;
+
+/* 0 ok; < 0 if cm_init rejects the parameters (message in err). */
+int node_core_init(node_core_t *nc, const cm_params_t *p, int64_t stale_ms, FILE *log, char *err,
+                   size_t err_len);
+
+/* A decoded sensor sample of run run_id arrived at wall time now_ms. */
+enum node_verdict node_core_on_sensor(node_core_t *nc, uint64_t run_id, const cm_sensor_t *s,
+                                      const cm_operator_t *op, int64_t now_ms, cm_command_t *out);
+
+/* Wall time at which node_core_poll() has work; INT64_MAX if none. */
+int64_t node_core_next_deadline_ms(const node_core_t *nc);
+
+/* Runs the watchdog. Returns 1 and fills *out (to be published as a watchdog
+ * command, not a reply) when it stepped the core, else 0. */
+int node_core_poll(node_core_t *nc, int64_t now_ms, cm_command_t *out);
+
+/* One line of counters for the log at exit. */
+void node_core_report(const node_core_t *nc, FILE *f);
+
+/* Monotonic wall clock in ms. */
+int64_t node_now_ms(void);
+
+#endif

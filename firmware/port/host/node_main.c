@@ -1,0 +1,145 @@
+/* cablemgr-node: the firmware core (the same code as on the winch MCU) as a
+ * host process answering a simulator, or a test harness, in lockstep. */
+#include <errno.h>
+#include <getopt.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cm_config.h"
+#include "node_transport.h"
+
+#define DEFAULT_STALE_MS 1000
+
+static const struct {
+    const char *name;
+    node_transport_run_fn run;
+} transports[] = {
+    {"lcm", node_lcm_run},
+};
+
+static volatile sig_atomic_t stop_requested;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    stop_requested = 1;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: cablemgr-node [--scenario FILE] [--transport lcm] [--lcm-url URL] [--stale-ms MS]\n"
+            "\n"
+            "Runs the cable management controller and answers sensor samples with commands in\n"
+            "lockstep (a repeated sample gets the same reply). Stops on SIGINT/SIGTERM.\n"
+            "\n"
+            "  --scenario FILE   take the controller parameters from the [controller] and\n"
+            "                    [goal_table] sections of this scenario file (default: the paper's)\n"
+            "  --transport NAME  lcm (default)\n"
+            "  --lcm-url URL     LCM provider URL (default: $LCM_DEFAULT_URL, else %s)\n"
+            "  --stale-ms MS     after MS ms without a sensor sample (1..600000, default %d), step\n"
+            "                    the controller every control period with tension_fresh=0 so\n"
+            "                    that it holds the winch, and log it\n"
+            "  --help            this text\n",
+            "udpm://239.255.76.67:7667?ttl=0", DEFAULT_STALE_MS);
+}
+
+static int parse_ms(const char *s, long *out)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (errno || end == s || *end || v < 1 || v > 600000)
+        return -1;
+    *out = v;
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"scenario", required_argument, NULL, 's'}, {"transport", required_argument, NULL, 't'},
+        {"lcm-url", required_argument, NULL, 'u'},  {"stale-ms", required_argument, NULL, 'w'},
+        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0},
+    };
+    const char *scenario = NULL, *transport = "lcm";
+    node_opts_t opts = {0};
+    long stale_ms = DEFAULT_STALE_MS;
+    int c;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
+        switch (c) {
+        case 's':
+            scenario = optarg;
+            break;
+        case 't':
+            transport = optarg;
+            break;
+        case 'u':
+            if (!*optarg) {
+                fprintf(stderr, "cablemgr-node: --lcm-url needs a URL\n");
+                return 2;
+            }
+            opts.lcm_url = optarg;
+            break;
+        case 'w':
+            if (parse_ms(optarg, &stale_ms) < 0) {
+                fprintf(stderr, "cablemgr-node: --stale-ms '%s': need an integer 1..600000\n", optarg);
+                return 2;
+            }
+            break;
+        case 'h':
+            usage(stdout);
+            return 0;
+        default:
+            fprintf(stderr, "cablemgr-node: unknown or incomplete option '%s' (see --help)\n",
+                    argv[optind - 1]);
+            return 2;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "cablemgr-node: unexpected argument '%s' (see --help)\n", argv[optind]);
+        return 2;
+    }
+    node_transport_run_fn run = NULL;
+    for (size_t i = 0; i < sizeof transports / sizeof transports[0]; i++)
+        if (strcmp(transport, transports[i].name) == 0)
+            run = transports[i].run;
+    if (!run) {
+        fprintf(stderr, "cablemgr-node: unknown transport '%s' (have:", transport);
+        for (size_t i = 0; i < sizeof transports / sizeof transports[0]; i++)
+            fprintf(stderr, " %s", transports[i].name);
+        fprintf(stderr, ")\n");
+        return 2;
+    }
+    if (opts.lcm_url && strcmp(transport, "lcm") != 0) {
+        fprintf(stderr, "cablemgr-node: --lcm-url only applies to --transport lcm\n");
+        return 2;
+    }
+
+    cm_params_t params;
+    cm_params_default(&params);
+    char err[256];
+    if (scenario && cm_config_load(scenario, &params, err, sizeof err) != 0) {
+        fprintf(stderr, "cablemgr-node: %s: %s\n", scenario, err);
+        return 2;
+    }
+    static node_core_t core; /* large (the goal table); not on the stack */
+    if (node_core_init(&core, &params, stale_ms, stderr, err, sizeof err) < 0) {
+        fprintf(stderr, "cablemgr-node: %s%s%s\n", scenario ? scenario : "", scenario ? ": " : "", err);
+        return 2;
+    }
+
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal; /* no SA_RESTART: a blocking wait returns at once */
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    int rc = run(&core, &opts, &stop_requested);
+    node_core_report(&core, stderr);
+    return rc < 0 ? 1 : 0;
+}

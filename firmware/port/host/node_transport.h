@@ -1,0 +1,21 @@
+/* Transports of cablemgr-node. Each one runs the node's loop on its wire until
+ * *stop is set, feeding node_core; node_main.c picks one by name from its
+ * table. To add one (e.g. node_can.c), add its options here and an entry in
+ * node_main.c's table. */
+#ifndef CABLEMGR_NODE_TRANSPORT_H
+#define CABLEMGR_NODE_TRANSPORT_H
+
+#include <signal.h>
+
+#include "node_core.h"
+
+typedef struct {
+    const char *lcm_url; /* NULL: $LCM_DEFAULT_URL or LCM's default */
+} node_opts_t;
+
+/* 0 after a clean stop; < 0 on a transport failure (already reported). */
+typedef int (*node_transport_run_fn)(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *stop);
+
+int node_lcm_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *stop);
+
+#endif

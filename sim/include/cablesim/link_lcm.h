@@ -1,0 +1,27 @@
+/* The simulator's link to a controller process over LCM (udpm): sensor_t out
+ * on CABLEMGR_SENSOR, command_t in on CABLEMGR_COMMAND, state_t out on
+ * CABLEMGR_STATE each tick. Lockstep: send seq k, wait for the command with
+ * seq k of this run, retransmit after timeout_ms, give up after max_retries
+ * retransmissions with an error naming the seq and the peer. Replies of other
+ * seqs or other runs, and watchdog commands, are counted and ignored. */
+#ifndef CABLESIM_LINK_LCM_H
+#define CABLESIM_LINK_LCM_H
+
+#include <stddef.h>
+
+#include "cablesim/link.h"
+
+#define CS_LINK_LCM_TIMEOUT_MS 250
+#define CS_LINK_LCM_RETRIES 4
+
+typedef struct {
+    const char *url; /* NULL: $LCM_DEFAULT_URL or LCM's default */
+    int timeout_ms;  /* 1..60000 */
+    int max_retries; /* 0..100 */
+    int quiet;       /* 1: no counters on stderr at close */
+} cs_link_lcm_opts_t;
+
+/* NULL on error (message in err). */
+cs_link_t *cs_link_lcm_open(const cs_link_lcm_opts_t *o, char *err, size_t err_len);
+
+#endif
