@@ -15,10 +15,11 @@
 #define CS_LINK_LCM_RETRIES 4
 
 typedef struct {
-    const char *url; /* NULL: $LCM_DEFAULT_URL or LCM's default */
-    int timeout_ms;  /* 1..60000 */
-    int max_retries; /* 0..100 */
-    int quiet;       /* 1: no counters on stderr at close */
+    const char *url;     /* NULL: $LCM_DEFAULT_URL or LCM's default */
+    int timeout_ms;      /* 1..60000 */
+    int max_retries;     /* 0..100 */
+    int quiet;           /* 1: no counters on stderr at close */
+    const char *rtt_out; /* NULL, or a file to get each tick's round trip in us, one per line */
 } cs_link_lcm_opts_t;
 
 /* NULL on error (message in err). */

@@ -30,13 +30,34 @@ typedef struct {
     double *xyz[3];
     int cap_nodes;
     uint32_t last_seq;
+    /* round trip of each exchange, us (only with rtt_out) */
+    uint32_t *rtt_us;
+    size_t n_rtt, cap_rtt;
 } link_lcm_t;
 
-static int64_t now_ms(void)
+static int64_t now_us(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+static int64_t now_ms(void)
+{
+    return now_us() / 1000;
+}
+
+static void record_rtt(link_lcm_t *l, int64_t us)
+{
+    if (l->n_rtt == l->cap_rtt) {
+        size_t cap = l->cap_rtt ? 2 * l->cap_rtt : 4096;
+        uint32_t *p = realloc(l->rtt_us, cap * sizeof *p);
+        if (!p)
+            return; /* a measurement is not worth failing the run */
+        l->rtt_us = p;
+        l->cap_rtt = cap;
+    }
+    l->rtt_us[l->n_rtt++] = us > UINT32_MAX ? UINT32_MAX : (uint32_t)us;
 }
 
 static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, const cablemgr_command_t *msg,
@@ -81,6 +102,7 @@ static int lcm_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
     l->waiting = 1;
     l->got = 0;
     int fd = lcm_get_fileno(l->lcm);
+    const int64_t t0_us = now_us();
     for (int attempt = 0; attempt <= l->o.max_retries && !l->got; attempt++) {
         if (attempt > 0)
             l->retransmits++;
@@ -119,6 +141,8 @@ static int lcm_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
                  l->bad_replies ? "; rejected replies: " : "", l->bad_replies ? l->reject : "");
         return -1;
     }
+    if (l->o.rtt_out)
+        record_rtt(l, now_us() - t0_us);
     *cmd = l->cmd;
     return 0;
 }
@@ -165,11 +189,20 @@ static void lcm_close(void *ctx)
                 " stale/duplicate replies, %" PRIu64 " replies of other runs, %" PRIu64
                 " watchdog commands, %" PRIu64 " rejected replies\n",
                 l->retransmits, l->stale_replies, l->foreign_replies, l->watchdog_cmds, l->bad_replies);
+    if (l->o.rtt_out) {
+        FILE *f = fopen(l->o.rtt_out, "w");
+        for (size_t i = 0; f && i < l->n_rtt; i++)
+            fprintf(f, "%" PRIu32 "\n", l->rtt_us[i]);
+        if (!f || fclose(f) != 0)
+            fprintf(stderr, "cablesim: %s: cannot write the round-trip times\n", l->o.rtt_out);
+    }
+    free(l->rtt_us);
     if (l->sub)
         cablemgr_command_t_unsubscribe(l->lcm, l->sub);
     lcm_destroy(l->lcm);
     for (int i = 0; i < 3; i++)
         free(l->xyz[i]);
+    free((char *)l->o.rtt_out);
     free(l);
 }
 
@@ -201,8 +234,15 @@ cs_link_t *cs_link_lcm_open(const cs_link_lcm_opts_t *o, char *err, size_t err_l
     l->o = *o;
     snprintf(l->url, sizeof l->url, "%s", cm_lcm_resolve_url(o->url));
     l->o.url = l->url;
+    l->o.rtt_out = NULL;
+    if (o->rtt_out && !(l->o.rtt_out = strdup(o->rtt_out))) {
+        snprintf(err, err_len, "out of memory");
+        free(l);
+        return NULL;
+    }
     l->lcm = cm_lcm_open(l->url, err, err_len);
     if (!l->lcm) {
+        free((char *)l->o.rtt_out);
         free(l);
         return NULL;
     }
@@ -210,6 +250,7 @@ cs_link_t *cs_link_lcm_open(const cs_link_lcm_opts_t *o, char *err, size_t err_l
     if (!l->sub) {
         snprintf(err, err_len, "cannot subscribe to %s on %s", CM_LCM_COMMAND_CHANNEL, l->url);
         lcm_destroy(l->lcm);
+        free((char *)l->o.rtt_out);
         free(l);
         return NULL;
     }

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# lockstep_lcm.sh SCENARIO OUT_DIR [CABLESIM_OPTIONS...]: one lockstep run of
+# cablesim against cablemgr-node over LCM, two processes, inside a private
+# network namespace (re-executes itself through netns_run.sh if needed).
+# The node's log goes to OUT_DIR/node.log. Exit status: cablesim's.
+# LCM_URL overrides the URL (default udpm://239.255.76.67:7667?ttl=0).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+if [ "${CABLEMGR_IN_NETNS:-}" != 1 ]; then
+    exec "$here/netns_run.sh" "$0" "$@"
+fi
+if [ $# -lt 2 ]; then
+    echo "usage: $0 SCENARIO OUT_DIR [CABLESIM_OPTIONS...]" >&2
+    exit 2
+fi
+scenario=$1 out=$2
+shift 2
+bin=${BIN:-$here/../${BUILD:-build}/bin}
+url=${LCM_URL:-udpm://239.255.76.67:7667?ttl=0}
+for p in cablesim cablemgr-node; do
+    [ -x "$bin/$p" ] || { echo "lockstep_lcm: $bin/$p not built (run make)" >&2; exit 1; }
+done
+[ -r "$scenario" ] || { echo "lockstep_lcm: cannot read scenario $scenario" >&2; exit 2; }
+mkdir -p "$out"
+
+"$bin/cablemgr-node" --scenario "$scenario" --transport lcm --lcm-url "$url" 2>"$out/node.log" &
+node=$!
+trap 'kill -TERM $node 2>/dev/null || true; wait $node 2>/dev/null || true' EXIT
+for _ in $(seq 100); do
+    grep -q 'listening on' "$out/node.log" && break
+    kill -0 $node 2>/dev/null || { echo "lockstep_lcm: cablemgr-node did not start:" >&2; cat "$out/node.log" >&2; exit 1; }
+    sleep 0.05
+done
+grep -q 'listening on' "$out/node.log" || { echo "lockstep_lcm: cablemgr-node not ready after 5 s" >&2; exit 1; }
+
+rc=0
+"$bin/cablesim" run "$scenario" --out "$out" --transport lcm --lcm-url "$url" "$@" || rc=$?
+kill -TERM $node 2>/dev/null || true
+wait $node 2>/dev/null || true
+trap - EXIT
+exit $rc
