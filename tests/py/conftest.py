@@ -34,3 +34,112 @@ def pytest_configure(config):
 def lcm_url():
     """A fresh LCM URL (own UDP port; ttl=0 keeps it on this host)."""
     return f"udpm://239.255.76.67:{next(_ports)}?ttl=0"
+
+
+SCENARIOS = ROOT / "sim" / "scenarios"
+CABLESIM = BIN / "cablesim"
+NODE = BIN / "cablemgr-node"
+TIMESERIES_HEADER = (
+    "t_s,scope_m,scope_cmd_m,tension_n,tension_cmd_n,payout_rate_mps,payout_rate_cmd_mps,ship_x_m,"
+    "ship_speed_mps,uuv_x_m,uuv_y_m,uuv_z_m,uuv_speed_mps,vehicle_speed_cmd_mps,constraint_error_m,"
+    "lambda_iterations,mode,status"
+)
+
+
+def wait_for_text(path, text, timeout_s, proc=None):
+    """Wait until `text` appears in the file at `path`; False on timeout or
+    if `proc` exits first."""
+    import time
+
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        try:
+            if text in Path(path).read_text():
+                return True
+        except FileNotFoundError:
+            pass
+        if proc is not None and proc.poll() is not None:
+            return text in Path(path).read_text()
+        time.sleep(0.02)
+    return False
+
+
+class Procs:
+    """Processes a test starts; all stopped at teardown."""
+
+    def __init__(self, tmp_path):
+        self.tmp = tmp_path
+        self.procs = []
+
+    def node(self, url, scenario, *extra, log_name="node.log"):
+        import subprocess
+
+        log = self.tmp / log_name
+        f = open(log, "w")
+        p = subprocess.Popen([str(NODE), "--scenario", str(scenario), "--transport", "lcm", "--lcm-url", url,
+                              *map(str, extra)], stdout=subprocess.DEVNULL, stderr=f)
+        f.close()
+        self.procs.append(p)
+        assert wait_for_text(log, "listening on", 5, p), log.read_text()
+        p.log = log
+        return p
+
+    def sim(self, scenario, out, *args, log_name="sim.log"):
+        """Start cablesim (not waiting); its stderr goes to a file."""
+        import subprocess
+
+        log = self.tmp / log_name
+        f = open(log, "w")
+        p = subprocess.Popen([str(CABLESIM), "run", str(scenario), "--out", str(out), "--quiet", *map(str, args)],
+                             stdout=subprocess.DEVNULL, stderr=f)
+        f.close()
+        self.procs.append(p)
+        p.log = log
+        return p
+
+    def start(self, argv, log_name):
+        import subprocess
+
+        log = self.tmp / log_name
+        f = open(log, "w")
+        p = subprocess.Popen([str(a) for a in argv], stdout=f, stderr=subprocess.STDOUT)
+        f.close()
+        self.procs.append(p)
+        p.log = log
+        return p
+
+    def stop_all(self):
+        import signal
+
+        for p in self.procs:
+            if p.poll() is None:
+                try:
+                    p.send_signal(signal.SIGCONT)
+                    p.terminate()
+                    p.wait(timeout=5)
+                except Exception:
+                    p.kill()
+                    p.wait()
+
+
+@pytest.fixture
+def procs(tmp_path):
+    ps = Procs(tmp_path)
+    yield ps
+    ps.stop_all()
+
+
+def sha256(path):
+    import hashlib
+
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def read_timeseries(path):
+    import numpy as np
+
+    lines = Path(path).read_text().splitlines()
+    assert lines[0] == TIMESERIES_HEADER
+    names = lines[0].split(",")
+    data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    return {n: data[:, i] for i, n in enumerate(names)}

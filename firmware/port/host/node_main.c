@@ -140,6 +140,7 @@ int main(int argc, char **argv)
     sigaction(SIGTERM, &sa, NULL);
 
     int rc = run(&core, &opts, &stop_requested);
-    node_core_report(&core, stderr);
+    if (rc == 0 || core.n.runs)
+        node_core_report(&core, stderr);
     return rc < 0 ? 1 : 0;
 }

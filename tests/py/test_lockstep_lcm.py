@@ -1,0 +1,218 @@
+"""cablesim and cablemgr-node as two real processes in lockstep over real
+LCM (udpm on the namespace's loopback): determinism against the in-process
+run, a lossy wire, and the faults of either side."""
+import re
+import select
+import signal
+import subprocess
+import sys
+import time
+
+import lcm
+import pytest
+
+from conftest import (CABLESIM, NODE, ROOT, SCENARIOS, TIMESERIES_HEADER, read_timeseries, sha256,
+                      wait_for_text)
+import cablemgr
+
+DEPLOY = SCENARIOS / "deploy.ini"
+SHORT_S = 30  # simulated seconds of the short runs: 301 ticks
+STALE_PERIODS = 5  # the firmware's default stale_periods (cm_params_default)
+CM_ST_TENSION_STALE = 1 << 1
+CM_ST_SAFE_HOLD = 1 << 12
+
+
+def run_inproc(tmp_path, duration_s=SHORT_S):
+    out = tmp_path / "inproc"
+    r = subprocess.run([str(CABLESIM), "run", str(DEPLOY), "--out", str(out), "--quiet", "--duration",
+                        str(duration_s)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def test_lockstep_over_lcm_is_byte_identical_to_inproc(tmp_path, procs, lcm_url):
+    ref = run_inproc(tmp_path)
+    node = procs.node(lcm_url, DEPLOY)
+    out = tmp_path / "lcm"
+    sim = procs.sim(DEPLOY, out, "--duration", SHORT_S, "--transport", "lcm", "--lcm-url", lcm_url)
+    assert sim.wait(timeout=120) == 0, sim.log.read_text()
+    assert sha256(out / "timeseries.csv") == sha256(ref / "timeseries.csv")
+    assert sha256(out / "shapes.csv") == sha256(ref / "shapes.csv")
+    ticks = SHORT_S * 10 + 1
+    assert len((out / "timeseries.csv").read_text().splitlines()) == ticks + 1
+    node.terminate()
+    assert node.wait(timeout=5) == 0
+    log = node.log.read_text()
+    assert f"steps {ticks}, cached replies 0" in log, log
+
+
+def test_lossy_wire_still_byte_identical(tmp_path, procs, lcm_url):
+    """A proxy between the two drops and duplicates sensor messages and
+    commands; retransmission and the seq cache keep the run identical."""
+    ref = run_inproc(tmp_path)
+    node_url = lcm_url.replace(lcm_url.split(":")[2].split("?")[0],
+                               str(int(lcm_url.split(":")[2].split("?")[0]) + 1))
+    assert node_url != lcm_url
+    node = procs.node(node_url, DEPLOY)
+    proxy = procs.start([sys.executable, ROOT / "tests" / "py" / "lcm_proxy.py", lcm_url, node_url,
+                         "--drop-sensor", 7, "--dup-sensor", 5, "--drop-command", 11, "--dup-command", 13],
+                        "proxy.log")
+    assert wait_for_text(proxy.log, "proxy ready", 10, proxy), proxy.log.read_text()
+    out = tmp_path / "lcm"
+    sim = procs.sim(DEPLOY, out, "--duration", SHORT_S, "--transport", "lcm", "--lcm-url", lcm_url,
+                    "--lcm-timeout-ms", 40)
+    assert sim.wait(timeout=120) == 0, sim.log.read_text()
+    proxy.terminate()
+    proxy.wait(timeout=5)
+    plog = proxy.log.read_text()
+    m = re.search(r"proxy sensor: seen (\d+) dropped (\d+) duplicated (\d+)", plog)
+    assert m and int(m[2]) >= 30 and int(m[3]) >= 30, plog
+    m = re.search(r"proxy command: seen (\d+) dropped (\d+) duplicated (\d+)", plog)
+    assert m and int(m[2]) >= 20 and int(m[3]) >= 10, plog
+    slog = sim.log.read_text()
+    assert re.search(r"[1-9]\d* retransmissions, [1-9]\d* stale/duplicate replies", slog), slog
+    assert sha256(out / "timeseries.csv") == sha256(ref / "timeseries.csv")
+    assert sha256(out / "shapes.csv") == sha256(ref / "shapes.csv")
+    node.terminate()
+    node.wait(timeout=5)
+    nlog = node.log.read_text()
+    assert re.search(r"steps 301, cached replies [1-9]", nlog), nlog
+
+
+def test_controller_killed_mid_run(tmp_path, procs, lcm_url):
+    node = procs.node(lcm_url, DEPLOY)
+    out = tmp_path / "lcm"
+    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url)
+    time.sleep(1.5)
+    assert sim.poll() is None, sim.log.read_text()
+    node.kill()
+    t_kill = time.monotonic()
+    rc = sim.wait(timeout=10)
+    elapsed = time.monotonic() - t_kill
+    log = sim.log.read_text()
+    assert rc != 0
+    assert elapsed < 2.0, f"cablesim took {elapsed:.2f} s to give up"
+    m = re.search(r"no command for seq (\d+) from the controller \(cablemgr-node on (\S+), channel", log)
+    assert m, log
+    assert m[2] == lcm_url
+    seq = int(m[1])
+    assert seq > 10
+    # Every tick before the missing reply is in the CSV, complete.
+    lines = (out / "timeseries.csv").read_text().split("\n")
+    assert lines[0] == TIMESERIES_HEADER and lines[-1] == ""
+    rows = lines[1:-1]
+    assert len(rows) == seq
+    assert all(len(r.split(",")) == 18 for r in rows)
+    assert float(rows[-1].split(",")[0]) == pytest.approx((seq - 1) * 0.1)
+
+
+def collect_commands(url, seconds):
+    """(arrival time, command_t) heard on url for `seconds`."""
+    lc = lcm.LCM(url)
+    got = []
+    lc.subscribe("CABLEMGR_COMMAND", lambda ch, data: got.append((time.monotonic(), cablemgr.command_t.decode(data))))
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        if select.select([lc.fileno()], [], [], 0.05)[0]:
+            lc.handle()
+    return got
+
+
+def assert_holds(cmds, t_quiet, stale_ms):
+    """The watchdog's commands: first after stale_ms, winch held (payout 0,
+    stale + safe-hold bits) within STALE_PERIODS of them, and from then on."""
+    wd = [(t, c) for t, c in cmds if c.watchdog]
+    assert len(wd) >= STALE_PERIODS + 2, [(c.seq, c.status) for _, c in cmds]
+    assert wd[0][0] - t_quiet >= stale_ms / 1000 - 0.15
+    held = [i for i, (_, c) in enumerate(wd) if c.payout_rate_cmd_umps == 0 and c.status & CM_ST_SAFE_HOLD
+            and c.status & CM_ST_TENSION_STALE]
+    assert held and held[0] < STALE_PERIODS, [(c.payout_rate_cmd_umps, hex(c.status)) for _, c in wd]
+    assert all(c.payout_rate_cmd_umps == 0 for _, c in wd[held[0]:])
+    # Periodic at the control period.
+    gaps = [b[0] - a[0] for a, b in zip(wd, wd[1:])]
+    assert 0.05 < sorted(gaps)[len(gaps) // 2] < 0.2
+
+
+@pytest.mark.parametrize("how", ["pause", "kill"])
+def test_simulator_stops_node_holds_winch(tmp_path, procs, lcm_url, how):
+    stale_ms = 300
+    node = procs.node(lcm_url, DEPLOY, "--stale-ms", stale_ms)
+    out = tmp_path / "lcm"
+    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url)
+    time.sleep(1.0)
+    assert sim.poll() is None, sim.log.read_text()
+    sim.send_signal(signal.SIGSTOP if how == "pause" else signal.SIGKILL)
+    t_quiet = time.monotonic()
+    cmds = collect_commands(lcm_url, (stale_ms + (STALE_PERIODS + 4) * 100) / 1000)
+    assert_holds(cmds, t_quiet, stale_ms)
+    log = node.log.read_text()
+    assert re.search(r"stale sensors: no sample for \d+ ms after seq \d+", log), log
+    assert "(winch held)" in log, log
+    if how == "pause":
+        sim.send_signal(signal.SIGCONT)
+        assert wait_for_text(node.log, "sensor samples resumed at seq", 3), node.log.read_text()
+        time.sleep(0.3)
+        assert sim.poll() is None, sim.log.read_text()
+    node.terminate()
+    assert node.wait(timeout=5) == 0
+    assert re.search(r"stale episodes 1, watchdog steps [1-9]", node.log.read_text())
+
+
+def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
+    """lcm-logger records a run; lcmlog_to_csv turns it back into the run's
+    CSV: the exact columns equal the simulator's, the others within the
+    sensors' resolution."""
+    node = procs.node(lcm_url, DEPLOY)
+    logfile = tmp_path / "run.lcmlog"
+    logger = procs.start(["lcm-logger", f"--lcm-url={lcm_url}", "-f", logfile], "logger.log")
+    time.sleep(0.3)
+    out = tmp_path / "lcm"
+    sim = procs.sim(DEPLOY, out, "--duration", SHORT_S, "--transport", "lcm", "--lcm-url", lcm_url)
+    assert sim.wait(timeout=120) == 0, sim.log.read_text()
+    time.sleep(0.3)
+    logger.send_signal(signal.SIGINT)
+    logger.wait(timeout=5)
+    back = tmp_path / "back"
+    r = subprocess.run([sys.executable, ROOT / "tools" / "lcmlog_to_csv.py", logfile, back,
+                        "--snapshot-interval", "10"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert "301 ticks" in r.stdout and "missing" not in r.stdout, r.stdout
+    a, b = read_timeseries(out / "timeseries.csv"), read_timeseries(back / "timeseries.csv")
+    assert len(a["t_s"]) == len(b["t_s"]) == 301
+    for col in ("t_s", "scope_cmd_m", "tension_cmd_n", "payout_rate_cmd_mps", "vehicle_speed_cmd_mps",
+                "constraint_error_m", "lambda_iterations", "mode", "status"):
+        assert (a[col] == b[col]).all(), col
+    assert abs(a["scope_m"] - b["scope_m"]).max() <= 0.5e-3
+    assert abs(a["tension_n"] - b["tension_n"]).max() <= 1e-9 * a["tension_n"].max()
+    assert abs(a["uuv_z_m"] - b["uuv_z_m"]).max() <= 0.5e-2
+    # shapes.csv: the simulator's snapshots are a subset of the log's, equal.
+    ref = (out / "shapes.csv").read_text().splitlines()
+    got = set((back / "shapes.csv").read_text().splitlines())
+    assert len(ref) > 1 and all(line in got for line in ref)
+
+
+def test_node_command_line_is_validated(tmp_path):
+    def node(*args):
+        return subprocess.run([str(NODE), *map(str, args)], capture_output=True, text=True, timeout=10)
+
+    r = node("--help")
+    assert r.returncode == 0 and "--stale-ms" in r.stdout and "--lcm-url" in r.stdout
+    for args, msg in ((["--stale-ms", "0"], "--stale-ms '0'"), (["--stale-ms", "12x"], "--stale-ms '12x'"),
+                      (["--transport", "carrier-pigeon"], "unknown transport 'carrier-pigeon'"),
+                      (["--bogus"], "unknown or incomplete option '--bogus'"), (["extra"], "unexpected argument"),
+                      (["--scenario", tmp_path / "missing.ini"], "missing.ini"), (["--lcm-url", ""], "needs a URL")):
+        r = node(*args)
+        assert r.returncode == 2, (args, r.stderr)
+        assert msg in r.stderr, (args, r.stderr)
+        assert r.stderr.count("\n") == 1, r.stderr  # one clear line
+
+
+def test_no_multicast_route_is_one_clear_message(tmp_path, lcm_url):
+    """In a namespace with no route to the group, both programs say so in one
+    line and fail (instead of LCM's warnings and a NULL lcm_t)."""
+    for argv in ([NODE, "--lcm-url", lcm_url],
+                 [CABLESIM, "run", DEPLOY, "--out", tmp_path / "o", "--transport", "lcm", "--lcm-url", lcm_url]):
+        r = subprocess.run(["unshare", "-n", *map(str, argv)], capture_output=True, text=True, timeout=20)
+        assert r.returncode == 1, r.stderr
+        assert "no route to its multicast group" in r.stderr and "tools/netns_run.sh" in r.stderr, r.stderr
+        assert "LCM requires a valid multicast route" not in r.stderr
