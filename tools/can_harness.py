@@ -85,6 +85,7 @@ def controller(channel, idle_s):
     tx = cmcan.Tx()
     held = {}
     n = 0
+    print("controller: ready on %s" % channel, file=sys.stderr, flush=True)
     while True:
         m = bus.recv(idle_s)
         if m is None:

@@ -5,6 +5,7 @@ import hashlib
 import os
 import signal
 import subprocess
+import sys
 import time
 
 import can
@@ -95,11 +96,12 @@ def test_candump_record_and_python_can_replay(peer_ctrl, canif, tmp_path):
 
 
 def test_harness_as_controller_against_the_ship_link(canif):
-    harness = subprocess.Popen([os.path.join(os.path.dirname(BIN), "..", ".venv", "bin", "python"),
+    harness = subprocess.Popen([sys.executable,
                                 os.path.join(os.path.dirname(cmcan.__file__), "can_harness.py"), "controller",
                                 "--can-if", canif, "--idle-s", "2"], stderr=subprocess.PIPE, text=True)
     try:
-        time.sleep(4.0)  # python-can's start-up over 9p
+        # python-can and cantools start slowly over 9p: wait for the bus.
+        assert "ready" in harness.stderr.readline()
         run = subprocess.run([PEER, "sim", "--can-if", canif, "--ticks", "10", "--timeout-ms", "1000"],
                              capture_output=True, text=True, timeout=60)
         assert run.returncode == 0, run.stderr
