@@ -9,6 +9,8 @@ LCM_LDLIBS := $(or $(shell pkg-config --libs lcm 2>/dev/null),-llcm)
 endif
 # The LCM wire mapping, shared with cablesim's LCM link.
 $(call static_lib,cablemgr_lcmwire,firmware/port/host/cm_lcm.c)
-CM_NODE_SRCS := firmware/port/host/node_main.c firmware/port/host/node_core.c firmware/port/host/node_lcm.c
-$(call host_program,cablemgr-node,$(CM_NODE_SRCS),cablemgr_lcmwire cablemgr_lcm cablemgr_host cablemgr,-linih $(LCM_LDLIBS))
+CM_NODE_SRCS := firmware/port/host/node_main.c firmware/port/host/node_core.c firmware/port/host/node_lcm.c \
+  firmware/port/host/node_can.c
+# cmcanhost: the SocketCAN I/O (tests/can/build.mk)
+$(call host_program,cablemgr-node,$(CM_NODE_SRCS),cablemgr_lcmwire cablemgr_lcm cmcanhost cablemgr_host cablemgr,-linih $(LCM_LDLIBS))
 endif

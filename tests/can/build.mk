@@ -1,19 +1,17 @@
-# The CAN codec (firmware core sources, C99 freestanding) as its own library
-# for the codec's tests, the conformance helper and the SocketCAN links.
-CM_CAN_SRCS := $(sort $(wildcard firmware/src/can/*.c))
-$(call static_lib,cmcan,$(CM_CAN_SRCS))
-$(call objs,rel,$(CM_CAN_SRCS)) $(call objs,san,$(CM_CAN_SRCS)): CSTD := -std=c99 -ffreestanding
+# The CAN codec (firmware/src/can/) is part of the firmware core library
+# libcablemgr (firmware/src/build.mk); these are its tests and the SocketCAN
+# I/O of both ends of the loop.
 
 # SocketCAN I/O of both ends (host only).
-CM_CAN_HOST_SRCS := firmware/port/host/can_socket.c firmware/port/host/node_can.c sim/src/link/link_can.c
+CM_CAN_HOST_SRCS := firmware/port/host/can_socket.c firmware/port/host/can_node_io.c sim/src/link/link_can.c
 $(call static_lib,cmcanhost,$(CM_CAN_HOST_SRCS))
-$(call host_program,can_loop_peer,tests/can/can_loop_peer.c,cmcanhost cmcan)
+$(call host_program,can_loop_peer,tests/can/can_loop_peer.c,cmcanhost cablemgr)
 CAN_SOCKET_DEPS := $(BIN)/can_loop_peer $(BIN)/cm_can_codec_cli
 
-$(call cmocka_test,test_cm_can,tests/can/test_cm_can.c,cmcan)
+$(call cmocka_test,test_cm_can,tests/can/test_cm_can.c,cablemgr)
 
 # Packs/unpacks frames over stdin/stdout for the cantools conformance test.
-$(call host_program,cm_can_codec_cli,tests/can/cm_can_codec_cli.c,cmcan)
+$(call host_program,cm_can_codec_cli,tests/can/cm_can_codec_cli.c,cablemgr)
 
 # ---- pytest: conformance on the host, SocketCAN tests where vcan0 exists ----
 CAN_PYTEST := $(PY) -m pytest -q -p no:cacheprovider

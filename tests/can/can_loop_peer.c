@@ -14,7 +14,7 @@
 #include <time.h>
 
 #include "cablesim/link_can.h"
-#include "node_can.h"
+#include "can_node_io.h"
 
 static void test_law(const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *c)
 {
@@ -107,7 +107,7 @@ static int run_ctrl(const char *ifname, int idle_exit_ms)
             have = 1;
             steps++;
         }
-        if (node_can_send(&n, &cached, err, sizeof err) != 0) {
+        if (node_can_send(&n, &cached, 0, err, sizeof err) != 0) {
             fprintf(stderr, "can_loop_peer: %s\n", err);
             return 1;
         }

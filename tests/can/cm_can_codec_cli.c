@@ -107,7 +107,7 @@ int main(void)
                     rej[k] = (uint32_t)v[7 + k];
                 }
                 cm_can_tx_init(&tx);
-                if (cm_can_encode_ctrl(&tx, &c, rej, f) != 0) {
+                if (cm_can_encode_ctrl(&tx, &c, 0, rej, f) != 0) {
                     printf("ERR range\n");
                 } else {
                     print_frames(f, CM_CAN_CTRL_FRAMES);

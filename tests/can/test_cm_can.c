@@ -123,7 +123,7 @@ static void test_ctrl_round_trip_and_heartbeat(void **state)
     (void)state;
     cm_can_tx_init(&tx);
     cm_can_sim_rx_init(&rx);
-    assert_int_equal(cm_can_encode_ctrl(&tx, &in, rej, f), 0);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 0, rej, f), 0);
     assert_int_equal(cm_can_sim_rx(&rx, &f[0], &out, NULL), CM_CAN_RX_ACCEPTED);
     assert_int_equal(cm_can_sim_rx(&rx, &f[1], &out, NULL), CM_CAN_RX_ACCEPTED);
     assert_int_equal(cm_can_sim_rx(&rx, &f[2], &out, NULL), CM_CAN_RX_TICK);
@@ -166,7 +166,7 @@ static void test_encode_rejects_out_of_range(void **state)
     s = sensor_max(1);
     op.mode_request = 4;
     assert_int_equal(cm_can_encode_sim(&tx, &s, &op, f), -1);
-    assert_int_equal(cm_can_encode_ctrl(&tx, &cmd, rej, c), -1);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &cmd, 0, rej, c), -1);
     for (unsigned i = 0; i < sizeof tx.counter; i++) {
         assert_int_equal(tx.counter[i], 0); /* nothing sent, nothing counted */
     }
@@ -341,12 +341,33 @@ static void test_sim_rx_stale_status(void **state)
     (void)state;
     cm_can_tx_init(&tx);
     cm_can_sim_rx_init(&rx);
-    assert_int_equal(cm_can_encode_ctrl(&tx, &in, rej, f), 0);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 0, rej, f), 0);
     assert_int_equal(cm_can_sim_rx(&rx, &f[0], &out, NULL), CM_CAN_RX_ACCEPTED);
     /* GoalsInForce lost: Status alone does not complete the command. */
     assert_int_equal(cm_can_sim_rx(&rx, &f[2], &out, NULL), CM_CAN_RX_REJECTED);
     assert_int_equal(rx.rejects[CM_CAN_REJ_STALE], 1);
     assert_int_equal(out.seq, 0);
+}
+
+static void test_watchdog_command_is_not_an_answer(void **state)
+{
+    cm_can_tx_t tx;
+    cm_can_sim_rx_t rx;
+    cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
+    cm_command_t in = {9, 0, 2057000, CM_MODE_AUTO, 0x40, 487680, 31138}, out = {0};
+    uint32_t rej[CM_CAN_REJ_KINDS] = {0};
+    (void)state;
+    cm_can_tx_init(&tx);
+    cm_can_sim_rx_init(&rx);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 1, rej, f), 0);
+    for (unsigned i = 0; i < CM_CAN_CTRL_FRAMES; i++) {
+        assert_int_equal(cm_can_sim_rx(&rx, &f[i], &out, NULL), CM_CAN_RX_ACCEPTED);
+    }
+    assert_int_equal(out.seq, 0);
+    assert_int_equal(rx.watchdog_cmds, 1);
+    assert_int_equal(rx.watchdog.seq, 9);
+    assert_int_equal(rx.watchdog.vehicle_speed_cmd_umps, 2057000);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 2, rej, f), -1);
 }
 
 int main(void)
@@ -365,6 +386,7 @@ int main(void)
         cmocka_unit_test(test_retransmission_delivers_same_tick),
         cmocka_unit_test(test_reject_unknown_id),
         cmocka_unit_test(test_sim_rx_stale_status),
+        cmocka_unit_test(test_watchdog_command_is_not_an_answer),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

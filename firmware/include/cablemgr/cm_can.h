@@ -100,6 +100,8 @@ typedef struct {
     /* Latest heartbeat: the controller's own reject counts (saturated at 255). */
     uint8_t peer_rejects[CM_CAN_REJ_KINDS];
     uint32_t heartbeats;
+    uint32_t watchdog_cmds; /* valid commands flagged Watchdog: never an answer */
+    cm_command_t watchdog;  /* the latest of them */
 } cm_can_sim_rx_t;
 
 /* CRC-8 SAE-J1850 (poly 0x1D, init 0xFF, xor-out 0xFF). */
@@ -118,9 +120,10 @@ int cm_can_encode_sim(cm_can_tx_t *tx, const cm_sensor_t *s, const cm_operator_t
                       cm_can_frame_t out[CM_CAN_SIM_FRAMES]);
 
 /* Controller side: writes CM_CAN_CTRL_FRAMES frames (the answer plus the
- * heartbeat with rejects[] saturated at 255). 0 ok; -1 on a field out of range. */
-int cm_can_encode_ctrl(cm_can_tx_t *tx, const cm_command_t *cmd, const uint32_t rejects[CM_CAN_REJ_KINDS],
-                       cm_can_frame_t out[CM_CAN_CTRL_FRAMES]);
+ * heartbeat with rejects[] saturated at 255). watchdog = 1 marks a command of
+ * the stale-sensor watchdog, not an answer. 0 ok; -1 on a field out of range. */
+int cm_can_encode_ctrl(cm_can_tx_t *tx, const cm_command_t *cmd, int watchdog,
+                       const uint32_t rejects[CM_CAN_REJ_KINDS], cm_can_frame_t out[CM_CAN_CTRL_FRAMES]);
 
 /* Controller side: one received frame. CM_CAN_RX_TICK when a valid Sync closes
  * a tick whose six data frames are held (then *s and *op are written);
@@ -130,7 +133,8 @@ int cm_can_ctrl_rx(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, cm_sensor_t *s
                    enum cm_can_reject *reason);
 
 /* Ship side: one received frame; CM_CAN_RX_TICK when a valid Status closes the
- * answer (then *cmd is written). Heartbeats return CM_CAN_RX_ACCEPTED. */
+ * answer (then *cmd is written). Heartbeats and watchdog commands return
+ * CM_CAN_RX_ACCEPTED (the latter kept in rx->watchdog). */
 int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cmd,
                   enum cm_can_reject *reason);
 

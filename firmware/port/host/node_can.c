@@ -1,100 +1,81 @@
-/* cablemgr-node over SocketCAN. */
-#include "node_can.h"
-
+/* cablemgr-node over SocketCAN (--transport can --can-if IF): the frames of
+ * firmware/can/cablemgr.dbc through the firmware codec into node_core, which
+ * keeps the seq cache and the stale watchdog; watchdog commands go out flagged
+ * (Status.Watchdog) so a lockstep peer never takes them for an answer. */
+#include <inttypes.h>
 #include <stdio.h>
-#include <string.h>
-#include <time.h>
-#include <unistd.h>
 
-#include "can_socket.h"
+#include "can_node_io.h"
+#include "node_transport.h"
 
-static int64_t now_ms(void)
+int node_can_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *stop)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
-}
-
-int node_can_open(node_can_t *n, const char *ifname, char *err, size_t err_len)
-{
-    /* Receive filter: the ship's frames only (not our own answers, which a
-     * raw socket would otherwise see from other local sockets). */
-    static const uint16_t ids[] = {CM_CAN_ID_SENSOR_TENSION,
-                                   CM_CAN_ID_SENSOR_WINCH,
-                                   CM_CAN_ID_SENSOR_VEHICLE,
-                                   CM_CAN_ID_OPERATOR_MODE,
-                                   CM_CAN_ID_OPERATOR_GOALS,
-                                   CM_CAN_ID_OPERATOR_MANUAL,
-                                   CM_CAN_ID_SYNC};
-    memset(n, 0, sizeof *n);
-    if (strlen(ifname) >= sizeof n->ifname) {
-        snprintf(err, err_len, "CAN interface name too long: %s", ifname);
+    static node_can_t n;
+    char err[256];
+    uint64_t run_id = 1;
+    uint32_t last_seq = 0;
+    int have_seq = 0;
+    int rc = 0;
+    if (!o->can_if) {
+        fprintf(stderr, "cablemgr-node: --transport can needs --can-if IF (e.g. vcan0)\n");
         return -1;
     }
-    snprintf(n->ifname, sizeof n->ifname, "%s", ifname);
-    cm_can_ctrl_rx_init(&n->rx);
-    cm_can_tx_init(&n->tx);
-    n->fd = can_socket_open(ifname, ids, sizeof ids / sizeof ids[0], err, err_len);
-    return n->fd < 0 ? -1 : 0;
-}
-
-int node_can_recv(node_can_t *n, int timeout_ms, cm_sensor_t *s, cm_operator_t *op, char *err, size_t err_len)
-{
-    int64_t deadline = now_ms() + timeout_ms;
-    for (;;) {
-        cm_can_frame_t f;
-        int bus_off;
-        int left = -1;
+    if (node_can_open(&n, o->can_if, err, sizeof err) != 0) {
+        fprintf(stderr, "cablemgr-node: %s\n", err);
+        return -1;
+    }
+    fprintf(stderr, "cablemgr-node: listening on CAN %s, stale after %" PRId64 " ms\n", o->can_if,
+            nc->stale_ms);
+    fflush(stderr);
+    while (!*stop) {
+        cm_sensor_t s;
+        cm_operator_t op;
+        cm_command_t out;
+        int64_t wait_ms = node_core_next_deadline_ms(nc) - node_now_ms();
         int r;
-        if (timeout_ms >= 0) {
-            int64_t d = deadline - now_ms();
-            left = d < 0 ? 0 : (int)d;
+        if (wait_ms > 200) {
+            wait_ms = 200; /* bounded so a stop request is seen promptly */
         }
-        r = can_socket_recv(n->fd, left, &f, &bus_off, err, err_len);
+        if (wait_ms < 0) {
+            wait_ms = 0;
+        }
+        r = node_can_recv(&n, (int)wait_ms, &s, &op, err, sizeof err);
         if (r < 0) {
-            return -1;
-        }
-        if (r == 0) {
-            return 0;
-        }
-        if (r == 2) {
-            n->error_frames++;
-            fprintf(stderr, "cablemgr-node: %s on %s\n", err, n->ifname);
-            if (bus_off) {
-                return -1;
+            if (*stop) {
+                break;
             }
-            continue;
+            fprintf(stderr, "cablemgr-node: %s\n", err);
+            rc = -1;
+            break;
         }
-        if (cm_can_ctrl_rx(&n->rx, &f, s, op, NULL) == CM_CAN_RX_TICK) {
-            n->ticks++;
-            return 1;
+        if (r == 1) {
+            /* CAN frames carry no run id: a bus delivers in order, so a tick
+             * going back to 0 is a new run of the ship side. */
+            if (have_seq && s.seq == 0 && last_seq != 0) {
+                run_id++;
+            }
+            have_seq = 1;
+            last_seq = s.seq;
+            if (node_core_on_sensor(nc, run_id, &s, &op, node_now_ms(), &out) != NODE_DROP_OLD &&
+                node_can_send(&n, &out, 0, err, sizeof err) != 0) {
+                fprintf(stderr, "cablemgr-node: %s\n", err);
+                rc = -1;
+                break;
+            }
+        }
+        if (node_core_poll(nc, node_now_ms(), &out) && node_can_send(&n, &out, 1, err, sizeof err) != 0) {
+            fprintf(stderr, "cablemgr-node: %s\n", err);
+            rc = -1;
+            break;
         }
     }
-}
-
-int node_can_send(node_can_t *n, const cm_command_t *cmd, char *err, size_t err_len)
-{
-    cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
-    if (cm_can_encode_ctrl(&n->tx, cmd, n->rx.rejects, f) != 0) {
-        snprintf(err, err_len,
-                 "seq %u: a command value is outside its CAN signal's range (payout %d um/s, vehicle %d "
-                 "um/s, scope goal %d mm, tension goal %d cN)",
-                 (unsigned)cmd->seq, (int)cmd->payout_rate_cmd_umps, (int)cmd->vehicle_speed_cmd_umps,
-                 (int)cmd->scope_goal_mm, (int)cmd->tension_goal_cn);
-        return -1;
-    }
-    for (unsigned i = 0; i < CM_CAN_CTRL_FRAMES; i++) {
-        if (can_socket_send(n->fd, &f[i], err, err_len) != 0) {
-            return -1;
-        }
-    }
-    return 0;
-}
-
-void node_can_close(node_can_t *n)
-{
-    if (n->fd >= 0) {
-        close(n->fd);
-        n->fd = -1;
-    }
+    fprintf(stderr,
+            "cablemgr-node: CAN %s: %" PRIu32 " ticks, rejected frames: dlc %" PRIu32 ", crc %" PRIu32
+            ", counter %" PRIu32 ", range %" PRIu32 ", stale %" PRIu32 ", unknown %" PRIu32
+            "; error frames %" PRIu32 "\n",
+            o->can_if, n.ticks, n.rx.rejects[CM_CAN_REJ_DLC], n.rx.rejects[CM_CAN_REJ_CRC],
+            n.rx.rejects[CM_CAN_REJ_COUNTER], n.rx.rejects[CM_CAN_REJ_RANGE], n.rx.rejects[CM_CAN_REJ_STALE],
+            n.rx.rejects[CM_CAN_REJ_UNKNOWN], n.error_frames);
+    node_can_close(&n);
+    return rc;
 }

@@ -17,6 +17,7 @@ static const struct {
     node_transport_run_fn run;
 } transports[] = {
     {"lcm", node_lcm_run},
+    {"can", node_can_run},
 };
 
 static volatile sig_atomic_t stop_requested;
@@ -30,15 +31,17 @@ static void on_signal(int sig)
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: cablemgr-node [--scenario FILE] [--transport lcm] [--lcm-url URL] [--stale-ms MS]\n"
+            "usage: cablemgr-node [--scenario FILE] [--transport lcm|can] [--lcm-url URL] [--can-if IF]\n"
+            "                     [--stale-ms MS]\n"
             "\n"
             "Runs the cable management controller and answers sensor samples with commands in\n"
             "lockstep (a repeated sample gets the same reply). Stops on SIGINT/SIGTERM.\n"
             "\n"
             "  --scenario FILE   take the controller parameters from the [controller] and\n"
             "                    [goal_table] sections of this scenario file (default: the paper's)\n"
-            "  --transport NAME  lcm (default)\n"
+            "  --transport NAME  lcm (default) or can (SocketCAN, firmware/can/cablemgr.dbc)\n"
             "  --lcm-url URL     LCM provider URL (default: $LCM_DEFAULT_URL, else %s)\n"
+            "  --can-if IF       SocketCAN interface for --transport can, e.g. vcan0\n"
             "  --stale-ms MS     after MS ms without a sensor sample (1..600000, default %d), step\n"
             "                    the controller every control period with tension_fresh=0 so\n"
             "                    that it holds the winch, and log it\n"
@@ -62,6 +65,7 @@ int main(int argc, char **argv)
     static const struct option longopts[] = {
         {"scenario", required_argument, NULL, 's'}, {"transport", required_argument, NULL, 't'},
         {"lcm-url", required_argument, NULL, 'u'},  {"stale-ms", required_argument, NULL, 'w'},
+        {"can-if", required_argument, NULL, 'c'},
         {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0},
     };
     const char *scenario = NULL, *transport = "lcm";
@@ -83,6 +87,13 @@ int main(int argc, char **argv)
                 return 2;
             }
             opts.lcm_url = optarg;
+            break;
+        case 'c':
+            if (!*optarg) {
+                fprintf(stderr, "cablemgr-node: --can-if needs an interface name\n");
+                return 2;
+            }
+            opts.can_if = optarg;
             break;
         case 'w':
             if (parse_ms(optarg, &stale_ms) < 0) {
@@ -116,6 +127,14 @@ int main(int argc, char **argv)
     }
     if (opts.lcm_url && strcmp(transport, "lcm") != 0) {
         fprintf(stderr, "cablemgr-node: --lcm-url only applies to --transport lcm\n");
+        return 2;
+    }
+    if (opts.can_if && strcmp(transport, "can") != 0) {
+        fprintf(stderr, "cablemgr-node: --can-if only applies to --transport can\n");
+        return 2;
+    }
+    if (!opts.can_if && strcmp(transport, "can") == 0) {
+        fprintf(stderr, "cablemgr-node: --transport can needs --can-if IF (e.g. vcan0)\n");
         return 2;
     }
 

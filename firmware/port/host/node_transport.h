@@ -11,11 +11,13 @@
 
 typedef struct {
     const char *lcm_url; /* NULL: $LCM_DEFAULT_URL or LCM's default */
+    const char *can_if;  /* --transport can: the SocketCAN interface */
 } node_opts_t;
 
 /* 0 after a clean stop; < 0 on a transport failure (already reported). */
 typedef int (*node_transport_run_fn)(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *stop);
 
 int node_lcm_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *stop);
+int node_can_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *stop);
 
 #endif

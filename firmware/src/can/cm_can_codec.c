@@ -147,7 +147,8 @@ static uint8_t sat8(uint32_t v)
     return v > 255u ? 255u : (uint8_t)v;
 }
 
-static int pack_ctrl(unsigned idx, const cm_command_t *c, const uint8_t rej[CM_CAN_REJ_KINDS], uint8_t d[8])
+static int pack_ctrl(unsigned idx, const cm_command_t *c, uint8_t watchdog,
+                     const uint8_t rej[CM_CAN_REJ_KINDS], uint8_t d[8])
 {
     unsigned k;
     clear8(d);
@@ -171,10 +172,11 @@ static int pack_ctrl(unsigned idx, const cm_command_t *c, const uint8_t rej[CM_C
         cm_can_put_bits(d, 40, 24, (uint32_t)c->tension_goal_cn);
         return 0;
     case CTRL_STATUS:
-        if (c->mode > CM_CAN_MODE_MAX) {
+        if (c->mode > CM_CAN_MODE_MAX || watchdog > 1u) {
             return -1;
         }
-        cm_can_put_bits(d, 12, 4, c->mode);
+        cm_can_put_bits(d, 12, 2, c->mode);
+        cm_can_put_bits(d, 14, 1, watchdog);
         cm_can_put_bits(d, 16, 32, c->seq);
         cm_can_put_bits(d, 48, 16, c->status);
         return 0;
@@ -186,7 +188,8 @@ static int pack_ctrl(unsigned idx, const cm_command_t *c, const uint8_t rej[CM_C
     }
 }
 
-static void unpack_ctrl(unsigned idx, const uint8_t d[8], cm_command_t *c, uint8_t rej[CM_CAN_REJ_KINDS])
+static void unpack_ctrl(unsigned idx, const uint8_t d[8], cm_command_t *c, uint8_t *watchdog,
+                        uint8_t rej[CM_CAN_REJ_KINDS])
 {
     unsigned k;
     switch (idx) {
@@ -199,7 +202,8 @@ static void unpack_ctrl(unsigned idx, const uint8_t d[8], cm_command_t *c, uint8
         c->tension_goal_cn = (int32_t)cm_can_get_bits(d, 40, 24);
         break;
     case CTRL_STATUS:
-        c->mode = (uint8_t)cm_can_get_bits(d, 12, 4);
+        c->mode = (uint8_t)cm_can_get_bits(d, 12, 2);
+        *watchdog = (uint8_t)cm_can_get_bits(d, 14, 1);
         c->seq = cm_can_get_bits(d, 16, 32);
         c->status = (uint16_t)cm_can_get_bits(d, 48, 16);
         break;
@@ -314,8 +318,8 @@ int cm_can_encode_sim(cm_can_tx_t *tx, const cm_sensor_t *s, const cm_operator_t
     return 0;
 }
 
-int cm_can_encode_ctrl(cm_can_tx_t *tx, const cm_command_t *cmd, const uint32_t rejects[CM_CAN_REJ_KINDS],
-                       cm_can_frame_t out[CM_CAN_CTRL_FRAMES])
+int cm_can_encode_ctrl(cm_can_tx_t *tx, const cm_command_t *cmd, int watchdog,
+                       const uint32_t rejects[CM_CAN_REJ_KINDS], cm_can_frame_t out[CM_CAN_CTRL_FRAMES])
 {
     uint8_t rej[CM_CAN_REJ_KINDS];
     unsigned i;
@@ -323,7 +327,7 @@ int cm_can_encode_ctrl(cm_can_tx_t *tx, const cm_command_t *cmd, const uint32_t 
         rej[i] = sat8(rejects[i]);
     }
     for (i = 0; i < CM_CAN_CTRL_FRAMES; i++) {
-        if (pack_ctrl(i, cmd, rej, out[i].data) != 0) {
+        if (watchdog < 0 || watchdog > 1 || pack_ctrl(i, cmd, (uint8_t)watchdog, rej, out[i].data) != 0) {
             return -1;
         }
     }
@@ -397,6 +401,7 @@ int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cm
     cm_command_t tc = rx->cmd;
     uint8_t rej[CM_CAN_REJ_KINDS];
     uint8_t again[8];
+    uint8_t watchdog = 0;
     unsigned i;
     int e;
     int idx = index_of(ctrl_ids, CM_CAN_CTRL_FRAMES, f->id);
@@ -407,11 +412,11 @@ int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cm
     if (e) {
         return reject(rx->rejects, (enum cm_can_reject)(e - 1), reason);
     }
-    unpack_ctrl((unsigned)idx, f->data, &tc, rej);
+    unpack_ctrl((unsigned)idx, f->data, &tc, &watchdog, rej);
     if (idx == CTRL_CMD || idx == CTRL_GOALS) {
         tc.seq = cm_can_get_bits(f->data, 12, 4);
     }
-    if (pack_ctrl((unsigned)idx, &tc, rej, again) != 0 || !same_payload(f->data, again)) {
+    if (pack_ctrl((unsigned)idx, &tc, watchdog, rej, again) != 0 || !same_payload(f->data, again)) {
         return reject(rx->rejects, CM_CAN_REJ_RANGE, reason);
     }
     switch (idx) {
@@ -439,6 +444,11 @@ int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cm
     rx->cmd.seq = tc.seq;
     rx->cmd.mode = tc.mode;
     rx->cmd.status = tc.status;
+    if (watchdog) {
+        rx->watchdog = rx->cmd;
+        rx->watchdog_cmds++;
+        return CM_CAN_RX_ACCEPTED;
+    }
     *cmd = rx->cmd;
     return CM_CAN_RX_TICK;
 }

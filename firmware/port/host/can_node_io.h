@@ -1,8 +1,8 @@
-/* cablemgr-node's SocketCAN transport (--transport can --can-if IF): assembles
- * ticks from the ship's frames with the firmware codec and sends the answer.
- * Transport only: repeated-seq caching and the stale watchdog are node_core's. */
-#ifndef CABLEMGR_NODE_CAN_H
-#define CABLEMGR_NODE_CAN_H
+/* The controller end of the CAN loop on a raw socket: assembles ticks from the
+ * ship's frames with the firmware codec and sends the answers. Wire only:
+ * repeated-seq caching and the stale watchdog are node_core's (node_can.c). */
+#ifndef CABLEMGR_CAN_NODE_IO_H
+#define CABLEMGR_CAN_NODE_IO_H
 
 #include <stddef.h>
 #include <stdint.h>
@@ -26,8 +26,9 @@ int node_can_open(node_can_t *n, const char *ifname, char *err, size_t err_len);
  * never delivered; error frames are reported on stderr and counted. */
 int node_can_recv(node_can_t *n, int timeout_ms, cm_sensor_t *s, cm_operator_t *op, char *err,
                   size_t err_len);
-/* Sends the answer to cmd->seq and the heartbeat. 0 ok; -1 with err. */
-int node_can_send(node_can_t *n, const cm_command_t *cmd, char *err, size_t err_len);
+/* Sends the answer to cmd->seq (watchdog = 0) or a watchdog command
+ * (watchdog = 1), and the heartbeat. 0 ok; -1 with err. */
+int node_can_send(node_can_t *n, const cm_command_t *cmd, int watchdog, char *err, size_t err_len);
 void node_can_close(node_can_t *n);
 
 #endif

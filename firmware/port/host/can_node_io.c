@@ -1,0 +1,100 @@
+/* The controller end of the CAN loop: frames in, ticks out, answers back. */
+#include "can_node_io.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "can_socket.h"
+
+static int64_t now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
+}
+
+int node_can_open(node_can_t *n, const char *ifname, char *err, size_t err_len)
+{
+    /* Receive filter: the ship's frames only (not our own answers, which a
+     * raw socket would otherwise see from other local sockets). */
+    static const uint16_t ids[] = {CM_CAN_ID_SENSOR_TENSION,
+                                   CM_CAN_ID_SENSOR_WINCH,
+                                   CM_CAN_ID_SENSOR_VEHICLE,
+                                   CM_CAN_ID_OPERATOR_MODE,
+                                   CM_CAN_ID_OPERATOR_GOALS,
+                                   CM_CAN_ID_OPERATOR_MANUAL,
+                                   CM_CAN_ID_SYNC};
+    memset(n, 0, sizeof *n);
+    if (strlen(ifname) >= sizeof n->ifname) {
+        snprintf(err, err_len, "CAN interface name too long: %s", ifname);
+        return -1;
+    }
+    snprintf(n->ifname, sizeof n->ifname, "%s", ifname);
+    cm_can_ctrl_rx_init(&n->rx);
+    cm_can_tx_init(&n->tx);
+    n->fd = can_socket_open(ifname, ids, sizeof ids / sizeof ids[0], err, err_len);
+    return n->fd < 0 ? -1 : 0;
+}
+
+int node_can_recv(node_can_t *n, int timeout_ms, cm_sensor_t *s, cm_operator_t *op, char *err, size_t err_len)
+{
+    int64_t deadline = now_ms() + timeout_ms;
+    for (;;) {
+        cm_can_frame_t f;
+        int bus_off;
+        int left = -1;
+        int r;
+        if (timeout_ms >= 0) {
+            int64_t d = deadline - now_ms();
+            left = d < 0 ? 0 : (int)d;
+        }
+        r = can_socket_recv(n->fd, left, &f, &bus_off, err, err_len);
+        if (r < 0) {
+            return -1;
+        }
+        if (r == 0) {
+            return 0;
+        }
+        if (r == 2) {
+            n->error_frames++;
+            fprintf(stderr, "cablemgr-node: %s on %s\n", err, n->ifname);
+            if (bus_off) {
+                return -1;
+            }
+            continue;
+        }
+        if (cm_can_ctrl_rx(&n->rx, &f, s, op, NULL) == CM_CAN_RX_TICK) {
+            n->ticks++;
+            return 1;
+        }
+    }
+}
+
+int node_can_send(node_can_t *n, const cm_command_t *cmd, int watchdog, char *err, size_t err_len)
+{
+    cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
+    if (cm_can_encode_ctrl(&n->tx, cmd, watchdog, n->rx.rejects, f) != 0) {
+        snprintf(err, err_len,
+                 "seq %u: a command value is outside its CAN signal's range (payout %d um/s, vehicle %d "
+                 "um/s, scope goal %d mm, tension goal %d cN)",
+                 (unsigned)cmd->seq, (int)cmd->payout_rate_cmd_umps, (int)cmd->vehicle_speed_cmd_umps,
+                 (int)cmd->scope_goal_mm, (int)cmd->tension_goal_cn);
+        return -1;
+    }
+    for (unsigned i = 0; i < CM_CAN_CTRL_FRAMES; i++) {
+        if (can_socket_send(n->fd, &f[i], err, err_len) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void node_can_close(node_can_t *n)
+{
+    if (n->fd >= 0) {
+        close(n->fd);
+        n->fd = -1;
+    }
+}
