@@ -20,7 +20,7 @@ static void on_signal(int sig)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--duration S] [--quiet]\n"
+    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--duration S] [--quiet] [--realtime]\n"
                "       cablesim --help\n"
                "\n"
                "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
@@ -38,6 +38,10 @@ static void usage(FILE *f)
     fprintf(f, "  --n N            number of cable rods, 1..1000 (overrides [run] n)\n"
                "  --duration S     simulated time in s, > 0 (overrides [run] duration_s)\n"
                "  --quiet          no progress line and no summary on stdout\n"
+               "  --realtime       (--transport can) pace the run to the wall clock at the control\n"
+               "                   period, as a real winch controller on its own timer needs: use the\n"
+               "                   latest valid command at each tick; count late, missing and\n"
+               "                   rejected commands and overruns (on stderr at the end)\n"
                "\n"
                "Exit status: 0 done, 1 error, 2 bad command line, 130/143 stopped by SIGINT/SIGTERM.\n");
 }
@@ -93,6 +97,14 @@ int main(int argc, char **argv)
             quiet = 1;
             continue;
         }
+        if (!strcmp(a, "--realtime")) {
+            /* A transport option without a value (only the CAN link paces). */
+            if (targs.n_opts >= CS_TRANSPORT_MAX_OPTS)
+                return bad_usage("too many transport options at '%s'", a);
+            targs.opt_name[targs.n_opts] = a;
+            targs.opt_value[targs.n_opts++] = "1";
+            continue;
+        }
         if (a[0] != '-') {
             if (scenario_path)
                 return bad_usage("more than one scenario given ('%s')", a);
@@ -132,7 +144,7 @@ int main(int argc, char **argv)
     if (!tr)
         return bad_usage("unknown transport '%s'", transport_name);
     for (int i = 0; i < targs.n_opts; i++) {
-        int ok = 0;
+        int ok = !strcmp(targs.opt_name[i], "--realtime") && !strcmp(tr->name, "can");
         for (int j = 0; tr->flags[j]; j++)
             ok |= !strcmp(tr->flags[j], targs.opt_name[i]);
         if (!ok)

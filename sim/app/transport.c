@@ -1,7 +1,11 @@
 #include "transport.h"
 
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "cablesim/link_can.h"
 #include "cablesim/link_inproc.h"
 
 static cs_link_t *open_inproc(const cs_transport_args_t *a, char *err, size_t err_len)
@@ -9,9 +13,49 @@ static cs_link_t *open_inproc(const cs_transport_args_t *a, char *err, size_t er
     return cs_link_inproc_open(a->params, err, err_len);
 }
 
+static int opt_int(const cs_transport_args_t *a, const char *flag, int lo, int hi, int *out, char *err,
+                   size_t err_len)
+{
+    const char *v = cs_transport_opt(a, flag);
+    char *end;
+    long x;
+    if (!v)
+        return 0;
+    errno = 0;
+    x = strtol(v, &end, 10);
+    if (errno || end == v || *end || x < lo || x > hi) {
+        snprintf(err, err_len, "%s '%s': need an integer %d..%d", flag, v, lo, hi);
+        return -1;
+    }
+    *out = (int)x;
+    return 0;
+}
+
+static cs_link_t *open_can(const cs_transport_args_t *a, char *err, size_t err_len)
+{
+    cs_link_can_opts_t o = {CS_LINK_CAN_TIMEOUT_MS_DEFAULT, CS_LINK_CAN_RETRIES_DEFAULT, 0,
+                            CS_LINK_CAN_ANSWER_MS_DEFAULT};
+    const char *ifname = cs_transport_opt(a, "--can-if");
+    if (!ifname) {
+        snprintf(err, err_len, "--transport can needs --can-if IF (e.g. vcan0)");
+        return NULL;
+    }
+    if (opt_int(a, "--can-timeout-ms", 1, 600000, &o.timeout_ms, err, err_len) ||
+        opt_int(a, "--can-retries", 0, 1000, &o.retries, err, err_len))
+        return NULL;
+    o.realtime = cs_transport_opt(a, "--realtime") != NULL;
+    return cs_link_can_open(ifname, &o, err, err_len);
+}
+
 /* Add a transport here: its name, help, value flags and open function. */
 const cs_transport_t CS_TRANSPORTS[] = {
     {"inproc", "the firmware core linked into this process (default)", {NULL}, {NULL}, open_inproc},
+    {"can",
+     "SocketCAN to cablemgr-node --transport can (frames of firmware/can/cablemgr.dbc)",
+     {"--can-if", "--can-timeout-ms", "--can-retries", NULL},
+     {"IF: the CAN interface, e.g. vcan0", "MS: wait for an answer before sending again (default 500)",
+      "R: sends after the first before the run stops (default 3)", NULL},
+     open_can},
 };
 const int CS_N_TRANSPORTS = sizeof CS_TRANSPORTS / sizeof CS_TRANSPORTS[0];
 

@@ -123,13 +123,13 @@ static int run_ctrl(const char *ifname, int idle_exit_ms)
 
 static int run_sim(const char *ifname, uint32_t ticks, int bench, const cs_link_can_opts_t *opts)
 {
-    cs_link_t link;
+    cs_link_t *link = NULL;
     char err[256];
     cm_sensor_t s;
     cm_operator_t op;
     cm_command_t c = {0};
     double *rtt = NULL;
-    if (ifname && cs_link_can_open(&link, ifname, opts, err, sizeof err) != 0) {
+    if (ifname && (link = cs_link_can_open(ifname, opts, err, sizeof err)) == NULL) {
         fprintf(stderr, "can_loop_peer: %s\n", err);
         return 1;
     }
@@ -142,7 +142,7 @@ static int run_sim(const char *ifname, uint32_t ticks, int bench, const cs_link_
         plant(k, &prev, &s, &op);
         if (ifname) {
             double t0 = mono_us();
-            if (link.exchange(link.ctx, &s, &op, &c, err, sizeof err) != 0) {
+            if (link->exchange(link->ctx, &s, &op, &c, err, sizeof err) != 0) {
                 fprintf(stderr, "can_loop_peer: %s\n", err);
                 fflush(stdout);
                 return 1;
@@ -159,12 +159,12 @@ static int run_sim(const char *ifname, uint32_t ticks, int bench, const cs_link_
     }
     if (ifname) {
         cs_link_can_stats_t st;
-        cs_link_can_stats(&link, &st);
+        cs_link_can_stats(link, &st);
         fprintf(stderr,
                 "can_loop_peer sim: sent=%" PRIu64 " received=%" PRIu64 " retransmissions=%" PRIu64
                 " error_frames=%" PRIu64 "\n",
                 st.frames_sent, st.frames_received, st.retransmissions, st.error_frames);
-        link.close(link.ctx);
+        link->close(link->ctx);
     }
     if (rtt && ticks) {
         qsort(rtt, ticks, sizeof *rtt, cmp_d);
@@ -180,7 +180,8 @@ int main(int argc, char **argv)
     const char *ifname = NULL;
     uint32_t ticks = 200;
     int bench = 0, idle_exit_ms = 3000;
-    cs_link_can_opts_t opts = {CS_LINK_CAN_TIMEOUT_MS_DEFAULT, CS_LINK_CAN_RETRIES_DEFAULT};
+    cs_link_can_opts_t opts = {CS_LINK_CAN_TIMEOUT_MS_DEFAULT, CS_LINK_CAN_RETRIES_DEFAULT, 0,
+                               CS_LINK_CAN_ANSWER_MS_DEFAULT};
     if (argc < 2) {
         fprintf(stderr, "usage: can_loop_peer ctrl|sim|inproc [--can-if IF] [--ticks N] [--bench]\n");
         return 2;

@@ -1,5 +1,18 @@
-/* The SocketCAN transport of the lockstep loop (frames of
- * firmware/can/cablemgr.dbc on a raw CAN socket). */
+/* The SocketCAN transport of the lockstep loop: the frames of
+ * firmware/can/cablemgr.dbc on a raw CAN socket (receive filter: the
+ * controller's frames and error frames).
+ *
+ * Lockstep (default): exchange() sends tick k and blocks for the answer to k,
+ * sending again after timeout_ms, up to retries times, then fails naming the
+ * seq and the interface.
+ *
+ * Real time (a winch MCU runs on its own timer and cannot be held in
+ * lockstep): exchange() sends tick k at t0 + k * CM_PERIOD_MS on the wall
+ * clock, waits up to answer_ms for the answer to k and otherwise keeps the
+ * latest valid command it has (zero-order hold; before any command, the safe
+ * one: winch held, vehicle at ship speed, mode OFF). It never fails for a
+ * missing answer; it counts on-time, late and missing answers, rejected
+ * frames and its own overruns (tick k sent after its time). */
 #ifndef CABLESIM_LINK_CAN_H
 #define CABLESIM_LINK_CAN_H
 
@@ -9,32 +22,30 @@
 #include "cablesim/link.h"
 
 typedef struct {
-    int timeout_ms; /* wait for the command of a tick before sending it again */
-    int retries;    /* sends after the first before giving up */
+    int timeout_ms; /* lockstep: wait for an answer before sending again */
+    int retries;    /* lockstep: sends after the first before giving up */
+    int realtime;   /* 1: paced to the wall clock (see above) */
+    int answer_ms;  /* realtime: answer deadline after sending a tick */
 } cs_link_can_opts_t;
 
 #define CS_LINK_CAN_TIMEOUT_MS_DEFAULT 500
 #define CS_LINK_CAN_RETRIES_DEFAULT 3
+#define CS_LINK_CAN_ANSWER_MS_DEFAULT 80
 
-/* Counters for reports (cs_link_can_stats on an open CAN link). */
 typedef struct {
-    uint64_t frames_sent, frames_received, retransmissions;
-    uint64_t rejects[6];     /* by enum cm_can_reject */
+    uint64_t ticks, frames_sent, frames_received, retransmissions;
+    uint64_t rejects[6];     /* received frames rejected, by enum cm_can_reject */
     uint64_t error_frames;   /* CAN error frames seen */
+    uint64_t watchdog_cmds;  /* commands flagged Watchdog (never an answer) */
     uint8_t peer_rejects[6]; /* the controller's own counts, from its heartbeat */
+    /* realtime */
+    uint64_t on_time, late, missing, overruns;
+    double max_overrun_ms;
 } cs_link_can_stats_t;
 
-/* Opens a raw CAN socket on ifname (e.g. "vcan0") and fills *link. 0 ok;
- * < 0 with a message in err (no such interface, no CAN in the kernel, ...). */
-int cs_link_can_open(cs_link_t *link, const char *ifname, const cs_link_can_opts_t *opts, char *err,
-                     size_t err_len);
+/* NULL with a message in err (no such interface, no CAN in the kernel, ...).
+ * Free with link->close(link->ctx), which prints the counters on stderr. */
+cs_link_t *cs_link_can_open(const char *ifname, const cs_link_can_opts_t *opts, char *err, size_t err_len);
 void cs_link_can_stats(const cs_link_t *link, cs_link_can_stats_t *out);
-
-/* Non-blocking halves for a wall-clock-paced loop (cablesim --realtime):
- * send the frames of a tick; take the newest complete valid command so far
- * (1 if one arrived, 0 if none, < 0 on a socket error or bus-off). */
-int cs_link_can_send_tick(const cs_link_t *link, const cm_sensor_t *s, const cm_operator_t *op, char *err,
-                          size_t err_len);
-int cs_link_can_poll_command(const cs_link_t *link, cm_command_t *cmd, char *err, size_t err_len);
 
 #endif

@@ -1,9 +1,9 @@
-/* cs_link_t over SocketCAN: at tick k send the six data frames and Sync(k),
- * then wait for WinchVehicleCmd, GoalsInForce and Status(k). A missing answer
- * is sent again (fresh counters, same values), so retransmission never
- * changes a run; after the retries the run stops with the seq and the peer. */
+/* cs_link_t over SocketCAN (see cablesim/link_can.h). Retransmission sends the
+ * same values with fresh counters, so it never changes a run. */
 #include "cablesim/link_can.h"
 
+#include <errno.h>
+#include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,22 +11,36 @@
 #include <unistd.h>
 
 #include "can_socket.h"
+#include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_can.h"
 
 typedef struct {
+    cs_link_t link;
     int fd;
     char ifname[32];
     cs_link_can_opts_t opts;
     cm_can_tx_t tx;
     cm_can_sim_rx_t rx;
     cs_link_can_stats_t st;
+    /* realtime */
+    int started;
+    int64_t t0_us;
+    int have_cmd;
+    cm_command_t latest;
 } link_can_t;
 
-static int64_t now_ms(void)
+static int64_t now_us(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+static void sleep_until_us(int64_t t_us)
+{
+    struct timespec ts = {(time_t)(t_us / 1000000), (long)(t_us % 1000000) * 1000};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {
+    }
 }
 
 static int send_tick(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *op, char *err, size_t err_len)
@@ -35,9 +49,9 @@ static int send_tick(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *o
     if (cm_can_encode_sim(&l->tx, s, op, f) != 0) {
         snprintf(err, err_len,
                  "seq %u: a sensor or operator value is outside its CAN signal's range "
-                 "(tension %d cN, scope %d mm, ship %d mm/s, depth %d cm, lateral %d dm)",
+                 "(tension %d cN, scope %d mm, ship %d mm/s, depth %d cm, lateral %d dm, mode %u)",
                  (unsigned)s->seq, (int)s->tension_cn, (int)s->scope_mm, (int)s->ship_speed_mmps,
-                 (int)s->vehicle_depth_cm, (int)s->lateral_offset_dm);
+                 (int)s->vehicle_depth_cm, (int)s->lateral_offset_dm, op->mode_request);
         return -1;
     }
     for (unsigned i = 0; i < CM_CAN_SIM_FRAMES; i++) {
@@ -49,7 +63,7 @@ static int send_tick(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *o
     return 0;
 }
 
-/* One received frame into the assembler: 1 with a complete command, 2 a
+/* One received frame into the assembler: 1 with a complete answer in *cmd, 2 a
  * frame taken without one, 0 nothing within timeout_ms, -1 on a fatal error
  * (socket, bus-off). */
 static int take(link_can_t *l, int timeout_ms, cm_command_t *cmd, char *err, size_t err_len)
@@ -66,7 +80,7 @@ static int take(link_can_t *l, int timeout_ms, cm_command_t *cmd, char *err, siz
         if (bus_off) {
             char what[160];
             snprintf(what, sizeof what, "%s", err);
-            snprintf(err, err_len, "%s: %s, stopping", l->ifname, what);
+            snprintf(err, err_len, "CAN %s: %s, stopping", l->ifname, what);
             return -1;
         }
         return 2;
@@ -77,13 +91,13 @@ static int take(link_can_t *l, int timeout_ms, cm_command_t *cmd, char *err, siz
         l->st.rejects[k] = l->rx.rejects[k];
         l->st.peer_rejects[k] = l->rx.peer_rejects[k];
     }
+    l->st.watchdog_cmds = l->rx.watchdog_cmds;
     return r == CM_CAN_RX_TICK ? 1 : 2;
 }
 
-static int exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd, char *err,
-                    size_t err_len)
+static int exchange_lockstep(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
+                             char *err, size_t err_len)
 {
-    link_can_t *l = ctx;
     for (int attempt = 0; attempt <= l->opts.retries; attempt++) {
         int64_t deadline;
         if (attempt > 0) {
@@ -92,23 +106,24 @@ static int exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm
         if (send_tick(l, s, op, err, err_len) != 0) {
             return -1;
         }
-        deadline = now_ms() + l->opts.timeout_ms;
+        deadline = now_us() + (int64_t)l->opts.timeout_ms * 1000;
         for (;;) {
             cm_command_t c;
-            int64_t left = deadline - now_ms();
+            int64_t left_us = deadline - now_us();
             int r;
-            if (left < 0) {
+            if (left_us < 0) {
                 break;
             }
-            r = take(l, (int)left, &c, err, err_len);
+            r = take(l, (int)((left_us + 999) / 1000), &c, err, err_len);
             if (r < 0) {
                 return -1;
             }
             if (r == 1 && c.seq == s->seq) {
                 *cmd = c;
+                l->st.ticks++;
                 return 0;
             }
-            /* r == 1 with another seq: a late answer to an earlier send; ignore. */
+            /* An answer with another seq: late, to an earlier send; ignored. */
         }
     }
     snprintf(err, err_len, "no command for seq %u from the controller on CAN %s after %d sends %d ms apart",
@@ -116,73 +131,164 @@ static int exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm
     return -1;
 }
 
+/* Takes what is queued; answers to earlier ticks arriving now are late. */
+static int drain(link_can_t *l, uint32_t seq, char *err, size_t err_len)
+{
+    for (;;) {
+        cm_command_t c;
+        int r = take(l, 0, &c, err, err_len);
+        if (r <= 0) {
+            return r;
+        }
+        if (r == 1 && c.seq < seq) {
+            l->st.late++;
+            l->latest = c;
+            l->have_cmd = 1;
+        }
+    }
+}
+
+static int exchange_realtime(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
+                             char *err, size_t err_len)
+{
+    const int64_t period_us = (int64_t)CM_PERIOD_MS * 1000;
+    int64_t due, answer_by;
+    int got = 0;
+    if (!l->started) {
+        l->started = 1;
+        l->t0_us = now_us() - (int64_t)s->seq * period_us;
+    }
+    due = l->t0_us + (int64_t)s->seq * period_us;
+    if (now_us() > due + 1000) {
+        double late_ms = (double)(now_us() - due) / 1000.0;
+        l->st.overruns++;
+        if (late_ms > l->st.max_overrun_ms) {
+            l->st.max_overrun_ms = late_ms;
+        }
+    } else {
+        sleep_until_us(due);
+    }
+    if (drain(l, s->seq, err, err_len) < 0 || send_tick(l, s, op, err, err_len) != 0) {
+        return -1;
+    }
+    answer_by = due + (int64_t)l->opts.answer_ms * 1000;
+    for (;;) {
+        cm_command_t c;
+        int64_t left_us = answer_by - now_us();
+        int r;
+        if (left_us <= 0) {
+            break;
+        }
+        r = take(l, (int)((left_us + 999) / 1000), &c, err, err_len);
+        if (r < 0) {
+            return -1;
+        }
+        if (r == 1) {
+            l->latest = c;
+            l->have_cmd = 1;
+            if (c.seq == s->seq) {
+                got = 1;
+                break;
+            }
+            l->st.late++;
+        }
+    }
+    l->st.ticks++;
+    if (got) {
+        l->st.on_time++;
+    } else {
+        l->st.missing++;
+    }
+    if (l->have_cmd) {
+        *cmd = l->latest;
+    } else {
+        /* No command yet: the safe state (winch held, vehicle at ship speed). */
+        memset(cmd, 0, sizeof *cmd);
+        cmd->vehicle_speed_cmd_umps = s->ship_speed_mmps * 1000;
+        cmd->mode = CM_MODE_OFF;
+        cmd->scope_goal_mm = s->scope_mm;
+    }
+    cmd->seq = s->seq; /* the tick it is applied at */
+    return 0;
+}
+
+static int exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd, char *err,
+                    size_t err_len)
+{
+    link_can_t *l = ctx;
+    return l->opts.realtime ? exchange_realtime(l, s, op, cmd, err, err_len)
+                            : exchange_lockstep(l, s, op, cmd, err, err_len);
+}
+
 static void close_link(void *ctx)
 {
     link_can_t *l = ctx;
+    const cs_link_can_stats_t *st = &l->st;
+    uint64_t rejected = 0;
+    for (unsigned k = 0; k < CM_CAN_REJ_KINDS; k++) {
+        rejected += st->rejects[k];
+    }
+    fprintf(stderr,
+            "cablesim: CAN %s: %" PRIu64 " ticks, %" PRIu64 " frames sent, %" PRIu64 " received, %" PRIu64
+            " retransmissions, %" PRIu64 " rejected (dlc %" PRIu64 " crc %" PRIu64 " counter %" PRIu64
+            " range %" PRIu64 " stale %" PRIu64 " unknown %" PRIu64 "), %" PRIu64 " error frames, %" PRIu64
+            " watchdog commands; controller rejected: dlc %u crc %u counter %u range %u stale %u unknown %u\n",
+            l->ifname, st->ticks, st->frames_sent, st->frames_received, st->retransmissions, rejected,
+            st->rejects[0], st->rejects[1], st->rejects[2], st->rejects[3], st->rejects[4], st->rejects[5],
+            st->error_frames, st->watchdog_cmds, st->peer_rejects[0], st->peer_rejects[1], st->peer_rejects[2],
+            st->peer_rejects[3], st->peer_rejects[4], st->peer_rejects[5]);
+    if (l->opts.realtime) {
+        fprintf(stderr,
+                "cablesim: realtime: %" PRIu64 " ticks of %d ms: commands on time %" PRIu64 ", late %" PRIu64
+                ", missing %" PRIu64 ", rejected frames %" PRIu64 "; overruns %" PRIu64 " (worst %.1f ms)\n",
+                st->ticks, CM_PERIOD_MS, st->on_time, st->late, st->missing, rejected, st->overruns,
+                st->max_overrun_ms);
+    }
     if (l->fd >= 0) {
         close(l->fd);
     }
     free(l);
 }
 
-int cs_link_can_open(cs_link_t *link, const char *ifname, const cs_link_can_opts_t *opts, char *err,
-                     size_t err_len)
+cs_link_t *cs_link_can_open(const char *ifname, const cs_link_can_opts_t *opts, char *err, size_t err_len)
 {
     static const uint16_t ids[] = {CM_CAN_ID_WINCH_VEHICLE_CMD, CM_CAN_ID_GOALS_IN_FORCE, CM_CAN_ID_STATUS,
                                    CM_CAN_ID_HEARTBEAT};
     link_can_t *l;
+    if (!ifname || !*ifname) {
+        snprintf(err, err_len, "no CAN interface given (--can-if IF, e.g. vcan0)");
+        return NULL;
+    }
     if (strlen(ifname) >= sizeof l->ifname) {
         snprintf(err, err_len, "CAN interface name too long: %s", ifname);
-        return -1;
+        return NULL;
     }
     l = calloc(1, sizeof *l);
     if (!l) {
         snprintf(err, err_len, "out of memory");
-        return -1;
+        return NULL;
     }
     l->fd = can_socket_open(ifname, ids, sizeof ids / sizeof ids[0], err, err_len);
     if (l->fd < 0) {
         free(l);
-        return -1;
+        return NULL;
     }
     snprintf(l->ifname, sizeof l->ifname, "%s", ifname);
     l->opts.timeout_ms = opts && opts->timeout_ms > 0 ? opts->timeout_ms : CS_LINK_CAN_TIMEOUT_MS_DEFAULT;
     l->opts.retries = opts && opts->retries >= 0 ? opts->retries : CS_LINK_CAN_RETRIES_DEFAULT;
+    l->opts.realtime = opts ? opts->realtime : 0;
+    l->opts.answer_ms = opts && opts->answer_ms > 0 && opts->answer_ms < CM_PERIOD_MS ? opts->answer_ms
+                                                                                      : CS_LINK_CAN_ANSWER_MS_DEFAULT;
     cm_can_tx_init(&l->tx);
     cm_can_sim_rx_init(&l->rx);
-    link->ctx = l;
-    link->exchange = exchange;
-    link->publish_state = NULL;
-    link->close = close_link;
-    return 0;
+    l->link.ctx = l;
+    l->link.exchange = exchange;
+    l->link.publish_state = NULL;
+    l->link.close = close_link;
+    return &l->link;
 }
 
 void cs_link_can_stats(const cs_link_t *link, cs_link_can_stats_t *out)
 {
     *out = ((const link_can_t *)link->ctx)->st;
-}
-
-int cs_link_can_send_tick(const cs_link_t *link, const cm_sensor_t *s, const cm_operator_t *op, char *err,
-                          size_t err_len)
-{
-    return send_tick(link->ctx, s, op, err, err_len);
-}
-
-int cs_link_can_poll_command(const cs_link_t *link, cm_command_t *cmd, char *err, size_t err_len)
-{
-    int got = 0;
-    for (;;) {
-        cm_command_t c;
-        int r = take(link->ctx, 0, &c, err, err_len);
-        if (r < 0) {
-            return -1;
-        }
-        if (r == 0) {
-            return got;
-        }
-        if (r == 1) {
-            *cmd = c;
-            got = 1;
-        }
-    }
 }
