@@ -44,20 +44,19 @@ int cm_goal_check(const cm_goal_table_t *t, int32_t scope_min_mm, int32_t scope_
  * w1 = x - ax[i0] (both >= 0) and their sum den > 0. A point outside the axis
  * is clamped to its end (w1 = 0). */
 typedef struct {
-    unsigned i0, i1;
-    int64_t w0, w1, den;
-    uint8_t clamped;
+    uint8_t i0, i1, clamped;
+    int32_t w0, w1, den; /* < 2^17: the axes lie in the 16-bit sensor ranges */
 } bracket_t;
 
 static bracket_t bracket(const int32_t *ax, unsigned n, int32_t x)
 {
-    bracket_t b = {0, 0, 1, 0, 1, 0};
+    bracket_t b = {0, 0, 0, 1, 0, 1};
     if (x < ax[0]) {
         b.clamped = 1;
         return b;
     }
     if (x > ax[n - 1]) {
-        b.i0 = b.i1 = n - 1;
+        b.i0 = b.i1 = (uint8_t)(n - 1);
         b.clamped = 1;
         return b;
     }
@@ -66,11 +65,11 @@ static bracket_t bracket(const int32_t *ax, unsigned n, int32_t x)
     unsigned i = 0;
     while (i + 2 < n && x > ax[i + 1])
         i++;
-    b.i0 = i;
-    b.i1 = i + 1;
-    b.w0 = (int64_t)ax[i + 1] - x;
-    b.w1 = (int64_t)x - ax[i];
-    b.den = (int64_t)ax[i + 1] - ax[i];
+    b.i0 = (uint8_t)i;
+    b.i1 = (uint8_t)(i + 1);
+    b.w0 = ax[i + 1] - x;
+    b.w1 = x - ax[i];
+    b.den = ax[i + 1] - ax[i];
     return b;
 }
 
@@ -81,10 +80,10 @@ static int32_t bilinear(const cm_goal_table_t *t, const int32_t *v, const bracke
 {
     unsigned nd = t->n_depth, nl = t->n_lateral;
 #define V(i, j) ((int64_t)v[((i)*nd + (j)) * nl + l])
-    int64_t num = V(bs->i0, bd->i0) * bs->w0 * bd->w0 + V(bs->i1, bd->i0) * bs->w1 * bd->w0 +
-                  V(bs->i0, bd->i1) * bs->w0 * bd->w1 + V(bs->i1, bd->i1) * bs->w1 * bd->w1;
+    int64_t num = (V(bs->i0, bd->i0) * bs->w0 + V(bs->i1, bd->i0) * bs->w1) * bd->w0 +
+                  (V(bs->i0, bd->i1) * bs->w0 + V(bs->i1, bd->i1) * bs->w1) * bd->w1;
 #undef V
-    return cm_div_round32(num, bs->den * bd->den);
+    return cm_div_round32(num, (int64_t)bs->den * bd->den);
 }
 
 static int32_t lookup(const cm_goal_table_t *t, const int32_t *v, const bracket_t *bs, const bracket_t *bd,

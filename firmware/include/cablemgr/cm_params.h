@@ -9,8 +9,8 @@
 #include <stdint.h>
 
 /* Goal table capacity: each axis holds up to CM_GOAL_MAX_AXIS points and the
- * whole grid up to CM_GOAL_MAX_POINTS, which keeps cm_params_t at 440 bytes
- * (the M0+ RAM budget is 1 KiB for the whole image). */
+ * whole grid up to CM_GOAL_MAX_POINTS: cm_params_t is 424 bytes (a target
+ * keeps it in flash, see CM_PARAMS_DEFAULT). */
 #define CM_GOAL_MAX_AXIS 8
 #define CM_GOAL_MAX_LATERAL 4
 #define CM_GOAL_MAX_POINTS 36
@@ -54,6 +54,47 @@ typedef struct {
     uint16_t clear_periods;    /* good samples that clear TENSION_INVALID, 1..1000 [CM_E_CLEAR] */
     cm_goal_table_t goal;      /*                                   [CM_E_GOAL_*] */
 } cm_params_t;
+
+/* The defaults, as a constant initializer so that a target can keep its
+ * parameters in flash (static const cm_params_t p = CM_PARAMS_DEFAULT;).
+ * 1 ft = 0.3048 m, 1 lbf = 4.448222 N. The paper's values, converted:
+ *   K_T  0.1 ft/s per lb       = 0.00685217599 (m/s)/N     -> 6852176 nm/s per N
+ *   K_I  0.005 ft/s per lb s   = 3.42608800e-4 (m/s)/(N s) -> 342609 pm/s per N s
+ *   L_s  1 ft/s = 0.3048 m/s; winch limit 2.5 ft/s = 0.762 m/s;
+ *   scope limiter 1.5 ft/s = 0.4572 m/s; K_V 0.01 1/s.
+ * Supervision (the paper is silent): render at 2000 N (~450 lbf, 6.4x the
+ * 70 lbf operating tension), released 200 N lower; scope kept in 250..800 m
+ * (820..2625 ft, around the paper's 1000..2200 ft runs); a payout-counter
+ * step above 150 mm in one period (1.5 m/s, twice the winch's top speed) is
+ * implausible; 5 periods (0.5 s) without a fresh tension sample is stale;
+ * 5 good samples clear an invalid-tension fault.
+ * Goal table: the paper gives one operating point, 6 ft/s -> L_c 1600 ft,
+ * T_c 70 lbf. It is spread linearly to 4 and 8 ft/s (200 ft and 20 lbf per
+ * 2 ft/s: a faster system needs more scope for fin authority and more tension
+ * against drag) and kept flat in depth over 10..100 m, so the paper's goals
+ * hold at 6 ft/s whatever the depth. Speeds are rounded to the 1 mm/s LSB
+ * (6 ft/s = 1828.8 mm/s -> 1829); 1400/1600/1800 ft = 426720/487680/548640 mm,
+ * 50/70/90 lbf = 22241/31138/40034 cN. Real tables come from a steady-state
+ * analysis of the cable, loaded from [goal_table]. */
+#define CM_PARAMS_DEFAULT                                                                                    \
+    {                                                                                                        \
+        .kt_nmps_per_n = 6852176, .ki_pmps_per_ns = 342609, .int_limit_umps = 304800,                        \
+        .rate_max_umps = 762000, .kv_uhz = 10000, .speed_limit_umps = 457200, .render_cn = 200000,           \
+        .render_hyst_cn = 20000, .scope_min_mm = 250000, .scope_max_mm = 800000, .scope_jump_max_mm = 150,   \
+        .stale_periods = 5, .clear_periods = 5,                                                              \
+        .goal = {                                                                                            \
+            .n_speed = 3,                                                                                    \
+            .n_depth = 2,                                                                                    \
+            .n_lateral = 1,                                                                                  \
+            .n_scope = 6,                                                                                    \
+            .n_tension = 6,                                                                                  \
+            .speed_mmps = {1219, 1829, 2438},                                                                \
+            .depth_cm = {1000, 10000},                                                                       \
+            .lateral_dm = {0},                                                                               \
+            .scope_mm = {426720, 426720, 487680, 487680, 548640, 548640},                                    \
+            .tension_cn = {22241, 22241, 31138, 31138, 40034, 40034},                                        \
+        },                                                                                                   \
+    }
 
 /* cm_init / cm_params_check results: 0 ok, < 0 names the offending parameter. */
 enum cm_err {

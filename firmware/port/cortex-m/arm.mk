@@ -1,1 +1,78 @@
-# Cortex-M images (make arm) and on-target tests (make test-target): in progress
+# Cortex-M images (make arm) and the portable tests on emulated MCUs
+# (make test-target). Objects: build/arm/<config>/<path>.o.
+
+ARM_CC   := arm-none-eabi-gcc
+ARM_SIZE := arm-none-eabi-size
+ARM_NM   := arm-none-eabi-nm
+ARM_DIR  := $(BUILD)/arm
+CM_PORT  := firmware/port/cortex-m
+ARM_CFLAGS := -std=c99 -ffreestanding -Os -g -Wall -Wextra -Werror -Wpedantic -Wshadow \
+  -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su \
+  -Ifirmware/include -I$(CM_PORT)
+ARM_LDFLAGS := -nostdlib -nostartfiles -Wl,--gc-sections -Wl,--no-warn-rwx-segments -L$(CM_PORT)
+CPU_m0plus := -mcpu=cortex-m0plus -mthumb -mfloat-abi=soft
+CPU_m4f    := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+CPU_m0     := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
+CPU_m3     := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
+
+FW_IMAGE_SRCS := $(FW_CORE_SRCS) $(addprefix $(CM_PORT)/,startup.c main.c libc_min.c)
+FW_TEST_SRCS  := $(FW_CORE_SRCS) $(addprefix $(CM_PORT)/,startup.c test_main.c semihost.c libc_min.c) \
+  $(filter-out %_host_main.c,$(wildcard tests/firmware/portable/*.c))
+
+# $(call arm_image,CONFIG,CPU,LDSCRIPT,SRCS,EXTRA_CFLAGS): $(ARM_DIR)/CONFIG/cablemgr.elf
+define arm_image_tmpl
+$(ARM_DIR)/$(1)/%.o: %.c | $(STAMP)
+	@mkdir -p $$(@D)
+	$(ARM_CC) $(ARM_CFLAGS) $(CPU_$(2)) $(5) -c $$< -o $$@
+$(ARM_DIR)/$(1)/cablemgr.elf: $$(patsubst %.c,$(ARM_DIR)/$(1)/%.o,$$($(4))) $(CM_PORT)/$(3) $(CM_PORT)/sections.ld
+	$(ARM_CC) $(CPU_$(2)) $(ARM_LDFLAGS) -T$(3) -Wl,-Map=$$@.map -o $$@ $$(filter %.o,$$^) -lgcc
+	@sh $(CM_PORT)/check_symbols.sh $(ARM_NM) $$@ || { rm -f $$@; exit 1; }
+endef
+arm_image = $(eval $(call arm_image_tmpl,$(1),$(2),$(3),$(4),$(5)))
+
+$(call arm_image,m0plus,m0plus,m0plus.ld,FW_IMAGE_SRCS,-DCM_CPU_HZ=16000000u)
+$(call arm_image,m4f,m4f,m4f.ld,FW_IMAGE_SRCS,-DCM_CPU_HZ=80000000u)
+$(call arm_image,test-microbit,m0,microbit.ld,FW_TEST_SRCS,-DCM_CPU_HZ=16000000u)
+$(call arm_image,test-an385,m3,mps2.ld,FW_TEST_SRCS,-DCM_CPU_HZ=25000000u)
+$(call arm_image,test-an386,m4f,mps2.ld,FW_TEST_SRCS,-DCM_CPU_HZ=25000000u)
+
+ARM_IMAGES := $(ARM_DIR)/m0plus/cablemgr.elf $(ARM_DIR)/m4f/cablemgr.elf
+M0PLUS_TEXT_BUDGET := 8192
+M0PLUS_RAM_BUDGET  := 1024
+
+# make arm: both images, their sizes, the worst stack depth of each (which
+# must fit the stack block the linker script reserves), and the M0+ budget:
+# flash (text + data) <= 8 KiB, RAM (data + bss + reserved stack) <= 1 KiB.
+arm: $(ARM_IMAGES)
+	@for cfg in m0plus m4f; do \
+	  elf=$(ARM_DIR)/$$cfg/cablemgr.elf; \
+	  echo "== $$elf"; $(ARM_SIZE) $$elf; \
+	  python3 $(CM_PORT)/stack_depth.py $(ARM_DIR)/$$cfg Reset_Handler SysTick_Handler || exit 1; \
+	  worst=$$(python3 $(CM_PORT)/stack_depth.py --total $(ARM_DIR)/$$cfg Reset_Handler SysTick_Handler); \
+	  block=$$($(ARM_SIZE) -A $$elf | awk '$$1 == ".stack" {print $$2}'); \
+	  echo "stack: reserved $$block B"; \
+	  [ $$worst -le $$block ] || { echo "$$elf: worst stack $$worst B exceeds the reserved $$block B" >&2; exit 1; }; \
+	done
+	@set -- $$($(ARM_SIZE) $(ARM_DIR)/m0plus/cablemgr.elf | tail -1); \
+	  flash=$$(($$1 + $$2)); ram=$$(($$2 + $$3)); \
+	  echo "M0+ budget: flash $$flash / $(M0PLUS_TEXT_BUDGET) B, RAM $$ram / $(M0PLUS_RAM_BUDGET) B (data + bss + reserved stack)"; \
+	  [ $$flash -le $(M0PLUS_TEXT_BUDGET) ] && [ $$ram -le $(M0PLUS_RAM_BUDGET) ] || { echo "M0+ budget exceeded" >&2; exit 1; }
+
+# make test-target: the portable tests on QEMU, compared with the host run.
+QEMU := qemu-system-arm
+QEMU_FLAGS := -nographic -monitor none -serial null -semihosting-config enable=on,target=native -icount shift=0
+TARGET_BOARDS := microbit:test-microbit mps2-an385:test-an385 mps2-an386:test-an386
+.PHONY: test-target
+test-target: $(FWT_HOST_RUNNER) $(foreach b,$(TARGET_BOARDS),$(ARM_DIR)/$(lastword $(subst :, ,$(b)))/cablemgr.elf)
+	@$(FWT_HOST_RUNNER) > $(ARM_DIR)/host.out; hrc=$$?; \
+	  [ $$hrc -eq 0 ] || { cat $(ARM_DIR)/host.out; echo "host run of the portable tests failed"; exit 1; }; \
+	  fail=0; for b in $(TARGET_BOARDS); do \
+	    m=$${b%%:*}; cfg=$${b##*:}; out=$(ARM_DIR)/$$cfg/run.out; \
+	    timeout 120 $(QEMU) -M $$m $(QEMU_FLAGS) -kernel $(ARM_DIR)/$$cfg/cablemgr.elf > $$out 2>&1; rc=$$?; \
+	    echo "== $$m: $$(grep -E 'passed, .* failed' $$out) (exit $$rc); $$(grep '^timing:' $$out)"; \
+	    grep -v '^timing:' $$out | diff -u $(ARM_DIR)/host.out - > $$out.diff \
+	      || { echo "$$m: output differs from the host run:"; cat $$out.diff; fail=1; }; \
+	    [ $$rc -eq 0 ] || fail=1; \
+	  done; [ $$fail -eq 0 ]
+
+TEST_GOALS += test-target

@@ -1,0 +1,49 @@
+/* The firmware image: the control task at CM_PERIOD_MS on SysTick, reading
+ * the mailbox and writing the command back. A CAN driver (or a debugger)
+ * owns the other side of the mailbox. */
+#include "cablemgr/cablemgr.h"
+#include "cm_target.h"
+
+#ifndef CM_CPU_HZ
+#define CM_CPU_HZ 16000000u
+#endif
+
+/* Port-level state (the core itself holds none); the parameters live in
+ * flash. */
+static const cm_params_t params = CM_PARAMS_DEFAULT;
+static cm_ctrl_t ctrl;
+cm_mailbox_t cm_mailbox;
+
+void SysTick_Handler(void)
+{
+    cm_mailbox.ticks++;
+}
+
+void cm_target_exit(int code)
+{
+    (void)code;
+    for (;;)
+        __asm volatile("wfi");
+}
+
+int main(void)
+{
+    if (cm_init(&ctrl, &params) != CM_OK)
+        return 1;
+    /* 100 ms at CM_CPU_HZ needs a prescaled SysTick on fast parts: count
+     * 10 ms ticks (within the 24-bit reload up to 1.6 GHz) */
+    cm_systick_start(CM_CPU_HZ / 100u - 1u, 1);
+    uint32_t next = 0;
+    for (;;) {
+        while ((int32_t)(cm_mailbox.ticks - next) < 0)
+            __asm volatile("wfi");
+        next += CM_PERIOD_MS / 10;
+        cm_sensor_t s = cm_mailbox.sensor;
+        s.tension_fresh = (uint8_t)(cm_mailbox.fresh != 0);
+        cm_mailbox.fresh = 0;
+        cm_operator_t op = cm_mailbox.op;
+        cm_command_t out;
+        cm_step(&ctrl, &s, &op, &out);
+        cm_mailbox.command = out;
+    }
+}
