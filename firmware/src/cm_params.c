@@ -19,7 +19,7 @@ int cm_params_check(const cm_params_t *p)
         return CM_E_NULL;
     if (!in_range(p->kt_nmps_per_n, 1, 1000000000))
         return CM_E_KT;
-    if (!in_range(p->ki_pmps_per_ns, 0, 1000000000))
+    if (!in_range(p->ki_pmps_per_ns, 0, 2000000000))
         return CM_E_KI;
     if (!in_range(p->rate_max_umps, 1, CM_RATE_MAX_UMPS))
         return CM_E_RATE_MAX;
@@ -59,7 +59,7 @@ const char *cm_strerror(int err)
     case CM_E_KT:
         return "kt_nmps_per_n out of range 1..1e9";
     case CM_E_KI:
-        return "ki_pmps_per_ns out of range 0..1e9";
+        return "ki_pmps_per_ns out of range 0..2e9";
     case CM_E_INT_LIMIT:
         return "int_limit_umps out of range 0..rate_max_umps";
     case CM_E_RATE_MAX:

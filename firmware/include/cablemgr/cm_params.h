@@ -37,7 +37,7 @@ typedef struct {
 typedef struct {
     /* Tension loop: payout = K_T (T - T_c) + I, dI/dt = K_I (T - T_c), |I| <= L_s */
     int32_t kt_nmps_per_n;  /* K_T, LSB 1e-9 (m/s)/N, 1..1e9                 [CM_E_KT] */
-    int32_t ki_pmps_per_ns; /* K_I, LSB 1e-12 (m/s)/(N s), 0..1e9            [CM_E_KI] */
+    int32_t ki_pmps_per_ns; /* K_I, LSB 1e-12 (m/s)/(N s), 0..2e9            [CM_E_KI] */
     int32_t int_limit_umps; /* L_s, LSB 1e-6 m/s, 0..rate_max_umps            [CM_E_INT_LIMIT] */
     int32_t rate_max_umps;  /* max winch rate, LSB 1e-6 m/s, 1..8388607       [CM_E_RATE_MAX] */
     /* Scope loop: vehicle speed = ship speed + limit(K_V (L_c - L), +-limit) */
@@ -59,7 +59,7 @@ typedef struct {
  * parameters in flash (static const cm_params_t p = CM_PARAMS_DEFAULT;).
  * 1 ft = 0.3048 m, 1 lbf = 4.448222 N. The paper's values, converted:
  *   K_T  0.1 ft/s per lb       = 0.00685217599 (m/s)/N     -> 6852176 nm/s per N
- *   K_I  0.005 ft/s per lb s   = 3.42608800e-4 (m/s)/(N s) -> 342609 pm/s per N s
+ *   K_I  0.005 ft/s per lb s   = 3.42608800e-4 (m/s)/(N s) -> 342608800 pm/s per N s
  *   L_s  1 ft/s = 0.3048 m/s; winch limit 2.5 ft/s = 0.762 m/s;
  *   scope limiter 1.5 ft/s = 0.4572 m/s; K_V 0.01 1/s.
  * Supervision (the paper is silent): render at 2000 N (~450 lbf, 6.4x the
@@ -78,7 +78,7 @@ typedef struct {
  * analysis of the cable, loaded from [goal_table]. */
 #define CM_PARAMS_DEFAULT                                                                                    \
     {                                                                                                        \
-        .kt_nmps_per_n = 6852176, .ki_pmps_per_ns = 342609, .int_limit_umps = 304800,                        \
+        .kt_nmps_per_n = 6852176, .ki_pmps_per_ns = 342608800, .int_limit_umps = 304800,                        \
         .rate_max_umps = 762000, .kv_uhz = 10000, .speed_limit_umps = 457200, .render_cn = 200000,           \
         .render_hyst_cn = 20000, .scope_min_mm = 250000, .scope_max_mm = 800000, .scope_jump_max_mm = 150,   \
         .stale_periods = 5, .clear_periods = 5,                                                              \

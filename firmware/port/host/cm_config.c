@@ -51,7 +51,7 @@ typedef struct {
 #define OFF(f) offsetof(cm_params_t, f)
 static const scalar_key_t controller_keys[] = {
     {"kt_mps_per_n", 1e9, 0, 1, 1, 0, 0, OFF(kt_nmps_per_n), 0},
-    {"ki_mps_per_ns", 1e12, 0, 1e-3, 0, 0, 0, OFF(ki_pmps_per_ns), 0},
+    {"ki_mps_per_ns", 1e12, 0, 2e-3, 0, 0, 0, OFF(ki_pmps_per_ns), 0},
     {"integrator_limit_mps", 1e6, 0, 8.388607, 0, 0, 0, OFF(int_limit_umps), 0},
     {"rate_max_mps", 1e6, 0, 8.388607, 1, 0, 0, OFF(rate_max_umps), 0},
     {"kv_per_s", 1e6, 0, 1, 1, 0, 0, OFF(kv_uhz), 0},

@@ -4,7 +4,7 @@
  *
  * [controller]
  *   kt_mps_per_n          K_T, (m/s)/N            (0, 1]
- *   ki_mps_per_ns         K_I, (m/s)/(N s)        [0, 1e-3]
+ *   ki_mps_per_ns         K_I, (m/s)/(N s)        [0, 2e-3]
  *   integrator_limit_mps  L_s, m/s                [0, rate_max_mps]
  *   rate_max_mps          max winch rate, m/s     (0, 8.388607]
  *   kv_per_s              K_V, 1/s                (0, 1]

@@ -70,7 +70,7 @@ static void t_params_default(fwt_t *t)
     FWT_EQ(t, cm_params_check(&p), CM_OK);
     /* the paper's values, SI: 0.1 ft/s/lb, 0.005 ft/s/(lb s), 1, 2.5, 1.5 ft/s, 0.01 1/s */
     FWT_EQ(t, p.kt_nmps_per_n, 6852176);
-    FWT_EQ(t, p.ki_pmps_per_ns, 342609);
+    FWT_EQ(t, p.ki_pmps_per_ns, 342608800);
     FWT_EQ(t, p.int_limit_umps, 304800);
     FWT_EQ(t, p.rate_max_umps, 762000);
     FWT_EQ(t, p.speed_limit_umps, 457200);
@@ -292,17 +292,17 @@ static void t_law_integrator(fwt_t *t)
 {
     cm_params_t p;
     cm_params_default(&p);
-    /* e = 100 N: each step adds ki e dt = 342609e-12 * 100 * 0.1 = 342.609e-8 m/s;
-     * the remainder makes k steps exactly floor(342.609 k) */
+    /* e = 10 N: each step adds ki e dt = 3.426088e-4 * 10 * 0.1 = 34260.88e-8 m/s;
+     * the remainder makes k steps exactly trunc(34260.88 k) */
     int32_t i = 0, rem = 0;
-    for (int k = 0; k < 1000; k++)
-        cm_law_integrate(&p, &i, &rem, 10000);
-    FWT_EQ(t, i, 342609);
+    for (int k = 0; k < 100; k++)
+        cm_law_integrate(&p, &i, &rem, 1000);
+    FWT_EQ(t, i, 3426088);
     FWT_EQ(t, rem, 0);
     for (int k = 0; k < 3; k++)
-        cm_law_integrate(&p, &i, &rem, 10000);
-    FWT_EQ(t, i, 342609 + 1027); /* floor(3 * 342.609) = 1027 */
-    FWT_EQ(t, rem, 827000000);
+        cm_law_integrate(&p, &i, &rem, 1000);
+    FWT_EQ(t, i, 3426088 + 102782); /* 3 * 34260.88 = 102782.64 */
+    FWT_EQ(t, rem, 640000000);
     /* windup: the largest error drives I to +L_s and it stays there */
     i = 0;
     rem = 0;
@@ -311,9 +311,9 @@ static void t_law_integrator(fwt_t *t)
     FWT_EQ(t, i, 30480000);
     FWT_EQ(t, rem, 0);
     /* recovery starts at once: no hidden windup beyond the limit */
-    cm_law_integrate(&p, &i, &rem, -10000);
-    FWT_EQ(t, i, 30480000 - 342);
-    FWT_EQ(t, rem, -609000000);
+    cm_law_integrate(&p, &i, &rem, -1000);
+    FWT_EQ(t, i, 30480000 - 34260);
+    FWT_EQ(t, rem, -880000000);
     i = 0;
     rem = 0;
     for (int k = 0; k < 200; k++)
@@ -378,11 +378,12 @@ static void t_sup_startup_and_auto(fwt_t *t)
     FWT_EQ(t, r.out.mode, CM_MODE_AUTO);
     FWT_EQ(t, r.out.payout_rate_cmd_umps, 0);
     FWT_EQ(t, r.out.status, 0);
-    /* a step of the error of +10 N more: the P part, 68522 um/s, plus the
-     * integral of the first period (10 N for 0.1 s: 0.34 um/s) */
+    /* a step of the error of +10 N more: the P part, 68521.76 um/s, plus the
+     * integral of the first period (10 N for 0.1 s: 342.6088 um/s, of which
+     * 342.60 reach I and 0.0088 stay in the remainder) */
     r.s.tension_cn = 31138 + 2000;
     rig_step(&r);
-    FWT_EQ(t, r.out.payout_rate_cmd_umps, 68522);
+    FWT_EQ(t, r.out.payout_rate_cmd_umps, 68864);
     /* sign: less tension than the goal reels in */
     r.s.tension_cn = 31138 - 1000;
     rig_step(&r);
@@ -676,8 +677,8 @@ static void t_sup_modes(fwt_t *t)
     rig_step(&r);
     FWT_EQ(t, r.out.mode, CM_MODE_AUTO);
     FWT_EQ(t, r.out.payout_rate_cmd_umps, 100000);
-    rig_step(&r);
-    FWT_CHECK(t, r.out.payout_rate_cmd_umps - 100000 < 2 && 100000 - r.out.payout_rate_cmd_umps < 2);
+    rig_step(&r); /* then the integral of one period of the 10 N error */
+    FWT_EQ(t, r.out.payout_rate_cmd_umps, 100000 + 343);
     /* e-stop: held, latched against other requests until a reset */
     rig_cmd(&r, CM_MODE_ESTOP);
     rig_step(&r);

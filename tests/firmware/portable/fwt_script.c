@@ -106,7 +106,7 @@ void fwt_script_next(fwt_script_t *sc, cm_sensor_t *s, cm_operator_t *op)
     /* tension, payout counter, operating point */
     if (k >= 100 && k < 1000) {
         d += tri(k, 3000);
-        rate_mmps = -10;
+        rate_mmps = -100;
     } else if (k >= 1000 && k < 1500) {
         d += 15000; /* P = 1.03 m/s: rate limit */
     } else if (k >= 1500 && k < 2000) {
