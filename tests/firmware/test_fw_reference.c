@@ -96,7 +96,8 @@ static void ref_goal(const ref_t *r, double v, double d, double lat, double *lc,
         for (int a = 0; a < 2; a++)
             for (int b = 0; b < 2; b++)
                 for (int c = 0; c < 2; c++)
-                    acc += sw[a] * dw[b] * lw[c] * vals[(si[a] * g->n_depth + di[b]) * g->n_lateral + li[c]] * lsb;
+                    acc += sw[a] * dw[b] * lw[c] * vals[(si[a] * g->n_depth + di[b]) * g->n_lateral + li[c]] *
+                           lsb;
         out[q] = acc;
     }
     *lc = out[0];
@@ -131,19 +132,22 @@ static void ref_init(ref_t *r, const cm_params_t *p)
 }
 
 /* One period of the reference; returns the status word it expects. */
-static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op, double *payout, double *vehicle,
-                         double *lc_out, double *tc_out, int *mode_out, double *bnd_u, double *bnd_v)
+static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op, double *payout,
+                         double *vehicle, double *lc_out, double *tc_out, int *mode_out, double *bnd_u,
+                         double *bnd_v)
 {
     uint16_t st = 0;
     int reset = 0;
     if (op->op_seq != r->last_op_seq) {
         r->last_op_seq = op->op_seq;
         double lim_hi = r->render - r->hyst;
-        int ok = op->mode_request <= 3 && op->override_scope <= 1 && op->override_tension <= 1 &&
-                 op->fault_reset <= 1 &&
-                 (!op->override_scope || (op->scope_goal_mm * 1e-3 >= r->smin && op->scope_goal_mm * 1e-3 <= r->smax)) &&
-                 (!op->override_tension || (op->tension_goal_cn >= 1 && op->tension_goal_cn * 1e-2 < lim_hi)) &&
-                 fabs(op->manual_payout_umps * 1e-6) <= 8.388608;
+        int ok =
+            op->mode_request <= 3 && op->override_scope <= 1 && op->override_tension <= 1 &&
+            op->fault_reset <= 1 &&
+            (!op->override_scope ||
+             (op->scope_goal_mm * 1e-3 >= r->smin && op->scope_goal_mm * 1e-3 <= r->smax)) &&
+            (!op->override_tension || (op->tension_goal_cn >= 1 && op->tension_goal_cn * 1e-2 < lim_hi)) &&
+            fabs(op->manual_payout_umps * 1e-6) <= 8.388608;
         if (ok) {
             r->op = *op;
             r->op_rejected = 0;
@@ -190,7 +194,8 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
     if (aux) {
         int cl;
         r->ship = s->ship_speed_mmps * 1e-3;
-        ref_goal(r, r->ship, s->vehicle_depth_cm * 1e-2, s->lateral_offset_dm * 1e-1, &r->lc_tab, &r->tc_tab, &cl);
+        ref_goal(r, r->ship, s->vehicle_depth_cm * 1e-2, s->lateral_offset_dm * 1e-1, &r->lc_tab, &r->tc_tab,
+                 &cl);
         if (cl)
             st |= CM_ST_GOAL_CLAMPED;
     } else {
@@ -332,8 +337,8 @@ static void fixed_matches_reference(void **state)
         if (du > bu + 1e-12 || dv > bv + 1e-12 || st != out.status || mode != out.mode) {
             print_error("t = %.1f s: payout %d um/s vs %.3f (bound %.3f), vehicle %d vs %.3f (bound %.3f), "
                         "status 0x%04x vs 0x%04x, mode %d vs %d\n",
-                        k * 0.1, out.payout_rate_cmd_umps, u * 1e6, bu * 1e6, out.vehicle_speed_cmd_umps, v * 1e6,
-                        bv * 1e6, out.status, st, out.mode, mode);
+                        k * 0.1, out.payout_rate_cmd_umps, u * 1e6, bu * 1e6, out.vehicle_speed_cmd_umps,
+                        v * 1e6, bv * 1e6, out.status, st, out.mode, mode);
             fail();
         }
         for (unsigned b = 0; b < CM_STB_COUNT; b++)
@@ -343,16 +348,17 @@ static void fixed_matches_reference(void **state)
     }
     print_message("fixed vs. float over 600 s: payout %.3f um/s (largest bound %.3f), vehicle %.3f um/s "
                   "(bound %.3f), L_c %.4f mm, T_c %.4f cN, decision ties %d\n",
-                  worst_u * 1e6, worst_bu * 1e6, worst_v * 1e6, (0.5e-6 + r.kv * 0.5e-3) * 1e6, worst_lc * 1e3,
-                  worst_tc * 1e2, r.ties);
+                  worst_u * 1e6, worst_bu * 1e6, worst_v * 1e6, (0.5e-6 + r.kv * 0.5e-3) * 1e6,
+                  worst_lc * 1e3, worst_tc * 1e2, r.ties);
     assert_int_equal(r.ties, 0);
     assert_true(worst_lc <= 0.5e-3 + 1e-12);
     assert_true(worst_tc <= 0.5e-2 + 1e-12);
     /* the history visits what it claims to visit */
-    const unsigned must[] = {CM_STB_RATE_LIMIT, CM_STB_INT_FROZEN, CM_STB_RENDER, CM_STB_TENSION_INVALID,
-                             CM_STB_TENSION_STALE, CM_STB_SCOPE_IMPLAUSIBLE, CM_STB_SAFE_HOLD, CM_STB_SCOPE_MIN,
-                             CM_STB_SCOPE_MAX, CM_STB_SPEED_LIMIT, CM_STB_GOAL_CLAMPED, CM_STB_AUX_INVALID,
-                             CM_STB_OP_REJECTED, CM_STB_OVERRIDE};
+    const unsigned must[] = {CM_STB_RATE_LIMIT,      CM_STB_INT_FROZEN,    CM_STB_RENDER,
+                             CM_STB_TENSION_INVALID, CM_STB_TENSION_STALE, CM_STB_SCOPE_IMPLAUSIBLE,
+                             CM_STB_SAFE_HOLD,       CM_STB_SCOPE_MIN,     CM_STB_SCOPE_MAX,
+                             CM_STB_SPEED_LIMIT,     CM_STB_GOAL_CLAMPED,  CM_STB_AUX_INVALID,
+                             CM_STB_OP_REJECTED,     CM_STB_OVERRIDE};
     for (size_t i = 0; i < sizeof must / sizeof must[0]; i++) {
         if (!seen[must[i]])
             print_error("status bit %u never set by the script\n", must[i]);

@@ -78,7 +78,7 @@ typedef struct {
  * analysis of the cable, loaded from [goal_table]. */
 #define CM_PARAMS_DEFAULT                                                                                    \
     {                                                                                                        \
-        .kt_nmps_per_n = 6852176, .ki_pmps_per_ns = 342608800, .int_limit_umps = 304800,                        \
+        .kt_nmps_per_n = 6852176, .ki_pmps_per_ns = 342608800, .int_limit_umps = 304800,                     \
         .rate_max_umps = 762000, .kv_uhz = 10000, .speed_limit_umps = 457200, .render_cn = 200000,           \
         .render_hyst_cn = 20000, .scope_min_mm = 250000, .scope_max_mm = 800000, .scope_jump_max_mm = 150,   \
         .stale_periods = 5, .clear_periods = 5,                                                              \

@@ -142,6 +142,12 @@ static int set_list(cm_params_t *p, unsigned which, const char *value, int appen
     char *save = NULL;
     unsigned items = 0;
     for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        while (*tok == ' ' || *tok == '\t')
+            tok++;
+        for (char *e = tok + strlen(tok); e > tok && (e[-1] == ' ' || e[-1] == '\t');)
+            *--e = 0;
+        if (!*tok)
+            return fail(err, err_len, "[goal_table] %s: empty item in '%s'", k->key, value);
         double x;
         if (!parse_number(tok, &x))
             return fail(err, err_len, "[goal_table] %s: item %u '%s' is not a finite number", k->key, n + 1,
