@@ -47,8 +47,8 @@ arm: $(ARM_IMAGES)
 	@for cfg in m0plus m4f; do \
 	  elf=$(ARM_DIR)/$$cfg/cablemgr.elf; \
 	  echo "== $$elf"; $(ARM_SIZE) $$elf; \
-	  python3 $(CM_PORT)/stack_depth.py $(ARM_DIR)/$$cfg Reset_Handler SysTick_Handler || exit 1; \
-	  worst=$$(python3 $(CM_PORT)/stack_depth.py --total $(ARM_DIR)/$$cfg Reset_Handler SysTick_Handler); \
+	  python3 $(CM_PORT)/stack_depth.py $(ARM_DIR)/$$cfg $$elf Reset_Handler SysTick_Handler || exit 1; \
+	  worst=$$(python3 $(CM_PORT)/stack_depth.py --total $(ARM_DIR)/$$cfg $$elf Reset_Handler SysTick_Handler); \
 	  block=$$($(ARM_SIZE) -A $$elf | awk '$$1 == ".stack" {print $$2}'); \
 	  echo "stack: reserved $$block B"; \
 	  [ $$worst -le $$block ] || { echo "$$elf: worst stack $$worst B exceeds the reserved $$block B" >&2; exit 1; }; \

@@ -2,20 +2,20 @@
 """Worst-case stack depth of a Cortex-M image from GCC's -fstack-usage /
 -fcallgraph-info=su output (the .ci files under a build directory).
 
-usage: stack_depth.py [--total] DIR ROOT [ISR...]
+usage: stack_depth.py [--total] DIR ELF ROOT [ISR...]
 
 The depth of a root is the largest sum of frame sizes along its call tree.
 ISRs nest on top of the main chain with a hardware exception frame (32 B, 104
 with the FP context). A cycle (recursion), a dynamic frame or a function
-pointer call makes the bound unknown and fails. libgcc helpers (__aeabi_*)
-have no .su data: they are counted as LIBGCC_FRAME bytes each (their frames
-are a few registers; 64 is a safe allowance)."""
+pointer call makes the bound unknown and fails. Functions compiled without
+-fstack-usage (libgcc's __aeabi_* helpers) are measured from the image's
+disassembly: every push, vpush and `sub sp` in the body counts (an upper
+bound), and their `bl` targets are followed."""
 import re
 import sys
 from pathlib import Path
 
-LIBGCC_FRAME = 64
-BUILTIN_ZERO = {"memcpy", "memset", "memmove", "memcmp"}  # ours: they have .ci nodes
+import subprocess
 
 
 def load(d):
@@ -37,6 +37,42 @@ def load(d):
     return size, edges, fp
 
 
+def disassembly_frames(elf, size, edges):
+    """Frames and calls of the functions the .ci files do not describe."""
+    out = subprocess.run(["arm-none-eabi-objdump", "-d", elf], check=True, capture_output=True, text=True).stdout
+    fn = None
+    frames, calls = {}, {}
+    for line in out.splitlines():
+        m = re.match(r"^[0-9a-f]+ <([^>]+)>:$", line)
+        if m:
+            fn = m.group(1)
+            frames[fn] = 0
+            calls[fn] = set()
+            continue
+        if fn is None:
+            continue
+        m = re.search(r"\t(push|stmdb|vpush)(?:\.w)?\t(?:sp!, )?\{([^}]*)\}", line)
+        if m:
+            regs = 0
+            for part in m.group(2).split(","):
+                part = part.strip()
+                r = re.match(r"[rsd](\d+)-[rsd](\d+)", part)
+                regs += (int(r.group(2)) - int(r.group(1)) + 1) if r else 1
+            frames[fn] += regs * (8 if m.group(2).strip().startswith("d") else 4)
+            continue
+        m = re.search(r"\tsub(?:\.w)?\tsp, (?:sp, )?#(\d+)", line)
+        if m:
+            frames[fn] += int(m.group(1))
+            continue
+        m = re.search(r"\tbl\t[0-9a-f]+ <([^>+]+)>", line)
+        if m:
+            calls[fn].add(m.group(1))
+    for fn, fr in frames.items():
+        if fn not in size:
+            size[fn] = fr
+            edges[fn] = calls[fn]
+
+
 def resolve(name, size):
     if name in size:
         return name
@@ -52,7 +88,11 @@ def depth(root, size, edges, fp, path=()):
         raise SystemExit("dynamic stack frame in " + root)
     if root == "__indirect_call":
         raise SystemExit("indirect call below " + " -> ".join(path))
-    own = size.get(root, LIBGCC_FRAME if root.startswith("__") else None)
+    own = size.get(root)
+    if own is None and root.startswith("__aeabi_") and path:
+        # a helper GCC's call graph names but the code generator replaced
+        # (e.g. a division by a constant): not in the image, never called
+        return 0, ()
     if own is None:
         raise SystemExit("no stack data for %s (called from %s)" % (root, path[-1] if path else "-"))
     best, chain = 0, ()
@@ -67,8 +107,9 @@ def main(argv):
     total_only = argv[:1] == ["--total"]
     if total_only:
         argv = argv[1:]
-    d, roots = argv[0], argv[1:]
+    d, elf, roots = argv[0], argv[1], argv[2:]
     size, edges, fp = load(d)
+    disassembly_frames(elf, size, edges)
     frame = 104 if "/m4" in d or "an386" in d else 32
     main_d, main_c = depth(roots[0], size, edges, fp)
     total = main_d

@@ -5,7 +5,8 @@
 #include <stdint.h>
 #include "cm_target.h"
 
-extern uint32_t _sidata, _sdata, _edata, _sbss, _ebss, _estack;
+/* linker-script symbols: addresses only */
+extern uint32_t _sidata[], _sdata[], _edata[], _sbss[], _ebss[], _estack[];
 int main(void);
 
 void Reset_Handler(void);
@@ -14,11 +15,12 @@ void SysTick_Handler(void) __attribute__((weak, alias("Default_Handler")));
 
 void Reset_Handler(void)
 {
-    const uint32_t *src = &_sidata;
-    for (uint32_t *dst = &_sdata; dst < &_edata;)
-        *dst++ = *src++;
-    for (uint32_t *dst = &_sbss; dst < &_ebss;)
-        *dst++ = 0;
+    uintptr_t n_data = ((uintptr_t)_edata - (uintptr_t)_sdata) / sizeof(uint32_t);
+    uintptr_t n_bss = ((uintptr_t)_ebss - (uintptr_t)_sbss) / sizeof(uint32_t);
+    for (uintptr_t i = 0; i < n_data; i++)
+        _sdata[i] = _sidata[i];
+    for (uintptr_t i = 0; i < n_bss; i++)
+        _sbss[i] = 0;
 #if defined(__ARM_FP)
     /* CP10/CP11 full access: the core's integer code needs no FPU, but the
      * hard-float ABI may still save FP registers */
@@ -37,7 +39,7 @@ void Default_Handler(void)
 
 typedef void (*vector_t)(void);
 __attribute__((section(".isr_vector"), used)) const vector_t cm_vectors[16] = {
-    (vector_t)(uintptr_t)&_estack, /* initial stack pointer */
+    (vector_t)(uintptr_t)_estack, /* initial stack pointer */
     Reset_Handler,
     Default_Handler, /* NMI */
     Default_Handler, /* HardFault */
