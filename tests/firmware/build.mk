@@ -7,7 +7,7 @@ $(call cmocka_test,fw_reference,tests/firmware/test_fw_reference.c tests/firmwar
 $(call cmocka_test,fw_config,tests/firmware/test_fw_config.c,cablemgr_host cablemgr,-linih)
 
 # The host run of the portable cases, compared with the MCUs' output.
-FWT_HOST_RUNNER := $(BUILD)/rel/tests/fw_portable_host
+# (FWT_HOST_RUNNER is named in firmware/port/cortex-m/arm.mk, read first)
 $(FWT_HOST_RUNNER): $(call objs,rel,tests/firmware/portable/fwt_host_main.c $(FWT_PORTABLE_SRCS)) $(BUILD)/rel/libcablemgr.a
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^

@@ -62,6 +62,8 @@ arm: $(ARM_IMAGES)
 QEMU := qemu-system-arm
 QEMU_FLAGS := -nographic -monitor none -serial null -semihosting-config enable=on,target=native -icount shift=0
 TARGET_BOARDS := microbit:test-microbit mps2-an385:test-an385 mps2-an386:test-an386
+# the host run of the same cases (its rule is in tests/firmware/build.mk)
+FWT_HOST_RUNNER := $(BUILD)/rel/tests/fw_portable_host
 .PHONY: test-target
 test-target: $(FWT_HOST_RUNNER) $(foreach b,$(TARGET_BOARDS),$(ARM_DIR)/$(lastword $(subst :, ,$(b)))/cablemgr.elf)
 	@$(FWT_HOST_RUNNER) > $(ARM_DIR)/host.out; hrc=$$?; \
