@@ -51,7 +51,7 @@ typedef struct {
 #define OFF(f) offsetof(cm_params_t, f)
 static const scalar_key_t controller_keys[] = {
     {"kt_mps_per_n", 1e9, 0, 1, 1, 0, 0, OFF(kt_nmps_per_n), 0},
-    {"ki_mps_per_ns", 1e12, 0, 1e-3, 0, 0, 0, OFF(ki_pmps_per_ns), 0},
+    {"ki_mps_per_ns", 1e12, 0, 2e-3, 0, 0, 0, OFF(ki_pmps_per_ns), 0},
     {"integrator_limit_mps", 1e6, 0, 8.388607, 0, 0, 0, OFF(int_limit_umps), 0},
     {"rate_max_mps", 1e6, 0, 8.388607, 1, 0, 0, OFF(rate_max_umps), 0},
     {"kv_per_s", 1e6, 0, 1, 1, 0, 0, OFF(kv_uhz), 0},
@@ -142,6 +142,12 @@ static int set_list(cm_params_t *p, unsigned which, const char *value, int appen
     char *save = NULL;
     unsigned items = 0;
     for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        while (*tok == ' ' || *tok == '\t')
+            tok++;
+        for (char *e = tok + strlen(tok); e > tok && (e[-1] == ' ' || e[-1] == '\t');)
+            *--e = 0;
+        if (!*tok)
+            return fail(err, err_len, "[goal_table] %s: empty item in '%s'", k->key, value);
         double x;
         if (!parse_number(tok, &x))
             return fail(err, err_len, "[goal_table] %s: item %u '%s' is not a finite number", k->key, n + 1,
