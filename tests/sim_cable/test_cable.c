@@ -64,10 +64,373 @@ static void test_aba_matches_dense(void **state)
     printf("  aba vs dense, n = 1..50: worst qdd rel err %.2e, tip G/H %.2e\n", worst, worst_tip);
 }
 
+static void set_vacuum(cs_cable_model_t *m)
+{
+    m->flags = CS_CABLE_NO_DRAG | CS_CABLE_NO_ADDED_MASS | CS_CABLE_NO_BUOYANCY | CS_CABLE_NO_MASS_FLUX;
+    m->hinge_stiffness_nm_per_rad = 0.0;
+    m->hinge_damping_nms_per_rad = 0.0;
+}
+
+/* Period of upward zero crossings of x(t) sampled every dt, by linear
+ * interpolation, averaged over the crossings found. */
+static double crossing_period(const double *x, int count, double dt)
+{
+    double first = -1.0, last = -1.0;
+    int k = 0;
+    for (int i = 1; i < count; i++) {
+        if (x[i - 1] < 0.0 && x[i] >= 0.0) {
+            const double t = dt * ((i - 1) + x[i - 1] / (x[i - 1] - x[i]));
+            if (k == 0)
+                first = t;
+            last = t;
+            k++;
+        }
+    }
+    return k >= 2 ? (last - first) / (k - 1) : -1.0;
+}
+
+/* One rod swinging about the fixed tow point in vacuum, in each hinge plane:
+ * small-angle period 2 pi sqrt(2L / 3g) of a uniform rod. */
+static void test_single_rod_pendulum(void **state)
+{
+    (void)state;
+    const double L = 2.0, amp = 0.01;
+    fx_t *f = fx_new(1, L);
+    set_vacuum(&f->m);
+    cs_cable_work_t *w = cs_cable_work_new(&f->m);
+    assert_non_null(w);
+    const double T0 = 2.0 * 3.14159265358979323846 * sqrt(2.0 * L / (3.0 * f->m.gravity_mps2));
+    const double dt = T0 / 2000.0;
+    const int steps = 10 * 2000 + 10;
+    double *x = calloc((size_t)steps, sizeof *x);
+    assert_non_null(x);
+    const double zero[3] = {0.0, 0.0, 0.0};
+    for (int axis = 0; axis < 2; axis++) {
+        memset(f->q, 0, sizeof f->q);
+        memset(f->qd, 0, sizeof f->qd);
+        f->q[axis] = amp;
+        for (int i = 0; i < steps; i++) {
+            x[i] = f->q[axis];
+            fx_rk4_step(f, w, zero, dt);
+        }
+        const double T = crossing_period(x, steps, dt);
+        printf("  pendulum axis %d: T = %.6f s, analytic %.6f s, rel err %.2e\n", axis, T, T0,
+               fabs(T / T0 - 1.0));
+        assert_true(fabs(T / T0 - 1.0) < 1e-3);
+    }
+    free(x);
+    cs_cable_work_free(w);
+    free(f);
+}
+
+/* A free chain (fixed tow point and length, free tip, no drag, damping or
+ * springs) conserves its energy; with the isotropic added mass and springs,
+ * too. Drift is measured against the energy the chain can exchange: the
+ * initial energy above that of the cable hanging at rest. */
+static double hanging_energy(fx_t *f)
+{
+    fx_t *h = fx_new(f->m.n, f->s.scope_m);
+    h->m = f->m;
+    h->env = f->env;
+    h->env.tow_vel_mps[0] = h->env.tow_vel_mps[1] = h->env.tow_vel_mps[2] = 0.0;
+    const double e = cs_cable_energy(&h->m, &h->s, &h->env);
+    free(h);
+    return e;
+}
+
+static double energy_run(int n, unsigned extra_flags, double k, double duration_s, double dt)
+{
+    fx_t *f = fx_new(n, 10.0);
+    set_vacuum(&f->m);
+    f->m.flags = (f->m.flags & ~CS_CABLE_NO_ADDED_MASS & ~CS_CABLE_NO_BUOYANCY) | extra_flags;
+    f->m.hinge_stiffness_nm_per_rad = k;
+    cs_cable_work_t *w = cs_cable_work_new(&f->m);
+    assert_non_null(w);
+    /* 3-D start: swung out forward and sideways, bent, moving (a free chain
+     * with larger swings folds up to the 90 deg lateral kink where the hinge
+     * parametrization is singular) */
+    uint64_t rng = 12345;
+    for (int j = 0; j < n; j++) {
+        f->q[2 * j] = (j == 0 ? 0.6 : 0.0) + fx_uniform(&rng, -0.1, 0.1);
+        f->q[2 * j + 1] = (j == 0 ? 0.3 : 0.0) + fx_uniform(&rng, -0.1, 0.1);
+        f->qd[2 * j] = fx_uniform(&rng, -0.2, 0.2);
+        f->qd[2 * j + 1] = fx_uniform(&rng, -0.2, 0.2);
+    }
+    const double e0 = cs_cable_energy(&f->m, &f->s, &f->env);
+    const double scale = e0 - hanging_energy(f);
+    assert_true(scale > 0.0);
+    const double zero[3] = {0.0, 0.0, 0.0};
+    double drift = 0.0, maxlat = 0.0;
+    const int steps = (int)(duration_s / dt + 0.5);
+    for (int i = 0; i < steps; i++) {
+        fx_rk4_step(f, w, zero, dt);
+        for (int j = 1; j < n; j++)
+            maxlat = fmax(maxlat, fabs(sin(f->q[2 * j + 1])));
+        if (i % 50 == 0 || i == steps - 1)
+            drift = fmax(drift, fabs(cs_cable_energy(&f->m, &f->s, &f->env) - e0) / scale);
+    }
+    assert_true(maxlat < 0.9); /* stayed clear of the parametrization's singularity */
+    cs_cable_work_free(w);
+    free(f);
+    return drift;
+}
+
+static void test_free_chain_energy(void **state)
+{
+    (void)state;
+    const double d1 = energy_run(5, CS_CABLE_NO_ADDED_MASS, 0.0, 100.0, 2e-3);
+    printf("  free chain n=5, 100 s: max |dE|/E_swing = %.2e\n", d1);
+    assert_true(d1 < 1e-6);
+    const double d2 = energy_run(5, CS_CABLE_ISOTROPIC_ADDED_MASS, 0.5, 20.0, 2e-3);
+    printf("  with isotropic added mass, buoyancy and springs, 20 s: %.2e\n", d2);
+    assert_true(d2 < 1e-6);
+}
+
+/* Planar inputs (x-z plane, no lateral current, lambda in the plane) keep the
+ * out-of-plane hinge coordinates and node y at zero, every force on. */
+static void test_planar_stays_planar(void **state)
+{
+    (void)state;
+    const int n = 12;
+    fx_t *f = fx_new(n, 150.0);
+    fx_current_t cur = {.planar = 1};
+    f->env.current = fx_current;
+    f->env.current_ctx = &cur;
+    f->env.tow_vel_mps[0] = 1.83;
+    f->env.tow_acc_mps2[0] = 0.05;
+    f->env.tow_acc_mps2[2] = 0.02;
+    f->s.scope_rate_mps = 0.5;
+    f->s.scope_acc_mps2 = 0.1;
+    uint64_t rng = 777;
+    for (int j = 0; j < n; j++) {
+        f->q[2 * j] = (j == 0 ? 1.0 : 0.0) + fx_uniform(&rng, -0.2, 0.2);
+        f->qd[2 * j] = fx_uniform(&rng, -0.2, 0.2);
+    }
+    cs_cable_work_t *w = cs_cable_work_new(&f->m);
+    assert_non_null(w);
+    const double lambda[3] = {120.0, 0.0, -40.0};
+    double worst = 0.0;
+    double nodes[3 * 13];
+    for (int i = 0; i < 2000; i++) {
+        fx_rk4_step(f, w, lambda, 1e-3);
+        for (int j = 0; j < n; j++) {
+            assert_true(isfinite(f->q[2 * j]) && isfinite(f->qd[2 * j]));
+            worst = fmax(worst, fmax(fabs(f->q[2 * j + 1]), fabs(f->qd[2 * j + 1])));
+        }
+        cs_cable_kinematics(&f->m, &f->s, &f->env, nodes, NULL);
+        for (int j = 0; j <= n; j++)
+            worst = fmax(worst, fabs(nodes[3 * j + 1]));
+    }
+    printf("  planar, 2 s: max out-of-plane coordinate %.2e\n", worst);
+    assert_true(worst <= 1e-12);
+    double G[3], H[9];
+    cs_cable_aba(&f->m, &f->s, &f->env, w, G, H);
+    assert_true(fabs(G[1]) <= 1e-12 * fmax(1.0, fabs(G[0]) + fabs(G[2])));
+    cs_cable_work_free(w);
+    free(f);
+}
+
+/* H is the tip's inverse apparent mass: symmetric, positive semidefinite, the
+ * dense J M^-1 J^T; for a straight cable the tip cannot be accelerated along
+ * the cable (inextensible, hinge 1 held by the ship): H u = 0. */
+static void test_tip_mobility(void **state)
+{
+    (void)state;
+    uint64_t rng = 4242;
+    fx_current_t cur = {0};
+    for (int n = 1; n <= 30; n += 7) {
+        fx_t *f = fx_new(n, 80.0);
+        f->env.current = fx_current;
+        f->env.current_ctx = &cur;
+        cs_cable_work_t *w = cs_cable_work_new(&f->m);
+        cs_cable_dense_t *d = cs_cable_dense_new(&f->m);
+        for (int trial = 0; trial < 4; trial++) {
+            fx_randomize(f, &rng);
+            double G[3], H[9], Gd[3], Hd[9];
+            cs_cable_aba(&f->m, &f->s, &f->env, w, G, H);
+            assert_int_equal(cs_cable_dense_tip(&f->m, &f->s, &f->env, d, Gd, Hd), 0);
+            double hmax = 0.0;
+            for (int i = 0; i < 9; i++)
+                hmax = fmax(hmax, fabs(H[i]));
+            for (int r = 0; r < 3; r++)
+                for (int c = 0; c < 3; c++)
+                    assert_true(fabs(H[3 * r + c] - H[3 * c + r]) <= 1e-12 * hmax);
+            assert_true(fx_rel_err(H, Hd, 9) < 1e-9);
+            /* PSD: every random direction has x^T H x >= 0 */
+            for (int k = 0; k < 20; k++) {
+                double x[3] = {fx_uniform(&rng, -1, 1), fx_uniform(&rng, -1, 1), fx_uniform(&rng, -1, 1)};
+                double xHx = 0.0;
+                for (int r = 0; r < 3; r++)
+                    for (int c = 0; c < 3; c++)
+                        xHx += x[r] * H[3 * r + c] * x[c];
+                assert_true(xHx >= -1e-12 * hmax);
+            }
+        }
+        /* straight cable at 40 deg from the vertical, 10 deg sideways */
+        double dir[3 * 30];
+        for (int j = 0; j < n; j++) {
+            dir[3 * j] = sin(0.7) * cos(0.17);
+            dir[3 * j + 1] = -sin(0.17);
+            dir[3 * j + 2] = -cos(0.7) * cos(0.17);
+        }
+        cs_cable_set_shape(&f->m, &f->s, dir);
+        double G[3], H[9];
+        cs_cable_aba(&f->m, &f->s, &f->env, w, G, H);
+        double hmax = 0.0, Hu[3];
+        for (int i = 0; i < 9; i++)
+            hmax = fmax(hmax, fabs(H[i]));
+        for (int r = 0; r < 3; r++)
+            Hu[r] = H[3 * r] * dir[0] + H[3 * r + 1] * dir[1] + H[3 * r + 2] * dir[2];
+        assert_true(fabs(Hu[0]) + fabs(Hu[1]) + fabs(Hu[2]) <= 1e-9 * hmax);
+        cs_cable_dense_free(d);
+        cs_cable_work_free(w);
+        free(f);
+    }
+}
+
+/* Shifts the whole state along its motion by h (second order in h). */
+static void advance(const fx_t *src, fx_t *dst, const double *qdd, double h)
+{
+    const int N = 2 * src->m.n;
+    *dst = *src;
+    dst->s.q_rad = dst->q;
+    dst->s.qd_radps = dst->qd;
+    for (int i = 0; i < N; i++) {
+        dst->q[i] = src->q[i] + h * src->qd[i] + 0.5 * h * h * qdd[i];
+        dst->qd[i] = src->qd[i] + h * qdd[i];
+    }
+    dst->s.scope_m += h * src->s.scope_rate_mps + 0.5 * h * h * src->s.scope_acc_mps2;
+    dst->s.scope_rate_mps += h * src->s.scope_acc_mps2;
+    for (int i = 0; i < 3; i++) {
+        dst->env.tow_pos_m[i] += h * src->env.tow_vel_mps[i] + 0.5 * h * h * src->env.tow_acc_mps2[i];
+        dst->env.tow_vel_mps[i] += h * src->env.tow_acc_mps2[i];
+    }
+}
+
+/* Node velocities are the time derivative of node positions, and the tip
+ * acceleration G + H lambda that of the tip velocity, along the motion the
+ * recursion itself predicts (central differences, error O(h^2)). */
+static void test_kinematics_consistency(void **state)
+{
+    (void)state;
+    uint64_t rng = 99;
+    fx_current_t cur = {0};
+    static fx_t a, b;
+    for (int n = 1; n <= 25; n += 6) {
+        fx_t *f = fx_new(n, 100.0);
+        f->env.current = fx_current;
+        f->env.current_ctx = &cur;
+        cs_cable_work_t *w = cs_cable_work_new(&f->m);
+        fx_randomize(f, &rng);
+        double lambda[3] = {fx_uniform(&rng, -200, 200), fx_uniform(&rng, -200, 200),
+                            fx_uniform(&rng, -200, 200)};
+        double G[3], H[9], qdd[100];
+        cs_cable_aba(&f->m, &f->s, &f->env, w, G, H);
+        cs_cable_aba_qdd(&f->m, w, lambda, qdd);
+        double aP[3];
+        for (int i = 0; i < 3; i++)
+            aP[i] = G[i] + H[3 * i] * lambda[0] + H[3 * i + 1] * lambda[1] + H[3 * i + 2] * lambda[2];
+        double pos[3 * 26], vel[3 * 26], fd[3 * 26], fda[3];
+        cs_cable_kinematics(&f->m, &f->s, &f->env, pos, vel);
+        /* Richardson-extrapolated central differences, error O(h^4) */
+        for (int pass = 0; pass < 2; pass++) {
+            const double h = pass ? 5e-5 : 1e-4, wgt = pass ? 4.0 / 3.0 : -1.0 / 3.0;
+            double pp[3 * 26], pm[3 * 26], vp[3 * 26], vm[3 * 26];
+            advance(f, &a, qdd, h);
+            advance(f, &b, qdd, -h);
+            cs_cable_kinematics(&a.m, &a.s, &a.env, pp, vp);
+            cs_cable_kinematics(&b.m, &b.s, &b.env, pm, vm);
+            for (int i = 0; i < 3 * (n + 1); i++)
+                fd[i] = (pass ? fd[i] : 0.0) + wgt * (pp[i] - pm[i]) / (2.0 * h);
+            for (int i = 0; i < 3; i++)
+                fda[i] = (pass ? fda[i] : 0.0) + wgt * (vp[3 * n + i] - vm[3 * n + i]) / (2.0 * h);
+        }
+        const double ev = fx_rel_err(vel, fd, 3 * (n + 1));
+        const double ea = fx_rel_err(aP, fda, 3);
+        printf("  kinematics n=%d: node velocity rel err %.1e, tip acceleration %.1e\n", n, ev, ea);
+        double tp[3], tv[3];
+        cs_cable_work_tip(w, tp, tv);
+        assert_true(fx_rel_err(tp, pos + 3 * n, 3) < 1e-14);
+        assert_true(fx_rel_err(tv, vel + 3 * n, 3) < 1e-14);
+        if (ev > 1e-7 || ea > 1e-6)
+            fail_msg("n=%d: node velocity error %.2e, tip acceleration error %.2e", n, ev, ea);
+        cs_cable_work_free(w);
+        free(f);
+    }
+}
+
+/* set_shape inverts the kinematics of a cable at rest. */
+static void test_set_shape_roundtrip(void **state)
+{
+    (void)state;
+    uint64_t rng = 5;
+    const int n = 20;
+    fx_t *f = fx_new(n, 60.0);
+    double dir[3 * n], pos[3 * (n + 1)], vel[3 * (n + 1)];
+    for (int j = 0; j < n; j++) {
+        double v[3] = {fx_uniform(&rng, 0.2, 1.0), fx_uniform(&rng, -0.5, 0.5), fx_uniform(&rng, -1.0, -0.2)};
+        const double s = 2.5; /* not normalized on purpose */
+        for (int i = 0; i < 3; i++)
+            dir[3 * j + i] = s * v[i];
+    }
+    f->qd[3] = 1.0;
+    cs_cable_set_shape(&f->m, &f->s, dir);
+    cs_cable_kinematics(&f->m, &f->s, &f->env, pos, vel);
+    const double L = f->s.scope_m / n;
+    for (int j = 0; j < n; j++) {
+        const double *d = dir + 3 * j;
+        const double nd = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        for (int i = 0; i < 3; i++) {
+            assert_true(fabs((pos[3 * (j + 1) + i] - pos[3 * j + i]) / L - d[i] / nd) < 1e-12);
+            assert_true(vel[3 * j + i] == 0.0);
+        }
+    }
+}
+
+static void test_model_validation(void **state)
+{
+    (void)state;
+    cs_cable_model_t m;
+    char err[160];
+    fx_model_default(&m, 10);
+    assert_int_equal(cs_cable_model_check(&m, err, sizeof err), 0);
+    m.n = 0;
+    assert_int_equal(cs_cable_model_check(&m, err, sizeof err), -1);
+    assert_non_null(strstr(err, "n "));
+    m.n = 1001;
+    assert_int_equal(cs_cable_model_check(&m, err, sizeof err), -1);
+    assert_null(cs_cable_work_new(&m));
+    assert_null(cs_cable_dense_new(&m));
+    fx_model_default(&m, 10);
+    m.diameter_m = -0.01;
+    assert_int_equal(cs_cable_model_check(&m, err, sizeof err), -1);
+    assert_non_null(strstr(err, "diameter_m"));
+    fx_model_default(&m, 10);
+    m.normal_drag_coeff = NAN;
+    assert_int_equal(cs_cable_model_check(&m, err, sizeof err), -1);
+    assert_non_null(strstr(err, "normal_drag_coeff"));
+    fx_model_default(&m, 10);
+    m.flags = 1u << 20;
+    assert_int_equal(cs_cable_model_check(&m, err, sizeof err), -1);
+    fx_model_default(&m, 10);
+    fx_t *f = fx_new(10, 100.0);
+    assert_int_equal(cs_cable_state_check(&f->m, &f->s, err, sizeof err), 0);
+    f->s.scope_m = 0.0;
+    assert_int_equal(cs_cable_state_check(&f->m, &f->s, err, sizeof err), -1);
+    assert_non_null(strstr(err, "scope_m"));
+    f->s.scope_m = 10.0;
+    f->q[7] = INFINITY;
+    assert_int_equal(cs_cable_state_check(&f->m, &f->s, err, sizeof err), -1);
+    free(f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_aba_matches_dense),
+        cmocka_unit_test(test_aba_matches_dense),   cmocka_unit_test(test_single_rod_pendulum),
+        cmocka_unit_test(test_free_chain_energy),   cmocka_unit_test(test_planar_stays_planar),
+        cmocka_unit_test(test_tip_mobility),        cmocka_unit_test(test_kinematics_consistency),
+        cmocka_unit_test(test_set_shape_roundtrip), cmocka_unit_test(test_model_validation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
