@@ -385,6 +385,7 @@ static void test_set_shape_roundtrip(void **state)
             assert_true(vel[3 * j + i] == 0.0);
         }
     }
+    free(f);
 }
 
 static void test_model_validation(void **state)
