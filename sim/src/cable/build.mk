@@ -2,8 +2,8 @@
 CABLE_SRCS := sim/src/cable/cable_model.c sim/src/cable/cable_aba.c sim/src/cable/cable_dense.c
 $(call static_lib,cablesim_cable,$(CABLE_SRCS))
 
-#$(call host_program,bench-cable,sim/src/cable/bench_cable.c,cablesim_cable)
-#BENCH_GOALS += bench-cable
+$(call host_program,bench-cable,sim/src/cable/bench_cable.c,cablesim_cable)
+BENCH_GOALS += bench-cable
 .PHONY: bench-cable
 bench-cable: $(BIN)/bench-cable
 	$(BIN)/bench-cable
