@@ -425,13 +425,115 @@ static void test_model_validation(void **state)
     free(f);
 }
 
+static void uniform_current(void *ctx, const double pos_m[3], double t_s, double vel_mps[3])
+{
+    (void)pos_m;
+    (void)t_s;
+    const double *u = ctx;
+    vel_mps[0] = u[0];
+    vel_mps[1] = u[1];
+    vel_mps[2] = u[2];
+}
+
+/* A cable hanging from a fixed point in a uniform current, no end load and no
+ * axial friction, settles straight at the critical angle phi from the flow:
+ * w cos(phi) = 1/2 rho C_n D U^2 sin^2(phi) (w the wet weight per length). */
+static void test_critical_angle_in_current(void **state)
+{
+    (void)state;
+    const int n = 8;
+    fx_t *f = fx_new(n, 8.0); /* short: the shape relaxes at a rate ~ U / scope */
+    f->m.axial_friction_coeff = 0.0;
+    f->m.hinge_stiffness_nm_per_rad = 0.0;
+    f->m.hinge_damping_nms_per_rad = 2.0;
+    f->m.flags = CS_CABLE_NO_MASS_FLUX;
+    const double U = 0.5, flow[3] = {U, 0.0, 0.0};
+    f->env.current = uniform_current;
+    f->env.current_ctx = (void *)flow;
+    const double area = 3.14159265358979323846 * f->m.diameter_m * f->m.diameter_m / 4.0;
+    const double wpl = (f->m.cable_density_kgpm3 - f->m.water_density_kgpm3) * area * f->m.gravity_mps2;
+    const double kd = 0.5 * f->m.water_density_kgpm3 * f->m.normal_drag_coeff * f->m.diameter_m * U * U;
+    const double r = wpl / kd, cphi = 0.5 * (-r + sqrt(r * r + 4.0));
+    const double phi = acos(cphi);
+    /* start 10 deg off, bent and out of the plane, let the flow carry it */
+    f->q[0] = 0.5 * 3.14159265358979323846 - phi + 0.17;
+    for (int j = 1; j < n; j++)
+        f->q[2 * j] = 0.02 * (j % 3 - 1);
+    f->q[1] = 0.05;
+    cs_cable_work_t *w = cs_cable_work_new(&f->m);
+    const double zero[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < 20000; i++)
+        fx_rk4_step(f, w, zero, 5e-3);
+    double nodes[3 * 9], worst = 0.0, lateral = 0.0;
+    cs_cable_kinematics(&f->m, &f->s, &f->env, nodes, NULL);
+    for (int j = 0; j < n; j++) {
+        const double *a = nodes + 3 * j, *b = a + 3;
+        const double ang = atan2(-(b[2] - a[2]), hypot(b[0] - a[0], b[1] - a[1]));
+        worst = fmax(worst, fabs(ang - phi));
+        lateral = fmax(lateral, fabs(b[1] - a[1]) / (f->s.scope_m / n));
+    }
+    printf("  critical angle %.3f deg: worst rod off by %.4f deg, lateral %.1e\n",
+           phi * 180.0 / 3.14159265358979323846, worst * 180.0 / 3.14159265358979323846, lateral);
+    assert_true(worst < 1.0 * 3.14159265358979323846 / 180.0);
+    cs_cable_work_free(w);
+    free(f);
+}
+
+static void shifted_current(void *ctx, const double pos_m[3], double t_s, double vel_mps[3])
+{
+    const double *shift = ctx;
+    fx_current_t cur = {0};
+    fx_current(&cur, pos_m, t_s, vel_mps);
+    for (int i = 0; i < 3; i++)
+        vel_mps[i] += shift[i];
+}
+
+/* Galilean invariance: adding one constant velocity to the ship and to the
+ * water changes nothing (drag sees relative velocity, the mass flux velocity
+ * relative to the ship), also while paying out. */
+static void test_galilean_invariance(void **state)
+{
+    (void)state;
+    uint64_t rng = 31337;
+    const int n = 15;
+    fx_t *f = fx_new(n, 100.0);
+    cs_cable_work_t *w = cs_cable_work_new(&f->m);
+    for (int trial = 0; trial < 5; trial++) {
+        fx_randomize(f, &rng);
+        const double lambda[3] = {50.0, -20.0, 30.0};
+        double G0[3], H0[9], G1[3], H1[9], q0[30], q1[30];
+        const double none[3] = {0.0, 0.0, 0.0};
+        const double shift[3] = {fx_uniform(&rng, -3, 3), fx_uniform(&rng, -3, 3), fx_uniform(&rng, -1, 1)};
+        f->env.current = shifted_current;
+        f->env.current_ctx = (void *)none;
+        cs_cable_aba(&f->m, &f->s, &f->env, w, G0, H0);
+        cs_cable_aba_qdd(&f->m, w, lambda, q0);
+        f->env.current_ctx = (void *)shift;
+        for (int i = 0; i < 3; i++)
+            f->env.tow_vel_mps[i] += shift[i];
+        cs_cable_aba(&f->m, &f->s, &f->env, w, G1, H1);
+        cs_cable_aba_qdd(&f->m, w, lambda, q1);
+        assert_true(fx_rel_err(q1, q0, 2 * n) < 1e-12);
+        assert_true(fx_rel_err(G1, G0, 3) < 1e-12);
+    }
+    cs_cable_work_free(w);
+    free(f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_aba_matches_dense),   cmocka_unit_test(test_single_rod_pendulum),
-        cmocka_unit_test(test_free_chain_energy),   cmocka_unit_test(test_planar_stays_planar),
-        cmocka_unit_test(test_tip_mobility),        cmocka_unit_test(test_kinematics_consistency),
-        cmocka_unit_test(test_set_shape_roundtrip), cmocka_unit_test(test_model_validation),
+        cmocka_unit_test(test_aba_matches_dense),
+        cmocka_unit_test(test_single_rod_pendulum),
+        cmocka_unit_test(test_free_chain_energy),
+        cmocka_unit_test(test_planar_stays_planar),
+        cmocka_unit_test(test_critical_angle_in_current),
+        cmocka_unit_test(test_galilean_invariance),
+        cmocka_unit_test(test_tip_mobility),
+        cmocka_unit_test(test_kinematics_consistency),
+        cmocka_unit_test(test_set_shape_roundtrip),
+        cmocka_unit_test(test_model_validation),
+        /* one per line */
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

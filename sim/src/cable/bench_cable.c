@@ -155,8 +155,8 @@ int main(void)
             ratio200 = td[k] / ta[k];
     const int ok_exp = ea <= 1.15, ok_ratio = ratio200 >= 10.0;
     printf("\nFitted exponent (log-log least squares over n = 10..400): ABA %.3f, dense %.3f\n", ea, ed);
-    printf("Goals: ABA exponent <= 1.15: %s; dense/ABA at n = 200 = %.1f >= 10: %s\n", ok_exp ? "met" : "MISSED",
-           ratio200, ok_ratio ? "met" : "MISSED");
+    printf("Goals: ABA exponent <= 1.15: %s; dense/ABA at n = 200 = %.1f >= 10: %s\n",
+           ok_exp ? "met" : "MISSED", ratio200, ok_ratio ? "met" : "MISSED");
     if (sink == 12345.678)
         printf(" \n");
     return ok_exp && ok_ratio ? 0 : 1;
