@@ -330,7 +330,7 @@ static void test_kinematics_consistency(void **state)
         double aP[3];
         for (int i = 0; i < 3; i++)
             aP[i] = G[i] + H[3 * i] * lambda[0] + H[3 * i + 1] * lambda[1] + H[3 * i + 2] * lambda[2];
-        double pos[3 * 26], vel[3 * 26], fd[3 * 26], fda[3];
+        double pos[3 * 26], vel[3 * 26], fd[3 * 26] = {0.0}, fda[3] = {0.0};
         cs_cable_kinematics(&f->m, &f->s, &f->env, pos, vel);
         /* Richardson-extrapolated central differences, error O(h^4) */
         for (int pass = 0; pass < 2; pass++) {
@@ -341,9 +341,9 @@ static void test_kinematics_consistency(void **state)
             cs_cable_kinematics(&a.m, &a.s, &a.env, pp, vp);
             cs_cable_kinematics(&b.m, &b.s, &b.env, pm, vm);
             for (int i = 0; i < 3 * (n + 1); i++)
-                fd[i] = (pass ? fd[i] : 0.0) + wgt * (pp[i] - pm[i]) / (2.0 * h);
+                fd[i] += wgt * (pp[i] - pm[i]) / (2.0 * h);
             for (int i = 0; i < 3; i++)
-                fda[i] = (pass ? fda[i] : 0.0) + wgt * (vp[3 * n + i] - vm[3 * n + i]) / (2.0 * h);
+                fda[i] += wgt * (vp[3 * n + i] - vm[3 * n + i]) / (2.0 * h);
         }
         const double ev = fx_rel_err(vel, fd, 3 * (n + 1));
         const double ea = fx_rel_err(aP, fda, 3);

@@ -2,6 +2,7 @@
  * kinematics and energy. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "cable_internal.h"
 
@@ -155,8 +156,7 @@ typedef struct {
 
 static void kin_start(const cs_cable_env_t *env, kin_cursor_t *k)
 {
-    for (int a = 0; a < 3; a++)
-        v3_copy(cs__tow_frame[a], k->frame[a]);
+    memcpy(k->frame, cs__tow_frame, sizeof k->frame);
     k->omega[0] = k->omega[1] = k->omega[2] = 0.0;
     v3_copy(env->tow_pos_m, k->pos);
     v3_copy(env->tow_vel_mps, k->vel);
