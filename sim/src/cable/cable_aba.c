@@ -103,36 +103,26 @@ static void rod_inertia(const cs__cable_derived_t *d, const double u[3], double 
     }
 }
 
-/* T^T M T for T = [I, E; 0, I], E = -L u~: moves an articulated inertia from
- * Q_j to Q_{j-1}. Written out by blocks (A, B; B^T, C) of the symmetric M. */
-static void shift_inertia(const double M[6][6], const double u[3], double L, double out[6][6])
+/* X^T [A, 0; 0, 0] X for X = [I, E; 0, I], E = -L u~: moves the purely
+ * translational articulated inertia A of hinge j to Q_{j-1}:
+ * [A, A E; E^T A, E^T A E]. */
+static void shift_inertia(const double A[3][3], const double u[3], double L, double out[6][6])
 {
     double E[3][3], AE[3][3];
     skew(u, -L, E);
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++)
+            AE[r][c] = A[r][0] * E[0][c] + A[r][1] * E[1][c] + A[r][2] * E[2][c];
     for (int r = 0; r < 3; r++) {
         for (int c = 0; c < 3; c++) {
-            double s1 = 0.0;
-            for (int k = 0; k < 3; k++)
-                s1 += M[r][k] * E[k][c];
-            AE[r][c] = s1;
+            out[r][c] = A[r][c];
+            out[r][c + 3] = AE[r][c];
+            out[c + 3][r] = AE[r][c];
         }
     }
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) {
-            out[r][c] = M[r][c];
-            out[r][c + 3] = AE[r][c] + M[r][c + 3];
-        }
-    }
-    for (int r = 0; r < 3; r++) {
-        for (int c = 0; c < 3; c++) {
-            out[r + 3][c] = out[c][r + 3];
-            /* E^T A E + E^T B + B^T E + C */
-            double s = M[r + 3][c + 3];
-            for (int k = 0; k < 3; k++)
-                s += E[k][r] * (AE[k][c] + M[k][c + 3]) + M[r + 3][k] * E[k][c];
-            out[r + 3][c + 3] = s;
-        }
-    }
+    for (int r = 0; r < 3; r++)
+        for (int c = r; c < 3; c++)
+            out[r + 3][c + 3] = out[c + 3][r + 3] = E[0][r] * AE[0][c] + E[1][r] * AE[1][c] + E[2][r] * AE[2][c];
 }
 
 /* X^T v for the 6-vector (F, T): (F, T + L u x F). */
@@ -279,14 +269,10 @@ void cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs
          * These are exact identities; imposing them keeps round-off out of the
          * null directions, where the recursion would otherwise amplify it
          * (about x6 per rod in practice). */
-        double Mp[6][6];
-        memset(Mp, 0, sizeof Mp);
+        double Ap[3][3];
         for (int r = 0; r < 3; r++)
-            for (int c = 0; c < 3; c++)
-                Mp[r][c] = Mh[r][c] - UD[r][0] * U[2 * c] - UD[r][1] * U[2 * c + 1];
-        for (int r = 0; r < 3; r++)
-            for (int c = 0; c < r; c++)
-                Mp[r][c] = Mp[c][r] = 0.5 * (Mp[r][c] + Mp[c][r]);
+            for (int c = r; c < 3; c++)
+                Ap[r][c] = Ap[c][r] = Mh[r][c] - UD[r][0] * U[2 * c] - UD[r][1] * U[2 * c + 1];
         /* x = Mh zeta + bh;  y = x + U D^-1 (tau - S^T x) */
         double x[6], y[6], Stx[2];
         for (int r = 0; r < 6; r++) {
@@ -320,7 +306,7 @@ void cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs
 
         /* body j-1 plus what hangs from it */
         double Ms[6][6], by[6];
-        shift_inertia(Mp, up, L, Ms);
+        shift_inertia(Ap, up, L, Ms);
         rod_inertia(&d, up, Mh);
         for (int r = 0; r < 6; r++)
             for (int c = 0; c < 6; c++)
