@@ -12,6 +12,11 @@
 
 #include "cable_fixture.h"
 
+static double v3norm2(const double v[3])
+{
+    return v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+}
+
 static fx_t *fx_new(int n, double scope_m)
 {
     fx_t *f = calloc(1, sizeof *f);
@@ -43,7 +48,7 @@ static void test_aba_matches_dense(void **state)
                 lambda[i] = fx_uniform(&rng, -400.0, 400.0);
             double G[3], H[9], Gd[3], Hd[9];
             static double qa[2000], qdn[2000];
-            cs_cable_aba(&f->m, &f->s, &f->env, w, G, H);
+            assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
             cs_cable_aba_qdd(&f->m, w, lambda, qa);
             assert_int_equal(cs_cable_dense_qdd(&f->m, &f->s, &f->env, d, lambda, qdn), 0);
             const double e = fx_rel_err(qa, qdn, 2 * n);
@@ -520,6 +525,96 @@ static void test_galilean_invariance(void **state)
     free(f);
 }
 
+/* The force of the ship on the cable closes the momentum balance: with no
+ * added mass and a fixed length, dP/dt = F_tow + lambda + total wet weight
+ * (hinge springs and dampers are internal), P = sum of mu L (v_j + v_j+1)/2. */
+static double momentum(const fx_t *f, double P[3])
+{
+    double vel[3 * 26];
+    cs_cable_kinematics(&f->m, &f->s, &f->env, NULL, vel);
+    const double mu =
+        f->m.cable_density_kgpm3 * 3.14159265358979323846 * f->m.diameter_m * f->m.diameter_m / 4.0;
+    const double L = f->s.scope_m / f->m.n;
+    P[0] = P[1] = P[2] = 0.0;
+    for (int j = 0; j < f->m.n; j++)
+        for (int i = 0; i < 3; i++)
+            P[i] += mu * L * 0.5 * (vel[3 * j + i] + vel[3 * (j + 1) + i]);
+    return mu;
+}
+
+static void test_tow_force(void **state)
+{
+    (void)state;
+    /* hanging at rest, pulled down by T: the ship holds weight + T */
+    fx_t *f = fx_new(10, 50.0);
+    f->m.flags = CS_CABLE_NO_DRAG;
+    cs_cable_work_t *w = cs_cable_work_new(&f->m);
+    const double area = 3.14159265358979323846 * f->m.diameter_m * f->m.diameter_m / 4.0;
+    const double weight =
+        (f->m.cable_density_kgpm3 - f->m.water_density_kgpm3) * area * f->m.gravity_mps2 * 50.0;
+    double G[3], H[9], F[3], qdd[60];
+    const double pull[3] = {0.0, 0.0, -30.0};
+    assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+    cs_cable_aba_qdd(&f->m, w, pull, qdd);
+    cs_cable_tow_force(w, pull, F);
+    assert_true(fabs(F[0]) < 1e-12 && fabs(F[1]) < 1e-12);
+    assert_true(fabs(F[2] - (weight + 30.0)) < 1e-12 * (weight + 30.0));
+    for (int i = 0; i < 20; i++)
+        assert_true(fabs(qdd[i]) < 1e-12);
+    cs_cable_work_free(w);
+    free(f);
+
+    /* moving, 3-D, accelerating ship, springs and dampers on */
+    uint64_t rng = 2024;
+    static fx_t a, b;
+    for (int n = 1; n <= 25; n += 8) {
+        f = fx_new(n, 100.0);
+        f->m.flags = CS_CABLE_NO_DRAG | CS_CABLE_NO_ADDED_MASS;
+        w = cs_cable_work_new(&f->m);
+        fx_randomize(f, &rng);
+        f->s.scope_rate_mps = f->s.scope_acc_mps2 = 0.0;
+        const double lambda[3] = {fx_uniform(&rng, -50, 50), fx_uniform(&rng, -50, 50),
+                                  fx_uniform(&rng, -50, 50)};
+        assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+        cs_cable_aba_qdd(&f->m, w, lambda, qdd);
+        cs_cable_tow_force(w, lambda, F);
+        double dP[3] = {0.0, 0.0, 0.0}, Pp[3], Pm[3];
+        for (int pass = 0; pass < 2; pass++) {
+            const double h = pass ? 5e-5 : 1e-4, wgt = pass ? 4.0 / 3.0 : -1.0 / 3.0;
+            advance(f, &a, qdd, h);
+            advance(f, &b, qdd, -h);
+            momentum(&a, Pp);
+            momentum(&b, Pm);
+            for (int i = 0; i < 3; i++)
+                dP[i] += wgt * (Pp[i] - Pm[i]) / (2.0 * h);
+        }
+        const double wt =
+            (f->m.cable_density_kgpm3 - f->m.water_density_kgpm3) * area * f->m.gravity_mps2 * f->s.scope_m;
+        const double sum[3] = {F[0] + lambda[0], F[1] + lambda[1], F[2] + lambda[2] - wt};
+        const double err = fx_rel_err(sum, dP, 3);
+        printf("  momentum balance n=%d: rel err %.1e (|F_tow| = %.1f N)\n", n, err, sqrt(v3norm2(F)));
+        assert_true(err < 1e-6);
+        cs_cable_work_free(w);
+        free(f);
+    }
+}
+
+/* A 90 deg sideways kink is the chart's singularity: reported, rod named. */
+static void test_singular_hinge_reported(void **state)
+{
+    (void)state;
+    fx_t *f = fx_new(6, 30.0);
+    cs_cable_work_t *w = cs_cable_work_new(&f->m);
+    double G[3], H[9];
+    assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+    assert_int_equal(cs_cable_work_singular_rod(w), -1);
+    f->q[2 * 3 + 1] = 0.5 * 3.14159265358979323846;
+    assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), -1);
+    assert_int_equal(cs_cable_work_singular_rod(w), 3);
+    cs_cable_work_free(w);
+    free(f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -531,6 +626,8 @@ int main(void)
         cmocka_unit_test(test_galilean_invariance),
         cmocka_unit_test(test_tip_mobility),
         cmocka_unit_test(test_kinematics_consistency),
+        cmocka_unit_test(test_tow_force),
+        cmocka_unit_test(test_singular_hinge_reported),
         cmocka_unit_test(test_set_shape_roundtrip),
         cmocka_unit_test(test_model_validation),
         /* one per line */

@@ -102,13 +102,20 @@ void cs_cable_kinematics(const cs_cable_model_t *m, const cs_cable_state_t *s, c
 void cs_cable_set_shape(const cs_cable_model_t *m, cs_cable_state_t *s, const double *rod_dir);
 
 /* Order-n pass: tip acceleration a_P = G + H lambda (H row-major 3x3). Leaves
- * what cs_cable_aba_qdd needs in w. */
-void cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
-                  cs_cable_work_t *w, double G[3], double H[9]);
+ * what cs_cable_aba_qdd needs in w. Returns 0, or -1 when a hinge sits at the
+ * parametrization's singularity (a 90 deg sideways kink; see above) or the
+ * result is not finite; cs_cable_work_singular_rod() then names the rod. */
+int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
+                 cs_cable_work_t *w, double G[3], double H[9]);
 /* Hinge accelerations (2n) for a tip force lambda, after cs_cable_aba. */
 void cs_cable_aba_qdd(const cs_cable_model_t *m, cs_cable_work_t *w, const double lambda_n[3], double *qdd);
 /* Tip position and velocity of the state last passed to cs_cable_aba. */
 void cs_cable_work_tip(const cs_cable_work_t *w, double pos_m[3], double vel_mps[3]);
+/* Force of the ship on the cable at the tow point (hinge 1) for a tip force
+ * lambda, after cs_cable_aba; its norm is the tension at the ship. */
+void cs_cable_tow_force(const cs_cable_work_t *w, const double lambda_n[3], double force_n[3]);
+/* 0-based rod whose hinge made the last cs_cable_aba fail, -1 if none. */
+int cs_cable_work_singular_rod(const cs_cable_work_t *w);
 
 /* Dense oracle: the same hinge accelerations by M(q) qdd = rhs (Cholesky). */
 typedef struct cs_cable_dense cs_cable_dense_t;

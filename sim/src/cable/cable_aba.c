@@ -8,6 +8,7 @@
  * f_j the force/moment through hinge j and S_j^T f_j = tau_j. The backward pass
  * writes f_j = Mh_j A_j + bh_j + K_j lambda (K_{n-1} = -[I; L u~]); the forward
  * pass gives qdd_j = f1_j + c1_j lambda and the tip a_P = G + H lambda. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -28,6 +29,9 @@ struct cs_cable_work {
     double *c1;   /* 6n  2x3 */
     double tip_pos[3], tip_vel[3], tip_nu[3];
     double len_m;
+    /* hinge 1: f_0 = Mh_0 A_0 + bh_0 + K_0 lambda, A_0 = g_0 + h_0 lambda */
+    double tow_M[6][6], tow_b[6], tow_K[6][3], tow_g[6], tow_h[6][3];
+    int singular_rod;
     void *block;
 };
 
@@ -58,6 +62,7 @@ cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m)
     w->StK = b, b += 6 * n;
     w->f1 = b, b += 2 * n;
     w->c1 = b;
+    w->singular_rod = -1;
     return w;
 }
 
@@ -122,7 +127,8 @@ static void shift_inertia(const double A[3][3], const double u[3], double L, dou
     }
     for (int r = 0; r < 3; r++)
         for (int c = r; c < 3; c++)
-            out[r + 3][c + 3] = out[c + 3][r + 3] = E[0][r] * AE[0][c] + E[1][r] * AE[1][c] + E[2][r] * AE[2][c];
+            out[r + 3][c + 3] = out[c + 3][r + 3] =
+                E[0][r] * AE[0][c] + E[1][r] * AE[1][c] + E[2][r] * AE[2][c];
 }
 
 /* X^T v for the 6-vector (F, T): (F, T + L u x F). */
@@ -214,9 +220,30 @@ static void inv2(const double D[2][2], double out[4])
     out[3] = D[0][0] / det;
 }
 
-void cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
-                  cs_cable_work_t *w, double G[3], double H[9])
+void cs_cable_tow_force(const cs_cable_work_t *w, const double lambda_n[3], double force_n[3])
 {
+    double A[6];
+    for (int r = 0; r < 6; r++)
+        A[r] = w->tow_g[r] + w->tow_h[r][0] * lambda_n[0] + w->tow_h[r][1] * lambda_n[1] +
+               w->tow_h[r][2] * lambda_n[2];
+    for (int r = 0; r < 3; r++) {
+        double f = w->tow_b[r] + w->tow_K[r][0] * lambda_n[0] + w->tow_K[r][1] * lambda_n[1] +
+                   w->tow_K[r][2] * lambda_n[2];
+        for (int c = 0; c < 6; c++)
+            f += w->tow_M[r][c] * A[c];
+        force_n[r] = f;
+    }
+}
+
+int cs_cable_work_singular_rod(const cs_cable_work_t *w)
+{
+    return w->singular_rod;
+}
+
+int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
+                 cs_cable_work_t *w, double G[3], double H[9])
+{
+    w->singular_rod = -1;
     const int n = m->n;
     cs__cable_derived_t d;
     cs__cable_derive(m, s, &d);
@@ -251,9 +278,18 @@ void cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs
             for (int c = 0; c < 3; c++)
                 StK[3 * i + c] = a[3 * i] * K[3][c] + a[3 * i + 1] * K[4][c] + a[3 * i + 2] * K[5][c];
         }
+        /* D is singular exactly when the hinge axes, projected normal to the
+         * rod, are parallel: the chart's singularity */
+        const double trace = D[0][0] + D[1][1];
+        if (!(D[0][0] * D[1][1] - D[0][1] * D[1][0] > 1e-12 * trace * trace) && w->singular_rod < 0)
+            w->singular_rod = j;
         inv2(D, Di);
-        if (j == 0)
+        if (j == 0) {
+            memcpy(w->tow_M, Mh, sizeof Mh);
+            memcpy(w->tow_b, bh, sizeof bh);
+            memcpy(w->tow_K, K, sizeof K);
             break;
+        }
 
         /* articulated quantities seen from Q_{j-1} */
         const double *z = w->zeta + 6 * j, *tau = w->tau + 2 * j, *up = w->u + 3 * (j - 1);
@@ -378,6 +414,10 @@ void cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs
         }
         memcpy(g, ge, sizeof g);
         memcpy(h, he, sizeof h);
+        if (j == 0) {
+            memcpy(w->tow_g, g, sizeof g);
+            memcpy(w->tow_h, h, sizeof h);
+        }
     }
     /* tip P = Q_n: a_P = a_Q + L alpha x u + nu */
     const double *un = w->u + 3 * (n - 1);
@@ -391,6 +431,12 @@ void cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs
         for (int i = 0; i < 3; i++)
             H[3 * i + c] = h[i][c] + L * alu[i];
     }
+    int finite = 1;
+    for (int i = 0; i < 9; i++)
+        finite &= isfinite(H[i]) && (i >= 3 || isfinite(G[i]));
+    if (!finite && w->singular_rod < 0)
+        w->singular_rod = n - 1;
+    return w->singular_rod < 0 ? 0 : -1;
 }
 
 void cs_cable_aba_qdd(const cs_cable_model_t *m, cs_cable_work_t *w, const double lambda_n[3], double *qdd)
