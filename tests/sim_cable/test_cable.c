@@ -67,6 +67,33 @@ static void test_aba_matches_dense(void **state)
         free(f);
     }
     printf("  aba vs dense, n = 1..50: worst qdd rel err %.2e, tip G/H %.2e\n", worst, worst_tip);
+    /* and each force model switched on its own */
+    static const unsigned variants[] = {CS_CABLE_ISOTROPIC_ADDED_MASS, CS_CABLE_NO_ADDED_MASS,
+                                        CS_CABLE_NO_BUOYANCY, CS_CABLE_NO_DRAG | CS_CABLE_NO_WEIGHT,
+                                        CS_CABLE_NO_MASS_FLUX};
+    for (size_t v = 0; v < sizeof variants / sizeof variants[0]; v++) {
+        for (int n = 7; n <= 23; n += 16) {
+            fx_t *f = fx_new(n, 100.0);
+            f->m.flags = variants[v];
+            f->env.current = fx_current;
+            f->env.current_ctx = &cur;
+            cs_cable_work_t *w = cs_cable_work_new(&f->m);
+            cs_cable_dense_t *d = cs_cable_dense_new(&f->m);
+            fx_randomize(f, &rng);
+            const double lambda[3] = {30.0, -60.0, 90.0};
+            double G[3], H[9];
+            static double qa[100], qdn[100];
+            assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+            cs_cable_aba_qdd(&f->m, w, lambda, qa);
+            assert_int_equal(cs_cable_dense_qdd(&f->m, &f->s, &f->env, d, lambda, qdn), 0);
+            const double e = fx_rel_err(qa, qdn, 2 * n);
+            if (e > 1e-9)
+                fail_msg("flags 0x%x n=%d: qdd relative error %.3g", variants[v], n, e);
+            cs_cable_dense_free(d);
+            cs_cable_work_free(w);
+            free(f);
+        }
+    }
 }
 
 static void set_vacuum(cs_cable_model_t *m)
@@ -530,7 +557,7 @@ static void test_galilean_invariance(void **state)
  * (hinge springs and dampers are internal), P = sum of mu L (v_j + v_j+1)/2. */
 static double momentum(const fx_t *f, double P[3])
 {
-    double vel[3 * 26];
+    static double vel[3 * 1001];
     cs_cable_kinematics(&f->m, &f->s, &f->env, NULL, vel);
     const double mu =
         f->m.cable_density_kgpm3 * 3.14159265358979323846 * f->m.diameter_m * f->m.diameter_m / 4.0;
@@ -552,7 +579,8 @@ static void test_tow_force(void **state)
     const double area = 3.14159265358979323846 * f->m.diameter_m * f->m.diameter_m / 4.0;
     const double weight =
         (f->m.cable_density_kgpm3 - f->m.water_density_kgpm3) * area * f->m.gravity_mps2 * 50.0;
-    double G[3], H[9], F[3], qdd[60];
+    double G[3], H[9], F[3];
+    static double qdd[2000];
     const double pull[3] = {0.0, 0.0, -30.0};
     assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
     cs_cable_aba_qdd(&f->m, w, pull, qdd);
@@ -567,12 +595,21 @@ static void test_tow_force(void **state)
     /* moving, 3-D, accelerating ship, springs and dampers on */
     uint64_t rng = 2024;
     static fx_t a, b;
-    for (int n = 1; n <= 25; n += 8) {
+    static const int sizes[] = {1, 9, 17, 25, 200, 1000}; /* the large ones: no round-off growth */
+    for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
+        const int n = sizes[k];
         f = fx_new(n, 100.0);
         f->m.flags = CS_CABLE_NO_DRAG | CS_CABLE_NO_ADDED_MASS;
         w = cs_cable_work_new(&f->m);
         fx_randomize(f, &rng);
         f->s.scope_rate_mps = f->s.scope_acc_mps2 = 0.0;
+        if (n > 100) /* a gently curved long cable: random 0.5 rad bends would coil it */
+            for (int j = 1; j < n; j++) {
+                f->q[2 * j] *= 0.02;
+                f->q[2 * j + 1] *= 0.02;
+                f->qd[2 * j] *= 0.02;
+                f->qd[2 * j + 1] *= 0.02;
+            }
         const double lambda[3] = {fx_uniform(&rng, -50, 50), fx_uniform(&rng, -50, 50),
                                   fx_uniform(&rng, -50, 50)};
         assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
@@ -580,7 +617,8 @@ static void test_tow_force(void **state)
         cs_cable_tow_force(w, lambda, F);
         double dP[3] = {0.0, 0.0, 0.0}, Pp[3], Pm[3];
         for (int pass = 0; pass < 2; pass++) {
-            const double h = pass ? 5e-5 : 1e-4, wgt = pass ? 4.0 / 3.0 : -1.0 / 3.0;
+            const double hs = n > 500 ? 0.25 : 1.0, h = hs * (pass ? 5e-5 : 1e-4), /* 0.1 m rods move fast */
+                wgt = pass ? 4.0 / 3.0 : -1.0 / 3.0;
             advance(f, &a, qdd, h);
             advance(f, &b, qdd, -h);
             momentum(&a, Pp);
