@@ -653,20 +653,56 @@ static void test_singular_hinge_reported(void **state)
     free(f);
 }
 
+/* Hinge dampers dissipate exactly c sum qd^2 (hinges 2..n): E(t) + dissipated
+ * work stays at E(0). */
+static double damper_power(const fx_t *f)
+{
+    double p = 0.0;
+    for (int i = 2; i < 2 * f->m.n; i++)
+        p += f->m.hinge_damping_nms_per_rad * f->qd[i] * f->qd[i];
+    return p;
+}
+
+static void test_damper_dissipation(void **state)
+{
+    (void)state;
+    const int n = 4;
+    fx_t *f = fx_new(n, 8.0);
+    set_vacuum(&f->m);
+    f->m.flags = CS_CABLE_NO_DRAG | CS_CABLE_NO_MASS_FLUX | CS_CABLE_ISOTROPIC_ADDED_MASS;
+    f->m.hinge_stiffness_nm_per_rad = 0.5;
+    f->m.hinge_damping_nms_per_rad = 0.02;
+    cs_cable_work_t *w = cs_cable_work_new(&f->m);
+    f->q[0] = 0.5;
+    f->q[1] = 0.2;
+    f->q[2] = -0.3;
+    f->q[5] = 0.2;
+    const double e0 = cs_cable_energy(&f->m, &f->s, &f->env), scale = e0 - hanging_energy(f);
+    const double zero[3] = {0.0, 0.0, 0.0}, dt = 1e-3;
+    double dissipated = 0.0, worst = 0.0, p_prev = damper_power(f);
+    for (int i = 0; i < 5000; i++) {
+        fx_rk4_step(f, w, zero, dt);
+        const double p = damper_power(f);
+        dissipated += 0.5 * dt * (p_prev + p); /* trapezoid: O(dt^2), enough here */
+        p_prev = p;
+        worst = fmax(worst, fabs(cs_cable_energy(&f->m, &f->s, &f->env) + dissipated - e0) / scale);
+    }
+    printf("  damper: dissipated %.3e of %.3e J, balance error %.1e\n", dissipated, scale, worst);
+    assert_true(dissipated > 1e-3 * scale);
+    assert_true(worst < 1e-6);
+    cs_cable_work_free(w);
+    free(f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_aba_matches_dense),
-        cmocka_unit_test(test_single_rod_pendulum),
-        cmocka_unit_test(test_free_chain_energy),
-        cmocka_unit_test(test_planar_stays_planar),
-        cmocka_unit_test(test_critical_angle_in_current),
-        cmocka_unit_test(test_galilean_invariance),
-        cmocka_unit_test(test_tip_mobility),
-        cmocka_unit_test(test_kinematics_consistency),
-        cmocka_unit_test(test_tow_force),
-        cmocka_unit_test(test_singular_hinge_reported),
-        cmocka_unit_test(test_set_shape_roundtrip),
+        cmocka_unit_test(test_aba_matches_dense),       cmocka_unit_test(test_single_rod_pendulum),
+        cmocka_unit_test(test_free_chain_energy),       cmocka_unit_test(test_damper_dissipation),
+        cmocka_unit_test(test_planar_stays_planar),     cmocka_unit_test(test_critical_angle_in_current),
+        cmocka_unit_test(test_galilean_invariance),     cmocka_unit_test(test_tip_mobility),
+        cmocka_unit_test(test_kinematics_consistency),  cmocka_unit_test(test_tow_force),
+        cmocka_unit_test(test_singular_hinge_reported), cmocka_unit_test(test_set_shape_roundtrip),
         cmocka_unit_test(test_model_validation),
         /* one per line */
     };
