@@ -1,2 +1,7 @@
 # Ship/winch/UUV models and the lambda solve: no cable needed.
 $(call cmocka_test,test_sys_parts,tests/sim_system/test_sys_parts.c,cablesim_sys)
+
+# The whole system against physics; needs the cable library.
+ifneq ($(wildcard sim/src/cable/build.mk),)
+$(call cmocka_test,test_system,tests/sim_system/test_system.c,cablesim_sys cablesim_cable)
+endif

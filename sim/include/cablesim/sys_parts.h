@@ -47,6 +47,8 @@ typedef struct {
     int iterations;
     int converged;     /* 1 yes, 0 no */
     double residual_n; /* force-equivalent residual at the returned lambda */
+    int at_roundoff;   /* converged to what double precision resolves, above tol_n
+                          (a nearly singular problem: counted, not hidden) */
     const char *why;   /* on failure: "singular", "diverged", "max_iter", "non-finite" */
 } cs_lambda_result_t;
 

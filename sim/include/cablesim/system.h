@@ -96,10 +96,11 @@ typedef struct {
     double lambda_n[3];
     double ship_pos_m[3], ship_speed_mps;
     double uuv_pos_m[3], uuv_vel_mps[3];
-    double constraint_error_m;                 /* |e| of Eq. 29 */
-    int lambda_iterations;                     /* in the last step (sum over its evaluations) */
-    int lambda_failures;                       /* cumulative non-converged solves */
-    long lambda_solves;                        /* cumulative solves */
+    double constraint_error_m; /* |e| of Eq. 29 */
+    int lambda_iterations;     /* in the last step (sum over its evaluations) */
+    int lambda_failures;       /* cumulative non-converged solves */
+    long lambda_solves;        /* cumulative solves */
+    long lambda_roundoff;      /* cumulative solves stopped at the round-off floor above tol_n */
     double uuv_thrust_n, uuv_vertical_force_n; /* actuator outputs after saturation */
     int n_nodes;
     const double *node_pos_m; /* 3 * n_nodes, valid until the next step */
@@ -140,6 +141,18 @@ const cs_system_model_t *cs_system_model(const cs_system_t *s);
 cs_cable_state_t *cs_system_cable_state(cs_system_t *s);
 /* Tip held: the offset of the held point from the tow point. */
 void cs_system_set_tip_offset(cs_system_t *s, const double offset_m[3]);
+/* Everything the tip constraint sees at the current state (tests check the
+ * solve against it): the cable's environment, the vehicle's state, the
+ * constraint error e = P - p_UUV, its rate and integral. */
+typedef struct {
+    cs_cable_env_t env;
+    double uuv_pos_m[3], uuv_vel_mps[3], uuv_speed_int_m, uuv_depth_int_ms;
+    double e[3], edot[3], eint[3];
+} cs_system_tip_t;
+void cs_system_tip_state(cs_system_t *s, cs_system_tip_t *tip);
+
+/* Switches the lambda solver (enum cs_lambda_solver) on the current state. */
+void cs_system_set_solver(cs_system_t *s, int solver);
 /* One derivative evaluation at the current state (bench: per-evaluation time). */
 int cs_system_eval(cs_system_t *s, char *err, size_t err_len);
 

@@ -20,6 +20,11 @@ static void set_err(char *err, size_t len, const char *fmt, ...)
     va_end(ap);
 }
 
+static double norm3(const double v[3])
+{
+    return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
 static void tow_pos(const cs_system_t *s, double p[3])
 {
     p[0] = s->x[IX_SHIP_X] + s->m.ship.tow_point_m[0];
@@ -59,6 +64,7 @@ int cs_system_init_shape(cs_system_t *s, double scope_m, double ship_speed_mps, 
     memset(s->lambda_warm, 0, sizeof s->lambda_warm);
     s->failures = 0;
     s->solves = 0;
+    s->roundoff_solves = 0;
     s->iters_step = 0;
     s->have_k1 = 0;
     return cs_system_eval_here_(s);
@@ -73,12 +79,12 @@ int cs_system_init_straight(cs_system_t *s, double scope_m, double ship_speed_mp
 
 /* Sets the vehicle's integrators so that, at the current lambda and with the
  * vehicle riding on the tip, both channels are in equilibrium. */
-static int trim_vehicle(cs_system_t *s, char *err, size_t err_len)
+static int trim_vehicle(cs_system_t *s, const double lambda[3], char *err, size_t err_len)
 {
     const int n = s->n;
     const cs_uuv_model_t *u = &s->m.uuv;
     const double *v = s->x + IX_UVEL(n), *p = s->x + IX_UPOS(n);
-    const double fx = -s->lambda[0], fz = -s->lambda[2], ff = u->tension_feedforward;
+    const double fx = -lambda[0], fz = -lambda[2], ff = u->tension_feedforward;
     double thrust = u->drag_coeff_n_per_mps2 * v[0] * fabs(v[0]) - fx;
     double vert = u->vertical_drag_coeff_n_per_mps2 * v[2] * fabs(v[2]) - fz;
     if (thrust > u->max_thrust_n || thrust < -u->max_reverse_thrust_n) {
@@ -104,26 +110,37 @@ static int trim_vehicle(cs_system_t *s, char *err, size_t err_len)
 
 static double rel_kinetic(const cs_system_t *s)
 {
-    /* Sum of squared node speeds relative to the tow point: a kinetic-energy
-     * proxy, enough to find its peaks. */
+    /* Sum of squared node speeds relative to the tow point (and the holder's,
+     * when moored): a kinetic-energy proxy, enough to find its peaks. */
     double k = 0.0, vt = s->x[IX_SHIP_V];
     for (int i = 1; i <= s->n; i++) {
         const double *v = s->node_vel + 3 * i;
         k += (v[0] - vt) * (v[0] - vt) + v[1] * v[1] + v[2] * v[2];
     }
+    if (s->tip_mode == CS_TIP_MOORED_) {
+        const double *v = s->x + IX_UVEL(s->n);
+        k += (v[0] - vt) * (v[0] - vt) + v[1] * v[1] + v[2] * v[2];
+    }
     return k;
 }
 
-int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char *err, size_t err_len)
+/* Kinetic damping: integrate, and at every kinetic-energy peak stop the cable
+ * (and the holder) where they are, relative to the ship. Converges to the
+ * static equilibrium in the ship's frame; the path is not physical, the end
+ * point is. keep_offset: the mooring point is already in tip_offset. */
+static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int keep_offset, char *err,
+                      size_t err_len)
 {
     const int n = s->n;
     const int was_vehicle = s->tip_mode == CS_TIP_VEHICLE;
     if (was_vehicle) {
-        double tp[3];
-        tow_pos(s, tp);
-        for (int i = 0; i < 3; i++)
-            s->tip_offset[i] = s->x[IX_UPOS(n) + i] - tp[i];
-        s->tip_mode = CS_TIP_HELD;
+        if (!keep_offset) {
+            double tp[3];
+            tow_pos(s, tp);
+            for (int i = 0; i < 3; i++)
+                s->tip_offset[i] = s->x[IX_UPOS(n) + i] - tp[i];
+        }
+        s->tip_mode = CS_TIP_MOORED_;
         s->have_k1 = 0;
     }
     double t0 = s->t, kprev = 0.0;
@@ -136,9 +153,11 @@ int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char 
         steps++;
         double k = rel_kinetic(s);
         if (k < kprev) {
-            /* Past a kinetic-energy peak: stop the cable where it is. The tip
-             * then moves with the tow point, as its held point does. */
             memset(s->x + IX_QD(n), 0, 2 * (size_t)n * sizeof(double));
+            if (s->tip_mode == CS_TIP_MOORED_) {
+                s->x[IX_UVEL(n)] = s->x[IX_SHIP_V];
+                s->x[IX_UVEL(n) + 1] = s->x[IX_UVEL(n) + 2] = 0.0;
+            }
             s->have_k1 = 0;
             if (cs_system_eval_here_(s) != 0) {
                 set_err(err, err_len, "%s", s->fail_msg);
@@ -157,12 +176,21 @@ int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char 
         set_err(err, err_len, "relaxation did not settle to %.3g m/s within %.1f s", vel_tol_mps, max_time_s);
         rc = -1;
     }
+    /* The static equilibrium's tip force: the vehicle is trimmed to carry it. */
+    memcpy(s->lambda_static, s->lambda, sizeof s->lambda_static);
     if (was_vehicle) {
         s->tip_mode = CS_TIP_VEHICLE;
         memset(s->x + IX_EINT(n), 0, 3 * sizeof(double));
         s->have_k1 = 0;
-        if (rc == 0)
-            rc = trim_vehicle(s, err, err_len);
+        if (rc == 0 && cs_system_eval_here_(s) != 0) {
+            set_err(err, err_len, "%s", s->fail_msg);
+            rc = -1;
+        }
+        /* A relaxation the caller asked for leaves the vehicle trimmed; inside
+         * init_steady the trim waits for the final stand-off. */
+        if (rc == 0 && !keep_offset)
+            rc = trim_vehicle(s, s->lambda_static, err, err_len);
+        s->have_k1 = 0;
         if (rc == 0 && cs_system_eval_here_(s) != 0) {
             set_err(err, err_len, "%s", s->fail_msg);
             rc = -1;
@@ -171,9 +199,9 @@ int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char 
     return rc == 0 ? steps : -1;
 }
 
-static double norm3(const double v[3])
+int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char *err, size_t err_len)
 {
-    return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    return relax_core(s, max_time_s, vel_tol_mps, 0, err, err_len);
 }
 
 int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
@@ -218,7 +246,8 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     free(nodes);
 
     const int mode = m->constraint.tip_mode;
-    s->m.constraint.tip_mode = CS_TIP_HELD;
+    /* The relaxation holds the tip on the moored mass (vehicle mode) or
+     * rigidly (held mode). */
     int rc = cs_system_init_shape(s, scope_m, ship_speed_mps, s->rod_dir);
     if (rc != 0)
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
@@ -227,11 +256,11 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     double x_prev = 0.0, t_prev = 0.0;
     int have_prev = 0;
     for (int it = 0; rc == 0 && it < 12; it++) {
-        if (cs_system_relax(s, 3000.0, 1e-4, err, err_len) < 0) {
+        if (relax_core(s, 3000.0, 1e-4, 1, err, err_len) < 0) {
             rc = -1;
             break;
         }
-        double T = norm3(s->lambda), x = s->tip_offset[0];
+        double T = norm3(s->lambda_static), x = s->tip_offset[0];
         if (fabs(T - tension_n) <= 1e-3 * tension_n)
             break;
         double dx;
@@ -260,7 +289,6 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
             rc = -1;
         }
     }
-    s->m.constraint.tip_mode = mode;
     if (rc != 0)
         return -1;
 
@@ -279,11 +307,12 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     memcpy(s->x + IX_UVEL(n), s->node_vel + 3 * n, 3 * sizeof(double));
     memset(s->x + IX_EINT(n), 0, 3 * sizeof(double));
     s->cmd.vehicle_depth_cmd_m = -s->x[IX_UPOS(n) + 2];
-    if (mode == CS_TIP_VEHICLE && trim_vehicle(s, err, err_len) != 0)
+    if (mode == CS_TIP_VEHICLE && trim_vehicle(s, s->lambda_static, err, err_len) != 0)
         return -1;
     s->have_k1 = 0;
     s->failures = 0;
     s->solves = 0;
+    s->roundoff_solves = 0;
     if (cs_system_eval_here_(s) != 0) {
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
         return -1;

@@ -6,6 +6,7 @@
  * nearly singular (a taut cable). Eq. 33 is kept as written for comparison: it
  * inverts H alone and converges only while the cable tip is more compliant
  * than the vehicle. */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -90,8 +91,17 @@ static int solve_newton(const cs_constraint_model_t *c, const double G[3], const
         /* |J^-1 F| is the force by which lambda misses the solution of the
          * local linear model: the convergence measure in newtons. */
         res->residual_n = dn;
-        if (dn <= c->tol_n) {
+        /* What double precision can resolve: F is a difference of terms of
+         * size fscale (for a taut cable G and H lambda are huge and cancel),
+         * so lambda is known to eps fscale |J^-1| at best, |J^-1| >= |d|/|F|. */
+        double fn = norm3(F), hn = 0.0;
+        for (int i = 0; i < 9; i++)
+            hn += H[i] * H[i];
+        double fscale = norm3(G) + sqrt(hn) * norm3(l) + norm3(a) + norm3(kterm);
+        double floor_n = fn > 0.0 ? 64.0 * DBL_EPSILON * fscale * dn / fn : 0.0;
+        if (dn <= c->tol_n || dn <= floor_n) {
             res->converged = 1;
+            res->at_roundoff = dn > c->tol_n;
             res->why = NULL;
             return 0;
         }
@@ -159,6 +169,7 @@ int cs_lambda_solve(const cs_constraint_model_t *c, const double G[3], const dou
     res->converged = 0;
     res->residual_n = INFINITY;
     res->why = NULL;
+    res->at_roundoff = 0;
     if (c->solver == CS_LAMBDA_EQ33)
         return solve_eq33(c, G, H, kterm, accel, ctx, lambda_n, res);
     return solve_newton(c, G, H, kterm, accel, ctx, lambda_n, res);

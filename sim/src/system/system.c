@@ -180,7 +180,9 @@ const cs_system_model_t *cs_system_model(const cs_system_t *s)
 typedef struct {
     const cs_system_t *s;
     const cs_uuv_state_t *u;
-    const double *held_acc; /* HELD: the target's acceleration */
+    const double *held_acc;       /* HELD: the target's acceleration */
+    double moor_f[3], moor_inv_m; /* MOORED: spring-damper force and 1/mass */
+    const double *tow_acc;
     cs_uuv_out_t out;
 } tip_ctx_t;
 
@@ -190,6 +192,15 @@ static void tip_accel(void *vctx, const double l[3], double a[3], double da[3])
     if (c->held_acc) {
         memcpy(a, c->held_acc, 3 * sizeof(double));
         da[0] = da[1] = da[2] = 0.0;
+        return;
+    }
+    if (c->moor_inv_m > 0.0) {
+        for (int i = 0; i < 3; i++) {
+            a[i] = c->tow_acc[i] + (c->moor_f[i] - l[i]) * c->moor_inv_m;
+            da[i] = -c->moor_inv_m;
+        }
+        memset(&c->out, 0, sizeof c->out);
+        memcpy(c->out.acc_mps2, a, 3 * sizeof(double));
         return;
     }
     cs_uuv_eval(&c->s->m.uuv, c->u, c->s->cmd.vehicle_speed_cmd_mps, c->s->cmd.vehicle_depth_cmd_m, l,
@@ -250,9 +261,17 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     memset(&ctx.out, 0, sizeof ctx.out);
 
     double tgt[3], vtgt[3];
-    if (s->tip_mode == CS_TIP_VEHICLE) {
+    if (s->tip_mode == CS_TIP_VEHICLE || s->tip_mode == CS_TIP_MOORED_) {
         memcpy(tgt, u.pos_m, sizeof tgt);
         memcpy(vtgt, u.vel_mps, sizeof vtgt);
+        if (s->tip_mode == CS_TIP_MOORED_) {
+            const double mass = m->uuv.mass_kg + m->uuv.added_mass_kg, w0 = CS_MOOR_OMEGA_RADPS;
+            ctx.moor_inv_m = 1.0 / mass;
+            ctx.tow_acc = env.tow_acc_mps2;
+            for (int i = 0; i < 3; i++)
+                ctx.moor_f[i] = -mass * w0 * w0 * (u.pos_m[i] - env.tow_pos_m[i] - s->tip_offset[i]) -
+                                2.0 * mass * w0 * (u.vel_mps[i] - env.tow_vel_mps[i]);
+        }
     } else {
         for (int i = 0; i < 3; i++) {
             tgt[i] = env.tow_pos_m[i] + s->tip_offset[i];
@@ -278,6 +297,7 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
         rc = cs_lambda_solve(&m->constraint, G, H, kterm, tip_accel, &ctx, lambda, &res);
         *iters += res.iterations;
         s->solves++;
+        s->roundoff_solves += res.at_roundoff;
         if (rc != 0) {
             s->failures++;
             snprintf(
@@ -300,7 +320,7 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     dx[IX_RATE] = scope_acc;
     memcpy(dx + IX_Q, x + IX_QD(n), 2 * (size_t)n * sizeof(double));
     cs_cable_aba_qdd(&m->cable, s->w, lambda, dx + IX_QD(n));
-    if (s->tip_mode == CS_TIP_VEHICLE) {
+    if (s->tip_mode == CS_TIP_VEHICLE || s->tip_mode == CS_TIP_MOORED_) {
         memcpy(dx + IX_UPOS(n), u.vel_mps, 3 * sizeof(double));
         memcpy(dx + IX_UVEL(n), ctx.out.acc_mps2, 3 * sizeof(double));
         dx[IX_SINT(n)] = ctx.out.speed_int_rate;
@@ -323,7 +343,7 @@ int cs_system_eval_here_(cs_system_t *s)
     s->iters_step += iters;
     s->have_k1 = rc == 0;
     /* Outside the vehicle mode the vehicle rides on the tip. */
-    if (s->tip_mode != CS_TIP_VEHICLE) {
+    if (s->tip_mode == CS_TIP_HELD || s->tip_mode == CS_TIP_FREE) {
         memcpy(s->x + IX_UPOS(s->n), s->node_pos + 3 * s->n, 3 * sizeof(double));
         memcpy(s->x + IX_UVEL(s->n), s->node_vel + 3 * s->n, 3 * sizeof(double));
     }
@@ -386,7 +406,8 @@ void cs_system_set_cmd(cs_system_t *s, const cs_system_cmd_t *cmd)
 
 cs_cable_state_t *cs_system_cable_state(cs_system_t *s)
 {
-    double acc = 0.0;
+    /* The scope acceleration the winch has at this state and command. */
+    double acc = cs_winch_accel(&s->m.winch, s->x[IX_RATE], s->cmd.payout_rate_cmd_mps);
     cable_views(s, s->x, &s->cview, &acc);
     return &s->cview;
 }
@@ -394,6 +415,37 @@ cs_cable_state_t *cs_system_cable_state(cs_system_t *s)
 void cs_system_set_tip_offset(cs_system_t *s, const double offset_m[3])
 {
     memcpy(s->tip_offset, offset_m, sizeof s->tip_offset);
+    s->have_k1 = 0;
+}
+
+void cs_system_tip_state(cs_system_t *s, cs_system_tip_t *tip)
+{
+    const int n = s->n;
+    double ship_acc = cs_ship_accel(&s->m.ship, s->x[IX_SHIP_V], s->cmd.ship_speed_cmd_mps);
+    double scope_acc = cs_winch_accel(&s->m.winch, s->x[IX_RATE], s->cmd.payout_rate_cmd_mps);
+    cs_cable_state_t cs;
+    memset(tip, 0, sizeof *tip);
+    cable_views(s, s->x, &cs, &scope_acc);
+    make_env(s, s->x, s->t, ship_acc, &tip->env);
+    double *pos = malloc(6 * (size_t)(n + 1) * sizeof(double));
+    if (!pos)
+        return;
+    cs_cable_kinematics(&s->m.cable, &cs, &tip->env, pos, pos + 3 * (n + 1));
+    memcpy(tip->uuv_pos_m, s->x + IX_UPOS(n), sizeof tip->uuv_pos_m);
+    memcpy(tip->uuv_vel_mps, s->x + IX_UVEL(n), sizeof tip->uuv_vel_mps);
+    tip->uuv_speed_int_m = s->x[IX_SINT(n)];
+    tip->uuv_depth_int_ms = s->x[IX_DINT(n)];
+    for (int i = 0; i < 3; i++) {
+        tip->e[i] = pos[3 * n + i] - tip->uuv_pos_m[i];
+        tip->edot[i] = pos[3 * (n + 1) + 3 * n + i] - tip->uuv_vel_mps[i];
+        tip->eint[i] = s->x[IX_EINT(n) + i];
+    }
+    free(pos);
+}
+
+void cs_system_set_solver(cs_system_t *s, int solver)
+{
+    s->m.constraint.solver = solver;
     s->have_k1 = 0;
 }
 
@@ -415,6 +467,7 @@ void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
     o->lambda_iterations = s->iters_step;
     o->lambda_failures = s->failures;
     o->lambda_solves = s->solves;
+    o->lambda_roundoff = s->roundoff_solves;
     o->uuv_thrust_n = s->uuv.thrust_n;
     o->uuv_vertical_force_n = s->uuv.vertical_force_n;
     o->n_nodes = n + 1;

@@ -5,6 +5,14 @@
 #include "cablesim/sys_parts.h"
 #include "cablesim/system.h"
 
+/* Internal tip mode of the relaxation: the tip on a point mass with the
+ * vehicle's inertia, moored by a spring-damper to a point moving with the
+ * ship. A rigid hold of a taut cable leaves lambda along the cable
+ * ill-conditioned (H nearly singular); the mass's compliance keeps the solve
+ * as well conditioned as with the vehicle. */
+#define CS_TIP_MOORED_ 3
+#define CS_MOOR_OMEGA_RADPS 2.0
+
 /* State layout. */
 enum { IX_SHIP_X = 0, IX_SHIP_V = 1, IX_SCOPE = 2, IX_RATE = 3, IX_Q = 4 };
 #define IX_QD(n) (IX_Q + 2 * (n))
@@ -29,9 +37,10 @@ struct cs_system {
     int have_k1;
     /* results of the evaluation at x (end of the last step) */
     double lambda[3], e[3];
+    double lambda_static[3]; /* at the end of the last relaxation */
     cs_uuv_out_t uuv;
     int iters_step, failures;
-    long solves;
+    long solves, roundoff_solves;
     char fail_msg[200];
     cs_cable_state_t cview; /* cable view of x for callers */
 };

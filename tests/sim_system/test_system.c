@@ -1,0 +1,457 @@
+/* The whole system against physics: a hanging cable (analytic catenary), a
+ * cable streaming in a current (critical angle), the paper's operating point
+ * as a steady state, the lambda solve on a real taut cable, the planar case
+ * and the order of the time integration. Small n and short runs: seconds. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "cablesim/sys_parts.h"
+#include "cablesim/system.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+#define FT_M 0.3048
+#define LBF_N 4.448222
+
+static char err[256];
+
+static cs_system_t *make(const cs_system_model_t *m)
+{
+    cs_system_t *s = cs_system_new(m, err, sizeof err);
+    if (!s)
+        fprintf(stderr, "cs_system_new: %s\n", err);
+    assert_non_null(s);
+    return s;
+}
+
+static double wet_weight(const cs_cable_model_t *c)
+{
+    return (c->cable_density_kgpm3 - c->water_density_kgpm3) * c->gravity_mps2 * M_PI * c->diameter_m *
+           c->diameter_m / 4.0;
+}
+
+/* A steel test wire: heavy enough that still water settles it quickly. */
+static void steel(cs_system_model_t *m)
+{
+    m->cable.cable_density_kgpm3 = 7800.0;
+    m->cable.hinge_stiffness_nm_per_rad = 0.0;
+    m->ship.tow_point_m[0] = m->ship.tow_point_m[1] = m->ship.tow_point_m[2] = 0.0;
+}
+
+/* Rod directions along a planar arc: angle below the horizontal from th0 at
+ * the ship to th1 at the tip, heading +x (sx = 1) or -x (sx = -1). */
+static double *arc(int n, double th0, double th1, double sx)
+{
+    double *d = malloc(3 * (size_t)n * sizeof(double));
+    assert_non_null(d);
+    for (int j = 0; j < n; j++) {
+        double th = th0 + (th1 - th0) * (j + 0.5) / n;
+        d[3 * j] = sx * cos(th);
+        d[3 * j + 1] = 0.0;
+        d[3 * j + 2] = -sin(th);
+    }
+    return d;
+}
+
+static void test_catenary(void **st)
+{
+    (void)st;
+    const int n = 20;
+    const double S = 100.0, X = 80.0;
+    cs_system_model_t m;
+    cs_system_model_default(&m, n);
+    steel(&m);
+    m.constraint.tip_mode = CS_TIP_HELD;
+    cs_system_t *s = make(&m);
+    /* Start from a V with the tip at (X, 0, 0): both ends level. */
+    double *dir = malloc(3 * n * sizeof(double)), c = X / S, sn = sqrt(1 - c * c);
+    for (int j = 0; j < n; j++) {
+        dir[3 * j] = c;
+        dir[3 * j + 1] = 0.0;
+        dir[3 * j + 2] = j < n / 2 ? -sn : sn;
+    }
+    assert_int_equal(cs_system_init_shape(s, S, 0.0, dir), 0);
+    free(dir);
+    int steps = cs_system_relax(s, 600.0, 1e-6, err, sizeof err);
+    if (steps < 0)
+        fprintf(stderr, "relax: %s\n", err);
+    assert_true(steps > 0);
+    cs_system_obs_t o;
+    cs_system_observe(s, &o);
+
+    /* Analytic catenary through (0,0) and (X,0) with length S:
+     * S = 2 a sinh(X / 2a). */
+    double lo = 1.0, hi = 1e4;
+    for (int i = 0; i < 200; i++) {
+        double a = 0.5 * (lo + hi);
+        if (2 * a * sinh(X / (2 * a)) > S)
+            lo = a;
+        else
+            hi = a;
+    }
+    double a = 0.5 * (lo + hi), w = wet_weight(&m.cable), maxerr = 0.0;
+    for (int k = 0; k <= n; k++) {
+        double sk = k * S / n - S / 2;
+        double x = X / 2 + a * asinh(sk / a), z = sqrt(a * a + sk * sk) - sqrt(a * a + S * S / 4);
+        double dx = o.node_pos_m[3 * k] - x, dz = o.node_pos_m[3 * k + 2] - z;
+        maxerr = fmax(maxerr, hypot(dx, dz));
+    }
+    double T = w * sqrt(a * a + S * S / 4);
+    /* The ship's end by the cable's static balance: F_ship + lambda + W = 0. */
+    double Fs[3] = {-o.lambda_n[0], -o.lambda_n[1], -o.lambda_n[2] + w * S};
+    double Ts = sqrt(Fs[0] * Fs[0] + Fs[1] * Fs[1] + Fs[2] * Fs[2]);
+    printf("catenary n=%d: shape error %.4f m (%.3f %% of span), tip tension %.4f N, ship %.4f N, analytic "
+           "%.4f N, %d steps\n",
+           n, maxerr, 100 * maxerr / X, o.tension_n, Ts, T, steps);
+    assert_true(maxerr < 0.005 * X);
+    assert_true(fabs(o.tension_n - T) < 0.01 * T);
+    assert_true(fabs(Ts - T) < 0.01 * T);
+    assert_true(o.constraint_error_m < 1e-6);
+    cs_system_free(s);
+}
+
+/* Angle phi from the flow of a cable with a free end: w cos phi = 1/2 rho C_n D U^2 sin^2 phi. */
+static double critical_angle(const cs_cable_model_t *c, double U)
+{
+    double w = wet_weight(c), q = 0.5 * c->water_density_kgpm3 * c->normal_drag_coeff * c->diameter_m * U * U;
+    double r = q / w; /* cos = r sin^2 = r (1 - cos^2) */
+    double cs = (-1 + sqrt(1 + 4 * r * r)) / (2 * r);
+    return acos(cs);
+}
+
+static void run_critical(double ship_speed, double current)
+{
+    const int n = 10;
+    const double S = 50.0;
+    cs_system_model_t m;
+    cs_system_model_default(&m, n);
+    steel(&m);
+    m.constraint.tip_mode = CS_TIP_FREE;
+    if (current != 0.0) {
+        m.current.n_points = 1;
+        m.current.vel_mps[0][0] = current;
+    }
+    cs_system_t *s = make(&m);
+    double d[3] = {-cos(M_PI / 4), 0, -sin(M_PI / 4)};
+    assert_int_equal(cs_system_init_straight(s, S, ship_speed, d), 0);
+    int steps = cs_system_relax(s, 600.0, 1e-6, err, sizeof err);
+    if (steps < 0)
+        fprintf(stderr, "relax: %s\n", err);
+    assert_true(steps > 0);
+    cs_system_obs_t o;
+    cs_system_observe(s, &o);
+    double U = fabs(current - ship_speed), phi = critical_angle(&m.cable, U), maxdev = 0.0;
+    for (int j = 0; j < n; j++) {
+        const double *p0 = o.node_pos_m + 3 * j, *p1 = p0 + 3;
+        double ang = atan2(-(p1[2] - p0[2]), -(p1[0] - p0[0]));
+        maxdev = fmax(maxdev, fabs(ang - phi));
+    }
+    printf(
+        "critical angle (ship %.2f m/s, current %.2f m/s): analytic %.3f deg, max rod deviation %.4f deg\n",
+        ship_speed, current, phi * 180 / M_PI, maxdev * 180 / M_PI);
+    assert_true(maxdev < M_PI / 180.0);
+    cs_system_free(s);
+}
+
+static void test_critical_angle(void **st)
+{
+    (void)st;
+    run_critical(0.0, -1.0); /* moored in a current */
+    run_critical(1.0, 0.0);  /* towed through still water */
+}
+
+static void test_operating_point(void **st)
+{
+    (void)st;
+    const int n = 20;
+    const double S = 1600 * FT_M, U = 6 * FT_M, T = 70 * LBF_N, depth = 50.0;
+    cs_system_model_t m;
+    cs_system_model_default(&m, n);
+    cs_system_t *s = make(&m);
+    int rc = cs_system_init_steady(s, S, U, depth, T, err, sizeof err);
+    if (rc != 0)
+        fprintf(stderr, "init_steady: %s\n", err);
+    assert_int_equal(rc, 0);
+    cs_system_obs_t o;
+    cs_system_observe(s, &o);
+    double tow_x = o.ship_pos_m[0] + m.ship.tow_point_m[0];
+    double standoff = o.uuv_pos_m[0] - tow_x;
+    double nodes[3 * (n + 1)], standoff_c;
+    assert_int_equal(cs_steady_tow_shape(&m.cable, S, -U, T, depth, n, nodes, &standoff_c), 0);
+    printf(
+        "operating point: tension %.2f N, stand-off %.2f m (continuum %.2f m), depth %.2f m, thrust %.1f N, "
+        "vertical %.1f N\n",
+        o.tension_n, standoff, standoff_c, -o.uuv_pos_m[2], o.uuv_thrust_n, o.uuv_vertical_force_n);
+    assert_true(fabs(o.tension_n - T) < 0.005 * T);
+    assert_true(fabs(standoff - standoff_c) < 0.01 * S);
+    assert_true(fabs(-o.uuv_pos_m[2] - depth) < 0.1);
+
+    /* Free run of the whole model at fixed commands: a steady state stays put. */
+    double t0 = o.tension_n, max_dt = 0.0, max_e = 0.0;
+    for (int i = 0; i < 3000; i++) {
+        rc = cs_system_step(s, err, sizeof err);
+        if (rc != 0)
+            fprintf(stderr, "step: %s\n", err);
+        assert_int_equal(rc, 0);
+        cs_system_observe(s, &o);
+        max_dt = fmax(max_dt, fabs(o.tension_n - t0));
+        max_e = fmax(max_e, o.constraint_error_m);
+    }
+    double standoff2 = o.uuv_pos_m[0] - (o.ship_pos_m[0] + m.ship.tow_point_m[0]);
+    printf("after 60 s: tension %.2f N (max change %.3f N), stand-off %.3f m, max |e| %.2e m, "
+           "iterations/step %d\n",
+           o.tension_n, max_dt, standoff2, max_e, o.lambda_iterations);
+    assert_true(max_dt < 0.01 * T);
+    assert_true(fabs(standoff2 - standoff) < 0.5);
+    assert_true(max_e < 1e-3);
+    assert_int_equal(o.lambda_failures, 0);
+    cs_system_free(s);
+}
+
+/* Residual |J^-1 F| of the stabilized constraint at the system's lambda,
+ * recomputed here from the public cable and vehicle functions and the state. */
+static double check_residual(cs_system_t *s, const cs_system_model_t *m, const cs_system_cmd_t *cmd)
+{
+    cs_system_obs_t o;
+    cs_system_observe(s, &o);
+    cs_system_tip_t tip;
+    cs_system_tip_state(s, &tip);
+    cs_cable_work_t *w = cs_cable_work_new(&m->cable);
+    double G[3], H[9];
+    cs_cable_aba(&m->cable, cs_system_cable_state(s), &tip.env, w, G, H);
+    cs_cable_work_free(w);
+    cs_uuv_state_t u = {.speed_int_m = tip.uuv_speed_int_m, .depth_int_ms = tip.uuv_depth_int_ms};
+    memcpy(u.pos_m, tip.uuv_pos_m, sizeof u.pos_m);
+    memcpy(u.vel_mps, tip.uuv_vel_mps, sizeof u.vel_mps);
+    cs_uuv_out_t uo;
+    cs_uuv_eval(&m->uuv, &u, cmd->vehicle_speed_cmd_mps, cmd->vehicle_depth_cmd_m, o.lambda_n, &uo);
+    double F[3], J[9], x[3];
+    for (int i = 0; i < 3; i++) {
+        F[i] = G[i] - uo.acc_mps2[i] + m->constraint.k1 * tip.edot[i] + m->constraint.k2 * tip.e[i] +
+               m->constraint.k3 * tip.eint[i];
+        for (int j = 0; j < 3; j++) {
+            F[i] += H[3 * i + j] * o.lambda_n[j];
+            J[3 * i + j] = H[3 * i + j] - (i == j ? uo.dacc_dlambda[i] : 0.0);
+        }
+    }
+    assert_int_equal(cs_solve3(J, F, x), 0);
+    return sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+}
+
+static void test_lambda_taut_real_cable(void **st)
+{
+    (void)st;
+    /* The paper's operating point: 1600 ft under 70 lb, nearly straight
+     * (0.5 m more stand-off is 60 N more tension), held by a light,
+     * man-portable vehicle (40 kg with its added mass): the cable's tip is
+     * then far heavier along the cable than the vehicle. */
+    const int n = 20;
+    const double S = 1600 * FT_M, U = 6 * FT_M;
+    cs_system_model_t m;
+    cs_system_model_default(&m, n);
+    m.uuv.mass_kg = 20.0;
+    m.uuv.added_mass_kg = 20.0;
+    cs_system_t *s = make(&m);
+    int rc = cs_system_init_steady(s, S, U, 50.0, 70 * LBF_N, err, sizeof err);
+    if (rc != 0)
+        fprintf(stderr, "init_steady: %s\n", err);
+    assert_int_equal(rc, 0);
+    /* Push the vehicle off its steady state: thrust saturated, moving
+     * faster than the tip, so the solve has work to do. */
+    cs_system_cmd_t cmd = {.ship_speed_cmd_mps = U,
+                           .payout_rate_cmd_mps = 0.0,
+                           .vehicle_speed_cmd_mps = 7.5 * FT_M,
+                           .vehicle_depth_cmd_m = 60.0};
+    cs_system_set_cmd(s, &cmd);
+    for (int i = 0; i < 50; i++)
+        assert_int_equal(cs_system_step(s, err, sizeof err), 0);
+    cs_system_obs_t o;
+    cs_system_observe(s, &o);
+    printf("taut cable: Newton %d iterations in the last step, tension %.3f N, thrust %.1f N\n",
+           o.lambda_iterations, o.tension_n, o.uuv_thrust_n);
+    assert_true(o.uuv_thrust_n >= m.uuv.max_thrust_n - 1e-9); /* saturated */
+    assert_int_equal(cs_system_eval(s, err, sizeof err), 0);
+    double r = check_residual(s, &m, &cmd);
+    printf("taut cable: residual of the stabilized constraint %.2e N\n", r);
+    assert_true(r < 1e-6);
+    assert_int_equal(o.lambda_failures, 0);
+    /* Eq. 33 as written on the same state: it inverts H alone, whose
+     * along-cable eigenvalue is tiny; it does not converge, and says so. */
+    cs_system_set_solver(s, CS_LAMBDA_EQ33);
+    assert_int_equal(cs_system_eval(s, err, sizeof err), -1);
+    printf("Eq. 33 on the same state: %s\n", err);
+    assert_non_null(strstr(err, "Eq. 33"));
+    cs_system_observe(s, &o);
+    assert_true(o.lambda_failures >= 1);
+    /* And the step refuses to go on with it. */
+    assert_int_equal(cs_system_step(s, err, sizeof err), -1);
+    cs_system_free(s);
+}
+
+static void test_lambda_slack_cable_both_agree(void **st)
+{
+    (void)st;
+    /* A cable hanging below a slow ship: the tip is light in every direction
+     * (0.03 kg/m of cable against the vehicle's 360 kg), where Eq. 33
+     * converges too; both give the same lambda. */
+    const int n = 10;
+    cs_system_model_t m;
+    cs_system_model_default(&m, n);
+    double *d = arc(n, 1.0, 1.4, 1.0);
+    double lam[2][3];
+    for (int k = 0; k < 2; k++) {
+        m.constraint.solver = k;
+        cs_system_t *s = make(&m);
+        int rc = cs_system_init_shape(s, 100.0, 0.3, d);
+        if (rc != 0 && cs_system_eval(s, err, sizeof err) != 0)
+            fprintf(stderr, "solver %d: %s\n", k, err);
+        assert_int_equal(rc, 0);
+        cs_system_obs_t o;
+        cs_system_observe(s, &o);
+        memcpy(lam[k], o.lambda_n, sizeof lam[k]);
+        cs_system_cmd_t cmd = {
+            .ship_speed_cmd_mps = 0.3, .vehicle_speed_cmd_mps = 0.3, .vehicle_depth_cmd_m = -o.uuv_pos_m[2]};
+        assert_true(check_residual(s, &m, &cmd) < 1e-6);
+        cs_system_free(s);
+    }
+    free(d);
+    printf("slack cable: Newton (%.6f, %.6f, %.6f) N, Eq. 33 (%.6f, %.6f, %.6f) N\n", lam[0][0], lam[0][1],
+           lam[0][2], lam[1][0], lam[1][1], lam[1][2]);
+    for (int i = 0; i < 3; i++)
+        assert_true(fabs(lam[0][i] - lam[1][i]) < 1e-6);
+}
+
+static void test_planar_stays_planar(void **st)
+{
+    (void)st;
+    const int n = 10;
+    cs_system_model_t m;
+    cs_system_model_default(&m, n);
+    cs_system_t *s = make(&m);
+    double d[3] = {0.9, 0, -0.3};
+    assert_int_equal(cs_system_init_straight(s, 200.0, 1.5, d), 0);
+    cs_system_cmd_t cmd = {.ship_speed_cmd_mps = 1.8,
+                           .payout_rate_cmd_mps = 0.5,
+                           .vehicle_speed_cmd_mps = 2.2,
+                           .vehicle_depth_cmd_m = 30.0};
+    cs_system_set_cmd(s, &cmd);
+    double ymax = 0.0;
+    cs_system_obs_t o;
+    for (int i = 0; i < 500; i++) {
+        assert_int_equal(cs_system_step(s, err, sizeof err), 0);
+        cs_system_observe(s, &o);
+        for (int k = 0; k < o.n_nodes; k++)
+            ymax = fmax(ymax, fabs(o.node_pos_m[3 * k + 1]));
+        ymax = fmax(ymax, fabs(o.uuv_pos_m[1]) + fabs(o.lambda_n[1]));
+    }
+    assert_true(ymax < 1e-12);
+    cs_system_free(s);
+}
+
+/* Runs t_end seconds at dt from the same start; returns tip position and
+ * tension in out[4]. */
+static void run_dt(int tip_mode, double dt, double t_end, double out[4])
+{
+    const int n = 10;
+    cs_system_model_t m;
+    cs_system_model_default(&m, n);
+    m.dt_s = dt;
+    m.constraint.tip_mode = tip_mode;
+    /* The solve's tolerance well below the step's error, so that what is
+     * measured is the integrator's order. */
+    m.constraint.tol_n = 1e-12;
+    cs_system_t *s = make(&m);
+    double *d = arc(n, 0.5, 0.9, 1.0);
+    assert_int_equal(cs_system_init_shape(s, 150.0, 0.5, d), 0);
+    free(d);
+    /* Smooth inputs: ship accelerating, winch paying out below its limits,
+     * vehicle below its thrust limit. Slow enough for dt = 20 ms to be inside
+     * RK4's stability limit for the drag relaxation (see PARAMETERS.md). */
+    cs_system_obs_t o;
+    cs_system_observe(s, &o);
+    cs_system_cmd_t cmd = {.ship_speed_cmd_mps = 0.7,
+                           .payout_rate_cmd_mps = 0.1,
+                           .vehicle_speed_cmd_mps = 0.75,
+                           .vehicle_depth_cmd_m = -o.uuv_pos_m[2] + 0.5};
+    cs_system_set_cmd(s, &cmd);
+    int steps = (int)lround(t_end / dt);
+    for (int i = 0; i < steps; i++) {
+        int rc = cs_system_step(s, err, sizeof err);
+        if (rc != 0)
+            fprintf(stderr, "dt %g: %s\n", dt, err);
+        assert_int_equal(rc, 0);
+        cs_system_observe(s, &o);
+        /* Smooth: no limiter may switch (that costs RK4 its order). */
+        assert_true(o.uuv_thrust_n < m.uuv.max_thrust_n && o.uuv_thrust_n > -m.uuv.max_reverse_thrust_n);
+        assert_true(fabs(o.uuv_vertical_force_n) < m.uuv.max_vertical_force_n);
+    }
+    memcpy(out, o.node_pos_m + 3 * n, 3 * sizeof(double));
+    out[3] = o.tension_n;
+    cs_system_free(s);
+}
+
+static void test_time_step_convergence(void **st)
+{
+    (void)st;
+    const double dts[4] = {0.02, 0.01, 0.005, 0.0025}, ref_dt = 0.00125, t_end = 10.0;
+    for (int mode = 0; mode < 2; mode++) {
+        int tip = mode == 0 ? CS_TIP_FREE : CS_TIP_VEHICLE;
+        double ref[4], r[4], e[4];
+        run_dt(tip, ref_dt, t_end, ref);
+        for (int k = 0; k < 4; k++) {
+            run_dt(tip, dts[k], t_end, r);
+            e[k] = sqrt(pow(r[0] - ref[0], 2) + pow(r[1] - ref[1], 2) + pow(r[2] - ref[2], 2));
+            printf("%s dt %.4f s: tip error %.3e m, tension %.6f N (ref %.6f)\n",
+                   tip == CS_TIP_FREE ? "free tip" : "vehicle", dts[k], e[k], r[3], ref[3]);
+        }
+        /* Fourth order: halving dt divides the error by ~16 (>= 10 allows for
+         * the reference's own error). */
+        printf("ratios %.1f %.1f %.1f\n", e[0] / e[1], e[1] / e[2], e[2] / e[3]);
+        assert_true(e[0] / e[1] > 10.0);
+        assert_true(e[1] / e[2] > 10.0);
+        /* At the default 20 ms the tip is within 1 mm of the converged run. */
+        assert_true(e[0] < 1e-3);
+    }
+}
+
+static void test_bad_model_rejected(void **st)
+{
+    (void)st;
+    cs_system_model_t m;
+    cs_system_model_default(&m, 10);
+    m.constraint.k3 = 1e6; /* unstable error dynamics */
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "unstable"));
+    cs_system_model_default(&m, 10);
+    m.uuv.tension_feedforward = 1.0;
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "tension_feedforward"));
+    cs_system_model_default(&m, 10);
+    m.dt_s = NAN;
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "dt_s"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bad_model_rejected),
+        cmocka_unit_test(test_catenary),
+        cmocka_unit_test(test_critical_angle),
+        cmocka_unit_test(test_lambda_taut_real_cable),
+        cmocka_unit_test(test_lambda_slack_cable_both_agree),
+        cmocka_unit_test(test_planar_stays_planar),
+        cmocka_unit_test(test_time_step_convergence),
+        cmocka_unit_test(test_operating_point),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
