@@ -124,6 +124,13 @@ int cs_system_init_straight(cs_system_t *s, double scope_m, double ship_speed_mp
 int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
                           double tension_n, char *err, size_t err_len);
 
+/* Like init_steady without the relaxation: the continuum steady shape
+ * (drag, wet weight, tension; sys_parts.h) sampled at the rods, the vehicle
+ * trimmed for the continuum's tip force. Close to, not at, the discrete
+ * model's steady state; fast at any n (benchmarks, long cables). */
+int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
+                             double tension_n, char *err, size_t err_len);
+
 /* Relaxes the cable at the current state to rest in the ship's frame with the
  * tip held where it is (kinetic damping: velocities zeroed at kinetic-energy
  * peaks). Used by init_steady and by the analytic tests. Returns the number of

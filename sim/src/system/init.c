@@ -204,8 +204,9 @@ int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char 
     return relax_core(s, max_time_s, vel_tol_mps, 0, err, err_len);
 }
 
-int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
-                          double tension_n, char *err, size_t err_len)
+/* The continuum shape into rod_dir, and the tip force it implies. */
+static int continuum_shape(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
+                           double tension_n, double lambda[3], char *err, size_t err_len)
 {
     const int n = s->n;
     const cs_system_model_t *m = &s->m;
@@ -244,6 +245,48 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
         for (int i = 0; i < 3; i++)
             s->rod_dir[3 * j + i] = nodes[3 * (j + 1) + i] - nodes[3 * j + i];
     free(nodes);
+    /* The vehicle pulls along the last rod, away from the ship. */
+    const double *u = s->rod_dir + 3 * (n - 1);
+    double un = norm3(u);
+    for (int i = 0; i < 3; i++)
+        lambda[i] = tension_n * u[i] / un;
+    return 0;
+}
+
+int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
+                             double tension_n, char *err, size_t err_len)
+{
+    const int n = s->n;
+    double lambda[3];
+    if (continuum_shape(s, scope_m, ship_speed_mps, depth_m, tension_n, lambda, err, err_len) != 0)
+        return -1;
+    if (cs_system_init_shape(s, scope_m, ship_speed_mps, s->rod_dir) != 0) {
+        set_err(err, err_len, "init_continuum: %s", s->fail_msg);
+        return -1;
+    }
+    s->cmd.vehicle_depth_cmd_m = -s->x[IX_UPOS(n) + 2];
+    memcpy(s->lambda_warm, lambda, sizeof s->lambda_warm);
+    if (s->tip_mode == CS_TIP_VEHICLE && trim_vehicle(s, lambda, err, err_len) != 0)
+        return -1;
+    s->have_k1 = 0;
+    s->failures = 0;
+    s->solves = 0;
+    s->roundoff_solves = 0;
+    if (cs_system_eval_here_(s) != 0) {
+        set_err(err, err_len, "init_continuum: %s", s->fail_msg);
+        return -1;
+    }
+    return 0;
+}
+
+int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
+                          double tension_n, char *err, size_t err_len)
+{
+    const int n = s->n;
+    const cs_system_model_t *m = &s->m;
+    double lambda0[3];
+    if (continuum_shape(s, scope_m, ship_speed_mps, depth_m, tension_n, lambda0, err, err_len) != 0)
+        return -1;
 
     const int mode = m->constraint.tip_mode;
     /* The relaxation holds the tip on the moored mass (vehicle mode) or

@@ -1,0 +1,113 @@
+/* Micro-benchmark of the system step (ship + winch + cable + UUV, RK4 with
+ * the lambda solve in every stage) at the paper's operating point, for
+ * n = 10..400. Prints a Markdown table: time per step and per derivative
+ * evaluation, the real-time factor at the default step, lambda iterations,
+ * and the fitted exponent of time vs n. Not a test: numbers, no verdicts. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cablesim/system.h"
+
+#define FT_M 0.3048
+#define LBF_N 4.448222
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+typedef struct {
+    double us_step, iters_per_step;
+    int ok;
+} result_t;
+
+static result_t run(int n, double min_time_s)
+{
+    result_t r = {0};
+    cs_system_model_t m;
+    char err[256];
+    cs_system_model_default(&m, n);
+    /* The step's cost does not depend on dt; a small one keeps fine
+     * discretizations inside the explicit step's stability limit. */
+    m.dt_s = 0.005;
+    cs_system_t *s = cs_system_new(&m, err, sizeof err);
+    if (!s || cs_system_init_continuum(s, 1600 * FT_M, 6 * FT_M, 50.0, 70 * LBF_N, err, sizeof err) != 0) {
+        fprintf(stderr, "n=%d: %s\n", n, err);
+        cs_system_free(s);
+        return r;
+    }
+    for (int i = 0; i < 20; i++)
+        if (cs_system_step(s, err, sizeof err) != 0) {
+            fprintf(stderr, "n=%d warm-up: %s\n", n, err);
+            cs_system_free(s);
+            return r;
+        }
+    long steps = 0, iters = 0;
+    double t0 = now_s(), t;
+    do {
+        for (int i = 0; i < 10; i++) {
+            if (cs_system_step(s, err, sizeof err) != 0) {
+                fprintf(stderr, "n=%d: %s\n", n, err);
+                cs_system_free(s);
+                return r;
+            }
+            cs_system_obs_t o;
+            cs_system_observe(s, &o);
+            iters += o.lambda_iterations;
+        }
+        steps += 10;
+        t = now_s() - t0;
+    } while (t < min_time_s);
+    r.us_step = 1e6 * t / steps;
+    r.iters_per_step = (double)iters / steps;
+    r.ok = 1;
+    cs_system_free(s);
+    return r;
+}
+
+static double fit_exponent(const int *n, const result_t *r, int k)
+{
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int c = 0;
+    for (int i = 0; i < k; i++) {
+        if (!r[i].ok)
+            continue;
+        double x = log(n[i]), y = log(r[i].us_step);
+        sx += x;
+        sy += y;
+        sxx += x * x;
+        sxy += x * y;
+        c++;
+    }
+    return c > 1 ? (c * sxy - sx * sy) / (c * sxx - sx * sx) : NAN;
+}
+
+int main(int argc, char **argv)
+{
+    double min_time = argc > 1 ? atof(argv[1]) : 0.5;
+    static const int ns[] = {10, 20, 50, 100, 200, 400};
+    const int k = sizeof ns / sizeof ns[0];
+    result_t r[sizeof ns / sizeof ns[0]];
+    printf("System step at the operating point (1600 ft, 6 ft/s, 70 lb), RK4 = 4 evaluations per step,\n"
+           "Newton lambda solve (order-n cable). Real-time factor = simulated / wall time on one core.\n\n");
+    printf(
+        "| n | us/step | us/evaluation | RTF at dt = 20 ms | RTF at dt = 10 ms | lambda iterations/step |\n");
+    printf("|---:|---:|---:|---:|---:|---:|\n");
+    for (int i = 0; i < k; i++) {
+        r[i] = run(ns[i], min_time);
+        if (!r[i].ok) {
+            printf("| %d | failed | | | | |\n", ns[i]);
+            continue;
+        }
+        printf("| %d | %.1f | %.2f | %.0f | %.0f | %.2f |\n", ns[i], r[i].us_step, r[i].us_step / 4.0,
+               0.02e6 / r[i].us_step, 0.01e6 / r[i].us_step, r[i].iters_per_step);
+        fflush(stdout);
+    }
+    printf("\nFitted exponent of time per step vs n (n = 10..400): %.3f\n", fit_exponent(ns, r, k));
+    return 0;
+}
