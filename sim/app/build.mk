@@ -1,6 +1,6 @@
 # cablesim: the simulator program. Its parts (scenario parser, run log,
 # summary, loop) are a library so the tests link the same code.
-$(call static_lib,cablesim_app,sim/app/scenario.c sim/app/runlog.c sim/app/summary.c sim/app/loop.c)
+$(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c runlog.c summary.c loop.c))
 
 # The program needs the firmware core and the system library; until both are
 # in the tree only the parts above are built.

@@ -4,11 +4,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cm_config.h"
-
 #include "cablemgr/cablemgr.h"
 #include "cablesim/loop.h"
-#include "cablesim/scenario.h"
+#include "cablesim/scenario_ctrl.h"
 #include "transport.h"
 
 static volatile sig_atomic_t stop_signal;
@@ -58,13 +56,6 @@ static int parse_double(const char *s, double *out)
         return -1;
     *out = v;
     return 0;
-}
-
-/* [controller] and [goal_table] belong to the firmware's config code. */
-static int controller_key(void *ctx, const char *section, const char *key, const char *value, char *err,
-                          size_t err_len)
-{
-    return cm_config_set(ctx, section, key, value, err, err_len);
 }
 
 int main(int argc, char **argv)
@@ -141,9 +132,8 @@ int main(int argc, char **argv)
 
     static cs_scenario_t sc;
     cm_params_t params;
-    cm_params_default(&params);
     char err[512];
-    if (cs_scenario_load(scenario_path, &sc, controller_key, &params, err, sizeof err) != 0) {
+    if (cs_scenario_load_all(scenario_path, &sc, &params, err, sizeof err) != 0) {
         fprintf(stderr, "cablesim: %s\n", err);
         return 1;
     }

@@ -36,7 +36,7 @@ typedef struct {
 
 static const key_spec_t KEYS[] = {
     {"run", "n", K_INT, SC(model.cable.n), 1, 1000, CLOSED, REQ},
-    {"run", "dt_s", K_DOUBLE, SC(model.dt_s), 0, 0.1, OPEN, REQ},
+    {"run", "dt_s", K_DOUBLE, SC(model.dt_s), 0, 0.1, OPEN, OPT},
     {"run", "duration_s", K_DOUBLE, SC(duration_s), 0, 1e6, OPEN, REQ},
     {"run", "snapshot_interval_s", K_DOUBLE, SC(snapshot_interval_s), 0.1, 1e6, CLOSED, OPT},
     {"run", "transient_s", K_DOUBLE, SC(transient_s), 0, 1e6, CLOSED, OPT},
@@ -46,48 +46,55 @@ static const key_spec_t KEYS[] = {
     {"run", "initial_dir", K_VEC3, SC(initial_dir), -1e3, 1e3, CLOSED, OPT},
     {"run", "initial_tension_n", K_DOUBLE, SC(initial_tension_n), 0, 167772.15, CLOSED, OPT},
 
-    {"cable", "diameter_m", K_DOUBLE, SC(model.cable.diameter_m), 0, 0.5, OPEN, REQ},
-    {"cable", "density_kgpm3", K_DOUBLE, SC(model.cable.cable_density_kgpm3), 0, 2e4, OPEN, REQ},
-    {"cable", "water_density_kgpm3", K_DOUBLE, SC(model.cable.water_density_kgpm3), 0, 2000, OPEN, REQ},
-    {"cable", "gravity_mps2", K_DOUBLE, SC(model.cable.gravity_mps2), 0, 20, CLOSED, REQ},
-    {"cable", "axial_friction_coeff", K_DOUBLE, SC(model.cable.axial_friction_coeff), 0, 1, CLOSED, REQ},
-    {"cable", "normal_drag_coeff", K_DOUBLE, SC(model.cable.normal_drag_coeff), 0, 10, CLOSED, REQ},
-    {"cable", "added_mass_coeff", K_DOUBLE, SC(model.cable.added_mass_coeff), 0, 10, CLOSED, REQ},
+    {"cable", "diameter_m", K_DOUBLE, SC(model.cable.diameter_m), 0, 0.5, OPEN, OPT},
+    {"cable", "density_kgpm3", K_DOUBLE, SC(model.cable.cable_density_kgpm3), 0, 2e4, OPEN, OPT},
+    {"cable", "water_density_kgpm3", K_DOUBLE, SC(model.cable.water_density_kgpm3), 0, 2000, OPEN, OPT},
+    {"cable", "gravity_mps2", K_DOUBLE, SC(model.cable.gravity_mps2), 0, 20, CLOSED, OPT},
+    {"cable", "axial_friction_coeff", K_DOUBLE, SC(model.cable.axial_friction_coeff), 0, 1, CLOSED, OPT},
+    {"cable", "normal_drag_coeff", K_DOUBLE, SC(model.cable.normal_drag_coeff), 0, 10, CLOSED, OPT},
+    {"cable", "added_mass_coeff", K_DOUBLE, SC(model.cable.added_mass_coeff), 0, 10, CLOSED, OPT},
     {"cable", "hinge_stiffness_nm_per_rad", K_DOUBLE, SC(model.cable.hinge_stiffness_nm_per_rad), 0, 1e6,
-     CLOSED, REQ},
+     CLOSED, OPT},
     {"cable", "hinge_damping_nms_per_rad", K_DOUBLE, SC(model.cable.hinge_damping_nms_per_rad), 0, 1e6,
-     CLOSED, REQ},
+     CLOSED, OPT},
 
-    {"ship", "speed_time_constant_s", K_DOUBLE, SC(model.ship.speed_time_constant_s), 0, 1e4, OPEN, REQ},
-    {"ship", "tow_point_m", K_VEC3, SC(model.ship.tow_point_m), -1e3, 1e3, CLOSED, REQ},
+    {"ship", "speed_time_constant_s", K_DOUBLE, SC(model.ship.speed_time_constant_s), 0, 1e4, OPEN, OPT},
+    {"ship", "tow_point_m", K_VEC3, SC(model.ship.tow_point_m), -1e3, 1e3, CLOSED, OPT},
     /* the ship speed sensor's range (cm_io.h: +-32767 mm/s) */
     {"ship", "speed_cmd_mps", K_DOUBLE, SC(ship_speed_cmd_mps), -32.767, 32.767, CLOSED, REQ},
 
-    {"uuv", "mass_kg", K_DOUBLE, SC(model.uuv.mass_kg), 0, 1e6, OPEN, REQ},
-    {"uuv", "added_mass_kg", K_DOUBLE, SC(model.uuv.added_mass_kg), 0, 1e6, CLOSED, REQ},
-    {"uuv", "max_thrust_n", K_DOUBLE, SC(model.uuv.max_thrust_n), 0, 1e6, OPEN, REQ},
-    {"uuv", "drag_coeff_n_per_mps2", K_DOUBLE, SC(model.uuv.drag_coeff_n_per_mps2), 0, 1e6, OPEN, REQ},
-    {"uuv", "speed_kp", K_DOUBLE, SC(model.uuv.speed_kp), 0, 1e7, CLOSED, REQ},
-    {"uuv", "speed_ki", K_DOUBLE, SC(model.uuv.speed_ki), 0, 1e7, CLOSED, REQ},
-    {"uuv", "max_vertical_force_n", K_DOUBLE, SC(model.uuv.max_vertical_force_n), 0, 1e6, OPEN, REQ},
-    {"uuv", "depth_kp", K_DOUBLE, SC(model.uuv.depth_kp), 0, 1e7, CLOSED, REQ},
-    {"uuv", "depth_kd", K_DOUBLE, SC(model.uuv.depth_kd), 0, 1e7, CLOSED, REQ},
-    {"uuv", "depth_ki", K_DOUBLE, SC(model.uuv.depth_ki), 0, 1e7, CLOSED, REQ},
+    {"uuv", "mass_kg", K_DOUBLE, SC(model.uuv.mass_kg), 0, 1e6, OPEN, OPT},
+    {"uuv", "added_mass_kg", K_DOUBLE, SC(model.uuv.added_mass_kg), 0, 1e6, CLOSED, OPT},
+    {"uuv", "max_thrust_n", K_DOUBLE, SC(model.uuv.max_thrust_n), 0, 1e6, OPEN, OPT},
+    {"uuv", "max_reverse_thrust_n", K_DOUBLE, SC(model.uuv.max_reverse_thrust_n), 0, 1e6, CLOSED, OPT},
+    {"uuv", "lateral_drag_coeff_n_per_mps2", K_DOUBLE, SC(model.uuv.lateral_drag_coeff_n_per_mps2), 0, 1e6,
+     CLOSED, OPT},
+    {"uuv", "tension_feedforward", K_DOUBLE, SC(model.uuv.tension_feedforward), 0, 1, CLOSED, OPT},
+    {"uuv", "antiwindup_time_s", K_DOUBLE, SC(model.uuv.antiwindup_time_s), 0, 1e4, OPEN, OPT},
+    {"uuv", "drag_coeff_n_per_mps2", K_DOUBLE, SC(model.uuv.drag_coeff_n_per_mps2), 0, 1e6, OPEN, OPT},
+    {"uuv", "speed_kp", K_DOUBLE, SC(model.uuv.speed_kp), 0, 1e7, CLOSED, OPT},
+    {"uuv", "speed_ki", K_DOUBLE, SC(model.uuv.speed_ki), 0, 1e7, CLOSED, OPT},
+    {"uuv", "max_vertical_force_n", K_DOUBLE, SC(model.uuv.max_vertical_force_n), 0, 1e6, OPEN, OPT},
+    {"uuv", "depth_kp", K_DOUBLE, SC(model.uuv.depth_kp), 0, 1e7, CLOSED, OPT},
+    {"uuv", "depth_kd", K_DOUBLE, SC(model.uuv.depth_kd), 0, 1e7, CLOSED, OPT},
+    {"uuv", "depth_ki", K_DOUBLE, SC(model.uuv.depth_ki), 0, 1e7, CLOSED, OPT},
     {"uuv", "vertical_drag_coeff_n_per_mps2", K_DOUBLE, SC(model.uuv.vertical_drag_coeff_n_per_mps2), 0, 1e6,
-     CLOSED, REQ},
+     CLOSED, OPT},
     /* the depth sensor's range (cm_io.h: 0..65535 cm) */
     {"uuv", "depth_cmd_m", K_DOUBLE, SC(vehicle_depth_cmd_m), 0, 655.35, CLOSED, REQ},
 
-    {"winch", "max_rate_mps", K_DOUBLE, SC(model.winch.max_rate_mps), 0, 8.388607, OPEN, REQ},
-    {"winch", "max_accel_mps2", K_DOUBLE, SC(model.winch.max_accel_mps2), 0, 100, OPEN, REQ},
-    {"winch", "time_constant_s", K_DOUBLE, SC(model.winch.time_constant_s), 0, 100, CLOSED, REQ},
+    {"winch", "max_rate_mps", K_DOUBLE, SC(model.winch.max_rate_mps), 0, 8.388607, OPEN, OPT},
+    {"winch", "max_accel_mps2", K_DOUBLE, SC(model.winch.max_accel_mps2), 0, 100, OPEN, OPT},
+    {"winch", "time_constant_s", K_DOUBLE, SC(model.winch.time_constant_s), 0, 100, CLOSED, OPT},
 
-    {"constraint", "k1", K_DOUBLE, SC(model.constraint.k1), 0, 1e6, CLOSED, REQ},
-    {"constraint", "k2", K_DOUBLE, SC(model.constraint.k2), 0, 1e6, CLOSED, REQ},
-    {"constraint", "k3", K_DOUBLE, SC(model.constraint.k3), 0, 1e6, CLOSED, REQ},
+    {"winch", "min_scope_m", K_DOUBLE, SC(model.min_scope_m), 0, 8388.607, CLOSED, OPT},
+
+    {"constraint", "k1", K_DOUBLE, SC(model.constraint.k1), 0, 1e6, CLOSED, OPT},
+    {"constraint", "k2", K_DOUBLE, SC(model.constraint.k2), 0, 1e6, CLOSED, OPT},
+    {"constraint", "k3", K_DOUBLE, SC(model.constraint.k3), 0, 1e6, CLOSED, OPT},
     {"constraint", "solver", K_SOLVER, SC(model.constraint.solver), 0, 0, CLOSED, OPT},
-    {"constraint", "tol_n", K_DOUBLE, SC(model.constraint.tol_n), 0, 1e3, OPEN, REQ},
-    {"constraint", "max_iter", K_INT, SC(model.constraint.max_iter), 1, 1000, CLOSED, REQ},
+    {"constraint", "tol_n", K_DOUBLE, SC(model.constraint.tol_n), 0, 1e3, OPEN, OPT},
+    {"constraint", "max_iter", K_INT, SC(model.constraint.max_iter), 1, 1000, CLOSED, OPT},
 };
 #define N_KEYS (sizeof KEYS / sizeof KEYS[0])
 
@@ -412,8 +419,15 @@ static int handler(void *user, const char *section, const char *key, const char 
         int r = p->foreign(p->foreign_ctx, section, key, value, why, sizeof why);
         if (r == 1)
             return fail(p, section, key, "unknown key");
-        if (r != 0)
-            return fail(p, section, key, "%s", why[0] ? why : "bad value");
+        if (r != 0) {
+            /* the hook's message may already start with "[section] key: " */
+            const char *reason = why[0] ? why : "bad value";
+            char prefix[160];
+            snprintf(prefix, sizeof prefix, "[%s] %s: ", section, key);
+            if (!strncmp(reason, prefix, strlen(prefix)))
+                reason += strlen(prefix);
+            return fail(p, section, key, "%s", reason);
+        }
         return 1;
     }
     if (section[0] == '\0')
@@ -421,12 +435,14 @@ static int handler(void *user, const char *section, const char *key, const char 
     return fail(p, section, key, "unknown section [%s]", section);
 }
 
+/* The physical parameters default to sim/PARAMETERS.md; a scenario overrides
+ * what it needs. */
 static void defaults(cs_scenario_t *sc)
 {
     memset(sc, 0, sizeof *sc);
+    cs_system_model_default(&sc->model, 1);
     sc->snapshot_interval_s = 10.0;
     sc->transient_s = 0.0;
-    sc->model.constraint.solver = CS_LAMBDA_NEWTON;
 }
 
 static size_t key_index(const char *key)

@@ -6,6 +6,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -122,6 +123,11 @@ static void test_valid(void **state)
 {
     (void)state;
     assert_int_equal(load_variant(0, NULL, NULL), 0);
+    /* keys not given keep the documented defaults */
+    cs_system_model_t def;
+    cs_system_model_default(&def, 20);
+    assert_true(sc.model.uuv.tension_feedforward == def.uuv.tension_feedforward);
+    assert_true(sc.model.min_scope_m == def.min_scope_m);
     assert_int_equal(sc.model.cable.n, 20);
     assert_true(sc.model.dt_s == 0.01);
     assert_int_equal(sc.initial, CS_INITIAL_STEADY);
@@ -197,10 +203,13 @@ static void test_unknown_key_and_section(void **state)
 static void test_missing_required(void **state)
 {
     (void)state;
-    int line = line_of("max_accel_mps2 = 0.5");
+    int line = line_of("depth_cmd_m = 100");
     assert_int_equal(load_variant(line, NULL, NULL), -1);
     /* reported at the last line read of its section */
-    expect_error(line, "max_accel_mps2", "missing required key");
+    expect_error(line - 1, "depth_cmd_m", "missing required key");
+    line = line_of("duration_s = 60");
+    assert_int_equal(load_variant(line, NULL, NULL), -1);
+    expect_error(line_of("initial_tension_n = 311.38") - 1, "duration_s", "missing required key");
     line = line_of("initial_tension_n = 311.38");
     assert_int_equal(load_variant(line, NULL, NULL), -1);
     expect_error(line - 1, "initial_tension_n", "steady start");
@@ -253,7 +262,7 @@ static void test_shipped_scenarios(void **state)
             fail_msg("%s", err);
         assert_true(sc.initial_scope_m == 487.68);
         assert_true(sc.ship_speed_cmd_mps == 1.8288);
-        assert_true(sc.model.winch.max_rate_mps == 0.762);
+        assert_true(fabs(sc.model.winch.max_rate_mps - 0.762) < 1e-12); /* 2.5 ft/s */
         assert_true(sc.n_events >= 1 && sc.events[0].scope_goal_m == goal_m[i]);
         assert_true(sc.events[0].tension_goal_n == 311.38);
     }

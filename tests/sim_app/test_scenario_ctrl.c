@@ -1,6 +1,7 @@
-/* Scenario files with the controller's sections handed to the firmware's own
- * config code (cm_config_set): unknown controller keys are refused with
- * file:line and key, and the shipped scenarios load with it. */
+/* Scenario files read whole (cs_scenario_load_all, as cablesim does): the
+ * controller's sections go through the firmware's own config code, so unknown
+ * controller keys and bad values are refused with file:line and key, and the
+ * shipped scenarios load and pass cm_init. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -12,16 +13,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cm_config.h"
-
-#include "cablemgr/cablemgr.h"
-#include "cablesim/scenario.h"
-
-static int controller_key(void *ctx, const char *section, const char *key, const char *value, char *err,
-                          size_t err_len)
-{
-    return cm_config_set(ctx, section, key, value, err, err_len);
-}
+#include "cablesim/scenario_ctrl.h"
 
 static cs_scenario_t sc;
 
@@ -32,18 +24,16 @@ static void test_shipped_scenarios_load(void **state)
                                  "sim/scenarios/retrieve.ini"};
     for (int i = 0; i < 3; i++) {
         cm_params_t p;
-        cm_params_default(&p);
         char err[512];
-        if (cs_scenario_load(files[i], &sc, controller_key, &p, err, sizeof err) != 0)
+        if (cs_scenario_load_all(files[i], &sc, &p, err, sizeof err) != 0)
             fail_msg("%s", err);
         cm_ctrl_t c;
         assert_int_equal(cm_init(&c, &p), 0);
     }
 }
 
-static void test_unknown_controller_key(void **state)
+static void check_controller_line(const char *line_text, const char *key, const char *reason)
 {
-    (void)state;
     char path[] = "/tmp/test_scenario_ctrl_XXXXXX";
     int fd = mkstemp(path);
     assert_true(fd >= 0);
@@ -56,7 +46,7 @@ static void test_unknown_controller_key(void **state)
         fputs(line, out);
         n++;
         if (!strncmp(line, "[controller]", 12)) {
-            fputs("no_such_gain = 1\n", out);
+            fprintf(out, "%s\n", line_text);
             at = ++n;
         }
     }
@@ -64,21 +54,28 @@ static void test_unknown_controller_key(void **state)
     fclose(out);
     assert_true(at > 0);
     cm_params_t p;
-    cm_params_default(&p);
     char err[512];
-    assert_int_equal(cs_scenario_load(path, &sc, controller_key, &p, err, sizeof err), -1);
+    assert_int_equal(cs_scenario_load_all(path, &sc, &p, err, sizeof err), -1);
     unlink(path);
     char where[64];
     snprintf(where, sizeof where, "%s:%d:", path, at);
-    if (!strstr(err, where) || !strstr(err, "no_such_gain") || !strstr(err, "unknown key"))
-        fail_msg("error '%s' lacks '%s', the key or the reason", err, where);
+    if (!strstr(err, where) || !strstr(err, key) || !strstr(err, reason))
+        fail_msg("error '%s' lacks '%s', '%s' or '%s'", err, where, key, reason);
+}
+
+static void test_bad_controller_keys(void **state)
+{
+    (void)state;
+    check_controller_line("no_such_gain = 1", "no_such_gain", "unknown key");
+    check_controller_line("kt_mps_per_n = fast", "kt_mps_per_n", "not a finite number");
+    check_controller_line("kv_per_s = 5", "kv_per_s", "outside");
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_shipped_scenarios_load),
-        cmocka_unit_test(test_unknown_controller_key),
+        cmocka_unit_test(test_bad_controller_keys),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
