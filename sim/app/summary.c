@@ -24,6 +24,7 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
     if (s->ticks == 0 || scope_goal_m != s->scope_goal_m) {
         s->step_start_scope_m = scope_m;
         s->step_goal_m = scope_goal_m;
+        s->step_t_s = t_s;
         s->overshoot_m = 0;
     }
     if (s->ticks == 0)
@@ -113,10 +114,13 @@ void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *
         pct(s->scope_m, s->scope_goal_m), s->tension_n, s->tension_n / N_PER_LBF, s->tension_goal_n,
         s->tension_goal_n / N_PER_LBF, pct(s->tension_n, s->tension_goal_n));
     double ts = cs_summary_settling_time(s);
-    if (ts >= 0)
-        put(&o, "Settled (scope within %.1f %%, tension within %.0f %%) at t = %.1f s. ",
+    if (ts >= 0) {
+        put(&o, "Settled (scope within %.1f %%, tension within %.0f %%) at t = %.1f s",
             100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC, ts);
-    else
+        if (s->step_t_s > s->first_t_s)
+            put(&o, ", %.1f s after the scope goal changed at t = %.1f s", ts - s->step_t_s, s->step_t_s);
+        put(&o, ". ");
+    } else
         put(&o, "Not settled (scope within %.1f %%, tension within %.0f %%) by the end. ",
             100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC);
     double step = fabs(s->step_goal_m - s->step_start_scope_m);

@@ -7,6 +7,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -121,6 +122,29 @@ static void test_summary_not_settled(void **state)
     assert_true(cs_summary_settling_time(&s) < 0);
 }
 
+static void test_summary_goal_step(void **state)
+{
+    (void)state;
+    cs_summary_t s;
+    cs_summary_init(&s, 0);
+    /* holds 100 m, the goal steps to 50 m at t = 10 s, scope undershoots to 49 m */
+    for (int k = 0; k <= 600; k++) {
+        double t = 0.1 * k, goal = t < 10 ? 100 : 50;
+        double scope = t < 10 ? 100 : (t < 30 ? 100 - 2.55 * (t - 10) : (t < 40 ? 49 + 0.1 * (t - 30) : 50));
+        cs_summary_add(&s, t, scope, goal, 70, 70, 0, 1, 0);
+    }
+    assert_true(s.step_t_s > 9.99 && s.step_t_s < 10.01);
+    assert_true(fabs(s.overshoot_m - 1.0) < 1e-9); /* past the goal in the direction of travel */
+    double ts = cs_summary_settling_time(&s);
+    assert_true(ts > 37.4 && ts < 37.6); /* within 0.25 m of 50 m from t = 37.5 s */
+    char text[2048];
+    const cs_summary_meta_t m = {"x.ini", 60, 1.0, 0, NULL};
+    cs_summary_format(&s, &m, text, sizeof text);
+    if (!strstr(text, "s after the scope goal changed at t = 10.0 s") ||
+        !strstr(text, "2.00 % of the 50.0 m step"))
+        fail_msg("%s", text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -128,6 +152,7 @@ int main(void)
         cmocka_unit_test(test_unwritable_dir),
         cmocka_unit_test(test_summary_settling),
         cmocka_unit_test(test_summary_not_settled),
+        cmocka_unit_test(test_summary_goal_step),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

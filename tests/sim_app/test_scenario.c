@@ -250,24 +250,6 @@ static void test_syntax_and_missing_file(void **state)
     expect_error(line, "", "longer than");
 }
 
-/* The paper's three cases as shipped (run from the top of the tree). */
-static void test_shipped_scenarios(void **state)
-{
-    (void)state;
-    const char *const files[] = {"sim/scenarios/deploy.ini", "sim/scenarios/stationkeep.ini",
-                                 "sim/scenarios/retrieve.ini"};
-    const double goal_m[] = {670.56, 487.68, 304.8}; /* 2200, 1600, 1000 ft */
-    for (int i = 0; i < 3; i++) {
-        if (cs_scenario_load(files[i], &sc, NULL, NULL, err, sizeof err) != 0)
-            fail_msg("%s", err);
-        assert_true(sc.initial_scope_m == 487.68);
-        assert_true(sc.ship_speed_cmd_mps == 1.8288);
-        assert_true(fabs(sc.model.winch.max_rate_mps - 0.762) < 1e-12); /* 2.5 ft/s */
-        assert_true(sc.n_events >= 1 && sc.events[0].scope_goal_m == goal_m[i]);
-        assert_true(sc.events[0].tension_goal_n == 311.38);
-    }
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -278,7 +260,6 @@ int main(void)
         cmocka_unit_test(test_missing_required),
         cmocka_unit_test(test_commands),
         cmocka_unit_test(test_syntax_and_missing_file),
-        cmocka_unit_test(test_shipped_scenarios),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,11 +23,18 @@ static void test_shipped_scenarios_load(void **state)
     (void)state;
     const char *const files[] = {"sim/scenarios/deploy.ini", "sim/scenarios/stationkeep.ini",
                                  "sim/scenarios/retrieve.ini"};
+    const double goal_m[] = {670.56, 487.68, 304.8}; /* 2200, 1600, 1000 ft */
     for (int i = 0; i < 3; i++) {
         cm_params_t p;
         char err[512];
         if (cs_scenario_load_all(files[i], &sc, &p, err, sizeof err) != 0)
             fail_msg("%s", err);
+        /* the paper's operating point: 1600 ft, 6 ft/s, 2.5 ft/s winch, 70 lb */
+        assert_true(sc.initial_scope_m == 487.68);
+        assert_true(sc.ship_speed_cmd_mps == 1.8288);
+        assert_true(fabs(sc.model.winch.max_rate_mps - 0.762) < 1e-12);
+        assert_true(sc.n_events >= 1 && sc.events[sc.n_events - 1].scope_goal_m == goal_m[i]);
+        assert_true(sc.events[0].tension_goal_n == 311.38);
         cm_ctrl_t c;
         assert_int_equal(cm_init(&c, &p), 0);
     }

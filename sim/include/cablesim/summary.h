@@ -19,6 +19,7 @@ typedef struct {
     int ever_out_of_band;
     double first_t_s;
     double step_start_scope_m, step_goal_m; /* at the last goal change */
+    double step_t_s;                        /* time of the last goal change (first tick if none) */
     double overshoot_m;
     double peak_constraint_error_m;
     double peak_constraint_error_t_s;
