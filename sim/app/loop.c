@@ -128,6 +128,13 @@ int cs_run_loop(const cs_loop_args_t *a)
             failed = 1;
             break;
         }
+        if (cmd.seq != sensor.seq) {
+            /* lockstep: a reply to another tick must never be applied */
+            snprintf(err, sizeof err, "the link answered seq %lu with a command of seq %lu",
+                     (unsigned long)sensor.seq, (unsigned long)cmd.seq);
+            failed = 1;
+            break;
+        }
         cs_command_si_t si;
         cs_command_to_si(&cmd, &si);
         const cs_system_cmd_t scmd = {ship_speed_mps, si.payout_rate_cmd_mps, si.vehicle_speed_cmd_mps,
