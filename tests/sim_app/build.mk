@@ -11,7 +11,7 @@ ifneq ($(CS_HAVE_PROGRAM),)
 # The controller's sections go through the firmware's own config code.
 $(call cmocka_test,test_sim_scenario_ctrl,tests/sim_app/test_scenario_ctrl.c,cablesim_app cablesim_sys cablemgr_host cablemgr,-linih)
 # The loop with the real system and firmware core, in process.
-$(call cmocka_test,test_sim_loop,tests/sim_app/test_loop.c,$(CS_APP_LIBS),-linih)
+$(call cmocka_test,test_sim_loop,tests/sim_app/test_loop.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))
 # Runs the real program and signals it.
 $(call cmocka_test,test_sim_signal,tests/sim_app/test_signal.c,,)
 $(BUILD)/rel/tests/test_sim_signal $(BUILD)/san/tests/test_sim_signal: $(BIN)/cablesim
