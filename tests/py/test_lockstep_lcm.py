@@ -15,7 +15,9 @@ from conftest import (CABLESIM, NODE, ROOT, SCENARIOS, TIMESERIES_HEADER, read_t
                       wait_for_text)
 import cablemgr
 
-DEPLOY = SCENARIOS / "deploy.ini"
+# Any scenario shows the protocol; station keeping starts without the steady
+# relaxation, so its first tick comes soonest.
+DEPLOY = SCENARIOS / "stationkeep.ini"
 SHORT_S = 30  # simulated seconds of the short runs: 301 ticks
 STALE_PERIODS = 5  # the firmware's default stale_periods (cm_params_default)
 CM_ST_TENSION_STALE = 1 << 1
