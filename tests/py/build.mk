@@ -21,3 +21,10 @@ $(INTEROP_ECHO): tests/py/lcm_interop_echo.c $(LCM131_C) | $(LCM131_C:.c=.h)
 test-py: all $(LCM_GEN_PY) $(INTEROP_ECHO)
 	tools/netns_run.sh $(PY) -m pytest -v -p no:cacheprovider tests/py
 TEST_GOALS += test-py
+
+# Benchmark: lockstep round trip over LCM and the two-process real-time factor
+# beside the in-process run.
+.PHONY: bench-lcm
+bench-lcm: all
+	@tools/bench_lcm.sh
+BENCH_GOALS += bench-lcm

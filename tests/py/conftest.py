@@ -46,6 +46,12 @@ TIMESERIES_HEADER = (
 )
 
 
+def need_programs():
+    missing = [p.name for p in (CABLESIM, NODE) if not p.exists()]
+    if missing:
+        pytest.skip(f"not built in this tree: {', '.join(missing)}")
+
+
 def wait_for_text(path, text, timeout_s, proc=None):
     """Wait until `text` appears in the file at `path`; False on timeout or
     if `proc` exits first."""
@@ -74,6 +80,7 @@ class Procs:
     def node(self, url, scenario, *extra, log_name="node.log"):
         import subprocess
 
+        need_programs()
         log = self.tmp / log_name
         f = open(log, "w")
         p = subprocess.Popen([str(NODE), "--scenario", str(scenario), "--transport", "lcm", "--lcm-url", url,
@@ -88,6 +95,7 @@ class Procs:
         """Start cablesim (not waiting); its stderr goes to a file."""
         import subprocess
 
+        need_programs()
         log = self.tmp / log_name
         f = open(log, "w")
         p = subprocess.Popen([str(CABLESIM), "run", str(scenario), "--out", str(out), "--quiet", *map(str, args)],

@@ -11,8 +11,8 @@ import time
 import lcm
 import pytest
 
-from conftest import (CABLESIM, NODE, ROOT, SCENARIOS, TIMESERIES_HEADER, read_timeseries, sha256,
-                      wait_for_text)
+from conftest import (CABLESIM, NODE, ROOT, SCENARIOS, TIMESERIES_HEADER, need_programs, read_timeseries,
+                      sha256, wait_for_text)
 import cablemgr
 
 # Any scenario shows the protocol; station keeping starts without the steady
@@ -25,6 +25,7 @@ CM_ST_SAFE_HOLD = 1 << 12
 
 
 def run_inproc(tmp_path, duration_s=SHORT_S):
+    need_programs()
     out = tmp_path / "inproc"
     r = subprocess.run([str(CABLESIM), "run", str(DEPLOY), "--out", str(out), "--quiet", "--duration",
                         str(duration_s)], capture_output=True, text=True, timeout=120)
@@ -194,6 +195,7 @@ def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
 
 
 def test_node_command_line_is_validated(tmp_path):
+    need_programs()
     def node(*args):
         return subprocess.run([str(NODE), *map(str, args)], capture_output=True, text=True, timeout=10)
 
@@ -212,6 +214,7 @@ def test_node_command_line_is_validated(tmp_path):
 def test_no_multicast_route_is_one_clear_message(tmp_path, lcm_url):
     """In a namespace with no route to the group, both programs say so in one
     line and fail (instead of LCM's warnings and a NULL lcm_t)."""
+    need_programs()
     for argv in ([NODE, "--lcm-url", lcm_url],
                  [CABLESIM, "run", DEPLOY, "--out", tmp_path / "o", "--transport", "lcm", "--lcm-url", lcm_url]):
         r = subprocess.run(["unshare", "-n", *map(str, argv)], capture_output=True, text=True, timeout=20)
