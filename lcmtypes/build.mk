@@ -6,9 +6,11 @@ LCM_NAMES    := $(patsubst lcmtypes/%.lcm,%,$(LCM_TYPES))
 LCM_GEN_C    := $(patsubst %,$(BUILD)/gen/c/cablemgr_%.c,$(LCM_NAMES))
 LCM_GEN_H    := $(patsubst %,$(BUILD)/gen/c/cablemgr_%.h,$(LCM_NAMES))
 LCM_GEN_PY   := $(BUILD)/gen/py/cablemgr/__init__.py
-# Debian's liblcm-dev 1.3.1 (pkg-config needs glib for its cflags).
-LCM_CFLAGS   := $(shell pkg-config --cflags lcm 2>/dev/null)
-LCM_LDLIBS   := $(or $(shell pkg-config --libs lcm 2>/dev/null),-llcm)
+# Debian's liblcm-dev 1.3.1 (pkg-config needs glib for its cflags). Defined
+# wherever first needed: fragments are read in path order.
+ifndef LCM_LDLIBS
+LCM_LDLIBS := $(or $(shell pkg-config --libs lcm 2>/dev/null),-llcm)
+endif
 
 # One lcm-gen run writes a type's .c and .h (a grouped pattern rule).
 $(BUILD)/gen/c/cablemgr_%.c $(BUILD)/gen/c/cablemgr_%.h: lcmtypes/%.lcm | $(STAMP)

@@ -1,17 +1,61 @@
 #include "transport.h"
 
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cablesim/link_inproc.h"
+#include "cablesim/link_lcm.h"
 
 static cs_link_t *open_inproc(const cs_transport_args_t *a, char *err, size_t err_len)
 {
     return cs_link_inproc_open(a->params, err, err_len);
 }
 
+/* A whole number in [lo, hi] from a flag's value; -1 (message in err) if not. */
+static int int_opt(const cs_transport_args_t *a, const char *flag, int dflt, int lo, int hi, int *out,
+                   char *err, size_t err_len)
+{
+    const char *v = cs_transport_opt(a, flag);
+    *out = dflt;
+    if (!v)
+        return 0;
+    char *end;
+    errno = 0;
+    long x = strtol(v, &end, 10);
+    if (errno || end == v || *end || x < lo || x > hi) {
+        snprintf(err, err_len, "%s '%s': need an integer %d..%d", flag, v, lo, hi);
+        return -1;
+    }
+    *out = (int)x;
+    return 0;
+}
+
+static cs_link_t *open_lcm(const cs_transport_args_t *a, char *err, size_t err_len)
+{
+    cs_link_lcm_opts_t o = {cs_transport_opt(a, "--lcm-url"), CS_LINK_LCM_TIMEOUT_MS, CS_LINK_LCM_RETRIES, 0,
+                            cs_transport_opt(a, "--lcm-rtt-out")};
+    if (int_opt(a, "--lcm-timeout-ms", CS_LINK_LCM_TIMEOUT_MS, 1, 60000, &o.timeout_ms, err, err_len) < 0)
+        return NULL;
+    if (o.url && !*o.url) {
+        snprintf(err, err_len, "--lcm-url needs a URL");
+        return NULL;
+    }
+    return cs_link_lcm_open(&o, err, err_len);
+}
+
 /* Add a transport here: its name, help, value flags and open function. */
 const cs_transport_t CS_TRANSPORTS[] = {
     {"inproc", "the firmware core linked into this process (default)", {NULL}, {NULL}, open_inproc},
+    {"lcm",
+     "cablemgr-node in another process, in lockstep over LCM",
+     {"--lcm-url", "--lcm-timeout-ms", "--lcm-rtt-out", NULL},
+     {"URL  LCM URL (default $LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0)",
+      "MS  retransmit a sensor sample after MS ms without its command (default 250; gives up after 5 "
+      "tries)",
+      "FILE  write each tick's round trip in us to FILE", NULL},
+     open_lcm},
 };
 const int CS_N_TRANSPORTS = sizeof CS_TRANSPORTS / sizeof CS_TRANSPORTS[0];
 

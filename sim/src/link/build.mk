@@ -5,3 +5,7 @@ ifneq ($(wildcard firmware/include/cablemgr/cablemgr.h),)
 CS_LINK_SRCS += sim/src/link/link_inproc.c
 endif
 $(call static_lib,cablesim_link,$(CS_LINK_SRCS))
+
+# The LCM link (--transport lcm): a library of its own so that the other
+# links' users need no liblcm. The wire mapping is the node's (cm_lcm.c).
+$(call static_lib,cablesim_link_lcm,sim/src/link/link_lcm.c)
