@@ -1,0 +1,219 @@
+/* cablemgr-node's transport-independent rules around the real firmware core:
+ * the seq cache, runs, out-of-order samples and the stale-sensor watchdog on
+ * an explicit wall clock. References are fresh controllers fed the same
+ * samples, never numbers this code printed. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <string.h>
+
+#include "node_core.h"
+
+static cm_params_t params;
+
+static cm_sensor_t sample(uint32_t seq, int32_t tension_cn)
+{
+    cm_sensor_t s;
+    memset(&s, 0, sizeof s);
+    s.seq = seq;
+    s.tension_cn = tension_cn;
+    s.tension_valid = 1;
+    s.tension_fresh = 1;
+    s.scope_mm = 487680;
+    s.ship_speed_mmps = 1829;
+    s.vehicle_depth_cm = 10000;
+    return s;
+}
+
+static cm_operator_t auto_mode(void)
+{
+    cm_operator_t op;
+    memset(&op, 0, sizeof op);
+    op.op_seq = 1;
+    op.mode_request = CM_MODE_AUTO;
+    return op;
+}
+
+static void assert_cmd_equal(const cm_command_t *a, const cm_command_t *b)
+{
+    assert_int_equal(a->seq, b->seq);
+    assert_int_equal(a->payout_rate_cmd_umps, b->payout_rate_cmd_umps);
+    assert_int_equal(a->vehicle_speed_cmd_umps, b->vehicle_speed_cmd_umps);
+    assert_int_equal(a->mode, b->mode);
+    assert_int_equal(a->status, b->status);
+    assert_int_equal(a->scope_goal_mm, b->scope_goal_mm);
+    assert_int_equal(a->tension_goal_cn, b->tension_goal_cn);
+}
+
+static void init(node_core_t *nc, int64_t stale_ms)
+{
+    char err[128];
+    assert_int_equal(node_core_init(nc, &params, stale_ms, NULL, err, sizeof err), 0);
+}
+
+/* Tension away from the goal, so the law's integrator moves every step. */
+static int32_t tension_at(uint32_t k)
+{
+    return 36000 + (int32_t)(k % 7) * 100;
+}
+
+static void test_repeats_are_cached_and_do_not_step(void **state)
+{
+    (void)state;
+    static node_core_t nc;
+    static cm_ctrl_t ref;
+    init(&nc, 1000);
+    assert_int_equal(cm_init(&ref, &params), 0);
+    const cm_operator_t op = auto_mode();
+    for (uint32_t k = 0; k < 50; k++) {
+        cm_sensor_t s = sample(k, tension_at(k));
+        cm_command_t got, want, again;
+        assert_int_equal(node_core_on_sensor(&nc, 42, &s, &op, 10 * k, &got), NODE_REPLY_NEW);
+        cm_step(&ref, &s, &op, &want);
+        assert_cmd_equal(&got, &want);
+        /* Retransmissions, even with different contents, get the cached reply. */
+        for (int r = 0; r < (int)(k % 3); r++) {
+            cm_sensor_t s2 = sample(k, 1);
+            assert_int_equal(node_core_on_sensor(&nc, 42, &s2, &op, 10 * k + 1, &again), NODE_REPLY_CACHED);
+            assert_cmd_equal(&again, &want);
+        }
+    }
+    assert_true(nc.last_reply.payout_rate_cmd_umps != 0); /* the law was really running */
+    assert_int_equal(nc.n.steps, 50);
+    assert_int_equal(nc.n.cached_replies, 49); /* sum of k % 3 over 0..49 */
+}
+
+static void test_old_samples_dropped_gaps_counted(void **state)
+{
+    (void)state;
+    static node_core_t nc;
+    init(&nc, 1000);
+    const cm_operator_t op = auto_mode();
+    cm_command_t out;
+    cm_sensor_t s = sample(5, 31138);
+    assert_int_equal(node_core_on_sensor(&nc, 1, &s, &op, 0, &out), NODE_REPLY_NEW);
+    s = sample(3, 31138);
+    assert_int_equal(node_core_on_sensor(&nc, 1, &s, &op, 1, &out), NODE_DROP_OLD);
+    s = sample(9, 31138);
+    assert_int_equal(node_core_on_sensor(&nc, 1, &s, &op, 2, &out), NODE_REPLY_NEW);
+    assert_int_equal(out.seq, 9);
+    assert_int_equal(nc.n.dropped_old, 1);
+    assert_int_equal(nc.n.skipped_seqs, 3);
+    assert_int_equal(nc.n.steps, 2);
+}
+
+static void test_new_run_reinitializes(void **state)
+{
+    (void)state;
+    static node_core_t nc, fresh;
+    init(&nc, 1000);
+    init(&fresh, 1000);
+    const cm_operator_t op = auto_mode();
+    cm_command_t a, b;
+    for (uint32_t k = 0; k < 30; k++) {
+        cm_sensor_t s = sample(k, tension_at(k));
+        node_core_on_sensor(&nc, 7, &s, &op, k, &a);
+    }
+    /* seq 0 of another run is not a repeat: the controller starts over. */
+    for (uint32_t k = 0; k < 10; k++) {
+        cm_sensor_t s = sample(k, tension_at(k + 3));
+        assert_int_equal(node_core_on_sensor(&nc, 8, &s, &op, 100 + k, &a), NODE_REPLY_NEW);
+        assert_int_equal(node_core_on_sensor(&fresh, 99, &s, &op, 100 + k, &b), NODE_REPLY_NEW);
+        assert_cmd_equal(&a, &b);
+    }
+    assert_int_equal(nc.n.runs, 2);
+}
+
+static void test_watchdog_holds_winch_within_stale_periods(void **state)
+{
+    (void)state;
+    static node_core_t nc;
+    const int64_t stale_ms = 300;
+    init(&nc, stale_ms);
+    cm_command_t out, reply;
+    assert_int_equal(node_core_next_deadline_ms(&nc), INT64_MAX); /* nothing to watch before a run */
+    assert_int_equal(node_core_poll(&nc, 1000000, &out), 0);
+
+    const cm_operator_t op = auto_mode();
+    int64_t t = 1000;
+    for (uint32_t k = 0; k < 20; k++, t += 100) {
+        cm_sensor_t s = sample(k, tension_at(k));
+        node_core_on_sensor(&nc, 3, &s, &op, t, &reply);
+    }
+    const int64_t last = t - 100;
+    assert_true(reply.payout_rate_cmd_umps != 0);
+    assert_int_equal(node_core_next_deadline_ms(&nc), last + stale_ms);
+    assert_int_equal(node_core_poll(&nc, last + stale_ms - 1, &out), 0);
+
+    /* Stale: one step per control period from last + stale_ms on. */
+    int held_at = -1;
+    for (int i = 0; i < 20; i++) {
+        int64_t now = last + stale_ms + (int64_t)i * CM_PERIOD_MS;
+        assert_int_equal(node_core_next_deadline_ms(&nc), now);
+        assert_int_equal(node_core_poll(&nc, now, &out), 1);
+        assert_int_equal(node_core_poll(&nc, now + CM_PERIOD_MS - 1, &out), 0);
+        if (held_at < 0 && out.payout_rate_cmd_umps == 0 && (out.status & CM_ST_SAFE_HOLD))
+            held_at = i + 1;
+        if (held_at > 0) {
+            assert_int_equal(out.payout_rate_cmd_umps, 0);
+            assert_true(out.status & CM_ST_TENSION_STALE);
+        }
+    }
+    assert_true(held_at >= 1 && held_at <= params.stale_periods);
+    assert_int_equal(nc.n.watchdog_steps, 20);
+    assert_int_equal(nc.n.stale_episodes, 1);
+
+    /* A retransmission of the last seq still gets the reply it got before. */
+    cm_sensor_t s = sample(19, 1);
+    assert_int_equal(node_core_on_sensor(&nc, 3, &s, &op, t + 5000, &out), NODE_REPLY_CACHED);
+    assert_cmd_equal(&out, &reply);
+    /* The stream resumes: the watchdog disarms until the next silence. */
+    s = sample(20, 31138);
+    int64_t resume = t + 6000;
+    assert_int_equal(node_core_on_sensor(&nc, 3, &s, &op, resume, &out), NODE_REPLY_NEW);
+    assert_int_equal(nc.stale, 0);
+    assert_int_equal(node_core_next_deadline_ms(&nc), resume + stale_ms);
+}
+
+static void test_watchdog_catches_up_after_a_late_poll(void **state)
+{
+    (void)state;
+    static node_core_t nc;
+    init(&nc, 200);
+    const cm_operator_t op = auto_mode();
+    cm_command_t out;
+    cm_sensor_t s = sample(0, 31138);
+    node_core_on_sensor(&nc, 1, &s, &op, 0, &out);
+    assert_int_equal(node_core_poll(&nc, 200, &out), 1);
+    /* The host slept through several periods: one step now, the next a period later. */
+    assert_int_equal(node_core_poll(&nc, 1000, &out), 1);
+    assert_int_equal(node_core_next_deadline_ms(&nc), 1100);
+}
+
+static void test_bad_params_refused(void **state)
+{
+    (void)state;
+    static node_core_t nc;
+    cm_params_t bad = params;
+    bad.stale_periods = 0;
+    char err[128] = "";
+    assert_true(node_core_init(&nc, &bad, 100, NULL, err, sizeof err) < 0);
+    assert_true(strlen(err) > 0);
+}
+
+int main(void)
+{
+    cm_params_default(&params);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_repeats_are_cached_and_do_not_step),
+        cmocka_unit_test(test_old_samples_dropped_gaps_counted),
+        cmocka_unit_test(test_new_run_reinitializes),
+        cmocka_unit_test(test_watchdog_holds_winch_within_stale_periods),
+        cmocka_unit_test(test_watchdog_catches_up_after_a_late_poll),
+        cmocka_unit_test(test_bad_params_refused),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
