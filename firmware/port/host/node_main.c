@@ -41,7 +41,8 @@ static void usage(FILE *f)
             "  --lcm-url URL     LCM provider URL (default: $LCM_DEFAULT_URL, else %s)\n"
             "  --stale-ms MS     after MS ms without a sensor sample (1..600000, default %d), step\n"
             "                    the controller every control period with tension_fresh=0 so\n"
-            "                    that it holds the winch, and log it\n"
+            "                    that it holds the winch (after [controller] stale_periods, default 5,\n"
+            "                    such periods), publish those commands flagged as watchdog, and log it\n"
             "  --help            this text\n",
             "udpm://239.255.76.67:7667?ttl=0", DEFAULT_STALE_MS);
 }
