@@ -170,12 +170,26 @@ static void test_watchdog_holds_winch_within_stale_periods(void **state)
     cm_sensor_t s = sample(19, 1);
     assert_int_equal(node_core_on_sensor(&nc, 3, &s, &op, t + 5000, &out), NODE_REPLY_CACHED);
     assert_cmd_equal(&out, &reply);
-    /* The stream resumes: the watchdog disarms until the next silence. */
-    s = sample(20, 31138);
+    /* The stream resumes: the run goes on as if the silence had not been (a
+     * reference controller never saw the watchdog's steps), and the watchdog
+     * disarms until the next silence. */
+    static cm_ctrl_t ref;
+    cm_command_t want;
+    assert_int_equal(cm_init(&ref, &params), 0);
+    for (uint32_t k = 0; k < 20; k++) {
+        cm_sensor_t r = sample(k, tension_at(k));
+        cm_step(&ref, &r, &op, &want);
+    }
     int64_t resume = t + 6000;
-    assert_int_equal(node_core_on_sensor(&nc, 3, &s, &op, resume, &out), NODE_REPLY_NEW);
+    for (uint32_t k = 20; k < 30; k++) {
+        s = sample(k, tension_at(k));
+        assert_int_equal(node_core_on_sensor(&nc, 3, &s, &op, resume + 100 * (k - 20), &out), NODE_REPLY_NEW);
+        cm_step(&ref, &s, &op, &want);
+        assert_cmd_equal(&out, &want);
+    }
+    assert_true(out.payout_rate_cmd_umps != 0);
     assert_int_equal(nc.stale, 0);
-    assert_int_equal(node_core_next_deadline_ms(&nc), resume + stale_ms);
+    assert_int_equal(node_core_next_deadline_ms(&nc), resume + 900 + stale_ms);
 }
 
 static void test_watchdog_catches_up_after_a_late_poll(void **state)

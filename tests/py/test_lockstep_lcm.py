@@ -138,11 +138,16 @@ def assert_holds(cmds, t_quiet, stale_ms):
 
 @pytest.mark.parametrize("how", ["pause", "kill"])
 def test_simulator_stops_node_holds_winch(tmp_path, procs, lcm_url, how):
+    """The node holds the winch when the simulator goes silent. A paused
+    simulator's clock stood still, so once resumed the run goes on from where
+    it was and stays byte-identical to the in-process run."""
     stale_ms = 300
+    duration_s = 300
+    ref = run_inproc(tmp_path, duration_s) if how == "pause" else None
     node = procs.node(lcm_url, DEPLOY, "--stale-ms", stale_ms)
     out = tmp_path / "lcm"
-    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url)
-    time.sleep(1.0)
+    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s)
+    time.sleep(0.7)
     assert sim.poll() is None, sim.log.read_text()
     sim.send_signal(signal.SIGSTOP if how == "pause" else signal.SIGKILL)
     t_quiet = time.monotonic()
@@ -154,8 +159,8 @@ def test_simulator_stops_node_holds_winch(tmp_path, procs, lcm_url, how):
     if how == "pause":
         sim.send_signal(signal.SIGCONT)
         assert wait_for_text(node.log, "sensor samples resumed at seq", 3), node.log.read_text()
-        time.sleep(0.3)
-        assert sim.poll() is None, sim.log.read_text()
+        assert sim.wait(timeout=120) == 0, sim.log.read_text()
+        assert sha256(out / "timeseries.csv") == sha256(ref / "timeseries.csv")
     node.terminate()
     assert node.wait(timeout=5) == 0
     assert re.search(r"stale episodes 1, watchdog steps [1-9]", node.log.read_text())

@@ -68,8 +68,14 @@ enum node_verdict node_core_on_sensor(node_core_t *nc, uint64_t run_id, const cm
         nc->n.skipped_seqs += s->seq - nc->last_sensor.seq - 1;
     }
     if (nc->stale) {
-        logf_line(nc, "sensor samples resumed at seq %" PRIu32 " after %" PRIu64 " stale periods", s->seq,
-                  nc->stale_periods);
+        /* The simulator owns time: while it was silent its clock stood still,
+         * so the run goes on from the controller state of its last sample.
+         * The watchdog's steps protected the winch in wall time only. */
+        nc->ctrl = nc->saved_ctrl;
+        logf_line(nc,
+                  "sensor samples resumed at seq %" PRIu32 " after %" PRIu64
+                  " stale periods; controller state of seq %" PRIu32 " restored",
+                  s->seq, nc->stale_periods, nc->last_sensor.seq);
         nc->stale = 0;
     }
     cm_step(&nc->ctrl, s, op, out);
@@ -97,6 +103,7 @@ int node_core_poll(node_core_t *nc, int64_t now_ms, cm_command_t *out)
         nc->stale_periods = 0;
         nc->n.stale_episodes++;
         nc->next_watchdog_ms = now_ms;
+        nc->saved_ctrl = nc->ctrl;
         logf_line(nc,
                   "stale sensors: no sample for %" PRId64 " ms after seq %" PRIu32
                   "; stepping every %d ms with tension_fresh=0",

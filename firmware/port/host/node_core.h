@@ -7,7 +7,10 @@
  *  - Stale-sensor watchdog on the wall clock: when no sample has arrived for
  *    stale_ms, the core is stepped every CM_PERIOD_MS with the last sample
  *    marked tension_fresh = 0, so the firmware's own supervision takes it to
- *    its safe state (winch hold); the node says so in its log.
+ *    its safe state (winch hold); the node says so in its log. When samples
+ *    resume in the same run, the controller state of the last sample before
+ *    the silence is restored: simulated time did not advance meanwhile, so a
+ *    paused simulator does not change the run.
  * A transport (node_lcm.c, node_can.c, ...) decodes and validates its wire
  * format, calls node_core_on_sensor() and sends what it returns, and calls
  * node_core_poll() whenever node_core_next_deadline_ms() passes. */
@@ -52,6 +55,7 @@ typedef struct {
     int64_t next_watchdog_ms;
     uint64_t stale_periods; /* watchdog steps in the current episode */
     cm_command_t last_watchdog_cmd;
+    cm_ctrl_t saved_ctrl; /* the controller before the watchdog's first step */
     node_counters_t n;
 } node_core_t;
 
