@@ -105,18 +105,20 @@ def fig_constraint(ts, title):
 
 
 def fig_shapes(sh, title, n_instants=6):
-    """x (along track) vs depth of the cable at up to n_instants snapshot times,
-    spread evenly over the run."""
+    """The cable at up to n_instants snapshot times spread evenly over the run,
+    in the vertical plane along the track, measured from the tow point (the
+    ship moves on, so inertial shapes would lie side by side, not overlay)."""
     times = np.unique(sh["t_s"])
     pick = times[np.unique(np.linspace(0, len(times) - 1, min(n_instants, len(times))).round().astype(int))]
     fig, ax = plt.subplots(figsize=(7, 5))
     for t in pick:
         sel = sh["t_s"] == t
         order = np.argsort(sh["node"][sel])
-        ax.plot(sh["x_m"][sel][order], sh["z_m"][sel][order], marker=".", ms=3, label=f"t = {t:g} s")
-    ax.set_xlabel("x, along the ship's track [m]")
-    ax.set_ylabel("z, up [m]")
-    twin_x(ax, FT_M, "x [ft]")
+        x, z = sh["x_m"][sel][order], sh["z_m"][sel][order]
+        ax.plot(x - x[0], z - z[0], marker=".", ms=3, label=f"t = {t:g} s")
+    ax.set_xlabel("x from the tow point, along the track [m]")
+    ax.set_ylabel("z from the tow point, up [m]")
+    twin_x(ax, FT_M, "x from the tow point [ft]")
     twin_y(ax, FT_M, "z [ft]")
     ax.set_title(f"{title}: cable shapes", pad=28)
     ax.grid(True, alpha=0.3)

@@ -38,7 +38,8 @@ def synthetic_run(d):
             L = np.interp(ts, t, scope)
             for j in range(21):
                 s = L * j / 20
-                f.write("%.9g,%d,%.9g,0,%.9g\n" % (ts, j, 0.8 * s, -0.6 * s + 5 * np.sin(np.pi * j / 20)))
+                x_tow = 1.8288 * ts  # the ship moves on; shapes are plotted from the tow point
+                f.write("%.9g,%d,%.9g,0,%.9g\n" % (ts, j, x_tow + 0.8 * s, -0.6 * s + 5 * np.sin(np.pi * j / 20)))
     return cols
 
 
@@ -67,6 +68,7 @@ def test_figures_plot_the_data_with_twin_units(tmp_path):
     assert len(lines) == 6
     x, z = lines[-1].get_data()
     assert len(x) == 21 and x[-1] == pytest.approx(0.8 * cols["scope_m"][-1], rel=1e-6)
+    assert z[-1] == pytest.approx(-0.6 * cols["scope_m"][-1], rel=1e-6)
 
 
 def test_cli_writes_real_pngs(tmp_path):
