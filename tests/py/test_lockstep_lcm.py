@@ -226,3 +226,23 @@ def test_no_multicast_route_is_one_clear_message(tmp_path, lcm_url):
         assert r.returncode == 1, r.stderr
         assert "no route to its multicast group" in r.stderr and "tools/netns_run.sh" in r.stderr, r.stderr
         assert "LCM requires a valid multicast route" not in r.stderr
+
+
+def test_two_runs_on_one_host_do_not_cross_talk(tmp_path, procs, lcm_url):
+    """Two pairs at once on the same multicast group, different UDP ports:
+    each node hears only its own simulator (one run each), and both runs
+    equal the in-process run."""
+    ref = run_inproc(tmp_path)
+    port = int(lcm_url.split(":")[2].split("?")[0])
+    urls = [lcm_url, lcm_url.replace(f":{port}?", f":{port + 1}?")]
+    nodes = [procs.node(u, DEPLOY, log_name=f"node{i}.log") for i, u in enumerate(urls)]
+    sims = [procs.sim(DEPLOY, tmp_path / f"lcm{i}", "--duration", SHORT_S, "--transport", "lcm", "--lcm-url", u,
+                      log_name=f"sim{i}.log") for i, u in enumerate(urls)]
+    for sim in sims:
+        assert sim.wait(timeout=120) == 0, sim.log.read_text()
+    for i, node in enumerate(nodes):
+        node.terminate()
+        assert node.wait(timeout=5) == 0
+        log = node.log.read_text()
+        assert "runs 1, steps 301, cached replies 0" in log, log
+        assert sha256(tmp_path / f"lcm{i}" / "timeseries.csv") == sha256(ref / "timeseries.csv")
