@@ -117,14 +117,23 @@ static void test_new_run_reinitializes(void **state)
         cm_sensor_t s = sample(k, tension_at(k));
         node_core_on_sensor(&nc, 7, &s, &op, k, &a);
     }
-    /* seq 0 of another run is not a repeat: the controller starts over. */
+    /* Another run while this one is live is ignored... */
+    cm_sensor_t s0 = sample(0, 31138);
+    assert_int_equal(node_core_on_sensor(&nc, 8, &s0, &op, 29 + 999, &a), NODE_DROP_FOREIGN);
+    assert_int_equal(nc.n.foreign, 1);
+    /* ...and taken once this one has been quiet for stale_ms. seq 0 of the new
+     * run is not a repeat: the controller starts over. */
     for (uint32_t k = 0; k < 10; k++) {
         cm_sensor_t s = sample(k, tension_at(k + 3));
-        assert_int_equal(node_core_on_sensor(&nc, 8, &s, &op, 100 + k, &a), NODE_REPLY_NEW);
-        assert_int_equal(node_core_on_sensor(&fresh, 99, &s, &op, 100 + k, &b), NODE_REPLY_NEW);
+        assert_int_equal(node_core_on_sensor(&nc, 8, &s, &op, 29 + 1000 + k, &a), NODE_REPLY_NEW);
+        assert_int_equal(node_core_on_sensor(&fresh, 99, &s, &op, 29 + 1000 + k, &b), NODE_REPLY_NEW);
         assert_cmd_equal(&a, &b);
     }
     assert_int_equal(nc.n.runs, 2);
+    /* The old run is now the intruder. */
+    cm_sensor_t s30 = sample(30, 31138);
+    assert_int_equal(node_core_on_sensor(&nc, 7, &s30, &op, 29 + 1010, &a), NODE_DROP_FOREIGN);
+    assert_int_equal(nc.n.foreign, 2);
 }
 
 static void test_watchdog_holds_winch_within_stale_periods(void **state)

@@ -190,9 +190,9 @@ def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
     for col in ("t_s", "scope_cmd_m", "tension_cmd_n", "payout_rate_cmd_mps", "vehicle_speed_cmd_mps",
                 "constraint_error_m", "lambda_iterations", "mode", "status"):
         assert (a[col] == b[col]).all(), col
-    assert abs(a["scope_m"] - b["scope_m"]).max() <= 0.5e-3
+    assert abs(a["scope_m"] - b["scope_m"]).max() <= 0.5e-3 + 1e-9  # round to nearest mm
     assert abs(a["tension_n"] - b["tension_n"]).max() <= 1e-9 * a["tension_n"].max()
-    assert abs(a["uuv_z_m"] - b["uuv_z_m"]).max() <= 0.5e-2
+    assert abs(a["uuv_z_m"] - b["uuv_z_m"]).max() <= 0.5e-2 + 1e-9
     # shapes.csv: the simulator's snapshots are a subset of the log's, equal.
     ref = (out / "shapes.csv").read_text().splitlines()
     got = set((back / "shapes.csv").read_text().splitlines())
@@ -246,3 +246,26 @@ def test_two_runs_on_one_host_do_not_cross_talk(tmp_path, procs, lcm_url):
         log = node.log.read_text()
         assert "runs 1, steps 301, cached replies 0" in log, log
         assert sha256(tmp_path / f"lcm{i}" / "timeseries.csv") == sha256(ref / "timeseries.csv")
+
+
+def test_second_simulator_on_the_same_bus_is_refused(tmp_path, procs, lcm_url):
+    """A second simulator on a live run's URL gets no answers and stops with
+    a clear error; the live run is not disturbed."""
+    duration_s = 300
+    ref = run_inproc(tmp_path, duration_s)
+    node = procs.node(lcm_url, DEPLOY)
+    first = procs.sim(DEPLOY, tmp_path / "first", "--duration", duration_s, "--transport", "lcm", "--lcm-url",
+                      lcm_url, log_name="first.log")
+    time.sleep(0.5)
+    assert first.poll() is None
+    second = procs.sim(DEPLOY, tmp_path / "second", "--transport", "lcm", "--lcm-url", lcm_url,
+                       log_name="second.log")
+    assert second.wait(timeout=10) == 1
+    assert "no command for seq 0 from the controller" in second.log.read_text()
+    assert first.wait(timeout=120) == 0, first.log.read_text()
+    assert sha256(tmp_path / "first" / "timeseries.csv") == sha256(ref / "timeseries.csv")
+    node.terminate()
+    node.wait(timeout=5)
+    log = node.log.read_text()
+    assert re.search(r"ignoring run [0-9a-f]{16}: run [0-9a-f]{16} is live", log), log
+    assert re.search(r"runs 1, .* samples of other runs ignored [1-9]", log), log

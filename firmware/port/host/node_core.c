@@ -44,6 +44,15 @@ int node_core_init(node_core_t *nc, const cm_params_t *p, int64_t stale_ms, FILE
 enum node_verdict node_core_on_sensor(node_core_t *nc, uint64_t run_id, const cm_sensor_t *s,
                                       const cm_operator_t *op, int64_t now_ms, cm_command_t *out)
 {
+    if (nc->have_run && run_id != nc->run_id && now_ms - nc->last_sample_ms < nc->stale_ms) {
+        if (nc->n.foreign++ == 0 || run_id != nc->last_foreign_run)
+            logf_line(nc,
+                      "ignoring run %016" PRIx64 ": run %016" PRIx64 " is live (last sample %" PRId64
+                      " ms ago)",
+                      run_id, nc->run_id, now_ms - nc->last_sample_ms);
+        nc->last_foreign_run = run_id;
+        return NODE_DROP_FOREIGN;
+    }
     if (!nc->have_run || run_id != nc->run_id) {
         if (nc->have_run) {
             logf_line(nc, "new run %016" PRIx64 " (previous %016" PRIx64 "): controller re-initialized",
@@ -135,8 +144,8 @@ void node_core_report(const node_core_t *nc, FILE *f)
     fprintf(f,
             "cablemgr-node: runs %" PRIu64 ", steps %" PRIu64 ", cached replies %" PRIu64
             ", dropped out-of-order %" PRIu64 ", skipped seqs %" PRIu64 ", stale episodes %" PRIu64
-            ", watchdog steps %" PRIu64 "\n",
+            ", watchdog steps %" PRIu64 ", samples of other runs ignored %" PRIu64 "\n",
             nc->n.runs, nc->n.steps, nc->n.cached_replies, nc->n.dropped_old, nc->n.skipped_seqs,
-            nc->n.stale_episodes, nc->n.watchdog_steps);
+            nc->n.stale_episodes, nc->n.watchdog_steps, nc->n.foreign);
     fflush(f);
 }

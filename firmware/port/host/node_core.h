@@ -2,7 +2,10 @@
  * host-side lockstep rules around it.
  *  - Seq cache: a repeated (run, seq) gets the cached reply and the core is not
  *    stepped again, so retransmission never changes a run.
- *  - A sample of a new run (new run id) re-initializes the core.
+ *  - A sample of a new run (new run id) re-initializes the core, but only once
+ *    the current run has gone quiet for stale_ms: a second simulator on the
+ *    same bus is ignored (and fails with its own timeout) instead of both runs
+ *    being silently mixed.
  *  - Samples older than the last one of the run are dropped and counted.
  *  - Stale-sensor watchdog on the wall clock: when no sample has arrived for
  *    stale_ms, the core is stepped every CM_PERIOD_MS with the last sample
@@ -27,6 +30,7 @@ enum node_verdict {
     NODE_REPLY_NEW = 0,    /* the core was stepped; send *out */
     NODE_REPLY_CACHED = 1, /* a retransmission; send *out (the cached reply) */
     NODE_DROP_OLD = 2,     /* older than the run's last sample: send nothing */
+    NODE_DROP_FOREIGN = 3, /* another run while this one is live: send nothing */
 };
 
 typedef struct {
@@ -35,6 +39,7 @@ typedef struct {
     uint64_t dropped_old;    /* out-of-order samples dropped */
     uint64_t skipped_seqs;   /* gaps in seq (a sample never seen) */
     uint64_t runs;           /* run ids seen */
+    uint64_t foreign;        /* samples of another run ignored while one was live */
     uint64_t watchdog_steps; /* core steps with tension_fresh = 0 */
     uint64_t stale_episodes; /* times the sensor stream went stale */
 } node_counters_t;
@@ -55,7 +60,8 @@ typedef struct {
     int64_t next_watchdog_ms;
     uint64_t stale_periods; /* watchdog steps in the current episode */
     cm_command_t last_watchdog_cmd;
-    cm_ctrl_t saved_ctrl; /* the controller before the watchdog's first step */
+    uint64_t last_foreign_run; /* to log each intruding run once */
+    cm_ctrl_t saved_ctrl;      /* the controller before the watchdog's first step */
     node_counters_t n;
 } node_core_t;
 

@@ -40,7 +40,8 @@ static void on_sensor(const lcm_recv_buf_t *rbuf, const char *channel, const cab
         return;
     }
     cm_command_t out;
-    if (node_core_on_sensor(nl->nc, run_id, &s, &op, node_now_ms(), &out) != NODE_DROP_OLD)
+    enum node_verdict v = node_core_on_sensor(nl->nc, run_id, &s, &op, node_now_ms(), &out);
+    if (v == NODE_REPLY_NEW || v == NODE_REPLY_CACHED)
         publish(nl, 0, &out);
 }
 

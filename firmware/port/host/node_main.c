@@ -10,7 +10,7 @@
 #include "cm_config.h"
 #include "node_transport.h"
 
-#define DEFAULT_STALE_MS 1000
+#define DEFAULT_STALE_MS 500
 
 static const struct {
     const char *name;
