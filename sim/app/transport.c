@@ -7,28 +7,43 @@
 
 #include "cablesim/link_can.h"
 #include "cablesim/link_inproc.h"
+#include "cablesim/link_lcm.h"
 
 static cs_link_t *open_inproc(const cs_transport_args_t *a, char *err, size_t err_len)
 {
     return cs_link_inproc_open(a->params, err, err_len);
 }
 
-static int opt_int(const cs_transport_args_t *a, const char *flag, int lo, int hi, int *out, char *err,
-                   size_t err_len)
+/* A whole number in [lo, hi] from a flag's value; -1 (message in err) if not. */
+static int int_opt(const cs_transport_args_t *a, const char *flag, int dflt, int lo, int hi, int *out,
+                   char *err, size_t err_len)
 {
     const char *v = cs_transport_opt(a, flag);
-    char *end;
-    long x;
+    *out = dflt;
     if (!v)
         return 0;
+    char *end;
     errno = 0;
-    x = strtol(v, &end, 10);
+    long x = strtol(v, &end, 10);
     if (errno || end == v || *end || x < lo || x > hi) {
         snprintf(err, err_len, "%s '%s': need an integer %d..%d", flag, v, lo, hi);
         return -1;
     }
     *out = (int)x;
     return 0;
+}
+
+static cs_link_t *open_lcm(const cs_transport_args_t *a, char *err, size_t err_len)
+{
+    cs_link_lcm_opts_t o = {cs_transport_opt(a, "--lcm-url"), CS_LINK_LCM_TIMEOUT_MS, CS_LINK_LCM_RETRIES, 0,
+                            cs_transport_opt(a, "--lcm-rtt-out")};
+    if (int_opt(a, "--lcm-timeout-ms", CS_LINK_LCM_TIMEOUT_MS, 1, 60000, &o.timeout_ms, err, err_len) < 0)
+        return NULL;
+    if (o.url && !*o.url) {
+        snprintf(err, err_len, "--lcm-url needs a URL");
+        return NULL;
+    }
+    return cs_link_lcm_open(&o, err, err_len);
 }
 
 static cs_link_t *open_can(const cs_transport_args_t *a, char *err, size_t err_len)
@@ -40,8 +55,8 @@ static cs_link_t *open_can(const cs_transport_args_t *a, char *err, size_t err_l
         snprintf(err, err_len, "--transport can needs --can-if IF (e.g. vcan0)");
         return NULL;
     }
-    if (opt_int(a, "--can-timeout-ms", 1, 600000, &o.timeout_ms, err, err_len) ||
-        opt_int(a, "--can-retries", 0, 1000, &o.retries, err, err_len))
+    if (int_opt(a, "--can-timeout-ms", CS_LINK_CAN_TIMEOUT_MS_DEFAULT, 1, 600000, &o.timeout_ms, err, err_len) ||
+        int_opt(a, "--can-retries", CS_LINK_CAN_RETRIES_DEFAULT, 0, 1000, &o.retries, err, err_len))
         return NULL;
     o.realtime = cs_transport_opt(a, "--realtime") != NULL;
     return cs_link_can_open(ifname, &o, err, err_len);
@@ -50,11 +65,19 @@ static cs_link_t *open_can(const cs_transport_args_t *a, char *err, size_t err_l
 /* Add a transport here: its name, help, value flags and open function. */
 const cs_transport_t CS_TRANSPORTS[] = {
     {"inproc", "the firmware core linked into this process (default)", {NULL}, {NULL}, open_inproc},
+    {"lcm",
+     "cablemgr-node in another process, in lockstep over LCM",
+     {"--lcm-url", "--lcm-timeout-ms", "--lcm-rtt-out", NULL},
+     {"URL  LCM URL (default $LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0)",
+      "MS  retransmit a sensor sample after MS ms without its command (default 250; gives up after 5 "
+      "tries)",
+      "FILE  write each tick's round trip in us to FILE", NULL},
+     open_lcm},
     {"can",
      "SocketCAN to cablemgr-node --transport can (frames of firmware/can/cablemgr.dbc)",
      {"--can-if", "--can-timeout-ms", "--can-retries", NULL},
-     {"IF: the CAN interface, e.g. vcan0", "MS: wait for an answer before sending again (default 500)",
-      "R: sends after the first before the run stops (default 3)", NULL},
+     {"IF  the CAN interface, e.g. vcan0", "MS  send a tick again after MS ms without its command (default 500)",
+      "R  sends after the first before the run stops (default 3)", NULL},
      open_can},
 };
 const int CS_N_TRANSPORTS = sizeof CS_TRANSPORTS / sizeof CS_TRANSPORTS[0];

@@ -11,11 +11,13 @@ import time
 import lcm
 import pytest
 
-from conftest import (CABLESIM, NODE, ROOT, SCENARIOS, TIMESERIES_HEADER, read_timeseries, sha256,
-                      wait_for_text)
+from conftest import (CABLESIM, NODE, ROOT, SCENARIOS, TIMESERIES_HEADER, need_programs, read_timeseries,
+                      sha256, wait_for_text)
 import cablemgr
 
-DEPLOY = SCENARIOS / "deploy.ini"
+# Any scenario shows the protocol; station keeping starts without the steady
+# relaxation, so its first tick comes soonest.
+DEPLOY = SCENARIOS / "stationkeep.ini"
 SHORT_S = 30  # simulated seconds of the short runs: 301 ticks
 STALE_PERIODS = 5  # the firmware's default stale_periods (cm_params_default)
 CM_ST_TENSION_STALE = 1 << 1
@@ -23,6 +25,7 @@ CM_ST_SAFE_HOLD = 1 << 12
 
 
 def run_inproc(tmp_path, duration_s=SHORT_S):
+    need_programs()
     out = tmp_path / "inproc"
     r = subprocess.run([str(CABLESIM), "run", str(DEPLOY), "--out", str(out), "--quiet", "--duration",
                         str(duration_s)], capture_output=True, text=True, timeout=120)
@@ -135,11 +138,16 @@ def assert_holds(cmds, t_quiet, stale_ms):
 
 @pytest.mark.parametrize("how", ["pause", "kill"])
 def test_simulator_stops_node_holds_winch(tmp_path, procs, lcm_url, how):
+    """The node holds the winch when the simulator goes silent. A paused
+    simulator's clock stood still, so once resumed the run goes on from where
+    it was and stays byte-identical to the in-process run."""
     stale_ms = 300
+    duration_s = 300
+    ref = run_inproc(tmp_path, duration_s) if how == "pause" else None
     node = procs.node(lcm_url, DEPLOY, "--stale-ms", stale_ms)
     out = tmp_path / "lcm"
-    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url)
-    time.sleep(1.0)
+    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s)
+    time.sleep(0.7)
     assert sim.poll() is None, sim.log.read_text()
     sim.send_signal(signal.SIGSTOP if how == "pause" else signal.SIGKILL)
     t_quiet = time.monotonic()
@@ -151,8 +159,8 @@ def test_simulator_stops_node_holds_winch(tmp_path, procs, lcm_url, how):
     if how == "pause":
         sim.send_signal(signal.SIGCONT)
         assert wait_for_text(node.log, "sensor samples resumed at seq", 3), node.log.read_text()
-        time.sleep(0.3)
-        assert sim.poll() is None, sim.log.read_text()
+        assert sim.wait(timeout=120) == 0, sim.log.read_text()
+        assert sha256(out / "timeseries.csv") == sha256(ref / "timeseries.csv")
     node.terminate()
     assert node.wait(timeout=5) == 0
     assert re.search(r"stale episodes 1, watchdog steps [1-9]", node.log.read_text())
@@ -182,9 +190,9 @@ def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
     for col in ("t_s", "scope_cmd_m", "tension_cmd_n", "payout_rate_cmd_mps", "vehicle_speed_cmd_mps",
                 "constraint_error_m", "lambda_iterations", "mode", "status"):
         assert (a[col] == b[col]).all(), col
-    assert abs(a["scope_m"] - b["scope_m"]).max() <= 0.5e-3
+    assert abs(a["scope_m"] - b["scope_m"]).max() <= 0.5e-3 + 1e-9  # round to nearest mm
     assert abs(a["tension_n"] - b["tension_n"]).max() <= 1e-9 * a["tension_n"].max()
-    assert abs(a["uuv_z_m"] - b["uuv_z_m"]).max() <= 0.5e-2
+    assert abs(a["uuv_z_m"] - b["uuv_z_m"]).max() <= 0.5e-2 + 1e-9
     # shapes.csv: the simulator's snapshots are a subset of the log's, equal.
     ref = (out / "shapes.csv").read_text().splitlines()
     got = set((back / "shapes.csv").read_text().splitlines())
@@ -192,6 +200,7 @@ def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
 
 
 def test_node_command_line_is_validated(tmp_path):
+    need_programs()
     def node(*args):
         return subprocess.run([str(NODE), *map(str, args)], capture_output=True, text=True, timeout=10)
 
@@ -210,9 +219,53 @@ def test_node_command_line_is_validated(tmp_path):
 def test_no_multicast_route_is_one_clear_message(tmp_path, lcm_url):
     """In a namespace with no route to the group, both programs say so in one
     line and fail (instead of LCM's warnings and a NULL lcm_t)."""
+    need_programs()
     for argv in ([NODE, "--lcm-url", lcm_url],
                  [CABLESIM, "run", DEPLOY, "--out", tmp_path / "o", "--transport", "lcm", "--lcm-url", lcm_url]):
         r = subprocess.run(["unshare", "-n", *map(str, argv)], capture_output=True, text=True, timeout=20)
         assert r.returncode == 1, r.stderr
         assert "no route to its multicast group" in r.stderr and "tools/netns_run.sh" in r.stderr, r.stderr
         assert "LCM requires a valid multicast route" not in r.stderr
+
+
+def test_two_runs_on_one_host_do_not_cross_talk(tmp_path, procs, lcm_url):
+    """Two pairs at once on the same multicast group, different UDP ports:
+    each node hears only its own simulator (one run each), and both runs
+    equal the in-process run."""
+    ref = run_inproc(tmp_path)
+    port = int(lcm_url.split(":")[2].split("?")[0])
+    urls = [lcm_url, lcm_url.replace(f":{port}?", f":{port + 1}?")]
+    nodes = [procs.node(u, DEPLOY, log_name=f"node{i}.log") for i, u in enumerate(urls)]
+    sims = [procs.sim(DEPLOY, tmp_path / f"lcm{i}", "--duration", SHORT_S, "--transport", "lcm", "--lcm-url", u,
+                      log_name=f"sim{i}.log") for i, u in enumerate(urls)]
+    for sim in sims:
+        assert sim.wait(timeout=120) == 0, sim.log.read_text()
+    for i, node in enumerate(nodes):
+        node.terminate()
+        assert node.wait(timeout=5) == 0
+        log = node.log.read_text()
+        assert "runs 1, steps 301, cached replies 0" in log, log
+        assert sha256(tmp_path / f"lcm{i}" / "timeseries.csv") == sha256(ref / "timeseries.csv")
+
+
+def test_second_simulator_on_the_same_bus_is_refused(tmp_path, procs, lcm_url):
+    """A second simulator on a live run's URL gets no answers and stops with
+    a clear error; the live run is not disturbed."""
+    duration_s = 300
+    ref = run_inproc(tmp_path, duration_s)
+    node = procs.node(lcm_url, DEPLOY)
+    first = procs.sim(DEPLOY, tmp_path / "first", "--duration", duration_s, "--transport", "lcm", "--lcm-url",
+                      lcm_url, log_name="first.log")
+    time.sleep(0.5)
+    assert first.poll() is None
+    second = procs.sim(DEPLOY, tmp_path / "second", "--transport", "lcm", "--lcm-url", lcm_url,
+                       log_name="second.log")
+    assert second.wait(timeout=10) == 1
+    assert "no command for seq 0 from the controller" in second.log.read_text()
+    assert first.wait(timeout=120) == 0, first.log.read_text()
+    assert sha256(tmp_path / "first" / "timeseries.csv") == sha256(ref / "timeseries.csv")
+    node.terminate()
+    node.wait(timeout=5)
+    log = node.log.read_text()
+    assert re.search(r"ignoring run [0-9a-f]{16}: run [0-9a-f]{16} is live", log), log
+    assert re.search(r"runs 1, .* samples of other runs ignored [1-9]", log), log

@@ -10,7 +10,7 @@
 #include "cm_config.h"
 #include "node_transport.h"
 
-#define DEFAULT_STALE_MS 1000
+#define DEFAULT_STALE_MS 500
 
 static const struct {
     const char *name;
@@ -44,7 +44,8 @@ static void usage(FILE *f)
             "  --can-if IF       SocketCAN interface for --transport can, e.g. vcan0\n"
             "  --stale-ms MS     after MS ms without a sensor sample (1..600000, default %d), step\n"
             "                    the controller every control period with tension_fresh=0 so\n"
-            "                    that it holds the winch, and log it\n"
+            "                    that it holds the winch (after [controller] stale_periods, default 5,\n"
+            "                    such periods), publish those commands flagged as watchdog, and log it\n"
             "  --help            this text\n",
             "udpm://239.255.76.67:7667?ttl=0", DEFAULT_STALE_MS);
 }
