@@ -18,7 +18,8 @@ static void on_signal(int sig)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--duration S] [--quiet] [--realtime]\n"
+    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--duration S] [--quiet] "
+               "[--realtime]\n"
                "       cablesim --help\n"
                "\n"
                "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"

@@ -55,7 +55,8 @@ static cs_link_t *open_can(const cs_transport_args_t *a, char *err, size_t err_l
         snprintf(err, err_len, "--transport can needs --can-if IF (e.g. vcan0)");
         return NULL;
     }
-    if (int_opt(a, "--can-timeout-ms", CS_LINK_CAN_TIMEOUT_MS_DEFAULT, 1, 600000, &o.timeout_ms, err, err_len) ||
+    if (int_opt(a, "--can-timeout-ms", CS_LINK_CAN_TIMEOUT_MS_DEFAULT, 1, 600000, &o.timeout_ms, err,
+                err_len) ||
         int_opt(a, "--can-retries", CS_LINK_CAN_RETRIES_DEFAULT, 0, 1000, &o.retries, err, err_len))
         return NULL;
     o.realtime = cs_transport_opt(a, "--realtime") != NULL;
@@ -76,7 +77,8 @@ const cs_transport_t CS_TRANSPORTS[] = {
     {"can",
      "SocketCAN to cablemgr-node --transport can (frames of firmware/can/cablemgr.dbc)",
      {"--can-if", "--can-timeout-ms", "--can-retries", NULL},
-     {"IF  the CAN interface, e.g. vcan0", "MS  send a tick again after MS ms without its command (default 500)",
+     {"IF  the CAN interface, e.g. vcan0",
+      "MS  send a tick again after MS ms without its command (default 500)",
       "R  sends after the first before the run stops (default 3)", NULL},
      open_can},
 };

@@ -1,45 +1,86 @@
 /* cablemgr-node over SocketCAN (--transport can --can-if IF): the frames of
  * firmware/can/cablemgr.dbc through the firmware codec into node_core, which
  * keeps the seq cache and the stale watchdog; watchdog commands go out flagged
- * (Status.Watchdog) so a lockstep peer never takes them for an answer. */
+ * (Status.Watchdog) so a lockstep peer never takes them for an answer.
+ *
+ * Lockstep (default): a complete tick is answered at once. Free-running
+ * (--free-run, the winch MCU's way, for cablesim --realtime): the node steps
+ * every CM_PERIOD_MS on its own clock, phased to the first sample, with the
+ * latest valid tick received since its previous step; none new, no step (the
+ * stale watchdog takes over when samples stop). */
 #include <inttypes.h>
 #include <stdio.h>
 
 #include "can_node_io.h"
 #include "node_transport.h"
 
+typedef struct {
+    node_can_t io;
+    uint64_t run_id;
+    uint32_t last_seq;
+    int have_seq;
+    uint64_t free_steps, superseded;
+} node_can_state_t;
+
+static int answer(node_can_state_t *st, node_core_t *nc, const cm_sensor_t *s, const cm_operator_t *op)
+{
+    cm_command_t out;
+    char err[256];
+    /* CAN frames carry no run id: a bus delivers in order, so a tick going
+     * back to 0 is a new run of the ship side. */
+    if (st->have_seq && s->seq == 0 && st->last_seq != 0) {
+        st->run_id++;
+    }
+    st->have_seq = 1;
+    st->last_seq = s->seq;
+    if (node_core_on_sensor(nc, st->run_id, s, op, node_now_ms(), &out) != NODE_DROP_OLD &&
+        node_can_send(&st->io, &out, 0, err, sizeof err) != 0) {
+        fprintf(stderr, "cablemgr-node: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
 int node_can_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *stop)
 {
-    static node_can_t n;
+    static node_can_state_t st;
     char err[256];
-    uint64_t run_id = 1;
-    uint32_t last_seq = 0;
-    int have_seq = 0;
     int rc = 0;
+    int pending = 0;
+    int64_t next_step_ms = 0;
+    cm_sensor_t ps;
+    cm_operator_t pop;
     if (!o->can_if) {
         fprintf(stderr, "cablemgr-node: --transport can needs --can-if IF (e.g. vcan0)\n");
         return -1;
     }
-    if (node_can_open(&n, o->can_if, err, sizeof err) != 0) {
+    if (node_can_open(&st.io, o->can_if, err, sizeof err) != 0) {
         fprintf(stderr, "cablemgr-node: %s\n", err);
         return -1;
     }
-    fprintf(stderr, "cablemgr-node: listening on CAN %s, stale after %" PRId64 " ms\n", o->can_if,
-            nc->stale_ms);
+    st.run_id = 1;
+    fprintf(stderr, "cablemgr-node: listening on CAN %s (%s), stale after %" PRId64 " ms\n", o->can_if,
+            o->free_run ? "free-running" : "lockstep", nc->stale_ms);
     fflush(stderr);
     while (!*stop) {
         cm_sensor_t s;
         cm_operator_t op;
         cm_command_t out;
-        int64_t wait_ms = node_core_next_deadline_ms(nc) - node_now_ms();
+        int64_t now = node_now_ms();
+        int64_t deadline = node_core_next_deadline_ms(nc);
+        int64_t wait_ms;
         int r;
+        if (o->free_run && pending && next_step_ms < deadline) {
+            deadline = next_step_ms;
+        }
+        wait_ms = deadline - now;
         if (wait_ms > 200) {
             wait_ms = 200; /* bounded so a stop request is seen promptly */
         }
         if (wait_ms < 0) {
             wait_ms = 0;
         }
-        r = node_can_recv(&n, (int)wait_ms, &s, &op, err, sizeof err);
+        r = node_can_recv(&st.io, (int)wait_ms, &s, &op, err, sizeof err);
         if (r < 0) {
             if (*stop) {
                 break;
@@ -48,34 +89,51 @@ int node_can_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *s
             rc = -1;
             break;
         }
-        if (r == 1) {
-            /* CAN frames carry no run id: a bus delivers in order, so a tick
-             * going back to 0 is a new run of the ship side. */
-            if (have_seq && s.seq == 0 && last_seq != 0) {
-                run_id++;
+        if (r == 1 && !o->free_run && answer(&st, nc, &s, &op) != 0) {
+            rc = -1;
+            break;
+        }
+        if (r == 1 && o->free_run) {
+            if (pending) {
+                st.superseded++;
             }
-            have_seq = 1;
-            last_seq = s.seq;
-            if (node_core_on_sensor(nc, run_id, &s, &op, node_now_ms(), &out) != NODE_DROP_OLD &&
-                node_can_send(&n, &out, 0, err, sizeof err) != 0) {
-                fprintf(stderr, "cablemgr-node: %s\n", err);
+            ps = s;
+            pop = op;
+            pending = 1;
+            if (next_step_ms == 0) {
+                next_step_ms = node_now_ms();
+            }
+        }
+        if (o->free_run && pending && node_now_ms() >= next_step_ms) {
+            pending = 0;
+            st.free_steps++;
+            next_step_ms += CM_PERIOD_MS;
+            if (next_step_ms < node_now_ms()) {
+                next_step_ms = node_now_ms() + CM_PERIOD_MS; /* fell behind: re-phase */
+            }
+            if (answer(&st, nc, &ps, &pop) != 0) {
                 rc = -1;
                 break;
             }
         }
-        if (node_core_poll(nc, node_now_ms(), &out) && node_can_send(&n, &out, 1, err, sizeof err) != 0) {
+        if (node_core_poll(nc, node_now_ms(), &out) && node_can_send(&st.io, &out, 1, err, sizeof err) != 0) {
             fprintf(stderr, "cablemgr-node: %s\n", err);
             rc = -1;
             break;
         }
     }
     fprintf(stderr,
-            "cablemgr-node: CAN %s: %" PRIu32 " ticks, rejected frames: dlc %" PRIu32 ", crc %" PRIu32
-            ", counter %" PRIu32 ", range %" PRIu32 ", stale %" PRIu32 ", unknown %" PRIu32
+            "cablemgr-node: CAN %s: %" PRIu32 " ticks received, rejected frames: dlc %" PRIu32
+            ", crc %" PRIu32 ", counter %" PRIu32 ", range %" PRIu32 ", stale %" PRIu32 ", unknown %" PRIu32
             "; error frames %" PRIu32 "\n",
-            o->can_if, n.ticks, n.rx.rejects[CM_CAN_REJ_DLC], n.rx.rejects[CM_CAN_REJ_CRC],
-            n.rx.rejects[CM_CAN_REJ_COUNTER], n.rx.rejects[CM_CAN_REJ_RANGE], n.rx.rejects[CM_CAN_REJ_STALE],
-            n.rx.rejects[CM_CAN_REJ_UNKNOWN], n.error_frames);
-    node_can_close(&n);
+            o->can_if, st.io.ticks, st.io.rx.rejects[CM_CAN_REJ_DLC], st.io.rx.rejects[CM_CAN_REJ_CRC],
+            st.io.rx.rejects[CM_CAN_REJ_COUNTER], st.io.rx.rejects[CM_CAN_REJ_RANGE],
+            st.io.rx.rejects[CM_CAN_REJ_STALE], st.io.rx.rejects[CM_CAN_REJ_UNKNOWN], st.io.error_frames);
+    if (o->free_run) {
+        fprintf(stderr,
+                "cablemgr-node: free-running: %" PRIu64 " timer steps, %" PRIu64 " ticks superseded\n",
+                st.free_steps, st.superseded);
+    }
+    node_can_close(&st.io);
     return rc;
 }

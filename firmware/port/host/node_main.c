@@ -32,7 +32,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: cablemgr-node [--scenario FILE] [--transport lcm|can] [--lcm-url URL] [--can-if IF]\n"
-            "                     [--stale-ms MS]\n"
+            "                     [--free-run] [--stale-ms MS]\n"
             "\n"
             "Runs the cable management controller and answers sensor samples with commands in\n"
             "lockstep (a repeated sample gets the same reply). Stops on SIGINT/SIGTERM.\n"
@@ -42,6 +42,9 @@ static void usage(FILE *f)
             "  --transport NAME  lcm (default) or can (SocketCAN, firmware/can/cablemgr.dbc)\n"
             "  --lcm-url URL     LCM provider URL (default: $LCM_DEFAULT_URL, else %s)\n"
             "  --can-if IF       SocketCAN interface for --transport can, e.g. vcan0\n"
+            "  --free-run        (--transport can) step every control period on this process's own\n"
+            "                    timer with the latest valid sample, as the winch MCU does; for\n"
+            "                    cablesim --realtime\n"
             "  --stale-ms MS     after MS ms without a sensor sample (1..600000, default %d), step\n"
             "                    the controller every control period with tension_fresh=0 so\n"
             "                    that it holds the winch (after [controller] stale_periods, default 5,\n"
@@ -66,7 +69,7 @@ int main(int argc, char **argv)
     static const struct option longopts[] = {
         {"scenario", required_argument, NULL, 's'}, {"transport", required_argument, NULL, 't'},
         {"lcm-url", required_argument, NULL, 'u'},  {"stale-ms", required_argument, NULL, 'w'},
-        {"can-if", required_argument, NULL, 'c'},
+        {"can-if", required_argument, NULL, 'c'},   {"free-run", no_argument, NULL, 'f'},
         {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0},
     };
     const char *scenario = NULL, *transport = "lcm";
@@ -95,6 +98,9 @@ int main(int argc, char **argv)
                 return 2;
             }
             opts.can_if = optarg;
+            break;
+        case 'f':
+            opts.free_run = 1;
             break;
         case 'w':
             if (parse_ms(optarg, &stale_ms) < 0) {
@@ -132,6 +138,10 @@ int main(int argc, char **argv)
     }
     if (opts.can_if && strcmp(transport, "can") != 0) {
         fprintf(stderr, "cablemgr-node: --can-if only applies to --transport can\n");
+        return 2;
+    }
+    if (opts.free_run && strcmp(transport, "can") != 0) {
+        fprintf(stderr, "cablemgr-node: --free-run only applies to --transport can\n");
         return 2;
     }
     if (!opts.can_if && strcmp(transport, "can") == 0) {

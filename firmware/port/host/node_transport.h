@@ -12,6 +12,7 @@
 typedef struct {
     const char *lcm_url; /* NULL: $LCM_DEFAULT_URL or LCM's default */
     const char *can_if;  /* --transport can: the SocketCAN interface */
+    int free_run;        /* --free-run: step on the node's own timer, not on each sample */
 } node_opts_t;
 
 /* 0 after a clean stop; < 0 on a transport failure (already reported). */

@@ -228,15 +228,16 @@ static void close_link(void *ctx)
     for (unsigned k = 0; k < CM_CAN_REJ_KINDS; k++) {
         rejected += st->rejects[k];
     }
-    fprintf(stderr,
-            "cablesim: CAN %s: %" PRIu64 " ticks, %" PRIu64 " frames sent, %" PRIu64 " received, %" PRIu64
-            " retransmissions, %" PRIu64 " rejected (dlc %" PRIu64 " crc %" PRIu64 " counter %" PRIu64
-            " range %" PRIu64 " stale %" PRIu64 " unknown %" PRIu64 "), %" PRIu64 " error frames, %" PRIu64
-            " watchdog commands; controller rejected: dlc %u crc %u counter %u range %u stale %u unknown %u\n",
-            l->ifname, st->ticks, st->frames_sent, st->frames_received, st->retransmissions, rejected,
-            st->rejects[0], st->rejects[1], st->rejects[2], st->rejects[3], st->rejects[4], st->rejects[5],
-            st->error_frames, st->watchdog_cmds, st->peer_rejects[0], st->peer_rejects[1], st->peer_rejects[2],
-            st->peer_rejects[3], st->peer_rejects[4], st->peer_rejects[5]);
+    fprintf(
+        stderr,
+        "cablesim: CAN %s: %" PRIu64 " ticks, %" PRIu64 " frames sent, %" PRIu64 " received, %" PRIu64
+        " retransmissions, %" PRIu64 " rejected (dlc %" PRIu64 " crc %" PRIu64 " counter %" PRIu64
+        " range %" PRIu64 " stale %" PRIu64 " unknown %" PRIu64 "), %" PRIu64 " error frames, %" PRIu64
+        " watchdog commands; controller rejected: dlc %u crc %u counter %u range %u stale %u unknown %u\n",
+        l->ifname, st->ticks, st->frames_sent, st->frames_received, st->retransmissions, rejected,
+        st->rejects[0], st->rejects[1], st->rejects[2], st->rejects[3], st->rejects[4], st->rejects[5],
+        st->error_frames, st->watchdog_cmds, st->peer_rejects[0], st->peer_rejects[1], st->peer_rejects[2],
+        st->peer_rejects[3], st->peer_rejects[4], st->peer_rejects[5]);
     if (l->opts.realtime) {
         fprintf(stderr,
                 "cablesim: realtime: %" PRIu64 " ticks of %d ms: commands on time %" PRIu64 ", late %" PRIu64
@@ -277,8 +278,9 @@ cs_link_t *cs_link_can_open(const char *ifname, const cs_link_can_opts_t *opts, 
     l->opts.timeout_ms = opts && opts->timeout_ms > 0 ? opts->timeout_ms : CS_LINK_CAN_TIMEOUT_MS_DEFAULT;
     l->opts.retries = opts && opts->retries >= 0 ? opts->retries : CS_LINK_CAN_RETRIES_DEFAULT;
     l->opts.realtime = opts ? opts->realtime : 0;
-    l->opts.answer_ms = opts && opts->answer_ms > 0 && opts->answer_ms < CM_PERIOD_MS ? opts->answer_ms
-                                                                                      : CS_LINK_CAN_ANSWER_MS_DEFAULT;
+    l->opts.answer_ms = opts && opts->answer_ms > 0 && opts->answer_ms < CM_PERIOD_MS
+                            ? opts->answer_ms
+                            : CS_LINK_CAN_ANSWER_MS_DEFAULT;
     cm_can_tx_init(&l->tx);
     cm_can_sim_rx_init(&l->rx);
     l->link.ctx = l;
