@@ -66,6 +66,7 @@ $(foreach v,$(VARIANTS),$(eval $(call variant_rules,$(v))))
 define static_lib_tmpl
 $(BUILD)/$(2)/lib$(1).a: $(call objs,$(2),$(3))
 	@mkdir -p $$(@D)
+	@rm -f $$@ # ar only adds: a source removed or renamed would linger in the archive
 	$$(AR) rcs $$@ $$^
 endef
 static_lib = $(foreach v,$(VARIANTS),$(eval $(call static_lib_tmpl,$(1),$(v),$(2))))$(eval ALL_SRCS += $(2))

@@ -68,7 +68,7 @@ class Ship:
             if m.arbitration_id == cmcan.DB.get_message_by_name("Heartbeat").frame_id:
                 cmd, hb = cmcan.command_from_frames(got[-4:])
                 got = []
-                if cmd.get("seq") == seq:
+                if cmd.get("seq") == seq and not cmd.get("watchdog"):
                     return cmd, hb
 
     def tick(self, sensor, op, timeout=2.0):

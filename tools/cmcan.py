@@ -137,6 +137,8 @@ def command_from_frames(frames):
             raise ValueError("bad CRC/DLC on 0x%03X" % fid)
         msg = DB.get_message_by_frame_id(fid)
         sig = decode(fid, data)
+        if msg.name == "Status":
+            cmd["watchdog"] = sig["Watchdog"]
         if msg.name == "Heartbeat":
             hb = dict(zip(REJECT_KINDS, (sig[s] for s in HEARTBEAT_SIGNALS)))
             continue

@@ -130,6 +130,7 @@ def test_ctrl_frames_both_ways(codec, cmd):
     frames = frames_of(reply)
     assert frames == cmcan.ctrl_tick_frames(cmcan.Tx(), cmd, rej)
     got, hb = cmcan.command_from_frames(frames)
+    assert got.pop("watchdog") == 0
     assert got == cmd
     assert hb == dict(zip(cmcan.REJECT_KINDS, [min(r, 255) for r in rej]))
     # cantools -> C

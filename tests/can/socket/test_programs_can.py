@@ -1,0 +1,154 @@
+"""cablesim and cablemgr-node as two real processes over real SocketCAN."""
+
+import hashlib
+import os
+import re
+import signal
+import subprocess
+import time
+
+import can
+
+import cmcan
+
+from conftest import BIN, ROOT
+
+CABLESIM = os.path.join(BIN, "cablesim")
+NODE = os.path.join(BIN, "cablemgr-node")
+DEPLOY = os.path.join(ROOT, "sim", "scenarios", "deploy.ini")
+SHORT_S = "30"  # simulated seconds: 301 ticks
+
+
+def sha(path):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def start_node(canif, *args):
+    p = subprocess.Popen([NODE, "--transport", "can", "--can-if", canif, *args], stderr=subprocess.PIPE, text=True)
+    line = p.stderr.readline()
+    assert "listening on CAN" in line, line
+    return p
+
+
+def stop_node(p):
+    if p.poll() is None:
+        p.send_signal(signal.SIGTERM)
+    p.wait(timeout=10)
+    return p.stderr.read()
+
+
+def sim(out, *args, timeout=300):
+    return subprocess.run([CABLESIM, "run", DEPLOY, "--out", str(out), "--quiet", *args], capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def test_cablesim_over_can_is_byte_identical_to_inproc(canif, tmp_path):
+    ref = tmp_path / "inproc"
+    r = sim(ref, "--duration", SHORT_S)
+    assert r.returncode == 0, r.stderr
+    node = start_node(canif)
+    try:
+        out = tmp_path / "can"
+        r = sim(out, "--duration", SHORT_S, "--transport", "can", "--can-if", canif)
+        assert r.returncode == 0, r.stderr
+    finally:
+        log = stop_node(node)
+    assert sha(out / "timeseries.csv") == sha(ref / "timeseries.csv")
+    assert sha(out / "shapes.csv") == sha(ref / "shapes.csv")
+    assert "301 ticks received" in log, log
+    assert re.search(r"rejected frames: dlc 0, crc 0, counter 0, range 0, stale 0, unknown 0", log), log
+    assert "301 ticks" in r.stderr and "0 retransmissions" in r.stderr, r.stderr
+
+
+def test_controller_killed_mid_run(canif, tmp_path):
+    node = start_node(canif)
+    out = tmp_path / "killed"
+    p = subprocess.Popen([CABLESIM, "run", DEPLOY, "--out", str(out), "--quiet", "--duration", "600", "--transport",
+                          "can", "--can-if", canif, "--can-timeout-ms", "300", "--can-retries", "3"],
+                         stderr=subprocess.PIPE, text=True)
+    time.sleep(2.0)
+    node.kill()
+    t_kill = time.monotonic()
+    node.wait()
+    _, err = p.communicate(timeout=30)
+    elapsed = time.monotonic() - t_kill
+    assert p.returncode == 1
+    m = re.search(r"no command for seq (\d+) from the controller on CAN " + canif, err)
+    assert m, err
+    assert elapsed < 2.0, "cablesim took %.2f s to give up" % elapsed
+    rows = (out / "timeseries.csv").read_text().splitlines()
+    assert len(rows) - 1 == int(m.group(1)), "rows up to the last answered tick, flushed"
+
+
+def test_simulator_stops_node_holds_winch(canif, tmp_path):
+    node = start_node(canif, "--stale-ms", "300")
+    bus = can.Bus(interface="socketcan", channel=canif,
+                  can_filters=[{"can_id": cmcan.DB.get_message_by_name(n).frame_id, "can_mask": 0x7FF,
+                                "extended": False} for n in cmcan.CTRL_ORDER])
+    try:
+        r = sim(tmp_path / "short", "--duration", "3", "--transport", "can", "--can-if", canif)
+        assert r.returncode == 0, r.stderr
+        t_end = time.monotonic()
+        frames, watchdog = [], []
+        while time.monotonic() - t_end < 2.0:
+            m = bus.recv(0.5)
+            if m is None:
+                continue
+            frames.append((m.arbitration_id, bytes(m.data)))
+            if cmcan.DB.get_message_by_frame_id(m.arbitration_id).name == "Status":
+                st = cmcan.decode(m.arbitration_id, bytes(m.data))
+                if st["Watchdog"]:
+                    cmd, _ = cmcan.command_from_frames(frames[-3:])
+                    watchdog.append((time.monotonic() - t_end, cmd))
+    finally:
+        bus.shutdown()
+        log = stop_node(node)
+    assert watchdog, "no watchdog command after the samples stopped:\n" + log
+    # Within the documented delay: stale after 300 ms, then every period.
+    assert watchdog[0][0] < 0.3 + 0.5
+    assert all(c["payout_rate_cmd_umps"] == 0 for _, c in watchdog), watchdog
+    assert "stale" in log, log
+
+
+def test_realtime_against_free_running_node(canif, tmp_path):
+    node = start_node(canif, "--free-run")
+    try:
+        t0 = time.monotonic()
+        r = sim(tmp_path / "rt", "--duration", "3", "--transport", "can", "--can-if", canif, "--realtime")
+        wall = time.monotonic() - t0
+    finally:
+        log = stop_node(node)
+    assert r.returncode == 0, r.stderr
+    m = re.search(r"realtime: (\d+) ticks of 100 ms: commands on time (\d+), late (\d+), missing (\d+), "
+                  r"rejected frames (\d+); overruns (\d+)", r.stderr)
+    assert m, r.stderr
+    ticks, on_time, late, missing, rejected, overruns = map(int, m.groups())
+    print("realtime report:", m.group(0))
+    assert ticks == 31
+    assert on_time + missing == ticks
+    assert on_time >= 20, r.stderr  # a free-running node answers within the period nearly always
+    assert rejected == 0
+    assert wall >= 3.0  # paced to the wall clock, not as fast as possible
+    assert "free-running" in log
+    rows = (tmp_path / "rt" / "timeseries.csv").read_text().splitlines()
+    assert len(rows) == 32
+
+
+def test_realtime_without_controller_holds_safe_and_counts_missing(canif, tmp_path):
+    r = sim(tmp_path / "rt0", "--duration", "1", "--transport", "can", "--can-if", canif, "--realtime")
+    assert r.returncode == 0, r.stderr
+    assert re.search(r"commands on time 0, late 0, missing 11", r.stderr), r.stderr
+
+
+def test_command_lines_validated(canif, tmp_path):
+    r = subprocess.run([NODE, "--transport", "can"], capture_output=True, text=True)
+    assert r.returncode == 2 and "needs --can-if" in r.stderr
+    r = subprocess.run([NODE, "--transport", "lcm", "--can-if", canif], capture_output=True, text=True)
+    assert r.returncode == 2 and "only applies to --transport can" in r.stderr
+    r = subprocess.run([NODE, "--transport", "can", "--can-if", "nocan7"], capture_output=True, text=True)
+    assert r.returncode == 1 and "no CAN interface 'nocan7'" in r.stderr
+    r = sim(tmp_path / "x", "--transport", "can")
+    assert r.returncode == 1 and "needs --can-if" in r.stderr
+    r = sim(tmp_path / "x", "--realtime")
+    assert r.returncode == 2 and "does not apply" in r.stderr
