@@ -17,6 +17,9 @@ CABLESIM = os.path.join(BIN, "cablesim")
 NODE = os.path.join(BIN, "cablemgr-node")
 DEPLOY = os.path.join(ROOT, "sim", "scenarios", "deploy.ini")
 SHORT_S = "30"  # simulated seconds: 301 ticks
+STALE_PERIODS = 5  # the firmware's default stale_periods (cm_params_default)
+CM_ST_TENSION_STALE = 1 << 1  # cm_status.h
+CM_ST_SAFE_HOLD = 1 << 12
 
 
 def sha(path):
@@ -82,33 +85,45 @@ def test_controller_killed_mid_run(canif, tmp_path):
 
 
 def test_simulator_stops_node_holds_winch(canif, tmp_path):
-    node = start_node(canif, "--stale-ms", "300")
+    """Samples stop (the simulator is killed): after stale_ms the node sends
+    watchdog commands (flagged, never taken for an answer) every period, and
+    within STALE_PERIODS of them the winch is held (payout 0, stale and
+    safe-hold bits) and stays held."""
+    stale_ms = 300
+    node = start_node(canif, "--stale-ms", str(stale_ms))
     bus = can.Bus(interface="socketcan", channel=canif,
                   can_filters=[{"can_id": cmcan.DB.get_message_by_name(n).frame_id, "can_mask": 0x7FF,
                                 "extended": False} for n in cmcan.CTRL_ORDER])
+    p = subprocess.Popen([CABLESIM, "run", DEPLOY, "--out", str(tmp_path / "k"), "--quiet", "--duration", "600",
+                          "--transport", "can", "--can-if", canif], stderr=subprocess.DEVNULL)
     try:
-        r = sim(tmp_path / "short", "--duration", "3", "--transport", "can", "--can-if", canif)
-        assert r.returncode == 0, r.stderr
-        t_end = time.monotonic()
+        time.sleep(1.5)
+        assert p.poll() is None
+        p.kill()
+        p.wait()
+        t_quiet = time.monotonic()
         frames, watchdog = [], []
-        while time.monotonic() - t_end < 2.0:
-            m = bus.recv(0.5)
+        while time.monotonic() - t_quiet < (stale_ms + (STALE_PERIODS + 6) * 100) / 1000:
+            m = bus.recv(0.2)
             if m is None:
                 continue
             frames.append((m.arbitration_id, bytes(m.data)))
             if cmcan.DB.get_message_by_frame_id(m.arbitration_id).name == "Status":
-                st = cmcan.decode(m.arbitration_id, bytes(m.data))
-                if st["Watchdog"]:
-                    cmd, _ = cmcan.command_from_frames(frames[-3:])
-                    watchdog.append((time.monotonic() - t_end, cmd))
+                cmd, _ = cmcan.command_from_frames(frames[-3:])
+                if cmd["watchdog"]:
+                    watchdog.append((time.monotonic() - t_quiet, cmd))
     finally:
         bus.shutdown()
         log = stop_node(node)
-    assert watchdog, "no watchdog command after the samples stopped:\n" + log
-    # Within the documented delay: stale after 300 ms, then every period.
-    assert watchdog[0][0] < 0.3 + 0.5
-    assert all(c["payout_rate_cmd_umps"] == 0 for _, c in watchdog), watchdog
-    assert "stale" in log, log
+    assert len(watchdog) >= STALE_PERIODS + 2, log
+    assert watchdog[0][0] >= stale_ms / 1000 - 0.15
+    held = [i for i, (_, c) in enumerate(watchdog) if c["payout_rate_cmd_umps"] == 0
+            and c["status"] & CM_ST_SAFE_HOLD and c["status"] & CM_ST_TENSION_STALE]
+    assert held and held[0] < STALE_PERIODS, [(c["payout_rate_cmd_umps"], hex(c["status"])) for _, c in watchdog]
+    assert all(c["payout_rate_cmd_umps"] == 0 for _, c in watchdog[held[0]:])
+    gaps = sorted(b[0] - a[0] for a, b in zip(watchdog, watchdog[1:]))
+    assert 0.05 < gaps[len(gaps) // 2] < 0.2
+    assert re.search(r"stale sensors: no sample for \d+ ms after seq \d+", log), log
 
 
 def test_realtime_against_free_running_node(canif, tmp_path):
