@@ -49,16 +49,16 @@ static cs_link_t *open_lcm(const cs_transport_args_t *a, char *err, size_t err_l
 static cs_link_t *open_can(const cs_transport_args_t *a, char *err, size_t err_len)
 {
     cs_link_can_opts_t o = {CS_LINK_CAN_TIMEOUT_MS_DEFAULT, CS_LINK_CAN_RETRIES_DEFAULT, 0,
-                            CS_LINK_CAN_ANSWER_MS_DEFAULT};
+                            CS_LINK_CAN_ANSWER_MS_DEFAULT, NULL};
     const char *ifname = cs_transport_opt(a, "--can-if");
     if (!ifname) {
         snprintf(err, err_len, "--transport can needs --can-if IF (e.g. vcan0)");
         return NULL;
     }
     if (int_opt(a, "--can-timeout-ms", CS_LINK_CAN_TIMEOUT_MS_DEFAULT, 1, 600000, &o.timeout_ms, err,
-                err_len) ||
-        int_opt(a, "--can-retries", CS_LINK_CAN_RETRIES_DEFAULT, 0, 1000, &o.retries, err, err_len))
+                err_len))
         return NULL;
+    o.rtt_out = cs_transport_opt(a, "--can-rtt-out");
     o.realtime = cs_transport_opt(a, "--realtime") != NULL;
     return cs_link_can_open(ifname, &o, err, err_len);
 }
@@ -76,10 +76,10 @@ const cs_transport_t CS_TRANSPORTS[] = {
      open_lcm},
     {"can",
      "SocketCAN to cablemgr-node --transport can (frames of firmware/can/cablemgr.dbc)",
-     {"--can-if", "--can-timeout-ms", "--can-retries", NULL},
+     {"--can-if", "--can-timeout-ms", "--can-rtt-out", NULL},
      {"IF  the CAN interface, e.g. vcan0",
-      "MS  send a tick again after MS ms without its command (default 500)",
-      "R  sends after the first before the run stops (default 3)", NULL},
+      "MS  send a tick again after MS ms without its command (default 500; gives up after 4 sends)",
+      "FILE  write each tick's round trip in us to FILE", NULL},
      open_can},
 };
 const int CS_N_TRANSPORTS = sizeof CS_TRANSPORTS / sizeof CS_TRANSPORTS[0];

@@ -27,3 +27,9 @@ test-can-socket: $(CAN_SOCKET_DEPS) | $(STAMP)
 
 test-can: test-can-conformance test-can-socket
 TEST_GOALS += test-can
+
+# Benchmark: lockstep round trip over vcan0 (inside the emulated guest here).
+.PHONY: bench-can
+bench-can: all
+	@tools/bench_can.sh
+BENCH_GOALS += bench-can

@@ -22,10 +22,11 @@
 #include "cablesim/link.h"
 
 typedef struct {
-    int timeout_ms; /* lockstep: wait for an answer before sending again */
-    int retries;    /* lockstep: sends after the first before giving up */
-    int realtime;   /* 1: paced to the wall clock (see above) */
-    int answer_ms;  /* realtime: answer deadline after sending a tick */
+    int timeout_ms;      /* lockstep: wait for an answer before sending again */
+    int retries;         /* lockstep: sends after the first before giving up */
+    int realtime;        /* 1: paced to the wall clock (see above) */
+    int answer_ms;       /* realtime: answer deadline after sending a tick */
+    const char *rtt_out; /* lockstep: write each tick's round trip in us here at close (or NULL) */
 } cs_link_can_opts_t;
 
 #define CS_LINK_CAN_TIMEOUT_MS_DEFAULT 500

@@ -27,7 +27,25 @@ typedef struct {
     int64_t t0_us;
     int have_cmd;
     cm_command_t latest;
+    /* round trip of each lockstep exchange, us (only with rtt_out) */
+    char *rtt_out;
+    uint32_t *rtt_us;
+    size_t n_rtt, cap_rtt;
 } link_can_t;
+
+static void record_rtt(link_can_t *l, int64_t us)
+{
+    if (l->n_rtt == l->cap_rtt) {
+        size_t cap = l->cap_rtt ? 2 * l->cap_rtt : 4096;
+        uint32_t *p = realloc(l->rtt_us, cap * sizeof *p);
+        if (!p) {
+            return;
+        }
+        l->rtt_us = p;
+        l->cap_rtt = cap;
+    }
+    l->rtt_us[l->n_rtt++] = us > UINT32_MAX ? UINT32_MAX : (uint32_t)us;
+}
 
 static int64_t now_us(void)
 {
@@ -98,6 +116,7 @@ static int take(link_can_t *l, int timeout_ms, cm_command_t *cmd, char *err, siz
 static int exchange_lockstep(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
                              char *err, size_t err_len)
 {
+    const int64_t t0 = now_us();
     for (int attempt = 0; attempt <= l->opts.retries; attempt++) {
         int64_t deadline;
         if (attempt > 0) {
@@ -121,6 +140,9 @@ static int exchange_lockstep(link_can_t *l, const cm_sensor_t *s, const cm_opera
             if (r == 1 && c.seq == s->seq) {
                 *cmd = c;
                 l->st.ticks++;
+                if (l->rtt_out) {
+                    record_rtt(l, now_us() - t0);
+                }
                 return 0;
             }
             /* An answer with another seq: late, to an earlier send; ignored. */
@@ -245,6 +267,17 @@ static void close_link(void *ctx)
                 st->ticks, CM_PERIOD_MS, st->on_time, st->late, st->missing, rejected, st->overruns,
                 st->max_overrun_ms);
     }
+    if (l->rtt_out) {
+        FILE *f = fopen(l->rtt_out, "w");
+        for (size_t i = 0; f && i < l->n_rtt; i++) {
+            fprintf(f, "%" PRIu32 "\n", l->rtt_us[i]);
+        }
+        if (!f || fclose(f) != 0) {
+            fprintf(stderr, "cablesim: %s: cannot write the round-trip times\n", l->rtt_out);
+        }
+    }
+    free(l->rtt_us);
+    free(l->rtt_out);
     if (l->fd >= 0) {
         close(l->fd);
     }
@@ -275,6 +308,12 @@ cs_link_t *cs_link_can_open(const char *ifname, const cs_link_can_opts_t *opts, 
         return NULL;
     }
     snprintf(l->ifname, sizeof l->ifname, "%s", ifname);
+    if (opts && opts->rtt_out && (l->rtt_out = strdup(opts->rtt_out)) == NULL) {
+        close(l->fd);
+        free(l);
+        snprintf(err, err_len, "out of memory");
+        return NULL;
+    }
     l->opts.timeout_ms = opts && opts->timeout_ms > 0 ? opts->timeout_ms : CS_LINK_CAN_TIMEOUT_MS_DEFAULT;
     l->opts.retries = opts && opts->retries >= 0 ? opts->retries : CS_LINK_CAN_RETRIES_DEFAULT;
     l->opts.realtime = opts ? opts->realtime : 0;

@@ -68,7 +68,7 @@ def test_controller_killed_mid_run(canif, tmp_path):
     node = start_node(canif)
     out = tmp_path / "killed"
     p = subprocess.Popen([CABLESIM, "run", DEPLOY, "--out", str(out), "--quiet", "--duration", "600", "--transport",
-                          "can", "--can-if", canif, "--can-timeout-ms", "300", "--can-retries", "3"],
+                          "can", "--can-if", canif, "--can-timeout-ms", "300"],
                          stderr=subprocess.PIPE, text=True)
     time.sleep(2.0)
     node.kill()
