@@ -16,7 +16,7 @@ root=$here/..
 build=${BUILD:-build}
 bin=$root/$build/bin
 scenario=${1:-$root/sim/scenarios/deploy.ini}
-duration=${2:-60}
+duration=${2:-30}
 work=$root/$build/bench/can
 rm -rf "$work"
 mkdir -p "$work"
@@ -55,6 +55,6 @@ printf '| %-34s | %12s | %12s | %10s | %16s |\n' "run" "RTT median" "RTT p99" "w
 printf '|%s|%s|%s|%s|%s|\n' "------------------------------------" "--------------" "--------------" "------------" "------------------"
 printf '| %-34s | %12s | %12s | %10s | %15sx |\n' "in process (firmware core linked)" "-" "-" "$(wall "$work/inproc")" "$(rtf "$work/inproc")"
 printf '| %-34s | %9s us | %9s us | %10s | %15sx |\n' "two processes over CAN (vcan0)" "$med" "$p99" "$(wall "$work/can")" "$(rtf "$work/can")"
-printf '| %-34s | %9s us | %9s us | %10s | %16s |\n' "bare CAN link, 2000 ticks, no physics" "$bmed" "$bp99" "-" "-"
+printf '| %-34s | %9s us | %9s us | %10s | %16s |\n' "bare link (no physics), 2000 ticks" "$bmed" "$bp99" "-" "-"
 echo "bench-can: round trips measured: $n (max $max us); timeseries.csv identical in process and over CAN: $same"
 [ "$same" = yes ]

@@ -130,7 +130,7 @@ def test_realtime_against_free_running_node(canif, tmp_path):
     node = start_node(canif, "--free-run")
     try:
         t0 = time.monotonic()
-        r = sim(tmp_path / "rt", "--duration", "3", "--transport", "can", "--can-if", canif, "--realtime")
+        r = sim(tmp_path / "rt", "--duration", "3", "--n", "10", "--transport", "can", "--can-if", canif, "--realtime")
         wall = time.monotonic() - t0
     finally:
         log = stop_node(node)
