@@ -22,7 +22,7 @@ test-can-conformance: $(BIN)/cm_can_codec_cli | $(STAMP)
 # One guest boot for the whole SocketCAN suite (tools/vm_run.sh runs on the host
 # kernel instead where it has vcan). The guest prints its kernel version and
 # the pytest summary, so the log shows the tests ran on real SocketCAN.
-test-can-socket: $(CAN_SOCKET_DEPS) | $(STAMP)
+test-can-socket: all | $(STAMP)
 	tools/vm_run.sh bash tests/can/run_socket_suite.sh
 
 test-can: test-can-conformance test-can-socket

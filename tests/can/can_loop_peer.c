@@ -89,6 +89,8 @@ static int run_ctrl(const char *ifname, int idle_exit_ms)
         fprintf(stderr, "can_loop_peer: %s\n", err);
         return 1;
     }
+    fprintf(stderr, "can_loop_peer ctrl: ready on %s\n", ifname);
+    fflush(stderr);
     for (;;) {
         cm_sensor_t s;
         cm_operator_t op;

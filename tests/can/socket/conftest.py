@@ -26,6 +26,8 @@ def peer_ctrl(canif):
         p = subprocess.Popen([os.path.join(BIN, "can_loop_peer"), "ctrl", "--can-if", canif, *args],
                              stderr=subprocess.PIPE, text=True)
         procs.append(p)
+        line = p.stderr.readline()  # its socket is bound: nothing sent from now on is lost
+        assert "ready" in line, line
         return p
 
     yield start
