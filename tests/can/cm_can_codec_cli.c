@@ -120,7 +120,7 @@ int main(void)
             cm_sensor_t s;
             cm_operator_t op;
             cm_command_t c;
-            int result = 0, idx = 0, bad = 0;
+            int result = 0, idx = 0, bad = 0, got_cmd = 0;
             enum cm_can_reject why = CM_CAN_REJ_KINDS;
             char *tok;
             cm_can_ctrl_rx_init(&crx);
@@ -135,6 +135,7 @@ int main(void)
                 if (result == CM_CAN_RX_REJECTED) {
                     break;
                 }
+                got_cmd |= !ctrl && result == CM_CAN_RX_TICK;
                 idx++;
                 if (result == CM_CAN_RX_TICK && ctrl) {
                     break;
@@ -151,7 +152,7 @@ int main(void)
                        s.vehicle_depth_cm, s.lateral_offset_dm, op.op_seq, op.mode_request, op.override_scope,
                        op.override_tension, op.fault_reset, op.scope_goal_mm, op.tension_goal_cn,
                        op.manual_payout_umps);
-            } else if (!ctrl && srx.cmd.seq == c.seq && result != CM_CAN_RX_REJECTED && idx >= 3) {
+            } else if (!ctrl && got_cmd) {
                 printf("TICK %" PRIu32 " %" PRId32 " %" PRId32 " %u %u %" PRId32 " %" PRId32 " HB", c.seq,
                        c.payout_rate_cmd_umps, c.vehicle_speed_cmd_umps, c.mode, c.status, c.scope_goal_mm,
                        c.tension_goal_cn);

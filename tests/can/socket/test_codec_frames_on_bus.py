@@ -16,5 +16,11 @@ def test_candump_sees_dbc_frames(peer_ctrl, canif):
     out, _ = dump.communicate(timeout=10)
     ctrl.wait(timeout=10)
     ids = [ln.split()[2].split("#")[0] for ln in out.splitlines()]
-    assert ids == ["110", "111", "112", "120", "121", "122", "100", "180", "181", "190", "1F0"] * 2
+    # Each side's frames in the DBC's order (the ship may start tick 1 on
+    # Status, before the controller's Heartbeat of tick 0 is out).
+    sim_ids = ["110", "111", "112", "120", "121", "122", "100"]
+    ctrl_ids = ["180", "181", "190", "1F0"]
+    assert [i for i in ids if i in sim_ids] == sim_ids * 2
+    assert [i for i in ids if i in ctrl_ids] == ctrl_ids * 2
+    assert ids.index("190") > ids.index("100") and ids[:7] == sim_ids
     assert all(len(ln.split("#")[1]) == 16 for ln in out.splitlines())
