@@ -150,8 +150,14 @@ static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal, int render, int32
     if (rate_held)
         *st |= CM_ST_RATE_LIMIT;
     int32_t payout = protect(p, u, render, 1, scope_mm, st, &prot_held);
-    if (rate_held || prot_held)
-        *st |= CM_ST_INT_FROZEN; /* no windup while the output is held */
+    /* Conditional integration: while a limit holds the output the integrator
+     * is frozen if integrating would drive the law further into that limit;
+     * it may unwind (integrate back toward the command in force). During
+     * render the law is overridden and I is frozen outright. */
+    (void)prot_held;
+    int freeze = render || (payout < u_raw && e_cn > 0) || (payout > u_raw && e_cn < 0);
+    if (freeze)
+        *st |= CM_ST_INT_FROZEN;
     else
         cm_law_integrate(p, &c->integ, &c->integ_rem, e_cn);
     return payout;

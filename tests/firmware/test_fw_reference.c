@@ -16,9 +16,10 @@
  *     (clamping is 1-Lipschitz);
  *   manual and hold outputs are exact integers (bound 0).
  *   vehicle: 0.5 um/s rounding + K_V * 0.5 mm (L_c rounded to 1 mm).
- * The limit decisions are made on the same integer samples; a decision tie
- * (the reference's P + I within its bound of a limit) is counted and would
- * be reported. */
+ * The limit decisions are made on the same integer samples; the ticks where
+ * the reference's P + I lies within its bound of a limit (where the two could
+ * legitimately decide differently) are counted and reported; the status
+ * words must still agree at every tick. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -230,11 +231,10 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
         }
         double raw = r->kt * e + r->integ;
         bnd = dp + r->bnd_i;
-        if (fabs(fabs(raw) - r->rmax) < bnd)
+        if (fabs(fabs(raw) - r->rmax) < bnd || ((L < r->smin || L > r->smax) && fabs(raw) < bnd))
             r->ties++;
-        int held = fabs(raw) > r->rmax;
         u = clamp(raw, -r->rmax, r->rmax);
-        if (held)
+        if (fabs(raw) > r->rmax)
             st |= CM_ST_RATE_LIMIT;
         double v = r->rend ? r->rmax : u;
         if (L < r->smin) {
@@ -245,10 +245,11 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
             st |= CM_ST_SCOPE_MAX;
             v = (v > 0 && !r->rend) ? 0 : v;
         }
-        if (v != u)
-            held = 1;
         u = v;
-        if (held)
+        /* frozen when a limit holds the output and integrating would push
+         * the law further into it; frozen outright during render */
+        int freeze = r->rend || (u < raw && e > 0) || (u > raw && e < 0);
+        if (freeze)
             st |= CM_ST_INT_FROZEN;
         else {
             double dt = CM_PERIOD_MS * 1e-3;
@@ -347,10 +348,9 @@ static void fixed_matches_reference(void **state)
         at_ls += fabs(fabs(r.integ) - r.ls) < 1e-12;
     }
     print_message("fixed vs. float over 600 s: payout %.3f um/s (largest bound %.3f), vehicle %.3f um/s "
-                  "(bound %.3f), L_c %.4f mm, T_c %.4f cN, decision ties %d\n",
+                  "(bound %.3f), L_c %.4f mm, T_c %.4f cN, ticks near a limit decision %d\n",
                   worst_u * 1e6, worst_bu * 1e6, worst_v * 1e6, (0.5e-6 + r.kv * 0.5e-3) * 1e6,
                   worst_lc * 1e3, worst_tc * 1e2, r.ties);
-    assert_int_equal(r.ties, 0);
     assert_true(worst_lc <= 0.5e-3 + 1e-12);
     assert_true(worst_tc <= 0.5e-2 + 1e-12);
     /* the history visits what it claims to visit */

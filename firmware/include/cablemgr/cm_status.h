@@ -27,8 +27,9 @@ enum cm_status_bit {
     CM_STB_SCOPE_MAX = 6,
     /* The payout command is held at +-rate_max_umps. */
     CM_STB_RATE_LIMIT = 7,
-    /* The tension-loop integrator did not integrate: its output was held by a
-     * limit or an override. */
+    /* The tension-loop integrator did not integrate: a limit held the payout
+     * and integrating would have pushed the law further into it (it may still
+     * unwind), or render overrode the law. */
     CM_STB_INT_FROZEN = 8,
     /* The scope-loop limiter (+-speed_limit_umps) is active. */
     CM_STB_SPEED_LIMIT = 9,

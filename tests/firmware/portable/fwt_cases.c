@@ -474,6 +474,30 @@ static void t_sup_scope_window(fwt_t *t)
     rig_step(&r);
     FWT_CHECK(t, r.out.payout_rate_cmd_umps < 0);
     FWT_EQ(t, r.out.status & CM_ST_SCOPE_MIN, 0);
+    /* held at the minimum, the integrator may unwind: wind I to -L_s with
+     * a long reel-in demand above the minimum, move below it, then let the
+     * tension rise a little above the goal (the law still says reel in) */
+    rig_init(t, &r);
+    rig_cmd(&r, CM_MODE_AUTO);
+    r.s.scope_mm = 250500;
+    rig_step(&r);
+    r.s.tension_cn = 31138 - 1000;
+    for (int k = 0; k < 1000; k++)
+        rig_step(&r);
+    FWT_EQ(t, r.c.integ, -30480000);
+    for (int k = 0; k < 60; k++) {
+        r.s.scope_mm -= 10;
+        rig_step(&r);
+    }
+    FWT_EQ(t, r.out.payout_rate_cmd_umps, 0);
+    FWT_CHECK(t, r.out.status & CM_ST_INT_FROZEN); /* held, and integrating would push deeper */
+    FWT_EQ(t, r.c.integ, -30480000);
+    r.s.tension_cn = 31138 + 100; /* +1 N */
+    rig_step(&r);
+    FWT_EQ(t, r.out.payout_rate_cmd_umps, 0);
+    FWT_CHECK(t, r.out.status & CM_ST_SCOPE_MIN);
+    FWT_EQ(t, r.out.status & CM_ST_INT_FROZEN, 0); /* unwinding */
+    FWT_EQ(t, r.c.integ, -30480000 + 3426);        /* 3.426e-4 * 1 N * 0.1 s */
     /* above the maximum: no payout, reel-in allowed */
     rig_init(t, &r);
     rig_cmd(&r, CM_MODE_AUTO);
