@@ -16,8 +16,8 @@ int cm_init(cm_ctrl_t *c, const cm_params_t *p)
     if (err != CM_OK)
         return err;
     c->p = p;
-    c->scope_goal_mm = p->goal.scope_mm[0];
-    c->tension_goal_cn = p->goal.tension_cn[0];
+    c->scope_goal_10um = p->goal.scope_mm[0] * 100;
+    c->tension_goal_100un = p->goal.tension_cn[0] * 100;
     return CM_OK;
 }
 
@@ -132,19 +132,20 @@ static int32_t protect(const cm_params_t *p, int32_t u, int render, int scope_ok
 
 /* The auto law's payout command (tension loop, limits, protections,
  * conditional integration). */
-static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal, int render, int32_t scope_mm, uint16_t *st)
+static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal_100un, int render, int32_t scope_mm,
+                           uint16_t *st)
 {
     const cm_params_t *p = c->p;
-    int32_t e_cn = cm_sub32(c->tension_cn, tension_goal);
+    int32_t e = cm_sat32((int64_t)c->tension_cn * 100 - tension_goal_100un); /* LSB 1e-4 N */
     if (!c->law_running) {
         /* bumpless transfer: preload I so that P + I equals the last command
          * (within +-L_s), remainder cleared */
-        int64_t want_e8 = (int64_t)c->payout_umps * 100 - cm_law_p_e8(p, e_cn);
+        int64_t want_e8 = (int64_t)c->payout_umps * 100 - cm_law_p_e8(p, e);
         int32_t lim_e8 = p->int_limit_umps * 100;
         c->integ = cm_clamp32(cm_sat32(want_e8), -lim_e8, lim_e8);
         c->integ_rem = 0;
     }
-    int32_t u_raw = cm_law_pi_umps(p, c->integ, e_cn);
+    int32_t u_raw = cm_law_pi_umps(p, c->integ, e);
     uint8_t rate_held = 0, prot_held = 0;
     int32_t u = cm_law_limit(u_raw, p->rate_max_umps, &rate_held);
     if (rate_held)
@@ -155,11 +156,11 @@ static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal, int render, int32
      * it may unwind (integrate back toward the command in force). During
      * render the law is overridden and I is frozen outright. */
     (void)prot_held;
-    int freeze = render || (payout < u_raw && e_cn > 0) || (payout > u_raw && e_cn < 0);
+    int freeze = render || (payout < u_raw && e > 0) || (payout > u_raw && e < 0);
     if (freeze)
         *st |= CM_ST_INT_FROZEN;
     else
-        cm_law_integrate(p, &c->integ, &c->integ_rem, e_cn);
+        cm_law_integrate(p, &c->integ, &c->integ_rem, e);
     return payout;
 }
 
@@ -214,15 +215,16 @@ void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_com
     if (aux_ok) {
         c->ship_mmps = s->ship_speed_mmps;
         cm_goal_t g = cm_goal_lookup(&p->goal, s->ship_speed_mmps, s->vehicle_depth_cm, s->lateral_offset_dm);
-        c->scope_goal_mm = g.scope_mm;
-        c->tension_goal_cn = g.tension_cn;
+        c->scope_goal_10um = g.scope_10um;
+        c->tension_goal_100un = g.tension_100un;
         if (g.clamped)
             st |= CM_ST_GOAL_CLAMPED;
     } else {
         st |= CM_ST_AUX_INVALID;
     }
-    int32_t scope_goal = c->op.override_scope ? c->op.scope_goal_mm : c->scope_goal_mm;
-    int32_t tension_goal = c->op.override_tension ? c->op.tension_goal_cn : c->tension_goal_cn;
+    /* goals in force, with the table's two extra digits (overrides are exact) */
+    int32_t scope_goal = c->op.override_scope ? c->op.scope_goal_mm * 100 : c->scope_goal_10um;
+    int32_t tension_goal = c->op.override_tension ? c->op.tension_goal_cn * 100 : c->tension_goal_100un;
     if (c->op.override_scope || c->op.override_tension)
         st |= CM_ST_OVERRIDE;
 
@@ -283,6 +285,6 @@ void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_com
     out->vehicle_speed_cmd_umps = vehicle;
     out->mode = c->mode;
     out->status = st;
-    out->scope_goal_mm = scope_goal;
-    out->tension_goal_cn = tension_goal;
+    out->scope_goal_mm = cm_div_round32(scope_goal, 100);
+    out->tension_goal_cn = cm_div_round32(tension_goal, 100);
 }

@@ -73,8 +73,9 @@ static bracket_t bracket(const int32_t *ax, unsigned n, int32_t x)
     return b;
 }
 
-/* Bilinear in (speed, depth) on lateral slice l, one rounding. The products
- * stay below 2^63: |value| < 2^24, each weight < 2^17. */
+/* Bilinear in (speed, depth) on lateral slice l, in 1/100 of the value's LSB
+ * (one rounding). The products stay below 2^63: |value| < 2^24, each weight
+ * < 2^17; the fine digits come from the remainder so nothing overflows. */
 static int32_t bilinear(const cm_goal_table_t *t, const int32_t *v, const bracket_t *bs, const bracket_t *bd,
                         unsigned l)
 {
@@ -83,7 +84,9 @@ static int32_t bilinear(const cm_goal_table_t *t, const int32_t *v, const bracke
     int64_t num = (V(bs->i0, bd->i0) * bs->w0 + V(bs->i1, bd->i0) * bs->w1) * bd->w0 +
                   (V(bs->i0, bd->i1) * bs->w0 + V(bs->i1, bd->i1) * bs->w1) * bd->w1;
 #undef V
-    return cm_div_round32(num, (int64_t)bs->den * bd->den);
+    int64_t den = (int64_t)bs->den * bd->den;
+    int64_t q = num / den;
+    return cm_sat32(q * 100 + cm_div_round64((num - q * den) * 100, den));
 }
 
 static int32_t lookup(const cm_goal_table_t *t, const int32_t *v, const bracket_t *bs, const bracket_t *bd,
@@ -102,8 +105,10 @@ cm_goal_t cm_goal_lookup(const cm_goal_table_t *t, int32_t speed_mmps, int32_t d
     bracket_t bd = bracket(t->depth_cm, t->n_depth, depth_cm);
     bracket_t bl = bracket(t->lateral_dm, t->n_lateral, lateral_dm);
     cm_goal_t g;
-    g.scope_mm = lookup(t, t->scope_mm, &bs, &bd, &bl);
-    g.tension_cn = lookup(t, t->tension_cn, &bs, &bd, &bl);
+    g.scope_10um = lookup(t, t->scope_mm, &bs, &bd, &bl);
+    g.tension_100un = lookup(t, t->tension_cn, &bs, &bd, &bl);
+    g.scope_mm = cm_div_round32(g.scope_10um, 100);
+    g.tension_cn = cm_div_round32(g.tension_100un, 100);
     g.clamped = (uint8_t)(bs.clamped | bd.clamped | bl.clamped);
     return g;
 }

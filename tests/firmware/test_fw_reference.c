@@ -7,15 +7,16 @@
  * The bound, carried along by the reference tick by tick (bnd_u, bnd_i):
  *   payout = round(P + I):  0.5 um/s output rounding, 0.005 um/s for P and
  *     0.01 um/s for I at their 1e-8 m/s LSB, |K_T - K_T,fixed| |e| for the
- *     gain's quantisation, K_T * 0.005 N because T_c is rounded to its
- *     0.01 N LSB, plus the integrator's own bound bnd_i;
- *   bnd_i grows by (K_I * 0.005 N + |K_I - K_I,fixed| |e|) dt per integrating
- *     period (the integrator integrates the T_c rounding: this is the term
- *     that reaches the order of 1 mm/s over minutes), is inherited from the
- *     last output's bound at a bumpless preload, and never grows by a clamp
+ *     gain's quantisation, K_T * 0.5e-4 N because the law's T_c is rounded
+ *     to its 1e-4 N LSB, plus the integrator's own bound bnd_i;
+ *   bnd_i grows by (K_I * 0.5e-4 N + |K_I - K_I,fixed| |e|) dt per
+ *     integrating period (the integrator integrates the T_c rounding; with
+ *     T_c at the output's 0.01 N LSB this term alone would reach 1 mm/s in
+ *     ten minutes, hence the two extra digits), is inherited from the last
+ *     output's bound at a bumpless preload, and never grows by a clamp
  *     (clamping is 1-Lipschitz);
  *   manual and hold outputs are exact integers (bound 0).
- *   vehicle: 0.5 um/s rounding + K_V * 0.5 mm (L_c rounded to 1 mm).
+ *   vehicle: 0.5 um/s rounding + K_V * 0.5e-5 m (L_c rounded to 1e-5 m).
  * The limit decisions are made on the same integer samples; the ticks where
  * the reference's P + I lies within its bound of a limit (where the two could
  * legitimately decide differently) are counted and reported; the status
@@ -32,7 +33,8 @@
 #include "cablemgr/cablemgr.h"
 #include "portable/fwt_script.h"
 
-#define TC_LSB_N 0.01
+#define TC_LSB_N 1e-4 /* the fine LSB the law uses for an interpolated T_c */
+#define LC_LSB_M 1e-5 /* and for L_c */
 
 typedef struct {
     /* parameters, SI */
@@ -302,7 +304,7 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
     *tc_out = tc;
     *mode_out = r->mode;
     *bnd_u = bnd;
-    *bnd_v = (running && s_ok) ? 0.5e-6 + r->kv * 0.5e-3 : 0;
+    *bnd_v = (running && s_ok) ? 0.5e-6 + r->kv * 0.5 * LC_LSB_M : 0;
     return st;
 }
 
@@ -349,10 +351,11 @@ static void fixed_matches_reference(void **state)
     }
     print_message("fixed vs. float over 600 s: payout %.3f um/s (largest bound %.3f), vehicle %.3f um/s "
                   "(bound %.3f), L_c %.4f mm, T_c %.4f cN, ticks near a limit decision %d\n",
-                  worst_u * 1e6, worst_bu * 1e6, worst_v * 1e6, (0.5e-6 + r.kv * 0.5e-3) * 1e6,
+                  worst_u * 1e6, worst_bu * 1e6, worst_v * 1e6, (0.5e-6 + r.kv * 0.5 * LC_LSB_M) * 1e6,
                   worst_lc * 1e3, worst_tc * 1e2, r.ties);
-    assert_true(worst_lc <= 0.5e-3 + 1e-12);
-    assert_true(worst_tc <= 0.5e-2 + 1e-12);
+    /* the goals in force, rounded to their output LSB from the fine value */
+    assert_true(worst_lc <= 0.505e-3 + 1e-12);
+    assert_true(worst_tc <= 0.505e-2 + 1e-12);
     /* the history visits what it claims to visit */
     const unsigned must[] = {CM_STB_RATE_LIMIT,      CM_STB_INT_FROZEN,    CM_STB_RENDER,
                              CM_STB_TENSION_INVALID, CM_STB_TENSION_STALE, CM_STB_SCOPE_IMPLAUSIBLE,

@@ -7,13 +7,15 @@
  * cm_sensor_t / cm_operator_t and carries cm_command_t (cm_io.h).
  *
  * Scaling of the internal signals (inputs/outputs: see cm_io.h):
- *   tension error e = T - T_c    LSB 0.01 N,      |e| <= 16777215
+ *   goals L_c, T_c (internal)    LSB 1e-5 m, 1e-4 N: the interpolation keeps
+ *                                two more digits than the outputs (cm_goal.h)
+ *   tension error e = T - T_c    LSB 1e-4 N,      |e| <= 1677721500
  *   P = K_T e, u = P + I         LSB 1e-8 m/s,    saturating int32 (+-21 m/s)
  *   integrator I                 LSB 1e-8 m/s,    |I| <= L_s <= 8.388607 m/s,
  *                                plus a remainder (LSB 1e-17 m/s) so that the
  *                                integration K_I e dt loses nothing
  *   payout command               LSB 1e-6 m/s,    |u| <= rate_max_umps
- *   scope error L_c - L          LSB 1 mm,        |.| <= 8388607
+ *   scope error L_c - L          LSB 1e-5 m,      |.| <= 838860700
  *   scope-loop correction        LSB 1e-6 m/s,    |.| <= speed_limit_umps
  *   vehicle speed command        LSB 1e-6 m/s,    -8388608..8388607 (saturates)
  */
@@ -56,8 +58,8 @@ typedef struct {
     int32_t prev_scope_mm;        /* last in-range payout counter reading */
     int32_t ship_mmps;            /* last in-range ship speed */
     int32_t payout_umps;          /* payout command of the previous period */
-    int32_t scope_goal_mm;        /* L_c in force */
-    int32_t tension_goal_cn;      /* T_c in force */
+    int32_t scope_goal_10um;      /* table L_c, LSB 1e-5 m */
+    int32_t tension_goal_100un;   /* table T_c, LSB 1e-4 N */
     uint16_t stale_count;         /* periods since the last fresh tension sample */
     uint16_t good_count;          /* consecutive good fresh samples */
     uint16_t faults;              /* fault bits kept between periods */

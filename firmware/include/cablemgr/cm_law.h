@@ -6,23 +6,24 @@
 #include <stdint.h>
 #include "cablemgr/cm_params.h"
 
-/* Proportional term K_T e, LSB 1e-8 m/s (e: LSB 0.01 N). */
-int32_t cm_law_p_e8(const cm_params_t *p, int32_t e_cn);
+/* Proportional term K_T e, LSB 1e-8 m/s (e: LSB 1e-4 N, |e| <= 1677721500). */
+int32_t cm_law_p_e8(const cm_params_t *p, int32_t e_100un);
 
 /* One integration step I += K_I e dt (dt = CM_PERIOD_MS) with the remainder
  * carried in *rem (LSB 1e-17 m/s), then I limited to +-L_s. I: LSB 1e-8 m/s. */
-void cm_law_integrate(const cm_params_t *p, int32_t *integ_e8, int32_t *rem, int32_t e_cn);
+void cm_law_integrate(const cm_params_t *p, int32_t *integ_e8, int32_t *rem, int32_t e_100un);
 
 /* Unlimited PI sum P + I rounded to the payout LSB (1e-6 m/s). */
-int32_t cm_law_pi_umps(const cm_params_t *p, int32_t integ_e8, int32_t e_cn);
+int32_t cm_law_pi_umps(const cm_params_t *p, int32_t integ_e8, int32_t e_100un);
 
 /* x limited to +-lim; *held = 1 if the limit acted. */
 int32_t cm_law_limit(int32_t x, int32_t lim, uint8_t *held);
 
 /* Scope loop: ship speed + limit(K_V (L_c - L), +-speed_limit), LSB 1e-6 m/s,
- * saturated to the cm_io.h output range. *limited = 1 if the limiter acted,
- * *saturated = 1 if the output range did. */
-int32_t cm_law_vehicle_umps(const cm_params_t *p, int32_t ship_mmps, int32_t scope_goal_mm, int32_t scope_mm,
-                            uint8_t *limited, uint8_t *saturated);
+ * saturated to the cm_io.h output range; L_c in 1e-5 m (the goal's fine
+ * LSB), L in 1 mm. *limited = 1 if the limiter acted, *saturated = 1 if the
+ * output range did. */
+int32_t cm_law_vehicle_umps(const cm_params_t *p, int32_t ship_mmps, int32_t scope_goal_10um,
+                            int32_t scope_mm, uint8_t *limited, uint8_t *saturated);
 
 #endif

@@ -197,9 +197,11 @@ static void t_goal_interpolation(fwt_t *t)
     r = cm_goal_lookup(&g, 3000, 2500, 0);
     FWT_EQ(t, r.scope_mm, 300000 + 6000 + 7500);
     FWT_EQ(t, r.tension_cn, 10000 + 3000 + 1250);
-    /* rounding: 1/3 of the way through 2000 mm of scope */
+    /* an exact grid value carries zero fine digits */
     r = cm_goal_lookup(&g, 1001, 0, 0);
     FWT_EQ(t, r.scope_mm, 302002);
+    FWT_EQ(t, r.scope_10um, 30200200);
+    FWT_EQ(t, r.tension_100un, 1100100);
     /* outside: clamped at the edges and flagged */
     r = cm_goal_lookup(&g, -5000, -3, 0);
     FWT_EQ(t, r.scope_mm, 302000);
@@ -228,6 +230,23 @@ static void t_goal_lateral_and_single(fwt_t *t)
     r = cm_goal_lookup(&g, 3000, 2500, 32767);
     FWT_EQ(t, r.scope_mm, 300000 + 6000 + 7500 + 500);
     FWT_EQ(t, r.clamped, 1);
+    /* thirds: the fine value keeps two digits, the output rounds */
+    cm_goal_table_t th = {0};
+    th.n_speed = 2;
+    th.n_depth = th.n_lateral = 1;
+    th.n_scope = th.n_tension = 2;
+    th.speed_mmps[1] = 3;
+    th.scope_mm[1] = 1;
+    th.tension_cn[0] = 10;
+    th.tension_cn[1] = 12;
+    r = cm_goal_lookup(&th, 1, 0, 0);
+    FWT_EQ(t, r.scope_10um, 33);
+    FWT_EQ(t, r.scope_mm, 0);
+    FWT_EQ(t, r.tension_100un, 1067);
+    FWT_EQ(t, r.tension_cn, 11);
+    r = cm_goal_lookup(&th, 2, 0, 0);
+    FWT_EQ(t, r.scope_10um, 67);
+    FWT_EQ(t, r.scope_mm, 1);
     /* one point per axis: constant */
     cm_goal_table_t one = {0};
     one.n_speed = one.n_depth = one.n_lateral = one.n_scope = one.n_tension = 1;
@@ -260,29 +279,34 @@ static void t_law_limiters(fwt_t *t)
     FWT_EQ(t, held, 1);
     FWT_EQ(t, cm_law_limit(INT32_MIN, 762000, &held), -762000);
     FWT_EQ(t, held, 1);
-    /* P: 10 N * 0.006852176 (m/s)/N = 68521.76 um/s */
-    FWT_EQ(t, cm_law_pi_umps(&p, 0, 1000), 68522);
-    FWT_EQ(t, cm_law_pi_umps(&p, 0, -1000), -68522);
-    FWT_EQ(t, cm_law_p_e8(&p, 1000), 6852176);
+    /* P: 10 N (100000 x 1e-4 N) * 0.006852176 (m/s)/N = 68521.76 um/s */
+    FWT_EQ(t, cm_law_pi_umps(&p, 0, 100000), 68522);
+    FWT_EQ(t, cm_law_pi_umps(&p, 0, -100000), -68522);
+    FWT_EQ(t, cm_law_p_e8(&p, 100000), 6852176);
+    FWT_EQ(t, cm_law_p_e8(&p, 1), 69); /* 1e-4 N -> 6.852e-7 m/s */
+    FWT_EQ(t, cm_law_p_e8(&p, -1), -69);
+    FWT_EQ(t, cm_law_p_e8(&p, 73), 5002); /* 73e-4 N -> 5.00209e-5 m/s */
     /* P + I: I = 0.3048 m/s */
-    FWT_EQ(t, cm_law_pi_umps(&p, 30480000, 1000), 373322);
+    FWT_EQ(t, cm_law_pi_umps(&p, 30480000, 100000), 373322);
     /* the whole tension range does not overflow: P saturates at the int32
      * range of its 1e-8 m/s LSB (21.47 m/s), far beyond any rate limit */
-    FWT_EQ(t, cm_law_p_e8(&p, 16777215), INT32_MAX);
-    FWT_EQ(t, cm_law_pi_umps(&p, 30480000, 16777215), 21779636);
-    FWT_EQ(t, cm_law_pi_umps(&p, -30480000, -16777215), -21779636);
-    /* scope loop: 10 m short at K_V 0.01 -> +0.1 m/s on top of the ship */
+    FWT_EQ(t, cm_law_p_e8(&p, 1677721500), INT32_MAX);
+    FWT_EQ(t, cm_law_pi_umps(&p, 30480000, 1677721500), 21779636);
+    FWT_EQ(t, cm_law_pi_umps(&p, -30480000, -1677721500), -21779636);
+    FWT_EQ(t, cm_law_pi_umps(&p, 0, INT32_MIN), -21474836);
+    /* scope loop (goal in 1e-5 m): 10 m short at K_V 0.01 -> +0.1 m/s on top of the ship */
     uint8_t lim = 9, sat = 9;
-    FWT_EQ(t, cm_law_vehicle_umps(&p, 1829, 497680, 487680, &lim, &sat), 1829000 + 100000);
+    FWT_EQ(t, cm_law_vehicle_umps(&p, 1829, 49768000, 487680, &lim, &sat), 1829000 + 100000);
     FWT_EQ(t, lim, 0);
     FWT_EQ(t, sat, 0);
     /* 100 m short: limited to 1.5 ft/s */
-    FWT_EQ(t, cm_law_vehicle_umps(&p, 1829, 587680, 487680, &lim, &sat), 1829000 + 457200);
+    FWT_EQ(t, cm_law_vehicle_umps(&p, 1829, 48768050, 487680, &lim, &sat), 1829005); /* 0.5 mm: 5 um/s */
+    FWT_EQ(t, cm_law_vehicle_umps(&p, 1829, 58768000, 487680, &lim, &sat), 1829000 + 457200);
     FWT_EQ(t, lim, 1);
     FWT_EQ(t, cm_law_vehicle_umps(&p, 1829, 0, 8388607, &lim, &sat), 1829000 - 457200);
     FWT_EQ(t, lim, 1);
     /* the output range saturates (and says so) */
-    FWT_EQ(t, cm_law_vehicle_umps(&p, 32767, 487680, 487680, &lim, &sat), 8388607);
+    FWT_EQ(t, cm_law_vehicle_umps(&p, 32767, 48768000, 487680, &lim, &sat), 8388607);
     FWT_EQ(t, sat, 1);
     FWT_EQ(t, cm_law_vehicle_umps(&p, -32768, 0, 8388607, &lim, &sat), -8388608);
     FWT_EQ(t, sat, 1);
@@ -296,34 +320,43 @@ static void t_law_integrator(fwt_t *t)
      * the remainder makes k steps exactly trunc(34260.88 k) */
     int32_t i = 0, rem = 0;
     for (int k = 0; k < 100; k++)
-        cm_law_integrate(&p, &i, &rem, 1000);
+        cm_law_integrate(&p, &i, &rem, 100000);
     FWT_EQ(t, i, 3426088);
     FWT_EQ(t, rem, 0);
     for (int k = 0; k < 3; k++)
-        cm_law_integrate(&p, &i, &rem, 1000);
+        cm_law_integrate(&p, &i, &rem, 100000);
     FWT_EQ(t, i, 3426088 + 102782); /* 3 * 34260.88 = 102782.64 */
     FWT_EQ(t, rem, 640000000);
     /* windup: the largest error drives I to +L_s and it stays there */
     i = 0;
     rem = 0;
     for (int k = 0; k < 200; k++)
-        cm_law_integrate(&p, &i, &rem, 16777215);
+        cm_law_integrate(&p, &i, &rem, 1677721500);
     FWT_EQ(t, i, 30480000);
     FWT_EQ(t, rem, 0);
     /* recovery starts at once: no hidden windup beyond the limit */
-    cm_law_integrate(&p, &i, &rem, -1000);
+    cm_law_integrate(&p, &i, &rem, -100000);
     FWT_EQ(t, i, 30480000 - 34260);
     FWT_EQ(t, rem, -880000000);
     i = 0;
     rem = 0;
     for (int k = 0; k < 200; k++)
-        cm_law_integrate(&p, &i, &rem, -16777215);
+        cm_law_integrate(&p, &i, &rem, -1677721500);
     FWT_EQ(t, i, -30480000);
     /* L_s = 0: a pure P controller */
     p.int_limit_umps = 0;
     i = 0;
-    cm_law_integrate(&p, &i, &rem, 16777215);
+    cm_law_integrate(&p, &i, &rem, 1677721500);
     FWT_EQ(t, i, 0);
+    /* the extreme operands saturate instead of wrapping */
+    p.int_limit_umps = 762000;
+    p.ki_pmps_per_ns = 2000000000;
+    i = 0;
+    rem = 0;
+    cm_law_integrate(&p, &i, &rem, INT32_MAX);
+    FWT_EQ(t, i, 76200000);
+    cm_law_integrate(&p, &i, &rem, INT32_MIN);
+    FWT_EQ(t, i, -76200000); /* 2e9 * -2^31 * 1e-17 m/s = -42.9 m/s in one step: clamped */
 }
 
 /* ---- supervisor ------------------------------------------------------------ */
