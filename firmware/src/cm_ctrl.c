@@ -61,7 +61,7 @@ static int supervise_tension(cm_ctrl_t *c, const cm_sensor_t *s)
     const cm_params_t *p = c->p;
     if (s->tension_fresh) {
         c->stale_count = 0;
-        if (!s->tension_valid || s->tension_cn < 0 || s->tension_cn > CM_TENSION_MAX_CN) {
+        if (s->tension_valid != 1 || s->tension_cn < 0 || s->tension_cn > CM_TENSION_MAX_CN) {
             c->faults |= CM_ST_TENSION_INVALID;
             c->good_count = 0;
         } else {

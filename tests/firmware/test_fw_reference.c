@@ -164,7 +164,7 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
     /* tension */
     if (s->tension_fresh) {
         r->stale_count = 0;
-        if (!s->tension_valid || s->tension_cn < 0 || s->tension_cn > 16777215) {
+        if (s->tension_valid != 1 || s->tension_cn < 0 || s->tension_cn > 16777215) {
             r->tinv = 1;
             r->good_count = 0;
         } else {

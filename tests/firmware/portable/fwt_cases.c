@@ -543,6 +543,11 @@ static void t_sup_scope_window(fwt_t *t)
     r.s.tension_cn = 31138 - 5000;
     rig_step(&r);
     FWT_CHECK(t, r.out.payout_rate_cmd_umps < 0);
+    r.s.scope_mm = 800000; /* at the maximum: payout allowed again */
+    r.s.tension_cn = 31138 + 5000;
+    rig_step(&r);
+    FWT_EQ(t, r.out.status & CM_ST_SCOPE_MAX, 0);
+    FWT_CHECK(t, r.out.payout_rate_cmd_umps > 0);
 }
 
 static void t_sup_tension_faults(fwt_t *t)
@@ -554,7 +559,7 @@ static void t_sup_tension_faults(fwt_t *t)
     r.op.op_seq++;
     r.op.override_scope = 1;
     r.op.scope_goal_mm = 487680 + 20000; /* the scope loop would ask +0.2 m/s */
-    r.s.tension_valid = 0;
+    r.s.tension_valid = 2;               /* only 1 means good */
     rig_step(&r);
     FWT_CHECK(t, r.out.status & CM_ST_TENSION_INVALID);
     FWT_CHECK(t, r.out.status & CM_ST_SAFE_HOLD);
@@ -655,6 +660,7 @@ static void t_sup_aux_and_goals(fwt_t *t)
     FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 1829000); /* the last good ship speed */
     r.s.ship_speed_mmps = 3000;                       /* beyond the table's 8 ft/s */
     rig_step(&r);
+    FWT_EQ(t, r.out.status & (CM_ST_AUX_INVALID | CM_ST_SAFE_HOLD), 0); /* back in range */
     FWT_CHECK(t, r.out.status & CM_ST_GOAL_CLAMPED);
     FWT_EQ(t, r.out.scope_goal_mm, 548640);
     FWT_EQ(t, r.out.tension_goal_cn, 40034);
