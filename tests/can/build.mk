@@ -1,0 +1,29 @@
+# The CAN codec (firmware/src/can/) is part of the firmware core library
+# libcablemgr (firmware/src/build.mk); these are its tests and the SocketCAN
+# I/O of both ends of the loop.
+
+# SocketCAN I/O of both ends (host only).
+CM_CAN_HOST_SRCS := firmware/port/host/can_socket.c firmware/port/host/can_node_io.c sim/src/link/link_can.c
+$(call static_lib,cmcanhost,$(CM_CAN_HOST_SRCS))
+$(call host_program,can_loop_peer,tests/can/can_loop_peer.c,cmcanhost cablemgr)
+CAN_SOCKET_DEPS := $(BIN)/can_loop_peer $(BIN)/cm_can_codec_cli
+
+$(call cmocka_test,test_cm_can,tests/can/test_cm_can.c,cablemgr)
+
+# Packs/unpacks frames over stdin/stdout for the cantools conformance test.
+$(call host_program,cm_can_codec_cli,tests/can/cm_can_codec_cli.c,cablemgr)
+
+# ---- pytest: conformance on the host, SocketCAN tests where vcan0 exists ----
+CAN_PYTEST := $(PY) -m pytest -q -p no:cacheprovider
+.PHONY: test-can test-can-conformance test-can-socket
+test-can-conformance: $(BIN)/cm_can_codec_cli | $(STAMP)
+	$(CAN_PYTEST) tests/can/test_conformance.py
+
+# One guest boot for the whole SocketCAN suite (tools/vm_run.sh runs on the host
+# kernel instead where it has vcan). The guest prints its kernel version and
+# the pytest summary, so the log shows the tests ran on real SocketCAN.
+test-can-socket: $(CAN_SOCKET_DEPS) | $(STAMP)
+	tools/vm_run.sh bash tests/can/run_socket_suite.sh
+
+test-can: test-can-conformance test-can-socket
+TEST_GOALS += test-can
