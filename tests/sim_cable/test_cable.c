@@ -694,17 +694,47 @@ static void test_damper_dissipation(void **state)
     free(f);
 }
 
+/* The drag stiffness estimate: a vertical rod at rest under a ship moving at
+ * V through still water has rate rho Cdn D V / (mu + mu_a). */
+static void test_drag_rate(void **state)
+{
+    (void)state;
+    fx_t *f = fx_new(1, 10.0);
+    f->m.flags = CS_CABLE_NO_MASS_FLUX;
+    f->env.tow_vel_mps[0] = 2.0;
+    cs_cable_work_t *w = cs_cable_work_new(&f->m);
+    double G[3], H[9];
+    assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+    const double area = 3.14159265358979323846 * f->m.diameter_m * f->m.diameter_m / 4.0;
+    const double mu_n = (f->m.cable_density_kgpm3 + f->m.added_mass_coeff * f->m.water_density_kgpm3) * area;
+    const double expect = f->m.water_density_kgpm3 * f->m.normal_drag_coeff * f->m.diameter_m * 2.0 / mu_n;
+    assert_true(fabs(cs_cable_work_drag_rate(w) / expect - 1.0) < 1e-12);
+    f->m.flags |= CS_CABLE_NO_DRAG;
+    assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+    assert_true(cs_cable_work_drag_rate(w) == 0.0);
+    cs_cable_work_free(w);
+    free(f);
+}
+
 int main(void)
 {
+    /* clang-format off */
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_aba_matches_dense),       cmocka_unit_test(test_single_rod_pendulum),
-        cmocka_unit_test(test_free_chain_energy),       cmocka_unit_test(test_damper_dissipation),
-        cmocka_unit_test(test_planar_stays_planar),     cmocka_unit_test(test_critical_angle_in_current),
-        cmocka_unit_test(test_galilean_invariance),     cmocka_unit_test(test_tip_mobility),
-        cmocka_unit_test(test_kinematics_consistency),  cmocka_unit_test(test_tow_force),
-        cmocka_unit_test(test_singular_hinge_reported), cmocka_unit_test(test_set_shape_roundtrip),
+        cmocka_unit_test(test_aba_matches_dense),
+        cmocka_unit_test(test_single_rod_pendulum),
+        cmocka_unit_test(test_free_chain_energy),
+        cmocka_unit_test(test_damper_dissipation),
+        cmocka_unit_test(test_planar_stays_planar),
+        cmocka_unit_test(test_critical_angle_in_current),
+        cmocka_unit_test(test_galilean_invariance),
+        cmocka_unit_test(test_tip_mobility),
+        cmocka_unit_test(test_kinematics_consistency),
+        cmocka_unit_test(test_tow_force),
+        cmocka_unit_test(test_singular_hinge_reported),
+        cmocka_unit_test(test_drag_rate),
+        cmocka_unit_test(test_set_shape_roundtrip),
         cmocka_unit_test(test_model_validation),
-        /* one per line */
     };
+    /* clang-format on */
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -114,6 +114,11 @@ void cs_cable_work_tip(const cs_cable_work_t *w, double pos_m[3], double vel_mps
 /* Force of the ship on the cable at the tow point (hinge 1) for a tip force
  * lambda, after cs_cable_aba; its norm is the tension at the ship. */
 void cs_cable_tow_force(const cs_cable_work_t *w, const double lambda_n[3], double force_n[3]);
+/* Stiffness of the drag in the last cs_cable_aba, 1/s: the largest rate of
+ * the drag's linearization per apparent mass over the rods. Quadratic drag on
+ * a light cable is what limits an explicit step: RK4 is stable for
+ * dt < ~2.8 / rate (2.785 is its real-axis stability bound). */
+double cs_cable_work_drag_rate(const cs_cable_work_t *w);
 /* 0-based rod whose hinge made the last cs_cable_aba fail, -1 if none. */
 int cs_cable_work_singular_rod(const cs_cable_work_t *w);
 

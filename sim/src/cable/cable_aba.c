@@ -29,6 +29,7 @@ struct cs_cable_work {
     double *c1;   /* 6n  2x3 */
     double tip_pos[3], tip_vel[3], tip_nu[3];
     double len_m;
+    double drag_rate_per_s;
     /* hinge 1: f_0 = Mh_0 A_0 + bh_0 + K_0 lambda, A_0 = g_0 + h_0 lambda */
     double tow_M[6][6], tow_b[6], tow_K[6][3], tow_g[6], tow_h[6][3];
     int singular_rod;
@@ -156,6 +157,7 @@ static void kinematic_pass(const cs_cable_model_t *m, const cs_cable_state_t *s,
     const int n = m->n;
     const double L = d->len_m, Ld = d->len_rate_mps, Ldd = d->len_acc_mps2;
     const double *q = s->q_rad, *qd = s->qd_radps;
+    w->drag_rate_per_s = 0.0;
     double frame[3][3], omega[3] = {0.0, 0.0, 0.0}, pos[3], vel[3], nu_prev[3] = {0.0, 0.0, 0.0};
     memcpy(frame, cs__tow_frame, sizeof frame);
     v3_copy(env->tow_pos_m, pos);
@@ -191,7 +193,10 @@ static void kinematic_pass(const cs_cable_model_t *m, const cs_cable_state_t *s,
             mid_pos[i] = pos[i] + 0.5 * L * u[i];
             mid_vel[i] = vel[i] + 0.5 * (Ld * u[i] + L * ou[i]);
         }
-        cs__rod_force(m, d, env, j, u, mid_pos, mid_vel, F);
+        double rate;
+        cs__rod_force(m, d, env, j, u, mid_pos, mid_vel, F, &rate);
+        if (rate > w->drag_rate_per_s)
+            w->drag_rate_per_s = rate;
         v3_cross(u, F, uF);
         double *b = w->bias + 6 * j;
         for (int i = 0; i < 3; i++) {
@@ -233,6 +238,11 @@ void cs_cable_tow_force(const cs_cable_work_t *w, const double lambda_n[3], doub
             f += w->tow_M[r][c] * A[c];
         force_n[r] = f;
     }
+}
+
+double cs_cable_work_drag_rate(const cs_cable_work_t *w)
+{
+    return w->drag_rate_per_s;
 }
 
 int cs_cable_work_singular_rod(const cs_cable_work_t *w)

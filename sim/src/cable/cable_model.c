@@ -115,8 +115,11 @@ void cs__hinge_frame(const double parent[3][3], double q1, double q2, double a1[
 }
 
 void cs__rod_force(const cs_cable_model_t *m, const cs__cable_derived_t *d, const cs_cable_env_t *env, int j,
-                   const double u[3], const double mid_pos[3], const double mid_vel[3], double force_n[3])
+                   const double u[3], const double mid_pos[3], const double mid_vel[3], double force_n[3],
+                   double *drag_rate_per_s)
 {
+    if (drag_rate_per_s)
+        *drag_rate_per_s = 0.0;
     const double L = d->len_m;
     force_n[0] = 0.0;
     force_n[1] = 0.0;
@@ -135,6 +138,12 @@ void cs__rod_force(const cs_cable_model_t *m, const cs__cable_derived_t *d, cons
         const double kn = 0.5 * m->water_density_kgpm3 * m->diameter_m * L * m->normal_drag_coeff;
         for (int i = 0; i < 3; i++)
             force_n[i] -= ka * fabs(v1) * v1 * u[i] + kn * vn_mag * vn[i];
+        if (drag_rate_per_s) {
+            /* d(k |v| v)/dv = 2 k |v| along v, per apparent mass of the rod */
+            const double rn = 2.0 * kn * vn_mag / (d->mu_normal_kgpm * L);
+            const double ra = 2.0 * ka * fabs(v1) / (d->mu_axial_kgpm * L);
+            *drag_rate_per_s = rn > ra ? rn : ra;
+        }
     }
     if (j == 0 && !(m->flags & CS_CABLE_NO_MASS_FLUX)) {
         /* Material leaves the tow point with the ship's velocity plus the
