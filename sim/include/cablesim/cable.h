@@ -52,9 +52,9 @@ typedef struct {
  * Hinge parametrization (a universal joint per hinge). Each rod carries a frame
  * (e1, e2, e3) with e3 along the rod, from its hinge toward the tip. The frame
  * of rod j is that of rod j-1 rotated by q[2j] about e1 of rod j-1, then by
- * q[2j+1] about the rotated e2; both axes are perpendicular to rod j-1 at the
- * first rotation and to rod j at the second, so there is no torsion degree of
- * freedom. Rod "-1" is the fixed tow frame e1 = -y (horizontal, normal to the
+ * q[2j+1] about the rotated e2. The first axis is perpendicular to rod j-1,
+ * the second to rod j (rods have no inertia about their own axis), so there is
+ * no torsion degree of freedom. Rod "-1" is the fixed tow frame e1 = -y (horizontal, normal to the
  * towing x-z plane), e2 = -x, e3 = -z: q[0] is the angle of rod 1 from the
  * vertical, positive toward +x (the vehicle leads the ship, so the operating
  * cable streams forward and down with q[0] between 0 and 90 deg), q[1] its
