@@ -50,7 +50,7 @@ static void test_winch_limits(void **st)
     assert_true(fabs(cs_winch_accel(w, 0.0, 100.0) - w->max_accel_mps2) < 1e-12);
     assert_true(fabs(cs_winch_accel(w, 0.0, -100.0) + w->max_accel_mps2) < 1e-12);
     double r = 0.0, h = 0.001, rmax = 0.0;
-    for (int i = 0; i < 20000; i++) {
+    for (int i = 0; i < 100000; i++) {
         double a = cs_winch_accel(w, r, 100.0);
         assert_true(fabs(a) <= w->max_accel_mps2 + 1e-12);
         r += h * a;

@@ -44,7 +44,7 @@ void cs_system_model_default(cs_system_model_t *m, int n)
         .tension_feedforward = 0.5,
         .antiwindup_time_s = 2.0,
     };
-    m->winch = (cs_winch_model_t){.max_rate_mps = 2.5 * FT_M, .max_accel_mps2 = 0.5, .time_constant_s = 0.5};
+    m->winch = (cs_winch_model_t){.max_rate_mps = 2.5 * FT_M, .max_accel_mps2 = 0.15, .time_constant_s = 3.0};
     m->current.n_points = 0;
     /* (s + 5)^3 = s^3 + 15 s^2 + 75 s + 125: a triple pole at -5 rad/s. */
     m->constraint = (cs_constraint_model_t){
