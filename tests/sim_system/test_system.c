@@ -261,9 +261,10 @@ static void test_lambda_taut_real_cable(void **st)
     m.uuv.mass_kg = 20.0;
     m.uuv.added_mass_kg = 20.0;
     cs_system_t *s = make(&m);
-    int rc = cs_system_init_steady(s, S, U, 50.0, 70 * LBF_N, err, sizeof err);
+    /* The continuum steady shape is close enough: the point is the solve. */
+    int rc = cs_system_init_continuum(s, S, U, 50.0, 70 * LBF_N, err, sizeof err);
     if (rc != 0)
-        fprintf(stderr, "init_steady: %s\n", err);
+        fprintf(stderr, "init_continuum: %s\n", err);
     assert_int_equal(rc, 0);
     /* Push the vehicle off its steady state: thrust saturated, moving
      * faster than the tip, so the solve has work to do. */
