@@ -16,8 +16,8 @@ $(call host_program,cablesim,sim/app/main.c sim/app/transport.c,$(CS_APP_LIBS),-
 bench-app: $(BIN)/cablesim
 	@$(BIN)/cablesim run sim/scenarios/deploy.ini --out $(BUILD)/bench/deploy --n 50 --quiet
 	@printf 'bench-app: deploy, n = 50, in process: '; \
-	  grep -o 'Wall time [^,]*, real-time factor [0-9.]*x' $(BUILD)/bench/deploy/summary.txt; \
+	  grep -o 'Wall time .*CPU time)' $(BUILD)/bench/deploy/summary.txt; \
 	  rtf=$$(grep -o 'real-time factor [0-9.]*' $(BUILD)/bench/deploy/summary.txt | grep -o '[0-9.]*$$'); \
-	  awk -v r="$$rtf" 'BEGIN { printf "bench-app: goal >= 100x: %s\n", (r >= 100 ? "met" : "NOT met") }'
+	  awk -v r="$$rtf" 'BEGIN { printf "bench-app: goal >= 100x (wall clock): %s\n", (r >= 100 ? "met" : "NOT met (a loaded machine inflates wall time: see the CPU-time factor)") }'
 BENCH_GOALS += bench-app
 endif

@@ -13,11 +13,16 @@
 #include "cablesim/summary.h"
 #include "cablesim/system.h"
 
-static double now_s(void)
+static double clock_s(clockid_t id)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(id, &ts);
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static double now_s(void)
+{
+    return clock_s(CLOCK_MONOTONIC);
 }
 
 /* Apply one [commands] line to the operator message and the held
@@ -81,6 +86,7 @@ int cs_run_loop(const cs_loop_args_t *a)
     const cs_scenario_t *sc = a->scenario;
     char err[512] = "";
     int failed = 0;
+    const double t_init_wall = now_s();
     cs_system_t *sys = cs_system_new(&sc->model, err, sizeof err);
     if (!sys) {
         fprintf(stderr, "cablesim: %s: %s\n", a->scenario_path, err);
@@ -108,7 +114,7 @@ int cs_run_loop(const cs_loop_args_t *a)
     memset(&op, 0, sizeof op);
     double ship_speed_mps = sc->ship_speed_cmd_mps, depth_m = sc->vehicle_depth_cmd_m;
     int next_event = 0;
-    const double t0_wall = now_s();
+    const double t0_wall = now_s(), t0_cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID);
     double last_progress = t0_wall;
 
     for (long k = 0; k <= n_ticks; k++) {
@@ -197,7 +203,7 @@ int cs_run_loop(const cs_loop_args_t *a)
     }
     if (progress)
         fputc('\n', stderr);
-    const double wall_s = now_s() - t0_wall;
+    const double wall_s = now_s() - t0_wall, cpu_s = clock_s(CLOCK_PROCESS_CPUTIME_ID) - t0_cpu;
     if (cs_runlog_close(&log) != 0 && !failed) {
         snprintf(err, sizeof err, "%s: cannot write the output: %s", a->out_dir, strerror(errno));
         failed = 1;
@@ -205,8 +211,13 @@ int cs_run_loop(const cs_loop_args_t *a)
     if (failed)
         fprintf(stderr, "cablesim: %s\n", err);
     const int sig = *a->stop_signal;
-    const cs_summary_meta_t meta = {a->scenario_path, sc->duration_s, wall_s, failed ? 0 : sig,
-                                    failed ? err : NULL};
+    const cs_summary_meta_t meta = {.scenario = a->scenario_path,
+                                    .duration_s = sc->duration_s,
+                                    .wall_s = wall_s,
+                                    .cpu_s = cpu_s,
+                                    .init_wall_s = t0_wall - t_init_wall,
+                                    .interrupted_by = failed ? 0 : sig,
+                                    .error = failed ? err : NULL};
     char text[2048];
     cs_summary_format(&sum, &meta, text, sizeof text);
     write_summary(a->out_dir, text, a->quiet);

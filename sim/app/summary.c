@@ -134,5 +134,9 @@ void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *
     put(&o, "Lambda solve: %ld iterations (%.2f per tick, max %d), %d failures. ", s->lambda_iterations,
         (double)s->lambda_iterations / s->ticks, s->max_lambda_iterations, s->lambda_failures);
     double sim_s = s->t_s - s->first_t_s;
-    put(&o, "Wall time %.2f s, real-time factor %.1fx.", m->wall_s, m->wall_s > 0 ? sim_s / m->wall_s : 0.0);
+    put(&o,
+        "Wall time %.2f s (CPU %.2f s; initial state %.2f s before), real-time factor %.1fx (%.1fx on CPU "
+        "time).",
+        m->wall_s, m->cpu_s, m->init_wall_s, m->wall_s > 0 ? sim_s / m->wall_s : 0.0,
+        m->cpu_s > 0 ? sim_s / m->cpu_s : 0.0);
 }

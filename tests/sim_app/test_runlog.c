@@ -105,11 +105,11 @@ static void test_summary_settling(void **state)
     assert_true(s.peak_constraint_error_m == 0.004);
     assert_int_equal(s.lambda_iterations, 602);
     char text[2048];
-    const cs_summary_meta_t m = {"x.ini", 30, 0.3, 2, NULL};
+    const cs_summary_meta_t m = {"x.ini", 30, 0.3, 0.2, 0.1, 2, NULL};
     cs_summary_format(&s, &m, text, sizeof text);
     assert_non_null(strstr(text, "INTERRUPTED by SIGINT"));
     assert_non_null(strstr(text, "at t = 20.0 s"));
-    assert_non_null(strstr(text, "real-time factor 100.0x"));
+    assert_non_null(strstr(text, "real-time factor 100.0x (150.0x on CPU time)"));
 }
 
 static void test_summary_not_settled(void **state)
@@ -138,7 +138,7 @@ static void test_summary_goal_step(void **state)
     double ts = cs_summary_settling_time(&s);
     assert_true(ts > 37.4 && ts < 37.6); /* within 0.25 m of 50 m from t = 37.5 s */
     char text[2048];
-    const cs_summary_meta_t m = {"x.ini", 60, 1.0, 0, NULL};
+    const cs_summary_meta_t m = {"x.ini", 60, 1.0, 0.5, 0.1, 0, NULL};
     cs_summary_format(&s, &m, text, sizeof text);
     if (!strstr(text, "s after the scope goal changed at t = 10.0 s") ||
         !strstr(text, "2.00 % of the 50.0 m step"))

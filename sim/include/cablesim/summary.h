@@ -39,7 +39,9 @@ double cs_summary_settling_time(const cs_summary_t *s);
 typedef struct {
     const char *scenario;
     double duration_s;
-    double wall_s;
+    double wall_s;      /* of the ticks (what the real-time factor is measured on) */
+    double cpu_s;       /* CPU time of this process over the ticks */
+    double init_wall_s; /* finding the initial state */
     int interrupted_by; /* signal number, 0 = none */
     const char *error;  /* NULL = none */
 } cs_summary_meta_t;
