@@ -15,4 +15,7 @@ $(call cmocka_test,test_sim_loop,tests/sim_app/test_loop.c,$(CS_APP_LIBS),-linih
 # Runs the real program and signals it.
 $(call cmocka_test,test_sim_signal,tests/sim_app/test_signal.c,,)
 $(BUILD)/rel/tests/test_sim_signal $(BUILD)/san/tests/test_sim_signal: $(BIN)/cablesim
+$(call objs,rel,tests/sim_app/test_signal.c) $(call objs,san,tests/sim_app/test_signal.c): \
+  CSTD := $(HOST_STD) -DCABLESIM='"$(BIN)/cablesim"'
+
 endif

@@ -16,7 +16,9 @@
 #include <time.h>
 #include <unistd.h>
 
+#ifndef CABLESIM
 #define CABLESIM "build/bin/cablesim"
+#endif
 #define N_COLUMNS 18
 
 static char dir[64];
