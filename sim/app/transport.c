@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cablesim/link_can.h"
 #include "cablesim/link_inproc.h"
 #include "cablesim/link_lcm.h"
 
@@ -45,6 +46,23 @@ static cs_link_t *open_lcm(const cs_transport_args_t *a, char *err, size_t err_l
     return cs_link_lcm_open(&o, err, err_len);
 }
 
+static cs_link_t *open_can(const cs_transport_args_t *a, char *err, size_t err_len)
+{
+    cs_link_can_opts_t o = {CS_LINK_CAN_TIMEOUT_MS_DEFAULT, CS_LINK_CAN_RETRIES_DEFAULT, 0,
+                            CS_LINK_CAN_ANSWER_MS_DEFAULT};
+    const char *ifname = cs_transport_opt(a, "--can-if");
+    if (!ifname) {
+        snprintf(err, err_len, "--transport can needs --can-if IF (e.g. vcan0)");
+        return NULL;
+    }
+    if (int_opt(a, "--can-timeout-ms", CS_LINK_CAN_TIMEOUT_MS_DEFAULT, 1, 600000, &o.timeout_ms, err,
+                err_len) ||
+        int_opt(a, "--can-retries", CS_LINK_CAN_RETRIES_DEFAULT, 0, 1000, &o.retries, err, err_len))
+        return NULL;
+    o.realtime = cs_transport_opt(a, "--realtime") != NULL;
+    return cs_link_can_open(ifname, &o, err, err_len);
+}
+
 /* Add a transport here: its name, help, value flags and open function. */
 const cs_transport_t CS_TRANSPORTS[] = {
     {"inproc", "the firmware core linked into this process (default)", {NULL}, {NULL}, open_inproc},
@@ -56,6 +74,13 @@ const cs_transport_t CS_TRANSPORTS[] = {
       "tries)",
       "FILE  write each tick's round trip in us to FILE", NULL},
      open_lcm},
+    {"can",
+     "SocketCAN to cablemgr-node --transport can (frames of firmware/can/cablemgr.dbc)",
+     {"--can-if", "--can-timeout-ms", "--can-retries", NULL},
+     {"IF  the CAN interface, e.g. vcan0",
+      "MS  send a tick again after MS ms without its command (default 500)",
+      "R  sends after the first before the run stops (default 3)", NULL},
+     open_can},
 };
 const int CS_N_TRANSPORTS = sizeof CS_TRANSPORTS / sizeof CS_TRANSPORTS[0];
 
