@@ -14,9 +14,9 @@ typedef struct cs_link cs_link_t;
 /* Simulator state published once per tick for viewers and loggers (optional). */
 typedef struct {
     double t_s;
-    int n_nodes;             /* n + 1 hinge/tip points */
+    int n_nodes;              /* n + 1 hinge/tip points */
     const double *node_xyz_m; /* 3 * n_nodes, inertial, z up */
-    double lambda_n[3];      /* tip force of the vehicle on the cable */
+    double lambda_n[3];       /* tip force of the vehicle on the cable */
     double constraint_error_m;
     int lambda_iterations;
 } cs_link_state_t;
