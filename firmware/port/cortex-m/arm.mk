@@ -44,6 +44,7 @@ M0PLUS_RAM_BUDGET  := 1024
 # must fit the stack block the linker script reserves), and the M0+ budget:
 # flash (text + data) <= 8 KiB, RAM (data + bss + reserved stack) <= 1 KiB.
 arm: $(ARM_IMAGES)
+	@sh $(CM_PORT)/check_core_globals.sh $(ARM_NM) $(patsubst %.c,$(ARM_DIR)/m0plus/%.o,$(FW_CORE_SRCS))
 	@for cfg in m0plus m4f; do \
 	  elf=$(ARM_DIR)/$$cfg/cablemgr.elf; \
 	  echo "== $$elf"; $(ARM_SIZE) $$elf; \
