@@ -29,12 +29,12 @@
 #include "cablemgr/cm_goal.h"
 
 /* Control period: 10 Hz. The scope loop's time constant is 1/K_V = 100 s and
- * the tension loop, the faster one, settles in tens of seconds in the paper's
- * runs (Figs. 7-9): 100 ms is far below both, so sampling adds no noticeable
- * lag. The winch moves at most 76 mm (2.5 ft/s) per period, small against a
- * 1600 ft scope, and render reacts within one period. A faster rate would
- * only multiply bus traffic and MCU load (an M0+ spends < 1 % of the period
- * in cm_step). The integration step K_I e dt uses this constant. */
+ * the tension loop, the faster one, brings the tension within 5 % of T_c in
+ * about 20 s from a slack start (sim/scenarios/stationkeep.ini): 100 ms is far
+ * below both, so sampling adds no noticeable lag. The winch moves at most 76 mm (2.5 ft/s) per period, small
+ * against a 1600 ft scope, and render reacts within one period. A faster rate would only multiply bus traffic
+ * and MCU load (an M0+ spends < 1 % of the period in cm_step). The integration step K_I e dt uses this
+ * constant. */
 #define CM_PERIOD_MS 100
 
 /* Sensor/output ranges of cm_io.h, as used by the validation. */
