@@ -109,9 +109,9 @@ static uint8_t next_mode(const cm_ctrl_t *c, int reset)
 }
 
 /* The winch's protections on a payout command u, in priority order: render
- * (pay out at full rate), then the scope window. *held = 1 if u changed. */
+ * (pay out at full rate), then the scope window. */
 static int32_t protect(const cm_params_t *p, int32_t u, int render, int scope_ok, int32_t scope_mm,
-                       uint16_t *st, uint8_t *held)
+                       uint16_t *st)
 {
     int32_t v = u;
     if (render)
@@ -126,7 +126,6 @@ static int32_t protect(const cm_params_t *p, int32_t u, int render, int scope_ok
         if (v > 0 && !render)
             v = 0;
     }
-    *held = (uint8_t)(v != u);
     return v;
 }
 
@@ -146,16 +145,15 @@ static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal_100un, int render,
         c->integ_rem = 0;
     }
     int32_t u_raw = cm_law_pi_umps(p, c->integ, e);
-    uint8_t rate_held = 0, prot_held = 0;
+    uint8_t rate_held = 0;
     int32_t u = cm_law_limit(u_raw, p->rate_max_umps, &rate_held);
     if (rate_held)
         *st |= CM_ST_RATE_LIMIT;
-    int32_t payout = protect(p, u, render, 1, scope_mm, st, &prot_held);
+    int32_t payout = protect(p, u, render, 1, scope_mm, st);
     /* Conditional integration: while a limit holds the output the integrator
      * is frozen if integrating would drive the law further into that limit;
      * it may unwind (integrate back toward the command in force). During
      * render the law is overridden and I is frozen outright. */
-    (void)prot_held;
     int freeze = render || (payout < u_raw && e > 0) || (payout > u_raw && e < 0);
     if (freeze)
         *st |= CM_ST_INT_FROZEN;
@@ -249,11 +247,11 @@ void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_com
         /* the operator's fallback: runs on faulted sensors, with the
          * protections whose sensor is still trusted */
         running = 1;
-        uint8_t rate_held = 0, held = 0;
+        uint8_t rate_held = 0;
         int32_t u = cm_law_limit(c->op.manual_payout_umps, p->rate_max_umps, &rate_held);
         if (rate_held)
             st |= CM_ST_RATE_LIMIT;
-        payout = protect(p, u, render, scope_ok, s->scope_mm, &st, &held);
+        payout = protect(p, u, render, scope_ok, s->scope_mm, &st);
     }
     int32_t vehicle;
     if (running && scope_ok) {
