@@ -383,7 +383,7 @@ static void test_steady_shape_catenary(void **st)
     const double S = 300.0, T0 = 400.0, below = 60.0;
     const double w = (2500.0 - 1025.0) * 9.81 * M_PI * 0.004 * 0.004 / 4.0;
     double nodes[3 * 31], standoff;
-    assert_int_equal(cs_steady_tow_shape(&m.cable, S, -1.8, T0, below, 30, nodes, &standoff), 0);
+    assert_int_equal(cs_steady_tow_shape(&m.cable, S, -1.8, T0, below, 30, nodes, &standoff, NULL), 0);
     /* Analytic tip angle by bisection on z(S) = below. */
     double lo = -1.5, hi = 1.5;
     for (int i = 0; i < 200; i++) {
@@ -416,12 +416,13 @@ static void test_steady_shape_operating_point(void **st)
     cs_system_model_t m = model();
     double nodes[3 * 51], standoff;
     const double S = 1600 * FT_M, U = 6 * FT_M;
-    assert_int_equal(cs_steady_tow_shape(&m.cable, S, -U, 70 * LBF_N, 50.0, 50, nodes, &standoff), 0);
+    assert_int_equal(cs_steady_tow_shape(&m.cable, S, -U, 70 * LBF_N, 50.0, 50, nodes, &standoff, NULL), 0);
     assert_true(standoff > 0.9 * S && standoff < S);
     assert_true(fabs(nodes[3 * 50 + 2] + 50.0) < 1e-6);
     assert_true(fabs(nodes[3 * 50] - standoff) < 1e-9);
     /* Unreachable: a vehicle below the whole scope. */
-    assert_int_equal(cs_steady_tow_shape(&m.cable, S, -U, 70 * LBF_N, S + 10.0, 50, nodes, &standoff), -1);
+    assert_int_equal(cs_steady_tow_shape(&m.cable, S, -U, 70 * LBF_N, S + 10.0, 50, nodes, &standoff, NULL),
+                     -1);
 }
 
 int main(void)

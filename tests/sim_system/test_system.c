@@ -115,6 +115,8 @@ static void test_catenary(void **st)
     assert_true(maxerr < 0.005 * X);
     assert_true(fabs(o.tension_n - T) < 0.01 * T);
     assert_true(fabs(Ts - T) < 0.01 * T);
+    /* and the cable's own force at the tow point */
+    assert_true(fabs(o.tow_tension_n - T) < 0.01 * T);
     assert_true(o.constraint_error_m < 1e-6);
     cs_system_free(s);
 }
@@ -185,14 +187,16 @@ static void test_operating_point(void **st)
     cs_system_observe(s, &o);
     double tow_x = o.ship_pos_m[0] + m.ship.tow_point_m[0];
     double standoff = o.uuv_pos_m[0] - tow_x;
-    double nodes[3 * (n + 1)], standoff_c;
-    assert_int_equal(cs_steady_tow_shape(&m.cable, S, -U, T, depth, n, nodes, &standoff_c), 0);
-    printf(
-        "operating point: tension %.2f N, stand-off %.2f m (continuum %.2f m), depth %.2f m, thrust %.1f N, "
-        "vertical %.1f N\n",
-        o.tension_n, standoff, standoff_c, -o.uuv_pos_m[2], o.uuv_thrust_n, o.uuv_vertical_force_n);
+    double nodes[3 * (n + 1)], standoff_c, tow_c;
+    assert_int_equal(cs_steady_tow_shape(&m.cable, S, -U, T, depth, n, nodes, &standoff_c, &tow_c), 0);
+    printf("operating point: tension %.2f N, stand-off %.2f m (continuum %.2f m), tow-point tension %.2f N "
+           "(continuum %.2f N), depth %.2f m, thrust %.1f N, vertical %.1f N\n",
+           o.tension_n, standoff, standoff_c, o.tow_tension_n, tow_c, -o.uuv_pos_m[2], o.uuv_thrust_n,
+           o.uuv_vertical_force_n);
     assert_true(fabs(o.tension_n - T) < 0.005 * T);
     assert_true(fabs(standoff - standoff_c) < 0.01 * S);
+    /* The tension lost to axial friction along the way, two independent ways. */
+    assert_true(fabs(o.tow_tension_n - tow_c) < 0.01 * tow_c);
     assert_true(fabs(-o.uuv_pos_m[2] - depth) < 0.1);
 
     /* Free run of the whole model at fixed commands: a steady state stays put. */
@@ -214,6 +218,10 @@ static void test_operating_point(void **st)
     assert_true(fabs(standoff2 - standoff) < 0.5);
     assert_true(max_e < 1e-3);
     assert_int_equal(o.lambda_failures, 0);
+    /* Inside RK4's stability bound for the drag (dt = 20 ms). */
+    printf("drag rate * dt %.3f (stable below 2.785)\n", o.drag_rate_dt);
+    assert_true(o.drag_rate_dt < 2.785);
+    assert_int_equal(o.stiff_steps, 0);
     cs_system_free(s);
 }
 
@@ -424,6 +432,44 @@ static void test_time_step_convergence(void **st)
     }
 }
 
+static void test_dense_oracle_same_run(void **st)
+{
+    (void)st;
+    /* The whole system on the dense O(n^3) formulation follows the same
+     * trajectory as on the order-n recursion (lambda solve included). */
+    const int n = 8;
+    double pos[2][3 * (n + 1)], lam[2][3];
+    for (int k = 0; k < 2; k++) {
+        cs_system_model_t m;
+        cs_system_model_default(&m, n);
+        m.dense_oracle = k;
+        cs_system_t *s = make(&m);
+        double *d = arc(n, 0.3, 0.6, 1.0);
+        assert_int_equal(cs_system_init_shape(s, 120.0, 1.0, d), 0);
+        free(d);
+        cs_system_cmd_t cmd = {.ship_speed_cmd_mps = 1.5,
+                               .payout_rate_cmd_mps = 0.3,
+                               .vehicle_speed_cmd_mps = 1.6,
+                               .vehicle_depth_cmd_m = 40.0};
+        cs_system_set_cmd(s, &cmd);
+        for (int i = 0; i < 100; i++)
+            assert_int_equal(cs_system_step(s, err, sizeof err), 0);
+        cs_system_obs_t o;
+        cs_system_observe(s, &o);
+        memcpy(pos[k], o.node_pos_m, sizeof pos[k]);
+        memcpy(lam[k], o.lambda_n, sizeof lam[k]);
+        cs_system_free(s);
+    }
+    double dmax = 0.0;
+    for (int i = 0; i < 3 * (n + 1); i++)
+        dmax = fmax(dmax, fabs(pos[0][i] - pos[1][i]));
+    printf("dense vs order-n after 2 s: max node difference %.2e m, lambda (%.6f, %.6f) vs (%.6f, %.6f) N\n",
+           dmax, lam[0][0], lam[0][2], lam[1][0], lam[1][2]);
+    assert_true(dmax < 1e-8);
+    for (int i = 0; i < 3; i++)
+        assert_true(fabs(lam[0][i] - lam[1][i]) < 1e-6 * (1.0 + fabs(lam[0][i])));
+}
+
 static void test_bad_model_rejected(void **st)
 {
     (void)st;
@@ -451,6 +497,7 @@ int main(void)
         cmocka_unit_test(test_lambda_taut_real_cable),
         cmocka_unit_test(test_lambda_slack_cable_both_agree),
         cmocka_unit_test(test_planar_stays_planar),
+        cmocka_unit_test(test_dense_oracle_same_run),
         cmocka_unit_test(test_time_step_convergence),
         cmocka_unit_test(test_operating_point),
     };

@@ -70,9 +70,11 @@ int cs_solve3(const double A[9], const double b[3], double x[3]);
  * tension tension_n at the vehicle. Finds the tip angle such that the vehicle is
  * depth_below_tow_m below the tow point. Out: node positions relative to the
  * tow point for n rods (n + 1 points, tow point first, 3 doubles each) and the
- * stand-off (vehicle x ahead of the tow point). Static balance of drag (Eq. 23,
+ * stand-off (vehicle x ahead of the tow point) and (if not NULL) the tension at
+ * the tow point. Static balance of drag (Eq. 23,
  * its continuum form), wet weight and tension. 0 ok, -1 no solution. */
 int cs_steady_tow_shape(const cs_cable_model_t *cm, double scope_m, double water_vel_x_mps, double tension_n,
-                        double depth_below_tow_m, int n, double *node_rel_m, double *standoff_m);
+                        double depth_below_tow_m, int n, double *node_rel_m, double *standoff_m,
+                        double *tow_tension_n);
 
 #endif

@@ -75,6 +75,8 @@ typedef struct {
     cs_constraint_model_t constraint;
     double dt_s;        /* fixed integration step (RK4) */
     double min_scope_m; /* the run fails below this scope (winch emptied) */
+    int dense_oracle;   /* 1: G, H and the hinge accelerations from the dense O(n^3) oracle
+                           (benchmarks and cross-checks; the tow tension is then not observed) */
 } cs_system_model_t;
 
 /* Fills m with the documented defaults (sim/PARAMETERS.md) for n rods. */
@@ -102,6 +104,10 @@ typedef struct {
     long lambda_solves;        /* cumulative solves */
     long lambda_roundoff;      /* cumulative solves stopped at the round-off floor above tol_n */
     double uuv_thrust_n, uuv_vertical_force_n; /* actuator outputs after saturation */
+    double tow_tension_n;                      /* |force of the ship on the cable| at the tow point */
+    double drag_rate_dt; /* max over the last step of the cable's drag stiffness * dt; RK4 is
+                            stable below 2.785 (see PARAMETERS.md) */
+    long stiff_steps;    /* cumulative steps with drag_rate_dt above 2.785 */
     int n_nodes;
     const double *node_pos_m; /* 3 * n_nodes, valid until the next step */
 } cs_system_obs_t;

@@ -17,7 +17,7 @@
 static double now_s(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
@@ -26,12 +26,13 @@ typedef struct {
     int ok;
 } result_t;
 
-static result_t run(int n, double min_time_s)
+static result_t run(int n, int dense, double min_time_s)
 {
     result_t r = {0};
     cs_system_model_t m;
     char err[256];
     cs_system_model_default(&m, n);
+    m.dense_oracle = dense;
     /* The step's cost does not depend on dt; a small one keeps fine
      * discretizations inside the explicit step's stability limit. */
     m.dt_s = 0.005;
@@ -41,7 +42,7 @@ static result_t run(int n, double min_time_s)
         cs_system_free(s);
         return r;
     }
-    for (int i = 0; i < 20; i++)
+    for (int i = 0; i < (dense ? 2 : 20); i++)
         if (cs_system_step(s, err, sizeof err) != 0) {
             fprintf(stderr, "n=%d warm-up: %s\n", n, err);
             cs_system_free(s);
@@ -50,7 +51,7 @@ static result_t run(int n, double min_time_s)
     long steps = 0, iters = 0;
     double t0 = now_s(), t;
     do {
-        for (int i = 0; i < 10; i++) {
+        for (int i = 0; i < (dense ? 1 : 10); i++) {
             if (cs_system_step(s, err, sizeof err) != 0) {
                 fprintf(stderr, "n=%d: %s\n", n, err);
                 cs_system_free(s);
@@ -60,7 +61,7 @@ static result_t run(int n, double min_time_s)
             cs_system_observe(s, &o);
             iters += o.lambda_iterations;
         }
-        steps += 10;
+        steps += dense ? 1 : 10;
         t = now_s() - t0;
     } while (t < min_time_s);
     r.us_step = 1e6 * t / steps;
@@ -92,22 +93,32 @@ int main(int argc, char **argv)
     double min_time = argc > 1 ? atof(argv[1]) : 0.5;
     static const int ns[] = {10, 20, 50, 100, 200, 400};
     const int k = sizeof ns / sizeof ns[0];
-    result_t r[sizeof ns / sizeof ns[0]];
+    result_t r[sizeof ns / sizeof ns[0]], d[sizeof ns / sizeof ns[0]];
     printf("System step at the operating point (1600 ft, 6 ft/s, 70 lb), RK4 = 4 evaluations per step,\n"
-           "Newton lambda solve (order-n cable). Real-time factor = simulated / wall time on one core.\n\n");
-    printf(
-        "| n | us/step | us/evaluation | RTF at dt = 20 ms | RTF at dt = 10 ms | lambda iterations/step |\n");
-    printf("|---:|---:|---:|---:|---:|---:|\n");
+           "Newton lambda solve. order-n: the cable's recursion; dense: the same step with G, H and the\n"
+           "hinge accelerations from the assembled mass matrix (Cholesky). Times are CPU time of this\n"
+           "process (robust to other load on the machine); real-time factor = simulated time / CPU time\n"
+           "on one core.\n\n");
+    printf("| n | order-n us/step | us/evaluation | RTF at dt = 20 ms | RTF at dt = 10 ms | lambda "
+           "iterations/step "
+           "| dense us/step | dense / order-n |\n");
+    printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (int i = 0; i < k; i++) {
-        r[i] = run(ns[i], min_time);
+        r[i] = run(ns[i], 0, min_time);
+        d[i] = run(ns[i], 1, min_time);
         if (!r[i].ok) {
-            printf("| %d | failed | | | | |\n", ns[i]);
+            printf("| %d | failed | | | | | | |\n", ns[i]);
             continue;
         }
-        printf("| %d | %.1f | %.2f | %.0f | %.0f | %.2f |\n", ns[i], r[i].us_step, r[i].us_step / 4.0,
+        printf("| %d | %.1f | %.2f | %.0f | %.0f | %.2f |", ns[i], r[i].us_step, r[i].us_step / 4.0,
                0.02e6 / r[i].us_step, 0.01e6 / r[i].us_step, r[i].iters_per_step);
+        if (d[i].ok)
+            printf(" %.0f | %.1f |\n", d[i].us_step, d[i].us_step / r[i].us_step);
+        else
+            printf(" failed | |\n");
         fflush(stdout);
     }
-    printf("\nFitted exponent of time per step vs n (n = 10..400): %.3f\n", fit_exponent(ns, r, k));
+    printf("\nFitted exponent of time per step vs n (n = 10..400): order-n %.3f, dense %.3f\n",
+           fit_exponent(ns, r, k), fit_exponent(ns, d, k));
     return 0;
 }

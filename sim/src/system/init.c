@@ -65,6 +65,7 @@ int cs_system_init_shape(cs_system_t *s, double scope_m, double ship_speed_mps, 
     s->failures = 0;
     s->solves = 0;
     s->roundoff_solves = 0;
+    s->stiff_steps = 0;
     s->iters_step = 0;
     s->have_k1 = 0;
     return cs_system_eval_here_(s);
@@ -233,7 +234,7 @@ static int continuum_shape(cs_system_t *s, double scope_m, double ship_speed_mps
         set_err(err, err_len, "out of memory");
         return -1;
     }
-    if (cs_steady_tow_shape(&m->cable, scope_m, wx, tension_n, below, n, nodes, &standoff) != 0) {
+    if (cs_steady_tow_shape(&m->cable, scope_m, wx, tension_n, below, n, nodes, &standoff, NULL) != 0) {
         free(nodes);
         set_err(
             err, err_len,
@@ -272,6 +273,7 @@ int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_m
     s->failures = 0;
     s->solves = 0;
     s->roundoff_solves = 0;
+    s->stiff_steps = 0;
     if (cs_system_eval_here_(s) != 0) {
         set_err(err, err_len, "init_continuum: %s", s->fail_msg);
         return -1;
@@ -356,6 +358,7 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     s->failures = 0;
     s->solves = 0;
     s->roundoff_solves = 0;
+    s->stiff_steps = 0;
     if (cs_system_eval_here_(s) != 0) {
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
         return -1;

@@ -31,7 +31,7 @@ static void load(const tow_t *p, const double F[2], double f[2])
 /* Integrates with N steps; rec (if not NULL) gets r every stride steps. Returns
  * 0, or -1 if the shape doubles back (the tangent turns forward). */
 static int integrate(const tow_t *p, double S, double T0, double psi, int N, int stride, double r[2],
-                     double *rec)
+                     double *rec, double *T_end)
 {
     double F[2] = {-T0 * cos(psi), T0 * sin(psi)};
     double h = S / N;
@@ -67,11 +67,14 @@ static int integrate(const tow_t *p, double S, double T0, double psi, int N, int
             rec[2 * ((i + 1) / stride) + 1] = r[1];
         }
     }
+    if (T_end)
+        *T_end = hypot(F[0], F[1]);
     return ok;
 }
 
 int cs_steady_tow_shape(const cs_cable_model_t *cm, double scope_m, double water_vel_x_mps, double tension_n,
-                        double depth_below_tow_m, int n, double *node_rel_m, double *standoff_m)
+                        double depth_below_tow_m, int n, double *node_rel_m, double *standoff_m,
+                        double *tow_tension_n)
 {
     double D = cm->diameter_m, rw = cm->water_density_kgpm3;
     tow_t p = {
@@ -86,12 +89,12 @@ int cs_steady_tow_shape(const cs_cable_model_t *cm, double scope_m, double water
      * reaches the tow point's height; the later crossings are looped shapes. */
     const int N = 2000;
     double r[2], lo = -M_PI / 2 + 1e-3, flo;
-    integrate(&p, scope_m, tension_n, lo, N, N, r, NULL);
+    integrate(&p, scope_m, tension_n, lo, N, N, r, NULL, NULL);
     flo = r[1] - depth_below_tow_m;
     double hi = lo, fhi = flo;
     int found = 0;
     for (double psi = lo + 2e-3; psi < M_PI / 2; psi += 2e-3) {
-        integrate(&p, scope_m, tension_n, psi, N, N, r, NULL);
+        integrate(&p, scope_m, tension_n, psi, N, N, r, NULL, NULL);
         fhi = r[1] - depth_below_tow_m;
         if ((flo < 0.0) != (fhi < 0.0)) {
             lo = psi - 2e-3;
@@ -105,7 +108,7 @@ int cs_steady_tow_shape(const cs_cable_model_t *cm, double scope_m, double water
         return -1;
     for (int it = 0; it < 60; it++) {
         double mid = 0.5 * (lo + hi);
-        integrate(&p, scope_m, tension_n, mid, N, N, r, NULL);
+        integrate(&p, scope_m, tension_n, mid, N, N, r, NULL, NULL);
         double fm = r[1] - depth_below_tow_m;
         if ((fm < 0.0) == (flo < 0.0)) {
             lo = mid;
@@ -119,7 +122,8 @@ int cs_steady_tow_shape(const cs_cable_model_t *cm, double scope_m, double water
         return -1;
     int stride = n >= 4000 ? 1 : 4000 / n;
     double rec[2 * 1001];
-    if (integrate(&p, scope_m, tension_n, 0.5 * (lo + hi), n * stride, stride, r, rec) != 0)
+    double T_tow;
+    if (integrate(&p, scope_m, tension_n, 0.5 * (lo + hi), n * stride, stride, r, rec, &T_tow) != 0)
         return -1;
     /* rec[k] is the point at s = k L from the vehicle; node 0 is the tow point. */
     for (int k = 0; k <= n; k++) {
@@ -129,5 +133,7 @@ int cs_steady_tow_shape(const cs_cable_model_t *cm, double scope_m, double water
         node_rel_m[3 * k + 2] = rec[2 * j + 1] - r[1];
     }
     *standoff_m = -r[0];
+    if (tow_tension_n)
+        *tow_tension_n = T_tow;
     return 0;
 }

@@ -147,7 +147,9 @@ cs_system_t *cs_system_new(const cs_system_model_t *m, char *err, size_t err_len
     size_t nx = (size_t)s->nx, nn = 3 * (size_t)(s->n + 1);
     s->x = calloc(6 * nx + 2 * nn + 3 * (size_t)s->n, sizeof(double));
     s->w = cs_cable_work_new(&m->cable);
-    if (!s->x || !s->w) {
+    if (m->dense_oracle)
+        s->dense = cs_cable_dense_new(&m->cable);
+    if (!s->x || !s->w || (m->dense_oracle && !s->dense)) {
         set_err(err, err_len, "out of memory");
         cs_system_free(s);
         return NULL;
@@ -166,6 +168,7 @@ void cs_system_free(cs_system_t *s)
     if (!s)
         return;
     cs_cable_work_free(s->w);
+    cs_cable_dense_free(s->dense);
     free(s->x);
     free(s);
 }
@@ -233,8 +236,9 @@ static void make_env(const cs_system_t *s, const double *x, double t, double shi
     env->current_ctx = (void *)&s->m.current;
 }
 
-/* dx = f(t, x). Fills lambda, e and (if uo) the vehicle's outputs. -1 when the
- * lambda solve fails (message in s->fail_msg). */
+/* dx = f(t, x). Fills lambda, e and (if uo) the vehicle's outputs; with uo
+ * also the node positions (the observation), else only the tip is computed.
+ * -1 when the cable or the lambda solve fails (message in s->fail_msg). */
 static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[3], double e[3], int *iters,
                  cs_uuv_out_t *uo)
 {
@@ -246,11 +250,31 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     cs_cable_env_t env;
     cable_views(s, x, &cs, &scope_acc);
     make_env(s, x, t, ship_acc, &env);
-    cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
-    const double *P = s->node_pos + 3 * n, *vP = s->node_vel + 3 * n;
-
-    double G[3], H[9];
-    cs_cable_aba(&m->cable, &cs, &env, s->w, G, H);
+    double G[3], H[9], P[3], vP[3];
+    if (s->dense) {
+        /* The oracle's own tip acceleration (benchmarks, cross-checks). */
+        cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
+        memcpy(P, s->node_pos + 3 * n, sizeof P);
+        memcpy(vP, s->node_vel + 3 * n, sizeof vP);
+        if (cs_cable_dense_tip(&m->cable, &cs, &env, s->dense, G, H) != 0) {
+            snprintf(s->fail_msg, sizeof s->fail_msg, "dense mass matrix not positive definite at t=%.4f s",
+                     t);
+            return -1;
+        }
+    } else {
+        if (cs_cable_aba(&m->cable, &cs, &env, s->w, G, H) != 0) {
+            snprintf(s->fail_msg, sizeof s->fail_msg,
+                     "cable recursion failed at t=%.4f s: hinge of rod %d at its chart's singularity", t,
+                     cs_cable_work_singular_rod(s->w) + 1);
+            return -1;
+        }
+        cs_cable_work_tip(s->w, P, vP);
+        if (uo)
+            cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
+        double rate_dt = cs_cable_work_drag_rate(s->w) * m->dt_s;
+        if (rate_dt > s->stiff_step)
+            s->stiff_step = rate_dt;
+    }
 
     cs_uuv_state_t u;
     memcpy(u.pos_m, x + IX_UPOS(n), sizeof u.pos_m);
@@ -319,7 +343,19 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     dx[IX_SCOPE] = x[IX_RATE];
     dx[IX_RATE] = scope_acc;
     memcpy(dx + IX_Q, x + IX_QD(n), 2 * (size_t)n * sizeof(double));
-    cs_cable_aba_qdd(&m->cable, s->w, lambda, dx + IX_QD(n));
+    if (s->dense) {
+        if (cs_cable_dense_qdd(&m->cable, &cs, &env, s->dense, lambda, dx + IX_QD(n)) != 0) {
+            snprintf(s->fail_msg, sizeof s->fail_msg, "dense mass matrix not positive definite at t=%.4f s",
+                     t);
+            return -1;
+        }
+    } else {
+        cs_cable_aba_qdd(&m->cable, s->w, lambda, dx + IX_QD(n));
+    }
+    if (uo && !s->dense)
+        cs_cable_tow_force(s->w, lambda, s->tow_force);
+    else if (uo)
+        s->tow_force[0] = s->tow_force[1] = s->tow_force[2] = NAN;
     if (s->tip_mode == CS_TIP_VEHICLE || s->tip_mode == CS_TIP_MOORED_) {
         memcpy(dx + IX_UPOS(n), u.vel_mps, 3 * sizeof(double));
         memcpy(dx + IX_UVEL(n), ctx.out.acc_mps2, 3 * sizeof(double));
@@ -366,6 +402,7 @@ int cs_system_step(cs_system_t *s, char *err, size_t err_len)
     const int nx = s->nx;
     double l[3], e[3];
     s->iters_step = 0;
+    s->stiff_step = 0.0;
     if (!s->have_k1 && cs_system_eval_here_(s) != 0)
         goto failed;
     static const double c[3] = {0.5, 0.5, 1.0};
@@ -385,6 +422,11 @@ int cs_system_step(cs_system_t *s, char *err, size_t err_len)
     }
     if (cs_system_eval_here_(s) != 0)
         goto failed;
+    /* RK4's real-axis stability bound: beyond it the drag relaxation of
+     * some rod is integrated unstably (reported, see PARAMETERS.md). */
+    s->last_stiff_step = s->stiff_step;
+    if (s->stiff_step > 2.785)
+        s->stiff_steps++;
     for (int i = 0; i < nx; i++)
         if (!isfinite(s->x[i])) {
             set_err(err, err_len, "state became non-finite at t=%.3f s (index %d)", s->t, i);
@@ -468,6 +510,10 @@ void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
     o->lambda_failures = s->failures;
     o->lambda_solves = s->solves;
     o->lambda_roundoff = s->roundoff_solves;
+    o->tow_tension_n = sqrt(s->tow_force[0] * s->tow_force[0] + s->tow_force[1] * s->tow_force[1] +
+                            s->tow_force[2] * s->tow_force[2]);
+    o->drag_rate_dt = s->last_stiff_step;
+    o->stiff_steps = s->stiff_steps;
     o->uuv_thrust_n = s->uuv.thrust_n;
     o->uuv_vertical_force_n = s->uuv.vertical_force_n;
     o->n_nodes = n + 1;

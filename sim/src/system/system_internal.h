@@ -31,6 +31,10 @@ struct cs_system {
     double *x, *xs, *k[4];
     double *node_pos, *node_vel, *rod_dir;
     cs_cable_work_t *w;
+    cs_cable_dense_t *dense;            /* NULL unless model.dense_oracle */
+    double tow_force[3];                /* ship on cable at the tow point, at x */
+    double stiff_step, last_stiff_step; /* max drag rate * dt over a step's evaluations */
+    long stiff_steps;
     cs_system_cmd_t cmd;
     double tip_offset[3];
     double lambda_warm[3];
