@@ -470,6 +470,29 @@ static void test_dense_oracle_same_run(void **st)
         assert_true(fabs(lam[0][i] - lam[1][i]) < 1e-6 * (1.0 + fabs(lam[0][i])));
 }
 
+static void test_init_steady_errors(void **st)
+{
+    (void)st;
+    cs_system_model_t m;
+    cs_system_model_default(&m, 10);
+    cs_system_t *s = make(&m);
+    assert_int_equal(cs_system_init_steady(s, 487.68, 1.83, 50.0, -5.0, err, sizeof err), -1);
+    assert_non_null(strstr(err, "tension > 0"));
+    /* Deeper than the scope reaches. */
+    assert_int_equal(cs_system_init_steady(s, 100.0, 1.83, 150.0, 311.0, err, sizeof err), -1);
+    assert_non_null(strstr(err, "no steady tow shape"));
+    /* A pull the vehicle cannot hold at this speed: 489 N of thrust, 114 N of it for hull drag. */
+    assert_int_equal(cs_system_init_steady(s, 487.68, 1.83, 50.0, 450.0, err, sizeof err), -1);
+    printf("infeasible steady state: %s\n", err);
+    assert_non_null(strstr(err, "thrust"));
+    cs_system_free(s);
+    m.constraint.tip_mode = CS_TIP_FREE;
+    s = make(&m);
+    assert_int_equal(cs_system_init_steady(s, 487.68, 1.83, 50.0, 311.0, err, sizeof err), -1);
+    assert_non_null(strstr(err, "free tip"));
+    cs_system_free(s);
+}
+
 static void test_bad_model_rejected(void **st)
 {
     (void)st;
@@ -492,6 +515,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_model_rejected),
+        cmocka_unit_test(test_init_steady_errors),
         cmocka_unit_test(test_catenary),
         cmocka_unit_test(test_critical_angle),
         cmocka_unit_test(test_lambda_taut_real_cable),
