@@ -91,14 +91,15 @@ class Procs:
         p.log = log
         return p
 
-    def sim(self, scenario, out, *args, log_name="sim.log"):
-        """Start cablesim (not waiting); its stderr goes to a file."""
+    def sim(self, scenario, out, *args, log_name="sim.log", nice=False):
+        """Start cablesim (not waiting); its stderr goes to a file. nice: at
+        the lowest priority, so that its peers keep up on a loaded machine."""
         import subprocess
 
         need_programs()
         log = self.tmp / log_name
         f = open(log, "w")
-        p = subprocess.Popen([str(CABLESIM), "run", str(scenario), "--out", str(out), "--quiet", *map(str, args)],
+        p = subprocess.Popen(["nice", "-n", "19"] * nice + [str(CABLESIM), "run", str(scenario), "--out", str(out), "--quiet", *map(str, args)],
                              stdout=subprocess.DEVNULL, stderr=f)
         f.close()
         self.procs.append(p)
