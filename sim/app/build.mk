@@ -6,7 +6,7 @@ $(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c r
 # in the tree only the parts above are built.
 CS_HAVE_FW := $(and $(wildcard firmware/include/cablemgr/cablemgr.h),$(wildcard firmware/port/host/cm_config.h))
 CS_HAVE_SYS := $(shell grep -rls --include=build.mk -e cablesim_sys sim/src 2>/dev/null)
-CS_APP_LIBS := cablesim_app cablesim_link_lcm cablemgr_lcmwire cablemgr_lcm cablesim_link cablemgr_host cablemgr cablesim_sys cablesim_cable
+CS_APP_LIBS := cablesim_app cablesim_link_lcm cablemgr_lcmwire cablemgr_lcm cablesim_link cmcanhost cablemgr_host cablemgr cablesim_sys cablesim_cable
 ifneq ($(and $(CS_HAVE_FW),$(CS_HAVE_SYS)),)
 CS_HAVE_PROGRAM := 1
 $(call host_program,cablesim,sim/app/main.c sim/app/transport.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))
@@ -16,8 +16,8 @@ $(call host_program,cablesim,sim/app/main.c sim/app/transport.c,$(CS_APP_LIBS),-
 bench-app: $(BIN)/cablesim
 	@$(BIN)/cablesim run sim/scenarios/deploy.ini --out $(BUILD)/bench/deploy --n 50 --quiet
 	@printf 'bench-app: deploy, n = 50, in process: '; \
-	  grep -o 'Wall time [^,]*, real-time factor [0-9.]*x' $(BUILD)/bench/deploy/summary.txt; \
+	  grep -o 'Wall time .*CPU time)' $(BUILD)/bench/deploy/summary.txt; \
 	  rtf=$$(grep -o 'real-time factor [0-9.]*' $(BUILD)/bench/deploy/summary.txt | grep -o '[0-9.]*$$'); \
-	  awk -v r="$$rtf" 'BEGIN { printf "bench-app: goal >= 100x: %s\n", (r >= 100 ? "met" : "NOT met") }'
+	  awk -v r="$$rtf" 'BEGIN { printf "bench-app: goal >= 100x (wall clock): %s\n", (r >= 100 ? "met" : "NOT met (a loaded machine inflates wall time: see the CPU-time factor)") }'
 BENCH_GOALS += bench-app
 endif
