@@ -111,6 +111,7 @@ static void test_new_run_reinitializes(void **state)
     static node_core_t nc, fresh;
     init(&nc, 1000);
     init(&fresh, 1000);
+    nc.exclusive_runs = 1;
     const cm_operator_t op = auto_mode();
     cm_command_t a, b;
     for (uint32_t k = 0; k < 30; k++) {
@@ -134,6 +135,21 @@ static void test_new_run_reinitializes(void **state)
     cm_sensor_t s30 = sample(30, 31138);
     assert_int_equal(node_core_on_sensor(&nc, 7, &s30, &op, 29 + 1010, &a), NODE_DROP_FOREIGN);
     assert_int_equal(nc.n.foreign, 2);
+}
+
+static void test_without_exclusive_runs_a_new_run_starts_at_once(void **state)
+{
+    (void)state;
+    static node_core_t nc;
+    init(&nc, 1000);
+    const cm_operator_t op = auto_mode();
+    cm_command_t out;
+    cm_sensor_t s = sample(7, 31138);
+    node_core_on_sensor(&nc, 1, &s, &op, 0, &out);
+    s = sample(0, 31138);
+    assert_int_equal(node_core_on_sensor(&nc, 2, &s, &op, 1, &out), NODE_REPLY_NEW);
+    assert_int_equal(nc.n.runs, 2);
+    assert_int_equal(nc.n.foreign, 0);
 }
 
 static void test_watchdog_holds_winch_within_stale_periods(void **state)
@@ -234,6 +250,7 @@ int main(void)
         cmocka_unit_test(test_repeats_are_cached_and_do_not_step),
         cmocka_unit_test(test_old_samples_dropped_gaps_counted),
         cmocka_unit_test(test_new_run_reinitializes),
+        cmocka_unit_test(test_without_exclusive_runs_a_new_run_starts_at_once),
         cmocka_unit_test(test_watchdog_holds_winch_within_stale_periods),
         cmocka_unit_test(test_watchdog_catches_up_after_a_late_poll),
         cmocka_unit_test(test_bad_params_refused),

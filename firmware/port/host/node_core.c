@@ -44,7 +44,8 @@ int node_core_init(node_core_t *nc, const cm_params_t *p, int64_t stale_ms, FILE
 enum node_verdict node_core_on_sensor(node_core_t *nc, uint64_t run_id, const cm_sensor_t *s,
                                       const cm_operator_t *op, int64_t now_ms, cm_command_t *out)
 {
-    if (nc->have_run && run_id != nc->run_id && now_ms - nc->last_sample_ms < nc->stale_ms) {
+    if (nc->exclusive_runs && nc->have_run && run_id != nc->run_id &&
+        now_ms - nc->last_sample_ms < nc->stale_ms) {
         if (nc->n.foreign++ == 0 || run_id != nc->last_foreign_run)
             logf_line(nc,
                       "ignoring run %016" PRIx64 ": run %016" PRIx64 " is live (last sample %" PRId64

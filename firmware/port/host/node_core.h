@@ -2,10 +2,11 @@
  * host-side lockstep rules around it.
  *  - Seq cache: a repeated (run, seq) gets the cached reply and the core is not
  *    stepped again, so retransmission never changes a run.
- *  - A sample of a new run (new run id) re-initializes the core, but only once
- *    the current run has gone quiet for stale_ms: a second simulator on the
- *    same bus is ignored (and fails with its own timeout) instead of both runs
- *    being silently mixed.
+ *  - A sample of a new run (new run id) re-initializes the core. With
+ *    exclusive_runs (set by a transport whose run ids come from the
+ *    simulator, e.g. LCM), only once the current run has gone quiet for
+ *    stale_ms: a second simulator on the same bus is ignored (and fails with
+ *    its own timeout) instead of both runs being silently mixed.
  *  - Samples older than the last one of the run are dropped and counted.
  *  - Stale-sensor watchdog on the wall clock: when no sample has arrived for
  *    stale_ms, the core is stepped every CM_PERIOD_MS with the last sample
@@ -30,7 +31,7 @@ enum node_verdict {
     NODE_REPLY_NEW = 0,    /* the core was stepped; send *out */
     NODE_REPLY_CACHED = 1, /* a retransmission; send *out (the cached reply) */
     NODE_DROP_OLD = 2,     /* older than the run's last sample: send nothing */
-    NODE_DROP_FOREIGN = 3, /* another run while this one is live: send nothing */
+    NODE_DROP_FOREIGN = 3, /* exclusive_runs: another run while this one is live; send nothing */
 };
 
 typedef struct {
@@ -48,7 +49,8 @@ typedef struct {
     cm_params_t params;
     cm_ctrl_t ctrl;
     int64_t stale_ms;
-    FILE *log; /* may be NULL */
+    FILE *log;          /* may be NULL */
+    int exclusive_runs; /* see above; 0 after node_core_init */
 
     int have_run;
     uint64_t run_id;

@@ -49,6 +49,9 @@ int node_lcm_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *s
 {
     char err[256];
     node_lcm_t nl = {.nc = nc};
+    /* LCM run ids are the simulator's own: a different one while a run is
+     * live is another simulator on this bus, not a restart. */
+    nc->exclusive_runs = 1;
     nl.lcm = cm_lcm_open(o->lcm_url, err, sizeof err);
     if (!nl.lcm) {
         fprintf(stderr, "cablemgr-node: %s\n", err);
