@@ -16,8 +16,8 @@ int cm_init(cm_ctrl_t *c, const cm_params_t *p)
     if (err != CM_OK)
         return err;
     c->p = p;
-    c->scope_goal_mm = p->goal.scope_mm[0];
-    c->tension_goal_cn = p->goal.tension_cn[0];
+    c->scope_goal_10um = p->goal.scope_mm[0] * 100;
+    c->tension_goal_100un = p->goal.tension_cn[0] * 100;
     return CM_OK;
 }
 
@@ -61,7 +61,7 @@ static int supervise_tension(cm_ctrl_t *c, const cm_sensor_t *s)
     const cm_params_t *p = c->p;
     if (s->tension_fresh) {
         c->stale_count = 0;
-        if (!s->tension_valid || s->tension_cn < 0 || s->tension_cn > CM_TENSION_MAX_CN) {
+        if (s->tension_valid != 1 || s->tension_cn < 0 || s->tension_cn > CM_TENSION_MAX_CN) {
             c->faults |= CM_ST_TENSION_INVALID;
             c->good_count = 0;
         } else {
@@ -109,9 +109,9 @@ static uint8_t next_mode(const cm_ctrl_t *c, int reset)
 }
 
 /* The winch's protections on a payout command u, in priority order: render
- * (pay out at full rate), then the scope window. *held = 1 if u changed. */
+ * (pay out at full rate), then the scope window. */
 static int32_t protect(const cm_params_t *p, int32_t u, int render, int scope_ok, int32_t scope_mm,
-                       uint16_t *st, uint8_t *held)
+                       uint16_t *st)
 {
     int32_t v = u;
     if (render)
@@ -126,34 +126,39 @@ static int32_t protect(const cm_params_t *p, int32_t u, int render, int scope_ok
         if (v > 0 && !render)
             v = 0;
     }
-    *held = (uint8_t)(v != u);
     return v;
 }
 
 /* The auto law's payout command (tension loop, limits, protections,
  * conditional integration). */
-static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal, int render, int32_t scope_mm, uint16_t *st)
+static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal_100un, int render, int32_t scope_mm,
+                           uint16_t *st)
 {
     const cm_params_t *p = c->p;
-    int32_t e_cn = cm_sub32(c->tension_cn, tension_goal);
+    int32_t e = cm_sat32((int64_t)c->tension_cn * 100 - tension_goal_100un); /* LSB 1e-4 N */
     if (!c->law_running) {
         /* bumpless transfer: preload I so that P + I equals the last command
          * (within +-L_s), remainder cleared */
-        int64_t want_e8 = (int64_t)c->payout_umps * 100 - cm_law_p_e8(p, e_cn);
+        int64_t want_e8 = (int64_t)c->payout_umps * 100 - cm_law_p_e8(p, e);
         int32_t lim_e8 = p->int_limit_umps * 100;
         c->integ = cm_clamp32(cm_sat32(want_e8), -lim_e8, lim_e8);
         c->integ_rem = 0;
     }
-    int32_t u_raw = cm_law_pi_umps(p, c->integ, e_cn);
-    uint8_t rate_held = 0, prot_held = 0;
+    int32_t u_raw = cm_law_pi_umps(p, c->integ, e);
+    uint8_t rate_held = 0;
     int32_t u = cm_law_limit(u_raw, p->rate_max_umps, &rate_held);
     if (rate_held)
         *st |= CM_ST_RATE_LIMIT;
-    int32_t payout = protect(p, u, render, 1, scope_mm, st, &prot_held);
-    if (rate_held || prot_held)
-        *st |= CM_ST_INT_FROZEN; /* no windup while the output is held */
+    int32_t payout = protect(p, u, render, 1, scope_mm, st);
+    /* Conditional integration: while a limit holds the output the integrator
+     * is frozen if integrating would drive the law further into that limit;
+     * it may unwind (integrate back toward the command in force). During
+     * render the law is overridden and I is frozen outright. */
+    int freeze = render || (payout < u_raw && e > 0) || (payout > u_raw && e < 0);
+    if (freeze)
+        *st |= CM_ST_INT_FROZEN;
     else
-        cm_law_integrate(p, &c->integ, &c->integ_rem, e_cn);
+        cm_law_integrate(p, &c->integ, &c->integ_rem, e);
     return payout;
 }
 
@@ -208,15 +213,16 @@ void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_com
     if (aux_ok) {
         c->ship_mmps = s->ship_speed_mmps;
         cm_goal_t g = cm_goal_lookup(&p->goal, s->ship_speed_mmps, s->vehicle_depth_cm, s->lateral_offset_dm);
-        c->scope_goal_mm = g.scope_mm;
-        c->tension_goal_cn = g.tension_cn;
+        c->scope_goal_10um = g.scope_10um;
+        c->tension_goal_100un = g.tension_100un;
         if (g.clamped)
             st |= CM_ST_GOAL_CLAMPED;
     } else {
         st |= CM_ST_AUX_INVALID;
     }
-    int32_t scope_goal = c->op.override_scope ? c->op.scope_goal_mm : c->scope_goal_mm;
-    int32_t tension_goal = c->op.override_tension ? c->op.tension_goal_cn : c->tension_goal_cn;
+    /* goals in force, with the table's two extra digits (overrides are exact) */
+    int32_t scope_goal = c->op.override_scope ? c->op.scope_goal_mm * 100 : c->scope_goal_10um;
+    int32_t tension_goal = c->op.override_tension ? c->op.tension_goal_cn * 100 : c->tension_goal_100un;
     if (c->op.override_scope || c->op.override_tension)
         st |= CM_ST_OVERRIDE;
 
@@ -241,11 +247,11 @@ void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_com
         /* the operator's fallback: runs on faulted sensors, with the
          * protections whose sensor is still trusted */
         running = 1;
-        uint8_t rate_held = 0, held = 0;
+        uint8_t rate_held = 0;
         int32_t u = cm_law_limit(c->op.manual_payout_umps, p->rate_max_umps, &rate_held);
         if (rate_held)
             st |= CM_ST_RATE_LIMIT;
-        payout = protect(p, u, render, scope_ok, s->scope_mm, &st, &held);
+        payout = protect(p, u, render, scope_ok, s->scope_mm, &st);
     }
     int32_t vehicle;
     if (running && scope_ok) {
@@ -277,6 +283,6 @@ void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_com
     out->vehicle_speed_cmd_umps = vehicle;
     out->mode = c->mode;
     out->status = st;
-    out->scope_goal_mm = scope_goal;
-    out->tension_goal_cn = tension_goal;
+    out->scope_goal_mm = cm_div_round32(scope_goal, 100);
+    out->tension_goal_cn = cm_div_round32(tension_goal, 100);
 }
