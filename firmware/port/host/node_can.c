@@ -33,10 +33,13 @@ static int answer(node_can_state_t *st, node_core_t *nc, const cm_sensor_t *s, c
     }
     st->have_seq = 1;
     st->last_seq = s->seq;
-    if (node_core_on_sensor(nc, st->run_id, s, op, node_now_ms(), &out) != NODE_DROP_OLD &&
-        node_can_send(&st->io, &out, 0, err, sizeof err) != 0) {
-        fprintf(stderr, "cablemgr-node: %s\n", err);
-        return -1;
+    {
+        enum node_verdict v = node_core_on_sensor(nc, st->run_id, s, op, node_now_ms(), &out);
+        if ((v == NODE_REPLY_NEW || v == NODE_REPLY_CACHED) &&
+            node_can_send(&st->io, &out, 0, err, sizeof err) != 0) {
+            fprintf(stderr, "cablemgr-node: %s\n", err);
+            return -1;
+        }
     }
     return 0;
 }
