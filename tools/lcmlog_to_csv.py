@@ -2,23 +2,17 @@
 """lcmlog_to_csv.py LOG OUT_DIR: turn an lcm-logger log of a lockstep run back
 into cablesim's timeseries.csv and shapes.csv (same headers, "%.9g").
 
-Where each column comes from (the log carries the loop's messages, not the
-simulator's internal state):
-  exact:  t_s, constraint_error_m, lambda_iterations (state_t); scope_cmd_m,
-          tension_cmd_n, payout_rate_cmd_mps, vehicle_speed_cmd_mps, mode,
-          status (command_t, converted as the simulator converts them);
-          shapes.csv (state_t node positions)
-  |lambda|: tension_n (the simulator's tension is |lambda| at the vehicle)
-  sensor resolution: scope_m (1 mm), ship_speed_mps (1 mm/s), uuv_z_m
-          (-depth, 1 cm), uuv_y_m (lateral offset, 0.1 m)
-  cable tip / tow point: uuv_x_m (the tip node, within the constraint error),
-          ship_x_m (the tow point node)
-  not carried: payout_rate_mps, uuv_speed_mps (written as nan)
+Every column comes from the run's CABLEMGR_STATE messages (state_t), which
+carry each timeseries.csv column as the double the simulator printed into its
+row, and the cable node positions of the tick: each tick present in the log
+gives exactly the run's line (byte for byte), and shapes.csv has the run's
+lines at every snapshot tick present. A tick the logger did not record is
+left out and reported, never invented.
+
 A log may hold several runs; the one with the most ticks is used unless
---run-id is given. Retransmitted and duplicated messages are merged.
+--run-id is given. Duplicated messages are merged (first copy wins).
 """
 import argparse
-import math
 import sys
 from pathlib import Path
 
@@ -29,10 +23,14 @@ HEADER = (
     "ship_speed_mps,uuv_x_m,uuv_y_m,uuv_z_m,uuv_speed_mps,vehicle_speed_cmd_mps,constraint_error_m,"
     "lambda_iterations,mode,status"
 )
-SENSOR, COMMAND, STATE = "CABLEMGR_SENSOR", "CABLEMGR_COMMAND", "CABLEMGR_STATE"
+STATE = "CABLEMGR_STATE"
+# The double columns of HEADER, in order, as state_t fields of the same name.
+DOUBLE_COLUMNS = HEADER.split(",")[:15]
 
 
 def g(x):
+    # Python's %-formatting of a float follows C's printf "%.9g" (exponent
+    # with at least two digits, "nan", "inf", "-0").
     return "%.9g" % x
 
 
@@ -47,56 +45,46 @@ def load_types():
 
 
 def read_log(path, cm):
-    runs = {}  # run_id -> {"sensor": {seq: msg}, "command": {...}, "state": {...}}
+    """run_id -> {seq: state_t}; and the number of undecodable messages."""
+    runs = {}
     rejected = 0
     try:
         log = lcm.EventLog(str(path), "r")
     except (IOError, OSError) as e:
         raise SystemExit(f"lcmlog_to_csv: {path}: cannot open: {e}")
     for ev in log:
-        kind = {SENSOR: ("sensor", cm.sensor_t), COMMAND: ("command", cm.command_t),
-                STATE: ("state", cm.state_t)}.get(ev.channel)
-        if kind is None:
+        if ev.channel != STATE:
             continue
         try:
-            m = kind[1].decode(ev.data)
+            m = cm.state_t.decode(ev.data)
         except ValueError:
-            rejected += 1
+            rejected += 1  # another state_t version, or a damaged message
             continue
-        if kind[0] == "command" and m.watchdog:
-            continue
-        run = runs.setdefault(m.run_id, {"sensor": {}, "command": {}, "state": {}})
-        run[kind[0]].setdefault(m.seq, m)  # first copy wins; retransmissions are equal
+        runs.setdefault(m.run_id, {}).setdefault(m.seq, m)
     log.close()
     return runs, rejected
 
 
-def rows_of(run):
-    for seq in sorted(run["state"]):
-        st, s, c = run["state"][seq], run["sensor"].get(seq), run["command"].get(seq)
-        if s is None or c is None:
-            continue
-        n = st.n_nodes
-        yield seq, [
-            g(st.t_s),
-            g(s.scope_mm * 1e-3),
-            g(c.scope_goal_mm * 1e-3),
-            g(math.sqrt(sum(v * v for v in st.lambda_n))),
-            g(c.tension_goal_cn * 1e-2),
-            "nan",
-            g(c.payout_rate_cmd_umps * 1e-6),
-            g(st.node_x_m[0]) if n else "nan",
-            g(s.ship_speed_mmps * 1e-3),
-            g(st.node_x_m[n - 1]) if n else "nan",
-            g(s.lateral_offset_dm * 1e-1),
-            g(-s.vehicle_depth_cm * 1e-2),
-            "nan",
-            g(c.vehicle_speed_cmd_umps * 1e-6),
-            g(st.constraint_error_m),
-            str(st.lambda_iterations),
-            str(c.mode),
-            str(c.status),
-        ]
+def timeseries_line(st):
+    return ",".join([*(g(getattr(st, c)) for c in DOUBLE_COLUMNS),
+                     str(st.lambda_iterations), str(st.mode), str(st.status)])
+
+
+def shape_lines(st):
+    t = g(st.t_s)
+    return [f"{t},{j},{g(st.node_x_m[j])},{g(st.node_y_m[j])},{g(st.node_z_m[j])}" for j in range(st.n_nodes)]
+
+
+def ranges(seqs):
+    """[3, 4, 5, 9] -> "3-5, 9"."""
+    out, start = [], None
+    for i, s in enumerate(seqs):
+        if start is None:
+            start = s
+        if i + 1 == len(seqs) or seqs[i + 1] != s + 1:
+            out.append(str(start) if start == s else f"{start}-{s}")
+            start = None
+    return ", ".join(out)
 
 
 def main(argv=None):
@@ -112,32 +100,32 @@ def main(argv=None):
     cm = load_types()
     runs, rejected = read_log(a.log, cm)
     if not runs:
-        sys.exit(f"lcmlog_to_csv: {a.log}: no {SENSOR}/{COMMAND}/{STATE} messages")
+        sys.exit(f"lcmlog_to_csv: {a.log}: no decodable {STATE} messages"
+                 + (f" ({rejected} of another state_t version or damaged)" if rejected else ""))
     if a.run_id is not None:
         rid = a.run_id if a.run_id < 2**63 else a.run_id - 2**64
         if rid not in runs:
             sys.exit(f"lcmlog_to_csv: run {a.run_id:#x} not in the log")
     else:
-        rid = max(runs, key=lambda r: len(runs[r]["state"]))
+        rid = max(runs, key=lambda r: len(runs[r]))
     run = runs[rid]
+    seqs = sorted(run)
     out = Path(a.out_dir)
     out.mkdir(parents=True, exist_ok=True)
     every = round(a.snapshot_interval / 0.1)
-    n_rows = 0
     with open(out / "timeseries.csv", "w") as ts, open(out / "shapes.csv", "w") as sh:
         ts.write(HEADER + "\n")
         sh.write("t_s,node,x_m,y_m,z_m\n")
-        for seq, row in rows_of(run):
-            ts.write(",".join(row) + "\n")
-            n_rows += 1
+        for seq in seqs:
+            ts.write(timeseries_line(run[seq]) + "\n")
             if seq % every == 0:
-                st = run["state"][seq]
-                for j in range(st.n_nodes):
-                    sh.write(f"{g(st.t_s)},{j},{g(st.node_x_m[j])},{g(st.node_y_m[j])},{g(st.node_z_m[j])}\n")
-    seqs = sorted(run["state"])
-    gaps = (seqs[-1] - seqs[0] + 1 - len(seqs)) if seqs else 0
-    print(f"lcmlog_to_csv: run {rid & (2**64 - 1):016x}: {n_rows} ticks -> {out}/timeseries.csv, "
-          f"{out}/shapes.csv" + (f"; {gaps} ticks missing from the log" if gaps else "")
+                sh.writelines(line + "\n" for line in shape_lines(run[seq]))
+    # A run starts at seq 0; ticks after the last one logged are unknown.
+    present = set(seqs)
+    missing = [s for s in range(0, seqs[-1] + 1) if s not in present]
+    print(f"lcmlog_to_csv: run {rid & (2**64 - 1):016x}: {len(seqs)} ticks (seq 0..{seqs[-1]}) -> "
+          f"{out}/timeseries.csv, {out}/shapes.csv"
+          + (f"; {len(missing)} ticks missing from the log: seq {ranges(missing)}" if missing else "")
           + (f"; {rejected} undecodable messages" if rejected else ""))
     return 0
 

@@ -1,12 +1,14 @@
 """cablesim and cablemgr-node as two real processes in lockstep over real
 LCM (udpm on the namespace's loopback): determinism against the in-process
 run, a lossy wire, and the faults of either side."""
+import configparser
 import re
 import select
 import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import lcm
 import numpy as np
@@ -23,6 +25,9 @@ SHORT_S = 30  # simulated seconds of the short runs: 301 ticks
 STALE_PERIODS = 5  # the firmware's default stale_periods (cm_params_default)
 CM_ST_TENSION_STALE = 1 << 1
 CM_ST_SAFE_HOLD = 1 << 12
+# The pinned lcm wheel's lcm-logger binary, run directly: its .venv/bin
+# wrapper would kill it (without flushing) on SIGINT. See lcmtypes/README.md.
+LCM_LOGGER = [str(Path(lcm.LCM_BIN_DIR).resolve() / "lcm-logger")]
 
 
 def run_inproc(tmp_path, duration_s=SHORT_S):
@@ -170,16 +175,15 @@ def test_simulator_stops_node_holds_winch(tmp_path, procs, lcm_url, how):
 
 
 def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
-    """lcm-logger records a run; lcmlog_to_csv turns it back into the run's
-    CSV: the exact columns equal the simulator's, the others within the
-    sensors' resolution. (lcm-logger 1.3.1 keeps LCM's default 30-message
-    queue and drops messages when starved, so on a loaded machine a few
-    ticks may be missing from its log: the simulator runs at the lowest
-    priority, and missing ticks are reported by the converter, not invented.)"""
+    """A logger records a run; lcmlog_to_csv turns it back into the run's CSV:
+    every tick in the log gives the run's timeseries.csv line byte for byte,
+    and the snapshot ticks give the run's shapes.csv lines. Ticks the logger
+    missed are left out and reported, never invented (see lcmtypes/README.md
+    on the logger's queue)."""
     node = procs.node(lcm_url, DEPLOY)
     logfile = tmp_path / "run.lcmlog"
-    logger = procs.start(["lcm-logger", f"--lcm-url={lcm_url}", "-f", logfile], "logger.log")
-    time.sleep(0.3)
+    logger = procs.start([*LCM_LOGGER, f"--lcm-url={lcm_url}", "-f", logfile], "logger.log")
+    time.sleep(0.5)
     out = tmp_path / "lcm"
     sim = procs.sim(DEPLOY, out, "--duration", SHORT_S, "--transport", "lcm", "--lcm-url", lcm_url, nice=True)
     assert sim.wait(timeout=120) == 0, sim.log.read_text()
@@ -187,38 +191,42 @@ def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
     logger.send_signal(signal.SIGINT)
     logger.wait(timeout=5)
     back = tmp_path / "back"
+    ini = configparser.ConfigParser(inline_comment_prefixes=(";", "#"))
+    ini.read(DEPLOY)
+    snap_s = float(next(sec["snapshot_interval_s"] for sec in ini.values() if "snapshot_interval_s" in sec))
     r = subprocess.run([sys.executable, ROOT / "tools" / "lcmlog_to_csv.py", logfile, back,
-                        "--snapshot-interval", "10"], capture_output=True, text=True, timeout=60)
+                        "--snapshot-interval", str(snap_s)], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
-    m = re.search(r"run [0-9a-f]{16}: (\d+) ticks", r.stdout)
+    m = re.search(r"run [0-9a-f]{16}: (\d+) ticks \(seq 0\.\.(\d+)\)", r.stdout)
     assert m, r.stdout
-    n_logged = int(m[1])
-    missing = re.search(r"; (\d+) ticks missing from the log", r.stdout)
-    assert n_logged + (int(missing[1]) if missing else 0) <= 301
-    assert n_logged >= 150, r.stdout  # the logger heard most of the run
-    a, b = read_timeseries(out / "timeseries.csv"), read_timeseries(back / "timeseries.csv")
-    assert len(b["t_s"]) == n_logged
-    # Compare tick by tick where the log has the tick.
-    ticks = np.rint(b["t_s"] * 10).astype(int)
-    assert (np.diff(ticks) > 0).all()
-    a = {k: v[ticks] for k, v in a.items()}
-    for col in ("t_s", "scope_cmd_m", "tension_cmd_n", "payout_rate_cmd_mps", "vehicle_speed_cmd_mps",
-                "constraint_error_m", "lambda_iterations", "mode", "status"):
-        assert (a[col] == b[col]).all(), col
-    assert abs(a["scope_m"] - b["scope_m"]).max() <= 0.5e-3 + 1e-9  # round to nearest mm
-    assert abs(a["tension_n"] - b["tension_n"]).max() <= 1e-9 * a["tension_n"].max()
-    assert abs(a["uuv_z_m"] - b["uuv_z_m"]).max() <= 0.5e-2 + 1e-9
-    # shapes.csv: every snapshot time in both has the same lines.
-    def by_time(path):
-        snaps = {}
-        for line in path.read_text().splitlines()[1:]:
-            snaps.setdefault(line.split(",")[0], []).append(line)
-        return snaps
+    n_logged, last = int(m[1]), int(m[2])
+    missing = re.search(r"; (\d+) ticks missing from the log: seq ", r.stdout)
+    n_ticks = SHORT_S * 10 + 1
+    assert last < n_ticks and n_logged + (int(missing[1]) if missing else 0) == last + 1, r.stdout
+    assert n_logged >= 0.9 * n_ticks, r.stdout  # the logger heard most of the run
 
-    ref, got = by_time(out / "shapes.csv"), by_time(back / "shapes.csv")
-    common = set(ref) & set(got)
-    assert common and (missing or set(ref) <= set(got)), (sorted(ref), sorted(got))
-    assert all(ref[t] == got[t] for t in common)
+    ref_lines = (out / "timeseries.csv").read_text().splitlines(keepends=True)
+    assert len(ref_lines) == n_ticks + 1
+    got_lines = (back / "timeseries.csv").read_text().splitlines(keepends=True)
+    assert got_lines[0] == ref_lines[0] == TIMESERIES_HEADER + "\n"
+    assert len(got_lines) == n_logged + 1
+    # The tick of each converted line, from its own t_s; the converted file
+    # must be exactly the run's lines of those ticks, in order.
+    ticks = [round(float(line.split(",", 1)[0]) * 10) for line in got_lines[1:]]
+    assert ticks == sorted(set(ticks)) and ticks[-1] == last
+    expected = ref_lines[0] + "".join(ref_lines[k + 1] for k in ticks)
+    assert (back / "timeseries.csv").read_bytes() == expected.encode()
+
+    # shapes.csv: the run's snapshots of the ticks present.
+    snaps = {}
+    for line in (out / "shapes.csv").read_text().splitlines(keepends=True)[1:]:
+        snaps.setdefault(line.split(",", 1)[0], []).append(line)
+    every = round(snap_s * 10)
+    shape_ticks = [k for k in ticks if k % every == 0]
+    assert shape_ticks and len(snaps) == SHORT_S // snap_s + 1
+    ref_shapes = "t_s,node,x_m,y_m,z_m\n" + "".join(
+        "".join(snaps[ref_lines[k + 1].split(",", 1)[0]]) for k in shape_ticks)
+    assert (back / "shapes.csv").read_bytes() == ref_shapes.encode()
 
 
 def test_node_command_line_is_validated(tmp_path):
