@@ -172,7 +172,8 @@ int cs_run_loop(const cs_loop_args_t *a)
             break;
         }
         if (a->link->publish_state) {
-            const cs_link_state_t st = cs_link_state_from_row(&row, obs.n_nodes, obs.node_pos_m, obs.lambda_n);
+            const cs_link_state_t st =
+                cs_link_state_from_row(&row, obs.n_nodes, obs.node_pos_m, obs.lambda_n);
             a->link->publish_state(a->link->ctx, &st);
         }
         cs_summary_add(&sum, obs.t_s, obs.scope_m, si.scope_goal_m, obs.tension_n, si.tension_goal_n,

@@ -8,7 +8,6 @@ import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import lcm
 import numpy as np
@@ -25,9 +24,6 @@ SHORT_S = 30  # simulated seconds of the short runs: 301 ticks
 STALE_PERIODS = 5  # the firmware's default stale_periods (cm_params_default)
 CM_ST_TENSION_STALE = 1 << 1
 CM_ST_SAFE_HOLD = 1 << 12
-# The pinned lcm wheel's lcm-logger binary, run directly: its .venv/bin
-# wrapper would kill it (without flushing) on SIGINT. See lcmtypes/README.md.
-LCM_LOGGER = [str(Path(lcm.LCM_BIN_DIR).resolve() / "lcm-logger")]
 
 
 def run_inproc(tmp_path, duration_s=SHORT_S):
@@ -175,21 +171,21 @@ def test_simulator_stops_node_holds_winch(tmp_path, procs, lcm_url, how):
 
 
 def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
-    """A logger records a run; lcmlog_to_csv turns it back into the run's CSV:
-    every tick in the log gives the run's timeseries.csv line byte for byte,
-    and the snapshot ticks give the run's shapes.csv lines. Ticks the logger
-    missed are left out and reported, never invented (see lcmtypes/README.md
-    on the logger's queue)."""
+    """lcm_record records a run; lcmlog_to_csv turns it back into the run's
+    CSV: every tick in the log gives the run's timeseries.csv line byte for
+    byte, and the snapshot ticks give the run's shapes.csv lines. Ticks a
+    logger missed are left out and reported, never invented."""
     node = procs.node(lcm_url, DEPLOY)
     logfile = tmp_path / "run.lcmlog"
-    logger = procs.start([*LCM_LOGGER, f"--lcm-url={lcm_url}", "-f", logfile], "logger.log")
-    time.sleep(0.5)
+    logger = procs.start([sys.executable, ROOT / "tools" / "lcm_record.py", "--lcm-url", lcm_url, "-f", logfile],
+                         "logger.log")
+    assert wait_for_text(logger.log, "recording to", 10, logger), logger.log.read_text()
     out = tmp_path / "lcm"
     sim = procs.sim(DEPLOY, out, "--duration", SHORT_S, "--transport", "lcm", "--lcm-url", lcm_url, nice=True)
     assert sim.wait(timeout=120) == 0, sim.log.read_text()
     time.sleep(0.3)
     logger.send_signal(signal.SIGINT)
-    logger.wait(timeout=5)
+    assert logger.wait(timeout=5) == 0, logger.log.read_text()
     back = tmp_path / "back"
     ini = configparser.ConfigParser(inline_comment_prefixes=(";", "#"))
     ini.read(DEPLOY)
@@ -227,6 +223,23 @@ def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
     ref_shapes = "t_s,node,x_m,y_m,z_m\n" + "".join(
         "".join(snaps[ref_lines[k + 1].split(",", 1)[0]]) for k in shape_ticks)
     assert (back / "shapes.csv").read_bytes() == ref_shapes.encode()
+
+    # Ticks missing from a log are reported and left out: the same log
+    # without the states of seqs 5..7.
+    holed = tmp_path / "holed.lcmlog"
+    src, dst = lcm.EventLog(str(logfile), "r"), lcm.EventLog(str(holed), "w")
+    for ev in src:
+        if ev.channel != "CABLEMGR_STATE" or cablemgr.state_t.decode(ev.data).seq not in (5, 6, 7):
+            dst.write_event(ev.timestamp, ev.channel, ev.data)
+    src.close()
+    dst.close()
+    r = subprocess.run([sys.executable, ROOT / "tools" / "lcmlog_to_csv.py", holed, tmp_path / "holed",
+                        "--snapshot-interval", str(snap_s)], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert f"{n_logged - 3} ticks (seq 0..{last})" in r.stdout, r.stdout
+    assert "ticks missing from the log: seq " in r.stdout and "5-7" in r.stdout, r.stdout
+    holed_lines = (tmp_path / "holed" / "timeseries.csv").read_text().splitlines(keepends=True)
+    assert holed_lines == [line for line in got_lines if not line.startswith(("0.5,", "0.6,", "0.7,"))]
 
 
 def test_node_command_line_is_validated(tmp_path):

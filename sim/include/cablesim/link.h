@@ -26,8 +26,8 @@ typedef struct {
     const cs_row_t *row; /* every timeseries.csv column of this tick */
 } cs_link_state_t;
 
-static inline cs_link_state_t cs_link_state_from_row(const cs_row_t *row, int n_nodes, const double *node_xyz_m,
-                                                     const double lambda_n[3])
+static inline cs_link_state_t cs_link_state_from_row(const cs_row_t *row, int n_nodes,
+                                                     const double *node_xyz_m, const double lambda_n[3])
 {
     const cs_link_state_t st = {row->t_s,
                                 n_nodes,
