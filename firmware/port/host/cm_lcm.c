@@ -66,6 +66,33 @@ lcm_t *cm_lcm_open(const char *url, char *err, size_t err_len)
     return lcm;
 }
 
+/* The fields that cm_io.h and the LCM types share by name and LSB. One list
+ * serves both directions, so encoder and decoder cannot drift apart; seq,
+ * op_seq and status change width and are range checked on their own. */
+#define SENSOR_FIELDS(X, dst, src)                                                                           \
+    X(dst, src, tension_cn)                                                                                  \
+    X(dst, src, tension_valid)                                                                               \
+    X(dst, src, tension_fresh)                                                                               \
+    X(dst, src, scope_mm)                                                                                    \
+    X(dst, src, ship_speed_mmps)                                                                             \
+    X(dst, src, vehicle_depth_cm)                                                                            \
+    X(dst, src, lateral_offset_dm)
+#define OPERATOR_FIELDS(X, dst, src)                                                                         \
+    X(dst, src, mode_request)                                                                                \
+    X(dst, src, override_scope)                                                                              \
+    X(dst, src, override_tension)                                                                            \
+    X(dst, src, fault_reset)                                                                                 \
+    X(dst, src, scope_goal_mm)                                                                               \
+    X(dst, src, tension_goal_cn)                                                                             \
+    X(dst, src, manual_payout_umps)
+#define COMMAND_FIELDS(X, dst, src)                                                                          \
+    X(dst, src, payout_rate_cmd_umps)                                                                        \
+    X(dst, src, vehicle_speed_cmd_umps)                                                                      \
+    X(dst, src, mode)                                                                                        \
+    X(dst, src, scope_goal_mm)                                                                               \
+    X(dst, src, tension_goal_cn)
+#define COPY_FIELD(dst, src, f) (dst)->f = (src)->f;
+
 void cm_lcm_sensor_to_msg(uint64_t run_id, const cm_sensor_t *s, const cm_operator_t *op,
                           cablemgr_sensor_t *m)
 {
@@ -74,21 +101,9 @@ void cm_lcm_sensor_to_msg(uint64_t run_id, const cm_sensor_t *s, const cm_operat
     m->seq = s->seq;
     /* The simulator ticks at the control period: tick k is at k periods. */
     m->sim_time_us = (int64_t)s->seq * CM_PERIOD_MS * 1000;
-    m->tension_cn = s->tension_cn;
-    m->tension_valid = s->tension_valid;
-    m->tension_fresh = s->tension_fresh;
-    m->scope_mm = s->scope_mm;
-    m->ship_speed_mmps = s->ship_speed_mmps;
-    m->vehicle_depth_cm = s->vehicle_depth_cm;
-    m->lateral_offset_dm = s->lateral_offset_dm;
+    SENSOR_FIELDS(COPY_FIELD, m, s)
     m->op.op_seq = op->op_seq;
-    m->op.mode_request = op->mode_request;
-    m->op.override_scope = op->override_scope;
-    m->op.override_tension = op->override_tension;
-    m->op.fault_reset = op->fault_reset;
-    m->op.scope_goal_mm = op->scope_goal_mm;
-    m->op.tension_goal_cn = op->tension_goal_cn;
-    m->op.manual_payout_umps = op->manual_payout_umps;
+    OPERATOR_FIELDS(COPY_FIELD, &m->op, op)
 }
 
 static int u32_ok(int64_t v)
@@ -113,21 +128,9 @@ int cm_lcm_sensor_from_msg(const cablemgr_sensor_t *m, uint64_t *run_id, cm_sens
     /* Field values are the firmware's to judge (it rejects and reports);
      * here only what the cm_io types can hold is checked. */
     s->seq = (uint32_t)m->seq;
-    s->tension_cn = m->tension_cn;
-    s->tension_valid = m->tension_valid;
-    s->tension_fresh = m->tension_fresh;
-    s->scope_mm = m->scope_mm;
-    s->ship_speed_mmps = m->ship_speed_mmps;
-    s->vehicle_depth_cm = m->vehicle_depth_cm;
-    s->lateral_offset_dm = m->lateral_offset_dm;
+    SENSOR_FIELDS(COPY_FIELD, s, m)
     op->op_seq = (uint32_t)m->op.op_seq;
-    op->mode_request = m->op.mode_request;
-    op->override_scope = m->op.override_scope;
-    op->override_tension = m->op.override_tension;
-    op->fault_reset = m->op.fault_reset;
-    op->scope_goal_mm = m->op.scope_goal_mm;
-    op->tension_goal_cn = m->op.tension_goal_cn;
-    op->manual_payout_umps = m->op.manual_payout_umps;
+    OPERATOR_FIELDS(COPY_FIELD, op, &m->op)
     return 0;
 }
 
@@ -137,12 +140,8 @@ void cm_lcm_command_to_msg(uint64_t run_id, int watchdog, const cm_command_t *c,
     m->run_id = (int64_t)run_id;
     m->seq = c->seq;
     m->watchdog = watchdog ? 1 : 0;
-    m->payout_rate_cmd_umps = c->payout_rate_cmd_umps;
-    m->vehicle_speed_cmd_umps = c->vehicle_speed_cmd_umps;
-    m->mode = c->mode;
+    COMMAND_FIELDS(COPY_FIELD, m, c)
     m->status = c->status;
-    m->scope_goal_mm = c->scope_goal_mm;
-    m->tension_goal_cn = c->tension_goal_cn;
 }
 
 int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *watchdog, cm_command_t *c,
@@ -156,11 +155,7 @@ int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *
     *run_id = (uint64_t)m->run_id;
     *watchdog = m->watchdog;
     c->seq = (uint32_t)m->seq;
-    c->payout_rate_cmd_umps = m->payout_rate_cmd_umps;
-    c->vehicle_speed_cmd_umps = m->vehicle_speed_cmd_umps;
-    c->mode = m->mode;
+    COMMAND_FIELDS(COPY_FIELD, c, m)
     c->status = (uint16_t)m->status;
-    c->scope_goal_mm = m->scope_goal_mm;
-    c->tension_goal_cn = m->tension_goal_cn;
     return 0;
 }
