@@ -60,6 +60,11 @@ def sample_messages():
     st.lambda_n = [311.0, -0.0, 1.0 / 3.0]
     st.constraint_error_m = 1.25e-9
     st.lambda_iterations = 17
+    st.scope_m = 487.68
+    st.payout_rate_mps = -1.0 / 7.0
+    st.uuv_z_m = -152.4
+    st.mode = 3
+    st.status = 65535
     return {"sensor_t": s, "command_t": c, "operator_t": op, "state_t": st}
 
 

@@ -179,7 +179,7 @@ def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
     logfile = tmp_path / "run.lcmlog"
     logger = procs.start([sys.executable, ROOT / "tools" / "lcm_record.py", "--lcm-url", lcm_url, "-f", logfile],
                          "logger.log")
-    assert wait_for_text(logger.log, "recording to", 10, logger), logger.log.read_text()
+    assert wait_for_text(logger.log, "lcm_record: recording", 10, logger), logger.log.read_text()
     out = tmp_path / "lcm"
     sim = procs.sim(DEPLOY, out, "--duration", SHORT_S, "--transport", "lcm", "--lcm-url", lcm_url, nice=True)
     assert sim.wait(timeout=120) == 0, sim.log.read_text()
