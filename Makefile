@@ -39,9 +39,15 @@ LINT_SRCS      = $(shell find firmware sim tests tools -name '*.[ch]' 2>/dev/nul
 GEN_HEADERS   :=
 
 # ---- bootstrap: apt packages and the pinned venv -------------------------
-$(STAMP): tools/bootstrap.sh tools/apt-packages.txt tools/requirements.txt
+# The stamp goes stale when the lists change, when the venv is gone or when any
+# Debian package is installed or removed (dpkg's status file changes), so a
+# missing piece is noticed without running the (quick) check on every make.
+DPKG_STATUS := $(wildcard /var/lib/dpkg/status)
+$(STAMP): tools/bootstrap.sh tools/apt-packages.txt tools/requirements.txt $(VENV)/.requirements-hash $(DPKG_STATUS)
 	@bash tools/bootstrap.sh
 	@mkdir -p $(@D) && touch $@
+$(VENV)/.requirements-hash:
+	@bash tools/bootstrap.sh
 .PHONY: bootstrap
 bootstrap:
 	@bash tools/bootstrap.sh
@@ -112,13 +118,15 @@ test-unit: $(UNIT_TESTS_rel) $(UNIT_TESTS_san)
 	  [ $$fail -eq 0 ] || { echo "test-unit: some unit tests failed"; exit 1; }
 
 test: test-unit $(TEST_GOALS)
+# Integration suites start the real programs.
+$(TEST_GOALS): $(HOST_PROGRAMS)
 
 bench: $(BENCH_GOALS)
 
 lint: | $(STAMP)
 	clang-format --dry-run -Werror $(sort $(LINT_SRCS))
 	cppcheck --quiet --error-exitcode=1 --enable=warning,portability --inline-suppr \
-	  --suppress=missingIncludeSystem -Ifirmware/include -Isim/include $(sort $(LINT_SRCS))
+	  --suppress=missingIncludeSystem $(INCLUDES) $(sort $(LINT_SRCS))
 
 # The main job: a deployment run that writes CSV and plots to runs/deploy/.
 run: all | $(STAMP)
