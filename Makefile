@@ -19,9 +19,9 @@ WARN    := -Wall -Wextra -Werror
 HOST_STD := -std=c11 -D_POSIX_C_SOURCE=200809L
 CFLAGS_COMMON = -g $(WARN) -MMD -MP $(INCLUDES)
 CFLAGS_rel := -O2
-CFLAGS_san := -O1 -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+CFLAGS_san := -O1 -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer
 LDFLAGS_rel :=
-LDFLAGS_san := -fsanitize=address,undefined
+LDFLAGS_san := -fsanitize=address,undefined,float-cast-overflow
 VARIANTS := rel san
 INCLUDES = -Ifirmware/include -Ifirmware/port/host -Isim/include -I$(BUILD)/gen/c
 

@@ -182,6 +182,7 @@ int cs_run_loop(const cs_loop_args_t *a)
         }
         cs_summary_add(&sum, obs.t_s, obs.scope_m, si.scope_goal_m, obs.tension_n, si.tension_goal_n,
                        obs.constraint_error_m, obs.lambda_iterations, obs.lambda_failures);
+        cs_summary_add_stiffness(&sum, sc->model.dt_s, obs.drag_rate_dt, obs.stiff_steps);
         if (progress) {
             double w = now_s();
             if (w - last_progress >= 0.25 || k == n_ticks) {

@@ -152,7 +152,8 @@ int main(int argc, char **argv)
     }
     double v;
     if (n_arg) {
-        if (parse_double(n_arg, &v) || v != (int)v || v < 1 || v > 1000)
+        /* range first: converting an out-of-range double to int is undefined */
+        if (parse_double(n_arg, &v) || !(v >= 1 && v <= 1000) || v != (int)v)
             return bad_usage("--n '%s' is not an integer in 1..1000", n_arg);
         sc.model.cable.n = (int)v;
     }

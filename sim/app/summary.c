@@ -55,6 +55,14 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
     s->lambda_failures = lambda_failures;
 }
 
+void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double drag_rate_dt, long stiff_steps)
+{
+    s->dt_s = dt_s;
+    if (dt_s > 0 && drag_rate_dt / dt_s > s->peak_drag_rate_per_s)
+        s->peak_drag_rate_per_s = drag_rate_dt / dt_s;
+    s->stiff_steps = stiff_steps;
+}
+
 double cs_summary_settling_time(const cs_summary_t *s)
 {
     if (s->ticks == 0 || s->last_out_of_band_s >= s->t_s)
@@ -133,6 +141,18 @@ void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *
             1e3 * s->peak_constraint_error_m, s->peak_constraint_error_t_s);
     put(&o, "Lambda solve: %ld iterations (%.2f per tick, max %d), %d failures. ", s->lambda_iterations,
         (double)s->lambda_iterations / s->ticks, s->max_lambda_iterations, s->lambda_failures);
+    if (s->stiff_steps > 0 && s->peak_drag_rate_per_s > 0) {
+        /* The step goes on past the limit (RK4 may stay bounded for a while),
+         * so the user must be told that the numbers are not to be trusted. */
+        const double safe_dt_s = CS_RK4_STABLE_RATE_DT / s->peak_drag_rate_per_s;
+        const double k = ceil(0.1 / safe_dt_s - 1e-9); /* dt must divide the 0.1 s period */
+        put(&o,
+            "WARNING: %ld steps exceeded explicit RK4's drag-stiffness limit (peak drag rate %.1f /s x dt "
+            "%.4g s = %.2f > %.3f): results after them are not accurate and may diverge; use dt_s <= %.3g s "
+            "(e.g. %.4g s, a divisor of 0.1 s). ",
+            s->stiff_steps, s->peak_drag_rate_per_s, s->dt_s, s->peak_drag_rate_per_s * s->dt_s,
+            CS_RK4_STABLE_RATE_DT, safe_dt_s, 0.1 / k);
+    }
     double sim_s = s->t_s - s->first_t_s;
     put(&o,
         "Wall time %.2f s (CPU %.2f s; initial state %.2f s before), real-time factor %.1fx (%.1fx on CPU "

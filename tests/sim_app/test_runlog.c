@@ -122,6 +122,31 @@ static void test_summary_not_settled(void **state)
     assert_true(cs_summary_settling_time(&s) < 0);
 }
 
+static void test_summary_stiffness_warning(void **state)
+{
+    (void)state;
+    cs_summary_t s;
+    cs_summary_init(&s, 0);
+    const cs_summary_meta_t m = {"x.ini", 1, 1.0, 0.5, 0.1, 0, NULL};
+    char text[4096];
+    for (int k = 0; k < 10; k++) {
+        cs_summary_add(&s, 0.1 * k, 100, 100, 70, 70, 0, 1, 0);
+        cs_summary_add_stiffness(&s, 0.02, 1.6, 0); /* within RK4's limit: no warning */
+    }
+    cs_summary_format(&s, &m, text, sizeof text);
+    assert_null(strstr(text, "WARNING"));
+    /* a drag rate of 200 /s at dt = 20 ms is 4.0 > 2.785: dt must be <= 2.785 / 200 = 13.9 ms, and
+     * the largest divisor of 0.1 s below that is 12.5 ms */
+    cs_summary_add(&s, 1.0, 100, 100, 70, 70, 0, 1, 0);
+    cs_summary_add_stiffness(&s, 0.02, 4.0, 3);
+    cs_summary_add(&s, 1.1, 100, 100, 70, 70, 0, 1, 0);
+    cs_summary_add_stiffness(&s, 0.02, 2.0, 3);
+    cs_summary_format(&s, &m, text, sizeof text);
+    if (!strstr(text, "WARNING: 3 steps exceeded explicit RK4's drag-stiffness limit (peak drag rate 200.0 /s") ||
+        !strstr(text, "use dt_s <= 0.0139 s (e.g. 0.0125 s"))
+        fail_msg("%s", text);
+}
+
 static void test_summary_goal_step(void **state)
 {
     (void)state;
@@ -153,6 +178,7 @@ int main(void)
         cmocka_unit_test(test_summary_settling),
         cmocka_unit_test(test_summary_not_settled),
         cmocka_unit_test(test_summary_goal_step),
+        cmocka_unit_test(test_summary_stiffness_warning),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

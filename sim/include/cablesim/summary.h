@@ -26,12 +26,22 @@ typedef struct {
     long lambda_iterations;
     int max_lambda_iterations;
     int lambda_failures;
+    /* explicit RK4's drag-stiffness limit (sim/PARAMETERS.md "Step size") */
+    double dt_s;
+    double peak_drag_rate_per_s; /* largest drag_rate_dt / dt seen */
+    long stiff_steps;            /* steps above the limit, cumulative */
 } cs_summary_t;
 
 void cs_summary_init(cs_summary_t *s, double transient_s);
 void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_goal_m, double tension_n,
                     double tension_goal_n, double constraint_error_m, int lambda_iterations,
                     int lambda_failures);
+
+/* Per tick, from the observation: drag_rate_dt and stiff_steps of
+ * cs_system_obs_t, dt the model's step. */
+void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double drag_rate_dt, long stiff_steps);
+/* RK4's real-axis stability bound: a step is stiff when drag_rate_dt exceeds it. */
+#define CS_RK4_STABLE_RATE_DT 2.785
 
 /* Settling time, or < 0 if the run ends outside the bands. */
 double cs_summary_settling_time(const cs_summary_t *s);
