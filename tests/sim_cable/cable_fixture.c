@@ -5,18 +5,13 @@
 
 void fx_model_default(cs_cable_model_t *m, int n)
 {
-    memset(m, 0, sizeof *m);
-    m->n = n;
+    cs_cable_model_default(m, n);
+    /* A heavier cable than the product's: its drag relaxation (rate ~ 1/(rho_c D))
+     * is 3.5x slower, so the fixture's RK4 steps stay inside the drag-stiffness
+     * limit in the hard random states, and its weight dominates the tow force in
+     * the momentum balance at n = 1000. */
     m->diameter_m = 0.008;
     m->cable_density_kgpm3 = 2200.0;
-    m->water_density_kgpm3 = 1025.0;
-    m->gravity_mps2 = 9.80665;
-    m->axial_friction_coeff = 0.01;
-    m->normal_drag_coeff = 1.2;
-    m->added_mass_coeff = 1.0;
-    m->hinge_stiffness_nm_per_rad = 0.5;
-    m->hinge_damping_nms_per_rad = 0.05;
-    m->flags = 0;
 }
 
 void fx_init(fx_t *f, int n, double scope_m)

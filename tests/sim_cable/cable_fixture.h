@@ -16,7 +16,8 @@ typedef struct {
     double rk_k[4][2][2000], rk_q[2000], rk_qd[2000]; /* RK4 scratch */
 } fx_t;
 
-/* 8 mm cable, sea water, every force on. */
+/* The product's default cable (cs_cable_model_default) made heavier, 8 mm and
+ * 2200 kg/m^3 (why: cable_fixture.c), every force on. */
 void fx_model_default(cs_cable_model_t *m, int n);
 /* Binds s to fx's arrays, straight cable at q0 (rad) from the vertical, at rest. */
 void fx_init(fx_t *f, int n, double scope_m);

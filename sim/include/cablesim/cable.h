@@ -85,6 +85,9 @@ typedef struct {
 
 typedef struct cs_cable_work cs_cable_work_t;
 
+/* The documented thin tow cable (4 mm, 1300 kg/m^3, sea water, every force on)
+ * with n rods; sim/PARAMETERS.md gives each number's reason. */
+void cs_cable_model_default(cs_cable_model_t *m, int n);
 /* 0 when the model is valid; -1 and a message naming the field otherwise. */
 int cs_cable_model_check(const cs_cable_model_t *m, char *err, size_t err_len);
 /* 0 when the state is usable (scope > 0, every value finite); -1 and a message. */

@@ -98,19 +98,8 @@ int main(void)
     printf("|---:|---:|---:|---:|---:|\n");
     for (int k = 0; k < K; k++) {
         const int n = ns[k];
-        cs_cable_model_t m = {
-            .n = n,
-            .diameter_m = 0.008,
-            .cable_density_kgpm3 = 2200.0,
-            .water_density_kgpm3 = 1025.0,
-            .gravity_mps2 = 9.80665,
-            .axial_friction_coeff = 0.01,
-            .normal_drag_coeff = 1.2,
-            .added_mass_coeff = 1.0,
-            .hinge_stiffness_nm_per_rad = 0.5,
-            .hinge_damping_nms_per_rad = 0.05,
-            .flags = 0,
-        };
+        cs_cable_model_t m;
+        cs_cable_model_default(&m, n);
         double *q = calloc((size_t)(2 * n), sizeof *q), *qd = calloc((size_t)(2 * n), sizeof *qd);
         double *qa = calloc((size_t)(2 * n), sizeof *qa), *qn = calloc((size_t)(2 * n), sizeof *qn);
         if (!q || !qd || !qa || !qn)

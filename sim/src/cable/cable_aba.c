@@ -44,25 +44,15 @@ cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m)
     if (!w)
         return NULL;
     const size_t n = (size_t)m->n;
-    const size_t per = 3 + 6 + 6 + 6 + 2 + 12 + 4 + 2 + 6 + 2 + 6;
-    double *b = calloc(per * n, sizeof *b);
-    if (!b) {
+    double **const slots[] = {&w->u,  &w->ax,   &w->zeta, &w->bias, &w->tau, &w->U,
+                              &w->Dinv, &w->Stb, &w->StK,  &w->f1,   &w->c1};
+    const size_t lens[] = {3 * n, 6 * n, 6 * n, 6 * n, 2 * n, 12 * n, 4 * n, 2 * n, 6 * n, 2 * n, 6 * n};
+    w->block = cs__block_alloc(slots, lens, sizeof lens / sizeof lens[0]);
+    if (!w->block) {
         free(w);
         return NULL;
     }
     w->n = m->n;
-    w->block = b;
-    w->u = b, b += 3 * n;
-    w->ax = b, b += 6 * n;
-    w->zeta = b, b += 6 * n;
-    w->bias = b, b += 6 * n;
-    w->tau = b, b += 2 * n;
-    w->U = b, b += 12 * n;
-    w->Dinv = b, b += 4 * n;
-    w->Stb = b, b += 2 * n;
-    w->StK = b, b += 6 * n;
-    w->f1 = b, b += 2 * n;
-    w->c1 = b;
     w->singular_rod = -1;
     return w;
 }

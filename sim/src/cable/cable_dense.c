@@ -36,27 +36,17 @@ cs_cable_dense_t *cs_cable_dense_new(const cs_cable_model_t *m)
     if (!d)
         return NULL;
     const size_t n = (size_t)m->n, N = 2 * n;
-    const size_t total = N * N + N + 3 * N * 4 + 7 * 3 * n + 3 * 3 * (n + 1);
-    double *b = calloc(total, sizeof *b);
-    if (!b) {
+    double **const slots[] = {&d->M,  &d->rhs0, &d->J,  &d->JP, &d->B,  &d->Y, &d->a1, &d->a2, &d->u,
+                              &d->om, &d->al0,  &d->ud, &d->udd0, &d->Q, &d->vQ, &d->aQ0};
+    const size_t lens[] = {N * N, N, 3 * N, 3 * N, 3 * N, 3 * N, 3 * n, 3 * n, 3 * n,
+                           3 * n, 3 * n, 3 * n, 3 * n, 3 * (n + 1), 3 * (n + 1), 3 * (n + 1)};
+    d->block = cs__block_alloc(slots, lens, sizeof lens / sizeof lens[0]);
+    if (!d->block) {
         free(d);
         return NULL;
     }
     d->n = m->n;
     d->N = (int)N;
-    d->block = b;
-    d->M = b, b += N * N;
-    d->rhs0 = b, b += N;
-    d->J = b, b += 3 * N;
-    d->JP = b, b += 3 * N;
-    d->B = b, b += 3 * N;
-    d->Y = b, b += 3 * N;
-    double **vec[] = {&d->a1, &d->a2, &d->u, &d->om, &d->al0, &d->ud, &d->udd0};
-    for (size_t i = 0; i < sizeof vec / sizeof vec[0]; i++)
-        *vec[i] = b, b += 3 * n;
-    d->Q = b, b += 3 * (n + 1);
-    d->vQ = b, b += 3 * (n + 1);
-    d->aQ0 = b;
     return d;
 }
 

@@ -40,6 +40,12 @@ static inline void v3_copy(const double a[3], double out[3])
     out[2] = a[2];
 }
 
+/* One zeroed allocation carved into count arrays: *slots[i] gets lens[i]
+ * doubles. Returns the block to free(), or NULL (slots untouched) when memory
+ * is short. The work structs of the recursion and of the oracle use it so that
+ * an evaluation never allocates. */
+double *cs__block_alloc(double **const slots[], const size_t lens[], size_t count);
+
 /* Quantities that every evaluation derives from the model and the state. */
 typedef struct {
     double len_m, len_rate_mps, len_acc_mps2; /* L, L', L'' of every rod */

@@ -2,6 +2,7 @@
  * kinematics and energy. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cable_internal.h"
@@ -13,6 +14,40 @@ static int fail(char *err, size_t err_len, const char *field, const char *why)
     if (err && err_len)
         snprintf(err, err_len, "cable model: %s %s", field, why);
     return -1;
+}
+
+void cs_cable_model_default(cs_cable_model_t *m, int n)
+{
+    /* every number and its reason: sim/PARAMETERS.md, "Cable" */
+    *m = (cs_cable_model_t){
+        .n = n,
+        .diameter_m = 0.004,
+        .cable_density_kgpm3 = 1300.0,
+        .water_density_kgpm3 = 1025.0,
+        .gravity_mps2 = 9.81,
+        .axial_friction_coeff = 0.003,
+        .normal_drag_coeff = 1.2,
+        .added_mass_coeff = 1.0,
+        .hinge_stiffness_nm_per_rad = 0.002,
+        .hinge_damping_nms_per_rad = 0.05,
+        .flags = 0,
+    };
+}
+
+double *cs__block_alloc(double **const slots[], const size_t lens[], size_t count)
+{
+    size_t total = 0;
+    for (size_t i = 0; i < count; i++)
+        total += lens[i];
+    double *block = calloc(total ? total : 1, sizeof *block);
+    if (!block)
+        return NULL;
+    double *b = block;
+    for (size_t i = 0; i < count; i++) {
+        *slots[i] = b;
+        b += lens[i];
+    }
+    return block;
 }
 
 int cs_cable_model_check(const cs_cable_model_t *m, char *err, size_t err_len)

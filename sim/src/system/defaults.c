@@ -10,19 +10,7 @@
 void cs_system_model_default(cs_system_model_t *m, int n)
 {
     memset(m, 0, sizeof *m);
-    m->cable = (cs_cable_model_t){
-        .n = n,
-        .diameter_m = 0.004,
-        .cable_density_kgpm3 = 1300.0,
-        .water_density_kgpm3 = 1025.0,
-        .gravity_mps2 = 9.81,
-        .axial_friction_coeff = 0.003,
-        .normal_drag_coeff = 1.2,
-        .added_mass_coeff = 1.0,
-        .hinge_stiffness_nm_per_rad = 0.002,
-        .hinge_damping_nms_per_rad = 0.05,
-        .flags = 0,
-    };
+    cs_cable_model_default(&m->cable, n);
     m->ship = (cs_ship_model_t){.speed_time_constant_s = 30.0, .tow_point_m = {-30.0, 0.0, 0.0}};
 
     /* Calibration (paper Sec. III.B): top speed 7.5 ft/s under a 70 lb pull. */

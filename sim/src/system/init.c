@@ -32,6 +32,16 @@ static void tow_pos(const cs_system_t *s, double p[3])
     p[2] = s->m.ship.tow_point_m[2];
 }
 
+/* A new initial state starts the statistics and the integrator afresh. */
+static void restart_counters(cs_system_t *s)
+{
+    s->have_k1 = 0;
+    s->failures = 0;
+    s->solves = 0;
+    s->roundoff_solves = 0;
+    s->stiff_steps = 0;
+}
+
 int cs_system_init_shape(cs_system_t *s, double scope_m, double ship_speed_mps, const double *rod_dir)
 {
     const int n = s->n;
@@ -62,12 +72,8 @@ int cs_system_init_shape(cs_system_t *s, double scope_m, double ship_speed_mps, 
                                .vehicle_speed_cmd_mps = ship_speed_mps,
                                .vehicle_depth_cmd_m = -P[2]};
     memset(s->lambda_warm, 0, sizeof s->lambda_warm);
-    s->failures = 0;
-    s->solves = 0;
-    s->roundoff_solves = 0;
-    s->stiff_steps = 0;
     s->iters_step = 0;
-    s->have_k1 = 0;
+    restart_counters(s);
     return cs_system_eval_here_(s);
 }
 
@@ -269,11 +275,7 @@ int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_m
     memcpy(s->lambda_warm, lambda, sizeof s->lambda_warm);
     if (s->tip_mode == CS_TIP_VEHICLE && trim_vehicle(s, lambda, err, err_len) != 0)
         return -1;
-    s->have_k1 = 0;
-    s->failures = 0;
-    s->solves = 0;
-    s->roundoff_solves = 0;
-    s->stiff_steps = 0;
+    restart_counters(s);
     if (cs_system_eval_here_(s) != 0) {
         set_err(err, err_len, "init_continuum: %s", s->fail_msg);
         return -1;
@@ -354,11 +356,7 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     s->cmd.vehicle_depth_cmd_m = -s->x[IX_UPOS(n) + 2];
     if (mode == CS_TIP_VEHICLE && trim_vehicle(s, s->lambda_static, err, err_len) != 0)
         return -1;
-    s->have_k1 = 0;
-    s->failures = 0;
-    s->solves = 0;
-    s->roundoff_solves = 0;
-    s->stiff_steps = 0;
+    restart_counters(s);
     if (cs_system_eval_here_(s) != 0) {
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
         return -1;
