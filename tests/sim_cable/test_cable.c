@@ -637,6 +637,118 @@ static void test_tow_force(void **state)
     }
 }
 
+/* Eq. 26 against the momentum balance of a variable-mass body. The deployed
+ * cable gains mass mu sdot per second, and that material crosses the tow point
+ * with v_in = v_tow + sdot u_1 (it leaves the sheave at the ship's velocity
+ * plus the payout rate along the cable), so Newton's law for the cable is
+ *   dP/dt = F_tow + lambda + W + mu sdot v_in
+ * (no drag, no added mass). For n = 1 the model's material points are the
+ * real ones (they move along the rod at sigma sdot) and this must hold exactly.
+ * For n > 1 the stretching rods move their points at (j + sigma) sdot / n, not
+ * at sdot (the limitation in sim/src/cable/README.md); Newton's law for those
+ * points adds mu (sdot/n) sum_j vbar_j - mu sdot vbar_1 (vbar_j: rod j's mean
+ * velocity), computed here from the kinematics. Without Eq. 26 the balance
+ * must fail: the test sees the flux force. */
+static void flux_balance(int n, unsigned flags, uint64_t *rng, double *err_out, double *flux_out)
+{
+    fx_t *f = fx_new(n, 60.0);
+    static fx_t a, b;
+    static double qdd[2000], vel[3 * 1001];
+    f->m.flags = CS_CABLE_NO_DRAG | CS_CABLE_NO_ADDED_MASS | flags;
+    cs_cable_work_t *w = cs_cable_work_new(&f->m);
+    assert_non_null(w);
+    fx_randomize(f, rng);
+    for (int i = 0; i < 2 * n; i++)
+        f->qd[i] *= 0.2; /* rods of up to 60 m: keep the speeds towing-like */
+    f->s.scope_m = 60.0;
+    f->s.scope_rate_mps = fx_uniform(rng, 0.0, 1.0) < 0.5 ? -0.7 : 0.7; /* reel-in or payout */
+    const double lambda[3] = {fx_uniform(rng, -5, 5), fx_uniform(rng, -5, 5), fx_uniform(rng, -5, 5)};
+    double G[3], H[9], F[3];
+    assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+    cs_cable_aba_qdd(&f->m, w, lambda, qdd);
+    cs_cable_tow_force(w, lambda, F);
+    double dP[3] = {0.0, 0.0, 0.0}, Pp[3], Pm[3];
+    for (int pass = 0; pass < 2; pass++) {
+        const double h = pass ? 5e-5 : 1e-4, wgt = pass ? 4.0 / 3.0 : -1.0 / 3.0;
+        advance(f, &a, qdd, h);
+        advance(f, &b, qdd, -h);
+        momentum(&a, Pp);
+        momentum(&b, Pm);
+        for (int i = 0; i < 3; i++)
+            dP[i] += wgt * (Pp[i] - Pm[i]) / (2.0 * h);
+    }
+    const double pi = 3.14159265358979323846, area = pi * f->m.diameter_m * f->m.diameter_m / 4.0;
+    const double mu = f->m.cable_density_kgpm3 * area, sd = f->s.scope_rate_mps;
+    const double wt = (f->m.cable_density_kgpm3 - f->m.water_density_kgpm3) * area * f->m.gravity_mps2 * f->s.scope_m;
+    cs_cable_kinematics(&f->m, &f->s, &f->env, NULL, vel);
+    /* u_1 from the first two nodes */
+    double node[3 * 1001];
+    cs_cable_kinematics(&f->m, &f->s, &f->env, node, NULL);
+    double u1[3], vmean[3] = {0.0, 0.0, 0.0};
+    const double L = f->s.scope_m / n;
+    for (int i = 0; i < 3; i++)
+        u1[i] = (node[3 + i] - node[i]) / L;
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < 3; i++)
+            vmean[i] += 0.5 * (vel[3 * j + i] + vel[3 * (j + 1) + i]) / n;
+    double rhs[3], flux[3];
+    for (int i = 0; i < 3; i++) {
+        const double v_in = f->env.tow_vel_mps[i] + sd * u1[i];
+        const double vbar1 = 0.5 * (vel[i] + vel[3 + i]);
+        flux[i] = mu * sd * (v_in - vbar1); /* Eq. 26 by hand */
+        rhs[i] = F[i] + lambda[i] + (i == 2 ? -wt : 0.0) + mu * sd * v_in + mu * sd * (vmean[i] - vbar1);
+    }
+    double num = 0.0;
+    for (int i = 0; i < 3; i++)
+        num = fmax(num, fabs(rhs[i] - dP[i]));
+    *err_out = num;
+    *flux_out = sqrt(v3norm2(flux));
+    cs_cable_work_free(w);
+    free(f);
+}
+
+static void test_mass_flux_momentum(void **state)
+{
+    (void)state;
+    /* A straight cable hanging from a fixed sheave, paid out at a constant
+     * sdot: every model point moves at constant velocity, so the ship holds the
+     * wet weight plus the momentum flux, by hand mu sdot (sdot - sdot / 2n)
+     * (new material at sdot slowed to rod 1's mean speed sdot / 2n). */
+    for (int n = 1; n <= 4; n += 3) {
+        fx_t *f = fx_new(n, 40.0);
+        f->m.flags = CS_CABLE_NO_DRAG | CS_CABLE_NO_ADDED_MASS;
+        f->s.scope_rate_mps = 0.7;
+        cs_cable_work_t *w = cs_cable_work_new(&f->m);
+        double G[3], H[9], F[3];
+        const double zero[3] = {0.0, 0.0, 0.0};
+        assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+        cs_cable_tow_force(w, zero, F);
+        const double area = 3.14159265358979323846 * f->m.diameter_m * f->m.diameter_m / 4.0;
+        const double mu = f->m.cable_density_kgpm3 * area;
+        const double wt = (f->m.cable_density_kgpm3 - f->m.water_density_kgpm3) * area * f->m.gravity_mps2 * 40.0;
+        const double sd = f->s.scope_rate_mps, expect = wt + mu * sd * (sd - sd / (2.0 * n));
+        printf("  hanging payout n=%d: F_tow z %.9f N, by hand %.9f N (flux part %.4f N)\n", n, F[2], expect,
+               expect - wt);
+        assert_true(fabs(F[0]) < 1e-12 && fabs(F[1]) < 1e-12);
+        assert_true(fabs(F[2] - expect) < 1e-12 * expect);
+        cs_cable_work_free(w);
+        free(f);
+    }
+    uint64_t rng = 777;
+    for (int n = 1; n <= 9; n += 8)
+        for (int rep = 0; rep < 3; rep++) {
+            double err, flux, err_off, flux_off;
+            uint64_t keep = rng;
+            flux_balance(n, 0, &rng, &err, &flux);
+            flux_balance(n, CS_CABLE_NO_MASS_FLUX, &keep, &err_off, &flux_off);
+            printf("  mass-flux balance n=%d: residual %.1e N, Eq. 26 force %.3f N; without it %.1e N\n", n, err,
+                   flux, err_off);
+            assert_true(flux > 0.01);
+            assert_true(err < 1e-4 * flux);
+            assert_true(err_off > 0.5 * flux); /* the balance sees the flux force */
+        }
+}
+
 /* A 90 deg sideways kink is the chart's singularity: reported, rod named. */
 static void test_singular_hinge_reported(void **state)
 {
@@ -730,6 +842,7 @@ int main(void)
         cmocka_unit_test(test_tip_mobility),
         cmocka_unit_test(test_kinematics_consistency),
         cmocka_unit_test(test_tow_force),
+        cmocka_unit_test(test_mass_flux_momentum),
         cmocka_unit_test(test_singular_hinge_reported),
         cmocka_unit_test(test_drag_rate),
         cmocka_unit_test(test_set_shape_roundtrip),
