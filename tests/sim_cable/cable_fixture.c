@@ -67,15 +67,33 @@ void fx_current(void *ctx, const double pos_m[3], double t_s, double vel_mps[3])
     vel_mps[2] = 0.02 * cos(0.003 * pos_m[0]);
 }
 
-static void deriv(fx_t *f, cs_cable_work_t *w, const double lambda_n[3], const double *q, const double *qd,
-                  double *dq, double *dqd)
+/* The cable's surroundings at time t0 + tau of a step: the tow point and the
+ * scope move with constant acceleration over the step (what the fixture's
+ * tests prescribe), the current is read at the stage's time. */
+static void at_stage(const fx_t *f, double tau, cs_cable_state_t *s, cs_cable_env_t *env)
+{
+    *s = f->s;
+    *env = f->env;
+    env->t_s = f->env.t_s + tau;
+    for (int i = 0; i < 3; i++) {
+        env->tow_pos_m[i] += tau * f->env.tow_vel_mps[i] + 0.5 * tau * tau * f->env.tow_acc_mps2[i];
+        env->tow_vel_mps[i] += tau * f->env.tow_acc_mps2[i];
+    }
+    s->scope_m += tau * f->s.scope_rate_mps + 0.5 * tau * tau * f->s.scope_acc_mps2;
+    s->scope_rate_mps += tau * f->s.scope_acc_mps2;
+}
+
+static void deriv(fx_t *f, cs_cable_work_t *w, const double lambda_n[3], double tau, const double *q,
+                  const double *qd, double *dq, double *dqd)
 {
     const int N = 2 * f->m.n;
-    cs_cable_state_t s = f->s;
+    cs_cable_state_t s;
+    cs_cable_env_t env;
+    at_stage(f, tau, &s, &env);
     s.q_rad = (double *)q;
     s.qd_radps = (double *)qd;
     double G[3], H[9];
-    cs_cable_aba(&f->m, &s, &f->env, w, G, H);
+    cs_cable_aba(&f->m, &s, &env, w, G, H);
     cs_cable_aba_qdd(&f->m, w, lambda_n, dqd);
     memcpy(dq, qd, sizeof(double) * (size_t)N);
 }
@@ -90,12 +108,16 @@ void fx_rk4_step(fx_t *f, cs_cable_work_t *w, const double lambda_n[3], double d
             tq[i] = f->q[i] + (stage ? c[stage] * dt_s * k[stage - 1][0][i] : 0.0);
             tqd[i] = f->qd[i] + (stage ? c[stage] * dt_s * k[stage - 1][1][i] : 0.0);
         }
-        deriv(f, w, lambda_n, tq, tqd, k[stage][0], k[stage][1]);
+        deriv(f, w, lambda_n, c[stage] * dt_s, tq, tqd, k[stage][0], k[stage][1]);
     }
     for (int i = 0; i < N; i++) {
         f->q[i] += dt_s / 6.0 * (k[0][0][i] + 2.0 * k[1][0][i] + 2.0 * k[2][0][i] + k[3][0][i]);
         f->qd[i] += dt_s / 6.0 * (k[0][1][i] + 2.0 * k[1][1][i] + 2.0 * k[2][1][i] + k[3][1][i]);
     }
+    cs_cable_state_t s;
+    at_stage(f, dt_s, &s, &f->env);
+    f->s.scope_m = s.scope_m;
+    f->s.scope_rate_mps = s.scope_rate_mps;
 }
 
 double fx_rel_err(const double *a, const double *b, int len)

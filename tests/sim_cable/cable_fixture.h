@@ -33,8 +33,10 @@ typedef struct {
 } fx_current_t;
 void fx_current(void *ctx, const double pos_m[3], double t_s, double vel_mps[3]);
 
-/* One RK4 step of q, qd with the tow point and the length held fixed, tip
- * force lambda (constant over the step). */
+/* One RK4 step of q, qd, tip force lambda (constant over the step). Each stage
+ * sees its own time, tow point and scope: env.t_s advances, the tow point and
+ * the scope move with their (constant) accelerations env.tow_acc_mps2 and
+ * s.scope_acc_mps2, so a prescribed motion is integrated consistently. */
 void fx_rk4_step(fx_t *f, cs_cable_work_t *w, const double lambda_n[3], double dt_s);
 
 double fx_rel_err(const double *a, const double *b, int len);

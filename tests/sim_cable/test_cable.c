@@ -170,7 +170,9 @@ static double hanging_energy(fx_t *f)
     return e;
 }
 
-static double energy_run(int n, unsigned extra_flags, double k, double duration_s, double dt)
+/* bend: amplitude of the random hinge angles and rates (a longer chain folds
+ * sooner, so it starts straighter) */
+static double energy_run(int n, unsigned extra_flags, double k, double duration_s, double dt, double bend)
 {
     fx_t *f = fx_new(n, 10.0);
     set_vacuum(&f->m);
@@ -183,10 +185,10 @@ static double energy_run(int n, unsigned extra_flags, double k, double duration_
      * parametrization is singular) */
     uint64_t rng = 12345;
     for (int j = 0; j < n; j++) {
-        f->q[2 * j] = (j == 0 ? 0.6 : 0.0) + fx_uniform(&rng, -0.1, 0.1);
-        f->q[2 * j + 1] = (j == 0 ? 0.3 : 0.0) + fx_uniform(&rng, -0.1, 0.1);
-        f->qd[2 * j] = fx_uniform(&rng, -0.2, 0.2);
-        f->qd[2 * j + 1] = fx_uniform(&rng, -0.2, 0.2);
+        f->q[2 * j] = (j == 0 ? 0.6 : 0.0) + fx_uniform(&rng, -bend, bend);
+        f->q[2 * j + 1] = (j == 0 ? 0.3 : 0.0) + fx_uniform(&rng, -bend, bend);
+        f->qd[2 * j] = fx_uniform(&rng, -2 * bend, 2 * bend);
+        f->qd[2 * j + 1] = fx_uniform(&rng, -2 * bend, 2 * bend);
     }
     const double e0 = cs_cable_energy(&f->m, &f->s, &f->env);
     const double scale = e0 - hanging_energy(f);
@@ -210,12 +212,16 @@ static double energy_run(int n, unsigned extra_flags, double k, double duration_
 static void test_free_chain_energy(void **state)
 {
     (void)state;
-    const double d1 = energy_run(5, CS_CABLE_NO_ADDED_MASS, 0.0, 100.0, 2e-3);
+    const double d1 = energy_run(5, CS_CABLE_NO_ADDED_MASS, 0.0, 100.0, 2e-3, 0.1);
     printf("  free chain n=5, 100 s: max |dE|/E_swing = %.2e\n", d1);
     assert_true(d1 < 1e-6);
-    const double d2 = energy_run(5, CS_CABLE_ISOTROPIC_ADDED_MASS, 0.5, 20.0, 2e-3);
+    const double d2 = energy_run(5, CS_CABLE_ISOTROPIC_ADDED_MASS, 0.5, 20.0, 2e-3, 0.1);
     printf("  with isotropic added mass, buoyancy and springs, 20 s: %.2e\n", d2);
     assert_true(d2 < 1e-6);
+    /* a finer chain (0.33 m rods, faster modes), shorter run */
+    const double d3 = energy_run(30, CS_CABLE_NO_ADDED_MASS, 0.0, 10.0, 2e-3, 0.02);
+    printf("  free chain n=30, 10 s: max |dE|/E_swing = %.2e\n", d3);
+    assert_true(d3 < 1e-6);
 }
 
 /* Planar inputs (x-z plane, no lateral current, lambda in the plane) keep the
