@@ -366,6 +366,111 @@ static void test_planar_stays_planar(void **st)
     cs_system_free(s);
 }
 
+/* The cable's physics through the product's integrator (cs_system_step: RK4
+ * over the whole state, ship, winch, vehicle, lambda solve): a single rod in
+ * vacuum, free tip, ship stopped, swings with the uniform rod's small-angle
+ * period 2 pi sqrt(2L / 3g) in each hinge plane; a free 3-D chain conserves its
+ * energy. The cable tests check the same with their own integrator. */
+static void vacuum(cs_system_model_t *m)
+{
+    m->cable.flags = CS_CABLE_NO_DRAG | CS_CABLE_NO_ADDED_MASS | CS_CABLE_NO_BUOYANCY | CS_CABLE_NO_MASS_FLUX;
+    m->cable.hinge_stiffness_nm_per_rad = 0.0;
+    m->cable.hinge_damping_nms_per_rad = 0.0;
+    m->constraint.tip_mode = CS_TIP_FREE;
+    m->min_scope_m = 0.0; /* short test cables */
+}
+
+static void test_pendulum_through_system_step(void **st)
+{
+    (void)st;
+    const double L = 2.0, amp = 0.01;
+    cs_system_model_t m;
+    cs_system_model_default(&m, 1);
+    vacuum(&m);
+    const double T0 = 2.0 * M_PI * sqrt(2.0 * L / (3.0 * m.cable.gravity_mps2));
+    m.dt_s = T0 / 1000.0;
+    const int steps = 10 * 1000 + 10;
+    for (int axis = 0; axis < 2; axis++) {
+        cs_system_t *s = make(&m);
+        const double d[3] = {axis == 0 ? sin(amp) : 0.0, axis == 1 ? sin(amp) : 0.0, -cos(amp)};
+        assert_int_equal(cs_system_init_straight(s, L, 0.0, d), 0);
+        double first = -1, last = -1, prev = 0;
+        int crossings = 0;
+        for (int i = 0; i <= steps; i++) {
+            cs_system_obs_t o;
+            cs_system_observe(s, &o);
+            const double x = o.node_pos_m[3 + axis] - o.node_pos_m[axis]; /* tip off the tow point */
+            if (i > 0 && prev < 0.0 && x >= 0.0) {
+                const double t = o.t_s - m.dt_s * x / (x - prev);
+                if (crossings == 0)
+                    first = t;
+                last = t;
+                crossings++;
+            }
+            prev = x;
+            if (cs_system_step(s, err, sizeof err) != 0)
+                fail_msg("step: %s", err);
+        }
+        assert_true(crossings >= 9);
+        const double T = (last - first) / (crossings - 1);
+        printf("pendulum through cs_system_step, axis %d: T = %.6f s, analytic %.6f s, rel err %.2e\n", axis, T,
+               T0, fabs(T / T0 - 1.0));
+        assert_true(fabs(T / T0 - 1.0) < 1e-3);
+        cs_system_free(s);
+    }
+}
+
+static void test_energy_through_system_step(void **st)
+{
+    (void)st;
+    const int n = 5;
+    cs_system_model_t m;
+    cs_system_model_default(&m, n);
+    vacuum(&m);
+    m.dt_s = 2e-3;
+    cs_system_t *s = make(&m);
+    /* released at rest from a bent 3-D shape, swung forward and sideways */
+    double d[3 * 5];
+    for (int j = 0; j < n; j++) {
+        const double th = 0.6 - 0.1 * j, ph = 0.3 + 0.05 * j;
+        d[3 * j] = sin(th) * cos(ph);
+        d[3 * j + 1] = sin(th) * sin(ph);
+        d[3 * j + 2] = -cos(th);
+    }
+    assert_int_equal(cs_system_init_shape(s, 10.0, 0.0, d), 0);
+    cs_system_tip_t tip;
+    cs_system_tip_state(s, &tip);
+    const cs_cable_model_t *c = &cs_system_model(s)->cable;
+    const double e0 = cs_cable_energy(c, cs_system_cable_state(s), &tip.env);
+    /* the energy the chain can exchange: above that of hanging at rest */
+    double zq[10] = {0}, zqd[10] = {0};
+    cs_cable_state_t hang = *cs_system_cable_state(s);
+    hang.q_rad = zq;
+    hang.qd_radps = zqd;
+    const double scale = e0 - cs_cable_energy(c, &hang, &tip.env);
+    assert_true(scale > 0.0);
+    double drift = 0.0, kin_max = 0.0;
+    const int steps = (int)lround(20.0 / m.dt_s);
+    for (int i = 1; i <= steps; i++) {
+        if (cs_system_step(s, err, sizeof err) != 0)
+            fail_msg("step: %s", err);
+        if (i % 50 == 0) {
+            cs_system_tip_state(s, &tip);
+            const cs_cable_state_t *cs = cs_system_cable_state(s);
+            drift = fmax(drift, fabs(cs_cable_energy(c, cs, &tip.env) - e0) / scale);
+            double k = 0;
+            for (int q = 0; q < 2 * n; q++)
+                k = fmax(k, fabs(cs->qd_radps[q]));
+            kin_max = fmax(kin_max, k);
+        }
+    }
+    printf("free chain n=5 through cs_system_step, 20 s: max |dE|/E_swing = %.2e (max hinge rate %.2f rad/s)\n",
+           drift, kin_max);
+    assert_true(kin_max > 0.1); /* it did swing */
+    assert_true(drift < 1e-6);
+    cs_system_free(s);
+}
+
 /* Runs t_end seconds at dt from the same start; returns tip position and
  * tension in out[4]. */
 static void run_dt(int tip_mode, double dt, double t_end, double out[4])
@@ -518,6 +623,8 @@ int main(void)
         cmocka_unit_test(test_init_steady_errors),
         cmocka_unit_test(test_catenary),
         cmocka_unit_test(test_critical_angle),
+        cmocka_unit_test(test_pendulum_through_system_step),
+        cmocka_unit_test(test_energy_through_system_step),
         cmocka_unit_test(test_lambda_taut_real_cable),
         cmocka_unit_test(test_lambda_slack_cable_both_agree),
         cmocka_unit_test(test_planar_stays_planar),
