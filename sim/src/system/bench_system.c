@@ -2,7 +2,8 @@
  * the lambda solve in every stage) at the paper's operating point, for
  * n = 10..400. Prints a Markdown table: time per step and per derivative
  * evaluation, the real-time factor at the default step, lambda iterations,
- * and the fitted exponent of time vs n. Not a test: numbers, no verdicts. */
+ * the fitted exponent of time vs n (all n and n >= 50), and the order-n vs
+ * dense difference after the same steps. Not a test: numbers, no verdicts. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -71,6 +72,51 @@ static result_t run(int n, int dense, double min_time_s)
     return r;
 }
 
+/* The same two steps from the same start, order-n and dense: max relative
+ * difference of the vehicle's force lambda and of the node positions (per
+ * scope). Shows how the two solutions part as n (and the conditioning of the
+ * dense mass matrix) grows. < 0 on failure. */
+static double compare(int n)
+{
+    cs_system_obs_t o[2];
+    double *nodes[2] = {NULL, NULL};
+    char err[256];
+    double out = -1;
+    for (int dense = 0; dense < 2; dense++) {
+        cs_system_model_t m;
+        cs_system_model_default(&m, n);
+        m.dense_oracle = dense;
+        m.dt_s = 0.005;
+        cs_system_t *s = cs_system_new(&m, err, sizeof err);
+        if (!s || cs_system_init_continuum(s, 1600 * FT_M, 6 * FT_M, 50.0, 70 * LBF_N, err, sizeof err) != 0 ||
+            cs_system_step(s, err, sizeof err) != 0 || cs_system_step(s, err, sizeof err) != 0) {
+            fprintf(stderr, "compare n=%d: %s\n", n, err);
+            cs_system_free(s);
+            goto done;
+        }
+        cs_system_observe(s, &o[dense]);
+        nodes[dense] = malloc(3 * sizeof(double) * (size_t)o[dense].n_nodes);
+        if (!nodes[dense]) {
+            cs_system_free(s);
+            goto done;
+        }
+        memcpy(nodes[dense], o[dense].node_pos_m, 3 * sizeof(double) * (size_t)o[dense].n_nodes);
+        cs_system_free(s);
+    }
+    double dl = 0, l = 0, dp = 0;
+    for (int i = 0; i < 3; i++) {
+        dl += pow(o[0].lambda_n[i] - o[1].lambda_n[i], 2);
+        l += pow(o[1].lambda_n[i], 2);
+    }
+    for (int i = 0; i < 3 * o[0].n_nodes; i++)
+        dp = fmax(dp, fabs(nodes[0][i] - nodes[1][i]));
+    out = fmax(sqrt(dl / l), dp / o[0].scope_m);
+done:
+    free(nodes[0]);
+    free(nodes[1]);
+    return out;
+}
+
 static double fit_exponent(const int *n, const result_t *r, int k)
 {
     double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -101,24 +147,29 @@ int main(int argc, char **argv)
            "on one core.\n\n");
     printf("| n | order-n us/step | us/evaluation | RTF at dt = 20 ms | RTF at dt = 10 ms | lambda "
            "iterations/step "
-           "| dense us/step | dense / order-n |\n");
-    printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+           "| dense us/step | dense / order-n | max rel. difference |\n");
+    printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (int i = 0; i < k; i++) {
         r[i] = run(ns[i], 0, min_time);
         d[i] = run(ns[i], 1, min_time);
         if (!r[i].ok) {
-            printf("| %d | failed | | | | | | |\n", ns[i]);
+            printf("| %d | failed | | | | | | | |\n", ns[i]);
             continue;
         }
         printf("| %d | %.1f | %.2f | %.0f | %.0f | %.2f |", ns[i], r[i].us_step, r[i].us_step / 4.0,
                0.02e6 / r[i].us_step, 0.01e6 / r[i].us_step, r[i].iters_per_step);
         if (d[i].ok)
-            printf(" %.0f | %.1f |\n", d[i].us_step, d[i].us_step / r[i].us_step);
+            printf(" %.0f | %.1f | %.1e |\n", d[i].us_step, d[i].us_step / r[i].us_step, compare(ns[i]));
         else
-            printf(" failed | |\n");
+            printf(" failed | | |\n");
         fflush(stdout);
     }
     printf("\nFitted exponent of time per step vs n (n = 10..400): order-n %.3f, dense %.3f\n",
            fit_exponent(ns, r, k), fit_exponent(ns, d, k));
+    /* the small sizes carry the O(1) cost of ship, winch, vehicle and solve */
+    printf("Fitted exponent over n = 50..400: order-n %.3f, dense %.3f\n", fit_exponent(ns + 2, r + 2, k - 2),
+           fit_exponent(ns + 2, d + 2, k - 2));
+    printf("max rel. difference: order-n vs dense after the same two 5 ms steps from the same start, the\n"
+           "larger of |d lambda| / |lambda| and max |d node| / scope.\n");
     return 0;
 }
