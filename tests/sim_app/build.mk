@@ -1,5 +1,5 @@
 # Tests of the cablesim program's parts.
-$(call cmocka_test,test_sim_scenario,tests/sim_app/test_scenario.c,cablesim_app cablesim_sys,-linih)
+$(call cmocka_test,test_sim_scenario,tests/sim_app/test_scenario.c,cablesim_app cablesim_sys cablesim_cable,-linih)
 $(call cmocka_test,test_sim_quantize,tests/sim_app/test_quantize.c,cablesim_link,)
 $(call cmocka_test,test_sim_runlog,tests/sim_app/test_runlog.c,cablesim_app,)
 
@@ -9,7 +9,7 @@ endif
 
 ifneq ($(CS_HAVE_PROGRAM),)
 # The controller's sections go through the firmware's own config code.
-$(call cmocka_test,test_sim_scenario_ctrl,tests/sim_app/test_scenario_ctrl.c,cablesim_app cablesim_sys cablemgr_host cablemgr,-linih)
+$(call cmocka_test,test_sim_scenario_ctrl,tests/sim_app/test_scenario_ctrl.c,cablesim_app cablesim_sys cablesim_cable cablemgr_host cablemgr,-linih)
 # The loop with the real system and firmware core, in process.
 $(call cmocka_test,test_sim_loop,tests/sim_app/test_loop.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))
 # Runs the real program and signals it.
