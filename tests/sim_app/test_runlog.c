@@ -142,7 +142,8 @@ static void test_summary_stiffness_warning(void **state)
     cs_summary_add(&s, 1.1, 100, 100, 70, 70, 0, 1, 0);
     cs_summary_add_stiffness(&s, 0.02, 2.0, 3);
     cs_summary_format(&s, &m, text, sizeof text);
-    if (!strstr(text, "WARNING: 3 steps exceeded explicit RK4's drag-stiffness limit (peak drag rate 200.0 /s") ||
+    if (!strstr(text,
+                "WARNING: 3 steps exceeded explicit RK4's drag-stiffness limit (peak drag rate 200.0 /s") ||
         !strstr(text, "use dt_s <= 0.0139 s (e.g. 0.0125 s"))
         fail_msg("%s", text);
 }

@@ -685,7 +685,8 @@ static void flux_balance(int n, unsigned flags, uint64_t *rng, double *err_out, 
     }
     const double pi = 3.14159265358979323846, area = pi * f->m.diameter_m * f->m.diameter_m / 4.0;
     const double mu = f->m.cable_density_kgpm3 * area, sd = f->s.scope_rate_mps;
-    const double wt = (f->m.cable_density_kgpm3 - f->m.water_density_kgpm3) * area * f->m.gravity_mps2 * f->s.scope_m;
+    const double wt =
+        (f->m.cable_density_kgpm3 - f->m.water_density_kgpm3) * area * f->m.gravity_mps2 * f->s.scope_m;
     cs_cable_kinematics(&f->m, &f->s, &f->env, NULL, vel);
     /* u_1 from the first two nodes */
     double node[3 * 1001];
@@ -731,7 +732,8 @@ static void test_mass_flux_momentum(void **state)
         cs_cable_tow_force(w, zero, F);
         const double area = 3.14159265358979323846 * f->m.diameter_m * f->m.diameter_m / 4.0;
         const double mu = f->m.cable_density_kgpm3 * area;
-        const double wt = (f->m.cable_density_kgpm3 - f->m.water_density_kgpm3) * area * f->m.gravity_mps2 * 40.0;
+        const double wt =
+            (f->m.cable_density_kgpm3 - f->m.water_density_kgpm3) * area * f->m.gravity_mps2 * 40.0;
         const double sd = f->s.scope_rate_mps, expect = wt + mu * sd * (sd - sd / (2.0 * n));
         printf("  hanging payout n=%d: F_tow z %.9f N, by hand %.9f N (flux part %.4f N)\n", n, F[2], expect,
                expect - wt);
@@ -747,8 +749,8 @@ static void test_mass_flux_momentum(void **state)
             uint64_t keep = rng;
             flux_balance(n, 0, &rng, &err, &flux);
             flux_balance(n, CS_CABLE_NO_MASS_FLUX, &keep, &err_off, &flux_off);
-            printf("  mass-flux balance n=%d: residual %.1e N, Eq. 26 force %.3f N; without it %.1e N\n", n, err,
-                   flux, err_off);
+            printf("  mass-flux balance n=%d: residual %.1e N, Eq. 26 force %.3f N; without it %.1e N\n", n,
+                   err, flux, err_off);
             assert_true(flux > 0.01);
             assert_true(err < 1e-4 * flux);
             assert_true(err_off > 0.5 * flux); /* the balance sees the flux force */

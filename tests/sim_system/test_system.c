@@ -413,8 +413,8 @@ static void test_pendulum_through_system_step(void **st)
         }
         assert_true(crossings >= 9);
         const double T = (last - first) / (crossings - 1);
-        printf("pendulum through cs_system_step, axis %d: T = %.6f s, analytic %.6f s, rel err %.2e\n", axis, T,
-               T0, fabs(T / T0 - 1.0));
+        printf("pendulum through cs_system_step, axis %d: T = %.6f s, analytic %.6f s, rel err %.2e\n", axis,
+               T, T0, fabs(T / T0 - 1.0));
         assert_true(fabs(T / T0 - 1.0) < 1e-3);
         cs_system_free(s);
     }
@@ -464,8 +464,9 @@ static void test_energy_through_system_step(void **st)
             kin_max = fmax(kin_max, k);
         }
     }
-    printf("free chain n=5 through cs_system_step, 20 s: max |dE|/E_swing = %.2e (max hinge rate %.2f rad/s)\n",
-           drift, kin_max);
+    printf(
+        "free chain n=5 through cs_system_step, 20 s: max |dE|/E_swing = %.2e (max hinge rate %.2f rad/s)\n",
+        drift, kin_max);
     assert_true(kin_max > 0.1); /* it did swing */
     assert_true(drift < 1e-6);
     cs_system_free(s);

@@ -144,13 +144,15 @@ int main(void)
     while (k50 < K && ns[k50] < 50)
         k50++;
     const double ea_all = fit_exponent(nd, ta, K), ed_all = fit_exponent(nd, td, K);
-    const double ea = fit_exponent(nd + k50, ta + k50, K - k50), ed = fit_exponent(nd + k50, td + k50, K - k50);
+    const double ea = fit_exponent(nd + k50, ta + k50, K - k50),
+                 ed = fit_exponent(nd + k50, td + k50, K - k50);
     double ratio200 = 0.0;
     for (int k = 0; k < K; k++)
         if (ns[k] == 200)
             ratio200 = td[k] / ta[k];
     const int ok_exp = ea <= 1.15, ok_ratio = ratio200 >= 10.0;
-    printf("\nFitted exponent (log-log least squares) over n = 10..400: ABA %.3f, dense %.3f\n", ea_all, ed_all);
+    printf("\nFitted exponent (log-log least squares) over n = 10..400: ABA %.3f, dense %.3f\n", ea_all,
+           ed_all);
     printf("Fitted exponent over n = 50..400: ABA %.3f, dense %.3f\n", ea, ed);
     printf("Goals: ABA exponent (n >= 50) <= 1.15: %s; dense/ABA at n = 200 = %.1f >= 10: %s\n",
            ok_exp ? "met" : "MISSED", ratio200, ok_ratio ? "met" : "MISSED");

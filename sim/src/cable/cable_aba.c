@@ -44,7 +44,7 @@ cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m)
     if (!w)
         return NULL;
     const size_t n = (size_t)m->n;
-    double **const slots[] = {&w->u,  &w->ax,   &w->zeta, &w->bias, &w->tau, &w->U,
+    double **const slots[] = {&w->u,    &w->ax,  &w->zeta, &w->bias, &w->tau, &w->U,
                               &w->Dinv, &w->Stb, &w->StK,  &w->f1,   &w->c1};
     const size_t lens[] = {3 * n, 6 * n, 6 * n, 6 * n, 2 * n, 12 * n, 4 * n, 2 * n, 6 * n, 2 * n, 6 * n};
     w->block = cs__block_alloc(slots, lens, sizeof lens / sizeof lens[0]);

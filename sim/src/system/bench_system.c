@@ -88,7 +88,8 @@ static double compare(int n)
         m.dense_oracle = dense;
         m.dt_s = 0.005;
         cs_system_t *s = cs_system_new(&m, err, sizeof err);
-        if (!s || cs_system_init_continuum(s, 1600 * FT_M, 6 * FT_M, 50.0, 70 * LBF_N, err, sizeof err) != 0 ||
+        if (!s ||
+            cs_system_init_continuum(s, 1600 * FT_M, 6 * FT_M, 50.0, 70 * LBF_N, err, sizeof err) != 0 ||
             cs_system_step(s, err, sizeof err) != 0 || cs_system_step(s, err, sizeof err) != 0) {
             fprintf(stderr, "compare n=%d: %s\n", n, err);
             cs_system_free(s);
