@@ -42,6 +42,15 @@ static void test_round_to_nearest(void **state)
     assert_int_equal(cs_quantize(10.4, 1.0, -10, 10, &q), 0);
     assert_int_equal(q, 10);
     assert_int_equal(cs_quantize(10.5, 1.0, -10, 10, &q), -1);
+    /* far outside int32 and non-finite: rejected before any conversion (the
+     * sanitized build traps a float-to-int overflow) */
+    q = 7;
+    assert_int_equal(cs_quantize(1e300, 1e-3, -10000, 10000, &q), -1);
+    assert_int_equal(cs_quantize(-1e300, 1e-3, -10000, 10000, &q), -1);
+    assert_int_equal(cs_quantize(3e9, 1.0, -2147483647L - 1, 2147483647L, &q), -1);
+    assert_int_equal(cs_quantize(INFINITY, 1.0, -10, 10, &q), -1);
+    assert_int_equal(cs_quantize(NAN, 1.0, -10, 10, &q), -1);
+    assert_int_equal(q, 7); /* untouched on error */
 }
 
 static void test_round_trip(void **state)

@@ -162,6 +162,9 @@ static void test_bad_command_lines(void **state)
     expect_usage_error(a1, "--out");
     char *const a2[] = {CABLESIM, "run", "sim/scenarios/deploy.ini", "--out", "/tmp/x", "--n", "0", NULL};
     expect_usage_error(a2, "--n '0'");
+    /* range-checked before the conversion to int (1e30 would overflow it) */
+    char *const a2b[] = {CABLESIM, "run", "sim/scenarios/deploy.ini", "--out", "/tmp/x", "--n", "1e30", NULL};
+    expect_usage_error(a2b, "--n '1e30'");
     char *const a3[] = {CABLESIM, "run", "sim/scenarios/deploy.ini", "--out", "/tmp/x", "--transport",
                         "smoke",  NULL};
     expect_usage_error(a3, "unknown transport 'smoke'");
