@@ -33,9 +33,15 @@ static uint16_t inc16(uint16_t x)
     return x == UINT16_MAX ? x : (uint16_t)(x + 1u);
 }
 
-static int32_t ship_umps(int32_t ship_mmps)
+/* The ship's speed as a vehicle command. The input range (+-32.767 m/s) is
+ * wider than the output's (+-8.388607 m/s): the clamp is flagged. */
+static int32_t ship_umps(int32_t ship_mmps, uint16_t *st)
 {
-    return cm_clamp32(cm_sat32((int64_t)ship_mmps * 1000), CM_RATE_MIN_UMPS, CM_RATE_MAX_UMPS);
+    int32_t v = cm_sat32((int64_t)ship_mmps * 1000);
+    int32_t out = cm_clamp32(v, CM_RATE_MIN_UMPS, CM_RATE_MAX_UMPS);
+    if (out != v)
+        *st |= CM_ST_OUTPUT_SAT;
+    return out;
 }
 
 /* An operator command is accepted whole or not at all. */
@@ -61,7 +67,9 @@ static int supervise_tension(cm_ctrl_t *c, const cm_sensor_t *s)
     const cm_params_t *p = c->p;
     if (s->tension_fresh) {
         c->stale_count = 0;
-        if (s->tension_valid != 1 || s->tension_cn < 0 || s->tension_cn > CM_TENSION_MAX_CN) {
+        /* both flags are 0/1; anything else is a corrupt sample */
+        if (s->tension_valid != 1 || s->tension_fresh != 1 || s->tension_cn < 0 ||
+            s->tension_cn > CM_TENSION_MAX_CN) {
             c->faults |= CM_ST_TENSION_INVALID;
             c->good_count = 0;
         } else {
@@ -159,6 +167,8 @@ static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal_100un, int render,
         *st |= CM_ST_INT_FROZEN;
     else
         cm_law_integrate(p, &c->integ, &c->integ_rem, e);
+    if (cm_abs32(c->integ) >= cm_sat32((int64_t)p->int_limit_umps * 100))
+        *st |= CM_ST_INT_AT_LIMIT;
     return payout;
 }
 
@@ -168,11 +178,12 @@ static void step_safe(const cm_ctrl_t *c, const cm_sensor_t *s, cm_command_t *ou
      * when it is known */
     int ship_ok =
         s && s->ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS && s->ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS;
+    uint16_t st = CM_ST_SAFE_HOLD;
     out->seq = s ? s->seq : 0;
     out->payout_rate_cmd_umps = 0;
-    out->vehicle_speed_cmd_umps = ship_ok ? ship_umps(s->ship_speed_mmps) : 0;
+    out->vehicle_speed_cmd_umps = ship_ok ? ship_umps(s->ship_speed_mmps, &st) : 0;
     out->mode = (c && c->mode == CM_MODE_ESTOP) ? CM_MODE_ESTOP : CM_MODE_OFF;
-    out->status = CM_ST_SAFE_HOLD;
+    out->status = st;
     out->scope_goal_mm = 0;
     out->tension_goal_cn = 0;
 }
@@ -240,6 +251,7 @@ void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_com
     int32_t payout = 0;
     int running = 0; /* the mode's own output is in force (not the safe hold) */
     int law = 0;
+    int rendering = 0; /* the mode is held by a fault but render pays out */
     if (c->mode == CM_MODE_AUTO && tension_ok && scope_ok && aux_ok) {
         running = law = 1;
         payout = auto_payout(c, tension_goal, render, s->scope_mm, &st);
@@ -252,6 +264,11 @@ void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_com
         if (rate_held)
             st |= CM_ST_RATE_LIMIT;
         payout = protect(p, u, render, scope_ok, s->scope_mm, &st);
+    } else if ((c->mode == CM_MODE_AUTO || c->mode == CM_MODE_MANUAL) && render) {
+        /* a trusted over-tension beats the faults that hold the mode (scope,
+         * aux): the cable is not allowed to part because a counter jumped */
+        rendering = 1;
+        payout = protect(p, 0, 1, scope_ok, s->scope_mm, &st);
     }
     int32_t vehicle;
     if (running && scope_ok) {
@@ -262,11 +279,11 @@ void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_com
         if (sat)
             st |= CM_ST_OUTPUT_SAT;
     } else {
-        vehicle = ship_umps(c->ship_mmps);
+        vehicle = ship_umps(c->ship_mmps, &st);
     }
-    if (running && render)
+    if ((running || rendering) && render)
         st |= CM_ST_RENDER;
-    if (!running && (c->mode == CM_MODE_AUTO || c->mode == CM_MODE_MANUAL))
+    if (!running && !rendering && (c->mode == CM_MODE_AUTO || c->mode == CM_MODE_MANUAL))
         st |= CM_ST_SAFE_HOLD;
     st |= (uint16_t)(c->faults & (CM_ST_TENSION_INVALID | CM_ST_TENSION_STALE | CM_ST_SCOPE_IMPLAUSIBLE));
 

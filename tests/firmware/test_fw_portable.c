@@ -23,26 +23,13 @@ static void run_case(void **state)
     assert_int_equal(t.failures, 0);
 }
 
-static void vectors_deterministic(void **state)
-{
-    (void)state;
-    uint32_t n1 = 0, n2 = 0;
-    uint32_t a = fwt_vectors_crc(&n1);
-    uint32_t b = fwt_vectors_crc(&n2);
-    assert_int_equal(n1, 6000);
-    assert_int_equal(a, b);
-    assert_int_not_equal(a, 0);
-}
-
 int main(void)
 {
-    struct CMUnitTest tests[32];
+    struct CMUnitTest tests[40];
     size_t n = 0;
-    for (unsigned i = 0; i < fwt_n_cases && n < 31; i++) {
+    for (unsigned i = 0; i < fwt_n_cases && n < 40; i++) {
         struct CMUnitTest u = {fwt_cases[i].name, run_case, NULL, NULL, (void *)&fwt_cases[i]};
         tests[n++] = u;
     }
-    struct CMUnitTest v = cmocka_unit_test(vectors_deterministic);
-    tests[n++] = v;
     return _cmocka_run_group_tests("firmware_portable", tests, n, NULL, NULL);
 }

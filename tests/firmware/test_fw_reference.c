@@ -50,6 +50,8 @@ typedef struct {
     double kt_q, ki_q;   /* |gain - fixed-point gain| */
     double bnd_u, bnd_i; /* error bounds of the last output and of I */
     int ties;
+    uint16_t dont_care; /* status bits of this tick at a tie (either value agrees) */
+    int int_ties;
 } ref_t;
 
 static double clamp(double x, double lo, double hi)
@@ -141,6 +143,7 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
 {
     uint16_t st = 0;
     int reset = 0;
+    r->dont_care = 0;
     if (op->op_seq != r->last_op_seq) {
         r->last_op_seq = op->op_seq;
         double lim_hi = r->render - r->hyst;
@@ -164,7 +167,7 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
     /* tension */
     if (s->tension_fresh) {
         r->stale_count = 0;
-        if (s->tension_valid != 1 || s->tension_cn < 0 || s->tension_cn > 16777215) {
+        if (s->tension_valid != 1 || s->tension_fresh != 1 || s->tension_cn < 0 || s->tension_cn > 16777215) {
             r->tinv = 1;
             r->good_count = 0;
         } else {
@@ -258,6 +261,14 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
             r->integ = clamp(r->integ + r->ki * e * dt, -r->ls, r->ls);
             r->bnd_i += (r->ki * 0.5 * TC_LSB_N + r->ki_q * fabs(e)) * dt;
         }
+        /* I at +-L_s; within its bound of the limit the two may differ */
+        double gap = r->ls - fabs(r->integ);
+        if (gap <= 0)
+            st |= CM_ST_INT_AT_LIMIT;
+        if (gap > 0 && gap <= r->bnd_i + 1e-12) {
+            r->dont_care |= CM_ST_INT_AT_LIMIT;
+            r->int_ties++;
+        }
     } else if (r->mode == CM_MODE_MANUAL && aux) {
         running = 1;
         double m = r->op.manual_payout_umps * 1e-6;
@@ -275,6 +286,15 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
             u = (u > 0 && !r->rend) ? 0 : u;
         }
     }
+    /* a trusted render beats the scope and aux faults that hold the mode */
+    int rendering = !running && (r->mode == CM_MODE_AUTO || r->mode == CM_MODE_MANUAL) && r->rend;
+    if (rendering) {
+        u = r->rmax;
+        if (s_ok && L < r->smin)
+            st |= CM_ST_SCOPE_MIN;
+        if (s_ok && L > r->smax)
+            st |= CM_ST_SCOPE_MAX;
+    }
     double veh = r->ship;
     if (running && s_ok) {
         double corr = r->kv * (lc - L);
@@ -283,11 +303,12 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
         veh = r->ship + clamp(corr, -r->vlim, r->vlim);
         if (veh > 8.388607 || veh < -8.388608)
             st |= CM_ST_OUTPUT_SAT;
-    }
+    } else if (veh > 8.388607 || veh < -8.388608)
+        st |= CM_ST_OUTPUT_SAT; /* the ship's speed passed through */
     veh = clamp(veh, -8.388608, 8.388607);
-    if (running && r->rend)
+    if ((running || rendering) && r->rend)
         st |= CM_ST_RENDER;
-    if (!running && (r->mode == CM_MODE_AUTO || r->mode == CM_MODE_MANUAL))
+    if (!running && !rendering && (r->mode == CM_MODE_AUTO || r->mode == CM_MODE_MANUAL))
         st |= CM_ST_SAFE_HOLD;
     if (r->tinv)
         st |= CM_ST_TENSION_INVALID;
@@ -308,69 +329,89 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
     return st;
 }
 
+/* The a-priori bounds over the scripted 600 s history, derived in
+ * firmware/README.md ("Fixed-point error"): the per-tick bound the reference
+ * carries can never exceed these, whatever the run-time numbers are. */
+#define PAYOUT_BOUND_MPS 10e-6
+#define VEHICLE_BOUND_MPS 1e-6
+
+typedef struct {
+    ref_t r;
+    double worst_u, worst_v, worst_lc, worst_tc, worst_bu, worst_bv;
+    unsigned seen[CM_STB_COUNT], modes[4], at_ls;
+    int failed;
+} run_t;
+
+static void ref_visit(void *ctx, uint32_t k, const cm_sensor_t *s, const cm_operator_t *op,
+                      const cm_command_t *out)
+{
+    run_t *x = ctx;
+    ref_t *r = &x->r;
+    double u, v, lc, tc, bu, bv;
+    int mode;
+    uint16_t st = ref_step(r, s, op, &u, &v, &lc, &tc, &mode, &bu, &bv);
+    double du = fabs(out->payout_rate_cmd_umps * 1e-6 - u);
+    double dv = fabs(out->vehicle_speed_cmd_umps * 1e-6 - v);
+    x->worst_u = fmax(x->worst_u, du);
+    x->worst_v = fmax(x->worst_v, dv);
+    x->worst_lc = fmax(x->worst_lc, fabs(out->scope_goal_mm * 1e-3 - lc));
+    x->worst_tc = fmax(x->worst_tc, fabs(out->tension_goal_cn * 1e-2 - tc));
+    x->worst_bu = fmax(x->worst_bu, bu);
+    x->worst_bv = fmax(x->worst_bv, bv);
+    uint16_t care = (uint16_t)~r->dont_care;
+    if (!x->failed &&
+        (du > bu + 1e-12 || dv > bv + 1e-12 || (st & care) != (out->status & care) || mode != out->mode)) {
+        print_error("t = %.1f s: payout %d um/s vs %.3f (bound %.3f), vehicle %d vs %.3f (bound %.3f), "
+                    "status 0x%04x vs 0x%04x, mode %d vs %d\n",
+                    k * 0.1, out->payout_rate_cmd_umps, u * 1e6, bu * 1e6, out->vehicle_speed_cmd_umps,
+                    v * 1e6, bv * 1e6, out->status, st, out->mode, mode);
+        x->failed = 1;
+    }
+    for (unsigned b = 0; b < CM_STB_COUNT; b++)
+        x->seen[b] += (out->status >> b) & 1u;
+    x->modes[out->mode]++;
+    x->at_ls += fabs(fabs(r->integ) - r->ls) < 1e-12;
+}
+
 static void fixed_matches_reference(void **state)
 {
     (void)state;
     cm_params_t p;
     fwt_script_params(&p);
     cm_ctrl_t c;
-    assert_int_equal(cm_init(&c, &p), CM_OK);
-    ref_t r;
-    ref_init(&r, &p);
-    fwt_script_t sc;
-    fwt_script_init(&sc);
-    double worst_u = 0, worst_v = 0, worst_lc = 0, worst_tc = 0, worst_bu = 0;
-    unsigned seen[CM_STB_COUNT] = {0}, modes[4] = {0}, at_ls = 0;
-    for (uint32_t k = 0; k < FWT_SCRIPT_STEPS; k++) {
-        cm_sensor_t s;
-        cm_operator_t op;
-        cm_command_t out;
-        fwt_script_next(&sc, &s, &op);
-        cm_step(&c, &s, &op, &out);
-        double u, v, lc, tc, bu, bv;
-        int mode;
-        uint16_t st = ref_step(&r, &s, &op, &u, &v, &lc, &tc, &mode, &bu, &bv);
-        double du = fabs(out.payout_rate_cmd_umps * 1e-6 - u);
-        double dv = fabs(out.vehicle_speed_cmd_umps * 1e-6 - v);
-        worst_u = fmax(worst_u, du);
-        worst_v = fmax(worst_v, dv);
-        worst_lc = fmax(worst_lc, fabs(out.scope_goal_mm * 1e-3 - lc));
-        worst_tc = fmax(worst_tc, fabs(out.tension_goal_cn * 1e-2 - tc));
-        worst_bu = fmax(worst_bu, bu);
-        if (du > bu + 1e-12 || dv > bv + 1e-12 || st != out.status || mode != out.mode) {
-            print_error("t = %.1f s: payout %d um/s vs %.3f (bound %.3f), vehicle %d vs %.3f (bound %.3f), "
-                        "status 0x%04x vs 0x%04x, mode %d vs %d\n",
-                        k * 0.1, out.payout_rate_cmd_umps, u * 1e6, bu * 1e6, out.vehicle_speed_cmd_umps,
-                        v * 1e6, bv * 1e6, out.status, st, out.mode, mode);
-            fail();
-        }
-        for (unsigned b = 0; b < CM_STB_COUNT; b++)
-            seen[b] += (out.status >> b) & 1u;
-        modes[out.mode]++;
-        at_ls += fabs(fabs(r.integ) - r.ls) < 1e-12;
-    }
-    print_message("fixed vs. float over 600 s: payout %.3f um/s (largest bound %.3f), vehicle %.3f um/s "
-                  "(bound %.3f), L_c %.4f mm, T_c %.4f cN, ticks near a limit decision %d\n",
-                  worst_u * 1e6, worst_bu * 1e6, worst_v * 1e6, (0.5e-6 + r.kv * 0.5 * LC_LSB_M) * 1e6,
-                  worst_lc * 1e3, worst_tc * 1e2, r.ties);
+    static run_t x; /* large; zeroed */
+    ref_init(&x.r, &p);
+    assert_int_equal(fwt_script_run(&p, &c, ref_visit, &x), CM_OK);
+    assert_false(x.failed);
+    print_message("fixed vs. float over 600 s: payout %.3f um/s (largest bound %.3f, a priori %.1f), "
+                  "vehicle %.3f um/s (bound %.3f, a priori %.1f), L_c %.4f mm, T_c %.4f cN, "
+                  "ticks near a limit decision %d, near I = +-L_s %d\n",
+                  x.worst_u * 1e6, x.worst_bu * 1e6, PAYOUT_BOUND_MPS * 1e6, x.worst_v * 1e6,
+                  x.worst_bv * 1e6, VEHICLE_BOUND_MPS * 1e6, x.worst_lc * 1e3, x.worst_tc * 1e2, x.r.ties,
+                  x.r.int_ties);
+    /* the run-time bound never exceeds the stated one */
+    assert_true(x.worst_bu <= PAYOUT_BOUND_MPS);
+    assert_true(x.worst_bv <= VEHICLE_BOUND_MPS);
+    assert_true(x.worst_u <= PAYOUT_BOUND_MPS);
+    assert_true(x.worst_v <= VEHICLE_BOUND_MPS);
     /* the goals in force, rounded to their output LSB from the fine value */
-    assert_true(worst_lc <= 0.505e-3 + 1e-12);
-    assert_true(worst_tc <= 0.505e-2 + 1e-12);
+    assert_true(x.worst_lc <= 0.505e-3 + 1e-12);
+    assert_true(x.worst_tc <= 0.505e-2 + 1e-12);
     /* the history visits what it claims to visit */
-    const unsigned must[] = {CM_STB_RATE_LIMIT,      CM_STB_INT_FROZEN,    CM_STB_RENDER,
-                             CM_STB_TENSION_INVALID, CM_STB_TENSION_STALE, CM_STB_SCOPE_IMPLAUSIBLE,
-                             CM_STB_SAFE_HOLD,       CM_STB_SCOPE_MIN,     CM_STB_SCOPE_MAX,
-                             CM_STB_SPEED_LIMIT,     CM_STB_GOAL_CLAMPED,  CM_STB_AUX_INVALID,
-                             CM_STB_OP_REJECTED,     CM_STB_OVERRIDE};
+    const unsigned must[] = {
+        CM_STB_RATE_LIMIT,    CM_STB_INT_FROZEN,        CM_STB_RENDER,       CM_STB_TENSION_INVALID,
+        CM_STB_TENSION_STALE, CM_STB_SCOPE_IMPLAUSIBLE, CM_STB_SAFE_HOLD,    CM_STB_SCOPE_MIN,
+        CM_STB_SCOPE_MAX,     CM_STB_SPEED_LIMIT,       CM_STB_GOAL_CLAMPED, CM_STB_AUX_INVALID,
+        CM_STB_OP_REJECTED,   CM_STB_OVERRIDE,          CM_STB_OUTPUT_SAT,   CM_STB_INT_AT_LIMIT};
     for (size_t i = 0; i < sizeof must / sizeof must[0]; i++) {
-        if (!seen[must[i]])
+        if (!x.seen[must[i]])
             print_error("status bit %u never set by the script\n", must[i]);
-        assert_true(seen[must[i]] > 0);
-        assert_int_equal(cm_status_count(&c, must[i]), seen[must[i]]);
+        assert_true(x.seen[must[i]] > 0);
+        assert_int_equal(cm_status_count(&c, must[i]), x.seen[must[i]]);
     }
-    assert_true(modes[CM_MODE_OFF] > 0 && modes[CM_MODE_AUTO] > 0 && modes[CM_MODE_MANUAL] > 0 &&
-                modes[CM_MODE_ESTOP] > 0);
-    assert_true(at_ls > 0); /* the integrator reached its limit */
+    assert_true(x.modes[CM_MODE_OFF] > 0 && x.modes[CM_MODE_AUTO] > 0 && x.modes[CM_MODE_MANUAL] > 0 &&
+                x.modes[CM_MODE_ESTOP] > 0);
+    assert_true(x.at_ls > 0); /* the integrator reached its limit */
 }
 
 int main(void)

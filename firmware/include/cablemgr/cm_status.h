@@ -5,7 +5,8 @@
 #define CABLEMGR_CM_STATUS_H
 
 enum cm_status_bit {
-    /* Tension sample flagged bad or outside 0..CM_TENSION_MAX_CN. Auto holds.
+    /* Tension sample flagged bad (tension_valid != 1, or tension_fresh > 1) or
+     * outside 0..CM_TENSION_MAX_CN. Auto holds.
      * Clears after clear_periods consecutive good fresh samples. */
     CM_STB_TENSION_INVALID = 0,
     /* No fresh tension sample for stale_periods periods (also set from reset
@@ -19,7 +20,9 @@ enum cm_status_bit {
      * holds, goals keep their last value. Clears with the first sample in range. */
     CM_STB_AUX_INVALID = 3,
     /* Tension >= render_cn: pay out at rate_max_umps whatever the law says
-     * (auto and manual). Clears below render_cn - render_hyst_cn. */
+     * (auto and manual), also while a scope or aux fault holds the rest; only
+     * an untrusted tension (invalid, stale) disables it. Clears below
+     * render_cn - render_hyst_cn. */
     CM_STB_RENDER = 4,
     /* Scope below scope_min_mm: reel-in blocked. Clears at scope >= scope_min_mm. */
     CM_STB_SCOPE_MIN = 5,
@@ -35,7 +38,9 @@ enum cm_status_bit {
     CM_STB_SPEED_LIMIT = 9,
     /* The operating point is outside the goal table; goals clamped at the edge. */
     CM_STB_GOAL_CLAMPED = 10,
-    /* The vehicle speed command saturated at the cm_io.h output range. */
+    /* The vehicle speed command saturated at the cm_io.h output range
+     * (+-8.388607 m/s), in every mode: the scope loop's sum, or a ship speed
+     * (accepted up to +-32.767 m/s) passed through by OFF, e-stop or a hold. */
     CM_STB_OUTPUT_SAT = 11,
     /* The outputs are the safe state (winch held, vehicle speed = ship speed)
      * because a fault prevents the requested mode from running. */
@@ -45,7 +50,12 @@ enum cm_status_bit {
     CM_STB_OP_REJECTED = 13,
     /* An operator goal override (scope or tension) is in force. */
     CM_STB_OVERRIDE = 14,
-    CM_STB_COUNT = 15
+    /* The auto law ran and its integrator is at +-int_limit_umps after this
+     * period: integration clamped it, or a bumpless preload needed more than
+     * +-L_s (the first auto output then differs from the last command by the
+     * excess; the bit makes that visible). */
+    CM_STB_INT_AT_LIMIT = 15,
+    CM_STB_COUNT = 16
 };
 
 #define CM_ST(bit) ((uint16_t)(1u << (bit)))
@@ -64,5 +74,6 @@ enum cm_status_bit {
 #define CM_ST_SAFE_HOLD CM_ST(CM_STB_SAFE_HOLD)
 #define CM_ST_OP_REJECTED CM_ST(CM_STB_OP_REJECTED)
 #define CM_ST_OVERRIDE CM_ST(CM_STB_OVERRIDE)
+#define CM_ST_INT_AT_LIMIT CM_ST(CM_STB_INT_AT_LIMIT)
 
 #endif

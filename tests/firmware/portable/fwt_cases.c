@@ -779,6 +779,204 @@ static void t_sup_modes(fwt_t *t)
     FWT_CHECK(t, r.out.status & CM_ST_SAFE_HOLD);
 }
 
+/* A trusted over-tension pays out at full rate whatever holds the mode: a
+ * payout-counter fault, a bad operating point, in auto and manual. */
+static void t_sup_render_beats_faults(fwt_t *t)
+{
+    rig_t r;
+    for (int manual = 0; manual < 2; manual++) {
+        rig_init(t, &r);
+        rig_cmd(&r, manual ? CM_MODE_MANUAL : CM_MODE_AUTO);
+        r.op.manual_payout_umps = -100000; /* the operator reels in */
+        rig_step(&r);
+        /* the counter jumps: latched fault, the mode holds */
+        r.s.scope_mm += 1000;
+        rig_step(&r);
+        FWT_CHECK(t, r.out.status & CM_ST_SCOPE_IMPLAUSIBLE);
+        if (!manual) {
+            FWT_CHECK(t, r.out.status & CM_ST_SAFE_HOLD);
+            FWT_EQ(t, r.out.payout_rate_cmd_umps, 0);
+        }
+        r.s.tension_cn = 250000; /* 2500 N >= 2000 N */
+        rig_step(&r);
+        FWT_EQ(t, r.out.payout_rate_cmd_umps, 762000);
+        FWT_CHECK(t, r.out.status & CM_ST_RENDER);
+        FWT_EQ(t, r.out.status & CM_ST_SAFE_HOLD, 0);
+        FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 1829000); /* no scope loop */
+        /* and with the depth out of range as well */
+        r.s.vehicle_depth_cm = -1;
+        rig_step(&r);
+        FWT_EQ(t, r.out.payout_rate_cmd_umps, 762000);
+        FWT_CHECK(t, r.out.status & CM_ST_RENDER);
+        FWT_CHECK(t, r.out.status & CM_ST_AUX_INVALID);
+        FWT_EQ(t, r.out.status & CM_ST_SAFE_HOLD, 0);
+        FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 1829000); /* last good ship speed */
+        /* the render hysteresis still applies; below it the hold returns */
+        r.s.tension_cn = 180000;
+        rig_step(&r);
+        FWT_EQ(t, r.out.payout_rate_cmd_umps, 762000);
+        r.s.tension_cn = 179999;
+        rig_step(&r);
+        FWT_EQ(t, r.out.payout_rate_cmd_umps, 0);
+        FWT_EQ(t, r.out.status & CM_ST_RENDER, 0);
+        FWT_CHECK(t, r.out.status & CM_ST_SAFE_HOLD);
+        FWT_EQ(t, cm_status_count(&r.c, CM_STB_RENDER), 3);
+        /* an untrusted tension does not render: invalid ... */
+        r.s.tension_cn = 250000;
+        r.s.tension_valid = 0;
+        rig_step(&r);
+        FWT_EQ(t, r.out.status & CM_ST_RENDER, 0);
+        FWT_EQ(t, r.out.payout_rate_cmd_umps, 0);
+        /* ... or stale */
+        rig_init(t, &r);
+        rig_cmd(&r, manual ? CM_MODE_MANUAL : CM_MODE_AUTO);
+        r.s.vehicle_depth_cm = -1;
+        r.s.tension_cn = 250000;
+        r.s.tension_fresh = 0;
+        rig_step(&r);
+        FWT_EQ(t, r.out.status & CM_ST_RENDER, 0);
+        FWT_EQ(t, r.out.payout_rate_cmd_umps, 0);
+        FWT_CHECK(t, r.out.status & CM_ST_SAFE_HOLD);
+    }
+    /* out of the render-held fault into auto again: bumpless from rate_max */
+    rig_init(t, &r);
+    rig_cmd(&r, CM_MODE_AUTO);
+    r.s.vehicle_depth_cm = -1;
+    r.s.tension_cn = 250000;
+    rig_step(&r);
+    FWT_EQ(t, r.out.payout_rate_cmd_umps, 762000);
+    r.s.vehicle_depth_cm = 5000;
+    r.s.tension_cn = 170000;
+    rig_step(&r);
+    FWT_EQ(t, r.out.payout_rate_cmd_umps, 762000); /* the law, saturated */
+    FWT_EQ(t, r.out.status & CM_ST_SAFE_HOLD, 0);
+}
+
+/* A ship speed beyond the vehicle command's range is passed on clamped and
+ * flagged, in every mode and in the safe outputs. */
+static void t_sup_output_sat_ship(fwt_t *t)
+{
+    rig_t r;
+    rig_init(t, &r);
+    r.s.ship_speed_mmps = 9000;
+    rig_step(&r); /* off */
+    FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 8388607);
+    FWT_CHECK(t, r.out.status & CM_ST_OUTPUT_SAT);
+    r.s.ship_speed_mmps = -32768;
+    rig_step(&r);
+    FWT_EQ(t, r.out.vehicle_speed_cmd_umps, -8388608);
+    FWT_CHECK(t, r.out.status & CM_ST_OUTPUT_SAT);
+    r.s.ship_speed_mmps = 8388; /* fits: no flag */
+    rig_step(&r);
+    FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 8388000);
+    FWT_EQ(t, r.out.status & CM_ST_OUTPUT_SAT, 0);
+    rig_cmd(&r, CM_MODE_ESTOP);
+    r.s.ship_speed_mmps = 32767;
+    rig_step(&r);
+    FWT_EQ(t, r.out.mode, CM_MODE_ESTOP);
+    FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 8388607);
+    FWT_CHECK(t, r.out.status & CM_ST_OUTPUT_SAT);
+    /* auto held by a stale tension: vehicle = ship speed, clamped, flagged */
+    r.op.fault_reset = 1;
+    r.op.op_seq++;
+    r.op.mode_request = CM_MODE_AUTO;
+    r.s.tension_fresh = 0;
+    for (int k = 0; k < 5; k++)
+        rig_step(&r);
+    FWT_CHECK(t, r.out.status & CM_ST_SAFE_HOLD);
+    FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 8388607);
+    FWT_CHECK(t, r.out.status & CM_ST_OUTPUT_SAT);
+    /* the scope loop's sum */
+    r.s.tension_fresh = 1;
+    rig_step(&r);
+    FWT_EQ(t, r.out.status & CM_ST_SAFE_HOLD, 0);
+    FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 8388607);
+    FWT_CHECK(t, r.out.status & CM_ST_OUTPUT_SAT);
+    /* no sample at all (safe output of cm_step) */
+    cm_sensor_t s = r.s;
+    cm_step((cm_ctrl_t *)0, &s, &r.op, &r.out);
+    FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 8388607);
+    FWT_CHECK(t, r.out.status & CM_ST_OUTPUT_SAT);
+    FWT_CHECK(t, r.out.status & CM_ST_SAFE_HOLD);
+}
+
+/* The integrator at +-L_s is flagged: by integration and by a bumpless
+ * preload that needed more than L_s. */
+static void t_sup_int_at_limit(fwt_t *t)
+{
+    rig_t r;
+    rig_init(t, &r);
+    rig_cmd(&r, CM_MODE_AUTO);
+    r.s.tension_cn = 31138 - 3000; /* -30 N: P = -0.206 m/s, I runs down */
+    rig_step(&r);
+    FWT_EQ(t, r.out.status & CM_ST_INT_AT_LIMIT, 0);
+    int k = 0;
+    while (!(r.out.status & CM_ST_INT_AT_LIMIT) && k < 2000) {
+        rig_step(&r);
+        k++;
+    }
+    /* the preload put I at -P = +0.205 m/s; down to -L_s at K_I e =
+     * 3.426e-4 * 30 = 0.01028 m/s^2 takes (0.205 + 0.3048) / 0.01028 = 49.6 s */
+    FWT_CHECK(t, k >= 494 && k <= 498);
+    FWT_EQ(t, r.c.integ, -30480000);
+    /* the output of a period uses I before that period's integration */
+    rig_step(&r);
+    FWT_CHECK(t, r.out.status & CM_ST_INT_AT_LIMIT);
+    int32_t e = (31138 - 3000) * 100 - r.c.tension_goal_100un;
+    FWT_EQ(t, r.out.payout_rate_cmd_umps, cm_law_pi_umps(&r.p, -30480000, e));
+    FWT_CHECK(t, r.out.payout_rate_cmd_umps < -509000 && r.out.payout_rate_cmd_umps > -511000);
+    r.s.tension_cn = 31138 + 100; /* recovery: off the limit at once */
+    rig_step(&r);
+    FWT_EQ(t, r.out.status & CM_ST_INT_AT_LIMIT, 0);
+    FWT_EQ(t, cm_status_count(&r.c, CM_STB_INT_AT_LIMIT), 2);
+
+    /* bumpless preload beyond L_s: manual -0.762 m/s at the goal tension
+     * needs I = -0.762 m/s; I is -L_s, the first output -0.3048 m/s, flagged */
+    rig_init(t, &r);
+    rig_cmd(&r, CM_MODE_MANUAL);
+    r.op.manual_payout_umps = -762000;
+    rig_step(&r);
+    FWT_EQ(t, r.out.payout_rate_cmd_umps, -762000);
+    FWT_EQ(t, r.out.status & CM_ST_INT_AT_LIMIT, 0);
+    rig_cmd(&r, CM_MODE_AUTO);
+    rig_step(&r);
+    FWT_EQ(t, r.out.payout_rate_cmd_umps, -304800);
+    FWT_CHECK(t, r.out.status & CM_ST_INT_AT_LIMIT);
+    /* a preload that fits is not flagged */
+    rig_cmd(&r, CM_MODE_MANUAL);
+    r.op.manual_payout_umps = -300000;
+    rig_step(&r);
+    rig_cmd(&r, CM_MODE_AUTO);
+    rig_step(&r);
+    FWT_EQ(t, r.out.payout_rate_cmd_umps, -300000);
+    FWT_EQ(t, r.out.status & CM_ST_INT_AT_LIMIT, 0);
+}
+
+/* Both tension flags are 0 or 1; 2..255 in either is a corrupt sample. */
+static void t_sup_tension_flags(fwt_t *t)
+{
+    for (int which = 0; which < 2; which++) {
+        for (unsigned v = 2; v < 256; v += 253) {
+            rig_t r;
+            rig_init(t, &r);
+            rig_cmd(&r, CM_MODE_AUTO);
+            rig_step(&r);
+            FWT_EQ(t, r.out.status, 0);
+            if (which)
+                r.s.tension_fresh = (uint8_t)v;
+            else
+                r.s.tension_valid = (uint8_t)v;
+            r.s.tension_cn = 250000; /* would render if it were trusted */
+            rig_step(&r);
+            FWT_CHECK(t, r.out.status & CM_ST_TENSION_INVALID);
+            FWT_CHECK(t, r.out.status & CM_ST_SAFE_HOLD);
+            FWT_EQ(t, r.out.status & CM_ST_RENDER, 0);
+            FWT_EQ(t, r.out.payout_rate_cmd_umps, 0);
+            FWT_EQ(t, r.c.tension_cn, 31138); /* the sample was not taken */
+        }
+    }
+}
+
 /* ---- the vector run ------------------------------------------------------- */
 static uint32_t crc32_add(uint32_t crc, uint32_t w)
 {
@@ -790,30 +988,31 @@ static uint32_t crc32_add(uint32_t crc, uint32_t w)
     return crc;
 }
 
+static void crc_visit(void *ctx, uint32_t k, const cm_sensor_t *s, const cm_operator_t *op,
+                      const cm_command_t *out)
+{
+    (void)k;
+    (void)s;
+    (void)op;
+    uint32_t crc = *(uint32_t *)ctx;
+    crc = crc32_add(crc, out->seq);
+    crc = crc32_add(crc, (uint32_t)out->payout_rate_cmd_umps);
+    crc = crc32_add(crc, (uint32_t)out->vehicle_speed_cmd_umps);
+    crc = crc32_add(crc, out->mode);
+    crc = crc32_add(crc, out->status);
+    crc = crc32_add(crc, (uint32_t)out->scope_goal_mm);
+    crc = crc32_add(crc, (uint32_t)out->tension_goal_cn);
+    *(uint32_t *)ctx = crc;
+}
+
 uint32_t fwt_vectors_crc(uint32_t *steps)
 {
     cm_params_t p;
     fwt_script_params(&p);
     cm_ctrl_t c;
-    if (cm_init(&c, &p) != CM_OK)
-        return 0;
-    fwt_script_t sc;
-    fwt_script_init(&sc);
     uint32_t crc = 0xffffffffu;
-    for (uint32_t k = 0; k < FWT_SCRIPT_STEPS; k++) {
-        cm_sensor_t s;
-        cm_operator_t op;
-        cm_command_t out;
-        fwt_script_next(&sc, &s, &op);
-        cm_step(&c, &s, &op, &out);
-        crc = crc32_add(crc, out.seq);
-        crc = crc32_add(crc, (uint32_t)out.payout_rate_cmd_umps);
-        crc = crc32_add(crc, (uint32_t)out.vehicle_speed_cmd_umps);
-        crc = crc32_add(crc, out.mode);
-        crc = crc32_add(crc, out.status);
-        crc = crc32_add(crc, (uint32_t)out.scope_goal_mm);
-        crc = crc32_add(crc, (uint32_t)out.tension_goal_cn);
-    }
+    if (fwt_script_run(&p, &c, crc_visit, &crc) != CM_OK)
+        return 0;
     for (unsigned b = 0; b < CM_STB_COUNT; b++)
         crc = crc32_add(crc, cm_status_count(&c, b));
     *steps = FWT_SCRIPT_STEPS;
@@ -837,5 +1036,9 @@ const fwt_case_t fwt_cases[] = {
     {"sup_scope_fault", t_sup_scope_fault},
     {"sup_aux_and_goals", t_sup_aux_and_goals},
     {"sup_modes", t_sup_modes},
+    {"sup_render_beats_faults", t_sup_render_beats_faults},
+    {"sup_output_sat_ship", t_sup_output_sat_ship},
+    {"sup_int_at_limit", t_sup_int_at_limit},
+    {"sup_tension_flags", t_sup_tension_flags},
 };
 const unsigned fwt_n_cases = sizeof fwt_cases / sizeof fwt_cases[0];

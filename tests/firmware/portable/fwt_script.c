@@ -119,6 +119,8 @@ void fwt_script_next(fwt_script_t *sc, cm_sensor_t *s, cm_operator_t *op)
         valid = 0;
     } else if (k == 2550) {
         tension = 16777216; /* beyond the sensor range */
+    } else if (k == 2560) {
+        fresh = 2; /* a corrupt flag */
     } else if (k >= 2600 && k < 2608) {
         fresh = 0;
     } else if (k >= 3000 && k < 3600) {
@@ -143,6 +145,10 @@ void fwt_script_next(fwt_script_t *sc, cm_sensor_t *s, cm_operator_t *op)
         lateral = (int32_t)(k % 7u) - 3;
         d += tri(k, 500);
     }
+    if (k >= 2820 && k < 2830)
+        tension = 210000; /* render while the counter fault holds auto */
+    if (k >= 5250 && k < 5255)
+        ship = 9000; /* beyond the vehicle command's +-8.388607 m/s */
     if (k == 2800)
         sc->scope_mm += 500; /* implausible jump */
     sc->scope_mm += rate_mmps / 10;
@@ -159,4 +165,22 @@ void fwt_script_next(fwt_script_t *sc, cm_sensor_t *s, cm_operator_t *op)
     s->vehicle_depth_cm = depth;
     s->lateral_offset_dm = lateral;
     *op = sc->op;
+}
+
+int fwt_script_run(const cm_params_t *p, cm_ctrl_t *c, fwt_visit_fn visit, void *ctx)
+{
+    int err = cm_init(c, p);
+    if (err != CM_OK)
+        return err;
+    fwt_script_t sc;
+    fwt_script_init(&sc);
+    for (uint32_t k = 0; k < FWT_SCRIPT_STEPS; k++) {
+        cm_sensor_t s;
+        cm_operator_t op;
+        cm_command_t out;
+        fwt_script_next(&sc, &s, &op);
+        cm_step(c, &s, &op, &out);
+        visit(ctx, k, &s, &op, &out);
+    }
+    return CM_OK;
 }
