@@ -157,6 +157,40 @@ static void rejects_bad_values(void **state)
     assert_non_null(strstr(err, "/nonexistent/x.ini: cannot open"));
 }
 
+/* A value written as non-zero never becomes 0 in the firmware: every key,
+ * both signs where the range allows, with a message naming the resolution. */
+static void rejects_values_that_round_to_zero(void **state)
+{
+    (void)state;
+    const char *keys[] = {
+        "kt_mps_per_n",    "ki_mps_per_ns", "integrator_limit_mps", "rate_max_mps", "kv_per_s",
+        "speed_limit_mps", "render_n",      "render_hysteresis_n",  "scope_min_m",  "scope_max_m",
+        "scope_jump_max_m"};
+    char ini[128], key[64];
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+        snprintf(ini, sizeof ini, "[controller]\n%s = 1e-15\n", keys[i]);
+        snprintf(key, sizeof key, "[controller] %s", keys[i]);
+        expect_error(ini, key, "rounds to 0 at the firmware's resolution");
+    }
+    /* 0.0004 m/s is 0.4 of the 1 mm/s LSB; -0.004 m is 0.4 of 1 cm */
+    expect_error("[goal_table]\nspeed_mps = 0.0004, 2\n", "[goal_table] speed_mps",
+                 "item 1 = 0.0004 rounds to 0");
+    expect_error("[goal_table]\nspeed_mps = -0.0004, 2\n", "[goal_table] speed_mps", "rounds to 0");
+    expect_error("[goal_table]\ndepth_m = 10, 0.004\n", "[goal_table] depth_m", "item 2 = 0.004 rounds to 0");
+    expect_error("[goal_table]\nlateral_m = -0.04, 0, 1\n", "[goal_table] lateral_m", "rounds to 0");
+    expect_error("[goal_table]\nscope_m = 1e-4\n", "[goal_table] scope_m", "rounds to 0");
+    expect_error("[goal_table]\ntension_n = 0.004\n", "[goal_table] tension_n", "rounds to 0");
+    /* an exact 0 where the range allows it is still fine */
+    cm_params_t p;
+    cm_params_default(&p);
+    char err[256] = "";
+    assert_int_equal(cm_config_set(&p, "controller", "render_hysteresis_n", "0", err, sizeof err), 0);
+    assert_int_equal(p.render_hyst_cn, 0);
+    assert_int_equal(cm_config_set(&p, "controller", "render_hysteresis_n", "0.004", err, sizeof err), -1);
+    assert_non_null(strstr(err, "rounds to 0"));
+    assert_int_equal(p.render_hyst_cn, 0);
+}
+
 static void set_api(void **state)
 {
     (void)state;
@@ -186,6 +220,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(loads_every_key),
         cmocka_unit_test(rejects_bad_values),
+        cmocka_unit_test(rejects_values_that_round_to_zero),
         cmocka_unit_test(set_api),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -7,7 +7,7 @@ ARM_NM   := arm-none-eabi-nm
 ARM_DIR  := $(BUILD)/arm
 CM_PORT  := firmware/port/cortex-m
 ARM_CFLAGS := -std=c99 -ffreestanding -Os -g -Wall -Wextra -Werror -Wpedantic -Wshadow \
-  -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su \
+  -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -MMD -MP \
   -Ifirmware/include -I$(CM_PORT)
 ARM_LDFLAGS := -nostdlib -nostartfiles -Wl,--gc-sections -Wl,--no-warn-rwx-segments -L$(CM_PORT)
 CPU_m0plus := -mcpu=cortex-m0plus -mthumb -mfloat-abi=soft
@@ -37,13 +37,25 @@ $(call arm_image,test-an385,m3,mps2.ld,FW_TEST_SRCS,-DCM_CPU_HZ=25000000u)
 $(call arm_image,test-an386,m4f,mps2.ld,FW_TEST_SRCS,-DCM_CPU_HZ=25000000u)
 
 ARM_IMAGES := $(ARM_DIR)/m0plus/cablemgr.elf $(ARM_DIR)/m4f/cablemgr.elf
+
+# The cross-compiled sources' compile commands (a tool pointed at build/arm
+# sees the target's flags): the M0+ image's objects, and the semihosting test
+# files from the microbit test image. The host's are in build/compile_commands.json.
+comma := ,
+arm_cc_entry = {"directory":"$(CURDIR)","file":"$(4)","command":"$(ARM_CC) $(ARM_CFLAGS) $(CPU_$(2)) $(3) -c $(4) -o $(ARM_DIR)/$(1)/$(4:.c=.o)"}
+ARM_CC_ENTRIES := $(foreach f,$(FW_IMAGE_SRCS),$(call arm_cc_entry,m0plus,m0plus,-DCM_CPU_HZ=16000000u,$(f))) \
+  $(foreach f,$(filter-out $(FW_IMAGE_SRCS),$(FW_TEST_SRCS)),$(call arm_cc_entry,test-microbit,m0,-DCM_CPU_HZ=16000000u,$(f)))
+$(ARM_DIR)/compile_commands.json: $(MAKEFILE_LIST) | $(STAMP)
+	@mkdir -p $(@D)
+	@printf '[\n%b\n]\n' '$(subst } {,}$(comma)\n{,$(strip $(ARM_CC_ENTRIES)))' > $@
+
 M0PLUS_TEXT_BUDGET := 8192
 M0PLUS_RAM_BUDGET  := 1024
 
 # make arm: both images, their sizes, the worst stack depth of each (which
 # must fit the stack block the linker script reserves), and the M0+ budget:
 # flash (text + data) <= 8 KiB, RAM (data + bss + reserved stack) <= 1 KiB.
-arm: $(ARM_IMAGES)
+arm: $(ARM_IMAGES) $(ARM_DIR)/compile_commands.json
 	@sh $(CM_PORT)/check_core_globals.sh $(ARM_NM) $(patsubst %.c,$(ARM_DIR)/m0plus/%.o,$(FW_CORE_SRCS))
 	@for cfg in m0plus m4f; do \
 	  elf=$(ARM_DIR)/$$cfg/cablemgr.elf; \

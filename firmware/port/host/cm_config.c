@@ -76,7 +76,8 @@ static int set_scalar(cm_params_t *p, const scalar_key_t *k, const char *value, 
     if (k->integer && x != floor(x))
         return fail(err, err_len, "[controller] %s: %g is not a whole number", k->key, x);
     long long v = llround(x * k->scale);
-    if (k->lo_open && v <= 0)
+    /* a value the user wrote as non-zero must not arrive as 0 */
+    if ((k->lo_open || x != 0) && v == 0)
         return fail(err, err_len, "[controller] %s: %g rounds to 0 at the firmware's resolution (%g)", k->key,
                     x, 1.0 / k->scale);
     char *base = (char *)p;
@@ -157,7 +158,12 @@ static int set_list(cm_params_t *p, unsigned which, const char *value, int appen
                         k->lo, k->hi);
         if (n >= k->max_n)
             return fail(err, err_len, "[goal_table] %s: more than %u values", k->key, k->max_n);
-        tmp[n++] = (int32_t)llround(x * k->scale);
+        long long v = llround(x * k->scale);
+        if (x != 0 && v == 0)
+            return fail(err, err_len,
+                        "[goal_table] %s: item %u = %g rounds to 0 at the firmware's resolution (%g)", k->key,
+                        n + 1, x, 1.0 / k->scale);
+        tmp[n++] = (int32_t)v;
         items++;
     }
     /* an empty item ("1,,2") is a typo, not a value; one trailing comma is
