@@ -51,6 +51,7 @@ typedef struct {
     double bnd_u, bnd_i; /* error bounds of the last output and of I */
     int ties;
     uint16_t dont_care; /* status bits of this tick at a tie (either value agrees) */
+    double e_law;       /* the tension error of this tick when the law ran */
     int int_ties;
 } ref_t;
 
@@ -229,6 +230,7 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
     if (r->mode == CM_MODE_AUTO && t_ok && s_ok && aux) {
         running = law = 1;
         double e = r->tension - tc;
+        r->e_law = e;
         double dp = 0.5e-6 + 0.005e-6 + 0.01e-6 + r->kt_q * fabs(e) + r->kt * 0.5 * TC_LSB_N;
         if (!r->law) {
             r->integ = clamp(r->u_prev - r->kt * e, -r->ls, r->ls);
@@ -329,17 +331,28 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
     return st;
 }
 
-/* The a-priori bounds over the scripted 600 s history, derived in
- * firmware/README.md ("Fixed-point error"): the per-tick bound the reference
- * carries can never exceed these, whatever the run-time numbers are. */
+/* The a-priori bounds, derived in firmware/README.md ("Fixed-point error"):
+ * every entry into the law starts from an exact output (hold, manual, render:
+ * integers), so the integrator's bound restarts at one P bound; with |e| <=
+ * E_MAX while the law runs, dp <= 0.5 + 0.015 + K_T 0.5e-4 N + |dK_T| E_MAX
+ * = 0.872 um/s and I's bound grows <= (K_I 0.5e-4 N + |dK_I| E_MAX) = 0.0178
+ * um/s per second of law, so payout <= 2 dp + 0.0178 um/s/s * LAW_RUN_MAX
+ * = 1.75 + 8.2 < 10 um/s. Vehicle: 0.5 um/s + K_V 0.5e-5 m <= 1 um/s for
+ * K_V <= 0.1 1/s. The test checks that the script stays inside E_MAX,
+ * LAW_RUN_MAX and K_V's range, so the bounds are independent of the run. */
 #define PAYOUT_BOUND_MPS 10e-6
 #define VEHICLE_BOUND_MPS 1e-6
+#define E_MAX_N 2000.0
+#define LAW_RUN_MAX_S 460.0
+#define KV_MAX_PER_S 0.1
 
 typedef struct {
     ref_t r;
     double worst_u, worst_v, worst_lc, worst_tc, worst_bu, worst_bv;
     unsigned seen[CM_STB_COUNT], modes[4], at_ls;
     int failed;
+    unsigned law_run, longest_law_run; /* periods */
+    double max_e_law;
 } run_t;
 
 static void ref_visit(void *ctx, uint32_t k, const cm_sensor_t *s, const cm_operator_t *op,
@@ -371,6 +384,14 @@ static void ref_visit(void *ctx, uint32_t k, const cm_sensor_t *s, const cm_oper
         x->seen[b] += (out->status >> b) & 1u;
     x->modes[out->mode]++;
     x->at_ls += fabs(fabs(r->integ) - r->ls) < 1e-12;
+    if (r->law) {
+        x->law_run++;
+        x->max_e_law = fmax(x->max_e_law, fabs(r->e_law));
+        if (x->law_run > x->longest_law_run)
+            x->longest_law_run = x->law_run;
+    } else {
+        x->law_run = 0;
+    }
 }
 
 static void fixed_matches_reference(void **state)
@@ -389,7 +410,13 @@ static void fixed_matches_reference(void **state)
                   x.worst_u * 1e6, x.worst_bu * 1e6, PAYOUT_BOUND_MPS * 1e6, x.worst_v * 1e6,
                   x.worst_bv * 1e6, VEHICLE_BOUND_MPS * 1e6, x.worst_lc * 1e3, x.worst_tc * 1e2, x.r.ties,
                   x.r.int_ties);
-    /* the run-time bound never exceeds the stated one */
+    /* the conditions of the a-priori bounds hold for the script ... */
+    print_message("law runs at most %.1f s uninterrupted, |e| <= %.1f N while it runs\n",
+                  x.longest_law_run * CM_PERIOD_MS * 1e-3, x.max_e_law);
+    assert_true(x.longest_law_run * CM_PERIOD_MS * 1e-3 <= LAW_RUN_MAX_S);
+    assert_true(x.max_e_law <= E_MAX_N);
+    assert_true(x.r.kv <= KV_MAX_PER_S);
+    /* ... and the run-time bound never exceeds the stated one */
     assert_true(x.worst_bu <= PAYOUT_BOUND_MPS);
     assert_true(x.worst_bv <= VEHICLE_BOUND_MPS);
     assert_true(x.worst_u <= PAYOUT_BOUND_MPS);
