@@ -145,14 +145,24 @@ static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal_100un, int render,
     const cm_params_t *p = c->p;
     int32_t e = cm_sat32((int64_t)c->tension_cn * 100 - tension_goal_100un); /* LSB 1e-4 N */
     if (!c->law_running) {
-        /* bumpless transfer: preload I so that P + I equals the last command
-         * (within +-L_s), remainder cleared */
-        int64_t want_e8 = (int64_t)c->payout_umps * 100 - cm_law_p_e8(p, e);
+        /* bumpless transfer: preload I so that P + I equals the last command,
+         * remainder cleared. I stays inside +-L_s; what the preload needs
+         * beyond it (bump) is added to the output and fades out linearly in
+         * CM_BUMP_PERIODS, so the output has no step (INT_AT_LIMIT shows it). */
+        int32_t want_e8 = cm_sat32((int64_t)c->payout_umps * 100 - cm_law_p_e8(p, e));
         int32_t lim_e8 = p->int_limit_umps * 100;
-        c->integ = cm_clamp32(cm_sat32(want_e8), -lim_e8, lim_e8);
+        c->integ = cm_clamp32(want_e8, -lim_e8, lim_e8);
         c->integ_rem = 0;
+        c->bump_e8 = want_e8 - c->integ; /* |.| < 2^31: want and I have the same sign */
+        int32_t mag = cm_abs32(c->bump_e8);
+        c->bump_step_e8 = mag / CM_BUMP_PERIODS + (mag % CM_BUMP_PERIODS != 0);
     }
-    int32_t u_raw = cm_law_pi_umps(p, c->integ, e);
+    int32_t u_raw = cm_div_round32((int64_t)cm_law_p_e8(p, e) + c->integ + c->bump_e8, 100);
+    /* the excess fades toward 0 */
+    if (c->bump_e8 > 0)
+        c->bump_e8 = c->bump_e8 > c->bump_step_e8 ? c->bump_e8 - c->bump_step_e8 : 0;
+    else if (c->bump_e8 < 0)
+        c->bump_e8 = -c->bump_e8 > c->bump_step_e8 ? c->bump_e8 + c->bump_step_e8 : 0;
     uint8_t rate_held = 0;
     int32_t u = cm_law_limit(u_raw, p->rate_max_umps, &rate_held);
     if (rate_held)

@@ -50,8 +50,11 @@ typedef struct {
     double kt_q, ki_q;   /* |gain - fixed-point gain| */
     double bnd_u, bnd_i; /* error bounds of the last output and of I */
     int ties;
-    uint16_t dont_care; /* status bits of this tick at a tie (either value agrees) */
-    double e_law;       /* the tension error of this tick when the law ran */
+    uint16_t dont_care;            /* status bits of this tick at a tie (either value agrees) */
+    double e_law;                  /* the tension error of this tick when the law ran */
+    double bump, bump_step, bnd_b; /* the preload's excess beyond +-L_s, fading out */
+    int bump_left;                 /* periods of the fade left */
+    int fades;                     /* entries with an excess */
     int int_ties;
 } ref_t;
 
@@ -233,11 +236,26 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
         r->e_law = e;
         double dp = 0.5e-6 + 0.005e-6 + 0.01e-6 + r->kt_q * fabs(e) + r->kt * 0.5 * TC_LSB_N;
         if (!r->law) {
-            r->integ = clamp(r->u_prev - r->kt * e, -r->ls, r->ls);
+            double want = r->u_prev - r->kt * e;
+            r->integ = clamp(want, -r->ls, r->ls);
             r->bnd_i = r->bnd_u + dp;
+            /* the excess fades out in CM_BUMP_PERIODS; the fixed point's
+             * excess differs by I's bound at entry, its integer step (rounded
+             * up) by at most 1e-8 m/s per period */
+            r->bump = want - r->integ;
+            r->bump_step = fabs(r->bump) / CM_BUMP_PERIODS;
+            r->bump_left = CM_BUMP_PERIODS;
+            r->fades += fabs(r->bump) > 1e-3;
+            r->bnd_b = r->bnd_i + CM_BUMP_PERIODS * 1e-8;
         }
-        double raw = r->kt * e + r->integ;
-        bnd = dp + r->bnd_i;
+        double raw = r->kt * e + r->integ + r->bump;
+        bnd = dp + r->bnd_i + (r->bump_left > 0 ? r->bnd_b : 0);
+        if (r->bump_left > 0 && --r->bump_left == 0)
+            r->bump = 0;
+        else if (r->bump > 0)
+            r->bump = fmax(r->bump - r->bump_step, 0);
+        else
+            r->bump = fmin(r->bump + r->bump_step, 0);
         if (fabs(fabs(raw) - r->rmax) < bnd || ((L < r->smin || L > r->smax) && fabs(raw) < bnd))
             r->ties++;
         u = clamp(raw, -r->rmax, r->rmax);
@@ -336,14 +354,15 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
  * integers), so the integrator's bound restarts at one P bound; with |e| <=
  * E_MAX while the law runs, dp <= 0.5 + 0.015 + K_T 0.5e-4 N + |dK_T| E_MAX
  * = 0.872 um/s and I's bound grows <= (K_I 0.5e-4 N + |dK_I| E_MAX) = 0.0178
- * um/s per second of law, so payout <= 2 dp + 0.0178 um/s/s * LAW_RUN_MAX
- * = 1.75 + 8.2 < 10 um/s. Vehicle: 0.5 um/s + K_V 0.5e-5 m <= 1 um/s for
+ * um/s per second of law; the fading preload excess adds <= dp + 0.1 um/s in
+ * the first second. So payout <= 3 dp + 0.1 + 0.0178 um/s/s * LAW_RUN_MAX
+ * = 2.72 + 7.13 < 10 um/s. Vehicle: 0.5 um/s + K_V 0.5e-5 m <= 1 um/s for
  * K_V <= 0.1 1/s. The test checks that the script stays inside E_MAX,
  * LAW_RUN_MAX and K_V's range, so the bounds are independent of the run. */
 #define PAYOUT_BOUND_MPS 10e-6
 #define VEHICLE_BOUND_MPS 1e-6
 #define E_MAX_N 2000.0
-#define LAW_RUN_MAX_S 460.0
+#define LAW_RUN_MAX_S 400.0
 #define KV_MAX_PER_S 0.1
 
 typedef struct {
@@ -438,7 +457,9 @@ static void fixed_matches_reference(void **state)
     }
     assert_true(x.modes[CM_MODE_OFF] > 0 && x.modes[CM_MODE_AUTO] > 0 && x.modes[CM_MODE_MANUAL] > 0 &&
                 x.modes[CM_MODE_ESTOP] > 0);
-    assert_true(x.at_ls > 0); /* the integrator reached its limit */
+    assert_true(x.at_ls > 0);   /* the integrator reached its limit */
+    assert_true(x.r.fades > 0); /* and a bumpless entry needed more than L_s */
+    print_message("bumpless entries with an excess beyond L_s: %d\n", x.r.fades);
 }
 
 int main(void)

@@ -55,6 +55,8 @@ typedef struct {
     cm_operator_t op;             /* last accepted operator command */
     int32_t integ;                /* I, LSB 1e-8 m/s */
     int32_t integ_rem;            /* integration remainder, LSB 1e-17 m/s, |.| < 1e9 */
+    int32_t bump_e8;              /* preload excess beyond +-L_s still in the output, LSB 1e-8 m/s */
+    int32_t bump_step_e8;         /* its decrement per period (it fades in CM_BUMP_PERIODS) */
     int32_t tension_cn;           /* last accepted tension sample */
     int32_t prev_scope_mm;        /* last in-range payout counter reading */
     int32_t ship_mmps;            /* last in-range ship speed */
@@ -71,6 +73,11 @@ typedef struct {
     uint8_t op_rejected;          /* the latest operator command was rejected */
     uint32_t count[CM_STB_COUNT]; /* periods each status bit was set (saturating) */
 } cm_ctrl_t;
+
+/* Periods over which a bumpless preload's excess beyond +-L_s fades out of
+ * the auto output (1 s: the command moves from the last one to the law's
+ * without a step). */
+#define CM_BUMP_PERIODS 10
 
 /* The paper's gains and limiters converted to SI, and the default goal table
  * (see firmware/README.md). */

@@ -931,8 +931,10 @@ static void t_sup_int_at_limit(fwt_t *t)
     FWT_EQ(t, cm_status_count(&r.c, CM_STB_INT_AT_LIMIT), 2);
 
     /* bumpless preload beyond L_s: manual -0.762 m/s at the goal tension
-     * needs I = -0.762 m/s; I is -L_s, the first output -0.3048 m/s, flagged */
+     * needs I = -0.762 m/s; I is -L_s (flagged) and the excess -0.4572 m/s
+     * fades out in CM_BUMP_PERIODS equal steps: no jump */
     rig_init(t, &r);
+    /* tension at the goal's 0.01 N (e <= 0: I stays at -L_s) */
     rig_cmd(&r, CM_MODE_MANUAL);
     r.op.manual_payout_umps = -762000;
     rig_step(&r);
@@ -940,8 +942,20 @@ static void t_sup_int_at_limit(fwt_t *t)
     FWT_EQ(t, r.out.status & CM_ST_INT_AT_LIMIT, 0);
     rig_cmd(&r, CM_MODE_AUTO);
     rig_step(&r);
-    FWT_EQ(t, r.out.payout_rate_cmd_umps, -304800);
+    FWT_EQ(t, r.out.payout_rate_cmd_umps, -762000);
     FWT_CHECK(t, r.out.status & CM_ST_INT_AT_LIMIT);
+    int32_t prev = r.out.payout_rate_cmd_umps;
+    for (int j = 1; j <= CM_BUMP_PERIODS; j++) {
+        rig_step(&r);
+        int32_t step = r.out.payout_rate_cmd_umps - prev;
+        prev = r.out.payout_rate_cmd_umps;
+        FWT_CHECK(t, step >= 45700 && step <= 45740); /* 0.4572 m/s / 10 (plus I's drift) */
+        FWT_CHECK(t, r.out.status & CM_ST_INT_AT_LIMIT);
+    }
+    FWT_CHECK(t, r.out.payout_rate_cmd_umps >= -304800 - 10 && r.out.payout_rate_cmd_umps <= -304800 + 10);
+    FWT_EQ(t, r.c.bump_e8, 0);
+    rig_step(&r); /* the fade is over: the law alone */
+    FWT_CHECK(t, r.out.payout_rate_cmd_umps - prev < 10 && prev - r.out.payout_rate_cmd_umps < 10);
     /* a preload that fits is not flagged */
     rig_cmd(&r, CM_MODE_MANUAL);
     r.op.manual_payout_umps = -300000;
