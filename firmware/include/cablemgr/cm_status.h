@@ -43,7 +43,8 @@ enum cm_status_bit {
      * (accepted up to +-32.767 m/s) passed through by OFF, e-stop or a hold. */
     CM_STB_OUTPUT_SAT = 11,
     /* The outputs are the safe state (winch held, vehicle speed = ship speed)
-     * because a fault prevents the requested mode from running. */
+     * because a fault prevents the requested mode from running (not while a
+     * trusted render pays out instead). */
     CM_STB_SAFE_HOLD = 12,
     /* The latest operator command was rejected (bad mode or goal or rate); the
      * previous accepted command stays in force. Clears with an accepted one. */
