@@ -16,7 +16,8 @@ typedef struct {
     double rk_k[4][2][2000], rk_q[2000], rk_qd[2000]; /* RK4 scratch */
 } fx_t;
 
-/* 8 mm cable, sea water, every force on. */
+/* The product's default cable (cs_cable_model_default) made heavier, 8 mm and
+ * 2200 kg/m^3 (why: cable_fixture.c), every force on. */
 void fx_model_default(cs_cable_model_t *m, int n);
 /* Binds s to fx's arrays, straight cable at q0 (rad) from the vertical, at rest. */
 void fx_init(fx_t *f, int n, double scope_m);
@@ -32,8 +33,10 @@ typedef struct {
 } fx_current_t;
 void fx_current(void *ctx, const double pos_m[3], double t_s, double vel_mps[3]);
 
-/* One RK4 step of q, qd with the tow point and the length held fixed, tip
- * force lambda (constant over the step). */
+/* One RK4 step of q, qd, tip force lambda (constant over the step). Each stage
+ * sees its own time, tow point and scope: env.t_s advances, the tow point and
+ * the scope move with their (constant) accelerations env.tow_acc_mps2 and
+ * s.scope_acc_mps2, so a prescribed motion is integrated consistently. */
 void fx_rk4_step(fx_t *f, cs_cable_work_t *w, const double lambda_n[3], double dt_s);
 
 double fx_rel_err(const double *a, const double *b, int len);
