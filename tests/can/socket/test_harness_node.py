@@ -98,3 +98,71 @@ def test_out_of_order_tick_frames(ship):
     assert sh.answer(1, timeout=0.5) is None
     cmd, hb = sh.tick(sensor(2), OP)
     assert cmd["seq"] == 2 and hb["stale"] == 1
+
+
+def real_node(canif):
+    import os
+    import subprocess
+
+    from conftest import BIN
+    p = subprocess.Popen([os.path.join(BIN, "cablemgr-node"), "--transport", "can", "--can-if", canif,
+                          "--stale-ms", "20000"], stderr=subprocess.PIPE, text=True)
+    assert "listening on CAN" in p.stderr.readline()
+    return p
+
+
+def stop(p):
+    p.terminate()
+    p.wait(timeout=10)
+    return p.stderr.read()
+
+
+def test_real_node_never_acts_on_rejected_frames(canif):
+    """The real cablemgr-node (firmware core) gets ticks 0..5 with corrupted,
+    stale, repeated and out-of-order frames in between; a second real node gets
+    only the ticks the first one accepted. Their answers are identical: nothing
+    from a rejected frame reached the controller."""
+    node = real_node(canif)
+    sh = can_harness.Ship(canif)
+    try:
+        a0 = sh.tick(sensor(0), OP)
+        assert a0 is not None and a0[0]["seq"] == 0
+        f = sh.frames(sensor(1, tension_cn=99999, scope_mm=600000), OP)
+        fid, data = f[0]
+        f[0] = (fid, bytes([data[0] ^ 0x5A]) + data[1:])  # CRC
+        sh.send(f)
+        assert sh.answer(1, timeout=0.5) is None
+        f = sh.frames(sensor(2, tension_cn=5, ship_speed_mmps=-3000), OP)
+        bad = dict(cmcan.decode(*f[1]))
+        f[1] = cmcan.encode("SensorWinch", bad, bad["SensorWinch_Counter"], seq=1)  # stale SeqLo
+        sh.send(f)
+        assert sh.answer(2, timeout=0.5) is None
+        sh.send(f)  # repeated counters
+        assert sh.answer(2, timeout=0.5) is None
+        f = sh.frames(sensor(3, tension_cn=7), OP)
+        sh.send([f[-1]] + f[:-1])  # Sync before its data
+        assert sh.answer(3, timeout=0.5) is None
+        f = sh.frames(sensor(4, scope_mm=1), OP)
+        bad = dict(cmcan.decode(*f[1]))
+        bad["ScopeMm"] = 8388608  # out of the signal's range
+        f[1] = cmcan.encode("SensorWinch", bad, bad["SensorWinch_Counter"], seq=4, strict=False)
+        sh.send(f)
+        assert sh.answer(4, timeout=0.5) is None
+        a5 = sh.tick(sensor(5), OP)
+        assert a5 is not None, "the controller did not recover"
+    finally:
+        sh.close()
+        log_a = stop(node)
+    assert a5[1]["crc"] == 1 and a5[1]["range"] == 1 and a5[1]["counter"] >= 7 and a5[1]["stale"] >= 2, a5[1]
+    assert "6 ticks received" not in log_a and "2 ticks received" in log_a, log_a
+
+    node = real_node(canif)
+    sh = can_harness.Ship(canif)
+    try:
+        b0 = sh.tick(sensor(0), OP)
+        b5 = sh.tick(sensor(5), OP)
+    finally:
+        sh.close()
+        stop(node)
+    assert b0[0] == a0[0]
+    assert b5[0] == a5[0]
