@@ -12,7 +12,7 @@ fail() {
     exit 1
 }
 
-mapfile -t pkgs < <(grep -v -e '^#' -e '^[[:space:]]*$' tools/apt-packages.txt)
+mapfile -t pkgs < <(sed -e 's/#.*//' -e 's/[[:space:]]//g' -e '/^$/d' tools/apt-packages.txt)
 missing=()
 for p in "${pkgs[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
