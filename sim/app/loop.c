@@ -131,7 +131,9 @@ int cs_run_loop(const cs_loop_args_t *a)
             break;
         }
         if (a->link->exchange(a->link->ctx, &sensor, &op, &cmd, err, sizeof err) != 0) {
-            failed = 1;
+            /* a link gives up its wait when a stop is requested: that is the
+             * stop, not a failure; tick k is then not logged */
+            failed = !*a->stop_signal;
             break;
         }
         if (cmd.seq != sensor.seq) {

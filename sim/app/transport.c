@@ -35,8 +35,12 @@ static int int_opt(const cs_transport_args_t *a, const char *flag, int dflt, int
 
 static cs_link_t *open_lcm(const cs_transport_args_t *a, char *err, size_t err_len)
 {
-    cs_link_lcm_opts_t o = {cs_transport_opt(a, "--lcm-url"), CS_LINK_LCM_TIMEOUT_MS, CS_LINK_LCM_RETRIES, 0,
-                            cs_transport_opt(a, "--lcm-rtt-out")};
+    cs_link_lcm_opts_t o = {cs_transport_opt(a, "--lcm-url"),
+                            CS_LINK_LCM_TIMEOUT_MS,
+                            CS_LINK_LCM_RETRIES,
+                            0,
+                            cs_transport_opt(a, "--lcm-rtt-out"),
+                            a->stop};
     if (int_opt(a, "--lcm-timeout-ms", CS_LINK_LCM_TIMEOUT_MS, 1, 60000, &o.timeout_ms, err, err_len) < 0)
         return NULL;
     if (o.url && !*o.url) {
@@ -48,8 +52,12 @@ static cs_link_t *open_lcm(const cs_transport_args_t *a, char *err, size_t err_l
 
 static cs_link_t *open_can(const cs_transport_args_t *a, char *err, size_t err_len)
 {
-    cs_link_can_opts_t o = {CS_LINK_CAN_TIMEOUT_MS_DEFAULT, CS_LINK_CAN_RETRIES_DEFAULT, 0,
-                            CS_LINK_CAN_ANSWER_MS_DEFAULT, NULL};
+    cs_link_can_opts_t o = {CS_LINK_CAN_TIMEOUT_MS_DEFAULT,
+                            CS_LINK_CAN_RETRIES_DEFAULT,
+                            0,
+                            CS_LINK_CAN_ANSWER_MS_DEFAULT,
+                            NULL,
+                            a->stop};
     const char *ifname = cs_transport_opt(a, "--can-if");
     if (!ifname) {
         snprintf(err, err_len, "--transport can needs --can-if IF (e.g. vcan0)");

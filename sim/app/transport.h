@@ -4,6 +4,7 @@
 #ifndef CABLESIM_APP_TRANSPORT_H
 #define CABLESIM_APP_TRANSPORT_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "cablemgr/cablemgr.h"
@@ -16,6 +17,7 @@ typedef struct {
     int n_opts;
     const char *opt_name[CS_TRANSPORT_MAX_OPTS]; /* e.g. "--lcm-url" */
     const char *opt_value[CS_TRANSPORT_MAX_OPTS];
+    volatile sig_atomic_t *stop; /* set by a signal handler: links that wait give up at once */
 } cs_transport_args_t;
 
 /* The value given for flag, or NULL. */

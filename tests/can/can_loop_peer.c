@@ -182,8 +182,12 @@ int main(int argc, char **argv)
     const char *ifname = NULL;
     uint32_t ticks = 200;
     int bench = 0, idle_exit_ms = 3000;
-    cs_link_can_opts_t opts = {CS_LINK_CAN_TIMEOUT_MS_DEFAULT, CS_LINK_CAN_RETRIES_DEFAULT, 0,
-                               CS_LINK_CAN_ANSWER_MS_DEFAULT, NULL};
+    cs_link_can_opts_t opts = {CS_LINK_CAN_TIMEOUT_MS_DEFAULT,
+                               CS_LINK_CAN_RETRIES_DEFAULT,
+                               0,
+                               CS_LINK_CAN_ANSWER_MS_DEFAULT,
+                               NULL,
+                               NULL};
     if (argc < 2) {
         fprintf(stderr, "usage: can_loop_peer ctrl|sim|inproc [--can-if IF] [--ticks N] [--bench]\n");
         return 2;

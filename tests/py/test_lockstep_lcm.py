@@ -312,3 +312,36 @@ def test_second_simulator_on_the_same_bus_is_refused(tmp_path, procs, lcm_url):
     log = node.log.read_text()
     assert re.search(r"ignoring run [0-9a-f]{16}: run [0-9a-f]{16} is live", log), log
     assert re.search(r"runs 1, .* samples of other runs ignored [1-9]", log), log
+
+
+def test_sigint_while_waiting_for_a_paused_controller(tmp_path, procs, lcm_url):
+    """Ctrl-C while cablesim waits on LCM for a (paused) controller: a clean
+    stop, not a lost-controller error, with every logged tick complete."""
+    node = procs.node(lcm_url, DEPLOY)
+    out = tmp_path / "lcm"
+    # A long reply timeout: giving up on the controller would take 10 s.
+    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 300,
+                    "--lcm-timeout-ms", 2000)
+    time.sleep(1.0)
+    assert sim.poll() is None, sim.log.read_text()
+    node.send_signal(signal.SIGSTOP)
+    time.sleep(0.3)  # cablesim is now inside its wait for the next command
+    sim.send_signal(signal.SIGINT)
+    t_int = time.monotonic()
+    rc = sim.wait(timeout=20)
+    elapsed = time.monotonic() - t_int
+    node.send_signal(signal.SIGCONT)
+    log = sim.log.read_text()
+    assert rc == 130, log
+    assert "no command for seq" not in log, log
+    assert elapsed < 5, f"cablesim took {elapsed:.2f} s to stop"
+    summary = (out / "summary.txt").read_text()
+    m = re.search(r"INTERRUPTED by SIGINT at t = ([0-9.]+) s", summary)
+    assert m, summary
+    lines = (out / "timeseries.csv").read_text().split("\n")
+    assert lines[0] == TIMESERIES_HEADER and lines[-1] == ""
+    rows = lines[1:-1]
+    assert len(rows) > 5
+    assert all(len(r.split(",")) == 18 for r in rows)
+    assert float(rows[-1].split(",")[0]) == pytest.approx(float(m[1]), abs=0.05)
+    assert len(rows) == round(float(m[1]) / 0.1) + 1

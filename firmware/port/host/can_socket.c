@@ -106,9 +106,12 @@ int can_socket_recv(int fd, int timeout_ms, cm_can_frame_t *f, int *bus_off, cha
     ssize_t n;
     int r;
     *bus_off = 0;
-    do {
-        r = poll(&p, 1, timeout_ms);
-    } while (r < 0 && errno == EINTR);
+    /* A signal ends the wait as a timeout would, so that callers see their
+     * stop flag now rather than after the rest of timeout_ms. */
+    r = poll(&p, 1, timeout_ms);
+    if (r < 0 && errno == EINTR) {
+        return 0;
+    }
     if (r < 0) {
         snprintf(err, err_len, "poll on CAN socket: %s", strerror(errno));
         return -1;

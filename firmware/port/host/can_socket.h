@@ -14,7 +14,8 @@ int can_socket_open(const char *ifname, const uint16_t *ids, unsigned n_ids, cha
 int can_socket_send(int fd, const cm_can_frame_t *f, char *err, size_t err_len);
 /* Waits up to timeout_ms (-1 forever, 0 poll) for one frame.
  * 1: a data frame in *f; 2: an error frame (description in err, *bus_off set
- * when the controller went bus-off); 0: timeout; -1: error with err. */
+ * when the controller went bus-off); 0: timeout or a signal arrived; -1: error
+ * with err. */
 int can_socket_recv(int fd, int timeout_ms, cm_can_frame_t *f, int *bus_off, char *err, size_t err_len);
 
 #endif

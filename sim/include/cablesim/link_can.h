@@ -16,6 +16,7 @@
 #ifndef CABLESIM_LINK_CAN_H
 #define CABLESIM_LINK_CAN_H
 
+#include <signal.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -27,6 +28,9 @@ typedef struct {
     int realtime;        /* 1: paced to the wall clock (see above) */
     int answer_ms;       /* realtime: answer deadline after sending a tick */
     const char *rtt_out; /* lockstep: write each tick's round trip in us here at close (or NULL) */
+    /* NULL, or a flag a signal handler sets: a wait for the controller then
+     * ends at once with an error (the caller sees the flag and stops cleanly) */
+    volatile sig_atomic_t *stop;
 } cs_link_can_opts_t;
 
 #define CS_LINK_CAN_TIMEOUT_MS_DEFAULT 500

@@ -7,6 +7,7 @@
 #ifndef CABLESIM_LINK_LCM_H
 #define CABLESIM_LINK_LCM_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "cablesim/link.h"
@@ -20,6 +21,9 @@ typedef struct {
     int max_retries;     /* 0..100 */
     int quiet;           /* 1: no counters on stderr at close */
     const char *rtt_out; /* NULL, or a file to get each tick's round trip in us, one per line */
+    /* NULL, or a flag a signal handler sets: a wait for the controller then
+     * ends at once with an error (the caller sees the flag and stops cleanly) */
+    volatile sig_atomic_t *stop;
 } cs_link_lcm_opts_t;
 
 /* NULL on error (message in err). */

@@ -54,11 +54,26 @@ static int64_t now_us(void)
     return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
 }
 
-static void sleep_until_us(int64_t t_us)
+static int stop_requested(const link_can_t *l, uint32_t seq, char *err, size_t err_len)
+{
+    if (!l->opts.stop || !*l->opts.stop) {
+        return 0;
+    }
+    snprintf(err, err_len, "seq %u: stopped by signal %d while waiting for the controller", (unsigned)seq,
+             (int)*l->opts.stop);
+    return 1;
+}
+
+/* 0 at t_us, -1 (message in err) when a stop was requested first. */
+static int sleep_until_us(link_can_t *l, uint32_t seq, int64_t t_us, char *err, size_t err_len)
 {
     struct timespec ts = {(time_t)(t_us / 1000000), (long)(t_us % 1000000) * 1000};
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {
+        if (stop_requested(l, seq, err, err_len)) {
+            return -1;
+        }
     }
+    return 0;
 }
 
 static int send_tick(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *op, char *err, size_t err_len)
@@ -130,6 +145,9 @@ static int exchange_lockstep(link_can_t *l, const cm_sensor_t *s, const cm_opera
             cm_command_t c;
             int64_t left_us = deadline - now_us();
             int r;
+            if (stop_requested(l, s->seq, err, err_len)) {
+                return -1;
+            }
             if (left_us < 0) {
                 break;
             }
@@ -187,8 +205,8 @@ static int exchange_realtime(link_can_t *l, const cm_sensor_t *s, const cm_opera
         if (late_ms > l->st.max_overrun_ms) {
             l->st.max_overrun_ms = late_ms;
         }
-    } else {
-        sleep_until_us(due);
+    } else if (sleep_until_us(l, s->seq, due, err, err_len) != 0) {
+        return -1;
     }
     if (drain(l, s->seq, err, err_len) < 0 || send_tick(l, s, op, err, err_len) != 0) {
         return -1;
@@ -198,6 +216,9 @@ static int exchange_realtime(link_can_t *l, const cm_sensor_t *s, const cm_opera
         cm_command_t c;
         int64_t left_us = answer_by - now_us();
         int r;
+        if (stop_requested(l, s->seq, err, err_len)) {
+            return -1;
+        }
         if (left_us <= 0) {
             break;
         }
@@ -317,6 +338,7 @@ cs_link_t *cs_link_can_open(const char *ifname, const cs_link_can_opts_t *opts, 
     l->opts.timeout_ms = opts && opts->timeout_ms > 0 ? opts->timeout_ms : CS_LINK_CAN_TIMEOUT_MS_DEFAULT;
     l->opts.retries = opts && opts->retries >= 0 ? opts->retries : CS_LINK_CAN_RETRIES_DEFAULT;
     l->opts.realtime = opts ? opts->realtime : 0;
+    l->opts.stop = opts ? opts->stop : NULL;
     l->opts.answer_ms = opts && opts->answer_ms > 0 && opts->answer_ms < CM_PERIOD_MS
                             ? opts->answer_ms
                             : CS_LINK_CAN_ANSWER_MS_DEFAULT;

@@ -114,6 +114,13 @@ static int lcm_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
         }
         int64_t deadline = now_ms() + l->o.timeout_ms;
         for (int64_t left; !l->got && (left = deadline - now_ms()) > 0;) {
+            if (l->o.stop && *l->o.stop) {
+                snprintf(err, err_len,
+                         "seq %" PRIu32 ": stopped by signal %d while waiting for the controller", s->seq,
+                         (int)*l->o.stop);
+                l->waiting = 0;
+                return -1;
+            }
             fd_set fds;
             FD_ZERO(&fds);
             FD_SET(fd, &fds);
