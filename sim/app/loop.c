@@ -197,8 +197,13 @@ int cs_run_loop(const cs_loop_args_t *a)
                 failed = 1;
                 break;
             }
-        if (failed)
+        if (failed) {
+            /* the failed step's counts (a failed lambda solve, stiff steps)
+             * belong in the summary, its state does not */
+            cs_system_observe(sys, &obs);
+            cs_summary_count(&sum, obs.lambda_failures, obs.stiff_steps);
             break;
+        }
     }
     if (progress)
         fputc('\n', stderr);

@@ -15,6 +15,7 @@ void cs_summary_init(cs_summary_t *s, double transient_s)
     s->transient_s = transient_s;
     s->last_out_of_band_s = -1;
     s->peak_constraint_error_t_s = -1;
+    s->stiff_onset_t_s = -1;
 }
 
 void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_goal_m, double tension_n,
@@ -60,6 +61,21 @@ void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double drag_rate_dt,
     s->dt_s = dt_s;
     if (dt_s > 0 && drag_rate_dt / dt_s > s->peak_drag_rate_per_s)
         s->peak_drag_rate_per_s = drag_rate_dt / dt_s;
+    s->stiff_steps = stiff_steps;
+    if (stiff_steps > 0 && s->stiff_onset_t_s < 0)
+        s->stiff_onset_t_s = s->t_s;
+    if (dt_s > 0 && drag_rate_dt <= CS_BLOWN_UP_RATE_DT && drag_rate_dt / dt_s > s->bounded_drag_rate_per_s)
+        s->bounded_drag_rate_per_s = drag_rate_dt / dt_s;
+}
+
+int cs_summary_diverged(const cs_summary_t *s, const cs_summary_meta_t *m)
+{
+    return m->error && s->stiff_onset_t_s >= 0;
+}
+
+void cs_summary_count(cs_summary_t *s, int lambda_failures, long stiff_steps)
+{
+    s->lambda_failures = lambda_failures;
     s->stiff_steps = stiff_steps;
 }
 
@@ -114,49 +130,59 @@ void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *
         put(&o, "No control tick was completed. Wall time %.2f s.", m->wall_s);
         return;
     }
-    put(&o,
-        "Final scope %.2f m (%.1f ft) vs goal %.2f m (%.1f ft), %+.3f %%; final tension %.1f N (%.2f lb) vs "
-        "goal "
-        "%.1f N (%.2f lb), %+.2f %%. ",
-        s->scope_m, s->scope_m / M_PER_FT, s->scope_goal_m, s->scope_goal_m / M_PER_FT,
-        pct(s->scope_m, s->scope_goal_m), s->tension_n, s->tension_n / N_PER_LBF, s->tension_goal_n,
-        s->tension_goal_n / N_PER_LBF, pct(s->tension_n, s->tension_goal_n));
-    double ts = cs_summary_settling_time(s);
-    if (ts >= 0) {
-        put(&o, "Settled (scope within %.1f %%, tension within %.0f %%) at t = %.1f s",
-            100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC, ts);
-        if (s->step_t_s > s->first_t_s)
-            put(&o, ", %.1f s after the scope goal changed at t = %.1f s", ts - s->step_t_s, s->step_t_s);
+    const int diverged = cs_summary_diverged(s, m);
+    if (diverged)
+        put(&o,
+            "DIVERGED: explicit RK4 went past its drag-stiffness limit at t = %.1f s and the state blew up "
+            "(last tension %.3g N): the values after t = %.1f s are not physical. ",
+            s->stiff_onset_t_s, s->tension_n, s->stiff_onset_t_s);
+    else {
+        put(&o,
+            "Final scope %.2f m (%.1f ft) vs goal %.2f m (%.1f ft), %+.3f %%; final tension %.1f N (%.2f lb) "
+            "vs goal %.1f N (%.2f lb), %+.2f %%. ",
+            s->scope_m, s->scope_m / M_PER_FT, s->scope_goal_m, s->scope_goal_m / M_PER_FT,
+            pct(s->scope_m, s->scope_goal_m), s->tension_n, s->tension_n / N_PER_LBF, s->tension_goal_n,
+            s->tension_goal_n / N_PER_LBF, pct(s->tension_n, s->tension_goal_n));
+        double ts = cs_summary_settling_time(s);
+        if (ts >= 0) {
+            put(&o, "Settled (scope within %.1f %%, tension within %.0f %%) at t = %.1f s",
+                100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC, ts);
+            if (s->step_t_s > s->first_t_s)
+                put(&o, ", %.1f s after the scope goal changed at t = %.1f s", ts - s->step_t_s, s->step_t_s);
+            put(&o, ". ");
+        } else
+            put(&o, "Not settled (scope within %.1f %%, tension within %.0f %%) by the end. ",
+                100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC);
+        double step = fabs(s->step_goal_m - s->step_start_scope_m);
+        put(&o, "Scope overshoot %.3f m", s->overshoot_m);
+        if (step > 1.0)
+            put(&o, " (%.2f %% of the %.1f m step)", 100 * s->overshoot_m / step, step);
         put(&o, ". ");
-    } else
-        put(&o, "Not settled (scope within %.1f %%, tension within %.0f %%) by the end. ",
-            100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC);
-    double step = fabs(s->step_goal_m - s->step_start_scope_m);
-    put(&o, "Scope overshoot %.3f m", s->overshoot_m);
-    if (step > 1.0)
-        put(&o, " (%.2f %% of the %.1f m step)", 100 * s->overshoot_m / step, step);
-    put(&o, ". ");
-    if (s->peak_constraint_error_t_s >= 0)
-        put(&o, "Peak constraint error after t = %.1f s: %.3g mm (at t = %.1f s). ", s->transient_s,
-            1e3 * s->peak_constraint_error_m, s->peak_constraint_error_t_s);
+        if (s->peak_constraint_error_t_s >= 0)
+            put(&o, "Peak constraint error after t = %.1f s: %.3g mm (at t = %.1f s). ", s->transient_s,
+                1e3 * s->peak_constraint_error_m, s->peak_constraint_error_t_s);
+    }
     put(&o, "Lambda solve: %ld iterations (%.2f per tick, max %d), %d failures. ", s->lambda_iterations,
         (double)s->lambda_iterations / s->ticks, s->max_lambda_iterations, s->lambda_failures);
-    if (s->stiff_steps > 0 && s->peak_drag_rate_per_s > 0) {
+    /* after a blow-up only the rates before it tell the step needed */
+    const double rate_per_s = diverged ? s->bounded_drag_rate_per_s : s->peak_drag_rate_per_s;
+    if (s->stiff_steps > 0 && rate_per_s > 0) {
         /* The step goes on past the limit (RK4 may stay bounded for a while),
          * so the user must be told that the numbers are not to be trusted. */
-        const double safe_dt_s = CS_RK4_STABLE_RATE_DT / s->peak_drag_rate_per_s;
+        const double safe_dt_s = CS_RK4_STABLE_RATE_DT / rate_per_s;
         const double k = ceil(0.1 / safe_dt_s - 1e-9); /* dt must divide the 0.1 s period */
         put(&o,
-            "WARNING: %ld steps exceeded explicit RK4's drag-stiffness limit (peak drag rate %.1f /s x dt "
+            "WARNING: %ld steps exceeded explicit RK4's drag-stiffness limit (%s drag rate %.1f /s x dt "
             "%.4g s = %.2f > %.3f): results after them are not accurate and may diverge; use dt_s <= %.3g s "
             "(e.g. %.4g s, a divisor of 0.1 s). ",
-            s->stiff_steps, s->peak_drag_rate_per_s, s->dt_s, s->peak_drag_rate_per_s * s->dt_s,
-            CS_RK4_STABLE_RATE_DT, safe_dt_s, 0.1 / k);
+            s->stiff_steps, diverged ? "peak before the blow-up," : "peak", rate_per_s, s->dt_s,
+            rate_per_s * s->dt_s, CS_RK4_STABLE_RATE_DT, safe_dt_s, 0.1 / k);
     }
     double sim_s = s->t_s - s->first_t_s;
-    put(&o,
-        "Wall time %.2f s (CPU %.2f s; initial state %.2f s before), real-time factor %.1fx (%.1fx on CPU "
-        "time).",
-        m->wall_s, m->cpu_s, m->init_wall_s, m->wall_s > 0 ? sim_s / m->wall_s : 0.0,
-        m->cpu_s > 0 ? sim_s / m->cpu_s : 0.0);
+    put(&o, "Wall time %.2f s (CPU %.2f s; initial state %.2f s before)", m->wall_s, m->cpu_s,
+        m->init_wall_s);
+    if (m->wall_s >= CS_SUMMARY_MIN_WALL_S && m->cpu_s >= CS_SUMMARY_MIN_WALL_S)
+        put(&o, ", real-time factor %.1fx (%.1fx on CPU time).", sim_s / m->wall_s, sim_s / m->cpu_s);
+    else
+        put(&o, " (too short to measure a real-time factor).");
 }

@@ -45,13 +45,18 @@ static int rec_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
 static cs_scenario_t sc;
 static cm_params_t params;
 static char dir[64];
+/* When > 0: the step and rod count instead of the scenario's. */
+static double dt_override_s;
+static int n_override;
 
 static int run(recorder_t *r, double duration_s, int corrupt_at)
 {
     char err[512];
     if (cs_scenario_load_all("sim/scenarios/stationkeep.ini", &sc, &params, err, sizeof err) != 0)
         fail_msg("%s", err);
-    sc.model.cable.n = 5;
+    sc.model.cable.n = n_override > 0 ? n_override : 5;
+    if (dt_override_s > 0)
+        sc.model.dt_s = dt_override_s;
     sc.duration_s = duration_s;
     memset(r, 0, sizeof *r);
     r->inner = cs_link_inproc_open(&params, err, sizeof err);
@@ -140,11 +145,44 @@ static void test_wrong_seq_stops(void **state)
     cleanup();
 }
 
+static void read_summary(char *text, size_t len)
+{
+    char path[128];
+    snprintf(path, sizeof path, "%s/summary.txt", dir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    size_t n = fread(text, 1, len - 1, f);
+    text[n] = '\0';
+    fclose(f);
+}
+
+/* A step far past RK4's stiffness limit (0.1 s with 50 rods) blows the state
+ * up until the lambda solve fails: the run stops, and its summary counts
+ * that failure and says the state diverged. */
+static void test_failed_lambda_solve_is_counted(void **state)
+{
+    (void)state;
+    recorder_t r;
+    dt_override_s = 0.1;
+    n_override = 50;
+    int rc = run(&r, 6.0, -1);
+    dt_override_s = 0;
+    n_override = 0;
+    assert_int_equal(rc, 1);
+    char text[4096];
+    read_summary(text, sizeof text);
+    if (!strstr(text, "STOPPED BY AN ERROR") || !strstr(text, "lambda solve") ||
+        !strstr(text, ", 1 failures.") || !strstr(text, "DIVERGED"))
+        fail_msg("%s", text);
+    cleanup();
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_ticks_and_quantization),
         cmocka_unit_test(test_wrong_seq_stops),
+        cmocka_unit_test(test_failed_lambda_solve_is_counted),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -148,6 +148,39 @@ static void test_summary_stiffness_warning(void **state)
         fail_msg("%s", text);
 }
 
+/* A run that went past RK4's limit and then stopped by an error diverged: no
+ * final values, dt advice from the rates before the blow-up, and no
+ * real-time factor from a wall time of about 0. */
+static void test_summary_diverged(void **state)
+{
+    (void)state;
+    cs_summary_t s;
+    cs_summary_init(&s, 0);
+    const cs_summary_meta_t m = {"x.ini", 10, 1e-4, 1e-4, 0.1, 0, "state became non-finite"};
+    char text[4096];
+    double tension_n = 70;
+    for (int k = 0; k < 10; k++) {
+        cs_summary_add(&s, 0.1 * k, 100, 100, tension_n, 70, 0, 1, 0);
+        /* 200 /s x 20 ms = 4.0 from tick 5 on, then the blow-up (rate x dt 40, 400, ...) */
+        const double rate_dt = k < 5 ? 1.6 : k < 7 ? 4.0 : 4.0 * pow(10, k - 6);
+        cs_summary_add_stiffness(&s, 0.02, rate_dt, k < 5 ? 0 : 5 * (k - 4));
+        tension_n = k < 7 ? 70 : tension_n * 1e6;
+    }
+    assert_true(cs_summary_diverged(&s, &m));
+    cs_summary_format(&s, &m, text, sizeof text);
+    if (!strstr(text, "DIVERGED: explicit RK4 went past its drag-stiffness limit at t = 0.5 s") ||
+        !strstr(text, "drag rate 200.0 /s") || !strstr(text, "use dt_s <= 0.0139 s (e.g. 0.0125 s") ||
+        strstr(text, "Final scope") || strstr(text, "on CPU time") ||
+        !strstr(text, "too short to measure a real-time factor"))
+        fail_msg("%s", text);
+    /* the same ticks without an error: not diverged, the peak is the peak */
+    const cs_summary_meta_t ok = {"x.ini", 10, 1.0, 1.0, 0.1, 0, NULL};
+    assert_false(cs_summary_diverged(&s, &ok));
+    cs_summary_format(&s, &ok, text, sizeof text);
+    if (!strstr(text, "Final scope") || !strstr(text, "real-time factor 0.9x"))
+        fail_msg("%s", text);
+}
+
 static void test_summary_goal_step(void **state)
 {
     (void)state;
@@ -180,6 +213,7 @@ int main(void)
         cmocka_unit_test(test_summary_not_settled),
         cmocka_unit_test(test_summary_goal_step),
         cmocka_unit_test(test_summary_stiffness_warning),
+        cmocka_unit_test(test_summary_diverged),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

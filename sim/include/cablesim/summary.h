@@ -30,6 +30,11 @@ typedef struct {
     double dt_s;
     double peak_drag_rate_per_s; /* largest drag_rate_dt / dt seen */
     long stiff_steps;            /* steps above the limit, cumulative */
+    /* the first tick with a stiff step (< 0: none), and the peak drag rate of
+     * the ticks not yet blown up (rate x dt <= CS_BLOWN_UP_RATE_DT): a
+     * blown-up state's rate says nothing about the step the physics needs */
+    double stiff_onset_t_s;
+    double bounded_drag_rate_per_s;
 } cs_summary_t;
 
 void cs_summary_init(cs_summary_t *s, double transient_s);
@@ -42,6 +47,13 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
 void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double drag_rate_dt, long stiff_steps);
 /* RK4's real-axis stability bound: a step is stiff when drag_rate_dt exceeds it. */
 #define CS_RK4_STABLE_RATE_DT 2.785
+/* Four times the bound: an RK4 step amplifies such a mode by > 100, so a
+ * state showing it is already blowing up. */
+#define CS_BLOWN_UP_RATE_DT (4 * CS_RK4_STABLE_RATE_DT)
+
+/* The cumulative counters alone, from a failed step's observation (whose
+ * state is not logged). */
+void cs_summary_count(cs_summary_t *s, int lambda_failures, long stiff_steps);
 
 /* Settling time, or < 0 if the run ends outside the bands. */
 double cs_summary_settling_time(const cs_summary_t *s);
@@ -55,6 +67,13 @@ typedef struct {
     int interrupted_by; /* signal number, 0 = none */
     const char *error;  /* NULL = none */
 } cs_summary_meta_t;
+
+/* A run that stopped by an error after RK4 went past its stiffness limit
+ * diverged: its last values are not physical and the summary says so. */
+int cs_summary_diverged(const cs_summary_t *s, const cs_summary_meta_t *m);
+
+/* Wall times below this give no meaningful real-time factor. */
+#define CS_SUMMARY_MIN_WALL_S 0.01
 
 void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *buf, size_t len);
 
