@@ -92,7 +92,10 @@ int cs_run_loop(const cs_loop_args_t *a)
         fprintf(stderr, "cablesim: %s: %s\n", a->scenario_path, err);
         return 1;
     }
-    if (init_system(sys, sc, err, sizeof err) != 0) {
+    cs_system_set_cancel(sys, a->stop_signal);
+    /* stopped while finding the initial state: a clean stop with no ticks */
+    const int init_stopped = init_system(sys, sc, err, sizeof err) != 0;
+    if (init_stopped && !*a->stop_signal) {
         fprintf(stderr, "cablesim: %s: initial condition: %s\n", a->scenario_path, err);
         cs_system_free(sys);
         return 1;
@@ -117,7 +120,7 @@ int cs_run_loop(const cs_loop_args_t *a)
     const double t0_wall = now_s(), t0_cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID);
     double last_progress = t0_wall;
 
-    for (long k = 0; k <= n_ticks; k++) {
+    for (long k = 0; !init_stopped && k <= n_ticks; k++) {
         const double t_s = k * CS_TICK_S;
         while (next_event < sc->n_events && sc->events[next_event].t_s <= t_s + 1e-9)
             apply_event(&sc->events[next_event++], &op, &ship_speed_mps, &depth_m);

@@ -8,6 +8,7 @@
 #include <cmocka.h>
 
 #include <fcntl.h>
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -119,6 +120,17 @@ static void check_interrupted(int sig, int expect_status, const char *signame)
     snprintf(want, sizeof want, "INTERRUPTED by %s", signame);
     if (!strstr(text, want))
         fail_msg("summary lacks '%s': %s", want, text);
+    /* nothing lost: one row per tick up to the time the summary says it
+     * stopped at, and that is the last row's time */
+    double stop_t_s = -1;
+    const char *at = strstr(text, " at t = ");
+    assert_non_null(at);
+    assert_int_equal(sscanf(at, " at t = %lf s", &stop_t_s), 1);
+    const long rows = count_lines(ts) - 1;
+    assert_int_equal(rows, lround(stop_t_s / 0.1) + 1);
+    double last_t_s = -1;
+    assert_int_equal(sscanf(last, "%lf,", &last_t_s), 1);
+    assert_true(fabs(last_t_s - stop_t_s) < 0.05 + 1e-9);
 
     char cmd[160];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
@@ -135,6 +147,38 @@ static void test_sigterm(void **state)
 {
     (void)state;
     check_interrupted(SIGTERM, 143, "SIGTERM");
+}
+
+/* A signal while the steady initial state is being found (deployment: a
+ * relaxation of the 50-rod cable of well over a second) stops it there:
+ * exit 130, no tick logged, the summary says so. */
+static void test_sigint_during_initial_state(void **state)
+{
+    (void)state;
+    strcpy(dir, "/tmp/test_signal_XXXXXX");
+    assert_non_null(mkdtemp(dir));
+    char errpath[128], ts[128], summary[128];
+    snprintf(errpath, sizeof errpath, "%s/stderr.txt", dir);
+    snprintf(ts, sizeof ts, "%s/timeseries.csv", dir);
+    snprintf(summary, sizeof summary, "%s/summary.txt", dir);
+    char *const argv[] = {CABLESIM, "run", "sim/scenarios/deploy.ini", "--out", dir, "--quiet", NULL};
+    pid_t pid = spawn(argv, errpath);
+    sleep_ms(300);
+    assert_int_equal(count_lines(ts), 0); /* still finding the initial state */
+    assert_int_equal(kill(pid, SIGINT), 0);
+    assert_int_equal(wait_exit(pid, 10000), 130);
+    assert_int_equal(count_lines(ts), 1); /* the header, no tick */
+    FILE *f = fopen(summary, "r");
+    assert_non_null(f);
+    char text[4096];
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    text[n] = '\0';
+    fclose(f);
+    if (!strstr(text, "INTERRUPTED by SIGINT") || !strstr(text, "No control tick was completed"))
+        fail_msg("%s", text);
+    char cmd[160];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
 }
 
 static void expect_usage_error(char *const argv[], const char *words)
@@ -181,6 +225,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sigint),
         cmocka_unit_test(test_sigterm),
+        cmocka_unit_test(test_sigint_during_initial_state),
         cmocka_unit_test(test_bad_command_lines),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -7,6 +7,7 @@
 #ifndef CABLESIM_SYSTEM_H
 #define CABLESIM_SYSTEM_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "cablesim/cable.h"
@@ -136,6 +137,11 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
  * model's steady state; fast at any n (benchmarks, long cables). */
 int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
                              double tension_n, char *err, size_t err_len);
+
+/* A flag (set by a signal handler, say) that, once nonzero, makes the
+ * relaxation of init_steady and cs_system_relax stop within one step and
+ * return < 0 with "stopped" in err; NULL (the default) for none. */
+void cs_system_set_cancel(cs_system_t *s, volatile sig_atomic_t *cancel);
 
 /* Relaxes the cable at the current state to rest in the ship's frame with the
  * tip held where it is (kinetic damping: velocities zeroed at kinetic-energy

@@ -153,6 +153,11 @@ static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int
     double t0 = s->t, kprev = 0.0;
     int steps = 0, done = 0, rc = 0;
     while (s->t - t0 < max_time_s) {
+        if (s->cancel && *s->cancel) {
+            set_err(err, err_len, "stopped while relaxing to the initial state at step %d", steps);
+            rc = -1;
+            break;
+        }
         if (cs_system_step(s, err, err_len) != 0) {
             rc = -1;
             break;
@@ -204,6 +209,11 @@ static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int
         }
     }
     return rc == 0 ? steps : -1;
+}
+
+void cs_system_set_cancel(cs_system_t *s, volatile sig_atomic_t *cancel)
+{
+    s->cancel = cancel;
 }
 
 int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char *err, size_t err_len)

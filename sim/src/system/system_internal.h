@@ -46,7 +46,8 @@ struct cs_system {
     int iters_step, failures;
     long solves, roundoff_solves;
     char fail_msg[200];
-    cs_cable_state_t cview; /* cable view of x for callers */
+    volatile sig_atomic_t *cancel; /* NULL, or nonzero: stop relaxing */
+    cs_cable_state_t cview;        /* cable view of x for callers */
 };
 
 /* Evaluates the derivative at the current state and keeps it as the next
