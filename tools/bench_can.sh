@@ -40,10 +40,8 @@ sleep 0.3
 bare=$("$bin/can_loop_peer" sim --can-if vcan0 --ticks 2000 --bench 2>/dev/null)
 wait $peer || true
 
-rtf() { grep -o 'real-time factor [0-9.]*' "$1/summary.txt" | grep -o '[0-9.]*$'; }
-wall() { grep -o 'Wall time [0-9.]* s' "$1/summary.txt" | grep -o '[0-9.]*'; }
-read -r n med p99 max < <(sort -n "$work/rtt_us.txt" | awk '{ a[NR] = $1 } END {
-    m = a[int((NR + 1) / 2)]; p = a[int(NR * 0.99 + 0.999999)]; printf "%d %d %d %d\n", NR, m, p, a[NR] }')
+. "$here/bench_lib.sh"
+read -r n med p99 max < <(rtt_stats "$work/rtt_us.txt")
 bmed=$(sed -n 's/.*median_us=\([0-9.]*\).*/\1/p' <<<"$bare")
 bp99=$(sed -n 's/.*p99_us=\([0-9.]*\).*/\1/p' <<<"$bare")
 same=no
@@ -51,10 +49,9 @@ cmp -s "$work/inproc/timeseries.csv" "$work/can/timeseries.csv" && same=yes
 ticks=$(($(wc -l <"$work/inproc/timeseries.csv") - 1))
 
 echo "bench-can: $(basename "$scenario"), $duration s, $ticks ticks, lockstep over SocketCAN vcan0, measured on the $where"
-printf '| %-34s | %12s | %12s | %10s | %16s |\n' "run" "RTT median" "RTT p99" "wall [s]" "real-time factor"
-printf '|%s|%s|%s|%s|%s|\n' "------------------------------------" "--------------" "--------------" "------------" "------------------"
-printf '| %-34s | %12s | %12s | %10s | %15sx |\n' "in process (firmware core linked)" "-" "-" "$(wall "$work/inproc")" "$(rtf "$work/inproc")"
-printf '| %-34s | %9s us | %9s us | %10s | %15sx |\n' "two processes over CAN (vcan0)" "$med" "$p99" "$(wall "$work/can")" "$(rtf "$work/can")"
+table_header
+table_row "in process (firmware core linked)" "$work/inproc"
+table_row "two processes over CAN (vcan0)" "$work/can" "$med" "$p99"
 printf '| %-34s | %9s us | %9s us | %10s | %16s |\n' "bare link (no physics), 2000 ticks" "$bmed" "$bp99" "-" "-"
 echo "bench-can: round trips measured: $n (max $max us); timeseries.csv identical in process and over CAN: $same"
 [ "$same" = yes ]

@@ -20,18 +20,15 @@ mkdir -p "$work"
 "$bin/cablesim" run "$scenario" --out "$work/inproc" --quiet
 "$here/lockstep_lcm.sh" "$scenario" "$work/lcm" --quiet --lcm-rtt-out "$work/rtt_us.txt"
 
-rtf() { grep -o 'real-time factor [0-9.]*' "$1/summary.txt" | grep -o '[0-9.]*$'; }
-wall() { grep -o 'Wall time [0-9.]* s' "$1/summary.txt" | grep -o '[0-9.]*'; }
-read -r n med p99 max < <(sort -n "$work/rtt_us.txt" | awk '{ a[NR] = $1 } END {
-    m = a[int((NR + 1) / 2)]; p = a[int(NR * 0.99 + 0.999999)]; printf "%d %d %d %d\n", NR, m, p, a[NR] }')
+. "$here/bench_lib.sh"
+read -r n med p99 max < <(rtt_stats "$work/rtt_us.txt")
 same=no
 cmp -s "$work/inproc/timeseries.csv" "$work/lcm/timeseries.csv" && same=yes
 ticks=$(($(wc -l <"$work/inproc/timeseries.csv") - 1))
 
 echo "bench-lcm: $(basename "$scenario"), $ticks ticks, lockstep over LCM (udpm, loopback, private netns)"
-printf '| %-34s | %12s | %12s | %10s | %16s |\n' "run" "RTT median" "RTT p99" "wall [s]" "real-time factor"
-printf '|%s|%s|%s|%s|%s|\n' "------------------------------------" "--------------" "--------------" "------------" "------------------"
-printf '| %-34s | %12s | %12s | %10s | %15sx |\n' "in process (firmware core linked)" "-" "-" "$(wall "$work/inproc")" "$(rtf "$work/inproc")"
-printf '| %-34s | %9s us | %9s us | %10s | %15sx |\n' "two processes over LCM" "$med" "$p99" "$(wall "$work/lcm")" "$(rtf "$work/lcm")"
+table_header
+table_row "in process (firmware core linked)" "$work/inproc"
+table_row "two processes over LCM" "$work/lcm" "$med" "$p99"
 echo "bench-lcm: round trips measured: $n (max $max us); timeseries.csv identical in process and over LCM: $same"
 [ "$same" = yes ]
