@@ -339,31 +339,51 @@ static void test_lambda_slack_cable_both_agree(void **st)
         assert_true(fabs(lam[0][i] - lam[1][i]) < 1e-6);
 }
 
+/* Planar inputs (in still water, and in a sheared current with along-track
+ * and vertical components, so that the current-drag path is exercised too)
+ * keep every out-of-plane coordinate at zero. */
 static void test_planar_stays_planar(void **st)
 {
     (void)st;
     const int n = 10;
-    cs_system_model_t m;
-    cs_system_model_default(&m, n);
-    cs_system_t *s = make(&m);
-    double d[3] = {0.9, 0, -0.3};
-    assert_int_equal(cs_system_init_straight(s, 200.0, 1.5, d), 0);
-    cs_system_cmd_t cmd = {.ship_speed_cmd_mps = 1.8,
-                           .payout_rate_cmd_mps = 0.5,
-                           .vehicle_speed_cmd_mps = 2.2,
-                           .vehicle_depth_cmd_m = 30.0};
-    cs_system_set_cmd(s, &cmd);
-    double ymax = 0.0;
-    cs_system_obs_t o;
-    for (int i = 0; i < 500; i++) {
-        assert_int_equal(cs_system_step(s, err, sizeof err), 0);
-        cs_system_observe(s, &o);
-        for (int k = 0; k < o.n_nodes; k++)
-            ymax = fmax(ymax, fabs(o.node_pos_m[3 * k + 1]));
-        ymax = fmax(ymax, fabs(o.uuv_pos_m[1]) + fabs(o.lambda_n[1]));
+    double lambda_x_end[2];
+    for (int with_current = 0; with_current < 2; with_current++) {
+        cs_system_model_t m;
+        cs_system_model_default(&m, n);
+        if (with_current) {
+            static const double depth_m[3] = {0.0, 40.0, 200.0};
+            static const double vel_mps[3][3] = {{0.4, 0, 0.03}, {-0.3, 0, -0.05}, {0.15, 0, 0.01}};
+            m.current.n_points = 3;
+            memcpy(m.current.depth_m, depth_m, sizeof depth_m);
+            memcpy(m.current.vel_mps, vel_mps, sizeof vel_mps);
+        }
+        cs_system_t *s = make(&m);
+        double d[3] = {0.9, 0, -0.3};
+        assert_int_equal(cs_system_init_straight(s, 200.0, 1.5, d), 0);
+        cs_system_cmd_t cmd = {.ship_speed_cmd_mps = 1.8,
+                               .payout_rate_cmd_mps = 0.5,
+                               .vehicle_speed_cmd_mps = 2.2,
+                               .vehicle_depth_cmd_m = 30.0};
+        cs_system_set_cmd(s, &cmd);
+        double ymax = 0.0, xdev = 0.0;
+        cs_system_obs_t o;
+        for (int i = 0; i < 500; i++) {
+            assert_int_equal(cs_system_step(s, err, sizeof err), 0);
+            cs_system_observe(s, &o);
+            for (int k = 0; k < o.n_nodes; k++)
+                ymax = fmax(ymax, fabs(o.node_pos_m[3 * k + 1]));
+            ymax = fmax(ymax, fabs(o.uuv_pos_m[1]) + fabs(o.lambda_n[1]));
+            xdev += fabs(o.lambda_n[0]);
+        }
+        printf("planar, %s: max |y| + |lambda_y| %.3g\n", with_current ? "sheared current" : "still water",
+               ymax);
+        assert_true(xdev > 0.0); /* the cable did pull in the plane */
+        assert_true(ymax < 1e-12);
+        lambda_x_end[with_current] = o.lambda_n[0];
+        cs_system_free(s);
     }
-    assert_true(ymax < 1e-12);
-    cs_system_free(s);
+    /* the current did act on the cable */
+    assert_true(fabs(lambda_x_end[1] - lambda_x_end[0]) > 1e-3 * fabs(lambda_x_end[0]));
 }
 
 /* The cable's physics through the product's integrator (cs_system_step: RK4
