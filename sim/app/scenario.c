@@ -190,6 +190,33 @@ static void set_int(unsigned char *base, int v)
     memcpy(base, &v, sizeof v);
 }
 
+/* The words a named key takes, and their values. */
+typedef struct {
+    const char *name;
+    int value;
+} named_t;
+static const named_t INITIAL_NAMES[] = {
+    {"straight", CS_INITIAL_STRAIGHT}, {"steady", CS_INITIAL_STEADY}, {NULL, 0}};
+static const named_t SOLVER_NAMES[] = {{"newton", CS_LAMBDA_NEWTON}, {"eq33", CS_LAMBDA_EQ33}, {NULL, 0}};
+static const named_t *const NAMES_OF_TYPE[] = {[K_INITIAL] = INITIAL_NAMES, [K_SOLVER] = SOLVER_NAMES};
+
+static int set_named(parse_t *p, const key_spec_t *k, unsigned char *base, const named_t *names,
+                     const char *value)
+{
+    char list[128] = "";
+    size_t len = 0;
+    for (const named_t *n = names; n->name; n++) {
+        if (!strcmp(value, n->name)) {
+            set_int(base, n->value);
+            return 1;
+        }
+        int w = snprintf(list + len, sizeof list - len, "%s%s", len ? ", " : "", n->name);
+        if (w > 0 && (size_t)w < sizeof list - len)
+            len += (size_t)w;
+    }
+    return fail(p, k->section, k->key, "'%s' is not one of %s", value, list);
+}
+
 static int set_key(parse_t *p, const key_spec_t *k, const char *value)
 {
     unsigned char *base = (unsigned char *)p->sc + k->offset;
@@ -230,21 +257,8 @@ static int set_key(parse_t *p, const key_spec_t *k, const char *value)
         return 1;
     }
     case K_INITIAL:
-        if (!strcmp(value, "straight"))
-            set_int(base, CS_INITIAL_STRAIGHT);
-        else if (!strcmp(value, "steady"))
-            set_int(base, CS_INITIAL_STEADY);
-        else
-            return fail(p, k->section, k->key, "'%s' is not one of straight, steady", value);
-        return 1;
     case K_SOLVER:
-        if (!strcmp(value, "newton"))
-            set_int(base, CS_LAMBDA_NEWTON);
-        else if (!strcmp(value, "eq33"))
-            set_int(base, CS_LAMBDA_EQ33);
-        else
-            return fail(p, k->section, k->key, "'%s' is not one of newton, eq33", value);
-        return 1;
+        return set_named(p, k, base, NAMES_OF_TYPE[k->type], value);
     }
     return 0;
 }

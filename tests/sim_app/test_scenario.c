@@ -163,6 +163,15 @@ static void test_bad_number(void **state)
     line = line_of("tow_point_m = 0 0 0");
     assert_int_equal(load_variant(line, "tow_point_m = 0 0", NULL), -1);
     expect_error(line, "tow_point_m", "three numbers");
+    /* the words of a named key: each taken, anything else refused with the list */
+    line = line_of("initial = steady");
+    assert_int_equal(load_variant(line, "initial = curly", NULL), -1);
+    expect_error(line, "initial", "'curly' is not one of straight, steady");
+    line = line_of("solver = newton");
+    assert_int_equal(load_variant(line, "solver = eq33", NULL), 0);
+    assert_int_equal(sc.model.constraint.solver, CS_LAMBDA_EQ33);
+    assert_int_equal(load_variant(line, "solver = Newton", NULL), -1);
+    expect_error(line, "solver", "'Newton' is not one of newton, eq33");
 }
 
 static void test_out_of_range(void **state)
