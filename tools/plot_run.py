@@ -67,40 +67,20 @@ def twin_x(ax, factor, label):
     return sec
 
 
-def fig_scope(ts, title):
+def fig_series(ts, title, col, label, unit_si, factor, unit_us, what, cmd_col=None):
+    """One quantity vs time (and its command, dashed, if cmd_col), SI on the
+    left axis, US units on the right."""
     fig, ax = plt.subplots(figsize=(7, 4.2))
-    ax.plot(ts["t_s"], ts["scope_m"], label="scope")
-    ax.plot(ts["t_s"], ts["scope_cmd_m"], "--", label="commanded")
+    ax.plot(ts["t_s"], ts[col], label=label)
+    if cmd_col:
+        ax.plot(ts["t_s"], ts[cmd_col], "--", label="commanded")
     ax.set_xlabel("time [s]")
-    ax.set_ylabel("cable length [m]")
-    twin_y(ax, FT_M, "cable length [ft]")
-    ax.set_title(f"{title}: cable length vs time")
+    ax.set_ylabel(f"{label} [{unit_si}]")
+    twin_y(ax, factor, f"{label} [{unit_us}]")
+    ax.set_title(f"{title}: {what} vs time")
     ax.grid(True, alpha=0.3)
-    ax.legend()
-    return fig
-
-
-def fig_tension(ts, title):
-    fig, ax = plt.subplots(figsize=(7, 4.2))
-    ax.plot(ts["t_s"], ts["tension_n"], label="tension")
-    ax.plot(ts["t_s"], ts["tension_cmd_n"], "--", label="commanded")
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("tension at the vehicle [N]")
-    twin_y(ax, LBF_N, "tension at the vehicle [lbf]")
-    ax.set_title(f"{title}: cable tension vs time")
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    return fig
-
-
-def fig_constraint(ts, title):
-    fig, ax = plt.subplots(figsize=(7, 4.2))
-    ax.plot(ts["t_s"], ts["constraint_error_m"])
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("constraint error norm [m]")
-    twin_y(ax, FT_M, "constraint error norm [ft]")
-    ax.set_title(f"{title}: constraint error norm vs time")
-    ax.grid(True, alpha=0.3)
+    if cmd_col:
+        ax.legend()
     return fig
 
 
@@ -133,9 +113,12 @@ def make_figures(run_dir):
     sh = read_csv(run_dir / "shapes.csv", SHAPES_COLS)
     title = run_dir.resolve().name
     return {
-        "scope.png": fig_scope(ts, title),
-        "tension.png": fig_tension(ts, title),
-        "constraint.png": fig_constraint(ts, title),
+        "scope.png": fig_series(ts, title, "scope_m", "cable length", "m", FT_M, "ft", "cable length",
+                                "scope_cmd_m"),
+        "tension.png": fig_series(ts, title, "tension_n", "tension at the vehicle", "N", LBF_N, "lbf",
+                                  "cable tension", "tension_cmd_n"),
+        "constraint.png": fig_series(ts, title, "constraint_error_m", "constraint error norm", "m", FT_M, "ft",
+                                     "constraint error norm"),
         "shapes.png": fig_shapes(sh, title),
     }
 

@@ -3,22 +3,11 @@
  * relaxation of the discrete model with kinetic damping, then a secant on the
  * stand-off until the tension at the vehicle is the one asked for). */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "system_internal.h"
-
-static void set_err(char *err, size_t len, const char *fmt, ...)
-{
-    if (!err || !len)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, len, fmt, ap);
-    va_end(ap);
-}
 
 static double norm3(const double v[3])
 {

@@ -4,22 +4,11 @@
  * (and gives the observation its lambda, constraint error and node positions),
  * so a step costs four cable evaluations. */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "system_internal.h"
-
-static void set_err(char *err, size_t len, const char *fmt, ...)
-{
-    if (!err || !len)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, len, fmt, ap);
-    va_end(ap);
-}
 
 /* ---- current profile ------------------------------------------------------ */
 

@@ -2,6 +2,9 @@
 #ifndef CABLESIM_SYSTEM_INTERNAL_H
 #define CABLESIM_SYSTEM_INTERNAL_H
 
+#include <stdarg.h>
+#include <stdio.h>
+
 #include "cablesim/sys_parts.h"
 #include "cablesim/system.h"
 
@@ -54,5 +57,16 @@ struct cs_system {
  * step's first stage; updates lambda, e, node positions. */
 int cs_system_eval_here_(cs_system_t *s);
 void cs_system_current_at_(void *ctx, const double pos[3], double t_s, double vel[3]);
+
+/* A message into err (err may be NULL or len 0: none wanted). */
+static inline void set_err(char *err, size_t len, const char *fmt, ...)
+{
+    if (!err || !len)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, len, fmt, ap);
+    va_end(ap);
+}
 
 #endif
