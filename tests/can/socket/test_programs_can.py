@@ -106,6 +106,40 @@ def test_controller_killed_mid_run(canif, tmp_path):
     assert len(rows) - 1 == int(m.group(1)), "rows up to the last answered tick, flushed"
 
 
+def test_sigint_while_waiting_for_a_paused_controller(canif, tmp_path):
+    """Ctrl-C while cablesim waits on CAN for a (paused) node: a clean stop
+    (130, INTERRUPTED, every logged row complete), not a lost-controller error
+    after the retries (4 sends of 5 s here)."""
+    node = start_node(canif)
+    out = tmp_path / "sigint"
+    p = sim_bg(out, "--duration", "600", "--transport", "can", "--can-if", canif, "--can-timeout-ms", "5000",
+               stderr=subprocess.PIPE, text=True)
+    try:
+        wait_rows(out / "timeseries.csv", 20)
+        node.send_signal(signal.SIGSTOP)
+        time.sleep(0.3)
+        p.send_signal(signal.SIGINT)
+        t_int = time.monotonic()
+        _, err = p.communicate(timeout=60)
+        elapsed = time.monotonic() - t_int
+    finally:
+        p.kill()
+        p.wait()
+        node.send_signal(signal.SIGCONT)
+        stop_node(node)
+    assert p.returncode == 130, err
+    assert "no command for seq" not in err, err
+    assert elapsed < 5.0, "cablesim took %.2f s to stop" % elapsed
+    summary = (out / "summary.txt").read_text()
+    m = re.search(r"INTERRUPTED by SIGINT at t = ([0-9.]+) s", summary)
+    assert m, summary
+    rows = (out / "timeseries.csv").read_text().split("\n")
+    assert rows[-1] == ""
+    rows = rows[1:-1]
+    assert all(len(r.split(",")) == 18 for r in rows)
+    assert len(rows) == round(float(m.group(1)) / 0.1) + 1
+
+
 def test_simulator_stops_node_holds_winch(canif, tmp_path):
     """Samples stop (the simulator is killed): after stale_ms the node sends
     watchdog commands (flagged, never taken for an answer) every period, and
