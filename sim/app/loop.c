@@ -92,7 +92,10 @@ int cs_run_loop(const cs_loop_args_t *a)
         fprintf(stderr, "cablesim: %s: %s\n", a->scenario_path, err);
         return 1;
     }
-    if (init_system(sys, sc, err, sizeof err) != 0) {
+    cs_system_set_cancel(sys, a->stop_signal);
+    /* stopped while finding the initial state: a clean stop with no ticks */
+    const int init_stopped = init_system(sys, sc, err, sizeof err) != 0;
+    if (init_stopped && !*a->stop_signal) {
         fprintf(stderr, "cablesim: %s: initial condition: %s\n", a->scenario_path, err);
         cs_system_free(sys);
         return 1;
@@ -117,7 +120,7 @@ int cs_run_loop(const cs_loop_args_t *a)
     const double t0_wall = now_s(), t0_cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID);
     double last_progress = t0_wall;
 
-    for (long k = 0; k <= n_ticks; k++) {
+    for (long k = 0; !init_stopped && k <= n_ticks; k++) {
         const double t_s = k * CS_TICK_S;
         while (next_event < sc->n_events && sc->events[next_event].t_s <= t_s + 1e-9)
             apply_event(&sc->events[next_event++], &op, &ship_speed_mps, &depth_m);
@@ -131,7 +134,9 @@ int cs_run_loop(const cs_loop_args_t *a)
             break;
         }
         if (a->link->exchange(a->link->ctx, &sensor, &op, &cmd, err, sizeof err) != 0) {
-            failed = 1;
+            /* a link gives up its wait when a stop is requested: that is the
+             * stop, not a failure; tick k is then not logged */
+            failed = !*a->stop_signal;
             break;
         }
         if (cmd.seq != sensor.seq) {
@@ -195,8 +200,13 @@ int cs_run_loop(const cs_loop_args_t *a)
                 failed = 1;
                 break;
             }
-        if (failed)
+        if (failed) {
+            /* the failed step's counts (a failed lambda solve, stiff steps)
+             * belong in the summary, its state does not */
+            cs_system_observe(sys, &obs);
+            cs_summary_count(&sum, obs.lambda_failures, obs.stiff_steps);
             break;
+        }
     }
     if (progress)
         fputc('\n', stderr);

@@ -2,6 +2,9 @@
 #ifndef CABLESIM_SYSTEM_INTERNAL_H
 #define CABLESIM_SYSTEM_INTERNAL_H
 
+#include <stdarg.h>
+#include <stdio.h>
+
 #include "cablesim/sys_parts.h"
 #include "cablesim/system.h"
 
@@ -46,12 +49,24 @@ struct cs_system {
     int iters_step, failures;
     long solves, roundoff_solves;
     char fail_msg[200];
-    cs_cable_state_t cview; /* cable view of x for callers */
+    volatile sig_atomic_t *cancel; /* NULL, or nonzero: stop relaxing */
+    cs_cable_state_t cview;        /* cable view of x for callers */
 };
 
 /* Evaluates the derivative at the current state and keeps it as the next
  * step's first stage; updates lambda, e, node positions. */
 int cs_system_eval_here_(cs_system_t *s);
 void cs_system_current_at_(void *ctx, const double pos[3], double t_s, double vel[3]);
+
+/* A message into err (err may be NULL or len 0: none wanted). */
+static inline void set_err(char *err, size_t len, const char *fmt, ...)
+{
+    if (!err || !len)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, len, fmt, ap);
+    va_end(ap);
+}
 
 #endif
