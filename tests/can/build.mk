@@ -9,6 +9,7 @@ $(call host_program,can_loop_peer,tests/can/can_loop_peer.c,cmcanhost cablemgr)
 CAN_SOCKET_DEPS := $(BIN)/can_loop_peer $(BIN)/cm_can_codec_cli
 
 $(call cmocka_test,test_cm_can,tests/can/test_cm_can.c,cablemgr)
+$(call cmocka_test,test_can_socket,tests/can/test_can_socket.c,cmcanhost cablemgr)
 
 # Packs/unpacks frames over stdin/stdout for the cantools conformance test.
 $(call host_program,cm_can_codec_cli,tests/can/cm_can_codec_cli.c,cablemgr)

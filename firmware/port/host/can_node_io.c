@@ -84,7 +84,7 @@ int node_can_send(node_can_t *n, const cm_command_t *cmd, int watchdog, char *er
         return -1;
     }
     for (unsigned i = 0; i < CM_CAN_CTRL_FRAMES; i++) {
-        if (can_socket_send(n->fd, &f[i], err, err_len) != 0) {
+        if (can_socket_send(n->fd, &f[i], CM_CAN_NODE_SEND_TIMEOUT_MS, err, err_len) != 0) {
             return -1;
         }
     }

@@ -9,6 +9,10 @@
 
 #include "cablemgr/cm_can.h"
 
+/* How long a send waits for room in a full transmit queue: an answer later
+ * than one control period is of no use, the ship has moved on. */
+#define CM_CAN_NODE_SEND_TIMEOUT_MS 100
+
 typedef struct {
     int fd;
     char ifname[32];

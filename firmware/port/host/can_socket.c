@@ -6,6 +6,7 @@
 #include <poll.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -61,9 +62,17 @@ int can_socket_open(const char *ifname, const uint16_t *ids, unsigned n_ids, cha
     return fd;
 }
 
-int can_socket_send(int fd, const cm_can_frame_t *f, char *err, size_t err_len)
+static int64_t mono_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
+}
+
+int can_socket_send(int fd, const cm_can_frame_t *f, int timeout_ms, char *err, size_t err_len)
 {
     struct can_frame cf;
+    const int64_t deadline = mono_ms() + (timeout_ms > 0 ? timeout_ms : 0);
     ssize_t n;
     memset(&cf, 0, sizeof cf);
     cf.can_id = f->id;
@@ -77,10 +86,22 @@ int can_socket_send(int fd, const cm_can_frame_t *f, char *err, size_t err_len)
         if (n < 0 && errno == EINTR) {
             continue;
         }
-        if (n < 0 && errno == ENOBUFS) {
-            /* Transmit queue full (a real bus under load): wait for room. */
+        if (n < 0 && (errno == ENOBUFS || errno == EAGAIN || errno == EWOULDBLOCK)) {
+            /* Transmit queue full (a bus under load, or no one acknowledging):
+             * wait for room, but only until the link's deadline, so a dead bus
+             * is reported instead of hanging the loop. */
+            const int saved = errno;
+            const int64_t left = deadline - mono_ms();
             struct pollfd p = {fd, POLLOUT, 0};
-            if (poll(&p, 1, 100) >= 0) {
+            if (left <= 0) {
+                snprintf(err, err_len,
+                         "CAN write of 0x%03X failed: transmit queue still full after %d ms (%s): "
+                         "bus overloaded, disconnected or no node acknowledging",
+                         f->id, timeout_ms, strerror(saved));
+                return -1;
+            }
+            /* ENOBUFS does not wake poll when room appears: cap each wait. */
+            if (poll(&p, 1, left < 10 ? (int)left : 10) >= 0 || errno == EINTR) {
                 continue;
             }
         }

@@ -10,8 +10,10 @@
 /* Opens a raw CAN socket on ifname that receives only ids[0..n_ids) and the
  * error frames. Returns the fd or -1 with a message in err. */
 int can_socket_open(const char *ifname, const uint16_t *ids, unsigned n_ids, char *err, size_t err_len);
-/* Writes one frame; 0 or -1 with err. */
-int can_socket_send(int fd, const cm_can_frame_t *f, char *err, size_t err_len);
+/* Writes one frame; 0 or -1 with err. While the transmit queue is full
+ * (ENOBUFS; EAGAIN on a non-blocking fd) it retries for up to timeout_ms, then
+ * fails with a message saying so. */
+int can_socket_send(int fd, const cm_can_frame_t *f, int timeout_ms, char *err, size_t err_len);
 /* Waits up to timeout_ms (-1 forever, 0 poll) for one frame.
  * 1: a data frame in *f; 2: an error frame (description in err, *bus_off set
  * when the controller went bus-off); 0: timeout; -1: error with err. */

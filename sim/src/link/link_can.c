@@ -73,7 +73,7 @@ static int send_tick(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *o
         return -1;
     }
     for (unsigned i = 0; i < CM_CAN_SIM_FRAMES; i++) {
-        if (can_socket_send(l->fd, &f[i], err, err_len) != 0) {
+        if (can_socket_send(l->fd, &f[i], l->opts.timeout_ms, err, err_len) != 0) {
             return -1;
         }
         l->st.frames_sent++;

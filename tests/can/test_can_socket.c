@@ -1,0 +1,61 @@
+/* can_socket_send on a transmit queue that stays full: it must give up at its
+ * deadline with a clear message, not retry forever. A full non-blocking
+ * datagram socket (real kernel back-pressure, EAGAIN) stands in for a CAN
+ * controller's full queue (ENOBUFS): both take the same bounded retry path. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include <errno.h>
+#include <fcntl.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "can_socket.h"
+
+static int64_t mono_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
+}
+
+static void full_queue_fails_at_deadline(void **state)
+{
+    int sv[2];
+    char buf[16] = {0};
+    char err[256] = "";
+    cm_can_frame_t f = {0x123, 8, {1, 2, 3, 4, 5, 6, 7, 8}};
+    int64_t t0;
+    int r;
+    (void)state;
+    assert_int_equal(socketpair(AF_UNIX, SOCK_DGRAM, 0, sv), 0);
+    assert_int_equal(fcntl(sv[0], F_SETFL, O_NONBLOCK), 0);
+    while (write(sv[0], buf, sizeof buf) > 0) {
+    }
+    assert_true(errno == EAGAIN || errno == EWOULDBLOCK);
+    t0 = mono_ms();
+    r = can_socket_send(sv[0], &f, 50, err, sizeof err);
+    assert_int_equal(r, -1);
+    assert_true(mono_ms() - t0 >= 50); /* it did retry until the deadline */
+    assert_non_null(strstr(err, "0x123"));
+    assert_non_null(strstr(err, "transmit queue still full after 50 ms"));
+    /* Once the reader drains the queue, the same send goes through. */
+    assert_int_equal(fcntl(sv[1], F_SETFL, O_NONBLOCK), 0);
+    while (read(sv[1], buf, sizeof buf) > 0) {
+    }
+    assert_int_equal(can_socket_send(sv[0], &f, 50, err, sizeof err), 0);
+    close(sv[0]);
+    close(sv[1]);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {cmocka_unit_test(full_queue_fails_at_deadline)};
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
