@@ -61,6 +61,9 @@ int node_can_recv(node_can_t *n, int timeout_ms, cm_sensor_t *s, cm_operator_t *
             n->error_frames++;
             fprintf(stderr, "cablemgr-node: %s on %s\n", err, n->ifname);
             if (bus_off) {
+                char what[160];
+                snprintf(what, sizeof what, "%s", err);
+                snprintf(err, err_len, "CAN %s: %s, stopping", n->ifname, what);
                 return -1;
             }
             continue;

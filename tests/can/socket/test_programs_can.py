@@ -196,3 +196,47 @@ def test_command_lines_validated(canif, tmp_path):
     assert r.returncode == 1 and "needs --can-if" in r.stderr
     r = sim(tmp_path / "x", "--realtime")
     assert r.returncode == 2 and "does not apply" in r.stderr
+
+
+CAN_ERR_CRTL = 0x00000004  # linux/can/error.h: controller problem (not fatal)
+CAN_ERR_BUSOFF = 0x00000040  # controller went bus-off (fatal for the loop)
+
+
+def send_error_frame(canif, err_class):
+    """An error frame (CAN_ERR_FLAG | err_class) on the bus, as a controller's
+    driver would deliver it to every raw socket with an error filter."""
+    with can.Bus(interface="socketcan", channel=canif) as bus:
+        bus.send(can.Message(arbitration_id=err_class, is_error_frame=True, is_extended_id=False, dlc=8,
+                             data=bytes(8)))
+
+
+def test_error_frames_reported_and_bus_off_stops_both(canif, tmp_path):
+    """A controller error frame is reported by both ends and the run goes on;
+    a bus-off error frame stops both, each saying so."""
+    node = start_node(canif)
+    out = tmp_path / "busoff"
+    p = sim_bg(out, "--duration", "600", "--transport", "can", "--can-if", canif, stderr=subprocess.PIPE, text=True)
+    try:
+        wait_rows(out / "timeseries.csv", 10)
+        send_error_frame(canif, CAN_ERR_CRTL)
+        rows_before = len((out / "timeseries.csv").read_text().splitlines())
+        wait_rows(out / "timeseries.csv", rows_before + 5)  # still running after a non-fatal error
+        assert p.poll() is None and node.poll() is None
+        send_error_frame(canif, CAN_ERR_BUSOFF)
+        _, err = p.communicate(timeout=60)
+        node.wait(timeout=30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+        log = stop_node(node)
+    assert p.returncode == 1, err
+    assert re.search(r"cablesim: CAN error frame 0x00000004 controller on " + canif, err), err
+    assert re.search(r"cablesim: CAN %s: CAN error frame 0x00000040 bus-off, stopping" % canif, err), err
+    assert node.returncode != 0, log
+    assert re.search(r"cablemgr-node: CAN error frame 0x00000004 controller on " + canif, log), log
+    assert re.search(r"cablemgr-node: CAN error frame 0x00000040 bus-off on " + canif, log), log
+    assert re.search(r"cablemgr-node: CAN %s: CAN error frame 0x00000040 bus-off, stopping" % canif, log), log
+    assert re.search(r"error frames 2\n", log), log
+    summary = (out / "summary.txt").read_text()
+    assert "bus-off" in summary, summary
