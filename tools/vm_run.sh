@@ -12,6 +12,8 @@
 #   tools/vm_run.sh [--vm|--host] CMD...
 #   CM_VM_TIMEOUT_S  limit for the whole guest run (default 600)
 #   CM_VM_KERNEL     kernel image to boot (default: the newest /boot/vmlinuz-*)
+#   CM_VM_KVER       its release, naming /lib/modules/RELEASE (default: from the
+#                    file name vmlinuz-RELEASE)
 #   CM_VM_MEMORY     guest memory (default 1G)
 #
 # Speed-ups: the kernel is decompressed once into build/vm/ (xz under TCG costs
@@ -56,29 +58,51 @@ venv_bin="$root/.venv/bin"
 [ -x "$venv_bin/vng" ] || { echo "vm_run: $venv_bin/vng missing: run 'make bootstrap'" >&2; exit 2; }
 kernel=${CM_VM_KERNEL:-$(ls -1 /boot/vmlinuz-* 2>/dev/null | sort -V | tail -n 1)}
 [ -r "$kernel" ] || { echo "vm_run: no guest kernel in /boot (install linux-image-amd64)" >&2; exit 2; }
-kver=${kernel##*/vmlinuz-}
+# The kernel release names its modules directory: CM_VM_KVER, else the image's
+# file name (vmlinuz-RELEASE or vmlinux-RELEASE).
+case "${kernel##*/}" in
+vmlinuz-* | vmlinux-*) kver_guess=${kernel##*/vmlinu?-} ;;
+*) kver_guess= ;;
+esac
+kver=${CM_VM_KVER:-$kver_guess}
+[ -n "$kver" ] || { echo "vm_run: cannot tell the release of $kernel: set CM_VM_KVER" >&2; exit 2; }
 [ -d "/lib/modules/$kver/kernel/drivers/net/can" ] ||
-    { echo "vm_run: /lib/modules/$kver has no CAN modules" >&2; exit 2; }
-command -v busybox >/dev/null && file -L "$(command -v busybox)" | grep -q 'statically linked' ||
+    { echo "vm_run: /lib/modules/$kver has no CAN modules (set CM_VM_KVER?)" >&2; exit 2; }
+# virtme-ng's init needs a static busybox. ldd fails on a static executable
+# (and needs nothing beyond libc-bin, unlike file(1)).
+bb=$(command -v busybox || true)
+[ -n "$bb" ] && ! LC_ALL=C ldd "$bb" >/dev/null 2>&1 ||
     { echo "vm_run: virtme-ng needs a static busybox (apt-get install busybox-static)" >&2; exit 2; }
 
 vmdir="$root/build/vm"
 mkdir -p "$vmdir"
 # Decompressed kernel (an ELF vmlinux, booted through its PVH entry), cached.
+# A kernel without an xz payload (another compression, or already an ELF) is
+# booted as is: slower to boot under TCG, but it works.
 vmlinux="$vmdir/vmlinux-$kver"
+boot_image=$vmlinux
 if [ ! -s "$vmlinux" ] || [ "$kernel" -nt "$vmlinux" ]; then
-    "$venv_bin/python" - "$kernel" "$vmlinux.tmp" <<'EOF' || { echo "vm_run: cannot decompress $kernel" >&2; exit 2; }
+    tmp=$(mktemp "$vmdir/vmlinux.XXXXXX") || exit 2
+    "$venv_bin/python" - "$kernel" "$tmp" <<'EOF'
 import lzma, sys
 data = open(sys.argv[1], "rb").read()
 off = data.find(b"\xfd7zXZ\x00")
 if off < 0:
-    sys.exit("no xz payload in " + sys.argv[1])
+    sys.exit(3)  # not xz: boot the image as is
 elf = lzma.LZMADecompressor().decompress(data[off:])
 if elf[:4] != b"\x7fELF":
-    sys.exit("payload is not an ELF vmlinux")
+    sys.exit(3)
 open(sys.argv[2], "wb").write(elf)
 EOF
-    mv "$vmlinux.tmp" "$vmlinux"
+    drc=$?
+    if [ $drc -eq 0 ]; then
+        mv "$tmp" "$vmlinux"
+    else
+        rm -f "$tmp"
+        [ $drc -eq 3 ] || { echo "vm_run: cannot decompress $kernel" >&2; exit 2; }
+        echo "vm_run: $kernel has no xz-compressed ELF payload: booting it as is" >&2
+        boot_image=$kernel
+    fi
 fi
 
 # Modules udev would load for the emulated q35 machine that CAN tests never use.
@@ -104,7 +128,7 @@ EOF
 # pipes, not files.
 export PATH="$venv_bin:$PATH"
 timeout --kill-after=10 "${CM_VM_TIMEOUT_S:-600}" \
-    vng --run "$vmlinux" --disable-kvm --user root --memory "${CM_VM_MEMORY:-1G}" --cpus 2 \
+    vng --run "$boot_image" --disable-kvm --user root --memory "${CM_VM_MEMORY:-1G}" --cpus 2 \
     --rwdir "$root" --append "module_blacklist=$blacklist" --exec "bash $guest" \
     </dev/null 2> >(cat >&2) | cat
 rc=${PIPESTATUS[0]}

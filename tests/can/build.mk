@@ -24,7 +24,8 @@ test-can-conformance: $(BIN)/cm_can_codec_cli | $(STAMP)
 # kernel instead where it has vcan). The guest prints its kernel version and
 # the pytest summary, so the log shows the tests ran on real SocketCAN.
 test-can-socket: all | $(STAMP)
-	tools/vm_run.sh bash tests/can/run_socket_suite.sh
+	tools/vm_run.sh bash tests/can/run_socket_suite.sh --ok-rc 42; rc=$$?; \
+	if [ $$rc -ne 42 ]; then echo "test-can-socket: failed (exit code $$rc; 42 = suite passed and the exit code came back)" >&2; exit 1; fi
 
 test-can: test-can-conformance test-can-socket
 TEST_GOALS += test-can
