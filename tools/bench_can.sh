@@ -28,17 +28,21 @@ where="host kernel $(uname -r)"
 node=$!
 trap 'kill $node 2>/dev/null || true' EXIT
 for _ in $(seq 50); do grep -q listening "$work/node.log" && break; sleep 0.1; done
+grep -q listening "$work/node.log" ||
+    { echo "bench_can: cablemgr-node is not listening after 5 s; its log:" >&2; cat "$work/node.log" >&2; exit 1; }
 "$bin/cablesim" run "$scenario" --out "$work/can" --quiet --duration "$duration" --transport can --can-if vcan0 \
     --can-rtt-out "$work/rtt_us.txt" 2>"$work/sim.log"
 kill -TERM $node
 wait $node || true
 trap - EXIT
 
-"$bin/can_loop_peer" ctrl --can-if vcan0 --idle-exit-ms 1500 2>/dev/null &
+"$bin/can_loop_peer" ctrl --can-if vcan0 --idle-exit-ms 1500 2>"$work/peer_ctrl.log" &
 peer=$!
 sleep 0.3
-bare=$("$bin/can_loop_peer" sim --can-if vcan0 --ticks 2000 --bench 2>/dev/null)
-wait $peer || true
+bare=$("$bin/can_loop_peer" sim --can-if vcan0 --ticks 2000 --bench 2>"$work/peer_sim.log") ||
+    { echo "bench_can: can_loop_peer sim failed; its log:" >&2; cat "$work/peer_sim.log" "$work/peer_ctrl.log" >&2; exit 1; }
+wait $peer ||
+    { echo "bench_can: can_loop_peer ctrl failed; its log:" >&2; cat "$work/peer_ctrl.log" >&2; exit 1; }
 
 rtf() { grep -o 'real-time factor [0-9.]*' "$1/summary.txt" | grep -o '[0-9.]*$'; }
 wall() { grep -o 'Wall time [0-9.]* s' "$1/summary.txt" | grep -o '[0-9.]*'; }
