@@ -3,7 +3,14 @@
 import subprocess
 import time
 
+import cmcan
+
 from conftest import BIN
+
+
+def dbc_id(name):
+    """The frame's ID as candump -L prints it (3 hex digits), from the DBC."""
+    return "%03X" % cmcan.DB.get_message_by_name(name).frame_id
 
 
 def test_candump_sees_dbc_frames(peer_ctrl, canif):
@@ -18,9 +25,11 @@ def test_candump_sees_dbc_frames(peer_ctrl, canif):
     ids = [ln.split()[2].split("#")[0] for ln in out.splitlines()]
     # Each side's frames in the DBC's order (the ship may start tick 1 on
     # Status, before the controller's Heartbeat of tick 0 is out).
-    sim_ids = ["110", "111", "112", "120", "121", "122", "100"]
-    ctrl_ids = ["180", "181", "190", "1F0"]
+    sim_ids = [dbc_id(n) for n in cmcan.SIM_ORDER]
+    ctrl_ids = [dbc_id(n) for n in cmcan.CTRL_ORDER]
+    assert sim_ids[-1] == dbc_id("Sync") and dbc_id("Status") in ctrl_ids
     assert [i for i in ids if i in sim_ids] == sim_ids * 2
     assert [i for i in ids if i in ctrl_ids] == ctrl_ids * 2
-    assert ids.index("190") > ids.index("100") and ids[:7] == sim_ids
-    assert all(len(ln.split("#")[1]) == 16 for ln in out.splitlines())
+    assert ids.index(dbc_id("Status")) > ids.index(dbc_id("Sync")) and ids[:len(sim_ids)] == sim_ids
+    dlc = {dbc_id(n): cmcan.DB.get_message_by_name(n).length for n in cmcan.SIM_ORDER + cmcan.CTRL_ORDER}
+    assert all(len(ln.split("#")[1]) == 2 * dlc[ln.split()[2].split("#")[0]] for ln in out.splitlines())

@@ -153,7 +153,12 @@ def test_real_node_never_acts_on_rejected_frames(canif):
     finally:
         sh.close()
         log_a = stop(node)
-    assert a5[1]["crc"] == 1 and a5[1]["range"] == 1 and a5[1]["counter"] >= 7 and a5[1]["stale"] >= 2, a5[1]
+    # Exact counts: crc 1 (tick 1's SensorTension); counter 8 (tick 2's
+    # SensorTension, a skip after the CRC-rejected one, then all 7 repeated
+    # frames of tick 2); stale 4 (the Syncs of ticks 1, 2, 3 and 4: each finds a
+    # data frame missing or of another tick); range 1 (tick 4's ScopeMm).
+    assert {k: a5[1][k] for k in ("dlc", "crc", "counter", "range", "stale", "unknown")} == \
+        {"dlc": 0, "crc": 1, "counter": 8, "range": 1, "stale": 4, "unknown": 0}, a5[1]
     assert "6 ticks received" not in log_a and "2 ticks received" in log_a, log_a
 
     node = real_node(canif)

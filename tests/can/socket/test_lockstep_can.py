@@ -67,28 +67,32 @@ def test_candump_record_and_python_can_replay(peer_ctrl, canif, tmp_path):
     assert len(msgs) == 20 * (len(cmcan.SIM_ORDER) + len(cmcan.CTRL_ORDER))
     assert all(cmcan.e2e_ok(m.arbitration_id, bytes(m.data)) for m in msgs)
     sync_id = cmcan.DB.get_message_by_name("Sync").frame_id
-    status_id = cmcan.DB.get_message_by_name("Status").frame_id
     seqs = [cmcan.decode(m.arbitration_id, bytes(m.data))["Sync_Seq"] for m in msgs if m.arbitration_id == sync_id]
     assert seqs == list(range(20))
-    recorded = [cmcan.decode(m.arbitration_id, bytes(m.data)) for m in msgs if m.arbitration_id == status_id]
+    # Every controller frame (WinchVehicleCmd, GoalsInForce, Status), in order;
+    # Heartbeat's reject counts are this run's own, not compared.
+    answer_ids = [cmcan.DB.get_message_by_name(n).frame_id for n in cmcan.CTRL_ORDER if n != "Heartbeat"]
+    recorded = [cmcan.decode(m.arbitration_id, bytes(m.data)) for m in msgs if m.arbitration_id in answer_ids]
+    assert len(recorded) == 20 * len(answer_ids)
 
     # Replay the ship's half of the log into a fresh controller: it steps the
     # same 20 ticks and answers exactly what was recorded.
     ctrl = peer_ctrl("--idle-exit-ms", "1000")
     time.sleep(0.5)
     bus = can.Bus(interface="socketcan", channel=canif,
-                  can_filters=[{"can_id": status_id, "can_mask": 0x7FF, "extended": False}])
+                  can_filters=[{"can_id": i, "can_mask": 0x7FF, "extended": False} for i in answer_ids])
     try:
         for m in msgs:
             if m.arbitration_id in cmcan.SIM_IDS:
                 bus.send(can.Message(arbitration_id=m.arbitration_id, data=m.data, is_extended_id=False))
         answers = []
-        while len(answers) < 20:
+        while len(answers) < len(recorded):
             r = bus.recv(3.0)
-            assert r is not None, "replayed run answered only %d ticks" % len(answers)
+            assert r is not None, "replayed run sent only %d answer frames" % len(answers)
             answers.append(cmcan.decode(r.arbitration_id, bytes(r.data)))
     finally:
         bus.shutdown()
+    assert sum(1 for a in recorded if "Status_Seq" in a) == 20
     strip = [{k: v for k, v in a.items() if not k.endswith(("_CRC", "_Counter"))} for a in answers]
     assert strip == [{k: v for k, v in a.items() if not k.endswith(("_CRC", "_Counter"))} for a in recorded]
     ctrl.wait(timeout=10)
