@@ -140,6 +140,62 @@ def test_ctrl_frames_both_ways(codec, cmd):
     assert [int(x) for x in back[9:]] == [min(r, 255) for r in rej]
 
 
+@pytest.mark.parametrize("cmd", cmd_cases())
+def test_ctrl_frames_cantools_physical_to_c(codec, cmd):
+    """cantools encodes the controller's frames from physical (SI) values; C
+    decodes the raw integers, and the bytes equal the raw-encoded frames."""
+    rej = [0, 1, 17, 254, 255, 3]
+    tx = cmcan.Tx()
+    groups = {}
+    for f, (m, sig) in cmcan.COMMAND_SIGNALS.items():
+        sd = signal(m, sig)
+        groups.setdefault(m, {})[sig] = cmd[f] * sd.scale + sd.offset
+    groups["Heartbeat"] = {}
+    for sig, r in zip(cmcan.HEARTBEAT_SIGNALS, rej):
+        sd = signal("Heartbeat", sig)
+        groups["Heartbeat"][sig] = r * sd.scale + sd.offset
+    frames = [cmcan.encode(n, groups[n], tx.next(n), seq=cmd["seq"], scaling=True) for n in cmcan.CTRL_ORDER]
+    assert frames == cmcan.ctrl_tick_frames(cmcan.Tx(), cmd, rej)
+    back = codec.ask("UC " + fmt(frames))
+    assert back[0] == "TICK", back
+    assert [int(x) for x in back[1:8]] == [cmd[f] for f in cmcan.COMMAND_FIELDS]
+    assert [int(x) for x in back[9:]] == rej
+
+
+def cmd_out_of_range_cases():
+    cases = []
+    for field, (msg, sig) in cmcan.COMMAND_SIGNALS.items():
+        lo, hi = raw_range(msg, sig)
+        sd = signal(msg, sig)
+        bits_lo = -(1 << (sd.length - 1)) if sd.is_signed else 0
+        bits_hi = (1 << (sd.length - (1 if sd.is_signed else 0))) - 1
+        if (lo, hi) == (bits_lo, bits_hi):
+            continue  # the range is the whole width: its cm_io.h field holds nothing outside it
+        for v in (lo - 1, hi + 1):
+            cases.append((field, msg, sig, v, bits_lo <= v <= bits_hi))
+    assert cases, "no command signal with a range narrower than its bits"
+    return cases
+
+
+@pytest.mark.parametrize("field,msg,sig,v,fits_bits", cmd_out_of_range_cases())
+def test_cmd_out_of_range_refused_both_sides(codec, field, msg, sig, v, fits_bits):
+    cmd = dict(CMD_DEFAULT, **{field: v})
+    rej = [0] * 6
+    assert codec.ask("PC " + " ".join(str(cmd[f]) for f in cmcan.COMMAND_FIELDS) + " " +
+                     " ".join(map(str, rej))) == ["ERR", "range"]
+    with pytest.raises(Exception):
+        cmcan.ctrl_tick_frames(cmcan.Tx(), cmd, rej)  # cantools strict encoding
+    if fits_bits:
+        # A controller that ignores the DBC range: the ship's C receiver
+        # rejects the frame and delivers no command.
+        good = cmcan.ctrl_tick_frames(cmcan.Tx(), CMD_DEFAULT, rej)
+        idx = cmcan.CTRL_ORDER.index(msg)
+        bad = dict(cmcan.decode(*good[idx]))
+        bad[sig] = v
+        good[idx] = cmcan.encode(msg, bad, 0, seq=CMD_DEFAULT["seq"], strict=False)
+        assert codec.ask("UC " + fmt(good)) == ["REJ", "range", str(idx)]
+
+
 def out_of_range_cases():
     cases = []
     for field, (msg, sig) in list(cmcan.SENSOR_SIGNALS.items()) + list(cmcan.OPERATOR_SIGNALS.items()):
