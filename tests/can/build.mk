@@ -9,6 +9,14 @@ $(call host_program,can_loop_peer,tests/can/can_loop_peer.c,cmcanhost cablemgr)
 CAN_SOCKET_DEPS := $(BIN)/can_loop_peer $(BIN)/cm_can_codec_cli
 
 $(call cmocka_test,test_cm_can,tests/can/test_cm_can.c,cablemgr)
+# The DBC's layout as a C table (generated, never committed): the codec is
+# checked against it, so the DBC stays the single source of the layout.
+CAN_DBC_H := $(BUILD)/gen/c/cm_can_dbc.h
+$(CAN_DBC_H): firmware/can/cablemgr.dbc tools/gen_can_layout.py tools/cmcan.py | $(STAMP)
+	@mkdir -p $(@D)
+	$(PY) tools/gen_can_layout.py $< $@
+GEN_HEADERS += $(CAN_DBC_H)
+$(call cmocka_test,test_cm_can_dbc,tests/can/test_cm_can_dbc.c,cablemgr)
 $(call cmocka_test,test_can_socket,tests/can/test_can_socket.c,cmcanhost cablemgr)
 
 # Packs/unpacks frames over stdin/stdout for the cantools conformance test.
