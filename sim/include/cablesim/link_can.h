@@ -12,7 +12,13 @@
  * latest valid command it has (zero-order hold; before any command, the safe
  * one: winch held, vehicle at ship speed, mode OFF). It never fails for a
  * missing answer; it counts on-time, late and missing answers, rejected
- * frames and its own overruns (tick k sent after its time). */
+ * frames and its own overruns (tick k sent after its time).
+ * The held command ages: once the newest valid command is more than
+ * CS_LINK_CAN_MAX_AGE_TICKS periods older than the tick, the safe command
+ * applies instead (counted as expired): a controller that went silent must not
+ * keep the winch paying out on its last word. A command whose seq is above the
+ * current tick (no such tick was sent: a confused or foreign controller) is
+ * rejected and counted as future, never applied. */
 #ifndef CABLESIM_LINK_CAN_H
 #define CABLESIM_LINK_CAN_H
 
@@ -32,6 +38,9 @@ typedef struct {
 #define CS_LINK_CAN_TIMEOUT_MS_DEFAULT 500
 #define CS_LINK_CAN_RETRIES_DEFAULT 3
 #define CS_LINK_CAN_ANSWER_MS_DEFAULT 80
+/* realtime: the held command's age limit, in control periods (0.5 s: the
+ * firmware's own stale_periods default for its sensors). */
+#define CS_LINK_CAN_MAX_AGE_TICKS 5
 
 typedef struct {
     uint64_t ticks, frames_sent, frames_received, retransmissions;
@@ -41,6 +50,8 @@ typedef struct {
     uint8_t peer_rejects[6]; /* the controller's own counts, from its heartbeat */
     /* realtime */
     uint64_t on_time, late, missing, overruns;
+    uint64_t future;  /* commands with a seq above the tick: rejected */
+    uint64_t expired; /* ticks given the safe command: the newest was too old */
     double max_overrun_ms;
 } cs_link_can_stats_t;
 

@@ -153,6 +153,23 @@ static int exchange_lockstep(link_can_t *l, const cm_sensor_t *s, const cm_opera
     return -1;
 }
 
+static void keep_newest(link_can_t *l, const cm_command_t *c)
+{
+    if (!l->have_cmd || c->seq > l->latest.seq) {
+        l->latest = *c;
+        l->have_cmd = 1;
+    }
+}
+
+/* Winch held, vehicle at ship speed, mode OFF. */
+static void safe_command(const cm_sensor_t *s, cm_command_t *cmd)
+{
+    memset(cmd, 0, sizeof *cmd);
+    cmd->vehicle_speed_cmd_umps = s->ship_speed_mmps * 1000;
+    cmd->mode = CM_MODE_OFF;
+    cmd->scope_goal_mm = s->scope_mm;
+}
+
 /* Takes what is queued; answers to earlier ticks arriving now are late. */
 static int drain(link_can_t *l, uint32_t seq, char *err, size_t err_len)
 {
@@ -162,10 +179,11 @@ static int drain(link_can_t *l, uint32_t seq, char *err, size_t err_len)
         if (r <= 0) {
             return r;
         }
-        if (r == 1 && c.seq < seq) {
+        if (r == 1 && c.seq >= seq) {
+            l->st.future++; /* tick seq is not even sent yet */
+        } else if (r == 1) {
             l->st.late++;
-            l->latest = c;
-            l->have_cmd = 1;
+            keep_newest(l, &c);
         }
     }
 }
@@ -205,9 +223,10 @@ static int exchange_realtime(link_can_t *l, const cm_sensor_t *s, const cm_opera
         if (r < 0) {
             return -1;
         }
-        if (r == 1) {
-            l->latest = c;
-            l->have_cmd = 1;
+        if (r == 1 && c.seq > s->seq) {
+            l->st.future++;
+        } else if (r == 1) {
+            keep_newest(l, &c);
             if (c.seq == s->seq) {
                 got = 1;
                 break;
@@ -221,14 +240,14 @@ static int exchange_realtime(link_can_t *l, const cm_sensor_t *s, const cm_opera
     } else {
         l->st.missing++;
     }
-    if (l->have_cmd) {
+    if (l->have_cmd && s->seq - l->latest.seq <= CS_LINK_CAN_MAX_AGE_TICKS) {
         *cmd = l->latest;
     } else {
-        /* No command yet: the safe state (winch held, vehicle at ship speed). */
-        memset(cmd, 0, sizeof *cmd);
-        cmd->vehicle_speed_cmd_umps = s->ship_speed_mmps * 1000;
-        cmd->mode = CM_MODE_OFF;
-        cmd->scope_goal_mm = s->scope_mm;
+        /* No command yet, or the newest is too old: the safe state. */
+        if (l->have_cmd) {
+            l->st.expired++;
+        }
+        safe_command(s, cmd);
     }
     cmd->seq = s->seq; /* the tick it is applied at */
     return 0;
@@ -263,9 +282,11 @@ static void close_link(void *ctx)
     if (l->opts.realtime) {
         fprintf(stderr,
                 "cablesim: realtime: %" PRIu64 " ticks of %d ms: commands on time %" PRIu64 ", late %" PRIu64
-                ", missing %" PRIu64 ", rejected frames %" PRIu64 "; overruns %" PRIu64 " (worst %.1f ms)\n",
+                ", missing %" PRIu64 ", rejected frames %" PRIu64 "; overruns %" PRIu64
+                " (worst %.1f ms); future-seq commands %" PRIu64 ", ticks on the safe command after %d "
+                "periods without a newer one %" PRIu64 "\n",
                 st->ticks, CM_PERIOD_MS, st->on_time, st->late, st->missing, rejected, st->overruns,
-                st->max_overrun_ms);
+                st->max_overrun_ms, st->future, CS_LINK_CAN_MAX_AGE_TICKS, st->expired);
     }
     if (l->rtt_out) {
         FILE *f = fopen(l->rtt_out, "w");

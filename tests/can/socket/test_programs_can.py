@@ -240,3 +240,151 @@ def test_error_frames_reported_and_bus_off_stops_both(canif, tmp_path):
     assert re.search(r"error frames 2\n", log), log
     summary = (out / "summary.txt").read_text()
     assert "bus-off" in summary, summary
+
+
+def test_realtime_counts_and_holds_the_latest_valid_command(canif, tmp_path):
+    """The harness as controller answers each tick k with payout (k+1) mm/s,
+    except: tick 10 with a corrupted WinchVehicleCmd, tick 20 only after tick
+    21 is sent (late), tick 25 with a command for a tick never sent (future),
+    ticks 30..37 not at all. The run must count each, and every CSV row must
+    carry the newest valid command it had, never a rejected one, and the safe
+    command once the newest is more than 5 periods old."""
+    import threading
+
+    corrupt_k, late_k, future_k, silent = 10, 20, 25, range(30, 38)
+    bad_payout = {"corrupt": 777000, "future": 888000}
+    stop = threading.Event()
+    sent_valid = []
+
+    def payout(k):
+        return (k + 1) * 1000
+
+    def controller():
+        bus = can.Bus(interface="socketcan", channel=canif,
+                      can_filters=[{"can_id": i, "can_mask": 0x7FF, "extended": False} for i in cmcan.SIM_IDS])
+        tx = cmcan.Tx()
+        held, pending = {}, None
+
+        def send(cmd):
+            for fid, data in cmcan.ctrl_tick_frames(tx, cmd):
+                bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False))
+
+        try:
+            while not stop.is_set():
+                m = bus.recv(0.2)
+                if m is None:
+                    continue
+                fid, data = m.arbitration_id, bytes(m.data)
+                msg = cmcan.DB.get_message_by_frame_id(fid)
+                held[msg.name] = cmcan.decode(fid, data)
+                if msg.name != "Sync":
+                    continue
+                k = held["Sync"]["Sync_Seq"]
+                w = held.get("SensorWinch", {})
+                cmd = dict(seq=k, payout_rate_cmd_umps=payout(k), vehicle_speed_cmd_umps=w.get("ShipSpeedMmps", 0) * 1000,
+                           mode=0, status=0, scope_goal_mm=w.get("ScopeMm", 0), tension_goal_cn=0)
+                if pending is not None:
+                    send(pending)
+                    pending = None
+                if k in silent:
+                    continue
+                if k == late_k:
+                    pending = cmd
+                    sent_valid.append(k)
+                elif k == future_k:
+                    send(dict(cmd, seq=k + 50, payout_rate_cmd_umps=bad_payout["future"]))
+                elif k == corrupt_k:
+                    frames = cmcan.ctrl_tick_frames(tx, dict(cmd, payout_rate_cmd_umps=bad_payout["corrupt"]))
+                    fid, data = frames[0]
+                    frames[0] = (fid, bytes([data[0] ^ 0x5A]) + data[1:])  # bad CRC
+                    # The frame never counted: the next WinchVehicleCmd reuses its counter.
+                    tx.counter["WinchVehicleCmd"] = (tx.counter["WinchVehicleCmd"] - 1) & 0x0F
+                    for f in frames:
+                        bus.send(can.Message(arbitration_id=f[0], data=f[1], is_extended_id=False))
+                else:
+                    send(cmd)
+                    sent_valid.append(k)
+        finally:
+            bus.shutdown()
+
+    th = threading.Thread(target=controller, daemon=True)
+    th.start()
+    time.sleep(0.5)
+    try:
+        r = sim(tmp_path / "rtc", "--duration", "4", "--transport", "can", "--can-if", canif, "--realtime")
+    finally:
+        time.sleep(0.3)
+        stop.set()
+        th.join(timeout=5)
+    assert r.returncode == 0, r.stderr
+    m = re.search(r"realtime: (\d+) ticks of 100 ms: commands on time (\d+), late (\d+), missing (\d+), "
+                  r"rejected frames (\d+); overruns (\d+) \(worst ([0-9.]+) ms\); future-seq commands (\d+), "
+                  r"ticks on the safe command after 5 periods without a newer one (\d+)", r.stderr)
+    assert m, r.stderr
+    print("realtime report:", m.group(0))
+    ticks, on_time, late, missing, rejected, overruns = map(int, m.groups()[:6])
+    worst = float(m.group(7))
+    future, expired = int(m.group(8)), int(m.group(9))
+    assert ticks == 41 and len(sent_valid) == 41 - 1 - 1 - len(silent)
+    assert on_time + missing == ticks
+    # Every valid answer arrives, on time or late; tick 20's only late.
+    assert on_time + late == len(sent_valid), r.stderr
+    assert 1 <= late and on_time <= len(sent_valid) - 1
+    assert future == 1
+    # The corrupted WinchVehicleCmd (crc) and its tick's Status without it (stale).
+    assert rejected == 2 and re.search(r"rejected \(dlc 0 crc 1 counter 0 range 0 stale 1 unknown 0\)", r.stderr), \
+        r.stderr
+    assert expired == 3  # ticks 35, 36, 37: the newest command (29) is 6..8 periods old
+    assert overruns <= ticks and (overruns == 0) == (worst == 0.0)
+
+    rows = (tmp_path / "rtc" / "timeseries.csv").read_text().splitlines()
+    col = rows[0].split(",").index("payout_rate_cmd_mps")
+    applied = [round(float(ln.split(",")[col]) * 1e6) for ln in rows[1:]]
+    assert len(applied) == ticks
+    newest, on_time_rows = -1, 0
+    for k, v in enumerate(applied):
+        assert v not in bad_payout.values(), (k, v)
+        if k in (35, 36, 37) or (v == 0 and newest < 0):
+            assert v == 0, (k, v)
+            continue
+        j = v // 1000 - 1
+        assert v == payout(j) and j in sent_valid, (k, v)
+        assert newest <= j <= k and k - j <= 5, (k, j, newest)
+        newest = j
+        on_time_rows += j == k
+    assert applied[late_k] != payout(late_k) and applied[corrupt_k] != payout(corrupt_k)
+    assert applied[future_k] != payout(future_k)
+    assert on_time_rows == on_time
+
+
+def test_can_equals_lcm_equals_inproc(canif, tmp_path):
+    """The same scenario with the same arguments in process, over LCM (UDP
+    multicast on loopback) and over CAN: three identical timeseries.csv."""
+    if os.environ.get("CM_IN_GUEST") == "1":
+        # Our own guest: loopback multicast as tools/netns_run.sh sets it up.
+        for cmd in (["ip", "link", "set", "lo", "up"], ["ip", "link", "set", "lo", "multicast", "on"],
+                    ["ip", "route", "replace", "224.0.0.0/4", "dev", "lo"]):
+            subprocess.run(cmd, check=True)
+    args = ["--duration", "10"]
+    url = "udpm://239.255.76.67:7681?ttl=0"
+    r = sim(tmp_path / "inproc", *args)
+    assert r.returncode == 0, r.stderr
+
+    p = subprocess.Popen([NODE, "--transport", "lcm", "--lcm-url", url], stderr=subprocess.PIPE, text=True)
+    line = p.stderr.readline()
+    assert "listening on" in line, line
+    try:
+        r = sim(tmp_path / "lcm", *args, "--transport", "lcm", "--lcm-url", url)
+        assert r.returncode == 0, r.stderr
+    finally:
+        lcm_log = stop_node(p)
+
+    node = start_node(canif)
+    try:
+        r = sim(tmp_path / "can", *args, "--transport", "can", "--can-if", canif)
+        assert r.returncode == 0, r.stderr
+    finally:
+        can_log = stop_node(node)
+    hashes = {t: sha(tmp_path / t / "timeseries.csv") for t in ("inproc", "lcm", "can")}
+    assert len(set(hashes.values())) == 1, (hashes, lcm_log, can_log)
+    assert len((tmp_path / "can" / "timeseries.csv").read_text().splitlines()) == 102
