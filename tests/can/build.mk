@@ -9,6 +9,15 @@ $(call host_program,can_loop_peer,tests/can/can_loop_peer.c,cmcanhost cablemgr)
 CAN_SOCKET_DEPS := $(BIN)/can_loop_peer $(BIN)/cm_can_codec_cli
 
 $(call cmocka_test,test_cm_can,tests/can/test_cm_can.c,cablemgr)
+# The DBC's layout as a C table (generated, never committed): the codec is
+# checked against it, so the DBC stays the single source of the layout.
+CAN_DBC_H := $(BUILD)/gen/c/cm_can_dbc.h
+$(CAN_DBC_H): firmware/can/cablemgr.dbc tools/gen_can_layout.py tools/cmcan.py | $(STAMP)
+	@mkdir -p $(@D)
+	$(PY) tools/gen_can_layout.py $< $@
+GEN_HEADERS += $(CAN_DBC_H)
+$(call cmocka_test,test_cm_can_dbc,tests/can/test_cm_can_dbc.c,cablemgr)
+$(call cmocka_test,test_can_socket,tests/can/test_can_socket.c,cmcanhost cablemgr)
 
 # Packs/unpacks frames over stdin/stdout for the cantools conformance test.
 $(call host_program,cm_can_codec_cli,tests/can/cm_can_codec_cli.c,cablemgr)
@@ -23,7 +32,8 @@ test-can-conformance: $(BIN)/cm_can_codec_cli | $(STAMP)
 # kernel instead where it has vcan). The guest prints its kernel version and
 # the pytest summary, so the log shows the tests ran on real SocketCAN.
 test-can-socket: all | $(STAMP)
-	tools/vm_run.sh bash tests/can/run_socket_suite.sh
+	tools/vm_run.sh bash tests/can/run_socket_suite.sh --ok-rc 42; rc=$$?; \
+	if [ $$rc -ne 42 ]; then echo "test-can-socket: failed (exit code $$rc; 42 = suite passed and the exit code came back)" >&2; exit 1; fi
 
 test-can: test-can-conformance test-can-socket
 TEST_GOALS += test-can

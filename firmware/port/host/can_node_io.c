@@ -61,6 +61,9 @@ int node_can_recv(node_can_t *n, int timeout_ms, cm_sensor_t *s, cm_operator_t *
             n->error_frames++;
             fprintf(stderr, "cablemgr-node: %s on %s\n", err, n->ifname);
             if (bus_off) {
+                char what[160];
+                snprintf(what, sizeof what, "%s", err);
+                snprintf(err, err_len, "CAN %s: %s, stopping", n->ifname, what);
                 return -1;
             }
             continue;
@@ -84,7 +87,7 @@ int node_can_send(node_can_t *n, const cm_command_t *cmd, int watchdog, char *er
         return -1;
     }
     for (unsigned i = 0; i < CM_CAN_CTRL_FRAMES; i++) {
-        if (can_socket_send(n->fd, &f[i], err, err_len) != 0) {
+        if (can_socket_send(n->fd, &f[i], CM_CAN_NODE_SEND_TIMEOUT_MS, err, err_len) != 0) {
             return -1;
         }
     }
