@@ -12,21 +12,9 @@
 
 #include "node_core.h"
 
-static cm_params_t params;
+#include "../common/test_sensor.h"
 
-static cm_sensor_t sample(uint32_t seq, int32_t tension_cn)
-{
-    cm_sensor_t s;
-    memset(&s, 0, sizeof s);
-    s.seq = seq;
-    s.tension_cn = tension_cn;
-    s.tension_valid = 1;
-    s.tension_fresh = 1;
-    s.scope_mm = 487680;
-    s.ship_speed_mmps = 1829;
-    s.vehicle_depth_cm = 10000;
-    return s;
-}
+static cm_params_t params;
 
 static cm_operator_t auto_mode(void)
 {
@@ -69,14 +57,14 @@ static void test_repeats_are_cached_and_do_not_step(void **state)
     assert_int_equal(cm_init(&ref, &params), 0);
     const cm_operator_t op = auto_mode();
     for (uint32_t k = 0; k < 50; k++) {
-        cm_sensor_t s = sample(k, tension_at(k));
+        cm_sensor_t s = test_sensor_sample(k, tension_at(k));
         cm_command_t got, want, again;
         assert_int_equal(node_core_on_sensor(&nc, 42, &s, &op, 10 * k, &got), NODE_REPLY_NEW);
         cm_step(&ref, &s, &op, &want);
         assert_cmd_equal(&got, &want);
         /* Retransmissions, even with different contents, get the cached reply. */
         for (int r = 0; r < (int)(k % 3); r++) {
-            cm_sensor_t s2 = sample(k, 1);
+            cm_sensor_t s2 = test_sensor_sample(k, 1);
             assert_int_equal(node_core_on_sensor(&nc, 42, &s2, &op, 10 * k + 1, &again), NODE_REPLY_CACHED);
             assert_cmd_equal(&again, &want);
         }
@@ -93,11 +81,11 @@ static void test_old_samples_dropped_gaps_counted(void **state)
     init(&nc, 1000);
     const cm_operator_t op = auto_mode();
     cm_command_t out;
-    cm_sensor_t s = sample(5, 31138);
+    cm_sensor_t s = test_sensor_sample(5, 31138);
     assert_int_equal(node_core_on_sensor(&nc, 1, &s, &op, 0, &out), NODE_REPLY_NEW);
-    s = sample(3, 31138);
+    s = test_sensor_sample(3, 31138);
     assert_int_equal(node_core_on_sensor(&nc, 1, &s, &op, 1, &out), NODE_DROP_OLD);
-    s = sample(9, 31138);
+    s = test_sensor_sample(9, 31138);
     assert_int_equal(node_core_on_sensor(&nc, 1, &s, &op, 2, &out), NODE_REPLY_NEW);
     assert_int_equal(out.seq, 9);
     assert_int_equal(nc.n.dropped_old, 1);
@@ -115,24 +103,24 @@ static void test_new_run_reinitializes(void **state)
     const cm_operator_t op = auto_mode();
     cm_command_t a, b;
     for (uint32_t k = 0; k < 30; k++) {
-        cm_sensor_t s = sample(k, tension_at(k));
+        cm_sensor_t s = test_sensor_sample(k, tension_at(k));
         node_core_on_sensor(&nc, 7, &s, &op, k, &a);
     }
     /* Another run while this one is live is ignored... */
-    cm_sensor_t s0 = sample(0, 31138);
+    cm_sensor_t s0 = test_sensor_sample(0, 31138);
     assert_int_equal(node_core_on_sensor(&nc, 8, &s0, &op, 29 + 999, &a), NODE_DROP_FOREIGN);
     assert_int_equal(nc.n.foreign, 1);
     /* ...and taken once this one has been quiet for stale_ms. seq 0 of the new
      * run is not a repeat: the controller starts over. */
     for (uint32_t k = 0; k < 10; k++) {
-        cm_sensor_t s = sample(k, tension_at(k + 3));
+        cm_sensor_t s = test_sensor_sample(k, tension_at(k + 3));
         assert_int_equal(node_core_on_sensor(&nc, 8, &s, &op, 29 + 1000 + k, &a), NODE_REPLY_NEW);
         assert_int_equal(node_core_on_sensor(&fresh, 99, &s, &op, 29 + 1000 + k, &b), NODE_REPLY_NEW);
         assert_cmd_equal(&a, &b);
     }
     assert_int_equal(nc.n.runs, 2);
     /* The old run is now the intruder. */
-    cm_sensor_t s30 = sample(30, 31138);
+    cm_sensor_t s30 = test_sensor_sample(30, 31138);
     assert_int_equal(node_core_on_sensor(&nc, 7, &s30, &op, 29 + 1010, &a), NODE_DROP_FOREIGN);
     assert_int_equal(nc.n.foreign, 2);
 }
@@ -144,9 +132,9 @@ static void test_without_exclusive_runs_a_new_run_starts_at_once(void **state)
     init(&nc, 1000);
     const cm_operator_t op = auto_mode();
     cm_command_t out;
-    cm_sensor_t s = sample(7, 31138);
+    cm_sensor_t s = test_sensor_sample(7, 31138);
     node_core_on_sensor(&nc, 1, &s, &op, 0, &out);
-    s = sample(0, 31138);
+    s = test_sensor_sample(0, 31138);
     assert_int_equal(node_core_on_sensor(&nc, 2, &s, &op, 1, &out), NODE_REPLY_NEW);
     assert_int_equal(nc.n.runs, 2);
     assert_int_equal(nc.n.foreign, 0);
@@ -165,7 +153,7 @@ static void test_watchdog_holds_winch_within_stale_periods(void **state)
     const cm_operator_t op = auto_mode();
     int64_t t = 1000;
     for (uint32_t k = 0; k < 20; k++, t += 100) {
-        cm_sensor_t s = sample(k, tension_at(k));
+        cm_sensor_t s = test_sensor_sample(k, tension_at(k));
         node_core_on_sensor(&nc, 3, &s, &op, t, &reply);
     }
     const int64_t last = t - 100;
@@ -192,7 +180,7 @@ static void test_watchdog_holds_winch_within_stale_periods(void **state)
     assert_int_equal(nc.n.stale_episodes, 1);
 
     /* A retransmission of the last seq still gets the reply it got before. */
-    cm_sensor_t s = sample(19, 1);
+    cm_sensor_t s = test_sensor_sample(19, 1);
     assert_int_equal(node_core_on_sensor(&nc, 3, &s, &op, t + 5000, &out), NODE_REPLY_CACHED);
     assert_cmd_equal(&out, &reply);
     /* The stream resumes: the run goes on as if the silence had not been (a
@@ -202,12 +190,12 @@ static void test_watchdog_holds_winch_within_stale_periods(void **state)
     cm_command_t want;
     assert_int_equal(cm_init(&ref, &params), 0);
     for (uint32_t k = 0; k < 20; k++) {
-        cm_sensor_t r = sample(k, tension_at(k));
+        cm_sensor_t r = test_sensor_sample(k, tension_at(k));
         cm_step(&ref, &r, &op, &want);
     }
     int64_t resume = t + 6000;
     for (uint32_t k = 20; k < 30; k++) {
-        s = sample(k, tension_at(k));
+        s = test_sensor_sample(k, tension_at(k));
         assert_int_equal(node_core_on_sensor(&nc, 3, &s, &op, resume + 100 * (k - 20), &out), NODE_REPLY_NEW);
         cm_step(&ref, &s, &op, &want);
         assert_cmd_equal(&out, &want);
@@ -224,7 +212,7 @@ static void test_watchdog_catches_up_after_a_late_poll(void **state)
     init(&nc, 200);
     const cm_operator_t op = auto_mode();
     cm_command_t out;
-    cm_sensor_t s = sample(0, 31138);
+    cm_sensor_t s = test_sensor_sample(0, 31138);
     node_core_on_sensor(&nc, 1, &s, &op, 0, &out);
     assert_int_equal(node_core_poll(&nc, 200, &out), 1);
     /* The host slept through several periods: one step now, the next a period later. */

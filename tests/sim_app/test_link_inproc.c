@@ -11,19 +11,7 @@
 
 #include "cablesim/link_inproc.h"
 
-static cm_sensor_t sample(uint32_t seq, int32_t tension_cn)
-{
-    cm_sensor_t s;
-    memset(&s, 0, sizeof s);
-    s.seq = seq;
-    s.tension_cn = tension_cn;
-    s.tension_valid = 1;
-    s.tension_fresh = 1;
-    s.scope_mm = 487680;
-    s.ship_speed_mmps = 1829;
-    s.vehicle_depth_cm = 10000;
-    return s;
-}
+#include "../common/test_sensor.h"
 
 /* field by field: padding bytes carry no meaning */
 static void assert_cmd_equal(const cm_command_t *a, const cm_command_t *b)
@@ -58,11 +46,11 @@ static void test_repeated_seq_is_cached(void **state)
 
     for (uint32_t k = 0; k < 50; k++) {
         /* a tension that moves, so every step changes the controller's state */
-        cm_sensor_t s = sample(k, 30000 + 100 * (int32_t)k);
+        cm_sensor_t s = test_sensor_sample(k, 30000 + 100 * (int32_t)k);
         cm_command_t got, again, want;
         assert_int_equal(link->exchange(link->ctx, &s, &op, &got, err, sizeof err), 0);
         /* the retransmission carries the same seq; even with other data it must not step */
-        cm_sensor_t s2 = sample(k, 1);
+        cm_sensor_t s2 = test_sensor_sample(k, 1);
         assert_int_equal(link->exchange(link->ctx, &s2, &op, &again, err, sizeof err), 0);
         cm_step(&ref, &s, &op, &want);
         assert_int_equal(got.seq, k);
