@@ -12,7 +12,7 @@
 
 #include "node_core.h"
 
-#include "../common/test_sensor.h"
+#include "../common/test_io.h"
 
 static cm_params_t params;
 
@@ -23,17 +23,6 @@ static cm_operator_t auto_mode(void)
     op.op_seq = 1;
     op.mode_request = CM_MODE_AUTO;
     return op;
-}
-
-static void assert_cmd_equal(const cm_command_t *a, const cm_command_t *b)
-{
-    assert_int_equal(a->seq, b->seq);
-    assert_int_equal(a->payout_rate_cmd_umps, b->payout_rate_cmd_umps);
-    assert_int_equal(a->vehicle_speed_cmd_umps, b->vehicle_speed_cmd_umps);
-    assert_int_equal(a->mode, b->mode);
-    assert_int_equal(a->status, b->status);
-    assert_int_equal(a->scope_goal_mm, b->scope_goal_mm);
-    assert_int_equal(a->tension_goal_cn, b->tension_goal_cn);
 }
 
 static void init(node_core_t *nc, int64_t stale_ms)
@@ -61,12 +50,12 @@ static void test_repeats_are_cached_and_do_not_step(void **state)
         cm_command_t got, want, again;
         assert_int_equal(node_core_on_sensor(&nc, 42, &s, &op, 10 * k, &got), NODE_REPLY_NEW);
         cm_step(&ref, &s, &op, &want);
-        assert_cmd_equal(&got, &want);
+        test_assert_cmd_equal(&got, &want);
         /* Retransmissions, even with different contents, get the cached reply. */
         for (int r = 0; r < (int)(k % 3); r++) {
             cm_sensor_t s2 = test_sensor_sample(k, 1);
             assert_int_equal(node_core_on_sensor(&nc, 42, &s2, &op, 10 * k + 1, &again), NODE_REPLY_CACHED);
-            assert_cmd_equal(&again, &want);
+            test_assert_cmd_equal(&again, &want);
         }
     }
     assert_true(nc.last_reply.payout_rate_cmd_umps != 0); /* the law was really running */
@@ -116,7 +105,7 @@ static void test_new_run_reinitializes(void **state)
         cm_sensor_t s = test_sensor_sample(k, tension_at(k + 3));
         assert_int_equal(node_core_on_sensor(&nc, 8, &s, &op, 29 + 1000 + k, &a), NODE_REPLY_NEW);
         assert_int_equal(node_core_on_sensor(&fresh, 99, &s, &op, 29 + 1000 + k, &b), NODE_REPLY_NEW);
-        assert_cmd_equal(&a, &b);
+        test_assert_cmd_equal(&a, &b);
     }
     assert_int_equal(nc.n.runs, 2);
     /* The old run is now the intruder. */
@@ -182,7 +171,7 @@ static void test_watchdog_holds_winch_within_stale_periods(void **state)
     /* A retransmission of the last seq still gets the reply it got before. */
     cm_sensor_t s = test_sensor_sample(19, 1);
     assert_int_equal(node_core_on_sensor(&nc, 3, &s, &op, t + 5000, &out), NODE_REPLY_CACHED);
-    assert_cmd_equal(&out, &reply);
+    test_assert_cmd_equal(&out, &reply);
     /* The stream resumes: the run goes on as if the silence had not been (a
      * reference controller never saw the watchdog's steps), and the watchdog
      * disarms until the next silence. */
@@ -198,7 +187,7 @@ static void test_watchdog_holds_winch_within_stale_periods(void **state)
         s = test_sensor_sample(k, tension_at(k));
         assert_int_equal(node_core_on_sensor(&nc, 3, &s, &op, resume + 100 * (k - 20), &out), NODE_REPLY_NEW);
         cm_step(&ref, &s, &op, &want);
-        assert_cmd_equal(&out, &want);
+        test_assert_cmd_equal(&out, &want);
     }
     assert_true(out.payout_rate_cmd_umps != 0);
     assert_int_equal(nc.stale, 0);

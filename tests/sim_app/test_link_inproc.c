@@ -11,19 +11,7 @@
 
 #include "cablesim/link_inproc.h"
 
-#include "../common/test_sensor.h"
-
-/* field by field: padding bytes carry no meaning */
-static void assert_cmd_equal(const cm_command_t *a, const cm_command_t *b)
-{
-    assert_int_equal(a->seq, b->seq);
-    assert_int_equal(a->payout_rate_cmd_umps, b->payout_rate_cmd_umps);
-    assert_int_equal(a->vehicle_speed_cmd_umps, b->vehicle_speed_cmd_umps);
-    assert_int_equal(a->mode, b->mode);
-    assert_int_equal(a->status, b->status);
-    assert_int_equal(a->scope_goal_mm, b->scope_goal_mm);
-    assert_int_equal(a->tension_goal_cn, b->tension_goal_cn);
-}
+#include "../common/test_io.h"
 
 static void test_repeated_seq_is_cached(void **state)
 {
@@ -54,8 +42,8 @@ static void test_repeated_seq_is_cached(void **state)
         assert_int_equal(link->exchange(link->ctx, &s2, &op, &again, err, sizeof err), 0);
         cm_step(&ref, &s, &op, &want);
         assert_int_equal(got.seq, k);
-        assert_cmd_equal(&got, &want);
-        assert_cmd_equal(&again, &want);
+        test_assert_cmd_equal(&got, &want);
+        test_assert_cmd_equal(&again, &want);
     }
     link->close(link->ctx);
 }
