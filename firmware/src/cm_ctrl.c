@@ -149,22 +149,26 @@ static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal_100un, int render,
          * remainder cleared. I stays inside +-L_s; what the preload needs
          * beyond it (bump) is added to the output and fades out linearly in
          * CM_BUMP_PERIODS, so the output has no step (INT_AT_LIMIT shows it). */
-        int32_t want_e8 = cm_sat32((int64_t)c->payout_umps * 100 - cm_law_p_e8(p, e));
+        /* The preload is exact in int64: |u_prev - P| reaches 0.84 + 21.5 m/s
+         * (P saturates), beyond an int32 in 1e-8 m/s. Saturating it instead
+         * cost the transfer its bumplessness and, with L_s = 0, left
+         * bump = INT32_MIN for the fade to negate. |bump| < 2^32. */
+        int64_t want_e8 = (int64_t)c->payout_umps * 100 - cm_law_p_e8(p, e);
         int32_t lim_e8 = p->int_limit_umps * 100;
-        c->integ = cm_clamp32(want_e8, -lim_e8, lim_e8);
+        c->integ = (int32_t)(want_e8 < -lim_e8 ? -lim_e8 : (want_e8 > lim_e8 ? lim_e8 : want_e8));
         c->integ_rem = 0;
-        c->bump_e8 = want_e8 - c->integ; /* |.| < 2^31: want and I have the same sign */
-        int32_t mag = cm_abs32(c->bump_e8);
+        c->bump_e8 = want_e8 - c->integ;
+        int64_t mag = c->bump_e8 < 0 ? -c->bump_e8 : c->bump_e8;
         /* rounded up; in int64 because the core already needs the 64-bit
          * division (an M0+ would otherwise link a second one, ~460 B) */
-        c->bump_step_e8 = (int32_t)(((int64_t)mag + CM_BUMP_PERIODS - 1) / CM_BUMP_PERIODS);
+        c->bump_step_e8 = (int32_t)((mag + CM_BUMP_PERIODS - 1) / CM_BUMP_PERIODS);
     }
     int32_t u_raw = cm_div_round32((int64_t)cm_law_p_e8(p, e) + c->integ + c->bump_e8, 100);
     /* the excess fades toward 0 */
     if (c->bump_e8 > 0)
         c->bump_e8 = c->bump_e8 > c->bump_step_e8 ? c->bump_e8 - c->bump_step_e8 : 0;
     else if (c->bump_e8 < 0)
-        c->bump_e8 = -c->bump_e8 > c->bump_step_e8 ? c->bump_e8 + c->bump_step_e8 : 0;
+        c->bump_e8 = c->bump_e8 < -(int64_t)c->bump_step_e8 ? c->bump_e8 + c->bump_step_e8 : 0;
     uint8_t rate_held = 0;
     int32_t u = cm_law_limit(u_raw, p->rate_max_umps, &rate_held);
     if (rate_held)

@@ -50,18 +50,18 @@
 
 /* Controller state (the data). Treat as opaque; read through the accessors. */
 typedef struct {
-    const cm_params_t *p;         /* the model; must outlive the controller, unchanged */
-    uint32_t last_op_seq;         /* op_seq of the last operator command seen */
-    cm_operator_t op;             /* last accepted operator command */
-    int32_t integ;                /* I, LSB 1e-8 m/s */
-    int32_t integ_rem;            /* integration remainder, LSB 1e-17 m/s, |.| < 1e9 */
-    int32_t bump_e8;              /* preload excess beyond +-L_s still in the output, LSB 1e-8 m/s */
-    int32_t bump_step_e8;         /* its decrement per period (it fades in CM_BUMP_PERIODS) */
-    int32_t tension_cn;           /* last accepted tension sample */
-    int32_t prev_scope_mm;        /* last in-range payout counter reading */
-    int32_t ship_mmps;            /* last in-range ship speed */
-    int32_t payout_umps;          /* payout command of the previous period */
-    int32_t scope_goal_10um;      /* table L_c, LSB 1e-5 m */
+    const cm_params_t *p;    /* the model; must outlive the controller, unchanged */
+    uint32_t last_op_seq;    /* op_seq of the last operator command seen */
+    cm_operator_t op;        /* last accepted operator command */
+    int32_t integ;           /* I, LSB 1e-8 m/s */
+    int32_t integ_rem;       /* integration remainder, LSB 1e-17 m/s, |.| < 1e9 */
+    int64_t bump_e8;         /* preload excess beyond +-L_s still in the output, LSB 1e-8 m/s, |.| < 2^32 */
+    int32_t bump_step_e8;    /* its decrement per period (it fades in CM_BUMP_PERIODS), < 2^29 */
+    int32_t tension_cn;      /* last accepted tension sample */
+    int32_t prev_scope_mm;   /* last in-range payout counter reading */
+    int32_t ship_mmps;       /* last in-range ship speed */
+    int32_t payout_umps;     /* payout command of the previous period */
+    int32_t scope_goal_10um; /* table L_c, LSB 1e-5 m */
     int32_t tension_goal_100un;   /* table T_c, LSB 1e-4 N */
     uint16_t stale_count;         /* periods since the last fresh tension sample */
     uint16_t good_count;          /* consecutive good fresh samples */
