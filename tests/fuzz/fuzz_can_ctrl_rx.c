@@ -1,0 +1,108 @@
+/* The controller's CAN receive path (cm_can_ctrl_rx): any frame sequence.
+ * Oracles: a wrong DLC, a bad CRC or a broken counter is rejected, with that
+ * reason and one count; a tick is assembled only from the six data frames of
+ * that tick (their SeqLo equal to the Sync's); the tick's values are in their
+ * signals' ranges, and packed again they give the accepted frames' bits. */
+#include "fuzz_can.h"
+
+static const uint16_t ids[CM_CAN_SIM_FRAMES] = {
+    CM_CAN_ID_SENSOR_TENSION, CM_CAN_ID_SENSOR_WINCH,    CM_CAN_ID_SENSOR_VEHICLE, CM_CAN_ID_OPERATOR_MODE,
+    CM_CAN_ID_OPERATOR_GOALS, CM_CAN_ID_OPERATOR_MANUAL, CM_CAN_ID_SYNC,
+};
+#define SYNC (CM_CAN_SIM_FRAMES - 1u)
+
+static int index_of(uint16_t id)
+{
+    for (unsigned i = 0; i < CM_CAN_SIM_FRAMES; i++)
+        if (ids[i] == id)
+            return (int)i;
+    return -1;
+}
+
+static void check_tick(const cm_sensor_t *s, const cm_operator_t *op, const cm_can_frame_t *sync,
+                       const cm_can_frame_t held[SYNC])
+{
+    uint32_t seq = (uint32_t)sync->data[2] | (uint32_t)sync->data[3] << 8 | (uint32_t)sync->data[4] << 16 |
+                   (uint32_t)sync->data[5] << 24;
+    FUZZ_CHECK(s->seq == seq, "tick seq %u, Sync carries %u", s->seq, seq);
+    FUZZ_CHECK(s->tension_cn >= 0 && s->tension_cn <= CM_CAN_U24_MAX, "tension %d", s->tension_cn);
+    FUZZ_CHECK(s->tension_valid <= 1 && s->tension_fresh <= 1, "flags %u %u", s->tension_valid, s->tension_fresh);
+    FUZZ_CHECK(s->scope_mm >= 0 && s->scope_mm <= CM_CAN_U23_MAX, "scope %d", s->scope_mm);
+    FUZZ_CHECK(s->ship_speed_mmps >= CM_CAN_S16_MIN && s->ship_speed_mmps <= CM_CAN_S16_MAX, "ship %d",
+               s->ship_speed_mmps);
+    FUZZ_CHECK(s->vehicle_depth_cm >= 0 && s->vehicle_depth_cm <= CM_CAN_U16_MAX, "depth %d", s->vehicle_depth_cm);
+    FUZZ_CHECK(s->lateral_offset_dm >= CM_CAN_S16_MIN && s->lateral_offset_dm <= CM_CAN_S16_MAX, "lateral %d",
+               s->lateral_offset_dm);
+    FUZZ_CHECK(op->mode_request <= CM_CAN_MODE_MAX && op->override_scope <= 1 && op->override_tension <= 1 &&
+                   op->fault_reset <= 1,
+               "operator mode %u flags", op->mode_request);
+    FUZZ_CHECK(op->scope_goal_mm >= 0 && op->scope_goal_mm <= CM_CAN_U23_MAX, "scope goal %d", op->scope_goal_mm);
+    FUZZ_CHECK(op->tension_goal_cn >= 0 && op->tension_goal_cn <= CM_CAN_U24_MAX, "tension goal %d",
+               op->tension_goal_cn);
+    FUZZ_CHECK(op->manual_payout_umps >= CM_CAN_S24_MIN && op->manual_payout_umps <= CM_CAN_S24_MAX, "manual %d",
+               op->manual_payout_umps);
+    /* the values, packed again, are the accepted frames bit for bit */
+    cm_can_tx_t tx;
+    cm_can_tx_init(&tx);
+    cm_can_frame_t again[CM_CAN_SIM_FRAMES];
+    FUZZ_CHECK(cm_can_encode_sim(&tx, s, op, again) == 0, "a decoded tick does not encode");
+    for (unsigned i = 0; i < CM_CAN_SIM_FRAMES; i++) {
+        const cm_can_frame_t *f = i == SYNC ? sync : &held[i];
+        FUZZ_CHECK(again[i].id == f->id && same_payload(again[i].data, f->data), "frame 0x%03x repacked differs",
+                   f->id);
+    }
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    fuzz_in_t in = {data, size};
+    cm_can_ctrl_rx_t rx;
+    cm_can_ctrl_rx_init(&rx);
+    ref_e2e_t e2e[CM_CAN_SIM_FRAMES];
+    memset(e2e, 0, sizeof e2e);
+    cm_can_frame_t held[SYNC];
+    int have[SYNC] = {0};
+    cm_can_frame_t f;
+    while (fuzz_can_frame(&in, &f)) {
+        uint32_t before[CM_CAN_REJ_KINDS];
+        memcpy(before, rx.rejects, sizeof before);
+        cm_sensor_t s;
+        cm_operator_t op;
+        memset(&s, 0xA5, sizeof s);
+        memset(&op, 0xA5, sizeof op);
+        enum cm_can_reject why = CM_CAN_REJ_KINDS;
+        int r = cm_can_ctrl_rx(&rx, &f, &s, &op, &why);
+        int idx = index_of(f.id);
+        int want = idx < 0 ? CM_CAN_REJ_UNKNOWN : ref_e2e(&e2e[idx], &f);
+        check_reject(r, why, want, before, rx.rejects, &f);
+        FUZZ_CHECK(r == CM_CAN_RX_REJECTED || r == CM_CAN_RX_ACCEPTED || r == CM_CAN_RX_TICK, "result %d", r);
+        if (r != CM_CAN_RX_REJECTED) {
+            FUZZ_CHECK(f.dlc == CM_CAN_DLC && ref_crc_ok(&f), "accepted a frame with DLC %u or a bad CRC", f.dlc);
+        }
+        if (idx < 0)
+            continue;
+        if ((unsigned)idx != SYNC) {
+            FUZZ_CHECK(r != CM_CAN_RX_TICK, "a data frame closed a tick");
+            if (r == CM_CAN_RX_ACCEPTED) {
+                held[idx] = f;
+                have[idx] = 1;
+            }
+            continue;
+        }
+        FUZZ_CHECK(r != CM_CAN_RX_ACCEPTED, "Sync accepted without a tick");
+        if (r == CM_CAN_RX_TICK || (r == CM_CAN_RX_REJECTED && why == CM_CAN_REJ_STALE)) {
+            unsigned seqlo = (f.data[2] & 0x0Fu);
+            int complete = 1;
+            for (unsigned i = 0; i < SYNC; i++)
+                complete &= have[i] && (held[i].data[1] >> 4) == seqlo;
+            FUZZ_CHECK(complete == (r == CM_CAN_RX_TICK), "tick %s with the data frames %s", r == CM_CAN_RX_TICK ? "closed" : "refused",
+                       complete ? "complete" : "incomplete");
+            if (r == CM_CAN_RX_TICK)
+                check_tick(&s, &op, &f, held);
+            memset(have, 0, sizeof have);
+        } else {
+            FUZZ_CHECK(s.seq == 0xA5A5A5A5u && op.op_seq == 0xA5A5A5A5u, "a rejected Sync wrote the tick");
+        }
+    }
+    return 0;
+}

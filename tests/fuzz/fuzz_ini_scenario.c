@@ -1,0 +1,35 @@
+/* The simulator's scenario loader on any file, as cablesim reads one
+ * (cs_scenario_load_all: its own sections by sim/app/scenario.c, the
+ * controller's by cm_config_load). Oracles: an error starts with FILE:LINE:
+ * naming a line of the file; an accepted scenario holds values inside the
+ * ranges scenario.c documents, and parameters cm_params_check accepts. */
+#include <math.h>
+
+#include "cablesim/scenario_ctrl.h"
+#include "fuzz_ini.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    const char *path = fuzz_ini_write(data, size);
+    static cs_scenario_t sc; /* large: not on the stack */
+    cm_params_t p;
+    char err[512] = "";
+    int r = cs_scenario_load_all(path, &sc, &p, err, sizeof err);
+    if (r != 0) {
+        FUZZ_CHECK(r == -1, "result %d", r);
+        fuzz_ini_check_error(err, path, data, size);
+        return 0;
+    }
+    FUZZ_CHECK(cm_params_check(&p) == CM_OK, "accepted parameters fail cm_params_check");
+    FUZZ_CHECK(sc.n_events >= 0 && sc.n_events <= CS_SCENARIO_MAX_EVENTS, "%d events", sc.n_events);
+    FUZZ_CHECK(isfinite(sc.duration_s) && sc.duration_s > 0, "duration %g", sc.duration_s);
+    FUZZ_CHECK(isfinite(sc.model.dt_s) && sc.model.dt_s > 0, "dt %g", sc.model.dt_s);
+    for (int i = 0; i < sc.n_events; i++) {
+        FUZZ_CHECK(isfinite(sc.events[i].t_s) && sc.events[i].t_s >= 0, "event time %g", sc.events[i].t_s);
+        FUZZ_CHECK(i == 0 || sc.events[i].t_s >= sc.events[i - 1].t_s, "events out of order");
+        FUZZ_CHECK(sc.events[i].have != 0, "an event that changes nothing");
+        FUZZ_CHECK(sc.events[i].line >= 1 && sc.events[i].line <= fuzz_ini_lines(data, size), "event line %d",
+                   sc.events[i].line);
+    }
+    return 0;
+}
