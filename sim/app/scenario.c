@@ -108,7 +108,19 @@ typedef struct {
     FILE *f;
     int line;
     int too_long; /* first line that did not fit inih's buffer, 0 = none */
+    int nul_line; /* first line holding a NUL byte, 0 = none */
 } line_reader_t;
+
+/* A NUL byte ends the line for inih while fgets reads on: the rest vanished,
+ * or came back as a line the file does not have. With the buffer prefilled
+ * with '\n' the last NUL in it is fgets' terminator; one before is data. */
+static int has_nul(const char *buf, int size)
+{
+    const char *end = buf + size;
+    while (end > buf && end[-1] != '\0')
+        end--;
+    return end > buf && memchr(buf, '\0', (size_t)(end - 1 - buf)) != NULL;
+}
 
 typedef struct {
     const char *path;
@@ -127,10 +139,15 @@ typedef struct {
 static char *count_lines(char *buf, int size, void *stream)
 {
     line_reader_t *rd = stream;
+    memset(buf, '\n', (size_t)size);
     char *r = fgets(buf, size, rd->f);
     if (!r)
         return NULL;
     rd->line++;
+    if (has_nul(buf, size)) {
+        rd->nul_line = rd->line;
+        return NULL;
+    }
     size_t len = strlen(buf);
     if (len > 0 && buf[len - 1] != '\n' && !feof(rd->f)) {
         /* inih would read the rest as a new line: refuse instead */
@@ -526,6 +543,10 @@ int cs_scenario_load(const char *path, cs_scenario_t *sc, cs_foreign_key_fn fore
     }
     int r = ini_parse_stream(count_lines, &p.rd, handler, &p);
     fclose(p.rd.f);
+    if (p.rd.nul_line) {
+        snprintf(err, err_len, "%s:%d: NUL byte in the line (not a text file?)", path, p.rd.nul_line);
+        return -1;
+    }
     if (p.rd.too_long) {
         snprintf(err, err_len, "%s:%d: line longer than %d characters", path, p.rd.too_long,
                  INI_MAX_LINE - 1);

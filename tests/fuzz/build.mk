@@ -4,6 +4,8 @@ $(call cmocka_test,test_core_overflow,tests/fuzz/test_core_overflow.c,cablemgr_h
 
 FUZZ_HARNESSES := can_ctrl_rx can_sim_rx lcm_node lcm_sim ini_config ini_scenario core
 FUZZ_SECONDS ?= 60
+# The INI harnesses write each input to a file: on tmpfs that is ~30x faster.
+FUZZ_TMP := $(if $(wildcard /dev/shm/.),/dev/shm,$(CURDIR)/$(BUILD))
 
 # Per harness: the code under test, as sources (the libFuzzer build compiles
 # them with coverage) and as the libraries of the san variant (the replay).
@@ -68,7 +70,8 @@ fuzz: $(FUZZ_BINS)
 	@set -e; for h in $(FUZZ_HARNESSES); do \
 	  mkdir -p $(FUZZ_DIR)/work/$$h $(FUZZ_DIR)/artifacts/$$h tests/fuzz/corpus/$$h tests/fuzz/regress/$$h; \
 	  echo "== fuzz_$$h: $(FUZZ_SECONDS) s"; \
-	  TMPDIR=$(FUZZ_DIR) nice $(FUZZ_DIR)/bin/fuzz_$$h -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 \
+	  TMPDIR=$(FUZZ_TMP) nice $(FUZZ_DIR)/bin/fuzz_$$h -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 \
+	    $$(case $$h in ini_*) echo -dict=tests/fuzz/ini.dict;; esac) \
 	    -artifact_prefix=$(FUZZ_DIR)/artifacts/$$h/ $(FUZZ_DIR)/work/$$h tests/fuzz/corpus/$$h tests/fuzz/regress/$$h \
 	    > $(FUZZ_DIR)/fuzz_$$h.log 2>&1 || { tail -40 $(FUZZ_DIR)/fuzz_$$h.log; exit 1; }; \
 	  grep -E '^#[0-9]+.*(DONE|cov:)' $(FUZZ_DIR)/fuzz_$$h.log | tail -1; \
@@ -79,7 +82,7 @@ fuzz: $(FUZZ_BINS)
 # only the inputs that add coverage).
 fuzz-merge: $(FUZZ_BINS)
 	@set -e; for h in $(FUZZ_HARNESSES); do \
-	  TMPDIR=$(FUZZ_DIR) nice $(FUZZ_DIR)/bin/fuzz_$$h -merge=1 tests/fuzz/corpus/$$h $(FUZZ_DIR)/work/$$h \
+	  TMPDIR=$(FUZZ_TMP) nice $(FUZZ_DIR)/bin/fuzz_$$h -merge=1 tests/fuzz/corpus/$$h $(FUZZ_DIR)/work/$$h \
 	    > $(FUZZ_DIR)/merge_$$h.log 2>&1 || { tail -20 $(FUZZ_DIR)/merge_$$h.log; exit 1; }; \
 	  echo "fuzz_$$h: $$(ls tests/fuzz/corpus/$$h | wc -l) corpus files"; \
 	done
@@ -88,7 +91,7 @@ fuzz-merge: $(FUZZ_BINS)
 # (gcc, ASan/UBSan, no libFuzzer needed).
 test-fuzz-replay: $(FUZZ_REPLAYS)
 	@set -e; for h in $(FUZZ_HARNESSES); do \
-	  TMPDIR=$(BUILD) $(BUILD)/san/tests/fuzz_replay_$$h tests/fuzz/corpus/$$h tests/fuzz/regress/$$h; \
+	  TMPDIR=$(FUZZ_TMP) $(BUILD)/san/tests/fuzz_replay_$$h tests/fuzz/corpus/$$h tests/fuzz/regress/$$h; \
 	done
 TEST_GOALS += test-fuzz-replay
 

@@ -24,7 +24,7 @@ static int32_t pick(fuzz_in_t *in, int32_t def, int32_t lo, int32_t hi)
     if (how == 0)
         return def;
     int32_t raw = fuzz_i32(in);
-    if (how == 1)
+    if (how == 1 || hi < lo)
         return raw;
     uint64_t span = (uint64_t)((int64_t)hi - lo) + 1;
     return (int32_t)((int64_t)lo + (int64_t)((uint64_t)(uint32_t)raw % span));
@@ -76,10 +76,11 @@ static void fuzz_params(fuzz_in_t *in, cm_params_t *p)
               raw);
     fuzz_axis(in, g->lateral_dm, g->n_lateral < CM_GOAL_MAX_LATERAL ? g->n_lateral : CM_GOAL_MAX_LATERAL,
               CM_LATERAL_MIN_DM, CM_LATERAL_MAX_DM, raw);
-    int32_t tmax = p->render_cn - p->render_hyst_cn - 1;
+    int64_t tmax64 = (int64_t)p->render_cn - p->render_hyst_cn - 1;
+    int32_t tmax = tmax64 > CM_TENSION_MAX_CN ? CM_TENSION_MAX_CN : (tmax64 < 1 ? 1 : (int32_t)tmax64);
     for (unsigned i = 0; i < CM_GOAL_MAX_POINTS && i < n; i++) {
         g->scope_mm[i] = pick(in, g->scope_mm[i % 6], p->scope_min_mm, p->scope_max_mm);
-        g->tension_cn[i] = pick(in, g->tension_cn[i % 6], 1, tmax > 1 ? tmax : 1);
+        g->tension_cn[i] = pick(in, g->tension_cn[i % 6], 1, tmax);
     }
 }
 

@@ -219,17 +219,36 @@ typedef struct {
     int line;          /* number of the line last handed to inih */
     int line_indented; /* it began with whitespace (a continuation) */
     int too_long;
+    int nul_line; /* first line holding a NUL byte, 0 = none */
     cm_params_t *p;
     char msg[256];
     int err_line;
+    int key_line[-CM_E_GOAL_TENSION + 1]; /* line that set the key err_key(-i) names */
+    int last_key_line;                    /* line of the last key of our sections */
 } load_t;
+
+/* A NUL byte ends the line for inih while fgets reads on: the rest vanished,
+ * or came back as a line the file does not have. With the buffer prefilled
+ * with '\n' the last NUL in it is fgets' terminator; one before is data. */
+static int has_nul(const char *str, int num)
+{
+    const char *end = str + num;
+    while (end > str && end[-1] != '\0')
+        end--;
+    return end > str && memchr(str, '\0', (size_t)(end - 1 - str)) != NULL;
+}
 
 static char *reader(char *str, int num, void *stream)
 {
     load_t *ld = stream;
+    memset(str, '\n', (size_t)num);
     if (!fgets(str, num, ld->f))
         return NULL;
     ld->line++;
+    if (has_nul(str, num)) {
+        ld->nul_line = ld->line;
+        return NULL;
+    }
     size_t n = strlen(str);
     if (n == (size_t)num - 1 && str[n - 1] != '\n' && !feof(ld->f)) {
         ld->too_long = 1;
@@ -238,6 +257,8 @@ static char *reader(char *str, int num, void *stream)
     ld->line_indented = str[0] == ' ' || str[0] == '\t';
     return str;
 }
+
+static void note_key_line(load_t *ld, const char *section, const char *name);
 
 static int handler(void *user, const char *section, const char *name, const char *value)
 {
@@ -250,6 +271,8 @@ static int handler(void *user, const char *section, const char *name, const char
         ld->err_line = ld->line;
         return 0;
     }
+    if (r == 0)
+        note_key_line(ld, section, name);
     return 1;
 }
 
@@ -298,6 +321,18 @@ static const char *err_key(int e)
     }
 }
 
+/* For the cross-key checks' message: where each key was set (a continuation
+ * line counts for its key). */
+static void note_key_line(load_t *ld, const char *section, const char *name)
+{
+    char key[96];
+    snprintf(key, sizeof key, "[%s] %s", section, name);
+    ld->last_key_line = ld->line;
+    for (int e = CM_E_KT; e >= CM_E_GOAL_TENSION; e--)
+        if (strcmp(err_key(e), key) == 0)
+            ld->key_line[-e] = ld->line;
+}
+
 int cm_config_load(const char *path, cm_params_t *p, char *err, size_t err_len)
 {
     if (!path || !p)
@@ -311,6 +346,8 @@ int cm_config_load(const char *path, cm_params_t *p, char *err, size_t err_len)
     ld.p = &work;
     int r = ini_parse_stream(reader, &ld, handler, &ld);
     fclose(ld.f);
+    if (ld.nul_line)
+        return fail(err, err_len, "%s:%d: NUL byte in the line (not a text file?)", path, ld.nul_line);
     if (ld.too_long)
         return fail(err, err_len,
                     "%s:%d: line longer than %d characters (continue a list on an indented line)", path,
@@ -320,8 +357,12 @@ int cm_config_load(const char *path, cm_params_t *p, char *err, size_t err_len)
     if (r != 0)
         return fail(err, err_len, "%s:%d: INI syntax error", path, r);
     int e = cm_params_check(&work);
-    if (e != CM_OK)
-        return fail(err, err_len, "%s: %s: %s", path, err_key(e), cm_strerror(e));
+    if (e != CM_OK) {
+        /* the line of the key named, else of the last key that changed the
+         * defaults (they pass the check, so one did) */
+        int line = e <= CM_E_KT && e >= CM_E_GOAL_TENSION && ld.key_line[-e] ? ld.key_line[-e] : ld.last_key_line;
+        return fail(err, err_len, "%s:%d: %s: %s", path, line, err_key(e), cm_strerror(e));
+    }
     *p = work;
     return 0;
 }
