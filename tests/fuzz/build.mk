@@ -67,16 +67,16 @@ all: $(FUZZ_REPLAYS)
 .PHONY: fuzz fuzz-build fuzz-merge test-fuzz-replay
 fuzz-build: $(FUZZ_BINS)
 fuzz: $(FUZZ_BINS)
-	@set -e; for h in $(FUZZ_HARNESSES); do \
+	@fail=0; for h in $(FUZZ_HARNESSES); do \
 	  mkdir -p $(FUZZ_DIR)/work/$$h $(FUZZ_DIR)/artifacts/$$h tests/fuzz/corpus/$$h tests/fuzz/regress/$$h; \
 	  echo "== fuzz_$$h: $(FUZZ_SECONDS) s"; \
 	  TMPDIR=$(FUZZ_TMP) nice $(FUZZ_DIR)/bin/fuzz_$$h -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 \
 	    $$(case $$h in ini_*) echo -dict=tests/fuzz/ini.dict;; esac) \
 	    -artifact_prefix=$(FUZZ_DIR)/artifacts/$$h/ $(FUZZ_DIR)/work/$$h tests/fuzz/corpus/$$h tests/fuzz/regress/$$h \
-	    > $(FUZZ_DIR)/fuzz_$$h.log 2>&1 || { tail -40 $(FUZZ_DIR)/fuzz_$$h.log; exit 1; }; \
+	    > $(FUZZ_DIR)/fuzz_$$h.log 2>&1 || { tail -40 $(FUZZ_DIR)/fuzz_$$h.log; fail=1; }; \
 	  grep -E '^#[0-9]+.*(DONE|cov:)' $(FUZZ_DIR)/fuzz_$$h.log | tail -1; \
 	  grep -E '^stat::number_of_executed_units' $(FUZZ_DIR)/fuzz_$$h.log; \
-	done
+	done; [ $$fail -eq 0 ] || { echo "fuzz: a harness failed (inputs in $(FUZZ_DIR)/artifacts/)"; exit 1; }
 
 # What a campaign grew, minimised into the committed corpus (-merge=1 adds
 # only the inputs that add coverage).

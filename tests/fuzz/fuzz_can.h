@@ -96,8 +96,8 @@ static void check_reject(int r, enum cm_can_reject why, int want, const uint32_t
                          const uint32_t *after, const cm_can_frame_t *f)
 {
     if (want >= 0) {
-        FUZZ_CHECK(r == CM_CAN_RX_REJECTED && (int)why == want, "id 0x%03x dlc %u: result %d reason %d, want reason %d",
-                   f->id, f->dlc, r, (int)why, want);
+        FUZZ_CHECK(r == CM_CAN_RX_REJECTED && (int)why == want,
+                   "id 0x%03x dlc %u: result %d reason %d, want reason %d", f->id, f->dlc, r, (int)why, want);
     }
     for (int k = 0; k < CM_CAN_REJ_KINDS; k++) {
         uint32_t d = after[k] - before[k];

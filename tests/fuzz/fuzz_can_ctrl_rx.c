@@ -26,21 +26,24 @@ static void check_tick(const cm_sensor_t *s, const cm_operator_t *op, const cm_c
                    (uint32_t)sync->data[5] << 24;
     FUZZ_CHECK(s->seq == seq, "tick seq %u, Sync carries %u", s->seq, seq);
     FUZZ_CHECK(s->tension_cn >= 0 && s->tension_cn <= CM_CAN_U24_MAX, "tension %d", s->tension_cn);
-    FUZZ_CHECK(s->tension_valid <= 1 && s->tension_fresh <= 1, "flags %u %u", s->tension_valid, s->tension_fresh);
+    FUZZ_CHECK(s->tension_valid <= 1 && s->tension_fresh <= 1, "flags %u %u", s->tension_valid,
+               s->tension_fresh);
     FUZZ_CHECK(s->scope_mm >= 0 && s->scope_mm <= CM_CAN_U23_MAX, "scope %d", s->scope_mm);
     FUZZ_CHECK(s->ship_speed_mmps >= CM_CAN_S16_MIN && s->ship_speed_mmps <= CM_CAN_S16_MAX, "ship %d",
                s->ship_speed_mmps);
-    FUZZ_CHECK(s->vehicle_depth_cm >= 0 && s->vehicle_depth_cm <= CM_CAN_U16_MAX, "depth %d", s->vehicle_depth_cm);
+    FUZZ_CHECK(s->vehicle_depth_cm >= 0 && s->vehicle_depth_cm <= CM_CAN_U16_MAX, "depth %d",
+               s->vehicle_depth_cm);
     FUZZ_CHECK(s->lateral_offset_dm >= CM_CAN_S16_MIN && s->lateral_offset_dm <= CM_CAN_S16_MAX, "lateral %d",
                s->lateral_offset_dm);
     FUZZ_CHECK(op->mode_request <= CM_CAN_MODE_MAX && op->override_scope <= 1 && op->override_tension <= 1 &&
                    op->fault_reset <= 1,
                "operator mode %u flags", op->mode_request);
-    FUZZ_CHECK(op->scope_goal_mm >= 0 && op->scope_goal_mm <= CM_CAN_U23_MAX, "scope goal %d", op->scope_goal_mm);
+    FUZZ_CHECK(op->scope_goal_mm >= 0 && op->scope_goal_mm <= CM_CAN_U23_MAX, "scope goal %d",
+               op->scope_goal_mm);
     FUZZ_CHECK(op->tension_goal_cn >= 0 && op->tension_goal_cn <= CM_CAN_U24_MAX, "tension goal %d",
                op->tension_goal_cn);
-    FUZZ_CHECK(op->manual_payout_umps >= CM_CAN_S24_MIN && op->manual_payout_umps <= CM_CAN_S24_MAX, "manual %d",
-               op->manual_payout_umps);
+    FUZZ_CHECK(op->manual_payout_umps >= CM_CAN_S24_MIN && op->manual_payout_umps <= CM_CAN_S24_MAX,
+               "manual %d", op->manual_payout_umps);
     /* the values, packed again, are the accepted frames bit for bit */
     cm_can_tx_t tx;
     cm_can_tx_init(&tx);
@@ -48,8 +51,8 @@ static void check_tick(const cm_sensor_t *s, const cm_operator_t *op, const cm_c
     FUZZ_CHECK(cm_can_encode_sim(&tx, s, op, again) == 0, "a decoded tick does not encode");
     for (unsigned i = 0; i < CM_CAN_SIM_FRAMES; i++) {
         const cm_can_frame_t *f = i == SYNC ? sync : &held[i];
-        FUZZ_CHECK(again[i].id == f->id && same_payload(again[i].data, f->data), "frame 0x%03x repacked differs",
-                   f->id);
+        FUZZ_CHECK(again[i].id == f->id && same_payload(again[i].data, f->data),
+                   "frame 0x%03x repacked differs", f->id);
     }
 }
 
@@ -77,7 +80,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         check_reject(r, why, want, before, rx.rejects, &f);
         FUZZ_CHECK(r == CM_CAN_RX_REJECTED || r == CM_CAN_RX_ACCEPTED || r == CM_CAN_RX_TICK, "result %d", r);
         if (r != CM_CAN_RX_REJECTED) {
-            FUZZ_CHECK(f.dlc == CM_CAN_DLC && ref_crc_ok(&f), "accepted a frame with DLC %u or a bad CRC", f.dlc);
+            FUZZ_CHECK(f.dlc == CM_CAN_DLC && ref_crc_ok(&f), "accepted a frame with DLC %u or a bad CRC",
+                       f.dlc);
         }
         if (idx < 0)
             continue;
@@ -95,8 +99,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             int complete = 1;
             for (unsigned i = 0; i < SYNC; i++)
                 complete &= have[i] && (held[i].data[1] >> 4) == seqlo;
-            FUZZ_CHECK(complete == (r == CM_CAN_RX_TICK), "tick %s with the data frames %s", r == CM_CAN_RX_TICK ? "closed" : "refused",
-                       complete ? "complete" : "incomplete");
+            FUZZ_CHECK(complete == (r == CM_CAN_RX_TICK), "tick %s with the data frames %s",
+                       r == CM_CAN_RX_TICK ? "closed" : "refused", complete ? "complete" : "incomplete");
             if (r == CM_CAN_RX_TICK)
                 check_tick(&s, &op, &f, held);
             memset(have, 0, sizeof have);

@@ -21,11 +21,12 @@ static int index_of(uint16_t id)
 static void check_answer(const cm_command_t *c, int watchdog, const cm_can_frame_t *status,
                          const cm_can_frame_t held[2])
 {
-    FUZZ_CHECK(c->payout_rate_cmd_umps >= CM_CAN_S24_MIN && c->payout_rate_cmd_umps <= CM_CAN_S24_MAX, "payout %d",
-               c->payout_rate_cmd_umps);
+    FUZZ_CHECK(c->payout_rate_cmd_umps >= CM_CAN_S24_MIN && c->payout_rate_cmd_umps <= CM_CAN_S24_MAX,
+               "payout %d", c->payout_rate_cmd_umps);
     FUZZ_CHECK(c->vehicle_speed_cmd_umps >= CM_CAN_S24_MIN && c->vehicle_speed_cmd_umps <= CM_CAN_S24_MAX,
                "vehicle %d", c->vehicle_speed_cmd_umps);
-    FUZZ_CHECK(c->scope_goal_mm >= 0 && c->scope_goal_mm <= CM_CAN_U23_MAX, "scope goal %d", c->scope_goal_mm);
+    FUZZ_CHECK(c->scope_goal_mm >= 0 && c->scope_goal_mm <= CM_CAN_U23_MAX, "scope goal %d",
+               c->scope_goal_mm);
     FUZZ_CHECK(c->tension_goal_cn >= 0 && c->tension_goal_cn <= CM_CAN_U24_MAX, "tension goal %d",
                c->tension_goal_cn);
     FUZZ_CHECK(c->mode <= CM_CAN_MODE_MAX, "mode %u", c->mode);
@@ -61,7 +62,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         int want = idx < 0 ? CM_CAN_REJ_UNKNOWN : ref_e2e(&e2e[idx], &f);
         check_reject(r, why, want, before, rx.rejects, &f);
         if (r != CM_CAN_RX_REJECTED) {
-            FUZZ_CHECK(f.dlc == CM_CAN_DLC && ref_crc_ok(&f), "accepted a frame with DLC %u or a bad CRC", f.dlc);
+            FUZZ_CHECK(f.dlc == CM_CAN_DLC && ref_crc_ok(&f), "accepted a frame with DLC %u or a bad CRC",
+                       f.dlc);
         }
         if (r != CM_CAN_RX_TICK) {
             FUZZ_CHECK(c.seq == 0xA5A5A5A5u, "the answer was written without a tick");
@@ -84,20 +86,24 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         /* Status: mode in bits 12..13, Watchdog bit 14 */
         int watchdog = (f.data[1] >> 6) & 1;
-        if (r == CM_CAN_RX_TICK || r == CM_CAN_RX_ACCEPTED || (r == CM_CAN_RX_REJECTED && why == CM_CAN_REJ_STALE)) {
+        if (r == CM_CAN_RX_TICK || r == CM_CAN_RX_ACCEPTED ||
+            (r == CM_CAN_RX_REJECTED && why == CM_CAN_REJ_STALE)) {
             unsigned seqlo = f.data[2] & 0x0Fu;
             int complete = have[CMD] && have[GOALS] && (held[CMD].data[1] >> 4) == seqlo &&
                            (held[GOALS].data[1] >> 4) == seqlo;
             FUZZ_CHECK(complete == (r != CM_CAN_RX_REJECTED), "Status %s with the answer's frames %s",
-                       r != CM_CAN_RX_REJECTED ? "accepted" : "refused", complete ? "complete" : "incomplete");
-            FUZZ_CHECK((r == CM_CAN_RX_TICK) == (complete && !watchdog), "a watchdog Status answered, or an answer was lost");
+                       r != CM_CAN_RX_REJECTED ? "accepted" : "refused",
+                       complete ? "complete" : "incomplete");
+            FUZZ_CHECK((r == CM_CAN_RX_TICK) == (complete && !watchdog),
+                       "a watchdog Status answered, or an answer was lost");
             if (r == CM_CAN_RX_TICK)
                 check_answer(&c, 0, &f, held);
             if (r == CM_CAN_RX_ACCEPTED) {
                 watchdogs++;
                 check_answer(&rx.watchdog, 1, &f, held);
             }
-            FUZZ_CHECK(rx.watchdog_cmds == watchdogs, "watchdog commands %u, accepted %u", rx.watchdog_cmds, watchdogs);
+            FUZZ_CHECK(rx.watchdog_cmds == watchdogs, "watchdog commands %u, accepted %u", rx.watchdog_cmds,
+                       watchdogs);
             have[CMD] = have[GOALS] = 0;
         }
     }

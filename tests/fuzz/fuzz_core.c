@@ -72,8 +72,8 @@ static void fuzz_params(fuzz_in_t *in, cm_params_t *p)
     }
     fuzz_axis(in, g->speed_mmps, g->n_speed < CM_GOAL_MAX_AXIS ? g->n_speed : CM_GOAL_MAX_AXIS,
               CM_SHIP_SPEED_MIN_MMPS, CM_SHIP_SPEED_MAX_MMPS, raw);
-    fuzz_axis(in, g->depth_cm, g->n_depth < CM_GOAL_MAX_AXIS ? g->n_depth : CM_GOAL_MAX_AXIS, 0, CM_DEPTH_MAX_CM,
-              raw);
+    fuzz_axis(in, g->depth_cm, g->n_depth < CM_GOAL_MAX_AXIS ? g->n_depth : CM_GOAL_MAX_AXIS, 0,
+              CM_DEPTH_MAX_CM, raw);
     fuzz_axis(in, g->lateral_dm, g->n_lateral < CM_GOAL_MAX_LATERAL ? g->n_lateral : CM_GOAL_MAX_LATERAL,
               CM_LATERAL_MIN_DM, CM_LATERAL_MAX_DM, raw);
     int64_t tmax64 = (int64_t)p->render_cn - p->render_hyst_cn - 1;
@@ -99,7 +99,8 @@ static void check_refused(const cm_params_t *p, int err)
 {
     cm_ctrl_t c;
     FUZZ_CHECK(cm_init(&c, p) == err, "cm_init and cm_params_check disagree");
-    cm_sensor_t s = {.seq = 7, .tension_cn = 1000, .tension_valid = 1, .tension_fresh = 1, .ship_speed_mmps = 1000};
+    cm_sensor_t s = {
+        .seq = 7, .tension_cn = 1000, .tension_valid = 1, .tension_fresh = 1, .ship_speed_mmps = 1000};
     cm_operator_t op = {.op_seq = 1, .mode_request = CM_MODE_AUTO};
     cm_command_t out;
     cm_step(&c, &s, &op, &out);
@@ -121,9 +122,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     cm_ctrl_t c;
     FUZZ_CHECK(cm_init(&c, &p) == CM_OK, "cm_init refused checked parameters");
-    cm_sensor_t s = {.tension_cn = p.goal.tension_cn[0], .tension_valid = 1, .tension_fresh = 1,
-                     .scope_mm = p.goal.scope_mm[0], .ship_speed_mmps = p.goal.speed_mmps[0],
-                     .vehicle_depth_cm = p.goal.depth_cm[0], .lateral_offset_dm = p.goal.lateral_dm[0]};
+    cm_sensor_t s = {.tension_cn = p.goal.tension_cn[0],
+                     .tension_valid = 1,
+                     .tension_fresh = 1,
+                     .scope_mm = p.goal.scope_mm[0],
+                     .ship_speed_mmps = p.goal.speed_mmps[0],
+                     .vehicle_depth_cm = p.goal.depth_cm[0],
+                     .lateral_offset_dm = p.goal.lateral_dm[0]};
     cm_operator_t op = {0};
     int32_t ship_mmps = 0; /* the last in-range ship speed, as the core keeps it */
     uint8_t prev_mode = CM_MODE_OFF;
@@ -159,9 +164,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (pass_op)
             last_op_seq = op.op_seq;
 
-        int aux_ok = s.ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS && s.ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS &&
-                     s.vehicle_depth_cm >= 0 && s.vehicle_depth_cm <= CM_DEPTH_MAX_CM &&
-                     s.lateral_offset_dm >= CM_LATERAL_MIN_DM && s.lateral_offset_dm <= CM_LATERAL_MAX_DM;
+        int aux_ok = s.ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS &&
+                     s.ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS && s.vehicle_depth_cm >= 0 &&
+                     s.vehicle_depth_cm <= CM_DEPTH_MAX_CM && s.lateral_offset_dm >= CM_LATERAL_MIN_DM &&
+                     s.lateral_offset_dm <= CM_LATERAL_MAX_DM;
         if (aux_ok)
             ship_mmps = s.ship_speed_mmps;
         uint16_t st = out.status;
@@ -181,9 +187,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         } else if (!(st & CM_ST_OUTPUT_SAT)) {
             int64_t corr = (int64_t)v - ship_umps;
             FUZZ_CHECK(corr >= -p.speed_limit_umps && corr <= p.speed_limit_umps,
-                       "vehicle %d is %lld from the ship's speed, limiter %d", v, (long long)corr, p.speed_limit_umps);
+                       "vehicle %d is %lld from the ship's speed, limiter %d", v, (long long)corr,
+                       p.speed_limit_umps);
             if (st & CM_ST_SPEED_LIMIT)
-                FUZZ_CHECK(corr == p.speed_limit_umps || corr == -p.speed_limit_umps || (st & CM_ST_SAFE_HOLD),
+                FUZZ_CHECK(corr == p.speed_limit_umps || corr == -p.speed_limit_umps ||
+                               (st & CM_ST_SAFE_HOLD),
                            "SPEED_LIMIT with correction %lld", (long long)corr);
         }
         if (out.mode == CM_MODE_OFF || out.mode == CM_MODE_ESTOP)

@@ -44,8 +44,14 @@ static void fuzz_ini_check_error(const char *err, const char *path, const uint8_
     long line = strtol(err + n + 1, &end, 10);
     FUZZ_CHECK(end != err + n + 1 && end[0] == ':' && end[1] == ' ', "error without FILE:LINE: '%s'", err);
     long lines = fuzz_ini_lines(data, size);
-    FUZZ_CHECK(line >= (lines ? 1 : 0) && line <= lines, "error names line %ld of a %ld-line file: '%s'", line,
-               lines, err);
+    FUZZ_CHECK(line >= (lines ? 1 : 0) && line <= lines, "error names line %ld of a %ld-line file: '%s'",
+               line, lines, err);
+}
+
+/* A NUL byte is no text: a loader that accepted it dropped what followed. */
+static void fuzz_ini_check_accepted(const uint8_t *data, size_t size)
+{
+    FUZZ_CHECK(memchr(data, 0, size) == NULL, "a file with a NUL byte accepted");
 }
 
 #endif

@@ -21,6 +21,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_CHECK(memcmp(&d, &p, sizeof p) == 0, "a refused file changed the parameters");
         return 0;
     }
+    fuzz_ini_check_accepted(data, size);
     FUZZ_CHECK(cm_params_check(&p) == CM_OK, "accepted parameters fail cm_params_check: %s",
                cm_strerror(cm_params_check(&p)));
     cm_ctrl_t c;

@@ -1,7 +1,7 @@
 /* The simulator's scenario loader on any file, as cablesim reads one
  * (cs_scenario_load_all: its own sections by sim/app/scenario.c, the
  * controller's by cm_config_load). Oracles: an error starts with FILE:LINE:
- * naming a line of the file; an accepted scenario holds values inside the
+ * naming a line of the file; an accepted scenario has no NUL byte, values inside the
  * ranges scenario.c documents, and parameters cm_params_check accepts. */
 #include <math.h>
 
@@ -20,6 +20,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fuzz_ini_check_error(err, path, data, size);
         return 0;
     }
+    fuzz_ini_check_accepted(data, size);
     FUZZ_CHECK(cm_params_check(&p) == CM_OK, "accepted parameters fail cm_params_check");
     FUZZ_CHECK(sc.n_events >= 0 && sc.n_events <= CS_SCENARIO_MAX_EVENTS, "%d events", sc.n_events);
     FUZZ_CHECK(isfinite(sc.duration_s) && sc.duration_s > 0, "duration %g", sc.duration_s);

@@ -40,20 +40,22 @@ static void check_reply(const cm_params_t *p, const cm_command_t *c)
 }
 
 /* Accepted: the message as the validation saw it is the one it maps back to. */
-static void round_trip(const cablemgr_sensor_t *m, uint64_t run_id, const cm_sensor_t *s, const cm_operator_t *op)
+static void round_trip(const cablemgr_sensor_t *m, uint64_t run_id, const cm_sensor_t *s,
+                       const cm_operator_t *op)
 {
     cablemgr_sensor_t m2;
     cm_lcm_sensor_to_msg(run_id, s, op, &m2);
-    FUZZ_CHECK(m2.run_id == m->run_id && m2.seq == m->seq && m2.sim_time_us == m->sim_time_us &&
-                   m2.op.op_seq == m->op.op_seq && m2.tension_cn == m->tension_cn &&
-                   m2.tension_valid == m->tension_valid && m2.tension_fresh == m->tension_fresh &&
-                   m2.scope_mm == m->scope_mm && m2.ship_speed_mmps == m->ship_speed_mmps &&
-                   m2.vehicle_depth_cm == m->vehicle_depth_cm && m2.lateral_offset_dm == m->lateral_offset_dm &&
-                   m2.op.mode_request == m->op.mode_request && m2.op.override_scope == m->op.override_scope &&
-                   m2.op.override_tension == m->op.override_tension && m2.op.fault_reset == m->op.fault_reset &&
-                   m2.op.scope_goal_mm == m->op.scope_goal_mm && m2.op.tension_goal_cn == m->op.tension_goal_cn &&
-                   m2.op.manual_payout_umps == m->op.manual_payout_umps,
-               "an accepted sensor_t does not map back to itself");
+    FUZZ_CHECK(
+        m2.run_id == m->run_id && m2.seq == m->seq && m2.sim_time_us == m->sim_time_us &&
+            m2.op.op_seq == m->op.op_seq && m2.tension_cn == m->tension_cn &&
+            m2.tension_valid == m->tension_valid && m2.tension_fresh == m->tension_fresh &&
+            m2.scope_mm == m->scope_mm && m2.ship_speed_mmps == m->ship_speed_mmps &&
+            m2.vehicle_depth_cm == m->vehicle_depth_cm && m2.lateral_offset_dm == m->lateral_offset_dm &&
+            m2.op.mode_request == m->op.mode_request && m2.op.override_scope == m->op.override_scope &&
+            m2.op.override_tension == m->op.override_tension && m2.op.fault_reset == m->op.fault_reset &&
+            m2.op.scope_goal_mm == m->op.scope_goal_mm && m2.op.tension_goal_cn == m->op.tension_goal_cn &&
+            m2.op.manual_payout_umps == m->op.manual_payout_umps,
+        "an accepted sensor_t does not map back to itself");
     uint8_t buf[256];
     int n = cablemgr_sensor_t_encode(buf, 0, (int)sizeof buf, &m2);
     FUZZ_CHECK(n > 0, "encode %d", n);
@@ -63,8 +65,8 @@ static void round_trip(const cablemgr_sensor_t *m, uint64_t run_id, const cm_sen
     cm_sensor_t s3;
     cm_operator_t op3;
     char err[160];
-    FUZZ_CHECK(cm_lcm_sensor_from_msg(&m3, &id3, &s3, &op3, err, sizeof err) == 0, "re-encoded message refused: %s",
-               err);
+    FUZZ_CHECK(cm_lcm_sensor_from_msg(&m3, &id3, &s3, &op3, err, sizeof err) == 0,
+               "re-encoded message refused: %s", err);
     FUZZ_CHECK(id3 == run_id, "run id");
     same_sensor(&s3, s);
     same_op(&op3, op);

@@ -49,7 +49,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 #ifdef FUZZ_LCM_COMMAND_RANGES
         FUZZ_CHECK(c.payout_rate_cmd_umps >= CM_RATE_MIN_UMPS && c.payout_rate_cmd_umps <= CM_RATE_MAX_UMPS,
                    "payout %d accepted", c.payout_rate_cmd_umps);
-        FUZZ_CHECK(c.vehicle_speed_cmd_umps >= CM_RATE_MIN_UMPS && c.vehicle_speed_cmd_umps <= CM_RATE_MAX_UMPS,
+        FUZZ_CHECK(c.vehicle_speed_cmd_umps >= CM_RATE_MIN_UMPS &&
+                       c.vehicle_speed_cmd_umps <= CM_RATE_MAX_UMPS,
                    "vehicle speed %d accepted", c.vehicle_speed_cmd_umps);
         FUZZ_CHECK(c.mode <= CM_MODE_ESTOP, "mode %u accepted", c.mode);
         FUZZ_CHECK(c.scope_goal_mm >= 0 && c.tension_goal_cn >= 0, "negative goal accepted");

@@ -53,7 +53,7 @@ static inline int32_t fuzz_i32(fuzz_in_t *in)
 #define FUZZ_CHECK(cond, ...)                                                                                \
     do {                                                                                                     \
         if (!(cond)) {                                                                                       \
-            fprintf(stderr, "%s:%d: oracle failed: %s: ", __FILE__, __LINE__, #cond);                       \
+            fprintf(stderr, "%s:%d: oracle failed: %s: ", __FILE__, __LINE__, #cond);                        \
             fprintf(stderr, __VA_ARGS__);                                                                    \
             fputc('\n', stderr);                                                                             \
             abort();                                                                                         \

@@ -57,8 +57,13 @@ static void put_frame(const cm_can_frame_t *f)
 
 static cm_sensor_t sensor(uint32_t seq, int32_t tension_cn)
 {
-    cm_sensor_t s = {.seq = seq, .tension_cn = tension_cn, .tension_valid = 1, .tension_fresh = 1,
-                     .scope_mm = 487680, .ship_speed_mmps = 1829, .vehicle_depth_cm = 5000};
+    cm_sensor_t s = {.seq = seq,
+                     .tension_cn = tension_cn,
+                     .tension_valid = 1,
+                     .tension_fresh = 1,
+                     .scope_mm = 487680,
+                     .ship_speed_mmps = 1829,
+                     .vehicle_depth_cm = 5000};
     return s;
 }
 
@@ -69,7 +74,10 @@ static int can_seeds(const char *root)
     cm_can_tx_t tx;
     cm_can_tx_init(&tx);
     cm_can_frame_t f[CM_CAN_SIM_FRAMES];
-    cm_operator_t op = {.op_seq = 1, .mode_request = CM_MODE_AUTO, .override_scope = 1, .scope_goal_mm = 500000,
+    cm_operator_t op = {.op_seq = 1,
+                        .mode_request = CM_MODE_AUTO,
+                        .override_scope = 1,
+                        .scope_goal_mm = 500000,
                         .manual_payout_umps = -1000};
     for (uint32_t k = 0; k < 4; k++) {
         cm_sensor_t s = sensor(k, 31138 + 100 * (int32_t)k);
@@ -86,9 +94,13 @@ static int can_seeds(const char *root)
     cm_can_frame_t g[CM_CAN_CTRL_FRAMES];
     uint32_t rej[CM_CAN_REJ_KINDS] = {1, 2, 3, 0, 300, 0};
     for (uint32_t k = 0; k < 4; k++) {
-        cm_command_t c = {.seq = k, .payout_rate_cmd_umps = -762000 + 1000 * (int32_t)k,
-                          .vehicle_speed_cmd_umps = 1829000, .mode = CM_MODE_AUTO, .status = 0x8100,
-                          .scope_goal_mm = 487680, .tension_goal_cn = 31138};
+        cm_command_t c = {.seq = k,
+                          .payout_rate_cmd_umps = -762000 + 1000 * (int32_t)k,
+                          .vehicle_speed_cmd_umps = 1829000,
+                          .mode = CM_MODE_AUTO,
+                          .status = 0x8100,
+                          .scope_goal_mm = 487680,
+                          .tension_goal_cn = 31138};
         if (cm_can_encode_ctrl(&tx, &c, k == 2, rej, g) != 0)
             return -1;
         for (unsigned i = 0; i < CM_CAN_CTRL_FRAMES; i++)
@@ -122,8 +134,13 @@ static int lcm_seeds(const char *root)
 
     snprintf(dir, sizeof dir, "%s/lcm_sim", root);
     for (uint32_t k = 0; k < 3; k++) {
-        cm_command_t c = {.seq = k, .payout_rate_cmd_umps = 304800, .vehicle_speed_cmd_umps = -1829000,
-                          .mode = CM_MODE_AUTO, .status = 0x0180, .scope_goal_mm = 487680, .tension_goal_cn = 31138};
+        cm_command_t c = {.seq = k,
+                          .payout_rate_cmd_umps = 304800,
+                          .vehicle_speed_cmd_umps = -1829000,
+                          .mode = CM_MODE_AUTO,
+                          .status = 0x0180,
+                          .scope_goal_mm = 487680,
+                          .tension_goal_cn = 31138};
         cablemgr_command_t m;
         cm_lcm_command_to_msg(0x1234567890ABCDEFull, k == 1, &c, &m);
         int n = cablemgr_command_t_encode(msg, 0, (int)sizeof msg, &m);

@@ -360,7 +360,8 @@ int cm_config_load(const char *path, cm_params_t *p, char *err, size_t err_len)
     if (e != CM_OK) {
         /* the line of the key named, else of the last key that changed the
          * defaults (they pass the check, so one did) */
-        int line = e <= CM_E_KT && e >= CM_E_GOAL_TENSION && ld.key_line[-e] ? ld.key_line[-e] : ld.last_key_line;
+        int line =
+            e <= CM_E_KT && e >= CM_E_GOAL_TENSION && ld.key_line[-e] ? ld.key_line[-e] : ld.last_key_line;
         return fail(err, err_len, "%s:%d: %s: %s", path, line, err_key(e), cm_strerror(e));
     }
     *p = work;
