@@ -91,7 +91,8 @@ fuzz-merge: $(FUZZ_BINS)
 # (gcc, ASan/UBSan, no libFuzzer needed).
 test-fuzz-replay: $(FUZZ_REPLAYS)
 	@set -e; for h in $(FUZZ_HARNESSES); do \
-	  TMPDIR=$(FUZZ_TMP) $(BUILD)/san/tests/fuzz_replay_$$h tests/fuzz/corpus/$$h tests/fuzz/regress/$$h; \
+	  TMPDIR=$(FUZZ_TMP) ASAN_OPTIONS=abort_on_error=1 UBSAN_OPTIONS=abort_on_error=1:print_stacktrace=1 \
+	    $(BUILD)/san/tests/fuzz_replay_$$h tests/fuzz/corpus/$$h tests/fuzz/regress/$$h; \
 	done
 TEST_GOALS += test-fuzz-replay
 
