@@ -78,13 +78,18 @@ fuzz: $(FUZZ_BINS)
 	  grep -E '^stat::number_of_executed_units' $(FUZZ_DIR)/fuzz_$$h.log; \
 	done; [ $$fail -eq 0 ] || { echo "fuzz: a harness failed (inputs in $(FUZZ_DIR)/artifacts/)"; exit 1; }
 
-# What a campaign grew, minimised into the committed corpus (-merge=1 adds
-# only the inputs that add coverage).
+# What a campaign grew, minimised with the committed corpus into a fresh one:
+# the seeds (seed_*) kept, then the greedy set cover of the rest by
+# libFuzzer's features (-set_cover_merge=1), which keeps it to a few hundred
+# small files per harness.
 fuzz-merge: $(FUZZ_BINS)
 	@set -e; for h in $(FUZZ_HARNESSES); do \
-	  TMPDIR=$(FUZZ_TMP) nice $(FUZZ_DIR)/bin/fuzz_$$h -merge=1 tests/fuzz/corpus/$$h $(FUZZ_DIR)/work/$$h \
+	  m=$(FUZZ_DIR)/merge/$$h; rm -rf $$m; mkdir -p $$m/new $$m/old $(FUZZ_DIR)/work/$$h; \
+	  cp tests/fuzz/corpus/$$h/* $$m/old/; cp tests/fuzz/corpus/$$h/seed_* $$m/new/; \
+	  TMPDIR=$(FUZZ_TMP) nice $(FUZZ_DIR)/bin/fuzz_$$h -set_cover_merge=1 $$m/new $$m/old $(FUZZ_DIR)/work/$$h \
 	    > $(FUZZ_DIR)/merge_$$h.log 2>&1 || { tail -20 $(FUZZ_DIR)/merge_$$h.log; exit 1; }; \
-	  echo "fuzz_$$h: $$(ls tests/fuzz/corpus/$$h | wc -l) corpus files"; \
+	  rm -f tests/fuzz/corpus/$$h/*; cp $$m/new/* tests/fuzz/corpus/$$h/; \
+	  echo "fuzz_$$h: $$(ls tests/fuzz/corpus/$$h | wc -l) corpus files, $$(cat tests/fuzz/corpus/$$h/* | wc -c) bytes"; \
 	done
 
 # make test: every committed corpus and regression input through its harness
