@@ -101,7 +101,9 @@ def controller(channel, idle_s):
         ship = held.get("SensorWinch", {}).get("ShipSpeedMmps", 0)
         cmd = dict(seq=seq, payout_rate_cmd_umps=0, vehicle_speed_cmd_umps=ship * 1000, mode=0, status=0,
                    scope_goal_mm=held.get("SensorWinch", {}).get("ScopeMm", 0), tension_goal_cn=0)
-        for f in cmcan.ctrl_tick_frames(tx, cmd):
+        # A scripted controller runs whatever the ship side says it runs: echo its digest.
+        digest = held.get("SimParams", {}).get("SimParamsDigest", 0)
+        for f in cmcan.ctrl_tick_frames(tx, cmd, params_digest=digest):
             bus.send(to_msg(*f))
         held = {}
         n += 1

@@ -48,8 +48,15 @@ REJECT_KINDS = ["dlc", "crc", "counter", "range", "stale", "unknown"]
 HEARTBEAT_SIGNALS = ["RejDlc", "RejCrc", "RejCounter", "RejRange", "RejStale", "RejUnknown"]
 
 SIM_ORDER = ["SensorTension", "SensorWinch", "SensorVehicle", "OperatorMode", "OperatorGoals",
-             "OperatorManual", "Sync"]
-CTRL_ORDER = ["WinchVehicleCmd", "GoalsInForce", "Status", "Heartbeat"]
+             "OperatorManual", "SimParams", "Sync"]
+CTRL_ORDER = ["WinchVehicleCmd", "GoalsInForce", "Identity", "NodeParams", "Status", "Heartbeat"]
+# The controller's identity and parameter digest (not cm_io.h fields).
+IDENT_SIGNALS = {
+    "instance_id": ("Identity", "InstanceId"),
+    "params_digest": ("NodeParams", "NodeParamsDigest"),
+}
+# A fixed instance id for scripted controllers (a real node draws a random one).
+DEFAULT_INSTANCE_ID = 0x00C0FFEE
 SIM_IDS = {DB.get_message_by_name(n).frame_id for n in SIM_ORDER}
 CTRL_IDS = {DB.get_message_by_name(n).frame_id for n in CTRL_ORDER}
 
@@ -115,16 +122,19 @@ def _group(fields, mapping):
     return out
 
 
-def sim_tick_frames(tx, sensor, op):
-    """The 7 frames of tick sensor['seq'] in sending order (raw ints in)."""
+def sim_tick_frames(tx, sensor, op, params_digest=0):
+    """The 8 frames of tick sensor['seq'] in sending order (raw ints in)."""
     groups = _group(sensor, SENSOR_SIGNALS)
     groups.update(_group(op, OPERATOR_SIGNALS))
+    groups["SimParams"] = {"SimParamsDigest": params_digest}
     groups["Sync"] = {"Sync_Seq": sensor["seq"]}
     return [encode(n, groups[n], tx.next(n), seq=sensor["seq"]) for n in SIM_ORDER]
 
 
-def ctrl_tick_frames(tx, cmd, rejects=(0,) * 6):
+def ctrl_tick_frames(tx, cmd, rejects=(0,) * 6, instance_id=DEFAULT_INSTANCE_ID, params_digest=0):
     groups = _group(cmd, COMMAND_SIGNALS)
+    groups["Identity"] = {"InstanceId": instance_id}
+    groups["NodeParams"] = {"NodeParamsDigest": params_digest}
     groups["Heartbeat"] = {s: min(r, 255) for s, r in zip(HEARTBEAT_SIGNALS, rejects)}
     return [encode(n, groups[n], tx.next(n), seq=cmd["seq"]) for n in CTRL_ORDER]
 
@@ -142,6 +152,9 @@ def command_from_frames(frames):
         if msg.name == "Heartbeat":
             hb = dict(zip(REJECT_KINDS, (sig[s] for s in HEARTBEAT_SIGNALS)))
             continue
+        for field, (m, s) in IDENT_SIGNALS.items():
+            if m == msg.name:
+                cmd[field] = sig[s]
         for field, (m, s) in COMMAND_SIGNALS.items():
             if m == msg.name:
                 cmd[field] = sig[s]

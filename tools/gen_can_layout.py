@@ -29,9 +29,12 @@ def main(dbc_path, out_path):
     for field, (msg, sig) in cmcan.COMMAND_SIGNALS.items():
         where[(msg, sig)] = "c->" + field
     where[("Sync", "Sync_Seq")] = "s->seq"
+    where[("SimParams", "SimParamsDigest")] = "sim_digest"
+    for field, (msg, sig) in cmcan.IDENT_SIGNALS.items():
+        where[(msg, sig)] = "id->" + field
     lines = ["/* Generated from %s by tools/gen_can_layout.py: do not edit. */" % os.path.basename(dbc_path),
              "#ifndef CM_CAN_DBC_H", "#define CM_CAN_DBC_H", "", "#include <stdint.h>", "",
-             '#include "cablemgr/cm_io.h"', ""]
+             '#include "cablemgr/cm_can.h"', '#include "cablemgr/cm_io.h"', ""]
     for m in db.messages:
         lines.append("#define CM_DBC_ID_%s 0x%03Xu" % (upper_snake(m.name), m.frame_id))
         lines.append("#define CM_DBC_DLC_%s %du" % (upper_snake(m.name), m.length))
@@ -56,12 +59,13 @@ def main(dbc_path, out_path):
     lines += ["};", "#define CM_DBC_N_SIGNALS (sizeof cm_dbc_signals / sizeof cm_dbc_signals[0])", "",
               "/* The raw value of cm_dbc_signals[].field from the structs. */",
               "static inline int64_t cm_dbc_field(int i, const cm_sensor_t *s, const cm_operator_t *op,",
-              "                                   const cm_command_t *c)", "{",
+              "                                   const cm_command_t *c, const cm_can_ident_t *id, uint32_t sim_digest)",
+              "{",
               "    switch (i) {"]
     for i, g in enumerate(getters):
         lines.append("    case %d:" % i)
         lines.append("        return (int64_t)%s;" % g)
-    lines += ["    default:", "        (void)s;", "        (void)op;", "        (void)c;", "        return 0;", "    }",
+    lines += ["    default:", "        (void)s;", "        (void)op;", "        (void)c;", "        (void)id;", "        (void)sim_digest;", "        return 0;", "    }",
               "}", "", "#endif", ""]
     tmp = out_path + ".tmp"
     with open(tmp, "w") as f:

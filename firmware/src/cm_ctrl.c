@@ -186,18 +186,10 @@ static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal_100un, int render,
 
 static void step_safe(const cm_ctrl_t *c, const cm_sensor_t *s, cm_command_t *out)
 {
-    /* not initialised, or no sample: winch held, vehicle at the ship's speed
-     * when it is known */
-    int ship_ok =
-        s && s->ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS && s->ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS;
-    uint16_t st = CM_ST_SAFE_HOLD;
-    out->seq = s ? s->seq : 0;
-    out->payout_rate_cmd_umps = 0;
-    out->vehicle_speed_cmd_umps = ship_ok ? ship_umps(s->ship_speed_mmps, &st) : 0;
-    out->mode = (c && c->mode == CM_MODE_ESTOP) ? CM_MODE_ESTOP : CM_MODE_OFF;
-    out->status = st;
-    out->scope_goal_mm = 0;
-    out->tension_goal_cn = 0;
+    /* not initialised, or no sample: the one safe command; e-stop stays latched */
+    cm_safe_command(s, out);
+    if (c && c->mode == CM_MODE_ESTOP)
+        out->mode = CM_MODE_ESTOP;
 }
 
 void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *out)

@@ -164,6 +164,7 @@ int main(int argc, char **argv)
     }
 
     targs.params = &params;
+    targs.params_source = scenario_path;
     targs.stop = &stop_signal;
     cs_link_t *link = tr->open(&targs, err, sizeof err);
     if (!link) {

@@ -33,6 +33,13 @@ static int int_opt(const cs_transport_args_t *a, const char *flag, int dflt, int
     return 0;
 }
 
+/* Sends after the first that cover silence_ms at timeout_ms apart. */
+static int retries_for(int silence_ms, int timeout_ms)
+{
+    int sends = (silence_ms + timeout_ms - 1) / timeout_ms;
+    return sends > 1 ? sends - 1 : 0;
+}
+
 static cs_link_t *open_lcm(const cs_transport_args_t *a, char *err, size_t err_len)
 {
     cs_link_lcm_opts_t o = {cs_transport_opt(a, "--lcm-url"),
@@ -40,9 +47,14 @@ static cs_link_t *open_lcm(const cs_transport_args_t *a, char *err, size_t err_l
                             CS_LINK_LCM_RETRIES,
                             0,
                             cs_transport_opt(a, "--lcm-rtt-out"),
-                            a->stop};
-    if (int_opt(a, "--lcm-timeout-ms", CS_LINK_LCM_TIMEOUT_MS, 1, 60000, &o.timeout_ms, err, err_len) < 0)
+                            a->stop,
+                            a->params,
+                            a->params_source};
+    int silence_ms;
+    if (int_opt(a, "--lcm-timeout-ms", CS_LINK_LCM_TIMEOUT_MS, 1, 60000, &o.timeout_ms, err, err_len) < 0 ||
+        int_opt(a, "--lcm-silence-ms", CS_LINK_LCM_SILENCE_MS, 1, 600000, &silence_ms, err, err_len) < 0)
         return NULL;
+    o.max_retries = retries_for(silence_ms, o.timeout_ms);
     if (o.url && !*o.url) {
         snprintf(err, err_len, "--lcm-url needs a URL");
         return NULL;
@@ -57,15 +69,21 @@ static cs_link_t *open_can(const cs_transport_args_t *a, char *err, size_t err_l
                             0,
                             CS_LINK_CAN_ANSWER_MS_DEFAULT,
                             NULL,
-                            a->stop};
+                            a->stop,
+                            a->params,
+                            a->params_source};
+    int silence_ms;
     const char *ifname = cs_transport_opt(a, "--can-if");
     if (!ifname) {
         snprintf(err, err_len, "--transport can needs --can-if IF (e.g. vcan0)");
         return NULL;
     }
     if (int_opt(a, "--can-timeout-ms", CS_LINK_CAN_TIMEOUT_MS_DEFAULT, 1, 600000, &o.timeout_ms, err,
-                err_len))
+                err_len) ||
+        int_opt(a, "--can-silence-ms", (CS_LINK_CAN_RETRIES_DEFAULT + 1) * CS_LINK_CAN_TIMEOUT_MS_DEFAULT, 1,
+                600000, &silence_ms, err, err_len))
         return NULL;
+    o.retries = retries_for(silence_ms, o.timeout_ms);
     o.rtt_out = cs_transport_opt(a, "--can-rtt-out");
     o.realtime = cs_transport_opt(a, "--realtime") != NULL;
     return cs_link_can_open(ifname, &o, err, err_len);
@@ -76,17 +94,20 @@ const cs_transport_t CS_TRANSPORTS[] = {
     {"inproc", "the firmware core linked into this process (default)", {NULL}, {NULL}, open_inproc},
     {"lcm",
      "cablemgr-node in another process, in lockstep over LCM",
-     {"--lcm-url", "--lcm-timeout-ms", "--lcm-rtt-out", NULL},
+     {"--lcm-url", "--lcm-timeout-ms", "--lcm-silence-ms", "--lcm-rtt-out", NULL},
      {"URL  LCM URL (default $LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0)",
-      "MS  retransmit a sensor sample after MS ms without its command (default 250; gives up after 5 "
-      "tries)",
+      "MS  retransmit a sensor sample after MS ms without its command (default 250; keep it below "
+      "cablemgr-node --stale-ms, default 1000, by at least one interval)",
+      "MS  give up after MS ms of controller silence (default 6000)",
       "FILE  write each tick's round trip in us to FILE", NULL},
      open_lcm},
     {"can",
      "SocketCAN to cablemgr-node --transport can (frames of firmware/can/cablemgr.dbc)",
-     {"--can-if", "--can-timeout-ms", "--can-rtt-out", NULL},
+     {"--can-if", "--can-timeout-ms", "--can-silence-ms", "--can-rtt-out", NULL},
      {"IF  the CAN interface, e.g. vcan0",
-      "MS  send a tick again after MS ms without its command (default 500; gives up after 4 sends)",
+      "MS  send a tick again after MS ms without its command (default 500; keep it below "
+      "cablemgr-node --stale-ms, default 1000, by at least one interval)",
+      "MS  give up after MS ms of controller silence (default 6000)",
       "FILE  write each tick's round trip in us to FILE", NULL},
      open_can},
 };

@@ -14,6 +14,7 @@
 
 typedef struct {
     const cm_params_t *params; /* the scenario's controller parameters */
+    const char *params_source; /* the scenario file they came from */
     int n_opts;
     const char *opt_name[CS_TRANSPORT_MAX_OPTS]; /* e.g. "--lcm-url" */
     const char *opt_value[CS_TRANSPORT_MAX_OPTS];
@@ -26,8 +27,8 @@ const char *cs_transport_opt(const cs_transport_args_t *a, const char *flag);
 typedef struct {
     const char *name;
     const char *help;           /* one line for --help */
-    const char *const flags[4]; /* value flags this transport takes, NULL-terminated */
-    const char *const flag_help[4];
+    const char *const flags[6]; /* value flags this transport takes, NULL-terminated */
+    const char *const flag_help[6];
     cs_link_t *(*open)(const cs_transport_args_t *a, char *err, size_t err_len);
 } cs_transport_t;
 

@@ -89,6 +89,7 @@ static int run_ctrl(const char *ifname, int idle_exit_ms)
         fprintf(stderr, "can_loop_peer: %s\n", err);
         return 1;
     }
+    n.ident.instance_id = 1; /* a scripted controller: one fixed instance, digest 0 */
     fprintf(stderr, "can_loop_peer ctrl: ready on %s\n", ifname);
     fflush(stderr);
     for (;;) {
@@ -187,6 +188,8 @@ int main(int argc, char **argv)
                                0,
                                CS_LINK_CAN_ANSWER_MS_DEFAULT,
                                NULL,
+                               NULL,
+                               NULL, /* no parameters: digest 0, not checked */
                                NULL};
     if (argc < 2) {
         fprintf(stderr, "usage: can_loop_peer ctrl|sim|inproc [--can-if IF] [--ticks N] [--bench]\n");

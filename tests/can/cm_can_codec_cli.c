@@ -93,7 +93,7 @@ int main(void)
                                     (uint8_t)v[12], (int32_t)v[13], (int32_t)v[14], (int32_t)v[15]};
                 cm_can_frame_t f[CM_CAN_SIM_FRAMES];
                 cm_can_tx_init(&tx);
-                if (cm_can_encode_sim(&tx, &s, &op, f) != 0) {
+                if (cm_can_encode_sim(&tx, &s, &op, 0u, f) != 0) {
                     printf("ERR range\n");
                 } else {
                     print_frames(f, CM_CAN_SIM_FRAMES);
@@ -102,12 +102,14 @@ int main(void)
                 cm_command_t c = {(uint32_t)v[0], (int32_t)v[1], (int32_t)v[2], (uint8_t)v[3],
                                   (uint16_t)v[4], (int32_t)v[5], (int32_t)v[6]};
                 uint32_t rej[CM_CAN_REJ_KINDS];
+                /* tools/cmcan.py's defaults for a scripted controller */
+                const cm_can_ident_t ident = {0x00C0FFEEu, 0u};
                 cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
                 for (int k = 0; k < CM_CAN_REJ_KINDS; k++) {
                     rej[k] = (uint32_t)v[7 + k];
                 }
                 cm_can_tx_init(&tx);
-                if (cm_can_encode_ctrl(&tx, &c, 0, rej, f) != 0) {
+                if (cm_can_encode_ctrl(&tx, &c, 0, &ident, rej, f) != 0) {
                     printf("ERR range\n");
                 } else {
                     print_frames(f, CM_CAN_CTRL_FRAMES);

@@ -9,6 +9,11 @@
 #include <cmocka.h>
 
 #include "cablemgr/cm_can.h"
+#include "cablemgr/cm_digest.h"
+#include "cablemgr/cablemgr.h"
+
+static const uint32_t SIM_DIGEST = 0xA5A5F00Du;
+static const cm_can_ident_t ID = {0x89ABCDEFu, 0x01234567u};
 
 static cm_sensor_t sensor_max(uint32_t seq)
 {
@@ -97,13 +102,14 @@ static void test_sim_round_trip_edges(void **state)
     (void)state;
     cm_can_tx_init(&tx);
     cm_can_ctrl_rx_init(&rx);
-    assert_int_equal(cm_can_encode_sim(&tx, &s_in, &op_in, f), 0);
+    assert_int_equal(cm_can_encode_sim(&tx, &s_in, &op_in, SIM_DIGEST, f), 0);
     assert_int_equal(f[CM_CAN_SIM_FRAMES - 1].id, CM_CAN_ID_SYNC);
     assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &s_out, &op_out), CM_CAN_RX_TICK);
     assert_sensor_eq(&s_in, &s_out);
     assert_op_eq(&op_in, &op_out);
+    assert_int_equal(rx.params_digest, SIM_DIGEST);
 
-    assert_int_equal(cm_can_encode_sim(&tx, &s_min, &op_min, f), 0);
+    assert_int_equal(cm_can_encode_sim(&tx, &s_min, &op_min, SIM_DIGEST, f), 0);
     assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &s_out, &op_out), CM_CAN_RX_TICK);
     assert_sensor_eq(&s_min, &s_out);
     assert_op_eq(&op_min, &op_out);
@@ -123,11 +129,14 @@ static void test_ctrl_round_trip_and_heartbeat(void **state)
     (void)state;
     cm_can_tx_init(&tx);
     cm_can_sim_rx_init(&rx);
-    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 0, rej, f), 0);
-    assert_int_equal(cm_can_sim_rx(&rx, &f[0], &out, NULL), CM_CAN_RX_ACCEPTED);
-    assert_int_equal(cm_can_sim_rx(&rx, &f[1], &out, NULL), CM_CAN_RX_ACCEPTED);
-    assert_int_equal(cm_can_sim_rx(&rx, &f[2], &out, NULL), CM_CAN_RX_TICK);
-    assert_int_equal(cm_can_sim_rx(&rx, &f[3], &out, NULL), CM_CAN_RX_ACCEPTED);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 0, &ID, rej, f), 0);
+    for (unsigned i = 0; i < 4; i++) {
+        assert_int_equal(cm_can_sim_rx(&rx, &f[i], &out, NULL), CM_CAN_RX_ACCEPTED);
+    }
+    assert_int_equal(cm_can_sim_rx(&rx, &f[4], &out, NULL), CM_CAN_RX_TICK);
+    assert_int_equal(rx.ident.instance_id, ID.instance_id);
+    assert_int_equal(rx.ident.params_digest, ID.params_digest);
+    assert_int_equal(cm_can_sim_rx(&rx, &f[5], &out, NULL), CM_CAN_RX_ACCEPTED);
     assert_int_equal(out.seq, in.seq);
     assert_int_equal(out.payout_rate_cmd_umps, in.payout_rate_cmd_umps);
     assert_int_equal(out.vehicle_speed_cmd_umps, in.vehicle_speed_cmd_umps);
@@ -156,17 +165,17 @@ static void test_encode_rejects_out_of_range(void **state)
     (void)state;
     cm_can_tx_init(&tx);
     s.scope_mm = CM_CAN_U23_MAX + 1;
-    assert_int_equal(cm_can_encode_sim(&tx, &s, &op, f), -1);
+    assert_int_equal(cm_can_encode_sim(&tx, &s, &op, SIM_DIGEST, f), -1);
     s = sensor_max(1);
     s.tension_cn = -1;
-    assert_int_equal(cm_can_encode_sim(&tx, &s, &op, f), -1);
+    assert_int_equal(cm_can_encode_sim(&tx, &s, &op, SIM_DIGEST, f), -1);
     s = sensor_max(1);
     s.tension_valid = 2;
-    assert_int_equal(cm_can_encode_sim(&tx, &s, &op, f), -1);
+    assert_int_equal(cm_can_encode_sim(&tx, &s, &op, SIM_DIGEST, f), -1);
     s = sensor_max(1);
     op.mode_request = 4;
-    assert_int_equal(cm_can_encode_sim(&tx, &s, &op, f), -1);
-    assert_int_equal(cm_can_encode_ctrl(&tx, &cmd, 0, rej, c), -1);
+    assert_int_equal(cm_can_encode_sim(&tx, &s, &op, SIM_DIGEST, f), -1);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &cmd, 0, &ID, rej, c), -1);
     for (unsigned i = 0; i < sizeof tx.counter; i++) {
         assert_int_equal(tx.counter[i], 0); /* nothing sent, nothing counted */
     }
@@ -179,13 +188,13 @@ static void tick1(cm_can_ctrl_rx_t *rx, cm_can_tx_t *tx, cm_can_frame_t f[CM_CAN
     cm_operator_t op = op_edge(), opo;
     cm_can_tx_init(tx);
     cm_can_ctrl_rx_init(rx);
-    assert_int_equal(cm_can_encode_sim(tx, &s0, &op, f), 0);
+    assert_int_equal(cm_can_encode_sim(tx, &s0, &op, SIM_DIGEST, f), 0);
     assert_int_equal(feed_ctrl(rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
     *s1 = s0;
     s1->seq = 1;
     s1->tension_cn = 12345;
     s1->scope_mm = 487680;
-    assert_int_equal(cm_can_encode_sim(tx, s1, &op, f), 0);
+    assert_int_equal(cm_can_encode_sim(tx, s1, &op, SIM_DIGEST, f), 0);
 }
 
 static void expect_reject(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, enum cm_can_reject why)
@@ -247,11 +256,11 @@ static void test_reject_counter_repeat_and_skip(void **state)
     expect_reject(&rx, &f[0], CM_CAN_REJ_COUNTER); /* repeated */
     /* Skip: tick 2's winch frame without tick 1's. */
     s1.seq = 2;
-    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, g), 0);
+    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, SIM_DIGEST, g), 0);
     expect_reject(&rx, &g[1], CM_CAN_REJ_COUNTER);
     /* Resynchronised: the next one of that ID is good again. */
     s1.seq = 3;
-    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, g), 0);
+    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, SIM_DIGEST, g), 0);
     assert_int_equal(cm_can_ctrl_rx(&rx, &g[1], &out, &op, NULL), CM_CAN_RX_ACCEPTED);
 }
 
@@ -306,7 +315,7 @@ static void test_retransmission_delivers_same_tick(void **state)
     assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
     assert_sensor_eq(&s1, &out);
     /* The answer was lost; the ship sends tick 1 again with fresh counters. */
-    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, f), 0);
+    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, SIM_DIGEST, f), 0);
     assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
     assert_sensor_eq(&s1, &out);
     /* A lone repeated Sync (no data frames) is not a tick. */
@@ -324,7 +333,9 @@ static void test_reject_unknown_id(void **state)
     cm_command_t cmd;
     (void)state;
     cm_can_ctrl_rx_init(&rx);
-    expect_reject(&rx, &f, CM_CAN_REJ_UNKNOWN); /* the controller's own frame */
+    expect_reject(&rx, &f, CM_CAN_REJ_UNKNOWN); /* another controller's frame */
+    f.id = 0x1FF;
+    expect_reject(&rx, &f, CM_CAN_REJ_UNKNOWN); /* the top of the project's range */
     cm_can_sim_rx_init(&srx);
     f.id = CM_CAN_ID_SYNC;
     assert_int_equal(cm_can_sim_rx(&srx, &f, &cmd, NULL), CM_CAN_RX_REJECTED);
@@ -341,12 +352,106 @@ static void test_sim_rx_stale_status(void **state)
     (void)state;
     cm_can_tx_init(&tx);
     cm_can_sim_rx_init(&rx);
-    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 0, rej, f), 0);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 0, &ID, rej, f), 0);
     assert_int_equal(cm_can_sim_rx(&rx, &f[0], &out, NULL), CM_CAN_RX_ACCEPTED);
     /* GoalsInForce lost: Status alone does not complete the command. */
-    assert_int_equal(cm_can_sim_rx(&rx, &f[2], &out, NULL), CM_CAN_RX_REJECTED);
+    assert_int_equal(cm_can_sim_rx(&rx, &f[4], &out, NULL), CM_CAN_RX_REJECTED);
     assert_int_equal(rx.rejects[CM_CAN_REJ_STALE], 1);
     assert_int_equal(out.seq, 0);
+    /* Every data frame but Identity: no answer either (every answer names who gives it). */
+    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 0, &ID, rej, f), 0);
+    for (unsigned i = 0; i < CM_CAN_CTRL_FRAMES - 2; i++) {
+        if (f[i].id != CM_CAN_ID_IDENTITY) {
+            assert_int_equal(cm_can_sim_rx(&rx, &f[i], &out, NULL), CM_CAN_RX_ACCEPTED);
+        }
+    }
+    assert_int_equal(cm_can_sim_rx(&rx, &f[CM_CAN_CTRL_FRAMES - 2], &out, NULL), CM_CAN_RX_REJECTED);
+    assert_int_equal(rx.rejects[CM_CAN_REJ_STALE], 2);
+    assert_int_equal(out.seq, 0);
+}
+
+/* An instance id of 0 is never sent (0 means "none yet" on the ship side). */
+static void test_instance_id_zero_refused(void **state)
+{
+    cm_can_tx_t tx;
+    cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
+    cm_command_t in = {5, 100, -100, CM_MODE_AUTO, 3, 487680, 31138};
+    cm_can_ident_t zero = {0u, 1u};
+    uint32_t rej[CM_CAN_REJ_KINDS] = {0};
+    (void)state;
+    cm_can_tx_init(&tx);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 0, &zero, rej, f), -1);
+}
+
+/* The command ranges every link checks: the CAN signals' (issue: LCM took
+ * +-2^31 um/s, mode 200 and negative goals). */
+static void test_command_check(void **state)
+{
+    const cm_command_t good = {1, CM_CAN_S24_MIN, CM_CAN_S24_MAX, CM_MODE_ESTOP, 0xFFFF, CM_CAN_U23_MAX,
+                               CM_CAN_U24_MAX};
+    cm_command_t c;
+    const char *field = "x";
+    (void)state;
+    assert_int_equal(cm_can_command_check(&good, &field), 0);
+    assert_null(field);
+    c = good;
+    c.payout_rate_cmd_umps = INT32_MIN;
+    assert_int_equal(cm_can_command_check(&c, &field), -1);
+    assert_string_equal(field, "payout_rate_cmd_umps");
+    c = good;
+    c.vehicle_speed_cmd_umps = INT32_MAX;
+    assert_int_equal(cm_can_command_check(&c, &field), -1);
+    assert_string_equal(field, "vehicle_speed_cmd_umps");
+    c = good;
+    c.mode = 200;
+    assert_int_equal(cm_can_command_check(&c, &field), -1);
+    assert_string_equal(field, "mode");
+    c = good;
+    c.scope_goal_mm = -1;
+    assert_int_equal(cm_can_command_check(&c, &field), -1);
+    assert_string_equal(field, "scope_goal_mm");
+    c = good;
+    c.tension_goal_cn = -31138;
+    assert_int_equal(cm_can_command_check(&c, &field), -1);
+    assert_string_equal(field, "tension_goal_cn");
+}
+
+/* The parameter digest: CRC-32's catalogue check value, a canonical form that
+ * ignores unused table slots, and every canonical item moves it. */
+static void count_items(void *ctx, const char *name, unsigned index, int32_t value)
+{
+    (void)name;
+    (void)index;
+    (void)value;
+    (*(unsigned *)ctx)++;
+}
+
+static void test_params_digest(void **state)
+{
+    cm_params_t a, b;
+    unsigned n = 0;
+    (void)state;
+    assert_int_equal(cm_crc32(0, (const uint8_t *)"123456789", 9), 0xCBF43926u);
+    cm_params_default(&a);
+    b = a;
+    assert_int_equal(cm_params_digest(&a), cm_params_digest(&b));
+    b.goal.scope_mm[CM_GOAL_MAX_POINTS - 1] = 12345; /* an unused slot */
+    b.goal.speed_mmps[CM_GOAL_MAX_AXIS - 1] = 777;
+    assert_int_equal(cm_params_digest(&a), cm_params_digest(&b));
+    {
+        unsigned items = cm_params_visit(&a, count_items, &n);
+        assert_int_equal(items, n);
+    }
+    assert_int_equal(n, 18u + 3u + 2u + 1u + 6u + 6u);
+    b = a;
+    b.kt_nmps_per_n++;
+    assert_int_not_equal(cm_params_digest(&a), cm_params_digest(&b));
+    b = a;
+    b.clear_periods++;
+    assert_int_not_equal(cm_params_digest(&a), cm_params_digest(&b));
+    b = a;
+    b.goal.tension_cn[5]--;
+    assert_int_not_equal(cm_params_digest(&a), cm_params_digest(&b));
 }
 
 static void test_watchdog_command_is_not_an_answer(void **state)
@@ -359,7 +464,7 @@ static void test_watchdog_command_is_not_an_answer(void **state)
     (void)state;
     cm_can_tx_init(&tx);
     cm_can_sim_rx_init(&rx);
-    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 1, rej, f), 0);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 1, &ID, rej, f), 0);
     for (unsigned i = 0; i < CM_CAN_CTRL_FRAMES; i++) {
         assert_int_equal(cm_can_sim_rx(&rx, &f[i], &out, NULL), CM_CAN_RX_ACCEPTED);
     }
@@ -367,7 +472,7 @@ static void test_watchdog_command_is_not_an_answer(void **state)
     assert_int_equal(rx.watchdog_cmds, 1);
     assert_int_equal(rx.watchdog.seq, 9);
     assert_int_equal(rx.watchdog.vehicle_speed_cmd_umps, 2057000);
-    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 2, rej, f), -1);
+    assert_int_equal(cm_can_encode_ctrl(&tx, &in, 2, &ID, rej, f), -1);
 }
 
 int main(void)
@@ -387,6 +492,9 @@ int main(void)
         cmocka_unit_test(test_reject_unknown_id),
         cmocka_unit_test(test_sim_rx_stale_status),
         cmocka_unit_test(test_watchdog_command_is_not_an_answer),
+        cmocka_unit_test(test_instance_id_zero_refused),
+        cmocka_unit_test(test_command_check),
+        cmocka_unit_test(test_params_digest),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -38,6 +38,8 @@ static const cm_command_t C = {.seq = 0x89ABCDEFu,
                                .scope_goal_mm = 2345678,
                                .tension_goal_cn = 16000000};
 static const uint32_t REJ[CM_CAN_REJ_KINDS] = {1, 22, 133, 254, 7, 99};
+static const uint32_t SIM_DIGEST = 0xDEADBEEFu;
+static const cm_can_ident_t ID = {0x89ABCDEFu, 0x12345678u};
 
 static void ids_and_dlcs_match_the_dbc(void **state)
 {
@@ -53,6 +55,9 @@ static void ids_and_dlcs_match_the_dbc(void **state)
     assert_int_equal(CM_CAN_ID_GOALS_IN_FORCE, CM_DBC_ID_GOALS_IN_FORCE);
     assert_int_equal(CM_CAN_ID_STATUS, CM_DBC_ID_STATUS);
     assert_int_equal(CM_CAN_ID_HEARTBEAT, CM_DBC_ID_HEARTBEAT);
+    assert_int_equal(CM_CAN_ID_SIM_PARAMS, CM_DBC_ID_SIM_PARAMS);
+    assert_int_equal(CM_CAN_ID_IDENTITY, CM_DBC_ID_IDENTITY);
+    assert_int_equal(CM_CAN_ID_NODE_PARAMS, CM_DBC_ID_NODE_PARAMS);
     assert_int_equal(CM_CAN_SIM_FRAMES + CM_CAN_CTRL_FRAMES, CM_DBC_N_MESSAGES);
 }
 
@@ -65,8 +70,8 @@ static const cm_can_frame_t *frame_of(uint16_t id, unsigned sent, int watchdog)
     cm_can_tx_init(&tx_s);
     cm_can_tx_init(&tx_c);
     for (unsigned k = 0; k <= sent; k++) {
-        assert_int_equal(cm_can_encode_sim(&tx_s, &S, &OP, sim), 0);
-        assert_int_equal(cm_can_encode_ctrl(&tx_c, &C, watchdog, REJ, ctrl), 0);
+        assert_int_equal(cm_can_encode_sim(&tx_s, &S, &OP, SIM_DIGEST, sim), 0);
+        assert_int_equal(cm_can_encode_ctrl(&tx_c, &C, watchdog, &ID, REJ, ctrl), 0);
     }
     for (unsigned i = 0; i < CM_CAN_SIM_FRAMES; i++) {
         if (sim[i].id == id) {
@@ -103,7 +108,7 @@ static void every_signal_where_the_dbc_puts_it(void **state)
         got = g->is_signed ? cm_can_get_sbits(f->data, g->start, g->length)
                            : (int64_t)cm_can_get_bits(f->data, g->start, g->length);
         if (g->field >= 0) {
-            want = cm_dbc_field(g->field, &S, &OP, &C);
+            want = cm_dbc_field(g->field, &S, &OP, &C, &ID, SIM_DIGEST);
         } else if (ends_with(g->name, "_CRC")) {
             want = cm_can_frame_crc(f);
         } else if (ends_with(g->name, "_Counter")) {
@@ -126,7 +131,7 @@ static void every_signal_where_the_dbc_puts_it(void **state)
         assert_int_equal(got, want);
         checked++;
     }
-    assert_true(checked >= 40);
+    assert_true(checked >= 52);
 }
 
 int main(void)

@@ -107,6 +107,7 @@ def test_sim_frames_cantools_physical_to_c(codec, field, s, op):
         sd = signal(m, sig)
         groups.setdefault(m, {})[sig] = (s if f in s else op)[f] * sd.scale + sd.offset
     groups["Sync"] = {"Sync_Seq": s["seq"]}
+    groups["SimParams"] = {"SimParamsDigest": 0}
     for n in cmcan.SIM_ORDER:
         frames.append(cmcan.encode(n, groups[n], tx.next(n), seq=s["seq"], scaling=True))
     reply = codec.ask("US " + fmt(frames))
@@ -131,6 +132,7 @@ def test_ctrl_frames_both_ways(codec, cmd):
     assert frames == cmcan.ctrl_tick_frames(cmcan.Tx(), cmd, rej)
     got, hb = cmcan.command_from_frames(frames)
     assert got.pop("watchdog") == 0
+    assert got.pop("instance_id") == cmcan.DEFAULT_INSTANCE_ID and got.pop("params_digest") == 0
     assert got == cmd
     assert hb == dict(zip(cmcan.REJECT_KINDS, [min(r, 255) for r in rej]))
     # cantools -> C
@@ -151,6 +153,8 @@ def test_ctrl_frames_cantools_physical_to_c(codec, cmd):
         sd = signal(m, sig)
         groups.setdefault(m, {})[sig] = cmd[f] * sd.scale + sd.offset
     groups["Heartbeat"] = {}
+    groups["Identity"] = {"InstanceId": cmcan.DEFAULT_INSTANCE_ID}
+    groups["NodeParams"] = {"NodeParamsDigest": 0}
     for sig, r in zip(cmcan.HEARTBEAT_SIGNALS, rej):
         sd = signal("Heartbeat", sig)
         groups["Heartbeat"][sig] = r * sd.scale + sd.offset
@@ -245,6 +249,6 @@ def test_corruptions_rejected_by_c(codec):
         short[i] = (fid, data[:7])
         assert codec.ask("US " + fmt(short)) == ["REJ", "dlc", str(i)]
     # Missing data frame: Sync finds the tick incomplete.
-    assert codec.ask("US " + fmt(good[1:])) == ["REJ", "stale", "5"]
+    assert codec.ask("US " + fmt(good[1:])) == ["REJ", "stale", str(len(good) - 2)]
     # Repeated frame (same counter) is refused.
     assert codec.ask("US " + fmt([good[0], good[0]])) == ["REJ", "counter", "1"]

@@ -2,5 +2,5 @@
 # wire mapping, around the real firmware core.
 ifneq ($(CM_NODE_HAVE_FW),)
 $(call cmocka_test,test_node_core,tests/node/test_node_core.c firmware/port/host/node_core.c,cablemgr,)
-$(call cmocka_test,test_node_lcm_wire,tests/node/test_lcm_wire.c,cablemgr_lcmwire cablemgr_lcm,$(LCM_LDLIBS))
+$(call cmocka_test,test_node_lcm_wire,tests/node/test_lcm_wire.c,cablemgr_lcmwire cablemgr_lcm cablemgr,$(LCM_LDLIBS))
 endif

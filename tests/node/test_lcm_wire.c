@@ -46,13 +46,15 @@ static void test_sensor_round_trip_at_range_ends(void **state)
                             .tension_goal_cn = end ? CM_TENSION_MAX_CN : 0,
                             .manual_payout_umps = end ? CM_RATE_MAX_UMPS : CM_RATE_MIN_UMPS};
         cablemgr_sensor_t m, back;
-        cm_lcm_sensor_to_msg(UINT64_MAX - (uint64_t)end, &s, &op, &m);
+        cm_lcm_sensor_to_msg(UINT64_MAX - (uint64_t)end, end ? UINT32_MAX : 0u, &s, &op, &m);
         wire_sensor(&m, &back);
         cm_sensor_t s2;
         cm_operator_t op2;
         uint64_t run;
         char err[160];
-        assert_int_equal(cm_lcm_sensor_from_msg(&back, &run, &s2, &op2, err, sizeof err), 0);
+        uint32_t digest;
+        assert_int_equal(cm_lcm_sensor_from_msg(&back, &run, &digest, &s2, &op2, err, sizeof err), 0);
+        assert_int_equal(digest, end ? UINT32_MAX : 0u);
         assert_true(run == UINT64_MAX - (uint64_t)end);
         assert_int_equal(s2.seq, s.seq);
         assert_int_equal(s2.tension_cn, s.tension_cn);
@@ -81,21 +83,22 @@ static void test_sensor_rejects_what_cm_io_cannot_hold(void **state)
     cm_operator_t op = {0};
     cablemgr_sensor_t m;
     uint64_t run;
+    uint32_t digest;
     char err[160];
     const int64_t bad_seq[] = {-1, (int64_t)UINT32_MAX + 1};
     for (int i = 0; i < 2; i++) {
-        cm_lcm_sensor_to_msg(1, &s, &op, &m);
+        cm_lcm_sensor_to_msg(1, 0u, &s, &op, &m);
         m.seq = bad_seq[i];
         m.sim_time_us = m.seq * CM_PERIOD_MS * 1000;
-        assert_int_equal(cm_lcm_sensor_from_msg(&m, &run, &s, &op, err, sizeof err), -1);
+        assert_int_equal(cm_lcm_sensor_from_msg(&m, &run, &digest, &s, &op, err, sizeof err), -1);
         assert_non_null(strstr(err, "outside 0..4294967295"));
-        cm_lcm_sensor_to_msg(1, &s, &op, &m);
+        cm_lcm_sensor_to_msg(1, 0u, &s, &op, &m);
         m.op.op_seq = bad_seq[i];
-        assert_int_equal(cm_lcm_sensor_from_msg(&m, &run, &s, &op, err, sizeof err), -1);
+        assert_int_equal(cm_lcm_sensor_from_msg(&m, &run, &digest, &s, &op, err, sizeof err), -1);
     }
-    cm_lcm_sensor_to_msg(1, &s, &op, &m);
+    cm_lcm_sensor_to_msg(1, 0u, &s, &op, &m);
     m.sim_time_us += 1;
-    assert_int_equal(cm_lcm_sensor_from_msg(&m, &run, &s, &op, err, sizeof err), -1);
+    assert_int_equal(cm_lcm_sensor_from_msg(&m, &run, &digest, &s, &op, err, sizeof err), -1);
     assert_non_null(strstr(err, "sim_time_us"));
 }
 
@@ -110,7 +113,9 @@ static void test_command_round_trip_and_rejects(void **state)
                       .scope_goal_mm = CM_SCOPE_MAX_MM,
                       .tension_goal_cn = CM_TENSION_MAX_CN};
     cablemgr_command_t m, back;
-    cm_lcm_command_to_msg(5, 1, &c, &m);
+    const cm_can_ident_t id = {UINT32_MAX, 0x12345678u};
+    cm_can_ident_t id2;
+    cm_lcm_command_to_msg(5, 1, &id, &c, &m);
     uint8_t buf[256];
     int n = cablemgr_command_t_encode(buf, 0, sizeof buf, &m);
     assert_int_equal(cablemgr_command_t_decode(buf, 0, n, &back), n);
@@ -118,7 +123,9 @@ static void test_command_round_trip_and_rejects(void **state)
     uint64_t run;
     int wd;
     char err[160];
-    assert_int_equal(cm_lcm_command_from_msg(&back, &run, &wd, &c2, err, sizeof err), 0);
+    assert_int_equal(cm_lcm_command_from_msg(&back, &run, &wd, &id2, &c2, err, sizeof err), 0);
+    assert_int_equal(id2.instance_id, id.instance_id);
+    assert_int_equal(id2.params_digest, id.params_digest);
     assert_true(run == 5);
     assert_int_equal(wd, 1);
     assert_memory_equal(&c2, &c, offsetof(cm_command_t, seq) + sizeof c.seq);
@@ -131,16 +138,63 @@ static void test_command_round_trip_and_rejects(void **state)
 
     cablemgr_command_t bad = m;
     bad.status = UINT16_MAX + 1;
-    assert_int_equal(cm_lcm_command_from_msg(&bad, &run, &wd, &c2, err, sizeof err), -1);
+    assert_int_equal(cm_lcm_command_from_msg(&bad, &run, &wd, &id2, &c2, err, sizeof err), -1);
     bad = m;
     bad.status = -1;
-    assert_int_equal(cm_lcm_command_from_msg(&bad, &run, &wd, &c2, err, sizeof err), -1);
+    assert_int_equal(cm_lcm_command_from_msg(&bad, &run, &wd, &id2, &c2, err, sizeof err), -1);
     bad = m;
     bad.seq = -1;
-    assert_int_equal(cm_lcm_command_from_msg(&bad, &run, &wd, &c2, err, sizeof err), -1);
+    assert_int_equal(cm_lcm_command_from_msg(&bad, &run, &wd, &id2, &c2, err, sizeof err), -1);
     bad = m;
     bad.watchdog = 2;
-    assert_int_equal(cm_lcm_command_from_msg(&bad, &run, &wd, &c2, err, sizeof err), -1);
+    assert_int_equal(cm_lcm_command_from_msg(&bad, &run, &wd, &id2, &c2, err, sizeof err), -1);
+    bad = m;
+    bad.instance_id = 0;
+    assert_int_equal(cm_lcm_command_from_msg(&bad, &run, &wd, &id2, &c2, err, sizeof err), -1);
+}
+
+/* Issue reproducers: commands the CAN path refuses were taken over LCM
+ * (payout and vehicle speed of +-2^31 um/s, mode 200, negative goals). Each
+ * is refused, names its field, and leaves the output untouched. */
+static void test_out_of_range_commands_refused_like_can(void **state)
+{
+    (void)state;
+    const cm_command_t good = {.seq = 7, .mode = CM_MODE_AUTO, .scope_goal_mm = 487680, .tension_goal_cn = 31138};
+    const cm_can_ident_t id = {0xABCDu, 0u};
+    cablemgr_command_t m;
+    cm_lcm_command_to_msg(5, 0, &id, &good, &m);
+    struct {
+        const char *field;
+        cablemgr_command_t m;
+    } bad[8];
+    for (int i = 0; i < 8; i++)
+        bad[i].m = m;
+    bad[0].field = "payout_rate_cmd_umps";
+    bad[0].m.payout_rate_cmd_umps = INT32_MIN; /* -2^31 */
+    bad[1].field = "payout_rate_cmd_umps";
+    bad[1].m.payout_rate_cmd_umps = INT32_MAX;
+    bad[2].field = "vehicle_speed_cmd_umps";
+    bad[2].m.vehicle_speed_cmd_umps = INT32_MIN;
+    bad[3].field = "vehicle_speed_cmd_umps";
+    bad[3].m.vehicle_speed_cmd_umps = CM_CAN_S24_MAX + 1;
+    bad[4].field = "mode";
+    bad[4].m.mode = 200;
+    bad[5].field = "scope_goal_mm";
+    bad[5].m.scope_goal_mm = -1;
+    bad[6].field = "tension_goal_cn";
+    bad[6].m.tension_goal_cn = -31138;
+    bad[7].field = "scope_goal_mm";
+    bad[7].m.scope_goal_mm = CM_CAN_U23_MAX + 1;
+    for (int i = 0; i < 8; i++) {
+        cm_command_t out = {.seq = 99};
+        cm_can_ident_t id2;
+        uint64_t run;
+        int wd;
+        char err[256];
+        assert_int_equal(cm_lcm_command_from_msg(&bad[i].m, &run, &wd, &id2, &out, err, sizeof err), -1);
+        assert_non_null(strstr(err, bad[i].field));
+        assert_int_equal(out.seq, 99);
+    }
 }
 
 static void test_url_resolution(void **state)
@@ -161,6 +215,7 @@ int main(void)
         cmocka_unit_test(test_sensor_round_trip_at_range_ends),
         cmocka_unit_test(test_sensor_rejects_what_cm_io_cannot_hold),
         cmocka_unit_test(test_command_round_trip_and_rejects),
+        cmocka_unit_test(test_out_of_range_commands_refused_like_can),
         cmocka_unit_test(test_url_resolution),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -29,6 +29,7 @@ def sample_messages():
     s.run_id = -0x0123456789ABCDEF
     s.seq = 4294967295
     s.sim_time_us = 123456789012
+    s.params_digest = 0xFFFFFFFF
     s.tension_cn = 16777215
     s.tension_valid = 1
     s.tension_fresh = 0
@@ -41,6 +42,8 @@ def sample_messages():
     c = cablemgr.command_t()
     c.run_id = 7
     c.seq = 42
+    c.instance_id = 0xFEDCBA98
+    c.params_digest = 0x01234567
     c.watchdog = 1
     c.payout_rate_cmd_umps = -8388608
     c.vehicle_speed_cmd_umps = 8388607

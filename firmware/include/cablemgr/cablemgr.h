@@ -100,6 +100,14 @@ int cm_init(cm_ctrl_t *c, const cm_params_t *p);
  * writes a complete *out. */
 void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *out);
 
+/* The safe command, the same for the core and every link: winch held (payout
+ * 0), vehicle at the ship's speed when s holds one in range (clamped to the
+ * output range, then OUTPUT_SAT), else 0; mode OFF, status SAFE_HOLD, goals 0,
+ * seq = s->seq (0 if s is NULL). The core emits it when it cannot run (not
+ * initialised, no sample; ESTOP stays ESTOP there); a link applies it when it
+ * has no valid command to give the plant. */
+void cm_safe_command(const cm_sensor_t *s, cm_command_t *out);
+
 /* Periods in which status bit `bit` (enum cm_status_bit) was set since cm_init;
  * 0 for an unknown bit. */
 uint32_t cm_status_count(const cm_ctrl_t *c, unsigned bit);

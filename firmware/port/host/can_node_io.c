@@ -17,15 +17,6 @@ static int64_t now_ms(void)
 
 int node_can_open(node_can_t *n, const char *ifname, char *err, size_t err_len)
 {
-    /* Receive filter: the ship's frames only (not our own answers, which a
-     * raw socket would otherwise see from other local sockets). */
-    static const uint16_t ids[] = {CM_CAN_ID_SENSOR_TENSION,
-                                   CM_CAN_ID_SENSOR_WINCH,
-                                   CM_CAN_ID_SENSOR_VEHICLE,
-                                   CM_CAN_ID_OPERATOR_MODE,
-                                   CM_CAN_ID_OPERATOR_GOALS,
-                                   CM_CAN_ID_OPERATOR_MANUAL,
-                                   CM_CAN_ID_SYNC};
     memset(n, 0, sizeof *n);
     if (strlen(ifname) >= sizeof n->ifname) {
         snprintf(err, err_len, "CAN interface name too long: %s", ifname);
@@ -34,7 +25,7 @@ int node_can_open(node_can_t *n, const char *ifname, char *err, size_t err_len)
     snprintf(n->ifname, sizeof n->ifname, "%s", ifname);
     cm_can_ctrl_rx_init(&n->rx);
     cm_can_tx_init(&n->tx);
-    n->fd = can_socket_open(ifname, ids, sizeof ids / sizeof ids[0], err, err_len);
+    n->fd = can_socket_open(ifname, err, err_len);
     return n->fd < 0 ? -1 : 0;
 }
 
@@ -78,7 +69,7 @@ int node_can_recv(node_can_t *n, int timeout_ms, cm_sensor_t *s, cm_operator_t *
 int node_can_send(node_can_t *n, const cm_command_t *cmd, int watchdog, char *err, size_t err_len)
 {
     cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
-    if (cm_can_encode_ctrl(&n->tx, cmd, watchdog, n->rx.rejects, f) != 0) {
+    if (cm_can_encode_ctrl(&n->tx, cmd, watchdog, &n->ident, n->rx.rejects, f) != 0) {
         snprintf(err, err_len,
                  "seq %u: a command value is outside its CAN signal's range (payout %d um/s, vehicle %d "
                  "um/s, scope goal %d mm, tension goal %d cN)",

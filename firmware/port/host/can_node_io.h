@@ -18,6 +18,7 @@ typedef struct {
     char ifname[32];
     cm_can_ctrl_rx_t rx;
     cm_can_tx_t tx;
+    cm_can_ident_t ident; /* sent in every answer; set after node_can_open */
     uint32_t error_frames;
     uint32_t ticks;
 } node_can_t;

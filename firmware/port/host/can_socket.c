@@ -15,18 +15,17 @@
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
 
-int can_socket_open(const char *ifname, const uint16_t *ids, unsigned n_ids, char *err, size_t err_len)
+int can_socket_open(const char *ifname, char *err, size_t err_len)
 {
     struct sockaddr_can addr;
-    struct can_filter filters[16];
+    /* The project's whole range, standard frames only: a frame of it that this
+     * side does not receive reaches the codec, which counts it as unknown
+     * (raw sockets never see their own frames: CAN_RAW_RECV_OWN_MSGS is off). */
+    struct can_filter filter = {CM_CAN_ID_RANGE_BASE, CM_CAN_ID_RANGE_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG};
     can_err_mask_t err_mask = CAN_ERR_MASK;
     unsigned ifindex;
     int fd;
 
-    if (n_ids > 16) {
-        snprintf(err, err_len, "too many CAN receive filters");
-        return -1;
-    }
     fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
     if (fd < 0) {
         snprintf(err, err_len,
@@ -41,11 +40,7 @@ int can_socket_open(const char *ifname, const uint16_t *ids, unsigned n_ids, cha
         close(fd);
         return -1;
     }
-    for (unsigned i = 0; i < n_ids; i++) {
-        filters[i].can_id = ids[i];
-        filters[i].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
-    }
-    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters, (socklen_t)(n_ids * sizeof filters[0])) != 0 ||
+    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, &filter, (socklen_t)sizeof filter) != 0 ||
         setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0) {
         snprintf(err, err_len, "cannot set CAN filters on %s: %s", ifname, strerror(errno));
         close(fd);

@@ -7,9 +7,10 @@
 
 #include "cablemgr/cm_can.h"
 
-/* Opens a raw CAN socket on ifname that receives only ids[0..n_ids) and the
+/* Opens a raw CAN socket on ifname that receives the project's identifier
+ * range (CM_CAN_ID_RANGE_BASE/MASK, 0x100..0x1FF, standard frames) and the
  * error frames. Returns the fd or -1 with a message in err. */
-int can_socket_open(const char *ifname, const uint16_t *ids, unsigned n_ids, char *err, size_t err_len);
+int can_socket_open(const char *ifname, char *err, size_t err_len);
 /* Writes one frame; 0 or -1 with err. While the transmit queue is full
  * (ENOBUFS; EAGAIN on a non-blocking fd) it retries for up to timeout_ms, then
  * fails with a message saying so. */

@@ -93,11 +93,12 @@ lcm_t *cm_lcm_open(const char *url, char *err, size_t err_len)
     X(dst, src, tension_goal_cn)
 #define COPY_FIELD(dst, src, f) (dst)->f = (src)->f;
 
-void cm_lcm_sensor_to_msg(uint64_t run_id, const cm_sensor_t *s, const cm_operator_t *op,
-                          cablemgr_sensor_t *m)
+void cm_lcm_sensor_to_msg(uint64_t run_id, uint32_t params_digest, const cm_sensor_t *s,
+                          const cm_operator_t *op, cablemgr_sensor_t *m)
 {
     memset(m, 0, sizeof *m);
     m->run_id = (int64_t)run_id;
+    m->params_digest = params_digest;
     m->seq = s->seq;
     /* The simulator ticks at the control period: tick k is at k periods. */
     m->sim_time_us = (int64_t)s->seq * CM_PERIOD_MS * 1000;
@@ -111,14 +112,15 @@ static int u32_ok(int64_t v)
     return v >= 0 && v <= (int64_t)UINT32_MAX;
 }
 
-int cm_lcm_sensor_from_msg(const cablemgr_sensor_t *m, uint64_t *run_id, cm_sensor_t *s, cm_operator_t *op,
-                           char *err, size_t err_len)
+int cm_lcm_sensor_from_msg(const cablemgr_sensor_t *m, uint64_t *run_id, uint32_t *params_digest,
+                           cm_sensor_t *s, cm_operator_t *op, char *err, size_t err_len)
 {
-    if (!u32_ok(m->seq) || !u32_ok(m->op.op_seq)) {
-        snprintf(err, err_len, "sensor_t seq %lld / op_seq %lld outside 0..4294967295", (long long)m->seq,
-                 (long long)m->op.op_seq);
+    if (!u32_ok(m->seq) || !u32_ok(m->op.op_seq) || !u32_ok(m->params_digest)) {
+        snprintf(err, err_len, "sensor_t seq %lld / op_seq %lld / params_digest %lld outside 0..4294967295",
+                 (long long)m->seq, (long long)m->op.op_seq, (long long)m->params_digest);
         return -1;
     }
+    *params_digest = (uint32_t)m->params_digest;
     if (m->sim_time_us != m->seq * CM_PERIOD_MS * 1000) {
         snprintf(err, err_len, "sensor_t seq %lld: sim_time_us %lld is not seq * %d ms", (long long)m->seq,
                  (long long)m->sim_time_us, CM_PERIOD_MS);
@@ -134,28 +136,50 @@ int cm_lcm_sensor_from_msg(const cablemgr_sensor_t *m, uint64_t *run_id, cm_sens
     return 0;
 }
 
-void cm_lcm_command_to_msg(uint64_t run_id, int watchdog, const cm_command_t *c, cablemgr_command_t *m)
+void cm_lcm_command_to_msg(uint64_t run_id, int watchdog, const cm_can_ident_t *ident, const cm_command_t *c,
+                           cablemgr_command_t *m)
 {
     memset(m, 0, sizeof *m);
     m->run_id = (int64_t)run_id;
+    m->instance_id = ident->instance_id;
+    m->params_digest = ident->params_digest;
     m->seq = c->seq;
     m->watchdog = watchdog ? 1 : 0;
     COMMAND_FIELDS(COPY_FIELD, m, c)
     m->status = c->status;
 }
 
-int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *watchdog, cm_command_t *c,
-                            char *err, size_t err_len)
+int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *watchdog, cm_can_ident_t *ident,
+                            cm_command_t *c, char *err, size_t err_len)
 {
-    if (!u32_ok(m->seq) || m->status < 0 || m->status > UINT16_MAX || m->watchdog > 1) {
-        snprintf(err, err_len, "command_t seq %lld: seq, status %ld or watchdog %u out of range",
-                 (long long)m->seq, (long)m->status, m->watchdog);
+    const char *field = NULL;
+    cm_command_t t;
+    if (!u32_ok(m->seq) || m->status < 0 || m->status > UINT16_MAX || m->watchdog > 1 ||
+        !u32_ok(m->instance_id) || m->instance_id == 0 || !u32_ok(m->params_digest)) {
+        snprintf(err, err_len,
+                 "command_t seq %lld: seq, status %ld, watchdog %u, instance_id %lld or params_digest %lld "
+                 "out of range",
+                 (long long)m->seq, (long)m->status, m->watchdog, (long long)m->instance_id,
+                 (long long)m->params_digest);
+        return -1;
+    }
+    t.seq = (uint32_t)m->seq;
+    COMMAND_FIELDS(COPY_FIELD, &t, m)
+    t.status = (uint16_t)m->status;
+    /* The LCM integers are wider than cm_command_t's fields: check before the
+     * narrowing copy, with the ranges the CAN path uses. */
+    if (cm_can_command_check(&t, &field) != 0) {
+        snprintf(err, err_len,
+                 "command_t seq %lld: %s out of range (payout %ld um/s, vehicle %ld um/s, mode %u, scope goal "
+                 "%ld mm, tension goal %ld cN)",
+                 (long long)m->seq, field, (long)m->payout_rate_cmd_umps, (long)m->vehicle_speed_cmd_umps, m->mode,
+                 (long)m->scope_goal_mm, (long)m->tension_goal_cn);
         return -1;
     }
     *run_id = (uint64_t)m->run_id;
     *watchdog = m->watchdog;
-    c->seq = (uint32_t)m->seq;
-    COMMAND_FIELDS(COPY_FIELD, c, m)
-    c->status = (uint16_t)m->status;
+    ident->instance_id = (uint32_t)m->instance_id;
+    ident->params_digest = (uint32_t)m->params_digest;
+    *c = t;
     return 0;
 }

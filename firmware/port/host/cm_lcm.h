@@ -10,6 +10,7 @@
 
 #include <lcm/lcm.h>
 
+#include "cablemgr/cm_can.h"
 #include "cablemgr/cm_io.h"
 #include "cablemgr_command_t.h"
 #include "cablemgr_sensor_t.h"
@@ -32,14 +33,18 @@ const char *cm_lcm_resolve_url(const char *url);
  * (message in err). */
 lcm_t *cm_lcm_open(const char *url, char *err, size_t err_len);
 
-void cm_lcm_sensor_to_msg(uint64_t run_id, const cm_sensor_t *s, const cm_operator_t *op,
-                          cablemgr_sensor_t *m);
+void cm_lcm_sensor_to_msg(uint64_t run_id, uint32_t params_digest, const cm_sensor_t *s,
+                          const cm_operator_t *op, cablemgr_sensor_t *m);
 /* 0 ok; -1 if a field does not fit its cm_io type (message in err). */
-int cm_lcm_sensor_from_msg(const cablemgr_sensor_t *m, uint64_t *run_id, cm_sensor_t *s, cm_operator_t *op,
-                           char *err, size_t err_len);
+int cm_lcm_sensor_from_msg(const cablemgr_sensor_t *m, uint64_t *run_id, uint32_t *params_digest,
+                           cm_sensor_t *s, cm_operator_t *op, char *err, size_t err_len);
 
-void cm_lcm_command_to_msg(uint64_t run_id, int watchdog, const cm_command_t *c, cablemgr_command_t *m);
-int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *watchdog, cm_command_t *c,
-                            char *err, size_t err_len);
+void cm_lcm_command_to_msg(uint64_t run_id, int watchdog, const cm_can_ident_t *ident, const cm_command_t *c,
+                           cablemgr_command_t *m);
+/* 0 ok; -1 (message in err naming the field) if any field is outside the
+ * range its CAN signal has (cm_can_command_check: the one definition for
+ * every link), or seq, status, watchdog, instance id or digest do not fit. */
+int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *watchdog, cm_can_ident_t *ident,
+                            cm_command_t *c, char *err, size_t err_len);
 
 #endif

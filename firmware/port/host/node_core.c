@@ -3,7 +3,11 @@
 #include <inttypes.h>
 #include <stdarg.h>
 #include <string.h>
+#include <sys/random.h>
 #include <time.h>
+#include <unistd.h>
+
+#include "cablemgr/cm_digest.h"
 
 int64_t node_now_ms(void)
 {
@@ -38,12 +42,46 @@ int node_core_init(node_core_t *nc, const cm_params_t *p, int64_t stale_ms, FILE
         snprintf(err, err_len, "the controller parameters are invalid (cm_init refused them)");
         return -1;
     }
+    nc->params_digest = cm_params_digest(&nc->params);
+    nc->params_source = "built-in defaults";
+    while (nc->instance_id == 0) {
+        uint32_t id;
+        if (getrandom(&id, sizeof id, 0) != (ssize_t)sizeof id) {
+            struct timespec ts;
+            clock_gettime(CLOCK_REALTIME, &ts);
+            id = (uint32_t)ts.tv_nsec ^ ((uint32_t)getpid() << 12) ^ (uint32_t)ts.tv_sec;
+        }
+        nc->instance_id = id;
+    }
     return 0;
 }
 
-enum node_verdict node_core_on_sensor(node_core_t *nc, uint64_t run_id, const cm_sensor_t *s,
-                                      const cm_operator_t *op, int64_t now_ms, cm_command_t *out)
+static void log_param(void *ctx, const char *name, unsigned index, int32_t value)
 {
+    FILE *f = ctx;
+    if (index == CM_PARAMS_SCALAR)
+        fprintf(f, "cablemgr-node:   %s = %" PRId32 "\n", name, value);
+    else
+        fprintf(f, "cablemgr-node:   %s[%u] = %" PRId32 "\n", name, index, value);
+}
+
+void node_core_log_params(const node_core_t *nc, FILE *f)
+{
+    cm_params_visit(&nc->params, log_param, f);
+    fflush(f);
+}
+
+enum node_verdict node_core_on_sensor(node_core_t *nc, uint64_t run_id, const cm_sensor_t *s,
+                                      const cm_operator_t *op, uint32_t sim_digest, int64_t now_ms,
+                                      cm_command_t *out)
+{
+    if (sim_digest != nc->params_digest && nc->n.digest_mismatches++ == 0 && nc->log) {
+        logf_line(nc,
+                  "parameter digest %08" PRIx32 " of the simulator differs from this node's %08" PRIx32
+                  " (%s); the simulator stops the run. This node's parameters:",
+                  sim_digest, nc->params_digest, nc->params_source);
+        node_core_log_params(nc, nc->log);
+    }
     if (nc->exclusive_runs && nc->have_run && run_id != nc->run_id &&
         now_ms - nc->last_sample_ms < nc->stale_ms) {
         if (nc->n.foreign++ == 0 || run_id != nc->last_foreign_run)
@@ -74,6 +112,13 @@ enum node_verdict node_core_on_sensor(node_core_t *nc, uint64_t run_id, const cm
     } else if (s->seq < nc->last_sensor.seq) {
         nc->n.dropped_old++;
         return NODE_DROP_OLD;
+    } else if (s->seq - nc->last_sensor.seq > NODE_SEQ_WINDOW && now_ms - nc->last_sample_ms < nc->stale_ms) {
+        if (nc->n.dropped_future++ == 0)
+            logf_line(nc,
+                      "dropping seq %" PRIu32 ": more than %u ahead of the live run's seq %" PRIu32
+                      " (counted; taken only once the run has been silent for %" PRId64 " ms)",
+                      s->seq, NODE_SEQ_WINDOW, nc->last_sensor.seq, nc->stale_ms);
+        return NODE_DROP_FUTURE;
     } else if (s->seq != nc->last_sensor.seq + 1) {
         nc->n.skipped_seqs += s->seq - nc->last_sensor.seq - 1;
     }
@@ -145,8 +190,11 @@ void node_core_report(const node_core_t *nc, FILE *f)
     fprintf(f,
             "cablemgr-node: runs %" PRIu64 ", steps %" PRIu64 ", cached replies %" PRIu64
             ", dropped out-of-order %" PRIu64 ", skipped seqs %" PRIu64 ", stale episodes %" PRIu64
-            ", watchdog steps %" PRIu64 ", samples of other runs ignored %" PRIu64 "\n",
+            ", watchdog steps %" PRIu64 ", samples of other runs ignored %" PRIu64
+            ", beyond the seq window %" PRIu64 ", parameter digest mismatches %" PRIu64 "; instance %08" PRIx32
+            "\n",
             nc->n.runs, nc->n.steps, nc->n.cached_replies, nc->n.dropped_old, nc->n.skipped_seqs,
-            nc->n.stale_episodes, nc->n.watchdog_steps, nc->n.foreign);
+            nc->n.stale_episodes, nc->n.watchdog_steps, nc->n.foreign, nc->n.dropped_future,
+            nc->n.digest_mismatches, nc->instance_id);
     fflush(f);
 }

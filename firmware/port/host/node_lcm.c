@@ -18,7 +18,8 @@ typedef struct {
 static void publish(node_lcm_t *nl, int watchdog, const cm_command_t *c)
 {
     cablemgr_command_t m;
-    cm_lcm_command_to_msg(nl->nc->run_id, watchdog, c, &m);
+    const cm_can_ident_t ident = {nl->nc->instance_id, nl->nc->params_digest};
+    cm_lcm_command_to_msg(nl->nc->run_id, watchdog, &ident, c, &m);
     if (cablemgr_command_t_publish(nl->lcm, CM_LCM_COMMAND_CHANNEL, &m) != 0)
         fprintf(stderr, "cablemgr-node: publishing the command of seq %" PRIu32 " failed\n", c->seq);
 }
@@ -30,17 +31,18 @@ static void on_sensor(const lcm_recv_buf_t *rbuf, const char *channel, const cab
     (void)channel;
     node_lcm_t *nl = user;
     uint64_t run_id;
+    uint32_t sim_digest;
     cm_sensor_t s;
     cm_operator_t op;
     char err[160];
-    if (cm_lcm_sensor_from_msg(msg, &run_id, &s, &op, err, sizeof err) < 0) {
+    if (cm_lcm_sensor_from_msg(msg, &run_id, &sim_digest, &s, &op, err, sizeof err) < 0) {
         /* Report the first few, then only count: a flood must not flood the log. */
         if (nl->rejected++ < 10)
             fprintf(stderr, "cablemgr-node: rejected a sensor message: %s\n", err);
         return;
     }
     cm_command_t out;
-    enum node_verdict v = node_core_on_sensor(nl->nc, run_id, &s, &op, node_now_ms(), &out);
+    enum node_verdict v = node_core_on_sensor(nl->nc, run_id, &s, &op, sim_digest, node_now_ms(), &out);
     if (v == NODE_REPLY_NEW || v == NODE_REPLY_CACHED)
         publish(nl, 0, &out);
 }
@@ -60,8 +62,11 @@ int node_lcm_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *s
     cablemgr_sensor_t_subscription_t *sub =
         cablemgr_sensor_t_subscribe(nl.lcm, CM_LCM_SENSOR_CHANNEL, on_sensor, &nl);
     cablemgr_sensor_t_subscription_set_queue_capacity(sub, CM_LCM_QUEUE_CAPACITY);
-    fprintf(stderr, "cablemgr-node: listening on %s channel %s, stale after %" PRId64 " ms\n",
-            cm_lcm_resolve_url(o->lcm_url), CM_LCM_SENSOR_CHANNEL, nc->stale_ms);
+    fprintf(stderr,
+            "cablemgr-node: listening on %s channel %s, stale after %" PRId64 " ms; instance %08" PRIx32
+            ", parameter digest %08" PRIx32 " (%s)\n",
+            cm_lcm_resolve_url(o->lcm_url), CM_LCM_SENSOR_CHANNEL, nc->stale_ms, nc->instance_id,
+            nc->params_digest, nc->params_source);
     fflush(stderr);
 
     int fd = lcm_get_fileno(nl.lcm);

@@ -10,7 +10,10 @@
 #include "cm_config.h"
 #include "node_transport.h"
 
-#define DEFAULT_STALE_MS 500
+/* Above the simulator's resend intervals (LCM 250 ms, CAN 500 ms) with a
+ * margin of at least one more interval: one lost frame and its resend never
+ * put the node into its watchdog. */
+#define DEFAULT_STALE_MS 1000
 
 static const struct {
     const char *name;
@@ -161,6 +164,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "cablemgr-node: %s%s%s\n", scenario ? scenario : "", scenario ? ": " : "", err);
         return 2;
     }
+    if (scenario)
+        core.params_source = scenario;
 
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);

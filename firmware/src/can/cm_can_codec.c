@@ -21,17 +21,16 @@ static void clear8(uint8_t d[8])
 }
 
 /* ---- the ship's frames, bits 12..63 (index order = sending order) ---------- */
-enum { SIM_TENSION, SIM_WINCH, SIM_VEHICLE, SIM_OP_MODE, SIM_OP_GOALS, SIM_OP_MANUAL, SIM_SYNC };
+enum { SIM_TENSION, SIM_WINCH, SIM_VEHICLE, SIM_OP_MODE, SIM_OP_GOALS, SIM_OP_MANUAL, SIM_PARAMS, SIM_SYNC };
 static const uint16_t sim_ids[CM_CAN_SIM_FRAMES] = {
-    CM_CAN_ID_SENSOR_TENSION, CM_CAN_ID_SENSOR_WINCH,    CM_CAN_ID_SENSOR_VEHICLE, CM_CAN_ID_OPERATOR_MODE,
-    CM_CAN_ID_OPERATOR_GOALS, CM_CAN_ID_OPERATOR_MANUAL, CM_CAN_ID_SYNC,
+    CM_CAN_ID_SENSOR_TENSION,  CM_CAN_ID_SENSOR_WINCH, CM_CAN_ID_SENSOR_VEHICLE, CM_CAN_ID_OPERATOR_MODE,
+    CM_CAN_ID_OPERATOR_GOALS,  CM_CAN_ID_OPERATOR_MANUAL, CM_CAN_ID_SIM_PARAMS,  CM_CAN_ID_SYNC,
 };
-enum { CTRL_CMD, CTRL_GOALS, CTRL_STATUS, CTRL_HEARTBEAT };
+/* the answer's data frames first (index = have_seqlo slot), then Status */
+enum { CTRL_CMD, CTRL_GOALS, CTRL_IDENT, CTRL_NODE_PARAMS, CTRL_STATUS, CTRL_HEARTBEAT };
 static const uint16_t ctrl_ids[CM_CAN_CTRL_FRAMES] = {
-    CM_CAN_ID_WINCH_VEHICLE_CMD,
-    CM_CAN_ID_GOALS_IN_FORCE,
-    CM_CAN_ID_STATUS,
-    CM_CAN_ID_HEARTBEAT,
+    CM_CAN_ID_WINCH_VEHICLE_CMD, CM_CAN_ID_GOALS_IN_FORCE, CM_CAN_ID_IDENTITY,
+    CM_CAN_ID_NODE_PARAMS,       CM_CAN_ID_STATUS,         CM_CAN_ID_HEARTBEAT,
 };
 
 static int flag_ok(uint8_t v)
@@ -39,8 +38,8 @@ static int flag_ok(uint8_t v)
     return v <= 1u;
 }
 
-/* Packs the part of (s, op) carried by sim frame idx; seq gives SeqLo/Seq. */
-static int pack_sim(unsigned idx, const cm_sensor_t *s, const cm_operator_t *op, uint8_t d[8])
+/* Packs the part of (s, op, digest) carried by sim frame idx; seq gives SeqLo/Seq. */
+static int pack_sim(unsigned idx, const cm_sensor_t *s, const cm_operator_t *op, uint32_t digest, uint8_t d[8])
 {
     uint8_t seqlo = SEQLO(s->seq);
     clear8(d);
@@ -98,14 +97,17 @@ static int pack_sim(unsigned idx, const cm_sensor_t *s, const cm_operator_t *op,
         }
         cm_can_put_bits(d, 16, 24, (uint32_t)op->manual_payout_umps);
         return 0;
+    case SIM_PARAMS:
+        cm_can_put_bits(d, 16, 32, digest);
+        return 0;
     default: /* SIM_SYNC */
         cm_can_put_bits(d, 16, 32, s->seq);
         return 0;
     }
 }
 
-/* Decodes sim frame idx into (s, op); fields of other frames are untouched. */
-static void unpack_sim(unsigned idx, const uint8_t d[8], cm_sensor_t *s, cm_operator_t *op)
+/* Decodes sim frame idx into (s, op, digest); fields of other frames are untouched. */
+static void unpack_sim(unsigned idx, const uint8_t d[8], cm_sensor_t *s, cm_operator_t *op, uint32_t *digest)
 {
     switch (idx) {
     case SIM_TENSION:
@@ -135,6 +137,9 @@ static void unpack_sim(unsigned idx, const uint8_t d[8], cm_sensor_t *s, cm_oper
     case SIM_OP_MANUAL:
         op->manual_payout_umps = cm_can_get_sbits(d, 16, 24);
         break;
+    case SIM_PARAMS:
+        *digest = cm_can_get_bits(d, 16, 32);
+        break;
     default:
         s->seq = cm_can_get_bits(d, 16, 32);
         break;
@@ -147,7 +152,27 @@ static uint8_t sat8(uint32_t v)
     return v > 255u ? 255u : (uint8_t)v;
 }
 
-static int pack_ctrl(unsigned idx, const cm_command_t *c, uint8_t watchdog,
+int cm_can_command_check(const cm_command_t *c, const char **field)
+{
+    const char *bad = 0;
+    if (!in_range(c->payout_rate_cmd_umps, CM_CAN_S24_MIN, CM_CAN_S24_MAX)) {
+        bad = "payout_rate_cmd_umps";
+    } else if (!in_range(c->vehicle_speed_cmd_umps, CM_CAN_S24_MIN, CM_CAN_S24_MAX)) {
+        bad = "vehicle_speed_cmd_umps";
+    } else if (!in_range(c->scope_goal_mm, 0, CM_CAN_U23_MAX)) {
+        bad = "scope_goal_mm";
+    } else if (!in_range(c->tension_goal_cn, 0, CM_CAN_U24_MAX)) {
+        bad = "tension_goal_cn";
+    } else if (c->mode > CM_CAN_MODE_MAX) {
+        bad = "mode";
+    }
+    if (field) {
+        *field = bad;
+    }
+    return bad ? -1 : 0;
+}
+
+static int pack_ctrl(unsigned idx, const cm_command_t *c, uint8_t watchdog, const cm_can_ident_t *id,
                      const uint8_t rej[CM_CAN_REJ_KINDS], uint8_t d[8])
 {
     unsigned k;
@@ -171,6 +196,17 @@ static int pack_ctrl(unsigned idx, const cm_command_t *c, uint8_t watchdog,
         cm_can_put_bits(d, 16, 24, (uint32_t)c->scope_goal_mm);
         cm_can_put_bits(d, 40, 24, (uint32_t)c->tension_goal_cn);
         return 0;
+    case CTRL_IDENT:
+        if (id->instance_id == 0u) {
+            return -1;
+        }
+        cm_can_put_bits(d, 12, 4, SEQLO(c->seq));
+        cm_can_put_bits(d, 16, 32, id->instance_id);
+        return 0;
+    case CTRL_NODE_PARAMS:
+        cm_can_put_bits(d, 12, 4, SEQLO(c->seq));
+        cm_can_put_bits(d, 16, 32, id->params_digest);
+        return 0;
     case CTRL_STATUS:
         if (c->mode > CM_CAN_MODE_MAX || watchdog > 1u) {
             return -1;
@@ -188,11 +224,17 @@ static int pack_ctrl(unsigned idx, const cm_command_t *c, uint8_t watchdog,
     }
 }
 
-static void unpack_ctrl(unsigned idx, const uint8_t d[8], cm_command_t *c, uint8_t *watchdog,
+static void unpack_ctrl(unsigned idx, const uint8_t d[8], cm_command_t *c, uint8_t *watchdog, cm_can_ident_t *id,
                         uint8_t rej[CM_CAN_REJ_KINDS])
 {
     unsigned k;
     switch (idx) {
+    case CTRL_IDENT:
+        id->instance_id = cm_can_get_bits(d, 16, 32);
+        break;
+    case CTRL_NODE_PARAMS:
+        id->params_digest = cm_can_get_bits(d, 16, 32);
+        break;
     case CTRL_CMD:
         c->payout_rate_cmd_umps = cm_can_get_sbits(d, 16, 24);
         c->vehicle_speed_cmd_umps = cm_can_get_sbits(d, 40, 24);
@@ -298,17 +340,19 @@ void cm_can_ctrl_rx_init(cm_can_ctrl_rx_t *rx)
 void cm_can_sim_rx_init(cm_can_sim_rx_t *rx)
 {
     static const cm_can_sim_rx_t zero;
+    unsigned i;
     *rx = zero;
-    rx->have_seqlo[0] = NO_SEQLO;
-    rx->have_seqlo[1] = NO_SEQLO;
+    for (i = 0; i < sizeof rx->have_seqlo; i++) {
+        rx->have_seqlo[i] = NO_SEQLO;
+    }
 }
 
-int cm_can_encode_sim(cm_can_tx_t *tx, const cm_sensor_t *s, const cm_operator_t *op,
+int cm_can_encode_sim(cm_can_tx_t *tx, const cm_sensor_t *s, const cm_operator_t *op, uint32_t params_digest,
                       cm_can_frame_t out[CM_CAN_SIM_FRAMES])
 {
     unsigned i;
     for (i = 0; i < CM_CAN_SIM_FRAMES; i++) {
-        if (pack_sim(i, s, op, out[i].data) != 0) {
+        if (pack_sim(i, s, op, params_digest, out[i].data) != 0) {
             return -1;
         }
     }
@@ -318,7 +362,7 @@ int cm_can_encode_sim(cm_can_tx_t *tx, const cm_sensor_t *s, const cm_operator_t
     return 0;
 }
 
-int cm_can_encode_ctrl(cm_can_tx_t *tx, const cm_command_t *cmd, int watchdog,
+int cm_can_encode_ctrl(cm_can_tx_t *tx, const cm_command_t *cmd, int watchdog, const cm_can_ident_t *ident,
                        const uint32_t rejects[CM_CAN_REJ_KINDS], cm_can_frame_t out[CM_CAN_CTRL_FRAMES])
 {
     uint8_t rej[CM_CAN_REJ_KINDS];
@@ -327,7 +371,7 @@ int cm_can_encode_ctrl(cm_can_tx_t *tx, const cm_command_t *cmd, int watchdog,
         rej[i] = sat8(rejects[i]);
     }
     for (i = 0; i < CM_CAN_CTRL_FRAMES; i++) {
-        if (watchdog < 0 || watchdog > 1 || pack_ctrl(i, cmd, (uint8_t)watchdog, rej, out[i].data) != 0) {
+        if (watchdog < 0 || watchdog > 1 || pack_ctrl(i, cmd, (uint8_t)watchdog, ident, rej, out[i].data) != 0) {
             return -1;
         }
     }
@@ -353,6 +397,7 @@ int cm_can_ctrl_rx(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, cm_sensor_t *s
 {
     cm_sensor_t ts = rx->sensor;
     cm_operator_t to = rx->op;
+    uint32_t digest = rx->held_params_digest;
     uint8_t again[8];
     unsigned i;
     int e;
@@ -364,17 +409,18 @@ int cm_can_ctrl_rx(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, cm_sensor_t *s
     if (e) {
         return reject(rx->rejects, (enum cm_can_reject)(e - 1), reason);
     }
-    unpack_sim((unsigned)idx, f->data, &ts, &to);
+    unpack_sim((unsigned)idx, f->data, &ts, &to, &digest);
     if (idx != SIM_SYNC) {
         ts.seq = cm_can_get_bits(f->data, 12, 4); /* only SeqLo matters for the repack */
     }
-    if (pack_sim((unsigned)idx, &ts, &to, again) != 0 || !same_payload(f->data, again)) {
+    if (pack_sim((unsigned)idx, &ts, &to, digest, again) != 0 || !same_payload(f->data, again)) {
         return reject(rx->rejects, CM_CAN_REJ_RANGE, reason);
     }
     if (idx != SIM_SYNC) {
         ts.seq = rx->sensor.seq;
         rx->sensor = ts;
         rx->op = to;
+        rx->held_params_digest = digest;
         rx->have_seqlo[idx] = (uint8_t)cm_can_get_bits(f->data, 12, 4);
         return CM_CAN_RX_ACCEPTED;
     }
@@ -391,6 +437,7 @@ int cm_can_ctrl_rx(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, cm_sensor_t *s
         return reject(rx->rejects, CM_CAN_REJ_STALE, reason);
     }
     rx->sensor.seq = ts.seq;
+    rx->params_digest = rx->held_params_digest;
     *s = rx->sensor;
     *op = rx->op;
     return CM_CAN_RX_TICK;
@@ -399,6 +446,7 @@ int cm_can_ctrl_rx(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, cm_sensor_t *s
 int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cmd, enum cm_can_reject *reason)
 {
     cm_command_t tc = rx->cmd;
+    cm_can_ident_t tid = rx->held_ident;
     uint8_t rej[CM_CAN_REJ_KINDS];
     uint8_t again[8];
     uint8_t watchdog = 0;
@@ -412,18 +460,21 @@ int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cm
     if (e) {
         return reject(rx->rejects, (enum cm_can_reject)(e - 1), reason);
     }
-    unpack_ctrl((unsigned)idx, f->data, &tc, &watchdog, rej);
-    if (idx == CTRL_CMD || idx == CTRL_GOALS) {
+    unpack_ctrl((unsigned)idx, f->data, &tc, &watchdog, &tid, rej);
+    if (idx < CTRL_STATUS) {
         tc.seq = cm_can_get_bits(f->data, 12, 4);
     }
-    if (pack_ctrl((unsigned)idx, &tc, watchdog, rej, again) != 0 || !same_payload(f->data, again)) {
+    if (pack_ctrl((unsigned)idx, &tc, watchdog, &tid, rej, again) != 0 || !same_payload(f->data, again)) {
         return reject(rx->rejects, CM_CAN_REJ_RANGE, reason);
     }
     switch (idx) {
     case CTRL_CMD:
     case CTRL_GOALS:
+    case CTRL_IDENT:
+    case CTRL_NODE_PARAMS:
         tc.seq = rx->cmd.seq;
         rx->cmd = tc;
+        rx->held_ident = tid;
         rx->have_seqlo[idx] = (uint8_t)cm_can_get_bits(f->data, 12, 4);
         return CM_CAN_RX_ACCEPTED;
     case CTRL_HEARTBEAT:
@@ -435,12 +486,17 @@ int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cm
     default:
         break;
     }
-    e = rx->have_seqlo[0] != SEQLO(tc.seq) || rx->have_seqlo[1] != SEQLO(tc.seq);
-    rx->have_seqlo[0] = NO_SEQLO;
-    rx->have_seqlo[1] = NO_SEQLO;
+    e = 0;
+    for (i = 0; i < sizeof rx->have_seqlo; i++) {
+        if (rx->have_seqlo[i] != SEQLO(tc.seq)) {
+            e = 1;
+        }
+        rx->have_seqlo[i] = NO_SEQLO;
+    }
     if (e) {
         return reject(rx->rejects, CM_CAN_REJ_STALE, reason);
     }
+    rx->ident = rx->held_ident;
     rx->cmd.seq = tc.seq;
     rx->cmd.mode = tc.mode;
     rx->cmd.status = tc.status;

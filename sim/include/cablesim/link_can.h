@@ -6,6 +6,10 @@
  * sending again after timeout_ms, up to retries times, then fails naming the
  * seq and the interface.
  *
+ * Every answer's Identity and NodeParams go through cablesim/link_ident.h:
+ * one controller, one parameter set per run; a restarted controller is held
+ * on the safe command until a fresh AUTO command.
+ *
  * Real time (a winch MCU runs on its own timer and cannot be held in
  * lockstep): exchange() sends tick k at t0 + k * CM_PERIOD_MS on the wall
  * clock, waits up to answer_ms for the answer to k and otherwise keeps the
@@ -26,6 +30,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "cablemgr/cm_params.h"
 #include "cablesim/link.h"
 
 typedef struct {
@@ -37,10 +42,15 @@ typedef struct {
     /* NULL, or a flag a signal handler sets: a wait for the controller then
      * ends at once with an error (the caller sees the flag and stops cleanly) */
     volatile sig_atomic_t *stop;
+    /* NULL (a test peer: digest 0 sent, none checked), or the parameters the
+     * controller must run; params_source names them in errors */
+    const cm_params_t *params;
+    const char *params_source;
 } cs_link_can_opts_t;
 
 #define CS_LINK_CAN_TIMEOUT_MS_DEFAULT 500
-#define CS_LINK_CAN_RETRIES_DEFAULT 3
+/* 12 sends 500 ms apart: 6 s of controller silence before giving up */
+#define CS_LINK_CAN_RETRIES_DEFAULT 11
 #define CS_LINK_CAN_ANSWER_MS_DEFAULT 80
 /* realtime: the held command's age limit, in control periods (0.5 s: the
  * firmware's own stale_periods default for its sensors). */
@@ -56,6 +66,7 @@ typedef struct {
     uint64_t on_time, late, missing, overruns;
     uint64_t future;  /* commands with a seq above the tick: rejected */
     uint64_t expired; /* ticks given the safe command: the newest was too old */
+    uint64_t restarts, held_ticks; /* controller restarts; ticks held on the safe command after one */
     double max_overrun_ms;
 } cs_link_can_stats_t;
 

@@ -2,7 +2,7 @@
 # link (the firmware core linked in) once the core is in the tree.
 CS_LINK_SRCS := sim/src/link/quantize.c
 ifneq ($(wildcard firmware/include/cablemgr/cablemgr.h),)
-CS_LINK_SRCS += sim/src/link/link_inproc.c
+CS_LINK_SRCS += sim/src/link/link_inproc.c sim/src/link/link_ident.c
 endif
 $(call static_lib,cablesim_link,$(CS_LINK_SRCS))
 

@@ -13,6 +13,7 @@
 #include "can_socket.h"
 #include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_can.h"
+#include "cablesim/link_ident.h"
 
 typedef struct {
     cs_link_t link;
@@ -22,6 +23,7 @@ typedef struct {
     cm_can_tx_t tx;
     cm_can_sim_rx_t rx;
     cs_link_can_stats_t st;
+    cs_ident_t ident;
     /* realtime */
     int started;
     int64_t t0_us;
@@ -79,7 +81,7 @@ static int sleep_until_us(link_can_t *l, uint32_t seq, int64_t t_us, char *err, 
 static int send_tick(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *op, char *err, size_t err_len)
 {
     cm_can_frame_t f[CM_CAN_SIM_FRAMES];
-    if (cm_can_encode_sim(&l->tx, s, op, f) != 0) {
+    if (cm_can_encode_sim(&l->tx, s, op, l->ident.digest, f) != 0) {
         snprintf(err, err_len,
                  "seq %u: a sensor or operator value is outside its CAN signal's range "
                  "(tension %d cN, scope %d mm, ship %d mm/s, depth %d cm, lateral %d dm, mode %u)",
@@ -98,9 +100,12 @@ static int send_tick(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *o
 
 /* One received frame into the assembler: 1 with a complete answer in *cmd, 2 a
  * frame taken without one, 0 nothing within timeout_ms, -1 on a fatal error
- * (socket, bus-off). */
-static int take(link_can_t *l, int timeout_ms, cm_command_t *cmd, char *err, size_t err_len)
+ * (socket, bus-off, a second controller, other parameters). s is the tick in
+ * progress (for the time of a restart). */
+static int take(link_can_t *l, const cm_sensor_t *s, int timeout_ms, cm_command_t *cmd, char *err,
+                size_t err_len)
 {
+    uint64_t wd_before = l->rx.watchdog_cmds;
     cm_can_frame_t f;
     int bus_off;
     int r = can_socket_recv(l->fd, timeout_ms, &f, &bus_off, err, err_len);
@@ -125,6 +130,10 @@ static int take(link_can_t *l, int timeout_ms, cm_command_t *cmd, char *err, siz
         l->st.peer_rejects[k] = l->rx.peer_rejects[k];
     }
     l->st.watchdog_cmds = l->rx.watchdog_cmds;
+    if ((r == CM_CAN_RX_TICK || l->rx.watchdog_cmds != wd_before) &&
+        cs_ident_on_reply(&l->ident, &l->rx.ident, s, now_us() / 1000, l->opts.timeout_ms, err, err_len) != 0) {
+        return -1;
+    }
     return r == CM_CAN_RX_TICK ? 1 : 2;
 }
 
@@ -151,12 +160,13 @@ static int exchange_lockstep(link_can_t *l, const cm_sensor_t *s, const cm_opera
             if (left_us < 0) {
                 break;
             }
-            r = take(l, (int)((left_us + 999) / 1000), &c, err, err_len);
+            r = take(l, s, (int)((left_us + 999) / 1000), &c, err, err_len);
             if (r < 0) {
                 return -1;
             }
             if (r == 1 && c.seq == s->seq) {
                 *cmd = c;
+                cs_ident_apply(&l->ident, s, op, cmd);
                 l->st.ticks++;
                 if (l->rtt_out) {
                     record_rtt(l, now_us() - t0);
@@ -179,21 +189,13 @@ static void keep_newest(link_can_t *l, const cm_command_t *c)
     }
 }
 
-/* Winch held, vehicle at ship speed, mode OFF. */
-static void safe_command(const cm_sensor_t *s, cm_command_t *cmd)
-{
-    memset(cmd, 0, sizeof *cmd);
-    cmd->vehicle_speed_cmd_umps = s->ship_speed_mmps * 1000;
-    cmd->mode = CM_MODE_OFF;
-    cmd->scope_goal_mm = s->scope_mm;
-}
-
 /* Takes what is queued; answers to earlier ticks arriving now are late. */
-static int drain(link_can_t *l, uint32_t seq, char *err, size_t err_len)
+static int drain(link_can_t *l, const cm_sensor_t *s, char *err, size_t err_len)
 {
+    const uint32_t seq = s->seq;
     for (;;) {
         cm_command_t c;
-        int r = take(l, 0, &c, err, err_len);
+        int r = take(l, s, 0, &c, err, err_len);
         if (r <= 0) {
             return r;
         }
@@ -226,7 +228,7 @@ static int exchange_realtime(link_can_t *l, const cm_sensor_t *s, const cm_opera
     } else if (sleep_until_us(l, s->seq, due, err, err_len) != 0) {
         return -1;
     }
-    if (drain(l, s->seq, err, err_len) < 0 || send_tick(l, s, op, err, err_len) != 0) {
+    if (drain(l, s, err, err_len) < 0 || send_tick(l, s, op, err, err_len) != 0) {
         return -1;
     }
     answer_by = due + (int64_t)l->opts.answer_ms * 1000;
@@ -240,7 +242,7 @@ static int exchange_realtime(link_can_t *l, const cm_sensor_t *s, const cm_opera
         if (left_us <= 0) {
             break;
         }
-        r = take(l, (int)((left_us + 999) / 1000), &c, err, err_len);
+        r = take(l, s, (int)((left_us + 999) / 1000), &c, err, err_len);
         if (r < 0) {
             return -1;
         }
@@ -268,9 +270,10 @@ static int exchange_realtime(link_can_t *l, const cm_sensor_t *s, const cm_opera
         if (l->have_cmd) {
             l->st.expired++;
         }
-        safe_command(s, cmd);
+        cm_safe_command(s, cmd);
     }
     cmd->seq = s->seq; /* the tick it is applied at */
+    cs_ident_apply(&l->ident, s, op, cmd);
     return 0;
 }
 
@@ -300,6 +303,12 @@ static void close_link(void *ctx)
         st->rejects[0], st->rejects[1], st->rejects[2], st->rejects[3], st->rejects[4], st->rejects[5],
         st->error_frames, st->watchdog_cmds, st->peer_rejects[0], st->peer_rejects[1], st->peer_rejects[2],
         st->peer_rejects[3], st->peer_rejects[4], st->peer_rejects[5]);
+    if (l->ident.restarts) {
+        fprintf(stderr,
+                "cablesim: CAN %s: %" PRIu64 " controller restart(s), %" PRIu64 " ticks on the safe command "
+                "after them\n",
+                l->ifname, l->ident.restarts, l->ident.held_ticks);
+    }
     if (l->opts.realtime) {
         fprintf(stderr,
                 "cablesim: realtime: %" PRIu64 " ticks of %d ms: commands on time %" PRIu64 ", late %" PRIu64
@@ -328,8 +337,6 @@ static void close_link(void *ctx)
 
 cs_link_t *cs_link_can_open(const char *ifname, const cs_link_can_opts_t *opts, char *err, size_t err_len)
 {
-    static const uint16_t ids[] = {CM_CAN_ID_WINCH_VEHICLE_CMD, CM_CAN_ID_GOALS_IN_FORCE, CM_CAN_ID_STATUS,
-                                   CM_CAN_ID_HEARTBEAT};
     link_can_t *l;
     if (!ifname || !*ifname) {
         snprintf(err, err_len, "no CAN interface given (--can-if IF, e.g. vcan0)");
@@ -344,7 +351,7 @@ cs_link_t *cs_link_can_open(const char *ifname, const cs_link_can_opts_t *opts, 
         snprintf(err, err_len, "out of memory");
         return NULL;
     }
-    l->fd = can_socket_open(ifname, ids, sizeof ids / sizeof ids[0], err, err_len);
+    l->fd = can_socket_open(ifname, err, err_len);
     if (l->fd < 0) {
         free(l);
         return NULL;
@@ -365,6 +372,7 @@ cs_link_t *cs_link_can_open(const char *ifname, const cs_link_can_opts_t *opts, 
                             : CS_LINK_CAN_ANSWER_MS_DEFAULT;
     cm_can_tx_init(&l->tx);
     cm_can_sim_rx_init(&l->rx);
+    cs_ident_init(&l->ident, opts ? opts->params : NULL, opts ? opts->params_source : NULL);
     l->link.ctx = l;
     l->link.exchange = exchange;
     l->link.publish_state = NULL;
@@ -374,5 +382,8 @@ cs_link_t *cs_link_can_open(const char *ifname, const cs_link_can_opts_t *opts, 
 
 void cs_link_can_stats(const cs_link_t *link, cs_link_can_stats_t *out)
 {
-    *out = ((const link_can_t *)link->ctx)->st;
+    const link_can_t *l = link->ctx;
+    *out = l->st;
+    out->restarts = l->ident.restarts;
+    out->held_ticks = l->ident.held_ticks;
 }

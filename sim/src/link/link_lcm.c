@@ -10,6 +10,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cablesim/link_ident.h"
 #include "cm_lcm.h"
 
 typedef struct {
@@ -23,7 +24,12 @@ typedef struct {
     uint32_t want_seq;
     int waiting, got;
     cm_command_t cmd;
-    char reject[160];
+    char reject[256];
+    cs_ident_t ident;
+    cm_sensor_t sensor; /* of the exchange in progress */
+    int have_sensor;
+    int fatal;                 /* a reply that stops the run: message in fatal_err */
+    char fatal_err[512];
     /* counters */
     uint64_t retransmits, stale_replies, foreign_replies, watchdog_cmds, bad_replies;
     /* state_t buffers */
@@ -68,15 +74,24 @@ static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, const ca
     link_lcm_t *l = user;
     uint64_t run_id;
     int watchdog;
+    cm_can_ident_t ident;
     cm_command_t c;
-    char err[160];
-    if (cm_lcm_command_from_msg(msg, &run_id, &watchdog, &c, err, sizeof err) < 0) {
+    char err[256];
+    if (cm_lcm_command_from_msg(msg, &run_id, &watchdog, &ident, &c, err, sizeof err) < 0) {
         if (l->bad_replies++ == 0)
             snprintf(l->reject, sizeof l->reject, "%s", err);
+        if (!l->o.quiet && l->bad_replies <= 10)
+            fprintf(stderr, "cablesim: rejected a command: %s\n", err);
         return;
     }
     if (run_id != l->run_id) {
         l->foreign_replies++;
+        return;
+    }
+    if (l->have_sensor && !l->fatal &&
+        cs_ident_on_reply(&l->ident, &ident, &l->sensor, now_ms(), l->o.timeout_ms, l->fatal_err,
+                          sizeof l->fatal_err) != 0) {
+        l->fatal = 1;
         return;
     }
     if (watchdog) {
@@ -96,14 +111,16 @@ static int lcm_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
 {
     link_lcm_t *l = ctx;
     cablemgr_sensor_t m;
-    cm_lcm_sensor_to_msg(l->run_id, s, op, &m);
+    cm_lcm_sensor_to_msg(l->run_id, l->ident.digest, s, op, &m);
+    l->sensor = *s;
+    l->have_sensor = 1;
     l->want_seq = s->seq;
     l->last_seq = s->seq;
     l->waiting = 1;
     l->got = 0;
     int fd = lcm_get_fileno(l->lcm);
     const int64_t t0_us = now_us();
-    for (int attempt = 0; attempt <= l->o.max_retries && !l->got; attempt++) {
+    for (int attempt = 0; attempt <= l->o.max_retries && !l->got && !l->fatal; attempt++) {
         if (attempt > 0)
             l->retransmits++;
         if (cablemgr_sensor_t_publish(l->lcm, CM_LCM_SENSOR_CHANNEL, &m) != 0) {
@@ -113,7 +130,7 @@ static int lcm_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
             return -1;
         }
         int64_t deadline = now_ms() + l->o.timeout_ms;
-        for (int64_t left; !l->got && (left = deadline - now_ms()) > 0;) {
+        for (int64_t left; !l->got && !l->fatal && (left = deadline - now_ms()) > 0;) {
             if (l->o.stop && *l->o.stop) {
                 snprintf(err, err_len,
                          "seq %" PRIu32 ": stopped by signal %d while waiting for the controller", s->seq,
@@ -140,6 +157,10 @@ static int lcm_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
         }
     }
     l->waiting = 0;
+    if (l->fatal) {
+        snprintf(err, err_len, "%s", l->fatal_err);
+        return -1;
+    }
     if (!l->got) {
         snprintf(err, err_len,
                  "no command for seq %" PRIu32 " from the controller (cablemgr-node on %s, channel %s) "
@@ -151,6 +172,7 @@ static int lcm_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
     if (l->o.rtt_out)
         record_rtt(l, now_us() - t0_us);
     *cmd = l->cmd;
+    cs_ident_apply(&l->ident, s, op, cmd);
     return 0;
 }
 
@@ -206,12 +228,15 @@ static void lcm_close(void *ctx)
 {
     link_lcm_t *l = ctx;
     if (!l->o.quiet &&
-        (l->retransmits || l->stale_replies || l->foreign_replies || l->watchdog_cmds || l->bad_replies))
+        (l->retransmits || l->stale_replies || l->foreign_replies || l->watchdog_cmds || l->bad_replies ||
+         l->ident.restarts))
         fprintf(stderr,
                 "cablesim: LCM link: %" PRIu64 " retransmissions, %" PRIu64
                 " stale/duplicate replies, %" PRIu64 " replies of other runs, %" PRIu64
-                " watchdog commands, %" PRIu64 " rejected replies\n",
-                l->retransmits, l->stale_replies, l->foreign_replies, l->watchdog_cmds, l->bad_replies);
+                " watchdog commands, %" PRIu64 " rejected replies, %" PRIu64 " controller restart(s), %" PRIu64
+                " ticks on the safe command after them\n",
+                l->retransmits, l->stale_replies, l->foreign_replies, l->watchdog_cmds, l->bad_replies,
+                l->ident.restarts, l->ident.held_ticks);
     if (l->o.rtt_out) {
         FILE *f = fopen(l->o.rtt_out, "w");
         for (size_t i = 0; f && i < l->n_rtt; i++)
@@ -245,8 +270,8 @@ cs_link_t *cs_link_lcm_open(const cs_link_lcm_opts_t *o, char *err, size_t err_l
         snprintf(err, err_len, "LCM reply timeout %d ms: need 1..60000", o->timeout_ms);
         return NULL;
     }
-    if (o->max_retries < 0 || o->max_retries > 100) {
-        snprintf(err, err_len, "LCM retries %d: need 0..100", o->max_retries);
+    if (o->max_retries < 0 || o->max_retries > 60000) {
+        snprintf(err, err_len, "LCM retries %d: need 0..60000", o->max_retries);
         return NULL;
     }
     link_lcm_t *l = calloc(1, sizeof *l);
@@ -279,6 +304,7 @@ cs_link_t *cs_link_lcm_open(const cs_link_lcm_opts_t *o, char *err, size_t err_l
     }
     cablemgr_command_t_subscription_set_queue_capacity(l->sub, CM_LCM_QUEUE_CAPACITY);
     l->run_id = new_run_id();
+    cs_ident_init(&l->ident, o->params, o->params_source);
     l->link.ctx = l;
     l->link.exchange = lcm_exchange;
     l->link.publish_state = lcm_publish_state;

@@ -300,7 +300,8 @@ def test_realtime_counts_and_holds_the_latest_valid_command(canif, tmp_path):
         held, pending = {}, None
 
         def send(cmd):
-            for fid, data in cmcan.ctrl_tick_frames(tx, cmd):
+            # a scripted controller: echoes the simulator's parameter digest
+            for fid, data in cmcan.ctrl_tick_frames(tx, cmd, params_digest=held["SimParams"]["SimParamsDigest"]):
                 bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False))
 
         try:
@@ -328,7 +329,8 @@ def test_realtime_counts_and_holds_the_latest_valid_command(canif, tmp_path):
                 elif k == future_k:
                     send(dict(cmd, seq=k + 50, payout_rate_cmd_umps=bad_payout["future"]))
                 elif k == corrupt_k:
-                    frames = cmcan.ctrl_tick_frames(tx, dict(cmd, payout_rate_cmd_umps=bad_payout["corrupt"]))
+                    frames = cmcan.ctrl_tick_frames(tx, dict(cmd, payout_rate_cmd_umps=bad_payout["corrupt"]),
+                                                    params_digest=held["SimParams"]["SimParamsDigest"])
                     fid, data = frames[0]
                     frames[0] = (fid, bytes([data[0] ^ 0x5A]) + data[1:])  # bad CRC
                     # The frame never counted: the next WinchVehicleCmd reuses its counter.
