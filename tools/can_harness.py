@@ -66,7 +66,7 @@ class Ship:
                 return None
             got.append((m.arbitration_id, bytes(m.data)))
             if m.arbitration_id == cmcan.DB.get_message_by_name("Heartbeat").frame_id:
-                cmd, hb = cmcan.command_from_frames(got[-4:])
+                cmd, hb = cmcan.command_from_frames(got[-len(cmcan.CTRL_ORDER):])
                 got = []
                 if cmd.get("seq") == seq and not cmd.get("watchdog"):
                     return cmd, hb

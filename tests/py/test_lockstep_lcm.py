@@ -87,6 +87,9 @@ def test_lossy_wire_still_byte_identical(tmp_path, procs, lcm_url):
 
 
 def test_controller_killed_mid_run(tmp_path, procs, lcm_url):
+    """The controller is gone for good: cablesim tolerates 6 s of silence by
+    default (at least 5 s: a paused or restarting controller is not a lost
+    one), then stops with an error naming the seq and the peer."""
     node = procs.node(lcm_url, DEPLOY)
     out = tmp_path / "lcm"
     sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url)
@@ -94,11 +97,12 @@ def test_controller_killed_mid_run(tmp_path, procs, lcm_url):
     assert sim.poll() is None, sim.log.read_text()
     node.kill()
     t_kill = time.monotonic()
-    rc = sim.wait(timeout=10)
+    rc = sim.wait(timeout=30)
     elapsed = time.monotonic() - t_kill
     log = sim.log.read_text()
     assert rc != 0
-    assert elapsed < 2.0, f"cablesim took {elapsed:.2f} s to give up"
+    assert 5.0 <= elapsed < 20.0, f"cablesim gave up after {elapsed:.2f} s of silence"
+    assert "after 24 tries 250 ms apart" in log, log
     m = re.search(r"no command for seq (\d+) from the controller \(cablemgr-node on (\S+), channel", log)
     assert m, log
     assert m[2] == lcm_url
@@ -301,8 +305,9 @@ def test_second_simulator_on_the_same_bus_is_refused(tmp_path, procs, lcm_url):
                       lcm_url, log_name="first.log")
     time.sleep(0.5)
     assert first.poll() is None
+    # It gives up after 1 s of silence, while the first run is still live.
     second = procs.sim(DEPLOY, tmp_path / "second", "--transport", "lcm", "--lcm-url", lcm_url,
-                       log_name="second.log")
+                       "--lcm-silence-ms", 1000, log_name="second.log")
     assert second.wait(timeout=10) == 1
     assert "no command for seq 0 from the controller" in second.log.read_text()
     assert first.wait(timeout=120) == 0, first.log.read_text()

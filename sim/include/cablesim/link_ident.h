@@ -52,6 +52,11 @@ void cs_ident_init(cs_ident_t *id, const cm_params_t *params, const char *source
 int cs_ident_on_reply(cs_ident_t *id, const cm_can_ident_t *ident, const cm_sensor_t *s, int64_t now_ms,
                       int64_t live_ms, char *err, size_t err_len);
 
+/* The instance check alone, for a transport that sees the instance id apart
+ * from a complete answer (a CAN Identity frame with a good CRC). */
+int cs_ident_on_instance(cs_ident_t *id, uint32_t instance_id, const cm_sensor_t *s, int64_t now_ms,
+                         int64_t live_ms, char *err, size_t err_len);
+
 /* The command to apply at tick s: *cmd, or the safe command while a
  * restarted controller is held (released by a fresh AUTO in op). */
 void cs_ident_apply(cs_ident_t *id, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd);

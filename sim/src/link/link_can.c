@@ -124,6 +124,16 @@ static int take(link_can_t *l, const cm_sensor_t *s, int timeout_ms, cm_command_
         return 2;
     }
     l->st.frames_received++;
+    /* Who sent it, even when the codec rejects it for its counter: two
+     * controllers' interleaved streams break each other's counters, so
+     * their Identity frames would otherwise never be seen. A good CRC and
+     * DLC make it a well-formed frame of some controller. */
+    if (f.id == CM_CAN_ID_IDENTITY && f.dlc == CM_CAN_DLC && cm_can_frame_crc(&f) == f.data[0] &&
+        cm_can_get_bits(f.data, 16, 32) != 0u &&
+        cs_ident_on_instance(&l->ident, cm_can_get_bits(f.data, 16, 32), s, now_us() / 1000, l->opts.timeout_ms,
+                             err, err_len) != 0) {
+        return -1;
+    }
     r = cm_can_sim_rx(&l->rx, &f, cmd, NULL);
     for (unsigned k = 0; k < CM_CAN_REJ_KINDS; k++) {
         l->st.rejects[k] = l->rx.rejects[k];

@@ -87,7 +87,7 @@ def test_controller_killed_mid_run(canif, tmp_path):
     node = start_node(canif)
     out = tmp_path / "killed"
     p = sim_bg(out, "--duration", "600", "--transport", "can", "--can-if", canif, "--can-timeout-ms", "300",
-               stderr=subprocess.PIPE, text=True)
+               "--can-silence-ms", "1200", stderr=subprocess.PIPE, text=True)
     try:
         wait_rows(out / "timeseries.csv", 20)
         node.kill()
@@ -99,9 +99,10 @@ def test_controller_killed_mid_run(canif, tmp_path):
         p.kill()
         p.wait()
     assert p.returncode == 1
-    m = re.search(r"no command for seq (\d+) from the controller on CAN " + canif, err)
+    m = re.search(r"no command for seq (\d+) from the controller on CAN " + canif + " after 4 sends 300 ms apart",
+                  err)
     assert m, err
-    assert elapsed < 2.0, "cablesim took %.2f s to give up" % elapsed
+    assert elapsed < 3.0, "cablesim took %.2f s to give up" % elapsed
     rows = (out / "timeseries.csv").read_text().splitlines()
     assert len(rows) - 1 == int(m.group(1)), "rows up to the last answered tick, flushed"
 
@@ -109,7 +110,7 @@ def test_controller_killed_mid_run(canif, tmp_path):
 def test_sigint_while_waiting_for_a_paused_controller(canif, tmp_path):
     """Ctrl-C while cablesim waits on CAN for a (paused) node: a clean stop
     (130, INTERRUPTED, every logged row complete), not a lost-controller error
-    after the retries (4 sends of 5 s here)."""
+    after the retries (2 sends of 5 s here)."""
     node = start_node(canif)
     out = tmp_path / "sigint"
     p = sim_bg(out, "--duration", "600", "--transport", "can", "--can-if", canif, "--can-timeout-ms", "5000",
@@ -165,7 +166,7 @@ def test_simulator_stops_node_holds_winch(canif, tmp_path):
                 continue
             frames.append((m.arbitration_id, bytes(m.data)))
             if cmcan.DB.get_message_by_frame_id(m.arbitration_id).name == "Status":
-                cmd, _ = cmcan.command_from_frames(frames[-3:])
+                cmd, _ = cmcan.command_from_frames(frames[-(len(cmcan.CTRL_ORDER) - 1):])
                 if cmd["watchdog"]:
                     watchdog.append((time.monotonic() - t_quiet, cmd))
     finally:
@@ -424,3 +425,76 @@ def test_can_equals_lcm_equals_inproc(canif, tmp_path):
     hashes = {t: sha(tmp_path / t / "timeseries.csv") for t in ("inproc", "lcm", "can")}
     assert len(set(hashes.values())) == 1, (hashes, lcm_log, can_log)
     assert len((tmp_path / "can" / "timeseries.csv").read_text().splitlines()) == 102
+
+
+def rearm_scenario(tmp_path, rearm_s):
+    p = tmp_path / "rearm.ini"
+    with open(DEPLOY) as f:
+        text = f.read()
+    p.write_text(text.rstrip("\n") + "\nat = %d mode=auto scope_goal_m=670.56 tension_goal_n=311.38\n" % rearm_s)
+    return p
+
+
+def test_node_restarted_is_held_safe_until_rearmed(canif, tmp_path):
+    """The CAN version of the restart fault: a node killed and another started
+    mid-run. The new instance id is reported with its time, the safe command
+    applies until the AUTO command at t = 40 s re-arms the loop."""
+    rearm_s = 40
+    scen = rearm_scenario(tmp_path, rearm_s)
+    out = tmp_path / "restart"
+    first = start_node(canif, "--scenario", str(scen))
+    p = subprocess.Popen([CABLESIM, "run", str(scen), "--out", str(out), "--quiet", *N_RODS, "--duration", "60",
+                          "--transport", "can", "--can-if", canif], stderr=subprocess.PIPE, text=True)
+    second = None
+    try:
+        wait_rows(out / "timeseries.csv", 50)
+        first.kill()
+        first.wait()
+        second = start_node(canif, "--scenario", str(scen))
+        _, err = p.communicate(timeout=300)
+    finally:
+        p.kill()
+        p.wait()
+        if second:
+            stop_node(second)
+    assert p.returncode == 0, err
+    m = re.search(r"controller restarted at t = ([0-9.]+) s \(seq (\d+)\): instance ([0-9a-f]{8}) silent for "
+                  r"\d+ ms, instance ([0-9a-f]{8}) answers", err)
+    assert m and m[3] != m[4], err
+    k = int(m[2])
+    assert 50 <= k < rearm_s * 10, err
+    assert re.search(r"re-armed at t = %d\.0 s \(seq %d\)" % (rearm_s, rearm_s * 10), err), err
+    rows = (out / "timeseries.csv").read_text().splitlines()
+    cols = rows[0].split(",")
+    pay, mode, status = cols.index("payout_rate_cmd_mps"), cols.index("mode"), cols.index("status")
+    for j, line in enumerate(rows[1:]):
+        v = line.split(",")
+        if k <= j < rearm_s * 10:
+            assert float(v[pay]) == 0 and v[mode] == "0" and int(v[status]) & CM_ST_SAFE_HOLD, (j, line)
+        elif j >= rearm_s * 10:
+            assert v[mode] == "1", (j, line)
+
+
+def test_two_nodes_stop_the_run(canif, tmp_path):
+    """A second node on the bus of a live run: the simulator sees a second
+    instance id in the Identity frames and stops with an error naming both;
+    the first node counts the second's frames as unknown."""
+    out = tmp_path / "two"
+    a = start_node(canif)
+    p = sim_bg(out, "--duration", "600", "--transport", "can", "--can-if", canif, stderr=subprocess.PIPE,
+               text=True)
+    b = None
+    try:
+        wait_rows(out / "timeseries.csv", 20)
+        b = start_node(canif)
+        _, err = p.communicate(timeout=60)
+    finally:
+        p.kill()
+        p.wait()
+        log_b = stop_node(b) if b else ""
+        log_a = stop_node(a)
+    assert p.returncode == 1, err
+    assert re.search(r"two controllers at seq \d+ \(t = [0-9.]+ s\): instance [0-9a-f]{8} answers while "
+                     r"instance [0-9a-f]{8} is live", err), err
+    m = re.search(r"unknown (\d+); error frames", log_a)
+    assert m and int(m[1]) > 0, (log_a, log_b)
