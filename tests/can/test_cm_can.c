@@ -387,8 +387,8 @@ static void test_instance_id_zero_refused(void **state)
  * +-2^31 um/s, mode 200 and negative goals). */
 static void test_command_check(void **state)
 {
-    const cm_command_t good = {1, CM_CAN_S24_MIN, CM_CAN_S24_MAX, CM_MODE_ESTOP, 0xFFFF, CM_CAN_U23_MAX,
-                               CM_CAN_U24_MAX};
+    const cm_command_t good = {1,      CM_CAN_S24_MIN, CM_CAN_S24_MAX, CM_MODE_ESTOP,
+                               0xFFFF, CM_CAN_U23_MAX, CM_CAN_U24_MAX};
     cm_command_t c;
     const char *field = "x";
     (void)state;

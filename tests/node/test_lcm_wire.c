@@ -159,7 +159,8 @@ static void test_command_round_trip_and_rejects(void **state)
 static void test_out_of_range_commands_refused_like_can(void **state)
 {
     (void)state;
-    const cm_command_t good = {.seq = 7, .mode = CM_MODE_AUTO, .scope_goal_mm = 487680, .tension_goal_cn = 31138};
+    const cm_command_t good = {
+        .seq = 7, .mode = CM_MODE_AUTO, .scope_goal_mm = 487680, .tension_goal_cn = 31138};
     const cm_can_ident_t id = {0xABCDu, 0u};
     cablemgr_command_t m;
     cm_lcm_command_to_msg(5, 0, &id, &good, &m);

@@ -48,13 +48,15 @@ static void test_repeats_are_cached_and_do_not_step(void **state)
     for (uint32_t k = 0; k < 50; k++) {
         cm_sensor_t s = test_sensor_sample(k, tension_at(k));
         cm_command_t got, want, again;
-        assert_int_equal(node_core_on_sensor(&nc, 42, &s, &op, (&nc)->params_digest, 10 * k, &got), NODE_REPLY_NEW);
+        assert_int_equal(node_core_on_sensor(&nc, 42, &s, &op, (&nc)->params_digest, 10 * k, &got),
+                         NODE_REPLY_NEW);
         cm_step(&ref, &s, &op, &want);
         test_assert_cmd_equal(&got, &want);
         /* Retransmissions, even with different contents, get the cached reply. */
         for (int r = 0; r < (int)(k % 3); r++) {
             cm_sensor_t s2 = test_sensor_sample(k, 1);
-            assert_int_equal(node_core_on_sensor(&nc, 42, &s2, &op, (&nc)->params_digest, 10 * k + 1, &again), NODE_REPLY_CACHED);
+            assert_int_equal(node_core_on_sensor(&nc, 42, &s2, &op, (&nc)->params_digest, 10 * k + 1, &again),
+                             NODE_REPLY_CACHED);
             test_assert_cmd_equal(&again, &want);
         }
     }
@@ -104,7 +106,8 @@ static void test_far_future_seq_does_not_lock_out_the_peer(void **state)
     s = test_sensor_sample(11 + NODE_SEQ_WINDOW, 31138);
     assert_int_equal(node_core_on_sensor(&nc, 1, &s, &op, nc.params_digest, 30, &out), NODE_REPLY_NEW);
     s = test_sensor_sample(12 + 2 * NODE_SEQ_WINDOW, 31138);
-    assert_int_equal(node_core_on_sensor(&nc, 1, &s, &op, nc.params_digest, 30 + 999, &out), NODE_DROP_FUTURE);
+    assert_int_equal(node_core_on_sensor(&nc, 1, &s, &op, nc.params_digest, 30 + 999, &out),
+                     NODE_DROP_FUTURE);
     /* silent for stale_ms: the ship side moved on, the jump is taken */
     assert_int_equal(node_core_on_sensor(&nc, 1, &s, &op, nc.params_digest, 30 + 1000, &out), NODE_REPLY_NEW);
     assert_int_equal(nc.n.dropped_future, 2);
@@ -138,20 +141,24 @@ static void test_new_run_reinitializes(void **state)
     }
     /* Another run while this one is live is ignored... */
     cm_sensor_t s0 = test_sensor_sample(0, 31138);
-    assert_int_equal(node_core_on_sensor(&nc, 8, &s0, &op, (&nc)->params_digest, 29 + 999, &a), NODE_DROP_FOREIGN);
+    assert_int_equal(node_core_on_sensor(&nc, 8, &s0, &op, (&nc)->params_digest, 29 + 999, &a),
+                     NODE_DROP_FOREIGN);
     assert_int_equal(nc.n.foreign, 1);
     /* ...and taken once this one has been quiet for stale_ms. seq 0 of the new
      * run is not a repeat: the controller starts over. */
     for (uint32_t k = 0; k < 10; k++) {
         cm_sensor_t s = test_sensor_sample(k, tension_at(k + 3));
-        assert_int_equal(node_core_on_sensor(&nc, 8, &s, &op, (&nc)->params_digest, 29 + 1000 + k, &a), NODE_REPLY_NEW);
-        assert_int_equal(node_core_on_sensor(&fresh, 99, &s, &op, (&fresh)->params_digest, 29 + 1000 + k, &b), NODE_REPLY_NEW);
+        assert_int_equal(node_core_on_sensor(&nc, 8, &s, &op, (&nc)->params_digest, 29 + 1000 + k, &a),
+                         NODE_REPLY_NEW);
+        assert_int_equal(node_core_on_sensor(&fresh, 99, &s, &op, (&fresh)->params_digest, 29 + 1000 + k, &b),
+                         NODE_REPLY_NEW);
         test_assert_cmd_equal(&a, &b);
     }
     assert_int_equal(nc.n.runs, 2);
     /* The old run is now the intruder. */
     cm_sensor_t s30 = test_sensor_sample(30, 31138);
-    assert_int_equal(node_core_on_sensor(&nc, 7, &s30, &op, (&nc)->params_digest, 29 + 1010, &a), NODE_DROP_FOREIGN);
+    assert_int_equal(node_core_on_sensor(&nc, 7, &s30, &op, (&nc)->params_digest, 29 + 1010, &a),
+                     NODE_DROP_FOREIGN);
     assert_int_equal(nc.n.foreign, 2);
 }
 
@@ -211,7 +218,8 @@ static void test_watchdog_holds_winch_within_stale_periods(void **state)
 
     /* A retransmission of the last seq still gets the reply it got before. */
     cm_sensor_t s = test_sensor_sample(19, 1);
-    assert_int_equal(node_core_on_sensor(&nc, 3, &s, &op, (&nc)->params_digest, t + 5000, &out), NODE_REPLY_CACHED);
+    assert_int_equal(node_core_on_sensor(&nc, 3, &s, &op, (&nc)->params_digest, t + 5000, &out),
+                     NODE_REPLY_CACHED);
     test_assert_cmd_equal(&out, &reply);
     /* The stream resumes: the run goes on as if the silence had not been (a
      * reference controller never saw the watchdog's steps), and the watchdog
@@ -226,7 +234,9 @@ static void test_watchdog_holds_winch_within_stale_periods(void **state)
     int64_t resume = t + 6000;
     for (uint32_t k = 20; k < 30; k++) {
         s = test_sensor_sample(k, tension_at(k));
-        assert_int_equal(node_core_on_sensor(&nc, 3, &s, &op, (&nc)->params_digest, resume + 100 * (k - 20), &out), NODE_REPLY_NEW);
+        assert_int_equal(
+            node_core_on_sensor(&nc, 3, &s, &op, (&nc)->params_digest, resume + 100 * (k - 20), &out),
+            NODE_REPLY_NEW);
         cm_step(&ref, &s, &op, &want);
         test_assert_cmd_equal(&out, &want);
     }

@@ -149,8 +149,8 @@ void cm_lcm_command_to_msg(uint64_t run_id, int watchdog, const cm_can_ident_t *
     m->status = c->status;
 }
 
-int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *watchdog, cm_can_ident_t *ident,
-                            cm_command_t *c, char *err, size_t err_len)
+int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *watchdog,
+                            cm_can_ident_t *ident, cm_command_t *c, char *err, size_t err_len)
 {
     const char *field = NULL;
     cm_command_t t;
@@ -169,11 +169,12 @@ int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *
     /* The LCM integers are wider than cm_command_t's fields: check before the
      * narrowing copy, with the ranges the CAN path uses. */
     if (cm_can_command_check(&t, &field) != 0) {
-        snprintf(err, err_len,
-                 "command_t seq %lld: %s out of range (payout %ld um/s, vehicle %ld um/s, mode %u, scope goal "
-                 "%ld mm, tension goal %ld cN)",
-                 (long long)m->seq, field, (long)m->payout_rate_cmd_umps, (long)m->vehicle_speed_cmd_umps, m->mode,
-                 (long)m->scope_goal_mm, (long)m->tension_goal_cn);
+        snprintf(
+            err, err_len,
+            "command_t seq %lld: %s out of range (payout %ld um/s, vehicle %ld um/s, mode %u, scope goal "
+            "%ld mm, tension goal %ld cN)",
+            (long long)m->seq, field, (long)m->payout_rate_cmd_umps, (long)m->vehicle_speed_cmd_umps, m->mode,
+            (long)m->scope_goal_mm, (long)m->tension_goal_cn);
         return -1;
     }
     *run_id = (uint64_t)m->run_id;

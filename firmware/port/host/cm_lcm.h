@@ -44,7 +44,7 @@ void cm_lcm_command_to_msg(uint64_t run_id, int watchdog, const cm_can_ident_t *
 /* 0 ok; -1 (message in err naming the field) if any field is outside the
  * range its CAN signal has (cm_can_command_check: the one definition for
  * every link), or seq, status, watchdog, instance id or digest do not fit. */
-int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *watchdog, cm_can_ident_t *ident,
-                            cm_command_t *c, char *err, size_t err_len);
+int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *watchdog,
+                            cm_can_ident_t *ident, cm_command_t *c, char *err, size_t err_len);
 
 #endif

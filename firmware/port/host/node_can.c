@@ -34,7 +34,8 @@ static int answer(node_can_state_t *st, node_core_t *nc, const cm_sensor_t *s, c
     st->have_seq = 1;
     st->last_seq = s->seq;
     {
-        enum node_verdict v = node_core_on_sensor(nc, st->run_id, s, op, st->io.rx.params_digest, node_now_ms(), &out);
+        enum node_verdict v =
+            node_core_on_sensor(nc, st->run_id, s, op, st->io.rx.params_digest, node_now_ms(), &out);
         if ((v == NODE_REPLY_NEW || v == NODE_REPLY_CACHED) &&
             node_can_send(&st->io, &out, 0, err, sizeof err) != 0) {
             fprintf(stderr, "cablemgr-node: %s\n", err);
@@ -67,8 +68,8 @@ int node_can_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *s
     fprintf(stderr,
             "cablemgr-node: listening on CAN %s (%s), stale after %" PRId64 " ms; instance %08" PRIx32
             ", parameter digest %08" PRIx32 " (%s)\n",
-            o->can_if, o->free_run ? "free-running" : "lockstep", nc->stale_ms, nc->instance_id, nc->params_digest,
-            nc->params_source);
+            o->can_if, o->free_run ? "free-running" : "lockstep", nc->stale_ms, nc->instance_id,
+            nc->params_digest, nc->params_source);
     fflush(stderr);
     while (!*stop) {
         cm_sensor_t s;

@@ -191,8 +191,8 @@ void node_core_report(const node_core_t *nc, FILE *f)
             "cablemgr-node: runs %" PRIu64 ", steps %" PRIu64 ", cached replies %" PRIu64
             ", dropped out-of-order %" PRIu64 ", skipped seqs %" PRIu64 ", stale episodes %" PRIu64
             ", watchdog steps %" PRIu64 ", samples of other runs ignored %" PRIu64
-            ", beyond the seq window %" PRIu64 ", parameter digest mismatches %" PRIu64 "; instance %08" PRIx32
-            "\n",
+            ", beyond the seq window %" PRIu64 ", parameter digest mismatches %" PRIu64
+            "; instance %08" PRIx32 "\n",
             nc->n.runs, nc->n.steps, nc->n.cached_replies, nc->n.dropped_old, nc->n.skipped_seqs,
             nc->n.stale_episodes, nc->n.watchdog_steps, nc->n.foreign, nc->n.dropped_future,
             nc->n.digest_mismatches, nc->instance_id);

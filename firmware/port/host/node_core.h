@@ -49,15 +49,15 @@ enum node_verdict {
 };
 
 typedef struct {
-    uint64_t steps;          /* core steps on received samples */
-    uint64_t cached_replies; /* retransmissions answered from the cache */
-    uint64_t dropped_old;    /* out-of-order samples dropped */
-    uint64_t skipped_seqs;   /* gaps in seq (a sample never seen) */
-    uint64_t runs;           /* run ids seen */
-    uint64_t foreign;        /* samples of another run ignored while one was live */
-    uint64_t watchdog_steps; /* core steps with tension_fresh = 0 */
-    uint64_t stale_episodes; /* times the sensor stream went stale */
-    uint64_t dropped_future; /* samples beyond NODE_SEQ_WINDOW of a live run */
+    uint64_t steps;             /* core steps on received samples */
+    uint64_t cached_replies;    /* retransmissions answered from the cache */
+    uint64_t dropped_old;       /* out-of-order samples dropped */
+    uint64_t skipped_seqs;      /* gaps in seq (a sample never seen) */
+    uint64_t runs;              /* run ids seen */
+    uint64_t foreign;           /* samples of another run ignored while one was live */
+    uint64_t watchdog_steps;    /* core steps with tension_fresh = 0 */
+    uint64_t stale_episodes;    /* times the sensor stream went stale */
+    uint64_t dropped_future;    /* samples beyond NODE_SEQ_WINDOW of a live run */
     uint64_t digest_mismatches; /* samples whose parameter digest differed from ours */
 } node_counters_t;
 
@@ -65,10 +65,10 @@ typedef struct {
     cm_params_t params;
     cm_ctrl_t ctrl;
     int64_t stale_ms;
-    FILE *log;          /* may be NULL */
-    int exclusive_runs; /* see above; 0 after node_core_init */
-    uint32_t instance_id;   /* random per node run, never 0 */
-    uint32_t params_digest; /* cm_params_digest(&params) */
+    FILE *log;                 /* may be NULL */
+    int exclusive_runs;        /* see above; 0 after node_core_init */
+    uint32_t instance_id;      /* random per node run, never 0 */
+    uint32_t params_digest;    /* cm_params_digest(&params) */
     const char *params_source; /* where the parameters came from, for the log */
 
     int have_run;

@@ -23,8 +23,8 @@ static void clear8(uint8_t d[8])
 /* ---- the ship's frames, bits 12..63 (index order = sending order) ---------- */
 enum { SIM_TENSION, SIM_WINCH, SIM_VEHICLE, SIM_OP_MODE, SIM_OP_GOALS, SIM_OP_MANUAL, SIM_PARAMS, SIM_SYNC };
 static const uint16_t sim_ids[CM_CAN_SIM_FRAMES] = {
-    CM_CAN_ID_SENSOR_TENSION,  CM_CAN_ID_SENSOR_WINCH, CM_CAN_ID_SENSOR_VEHICLE, CM_CAN_ID_OPERATOR_MODE,
-    CM_CAN_ID_OPERATOR_GOALS,  CM_CAN_ID_OPERATOR_MANUAL, CM_CAN_ID_SIM_PARAMS,  CM_CAN_ID_SYNC,
+    CM_CAN_ID_SENSOR_TENSION, CM_CAN_ID_SENSOR_WINCH,    CM_CAN_ID_SENSOR_VEHICLE, CM_CAN_ID_OPERATOR_MODE,
+    CM_CAN_ID_OPERATOR_GOALS, CM_CAN_ID_OPERATOR_MANUAL, CM_CAN_ID_SIM_PARAMS,     CM_CAN_ID_SYNC,
 };
 /* the answer's data frames first (index = have_seqlo slot), then Status */
 enum { CTRL_CMD, CTRL_GOALS, CTRL_IDENT, CTRL_NODE_PARAMS, CTRL_STATUS, CTRL_HEARTBEAT };
@@ -39,7 +39,8 @@ static int flag_ok(uint8_t v)
 }
 
 /* Packs the part of (s, op, digest) carried by sim frame idx; seq gives SeqLo/Seq. */
-static int pack_sim(unsigned idx, const cm_sensor_t *s, const cm_operator_t *op, uint32_t digest, uint8_t d[8])
+static int pack_sim(unsigned idx, const cm_sensor_t *s, const cm_operator_t *op, uint32_t digest,
+                    uint8_t d[8])
 {
     uint8_t seqlo = SEQLO(s->seq);
     clear8(d);
@@ -224,8 +225,8 @@ static int pack_ctrl(unsigned idx, const cm_command_t *c, uint8_t watchdog, cons
     }
 }
 
-static void unpack_ctrl(unsigned idx, const uint8_t d[8], cm_command_t *c, uint8_t *watchdog, cm_can_ident_t *id,
-                        uint8_t rej[CM_CAN_REJ_KINDS])
+static void unpack_ctrl(unsigned idx, const uint8_t d[8], cm_command_t *c, uint8_t *watchdog,
+                        cm_can_ident_t *id, uint8_t rej[CM_CAN_REJ_KINDS])
 {
     unsigned k;
     switch (idx) {
@@ -371,7 +372,8 @@ int cm_can_encode_ctrl(cm_can_tx_t *tx, const cm_command_t *cmd, int watchdog, c
         rej[i] = sat8(rejects[i]);
     }
     for (i = 0; i < CM_CAN_CTRL_FRAMES; i++) {
-        if (watchdog < 0 || watchdog > 1 || pack_ctrl(i, cmd, (uint8_t)watchdog, ident, rej, out[i].data) != 0) {
+        if (watchdog < 0 || watchdog > 1 ||
+            pack_ctrl(i, cmd, (uint8_t)watchdog, ident, rej, out[i].data) != 0) {
             return -1;
         }
     }

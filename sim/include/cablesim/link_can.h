@@ -64,8 +64,8 @@ typedef struct {
     uint8_t peer_rejects[6]; /* the controller's own counts, from its heartbeat */
     /* realtime */
     uint64_t on_time, late, missing, overruns;
-    uint64_t future;  /* commands with a seq above the tick: rejected */
-    uint64_t expired; /* ticks given the safe command: the newest was too old */
+    uint64_t future;               /* commands with a seq above the tick: rejected */
+    uint64_t expired;              /* ticks given the safe command: the newest was too old */
     uint64_t restarts, held_ticks; /* controller restarts; ticks held on the safe command after one */
     double max_overrun_ms;
 } cs_link_can_stats_t;

@@ -29,15 +29,15 @@
 #define CS_IDENT_RETIRED_MAX 8
 
 typedef struct {
-    uint32_t digest;    /* the simulator's cm_params_digest */
-    int check_digest;   /* 0: no parameters known (a test peer): digests not compared */
-    char source[160];   /* where the simulator's parameters came from */
+    uint32_t digest;  /* the simulator's cm_params_digest */
+    int check_digest; /* 0: no parameters known (a test peer): digests not compared */
+    char source[160]; /* where the simulator's parameters came from */
     const cm_params_t *params;
-    uint32_t bound;     /* instance id in force, 0 before the first reply */
+    uint32_t bound; /* instance id in force, 0 before the first reply */
     int64_t bound_last_ms;
     uint32_t retired[CS_IDENT_RETIRED_MAX];
     unsigned n_retired;
-    int hold;            /* restarted: safe command until a fresh AUTO */
+    int hold; /* restarted: safe command until a fresh AUTO */
     uint32_t hold_op_seq;
     uint64_t restarts, held_ticks;
 } cs_ident_t;

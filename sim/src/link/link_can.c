@@ -130,8 +130,8 @@ static int take(link_can_t *l, const cm_sensor_t *s, int timeout_ms, cm_command_
      * DLC make it a well-formed frame of some controller. */
     if (f.id == CM_CAN_ID_IDENTITY && f.dlc == CM_CAN_DLC && cm_can_frame_crc(&f) == f.data[0] &&
         cm_can_get_bits(f.data, 16, 32) != 0u &&
-        cs_ident_on_instance(&l->ident, cm_can_get_bits(f.data, 16, 32), s, now_us() / 1000, l->opts.timeout_ms,
-                             err, err_len) != 0) {
+        cs_ident_on_instance(&l->ident, cm_can_get_bits(f.data, 16, 32), s, now_us() / 1000,
+                             l->opts.timeout_ms, err, err_len) != 0) {
         return -1;
     }
     r = cm_can_sim_rx(&l->rx, &f, cmd, NULL);
@@ -141,7 +141,8 @@ static int take(link_can_t *l, const cm_sensor_t *s, int timeout_ms, cm_command_
     }
     l->st.watchdog_cmds = l->rx.watchdog_cmds;
     if ((r == CM_CAN_RX_TICK || l->rx.watchdog_cmds != wd_before) &&
-        cs_ident_on_reply(&l->ident, &l->rx.ident, s, now_us() / 1000, l->opts.timeout_ms, err, err_len) != 0) {
+        cs_ident_on_reply(&l->ident, &l->rx.ident, s, now_us() / 1000, l->opts.timeout_ms, err, err_len) !=
+            0) {
         return -1;
     }
     return r == CM_CAN_RX_TICK ? 1 : 2;

@@ -103,11 +103,12 @@ int cs_ident_on_reply(cs_ident_t *id, const cm_can_ident_t *ident, const cm_sens
             sim_items.n = node_items.n = 0;
             cm_params_visit(id->params, collect, &sim_items);
             cm_params_visit(&dflt, collect, &node_items);
-            int w = snprintf(err, err_len,
-                             "controller parameters differ at seq %" PRIu32 ": cablesim runs %s (digest %08" PRIx32
-                             "), cablemgr-node instance %08" PRIx32 " runs its built-in defaults (digest %08" PRIx32
-                             "; was it started without --scenario %s?); keys that differ (cablesim/node):",
-                             s->seq, id->source, id->digest, ident->instance_id, ident->params_digest, id->source);
+            int w = snprintf(
+                err, err_len,
+                "controller parameters differ at seq %" PRIu32 ": cablesim runs %s (digest %08" PRIx32
+                "), cablemgr-node instance %08" PRIx32 " runs its built-in defaults (digest %08" PRIx32
+                "; was it started without --scenario %s?); keys that differ (cablesim/node):",
+                s->seq, id->source, id->digest, ident->instance_id, ident->params_digest, id->source);
             if (w > 0 && (size_t)w < err_len)
                 diff_keys(&sim_items, &node_items, err, err_len);
         } else {
@@ -149,7 +150,8 @@ int cs_ident_on_instance(cs_ident_t *id, uint32_t instance_id, const cm_sensor_t
     if (now_ms - id->bound_last_ms < live_ms) {
         snprintf(err, err_len,
                  "two controllers at seq %" PRIu32 " (t = %.1f s): instance %08" PRIx32
-                 " answers while instance %08" PRIx32 " is live (its last reply %" PRId64 " ms ago); stopping",
+                 " answers while instance %08" PRIx32 " is live (its last reply %" PRId64
+                 " ms ago); stopping",
                  s->seq, tick_s(s), ident->instance_id, id->bound, now_ms - id->bound_last_ms);
         return -1;
     }

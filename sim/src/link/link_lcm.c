@@ -28,7 +28,7 @@ typedef struct {
     cs_ident_t ident;
     cm_sensor_t sensor; /* of the exchange in progress */
     int have_sensor;
-    int fatal;                 /* a reply that stops the run: message in fatal_err */
+    int fatal; /* a reply that stops the run: message in fatal_err */
     char fatal_err[512];
     /* counters */
     uint64_t retransmits, stale_replies, foreign_replies, watchdog_cmds, bad_replies;
@@ -227,14 +227,13 @@ static void lcm_publish_state(void *ctx, const cs_link_state_t *st)
 static void lcm_close(void *ctx)
 {
     link_lcm_t *l = ctx;
-    if (!l->o.quiet &&
-        (l->retransmits || l->stale_replies || l->foreign_replies || l->watchdog_cmds || l->bad_replies ||
-         l->ident.restarts))
+    if (!l->o.quiet && (l->retransmits || l->stale_replies || l->foreign_replies || l->watchdog_cmds ||
+                        l->bad_replies || l->ident.restarts))
         fprintf(stderr,
                 "cablesim: LCM link: %" PRIu64 " retransmissions, %" PRIu64
                 " stale/duplicate replies, %" PRIu64 " replies of other runs, %" PRIu64
-                " watchdog commands, %" PRIu64 " rejected replies, %" PRIu64 " controller restart(s), %" PRIu64
-                " ticks on the safe command after them\n",
+                " watchdog commands, %" PRIu64 " rejected replies, %" PRIu64
+                " controller restart(s), %" PRIu64 " ticks on the safe command after them\n",
                 l->retransmits, l->stale_replies, l->foreign_replies, l->watchdog_cmds, l->bad_replies,
                 l->ident.restarts, l->ident.held_ticks);
     if (l->o.rtt_out) {

@@ -218,6 +218,15 @@ def test_realtime_without_controller_holds_safe_and_counts_missing(canif, tmp_pa
     r = sim(tmp_path / "rt0", "--duration", "1", "--transport", "can", "--can-if", canif, "--realtime")
     assert r.returncode == 0, r.stderr
     assert re.search(r"commands on time 0, late 0, missing 11", r.stderr), r.stderr
+    # The one safe command of the core (cm_safe_command), the same as the
+    # firmware's own: winch held, mode OFF, SAFE_HOLD, no goals. (The link's
+    # own copy had status 0 and the scope as its goal.)
+    rows = (tmp_path / "rt0" / "timeseries.csv").read_text().splitlines()
+    cols = rows[0].split(",")
+    for line in rows[1:]:
+        v = line.split(",")
+        assert float(v[cols.index("payout_rate_cmd_mps")]) == 0 and v[cols.index("mode")] == "0", line
+        assert int(v[cols.index("status")]) & CM_ST_SAFE_HOLD and float(v[cols.index("scope_cmd_m")]) == 0, line
 
 
 def test_command_lines_validated(canif, tmp_path):
