@@ -12,7 +12,7 @@ if [ "${1:-}" = --ok-rc ]; then
     shift 2
 fi
 echo "== CAN suite on kernel $(uname -r), $(ip -br link show vcan0)"
-.venv/bin/python -m pytest -q -p no:cacheprovider -o console_output_style=classic \
+.venv/bin/python -m pytest -q -p no:cacheprovider -o console_output_style=classic --durations=12 \
     tests/can/socket "$@"
 rc=$?
 echo "== CAN suite exit code $rc (kernel $(uname -r))"

@@ -14,7 +14,8 @@ def dbc_id(name):
 
 
 def test_candump_sees_dbc_frames(peer_ctrl, canif):
-    dump = subprocess.Popen(["candump", "-n", "22", "-L", canif], stdout=subprocess.PIPE, text=True)
+    n_frames = 2 * (len(cmcan.SIM_ORDER) + len(cmcan.CTRL_ORDER))  # two ticks, both sides
+    dump = subprocess.Popen(["candump", "-n", str(n_frames), "-L", canif], stdout=subprocess.PIPE, text=True)
     time.sleep(0.5)
     ctrl = peer_ctrl("--idle-exit-ms", "800")
     run = subprocess.run([BIN + "/can_loop_peer", "sim", "--can-if", canif, "--ticks", "2"], capture_output=True,

@@ -77,7 +77,8 @@ def test_rejected_frames_are_counted_and_never_acted_on(ship):
     assert cmd["payout_rate_cmd_umps"] == 5 * 20 + (670560 - 487680) * 3
     assert hb["crc"] == 1
     assert hb["dlc"] == 1
-    assert hb["counter"] == 1 + 7 + 1  # skip after the CRC loss, the repeated tick, skip after the DLC loss
+    # skip after the CRC loss, the repeated tick (all its frames), skip after the DLC loss
+    assert hb["counter"] == 1 + len(cmcan.SIM_ORDER) + 1
     assert hb["stale"] == 2  # Sync of ticks 1 and 2
     assert hb["range"] == 0 and hb["unknown"] == 0
 
@@ -153,12 +154,12 @@ def test_real_node_never_acts_on_rejected_frames(canif):
     finally:
         sh.close()
         log_a = stop(node)
-    # Exact counts: crc 1 (tick 1's SensorTension); counter 8 (tick 2's
-    # SensorTension, a skip after the CRC-rejected one, then all 7 repeated
+    # Exact counts: crc 1 (tick 1's SensorTension); counter 9 (tick 2's
+    # SensorTension, a skip after the CRC-rejected one, then all 8 repeated
     # frames of tick 2); stale 4 (the Syncs of ticks 1, 2, 3 and 4: each finds a
     # data frame missing or of another tick); range 1 (tick 4's ScopeMm).
     assert {k: a5[1][k] for k in ("dlc", "crc", "counter", "range", "stale", "unknown")} == \
-        {"dlc": 0, "crc": 1, "counter": 8, "range": 1, "stale": 4, "unknown": 0}, a5[1]
+        {"dlc": 0, "crc": 1, "counter": 1 + len(cmcan.SIM_ORDER), "range": 1, "stale": 4, "unknown": 0}, a5[1]
     assert "6 ticks received" not in log_a and "2 ticks received" in log_a, log_a
 
     node = real_node(canif)

@@ -22,8 +22,9 @@ def sha(text):
 
 
 def test_lockstep_over_vcan_is_byte_identical_to_in_process(peer_ctrl, canif):
-    ctrl = peer_ctrl("--idle-exit-ms", "1500")
+    # the reference first: under load it may take longer than the peer's idle exit
     ref = subprocess.run([PEER, "inproc", "--ticks", "300"], capture_output=True, text=True, check=True).stdout
+    ctrl = peer_ctrl("--idle-exit-ms", "1500")
     run = subprocess.run([PEER, "sim", "--can-if", canif, "--ticks", "300"], capture_output=True, text=True,
                          timeout=120)
     assert run.returncode == 0, run.stderr
@@ -99,13 +100,17 @@ def test_candump_record_and_python_can_replay(peer_ctrl, canif, tmp_path):
     assert "steps=20" in ctrl.stderr.read()
 
 
-def test_harness_as_controller_against_the_ship_link(canif):
-    harness = subprocess.Popen([sys.executable,
-                                os.path.join(os.path.dirname(cmcan.__file__), "can_harness.py"), "controller",
-                                "--can-if", canif, "--idle-s", "2"], stderr=subprocess.PIPE, text=True)
+def test_harness_as_controller_against_the_ship_link(canif, capsys):
+    """tools/can_harness.py's controller (run in this process: a second Python
+    would spend most of the test importing python-can and cantools over 9p)."""
+    import threading
+
+    import can_harness
+
+    harness = threading.Thread(target=can_harness.controller, args=(canif, 2.0), daemon=True)
+    harness.start()
     try:
-        # python-can and cantools start slowly over 9p: wait for the bus.
-        assert "ready" in harness.stderr.readline()
+        time.sleep(0.5)  # its bus is open
         run = subprocess.run([PEER, "sim", "--can-if", canif, "--ticks", "10", "--timeout-ms", "1000"],
                              capture_output=True, text=True, timeout=60)
         assert run.returncode == 0, run.stderr
@@ -114,5 +119,5 @@ def test_harness_as_controller_against_the_ship_link(canif):
         # The harness holds the winch and sets the vehicle to ship speed.
         assert all(int(ln[3]) == 0 and int(ln[4]) == 2057 * 1000 and int(ln[5]) == 0 for ln in lines)
     finally:
-        harness.wait(timeout=20)
-    assert "answered 10 ticks" in harness.stderr.read()
+        harness.join(timeout=20)
+    assert "answered 10 ticks" in capsys.readouterr().err

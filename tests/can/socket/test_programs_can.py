@@ -15,8 +15,12 @@ from conftest import BIN, ROOT
 
 CABLESIM = os.path.join(BIN, "cablesim")
 NODE = os.path.join(BIN, "cablemgr-node")
-DEPLOY = os.path.join(ROOT, "sim", "scenarios", "deploy.ini")
-SHORT_S = "30"  # simulated seconds: 301 ticks
+# Station keeping starts from a straight cable, not from the steady-state
+# relaxation the deployment case runs first (2 s on the host at n = 10, many
+# times that in the emulated guest): every property tested here (lockstep,
+# faults, identity, real time) is the same for any scenario.
+SCEN = os.path.join(ROOT, "sim", "scenarios", "stationkeep.ini")
+SHORT_S = "10"  # simulated seconds: 101 ticks
 STALE_PERIODS = 5  # the firmware's default stale_periods (cm_params_default)
 CM_ST_TENSION_STALE = 1 << 1  # cm_status.h
 CM_ST_SAFE_HOLD = 1 << 12
@@ -41,18 +45,18 @@ def stop_node(p):
     return p.stderr.read()
 
 
-# n = 10 rods: the property under test does not depend on n, and the initial
-# steady state costs far less under emulation.
+# n = 10 rods: the property under test does not depend on n, and each step
+# costs less under emulation.
 N_RODS = ["--n", "10"]
 
 
 def sim(out, *args, timeout=400):
-    return subprocess.run([CABLESIM, "run", DEPLOY, "--out", str(out), "--quiet", *N_RODS, *args],
+    return subprocess.run([CABLESIM, "run", SCEN, "--out", str(out), "--quiet", *N_RODS, *args],
                           capture_output=True, text=True, timeout=timeout)
 
 
 def sim_bg(out, *args, **kw):
-    return subprocess.Popen([CABLESIM, "run", DEPLOY, "--out", str(out), "--quiet", *N_RODS, *args], **kw)
+    return subprocess.Popen([CABLESIM, "run", SCEN, "--out", str(out), "--quiet", *N_RODS, *args], **kw)
 
 
 def wait_rows(csv, n, timeout=300):
@@ -78,9 +82,9 @@ def test_cablesim_over_can_is_byte_identical_to_inproc(canif, tmp_path):
         log = stop_node(node)
     assert sha(out / "timeseries.csv") == sha(ref / "timeseries.csv")
     assert sha(out / "shapes.csv") == sha(ref / "shapes.csv")
-    assert "301 ticks received" in log, log
+    assert "101 ticks received" in log, log
     assert re.search(r"rejected frames: dlc 0, crc 0, counter 0, range 0, stale 0, unknown 0", log), log
-    assert "301 ticks" in r.stderr and "0 retransmissions" in r.stderr, r.stderr
+    assert "101 ticks" in r.stderr and "0 retransmissions" in r.stderr, r.stderr
 
 
 def test_controller_killed_mid_run(canif, tmp_path):
@@ -438,25 +442,25 @@ def test_can_equals_lcm_equals_inproc(canif, tmp_path):
 
 def rearm_scenario(tmp_path, rearm_s):
     p = tmp_path / "rearm.ini"
-    with open(DEPLOY) as f:
+    with open(SCEN) as f:
         text = f.read()
-    p.write_text(text.rstrip("\n") + "\nat = %d mode=auto scope_goal_m=670.56 tension_goal_n=311.38\n" % rearm_s)
+    p.write_text(text.rstrip("\n") + "\nat = %d mode=auto scope_goal_m=487.68 tension_goal_n=311.38\n" % rearm_s)
     return p
 
 
 def test_node_restarted_is_held_safe_until_rearmed(canif, tmp_path):
     """The CAN version of the restart fault: a node killed and another started
     mid-run. The new instance id is reported with its time, the safe command
-    applies until the AUTO command at t = 40 s re-arms the loop."""
-    rearm_s = 40
+    applies until the AUTO command at t = 8 s re-arms the loop."""
+    rearm_s = 8
     scen = rearm_scenario(tmp_path, rearm_s)
     out = tmp_path / "restart"
     first = start_node(canif, "--scenario", str(scen))
-    p = subprocess.Popen([CABLESIM, "run", str(scen), "--out", str(out), "--quiet", *N_RODS, "--duration", "60",
+    p = subprocess.Popen([CABLESIM, "run", str(scen), "--out", str(out), "--quiet", *N_RODS, "--duration", "12",
                           "--transport", "can", "--can-if", canif], stderr=subprocess.PIPE, text=True)
     second = None
     try:
-        wait_rows(out / "timeseries.csv", 50)
+        wait_rows(out / "timeseries.csv", 20)
         first.kill()
         first.wait()
         second = start_node(canif, "--scenario", str(scen))
@@ -471,7 +475,7 @@ def test_node_restarted_is_held_safe_until_rearmed(canif, tmp_path):
                   r"\d+ ms, instance ([0-9a-f]{8}) answers", err)
     assert m and m[3] != m[4], err
     k = int(m[2])
-    assert 50 <= k < rearm_s * 10, err
+    assert 20 <= k < rearm_s * 10, err
     assert re.search(r"re-armed at t = %d\.0 s \(seq %d\)" % (rearm_s, rearm_s * 10), err), err
     rows = (out / "timeseries.csv").read_text().splitlines()
     cols = rows[0].split(",")
