@@ -17,7 +17,8 @@ def test_candump_sees_dbc_frames(peer_ctrl, canif):
     n_frames = 2 * (len(cmcan.SIM_ORDER) + len(cmcan.CTRL_ORDER))  # two ticks, both sides
     dump = subprocess.Popen(["candump", "-n", str(n_frames), "-L", canif], stdout=subprocess.PIPE, text=True)
     time.sleep(0.5)
-    ctrl = peer_ctrl("--idle-exit-ms", "800")
+    # a generous idle exit: under load the sim process can take over a second to start in the guest
+    ctrl = peer_ctrl("--idle-exit-ms", "3000")
     run = subprocess.run([BIN + "/can_loop_peer", "sim", "--can-if", canif, "--ticks", "2"], capture_output=True,
                          text=True, timeout=30)
     assert run.returncode == 0, run.stderr

@@ -170,5 +170,7 @@ def test_real_node_never_acts_on_rejected_frames(canif):
     finally:
         sh.close()
         stop(node)
-    assert b0[0] == a0[0]
-    assert b5[0] == a5[0]
+    # the same answers from another node run; only the instance id differs
+    assert b0[0]["instance_id"] != a0[0]["instance_id"]
+    for b, a in ((b0, a0), (b5, a5)):
+        assert dict(b[0], instance_id=0) == dict(a[0], instance_id=0)
