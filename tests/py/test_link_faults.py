@@ -297,15 +297,15 @@ def test_out_of_range_commands_rejected_counted_never_applied(tmp_path, procs, l
     try:
         out = tmp_path / "lcm"
         sim = procs.sim(BASE, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 10,
-                        "--lcm-silence-ms", 1000)
+                        "--lcm-timeout-ms", 100, "--lcm-silence-ms", 300)
         assert sim.wait(timeout=20) == 1
     finally:
         fake.close()
     log = sim.log.read_text()
     assert f"rejected a command: command_t seq 0: {field} out of range" in log, log
     assert re.search(r"no command for seq 0 .*; rejected replies: command_t seq 0: " + field, log), log
-    assert re.search(r", ([4-9]|\d\d+) rejected replies", log), log
-    assert fake.answered >= 4
+    assert re.search(r", ([3-9]|\d\d+) rejected replies", log), log
+    assert fake.answered >= 3
     assert csv_rows(out) == []
 
 
