@@ -8,6 +8,7 @@ SECTIONS
 {
     .text : {
         KEEP(*(.isr_vector))
+        KEEP(*(.isr_vector_irq)) /* peripheral vectors, where an image has them */
         *(.text .text.*)
         *(.rodata .rodata.*)
         . = ALIGN(4);

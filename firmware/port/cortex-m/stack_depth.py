@@ -2,7 +2,10 @@
 """Worst-case stack depth of a Cortex-M image from GCC's -fstack-usage /
 -fcallgraph-info=su output (the .ci files under a build directory).
 
-usage: stack_depth.py [--total] DIR ELF ROOT [ISR...]
+usage: stack_depth.py [--total] DIR[:DIR...] ELF ROOT [ISR...]
+
+Several DIRs (joined with ":") serve an image linked from objects of more
+than one build directory (the PIL image uses the M0+ image's core objects).
 
 The depth of a root is the largest sum of frame sizes along its call tree.
 ISRs nest on top of the main chain with a hardware exception frame (32 B, 104
@@ -20,7 +23,7 @@ import subprocess
 
 def load(d):
     size, edges, fp = {}, {}, set()
-    for ci in Path(d).rglob("*.ci"):
+    for ci in (c for one in d.split(":") for c in Path(one).rglob("*.ci")):
         for line in ci.read_text().splitlines():
             m = re.match(r'node: \{ title: "([^"]+)" label: "([^"]*)"', line)
             if m:

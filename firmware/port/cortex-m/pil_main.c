@@ -1,0 +1,243 @@
+/* The processor-in-the-loop image (QEMU -M microbit, nRF51 UART0): the same
+ * controller core objects as the shipped M0+ image, driven by the DBC's CAN
+ * frames carried as SLCAN lines (cm_pil_proto.h).
+ *
+ * Receive interrupt: each byte into the line buffer; a complete line is
+ * parsed and fed to the CAN codec (E2E counter + CRC), and a complete tick
+ * is published into the mailbox (the sequence lock of cm_mailbox.h). Lines it
+ * cannot use are counted and answered "\a" by the task; codec rejects are
+ * counted by kind in the codec and sent in Heartbeat.
+ * Control task: sleeps (WFI) until the mailbox holds a new tick, steps the
+ * core once and sends WinchVehicleCmd, GoalsInForce, Status, Heartbeat and
+ * PilDiag (the step's cost in SysTick counts). A repeated tick (the
+ * simulator's retransmission) gets the cached answer, the core is not
+ * stepped again.
+ * Watchdog: with no tick for CM_PIL_STALE_MS after the first, the task steps
+ * the core every CM_PERIOD_MS with the last sample marked not fresh (the
+ * core's own supervision goes TENSION_STALE -> SAFE_HOLD: winch held) and
+ * sends those commands with Status.Watchdog = 1. When ticks resume, the
+ * controller of the last tick before the silence is restored: the
+ * simulator's time did not advance meanwhile. */
+#include <stddef.h>
+
+#include "cablemgr/cablemgr.h"
+#include "cablemgr/cm_can.h"
+#include "cm_pil_proto.h"
+#include "cm_target.h"
+#include "nrf51_uart.h"
+
+#ifndef CM_CPU_HZ
+#define CM_CPU_HZ 16000000u
+#endif
+/* Above the simulator's resend interval (500 ms) with a margin of 2x. */
+#ifndef CM_PIL_STALE_MS
+#define CM_PIL_STALE_MS 1000u
+#endif
+
+#define SYSTICK_MS 10u
+#define SYSTICK_RELOAD (CM_CPU_HZ / (1000u / SYSTICK_MS) - 1u)
+#define STALE_TICKS (CM_PIL_STALE_MS / SYSTICK_MS)
+#define PERIOD_TICKS (CM_PERIOD_MS / SYSTICK_MS)
+
+static const cm_params_t params = CM_PARAMS_DEFAULT;
+
+/* Interrupt side: written only by UART0_IRQHandler. */
+static struct {
+    char line[CM_SLCAN_LINE_MAX];
+    uint32_t len;
+    uint32_t overflow;
+    cm_can_ctrl_rx_t rx;
+} isr;
+static cm_mbox_t mbox;
+/* Requests the ISR leaves for the task (monotonic counts: one writer). */
+static volatile uint32_t req_ack, req_version, req_ident, req_bel;
+static volatile uint32_t systicks;
+
+void SysTick_Handler(void)
+{
+    systicks++;
+}
+
+void cm_target_exit(int code)
+{
+    (void)code;
+    for (;;)
+        __asm volatile("wfi");
+}
+
+static void on_line(void)
+{
+    const char *l = isr.line;
+    uint32_t n = isr.len;
+    cm_can_frame_t f;
+    if (isr.overflow) {
+        req_bel++;
+        return;
+    }
+    if (n == 0)
+        return;
+    if (l[0] == 't') {
+        cm_mbox_sample_t in;
+        if (cm_slcan_parse(l, n, &f) != 0) {
+            req_bel++;
+            return;
+        }
+        if (cm_can_ctrl_rx(&isr.rx, &f, &in.sensor, &in.op, NULL) == CM_CAN_RX_TICK)
+            cm_mbox_write(&mbox, &in);
+        return;
+    }
+    if (n == 1 && (l[0] == 'O' || l[0] == 'C' || l[0] == 'L'))
+        req_ack++;
+    else if ((n == 2 && l[0] == 'S' && l[1] >= '0' && l[1] <= '8') || (n == 5 && l[0] == 's'))
+        req_ack++;
+    else if (n == 1 && l[0] == 'V')
+        req_version++;
+    else if (n == 1 && l[0] == 'N')
+        req_ident++;
+    else
+        req_bel++;
+}
+
+void UART0_IRQHandler(void)
+{
+    while (NRF51_UART_EVENTS_RXDRDY) {
+        NRF51_UART_EVENTS_RXDRDY = 0; /* before RXD: reading it re-raises the event */
+        uint8_t b = (uint8_t)NRF51_UART_RXD;
+        if (b == '\r') {
+            on_line();
+            isr.len = 0;
+            isr.overflow = 0;
+        } else if (isr.len < CM_SLCAN_LINE_MAX) {
+            isr.line[isr.len++] = (char)b;
+        } else {
+            isr.overflow = 1;
+        }
+    }
+    NRF51_UART_EVENTS_ERROR = 0;
+}
+
+/* SysTick counts since start (mod 2^32); a wrap whose interrupt is still
+ * pending is counted. */
+static uint32_t now_counts(void)
+{
+    uint32_t n, c, pend;
+    do {
+        n = systicks;
+        c = cm_systick_now();
+        pend = CM_SCB_ICSR & CM_ICSR_PENDSTSET;
+    } while (n != systicks);
+    if (pend && c > SYSTICK_RELOAD / 2u)
+        n++;
+    return n * (SYSTICK_RELOAD + 1u) + (SYSTICK_RELOAD - c);
+}
+
+static void put_str(const char *s, uint32_t n)
+{
+    for (uint32_t i = 0; i < n; i++)
+        nrf51_uart_putc((uint8_t)s[i]);
+}
+
+/* Task side. */
+static cm_ctrl_t ctrl, saved_ctrl;
+static cm_can_tx_t tx;
+static uint8_t diag_counter;
+static struct {
+    uint32_t ack, version, ident, bel;
+} done;
+static uint32_t watchdog_episodes;
+
+static void send_answer(const cm_command_t *cmd, int watchdog, uint32_t step_counts)
+{
+    uint32_t rej[CM_CAN_REJ_KINDS];
+    cm_can_frame_t f[CM_CAN_CTRL_FRAMES + 1];
+    char line[CM_SLCAN_FRAME_LEN];
+    /* each count is one word that only the ISR writes: read whole */
+    for (unsigned k = 0; k < CM_CAN_REJ_KINDS; k++)
+        rej[k] = ((volatile const uint32_t *)isr.rx.rejects)[k];
+    if (cm_can_encode_ctrl(&tx, cmd, watchdog, rej, f) != 0)
+        return; /* a core output outside its signal: cannot happen (cm_io.h ranges) */
+    const cm_pil_diag_t d = {cmd->seq, step_counts, req_bel, watchdog_episodes};
+    cm_pil_diag_encode(&d, &diag_counter, &f[CM_CAN_CTRL_FRAMES]);
+    for (unsigned i = 0; i <= CM_CAN_CTRL_FRAMES; i++)
+        put_str(line, cm_slcan_format(&f[i], line));
+}
+
+static void answer_requests(void)
+{
+    for (; done.ack != req_ack; done.ack++)
+        put_str("\r", 1);
+    for (; done.version != req_version; done.version++)
+        put_str("V1501\r", 6);
+    for (; done.ident != req_ident; done.ident++)
+        put_str(CM_PIL_IDENT "\r", sizeof CM_PIL_IDENT);
+    for (; done.bel != req_bel; done.bel++)
+        put_str("\a", 1);
+}
+
+static int requests_pending(void)
+{
+    return done.ack != req_ack || done.version != req_version || done.ident != req_ident ||
+           done.bel != req_bel;
+}
+
+int main(void)
+{
+    if (cm_init(&ctrl, &params) != CM_OK)
+        return 1;
+    cm_can_ctrl_rx_init(&isr.rx);
+    cm_can_tx_init(&tx);
+    cm_systick_start(SYSTICK_RELOAD, 1);
+    nrf51_uart_init();
+
+    uint32_t last_mseq = 0, last_tick_at = 0, next_watchdog = 0;
+    int have_reply = 0, stale = 0;
+    cm_mbox_sample_t last = {0};
+    cm_command_t reply = {0};
+    for (;;) {
+        /* WFI with interrupts masked: an interrupt that arrives after the
+         * check still ends the WFI (it is pending), and runs at cpsie. */
+        __asm volatile("cpsid i" ::: "memory");
+        if (mbox.seq == last_mseq && !requests_pending())
+            __asm volatile("wfi");
+        __asm volatile("cpsie i" ::: "memory");
+        answer_requests();
+
+        cm_mbox_sample_t in;
+        uint32_t mseq;
+        if (cm_mbox_read(&mbox, &in, &mseq, CM_MBOX_TRIES) == 0 && mseq != last_mseq) {
+            last_mseq = mseq;
+            last_tick_at = systicks;
+            if (have_reply && in.sensor.seq == reply.seq) {
+                send_answer(&reply, 0, 0); /* a retransmission: the cached answer */
+                continue;
+            }
+            if (stale) {
+                ctrl = saved_ctrl;
+                stale = 0;
+            }
+            uint32_t t0 = now_counts();
+            cm_step(&ctrl, &in.sensor, &in.op, &reply);
+            uint32_t dt = now_counts() - t0;
+            have_reply = 1;
+            last = in;
+            send_answer(&reply, 0, dt);
+            continue;
+        }
+        if (!have_reply)
+            continue;
+        if (!stale && systicks - last_tick_at >= STALE_TICKS) {
+            stale = 1;
+            saved_ctrl = ctrl;
+            watchdog_episodes++;
+            next_watchdog = systicks;
+        }
+        if (stale && (int32_t)(systicks - next_watchdog) >= 0) {
+            cm_command_t out;
+            cm_sensor_t s = last.sensor;
+            next_watchdog += PERIOD_TICKS;
+            s.tension_fresh = 0;
+            cm_step(&ctrl, &s, &last.op, &out);
+            send_answer(&out, 1, 0);
+        }
+    }
+}
