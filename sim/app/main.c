@@ -165,6 +165,7 @@ int main(int argc, char **argv)
 
     targs.params = &params;
     targs.stop = &stop_signal;
+    targs.out_dir = out_dir;
     cs_link_t *link = tr->open(&targs, err, sizeof err);
     if (!link) {
         fprintf(stderr, "cablesim: transport %s: %s\n", tr->name, err);

@@ -8,6 +8,7 @@
 #include "cablesim/link_can.h"
 #include "cablesim/link_inproc.h"
 #include "cablesim/link_lcm.h"
+#include "cablesim/link_pil.h"
 
 static cs_link_t *open_inproc(const cs_transport_args_t *a, char *err, size_t err_len)
 {
@@ -71,6 +72,22 @@ static cs_link_t *open_can(const cs_transport_args_t *a, char *err, size_t err_l
     return cs_link_can_open(ifname, &o, err, err_len);
 }
 
+static cs_link_t *open_pil(const cs_transport_args_t *a, char *err, size_t err_len)
+{
+    cs_link_pil_opts_t o = {cs_transport_opt(a, "--image"),
+                            cs_transport_opt(a, "--machine"),
+                            CS_LINK_PIL_TIMEOUT_MS_DEFAULT,
+                            CS_LINK_PIL_RETRIES_DEFAULT,
+                            cs_transport_opt(a, "--pil-rtt-out"),
+                            a->out_dir,
+                            a->params,
+                            a->stop};
+    if (int_opt(a, "--pil-timeout-ms", CS_LINK_PIL_TIMEOUT_MS_DEFAULT, 1, 600000, &o.timeout_ms, err,
+                err_len))
+        return NULL;
+    return cs_link_pil_open(&o, err, err_len);
+}
+
 /* Add a transport here: its name, help, value flags and open function. */
 const cs_transport_t CS_TRANSPORTS[] = {
     {"inproc", "the firmware core linked into this process (default)", {NULL}, {NULL}, open_inproc},
@@ -89,6 +106,14 @@ const cs_transport_t CS_TRANSPORTS[] = {
       "MS  send a tick again after MS ms without its command (default 500; gives up after 4 sends)",
       "FILE  write each tick's round trip in us to FILE", NULL},
      open_can},
+    {"pil",
+     "the PIL image on qemu-system-arm, SLCAN frames over its UART (processor in the loop)",
+     {"--image", "--machine", "--pil-timeout-ms", "--pil-rtt-out", NULL},
+     {"ELF  the image (default build/arm/pil-microbit/cablemgr.elf, make arm-pil)",
+      "NAME  QEMU machine: microbit (default; the only PIL port)",
+      "MS  send a tick again after MS ms without its answer (default 500; gives up after 10 sends)",
+      "FILE  write each tick's round trip in us to FILE", NULL},
+     open_pil},
 };
 const int CS_N_TRANSPORTS = sizeof CS_TRANSPORTS / sizeof CS_TRANSPORTS[0];
 

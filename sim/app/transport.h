@@ -18,6 +18,7 @@ typedef struct {
     const char *opt_name[CS_TRANSPORT_MAX_OPTS]; /* e.g. "--lcm-url" */
     const char *opt_value[CS_TRANSPORT_MAX_OPTS];
     volatile sig_atomic_t *stop; /* set by a signal handler: links that wait give up at once */
+    const char *out_dir;         /* the run's output folder (a link may add its report there) */
 } cs_transport_args_t;
 
 /* The value given for flag, or NULL. */
@@ -26,8 +27,8 @@ const char *cs_transport_opt(const cs_transport_args_t *a, const char *flag);
 typedef struct {
     const char *name;
     const char *help;           /* one line for --help */
-    const char *const flags[4]; /* value flags this transport takes, NULL-terminated */
-    const char *const flag_help[4];
+    const char *const flags[6]; /* value flags this transport takes, NULL-terminated */
+    const char *const flag_help[6];
     cs_link_t *(*open)(const cs_transport_args_t *a, char *err, size_t err_len);
 } cs_transport_t;
 
