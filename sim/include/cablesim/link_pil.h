@@ -32,7 +32,7 @@ typedef struct {
 #define CS_LINK_PIL_TIMEOUT_MS_DEFAULT 500
 #define CS_LINK_PIL_RETRIES_DEFAULT 9 /* 10 sends: 5 s of silence */
 #define CS_LINK_PIL_CPU_HZ 16000000u  /* the image's SysTick clock (nRF51) */
-#define CS_LINK_PIL_BOOT_MS 5000      /* QEMU up and the image answering */
+#define CS_LINK_PIL_BOOT_MS 3000      /* QEMU up and the image answering */
 
 typedef struct {
     uint64_t ticks, frames_sent, frames_received, retransmissions;

@@ -178,6 +178,26 @@ static void stop_qemu(link_pil_t *l)
     }
 }
 
+/* The UART is gone: the message says why, with QEMU's end and its own words. */
+static int uart_closed(link_pil_t *l, uint32_t seq, const char *when, char *err, size_t err_len)
+{
+    char st[64], log[256];
+    /* give QEMU a moment to exit, so the message says how it ended */
+    for (int i = 0; i < 50 && l->qemu > 0; i++) {
+        siginfo_t si;
+        memset(&si, 0, sizeof si);
+        if (waitid(P_PID, (id_t)l->qemu, &si, WEXITED | WNOHANG | WNOWAIT) != 0 || si.si_pid != 0)
+            break;
+        struct timespec ts = {0, 10 * 1000 * 1000};
+        nanosleep(&ts, NULL);
+    }
+    const char *how = qemu_state(l, st, sizeof st);
+    qemu_log_line(l, log, sizeof log);
+    snprintf(err, err_len, "seq %u: the PIL image's UART closed %s: QEMU %s%s%s", (unsigned)seq, when, how,
+             log[0] ? ": " : "", log);
+    return -1;
+}
+
 static int write_all(link_pil_t *l, const char *buf, size_t n, uint32_t seq, char *err, size_t err_len)
 {
     while (n) {
@@ -189,12 +209,8 @@ static int write_all(link_pil_t *l, const char *buf, size_t n, uint32_t seq, cha
             poll(&p, 1, 100);
             continue;
         }
-        if (w <= 0) {
-            char st[64];
-            snprintf(err, err_len, "seq %u: the UART to the PIL image is closed (%s; QEMU %s)", (unsigned)seq,
-                     strerror(errno), qemu_state(l, st, sizeof st));
-            return -1;
-        }
+        if (w <= 0)
+            return uart_closed(l, seq, "while sending", err, err_len);
         buf += w;
         n -= (size_t)w;
     }
@@ -281,23 +297,8 @@ static int take(link_pil_t *l, uint32_t seq, int timeout_ms, int *have_cmd, cm_c
     ssize_t n = recv(l->fd, buf, sizeof buf, MSG_DONTWAIT);
     if (n < 0 && (errno == EINTR || errno == EAGAIN || errno == EWOULDBLOCK))
         return 0;
-    if (n <= 0) {
-        char st[64], log[256];
-        /* give QEMU a moment to exit, so the message says how it ended */
-        for (int i = 0; i < 50 && l->qemu > 0; i++) {
-            siginfo_t si;
-            memset(&si, 0, sizeof si);
-            if (waitid(P_PID, (id_t)l->qemu, &si, WEXITED | WNOHANG | WNOWAIT) != 0 || si.si_pid != 0)
-                break;
-            struct timespec ts = {0, 10 * 1000 * 1000};
-            nanosleep(&ts, NULL);
-        }
-        const char *how = qemu_state(l, st, sizeof st);
-        qemu_log_line(l, log, sizeof log);
-        snprintf(err, err_len, "seq %u: the PIL image's UART closed while waiting for its answer: QEMU %s%s%s",
-                 (unsigned)seq, how, log[0] ? ": " : "", log);
-        return -1;
-    }
+    if (n <= 0)
+        return uart_closed(l, seq, "while waiting for its answer", err, err_len);
     int done = 0;
     for (ssize_t i = 0; i < n; i++) {
         char c = buf[i];

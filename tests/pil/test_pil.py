@@ -1,0 +1,236 @@
+"""Processor in the loop: the M0+ PIL image on QEMU microbit, against
+cablesim --transport pil and against a ship side written from the DBC."""
+import json
+import os
+import re
+import signal
+import subprocess
+import time
+
+import pytest
+
+from conftest import (CABLESIM, DIAG_ID, PIL_IMAGE, SCENARIOS, BUILD, Image, need_built, operator, sensor,
+                      slcan, status_bit)
+import cmcan
+
+
+def run_sim(out, *extra, timeout=120):
+    return subprocess.run([str(CABLESIM), "run", str(SCENARIOS / "deploy.ini"), "--out", str(out), "--quiet",
+                           *extra], capture_output=True, text=True, timeout=timeout)
+
+
+def test_short_deployment_over_pil_is_byte_identical_to_in_process(tmp_path):
+    need_built()
+    args = ("--n", "10", "--duration", "30")
+    a = run_sim(tmp_path / "inproc", *args)
+    b = run_sim(tmp_path / "pil", *args, "--transport", "pil")
+    assert a.returncode == 0, a.stderr
+    assert b.returncode == 0, b.stderr
+    csv_a = (tmp_path / "inproc" / "timeseries.csv").read_bytes()
+    csv_b = (tmp_path / "pil" / "timeseries.csv").read_bytes()
+    assert len(csv_a.splitlines()) == 302  # header + ticks 0..300
+    assert csv_a == csv_b
+    rep = json.loads((tmp_path / "pil" / "pil.json").read_text())
+    # every tick stepped once on the target and timed there; nothing rejected
+    assert rep["ticks"] == 301 and rep["steps_timed"] == 301
+    assert rep["retransmissions"] == 0 and rep["rejected"] == 0 and rep["bad_lines"] == 0
+    assert 0 < rep["step_insns_mean"] <= rep["step_insns_max"]
+    assert "PIL:" in (tmp_path / "pil" / "summary.txt").read_text()
+
+
+def test_qemu_killed_mid_run_stops_the_simulator_naming_the_tick(tmp_path):
+    need_built()
+    out = tmp_path / "run"
+    p = subprocess.Popen([str(CABLESIM), "run", str(SCENARIOS / "deploy.ini"), "--out", str(out), "--quiet",
+                          "--n", "10", "--duration", "600", "--transport", "pil"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    csv = out / "timeseries.csv"
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and (not csv.exists() or len(csv.read_bytes().splitlines()) < 50):
+        time.sleep(0.05)
+    kids = subprocess.run(["pgrep", "-P", str(p.pid)], capture_output=True, text=True).stdout.split()
+    assert len(kids) == 1, "expected QEMU as cablesim's one child"
+    os.kill(int(kids[0]), signal.SIGKILL)
+    _, err = p.communicate(timeout=30)
+    assert p.returncode == 1, err
+    m = re.search(r"seq (\d+): the PIL image's UART closed [a-z ]+: QEMU killed by signal 9",
+                  err)
+    assert m, err
+    rows = len(csv.read_bytes().splitlines()) - 1
+    assert int(m.group(1)) == rows  # ticks 0..rows-1 logged, the named one never answered
+
+
+def test_garbage_on_the_line_is_counted_and_never_acted_on():
+    need_built()
+    junk_lines = [b"hello", b"t1108" + b"zz" * 8, b"x" * 80, b"t9998" + b"00" * 8, b"t110", b"T00000110800"]
+    clean, dirty = Image(), Image()
+    try:
+        for seq in range(3):
+            clean.send_tick(sensor(seq, 31138 + 500 * seq), operator())
+            dirty.send_raw(b"\r".join(junk_lines) + b"\r")
+            # frames the codec must reject: a bad CRC (another tension), a wrong DLC
+            fid, data = cmcan.encode("SensorTension", {"TensionCn": 900000, "TensionValid": 1, "TensionFresh": 1},
+                                     0, seq=seq)
+            bad = bytearray(data)
+            bad[0] ^= 0x01
+            dirty.send_raw(slcan(fid, bad) + slcan(fid, data[:7]))
+            dirty.send_tick(sensor(seq, 31138 + 500 * seq), operator())
+            a, b = clean.read_answer(), dirty.read_answer()
+            assert a is not None and b is not None
+            assert a[0] == b[0]  # the same command, bit for bit
+        cmd, hb, diag = b
+        assert hb["crc"] == 3 and hb["dlc"] == 3 and hb["counter"] == 0 and hb["unknown"] == 0
+        assert diag["line_rejects"] == 3 * len(junk_lines)
+        assert dirty.bels == 3 * len(junk_lines) and clean.bels == 0
+        # a tick whose data frame is corrupted is not a tick: no answer, counted stale
+        frames = cmcan.sim_tick_frames(dirty.tx, sensor(3), operator())
+        fid, data = frames[0]
+        dirty.send_raw(slcan(fid, bytes([data[0] ^ 0xFF]) + data[1:]) + b"".join(slcan(f, d) for f, d in frames[1:]))
+        assert dirty.read_answer(timeout=0.5) is None
+        dirty.tx.counter["SensorTension"] -= 1  # that frame never arrived: its counter continues
+        dirty.send_tick(sensor(3), operator())
+        clean.send_tick(sensor(3), operator())
+        b, a = dirty.read_answer(), clean.read_answer()
+        assert a[0] == b[0] and b[1]["stale"] == 1 and b[1]["crc"] == 4
+    finally:
+        clean.close()
+        dirty.close()
+
+
+def test_frames_stop_the_watchdog_holds_the_winch_and_says_so():
+    need_built()
+    safe, stale = status_bit("SAFE_HOLD"), status_bit("TENSION_STALE")
+    steady = Image()
+    try:  # the reference: the same ticks without a pause
+        want = []
+        for seq in range(13):  # tension above goal: AUTO pays out
+            steady.send_tick(sensor(seq, 40000), operator())
+            want.append(steady.read_answer()[0])
+    finally:
+        steady.close()
+    paused = Image()
+    try:
+        for seq in range(10):
+            paused.send_tick(sensor(seq, 40000), operator())
+            a = paused.read_answer()
+            assert a[0] == want[seq] and a[0]["watchdog"] == 0
+        assert a[0]["payout_rate_cmd_umps"] > 0
+        # silence: after 1 s the image steps on its own clock, every 100 ms
+        wd = []
+        deadline = time.monotonic() + 4
+        while time.monotonic() < deadline and not (wd and wd[-1][0]["status"] & safe):
+            ans = paused.read_answer(timeout=3)
+            assert ans is not None, "no watchdog command within 3 s of silence"
+            wd.append(ans)
+        cmd, _, diag = wd[-1]
+        assert all(w[0]["watchdog"] == 1 for w in wd)
+        assert cmd["status"] & safe and cmd["status"] & stale
+        assert cmd["payout_rate_cmd_umps"] == 0
+        assert diag["watchdog_episodes"] == 1
+        assert len(wd) >= 5  # the core's stale_periods before the hold
+        # ticks resume: the controller of the last tick before the silence goes
+        # on, as if there had been no pause
+        for seq in range(10, 13):
+            paused.send_tick(sensor(seq, 40000), operator())
+            a = paused.read_answer()
+            while a[0]["watchdog"] == 1:  # one sent before the tick arrived
+                a = paused.read_answer()
+            assert a[0] == want[seq]
+    finally:
+        paused.close()
+
+
+def test_a_retransmitted_tick_gets_the_cached_answer(image):
+    image.send_tick(sensor(0, 40000), operator())
+    first = image.read_answer()
+    image.send_tick(sensor(0, 40000), operator())  # same values, fresh counters
+    again = image.read_answer()
+    assert again[0] == first[0]
+    assert first[2]["step_ticks"] > 0 and again[2]["step_ticks"] == 0  # not stepped again
+
+
+def one_error(tmp_path, *extra, scenario=None):
+    out = tmp_path / "out"
+    t0 = time.monotonic()
+    r = subprocess.run([str(CABLESIM), "run", str(scenario or SCENARIOS / "deploy.ini"), "--out", str(out),
+                        "--quiet", "--n", "10", "--duration", "5", "--transport", "pil", *extra],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1, r.stderr
+    assert not (out / "timeseries.csv").exists()  # before the run starts
+    return lines[0], time.monotonic() - t0
+
+
+def test_missing_image_is_one_error_before_the_run(tmp_path):
+    need_built()
+    line, _ = one_error(tmp_path, "--image", str(tmp_path / "nope.elf"))
+    assert "nope.elf: No such file or directory" in line
+
+
+def test_not_an_arm_elf_is_one_error_before_the_run(tmp_path):
+    need_built()
+    line, _ = one_error(tmp_path, "--image", str(SCENARIOS / "deploy.ini"))
+    assert "not a 32-bit ARM ELF executable" in line
+
+
+@pytest.mark.parametrize("other", ["test-microbit", "m0plus"])
+def test_an_image_without_the_pil_port_is_one_error_before_the_run(tmp_path, other):
+    need_built()
+    other = BUILD / "arm" / other / "cablemgr.elf"
+    if not other.exists():
+        pytest.skip(f"not built: {other}")
+    line, took = one_error(tmp_path, "--image", str(other))
+    # it dies (semihosting off: a lockup) or keeps silent; either way, named
+    assert re.search(r"closed its UART before naming itself|did not answer as the cablemgr PIL image", line)
+    assert took < 20
+
+
+def test_unported_machine_and_other_parameters_are_refused(tmp_path):
+    need_built()
+    line, _ = one_error(tmp_path, "--machine", "mps2-an386")
+    assert "microbit (nRF51 UART) only" in line
+    sc = tmp_path / "kt.ini"
+    sc.write_text((SCENARIOS / "deploy.ini").read_text().replace(
+        "[controller]\n", "[controller]\nkt_mps_per_n = 0.005\n"))
+    line, _ = one_error(tmp_path, scenario=sc)
+    assert "default controller parameters" in line and "kt_nmps_per_n" in line
+
+
+def test_python_can_slcan_talks_to_the_image_over_a_pty():
+    """Standard tooling: python-can's slcan interface on the image's UART."""
+    need_built()
+    import can
+
+    q = subprocess.Popen(["qemu-system-arm", "-M", "microbit", "-nographic", "-monitor", "none", "-icount",
+                          "shift=0", "-serial", "pty", "-kernel", str(PIL_IMAGE)],
+                         stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        pty = None
+        for _ in range(50):
+            line = q.stdout.readline()
+            m = re.search(r"(/dev/pts/\d+)", line)
+            if m:
+                pty = m.group(1)
+                break
+        assert pty, "QEMU named no pty"
+        bus = can.Bus(interface="slcan", channel=pty, bitrate=500000, sleep_after_open=0)
+        try:
+            tx = cmcan.Tx()
+            for fid, data in cmcan.sim_tick_frames(tx, sensor(7, 40000), operator()):
+                bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False))
+            got = []
+            deadline = time.monotonic() + 10
+            while len(got) < 5 and time.monotonic() < deadline:
+                m = bus.recv(1.0)
+                if m is not None:
+                    got.append((m.arbitration_id, bytes(m.data)))
+            assert [f for f, _ in got] == [0x180, 0x181, 0x190, 0x1F0, DIAG_ID]
+            cmd, hb = cmcan.command_from_frames(got[:4])
+            assert cmd["seq"] == 7 and cmd["watchdog"] == 0 and cmd["mode"] == 1
+            assert hb == dict.fromkeys(cmcan.REJECT_KINDS, 0)
+        finally:
+            bus.shutdown()
+    finally:
+        q.terminate()
+        q.wait(10)
