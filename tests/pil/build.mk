@@ -10,3 +10,12 @@ $(call objs,rel,tests/pil/test_mailbox.c) $(call objs,san,tests/pil/test_mailbox
 test-pil: all $(PIL_IMAGE) $(ARM_DIR)/test-microbit/cablemgr.elf
 	$(PY) -m pytest -v -p no:cacheprovider tests/pil
 TEST_GOALS += test-pil
+
+# The deployment with the PIL image in the loop, checked byte for byte
+# against the in-process run, with its round trip and cm_step cost.
+.PHONY: run-pil bench-pil
+run-pil: all $(PIL_IMAGE)
+	@tools/run_pil.sh runs/pil
+bench-pil: all $(PIL_IMAGE)
+	@tools/run_pil.sh $(BUILD)/bench/pil
+BENCH_GOALS += bench-pil
