@@ -37,7 +37,7 @@ static void usage(FILE *f)
     fprintf(f, "  --n N            number of cable rods, 1..1000 (overrides [run] n)\n"
                "  --duration S     simulated time in s, > 0 (overrides [run] duration_s)\n"
                "  --quiet          no progress line and no summary on stdout\n"
-               "  --realtime       (--transport can) pace the run to the wall clock at the control\n"
+               "  --realtime       (--transport can, pil) pace the run to the wall clock at the control\n"
                "                   period, as a real winch controller on its own timer needs: use the\n"
                "                   latest valid command at each tick; count late, missing and\n"
                "                   rejected commands and overruns (on stderr at the end)\n"
@@ -136,7 +136,7 @@ int main(int argc, char **argv)
     if (!tr)
         return bad_usage("unknown transport '%s'", transport_name);
     for (int i = 0; i < targs.n_opts; i++) {
-        int ok = !strcmp(targs.opt_name[i], "--realtime") && !strcmp(tr->name, "can");
+        int ok = !strcmp(targs.opt_name[i], "--realtime") && (!strcmp(tr->name, "can") || !strcmp(tr->name, "pil"));
         for (int j = 0; tr->flags[j]; j++)
             ok |= !strcmp(tr->flags[j], targs.opt_name[i]);
         if (!ok)

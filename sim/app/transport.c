@@ -81,6 +81,8 @@ static cs_link_t *open_pil(const cs_transport_args_t *a, char *err, size_t err_l
                             cs_transport_opt(a, "--pil-rtt-out"),
                             a->out_dir,
                             a->params,
+                            cs_transport_opt(a, "--realtime") != NULL,
+                            CS_LINK_PIL_ANSWER_MS_DEFAULT,
                             a->stop};
     if (int_opt(a, "--pil-timeout-ms", CS_LINK_PIL_TIMEOUT_MS_DEFAULT, 1, 600000, &o.timeout_ms, err,
                 err_len))

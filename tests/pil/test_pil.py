@@ -234,3 +234,19 @@ def test_python_can_slcan_talks_to_the_image_over_a_pty():
     finally:
         q.terminate()
         q.wait(10)
+
+
+def test_realtime_the_image_steps_on_its_own_systick(tmp_path):
+    """--realtime: ticks go out on the wall clock, the image steps every
+    100 ms on its SysTick with the newest tick; every tick is accounted."""
+    need_built()
+    r = run_sim(tmp_path / "rt", "--n", "10", "--duration", "3", "--transport", "pil", "--realtime")
+    assert r.returncode == 0, r.stderr
+    rep = json.loads((tmp_path / "rt" / "pil.json").read_text())
+    assert rep["realtime"] is True and rep["ticks"] == 31
+    assert rep["on_time"] + rep["missing"] == rep["ticks"]
+    assert rep["on_time"] > 0 and rep["rejected"] == 0
+    # the image stepped on its own clock: about once per period, timed each time
+    assert 20 <= rep["steps_timed"] <= 40
+    rows = (tmp_path / "rt" / "timeseries.csv").read_text().splitlines()
+    assert len(rows) == 32

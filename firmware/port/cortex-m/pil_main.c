@@ -12,7 +12,12 @@
  * PilDiag (the step's cost in SysTick counts). A repeated tick (the
  * simulator's retransmission) gets the cached answer, the core is not
  * stepped again.
- * Watchdog: with no tick for CM_PIL_STALE_MS after the first, the task steps
+ * Real-time mode ("!R" from the ship side, answered "\r"): the task steps on
+ * its own SysTick every CM_PERIOD_MS with the newest tick the mailbox holds,
+ * as on the winch; a period without a new tick is stepped with the last
+ * sample marked not fresh (the core's stale supervision counts it) and sent
+ * with Status.Watchdog = 1.
+ * Watchdog (lockstep): with no tick for CM_PIL_STALE_MS after the first, the task steps
  * the core every CM_PERIOD_MS with the last sample marked not fresh (the
  * core's own supervision goes TENSION_STALE -> SAFE_HOLD: winch held) and
  * sends those commands with Status.Watchdog = 1. When ticks resume, the
@@ -50,7 +55,7 @@ static struct {
 } isr;
 static cm_mbox_t mbox;
 /* Requests the ISR leaves for the task (monotonic counts: one writer). */
-static volatile uint32_t req_ack, req_version, req_ident, req_bel;
+static volatile uint32_t req_ack, req_version, req_ident, req_bel, req_realtime;
 static volatile uint32_t systicks;
 
 void SysTick_Handler(void)
@@ -90,6 +95,8 @@ static void on_line(void)
         req_ack++;
     else if ((n == 2 && l[0] == 'S' && l[1] >= '0' && l[1] <= '8') || (n == 5 && l[0] == 's'))
         req_ack++;
+    else if (n == 2 && l[0] == '!' && l[1] == 'R')
+        req_realtime++;
     else if (n == 1 && l[0] == 'V')
         req_version++;
     else if (n == 1 && l[0] == 'N')
@@ -142,8 +149,9 @@ static cm_ctrl_t ctrl, saved_ctrl;
 static cm_can_tx_t tx;
 static uint8_t diag_counter;
 static struct {
-    uint32_t ack, version, ident, bel;
+    uint32_t ack, version, ident, bel, realtime;
 } done;
+static int realtime;
 static uint32_t watchdog_episodes;
 
 static void send_answer(const cm_command_t *cmd, int watchdog, uint32_t step_counts)
@@ -162,6 +170,34 @@ static void send_answer(const cm_command_t *cmd, int watchdog, uint32_t step_cou
         put_str(line, cm_slcan_format(&f[i], line));
 }
 
+/* One step, timed in SysTick counts. */
+static uint32_t timed_step(const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *out)
+{
+    uint32_t t0 = now_counts();
+    cm_step(&ctrl, s, op, out);
+    return now_counts() - t0;
+}
+
+/* Real time: one step per period with the newest tick, if any. */
+static void realtime_period(uint32_t *last_mseq, cm_mbox_sample_t *last, int *have)
+{
+    cm_mbox_sample_t in;
+    uint32_t mseq;
+    cm_command_t out;
+    if (cm_mbox_read(&mbox, &in, &mseq, CM_MBOX_TRIES) == 0 && mseq != *last_mseq) {
+        *last_mseq = mseq;
+        *last = in;
+        *have = 1;
+        send_answer(&out, 0, timed_step(&in.sensor, &in.op, &out));
+        return;
+    }
+    if (!*have)
+        return;
+    cm_sensor_t s = last->sensor;
+    s.tension_fresh = 0;
+    send_answer(&out, 1, timed_step(&s, &last->op, &out));
+}
+
 static void answer_requests(void)
 {
     for (; done.ack != req_ack; done.ack++)
@@ -172,12 +208,16 @@ static void answer_requests(void)
         put_str(CM_PIL_IDENT "\r", sizeof CM_PIL_IDENT);
     for (; done.bel != req_bel; done.bel++)
         put_str("\a", 1);
+    for (; done.realtime != req_realtime; done.realtime++) {
+        realtime = 1;
+        put_str("\r", 1);
+    }
 }
 
 static int requests_pending(void)
 {
     return done.ack != req_ack || done.version != req_version || done.ident != req_ident ||
-           done.bel != req_bel;
+           done.bel != req_bel || done.realtime != req_realtime;
 }
 
 int main(void)
@@ -189,18 +229,29 @@ int main(void)
     cm_systick_start(SYSTICK_RELOAD, 1);
     nrf51_uart_init();
 
-    uint32_t last_mseq = 0, last_tick_at = 0, next_watchdog = 0;
-    int have_reply = 0, stale = 0;
+    uint32_t last_mseq = 0, last_tick_at = 0, next_watchdog = 0, next_period = 0;
+    int have_reply = 0, stale = 0, rt_started = 0;
     cm_mbox_sample_t last = {0};
     cm_command_t reply = {0};
     for (;;) {
         /* WFI with interrupts masked: an interrupt that arrives after the
          * check still ends the WFI (it is pending), and runs at cpsie. */
         __asm volatile("cpsid i" ::: "memory");
-        if (mbox.seq == last_mseq && !requests_pending())
+        if ((realtime || mbox.seq == last_mseq) && !requests_pending())
             __asm volatile("wfi");
         __asm volatile("cpsie i" ::: "memory");
         answer_requests();
+        if (realtime) {
+            if (!rt_started) {
+                rt_started = 1;
+                next_period = systicks + PERIOD_TICKS;
+            }
+            if ((int32_t)(systicks - next_period) >= 0) {
+                next_period += PERIOD_TICKS;
+                realtime_period(&last_mseq, &last, &have_reply);
+            }
+            continue;
+        }
 
         cm_mbox_sample_t in;
         uint32_t mseq;
@@ -215,9 +266,7 @@ int main(void)
                 ctrl = saved_ctrl;
                 stale = 0;
             }
-            uint32_t t0 = now_counts();
-            cm_step(&ctrl, &in.sensor, &in.op, &reply);
-            uint32_t dt = now_counts() - t0;
+            uint32_t dt = timed_step(&in.sensor, &in.op, &reply);
             have_reply = 1;
             last = in;
             send_answer(&reply, 0, dt);

@@ -26,12 +26,16 @@ typedef struct {
     const char *rtt_out;  /* write each tick's round trip in us here at close (or NULL) */
     const char *report_dir; /* write pil.txt / pil.json here at close and add to summary.txt (or NULL) */
     const cm_params_t *params; /* the scenario's; must equal the image's */
+    int realtime;              /* 1: the image steps on its own SysTick; ticks sent on the wall clock */
+    int answer_ms;             /* realtime: answer deadline after sending a tick */
     volatile sig_atomic_t *stop;
 } cs_link_pil_opts_t;
 
 #define CS_LINK_PIL_TIMEOUT_MS_DEFAULT 500
 #define CS_LINK_PIL_RETRIES_DEFAULT 9 /* 10 sends: 5 s of silence */
 #define CS_LINK_PIL_CPU_HZ 16000000u  /* the image's SysTick clock (nRF51) */
+#define CS_LINK_PIL_ANSWER_MS_DEFAULT 80
+#define CS_LINK_PIL_MAX_AGE_TICKS 5 /* realtime: a held command expires after this many periods */
 #define CS_LINK_PIL_BOOT_MS 3000      /* QEMU up and the image answering */
 
 typedef struct {
@@ -47,6 +51,9 @@ typedef struct {
     uint64_t step_ticks_sum;   /* SysTick counts at CS_LINK_PIL_CPU_HZ */
     uint32_t step_ticks_max;
     double boot_ms;            /* QEMU start to the image's first answer */
+    /* realtime */
+    uint64_t on_time, late, missing, overruns, future, expired;
+    double max_overrun_ms;
 } cs_link_pil_stats_t;
 
 cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t err_len);

@@ -42,6 +42,11 @@ typedef struct {
     size_t line_len;
     int line_overflow;
     int diag_seen; /* PilDiag since the last Status closed a tick */
+    /* realtime */
+    uint32_t cur_seq;
+    int started, have_latest;
+    int64_t t0_us;
+    cm_command_t latest;
     char *rtt_out;
     uint32_t *rtt_us;
     size_t n_rtt, cap_rtt;
@@ -281,9 +286,27 @@ static int take_line(link_pil_t *l, cm_command_t *cmd)
     return 0;
 }
 
+/* Real time: the newest valid answer is held; one for a tick not yet sent
+ * is refused, one for an earlier tick is late. */
+static void note_answer(link_pil_t *l, const cm_command_t *c)
+{
+    if (!l->opts.realtime)
+        return;
+    if (c->seq > l->cur_seq) {
+        l->st.future++;
+        return;
+    }
+    if (c->seq < l->cur_seq)
+        l->st.late++;
+    if (!l->have_latest || c->seq > l->latest.seq) {
+        l->latest = *c;
+        l->have_latest = 1;
+    }
+}
+
 /* Reads what the image sent within timeout_ms. 1 when a line completed the
- * answer to seq (Status(seq) and the PilDiag after it), 0 on timeout or
- * nothing complete yet, -1 on a closed UART (message in err). */
+ * answer to seq (Status(seq) and the PilDiag after it), 2 when it read bytes
+ * without that, 0 on timeout, -1 on a closed UART (message in err). */
 static int take(link_pil_t *l, uint32_t seq, int timeout_ms, int *have_cmd, cm_command_t *cmd, char *err,
                 size_t err_len)
 {
@@ -299,7 +322,7 @@ static int take(link_pil_t *l, uint32_t seq, int timeout_ms, int *have_cmd, cm_c
         return 0;
     if (n <= 0)
         return uart_closed(l, seq, "while waiting for its answer", err, err_len);
-    int done = 0;
+    int done = 2;
     for (ssize_t i = 0; i < n; i++) {
         char c = buf[i];
         if (c == '\a') {
@@ -314,9 +337,12 @@ static int take(link_pil_t *l, uint32_t seq, int timeout_ms, int *have_cmd, cm_c
             continue;
         }
         cm_command_t c2;
-        if (take_line(l, &c2) && c2.seq == seq) {
-            *cmd = c2;
-            *have_cmd = 1;
+        if (take_line(l, &c2)) {
+            if (c2.seq == seq) {
+                *cmd = c2;
+                *have_cmd = 1;
+            }
+            note_answer(l, &c2);
         }
         l->line_len = 0;
         l->line_overflow = 0;
@@ -326,10 +352,18 @@ static int take(link_pil_t *l, uint32_t seq, int timeout_ms, int *have_cmd, cm_c
     return done;
 }
 
-static int exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd, char *err,
-                    size_t err_len)
+static int stopped(const link_pil_t *l, uint32_t seq, char *err, size_t err_len)
 {
-    link_pil_t *l = ctx;
+    if (!l->opts.stop || !*l->opts.stop)
+        return 0;
+    snprintf(err, err_len, "seq %u: stopped by signal %d while waiting for the PIL image", (unsigned)seq,
+             (int)*l->opts.stop);
+    return 1;
+}
+
+static int exchange_lockstep(link_pil_t *l, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
+                             char *err, size_t err_len)
+{
     const int64_t t0 = now_us();
     int have = 0;
     cm_command_t got;
@@ -340,11 +374,8 @@ static int exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm
             return -1;
         const int64_t deadline = now_us() + (int64_t)l->opts.timeout_ms * 1000;
         for (;;) {
-            if (l->opts.stop && *l->opts.stop) {
-                snprintf(err, err_len, "seq %u: stopped by signal %d while waiting for the PIL image",
-                         (unsigned)s->seq, (int)*l->opts.stop);
+            if (stopped(l, s->seq, err, err_len))
                 return -1;
-            }
             int64_t left_us = deadline - now_us();
             if (left_us < 0)
                 break;
@@ -354,8 +385,7 @@ static int exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm
             if (r == 1) {
                 *cmd = got;
                 l->st.ticks++;
-                if (l->rtt_out || l->report_dir[0])
-                    record_rtt(l, now_us() - t0);
+                record_rtt(l, now_us() - t0);
                 return 0;
             }
         }
@@ -369,6 +399,82 @@ static int exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm
     snprintf(err, err_len, "no command for seq %u from the PIL image (QEMU %s) after %d sends %d ms apart",
              (unsigned)s->seq, l->machine, l->opts.retries + 1, l->opts.timeout_ms);
     return -1;
+}
+
+/* Winch held, vehicle at ship speed, mode OFF (as the CAN link's). */
+static void safe_command(const cm_sensor_t *s, cm_command_t *cmd)
+{
+    memset(cmd, 0, sizeof *cmd);
+    cmd->vehicle_speed_cmd_umps = s->ship_speed_mmps * 1000;
+    cmd->mode = CM_MODE_OFF;
+    cmd->scope_goal_mm = s->scope_mm;
+}
+
+/* Tick k goes out at t0 + k * period on the wall clock; the image steps on
+ * its own SysTick with the newest tick it holds. The command applied is the
+ * newest valid answer, while it is at most CS_LINK_PIL_MAX_AGE_TICKS old. */
+static int exchange_realtime(link_pil_t *l, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
+                             char *err, size_t err_len)
+{
+    const int64_t period_us = (int64_t)CM_PERIOD_MS * 1000;
+    int have = 0;
+    cm_command_t got;
+    if (!l->started) {
+        l->started = 1;
+        l->t0_us = now_us() - (int64_t)s->seq * period_us;
+    }
+    const int64_t due = l->t0_us + (int64_t)s->seq * period_us;
+    l->cur_seq = s->seq;
+    if (now_us() > due + 1000) {
+        double late_ms = (double)(now_us() - due) / 1000.0;
+        l->st.overruns++;
+        if (late_ms > l->st.max_overrun_ms)
+            l->st.max_overrun_ms = late_ms;
+    }
+    for (int64_t left; (left = due - now_us()) > 0;) {
+        if (stopped(l, s->seq, err, err_len))
+            return -1;
+        if (take(l, s->seq, (int)((left + 999) / 1000), &have, &got, err, err_len) < 0)
+            return -1;
+    }
+    for (int r = 2; r == 2;) /* what is queued: answers to earlier ticks */
+        if ((r = take(l, s->seq, 0, &have, &got, err, err_len)) < 0)
+            return -1;
+    have = 0;
+    if (send_tick(l, s, op, err, err_len) != 0)
+        return -1;
+    const int64_t answer_by = due + (int64_t)l->opts.answer_ms * 1000;
+    while (!(l->have_latest && l->latest.seq == s->seq)) {
+        int64_t left = answer_by - now_us();
+        if (stopped(l, s->seq, err, err_len))
+            return -1;
+        if (left <= 0)
+            break;
+        if (take(l, s->seq, (int)((left + 999) / 1000), &have, &got, err, err_len) < 0)
+            return -1;
+    }
+    l->st.ticks++;
+    if (l->have_latest && l->latest.seq == s->seq)
+        l->st.on_time++;
+    else
+        l->st.missing++;
+    if (l->have_latest && s->seq - l->latest.seq <= CS_LINK_PIL_MAX_AGE_TICKS) {
+        *cmd = l->latest;
+    } else {
+        if (l->have_latest)
+            l->st.expired++;
+        safe_command(s, cmd);
+    }
+    cmd->seq = s->seq; /* the tick it is applied at */
+    return 0;
+}
+
+static int exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd, char *err,
+                    size_t err_len)
+{
+    link_pil_t *l = ctx;
+    return l->opts.realtime ? exchange_realtime(l, s, op, cmd, err, err_len)
+                            : exchange_lockstep(l, s, op, cmd, err, err_len);
 }
 
 static int cmp_u32(const void *a, const void *b)
@@ -404,7 +510,7 @@ static void report(link_pil_t *l)
     double share1_max = max_insns / (CS_LINK_PIL_CPU_HZ * (CM_PERIOD_MS / 1000.0)) * 100.0;
     char text[6144];
     snprintf(text, sizeof text,
-             "PIL: %s on QEMU %s (-icount shift=0), %" PRIu64 " ticks in lockstep over the UART (SLCAN), "
+             "PIL: %s on QEMU %s (-icount shift=0), %" PRIu64 " ticks %s over the UART (SLCAN), "
              "boot %.0f ms; round trip median %.0f us, p99 %.0f us. cm_step on the target (SysTick, %" PRIu64
              " steps): mean %.0f, max %.0f instructions, i.e. at %u MHz and 1 cycle per instruction "
              "%.2f %% (max %.2f %%) of the %d ms period (1.5 cycles: %.2f %%). Frames %" PRIu64
@@ -413,13 +519,23 @@ static void report(link_pil_t *l)
              " stale %" PRIu64 " unknown %" PRIu64 "), %" PRIu64 " bad lines; the image rejected: lines %" PRIu32
              ", dlc %u crc %u counter %u range %u stale %u unknown %u; watchdog episodes %" PRIu32
              ", watchdog commands %" PRIu64 ".\n",
-             l->image, l->machine, st->ticks, st->boot_ms, rtt_med, rtt_p99, st->steps_timed, mean_insns,
+             l->image, l->machine, st->ticks, l->opts.realtime ? "in real time" : "in lockstep", st->boot_ms, rtt_med, rtt_p99, st->steps_timed, mean_insns,
              max_insns, CS_LINK_PIL_CPU_HZ / 1000000u, share1, share1_max, CM_PERIOD_MS, share1 * 1.5,
              st->frames_sent, st->frames_received, st->retransmissions, rejected, st->rejects[0],
              st->rejects[1], st->rejects[2], st->rejects[3], st->rejects[4], st->rejects[5], st->bad_lines,
              st->peer_line_rejects, st->peer_rejects[0], st->peer_rejects[1], st->peer_rejects[2],
              st->peer_rejects[3], st->peer_rejects[4], st->peer_rejects[5], st->peer_watchdog_episodes,
              st->watchdog_cmds);
+    if (l->opts.realtime) {
+        size_t u = strlen(text);
+        snprintf(text + u, sizeof text - u,
+                 "PIL real time (the image on its own SysTick): %" PRIu64 " ticks of %d ms: answers on time %" PRIu64
+                 ", late %" PRIu64 ", missing %" PRIu64 ", future-seq %" PRIu64 "; overruns %" PRIu64
+                 " (worst %.1f ms); ticks on the safe command after %d periods without a newer answer %" PRIu64
+                 ".\n",
+                 st->ticks, CM_PERIOD_MS, st->on_time, st->late, st->missing, st->future, st->overruns,
+                 st->max_overrun_ms, CS_LINK_PIL_MAX_AGE_TICKS, st->expired);
+    }
     fprintf(stderr, "cablesim: %s", text);
     if (!l->report_dir[0])
         return;
@@ -440,10 +556,13 @@ static void report(link_pil_t *l)
                 "\"rtt_p99_us\": %.0f, \"step_insns_mean\": %.1f, \"step_insns_max\": %.0f, "
                 "\"step_share_of_period_pct_1cpi\": %.4f, \"steps_timed\": %" PRIu64
                 ", \"retransmissions\": %" PRIu64 ", \"rejected\": %" PRIu64 ", \"bad_lines\": %" PRIu64
-                ", \"image_line_rejects\": %" PRIu32 ", \"image_watchdog_episodes\": %" PRIu32 "}\n",
+                ", \"image_line_rejects\": %" PRIu32 ", \"image_watchdog_episodes\": %" PRIu32
+                ", \"realtime\": %s, \"on_time\": %" PRIu64 ", \"late\": %" PRIu64 ", \"missing\": %" PRIu64
+                ", \"expired\": %" PRIu64 ", \"overruns\": %" PRIu64 "}\n",
                 l->machine, st->ticks, st->boot_ms, rtt_med, rtt_p99, mean_insns, max_insns, share1,
                 st->steps_timed, st->retransmissions, rejected, st->bad_lines, st->peer_line_rejects,
-                st->peer_watchdog_episodes);
+                st->peer_watchdog_episodes, l->opts.realtime ? "true" : "false", st->on_time, st->late,
+                st->missing, st->expired, st->overruns);
         fclose(f);
     }
 }
@@ -658,6 +777,8 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     l->opts = *opts;
     l->opts.timeout_ms = opts->timeout_ms > 0 ? opts->timeout_ms : CS_LINK_PIL_TIMEOUT_MS_DEFAULT;
     l->opts.retries = opts->retries >= 0 ? opts->retries : CS_LINK_PIL_RETRIES_DEFAULT;
+    l->opts.answer_ms = opts->answer_ms > 0 && opts->answer_ms < CM_PERIOD_MS ? opts->answer_ms
+                                                                               : CS_LINK_PIL_ANSWER_MS_DEFAULT;
     snprintf(l->machine, sizeof l->machine, "%s", machine);
     if (opts->image)
         snprintf(l->image, sizeof l->image, "%s", opts->image);
@@ -698,6 +819,8 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     if (l->qemu < 0)
         goto fail;
     if (boot(l, err, err_len) != 0)
+        goto fail;
+    if (l->opts.realtime && write_all(l, "!R\r", 3, 0, err, err_len) != 0)
         goto fail;
     cm_can_tx_init(&l->tx);
     cm_can_sim_rx_init(&l->rx);
