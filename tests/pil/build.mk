@@ -7,7 +7,7 @@ $(call objs,rel,tests/pil/test_mailbox.c) $(call objs,san,tests/pil/test_mailbox
 # The PIL cases: a 30 s deployment at n = 10 byte-identical to in process,
 # and the faults (QEMU killed, garbage, silence, wrong image). Seconds.
 .PHONY: test-pil
-test-pil: all $(PIL_IMAGE) $(ARM_DIR)/test-microbit/cablemgr.elf
+test-pil: all $(PIL_IMAGES) $(ARM_DIR)/m0plus/cablemgr.elf $(ARM_DIR)/test-microbit/cablemgr.elf
 	$(PY) -m pytest -v -p no:cacheprovider tests/pil
 TEST_GOALS += test-pil
 

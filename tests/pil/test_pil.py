@@ -38,6 +38,19 @@ def test_short_deployment_over_pil_is_byte_identical_to_in_process(tmp_path):
     assert "PIL:" in (tmp_path / "pil" / "summary.txt").read_text()
 
 
+def test_m4f_image_on_mps2_an386_is_byte_identical_too(tmp_path):
+    need_built()
+    if not (BUILD / "arm" / "pil-an386" / "cablemgr.elf").exists():
+        pytest.skip("make arm-pil builds the mps2-an386 PIL image")
+    args = ("--n", "10", "--duration", "10")
+    a = run_sim(tmp_path / "inproc", *args)
+    b = run_sim(tmp_path / "m4f", *args, "--transport", "pil", "--machine", "mps2-an386")
+    assert a.returncode == 0 and b.returncode == 0, b.stderr
+    assert (tmp_path / "inproc" / "timeseries.csv").read_bytes() == (tmp_path / "m4f" / "timeseries.csv").read_bytes()
+    rep = json.loads((tmp_path / "m4f" / "pil.json").read_text())
+    assert rep["machine"] == "mps2-an386" and rep["steps_timed"] == rep["ticks"] == 101
+
+
 def test_qemu_killed_mid_run_stops_the_simulator_naming_the_tick(tmp_path):
     need_built()
     out = tmp_path / "run"
@@ -188,8 +201,8 @@ def test_an_image_without_the_pil_port_is_one_error_before_the_run(tmp_path, oth
 
 def test_unported_machine_and_other_parameters_are_refused(tmp_path):
     need_built()
-    line, _ = one_error(tmp_path, "--machine", "mps2-an386")
-    assert "microbit (nRF51 UART) only" in line
+    line, _ = one_error(tmp_path, "--machine", "lm3s6965evb")
+    assert "microbit (nRF51 UART) and mps2-an386 (CMSDK UART) only" in line
     sc = tmp_path / "kt.ini"
     sc.write_text((SCENARIOS / "deploy.ini").read_text().replace(
         "[controller]\n", "[controller]\nkt_mps_per_n = 0.005\n"))

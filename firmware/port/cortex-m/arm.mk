@@ -38,23 +38,32 @@ $(call arm_image,test-an386,m4f,mps2.ld,FW_TEST_SRCS,-DCM_CPU_HZ=25000000u)
 
 ARM_IMAGES := $(ARM_DIR)/m0plus/cablemgr.elf $(ARM_DIR)/m4f/cablemgr.elf
 
-# The processor-in-the-loop image (QEMU -M microbit, nRF51 UART0 at 16 MHz):
-# the shipped M0+ image's very core objects (build/arm/m0plus/firmware/src/)
-# with the PIL port (SLCAN over the UART, receive interrupt into the mailbox).
-# A separate image: its UART line buffer, codec state and the controller copy
-# of its watchdog do not fit the product's 1 KiB RAM budget, which stays the
-# shipped image's; this one is held to the nRF51's 16 KiB by its linker script.
-PIL_IMAGE := $(ARM_DIR)/pil-microbit/cablemgr.elf
+# The processor-in-the-loop images: a shipped image's very core objects
+# (build/arm/<shipped>/firmware/src/) with the PIL port (SLCAN over a UART,
+# receive interrupt into the mailbox). pil-microbit: the M0+ objects on QEMU
+# -M microbit (nRF51 UART0, 16 MHz); pil-an386: the M4F objects on
+# mps2-an386 (CMSDK UART0, 25 MHz). Separate images: the UART line buffer,
+# the codec state and the watchdog's controller copy do not fit the
+# product's 1 KiB RAM budget, which stays the shipped M0+ image's; these are
+# held to their boards' RAM by their linker scripts.
 PIL_PORT_SRCS := $(addprefix $(CM_PORT)/,startup.c pil_main.c pil_vectors.c cm_pil_proto.c libc_min.c)
-$(ARM_DIR)/pil-microbit/%.o: %.c | $(STAMP)
-	@mkdir -p $(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(CPU_m0plus) -DCM_CPU_HZ=16000000u -c $< -o $@
-$(PIL_IMAGE): $(patsubst %.c,$(ARM_DIR)/m0plus/%.o,$(FW_CORE_SRCS)) $(patsubst %.c,$(ARM_DIR)/pil-microbit/%.o,$(PIL_PORT_SRCS)) \
-  $(CM_PORT)/microbit.ld $(CM_PORT)/sections.ld
-	$(ARM_CC) $(CPU_m0plus) $(ARM_LDFLAGS) -Tmicrobit.ld -Wl,-Map=$@.map -o $@ $(filter %.o,$^) -lgcc
-	@sh $(CM_PORT)/check_symbols.sh $(ARM_NM) $@ || { rm -f $@; exit 1; }
+# $(call pil_image,CONFIG,SHIPPED,CPU,LDSCRIPT,EXTRA_CFLAGS)
+define pil_image_tmpl
+$(ARM_DIR)/$(1)/%.o: %.c | $(STAMP)
+	@mkdir -p $$(@D)
+	$(ARM_CC) $(ARM_CFLAGS) $(CPU_$(3)) $(5) -c $$< -o $$@
+$(ARM_DIR)/$(1)/cablemgr.elf: $(patsubst %.c,$(ARM_DIR)/$(2)/%.o,$(FW_CORE_SRCS)) \
+  $(patsubst %.c,$(ARM_DIR)/$(1)/%.o,$(PIL_PORT_SRCS)) $(CM_PORT)/$(4) $(CM_PORT)/sections.ld
+	$(ARM_CC) $(CPU_$(3)) $(ARM_LDFLAGS) -T$(4) -Wl,-Map=$$@.map -o $$@ $$(filter %.o,$$^) -lgcc
+	@sh $(CM_PORT)/check_symbols.sh $(ARM_NM) $$@ || { rm -f $$@; exit 1; }
+endef
+pil_image = $(eval $(call pil_image_tmpl,$(1),$(2),$(3),$(4),$(5)))
+$(call pil_image,pil-microbit,m0plus,m0plus,microbit.ld,-DCM_CPU_HZ=16000000u)
+$(call pil_image,pil-an386,m4f,m4f,mps2.ld,-DCM_CPU_HZ=25000000u -DCM_PIL_CMSDK)
+PIL_IMAGE := $(ARM_DIR)/pil-microbit/cablemgr.elf
+PIL_IMAGES := $(PIL_IMAGE) $(ARM_DIR)/pil-an386/cablemgr.elf
 .PHONY: arm-pil
-arm-pil: $(PIL_IMAGE)
+arm-pil: $(PIL_IMAGES)
 
 # The cross-compiled sources' compile commands (a tool pointed at build/arm
 # sees the target's flags): the M0+ image's objects, and the semihosting test
@@ -73,7 +82,7 @@ M0PLUS_RAM_BUDGET  := 1024
 # make arm: both images, their sizes, the worst stack depth of each (which
 # must fit the stack block the linker script reserves), and the M0+ budget:
 # flash (text + data) <= 8 KiB, RAM (data + bss + reserved stack) <= 1 KiB.
-arm: $(ARM_IMAGES) $(PIL_IMAGE) $(ARM_DIR)/compile_commands.json
+arm: $(ARM_IMAGES) $(PIL_IMAGES) $(ARM_DIR)/compile_commands.json
 	@sh $(CM_PORT)/check_core_globals.sh $(ARM_NM) $(patsubst %.c,$(ARM_DIR)/m0plus/%.o,$(FW_CORE_SRCS))
 	@for cfg in m0plus m4f; do \
 	  elf=$(ARM_DIR)/$$cfg/cablemgr.elf; \
@@ -84,12 +93,15 @@ arm: $(ARM_IMAGES) $(PIL_IMAGE) $(ARM_DIR)/compile_commands.json
 	  echo "stack: reserved $$block B"; \
 	  [ $$worst -le $$block ] || { echo "$$elf: worst stack $$worst B exceeds the reserved $$block B" >&2; exit 1; }; \
 	done
-	@echo "== $(PIL_IMAGE) (core objects of build/arm/m0plus)"; $(ARM_SIZE) $(PIL_IMAGE); \
-	  python3 $(CM_PORT)/stack_depth.py $(ARM_DIR)/pil-microbit:$(ARM_DIR)/m0plus/firmware/src $(PIL_IMAGE) Reset_Handler SysTick_Handler UART0_IRQHandler || exit 1; \
-	  worst=$$(python3 $(CM_PORT)/stack_depth.py --total $(ARM_DIR)/pil-microbit:$(ARM_DIR)/m0plus/firmware/src $(PIL_IMAGE) Reset_Handler SysTick_Handler UART0_IRQHandler); \
-	  block=$$($(ARM_SIZE) -A $(PIL_IMAGE) | awk '$$1 == ".stack" {print $$2}'); \
-	  echo "stack: worst $$worst B, reserved $$block B"; \
-	  [ $$worst -le $$block ] || { echo "$(PIL_IMAGE): worst stack $$worst B exceeds the reserved $$block B" >&2; exit 1; }
+	@for p in pil-microbit:m0plus pil-an386:m4f; do \
+	  cfg=$${p%%:*}; core=$${p##*:}; elf=$(ARM_DIR)/$$cfg/cablemgr.elf; dirs=$(ARM_DIR)/$$cfg:$(ARM_DIR)/$$core/firmware/src; \
+	  echo "== $$elf (the core objects of build/arm/$$core)"; $(ARM_SIZE) $$elf; \
+	  python3 $(CM_PORT)/stack_depth.py $$dirs $$elf Reset_Handler SysTick_Handler cm_pil_uart_irq || exit 1; \
+	  worst=$$(python3 $(CM_PORT)/stack_depth.py --total $$dirs $$elf Reset_Handler SysTick_Handler cm_pil_uart_irq); \
+	  block=$$($(ARM_SIZE) -A $$elf | awk '$$1 == ".stack" {print $$2}'); \
+	  echo "stack: reserved $$block B"; \
+	  [ $$worst -le $$block ] || { echo "$$elf: worst stack $$worst B exceeds the reserved $$block B" >&2; exit 1; }; \
+	done
 	@set -- $$($(ARM_SIZE) $(ARM_DIR)/m0plus/cablemgr.elf | tail -1); \
 	  flash=$$(($$1 + $$2)); ram=$$(($$2 + $$3)); \
 	  echo "M0+ budget: flash $$flash / $(M0PLUS_TEXT_BUDGET) B, RAM $$ram / $(M0PLUS_RAM_BUDGET) B (data + bss + reserved stack)"; \

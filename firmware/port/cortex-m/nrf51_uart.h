@@ -25,7 +25,9 @@
 #define CM_SCB_ICSR (*(volatile uint32_t *)0xE000ED04u)
 #define CM_ICSR_PENDSTSET (1u << 26)
 
-static inline void nrf51_uart_init(void)
+#define CM_PIL_UART_IRQ NRF51_UART0_IRQ
+
+static inline void cm_pil_uart_init(void)
 {
     NRF51_UART_BAUDRATE = 0x01D7E000u; /* 115200 on the part */
     NRF51_UART_ENABLE = 4u;
@@ -37,12 +39,22 @@ static inline void nrf51_uart_init(void)
     CM_NVIC_ISER = 1u << NRF51_UART0_IRQ;
 }
 
-static inline void nrf51_uart_putc(uint8_t c)
+static inline void cm_pil_uart_putc(uint8_t c)
 {
     NRF51_UART_TXD = c;
     while (!NRF51_UART_EVENTS_TXDRDY) {
     }
     NRF51_UART_EVENTS_TXDRDY = 0;
 }
+
+/* In the RX interrupt: every byte received (the event cleared before RXD). */
+#define CM_PIL_UART_DRAIN(on_byte)                                                                           \
+    do {                                                                                                     \
+        while (NRF51_UART_EVENTS_RXDRDY) {                                                                   \
+            NRF51_UART_EVENTS_RXDRDY = 0;                                                                    \
+            on_byte((uint8_t)NRF51_UART_RXD);                                                                \
+        }                                                                                                    \
+        NRF51_UART_EVENTS_ERROR = 0;                                                                         \
+    } while (0)
 
 #endif

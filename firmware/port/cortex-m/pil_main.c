@@ -1,6 +1,8 @@
-/* The processor-in-the-loop image (QEMU -M microbit, nRF51 UART0): the same
- * controller core objects as the shipped M0+ image, driven by the DBC's CAN
- * frames carried as SLCAN lines (cm_pil_proto.h).
+/* The processor-in-the-loop image: the same controller core objects as a
+ * shipped image, driven by the DBC's CAN frames carried as SLCAN lines
+ * (cm_pil_proto.h) over a UART: QEMU -M microbit's nRF51 UART0 (the M0+
+ * image's core objects), or with CM_PIL_CMSDK the CMSDK UART0 of
+ * mps2-an386 (the M4F image's).
  *
  * Receive interrupt: each byte into the line buffer; a complete line is
  * parsed and fed to the CAN codec (E2E counter + CRC), and a complete tick
@@ -29,7 +31,11 @@
 #include "cablemgr/cm_can.h"
 #include "cm_pil_proto.h"
 #include "cm_target.h"
+#ifdef CM_PIL_CMSDK
+#include "cmsdk_uart.h"
+#else
 #include "nrf51_uart.h"
+#endif
 
 #ifndef CM_CPU_HZ
 #define CM_CPU_HZ 16000000u
@@ -46,7 +52,7 @@
 
 static const cm_params_t params = CM_PARAMS_DEFAULT;
 
-/* Interrupt side: written only by UART0_IRQHandler. */
+/* Interrupt side: written only by cm_pil_uart_irq. */
 static struct {
     char line[CM_SLCAN_LINE_MAX];
     uint32_t len;
@@ -105,22 +111,22 @@ static void on_line(void)
         req_bel++;
 }
 
-void UART0_IRQHandler(void)
+static void rx_byte(uint8_t b)
 {
-    while (NRF51_UART_EVENTS_RXDRDY) {
-        NRF51_UART_EVENTS_RXDRDY = 0; /* before RXD: reading it re-raises the event */
-        uint8_t b = (uint8_t)NRF51_UART_RXD;
-        if (b == '\r') {
-            on_line();
-            isr.len = 0;
-            isr.overflow = 0;
-        } else if (isr.len < CM_SLCAN_LINE_MAX) {
-            isr.line[isr.len++] = (char)b;
-        } else {
-            isr.overflow = 1;
-        }
+    if (b == '\r') {
+        on_line();
+        isr.len = 0;
+        isr.overflow = 0;
+    } else if (isr.len < CM_SLCAN_LINE_MAX) {
+        isr.line[isr.len++] = (char)b;
+    } else {
+        isr.overflow = 1;
     }
-    NRF51_UART_EVENTS_ERROR = 0;
+}
+
+void cm_pil_uart_irq(void)
+{
+    CM_PIL_UART_DRAIN(rx_byte);
 }
 
 /* SysTick counts since start (mod 2^32); a wrap whose interrupt is still
@@ -141,7 +147,7 @@ static uint32_t now_counts(void)
 static void put_str(const char *s, uint32_t n)
 {
     for (uint32_t i = 0; i < n; i++)
-        nrf51_uart_putc((uint8_t)s[i]);
+        cm_pil_uart_putc((uint8_t)s[i]);
 }
 
 /* Task side. */
@@ -227,7 +233,7 @@ int main(void)
     cm_can_ctrl_rx_init(&isr.rx);
     cm_can_tx_init(&tx);
     cm_systick_start(SYSTICK_RELOAD, 1);
-    nrf51_uart_init();
+    cm_pil_uart_init();
 
     uint32_t last_mseq = 0, last_tick_at = 0, next_watchdog = 0, next_period = 0;
     int have_reply = 0, stale = 0, rt_started = 0;

@@ -19,8 +19,8 @@
 #include "cablesim/link.h"
 
 typedef struct {
-    const char *image;    /* ELF; NULL: build/arm/pil-microbit/cablemgr.elf beside the program's build */
-    const char *machine;  /* QEMU -M; NULL: microbit (the only one with a PIL port) */
+    const char *image;    /* ELF; NULL: build/arm/pil-<board>/cablemgr.elf beside the program's build */
+    const char *machine;  /* QEMU -M: microbit (NULL, the M0+ objects) or mps2-an386 (the M4F objects) */
     int timeout_ms;       /* send a tick again after this long without its answer */
     int retries;          /* sends after the first before giving up */
     const char *rtt_out;  /* write each tick's round trip in us here at close (or NULL) */
@@ -33,7 +33,6 @@ typedef struct {
 
 #define CS_LINK_PIL_TIMEOUT_MS_DEFAULT 500
 #define CS_LINK_PIL_RETRIES_DEFAULT 9 /* 10 sends: 5 s of silence */
-#define CS_LINK_PIL_CPU_HZ 16000000u  /* the image's SysTick clock (nRF51) */
 #define CS_LINK_PIL_ANSWER_MS_DEFAULT 80
 #define CS_LINK_PIL_MAX_AGE_TICKS 5 /* realtime: a held command expires after this many periods */
 #define CS_LINK_PIL_BOOT_MS 3000      /* QEMU up and the image answering */
@@ -48,7 +47,7 @@ typedef struct {
     uint32_t peer_line_rejects;  /* the image's own count of unusable lines (PilDiag) */
     uint32_t peer_watchdog_episodes;
     uint64_t steps_timed;      /* PilDiag frames with a cm_step cost */
-    uint64_t step_ticks_sum;   /* SysTick counts at CS_LINK_PIL_CPU_HZ */
+    uint64_t step_ticks_sum;   /* SysTick counts at the board's clock (16 MHz microbit, 25 MHz mps2) */
     uint32_t step_ticks_max;
     double boot_ms;            /* QEMU start to the image's first answer */
     /* realtime */

@@ -29,6 +29,7 @@ typedef struct {
     cs_link_pil_opts_t opts;
     char image[4096];
     char machine[32];
+    uint32_t cpu_hz; /* the image's SysTick clock */
     char dir[64];   /* temporary folder: socket and QEMU's log */
     char sock[128]; /* dir/uart.sock */
     char qlog[128]; /* dir/qemu.log */
@@ -490,7 +491,7 @@ static void report(link_pil_t *l)
     uint64_t rejected = 0;
     for (unsigned k = 0; k < CM_CAN_REJ_KINDS; k++)
         rejected += st->rejects[k];
-    double ns_per_tick = 1e9 / CS_LINK_PIL_CPU_HZ; /* = instructions per SysTick count under -icount shift=0 */
+    double ns_per_tick = 1e9 / l->cpu_hz; /* = instructions per SysTick count under -icount shift=0 */
     double mean_ticks = st->steps_timed ? (double)st->step_ticks_sum / (double)st->steps_timed : 0;
     double mean_insns = mean_ticks * ns_per_tick, max_insns = st->step_ticks_max * ns_per_tick;
     double rtt_med = 0, rtt_p99 = 0;
@@ -506,8 +507,8 @@ static void report(link_pil_t *l)
     }
     /* share of the period at the 16 MHz clock: 1 cycle per instruction is
      * the M0+'s floor; loads, stores and taken branches take 2 */
-    double share1 = mean_insns / (CS_LINK_PIL_CPU_HZ * (CM_PERIOD_MS / 1000.0)) * 100.0;
-    double share1_max = max_insns / (CS_LINK_PIL_CPU_HZ * (CM_PERIOD_MS / 1000.0)) * 100.0;
+    double share1 = mean_insns / (l->cpu_hz * (CM_PERIOD_MS / 1000.0)) * 100.0;
+    double share1_max = max_insns / (l->cpu_hz * (CM_PERIOD_MS / 1000.0)) * 100.0;
     char text[6144];
     snprintf(text, sizeof text,
              "PIL: %s on QEMU %s (-icount shift=0), %" PRIu64 " ticks %s over the UART (SLCAN), "
@@ -520,7 +521,7 @@ static void report(link_pil_t *l)
              ", dlc %u crc %u counter %u range %u stale %u unknown %u; watchdog episodes %" PRIu32
              ", watchdog commands %" PRIu64 ".\n",
              l->image, l->machine, st->ticks, l->opts.realtime ? "in real time" : "in lockstep", st->boot_ms, rtt_med, rtt_p99, st->steps_timed, mean_insns,
-             max_insns, CS_LINK_PIL_CPU_HZ / 1000000u, share1, share1_max, CM_PERIOD_MS, share1 * 1.5,
+             max_insns, l->cpu_hz / 1000000u, share1, share1_max, CM_PERIOD_MS, share1 * 1.5,
              st->frames_sent, st->frames_received, st->retransmissions, rejected, st->rejects[0],
              st->rejects[1], st->rejects[2], st->rejects[3], st->rejects[4], st->rejects[5], st->bad_lines,
              st->peer_line_rejects, st->peer_rejects[0], st->peer_rejects[1], st->peer_rejects[2],
@@ -617,7 +618,16 @@ static int check_elf(const char *path, char *err, size_t err_len)
     return 0;
 }
 
-static void default_image(char *out, size_t len)
+/* The boards with a PIL port: QEMU machine, image folder under build/arm, clock. */
+static const struct {
+    const char *machine, *config;
+    uint32_t cpu_hz;
+} boards[] = {
+    {"microbit", "pil-microbit", 16000000u}, /* nRF51 (Cortex-M0), the M0+ image's core objects */
+    {"mps2-an386", "pil-an386", 25000000u},  /* Cortex-M4, the M4F image's core objects */
+};
+
+static void default_image(const char *config, char *out, size_t len)
 {
     char exe[4096];
     ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
@@ -626,11 +636,11 @@ static void default_image(char *out, size_t len)
         char *slash = strrchr(exe, '/');
         if (slash) {
             *slash = 0; /* .../build/bin */
-            if (snprintf(out, len, "%s/../arm/pil-microbit/cablemgr.elf", exe) < (int)len)
+            if (snprintf(out, len, "%s/../arm/%s/cablemgr.elf", exe, config) < (int)len)
                 return;
         }
     }
-    snprintf(out, len, "build/arm/pil-microbit/cablemgr.elf");
+    snprintf(out, len, "build/arm/%s/cablemgr.elf", config);
 }
 
 static pid_t spawn_qemu(link_pil_t *l, char *err, size_t err_len)
@@ -740,8 +750,8 @@ static int boot(link_pil_t *l, char *err, size_t err_len)
     }
     snprintf(err, err_len,
              "%s on QEMU -M %s did not answer as the cablemgr PIL image (SLCAN \"N\" -> \"%s\") within %d ms: "
-             "not a PIL image? (the shipped build/arm/m0plus image has no UART; make arm-pil builds "
-             "build/arm/pil-microbit/cablemgr.elf)",
+             "not a PIL image for this machine? (the shipped images have no UART; make arm-pil builds "
+             "build/arm/pil-microbit/ and pil-an386/cablemgr.elf)",
              l->image, l->machine, CM_PIL_IDENT, CS_LINK_PIL_BOOT_MS);
     return -1;
 }
@@ -760,10 +770,11 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
         return NULL;
     }
     const char *machine = opts->machine ? opts->machine : "microbit";
-    if (strcmp(machine, "microbit") != 0) {
-        snprintf(err, err_len,
-                 "--machine %s: the PIL port exists for microbit (nRF51 UART) only; mps2-an386 (CMSDK UART) "
-                 "is not implemented",
+    unsigned b = 0;
+    while (b < sizeof boards / sizeof boards[0] && strcmp(boards[b].machine, machine) != 0)
+        b++;
+    if (b == sizeof boards / sizeof boards[0]) {
+        snprintf(err, err_len, "--machine %s: the PIL port exists for microbit (nRF51 UART) and mps2-an386 (CMSDK UART) only",
                  machine);
         return NULL;
     }
@@ -780,10 +791,11 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     l->opts.answer_ms = opts->answer_ms > 0 && opts->answer_ms < CM_PERIOD_MS ? opts->answer_ms
                                                                                : CS_LINK_PIL_ANSWER_MS_DEFAULT;
     snprintf(l->machine, sizeof l->machine, "%s", machine);
+    l->cpu_hz = boards[b].cpu_hz;
     if (opts->image)
         snprintf(l->image, sizeof l->image, "%s", opts->image);
     else
-        default_image(l->image, sizeof l->image);
+        default_image(boards[b].config, l->image, sizeof l->image);
     if (opts->report_dir)
         snprintf(l->report_dir, sizeof l->report_dir, "%s", opts->report_dir);
     if (opts->rtt_out && (l->rtt_out = strdup(opts->rtt_out)) == NULL) {
