@@ -3,7 +3,8 @@
 # the M0+ PIL image on QEMU microbit in the loop, beside the same run in
 # process; fails unless both timeseries.csv are byte-identical. Prints the
 # round trip, the real-time factors and the cm_step cost measured on the
-# target. Usage: tools/run_pil.sh [OUT_DIR] [cablesim run options...]
+# target. Usage: [PIL_OPTS="--machine mps2-an386"] tools/run_pil.sh [OUT_DIR] [cablesim run options...]
+# (PIL_OPTS go to the PIL run only.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD:-build}
@@ -17,8 +18,9 @@ rm -rf "$out"
 mkdir -p "$out"
 echo "run_pil: deployment 1600 ft -> 2200 ft at 70 lb, in process and with the PIL image in the loop"
 "$build/bin/cablesim" run sim/scenarios/deploy.ini --out "$out/inproc" --quiet "$@"
+# shellcheck disable=SC2086
 "$build/bin/cablesim" run sim/scenarios/deploy.ini --out "$out/pil" --quiet --transport pil \
-    --pil-rtt-out "$out/pil/rtt_us.txt" "$@" 2>"$out/pil.log" || { cat "$out/pil.log" >&2; exit 1; }
+    --pil-rtt-out "$out/pil/rtt_us.txt" ${PIL_OPTS:-} "$@" 2>"$out/pil.log" || { cat "$out/pil.log" >&2; exit 1; }
 a=$(sha256sum <"$out/inproc/timeseries.csv" | cut -c1-16)
 b=$(sha256sum <"$out/pil/timeseries.csv" | cut -c1-16)
 rows=$(($(wc -l <"$out/pil/timeseries.csv") - 1))
@@ -26,7 +28,8 @@ read -r n med p99 max < <(rtt_stats "$out/pil/rtt_us.txt")
 echo
 table_header
 table_row "in process (firmware core linked)" "$out/inproc"
-table_row "PIL: M0+ image, QEMU microbit UART" "$out/pil" "$med" "$p99"
+machine=$(grep -o '"machine": "[^"]*"' "$out/pil/pil.json" | cut -d'"' -f4)
+table_row "PIL: image on QEMU $machine UART" "$out/pil" "$med" "$p99"
 echo
 grep -o 'cm_step on the target.*period ([^)]*)' "$out/pil/pil.txt" || true
 grep -o 'boot [0-9]* ms' "$out/pil/pil.txt" | sed 's/^/QEMU start to the first answer: /' || true

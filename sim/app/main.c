@@ -136,7 +136,8 @@ int main(int argc, char **argv)
     if (!tr)
         return bad_usage("unknown transport '%s'", transport_name);
     for (int i = 0; i < targs.n_opts; i++) {
-        int ok = !strcmp(targs.opt_name[i], "--realtime") && (!strcmp(tr->name, "can") || !strcmp(tr->name, "pil"));
+        int ok = !strcmp(targs.opt_name[i], "--realtime") &&
+                 (!strcmp(tr->name, "can") || !strcmp(tr->name, "pil"));
         for (int j = 0; tr->flags[j]; j++)
             ok |= !strcmp(tr->flags[j], targs.opt_name[i]);
         if (!ok)

@@ -15,7 +15,7 @@
 
 #include "cablemgr/cm_can.h"
 
-#define CM_SLCAN_LINE_MAX 32u /* longest line kept, without "\r"; a frame is 21 */
+#define CM_SLCAN_LINE_MAX 32u  /* longest line kept, without "\r"; a frame is 21 */
 #define CM_SLCAN_FRAME_LEN 22u /* "t" + 3 + 1 + 16 + "\r" */
 #define CM_PIL_IDENT "NCMPL"   /* the reply to "N" that names a cablemgr PIL image */
 

@@ -19,12 +19,12 @@
 #include "cablesim/link.h"
 
 typedef struct {
-    const char *image;    /* ELF; NULL: build/arm/pil-<board>/cablemgr.elf beside the program's build */
-    const char *machine;  /* QEMU -M: microbit (NULL, the M0+ objects) or mps2-an386 (the M4F objects) */
-    int timeout_ms;       /* send a tick again after this long without its answer */
-    int retries;          /* sends after the first before giving up */
-    const char *rtt_out;  /* write each tick's round trip in us here at close (or NULL) */
-    const char *report_dir; /* write pil.txt / pil.json here at close and add to summary.txt (or NULL) */
+    const char *image;         /* ELF; NULL: build/arm/pil-<board>/cablemgr.elf beside the program's build */
+    const char *machine;       /* QEMU -M: microbit (NULL, the M0+ objects) or mps2-an386 (the M4F objects) */
+    int timeout_ms;            /* send a tick again after this long without its answer */
+    int retries;               /* sends after the first before giving up */
+    const char *rtt_out;       /* write each tick's round trip in us here at close (or NULL) */
+    const char *report_dir;    /* write pil.txt / pil.json here at close and add to summary.txt (or NULL) */
     const cm_params_t *params; /* the scenario's; must equal the image's */
     int realtime;              /* 1: the image steps on its own SysTick; ticks sent on the wall clock */
     int answer_ms;             /* realtime: answer deadline after sending a tick */
@@ -35,21 +35,21 @@ typedef struct {
 #define CS_LINK_PIL_RETRIES_DEFAULT 9 /* 10 sends: 5 s of silence */
 #define CS_LINK_PIL_ANSWER_MS_DEFAULT 80
 #define CS_LINK_PIL_MAX_AGE_TICKS 5 /* realtime: a held command expires after this many periods */
-#define CS_LINK_PIL_BOOT_MS 3000      /* QEMU up and the image answering */
+#define CS_LINK_PIL_BOOT_MS 3000    /* QEMU up and the image answering */
 
 typedef struct {
     uint64_t ticks, frames_sent, frames_received, retransmissions;
-    uint64_t rejects[6];       /* received frames the codec rejected, by enum cm_can_reject */
-    uint64_t bad_lines;        /* lines from the image that are not SLCAN frames */
-    uint64_t bels;             /* "\a": lines the image could not use */
-    uint64_t watchdog_cmds;    /* commands flagged Watchdog (never an answer) */
-    uint8_t peer_rejects[6];   /* the image's codec rejects, from its heartbeat */
-    uint32_t peer_line_rejects;  /* the image's own count of unusable lines (PilDiag) */
+    uint64_t rejects[6];        /* received frames the codec rejected, by enum cm_can_reject */
+    uint64_t bad_lines;         /* lines from the image that are not SLCAN frames */
+    uint64_t bels;              /* "\a": lines the image could not use */
+    uint64_t watchdog_cmds;     /* commands flagged Watchdog (never an answer) */
+    uint8_t peer_rejects[6];    /* the image's codec rejects, from its heartbeat */
+    uint32_t peer_line_rejects; /* the image's own count of unusable lines (PilDiag) */
     uint32_t peer_watchdog_episodes;
-    uint64_t steps_timed;      /* PilDiag frames with a cm_step cost */
-    uint64_t step_ticks_sum;   /* SysTick counts at the board's clock (16 MHz microbit, 25 MHz mps2) */
+    uint64_t steps_timed;    /* PilDiag frames with a cm_step cost */
+    uint64_t step_ticks_sum; /* SysTick counts at the board's clock (16 MHz microbit, 25 MHz mps2) */
     uint32_t step_ticks_max;
-    double boot_ms;            /* QEMU start to the image's first answer */
+    double boot_ms; /* QEMU start to the image's first answer */
     /* realtime */
     uint64_t on_time, late, missing, overruns, future, expired;
     double max_overrun_ms;

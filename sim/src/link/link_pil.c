@@ -30,9 +30,9 @@ typedef struct {
     char image[4096];
     char machine[32];
     uint32_t cpu_hz; /* the image's SysTick clock */
-    char dir[64];   /* temporary folder: socket and QEMU's log */
-    char sock[128]; /* dir/uart.sock */
-    char qlog[128]; /* dir/qemu.log */
+    char dir[64];    /* temporary folder: socket and QEMU's log */
+    char sock[128];  /* dir/uart.sock */
+    char qlog[128];  /* dir/qemu.log */
     char report_dir[4096];
     pid_t qemu;
     int listen_fd, fd;
@@ -517,25 +517,28 @@ static void report(link_pil_t *l)
              "%.2f %% (max %.2f %%) of the %d ms period (1.5 cycles: %.2f %%). Frames %" PRIu64
              " sent, %" PRIu64 " received, %" PRIu64 " retransmissions, %" PRIu64
              " rejected here (dlc %" PRIu64 " crc %" PRIu64 " counter %" PRIu64 " range %" PRIu64
-             " stale %" PRIu64 " unknown %" PRIu64 "), %" PRIu64 " bad lines; the image rejected: lines %" PRIu32
+             " stale %" PRIu64 " unknown %" PRIu64 "), %" PRIu64
+             " bad lines; the image rejected: lines %" PRIu32
              ", dlc %u crc %u counter %u range %u stale %u unknown %u; watchdog episodes %" PRIu32
              ", watchdog commands %" PRIu64 ".\n",
-             l->image, l->machine, st->ticks, l->opts.realtime ? "in real time" : "in lockstep", st->boot_ms, rtt_med, rtt_p99, st->steps_timed, mean_insns,
-             max_insns, l->cpu_hz / 1000000u, share1, share1_max, CM_PERIOD_MS, share1 * 1.5,
-             st->frames_sent, st->frames_received, st->retransmissions, rejected, st->rejects[0],
-             st->rejects[1], st->rejects[2], st->rejects[3], st->rejects[4], st->rejects[5], st->bad_lines,
-             st->peer_line_rejects, st->peer_rejects[0], st->peer_rejects[1], st->peer_rejects[2],
-             st->peer_rejects[3], st->peer_rejects[4], st->peer_rejects[5], st->peer_watchdog_episodes,
-             st->watchdog_cmds);
+             l->image, l->machine, st->ticks, l->opts.realtime ? "in real time" : "in lockstep", st->boot_ms,
+             rtt_med, rtt_p99, st->steps_timed, mean_insns, max_insns, l->cpu_hz / 1000000u, share1,
+             share1_max, CM_PERIOD_MS, share1 * 1.5, st->frames_sent, st->frames_received,
+             st->retransmissions, rejected, st->rejects[0], st->rejects[1], st->rejects[2], st->rejects[3],
+             st->rejects[4], st->rejects[5], st->bad_lines, st->peer_line_rejects, st->peer_rejects[0],
+             st->peer_rejects[1], st->peer_rejects[2], st->peer_rejects[3], st->peer_rejects[4],
+             st->peer_rejects[5], st->peer_watchdog_episodes, st->watchdog_cmds);
     if (l->opts.realtime) {
         size_t u = strlen(text);
-        snprintf(text + u, sizeof text - u,
-                 "PIL real time (the image on its own SysTick): %" PRIu64 " ticks of %d ms: answers on time %" PRIu64
-                 ", late %" PRIu64 ", missing %" PRIu64 ", future-seq %" PRIu64 "; overruns %" PRIu64
-                 " (worst %.1f ms); ticks on the safe command after %d periods without a newer answer %" PRIu64
-                 ".\n",
-                 st->ticks, CM_PERIOD_MS, st->on_time, st->late, st->missing, st->future, st->overruns,
-                 st->max_overrun_ms, CS_LINK_PIL_MAX_AGE_TICKS, st->expired);
+        snprintf(
+            text + u, sizeof text - u,
+            "PIL real time (the image on its own SysTick): %" PRIu64
+            " ticks of %d ms: answers on time %" PRIu64 ", late %" PRIu64 ", missing %" PRIu64
+            ", future-seq %" PRIu64 "; overruns %" PRIu64
+            " (worst %.1f ms); ticks on the safe command after %d periods without a newer answer %" PRIu64
+            ".\n",
+            st->ticks, CM_PERIOD_MS, st->on_time, st->late, st->missing, st->future, st->overruns,
+            st->max_overrun_ms, CS_LINK_PIL_MAX_AGE_TICKS, st->expired);
     }
     fprintf(stderr, "cablesim: %s", text);
     if (!l->report_dir[0])
@@ -610,8 +613,8 @@ static int check_elf(const char *path, char *err, size_t err_len)
     }
     size_t n = fread(h, 1, sizeof h, f);
     fclose(f);
-    if (n < sizeof h || memcmp(h, "\177ELF", 4) != 0 || h[4] != 1 || h[5] != 1 || h[16] != 2 ||
-        h[18] != 40 || h[19] != 0) {
+    if (n < sizeof h || memcmp(h, "\177ELF", 4) != 0 || h[4] != 1 || h[5] != 1 || h[16] != 2 || h[18] != 40 ||
+        h[19] != 0) {
         snprintf(err, err_len, "image %s: not a 32-bit ARM ELF executable", path);
         return -1;
     }
@@ -650,8 +653,9 @@ static pid_t spawn_qemu(link_pil_t *l, char *err, size_t err_len)
     const char *qemu = getenv("CABLESIM_QEMU");
     if (!qemu || !*qemu)
         qemu = "qemu-system-arm";
-    char *argv[] = {(char *)qemu, "-M", l->machine, "-nographic", "-monitor", "none", "-icount", "shift=0",
-                    "-chardev", chardev, "-serial", "chardev:uart", "-kernel", l->image, NULL};
+    char *argv[] = {(char *)qemu, "-M",           l->machine, "-nographic", "-monitor",
+                    "none",       "-icount",      "shift=0",  "-chardev",   chardev,
+                    "-serial",    "chardev:uart", "-kernel",  l->image,     NULL};
     int ep[2];
     if (pipe2(ep, O_CLOEXEC) != 0) {
         snprintf(err, err_len, "pipe: %s", strerror(errno));
@@ -748,11 +752,12 @@ static int boot(link_pil_t *l, char *err, size_t err_len)
         if (n < sizeof got - 1)
             got[n++] = c;
     }
-    snprintf(err, err_len,
-             "%s on QEMU -M %s did not answer as the cablemgr PIL image (SLCAN \"N\" -> \"%s\") within %d ms: "
-             "not a PIL image for this machine? (the shipped images have no UART; make arm-pil builds "
-             "build/arm/pil-microbit/ and pil-an386/cablemgr.elf)",
-             l->image, l->machine, CM_PIL_IDENT, CS_LINK_PIL_BOOT_MS);
+    snprintf(
+        err, err_len,
+        "%s on QEMU -M %s did not answer as the cablemgr PIL image (SLCAN \"N\" -> \"%s\") within %d ms: "
+        "not a PIL image for this machine? (the shipped images have no UART; make arm-pil builds "
+        "build/arm/pil-microbit/ and pil-an386/cablemgr.elf)",
+        l->image, l->machine, CM_PIL_IDENT, CS_LINK_PIL_BOOT_MS);
     return -1;
 }
 
@@ -774,8 +779,10 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     while (b < sizeof boards / sizeof boards[0] && strcmp(boards[b].machine, machine) != 0)
         b++;
     if (b == sizeof boards / sizeof boards[0]) {
-        snprintf(err, err_len, "--machine %s: the PIL port exists for microbit (nRF51 UART) and mps2-an386 (CMSDK UART) only",
-                 machine);
+        snprintf(
+            err, err_len,
+            "--machine %s: the PIL port exists for microbit (nRF51 UART) and mps2-an386 (CMSDK UART) only",
+            machine);
         return NULL;
     }
     link_pil_t *l = calloc(1, sizeof *l);
@@ -789,7 +796,7 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     l->opts.timeout_ms = opts->timeout_ms > 0 ? opts->timeout_ms : CS_LINK_PIL_TIMEOUT_MS_DEFAULT;
     l->opts.retries = opts->retries >= 0 ? opts->retries : CS_LINK_PIL_RETRIES_DEFAULT;
     l->opts.answer_ms = opts->answer_ms > 0 && opts->answer_ms < CM_PERIOD_MS ? opts->answer_ms
-                                                                               : CS_LINK_PIL_ANSWER_MS_DEFAULT;
+                                                                              : CS_LINK_PIL_ANSWER_MS_DEFAULT;
     snprintf(l->machine, sizeof l->machine, "%s", machine);
     l->cpu_hz = boards[b].cpu_hz;
     if (opts->image)
