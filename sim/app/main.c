@@ -165,6 +165,7 @@ int main(int argc, char **argv)
     }
 
     targs.params = &params;
+    targs.params_source = scenario_path;
     targs.stop = &stop_signal;
     targs.out_dir = out_dir;
     cs_link_t *link = tr->open(&targs, err, sizeof err);

@@ -14,6 +14,7 @@
 
 typedef struct {
     const cm_params_t *params; /* the scenario's controller parameters */
+    const char *params_source; /* the scenario file they came from */
     int n_opts;
     const char *opt_name[CS_TRANSPORT_MAX_OPTS]; /* e.g. "--lcm-url" */
     const char *opt_value[CS_TRANSPORT_MAX_OPTS];

@@ -10,7 +10,10 @@
 #include "cm_config.h"
 #include "node_transport.h"
 
-#define DEFAULT_STALE_MS 500
+/* Above the simulator's resend intervals (LCM 250 ms, CAN 500 ms) with a
+ * margin of at least one more interval: one lost frame and its resend never
+ * put the node into its watchdog. */
+#define DEFAULT_STALE_MS 1000
 
 static const struct {
     const char *name;
@@ -45,7 +48,8 @@ static void usage(FILE *f)
             "  --free-run        (--transport can) step every control period on this process's own\n"
             "                    timer with the latest valid sample, as the winch MCU does; for\n"
             "                    cablesim --realtime\n"
-            "  --stale-ms MS     after MS ms without a sensor sample (1..600000, default %d), step\n"
+            "  --stale-ms MS     after MS ms without a sensor sample (1..600000, default %d: keep it\n"
+            "                    at least twice cablesim's resend interval, 250 ms LCM, 500 ms CAN), step\n"
             "                    the controller every control period with tension_fresh=0 so\n"
             "                    that it holds the winch (after [controller] stale_periods, default 5,\n"
             "                    such periods), publish those commands flagged as watchdog, and log it\n"
@@ -161,6 +165,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "cablemgr-node: %s%s%s\n", scenario ? scenario : "", scenario ? ": " : "", err);
         return 2;
     }
+    if (scenario)
+        core.params_source = scenario;
 
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
