@@ -99,6 +99,7 @@ static cs_link_t *open_pil(const cs_transport_args_t *a, char *err, size_t err_l
                             cs_transport_opt(a, "--pil-rtt-out"),
                             a->out_dir,
                             a->params,
+                            a->params_source,
                             cs_transport_opt(a, "--realtime") != NULL,
                             CS_LINK_PIL_ANSWER_MS_DEFAULT,
                             a->stop};

@@ -14,6 +14,12 @@ from conftest import (CABLESIM, DIAG_ID, PIL_IMAGE, SCENARIOS, BUILD, Image, nee
 import cmcan
 
 
+def command(ans):
+    """The command of an answer without the image's instance id (random per
+    image run, so two images differ there and only there)."""
+    return {k: v for k, v in ans[0].items() if k != "instance_id"}
+
+
 def run_sim(out, *extra, timeout=120):
     return subprocess.run([str(CABLESIM), "run", str(SCENARIOS / "deploy.ini"), "--out", str(out), "--quiet",
                            *extra], capture_output=True, text=True, timeout=timeout)
@@ -90,7 +96,7 @@ def test_garbage_on_the_line_is_counted_and_never_acted_on():
             dirty.send_tick(sensor(seq, 31138 + 500 * seq), operator())
             a, b = clean.read_answer(), dirty.read_answer()
             assert a is not None and b is not None
-            assert a[0] == b[0]  # the same command, bit for bit
+            assert command(a) == command(b)  # the same command, bit for bit
         cmd, hb, diag = b
         assert hb["crc"] == 3 and hb["dlc"] == 3 and hb["counter"] == 0 and hb["unknown"] == 0
         assert diag["line_rejects"] == 3 * len(junk_lines)
@@ -104,7 +110,7 @@ def test_garbage_on_the_line_is_counted_and_never_acted_on():
         dirty.send_tick(sensor(3), operator())
         clean.send_tick(sensor(3), operator())
         b, a = dirty.read_answer(), clean.read_answer()
-        assert a[0] == b[0] and b[1]["stale"] == 1 and b[1]["crc"] == 4
+        assert command(a) == command(b) and b[1]["stale"] == 1 and b[1]["crc"] == 4
     finally:
         clean.close()
         dirty.close()
@@ -118,7 +124,7 @@ def test_frames_stop_the_watchdog_holds_the_winch_and_says_so():
         want = []
         for seq in range(13):  # tension above goal: AUTO pays out
             steady.send_tick(sensor(seq, 40000), operator())
-            want.append(steady.read_answer()[0])
+            want.append(command(steady.read_answer()))
     finally:
         steady.close()
     paused = Image()
@@ -126,7 +132,7 @@ def test_frames_stop_the_watchdog_holds_the_winch_and_says_so():
         for seq in range(10):
             paused.send_tick(sensor(seq, 40000), operator())
             a = paused.read_answer()
-            assert a[0] == want[seq] and a[0]["watchdog"] == 0
+            assert command(a) == want[seq] and a[0]["watchdog"] == 0
         assert a[0]["payout_rate_cmd_umps"] > 0
         # silence: after 1 s the image steps on its own clock, every 100 ms
         wd = []
@@ -148,7 +154,7 @@ def test_frames_stop_the_watchdog_holds_the_winch_and_says_so():
             a = paused.read_answer()
             while a[0]["watchdog"] == 1:  # one sent before the tick arrived
                 a = paused.read_answer()
-            assert a[0] == want[seq]
+            assert command(a) == want[seq]
     finally:
         paused.close()
 
@@ -158,7 +164,8 @@ def test_a_retransmitted_tick_gets_the_cached_answer(image):
     first = image.read_answer()
     image.send_tick(sensor(0, 40000), operator())  # same values, fresh counters
     again = image.read_answer()
-    assert again[0] == first[0]
+    assert again[0] == first[0]  # instance id included: the same controller
+    assert first[0]["instance_id"] != 0
     assert first[2]["step_ticks"] > 0 and again[2]["step_ticks"] == 0  # not stepped again
 
 
@@ -234,12 +241,12 @@ def test_python_can_slcan_talks_to_the_image_over_a_pty():
                 bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False))
             got = []
             deadline = time.monotonic() + 10
-            while len(got) < 5 and time.monotonic() < deadline:
+            while len(got) < 7 and time.monotonic() < deadline:
                 m = bus.recv(1.0)
                 if m is not None:
                     got.append((m.arbitration_id, bytes(m.data)))
-            assert [f for f, _ in got] == [0x180, 0x181, 0x190, 0x1F0, DIAG_ID]
-            cmd, hb = cmcan.command_from_frames(got[:4])
+            assert [f for f, _ in got] == [0x180, 0x181, 0x182, 0x183, 0x190, 0x1F0, DIAG_ID]
+            cmd, hb = cmcan.command_from_frames(got[:6])
             assert cmd["seq"] == 7 and cmd["watchdog"] == 0 and cmd["mode"] == 1
             assert hb == dict.fromkeys(cmcan.REJECT_KINDS, 0)
         finally:

@@ -61,6 +61,9 @@ pil_image = $(eval $(call pil_image_tmpl,$(1),$(2),$(3),$(4),$(5)))
 $(call pil_image,pil-microbit,m0plus,m0plus,microbit.ld,-DCM_CPU_HZ=16000000u)
 $(call pil_image,pil-an386,m4f,m4f,mps2.ld,-DCM_CPU_HZ=25000000u -DCM_PIL_CMSDK)
 PIL_IMAGE := $(ARM_DIR)/pil-microbit/cablemgr.elf
+# The PIL images compute their parameter digest (NodeParams) at boot:
+# cm_params_digest hands cm_params_visit one callback, crc_item.
+PIL_INDIRECT := --indirect cm_params_visit,visit_array=crc_item
 PIL_IMAGES := $(PIL_IMAGE) $(ARM_DIR)/pil-an386/cablemgr.elf
 .PHONY: arm-pil
 arm-pil: $(PIL_IMAGES)
@@ -96,8 +99,8 @@ arm: $(ARM_IMAGES) $(PIL_IMAGES) $(ARM_DIR)/compile_commands.json
 	@for p in pil-microbit:m0plus pil-an386:m4f; do \
 	  cfg=$${p%%:*}; core=$${p##*:}; elf=$(ARM_DIR)/$$cfg/cablemgr.elf; dirs=$(ARM_DIR)/$$cfg:$(ARM_DIR)/$$core/firmware/src; \
 	  echo "== $$elf (the core objects of build/arm/$$core)"; $(ARM_SIZE) $$elf; \
-	  python3 $(CM_PORT)/stack_depth.py $$dirs $$elf Reset_Handler SysTick_Handler cm_pil_uart_irq || exit 1; \
-	  worst=$$(python3 $(CM_PORT)/stack_depth.py --total $$dirs $$elf Reset_Handler SysTick_Handler cm_pil_uart_irq); \
+	  python3 $(CM_PORT)/stack_depth.py $(PIL_INDIRECT) $$dirs $$elf Reset_Handler SysTick_Handler cm_pil_uart_irq || exit 1; \
+	  worst=$$(python3 $(CM_PORT)/stack_depth.py --total $(PIL_INDIRECT) $$dirs $$elf Reset_Handler SysTick_Handler cm_pil_uart_irq); \
 	  block=$$($(ARM_SIZE) -A $$elf | awk '$$1 == ".stack" {print $$2}'); \
 	  echo "stack: reserved $$block B"; \
 	  [ $$worst -le $$block ] || { echo "$$elf: worst stack $$worst B exceeds the reserved $$block B" >&2; exit 1; }; \

@@ -10,8 +10,9 @@
  * cannot use are counted and answered "\a" by the task; codec rejects are
  * counted by kind in the codec and sent in Heartbeat.
  * Control task: sleeps (WFI) until the mailbox holds a new tick, steps the
- * core once and sends WinchVehicleCmd, GoalsInForce, Status, Heartbeat and
- * PilDiag (the step's cost in SysTick counts). A repeated tick (the
+ * core once and sends WinchVehicleCmd, GoalsInForce, Identity (its instance
+ * id), NodeParams (the digest of the parameters in flash), Status, Heartbeat
+ * and PilDiag (the step's cost in SysTick counts). A repeated tick (the
  * simulator's retransmission) gets the cached answer, the core is not
  * stepped again.
  * Real-time mode ("!R" from the ship side, answered "\r"): the task steps on
@@ -29,6 +30,7 @@
 
 #include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_can.h"
+#include "cablemgr/cm_digest.h"
 #include "cm_pil_proto.h"
 #include "cm_target.h"
 #ifdef CM_PIL_CMSDK
@@ -63,6 +65,10 @@ static cm_mbox_t mbox;
 /* Requests the ISR leaves for the task (monotonic counts: one writer). */
 static volatile uint32_t req_ack, req_version, req_ident, req_bel, req_realtime;
 static volatile uint32_t systicks;
+/* SysTick at the first byte received: the seed of the instance id (when the
+ * ship side starts talking is not known to the image; on a part with a TRNG,
+ * that would be the source) */
+static volatile uint32_t first_rx_time, first_rx_seen;
 
 void SysTick_Handler(void)
 {
@@ -113,6 +119,10 @@ static void on_line(void)
 
 static void rx_byte(uint8_t b)
 {
+    if (!first_rx_seen) {
+        first_rx_time = cm_systick_now() ^ (systicks << 24);
+        first_rx_seen = 1;
+    }
     if (b == '\r') {
         on_line();
         isr.len = 0;
@@ -159,6 +169,16 @@ static struct {
 } done;
 static int realtime;
 static uint32_t watchdog_episodes;
+static cm_can_ident_t ident;
+
+/* A non-zero instance id from the first byte's time, mixed by CRC-32. */
+static void make_instance_id(void)
+{
+    uint32_t seed[2] = {first_rx_time, systicks};
+    ident.instance_id = cm_crc32(0, (const uint8_t *)seed, sizeof seed);
+    if (ident.instance_id == 0)
+        ident.instance_id = 1;
+}
 
 static void send_answer(const cm_command_t *cmd, int watchdog, uint32_t step_counts)
 {
@@ -168,7 +188,9 @@ static void send_answer(const cm_command_t *cmd, int watchdog, uint32_t step_cou
     /* each count is one word that only the ISR writes: read whole */
     for (unsigned k = 0; k < CM_CAN_REJ_KINDS; k++)
         rej[k] = ((volatile const uint32_t *)isr.rx.rejects)[k];
-    if (cm_can_encode_ctrl(&tx, cmd, watchdog, rej, f) != 0)
+    if (ident.instance_id == 0)
+        make_instance_id();
+    if (cm_can_encode_ctrl(&tx, cmd, watchdog, &ident, rej, f) != 0)
         return; /* a core output outside its signal: cannot happen (cm_io.h ranges) */
     const cm_pil_diag_t d = {cmd->seq, step_counts, req_bel, watchdog_episodes};
     cm_pil_diag_encode(&d, &diag_counter, &f[CM_CAN_CTRL_FRAMES]);
@@ -232,6 +254,7 @@ int main(void)
         return 1;
     cm_can_ctrl_rx_init(&isr.rx);
     cm_can_tx_init(&tx);
+    ident.params_digest = cm_params_digest(&params);
     cm_systick_start(SYSTICK_RELOAD, 1);
     cm_pil_uart_init();
 

@@ -2,7 +2,7 @@
 """Worst-case stack depth of a Cortex-M image from GCC's -fstack-usage /
 -fcallgraph-info=su output (the .ci files under a build directory).
 
-usage: stack_depth.py [--total] DIR[:DIR...] ELF ROOT [ISR...]
+usage: stack_depth.py [--total] [--indirect CALLERS=TARGETS]... DIR[:DIR...] ELF ROOT [ISR...]
 
 Several DIRs (joined with ":") serve an image linked from objects of more
 than one build directory (the PIL image uses the M0+ image's core objects).
@@ -106,12 +106,32 @@ def depth(root, size, edges, fp, path=()):
     return own + best, (root.split(":")[-1],) + chain
 
 
+def bind_indirect(edges, spec):
+    """--indirect CALLERS=TARGETS: the function pointer calls in CALLERS (base
+    names, comma-separated) reach exactly TARGETS, as the image's own call
+    sites show (e.g. cm_params_digest hands cm_params_visit only crc_item)."""
+    callers, targets = (set(x.split(",")) for x in spec.split("=", 1))
+    full = {t for t in set(edges) | {c for cs in edges.values() for c in cs} if t.split(":")[-1] in targets}
+    if len(full) < len(targets):
+        raise SystemExit("--indirect %s: a target has no stack data" % spec)
+    for title, callees in edges.items():
+        if title.split(":")[-1] in callers and "__indirect_call" in callees:
+            callees.discard("__indirect_call")
+            callees.update(full)
+
+
 def main(argv):
     total_only = argv[:1] == ["--total"]
     if total_only:
         argv = argv[1:]
+    indirect = []
+    while argv[:1] == ["--indirect"]:
+        indirect.append(argv[1])
+        argv = argv[2:]
     d, elf, roots = argv[0], argv[1], argv[2:]
     size, edges, fp = load(d)
+    for spec in indirect:
+        bind_indirect(edges, spec)
     disassembly_frames(elf, size, edges)
     frame = 104 if "/m4" in d or "an386" in d else 32
     main_d, main_c = depth(roots[0], size, edges, fp)

@@ -7,6 +7,8 @@
  * Before the first tick the image must name itself (SLCAN "N" -> "NCMPL")
  * and the scenario's controller parameters must be the ones the image holds
  * in flash (the firmware defaults); otherwise open fails with one message.
+ * Every answer's instance id and parameter digest (Identity, NodeParams) go
+ * through the same checks as over CAN (cablesim/link_ident.h).
  * QEMU runs with -icount shift=0, so the image's SysTick counts instructions
  * and the cm_step cost it reports is reproducible. */
 #ifndef CABLESIM_LINK_PIL_H
@@ -26,6 +28,7 @@ typedef struct {
     const char *rtt_out;       /* write each tick's round trip in us here at close (or NULL) */
     const char *report_dir;    /* write pil.txt / pil.json here at close and add to summary.txt (or NULL) */
     const cm_params_t *params; /* the scenario's; must equal the image's */
+    const char *params_source; /* where they came from, for errors */
     int realtime;              /* 1: the image steps on its own SysTick; ticks sent on the wall clock */
     int answer_ms;             /* realtime: answer deadline after sending a tick */
     volatile sig_atomic_t *stop;
@@ -46,8 +49,9 @@ typedef struct {
     uint8_t peer_rejects[6];    /* the image's codec rejects, from its heartbeat */
     uint32_t peer_line_rejects; /* the image's own count of unusable lines (PilDiag) */
     uint32_t peer_watchdog_episodes;
-    uint64_t steps_timed;    /* PilDiag frames with a cm_step cost */
-    uint64_t step_ticks_sum; /* SysTick counts at the board's clock (16 MHz microbit, 25 MHz mps2) */
+    uint64_t restarts, held_ticks; /* link_ident: a new instance id mid-run, and the ticks it was held */
+    uint64_t steps_timed;          /* PilDiag frames with a cm_step cost */
+    uint64_t step_ticks_sum;       /* SysTick counts at the board's clock (16 MHz microbit, 25 MHz mps2) */
     uint32_t step_ticks_max;
     double boot_ms; /* QEMU start to the image's first answer */
     /* realtime */

@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "cablemgr/cm_can.h"
+#include "cablesim/link_ident.h"
 #include "cm_pil_proto.h"
 
 typedef struct {
@@ -38,6 +39,10 @@ typedef struct {
     int listen_fd, fd;
     cm_can_tx_t tx;
     cm_can_sim_rx_t rx;
+    cs_ident_t ident;
+    const cm_sensor_t *cur; /* the tick being exchanged (for the identity checks) */
+    int ident_err;          /* an identity check failed: message in ident_msg */
+    char ident_msg[512];
     cs_link_pil_stats_t st;
     char line[64];
     size_t line_len;
@@ -228,7 +233,7 @@ static int send_tick(link_pil_t *l, const cm_sensor_t *s, const cm_operator_t *o
     cm_can_frame_t f[CM_CAN_SIM_FRAMES];
     char buf[CM_CAN_SIM_FRAMES * CM_SLCAN_FRAME_LEN];
     size_t n = 0;
-    if (cm_can_encode_sim(&l->tx, s, op, f) != 0) {
+    if (cm_can_encode_sim(&l->tx, s, op, l->ident.digest, f) != 0) {
         snprintf(err, err_len,
                  "seq %u: a sensor or operator value is outside its CAN signal's range "
                  "(tension %d cN, scope %d mm, ship %d mm/s, depth %d cm, lateral %d dm, mode %u)",
@@ -274,12 +279,17 @@ static int take_line(link_pil_t *l, cm_command_t *cmd)
         }
         return 0;
     }
+    const uint64_t wd_before = l->rx.watchdog_cmds;
     int r = cm_can_sim_rx(&l->rx, &f, cmd, NULL);
     for (unsigned k = 0; k < CM_CAN_REJ_KINDS; k++) {
         l->st.rejects[k] = l->rx.rejects[k];
         l->st.peer_rejects[k] = l->rx.peer_rejects[k];
     }
     l->st.watchdog_cmds = l->rx.watchdog_cmds;
+    if ((r == CM_CAN_RX_TICK || l->rx.watchdog_cmds != wd_before) && l->cur && !l->ident_err &&
+        cs_ident_on_reply(&l->ident, &l->rx.ident, l->cur, now_us() / 1000, l->opts.timeout_ms, l->ident_msg,
+                          sizeof l->ident_msg) != 0)
+        l->ident_err = 1;
     if (r == CM_CAN_RX_TICK) {
         l->diag_seen = 0;
         return 1;
@@ -350,6 +360,10 @@ static int take(link_pil_t *l, uint32_t seq, int timeout_ms, int *have_cmd, cm_c
         if (*have_cmd && l->diag_seen)
             done = 1;
     }
+    if (l->ident_err) {
+        snprintf(err, err_len, "%s", l->ident_msg);
+        return -1;
+    }
     return done;
 }
 
@@ -368,6 +382,7 @@ static int exchange_lockstep(link_pil_t *l, const cm_sensor_t *s, const cm_opera
     const int64_t t0 = now_us();
     int have = 0;
     cm_command_t got;
+    l->cur = s;
     for (int attempt = 0; attempt <= l->opts.retries; attempt++) {
         if (attempt > 0)
             l->st.retransmissions++;
@@ -387,6 +402,7 @@ static int exchange_lockstep(link_pil_t *l, const cm_sensor_t *s, const cm_opera
                 *cmd = got;
                 l->st.ticks++;
                 record_rtt(l, now_us() - t0);
+                cs_ident_apply(&l->ident, s, op, cmd);
                 return 0;
             }
         }
@@ -394,21 +410,13 @@ static int exchange_lockstep(link_pil_t *l, const cm_sensor_t *s, const cm_opera
             /* the answer came, its PilDiag did not: the command stands */
             *cmd = got;
             l->st.ticks++;
+            cs_ident_apply(&l->ident, s, op, cmd);
             return 0;
         }
     }
     snprintf(err, err_len, "no command for seq %u from the PIL image (QEMU %s) after %d sends %d ms apart",
              (unsigned)s->seq, l->machine, l->opts.retries + 1, l->opts.timeout_ms);
     return -1;
-}
-
-/* Winch held, vehicle at ship speed, mode OFF (as the CAN link's). */
-static void safe_command(const cm_sensor_t *s, cm_command_t *cmd)
-{
-    memset(cmd, 0, sizeof *cmd);
-    cmd->vehicle_speed_cmd_umps = s->ship_speed_mmps * 1000;
-    cmd->mode = CM_MODE_OFF;
-    cmd->scope_goal_mm = s->scope_mm;
 }
 
 /* Tick k goes out at t0 + k * period on the wall clock; the image steps on
@@ -426,6 +434,7 @@ static int exchange_realtime(link_pil_t *l, const cm_sensor_t *s, const cm_opera
     }
     const int64_t due = l->t0_us + (int64_t)s->seq * period_us;
     l->cur_seq = s->seq;
+    l->cur = s;
     if (now_us() > due + 1000) {
         double late_ms = (double)(now_us() - due) / 1000.0;
         l->st.overruns++;
@@ -464,9 +473,10 @@ static int exchange_realtime(link_pil_t *l, const cm_sensor_t *s, const cm_opera
     } else {
         if (l->have_latest)
             l->st.expired++;
-        safe_command(s, cmd);
+        cm_safe_command(s, cmd);
     }
     cmd->seq = s->seq; /* the tick it is applied at */
+    cs_ident_apply(&l->ident, s, op, cmd);
     return 0;
 }
 
@@ -792,6 +802,7 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     }
     l->fd = l->listen_fd = -1;
     l->qemu = -1;
+    cs_ident_init(&l->ident, opts->params, opts->params_source);
     l->opts = *opts;
     l->opts.timeout_ms = opts->timeout_ms > 0 ? opts->timeout_ms : CS_LINK_PIL_TIMEOUT_MS_DEFAULT;
     l->opts.retries = opts->retries >= 0 ? opts->retries : CS_LINK_PIL_RETRIES_DEFAULT;
@@ -857,5 +868,8 @@ fail:
 
 void cs_link_pil_stats(const cs_link_t *link, cs_link_pil_stats_t *out)
 {
-    *out = ((const link_pil_t *)link->ctx)->st;
+    const link_pil_t *l = link->ctx;
+    *out = l->st;
+    out->restarts = l->ident.restarts;
+    out->held_ticks = l->ident.held_ticks;
 }
