@@ -1,7 +1,9 @@
 # Processor in the loop: the MCU mailbox's sequence lock on the host (CMocka),
 # and the M0+ PIL image against cablesim over QEMU's UART (pytest, tests/pil).
 $(call cmocka_test,test_pil_mailbox,tests/pil/test_mailbox.c,)
-$(call objs,rel,tests/pil/test_mailbox.c) $(call objs,san,tests/pil/test_mailbox.c): \
+# the SLCAN lines and PilDiag of the PIL wire (the link's library holds the codec)
+$(call cmocka_test,test_pil_proto,tests/pil/test_pil_proto.c,cablesim_link_pil cablemgr)
+$(call objs,rel,tests/pil/test_mailbox.c tests/pil/test_pil_proto.c) $(call objs,san,tests/pil/test_mailbox.c tests/pil/test_pil_proto.c): \
   CSTD := $(HOST_STD) -Ifirmware/port/cortex-m
 
 # The PIL cases: a 30 s deployment at n = 10 byte-identical to in process,

@@ -79,6 +79,26 @@ def test_qemu_killed_mid_run_stops_the_simulator_naming_the_tick(tmp_path):
     assert int(m.group(1)) == rows  # ticks 0..rows-1 logged, the named one never answered
 
 
+def test_sigterm_stops_cablesim_and_its_qemu(tmp_path):
+    need_built()
+    out = tmp_path / "run"
+    p = subprocess.Popen([str(CABLESIM), "run", str(SCENARIOS / "deploy.ini"), "--out", str(out), "--quiet",
+                          "--n", "10", "--duration", "600", "--transport", "pil"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    csv = out / "timeseries.csv"
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and (not csv.exists() or len(csv.read_bytes().splitlines()) < 20):
+        time.sleep(0.05)
+    kids = subprocess.run(["pgrep", "-P", str(p.pid)], capture_output=True, text=True).stdout.split()
+    assert len(kids) == 1
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate(timeout=30)
+    assert p.returncode == 143, err
+    assert "PIL:" in err  # the report of the ticks run
+    # QEMU was stopped and reaped: no such process any more
+    assert not os.path.exists(f"/proc/{kids[0]}")
+
+
 def test_garbage_on_the_line_is_counted_and_never_acted_on():
     need_built()
     junk_lines = [b"hello", b"t1108" + b"zz" * 8, b"x" * 80, b"t9998" + b"00" * 8, b"t110", b"T00000110800"]
