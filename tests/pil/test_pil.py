@@ -208,6 +208,13 @@ def test_missing_image_is_one_error_before_the_run(tmp_path):
     assert "nope.elf: No such file or directory" in line
 
 
+def test_missing_qemu_is_one_error_before_the_run(tmp_path, monkeypatch):
+    need_built()
+    monkeypatch.setenv("CABLESIM_QEMU", str(tmp_path / "no-qemu"))
+    line, _ = one_error(tmp_path)
+    assert "cannot start" in line and "no-qemu" in line and "No such file or directory" in line
+
+
 def test_not_an_arm_elf_is_one_error_before_the_run(tmp_path):
     need_built()
     line, _ = one_error(tmp_path, "--image", str(SCENARIOS / "deploy.ini"))

@@ -287,13 +287,13 @@ int main(void)
         if (cm_mbox_read(&mbox, &in, &mseq, CM_MBOX_TRIES) == 0 && mseq != last_mseq) {
             last_mseq = mseq;
             last_tick_at = systicks;
-            if (have_reply && in.sensor.seq == reply.seq) {
-                send_answer(&reply, 0, 0); /* a retransmission: the cached answer */
-                continue;
-            }
             if (stale) {
                 ctrl = saved_ctrl;
                 stale = 0;
+            }
+            if (have_reply && in.sensor.seq == reply.seq) {
+                send_answer(&reply, 0, 0); /* a retransmission: the cached answer */
+                continue;
             }
             uint32_t dt = timed_step(&in.sensor, &in.op, &reply);
             have_reply = 1;
