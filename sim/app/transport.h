@@ -19,6 +19,7 @@ typedef struct {
     const char *opt_name[CS_TRANSPORT_MAX_OPTS]; /* e.g. "--lcm-url" */
     const char *opt_value[CS_TRANSPORT_MAX_OPTS];
     volatile sig_atomic_t *stop; /* set by a signal handler: links that wait give up at once */
+    const char *out_dir;         /* the run's output folder (a link may add its report there) */
 } cs_transport_args_t;
 
 /* The value given for flag, or NULL. */

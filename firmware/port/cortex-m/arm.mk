@@ -38,6 +38,36 @@ $(call arm_image,test-an386,m4f,mps2.ld,FW_TEST_SRCS,-DCM_CPU_HZ=25000000u)
 
 ARM_IMAGES := $(ARM_DIR)/m0plus/cablemgr.elf $(ARM_DIR)/m4f/cablemgr.elf
 
+# The processor-in-the-loop images: a shipped image's very core objects
+# (build/arm/<shipped>/firmware/src/) with the PIL port (SLCAN over a UART,
+# receive interrupt into the mailbox). pil-microbit: the M0+ objects on QEMU
+# -M microbit (nRF51 UART0, 16 MHz); pil-an386: the M4F objects on
+# mps2-an386 (CMSDK UART0, 25 MHz). Separate images: the UART line buffer,
+# the codec state and the watchdog's controller copy do not fit the
+# product's 1 KiB RAM budget, which stays the shipped M0+ image's; these are
+# held to their boards' RAM by their linker scripts.
+PIL_PORT_SRCS := $(addprefix $(CM_PORT)/,startup.c pil_main.c pil_vectors.c cm_pil_proto.c libc_min.c)
+# $(call pil_image,CONFIG,SHIPPED,CPU,LDSCRIPT,EXTRA_CFLAGS)
+define pil_image_tmpl
+$(ARM_DIR)/$(1)/%.o: %.c | $(STAMP)
+	@mkdir -p $$(@D)
+	$(ARM_CC) $(ARM_CFLAGS) $(CPU_$(3)) $(5) -c $$< -o $$@
+$(ARM_DIR)/$(1)/cablemgr.elf: $(patsubst %.c,$(ARM_DIR)/$(2)/%.o,$(FW_CORE_SRCS)) \
+  $(patsubst %.c,$(ARM_DIR)/$(1)/%.o,$(PIL_PORT_SRCS)) $(CM_PORT)/$(4) $(CM_PORT)/sections.ld
+	$(ARM_CC) $(CPU_$(3)) $(ARM_LDFLAGS) -T$(4) -Wl,-Map=$$@.map -o $$@ $$(filter %.o,$$^) -lgcc
+	@sh $(CM_PORT)/check_symbols.sh $(ARM_NM) $$@ || { rm -f $$@; exit 1; }
+endef
+pil_image = $(eval $(call pil_image_tmpl,$(1),$(2),$(3),$(4),$(5)))
+$(call pil_image,pil-microbit,m0plus,m0plus,microbit.ld,-DCM_CPU_HZ=16000000u)
+$(call pil_image,pil-an386,m4f,m4f,mps2.ld,-DCM_CPU_HZ=25000000u -DCM_PIL_CMSDK)
+PIL_IMAGE := $(ARM_DIR)/pil-microbit/cablemgr.elf
+# The PIL images compute their parameter digest (NodeParams) at boot:
+# cm_params_digest hands cm_params_visit one callback, crc_item.
+PIL_INDIRECT := --indirect cm_params_visit,visit_array=crc_item
+PIL_IMAGES := $(PIL_IMAGE) $(ARM_DIR)/pil-an386/cablemgr.elf
+.PHONY: arm-pil
+arm-pil: $(PIL_IMAGES)
+
 # The cross-compiled sources' compile commands (a tool pointed at build/arm
 # sees the target's flags): the M0+ image's objects, and the semihosting test
 # files from the microbit test image. The host's are in build/compile_commands.json.
@@ -55,13 +85,22 @@ M0PLUS_RAM_BUDGET  := 1024
 # make arm: both images, their sizes, the worst stack depth of each (which
 # must fit the stack block the linker script reserves), and the M0+ budget:
 # flash (text + data) <= 8 KiB, RAM (data + bss + reserved stack) <= 1 KiB.
-arm: $(ARM_IMAGES) $(ARM_DIR)/compile_commands.json
+arm: $(ARM_IMAGES) $(PIL_IMAGES) $(ARM_DIR)/compile_commands.json
 	@sh $(CM_PORT)/check_core_globals.sh $(ARM_NM) $(patsubst %.c,$(ARM_DIR)/m0plus/%.o,$(FW_CORE_SRCS))
 	@for cfg in m0plus m4f; do \
 	  elf=$(ARM_DIR)/$$cfg/cablemgr.elf; \
 	  echo "== $$elf"; $(ARM_SIZE) $$elf; \
 	  python3 $(CM_PORT)/stack_depth.py $(ARM_DIR)/$$cfg $$elf Reset_Handler SysTick_Handler || exit 1; \
 	  worst=$$(python3 $(CM_PORT)/stack_depth.py --total $(ARM_DIR)/$$cfg $$elf Reset_Handler SysTick_Handler); \
+	  block=$$($(ARM_SIZE) -A $$elf | awk '$$1 == ".stack" {print $$2}'); \
+	  echo "stack: reserved $$block B"; \
+	  [ $$worst -le $$block ] || { echo "$$elf: worst stack $$worst B exceeds the reserved $$block B" >&2; exit 1; }; \
+	done
+	@for p in pil-microbit:m0plus pil-an386:m4f; do \
+	  cfg=$${p%%:*}; core=$${p##*:}; elf=$(ARM_DIR)/$$cfg/cablemgr.elf; dirs=$(ARM_DIR)/$$cfg:$(ARM_DIR)/$$core/firmware/src; \
+	  echo "== $$elf (the core objects of build/arm/$$core)"; $(ARM_SIZE) $$elf; \
+	  python3 $(CM_PORT)/stack_depth.py $(PIL_INDIRECT) $$dirs $$elf Reset_Handler SysTick_Handler cm_pil_uart_irq || exit 1; \
+	  worst=$$(python3 $(CM_PORT)/stack_depth.py --total $(PIL_INDIRECT) $$dirs $$elf Reset_Handler SysTick_Handler cm_pil_uart_irq); \
 	  block=$$($(ARM_SIZE) -A $$elf | awk '$$1 == ".stack" {print $$2}'); \
 	  echo "stack: reserved $$block B"; \
 	  [ $$worst -le $$block ] || { echo "$$elf: worst stack $$worst B exceeds the reserved $$block B" >&2; exit 1; }; \
