@@ -149,9 +149,11 @@ static void test_sigterm(void **state)
     check_interrupted(SIGTERM, 143, "SIGTERM");
 }
 
-/* A signal while the steady initial state is being found (deployment: a
- * relaxation of the 50-rod cable of well over a second) stops it there:
- * exit 130, no tick logged, the summary says so. */
+/* A signal while the steady initial state is being found stops it there:
+ * exit 130, no tick logged, the summary says so. The deployment's own start
+ * takes milliseconds now (the shooting lands on the rods' equilibrium), so
+ * the case is one whose relaxation is long: 5 rods (coarser than the
+ * shooting takes directly) at a 1 ms step, seconds of relaxation. */
 static void test_sigint_during_initial_state(void **state)
 {
     (void)state;
@@ -161,7 +163,11 @@ static void test_sigint_during_initial_state(void **state)
     snprintf(errpath, sizeof errpath, "%s/stderr.txt", dir);
     snprintf(ts, sizeof ts, "%s/timeseries.csv", dir);
     snprintf(summary, sizeof summary, "%s/summary.txt", dir);
-    char *const argv[] = {CABLESIM, "run", "sim/scenarios/deploy.ini", "--out", dir, "--quiet", NULL};
+    char slow[160], cmd0[400];
+    snprintf(slow, sizeof slow, "%s.ini", dir);
+    snprintf(cmd0, sizeof cmd0, "sed 's/^dt_s = .*/dt_s = 0.001/' sim/scenarios/deploy.ini > '%s'", slow);
+    assert_int_equal(system(cmd0), 0);
+    char *const argv[] = {CABLESIM, "run", slow, "--n", "5", "--out", dir, "--quiet", NULL};
     pid_t pid = spawn(argv, errpath);
     sleep_ms(300);
     assert_int_equal(count_lines(ts), 0); /* still finding the initial state */
@@ -176,8 +182,8 @@ static void test_sigint_during_initial_state(void **state)
     fclose(f);
     if (!strstr(text, "INTERRUPTED by SIGINT") || !strstr(text, "No control tick was completed"))
         fail_msg("%s", text);
-    char cmd[160];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    char cmd[400];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s'", dir, slow);
     assert_int_equal(system(cmd), 0);
 }
 

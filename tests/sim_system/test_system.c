@@ -606,7 +606,7 @@ static void test_init_steady_errors(void **st)
     assert_non_null(strstr(err, "tension > 0"));
     /* Deeper than the scope reaches. */
     assert_int_equal(cs_system_init_steady(s, 100.0, 1.83, 150.0, 311.0, err, sizeof err), -1);
-    assert_non_null(strstr(err, "no steady tow shape"));
+    assert_non_null(strstr(err, "cannot reach"));
     /* A pull the vehicle cannot hold at this speed: 489 N of thrust, 114 N of it for hull drag. */
     assert_int_equal(cs_system_init_steady(s, 487.68, 1.83, 50.0, 450.0, err, sizeof err), -1);
     printf("infeasible steady state: %s\n", err);

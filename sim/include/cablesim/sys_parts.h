@@ -77,4 +77,39 @@ int cs_steady_tow_shape(const cs_cable_model_t *cm, double scope_m, double water
                         double depth_below_tow_m, int n, double *node_rel_m, double *standoff_m,
                         double *tow_tension_n);
 
+/* The steady tow, the one solver behind the steady start, `cablesim envelope`
+ * and the goal check at scenario load. In the ship's frame the cable is at
+ * rest, the vehicle moves with the ship at the given depth and pulls the cable
+ * with tension_n; drag (with the model's current profile), wet weight and
+ * tension balance on every rod (sim/src/system/README.md, "Initial
+ * conditions"). The vehicle's lateral position is an output: it has no
+ * lateral control, so the cable cannot pull it sideways at rest and a cross
+ * current moves it to wherever the steady tow puts it. */
+#define CS_STEADY_MIN_SHIP_ANGLE_DEG 5.0 /* clearance: the cable leaves the tow point at least this far
+                                            below the horizontal (forward: the keel; aft: the propellers) */
+typedef struct {
+    double ship_speed_mps, depth_m, scope_m, tension_n; /* depth of the vehicle below the surface */
+    double min_ship_angle_deg; /* clearance criterion; <= 0: CS_STEADY_MIN_SHIP_ANGLE_DEG */
+    int n_rods;                /* 0: the continuum (2000 rods, midpoint rule); else that many rods */
+    double *rod_dir;           /* if not NULL (3 n_rods): each rod's direction, tow point first */
+} cs_steady_req_t;
+
+typedef struct {
+    int exists;   /* a steady state exists and the vehicle can hold it (thrust, vertical force) */
+    int feasible; /* exists and clears the ship (min_ship_angle_deg) */
+    char reason[240]; /* why not, in physical terms; "" when feasible */
+    double standoff_m, lateral_m; /* vehicle relative to the tow point: x ahead, y to port */
+    double vehicle_rel_m[3];
+    double tip_angle_deg;       /* tip force direction: cable rising this much toward the ship */
+    double ship_angle_deg;      /* at the tow point, from the forward horizontal down (past 90: aft) */
+    double ship_depression_deg; /* at the tow point, below the horizontal */
+    double tow_tension_n;
+    double thrust_n, vertical_force_n; /* what the vehicle must deliver */
+    double lambda_n[3];                /* force of the vehicle on the cable */
+} cs_steady_result_t;
+
+/* 0 with the answer in r (r->exists / r->feasible, r->reason); -1 on bad
+ * input (reason in r->reason). */
+int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_steady_result_t *r);
+
 #endif

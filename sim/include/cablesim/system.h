@@ -143,6 +143,11 @@ int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_m
  * return < 0 with "stopped" in err; NULL (the default) for none. */
 void cs_system_set_cancel(cs_system_t *s, volatile sig_atomic_t *cancel);
 
+/* Told, during init_steady, which phase the search is in and roughly how far
+ * (0..1): a progress line for a terminal. NULL (the default) for none. */
+typedef void (*cs_progress_fn)(void *ctx, const char *phase, double frac);
+void cs_system_set_progress(cs_system_t *s, cs_progress_fn fn, void *ctx);
+
 /* Relaxes the cable at the current state to rest in the ship's frame with the
  * tip held where it is (kinetic damping: velocities zeroed at kinetic-energy
  * peaks). Used by init_steady and by the analytic tests. Returns the number of

@@ -10,3 +10,12 @@ BENCH_GOALS += bench-system
 bench-system: $(BIN)/bench-system
 	$(BIN)/bench-system
 endif
+
+# The steady start's benchmark.
+ifneq ($(wildcard sim/src/cable/build.mk),)
+$(call host_program,bench-steady,sim/src/system/bench_steady.c,cablesim_sys cablesim_cable)
+BENCH_GOALS += bench-steady
+.PHONY: bench-steady
+bench-steady: $(BIN)/bench-steady
+	$(BIN)/bench-steady
+endif

@@ -9,6 +9,10 @@
 
 #include "system_internal.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 static double norm3(const double v[3])
 {
     return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -210,7 +214,60 @@ int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char 
     return relax_core(s, max_time_s, vel_tol_mps, 0, err, err_len);
 }
 
-/* The continuum shape into rod_dir, and the tip force it implies. */
+static void progress(cs_system_t *s, const char *phase, double frac)
+{
+    if (s->progress)
+        s->progress(s->progress_ctx, phase, frac);
+}
+
+void cs_system_set_progress(cs_system_t *s, cs_progress_fn fn, void *ctx)
+{
+    s->progress = fn;
+    s->progress_ctx = ctx;
+}
+
+/* One rod: its direction is the chord to the vehicle (the continuum's
+ * vehicle position moved onto the rod's sphere at the vehicle's depth), and
+ * its rest fixes the tip force: lambda + (L/2) f(u) along u, |lambda| = T. */
+static int single_rod(cs_system_t *s, double L, double V, double depth, double T, const double rel[3],
+                      double lambda[3])
+{
+    const cs_system_model_t *m = &s->m;
+    double b = depth + m->ship.tow_point_m[2], h = hypot(rel[0], rel[1]), uz = -b / L, uh = sqrt(1 - uz * uz);
+    double u[3] = {h > 0 ? uh * rel[0] / h : uh, h > 0 ? uh * rel[1] / h : 0.0, uz};
+    /* the rod's load per length at rest in the ship's frame (as cs__rod_force) */
+    double water[3] = {0, 0, 0}, mid[3] = {0, 0, -depth + 0.5 * b};
+    if (m->current.n_points > 0)
+        cs_system_current_at_((void *)&m->current, mid, 0.0, water);
+    const cs_cable_model_t *c = &m->cable;
+    const double D = c->diameter_m, rw = c->water_density_kgpm3;
+    double vr[3] = {V - water[0], -water[1], -water[2]}, v1 = vr[0] * u[0] + vr[1] * u[1] + vr[2] * u[2], vn[3];
+    for (int i = 0; i < 3; i++)
+        vn[i] = vr[i] - v1 * u[i];
+    double vnn = norm3(vn), f[3];
+    for (int i = 0; i < 3; i++)
+        f[i] = -(0.5 * rw * M_PI * D * c->axial_friction_coeff * fabs(v1) * v1 * u[i] +
+                 0.5 * rw * D * c->normal_drag_coeff * vnn * vn[i]);
+    f[2] -= (c->cable_density_kgpm3 - rw) * c->gravity_mps2 * M_PI * D * D / 4.0;
+    double uf = 0.5 * L * (u[0] * f[0] + u[1] * f[1] + u[2] * f[2]);
+    double ff = 0.25 * L * L * (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    double disc = T * T - (ff - uf * uf);
+    if (!(disc >= 0.0))
+        disc = 0.0;
+    double alpha = uf + sqrt(disc);
+    for (int i = 0; i < 3; i++) {
+        lambda[i] = alpha * u[i] - 0.5 * L * f[i];
+        s->rod_dir[i] = u[i];
+    }
+    return 0;
+}
+
+/* The steady tow into rod_dir, and the tip force it implies. The continuum
+ * answer (cs_steady_solve) says whether a steady state exists and why not;
+ * the same shooting on the model's own n rods gives the discrete model's
+ * equilibrium, which the relaxation then only polishes (hinge springs). Long
+ * rods in strong drag may find no rest direction: then the continuum shape's
+ * chords. */
 static int continuum_shape(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
                            double tension_n, double lambda[3], char *err, size_t err_len)
 {
@@ -225,38 +282,59 @@ static int continuum_shape(cs_system_t *s, double scope_m, double ship_speed_mps
         set_err(err, err_len, "init_steady: a free tip carries no tension");
         return -1;
     }
-    /* The water past the cable in the ship's frame, from the current at the
-     * vehicle's depth (the relaxation then feels the whole profile). */
-    double wx = -ship_speed_mps;
-    if (m->current.n_points > 0) {
-        double p[3] = {0, 0, -depth_m}, c[3];
-        cs_system_current_at_((void *)&m->current, p, 0.0, c);
-        wx += c[0];
+    progress(s, "steady tow (continuum)", 0.0);
+    cs_steady_req_t rq = {.ship_speed_mps = ship_speed_mps, .depth_m = depth_m, .scope_m = scope_m,
+                          .tension_n = tension_n};
+    cs_steady_result_t r;
+    if (cs_steady_solve(m, &rq, &r) != 0 || !r.exists) {
+        set_err(err, err_len, "no steady state: %s", r.reason);
+        return -1;
     }
-    double below = depth_m + m->ship.tow_point_m[2];
-    double *nodes = malloc(3 * (size_t)(n + 1) * sizeof(double)), standoff;
-    if (!nodes) {
+    memcpy(lambda, r.lambda_n, 3 * sizeof(double));
+    progress(s, "steady tow on the rods", 0.2);
+    cs_steady_result_t rd;
+    rq.n_rods = n;
+    rq.rod_dir = s->rod_dir;
+    /* Coarse rods may land on another branch (a rod streaming back along the
+     * flow): take it only next to the continuum's answer. */
+    if (cs_steady_solve(m, &rq, &rd) == 0 && rd.exists &&
+        fabs(rd.standoff_m - r.standoff_m) + fabs(rd.lateral_m - r.lateral_m) < 0.02 * scope_m) {
+        memcpy(lambda, rd.lambda_n, 3 * sizeof(double));
+        return 0;
+    }
+    if (n == 1)
+        return single_rod(s, scope_m, ship_speed_mps, depth_m, tension_n, r.vehicle_rel_m, lambda);
+    const int per = (1000 + n - 1) / n;
+    double *fine = malloc(3 * (size_t)(n * per) * sizeof(double));
+    if (!fine) {
         set_err(err, err_len, "out of memory");
         return -1;
     }
-    if (cs_steady_tow_shape(&m->cable, scope_m, wx, tension_n, below, n, nodes, &standoff, NULL) != 0) {
-        free(nodes);
-        set_err(
-            err, err_len,
-            "no steady tow shape with %.1f N at the vehicle %.1f m below the tow point on %.1f m of cable",
-            tension_n, below, scope_m);
+    rq.n_rods = n * per;
+    rq.rod_dir = fine;
+    if (cs_steady_solve(m, &rq, &rd) != 0 || !rd.exists) {
+        free(fine);
+        set_err(err, err_len, "no steady state on %d rods: %s", n * per, rd.reason);
         return -1;
     }
     for (int j = 0; j < n; j++)
-        for (int i = 0; i < 3; i++)
-            s->rod_dir[3 * j + i] = nodes[3 * (j + 1) + i] - nodes[3 * j + i];
-    free(nodes);
-    /* The vehicle pulls along the last rod, away from the ship. */
-    const double *u = s->rod_dir + 3 * (n - 1);
-    double un = norm3(u);
-    for (int i = 0; i < 3; i++)
-        lambda[i] = tension_n * u[i] / un;
+        for (int i = 0; i < 3; i++) {
+            double c = 0.0;
+            for (int k = 0; k < per; k++)
+                c += fine[3 * (j * per + k) + i];
+            s->rod_dir[3 * j + i] = c;
+        }
+    free(fine);
     return 0;
+}
+
+/* The mooring point of the relaxation's holder, placed so that the spring
+ * already carries the tip force: the start is then at rest. */
+static void moor_for(cs_system_t *s, const double lambda[3])
+{
+    const double mass = s->m.uuv.mass_kg + s->m.uuv.added_mass_kg, w0 = CS_MOOR_OMEGA_RADPS;
+    for (int i = 0; i < 3; i++)
+        s->tip_offset[i] += lambda[i] / (mass * w0 * w0);
 }
 
 int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
@@ -297,11 +375,14 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     int rc = cs_system_init_shape(s, scope_m, ship_speed_mps, s->rod_dir);
     if (rc != 0)
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
+    if (mode == CS_TIP_VEHICLE)
+        moor_for(s, lambda0);
     s->cmd.vehicle_depth_cmd_m = depth_m;
     /* Secant on the stand-off: more stand-off, more tension. */
     double x_prev = 0.0, t_prev = 0.0;
     int have_prev = 0;
     for (int it = 0; rc == 0 && it < 12; it++) {
+        progress(s, "relaxing on the rods", 0.3 + 0.05 * it);
         if (relax_core(s, 3000.0, 1e-4, 1, err, err_len) < 0) {
             rc = -1;
             break;
@@ -360,5 +441,6 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
         return -1;
     }
+    progress(s, "steady state found", 1.0);
     return 0;
 }

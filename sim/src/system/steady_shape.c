@@ -1,139 +1,361 @@
-/* The continuum steady shape of a planar tow, used to start the relaxation
- * close to the answer: in the ship's frame the cable is at rest and the water
- * flows past; each element balances tension, drag (the continuum form of
- * Eq. 23) and wet weight (Eq. 25):  d(T t)/ds = -f(t),  dr/ds = t,  from the
- * vehicle (s = 0, tension T0, tip angle psi) to the tow point (s = scope). */
+/* The steady tow: in the ship's frame the cable is at rest and the water
+ * flows past. One shooting scheme serves the continuum answer (many short
+ * rods, the physics) and the discrete model's own equilibrium (its n rods, the
+ * start): from the vehicle, the force the vehicle puts on the cable is carried
+ * rod by rod toward the tow point. Each rod is a rigid link loaded at its
+ * midpoint by its drag (Eq. 23, with the current at the midpoint's depth) and
+ * wet weight (Eq. 25), exactly as the dynamic model loads it; at rest its
+ * moment balance about the inner hinge puts it along F_out + R/2, and the
+ * force passed on is F_out + R.
+ *
+ * The only unknown is the direction of the tip force: the vehicle has no
+ * lateral control and its hull drag acts on its speed over ground, so at rest
+ * in the ship's frame the cable cannot pull it sideways (lambda_y = 0) and the
+ * tip force lies in the x-z plane at an angle psi. psi is scanned over the
+ * whole circle (every branch reachable: the cable may return to the tow point
+ * from behind, ship-end angle past 90 deg) for the first root of "tow point at
+ * the right height" coming up from straight down, then refined. */
 #include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
 
-#include "cablesim/sys_parts.h"
+#include "system_internal.h"
+
+#define FINE_RODS 1000  /* the continuum's discretization (midpoint rule, O(1/N^2): stand-off within 1 cm of N = 4000) */
+#define COARSE_RODS 100 /* the scan's */
+#define SCAN_POINTS 64
 
 typedef struct {
-    double q_f, q_n; /* 1/2 rho pi D C_f and 1/2 rho D C_dn */
-    double w;        /* wet weight per length, N/m (> 0 sinks) */
-    double vx;       /* cable velocity relative to the water */
+    const cs_current_model_t *current; /* NULL or n_points = 0: still water */
+    double speed;                      /* ship speed over ground, along +x */
+    double vehicle_z;                  /* absolute z of the vehicle (-depth) */
+    double ka, kn, w;                  /* per length: 1/2 rho pi D C_f, 1/2 rho D C_dn, wet weight */
 } tow_t;
 
-static void load(const tow_t *p, const double F[2], double f[2])
+static void tow_init(tow_t *p, const cs_cable_model_t *cm, const cs_current_model_t *cur, double speed,
+                     double vehicle_z)
 {
-    double T = hypot(F[0], F[1]);
-    double t[2] = {F[0] / T, F[1] / T};
-    double v1 = p->vx * t[0];
-    double vn[2] = {p->vx - v1 * t[0], -v1 * t[1]};
-    double vnn = hypot(vn[0], vn[1]);
-    f[0] = -(p->q_f * fabs(v1) * v1 * t[0] + p->q_n * vn[0] * vnn);
-    f[1] = -(p->q_f * fabs(v1) * v1 * t[1] + p->q_n * vn[1] * vnn) - p->w;
+    const double D = cm->diameter_m, rw = cm->water_density_kgpm3, area = M_PI * D * D / 4.0;
+    p->current = cur && cur->n_points > 0 ? cur : NULL;
+    p->speed = speed;
+    p->vehicle_z = vehicle_z;
+    int drag = !(cm->flags & CS_CABLE_NO_DRAG);
+    p->ka = drag ? 0.5 * rw * M_PI * D * cm->axial_friction_coeff : 0.0;
+    p->kn = drag ? 0.5 * rw * D * cm->normal_drag_coeff : 0.0;
+    if (cm->flags & CS_CABLE_NO_WEIGHT)
+        p->w = 0.0;
+    else if (cm->flags & CS_CABLE_NO_BUOYANCY)
+        p->w = cm->cable_density_kgpm3 * area * cm->gravity_mps2;
+    else
+        p->w = (cm->cable_density_kgpm3 - rw) * area * cm->gravity_mps2;
 }
 
-/* Integrates with N steps; rec (if not NULL) gets r every stride steps. Returns
- * 0, or -1 if the shape doubles back (the tangent turns forward). */
-static int integrate(const tow_t *p, double S, double T0, double psi, int N, int stride, double r[2],
-                     double *rec, double *T_end)
+/* Load per length on a rod at rest in the ship's frame along u (tow -> tip). */
+static void rod_load(const tow_t *p, const double u[3], double z_abs, double f[3])
 {
-    double F[2] = {-T0 * cos(psi), T0 * sin(psi)};
-    double h = S / N;
-    int ok = 0;
-    r[0] = r[1] = 0.0;
-    if (rec) {
-        rec[0] = rec[1] = 0.0;
+    double water[3] = {0.0, 0.0, 0.0};
+    if (p->current) {
+        double pos[3] = {0.0, 0.0, z_abs};
+        cs_system_current_at_((void *)p->current, pos, 0.0, water);
     }
-    for (int i = 0; i < N; i++) {
-        double k[4][2], Fs[2] = {F[0], F[1]}, tg[4][2];
-        for (int st = 0; st < 4; st++) {
-            double T = hypot(Fs[0], Fs[1]);
-            tg[st][0] = Fs[0] / T;
-            tg[st][1] = Fs[1] / T;
-            double f[2];
-            load(p, Fs, f);
-            k[st][0] = -f[0];
-            k[st][1] = -f[1];
-            double c = st < 2 ? 0.5 * h : h;
-            if (st < 3) {
-                Fs[0] = F[0] + c * k[st][0];
-                Fs[1] = F[1] + c * k[st][1];
+    double vr[3] = {p->speed - water[0], -water[1], -water[2]};
+    double v1 = vr[0] * u[0] + vr[1] * u[1] + vr[2] * u[2], vn[3];
+    for (int i = 0; i < 3; i++)
+        vn[i] = vr[i] - v1 * u[i];
+    double vnn = sqrt(vn[0] * vn[0] + vn[1] * vn[1] + vn[2] * vn[2]);
+    for (int i = 0; i < 3; i++)
+        f[i] = -(p->ka * fabs(v1) * v1 * u[i] + p->kn * vnn * vn[i]);
+    f[2] -= p->w;
+}
+
+/* One rod's direction at rest: u along F + (L/2) f(u), by a damped fixed
+ * point (contracting at once on short rods; long rods in strong drag need the
+ * damping). -1 if it does not settle. */
+static int rod_dir(const tow_t *p, const double F[3], const double p_out[3], double L, double u[3])
+{
+    double Fn = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
+    if (!(Fn > 0.0))
+        return -1;
+    for (int i = 0; i < 3; i++)
+        u[i] = F[i] / Fn;
+    double omega = 1.0, dprev = INFINITY;
+    for (int it = 0; it < 300; it++) {
+        double f[3], g[3];
+        rod_load(p, u, p->vehicle_z + p_out[2] - 0.5 * L * u[2], f);
+        for (int i = 0; i < 3; i++)
+            g[i] = F[i] + 0.5 * L * f[i];
+        double gn = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        if (!(gn > 0.0))
+            return -1;
+        double d = 0.0, un[3];
+        for (int i = 0; i < 3; i++) {
+            un[i] = g[i] / gn;
+            d += (un[i] - u[i]) * (un[i] - u[i]);
+        }
+        d = sqrt(d);
+        if (d < 1e-14)
+            return 0;
+        if (d > dprev && omega > 1.0 / 64)
+            omega *= 0.5;
+        dprev = d;
+        double nu = 0.0;
+        for (int i = 0; i < 3; i++) {
+            u[i] += omega * (un[i] - u[i]);
+            nu += u[i] * u[i];
+        }
+        nu = sqrt(nu);
+        for (int i = 0; i < 3; i++)
+            u[i] /= nu;
+    }
+    return -1;
+}
+
+typedef struct {
+    double tow_rel[3];  /* tow point relative to the vehicle */
+    double tow_force[3]; /* the cable's pull on the tow point, along the cable (tow -> tip) */
+} shot_t;
+
+/* From the vehicle over N rods with the tip force lambda = T0 (cos psi, 0,
+ * -sin psi). rods (if not NULL) get each rod's direction, tow point's rod
+ * first (3 N). 0 ok, -1 if a rod found no rest direction. */
+static int shoot(const tow_t *p, double S, double T0, double psi, int N, shot_t *o, double *rods)
+{
+    const double L = S / N;
+    double F[3] = {T0 * cos(psi), 0.0, -T0 * sin(psi)}, pos[3] = {0.0, 0.0, 0.0}, u[3] = {0, 0, 0};
+    for (int k = 0; k < N; k++) {
+        if (rod_dir(p, F, pos, L, u) != 0)
+            return -1;
+        double f[3];
+        rod_load(p, u, p->vehicle_z + pos[2] - 0.5 * L * u[2], f);
+        for (int i = 0; i < 3; i++) {
+            F[i] += L * f[i];
+            pos[i] -= L * u[i];
+        }
+        if (rods)
+            memcpy(rods + 3 * (N - 1 - k), u, 3 * sizeof(double));
+    }
+    memcpy(o->tow_rel, pos, sizeof pos);
+    memcpy(o->tow_force, F, sizeof F);
+    return 0;
+}
+
+/* Regula falsi (Illinois) on [lo, hi] with g(lo) < 0 <= g(hi), N rods. */
+static int refine(const tow_t *p, double S, double T0, double below, int N, double lo, double glo, double hi,
+                  double ghi, double *psi, shot_t *shot)
+{
+    int side = 0;
+    for (int it = 0; it < 100; it++) {
+        double m = (lo * ghi - hi * glo) / (ghi - glo);
+        if (!(m > lo && m < hi))
+            m = 0.5 * (lo + hi);
+        shot_t sm;
+        if (shoot(p, S, T0, m, N, &sm, NULL) != 0)
+            return -1;
+        double gm = sm.tow_rel[2] - below;
+        *psi = m;
+        *shot = sm;
+        if (fabs(gm) < 1e-10 * S || hi - lo < 1e-14)
+            return 0;
+        if (gm < 0.0) {
+            lo = m;
+            glo = gm;
+            if (side == -1)
+                ghi *= 0.5;
+            side = -1;
+        } else {
+            hi = m;
+            ghi = gm;
+            if (side == 1)
+                glo *= 0.5;
+            side = 1;
+        }
+    }
+    return -1;
+}
+
+/* The tip angle whose shape puts the tow point `below` above the vehicle:
+ * scan on coarse rods for the first crossing coming up from straight down,
+ * refine there, then refine on N rods from a narrow bracket around it
+ * (widened until it holds the sign change). 0 ok with *psi and *shot; -1
+ * none (max_reach: the highest the tow point got in the scan). */
+static int find_tip_angle(const tow_t *p, double S, double T0, double below, int N, double *psi, shot_t *shot,
+                          double *max_reach)
+{
+    const int Nc = N < COARSE_RODS ? N : COARSE_RODS;
+    const double a0 = -M_PI / 2 + 1e-6, a1 = 3 * M_PI / 2 - 1e-6, step = (a1 - a0) / SCAN_POINTS;
+    double prev_a = NAN, prev_g = NAN;
+    *max_reach = -INFINITY;
+    for (int i = 0; i <= SCAN_POINTS; i++) {
+        double a = a0 + i * step;
+        shot_t sh;
+        if (shoot(p, S, T0, a, Nc, &sh, NULL) != 0) {
+            prev_a = NAN;
+            continue;
+        }
+        double g = sh.tow_rel[2] - below;
+        if (sh.tow_rel[2] > *max_reach)
+            *max_reach = sh.tow_rel[2];
+        if (isfinite(prev_a) && prev_g < 0.0 && g >= 0.0) {
+            double pc;
+            shot_t sc;
+            if (refine(p, S, T0, below, Nc, prev_a, prev_g, a, g, &pc, &sc) != 0)
+                return -1;
+            if (Nc == N) {
+                *psi = pc;
+                *shot = sc;
+                return 0;
             }
+            double d = 1e-4;
+            for (int widen = 0; widen < 12; widen++, d *= 4.0) {
+                double lo = fmax(a0, pc - d), hi = fmin(a1, pc + d);
+                shot_t slo, shi;
+                if (shoot(p, S, T0, lo, N, &slo, NULL) || shoot(p, S, T0, hi, N, &shi, NULL))
+                    return -1;
+                double glo = slo.tow_rel[2] - below, ghi = shi.tow_rel[2] - below;
+                if (glo < 0.0 && ghi >= 0.0)
+                    return refine(p, S, T0, below, N, lo, glo, hi, ghi, psi, shot);
+            }
+            return -1;
         }
-        for (int j = 0; j < 2; j++) {
-            F[j] += h / 6.0 * (k[0][j] + 2 * k[1][j] + 2 * k[2][j] + k[3][j]);
-            r[j] += h / 6.0 * (tg[0][j] + 2 * tg[1][j] + 2 * tg[2][j] + tg[3][j]);
-        }
-        if (tg[0][0] >= 0.0)
-            ok = -1;
-        if (rec && (i + 1) % stride == 0) {
-            rec[2 * ((i + 1) / stride)] = r[0];
-            rec[2 * ((i + 1) / stride) + 1] = r[1];
-        }
+        prev_a = a;
+        prev_g = g;
     }
-    if (T_end)
-        *T_end = hypot(F[0], F[1]);
-    return ok;
+    return -1;
+}
+
+static void say(cs_steady_result_t *r, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(r->reason, sizeof r->reason, fmt, ap);
+    va_end(ap);
+}
+
+int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_steady_result_t *r)
+{
+    memset(r, 0, sizeof *r);
+    const double S = rq->scope_m, T0 = rq->tension_n, V = rq->ship_speed_mps, depth = rq->depth_m;
+    const int N = rq->n_rods > 0 ? rq->n_rods : FINE_RODS;
+    if (!(S > 0.0) || !isfinite(S) || !(T0 > 0.0) || !isfinite(T0) || !isfinite(V) || !isfinite(depth) ||
+        depth < 0.0 || rq->n_rods < 0 || rq->n_rods > 100000) {
+        say(r, "needs scope > 0, tension > 0, a finite speed and a depth >= 0 (got %g m, %g N, %g m/s, %g m)",
+            S, T0, V, depth);
+        return -1;
+    }
+    const double below = depth + m->ship.tow_point_m[2];
+    if (below >= S) {
+        say(r, "a scope of %.1f m cannot reach the vehicle %.1f m below the tow point", S, below);
+        return 0;
+    }
+    tow_t p;
+    tow_init(&p, &m->cable, &m->current, V, -depth);
+    double psi = 0.0, reach = 0.0;
+    shot_t sh;
+    if (find_tip_angle(&p, S, T0, below, N, &psi, &sh, &reach) != 0) {
+        if (isfinite(reach))
+            say(r,
+                "no steady tow shape: with %.1f N at the vehicle and %.3f m/s through the water, %.1f m of "
+                "cable reaches at most %.1f m below the tow point (drag and weight bend it), %.1f m asked",
+                T0, V, S, reach, below);
+        else
+            say(r, "no steady tow shape with %.1f N at the vehicle on %.1f m of cable", T0, S);
+        return 0;
+    }
+    if (rq->rod_dir && shoot(&p, S, T0, psi, N, &sh, rq->rod_dir) != 0) {
+        say(r, "the steady shape could not be sampled on %d rods", N);
+        return 0;
+    }
+    r->tip_angle_deg = psi * 180.0 / M_PI;
+    for (int i = 0; i < 3; i++)
+        r->vehicle_rel_m[i] = -sh.tow_rel[i];
+    r->standoff_m = r->vehicle_rel_m[0];
+    r->lateral_m = r->vehicle_rel_m[1];
+    r->lambda_n[0] = T0 * cos(psi);
+    r->lambda_n[1] = 0.0;
+    r->lambda_n[2] = -T0 * sin(psi);
+    r->tow_tension_n = sqrt(sh.tow_force[0] * sh.tow_force[0] + sh.tow_force[1] * sh.tow_force[1] +
+                            sh.tow_force[2] * sh.tow_force[2]);
+    /* The tangent at the tow point is along the force there (the first rod's
+     * direction is the tangent half a rod further in). */
+    double d[3];
+    for (int i = 0; i < 3; i++)
+        d[i] = sh.tow_force[i] / r->tow_tension_n; /* from the tow point into the water */
+    r->ship_angle_deg = atan2(-d[2], d[0]) * 180.0 / M_PI;
+    r->ship_depression_deg = asin(fmax(-1.0, fmin(1.0, -d[2]))) * 180.0 / M_PI;
+    /* The vehicle at rest in the ship's frame: thrust against hull drag at
+     * the ship's speed plus the cable's pull; the depth channel carries the
+     * cable's vertical pull. */
+    const cs_uuv_model_t *u = &m->uuv;
+    r->thrust_n = u->drag_coeff_n_per_mps2 * V * fabs(V) + r->lambda_n[0];
+    r->vertical_force_n = r->lambda_n[2];
+    const double FT = 0.3048;
+    if (r->thrust_n > u->max_thrust_n) {
+        say(r, "holding %.1f N at %.3f m/s (%.2f ft/s) needs %.1f N of thrust; the vehicle has %.1f N", T0, V,
+            V / FT, r->thrust_n, u->max_thrust_n);
+        return 0;
+    }
+    if (r->thrust_n < -u->max_reverse_thrust_n) {
+        say(r, "holding %.1f N at %.3f m/s needs %.1f N of reverse thrust; the vehicle has %.1f N", T0, V,
+            -r->thrust_n, u->max_reverse_thrust_n);
+        return 0;
+    }
+    if (fabs(r->vertical_force_n) > u->max_vertical_force_n) {
+        say(r, "holding %.1f N with the cable %.1f deg from the horizontal at the vehicle needs %.1f N of "
+            "vertical force; the vehicle has %.1f N",
+            T0, r->tip_angle_deg, fabs(r->vertical_force_n), u->max_vertical_force_n);
+        return 0;
+    }
+    r->exists = 1;
+    const double amin = rq->min_ship_angle_deg > 0.0 ? rq->min_ship_angle_deg : CS_STEADY_MIN_SHIP_ANGLE_DEG;
+    if (r->ship_depression_deg < amin) {
+        say(r,
+            "the cable leaves the tow point %.1f deg below the horizontal, leading %s; clearing the ship "
+            "needs at least %.1f deg",
+            r->ship_depression_deg, d[0] >= 0.0 ? "forward under the hull" : "aft into the propeller wash",
+            amin);
+        return 0;
+    }
+    r->feasible = 1;
+    return 0;
 }
 
 int cs_steady_tow_shape(const cs_cable_model_t *cm, double scope_m, double water_vel_x_mps, double tension_n,
                         double depth_below_tow_m, int n, double *node_rel_m, double *standoff_m,
                         double *tow_tension_n)
 {
-    double D = cm->diameter_m, rw = cm->water_density_kgpm3;
-    tow_t p = {
-        .q_f = 0.5 * rw * M_PI * D * cm->axial_friction_coeff,
-        .q_n = 0.5 * rw * D * cm->normal_drag_coeff,
-        .w = (cm->cable_density_kgpm3 - rw) * cm->gravity_mps2 * M_PI * D * D / 4.0,
-        .vx = -water_vel_x_mps,
-    };
-    if (!(tension_n > 0.0) || !(scope_m > 0.0) || n < 1)
+    if (!(tension_n > 0.0) || !(scope_m > 0.0) || n < 1 || n > 1000 || !(depth_below_tow_m < scope_m))
         return -1;
-    /* Scan the tip angle upward from straight down for the first shape that
-     * reaches the tow point's height; the later crossings are looped shapes. */
-    const int N = 2000;
-    double r[2], lo = -M_PI / 2 + 1e-3, flo;
-    integrate(&p, scope_m, tension_n, lo, N, N, r, NULL, NULL);
-    flo = r[1] - depth_below_tow_m;
-    double hi = lo, fhi = flo;
-    int found = 0;
-    for (double psi = lo + 2e-3; psi < M_PI / 2; psi += 2e-3) {
-        integrate(&p, scope_m, tension_n, psi, N, N, r, NULL, NULL);
-        fhi = r[1] - depth_below_tow_m;
-        if ((flo < 0.0) != (fhi < 0.0)) {
-            lo = psi - 2e-3;
-            hi = psi;
-            found = 1;
-            break;
-        }
-        flo = fhi;
+    tow_t p;
+    tow_init(&p, cm, NULL, -water_vel_x_mps, -depth_below_tow_m);
+    const int N = n * ((FINE_RODS + n - 1) / n);
+    double psi, reach;
+    shot_t sh;
+    if (find_tip_angle(&p, scope_m, tension_n, depth_below_tow_m, N, &psi, &sh, &reach) != 0)
+        return -1;
+    double *rods = malloc(3 * (size_t)N * sizeof(double));
+    if (!rods || shoot(&p, scope_m, tension_n, psi, N, &sh, rods) != 0) {
+        free(rods);
+        return -1;
     }
-    if (!found)
-        return -1;
-    for (int it = 0; it < 60; it++) {
-        double mid = 0.5 * (lo + hi);
-        integrate(&p, scope_m, tension_n, mid, N, N, r, NULL, NULL);
-        double fm = r[1] - depth_below_tow_m;
-        if ((fm < 0.0) == (flo < 0.0)) {
-            lo = mid;
-            flo = fm;
-        } else {
-            hi = mid;
-        }
+    const int stride = N / n;
+    double pos[3] = {0.0, 0.0, 0.0};
+    memcpy(node_rel_m, pos, sizeof pos);
+    for (int k = 0; k < n; k++) {
+        for (int j = 0; j < stride; j++)
+            for (int i = 0; i < 3; i++)
+                pos[i] += scope_m / N * rods[3 * (k * stride + j) + i];
+        memcpy(node_rel_m + 3 * (k + 1), pos, sizeof pos);
     }
-    /* Final pass on a grid aligned with the rods. */
-    if (n > 1000)
-        return -1;
-    int stride = n >= 4000 ? 1 : 4000 / n;
-    double rec[2 * 1001];
-    double T_tow;
-    if (integrate(&p, scope_m, tension_n, 0.5 * (lo + hi), n * stride, stride, r, rec, &T_tow) != 0)
-        return -1;
-    /* rec[k] is the point at s = k L from the vehicle; node 0 is the tow point. */
-    for (int k = 0; k <= n; k++) {
-        int j = n - k;
-        node_rel_m[3 * k + 0] = rec[2 * j] - r[0];
-        node_rel_m[3 * k + 1] = 0.0;
-        node_rel_m[3 * k + 2] = rec[2 * j + 1] - r[1];
-    }
-    *standoff_m = -r[0];
+    free(rods);
+    *standoff_m = -sh.tow_rel[0];
     if (tow_tension_n)
-        *tow_tension_n = T_tow;
+        *tow_tension_n = sqrt(sh.tow_force[0] * sh.tow_force[0] + sh.tow_force[1] * sh.tow_force[1] +
+                              sh.tow_force[2] * sh.tow_force[2]);
     return 0;
 }

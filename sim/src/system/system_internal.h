@@ -50,6 +50,8 @@ struct cs_system {
     long solves, roundoff_solves;
     char fail_msg[200];
     volatile sig_atomic_t *cancel; /* NULL, or nonzero: stop relaxing */
+    cs_progress_fn progress;       /* NULL, or told how the steady start goes */
+    void *progress_ctx;
     cs_cable_state_t cview;        /* cable view of x for callers */
 };
 
