@@ -55,6 +55,15 @@ static void apply_event(const cs_op_event_t *ev, cm_operator_t *op, double *ship
         *depth_m = ev->vehicle_depth_m;
 }
 
+/* The steady start's progress on a terminal: one line, rewritten. */
+static void start_progress(void *ctx, const char *phase, double frac)
+{
+    (void)ctx;
+    fprintf(stderr, "\rinitial state: %-28s %3.0f %%", phase, 100.0 * frac);
+    if (frac >= 1.0)
+        fprintf(stderr, "\r%60s\r", "");
+}
+
 static int init_system(cs_system_t *sys, const cs_scenario_t *sc, char *err, size_t err_len)
 {
     if (sc->initial == CS_INITIAL_STRAIGHT) {
@@ -93,6 +102,8 @@ int cs_run_loop(const cs_loop_args_t *a)
         return 1;
     }
     cs_system_set_cancel(sys, a->stop_signal);
+    if (!a->quiet && isatty(STDERR_FILENO))
+        cs_system_set_progress(sys, start_progress, NULL);
     /* stopped while finding the initial state: a clean stop with no ticks */
     const int init_stopped = init_system(sys, sc, err, sizeof err) != 0;
     if (init_stopped && !*a->stop_signal) {

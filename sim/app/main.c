@@ -5,6 +5,8 @@
 #include <string.h>
 
 #include "cablemgr/cablemgr.h"
+#include "cablesim/envelope.h"
+#include "cablesim/goal_check.h"
 #include "cablesim/loop.h"
 #include "cablesim/scenario_ctrl.h"
 #include "transport.h"
@@ -19,7 +21,8 @@ static void on_signal(int sig)
 static void usage(FILE *f)
 {
     fprintf(f, "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--duration S] [--quiet] "
-               "[--realtime]\n"
+               "[--realtime] [--strict]\n"
+               "       cablesim envelope SCENARIO --out DIR [options]   (cablesim envelope --help)\n"
                "       cablesim --help\n"
                "\n"
                "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
@@ -37,6 +40,8 @@ static void usage(FILE *f)
     fprintf(f, "  --n N            number of cable rods, 1..1000 (overrides [run] n)\n"
                "  --duration S     simulated time in s, > 0 (overrides [run] duration_s)\n"
                "  --quiet          no progress line and no summary on stdout\n"
+               "  --strict         a goal the run commands in AUTO that the vehicle cannot hold in a\n"
+               "                   steady tow (checked at load, warned about otherwise) is an error\n"
                "  --realtime       (--transport can) pace the run to the wall clock at the control\n"
                "                   period, as a real winch controller on its own timer needs: use the\n"
                "                   latest valid command at each tick; count late, missing and\n"
@@ -70,13 +75,15 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc < 2)
-        return bad_usage("no command given (expected 'run')%s", "");
+        return bad_usage("no command given (expected 'run' or 'envelope')%s", "");
+    if (!strcmp(argv[1], "envelope"))
+        return cs_envelope_main(argc - 1, argv + 1);
     if (strcmp(argv[1], "run"))
-        return bad_usage("unknown command '%s' (expected 'run')", argv[1]);
+        return bad_usage("unknown command '%s' (expected 'run' or 'envelope')", argv[1]);
 
     const char *scenario_path = NULL, *out_dir = NULL, *transport_name = "inproc";
     const char *n_arg = NULL, *duration_arg = NULL;
-    int quiet = 0;
+    int quiet = 0, strict = 0;
     cs_transport_args_t targs;
     memset(&targs, 0, sizeof targs);
     for (int i = 2; i < argc; i++) {
@@ -87,6 +94,10 @@ int main(int argc, char **argv)
         }
         if (!strcmp(a, "--quiet")) {
             quiet = 1;
+            continue;
+        }
+        if (!strcmp(a, "--strict")) {
+            strict = 1;
             continue;
         }
         if (!strcmp(a, "--realtime")) {
@@ -161,6 +172,14 @@ int main(int argc, char **argv)
         if (parse_double(duration_arg, &v) || !(v > 0 && v <= 1e6))
             return bad_usage("--duration '%s' is not a time in s in (0, 1e6]", duration_arg);
         sc.duration_s = v;
+    }
+
+    /* Every goal the run will command in AUTO, against the steady tow. */
+    if (cs_goals_check(scenario_path, &sc, &params, stderr,
+                       strict ? "cablesim: error: infeasible goal: " : "cablesim: warning: infeasible goal: ") > 0 &&
+        strict) {
+        fprintf(stderr, "cablesim: nothing run (--strict)\n");
+        return 1;
     }
 
     targs.params = &params;

@@ -27,9 +27,9 @@
 
 #include "system_internal.h"
 
-#define FINE_RODS 1000  /* the continuum's discretization (midpoint rule, O(1/N^2): stand-off within 1 cm of N = 4000) */
+#define FINE_RODS 500 /* the continuum's discretization (midpoint rule, O(1/N^2): stand-off within 1 cm of N = 4000) */
 #define COARSE_RODS 100 /* the scan's */
-#define SCAN_POINTS 64
+#define SCAN_POINTS 40
 
 typedef struct {
     const cs_current_model_t *current; /* NULL or n_points = 0: still water */
@@ -77,13 +77,14 @@ static void rod_load(const tow_t *p, const double u[3], double z_abs, double f[3
 /* One rod's direction at rest: u along F + (L/2) f(u), by a damped fixed
  * point (contracting at once on short rods; long rods in strong drag need the
  * damping). -1 if it does not settle. */
-static int rod_dir(const tow_t *p, const double F[3], const double p_out[3], double L, double u[3])
+static int rod_dir(const tow_t *p, const double F[3], const double p_out[3], double L, double u[3], int warm)
 {
     double Fn = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
     if (!(Fn > 0.0))
         return -1;
-    for (int i = 0; i < 3; i++)
-        u[i] = F[i] / Fn;
+    if (!warm) /* else the previous rod's direction, closer still */
+        for (int i = 0; i < 3; i++)
+            u[i] = F[i] / Fn;
     double omega = 1.0, dprev = INFINITY;
     for (int it = 0; it < 300; it++) {
         double f[3], g[3];
@@ -99,7 +100,7 @@ static int rod_dir(const tow_t *p, const double F[3], const double p_out[3], dou
             d += (un[i] - u[i]) * (un[i] - u[i]);
         }
         d = sqrt(d);
-        if (d < 1e-14)
+        if (d < 1e-13)
             return 0;
         if (d > dprev && omega > 1.0 / 64)
             omega *= 0.5;
@@ -129,7 +130,7 @@ static int shoot(const tow_t *p, double S, double T0, double psi, int N, shot_t 
     const double L = S / N;
     double F[3] = {T0 * cos(psi), 0.0, -T0 * sin(psi)}, pos[3] = {0.0, 0.0, 0.0}, u[3] = {0, 0, 0};
     for (int k = 0; k < N; k++) {
-        if (rod_dir(p, F, pos, L, u) != 0)
+        if (rod_dir(p, F, pos, L, u, k > 0) != 0)
             return -1;
         double f[3];
         rod_load(p, u, p->vehicle_z + pos[2] - 0.5 * L * u[2], f);
