@@ -183,6 +183,8 @@ void cs_envelope_point(const cs_system_model_t *m, const cs_envelope_policy_t *p
     pt->tension_min_n = have_range ? lo : 0.0;
     pt->tension_max_n = have_range ? hi : 0.0;
     double T = pol->fixed_tension ? pol->tension_n : (have_range ? hi : 0.0);
+    if (!pol->fixed_tension && have_range && pol->tension_cap_n > 0.0 && T > pol->tension_cap_n)
+        T = pol->tension_cap_n; /* below the cap only slack tensions fail: none usable when cap < lo */
     cs_steady_result_t r;
     if (T > 0.0) {
         pt->feasible = usable(&c, S, T, &r);
@@ -212,7 +214,8 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: cablesim envelope SCENARIO --out DIR [--speeds V,V,...] [--depths D,D,...]\n"
-            "                         [--tension N | --thrust-margin F] [--scope M | --standoff M]\n"
+            "                         [--tension N | --thrust-margin F [--tension-cap N]]\n"
+            "                         [--scope M | --standoff M]\n"
             "                         [--min-ship-angle DEG] [--no-plot]\n"
             "\n"
             "The steady tow at every (ship speed, vehicle depth) of the grid, from the scenario's cable,\n"
@@ -227,6 +230,7 @@ static void usage(FILE *f)
             "  --thrust-margin F  fraction of the vehicle's thrust kept in reserve, 0..0.9 (default 0.13,\n"
             "                     the paper's operating point); without --tension the goal is the largest\n"
             "                     tension that keeps it\n"
+            "  --tension-cap N    with the thrust margin: the largest usable tension, at most N\n"
             "  --scope M          the same scope goal everywhere, m (default: the scenario's initial scope)\n"
             "  --standoff M       the scope that puts the vehicle M ahead of the tow point\n"
             "  --min-ship-angle D the cable must leave the tow point at least D deg below the horizontal\n"
@@ -401,6 +405,10 @@ int cs_envelope_main(int argc, char **argv)
             pol.fixed_tension = 1;
             pol.tension_n = x;
             have_tension = 1;
+        } else if (!strcmp(a, "--tension-cap")) {
+            if (parse_num(v, &x) || !(x > 0 && x <= 167772.15))
+                return bad("--tension-cap '%s' is not a tension in N in (0, 167772.15]", v);
+            pol.tension_cap_n = x;
         } else if (!strcmp(a, "--thrust-margin")) {
             if (parse_num(v, &x) || !(x >= 0 && x <= 0.9))
                 return bad("--thrust-margin '%s' is not a fraction in [0, 0.9]", v);
@@ -432,6 +440,8 @@ int cs_envelope_main(int argc, char **argv)
         return bad("--scope and --standoff are two scope policies: give one%s", "");
     if (have_tension && !have_margin)
         pol.thrust_margin = 0.0;
+    if (have_tension && pol.tension_cap_n > 0.0)
+        return bad("--tension-cap goes with the thrust-margin policy, not --tension%s", "");
     if (ns > CM_GOAL_MAX_AXIS || nd > CM_GOAL_MAX_AXIS || ns * nd > CM_GOAL_MAX_POINTS) {
         fprintf(stderr,
                 "cablesim envelope: %d speeds x %d depths: the controller's table holds at most %d per axis and "
@@ -533,6 +543,8 @@ int cs_envelope_main(int argc, char **argv)
         fprintf(f, "tension %.2f N", pol.tension_n);
     else
         fprintf(f, "the largest tension leaving %.0f %% of the thrust", 100 * pol.thrust_margin);
+    if (!pol.fixed_tension && pol.tension_cap_n > 0.0)
+        fprintf(f, ", at most %.2f N", pol.tension_cap_n);
     if (pol.fixed_scope)
         fprintf(f, ", scope %.3f m", pol.scope_m);
     else

@@ -19,3 +19,8 @@ $(call objs,rel,tests/sim_app/test_signal.c) $(call objs,san,tests/sim_app/test_
   CSTD := $(HOST_STD) -DCABLESIM='"$(BIN)/cablesim"'
 
 endif
+
+ifneq ($(CS_HAVE_PROGRAM),)
+# The built-in goal table and the goals of a scenario against the steady-tow solver.
+$(call cmocka_test,test_sim_goal_table,tests/sim_app/test_goal_table.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))
+endif

@@ -68,14 +68,19 @@ typedef struct {
  * step above 150 mm in one period (1.5 m/s, twice the winch's top speed) is
  * implausible; 5 periods (0.5 s) without a fresh tension sample is stale;
  * 5 good samples clear an invalid-tension fault.
- * Goal table: the paper gives one operating point, 6 ft/s -> L_c 1600 ft,
- * T_c 70 lbf. It is spread linearly to 4 and 8 ft/s (200 ft and 20 lbf per
- * 2 ft/s: a faster system needs more scope for fin authority and more tension
- * against drag) and kept flat in depth over 10..100 m, so the paper's goals
- * hold at 6 ft/s whatever the depth. Speeds are rounded to the 1 mm/s LSB
- * (6 ft/s = 1828.8 mm/s -> 1829); 1400/1600/1800 ft = 426720/487680/548640 mm,
- * 50/70/90 lbf = 22241/31138/40034 cN. Real tables come from a steady-state
- * analysis of the cable, loaded from [goal_table]. */
+ * Goal table: generated from the simulator's steady tow of the default model
+ * (sim/PARAMETERS.md) by
+ *   cablesim envelope sim/scenarios/deploy.ini --out DIR --tension-cap 311.38
+ * (DIR/goal_table.ini, values in the firmware's LSBs): ship speed 2..8 ft/s in
+ * 1 ft/s steps (mm/s), vehicle depth 10, 25, 50, 75, 90 m; scope 1600 ft
+ * everywhere; tension the paper's 70 lbf (31138 cN) wherever the vehicle holds
+ * it with 13 % of its thrust in reserve (the paper's operating point) and the
+ * cable leaves the tow point at least 5 deg below the horizontal, else the
+ * largest tension that does: less near the surface (a taut shallow cable runs
+ * forward under the hull) and at 7-8 ft/s (hull drag takes the thrust).
+ * Every entry is a feasible steady tow (tests/sim_app/test_goal_table.c checks
+ * them with the same solver); 8 ft/s at 100 m is not, so the depth axis ends
+ * at 90 m. */
 #define CM_PARAMS_DEFAULT                                                                                    \
     {                                                                                                        \
         .kt_nmps_per_n = 6852176, .ki_pmps_per_ns = 342608800, .int_limit_umps = 304800,                     \
@@ -83,16 +88,22 @@ typedef struct {
         .render_hyst_cn = 20000, .scope_min_mm = 250000, .scope_max_mm = 800000, .scope_jump_max_mm = 150,   \
         .stale_periods = 5, .clear_periods = 5,                                                              \
         .goal = {                                                                                            \
-            .n_speed = 3,                                                                                    \
-            .n_depth = 2,                                                                                    \
+            .n_speed = 7,                                                                                    \
+            .n_depth = 5,                                                                                    \
             .n_lateral = 1,                                                                                  \
-            .n_scope = 6,                                                                                    \
-            .n_tension = 6,                                                                                  \
-            .speed_mmps = {1219, 1829, 2438},                                                                \
-            .depth_cm = {1000, 10000},                                                                       \
+            .n_scope = 35,                                                                                   \
+            .n_tension = 35,                                                                                 \
+            .speed_mmps = {610, 914, 1219, 1524, 1829, 2134, 2438},                                          \
+            .depth_cm = {1000, 2500, 5000, 7500, 9000},                                                      \
             .lateral_dm = {0},                                                                               \
-            .scope_mm = {426720, 426720, 487680, 487680, 548640, 548640},                                    \
-            .tension_cn = {22241, 22241, 31138, 31138, 40034, 40034},                                        \
+            .scope_mm = {487680, 487680, 487680, 487680, 487680, 487680, 487680, 487680, 487680,             \
+                         487680, 487680, 487680, 487680, 487680, 487680, 487680, 487680, 487680,             \
+                         487680, 487680, 487680, 487680, 487680, 487680, 487680, 487680, 487680,             \
+                         487680, 487680, 487680, 487680, 487680, 487680, 487680, 487680},                    \
+            .tension_cn =                                                                                    \
+                {13433, 25706, 31138, 31138, 31138, 14750, 29224, 31138, 31138, 31138, 16523, 31138,         \
+                 31138, 31138, 31138, 18628, 31138, 31138, 31138, 31138, 21024, 31138, 31138, 31138,         \
+                 31138, 23795, 27069, 27072, 27074, 27076, 22337, 22333, 22331, 22330, 22335},               \
         },                                                                                                   \
     }
 

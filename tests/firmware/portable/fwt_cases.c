@@ -75,10 +75,14 @@ static void t_params_default(fwt_t *t)
     FWT_EQ(t, p.rate_max_umps, 762000);
     FWT_EQ(t, p.speed_limit_umps, 457200);
     FWT_EQ(t, p.kv_uhz, 10000);
-    /* the paper's operating point: 6 ft/s -> 1600 ft, 70 lb, at any depth */
-    cm_goal_t g = cm_goal_lookup(&p.goal, 1829, 1000, 0);
+    /* the paper's operating point: 6 ft/s at 50 m -> 1600 ft, 70 lb */
+    cm_goal_t g = cm_goal_lookup(&p.goal, 1829, 5000, 0);
     FWT_EQ(t, g.scope_mm, 487680);
     FWT_EQ(t, g.tension_cn, 31138);
+    /* near the surface less: a taut shallow cable would run under the hull */
+    g = cm_goal_lookup(&p.goal, 1829, 1000, 0);
+    FWT_EQ(t, g.scope_mm, 487680);
+    FWT_CHECK(t, g.tension_cn < 31138);
     g = cm_goal_lookup(&p.goal, 1829, 7777, 0);
     FWT_EQ(t, g.scope_mm, 487680);
     FWT_EQ(t, g.clamped, 0);
@@ -662,12 +666,14 @@ static void t_sup_aux_and_goals(fwt_t *t)
     rig_step(&r);
     FWT_EQ(t, r.out.status & (CM_ST_AUX_INVALID | CM_ST_SAFE_HOLD), 0); /* back in range */
     FWT_CHECK(t, r.out.status & CM_ST_GOAL_CLAMPED);
-    FWT_EQ(t, r.out.scope_goal_mm, 548640);
-    FWT_EQ(t, r.out.tension_goal_cn, 40034);
-    /* 5 ft/s (1524 mm/s): halfway -> 1500 ft = 457200 mm, 60 lbf */
-    r.s.ship_speed_mmps = 1524;
+    FWT_EQ(t, r.out.scope_goal_mm, 487680); /* the 8 ft/s, 50 m entry */
+    FWT_EQ(t, r.out.tension_goal_cn, 22331);
+    /* 6.5 ft/s (1981 mm/s) between 6 and 7 ft/s at 50 m: 31138 + (27072 - 31138) 152/305 cN */
+    r.s.ship_speed_mmps = 1981;
     rig_step(&r);
-    FWT_EQ(t, r.out.scope_goal_mm, 426720 + (int32_t)((60960LL * 305 + 305) / 610));
+    FWT_EQ(t, r.out.status & CM_ST_GOAL_CLAMPED, 0);
+    FWT_EQ(t, r.out.scope_goal_mm, 487680);
+    FWT_CHECK(t, r.out.tension_goal_cn >= 29111 && r.out.tension_goal_cn <= 29112);
     /* overrides */
     r.s.ship_speed_mmps = 1829;
     r.op.op_seq++;

@@ -8,6 +8,16 @@ void fwt_script_params(cm_params_t *p)
     p->scope_min_mm = 470000;
     p->scope_max_mm = 500000;
     cm_goal_table_t *g = &p->goal;
+    /* its own 3 x 2 grid (ship speed 4, 6, 8 ft/s; depth 10, 100 m), not the default table's */
+    const cm_goal_table_t grid = {.n_speed = 3,
+                                  .n_depth = 2,
+                                  .n_lateral = 1,
+                                  .n_scope = 6,
+                                  .n_tension = 6,
+                                  .speed_mmps = {1219, 1829, 2438},
+                                  .depth_cm = {1000, 10000},
+                                  .lateral_dm = {0}};
+    *g = grid;
     const int32_t scope_mm[6] = {480000, 483000, 487680, 490680, 495000, 498000};
     const int32_t tension_cn[6] = {22241, 23241, 31138, 32138, 40034, 41034};
     for (int i = 0; i < 6; i++) {
