@@ -18,7 +18,8 @@ static void on_signal(int sig)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--duration S] [--quiet] "
+    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--dt S] [--integrator NAME] "
+               "[--duration S] [--quiet] "
                "[--realtime]\n"
                "       cablesim --help\n"
                "\n"
@@ -35,6 +36,10 @@ static void usage(FILE *f)
                     CS_TRANSPORTS[i].flag_help[j]);
     }
     fprintf(f, "  --n N            number of cable rods, 1..1000 (overrides [run] n)\n"
+               "  --dt S           integration step in s, 0.0001..0.1, dividing the 0.1 s control period\n"
+               "                   (overrides [run] dt_s)\n"
+               "  --integrator I   semi-implicit (default: stable at any n up to dt = 0.1 s) or rk4 (the\n"
+               "                   explicit reference; needs small steps) (overrides [run] integrator)\n"
                "  --duration S     simulated time in s, > 0 (overrides [run] duration_s)\n"
                "  --quiet          no progress line and no summary on stdout\n"
                "  --realtime       (--transport can) pace the run to the wall clock at the control\n"
@@ -75,7 +80,7 @@ int main(int argc, char **argv)
         return bad_usage("unknown command '%s' (expected 'run')", argv[1]);
 
     const char *scenario_path = NULL, *out_dir = NULL, *transport_name = "inproc";
-    const char *n_arg = NULL, *duration_arg = NULL;
+    const char *n_arg = NULL, *duration_arg = NULL, *dt_arg = NULL, *integrator_arg = NULL;
     int quiet = 0;
     cs_transport_args_t targs;
     memset(&targs, 0, sizeof targs);
@@ -112,6 +117,10 @@ int main(int argc, char **argv)
             slot = &n_arg;
         else if (!strcmp(a, "--duration"))
             slot = &duration_arg;
+        else if (!strcmp(a, "--dt"))
+            slot = &dt_arg;
+        else if (!strcmp(a, "--integrator"))
+            slot = &integrator_arg;
         else {
             int known = 0;
             for (int t = 0; t < CS_N_TRANSPORTS && !known; t++)
@@ -156,6 +165,21 @@ int main(int argc, char **argv)
         if (parse_double(n_arg, &v) || !(v >= 1 && v <= 1000) || v != (int)v)
             return bad_usage("--n '%s' is not an integer in 1..1000", n_arg);
         sc.model.cable.n = (int)v;
+    }
+    if (dt_arg) {
+        char dterr[200];
+        if (parse_double(dt_arg, &v))
+            return bad_usage("--dt '%s' is not a time in s", dt_arg);
+        if (cs_system_dt_check(v, &sc.model.dt_s, dterr, sizeof dterr) != 0) {
+            fprintf(stderr, "cablesim: --dt: %s\n(cablesim --help for usage)\n", dterr);
+            return 2;
+        }
+    }
+    if (integrator_arg) {
+        int ig = cs_integrator_from_name(integrator_arg);
+        if (ig < 0)
+            return bad_usage("--integrator '%s' is not one of semi-implicit, rk4", integrator_arg);
+        sc.model.integrator = ig;
     }
     if (duration_arg) {
         if (parse_double(duration_arg, &v) || !(v > 0 && v <= 1e6))

@@ -16,7 +16,7 @@
 
 #include "cablemgr/cm_io.h"
 
-enum key_type { K_DOUBLE, K_INT, K_VEC3, K_INITIAL, K_SOLVER };
+enum key_type { K_DOUBLE, K_INT, K_VEC3, K_INITIAL, K_SOLVER, K_INTEGRATOR };
 
 typedef struct {
     const char *section;
@@ -36,7 +36,9 @@ typedef struct {
 
 static const key_spec_t KEYS[] = {
     {"run", "n", K_INT, SC(model.cable.n), 1, 1000, CLOSED, REQ},
-    {"run", "dt_s", K_DOUBLE, SC(model.dt_s), 0, 0.1, OPEN, OPT},
+    /* range and divisibility: cs_system_dt_check in check_whole */
+    {"run", "dt_s", K_DOUBLE, SC(model.dt_s), 0, 1e6, OPEN, OPT},
+    {"run", "integrator", K_INTEGRATOR, SC(model.integrator), 0, 0, CLOSED, OPT},
     {"run", "duration_s", K_DOUBLE, SC(duration_s), 0, 1e6, OPEN, REQ},
     {"run", "snapshot_interval_s", K_DOUBLE, SC(snapshot_interval_s), 0.1, 1e6, CLOSED, OPT},
     {"run", "transient_s", K_DOUBLE, SC(transient_s), 0, 1e6, CLOSED, OPT},
@@ -198,7 +200,10 @@ typedef struct {
 static const named_t INITIAL_NAMES[] = {
     {"straight", CS_INITIAL_STRAIGHT}, {"steady", CS_INITIAL_STEADY}, {NULL, 0}};
 static const named_t SOLVER_NAMES[] = {{"newton", CS_LAMBDA_NEWTON}, {"eq33", CS_LAMBDA_EQ33}, {NULL, 0}};
-static const named_t *const NAMES_OF_TYPE[] = {[K_INITIAL] = INITIAL_NAMES, [K_SOLVER] = SOLVER_NAMES};
+static const named_t INTEGRATOR_NAMES[] = {
+    {"semi-implicit", CS_INTEGRATOR_SEMI_IMPLICIT}, {"rk4", CS_INTEGRATOR_RK4}, {NULL, 0}};
+static const named_t *const NAMES_OF_TYPE[] = {
+    [K_INITIAL] = INITIAL_NAMES, [K_SOLVER] = SOLVER_NAMES, [K_INTEGRATOR] = INTEGRATOR_NAMES};
 
 static int set_named(parse_t *p, const key_spec_t *k, unsigned char *base, const named_t *names,
                      const char *value)
@@ -258,6 +263,7 @@ static int set_key(parse_t *p, const key_spec_t *k, const char *value)
     }
     case K_INITIAL:
     case K_SOLVER:
+    case K_INTEGRATOR:
         return set_named(p, k, base, NAMES_OF_TYPE[k->type], value);
     }
     return 0;
@@ -478,11 +484,11 @@ static int check_whole(parse_t *p)
             return fail(p, KEYS[i].section, KEYS[i].key, "missing required key");
         }
     }
-    /* the control period must be a whole number of integration steps */
-    double steps = 0.1 / sc->model.dt_s;
+    /* within its bounds, and the control period a whole number of steps */
     p->rd.line = p->seen[key_index("dt_s")];
-    if (fabs(steps - floor(steps + 0.5)) > 1e-9 * steps)
-        return fail(p, "run", "dt_s", "%.9g s does not divide the 0.1 s control period", sc->model.dt_s);
+    char dterr[200];
+    if (cs_system_dt_check(sc->model.dt_s, &sc->model.dt_s, dterr, sizeof dterr) != 0)
+        return fail(p, "run", "dt_s", "%s", dterr);
     double snaps = sc->snapshot_interval_s / 0.1;
     if (p->seen[key_index("snapshot_interval_s")])
         p->rd.line = p->seen[key_index("snapshot_interval_s")];

@@ -1,4 +1,5 @@
 #include "cablesim/summary.h"
+#include "cablesim/system.h"
 
 #include <math.h>
 #include <signal.h>
@@ -169,14 +170,19 @@ void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *
     if (s->stiff_steps > 0 && rate_per_s > 0) {
         /* The step goes on past the limit (RK4 may stay bounded for a while),
          * so the user must be told that the numbers are not to be trusted. */
-        const double safe_dt_s = CS_RK4_STABLE_RATE_DT / rate_per_s;
-        const double k = ceil(0.1 / safe_dt_s - 1e-9); /* dt must divide the 0.1 s period */
+        /* Only RK4 counts stiff steps. The advice is a step the parser
+         * accepts (a divisor of 0.1 s that prints exactly), or none. */
+        const double advice_dt_s = cs_system_dt_advice(CS_RK4_STABLE_RATE_DT / rate_per_s);
         put(&o,
             "WARNING: %ld steps exceeded explicit RK4's drag-stiffness limit (%s drag rate %.1f /s x dt "
-            "%.4g s = %.2f > %.3f): results after them are not accurate and may diverge; use dt_s <= %.3g s "
-            "(e.g. %.4g s, a divisor of 0.1 s). ",
+            "%.4g s = %.2f > %.3f): results after them are not accurate and may diverge; ",
             s->stiff_steps, diverged ? "peak before the blow-up," : "peak", rate_per_s, s->dt_s,
-            rate_per_s * s->dt_s, CS_RK4_STABLE_RATE_DT, safe_dt_s, 0.1 / k);
+            rate_per_s * s->dt_s, CS_RK4_STABLE_RATE_DT);
+        if (advice_dt_s > 0)
+            put(&o, "use integrator = semi-implicit (stable at any step), or RK4 with dt_s = %g s. ", advice_dt_s);
+        else
+            put(&o, "use integrator = semi-implicit (stable at any step): no RK4 step from %g s up is stable. ",
+                CS_DT_MIN_S);
     }
     double sim_s = s->t_s - s->first_t_s;
     put(&o, "Wall time %.2f s (CPU %.2f s; initial state %.2f s before)", m->wall_s, m->cpu_s,

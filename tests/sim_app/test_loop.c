@@ -48,6 +48,7 @@ static char dir[64];
 /* When > 0: the step and rod count instead of the scenario's. */
 static double dt_override_s;
 static int n_override;
+static int rk4_override;
 
 static int run(recorder_t *r, double duration_s, int corrupt_at)
 {
@@ -57,6 +58,8 @@ static int run(recorder_t *r, double duration_s, int corrupt_at)
     sc.model.cable.n = n_override > 0 ? n_override : 5;
     if (dt_override_s > 0)
         sc.model.dt_s = dt_override_s;
+    if (rk4_override)
+        sc.model.integrator = CS_INTEGRATOR_RK4;
     sc.duration_s = duration_s;
     memset(r, 0, sizeof *r);
     r->inner = cs_link_inproc_open(&params, err, sizeof err);
@@ -165,9 +168,11 @@ static void test_failed_lambda_solve_is_counted(void **state)
     recorder_t r;
     dt_override_s = 0.1;
     n_override = 50;
+    rk4_override = 1;
     int rc = run(&r, 6.0, -1);
     dt_override_s = 0;
     n_override = 0;
+    rk4_override = 0;
     assert_int_equal(rc, 1);
     char text[4096];
     read_summary(text, sizeof text);

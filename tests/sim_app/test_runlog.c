@@ -136,7 +136,7 @@ static void test_summary_stiffness_warning(void **state)
     cs_summary_format(&s, &m, text, sizeof text);
     assert_null(strstr(text, "WARNING"));
     /* a drag rate of 200 /s at dt = 20 ms is 4.0 > 2.785: dt must be <= 2.785 / 200 = 13.9 ms, and
-     * the largest divisor of 0.1 s below that is 12.5 ms */
+     * the largest divisor of 0.1 s below that which prints exactly (so the parser accepts it) is 12.5 ms */
     cs_summary_add(&s, 1.0, 100, 100, 70, 70, 0, 1, 0);
     cs_summary_add_stiffness(&s, 0.02, 4.0, 3);
     cs_summary_add(&s, 1.1, 100, 100, 70, 70, 0, 1, 0);
@@ -144,7 +144,13 @@ static void test_summary_stiffness_warning(void **state)
     cs_summary_format(&s, &m, text, sizeof text);
     if (!strstr(text,
                 "WARNING: 3 steps exceeded explicit RK4's drag-stiffness limit (peak drag rate 200.0 /s") ||
-        !strstr(text, "use dt_s <= 0.0139 s (e.g. 0.0125 s"))
+        !strstr(text, "use integrator = semi-implicit (stable at any step), or RK4 with dt_s = 0.0125 s."))
+        fail_msg("%s", text);
+    /* beyond any accepted RK4 step, only the other integrator is advised */
+    cs_summary_add(&s, 1.2, 100, 100, 70, 70, 0, 1, 0);
+    cs_summary_add_stiffness(&s, 0.02, 2.785 * 0.02 / 5e-5, 4);
+    cs_summary_format(&s, &m, text, sizeof text);
+    if (!strstr(text, "no RK4 step from 0.0001 s up is stable"))
         fail_msg("%s", text);
 }
 
@@ -169,7 +175,7 @@ static void test_summary_diverged(void **state)
     assert_true(cs_summary_diverged(&s, &m));
     cs_summary_format(&s, &m, text, sizeof text);
     if (!strstr(text, "DIVERGED: explicit RK4 went past its drag-stiffness limit at t = 0.5 s") ||
-        !strstr(text, "drag rate 200.0 /s") || !strstr(text, "use dt_s <= 0.0139 s (e.g. 0.0125 s") ||
+        !strstr(text, "drag rate 200.0 /s") || !strstr(text, "RK4 with dt_s = 0.0125 s.") ||
         strstr(text, "Final scope") || strstr(text, "on CPU time") ||
         !strstr(text, "too short to measure a real-time factor"))
         fail_msg("%s", text);

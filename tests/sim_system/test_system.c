@@ -171,13 +171,16 @@ static void test_critical_angle(void **st)
     run_critical(1.0, 0.0);  /* towed through still water */
 }
 
-static void test_operating_point(void **st)
+/* The operating point as a steady state of each integrator at its step. */
+static void run_operating_point(int integrator, double dt_s)
 {
-    (void)st;
     const int n = 20;
     const double S = 1600 * FT_M, U = 6 * FT_M, T = 70 * LBF_N, depth = 50.0;
     cs_system_model_t m;
     cs_system_model_default(&m, n);
+    m.integrator = integrator;
+    m.dt_s = dt_s;
+    printf("-- %s, dt %g s\n", cs_integrator_name(integrator), dt_s);
     cs_system_t *s = make(&m);
     int rc = cs_system_init_steady(s, S, U, depth, T, err, sizeof err);
     if (rc != 0)
@@ -201,7 +204,8 @@ static void test_operating_point(void **st)
 
     /* Free run of the whole model at fixed commands: a steady state stays put. */
     double t0 = o.tension_n, max_dt = 0.0, max_e = 0.0;
-    for (int i = 0; i < 3000; i++) {
+    const int steps = (int)lround(60.0 / dt_s);
+    for (int i = 0; i < steps; i++) {
         rc = cs_system_step(s, err, sizeof err);
         if (rc != 0)
             fprintf(stderr, "step: %s\n", err);
@@ -218,11 +222,20 @@ static void test_operating_point(void **st)
     assert_true(fabs(standoff2 - standoff) < 0.5);
     assert_true(max_e < 1e-3);
     assert_int_equal(o.lambda_failures, 0);
-    /* Inside RK4's stability bound for the drag (dt = 20 ms). */
-    printf("drag rate * dt %.3f (stable below 2.785)\n", o.drag_rate_dt);
-    assert_true(o.drag_rate_dt < 2.785);
+    /* RK4: inside its stability bound for the drag (dt = 20 ms); the
+     * semi-implicit step has none (and counts no stiff steps) */
+    printf("drag rate * dt %.3f (RK4 stable below 2.785)\n", o.drag_rate_dt);
+    if (integrator == CS_INTEGRATOR_RK4)
+        assert_true(o.drag_rate_dt < 2.785);
     assert_int_equal(o.stiff_steps, 0);
     cs_system_free(s);
+}
+
+static void test_operating_point(void **st)
+{
+    (void)st;
+    run_operating_point(CS_INTEGRATOR_RK4, 0.02);
+    run_operating_point(CS_INTEGRATOR_SEMI_IMPLICIT, 0.1);
 }
 
 /* Residual |J^-1 F| of the stabilized constraint at the system's lambda,
@@ -447,6 +460,7 @@ static void test_energy_through_system_step(void **st)
     cs_system_model_t m;
     cs_system_model_default(&m, n);
     vacuum(&m);
+    m.integrator = CS_INTEGRATOR_RK4;
     m.dt_s = 2e-3;
     cs_system_t *s = make(&m);
     /* released at rest from a bent 3-D shape, swung forward and sideways */
@@ -499,6 +513,7 @@ static void run_dt(int tip_mode, double dt, double t_end, double out[4])
     const int n = 10;
     cs_system_model_t m;
     cs_system_model_default(&m, n);
+    m.integrator = CS_INTEGRATOR_RK4;
     m.dt_s = dt;
     m.constraint.tip_mode = tip_mode;
     /* The solve's tolerance well below the step's error, so that what is
@@ -568,6 +583,8 @@ static void test_dense_oracle_same_run(void **st)
     for (int k = 0; k < 2; k++) {
         cs_system_model_t m;
         cs_system_model_default(&m, n);
+        m.integrator = CS_INTEGRATOR_RK4;
+        m.dt_s = 0.02;
         m.dense_oracle = k;
         cs_system_t *s = make(&m);
         double *d = arc(n, 0.3, 0.6, 1.0);

@@ -122,6 +122,22 @@ void cs_cable_tow_force(const cs_cable_work_t *w, const double lambda_n[3], doub
  * a light cable is what limits an explicit step: RK4 is stable for
  * dt < ~2.8 / rate (2.785 is its real-axis stability bound). */
 double cs_cable_work_drag_rate(const cs_cable_work_t *w);
+/* The linearly implicit (semi-implicit Euler) step of length h_s > 0, or 0
+ * (the default) for plain accelerations. With h > 0, cs_cable_aba and
+ * cs_cable_aba_qdd return the step's accelerations (qd' - qd)/h, a_P likewise,
+ * solving (M + h D + h^2 K) qdd = f + ...: D the Jacobian of each rod's drag
+ * (normal and axial, relative to the current), K the geometric stiffness of
+ * each rod under the tension of cs_cable_work_keep_tension; both are per rod,
+ * so the recursion stays O(n) (sim/src/system/README.md derives it). */
+void cs_cable_work_set_step(cs_cable_work_t *w, double h_s);
+/* After cs_cable_aba, for the solved lambda: keeps each rod's tension (the
+ * pull at its outboard end along it, >= 0) for the next implicit evaluation. */
+void cs_cable_work_keep_tension(cs_cable_work_t *w, const double lambda_n[3]);
+/* The kept tensions (n), or NULL before the first cs_cable_work_keep_tension. */
+const double *cs_cable_work_tension(const cs_cable_work_t *w);
+/* After cs_cable_aba: the force of rod j-1 on rod j through hinge j (hinge 0:
+ * the ship's), 3n doubles, for a tip force lambda. */
+void cs_cable_hinge_forces(const cs_cable_work_t *w, const double lambda_n[3], double *force_n);
 /* 0-based rod whose hinge made the last cs_cable_aba fail, -1 if none. */
 int cs_cable_work_singular_rod(const cs_cable_work_t *w);
 

@@ -23,6 +23,7 @@ typedef struct {
 typedef struct {
     double acc_mps2[3];                /* vehicle acceleration */
     double dacc_dlambda[3];            /* diagonal of d acc / d lambda (the Jacobian is diagonal) */
+    double dacc_dvel[3];               /* diagonal of d acc / d vel (<= 0: drag and the loops' damping) */
     double speed_int_rate;             /* d speed_int_m / dt (anti-reset windup included) */
     double depth_int_rate;             /* d depth_int_ms / dt */
     double thrust_n, vertical_force_n; /* after saturation */

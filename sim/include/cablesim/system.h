@@ -67,6 +67,45 @@ typedef struct {
     int tip_mode; /* enum cs_tip_mode */
 } cs_constraint_model_t;
 
+/* The fixed-step integrator of cs_system_step. SEMI_IMPLICIT (the default):
+ * one linearly implicit Euler step per dt, the drag's Jacobian and the rods'
+ * geometric stiffness folded into the order-n recursion, the tip constraint
+ * discretised implicitly; stable at any n up to dt = 0.1 s (first order). RK4:
+ * classical explicit RK4 (fourth order), stable only while the cable's drag
+ * rate x dt < 2.785 and its fastest rod mode x dt < 2.8 (sim/PARAMETERS.md);
+ * the reference. sim/src/system/README.md derives both. */
+enum cs_integrator { CS_INTEGRATOR_SEMI_IMPLICIT = 0, CS_INTEGRATOR_RK4 = 1 };
+/* "semi-implicit" / "rk4"; NULL for an unknown value. */
+const char *cs_integrator_name(int integrator);
+/* The enum for a name, -1 when unknown. */
+int cs_integrator_from_name(const char *name);
+
+
+/* The step's bounds: at most the 0.1 s control period (a step never spans two
+ * commands); at least 0.1 ms: below it a run of the paper's length is more
+ * than 10^7 steps and round-off in the increments, not the step, sets the error. */
+#define CS_DT_MIN_S 1e-4
+#define CS_DT_MAX_S 0.1
+
+/* The rule every step must meet (scenario dt_s, --dt, a model): within
+ * [CS_DT_MIN_S, CS_DT_MAX_S] and 0.1 s / dt a whole number of steps within
+ * 1e-5 (so any divisor printed with 6 digits is accepted). 0 and *snapped_s =
+ * exactly 0.1 s / k; -1 and a message naming the bound or the nearest
+ * accepted steps. */
+int cs_system_dt_check(double dt_s, double *snapped_s, char *err, size_t err_len);
+/* The largest accepted step <= dt_max_s that prints exactly (0.1 s / k with k
+ * = 2^a 5^b: 0.1, 0.05, 0.04, 0.025, 0.02, 0.0125, 0.01, ...), or 0 when even
+ * CS_DT_MIN_S is above dt_max_s. For advice a user can paste. */
+static inline double cs_system_dt_advice(double dt_max_s)
+{
+    double best = 0.0;
+    for (int a = 1; a <= 1000; a *= 2)
+        for (int b = a; b <= 1000; b *= 5)
+            if (CS_DT_MAX_S / b <= dt_max_s && CS_DT_MAX_S / b > best)
+                best = CS_DT_MAX_S / b;
+    return best;
+}
+
 typedef struct {
     cs_cable_model_t cable;
     cs_ship_model_t ship;
@@ -74,7 +113,8 @@ typedef struct {
     cs_winch_model_t winch;
     cs_current_model_t current;
     cs_constraint_model_t constraint;
-    double dt_s;        /* fixed integration step (RK4) */
+    double dt_s;        /* fixed integration step, CS_DT_MIN_S..CS_DT_MAX_S */
+    int integrator;     /* enum cs_integrator */
     double min_scope_m; /* the run fails below this scope (winch emptied) */
     int dense_oracle;   /* 1: G, H and the hinge accelerations from the dense O(n^3) oracle
                            (benchmarks and cross-checks; the tow tension is then not observed) */
@@ -107,8 +147,8 @@ typedef struct {
     double uuv_thrust_n, uuv_vertical_force_n; /* actuator outputs after saturation */
     double tow_tension_n;                      /* |force of the ship on the cable| at the tow point */
     double drag_rate_dt; /* max over the last step of the cable's drag stiffness * dt; RK4 is
-                            stable below 2.785 (see PARAMETERS.md) */
-    long stiff_steps;    /* cumulative steps with drag_rate_dt above 2.785 */
+                            stable below 2.785 (see PARAMETERS.md); the semi-implicit step at any */
+    long stiff_steps;    /* cumulative RK4 steps with drag_rate_dt above 2.785 (0 semi-implicit) */
     int n_nodes;
     const double *node_pos_m; /* 3 * n_nodes, valid until the next step */
 } cs_system_obs_t;
@@ -150,8 +190,8 @@ void cs_system_set_cancel(cs_system_t *s, volatile sig_atomic_t *cancel);
 int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char *err, size_t err_len);
 
 void cs_system_set_cmd(cs_system_t *s, const cs_system_cmd_t *cmd);
-/* One fixed step; < 0 on a failure that ends the run (message in err),
- * including a lambda solve that did not converge. */
+/* One fixed step of the model's integrator; < 0 on a failure that ends the
+ * run (message in err), including a lambda solve that did not converge. */
 int cs_system_step(cs_system_t *s, char *err, size_t err_len);
 void cs_system_observe(const cs_system_t *s, cs_system_obs_t *obs);
 
@@ -170,6 +210,10 @@ typedef struct {
 } cs_system_tip_t;
 void cs_system_tip_state(cs_system_t *s, cs_system_tip_t *tip);
 
+/* Switches the integrator (enum cs_integrator) and step on the current state
+ * (values as cs_system_new validates them; the initial-state relaxation and
+ * tests). */
+void cs_system_set_integrator(cs_system_t *s, int integrator, double dt_s);
 /* Switches the lambda solver (enum cs_lambda_solver) on the current state. */
 void cs_system_set_solver(cs_system_t *s, int solver);
 /* One derivative evaluation at the current state (bench: per-evaluation time). */

@@ -27,6 +27,17 @@ struct cs_cable_work {
     double *StK;  /* 6n  S^T K, 2x3 */
     double *f1;   /* 2n */
     double *c1;   /* 6n  2x3 */
+    /* the linearly implicit step (cs_cable_work_set_step) */
+    double step_h;    /* 0: plain accelerations */
+    double *damp;     /* 9n  -dF/dv of each rod's drag at its midpoint */
+    double *tension;  /* n   rod tensions (>= 0) of the last cs_cable_work_keep_tension */
+    int have_tension; /* tension[] holds values */
+    /* per hinge, to recover the hinge forces for a given lambda */
+    double *Mh3; /* 18n rows 0..2 of Mh_j */
+    double *bh3; /* 3n */
+    double *K3;  /* 9n */
+    double *Ag;  /* 6n  A_j = Ag_j + Ah_j lambda */
+    double *Ah;  /* 18n */
     double tip_pos[3], tip_vel[3], tip_nu[3];
     double len_m;
     double drag_rate_per_s;
@@ -44,9 +55,11 @@ cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m)
     if (!w)
         return NULL;
     const size_t n = (size_t)m->n;
-    double **const slots[] = {&w->u,    &w->ax,  &w->zeta, &w->bias, &w->tau, &w->U,
-                              &w->Dinv, &w->Stb, &w->StK,  &w->f1,   &w->c1};
-    const size_t lens[] = {3 * n, 6 * n, 6 * n, 6 * n, 2 * n, 12 * n, 4 * n, 2 * n, 6 * n, 2 * n, 6 * n};
+    double **const slots[] = {&w->u,  &w->ax,   &w->zeta,    &w->bias, &w->tau, &w->U,   &w->Dinv, &w->Stb,
+                              &w->StK, &w->f1,  &w->c1,      &w->damp, &w->Mh3, &w->bh3, &w->K3,   &w->Ag,
+                              &w->Ah,  &w->tension};
+    const size_t lens[] = {3 * n, 6 * n,  6 * n, 6 * n,  2 * n, 12 * n, 4 * n,  2 * n, 6 * n,
+                           2 * n, 6 * n, 9 * n, 18 * n, 3 * n, 9 * n,  6 * n, 18 * n, n};
     w->block = cs__block_alloc(slots, lens, sizeof lens / sizeof lens[0]);
     if (!w->block) {
         free(w);
@@ -97,6 +110,39 @@ static void rod_inertia(const cs__cable_derived_t *d, const double u[3], double 
             M[r + 3][c + 3] = L * L * L / 3.0 * mn * (id - uu);
         }
     }
+}
+
+/* Rod j's inertia of the step: with step h > 0, the implicit terms are added.
+ * Drag at the midpoint, F(v + h a_mid) ~ F - h Dj a_mid with a_mid = B A + bias,
+ * B = [I, -(L/2) u~]: + h B^T Dj B. The tension T_j of the last step acting at
+ * the rod's end: rotating the rod by dtheta turns its moment by -T L (I - u u^T)
+ * dtheta (geometric stiffness), dtheta = h (omega + h alpha): + h^2 T L (I - u u^T)
+ * on the angular block. Both annihilate rotation about u, as the rod's own
+ * inertia does, so the recursion's spherical-joint identities still hold. */
+static void body_inertia(const cs__cable_derived_t *d, const cs_cable_work_t *w, int j, double M[6][6])
+{
+    const double *u = w->u + 3 * j;
+    rod_inertia(d, u, M);
+    const double h = w->step_h;
+    if (!(h > 0.0))
+        return;
+    const double L = d->len_m, *D = w->damp + 9 * j;
+    double uk[3][3], DU[3][3], UD[3][3];
+    skew(u, 1.0, uk);
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++) {
+            DU[r][c] = D[3 * r] * uk[0][c] + D[3 * r + 1] * uk[1][c] + D[3 * r + 2] * uk[2][c];
+            UD[r][c] = uk[r][0] * D[c] + uk[r][1] * D[3 + c] + uk[r][2] * D[6 + c];
+        }
+    const double kt = w->have_tension ? h * h * w->tension[j] * L : 0.0;
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++) {
+            const double uDu = UD[r][0] * uk[0][c] + UD[r][1] * uk[1][c] + UD[r][2] * uk[2][c];
+            M[r][c] += h * D[3 * r + c];
+            M[r][c + 3] += -0.5 * h * L * DU[r][c];
+            M[r + 3][c] += 0.5 * h * L * UD[r][c];
+            M[r + 3][c + 3] += -0.25 * h * L * L * uDu + kt * ((r == c ? 1.0 : 0.0) - u[r] * u[c]);
+        }
 }
 
 /* X^T [A, 0; 0, 0] X for X = [I, E; 0, I], E = -L u~: moves the purely
@@ -183,8 +229,8 @@ static void kinematic_pass(const cs_cable_model_t *m, const cs_cable_state_t *s,
             mid_pos[i] = pos[i] + 0.5 * L * u[i];
             mid_vel[i] = vel[i] + 0.5 * (Ld * u[i] + L * ou[i]);
         }
-        double rate;
-        cs__rod_force(m, d, env, j, u, mid_pos, mid_vel, F, &rate);
+        double rate, *Dj = w->step_h > 0.0 ? w->damp + 9 * j : NULL;
+        cs__rod_force(m, d, env, j, u, mid_pos, mid_vel, F, &rate, Dj);
         if (rate > w->drag_rate_per_s)
             w->drag_rate_per_s = rate;
         v3_cross(u, F, uF);
@@ -192,6 +238,20 @@ static void kinematic_pass(const cs_cable_model_t *m, const cs_cable_state_t *s,
         for (int i = 0; i < 3; i++) {
             b[i] = 0.5 * L * L * lw[i] - F[i];
             b[3 + i] = L * L * L / 3.0 * d->mu_normal_kgpm * uw[i] - 0.5 * L * uF[i];
+        }
+        if (Dj) {
+            /* the implicit step's bias (body_inertia): + h Dj (L/2) wv at the
+             * midpoint, + h T L (I - u u^T) omega on the moment */
+            const double h = w->step_h;
+            double gd[3], ug[3];
+            for (int i = 0; i < 3; i++)
+                gd[i] = 0.5 * h * L * (Dj[3 * i] * wv[0] + Dj[3 * i + 1] * wv[1] + Dj[3 * i + 2] * wv[2]);
+            v3_cross(u, gd, ug);
+            const double kt = w->have_tension ? h * w->tension[j] * L : 0.0, uo = v3_dot(u, omega);
+            for (int i = 0; i < 3; i++) {
+                b[i] += gd[i];
+                b[3 + i] += 0.5 * L * ug[i] + kt * (omega[i] - uo * u[i]);
+            }
         }
         cs__hinge_torque(d, j, q, qd, w->tau + 2 * j);
         /* on to Q_{j+1} */
@@ -230,6 +290,62 @@ void cs_cable_tow_force(const cs_cable_work_t *w, const double lambda_n[3], doub
     }
 }
 
+void cs_cable_work_set_step(cs_cable_work_t *w, double h_s)
+{
+    w->step_h = h_s > 0.0 ? h_s : 0.0;
+}
+
+void cs_cable_hinge_forces(const cs_cable_work_t *w, const double lambda_n[3], double *force_n)
+{
+    for (int j = 0; j < w->n; j++) {
+        const double *g = w->Ag + 6 * j, *h = w->Ah + 18 * j;
+        const double *M3 = w->Mh3 + 18 * j, *b3 = w->bh3 + 3 * j, *K3 = w->K3 + 9 * j;
+        double A[6];
+        for (int r = 0; r < 6; r++)
+            A[r] = g[r] + h[3 * r] * lambda_n[0] + h[3 * r + 1] * lambda_n[1] + h[3 * r + 2] * lambda_n[2];
+        for (int r = 0; r < 3; r++) {
+            double f = b3[r] + K3[3 * r] * lambda_n[0] + K3[3 * r + 1] * lambda_n[1] + K3[3 * r + 2] * lambda_n[2];
+            for (int c = 0; c < 6; c++)
+                f += M3[6 * r + c] * A[c];
+            force_n[3 * j + r] = f;
+        }
+    }
+}
+
+void cs_cable_work_keep_tension(cs_cable_work_t *w, const double lambda_n[3])
+{
+    const int n = w->n;
+    for (int j = 0; j < n; j++) {
+        const double *u = w->u + 3 * j;
+        double T;
+        if (j == n - 1) {
+            T = v3_dot(u, lambda_n);
+        } else {
+            /* -F_{j+1}: the pull of rod j+1 on rod j's end */
+            const double *g = w->Ag + 6 * (j + 1), *h = w->Ah + 18 * (j + 1);
+            const double *M3 = w->Mh3 + 18 * (j + 1), *b3 = w->bh3 + 3 * (j + 1), *K3 = w->K3 + 9 * (j + 1);
+            double A[6], F[3];
+            for (int r = 0; r < 6; r++)
+                A[r] = g[r] + h[3 * r] * lambda_n[0] + h[3 * r + 1] * lambda_n[1] + h[3 * r + 2] * lambda_n[2];
+            for (int r = 0; r < 3; r++) {
+                double f = b3[r] + K3[3 * r] * lambda_n[0] + K3[3 * r + 1] * lambda_n[1] + K3[3 * r + 2] * lambda_n[2];
+                for (int c = 0; c < 6; c++)
+                    f += M3[6 * r + c] * A[c];
+                F[r] = f;
+            }
+            T = -v3_dot(u, F);
+        }
+        /* a compressed rod would add negative stiffness: left explicit */
+        w->tension[j] = isfinite(T) && T > 0.0 ? T : 0.0;
+    }
+    w->have_tension = 1;
+}
+
+const double *cs_cable_work_tension(const cs_cable_work_t *w)
+{
+    return w->have_tension ? w->tension : NULL;
+}
+
 double cs_cable_work_drag_rate(const cs_cable_work_t *w)
 {
     return w->drag_rate_per_s;
@@ -253,7 +369,7 @@ int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_
 
     /* backward pass */
     double Mh[6][6], bh[6], K[6][3];
-    rod_inertia(&d, w->u + 3 * (n - 1), Mh);
+    body_inertia(&d, w, n - 1, Mh);
     memcpy(bh, w->bias + 6 * (n - 1), sizeof bh);
     {
         double sk[3][3];
@@ -284,6 +400,16 @@ int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_
         if (!(D[0][0] * D[1][1] - D[0][1] * D[1][0] > 1e-12 * trace * trace) && w->singular_rod < 0)
             w->singular_rod = j;
         inv2(D, Di);
+        {
+            double *M3 = w->Mh3 + 18 * j, *b3 = w->bh3 + 3 * j, *K3 = w->K3 + 9 * j;
+            for (int r = 0; r < 3; r++) {
+                b3[r] = bh[r];
+                for (int c = 0; c < 6; c++)
+                    M3[6 * r + c] = Mh[r][c];
+                for (int c = 0; c < 3; c++)
+                    K3[3 * r + c] = K[r][c];
+            }
+        }
         if (j == 0) {
             memcpy(w->tow_M, Mh, sizeof Mh);
             memcpy(w->tow_b, bh, sizeof bh);
@@ -343,7 +469,7 @@ int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_
         /* body j-1 plus what hangs from it */
         double Ms[6][6], by[6];
         shift_inertia(Ap, up, L, Ms);
-        rod_inertia(&d, up, Mh);
+        body_inertia(&d, w, j - 1, Mh);
         for (int r = 0; r < 6; r++)
             for (int c = 0; c < 6; c++)
                 Mh[r][c] += Ms[r][c];
@@ -414,6 +540,8 @@ int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_
         }
         memcpy(g, ge, sizeof g);
         memcpy(h, he, sizeof h);
+        memcpy(w->Ag + 6 * j, g, sizeof g);
+        memcpy(w->Ah + 18 * j, h, sizeof h);
         if (j == 0) {
             memcpy(w->tow_g, g, sizeof g);
             memcpy(w->tow_h, h, sizeof h);

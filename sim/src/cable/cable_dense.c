@@ -197,7 +197,7 @@ static void assemble(const cs_cable_model_t *m, const cs_cable_state_t *s, const
             pm[i] = Qj[i] + 0.5 * L * u[i];
             vm[i] = d->vQ[3 * j + i] + 0.5 * (Ld * u[i] + L * ud[i]);
         }
-        cs__rod_force(m, &dv, env, j, u, pm, vm, F, NULL);
+        cs__rod_force(m, &dv, env, j, u, pm, vm, F, NULL, NULL);
         point_jacobian(d, j, pm, d->J);
         for (int r = 0; r < cols; r++)
             d->rhs0[r] += d->J[r] * F[0] + d->J[N + r] * F[1] + d->J[2 * N + r] * F[2];

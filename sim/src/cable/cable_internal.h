@@ -82,10 +82,13 @@ void cs__hinge_frame(const double parent[3][3], double q1, double q2, double a1[
  * the water (Eq. 23), wet weight (Eq. 25), and on rod 0 the mass-flux force
  * (Eq. 26), whose velocity is that of the midpoint relative to the tow point.
  * drag_rate_per_s (may be NULL): the largest rate of the drag's linearization
- * per apparent mass, normal rho Cdn D |vn| / mu_n and axial rho pi D Cf |v1| / mu_a. */
+ * per apparent mass, normal rho Cdn D |vn| / mu_n and axial rho pi D Cf |v1| / mu_a.
+ * damping (may be NULL): -dF/dv of the drag at the midpoint, 3x3 row-major,
+ * symmetric positive semidefinite: 2 ka |v1| u u^T + kn (|vn| (I - u u^T) +
+ * vn vn^T / |vn|) (the implicit step folds it into the rod's inertia). */
 void cs__rod_force(const cs_cable_model_t *m, const cs__cable_derived_t *d, const cs_cable_env_t *env, int j,
                    const double u[3], const double mid_pos[3], const double mid_vel[3], double force_n[3],
-                   double *drag_rate_per_s);
+                   double *drag_rate_per_s, double damping[9]);
 
 /* Generalized hinge forces (spring + damper) of hinge j. */
 static inline void cs__hinge_torque(const cs__cable_derived_t *d, int j, const double *q, const double *qd,

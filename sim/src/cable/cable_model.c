@@ -151,10 +151,12 @@ void cs__hinge_frame(const double parent[3][3], double q1, double q2, double a1[
 
 void cs__rod_force(const cs_cable_model_t *m, const cs__cable_derived_t *d, const cs_cable_env_t *env, int j,
                    const double u[3], const double mid_pos[3], const double mid_vel[3], double force_n[3],
-                   double *drag_rate_per_s)
+                   double *drag_rate_per_s, double damping[9])
 {
     if (drag_rate_per_s)
         *drag_rate_per_s = 0.0;
+    if (damping)
+        memset(damping, 0, 9 * sizeof(double));
     const double L = d->len_m;
     force_n[0] = 0.0;
     force_n[1] = 0.0;
@@ -178,6 +180,15 @@ void cs__rod_force(const cs_cable_model_t *m, const cs__cable_derived_t *d, cons
             const double rn = 2.0 * kn * vn_mag / (d->mu_normal_kgpm * L);
             const double ra = 2.0 * ka * fabs(v1) / (d->mu_axial_kgpm * L);
             *drag_rate_per_s = rn > ra ? rn : ra;
+        }
+        if (damping) {
+            const double ca = 2.0 * ka * fabs(v1), cn = kn * vn_mag;
+            const double cv = vn_mag > 0.0 ? kn / vn_mag : 0.0;
+            for (int r = 0; r < 3; r++)
+                for (int c = 0; c < 3; c++) {
+                    const double uu = u[r] * u[c];
+                    damping[3 * r + c] = ca * uu + cn * ((r == c ? 1.0 : 0.0) - uu) + cv * vn[r] * vn[c];
+                }
         }
     }
     if (j == 0 && !(m->flags & CS_CABLE_NO_MASS_FLUX)) {

@@ -44,6 +44,9 @@ void cs_system_model_default(cs_system_model_t *m, int n)
         .max_iter = 50,
         .tip_mode = CS_TIP_VEHICLE,
     };
-    m->dt_s = 0.02;
+    /* one step per control tick: the semi-implicit step is stable there at any
+     * n and meets the accuracy of sim/src/system/README.md */
+    m->dt_s = 0.1;
+    m->integrator = CS_INTEGRATOR_SEMI_IMPLICIT;
     m->min_scope_m = 5.0;
 }

@@ -1,8 +1,12 @@
 /* Ship + winch + cable + UUV: one flat state vector, one derivative function,
- * classical RK4 at a fixed step with the lambda solve in every stage. The
- * derivative at the end of a step is kept as the first stage of the next one
- * (and gives the observation its lambda, constraint error and node positions),
- * so a step costs four cable evaluations. */
+ * two fixed-step integrators (README.md derives both).
+ * - semi-implicit (default): one linearly implicit Euler step, the cable's
+ *   drag Jacobian and geometric stiffness in the recursion, the tip constraint
+ *   discretised for the step; one cable evaluation per step.
+ * - rk4: classical RK4 with the lambda solve in every stage; the derivative at
+ *   the end of a step is kept as the first stage of the next one (and gives the
+ *   observation its lambda, constraint error and node positions), so a step
+ *   costs four cable evaluations. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -61,7 +65,15 @@ static int model_check(const cs_system_model_t *m, char *err, size_t err_len)
         set_err(err, err_len, "cable: %s", cerr);
         return -1;
     }
-    CHECK(pos_finite(m->dt_s) && m->dt_s <= 1.0, "dt_s must be in (0, 1] s, got %g", m->dt_s);
+    CHECK(isfinite(m->dt_s) && m->dt_s >= CS_DT_MIN_S * (1.0 - 1e-9),
+          "dt_s must be at least %g s (the lower bound: below it round-off, not the step, sets the error), got %g",
+          CS_DT_MIN_S, m->dt_s);
+    CHECK(m->dt_s <= CS_DT_MAX_S * (1.0 + 1e-9),
+          "dt_s must be at most %g s (the upper bound: the control period), got %g", CS_DT_MAX_S, m->dt_s);
+    CHECK(cs_integrator_name(m->integrator) != NULL, "integrator must be %d (semi-implicit) or %d (rk4), got %d",
+          CS_INTEGRATOR_SEMI_IMPLICIT, CS_INTEGRATOR_RK4, m->integrator);
+    CHECK(!m->dense_oracle || m->integrator == CS_INTEGRATOR_RK4,
+          "dense_oracle evaluates plain accelerations: it needs integrator rk4");
     CHECK(nonneg_finite(m->min_scope_m), "min_scope_m must be >= 0, got %g", m->min_scope_m);
     CHECK(pos_finite(m->ship.speed_time_constant_s), "ship.speed_time_constant_s must be > 0, got %g",
           m->ship.speed_time_constant_s);
@@ -117,6 +129,59 @@ static int model_check(const cs_system_model_t *m, char *err, size_t err_len)
     CHECK(k->tip_mode >= CS_TIP_VEHICLE && k->tip_mode <= CS_TIP_FREE, "constraint.tip_mode must be 0..2");
     return 0;
 }
+
+/* ---- integrators ---------------------------------------------------------- */
+
+const char *cs_integrator_name(int integrator)
+{
+    switch (integrator) {
+    case CS_INTEGRATOR_SEMI_IMPLICIT:
+        return "semi-implicit";
+    case CS_INTEGRATOR_RK4:
+        return "rk4";
+    default:
+        return NULL;
+    }
+}
+
+int cs_integrator_from_name(const char *name)
+{
+    for (int i = CS_INTEGRATOR_SEMI_IMPLICIT; i <= CS_INTEGRATOR_RK4; i++)
+        if (name && !strcmp(name, cs_integrator_name(i)))
+            return i;
+    return -1;
+}
+
+int cs_system_dt_check(double dt_s, double *snapped_s, char *err, size_t err_len)
+{
+    if (!isfinite(dt_s) || dt_s <= 0.0) {
+        set_err(err, err_len, "dt %g s is not a positive time", dt_s);
+        return -1;
+    }
+    if (dt_s < CS_DT_MIN_S * (1.0 - 1e-9)) {
+        set_err(err, err_len,
+                "dt %g s is below the lower bound %g s (a finer step is lost in round-off and takes "
+                "more than 10^7 steps for a 900 s run)",
+                dt_s, CS_DT_MIN_S);
+        return -1;
+    }
+    if (dt_s > CS_DT_MAX_S * (1.0 + 1e-9)) {
+        set_err(err, err_len, "dt %g s is above the upper bound %g s (the control period)", dt_s, CS_DT_MAX_S);
+        return -1;
+    }
+    const double steps = CS_DT_MAX_S / dt_s, k = floor(steps + 0.5);
+    if (fabs(steps - k) > 1e-5 * steps) {
+        const double lo = floor(steps), hi = lo + 1.0;
+        set_err(err, err_len,
+                "dt %.9g s does not divide the %g s control period; the nearest steps that do are %g s and %g s",
+                dt_s, CS_DT_MAX_S, CS_DT_MAX_S / hi, CS_DT_MAX_S / lo);
+        return -1;
+    }
+    if (snapped_s)
+        *snapped_s = CS_DT_MAX_S / k;
+    return 0;
+}
+
 
 /* ---- life cycle ----------------------------------------------------------- */
 
@@ -175,6 +240,7 @@ typedef struct {
     const double *held_acc;       /* HELD: the target's acceleration */
     double moor_f[3], moor_inv_m; /* MOORED: spring-damper force and 1/mass */
     const double *tow_acc;
+    double h; /* > 0: the semi-implicit step's vehicle, a at v + h a */
     cs_uuv_out_t out;
 } tip_ctx_t;
 
@@ -187,9 +253,11 @@ static void tip_accel(void *vctx, const double l[3], double a[3], double da[3])
         return;
     }
     if (c->moor_inv_m > 0.0) {
+        /* the mooring's damper 2 m w0 taken at the step's end */
+        const double sc = 1.0 / (1.0 + 2.0 * CS_MOOR_OMEGA_RADPS * c->h);
         for (int i = 0; i < 3; i++) {
-            a[i] = c->tow_acc[i] + (c->moor_f[i] - l[i]) * c->moor_inv_m;
-            da[i] = -c->moor_inv_m;
+            a[i] = sc * (c->tow_acc[i] + (c->moor_f[i] - l[i]) * c->moor_inv_m);
+            da[i] = -sc * c->moor_inv_m;
         }
         memset(&c->out, 0, sizeof c->out);
         memcpy(c->out.acc_mps2, a, 3 * sizeof(double));
@@ -197,6 +265,15 @@ static void tip_accel(void *vctx, const double l[3], double a[3], double da[3])
     }
     cs_uuv_eval(&c->s->m.uuv, c->u, c->s->cmd.vehicle_speed_cmd_mps, c->s->cmd.vehicle_depth_cmd_m, l,
                 &c->out);
+    if (c->h > 0.0)
+        /* the vehicle's own damping (drag, the loops' D terms) at the step's
+         * end, a = a(v + h a): diagonal, and piecewise linear in lambda across
+         * the limiters as before */
+        for (int i = 0; i < 3; i++) {
+            const double sc = 1.0 / (1.0 - c->h * c->out.dacc_dvel[i]);
+            c->out.acc_mps2[i] *= sc;
+            c->out.dacc_dlambda[i] *= sc;
+        }
     memcpy(a, c->out.acc_mps2, 3 * sizeof(double));
     memcpy(da, c->out.dacc_dlambda, 3 * sizeof(double));
 }
@@ -227,9 +304,12 @@ static void make_env(const cs_system_t *s, const double *x, double t, double shi
 
 /* dx = f(t, x). Fills lambda, e and (if uo) the vehicle's outputs; with uo
  * also the node positions (the observation), else only the tip is computed.
- * -1 when the cable or the lambda solve fails (message in s->fail_msg). */
+ * h > 0: the semi-implicit step of that length instead: the accelerations in
+ * dx are (v' - v)/h of the linearly implicit step and the constraint is met
+ * at its end (README.md). -1 when the cable or the lambda solve fails
+ * (message in s->fail_msg). */
 static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[3], double e[3], int *iters,
-                 cs_uuv_out_t *uo)
+                 cs_uuv_out_t *uo, double h)
 {
     const int n = s->n;
     const cs_system_model_t *m = &s->m;
@@ -251,6 +331,7 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
             return -1;
         }
     } else {
+        cs_cable_work_set_step(s->w, h);
         if (cs_cable_aba(&m->cable, &cs, &env, s->w, G, H) != 0) {
             snprintf(s->fail_msg, sizeof s->fail_msg,
                      "cable recursion failed at t=%.4f s: hinge of rod %d at its chart's singularity", t,
@@ -270,7 +351,7 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     memcpy(u.vel_mps, x + IX_UVEL(n), sizeof u.vel_mps);
     u.speed_int_m = x[IX_SINT(n)];
     u.depth_int_ms = x[IX_DINT(n)];
-    tip_ctx_t ctx = {.s = s, .u = &u, .held_acc = NULL};
+    tip_ctx_t ctx = {.s = s, .u = &u, .held_acc = NULL, .h = h};
     memset(&ctx.out, 0, sizeof ctx.out);
 
     double tgt[3], vtgt[3];
@@ -293,11 +374,15 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
         ctx.held_acc = env.tow_acc_mps2;
     }
     const double *ei = x + IX_EINT(n);
+    const double k1 = m->constraint.k1, k2 = m->constraint.k2, k3 = m->constraint.k3;
+    /* Semi-implicit: e'' + k1 e' + k2 e + k3 int e = 0 at the end of the
+     * step, with e'_1 = e' + h e'', e_1 = e + h e'_1, (int e)_1 = int e + h e_1. */
+    const double kscale = h > 0.0 ? 1.0 / (1.0 + h * (k1 + h * (k2 + h * k3))) : 1.0;
     double kterm[3], ed[3];
     for (int i = 0; i < 3; i++) {
         e[i] = P[i] - tgt[i];
         ed[i] = vP[i] - vtgt[i];
-        kterm[i] = m->constraint.k1 * ed[i] + m->constraint.k2 * e[i] + m->constraint.k3 * ei[i];
+        kterm[i] = kscale * (k1 * ed[i] + k2 * (e[i] + h * ed[i]) + k3 * (ei[i] + h * (e[i] + h * ed[i])));
     }
 
     int rc = 0;
@@ -320,6 +405,9 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
                 res.residual_n);
         } else {
             memcpy(s->lambda_warm, lambda, 3 * sizeof(double));
+            /* the geometric stiffness of the next semi-implicit step */
+            if (!s->dense && (h > 0.0 || uo))
+                cs_cable_work_keep_tension(s->w, lambda);
         }
         /* The vehicle's outputs at the solution (the solver's last evaluation
          * may have been a trial point). */
@@ -364,7 +452,7 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
 int cs_system_eval_here_(cs_system_t *s)
 {
     int iters = 0;
-    int rc = deriv(s, s->t, s->x, s->k[0], s->lambda, s->e, &iters, &s->uuv);
+    int rc = deriv(s, s->t, s->x, s->k[0], s->lambda, s->e, &iters, &s->uuv, 0.0);
     s->iters_step += iters;
     s->have_k1 = rc == 0;
     /* Outside the vehicle mode the vehicle rides on the tip. */
@@ -385,7 +473,86 @@ int cs_system_eval(cs_system_t *s, char *err, size_t err_len)
     return 0;
 }
 
-int cs_system_step(cs_system_t *s, char *err, size_t err_len)
+static int check_after_step(cs_system_t *s, char *err, size_t err_len)
+{
+    if (s->x[IX_SCOPE] < s->m.min_scope_m || !(s->x[IX_SCOPE] > 0.0)) {
+        set_err(err, err_len, "scope %.3f m fell below the minimum %.3f m at t=%.3f s", s->x[IX_SCOPE],
+                s->m.min_scope_m, s->t);
+        return -1;
+    }
+    for (int i = 0; i < s->nx; i++)
+        if (!isfinite(s->x[i])) {
+            set_err(err, err_len, "state became non-finite at t=%.3f s (index %d)", s->t, i);
+            return -1;
+        }
+    return 0;
+}
+
+/* One linearly implicit Euler step (README.md, "The semi-implicit step"):
+ * velocities v' = v + h a with a from the implicit recursion and lambda met at
+ * the step's end, then positions x' = x + h v' (symplectic order), the
+ * vehicle's integrators and int e with the end-of-step rates. The step's
+ * lambda, e and vehicle outputs are the observation's; the node positions are
+ * those of the new state. One cable evaluation. */
+static int step_semi_implicit(cs_system_t *s, char *err, size_t err_len)
+{
+    const double h = s->m.dt_s;
+    const int n = s->n;
+    double *x = s->x, *dx = s->k[1];
+    s->iters_step = 0;
+    s->stiff_step = 0.0;
+    /* the geometric stiffness needs the tension of a solved state */
+    if (!cs_cable_work_tension(s->w) && cs_system_eval_here_(s) != 0)
+        goto failed;
+    double l[3], e[3];
+    cs_uuv_out_t uo;
+    if (deriv(s, s->t, x, dx, l, e, &s->iters_step, &uo, h) != 0)
+        goto failed;
+    /* velocity pairs (position index, velocity index, count) */
+    const int pairs[4][3] = {{IX_SHIP_X, IX_SHIP_V, 1}, {IX_SCOPE, IX_RATE, 1}, {IX_Q, IX_QD(n), 2 * n},
+                             {IX_UPOS(n), IX_UVEL(n), 3}};
+    for (int p = 0; p < 4; p++)
+        for (int i = 0; i < pairs[p][2]; i++) {
+            const int ip = pairs[p][0] + i, iv = pairs[p][1] + i;
+            x[iv] += h * dx[iv];
+            x[ip] += h * x[iv];
+        }
+    x[IX_SINT(n)] += h * dx[IX_SINT(n)];
+    x[IX_DINT(n)] += h * dx[IX_DINT(n)];
+    s->t += h;
+    memcpy(s->lambda, l, sizeof s->lambda);
+    s->uuv = uo;
+    s->last_stiff_step = s->stiff_step;
+    /* the observation at the new state: nodes, tip, e; the tow force of the step */
+    const cs_system_model_t *m = &s->m;
+    double ship_acc = cs_ship_accel(&m->ship, x[IX_SHIP_V], s->cmd.ship_speed_cmd_mps);
+    double scope_acc = cs_winch_accel(&m->winch, x[IX_RATE], s->cmd.payout_rate_cmd_mps);
+    cs_cable_state_t cs;
+    cs_cable_env_t env;
+    cable_views(s, x, &cs, &scope_acc);
+    make_env(s, x, s->t, ship_acc, &env);
+    cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
+    const double *P = s->node_pos + 3 * n;
+    if (s->tip_mode == CS_TIP_HELD || s->tip_mode == CS_TIP_FREE) {
+        memcpy(x + IX_UPOS(n), P, 3 * sizeof(double));
+        memcpy(x + IX_UVEL(n), s->node_vel + 3 * n, 3 * sizeof(double));
+    }
+    for (int i = 0; i < 3; i++) {
+        double tgt = s->tip_mode == CS_TIP_HELD ? env.tow_pos_m[i] + s->tip_offset[i] : x[IX_UPOS(n) + i];
+        s->e[i] = s->tip_mode == CS_TIP_FREE ? 0.0 : P[i] - tgt;
+        /* the backward-Euler quadrature of int e, with e at the step's end */
+        if (s->tip_mode != CS_TIP_FREE)
+            x[IX_EINT(n) + i] += h * s->e[i];
+    }
+    s->have_k1 = 0;
+    return check_after_step(s, err, err_len);
+failed:
+    s->have_k1 = 0;
+    set_err(err, err_len, "%s", s->fail_msg);
+    return -1;
+}
+
+static int step_rk4(cs_system_t *s, char *err, size_t err_len)
 {
     const double h = s->m.dt_s;
     const int nx = s->nx;
@@ -398,17 +565,14 @@ int cs_system_step(cs_system_t *s, char *err, size_t err_len)
     for (int st = 1; st < 4; st++) {
         for (int i = 0; i < nx; i++)
             s->xs[i] = s->x[i] + c[st - 1] * h * s->k[st - 1][i];
-        if (deriv(s, s->t + c[st - 1] * h, s->xs, s->k[st], l, e, &s->iters_step, NULL) != 0)
+        if (deriv(s, s->t + c[st - 1] * h, s->xs, s->k[st], l, e, &s->iters_step, NULL, 0.0) != 0)
             goto failed;
     }
     for (int i = 0; i < nx; i++)
         s->x[i] += h / 6.0 * (s->k[0][i] + 2.0 * (s->k[1][i] + s->k[2][i]) + s->k[3][i]);
     s->t += h;
-    if (s->x[IX_SCOPE] < s->m.min_scope_m || !(s->x[IX_SCOPE] > 0.0)) {
-        set_err(err, err_len, "scope %.3f m fell below the minimum %.3f m at t=%.3f s", s->x[IX_SCOPE],
-                s->m.min_scope_m, s->t);
+    if (check_after_step(s, err, err_len) != 0)
         return -1;
-    }
     if (cs_system_eval_here_(s) != 0)
         goto failed;
     /* RK4's real-axis stability bound: beyond it the drag relaxation of
@@ -416,16 +580,25 @@ int cs_system_step(cs_system_t *s, char *err, size_t err_len)
     s->last_stiff_step = s->stiff_step;
     if (s->stiff_step > 2.785)
         s->stiff_steps++;
-    for (int i = 0; i < nx; i++)
-        if (!isfinite(s->x[i])) {
-            set_err(err, err_len, "state became non-finite at t=%.3f s (index %d)", s->t, i);
-            return -1;
-        }
-    return 0;
+    return check_after_step(s, err, err_len);
 failed:
     s->have_k1 = 0;
     set_err(err, err_len, "%s", s->fail_msg);
     return -1;
+}
+
+int cs_system_step(cs_system_t *s, char *err, size_t err_len)
+{
+    if (s->m.integrator == CS_INTEGRATOR_RK4)
+        return step_rk4(s, err, err_len);
+    return step_semi_implicit(s, err, err_len);
+}
+
+void cs_system_set_integrator(cs_system_t *s, int integrator, double dt_s)
+{
+    s->m.integrator = integrator;
+    s->m.dt_s = dt_s;
+    s->have_k1 = 0;
 }
 
 void cs_system_set_cmd(cs_system_t *s, const cs_system_cmd_t *cmd)

@@ -39,6 +39,8 @@ void cs_uuv_eval(const cs_uuv_model_t *m, const cs_uuv_state_t *s, double speed_
     out->thrust_n = thrust;
     out->acc_mps2[0] = (thrust - m->drag_coeff_n_per_mps2 * v[0] * fabs(v[0]) + fx) / mass;
     out->dacc_dlambda[0] = -(1.0 - (out->thrust_saturated ? 0.0 : ff)) / mass;
+    out->dacc_dvel[0] =
+        -((out->thrust_saturated ? 0.0 : m->speed_kp) + 2.0 * m->drag_coeff_n_per_mps2 * fabs(v[0])) / mass;
     /* Back-calculation: while saturated the integrator is driven toward the
      * value that just brings the demand back to the limit (no reset windup). */
     out->speed_int_rate = m->speed_ki > 0.0 ? ev + (thrust - u) / (m->speed_ki * m->antiwindup_time_s) : 0.0;
@@ -51,11 +53,15 @@ void cs_uuv_eval(const cs_uuv_model_t *m, const cs_uuv_state_t *s, double speed_
     out->vertical_force_n = fv;
     out->acc_mps2[2] = (fv - m->vertical_drag_coeff_n_per_mps2 * v[2] * fabs(v[2]) + fz) / mass;
     out->dacc_dlambda[2] = -(1.0 - (out->vertical_saturated ? 0.0 : ff)) / mass;
+    out->dacc_dvel[2] =
+        -((out->vertical_saturated ? 0.0 : m->depth_kd) + 2.0 * m->vertical_drag_coeff_n_per_mps2 * fabs(v[2])) /
+        mass;
     out->depth_int_rate = m->depth_ki > 0.0 ? ez + (fv - uz) / (m->depth_ki * m->antiwindup_time_s) : 0.0;
 
     /* Lateral: no control; drag and the cable only. */
     out->acc_mps2[1] = (-m->lateral_drag_coeff_n_per_mps2 * v[1] * fabs(v[1]) + fy) / mass;
     out->dacc_dlambda[1] = -1.0 / mass;
+    out->dacc_dvel[1] = -2.0 * m->lateral_drag_coeff_n_per_mps2 * fabs(v[1]) / mass;
 }
 
 double cs_uuv_top_speed(const cs_uuv_model_t *m, double pull_n)
