@@ -96,6 +96,136 @@ static void test_aba_matches_dense(void **state)
     }
 }
 
+/* The semi-implicit step (cs_cable_work_set_step): the recursion and the
+ * dense Kane's equations assembled with the drag's Jacobian and the rods'
+ * geometric stiffness from their own point Jacobians agree, for steps of
+ * 0.1 s and 20 ms and random rod tensions. */
+static void test_implicit_aba_matches_dense(void **state)
+{
+    (void)state;
+    uint64_t rng = 0x2545f4914f6cdd1dull;
+    fx_current_t cur = {0};
+    double worst = 0.0, worst_tip = 0.0, moved = 0.0;
+    static const double steps[2] = {0.1, 0.02};
+    for (int n = 1; n <= 50; n++) {
+        fx_t *f = fx_new(n, 100.0);
+        f->env.current = fx_current;
+        f->env.current_ctx = &cur;
+        cs_cable_work_t *w = cs_cable_work_new(&f->m);
+        cs_cable_dense_t *d = cs_cable_dense_new(&f->m);
+        assert_non_null(w);
+        assert_non_null(d);
+        for (int trial = 0; trial < 2; trial++) {
+            fx_randomize(f, &rng);
+            const double h = steps[trial];
+            static double T[50];
+            for (int j = 0; j < n; j++)
+                T[j] = fx_uniform(&rng, 0.0, 500.0);
+            double lambda[3];
+            for (int i = 0; i < 3; i++)
+                lambda[i] = fx_uniform(&rng, -400.0, 400.0);
+            double G[3], H[9], Gd[3], Hd[9], G0[3], H0[9];
+            static double qa[100], qdn[100], q0[100];
+            /* the plain accelerations first: the step must change them */
+            cs_cable_work_set_step(w, 0.0);
+            assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G0, H0), 0);
+            cs_cable_aba_qdd(&f->m, w, lambda, q0);
+            cs_cable_work_set_step(w, h);
+            cs_cable_work_set_tension(w, T);
+            cs_cable_dense_set_step(d, h, T);
+            assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+            cs_cable_aba_qdd(&f->m, w, lambda, qa);
+            assert_int_equal(cs_cable_dense_qdd(&f->m, &f->s, &f->env, d, lambda, qdn), 0);
+            const double e = fx_rel_err(qa, qdn, 2 * n);
+            worst = fmax(worst, e);
+            moved = fmax(moved, fx_rel_err(qa, q0, 2 * n));
+            /* 1e-7: the dense solve loses digits with n (cable README), and
+             * the geometric stiffness h^2 T L, up to 10x the rods' own inertia
+             * here, raises its condition number further (worst 2.8e-8 over
+             * these states); a wrong term moves qdd by >= 1e-2 (moved, below) */
+            if (e > 1e-7)
+                fail_msg("n=%d h=%g: implicit qdd relative error %.3g", n, h, e);
+            assert_int_equal(cs_cable_dense_tip(&f->m, &f->s, &f->env, d, Gd, Hd), 0);
+            const double eg = fx_rel_err(G, Gd, 3), eh = fx_rel_err(H, Hd, 9);
+            worst_tip = fmax(worst_tip, fmax(eg, eh));
+            if (eg > 1e-7 || eh > 1e-7)
+                fail_msg("n=%d h=%g: implicit tip G error %.3g, H error %.3g", n, h, eg, eh);
+        }
+        cs_cable_dense_free(d);
+        cs_cable_work_free(w);
+        free(f);
+    }
+    printf("  implicit aba vs dense, n = 1..50: worst qdd rel err %.2e, tip G/H %.2e (the step moved qdd by up "
+           "to %.2g relative)\n",
+           worst, worst_tip, moved);
+    assert_true(moved > 1e-2); /* the implicit terms are not negligible in these states */
+}
+
+/* The drag's Jacobian as the step uses it, against finite differences of the
+ * plain accelerations: at rest in a current (qd = 0, no payout, no hinge
+ * damper and no tension, so that drag is the only velocity dependence to
+ * first order), d qdd_h / dh at h = 0 is d qdd / d qd applied to qdd. */
+static void test_implicit_step_drag_jacobian(void **state)
+{
+    (void)state;
+    uint64_t rng = 0x5851f42d4c957f2dull;
+    fx_current_t cur = {0};
+    double worst = 0.0;
+    for (int n = 1; n <= 30; n += 7) {
+        fx_t *f = fx_new(n, 100.0);
+        f->m.hinge_damping_nms_per_rad = 0.0;
+        f->env.current = fx_current;
+        f->env.current_ctx = &cur;
+        cs_cable_work_t *w = cs_cable_work_new(&f->m);
+        assert_non_null(w);
+        fx_randomize(f, &rng);
+        memset(f->s.qd_radps, 0, 2 * (size_t)n * sizeof(double));
+        f->s.scope_rate_mps = 0.0;
+        f->s.scope_acc_mps2 = 0.0;
+        const double lambda[3] = {20.0, -10.0, 35.0};
+        static double q0[100], qh[100], qe[100], dfd[100], dh[100], qd0[100];
+        double G[3], H[9];
+        assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+        cs_cable_aba_qdd(&f->m, w, lambda, q0);
+        /* central differences along the accelerations: qd along q0 and the
+         * tow point's velocity along its acceleration (the step takes the
+         * drag at the midpoint's velocity at its end, tow motion included) */
+        const double eps = 1e-5;
+        double tv0[3];
+        memcpy(tv0, f->env.tow_vel_mps, sizeof tv0);
+        memcpy(qd0, f->s.qd_radps, 2 * (size_t)n * sizeof(double));
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+            for (int i = 0; i < 2 * n; i++)
+                f->s.qd_radps[i] = sgn * eps * q0[i];
+            for (int i = 0; i < 3; i++)
+                f->env.tow_vel_mps[i] = tv0[i] + sgn * eps * f->env.tow_acc_mps2[i];
+            assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+            cs_cable_aba_qdd(&f->m, w, lambda, qe);
+            for (int i = 0; i < 2 * n; i++)
+                dfd[i] = sgn < 0 ? -qe[i] : (dfd[i] + qe[i]) / (2.0 * eps);
+        }
+        memcpy(f->s.qd_radps, qd0, 2 * (size_t)n * sizeof(double));
+        memcpy(f->env.tow_vel_mps, tv0, sizeof tv0);
+        /* central differences in h around 0 are one-sided: h and 2h (Richardson) */
+        const double h = 1e-6;
+        cs_cable_work_set_step(w, h);
+        assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+        cs_cable_aba_qdd(&f->m, w, lambda, qh);
+        cs_cable_work_set_step(w, 2 * h);
+        assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+        cs_cable_aba_qdd(&f->m, w, lambda, qe);
+        for (int i = 0; i < 2 * n; i++)
+            dh[i] = (4.0 * qh[i] - qe[i] - 3.0 * q0[i]) / (2.0 * h);
+        const double e = fx_rel_err(dh, dfd, 2 * n);
+        worst = fmax(worst, e);
+        if (e > 1e-4)
+            fail_msg("n=%d: d qdd_h/dh vs d qdd/d qd . qdd: relative error %.3g", n, e);
+        cs_cable_work_free(w);
+        free(f);
+    }
+    printf("  implicit step: d qdd_h/dh vs finite differences of the drag: worst rel err %.2e\n", worst);
+}
+
 static void set_vacuum(cs_cable_model_t *m)
 {
     m->flags = CS_CABLE_NO_DRAG | CS_CABLE_NO_ADDED_MASS | CS_CABLE_NO_BUOYANCY | CS_CABLE_NO_MASS_FLUX;
@@ -841,6 +971,8 @@ int main(void)
     /* clang-format off */
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_aba_matches_dense),
+        cmocka_unit_test(test_implicit_aba_matches_dense),
+        cmocka_unit_test(test_implicit_step_drag_jacobian),
         cmocka_unit_test(test_single_rod_pendulum),
         cmocka_unit_test(test_free_chain_energy),
         cmocka_unit_test(test_damper_dissipation),

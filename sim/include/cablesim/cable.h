@@ -133,6 +133,9 @@ void cs_cable_work_set_step(cs_cable_work_t *w, double h_s);
 /* After cs_cable_aba, for the solved lambda: keeps each rod's tension (the
  * pull at its outboard end along it, >= 0) for the next implicit evaluation. */
 void cs_cable_work_keep_tension(cs_cable_work_t *w, const double lambda_n[3]);
+/* Sets the tensions (n, >= 0) the next implicit evaluation uses instead
+ * (tests); NULL forgets them. */
+void cs_cable_work_set_tension(cs_cable_work_t *w, const double *tension_n);
 /* The kept tensions (n), or NULL before the first cs_cable_work_keep_tension. */
 const double *cs_cable_work_tension(const cs_cable_work_t *w);
 /* After cs_cable_aba: the force of rod j-1 on rod j through hinge j (hinge 0:
@@ -145,6 +148,10 @@ int cs_cable_work_singular_rod(const cs_cable_work_t *w);
 typedef struct cs_cable_dense cs_cable_dense_t;
 cs_cable_dense_t *cs_cable_dense_new(const cs_cable_model_t *m);
 void cs_cable_dense_free(cs_cable_dense_t *d);
+/* The semi-implicit step of cs_cable_work_set_step, assembled densely from
+ * the Jacobians, with the given rod tensions (n, NULL: none) in place of the
+ * kept ones: the oracle for the implicit recursion. */
+void cs_cable_dense_set_step(cs_cable_dense_t *d, double h_s, const double *tension_n);
 /* 0 ok, -1 when the mass matrix is not positive definite. */
 int cs_cable_dense_qdd(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
                        cs_cable_dense_t *d, const double lambda_n[3], double *qdd);

@@ -341,6 +341,13 @@ void cs_cable_work_keep_tension(cs_cable_work_t *w, const double lambda_n[3])
     w->have_tension = 1;
 }
 
+void cs_cable_work_set_tension(cs_cable_work_t *w, const double *tension_n)
+{
+    w->have_tension = tension_n != NULL;
+    for (int j = 0; j < w->n && tension_n; j++)
+        w->tension[j] = tension_n[j] > 0.0 ? tension_n[j] : 0.0;
+}
+
 const double *cs_cable_work_tension(const cs_cable_work_t *w)
 {
     return w->have_tension ? w->tension : NULL;

@@ -8,7 +8,16 @@
  *   M = sum_j int J_p^T Lambda J_p ds,
  *   rhs = tau + sum_j [J_mid^T F_j - int J_p^T Lambda a_p0 ds] + J_P^T lambda,
  * and M qdd = rhs by Cholesky. Only the external force model (cs__rod_force)
- * and the hinge torques are shared with the recursion. */
+ * and the hinge torques are shared with the recursion.
+ *
+ * With a semi-implicit step h (cs_cable_dense_set_step) the same step as the
+ * recursion's, assembled here from the Jacobians: the drag at the midpoint
+ * taken at the step's end, F - h D (J_mid qdd + a_mid0), and each rod's
+ * geometric stiffness under its tension T_j, the moment -T_j L (I - u u^T)
+ * (h omega_j + h^2 (J_om qdd + alpha0_j)) with J_om the rod's angular-velocity
+ * Jacobian (the hinge axes a1_k, a2_k, k <= j):
+ *   M += h J_mid^T D J_mid + h^2 J_om^T K J_om,
+ *   rhs -= h J_mid^T D a_mid0 + J_om^T K (h omega + h^2 alpha0). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,6 +34,8 @@ struct cs_cable_dense {
     double *Y;                                  /* N x 3 scratch */
     double *a1, *a2, *u, *om, *al0, *ud, *udd0; /* 3n each */
     double *Q, *vQ, *aQ0;                       /* 3(n+1) each */
+    double *tension;                            /* n: the step's rod tensions */
+    double step_h;                              /* 0: plain accelerations */
     void *block;
 };
 
@@ -36,10 +47,10 @@ cs_cable_dense_t *cs_cable_dense_new(const cs_cable_model_t *m)
     if (!d)
         return NULL;
     const size_t n = (size_t)m->n, N = 2 * n;
-    double **const slots[] = {&d->M, &d->rhs0, &d->J,   &d->JP, &d->B,    &d->Y, &d->a1, &d->a2,
-                              &d->u, &d->om,   &d->al0, &d->ud, &d->udd0, &d->Q, &d->vQ, &d->aQ0};
-    const size_t lens[] = {N * N, N,     3 * N, 3 * N, 3 * N, 3 * N,       3 * n,       3 * n,
-                           3 * n, 3 * n, 3 * n, 3 * n, 3 * n, 3 * (n + 1), 3 * (n + 1), 3 * (n + 1)};
+    double **const slots[] = {&d->M,  &d->rhs0, &d->J,  &d->JP,   &d->B, &d->Y,  &d->a1,  &d->a2, &d->u,
+                              &d->om, &d->al0,  &d->ud, &d->udd0, &d->Q, &d->vQ, &d->aQ0, &d->tension};
+    const size_t lens[] = {N * N, N,     3 * N, 3 * N, 3 * N,       3 * N,       3 * n,       3 * n, 3 * n,
+                           3 * n, 3 * n, 3 * n, 3 * n, 3 * (n + 1), 3 * (n + 1), 3 * (n + 1), n};
     d->block = cs__block_alloc(slots, lens, sizeof lens / sizeof lens[0]);
     if (!d->block) {
         free(d);
@@ -56,6 +67,13 @@ void cs_cable_dense_free(cs_cable_dense_t *d)
         return;
     free(d->block);
     free(d);
+}
+
+void cs_cable_dense_set_step(cs_cable_dense_t *d, double h_s, const double *tension_n)
+{
+    d->step_h = h_s > 0.0 ? h_s : 0.0;
+    for (int j = 0; j < d->n; j++)
+        d->tension[j] = tension_n && tension_n[j] > 0.0 ? tension_n[j] : 0.0;
 }
 
 static void matmul3(const double A[3][3], const double B[3][3], double C[3][3])
@@ -197,10 +215,52 @@ static void assemble(const cs_cable_model_t *m, const cs_cable_state_t *s, const
             pm[i] = Qj[i] + 0.5 * L * u[i];
             vm[i] = d->vQ[3 * j + i] + 0.5 * (Ld * u[i] + L * ud[i]);
         }
-        cs__rod_force(m, &dv, env, j, u, pm, vm, F, NULL, NULL);
+        const double h = d->step_h;
+        double Dm[9];
+        cs__rod_force(m, &dv, env, j, u, pm, vm, F, NULL, h > 0.0 ? Dm : NULL);
         point_jacobian(d, j, pm, d->J);
         for (int r = 0; r < cols; r++)
             d->rhs0[r] += d->J[r] * F[0] + d->J[N + r] * F[1] + d->J[2 * N + r] * F[2];
+        if (h > 0.0) {
+            double am0[3], dam[3];
+            for (int i = 0; i < 3; i++)
+                am0[i] = d->aQ0[3 * j + i] + 0.5 * (Ldd * u[i] + 2.0 * Ld * ud[i] + L * udd[i]);
+            for (int i = 0; i < 3; i++)
+                dam[i] = Dm[3 * i] * am0[0] + Dm[3 * i + 1] * am0[1] + Dm[3 * i + 2] * am0[2];
+            for (int c = 0; c < cols; c++) {
+                const double col[3] = {d->J[c], d->J[N + c], d->J[2 * N + c]};
+                for (int i = 0; i < 3; i++)
+                    d->B[i * N + c] = Dm[3 * i] * col[0] + Dm[3 * i + 1] * col[1] + Dm[3 * i + 2] * col[2];
+            }
+            for (int r = 0; r < cols; r++) {
+                const double j0 = d->J[r], j1 = d->J[N + r], j2 = d->J[2 * N + r];
+                double *Mr = d->M + (size_t)r * N;
+                for (int c = r; c < cols; c++)
+                    Mr[c] += h * (j0 * d->B[c] + j1 * d->B[N + c] + j2 * d->B[2 * N + c]);
+                d->rhs0[r] -= h * (j0 * dam[0] + j1 * dam[1] + j2 * dam[2]);
+            }
+            /* geometric stiffness: the angular-velocity Jacobian's columns are
+             * the hinge axes of rods 0..j */
+            const double kt = d->tension[j] * L, *om = d->om + 3 * j, *al0 = d->al0 + 3 * j;
+            if (kt > 0.0) {
+                double th[3], Kth[3];
+                for (int i = 0; i < 3; i++)
+                    th[i] = h * om[i] + h * h * al0[i];
+                const double uth = v3_dot(u, th);
+                for (int i = 0; i < 3; i++)
+                    Kth[i] = kt * (th[i] - uth * u[i]);
+                for (int r = 0; r < cols; r++) {
+                    const double *ar = (r % 2 == 0 ? d->a1 : d->a2) + 3 * (r / 2);
+                    const double ua = v3_dot(u, ar);
+                    double *Mr = d->M + (size_t)r * N;
+                    for (int c = r; c < cols; c++) {
+                        const double *ac = (c % 2 == 0 ? d->a1 : d->a2) + 3 * (c / 2);
+                        Mr[c] += h * h * kt * (v3_dot(ar, ac) - ua * v3_dot(u, ac));
+                    }
+                    d->rhs0[r] -= v3_dot(ar, Kth);
+                }
+            }
+        }
     }
     for (int r = 0; r < N; r++)
         for (int c = 0; c < r; c++)
