@@ -39,6 +39,20 @@ static double wet_weight(const cs_cable_model_t *c)
            c->diameter_m / 4.0;
 }
 
+/* The two integrators at their steps: RK4 at the 20 ms its stability needs,
+ * the semi-implicit step at one control tick. */
+static const struct {
+    int integrator;
+    double dt_s;
+} INTEGRATORS[2] = {{CS_INTEGRATOR_RK4, 0.02}, {CS_INTEGRATOR_SEMI_IMPLICIT, 0.1}};
+
+static void use_integrator(cs_system_model_t *m, int k)
+{
+    m->integrator = INTEGRATORS[k].integrator;
+    m->dt_s = INTEGRATORS[k].dt_s;
+    printf("-- %s, dt %g s\n", cs_integrator_name(m->integrator), m->dt_s);
+}
+
 /* A steel test wire: heavy enough that still water settles it quickly. */
 static void steel(cs_system_model_t *m)
 {
@@ -62,13 +76,13 @@ static double *arc(int n, double th0, double th1, double sx)
     return d;
 }
 
-static void test_catenary(void **st)
+static void run_catenary(int k)
 {
-    (void)st;
     const int n = 20;
     const double S = 100.0, X = 80.0;
     cs_system_model_t m;
     cs_system_model_default(&m, n);
+    use_integrator(&m, k);
     steel(&m);
     m.constraint.tip_mode = CS_TIP_HELD;
     cs_system_t *s = make(&m);
@@ -121,6 +135,13 @@ static void test_catenary(void **st)
     cs_system_free(s);
 }
 
+static void test_catenary(void **st)
+{
+    (void)st;
+    for (int k = 0; k < 2; k++)
+        run_catenary(k);
+}
+
 /* Angle phi from the flow of a cable with a free end: w cos phi = 1/2 rho C_n D U^2 sin^2 phi. */
 static double critical_angle(const cs_cable_model_t *c, double U)
 {
@@ -130,12 +151,13 @@ static double critical_angle(const cs_cable_model_t *c, double U)
     return acos(cs);
 }
 
-static void run_critical(double ship_speed, double current)
+static void run_critical(int k, double ship_speed, double current)
 {
     const int n = 10;
     const double S = 50.0;
     cs_system_model_t m;
     cs_system_model_default(&m, n);
+    use_integrator(&m, k);
     steel(&m);
     m.constraint.tip_mode = CS_TIP_FREE;
     if (current != 0.0) {
@@ -167,8 +189,10 @@ static void run_critical(double ship_speed, double current)
 static void test_critical_angle(void **st)
 {
     (void)st;
-    run_critical(0.0, -1.0); /* moored in a current */
-    run_critical(1.0, 0.0);  /* towed through still water */
+    for (int k = 0; k < 2; k++) {
+        run_critical(k, 0.0, -1.0); /* moored in a current */
+        run_critical(k, 1.0, 0.0);  /* towed through still water */
+    }
 }
 
 /* The operating point as a steady state of each integrator at its step. */
@@ -360,9 +384,11 @@ static void test_planar_stays_planar(void **st)
     (void)st;
     const int n = 10;
     double lambda_x_end[2];
-    for (int with_current = 0; with_current < 2; with_current++) {
+    for (int run = 0; run < 4; run++) {
+        const int with_current = run % 2;
         cs_system_model_t m;
         cs_system_model_default(&m, n);
+        use_integrator(&m, run / 2);
         if (with_current) {
             static const double depth_m[3] = {0.0, 40.0, 200.0};
             static const double vel_mps[3][3] = {{0.4, 0, 0.03}, {-0.3, 0, -0.05}, {0.15, 0, 0.01}};
@@ -380,7 +406,8 @@ static void test_planar_stays_planar(void **st)
         cs_system_set_cmd(s, &cmd);
         double ymax = 0.0, xdev = 0.0;
         cs_system_obs_t o;
-        for (int i = 0; i < 500; i++) {
+        const int steps = (int)lround(10.0 / m.dt_s);
+        for (int i = 0; i < steps; i++) {
             assert_int_equal(cs_system_step(s, err, sizeof err), 0);
             cs_system_observe(s, &o);
             for (int k = 0; k < o.n_nodes; k++)
@@ -394,9 +421,9 @@ static void test_planar_stays_planar(void **st)
         assert_true(ymax < 1e-12);
         lambda_x_end[with_current] = o.lambda_n[0];
         cs_system_free(s);
+        if (with_current) /* the current did act on the cable */
+            assert_true(fabs(lambda_x_end[1] - lambda_x_end[0]) > 1e-3 * fabs(lambda_x_end[0]));
     }
-    /* the current did act on the cable */
-    assert_true(fabs(lambda_x_end[1] - lambda_x_end[0]) > 1e-3 * fabs(lambda_x_end[0]));
 }
 
 /* The cable's physics through the product's integrator (cs_system_step: RK4
@@ -421,9 +448,14 @@ static void test_pendulum_through_system_step(void **st)
     cs_system_model_default(&m, 1);
     vacuum(&m);
     const double T0 = 2.0 * M_PI * sqrt(2.0 * L / (3.0 * m.cable.gravity_mps2));
+    /* at T0 / 1000: the semi-implicit step (symplectic Euler here: free tip,
+     * no drag, no tension at the tip) errs on the period by (w dt)^2 / 24 =
+     * 1.6e-6, below the finite-amplitude 6.25e-6 */
     m.dt_s = T0 / 1000.0;
     const int steps = 10 * 1000 + 10;
-    for (int axis = 0; axis < 2; axis++) {
+    for (int run = 0; run < 4; run++) {
+        const int axis = run % 2;
+        m.integrator = run < 2 ? CS_INTEGRATOR_RK4 : CS_INTEGRATOR_SEMI_IMPLICIT;
         cs_system_t *s = make(&m);
         const double d[3] = {axis == 0 ? sin(amp) : 0.0, axis == 1 ? sin(amp) : 0.0, -cos(amp)};
         assert_int_equal(cs_system_init_straight(s, L, 0.0, d), 0);
@@ -446,8 +478,8 @@ static void test_pendulum_through_system_step(void **st)
         }
         assert_true(crossings >= 9);
         const double T = (last - first) / (crossings - 1);
-        printf("pendulum through cs_system_step, axis %d: T = %.6f s, analytic %.6f s, rel err %.2e\n", axis,
-               T, T0, fabs(T / T0 - 1.0));
+        printf("pendulum through cs_system_step (%s), axis %d: T = %.6f s, analytic %.6f s, rel err %.2e\n",
+               cs_integrator_name(m.integrator), axis, T, T0, fabs(T / T0 - 1.0));
         assert_true(fabs(T / T0 - 1.0) < 1e-3);
         cs_system_free(s);
     }
@@ -504,6 +536,119 @@ static void test_energy_through_system_step(void **st)
     assert_true(kin_max > 0.1); /* it did swing */
     assert_true(drift < 1e-6);
     cs_system_free(s);
+}
+
+/* The free 3-D chain of test_energy_through_system_step through the
+ * semi-implicit step over t_s: the energy lost, as a fraction of the swing
+ * energy, at the end (*loss) and the largest |E - E0| on the way (*dev). */
+static void semi_implicit_energy(double dt_s, double t_s, double *loss, double *dev, double *rate_max)
+{
+    const int n = 5;
+    cs_system_model_t m;
+    cs_system_model_default(&m, n);
+    vacuum(&m);
+    m.dt_s = dt_s;
+    cs_system_t *s = make(&m);
+    double d[3 * 5];
+    for (int j = 0; j < n; j++) {
+        const double th = 0.6 - 0.1 * j, ph = 0.3 + 0.05 * j;
+        d[3 * j] = sin(th) * cos(ph);
+        d[3 * j + 1] = sin(th) * sin(ph);
+        d[3 * j + 2] = -cos(th);
+    }
+    assert_int_equal(cs_system_init_shape(s, 10.0, 0.0, d), 0);
+    cs_system_tip_t tip;
+    cs_system_tip_state(s, &tip);
+    const cs_cable_model_t *c = &cs_system_model(s)->cable;
+    const double e0 = cs_cable_energy(c, cs_system_cable_state(s), &tip.env);
+    double zq[10] = {0}, zqd[10] = {0};
+    cs_cable_state_t hang = *cs_system_cable_state(s);
+    hang.q_rad = zq;
+    hang.qd_radps = zqd;
+    const double scale = e0 - cs_cable_energy(c, &hang, &tip.env);
+    *dev = 0.0;
+    *rate_max = 0.0;
+    double e = e0;
+    const int steps = (int)lround(t_s / dt_s);
+    for (int i = 1; i <= steps; i++) {
+        if (cs_system_step(s, err, sizeof err) != 0)
+            fail_msg("step: %s", err);
+        cs_system_tip_state(s, &tip);
+        const cs_cable_state_t *cs = cs_system_cable_state(s);
+        e = cs_cable_energy(c, cs, &tip.env);
+        *dev = fmax(*dev, fabs(e - e0) / scale);
+        for (int q = 0; q < 2 * n; q++)
+            *rate_max = fmax(*rate_max, fabs(cs->qd_radps[q]));
+    }
+    *loss = (e0 - e) / scale;
+    cs_system_free(s);
+}
+
+/* The semi-implicit step is not conservative, and this says how.
+ * - A single rod (constant inertia, free tip: no tension to fold in) is
+ *   symplectic Euler, whose exact invariant for x'' = -w^2 x is
+ *   v^2 + w^2 x^2 - h w^2 x v. Released at rest (x v = 0) it equals 2 E0, and
+ *   w |x v| <= E, so |E - E0| <= (h w / 2) E: the energy oscillates within
+ *   (h w / 2) / (1 - h w / 2) of E0 and does not drift. Asserted: the
+ *   deviation is within that bound and more than a quarter of it.
+ * - A free 3-D chain (configuration-dependent inertia, its velocity-product
+ *   terms taken at the step's start) drifts: first order in h, and upward here
+ *   (measured +2.7 % of the swing energy over 20 s at h = 4 ms; the geometric
+ *   stiffness folded in damps, the explicit Coriolis terms pump more). Asserted:
+ *   the drift halves with h (first order, going to zero as h -> 0). In water
+ *   the drag, taken at the step's end, dissipates far more than this. */
+static void test_energy_semi_implicit(void **st)
+{
+    (void)st;
+    {
+        const double L = 2.0, amp = 0.01;
+        cs_system_model_t m;
+        cs_system_model_default(&m, 1);
+        vacuum(&m);
+        const double w = sqrt(3.0 * m.cable.gravity_mps2 / (2.0 * L));
+        m.dt_s = 2.0 * M_PI / w / 200.0;
+        cs_system_t *s = make(&m);
+        const double d[3] = {sin(amp), 0.0, -cos(amp)};
+        assert_int_equal(cs_system_init_straight(s, L, 0.0, d), 0);
+        cs_system_tip_t tip;
+        cs_system_tip_state(s, &tip);
+        const cs_cable_model_t *c = &cs_system_model(s)->cable;
+        const double e0 = cs_cable_energy(c, cs_system_cable_state(s), &tip.env);
+        double zq[2] = {0}, zqd[2] = {0};
+        cs_cable_state_t hang = *cs_system_cable_state(s);
+        hang.q_rad = zq;
+        hang.qd_radps = zqd;
+        const double scale = e0 - cs_cable_energy(c, &hang, &tip.env);
+        double dev = 0.0, drift_end = 0.0;
+        for (int i = 0; i < 20 * 200; i++) {
+            assert_int_equal(cs_system_step(s, err, sizeof err), 0);
+            cs_system_tip_state(s, &tip);
+            drift_end = (cs_cable_energy(c, cs_system_cable_state(s), &tip.env) - e0) / scale;
+            dev = fmax(dev, fabs(drift_end));
+        }
+        const double bound = 0.5 * w * m.dt_s / (1.0 - 0.5 * w * m.dt_s);
+        printf("single rod, semi-implicit, h w = %.4f, 20 periods: max |dE|/E %.4e (bound (h w / 2) / (1 - h w "
+               "/ 2) = %.4e), after 20 periods %.2e\n",
+               w * m.dt_s, dev, bound, drift_end);
+        assert_true(dev <= bound * 1.001); /* 0.1 %: the finite amplitude of 0.01 rad */
+        assert_true(dev > 0.25 * bound);
+        assert_true(fabs(drift_end) < 0.1 * bound * 20); /* no secular drift */
+        cs_system_free(s);
+    }
+    const double t_s = 20.0;
+    const double dts[3] = {4e-3, 2e-3, 1e-3};
+    double loss[3], dev[3], rate[3];
+    for (int k = 0; k < 3; k++) {
+        semi_implicit_energy(dts[k], t_s, &loss[k], &dev[k], &rate[k]);
+        printf("free chain n=5, semi-implicit dt %g s, %g s: energy change %+.3e of the swing energy (max "
+               "|dE| %.3e), per h t %.3f /s^2, max hinge rate %.2f rad/s\n",
+               dts[k], t_s, -loss[k], dev[k], -loss[k] / (dts[k] * t_s), rate[k]);
+        assert_true(rate[k] > 0.1); /* it did swing */
+    }
+    printf("drift ratios %.2f %.2f\n", loss[0] / loss[1], loss[1] / loss[2]);
+    assert_true(loss[0] / loss[1] > 1.8 && loss[0] / loss[1] < 2.2);
+    assert_true(loss[1] / loss[2] > 1.8 && loss[1] / loss[2] < 2.2);
+    assert_true(dev[2] < 0.01); /* 1e-3 s: under 1 % in 20 s */
 }
 
 /* Runs t_end seconds at dt from the same start; returns tip position and
@@ -663,6 +808,7 @@ int main(void)
         cmocka_unit_test(test_critical_angle),
         cmocka_unit_test(test_pendulum_through_system_step),
         cmocka_unit_test(test_energy_through_system_step),
+        cmocka_unit_test(test_energy_semi_implicit),
         cmocka_unit_test(test_lambda_taut_real_cable),
         cmocka_unit_test(test_lambda_slack_cable_both_agree),
         cmocka_unit_test(test_planar_stays_planar),
