@@ -93,6 +93,10 @@ typedef struct {
     double min_ship_angle_deg; /* clearance criterion; <= 0: CS_STEADY_MIN_SHIP_ANGLE_DEG */
     int n_rods;                /* 0: the continuum (2000 rods, midpoint rule); else that many rods */
     double *rod_dir;           /* if not NULL (3 n_rods): each rod's direction, tow point first */
+    /* if not NULL (3 n_rods): a nearby answer (the continuum's chords and tip
+     * angle) to start from instead of the scan over every tip angle */
+    const double *rod_guess;
+    double tip_angle_guess_deg;
 } cs_steady_req_t;
 
 typedef struct {

@@ -63,8 +63,8 @@ int main(void)
     printf("| n | dt s | depth m | start ms | tension N | stand-off m |\n|---:|---:|---:|---:|---:|---:|\n");
     const int ns[] = {1, 2, 3, 5, 10, 50, 200, 1000};
     for (int i = 0; i < 8; i++)
-        start_row(ns[i], ns[i] >= 200 ? 0.002 : 0.02, 50.0);
-    start_row(50, 0.02, 150.0);
-    start_row(50, 0.005, 150.0);
+        start_row(ns[i], 0.1, 50.0);
+    start_row(50, 0.1, 150.0);
+    start_row(1000, 0.1, 150.0);
     return 0;
 }

@@ -226,42 +226,6 @@ void cs_system_set_progress(cs_system_t *s, cs_progress_fn fn, void *ctx)
     s->progress_ctx = ctx;
 }
 
-/* One rod: its direction is the chord to the vehicle (the continuum's
- * vehicle position moved onto the rod's sphere at the vehicle's depth), and
- * its rest fixes the tip force: lambda + (L/2) f(u) along u, |lambda| = T. */
-static int single_rod(cs_system_t *s, double L, double V, double depth, double T, const double rel[3],
-                      double lambda[3])
-{
-    const cs_system_model_t *m = &s->m;
-    double b = depth + m->ship.tow_point_m[2], h = hypot(rel[0], rel[1]), uz = -b / L, uh = sqrt(1 - uz * uz);
-    double u[3] = {h > 0 ? uh * rel[0] / h : uh, h > 0 ? uh * rel[1] / h : 0.0, uz};
-    /* the rod's load per length at rest in the ship's frame (as cs__rod_force) */
-    double water[3] = {0, 0, 0}, mid[3] = {0, 0, -depth + 0.5 * b};
-    if (m->current.n_points > 0)
-        cs_system_current_at_((void *)&m->current, mid, 0.0, water);
-    const cs_cable_model_t *c = &m->cable;
-    const double D = c->diameter_m, rw = c->water_density_kgpm3;
-    double vr[3] = {V - water[0], -water[1], -water[2]}, v1 = vr[0] * u[0] + vr[1] * u[1] + vr[2] * u[2], vn[3];
-    for (int i = 0; i < 3; i++)
-        vn[i] = vr[i] - v1 * u[i];
-    double vnn = norm3(vn), f[3];
-    for (int i = 0; i < 3; i++)
-        f[i] = -(0.5 * rw * M_PI * D * c->axial_friction_coeff * fabs(v1) * v1 * u[i] +
-                 0.5 * rw * D * c->normal_drag_coeff * vnn * vn[i]);
-    f[2] -= (c->cable_density_kgpm3 - rw) * c->gravity_mps2 * M_PI * D * D / 4.0;
-    double uf = 0.5 * L * (u[0] * f[0] + u[1] * f[1] + u[2] * f[2]);
-    double ff = 0.25 * L * L * (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-    double disc = T * T - (ff - uf * uf);
-    if (!(disc >= 0.0))
-        disc = 0.0;
-    double alpha = uf + sqrt(disc);
-    for (int i = 0; i < 3; i++) {
-        lambda[i] = alpha * u[i] - 0.5 * L * f[i];
-        s->rod_dir[i] = u[i];
-    }
-    return 0;
-}
-
 /* The steady tow into rod_dir, and the tip force it implies. The continuum
  * answer (cs_steady_solve) says whether a steady state exists and why not;
  * the same shooting on the model's own n rods gives the discrete model's
@@ -292,24 +256,14 @@ static int continuum_shape(cs_system_t *s, double scope_m, double ship_speed_mps
     }
     memcpy(lambda, r.lambda_n, 3 * sizeof(double));
     progress(s, "steady tow on the rods", 0.2);
-    cs_steady_result_t rd;
-    rq.n_rods = n;
-    rq.rod_dir = s->rod_dir;
-    /* Coarse rods may land on another branch (a rod streaming back along the
-     * flow): take it only next to the continuum's answer. */
-    if (cs_steady_solve(m, &rq, &rd) == 0 && rd.exists &&
-        fabs(rd.standoff_m - r.standoff_m) + fabs(rd.lateral_m - r.lateral_m) < 0.02 * scope_m) {
-        memcpy(lambda, rd.lambda_n, 3 * sizeof(double));
-        return 0;
-    }
-    if (n == 1)
-        return single_rod(s, scope_m, ship_speed_mps, depth_m, tension_n, r.vehicle_rel_m, lambda);
+    /* the continuum's chords at the rods: the shape to start from */
     const int per = (1000 + n - 1) / n;
     double *fine = malloc(3 * (size_t)(n * per) * sizeof(double));
     if (!fine) {
         set_err(err, err_len, "out of memory");
         return -1;
     }
+    cs_steady_result_t rd;
     rq.n_rods = n * per;
     rq.rod_dir = fine;
     if (cs_steady_solve(m, &rq, &rd) != 0 || !rd.exists) {
@@ -324,6 +278,20 @@ static int continuum_shape(cs_system_t *s, double scope_m, double ship_speed_mps
                 c += fine[3 * (j * per + k) + i];
             s->rod_dir[3 * j + i] = c;
         }
+    memcpy(fine, s->rod_dir, 3 * (size_t)n * sizeof(double));
+    /* the rods' own rest shape next to it (the relaxation then only polishes
+     * the hinge springs); else the chords, relaxed */
+    rq.n_rods = n;
+    rq.rod_dir = s->rod_dir;
+    rq.rod_guess = fine;
+    rq.tip_angle_guess_deg = rd.tip_angle_deg;
+    if (cs_steady_solve(m, &rq, &rd) == 0 && rd.exists &&
+        fabs(rd.standoff_m - r.standoff_m) + fabs(rd.lateral_m - r.lateral_m) < 0.05 * scope_m) {
+        memcpy(lambda, rd.lambda_n, 3 * sizeof(double));
+        free(fine);
+        return 0;
+    }
+    memcpy(s->rod_dir, fine, 3 * (size_t)n * sizeof(double));
     free(fine);
     return 0;
 }
@@ -378,43 +346,74 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     if (mode == CS_TIP_VEHICLE)
         moor_for(s, lambda0);
     s->cmd.vehicle_depth_cmd_m = depth_m;
-    /* Secant on the stand-off: more stand-off, more tension. */
-    double x_prev = 0.0, t_prev = 0.0;
-    int have_prev = 0;
-    for (int it = 0; rc == 0 && it < 12; it++) {
-        progress(s, "relaxing on the rods", 0.3 + 0.05 * it);
+    /* Where the rods' own equilibrium was not found directly: a secant
+     * (Broyden) on the holder's offset until the tension is the one asked
+     * and, with the vehicle, the cable does not pull it sideways (lambda_y =
+     * 0: it has no lateral control). The first step probes the stand-off:
+     * more stand-off, more tension. */
+    const int lateral = mode == CS_TIP_VEHICLE;
+    double J[2][2] = {{0.0, 0.0}, {0.0, tension_n / scope_m}}, F_prev[2] = {0, 0}, x_prev[2] = {0, 0};
+    for (int it = 0; rc == 0 && it < 20; it++) {
+        progress(s, "relaxing on the rods", 0.3 + 0.03 * it);
         if (relax_core(s, 3000.0, 1e-4, 1, err, err_len) < 0) {
             rc = -1;
             break;
         }
-        double T = norm3(s->lambda_static), x = s->tip_offset[0];
-        if (fabs(T - tension_n) <= 1e-3 * tension_n)
+        double T = norm3(s->lambda_static), F[2] = {T - tension_n, lateral ? s->lambda_static[1] : 0.0};
+        double x[2] = {s->tip_offset[0], s->tip_offset[1]};
+        if (fabs(F[0]) <= 1e-3 * tension_n && fabs(F[1]) <= 1e-3 * tension_n)
             break;
-        double dx;
-        if (!have_prev) {
-            dx = 1e-3 * scope_m * (T < tension_n ? 1.0 : -1.0);
+        if (it == 19) {
+            set_err(err, err_len,
+                    "init_steady: the %d-rod model has no rest state next to the steady tow (tension %.2f N, "
+                    "wanted %.2f N, lateral pull %.2f N after %d relaxations)%s",
+                    n, T, tension_n, F[1], it + 1,
+                    n < 10 ? "; coarse rods: use n >= 10" : "");
+            rc = -1;
+            break;
+        }
+        double d[2];
+        if (it == 0) {
+            d[0] = 1e-3 * scope_m * (T < tension_n ? 1.0 : -1.0);
+            d[1] = 0.0;
         } else {
-            double slope = (T - t_prev) / (x - x_prev);
-            if (!(slope > 0.0)) {
-                set_err(err, err_len, "init_steady: tension does not grow with stand-off here (%.3g N/m)",
-                        slope);
+            /* Broyden's update from the last step */
+            double dx[2] = {x[0] - x_prev[0], x[1] - x_prev[1]}, dF[2] = {F[0] - F_prev[0], F[1] - F_prev[1]};
+            double nn = dx[0] * dx[0] + dx[1] * dx[1];
+            if (it == 1 && dx[0] != 0.0) {
+                J[0][0] = dF[0] / dx[0];
+                J[1][0] = dF[1] / dx[0];
+            } else if (nn > 0.0) {
+                for (int r = 0; r < 2; r++) {
+                    double res = dF[r] - J[r][0] * dx[0] - J[r][1] * dx[1];
+                    J[r][0] += res * dx[0] / nn;
+                    J[r][1] += res * dx[1] / nn;
+                }
+            }
+            if (!(J[0][0] > 0.0)) {
+                set_err(err, err_len,
+                        "init_steady: the %d-rod model has no rest state next to the steady tow (tension does "
+                        "not grow with stand-off there: %.3g N/m)%s",
+                        n, J[0][0], n < 10 ? "; coarse rods: use n >= 10" : "");
                 rc = -1;
                 break;
             }
-            dx = (tension_n - T) / slope;
+            double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+            if (!lateral || !(fabs(det) > 1e-12 * fabs(J[0][0] * J[1][1]))) {
+                d[0] = -F[0] / J[0][0];
+                d[1] = 0.0;
+            } else {
+                d[0] = -(J[1][1] * F[0] - J[0][1] * F[1]) / det;
+                d[1] = -(J[0][0] * F[1] - J[1][0] * F[0]) / det;
+            }
             double cap = 0.02 * scope_m;
-            dx = dx > cap ? cap : (dx < -cap ? -cap : dx);
+            for (int i = 0; i < 2; i++)
+                d[i] = d[i] > cap ? cap : (d[i] < -cap ? -cap : d[i]);
         }
-        x_prev = x;
-        t_prev = T;
-        have_prev = 1;
-        double off[3] = {x + dx, s->tip_offset[1], s->tip_offset[2]};
+        memcpy(x_prev, x, sizeof x);
+        memcpy(F_prev, F, sizeof F);
+        double off[3] = {x[0] + d[0], x[1] + d[1], s->tip_offset[2]};
         cs_system_set_tip_offset(s, off);
-        if (it == 11) {
-            set_err(err, err_len, "init_steady: tension %.2f N, wanted %.2f N after 12 relaxations", T,
-                    tension_n);
-            rc = -1;
-        }
     }
     if (rc != 0)
         return -1;

@@ -36,6 +36,7 @@ typedef struct {
     double speed;                      /* ship speed over ground, along +x */
     double vehicle_z;                  /* absolute z of the vehicle (-depth) */
     double ka, kn, w;                  /* per length: 1/2 rho pi D C_f, 1/2 rho D C_dn, wet weight */
+    const double *guess;               /* NULL, or each rod's direction to start from (tow point first) */
 } tow_t;
 
 static void tow_init(tow_t *p, const cs_cable_model_t *cm, const cs_current_model_t *cur, double speed,
@@ -43,6 +44,7 @@ static void tow_init(tow_t *p, const cs_cable_model_t *cm, const cs_current_mode
 {
     const double D = cm->diameter_m, rw = cm->water_density_kgpm3, area = M_PI * D * D / 4.0;
     p->current = cur && cur->n_points > 0 ? cur : NULL;
+    p->guess = NULL;
     p->speed = speed;
     p->vehicle_z = vehicle_z;
     int drag = !(cm->flags & CS_CABLE_NO_DRAG);
@@ -117,6 +119,63 @@ static int rod_dir(const tow_t *p, const double F[3], const double p_out[3], dou
     return -1;
 }
 
+/* The rest residual of a rod along u(th, ph): the part of F + (L/2) f(u)
+ * across the rod, on the two tangent directions. */
+static void rest_residual(const tow_t *p, const double F[3], const double p_out[3], double L, double th,
+                          double ph, double R[2], double *G_along)
+{
+    const double ct = cos(th), st = sin(th), cp = cos(ph), sp = sin(ph);
+    double u[3] = {ct * cp, ct * sp, st}, f[3], G[3];
+    rod_load(p, u, p->vehicle_z + p_out[2] - 0.5 * L * u[2], f);
+    for (int i = 0; i < 3; i++)
+        G[i] = F[i] + 0.5 * L * f[i];
+    R[0] = -st * cp * G[0] - st * sp * G[1] + ct * G[2];
+    R[1] = -sp * G[0] + cp * G[1];
+    *G_along = u[0] * G[0] + u[1] * G[1] + u[2] * G[2];
+}
+
+/* Long rods in strong drag: Newton on the two angles from the start u (the
+ * fixed point may jump to another rest direction there), backtracking on the
+ * residual. -1 if it does not converge to a rod in tension. */
+static int rod_dir_newton(const tow_t *p, const double F[3], const double p_out[3], double L, double u[3])
+{
+    double th = asin(fmax(-1.0, fmin(1.0, u[2]))), ph = atan2(u[1], u[0]), R[2], Ga;
+    const double Fn = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
+    rest_residual(p, F, p_out, L, th, ph, R, &Ga);
+    for (int it = 0; it < 60; it++) {
+        double r0 = hypot(R[0], R[1]);
+        if (r0 < 1e-11 * Fn) {
+            if (!(Ga > 0.0))
+                return -1;
+            u[0] = cos(th) * cos(ph);
+            u[1] = cos(th) * sin(ph);
+            u[2] = sin(th);
+            return 0;
+        }
+        const double h = 1e-7;
+        double Rt[2], Rp[2], g2;
+        rest_residual(p, F, p_out, L, th + h, ph, Rt, &g2);
+        rest_residual(p, F, p_out, L, th, ph + h, Rp, &g2);
+        double J[4] = {(Rt[0] - R[0]) / h, (Rp[0] - R[0]) / h, (Rt[1] - R[1]) / h, (Rp[1] - R[1]) / h};
+        double det = J[0] * J[3] - J[1] * J[2];
+        if (!(fabs(det) > 0.0))
+            return -1;
+        double dth = -(J[3] * R[0] - J[1] * R[1]) / det, dph = -(J[0] * R[1] - J[2] * R[0]) / det;
+        double a = 1.0, Rn[2], Gn;
+        for (int ls = 0; ls < 30; ls++, a *= 0.5) {
+            rest_residual(p, F, p_out, L, th + a * dth, ph + a * dph, Rn, &Gn);
+            if (hypot(Rn[0], Rn[1]) < r0)
+                break;
+        }
+        th += a * dth;
+        ph += a * dph;
+        R[0] = Rn[0];
+        R[1] = Rn[1];
+        Ga = Gn;
+    }
+    return -1;
+}
+
 typedef struct {
     double tow_rel[3];  /* tow point relative to the vehicle */
     double tow_force[3]; /* the cable's pull on the tow point, along the cable (tow -> tip) */
@@ -130,7 +189,15 @@ static int shoot(const tow_t *p, double S, double T0, double psi, int N, shot_t 
     const double L = S / N;
     double F[3] = {T0 * cos(psi), 0.0, -T0 * sin(psi)}, pos[3] = {0.0, 0.0, 0.0}, u[3] = {0, 0, 0};
     for (int k = 0; k < N; k++) {
-        if (rod_dir(p, F, pos, L, u, k > 0) != 0)
+        if (p->guess) {
+            /* long rods have other rest directions too (streaming back with
+             * the flow): start each from the continuum's chord */
+            const double *g = p->guess + 3 * (N - 1 - k);
+            double gn = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+            for (int i = 0; i < 3; i++)
+                u[i] = g[i] / gn;
+        }
+        if (p->guess ? rod_dir_newton(p, F, pos, L, u) : rod_dir(p, F, pos, L, u, k > 0))
             return -1;
         double f[3];
         rod_load(p, u, p->vehicle_z + pos[2] - 0.5 * L * u[2], f);
@@ -146,14 +213,15 @@ static int shoot(const tow_t *p, double S, double T0, double psi, int N, shot_t 
     return 0;
 }
 
-/* Regula falsi (Illinois) on [lo, hi] with g(lo) < 0 <= g(hi), N rods. */
+/* Regula falsi (Illinois) between lo and hi (either order) with g(lo) < 0 <=
+ * g(hi), N rods. */
 static int refine(const tow_t *p, double S, double T0, double below, int N, double lo, double glo, double hi,
                   double ghi, double *psi, shot_t *shot)
 {
     int side = 0;
     for (int it = 0; it < 100; it++) {
         double m = (lo * ghi - hi * glo) / (ghi - glo);
-        if (!(m > lo && m < hi))
+        if (!(m > fmin(lo, hi) && m < fmax(lo, hi)))
             m = 0.5 * (lo + hi);
         shot_t sm;
         if (shoot(p, S, T0, m, N, &sm, NULL) != 0)
@@ -161,7 +229,7 @@ static int refine(const tow_t *p, double S, double T0, double below, int N, doub
         double gm = sm.tow_rel[2] - below;
         *psi = m;
         *shot = sm;
-        if (fabs(gm) < 1e-10 * S || hi - lo < 1e-14)
+        if (fabs(gm) < 1e-10 * S || fabs(hi - lo) < 1e-14)
             return 0;
         if (gm < 0.0) {
             lo = m;
@@ -188,6 +256,24 @@ static int refine(const tow_t *p, double S, double T0, double below, int N, doub
 static int find_tip_angle(const tow_t *p, double S, double T0, double below, int N, double *psi, shot_t *shot,
                           double *max_reach)
 {
+    if (p->guess) {
+        /* next to a known answer (the continuum's): widen a bracket around it */
+        const double g0 = *psi;
+        *max_reach = -INFINITY;
+        for (double d = 1e-3; d < M_PI; d *= 2.0) {
+            shot_t slo, shi;
+            if (shoot(p, S, T0, g0 - d, N, &slo, NULL) || shoot(p, S, T0, g0 + d, N, &shi, NULL))
+                continue;
+            double glo = slo.tow_rel[2] - below, ghi = shi.tow_rel[2] - below;
+            *max_reach = fmax(*max_reach, fmax(slo.tow_rel[2], shi.tow_rel[2]));
+            /* coarse rods may turn the other way (a long rod's drag outweighs the pull's angle) */
+            if (glo < 0.0 && ghi >= 0.0)
+                return refine(p, S, T0, below, N, g0 - d, glo, g0 + d, ghi, psi, shot);
+            if (ghi < 0.0 && glo >= 0.0)
+                return refine(p, S, T0, below, N, g0 + d, ghi, g0 - d, glo, psi, shot);
+        }
+        return -1;
+    }
     const int Nc = N < COARSE_RODS ? N : COARSE_RODS;
     const double a0 = -M_PI / 2 + 1e-6, a1 = 3 * M_PI / 2 - 1e-6, step = (a1 - a0) / SCAN_POINTS;
     double prev_a = NAN, prev_g = NAN;
@@ -256,7 +342,12 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
     }
     tow_t p;
     tow_init(&p, &m->cable, &m->current, V, -depth);
-    double psi = 0.0, reach = 0.0;
+    if (rq->rod_guess && rq->n_rods < 1) {
+        say(r, "a shape guess needs n_rods");
+        return -1;
+    }
+    p.guess = rq->rod_guess;
+    double psi = rq->tip_angle_guess_deg * M_PI / 180.0, reach = 0.0;
     shot_t sh;
     if (find_tip_angle(&p, S, T0, below, N, &psi, &sh, &reach) != 0) {
         if (isfinite(reach))
