@@ -151,9 +151,9 @@ static void test_sigterm(void **state)
 
 /* A signal while the steady initial state is being found stops it there:
  * exit 130, no tick logged, the summary says so. The deployment's own start
- * takes milliseconds now (the shooting lands on the rods' equilibrium), so
- * the case is one whose relaxation is long: 5 rods (coarser than the
- * shooting takes directly) at a 1 ms step, seconds of relaxation. */
+ * takes milliseconds (the shooting lands on the rods' equilibrium), so the
+ * case is one the shooting cannot take directly and relaxes for seconds: 3
+ * rods, the vehicle at 70 m, a 1 ms step. */
 static void test_sigint_during_initial_state(void **state)
 {
     (void)state;
@@ -165,9 +165,11 @@ static void test_sigint_during_initial_state(void **state)
     snprintf(summary, sizeof summary, "%s/summary.txt", dir);
     char slow[160], cmd0[400];
     snprintf(slow, sizeof slow, "%s.ini", dir);
-    snprintf(cmd0, sizeof cmd0, "sed 's/^dt_s = .*/dt_s = 0.001/' sim/scenarios/deploy.ini > '%s'", slow);
+    snprintf(cmd0, sizeof cmd0,
+             "sed 's/^dt_s = .*/dt_s = 0.001/; s/^depth_cmd_m = .*/depth_cmd_m = 70/' sim/scenarios/deploy.ini > '%s'",
+             slow);
     assert_int_equal(system(cmd0), 0);
-    char *const argv[] = {CABLESIM, "run", slow, "--n", "5", "--out", dir, "--quiet", NULL};
+    char *const argv[] = {CABLESIM, "run", slow, "--n", "3", "--out", dir, "--quiet", NULL};
     pid_t pid = spawn(argv, errpath);
     sleep_ms(300);
     assert_int_equal(count_lines(ts), 0); /* still finding the initial state */
