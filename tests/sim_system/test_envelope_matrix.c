@@ -79,7 +79,9 @@ static void run_case(const case_t *c, int *started, int *refused)
         cs_system_free(s);
         return;
     }
-    if (rc != 0 && c->n < 10 && strstr(err, "use n >= 10")) {
+    /* rods whose drag across them passes half the tension (init.c states it) */
+    const double qn = 0.5 * 1025.0 * 0.004 * 1.2 * V * V;
+    if (rc != 0 && c->n < 2.0 * c->scope_m * qn / T && strstr(err, "use n >= ")) {
         /* the known limit: a few long rods far from the operating point (README) */
         printf("refused (coarse rods): %s\n", err);
         (*refused)++;
@@ -131,7 +133,7 @@ static void test_coarse_rods_in_a_cross_current(void **st)
     cs_system_t *s = cs_system_new(&m, err, sizeof err);
     assert_int_equal(cs_system_init_steady(s, 487.68, 6 * FT_M, 50.0, 70 * LBF_N, err, sizeof err), -1);
     printf("n = 1, 0.25 m/s cross current: %s\n", err);
-    assert_non_null(strstr(err, "use n >= 10"));
+    assert_non_null(strstr(err, "use n >= "));
     cs_system_free(s);
     for (int n = 1; n <= 2; n++) {
         cs_system_model_default(&m, n);

@@ -119,59 +119,85 @@ static int rod_dir(const tow_t *p, const double F[3], const double p_out[3], dou
     return -1;
 }
 
-/* The rest residual of a rod along u(th, ph): the part of F + (L/2) f(u)
- * across the rod, on the two tangent directions. */
-static void rest_residual(const tow_t *p, const double F[3], const double p_out[3], double L, double th,
-                          double ph, double R[2], double *G_along)
+/* The rest residual of a rod along u = normalize(u0 + a e1 + b e2): the part
+ * of F + (L/2) f(u) across the rod, on e1 and e2 (a frame across u0, so that
+ * no direction is singular: a looping cable passes through the vertical). */
+static void rest_residual(const tow_t *p, const double F[3], const double p_out[3], double L, const double u0[3],
+                          const double e1[3], const double e2[3], double a, double b, double R[2], double u[3],
+                          double *G_along)
 {
-    const double ct = cos(th), st = sin(th), cp = cos(ph), sp = sin(ph);
-    double u[3] = {ct * cp, ct * sp, st}, f[3], G[3];
+    double nu = 0.0, f[3], G[3];
+    for (int i = 0; i < 3; i++) {
+        u[i] = u0[i] + a * e1[i] + b * e2[i];
+        nu += u[i] * u[i];
+    }
+    nu = sqrt(nu);
+    for (int i = 0; i < 3; i++)
+        u[i] /= nu;
     rod_load(p, u, p->vehicle_z + p_out[2] - 0.5 * L * u[2], f);
     for (int i = 0; i < 3; i++)
         G[i] = F[i] + 0.5 * L * f[i];
-    R[0] = -st * cp * G[0] - st * sp * G[1] + ct * G[2];
-    R[1] = -sp * G[0] + cp * G[1];
-    *G_along = u[0] * G[0] + u[1] * G[1] + u[2] * G[2];
+    double ga = u[0] * G[0] + u[1] * G[1] + u[2] * G[2];
+    R[0] = R[1] = 0.0;
+    for (int i = 0; i < 3; i++) {
+        double gp = G[i] - ga * u[i];
+        R[0] += e1[i] * gp;
+        R[1] += e2[i] * gp;
+    }
+    *G_along = ga;
 }
 
-/* Long rods in strong drag: Newton on the two angles from the start u (the
- * fixed point may jump to another rest direction there), backtracking on the
- * residual. -1 if it does not converge to a rod in tension. */
+/* Two unit vectors across u. */
+static void across(const double u[3], double e1[3], double e2[3])
+{
+    double t[3] = {0.0, 0.0, 0.0};
+    int k = fabs(u[0]) < fabs(u[1]) ? (fabs(u[0]) < fabs(u[2]) ? 0 : 2) : (fabs(u[1]) < fabs(u[2]) ? 1 : 2);
+    t[k] = 1.0;
+    double d = u[0] * t[0] + u[1] * t[1] + u[2] * t[2], n = 0.0;
+    for (int i = 0; i < 3; i++) {
+        e1[i] = t[i] - d * u[i];
+        n += e1[i] * e1[i];
+    }
+    n = sqrt(n);
+    for (int i = 0; i < 3; i++)
+        e1[i] /= n;
+    e2[0] = u[1] * e1[2] - u[2] * e1[1];
+    e2[1] = u[2] * e1[0] - u[0] * e1[2];
+    e2[2] = u[0] * e1[1] - u[1] * e1[0];
+}
+
+/* Long rods in strong drag: Newton across the rod from the start u (the
+ * fixed point may jump to another rest direction there), re-centred each
+ * iteration, backtracking on the residual. -1 if it does not converge to a
+ * rod in tension. */
 static int rod_dir_newton(const tow_t *p, const double F[3], const double p_out[3], double L, double u[3])
 {
-    double th = asin(fmax(-1.0, fmin(1.0, u[2]))), ph = atan2(u[1], u[0]), R[2], Ga;
     const double Fn = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
-    rest_residual(p, F, p_out, L, th, ph, R, &Ga);
+    double e1[3], e2[3], R[2], Ga, un[3];
+    across(u, e1, e2);
+    rest_residual(p, F, p_out, L, u, e1, e2, 0.0, 0.0, R, un, &Ga);
     for (int it = 0; it < 60; it++) {
         double r0 = hypot(R[0], R[1]);
-        if (r0 < 1e-11 * Fn) {
-            if (!(Ga > 0.0))
-                return -1;
-            u[0] = cos(th) * cos(ph);
-            u[1] = cos(th) * sin(ph);
-            u[2] = sin(th);
-            return 0;
-        }
+        if (r0 < 1e-11 * Fn)
+            return Ga > 0.0 ? 0 : -1;
         const double h = 1e-7;
-        double Rt[2], Rp[2], g2;
-        rest_residual(p, F, p_out, L, th + h, ph, Rt, &g2);
-        rest_residual(p, F, p_out, L, th, ph + h, Rp, &g2);
-        double J[4] = {(Rt[0] - R[0]) / h, (Rp[0] - R[0]) / h, (Rt[1] - R[1]) / h, (Rp[1] - R[1]) / h};
+        double Ra[2], Rb[2], g2, tmp[3];
+        rest_residual(p, F, p_out, L, u, e1, e2, h, 0.0, Ra, tmp, &g2);
+        rest_residual(p, F, p_out, L, u, e1, e2, 0.0, h, Rb, tmp, &g2);
+        double J[4] = {(Ra[0] - R[0]) / h, (Rb[0] - R[0]) / h, (Ra[1] - R[1]) / h, (Rb[1] - R[1]) / h};
         double det = J[0] * J[3] - J[1] * J[2];
         if (!(fabs(det) > 0.0))
             return -1;
-        double dth = -(J[3] * R[0] - J[1] * R[1]) / det, dph = -(J[0] * R[1] - J[2] * R[0]) / det;
-        double a = 1.0, Rn[2], Gn;
-        for (int ls = 0; ls < 30; ls++, a *= 0.5) {
-            rest_residual(p, F, p_out, L, th + a * dth, ph + a * dph, Rn, &Gn);
+        double da = -(J[3] * R[0] - J[1] * R[1]) / det, db = -(J[0] * R[1] - J[2] * R[0]) / det;
+        double s = 1.0, Rn[2], Gn;
+        for (int ls = 0; ls < 30; ls++, s *= 0.5) {
+            rest_residual(p, F, p_out, L, u, e1, e2, s * da, s * db, Rn, un, &Gn);
             if (hypot(Rn[0], Rn[1]) < r0)
                 break;
         }
-        th += a * dth;
-        ph += a * dph;
-        R[0] = Rn[0];
-        R[1] = Rn[1];
-        Ga = Gn;
+        memcpy(u, un, 3 * sizeof(double));
+        across(u, e1, e2);
+        rest_residual(p, F, p_out, L, u, e1, e2, 0.0, 0.0, R, un, &Ga);
     }
     return -1;
 }
