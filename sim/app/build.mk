@@ -21,3 +21,12 @@ bench-app: $(BIN)/cablesim
 	  awk -v r="$$rtf" 'BEGIN { printf "bench-app: goal >= 100x (wall clock): %s\n", (r >= 100 ? "met" : "NOT met (a loaded machine inflates wall time: see the CPU-time factor)") }'
 BENCH_GOALS += bench-app
 endif
+
+ifneq ($(CS_HAVE_PROGRAM),)
+# The envelope command on its default grid (7 speeds x 5 depths, the built-in table's), goal < 10 s.
+.PHONY: bench-envelope
+bench-envelope: $(BIN)/cablesim
+	@/usr/bin/env time -f 'bench-envelope: cablesim envelope deploy.ini, default grid: %e s wall, %U s CPU (goal < 10 s)' \
+	  $(BIN)/cablesim envelope sim/scenarios/deploy.ini --out $(BUILD)/bench/envelope
+BENCH_GOALS += bench-envelope
+endif

@@ -327,6 +327,33 @@ static int plot(const char *csv, const char *png, char *err, size_t err_len)
     return 0;
 }
 
+/* The output folder and its missing parents. */
+static int mkdir_p(const char *dir)
+{
+    char p[PATH_MAX];
+    if (snprintf(p, sizeof p, "%s", dir) >= (int)sizeof p) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
+    for (char *c = p + 1; *c; c++)
+        if (*c == '/') {
+            *c = '\0';
+            if (mkdir(p, 0777) != 0 && errno != EEXIST)
+                return -1;
+            *c = '/';
+        }
+    if (mkdir(p, 0777) != 0 && errno != EEXIST)
+        return -1;
+    struct stat st;
+    if (stat(p, &st) != 0)
+        return -1;
+    if (!S_ISDIR(st.st_mode)) {
+        errno = ENOTDIR;
+        return -1;
+    }
+    return 0;
+}
+
 static void write_list(FILE *f, const char *key, const double *v, int n, const char *fmt)
 {
     fprintf(f, "%s = ", key);
@@ -468,7 +495,7 @@ int cs_envelope_main(int argc, char **argv)
     pol.tension_max_n = (params.render_cn - params.render_hyst_cn - 1) * 0.01;
     const double smin = params.scope_min_mm * 1e-3, smax = params.scope_max_mm * 1e-3;
 
-    if (mkdir(out, 0777) != 0 && errno != EEXIST) {
+    if (mkdir_p(out) != 0) {
         fprintf(stderr, "cablesim envelope: %s: cannot create: %s\n", out, strerror(errno));
         return 1;
     }
