@@ -43,8 +43,8 @@ static int usable(const ctx_t *c, double S, double T, cs_steady_result_t *r)
         snprintf(r->reason, sizeof r->reason,
                  "holding %.1f N at %.3f m/s (%.2f ft/s) needs %.1f N of thrust; %.0f %% of the vehicle's "
                  "%.1f N is %.1f N",
-                 T, c->V, c->V / FT_M, r->thrust_n, 100.0 * (1.0 - c->pol->thrust_margin), c->m->uuv.max_thrust_n,
-                 limit);
+                 T, c->V, c->V / FT_M, r->thrust_n, 100.0 * (1.0 - c->pol->thrust_margin),
+                 c->m->uuv.max_thrust_n, limit);
     }
     return r->feasible;
 }
@@ -62,7 +62,8 @@ static int tension_range(const ctx_t *c, double S, double *lo, double *hi, char 
     cs_steady_result_t r;
     reason[0] = '\0';
     if (!(top > 1.0)) {
-        snprintf(reason, rlen, "the vehicle's thrust (%.1f N, %.0f %% usable) is spent on its hull drag at %.3f m/s",
+        snprintf(reason, rlen,
+                 "the vehicle's thrust (%.1f N, %.0f %% usable) is spent on its hull drag at %.3f m/s",
                  u->max_thrust_n, 100.0 * (1.0 - c->pol->thrust_margin), c->V);
         return 0;
     }
@@ -321,7 +322,8 @@ static int plot(const char *csv, const char *png, char *err, size_t err_len)
             return -1;
         }
     if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
-        snprintf(err, err_len, "%.200s %.200s failed (status %d)", python, script, WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+        snprintf(err, err_len, "%.200s %.200s failed (status %d)", python, script,
+                 WIFEXITED(st) ? WEXITSTATUS(st) : -1);
         return -1;
     }
     return 0;
@@ -425,7 +427,8 @@ int cs_envelope_main(int argc, char **argv)
                 return bad("--speeds '%s' is not a strictly increasing list of speeds in m/s", v);
         } else if (!strcmp(a, "--depths")) {
             if (parse_list(v, depths, 16, &nd) || depths[0] < 0 || depths[nd - 1] > 655.35)
-                return bad("--depths '%s' is not a strictly increasing list of depths in m in [0, 655.35]", v);
+                return bad("--depths '%s' is not a strictly increasing list of depths in m in [0, 655.35]",
+                           v);
         } else if (!strcmp(a, "--tension")) {
             if (parse_num(v, &x) || !(x > 0 && x <= 167772.15))
                 return bad("--tension '%s' is not a tension in N in (0, 167772.15]", v);
@@ -470,10 +473,11 @@ int cs_envelope_main(int argc, char **argv)
     if (have_tension && pol.tension_cap_n > 0.0)
         return bad("--tension-cap goes with the thrust-margin policy, not --tension%s", "");
     if (ns > CM_GOAL_MAX_AXIS || nd > CM_GOAL_MAX_AXIS || ns * nd > CM_GOAL_MAX_POINTS) {
-        fprintf(stderr,
-                "cablesim envelope: %d speeds x %d depths: the controller's table holds at most %d per axis and "
-                "%d points\n",
-                ns, nd, CM_GOAL_MAX_AXIS, CM_GOAL_MAX_POINTS);
+        fprintf(
+            stderr,
+            "cablesim envelope: %d speeds x %d depths: the controller's table holds at most %d per axis and "
+            "%d points\n",
+            ns, nd, CM_GOAL_MAX_AXIS, CM_GOAL_MAX_POINTS);
         return 2;
     }
     for (int i = 0; i < ns; i++)
@@ -508,15 +512,16 @@ int cs_envelope_main(int argc, char **argv)
             if (p->scope_goal_m < smin || p->scope_goal_m > smax) {
                 if (p->feasible || !p->reason[0])
                     snprintf(p->reason, sizeof p->reason,
-                             "scope goal %.2f m outside the controller's window %.1f..%.1f m", p->scope_goal_m,
-                             smin, smax);
+                             "scope goal %.2f m outside the controller's window %.1f..%.1f m",
+                             p->scope_goal_m, smin, smax);
                 p->feasible = 0;
                 p->scope_goal_m = p->scope_goal_m < smin ? smin : smax;
             }
             if (p->tension_goal_n > pol.tension_max_n) {
                 p->feasible = 0;
-                snprintf(p->reason, sizeof p->reason, "tension goal %.1f N at or above the render release %.1f N",
-                         p->tension_goal_n, pol.tension_max_n + 0.01);
+                snprintf(p->reason, sizeof p->reason,
+                         "tension goal %.1f N at or above the render release %.1f N", p->tension_goal_n,
+                         pol.tension_max_n + 0.01);
                 p->tension_goal_n = pol.tension_max_n;
             }
             if (!p->feasible) {
@@ -533,16 +538,18 @@ int cs_envelope_main(int argc, char **argv)
         fprintf(stderr, "cablesim envelope: %s: cannot write: %s\n", path, strerror(errno));
         return 1;
     }
-    fprintf(f, "ship_speed_mps,depth_m,lateral_offset_m,feasible,scope_goal_m,tension_goal_n,standoff_m,thrust_n,"
-               "reason,tension_min_n,tension_max_n,vertical_force_n,tip_angle_deg,ship_angle_deg,"
-               "ship_depression_deg,tow_tension_n\n");
+    fprintf(
+        f, "ship_speed_mps,depth_m,lateral_offset_m,feasible,scope_goal_m,tension_goal_n,standoff_m,thrust_n,"
+           "reason,tension_min_n,tension_max_n,vertical_force_n,tip_angle_deg,ship_angle_deg,"
+           "ship_depression_deg,tow_tension_n\n");
     for (int k = 0; k < ns * nd; k++) {
         const cs_envelope_point_t *p = &pts[k];
         fprintf(f, "%.4f,%.2f,%.3f,%d,%.3f,%.2f,%.3f,%.2f,", p->ship_speed_mps, p->depth_m, p->lateral_m,
                 p->feasible, p->scope_goal_m, p->tension_goal_n, p->standoff_m, p->thrust_n);
         csv_text(f, p->feasible ? "" : p->reason);
-        fprintf(f, ",%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.2f\n", p->tension_min_n, p->tension_max_n, p->vertical_force_n,
-                p->tip_angle_deg, p->ship_angle_deg, p->ship_depression_deg, p->tow_tension_n);
+        fprintf(f, ",%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.2f\n", p->tension_min_n, p->tension_max_n,
+                p->vertical_force_n, p->tip_angle_deg, p->ship_angle_deg, p->ship_depression_deg,
+                p->tow_tension_n);
     }
     if (fclose(f) != 0) {
         fprintf(stderr, "cablesim envelope: %s: cannot write: %s\n", path, strerror(errno));
@@ -580,8 +587,8 @@ int cs_envelope_main(int argc, char **argv)
             pol.min_ship_angle_deg);
     for (int k = 0; k < ns * nd; k++)
         if (!pts[k].feasible)
-            fprintf(f, "; INFEASIBLE at %.3f m/s, %.1f m (envelope.csv has the reason)\n", pts[k].ship_speed_mps,
-                    pts[k].depth_m);
+            fprintf(f, "; INFEASIBLE at %.3f m/s, %.1f m (envelope.csv has the reason)\n",
+                    pts[k].ship_speed_mps, pts[k].depth_m);
     fprintf(f, "[goal_table]\n");
     write_list(f, "speed_mps", speeds, ns, "%.3f");
     write_list(f, "depth_m", depths, nd, "%.2f");
@@ -605,7 +612,7 @@ int cs_envelope_main(int argc, char **argv)
             return 1;
         }
     }
-    printf("cablesim envelope: %d of %d points feasible; wrote %s, %s%s\n", ns * nd - infeasible, ns * nd, path,
-           ini, no_plot ? "" : " and envelope.png");
+    printf("cablesim envelope: %d of %d points feasible; wrote %s, %s%s\n", ns * nd - infeasible, ns * nd,
+           path, ini, no_plot ? "" : " and envelope.png");
     return 0;
 }

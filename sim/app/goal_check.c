@@ -34,8 +34,8 @@ int cs_goals_in_auto(const cs_scenario_t *sc, const cm_params_t *p, cs_goal_use_
         if (mode != CM_MODE_AUTO)
             continue;
         cs_goal_use_t g = {.t_s = ev->t_s, .line = ev->line, .ship_speed_mps = speed, .depth_m = depth};
-        cm_goal_t tg = cm_goal_lookup(&p->goal, (int32_t)lround(speed * 1000.0), (int32_t)lround(depth * 100.0),
-                                      0);
+        cm_goal_t tg =
+            cm_goal_lookup(&p->goal, (int32_t)lround(speed * 1000.0), (int32_t)lround(depth * 100.0), 0);
         g.scope_from_table = !ovs;
         g.tension_from_table = !ovt;
         g.scope_goal_m = ovs ? scope : tg.scope_mm * 1e-3;
@@ -53,7 +53,8 @@ int cs_goals_in_auto(const cs_scenario_t *sc, const cm_params_t *p, cs_goal_use_
     return count;
 }
 
-int cs_goals_check(const char *path, const cs_scenario_t *sc, const cm_params_t *p, FILE *f, const char *prefix)
+int cs_goals_check(const char *path, const cs_scenario_t *sc, const cm_params_t *p, FILE *f,
+                   const char *prefix)
 {
     cs_goal_use_t g[CS_SCENARIO_MAX_EVENTS];
     int n = cs_goals_in_auto(sc, p, g, CS_SCENARIO_MAX_EVENTS), bad = 0;
@@ -72,8 +73,8 @@ int cs_goals_check(const char *path, const cs_scenario_t *sc, const cm_params_t 
                     "%.1f m deep, in AUTO from t = %.1f s: %s\n",
                     prefix, path, g[i].line, g[i].scope_goal_m, g[i].scope_goal_m / FT_M,
                     g[i].scope_from_table ? " [table]" : "", g[i].tension_goal_n, g[i].tension_goal_n / LBF_N,
-                    g[i].tension_from_table ? " [table]" : "", g[i].ship_speed_mps, g[i].ship_speed_mps / FT_M,
-                    g[i].depth_m, g[i].t_s, r.reason);
+                    g[i].tension_from_table ? " [table]" : "", g[i].ship_speed_mps,
+                    g[i].ship_speed_mps / FT_M, g[i].depth_m, g[i].t_s, r.reason);
     }
     return bad;
 }

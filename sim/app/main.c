@@ -20,18 +20,19 @@ static void on_signal(int sig)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--dt S] [--integrator NAME] "
-               "[--duration S] [--quiet] "
-               "[--realtime] [--strict]\n"
-               "       cablesim envelope SCENARIO --out DIR [options]   (cablesim envelope --help)\n"
-               "       cablesim --help\n"
-               "\n"
-               "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
-               "Writes DIR/timeseries.csv, DIR/shapes.csv and DIR/summary.txt.\n"
-               "\n"
-               "  SCENARIO         INI scenario file (see sim/scenarios/)\n"
-               "  --out DIR        output directory (created if missing)\n"
-               "  --transport T    how the controller is reached:\n");
+    fprintf(f,
+            "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--dt S] [--integrator NAME] "
+            "[--duration S] [--quiet] "
+            "[--realtime] [--strict]\n"
+            "       cablesim envelope SCENARIO --out DIR [options]   (cablesim envelope --help)\n"
+            "       cablesim --help\n"
+            "\n"
+            "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
+            "Writes DIR/timeseries.csv, DIR/shapes.csv and DIR/summary.txt.\n"
+            "\n"
+            "  SCENARIO         INI scenario file (see sim/scenarios/)\n"
+            "  --out DIR        output directory (created if missing)\n"
+            "  --transport T    how the controller is reached:\n");
     for (int i = 0; i < CS_N_TRANSPORTS; i++) {
         fprintf(f, "                     %-8s %s\n", CS_TRANSPORTS[i].name, CS_TRANSPORTS[i].help);
         for (int j = 0; CS_TRANSPORTS[i].flags[j]; j++)
@@ -200,7 +201,8 @@ int main(int argc, char **argv)
 
     /* Every goal the run will command in AUTO, against the steady tow. */
     if (cs_goals_check(scenario_path, &sc, &params, stderr,
-                       strict ? "cablesim: error: infeasible goal: " : "cablesim: warning: infeasible goal: ") > 0 &&
+                       strict ? "cablesim: error: infeasible goal: "
+                              : "cablesim: warning: infeasible goal: ") > 0 &&
         strict) {
         fprintf(stderr, "cablesim: nothing run (--strict)\n");
         return 1;

@@ -139,7 +139,8 @@ static void rejects_bad_values(void **state)
     expect_error("[controller]\nintegrator_limit_mps = 1\n", "[controller] integrator_limit_mps", "rate_max");
     expect_error("[controller]\nscope_max_m = 480\n", "[goal_table] scope_m", "scope_min..scope_max");
     expect_error("[goal_table]\ndepth_m = 10, 50, 100\n", "[goal_table]", "count");
-    expect_error("[goal_table]\ndepth_m = 100, 75, 50, 25, 10\n", "[goal_table] depth_m", "strictly increasing");
+    expect_error("[goal_table]\ndepth_m = 100, 75, 50, 25, 10\n", "[goal_table] depth_m",
+                 "strictly increasing");
     expect_error("[controller]\nrender_n = 300\n", "[goal_table] tension_n", "render");
     /* a line inih cannot hold */
     char longline[400] = "[goal_table]\nscope_m = 400";

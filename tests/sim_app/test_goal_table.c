@@ -46,7 +46,8 @@ static void test_builtin_table_feasible(void **st)
             worst_thrust = fmax(worst_thrust, r.thrust_n / m.uuv.max_thrust_n);
             worst_angle = fmin(worst_angle, r.ship_depression_deg);
         }
-    printf("built-in table: %u entries feasible; at most %.1f %% of the thrust, the cable at least %.2f deg below "
+    printf("built-in table: %u entries feasible; at most %.1f %% of the thrust, the cable at least %.2f deg "
+           "below "
            "the horizontal at the tow point\n",
            (unsigned)(g->n_speed * g->n_depth), 100.0 * worst_thrust, worst_angle);
 }
@@ -75,7 +76,8 @@ static void test_builtin_table_is_the_envelope(void **st)
         assert_int_equal(g->scope_mm[k], (int32_t)lround(pt.scope_goal_m * 1e3));
         /* the range edges are bisected to 0.4 %: the table's value is the command's to that */
         if (fabs(g->tension_cn[k] - pt.tension_goal_n * 100.0) > 0.004 * g->tension_cn[k])
-            fail_msg("entry %u: table %.2f N, envelope %.2f N", k, g->tension_cn[k] * 0.01, pt.tension_goal_n);
+            fail_msg("entry %u: table %.2f N, envelope %.2f N", k, g->tension_cn[k] * 0.01,
+                     pt.tension_goal_n);
     }
 }
 
@@ -86,9 +88,10 @@ static const char *write_scenario(const char *commands)
     int fd = mkstemp(path);
     assert_true(fd >= 0);
     FILE *f = fdopen(fd, "w");
-    fprintf(f, "[run]\nn = 10\nduration_s = 10\ninitial = steady\ninitial_scope_m = 487.68\n"
-               "initial_tension_n = 311.38\n[ship]\nspeed_cmd_mps = 1.8288\n[uuv]\ndepth_cmd_m = 50\n"
-               "[commands]\n%s",
+    fprintf(f,
+            "[run]\nn = 10\nduration_s = 10\ninitial = steady\ninitial_scope_m = 487.68\n"
+            "initial_tension_n = 311.38\n[ship]\nspeed_cmd_mps = 1.8288\n[uuv]\ndepth_cmd_m = 50\n"
+            "[commands]\n%s",
             commands);
     fclose(f);
     return path;
@@ -113,7 +116,8 @@ static void test_goals_checked_at_load(void **st)
     (void)st;
     char out[4096];
     /* the paper's cases: explicit goals, all feasible */
-    assert_int_equal(check("at = 0 mode=auto scope_goal_m=670.56 tension_goal_n=311.38\n", out, sizeof out), 0);
+    assert_int_equal(check("at = 0 mode=auto scope_goal_m=670.56 tension_goal_n=311.38\n", out, sizeof out),
+                     0);
     /* 70 lb at 8 ft/s: more thrust than the vehicle has */
     assert_int_equal(check("at = 0 mode=auto scope_goal_m=487.68 tension_goal_n=311.38\n"
                            "at = 60 ship_speed_mps=2.4384\n",
@@ -125,7 +129,8 @@ static void test_goals_checked_at_load(void **st)
     assert_non_null(strstr(out, "needs 513."));
     assert_non_null(strstr(out, "the vehicle has 489.1 N"));
     /* 90 lb at 6 ft/s */
-    assert_int_equal(check("at = 0 mode=auto scope_goal_m=487.68 tension_goal_n=400.34\n", out, sizeof out), 1);
+    assert_int_equal(check("at = 0 mode=auto scope_goal_m=487.68 tension_goal_n=400.34\n", out, sizeof out),
+                     1);
     assert_non_null(strstr(out, "thrust"));
     /* table goals at every commanded speed and depth: the built-in table holds */
     assert_int_equal(check("at = 0 mode=auto\nat = 50 ship_speed_mps=2.4384\nat = 90 vehicle_depth_m=90\n"
@@ -133,11 +138,13 @@ static void test_goals_checked_at_load(void **st)
                            out, sizeof out),
                      0);
     /* not AUTO: not checked */
-    assert_int_equal(check("at = 0 mode=manual scope_goal_m=487.68 tension_goal_n=400.34\n", out, sizeof out), 0);
+    assert_int_equal(check("at = 0 mode=manual scope_goal_m=487.68 tension_goal_n=400.34\n", out, sizeof out),
+                     0);
     /* too deep for the scope */
-    assert_int_equal(check("at = 0 mode=auto scope_goal_m=300 tension_goal_n=311.38\nat = 1 vehicle_depth_m=400\n",
-                           out, sizeof out),
-                     1);
+    assert_int_equal(
+        check("at = 0 mode=auto scope_goal_m=300 tension_goal_n=311.38\nat = 1 vehicle_depth_m=400\n", out,
+              sizeof out),
+        1);
     assert_non_null(strstr(out, "cannot reach"));
 }
 

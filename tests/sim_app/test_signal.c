@@ -166,7 +166,8 @@ static void test_sigint_during_initial_state(void **state)
     char slow[160], cmd0[400];
     snprintf(slow, sizeof slow, "%s.ini", dir);
     snprintf(cmd0, sizeof cmd0,
-             "sed 's/^dt_s = .*/dt_s = 0.001/; s/^depth_cmd_m = .*/depth_cmd_m = 70/' sim/scenarios/deploy.ini > '%s'",
+             "sed 's/^dt_s = .*/dt_s = 0.001/; s/^depth_cmd_m = .*/depth_cmd_m = 70/' "
+             "sim/scenarios/deploy.ini > '%s'",
              slow);
     assert_int_equal(system(cmd0), 0);
     char *const argv[] = {CABLESIM, "run", slow, "--n", "3", "--out", dir, "--quiet", NULL};

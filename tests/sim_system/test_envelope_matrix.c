@@ -32,13 +32,13 @@ typedef struct {
  * depth {10, 50, 100, 150} m, tension {30, 50, 70, 90} lb, cross current
  * {0, 0.25, 0.5} m/s, scope {250, 487.68, 800} m. */
 static const case_t CASES[] = {
-    {1, 0.005, 2, 10, 30, 0.0, 250, 2},          /* all-low corner */
-    {1000, 0.1, 8, 150, 90, 0.5, 800, 3},        /* all-high corner */
+    {1, 0.005, 2, 10, 30, 0.0, 250, 2},   /* all-low corner */
+    {1000, 0.1, 8, 150, 90, 0.5, 800, 3}, /* all-high corner */
     {10, 0.02, 4, 50, 50, 0.25, 487.68, 3},
-    {50, 0.1, 6, 50, 70, 0.0, 487.68, 5},        /* the paper's operating point */
-    {50, 0.1, 6, 150, 70, 0.0, 487.68, 5},       /* deep: the cable returns from behind */
+    {50, 0.1, 6, 50, 70, 0.0, 487.68, 5},  /* the paper's operating point */
+    {50, 0.1, 6, 150, 70, 0.0, 487.68, 5}, /* deep: the cable returns from behind */
     {200, 0.02, 6, 100, 70, 0.5, 487.68, 3},
-    {200, 0.1, 8, 50, 70, 0.0, 487.68, 3},       /* 70 lb at 8 ft/s: beyond the thrust */
+    {200, 0.1, 8, 50, 70, 0.0, 487.68, 3}, /* 70 lb at 8 ft/s: beyond the thrust */
     {1000, 0.02, 2, 150, 30, 0.0, 800, 1},
     {1000, 0.005, 4, 10, 50, 0.0, 487.68, 0.5},
     {10, 0.1, 2, 100, 90, 0.5, 800, 5},
@@ -68,8 +68,8 @@ static void run_case(const case_t *c, int *started, int *refused)
     cs_system_t *s = cs_system_new(&m, err, sizeof err);
     assert_non_null(s);
     int rc = cs_system_init_steady(s, c->scope_m, V, c->depth_m, T, err, sizeof err);
-    printf("n %4d dt %.3f %.0f ft/s %5.1f m %2.0f lb cross %.2f m/s scope %6.2f m: ", c->n, c->dt_s, c->speed_ftps,
-           c->depth_m, c->tension_lb, c->cross_mps, c->scope_m);
+    printf("n %4d dt %.3f %.0f ft/s %5.1f m %2.0f lb cross %.2f m/s scope %6.2f m: ", c->n, c->dt_s,
+           c->speed_ftps, c->depth_m, c->tension_lb, c->cross_mps, c->scope_m);
     if (!r.exists) {
         /* refused before any stepping, for the physical reason */
         printf("refused: %s\n", err);
@@ -89,8 +89,8 @@ static void run_case(const case_t *c, int *started, int *refused)
         return;
     }
     if (rc != 0)
-        fail_msg("a steady tow exists (%s) but the start failed: %s",
-                 r.feasible ? "feasible" : r.reason, err);
+        fail_msg("a steady tow exists (%s) but the start failed: %s", r.feasible ? "feasible" : r.reason,
+                 err);
     cs_system_obs_t o;
     cs_system_observe(s, &o);
     const double T0 = o.tension_n;

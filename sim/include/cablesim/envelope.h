@@ -10,14 +10,14 @@
 #include "cablesim/system.h"
 
 typedef struct {
-    int fixed_tension;       /* 1: tension_n at every point; 0: the largest the thrust margin allows */
+    int fixed_tension; /* 1: tension_n at every point; 0: the largest the thrust margin allows */
     double tension_n;
-    double thrust_margin;    /* fraction of the vehicle's thrust kept in reserve, [0, 1) */
-    double tension_cap_n;    /* > 0: the margin policy's tension at most this */
-    int fixed_scope;         /* 1: scope_m at every point; 0: the scope that gives standoff_m */
+    double thrust_margin; /* fraction of the vehicle's thrust kept in reserve, [0, 1) */
+    double tension_cap_n; /* > 0: the margin policy's tension at most this */
+    int fixed_scope;      /* 1: scope_m at every point; 0: the scope that gives standoff_m */
     double scope_m, standoff_m;
     double min_ship_angle_deg;
-    double tension_max_n;    /* the controller's ceiling (render - hysteresis - 0.01 N) */
+    double tension_max_n; /* the controller's ceiling (render - hysteresis - 0.01 N) */
 } cs_envelope_policy_t;
 
 typedef struct {

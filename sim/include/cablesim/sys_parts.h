@@ -86,8 +86,9 @@ int cs_steady_tow_shape(const cs_cable_model_t *cm, double scope_m, double water
  * conditions"). The vehicle's lateral position is an output: it has no
  * lateral control, so the cable cannot pull it sideways at rest and a cross
  * current moves it to wherever the steady tow puts it. */
-#define CS_STEADY_MIN_SHIP_ANGLE_DEG 5.0 /* clearance: the cable leaves the tow point at least this far
-                                            below the horizontal (forward: the keel; aft: the propellers) */
+#define CS_STEADY_MIN_SHIP_ANGLE_DEG                                                                         \
+    5.0 /* clearance: the cable leaves the tow point at least this far                                       \
+           below the horizontal (forward: the keel; aft: the propellers) */
 typedef struct {
     double ship_speed_mps, depth_m, scope_m, tension_n; /* depth of the vehicle below the surface */
     double min_ship_angle_deg; /* clearance criterion; <= 0: CS_STEADY_MIN_SHIP_ANGLE_DEG */
@@ -100,8 +101,8 @@ typedef struct {
 } cs_steady_req_t;
 
 typedef struct {
-    int exists;   /* a steady state exists and the vehicle can hold it (thrust, vertical force) */
-    int feasible; /* exists and clears the ship (min_ship_angle_deg) */
+    int exists;       /* a steady state exists and the vehicle can hold it (thrust, vertical force) */
+    int feasible;     /* exists and clears the ship (min_ship_angle_deg) */
     char reason[240]; /* why not, in physical terms; "" when feasible */
     double standoff_m, lateral_m; /* vehicle relative to the tow point: x ahead, y to port */
     double vehicle_rel_m[3];

@@ -51,8 +51,8 @@ int main(void)
 {
     cs_system_model_t m;
     cs_system_model_default(&m, 50);
-    cs_steady_req_t rq = {.ship_speed_mps = 6 * FT_M, .depth_m = 50, .scope_m = 1600 * FT_M,
-                          .tension_n = 70 * LBF_N};
+    cs_steady_req_t rq = {
+        .ship_speed_mps = 6 * FT_M, .depth_m = 50, .scope_m = 1600 * FT_M, .tension_n = 70 * LBF_N};
     cs_steady_result_t r;
     double t0 = now_s();
     const int reps = 50;

@@ -247,8 +247,8 @@ static int continuum_shape(cs_system_t *s, double scope_m, double ship_speed_mps
         return -1;
     }
     progress(s, "steady tow (continuum)", 0.0);
-    cs_steady_req_t rq = {.ship_speed_mps = ship_speed_mps, .depth_m = depth_m, .scope_m = scope_m,
-                          .tension_n = tension_n};
+    cs_steady_req_t rq = {
+        .ship_speed_mps = ship_speed_mps, .depth_m = depth_m, .scope_m = scope_m, .tension_n = tension_n};
     cs_steady_result_t r;
     if (cs_steady_solve(m, &rq, &r) != 0 || !r.exists) {
         set_err(err, err_len, "no steady state: %s", r.reason);
@@ -355,14 +355,15 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     /* Coarse rods: a rod whose drag across it (at full incidence) is more
      * than half the tension cannot follow the continuum's curve. */
     const cs_cable_model_t *cm = &m->cable;
-    const double qn = 0.5 * cm->water_density_kgpm3 * cm->diameter_m * cm->normal_drag_coeff * ship_speed_mps *
-                      ship_speed_mps;
+    const double qn = 0.5 * cm->water_density_kgpm3 * cm->diameter_m * cm->normal_drag_coeff *
+                      ship_speed_mps * ship_speed_mps;
     const int n_fine = (int)ceil(2.0 * scope_m * qn / tension_n);
     char advice[200] = "";
     if (n < n_fine)
-        snprintf(advice, sizeof advice,
-                 "; rods of %.1f m carry up to %.0f N of drag across them against %.0f N of tension: use n >= %d",
-                 scope_m / n, qn * scope_m / n, tension_n, n_fine);
+        snprintf(
+            advice, sizeof advice,
+            "; rods of %.1f m carry up to %.0f N of drag across them against %.0f N of tension: use n >= %d",
+            scope_m / n, qn * scope_m / n, tension_n, n_fine);
     double J[2][2] = {{0.0, 0.0}, {0.0, tension_n / scope_m}}, F_prev[2] = {0, 0}, x_prev[2] = {0, 0};
     for (int it = 0; rc == 0 && it < 20; it++) {
         progress(s, "relaxing on the rods", 0.3 + 0.03 * it);
@@ -401,10 +402,11 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
                 }
             }
             if (!(J[0][0] > 0.0)) {
-                set_err(err, err_len,
-                        "init_steady: the %d-rod model has no rest state next to the steady tow (tension does "
-                        "not grow with stand-off there: %.3g N/m)%s",
-                        n, J[0][0], advice);
+                set_err(
+                    err, err_len,
+                    "init_steady: the %d-rod model has no rest state next to the steady tow (tension does "
+                    "not grow with stand-off there: %.3g N/m)%s",
+                    n, J[0][0], advice);
                 rc = -1;
                 break;
             }

@@ -27,7 +27,8 @@
 
 #include "system_internal.h"
 
-#define FINE_RODS 500 /* the continuum's discretization (midpoint rule, O(1/N^2): stand-off within 1 cm of N = 4000) */
+#define FINE_RODS                                                                                            \
+    500 /* the continuum's discretization (midpoint rule, O(1/N^2): stand-off within 1 cm of N = 4000) */
 #define COARSE_RODS 100 /* the scan's */
 #define SCAN_POINTS 40
 
@@ -122,9 +123,9 @@ static int rod_dir(const tow_t *p, const double F[3], const double p_out[3], dou
 /* The rest residual of a rod along u = normalize(u0 + a e1 + b e2): the part
  * of F + (L/2) f(u) across the rod, on e1 and e2 (a frame across u0, so that
  * no direction is singular: a looping cable passes through the vertical). */
-static void rest_residual(const tow_t *p, const double F[3], const double p_out[3], double L, const double u0[3],
-                          const double e1[3], const double e2[3], double a, double b, double R[2], double u[3],
-                          double *G_along)
+static void rest_residual(const tow_t *p, const double F[3], const double p_out[3], double L,
+                          const double u0[3], const double e1[3], const double e2[3], double a, double b,
+                          double R[2], double u[3], double *G_along)
 {
     double nu = 0.0, f[3], G[3];
     for (int i = 0; i < 3; i++) {
@@ -203,7 +204,7 @@ static int rod_dir_newton(const tow_t *p, const double F[3], const double p_out[
 }
 
 typedef struct {
-    double tow_rel[3];  /* tow point relative to the vehicle */
+    double tow_rel[3];   /* tow point relative to the vehicle */
     double tow_force[3]; /* the cable's pull on the tow point, along the cable (tow -> tip) */
 } shot_t;
 
@@ -424,7 +425,8 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
         return 0;
     }
     if (fabs(r->vertical_force_n) > u->max_vertical_force_n) {
-        say(r, "holding %.1f N with the cable %.1f deg from the horizontal at the vehicle needs %.1f N of "
+        say(r,
+            "holding %.1f N with the cable %.1f deg from the horizontal at the vehicle needs %.1f N of "
             "vertical force; the vehicle has %.1f N",
             T0, r->tip_angle_deg, fabs(r->vertical_force_n), u->max_vertical_force_n);
         return 0;

@@ -52,7 +52,7 @@ struct cs_system {
     volatile sig_atomic_t *cancel; /* NULL, or nonzero: stop relaxing */
     cs_progress_fn progress;       /* NULL, or told how the steady start goes */
     void *progress_ctx;
-    cs_cable_state_t cview;        /* cable view of x for callers */
+    cs_cable_state_t cview; /* cable view of x for callers */
 };
 
 /* Evaluates the derivative at the current state and keeps it as the next
