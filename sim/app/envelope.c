@@ -199,6 +199,7 @@ void cs_envelope_point(const cs_system_model_t *m, const cs_envelope_policy_t *p
             T = 1.0;
     }
     pt->tension_goal_n = T;
+    pt->have_state = r.exists;
     pt->standoff_m = r.standoff_m;
     pt->lateral_m = r.lateral_m;
     pt->thrust_n = r.thrust_n;
@@ -544,12 +545,15 @@ int cs_envelope_main(int argc, char **argv)
            "ship_depression_deg,tow_tension_n\n");
     for (int k = 0; k < ns * nd; k++) {
         const cs_envelope_point_t *p = &pts[k];
-        fprintf(f, "%.4f,%.2f,%.3f,%d,%.3f,%.2f,%.3f,%.2f,", p->ship_speed_mps, p->depth_m, p->lateral_m,
-                p->feasible, p->scope_goal_m, p->tension_goal_n, p->standoff_m, p->thrust_n);
+        /* no steady tow at the goal: no stand-off, thrust or angles to report */
+        const double nan = NAN, *v = p->have_state ? NULL : &nan;
+        fprintf(f, "%.4f,%.2f,%.3f,%d,%.3f,%.2f,%.3f,%.2f,", p->ship_speed_mps, p->depth_m,
+                v ? *v : p->lateral_m, p->feasible, p->scope_goal_m, p->tension_goal_n,
+                v ? *v : p->standoff_m, v ? *v : p->thrust_n);
         csv_text(f, p->feasible ? "" : p->reason);
         fprintf(f, ",%.2f,%.2f,%.2f,%.3f,%.3f,%.3f,%.2f\n", p->tension_min_n, p->tension_max_n,
-                p->vertical_force_n, p->tip_angle_deg, p->ship_angle_deg, p->ship_depression_deg,
-                p->tow_tension_n);
+                v ? *v : p->vertical_force_n, v ? *v : p->tip_angle_deg, v ? *v : p->ship_angle_deg,
+                v ? *v : p->ship_depression_deg, v ? *v : p->tow_tension_n);
     }
     if (fclose(f) != 0) {
         fprintf(stderr, "cablesim envelope: %s: cannot write: %s\n", path, strerror(errno));

@@ -23,6 +23,7 @@ typedef struct {
 typedef struct {
     double ship_speed_mps, depth_m;
     int feasible;
+    int have_state; /* the numbers below describe a steady tow (else none exists at the goal) */
     double scope_goal_m, tension_goal_n;
     double tension_min_n, tension_max_n; /* the feasible range at scope_goal_m (0, 0: none) */
     double standoff_m, lateral_m, thrust_n, vertical_force_n, tip_angle_deg, ship_angle_deg,
