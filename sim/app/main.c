@@ -38,8 +38,9 @@ static void usage(FILE *f)
     fprintf(f, "  --n N            number of cable rods, 1..1000 (overrides [run] n)\n"
                "  --dt S           integration step in s, 0.0001..0.1, dividing the 0.1 s control period\n"
                "                   (overrides [run] dt_s)\n"
-               "  --integrator I   semi-implicit (default: stable at any n up to dt = 0.1 s) or rk4 (the\n"
-               "                   explicit reference; needs small steps) (overrides [run] integrator)\n"
+               "  --integrator I   extrapolated (default: stiff-stable at any n up to dt = 0.1 s, second\n"
+               "                   order), semi-implicit (its first-order step, 3x cheaper) or rk4 (the\n"
+               "                   explicit reference; needs dt <= 0.02 s) (overrides [run] integrator)\n"
                "  --duration S     simulated time in s, > 0 (overrides [run] duration_s)\n"
                "  --quiet          no progress line and no summary on stdout\n"
                "  --realtime       (--transport can) pace the run to the wall clock at the control\n"
@@ -178,7 +179,7 @@ int main(int argc, char **argv)
     if (integrator_arg) {
         int ig = cs_integrator_from_name(integrator_arg);
         if (ig < 0)
-            return bad_usage("--integrator '%s' is not one of semi-implicit, rk4", integrator_arg);
+            return bad_usage("--integrator '%s' is not one of extrapolated, semi-implicit, rk4", integrator_arg);
         sc.model.integrator = ig;
     }
     if (duration_arg) {

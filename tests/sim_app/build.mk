@@ -12,6 +12,8 @@ ifneq ($(CS_HAVE_PROGRAM),)
 $(call cmocka_test,test_sim_scenario_ctrl,tests/sim_app/test_scenario_ctrl.c,cablesim_app cablesim_sys cablesim_cable cablemgr_host cablemgr,-linih)
 # The loop with the real system and firmware core, in process.
 $(call cmocka_test,test_sim_loop,tests/sim_app/test_loop.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))
+# The semi-implicit integrator against RK4 with the firmware core in the loop.
+$(call cmocka_test,test_sim_integrators,tests/sim_app/test_integrators.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))
 # Runs the real program and signals it.
 $(call cmocka_test,test_sim_signal,tests/sim_app/test_signal.c,,)
 $(BUILD)/rel/tests/test_sim_signal $(BUILD)/san/tests/test_sim_signal: $(BIN)/cablesim

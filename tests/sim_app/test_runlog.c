@@ -144,7 +144,7 @@ static void test_summary_stiffness_warning(void **state)
     cs_summary_format(&s, &m, text, sizeof text);
     if (!strstr(text,
                 "WARNING: 3 steps exceeded explicit RK4's drag-stiffness limit (peak drag rate 200.0 /s") ||
-        !strstr(text, "use integrator = semi-implicit (stable at any step), or RK4 with dt_s = 0.0125 s."))
+        !strstr(text, "use integrator = extrapolated (stable at any step), or RK4 with dt_s = 0.0125 s."))
         fail_msg("%s", text);
     /* beyond any accepted RK4 step, only the other integrator is advised */
     cs_summary_add(&s, 1.2, 100, 100, 70, 70, 0, 1, 0);

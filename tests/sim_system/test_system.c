@@ -39,12 +39,14 @@ static double wet_weight(const cs_cable_model_t *c)
            c->diameter_m / 4.0;
 }
 
-/* The two integrators at their steps: RK4 at the 20 ms its stability needs,
- * the semi-implicit step at one control tick. */
+/* The integrators at their steps: RK4 at the 20 ms its stability needs, the
+ * semi-implicit step and its extrapolation (the default) at one control tick. */
+#define N_INTEGRATORS 3
 static const struct {
     int integrator;
     double dt_s;
-} INTEGRATORS[2] = {{CS_INTEGRATOR_RK4, 0.02}, {CS_INTEGRATOR_SEMI_IMPLICIT, 0.1}};
+} INTEGRATORS[N_INTEGRATORS] = {
+    {CS_INTEGRATOR_RK4, 0.02}, {CS_INTEGRATOR_SEMI_IMPLICIT, 0.1}, {CS_INTEGRATOR_EXTRAPOLATED, 0.1}};
 
 static void use_integrator(cs_system_model_t *m, int k)
 {
@@ -138,7 +140,7 @@ static void run_catenary(int k)
 static void test_catenary(void **st)
 {
     (void)st;
-    for (int k = 0; k < 2; k++)
+    for (int k = 0; k < N_INTEGRATORS; k++)
         run_catenary(k);
 }
 
@@ -189,7 +191,7 @@ static void run_critical(int k, double ship_speed, double current)
 static void test_critical_angle(void **st)
 {
     (void)st;
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; k < N_INTEGRATORS; k++) {
         run_critical(k, 0.0, -1.0); /* moored in a current */
         run_critical(k, 1.0, 0.0);  /* towed through still water */
     }
@@ -258,8 +260,8 @@ static void run_operating_point(int integrator, double dt_s)
 static void test_operating_point(void **st)
 {
     (void)st;
-    run_operating_point(CS_INTEGRATOR_RK4, 0.02);
-    run_operating_point(CS_INTEGRATOR_SEMI_IMPLICIT, 0.1);
+    for (int k = 0; k < N_INTEGRATORS; k++)
+        run_operating_point(INTEGRATORS[k].integrator, INTEGRATORS[k].dt_s);
 }
 
 /* Residual |J^-1 F| of the stabilized constraint at the system's lambda,
@@ -384,7 +386,7 @@ static void test_planar_stays_planar(void **st)
     (void)st;
     const int n = 10;
     double lambda_x_end[2];
-    for (int run = 0; run < 4; run++) {
+    for (int run = 0; run < 2 * N_INTEGRATORS; run++) {
         const int with_current = run % 2;
         cs_system_model_t m;
         cs_system_model_default(&m, n);
@@ -453,9 +455,9 @@ static void test_pendulum_through_system_step(void **st)
      * 1.6e-6, below the finite-amplitude 6.25e-6 */
     m.dt_s = T0 / 1000.0;
     const int steps = 10 * 1000 + 10;
-    for (int run = 0; run < 4; run++) {
+    for (int run = 0; run < 2 * N_INTEGRATORS; run++) {
         const int axis = run % 2;
-        m.integrator = run < 2 ? CS_INTEGRATOR_RK4 : CS_INTEGRATOR_SEMI_IMPLICIT;
+        m.integrator = INTEGRATORS[run / 2].integrator;
         cs_system_t *s = make(&m);
         const double d[3] = {axis == 0 ? sin(amp) : 0.0, axis == 1 ? sin(amp) : 0.0, -cos(amp)};
         assert_int_equal(cs_system_init_straight(s, L, 0.0, d), 0);
@@ -541,12 +543,13 @@ static void test_energy_through_system_step(void **st)
 /* The free 3-D chain of test_energy_through_system_step through the
  * semi-implicit step over t_s: the energy lost, as a fraction of the swing
  * energy, at the end (*loss) and the largest |E - E0| on the way (*dev). */
-static void semi_implicit_energy(double dt_s, double t_s, double *loss, double *dev, double *rate_max)
+static void chain_energy(int integrator, double dt_s, double t_s, double *loss, double *dev, double *rate_max)
 {
     const int n = 5;
     cs_system_model_t m;
     cs_system_model_default(&m, n);
     vacuum(&m);
+    m.integrator = integrator;
     m.dt_s = dt_s;
     cs_system_t *s = make(&m);
     double d[3 * 5];
@@ -591,12 +594,16 @@ static void semi_implicit_energy(double dt_s, double t_s, double *loss, double *
  *   w |x v| <= E, so |E - E0| <= (h w / 2) E: the energy oscillates within
  *   (h w / 2) / (1 - h w / 2) of E0 and does not drift. Asserted: the
  *   deviation is within that bound and more than a quarter of it.
- * - A free 3-D chain (configuration-dependent inertia, its velocity-product
- *   terms taken at the step's start) drifts: first order in h, and upward here
- *   (measured +2.7 % of the swing energy over 20 s at h = 4 ms; the geometric
- *   stiffness folded in damps, the explicit Coriolis terms pump more). Asserted:
- *   the drift halves with h (first order, going to zero as h -> 0). In water
- *   the drag, taken at the step's end, dissipates far more than this. */
+ * - A free 3-D chain: the rods' geometric stiffness taken at the step's end
+ *   (M + h^2 K) damps each mode by 1 / (1 + (w h)^2) in energy per step, a
+ *   loss rate h w^2 for the chain's swing (w ~ 1.3 rad/s here); the
+ *   velocity-product terms taken at the step's start pump a little back.
+ *   Measured: 12.7 %, 7.4 %, 4.4 % of the swing energy lost over 20 s at h =
+ *   4, 2, 1 ms (per h t: 1.6, 1.9, 2.2 /s^2, close to w^2 but not constant:
+ *   slightly below first order at these steps). Asserted: it loses energy
+ *   (never gains), the loss falls by 1.5-2.5x per halving of h and is under
+ *   5 % at 1 ms. In water the drag, taken at the step's end too, dissipates
+ *   far more than this. */
 static void test_energy_semi_implicit(void **st)
 {
     (void)st;
@@ -605,6 +612,7 @@ static void test_energy_semi_implicit(void **st)
         cs_system_model_t m;
         cs_system_model_default(&m, 1);
         vacuum(&m);
+        m.integrator = CS_INTEGRATOR_SEMI_IMPLICIT;
         const double w = sqrt(3.0 * m.cable.gravity_mps2 / (2.0 * L));
         m.dt_s = 2.0 * M_PI / w / 200.0;
         cs_system_t *s = make(&m);
@@ -639,16 +647,42 @@ static void test_energy_semi_implicit(void **st)
     const double dts[3] = {4e-3, 2e-3, 1e-3};
     double loss[3], dev[3], rate[3];
     for (int k = 0; k < 3; k++) {
-        semi_implicit_energy(dts[k], t_s, &loss[k], &dev[k], &rate[k]);
+        chain_energy(CS_INTEGRATOR_SEMI_IMPLICIT, dts[k], t_s, &loss[k], &dev[k], &rate[k]);
         printf("free chain n=5, semi-implicit dt %g s, %g s: energy change %+.3e of the swing energy (max "
                "|dE| %.3e), per h t %.3f /s^2, max hinge rate %.2f rad/s\n",
-               dts[k], t_s, -loss[k], dev[k], -loss[k] / (dts[k] * t_s), rate[k]);
-        assert_true(rate[k] > 0.1); /* it did swing */
+               dts[k], t_s, -loss[k], dev[k], loss[k] / (dts[k] * t_s), rate[k]);
+        assert_true(rate[k] > 0.1);            /* it did swing */
+        assert_true(dev[k] <= loss[k] * 1.01); /* it only loses: the end is the largest change */
     }
-    printf("drift ratios %.2f %.2f\n", loss[0] / loss[1], loss[1] / loss[2]);
-    assert_true(loss[0] / loss[1] > 1.8 && loss[0] / loss[1] < 2.2);
-    assert_true(loss[1] / loss[2] > 1.8 && loss[1] / loss[2] < 2.2);
-    assert_true(dev[2] < 0.01); /* 1e-3 s: under 1 % in 20 s */
+    printf("loss ratios %.2f %.2f\n", loss[0] / loss[1], loss[1] / loss[2]);
+    assert_true(loss[0] / loss[1] > 1.5 && loss[0] / loss[1] < 2.5);
+    assert_true(loss[1] / loss[2] > 1.5 && loss[1] / loss[2] < 2.5);
+    assert_true(loss[2] < 0.05);
+}
+
+/* The extrapolated step (the default): the same free chain. The
+ * extrapolation cancels the semi-implicit step's first-order loss: measured
+ * max |dE| 6.8e-4, 8.1e-5, 2.7e-5 of the swing energy over 20 s at h = 8, 4,
+ * 2 ms (ratios 8.4, 3.0: at least second order where the error is above the
+ * residue of the lagged tensions). Asserted: the error falls by more than 2.5x
+ * per halving of h and is under 1e-4 at 2 ms. */
+static void test_energy_extrapolated(void **st)
+{
+    (void)st;
+    const double t_s = 20.0;
+    const double dts[3] = {8e-3, 4e-3, 2e-3};
+    double loss[3], dev[3], rate[3];
+    for (int k = 0; k < 3; k++) {
+        chain_energy(CS_INTEGRATOR_EXTRAPOLATED, dts[k], t_s, &loss[k], &dev[k], &rate[k]);
+        printf("free chain n=5, extrapolated dt %g s, %g s: energy change %+.3e of the swing energy (max |dE| "
+               "%.3e), max hinge rate %.2f rad/s\n",
+               dts[k], t_s, -loss[k], dev[k], rate[k]);
+        assert_true(rate[k] > 0.1);
+    }
+    printf("max |dE| ratios %.2f %.2f\n", dev[0] / dev[1], dev[1] / dev[2]);
+    assert_true(dev[0] / dev[1] > 2.5);
+    assert_true(dev[1] / dev[2] > 2.5);
+    assert_true(dev[2] < 1e-4);
 }
 
 /* Runs t_end seconds at dt from the same start; returns tip position and
@@ -809,6 +843,7 @@ int main(void)
         cmocka_unit_test(test_pendulum_through_system_step),
         cmocka_unit_test(test_energy_through_system_step),
         cmocka_unit_test(test_energy_semi_implicit),
+        cmocka_unit_test(test_energy_extrapolated),
         cmocka_unit_test(test_lambda_taut_real_cable),
         cmocka_unit_test(test_lambda_slack_cable_both_agree),
         cmocka_unit_test(test_planar_stays_planar),

@@ -67,15 +67,21 @@ typedef struct {
     int tip_mode; /* enum cs_tip_mode */
 } cs_constraint_model_t;
 
-/* The fixed-step integrator of cs_system_step. SEMI_IMPLICIT (the default):
- * one linearly implicit Euler step per dt, the drag's Jacobian and the rods'
- * geometric stiffness folded into the order-n recursion, the tip constraint
- * discretised implicitly; stable at any n up to dt = 0.1 s (first order). RK4:
- * classical explicit RK4 (fourth order), stable only while the cable's drag
- * rate x dt < 2.785 and its fastest rod mode x dt < 2.8 (sim/PARAMETERS.md);
- * the reference. sim/src/system/README.md derives both. */
-enum cs_integrator { CS_INTEGRATOR_SEMI_IMPLICIT = 0, CS_INTEGRATOR_RK4 = 1 };
-/* "semi-implicit" / "rk4"; NULL for an unknown value. */
+/* The fixed-step integrator of cs_system_step (sim/src/system/README.md
+ * derives them).
+ * - SEMI_IMPLICIT: one linearly implicit Euler step per dt, the drag's
+ *   Jacobian and the rods' geometric stiffness folded into the order-n
+ *   recursion, the vehicle's damping and the tip constraint taken at the
+ *   step's end; stable at any n up to dt = 0.1 s; first order; one cable
+ *   evaluation.
+ * - EXTRAPOLATED (the default): that step Richardson-extrapolated (one step of
+ *   dt, two of dt/2, 2 x_{dt/2} - x_dt); second order, as stable; three
+ *   cable evaluations.
+ * - RK4: classical explicit RK4 (fourth order), stable only while the cable's
+ *   drag rate x dt < 2.785 and its fastest rod mode x dt < 2.8
+ *   (sim/PARAMETERS.md); the reference. */
+enum cs_integrator { CS_INTEGRATOR_SEMI_IMPLICIT = 0, CS_INTEGRATOR_RK4 = 1, CS_INTEGRATOR_EXTRAPOLATED = 2 };
+/* "semi-implicit" / "rk4" / "extrapolated"; NULL for an unknown value. */
 const char *cs_integrator_name(int integrator);
 /* The enum for a name, -1 when unknown. */
 int cs_integrator_from_name(const char *name);
@@ -210,6 +216,10 @@ typedef struct {
 } cs_system_tip_t;
 void cs_system_tip_state(cs_system_t *s, cs_system_tip_t *tip);
 
+/* Copies the dynamic state (time, state vector, commands, last solution) of
+ * src into dst, a system of the same n whose model may differ (another
+ * integrator, say): two runs from one start. 0, or -1 when n differs. */
+int cs_system_copy_state(cs_system_t *dst, const cs_system_t *src);
 /* Switches the integrator (enum cs_integrator) and step on the current state
  * (values as cs_system_new validates them; the initial-state relaxation and
  * tests). */

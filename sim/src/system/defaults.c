@@ -44,9 +44,9 @@ void cs_system_model_default(cs_system_model_t *m, int n)
         .max_iter = 50,
         .tip_mode = CS_TIP_VEHICLE,
     };
-    /* one step per control tick: the semi-implicit step is stable there at any
-     * n and meets the accuracy of sim/src/system/README.md */
+    /* one step per control tick: the extrapolated semi-implicit step is stable
+     * there at any n; its accuracy there: sim/src/system/README.md */
     m->dt_s = 0.1;
-    m->integrator = CS_INTEGRATOR_SEMI_IMPLICIT;
+    m->integrator = CS_INTEGRATOR_EXTRAPOLATED;
     m->min_scope_m = 5.0;
 }

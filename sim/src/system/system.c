@@ -70,8 +70,9 @@ static int model_check(const cs_system_model_t *m, char *err, size_t err_len)
           CS_DT_MIN_S, m->dt_s);
     CHECK(m->dt_s <= CS_DT_MAX_S * (1.0 + 1e-9),
           "dt_s must be at most %g s (the upper bound: the control period), got %g", CS_DT_MAX_S, m->dt_s);
-    CHECK(cs_integrator_name(m->integrator) != NULL, "integrator must be %d (semi-implicit) or %d (rk4), got %d",
-          CS_INTEGRATOR_SEMI_IMPLICIT, CS_INTEGRATOR_RK4, m->integrator);
+    CHECK(cs_integrator_name(m->integrator) != NULL,
+          "integrator must be %d (semi-implicit), %d (rk4) or %d (extrapolated), got %d",
+          CS_INTEGRATOR_SEMI_IMPLICIT, CS_INTEGRATOR_RK4, CS_INTEGRATOR_EXTRAPOLATED, m->integrator);
     CHECK(!m->dense_oracle || m->integrator == CS_INTEGRATOR_RK4,
           "dense_oracle evaluates plain accelerations: it needs integrator rk4");
     CHECK(nonneg_finite(m->min_scope_m), "min_scope_m must be >= 0, got %g", m->min_scope_m);
@@ -139,6 +140,8 @@ const char *cs_integrator_name(int integrator)
         return "semi-implicit";
     case CS_INTEGRATOR_RK4:
         return "rk4";
+    case CS_INTEGRATOR_EXTRAPOLATED:
+        return "extrapolated";
     default:
         return NULL;
     }
@@ -146,7 +149,7 @@ const char *cs_integrator_name(int integrator)
 
 int cs_integrator_from_name(const char *name)
 {
-    for (int i = CS_INTEGRATOR_SEMI_IMPLICIT; i <= CS_INTEGRATOR_RK4; i++)
+    for (int i = CS_INTEGRATOR_SEMI_IMPLICIT; i <= CS_INTEGRATOR_EXTRAPOLATED; i++)
         if (name && !strcmp(name, cs_integrator_name(i)))
             return i;
     return -1;
@@ -405,15 +408,15 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
                 res.residual_n);
         } else {
             memcpy(s->lambda_warm, lambda, 3 * sizeof(double));
-            /* the geometric stiffness of the next semi-implicit step */
-            if (!s->dense && (h > 0.0 || uo))
-                cs_cable_work_keep_tension(s->w, lambda);
         }
         /* The vehicle's outputs at the solution (the solver's last evaluation
          * may have been a trial point). */
         double a[3], da[3];
         tip_accel(&ctx, lambda, a, da);
     }
+    /* the geometric stiffness of the next semi-implicit step */
+    if (rc == 0 && !s->dense && (h > 0.0 || uo))
+        cs_cable_work_keep_tension(s->w, lambda);
 
     dx[IX_SHIP_X] = x[IX_SHIP_V];
     dx[IX_SHIP_V] = ship_acc;
@@ -488,43 +491,13 @@ static int check_after_step(cs_system_t *s, char *err, size_t err_len)
     return 0;
 }
 
-/* One linearly implicit Euler step (README.md, "The semi-implicit step"):
- * velocities v' = v + h a with a from the implicit recursion and lambda met at
- * the step's end, then positions x' = x + h v' (symplectic order), the
- * vehicle's integrators and int e with the end-of-step rates. The step's
- * lambda, e and vehicle outputs are the observation's; the node positions are
- * those of the new state. One cable evaluation. */
-static int step_semi_implicit(cs_system_t *s, char *err, size_t err_len)
+/* The observation at the current state x: node positions, the vehicle on
+ * the tip outside the vehicle modes, the constraint error e. */
+static void observe_state(cs_system_t *s)
 {
-    const double h = s->m.dt_s;
-    const int n = s->n;
-    double *x = s->x, *dx = s->k[1];
-    s->iters_step = 0;
-    s->stiff_step = 0.0;
-    /* the geometric stiffness needs the tension of a solved state */
-    if (!cs_cable_work_tension(s->w) && cs_system_eval_here_(s) != 0)
-        goto failed;
-    double l[3], e[3];
-    cs_uuv_out_t uo;
-    if (deriv(s, s->t, x, dx, l, e, &s->iters_step, &uo, h) != 0)
-        goto failed;
-    /* velocity pairs (position index, velocity index, count) */
-    const int pairs[4][3] = {{IX_SHIP_X, IX_SHIP_V, 1}, {IX_SCOPE, IX_RATE, 1}, {IX_Q, IX_QD(n), 2 * n},
-                             {IX_UPOS(n), IX_UVEL(n), 3}};
-    for (int p = 0; p < 4; p++)
-        for (int i = 0; i < pairs[p][2]; i++) {
-            const int ip = pairs[p][0] + i, iv = pairs[p][1] + i;
-            x[iv] += h * dx[iv];
-            x[ip] += h * x[iv];
-        }
-    x[IX_SINT(n)] += h * dx[IX_SINT(n)];
-    x[IX_DINT(n)] += h * dx[IX_DINT(n)];
-    s->t += h;
-    memcpy(s->lambda, l, sizeof s->lambda);
-    s->uuv = uo;
-    s->last_stiff_step = s->stiff_step;
-    /* the observation at the new state: nodes, tip, e; the tow force of the step */
     const cs_system_model_t *m = &s->m;
+    const int n = s->n;
+    double *x = s->x;
     double ship_acc = cs_ship_accel(&m->ship, x[IX_SHIP_V], s->cmd.ship_speed_cmd_mps);
     double scope_acc = cs_winch_accel(&m->winch, x[IX_RATE], s->cmd.payout_rate_cmd_mps);
     cs_cable_state_t cs;
@@ -540,10 +513,101 @@ static int step_semi_implicit(cs_system_t *s, char *err, size_t err_len)
     for (int i = 0; i < 3; i++) {
         double tgt = s->tip_mode == CS_TIP_HELD ? env.tow_pos_m[i] + s->tip_offset[i] : x[IX_UPOS(n) + i];
         s->e[i] = s->tip_mode == CS_TIP_FREE ? 0.0 : P[i] - tgt;
-        /* the backward-Euler quadrature of int e, with e at the step's end */
-        if (s->tip_mode != CS_TIP_FREE)
-            x[IX_EINT(n) + i] += h * s->e[i];
     }
+}
+
+/* One linearly implicit Euler step of length h (README.md, "The
+ * semi-implicit step"): velocities v' = v + h a with a from the implicit
+ * recursion and lambda met at the step's end, then positions x' = x + h v'
+ * (symplectic order), the vehicle's integrators and int e with the
+ * end-of-step rates. The step's lambda, e and vehicle outputs are the
+ * observation's; the node positions are those of the new state. One cable
+ * evaluation. -1 with s->fail_msg on a failed evaluation. */
+static int euler_substep(cs_system_t *s, double h)
+{
+    const int n = s->n;
+    double *x = s->x, *dx = s->k[1];
+    double l[3], e[3];
+    cs_uuv_out_t uo;
+    if (deriv(s, s->t, x, dx, l, e, &s->iters_step, &uo, h) != 0)
+        return -1;
+    /* velocity pairs (position index, velocity index, count) */
+    const int pairs[4][3] = {{IX_SHIP_X, IX_SHIP_V, 1}, {IX_SCOPE, IX_RATE, 1}, {IX_Q, IX_QD(n), 2 * n},
+                             {IX_UPOS(n), IX_UVEL(n), 3}};
+    for (int p = 0; p < 4; p++)
+        for (int i = 0; i < pairs[p][2]; i++) {
+            const int ip = pairs[p][0] + i, iv = pairs[p][1] + i;
+            x[iv] += h * dx[iv];
+            x[ip] += h * x[iv];
+        }
+    x[IX_SINT(n)] += h * dx[IX_SINT(n)];
+    x[IX_DINT(n)] += h * dx[IX_DINT(n)];
+    s->t += h;
+    memcpy(s->lambda, l, sizeof s->lambda);
+    s->uuv = uo;
+    observe_state(s);
+    /* the backward-Euler quadrature of int e, with e at the step's end */
+    if (s->tip_mode != CS_TIP_FREE)
+        for (int i = 0; i < 3; i++)
+            x[IX_EINT(n) + i] += h * s->e[i];
+    return 0;
+}
+
+static int step_semi_implicit(cs_system_t *s, char *err, size_t err_len)
+{
+    s->iters_step = 0;
+    s->stiff_step = 0.0;
+    /* the geometric stiffness needs the tension of a solved state */
+    if (!cs_cable_work_tension(s->w) && cs_system_eval_here_(s) != 0)
+        goto failed;
+    if (euler_substep(s, s->m.dt_s) != 0)
+        goto failed;
+    s->last_stiff_step = s->stiff_step;
+    s->have_k1 = 0;
+    return check_after_step(s, err, err_len);
+failed:
+    s->have_k1 = 0;
+    set_err(err, err_len, "%s", s->fail_msg);
+    return -1;
+}
+
+/* Richardson extrapolation of the semi-implicit step (README.md): one step
+ * of h and two of h/2 from the same state, x = 2 x_{h/2,h/2} - x_h, which
+ * cancels the first-order error (the extrapolated linearly implicit Euler of
+ * LIMEX/SEULEX, its second column). Stability function 2/(1 - z/2)^2 -
+ * 1/(1 - z): below 1 in modulus on the left half-plane, 0 at infinity. Both
+ * branches start from the same tensions (one W matrix per step size). Three
+ * cable evaluations. */
+static int step_extrapolated(cs_system_t *s, char *err, size_t err_len)
+{
+    const double h = s->m.dt_s, t0 = s->t;
+    const int nx = s->nx, n = s->n;
+    double *x0 = s->xs, *xh = s->k[2], *T0 = s->k[3];
+    s->iters_step = 0;
+    s->stiff_step = 0.0;
+    if (!cs_cable_work_tension(s->w) && cs_system_eval_here_(s) != 0)
+        goto failed;
+    memcpy(x0, s->x, (size_t)nx * sizeof(double));
+    memcpy(T0, cs_cable_work_tension(s->w), (size_t)n * sizeof(double));
+    double warm0[3], lh[3];
+    memcpy(warm0, s->lambda_warm, sizeof warm0);
+    if (euler_substep(s, h) != 0)
+        goto failed;
+    memcpy(xh, s->x, (size_t)nx * sizeof(double));
+    memcpy(lh, s->lambda, sizeof lh);
+    memcpy(s->x, x0, (size_t)nx * sizeof(double));
+    s->t = t0;
+    memcpy(s->lambda_warm, warm0, sizeof warm0);
+    cs_cable_work_set_tension(s->w, T0);
+    if (euler_substep(s, 0.5 * h) != 0 || euler_substep(s, 0.5 * h) != 0)
+        goto failed;
+    for (int i = 0; i < nx; i++)
+        s->x[i] = 2.0 * s->x[i] - xh[i];
+    for (int i = 0; i < 3; i++)
+        s->lambda[i] = 2.0 * s->lambda[i] - lh[i];
+    s->t = t0 + h;
+    observe_state(s);
+    s->last_stiff_step = s->stiff_step;
     s->have_k1 = 0;
     return check_after_step(s, err, err_len);
 failed:
@@ -591,7 +655,31 @@ int cs_system_step(cs_system_t *s, char *err, size_t err_len)
 {
     if (s->m.integrator == CS_INTEGRATOR_RK4)
         return step_rk4(s, err, err_len);
+    if (s->m.integrator == CS_INTEGRATOR_EXTRAPOLATED)
+        return step_extrapolated(s, err, err_len);
     return step_semi_implicit(s, err, err_len);
+}
+
+int cs_system_copy_state(cs_system_t *dst, const cs_system_t *src)
+{
+    if (dst->n != src->n)
+        return -1;
+    memcpy(dst->x, src->x, (size_t)src->nx * sizeof(double));
+    memcpy(dst->node_pos, src->node_pos, 3 * (size_t)(src->n + 1) * sizeof(double));
+    memcpy(dst->node_vel, src->node_vel, 3 * (size_t)(src->n + 1) * sizeof(double));
+    dst->t = src->t;
+    dst->tip_mode = src->tip_mode;
+    dst->cmd = src->cmd;
+    memcpy(dst->tip_offset, src->tip_offset, sizeof dst->tip_offset);
+    memcpy(dst->lambda_warm, src->lambda_warm, sizeof dst->lambda_warm);
+    memcpy(dst->lambda, src->lambda, sizeof dst->lambda);
+    memcpy(dst->e, src->e, sizeof dst->e);
+    memcpy(dst->lambda_static, src->lambda_static, sizeof dst->lambda_static);
+    memcpy(dst->tow_force, src->tow_force, sizeof dst->tow_force);
+    dst->uuv = src->uuv;
+    cs_cable_work_set_tension(dst->w, cs_cable_work_tension(src->w));
+    dst->have_k1 = 0;
+    return 0;
 }
 
 void cs_system_set_integrator(cs_system_t *s, int integrator, double dt_s)

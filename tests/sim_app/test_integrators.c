@@ -1,0 +1,191 @@
+/* The semi-implicit integrator at its default step (0.1 s, one step per
+ * control tick) against RK4 at 10 ms, with the real controller in the loop
+ * (each run its own firmware core), both from one initial state, on shortened
+ * paper cases at n = 50: the deployment's first 120 s (payout and the
+ * tension's answer) and station keeping's first 60 s (through its settling).
+ * Asserts the accuracy targets of sim/src/system/README.md: tension RMS
+ * difference <= 0.5 % of 311.38 N, final scope within 1 cm, settle time
+ * within 1 %, stand-off within 0.05 % over the whole run. The full 900 s
+ * cases are measured by `make bench-accuracy`. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "cablesim/link_inproc.h"
+#include "cablesim/quantize.h"
+#include "cablesim/scenario_ctrl.h"
+#include "cablesim/summary.h"
+#include "cablesim/system.h"
+
+#define TICK_S 0.1
+
+typedef struct {
+    cs_system_t *sys;
+    cs_link_t *link;
+    cs_summary_t sum;
+    long steps_per_tick;
+} run_t;
+
+static cs_scenario_t sc;
+static cm_params_t params;
+static char err[512];
+
+/* A run of the given integrator from the start in from. */
+static void open_run(run_t *r, const cs_system_t *from, int integrator, double dt_s)
+{
+    cs_system_model_t m = sc.model;
+    m.integrator = integrator;
+    m.dt_s = dt_s;
+    r->sys = cs_system_new(&m, err, sizeof err);
+    if (!r->sys)
+        fail_msg("%s", err);
+    assert_int_equal(cs_system_copy_state(r->sys, from), 0);
+    r->steps_per_tick = lround(TICK_S / dt_s);
+    r->link = cs_link_inproc_open(&params, err, sizeof err);
+    if (!r->link)
+        fail_msg("%s", err);
+    cs_summary_init(&r->sum, sc.transient_s);
+}
+
+/* One control tick: sensors out, command in, held over the tick's steps. */
+static void tick(run_t *r, uint32_t k, const cm_operator_t *op, cs_system_obs_t *obs)
+{
+    cs_system_observe(r->sys, obs);
+    cm_sensor_t sensor;
+    cm_command_t cmd;
+    assert_int_equal(cs_quantize_sensor(obs, k, &sensor, err, sizeof err), 0);
+    if (r->link->exchange(r->link->ctx, &sensor, op, &cmd, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    cs_command_si_t si;
+    cs_command_to_si(&cmd, &si);
+    const cs_system_cmd_t c = {sc.ship_speed_cmd_mps, si.payout_rate_cmd_mps, si.vehicle_speed_cmd_mps,
+                               sc.vehicle_depth_cmd_m};
+    cs_system_set_cmd(r->sys, &c);
+    cs_summary_add(&r->sum, obs->t_s, obs->scope_m, si.scope_goal_m, obs->tension_n, si.tension_goal_n,
+                   obs->constraint_error_m, obs->lambda_iterations, obs->lambda_failures);
+    for (long i = 0; i < r->steps_per_tick; i++)
+        if (cs_system_step(r->sys, err, sizeof err) != 0)
+            fail_msg("t = %.1f s: %s", obs->t_s, err);
+}
+
+typedef struct {
+    double tension_rms_n, tension_moved_n, final_scope_m, dscope_m, settle_ref_s, settle_s, standoff_max;
+    int failures;
+    long stiff_steps;
+} diff_t;
+
+/* The scenario's first t_end_s, its operator command of t = 0 applied, on
+ * both integrators from one start. */
+static void run_case(const char *path, double t_end_s, double ref_dt_s, diff_t *d)
+{
+    if (cs_scenario_load_all(path, &sc, &params, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    assert_int_equal(sc.model.cable.n, 50);
+    cs_system_t *start = cs_system_new(&sc.model, err, sizeof err);
+    if (!start)
+        fail_msg("%s", err);
+    if (sc.initial == CS_INITIAL_STRAIGHT)
+        assert_int_equal(cs_system_init_straight(start, sc.initial_scope_m, sc.ship_speed_cmd_mps, sc.initial_dir),
+                         0);
+    else if (cs_system_init_steady(start, sc.initial_scope_m, sc.ship_speed_cmd_mps, sc.vehicle_depth_cmd_m,
+                                   sc.initial_tension_n, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    run_t ref, run;
+    open_run(&ref, start, CS_INTEGRATOR_RK4, ref_dt_s);
+    open_run(&run, start, CS_INTEGRATOR_SEMI_IMPLICIT, 0.1);
+    cs_system_free(start);
+    const cs_op_event_t *ev = &sc.events[0];
+    assert_true(ev->t_s == 0.0 && ev->scope_override && ev->tension_override);
+    cm_operator_t op;
+    memset(&op, 0, sizeof op);
+    op.mode_request = (uint8_t)ev->mode;
+    op.override_scope = 1;
+    op.scope_goal_mm = (int32_t)lround(ev->scope_goal_m * 1e3);
+    op.override_tension = 1;
+    op.tension_goal_cn = (int32_t)lround(ev->tension_goal_n * 1e2);
+    op.op_seq = 1;
+    const double tow_x = sc.model.ship.tow_point_m[0];
+    double sum_dt2 = 0.0;
+    long ticks = 0;
+    cs_system_obs_t a, b;
+    memset(d, 0, sizeof *d);
+    for (uint32_t k = 0; k * TICK_S <= t_end_s + 1e-9; k++) {
+        tick(&ref, k, &op, &a);
+        tick(&run, k, &op, &b);
+        const double sa = a.uuv_pos_m[0] - (a.ship_pos_m[0] + tow_x);
+        const double sb = b.uuv_pos_m[0] - (b.ship_pos_m[0] + tow_x);
+        sum_dt2 += (a.tension_n - b.tension_n) * (a.tension_n - b.tension_n);
+        d->standoff_max = fmax(d->standoff_max, fabs(sb - sa) / fabs(sa));
+        d->tension_moved_n = fmax(d->tension_moved_n, fabs(a.tension_n - sc.initial_tension_n));
+        ticks++;
+    }
+    d->tension_rms_n = sqrt(sum_dt2 / ticks);
+    d->final_scope_m = a.scope_m;
+    d->dscope_m = fabs(a.scope_m - b.scope_m);
+    d->settle_ref_s = cs_summary_settling_time(&ref.sum);
+    d->settle_s = cs_summary_settling_time(&run.sum);
+    d->failures = b.lambda_failures;
+    d->stiff_steps = b.stiff_steps;
+    printf("%s, %.0f s, semi-implicit 0.1 s vs RK4 %g ms: tension RMS %.3f N (%.3f %% of 311.38 N; the tension "
+           "moved up to %.1f N), scope %.3f m, final difference %.2f mm, settled at %.1f s vs %.1f s (-1: not "
+           "yet), stand-off max %.2e\n",
+           path, t_end_s, 1e3 * ref_dt_s, d->tension_rms_n, 100 * d->tension_rms_n / 311.38, d->tension_moved_n, b.scope_m,
+           1e3 * d->dscope_m, d->settle_s, d->settle_ref_s, d->standoff_max);
+    for (int i = 0; i < 2; i++) {
+        run_t *r = i ? &run : &ref;
+        r->link->close(r->link->ctx);
+        cs_system_free(r->sys);
+    }
+}
+
+static void assert_accurate(const diff_t *d)
+{
+    assert_true(d->tension_moved_n > 5.0); /* a transient, not a steady state */
+    assert_true(d->tension_rms_n <= 0.005 * 311.38);
+    assert_true(d->standoff_max <= 5e-4);
+    assert_int_equal(d->failures, 0);
+    assert_int_equal(d->stiff_steps, 0);
+}
+
+/* The deployment's first 120 s: the payout starts and the tension answers
+ * (it does not settle before t = 630 s). The 1 cm is for the final scope;
+ * while paying out at V the first-order step's scope leads by up to h V / 2 =
+ * 1.9 cm at 0.383 m/s (x' = x + h v' gains half a step over a ramp), so
+ * mid-payout the bound is that. */
+static void test_deploy_start(void **state)
+{
+    (void)state;
+    diff_t d;
+    run_case("sim/scenarios/deploy.ini", 120.0, 0.01, &d);
+    assert_accurate(&d);
+    assert_true(d.final_scope_m > 500.0); /* it paid out */
+    assert_true(d.dscope_m <= 0.5 * 0.1 * 0.383);
+    assert_true(d.settle_s < 0 && d.settle_ref_s < 0);
+}
+
+/* Station keeping's first 60 s: from its start to settled (about 12 s). */
+static void test_stationkeep_settles(void **state)
+{
+    (void)state;
+    diff_t d;
+    /* RK4 at 5 ms: the straight start across the flow is stiffer than towing */
+    run_case("sim/scenarios/stationkeep.ini", 60.0, 0.005, &d);
+    assert_accurate(&d);
+    assert_true(d.dscope_m <= 0.01); /* settled: the final scope */
+    assert_true(d.settle_ref_s > 0.0 && d.settle_s > 0.0);
+    assert_true(fabs(d.settle_s - d.settle_ref_s) <= 0.01 * d.settle_ref_s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_deploy_start),
+        cmocka_unit_test(test_stationkeep_settles),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
