@@ -1,7 +1,8 @@
 /* Benchmark of the steady start (cs_system_init_steady: the continuum solve,
  * the same shooting on the model's rods, the relaxation through the model's
  * step) at the paper's operating point and at 150 m depth, n = 1..1000, and of
- * one continuum solve (cs_steady_solve). Wall-clock per call, best of a few
+ * one continuum solve (cs_steady_solve). CPU time per call (other load on
+ * the machine inflates it only through the caches), best of a few
  * repetitions; prints a Markdown table. Not a test: numbers, no verdicts. */
 #include <math.h>
 #include <stdio.h>
@@ -17,7 +18,7 @@
 static double now_s(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
