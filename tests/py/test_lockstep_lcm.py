@@ -89,7 +89,8 @@ def test_lossy_wire_still_byte_identical(tmp_path, procs, lcm_url):
 def test_controller_killed_mid_run(tmp_path, procs, lcm_url):
     node = procs.node(lcm_url, DEPLOY)
     out = tmp_path / "lcm"
-    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url)
+    # long enough to be still running: the deployment's 900 s take well under a second now
+    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 100000)
     time.sleep(1.5)
     assert sim.poll() is None, sim.log.read_text()
     node.kill()
@@ -320,7 +321,7 @@ def test_sigint_while_waiting_for_a_paused_controller(tmp_path, procs, lcm_url):
     node = procs.node(lcm_url, DEPLOY)
     out = tmp_path / "lcm"
     # A long reply timeout: giving up on the controller would take 10 s.
-    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 300,
+    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 100000,
                     "--lcm-timeout-ms", 2000)
     time.sleep(1.0)
     assert sim.poll() is None, sim.log.read_text()
