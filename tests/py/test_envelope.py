@@ -104,3 +104,31 @@ def test_table_settles_at_grid_points(wide, tmp_path, speed_ftps, depth_m):
     assert r.returncode == 0, r.stderr
     summary = (run / "summary.txt").read_text()
     assert "Settled (" in summary, summary
+
+
+def test_start_progress_line_only_on_a_terminal(tmp_path):
+    """The steady start's progress line goes to a terminal (stderr a tty),
+    nothing of it into a pipe."""
+    import os
+    import pty
+
+    args = [str(CABLESIM), "run", str(SCENARIOS / "deploy.ini"), "--duration", "1"]
+    pid, fd = pty.fork()
+    if pid == 0:
+        os.execv(args[0], args + ["--out", str(tmp_path / "tty")])
+    seen = b""
+    while True:
+        try:
+            chunk = os.read(fd, 4096)
+        except OSError:
+            break
+        if not chunk:
+            break
+        seen += chunk
+    _, status = os.waitpid(pid, 0)
+    assert os.waitstatus_to_exitcode(status) == 0, seen
+    assert b"\rinitial state: steady tow (continuum)" in seen
+    assert b"steady state found" in seen
+    piped = subprocess.run(args + ["--out", str(tmp_path / "pipe")], capture_output=True, timeout=60)
+    assert piped.returncode == 0
+    assert b"initial state:" not in piped.stderr
