@@ -1,6 +1,6 @@
 # cablesim: the simulator program. Its parts (scenario parser, run log,
 # summary, loop) are a library so the tests link the same code.
-$(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c runlog.c summary.c loop.c))
+$(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c runlog.c summary.c loop.c goal_check.c envelope.c))
 
 # The program needs the firmware core and the system library; until both are
 # in the tree only the parts above are built.
@@ -20,4 +20,13 @@ bench-app: $(BIN)/cablesim
 	  rtf=$$(grep -o 'real-time factor [0-9.]*' $(BUILD)/bench/deploy/summary.txt | grep -o '[0-9.]*$$'); \
 	  awk -v r="$$rtf" 'BEGIN { printf "bench-app: goal >= 100x (wall clock): %s\n", (r >= 100 ? "met" : "NOT met (a loaded machine inflates wall time: see the CPU-time factor)") }'
 BENCH_GOALS += bench-app
+endif
+
+ifneq ($(CS_HAVE_PROGRAM),)
+# The envelope command on its default grid (7 speeds x 5 depths, the built-in table's), goal < 10 s.
+.PHONY: bench-envelope
+bench-envelope: $(BIN)/cablesim
+	@/usr/bin/env time -f 'bench-envelope: cablesim envelope deploy.ini, default grid: %e s wall, %U s CPU (goal < 10 s)' \
+	  $(BIN)/cablesim envelope sim/scenarios/deploy.ini --out $(BUILD)/bench/envelope
+BENCH_GOALS += bench-envelope
 endif

@@ -92,7 +92,8 @@ def test_controller_killed_mid_run(tmp_path, procs, lcm_url):
     one), then stops with an error naming the seq and the peer."""
     node = procs.node(lcm_url, DEPLOY)
     out = tmp_path / "lcm"
-    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url)
+    # long enough to be still running: the deployment's 900 s take well under a second now
+    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 100000)
     time.sleep(1.5)
     assert sim.poll() is None, sim.log.read_text()
     node.kill()
@@ -325,7 +326,7 @@ def test_sigint_while_waiting_for_a_paused_controller(tmp_path, procs, lcm_url):
     node = procs.node(lcm_url, DEPLOY)
     out = tmp_path / "lcm"
     # A long reply timeout: giving up on the controller would take 10 s.
-    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 300,
+    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 100000,
                     "--lcm-timeout-ms", 2000)
     time.sleep(1.0)
     assert sim.poll() is None, sim.log.read_text()
