@@ -8,6 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cablesim/outdir.h"
 #include "cablesim/quantize.h"
 #include "cablesim/runlog.h"
 #include "cablesim/summary.h"
@@ -55,6 +56,52 @@ static void apply_event(const cs_op_event_t *ev, cm_operator_t *op, double *ship
         *depth_m = ev->vehicle_depth_m;
 }
 
+/* "line N: name=value ...": the operator command a rejection refers to. */
+static void describe_event(const cs_op_event_t *ev, char *buf, size_t len)
+{
+    static const char *const modes[] = {"off", "auto", "manual", "estop"};
+    size_t n = 0;
+    int k = snprintf(buf, len, "of line %d (t = %.9g s:", ev->line, ev->t_s);
+    n = k > 0 && (size_t)k < len ? (size_t)k : 0;
+#define ADD(...)                                                                                             \
+    do {                                                                                                     \
+        int w = snprintf(buf + n, len - n, __VA_ARGS__);                                                     \
+        if (w > 0 && (size_t)w < len - n)                                                                    \
+            n += (size_t)w;                                                                                  \
+    } while (0)
+    if (ev->have & CS_OP_MODE)
+        ADD(" mode=%s", ev->mode >= 0 && ev->mode < 4 ? modes[ev->mode] : "?");
+    if (ev->have & CS_OP_SCOPE_GOAL) {
+        if (ev->scope_override)
+            ADD(" scope_goal_m=%.9g", ev->scope_goal_m);
+        else
+            ADD(" scope_goal_m=table");
+    }
+    if (ev->have & CS_OP_TENSION_GOAL) {
+        if (ev->tension_override)
+            ADD(" tension_goal_n=%.9g", ev->tension_goal_n);
+        else
+            ADD(" tension_goal_n=table");
+    }
+    if (ev->have & CS_OP_MANUAL_RATE)
+        ADD(" manual_payout_mps=%.9g", ev->manual_payout_mps);
+    if (ev->have & CS_OP_FAULT_RESET)
+        ADD(" fault_reset=1");
+    ADD(")");
+#undef ADD
+}
+
+/* The controller holds the goals the operator gave: each override in force
+ * is the commanded value (a rejected command leaves the old ones in force). */
+static int on_given_goal(const cm_operator_t *op, const cm_command_t *cmd)
+{
+    if (op->override_scope && cmd->scope_goal_mm != op->scope_goal_mm)
+        return 0;
+    if (op->override_tension && cmd->tension_goal_cn != op->tension_goal_cn)
+        return 0;
+    return 1;
+}
+
 static int init_system(cs_system_t *sys, const cs_scenario_t *sc, char *err, size_t err_len)
 {
     if (sc->initial == CS_INITIAL_STRAIGHT) {
@@ -68,53 +115,77 @@ static int init_system(cs_system_t *sys, const cs_scenario_t *sc, char *err, siz
                                  sc->initial_tension_n, err, err_len);
 }
 
-static void write_summary(const char *dir, const char *text, int quiet)
+/* The summary's two files, and the text on stdout. Returns the exit status:
+ * rc, or CS_EXIT_NO_SUMMARY with the text on stderr when the files cannot be
+ * written. */
+static int write_summary(cs_summary_files_t *files, const cs_summary_t *sum, const cs_summary_meta_t *meta,
+                         int rc, int quiet)
 {
-    char path[PATH_MAX];
-    snprintf(path, sizeof path, "%s/summary.txt", dir);
-    FILE *f = fopen(path, "w");
-    if (!f || fprintf(f, "%s\n", text) < 0 || fclose(f) != 0)
-        fprintf(stderr, "cablesim: %s: cannot write: %s\n", path, strerror(errno));
+    static char text[8192], json[CS_SUMMARY_JSON_RESERVE * 4];
+    cs_summary_format(sum, meta, text, sizeof text);
+    char err[4600];
+    int written = 0;
+    size_t n = cs_summary_json(sum, meta, rc, json, sizeof json);
+    if (n >= sizeof json)
+        snprintf(err, sizeof err, "%s/summary.json: the summary does not fit its buffer", files->dir);
+    else
+        written = cs_summary_files_commit(files, text, json, err, sizeof err) == 0;
+    if (!written) {
+        cs_summary_files_discard(files);
+        fprintf(stderr, "cablesim: %s\ncablesim: the summary could not be written; it was:\n%s\n", err, text);
+        return CS_EXIT_NO_SUMMARY;
+    }
     if (!quiet) {
         printf("%s\n", text);
         fflush(stdout);
     }
+    return rc;
 }
 
 int cs_run_loop(const cs_loop_args_t *a)
 {
     const cs_scenario_t *sc = a->scenario;
-    char err[512] = "";
+    char err[4600] = "";
     int failed = 0;
     const double t_init_wall = now_s();
-    cs_system_t *sys = cs_system_new(&sc->model, err, sizeof err);
-    if (!sys) {
-        fprintf(stderr, "cablesim: %s: %s\n", a->scenario_path, err);
-        return 1;
-    }
-    cs_system_set_cancel(sys, a->stop_signal);
-    /* stopped while finding the initial state: a clean stop with no ticks */
-    const int init_stopped = init_system(sys, sc, err, sizeof err) != 0;
-    if (init_stopped && !*a->stop_signal) {
-        fprintf(stderr, "cablesim: %s: initial condition: %s\n", a->scenario_path, err);
-        cs_system_free(sys);
+    /* the folder first: nothing else is worth doing if the run cannot be kept */
+    cs_summary_files_t files;
+    if (cs_outdir_prepare(a->out_dir, a->force, err, sizeof err) != 0 ||
+        cs_summary_files_open(&files, a->out_dir, err, sizeof err) != 0) {
+        fprintf(stderr, "cablesim: %s\n", err);
         return 1;
     }
     cs_runlog_t log;
     if (cs_runlog_open(&log, a->out_dir, err, sizeof err) != 0) {
         fprintf(stderr, "cablesim: %s\n", err);
-        cs_system_free(sys);
+        cs_summary_files_discard(&files);
         return 1;
+    }
+    cs_summary_t sum;
+    cs_summary_init(&sum, sc->transient_s);
+    char why[512] = "";
+    cs_system_t *sys = cs_system_new(&sc->model, why, sizeof why);
+    int init_stopped = 1; /* no ticks */
+    if (!sys) {
+        snprintf(err, sizeof err, "%s: %s", a->scenario_path, why);
+        failed = 1;
+    } else {
+        cs_system_set_cancel(sys, a->stop_signal);
+        /* stopped while finding the initial state: a clean stop with no ticks */
+        init_stopped = init_system(sys, sc, why, sizeof why) != 0;
+        if (init_stopped && !*a->stop_signal) {
+            snprintf(err, sizeof err, "%s: initial condition: %s", a->scenario_path, why);
+            failed = 1;
+        }
     }
 
     const long n_ticks = lround(sc->duration_s / CS_TICK_S);
     const long steps_per_tick = lround(CS_TICK_S / sc->model.dt_s);
     const long snap_every = lround(sc->snapshot_interval_s / CS_TICK_S);
     const int progress = !a->quiet && isatty(STDERR_FILENO);
-    cs_summary_t sum;
-    cs_summary_init(&sum, sc->transient_s);
     cm_operator_t op;
     memset(&op, 0, sizeof op);
+    char last_command[320] = "";
     double ship_speed_mps = sc->ship_speed_cmd_mps, depth_m = sc->vehicle_depth_cmd_m;
     int next_event = 0;
     const double t0_wall = now_s(), t0_cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID);
@@ -122,9 +193,12 @@ int cs_run_loop(const cs_loop_args_t *a)
 
     for (long k = 0; !init_stopped && k <= n_ticks; k++) {
         const double t_s = k * CS_TICK_S;
-        while (next_event < sc->n_events && sc->events[next_event].t_s <= t_s + 1e-9)
-            apply_event(&sc->events[next_event++], &op, &ship_speed_mps, &depth_m);
-
+        while (next_event < sc->n_events && sc->events[next_event].t_s <= t_s + 1e-9) {
+            const cs_op_event_t *ev = &sc->events[next_event++];
+            apply_event(ev, &op, &ship_speed_mps, &depth_m);
+            if (ev->have & ~(unsigned)(CS_OP_SHIP_SPEED | CS_OP_VEHICLE_DEPTH))
+                describe_event(ev, last_command, sizeof last_command);
+        }
         cs_system_obs_t obs;
         cs_system_observe(sys, &obs);
         cm_sensor_t sensor;
@@ -172,7 +246,7 @@ int cs_run_loop(const cs_loop_args_t *a)
                               cmd.status};
         if (cs_runlog_row(&log, &row) != 0 ||
             (k % snap_every == 0 && cs_runlog_shape(&log, obs.t_s, obs.n_nodes, obs.node_pos_m) != 0)) {
-            snprintf(err, sizeof err, "%s: cannot write the output: %s", a->out_dir, strerror(errno));
+            snprintf(err, sizeof err, "%s", log.err);
             failed = 1;
             break;
         }
@@ -183,6 +257,8 @@ int cs_run_loop(const cs_loop_args_t *a)
         }
         cs_summary_add(&sum, obs.t_s, obs.scope_m, si.scope_goal_m, obs.tension_n, si.tension_goal_n,
                        obs.constraint_error_m, obs.lambda_iterations, obs.lambda_failures);
+        cs_summary_add_controller(&sum, cmd.mode, cmd.status, on_given_goal(&op, &cmd),
+                                  last_command[0] ? last_command : NULL);
         cs_summary_add_stiffness(&sum, sc->model.dt_s, obs.drag_rate_dt, obs.stiff_steps);
         if (progress) {
             double w = now_s();
@@ -212,7 +288,7 @@ int cs_run_loop(const cs_loop_args_t *a)
         fputc('\n', stderr);
     const double wall_s = now_s() - t0_wall, cpu_s = clock_s(CLOCK_PROCESS_CPUTIME_ID) - t0_cpu;
     if (cs_runlog_close(&log) != 0 && !failed) {
-        snprintf(err, sizeof err, "%s: cannot write the output: %s", a->out_dir, strerror(errno));
+        snprintf(err, sizeof err, "%s", log.err);
         failed = 1;
     }
     if (failed)
@@ -224,12 +300,16 @@ int cs_run_loop(const cs_loop_args_t *a)
                                     .cpu_s = cpu_s,
                                     .init_wall_s = t0_wall - t_init_wall,
                                     .interrupted_by = failed ? 0 : sig,
-                                    .error = failed ? err : NULL};
-    char text[2048];
-    cs_summary_format(&sum, &meta, text, sizeof text);
-    write_summary(a->out_dir, text, a->quiet);
+                                    .error = failed ? err : NULL,
+                                    .commands_unused = failed || sig ? 0 : sc->n_events - next_event};
+    int rc = failed ? 1 : sig ? 128 + sig : 0;
+    const cs_verdict_t verdict = cs_summary_verdict(&sum, &meta);
+    if (rc == 0 && a->expect && strcmp(a->expect, cs_verdict_name(verdict)) != 0) {
+        fprintf(stderr, "cablesim: expected the verdict %s, the run ended %s\n", a->expect,
+                cs_verdict_name(verdict));
+        rc = CS_EXIT_UNEXPECTED;
+    }
+    rc = write_summary(&files, &sum, &meta, rc, a->quiet);
     cs_system_free(sys);
-    if (failed)
-        return 1;
-    return sig ? 128 + sig : 0;
+    return rc;
 }

@@ -7,6 +7,7 @@
 #include "cablemgr/cablemgr.h"
 #include "cablesim/loop.h"
 #include "cablesim/scenario_ctrl.h"
+#include "cablesim/summary.h"
 #include "transport.h"
 
 static volatile sig_atomic_t stop_signal;
@@ -18,15 +19,19 @@ static void on_signal(int sig)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--duration S] [--quiet] "
-               "[--realtime]\n"
+    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--force] [--expect VERDICT] [--strict] [--transport NAME]\n"
+               "                    [--n N] [--duration S] [--quiet] [--realtime]\n"
                "       cablesim --help\n"
                "\n"
                "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
-               "Writes DIR/timeseries.csv, DIR/shapes.csv and DIR/summary.txt.\n"
+               "Writes DIR/timeseries.csv, DIR/shapes.csv, DIR/summary.txt and DIR/summary.json.\n"
                "\n"
                "  SCENARIO         INI scenario file (see sim/scenarios/)\n"
-               "  --out DIR        output directory (created if missing)\n"
+               "  --out DIR        output folder: created if missing, must be empty otherwise\n"
+               "  --force          replace an earlier run's folder: its files are removed first\n"
+               "  --expect V       exit 3 unless the run completes with the verdict V (settled,\n"
+               "                   not_settled, never_auto, command_rejected, fault)\n"
+               "  --strict         goals the controller will reject are errors, not warnings\n"
                "  --transport T    how the controller is reached:\n");
     for (int i = 0; i < CS_N_TRANSPORTS; i++) {
         fprintf(f, "                     %-8s %s\n", CS_TRANSPORTS[i].name, CS_TRANSPORTS[i].help);
@@ -42,7 +47,8 @@ static void usage(FILE *f)
                "                   latest valid command at each tick; count late, missing and\n"
                "                   rejected commands and overruns (on stderr at the end)\n"
                "\n"
-               "Exit status: 0 done, 1 error, 2 bad command line, 130/143 stopped by SIGINT/SIGTERM.\n");
+               "Exit status: 0 done, 1 error, 2 bad command line, 3 not the --expect verdict, 4 the\n"
+               "summary could not be written (its text goes to stderr), 130/143 stopped by SIGINT/SIGTERM.\n");
 }
 
 static int bad_usage(const char *fmt, const char *arg)
@@ -77,6 +83,9 @@ int main(int argc, char **argv)
     const char *scenario_path = NULL, *out_dir = NULL, *transport_name = "inproc";
     const char *n_arg = NULL, *duration_arg = NULL;
     int quiet = 0;
+    /* output and verdict flags */
+    int force = 0, strict = 0;
+    const char *expect = NULL;
     cs_transport_args_t targs;
     memset(&targs, 0, sizeof targs);
     for (int i = 2; i < argc; i++) {
@@ -87,6 +96,21 @@ int main(int argc, char **argv)
         }
         if (!strcmp(a, "--quiet")) {
             quiet = 1;
+            continue;
+        }
+        /* output and verdict flags */
+        if (!strcmp(a, "--force") || !strcmp(a, "--strict")) {
+            *(a[2] == 'f' ? &force : &strict) = 1;
+            continue;
+        }
+        if (!strcmp(a, "--expect")) {
+            if (i + 1 >= argc)
+                return bad_usage("option '%s' needs a value", a);
+            expect = argv[++i];
+            if (cs_verdict_parse(expect) < 0)
+                return bad_usage("--expect '%s' is not a verdict (settled, not_settled, never_auto, "
+                                 "command_rejected, fault)",
+                                 expect);
             continue;
         }
         if (!strcmp(a, "--realtime")) {
@@ -162,6 +186,11 @@ int main(int argc, char **argv)
             return bad_usage("--duration '%s' is not a time in s in (0, 1e6]", duration_arg);
         sc.duration_s = v;
     }
+    /* goals the controller will reject: warnings, errors under --strict */
+    if (cs_scenario_check_goals(scenario_path, &sc, &params, strict, stderr, err, sizeof err) < 0) {
+        fprintf(stderr, "cablesim: %s\n", err);
+        return 1;
+    }
 
     targs.params = &params;
     targs.stop = &stop_signal;
@@ -177,8 +206,10 @@ int main(int argc, char **argv)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    /* a file-size limit is an I/O error (EFBIG) that the run reports, not a kill */
+    signal(SIGXFSZ, SIG_IGN);
 
-    const cs_loop_args_t args = {scenario_path, &sc, link, out_dir, quiet, &stop_signal};
+    const cs_loop_args_t args = {scenario_path, &sc, link, out_dir, quiet, &stop_signal, force, expect};
     int rc = cs_run_loop(&args);
     link->close(link->ctx);
     return rc;

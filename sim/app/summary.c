@@ -3,8 +3,12 @@
 #include <math.h>
 #include <signal.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
+
+#include "cablemgr/cm_io.h"
+#include "cablemgr/cm_status.h"
 
 #define M_PER_FT 0.3048
 #define N_PER_LBF 4.448222
@@ -16,6 +20,8 @@ void cs_summary_init(cs_summary_t *s, double transient_s)
     s->last_out_of_band_s = -1;
     s->peak_constraint_error_t_s = -1;
     s->stiff_onset_t_s = -1;
+    s->first_auto_t_s = -1;
+    s->mode = -1;
 }
 
 void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_goal_m, double tension_n,
@@ -36,6 +42,11 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
     s->scope_goal_m = scope_goal_m;
     s->tension_n = tension_n;
     s->tension_goal_n = tension_goal_n;
+    if (s->ticks == 1 || tension_n < s->tension_min_n)
+        s->tension_min_n = tension_n;
+    if (s->ticks == 1 || tension_n > s->tension_max_n)
+        s->tension_max_n = tension_n;
+    s->tension_sq_error_sum_n2 += (tension_n - tension_goal_n) * (tension_n - tension_goal_n);
     int in_band = fabs(scope_m - scope_goal_m) <= CS_SETTLE_SCOPE_FRAC * fabs(scope_goal_m) &&
                   fabs(tension_n - tension_goal_n) <= CS_SETTLE_TENSION_FRAC * fabs(tension_goal_n);
     if (!in_band) {
@@ -54,6 +65,113 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
     if (lambda_iterations > s->max_lambda_iterations)
         s->max_lambda_iterations = lambda_iterations;
     s->lambda_failures = lambda_failures;
+}
+
+static const char *mode_name(int mode)
+{
+    static const char *const names[] = {"OFF", "AUTO", "MANUAL", "ESTOP"};
+    return mode >= 0 && mode < 4 ? names[mode] : "UNKNOWN";
+}
+
+static void add_event(cs_summary_t *s, const char *kind, const char *fmt, ...)
+{
+    if (s->n_events >= CS_SUMMARY_MAX_EVENTS) {
+        s->events_dropped++;
+        return;
+    }
+    cs_event_t *e = &s->events[s->n_events++];
+    e->t_s = s->t_s;
+    snprintf(e->kind, sizeof e->kind, "%s", kind);
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(e->detail, sizeof e->detail, fmt, ap);
+    va_end(ap);
+}
+
+/* The status bits that stop the law doing what it was asked, and the names
+ * the events give them. */
+#define FAULT_BITS (CM_ST_TENSION_INVALID | CM_ST_TENSION_STALE | CM_ST_SCOPE_IMPLAUSIBLE | CM_ST_AUX_INVALID)
+static const struct {
+    unsigned bit;
+    const char *name, *kind, *cleared;
+} WATCHED[] = {
+    {CM_ST_TENSION_INVALID, "TENSION_INVALID", "fault", "fault_cleared"},
+    {CM_ST_TENSION_STALE, "TENSION_STALE", "fault", "fault_cleared"},
+    {CM_ST_SCOPE_IMPLAUSIBLE, "SCOPE_IMPLAUSIBLE", "fault", "fault_cleared"},
+    {CM_ST_AUX_INVALID, "AUX_INVALID", "fault", "fault_cleared"},
+    {CM_ST_SAFE_HOLD, "SAFE_HOLD", "safe_hold", "safe_hold_cleared"},
+    {CM_ST_RENDER, "RENDER", "render", "render_cleared"},
+};
+
+void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int on_goal,
+                               const char *last_command)
+{
+    const unsigned prev = s->ctrl_ticks ? s->status : 0;
+    if (s->ctrl_ticks == 0)
+        add_event(s, "mode", "%s at the first tick", mode_name(mode));
+    else if (mode != s->mode)
+        add_event(s, "mode", "%s -> %s", mode_name(s->mode), mode_name(mode));
+    if ((status & CM_ST_OP_REJECTED) && !(prev & CM_ST_OP_REJECTED)) {
+        s->commands_rejected++;
+        s->last_rejected_t_s = s->t_s;
+        add_event(s, "command_rejected", "the controller rejected the operator command%s%s (OP_REJECTED); %s in force",
+                  last_command ? " " : "", last_command ? last_command : "",
+                  s->ctrl_ticks ? "the previous command stays" : "no command is");
+    }
+    for (size_t i = 0; i < sizeof WATCHED / sizeof WATCHED[0]; i++) {
+        const unsigned b = WATCHED[i].bit;
+        if ((status & b) && !(prev & b))
+            add_event(s, WATCHED[i].kind, "%s set", WATCHED[i].name);
+        else if (!(status & b) && (prev & b))
+            add_event(s, WATCHED[i].cleared, "%s cleared", WATCHED[i].name);
+    }
+    if (mode == CM_MODE_AUTO && s->first_auto_t_s < 0)
+        s->first_auto_t_s = s->t_s;
+    const int doing_as_asked = mode == CM_MODE_AUTO && on_goal &&
+                               !(status & (FAULT_BITS | CM_ST_SAFE_HOLD | CM_ST_RENDER | CM_ST_OP_REJECTED));
+    if (!doing_as_asked) {
+        s->last_out_of_band_s = s->t_s;
+        s->ever_out_of_band = 1;
+    }
+    s->mode = mode;
+    s->status = status;
+    s->on_goal = on_goal;
+    s->ctrl_ticks++;
+}
+
+cs_verdict_t cs_summary_verdict(const cs_summary_t *s, const cs_summary_meta_t *m)
+{
+    if (m->error)
+        return CS_VERDICT_FAILED;
+    if (m->interrupted_by)
+        return CS_VERDICT_INTERRUPTED;
+    if (s->ticks == 0)
+        return CS_VERDICT_FAILED;
+    if (cs_summary_settling_time(s) >= 0)
+        return CS_VERDICT_SETTLED;
+    if (s->ctrl_ticks && (s->status & CM_ST_OP_REJECTED))
+        return CS_VERDICT_COMMAND_REJECTED;
+    if (s->first_auto_t_s < 0)
+        return CS_VERDICT_NEVER_AUTO;
+    if (s->status & (FAULT_BITS | CM_ST_SAFE_HOLD | CM_ST_RENDER))
+        return CS_VERDICT_FAULT;
+    return CS_VERDICT_NOT_SETTLED;
+}
+
+static const char *const VERDICT_NAMES[CS_VERDICT_COUNT] = {
+    "settled", "not_settled", "never_auto", "command_rejected", "fault", "interrupted", "failed"};
+
+const char *cs_verdict_name(cs_verdict_t v)
+{
+    return v < CS_VERDICT_COUNT ? VERDICT_NAMES[v] : "unknown";
+}
+
+int cs_verdict_parse(const char *name)
+{
+    for (int i = 0; i < CS_VERDICT_COUNT; i++)
+        if (!strcmp(name, VERDICT_NAMES[i]))
+            return i;
+    return -1;
 }
 
 void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double drag_rate_dt, long stiff_steps)
@@ -81,7 +199,8 @@ void cs_summary_count(cs_summary_t *s, int lambda_failures, long stiff_steps)
 
 double cs_summary_settling_time(const cs_summary_t *s)
 {
-    if (s->ticks == 0 || s->last_out_of_band_s >= s->t_s)
+    /* never in AUTO: whatever the cable did, the controller did not do it */
+    if (s->ticks == 0 || s->first_auto_t_s < 0 || s->last_out_of_band_s >= s->t_s)
         return -1;
     if (!s->ever_out_of_band)
         return s->first_t_s;
@@ -114,6 +233,66 @@ static double pct(double x, double ref)
     return ref != 0 ? 100.0 * (x - ref) / ref : 0.0;
 }
 
+double cs_summary_safe_dt_s(const cs_summary_t *s, const cs_summary_meta_t *m)
+{
+    /* after a blow-up only the rates before it tell the step needed */
+    const double rate_per_s = cs_summary_diverged(s, m) ? s->bounded_drag_rate_per_s : s->peak_drag_rate_per_s;
+    if (s->stiff_steps <= 0 || rate_per_s <= 0)
+        return -1;
+    return CS_RK4_STABLE_RATE_DT / rate_per_s;
+}
+
+static void put_status_bits(out_t *o, unsigned status)
+{
+    int n = 0;
+    for (size_t i = 0; i < sizeof WATCHED / sizeof WATCHED[0]; i++)
+        if (status & WATCHED[i].bit)
+            put(o, "%s%s", n++ ? ", " : "", WATCHED[i].name);
+}
+
+static void put_verdict(out_t *o, const cs_summary_t *s, cs_verdict_t v)
+{
+    put(o, "Verdict: %s", cs_verdict_name(v));
+    switch (v) {
+    case CS_VERDICT_NOT_SETTLED:
+        put(o, " (the controller was in AUTO from t = %.1f s, but the run did not end settled)", s->first_auto_t_s);
+        break;
+    case CS_VERDICT_NEVER_AUTO:
+        put(o, " (the controller was never in AUTO; it ended in %s)", mode_name(s->mode));
+        break;
+    case CS_VERDICT_COMMAND_REJECTED:
+        put(o, " (the controller rejected the operator's last command at t = %.1f s and ended in %s%s)",
+            s->last_rejected_t_s, mode_name(s->mode), s->first_auto_t_s < 0 ? ", never in AUTO" : "");
+        break;
+    case CS_VERDICT_FAULT:
+        put(o, " (at the end: ");
+        put_status_bits(o, s->status);
+        put(o, ", in %s)", mode_name(s->mode));
+        break;
+    default:
+        break;
+    }
+    put(o, ". ");
+}
+
+#define TEXT_MAX_EVENTS 12
+
+static void put_events(out_t *o, const cs_summary_t *s)
+{
+    if (s->n_events == 0)
+        return;
+    put(o, "Controller: ");
+    int shown = s->n_events < TEXT_MAX_EVENTS ? s->n_events : TEXT_MAX_EVENTS;
+    for (int i = 0; i < shown; i++)
+        put(o, "%st = %.1f s %s: %s", i ? "; " : "", s->events[i].t_s, s->events[i].kind, s->events[i].detail);
+    const int more = s->n_events - shown + s->events_dropped;
+    if (more > 0)
+        put(o, "; and %d more event(s)%s", more, s->n_events > shown ? " (in summary.json)" : "");
+    if (s->events_dropped)
+        put(o, " (%d not recorded: more than %d)", s->events_dropped, CS_SUMMARY_MAX_EVENTS);
+    put(o, ". ");
+}
+
 void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *buf, size_t len)
 {
     out_t o = {buf, len};
@@ -126,6 +305,7 @@ void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *
             m->interrupted_by == SIGINT ? "SIGINT" : "SIGTERM", s->t_s, m->duration_s);
     else
         put(&o, "completed %.1f s. ", s->t_s);
+    put_verdict(&o, s, cs_summary_verdict(s, m));
     if (s->ticks == 0) {
         put(&o, "No control tick was completed. Wall time %.2f s.", m->wall_s);
         return;
@@ -145,14 +325,18 @@ void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *
             s->tension_goal_n / N_PER_LBF, pct(s->tension_n, s->tension_goal_n));
         double ts = cs_summary_settling_time(s);
         if (ts >= 0) {
-            put(&o, "Settled (scope within %.1f %%, tension within %.0f %%) at t = %.1f s",
+            put(&o, "Settled (scope within %.1f %%, tension within %.0f %%, in AUTO on the commanded goals) at t = %.1f s",
                 100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC, ts);
             if (s->step_t_s > s->first_t_s)
                 put(&o, ", %.1f s after the scope goal changed at t = %.1f s", ts - s->step_t_s, s->step_t_s);
             put(&o, ". ");
         } else
-            put(&o, "Not settled (scope within %.1f %%, tension within %.0f %%) by the end. ",
+            put(&o,
+                "Not settled (scope within %.1f %%, tension within %.0f %%, in AUTO on the commanded goals) by the "
+                "end. ",
                 100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC);
+        put(&o, "Tension %.1f..%.1f N, RMS error %.2f N. ", s->tension_min_n, s->tension_max_n,
+            sqrt(s->tension_sq_error_sum_n2 / s->ticks));
         double step = fabs(s->step_goal_m - s->step_start_scope_m);
         put(&o, "Scope overshoot %.3f m", s->overshoot_m);
         if (step > 1.0)
@@ -162,14 +346,16 @@ void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *
             put(&o, "Peak constraint error after t = %.1f s: %.3g mm (at t = %.1f s). ", s->transient_s,
                 1e3 * s->peak_constraint_error_m, s->peak_constraint_error_t_s);
     }
+    put_events(&o, s);
+    if (m->commands_unused > 0)
+        put(&o, "%d [commands] line(s) after the end of the run were not used. ", m->commands_unused);
     put(&o, "Lambda solve: %ld iterations (%.2f per tick, max %d), %d failures. ", s->lambda_iterations,
         (double)s->lambda_iterations / s->ticks, s->max_lambda_iterations, s->lambda_failures);
-    /* after a blow-up only the rates before it tell the step needed */
-    const double rate_per_s = diverged ? s->bounded_drag_rate_per_s : s->peak_drag_rate_per_s;
-    if (s->stiff_steps > 0 && rate_per_s > 0) {
+    const double safe_dt_s = cs_summary_safe_dt_s(s, m);
+    if (safe_dt_s > 0) {
         /* The step goes on past the limit (RK4 may stay bounded for a while),
          * so the user must be told that the numbers are not to be trusted. */
-        const double safe_dt_s = CS_RK4_STABLE_RATE_DT / rate_per_s;
+        const double rate_per_s = CS_RK4_STABLE_RATE_DT / safe_dt_s;
         const double k = ceil(0.1 / safe_dt_s - 1e-9); /* dt must divide the 0.1 s period */
         put(&o,
             "WARNING: %ld steps exceeded explicit RK4's drag-stiffness limit (%s drag rate %.1f /s x dt "

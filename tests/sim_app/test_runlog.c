@@ -24,6 +24,15 @@ static const char *const CONTRACT_HEADER = "t_s,scope_m,scope_cmd_m,tension_n,te
 
 static char dir[64];
 
+/* One tick with the controller in AUTO on the given goals, no status bit. */
+static void add_auto(cs_summary_t *s, double t_s, double scope_m, double scope_goal_m, double tension_n,
+                     double tension_goal_n, double constraint_error_m, int lambda_iterations, int lambda_failures)
+{
+    cs_summary_add(s, t_s, scope_m, scope_goal_m, tension_n, tension_goal_n, constraint_error_m,
+                   lambda_iterations, lambda_failures);
+    cs_summary_add_controller(s, 1, 0, 1, NULL);
+}
+
 static void read_file(const char *name, char *buf, size_t len)
 {
     char p[128];
@@ -97,7 +106,7 @@ static void test_summary_settling(void **state)
         double scope = k <= 110 ? 100 + 0.1 * k : (k <= 150 ? 111 - 0.02 * (k - 110) : 110.2);
         double tension = k < 200 ? 50 : 70; /* in the 5 % band from t = 20 s */
         double cerr = t < 5 ? 0.5 : (k == 120 ? 0.004 : 0.001);
-        cs_summary_add(&s, t, scope, 110, tension, 70, cerr, 2, 0);
+        add_auto(&s, t, scope, 110, tension, 70, cerr, 2, 0);
     }
     assert_true(s.overshoot_m > 0.999 && s.overshoot_m < 1.001);
     double ts = cs_summary_settling_time(&s);
@@ -105,7 +114,7 @@ static void test_summary_settling(void **state)
     assert_true(s.peak_constraint_error_m == 0.004);
     assert_int_equal(s.lambda_iterations, 602);
     char text[2048];
-    const cs_summary_meta_t m = {"x.ini", 30, 0.3, 0.2, 0.1, 2, NULL};
+    const cs_summary_meta_t m = {"x.ini", 30, 0.3, 0.2, 0.1, 2, NULL, 0};
     cs_summary_format(&s, &m, text, sizeof text);
     assert_non_null(strstr(text, "INTERRUPTED by SIGINT"));
     assert_non_null(strstr(text, "at t = 20.0 s"));
@@ -118,7 +127,7 @@ static void test_summary_not_settled(void **state)
     cs_summary_t s;
     cs_summary_init(&s, 0);
     for (int k = 0; k < 10; k++)
-        cs_summary_add(&s, 0.1 * k, 100, 200, 70, 70, 0, 1, 0);
+        add_auto(&s, 0.1 * k, 100, 200, 70, 70, 0, 1, 0);
     assert_true(cs_summary_settling_time(&s) < 0);
 }
 
@@ -127,19 +136,19 @@ static void test_summary_stiffness_warning(void **state)
     (void)state;
     cs_summary_t s;
     cs_summary_init(&s, 0);
-    const cs_summary_meta_t m = {"x.ini", 1, 1.0, 0.5, 0.1, 0, NULL};
+    const cs_summary_meta_t m = {"x.ini", 1, 1.0, 0.5, 0.1, 0, NULL, 0};
     char text[4096];
     for (int k = 0; k < 10; k++) {
-        cs_summary_add(&s, 0.1 * k, 100, 100, 70, 70, 0, 1, 0);
+        add_auto(&s, 0.1 * k, 100, 100, 70, 70, 0, 1, 0);
         cs_summary_add_stiffness(&s, 0.02, 1.6, 0); /* within RK4's limit: no warning */
     }
     cs_summary_format(&s, &m, text, sizeof text);
     assert_null(strstr(text, "WARNING"));
     /* a drag rate of 200 /s at dt = 20 ms is 4.0 > 2.785: dt must be <= 2.785 / 200 = 13.9 ms, and
      * the largest divisor of 0.1 s below that is 12.5 ms */
-    cs_summary_add(&s, 1.0, 100, 100, 70, 70, 0, 1, 0);
+    add_auto(&s, 1.0, 100, 100, 70, 70, 0, 1, 0);
     cs_summary_add_stiffness(&s, 0.02, 4.0, 3);
-    cs_summary_add(&s, 1.1, 100, 100, 70, 70, 0, 1, 0);
+    add_auto(&s, 1.1, 100, 100, 70, 70, 0, 1, 0);
     cs_summary_add_stiffness(&s, 0.02, 2.0, 3);
     cs_summary_format(&s, &m, text, sizeof text);
     if (!strstr(text,
@@ -156,11 +165,11 @@ static void test_summary_diverged(void **state)
     (void)state;
     cs_summary_t s;
     cs_summary_init(&s, 0);
-    const cs_summary_meta_t m = {"x.ini", 10, 1e-4, 1e-4, 0.1, 0, "state became non-finite"};
+    const cs_summary_meta_t m = {"x.ini", 10, 1e-4, 1e-4, 0.1, 0, "state became non-finite", 0};
     char text[4096];
     double tension_n = 70;
     for (int k = 0; k < 10; k++) {
-        cs_summary_add(&s, 0.1 * k, 100, 100, tension_n, 70, 0, 1, 0);
+        add_auto(&s, 0.1 * k, 100, 100, tension_n, 70, 0, 1, 0);
         /* 200 /s x 20 ms = 4.0 from tick 5 on, then the blow-up (rate x dt 40, 400, ...) */
         const double rate_dt = k < 5 ? 1.6 : k < 7 ? 4.0 : 4.0 * pow(10, k - 6);
         cs_summary_add_stiffness(&s, 0.02, rate_dt, k < 5 ? 0 : 5 * (k - 4));
@@ -174,7 +183,7 @@ static void test_summary_diverged(void **state)
         !strstr(text, "too short to measure a real-time factor"))
         fail_msg("%s", text);
     /* the same ticks without an error: not diverged, the peak is the peak */
-    const cs_summary_meta_t ok = {"x.ini", 10, 1.0, 1.0, 0.1, 0, NULL};
+    const cs_summary_meta_t ok = {"x.ini", 10, 1.0, 1.0, 0.1, 0, NULL, 0};
     assert_false(cs_summary_diverged(&s, &ok));
     cs_summary_format(&s, &ok, text, sizeof text);
     if (!strstr(text, "Final scope") || !strstr(text, "real-time factor 0.9x"))
@@ -190,14 +199,14 @@ static void test_summary_goal_step(void **state)
     for (int k = 0; k <= 600; k++) {
         double t = 0.1 * k, goal = t < 10 ? 100 : 50;
         double scope = t < 10 ? 100 : (t < 30 ? 100 - 2.55 * (t - 10) : (t < 40 ? 49 + 0.1 * (t - 30) : 50));
-        cs_summary_add(&s, t, scope, goal, 70, 70, 0, 1, 0);
+        add_auto(&s, t, scope, goal, 70, 70, 0, 1, 0);
     }
     assert_true(s.step_t_s > 9.99 && s.step_t_s < 10.01);
     assert_true(fabs(s.overshoot_m - 1.0) < 1e-9); /* past the goal in the direction of travel */
     double ts = cs_summary_settling_time(&s);
     assert_true(ts > 37.4 && ts < 37.6); /* within 0.25 m of 50 m from t = 37.5 s */
     char text[2048];
-    const cs_summary_meta_t m = {"x.ini", 60, 1.0, 0.5, 0.1, 0, NULL};
+    const cs_summary_meta_t m = {"x.ini", 60, 1.0, 0.5, 0.1, 0, NULL, 0};
     cs_summary_format(&s, &m, text, sizeof text);
     if (!strstr(text, "s after the scope goal changed at t = 10.0 s") ||
         !strstr(text, "2.00 % of the 50.0 m step"))

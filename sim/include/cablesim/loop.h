@@ -18,11 +18,19 @@ typedef struct {
     const char *out_dir;
     int quiet;                          /* no progress line, no summary on stdout */
     volatile sig_atomic_t *stop_signal; /* set by a signal handler: finish the tick and stop */
+    int force;                          /* replace a non-empty output folder (an earlier run's) */
+    const char *expect;                 /* a verdict name (cs_verdict_name) the run must end with, or NULL */
 } cs_loop_args_t;
 
+/* Exit statuses beyond 0 (done), 1 (error) and 128 + signal. */
+#define CS_EXIT_UNEXPECTED 3 /* completed, but not with the verdict --expect named */
+#define CS_EXIT_NO_SUMMARY 4 /* the summary files could not be written (the text is on stderr) */
+
 /* Runs to the end (0), until a signal (128 + signal), or until an error (1,
- * message on stderr). The output files are complete and closed in every case;
- * summary.txt says how the run ended. */
+ * message on stderr). The output folder must be empty or new (or, with force,
+ * an earlier run's, whose files are removed first). The CSVs hold whole rows
+ * in every case; summary.txt and summary.json say how the run ended and are
+ * written under temporary names and renamed at the end. */
 int cs_run_loop(const cs_loop_args_t *a);
 
 #endif

@@ -1,11 +1,13 @@
 /* The run's output files: timeseries.csv (one row per control tick) and
- * shapes.csv (cable node positions at each snapshot). Each row is flushed as
- * it is written, so a run killed at any point leaves complete rows. */
+ * shapes.csv (cable node positions at each snapshot). A row (and a whole
+ * snapshot) is formatted into memory and handed to the kernel with one
+ * checked write: a write that fails part-way (a full disk) is cut back to the
+ * last complete row, so the files hold whole rows or nothing, whenever the
+ * run stops. */
 #ifndef CABLESIM_RUNLOG_H
 #define CABLESIM_RUNLOG_H
 
 #include <stddef.h>
-#include <stdio.h>
 
 #define CS_TIMESERIES_HEADER                                                                                 \
     "t_s,scope_m,scope_cmd_m,tension_n,tension_cmd_n,payout_rate_mps,payout_rate_cmd_mps,ship_x_m,ship_"     \
@@ -29,16 +31,24 @@ typedef struct {
 } cs_row_t;
 
 typedef struct {
-    FILE *timeseries;
-    FILE *shapes;
+    int fd;
+    long long good_bytes; /* end of the last complete row */
+    char path[4200];
+} cs_csv_t;
+
+typedef struct {
+    cs_csv_t timeseries, shapes;
+    char *buf; /* one snapshot's rows */
+    size_t buf_len;
+    char err[4400]; /* "PATH: cannot write: errno text" of the last failure */
 } cs_runlog_t;
 
 /* Creates dir (and its parents) if needed and both files with their headers. */
 int cs_runlog_open(cs_runlog_t *log, const char *dir, char *err, size_t err_len);
-/* 0 ok, -1 on a write error. */
+/* 0 ok, -1 on a write error (message with the path in log->err, errno kept). */
 int cs_runlog_row(cs_runlog_t *log, const cs_row_t *row);
 int cs_runlog_shape(cs_runlog_t *log, double t_s, int n_nodes, const double *node_pos_m);
-/* Closes both; -1 if anything failed to reach the disk. */
+/* Closes both; -1 if anything failed to reach the disk (log->err). */
 int cs_runlog_close(cs_runlog_t *log);
 
 /* mkdir -p. 0 ok, -1 with errno set. */

@@ -5,11 +5,21 @@
 #define CABLESIM_SCENARIO_CTRL_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "cablemgr/cablemgr.h"
 #include "cablesim/scenario.h"
 
 /* params starts from cm_params_default. 0 ok; -1 with "FILE:LINE: ..." in err. */
 int cs_scenario_load_all(const char *path, cs_scenario_t *sc, cm_params_t *params, char *err, size_t err_len);
+
+/* The operator goals of [commands] that the controller will reject (cm_ctrl.c
+ * op_valid): a scope goal outside [scope_min_m, scope_max_m], a tension goal
+ * outside (0, render_n - render_hysteresis_n). Each is named with its
+ * FILE:LINE, the goal and the window, on warn as "warning: ..." (warn may be
+ * NULL). Returns how many there are; with strict, -1 and the first one in err
+ * when there is any. */
+int cs_scenario_check_goals(const char *path, const cs_scenario_t *sc, const cm_params_t *params, int strict,
+                            FILE *warn, char *err, size_t err_len);
 
 #endif

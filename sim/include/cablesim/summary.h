@@ -1,8 +1,12 @@
-/* The run's one-paragraph summary, accumulated tick by tick: final scope and
- * tension against their goals, settling time (scope within 0.5 % and tension
- * within 5 % of their goals from then on), scope overshoot past the goal after
- * the last goal change, peak constraint error after the transient, lambda
- * solver statistics, wall time and real-time factor. */
+/* The run's one-paragraph summary, accumulated tick by tick: the verdict,
+ * final scope and tension against their goals, settling time (scope within
+ * 0.5 % and tension within 5 % of their goals, and the controller in AUTO on
+ * the goals the operator gave it with no fault, safe hold, render or rejected
+ * command, from then on), scope overshoot past the goal after the last goal
+ * change, peak constraint error after the transient, the controller's events
+ * with their times, lambda solver statistics, wall time and real-time factor.
+ * The same numbers go to summary.txt (cs_summary_format) and summary.json
+ * (cs_summary_json). */
 #ifndef CABLESIM_SUMMARY_H
 #define CABLESIM_SUMMARY_H
 
@@ -10,6 +14,15 @@
 
 #define CS_SETTLE_SCOPE_FRAC 0.005
 #define CS_SETTLE_TENSION_FRAC 0.05
+
+/* One thing the controller did, with its time (t_s of the tick it showed). */
+typedef struct {
+    double t_s;
+    char kind[24];    /* mode, command_rejected, fault, fault_cleared, safe_hold, ... */
+    char detail[200];
+} cs_event_t;
+
+#define CS_SUMMARY_MAX_EVENTS 48
 
 typedef struct {
     double transient_s;
@@ -35,12 +48,35 @@ typedef struct {
      * blown-up state's rate says nothing about the step the physics needs */
     double stiff_onset_t_s;
     double bounded_drag_rate_per_s;
+    /* tension over every tick */
+    double tension_min_n, tension_max_n, tension_sq_error_sum_n2;
+    /* the controller (cs_summary_add_controller) */
+    int ctrl_ticks;
+    int mode;         /* at the last tick (enum cm_mode) */
+    unsigned status;  /* at the last tick (cm_status.h bits) */
+    int on_goal;      /* at the last tick: the goals in force are the operator's */
+    double first_auto_t_s; /* < 0: never in AUTO */
+    int commands_rejected;
+    double last_rejected_t_s;
+    int n_events, events_dropped;
+    cs_event_t events[CS_SUMMARY_MAX_EVENTS];
 } cs_summary_t;
 
 void cs_summary_init(cs_summary_t *s, double transient_s);
 void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_goal_m, double tension_n,
                     double tension_goal_n, double constraint_error_m, int lambda_iterations,
                     int lambda_failures);
+
+/* Per tick, after cs_summary_add: the mode and status word the controller
+ * answered with, whether its goals in force are the ones the operator gave
+ * (on_goal: an override in force equals the commanded value, or the goal is
+ * the table's when the operator asked for the table), and what the operator
+ * last commanded (for the message of a rejection; may be NULL). A tick not in
+ * AUTO, off the given goals, or with a fault, safe hold, render or rejected
+ * command counts as outside the bands: "Settled" needs the controller doing
+ * what it was asked. Changes of mode and of those bits become events. */
+void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int on_goal,
+                               const char *last_command);
 
 /* Per tick, from the observation: drag_rate_dt and stiff_steps of
  * cs_system_obs_t, dt the model's step. */
@@ -66,15 +102,46 @@ typedef struct {
     double init_wall_s; /* finding the initial state */
     int interrupted_by; /* signal number, 0 = none */
     const char *error;  /* NULL = none */
+    int commands_unused; /* [commands] lines after the end of the run (--duration) */
 } cs_summary_meta_t;
+
+/* How the run ended, as the controller and the physics show it. */
+typedef enum {
+    CS_VERDICT_SETTLED = 0,      /* in the bands, in AUTO on the given goals, to the end */
+    CS_VERDICT_NOT_SETTLED,      /* in AUTO, but not (or no longer) in the bands at the end */
+    CS_VERDICT_NEVER_AUTO,       /* the controller was never in AUTO */
+    CS_VERDICT_COMMAND_REJECTED, /* the operator's last command was rejected */
+    CS_VERDICT_FAULT,            /* a status fault, safe hold or render at the end */
+    CS_VERDICT_INTERRUPTED,      /* stopped by SIGINT/SIGTERM */
+    CS_VERDICT_FAILED,           /* stopped by an error (I/O, link, solver, divergence) */
+    CS_VERDICT_COUNT
+} cs_verdict_t;
+
+cs_verdict_t cs_summary_verdict(const cs_summary_t *s, const cs_summary_meta_t *m);
+/* "settled", "not_settled", "never_auto", "command_rejected", "fault",
+ * "interrupted", "failed" (the words of summary.json and --expect). */
+const char *cs_verdict_name(cs_verdict_t v);
+/* The verdict named, or -1. */
+int cs_verdict_parse(const char *name);
 
 /* A run that stopped by an error after RK4 went past its stiffness limit
  * diverged: its last values are not physical and the summary says so. */
 int cs_summary_diverged(const cs_summary_t *s, const cs_summary_meta_t *m);
 
+/* The largest dt_s RK4 stays stable at for the drag rates seen, when any step
+ * exceeded the limit; else < 0. */
+double cs_summary_safe_dt_s(const cs_summary_t *s, const cs_summary_meta_t *m);
+
 /* Wall times below this give no meaningful real-time factor. */
 #define CS_SUMMARY_MIN_WALL_S 0.01
 
 void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *buf, size_t len);
+
+/* summary.json: one flat object with every number of the summary, the unit
+ * in each key, the verdict, exit_status and the events (the contract in
+ * sim/app/README.md). Returns the length written (truncated output ends the
+ * object properly only if len was enough: check < len). */
+size_t cs_summary_json(const cs_summary_t *s, const cs_summary_meta_t *m, int exit_status, char *buf,
+                       size_t len);
 
 #endif
