@@ -14,7 +14,7 @@ $(call host_program,cablesim,sim/app/main.c sim/app/transport.c,$(CS_APP_LIBS),-
 # Real-time factor of the deployment case at n = 50, in process.
 .PHONY: bench-app
 bench-app: $(BIN)/cablesim
-	@$(BIN)/cablesim run sim/scenarios/deploy.ini --out $(BUILD)/bench/deploy --n 50 --quiet
+	@$(BIN)/cablesim run sim/scenarios/deploy.ini --out $(BUILD)/bench/deploy --force --n 50 --quiet
 	@printf 'bench-app: deploy, n = 50, in process: '; \
 	  grep -o 'Wall time .*CPU time)' $(BUILD)/bench/deploy/summary.txt; \
 	  rtf=$$(grep -o 'real-time factor [0-9.]*' $(BUILD)/bench/deploy/summary.txt | grep -o '[0-9.]*$$'); \

@@ -11,6 +11,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
 
 #include <ini.h>
 
@@ -108,6 +110,13 @@ typedef struct {
     FILE *f;
     int line;
     int too_long; /* first line that did not fit inih's buffer, 0 = none */
+    size_t too_long_len;
+    int nul_line; /* first line holding a NUL byte, 0 = none */
+    int read_errno;
+    char *buf; /* getline's */
+    size_t cap;
+    char section[INI_MAX_LINE]; /* of the last header read */
+    int section_header_line;
 } line_reader_t;
 
 typedef struct {
@@ -124,21 +133,109 @@ typedef struct {
     size_t err_len;
 } parse_t;
 
+static int fail(parse_t *p, const char *section, const char *key, const char *fmt, ...);
+static int in_list(const char *s, const char *const *list, size_t n);
+
+/* Edit distance of two short names, ignoring case (enough to say "did you
+ * mean" for a typo or a capital). */
+static int name_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 31 || lb > 31)
+        return 99;
+    int d[32][32];
+    for (size_t i = 0; i <= la; i++)
+        d[i][0] = (int)i;
+    for (size_t j = 0; j <= lb; j++)
+        d[0][j] = (int)j;
+    for (size_t i = 1; i <= la; i++)
+        for (size_t j = 1; j <= lb; j++) {
+            int c = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
+            int v = d[i - 1][j - 1] + c;
+            if (d[i - 1][j] + 1 < v)
+                v = d[i - 1][j] + 1;
+            if (d[i][j - 1] + 1 < v)
+                v = d[i][j - 1] + 1;
+            d[i][j] = v;
+        }
+    return d[la][lb];
+}
+
+/* A section header names a section someone reads: the simulator's, or the
+ * controller's (handed to the hook). Checked on the header line itself, so
+ * an empty or misspelled section is caught too. */
+static void check_section(parse_t *p, const char *name)
+{
+    const size_t n_own = sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0];
+    const size_t n_foreign = sizeof FOREIGN_SECTIONS / sizeof FOREIGN_SECTIONS[0];
+    if (in_list(name, OWN_SECTIONS, n_own) >= 0 || in_list(name, FOREIGN_SECTIONS, n_foreign) >= 0)
+        return;
+    const char *best = NULL;
+    int best_d = 3;
+    for (size_t i = 0; i < n_own + n_foreign; i++) {
+        const char *cand = i < n_own ? OWN_SECTIONS[i] : FOREIGN_SECTIONS[i - n_own];
+        int d = name_distance(name, cand);
+        if (d < best_d)
+            best_d = d, best = cand;
+    }
+    char hint[96] = "";
+    if (best)
+        snprintf(hint, sizeof hint, " (did you mean [%s]?%s)", best,
+                 strcasecmp(best, name) ? "" : " section names are case-sensitive");
+    fail(p, name, "", "unknown section [%s]%s", name, hint);
+}
+
+/* inih's reader: one line per call, counted; NUL bytes and lines longer than
+ * inih's buffer are refused (inih would read a NUL as the end of the line and
+ * the rest of a long line as a new one). */
 static char *count_lines(char *buf, int size, void *stream)
 {
-    line_reader_t *rd = stream;
-    char *r = fgets(buf, size, rd->f);
-    if (!r)
+    parse_t *p = stream;
+    line_reader_t *rd = &p->rd;
+    if (p->failed)
         return NULL;
-    rd->line++;
-    size_t len = strlen(buf);
-    if (len > 0 && buf[len - 1] != '\n' && !feof(rd->f)) {
-        /* inih would read the rest as a new line: refuse instead */
-        if (!rd->too_long)
-            rd->too_long = rd->line;
+    errno = 0;
+    ssize_t n = getline(&rd->buf, &rd->cap, rd->f);
+    if (n < 0) {
+        if (ferror(rd->f))
+            rd->read_errno = errno ? errno : EIO;
         return NULL;
     }
-    return r;
+    rd->line++;
+    if (memchr(rd->buf, '\0', (size_t)n)) {
+        rd->nul_line = rd->line;
+        return NULL;
+    }
+    size_t len = (size_t)n;
+    if (len > 0 && rd->buf[len - 1] == '\n')
+        len--;
+    if (len > 0 && rd->buf[len - 1] == '\r')
+        len--;
+    if (len + 1 > (size_t)size) {
+        rd->too_long = rd->line;
+        rd->too_long_len = len;
+        return NULL;
+    }
+    memcpy(buf, rd->buf, len);
+    buf[len] = '\0';
+    const char *s = buf;
+    while (isspace((unsigned char)*s))
+        s++;
+    if (*s == '[') {
+        const char *end = strchr(s + 1, ']');
+        if (end && (size_t)(end - s - 1) < sizeof rd->section) {
+            memcpy(rd->section, s + 1, (size_t)(end - s - 1));
+            rd->section[end - s - 1] = '\0';
+            rd->section_header_line = rd->line;
+            check_section(p, rd->section);
+            int own = in_list(rd->section, OWN_SECTIONS, sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]);
+            if (own >= 0)
+                p->section_line[own] = rd->line;
+            if (p->failed)
+                return NULL;
+        }
+    }
+    return buf;
 }
 
 static int fail(parse_t *p, const char *section, const char *key, const char *fmt, ...)
@@ -147,7 +244,8 @@ static int fail(parse_t *p, const char *section, const char *key, const char *fm
         return 0;
     p->failed = 1;
     p->fail_line = p->rd.line;
-    int k = snprintf(p->err, p->err_len, "%s:%d: [%s] %s: ", p->path, p->rd.line, section, key);
+    int k = key[0] ? snprintf(p->err, p->err_len, "%s:%d: [%s] %s: ", p->path, p->rd.line, section, key)
+                   : snprintf(p->err, p->err_len, "%s:%d: ", p->path, p->rd.line);
     if (k >= 0 && (size_t)k < p->err_len) {
         va_list ap;
         va_start(ap, fmt);
@@ -474,8 +572,13 @@ static int check_whole(parse_t *p)
     for (size_t i = 0; i < N_KEYS; i++) {
         if (KEYS[i].required && !p->seen[i]) {
             int own = in_list(KEYS[i].section, OWN_SECTIONS, sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]);
-            p->rd.line = p->section_line[own] ? p->section_line[own] : p->rd.line;
-            return fail(p, KEYS[i].section, KEYS[i].key, "missing required key");
+            if (p->section_line[own]) {
+                p->rd.line = p->section_line[own];
+                return fail(p, KEYS[i].section, KEYS[i].key, "missing required key");
+            }
+            /* no such section: named at the end of the file, where it would go */
+            return fail(p, KEYS[i].section, KEYS[i].key, "missing required key (the file has no [%s] section)",
+                        KEYS[i].section);
         }
     }
     /* the control period must be a whole number of integration steps */
@@ -490,20 +593,32 @@ static int check_whole(parse_t *p)
         return fail(p, "run", "snapshot_interval_s", "%.9g s is not a multiple of the 0.1 s control period",
                     sc->snapshot_interval_s);
     int run = 0;
+    const int initial_line = p->seen[key_index("initial")];
     if (sc->initial == CS_INITIAL_STRAIGHT) {
         size_t i = key_index("initial_dir");
         double *d = sc->initial_dir;
         if (!p->seen[i] || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < 1e-12) {
-            p->rd.line = p->section_line[run] ? p->section_line[run] : p->rd.line;
-            return fail(p, "run", "initial_dir", "a straight start needs a nonzero direction");
+            p->rd.line = p->seen[i] ? p->seen[i] : initial_line;
+            return fail(p, "run", "initial_dir", "a straight start (initial = straight, line %d) needs a nonzero direction",
+                        initial_line);
         }
     } else {
         size_t i = key_index("initial_tension_n");
         if (!p->seen[i]) {
             p->rd.line = p->section_line[run] ? p->section_line[run] : p->rd.line;
-            return fail(p, "run", "initial_tension_n", "a steady start needs the tension it is relaxed for");
+            return fail(p, "run", "initial_tension_n",
+                        "a steady start (initial = steady, line %d) needs the tension it is relaxed for", initial_line);
         }
     }
+    /* a command after the end of the run would silently never act */
+    for (int i = 0; i < sc->n_events; i++)
+        if (sc->events[i].t_s > sc->duration_s + 1e-9) {
+            p->rd.line = sc->events[i].line;
+            return fail(p, "commands", "at",
+                        "time %.9g s is after the end of the run ([run] duration_s = %.9g s, line %d): the command "
+                        "would never be given",
+                        sc->events[i].t_s, sc->duration_s, p->seen[key_index("duration_s")]);
+        }
     return 1;
 }
 
@@ -524,18 +639,38 @@ int cs_scenario_load(const char *path, cs_scenario_t *sc, cs_foreign_key_fn fore
         snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
-    int r = ini_parse_stream(count_lines, &p.rd, handler, &p);
+    struct stat st;
+    if (fstat(fileno(p.rd.f), &st) == 0 && S_ISDIR(st.st_mode)) {
+        snprintf(err, err_len, "%s: is a directory, not a scenario file", path);
+        fclose(p.rd.f);
+        return -1;
+    }
+    int r = ini_parse_stream(count_lines, &p, handler, &p);
     fclose(p.rd.f);
+    free(p.rd.buf);
+    if (p.rd.read_errno) {
+        snprintf(err, err_len, "%s:%d: cannot read: %s", path, p.rd.line + 1, strerror(p.rd.read_errno));
+        return -1;
+    }
+    if (p.rd.nul_line) {
+        snprintf(err, err_len, "%s:%d: the line holds a NUL byte (not a text file?)", path, p.rd.nul_line);
+        return -1;
+    }
     if (p.rd.too_long) {
-        snprintf(err, err_len, "%s:%d: line longer than %d characters", path, p.rd.too_long,
-                 INI_MAX_LINE - 1);
+        snprintf(err, err_len, "%s:%d: line of %zu characters is longer than %d characters", path,
+                 p.rd.too_long, p.rd.too_long_len, INI_MAX_LINE - 1);
         return -1;
     }
     if (p.failed && (r == 0 || r >= p.fail_line))
         return -1;
     if (r != 0) {
         snprintf(err, err_len,
-                 "%s:%d: syntax error (expected [section] or key = value, at most 199 characters)", path, r);
+                 "%s:%d: syntax error (expected [section] or key = value, at most %d characters)", path, r,
+                 INI_MAX_LINE - 1);
+        return -1;
+    }
+    if (p.rd.line == 0) {
+        snprintf(err, err_len, "%s: the file is empty (a scenario needs at least [run], [ship] and [uuv])", path);
         return -1;
     }
     if (!check_whole(&p))

@@ -199,8 +199,15 @@ static void test_unknown_key_and_section(void **state)
     int line = line_of("density_kgpm3 = 1800");
     assert_int_equal(load_variant(line, "colour = red", NULL), -1);
     expect_error(line, "colour", "unknown key");
+    /* named at the header, with the section meant (issue 10: a misspelled [Controller]) */
     assert_int_equal(load_variant(0, NULL, "[boat]\nlength_m = 3"), -1);
-    expect_error(N_BASE + 2, "length_m", "unknown section [boat]");
+    expect_error(N_BASE + 1, "", "unknown section [boat]");
+    assert_int_equal(load_variant(0, NULL, "[Controller]\nkt_mps_per_n = 0.01"), -1);
+    expect_error(N_BASE + 1, "", "unknown section [Controller] (did you mean [controller]? section names are "
+                                 "case-sensitive)");
+    /* an empty misspelled section too: nothing in it, but the file says something it does not mean */
+    assert_int_equal(load_variant(0, NULL, "[comands]"), -1);
+    expect_error(N_BASE + 1, "", "unknown section [comands] (did you mean [commands]?)");
     /* without the controller's config hook, its sections are refused too */
     assert_int_equal(load_variant(0, NULL, "[controller]\nk_t = 0.1"), -1);
     expect_error(N_BASE + 2, "k_t", "controller");
@@ -222,6 +229,88 @@ static void test_missing_required(void **state)
     line = line_of("initial_tension_n = 311.38");
     assert_int_equal(load_variant(line, NULL, NULL), -1);
     expect_error(line - 1, "initial_tension_n", "steady start");
+}
+
+static void write_bytes(const char *bytes, size_t n)
+{
+    strcpy(path, "/tmp/test_scenario_XXXXXX");
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    assert_int_equal(write(fd, bytes, n), (ssize_t)n);
+    close(fd);
+}
+
+/* The whole base file with `insert` (n bytes) put before line `before`. */
+static int load_with_bytes(int before, const char *insert, size_t n)
+{
+    char buf[8192];
+    size_t len = 0;
+    for (int i = 0; i < N_BASE; i++) {
+        if (i + 1 == before) {
+            memcpy(buf + len, insert, n);
+            len += n;
+        }
+        len += (size_t)snprintf(buf + len, sizeof buf - len, "%s\n", BASE[i]);
+    }
+    write_bytes(buf, len);
+    err[0] = '\0';
+    int r = cs_scenario_load(path, &sc, NULL, NULL, err, sizeof err);
+    unlink(path);
+    return r;
+}
+
+/* issue 11, INI reader edge cases: the limit is what the message says, NUL
+ * bytes are refused at their own line, cross-key errors name a line, a
+ * command after the end is an error, a directory is not a scenario. */
+static void test_reader_edges(void **state)
+{
+    (void)state;
+    /* a 199-character line is taken; 200 characters are refused as longer than 199 */
+    char line199[256], line200[256];
+    memset(line199, ' ', sizeof line199);
+    memcpy(line199, "k3 = 0.1", 8);
+    line199[199] = '\0';
+    assert_int_equal(strlen(line199), 199);
+    int line = line_of("k3 = 0.1");
+    assert_int_equal(load_variant(line, line199, NULL), 0);
+    memcpy(line200, line199, 199);
+    line200[199] = ';';
+    line200[200] = '\0';
+    assert_int_equal(load_variant(line, line200, NULL), -1);
+    expect_error(line, "", "line of 200 characters is longer than 199 characters");
+
+    /* a NUL byte: refused at the line that holds it, the next line's number unchanged */
+    line = line_of("k2 = 1");
+    assert_int_equal(load_with_bytes(line, "k9 = 1\0\n", 8), -1);
+    expect_error(line, "", "NUL byte");
+    assert_int_equal(load_with_bytes(line, "\0\n", 2), -1);
+    expect_error(line, "", "NUL byte");
+
+    /* a command after duration_s (60 s) would never act: an error at its line */
+    line = line_of("at = 40 tension_goal_n=table");
+    assert_int_equal(load_variant(line, "at = 60 tension_goal_n=table", NULL), 0);
+    assert_int_equal(load_variant(line, "at = 60.5 tension_goal_n=table", NULL), -1);
+    expect_error(line, "at", "after the end of the run ([run] duration_s = 60 s, line 5)");
+
+    /* a straight start without a direction names the line of initial */
+    line = line_of("initial = steady");
+    assert_int_equal(load_variant(line, "initial = straight", NULL), -1);
+    expect_error(line, "initial_dir", "initial = straight, line 7");
+
+    /* a required section missing altogether: named at the end of the file */
+    write_bytes("[run]\nn = 5\n", 12);
+    assert_int_equal(cs_scenario_load(path, &sc, NULL, NULL, err, sizeof err), -1);
+    unlink(path);
+    expect_error(2, "duration_s", "missing required key");
+
+    /* empty file, directory: no line to name, and said so */
+    write_bytes("", 0);
+    assert_int_equal(cs_scenario_load(path, &sc, NULL, NULL, err, sizeof err), -1);
+    unlink(path);
+    if (!strstr(err, "the file is empty"))
+        fail_msg("%s", err);
+    assert_int_equal(cs_scenario_load("sim/scenarios", &sc, NULL, NULL, err, sizeof err), -1);
+    assert_string_equal(err, "sim/scenarios: is a directory, not a scenario file");
 }
 
 static void test_commands(void **state)
@@ -268,6 +357,7 @@ int main(void)
         cmocka_unit_test(test_unknown_key_and_section),
         cmocka_unit_test(test_missing_required),
         cmocka_unit_test(test_commands),
+        cmocka_unit_test(test_reader_edges),
         cmocka_unit_test(test_syntax_and_missing_file),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
