@@ -101,8 +101,14 @@ static const key_spec_t KEYS[] = {
 #define N_KEYS (sizeof KEYS / sizeof KEYS[0])
 
 /* Sections handled here beyond the table: repeated keys. */
-static const char *const OWN_SECTIONS[] = {"run",   "cable",   "ship",       "uuv",
-                                           "winch", "current", "constraint", "commands"};
+#define OWN_SECTION_NAMES "run", "cable", "ship", "uuv", "winch", "current", "constraint", "commands"
+static const char *const OWN_SECTIONS[] = {OWN_SECTION_NAMES};
+const char *const *cs_scenario_sections(void)
+{
+    static const char *const list[] = {OWN_SECTION_NAMES, NULL};
+    return list;
+}
+
 /* Sections that belong to the controller's config. */
 static const char *const FOREIGN_SECTIONS[] = {"controller", "goal_table"};
 

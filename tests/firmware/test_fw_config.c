@@ -42,8 +42,8 @@ static void loads_every_key(void **state)
     cm_params_t p;
     char err[256] = "";
     const char *ini =
-        "[scenario]\n"
-        "name = deploy ; other sections are not ours\n"
+        "[run]\n"
+        "n = 50 ; the simulator's sections are not ours\n"
         "[controller]\n"
         "kt_mps_per_n = 0.0068521759930147376\n"
         "ki_mps_per_ns = 3.4260879965073685e-4\n"
@@ -66,8 +66,8 @@ static void loads_every_key(void **state)
         "          487.68, 487.68, 490, 490,\n"
         "          548.64, 548.64, 550, 550\n"
         "tension_n = 222.41, 222.41, 230, 230, 311.38, 311.38, 320, 320, 400.34, 400.34, 410, 410\n"
-        "[sim]\n"
-        "anything = goes\n";
+        "[commands]\n"
+        "at = 0 mode=auto\n";
     assert_int_equal(load(ini, &p, err, sizeof err), 0);
     assert_int_equal(p.kt_nmps_per_n, 6852176);
     assert_int_equal(p.ki_pmps_per_ns, 342608800);
@@ -136,8 +136,8 @@ static void rejects_bad_values(void **state)
     expect_error("[goal_table]\ndepth_m = 10, 700\n", "depth_m", "outside [0, 655.35]");
     expect_error("[goal_table]\nlateral_m = 1, 2, 3, 4, 5\n", "lateral_m", "more than 4 values");
     /* cross-key rules checked after the whole file */
-    expect_error("[controller]\nintegrator_limit_mps = 1\n", "[controller] integrator_limit_mps", "rate_max");
-    expect_error("[controller]\nscope_max_m = 500\n", "[goal_table] scope_m", "scope_min..scope_max");
+    expect_error("[controller]\nintegrator_limit_mps = 1\n", ":2: [controller] integrator_limit_mps", "rate_max");
+    expect_error("[controller]\nscope_max_m = 500\n", ":2: [goal_table] scope_m", "scope_min..scope_max");
     expect_error("[goal_table]\ndepth_m = 10, 50, 100\n", "[goal_table]", "count");
     expect_error("[goal_table]\ndepth_m = 100, 10\n", "[goal_table] depth_m", "strictly increasing");
     expect_error("[controller]\nrender_n = 300\n", "[goal_table] tension_n", "render");
@@ -146,7 +146,7 @@ static void rejects_bad_values(void **state)
     for (int i = 0; i < 40; i++)
         strcat(longline, ", 400");
     strcat(longline, "\n");
-    expect_error(longline, ":2: line longer than", "indented line");
+    expect_error(longline, ":2: line of 213 characters is longer than 199 characters", "indented line");
     /* syntax */
     expect_error("[controller\nkt_mps_per_n = 0.01\n", ":1:", "syntax");
     /* missing file */
@@ -155,6 +155,67 @@ static void rejects_bad_values(void **state)
     cm_params_default(&p);
     assert_int_equal(cm_config_load("/nonexistent/x.ini", &p, err, sizeof err), -1);
     assert_non_null(strstr(err, "/nonexistent/x.ini: cannot open"));
+}
+
+/* Issue 10 part 5 and issue 11: a section nobody reads, a key given twice,
+ * NUL bytes, a directory are errors with file:line; lines up to the stated
+ * limit are taken; cross-key errors name the line of a key involved. */
+static void strict_loader(void **state)
+{
+    (void)state;
+    /* the reproducers: a misspelled [Controller] and duplicate keys used to load the defaults */
+    expect_error("[run]\nn = 50\n[Controller]\nkt_mps_per_n = 0.01\n",
+                 ":3: unknown section [Controller] (did you mean [controller]? section names are case-sensitive)",
+                 NULL);
+    expect_error("[controler]\n", ":1: unknown section [controler] (did you mean [controller]?)", NULL);
+    expect_error("[boat]\nlength_m = 3\n", ":1: unknown section [boat]", NULL);
+    expect_error("[controller]\nkt_mps_per_n = 0.01\nkv_per_s = 0.02\nkt_mps_per_n = 0.02\n",
+                 ":4: [controller] kt_mps_per_n: given twice (first at line 2)", NULL);
+    expect_error("[goal_table]\ndepth_m = 10, 100\n[controller]\nkv_per_s = 0.02\n[goal_table]\ndepth_m = 10, 90\n",
+                 ":6: [goal_table] depth_m: given twice (first at line 2)", NULL);
+    expect_error("kt_mps_per_n = 0.01\n[controller]\n", ":1: kt_mps_per_n: key outside any section", NULL);
+    /* cross-key rules at the line of the key that broke them */
+    expect_error("[controller]\nrender_n = 1000\n\nrender_hysteresis_n = 1000\n", ":4: [controller] render_hysteresis_n",
+                 NULL);
+    expect_error("[controller]\nscope_min_m = 300\nscope_max_m = 280\n", ":3: [controller] scope_min_m", NULL);
+
+    /* NUL bytes: refused at their own line */
+    cm_params_t p, d;
+    char err[256];
+    cm_params_default(&d);
+    static const char nul_ini[] = "[controller]\nkv_per_s = 0.02\0garbage\nkt_mps_per_n = 0.01\n";
+    strcpy(path, "/tmp/fw_config_XXXXXX");
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    assert_int_equal(write(fd, nul_ini, sizeof nul_ini - 1), (ssize_t)(sizeof nul_ini - 1));
+    close(fd);
+    p = d;
+    assert_int_equal(cm_config_load(path, &p, err, sizeof err), -1);
+    unlink(path);
+    if (!strstr(err, ":2: the line holds a NUL byte"))
+        fail_msg("%s", err);
+    assert_memory_equal(&p, &d, sizeof p);
+
+    /* a 199-character line is within the limit the message states */
+    char ini[512] = "[controller]\nkv_per_s = 0.02";
+    size_t n = strlen(ini);
+    memset(ini + n, ' ', 13 + 199 - n);
+    ini[13 + 199] = '\0';
+    strcat(ini, "\n");
+    assert_int_equal(load(ini, &p, err, sizeof err), 0);
+    assert_int_equal(p.kv_uhz, 20000);
+
+    /* a directory: an error, never the defaults */
+    assert_int_equal(cm_config_load("/tmp", &p, err, sizeof err), -1);
+    assert_string_equal(err, "/tmp: is a directory, not a scenario file");
+
+    /* the shipped scenarios load (only known sections) */
+    const char *shipped[] = {"sim/scenarios/deploy.ini", "sim/scenarios/retrieve.ini", "sim/scenarios/stationkeep.ini"};
+    for (size_t i = 0; i < 3; i++) {
+        cm_params_default(&p);
+        if (cm_config_load(shipped[i], &p, err, sizeof err) != 0)
+            fail_msg("%s", err);
+    }
 }
 
 /* A value written as non-zero never becomes 0 in the firmware: every key,
@@ -222,6 +283,7 @@ int main(void)
         cmocka_unit_test(rejects_bad_values),
         cmocka_unit_test(rejects_values_that_round_to_zero),
         cmocka_unit_test(set_api),
+        cmocka_unit_test(strict_loader),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

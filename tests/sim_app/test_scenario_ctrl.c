@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "cablesim/scenario_ctrl.h"
+#include "cm_config.h"
 
 static cs_scenario_t sc;
 
@@ -79,11 +80,26 @@ static void test_bad_controller_keys(void **state)
     check_controller_line("kv_per_s = 5", "kv_per_s", "outside");
 }
 
+/* The controller's loader skips exactly the simulator's sections: a section
+ * one program reads is never an unknown section to the other. */
+static void test_section_lists_agree(void **state)
+{
+    (void)state;
+    const char *const *sim = cs_scenario_sections(), *const *ctrl = cm_config_scenario_sections();
+    size_t i = 0;
+    for (; sim[i] && ctrl[i]; i++)
+        assert_string_equal(sim[i], ctrl[i]);
+    assert_null(sim[i]);
+    assert_null(ctrl[i]);
+    assert_true(i >= 8);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_shipped_scenarios_load),
         cmocka_unit_test(test_bad_controller_keys),
+        cmocka_unit_test(test_section_lists_agree),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

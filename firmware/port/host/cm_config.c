@@ -1,12 +1,17 @@
 /* INI configuration of the controller (host only). */
 #include "cm_config.h"
 
+#include <ctype.h>
+#include <errno.h>
 #include <ini.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <sys/types.h>
 
 static int fail(char *err, size_t err_len, const char *fmt, ...)
 {
@@ -214,29 +219,170 @@ int cm_config_set(cm_params_t *p, const char *section, const char *key, const ch
 }
 
 /* ---- file loading: a line-counting reader around inih ------------------- */
+
+/* The simulator's sections of a scenario file (sim/app/scenario.c): read by
+ * cablesim, skipped here. Any other section is a mistake in the file. */
+static const char *const SCENARIO_SECTIONS[] = {"run",     "cable",      "ship",     "uuv", "winch",
+                                                "current", "constraint", "commands", NULL};
+
+const char *const *cm_config_scenario_sections(void)
+{
+    return SCENARIO_SECTIONS;
+}
+
+#define N_CTRL_KEYS (sizeof controller_keys / sizeof controller_keys[0])
+#define N_TABLE_KEYS (sizeof table_keys / sizeof table_keys[0])
+
 typedef struct {
     FILE *f;
     int line;          /* number of the line last handed to inih */
     int line_indented; /* it began with whitespace (a continuation) */
     int too_long;
+    size_t too_long_len;
+    int nul_line;
+    int read_errno;
+    char *buf; /* getline's */
+    size_t cap;
     cm_params_t *p;
     char msg[256];
     int err_line;
+    int ctrl_line[N_CTRL_KEYS];   /* where each key was given, 0 = not */
+    int table_line[N_TABLE_KEYS];
+    int ctrl_header, table_header; /* last [controller] / [goal_table] header line */
 } load_t;
+
+static int in_names(const char *s, const char *const *names)
+{
+    for (; *names; names++)
+        if (!strcmp(s, *names))
+            return 1;
+    return 0;
+}
+
+/* Edit distance ignoring case, for "did you mean". */
+static int name_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 31 || lb > 31)
+        return 99;
+    int d[32][32];
+    for (size_t i = 0; i <= la; i++)
+        d[i][0] = (int)i;
+    for (size_t j = 0; j <= lb; j++)
+        d[0][j] = (int)j;
+    for (size_t i = 1; i <= la; i++)
+        for (size_t j = 1; j <= lb; j++) {
+            int c = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
+            int v = d[i - 1][j - 1] + c;
+            if (d[i - 1][j] + 1 < v)
+                v = d[i - 1][j] + 1;
+            if (d[i][j - 1] + 1 < v)
+                v = d[i][j - 1] + 1;
+            d[i][j] = v;
+        }
+    return d[la][lb];
+}
+
+/* A header line: ours, the simulator's, or an error naming the likely one.
+ * Checked here, not in the handler, so an empty misspelled section is caught. */
+static void check_section(load_t *ld, const char *name)
+{
+    static const char *const OURS[] = {"controller", "goal_table", NULL};
+    if (!strcmp(name, "controller"))
+        ld->ctrl_header = ld->line;
+    if (!strcmp(name, "goal_table"))
+        ld->table_header = ld->line;
+    if (in_names(name, OURS) || in_names(name, SCENARIO_SECTIONS))
+        return;
+    const char *best = NULL;
+    int best_d = 3;
+    for (int k = 0; k < 2; k++)
+        for (const char *const *c = k ? SCENARIO_SECTIONS : OURS; *c; c++) {
+            int d = name_distance(name, *c);
+            if (d < best_d)
+                best_d = d, best = *c;
+        }
+    char hint[96] = "";
+    if (best)
+        snprintf(hint, sizeof hint, " (did you mean [%s]?%s)", best,
+                 strcasecmp(best, name) ? "" : " section names are case-sensitive");
+    snprintf(ld->msg, sizeof ld->msg, "unknown section [%.100s]%s", name, hint);
+    ld->err_line = ld->line;
+}
 
 static char *reader(char *str, int num, void *stream)
 {
     load_t *ld = stream;
-    if (!fgets(str, num, ld->f))
+    if (ld->err_line)
         return NULL;
-    ld->line++;
-    size_t n = strlen(str);
-    if (n == (size_t)num - 1 && str[n - 1] != '\n' && !feof(ld->f)) {
-        ld->too_long = 1;
+    errno = 0;
+    ssize_t n = getline(&ld->buf, &ld->cap, ld->f);
+    if (n < 0) {
+        if (ferror(ld->f))
+            ld->read_errno = errno ? errno : EIO;
         return NULL;
     }
+    ld->line++;
+    if (memchr(ld->buf, '\0', (size_t)n)) {
+        ld->nul_line = ld->line;
+        return NULL;
+    }
+    size_t len = (size_t)n;
+    if (len > 0 && ld->buf[len - 1] == '\n')
+        len--;
+    if (len > 0 && ld->buf[len - 1] == '\r')
+        len--;
+    if (len + 1 > (size_t)num) {
+        ld->too_long = ld->line;
+        ld->too_long_len = len;
+        return NULL;
+    }
+    memcpy(str, ld->buf, len);
+    str[len] = '\0';
     ld->line_indented = str[0] == ' ' || str[0] == '\t';
+    const char *s = str;
+    while (*s == ' ' || *s == '\t')
+        s++;
+    if (*s == '[') {
+        const char *end = strchr(s + 1, ']');
+        char name[INI_MAX_LINE];
+        if (end && (size_t)(end - s - 1) < sizeof name) {
+            memcpy(name, s + 1, (size_t)(end - s - 1));
+            name[end - s - 1] = '\0';
+            check_section(ld, name);
+            if (ld->err_line)
+                return NULL;
+        }
+    }
     return str;
+}
+
+/* A key given twice in our sections is an error (a list continues on
+ * indented lines, which are not a second key). */
+static int duplicate(load_t *ld, const char *section, const char *name, int cont)
+{
+    int *lines = NULL;
+    size_t n = 0;
+    const char *key_of = NULL;
+    if (!strcmp(section, "controller"))
+        lines = ld->ctrl_line, n = N_CTRL_KEYS;
+    else if (!strcmp(section, "goal_table"))
+        lines = ld->table_line, n = N_TABLE_KEYS;
+    for (size_t i = 0; lines && i < n; i++) {
+        key_of = lines == ld->ctrl_line ? controller_keys[i].key : table_keys[i].key;
+        if (strcmp(key_of, name))
+            continue;
+        if (cont)
+            return 0;
+        if (lines[i]) {
+            snprintf(ld->msg, sizeof ld->msg, "[%s] %.100s: given twice (first at line %d)", section, name,
+                     lines[i]);
+            return 1;
+        }
+        lines[i] = ld->line;
+        return 0;
+    }
+    return 0;
 }
 
 static int handler(void *user, const char *section, const char *name, const char *value)
@@ -245,12 +391,80 @@ static int handler(void *user, const char *section, const char *name, const char
     if (ld->err_line)
         return 1; /* keep only the first error */
     int cont = ld->line_indented;
+    if (!section[0]) {
+        snprintf(ld->msg, sizeof ld->msg, "%s: key outside any section", name);
+        ld->err_line = ld->line;
+        return 0;
+    }
+    if (duplicate(ld, section, name, cont)) {
+        ld->err_line = ld->line;
+        return 0;
+    }
     int r = config_apply(ld->p, section, name, value, cont, ld->msg, sizeof ld->msg);
     if (r < 0) {
         ld->err_line = ld->line;
         return 0;
     }
     return 1;
+}
+
+/* The keys whose values a cross-key error involves (the first names the
+ * parameter the error code names): the message names the line of the one
+ * given last. */
+static const struct {
+    int e;
+    const char *keys[4];
+} ERR_KEYS[] = {
+    {CM_E_KT, {"kt_mps_per_n"}},
+    {CM_E_KI, {"ki_mps_per_ns"}},
+    {CM_E_INT_LIMIT, {"integrator_limit_mps", "rate_max_mps"}},
+    {CM_E_RATE_MAX, {"rate_max_mps"}},
+    {CM_E_KV, {"kv_per_s"}},
+    {CM_E_SPEED_LIMIT, {"speed_limit_mps"}},
+    {CM_E_RENDER, {"render_n"}},
+    {CM_E_RENDER_HYST, {"render_hysteresis_n", "render_n"}},
+    {CM_E_SCOPE_MIN, {"scope_min_m", "scope_max_m"}},
+    {CM_E_SCOPE_MAX, {"scope_max_m"}},
+    {CM_E_SCOPE_JUMP, {"scope_jump_max_m", "rate_max_mps"}},
+    {CM_E_STALE, {"stale_periods"}},
+    {CM_E_CLEAR, {"clear_periods"}},
+    {CM_E_GOAL_SPEED, {"speed_mps"}},
+    {CM_E_GOAL_DEPTH, {"depth_m"}},
+    {CM_E_GOAL_LATERAL, {"lateral_m"}},
+    {CM_E_GOAL_SCOPE, {"scope_m", "scope_min_m", "scope_max_m"}},
+    {CM_E_GOAL_TENSION, {"tension_n", "render_n", "render_hysteresis_n"}},
+    {CM_E_GOAL_DIMS, {"speed_mps", "depth_m", "lateral_m"}},
+    {CM_E_GOAL_COUNT, {"scope_m", "tension_n", "speed_mps", "depth_m"}},
+};
+
+static int key_line(const load_t *ld, const char *key)
+{
+    for (size_t i = 0; i < N_CTRL_KEYS; i++)
+        if (!strcmp(controller_keys[i].key, key))
+            return ld->ctrl_line[i];
+    for (size_t i = 0; i < N_TABLE_KEYS; i++)
+        if (!strcmp(table_keys[i].key, key))
+            return ld->table_line[i];
+    return 0;
+}
+
+/* The line a cross-key error is reported at: the last given of its keys, or
+ * the section's header; 0 if the file set none of them. */
+static int err_line_of(const load_t *ld, int e)
+{
+    int line = 0;
+    for (size_t i = 0; i < sizeof ERR_KEYS / sizeof ERR_KEYS[0]; i++) {
+        if (ERR_KEYS[i].e != e)
+            continue;
+        for (int k = 0; k < 4 && ERR_KEYS[i].keys[k]; k++) {
+            int l = key_line(ld, ERR_KEYS[i].keys[k]);
+            if (l > line)
+                line = l;
+        }
+    }
+    if (!line)
+        line = e <= CM_E_GOAL_DIMS ? ld->table_header : ld->ctrl_header;
+    return line;
 }
 
 /* The INI key that sets the parameter an error code names. */
@@ -306,22 +520,39 @@ int cm_config_load(const char *path, cm_params_t *p, char *err, size_t err_len)
     memset(&ld, 0, sizeof ld);
     ld.f = fopen(path, "r");
     if (!ld.f)
-        return fail(err, err_len, "%s: cannot open", path);
+        return fail(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+    struct stat st;
+    if (fstat(fileno(ld.f), &st) == 0 && S_ISDIR(st.st_mode)) {
+        fclose(ld.f);
+        return fail(err, err_len, "%s: is a directory, not a scenario file", path);
+    }
     cm_params_t work = *p;
     ld.p = &work;
     int r = ini_parse_stream(reader, &ld, handler, &ld);
     fclose(ld.f);
+    free(ld.buf);
+    ld.buf = NULL;
+    if (ld.read_errno)
+        return fail(err, err_len, "%s:%d: cannot read: %s", path, ld.line + 1, strerror(ld.read_errno));
+    if (ld.nul_line)
+        return fail(err, err_len, "%s:%d: the line holds a NUL byte (not a text file?)", path, ld.nul_line);
     if (ld.too_long)
         return fail(err, err_len,
-                    "%s:%d: line longer than %d characters (continue a list on an indented line)", path,
-                    ld.line, INI_MAX_LINE - 1);
-    if (ld.err_line)
+                    "%s:%d: line of %zu characters is longer than %d characters (continue a list on an "
+                    "indented line)",
+                    path, ld.too_long, ld.too_long_len, INI_MAX_LINE - 1);
+    /* the first error in the file: inih goes on past a syntax error */
+    if (ld.err_line && (r == 0 || r >= ld.err_line))
         return fail(err, err_len, "%s:%d: %s", path, ld.err_line, ld.msg);
     if (r != 0)
         return fail(err, err_len, "%s:%d: INI syntax error", path, r);
     int e = cm_params_check(&work);
-    if (e != CM_OK)
+    if (e != CM_OK) {
+        int line = err_line_of(&ld, e);
+        if (line)
+            return fail(err, err_len, "%s:%d: %s: %s", path, line, err_key(e), cm_strerror(e));
         return fail(err, err_len, "%s: %s: %s", path, err_key(e), cm_strerror(e));
+    }
     *p = work;
     return 0;
 }

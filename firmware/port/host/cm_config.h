@@ -38,9 +38,16 @@ int cm_config_set(cm_params_t *p, const char *section, const char *key, const ch
                   size_t err_len);
 
 /* Reads [controller] and [goal_table] of the INI file at path into p (which
- * should hold defaults first, cm_params_default), ignoring other sections.
- * Returns 0 if every key was valid and the result passes cm_params_check,
- * else -1 with "path:line: [section] key: reason" in err. */
+ * should hold defaults first, cm_params_default), skipping the simulator's
+ * sections of a scenario file (cm_config_scenario_sections). Any other
+ * section (a misspelled [Controller], say), a key outside any section, a key
+ * given twice, a NUL byte, a line longer than INI_MAX_LINE - 1 characters
+ * and a directory are errors. Returns 0 if every key was valid and the result
+ * passes cm_params_check, else -1 with "path:line: [section] key: reason" in
+ * err (a cross-key rule names the line of the key involved given last). */
 int cm_config_load(const char *path, cm_params_t *p, char *err, size_t err_len);
+
+/* The simulator's sections of a scenario file, NULL-terminated. */
+const char *const *cm_config_scenario_sections(void);
 
 #endif

@@ -153,7 +153,8 @@ int main(int argc, char **argv)
     cm_params_default(&params);
     char err[256];
     if (scenario && cm_config_load(scenario, &params, err, sizeof err) != 0) {
-        fprintf(stderr, "cablemgr-node: %s: %s\n", scenario, err);
+        /* err starts with "FILE:LINE:"; the node does not run on the defaults */
+        fprintf(stderr, "cablemgr-node: %s\n", err);
         return 2;
     }
     static node_core_t core; /* large (the goal table); not on the stack */

@@ -69,4 +69,8 @@ typedef int (*cs_foreign_key_fn)(void *ctx, const char *section, const char *key
 int cs_scenario_load(const char *path, cs_scenario_t *sc, cs_foreign_key_fn foreign, void *foreign_ctx,
                      char *err, size_t err_len);
 
+/* The simulator's own section names, NULL-terminated (the controller's loader
+ * skips exactly these; a test keeps the two lists equal). */
+const char *const *cs_scenario_sections(void);
+
 #endif
