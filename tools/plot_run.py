@@ -3,7 +3,9 @@
 
 Reads RUN_DIR/timeseries.csv and RUN_DIR/shapes.csv and writes PNGs (into
 RUN_DIR unless --out is given), every axis labelled in SI with a twin axis
-in ft or lbf:
+in ft or lbf. It plots whatever a run wrote: an incomplete last row (a run
+killed mid-write, a full disk) is left out with a note on stderr, and a
+missing or empty shapes.csv only drops shapes.png.
   scope.png        cable length vs time (Figs. 7a, 8a, 9a)
   tension.png      tension at the vehicle end vs time (Figs. 7b, 8b, 9b)
   constraint.png   constraint error norm vs time (Figs. 7c, 8c)
@@ -30,29 +32,56 @@ class RunError(Exception):
     pass
 
 
-def read_csv(path, needed):
-    """Columns of a CSV as float arrays, checking the header has `needed`."""
+def read_csv(path, needed, notes):
+    """Columns of a CSV as float arrays, checking the header has `needed`.
+    An incomplete last row (no newline, too few fields, a cut number) is
+    dropped with a note in `notes`; a bad row before it is an error."""
     try:
         with open(path, newline="") as f:
-            rows = list(csv.reader(f))
+            text = f.read()
     except OSError as e:
         raise RunError(f"{path}: {e.strerror}") from None
-    if not rows:
+    except UnicodeDecodeError as e:
+        raise RunError(f"{path}: not text: {e.reason} at byte {e.start}") from None
+    lines = text.splitlines(keepends=True)
+    if not lines:
         raise RunError(f"{path}: empty file")
-    header = rows[0]
+    header = next(csv.reader([lines[0]]))
     missing = [c for c in needed if c not in header]
     if missing:
         raise RunError(f"{path}: missing column(s) {', '.join(missing)}")
-    body = [r for r in rows[1:] if r]
-    if not body:
+    rows = []
+    for n, line in enumerate(lines[1:], start=2):
+        last = n == len(lines)
+        if not line.strip():
+            continue
+        fields = line.rstrip("\r\n").split(",")
+        try:
+            if not line.endswith("\n") or len(fields) != len(header):
+                raise ValueError(f"{len(fields)} of {len(header)} fields" + ("" if line.endswith("\n") else
+                                                                            ", no end of line"))
+            rows.append([float(v) for v in fields])
+        except ValueError as e:
+            if last:
+                notes.append(f"{path}:{n}: the last row is incomplete ({e}): left out")
+                continue
+            raise RunError(f"{path}:{n}: not a row of {len(header)} numbers: {e}") from None
+    if not rows:
         raise RunError(f"{path}: no data rows")
-    try:
-        data = np.array([[float(v) for v in r] for r in body])
-    except ValueError as e:
-        raise RunError(f"{path}: not a number: {e}") from None
-    if data.shape[1] != len(header):
-        raise RunError(f"{path}: rows do not match the header's {len(header)} columns")
+    data = np.array(rows)
     return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def drop_partial_snapshot(sh, path, notes):
+    """A last instant with fewer nodes than the others (an older run cut
+    mid-snapshot) is left out."""
+    times, counts = np.unique(sh["t_s"], return_counts=True)
+    if len(times) > 1 and counts[-1] < counts[:-1].max():
+        notes.append(f"{path}: the last snapshot (t = {times[-1]:g} s) has {counts[-1]} of {counts[:-1].max()} "
+                     "nodes: left out")
+        keep = sh["t_s"] != times[-1]
+        sh = {k: v[keep] for k, v in sh.items()}
+    return sh
 
 
 def twin_y(ax, factor, label):
@@ -106,21 +135,27 @@ def fig_shapes(sh, title, n_instants=6):
     return fig
 
 
-def make_figures(run_dir):
-    """{file name: matplotlib figure} for a run directory."""
+def make_figures(run_dir, notes=None):
+    """{file name: matplotlib figure} for a run directory; what was left out
+    is appended to `notes`."""
+    notes = [] if notes is None else notes
     run_dir = Path(run_dir)
-    ts = read_csv(run_dir / "timeseries.csv", TIMESERIES_COLS)
-    sh = read_csv(run_dir / "shapes.csv", SHAPES_COLS)
+    ts = read_csv(run_dir / "timeseries.csv", TIMESERIES_COLS, notes)
     title = run_dir.resolve().name
-    return {
+    figs = {
         "scope.png": fig_series(ts, title, "scope_m", "cable length", "m", FT_M, "ft", "cable length",
                                 "scope_cmd_m"),
         "tension.png": fig_series(ts, title, "tension_n", "tension at the vehicle", "N", LBF_N, "lbf",
                                   "cable tension", "tension_cmd_n"),
         "constraint.png": fig_series(ts, title, "constraint_error_m", "constraint error norm", "m", FT_M, "ft",
                                      "constraint error norm"),
-        "shapes.png": fig_shapes(sh, title),
     }
+    try:
+        sh = read_csv(run_dir / "shapes.csv", SHAPES_COLS, notes)
+        figs["shapes.png"] = fig_shapes(drop_partial_snapshot(sh, run_dir / "shapes.csv", notes), title)
+    except RunError as e:
+        notes.append(f"{e}: no shapes.png")
+    return figs
 
 
 def main(argv=None):
@@ -129,15 +164,23 @@ def main(argv=None):
     ap.add_argument("--out", help="where to write the PNGs (default: RUN_DIR)")
     a = ap.parse_args(argv)
     out = Path(a.out or a.run_dir)
+    notes = []
     try:
-        figs = make_figures(a.run_dir)
+        figs = make_figures(a.run_dir, notes)
+        for n in notes:
+            print(f"plot_run: note: {n}", file=sys.stderr)
         out.mkdir(parents=True, exist_ok=True)
         for name, fig in figs.items():
             fig.savefig(out / name, dpi=110, bbox_inches="tight")
             plt.close(fig)
             print(out / name)
     except RunError as e:
+        for n in notes:
+            print(f"plot_run: note: {n}", file=sys.stderr)
         print(f"plot_run: {e}", file=sys.stderr)
+        return 1
+    except OSError as e:
+        print(f"plot_run: {e.filename}: {e.strerror}", file=sys.stderr)
         return 1
     return 0
 

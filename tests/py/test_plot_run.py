@@ -97,3 +97,43 @@ def test_cli_reports_bad_input(tmp_path):
     r = subprocess.run([sys.executable, str(ROOT / "tools" / "plot_run.py"), str(tmp_path / "nope")],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 1 and "No such file" in r.stderr
+
+
+def test_plots_what_a_cut_run_wrote(tmp_path):
+    """Issue 11: a run stopped by a full disk left a partial last row (and an
+    older one a partial snapshot): the figures are made from the complete
+    rows, and the note says what was left out."""
+    cols = synthetic_run(tmp_path)
+    ts = tmp_path / "timeseries.csv"
+    ts.write_text(ts.read_text() + "300.1,670.5,670.56,311")  # cut mid-row, no newline
+    sh = tmp_path / "shapes.csv"
+    sh.write_text(sh.read_text() + "350,0,1,0,-1\n350,1,2,0,-2\n")  # 2 of 21 nodes
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "plot_run.py"), str(tmp_path), "--out",
+                        str(tmp_path / "png")], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    n_rows = len(cols["t_s"])
+    assert f"timeseries.csv:{n_rows + 2}: the last row is incomplete (4 of 18 fields, no end of line): left out" \
+        in r.stderr, r.stderr
+    assert "the last snapshot (t = 350 s) has 2 of 21 nodes: left out" in r.stderr, r.stderr
+    figs = plot_run.make_figures(tmp_path)
+    x, _ = figs["scope.png"].axes[0].lines[0].get_data()
+    assert len(x) == n_rows and x[-1] == pytest.approx(300.0)
+    assert len(figs["shapes.png"].axes[0].lines) == 6
+    # A last row with every field but no newline may be cut inside a number: left out too.
+    ts.write_text(ts.read_text().rsplit("\n", 1)[0] + "\n" + "300.1," + ",".join(["1"] * 17))
+    notes = []
+    figs = plot_run.make_figures(tmp_path, notes)
+    assert len(figs["scope.png"].axes[0].lines[0].get_data()[0]) == n_rows
+    assert any("no end of line" in n for n in notes), notes
+    # shapes.csv with its header only (a run stopped before the first snapshot): three figures.
+    sh.write_text("t_s,node,x_m,y_m,z_m\n")
+    notes = []
+    figs = plot_run.make_figures(tmp_path, notes)
+    assert set(figs) == {"scope.png", "tension.png", "constraint.png"}
+    assert any("no data rows: no shapes.png" in n for n in notes), notes
+    # A bad row before the end is not a cut: an error naming its line.
+    lines = ts.read_text().splitlines(keepends=True)
+    lines[5] = "0.4,x\n"
+    ts.write_text("".join(lines))
+    with pytest.raises(plot_run.RunError, match=r"timeseries.csv:6: not a row of 18 numbers"):
+        plot_run.make_figures(tmp_path)

@@ -23,6 +23,7 @@
 #define N_COLUMNS 18
 
 static char dir[64];
+static char out[96]; /* the run's folder inside dir, beside stderr.txt (cablesim wants a fresh one) */
 
 static void sleep_ms(int ms)
 {
@@ -78,12 +79,13 @@ static void check_interrupted(int sig, int expect_status, const char *signame)
 {
     strcpy(dir, "/tmp/test_signal_XXXXXX");
     assert_non_null(mkdtemp(dir));
-    char errpath[128], ts[128], summary[128];
+    char errpath[128], ts[160], summary[160];
     snprintf(errpath, sizeof errpath, "%s/stderr.txt", dir);
-    snprintf(ts, sizeof ts, "%s/timeseries.csv", dir);
-    snprintf(summary, sizeof summary, "%s/summary.txt", dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    snprintf(ts, sizeof ts, "%s/timeseries.csv", out);
+    snprintf(summary, sizeof summary, "%s/summary.txt", out);
     char *const argv[] = {
-        CABLESIM, "run", "sim/scenarios/stationkeep.ini", "--out", dir, "--n", "5", "--duration",
+        CABLESIM, "run", "sim/scenarios/stationkeep.ini", "--out", out, "--n", "5", "--duration",
         "100000", NULL};
     pid_t pid = spawn(argv, errpath);
     /* let it run some ticks */
@@ -157,14 +159,15 @@ static void test_sigint_during_initial_state(void **state)
     (void)state;
     strcpy(dir, "/tmp/test_signal_XXXXXX");
     assert_non_null(mkdtemp(dir));
-    char errpath[128], ts[128], summary[128];
+    char errpath[128], ts[160], summary[160];
     snprintf(errpath, sizeof errpath, "%s/stderr.txt", dir);
-    snprintf(ts, sizeof ts, "%s/timeseries.csv", dir);
-    snprintf(summary, sizeof summary, "%s/summary.txt", dir);
-    char *const argv[] = {CABLESIM, "run", "sim/scenarios/deploy.ini", "--out", dir, "--quiet", NULL};
+    snprintf(out, sizeof out, "%s/out", dir);
+    snprintf(ts, sizeof ts, "%s/timeseries.csv", out);
+    snprintf(summary, sizeof summary, "%s/summary.txt", out);
+    char *const argv[] = {CABLESIM, "run", "sim/scenarios/deploy.ini", "--out", out, "--quiet", NULL};
     pid_t pid = spawn(argv, errpath);
     sleep_ms(300);
-    assert_int_equal(count_lines(ts), 0); /* still finding the initial state */
+    assert_true(count_lines(ts) <= 1); /* still finding the initial state: the header at most */
     assert_int_equal(kill(pid, SIGINT), 0);
     assert_int_equal(wait_exit(pid, 10000), 130);
     assert_int_equal(count_lines(ts), 1); /* the header, no tick */
