@@ -112,13 +112,11 @@ int cs_summary_files_open(cs_summary_files_t *f, const char *dir, char *err, siz
     return 0;
 }
 
-/* Into the reserved space from offset 0, cut to the text, synced, closed and
- * renamed: a reader sees the old name absent or the whole new file. */
-static int commit_one(int *fd, const char *dir, const char *name, const char *text, char *err, size_t err_len)
+/* Into the reserved space from offset 0, cut to the text, synced, closed. */
+static int write_one(int *fd, const char *dir, const char *name, const char *text, char *err, size_t err_len)
 {
-    char tmp[4200], final[4200];
+    char tmp[4200];
     snprintf(tmp, sizeof tmp, "%s/%s.tmp", dir, name);
-    snprintf(final, sizeof final, "%s/%s", dir, name);
     const size_t n = strlen(text);
     size_t done = 0;
     while (done < n) {
@@ -141,13 +139,24 @@ static int commit_one(int *fd, const char *dir, const char *name, const char *te
         snprintf(err, err_len, "%s: cannot write: %s", tmp, strerror(errno));
         return -1;
     }
+    return 0;
+}
+
+static int rename_one(const char *dir, const char *name, char *err, size_t err_len)
+{
+    char tmp[4200], final[4200];
+    snprintf(tmp, sizeof tmp, "%s/%s.tmp", dir, name);
+    snprintf(final, sizeof final, "%s/%s", dir, name);
     if (rename(tmp, final) != 0) {
         snprintf(err, err_len, "%s: cannot rename %s.tmp to it: %s", final, name, strerror(errno));
+        unlink(tmp);
         return -1;
     }
     return 0;
 }
 
+/* Both written before either is renamed: a reader finds both summaries or
+ * (when a write fails) neither. */
 int cs_summary_files_commit(cs_summary_files_t *f, const char *txt, const char *json, char *err,
                             size_t err_len)
 {
@@ -155,8 +164,10 @@ int cs_summary_files_commit(cs_summary_files_t *f, const char *txt, const char *
         snprintf(err, err_len, "%s: the summary files were not opened", f->dir);
         return -1;
     }
-    if (commit_one(&f->fd_json, f->dir, "summary.json", json, err, err_len) != 0 ||
-        commit_one(&f->fd_txt, f->dir, "summary.txt", txt, err, err_len) != 0)
+    if (write_one(&f->fd_txt, f->dir, "summary.txt", txt, err, err_len) != 0 ||
+        write_one(&f->fd_json, f->dir, "summary.json", json, err, err_len) != 0 ||
+        rename_one(f->dir, "summary.txt", err, err_len) != 0 ||
+        rename_one(f->dir, "summary.json", err, err_len) != 0)
         return -1;
     return 0;
 }
@@ -169,9 +180,9 @@ void cs_summary_files_discard(cs_summary_files_t *f)
         if (*fds[i] >= 0) {
             close(*fds[i]);
             *fds[i] = -1;
-            char path[4200];
-            snprintf(path, sizeof path, "%s/%s", f->dir, names[i]);
-            unlink(path);
         }
+        char path[4200];
+        snprintf(path, sizeof path, "%s/%s", f->dir, names[i]);
+        unlink(path); /* a temporary file is never left to look like a run's summary */
     }
 }

@@ -24,8 +24,8 @@ typedef struct {
 
 /* Creates the two temporary files and reserves their space. */
 int cs_summary_files_open(cs_summary_files_t *f, const char *dir, char *err, size_t err_len);
-/* Writes both texts into the temporary files, syncs them and renames them to
- * summary.json and summary.txt. 0 ok, -1 with the path and errno text. */
+/* Writes both texts into the temporary files, syncs them, then renames them
+ * to summary.txt and summary.json. 0 ok, -1 with the path and errno text. */
 int cs_summary_files_commit(cs_summary_files_t *f, const char *txt, const char *json, char *err,
                             size_t err_len);
 /* Closes and removes the temporary files (a run that never started). */

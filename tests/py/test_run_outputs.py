@@ -1,0 +1,261 @@
+"""cablesim's verdict and output folder under faults (issues 10 and 11): a goal
+outside the controller's window is never "settled", the exit status and
+summary.json say what the controller did, an output folder is fresh or
+replaced on request, a full or read-only disk stops the run with the path and
+errno text and leaves whole rows, and a directory is not a scenario for
+either program."""
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from conftest import CABLESIM, NODE, ROOT, SCENARIOS, need_programs, wait_for_text
+
+DEPLOY = SCENARIOS / "deploy.ini"
+STATIONKEEP = SCENARIOS / "stationkeep.ini"
+CONTRACT_KEYS = {
+    "verdict": str, "settled": bool, "exit_status": int, "settle_time_s": (float, int, type(None)),
+    "scope_overshoot_m": (float, int), "final_scope_m": (float, int), "scope_goal_m": (float, int),
+    "scope_error_m": (float, int), "final_tension_n": (float, int), "tension_goal_n": (float, int),
+    "tension_min_n": (float, int), "tension_max_n": (float, int), "tension_rms_error_n": (float, int),
+    "constraint_error_max_m": (float, int, type(None)), "lambda_iterations": int, "lambda_failures": int,
+    "sim_time_s": (float, int), "wall_time_s": (float, int), "events": list,
+}
+
+
+def cablesim(*args, timeout=120):
+    need_programs()
+    return subprocess.run([str(CABLESIM), "run", *map(str, args)], capture_output=True, text=True, timeout=timeout)
+
+
+def with_goal(tmp_path, scope_goal_m, name):
+    """deploy.ini with its operator command's scope goal replaced."""
+    text = DEPLOY.read_text()
+    assert "scope_goal_m=670.56" in text
+    p = tmp_path / name
+    p.write_text(text.replace("scope_goal_m=670.56", f"scope_goal_m={scope_goal_m}"))
+    return p
+
+
+def summary(out):
+    return (out / "summary.txt").read_text(), json.loads((out / "summary.json").read_text())
+
+
+def complete_rows(path, n_fields):
+    """Every row of a CSV ends with a newline and has n_fields numbers."""
+    text = path.read_text()
+    assert text.endswith("\n"), repr(text[-80:])
+    rows = text.splitlines()[1:]
+    for r in rows:
+        f = r.split(",")
+        assert len(f) == n_fields, r
+        [float(v) for v in f]
+    return rows
+
+
+@pytest.mark.parametrize("goal_m,goal_ft", [(822.96, 2700), (243.84, 800)])
+def test_goal_outside_the_window_is_not_settled(tmp_path, goal_m, goal_ft):
+    """The reproducer of issue 10: a scope goal outside the controller's
+    window (250..800 m) used to end "Settled at t = 0.0 s" against the table
+    goal while the controller stayed OFF."""
+    scen = with_goal(tmp_path, goal_m, f"deploy_{goal_ft}ft.ini")
+    out = tmp_path / "run"
+    r = cablesim(scen, "--out", out, "--n", 5, "--duration", 3, "--quiet")
+    assert r.returncode == 0, r.stderr
+    # warned at load, naming the goal, its line and the window
+    assert re.search(rf"warning: .*deploy_{goal_ft}ft.ini:40: \[commands\] at: scope goal {goal_m:g} m "
+                     rf"\({goal_ft}.0 ft\) is outside the controller's scope window \[250, 800\] m", r.stderr), r.stderr
+    text, js = summary(out)
+    assert "Verdict: command_rejected" in text and "Settled (" not in text, text
+    assert js["verdict"] == "command_rejected" and js["settled"] is False and js["settle_time_s"] is None
+    assert js["never_auto"] is True and js["final_mode"] == "OFF" and js["commands_rejected"] == 1
+    rejected = [e for e in js["events"] if e["kind"] == "command_rejected"]
+    assert len(rejected) == 1 and rejected[0]["t_s"] == 0, js["events"]
+    assert f"scope_goal_m={goal_m:g}" in rejected[0]["detail"] and "line 40" in rejected[0]["detail"]
+    # --expect settled: exit 3, and the JSON records that status
+    out2 = tmp_path / "run2"
+    r = cablesim(scen, "--out", out2, "--n", 5, "--duration", 3, "--quiet", "--expect", "settled")
+    assert r.returncode == 3, r.stderr
+    assert "expected the verdict settled, the run ended command_rejected" in r.stderr
+    assert summary(out2)[1]["exit_status"] == 3
+    # --strict: an error at load, nothing run, no folder made
+    out3 = tmp_path / "run3"
+    r = cablesim(scen, "--out", out3, "--n", 5, "--duration", 3, "--quiet", "--strict")
+    assert r.returncode == 1 and "(an error under --strict)" in r.stderr, r.stderr
+    assert not out3.exists()
+
+
+def test_settled_and_the_json_contract(tmp_path):
+    """Station keeping from a straight cable settles (in AUTO on its goals);
+    summary.json holds the contract's keys with their types, and the same
+    numbers as summary.txt."""
+    out = tmp_path / "sk"
+    r = cablesim(STATIONKEEP, "--out", out, "--n", 10, "--duration", 40, "--quiet", "--expect", "settled")
+    assert r.returncode == 0, r.stderr
+    text, js = summary(out)
+    for k, t in CONTRACT_KEYS.items():
+        assert k in js, k
+        assert isinstance(js[k], t), (k, js[k])
+    assert js["verdict"] == "settled" and js["settled"] is True and js["exit_status"] == 0
+    m = re.search(r"Settled \(.*\) at t = ([0-9.]+) s", text)
+    assert m and float(m.group(1)) == pytest.approx(js["settle_time_s"], abs=0.05), text
+    m = re.search(r"Final scope ([0-9.]+) m", text)
+    assert float(m.group(1)) == pytest.approx(js["final_scope_m"], abs=0.005)
+    assert js["scope_error_m"] == pytest.approx(js["final_scope_m"] - js["scope_goal_m"])
+    assert js["tension_min_n"] <= js["final_tension_n"] <= js["tension_max_n"]
+    assert js["events"][0] == {"t_s": 0, "kind": "mode", "detail": "AUTO at the first tick"}
+    ts = complete_rows(out / "timeseries.csv", 18)
+    assert len(ts) == js["ticks"] == 401
+    assert not list(out.glob("*.tmp"))
+    # the same run under a mode the controller is never in: never_auto
+    scen = tmp_path / "off.ini"
+    scen.write_text(STATIONKEEP.read_text().replace("mode=auto", "mode=off"))
+    r = cablesim(scen, "--out", tmp_path / "off", "--n", 10, "--duration", 5, "--quiet", "--expect", "never_auto")
+    assert r.returncode == 0, r.stderr
+    assert summary(tmp_path / "off")[1]["verdict"] == "never_auto"
+
+
+def test_non_empty_output_folder(tmp_path):
+    """An earlier run's folder is refused (its files untouched); --force
+    removes every old file first, so a crashed run can never leave an old
+    "Settled" summary beside a new CSV; --force on a folder that holds no run
+    removes nothing."""
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "summary.txt").write_text("x.ini: completed 900.0 s. Settled at t = 0.0 s.\n")
+    (out / "scope.png").write_bytes(b"old figure")
+    (out / "old").mkdir()
+    (out / "old" / "notes.txt").write_text("old")
+    before = sorted(p.name for p in out.rglob("*"))
+    r = cablesim(STATIONKEEP, "--out", out, "--n", 5, "--duration", 1, "--quiet")
+    assert r.returncode == 1
+    assert f"{out}: the output folder is not empty" in r.stderr and "--force" in r.stderr, r.stderr
+    assert sorted(p.name for p in out.rglob("*")) == before
+    assert "Settled at t = 0.0 s" in (out / "summary.txt").read_text()
+
+    r = cablesim(STATIONKEEP, "--out", out, "--n", 5, "--duration", 1, "--quiet", "--force")
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["shapes.csv", "summary.json", "summary.txt",
+                                                    "timeseries.csv"]
+    assert "completed 1.0 s" in (out / "summary.txt").read_text()
+
+    other = tmp_path / "home"
+    other.mkdir()
+    (other / "thesis.tex").write_text("keep me")
+    r = cablesim(STATIONKEEP, "--out", other, "--n", 5, "--duration", 1, "--quiet", "--force")
+    assert r.returncode == 1 and "not removing it" in r.stderr, r.stderr
+    assert (other / "thesis.tex").read_text() == "keep me" and len(list(other.iterdir())) == 1
+
+
+def in_mount_namespace(tmp_path, mount_opts, script):
+    """Runs `script` (sh) in a private mount namespace with a tmpfs mounted
+    at tmp_path/mnt; skips when that cannot be done here."""
+    mnt = tmp_path / "mnt"
+    mnt.mkdir()
+    probe = subprocess.run(["unshare", "-m", "sh", "-c", f"mount -t tmpfs -o {mount_opts} none '{mnt}'"],
+                           capture_output=True, text=True)
+    if probe.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs in a private mount namespace here: {probe.stderr.strip()}")
+    return subprocess.run(["unshare", "-m", "sh", "-c", f"mount -t tmpfs -o {mount_opts} none '{mnt}' && {script}"],
+                          capture_output=True, text=True, timeout=120), mnt
+
+
+def test_disk_full_on_a_64k_tmpfs(tmp_path):
+    """Issue 11: a full disk used to leave a partial CSV row, an empty
+    summary.txt and a CSV plot_run refused. Now the run stops with the path
+    and errno text, the rows are whole, the summary (its space reserved at
+    the start) records the failure, and the figures are made."""
+    need_programs()
+    keep = tmp_path / "kept"
+    r, mnt = in_mount_namespace(
+        tmp_path, "size=64k",
+        f"'{CABLESIM}' run '{STATIONKEEP}' --out '{tmp_path}/mnt/run' --n 5 --duration 3000 --quiet; "
+        f"echo $? > '{tmp_path}/rc'; cp -r '{tmp_path}/mnt/run' '{keep}'")
+    assert r.returncode == 0, r.stderr
+    rc = int((tmp_path / "rc").read_text())
+    assert rc == 1, r.stderr
+    m = re.search(r"cablesim: (\S+/mnt/run/(timeseries|shapes)\.csv): cannot write: No space left on device", r.stderr)
+    assert m, r.stderr
+    text, js = summary(keep)
+    assert "STOPPED BY AN ERROR" in text and "No space left on device" in text, text
+    assert js["verdict"] == "failed" and js["exit_status"] == 1 and m.group(1) in js["error"]
+    rows = complete_rows(keep / "timeseries.csv", 18)
+    assert len(rows) == js["ticks"] and len(rows) > 10
+    assert float(rows[-1].split(",")[0]) == pytest.approx(js["end_t_s"])
+    complete_rows(keep / "shapes.csv", 5)
+    assert not list(keep.glob("*.tmp"))
+    p = subprocess.run([sys.executable, str(ROOT / "tools" / "plot_run.py"), str(keep)], capture_output=True,
+                       text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+
+
+def test_read_only_output_folder(tmp_path):
+    """A read-only folder (or parent) stops the run before it starts, naming
+    the path and the errno text; nothing is half-written."""
+    need_programs()
+    r, mnt = in_mount_namespace(
+        tmp_path, "size=64k,ro",
+        f"'{CABLESIM}' run '{STATIONKEEP}' --out '{tmp_path}/mnt' --n 5 --duration 1 --quiet; echo rc=$?; "
+        f"'{CABLESIM}' run '{STATIONKEEP}' --out '{tmp_path}/mnt/sub' --n 5 --duration 1 --quiet; echo rc=$?")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split() == ["rc=1", "rc=1"], r.stdout + r.stderr
+    assert f"cablesim: {tmp_path}/mnt/summary.txt.tmp: cannot create: Read-only file system" in r.stderr, r.stderr
+    assert f"cablesim: {tmp_path}/mnt/sub: cannot create the output folder: Read-only file system" in r.stderr
+
+
+def test_summary_that_cannot_be_written_exits_4(tmp_path, procs):
+    """When the summary itself cannot be put in place (here summary.txt was
+    made a folder during the run), cablesim says so on stderr with the
+    summary's text and exits 4, and leaves no half summary."""
+    out = tmp_path / "run"
+    sim = procs.sim(STATIONKEEP, out, "--n", 5, "--duration", 100000)
+    deadline = time.monotonic() + 20
+    while time.monotonic() < deadline and (not (out / "timeseries.csv").exists()
+                                           or len((out / "timeseries.csv").read_text().splitlines()) < 20):
+        time.sleep(0.02)
+    (out / "summary.txt").mkdir()
+    (out / "summary.txt" / "x").write_text("in the way")
+    sim.send_signal(signal.SIGINT)
+    assert sim.wait(timeout=20) == 4
+    err = sim.log.read_text()
+    assert re.search(r"summary\.txt: cannot rename summary\.txt\.tmp to it: (Is a directory|Directory not empty)", err), err
+    assert "the summary could not be written; it was:" in err and "INTERRUPTED by SIGINT" in err
+    assert not (out / "summary.json").exists() and not list(out.glob("*.tmp"))
+
+
+def test_directory_as_scenario(tmp_path):
+    """Issue 11: a directory used to give ':0: missing required key' in
+    cablesim, and the node ran on its defaults."""
+    r = cablesim(SCENARIOS, "--out", tmp_path / "o", "--quiet")
+    assert r.returncode == 1
+    assert r.stderr.strip() == f"cablesim: {SCENARIOS}: is a directory, not a scenario file", r.stderr
+    assert not (tmp_path / "o").exists()
+    r = subprocess.run([str(NODE), "--scenario", str(SCENARIOS), "--transport", "lcm"], capture_output=True,
+                       text=True, timeout=10)
+    assert r.returncode == 2 and "listening" not in r.stderr
+    assert r.stderr.strip() == f"cablemgr-node: {SCENARIOS}: is a directory, not a scenario file", r.stderr
+
+
+@pytest.mark.parametrize("extra,message", [
+    ("[Controller]\nkt_mps_per_n = 0.01\n",
+     r":43: unknown section \[Controller\] \(did you mean \[controller\]\? section names are case-sensitive\)"),
+    ("[controller]\nkv_per_s = 0.02\nkv_per_s = 0.03\n", r":45: \[controller\] kv_per_s: given twice \(first at line 44\)"),
+])
+def test_both_programs_refuse_a_misspelled_section_and_duplicate_keys(tmp_path, extra, message):
+    """Issue 10 part 5: these used to load the defaults in cablemgr-node and
+    say nothing."""
+    scen = tmp_path / "s.ini"
+    base = DEPLOY.read_text()
+    assert base.count("\n") == 40  # the appended lines' numbers below
+    scen.write_text(base + "\n\n" + extra)
+    r = subprocess.run([str(NODE), "--scenario", str(scen), "--transport", "lcm"], capture_output=True, text=True,
+                       timeout=10)
+    assert r.returncode == 2 and re.search(re.escape(str(scen)) + message, r.stderr), r.stderr
+    r = cablesim(scen, "--out", tmp_path / "o", "--quiet")
+    assert r.returncode == 1 and re.search(re.escape(str(scen)) + message, r.stderr), r.stderr
