@@ -13,6 +13,14 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <errno.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+
+#include "cablemgr/cm_io.h"
+#include "cablemgr/cm_status.h"
+#include "cablesim/outdir.h"
 #include "cablesim/runlog.h"
 #include "cablesim/summary.h"
 
@@ -213,6 +221,212 @@ static void test_summary_goal_step(void **state)
         fail_msg("%s", text);
 }
 
+static long file_size(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 ? (long)st.st_size : -1;
+}
+
+static void slurp(const char *path, char *buf, size_t len)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    size_t n = fread(buf, 1, len - 1, f);
+    buf[n] = '\0';
+    fclose(f);
+}
+
+/* A full disk (here a file-size limit: the same partial write, then EFBIG
+ * instead of ENOSPC) mid-row: the row is cut off, the file ends with the last
+ * whole row, and the error names the file and the errno text. Before, the
+ * file kept the partial row. */
+static void test_rows_whole_when_the_disk_fills(void **state)
+{
+    (void)state;
+    strcpy(dir, "/tmp/test_runlog_XXXXXX");
+    assert_non_null(mkdtemp(dir));
+    cs_runlog_t log;
+    char err[512], ts[128], sh[128];
+    assert_int_equal(cs_runlog_open(&log, dir, err, sizeof err), 0);
+    snprintf(ts, sizeof ts, "%s/timeseries.csv", dir);
+    snprintf(sh, sizeof sh, "%s/shapes.csv", dir);
+    cs_row_t r;
+    memset(&r, 0, sizeof r);
+    r.scope_m = 487.680001234;
+    assert_int_equal(cs_runlog_row(&log, &r), 0);
+    const long row_len = file_size(ts) - (long)strlen(CS_TIMESERIES_HEADER "\n");
+    assert_true(row_len > 20);
+    const double nodes[9] = {0, 0, 0, 1.5, -2, -1e-10, 3, -4, -0.5};
+    assert_int_equal(cs_runlog_shape(&log, 0, 3, nodes), 0);
+    const long snap_len = file_size(sh) - (long)strlen(CS_SHAPES_HEADER "\n");
+
+    struct rlimit old, lim;
+    assert_int_equal(getrlimit(RLIMIT_FSIZE, &old), 0);
+    void (*prev)(int) = signal(SIGXFSZ, SIG_IGN);
+    lim = old;
+    lim.rlim_cur = (rlim_t)(file_size(ts) + 2 * row_len + row_len / 2); /* room for 2.5 rows */
+    assert_int_equal(setrlimit(RLIMIT_FSIZE, &lim), 0);
+    int rc[4];
+    for (int i = 0; i < 4; i++) {
+        r.scope_m = 487.680001234 + i; /* the same length as the first row */
+        rc[i] = cs_runlog_row(&log, &r);
+    }
+    const int e = errno;
+    char row_err[sizeof log.err];
+    strcpy(row_err, log.err);
+    /* a snapshot is one write too: whole or absent */
+    const long sh_before = file_size(sh);
+    lim.rlim_cur = (rlim_t)(sh_before + snap_len / 2); /* half a snapshot */
+    assert_int_equal(setrlimit(RLIMIT_FSIZE, &lim), 0);
+    int shape_rc = cs_runlog_shape(&log, 10, 3, nodes);
+    assert_int_equal(setrlimit(RLIMIT_FSIZE, &old), 0);
+    signal(SIGXFSZ, prev);
+
+    assert_int_equal(rc[0], 0);
+    assert_int_equal(rc[1], 0);
+    assert_int_equal(rc[2], -1);
+    assert_int_equal(rc[3], -1);
+    assert_int_equal(e, EFBIG);
+    char want[256];
+    snprintf(want, sizeof want, "%s: cannot write: %s", ts, strerror(EFBIG));
+    assert_string_equal(row_err, want);
+    snprintf(want, sizeof want, "%s: cannot write: %s", sh, strerror(EFBIG));
+    assert_string_equal(log.err, want);
+    assert_int_equal(file_size(ts), (long)strlen(CS_TIMESERIES_HEADER "\n") + 3 * row_len);
+    assert_int_equal(shape_rc, -1);
+    assert_int_equal(file_size(sh), sh_before); /* no row of the cut snapshot */
+    assert_int_equal(cs_runlog_close(&log), 0);
+    char buf[4096];
+    slurp(ts, buf, sizeof buf);
+    size_t n = strlen(buf);
+    assert_true(n > 0 && buf[n - 1] == '\n');
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+/* The output folder: new or empty is used, non-empty refused, --force
+ * removes an earlier run's files (and only from a run's folder). */
+static void test_output_folder(void **state)
+{
+    (void)state;
+    strcpy(dir, "/tmp/test_runlog_XXXXXX");
+    assert_non_null(mkdtemp(dir));
+    char err[512], p[160], cmd[400];
+    assert_int_equal(cs_outdir_prepare(dir, 0, err, sizeof err), 0); /* empty */
+    snprintf(p, sizeof p, "%s/new/run", dir);
+    assert_int_equal(cs_outdir_prepare(p, 0, err, sizeof err), 0); /* created */
+    snprintf(p, sizeof p, "%s/new/run/notes.txt", dir);
+    FILE *f = fopen(p, "w");
+    assert_non_null(f);
+    fclose(f);
+    snprintf(p, sizeof p, "%s/new/run", dir);
+    assert_int_equal(cs_outdir_prepare(p, 0, err, sizeof err), -1);
+    assert_non_null(strstr(err, "the output folder is not empty (it holds 'notes.txt')"));
+    assert_int_equal(cs_outdir_prepare(p, 1, err, sizeof err), -1);
+    assert_non_null(strstr(err, "not removing it"));
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s/new/run/figs' && touch '%s/new/run/figs/a.png' '%s/new/run/summary.txt'",
+             dir, dir, dir);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(cs_outdir_prepare(p, 1, err, sizeof err), 0);
+    assert_int_equal(cs_outdir_prepare(p, 0, err, sizeof err), 0); /* now empty */
+
+    /* the summary files: both written, then renamed; none when one cannot be */
+    cs_summary_files_t sf;
+    assert_int_equal(cs_summary_files_open(&sf, p, err, sizeof err), 0);
+    snprintf(cmd, sizeof cmd, "%s/summary.txt.tmp", p);
+    assert_int_equal(file_size(cmd), CS_SUMMARY_TXT_RESERVE); /* reserved from the start */
+    assert_int_equal(cs_summary_files_commit(&sf, "the text\n", "{}\n", err, sizeof err), 0);
+    char buf[64];
+    snprintf(cmd, sizeof cmd, "%s/summary.txt", p);
+    slurp(cmd, buf, sizeof buf);
+    assert_string_equal(buf, "the text\n");
+    snprintf(cmd, sizeof cmd, "%s/summary.json", p);
+    slurp(cmd, buf, sizeof buf);
+    assert_string_equal(buf, "{}\n");
+    snprintf(cmd, sizeof cmd, "%s/summary.txt.tmp", p);
+    assert_int_equal(file_size(cmd), -1);
+
+    assert_int_equal(cs_outdir_prepare(p, 1, err, sizeof err), 0);
+    assert_int_equal(cs_summary_files_open(&sf, p, err, sizeof err), 0);
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s/summary.txt/x'", p);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(cs_summary_files_commit(&sf, "t\n", "{}\n", err, sizeof err), -1);
+    assert_non_null(strstr(err, "summary.txt: cannot rename summary.txt.tmp to it"));
+    cs_summary_files_discard(&sf);
+    snprintf(cmd, sizeof cmd, "%s/summary.json", p);
+    assert_int_equal(file_size(cmd), -1);
+    snprintf(cmd, sizeof cmd, "%s/summary.json.tmp", p);
+    assert_int_equal(file_size(cmd), -1);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+/* The verdict follows the controller: a rejected command, never AUTO, a
+ * fault at the end and being off the given goal are never "settled", however
+ * well the cable sits in the bands; the events carry their times. */
+static void test_verdicts(void **state)
+{
+    (void)state;
+    const cs_summary_meta_t m = {"x.ini", 10, 1.0, 0.5, 0.1, 0, NULL, 0};
+    char text[8192], json[16384];
+    cs_summary_t s;
+    /* in the bands all along, the command rejected: the controller stays OFF */
+    cs_summary_init(&s, 0);
+    for (int k = 0; k < 50; k++) {
+        cs_summary_add(&s, 0.1 * k, 487.68, 487.68, 311.38, 311.38, 0, 1, 0);
+        cs_summary_add_controller(&s, CM_MODE_OFF, CM_ST_OP_REJECTED, 1, "of line 40 (t = 0 s: scope_goal_m=822.96)");
+    }
+    assert_int_equal(cs_summary_verdict(&s, &m), CS_VERDICT_COMMAND_REJECTED);
+    cs_summary_format(&s, &m, text, sizeof text);
+    if (!strstr(text, "Verdict: command_rejected") || strstr(text, "Settled (") ||
+        !strstr(text, "t = 0.0 s command_rejected: the controller rejected the operator command of line 40"))
+        fail_msg("%s", text);
+    assert_true(cs_summary_json(&s, &m, 0, json, sizeof json) < sizeof json);
+    if (!strstr(json, "\"verdict\": \"command_rejected\"") || !strstr(json, "\"settled\": false") ||
+        !strstr(json, "\"settle_time_s\": null") || !strstr(json, "\"kind\": \"command_rejected\""))
+        fail_msg("%s", json);
+    /* never AUTO */
+    cs_summary_init(&s, 0);
+    for (int k = 0; k < 50; k++) {
+        cs_summary_add(&s, 0.1 * k, 487.68, 487.68, 311.38, 311.38, 0, 1, 0);
+        cs_summary_add_controller(&s, CM_MODE_MANUAL, 0, 1, NULL);
+    }
+    assert_int_equal(cs_summary_verdict(&s, &m), CS_VERDICT_NEVER_AUTO);
+    /* AUTO, then a safe hold from a stale tension at t = 3 s: fault, with the events' times */
+    cs_summary_init(&s, 0);
+    for (int k = 0; k < 50; k++) {
+        cs_summary_add(&s, 0.1 * k, 487.68, 487.68, 311.38, 311.38, 0, 1, 0);
+        unsigned st = k >= 30 ? CM_ST_TENSION_STALE | CM_ST_SAFE_HOLD : 0;
+        cs_summary_add_controller(&s, CM_MODE_AUTO, st, 1, NULL);
+    }
+    assert_int_equal(cs_summary_verdict(&s, &m), CS_VERDICT_FAULT);
+    cs_summary_format(&s, &m, text, sizeof text);
+    if (!strstr(text, "Verdict: fault (at the end: TENSION_STALE, SAFE_HOLD, in AUTO)") ||
+        !strstr(text, "t = 3.0 s fault: TENSION_STALE set; t = 3.0 s safe_hold: SAFE_HOLD set"))
+        fail_msg("%s", text);
+    /* a render that clears: settled after it, with both events */
+    cs_summary_init(&s, 0);
+    for (int k = 0; k < 50; k++) {
+        cs_summary_add(&s, 0.1 * k, 487.68, 487.68, 311.38, 311.38, 0, 1, 0);
+        cs_summary_add_controller(&s, CM_MODE_AUTO, k >= 10 && k < 20 ? CM_ST_RENDER : 0, 1, NULL);
+    }
+    assert_int_equal(cs_summary_verdict(&s, &m), CS_VERDICT_SETTLED);
+    assert_true(fabs(cs_summary_settling_time(&s) - 2.0) < 1e-9);
+    cs_summary_format(&s, &m, text, sizeof text);
+    if (!strstr(text, "t = 1.0 s render: RENDER set; t = 2.0 s render_cleared: RENDER cleared"))
+        fail_msg("%s", text);
+    /* in AUTO but not on the goal given (an override not in force): not settled */
+    cs_summary_init(&s, 0);
+    for (int k = 0; k < 50; k++) {
+        cs_summary_add(&s, 0.1 * k, 487.68, 487.68, 311.38, 311.38, 0, 1, 0);
+        cs_summary_add_controller(&s, CM_MODE_AUTO, 0, k < 40, NULL);
+    }
+    assert_int_equal(cs_summary_verdict(&s, &m), CS_VERDICT_NOT_SETTLED);
+    assert_int_equal(cs_verdict_parse("fault"), CS_VERDICT_FAULT);
+    assert_int_equal(cs_verdict_parse("Settled"), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -223,6 +437,9 @@ int main(void)
         cmocka_unit_test(test_summary_goal_step),
         cmocka_unit_test(test_summary_stiffness_warning),
         cmocka_unit_test(test_summary_diverged),
+        cmocka_unit_test(test_rows_whole_when_the_disk_fills),
+        cmocka_unit_test(test_output_folder),
+        cmocka_unit_test(test_verdicts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
