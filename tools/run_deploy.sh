@@ -29,6 +29,6 @@ echo
 cat "$out/summary.txt"
 echo
 echo "run_deploy: done in $wall s. Output in $out/:"
-for f in timeseries.csv shapes.csv summary.txt node.log scope.png tension.png constraint.png shapes.png; do
+for f in timeseries.csv shapes.csv summary.txt summary.json node.log scope.png tension.png constraint.png shapes.png; do
     printf '  %s\n' "$out/$f"
 done

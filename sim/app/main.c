@@ -19,8 +19,8 @@ static void on_signal(int sig)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--force] [--expect VERDICT] [--strict] [--transport NAME]\n"
-               "                    [--n N] [--duration S] [--quiet] [--realtime]\n"
+    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--force] [--expect VERDICT] [--strict]\n"
+               "                    [--transport NAME] [--n N] [--duration S] [--quiet] [--realtime]\n"
                "       cablesim --help\n"
                "\n"
                "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
@@ -47,8 +47,8 @@ static void usage(FILE *f)
                "                   latest valid command at each tick; count late, missing and\n"
                "                   rejected commands and overruns (on stderr at the end)\n"
                "\n"
-               "Exit status: 0 done, 1 error, 2 bad command line, 3 not the --expect verdict, 4 the\n"
-               "summary could not be written (its text goes to stderr), 130/143 stopped by SIGINT/SIGTERM.\n");
+               "Exit status: 0 done, 1 error, 2 bad command line, 3 not the --expect verdict,\n"
+               "4 summary not written (its text on stderr), 130/143 stopped by SIGINT/SIGTERM.\n");
 }
 
 static int bad_usage(const char *fmt, const char *arg)

@@ -13,7 +13,7 @@
 #include "cablesim/runlog.h"
 
 /* Files only cablesim writes: one of them marks a folder as a run's. */
-static const char *const RUN_FILES[] = {"timeseries.csv", "shapes.csv",       "summary.txt",
+static const char *const RUN_FILES[] = {"timeseries.csv", "shapes.csv",      "summary.txt",
                                         "summary.json",   "summary.txt.tmp", "summary.json.tmp"};
 
 static int remove_entry(const char *path, const struct stat *st, int flag, struct FTW *ftw)
@@ -55,10 +55,11 @@ int cs_outdir_prepare(const char *dir, int force, char *err, size_t err_len)
         return -1;
     }
     if (!ours) {
-        snprintf(err, err_len,
-                 "%s: --force replaces only an earlier run's folder (one holding timeseries.csv, shapes.csv or "
-                 "summary.txt), and this one holds none ('%s'%s): not removing it",
-                 dir, first, n > 1 ? " and more" : "");
+        snprintf(
+            err, err_len,
+            "%s: --force replaces only an earlier run's folder (one holding timeseries.csv, shapes.csv or "
+            "summary.txt), and this one holds none ('%s'%s): not removing it",
+            dir, first, n > 1 ? " and more" : "");
         return -1;
     }
     /* remove every entry, depth first, never following a symbolic link */

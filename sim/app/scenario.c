@@ -583,8 +583,8 @@ static int check_whole(parse_t *p)
                 return fail(p, KEYS[i].section, KEYS[i].key, "missing required key");
             }
             /* no such section: named at the end of the file, where it would go */
-            return fail(p, KEYS[i].section, KEYS[i].key, "missing required key (the file has no [%s] section)",
-                        KEYS[i].section);
+            return fail(p, KEYS[i].section, KEYS[i].key,
+                        "missing required key (the file has no [%s] section)", KEYS[i].section);
         }
     }
     /* the control period must be a whole number of integration steps */
@@ -605,7 +605,8 @@ static int check_whole(parse_t *p)
         double *d = sc->initial_dir;
         if (!p->seen[i] || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < 1e-12) {
             p->rd.line = p->seen[i] ? p->seen[i] : initial_line;
-            return fail(p, "run", "initial_dir", "a straight start (initial = straight, line %d) needs a nonzero direction",
+            return fail(p, "run", "initial_dir",
+                        "a straight start (initial = straight, line %d) needs a nonzero direction",
                         initial_line);
         }
     } else {
@@ -613,17 +614,19 @@ static int check_whole(parse_t *p)
         if (!p->seen[i]) {
             p->rd.line = p->section_line[run] ? p->section_line[run] : p->rd.line;
             return fail(p, "run", "initial_tension_n",
-                        "a steady start (initial = steady, line %d) needs the tension it is relaxed for", initial_line);
+                        "a steady start (initial = steady, line %d) needs the tension it is relaxed for",
+                        initial_line);
         }
     }
     /* a command after the end of the run would silently never act */
     for (int i = 0; i < sc->n_events; i++)
         if (sc->events[i].t_s > sc->duration_s + 1e-9) {
             p->rd.line = sc->events[i].line;
-            return fail(p, "commands", "at",
-                        "time %.9g s is after the end of the run ([run] duration_s = %.9g s, line %d): the command "
-                        "would never be given",
-                        sc->events[i].t_s, sc->duration_s, p->seen[key_index("duration_s")]);
+            return fail(
+                p, "commands", "at",
+                "time %.9g s is after the end of the run ([run] duration_s = %.9g s, line %d): the command "
+                "would never be given",
+                sc->events[i].t_s, sc->duration_s, p->seen[key_index("duration_s")]);
         }
     return 1;
 }
@@ -676,7 +679,8 @@ int cs_scenario_load(const char *path, cs_scenario_t *sc, cs_foreign_key_fn fore
         return -1;
     }
     if (p.rd.line == 0) {
-        snprintf(err, err_len, "%s: the file is empty (a scenario needs at least [run], [ship] and [uuv])", path);
+        snprintf(err, err_len, "%s: the file is empty (a scenario needs at least [run], [ship] and [uuv])",
+                 path);
         return -1;
     }
     if (!check_whole(&p))

@@ -42,23 +42,25 @@ int cs_scenario_check_goals(const char *path, const cs_scenario_t *sc, const cm_
         if ((ev->have & CS_OP_SCOPE_GOAL) && ev->scope_override) {
             const long long mm = llround(ev->scope_goal_m * 1e3);
             if (mm < params->scope_min_mm || mm > params->scope_max_mm)
-                snprintf(msg, sizeof msg,
-                         "%s:%d: [commands] at: scope goal %.9g m (%.1f ft) is outside the controller's scope "
-                         "window [%.9g, %.9g] m ([%.1f, %.1f] ft; [controller] scope_min_m, scope_max_m): the "
-                         "controller will reject this command",
-                         path, ev->line, ev->scope_goal_m, ev->scope_goal_m / M_PER_FT, 1e-3 * params->scope_min_mm,
-                         1e-3 * params->scope_max_mm, 1e-3 * params->scope_min_mm / M_PER_FT,
-                         1e-3 * params->scope_max_mm / M_PER_FT);
+                snprintf(
+                    msg, sizeof msg,
+                    "%s:%d: [commands] at: scope goal %.9g m (%.1f ft) is outside the controller's scope "
+                    "window [%.9g, %.9g] m ([%.1f, %.1f] ft; [controller] scope_min_m, scope_max_m): the "
+                    "controller will reject this command",
+                    path, ev->line, ev->scope_goal_m, ev->scope_goal_m / M_PER_FT,
+                    1e-3 * params->scope_min_mm, 1e-3 * params->scope_max_mm,
+                    1e-3 * params->scope_min_mm / M_PER_FT, 1e-3 * params->scope_max_mm / M_PER_FT);
         }
         if (!msg[0] && (ev->have & CS_OP_TENSION_GOAL) && ev->tension_override) {
             const long long cn = llround(ev->tension_goal_n * 1e2);
             const long long hi_cn = (long long)params->render_cn - params->render_hyst_cn;
             if (cn < 1 || cn >= hi_cn)
-                snprintf(msg, sizeof msg,
-                         "%s:%d: [commands] at: tension goal %.9g N (%.2f lb) is outside the controller's window "
-                         "(0, %.9g) N (below [controller] render_n - render_hysteresis_n): the controller will "
-                         "reject this command",
-                         path, ev->line, ev->tension_goal_n, ev->tension_goal_n / N_PER_LBF, 1e-2 * (double)hi_cn);
+                snprintf(
+                    msg, sizeof msg,
+                    "%s:%d: [commands] at: tension goal %.9g N (%.2f lb) is outside the controller's window "
+                    "(0, %.9g) N (below [controller] render_n - render_hysteresis_n): the controller will "
+                    "reject this command",
+                    path, ev->line, ev->tension_goal_n, ev->tension_goal_n / N_PER_LBF, 1e-2 * (double)hi_cn);
         }
         if (!msg[0])
             continue;

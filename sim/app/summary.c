@@ -114,7 +114,8 @@ void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int o
     if ((status & CM_ST_OP_REJECTED) && !(prev & CM_ST_OP_REJECTED)) {
         s->commands_rejected++;
         s->last_rejected_t_s = s->t_s;
-        add_event(s, "command_rejected", "the controller rejected the operator command%s%s (OP_REJECTED); %s in force",
+        add_event(s, "command_rejected",
+                  "the controller rejected the operator command%s%s (OP_REJECTED); %s in force",
                   last_command ? " " : "", last_command ? last_command : "",
                   s->ctrl_ticks ? "the previous command stays" : "no command is");
     }
@@ -236,7 +237,8 @@ static double pct(double x, double ref)
 double cs_summary_safe_dt_s(const cs_summary_t *s, const cs_summary_meta_t *m)
 {
     /* after a blow-up only the rates before it tell the step needed */
-    const double rate_per_s = cs_summary_diverged(s, m) ? s->bounded_drag_rate_per_s : s->peak_drag_rate_per_s;
+    const double rate_per_s =
+        cs_summary_diverged(s, m) ? s->bounded_drag_rate_per_s : s->peak_drag_rate_per_s;
     if (s->stiff_steps <= 0 || rate_per_s <= 0)
         return -1;
     return CS_RK4_STABLE_RATE_DT / rate_per_s;
@@ -255,7 +257,8 @@ static void put_verdict(out_t *o, const cs_summary_t *s, cs_verdict_t v)
     put(o, "Verdict: %s", cs_verdict_name(v));
     switch (v) {
     case CS_VERDICT_NOT_SETTLED:
-        put(o, " (the controller was in AUTO from t = %.1f s, but the run did not end settled)", s->first_auto_t_s);
+        put(o, " (the controller was in AUTO from t = %.1f s, but the run did not end settled)",
+            s->first_auto_t_s);
         break;
     case CS_VERDICT_NEVER_AUTO:
         put(o, " (the controller was never in AUTO; it ended in %s)", mode_name(s->mode));
@@ -284,7 +287,8 @@ static void put_events(out_t *o, const cs_summary_t *s)
     put(o, "Controller: ");
     int shown = s->n_events < TEXT_MAX_EVENTS ? s->n_events : TEXT_MAX_EVENTS;
     for (int i = 0; i < shown; i++)
-        put(o, "%st = %.1f s %s: %s", i ? "; " : "", s->events[i].t_s, s->events[i].kind, s->events[i].detail);
+        put(o, "%st = %.1f s %s: %s", i ? "; " : "", s->events[i].t_s, s->events[i].kind,
+            s->events[i].detail);
     const int more = s->n_events - shown + s->events_dropped;
     if (more > 0)
         put(o, "; and %d more event(s)%s", more, s->n_events > shown ? " (in summary.json)" : "");
@@ -325,14 +329,17 @@ void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *
             s->tension_goal_n / N_PER_LBF, pct(s->tension_n, s->tension_goal_n));
         double ts = cs_summary_settling_time(s);
         if (ts >= 0) {
-            put(&o, "Settled (scope within %.1f %%, tension within %.0f %%, in AUTO on the commanded goals) at t = %.1f s",
+            put(&o,
+                "Settled (scope within %.1f %%, tension within %.0f %%, in AUTO on the commanded goals) at t "
+                "= %.1f s",
                 100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC, ts);
             if (s->step_t_s > s->first_t_s)
                 put(&o, ", %.1f s after the scope goal changed at t = %.1f s", ts - s->step_t_s, s->step_t_s);
             put(&o, ". ");
         } else
             put(&o,
-                "Not settled (scope within %.1f %%, tension within %.0f %%, in AUTO on the commanded goals) by the "
+                "Not settled (scope within %.1f %%, tension within %.0f %%, in AUTO on the commanded goals) "
+                "by the "
                 "end. ",
                 100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC);
         put(&o, "Tension %.1f..%.1f N, RMS error %.2f N. ", s->tension_min_n, s->tension_max_n,

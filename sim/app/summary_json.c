@@ -115,7 +115,8 @@ size_t cs_summary_json(const cs_summary_t *s, const cs_summary_meta_t *m, int ex
                    m->interrupted_by ? (m->interrupted_by == SIGINT ? "SIGINT" : "SIGTERM") : NULL);
     boolean(&j, "diverged", cs_summary_diverged(s, m));
     num(&j, "settle_time_s", settle_s, settle_s >= 0);
-    num(&j, "settle_after_goal_change_s", settle_s - s->step_t_s, settle_s >= 0 && s->step_t_s > s->first_t_s);
+    num(&j, "settle_after_goal_change_s", settle_s - s->step_t_s,
+        settle_s >= 0 && s->step_t_s > s->first_t_s);
     num(&j, "goal_change_t_s", s->step_t_s, ticks && s->step_t_s > s->first_t_s);
     num(&j, "settle_scope_band_pct", 100 * CS_SETTLE_SCOPE_FRAC, 1);
     num(&j, "settle_tension_band_pct", 100 * CS_SETTLE_TENSION_FRAC, 1);
@@ -133,8 +134,10 @@ size_t cs_summary_json(const cs_summary_t *s, const cs_summary_meta_t *m, int ex
     num(&j, "tension_min_n", s->tension_min_n, values);
     num(&j, "tension_max_n", s->tension_max_n, values);
     num(&j, "tension_rms_error_n", ticks ? sqrt(s->tension_sq_error_sum_n2 / s->ticks) : 0, values);
-    num(&j, "constraint_error_max_m", s->peak_constraint_error_m, values && s->peak_constraint_error_t_s >= 0);
-    num(&j, "constraint_error_max_t_s", s->peak_constraint_error_t_s, values && s->peak_constraint_error_t_s >= 0);
+    num(&j, "constraint_error_max_m", s->peak_constraint_error_m,
+        values && s->peak_constraint_error_t_s >= 0);
+    num(&j, "constraint_error_max_t_s", s->peak_constraint_error_t_s,
+        values && s->peak_constraint_error_t_s >= 0);
     num(&j, "transient_s", s->transient_s, 1);
     integer(&j, "lambda_iterations", s->lambda_iterations);
     num(&j, "lambda_iterations_per_tick", ticks ? (double)s->lambda_iterations / s->ticks : 0, ticks);

@@ -136,7 +136,8 @@ static void rejects_bad_values(void **state)
     expect_error("[goal_table]\ndepth_m = 10, 700\n", "depth_m", "outside [0, 655.35]");
     expect_error("[goal_table]\nlateral_m = 1, 2, 3, 4, 5\n", "lateral_m", "more than 4 values");
     /* cross-key rules checked after the whole file */
-    expect_error("[controller]\nintegrator_limit_mps = 1\n", ":2: [controller] integrator_limit_mps", "rate_max");
+    expect_error("[controller]\nintegrator_limit_mps = 1\n", ":2: [controller] integrator_limit_mps",
+                 "rate_max");
     expect_error("[controller]\nscope_max_m = 500\n", ":2: [goal_table] scope_m", "scope_min..scope_max");
     expect_error("[goal_table]\ndepth_m = 10, 50, 100\n", "[goal_table]", "count");
     expect_error("[goal_table]\ndepth_m = 100, 10\n", "[goal_table] depth_m", "strictly increasing");
@@ -164,20 +165,23 @@ static void strict_loader(void **state)
 {
     (void)state;
     /* the reproducers: a misspelled [Controller] and duplicate keys used to load the defaults */
-    expect_error("[run]\nn = 50\n[Controller]\nkt_mps_per_n = 0.01\n",
-                 ":3: unknown section [Controller] (did you mean [controller]? section names are case-sensitive)",
-                 NULL);
+    expect_error(
+        "[run]\nn = 50\n[Controller]\nkt_mps_per_n = 0.01\n",
+        ":3: unknown section [Controller] (did you mean [controller]? section names are case-sensitive)",
+        NULL);
     expect_error("[controler]\n", ":1: unknown section [controler] (did you mean [controller]?)", NULL);
     expect_error("[boat]\nlength_m = 3\n", ":1: unknown section [boat]", NULL);
     expect_error("[controller]\nkt_mps_per_n = 0.01\nkv_per_s = 0.02\nkt_mps_per_n = 0.02\n",
                  ":4: [controller] kt_mps_per_n: given twice (first at line 2)", NULL);
-    expect_error("[goal_table]\ndepth_m = 10, 100\n[controller]\nkv_per_s = 0.02\n[goal_table]\ndepth_m = 10, 90\n",
-                 ":6: [goal_table] depth_m: given twice (first at line 2)", NULL);
+    expect_error(
+        "[goal_table]\ndepth_m = 10, 100\n[controller]\nkv_per_s = 0.02\n[goal_table]\ndepth_m = 10, 90\n",
+        ":6: [goal_table] depth_m: given twice (first at line 2)", NULL);
     expect_error("kt_mps_per_n = 0.01\n[controller]\n", ":1: kt_mps_per_n: key outside any section", NULL);
     /* cross-key rules at the line of the key that broke them */
-    expect_error("[controller]\nrender_n = 1000\n\nrender_hysteresis_n = 1000\n", ":4: [controller] render_hysteresis_n",
+    expect_error("[controller]\nrender_n = 1000\n\nrender_hysteresis_n = 1000\n",
+                 ":4: [controller] render_hysteresis_n", NULL);
+    expect_error("[controller]\nscope_min_m = 300\nscope_max_m = 280\n", ":3: [controller] scope_min_m",
                  NULL);
-    expect_error("[controller]\nscope_min_m = 300\nscope_max_m = 280\n", ":3: [controller] scope_min_m", NULL);
 
     /* NUL bytes: refused at their own line */
     cm_params_t p, d;
@@ -210,7 +214,8 @@ static void strict_loader(void **state)
     assert_string_equal(err, "/tmp: is a directory, not a scenario file");
 
     /* the shipped scenarios load (only known sections) */
-    const char *shipped[] = {"sim/scenarios/deploy.ini", "sim/scenarios/retrieve.ini", "sim/scenarios/stationkeep.ini"};
+    const char *shipped[] = {"sim/scenarios/deploy.ini", "sim/scenarios/retrieve.ini",
+                             "sim/scenarios/stationkeep.ini"};
     for (size_t i = 0; i < 3; i++) {
         cm_params_default(&p);
         if (cm_config_load(shipped[i], &p, err, sizeof err) != 0)

@@ -34,7 +34,8 @@ static char dir[64];
 
 /* One tick with the controller in AUTO on the given goals, no status bit. */
 static void add_auto(cs_summary_t *s, double t_s, double scope_m, double scope_goal_m, double tension_n,
-                     double tension_goal_n, double constraint_error_m, int lambda_iterations, int lambda_failures)
+                     double tension_goal_n, double constraint_error_m, int lambda_iterations,
+                     int lambda_failures)
 {
     cs_summary_add(s, t_s, scope_m, scope_goal_m, tension_n, tension_goal_n, constraint_error_m,
                    lambda_iterations, lambda_failures);
@@ -325,8 +326,9 @@ static void test_output_folder(void **state)
     assert_non_null(strstr(err, "the output folder is not empty (it holds 'notes.txt')"));
     assert_int_equal(cs_outdir_prepare(p, 1, err, sizeof err), -1);
     assert_non_null(strstr(err, "not removing it"));
-    snprintf(cmd, sizeof cmd, "mkdir -p '%s/new/run/figs' && touch '%s/new/run/figs/a.png' '%s/new/run/summary.txt'",
-             dir, dir, dir);
+    snprintf(cmd, sizeof cmd,
+             "mkdir -p '%s/new/run/figs' && touch '%s/new/run/figs/a.png' '%s/new/run/summary.txt'", dir, dir,
+             dir);
     assert_int_equal(system(cmd), 0);
     assert_int_equal(cs_outdir_prepare(p, 1, err, sizeof err), 0);
     assert_int_equal(cs_outdir_prepare(p, 0, err, sizeof err), 0); /* now empty */
@@ -375,7 +377,8 @@ static void test_verdicts(void **state)
     cs_summary_init(&s, 0);
     for (int k = 0; k < 50; k++) {
         cs_summary_add(&s, 0.1 * k, 487.68, 487.68, 311.38, 311.38, 0, 1, 0);
-        cs_summary_add_controller(&s, CM_MODE_OFF, CM_ST_OP_REJECTED, 1, "of line 40 (t = 0 s: scope_goal_m=822.96)");
+        cs_summary_add_controller(&s, CM_MODE_OFF, CM_ST_OP_REJECTED, 1,
+                                  "of line 40 (t = 0 s: scope_goal_m=822.96)");
     }
     assert_int_equal(cs_summary_verdict(&s, &m), CS_VERDICT_COMMAND_REJECTED);
     cs_summary_format(&s, &m, text, sizeof text);

@@ -203,8 +203,9 @@ static void test_unknown_key_and_section(void **state)
     assert_int_equal(load_variant(0, NULL, "[boat]\nlength_m = 3"), -1);
     expect_error(N_BASE + 1, "", "unknown section [boat]");
     assert_int_equal(load_variant(0, NULL, "[Controller]\nkt_mps_per_n = 0.01"), -1);
-    expect_error(N_BASE + 1, "", "unknown section [Controller] (did you mean [controller]? section names are "
-                                 "case-sensitive)");
+    expect_error(N_BASE + 1, "",
+                 "unknown section [Controller] (did you mean [controller]? section names are "
+                 "case-sensitive)");
     /* an empty misspelled section too: nothing in it, but the file says something it does not mean */
     assert_int_equal(load_variant(0, NULL, "[comands]"), -1);
     expect_error(N_BASE + 1, "", "unknown section [comands] (did you mean [commands]?)");

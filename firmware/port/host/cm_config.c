@@ -246,7 +246,7 @@ typedef struct {
     cm_params_t *p;
     char msg[256];
     int err_line;
-    int ctrl_line[N_CTRL_KEYS];   /* where each key was given, 0 = not */
+    int ctrl_line[N_CTRL_KEYS]; /* where each key was given, 0 = not */
     int table_line[N_TABLE_KEYS];
     int ctrl_header, table_header; /* last [controller] / [goal_table] header line */
 } load_t;

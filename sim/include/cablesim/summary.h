@@ -18,7 +18,7 @@
 /* One thing the controller did, with its time (t_s of the tick it showed). */
 typedef struct {
     double t_s;
-    char kind[24];    /* mode, command_rejected, fault, fault_cleared, safe_hold, ... */
+    char kind[24]; /* mode, command_rejected, fault, fault_cleared, safe_hold, ... */
     char detail[200];
 } cs_event_t;
 
@@ -52,9 +52,9 @@ typedef struct {
     double tension_min_n, tension_max_n, tension_sq_error_sum_n2;
     /* the controller (cs_summary_add_controller) */
     int ctrl_ticks;
-    int mode;         /* at the last tick (enum cm_mode) */
-    unsigned status;  /* at the last tick (cm_status.h bits) */
-    int on_goal;      /* at the last tick: the goals in force are the operator's */
+    int mode;              /* at the last tick (enum cm_mode) */
+    unsigned status;       /* at the last tick (cm_status.h bits) */
+    int on_goal;           /* at the last tick: the goals in force are the operator's */
     double first_auto_t_s; /* < 0: never in AUTO */
     int commands_rejected;
     double last_rejected_t_s;
@@ -97,11 +97,11 @@ double cs_summary_settling_time(const cs_summary_t *s);
 typedef struct {
     const char *scenario;
     double duration_s;
-    double wall_s;      /* of the ticks (what the real-time factor is measured on) */
-    double cpu_s;       /* CPU time of this process over the ticks */
-    double init_wall_s; /* finding the initial state */
-    int interrupted_by; /* signal number, 0 = none */
-    const char *error;  /* NULL = none */
+    double wall_s;       /* of the ticks (what the real-time factor is measured on) */
+    double cpu_s;        /* CPU time of this process over the ticks */
+    double init_wall_s;  /* finding the initial state */
+    int interrupted_by;  /* signal number, 0 = none */
+    const char *error;   /* NULL = none */
     int commands_unused; /* [commands] lines after the end of the run (--duration) */
 } cs_summary_meta_t;
 
