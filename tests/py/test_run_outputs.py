@@ -259,3 +259,19 @@ def test_both_programs_refuse_a_misspelled_section_and_duplicate_keys(tmp_path, 
     assert r.returncode == 2 and re.search(re.escape(str(scen)) + message, r.stderr), r.stderr
     r = cablesim(scen, "--out", tmp_path / "o", "--quiet")
     assert r.returncode == 1 and re.search(re.escape(str(scen)) + message, r.stderr), r.stderr
+
+
+def test_commands_cut_off_by_duration_are_counted(tmp_path):
+    """A [commands] line after the file's duration_s is an error at load;
+    one cut off by --duration is counted in the summary, not silently lost."""
+    scen = tmp_path / "late.ini"
+    scen.write_text(DEPLOY.read_text() + "at = 901 tension_goal_n=table\n")
+    r = cablesim(scen, "--out", tmp_path / "o", "--quiet")
+    assert r.returncode == 1
+    assert re.search(r"late\.ini:41: \[commands\] at: time 901 s is after the end of the run "
+                     r"\(\[run\] duration_s = 900 s, line 12\)", r.stderr), r.stderr
+    scen.write_text(DEPLOY.read_text() + "at = 500 tension_goal_n=table\n")
+    r = cablesim(scen, "--out", tmp_path / "o", "--quiet", "--n", 5, "--duration", 2)
+    assert r.returncode == 0, r.stderr
+    text, js = summary(tmp_path / "o")
+    assert js["commands_unused"] == 1 and "1 [commands] line(s) after the end of the run were not used" in text

@@ -8,7 +8,7 @@
 
 /* Space held for each summary file from the start of the run. */
 #define CS_SUMMARY_TXT_RESERVE 8192
-#define CS_SUMMARY_JSON_RESERVE 16384
+#define CS_SUMMARY_JSON_RESERVE 24576
 
 /* Makes dir (and its parents) if missing. An existing empty folder is used;
  * a non-empty one is refused unless force, which removes its contents first
