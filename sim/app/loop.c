@@ -4,6 +4,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
@@ -121,24 +122,32 @@ static int init_system(cs_system_t *sys, const cs_scenario_t *sc, char *err, siz
 static int write_summary(cs_summary_files_t *files, const cs_summary_t *sum, const cs_summary_meta_t *meta,
                          int rc, int quiet)
 {
-    static char text[8192], json[CS_SUMMARY_JSON_RESERVE * 4];
-    cs_summary_format(sum, meta, text, sizeof text);
-    char err[4600];
+    enum { TEXT_LEN = 8192, JSON_LEN = 4 * CS_SUMMARY_JSON_RESERVE };
+    char *text = malloc(TEXT_LEN), *json = malloc(JSON_LEN);
+    char err[4600] = "";
     int written = 0;
-    size_t n = cs_summary_json(sum, meta, rc, json, sizeof json);
-    if (n >= sizeof json)
-        snprintf(err, sizeof err, "%s/summary.json: the summary does not fit its buffer", files->dir);
-    else
-        written = cs_summary_files_commit(files, text, json, err, sizeof err) == 0;
+    if (text)
+        text[0] = '\0';
+    if (!text || !json)
+        snprintf(err, sizeof err, "%s: no memory for the summary", files->dir);
+    else {
+        cs_summary_format(sum, meta, text, TEXT_LEN);
+        if (cs_summary_json(sum, meta, rc, json, JSON_LEN) >= JSON_LEN)
+            snprintf(err, sizeof err, "%s/summary.json: the summary does not fit its buffer", files->dir);
+        else
+            written = cs_summary_files_commit(files, text, json, err, sizeof err) == 0;
+    }
     if (!written) {
         cs_summary_files_discard(files);
-        fprintf(stderr, "cablesim: %s\ncablesim: the summary could not be written; it was:\n%s\n", err, text);
-        return CS_EXIT_NO_SUMMARY;
-    }
-    if (!quiet) {
+        fprintf(stderr, "cablesim: %s\ncablesim: the summary could not be written; it was:\n%s\n", err,
+                text ? text : "(none)");
+        rc = CS_EXIT_NO_SUMMARY;
+    } else if (!quiet) {
         printf("%s\n", text);
         fflush(stdout);
     }
+    free(text);
+    free(json);
     return rc;
 }
 
@@ -244,8 +253,18 @@ int cs_run_loop(const cs_loop_args_t *a)
                               obs.lambda_iterations,
                               cmd.mode,
                               cmd.status};
-        if (cs_runlog_row(&log, &row) != 0 ||
-            (k % snap_every == 0 && cs_runlog_shape(&log, obs.t_s, obs.n_nodes, obs.node_pos_m) != 0)) {
+        /* the summary counts exactly the ticks whose rows are in the CSV */
+        const int row_written = cs_runlog_row(&log, &row) == 0;
+        const int written = row_written && (k % snap_every != 0 ||
+                                            cs_runlog_shape(&log, obs.t_s, obs.n_nodes, obs.node_pos_m) == 0);
+        if (row_written) {
+            cs_summary_add(&sum, obs.t_s, obs.scope_m, si.scope_goal_m, obs.tension_n, si.tension_goal_n,
+                           obs.constraint_error_m, obs.lambda_iterations, obs.lambda_failures);
+            cs_summary_add_controller(&sum, cmd.mode, cmd.status, on_given_goal(&op, &cmd),
+                                      last_command[0] ? last_command : NULL);
+            cs_summary_add_stiffness(&sum, sc->model.dt_s, obs.drag_rate_dt, obs.stiff_steps);
+        }
+        if (!written) {
             snprintf(err, sizeof err, "%s", log.err);
             failed = 1;
             break;
@@ -255,11 +274,6 @@ int cs_run_loop(const cs_loop_args_t *a)
                 cs_link_state_from_row(&row, obs.n_nodes, obs.node_pos_m, obs.lambda_n);
             a->link->publish_state(a->link->ctx, &st);
         }
-        cs_summary_add(&sum, obs.t_s, obs.scope_m, si.scope_goal_m, obs.tension_n, si.tension_goal_n,
-                       obs.constraint_error_m, obs.lambda_iterations, obs.lambda_failures);
-        cs_summary_add_controller(&sum, cmd.mode, cmd.status, on_given_goal(&op, &cmd),
-                                  last_command[0] ? last_command : NULL);
-        cs_summary_add_stiffness(&sum, sc->model.dt_s, obs.drag_rate_dt, obs.stiff_steps);
         if (progress) {
             double w = now_s();
             if (w - last_progress >= 0.25 || k == n_ticks) {
