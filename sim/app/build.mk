@@ -1,6 +1,6 @@
 # cablesim: the simulator program. Its parts (scenario parser, run log,
 # summary, loop) are a library so the tests link the same code.
-$(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c runlog.c summary.c loop.c goal_check.c envelope.c))
+$(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c runlog.c outdir.c summary.c summary_json.c loop.c goal_check.c envelope.c))
 
 # The program needs the firmware core and the system library; until both are
 # in the tree only the parts above are built.
@@ -14,7 +14,7 @@ $(call host_program,cablesim,sim/app/main.c sim/app/transport.c,$(CS_APP_LIBS),-
 # Real-time factor of the deployment case at n = 50, in process.
 .PHONY: bench-app
 bench-app: $(BIN)/cablesim
-	@$(BIN)/cablesim run sim/scenarios/deploy.ini --out $(BUILD)/bench/deploy --n 50 --quiet
+	@$(BIN)/cablesim run sim/scenarios/deploy.ini --out $(BUILD)/bench/deploy --force --n 50 --quiet
 	@printf 'bench-app: deploy, n = 50, in process: '; \
 	  grep -o 'Wall time .*CPU time)' $(BUILD)/bench/deploy/summary.txt; \
 	  rtf=$$(grep -o 'real-time factor [0-9.]*' $(BUILD)/bench/deploy/summary.txt | grep -o '[0-9.]*$$'); \
