@@ -2,7 +2,8 @@
 # lockstep_lcm.sh SCENARIO OUT_DIR [CABLESIM_OPTIONS...]: one lockstep run of
 # cablesim against cablemgr-node over LCM, two processes, inside a private
 # network namespace (re-executes itself through netns_run.sh if needed).
-# The node's log goes to OUT_DIR/node.log. Exit status: cablesim's.
+# The node's log goes to OUT_DIR/node.log (NODE_LOG overrides: cablesim wants
+# an empty OUT_DIR). Exit status: cablesim's.
 # LCM_URL overrides the URL (default udpm://239.255.76.67:7667?ttl=0).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -22,16 +23,17 @@ for p in cablesim cablemgr-node; do
 done
 [ -r "$scenario" ] || { echo "lockstep_lcm: cannot read scenario $scenario" >&2; exit 2; }
 mkdir -p "$out"
+log=${NODE_LOG:-$out/node.log}
 
-"$bin/cablemgr-node" --scenario "$scenario" --transport lcm --lcm-url "$url" 2>"$out/node.log" &
+"$bin/cablemgr-node" --scenario "$scenario" --transport lcm --lcm-url "$url" 2>"$log" &
 node=$!
 trap 'kill -TERM $node 2>/dev/null || true; wait $node 2>/dev/null || true' EXIT
 for _ in $(seq 100); do
-    grep -q 'listening on' "$out/node.log" && break
-    kill -0 $node 2>/dev/null || { echo "lockstep_lcm: cablemgr-node did not start:" >&2; cat "$out/node.log" >&2; exit 1; }
+    grep -q 'listening on' "$log" && break
+    kill -0 $node 2>/dev/null || { echo "lockstep_lcm: cablemgr-node did not start:" >&2; cat "$log" >&2; exit 1; }
     sleep 0.05
 done
-grep -q 'listening on' "$out/node.log" || { echo "lockstep_lcm: cablemgr-node not ready after 5 s" >&2; exit 1; }
+grep -q 'listening on' "$log" || { echo "lockstep_lcm: cablemgr-node not ready after 5 s" >&2; exit 1; }
 
 rc=0
 "$bin/cablesim" run "$scenario" --out "$out" --transport lcm --lcm-url "$url" "$@" || rc=$?

@@ -56,6 +56,7 @@ ROW_KEYS = {
     "status": "string",  # "ok" or "failed"
     "error": "string",
     "events_json": "string",
+    "summary_json": "string",  # the whole summary.json, for the members not in columns
     "host": "string",
     "worker_pid": "int64",
     "run_dir": "string",
@@ -127,15 +128,17 @@ def run_point(task):
         scen = os.path.join(work, "scenario.ini")
         with open(scen, "w") as f:
             f.write(task["scenario_text"])
+        run_dir = os.path.join(work, "run")  # cablesim's own folder: it must be new
         env = dict(os.environ)
         if task["transport"] == "lcm":
             # each point in a network namespace of its own, even when the
             # sweep itself already runs inside one
             env.pop("CABLEMGR_IN_NETNS", None)
             env["BIN"] = os.path.dirname(task["cablesim"])
-            cmd = [task["lockstep"], scen, work, "--quiet"]
+            env["NODE_LOG"] = os.path.join(work, "node.log")
+            cmd = [task["lockstep"], scen, run_dir, "--quiet"]
         else:
-            cmd = [task["cablesim"], "run", scen, "--out", work, "--quiet"]
+            cmd = [task["cablesim"], "run", scen, "--out", run_dir, "--quiet"]
         t_run = time.perf_counter()
         try:
             p = subprocess.run(
@@ -149,14 +152,16 @@ def run_point(task):
             )
             rc, err_text = p.returncode, p.stderr
         except subprocess.TimeoutExpired as e:
-            rc, err_text = None, f"timed out after {task['timeout_s']:g} s " + (e.stderr or b"").decode(errors="replace")
+            tail = e.stderr.decode(errors="replace") if isinstance(e.stderr, bytes) else (e.stderr or "")
+            rc, err_text = None, f"timed out after {task['timeout_s']:g} s; {_last_lines(tail)}"
         row["process_wall_s"] = time.perf_counter() - t_run
         if os.path.exists(final):
             shutil.rmtree(final)
         os.rename(work, final)
         work = final
-        row["run_dir"] = final
-        summary_path = os.path.join(final, "summary.json")
+        run_dir = os.path.join(final, "run")
+        row["run_dir"] = run_dir
+        summary_path = os.path.join(run_dir, "summary.json")
         summary = None
         problems = []
         if rc is None:
@@ -169,7 +174,7 @@ def run_point(task):
             if not isinstance(summary, dict):
                 raise ValueError("not a JSON object")
         except FileNotFoundError:
-            problems.append(f"no summary.json in {final}")
+            problems.append(f"no summary.json in {run_dir}")
             summary = None
         except (OSError, ValueError) as e:
             problems.append(f"summary.json unreadable: {e}")
@@ -182,7 +187,10 @@ def run_point(task):
                 if k in summary:
                     row[k] = summary[k]
             row["events_json"] = json.dumps(summary.get("events", []))
-        ts = os.path.join(final, "timeseries.csv")
+            row["summary_json"] = json.dumps(summary)
+            if summary.get("error") and rc == 0:
+                problems.append(str(summary["error"]))
+        ts = os.path.join(run_dir, "timeseries.csv")
         if os.path.exists(ts) and os.path.getsize(ts) > 0:
             try:
                 row.update(tail_metrics(ts, task["tail_s"]))

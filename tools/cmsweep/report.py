@@ -54,6 +54,9 @@ def _cells(rows, axis, values):
 
 
 def json_key(v):
+    # the table holds numeric inputs as float64, the spec may say 1 for 1.0
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return repr(float(v))
     return repr(v)
 
 
@@ -126,7 +129,7 @@ def line_plot(rows, spec, x, metric, path, group=None):
     if group is not None:
         groups = next(a for a in spec.axes if a.name == group).values
     for g in groups:
-        sel = [r for r in rows if r["status"] == "ok" and (g is None or r[group] == g)]
+        sel = [r for r in rows if r["status"] == "ok" and (g is None or json_key(r[group]) == json_key(g))]
         sel.sort(key=lambda r: _num(r[x]))
         xs = [_num(r[x]) for r in sel]
         ys = [_num(r.get(metric)) for r in sel]
