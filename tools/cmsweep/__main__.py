@@ -5,7 +5,7 @@ import os
 import shutil
 import sys
 
-from . import report, results, validate
+from . import results, validate
 from .spec import Spec, SpecError
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -51,6 +51,8 @@ def main(argv=None):
         return 2
     schema = results.schema_for(spec)
     out = os.path.abspath(a.out)
+    from . import report  # matplotlib: only when there is a report to write
+
     if a.report_only:
         report.write(spec, out, schema)
         print(f"sweep: report {os.path.join(out, 'report.html')}")

@@ -125,6 +125,8 @@ def run_point(task):
     work = f"{final}.run-{uuid.uuid4().hex[:8]}"
     try:
         os.makedirs(work)
+        with open(os.path.join(work, "attempt.json"), "w") as f:
+            json.dump({"host": row["host"], "worker_pid": row["worker_pid"]}, f)
         scen = os.path.join(work, "scenario.ini")
         with open(scen, "w") as f:
             f.write(task["scenario_text"])

@@ -207,8 +207,11 @@ class Spec:
             data = tomllib.loads(self.text)
         except tomllib.TOMLDecodeError as e:
             m = re.search(r"\(at line (\d+), column \d+\)", str(e))
-            msg = re.sub(r"\s*\(at line \d+, column \d+\)", "", str(e))
-            raise SpecError(path, int(m.group(1)) if m else 0, f"TOML syntax: {msg}") from None
+            line = int(m.group(1)) if m else 0
+            if "(at end of document)" in str(e):
+                line = max(1, len(self.text.splitlines()))
+            msg = re.sub(r"\s*\(at (line \d+, column \d+|end of document)\)", "", str(e))
+            raise SpecError(path, line, f"TOML syntax: {msg}") from None
         self.lines = _Lines(self.text)
         self.data = data
         self._load(data)
