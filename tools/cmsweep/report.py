@@ -88,21 +88,39 @@ def heatmap(rows, spec, x, y, metric, path, level=None):
             elif not math.isnan(z[i, j]):
                 ax.text(j, i, f"{z[i, j]:.3g}", ha="center", va="center", fontsize=7,
                         color="white" if z[i, j] < np.nanmean(z) else "black")
-    if level is not None and np.isfinite(z).sum() >= 4 and np.nanmin(z) < level < np.nanmax(z):
-        zz = np.where(np.isnan(z), np.nanmax(z), z)
-        ax.contour(np.arange(len(ax_x.values)), np.arange(len(ax_y.values)), zz, levels=[level], colors="red",
-                   linewidths=2)
-        ax.plot([], [], color="red", lw=2, label=f"{_label(metric)} = {level:g}")
-        ax.legend(loc="upper left", fontsize=7, framealpha=0.8)
+    title = _label(metric)
+    if level is not None:
+        # the boundary between cells: below it the metric is at or above
+        # level somewhere, from it upwards it stays below level
+        firsts = [_first_holding(z[:, j], level) for j in range(z.shape[1])]
+        xs, ys = [], []
+        for j, f in enumerate(firsts):
+            yv = (z.shape[0] if f is None else f) - 0.5
+            xs += [j - 0.5, j + 0.5]
+            ys += [yv, yv]
+        ax.plot(xs, ys, color="red", lw=2.5)
+        title += f" (red: boundary at {level:g})"
     ax.set_xticks(range(len(ax_x.values)), [_fmt(v) for v in ax_x.values], fontsize=8)
     ax.set_yticks(range(len(ax_y.values)), [_fmt(v) for v in ax_y.values], fontsize=8)
     ax.set_xlabel(x)
     ax.set_ylabel(y)
-    ax.set_title(_label(metric), fontsize=10)
+    ax.set_title(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
     return z, failed
+
+
+def _first_holding(col, level):
+    """Index of the least y from which col stays below level, None if the
+    top cell does not."""
+    first = None
+    for i in range(len(col) - 1, -1, -1):
+        if np.isfinite(col[i]) and col[i] < level:
+            first = i
+        else:
+            break
+    return first
 
 
 def boundary_table(spec, x, y, z, level):
@@ -111,13 +129,7 @@ def boundary_table(spec, x, y, z, level):
     ax_y = next(a for a in spec.axes if a.name == y)
     out = []
     for j, xv in enumerate(ax_x.values):
-        col = z[:, j]
-        first = None
-        for i in range(len(col) - 1, -1, -1):
-            if np.isfinite(col[i]) and col[i] < level:
-                first = i
-            else:
-                break
+        first = _first_holding(z[:, j], level)
         below = ax_y.values[first - 1] if first not in (None, 0) else None
         out.append((xv, ax_y.values[first] if first is not None else None, below))
     return out
