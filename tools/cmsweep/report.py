@@ -66,6 +66,7 @@ def heatmap(rows, spec, x, y, metric, path, level=None):
     xi, yi = _cells(rows, x, ax_x.values), _cells(rows, y, ax_y.values)
     z = np.full((len(ax_y.values), len(ax_x.values)), np.nan)
     failed = np.zeros_like(z, dtype=bool)
+    verdict = {}
     acc = {}
     for r in rows:
         i, j = yi.get(json_key(r[y])), xi.get(json_key(r[x]))
@@ -75,6 +76,7 @@ def heatmap(rows, spec, x, y, metric, path, level=None):
             failed[i, j] = True
             continue
         acc.setdefault((i, j), []).append(_num(r.get(metric)))
+        verdict[(i, j)] = r.get("verdict")
     for (i, j), vs in acc.items():
         z[i, j] = float(np.nanmedian(vs)) if not all(math.isnan(v) for v in vs) else math.nan
     fig, ax = plt.subplots(figsize=(6.4, 4.6), dpi=80)
@@ -88,6 +90,8 @@ def heatmap(rows, spec, x, y, metric, path, level=None):
             elif not math.isnan(z[i, j]):
                 ax.text(j, i, f"{z[i, j]:.3g}", ha="center", va="center", fontsize=7,
                         color="white" if z[i, j] < np.nanmean(z) else "black")
+            elif (i, j) in verdict:  # ran, but has no such number (e.g. no settle time)
+                ax.text(j, i, str(verdict[(i, j)]).replace("_", " "), ha="center", va="center", fontsize=7)
     title = _label(metric)
     if level is not None:
         # the boundary between cells: below it the metric is at or above

@@ -7,15 +7,14 @@ import signal
 import sys
 import time
 
-import cloudpickle
+import tempfile
+import zipfile
+
 import distributed
 from distributed import Client, LocalCluster, wait
 
 from . import point as point_mod
 from . import results
-
-# the worker code goes by value: a worker needs numpy and the binary, not this package
-cloudpickle.register_pickle_by_value(point_mod)
 
 
 class Progress:
@@ -75,10 +74,25 @@ def _running(client, pending_keys):
     return n
 
 
+def _upload_point_code(client):
+    """The scheduler and the workers of a cluster started elsewhere need only
+    Python with numpy and the cablesim binary: the point code goes with the
+    study (a zip on their sys.path, also for workers that join later)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    with tempfile.TemporaryDirectory(prefix="sweep-upload-") as tmp:
+        z = os.path.join(tmp, "cmsweep_point.zip")
+        with zipfile.ZipFile(z, "w") as f:
+            f.writestr("cmsweep/__init__.py", "")
+            f.write(os.path.join(here, "point.py"), "cmsweep/point.py")
+        client.upload_file(z)  # load: puts the zip on sys.path and imports it
+
+
 def open_client(scheduler, workers):
     """(client, cluster or None)."""
     if scheduler:
-        return Client(scheduler, timeout="30s"), None
+        client = Client(scheduler, timeout="30s")
+        _upload_point_code(client)
+        return client, None
     cluster = LocalCluster(
         n_workers=workers,
         threads_per_worker=1,
