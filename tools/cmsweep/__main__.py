@@ -113,7 +113,7 @@ def main(argv=None):
     if tasks:
         client, cluster = runner.open_client(a.scheduler, a.workers)
         try:
-            where = a.scheduler or f"LocalCluster of {a.workers} workers"
+            where = a.scheduler or f"LocalCluster of {a.workers} worker{'s' if a.workers > 1 else ''}"
             print(f"sweep: {where}; dashboard {client.dashboard_link}", flush=True)
             n_ok, n_failed, interrupted = runner.run(spec, points, tasks, out, schema, client)
         finally:
