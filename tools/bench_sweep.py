@@ -32,6 +32,7 @@ base = "{ROOT}/sim/scenarios/stationkeep.ini"
 
 def one(spec, points, workers, tmp):
     out = os.path.join(tmp, f"w{workers}")
+    os.makedirs(tmp, exist_ok=True)
     os.makedirs(os.path.join(out, "runs"))
     schema = results.schema_for(spec)
     cablesim = os.path.join(ROOT, "build", "bin", "cablesim")
@@ -63,8 +64,12 @@ def main():
             f.write(SPEC)
         spec = Spec(path)
         points = spec.points()
-        w1, up1, rows1 = one(spec, points, 1, tmp)
-        w2, up2, rows2 = one(spec, points, 2, tmp)
+        # 2, 1, 2 workers: the serial run is compared with the mean of the two
+        # parallel ones around it, so a drift of the machine's load cancels
+        w2a, up2, _ = one(spec, points, 2, os.path.join(tmp, "a"))
+        w1, up1, rows1 = one(spec, points, 1, os.path.join(tmp, "b"))
+        w2b, _, _ = one(spec, points, 2, os.path.join(tmp, "c"))
+        w2 = (w2a + w2b) / 2
         proc1 = [r["process_wall_s"] for r in rows1]
         run1 = [r["wall_time_s"] for r in rows1]
         worker_side = [r["point_wall_s"] - r["process_wall_s"] for r in rows1]
@@ -72,7 +77,8 @@ def main():
         speedup = w1 / w2
         print(f"bench-sweep: {len(points)} points (stationkeep, n = 20, ~600 s simulated each)")
         print(f"  1 worker : {w1:7.2f} s  (cluster start {up1:.2f} s, not counted)")
-        print(f"  2 workers: {w2:7.2f} s  (cluster start {up2:.2f} s, not counted)")
+        print(f"  2 workers: {w2:7.2f} s  (mean of {w2a:.2f} s before and {w2b:.2f} s after the 1-worker run; "
+              f"cluster start {up2:.2f} s, not counted)")
         print(f"  speed-up 2 vs 1 worker: {speedup:.2f}x (goal >= 1.8x; the machine is shared)")
         print(f"  per point, 1 worker: cablesim process {statistics.mean(proc1) * 1e3:.0f} ms "
               f"(its own wall time in summary.json {statistics.mean(run1) * 1e3:.0f} ms)")

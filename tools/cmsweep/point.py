@@ -78,10 +78,15 @@ def _die_with_parent():
 
 
 def tail_metrics(csv_path, tail_s):
-    data = np.loadtxt(csv_path, delimiter=",", skiprows=1, ndmin=2)
     with open(csv_path) as f:
         header = f.readline().strip().split(",")
-    col = {name: data[:, i] for i, name in enumerate(header)}
+    names = ["t_s", "tension_n", "payout_rate_mps", "scope_m"]
+    missing = [n for n in names if n not in header]
+    if missing:
+        raise ValueError(f"no column {', '.join(missing)}")
+    # only the columns needed: a third of the time of reading them all
+    data = np.loadtxt(csv_path, delimiter=",", skiprows=1, ndmin=2, usecols=[header.index(n) for n in names])
+    col = {n: data[:, i] for i, n in enumerate(names)}
     t = col["t_s"]
     if len(t) == 0:
         raise ValueError("timeseries.csv has no rows")
@@ -142,20 +147,27 @@ def run_point(task):
         else:
             cmd = [task["cablesim"], "run", scen, "--out", run_dir, "--quiet"]
         t_run = time.perf_counter()
+        # its own process group: a timeout stops the whole run (over LCM a
+        # script, the node and cablesim), not only the first process
+        p = subprocess.Popen(
+            cmd,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env=env,
+            start_new_session=True,
+            preexec_fn=_die_with_parent,
+        )
         try:
-            p = subprocess.run(
-                cmd,
-                stdout=subprocess.PIPE,
-                stderr=subprocess.PIPE,
-                text=True,
-                env=env,
-                timeout=task["timeout_s"],
-                preexec_fn=_die_with_parent,
-            )
-            rc, err_text = p.returncode, p.stderr
-        except subprocess.TimeoutExpired as e:
-            tail = e.stderr.decode(errors="replace") if isinstance(e.stderr, bytes) else (e.stderr or "")
-            rc, err_text = None, f"timed out after {task['timeout_s']:g} s; {_last_lines(tail)}"
+            _, err_text = p.communicate(timeout=task["timeout_s"])
+            rc = p.returncode
+        except subprocess.TimeoutExpired:
+            try:
+                os.killpg(p.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            _, tail = p.communicate()
+            rc, err_text = None, f"timed out after {task['timeout_s']:g} s; {_last_lines(tail or '')}"
         row["process_wall_s"] = time.perf_counter() - t_run
         if os.path.exists(final):
             shutil.rmtree(final)
