@@ -2,8 +2,9 @@
 # lockstep_lcm.sh SCENARIO OUT_DIR [CABLESIM_OPTIONS...]: one lockstep run of
 # cablesim against cablemgr-node over LCM, two processes, inside a private
 # network namespace (re-executes itself through netns_run.sh if needed).
-# The node's log goes to OUT_DIR/node.log (NODE_LOG overrides: cablesim wants
-# an empty OUT_DIR). Exit status: cablesim's.
+# The node's log goes to OUT_DIR/node.log, moved there when the run ends
+# (cablesim wants a new or empty OUT_DIR); NODE_LOG puts it elsewhere.
+# Exit status: cablesim's.
 # LCM_URL overrides the URL (default udpm://239.255.76.67:7667?ttl=0).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -22,12 +23,17 @@ for p in cablesim cablemgr-node; do
     [ -x "$bin/$p" ] || { echo "lockstep_lcm: $bin/$p not built (run make)" >&2; exit 1; }
 done
 [ -r "$scenario" ] || { echo "lockstep_lcm: cannot read scenario $scenario" >&2; exit 2; }
-mkdir -p "$out"
-log=${NODE_LOG:-$out/node.log}
+log=${NODE_LOG:-}
+if [ -z "$log" ]; then
+    log=$(mktemp "${TMPDIR:-/tmp}/cablemgr-node.XXXXXX")
+    keep_log() { mkdir -p "$out" && mv -f "$log" "$out/node.log"; }
+else
+    keep_log() { :; }
+fi
 
 "$bin/cablemgr-node" --scenario "$scenario" --transport lcm --lcm-url "$url" 2>"$log" &
 node=$!
-trap 'kill -TERM $node 2>/dev/null || true; wait $node 2>/dev/null || true' EXIT
+trap 'kill -TERM $node 2>/dev/null || true; wait $node 2>/dev/null || true; keep_log' EXIT
 for _ in $(seq 100); do
     grep -q 'listening on' "$log" && break
     kill -0 $node 2>/dev/null || { echo "lockstep_lcm: cablemgr-node did not start:" >&2; cat "$log" >&2; exit 1; }
@@ -40,4 +46,5 @@ rc=0
 kill -TERM $node 2>/dev/null || true
 wait $node 2>/dev/null || true
 trap - EXIT
+keep_log
 exit $rc

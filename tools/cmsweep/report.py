@@ -170,7 +170,7 @@ def histogram(rows, metric, path):
             ax.axvline(np.quantile(vals, q), color="k", ls=ls, lw=1)
     ax.set_xlabel(_label(metric))
     ax.set_ylabel("points")
-    ax.set_title(f"{len(vals)} points (5 %, median, 95 %)", fontsize=9)
+    ax.set_title(f"{len(vals)} points (lines: 5 %, median, 95 %)", fontsize=9)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
