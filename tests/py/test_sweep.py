@@ -277,3 +277,54 @@ def test_lcm_transport_matches_inproc(tmp_path, scheduler):
         tb = open(os.path.join(b["run_dir"], "timeseries.csv")).read()
         assert ta == tb
         assert os.path.exists(os.path.join(os.path.dirname(b["run_dir"]), "node.log"))
+
+
+def test_boundary_is_where_the_metric_stays_below_the_level():
+    """The report's boundary: for each x, the least y from which every larger
+    y holds (a cell that cycles above a holding one moves the boundary up)."""
+    import numpy as np
+    from cmsweep import report
+
+    class A:
+        def __init__(self, name, values):
+            self.name, self.values = name, values
+
+    class S:
+        axes = [A("k", [1, 2, 3]), A("tau", [0.5, 1, 2, 3])]
+
+    nan = float("nan")
+    z = np.array([[100, 100, 100],   # tau 0.5
+                  [1, 100, 100],     # tau 1
+                  [1, 100, 100],     # tau 2: k = 2 still cycles
+                  [1, 1, nan]])      # tau 3: k = 3 has no number (failed)
+    assert report.boundary_table(S, "k", "tau", z, 10) == [(1, 1, 0.5), (2, 3, 2), (3, None, None)]
+
+
+def test_cluster_started_elsewhere_gets_the_point_code(tmp_path, capsys):
+    """`dask scheduler` and `dask worker` from the venv, without this project's
+    tools/ on their path: tools/sweep sends what a point needs."""
+    need_programs()
+    dask = ROOT / ".venv" / "bin" / "dask"
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    port = 18000 + os.getpid() % 1000
+    procs = [subprocess.Popen([str(dask), "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                               "--dashboard-address", "127.0.0.1:0"], cwd="/", env=env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        procs.append(subprocess.Popen([str(dask), "worker", f"tcp://127.0.0.1:{port}", "--nthreads", "1",
+                                       "--nworkers", "1"], cwd="/", env=env,
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        from distributed import Client
+
+        with Client(f"tcp://127.0.0.1:{port}", timeout="60s") as c:
+            c.wait_for_workers(1, timeout=60)
+            assert c.run(lambda: __import__("importlib").util.find_spec("cmsweep") is None)
+        spec = write_spec(tmp_path, GOOD_HEAD + '[set]\n"run.n" = 5\n[grid]\n"run.duration_s" = [4]\n')
+        assert run_main(spec, "--out", tmp_path / "o", "--scheduler", f"tcp://127.0.0.1:{port}") == 0, \
+            capsys.readouterr()
+        (row,) = table(tmp_path / "o")
+        assert row["status"] == "ok" and row["sim_time_s"] == pytest.approx(4.0)
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+            p.wait(timeout=30)
