@@ -94,7 +94,8 @@ def test_point_file_is_what_cablesim_runs(tmp_path):
     need_programs()
     spec = write_spec(tmp_path, f'base = "{SCENARIOS}/stationkeep.ini"\n[set]\n"run.n" = 5\n'
                       '[grid]\n"run.duration_s" = [3, 4.5]\n')
-    sweep(spec, "--out", tmp_path / "o", check=0)
+    p = sweep(spec, "--out", tmp_path / "o", "--workers", "1", check=0)  # the command itself, its own cluster
+    assert "dashboard http" in p.stdout
     rows = table(tmp_path / "o")
     assert [r["sim_time_s"] for r in rows] == pytest.approx([3.0, 4.5], abs=1e-9)
     for r in rows:
