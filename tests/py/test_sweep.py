@@ -122,6 +122,8 @@ BAD = [
     ("unknown spec key", GOOD_HEAD + 'workers = 3\n[grid]\n"run.n" = [5]\n', 2, "unknown key"),
     ("template of no axis", GOOD_HEAD + '[set]\n"commands.at" = "0 mode=auto scope_goal_m={goal}"\n[grid]\n"run.n" = [5]\n',
      3, "'{goal}' is not an axis"),
+    ("rule across keys", GOOD_HEAD + '[set]\n"controller.scope_min_m" = 600\n[grid]\n"run.n" = [5]\n', 3,
+     "goal table scope value outside"),
     ("TOML syntax", GOOD_HEAD + '[grid]\n"run.n" = [5,\n\n', 4, "TOML syntax"),
 ]
 

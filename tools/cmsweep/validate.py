@@ -5,10 +5,12 @@ messages are traced back to the spec line that set the key."""
 
 import os
 import re
+import shutil
 import subprocess
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
 
+from . import scenario as ini
 from .spec import SpecError
 
 # cablesim: PATH:LINE: [section] key: reason   or   PATH: [section] key: reason
@@ -34,9 +36,8 @@ def sample_points(spec, points):
     return list({p.id: p for p in picks}.values())
 
 
-def _check_one(spec, point, cablesim, tmp):
-    text, where = spec.scenario_text(point)
-    d = os.path.join(tmp, point.id)
+def _load(cablesim, d, text):
+    """(ok, stderr, path) of cablesim's loader on the scenario text."""
     os.makedirs(d)
     scen = os.path.join(d, "scenario.ini")
     with open(scen, "w") as f:
@@ -51,11 +52,33 @@ def _check_one(spec, point, cablesim, tmp):
             text=True,
         )
         if p.returncode == 0:
-            return None
-    return _trace(spec, point, scen, where, p.stderr)
+            return True, "", scen
+        shutil.rmtree(os.path.join(d, "out"), ignore_errors=True)
+    return False, p.stderr, scen
 
 
-def _trace(spec, point, scen, where, stderr):
+def _check_one(spec, point, cablesim, tmp):
+    text, where = spec.scenario_text(point)
+    d = os.path.join(tmp, point.id)
+    ok, stderr, scen = _load(cablesim, d, text)
+    if ok:
+        return None
+    return _trace(spec, point, scen, where, stderr, lambda: _culprit(spec, point, cablesim, d))
+
+
+def _culprit(spec, point, cablesim, d):
+    """A rule across keys names a key the study may not set: the study's key
+    without which the point loads is the one to blame."""
+    for i, (section, key, _) in enumerate(point.overrides):
+        rest = point.overrides[:i] + point.overrides[i + 1 :]
+        text, _ = ini.apply_overrides(spec.base_text, rest)
+        ok, _, _ = _load(cablesim, os.path.join(d, f"without-{i}"), text)
+        if ok:
+            return section, key
+    return None
+
+
+def _trace(spec, point, scen, where, stderr, culprit):
     for raw in stderr.splitlines():
         m = _MSG_RE.match(raw.strip())
         if not m or m.group("path") != scen:
@@ -73,6 +96,14 @@ def _trace(spec, point, scen, where, stderr):
                 origin = spec.origin(section, key)
                 if origin:
                     return SpecError(spec.path, origin[0], f"{origin[1]}: at {point.inputs}: {reason}")
+            guilty = culprit()
+            if guilty is not None:
+                origin = spec.origin(*guilty)
+                if origin:
+                    what = f"[{section}] {key}: {reason}" if section is not None else reason
+                    return SpecError(spec.path, origin[0], f"{origin[1]}: the scenario is then rejected: {what} "
+                                     f"(at {point.inputs})")
+            raw = raw.replace(scen, "the point's scenario")
             return SpecError(
                 spec.path,
                 spec.lines.key("", "base"),
