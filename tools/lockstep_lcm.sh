@@ -4,7 +4,8 @@
 # network namespace (re-executes itself through netns_run.sh if needed).
 # OUT_DIR must be new or empty, or an earlier run's with --force among the
 # options (cablesim then removes its files). The node's log is kept beside
-# the run's files as OUT_DIR/node.log at the end. Exit status: cablesim's.
+# the run's files as OUT_DIR/node.log at the end; NODE_LOG puts it elsewhere.
+# Exit status: cablesim's.
 # LCM_URL overrides the URL (default udpm://239.255.76.67:7667?ttl=0).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -30,8 +31,13 @@ if [ -d "$out" ] && [ -n "$(ls -A "$out")" ] && [ $force = 0 ]; then
     exit 1
 fi
 # the node writes its log outside OUT_DIR while cablesim prepares the folder
-nodelog=$(mktemp)
-keep_node_log() { { mkdir -p "$out" && mv -f "$nodelog" "$out/node.log"; } 2>/dev/null || true; }
+nodelog=${NODE_LOG:-}
+if [ -z "$nodelog" ]; then
+    nodelog=$(mktemp "${TMPDIR:-/tmp}/cablemgr-node.XXXXXX")
+    keep_node_log() { { mkdir -p "$out" && mv -f "$nodelog" "$out/node.log"; } 2>/dev/null || true; }
+else
+    keep_node_log() { :; }
+fi
 "$bin/cablemgr-node" --scenario "$scenario" --transport lcm --lcm-url "$url" 2>"$nodelog" &
 node=$!
 trap 'kill -TERM $node 2>/dev/null || true; wait $node 2>/dev/null || true; keep_node_log' EXIT
