@@ -89,7 +89,7 @@ static const char *write_scenario(const char *commands)
     assert_true(fd >= 0);
     FILE *f = fdopen(fd, "w");
     fprintf(f,
-            "[run]\nn = 10\nduration_s = 10\ninitial = steady\ninitial_scope_m = 487.68\n"
+            "[run]\nn = 10\nduration_s = 200\ninitial = steady\ninitial_scope_m = 487.68\n"
             "initial_tension_n = 311.38\n[ship]\nspeed_cmd_mps = 1.8288\n[uuv]\ndepth_cmd_m = 50\n"
             "[commands]\n%s",
             commands);
