@@ -10,3 +10,14 @@ BENCH_GOALS += bench-system
 bench-system: $(BIN)/bench-system
 	$(BIN)/bench-system
 endif
+
+# The integrators on the in-process deployment (side by side in one run), and
+# the accuracy of the paper cases against RK4 at 1 ms (slow: not in `bench`).
+ifneq ($(wildcard sim/app/build.mk),)
+BENCH_GOALS += bench-integrators
+.PHONY: bench-integrators bench-accuracy
+bench-integrators: $(BIN)/cablesim | $(STAMP)
+	BIN=$(BIN) bash tools/bench_integrators.sh
+bench-accuracy: $(BIN)/cablesim | $(STAMP)
+	BIN=$(BIN) bash tools/bench_accuracy.sh
+endif

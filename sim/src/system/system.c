@@ -342,7 +342,8 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
             return -1;
         }
         cs_cable_work_tip(s->w, P, vP);
-        if (uo)
+        /* the semi-implicit step observes its new state itself */
+        if (uo && !(h > 0.0))
             cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
         double rate_dt = cs_cable_work_drag_rate(s->w) * m->dt_s;
         if (rate_dt > s->stiff_step)
@@ -392,6 +393,7 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     if (s->tip_mode == CS_TIP_FREE) {
         lambda[0] = lambda[1] = lambda[2] = 0.0;
         e[0] = e[1] = e[2] = 0.0;
+        memset(s->e_pred, 0, sizeof s->e_pred);
     } else {
         cs_lambda_result_t res;
         memcpy(lambda, s->lambda_warm, 3 * sizeof(double));
@@ -413,6 +415,12 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
          * may have been a trial point). */
         double a[3], da[3];
         tip_accel(&ctx, lambda, a, da);
+        /* the semi-implicit step's e at its end, as the k-term assumed it:
+         * e_1 = e + h (e' + h e''), e'' = a_P - a_target */
+        for (int i = 0; i < 3; i++) {
+            const double aP = G[i] + H[3 * i] * lambda[0] + H[3 * i + 1] * lambda[1] + H[3 * i + 2] * lambda[2];
+            s->e_pred[i] = e[i] + h * (ed[i] + h * (aP - a[i]));
+        }
     }
     /* the geometric stiffness of the next semi-implicit step */
     if (rc == 0 && !s->dense && (h > 0.0 || uo))
@@ -545,11 +553,12 @@ static int euler_substep(cs_system_t *s, double h)
     s->t += h;
     memcpy(s->lambda, l, sizeof s->lambda);
     s->uuv = uo;
-    observe_state(s);
-    /* the backward-Euler quadrature of int e, with e at the step's end */
+    /* the backward-Euler quadrature of int e, with e at the step's end as the
+     * step's linearization has it (the node positions are computed once, by
+     * the caller, for the observation) */
     if (s->tip_mode != CS_TIP_FREE)
         for (int i = 0; i < 3; i++)
-            x[IX_EINT(n) + i] += h * s->e[i];
+            x[IX_EINT(n) + i] += h * s->e_pred[i];
     return 0;
 }
 
@@ -562,6 +571,7 @@ static int step_semi_implicit(cs_system_t *s, char *err, size_t err_len)
         goto failed;
     if (euler_substep(s, s->m.dt_s) != 0)
         goto failed;
+    observe_state(s);
     s->last_stiff_step = s->stiff_step;
     s->have_k1 = 0;
     return check_after_step(s, err, err_len);

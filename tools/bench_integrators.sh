@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# bench_integrators.sh: the in-process deployment (n = 50, the firmware in the
+# loop, `cablesim run`) on the default integrator and on RK4 at 20 ms, side by
+# side in one run: real-time factor on CPU time from each summary, and how far
+# the default is from that RK4 run (tools/compare_runs.py). Not a test.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=${BIN:-build/bin}
+out=$(mktemp -d /tmp/bench_integrators.XXXXXX)
+trap 'rm -rf "$out"' EXIT
+run() { # name, args...
+    local name=$1
+    shift
+    "$BIN/cablesim" run sim/scenarios/deploy.ini --out "$out/$name" --quiet "$@"
+    grep -o 'real-time factor [0-9.]*x ([0-9.]*x on CPU time)' "$out/$name/summary.txt" |
+        sed "s/^/$name: /"
+}
+echo "In-process deployment (sim/scenarios/deploy.ini, n = 50, 900 s), one run each:"
+run default
+run rk4-20ms --integrator rk4 --dt 0.02
+run semi-implicit --integrator semi-implicit
+echo
+echo "| run vs rk4 20 ms | tension RMS | final scope | settle time | stand-off (end, max) |"
+echo "|---|---:|---:|---:|---:|"
+for r in default semi-implicit; do
+    .venv/bin/python tools/compare_runs.py "$out/rk4-20ms" "$out/$r" --scenario sim/scenarios/deploy.ini \
+        --markdown "$r"
+done
