@@ -18,17 +18,18 @@ static void on_signal(int sig)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--dt S] [--integrator NAME] "
-               "[--duration S] [--quiet] "
-               "[--realtime]\n"
-               "       cablesim --help\n"
-               "\n"
-               "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
-               "Writes DIR/timeseries.csv, DIR/shapes.csv and DIR/summary.txt.\n"
-               "\n"
-               "  SCENARIO         INI scenario file (see sim/scenarios/)\n"
-               "  --out DIR        output directory (created if missing)\n"
-               "  --transport T    how the controller is reached:\n");
+    fprintf(f,
+            "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--dt S] [--integrator NAME] "
+            "[--duration S] [--quiet] "
+            "[--realtime]\n"
+            "       cablesim --help\n"
+            "\n"
+            "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
+            "Writes DIR/timeseries.csv, DIR/shapes.csv and DIR/summary.txt.\n"
+            "\n"
+            "  SCENARIO         INI scenario file (see sim/scenarios/)\n"
+            "  --out DIR        output directory (created if missing)\n"
+            "  --transport T    how the controller is reached:\n");
     for (int i = 0; i < CS_N_TRANSPORTS; i++) {
         fprintf(f, "                     %-8s %s\n", CS_TRANSPORTS[i].name, CS_TRANSPORTS[i].help);
         for (int j = 0; CS_TRANSPORTS[i].flags[j]; j++)
@@ -179,7 +180,8 @@ int main(int argc, char **argv)
     if (integrator_arg) {
         int ig = cs_integrator_from_name(integrator_arg);
         if (ig < 0)
-            return bad_usage("--integrator '%s' is not one of extrapolated, semi-implicit, rk4", integrator_arg);
+            return bad_usage("--integrator '%s' is not one of extrapolated, semi-implicit, rk4",
+                             integrator_arg);
         sc.model.integrator = ig;
     }
     if (duration_arg) {

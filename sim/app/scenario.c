@@ -200,11 +200,10 @@ typedef struct {
 static const named_t INITIAL_NAMES[] = {
     {"straight", CS_INITIAL_STRAIGHT}, {"steady", CS_INITIAL_STEADY}, {NULL, 0}};
 static const named_t SOLVER_NAMES[] = {{"newton", CS_LAMBDA_NEWTON}, {"eq33", CS_LAMBDA_EQ33}, {NULL, 0}};
-static const named_t INTEGRATOR_NAMES[] = {
-    {"semi-implicit", CS_INTEGRATOR_SEMI_IMPLICIT},
-    {"extrapolated", CS_INTEGRATOR_EXTRAPOLATED},
-    {"rk4", CS_INTEGRATOR_RK4},
-    {NULL, 0}};
+static const named_t INTEGRATOR_NAMES[] = {{"semi-implicit", CS_INTEGRATOR_SEMI_IMPLICIT},
+                                           {"extrapolated", CS_INTEGRATOR_EXTRAPOLATED},
+                                           {"rk4", CS_INTEGRATOR_RK4},
+                                           {NULL, 0}};
 static const named_t *const NAMES_OF_TYPE[] = {
     [K_INITIAL] = INITIAL_NAMES, [K_SOLVER] = SOLVER_NAMES, [K_INTEGRATOR] = INTEGRATOR_NAMES};
 

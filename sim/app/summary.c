@@ -179,9 +179,11 @@ void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *
             s->stiff_steps, diverged ? "peak before the blow-up," : "peak", rate_per_s, s->dt_s,
             rate_per_s * s->dt_s, CS_RK4_STABLE_RATE_DT);
         if (advice_dt_s > 0)
-            put(&o, "use integrator = extrapolated (stable at any step), or RK4 with dt_s = %g s. ", advice_dt_s);
+            put(&o, "use integrator = extrapolated (stable at any step), or RK4 with dt_s = %g s. ",
+                advice_dt_s);
         else
-            put(&o, "use integrator = extrapolated (stable at any step): no RK4 step from %g s up is stable. ",
+            put(&o,
+                "use integrator = extrapolated (stable at any step): no RK4 step from %g s up is stable. ",
                 CS_DT_MIN_S);
     }
     double sim_s = s->t_s - s->first_t_s;

@@ -95,8 +95,8 @@ static void run_case(const char *path, double t_end_s, double ref_dt_s, double d
     if (!start)
         fail_msg("%s", err);
     if (sc.initial == CS_INITIAL_STRAIGHT)
-        assert_int_equal(cs_system_init_straight(start, sc.initial_scope_m, sc.ship_speed_cmd_mps, sc.initial_dir),
-                         0);
+        assert_int_equal(
+            cs_system_init_straight(start, sc.initial_scope_m, sc.ship_speed_cmd_mps, sc.initial_dir), 0);
     else if (cs_system_init_steady(start, sc.initial_scope_m, sc.ship_speed_cmd_mps, sc.vehicle_depth_cmd_m,
                                    sc.initial_tension_n, err, sizeof err) != 0)
         fail_msg("%s", err);
@@ -120,6 +120,8 @@ static void run_case(const char *path, double t_end_s, double ref_dt_s, double d
     double sum_dt2 = 0.0;
     long ticks = 0;
     cs_system_obs_t a, b;
+    memset(&a, 0, sizeof a);
+    memset(&b, 0, sizeof b);
     memset(d, 0, sizeof *d);
     for (uint32_t k = 0; k * TICK_S <= t_end_s + 1e-9; k++) {
         tick(&ref, k, &op, &a);
@@ -138,11 +140,12 @@ static void run_case(const char *path, double t_end_s, double ref_dt_s, double d
     d->settle_s = cs_summary_settling_time(&run.sum);
     d->failures = b.lambda_failures;
     d->stiff_steps = b.stiff_steps;
-    printf("%s, %.0f s, extrapolated %g s vs RK4 %g ms: tension RMS %.3f N (%.3f %% of 311.38 N; the tension "
-           "moved up to %.1f N), scope %.3f m, final difference %.2f mm, settled at %.1f s vs %.1f s (-1: not "
-           "yet), stand-off max %.2e\n",
-           path, t_end_s, dt_s, 1e3 * ref_dt_s, d->tension_rms_n, 100 * d->tension_rms_n / 311.38, d->tension_moved_n, b.scope_m,
-           1e3 * d->dscope_m, d->settle_s, d->settle_ref_s, d->standoff_max);
+    printf(
+        "%s, %.0f s, extrapolated %g s vs RK4 %g ms: tension RMS %.3f N (%.3f %% of 311.38 N; the tension "
+        "moved up to %.1f N), scope %.3f m, final difference %.2f mm, settled at %.1f s vs %.1f s (-1: not "
+        "yet), stand-off max %.2e\n",
+        path, t_end_s, dt_s, 1e3 * ref_dt_s, d->tension_rms_n, 100 * d->tension_rms_n / 311.38,
+        d->tension_moved_n, b.scope_m, 1e3 * d->dscope_m, d->settle_s, d->settle_ref_s, d->standoff_max);
     for (int i = 0; i < 2; i++) {
         run_t *r = i ? &run : &ref;
         r->link->close(r->link->ctx);

@@ -155,9 +155,10 @@ static void test_implicit_aba_matches_dense(void **state)
         cs_cable_work_free(w);
         free(f);
     }
-    printf("  implicit aba vs dense, n = 1..50: worst qdd rel err %.2e, tip G/H %.2e (the step moved qdd by up "
-           "to %.2g relative)\n",
-           worst, worst_tip, moved);
+    printf(
+        "  implicit aba vs dense, n = 1..50: worst qdd rel err %.2e, tip G/H %.2e (the step moved qdd by up "
+        "to %.2g relative)\n",
+        worst, worst_tip, moved);
     assert_true(moved > 1e-2); /* the implicit terms are not negligible in these states */
 }
 

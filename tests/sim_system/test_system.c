@@ -408,6 +408,7 @@ static void test_planar_stays_planar(void **st)
         cs_system_set_cmd(s, &cmd);
         double ymax = 0.0, xdev = 0.0;
         cs_system_obs_t o;
+        memset(&o, 0, sizeof o);
         const int steps = (int)lround(10.0 / m.dt_s);
         for (int i = 0; i < steps; i++) {
             assert_int_equal(cs_system_step(s, err, sizeof err), 0);
@@ -635,9 +636,10 @@ static void test_energy_semi_implicit(void **st)
             dev = fmax(dev, fabs(drift_end));
         }
         const double bound = 0.5 * w * m.dt_s / (1.0 - 0.5 * w * m.dt_s);
-        printf("single rod, semi-implicit, h w = %.4f, 20 periods: max |dE|/E %.4e (bound (h w / 2) / (1 - h w "
-               "/ 2) = %.4e), after 20 periods %.2e\n",
-               w * m.dt_s, dev, bound, drift_end);
+        printf(
+            "single rod, semi-implicit, h w = %.4f, 20 periods: max |dE|/E %.4e (bound (h w / 2) / (1 - h w "
+            "/ 2) = %.4e), after 20 periods %.2e\n",
+            w * m.dt_s, dev, bound, drift_end);
         assert_true(dev <= bound * 1.001); /* 0.1 %: the finite amplitude of 0.01 rad */
         assert_true(dev > 0.25 * bound);
         assert_true(fabs(drift_end) < 0.1 * bound * 20); /* no secular drift */
@@ -674,9 +676,10 @@ static void test_energy_extrapolated(void **st)
     double loss[3], dev[3], rate[3];
     for (int k = 0; k < 3; k++) {
         chain_energy(CS_INTEGRATOR_EXTRAPOLATED, dts[k], t_s, &loss[k], &dev[k], &rate[k]);
-        printf("free chain n=5, extrapolated dt %g s, %g s: energy change %+.3e of the swing energy (max |dE| "
-               "%.3e), max hinge rate %.2f rad/s\n",
-               dts[k], t_s, -loss[k], dev[k], rate[k]);
+        printf(
+            "free chain n=5, extrapolated dt %g s, %g s: energy change %+.3e of the swing energy (max |dE| "
+            "%.3e), max hinge rate %.2f rad/s\n",
+            dts[k], t_s, -loss[k], dev[k], rate[k]);
         assert_true(rate[k] > 0.1);
     }
     printf("max |dE| ratios %.2f %.2f\n", dev[0] / dev[1], dev[1] / dev[2]);

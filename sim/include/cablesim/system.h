@@ -86,7 +86,6 @@ const char *cs_integrator_name(int integrator);
 /* The enum for a name, -1 when unknown. */
 int cs_integrator_from_name(const char *name);
 
-
 /* The step's bounds: at most the 0.1 s control period (a step never spans two
  * commands); at least 0.1 ms: below it a run of the paper's length is more
  * than 10^7 steps and round-off in the increments, not the step, sets the error. */

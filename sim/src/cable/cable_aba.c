@@ -55,10 +55,10 @@ cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m)
     if (!w)
         return NULL;
     const size_t n = (size_t)m->n;
-    double **const slots[] = {&w->u,  &w->ax,   &w->zeta,    &w->bias, &w->tau, &w->U,   &w->Dinv, &w->Stb,
-                              &w->StK, &w->f1,  &w->c1,      &w->damp, &w->Mh3, &w->bh3, &w->K3,   &w->Ag,
-                              &w->Ah,  &w->tension};
-    const size_t lens[] = {3 * n, 6 * n,  6 * n, 6 * n,  2 * n, 12 * n, 4 * n,  2 * n, 6 * n,
+    double **const slots[] = {&w->u,    &w->ax,  &w->zeta, &w->bias, &w->tau, &w->U,
+                              &w->Dinv, &w->Stb, &w->StK,  &w->f1,   &w->c1,  &w->damp,
+                              &w->Mh3,  &w->bh3, &w->K3,   &w->Ag,   &w->Ah,  &w->tension};
+    const size_t lens[] = {3 * n, 6 * n, 6 * n, 6 * n,  2 * n, 12 * n, 4 * n, 2 * n,  6 * n,
                            2 * n, 6 * n, 9 * n, 18 * n, 3 * n, 9 * n,  6 * n, 18 * n, n};
     w->block = cs__block_alloc(slots, lens, sizeof lens / sizeof lens[0]);
     if (!w->block) {
@@ -304,7 +304,8 @@ void cs_cable_hinge_forces(const cs_cable_work_t *w, const double lambda_n[3], d
         for (int r = 0; r < 6; r++)
             A[r] = g[r] + h[3 * r] * lambda_n[0] + h[3 * r + 1] * lambda_n[1] + h[3 * r + 2] * lambda_n[2];
         for (int r = 0; r < 3; r++) {
-            double f = b3[r] + K3[3 * r] * lambda_n[0] + K3[3 * r + 1] * lambda_n[1] + K3[3 * r + 2] * lambda_n[2];
+            double f =
+                b3[r] + K3[3 * r] * lambda_n[0] + K3[3 * r + 1] * lambda_n[1] + K3[3 * r + 2] * lambda_n[2];
             for (int c = 0; c < 6; c++)
                 f += M3[6 * r + c] * A[c];
             force_n[3 * j + r] = f;
@@ -326,9 +327,11 @@ void cs_cable_work_keep_tension(cs_cable_work_t *w, const double lambda_n[3])
             const double *M3 = w->Mh3 + 18 * (j + 1), *b3 = w->bh3 + 3 * (j + 1), *K3 = w->K3 + 9 * (j + 1);
             double A[6], F[3];
             for (int r = 0; r < 6; r++)
-                A[r] = g[r] + h[3 * r] * lambda_n[0] + h[3 * r + 1] * lambda_n[1] + h[3 * r + 2] * lambda_n[2];
+                A[r] =
+                    g[r] + h[3 * r] * lambda_n[0] + h[3 * r + 1] * lambda_n[1] + h[3 * r + 2] * lambda_n[2];
             for (int r = 0; r < 3; r++) {
-                double f = b3[r] + K3[3 * r] * lambda_n[0] + K3[3 * r + 1] * lambda_n[1] + K3[3 * r + 2] * lambda_n[2];
+                double f = b3[r] + K3[3 * r] * lambda_n[0] + K3[3 * r + 1] * lambda_n[1] +
+                           K3[3 * r + 2] * lambda_n[2];
                 for (int c = 0; c < 6; c++)
                     f += M3[6 * r + c] * A[c];
                 F[r] = f;

@@ -47,7 +47,7 @@ cs_cable_dense_t *cs_cable_dense_new(const cs_cable_model_t *m)
     if (!d)
         return NULL;
     const size_t n = (size_t)m->n, N = 2 * n;
-    double **const slots[] = {&d->M,  &d->rhs0, &d->J,  &d->JP,   &d->B, &d->Y,  &d->a1,  &d->a2, &d->u,
+    double **const slots[] = {&d->M,  &d->rhs0, &d->J,  &d->JP,   &d->B, &d->Y,  &d->a1,  &d->a2,     &d->u,
                               &d->om, &d->al0,  &d->ud, &d->udd0, &d->Q, &d->vQ, &d->aQ0, &d->tension};
     const size_t lens[] = {N * N, N,     3 * N, 3 * N, 3 * N,       3 * N,       3 * n,       3 * n, 3 * n,
                            3 * n, 3 * n, 3 * n, 3 * n, 3 * (n + 1), 3 * (n + 1), 3 * (n + 1), n};

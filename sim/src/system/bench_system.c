@@ -93,13 +93,15 @@ static void long_cable(double rk4_dt_s)
     cs_system_model_t m;
     cs_system_model_default(&m, n);
     cs_system_t *start = cs_system_new(&m, err, sizeof err);
-    if (!start || cs_system_init_continuum(start, 1600 * FT_M, 6 * FT_M, 50.0, 70 * LBF_N, err, sizeof err) != 0) {
+    if (!start ||
+        cs_system_init_continuum(start, 1600 * FT_M, 6 * FT_M, 50.0, 70 * LBF_N, err, sizeof err) != 0) {
         fprintf(stderr, "n=1000: %s\n", err);
         cs_system_free(start);
         return;
     }
     const int ticks = (int)lround(t_end / 0.1);
-    double *tension[2] = {calloc((size_t)ticks + 1, sizeof(double)), calloc((size_t)ticks + 1, sizeof(double))};
+    double *tension[2] = {calloc((size_t)ticks + 1, sizeof(double)),
+                          calloc((size_t)ticks + 1, sizeof(double))};
     double cpu[2] = {0, 0};
     const int integ[2] = {CS_INTEGRATOR_RK4, m.integrator};
     const double dts[2] = {rk4_dt_s, m.dt_s};
@@ -137,7 +139,8 @@ static void long_cable(double rk4_dt_s)
         moved = fmax(moved, fabs(tension[0][i] - tension[0][0]));
     }
     rms = sqrt(rms / (ticks + 1));
-    printf("\nn = 1000 at 1600 ft, 60 s from the continuum shape (fixed commands; the tension moves up to %.1f N):\n",
+    printf("\nn = 1000 at 1600 ft, 60 s from the continuum shape (fixed commands; the tension moves up to "
+           "%.1f N):\n",
            moved);
     printf("| integrator | dt | CPU s | RTF | tension RMS difference | max relative difference |\n");
     printf("|---|---:|---:|---:|---:|---:|\n");
@@ -157,9 +160,10 @@ static void implicit_table(double min_time)
     static const int ns[] = {10, 20, 50, 100, 200, 400, 1000};
     const int k = sizeof ns / sizeof ns[0];
     result_t x[sizeof ns / sizeof ns[0]], si[sizeof ns / sizeof ns[0]];
-    printf("Stiff-stable steps at dt = 0.1 s (one per control tick) at the operating point (1600 ft, 6 ft/s,\n"
-           "70 lb): extrapolated (the default, 3 cable evaluations per step) and semi-implicit (1). CPU time\n"
-           "of this process; real-time factor = 0.1 s / CPU time per step.\n\n");
+    printf(
+        "Stiff-stable steps at dt = 0.1 s (one per control tick) at the operating point (1600 ft, 6 ft/s,\n"
+        "70 lb): extrapolated (the default, 3 cable evaluations per step) and semi-implicit (1). CPU time\n"
+        "of this process; real-time factor = 0.1 s / CPU time per step.\n\n");
     printf("| n | extrapolated us/step | RTF | lambda iterations/step | semi-implicit us/step | RTF |\n");
     printf("|---:|---:|---:|---:|---:|---:|\n");
     for (int i = 0; i < k; i++) {

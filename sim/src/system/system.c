@@ -66,7 +66,8 @@ static int model_check(const cs_system_model_t *m, char *err, size_t err_len)
         return -1;
     }
     CHECK(isfinite(m->dt_s) && m->dt_s >= CS_DT_MIN_S * (1.0 - 1e-9),
-          "dt_s must be at least %g s (the lower bound: below it round-off, not the step, sets the error), got %g",
+          "dt_s must be at least %g s (the lower bound: below it round-off, not the step, sets the error), "
+          "got %g",
           CS_DT_MIN_S, m->dt_s);
     CHECK(m->dt_s <= CS_DT_MAX_S * (1.0 + 1e-9),
           "dt_s must be at most %g s (the upper bound: the control period), got %g", CS_DT_MAX_S, m->dt_s);
@@ -169,22 +170,23 @@ int cs_system_dt_check(double dt_s, double *snapped_s, char *err, size_t err_len
         return -1;
     }
     if (dt_s > CS_DT_MAX_S * (1.0 + 1e-9)) {
-        set_err(err, err_len, "dt %g s is above the upper bound %g s (the control period)", dt_s, CS_DT_MAX_S);
+        set_err(err, err_len, "dt %g s is above the upper bound %g s (the control period)", dt_s,
+                CS_DT_MAX_S);
         return -1;
     }
     const double steps = CS_DT_MAX_S / dt_s, k = floor(steps + 0.5);
     if (fabs(steps - k) > 1e-5 * steps) {
         const double lo = floor(steps), hi = lo + 1.0;
-        set_err(err, err_len,
-                "dt %.9g s does not divide the %g s control period; the nearest steps that do are %g s and %g s",
-                dt_s, CS_DT_MAX_S, CS_DT_MAX_S / hi, CS_DT_MAX_S / lo);
+        set_err(
+            err, err_len,
+            "dt %.9g s does not divide the %g s control period; the nearest steps that do are %g s and %g s",
+            dt_s, CS_DT_MAX_S, CS_DT_MAX_S / hi, CS_DT_MAX_S / lo);
         return -1;
     }
     if (snapped_s)
         *snapped_s = CS_DT_MAX_S / k;
     return 0;
 }
-
 
 /* ---- life cycle ----------------------------------------------------------- */
 
@@ -418,7 +420,8 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
         /* the semi-implicit step's e at its end, as the k-term assumed it:
          * e_1 = e + h (e' + h e''), e'' = a_P - a_target */
         for (int i = 0; i < 3; i++) {
-            const double aP = G[i] + H[3 * i] * lambda[0] + H[3 * i + 1] * lambda[1] + H[3 * i + 2] * lambda[2];
+            const double aP =
+                G[i] + H[3 * i] * lambda[0] + H[3 * i + 1] * lambda[1] + H[3 * i + 2] * lambda[2];
             s->e_pred[i] = e[i] + h * (ed[i] + h * (aP - a[i]));
         }
     }
@@ -540,7 +543,9 @@ static int euler_substep(cs_system_t *s, double h)
     if (deriv(s, s->t, x, dx, l, e, &s->iters_step, &uo, h) != 0)
         return -1;
     /* velocity pairs (position index, velocity index, count) */
-    const int pairs[4][3] = {{IX_SHIP_X, IX_SHIP_V, 1}, {IX_SCOPE, IX_RATE, 1}, {IX_Q, IX_QD(n), 2 * n},
+    const int pairs[4][3] = {{IX_SHIP_X, IX_SHIP_V, 1},
+                             {IX_SCOPE, IX_RATE, 1},
+                             {IX_Q, IX_QD(n), 2 * n},
                              {IX_UPOS(n), IX_UVEL(n), 3}};
     for (int p = 0; p < 4; p++)
         for (int i = 0; i < pairs[p][2]; i++) {

@@ -44,7 +44,7 @@ struct cs_system {
     int have_k1;
     /* results of the evaluation at x (end of the last step) */
     double lambda[3], e[3];
-    double e_pred[3]; /* the semi-implicit step's e at its end, linearized */
+    double e_pred[3];        /* the semi-implicit step's e at its end, linearized */
     double lambda_static[3]; /* at the end of the last relaxation */
     cs_uuv_out_t uuv;
     int iters_step, failures;

@@ -53,9 +53,9 @@ void cs_uuv_eval(const cs_uuv_model_t *m, const cs_uuv_state_t *s, double speed_
     out->vertical_force_n = fv;
     out->acc_mps2[2] = (fv - m->vertical_drag_coeff_n_per_mps2 * v[2] * fabs(v[2]) + fz) / mass;
     out->dacc_dlambda[2] = -(1.0 - (out->vertical_saturated ? 0.0 : ff)) / mass;
-    out->dacc_dvel[2] =
-        -((out->vertical_saturated ? 0.0 : m->depth_kd) + 2.0 * m->vertical_drag_coeff_n_per_mps2 * fabs(v[2])) /
-        mass;
+    out->dacc_dvel[2] = -((out->vertical_saturated ? 0.0 : m->depth_kd) +
+                          2.0 * m->vertical_drag_coeff_n_per_mps2 * fabs(v[2])) /
+                        mass;
     out->depth_int_rate = m->depth_ki > 0.0 ? ez + (fv - uz) / (m->depth_ki * m->antiwindup_time_s) : 0.0;
 
     /* Lateral: no control; drag and the cable only. */
