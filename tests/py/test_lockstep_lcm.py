@@ -21,16 +21,19 @@ import cablemgr
 # relaxation, so its first tick comes soonest.
 DEPLOY = SCENARIOS / "stationkeep.ini"
 SHORT_S = 30  # simulated seconds of the short runs: 301 ticks
+# Tests that act on a run while it runs pin the explicit reference integrator at
+# 20 ms: the default (one step per control tick) finishes 900 s in about a second.
+PACED = ("--integrator", "rk4", "--dt", "0.02")
 STALE_PERIODS = 5  # the firmware's default stale_periods (cm_params_default)
 CM_ST_TENSION_STALE = 1 << 1
 CM_ST_SAFE_HOLD = 1 << 12
 
 
-def run_inproc(tmp_path, duration_s=SHORT_S):
+def run_inproc(tmp_path, duration_s=SHORT_S, paced=False):
     need_programs()
     out = tmp_path / "inproc"
     r = subprocess.run([str(CABLESIM), "run", str(DEPLOY), "--out", str(out), "--quiet", "--duration",
-                        str(duration_s)], capture_output=True, text=True, timeout=120)
+                        str(duration_s), *(PACED if paced else ())], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     return out
 
@@ -89,7 +92,7 @@ def test_lossy_wire_still_byte_identical(tmp_path, procs, lcm_url):
 def test_controller_killed_mid_run(tmp_path, procs, lcm_url):
     node = procs.node(lcm_url, DEPLOY)
     out = tmp_path / "lcm"
-    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url)
+    sim = procs.sim(DEPLOY, out, *PACED, "--transport", "lcm", "--lcm-url", lcm_url)
     time.sleep(1.5)
     assert sim.poll() is None, sim.log.read_text()
     node.kill()
@@ -147,10 +150,10 @@ def test_simulator_stops_node_holds_winch(tmp_path, procs, lcm_url, how):
     it was and stays byte-identical to the in-process run."""
     stale_ms = 300
     duration_s = 300
-    ref = run_inproc(tmp_path, duration_s) if how == "pause" else None
+    ref = run_inproc(tmp_path, duration_s, paced=True) if how == "pause" else None
     node = procs.node(lcm_url, DEPLOY, "--stale-ms", stale_ms)
     out = tmp_path / "lcm"
-    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s)
+    sim = procs.sim(DEPLOY, out, *PACED, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s)
     time.sleep(0.7)
     assert sim.poll() is None, sim.log.read_text()
     sim.send_signal(signal.SIGSTOP if how == "pause" else signal.SIGKILL)
@@ -295,13 +298,13 @@ def test_second_simulator_on_the_same_bus_is_refused(tmp_path, procs, lcm_url):
     """A second simulator on a live run's URL gets no answers and stops with
     a clear error; the live run is not disturbed."""
     duration_s = 300
-    ref = run_inproc(tmp_path, duration_s)
+    ref = run_inproc(tmp_path, duration_s, paced=True)
     node = procs.node(lcm_url, DEPLOY)
-    first = procs.sim(DEPLOY, tmp_path / "first", "--duration", duration_s, "--transport", "lcm", "--lcm-url",
+    first = procs.sim(DEPLOY, tmp_path / "first", *PACED, "--duration", duration_s, "--transport", "lcm", "--lcm-url",
                       lcm_url, log_name="first.log")
     time.sleep(0.5)
     assert first.poll() is None
-    second = procs.sim(DEPLOY, tmp_path / "second", "--transport", "lcm", "--lcm-url", lcm_url,
+    second = procs.sim(DEPLOY, tmp_path / "second", *PACED, "--transport", "lcm", "--lcm-url", lcm_url,
                        log_name="second.log")
     assert second.wait(timeout=10) == 1
     assert "no command for seq 0 from the controller" in second.log.read_text()
@@ -320,7 +323,7 @@ def test_sigint_while_waiting_for_a_paused_controller(tmp_path, procs, lcm_url):
     node = procs.node(lcm_url, DEPLOY)
     out = tmp_path / "lcm"
     # A long reply timeout: giving up on the controller would take 10 s.
-    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 300,
+    sim = procs.sim(DEPLOY, out, *PACED, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 300,
                     "--lcm-timeout-ms", 2000)
     time.sleep(1.0)
     assert sim.poll() is None, sim.log.read_text()

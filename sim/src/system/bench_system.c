@@ -82,9 +82,10 @@ static result_t run(int n, int dense, double min_time_s)
     return run_with(n, dense, CS_INTEGRATOR_RK4, 0.005, min_time_s);
 }
 
-/* n = 1000 at 1600 ft from the continuum shape, 60 s at fixed commands: the
- * default integrator against RK4 at a fine step from the same start. Prints
- * CPU time, real-time factor and the tension difference. */
+/* n = 1000 at 1600 ft from the continuum shape, 60 s of a deployment's start
+ * (the winch paying out at 0.3 m/s, the vehicle 0.3 m/s faster than the
+ * ship): the default integrator against RK4 at a fine step from the same
+ * start. Prints CPU time, real-time factor and the tension difference. */
 static void long_cable(double rk4_dt_s)
 {
     const int n = 1000;
@@ -115,6 +116,8 @@ static void long_cable(double rk4_dt_s)
             cs_system_free(s);
             goto done;
         }
+        const cs_system_cmd_t cmd = {6 * FT_M, 0.3, 6 * FT_M + 0.3, 50.0};
+        cs_system_set_cmd(s, &cmd);
         const long per_tick = lround(0.1 / dts[k]);
         const double t0 = now_s();
         for (int i = 0; i <= ticks; i++) {
@@ -139,8 +142,8 @@ static void long_cable(double rk4_dt_s)
         moved = fmax(moved, fabs(tension[0][i] - tension[0][0]));
     }
     rms = sqrt(rms / (ticks + 1));
-    printf("\nn = 1000 at 1600 ft, 60 s from the continuum shape (fixed commands; the tension moves up to "
-           "%.1f N):\n",
+    printf("\nn = 1000 at 1600 ft, 60 s from the continuum shape, paying out at 0.3 m/s with the vehicle "
+           "0.3 m/s faster than the ship (the tension moves up to %.1f N):\n",
            moved);
     printf("| integrator | dt | CPU s | RTF | tension RMS difference | max relative difference |\n");
     printf("|---|---:|---:|---:|---:|---:|\n");
@@ -249,6 +252,10 @@ static double fit_exponent(const int *n, const result_t *r, int k)
 
 int main(int argc, char **argv)
 {
+    if (argc > 1 && !strcmp(argv[1], "long")) {
+        long_cable(argc > 2 ? atof(argv[2]) : 0.002);
+        return 0;
+    }
     double min_time = argc > 1 ? atof(argv[1]) : 0.5;
     static const int ns[] = {10, 20, 50, 100, 200, 400};
     const int k = sizeof ns / sizeof ns[0];
