@@ -836,10 +836,72 @@ static void test_bad_model_rejected(void **st)
     assert_non_null(strstr(err, "dt_s"));
 }
 
+/* The step's rule (cs_system_dt_check, used by the scenario reader and
+ * cablesim --dt): the bounds named, a step that does not divide the control
+ * period refused with the two nearest that do, and every step the program
+ * prints accepted as printed. */
+static void test_dt_rule(void **st)
+{
+    (void)st;
+    double snapped = 0.0;
+    char msg[200];
+    assert_int_equal(cs_system_dt_check(1e-9, &snapped, msg, sizeof msg), -1);
+    printf("dt 1e-9: %s\n", msg);
+    assert_non_null(strstr(msg, "lower bound 0.0001 s"));
+    assert_int_equal(cs_system_dt_check(0.2, &snapped, msg, sizeof msg), -1);
+    printf("dt 0.2: %s\n", msg);
+    assert_non_null(strstr(msg, "upper bound 0.1 s (the control period)"));
+    assert_int_equal(cs_system_dt_check(NAN, &snapped, msg, sizeof msg), -1);
+    assert_int_equal(cs_system_dt_check(-0.01, &snapped, msg, sizeof msg), -1);
+    /* the advice the issue found refused (2.785 / rate printed to 4 digits) */
+    assert_int_equal(cs_system_dt_check(0.01429, &snapped, msg, sizeof msg), -1);
+    printf("dt 0.01429: %s\n", msg);
+    assert_non_null(strstr(msg, "0.0142857 s and 0.0166667 s"));
+    /* the nearest steps it names are accepted as printed, and snapped exactly */
+    assert_int_equal(cs_system_dt_check(0.0142857, &snapped, msg, sizeof msg), 0);
+    assert_true(snapped == 0.1 / 7);
+    assert_int_equal(cs_system_dt_check(0.0125, &snapped, msg, sizeof msg), 0);
+    assert_true(snapped == 0.1 / 8);
+    assert_int_equal(cs_system_dt_check(1e-4, &snapped, msg, sizeof msg), 0);
+    assert_int_equal(cs_system_dt_check(0.1, &snapped, msg, sizeof msg), 0);
+    /* the summary's advice: the largest exactly printing divisor below the limit */
+    assert_true(cs_system_dt_advice(2.785 / 200.0) == 0.0125);
+    assert_true(cs_system_dt_advice(0.1) == 0.1);
+    assert_true(cs_system_dt_advice(0.03) == 0.025);
+    assert_true(cs_system_dt_advice(5e-5) == 0.0);
+    for (double lim = 1e-4; lim <= 0.1; lim *= 1.07) {
+        char text[32];
+        snprintf(text, sizeof text, "%g", cs_system_dt_advice(lim));
+        assert_int_equal(cs_system_dt_check(atof(text), NULL, NULL, 0), 0);
+    }
+    /* and the model refuses what the rule refuses, naming the bound */
+    cs_system_model_t m;
+    cs_system_model_default(&m, 10);
+    m.dt_s = 1e-9;
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "at least 0.0001 s"));
+    m.dt_s = 0.5;
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "at most 0.1 s"));
+    cs_system_model_default(&m, 10);
+    m.integrator = 7;
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "integrator"));
+    cs_system_model_default(&m, 10);
+    m.dense_oracle = 1;
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "rk4"));
+    assert_int_equal(cs_integrator_from_name("extrapolated"), CS_INTEGRATOR_EXTRAPOLATED);
+    assert_int_equal(cs_integrator_from_name("rk4"), CS_INTEGRATOR_RK4);
+    assert_int_equal(cs_integrator_from_name("semi-implicit"), CS_INTEGRATOR_SEMI_IMPLICIT);
+    assert_int_equal(cs_integrator_from_name("euler"), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_model_rejected),
+        cmocka_unit_test(test_dt_rule),
         cmocka_unit_test(test_init_steady_errors),
         cmocka_unit_test(test_catenary),
         cmocka_unit_test(test_critical_angle),

@@ -66,7 +66,7 @@ static int model_check(const cs_system_model_t *m, char *err, size_t err_len)
         return -1;
     }
     CHECK(isfinite(m->dt_s) && m->dt_s >= CS_DT_MIN_S * (1.0 - 1e-9),
-          "dt_s must be at least %g s (the lower bound: below it round-off, not the step, sets the error), "
+          "dt_s must be at least %g s (the lower bound: finer steps gain nothing measurable), "
           "got %g",
           CS_DT_MIN_S, m->dt_s);
     CHECK(m->dt_s <= CS_DT_MAX_S * (1.0 + 1e-9),
@@ -164,8 +164,8 @@ int cs_system_dt_check(double dt_s, double *snapped_s, char *err, size_t err_len
     }
     if (dt_s < CS_DT_MIN_S * (1.0 - 1e-9)) {
         set_err(err, err_len,
-                "dt %g s is below the lower bound %g s (a finer step is lost in round-off and takes "
-                "more than 10^7 steps for a 900 s run)",
+                "dt %g s is below the lower bound %g s (a finer step gains nothing measurable here and "
+                "takes more than 10^7 steps for a 900 s run)",
                 dt_s, CS_DT_MIN_S);
         return -1;
     }
