@@ -66,7 +66,7 @@ class Ship:
                 return None
             got.append((m.arbitration_id, bytes(m.data)))
             if m.arbitration_id == cmcan.DB.get_message_by_name("Heartbeat").frame_id:
-                cmd, hb = cmcan.command_from_frames(got[-4:])
+                cmd, hb = cmcan.command_from_frames(got[-len(cmcan.CTRL_ORDER):])
                 got = []
                 if cmd.get("seq") == seq and not cmd.get("watchdog"):
                     return cmd, hb
@@ -101,7 +101,9 @@ def controller(channel, idle_s):
         ship = held.get("SensorWinch", {}).get("ShipSpeedMmps", 0)
         cmd = dict(seq=seq, payout_rate_cmd_umps=0, vehicle_speed_cmd_umps=ship * 1000, mode=0, status=0,
                    scope_goal_mm=held.get("SensorWinch", {}).get("ScopeMm", 0), tension_goal_cn=0)
-        for f in cmcan.ctrl_tick_frames(tx, cmd):
+        # A scripted controller runs whatever the ship side says it runs: echo its digest.
+        digest = held.get("SimParams", {}).get("SimParamsDigest", 0)
+        for f in cmcan.ctrl_tick_frames(tx, cmd, params_digest=digest):
             bus.send(to_msg(*f))
         held = {}
         n += 1

@@ -5,8 +5,11 @@
 #include <string.h>
 
 #include "cablemgr/cablemgr.h"
+#include "cablesim/envelope.h"
+#include "cablesim/goal_check.h"
 #include "cablesim/loop.h"
 #include "cablesim/scenario_ctrl.h"
+#include "cablesim/summary.h"
 #include "transport.h"
 
 static volatile sig_atomic_t stop_signal;
@@ -18,18 +21,23 @@ static void on_signal(int sig)
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "usage: cablesim run SCENARIO --out DIR [--transport NAME] [--n N] [--dt S] [--integrator NAME] "
-            "[--duration S] [--quiet] "
-            "[--realtime]\n"
-            "       cablesim --help\n"
-            "\n"
-            "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
-            "Writes DIR/timeseries.csv, DIR/shapes.csv and DIR/summary.txt.\n"
-            "\n"
-            "  SCENARIO         INI scenario file (see sim/scenarios/)\n"
-            "  --out DIR        output directory (created if missing)\n"
-            "  --transport T    how the controller is reached:\n");
+    fprintf(f, "usage: cablesim run SCENARIO --out DIR [--force] [--expect VERDICT] [--strict]\n"
+               "                    [--transport NAME] [--n N] [--dt S] [--integrator NAME] [--duration S]\n"
+               "                    [--quiet] [--realtime]\n"
+               "       cablesim envelope SCENARIO --out DIR [options]   (cablesim envelope --help)\n"
+               "       cablesim --help\n"
+               "\n"
+               "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
+               "Writes DIR/timeseries.csv, DIR/shapes.csv, DIR/summary.txt and DIR/summary.json.\n"
+               "\n"
+               "  SCENARIO         INI scenario file (see sim/scenarios/)\n"
+               "  --out DIR        output folder: created if missing, must be empty otherwise\n"
+               "  --force          replace an earlier run's folder: its files are removed first\n"
+               "  --expect V       exit 3 unless the run completes with the verdict V (settled,\n"
+               "                   not_settled, never_auto, command_rejected, fault)\n"
+               "  --strict         goals the controller will reject, or that the vehicle cannot hold in\n"
+               "                   a steady tow, are errors (nothing is run), not warnings\n"
+               "  --transport T    how the controller is reached:\n");
     for (int i = 0; i < CS_N_TRANSPORTS; i++) {
         fprintf(f, "                     %-8s %s\n", CS_TRANSPORTS[i].name, CS_TRANSPORTS[i].help);
         for (int j = 0; CS_TRANSPORTS[i].flags[j]; j++)
@@ -44,12 +52,13 @@ static void usage(FILE *f)
                "                   explicit reference; needs dt <= 0.02 s) (overrides [run] integrator)\n"
                "  --duration S     simulated time in s, > 0 (overrides [run] duration_s)\n"
                "  --quiet          no progress line and no summary on stdout\n"
-               "  --realtime       (--transport can) pace the run to the wall clock at the control\n"
+               "  --realtime       (--transport can, pil) pace the run to the wall clock at the control\n"
                "                   period, as a real winch controller on its own timer needs: use the\n"
                "                   latest valid command at each tick; count late, missing and\n"
                "                   rejected commands and overruns (on stderr at the end)\n"
                "\n"
-               "Exit status: 0 done, 1 error, 2 bad command line, 130/143 stopped by SIGINT/SIGTERM.\n");
+               "Exit status: 0 done, 1 error, 2 bad command line, 3 not the --expect verdict,\n"
+               "4 summary not written (its text on stderr), 130/143 stopped by SIGINT/SIGTERM.\n");
 }
 
 static int bad_usage(const char *fmt, const char *arg)
@@ -77,13 +86,18 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc < 2)
-        return bad_usage("no command given (expected 'run')%s", "");
+        return bad_usage("no command given (expected 'run' or 'envelope')%s", "");
+    if (!strcmp(argv[1], "envelope"))
+        return cs_envelope_main(argc - 1, argv + 1);
     if (strcmp(argv[1], "run"))
-        return bad_usage("unknown command '%s' (expected 'run')", argv[1]);
+        return bad_usage("unknown command '%s' (expected 'run' or 'envelope')", argv[1]);
 
     const char *scenario_path = NULL, *out_dir = NULL, *transport_name = "inproc";
     const char *n_arg = NULL, *duration_arg = NULL, *dt_arg = NULL, *integrator_arg = NULL;
     int quiet = 0;
+    /* output and verdict flags */
+    int force = 0, strict = 0;
+    const char *expect = NULL;
     cs_transport_args_t targs;
     memset(&targs, 0, sizeof targs);
     for (int i = 2; i < argc; i++) {
@@ -94,6 +108,21 @@ int main(int argc, char **argv)
         }
         if (!strcmp(a, "--quiet")) {
             quiet = 1;
+            continue;
+        }
+        /* output and verdict flags */
+        if (!strcmp(a, "--force") || !strcmp(a, "--strict")) {
+            *(a[2] == 'f' ? &force : &strict) = 1;
+            continue;
+        }
+        if (!strcmp(a, "--expect")) {
+            if (i + 1 >= argc)
+                return bad_usage("option '%s' needs a value", a);
+            expect = argv[++i];
+            if (cs_verdict_parse(expect) < 0)
+                return bad_usage("--expect '%s' is not a verdict (settled, not_settled, never_auto, "
+                                 "command_rejected, fault)",
+                                 expect);
             continue;
         }
         if (!strcmp(a, "--realtime")) {
@@ -147,7 +176,8 @@ int main(int argc, char **argv)
     if (!tr)
         return bad_usage("unknown transport '%s'", transport_name);
     for (int i = 0; i < targs.n_opts; i++) {
-        int ok = !strcmp(targs.opt_name[i], "--realtime") && !strcmp(tr->name, "can");
+        int ok = !strcmp(targs.opt_name[i], "--realtime") &&
+                 (!strcmp(tr->name, "can") || !strcmp(tr->name, "pil"));
         for (int j = 0; tr->flags[j]; j++)
             ok |= !strcmp(tr->flags[j], targs.opt_name[i]);
         if (!ok)
@@ -189,9 +219,25 @@ int main(int argc, char **argv)
             return bad_usage("--duration '%s' is not a time in s in (0, 1e6]", duration_arg);
         sc.duration_s = v;
     }
+    /* goals the controller will reject: warnings, errors under --strict */
+    if (cs_scenario_check_goals(scenario_path, &sc, &params, strict, stderr, err, sizeof err) < 0) {
+        fprintf(stderr, "cablesim: %s\n", err);
+        return 1;
+    }
+
+    /* Every goal the run will command in AUTO, against the steady tow. */
+    if (cs_goals_check(scenario_path, &sc, &params, stderr,
+                       strict ? "cablesim: error: infeasible goal: "
+                              : "cablesim: warning: infeasible goal: ") > 0 &&
+        strict) {
+        fprintf(stderr, "cablesim: nothing run (--strict)\n");
+        return 1;
+    }
 
     targs.params = &params;
+    targs.params_source = scenario_path;
     targs.stop = &stop_signal;
+    targs.out_dir = out_dir;
     cs_link_t *link = tr->open(&targs, err, sizeof err);
     if (!link) {
         fprintf(stderr, "cablesim: transport %s: %s\n", tr->name, err);
@@ -204,8 +250,10 @@ int main(int argc, char **argv)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    /* a file-size limit is an I/O error (EFBIG) that the run reports, not a kill */
+    signal(SIGXFSZ, SIG_IGN);
 
-    const cs_loop_args_t args = {scenario_path, &sc, link, out_dir, quiet, &stop_signal};
+    const cs_loop_args_t args = {scenario_path, &sc, link, out_dir, quiet, &stop_signal, force, expect};
     int rc = cs_run_loop(&args);
     link->close(link->ctx);
     return rc;

@@ -73,6 +73,8 @@ static void tick(run_t *r, uint32_t k, const cm_operator_t *op, cs_system_obs_t 
     cs_system_set_cmd(r->sys, &c);
     cs_summary_add(&r->sum, obs->t_s, obs->scope_m, si.scope_goal_m, obs->tension_n, si.tension_goal_n,
                    obs->constraint_error_m, obs->lambda_iterations, obs->lambda_failures);
+    /* the goals in force are the operator's (both overridden, as given) */
+    cs_summary_add_controller(&r->sum, cmd.mode, cmd.status, 1, NULL);
     for (long i = 0; i < r->steps_per_tick; i++)
         if (cs_system_step(r->sys, err, sizeof err) != 0)
             fail_msg("t = %.1f s: %s", obs->t_s, err);

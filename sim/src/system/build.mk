@@ -21,3 +21,12 @@ bench-integrators: $(BIN)/cablesim | $(STAMP)
 bench-accuracy: $(BIN)/cablesim | $(STAMP)
 	BIN=$(BIN) bash tools/bench_accuracy.sh
 endif
+
+# The steady start's benchmark.
+ifneq ($(wildcard sim/src/cable/build.mk),)
+$(call host_program,bench-steady,sim/src/system/bench_steady.c,cablesim_sys cablesim_cable)
+BENCH_GOALS += bench-steady
+.PHONY: bench-steady
+bench-steady: $(BIN)/bench-steady
+	$(BIN)/bench-steady
+endif

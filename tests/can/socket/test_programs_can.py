@@ -15,8 +15,12 @@ from conftest import BIN, ROOT
 
 CABLESIM = os.path.join(BIN, "cablesim")
 NODE = os.path.join(BIN, "cablemgr-node")
-DEPLOY = os.path.join(ROOT, "sim", "scenarios", "deploy.ini")
-SHORT_S = "30"  # simulated seconds: 301 ticks
+# Station keeping starts from a straight cable, not from the steady-state
+# relaxation the deployment case runs first (2 s on the host at n = 10, many
+# times that in the emulated guest): every property tested here (lockstep,
+# faults, identity, real time) is the same for any scenario.
+SCEN = os.path.join(ROOT, "sim", "scenarios", "stationkeep.ini")
+SHORT_S = "10"  # simulated seconds: 101 ticks
 STALE_PERIODS = 5  # the firmware's default stale_periods (cm_params_default)
 CM_ST_TENSION_STALE = 1 << 1  # cm_status.h
 CM_ST_SAFE_HOLD = 1 << 12
@@ -41,18 +45,18 @@ def stop_node(p):
     return p.stderr.read()
 
 
-# n = 10 rods: the property under test does not depend on n, and the initial
-# steady state costs far less under emulation.
+# n = 10 rods: the property under test does not depend on n, and each step
+# costs less under emulation.
 N_RODS = ["--n", "10"]
 
 
 def sim(out, *args, timeout=400):
-    return subprocess.run([CABLESIM, "run", DEPLOY, "--out", str(out), "--quiet", *N_RODS, *args],
+    return subprocess.run([CABLESIM, "run", SCEN, "--out", str(out), "--quiet", *N_RODS, *args],
                           capture_output=True, text=True, timeout=timeout)
 
 
 def sim_bg(out, *args, **kw):
-    return subprocess.Popen([CABLESIM, "run", DEPLOY, "--out", str(out), "--quiet", *N_RODS, *args], **kw)
+    return subprocess.Popen([CABLESIM, "run", SCEN, "--out", str(out), "--quiet", *N_RODS, *args], **kw)
 
 
 def wait_rows(csv, n, timeout=300):
@@ -78,16 +82,16 @@ def test_cablesim_over_can_is_byte_identical_to_inproc(canif, tmp_path):
         log = stop_node(node)
     assert sha(out / "timeseries.csv") == sha(ref / "timeseries.csv")
     assert sha(out / "shapes.csv") == sha(ref / "shapes.csv")
-    assert "301 ticks received" in log, log
+    assert "101 ticks received" in log, log
     assert re.search(r"rejected frames: dlc 0, crc 0, counter 0, range 0, stale 0, unknown 0", log), log
-    assert "301 ticks" in r.stderr and "0 retransmissions" in r.stderr, r.stderr
+    assert "101 ticks" in r.stderr and "0 retransmissions" in r.stderr, r.stderr
 
 
 def test_controller_killed_mid_run(canif, tmp_path):
     node = start_node(canif)
     out = tmp_path / "killed"
     p = sim_bg(out, "--duration", "600", "--transport", "can", "--can-if", canif, "--can-timeout-ms", "300",
-               stderr=subprocess.PIPE, text=True)
+               "--can-silence-ms", "1200", stderr=subprocess.PIPE, text=True)
     try:
         wait_rows(out / "timeseries.csv", 20)
         node.kill()
@@ -99,9 +103,10 @@ def test_controller_killed_mid_run(canif, tmp_path):
         p.kill()
         p.wait()
     assert p.returncode == 1
-    m = re.search(r"no command for seq (\d+) from the controller on CAN " + canif, err)
+    m = re.search(r"no command for seq (\d+) from the controller on CAN " + canif + " after 4 sends 300 ms apart",
+                  err)
     assert m, err
-    assert elapsed < 2.0, "cablesim took %.2f s to give up" % elapsed
+    assert elapsed < 3.0, "cablesim took %.2f s to give up" % elapsed
     rows = (out / "timeseries.csv").read_text().splitlines()
     assert len(rows) - 1 == int(m.group(1)), "rows up to the last answered tick, flushed"
 
@@ -109,7 +114,7 @@ def test_controller_killed_mid_run(canif, tmp_path):
 def test_sigint_while_waiting_for_a_paused_controller(canif, tmp_path):
     """Ctrl-C while cablesim waits on CAN for a (paused) node: a clean stop
     (130, INTERRUPTED, every logged row complete), not a lost-controller error
-    after the retries (4 sends of 5 s here)."""
+    after the retries (2 sends of 5 s here)."""
     node = start_node(canif)
     out = tmp_path / "sigint"
     p = sim_bg(out, "--duration", "600", "--transport", "can", "--can-if", canif, "--can-timeout-ms", "5000",
@@ -165,7 +170,7 @@ def test_simulator_stops_node_holds_winch(canif, tmp_path):
                 continue
             frames.append((m.arbitration_id, bytes(m.data)))
             if cmcan.DB.get_message_by_frame_id(m.arbitration_id).name == "Status":
-                cmd, _ = cmcan.command_from_frames(frames[-3:])
+                cmd, _ = cmcan.command_from_frames(frames[-(len(cmcan.CTRL_ORDER) - 1):])
                 if cmd["watchdog"]:
                     watchdog.append((time.monotonic() - t_quiet, cmd))
     finally:
@@ -217,6 +222,15 @@ def test_realtime_without_controller_holds_safe_and_counts_missing(canif, tmp_pa
     r = sim(tmp_path / "rt0", "--duration", "1", "--transport", "can", "--can-if", canif, "--realtime")
     assert r.returncode == 0, r.stderr
     assert re.search(r"commands on time 0, late 0, missing 11", r.stderr), r.stderr
+    # The one safe command of the core (cm_safe_command), the same as the
+    # firmware's own: winch held, mode OFF, SAFE_HOLD, no goals. (The link's
+    # own copy had status 0 and the scope as its goal.)
+    rows = (tmp_path / "rt0" / "timeseries.csv").read_text().splitlines()
+    cols = rows[0].split(",")
+    for line in rows[1:]:
+        v = line.split(",")
+        assert float(v[cols.index("payout_rate_cmd_mps")]) == 0 and v[cols.index("mode")] == "0", line
+        assert int(v[cols.index("status")]) & CM_ST_SAFE_HOLD and float(v[cols.index("scope_cmd_m")]) == 0, line
 
 
 def test_command_lines_validated(canif, tmp_path):
@@ -300,7 +314,8 @@ def test_realtime_counts_and_holds_the_latest_valid_command(canif, tmp_path):
         held, pending = {}, None
 
         def send(cmd):
-            for fid, data in cmcan.ctrl_tick_frames(tx, cmd):
+            # a scripted controller: echoes the simulator's parameter digest
+            for fid, data in cmcan.ctrl_tick_frames(tx, cmd, params_digest=held["SimParams"]["SimParamsDigest"]):
                 bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False))
 
         try:
@@ -328,7 +343,8 @@ def test_realtime_counts_and_holds_the_latest_valid_command(canif, tmp_path):
                 elif k == future_k:
                     send(dict(cmd, seq=k + 50, payout_rate_cmd_umps=bad_payout["future"]))
                 elif k == corrupt_k:
-                    frames = cmcan.ctrl_tick_frames(tx, dict(cmd, payout_rate_cmd_umps=bad_payout["corrupt"]))
+                    frames = cmcan.ctrl_tick_frames(tx, dict(cmd, payout_rate_cmd_umps=bad_payout["corrupt"]),
+                                                    params_digest=held["SimParams"]["SimParamsDigest"])
                     fid, data = frames[0]
                     frames[0] = (fid, bytes([data[0] ^ 0x5A]) + data[1:])  # bad CRC
                     # The frame never counted: the next WinchVehicleCmd reuses its counter.
@@ -422,3 +438,76 @@ def test_can_equals_lcm_equals_inproc(canif, tmp_path):
     hashes = {t: sha(tmp_path / t / "timeseries.csv") for t in ("inproc", "lcm", "can")}
     assert len(set(hashes.values())) == 1, (hashes, lcm_log, can_log)
     assert len((tmp_path / "can" / "timeseries.csv").read_text().splitlines()) == 102
+
+
+def rearm_scenario(tmp_path, rearm_s):
+    p = tmp_path / "rearm.ini"
+    with open(SCEN) as f:
+        text = f.read()
+    p.write_text(text.rstrip("\n") + "\nat = %d mode=auto scope_goal_m=487.68 tension_goal_n=311.38\n" % rearm_s)
+    return p
+
+
+def test_node_restarted_is_held_safe_until_rearmed(canif, tmp_path):
+    """The CAN version of the restart fault: a node killed and another started
+    mid-run. The new instance id is reported with its time, the safe command
+    applies until the AUTO command at t = 8 s re-arms the loop."""
+    rearm_s = 8
+    scen = rearm_scenario(tmp_path, rearm_s)
+    out = tmp_path / "restart"
+    first = start_node(canif, "--scenario", str(scen))
+    p = subprocess.Popen([CABLESIM, "run", str(scen), "--out", str(out), "--quiet", *N_RODS, "--duration", "12",
+                          "--transport", "can", "--can-if", canif], stderr=subprocess.PIPE, text=True)
+    second = None
+    try:
+        wait_rows(out / "timeseries.csv", 20)
+        first.kill()
+        first.wait()
+        second = start_node(canif, "--scenario", str(scen))
+        _, err = p.communicate(timeout=300)
+    finally:
+        p.kill()
+        p.wait()
+        if second:
+            stop_node(second)
+    assert p.returncode == 0, err
+    m = re.search(r"controller restarted at t = ([0-9.]+) s \(seq (\d+)\): instance ([0-9a-f]{8}) silent for "
+                  r"\d+ ms, instance ([0-9a-f]{8}) answers", err)
+    assert m and m[3] != m[4], err
+    k = int(m[2])
+    assert 20 <= k < rearm_s * 10, err
+    assert re.search(r"re-armed at t = %d\.0 s \(seq %d\)" % (rearm_s, rearm_s * 10), err), err
+    rows = (out / "timeseries.csv").read_text().splitlines()
+    cols = rows[0].split(",")
+    pay, mode, status = cols.index("payout_rate_cmd_mps"), cols.index("mode"), cols.index("status")
+    for j, line in enumerate(rows[1:]):
+        v = line.split(",")
+        if k <= j < rearm_s * 10:
+            assert float(v[pay]) == 0 and v[mode] == "0" and int(v[status]) & CM_ST_SAFE_HOLD, (j, line)
+        elif j >= rearm_s * 10:
+            assert v[mode] == "1", (j, line)
+
+
+def test_two_nodes_stop_the_run(canif, tmp_path):
+    """A second node on the bus of a live run: the simulator sees a second
+    instance id in the Identity frames and stops with an error naming both;
+    the first node counts the second's frames as unknown."""
+    out = tmp_path / "two"
+    a = start_node(canif)
+    p = sim_bg(out, "--duration", "600", "--transport", "can", "--can-if", canif, stderr=subprocess.PIPE,
+               text=True)
+    b = None
+    try:
+        wait_rows(out / "timeseries.csv", 20)
+        b = start_node(canif)
+        _, err = p.communicate(timeout=60)
+    finally:
+        p.kill()
+        p.wait()
+        log_b = stop_node(b) if b else ""
+        log_a = stop_node(a)
+    assert p.returncode == 1, err
+    assert re.search(r"two controllers at seq \d+ \(t = [0-9.]+ s\): instance [0-9a-f]{8} answers while "
+                     r"instance [0-9a-f]{8} is live", err), err
+    m = re.search(r"unknown (\d+); error frames", log_a)
+    assert m and int(m[1]) > 0, (log_a, log_b)
