@@ -26,11 +26,17 @@ CM_ST_TENSION_STALE = 1 << 1
 CM_ST_SAFE_HOLD = 1 << 12
 
 
-def run_inproc(tmp_path, duration_s=SHORT_S):
+# Runs that must still be going after a fixed wait pin the explicit reference
+# integrator at 20 ms: the default (one step per tick) takes 300 s in well
+# under a second.
+PACED = ("--integrator", "rk4", "--dt", "0.02")
+
+
+def run_inproc(tmp_path, duration_s=SHORT_S, paced=False):
     need_programs()
     out = tmp_path / "inproc"
     r = subprocess.run([str(CABLESIM), "run", str(DEPLOY), "--out", str(out), "--quiet", "--duration",
-                        str(duration_s)], capture_output=True, text=True, timeout=120)
+                        str(duration_s), *(PACED if paced else ())], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     return out
 
@@ -152,10 +158,10 @@ def test_simulator_stops_node_holds_winch(tmp_path, procs, lcm_url, how):
     it was and stays byte-identical to the in-process run."""
     stale_ms = 300
     duration_s = 300
-    ref = run_inproc(tmp_path, duration_s) if how == "pause" else None
+    ref = run_inproc(tmp_path, duration_s, paced=True) if how == "pause" else None
     node = procs.node(lcm_url, DEPLOY, "--stale-ms", stale_ms)
     out = tmp_path / "lcm"
-    sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s)
+    sim = procs.sim(DEPLOY, out, *PACED, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s)
     time.sleep(0.7)
     assert sim.poll() is None, sim.log.read_text()
     sim.send_signal(signal.SIGSTOP if how == "pause" else signal.SIGKILL)
@@ -300,9 +306,9 @@ def test_second_simulator_on_the_same_bus_is_refused(tmp_path, procs, lcm_url):
     """A second simulator on a live run's URL gets no answers and stops with
     a clear error; the live run is not disturbed."""
     duration_s = 300
-    ref = run_inproc(tmp_path, duration_s)
+    ref = run_inproc(tmp_path, duration_s, paced=True)
     node = procs.node(lcm_url, DEPLOY)
-    first = procs.sim(DEPLOY, tmp_path / "first", "--duration", duration_s, "--transport", "lcm", "--lcm-url",
+    first = procs.sim(DEPLOY, tmp_path / "first", *PACED, "--duration", duration_s, "--transport", "lcm", "--lcm-url",
                       lcm_url, log_name="first.log")
     time.sleep(0.5)
     assert first.poll() is None
