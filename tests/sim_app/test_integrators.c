@@ -7,11 +7,11 @@
  *   <= 0.5 % of 311.38 N, stand-off within 0.05 % over the run, the scope
  *   within 1 cm;
  * - station keeping's first 20 s, from its straight start across the flow
- *   through its settling: the case the default step does not meet (its
- *   settle time is decided by a slow approach to the tension band after a
- *   violent start; README.md): at 0.1 s the measured misses are asserted as
- *   bounds, and at 5 ms the targets hold (the method converges to RK4).
- * The full 900 s cases are measured by `make bench-accuracy`. */
+ *   through its settling, at the scenario's step (5 ms: the violent start
+ *   needs it) against RK4 at 1 ms: the same targets and the same settle
+ *   tick; and at 0.1 s the measured misses asserted as bounds (why the
+ *   scenario does not use one step per tick; README.md).
+ * The full cases are measured by `make bench-accuracy`. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -177,27 +177,32 @@ static void test_deploy_start(void **state)
     assert_true(d.settle_s < 0 && d.settle_ref_s < 0);
 }
 
-/* Station keeping's first 20 s, settling at about 13.7 s (RK4 at 5 ms: the
- * straight start across the flow is stiffer than towing). */
+/* Station keeping's first 20 s, settling at 13.7 s. */
 static void test_stationkeep_start(void **state)
 {
     (void)state;
     diff_t d;
-    run_case("sim/scenarios/stationkeep.ini", 20.0, 0.005, 0.1, &d);
-    /* the default step misses here: tension RMS over these 30 s and the
+    /* the scenario's own step: the targets against RK4 at 1 ms */
+    if (cs_scenario_load_all("sim/scenarios/stationkeep.ini", &sc, &params, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    const double dt_s = sc.model.dt_s;
+    assert_true(fabs(dt_s - 0.005) < 1e-12);
+    run_case("sim/scenarios/stationkeep.ini", 20.0, 0.001, dt_s, &d);
+    assert_accurate(&d); /* measured 0.083 N RMS (0.027 %) over these 20 s */
+    assert_true(d.dscope_m <= 0.01);
+    assert_true(d.settle_ref_s > 13.0 && d.settle_ref_s < 15.0);
+    assert_true(fabs(d.settle_s - d.settle_ref_s) <= 0.01 * d.settle_ref_s); /* the same tick */
+#ifndef __SANITIZE_ADDRESS__ /* the sanitized build checks memory; the numbers once are enough */
+    /* one step per tick misses here: tension RMS over these 20 s and the
      * settle time are bounded by what was measured (README.md) */
+    run_case("sim/scenarios/stationkeep.ini", 20.0, 0.001, 0.1, &d);
     assert_true(d.tension_moved_n > 5.0);
-    assert_true(d.tension_rms_n <= 0.04 * 311.38); /* measured 2.9 % over these 20 s */
+    assert_true(d.tension_rms_n > 0.005 * 311.38);  /* a miss: measured 2.8 % over these 20 s */
+    assert_true(d.tension_rms_n <= 0.04 * 311.38);
     assert_true(d.settle_ref_s > 0.0 && d.settle_s > 0.0);
     assert_true(fabs(d.settle_s - d.settle_ref_s) <= 0.1 * d.settle_ref_s); /* measured 8.8 % */
     assert_true(d.dscope_m <= 0.01);
     assert_true(d.standoff_max <= 5e-4);
-#ifndef __SANITIZE_ADDRESS__ /* the sanitized build checks memory; the numbers once are enough */
-    /* at 5 ms the same method meets the targets: it converges to RK4 */
-    run_case("sim/scenarios/stationkeep.ini", 20.0, 0.005, 0.005, &d);
-    assert_accurate(&d);
-    assert_true(d.dscope_m <= 0.01);
-    assert_true(fabs(d.settle_s - d.settle_ref_s) <= 0.01 * d.settle_ref_s);
 #endif
 }
 
