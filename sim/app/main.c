@@ -210,7 +210,8 @@ int main(int argc, char **argv)
     if (integrator_arg) {
         int ig = cs_integrator_from_name(integrator_arg);
         if (ig < 0)
-            return bad_usage("--integrator '%s' is not one of extrapolated, semi-implicit, rk4", integrator_arg);
+            return bad_usage("--integrator '%s' is not one of extrapolated, semi-implicit, rk4",
+                             integrator_arg);
         sc.model.integrator = ig;
     }
     if (duration_arg) {

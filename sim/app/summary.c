@@ -242,7 +242,15 @@ double cs_summary_safe_dt_s(const cs_summary_t *s, const cs_summary_meta_t *m)
         cs_summary_diverged(s, m) ? s->bounded_drag_rate_per_s : s->peak_drag_rate_per_s;
     if (s->stiff_steps <= 0 || rate_per_s <= 0)
         return -1;
-    return CS_RK4_STABLE_RATE_DT / rate_per_s;
+    /* a step the parser accepts (a divisor of 0.1 s that prints exactly),
+     * 0 when none from CS_DT_MIN_S up is inside the limit */
+    return cs_system_dt_advice(CS_RK4_STABLE_RATE_DT / rate_per_s);
+}
+
+/* The drag rate the advice is for (after a blow-up, the rates before it). */
+static double advice_rate_per_s(const cs_summary_t *s, const cs_summary_meta_t *m)
+{
+    return cs_summary_diverged(s, m) ? s->bounded_drag_rate_per_s : s->peak_drag_rate_per_s;
 }
 
 static void put_status_bits(out_t *o, unsigned status)
@@ -360,22 +368,24 @@ void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *
     put(&o, "Lambda solve: %ld iterations (%.2f per tick, max %d), %d failures. ", s->lambda_iterations,
         (double)s->lambda_iterations / s->ticks, s->max_lambda_iterations, s->lambda_failures);
     const double safe_dt_s = cs_summary_safe_dt_s(s, m);
-    if (safe_dt_s > 0) {
+    if (safe_dt_s >= 0) {
         /* The step goes on past the limit (RK4 may stay bounded for a while),
          * so the user must be told that the numbers are not to be trusted. */
         /* Only RK4 counts stiff steps. The advice is a step the parser
          * accepts (a divisor of 0.1 s that prints exactly), or none. */
-        const double rate_per_s = CS_RK4_STABLE_RATE_DT / safe_dt_s;
-        const double advice_dt_s = cs_system_dt_advice(safe_dt_s);
+        const double rate_per_s = advice_rate_per_s(s, m);
+        const double advice_dt_s = safe_dt_s;
         put(&o,
             "WARNING: %ld steps exceeded explicit RK4's drag-stiffness limit (%s drag rate %.1f /s x dt "
             "%.4g s = %.2f > %.3f): results after them are not accurate and may diverge; ",
             s->stiff_steps, diverged ? "peak before the blow-up," : "peak", rate_per_s, s->dt_s,
             rate_per_s * s->dt_s, CS_RK4_STABLE_RATE_DT);
         if (advice_dt_s > 0)
-            put(&o, "use integrator = extrapolated (stable at any step), or RK4 with dt_s = %g s. ", advice_dt_s);
+            put(&o, "use integrator = extrapolated (stable at any step), or RK4 with dt_s = %g s. ",
+                advice_dt_s);
         else
-            put(&o, "use integrator = extrapolated (stable at any step): no RK4 step from %g s up is stable. ",
+            put(&o,
+                "use integrator = extrapolated (stable at any step): no RK4 step from %g s up is stable. ",
                 CS_DT_MIN_S);
     }
     double sim_s = s->t_s - s->first_t_s;

@@ -7,11 +7,11 @@
  *   <= 0.5 % of 311.38 N, stand-off within 0.05 % over the run, the scope
  *   within 1 cm;
  * - station keeping's first 20 s, from its straight start across the flow
- *   through its settling: the case the default step does not meet (its
- *   settle time is decided by a slow approach to the tension band after a
- *   violent start; README.md): at 0.1 s the measured misses are asserted as
- *   bounds, and at 5 ms the targets hold (the method converges to RK4).
- * The full 900 s cases are measured by `make bench-accuracy`. */
+ *   through its settling, at the scenario's step (5 ms: the violent start
+ *   needs it) against RK4 at 1 ms: the same targets and the same settle
+ *   tick; and at 0.1 s the measured misses asserted as bounds (why the
+ *   scenario does not use one step per tick; README.md).
+ * The full cases are measured by `make bench-accuracy`. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -73,6 +73,8 @@ static void tick(run_t *r, uint32_t k, const cm_operator_t *op, cs_system_obs_t 
     cs_system_set_cmd(r->sys, &c);
     cs_summary_add(&r->sum, obs->t_s, obs->scope_m, si.scope_goal_m, obs->tension_n, si.tension_goal_n,
                    obs->constraint_error_m, obs->lambda_iterations, obs->lambda_failures);
+    /* the goals in force are the operator's (both overridden, as given) */
+    cs_summary_add_controller(&r->sum, cmd.mode, cmd.status, 1, NULL);
     for (long i = 0; i < r->steps_per_tick; i++)
         if (cs_system_step(r->sys, err, sizeof err) != 0)
             fail_msg("t = %.1f s: %s", obs->t_s, err);
@@ -95,8 +97,8 @@ static void run_case(const char *path, double t_end_s, double ref_dt_s, double d
     if (!start)
         fail_msg("%s", err);
     if (sc.initial == CS_INITIAL_STRAIGHT)
-        assert_int_equal(cs_system_init_straight(start, sc.initial_scope_m, sc.ship_speed_cmd_mps, sc.initial_dir),
-                         0);
+        assert_int_equal(
+            cs_system_init_straight(start, sc.initial_scope_m, sc.ship_speed_cmd_mps, sc.initial_dir), 0);
     else if (cs_system_init_steady(start, sc.initial_scope_m, sc.ship_speed_cmd_mps, sc.vehicle_depth_cmd_m,
                                    sc.initial_tension_n, err, sizeof err) != 0)
         fail_msg("%s", err);
@@ -120,6 +122,8 @@ static void run_case(const char *path, double t_end_s, double ref_dt_s, double d
     double sum_dt2 = 0.0;
     long ticks = 0;
     cs_system_obs_t a, b;
+    memset(&a, 0, sizeof a);
+    memset(&b, 0, sizeof b);
     memset(d, 0, sizeof *d);
     for (uint32_t k = 0; k * TICK_S <= t_end_s + 1e-9; k++) {
         tick(&ref, k, &op, &a);
@@ -138,11 +142,12 @@ static void run_case(const char *path, double t_end_s, double ref_dt_s, double d
     d->settle_s = cs_summary_settling_time(&run.sum);
     d->failures = b.lambda_failures;
     d->stiff_steps = b.stiff_steps;
-    printf("%s, %.0f s, extrapolated %g s vs RK4 %g ms: tension RMS %.3f N (%.3f %% of 311.38 N; the tension "
-           "moved up to %.1f N), scope %.3f m, final difference %.2f mm, settled at %.1f s vs %.1f s (-1: not "
-           "yet), stand-off max %.2e\n",
-           path, t_end_s, dt_s, 1e3 * ref_dt_s, d->tension_rms_n, 100 * d->tension_rms_n / 311.38, d->tension_moved_n, b.scope_m,
-           1e3 * d->dscope_m, d->settle_s, d->settle_ref_s, d->standoff_max);
+    printf(
+        "%s, %.0f s, extrapolated %g s vs RK4 %g ms: tension RMS %.3f N (%.3f %% of 311.38 N; the tension "
+        "moved up to %.1f N), scope %.3f m, final difference %.2f mm, settled at %.1f s vs %.1f s (-1: not "
+        "yet), stand-off max %.2e\n",
+        path, t_end_s, dt_s, 1e3 * ref_dt_s, d->tension_rms_n, 100 * d->tension_rms_n / 311.38,
+        d->tension_moved_n, b.scope_m, 1e3 * d->dscope_m, d->settle_s, d->settle_ref_s, d->standoff_max);
     for (int i = 0; i < 2; i++) {
         run_t *r = i ? &run : &ref;
         r->link->close(r->link->ctx);
@@ -172,27 +177,32 @@ static void test_deploy_start(void **state)
     assert_true(d.settle_s < 0 && d.settle_ref_s < 0);
 }
 
-/* Station keeping's first 20 s, settling at about 13.7 s (RK4 at 5 ms: the
- * straight start across the flow is stiffer than towing). */
+/* Station keeping's first 20 s, settling at 13.7 s. */
 static void test_stationkeep_start(void **state)
 {
     (void)state;
     diff_t d;
-    run_case("sim/scenarios/stationkeep.ini", 20.0, 0.005, 0.1, &d);
-    /* the default step misses here: tension RMS over these 30 s and the
+    /* the scenario's own step: the targets against RK4 at 1 ms */
+    if (cs_scenario_load_all("sim/scenarios/stationkeep.ini", &sc, &params, err, sizeof err) != 0)
+        fail_msg("%s", err);
+    const double dt_s = sc.model.dt_s;
+    assert_true(fabs(dt_s - 0.005) < 1e-12);
+    run_case("sim/scenarios/stationkeep.ini", 20.0, 0.001, dt_s, &d);
+    assert_accurate(&d); /* measured 0.083 N RMS (0.027 %) over these 20 s */
+    assert_true(d.dscope_m <= 0.01);
+    assert_true(d.settle_ref_s > 13.0 && d.settle_ref_s < 15.0);
+    assert_true(fabs(d.settle_s - d.settle_ref_s) <= 0.01 * d.settle_ref_s); /* the same tick */
+#ifndef __SANITIZE_ADDRESS__ /* the sanitized build checks memory; the numbers once are enough */
+    /* one step per tick misses here: tension RMS over these 20 s and the
      * settle time are bounded by what was measured (README.md) */
+    run_case("sim/scenarios/stationkeep.ini", 20.0, 0.001, 0.1, &d);
     assert_true(d.tension_moved_n > 5.0);
-    assert_true(d.tension_rms_n <= 0.04 * 311.38); /* measured 2.9 % over these 20 s */
+    assert_true(d.tension_rms_n > 0.005 * 311.38);  /* a miss: measured 2.8 % over these 20 s */
+    assert_true(d.tension_rms_n <= 0.04 * 311.38);
     assert_true(d.settle_ref_s > 0.0 && d.settle_s > 0.0);
     assert_true(fabs(d.settle_s - d.settle_ref_s) <= 0.1 * d.settle_ref_s); /* measured 8.8 % */
     assert_true(d.dscope_m <= 0.01);
     assert_true(d.standoff_max <= 5e-4);
-#ifndef __SANITIZE_ADDRESS__ /* the sanitized build checks memory; the numbers once are enough */
-    /* at 5 ms the same method meets the targets: it converges to RK4 */
-    run_case("sim/scenarios/stationkeep.ini", 20.0, 0.005, 0.005, &d);
-    assert_accurate(&d);
-    assert_true(d.dscope_m <= 0.01);
-    assert_true(fabs(d.settle_s - d.settle_ref_s) <= 0.01 * d.settle_ref_s);
 #endif
 }
 

@@ -128,8 +128,9 @@ int cs_verdict_parse(const char *name);
  * diverged: its last values are not physical and the summary says so. */
 int cs_summary_diverged(const cs_summary_t *s, const cs_summary_meta_t *m);
 
-/* The largest dt_s RK4 stays stable at for the drag rates seen, when any step
- * exceeded the limit; else < 0. */
+/* When any step exceeded RK4's limit: the largest dt_s RK4 stays stable at for
+ * the drag rates seen that the parser accepts (cs_system_dt_advice: a divisor
+ * of 0.1 s that prints exactly), 0 when there is none; else < 0. */
 double cs_summary_safe_dt_s(const cs_summary_t *s, const cs_summary_meta_t *m);
 
 /* Wall times below this give no meaningful real-time factor. */

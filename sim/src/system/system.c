@@ -66,7 +66,8 @@ static int model_check(const cs_system_model_t *m, char *err, size_t err_len)
         return -1;
     }
     CHECK(isfinite(m->dt_s) && m->dt_s >= CS_DT_MIN_S * (1.0 - 1e-9),
-          "dt_s must be at least %g s (the lower bound: below it round-off, not the step, sets the error), got %g",
+          "dt_s must be at least %g s (the lower bound: finer steps gain nothing measurable), "
+          "got %g",
           CS_DT_MIN_S, m->dt_s);
     CHECK(m->dt_s <= CS_DT_MAX_S * (1.0 + 1e-9),
           "dt_s must be at most %g s (the upper bound: the control period), got %g", CS_DT_MAX_S, m->dt_s);
@@ -163,28 +164,29 @@ int cs_system_dt_check(double dt_s, double *snapped_s, char *err, size_t err_len
     }
     if (dt_s < CS_DT_MIN_S * (1.0 - 1e-9)) {
         set_err(err, err_len,
-                "dt %g s is below the lower bound %g s (a finer step is lost in round-off and takes "
-                "more than 10^7 steps for a 900 s run)",
+                "dt %g s is below the lower bound %g s (a finer step gains nothing measurable here and "
+                "takes more than 10^7 steps for a 900 s run)",
                 dt_s, CS_DT_MIN_S);
         return -1;
     }
     if (dt_s > CS_DT_MAX_S * (1.0 + 1e-9)) {
-        set_err(err, err_len, "dt %g s is above the upper bound %g s (the control period)", dt_s, CS_DT_MAX_S);
+        set_err(err, err_len, "dt %g s is above the upper bound %g s (the control period)", dt_s,
+                CS_DT_MAX_S);
         return -1;
     }
     const double steps = CS_DT_MAX_S / dt_s, k = floor(steps + 0.5);
     if (fabs(steps - k) > 1e-5 * steps) {
         const double lo = floor(steps), hi = lo + 1.0;
-        set_err(err, err_len,
-                "dt %.9g s does not divide the %g s control period; the nearest steps that do are %g s and %g s",
-                dt_s, CS_DT_MAX_S, CS_DT_MAX_S / hi, CS_DT_MAX_S / lo);
+        set_err(
+            err, err_len,
+            "dt %.9g s does not divide the %g s control period; the nearest steps that do are %g s and %g s",
+            dt_s, CS_DT_MAX_S, CS_DT_MAX_S / hi, CS_DT_MAX_S / lo);
         return -1;
     }
     if (snapped_s)
         *snapped_s = CS_DT_MAX_S / k;
     return 0;
 }
-
 
 /* ---- life cycle ----------------------------------------------------------- */
 
@@ -342,7 +344,8 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
             return -1;
         }
         cs_cable_work_tip(s->w, P, vP);
-        if (uo)
+        /* the semi-implicit step observes its new state itself */
+        if (uo && !(h > 0.0))
             cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
         double rate_dt = cs_cable_work_drag_rate(s->w) * m->dt_s;
         if (rate_dt > s->stiff_step)
@@ -392,6 +395,7 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     if (s->tip_mode == CS_TIP_FREE) {
         lambda[0] = lambda[1] = lambda[2] = 0.0;
         e[0] = e[1] = e[2] = 0.0;
+        memset(s->e_pred, 0, sizeof s->e_pred);
     } else {
         cs_lambda_result_t res;
         memcpy(lambda, s->lambda_warm, 3 * sizeof(double));
@@ -413,6 +417,13 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
          * may have been a trial point). */
         double a[3], da[3];
         tip_accel(&ctx, lambda, a, da);
+        /* the semi-implicit step's e at its end, as the k-term assumed it:
+         * e_1 = e + h (e' + h e''), e'' = a_P - a_target */
+        for (int i = 0; i < 3; i++) {
+            const double aP =
+                G[i] + H[3 * i] * lambda[0] + H[3 * i + 1] * lambda[1] + H[3 * i + 2] * lambda[2];
+            s->e_pred[i] = e[i] + h * (ed[i] + h * (aP - a[i]));
+        }
     }
     /* the geometric stiffness of the next semi-implicit step */
     if (rc == 0 && !s->dense && (h > 0.0 || uo))
@@ -532,7 +543,9 @@ static int euler_substep(cs_system_t *s, double h)
     if (deriv(s, s->t, x, dx, l, e, &s->iters_step, &uo, h) != 0)
         return -1;
     /* velocity pairs (position index, velocity index, count) */
-    const int pairs[4][3] = {{IX_SHIP_X, IX_SHIP_V, 1}, {IX_SCOPE, IX_RATE, 1}, {IX_Q, IX_QD(n), 2 * n},
+    const int pairs[4][3] = {{IX_SHIP_X, IX_SHIP_V, 1},
+                             {IX_SCOPE, IX_RATE, 1},
+                             {IX_Q, IX_QD(n), 2 * n},
                              {IX_UPOS(n), IX_UVEL(n), 3}};
     for (int p = 0; p < 4; p++)
         for (int i = 0; i < pairs[p][2]; i++) {
@@ -545,11 +558,12 @@ static int euler_substep(cs_system_t *s, double h)
     s->t += h;
     memcpy(s->lambda, l, sizeof s->lambda);
     s->uuv = uo;
-    observe_state(s);
-    /* the backward-Euler quadrature of int e, with e at the step's end */
+    /* the backward-Euler quadrature of int e, with e at the step's end as the
+     * step's linearization has it (the node positions are computed once, by
+     * the caller, for the observation) */
     if (s->tip_mode != CS_TIP_FREE)
         for (int i = 0; i < 3; i++)
-            x[IX_EINT(n) + i] += h * s->e[i];
+            x[IX_EINT(n) + i] += h * s->e_pred[i];
     return 0;
 }
 
@@ -562,6 +576,7 @@ static int step_semi_implicit(cs_system_t *s, char *err, size_t err_len)
         goto failed;
     if (euler_substep(s, s->m.dt_s) != 0)
         goto failed;
+    observe_state(s);
     s->last_stiff_step = s->stiff_step;
     s->have_k1 = 0;
     return check_after_step(s, err, err_len);
