@@ -33,7 +33,7 @@ FUZZ_LDLIBS_ini_scenario := -linih
 # ---- libFuzzer (clang): build/fuzz/bin/fuzz_NAME ---------------------------
 FUZZ_CC ?= clang
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
-FUZZ_CFLAGS := -g -O1 -fno-omit-frame-pointer $(FUZZ_SAN) -fsanitize=fuzzer-no-link -Wall -Wextra $(INCLUDES)
+FUZZ_CFLAGS := -g -O1 -MMD -MP -fno-omit-frame-pointer $(FUZZ_SAN) -fsanitize=fuzzer-no-link -Wall -Wextra $(INCLUDES)
 FUZZ_DIR := $(BUILD)/fuzz
 $(FUZZ_DIR)/obj/%.o: %.c | $(STAMP) gen-headers
 	@mkdir -p $(@D)

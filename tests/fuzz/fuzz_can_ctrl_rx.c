@@ -1,13 +1,13 @@
 /* The controller's CAN receive path (cm_can_ctrl_rx): any frame sequence.
  * Oracles: a wrong DLC, a bad CRC or a broken counter is rejected, with that
- * reason and one count; a tick is assembled only from the six data frames of
+ * reason and one count; a tick is assembled only from the seven data frames of
  * that tick (their SeqLo equal to the Sync's); the tick's values are in their
  * signals' ranges, and packed again they give the accepted frames' bits. */
 #include "fuzz_can.h"
 
 static const uint16_t ids[CM_CAN_SIM_FRAMES] = {
     CM_CAN_ID_SENSOR_TENSION, CM_CAN_ID_SENSOR_WINCH,    CM_CAN_ID_SENSOR_VEHICLE, CM_CAN_ID_OPERATOR_MODE,
-    CM_CAN_ID_OPERATOR_GOALS, CM_CAN_ID_OPERATOR_MANUAL, CM_CAN_ID_SYNC,
+    CM_CAN_ID_OPERATOR_GOALS, CM_CAN_ID_OPERATOR_MANUAL, CM_CAN_ID_SIM_PARAMS,     CM_CAN_ID_SYNC,
 };
 #define SYNC (CM_CAN_SIM_FRAMES - 1u)
 
@@ -19,8 +19,8 @@ static int index_of(uint16_t id)
     return -1;
 }
 
-static void check_tick(const cm_sensor_t *s, const cm_operator_t *op, const cm_can_frame_t *sync,
-                       const cm_can_frame_t held[SYNC])
+static void check_tick(const cm_sensor_t *s, const cm_operator_t *op, uint32_t digest,
+                       const cm_can_frame_t *sync, const cm_can_frame_t held[SYNC])
 {
     uint32_t seq = (uint32_t)sync->data[2] | (uint32_t)sync->data[3] << 8 | (uint32_t)sync->data[4] << 16 |
                    (uint32_t)sync->data[5] << 24;
@@ -48,7 +48,7 @@ static void check_tick(const cm_sensor_t *s, const cm_operator_t *op, const cm_c
     cm_can_tx_t tx;
     cm_can_tx_init(&tx);
     cm_can_frame_t again[CM_CAN_SIM_FRAMES];
-    FUZZ_CHECK(cm_can_encode_sim(&tx, s, op, again) == 0, "a decoded tick does not encode");
+    FUZZ_CHECK(cm_can_encode_sim(&tx, s, op, digest, again) == 0, "a decoded tick does not encode");
     for (unsigned i = 0; i < CM_CAN_SIM_FRAMES; i++) {
         const cm_can_frame_t *f = i == SYNC ? sync : &held[i];
         FUZZ_CHECK(again[i].id == f->id && same_payload(again[i].data, f->data),
@@ -102,7 +102,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             FUZZ_CHECK(complete == (r == CM_CAN_RX_TICK), "tick %s with the data frames %s",
                        r == CM_CAN_RX_TICK ? "closed" : "refused", complete ? "complete" : "incomplete");
             if (r == CM_CAN_RX_TICK)
-                check_tick(&s, &op, &f, held);
+                check_tick(&s, &op, rx.params_digest, &f, held);
             memset(have, 0, sizeof have);
         } else {
             FUZZ_CHECK(s.seq == 0xA5A5A5A5u && op.op_seq == 0xA5A5A5A5u, "a rejected Sync wrote the tick");

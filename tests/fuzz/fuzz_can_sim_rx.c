@@ -1,14 +1,17 @@
 /* The simulator's CAN receive path (cm_can_sim_rx): any frame sequence.
  * Oracles: a wrong DLC, a bad CRC or a broken counter is rejected, with that
  * reason and one count; an answer is assembled only from a Status whose
- * WinchVehicleCmd and GoalsInForce carry its SeqLo, never from one flagged
+ * WinchVehicleCmd, GoalsInForce, Identity and NodeParams carry its SeqLo, never from one flagged
  * Watchdog; its values are in range, and packed again they give the accepted
  * frames' bits. */
 #include "fuzz_can.h"
 
-enum { CMD, GOALS, STATUS, HEARTBEAT, N_IDS };
-static const uint16_t ids[N_IDS] = {CM_CAN_ID_WINCH_VEHICLE_CMD, CM_CAN_ID_GOALS_IN_FORCE, CM_CAN_ID_STATUS,
-                                    CM_CAN_ID_HEARTBEAT};
+/* the answer's data frames first (WinchVehicleCmd, GoalsInForce, Identity,
+ * NodeParams), then Status and Heartbeat, as the codec sends them */
+enum { N_DATA = 4, STATUS = 4, HEARTBEAT = 5, N_IDS = 6 };
+static const uint16_t ids[N_IDS] = {
+    CM_CAN_ID_WINCH_VEHICLE_CMD, CM_CAN_ID_GOALS_IN_FORCE, CM_CAN_ID_IDENTITY,
+    CM_CAN_ID_NODE_PARAMS,       CM_CAN_ID_STATUS,         CM_CAN_ID_HEARTBEAT};
 
 static int index_of(uint16_t id)
 {
@@ -18,8 +21,8 @@ static int index_of(uint16_t id)
     return -1;
 }
 
-static void check_answer(const cm_command_t *c, int watchdog, const cm_can_frame_t *status,
-                         const cm_can_frame_t held[2])
+static void check_answer(const cm_command_t *c, const cm_can_ident_t *ident, int watchdog,
+                         const cm_can_frame_t *status, const cm_can_frame_t held[N_DATA])
 {
     FUZZ_CHECK(c->payout_rate_cmd_umps >= CM_CAN_S24_MIN && c->payout_rate_cmd_umps <= CM_CAN_S24_MAX,
                "payout %d", c->payout_rate_cmd_umps);
@@ -34,9 +37,11 @@ static void check_answer(const cm_command_t *c, int watchdog, const cm_can_frame
     cm_can_tx_init(&tx);
     uint32_t rejects[CM_CAN_REJ_KINDS] = {0};
     cm_can_frame_t again[CM_CAN_CTRL_FRAMES];
-    FUZZ_CHECK(cm_can_encode_ctrl(&tx, c, watchdog, rejects, again) == 0, "a decoded answer does not encode");
-    FUZZ_CHECK(same_payload(again[CMD].data, held[CMD].data), "WinchVehicleCmd repacked differs");
-    FUZZ_CHECK(same_payload(again[GOALS].data, held[GOALS].data), "GoalsInForce repacked differs");
+    FUZZ_CHECK(cm_can_encode_ctrl(&tx, c, watchdog, ident, rejects, again) == 0,
+               "a decoded answer does not encode");
+    for (unsigned i = 0; i < N_DATA; i++)
+        FUZZ_CHECK(again[i].id == ids[i] && same_payload(again[i].data, held[i].data),
+                   "frame 0x%03x repacked differs", ids[i]);
     FUZZ_CHECK(same_payload(again[STATUS].data, status->data), "Status repacked differs");
 }
 
@@ -47,8 +52,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     cm_can_sim_rx_init(&rx);
     ref_e2e_t e2e[N_IDS];
     memset(e2e, 0, sizeof e2e);
-    cm_can_frame_t held[2];
-    int have[2] = {0};
+    cm_can_frame_t held[N_DATA];
+    int have[N_DATA] = {0};
     uint32_t heartbeats = 0, watchdogs = 0;
     cm_can_frame_t f;
     while (fuzz_can_frame(&in, &f)) {
@@ -70,7 +75,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         if (idx < 0)
             continue;
-        if (idx == CMD || idx == GOALS) {
+        if (idx < N_DATA) {
             FUZZ_CHECK(r != CM_CAN_RX_TICK, "a data frame closed an answer");
             if (r == CM_CAN_RX_ACCEPTED) {
                 held[idx] = f;
@@ -89,22 +94,23 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (r == CM_CAN_RX_TICK || r == CM_CAN_RX_ACCEPTED ||
             (r == CM_CAN_RX_REJECTED && why == CM_CAN_REJ_STALE)) {
             unsigned seqlo = f.data[2] & 0x0Fu;
-            int complete = have[CMD] && have[GOALS] && (held[CMD].data[1] >> 4) == seqlo &&
-                           (held[GOALS].data[1] >> 4) == seqlo;
+            int complete = 1;
+            for (unsigned i = 0; i < N_DATA; i++)
+                complete &= have[i] && (held[i].data[1] >> 4) == seqlo;
             FUZZ_CHECK(complete == (r != CM_CAN_RX_REJECTED), "Status %s with the answer's frames %s",
                        r != CM_CAN_RX_REJECTED ? "accepted" : "refused",
                        complete ? "complete" : "incomplete");
             FUZZ_CHECK((r == CM_CAN_RX_TICK) == (complete && !watchdog),
                        "a watchdog Status answered, or an answer was lost");
             if (r == CM_CAN_RX_TICK)
-                check_answer(&c, 0, &f, held);
+                check_answer(&c, &rx.ident, 0, &f, held);
             if (r == CM_CAN_RX_ACCEPTED) {
                 watchdogs++;
-                check_answer(&rx.watchdog, 1, &f, held);
+                check_answer(&rx.watchdog, &rx.ident, 1, &f, held);
             }
             FUZZ_CHECK(rx.watchdog_cmds == watchdogs, "watchdog commands %u, accepted %u", rx.watchdog_cmds,
                        watchdogs);
-            have[CMD] = have[GOALS] = 0;
+            memset(have, 0, sizeof have);
         }
     }
     return 0;

@@ -34,12 +34,14 @@ static long fuzz_ini_lines(const uint8_t *data, size_t size)
     return n + (size > 0 && data[size - 1] != '\n');
 }
 
-/* Every error starts with "FILE:LINE: " naming a line of the file (line 0
- * only for an empty file, which has none). */
+/* Every error starts with "FILE:LINE: " naming a line of the file (an empty
+ * file has none: "FILE:0: " or "FILE: "). */
 static void fuzz_ini_check_error(const char *err, const char *path, const uint8_t *data, size_t size)
 {
     size_t n = strlen(path);
     FUZZ_CHECK(strncmp(err, path, n) == 0 && err[n] == ':', "error without the file name: '%s'", err);
+    if (size == 0 && err[n + 1] == ' ')
+        return; /* "FILE: the file is empty": it has no line to name */
     char *end;
     long line = strtol(err + n + 1, &end, 10);
     FUZZ_CHECK(end != err + n + 1 && end[0] == ':' && end[1] == ' ', "error without FILE:LINE: '%s'", err);

@@ -40,34 +40,36 @@ static void check_reply(const cm_params_t *p, const cm_command_t *c)
 }
 
 /* Accepted: the message as the validation saw it is the one it maps back to. */
-static void round_trip(const cablemgr_sensor_t *m, uint64_t run_id, const cm_sensor_t *s,
+static void round_trip(const cablemgr_sensor_t *m, uint64_t run_id, uint32_t digest, const cm_sensor_t *s,
                        const cm_operator_t *op)
 {
     cablemgr_sensor_t m2;
-    cm_lcm_sensor_to_msg(run_id, s, op, &m2);
-    FUZZ_CHECK(
-        m2.run_id == m->run_id && m2.seq == m->seq && m2.sim_time_us == m->sim_time_us &&
-            m2.op.op_seq == m->op.op_seq && m2.tension_cn == m->tension_cn &&
-            m2.tension_valid == m->tension_valid && m2.tension_fresh == m->tension_fresh &&
-            m2.scope_mm == m->scope_mm && m2.ship_speed_mmps == m->ship_speed_mmps &&
-            m2.vehicle_depth_cm == m->vehicle_depth_cm && m2.lateral_offset_dm == m->lateral_offset_dm &&
-            m2.op.mode_request == m->op.mode_request && m2.op.override_scope == m->op.override_scope &&
-            m2.op.override_tension == m->op.override_tension && m2.op.fault_reset == m->op.fault_reset &&
-            m2.op.scope_goal_mm == m->op.scope_goal_mm && m2.op.tension_goal_cn == m->op.tension_goal_cn &&
-            m2.op.manual_payout_umps == m->op.manual_payout_umps,
-        "an accepted sensor_t does not map back to itself");
+    cm_lcm_sensor_to_msg(run_id, digest, s, op, &m2);
+    FUZZ_CHECK(m2.run_id == m->run_id && m2.params_digest == m->params_digest && m2.seq == m->seq &&
+                   m2.sim_time_us == m->sim_time_us && m2.op.op_seq == m->op.op_seq &&
+                   m2.tension_cn == m->tension_cn && m2.tension_valid == m->tension_valid &&
+                   m2.tension_fresh == m->tension_fresh && m2.scope_mm == m->scope_mm &&
+                   m2.ship_speed_mmps == m->ship_speed_mmps && m2.vehicle_depth_cm == m->vehicle_depth_cm &&
+                   m2.lateral_offset_dm == m->lateral_offset_dm && m2.op.mode_request == m->op.mode_request &&
+                   m2.op.override_scope == m->op.override_scope &&
+                   m2.op.override_tension == m->op.override_tension &&
+                   m2.op.fault_reset == m->op.fault_reset && m2.op.scope_goal_mm == m->op.scope_goal_mm &&
+                   m2.op.tension_goal_cn == m->op.tension_goal_cn &&
+                   m2.op.manual_payout_umps == m->op.manual_payout_umps,
+               "an accepted sensor_t does not map back to itself");
     uint8_t buf[256];
     int n = cablemgr_sensor_t_encode(buf, 0, (int)sizeof buf, &m2);
     FUZZ_CHECK(n > 0, "encode %d", n);
     cablemgr_sensor_t m3;
     FUZZ_CHECK(cablemgr_sensor_t_decode(buf, 0, n, &m3) == n, "decode of an encoded message");
     uint64_t id3;
+    uint32_t digest3;
     cm_sensor_t s3;
     cm_operator_t op3;
     char err[160];
-    FUZZ_CHECK(cm_lcm_sensor_from_msg(&m3, &id3, &s3, &op3, err, sizeof err) == 0,
+    FUZZ_CHECK(cm_lcm_sensor_from_msg(&m3, &id3, &digest3, &s3, &op3, err, sizeof err) == 0,
                "re-encoded message refused: %s", err);
-    FUZZ_CHECK(id3 == run_id, "run id");
+    FUZZ_CHECK(id3 == run_id && digest3 == digest, "run id or digest");
     same_sensor(&s3, s);
     same_op(&op3, op);
     cablemgr_sensor_t_decode_cleanup(&m3);
@@ -103,15 +105,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         uint64_t run_id;
         cm_sensor_t s;
         cm_operator_t op;
-        int r = cm_lcm_sensor_from_msg(&m, &run_id, &s, &op, err, sizeof err);
+        uint32_t digest = 0;
+        int r = cm_lcm_sensor_from_msg(&m, &run_id, &digest, &s, &op, err, sizeof err);
         if (r == 0)
-            round_trip(&m, run_id, &s, &op);
+            round_trip(&m, run_id, digest, &s, &op);
         else
             FUZZ_CHECK(err[0] != 0, "a refusal without a message");
         cablemgr_sensor_t_decode_cleanup(&m);
         if (r != 0)
             continue;
-        enum node_verdict v = node_core_on_sensor(&nc, run_id, &s, &op, now_ms, &out);
+        enum node_verdict v = node_core_on_sensor(&nc, run_id, &s, &op, digest, now_ms, &out);
         FUZZ_CHECK(v >= NODE_REPLY_NEW && v <= NODE_DROP_FOREIGN, "verdict %d", (int)v);
         if (v == NODE_REPLY_NEW || v == NODE_REPLY_CACHED) {
             FUZZ_CHECK(out.seq == s.seq, "reply seq %u to sample %u", out.seq, s.seq);

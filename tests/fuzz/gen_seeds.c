@@ -6,6 +6,7 @@
 
 #include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_can.h"
+#include "cablemgr/cm_digest.h"
 #include "cm_lcm.h"
 
 static unsigned char buf[65536];
@@ -67,6 +68,16 @@ static cm_sensor_t sensor(uint32_t seq, int32_t tension_cn)
     return s;
 }
 
+/* the default parameters' digest, as both programs compute it */
+static uint32_t digest(void)
+{
+    cm_params_t p;
+    cm_params_default(&p);
+    return cm_params_digest(&p);
+}
+
+static const cm_can_ident_t ident = {.instance_id = 0x5EED0001u, .params_digest = 0};
+
 static int can_seeds(const char *root)
 {
     char dir[200];
@@ -81,7 +92,7 @@ static int can_seeds(const char *root)
                         .manual_payout_umps = -1000};
     for (uint32_t k = 0; k < 4; k++) {
         cm_sensor_t s = sensor(k, 31138 + 100 * (int32_t)k);
-        if (cm_can_encode_sim(&tx, &s, &op, f) != 0)
+        if (cm_can_encode_sim(&tx, &s, &op, digest(), f) != 0)
             return -1;
         for (unsigned i = 0; i < CM_CAN_SIM_FRAMES; i++)
             put_frame(&f[i]);
@@ -101,7 +112,7 @@ static int can_seeds(const char *root)
                           .status = 0x8100,
                           .scope_goal_mm = 487680,
                           .tension_goal_cn = 31138};
-        if (cm_can_encode_ctrl(&tx, &c, k == 2, rej, g) != 0)
+        if (cm_can_encode_ctrl(&tx, &c, k == 2, &ident, rej, g) != 0)
             return -1;
         for (unsigned i = 0; i < CM_CAN_CTRL_FRAMES; i++)
             put_frame(&g[i]);
@@ -121,7 +132,7 @@ static int lcm_seeds(const char *root)
         if (k == 4)
             op = (cm_operator_t){.op_seq = 2, .mode_request = CM_MODE_MANUAL, .manual_payout_umps = -500000};
         cablemgr_sensor_t m;
-        cm_lcm_sensor_to_msg(0x1234567890ABCDEFull, &s, &op, &m);
+        cm_lcm_sensor_to_msg(0x1234567890ABCDEFull, digest(), &s, &op, &m);
         int n = cablemgr_sensor_t_encode(msg, 0, (int)sizeof msg, &m);
         if (n < 0)
             return -1;
@@ -142,7 +153,7 @@ static int lcm_seeds(const char *root)
                           .scope_goal_mm = 487680,
                           .tension_goal_cn = 31138};
         cablemgr_command_t m;
-        cm_lcm_command_to_msg(0x1234567890ABCDEFull, k == 1, &c, &m);
+        cm_lcm_command_to_msg(0x1234567890ABCDEFull, k == 1, &ident, &c, &m);
         int n = cablemgr_command_t_encode(msg, 0, (int)sizeof msg, &m);
         if (n < 0)
             return -1;

@@ -39,6 +39,22 @@ static double wet_weight(const cs_cable_model_t *c)
            c->diameter_m / 4.0;
 }
 
+/* The integrators at their steps: RK4 at the 20 ms its stability needs, the
+ * semi-implicit step and its extrapolation (the default) at one control tick. */
+#define N_INTEGRATORS 3
+static const struct {
+    int integrator;
+    double dt_s;
+} INTEGRATORS[N_INTEGRATORS] = {
+    {CS_INTEGRATOR_RK4, 0.02}, {CS_INTEGRATOR_SEMI_IMPLICIT, 0.1}, {CS_INTEGRATOR_EXTRAPOLATED, 0.1}};
+
+static void use_integrator(cs_system_model_t *m, int k)
+{
+    m->integrator = INTEGRATORS[k].integrator;
+    m->dt_s = INTEGRATORS[k].dt_s;
+    printf("-- %s, dt %g s\n", cs_integrator_name(m->integrator), m->dt_s);
+}
+
 /* A steel test wire: heavy enough that still water settles it quickly. */
 static void steel(cs_system_model_t *m)
 {
@@ -62,13 +78,13 @@ static double *arc(int n, double th0, double th1, double sx)
     return d;
 }
 
-static void test_catenary(void **st)
+static void run_catenary(int k)
 {
-    (void)st;
     const int n = 20;
     const double S = 100.0, X = 80.0;
     cs_system_model_t m;
     cs_system_model_default(&m, n);
+    use_integrator(&m, k);
     steel(&m);
     m.constraint.tip_mode = CS_TIP_HELD;
     cs_system_t *s = make(&m);
@@ -121,6 +137,13 @@ static void test_catenary(void **st)
     cs_system_free(s);
 }
 
+static void test_catenary(void **st)
+{
+    (void)st;
+    for (int k = 0; k < N_INTEGRATORS; k++)
+        run_catenary(k);
+}
+
 /* Angle phi from the flow of a cable with a free end: w cos phi = 1/2 rho C_n D U^2 sin^2 phi. */
 static double critical_angle(const cs_cable_model_t *c, double U)
 {
@@ -130,12 +153,13 @@ static double critical_angle(const cs_cable_model_t *c, double U)
     return acos(cs);
 }
 
-static void run_critical(double ship_speed, double current)
+static void run_critical(int k, double ship_speed, double current)
 {
     const int n = 10;
     const double S = 50.0;
     cs_system_model_t m;
     cs_system_model_default(&m, n);
+    use_integrator(&m, k);
     steel(&m);
     m.constraint.tip_mode = CS_TIP_FREE;
     if (current != 0.0) {
@@ -167,17 +191,22 @@ static void run_critical(double ship_speed, double current)
 static void test_critical_angle(void **st)
 {
     (void)st;
-    run_critical(0.0, -1.0); /* moored in a current */
-    run_critical(1.0, 0.0);  /* towed through still water */
+    for (int k = 0; k < N_INTEGRATORS; k++) {
+        run_critical(k, 0.0, -1.0); /* moored in a current */
+        run_critical(k, 1.0, 0.0);  /* towed through still water */
+    }
 }
 
-static void test_operating_point(void **st)
+/* The operating point as a steady state of each integrator at its step. */
+static void run_operating_point(int integrator, double dt_s)
 {
-    (void)st;
     const int n = 20;
     const double S = 1600 * FT_M, U = 6 * FT_M, T = 70 * LBF_N, depth = 50.0;
     cs_system_model_t m;
     cs_system_model_default(&m, n);
+    m.integrator = integrator;
+    m.dt_s = dt_s;
+    printf("-- %s, dt %g s\n", cs_integrator_name(integrator), dt_s);
     cs_system_t *s = make(&m);
     int rc = cs_system_init_steady(s, S, U, depth, T, err, sizeof err);
     if (rc != 0)
@@ -201,7 +230,8 @@ static void test_operating_point(void **st)
 
     /* Free run of the whole model at fixed commands: a steady state stays put. */
     double t0 = o.tension_n, max_dt = 0.0, max_e = 0.0;
-    for (int i = 0; i < 3000; i++) {
+    const int steps = (int)lround(60.0 / dt_s);
+    for (int i = 0; i < steps; i++) {
         rc = cs_system_step(s, err, sizeof err);
         if (rc != 0)
             fprintf(stderr, "step: %s\n", err);
@@ -218,11 +248,20 @@ static void test_operating_point(void **st)
     assert_true(fabs(standoff2 - standoff) < 0.5);
     assert_true(max_e < 1e-3);
     assert_int_equal(o.lambda_failures, 0);
-    /* Inside RK4's stability bound for the drag (dt = 20 ms). */
-    printf("drag rate * dt %.3f (stable below 2.785)\n", o.drag_rate_dt);
-    assert_true(o.drag_rate_dt < 2.785);
+    /* RK4: inside its stability bound for the drag (dt = 20 ms); the
+     * semi-implicit step has none (and counts no stiff steps) */
+    printf("drag rate * dt %.3f (RK4 stable below 2.785)\n", o.drag_rate_dt);
+    if (integrator == CS_INTEGRATOR_RK4)
+        assert_true(o.drag_rate_dt < 2.785);
     assert_int_equal(o.stiff_steps, 0);
     cs_system_free(s);
+}
+
+static void test_operating_point(void **st)
+{
+    (void)st;
+    for (int k = 0; k < N_INTEGRATORS; k++)
+        run_operating_point(INTEGRATORS[k].integrator, INTEGRATORS[k].dt_s);
 }
 
 /* Residual |J^-1 F| of the stabilized constraint at the system's lambda,
@@ -347,9 +386,11 @@ static void test_planar_stays_planar(void **st)
     (void)st;
     const int n = 10;
     double lambda_x_end[2];
-    for (int with_current = 0; with_current < 2; with_current++) {
+    for (int run = 0; run < 2 * N_INTEGRATORS; run++) {
+        const int with_current = run % 2;
         cs_system_model_t m;
         cs_system_model_default(&m, n);
+        use_integrator(&m, run / 2);
         if (with_current) {
             static const double depth_m[3] = {0.0, 40.0, 200.0};
             static const double vel_mps[3][3] = {{0.4, 0, 0.03}, {-0.3, 0, -0.05}, {0.15, 0, 0.01}};
@@ -367,7 +408,9 @@ static void test_planar_stays_planar(void **st)
         cs_system_set_cmd(s, &cmd);
         double ymax = 0.0, xdev = 0.0;
         cs_system_obs_t o;
-        for (int i = 0; i < 500; i++) {
+        memset(&o, 0, sizeof o);
+        const int steps = (int)lround(10.0 / m.dt_s);
+        for (int i = 0; i < steps; i++) {
             assert_int_equal(cs_system_step(s, err, sizeof err), 0);
             cs_system_observe(s, &o);
             for (int k = 0; k < o.n_nodes; k++)
@@ -381,9 +424,9 @@ static void test_planar_stays_planar(void **st)
         assert_true(ymax < 1e-12);
         lambda_x_end[with_current] = o.lambda_n[0];
         cs_system_free(s);
+        if (with_current) /* the current did act on the cable */
+            assert_true(fabs(lambda_x_end[1] - lambda_x_end[0]) > 1e-3 * fabs(lambda_x_end[0]));
     }
-    /* the current did act on the cable */
-    assert_true(fabs(lambda_x_end[1] - lambda_x_end[0]) > 1e-3 * fabs(lambda_x_end[0]));
 }
 
 /* The cable's physics through the product's integrator (cs_system_step: RK4
@@ -408,9 +451,14 @@ static void test_pendulum_through_system_step(void **st)
     cs_system_model_default(&m, 1);
     vacuum(&m);
     const double T0 = 2.0 * M_PI * sqrt(2.0 * L / (3.0 * m.cable.gravity_mps2));
+    /* at T0 / 1000: the semi-implicit step (symplectic Euler here: free tip,
+     * no drag, no tension at the tip) errs on the period by (w dt)^2 / 24 =
+     * 1.6e-6, below the finite-amplitude 6.25e-6 */
     m.dt_s = T0 / 1000.0;
     const int steps = 10 * 1000 + 10;
-    for (int axis = 0; axis < 2; axis++) {
+    for (int run = 0; run < 2 * N_INTEGRATORS; run++) {
+        const int axis = run % 2;
+        m.integrator = INTEGRATORS[run / 2].integrator;
         cs_system_t *s = make(&m);
         const double d[3] = {axis == 0 ? sin(amp) : 0.0, axis == 1 ? sin(amp) : 0.0, -cos(amp)};
         assert_int_equal(cs_system_init_straight(s, L, 0.0, d), 0);
@@ -433,8 +481,8 @@ static void test_pendulum_through_system_step(void **st)
         }
         assert_true(crossings >= 9);
         const double T = (last - first) / (crossings - 1);
-        printf("pendulum through cs_system_step, axis %d: T = %.6f s, analytic %.6f s, rel err %.2e\n", axis,
-               T, T0, fabs(T / T0 - 1.0));
+        printf("pendulum through cs_system_step (%s), axis %d: T = %.6f s, analytic %.6f s, rel err %.2e\n",
+               cs_integrator_name(m.integrator), axis, T, T0, fabs(T / T0 - 1.0));
         assert_true(fabs(T / T0 - 1.0) < 1e-3);
         cs_system_free(s);
     }
@@ -447,6 +495,7 @@ static void test_energy_through_system_step(void **st)
     cs_system_model_t m;
     cs_system_model_default(&m, n);
     vacuum(&m);
+    m.integrator = CS_INTEGRATOR_RK4;
     m.dt_s = 2e-3;
     cs_system_t *s = make(&m);
     /* released at rest from a bent 3-D shape, swung forward and sideways */
@@ -492,6 +541,153 @@ static void test_energy_through_system_step(void **st)
     cs_system_free(s);
 }
 
+/* The free 3-D chain of test_energy_through_system_step through the
+ * semi-implicit step over t_s: the energy lost, as a fraction of the swing
+ * energy, at the end (*loss) and the largest |E - E0| on the way (*dev). */
+static void chain_energy(int integrator, double dt_s, double t_s, double *loss, double *dev, double *rate_max)
+{
+    const int n = 5;
+    cs_system_model_t m;
+    cs_system_model_default(&m, n);
+    vacuum(&m);
+    m.integrator = integrator;
+    m.dt_s = dt_s;
+    cs_system_t *s = make(&m);
+    double d[3 * 5];
+    for (int j = 0; j < n; j++) {
+        const double th = 0.6 - 0.1 * j, ph = 0.3 + 0.05 * j;
+        d[3 * j] = sin(th) * cos(ph);
+        d[3 * j + 1] = sin(th) * sin(ph);
+        d[3 * j + 2] = -cos(th);
+    }
+    assert_int_equal(cs_system_init_shape(s, 10.0, 0.0, d), 0);
+    cs_system_tip_t tip;
+    cs_system_tip_state(s, &tip);
+    const cs_cable_model_t *c = &cs_system_model(s)->cable;
+    const double e0 = cs_cable_energy(c, cs_system_cable_state(s), &tip.env);
+    double zq[10] = {0}, zqd[10] = {0};
+    cs_cable_state_t hang = *cs_system_cable_state(s);
+    hang.q_rad = zq;
+    hang.qd_radps = zqd;
+    const double scale = e0 - cs_cable_energy(c, &hang, &tip.env);
+    *dev = 0.0;
+    *rate_max = 0.0;
+    double e = e0;
+    const int steps = (int)lround(t_s / dt_s);
+    for (int i = 1; i <= steps; i++) {
+        if (cs_system_step(s, err, sizeof err) != 0)
+            fail_msg("step: %s", err);
+        cs_system_tip_state(s, &tip);
+        const cs_cable_state_t *cs = cs_system_cable_state(s);
+        e = cs_cable_energy(c, cs, &tip.env);
+        *dev = fmax(*dev, fabs(e - e0) / scale);
+        for (int q = 0; q < 2 * n; q++)
+            *rate_max = fmax(*rate_max, fabs(cs->qd_radps[q]));
+    }
+    *loss = (e0 - e) / scale;
+    cs_system_free(s);
+}
+
+/* The semi-implicit step is not conservative, and this says how.
+ * - A single rod (constant inertia, free tip: no tension to fold in) is
+ *   symplectic Euler, whose exact invariant for x'' = -w^2 x is
+ *   v^2 + w^2 x^2 - h w^2 x v. Released at rest (x v = 0) it equals 2 E0, and
+ *   w |x v| <= E, so |E - E0| <= (h w / 2) E: the energy oscillates within
+ *   (h w / 2) / (1 - h w / 2) of E0 and does not drift. Asserted: the
+ *   deviation is within that bound and more than a quarter of it.
+ * - A free 3-D chain: the rods' geometric stiffness taken at the step's end
+ *   (M + h^2 K) damps each mode by 1 / (1 + (w h)^2) in energy per step, a
+ *   loss rate h w^2 for the chain's swing (w ~ 1.3 rad/s here); the
+ *   velocity-product terms taken at the step's start pump a little back.
+ *   Measured: 12.7 %, 7.4 %, 4.4 % of the swing energy lost over 20 s at h =
+ *   4, 2, 1 ms (per h t: 1.6, 1.9, 2.2 /s^2, close to w^2 but not constant:
+ *   slightly below first order at these steps). Asserted: it loses energy
+ *   (never gains), the loss falls by 1.5-2.5x per halving of h and is under
+ *   5 % at 1 ms. In water the drag, taken at the step's end too, dissipates
+ *   far more than this. */
+static void test_energy_semi_implicit(void **st)
+{
+    (void)st;
+    {
+        const double L = 2.0, amp = 0.01;
+        cs_system_model_t m;
+        cs_system_model_default(&m, 1);
+        vacuum(&m);
+        m.integrator = CS_INTEGRATOR_SEMI_IMPLICIT;
+        const double w = sqrt(3.0 * m.cable.gravity_mps2 / (2.0 * L));
+        m.dt_s = 2.0 * M_PI / w / 200.0;
+        cs_system_t *s = make(&m);
+        const double d[3] = {sin(amp), 0.0, -cos(amp)};
+        assert_int_equal(cs_system_init_straight(s, L, 0.0, d), 0);
+        cs_system_tip_t tip;
+        cs_system_tip_state(s, &tip);
+        const cs_cable_model_t *c = &cs_system_model(s)->cable;
+        const double e0 = cs_cable_energy(c, cs_system_cable_state(s), &tip.env);
+        double zq[2] = {0}, zqd[2] = {0};
+        cs_cable_state_t hang = *cs_system_cable_state(s);
+        hang.q_rad = zq;
+        hang.qd_radps = zqd;
+        const double scale = e0 - cs_cable_energy(c, &hang, &tip.env);
+        double dev = 0.0, drift_end = 0.0;
+        for (int i = 0; i < 20 * 200; i++) {
+            assert_int_equal(cs_system_step(s, err, sizeof err), 0);
+            cs_system_tip_state(s, &tip);
+            drift_end = (cs_cable_energy(c, cs_system_cable_state(s), &tip.env) - e0) / scale;
+            dev = fmax(dev, fabs(drift_end));
+        }
+        const double bound = 0.5 * w * m.dt_s / (1.0 - 0.5 * w * m.dt_s);
+        printf(
+            "single rod, semi-implicit, h w = %.4f, 20 periods: max |dE|/E %.4e (bound (h w / 2) / (1 - h w "
+            "/ 2) = %.4e), after 20 periods %.2e\n",
+            w * m.dt_s, dev, bound, drift_end);
+        assert_true(dev <= bound * 1.001); /* 0.1 %: the finite amplitude of 0.01 rad */
+        assert_true(dev > 0.25 * bound);
+        assert_true(fabs(drift_end) < 0.1 * bound * 20); /* no secular drift */
+        cs_system_free(s);
+    }
+    const double t_s = 20.0;
+    const double dts[3] = {4e-3, 2e-3, 1e-3};
+    double loss[3], dev[3], rate[3];
+    for (int k = 0; k < 3; k++) {
+        chain_energy(CS_INTEGRATOR_SEMI_IMPLICIT, dts[k], t_s, &loss[k], &dev[k], &rate[k]);
+        printf("free chain n=5, semi-implicit dt %g s, %g s: energy change %+.3e of the swing energy (max "
+               "|dE| %.3e), per h t %.3f /s^2, max hinge rate %.2f rad/s\n",
+               dts[k], t_s, -loss[k], dev[k], loss[k] / (dts[k] * t_s), rate[k]);
+        assert_true(rate[k] > 0.1);            /* it did swing */
+        assert_true(dev[k] <= loss[k] * 1.01); /* it only loses: the end is the largest change */
+    }
+    printf("loss ratios %.2f %.2f\n", loss[0] / loss[1], loss[1] / loss[2]);
+    assert_true(loss[0] / loss[1] > 1.5 && loss[0] / loss[1] < 2.5);
+    assert_true(loss[1] / loss[2] > 1.5 && loss[1] / loss[2] < 2.5);
+    assert_true(loss[2] < 0.05);
+}
+
+/* The extrapolated step (the default): the same free chain. The
+ * extrapolation cancels the semi-implicit step's first-order loss: measured
+ * max |dE| 6.8e-4, 8.1e-5, 2.7e-5 of the swing energy over 20 s at h = 8, 4,
+ * 2 ms (ratios 8.4, 3.0: at least second order where the error is above the
+ * residue of the lagged tensions). Asserted: the error falls by more than 2.5x
+ * per halving of h and is under 1e-4 at 2 ms. */
+static void test_energy_extrapolated(void **st)
+{
+    (void)st;
+    const double t_s = 20.0;
+    const double dts[3] = {8e-3, 4e-3, 2e-3};
+    double loss[3], dev[3], rate[3];
+    for (int k = 0; k < 3; k++) {
+        chain_energy(CS_INTEGRATOR_EXTRAPOLATED, dts[k], t_s, &loss[k], &dev[k], &rate[k]);
+        printf(
+            "free chain n=5, extrapolated dt %g s, %g s: energy change %+.3e of the swing energy (max |dE| "
+            "%.3e), max hinge rate %.2f rad/s\n",
+            dts[k], t_s, -loss[k], dev[k], rate[k]);
+        assert_true(rate[k] > 0.1);
+    }
+    printf("max |dE| ratios %.2f %.2f\n", dev[0] / dev[1], dev[1] / dev[2]);
+    assert_true(dev[0] / dev[1] > 2.5);
+    assert_true(dev[1] / dev[2] > 2.5);
+    assert_true(dev[2] < 1e-4);
+}
+
 /* Runs t_end seconds at dt from the same start; returns tip position and
  * tension in out[4]. */
 static void run_dt(int tip_mode, double dt, double t_end, double out[4])
@@ -499,6 +695,7 @@ static void run_dt(int tip_mode, double dt, double t_end, double out[4])
     const int n = 10;
     cs_system_model_t m;
     cs_system_model_default(&m, n);
+    m.integrator = CS_INTEGRATOR_RK4;
     m.dt_s = dt;
     m.constraint.tip_mode = tip_mode;
     /* The solve's tolerance well below the step's error, so that what is
@@ -568,6 +765,8 @@ static void test_dense_oracle_same_run(void **st)
     for (int k = 0; k < 2; k++) {
         cs_system_model_t m;
         cs_system_model_default(&m, n);
+        m.integrator = CS_INTEGRATOR_RK4;
+        m.dt_s = 0.02;
         m.dense_oracle = k;
         cs_system_t *s = make(&m);
         double *d = arc(n, 0.3, 0.6, 1.0);
@@ -606,7 +805,7 @@ static void test_init_steady_errors(void **st)
     assert_non_null(strstr(err, "tension > 0"));
     /* Deeper than the scope reaches. */
     assert_int_equal(cs_system_init_steady(s, 100.0, 1.83, 150.0, 311.0, err, sizeof err), -1);
-    assert_non_null(strstr(err, "no steady tow shape"));
+    assert_non_null(strstr(err, "cannot reach"));
     /* A pull the vehicle cannot hold at this speed: 489 N of thrust, 114 N of it for hull drag. */
     assert_int_equal(cs_system_init_steady(s, 487.68, 1.83, 50.0, 450.0, err, sizeof err), -1);
     printf("infeasible steady state: %s\n", err);
@@ -637,15 +836,79 @@ static void test_bad_model_rejected(void **st)
     assert_non_null(strstr(err, "dt_s"));
 }
 
+/* The step's rule (cs_system_dt_check, used by the scenario reader and
+ * cablesim --dt): the bounds named, a step that does not divide the control
+ * period refused with the two nearest that do, and every step the program
+ * prints accepted as printed. */
+static void test_dt_rule(void **st)
+{
+    (void)st;
+    double snapped = 0.0;
+    char msg[200];
+    assert_int_equal(cs_system_dt_check(1e-9, &snapped, msg, sizeof msg), -1);
+    printf("dt 1e-9: %s\n", msg);
+    assert_non_null(strstr(msg, "lower bound 0.0001 s"));
+    assert_int_equal(cs_system_dt_check(0.2, &snapped, msg, sizeof msg), -1);
+    printf("dt 0.2: %s\n", msg);
+    assert_non_null(strstr(msg, "upper bound 0.1 s (the control period)"));
+    assert_int_equal(cs_system_dt_check(NAN, &snapped, msg, sizeof msg), -1);
+    assert_int_equal(cs_system_dt_check(-0.01, &snapped, msg, sizeof msg), -1);
+    /* the advice the issue found refused (2.785 / rate printed to 4 digits) */
+    assert_int_equal(cs_system_dt_check(0.01429, &snapped, msg, sizeof msg), -1);
+    printf("dt 0.01429: %s\n", msg);
+    assert_non_null(strstr(msg, "0.0142857 s and 0.0166667 s"));
+    /* the nearest steps it names are accepted as printed, and snapped exactly */
+    assert_int_equal(cs_system_dt_check(0.0142857, &snapped, msg, sizeof msg), 0);
+    assert_true(snapped == 0.1 / 7);
+    assert_int_equal(cs_system_dt_check(0.0125, &snapped, msg, sizeof msg), 0);
+    assert_true(snapped == 0.1 / 8);
+    assert_int_equal(cs_system_dt_check(1e-4, &snapped, msg, sizeof msg), 0);
+    assert_int_equal(cs_system_dt_check(0.1, &snapped, msg, sizeof msg), 0);
+    /* the summary's advice: the largest exactly printing divisor below the limit */
+    assert_true(cs_system_dt_advice(2.785 / 200.0) == 0.0125);
+    assert_true(cs_system_dt_advice(0.1) == 0.1);
+    assert_true(cs_system_dt_advice(0.03) == 0.025);
+    assert_true(cs_system_dt_advice(5e-5) == 0.0);
+    for (double lim = 1e-4; lim <= 0.1; lim *= 1.07) {
+        char text[32];
+        snprintf(text, sizeof text, "%g", cs_system_dt_advice(lim));
+        assert_int_equal(cs_system_dt_check(atof(text), NULL, NULL, 0), 0);
+    }
+    /* and the model refuses what the rule refuses, naming the bound */
+    cs_system_model_t m;
+    cs_system_model_default(&m, 10);
+    m.dt_s = 1e-9;
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "at least 0.0001 s"));
+    m.dt_s = 0.5;
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "at most 0.1 s"));
+    cs_system_model_default(&m, 10);
+    m.integrator = 7;
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "integrator"));
+    cs_system_model_default(&m, 10);
+    m.dense_oracle = 1;
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "rk4"));
+    assert_int_equal(cs_integrator_from_name("extrapolated"), CS_INTEGRATOR_EXTRAPOLATED);
+    assert_int_equal(cs_integrator_from_name("rk4"), CS_INTEGRATOR_RK4);
+    assert_int_equal(cs_integrator_from_name("semi-implicit"), CS_INTEGRATOR_SEMI_IMPLICIT);
+    assert_int_equal(cs_integrator_from_name("euler"), -1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_model_rejected),
+        cmocka_unit_test(test_dt_rule),
         cmocka_unit_test(test_init_steady_errors),
         cmocka_unit_test(test_catenary),
         cmocka_unit_test(test_critical_angle),
         cmocka_unit_test(test_pendulum_through_system_step),
         cmocka_unit_test(test_energy_through_system_step),
+        cmocka_unit_test(test_energy_semi_implicit),
+        cmocka_unit_test(test_energy_extrapolated),
         cmocka_unit_test(test_lambda_taut_real_cable),
         cmocka_unit_test(test_lambda_slack_cable_both_agree),
         cmocka_unit_test(test_planar_stays_planar),

@@ -122,6 +122,25 @@ void cs_cable_tow_force(const cs_cable_work_t *w, const double lambda_n[3], doub
  * a light cable is what limits an explicit step: RK4 is stable for
  * dt < ~2.8 / rate (2.785 is its real-axis stability bound). */
 double cs_cable_work_drag_rate(const cs_cable_work_t *w);
+/* The linearly implicit (semi-implicit Euler) step of length h_s > 0, or 0
+ * (the default) for plain accelerations. With h > 0, cs_cable_aba and
+ * cs_cable_aba_qdd return the step's accelerations (qd' - qd)/h, a_P likewise,
+ * solving (M + h D + h^2 K) qdd = f + ...: D the Jacobian of each rod's drag
+ * (normal and axial, relative to the current), K the geometric stiffness of
+ * each rod under the tension of cs_cable_work_keep_tension; both are per rod,
+ * so the recursion stays O(n) (sim/src/system/README.md derives it). */
+void cs_cable_work_set_step(cs_cable_work_t *w, double h_s);
+/* After cs_cable_aba, for the solved lambda: keeps each rod's tension (the
+ * pull at its outboard end along it, >= 0) for the next implicit evaluation. */
+void cs_cable_work_keep_tension(cs_cable_work_t *w, const double lambda_n[3]);
+/* Sets the tensions (n, >= 0) the next implicit evaluation uses instead
+ * (tests); NULL forgets them. */
+void cs_cable_work_set_tension(cs_cable_work_t *w, const double *tension_n);
+/* The kept tensions (n), or NULL before the first cs_cable_work_keep_tension. */
+const double *cs_cable_work_tension(const cs_cable_work_t *w);
+/* After cs_cable_aba: the force of rod j-1 on rod j through hinge j (hinge 0:
+ * the ship's), 3n doubles, for a tip force lambda. */
+void cs_cable_hinge_forces(const cs_cable_work_t *w, const double lambda_n[3], double *force_n);
 /* 0-based rod whose hinge made the last cs_cable_aba fail, -1 if none. */
 int cs_cable_work_singular_rod(const cs_cable_work_t *w);
 
@@ -129,6 +148,10 @@ int cs_cable_work_singular_rod(const cs_cable_work_t *w);
 typedef struct cs_cable_dense cs_cable_dense_t;
 cs_cable_dense_t *cs_cable_dense_new(const cs_cable_model_t *m);
 void cs_cable_dense_free(cs_cable_dense_t *d);
+/* The semi-implicit step of cs_cable_work_set_step, assembled densely from
+ * the Jacobians, with the given rod tensions (n, NULL: none) in place of the
+ * kept ones: the oracle for the implicit recursion. */
+void cs_cable_dense_set_step(cs_cable_dense_t *d, double h_s, const double *tension_n);
 /* 0 ok, -1 when the mass matrix is not positive definite. */
 int cs_cable_dense_qdd(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
                        cs_cable_dense_t *d, const double lambda_n[3], double *qdd);

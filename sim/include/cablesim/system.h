@@ -67,6 +67,50 @@ typedef struct {
     int tip_mode; /* enum cs_tip_mode */
 } cs_constraint_model_t;
 
+/* The fixed-step integrator of cs_system_step (sim/src/system/README.md
+ * derives them).
+ * - SEMI_IMPLICIT: one linearly implicit Euler step per dt, the drag's
+ *   Jacobian and the rods' geometric stiffness folded into the order-n
+ *   recursion, the vehicle's damping and the tip constraint taken at the
+ *   step's end; stable at any n up to dt = 0.1 s; first order; one cable
+ *   evaluation.
+ * - EXTRAPOLATED (the default): that step Richardson-extrapolated (one step of
+ *   dt, two of dt/2, 2 x_{dt/2} - x_dt); second order, as stable; three
+ *   cable evaluations.
+ * - RK4: classical explicit RK4 (fourth order), stable only while the cable's
+ *   drag rate x dt < 2.785 and its fastest rod mode x dt < 2.8
+ *   (sim/PARAMETERS.md); the reference. */
+enum cs_integrator { CS_INTEGRATOR_SEMI_IMPLICIT = 0, CS_INTEGRATOR_RK4 = 1, CS_INTEGRATOR_EXTRAPOLATED = 2 };
+/* "semi-implicit" / "rk4" / "extrapolated"; NULL for an unknown value. */
+const char *cs_integrator_name(int integrator);
+/* The enum for a name, -1 when unknown. */
+int cs_integrator_from_name(const char *name);
+
+/* The step's bounds: at most the 0.1 s control period (a step never spans two
+ * commands); at least 0.1 ms: RK4 is converged to 1e-3 N of tension at 2 ms on
+ * the paper's cases, and below 0.1 ms a 900 s run is more than 10^7 steps. */
+#define CS_DT_MIN_S 1e-4
+#define CS_DT_MAX_S 0.1
+
+/* The rule every step must meet (scenario dt_s, --dt, a model): within
+ * [CS_DT_MIN_S, CS_DT_MAX_S] and 0.1 s / dt a whole number of steps within
+ * 1e-5 (so any divisor printed with 6 digits is accepted). 0 and *snapped_s =
+ * exactly 0.1 s / k; -1 and a message naming the bound or the nearest
+ * accepted steps. */
+int cs_system_dt_check(double dt_s, double *snapped_s, char *err, size_t err_len);
+/* The largest accepted step <= dt_max_s that prints exactly (0.1 s / k with k
+ * = 2^a 5^b: 0.1, 0.05, 0.04, 0.025, 0.02, 0.0125, 0.01, ...), or 0 when even
+ * CS_DT_MIN_S is above dt_max_s. For advice a user can paste. */
+static inline double cs_system_dt_advice(double dt_max_s)
+{
+    double best = 0.0;
+    for (int a = 1; a <= 1000; a *= 2)
+        for (int b = a; b <= 1000; b *= 5)
+            if (CS_DT_MAX_S / b <= dt_max_s && CS_DT_MAX_S / b > best)
+                best = CS_DT_MAX_S / b;
+    return best;
+}
+
 typedef struct {
     cs_cable_model_t cable;
     cs_ship_model_t ship;
@@ -74,7 +118,8 @@ typedef struct {
     cs_winch_model_t winch;
     cs_current_model_t current;
     cs_constraint_model_t constraint;
-    double dt_s;        /* fixed integration step (RK4) */
+    double dt_s;        /* fixed integration step, CS_DT_MIN_S..CS_DT_MAX_S */
+    int integrator;     /* enum cs_integrator */
     double min_scope_m; /* the run fails below this scope (winch emptied) */
     int dense_oracle;   /* 1: G, H and the hinge accelerations from the dense O(n^3) oracle
                            (benchmarks and cross-checks; the tow tension is then not observed) */
@@ -107,8 +152,8 @@ typedef struct {
     double uuv_thrust_n, uuv_vertical_force_n; /* actuator outputs after saturation */
     double tow_tension_n;                      /* |force of the ship on the cable| at the tow point */
     double drag_rate_dt; /* max over the last step of the cable's drag stiffness * dt; RK4 is
-                            stable below 2.785 (see PARAMETERS.md) */
-    long stiff_steps;    /* cumulative steps with drag_rate_dt above 2.785 */
+                            stable below 2.785 (see PARAMETERS.md); the semi-implicit step at any */
+    long stiff_steps;    /* cumulative RK4 steps with drag_rate_dt above 2.785 (0 semi-implicit) */
     int n_nodes;
     const double *node_pos_m; /* 3 * n_nodes, valid until the next step */
 } cs_system_obs_t;
@@ -143,6 +188,11 @@ int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_m
  * return < 0 with "stopped" in err; NULL (the default) for none. */
 void cs_system_set_cancel(cs_system_t *s, volatile sig_atomic_t *cancel);
 
+/* Told, during init_steady, which phase the search is in and roughly how far
+ * (0..1): a progress line for a terminal. NULL (the default) for none. */
+typedef void (*cs_progress_fn)(void *ctx, const char *phase, double frac);
+void cs_system_set_progress(cs_system_t *s, cs_progress_fn fn, void *ctx);
+
 /* Relaxes the cable at the current state to rest in the ship's frame with the
  * tip held where it is (kinetic damping: velocities zeroed at kinetic-energy
  * peaks). Used by init_steady and by the analytic tests. Returns the number of
@@ -150,8 +200,8 @@ void cs_system_set_cancel(cs_system_t *s, volatile sig_atomic_t *cancel);
 int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char *err, size_t err_len);
 
 void cs_system_set_cmd(cs_system_t *s, const cs_system_cmd_t *cmd);
-/* One fixed step; < 0 on a failure that ends the run (message in err),
- * including a lambda solve that did not converge. */
+/* One fixed step of the model's integrator; < 0 on a failure that ends the
+ * run (message in err), including a lambda solve that did not converge. */
 int cs_system_step(cs_system_t *s, char *err, size_t err_len);
 void cs_system_observe(const cs_system_t *s, cs_system_obs_t *obs);
 
@@ -170,6 +220,14 @@ typedef struct {
 } cs_system_tip_t;
 void cs_system_tip_state(cs_system_t *s, cs_system_tip_t *tip);
 
+/* Copies the dynamic state (time, state vector, commands, last solution) of
+ * src into dst, a system of the same n whose model may differ (another
+ * integrator, say): two runs from one start. 0, or -1 when n differs. */
+int cs_system_copy_state(cs_system_t *dst, const cs_system_t *src);
+/* Switches the integrator (enum cs_integrator) and step on the current state
+ * (values as cs_system_new validates them; the initial-state relaxation and
+ * tests). */
+void cs_system_set_integrator(cs_system_t *s, int integrator, double dt_s);
 /* Switches the lambda solver (enum cs_lambda_solver) on the current state. */
 void cs_system_set_solver(cs_system_t *s, int solver);
 /* One derivative evaluation at the current state (bench: per-evaluation time). */

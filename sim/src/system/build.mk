@@ -10,3 +10,23 @@ BENCH_GOALS += bench-system
 bench-system: $(BIN)/bench-system
 	$(BIN)/bench-system
 endif
+
+# The integrators on the in-process deployment (side by side in one run), and
+# the accuracy of the paper cases against RK4 at 1 ms (slow: not in `bench`).
+ifneq ($(wildcard sim/app/build.mk),)
+BENCH_GOALS += bench-integrators
+.PHONY: bench-integrators bench-accuracy
+bench-integrators: $(BIN)/cablesim | $(STAMP)
+	BIN=$(BIN) bash tools/bench_integrators.sh
+bench-accuracy: $(BIN)/cablesim | $(STAMP)
+	BIN=$(BIN) bash tools/bench_accuracy.sh
+endif
+
+# The steady start's benchmark.
+ifneq ($(wildcard sim/src/cable/build.mk),)
+$(call host_program,bench-steady,sim/src/system/bench_steady.c,cablesim_sys cablesim_cable)
+BENCH_GOALS += bench-steady
+.PHONY: bench-steady
+bench-steady: $(BIN)/bench-steady
+	$(BIN)/bench-steady
+endif

@@ -9,6 +9,10 @@
 
 #include "system_internal.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 static double norm3(const double v[3])
 {
     return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -210,7 +214,24 @@ int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char 
     return relax_core(s, max_time_s, vel_tol_mps, 0, err, err_len);
 }
 
-/* The continuum shape into rod_dir, and the tip force it implies. */
+static void progress(cs_system_t *s, const char *phase, double frac)
+{
+    if (s->progress)
+        s->progress(s->progress_ctx, phase, frac);
+}
+
+void cs_system_set_progress(cs_system_t *s, cs_progress_fn fn, void *ctx)
+{
+    s->progress = fn;
+    s->progress_ctx = ctx;
+}
+
+/* The steady tow into rod_dir, and the tip force it implies. The continuum
+ * answer (cs_steady_solve) says whether a steady state exists and why not;
+ * the same shooting on the model's own n rods gives the discrete model's
+ * equilibrium, which the relaxation then only polishes (hinge springs). Long
+ * rods in strong drag may find no rest direction: then the continuum shape's
+ * chords. */
 static int continuum_shape(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
                            double tension_n, double lambda[3], char *err, size_t err_len)
 {
@@ -225,38 +246,63 @@ static int continuum_shape(cs_system_t *s, double scope_m, double ship_speed_mps
         set_err(err, err_len, "init_steady: a free tip carries no tension");
         return -1;
     }
-    /* The water past the cable in the ship's frame, from the current at the
-     * vehicle's depth (the relaxation then feels the whole profile). */
-    double wx = -ship_speed_mps;
-    if (m->current.n_points > 0) {
-        double p[3] = {0, 0, -depth_m}, c[3];
-        cs_system_current_at_((void *)&m->current, p, 0.0, c);
-        wx += c[0];
+    progress(s, "steady tow (continuum)", 0.0);
+    cs_steady_req_t rq = {
+        .ship_speed_mps = ship_speed_mps, .depth_m = depth_m, .scope_m = scope_m, .tension_n = tension_n};
+    cs_steady_result_t r;
+    if (cs_steady_solve(m, &rq, &r) != 0 || !r.exists) {
+        set_err(err, err_len, "no steady state: %s", r.reason);
+        return -1;
     }
-    double below = depth_m + m->ship.tow_point_m[2];
-    double *nodes = malloc(3 * (size_t)(n + 1) * sizeof(double)), standoff;
-    if (!nodes) {
+    memcpy(lambda, r.lambda_n, 3 * sizeof(double));
+    progress(s, "steady tow on the rods", 0.2);
+    /* the continuum's chords at the rods: the shape to start from */
+    const int per = (1000 + n - 1) / n;
+    double *fine = malloc(3 * (size_t)(n * per) * sizeof(double));
+    if (!fine) {
         set_err(err, err_len, "out of memory");
         return -1;
     }
-    if (cs_steady_tow_shape(&m->cable, scope_m, wx, tension_n, below, n, nodes, &standoff, NULL) != 0) {
-        free(nodes);
-        set_err(
-            err, err_len,
-            "no steady tow shape with %.1f N at the vehicle %.1f m below the tow point on %.1f m of cable",
-            tension_n, below, scope_m);
+    cs_steady_result_t rd;
+    rq.n_rods = n * per;
+    rq.rod_dir = fine;
+    if (cs_steady_solve(m, &rq, &rd) != 0 || !rd.exists) {
+        free(fine);
+        set_err(err, err_len, "no steady state on %d rods: %s", n * per, rd.reason);
         return -1;
     }
     for (int j = 0; j < n; j++)
-        for (int i = 0; i < 3; i++)
-            s->rod_dir[3 * j + i] = nodes[3 * (j + 1) + i] - nodes[3 * j + i];
-    free(nodes);
-    /* The vehicle pulls along the last rod, away from the ship. */
-    const double *u = s->rod_dir + 3 * (n - 1);
-    double un = norm3(u);
-    for (int i = 0; i < 3; i++)
-        lambda[i] = tension_n * u[i] / un;
+        for (int i = 0; i < 3; i++) {
+            double c = 0.0;
+            for (int k = 0; k < per; k++)
+                c += fine[3 * (j * per + k) + i];
+            s->rod_dir[3 * j + i] = c;
+        }
+    memcpy(fine, s->rod_dir, 3 * (size_t)n * sizeof(double));
+    /* the rods' own rest shape next to it (the relaxation then only polishes
+     * the hinge springs); else the chords, relaxed */
+    rq.n_rods = n;
+    rq.rod_dir = s->rod_dir;
+    rq.rod_guess = fine;
+    rq.tip_angle_guess_deg = rd.tip_angle_deg;
+    if (cs_steady_solve(m, &rq, &rd) == 0 && rd.exists &&
+        fabs(rd.standoff_m - r.standoff_m) + fabs(rd.lateral_m - r.lateral_m) < 0.05 * scope_m) {
+        memcpy(lambda, rd.lambda_n, 3 * sizeof(double));
+        free(fine);
+        return 0;
+    }
+    memcpy(s->rod_dir, fine, 3 * (size_t)n * sizeof(double));
+    free(fine);
     return 0;
+}
+
+/* The mooring point of the relaxation's holder, placed so that the spring
+ * already carries the tip force: the start is then at rest. */
+static void moor_for(cs_system_t *s, const double lambda[3])
+{
+    const double mass = s->m.uuv.mass_kg + s->m.uuv.added_mass_kg, w0 = CS_MOOR_OMEGA_RADPS;
+    for (int i = 0; i < 3; i++)
+        s->tip_offset[i] += lambda[i] / (mass * w0 * w0);
 }
 
 int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
@@ -297,43 +343,89 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     int rc = cs_system_init_shape(s, scope_m, ship_speed_mps, s->rod_dir);
     if (rc != 0)
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
+    if (mode == CS_TIP_VEHICLE)
+        moor_for(s, lambda0);
     s->cmd.vehicle_depth_cmd_m = depth_m;
-    /* Secant on the stand-off: more stand-off, more tension. */
-    double x_prev = 0.0, t_prev = 0.0;
-    int have_prev = 0;
-    for (int it = 0; rc == 0 && it < 12; it++) {
+    /* Where the rods' own equilibrium was not found directly: a secant
+     * (Broyden) on the holder's offset until the tension is the one asked
+     * and, with the vehicle, the cable does not pull it sideways (lambda_y =
+     * 0: it has no lateral control). The first step probes the stand-off:
+     * more stand-off, more tension. */
+    const int lateral = mode == CS_TIP_VEHICLE;
+    /* Coarse rods: a rod whose drag across it (at full incidence) is more
+     * than half the tension cannot follow the continuum's curve. */
+    const cs_cable_model_t *cm = &m->cable;
+    const double qn = 0.5 * cm->water_density_kgpm3 * cm->diameter_m * cm->normal_drag_coeff *
+                      ship_speed_mps * ship_speed_mps;
+    const int n_fine = (int)ceil(2.0 * scope_m * qn / tension_n);
+    char advice[200] = "";
+    if (n < n_fine)
+        snprintf(
+            advice, sizeof advice,
+            "; rods of %.1f m carry up to %.0f N of drag across them against %.0f N of tension: use n >= %d",
+            scope_m / n, qn * scope_m / n, tension_n, n_fine);
+    double J[2][2] = {{0.0, 0.0}, {0.0, tension_n / scope_m}}, F_prev[2] = {0, 0}, x_prev[2] = {0, 0};
+    for (int it = 0; rc == 0 && it < 20; it++) {
+        progress(s, "relaxing on the rods", 0.3 + 0.03 * it);
         if (relax_core(s, 3000.0, 1e-4, 1, err, err_len) < 0) {
             rc = -1;
             break;
         }
-        double T = norm3(s->lambda_static), x = s->tip_offset[0];
-        if (fabs(T - tension_n) <= 1e-3 * tension_n)
+        double T = norm3(s->lambda_static), F[2] = {T - tension_n, lateral ? s->lambda_static[1] : 0.0};
+        double x[2] = {s->tip_offset[0], s->tip_offset[1]};
+        if (fabs(F[0]) <= 1e-3 * tension_n && fabs(F[1]) <= 1e-3 * tension_n)
             break;
-        double dx;
-        if (!have_prev) {
-            dx = 1e-3 * scope_m * (T < tension_n ? 1.0 : -1.0);
+        if (it == 19) {
+            set_err(err, err_len,
+                    "init_steady: the %d-rod model has no rest state next to the steady tow (tension %.2f N, "
+                    "wanted %.2f N, lateral pull %.2f N after %d relaxations)%s",
+                    n, T, tension_n, F[1], it + 1, advice);
+            rc = -1;
+            break;
+        }
+        double d[2];
+        if (it == 0) {
+            d[0] = 1e-3 * scope_m * (T < tension_n ? 1.0 : -1.0);
+            d[1] = 0.0;
         } else {
-            double slope = (T - t_prev) / (x - x_prev);
-            if (!(slope > 0.0)) {
-                set_err(err, err_len, "init_steady: tension does not grow with stand-off here (%.3g N/m)",
-                        slope);
+            /* Broyden's update from the last step */
+            double dx[2] = {x[0] - x_prev[0], x[1] - x_prev[1]}, dF[2] = {F[0] - F_prev[0], F[1] - F_prev[1]};
+            double nn = dx[0] * dx[0] + dx[1] * dx[1];
+            if (it == 1 && dx[0] != 0.0) {
+                J[0][0] = dF[0] / dx[0];
+                J[1][0] = dF[1] / dx[0];
+            } else if (nn > 0.0) {
+                for (int r = 0; r < 2; r++) {
+                    double res = dF[r] - J[r][0] * dx[0] - J[r][1] * dx[1];
+                    J[r][0] += res * dx[0] / nn;
+                    J[r][1] += res * dx[1] / nn;
+                }
+            }
+            if (!(J[0][0] > 0.0)) {
+                set_err(
+                    err, err_len,
+                    "init_steady: the %d-rod model has no rest state next to the steady tow (tension does "
+                    "not grow with stand-off there: %.3g N/m)%s",
+                    n, J[0][0], advice);
                 rc = -1;
                 break;
             }
-            dx = (tension_n - T) / slope;
+            double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+            if (!lateral || !(fabs(det) > 1e-12 * fabs(J[0][0] * J[1][1]))) {
+                d[0] = -F[0] / J[0][0];
+                d[1] = 0.0;
+            } else {
+                d[0] = -(J[1][1] * F[0] - J[0][1] * F[1]) / det;
+                d[1] = -(J[0][0] * F[1] - J[1][0] * F[0]) / det;
+            }
             double cap = 0.02 * scope_m;
-            dx = dx > cap ? cap : (dx < -cap ? -cap : dx);
+            for (int i = 0; i < 2; i++)
+                d[i] = d[i] > cap ? cap : (d[i] < -cap ? -cap : d[i]);
         }
-        x_prev = x;
-        t_prev = T;
-        have_prev = 1;
-        double off[3] = {x + dx, s->tip_offset[1], s->tip_offset[2]};
+        memcpy(x_prev, x, sizeof x);
+        memcpy(F_prev, F, sizeof F);
+        double off[3] = {x[0] + d[0], x[1] + d[1], s->tip_offset[2]};
         cs_system_set_tip_offset(s, off);
-        if (it == 11) {
-            set_err(err, err_len, "init_steady: tension %.2f N, wanted %.2f N after 12 relaxations", T,
-                    tension_n);
-            rc = -1;
-        }
     }
     if (rc != 0)
         return -1;
@@ -360,5 +452,6 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
         return -1;
     }
+    progress(s, "steady state found", 1.0);
     return 0;
 }

@@ -44,13 +44,16 @@ struct cs_system {
     int have_k1;
     /* results of the evaluation at x (end of the last step) */
     double lambda[3], e[3];
+    double e_pred[3];        /* the semi-implicit step's e at its end, linearized */
     double lambda_static[3]; /* at the end of the last relaxation */
     cs_uuv_out_t uuv;
     int iters_step, failures;
     long solves, roundoff_solves;
     char fail_msg[200];
     volatile sig_atomic_t *cancel; /* NULL, or nonzero: stop relaxing */
-    cs_cable_state_t cview;        /* cable view of x for callers */
+    cs_progress_fn progress;       /* NULL, or told how the steady start goes */
+    void *progress_ctx;
+    cs_cable_state_t cview; /* cable view of x for callers */
 };
 
 /* Evaluates the derivative at the current state and keeps it as the next
