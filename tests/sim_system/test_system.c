@@ -897,11 +897,70 @@ static void test_dt_rule(void **st)
     assert_int_equal(cs_integrator_from_name("euler"), -1);
 }
 
+/* A known limit, stated before any stepping (cs_system_step_warning): with
+ * rods shorter than 0.5 m the stiff-stable steps diverge at steps below
+ * 0.1 s. Both halves are checked, so that the warning stays true: 15 m on
+ * 60 rods (0.25 m) towed at 4 ft/s, 10 m deep, 50 lb, holds its steady state
+ * at 0.1 s and blows up within 1 s at 5 ms (in the start's relaxation or the
+ * first steps); the warning names the bound and the safe range. */
+static int short_rod_run(int integrator, double dt_s, double t_s, double *e_max_m)
+{
+    cs_system_model_t m;
+    cs_system_model_default(&m, 60);
+    m.integrator = integrator;
+    m.dt_s = dt_s;
+    cs_system_t *s = cs_system_new(&m, err, sizeof err);
+    assert_non_null(s);
+    int rc = cs_system_init_steady(s, 15.0, 1.2192, 10.0, 222.41, err, sizeof err);
+    const cs_system_cmd_t cmd = {1.2192, 0.0, 1.2192, 10.0};
+    cs_system_set_cmd(s, &cmd);
+    *e_max_m = 0.0;
+    for (long k = 0; rc == 0 && k < lround(t_s / dt_s); k++) {
+        rc = cs_system_step(s, err, sizeof err);
+        cs_system_obs_t o;
+        cs_system_observe(s, &o);
+        if (rc == 0 && !(isfinite(o.constraint_error_m) && isfinite(o.tension_n) && o.tension_n < 1e4))
+            rc = -1;
+        *e_max_m = fmax(*e_max_m, fabs(o.constraint_error_m));
+    }
+    cs_system_free(s);
+    return rc;
+}
+
+static void test_short_rods_limit(void **st)
+{
+    (void)st;
+    double e_max = 0.0;
+    assert_int_equal(short_rod_run(CS_INTEGRATOR_EXTRAPOLATED, 0.1, 5.0, &e_max), 0);
+    printf("0.25 m rods, extrapolated at 0.1 s: 5 s, |e| max %.2e m\n", e_max);
+    assert_true(e_max < 1e-3);
+    assert_int_not_equal(short_rod_run(CS_INTEGRATOR_EXTRAPOLATED, 0.005, 1.0, &e_max), 0);
+    printf("0.25 m rods, extrapolated at 5 ms: %s\n", err);
+    cs_system_model_t m;
+    cs_system_model_default(&m, 60);
+    char msg[512];
+    m.dt_s = 0.005;
+    assert_int_equal(cs_system_step_warning(&m, 15.0, msg, sizeof msg), 1);
+    printf("warning: %s\n", msg);
+    assert_non_null(strstr(msg, "shorter than 0.5 m at steps below 0.1 s"));
+    assert_non_null(strstr(msg, "dt_s = 0.1"));
+    assert_non_null(strstr(msg, "n <= 30"));
+    m.integrator = CS_INTEGRATOR_SEMI_IMPLICIT;
+    assert_int_equal(cs_system_step_warning(&m, 15.0, msg, sizeof msg), 1);
+    m.dt_s = 0.1;
+    assert_int_equal(cs_system_step_warning(&m, 15.0, msg, sizeof msg), 0);
+    m.dt_s = 0.005;
+    assert_int_equal(cs_system_step_warning(&m, 30.0, msg, sizeof msg), 0); /* 0.5 m rods */
+    m.integrator = CS_INTEGRATOR_RK4;
+    assert_int_equal(cs_system_step_warning(&m, 15.0, msg, sizeof msg), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_model_rejected),
         cmocka_unit_test(test_dt_rule),
+        cmocka_unit_test(test_short_rods_limit),
         cmocka_unit_test(test_init_steady_errors),
         cmocka_unit_test(test_catenary),
         cmocka_unit_test(test_critical_angle),
