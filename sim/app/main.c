@@ -219,17 +219,6 @@ int main(int argc, char **argv)
             return bad_usage("--duration '%s' is not a time in s in (0, 1e6]", duration_arg);
         sc.duration_s = v;
     }
-    /* a known limit of the stiff-stable steps: said before any stepping */
-    {
-        char why[512];
-        if (cs_system_step_warning(&sc.model, sc.initial_scope_m, why, sizeof why)) {
-            fprintf(stderr, "cablesim: %s: %s\n", strict ? "error" : "warning", why);
-            if (strict) {
-                fprintf(stderr, "cablesim: nothing run (--strict)\n");
-                return 1;
-            }
-        }
-    }
     /* goals the controller will reject: warnings, errors under --strict */
     if (cs_scenario_check_goals(scenario_path, &sc, &params, strict, stderr, err, sizeof err) < 0) {
         fprintf(stderr, "cablesim: %s\n", err);

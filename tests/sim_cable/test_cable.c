@@ -141,8 +141,9 @@ static void test_implicit_aba_matches_dense(void **state)
             moved = fmax(moved, fx_rel_err(qa, q0, 2 * n));
             /* 1e-7: the dense solve loses digits with n (cable README), and
              * the geometric stiffness h^2 T L, up to 10x the rods' own inertia
-             * here, raises its condition number further (worst 2.8e-8 over
-             * these states); a wrong term moves qdd by >= 1e-2 (moved, below) */
+             * here, raises its condition number further (worst 4.3e-8 over
+             * these states, with the hinge dampers' fold); a wrong term moves
+             * qdd by >= 1e-2 (moved, below) */
             if (e > 1e-7)
                 fail_msg("n=%d h=%g: implicit qdd relative error %.3g", n, h, e);
             assert_int_equal(cs_cable_dense_tip(&f->m, &f->s, &f->env, d, Gd, Hd), 0);

@@ -897,12 +897,12 @@ static void test_dt_rule(void **st)
     assert_int_equal(cs_integrator_from_name("euler"), -1);
 }
 
-/* A known limit, stated before any stepping (cs_system_step_warning): with
- * rods shorter than 0.5 m the stiff-stable steps diverge at steps below
- * 0.1 s. Both halves are checked, so that the warning stays true: 15 m on
- * 60 rods (0.25 m) towed at 4 ft/s, 10 m deep, 50 lb, holds its steady state
- * at 0.1 s and blows up within 1 s at 5 ms (in the start's relaxation or the
- * first steps); the warning names the bound and the safe range. */
+/* Short rods at small steps (the hinge dampers' fold, cable_internal.h):
+ * 15 m on 60 rods (0.25 m) towed at 4 ft/s, 10 m deep, 50 lb, from its
+ * steady start. Before the fold the stiff-stable steps diverged here within
+ * 0.1 s at 5 ms, in the start's relaxation (a rod mode alternating hinge to
+ * hinge, the extrapolated step's eigenvalue 1.325 at 5 ms; README.md); now
+ * each integrator holds the steady state at 5 ms, 20 ms and 0.1 s. */
 static int short_rod_run(int integrator, double dt_s, double t_s, double *e_max_m)
 {
     cs_system_model_t m;
@@ -927,32 +927,20 @@ static int short_rod_run(int integrator, double dt_s, double t_s, double *e_max_
     return rc;
 }
 
-static void test_short_rods_limit(void **st)
+static void test_short_rods_small_steps(void **st)
 {
     (void)st;
-    double e_max = 0.0;
-    assert_int_equal(short_rod_run(CS_INTEGRATOR_EXTRAPOLATED, 0.1, 5.0, &e_max), 0);
-    printf("0.25 m rods, extrapolated at 0.1 s: 5 s, |e| max %.2e m\n", e_max);
-    assert_true(e_max < 1e-3);
-    assert_int_not_equal(short_rod_run(CS_INTEGRATOR_EXTRAPOLATED, 0.005, 1.0, &e_max), 0);
-    printf("0.25 m rods, extrapolated at 5 ms: %s\n", err);
-    cs_system_model_t m;
-    cs_system_model_default(&m, 60);
-    char msg[512];
-    m.dt_s = 0.005;
-    assert_int_equal(cs_system_step_warning(&m, 15.0, msg, sizeof msg), 1);
-    printf("warning: %s\n", msg);
-    assert_non_null(strstr(msg, "shorter than 0.5 m at steps below 0.1 s"));
-    assert_non_null(strstr(msg, "dt_s = 0.1"));
-    assert_non_null(strstr(msg, "n <= 30"));
-    m.integrator = CS_INTEGRATOR_SEMI_IMPLICIT;
-    assert_int_equal(cs_system_step_warning(&m, 15.0, msg, sizeof msg), 1);
-    m.dt_s = 0.1;
-    assert_int_equal(cs_system_step_warning(&m, 15.0, msg, sizeof msg), 0);
-    m.dt_s = 0.005;
-    assert_int_equal(cs_system_step_warning(&m, 30.0, msg, sizeof msg), 0); /* 0.5 m rods */
-    m.integrator = CS_INTEGRATOR_RK4;
-    assert_int_equal(cs_system_step_warning(&m, 15.0, msg, sizeof msg), 0);
+    static const double steps[3] = {0.005, 0.02, 0.1};
+    static const int integ[2] = {CS_INTEGRATOR_EXTRAPOLATED, CS_INTEGRATOR_SEMI_IMPLICIT};
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 3; k++) {
+            double e_max = 0.0;
+            const int rc = short_rod_run(integ[i], steps[k], 1.0, &e_max);
+            printf("0.25 m rods, %s at %g s: 1 s, %s, |e| max %.2e m\n", cs_integrator_name(integ[i]),
+                   steps[k], rc == 0 ? "ran" : err, e_max);
+            assert_int_equal(rc, 0);
+            assert_true(e_max < 1e-3);
+        }
 }
 
 int main(void)
@@ -960,7 +948,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_model_rejected),
         cmocka_unit_test(test_dt_rule),
-        cmocka_unit_test(test_short_rods_limit),
+        cmocka_unit_test(test_short_rods_small_steps),
         cmocka_unit_test(test_init_steady_errors),
         cmocka_unit_test(test_catenary),
         cmocka_unit_test(test_critical_angle),

@@ -127,14 +127,6 @@ typedef struct {
 
 /* Fills m with the documented defaults (sim/PARAMETERS.md) for n rods. */
 void cs_system_model_default(cs_system_model_t *m, int n);
-/* A known limit of the stiff-stable steps (sim/src/system/README.md, "Known
- * limits"): with rods shorter than CS_SHORT_ROD_M, steps below 0.1 s are
- * measured unstable (0.25 m rods diverge at 5 to 25 ms, 0.1 m rods at 50 ms);
- * one step per tick is stable there. 1 and a message with the reason and the
- * safe range when the model's step and rods of scope_m / n fall in it (RK4
- * has its own limit, not this one), else 0. */
-#define CS_SHORT_ROD_M 0.5
-int cs_system_step_warning(const cs_system_model_t *m, double scope_m, char *msg, size_t msg_len);
 
 /* Commands held between controller ticks (zero-order hold). */
 typedef struct {

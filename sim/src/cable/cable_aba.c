@@ -117,7 +117,8 @@ static void rod_inertia(const cs__cable_derived_t *d, const double u[3], double 
  * B = [I, -(L/2) u~]: + h B^T Dj B. The tension T_j of the last step acting at
  * the rod's end: rotating the rod by dtheta turns its moment by -T L (I - u u^T)
  * dtheta (geometric stiffness), dtheta = h (omega + h alpha): + h^2 T L (I - u u^T)
- * on the angular block. Both annihilate rotation about u, as the rod's own
+ * on the angular block; and the hinge dampers' fold, + h 4 c (I - u u^T)
+ * (CS__HINGE_DAMP_FOLD). Both annihilate rotation about u, as the rod's own
  * inertia does, so the recursion's spherical-joint identities still hold. */
 static void body_inertia(const cs__cable_derived_t *d, const cs_cable_work_t *w, int j, double M[6][6])
 {
@@ -134,7 +135,8 @@ static void body_inertia(const cs__cable_derived_t *d, const cs_cable_work_t *w,
             DU[r][c] = D[3 * r] * uk[0][c] + D[3 * r + 1] * uk[1][c] + D[3 * r + 2] * uk[2][c];
             UD[r][c] = uk[r][0] * D[c] + uk[r][1] * D[3 + c] + uk[r][2] * D[6 + c];
         }
-    const double kt = w->have_tension ? h * h * w->tension[j] * L : 0.0;
+    const double kt =
+        (w->have_tension ? h * h * w->tension[j] * L : 0.0) + h * CS__HINGE_DAMP_FOLD * d->hinge_c;
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 3; c++) {
             const double uDu = UD[r][0] * uk[0][c] + UD[r][1] * uk[1][c] + UD[r][2] * uk[2][c];

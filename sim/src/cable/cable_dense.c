@@ -242,20 +242,22 @@ static void assemble(const cs_cable_model_t *m, const cs_cable_state_t *s, const
             /* geometric stiffness: the angular-velocity Jacobian's columns are
              * the hinge axes of rods 0..j */
             const double kt = d->tension[j] * L, *om = d->om + 3 * j, *al0 = d->al0 + 3 * j;
-            if (kt > 0.0) {
+            /* and the hinge dampers' fold (CS__HINGE_DAMP_FOLD): h cw alpha */
+            const double cw = CS__HINGE_DAMP_FOLD * dv.hinge_c, kq = h * h * kt + h * cw;
+            if (kq > 0.0) {
                 double th[3], Kth[3];
                 for (int i = 0; i < 3; i++)
                     th[i] = h * om[i] + h * h * al0[i];
-                const double uth = v3_dot(u, th);
+                const double uth = v3_dot(u, th), ual = v3_dot(u, al0);
                 for (int i = 0; i < 3; i++)
-                    Kth[i] = kt * (th[i] - uth * u[i]);
+                    Kth[i] = kt * (th[i] - uth * u[i]) + h * cw * (al0[i] - ual * u[i]);
                 for (int r = 0; r < cols; r++) {
                     const double *ar = (r % 2 == 0 ? d->a1 : d->a2) + 3 * (r / 2);
                     const double ua = v3_dot(u, ar);
                     double *Mr = d->M + (size_t)r * N;
                     for (int c = r; c < cols; c++) {
                         const double *ac = (c % 2 == 0 ? d->a1 : d->a2) + 3 * (c / 2);
-                        Mr[c] += h * h * kt * (v3_dot(ar, ac) - ua * v3_dot(u, ac));
+                        Mr[c] += kq * (v3_dot(ar, ac) - ua * v3_dot(u, ac));
                     }
                     d->rhs0[r] -= v3_dot(ar, Kth);
                 }

@@ -90,6 +90,19 @@ void cs__rod_force(const cs_cable_model_t *m, const cs__cable_derived_t *d, cons
                    const double u[3], const double mid_pos[3], const double mid_vel[3], double force_n[3],
                    double *drag_rate_per_s, double damping[9]);
 
+/* The implicit step's fold of the hinge dampers (cable_aba.c body_inertia):
+ * on each rod's rotation normal to its axis, h * 4 c. The dampers act on the
+ * hinges' relative rates, which the recursion cannot fold exactly (its
+ * spherical-joint identities need each hinge to pass a moment fixed by its
+ * torque); 4 c is their largest rate on one rod, that of the mode alternating
+ * hinge to hinge (each of the rod's two hinges turns at twice the rod's rate),
+ * so the folded matrix bounds the true one from above. Explicit, that mode's
+ * rate 4 c / (mu_n L^3 / 3) grows as 1/L^3 and short rods diverged at steps
+ * between 5 ms and 0.1 s (README.md). The force itself stays the true damper's,
+ * evaluated explicitly: only the step's matrix is changed, which keeps it
+ * consistent (first order, second after the extrapolation). */
+#define CS__HINGE_DAMP_FOLD 4.0
+
 /* Generalized hinge forces (spring + damper) of hinge j. */
 static inline void cs__hinge_torque(const cs__cable_derived_t *d, int j, const double *q, const double *qd,
                                     double tau[2])

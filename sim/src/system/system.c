@@ -188,24 +188,6 @@ int cs_system_dt_check(double dt_s, double *snapped_s, char *err, size_t err_len
     return 0;
 }
 
-int cs_system_step_warning(const cs_system_model_t *m, double scope_m, char *msg, size_t msg_len)
-{
-    if (m->integrator == CS_INTEGRATOR_RK4 || !(scope_m > 0.0) || m->cable.n < 1)
-        return 0;
-    const double rod_m = scope_m / m->cable.n;
-    if (rod_m >= CS_SHORT_ROD_M || m->dt_s >= CS_DT_MAX_S * (1.0 - 1e-9))
-        return 0;
-    const int n_max = (int)floor(scope_m / CS_SHORT_ROD_M);
-    set_err(msg, msg_len,
-            "rods of %.3g m (%.1f m on n = %d) at dt %g s: the %s step is unstable with rods shorter than "
-            "%g m at steps below %g s (measured: 0.25 m rods diverge within seconds at 5 to 25 ms; a high "
-            "rod mode grows; sim/src/system/README.md, Known limits); stable: dt_s = %g (one step per "
-            "tick), or n <= %d (rods of at least %g m)",
-            rod_m, scope_m, m->cable.n, m->dt_s, cs_integrator_name(m->integrator), CS_SHORT_ROD_M,
-            CS_DT_MAX_S, CS_DT_MAX_S, n_max, CS_SHORT_ROD_M);
-    return 1;
-}
-
 /* ---- life cycle ----------------------------------------------------------- */
 
 cs_system_t *cs_system_new(const cs_system_model_t *m, char *err, size_t err_len)
