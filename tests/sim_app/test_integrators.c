@@ -197,7 +197,7 @@ static void test_stationkeep_start(void **state)
      * settle time are bounded by what was measured (README.md) */
     run_case("sim/scenarios/stationkeep.ini", 20.0, 0.001, 0.1, &d);
     assert_true(d.tension_moved_n > 5.0);
-    assert_true(d.tension_rms_n > 0.005 * 311.38); /* a miss: measured 2.8 % over these 20 s */
+    assert_true(d.tension_rms_n > 0.005 * 311.38); /* a miss: measured 2.9 % over these 20 s */
     assert_true(d.tension_rms_n <= 0.04 * 311.38);
     assert_true(d.settle_ref_s > 0.0 && d.settle_s > 0.0);
     assert_true(fabs(d.settle_s - d.settle_ref_s) <= 0.1 * d.settle_ref_s); /* measured 8.8 % */
