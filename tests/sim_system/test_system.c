@@ -897,11 +897,58 @@ static void test_dt_rule(void **st)
     assert_int_equal(cs_integrator_from_name("euler"), -1);
 }
 
+/* Short rods at small steps (the hinge dampers' fold, cable_internal.h):
+ * 15 m on 60 rods (0.25 m) towed at 4 ft/s, 10 m deep, 50 lb, from its
+ * steady start. Before the fold the stiff-stable steps diverged here within
+ * 0.1 s at 5 ms, in the start's relaxation (a rod mode alternating hinge to
+ * hinge, the extrapolated step's eigenvalue 1.325 at 5 ms; README.md); now
+ * each integrator holds the steady state at 5 ms, 20 ms and 0.1 s. */
+static int short_rod_run(int integrator, double dt_s, double t_s, double *e_max_m)
+{
+    cs_system_model_t m;
+    cs_system_model_default(&m, 60);
+    m.integrator = integrator;
+    m.dt_s = dt_s;
+    cs_system_t *s = cs_system_new(&m, err, sizeof err);
+    assert_non_null(s);
+    int rc = cs_system_init_steady(s, 15.0, 1.2192, 10.0, 222.41, err, sizeof err);
+    const cs_system_cmd_t cmd = {1.2192, 0.0, 1.2192, 10.0};
+    cs_system_set_cmd(s, &cmd);
+    *e_max_m = 0.0;
+    for (long k = 0; rc == 0 && k < lround(t_s / dt_s); k++) {
+        rc = cs_system_step(s, err, sizeof err);
+        cs_system_obs_t o;
+        cs_system_observe(s, &o);
+        if (rc == 0 && !(isfinite(o.constraint_error_m) && isfinite(o.tension_n) && o.tension_n < 1e4))
+            rc = -1;
+        *e_max_m = fmax(*e_max_m, fabs(o.constraint_error_m));
+    }
+    cs_system_free(s);
+    return rc;
+}
+
+static void test_short_rods_small_steps(void **st)
+{
+    (void)st;
+    static const double steps[3] = {0.005, 0.02, 0.1};
+    static const int integ[2] = {CS_INTEGRATOR_EXTRAPOLATED, CS_INTEGRATOR_SEMI_IMPLICIT};
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 3; k++) {
+            double e_max = 0.0;
+            const int rc = short_rod_run(integ[i], steps[k], 1.0, &e_max);
+            printf("0.25 m rods, %s at %g s: 1 s, %s, |e| max %.2e m\n", cs_integrator_name(integ[i]),
+                   steps[k], rc == 0 ? "ran" : err, e_max);
+            assert_int_equal(rc, 0);
+            assert_true(e_max < 1e-3);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_model_rejected),
         cmocka_unit_test(test_dt_rule),
+        cmocka_unit_test(test_short_rods_small_steps),
         cmocka_unit_test(test_init_steady_errors),
         cmocka_unit_test(test_catenary),
         cmocka_unit_test(test_critical_angle),
