@@ -1,9 +1,11 @@
 /* A scenario file: the system model, the run settings and the operator's
  * commands over time, read from an INI file with libinih. Every value is
  * range-checked; the first error stops the parse and names file, line, key
- * and reason. Sections the simulator does not own ([controller], [goal_table])
- * are handed to a caller-supplied hook so the firmware's own config code
- * decides what its keys mean. */
+ * and reason. Keys of the sections the simulator does not own ([controller],
+ * [goal_table]) are handed to a caller-supplied hook. cablesim's hook
+ * (scenario_ctrl.c) accepts every one of them: cs_scenario_load_all then reads
+ * the file a second time with cm_config_load, which alone decides what those
+ * keys mean and reports their errors. */
 #ifndef CABLESIM_SCENARIO_H
 #define CABLESIM_SCENARIO_H
 
