@@ -35,6 +35,16 @@ typedef struct {
 void cs_uuv_eval(const cs_uuv_model_t *m, const cs_uuv_state_t *s, double speed_cmd_mps, double depth_cmd_m,
                  const double lambda_n[3], cs_uuv_out_t *out);
 
+/* The same for a linearly implicit step of h_s (h_s <= 0: cs_uuv_eval): the
+ * acceleration a at the step's end velocity, m a = F(lambda, v + h_s a), with
+ * the drag linearized and each limiter on the branch of the demand at the
+ * step's end, so that a(lambda) is continuous and piecewise linear and
+ * dacc_dlambda is its slope on the active branch. thrust_n, vertical_force_n
+ * and the saturation flags are the step's end; dacc_dvel and the integrator
+ * rates are the start's (cs_uuv_eval: the integrators stay explicit). */
+void cs_uuv_eval_implicit(const cs_uuv_model_t *m, const cs_uuv_state_t *s, double speed_cmd_mps,
+                          double depth_cmd_m, const double lambda_n[3], double h_s, cs_uuv_out_t *out);
+
 /* Steady state of the speed channel alone: the speed at which the vehicle
  * settles under a constant along-track pull (N, > 0 pulls back) with full
  * thrust demand (command above reach). For the calibration check. */

@@ -268,17 +268,12 @@ static void tip_accel(void *vctx, const double l[3], double a[3], double da[3])
         memcpy(c->out.acc_mps2, a, 3 * sizeof(double));
         return;
     }
-    cs_uuv_eval(&c->s->m.uuv, c->u, c->s->cmd.vehicle_speed_cmd_mps, c->s->cmd.vehicle_depth_cmd_m, l,
-                &c->out);
-    if (c->h > 0.0)
-        /* the vehicle's own damping (drag, the loops' D terms) at the step's
-         * end, a = a(v + h a): diagonal, and piecewise linear in lambda across
-         * the limiters as before */
-        for (int i = 0; i < 3; i++) {
-            const double sc = 1.0 / (1.0 - c->h * c->out.dacc_dvel[i]);
-            c->out.acc_mps2[i] *= sc;
-            c->out.dacc_dlambda[i] *= sc;
-        }
+    /* h > 0: the vehicle's own damping (drag, the loops' D terms) at the
+     * step's end, a = a(v + h a), each limiter on the branch of the step's end
+     * demand: a(lambda) stays continuous (deciding the branch at the start
+     * made it jump at the limit, where the Newton then had no root). */
+    cs_uuv_eval_implicit(&c->s->m.uuv, c->u, c->s->cmd.vehicle_speed_cmd_mps, c->s->cmd.vehicle_depth_cmd_m,
+                         l, c->h, &c->out);
     memcpy(a, c->out.acc_mps2, 3 * sizeof(double));
     memcpy(da, c->out.dacc_dlambda, 3 * sizeof(double));
 }
