@@ -10,7 +10,13 @@
  *   through its settling, at the scenario's step (5 ms: the violent start
  *   needs it) against RK4 at 1 ms: the same targets and the same settle
  *   tick; and at 0.1 s the measured misses asserted as bounds (why the
- *   scenario does not use one step per tick; README.md).
+ *   scenario does not use one step per tick; README.md);
+ * - a tension limit cycle (tests/sim_app/data/limit_cycle.ini: n = 20, a 1 s
+ *   winch) whose vehicle saturates its thrust and releases it every few
+ *   ticks, on both stiff-stable steps at 0.1 s against RK4 at 10 ms: the
+ *   lambda solve converges at every step (it failed at 5.6 s when the
+ *   implicit step decided the thrust limiter at the step's start), the
+ *   constraint holds, the tension follows RK4's.
  * The full cases are measured by `make bench-accuracy`. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -81,18 +87,18 @@ static void tick(run_t *r, uint32_t k, const cm_operator_t *op, cs_system_obs_t 
 }
 
 typedef struct {
-    double tension_rms_n, tension_moved_n, final_scope_m, dscope_m, settle_ref_s, settle_s, standoff_max;
+    double tension_rms_n, tension_moved_n, tension_min_n, tension_max_n, final_scope_m, dscope_m, settle_ref_s,
+        settle_s, standoff_max, constraint_max_m;
     int failures;
     long stiff_steps;
 } diff_t;
 
 /* The scenario's first t_end_s, its operator command of t = 0 applied, on
- * both integrators from one start. */
-static void run_case(const char *path, double t_end_s, double ref_dt_s, double dt_s, diff_t *d)
+ * RK4 at ref_dt_s and on integrator at dt_s, from one start. */
+static void run_case_on(const char *path, double t_end_s, double ref_dt_s, int integrator, double dt_s, diff_t *d)
 {
     if (cs_scenario_load_all(path, &sc, &params, err, sizeof err) != 0)
         fail_msg("%s", err);
-    assert_int_equal(sc.model.cable.n, 50);
     cs_system_t *start = cs_system_new(&sc.model, err, sizeof err);
     if (!start)
         fail_msg("%s", err);
@@ -106,7 +112,7 @@ static void run_case(const char *path, double t_end_s, double ref_dt_s, double d
     open_run(&ref, start, CS_INTEGRATOR_RK4, ref_dt_s);
     /* the scenario's integrator: the default */
     assert_int_equal(sc.model.integrator, CS_INTEGRATOR_EXTRAPOLATED);
-    open_run(&run, start, sc.model.integrator, dt_s);
+    open_run(&run, start, integrator, dt_s);
     cs_system_free(start);
     const cs_op_event_t *ev = &sc.events[0];
     assert_true(ev->t_s == 0.0 && ev->scope_override && ev->tension_override);
@@ -125,6 +131,7 @@ static void run_case(const char *path, double t_end_s, double ref_dt_s, double d
     memset(&a, 0, sizeof a);
     memset(&b, 0, sizeof b);
     memset(d, 0, sizeof *d);
+    d->tension_min_n = INFINITY;
     for (uint32_t k = 0; k * TICK_S <= t_end_s + 1e-9; k++) {
         tick(&ref, k, &op, &a);
         tick(&run, k, &op, &b);
@@ -133,6 +140,9 @@ static void run_case(const char *path, double t_end_s, double ref_dt_s, double d
         sum_dt2 += (a.tension_n - b.tension_n) * (a.tension_n - b.tension_n);
         d->standoff_max = fmax(d->standoff_max, fabs(sb - sa) / fabs(sa));
         d->tension_moved_n = fmax(d->tension_moved_n, fabs(a.tension_n - sc.initial_tension_n));
+        d->tension_min_n = fmin(d->tension_min_n, a.tension_n);
+        d->tension_max_n = fmax(d->tension_max_n, a.tension_n);
+        d->constraint_max_m = fmax(d->constraint_max_m, b.constraint_error_m);
         ticks++;
     }
     d->tension_rms_n = sqrt(sum_dt2 / ticks);
@@ -143,16 +153,22 @@ static void run_case(const char *path, double t_end_s, double ref_dt_s, double d
     d->failures = b.lambda_failures;
     d->stiff_steps = b.stiff_steps;
     printf(
-        "%s, %.0f s, extrapolated %g s vs RK4 %g ms: tension RMS %.3f N (%.3f %% of 311.38 N; the tension "
+        "%s, %.0f s, %s %g s vs RK4 %g ms: tension RMS %.3f N (%.3f %% of 311.38 N; the tension "
         "moved up to %.1f N), scope %.3f m, final difference %.2f mm, settled at %.1f s vs %.1f s (-1: not "
-        "yet), stand-off max %.2e\n",
-        path, t_end_s, dt_s, 1e3 * ref_dt_s, d->tension_rms_n, 100 * d->tension_rms_n / 311.38,
-        d->tension_moved_n, b.scope_m, 1e3 * d->dscope_m, d->settle_s, d->settle_ref_s, d->standoff_max);
+        "yet), stand-off max %.2e, |e| max %.2e m\n",
+        path, t_end_s, cs_integrator_name(integrator), dt_s, 1e3 * ref_dt_s, d->tension_rms_n, 100 * d->tension_rms_n / 311.38,
+        d->tension_moved_n, b.scope_m, 1e3 * d->dscope_m, d->settle_s, d->settle_ref_s, d->standoff_max, d->constraint_max_m);
     for (int i = 0; i < 2; i++) {
         run_t *r = i ? &run : &ref;
         r->link->close(r->link->ctx);
         cs_system_free(r->sys);
     }
+}
+
+static void run_case(const char *path, double t_end_s, double ref_dt_s, double dt_s, diff_t *d)
+{
+    run_case_on(path, t_end_s, ref_dt_s, CS_INTEGRATOR_EXTRAPOLATED, dt_s, d);
+    assert_int_equal(sc.model.cable.n, 50);
 }
 
 static void assert_accurate(const diff_t *d)
@@ -206,11 +222,38 @@ static void test_stationkeep_start(void **state)
 #endif
 }
 
+/* The limit cycle's first 10 s (RK4's tension swings over about 287..396 N,
+ * the thrust limiter switching within steps) on both stiff-stable steps at
+ * 0.1 s. Each step's lambda solve must converge (tick() fails the test on a
+ * failed step). Bounds: |e| below 1 mm (measured 1.8e-6 m); the tension RMS
+ * difference from RK4 at 10 ms within 1 % of the 311.38 N goal on the
+ * second-order step (measured 1.04 N, 0.34 %) and 3 % on the first-order step
+ * (measured 6.95 N, 2.2 %), against a swing of more than 80 N, so that a
+ * cycle of another amplitude or phase fails. */
+static void test_limit_cycle_start(void **state)
+{
+    (void)state;
+    static const struct {
+        int integrator;
+        double rms_bound;
+    } cases[] = {{CS_INTEGRATOR_EXTRAPOLATED, 0.01}, {CS_INTEGRATOR_SEMI_IMPLICIT, 0.03}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        diff_t d;
+        run_case_on("tests/sim_app/data/limit_cycle.ini", 10.0, 0.01, cases[i].integrator, 0.1, &d);
+        assert_int_equal(sc.model.cable.n, 20);
+        assert_int_equal(d.failures, 0);
+        assert_true(d.tension_max_n - d.tension_min_n > 80.0); /* the cycle */
+        assert_true(d.constraint_max_m < 1e-3);
+        assert_true(d.tension_rms_n <= cases[i].rms_bound * 311.38);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_deploy_start),
         cmocka_unit_test(test_stationkeep_start),
+        cmocka_unit_test(test_limit_cycle_start),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
