@@ -169,6 +169,61 @@ static void test_uuv_jacobian(void **st)
     }
 }
 
+/* The implicit step's vehicle (h = 0.1 s) across both limiters: at every
+ * lambda it solves m a = clamp(u0 - g h a) - drag(v) - d h a - lambda (u0 the
+ * loop's demand at the start, g its velocity gain, d the drag's slope), its
+ * acceleration has no jump across the limit (a step of 0.01 N in lambda moves
+ * it by at most the steeper branch's slope: deciding the branch from u0, as
+ * the step did, jumped by ~7e-3 m/s^2 there), and dacc_dlambda is the slope of
+ * the branch it is on. */
+static void test_uuv_implicit_continuous(void **st)
+{
+    (void)st;
+    cs_system_model_t m = model();
+    const cs_uuv_model_t *u = &m.uuv;
+    const double h = 0.1, mass = u->mass_kg + u->added_mass_kg, ff = u->tension_feedforward;
+    cs_uuv_state_t s = {.pos_m = {0, 0, -49}, .vel_mps = {1.8, 0.1, 0.3}, .speed_int_m = 2.0};
+    const double cmd_v = 1.9, cmd_d = 50.0;
+    for (int j = 0; j < 3; j += 2) {
+        const double g = j == 0 ? u->speed_kp : u->depth_kd;
+        const double cd = j == 0 ? u->drag_coeff_n_per_mps2 : u->vertical_drag_coeff_n_per_mps2;
+        const double hi = j == 0 ? u->max_thrust_n : u->max_vertical_force_n;
+        const double lo = j == 0 ? -u->max_reverse_thrust_n : -u->max_vertical_force_n;
+        const double *v = s.vel_mps;
+        const double d = 2.0 * cd * fabs(v[j]), slope_max = 1.0 / (mass + d * h);
+        int seen[2] = {0, 0};
+        double a_prev = NAN, l_prev = NAN;
+        for (double lj = -4000.0; lj <= 4000.0; lj += 0.01) {
+            double l[3] = {300.0, 0.0, -20.0};
+            l[j] = lj;
+            cs_uuv_out_t o;
+            cs_uuv_eval_implicit(u, &s, cmd_v, cmd_d, l, h, &o);
+            const double a = o.acc_mps2[j], f = j == 0 ? o.thrust_n : o.vertical_force_n;
+            const int sat = j == 0 ? o.thrust_saturated : o.vertical_saturated;
+            const double u0 = j == 0 ? u->speed_kp * (cmd_v - v[0]) + u->speed_ki * s.speed_int_m + ff * l[0]
+                                     : u->depth_kp * (-cmd_d - s.pos_m[2]) - u->depth_kd * v[2] +
+                                           u->depth_ki * s.depth_int_ms + ff * l[2];
+            const double u1 = u0 - g * h * a, want = u1 > hi ? hi : (u1 < lo ? lo : u1);
+            assert_true(fabs(f - want) <= 1e-9 * (1.0 + fabs(want)));
+            assert_true(fabs(mass * a - (f - cd * v[j] * fabs(v[j]) - d * h * a - l[j])) <= 1e-9 * (1.0 + fabs(f)));
+            seen[sat] = 1;
+            if (isfinite(a_prev))
+                assert_true(fabs(a - a_prev) <= slope_max * (lj - l_prev) * (1.0 + 1e-6) + 1e-12);
+            const double slope = -(1.0 - (sat ? 0.0 : ff)) / (mass + ((sat ? 0.0 : g) + d) * h);
+            assert_true(fabs(o.dacc_dlambda[j] - slope) <= 1e-15);
+            a_prev = a;
+            l_prev = lj;
+        }
+        assert_true(seen[0] && seen[1]); /* both branches crossed */
+    }
+    /* h = 0: the explicit vehicle, unchanged */
+    cs_uuv_out_t o0, o1;
+    const double l[3] = {300.0, 5.0, -20.0};
+    cs_uuv_eval(u, &s, cmd_v, cmd_d, l, &o0);
+    cs_uuv_eval_implicit(u, &s, cmd_v, cmd_d, l, 0.0, &o1);
+    assert_memory_equal(&o0, &o1, sizeof o0);
+}
+
 /* ---- lambda solve on synthetic G, H --------------------------------------- */
 
 typedef struct {
@@ -433,6 +488,7 @@ int main(void)
         cmocka_unit_test(test_uuv_top_speed_calibration),
         cmocka_unit_test(test_uuv_depth_hold),
         cmocka_unit_test(test_uuv_jacobian),
+        cmocka_unit_test(test_uuv_implicit_continuous),
         cmocka_unit_test(test_lambda_compliant_cable),
         cmocka_unit_test(test_lambda_taut_cable),
         cmocka_unit_test(test_lambda_across_the_limiter),
