@@ -87,15 +87,16 @@ static void tick(run_t *r, uint32_t k, const cm_operator_t *op, cs_system_obs_t 
 }
 
 typedef struct {
-    double tension_rms_n, tension_moved_n, tension_min_n, tension_max_n, final_scope_m, dscope_m, settle_ref_s,
-        settle_s, standoff_max, constraint_max_m;
+    double tension_rms_n, tension_moved_n, tension_min_n, tension_max_n, final_scope_m, dscope_m,
+        settle_ref_s, settle_s, standoff_max, constraint_max_m;
     int failures;
     long stiff_steps;
 } diff_t;
 
 /* The scenario's first t_end_s, its operator command of t = 0 applied, on
  * RK4 at ref_dt_s and on integrator at dt_s, from one start. */
-static void run_case_on(const char *path, double t_end_s, double ref_dt_s, int integrator, double dt_s, diff_t *d)
+static void run_case_on(const char *path, double t_end_s, double ref_dt_s, int integrator, double dt_s,
+                        diff_t *d)
 {
     if (cs_scenario_load_all(path, &sc, &params, err, sizeof err) != 0)
         fail_msg("%s", err);
@@ -156,8 +157,9 @@ static void run_case_on(const char *path, double t_end_s, double ref_dt_s, int i
         "%s, %.0f s, %s %g s vs RK4 %g ms: tension RMS %.3f N (%.3f %% of 311.38 N; the tension "
         "moved up to %.1f N), scope %.3f m, final difference %.2f mm, settled at %.1f s vs %.1f s (-1: not "
         "yet), stand-off max %.2e, |e| max %.2e m\n",
-        path, t_end_s, cs_integrator_name(integrator), dt_s, 1e3 * ref_dt_s, d->tension_rms_n, 100 * d->tension_rms_n / 311.38,
-        d->tension_moved_n, b.scope_m, 1e3 * d->dscope_m, d->settle_s, d->settle_ref_s, d->standoff_max, d->constraint_max_m);
+        path, t_end_s, cs_integrator_name(integrator), dt_s, 1e3 * ref_dt_s, d->tension_rms_n,
+        100 * d->tension_rms_n / 311.38, d->tension_moved_n, b.scope_m, 1e3 * d->dscope_m, d->settle_s,
+        d->settle_ref_s, d->standoff_max, d->constraint_max_m);
     for (int i = 0; i < 2; i++) {
         run_t *r = i ? &run : &ref;
         r->link->close(r->link->ctx);

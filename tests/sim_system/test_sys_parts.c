@@ -205,7 +205,8 @@ static void test_uuv_implicit_continuous(void **st)
                                            u->depth_ki * s.depth_int_ms + ff * l[2];
             const double u1 = u0 - g * h * a, want = u1 > hi ? hi : (u1 < lo ? lo : u1);
             assert_true(fabs(f - want) <= 1e-9 * (1.0 + fabs(want)));
-            assert_true(fabs(mass * a - (f - cd * v[j] * fabs(v[j]) - d * h * a - l[j])) <= 1e-9 * (1.0 + fabs(f)));
+            assert_true(fabs(mass * a - (f - cd * v[j] * fabs(v[j]) - d * h * a - l[j])) <=
+                        1e-9 * (1.0 + fabs(f)));
             seen[sat] = 1;
             if (isfinite(a_prev))
                 assert_true(fabs(a - a_prev) <= slope_max * (lj - l_prev) * (1.0 + 1e-6) + 1e-12);

@@ -1,6 +1,7 @@
 /* Ship + winch + cable + UUV: one flat state vector, one derivative function,
- * two fixed-step integrators (README.md derives both).
- * - semi-implicit (default): one linearly implicit Euler step, the cable's
+ * three fixed-step integrators (README.md derives them).
+ * - extrapolated (default): the semi-implicit step Richardson-extrapolated.
+ * - semi-implicit: one linearly implicit Euler step, the cable's
  *   drag Jacobian and geometric stiffness in the recursion, the tip constraint
  *   discretised for the step; one cable evaluation per step.
  * - rk4: classical RK4 with the lambda solve in every stage; the derivative at

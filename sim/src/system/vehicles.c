@@ -96,9 +96,8 @@ void cs_uuv_eval_implicit(const cs_uuv_model_t *m, const cs_uuv_state_t *s, doub
     const double *v = s->vel_mps;
     /* the demands at the step's start, before the limiters */
     const double u = m->speed_kp * (speed_cmd_mps - v[0]) + m->speed_ki * s->speed_int_m + ff * lambda_n[0];
-    const double uz =
-        m->depth_kp * (-depth_cmd_m - s->pos_m[2]) - m->depth_kd * v[2] + m->depth_ki * s->depth_int_ms +
-        ff * lambda_n[2];
+    const double uz = m->depth_kp * (-depth_cmd_m - s->pos_m[2]) - m->depth_kd * v[2] +
+                      m->depth_ki * s->depth_int_ms + ff * lambda_n[2];
     const double d0 = 2.0 * m->drag_coeff_n_per_mps2 * fabs(v[0]);
     const double d2 = 2.0 * m->vertical_drag_coeff_n_per_mps2 * fabs(v[2]);
     const double d1 = 2.0 * m->lateral_drag_coeff_n_per_mps2 * fabs(v[1]);
@@ -112,7 +111,8 @@ void cs_uuv_eval_implicit(const cs_uuv_model_t *m, const cs_uuv_state_t *s, doub
                      &out->acc_mps2[2], &out->vertical_force_n, &out->vertical_saturated);
     out->dacc_dlambda[2] = -(1.0 - (out->vertical_saturated ? 0.0 : ff)) /
                            (mass + ((out->vertical_saturated ? 0.0 : m->depth_kd) + d2) * h_s);
-    out->acc_mps2[1] = (-m->lateral_drag_coeff_n_per_mps2 * v[1] * fabs(v[1]) - lambda_n[1]) / (mass + d1 * h_s);
+    out->acc_mps2[1] =
+        (-m->lateral_drag_coeff_n_per_mps2 * v[1] * fabs(v[1]) - lambda_n[1]) / (mass + d1 * h_s);
     out->dacc_dlambda[1] = -1.0 / (mass + d1 * h_s);
 }
 
