@@ -6,7 +6,7 @@ $(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c r
 # in the tree only the parts above are built.
 CS_HAVE_FW := $(and $(wildcard firmware/include/cablemgr/cablemgr.h),$(wildcard firmware/port/host/cm_config.h))
 CS_HAVE_SYS := $(shell grep -rls --include=build.mk -e cablesim_sys sim/src 2>/dev/null)
-CS_APP_LIBS := cablesim_app cablesim_link_pil cablesim_link_lcm cablemgr_lcmwire cablemgr_lcm cablesim_link cmcanhost cablemgr_host cablemgr cablesim_sys cablesim_cable
+CS_APP_LIBS := cablesim_app cablesim_link_pil cablesim_link_lcm cablemgr_lcmwire cablemgr_lcm cablesim_link cmcanhost cablemgr_hostutil cablemgr_host cablemgr cablesim_sys cablesim_cable
 ifneq ($(and $(CS_HAVE_FW),$(CS_HAVE_SYS)),)
 CS_HAVE_PROGRAM := 1
 $(call host_program,cablesim,sim/app/main.c sim/app/transport.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))

@@ -5,7 +5,7 @@
 # SocketCAN I/O of both ends (host only).
 CM_CAN_HOST_SRCS := firmware/port/host/can_socket.c firmware/port/host/can_node_io.c sim/src/link/link_can.c
 $(call static_lib,cmcanhost,$(CM_CAN_HOST_SRCS))
-$(call host_program,can_loop_peer,tests/can/can_loop_peer.c,cmcanhost cablesim_link cablemgr)
+$(call host_program,can_loop_peer,tests/can/can_loop_peer.c,cmcanhost cablesim_link cablemgr_hostutil cablemgr)
 CAN_SOCKET_DEPS := $(BIN)/can_loop_peer $(BIN)/cm_can_codec_cli
 
 $(call cmocka_test,test_cm_can,tests/can/test_cm_can.c,cablemgr)
@@ -17,7 +17,7 @@ $(CAN_DBC_H): firmware/can/cablemgr.dbc tools/gen_can_layout.py tools/cmcan.py |
 	$(PY) tools/gen_can_layout.py $< $@
 GEN_HEADERS += $(CAN_DBC_H)
 $(call cmocka_test,test_cm_can_dbc,tests/can/test_cm_can_dbc.c,cablemgr)
-$(call cmocka_test,test_can_socket,tests/can/test_can_socket.c,cmcanhost cablesim_link cablemgr)
+$(call cmocka_test,test_can_socket,tests/can/test_can_socket.c,cmcanhost cablesim_link cablemgr_hostutil cablemgr)
 
 # Packs/unpacks frames over stdin/stdout for the cantools conformance test.
 $(call host_program,cm_can_codec_cli,tests/can/cm_can_codec_cli.c,cablemgr)

@@ -17,13 +17,7 @@
 #include <unistd.h>
 
 #include "can_socket.h"
-
-static int64_t mono_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
-}
+#include "cm_clock.h"
 
 static void full_queue_fails_at_deadline(void **state)
 {
@@ -39,10 +33,10 @@ static void full_queue_fails_at_deadline(void **state)
     while (write(sv[0], buf, sizeof buf) > 0) {
     }
     assert_true(errno == EAGAIN || errno == EWOULDBLOCK);
-    t0 = mono_ms();
+    t0 = cm_clock_ms();
     r = can_socket_send(sv[0], &f, 50, err, sizeof err);
     assert_int_equal(r, -1);
-    assert_true(mono_ms() - t0 >= 50); /* it did retry until the deadline */
+    assert_true(cm_clock_ms() - t0 >= 50); /* it did retry until the deadline */
     assert_non_null(strstr(err, "0x123"));
     assert_non_null(strstr(err, "transmit queue still full after 50 ms"));
     /* Once the reader drains the queue, the same send goes through. */

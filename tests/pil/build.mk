@@ -2,7 +2,7 @@
 # and the M0+ PIL image against cablesim over QEMU's UART (pytest, tests/pil).
 $(call cmocka_test,test_pil_mailbox,tests/pil/test_mailbox.c,)
 # the SLCAN lines and PilDiag of the PIL wire (the link's library holds the codec)
-$(call cmocka_test,test_pil_proto,tests/pil/test_pil_proto.c,cablesim_link_pil cablemgr)
+$(call cmocka_test,test_pil_proto,tests/pil/test_pil_proto.c,cablesim_link_pil cablemgr_hostutil cablemgr)
 $(call objs,rel,tests/pil/test_mailbox.c tests/pil/test_pil_proto.c) $(call objs,san,tests/pil/test_mailbox.c tests/pil/test_pil_proto.c): \
   CSTD := $(HOST_STD) -Ifirmware/port/cortex-m
 

@@ -7,13 +7,7 @@
 #include <unistd.h>
 
 #include "can_socket.h"
-
-static int64_t now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
-}
+#include "cm_clock.h"
 
 int node_can_open(node_can_t *n, const char *ifname, char *err, size_t err_len)
 {
@@ -31,14 +25,14 @@ int node_can_open(node_can_t *n, const char *ifname, char *err, size_t err_len)
 
 int node_can_recv(node_can_t *n, int timeout_ms, cm_sensor_t *s, cm_operator_t *op, char *err, size_t err_len)
 {
-    int64_t deadline = now_ms() + timeout_ms;
+    int64_t deadline = cm_clock_ms() + timeout_ms;
     for (;;) {
         cm_can_frame_t f;
         int bus_off;
         int left = -1;
         int r;
         if (timeout_ms >= 0) {
-            int64_t d = deadline - now_ms();
+            int64_t d = deadline - cm_clock_ms();
             left = d < 0 ? 0 : (int)d;
         }
         r = can_socket_recv(n->fd, left, &f, &bus_off, err, err_len);

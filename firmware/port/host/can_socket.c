@@ -11,6 +11,8 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include "cm_clock.h"
+
 #include <linux/can.h>
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
@@ -57,17 +59,10 @@ int can_socket_open(const char *ifname, char *err, size_t err_len)
     return fd;
 }
 
-static int64_t mono_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
-}
-
 int can_socket_send(int fd, const cm_can_frame_t *f, int timeout_ms, char *err, size_t err_len)
 {
     struct can_frame cf;
-    const int64_t deadline = mono_ms() + (timeout_ms > 0 ? timeout_ms : 0);
+    const int64_t deadline = cm_clock_ms() + (timeout_ms > 0 ? timeout_ms : 0);
     ssize_t n;
     memset(&cf, 0, sizeof cf);
     cf.can_id = f->id;
@@ -86,7 +81,7 @@ int can_socket_send(int fd, const cm_can_frame_t *f, int timeout_ms, char *err, 
              * wait for room, but only until the link's deadline, so a dead bus
              * is reported instead of hanging the loop. */
             const int saved = errno;
-            const int64_t left = deadline - mono_ms();
+            const int64_t left = deadline - cm_clock_ms();
             struct pollfd p = {fd, POLLOUT, 0};
             if (left <= 0) {
                 snprintf(err, err_len,

@@ -12,6 +12,7 @@
 #include <stdio.h>
 
 #include "can_node_io.h"
+#include "cm_clock.h"
 #include "node_transport.h"
 
 typedef struct {
@@ -35,7 +36,7 @@ static int answer(node_can_state_t *st, node_core_t *nc, const cm_sensor_t *s, c
     st->last_seq = s->seq;
     {
         enum node_verdict v =
-            node_core_on_sensor(nc, st->run_id, s, op, st->io.rx.params_digest, node_now_ms(), &out);
+            node_core_on_sensor(nc, st->run_id, s, op, st->io.rx.params_digest, cm_clock_ms(), &out);
         if ((v == NODE_REPLY_NEW || v == NODE_REPLY_CACHED) &&
             node_can_send(&st->io, &out, 0, err, sizeof err) != 0) {
             fprintf(stderr, "cablemgr-node: %s\n", err);
@@ -75,7 +76,7 @@ int node_can_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *s
         cm_sensor_t s;
         cm_operator_t op;
         cm_command_t out;
-        int64_t now = node_now_ms();
+        int64_t now = cm_clock_ms();
         int64_t deadline = node_core_next_deadline_ms(nc);
         int64_t wait_ms;
         int r;
@@ -110,22 +111,22 @@ int node_can_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *s
             pop = op;
             pending = 1;
             if (next_step_ms == 0) {
-                next_step_ms = node_now_ms();
+                next_step_ms = cm_clock_ms();
             }
         }
-        if (o->free_run && pending && node_now_ms() >= next_step_ms) {
+        if (o->free_run && pending && cm_clock_ms() >= next_step_ms) {
             pending = 0;
             st.free_steps++;
             next_step_ms += CM_PERIOD_MS;
-            if (next_step_ms < node_now_ms()) {
-                next_step_ms = node_now_ms() + CM_PERIOD_MS; /* fell behind: re-phase */
+            if (next_step_ms < cm_clock_ms()) {
+                next_step_ms = cm_clock_ms() + CM_PERIOD_MS; /* fell behind: re-phase */
             }
             if (answer(&st, nc, &ps, &pop) != 0) {
                 rc = -1;
                 break;
             }
         }
-        if (node_core_poll(nc, node_now_ms(), &out) && node_can_send(&st.io, &out, 1, err, sizeof err) != 0) {
+        if (node_core_poll(nc, cm_clock_ms(), &out) && node_can_send(&st.io, &out, 1, err, sizeof err) != 0) {
             fprintf(stderr, "cablemgr-node: %s\n", err);
             rc = -1;
             break;

@@ -9,13 +9,6 @@
 
 #include "cablemgr/cm_digest.h"
 
-int64_t node_now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000 + ts.tv_nsec / 1000000;
-}
-
 static void logf_line(const node_core_t *nc, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void logf_line(const node_core_t *nc, const char *fmt, ...)
 {

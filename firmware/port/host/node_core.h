@@ -109,7 +109,4 @@ int node_core_poll(node_core_t *nc, int64_t now_ms, cm_command_t *out);
 /* One line of counters for the log at exit. */
 void node_core_report(const node_core_t *nc, FILE *f);
 
-/* Monotonic wall clock in ms. */
-int64_t node_now_ms(void);
-
 #endif

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <sys/select.h>
 
+#include "cm_clock.h"
 #include "cm_lcm.h"
 #include "node_transport.h"
 
@@ -42,7 +43,7 @@ static void on_sensor(const lcm_recv_buf_t *rbuf, const char *channel, const cab
         return;
     }
     cm_command_t out;
-    enum node_verdict v = node_core_on_sensor(nl->nc, run_id, &s, &op, sim_digest, node_now_ms(), &out);
+    enum node_verdict v = node_core_on_sensor(nl->nc, run_id, &s, &op, sim_digest, cm_clock_ms(), &out);
     if (v == NODE_REPLY_NEW || v == NODE_REPLY_CACHED)
         publish(nl, 0, &out);
 }
@@ -72,7 +73,7 @@ int node_lcm_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *s
     int fd = lcm_get_fileno(nl.lcm);
     int rc = 0;
     while (!*stop) {
-        int64_t now = node_now_ms();
+        int64_t now = cm_clock_ms();
         int64_t wait_ms = node_core_next_deadline_ms(nc) - now;
         if (wait_ms > 200)
             wait_ms = 200; /* bounded so a stop request is seen promptly */
@@ -94,7 +95,7 @@ int node_lcm_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *s
             break;
         }
         cm_command_t out;
-        if (node_core_poll(nc, node_now_ms(), &out))
+        if (node_core_poll(nc, cm_clock_ms(), &out))
             publish(&nl, 1, &out);
     }
     if (nl.rejected)

@@ -11,6 +11,8 @@
 #include <unistd.h>
 
 #include "can_socket.h"
+#include "cm_clock.h"
+#include "cm_rtt.h"
 #include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_can.h"
 #include "cablesim/link_ident.h"
@@ -31,30 +33,8 @@ typedef struct {
     cm_command_t latest;
     /* round trip of each lockstep exchange, us (only with rtt_out) */
     char *rtt_out;
-    uint32_t *rtt_us;
-    size_t n_rtt, cap_rtt;
+    cm_rtt_log_t rtt;
 } link_can_t;
-
-static void record_rtt(link_can_t *l, int64_t us)
-{
-    if (l->n_rtt == l->cap_rtt) {
-        size_t cap = l->cap_rtt ? 2 * l->cap_rtt : 4096;
-        uint32_t *p = realloc(l->rtt_us, cap * sizeof *p);
-        if (!p) {
-            return;
-        }
-        l->rtt_us = p;
-        l->cap_rtt = cap;
-    }
-    l->rtt_us[l->n_rtt++] = us > UINT32_MAX ? UINT32_MAX : (uint32_t)us;
-}
-
-static int64_t now_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
 
 static int stop_requested(const link_can_t *l, uint32_t seq, char *err, size_t err_len)
 {
@@ -130,8 +110,8 @@ static int take(link_can_t *l, const cm_sensor_t *s, int timeout_ms, cm_command_
      * DLC make it a well-formed frame of some controller. */
     if (f.id == CM_CAN_ID_IDENTITY && f.dlc == CM_CAN_DLC && cm_can_frame_crc(&f) == f.data[0] &&
         cm_can_get_bits(f.data, 16, 32) != 0u &&
-        cs_ident_on_instance(&l->ident, cm_can_get_bits(f.data, 16, 32), s, now_us() / 1000,
-                             l->opts.timeout_ms, err, err_len) != 0) {
+        cs_ident_on_instance(&l->ident, cm_can_get_bits(f.data, 16, 32), s, cm_clock_ms(), l->opts.timeout_ms,
+                             err, err_len) != 0) {
         return -1;
     }
     r = cm_can_sim_rx(&l->rx, &f, cmd, NULL);
@@ -141,8 +121,7 @@ static int take(link_can_t *l, const cm_sensor_t *s, int timeout_ms, cm_command_
     }
     l->st.watchdog_cmds = l->rx.watchdog_cmds;
     if ((r == CM_CAN_RX_TICK || l->rx.watchdog_cmds != wd_before) &&
-        cs_ident_on_reply(&l->ident, &l->rx.ident, s, now_us() / 1000, l->opts.timeout_ms, err, err_len) !=
-            0) {
+        cs_ident_on_reply(&l->ident, &l->rx.ident, s, cm_clock_ms(), l->opts.timeout_ms, err, err_len) != 0) {
         return -1;
     }
     return r == CM_CAN_RX_TICK ? 1 : 2;
@@ -151,7 +130,7 @@ static int take(link_can_t *l, const cm_sensor_t *s, int timeout_ms, cm_command_
 static int exchange_lockstep(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
                              char *err, size_t err_len)
 {
-    const int64_t t0 = now_us();
+    const int64_t t0 = cm_clock_us();
     for (int attempt = 0; attempt <= l->opts.retries; attempt++) {
         int64_t deadline;
         if (attempt > 0) {
@@ -160,10 +139,10 @@ static int exchange_lockstep(link_can_t *l, const cm_sensor_t *s, const cm_opera
         if (send_tick(l, s, op, err, err_len) != 0) {
             return -1;
         }
-        deadline = now_us() + (int64_t)l->opts.timeout_ms * 1000;
+        deadline = cm_clock_us() + (int64_t)l->opts.timeout_ms * 1000;
         for (;;) {
             cm_command_t c;
-            int64_t left_us = deadline - now_us();
+            int64_t left_us = deadline - cm_clock_us();
             int r;
             if (stop_requested(l, s->seq, err, err_len)) {
                 return -1;
@@ -180,7 +159,7 @@ static int exchange_lockstep(link_can_t *l, const cm_sensor_t *s, const cm_opera
                 cs_ident_apply(&l->ident, s, op, cmd);
                 l->st.ticks++;
                 if (l->rtt_out) {
-                    record_rtt(l, now_us() - t0);
+                    cm_rtt_record(&l->rtt, cm_clock_us() - t0);
                 }
                 return 0;
             }
@@ -227,11 +206,11 @@ static int exchange_realtime(link_can_t *l, const cm_sensor_t *s, const cm_opera
     int got = 0;
     if (!l->started) {
         l->started = 1;
-        l->t0_us = now_us() - (int64_t)s->seq * period_us;
+        l->t0_us = cm_clock_us() - (int64_t)s->seq * period_us;
     }
     due = l->t0_us + (int64_t)s->seq * period_us;
-    if (now_us() > due + 1000) {
-        double late_ms = (double)(now_us() - due) / 1000.0;
+    if (cm_clock_us() > due + 1000) {
+        double late_ms = (double)(cm_clock_us() - due) / 1000.0;
         l->st.overruns++;
         if (late_ms > l->st.max_overrun_ms) {
             l->st.max_overrun_ms = late_ms;
@@ -245,7 +224,7 @@ static int exchange_realtime(link_can_t *l, const cm_sensor_t *s, const cm_opera
     answer_by = due + (int64_t)l->opts.answer_ms * 1000;
     for (;;) {
         cm_command_t c;
-        int64_t left_us = answer_by - now_us();
+        int64_t left_us = answer_by - cm_clock_us();
         int r;
         if (stop_requested(l, s->seq, err, err_len)) {
             return -1;
@@ -330,15 +309,11 @@ static void close_link(void *ctx)
                 st->max_overrun_ms, st->future, CS_LINK_CAN_MAX_AGE_TICKS, st->expired);
     }
     if (l->rtt_out) {
-        FILE *f = fopen(l->rtt_out, "w");
-        for (size_t i = 0; f && i < l->n_rtt; i++) {
-            fprintf(f, "%" PRIu32 "\n", l->rtt_us[i]);
-        }
-        if (!f || fclose(f) != 0) {
+        if (cm_rtt_write(&l->rtt, l->rtt_out) != 0) {
             fprintf(stderr, "cablesim: %s: cannot write the round-trip times\n", l->rtt_out);
         }
     }
-    free(l->rtt_us);
+    cm_rtt_free(&l->rtt);
     free(l->rtt_out);
     if (l->fd >= 0) {
         close(l->fd);

@@ -11,7 +11,9 @@
 #include <unistd.h>
 
 #include "cablesim/link_ident.h"
+#include "cm_clock.h"
 #include "cm_lcm.h"
+#include "cm_rtt.h"
 
 typedef struct {
     cs_link_t link;
@@ -37,34 +39,8 @@ typedef struct {
     int cap_nodes;
     uint32_t last_seq;
     /* round trip of each exchange, us (only with rtt_out) */
-    uint32_t *rtt_us;
-    size_t n_rtt, cap_rtt;
+    cm_rtt_log_t rtt;
 } link_lcm_t;
-
-static int64_t now_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
-
-static int64_t now_ms(void)
-{
-    return now_us() / 1000;
-}
-
-static void record_rtt(link_lcm_t *l, int64_t us)
-{
-    if (l->n_rtt == l->cap_rtt) {
-        size_t cap = l->cap_rtt ? 2 * l->cap_rtt : 4096;
-        uint32_t *p = realloc(l->rtt_us, cap * sizeof *p);
-        if (!p)
-            return; /* a measurement is not worth failing the run */
-        l->rtt_us = p;
-        l->cap_rtt = cap;
-    }
-    l->rtt_us[l->n_rtt++] = us > UINT32_MAX ? UINT32_MAX : (uint32_t)us;
-}
 
 static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, const cablemgr_command_t *msg,
                        void *user)
@@ -89,7 +65,7 @@ static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, const ca
         return;
     }
     if (l->have_sensor && !l->fatal &&
-        cs_ident_on_reply(&l->ident, &ident, &l->sensor, now_ms(), l->o.timeout_ms, l->fatal_err,
+        cs_ident_on_reply(&l->ident, &ident, &l->sensor, cm_clock_ms(), l->o.timeout_ms, l->fatal_err,
                           sizeof l->fatal_err) != 0) {
         l->fatal = 1;
         return;
@@ -119,7 +95,7 @@ static int lcm_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
     l->waiting = 1;
     l->got = 0;
     int fd = lcm_get_fileno(l->lcm);
-    const int64_t t0_us = now_us();
+    const int64_t t0_us = cm_clock_us();
     for (int attempt = 0; attempt <= l->o.max_retries && !l->got && !l->fatal; attempt++) {
         if (attempt > 0)
             l->retransmits++;
@@ -129,8 +105,8 @@ static int lcm_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
             l->waiting = 0;
             return -1;
         }
-        int64_t deadline = now_ms() + l->o.timeout_ms;
-        for (int64_t left; !l->got && !l->fatal && (left = deadline - now_ms()) > 0;) {
+        int64_t deadline = cm_clock_ms() + l->o.timeout_ms;
+        for (int64_t left; !l->got && !l->fatal && (left = deadline - cm_clock_ms()) > 0;) {
             if (l->o.stop && *l->o.stop) {
                 snprintf(err, err_len,
                          "seq %" PRIu32 ": stopped by signal %d while waiting for the controller", s->seq,
@@ -170,7 +146,7 @@ static int lcm_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
         return -1;
     }
     if (l->o.rtt_out)
-        record_rtt(l, now_us() - t0_us);
+        cm_rtt_record(&l->rtt, cm_clock_us() - t0_us);
     *cmd = l->cmd;
     cs_ident_apply(&l->ident, s, op, cmd);
     return 0;
@@ -237,13 +213,10 @@ static void lcm_close(void *ctx)
                 l->retransmits, l->stale_replies, l->foreign_replies, l->watchdog_cmds, l->bad_replies,
                 l->ident.restarts, l->ident.held_ticks);
     if (l->o.rtt_out) {
-        FILE *f = fopen(l->o.rtt_out, "w");
-        for (size_t i = 0; f && i < l->n_rtt; i++)
-            fprintf(f, "%" PRIu32 "\n", l->rtt_us[i]);
-        if (!f || fclose(f) != 0)
+        if (cm_rtt_write(&l->rtt, l->o.rtt_out) != 0)
             fprintf(stderr, "cablesim: %s: cannot write the round-trip times\n", l->o.rtt_out);
     }
-    free(l->rtt_us);
+    cm_rtt_free(&l->rtt);
     if (l->sub)
         cablemgr_command_t_unsubscribe(l->lcm, l->sub);
     lcm_destroy(l->lcm);

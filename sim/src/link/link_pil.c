@@ -23,7 +23,9 @@
 
 #include "cablemgr/cm_can.h"
 #include "cablesim/link_ident.h"
+#include "cm_clock.h"
 #include "cm_pil_proto.h"
+#include "cm_rtt.h"
 
 typedef struct {
     cs_link_t link;
@@ -54,30 +56,8 @@ typedef struct {
     int64_t t0_us;
     cm_command_t latest;
     char *rtt_out;
-    uint32_t *rtt_us;
-    size_t n_rtt, cap_rtt;
+    cm_rtt_log_t rtt;
 } link_pil_t;
-
-static int64_t now_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
-
-static void record_rtt(link_pil_t *l, int64_t us)
-{
-    if (l->n_rtt == l->cap_rtt) {
-        size_t cap = l->cap_rtt ? 2 * l->cap_rtt : 4096;
-        uint32_t *p = realloc(l->rtt_us, cap * sizeof *p);
-        if (!p) {
-            return;
-        }
-        l->rtt_us = p;
-        l->cap_rtt = cap;
-    }
-    l->rtt_us[l->n_rtt++] = us > UINT32_MAX ? UINT32_MAX : (uint32_t)us;
-}
 
 int cs_link_pil_params_equal(const cm_params_t *a, const cm_params_t *b, const char **field)
 {
@@ -287,7 +267,7 @@ static int take_line(link_pil_t *l, cm_command_t *cmd)
     }
     l->st.watchdog_cmds = l->rx.watchdog_cmds;
     if ((r == CM_CAN_RX_TICK || l->rx.watchdog_cmds != wd_before) && l->cur && !l->ident_err &&
-        cs_ident_on_reply(&l->ident, &l->rx.ident, l->cur, now_us() / 1000, l->opts.timeout_ms, l->ident_msg,
+        cs_ident_on_reply(&l->ident, &l->rx.ident, l->cur, cm_clock_ms(), l->opts.timeout_ms, l->ident_msg,
                           sizeof l->ident_msg) != 0)
         l->ident_err = 1;
     if (r == CM_CAN_RX_TICK) {
@@ -379,7 +359,7 @@ static int stopped(const link_pil_t *l, uint32_t seq, char *err, size_t err_len)
 static int exchange_lockstep(link_pil_t *l, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
                              char *err, size_t err_len)
 {
-    const int64_t t0 = now_us();
+    const int64_t t0 = cm_clock_us();
     int have = 0;
     cm_command_t got;
     l->cur = s;
@@ -388,11 +368,11 @@ static int exchange_lockstep(link_pil_t *l, const cm_sensor_t *s, const cm_opera
             l->st.retransmissions++;
         if (send_tick(l, s, op, err, err_len) != 0)
             return -1;
-        const int64_t deadline = now_us() + (int64_t)l->opts.timeout_ms * 1000;
+        const int64_t deadline = cm_clock_us() + (int64_t)l->opts.timeout_ms * 1000;
         for (;;) {
             if (stopped(l, s->seq, err, err_len))
                 return -1;
-            int64_t left_us = deadline - now_us();
+            int64_t left_us = deadline - cm_clock_us();
             if (left_us < 0)
                 break;
             int r = take(l, s->seq, (int)((left_us + 999) / 1000), &have, &got, err, err_len);
@@ -401,7 +381,7 @@ static int exchange_lockstep(link_pil_t *l, const cm_sensor_t *s, const cm_opera
             if (r == 1) {
                 *cmd = got;
                 l->st.ticks++;
-                record_rtt(l, now_us() - t0);
+                cm_rtt_record(&l->rtt, cm_clock_us() - t0);
                 cs_ident_apply(&l->ident, s, op, cmd);
                 return 0;
             }
@@ -430,18 +410,18 @@ static int exchange_realtime(link_pil_t *l, const cm_sensor_t *s, const cm_opera
     cm_command_t got;
     if (!l->started) {
         l->started = 1;
-        l->t0_us = now_us() - (int64_t)s->seq * period_us;
+        l->t0_us = cm_clock_us() - (int64_t)s->seq * period_us;
     }
     const int64_t due = l->t0_us + (int64_t)s->seq * period_us;
     l->cur_seq = s->seq;
     l->cur = s;
-    if (now_us() > due + 1000) {
-        double late_ms = (double)(now_us() - due) / 1000.0;
+    if (cm_clock_us() > due + 1000) {
+        double late_ms = (double)(cm_clock_us() - due) / 1000.0;
         l->st.overruns++;
         if (late_ms > l->st.max_overrun_ms)
             l->st.max_overrun_ms = late_ms;
     }
-    for (int64_t left; (left = due - now_us()) > 0;) {
+    for (int64_t left; (left = due - cm_clock_us()) > 0;) {
         if (stopped(l, s->seq, err, err_len))
             return -1;
         if (take(l, s->seq, (int)((left + 999) / 1000), &have, &got, err, err_len) < 0)
@@ -455,7 +435,7 @@ static int exchange_realtime(link_pil_t *l, const cm_sensor_t *s, const cm_opera
         return -1;
     const int64_t answer_by = due + (int64_t)l->opts.answer_ms * 1000;
     while (!(l->have_latest && l->latest.seq == s->seq)) {
-        int64_t left = answer_by - now_us();
+        int64_t left = answer_by - cm_clock_us();
         if (stopped(l, s->seq, err, err_len))
             return -1;
         if (left <= 0)
@@ -505,13 +485,13 @@ static void report(link_pil_t *l)
     double mean_ticks = st->steps_timed ? (double)st->step_ticks_sum / (double)st->steps_timed : 0;
     double mean_insns = mean_ticks * ns_per_tick, max_insns = st->step_ticks_max * ns_per_tick;
     double rtt_med = 0, rtt_p99 = 0;
-    if (l->n_rtt) {
-        uint32_t *c = malloc(l->n_rtt * sizeof *c);
+    if (l->rtt.n) {
+        uint32_t *c = malloc(l->rtt.n * sizeof *c);
         if (c) {
-            memcpy(c, l->rtt_us, l->n_rtt * sizeof *c);
-            qsort(c, l->n_rtt, sizeof *c, cmp_u32);
-            rtt_med = c[l->n_rtt / 2];
-            rtt_p99 = c[(size_t)((double)(l->n_rtt - 1) * 0.99)];
+            memcpy(c, l->rtt.us, l->rtt.n * sizeof *c);
+            qsort(c, l->rtt.n, sizeof *c, cmp_u32);
+            rtt_med = c[l->rtt.n / 2];
+            rtt_p99 = c[(size_t)((double)(l->rtt.n - 1) * 0.99)];
             free(c);
         }
     }
@@ -601,13 +581,10 @@ static void close_link(void *ctx)
     report(l);
     stop_qemu(l);
     if (l->rtt_out) {
-        FILE *f = fopen(l->rtt_out, "w");
-        for (size_t i = 0; f && i < l->n_rtt; i++)
-            fprintf(f, "%" PRIu32 "\n", l->rtt_us[i]);
-        if (!f || fclose(f) != 0)
+        if (cm_rtt_write(&l->rtt, l->rtt_out) != 0)
             fprintf(stderr, "cablesim: %s: cannot write the round-trip times\n", l->rtt_out);
     }
-    free(l->rtt_us);
+    cm_rtt_free(&l->rtt);
     free(l->rtt_out);
     free(l);
 }
@@ -712,7 +689,7 @@ static pid_t spawn_qemu(link_pil_t *l, char *err, size_t err_len)
 /* QEMU connects, and the image names itself; 0 or a message. */
 static int boot(link_pil_t *l, char *err, size_t err_len)
 {
-    const int64_t t0 = now_us(), deadline = t0 + (int64_t)CS_LINK_PIL_BOOT_MS * 1000;
+    const int64_t t0 = cm_clock_us(), deadline = t0 + (int64_t)CS_LINK_PIL_BOOT_MS * 1000;
     char st[64], log[256];
     while (l->fd < 0) {
         struct pollfd p = {l->listen_fd, POLLIN, 0};
@@ -721,7 +698,7 @@ static int boot(link_pil_t *l, char *err, size_t err_len)
             break;
         }
         const char *how = qemu_state(l, st, sizeof st);
-        if (l->qemu < 0 || now_us() > deadline) {
+        if (l->qemu < 0 || cm_clock_us() > deadline) {
             qemu_log_line(l, log, sizeof log);
             snprintf(err, err_len, "QEMU -M %s with %s did not connect its UART (QEMU %s%s%s)", l->machine,
                      l->image, how, log[0] ? ": " : "", log);
@@ -738,7 +715,7 @@ static int boot(link_pil_t *l, char *err, size_t err_len)
         return -1;
     char got[64];
     size_t n = 0;
-    while (now_us() < deadline) {
+    while (cm_clock_us() < deadline) {
         struct pollfd p = {l->fd, POLLIN, 0};
         if (poll(&p, 1, 20) <= 0)
             continue;
@@ -753,7 +730,7 @@ static int boot(link_pil_t *l, char *err, size_t err_len)
         if (c == '\r' || c == '\a') {
             got[n] = 0;
             if (!strcmp(got, CM_PIL_IDENT)) {
-                l->st.boot_ms = (double)(now_us() - t0) / 1000.0;
+                l->st.boot_ms = (double)(cm_clock_us() - t0) / 1000.0;
                 return 0;
             }
             n = 0;

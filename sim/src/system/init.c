@@ -8,15 +8,11 @@
 #include <string.h>
 
 #include "system_internal.h"
+#include "vec3.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
-
-static double norm3(const double v[3])
-{
-    return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-}
 
 static void tow_pos(const cs_system_t *s, double p[3])
 {

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "cablesim/sys_parts.h"
+#include "vec3.h"
 
 int cs_solve3(const double A[9], const double b[3], double x[3])
 {
@@ -51,11 +52,6 @@ int cs_solve3(const double A[9], const double b[3], double x[3])
         x[i] = s / M[i][i];
     }
     return 0;
-}
-
-static double norm3(const double v[3])
-{
-    return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
 
 static void residual(const double G[3], const double H[9], const double kterm[3], const double a[3],
