@@ -38,7 +38,7 @@ static uint16_t inc16(uint16_t x)
 static int32_t ship_umps(int32_t ship_mmps, uint16_t *st)
 {
     int32_t v = cm_sat32((int64_t)ship_mmps * 1000);
-    int32_t out = cm_clamp32(v, CM_RATE_MIN_UMPS, CM_RATE_MAX_UMPS);
+    int32_t out = cm_clamp32(v, CM_VEHICLE_SPEED_MIN_UMPS, CM_VEHICLE_SPEED_MAX_UMPS);
     if (out != v)
         *st |= CM_ST_OUTPUT_SAT;
     return out;

@@ -57,7 +57,7 @@ int32_t cm_law_vehicle_umps(const cm_params_t *p, int32_t ship_mmps, int32_t sco
     corr = cm_law_limit(corr, p->speed_limit_umps, limited);
     int64_t v = (int64_t)ship_mmps * 1000 + corr;
     int32_t out = cm_sat32(v);
-    out = cm_clamp32(out, CM_RATE_MIN_UMPS, CM_RATE_MAX_UMPS);
+    out = cm_clamp32(out, CM_VEHICLE_SPEED_MIN_UMPS, CM_VEHICLE_SPEED_MAX_UMPS);
     *saturated = (uint8_t)(out != v);
     return out;
 }

@@ -27,7 +27,7 @@ int cm_params_check(const cm_params_t *p)
         return CM_E_INT_LIMIT;
     if (!in_range(p->kv_uhz, 1, 1000000))
         return CM_E_KV;
-    if (!in_range(p->speed_limit_umps, 1, CM_RATE_MAX_UMPS))
+    if (!in_range(p->speed_limit_umps, 1, CM_VEHICLE_SPEED_MAX_UMPS))
         return CM_E_SPEED_LIMIT;
     if (!in_range(p->render_cn, 1, CM_TENSION_MAX_CN))
         return CM_E_RENDER;

@@ -10,7 +10,7 @@ void cm_safe_command(const cm_sensor_t *s, cm_command_t *out)
     if (s && s->ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS && s->ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS) {
         /* the ship speed input (+-32.767 m/s) is wider than the output: the clamp is flagged */
         int32_t ship = cm_sat32((int64_t)s->ship_speed_mmps * 1000);
-        v = cm_clamp32(ship, CM_RATE_MIN_UMPS, CM_RATE_MAX_UMPS);
+        v = cm_clamp32(ship, CM_VEHICLE_SPEED_MIN_UMPS, CM_VEHICLE_SPEED_MAX_UMPS);
         if (v != ship) {
             st |= CM_ST_OUTPUT_SAT;
         }

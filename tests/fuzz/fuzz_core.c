@@ -48,7 +48,7 @@ static void fuzz_params(fuzz_in_t *in, cm_params_t *p)
     int32_t rmax = p->rate_max_umps >= 0 ? p->rate_max_umps : 0;
     p->int_limit_umps = pick(in, p->int_limit_umps, 0, rmax);
     p->kv_uhz = pick(in, p->kv_uhz, 1, 1000000);
-    p->speed_limit_umps = pick(in, p->speed_limit_umps, 1, CM_RATE_MAX_UMPS);
+    p->speed_limit_umps = pick(in, p->speed_limit_umps, 1, CM_VEHICLE_SPEED_MAX_UMPS);
     p->render_cn = pick(in, p->render_cn, 1, CM_TENSION_MAX_CN);
     p->render_hyst_cn = pick(in, p->render_hyst_cn, 0, p->render_cn > 1 ? p->render_cn - 1 : 0);
     p->scope_max_mm = pick(in, p->scope_max_mm, 1, CM_SCOPE_MAX_MM);
@@ -90,9 +90,11 @@ static int32_t add_sat(int32_t a, int32_t d)
     return x > INT32_MAX ? INT32_MAX : (x < INT32_MIN ? INT32_MIN : (int32_t)x);
 }
 
-static int32_t clamp_io(int64_t v)
+static int32_t clamp_vehicle_speed(int64_t v)
 {
-    return v < CM_RATE_MIN_UMPS ? CM_RATE_MIN_UMPS : (v > CM_RATE_MAX_UMPS ? CM_RATE_MAX_UMPS : (int32_t)v);
+    return v < CM_VEHICLE_SPEED_MIN_UMPS
+               ? CM_VEHICLE_SPEED_MIN_UMPS
+               : (v > CM_VEHICLE_SPEED_MAX_UMPS ? CM_VEHICLE_SPEED_MAX_UMPS : (int32_t)v);
 }
 
 static void check_refused(const cm_params_t *p, int err)
@@ -178,11 +180,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_CHECK(out.mode <= CM_MODE_ESTOP, "mode %u", out.mode);
         FUZZ_CHECK(u >= -p.rate_max_umps && u <= p.rate_max_umps, "payout %d beyond rate_max %d", u,
                    p.rate_max_umps);
-        FUZZ_CHECK(v >= CM_RATE_MIN_UMPS && v <= CM_RATE_MAX_UMPS, "vehicle %d", v);
+        FUZZ_CHECK(v >= CM_VEHICLE_SPEED_MIN_UMPS && v <= CM_VEHICLE_SPEED_MAX_UMPS, "vehicle %d", v);
         int held = out.mode == CM_MODE_OFF || out.mode == CM_MODE_ESTOP || (st & CM_ST_SAFE_HOLD);
         if (held && !(st & CM_ST_RENDER)) {
             FUZZ_CHECK(u == 0, "payout %d in mode %u status 0x%04x", u, out.mode, st);
-            FUZZ_CHECK(v == clamp_io(ship_umps), "vehicle %d, ship %lld um/s, held", v, (long long)ship_umps);
+            FUZZ_CHECK(v == clamp_vehicle_speed(ship_umps), "vehicle %d, ship %lld um/s, held", v,
+                       (long long)ship_umps);
             FUZZ_CHECK(((st & CM_ST_OUTPUT_SAT) != 0) == (v != ship_umps), "OUTPUT_SAT 0x%04x, held", st);
         } else if (!(st & CM_ST_OUTPUT_SAT)) {
             int64_t corr = (int64_t)v - ship_umps;

@@ -34,7 +34,8 @@ static void check_reply(const cm_params_t *p, const cm_command_t *c)
 {
     FUZZ_CHECK(c->payout_rate_cmd_umps >= -p->rate_max_umps && c->payout_rate_cmd_umps <= p->rate_max_umps,
                "payout %d beyond rate_max %d", c->payout_rate_cmd_umps, p->rate_max_umps);
-    FUZZ_CHECK(c->vehicle_speed_cmd_umps >= CM_RATE_MIN_UMPS && c->vehicle_speed_cmd_umps <= CM_RATE_MAX_UMPS,
+    FUZZ_CHECK(c->vehicle_speed_cmd_umps >= CM_VEHICLE_SPEED_MIN_UMPS &&
+                   c->vehicle_speed_cmd_umps <= CM_VEHICLE_SPEED_MAX_UMPS,
                "vehicle %d", c->vehicle_speed_cmd_umps);
     FUZZ_CHECK(c->mode <= CM_MODE_ESTOP, "mode %u", c->mode);
 }

@@ -49,8 +49,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                    "an accepted command_t does not map back to itself");
         FUZZ_CHECK(c.payout_rate_cmd_umps >= CM_RATE_MIN_UMPS && c.payout_rate_cmd_umps <= CM_RATE_MAX_UMPS,
                    "payout %d accepted", c.payout_rate_cmd_umps);
-        FUZZ_CHECK(c.vehicle_speed_cmd_umps >= CM_RATE_MIN_UMPS &&
-                       c.vehicle_speed_cmd_umps <= CM_RATE_MAX_UMPS,
+        FUZZ_CHECK(c.vehicle_speed_cmd_umps >= CM_VEHICLE_SPEED_MIN_UMPS &&
+                       c.vehicle_speed_cmd_umps <= CM_VEHICLE_SPEED_MAX_UMPS,
                    "vehicle speed %d accepted", c.vehicle_speed_cmd_umps);
         FUZZ_CHECK(c.mode <= CM_MODE_ESTOP, "mode %u accepted", c.mode);
         FUZZ_CHECK(c.scope_goal_mm >= 0 && c.tension_goal_cn >= 0, "negative goal accepted");

@@ -48,11 +48,11 @@ static void test_core_and_links_share_one_safe_command(void **state)
         assert_int_equal(safe.tension_goal_cn, 0);
         if (ships[i] >= CM_SHIP_SPEED_MIN_MMPS && ships[i] <= CM_SHIP_SPEED_MAX_MMPS) {
             int64_t want = (int64_t)ships[i] * 1000;
-            int sat = want > CM_RATE_MAX_UMPS || want < CM_RATE_MIN_UMPS;
-            if (want > CM_RATE_MAX_UMPS)
-                want = CM_RATE_MAX_UMPS;
-            if (want < CM_RATE_MIN_UMPS)
-                want = CM_RATE_MIN_UMPS;
+            int sat = want > CM_VEHICLE_SPEED_MAX_UMPS || want < CM_VEHICLE_SPEED_MIN_UMPS;
+            if (want > CM_VEHICLE_SPEED_MAX_UMPS)
+                want = CM_VEHICLE_SPEED_MAX_UMPS;
+            if (want < CM_VEHICLE_SPEED_MIN_UMPS)
+                want = CM_VEHICLE_SPEED_MIN_UMPS;
             assert_int_equal(safe.vehicle_speed_cmd_umps, want);
             assert_int_equal(!!(safe.status & CM_ST_OUTPUT_SAT), sat);
         } else {

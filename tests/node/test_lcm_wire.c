@@ -107,7 +107,7 @@ static void test_command_round_trip_and_rejects(void **state)
     (void)state;
     cm_command_t c = {.seq = UINT32_MAX,
                       .payout_rate_cmd_umps = CM_RATE_MIN_UMPS,
-                      .vehicle_speed_cmd_umps = CM_RATE_MAX_UMPS,
+                      .vehicle_speed_cmd_umps = CM_VEHICLE_SPEED_MAX_UMPS,
                       .mode = CM_MODE_MANUAL,
                       .status = UINT16_MAX,
                       .scope_goal_mm = CM_SCOPE_MAX_MM,

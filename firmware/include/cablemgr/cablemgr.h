@@ -42,6 +42,10 @@
 #define CM_SCOPE_MAX_MM 8388607
 #define CM_RATE_MAX_UMPS 8388607
 #define CM_RATE_MIN_UMPS (-8388608)
+/* The vehicle speed command's range (cm_io.h); equal to the payout rate's
+ * today, but a separate signal. */
+#define CM_VEHICLE_SPEED_MAX_UMPS 8388607
+#define CM_VEHICLE_SPEED_MIN_UMPS (-8388608)
 #define CM_SHIP_SPEED_MIN_MMPS (-32768)
 #define CM_SHIP_SPEED_MAX_MMPS 32767
 #define CM_DEPTH_MAX_CM 65535
