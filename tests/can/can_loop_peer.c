@@ -80,7 +80,7 @@ static int cmp_d(const void *a, const void *b)
 
 static int run_ctrl(const char *ifname, int idle_exit_ms)
 {
-    node_can_t n;
+    node_can_io_t n;
     char err[256];
     cm_command_t cached;
     int have = 0;

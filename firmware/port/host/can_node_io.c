@@ -9,7 +9,7 @@
 #include "can_socket.h"
 #include "cm_clock.h"
 
-int node_can_open(node_can_t *n, const char *ifname, char *err, size_t err_len)
+int node_can_open(node_can_io_t *n, const char *ifname, char *err, size_t err_len)
 {
     memset(n, 0, sizeof *n);
     if (strlen(ifname) >= sizeof n->ifname) {
@@ -23,7 +23,8 @@ int node_can_open(node_can_t *n, const char *ifname, char *err, size_t err_len)
     return n->fd < 0 ? -1 : 0;
 }
 
-int node_can_recv(node_can_t *n, int timeout_ms, cm_sensor_t *s, cm_operator_t *op, char *err, size_t err_len)
+int node_can_recv(node_can_io_t *n, int timeout_ms, cm_sensor_t *s, cm_operator_t *op, char *err,
+                  size_t err_len)
 {
     int64_t deadline = cm_clock_ms() + timeout_ms;
     for (;;) {
@@ -60,7 +61,7 @@ int node_can_recv(node_can_t *n, int timeout_ms, cm_sensor_t *s, cm_operator_t *
     }
 }
 
-int node_can_send(node_can_t *n, const cm_command_t *cmd, int watchdog, char *err, size_t err_len)
+int node_can_send(node_can_io_t *n, const cm_command_t *cmd, int watchdog, char *err, size_t err_len)
 {
     cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
     if (cm_can_encode_ctrl(&n->tx, cmd, watchdog, &n->ident, n->rx.rejects, f) != 0) {
@@ -79,7 +80,7 @@ int node_can_send(node_can_t *n, const cm_command_t *cmd, int watchdog, char *er
     return 0;
 }
 
-void node_can_close(node_can_t *n)
+void node_can_close(node_can_io_t *n)
 {
     if (n->fd >= 0) {
         close(n->fd);

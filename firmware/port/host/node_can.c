@@ -16,7 +16,7 @@
 #include "node_transport.h"
 
 typedef struct {
-    node_can_t io;
+    node_can_io_t io;
     uint64_t run_id;
     uint32_t last_seq;
     int have_seq;
