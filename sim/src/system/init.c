@@ -63,7 +63,7 @@ int cs_system_init_shape(cs_system_t *s, double scope_m, double ship_speed_mps, 
     memset(s->lambda_warm, 0, sizeof s->lambda_warm);
     s->iters_step = 0;
     restart_counters(s);
-    return cs_system_eval_here_(s);
+    return cs__system_eval_here(s);
 }
 
 int cs_system_init_straight(cs_system_t *s, double scope_m, double ship_speed_mps, const double dir[3])
@@ -160,7 +160,7 @@ static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int
                 s->x[IX_UVEL(n) + 1] = s->x[IX_UVEL(n) + 2] = 0.0;
             }
             s->have_k1 = 0;
-            if (cs_system_eval_here_(s) != 0) {
+            if (cs__system_eval_here(s) != 0) {
                 set_err(err, err_len, "%s", s->fail_msg);
                 rc = -1;
                 break;
@@ -183,7 +183,7 @@ static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int
         s->tip_mode = CS_TIP_VEHICLE;
         memset(s->x + IX_EINT(n), 0, 3 * sizeof(double));
         s->have_k1 = 0;
-        if (rc == 0 && cs_system_eval_here_(s) != 0) {
+        if (rc == 0 && cs__system_eval_here(s) != 0) {
             set_err(err, err_len, "%s", s->fail_msg);
             rc = -1;
         }
@@ -192,7 +192,7 @@ static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int
         if (rc == 0 && !keep_offset)
             rc = trim_vehicle(s, s->lambda_static, err, err_len);
         s->have_k1 = 0;
-        if (rc == 0 && cs_system_eval_here_(s) != 0) {
+        if (rc == 0 && cs__system_eval_here(s) != 0) {
             set_err(err, err_len, "%s", s->fail_msg);
             rc = -1;
         }
@@ -317,7 +317,7 @@ int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_m
     if (s->tip_mode == CS_TIP_VEHICLE && trim_vehicle(s, lambda, err, err_len) != 0)
         return -1;
     restart_counters(s);
-    if (cs_system_eval_here_(s) != 0) {
+    if (cs__system_eval_here(s) != 0) {
         set_err(err, err_len, "init_continuum: %s", s->fail_msg);
         return -1;
     }
@@ -433,7 +433,7 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     s->t = 0.0;
     s->tip_mode = mode;
     s->have_k1 = 0;
-    if (cs_system_eval_here_(s) != 0) {
+    if (cs__system_eval_here(s) != 0) {
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
         return -1;
     }
@@ -444,7 +444,7 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     if (mode == CS_TIP_VEHICLE && trim_vehicle(s, s->lambda_static, err, err_len) != 0)
         return -1;
     restart_counters(s);
-    if (cs_system_eval_here_(s) != 0) {
+    if (cs__system_eval_here(s) != 0) {
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
         return -1;
     }

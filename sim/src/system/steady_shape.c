@@ -65,7 +65,7 @@ static void rod_load(const tow_t *p, const double u[3], double z_abs, double f[3
     double water[3] = {0.0, 0.0, 0.0};
     if (p->current) {
         double pos[3] = {0.0, 0.0, z_abs};
-        cs_system_current_at_((void *)p->current, pos, 0.0, water);
+        cs__system_current_at((void *)p->current, pos, 0.0, water);
     }
     double vr[3] = {p->speed - water[0], -water[1], -water[2]};
     double v1 = vr[0] * u[0] + vr[1] * u[1] + vr[2] * u[2], vn[3];

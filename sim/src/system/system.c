@@ -17,7 +17,7 @@
 
 /* ---- current profile ------------------------------------------------------ */
 
-void cs_system_current_at_(void *ctx, const double pos[3], double t_s, double vel[3])
+void cs__system_current_at(void *ctx, const double pos[3], double t_s, double vel[3])
 {
     (void)t_s;
     const cs_current_model_t *c = ctx;
@@ -299,7 +299,7 @@ static void make_env(const cs_system_t *s, const double *x, double t, double shi
     env->tow_vel_mps[1] = env->tow_vel_mps[2] = 0.0;
     env->tow_acc_mps2[0] = ship_acc;
     env->tow_acc_mps2[1] = env->tow_acc_mps2[2] = 0.0;
-    env->current = s->m.current.n_points > 0 ? cs_system_current_at_ : NULL;
+    env->current = s->m.current.n_points > 0 ? cs__system_current_at : NULL;
     env->current_ctx = (void *)&s->m.current;
 }
 
@@ -459,7 +459,7 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
 }
 
 /* Evaluates at x and caches it as the next step's first stage. */
-int cs_system_eval_here_(cs_system_t *s)
+int cs__system_eval_here(cs_system_t *s)
 {
     int iters = 0;
     int rc = deriv(s, s->t, s->x, s->k[0], s->lambda, s->e, &iters, &s->uuv, 0.0);
@@ -476,7 +476,7 @@ int cs_system_eval_here_(cs_system_t *s)
 int cs_system_eval(cs_system_t *s, char *err, size_t err_len)
 {
     s->iters_step = 0;
-    if (cs_system_eval_here_(s) != 0) {
+    if (cs__system_eval_here(s) != 0) {
         set_err(err, err_len, "%s", s->fail_msg);
         return -1;
     }
@@ -568,7 +568,7 @@ static int step_semi_implicit(cs_system_t *s, char *err, size_t err_len)
     s->iters_step = 0;
     s->stiff_step = 0.0;
     /* the geometric stiffness needs the tension of a solved state */
-    if (!cs_cable_work_tension(s->w) && cs_system_eval_here_(s) != 0)
+    if (!cs_cable_work_tension(s->w) && cs__system_eval_here(s) != 0)
         goto failed;
     if (euler_substep(s, s->m.dt_s) != 0)
         goto failed;
@@ -596,7 +596,7 @@ static int step_extrapolated(cs_system_t *s, char *err, size_t err_len)
     double *x0 = s->xs, *xh = s->k[2], *T0 = s->k[3];
     s->iters_step = 0;
     s->stiff_step = 0.0;
-    if (!cs_cable_work_tension(s->w) && cs_system_eval_here_(s) != 0)
+    if (!cs_cable_work_tension(s->w) && cs__system_eval_here(s) != 0)
         goto failed;
     memcpy(x0, s->x, (size_t)nx * sizeof(double));
     memcpy(T0, cs_cable_work_tension(s->w), (size_t)n * sizeof(double));
@@ -634,7 +634,7 @@ static int step_rk4(cs_system_t *s, char *err, size_t err_len)
     double l[3], e[3];
     s->iters_step = 0;
     s->stiff_step = 0.0;
-    if (!s->have_k1 && cs_system_eval_here_(s) != 0)
+    if (!s->have_k1 && cs__system_eval_here(s) != 0)
         goto failed;
     static const double c[3] = {0.5, 0.5, 1.0};
     for (int st = 1; st < 4; st++) {
@@ -648,7 +648,7 @@ static int step_rk4(cs_system_t *s, char *err, size_t err_len)
     s->t += h;
     if (check_after_step(s, err, err_len) != 0)
         return -1;
-    if (cs_system_eval_here_(s) != 0)
+    if (cs__system_eval_here(s) != 0)
         goto failed;
     /* RK4's real-axis stability bound: beyond it the drag relaxation of
      * some rod is integrated unstably (reported, see PARAMETERS.md). */

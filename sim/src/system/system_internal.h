@@ -1,4 +1,6 @@
-/* The system's internals shared by its files (step, initial conditions). */
+/* The system's internals shared by its files (step, initial conditions).
+ * Functions shared between an area's files only are named cs__* (as in
+ * sim/src/cable/cable_internal.h). */
 #ifndef CABLESIM_SYSTEM_INTERNAL_H
 #define CABLESIM_SYSTEM_INTERNAL_H
 
@@ -58,8 +60,8 @@ struct cs_system {
 
 /* Evaluates the derivative at the current state and keeps it as the next
  * step's first stage; updates lambda, e, node positions. */
-int cs_system_eval_here_(cs_system_t *s);
-void cs_system_current_at_(void *ctx, const double pos[3], double t_s, double vel[3]);
+int cs__system_eval_here(cs_system_t *s);
+void cs__system_current_at(void *ctx, const double pos[3], double t_s, double vel[3]);
 
 /* A message into err (err may be NULL or len 0: none wanted). */
 static inline void set_err(char *err, size_t len, const char *fmt, ...)
