@@ -10,17 +10,11 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_clock.h"
 #include "cablesim/sys_parts.h"
 
 #define FT_M 0.3048
 #define LBF_N 4.448222
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static void start_row(int n, double dt, double depth)
 {
