@@ -15,6 +15,8 @@
 #include "cablemgr/cm_can.h"
 #include "cm_config.h"
 
+#include "../common/test_io.h"
+
 /* The default goal at 6 ft/s, any depth in the table: 70 lbf. */
 #define GOAL_CN 31138
 #define RATE_MAX_UMPS 762000
@@ -29,14 +31,7 @@ static void set_key(cm_params_t *p, const char *key, const char *value)
 
 static cm_sensor_t sample(uint32_t seq, int32_t tension_cn)
 {
-    cm_sensor_t s;
-    memset(&s, 0, sizeof s);
-    s.seq = seq;
-    s.tension_cn = tension_cn;
-    s.tension_valid = 1;
-    s.tension_fresh = 1;
-    s.scope_mm = 487680;
-    s.ship_speed_mmps = 1829;
+    cm_sensor_t s = test_sensor_sample(seq, tension_cn);
     s.vehicle_depth_cm = 5000;
     return s;
 }

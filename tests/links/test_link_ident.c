@@ -13,21 +13,12 @@
 #include "cablemgr/cm_digest.h"
 #include "cablesim/link_ident.h"
 
+#include "../common/test_io.h"
+
 /* Issue reproducer: cm_ctrl.c's step_safe clamped and set SAFE_HOLD, the CAN
  * link's safe command did neither and used the scope as its goal. Now both
  * are cm_safe_command: the core's output without parameters equals it, for
  * ship speeds inside, at and beyond the output range. */
-static void assert_cmd_eq(const cm_command_t *a, const cm_command_t *b)
-{
-    assert_int_equal(a->seq, b->seq);
-    assert_int_equal(a->payout_rate_cmd_umps, b->payout_rate_cmd_umps);
-    assert_int_equal(a->vehicle_speed_cmd_umps, b->vehicle_speed_cmd_umps);
-    assert_int_equal(a->mode, b->mode);
-    assert_int_equal(a->status, b->status);
-    assert_int_equal(a->scope_goal_mm, b->scope_goal_mm);
-    assert_int_equal(a->tension_goal_cn, b->tension_goal_cn);
-}
-
 static void test_core_and_links_share_one_safe_command(void **state)
 {
     static const int32_t ships[] = {0, 1829, -1829, 8388, 8389, 32767, -32768, 40000};
@@ -39,7 +30,7 @@ static void test_core_and_links_share_one_safe_command(void **state)
         memset(&c, 0, sizeof c); /* no parameters: the core can only be safe */
         cm_step(&c, &s, NULL, &core);
         cm_safe_command(&s, &safe);
-        assert_cmd_eq(&core, &safe);
+        test_assert_cmd_equal(&core, &safe);
         assert_int_equal(safe.seq, 77);
         assert_int_equal(safe.payout_rate_cmd_umps, 0);
         assert_int_equal(safe.mode, CM_MODE_OFF);
@@ -123,7 +114,7 @@ static void test_second_controller_and_restart(void **state)
         cm_command_t cmd = auto_cmd(k), safe;
         cs_ident_apply(&id, &sk, &op, &cmd);
         cm_safe_command(&sk, &safe);
-        assert_cmd_eq(&cmd, &safe);
+        test_assert_cmd_equal(&cmd, &safe);
     }
     /* a new operator command that is not AUTO does not re-arm */
     op.op_seq = 4;
@@ -142,7 +133,7 @@ static void test_second_controller_and_restart(void **state)
         cm_sensor_t sk = tick(21);
         cm_command_t cmd = auto_cmd(21), want = auto_cmd(21);
         cs_ident_apply(&id, &sk, &op, &cmd);
-        assert_cmd_eq(&cmd, &want);
+        test_assert_cmd_equal(&cmd, &want);
     }
     assert_int_equal(id.held_ticks, 10);
     /* the old instance answering again: two controllers */

@@ -563,23 +563,32 @@ static int euler_substep(cs_system_t *s, double h)
     return 0;
 }
 
-static int step_semi_implicit(cs_system_t *s, char *err, size_t err_len)
+/* The two stiff-stable steps start from a solved state (the geometric
+ * stiffness needs its tensions) and end alike: observe, keep the step's
+ * stiffness, drop the reusable stage. */
+static int stiff_step_begin(cs_system_t *s)
 {
     s->iters_step = 0;
     s->stiff_step = 0.0;
-    /* the geometric stiffness needs the tension of a solved state */
-    if (!cs_cable_work_tension(s->w) && cs__system_eval_here(s) != 0)
-        goto failed;
-    if (euler_substep(s, s->m.dt_s) != 0)
-        goto failed;
+    return !cs_cable_work_tension(s->w) && cs__system_eval_here(s) != 0 ? -1 : 0;
+}
+
+static int stiff_step_end(cs_system_t *s, int failed, char *err, size_t err_len)
+{
+    s->have_k1 = 0;
+    if (failed) {
+        set_err(err, err_len, "%s", s->fail_msg);
+        return -1;
+    }
     observe_state(s);
     s->last_stiff_step = s->stiff_step;
-    s->have_k1 = 0;
     return check_after_step(s, err, err_len);
-failed:
-    s->have_k1 = 0;
-    set_err(err, err_len, "%s", s->fail_msg);
-    return -1;
+}
+
+static int step_semi_implicit(cs_system_t *s, char *err, size_t err_len)
+{
+    const int failed = stiff_step_begin(s) != 0 || euler_substep(s, s->m.dt_s) != 0;
+    return stiff_step_end(s, failed, err, err_len);
 }
 
 /* Richardson extrapolation of the semi-implicit step (README.md): one step
@@ -594,16 +603,14 @@ static int step_extrapolated(cs_system_t *s, char *err, size_t err_len)
     const double h = s->m.dt_s, t0 = s->t;
     const int nx = s->nx, n = s->n;
     double *x0 = s->xs, *xh = s->k[2], *T0 = s->k[3];
-    s->iters_step = 0;
-    s->stiff_step = 0.0;
-    if (!cs_cable_work_tension(s->w) && cs__system_eval_here(s) != 0)
-        goto failed;
+    if (stiff_step_begin(s) != 0)
+        return stiff_step_end(s, 1, err, err_len);
     memcpy(x0, s->x, (size_t)nx * sizeof(double));
     memcpy(T0, cs_cable_work_tension(s->w), (size_t)n * sizeof(double));
     double warm0[3], lh[3];
     memcpy(warm0, s->lambda_warm, sizeof warm0);
     if (euler_substep(s, h) != 0)
-        goto failed;
+        return stiff_step_end(s, 1, err, err_len);
     memcpy(xh, s->x, (size_t)nx * sizeof(double));
     memcpy(lh, s->lambda, sizeof lh);
     memcpy(s->x, x0, (size_t)nx * sizeof(double));
@@ -611,20 +618,13 @@ static int step_extrapolated(cs_system_t *s, char *err, size_t err_len)
     memcpy(s->lambda_warm, warm0, sizeof warm0);
     cs_cable_work_set_tension(s->w, T0);
     if (euler_substep(s, 0.5 * h) != 0 || euler_substep(s, 0.5 * h) != 0)
-        goto failed;
+        return stiff_step_end(s, 1, err, err_len);
     for (int i = 0; i < nx; i++)
         s->x[i] = 2.0 * s->x[i] - xh[i];
     for (int i = 0; i < 3; i++)
         s->lambda[i] = 2.0 * s->lambda[i] - lh[i];
     s->t = t0 + h;
-    observe_state(s);
-    s->last_stiff_step = s->stiff_step;
-    s->have_k1 = 0;
-    return check_after_step(s, err, err_len);
-failed:
-    s->have_k1 = 0;
-    set_err(err, err_len, "%s", s->fail_msg);
-    return -1;
+    return stiff_step_end(s, 0, err, err_len);
 }
 
 static int step_rk4(cs_system_t *s, char *err, size_t err_len)
