@@ -152,3 +152,33 @@ def read_timeseries(path):
     names = lines[0].split(",")
     data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
     return {n: data[:, i] for i, n in enumerate(names)}
+
+
+# The columns every run has written since the planar model: a refactor, or a
+# feature that only adds columns, leaves them byte-identical.
+PLANAR_COLUMNS = TIMESERIES_HEADER.split(",")
+
+
+def planar_sha256(path):
+    """sha256 of the time series restricted to PLANAR_COLUMNS, in that order,
+    one line per row ending in a newline: for a file with exactly those
+    columns it is the sha256 of the file itself."""
+    import hashlib
+
+    lines = Path(path).read_text().splitlines()
+    names = lines[0].split(",")
+    idx = [names.index(c) for c in PLANAR_COLUMNS]
+    out = "".join(",".join(f[i] for i in idx) + "\n" for f in (ln.split(",") for ln in lines))
+    return hashlib.sha256(out.encode()).hexdigest()
+
+
+# sha256 (planar_sha256) of the paper cases' timeseries.csv as `cablesim run`
+# writes them with the integrator and step each scenario file selects. They
+# pin the output through refactors that must not change it: when a change is
+# meant to alter the physics or the law, the new values go here with the
+# reason in the commit message.
+PAPER_CASE_SHA256 = {
+    "deploy": "5ee47ce144651d66beaa7d506e9692c3c66b228c3b932db1206df3f4ba008419",
+    "retrieve": "62ae7960859ad88b054bdc67bb6248d55b21fb1350aa558b3bc4524ae82e1cbe",
+    "stationkeep": "8c655512dccace827ba5992d0d71054732eae22058b9cd78f1541b778f2e045a",
+}

@@ -7,7 +7,7 @@ import configparser
 import numpy as np
 import pytest
 
-from conftest import SCENARIOS, read_timeseries
+from conftest import CABLESIM, PAPER_CASE_SHA256, SCENARIOS, need_programs, planar_sha256, read_timeseries
 
 LB_N = 4.448222
 FT_M = 0.3048
@@ -49,3 +49,18 @@ def test_paper_case_over_lcm(tmp_path, procs, lcm_url, name, goal_ft):
     assert cerr[after].max() < 0.01, f"constraint error {cerr[after].max():.3g} m after {transient_s} s"
     # The simulator's own summary agrees that the run settled.
     assert "Settled (" in (out / "summary.txt").read_text()
+    # Lockstep over LCM is bit-identical to the in-process run, whose output is pinned.
+    assert planar_sha256(out / "timeseries.csv") == PAPER_CASE_SHA256[name]
+
+
+@pytest.mark.parametrize("name", sorted(PAPER_CASE_SHA256))
+def test_paper_case_output_pinned_in_process(tmp_path, name):
+    """The in-process run of each paper case writes the pinned time series."""
+    import subprocess
+
+    need_programs()
+    out = tmp_path / name
+    r = subprocess.run([str(CABLESIM), "run", str(SCENARIOS / f"{name}.ini"), "--out", str(out), "--quiet"],
+                       capture_output=True, text=True, timeout=240)
+    assert r.returncode == 0, r.stderr
+    assert planar_sha256(out / "timeseries.csv") == PAPER_CASE_SHA256[name]
