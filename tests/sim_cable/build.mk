@@ -1,2 +1,4 @@
 # Cable dynamics against physics and against the dense oracle.
 $(call cmocka_test,test_sim_cable,tests/sim_cable/test_cable.c tests/sim_cable/cable_fixture.c,cablesim_cable)
+# The energy balance: powers against dE/dt, and along RK4 runs to the integrator's order.
+$(call cmocka_test,test_sim_cable_energy,tests/sim_cable/test_cable_energy.c tests/sim_cable/cable_fixture.c,cablesim_cable)

@@ -1,5 +1,6 @@
 # The cable dynamics: order-n recursion, dense oracle, benchmark.
-CABLE_SRCS := sim/src/cable/cable_model.c sim/src/cable/cable_aba.c sim/src/cable/cable_dense.c
+CABLE_SRCS := sim/src/cable/cable_model.c sim/src/cable/cable_aba.c sim/src/cable/cable_dense.c \
+  sim/src/cable/cable_energy.c
 $(call static_lib,cablesim_cable,$(CABLE_SRCS))
 
 $(call host_program,bench-cable,sim/src/cable/bench_cable.c,cablesim_cable)
