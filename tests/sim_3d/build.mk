@@ -1,0 +1,5 @@
+# 3-D physics of the whole system: the steady tow in a cross current against the
+# steady solver, the energy balance through the product's integrators.
+ifneq ($(wildcard sim/src/cable/build.mk),)
+$(call cmocka_test,test_sim_3d,tests/sim_3d/test_steady_3d.c,cablesim_sys cablesim_cable)
+endif
