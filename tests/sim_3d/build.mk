@@ -3,3 +3,6 @@
 ifneq ($(wildcard sim/src/cable/build.mk),)
 $(call cmocka_test,test_sim_3d,tests/sim_3d/test_steady_3d.c,cablesim_sys cablesim_cable)
 endif
+ifneq ($(wildcard sim/src/cable/build.mk),)
+$(call cmocka_test,test_sim_3d_energy,tests/sim_3d/test_energy_3d.c,cablesim_sys cablesim_cable)
+endif

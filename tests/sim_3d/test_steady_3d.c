@@ -20,6 +20,10 @@
 
 static char err[256];
 
+#ifndef SETTLE_S
+#define SETTLE_S 800.0
+#endif
+
 /* The case: 200 m of the default cable towed at 6 ft/s, the vehicle 40 m
  * down pulling 250 N, a uniform current across the track. */
 static const double V = 1.8288, depth = 40.0, S = 200.0, T0 = 250.0;
@@ -136,10 +140,11 @@ static double dist3(const double a[3], const double b[3])
  * (each rod at rest under the load the dynamic model puts on it), so the
  * time-domain run held at the solver's vehicle position must come to rest on
  * it. A one-step integrator's fixed point is the ODE's equilibrium, so the
- * step size does not enter: what is left is the settling (the slowest mode
- * after 1800 s) and the solver's own tolerance (1e-10 of the scope).
- * Tolerance: 1e-4 m on every node, 1e-4 N on lambda and the tow tension
- * (measured: about 1e-6). */
+ * step size does not enter. What separates them: the hinge springs (0.002 N m
+ * per rad, which the solver leaves out: 1.3e-6 m and 2e-6 N here, 5e-9 m and
+ * 1.5e-7 N with them off), the settling left after SETTLE_S (node speeds
+ * ~2e-8 m/s) and the solver's tolerance (1e-10 of the scope). Tolerance: 1e-4 m
+ * on every node, 1e-4 N on lambda and on the tow tension. */
 static void test_steady_cross_current_same_rods(void **st)
 {
     (void)st;
@@ -152,7 +157,7 @@ static void test_steady_cross_current_same_rods(void **st)
     solve(&m, n, dir, &r);
     nodes_of(n, dir, 1, ref);
     static held_run_t h;
-    run_held(n, 0.3, r.vehicle_rel_m, 1800.0, &h);
+    run_held(n, 0.3, r.vehicle_rel_m, SETTLE_S, &h);
     const double ep = max_node_err(n, h.node_rel, ref), el = dist3(h.lambda_n, r.lambda_n);
     const double et = fabs(h.tow_tension_n - r.tow_tension_n);
     printf("  n=%d, 0.3 m/s across: vehicle %.2f m to port, %.2f m ahead; tension %.5f N (solver %.5f), tow "
@@ -194,7 +199,7 @@ static void test_steady_cross_current_continuum(void **st)
         const int n = ns[i];
         double ref[3 * 65];
         nodes_of(n, dirf, NF / n, ref);
-        run_held(n, 0.3, rf.vehicle_rel_m, 1800.0, &h);
+        run_held(n, 0.3, rf.vehicle_rel_m, SETTLE_S, &h);
         ep[i] = max_node_err(n, h.node_rel, ref);
         el[i] = dist3(h.lambda_n, rf.lambda_n);
         et[i] = fabs(h.tow_tension_n - rf.tow_tension_n);
