@@ -23,7 +23,22 @@ CFLAGS_san := -O1 -fsanitize=address,undefined,float-cast-overflow -fno-sanitize
 LDFLAGS_rel :=
 LDFLAGS_san := -fsanitize=address,undefined,float-cast-overflow
 VARIANTS := rel san
-INCLUDES = -Ifirmware/include -Ifirmware/port/host -Isim/include -I$(BUILD)/gen/c
+
+# ---- include folders: each fragment says what its objects may see ---------
+# The public include folders (an area's API); everything else of an area is
+# its own. An object sees no folder unless its fragment names it with
+# $(call area_includes,FOLDER,FLAGS): the sources under FOLDER (and its
+# subfolders) are compiled with FLAGS, the deepest FOLDER given winning. Its
+# own folder a source always sees through #include "...".
+FW_INC     := -Ifirmware/include
+LCMGEN_INC := -I$(BUILD)/gen/c
+CMHOST_INC := -Ifirmware/port/hostlib/include $(LCMGEN_INC)
+CMPIL_INC  := -Ifirmware/port/cortex-m/include
+SIM_INC    := -Isim/include
+INCLUDES   :=
+area_includes = $(foreach v,$(VARIANTS),$(eval $(BUILD)/$(v)/$(1)/%.o: INCLUDES := $(2)))
+# cppcheck reads every file of the tree at once: the union.
+LINT_INCLUDES := $(FW_INC) $(CMHOST_INC) $(CMPIL_INC) $(SIM_INC) -Ifirmware/port/host -Ifirmware/port/cortex-m
 
 # $(call objs,VARIANT,SRCS): the object files of SRCS in VARIANT
 objs = $(patsubst %.c,$(BUILD)/$(1)/%.o,$(2))
@@ -96,7 +111,7 @@ endef
 host_program = $(eval $(call host_program_tmpl,$(1),$(2),$(3),$(4)))$(eval ALL_SRCS += $(2))
 
 # ---- the areas -------------------------------------------------------------
-include $(sort $(wildcard $(addsuffix /build.mk,lcmtypes firmware sim tools tests $(addprefix firmware/,src port) $(addprefix sim/,src app) sim/src/* tests/*)))
+include $(sort $(wildcard $(addsuffix /build.mk,lcmtypes firmware sim tools tests $(addprefix firmware/,src port port/*) $(addprefix sim/,src app) sim/src/* tests/*)))
 
 .PHONY: gen-headers
 gen-headers: $(GEN_HEADERS)
@@ -126,7 +141,7 @@ bench: $(BENCH_GOALS)
 lint: | $(STAMP)
 	clang-format --dry-run -Werror $(sort $(LINT_SRCS))
 	cppcheck --quiet --error-exitcode=1 --enable=warning,portability --inline-suppr \
-	  --suppress=missingIncludeSystem $(INCLUDES) $(sort $(LINT_SRCS))
+	  --suppress=missingIncludeSystem $(LINT_INCLUDES) $(sort $(LINT_SRCS))
 
 # The main job: a deployment run that writes CSV and plots to runs/deploy/.
 run: all | $(STAMP)

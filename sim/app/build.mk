@@ -1,12 +1,15 @@
 # cablesim: the simulator program. Its parts (scenario parser, run log,
-# summary, loop) are a library so the tests link the same code.
+# summary, loop) are a library so the tests link the same code. The app links
+# the firmware (in process, and its configuration): it sees its public headers.
+$(call area_includes,sim/app,$(SIM_INC) $(FW_INC) $(CMHOST_INC))
 $(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c runlog.c outdir.c summary.c summary_json.c loop.c goal_check.c envelope.c))
 
 # The program needs the firmware core and the system library; until both are
 # in the tree only the parts above are built.
-CS_HAVE_FW := $(and $(wildcard firmware/include/cablemgr/cablemgr.h),$(wildcard firmware/port/host/cm_config.h))
+CS_HAVE_FW := $(and $(wildcard firmware/include/cablemgr/cablemgr.h),$(wildcard firmware/port/hostlib/include/cmhost/cm_config.h))
 CS_HAVE_SYS := $(shell grep -rls --include=build.mk -e cablesim_sys sim/src 2>/dev/null)
-CS_APP_LIBS := cablesim_app cablesim_link_pil cablesim_link_lcm cablemgr_lcmwire cablemgr_lcm cablesim_link cmcanhost cablemgr_hostutil cablemgr_host cablemgr cablesim_sys cablesim_cable
+CS_APP_LIBS := cablesim_app cablesim_link_pil cablesim_link_lcm cablesim_link_can cablesim_link cablemgr_pilproto \
+  cablemgr_lcmwire cablemgr_lcm cablemgr_socketcan cablemgr_hostutil cablemgr_host cablemgr cablesim_sys cablesim_cable
 ifneq ($(and $(CS_HAVE_FW),$(CS_HAVE_SYS)),)
 CS_HAVE_PROGRAM := 1
 $(call host_program,cablesim,sim/app/main.c sim/app/transport.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))

@@ -14,7 +14,7 @@
 
 #include "cablesim/scenario_ctrl.h"
 #include "cablesim/sys_parts.h"
-#include "cm_config.h"
+#include "cmhost/cm_config.h"
 
 #define FT_M 0.3048
 #define LBF_N 4.448222

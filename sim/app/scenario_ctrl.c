@@ -3,7 +3,7 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "cm_config.h"
+#include "cmhost/cm_config.h"
 
 /* The controller's sections pass the simulator's parser; cm_config_load then
  * validates them (unknown keys, values, continuation lines of long lists and

@@ -1,11 +1,10 @@
 # The CAN codec (firmware/src/can/) is part of the firmware core library
-# libcablemgr (firmware/src/build.mk); these are its tests and the SocketCAN
-# I/O of both ends of the loop.
+# libcablemgr (firmware/build.mk); these are its tests and those of the
+# SocketCAN I/O of both ends of the loop (cablemgr_socketcan, the node's
+# can_node_io.c in cablemgr_node, the simulator's cablesim_link_can).
+$(call area_includes,tests/can,$(FW_INC) $(CMHOST_INC) $(SIM_INC) -Ifirmware/port/host)
 
-# SocketCAN I/O of both ends (host only).
-CM_CAN_HOST_SRCS := firmware/port/host/can_socket.c firmware/port/host/can_node_io.c sim/src/link/link_can.c
-$(call static_lib,cmcanhost,$(CM_CAN_HOST_SRCS))
-$(call host_program,can_loop_peer,tests/can/can_loop_peer.c,cmcanhost cablesim_link cablemgr_hostutil cablemgr)
+$(call host_program,can_loop_peer,tests/can/can_loop_peer.c,cablesim_link_can cablemgr_node cablesim_link cablemgr_socketcan cablemgr_hostutil cablemgr)
 CAN_SOCKET_DEPS := $(BIN)/can_loop_peer $(BIN)/cm_can_codec_cli
 
 $(call cmocka_test,test_cm_can,tests/can/test_cm_can.c,cablemgr)
@@ -17,7 +16,7 @@ $(CAN_DBC_H): firmware/can/cablemgr.dbc tools/gen_can_layout.py tools/cmcan.py |
 	$(PY) tools/gen_can_layout.py $< $@
 GEN_HEADERS += $(CAN_DBC_H)
 $(call cmocka_test,test_cm_can_dbc,tests/can/test_cm_can_dbc.c,cablemgr)
-$(call cmocka_test,test_can_socket,tests/can/test_can_socket.c,cmcanhost cablesim_link cablemgr_hostutil cablemgr)
+$(call cmocka_test,test_can_socket,tests/can/test_can_socket.c,cablesim_link_can cablesim_link cablemgr_socketcan cablemgr_hostutil cablemgr)
 
 # Packs/unpacks frames over stdin/stdout for the cantools conformance test.
 $(call host_program,cm_can_codec_cli,tests/can/cm_can_codec_cli.c,cablemgr)

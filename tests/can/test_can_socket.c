@@ -15,8 +15,8 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include "can_socket.h"
-#include "cm_clock.h"
+#include "cmhost/can_socket.h"
+#include "cmhost/cm_clock.h"
 
 static void full_queue_fails_at_deadline(void **state)
 {

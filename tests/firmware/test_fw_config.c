@@ -11,7 +11,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
-#include "cm_config.h"
+#include "cmhost/cm_config.h"
 
 static char path[64];
 

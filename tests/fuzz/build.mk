@@ -1,5 +1,9 @@
 # Fuzzing (tests/fuzz/README.md): the core-overflow regressions (CMocka), the
-# libFuzzer harnesses (make fuzz), and their replay in make test.
+# libFuzzer harnesses (make fuzz), and their replay in make test. The
+# libFuzzer build compiles the code under test itself (with coverage), from
+# wherever it lives; the replay links the san variant's libraries.
+FUZZ_INCLUDES := $(FW_INC) $(CMHOST_INC) $(SIM_INC) -Ifirmware/port/host
+$(call area_includes,tests/fuzz,$(FUZZ_INCLUDES))
 $(call cmocka_test,test_core_overflow,tests/fuzz/test_core_overflow.c,cablemgr_host cablemgr,-linih)
 
 FUZZ_HARNESSES := can_ctrl_rx can_sim_rx lcm_node lcm_sim ini_config ini_scenario core
@@ -12,19 +16,18 @@ FUZZ_TMP := $(if $(wildcard /dev/shm/.),/dev/shm,$(CURDIR)/$(BUILD))
 FUZZ_SRCS_can_ctrl_rx := $(FW_CORE_SRCS)
 FUZZ_SRCS_can_sim_rx := $(FW_CORE_SRCS)
 FUZZ_SRCS_core := $(FW_CORE_SRCS)
-FUZZ_SRCS_lcm_node := $(FW_CORE_SRCS) firmware/port/host/cm_lcm.c firmware/port/host/node_core.c $(LCM_GEN_C)
-FUZZ_SRCS_lcm_sim := $(FW_CORE_SRCS) firmware/port/host/cm_lcm.c sim/src/link/quantize.c $(LCM_GEN_C)
-FUZZ_SRCS_ini_config := $(FW_CORE_SRCS) firmware/port/host/cm_config.c
-FUZZ_SRCS_ini_scenario := $(FW_CORE_SRCS) firmware/port/host/cm_config.c sim/app/scenario.c sim/app/scenario_ctrl.c \
+FUZZ_SRCS_lcm_node := $(FW_CORE_SRCS) firmware/port/hostlib/cm_lcm.c firmware/port/host/node_core.c $(LCM_GEN_C)
+FUZZ_SRCS_lcm_sim := $(FW_CORE_SRCS) firmware/port/hostlib/cm_lcm.c sim/src/link/quantize.c $(LCM_GEN_C)
+FUZZ_SRCS_ini_config := $(FW_CORE_SRCS) firmware/port/hostlib/cm_config.c
+FUZZ_SRCS_ini_scenario := $(FW_CORE_SRCS) firmware/port/hostlib/cm_config.c sim/app/scenario.c sim/app/scenario_ctrl.c \
   $(SIM_SYS_SRCS) $(CABLE_SRCS)
 FUZZ_LIBS_can_ctrl_rx := cablemgr
 FUZZ_LIBS_can_sim_rx := cablemgr
 FUZZ_LIBS_core := cablemgr
-FUZZ_LIBS_lcm_node := cablemgr_lcmwire cablemgr_lcm cablemgr
+FUZZ_LIBS_lcm_node := cablemgr_node cablemgr_lcmwire cablemgr_lcm cablemgr
 FUZZ_LIBS_lcm_sim := cablemgr_lcmwire cablemgr_lcm cablesim_link cablemgr
 FUZZ_LIBS_ini_config := cablemgr_host cablemgr
 FUZZ_LIBS_ini_scenario := cablesim_app cablemgr_host cablemgr cablesim_sys cablesim_cable
-FUZZ_EXTRA_lcm_node := firmware/port/host/node_core.c
 FUZZ_LDLIBS_lcm_node := $(LCM_LDLIBS)
 FUZZ_LDLIBS_lcm_sim := $(LCM_LDLIBS)
 FUZZ_LDLIBS_ini_config := -linih
@@ -33,7 +36,7 @@ FUZZ_LDLIBS_ini_scenario := -linih
 # ---- libFuzzer (clang): build/fuzz/bin/fuzz_NAME ---------------------------
 FUZZ_CC ?= clang
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
-FUZZ_CFLAGS := -g -O1 -MMD -MP -fno-omit-frame-pointer $(FUZZ_SAN) -fsanitize=fuzzer-no-link -Wall -Wextra $(INCLUDES)
+FUZZ_CFLAGS := -g -O1 -MMD -MP -fno-omit-frame-pointer $(FUZZ_SAN) -fsanitize=fuzzer-no-link -Wall -Wextra $(FUZZ_INCLUDES)
 FUZZ_DIR := $(BUILD)/fuzz
 $(FUZZ_DIR)/obj/%.o: %.c | $(STAMP) gen-headers
 	@mkdir -p $(@D)

@@ -8,7 +8,7 @@
  * configured limits; a retransmission gets the same reply as the first time. */
 #include <string.h>
 
-#include "cm_lcm.h"
+#include "cmhost/cm_lcm.h"
 #include "fuzz_util.h"
 #include "node_core.h"
 

@@ -11,7 +11,7 @@
 
 #include "cablemgr/cablemgr.h"
 #include "cablesim/quantize.h"
-#include "cm_lcm.h"
+#include "cmhost/cm_lcm.h"
 #include "fuzz_util.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

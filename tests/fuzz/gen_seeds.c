@@ -7,7 +7,7 @@
 #include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_can.h"
 #include "cablemgr/cm_digest.h"
-#include "cm_lcm.h"
+#include "cmhost/cm_lcm.h"
 
 static unsigned char buf[65536];
 static size_t len;

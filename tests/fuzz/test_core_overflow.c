@@ -13,7 +13,7 @@
 
 #include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_can.h"
-#include "cm_config.h"
+#include "cmhost/cm_config.h"
 
 #include "../common/test_io.h"
 

@@ -11,8 +11,8 @@
 
 #include <cmocka.h>
 
-#include "cm_clock.h"
-#include "cm_rtt.h"
+#include "cmhost/cm_clock.h"
+#include "cmhost/cm_rtt.h"
 
 static void clock_is_monotonic_and_units_agree(void **state)
 {

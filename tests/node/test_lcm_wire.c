@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "cablemgr/cablemgr.h"
-#include "cm_lcm.h"
+#include "cmhost/cm_lcm.h"
 
 static void wire_sensor(const cablemgr_sensor_t *in, cablemgr_sensor_t *out)
 {

@@ -2,9 +2,9 @@
 # and the M0+ PIL image against cablesim over QEMU's UART (pytest, tests/pil).
 $(call cmocka_test,test_pil_mailbox,tests/pil/test_mailbox.c,)
 # the SLCAN lines and PilDiag of the PIL wire (the link's library holds the codec)
-$(call cmocka_test,test_pil_proto,tests/pil/test_pil_proto.c,cablesim_link_pil cablemgr_hostutil cablemgr)
-$(call objs,rel,tests/pil/test_mailbox.c tests/pil/test_pil_proto.c) $(call objs,san,tests/pil/test_mailbox.c tests/pil/test_pil_proto.c): \
-  CSTD := $(HOST_STD) -Ifirmware/port/cortex-m
+$(call cmocka_test,test_pil_proto,tests/pil/test_pil_proto.c,cablesim_link_pil cablemgr_pilproto cablemgr_hostutil cablemgr)
+# the mailbox is the port's own header (firmware/port/cortex-m/cm_mailbox.h)
+$(call area_includes,tests/pil,$(FW_INC) $(CMPIL_INC) -Ifirmware/port/cortex-m)
 
 # The PIL cases: a 30 s deployment at n = 10 byte-identical to in process,
 # and the faults (QEMU killed, garbage, silence, wrong image). Seconds.

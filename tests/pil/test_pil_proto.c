@@ -1,4 +1,4 @@
-/* The PIL wire (firmware/port/cortex-m/cm_pil_proto.h): SLCAN lines both
+/* The PIL wire (firmware/port/cortex-m/include/cmpil/cm_pil_proto.h): SLCAN lines both
  * ways and the PilDiag frame, compared with lines written by hand from the
  * SLCAN format (not with the formatter's own output). */
 #include <setjmp.h>
@@ -9,7 +9,7 @@
 
 #include <cmocka.h>
 
-#include "cm_pil_proto.h"
+#include "cmpil/cm_pil_proto.h"
 
 static unsigned parse(const char *line, cm_can_frame_t *f)
 {

@@ -15,7 +15,7 @@
 #include <unistd.h>
 
 #include "cablesim/scenario_ctrl.h"
-#include "cm_config.h"
+#include "cmhost/cm_config.h"
 
 static cs_scenario_t sc;
 

@@ -1,2 +1,3 @@
 # Cable dynamics against physics and against the dense oracle.
+$(call area_includes,tests/sim_cable,$(SIM_INC))
 $(call cmocka_test,test_sim_cable,tests/sim_cable/test_cable.c tests/sim_cable/cable_fixture.c,cablesim_cable)

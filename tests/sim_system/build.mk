@@ -1,4 +1,5 @@
 # Ship/winch/UUV models and the lambda solve: no cable needed.
+$(call area_includes,tests/sim_system,$(SIM_INC))
 $(call cmocka_test,test_sys_parts,tests/sim_system/test_sys_parts.c,cablesim_sys cablesim_cable)
 
 # The whole system against physics; needs the cable library.

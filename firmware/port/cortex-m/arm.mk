@@ -1,5 +1,6 @@
-# Cortex-M images (make arm) and the portable tests on emulated MCUs
-# (make test-target). Objects: build/arm/<config>/<path>.o.
+# Cortex-M images (make arm), the PIL wire codec's host library, and the
+# image template the portable tests' target images use (tests/firmware/build.mk).
+# Objects: build/arm/<config>/<path>.o.
 
 ARM_CC   := arm-none-eabi-gcc
 ARM_SIZE := arm-none-eabi-size
@@ -7,8 +8,10 @@ ARM_NM   := arm-none-eabi-nm
 ARM_DIR  := $(BUILD)/arm
 CM_PORT  := firmware/port/cortex-m
 ARM_CFLAGS := -std=c99 -ffreestanding -Os -g -Wall -Wextra -Werror -Wpedantic -Wshadow \
-  -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -MMD -MP \
-  -Ifirmware/include -I$(CM_PORT)
+  -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -MMD -MP
+# What an object sees (per config below): the port's own folders and the
+# firmware's public headers; the core only the latter.
+ARM_PORT_INC := $(FW_INC) -I$(CM_PORT) $(CMPIL_INC)
 ARM_LDFLAGS := -nostdlib -nostartfiles -Wl,--gc-sections -Wl,--no-warn-rwx-segments -L$(CM_PORT)
 CPU_m0plus := -mcpu=cortex-m0plus -mthumb -mfloat-abi=soft
 CPU_m4f    := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
@@ -16,14 +19,25 @@ CPU_m0     := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
 CPU_m3     := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
 
 FW_IMAGE_SRCS := $(FW_CORE_SRCS) $(addprefix $(CM_PORT)/,startup.c main.c libc_min.c)
-FW_TEST_SRCS  := $(FW_CORE_SRCS) $(addprefix $(CM_PORT)/,startup.c test_main.c semihost.c libc_min.c) \
-  $(filter-out %_host_main.c,$(wildcard tests/firmware/portable/*.c))
+
+# The PIL wire codec (SLCAN lines, include/cmpil/cm_pil_proto.h) is the
+# image's and the simulator's PIL link's: the host build of it is a library.
+$(call static_lib,cablemgr_pilproto,$(CM_PORT)/cm_pil_proto.c)
+$(call area_includes,$(CM_PORT),$(FW_INC) $(CMPIL_INC))
+
+# $(call arm_includes,CONFIG): the port's objects see ARM_PORT_INC, the core's FW_INC
+define arm_includes_tmpl
+$(ARM_DIR)/$(1)/%.o: ARM_INC := $(ARM_PORT_INC)
+$(ARM_DIR)/$(1)/firmware/src/%.o: ARM_INC := $(FW_INC)
+endef
+arm_includes = $(eval $(call arm_includes_tmpl,$(1)))
 
 # $(call arm_image,CONFIG,CPU,LDSCRIPT,SRCS,EXTRA_CFLAGS): $(ARM_DIR)/CONFIG/cablemgr.elf
 define arm_image_tmpl
+$(call arm_includes,$(1))
 $(ARM_DIR)/$(1)/%.o: %.c | $(STAMP)
 	@mkdir -p $$(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(CPU_$(2)) $(5) -c $$< -o $$@
+	$(ARM_CC) $(ARM_CFLAGS) $$(ARM_INC) $(CPU_$(2)) $(5) -c $$< -o $$@
 $(ARM_DIR)/$(1)/cablemgr.elf: $$(patsubst %.c,$(ARM_DIR)/$(1)/%.o,$$($(4))) $(CM_PORT)/$(3) $(CM_PORT)/sections.ld
 	$(ARM_CC) $(CPU_$(2)) $(ARM_LDFLAGS) -T$(3) -Wl,-Map=$$@.map -o $$@ $$(filter %.o,$$^) -lgcc
 	@sh $(CM_PORT)/check_symbols.sh $(ARM_NM) $$@ || { rm -f $$@; exit 1; }
@@ -32,9 +46,6 @@ arm_image = $(eval $(call arm_image_tmpl,$(1),$(2),$(3),$(4),$(5)))
 
 $(call arm_image,m0plus,m0plus,m0plus.ld,FW_IMAGE_SRCS,-DCM_CPU_HZ=16000000u)
 $(call arm_image,m4f,m4f,m4f.ld,FW_IMAGE_SRCS,-DCM_CPU_HZ=80000000u)
-$(call arm_image,test-microbit,m0,microbit.ld,FW_TEST_SRCS,-DCM_CPU_HZ=16000000u)
-$(call arm_image,test-an385,m3,mps2.ld,FW_TEST_SRCS,-DCM_CPU_HZ=25000000u)
-$(call arm_image,test-an386,m4f,mps2.ld,FW_TEST_SRCS,-DCM_CPU_HZ=25000000u)
 
 ARM_IMAGES := $(ARM_DIR)/m0plus/cablemgr.elf $(ARM_DIR)/m4f/cablemgr.elf
 
@@ -49,9 +60,10 @@ ARM_IMAGES := $(ARM_DIR)/m0plus/cablemgr.elf $(ARM_DIR)/m4f/cablemgr.elf
 PIL_PORT_SRCS := $(addprefix $(CM_PORT)/,startup.c pil_main.c pil_vectors.c cm_pil_proto.c libc_min.c)
 # $(call pil_image,CONFIG,SHIPPED,CPU,LDSCRIPT,EXTRA_CFLAGS)
 define pil_image_tmpl
+$(call arm_includes,$(1))
 $(ARM_DIR)/$(1)/%.o: %.c | $(STAMP)
 	@mkdir -p $$(@D)
-	$(ARM_CC) $(ARM_CFLAGS) $(CPU_$(3)) $(5) -c $$< -o $$@
+	$(ARM_CC) $(ARM_CFLAGS) $$(ARM_INC) $(CPU_$(3)) $(5) -c $$< -o $$@
 $(ARM_DIR)/$(1)/cablemgr.elf: $(patsubst %.c,$(ARM_DIR)/$(2)/%.o,$(FW_CORE_SRCS)) \
   $(patsubst %.c,$(ARM_DIR)/$(1)/%.o,$(PIL_PORT_SRCS)) $(CM_PORT)/$(4) $(CM_PORT)/sections.ld
 	$(ARM_CC) $(CPU_$(3)) $(ARM_LDFLAGS) -T$(4) -Wl,-Map=$$@.map -o $$@ $$(filter %.o,$$^) -lgcc
@@ -69,12 +81,12 @@ PIL_IMAGES := $(PIL_IMAGE) $(ARM_DIR)/pil-an386/cablemgr.elf
 arm-pil: $(PIL_IMAGES)
 
 # The cross-compiled sources' compile commands (a tool pointed at build/arm
-# sees the target's flags): the M0+ image's objects, and the semihosting test
-# files from the microbit test image. The host's are in build/compile_commands.json.
+# sees the target's flags): the M0+ image's objects, and (tests/firmware/build.mk
+# adds them) the test files of the microbit test image. The host's are in
+# build/compile_commands.json.
 comma := ,
-arm_cc_entry = {"directory":"$(CURDIR)","file":"$(4)","command":"$(ARM_CC) $(ARM_CFLAGS) $(CPU_$(2)) $(3) -c $(4) -o $(ARM_DIR)/$(1)/$(4:.c=.o)"}
-ARM_CC_ENTRIES := $(foreach f,$(FW_IMAGE_SRCS),$(call arm_cc_entry,m0plus,m0plus,-DCM_CPU_HZ=16000000u,$(f))) \
-  $(foreach f,$(filter-out $(FW_IMAGE_SRCS),$(FW_TEST_SRCS)),$(call arm_cc_entry,test-microbit,m0,-DCM_CPU_HZ=16000000u,$(f)))
+arm_cc_entry = {"directory":"$(CURDIR)","file":"$(4)","command":"$(ARM_CC) $(ARM_CFLAGS) $(if $(filter firmware/src/%,$(4)),$(FW_INC),$(ARM_PORT_INC)) $(CPU_$(2)) $(3) -c $(4) -o $(ARM_DIR)/$(1)/$(4:.c=.o)"}
+ARM_CC_ENTRIES := $(foreach f,$(FW_IMAGE_SRCS),$(call arm_cc_entry,m0plus,m0plus,-DCM_CPU_HZ=16000000u,$(f)))
 $(ARM_DIR)/compile_commands.json: $(MAKEFILE_LIST) | $(STAMP)
 	@mkdir -p $(@D)
 	@printf '[\n%b\n]\n' '$(subst } {,}$(comma)\n{,$(strip $(ARM_CC_ENTRIES)))' > $@
@@ -109,24 +121,3 @@ arm: $(ARM_IMAGES) $(PIL_IMAGES) $(ARM_DIR)/compile_commands.json
 	  flash=$$(($$1 + $$2)); ram=$$(($$2 + $$3)); \
 	  echo "M0+ budget: flash $$flash / $(M0PLUS_TEXT_BUDGET) B, RAM $$ram / $(M0PLUS_RAM_BUDGET) B (data + bss + reserved stack)"; \
 	  [ $$flash -le $(M0PLUS_TEXT_BUDGET) ] && [ $$ram -le $(M0PLUS_RAM_BUDGET) ] || { echo "M0+ budget exceeded" >&2; exit 1; }
-
-# make test-target: the portable tests on QEMU, compared with the host run.
-QEMU := qemu-system-arm
-QEMU_FLAGS := -nographic -monitor none -serial null -semihosting-config enable=on,target=native -icount shift=0
-TARGET_BOARDS := microbit:test-microbit mps2-an385:test-an385 mps2-an386:test-an386
-# the host run of the same cases (its rule is in tests/firmware/build.mk)
-FWT_HOST_RUNNER := $(BUILD)/rel/tests/fw_portable_host
-.PHONY: test-target
-test-target: $(FWT_HOST_RUNNER) $(foreach b,$(TARGET_BOARDS),$(ARM_DIR)/$(lastword $(subst :, ,$(b)))/cablemgr.elf)
-	@$(FWT_HOST_RUNNER) > $(ARM_DIR)/host.out; hrc=$$?; \
-	  [ $$hrc -eq 0 ] || { cat $(ARM_DIR)/host.out; echo "host run of the portable tests failed"; exit 1; }; \
-	  fail=0; for b in $(TARGET_BOARDS); do \
-	    m=$${b%%:*}; cfg=$${b##*:}; out=$(ARM_DIR)/$$cfg/run.out; \
-	    timeout 120 $(QEMU) -M $$m $(QEMU_FLAGS) -kernel $(ARM_DIR)/$$cfg/cablemgr.elf > $$out 2>&1; rc=$$?; \
-	    echo "== $$m: $$(grep -E 'passed, .* failed' $$out) (exit $$rc); $$(grep '^timing:' $$out)"; \
-	    grep -v '^timing:' $$out | diff -u $(ARM_DIR)/host.out - > $$out.diff \
-	      || { echo "$$m: output differs from the host run:"; cat $$out.diff; fail=1; }; \
-	    [ $$rc -eq 0 ] || fail=1; \
-	  done; [ $$fail -eq 0 ]
-
-TEST_GOALS += test-target

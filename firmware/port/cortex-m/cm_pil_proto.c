@@ -1,5 +1,5 @@
 /* SLCAN lines and the PIL diagnostic frame (cm_pil_proto.h). */
-#include "cm_pil_proto.h"
+#include "cmpil/cm_pil_proto.h"
 
 static const char hex[] = "0123456789ABCDEF";
 

@@ -31,7 +31,7 @@
 #include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_can.h"
 #include "cablemgr/cm_digest.h"
-#include "cm_pil_proto.h"
+#include "cmpil/cm_pil_proto.h"
 #include "cm_target.h"
 #ifdef CM_PIL_CMSDK
 #include "cmsdk_uart.h"

@@ -5,8 +5,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "can_socket.h"
-#include "cm_clock.h"
+#include "cmhost/can_socket.h"
+#include "cmhost/cm_clock.h"
 
 int node_can_open(node_can_io_t *n, const char *ifname, char *err, size_t err_len)
 {

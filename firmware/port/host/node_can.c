@@ -12,7 +12,7 @@
 #include <stdio.h>
 
 #include "can_node_io.h"
-#include "cm_clock.h"
+#include "cmhost/cm_clock.h"
 #include "node_transport.h"
 
 typedef struct {

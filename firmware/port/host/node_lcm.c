@@ -6,8 +6,8 @@
 #include <string.h>
 #include <sys/select.h>
 
-#include "cm_clock.h"
-#include "cm_lcm.h"
+#include "cmhost/cm_clock.h"
+#include "cmhost/cm_lcm.h"
 #include "node_transport.h"
 
 typedef struct {

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cm_config.h"
+#include "cmhost/cm_config.h"
 #include "node_transport.h"
 
 /* Above the simulator's resend intervals (LCM 250 ms, CAN 500 ms) with a

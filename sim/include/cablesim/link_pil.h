@@ -1,7 +1,7 @@
 /* cs_link_t to the controller image on an emulated MCU (processor in the
  * loop): qemu-system-arm runs the PIL image (make arm-pil) with its UART on a
  * unix-socket chardev; the frames of firmware/can/cablemgr.dbc (E2E counter
- * and CRC) travel as SLCAN lines (firmware/port/cortex-m/cm_pil_proto.h).
+ * and CRC) travel as SLCAN lines (firmware/port/cortex-m/include/cmpil/cm_pil_proto.h).
  * Lockstep: tick k's seven frames out, the answer (WinchVehicleCmd,
  * GoalsInForce, Status(k), Heartbeat, PilDiag) back; the image steps once.
  * Before the first tick the image must name itself (SLCAN "N" -> "NCMPL")

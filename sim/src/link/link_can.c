@@ -10,9 +10,9 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "can_socket.h"
-#include "cm_clock.h"
-#include "cm_rtt.h"
+#include "cmhost/can_socket.h"
+#include "cmhost/cm_clock.h"
+#include "cmhost/cm_rtt.h"
 #include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_can.h"
 #include "cablesim/link_ident.h"

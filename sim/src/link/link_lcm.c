@@ -11,9 +11,9 @@
 #include <unistd.h>
 
 #include "cablesim/link_ident.h"
-#include "cm_clock.h"
-#include "cm_lcm.h"
-#include "cm_rtt.h"
+#include "cmhost/cm_clock.h"
+#include "cmhost/cm_lcm.h"
+#include "cmhost/cm_rtt.h"
 
 typedef struct {
     cs_link_t link;

@@ -23,9 +23,9 @@
 
 #include "cablemgr/cm_can.h"
 #include "cablesim/link_ident.h"
-#include "cm_clock.h"
-#include "cm_pil_proto.h"
-#include "cm_rtt.h"
+#include "cmhost/cm_clock.h"
+#include "cmpil/cm_pil_proto.h"
+#include "cmhost/cm_rtt.h"
 
 typedef struct {
     cs_link_t link;

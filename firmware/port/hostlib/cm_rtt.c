@@ -1,4 +1,4 @@
-#include "cm_rtt.h"
+#include "cmhost/cm_rtt.h"
 
 #include <inttypes.h>
 #include <stdio.h>

@@ -1,5 +1,5 @@
 /* Raw SocketCAN I/O shared by cablemgr-node and cablesim. */
-#include "can_socket.h"
+#include "cmhost/can_socket.h"
 
 #include <errno.h>
 #include <net/if.h>
@@ -10,7 +10,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include "cm_clock.h"
+#include "cmhost/cm_clock.h"
 
 #include <linux/can.h>
 #include <linux/can/error.h>

@@ -1,4 +1,4 @@
-#include "cm_lcm.h"
+#include "cmhost/cm_lcm.h"
 
 #include <arpa/inet.h>
 #include <errno.h>

@@ -5,8 +5,8 @@
 #include "cablemgr/cablemgr.h"
 #include "cm_target.h"
 #include "semihost.h"
-#include "../../../tests/firmware/portable/fwt.h"
-#include "../../../tests/firmware/portable/fwt_script.h"
+#include "fwt.h"
+#include "fwt_script.h"
 
 #ifndef CM_CPU_HZ
 #error "CM_CPU_HZ: the emulated board's SysTick clock"

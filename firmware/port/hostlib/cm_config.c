@@ -1,5 +1,5 @@
 /* INI configuration of the controller (host only). */
-#include "cm_config.h"
+#include "cmhost/cm_config.h"
 
 #include <ctype.h>
 #include <errno.h>

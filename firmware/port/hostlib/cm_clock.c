@@ -1,4 +1,4 @@
-#include "cm_clock.h"
+#include "cmhost/cm_clock.h"
 
 #include <time.h>
 

@@ -1,0 +1,18 @@
+# The host code both ends of the loop share (README.md): public headers in
+# include/cmhost/ ($(CMHOST_INC)), one library per dependency so a user links
+# only what it needs. All of them sit on the firmware's public headers.
+$(call area_includes,firmware/port/hostlib,$(FW_INC) $(CMHOST_INC))
+
+# cablemgr_hostutil: the monotonic clock and the round-trip log (cm_clock.h, cm_rtt.h).
+$(call static_lib,cablemgr_hostutil,firmware/port/hostlib/cm_clock.c firmware/port/hostlib/cm_rtt.c)
+
+# cablemgr_host: the controller's INI configuration (cm_config.h, libinih):
+# users link `cablemgr_host cablemgr` and -linih.
+$(call static_lib,cablemgr_host,firmware/port/hostlib/cm_config.c)
+
+# cablemgr_lcmwire: the LCM wire mapping (cm_lcm.h) on the generated types
+# (link cablemgr_lcm and liblcm after it).
+$(call static_lib,cablemgr_lcmwire,firmware/port/hostlib/cm_lcm.c)
+
+# cablemgr_socketcan: a raw SocketCAN socket with timeouts (can_socket.h; links cablemgr_hostutil).
+$(call static_lib,cablemgr_socketcan,firmware/port/hostlib/can_socket.c)
