@@ -14,6 +14,7 @@
 #include "cablesim/runlog.h"
 #include "cablesim/summary.h"
 #include "cablesim/system.h"
+#include "link_state.h"
 
 static double clock_s(clockid_t id)
 {

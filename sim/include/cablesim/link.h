@@ -8,14 +8,13 @@
 #include <stddef.h>
 
 #include "cablemgr/cm_io.h"
-#include "cablesim/runlog.h"
 
 typedef struct cs_link cs_link_t;
 
-/* Simulator state published once per tick for viewers and loggers (optional).
- * row is the very row written to timeseries.csv for this tick, so a log of
- * the published state reproduces the CSV exactly; t_s, constraint_error_m and
- * lambda_iterations are copies of row's (cs_link_state_from_row keeps them so). */
+/* Simulator state published once per tick for viewers and loggers (optional):
+ * the cable's nodes and tip force, and the tick's values exactly as the run
+ * writes them to timeseries.csv (the app fills them from its row, so a log of
+ * the published state reproduces those columns). */
 typedef struct {
     double t_s;
     int n_nodes;              /* n + 1 hinge/tip points */
@@ -23,21 +22,15 @@ typedef struct {
     double lambda_n[3];       /* tip force of the vehicle on the cable */
     double constraint_error_m;
     int lambda_iterations;
-    const cs_row_t *row; /* every timeseries.csv column of this tick */
+    double scope_m, scope_cmd_m;
+    double tension_n, tension_cmd_n;
+    double payout_rate_mps, payout_rate_cmd_mps;
+    double ship_x_m, ship_speed_mps;
+    double uuv_x_m, uuv_y_m, uuv_z_m, uuv_speed_mps;
+    double vehicle_speed_cmd_mps;
+    int mode;
+    unsigned status;
 } cs_link_state_t;
-
-static inline cs_link_state_t cs_link_state_from_row(const cs_row_t *row, int n_nodes,
-                                                     const double *node_xyz_m, const double lambda_n[3])
-{
-    const cs_link_state_t st = {row->t_s,
-                                n_nodes,
-                                node_xyz_m,
-                                {lambda_n[0], lambda_n[1], lambda_n[2]},
-                                row->constraint_error_m,
-                                row->lambda_iterations,
-                                row};
-    return st;
-}
 
 struct cs_link {
     void *ctx;

@@ -155,7 +155,7 @@ static int lcm_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
 static void lcm_publish_state(void *ctx, const cs_link_state_t *st)
 {
     link_lcm_t *l = ctx;
-    if (st->n_nodes < 0 || !st->row)
+    if (st->n_nodes < 0)
         return;
     if (st->n_nodes > l->cap_nodes) {
         for (int i = 0; i < 3; i++) {
@@ -169,7 +169,6 @@ static void lcm_publish_state(void *ctx, const cs_link_state_t *st)
     for (int j = 0; j < st->n_nodes; j++)
         for (int i = 0; i < 3; i++)
             l->xyz[i][j] = st->node_xyz_m[3 * j + i];
-    const cs_row_t *r = st->row;
     cablemgr_state_t m = {
         .run_id = (int64_t)l->run_id,
         .seq = l->last_seq,
@@ -181,21 +180,21 @@ static void lcm_publish_state(void *ctx, const cs_link_state_t *st)
         .lambda_n = {st->lambda_n[0], st->lambda_n[1], st->lambda_n[2]},
         .constraint_error_m = st->constraint_error_m,
         .lambda_iterations = st->lambda_iterations,
-        .scope_m = r->scope_m,
-        .scope_cmd_m = r->scope_cmd_m,
-        .tension_n = r->tension_n,
-        .tension_cmd_n = r->tension_cmd_n,
-        .payout_rate_mps = r->payout_rate_mps,
-        .payout_rate_cmd_mps = r->payout_rate_cmd_mps,
-        .ship_x_m = r->ship_x_m,
-        .ship_speed_mps = r->ship_speed_mps,
-        .uuv_x_m = r->uuv_x_m,
-        .uuv_y_m = r->uuv_y_m,
-        .uuv_z_m = r->uuv_z_m,
-        .uuv_speed_mps = r->uuv_speed_mps,
-        .vehicle_speed_cmd_mps = r->vehicle_speed_cmd_mps,
-        .mode = r->mode,
-        .status = (int32_t)r->status,
+        .scope_m = st->scope_m,
+        .scope_cmd_m = st->scope_cmd_m,
+        .tension_n = st->tension_n,
+        .tension_cmd_n = st->tension_cmd_n,
+        .payout_rate_mps = st->payout_rate_mps,
+        .payout_rate_cmd_mps = st->payout_rate_cmd_mps,
+        .ship_x_m = st->ship_x_m,
+        .ship_speed_mps = st->ship_speed_mps,
+        .uuv_x_m = st->uuv_x_m,
+        .uuv_y_m = st->uuv_y_m,
+        .uuv_z_m = st->uuv_z_m,
+        .uuv_speed_mps = st->uuv_speed_mps,
+        .vehicle_speed_cmd_mps = st->vehicle_speed_cmd_mps,
+        .mode = st->mode,
+        .status = (int32_t)st->status,
     };
     cablemgr_state_t_publish(l->lcm, CM_LCM_STATE_CHANNEL, &m);
 }
