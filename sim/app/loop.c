@@ -31,8 +31,6 @@ static double now_s(void)
  * ship/vehicle set points. op_seq moves only when the operator message changes. */
 static void apply_event(const cs_op_event_t *ev, cm_operator_t *op, double *ship_speed_mps, double *depth_m)
 {
-    const unsigned op_bits =
-        CS_OP_MODE | CS_OP_SCOPE_GOAL | CS_OP_TENSION_GOAL | CS_OP_MANUAL_RATE | CS_OP_FAULT_RESET;
     if (ev->have & CS_OP_MODE)
         op->mode_request = (uint8_t)ev->mode;
     if (ev->have & CS_OP_SCOPE_GOAL) {
@@ -47,7 +45,7 @@ static void apply_event(const cs_op_event_t *ev, cm_operator_t *op, double *ship
     }
     if (ev->have & CS_OP_MANUAL_RATE)
         cs_quantize(ev->manual_payout_mps, 1e-6, -8388608, 8388607, &op->manual_payout_umps);
-    if (ev->have & op_bits) {
+    if (ev->have & CS_OP_TO_CONTROLLER) {
         op->fault_reset = (uint8_t)((ev->have & CS_OP_FAULT_RESET) != 0);
         op->op_seq++;
     }
@@ -66,39 +64,14 @@ static void start_progress(void *ctx, const char *phase, double frac)
         fprintf(stderr, "\r%60s\r", "");
 }
 
-/* "line N: name=value ...": the operator command a rejection refers to. */
+/* "of line N (t = T s: name=value ...)": the operator command a rejection
+ * refers to. */
 static void describe_event(const cs_op_event_t *ev, char *buf, size_t len)
 {
-    static const char *const modes[] = {"off", "auto", "manual", "estop"};
-    size_t n = 0;
     int k = snprintf(buf, len, "of line %d (t = %.9g s:", ev->line, ev->t_s);
-    n = k > 0 && (size_t)k < len ? (size_t)k : 0;
-#define ADD(...)                                                                                             \
-    do {                                                                                                     \
-        int w = snprintf(buf + n, len - n, __VA_ARGS__);                                                     \
-        if (w > 0 && (size_t)w < len - n)                                                                    \
-            n += (size_t)w;                                                                                  \
-    } while (0)
-    if (ev->have & CS_OP_MODE)
-        ADD(" mode=%s", ev->mode >= 0 && ev->mode < 4 ? modes[ev->mode] : "?");
-    if (ev->have & CS_OP_SCOPE_GOAL) {
-        if (ev->scope_override)
-            ADD(" scope_goal_m=%.9g", ev->scope_goal_m);
-        else
-            ADD(" scope_goal_m=table");
-    }
-    if (ev->have & CS_OP_TENSION_GOAL) {
-        if (ev->tension_override)
-            ADD(" tension_goal_n=%.9g", ev->tension_goal_n);
-        else
-            ADD(" tension_goal_n=table");
-    }
-    if (ev->have & CS_OP_MANUAL_RATE)
-        ADD(" manual_payout_mps=%.9g", ev->manual_payout_mps);
-    if (ev->have & CS_OP_FAULT_RESET)
-        ADD(" fault_reset=1");
-    ADD(")");
-#undef ADD
+    size_t n = k > 0 && (size_t)k < len ? (size_t)k : 0;
+    n += cs_op_event_format(ev, CS_OP_TO_CONTROLLER, buf + n, len - n);
+    snprintf(buf + n, len - n, ")");
 }
 
 /* The controller holds the goals the operator gave: each override in force
@@ -160,181 +133,251 @@ static int write_summary(cs_summary_files_t *files, const cs_summary_t *sum, con
     return rc;
 }
 
+/* One run's state between ticks. */
+typedef struct {
+    const cs_loop_args_t *a;
+    const cs_scenario_t *sc;
+    cs_system_t *sys;
+    cs_runlog_t log;
+    cs_summary_t sum;
+    cm_operator_t op;       /* the operator message, as the [commands] lines left it */
+    cs_system_cmd_t plant;  /* the set points held while the system steps */
+    int next_event;         /* the first [commands] line not yet given */
+    char last_command[320]; /* the last one given to the controller, described */
+    long n_ticks, steps_per_tick, snap_every;
+    int progress; /* a progress line on the terminal */
+    double t0_wall, last_progress;
+    char err[4600];
+} run_t;
+
+/* One tick's exchange with the controller. */
+typedef struct {
+    long k;
+    cs_system_obs_t obs;
+    cm_sensor_t sensor;
+    cm_command_t cmd;
+    cs_command_si_t si;
+} tick_t;
+
+/* How a phase ended. */
+typedef enum { PHASE_OK, PHASE_STOP, PHASE_FAIL } phase_t;
+
+/* schedule: the [commands] lines due at t_s, in order. */
+static void phase_schedule(run_t *r, double t_s)
+{
+    const cs_scenario_t *sc = r->sc;
+    while (r->next_event < sc->n_events && sc->events[r->next_event].t_s <= t_s + 1e-9) {
+        const cs_op_event_t *ev = &sc->events[r->next_event++];
+        apply_event(ev, &r->op, &r->plant.ship_speed_cmd_mps, &r->plant.vehicle_depth_cmd_m);
+        if (ev->have & CS_OP_TO_CONTROLLER)
+            describe_event(ev, r->last_command, sizeof r->last_command);
+    }
+}
+
+/* exchange: the system observed and quantized into the sensor sample, the
+ * sample and the operator message out over the link, the command in, and the
+ * command (back in SI) held for the steps of this tick. */
+static phase_t phase_exchange(run_t *r, tick_t *t)
+{
+    cs_system_observe(r->sys, &t->obs);
+    if (cs_quantize_sensor(&t->obs, (uint32_t)t->k, &t->sensor, r->err, sizeof r->err) != 0)
+        return PHASE_FAIL;
+    const cs_link_t *link = r->a->link;
+    if (link->exchange(link->ctx, &t->sensor, &r->op, &t->cmd, r->err, sizeof r->err) != 0)
+        /* a link gives up its wait when a stop is requested: that is the
+         * stop, not a failure; the tick is then not logged */
+        return *r->a->stop_signal ? PHASE_STOP : PHASE_FAIL;
+    if (t->cmd.seq != t->sensor.seq) {
+        /* lockstep: a reply to another tick must never be applied */
+        snprintf(r->err, sizeof r->err, "the link answered seq %lu with a command of seq %lu",
+                 (unsigned long)t->sensor.seq, (unsigned long)t->cmd.seq);
+        return PHASE_FAIL;
+    }
+    cs_command_to_si(&t->cmd, &t->si);
+    r->plant.payout_rate_cmd_mps = t->si.payout_rate_cmd_mps;
+    r->plant.vehicle_speed_cmd_mps = t->si.vehicle_speed_cmd_mps;
+    cs_system_set_cmd(r->sys, &r->plant);
+    return PHASE_OK;
+}
+
+/* log: the tick's row (and every snap_every ticks the cable's shape), the
+ * summary's statistics of exactly the ticks whose rows are in the CSV, the
+ * state published for a viewer, the progress line. */
+static phase_t phase_log(run_t *r, const tick_t *t)
+{
+    const cs_system_obs_t *obs = &t->obs;
+    const cs_command_si_t *si = &t->si;
+    const cs_row_t row = {obs->t_s,
+                          obs->scope_m,
+                          si->scope_goal_m,
+                          obs->tension_n,
+                          si->tension_goal_n,
+                          obs->payout_rate_mps,
+                          si->payout_rate_cmd_mps,
+                          obs->ship_pos_m[0],
+                          obs->ship_speed_mps,
+                          obs->uuv_pos_m[0],
+                          obs->uuv_pos_m[1],
+                          obs->uuv_pos_m[2],
+                          obs->uuv_vel_mps[0],
+                          si->vehicle_speed_cmd_mps,
+                          obs->constraint_error_m,
+                          obs->lambda_iterations,
+                          t->cmd.mode,
+                          t->cmd.status};
+    const int row_written = cs_runlog_row(&r->log, &row) == 0;
+    const int written =
+        row_written &&
+        (t->k % r->snap_every != 0 || cs_runlog_shape(&r->log, obs->t_s, obs->n_nodes, obs->node_pos_m) == 0);
+    if (row_written) {
+        cs_summary_add(&r->sum, obs->t_s, obs->scope_m, si->scope_goal_m, obs->tension_n, si->tension_goal_n,
+                       obs->constraint_error_m, obs->lambda_iterations, obs->lambda_failures);
+        cs_summary_add_controller(&r->sum, t->cmd.mode, t->cmd.status, on_given_goal(&r->op, &t->cmd),
+                                  r->last_command[0] ? r->last_command : NULL);
+        cs_summary_add_stiffness(&r->sum, r->sc->model.dt_s, obs->drag_rate_dt, obs->stiff_steps);
+    }
+    if (!written) {
+        snprintf(r->err, sizeof r->err, "%s", r->log.err);
+        return PHASE_FAIL;
+    }
+    const cs_link_t *link = r->a->link;
+    if (link->publish_state) {
+        const cs_link_state_t st = cs_link_state_from_row(&row, obs->n_nodes, obs->node_pos_m, obs->lambda_n);
+        link->publish_state(link->ctx, &st);
+    }
+    if (r->progress) {
+        double w = now_s();
+        if (w - r->last_progress >= 0.25 || t->k == r->n_ticks) {
+            r->last_progress = w;
+            fprintf(stderr, "\rt %7.1f/%.1f s  scope %8.2f m  tension %7.1f N  RTF %6.1fx  ", obs->t_s,
+                    r->sc->duration_s, obs->scope_m, obs->tension_n,
+                    w > r->t0_wall ? obs->t_s / (w - r->t0_wall) : 0.0);
+        }
+    }
+    return PHASE_OK;
+}
+
+/* step: the physics from this tick to the next, under the held command. */
+static phase_t phase_step(run_t *r)
+{
+    for (long i = 0; i < r->steps_per_tick; i++)
+        if (cs_system_step(r->sys, r->err, sizeof r->err) != 0) {
+            /* the failed step's counts (a failed lambda solve, stiff steps)
+             * belong in the summary, its state does not */
+            cs_system_obs_t obs;
+            cs_system_observe(r->sys, &obs);
+            cs_summary_count(&r->sum, obs.lambda_failures, obs.stiff_steps);
+            return PHASE_FAIL;
+        }
+    return PHASE_OK;
+}
+
+/* The system, set up in its initial state. 0 ok; 1 stopped by a signal while
+ * finding the initial state (a clean stop with no ticks); -1 failed (r->err). */
+static int setup_system(run_t *r)
+{
+    const cs_loop_args_t *a = r->a;
+    char why[512] = "";
+    r->sys = cs_system_new(&r->sc->model, why, sizeof why);
+    if (!r->sys) {
+        snprintf(r->err, sizeof r->err, "%s: %s", a->scenario_path, why);
+        return -1;
+    }
+    cs_system_set_cancel(r->sys, a->stop_signal);
+    if (!a->quiet && isatty(STDERR_FILENO))
+        cs_system_set_progress(r->sys, start_progress, NULL);
+    if (init_system(r->sys, r->sc, why, sizeof why) == 0)
+        return 0;
+    if (*a->stop_signal)
+        return 1;
+    snprintf(r->err, sizeof r->err, "%s: initial condition: %s", a->scenario_path, why);
+    return -1;
+}
+
 int cs_run_loop(const cs_loop_args_t *a)
 {
     const cs_scenario_t *sc = a->scenario;
-    char err[4600] = "";
+    run_t *r = calloc(1, sizeof *r);
+    if (!r) {
+        fprintf(stderr, "cablesim: no memory for the run\n");
+        return 1;
+    }
+    r->a = a;
+    r->sc = sc;
     int failed = 0;
     const double t_init_wall = now_s();
     /* the folder first: nothing else is worth doing if the run cannot be kept */
     cs_summary_files_t files;
-    if (cs_outdir_prepare(a->out_dir, a->force, err, sizeof err) != 0 ||
-        cs_summary_files_open(&files, a->out_dir, err, sizeof err) != 0) {
-        fprintf(stderr, "cablesim: %s\n", err);
+    if (cs_outdir_prepare(a->out_dir, a->force, r->err, sizeof r->err) != 0 ||
+        cs_summary_files_open(&files, a->out_dir, r->err, sizeof r->err) != 0) {
+        fprintf(stderr, "cablesim: %s\n", r->err);
+        free(r);
         return 1;
     }
-    cs_runlog_t log;
-    if (cs_runlog_open(&log, a->out_dir, err, sizeof err) != 0) {
-        fprintf(stderr, "cablesim: %s\n", err);
+    if (cs_runlog_open(&r->log, a->out_dir, r->err, sizeof r->err) != 0) {
+        fprintf(stderr, "cablesim: %s\n", r->err);
         cs_summary_files_discard(&files);
+        free(r);
         return 1;
     }
-    cs_summary_t sum;
-    cs_summary_init(&sum, sc->transient_s);
-    char why[512] = "";
-    cs_system_t *sys = cs_system_new(&sc->model, why, sizeof why);
-    int init_stopped = 1; /* no ticks */
-    if (!sys) {
-        snprintf(err, sizeof err, "%s: %s", a->scenario_path, why);
-        failed = 1;
-    } else {
-        cs_system_set_cancel(sys, a->stop_signal);
-        if (!a->quiet && isatty(STDERR_FILENO))
-            cs_system_set_progress(sys, start_progress, NULL);
-        /* stopped while finding the initial state: a clean stop with no ticks */
-        init_stopped = init_system(sys, sc, why, sizeof why) != 0;
-        if (init_stopped && !*a->stop_signal) {
-            snprintf(err, sizeof err, "%s: initial condition: %s", a->scenario_path, why);
-            failed = 1;
-        }
-    }
+    cs_summary_init(&r->sum, sc->transient_s);
+    const int setup = setup_system(r);
+    failed = setup < 0;
 
-    const long n_ticks = lround(sc->duration_s / CS_TICK_S);
-    const long steps_per_tick = lround(CS_TICK_S / sc->model.dt_s);
-    const long snap_every = lround(sc->snapshot_interval_s / CS_TICK_S);
-    const int progress = !a->quiet && isatty(STDERR_FILENO);
-    cm_operator_t op;
-    memset(&op, 0, sizeof op);
-    char last_command[320] = "";
-    double ship_speed_mps = sc->ship_speed_cmd_mps, depth_m = sc->vehicle_depth_cmd_m;
-    int next_event = 0;
-    const double t0_wall = now_s(), t0_cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID);
-    double last_progress = t0_wall;
+    r->n_ticks = lround(sc->duration_s / CS_TICK_S);
+    r->steps_per_tick = lround(CS_TICK_S / sc->model.dt_s);
+    r->snap_every = lround(sc->snapshot_interval_s / CS_TICK_S);
+    r->progress = !a->quiet && isatty(STDERR_FILENO);
+    r->plant.ship_speed_cmd_mps = sc->ship_speed_cmd_mps;
+    r->plant.vehicle_depth_cmd_m = sc->vehicle_depth_cmd_m;
+    r->t0_wall = now_s();
+    r->last_progress = r->t0_wall;
+    const double t0_cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID);
 
-    for (long k = 0; !init_stopped && k <= n_ticks; k++) {
-        const double t_s = k * CS_TICK_S;
-        while (next_event < sc->n_events && sc->events[next_event].t_s <= t_s + 1e-9) {
-            const cs_op_event_t *ev = &sc->events[next_event++];
-            apply_event(ev, &op, &ship_speed_mps, &depth_m);
-            if (ev->have & ~(unsigned)(CS_OP_SHIP_SPEED | CS_OP_VEHICLE_DEPTH))
-                describe_event(ev, last_command, sizeof last_command);
-        }
-        cs_system_obs_t obs;
-        cs_system_observe(sys, &obs);
-        cm_sensor_t sensor;
-        cm_command_t cmd;
-        if (cs_quantize_sensor(&obs, (uint32_t)k, &sensor, err, sizeof err) != 0) {
-            failed = 1;
-            break;
-        }
-        if (a->link->exchange(a->link->ctx, &sensor, &op, &cmd, err, sizeof err) != 0) {
-            /* a link gives up its wait when a stop is requested: that is the
-             * stop, not a failure; tick k is then not logged */
-            failed = !*a->stop_signal;
-            break;
-        }
-        if (cmd.seq != sensor.seq) {
-            /* lockstep: a reply to another tick must never be applied */
-            snprintf(err, sizeof err, "the link answered seq %lu with a command of seq %lu",
-                     (unsigned long)sensor.seq, (unsigned long)cmd.seq);
-            failed = 1;
-            break;
-        }
-        cs_command_si_t si;
-        cs_command_to_si(&cmd, &si);
-        const cs_system_cmd_t scmd = {ship_speed_mps, si.payout_rate_cmd_mps, si.vehicle_speed_cmd_mps,
-                                      depth_m};
-        cs_system_set_cmd(sys, &scmd);
-
-        const cs_row_t row = {obs.t_s,
-                              obs.scope_m,
-                              si.scope_goal_m,
-                              obs.tension_n,
-                              si.tension_goal_n,
-                              obs.payout_rate_mps,
-                              si.payout_rate_cmd_mps,
-                              obs.ship_pos_m[0],
-                              obs.ship_speed_mps,
-                              obs.uuv_pos_m[0],
-                              obs.uuv_pos_m[1],
-                              obs.uuv_pos_m[2],
-                              obs.uuv_vel_mps[0],
-                              si.vehicle_speed_cmd_mps,
-                              obs.constraint_error_m,
-                              obs.lambda_iterations,
-                              cmd.mode,
-                              cmd.status};
-        /* the summary counts exactly the ticks whose rows are in the CSV */
-        const int row_written = cs_runlog_row(&log, &row) == 0;
-        const int written = row_written && (k % snap_every != 0 ||
-                                            cs_runlog_shape(&log, obs.t_s, obs.n_nodes, obs.node_pos_m) == 0);
-        if (row_written) {
-            cs_summary_add(&sum, obs.t_s, obs.scope_m, si.scope_goal_m, obs.tension_n, si.tension_goal_n,
-                           obs.constraint_error_m, obs.lambda_iterations, obs.lambda_failures);
-            cs_summary_add_controller(&sum, cmd.mode, cmd.status, on_given_goal(&op, &cmd),
-                                      last_command[0] ? last_command : NULL);
-            cs_summary_add_stiffness(&sum, sc->model.dt_s, obs.drag_rate_dt, obs.stiff_steps);
-        }
-        if (!written) {
-            snprintf(err, sizeof err, "%s", log.err);
-            failed = 1;
-            break;
-        }
-        if (a->link->publish_state) {
-            const cs_link_state_t st =
-                cs_link_state_from_row(&row, obs.n_nodes, obs.node_pos_m, obs.lambda_n);
-            a->link->publish_state(a->link->ctx, &st);
-        }
-        if (progress) {
-            double w = now_s();
-            if (w - last_progress >= 0.25 || k == n_ticks) {
-                last_progress = w;
-                fprintf(stderr, "\rt %7.1f/%.1f s  scope %8.2f m  tension %7.1f N  RTF %6.1fx  ", obs.t_s,
-                        sc->duration_s, obs.scope_m, obs.tension_n,
-                        w > t0_wall ? obs.t_s / (w - t0_wall) : 0.0);
-            }
-        }
-        if (*a->stop_signal || k == n_ticks)
-            break;
-        for (long i = 0; i < steps_per_tick; i++)
-            if (cs_system_step(sys, err, sizeof err) != 0) {
-                failed = 1;
-                break;
-            }
-        if (failed) {
-            /* the failed step's counts (a failed lambda solve, stiff steps)
-             * belong in the summary, its state does not */
-            cs_system_observe(sys, &obs);
-            cs_summary_count(&sum, obs.lambda_failures, obs.stiff_steps);
+    /* each tick: schedule, exchange, log, then step to the next tick (the
+     * last tick is logged and not stepped from) */
+    for (long k = 0; setup == 0 && k <= r->n_ticks; k++) {
+        tick_t t = {.k = k};
+        phase_schedule(r, k * CS_TICK_S);
+        phase_t ph = phase_exchange(r, &t);
+        if (ph == PHASE_OK)
+            ph = phase_log(r, &t);
+        if (ph == PHASE_OK && !*a->stop_signal && k < r->n_ticks)
+            ph = phase_step(r);
+        else if (ph == PHASE_OK)
+            ph = PHASE_STOP;
+        if (ph != PHASE_OK) {
+            failed = ph == PHASE_FAIL;
             break;
         }
     }
-    if (progress)
+    if (r->progress)
         fputc('\n', stderr);
-    const double wall_s = now_s() - t0_wall, cpu_s = clock_s(CLOCK_PROCESS_CPUTIME_ID) - t0_cpu;
-    if (cs_runlog_close(&log) != 0 && !failed) {
-        snprintf(err, sizeof err, "%s", log.err);
+    const double wall_s = now_s() - r->t0_wall, cpu_s = clock_s(CLOCK_PROCESS_CPUTIME_ID) - t0_cpu;
+    if (cs_runlog_close(&r->log) != 0 && !failed) {
+        snprintf(r->err, sizeof r->err, "%s", r->log.err);
         failed = 1;
     }
     if (failed)
-        fprintf(stderr, "cablesim: %s\n", err);
+        fprintf(stderr, "cablesim: %s\n", r->err);
     const int sig = *a->stop_signal;
     const cs_summary_meta_t meta = {.scenario = a->scenario_path,
                                     .duration_s = sc->duration_s,
                                     .wall_s = wall_s,
                                     .cpu_s = cpu_s,
-                                    .init_wall_s = t0_wall - t_init_wall,
+                                    .init_wall_s = r->t0_wall - t_init_wall,
                                     .interrupted_by = failed ? 0 : sig,
-                                    .error = failed ? err : NULL,
-                                    .commands_unused = failed || sig ? 0 : sc->n_events - next_event};
+                                    .error = failed ? r->err : NULL,
+                                    .commands_unused = failed || sig ? 0 : sc->n_events - r->next_event};
     int rc = failed ? 1 : sig ? 128 + sig : 0;
-    const cs_verdict_t verdict = cs_summary_verdict(&sum, &meta);
+    const cs_verdict_t verdict = cs_summary_verdict(&r->sum, &meta);
     if (rc == 0 && a->expect && strcmp(a->expect, cs_verdict_name(verdict)) != 0) {
         fprintf(stderr, "cablesim: expected the verdict %s, the run ended %s\n", a->expect,
                 cs_verdict_name(verdict));
         rc = CS_EXIT_UNEXPECTED;
     }
-    rc = write_summary(&files, &sum, &meta, rc, a->quiet);
-    cs_system_free(sys);
+    rc = write_summary(&files, &r->sum, &meta, rc, a->quiet);
+    cs_system_free(r->sys);
+    free(r);
     return rc;
 }

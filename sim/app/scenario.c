@@ -407,65 +407,155 @@ static int add_current_point(parse_t *p, const char *value)
     return 1;
 }
 
-static int cmd_number(parse_t *p, const char *name, const char *val, double lo, double hi, double *out)
+/* [commands]: one row per command an "at" line can give. Adding a command is
+ * one row here (and, if it is new state, a have_ bit and a field in
+ * cs_op_event_t). */
+enum cmd_kind {
+    CMD_WORD,   /* one of words[], stored as its index (int) */
+    CMD_NUMBER, /* a number in [lo, hi] (double) */
+    CMD_GOAL,   /* a number in [lo, hi], or "table": back to the goal table (override flag, int) */
+    CMD_ONCE,   /* only "1" is meaningful: a one-shot request (int) */
+};
+
+typedef struct {
+    const char *name;
+    enum cmd_kind kind;
+    double lo, hi;
+    unsigned have;            /* the CS_OP_ bit it sets */
+    size_t field;             /* of its value in cs_op_event_t */
+    size_t override_field;    /* CMD_GOAL: of the override flag */
+    const char *const *words; /* CMD_WORD: NULL-terminated */
+} cmd_spec_t;
+
+static const char *const MODE_WORDS[] = {"off", "auto", "manual", "estop", NULL}; /* enum cm_mode */
+
+#define EV(f) offsetof(cs_op_event_t, f)
+static const cmd_spec_t COMMANDS[] = {
+    {"mode", CMD_WORD, 0, 0, CS_OP_MODE, EV(mode), 0, MODE_WORDS},
+    /* the payout counter's and the tension sensor's ranges (cm_io.h) */
+    {"scope_goal_m", CMD_GOAL, 0, 8388.607, CS_OP_SCOPE_GOAL, EV(scope_goal_m), EV(scope_override), NULL},
+    {"tension_goal_n", CMD_GOAL, 0, 167772.15, CS_OP_TENSION_GOAL, EV(tension_goal_n), EV(tension_override),
+     NULL},
+    {"manual_payout_mps", CMD_NUMBER, -8.388608, 8.388607, CS_OP_MANUAL_RATE, EV(manual_payout_mps), 0, NULL},
+    {"fault_reset", CMD_ONCE, 0, 0, CS_OP_FAULT_RESET, EV(fault_reset), 0, NULL},
+    {"ship_speed_mps", CMD_NUMBER, -32.767, 32.767, CS_OP_SHIP_SPEED, EV(ship_speed_mps), 0, NULL},
+    {"vehicle_depth_m", CMD_NUMBER, 0, 655.35, CS_OP_VEHICLE_DEPTH, EV(vehicle_depth_m), 0, NULL},
+};
+#define N_COMMANDS (sizeof COMMANDS / sizeof COMMANDS[0])
+
+/* "a, b, c": the names of a NULL-terminated list, or of the command table. */
+static void join_names(const char *const *words, char *buf, size_t len)
 {
-    if (parse_number(val, out, NULL))
-        return fail(p, "commands", "at", "%s='%s' is not a number", name, val);
-    if (*out < lo || *out > hi)
-        return fail(p, "commands", "at", "%s=%.9g is out of range [%.9g, %.9g]", name, *out, lo, hi);
+    size_t n = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; words ? words[i] != NULL : i < N_COMMANDS; i++) {
+        int w = snprintf(buf + n, len - n, "%s%s", n ? ", " : "", words ? words[i] : COMMANDS[i].name);
+        if (w < 0 || (size_t)w >= len - n)
+            return;
+        n += (size_t)w;
+    }
+}
+
+static void set_field_int(cs_op_event_t *ev, size_t offset, int v)
+{
+    memcpy((unsigned char *)ev + offset, &v, sizeof v);
+}
+
+static int cmd_number(parse_t *p, const cmd_spec_t *c, cs_op_event_t *ev, const char *val)
+{
+    double v;
+    if (parse_number(val, &v, NULL))
+        return fail(p, "commands", "at", "%s='%s' is not a number", c->name, val);
+    if (v < c->lo || v > c->hi)
+        return fail(p, "commands", "at", "%s=%.9g is out of range [%.9g, %.9g]", c->name, v, c->lo, c->hi);
+    memcpy((unsigned char *)ev + c->field, &v, sizeof v);
     return 1;
 }
 
 /* One assignment of a [commands] line. */
 static int cmd_assign(parse_t *p, cs_op_event_t *ev, const char *name, const char *val)
 {
-    if (!strcmp(name, "mode")) {
-        static const char *const modes[] = {"off", "auto", "manual", "estop"};
-        for (int i = 0; i < 4; i++)
-            if (!strcmp(val, modes[i])) {
-                ev->have |= CS_OP_MODE;
-                ev->mode = i;
+    const cmd_spec_t *c = NULL;
+    for (size_t i = 0; i < N_COMMANDS && !c; i++)
+        if (!strcmp(name, COMMANDS[i].name))
+            c = &COMMANDS[i];
+    if (!c) {
+        char names[256];
+        join_names(NULL, names, sizeof names);
+        return fail(p, "commands", "at", "unknown command '%s' (%s)", name, names);
+    }
+    switch (c->kind) {
+    case CMD_WORD:
+        for (int i = 0; c->words[i]; i++)
+            if (!strcmp(val, c->words[i])) {
+                ev->have |= c->have;
+                set_field_int(ev, c->field, i);
                 return 1;
             }
-        return fail(p, "commands", "at", "mode='%s' is not one of off, auto, manual, estop", val);
-    }
-    if (!strcmp(name, "scope_goal_m")) {
-        ev->have |= CS_OP_SCOPE_GOAL;
-        if (!strcmp(val, "table"))
-            return ev->scope_override = 0, 1;
-        ev->scope_override = 1;
-        return cmd_number(p, name, val, 0, 8388.607, &ev->scope_goal_m);
-    }
-    if (!strcmp(name, "tension_goal_n")) {
-        ev->have |= CS_OP_TENSION_GOAL;
-        if (!strcmp(val, "table"))
-            return ev->tension_override = 0, 1;
-        ev->tension_override = 1;
-        return cmd_number(p, name, val, 0, 167772.15, &ev->tension_goal_n);
-    }
-    if (!strcmp(name, "manual_payout_mps")) {
-        ev->have |= CS_OP_MANUAL_RATE;
-        return cmd_number(p, name, val, -8.388608, 8.388607, &ev->manual_payout_mps);
-    }
-    if (!strcmp(name, "fault_reset")) {
+        char words[128];
+        join_names(c->words, words, sizeof words);
+        return fail(p, "commands", "at", "%s='%s' is not one of %s", c->name, val, words);
+    case CMD_GOAL:
+        ev->have |= c->have;
+        set_field_int(ev, c->override_field, strcmp(val, "table") != 0);
+        return strcmp(val, "table") ? cmd_number(p, c, ev, val) : 1;
+    case CMD_NUMBER:
+        ev->have |= c->have;
+        return cmd_number(p, c, ev, val);
+    case CMD_ONCE:
         if (strcmp(val, "1"))
-            return fail(p, "commands", "at", "fault_reset='%s': only 1 is meaningful", val);
-        ev->have |= CS_OP_FAULT_RESET;
-        ev->fault_reset = 1;
+            return fail(p, "commands", "at", "%s='%s': only 1 is meaningful", c->name, val);
+        ev->have |= c->have;
+        set_field_int(ev, c->field, 1);
         return 1;
     }
-    if (!strcmp(name, "ship_speed_mps")) {
-        ev->have |= CS_OP_SHIP_SPEED;
-        return cmd_number(p, name, val, -32.767, 32.767, &ev->ship_speed_mps);
+    return 0;
+}
+
+size_t cs_op_event_format(const cs_op_event_t *ev, unsigned mask, char *buf, size_t len)
+{
+    size_t n = 0;
+    if (len == 0)
+        return 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < N_COMMANDS; i++) {
+        const cmd_spec_t *c = &COMMANDS[i];
+        if (!(ev->have & mask & c->have))
+            continue;
+        const unsigned char *base = (const unsigned char *)ev;
+        int iv = 0, w = 0;
+        double dv = 0;
+        switch (c->kind) {
+        case CMD_WORD: {
+            int words = 0;
+            while (c->words[words])
+                words++;
+            memcpy(&iv, base + c->field, sizeof iv);
+            w = snprintf(buf + n, len - n, " %s=%s", c->name, iv >= 0 && iv < words ? c->words[iv] : "?");
+            break;
+        }
+        case CMD_GOAL:
+            memcpy(&iv, base + c->override_field, sizeof iv);
+            if (!iv) {
+                w = snprintf(buf + n, len - n, " %s=table", c->name);
+                break;
+            }
+            /* fall through */
+        case CMD_NUMBER:
+            memcpy(&dv, base + c->field, sizeof dv);
+            w = snprintf(buf + n, len - n, " %s=%.9g", c->name, dv);
+            break;
+        case CMD_ONCE:
+            w = snprintf(buf + n, len - n, " %s=1", c->name);
+            break;
+        }
+        if (w < 0 || (size_t)w >= len - n) {
+            buf[n] = '\0'; /* the assignment did not fit: none of it */
+            break;
+        }
+        n += (size_t)w;
     }
-    if (!strcmp(name, "vehicle_depth_m")) {
-        ev->have |= CS_OP_VEHICLE_DEPTH;
-        return cmd_number(p, name, val, 0, 655.35, &ev->vehicle_depth_m);
-    }
-    return fail(p, "commands", "at",
-                "unknown command '%s' (mode, scope_goal_m, tension_goal_n, "
-                "manual_payout_mps, fault_reset, ship_speed_mps, vehicle_depth_m)",
-                name);
+    return n;
 }
 
 /* [commands] at = <t_s> name=value ... */

@@ -321,15 +321,61 @@ static void test_commands(void **state)
     assert_int_equal(load_variant(line, "at = 20 tension_goal_n=table", NULL), -1);
     expect_error(line, "at", "before the previous");
     assert_int_equal(load_variant(line, "at = 40 speed=3", NULL), -1);
-    expect_error(line, "at", "unknown command 'speed'");
+    /* the valid names listed, from the command table */
+    expect_error(
+        line, "at",
+        "unknown command 'speed' (mode, scope_goal_m, tension_goal_n, manual_payout_mps, fault_reset, "
+        "ship_speed_mps, vehicle_depth_m)");
     assert_int_equal(load_variant(line, "at = 40 mode=fast", NULL), -1);
-    expect_error(line, "at", "mode='fast'");
+    expect_error(line, "at", "mode='fast' is not one of off, auto, manual, estop");
+    assert_int_equal(load_variant(line, "at = 40 fault_reset=2", NULL), -1);
+    expect_error(line, "at", "fault_reset='2': only 1 is meaningful");
+    assert_int_equal(load_variant(line, "at = 40 manual_payout_mps=fast", NULL), -1);
+    expect_error(line, "at", "manual_payout_mps='fast' is not a number");
+    assert_int_equal(load_variant(line, "at = 40 vehicle_depth_m=700", NULL), -1);
+    expect_error(line, "at", "vehicle_depth_m=700 is out of range [0, 655.35]");
     assert_int_equal(load_variant(line, "at = 40 scope_goal_m=-1", NULL), -1);
     expect_error(line, "at", "out of range");
     assert_int_equal(load_variant(line, "at = 40", NULL), -1);
     expect_error(line, "at", "changes nothing");
     assert_int_equal(load_variant(line, "when = 40 mode=off", NULL), -1);
     expect_error(line, "when", "unknown key");
+}
+
+/* Every command of a line lands in its field, and is written back in the
+ * file's spelling (the text of a rejected command in the summary). */
+static void test_command_fields(void **state)
+{
+    (void)state;
+    int line = line_of("at = 40 tension_goal_n=table");
+    assert_int_equal(
+        load_variant(line,
+                     "at = 40 mode=manual scope_goal_m=table tension_goal_n=250.5 "
+                     "manual_payout_mps=-0.25 fault_reset=1 ship_speed_mps=-1.5 vehicle_depth_m=42",
+                     NULL),
+        0);
+    const cs_op_event_t *ev = &sc.events[2];
+    assert_int_equal(ev->have, CS_OP_MODE | CS_OP_SCOPE_GOAL | CS_OP_TENSION_GOAL | CS_OP_MANUAL_RATE |
+                                   CS_OP_FAULT_RESET | CS_OP_SHIP_SPEED | CS_OP_VEHICLE_DEPTH);
+    assert_int_equal(ev->mode, 2);
+    assert_int_equal(ev->scope_override, 0);
+    assert_int_equal(ev->tension_override, 1);
+    assert_true(ev->tension_goal_n == 250.5);
+    assert_true(ev->manual_payout_mps == -0.25);
+    assert_int_equal(ev->fault_reset, 1);
+    assert_true(ev->ship_speed_mps == -1.5);
+    assert_true(ev->vehicle_depth_m == 42);
+    char text[256];
+    size_t n = cs_op_event_format(ev, CS_OP_TO_CONTROLLER, text, sizeof text);
+    assert_string_equal(text, " mode=manual scope_goal_m=table tension_goal_n=250.5 manual_payout_mps=-0.25 "
+                              "fault_reset=1");
+    assert_int_equal(n, strlen(text));
+    cs_op_event_format(ev, CS_OP_SHIP_SPEED | CS_OP_VEHICLE_DEPTH, text, sizeof text);
+    assert_string_equal(text, " ship_speed_mps=-1.5 vehicle_depth_m=42");
+    /* a short buffer keeps whole assignments only */
+    n = cs_op_event_format(ev, CS_OP_TO_CONTROLLER, text, 20);
+    assert_string_equal(text, " mode=manual");
+    assert_int_equal(n, strlen(" mode=manual"));
 }
 
 static void test_syntax_and_missing_file(void **state)
@@ -358,6 +404,7 @@ int main(void)
         cmocka_unit_test(test_unknown_key_and_section),
         cmocka_unit_test(test_missing_required),
         cmocka_unit_test(test_commands),
+        cmocka_unit_test(test_command_fields),
         cmocka_unit_test(test_reader_edges),
         cmocka_unit_test(test_syntax_and_missing_file),
     };

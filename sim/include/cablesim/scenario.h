@@ -26,6 +26,10 @@ enum {
     CS_OP_SHIP_SPEED = 1u << 5,
     CS_OP_VEHICLE_DEPTH = 1u << 6,
 };
+/* The commands that go to the controller in the operator message; the others
+ * are the ship's and the vehicle's set points. */
+#define CS_OP_TO_CONTROLLER                                                                                  \
+    (CS_OP_MODE | CS_OP_SCOPE_GOAL | CS_OP_TENSION_GOAL | CS_OP_MANUAL_RATE | CS_OP_FAULT_RESET)
 
 typedef struct {
     double t_s;
@@ -70,6 +74,11 @@ typedef int (*cs_foreign_key_fn)(void *ctx, const char *section, const char *key
  * NULL (then every non-simulator section is an error). */
 int cs_scenario_load(const char *path, cs_scenario_t *sc, cs_foreign_key_fn foreign, void *foreign_ctx,
                      char *err, size_t err_len);
+
+/* Appends " name=value" for each command of ev whose bit is in mask, in the
+ * [commands] table's order and spelling; returns the characters written
+ * (the text stops at the last whole assignment that fits). */
+size_t cs_op_event_format(const cs_op_event_t *ev, unsigned mask, char *buf, size_t len);
 
 /* The simulator's own section names, NULL-terminated (the controller's loader
  * skips exactly these; a test keeps the two lists equal). */
