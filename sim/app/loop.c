@@ -242,8 +242,10 @@ int cs_run_loop(const cs_loop_args_t *a)
         }
         cs_command_si_t si;
         cs_command_to_si(&cmd, &si);
-        const cs_system_cmd_t scmd = {ship_speed_mps, si.payout_rate_cmd_mps, si.vehicle_speed_cmd_mps,
-                                      depth_m};
+        const cs_system_cmd_t scmd = {.ship_speed_cmd_mps = ship_speed_mps,
+                                      .payout_rate_cmd_mps = si.payout_rate_cmd_mps,
+                                      .vehicle_speed_cmd_mps = si.vehicle_speed_cmd_mps,
+                                      .vehicle_depth_cmd_m = depth_m};
         cs_system_set_cmd(sys, &scmd);
 
         const cs_row_t row = {obs.t_s,

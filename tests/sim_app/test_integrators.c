@@ -74,8 +74,10 @@ static void tick(run_t *r, uint32_t k, const cm_operator_t *op, cs_system_obs_t 
         fail_msg("%s", err);
     cs_command_si_t si;
     cs_command_to_si(&cmd, &si);
-    const cs_system_cmd_t c = {sc.ship_speed_cmd_mps, si.payout_rate_cmd_mps, si.vehicle_speed_cmd_mps,
-                               sc.vehicle_depth_cmd_m};
+    const cs_system_cmd_t c = {.ship_speed_cmd_mps = sc.ship_speed_cmd_mps,
+                               .payout_rate_cmd_mps = si.payout_rate_cmd_mps,
+                               .vehicle_speed_cmd_mps = si.vehicle_speed_cmd_mps,
+                               .vehicle_depth_cmd_m = sc.vehicle_depth_cmd_m};
     cs_system_set_cmd(r->sys, &c);
     cs_summary_add(&r->sum, obs->t_s, obs->scope_m, si.scope_goal_m, obs->tension_n, si.tension_goal_n,
                    obs->constraint_error_m, obs->lambda_iterations, obs->lambda_failures);

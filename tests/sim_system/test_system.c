@@ -912,7 +912,10 @@ static int short_rod_run(int integrator, double dt_s, double t_s, double *e_max_
     cs_system_t *s = cs_system_new(&m, err, sizeof err);
     assert_non_null(s);
     int rc = cs_system_init_steady(s, 15.0, 1.2192, 10.0, 222.41, err, sizeof err);
-    const cs_system_cmd_t cmd = {1.2192, 0.0, 1.2192, 10.0};
+    const cs_system_cmd_t cmd = {.ship_speed_cmd_mps = 1.2192,
+                                 .payout_rate_cmd_mps = 0.0,
+                                 .vehicle_speed_cmd_mps = 1.2192,
+                                 .vehicle_depth_cmd_m = 10.0};
     cs_system_set_cmd(s, &cmd);
     *e_max_m = 0.0;
     for (long k = 0; rc == 0 && k < lround(t_s / dt_s); k++) {

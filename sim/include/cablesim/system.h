@@ -2,7 +2,10 @@
  * tip is constrained to the UUV with stabilization (paper Eq. 30); lambda is
  * solved each derivative evaluation (Newton on the 3x3 system by default, the
  * paper's Eq. 33 fixed-point iteration as an option). SI units, inertial frame
- * x forward, y to port, z up (depth = -z). Parameter choices and their reasons:
+ * x forward, y to port, z up (depth = -z), as cable.h. Headings are angles in
+ * the x-y plane from +x (heading 0 = today's straight track along +x), positive
+ * counter-clockwise seen from above (z up): a positive heading turns the track
+ * from +x toward +y (to port). Parameter choices and their reasons:
  * sim/PARAMETERS.md. */
 #ifndef CABLESIM_SYSTEM_H
 #define CABLESIM_SYSTEM_H
@@ -12,9 +15,18 @@
 
 #include "cablesim/cable.h"
 
+/* The ship moves over ground at its speed along its heading. Yaw: the yaw rate
+ * follows the autopilot's rate command through a first-order lag (a first-order
+ * Nomoto model), the rate command being heading_gain_per_s times the heading
+ * error, limited to the turn-rate limit. */
 typedef struct {
     double speed_time_constant_s; /* first-order response of speed to its command (Fig. 4) */
-    double tow_point_m[3];        /* tow point relative to the ship's reference point */
+    double tow_point_m[3];        /* tow point in the ship's frame (x forward, y to port, z up),
+                                     relative to the ship's reference point; turns with the ship */
+    double yaw_time_constant_s;   /* yaw rate's first-order lag to its command (> 0) */
+    double max_turn_rate_rps;     /* the ship's turn-rate limit (> 0) */
+    double heading_gain_per_s;    /* autopilot: yaw-rate command per rad of heading error (> 0) */
+    double heading0_rad;          /* initial heading (the init functions start the run on it) */
 } cs_ship_model_t;
 
 /* Fig. 5: a speed channel along the track (x, heading held) and a depth channel
@@ -35,6 +47,15 @@ typedef struct {
     double lateral_drag_coeff_n_per_mps2;
     double tension_feedforward; /* 0..1: fraction of the measured cable force fed forward */
     double antiwindup_time_s;   /* back-calculation tracking time constant (> 0) */
+    /* Heading and sway (cross-track) channels (sim/src/system/README.md): the
+     * heading turns at a limited rate toward the track's direction plus the
+     * crab angle; a sway force across the heading, saturating, from a PID on
+     * the cross-track error with back-calculation anti-windup. */
+    double max_sway_force_n;          /* sway actuator saturation (symmetric) */
+    double sway_kp, sway_kd, sway_ki; /* cross-track loop (N/m, N per m/s, N per m s) */
+    double heading_gain_per_s;        /* heading-rate command per rad of heading error */
+    double max_turn_rate_rps;         /* heading-rate limit */
+    double max_crab_rad;              /* limit of the crab angle the heading may take (< pi/2) */
 } cs_uuv_model_t;
 
 typedef struct {
@@ -134,6 +155,9 @@ typedef struct {
     double payout_rate_cmd_mps;
     double vehicle_speed_cmd_mps;
     double vehicle_depth_cmd_m;
+    double ship_heading_cmd_rad;   /* the formation's heading (see the sequencing in README.md) */
+    double ship_turn_rate_max_rps; /* <= model ship.max_turn_rate_rps; 0: the model's limit */
+    double vehicle_offset_cmd_m;   /* the vehicle's track: this far to port of the formation's track */
 } cs_system_cmd_t;
 
 /* What loggers and the controller's sensors see. */
@@ -155,7 +179,12 @@ typedef struct {
                             stable below 2.785 (see PARAMETERS.md); the semi-implicit step at any */
     long stiff_steps;    /* cumulative RK4 steps with drag_rate_dt above 2.785 (0 semi-implicit) */
     int n_nodes;
-    const double *node_pos_m; /* 3 * n_nodes, valid until the next step */
+    const double *node_pos_m;                   /* 3 * n_nodes, valid until the next step */
+    double ship_heading_rad, ship_yaw_rate_rps; /* heading from +x, + toward +y (to port) */
+    double uuv_heading_rad;
+    double cross_track_m; /* the vehicle's signed distance from its commanded track, + to port */
+    double tow_pos_m[3], tow_vel_mps[3]; /* the tow point (inertial) */
+    double uuv_sway_force_n; /* sway actuator output after saturation (+ to port of the heading) */
 } cs_system_obs_t;
 
 typedef struct cs_system cs_system_t;

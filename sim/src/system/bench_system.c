@@ -110,7 +110,10 @@ static void long_cable(double rk4_dt_s)
             cs_system_free(s);
             goto done;
         }
-        const cs_system_cmd_t cmd = {6 * FT_M, 0.3, 6 * FT_M + 0.3, 50.0};
+        const cs_system_cmd_t cmd = {.ship_speed_cmd_mps = 6 * FT_M,
+                                     .payout_rate_cmd_mps = 0.3,
+                                     .vehicle_speed_cmd_mps = 6 * FT_M + 0.3,
+                                     .vehicle_depth_cmd_m = 50.0};
         cs_system_set_cmd(s, &cmd);
         const long per_tick = lround(0.1 / dts[k]);
         const double t0 = now_s();

@@ -6,12 +6,18 @@
 
 #define FT_M 0.3048
 #define LBF_N 4.448222
+#define DEG_RAD (3.14159265358979323846 / 180.0)
 
 void cs_system_model_default(cs_system_model_t *m, int n)
 {
     memset(m, 0, sizeof *m);
     cs_cable_model_default(&m->cable, n);
-    m->ship = (cs_ship_model_t){.speed_time_constant_s = 30.0, .tow_point_m = {-30.0, 0.0, 0.0}};
+    m->ship = (cs_ship_model_t){.speed_time_constant_s = 30.0,
+                                .tow_point_m = {-30.0, 0.0, 0.0},
+                                .yaw_time_constant_s = 10.0,
+                                .max_turn_rate_rps = 1.0 * DEG_RAD,
+                                .heading_gain_per_s = 1.0 / 40.0,
+                                .heading0_rad = 0.0};
 
     /* Calibration (paper Sec. III.B): top speed 7.5 ft/s under a 70 lb pull. */
     const double drag = 34.0, v_top = 7.5 * FT_M, pull = 70.0 * LBF_N;
@@ -31,6 +37,13 @@ void cs_system_model_default(cs_system_model_t *m, int n)
         .lateral_drag_coeff_n_per_mps2 = 400.0,
         .tension_feedforward = 0.5,
         .antiwindup_time_s = 2.0,
+        .max_sway_force_n = 400.0,
+        .sway_kp = 40.0,
+        .sway_kd = 400.0,
+        .sway_ki = 1.0,
+        .heading_gain_per_s = 0.5,
+        .max_turn_rate_rps = 3.0 * DEG_RAD,
+        .max_crab_rad = 30.0 * DEG_RAD,
     };
     m->winch = (cs_winch_model_t){.max_rate_mps = 2.5 * FT_M, .max_accel_mps2 = 0.15, .time_constant_s = 3.0};
     m->current.n_points = 0;

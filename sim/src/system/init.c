@@ -59,7 +59,10 @@ int cs_system_init_shape(cs_system_t *s, double scope_m, double ship_speed_mps, 
     s->cmd = (cs_system_cmd_t){.ship_speed_cmd_mps = ship_speed_mps,
                                .payout_rate_cmd_mps = 0.0,
                                .vehicle_speed_cmd_mps = ship_speed_mps,
-                               .vehicle_depth_cmd_m = -P[2]};
+                               .vehicle_depth_cmd_m = -P[2],
+                               .ship_heading_cmd_rad = s->m.ship.heading0_rad,
+                               .ship_turn_rate_max_rps = s->m.ship.max_turn_rate_rps,
+                               .vehicle_offset_cmd_m = 0.0};
     memset(s->lambda_warm, 0, sizeof s->lambda_warm);
     s->iters_step = 0;
     restart_counters(s);

@@ -83,6 +83,14 @@ static int model_check(const cs_system_model_t *m, char *err, size_t err_len)
     for (int i = 0; i < 3; i++)
         CHECK(isfinite(m->ship.tow_point_m[i]), "ship.tow_point_m[%d] is not finite", i);
     CHECK(m->ship.tow_point_m[2] <= 0.0, "ship.tow_point_m[2] must be <= 0 (the cable is all submerged)");
+    CHECK(pos_finite(m->ship.yaw_time_constant_s), "ship.yaw_time_constant_s must be > 0, got %g",
+          m->ship.yaw_time_constant_s);
+    CHECK(pos_finite(m->ship.max_turn_rate_rps), "ship.max_turn_rate_rps must be > 0, got %g",
+          m->ship.max_turn_rate_rps);
+    CHECK(pos_finite(m->ship.heading_gain_per_s), "ship.heading_gain_per_s must be > 0, got %g",
+          m->ship.heading_gain_per_s);
+    CHECK(isfinite(m->ship.heading0_rad) && fabs(m->ship.heading0_rad) <= 4.0 * M_PI,
+          "ship.heading0_rad must be finite and within +-4 pi, got %g", m->ship.heading0_rad);
     const cs_uuv_model_t *u = &m->uuv;
     CHECK(pos_finite(u->mass_kg), "uuv.mass_kg must be > 0, got %g", u->mass_kg);
     CHECK(nonneg_finite(u->added_mass_kg), "uuv.added_mass_kg must be >= 0, got %g", u->added_mass_kg);
@@ -107,6 +115,16 @@ static int model_check(const cs_system_model_t *m, char *err, size_t err_len)
           u->tension_feedforward);
     CHECK(pos_finite(u->antiwindup_time_s), "uuv.antiwindup_time_s must be > 0, got %g",
           u->antiwindup_time_s);
+    CHECK(pos_finite(u->max_sway_force_n), "uuv.max_sway_force_n must be > 0, got %g", u->max_sway_force_n);
+    CHECK(nonneg_finite(u->sway_kp), "uuv.sway_kp must be >= 0, got %g", u->sway_kp);
+    CHECK(nonneg_finite(u->sway_kd), "uuv.sway_kd must be >= 0, got %g", u->sway_kd);
+    CHECK(nonneg_finite(u->sway_ki), "uuv.sway_ki must be >= 0, got %g", u->sway_ki);
+    CHECK(pos_finite(u->heading_gain_per_s), "uuv.heading_gain_per_s must be > 0, got %g",
+          u->heading_gain_per_s);
+    CHECK(pos_finite(u->max_turn_rate_rps), "uuv.max_turn_rate_rps must be > 0, got %g",
+          u->max_turn_rate_rps);
+    CHECK(nonneg_finite(u->max_crab_rad) && u->max_crab_rad < 0.5 * M_PI,
+          "uuv.max_crab_rad must be in [0, pi/2), got %g", u->max_crab_rad);
     const cs_winch_model_t *wm = &m->winch;
     CHECK(pos_finite(wm->max_rate_mps), "winch.max_rate_mps must be > 0, got %g", wm->max_rate_mps);
     CHECK(pos_finite(wm->max_accel_mps2), "winch.max_accel_mps2 must be > 0, got %g", wm->max_accel_mps2);
@@ -779,4 +797,9 @@ void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
     o->uuv_vertical_force_n = s->uuv.vertical_force_n;
     o->n_nodes = n + 1;
     o->node_pos_m = s->node_pos;
+    const double *tp = s->m.ship.tow_point_m;
+    o->tow_pos_m[0] = s->x[IX_SHIP_X] + tp[0];
+    o->tow_pos_m[1] = tp[1];
+    o->tow_pos_m[2] = tp[2];
+    o->tow_vel_mps[0] = s->x[IX_SHIP_V];
 }

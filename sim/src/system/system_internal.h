@@ -15,6 +15,10 @@
  * ship. A rigid hold of a taut cable leaves lambda along the cable
  * ill-conditioned (H nearly singular); the mass's compliance keeps the solve
  * as well conditioned as with the vehicle. */
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 #define CS_TIP_MOORED_ 3
 #define CS_MOOR_OMEGA_RADPS 2.0
 
