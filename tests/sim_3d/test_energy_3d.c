@@ -65,7 +65,7 @@ static void balance_now(cs_system_t *s, const double offset[3], cs_cable_work_t 
     cs_cable_power_t p;
     assert_int_equal(cs_cable_power(&m->cable, &cs, &tip.env, qdd, lambda, &p), 0);
     cs_cable_energy_t e;
-    cs_cable_energy_parts(&m->cable, &cs, &tip.env, &e);
+    assert_int_equal(cs_cable_energy_parts(&m->cable, &cs, &tip.env, &e), 0);
     b->E_j = e.total_j;
     b->P_w = p.total_w;
     b->tow_w = p.tow_w;

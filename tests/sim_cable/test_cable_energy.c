@@ -27,7 +27,7 @@ static fx_t *fx_new(int n, double scope_m)
 static double energy_of(const fx_t *f)
 {
     cs_cable_energy_t e;
-    cs_cable_energy_parts(&f->m, &f->s, &f->env, &e);
+    assert_int_equal(cs_cable_energy_parts(&f->m, &f->s, &f->env, &e), 0);
     return e.total_j;
 }
 
@@ -332,16 +332,51 @@ static void test_energy_balance_payout(void **state)
     check_balance(1);
 }
 
-static void test_power_rejects_bad_model(void **state)
+/* Bad input: -1 and the output untouched, for each kind. */
+static void test_power_rejects_bad_input(void **state)
 {
     (void)state;
-    cs_cable_model_t m;
-    cs_cable_model_default(&m, 0);
-    cs_cable_power_t p;
+    fx_t *f = fx_new(3, 30.0);
+    double qdd[6] = {0}, lambda[3] = {0};
+    cs_cable_power_t p, before;
+    cs_cable_energy_t e, ebefore;
     memset(&p, 0x5a, sizeof p);
-    const cs_cable_power_t before = p;
-    assert_int_equal(cs_cable_power(&m, NULL, NULL, NULL, NULL, &p), -1);
+    memset(&e, 0x5a, sizeof e);
+    before = p;
+    ebefore = e;
+    assert_int_equal(cs_cable_power(&f->m, &f->s, &f->env, qdd, lambda, &p), 0);
+    p = before;
+    cs_cable_model_t bad = f->m;
+    bad.n = 0;
+    assert_int_equal(cs_cable_power(&bad, &f->s, &f->env, qdd, lambda, &p), -1);
+    bad = f->m;
+    bad.diameter_m = -1.0;
+    assert_int_equal(cs_cable_power(&bad, &f->s, &f->env, qdd, lambda, &p), -1);
+    assert_int_equal(cs_cable_energy_parts(&bad, &f->s, &f->env, &e), -1);
+    assert_int_equal(cs_cable_power(&f->m, NULL, &f->env, qdd, lambda, &p), -1);
+    assert_int_equal(cs_cable_power(&f->m, &f->s, NULL, qdd, lambda, &p), -1);
+    assert_int_equal(cs_cable_power(&f->m, &f->s, &f->env, NULL, lambda, &p), -1);
+    assert_int_equal(cs_cable_power(&f->m, &f->s, &f->env, qdd, NULL, &p), -1);
+    assert_int_equal(cs_cable_power(&f->m, &f->s, &f->env, qdd, lambda, NULL), -1);
+    f->s.scope_m = -1.0;
+    assert_int_equal(cs_cable_power(&f->m, &f->s, &f->env, qdd, lambda, &p), -1);
+    assert_int_equal(cs_cable_energy_parts(&f->m, &f->s, &f->env, &e), -1);
+    f->s.scope_m = 30.0;
+    f->q[2] = NAN;
+    assert_int_equal(cs_cable_power(&f->m, &f->s, &f->env, qdd, lambda, &p), -1);
+    f->q[2] = 0.0;
+    qdd[1] = INFINITY;
+    assert_int_equal(cs_cable_power(&f->m, &f->s, &f->env, qdd, lambda, &p), -1);
+    qdd[1] = 0.0;
+    lambda[2] = NAN;
+    assert_int_equal(cs_cable_power(&f->m, &f->s, &f->env, qdd, lambda, &p), -1);
+    lambda[2] = 0.0;
+    f->env.tow_vel_mps[1] = NAN;
+    assert_int_equal(cs_cable_power(&f->m, &f->s, &f->env, qdd, lambda, &p), -1);
+    assert_int_equal(cs_cable_energy_parts(&f->m, &f->s, &f->env, &e), -1);
     assert_memory_equal(&p, &before, sizeof p);
+    assert_memory_equal(&e, &ebefore, sizeof e);
+    free(f);
 }
 
 int main(void)
@@ -350,7 +385,7 @@ int main(void)
         cmocka_unit_test(test_power_identity),
         cmocka_unit_test(test_energy_balance_fixed_scope),
         cmocka_unit_test(test_energy_balance_payout),
-        cmocka_unit_test(test_power_rejects_bad_model),
+        cmocka_unit_test(test_power_rejects_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -27,8 +27,10 @@ typedef struct {
     double total_j;
 } cs_cable_energy_t;
 
-void cs_cable_energy_parts(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
-                           cs_cable_energy_t *out);
+/* 0, or -1 (out untouched) when the model or state is invalid (as
+ * cs_cable_model_check / cs_cable_state_check) or the tow point not finite. */
+int cs_cable_energy_parts(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
+                          cs_cable_energy_t *out);
 
 typedef struct {
     double tow_w;              /* force of the ship on the cable . tow-point velocity */
@@ -51,7 +53,8 @@ typedef struct {
  * model gives for lambda, e.g. cs_cable_aba_qdd) and the tip force lambda_n.
  * The forces between rods are recovered from the rods' equations of motion
  * (from the tip, f_n = -lambda), so nothing here reads the recursion's work.
- * 0, or -1 when n is out of range (out untouched). Allocates nothing. */
+ * 0, or -1 (out untouched) on invalid input as cs_cable_energy_parts, or a
+ * qdd or lambda that is not finite. Allocates nothing. */
 int cs_cable_power(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
                    const double *qdd, const double lambda_n[3], cs_cable_power_t *out);
 

@@ -61,9 +61,22 @@ static void cursor_next(rod_cursor_t *k, const cs__cable_derived_t *d)
     }
 }
 
-void cs_cable_energy_parts(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
-                           cs_cable_energy_t *out)
+/* 0 when model, state and surroundings can be evaluated. */
+static int inputs_ok(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env)
 {
+    if (!m || !s || !env || cs_cable_model_check(m, NULL, 0) != 0 || cs_cable_state_check(m, s, NULL, 0) != 0)
+        return -1;
+    for (int i = 0; i < 3; i++)
+        if (!isfinite(env->tow_pos_m[i]) || !isfinite(env->tow_vel_mps[i]) || !isfinite(env->tow_acc_mps2[i]))
+            return -1;
+    return 0;
+}
+
+int cs_cable_energy_parts(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
+                          cs_cable_energy_t *out)
+{
+    if (!out || inputs_ok(m, s, env) != 0)
+        return -1;
     cs__cable_derived_t d;
     cs__cable_derive(m, s, &d);
     const double L = d.len_m;
@@ -92,6 +105,7 @@ void cs_cable_energy_parts(const cs_cable_model_t *m, const cs_cable_state_t *s,
     out->weight_potential_j = pot_w;
     out->spring_potential_j = pot_s;
     out->total_j = kin + pot_w + pot_s;
+    return 0;
 }
 
 /* The balance (README.md): with a(s) the acceleration of the point at fixed
@@ -107,8 +121,14 @@ void cs_cable_energy_parts(const cs_cable_model_t *m, const cs_cable_state_t *s,
 int cs_cable_power(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
                    const double *qdd, const double lambda_n[3], cs_cable_power_t *out)
 {
-    if (!m || m->n < 1 || m->n > 1000)
+    if (!out || !qdd || !lambda_n || inputs_ok(m, s, env) != 0)
         return -1;
+    for (int i = 0; i < 2 * m->n; i++)
+        if (!isfinite(qdd[i]))
+            return -1;
+    for (int i = 0; i < 3; i++)
+        if (!isfinite(lambda_n[i]))
+            return -1;
     cs__cable_derived_t d, d_drag;
     cs__cable_derive(m, s, &d);
     /* the same rod force without weight and flux: the drag alone */
