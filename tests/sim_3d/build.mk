@@ -7,3 +7,9 @@ endif
 ifneq ($(wildcard sim/src/cable/build.mk),)
 $(call cmocka_test,test_sim_3d_energy,tests/sim_3d/test_energy_3d.c,cablesim_sys cablesim_cable)
 endif
+
+# The 3-D acceptance numbers from full runs of the scenarios (tools/bench_3d.sh).
+.PHONY: bench-3d
+bench-3d: all | $(STAMP)
+	@PY=$(PY) tools/bench_3d.sh
+BENCH_GOALS += bench-3d
