@@ -17,6 +17,9 @@
 
 #define FT_M 0.3048
 #define LBF_N 4.448222
+/* The references of a vehicle on a straight track along +x, on it, in still
+ * water (the speed and depth channels alone). */
+#define REF(speed, depth) (&(cs_uuv_ref_t){.speed_cmd_mps = (speed), .depth_cmd_m = (depth)})
 
 static cs_system_model_t model(void)
 {
@@ -83,7 +86,7 @@ static void run_uuv(const cs_uuv_model_t *u, cs_uuv_state_t *s, double speed_cmd
                 y[k].speed_int_m = s->speed_int_m + c[k] * h * o[k - 1].speed_int_rate;
                 y[k].depth_int_ms = s->depth_int_ms + c[k] * h * o[k - 1].depth_int_rate;
             }
-            cs_uuv_eval(u, &y[k], speed_cmd, depth_cmd, lambda, &o[k]);
+            cs_uuv_eval(u, &y[k], REF(speed_cmd, depth_cmd), lambda, &o[k]);
         }
         for (int j = 0; j < 3; j++) {
             s->pos_m[j] +=
@@ -113,7 +116,7 @@ static void test_uuv_top_speed_calibration(void **st)
     run_uuv(&m.uuv, &s, 4.0, 50.0, lambda, 120.0, NULL);
     assert_true(fabs(s.vel_mps[0] - 7.5 * FT_M) < 2e-3);
     cs_uuv_out_t o;
-    cs_uuv_eval(&m.uuv, &s, 4.0, 50.0, lambda, &o);
+    cs_uuv_eval(&m.uuv, &s, REF(4.0, 50.0), lambda, &o);
     assert_true(o.thrust_saturated);
     assert_true(fabs(cs_uuv_top_speed(&m.uuv, 70.0 * LBF_N) - 7.5 * FT_M) < 1e-9);
 
@@ -157,13 +160,13 @@ static void test_uuv_jacobian(void **st)
     const double ls[2][3] = {{100.0, 5.0, -10.0}, {2000.0, -5.0, 900.0}}; /* unsaturated, saturated */
     for (int c = 0; c < 2; c++) {
         cs_uuv_out_t o0, o1;
-        cs_uuv_eval(&m.uuv, &s, 1.9, 50.0, ls[c], &o0);
+        cs_uuv_eval(&m.uuv, &s, REF(1.9, 50.0), ls[c], &o0);
         for (int j = 0; j < 3; j++) {
             double l1[3] = {ls[c][0], ls[c][1], ls[c][2]};
             l1[j] += 1e-3;
-            cs_uuv_eval(&m.uuv, &s, 1.9, 50.0, l1, &o1);
+            cs_uuv_eval(&m.uuv, &s, REF(1.9, 50.0), l1, &o1);
             double fd = (o1.acc_mps2[j] - o0.acc_mps2[j]) / 1e-3;
-            assert_true(fabs(fd - o0.dacc_dlambda[j]) < 1e-9);
+            assert_true(fabs(fd - o0.dacc_dlambda[4 * j]) < 1e-9);
         }
         assert_int_equal(o0.thrust_saturated, c);
     }
@@ -197,7 +200,7 @@ static void test_uuv_implicit_continuous(void **st)
             double l[3] = {300.0, 0.0, -20.0};
             l[j] = lj;
             cs_uuv_out_t o;
-            cs_uuv_eval_implicit(u, &s, cmd_v, cmd_d, l, h, &o);
+            cs_uuv_eval_implicit(u, &s, REF(cmd_v, cmd_d), l, h, &o);
             const double a = o.acc_mps2[j], f = j == 0 ? o.thrust_n : o.vertical_force_n;
             const int sat = j == 0 ? o.thrust_saturated : o.vertical_saturated;
             const double u0 = j == 0 ? u->speed_kp * (cmd_v - v[0]) + u->speed_ki * s.speed_int_m + ff * l[0]
@@ -211,7 +214,7 @@ static void test_uuv_implicit_continuous(void **st)
             if (isfinite(a_prev))
                 assert_true(fabs(a - a_prev) <= slope_max * (lj - l_prev) * (1.0 + 1e-6) + 1e-12);
             const double slope = -(1.0 - (sat ? 0.0 : ff)) / (mass + ((sat ? 0.0 : g) + d) * h);
-            assert_true(fabs(o.dacc_dlambda[j] - slope) <= 1e-15);
+            assert_true(fabs(o.dacc_dlambda[4 * j] - slope) <= 1e-15);
             a_prev = a;
             l_prev = lj;
         }
@@ -219,9 +222,11 @@ static void test_uuv_implicit_continuous(void **st)
     }
     /* h = 0: the explicit vehicle, unchanged */
     cs_uuv_out_t o0, o1;
+    memset(&o0, 0, sizeof o0); /* the padding too */
+    memset(&o1, 0, sizeof o1);
     const double l[3] = {300.0, 5.0, -20.0};
-    cs_uuv_eval(u, &s, cmd_v, cmd_d, l, &o0);
-    cs_uuv_eval_implicit(u, &s, cmd_v, cmd_d, l, 0.0, &o1);
+    cs_uuv_eval(u, &s, REF(cmd_v, cmd_d), l, &o0);
+    cs_uuv_eval_implicit(u, &s, REF(cmd_v, cmd_d), l, 0.0, &o1);
     assert_memory_equal(&o0, &o1, sizeof o0);
 }
 
@@ -233,13 +238,13 @@ typedef struct {
     double speed_cmd, depth_cmd;
 } veh_t;
 
-static void veh_acc(void *ctx, const double l[3], double a[3], double da[3])
+static void veh_acc(void *ctx, const double l[3], double a[3], double da[9])
 {
     veh_t *v = ctx;
     cs_uuv_out_t o;
-    cs_uuv_eval(v->u, &v->s, v->speed_cmd, v->depth_cmd, l, &o);
+    cs_uuv_eval(v->u, &v->s, REF(v->speed_cmd, v->depth_cmd), l, &o);
     memcpy(a, o.acc_mps2, 3 * sizeof(double));
-    memcpy(da, o.dacc_dlambda, 3 * sizeof(double));
+    memcpy(da, o.dacc_dlambda, 9 * sizeof(double));
 }
 
 /* H = R diag(h) R^T with R a rotation about y by angle th (in the x-z plane
@@ -267,13 +272,12 @@ static void make_h(double H[9], const double h[3], double th)
 static double force_residual(const double G[3], const double H[9], const double kt[3], veh_t *v,
                              const double l[3])
 {
-    double a[3], da[3], F[3], J[9];
+    double a[3], da[9], F[3], J[9];
     veh_acc(v, l, a, da);
     for (int i = 0; i < 3; i++)
         F[i] = G[i] + H[3 * i] * l[0] + H[3 * i + 1] * l[1] + H[3 * i + 2] * l[2] - a[i] + kt[i];
-    memcpy(J, H, sizeof J);
-    for (int i = 0; i < 3; i++)
-        J[4 * i] -= da[i];
+    for (int i = 0; i < 9; i++)
+        J[i] = H[i] - da[i];
     double det = J[0] * (J[4] * J[8] - J[5] * J[7]) - J[1] * (J[3] * J[8] - J[5] * J[6]) +
                  J[2] * (J[3] * J[7] - J[4] * J[6]);
     double x[3];
@@ -300,12 +304,12 @@ static void solve_case(const double hdiag[3], double th, double speed_int, int e
     make_h(H, hdiag, th);
     /* Choose G so that the tension is about 300 N along the cable axis:
      * G = a(l*) - H l* - kt for a chosen l*. */
-    double ls[3] = {300 * cos(th), 0.0, -300 * sin(th)}, a[3], da[3];
+    double ls[3] = {300 * cos(th), 0.0, -300 * sin(th)}, a[3], da[9];
     veh_acc(&v, ls, a, da);
     for (int i = 0; i < 3; i++)
         G[i] = a[i] - (H[3 * i] * ls[0] + H[3 * i + 1] * ls[1] + H[3 * i + 2] * ls[2]) - kt[i];
     cs_uuv_out_t o;
-    cs_uuv_eval(&m.uuv, &v.s, v.speed_cmd, v.depth_cmd, ls, &o);
+    cs_uuv_eval(&m.uuv, &v.s, REF(v.speed_cmd, v.depth_cmd), ls, &o);
     assert_int_equal(o.thrust_saturated, expect_sat);
 
     cs_lambda_result_t r;
@@ -366,7 +370,7 @@ static void test_lambda_across_the_limiter(void **st)
     make_h(H, h, 0.1);
     for (int k = 0; k < 20; k++) {
         double target = 50.0 + 60.0 * k; /* tension 50..1190 N: both sides of saturation */
-        double ls[3] = {target * cos(0.1), 0, -target * sin(0.1)}, a[3], da[3], G[3];
+        double ls[3] = {target * cos(0.1), 0, -target * sin(0.1)}, a[3], da[9], G[3];
         veh_acc(&v, ls, a, da);
         for (int i = 0; i < 3; i++)
             G[i] = a[i] - (H[3 * i] * ls[0] + H[3 * i + 1] * ls[1] + H[3 * i + 2] * ls[2]);
@@ -402,7 +406,7 @@ static void test_lambda_reports_failure(void **st)
     v.s.speed_int_m = 0.5;
     /* A solve that crosses the thrust limiter needs k >= 2 iterations; with
      * k - 1 allowed it must say so. */
-    double ls[3] = {1000.0 * cos(0.1), 0, -1000.0 * sin(0.1)}, a[3], da[3], G2[3];
+    double ls[3] = {1000.0 * cos(0.1), 0, -1000.0 * sin(0.1)}, a[3], da[9], G2[3];
     veh_acc(&v, ls, a, da);
     for (int i = 0; i < 3; i++)
         G2[i] = a[i] - (H2[3 * i] * ls[0] + H2[3 * i + 1] * ls[1] + H2[3 * i + 2] * ls[2]);

@@ -276,18 +276,26 @@ static double check_residual(cs_system_t *s, const cs_system_model_t *m, const c
     double G[3], H[9];
     cs_cable_aba(&m->cable, cs_system_cable_state(s), &tip.env, w, G, H);
     cs_cable_work_free(w);
-    cs_uuv_state_t u = {.speed_int_m = tip.uuv_speed_int_m, .depth_int_ms = tip.uuv_depth_int_ms};
+    cs_uuv_state_t u = {.speed_int_m = tip.uuv_speed_int_m,
+                        .depth_int_ms = tip.uuv_depth_int_ms,
+                        .heading_rad = tip.uuv_heading_rad,
+                        .sway_int_ms = tip.uuv_sway_int_ms};
     memcpy(u.pos_m, tip.uuv_pos_m, sizeof u.pos_m);
     memcpy(u.vel_mps, tip.uuv_vel_mps, sizeof u.vel_mps);
+    cs_uuv_ref_t r = {.speed_cmd_mps = cmd->vehicle_speed_cmd_mps,
+                      .depth_cmd_m = cmd->vehicle_depth_cmd_m,
+                      .track_heading_rad = tip.track_heading_rad,
+                      .cross_track_m = tip.cross_track_m};
+    memcpy(r.current_mps, tip.current_at_uuv_mps, sizeof r.current_mps);
     cs_uuv_out_t uo;
-    cs_uuv_eval(&m->uuv, &u, cmd->vehicle_speed_cmd_mps, cmd->vehicle_depth_cmd_m, o.lambda_n, &uo);
+    cs_uuv_eval(&m->uuv, &u, &r, o.lambda_n, &uo);
     double F[3], J[9], x[3];
     for (int i = 0; i < 3; i++) {
         F[i] = G[i] - uo.acc_mps2[i] + m->constraint.k1 * tip.edot[i] + m->constraint.k2 * tip.e[i] +
                m->constraint.k3 * tip.eint[i];
         for (int j = 0; j < 3; j++) {
             F[i] += H[3 * i + j] * o.lambda_n[j];
-            J[3 * i + j] = H[3 * i + j] - (i == j ? uo.dacc_dlambda[i] : 0.0);
+            J[3 * i + j] = H[3 * i + j] - uo.dacc_dlambda[3 * i + j];
         }
     }
     assert_int_equal(cs_solve3(J, F, x), 0);

@@ -10,40 +10,97 @@
 /* Ship speed derivative: first-order lag to the command. */
 double cs_ship_accel(const cs_ship_model_t *m, double speed_mps, double speed_cmd_mps);
 
+typedef struct {
+    double pos_m[2]; /* ship's reference point, x-y */
+    double heading_rad, yaw_rate_rps;
+    double speed_mps; /* over ground, along the heading */
+} cs_ship_state_t;
+
+/* The turn-rate limit in force for a commanded limit (0 or above the model's:
+ * the model's). */
+double cs_ship_turn_limit(const cs_ship_model_t *m, double turn_rate_cmd_rps);
+/* Yaw acceleration: the autopilot's rate command heading_gain x (command -
+ * heading), limited to +-turn_limit_rps, followed through the first-order
+ * lag yaw_time_constant_s. Headings are not wrapped: a command of -180 deg
+ * from 0 turns to starboard, +180 deg to port. */
+double cs_ship_yaw_accel(const cs_ship_model_t *m, double heading_rad, double yaw_rate_rps,
+                         double heading_cmd_rad, double turn_limit_rps);
+/* The tow point (model tow_point_m, ship frame) on the turning hull: its
+ * inertial position, velocity (V e + w x r) and acceleration (V' e + V r n +
+ * r' z x r - r^2 r: the speed's, the turning track's, the lever arm's
+ * tangential and centripetal terms), for the ship's speed and yaw
+ * accelerations. */
+void cs_ship_tow_kinematics(const cs_ship_model_t *m, const cs_ship_state_t *s, double speed_acc_mps2,
+                            double yaw_acc_rps2, double pos[3], double vel[3], double acc[3]);
+/* Where a turn takes the ship: from a steady heading heading_from_rad at a
+ * steady speed, the displacement (x, y) of its reference point until the
+ * heading has settled on heading_to_rad (the yaw model integrated in small
+ * steps). 0, or -1 if it did not settle (displacement so far). */
+int cs_ship_turn_path(const cs_ship_model_t *m, double speed_mps, double heading_from_rad,
+                      double heading_to_rad, double turn_limit_rps, double disp_m[2]);
+
 /* Winch: payout acceleration for the current rate and command; the command is
  * limited to the rate limit, the lag's output to the acceleration limit. */
 double cs_winch_accel(const cs_winch_model_t *m, double rate_mps, double rate_cmd_mps);
 
 typedef struct {
-    double pos_m[3], vel_mps[3];
-    double speed_int_m;  /* integral of the speed error */
-    double depth_int_ms; /* integral of the depth error */
+    double pos_m[3], vel_mps[3]; /* over ground */
+    double speed_int_m;          /* integral of the speed error */
+    double depth_int_ms;         /* integral of the depth error */
+    double heading_rad;          /* from +x, + toward +y; not wrapped */
+    double sway_int_ms;          /* integral of the cross-track error */
 } cs_uuv_state_t;
 
+/* What the vehicle is told and what it measures of its track. */
 typedef struct {
-    double acc_mps2[3];                /* vehicle acceleration */
-    double dacc_dlambda[3];            /* diagonal of d acc / d lambda (the Jacobian is diagonal) */
-    double dacc_dvel[3];               /* diagonal of d acc / d vel (<= 0: drag and the loops' damping) */
-    double speed_int_rate;             /* d speed_int_m / dt (anti-reset windup included) */
-    double depth_int_rate;             /* d depth_int_ms / dt */
-    double thrust_n, vertical_force_n; /* after saturation */
-    int thrust_saturated, vertical_saturated;
+    double speed_cmd_mps;     /* ground speed along its heading */
+    double depth_cmd_m;       /* > 0 below the surface */
+    double track_heading_rad; /* its track's direction */
+    double cross_track_m;     /* its signed distance from the track, + to port */
+    double current_mps[3];    /* the water's velocity at the vehicle */
+} cs_uuv_ref_t;
+
+typedef struct {
+    double acc_mps2[3];                              /* vehicle acceleration */
+    double dacc_dlambda[9];                          /* d acc / d lambda, row-major, inertial axes */
+    double speed_int_rate;                           /* d speed_int_m / dt (anti-reset windup included) */
+    double depth_int_rate;                           /* d depth_int_ms / dt */
+    double sway_int_rate;                            /* d sway_int_ms / dt */
+    double heading_rate_rps;                         /* d heading / dt */
+    double thrust_n, vertical_force_n, sway_force_n; /* after saturation */
+    int thrust_saturated, vertical_saturated, sway_saturated;
 } cs_uuv_out_t;
 
 /* The vehicle's response to the cable force lambda (the force of the vehicle
- * on the cable; the vehicle feels -lambda). depth_cmd_m > 0 below the surface. */
-void cs_uuv_eval(const cs_uuv_model_t *m, const cs_uuv_state_t *s, double speed_cmd_mps, double depth_cmd_m,
+ * on the cable; the vehicle feels -lambda). Horizontally it works in its own
+ * axes: thrust along the heading (the speed channel, on the ground speed along
+ * the heading), a sway force across it (the cross-track channel), hull drag
+ * on its velocity through the water along and across the heading. */
+void cs_uuv_eval(const cs_uuv_model_t *m, const cs_uuv_state_t *s, const cs_uuv_ref_t *r,
                  const double lambda_n[3], cs_uuv_out_t *out);
 
 /* The same for a linearly implicit step of h_s (h_s <= 0: cs_uuv_eval): the
  * acceleration a at the step's end velocity, m a = F(lambda, v + h_s a), with
  * the drag linearized and each limiter on the branch of the demand at the
  * step's end, so that a(lambda) is continuous and piecewise linear and
- * dacc_dlambda is its slope on the active branch. thrust_n, vertical_force_n
- * and the saturation flags are the step's end; dacc_dvel and the integrator
- * rates are the start's (cs_uuv_eval: the integrators stay explicit). */
-void cs_uuv_eval_implicit(const cs_uuv_model_t *m, const cs_uuv_state_t *s, double speed_cmd_mps,
-                          double depth_cmd_m, const double lambda_n[3], double h_s, cs_uuv_out_t *out);
+ * dacc_dlambda is its slope on the active branches. thrust_n,
+ * vertical_force_n, sway_force_n and the saturation flags are the step's end;
+ * the integrator and heading rates are the start's (cs_uuv_eval: explicit). */
+void cs_uuv_eval_implicit(const cs_uuv_model_t *m, const cs_uuv_state_t *s, const cs_uuv_ref_t *r,
+                          const double lambda_n[3], double h_s, cs_uuv_out_t *out);
+
+/* The heading the vehicle steers for: the track's, plus the crab angle
+ * that makes good the track against the current, plus the line-of-sight
+ * intercept -atan(cross_track / los_lookahead_m). */
+double cs_uuv_heading_ref(const cs_uuv_model_t *m, const cs_uuv_ref_t *r);
+
+/* Sets the integrators of s so that, at lambda and s's velocity, every
+ * channel is in equilibrium (the steady start). force_n: the thrust, sway and
+ * vertical force that takes. 0; or 1, 2, 3 when the thrust, vertical or sway
+ * force is past its limit, 4 without integral action in speed or depth, 5 a
+ * steady sway force without sway integral action (integrators untouched). */
+int cs_uuv_trim(const cs_uuv_model_t *m, cs_uuv_state_t *s, const cs_uuv_ref_t *r, const double lambda_n[3],
+                double force_n[3]);
 
 /* Steady state of the speed channel alone: the speed at which the vehicle
  * settles under a constant along-track pull (N, > 0 pulls back) with full
@@ -51,8 +108,9 @@ void cs_uuv_eval_implicit(const cs_uuv_model_t *m, const cs_uuv_state_t *s, doub
 double cs_uuv_top_speed(const cs_uuv_model_t *m, double pull_n);
 
 /* The acceleration of whatever holds the tip, as a function of lambda, with
- * the diagonal of its Jacobian. */
-typedef void (*cs_tip_accel_fn)(void *ctx, const double lambda_n[3], double acc_mps2[3], double dacc_diag[3]);
+ * its Jacobian (row-major 3x3). */
+typedef void (*cs_tip_accel_fn)(void *ctx, const double lambda_n[3], double acc_mps2[3],
+                                double dacc_dlambda[9]);
 
 typedef struct {
     int iterations;

@@ -56,6 +56,7 @@ typedef struct {
     double heading_gain_per_s;        /* heading-rate command per rad of heading error */
     double max_turn_rate_rps;         /* heading-rate limit */
     double max_crab_rad;              /* limit of the crab angle the heading may take (< pi/2) */
+    double los_lookahead_m;           /* line-of-sight intercept: -atan(cross-track / this) (> 0) */
 } cs_uuv_model_t;
 
 typedef struct {
@@ -182,7 +183,8 @@ typedef struct {
     const double *node_pos_m;                   /* 3 * n_nodes, valid until the next step */
     double ship_heading_rad, ship_yaw_rate_rps; /* heading from +x, + toward +y (to port) */
     double uuv_heading_rad;
-    double cross_track_m; /* the vehicle's signed distance from its commanded track, + to port */
+    double cross_track_m;    /* the vehicle's signed distance from its commanded track, + to port */
+    double lateral_offset_m; /* ... from the formation's track (the line the ship follows), + to port */
     double tow_pos_m[3], tow_vel_mps[3]; /* the tow point (inertial) */
     double uuv_sway_force_n; /* sway actuator output after saturation (+ to port of the heading) */
 } cs_system_obs_t;
@@ -245,6 +247,8 @@ void cs_system_set_tip_offset(cs_system_t *s, const double offset_m[3]);
 typedef struct {
     cs_cable_env_t env;
     double uuv_pos_m[3], uuv_vel_mps[3], uuv_speed_int_m, uuv_depth_int_ms;
+    double uuv_heading_rad, uuv_sway_int_ms;
+    double track_heading_rad, cross_track_m, current_at_uuv_mps[3]; /* the vehicle's references */
     double e[3], edot[3], eint[3];
 } cs_system_tip_t;
 void cs_system_tip_state(cs_system_t *s, cs_system_tip_t *tip);

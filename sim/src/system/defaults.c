@@ -44,6 +44,7 @@ void cs_system_model_default(cs_system_model_t *m, int n)
         .heading_gain_per_s = 0.5,
         .max_turn_rate_rps = 3.0 * DEG_RAD,
         .max_crab_rad = 30.0 * DEG_RAD,
+        .los_lookahead_m = 100.0,
     };
     m->winch = (cs_winch_model_t){.max_rate_mps = 2.5 * FT_M, .max_accel_mps2 = 0.15, .time_constant_s = 3.0};
     m->current.n_points = 0;

@@ -31,7 +31,72 @@ static void restart_counters(cs_system_t *s)
     s->stiff_steps = 0;
 }
 
-int cs_system_init_shape(cs_system_t *s, double scope_m, double ship_speed_mps, const double *rod_dir)
+/* The initial conditions are found on heading 0, the current turned by
+ * -heading0 with them; then the whole state turns onto heading0 about the
+ * ship (which starts at the origin). Heading 0 leaves them as they were. */
+static void turn_current(cs_current_model_t *c, double angle_rad)
+{
+    const double ca = cos(angle_rad), sa = sin(angle_rad);
+    for (int i = 0; i < c->n_points; i++) {
+        const double vx = c->vel_mps[i][0], vy = c->vel_mps[i][1];
+        c->vel_mps[i][0] = ca * vx - sa * vy;
+        c->vel_mps[i][1] = sa * vx + ca * vy;
+    }
+}
+
+static void turn_xy(double v[2], double ca, double sa)
+{
+    const double x = v[0], y = v[1];
+    v[0] = ca * x - sa * y;
+    v[1] = sa * x + ca * y;
+}
+
+/* The vehicle heads for its reference (the crab in a current) from the
+ * start. */
+static void head_vehicle(cs_system_t *s)
+{
+    cs_uuv_state_t u;
+    cs_uuv_ref_t r;
+    cs__formation_reset(s);
+    cs__system_uuv_at(s, s->x, s->t, &u, &r);
+    s->x[IX_UPSI(s->n)] = cs_uuv_heading_ref(&s->m.uuv, &r);
+}
+
+static int turn_onto_heading0(cs_system_t *s)
+{
+    const int n = s->n;
+    const double psi = s->m.ship.heading0_rad;
+    if (psi != 0.0) {
+        const double ca = cos(psi), sa = sin(psi);
+        double *rod = s->rod_dir, *np = s->node_pos;
+        for (int j = 0; j < n; j++) {
+            for (int i = 0; i < 3; i++)
+                rod[3 * j + i] = np[3 * (j + 1) + i] - np[3 * j + i];
+            turn_xy(rod + 3 * j, ca, sa);
+        }
+        /* the hinge angles are inertial (cable.h): the turned shape, at rest
+         * relative to the ship as the start is */
+        cs_cable_set_shape(&s->m.cable, cs_system_cable_state(s), rod);
+        double ship[2] = {s->x[IX_SHIP_X], s->x[IX_SHIP_Y(n)]};
+        turn_xy(ship, ca, sa);
+        s->x[IX_SHIP_X] = ship[0];
+        s->x[IX_SHIP_Y(n)] = ship[1];
+        s->x[IX_SHIP_PSI(n)] += psi;
+        s->x[IX_UPSI(n)] += psi;
+        turn_xy(s->x + IX_UPOS(n), ca, sa);
+        turn_xy(s->x + IX_UVEL(n), ca, sa);
+        turn_xy(s->x + IX_EINT(n), ca, sa);
+        turn_xy(s->tip_offset, ca, sa);
+        turn_xy(s->lambda_warm, ca, sa);
+        turn_xy(s->lambda_static, ca, sa);
+    }
+    cs__formation_reset(s);
+    s->cmd.ship_heading_cmd_rad = psi;
+    s->have_k1 = 0;
+    return cs__system_eval_here(s);
+}
+
+static int init_shape_core(cs_system_t *s, double scope_m, double ship_speed_mps, const double *rod_dir)
 {
     const int n = s->n;
     if (!(scope_m > 0.0) || !isfinite(scope_m) || !isfinite(ship_speed_mps))
@@ -66,7 +131,17 @@ int cs_system_init_shape(cs_system_t *s, double scope_m, double ship_speed_mps, 
     memset(s->lambda_warm, 0, sizeof s->lambda_warm);
     s->iters_step = 0;
     restart_counters(s);
+    head_vehicle(s);
     return cs__system_eval_here(s);
+}
+
+int cs_system_init_shape(cs_system_t *s, double scope_m, double ship_speed_mps, const double *rod_dir)
+{
+    const cs_current_model_t saved = s->m.current;
+    turn_current(&s->m.current, -s->m.ship.heading0_rad);
+    int rc = init_shape_core(s, scope_m, ship_speed_mps, rod_dir);
+    s->m.current = saved;
+    return rc != 0 ? rc : turn_onto_heading0(s);
 }
 
 int cs_system_init_straight(cs_system_t *s, double scope_m, double ship_speed_mps, const double dir[3])
@@ -77,33 +152,43 @@ int cs_system_init_straight(cs_system_t *s, double scope_m, double ship_speed_mp
 }
 
 /* Sets the vehicle's integrators so that, at the current lambda and with the
- * vehicle riding on the tip, both channels are in equilibrium. */
+ * vehicle riding on the tip, every channel is in equilibrium. */
 static int trim_vehicle(cs_system_t *s, const double lambda[3], char *err, size_t err_len)
 {
     const int n = s->n;
     const cs_uuv_model_t *u = &s->m.uuv;
-    const double *v = s->x + IX_UVEL(n), *p = s->x + IX_UPOS(n);
-    const double fx = -lambda[0], fz = -lambda[2], ff = u->tension_feedforward;
-    double thrust = u->drag_coeff_n_per_mps2 * v[0] * fabs(v[0]) - fx;
-    double vert = u->vertical_drag_coeff_n_per_mps2 * v[2] * fabs(v[2]) - fz;
-    if (thrust > u->max_thrust_n || thrust < -u->max_reverse_thrust_n) {
-        set_err(err, err_len, "the steady state needs %.1f N of thrust; the vehicle has %.1f..%.1f N", thrust,
+    cs_uuv_state_t us;
+    cs_uuv_ref_t r;
+    double f[3];
+    head_vehicle(s);
+    cs__system_uuv_at(s, s->x, s->t, &us, &r);
+    switch (cs_uuv_trim(u, &us, &r, lambda, f)) {
+    case 1:
+        set_err(err, err_len, "the steady state needs %.1f N of thrust; the vehicle has %.1f..%.1f N", f[0],
                 -u->max_reverse_thrust_n, u->max_thrust_n);
         return -1;
-    }
-    if (fabs(vert) > u->max_vertical_force_n) {
-        set_err(err, err_len, "the steady state needs %.1f N of vertical force; the vehicle has %.1f N", vert,
+    case 2:
+        set_err(err, err_len, "the steady state needs %.1f N of vertical force; the vehicle has %.1f N", f[2],
                 u->max_vertical_force_n);
         return -1;
-    }
-    if (!(u->speed_ki > 0.0) || !(u->depth_ki > 0.0)) {
+    case 3:
+        set_err(err, err_len,
+                "the steady state needs %.1f N of sway force to hold the track; the vehicle has %.1f N", f[1],
+                u->max_sway_force_n);
+        return -1;
+    case 4:
         set_err(err, err_len, "a steady state needs integral action (uuv.speed_ki, uuv.depth_ki > 0)");
         return -1;
+    case 5:
+        set_err(err, err_len,
+                "holding the track takes a steady %.1f N of sway force: it needs uuv.sway_ki > 0", f[1]);
+        return -1;
+    default:
+        break;
     }
-    double ev = s->cmd.vehicle_speed_cmd_mps - v[0];
-    s->x[IX_SINT(n)] = (thrust - u->speed_kp * ev + ff * fx) / u->speed_ki;
-    double ez = -s->cmd.vehicle_depth_cmd_m - p[2];
-    s->x[IX_DINT(n)] = (vert - u->depth_kp * ez + u->depth_kd * v[2] + ff * fz) / u->depth_ki;
+    s->x[IX_SINT(n)] = us.speed_int_m;
+    s->x[IX_DINT(n)] = us.depth_int_ms;
+    s->x[IX_YINT(n)] = us.sway_int_ms;
     return 0;
 }
 
@@ -111,14 +196,15 @@ static double rel_kinetic(const cs_system_t *s)
 {
     /* Sum of squared node speeds relative to the tow point (and the holder's,
      * when moored): a kinetic-energy proxy, enough to find its peaks. */
-    double k = 0.0, vt = s->x[IX_SHIP_V];
+    const double psi = s->x[IX_SHIP_PSI(s->n)];
+    double k = 0.0, vt = s->x[IX_SHIP_V] * cos(psi), vy = s->x[IX_SHIP_V] * sin(psi);
     for (int i = 1; i <= s->n; i++) {
         const double *v = s->node_vel + 3 * i;
-        k += (v[0] - vt) * (v[0] - vt) + v[1] * v[1] + v[2] * v[2];
+        k += (v[0] - vt) * (v[0] - vt) + (v[1] - vy) * (v[1] - vy) + v[2] * v[2];
     }
     if (s->tip_mode == CS_TIP_MOORED_) {
         const double *v = s->x + IX_UVEL(s->n);
-        k += (v[0] - vt) * (v[0] - vt) + v[1] * v[1] + v[2] * v[2];
+        k += (v[0] - vt) * (v[0] - vt) + (v[1] - vy) * (v[1] - vy) + v[2] * v[2];
     }
     return k;
 }
@@ -159,8 +245,10 @@ static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int
         if (k < kprev) {
             memset(s->x + IX_QD(n), 0, 2 * (size_t)n * sizeof(double));
             if (s->tip_mode == CS_TIP_MOORED_) {
-                s->x[IX_UVEL(n)] = s->x[IX_SHIP_V];
-                s->x[IX_UVEL(n) + 1] = s->x[IX_UVEL(n) + 2] = 0.0;
+                const double psi = s->x[IX_SHIP_PSI(n)];
+                s->x[IX_UVEL(n)] = s->x[IX_SHIP_V] * cos(psi);
+                s->x[IX_UVEL(n) + 1] = s->x[IX_SHIP_V] * sin(psi);
+                s->x[IX_UVEL(n) + 2] = 0.0;
             }
             s->have_k1 = 0;
             if (cs__system_eval_here(s) != 0) {
@@ -304,14 +392,14 @@ static void moor_for(cs_system_t *s, const double lambda[3])
         s->tip_offset[i] += lambda[i] / (mass * w0 * w0);
 }
 
-int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
-                             double tension_n, char *err, size_t err_len)
+static int continuum_core(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
+                          double tension_n, char *err, size_t err_len)
 {
     const int n = s->n;
     double lambda[3];
     if (continuum_shape(s, scope_m, ship_speed_mps, depth_m, tension_n, lambda, err, err_len) != 0)
         return -1;
-    if (cs_system_init_shape(s, scope_m, ship_speed_mps, s->rod_dir) != 0) {
+    if (init_shape_core(s, scope_m, ship_speed_mps, s->rod_dir) != 0) {
         set_err(err, err_len, "init_continuum: %s", s->fail_msg);
         return -1;
     }
@@ -327,8 +415,8 @@ int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_m
     return 0;
 }
 
-int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
-                          double tension_n, char *err, size_t err_len)
+static int steady_core(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
+                       double tension_n, char *err, size_t err_len)
 {
     const int n = s->n;
     const cs_system_model_t *m = &s->m;
@@ -339,7 +427,7 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     const int mode = m->constraint.tip_mode;
     /* The relaxation holds the tip on the moored mass (vehicle mode) or
      * rigidly (held mode). */
-    int rc = cs_system_init_shape(s, scope_m, ship_speed_mps, s->rod_dir);
+    int rc = init_shape_core(s, scope_m, ship_speed_mps, s->rod_dir);
     if (rc != 0)
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
     if (mode == CS_TIP_VEHICLE)
@@ -348,8 +436,8 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     /* Where the rods' own equilibrium was not found directly: a secant
      * (Broyden) on the holder's offset until the tension is the one asked
      * and, with the vehicle, the cable does not pull it sideways (lambda_y =
-     * 0: it has no lateral control). The first step probes the stand-off:
-     * more stand-off, more tension. */
+     * 0; the start has no cross-track current, below). The first step probes
+     * the stand-off: more stand-off, more tension. */
     const int lateral = mode == CS_TIP_VEHICLE;
     /* Coarse rods: a rod whose drag across it (at full incidence) is more
      * than half the tension cannot follow the continuum's curve. */
@@ -453,4 +541,47 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     }
     progress(s, "steady state found", 1.0);
     return 0;
+}
+
+/* The steady starts are found without the current's cross-track part: the
+ * vehicle holds its track (its sway channel), and the tow with its cable
+ * bowed across by the current, the tip held on the track, has no planar
+ * continuum to start from (the relaxation from a guessed bow met the hinge
+ * chart's singularity next to the tip, 200 rods in 0.25 m/s). The start is
+ * the tow in the along-track current; the cross-track part acts from t = 0
+ * and bows the cable in the first minutes (sim/src/system/README.md). */
+static void along_track_only(cs_current_model_t *c)
+{
+    for (int i = 0; i < c->n_points; i++)
+        c->vel_mps[i][1] = 0.0;
+}
+
+int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
+                             double tension_n, char *err, size_t err_len)
+{
+    const cs_current_model_t saved = s->m.current;
+    turn_current(&s->m.current, -s->m.ship.heading0_rad);
+    along_track_only(&s->m.current);
+    int rc = continuum_core(s, scope_m, ship_speed_mps, depth_m, tension_n, err, err_len);
+    s->m.current = saved;
+    if (rc == 0 && turn_onto_heading0(s) != 0) {
+        set_err(err, err_len, "init_continuum: %s", s->fail_msg);
+        rc = -1;
+    }
+    return rc;
+}
+
+int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
+                          double tension_n, char *err, size_t err_len)
+{
+    const cs_current_model_t saved = s->m.current;
+    turn_current(&s->m.current, -s->m.ship.heading0_rad);
+    along_track_only(&s->m.current);
+    int rc = steady_core(s, scope_m, ship_speed_mps, depth_m, tension_n, err, err_len);
+    s->m.current = saved;
+    if (rc == 0 && turn_onto_heading0(s) != 0) {
+        set_err(err, err_len, "init_steady: %s", s->fail_msg);
+        rc = -1;
+    }
+    return rc;
 }

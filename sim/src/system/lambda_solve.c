@@ -72,13 +72,12 @@ static int solve_newton(const cs_constraint_model_t *c, const double G[3], const
                         const double kterm[3], cs_tip_accel_fn accel, void *ctx, double l[3],
                         cs_lambda_result_t *res)
 {
-    double a[3], da[3], F[3], J[9], d[3];
+    double a[3], da[9], F[3], J[9], d[3];
     accel(ctx, l, a, da);
     residual(G, H, kterm, a, l, F);
     for (int it = 0; it <= c->max_iter; it++) {
-        memcpy(J, H, sizeof J);
-        for (int i = 0; i < 3; i++)
-            J[4 * i] -= da[i];
+        for (int i = 0; i < 9; i++)
+            J[i] = H[i] - da[i];
         if (cs_solve3(J, F, d) != 0)
             return fail(res, "singular");
         double dn = norm3(d);
@@ -106,7 +105,7 @@ static int solve_newton(const cs_constraint_model_t *c, const double G[3], const
         res->iterations++;
         /* Backtracking on |F|: the holder's Jacobian is piecewise constant,
          * and a full step across a limiter can overshoot. */
-        double f0 = norm3(F), t = 1.0, ln[3], an[3], dan[3], Fn[3];
+        double f0 = norm3(F), t = 1.0, ln[3], an[3], dan[9], Fn[3];
         for (int k = 0; k < 30; k++) {
             for (int i = 0; i < 3; i++)
                 ln[i] = l[i] - t * d[i];
@@ -130,7 +129,7 @@ static int solve_eq33(const cs_constraint_model_t *c, const double G[3], const d
 {
     /* Started, as in the paper, from the holder's acceleration with the
      * (unknown) cable force neglected. */
-    double a[3], da[3], b[3], ln[3];
+    double a[3], da[9], b[3], ln[3];
     l[0] = l[1] = l[2] = 0.0;
     for (int it = 0; it < c->max_iter; it++) {
         accel(ctx, l, a, da);

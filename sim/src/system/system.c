@@ -125,6 +125,7 @@ static int model_check(const cs_system_model_t *m, char *err, size_t err_len)
           u->max_turn_rate_rps);
     CHECK(nonneg_finite(u->max_crab_rad) && u->max_crab_rad < 0.5 * M_PI,
           "uuv.max_crab_rad must be in [0, pi/2), got %g", u->max_crab_rad);
+    CHECK(pos_finite(u->los_lookahead_m), "uuv.los_lookahead_m must be > 0, got %g", u->los_lookahead_m);
     const cs_winch_model_t *wm = &m->winch;
     CHECK(pos_finite(wm->max_rate_mps), "winch.max_rate_mps must be > 0, got %g", wm->max_rate_mps);
     CHECK(pos_finite(wm->max_accel_mps2), "winch.max_accel_mps2 must be > 0, got %g", wm->max_accel_mps2);
@@ -261,6 +262,7 @@ const cs_system_model_t *cs_system_model(const cs_system_t *s)
 typedef struct {
     const cs_system_t *s;
     const cs_uuv_state_t *u;
+    const cs_uuv_ref_t *ref;
     const double *held_acc;       /* HELD: the target's acceleration */
     double moor_f[3], moor_inv_m; /* MOORED: spring-damper force and 1/mass */
     const double *tow_acc;
@@ -268,20 +270,21 @@ typedef struct {
     cs_uuv_out_t out;
 } tip_ctx_t;
 
-static void tip_accel(void *vctx, const double l[3], double a[3], double da[3])
+static void tip_accel(void *vctx, const double l[3], double a[3], double da[9])
 {
     tip_ctx_t *c = vctx;
     if (c->held_acc) {
         memcpy(a, c->held_acc, 3 * sizeof(double));
-        da[0] = da[1] = da[2] = 0.0;
+        memset(da, 0, 9 * sizeof(double));
         return;
     }
     if (c->moor_inv_m > 0.0) {
         /* the mooring's damper 2 m w0 taken at the step's end */
         const double sc = 1.0 / (1.0 + 2.0 * CS_MOOR_OMEGA_RADPS * c->h);
+        memset(da, 0, 9 * sizeof(double));
         for (int i = 0; i < 3; i++) {
             a[i] = sc * (c->tow_acc[i] + (c->moor_f[i] - l[i]) * c->moor_inv_m);
-            da[i] = -sc * c->moor_inv_m;
+            da[4 * i] = -sc * c->moor_inv_m;
         }
         memset(&c->out, 0, sizeof c->out);
         memcpy(c->out.acc_mps2, a, 3 * sizeof(double));
@@ -291,10 +294,9 @@ static void tip_accel(void *vctx, const double l[3], double a[3], double da[3])
      * step's end, a = a(v + h a), each limiter on the branch of the step's end
      * demand: a(lambda) stays continuous (deciding the branch at the start
      * made it jump at the limit, where the Newton then had no root). */
-    cs_uuv_eval_implicit(&c->s->m.uuv, c->u, c->s->cmd.vehicle_speed_cmd_mps, c->s->cmd.vehicle_depth_cmd_m,
-                         l, c->h, &c->out);
+    cs_uuv_eval_implicit(&c->s->m.uuv, c->u, c->ref, l, c->h, &c->out);
     memcpy(a, c->out.acc_mps2, 3 * sizeof(double));
-    memcpy(da, c->out.dacc_dlambda, 3 * sizeof(double));
+    memcpy(da, c->out.dacc_dlambda, 9 * sizeof(double));
 }
 
 static void cable_views(const cs_system_t *s, double *x, cs_cable_state_t *cs, double *scope_acc)
@@ -306,19 +308,50 @@ static void cable_views(const cs_system_t *s, double *x, cs_cable_state_t *cs, d
     cs->scope_acc_mps2 = *scope_acc;
 }
 
-static void make_env(const cs_system_t *s, const double *x, double t, double ship_acc, cs_cable_env_t *env)
+/* The ship at x and its speed and yaw accelerations under the commands. */
+static void ship_at(const cs_system_t *s, const double *x, cs_ship_state_t *sh, double *speed_acc,
+                    double *yaw_acc)
 {
-    const double *tp = s->m.ship.tow_point_m;
+    const int n = s->n;
+    sh->pos_m[0] = x[IX_SHIP_X];
+    sh->pos_m[1] = x[IX_SHIP_Y(n)];
+    sh->heading_rad = x[IX_SHIP_PSI(n)];
+    sh->yaw_rate_rps = x[IX_SHIP_R(n)];
+    sh->speed_mps = x[IX_SHIP_V];
+    *speed_acc = cs_ship_accel(&s->m.ship, x[IX_SHIP_V], s->cmd.ship_speed_cmd_mps);
+    *yaw_acc = cs_ship_yaw_accel(&s->m.ship, sh->heading_rad, sh->yaw_rate_rps, s->form.ship_heading_cmd_rad,
+                                 cs_ship_turn_limit(&s->m.ship, s->cmd.ship_turn_rate_max_rps));
+}
+
+static void make_env(const cs_system_t *s, const double *x, double t, cs_cable_env_t *env)
+{
+    cs_ship_state_t sh;
+    double speed_acc, yaw_acc;
+    ship_at(s, x, &sh, &speed_acc, &yaw_acc);
     env->t_s = t;
-    env->tow_pos_m[0] = x[IX_SHIP_X] + tp[0];
-    env->tow_pos_m[1] = tp[1];
-    env->tow_pos_m[2] = tp[2];
-    env->tow_vel_mps[0] = x[IX_SHIP_V];
-    env->tow_vel_mps[1] = env->tow_vel_mps[2] = 0.0;
-    env->tow_acc_mps2[0] = ship_acc;
-    env->tow_acc_mps2[1] = env->tow_acc_mps2[2] = 0.0;
+    cs_ship_tow_kinematics(&s->m.ship, &sh, speed_acc, yaw_acc, env->tow_pos_m, env->tow_vel_mps,
+                           env->tow_acc_mps2);
     env->current = s->m.current.n_points > 0 ? cs__system_current_at : NULL;
     env->current_ctx = (void *)&s->m.current;
+}
+
+/* The vehicle's state and references at x. */
+void cs__system_uuv_at(const cs_system_t *s, const double *x, double t, cs_uuv_state_t *u, cs_uuv_ref_t *r)
+{
+    const int n = s->n;
+    memcpy(u->pos_m, x + IX_UPOS(n), sizeof u->pos_m);
+    memcpy(u->vel_mps, x + IX_UVEL(n), sizeof u->vel_mps);
+    u->speed_int_m = x[IX_SINT(n)];
+    u->depth_int_ms = x[IX_DINT(n)];
+    u->heading_rad = x[IX_UPSI(n)];
+    u->sway_int_ms = x[IX_YINT(n)];
+    r->speed_cmd_mps = s->cmd.vehicle_speed_cmd_mps;
+    r->depth_cmd_m = s->cmd.vehicle_depth_cmd_m;
+    r->track_heading_rad = s->form.heading_rad;
+    r->cross_track_m = cs__formation_lateral(s, u->pos_m) - s->cmd.vehicle_offset_cmd_m;
+    r->current_mps[0] = r->current_mps[1] = r->current_mps[2] = 0.0;
+    if (s->m.current.n_points > 0)
+        cs__system_current_at((void *)&s->m.current, u->pos_m, t, r->current_mps);
 }
 
 /* dx = f(t, x). Fills lambda, e and (if uo) the vehicle's outputs; with uo
@@ -332,12 +365,14 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
 {
     const int n = s->n;
     const cs_system_model_t *m = &s->m;
-    double ship_acc = cs_ship_accel(&m->ship, x[IX_SHIP_V], s->cmd.ship_speed_cmd_mps);
+    cs_ship_state_t sh;
+    double ship_acc, yaw_acc;
+    ship_at(s, x, &sh, &ship_acc, &yaw_acc);
     double scope_acc = cs_winch_accel(&m->winch, x[IX_RATE], s->cmd.payout_rate_cmd_mps);
     cs_cable_state_t cs;
     cs_cable_env_t env;
     cable_views(s, x, &cs, &scope_acc);
-    make_env(s, x, t, ship_acc, &env);
+    make_env(s, x, t, &env);
     double G[3], H[9], P[3], vP[3];
     if (s->dense) {
         /* The oracle's own tip acceleration (benchmarks, cross-checks). */
@@ -367,11 +402,9 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     }
 
     cs_uuv_state_t u;
-    memcpy(u.pos_m, x + IX_UPOS(n), sizeof u.pos_m);
-    memcpy(u.vel_mps, x + IX_UVEL(n), sizeof u.vel_mps);
-    u.speed_int_m = x[IX_SINT(n)];
-    u.depth_int_ms = x[IX_DINT(n)];
-    tip_ctx_t ctx = {.s = s, .u = &u, .held_acc = NULL, .h = h};
+    cs_uuv_ref_t uref;
+    cs__system_uuv_at(s, x, t, &u, &uref);
+    tip_ctx_t ctx = {.s = s, .u = &u, .ref = &uref, .held_acc = NULL, .h = h};
     memset(&ctx.out, 0, sizeof ctx.out);
 
     double tgt[3], vtgt[3];
@@ -429,7 +462,7 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
         }
         /* The vehicle's outputs at the solution (the solver's last evaluation
          * may have been a trial point). */
-        double a[3], da[3];
+        double a[3], da[9];
         tip_accel(&ctx, lambda, a, da);
         /* the semi-implicit step's e at its end, as the k-term assumed it:
          * e_1 = e + h (e' + h e''), e'' = a_P - a_target */
@@ -443,8 +476,11 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     if (rc == 0 && !s->dense && (h > 0.0 || uo))
         cs_cable_work_keep_tension(s->w, lambda);
 
-    dx[IX_SHIP_X] = x[IX_SHIP_V];
+    dx[IX_SHIP_X] = x[IX_SHIP_V] * cos(sh.heading_rad);
+    dx[IX_SHIP_Y(n)] = x[IX_SHIP_V] * sin(sh.heading_rad);
     dx[IX_SHIP_V] = ship_acc;
+    dx[IX_SHIP_PSI(n)] = sh.yaw_rate_rps;
+    dx[IX_SHIP_R(n)] = yaw_acc;
     dx[IX_SCOPE] = x[IX_RATE];
     dx[IX_RATE] = scope_acc;
     memcpy(dx + IX_Q, x + IX_QD(n), 2 * (size_t)n * sizeof(double));
@@ -466,8 +502,11 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
         memcpy(dx + IX_UVEL(n), ctx.out.acc_mps2, 3 * sizeof(double));
         dx[IX_SINT(n)] = ctx.out.speed_int_rate;
         dx[IX_DINT(n)] = ctx.out.depth_int_rate;
+        dx[IX_UPSI(n)] = ctx.out.heading_rate_rps;
+        dx[IX_YINT(n)] = ctx.out.sway_int_rate;
     } else {
         memset(dx + IX_UPOS(n), 0, 8 * sizeof(double));
+        dx[IX_UPSI(n)] = dx[IX_YINT(n)] = 0.0;
     }
     for (int i = 0; i < 3; i++)
         dx[IX_EINT(n) + i] = s->tip_mode == CS_TIP_FREE ? 0.0 : e[i];
@@ -523,12 +562,11 @@ static void observe_state(cs_system_t *s)
     const cs_system_model_t *m = &s->m;
     const int n = s->n;
     double *x = s->x;
-    double ship_acc = cs_ship_accel(&m->ship, x[IX_SHIP_V], s->cmd.ship_speed_cmd_mps);
     double scope_acc = cs_winch_accel(&m->winch, x[IX_RATE], s->cmd.payout_rate_cmd_mps);
     cs_cable_state_t cs;
     cs_cable_env_t env;
     cable_views(s, x, &cs, &scope_acc);
-    make_env(s, x, s->t, ship_acc, &env);
+    make_env(s, x, s->t, &env);
     cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
     const double *P = s->node_pos + 3 * n;
     if (s->tip_mode == CS_TIP_HELD || s->tip_mode == CS_TIP_FREE) {
@@ -557,11 +595,15 @@ static int euler_substep(cs_system_t *s, double h)
     if (deriv(s, s->t, x, dx, l, e, &s->iters_step, &uo, h) != 0)
         return -1;
     /* velocity pairs (position index, velocity index, count) */
-    const int pairs[4][3] = {{IX_SHIP_X, IX_SHIP_V, 1},
-                             {IX_SCOPE, IX_RATE, 1},
-                             {IX_Q, IX_QD(n), 2 * n},
-                             {IX_UPOS(n), IX_UVEL(n), 3}};
-    for (int p = 0; p < 4; p++)
+    const int pairs[3][3] = {{IX_SCOPE, IX_RATE, 1}, {IX_Q, IX_QD(n), 2 * n}, {IX_UPOS(n), IX_UVEL(n), 3}};
+    /* the ship: its rates first, then heading and position from the new
+     * ones (as the pairs below) */
+    x[IX_SHIP_V] += h * dx[IX_SHIP_V];
+    x[IX_SHIP_R(n)] += h * dx[IX_SHIP_R(n)];
+    x[IX_SHIP_PSI(n)] += h * x[IX_SHIP_R(n)];
+    x[IX_SHIP_X] += h * (x[IX_SHIP_V] * cos(x[IX_SHIP_PSI(n)]));
+    x[IX_SHIP_Y(n)] += h * (x[IX_SHIP_V] * sin(x[IX_SHIP_PSI(n)]));
+    for (int p = 0; p < 3; p++)
         for (int i = 0; i < pairs[p][2]; i++) {
             const int ip = pairs[p][0] + i, iv = pairs[p][1] + i;
             x[iv] += h * dx[iv];
@@ -569,6 +611,8 @@ static int euler_substep(cs_system_t *s, double h)
         }
     x[IX_SINT(n)] += h * dx[IX_SINT(n)];
     x[IX_DINT(n)] += h * dx[IX_DINT(n)];
+    x[IX_UPSI(n)] += h * dx[IX_UPSI(n)];
+    x[IX_YINT(n)] += h * dx[IX_YINT(n)];
     s->t += h;
     memcpy(s->lambda, l, sizeof s->lambda);
     s->uuv = uo;
@@ -682,6 +726,8 @@ failed:
 
 int cs_system_step(cs_system_t *s, char *err, size_t err_len)
 {
+    if (cs__formation_advance(s))
+        s->have_k1 = 0;
     if (s->m.integrator == CS_INTEGRATOR_RK4)
         return step_rk4(s, err, err_len);
     if (s->m.integrator == CS_INTEGRATOR_EXTRAPOLATED)
@@ -699,6 +745,7 @@ int cs_system_copy_state(cs_system_t *dst, const cs_system_t *src)
     dst->t = src->t;
     dst->tip_mode = src->tip_mode;
     dst->cmd = src->cmd;
+    dst->form = src->form;
     memcpy(dst->tip_offset, src->tip_offset, sizeof dst->tip_offset);
     memcpy(dst->lambda_warm, src->lambda_warm, sizeof dst->lambda_warm);
     memcpy(dst->lambda, src->lambda, sizeof dst->lambda);
@@ -722,6 +769,7 @@ void cs_system_set_cmd(cs_system_t *s, const cs_system_cmd_t *cmd)
 {
     if (memcmp(&s->cmd, cmd, sizeof *cmd) != 0)
         s->have_k1 = 0;
+    cs__formation_command(s, cmd);
     s->cmd = *cmd;
 }
 
@@ -742,12 +790,11 @@ void cs_system_set_tip_offset(cs_system_t *s, const double offset_m[3])
 void cs_system_tip_state(cs_system_t *s, cs_system_tip_t *tip)
 {
     const int n = s->n;
-    double ship_acc = cs_ship_accel(&s->m.ship, s->x[IX_SHIP_V], s->cmd.ship_speed_cmd_mps);
     double scope_acc = cs_winch_accel(&s->m.winch, s->x[IX_RATE], s->cmd.payout_rate_cmd_mps);
     cs_cable_state_t cs;
     memset(tip, 0, sizeof *tip);
     cable_views(s, s->x, &cs, &scope_acc);
-    make_env(s, s->x, s->t, ship_acc, &tip->env);
+    make_env(s, s->x, s->t, &tip->env);
     double *pos = malloc(6 * (size_t)(n + 1) * sizeof(double));
     if (!pos)
         return;
@@ -756,6 +803,14 @@ void cs_system_tip_state(cs_system_t *s, cs_system_tip_t *tip)
     memcpy(tip->uuv_vel_mps, s->x + IX_UVEL(n), sizeof tip->uuv_vel_mps);
     tip->uuv_speed_int_m = s->x[IX_SINT(n)];
     tip->uuv_depth_int_ms = s->x[IX_DINT(n)];
+    cs_uuv_state_t u;
+    cs_uuv_ref_t r;
+    cs__system_uuv_at(s, s->x, s->t, &u, &r);
+    tip->uuv_heading_rad = u.heading_rad;
+    tip->uuv_sway_int_ms = u.sway_int_ms;
+    tip->track_heading_rad = r.track_heading_rad;
+    tip->cross_track_m = r.cross_track_m;
+    memcpy(tip->current_at_uuv_mps, r.current_mps, sizeof r.current_mps);
     for (int i = 0; i < 3; i++) {
         tip->e[i] = pos[3 * n + i] - tip->uuv_pos_m[i];
         tip->edot[i] = pos[3 * (n + 1) + 3 * n + i] - tip->uuv_vel_mps[i];
@@ -797,9 +852,15 @@ void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
     o->uuv_vertical_force_n = s->uuv.vertical_force_n;
     o->n_nodes = n + 1;
     o->node_pos_m = s->node_pos;
-    const double *tp = s->m.ship.tow_point_m;
-    o->tow_pos_m[0] = s->x[IX_SHIP_X] + tp[0];
-    o->tow_pos_m[1] = tp[1];
-    o->tow_pos_m[2] = tp[2];
-    o->tow_vel_mps[0] = s->x[IX_SHIP_V];
+    o->ship_pos_m[1] = s->x[IX_SHIP_Y(n)];
+    o->ship_heading_rad = s->x[IX_SHIP_PSI(n)];
+    o->ship_yaw_rate_rps = s->x[IX_SHIP_R(n)];
+    o->uuv_heading_rad = s->x[IX_UPSI(n)];
+    o->lateral_offset_m = cs__formation_lateral(s, o->uuv_pos_m);
+    o->cross_track_m = o->lateral_offset_m - s->cmd.vehicle_offset_cmd_m;
+    o->uuv_sway_force_n = s->uuv.sway_force_n;
+    cs_ship_state_t sh;
+    double speed_acc, yaw_acc, tow_acc[3];
+    ship_at(s, s->x, &sh, &speed_acc, &yaw_acc);
+    cs_ship_tow_kinematics(&s->m.ship, &sh, speed_acc, yaw_acc, o->tow_pos_m, o->tow_vel_mps, tow_acc);
 }

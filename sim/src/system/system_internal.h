@@ -30,7 +30,31 @@ enum { IX_SHIP_X = 0, IX_SHIP_V = 1, IX_SCOPE = 2, IX_RATE = 3, IX_Q = 4 };
 #define IX_SINT(n) (IX_UPOS(n) + 6)
 #define IX_DINT(n) (IX_UPOS(n) + 7)
 #define IX_EINT(n) (IX_UPOS(n) + 8)
-#define NX(n) (IX_UPOS(n) + 11)
+/* the 3-D operations' states after today's (ship y, heading, yaw rate; the
+ * vehicle's heading and the integral of its cross-track error) */
+#define IX_SHIP_Y(n) (IX_UPOS(n) + 11)
+#define IX_SHIP_PSI(n) (IX_UPOS(n) + 12)
+#define IX_SHIP_R(n) (IX_UPOS(n) + 13)
+#define IX_UPSI(n) (IX_UPOS(n) + 14)
+#define IX_YINT(n) (IX_UPOS(n) + 15)
+#define NX(n) (IX_UPOS(n) + 16)
+
+/* The formation's references (formation.c, sim/src/system/README.md "Turns"):
+ * the vehicle's track is the formation's current line (through origin_m along
+ * heading_rad) shifted by the commanded offset; the ship holds its heading
+ * command until it reaches each pending turn point, then turns. */
+#define CS_MAX_PENDING_TURNS 16
+typedef struct {
+    double point_m[2];       /* where the vehicle turned (on the line it left) */
+    double from_rad, to_rad; /* the ship's heading before and after */
+} cs_turn_t;
+typedef struct {
+    double origin_m[2], heading_rad; /* the formation's line */
+    double heading_cmd_rad;          /* the last heading command seen */
+    double ship_heading_cmd_rad;     /* what the ship's autopilot holds now */
+    int n_pending;
+    cs_turn_t pending[CS_MAX_PENDING_TURNS];
+} cs_formation_t;
 
 struct cs_system {
     cs_system_model_t m;
@@ -45,6 +69,7 @@ struct cs_system {
     double stiff_step, last_stiff_step; /* max drag rate * dt over a step's evaluations */
     long stiff_steps;
     cs_system_cmd_t cmd;
+    cs_formation_t form;
     double tip_offset[3];
     double lambda_warm[3];
     int have_k1;
@@ -66,6 +91,20 @@ struct cs_system {
  * step's first stage; updates lambda, e, node positions. */
 int cs__system_eval_here(cs_system_t *s);
 void cs__system_current_at(void *ctx, const double pos[3], double t_s, double vel[3]);
+
+/* The vehicle's state and references at x (time t: the current at it). */
+void cs__system_uuv_at(const cs_system_t *s, const double *x, double t, cs_uuv_state_t *u, cs_uuv_ref_t *r);
+
+/* formation.c: a fresh formation on the ship's current line and heading */
+void cs__formation_reset(cs_system_t *s);
+/* a new command: a changed heading sets the vehicle's new line and queues
+ * the ship's turn */
+void cs__formation_command(cs_system_t *s, const cs_system_cmd_t *cmd);
+/* at a step's start: the ship turns at each turn point it has reached;
+ * 1 when its heading command changed */
+int cs__formation_advance(cs_system_t *s);
+/* the vehicle's signed distance from the formation's line (+ to port) */
+double cs__formation_lateral(const cs_system_t *s, const double pos[3]);
 
 /* A message into err (err may be NULL or len 0: none wanted). */
 static inline void set_err(char *err, size_t len, const char *fmt, ...)
