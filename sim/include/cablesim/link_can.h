@@ -32,6 +32,7 @@
 
 #include "cablemgr/cm_params.h"
 #include "cablesim/link.h"
+#include "cablesim/link_realtime.h"
 
 typedef struct {
     int timeout_ms;      /* lockstep: wait for an answer before sending again */
@@ -62,12 +63,8 @@ typedef struct {
     uint64_t error_frames;   /* CAN error frames seen */
     uint64_t watchdog_cmds;  /* commands flagged Watchdog (never an answer) */
     uint8_t peer_rejects[6]; /* the controller's own counts, from its heartbeat */
-    /* realtime */
-    uint64_t on_time, late, missing, overruns;
-    uint64_t future;               /* commands with a seq above the tick: rejected */
-    uint64_t expired;              /* ticks given the safe command: the newest was too old */
     uint64_t restarts, held_ticks; /* controller restarts; ticks held on the safe command after one */
-    double max_overrun_ms;
+    cs_realtime_stats_t rt;        /* realtime */
 } cs_link_can_stats_t;
 
 /* NULL with a message in err (no such interface, no CAN in the kernel, ...).

@@ -57,6 +57,12 @@ int cs_ident_on_reply(cs_ident_t *id, const cm_can_ident_t *ident, const cm_sens
 int cs_ident_on_instance(cs_ident_t *id, uint32_t instance_id, const cm_sensor_t *s, int64_t now_ms,
                          int64_t live_ms, char *err, size_t err_len);
 
+/* The CAN frames of tick s (cm_can_encode_sim with the simulator's
+ * parameter digest), for the links that carry the DBC's frames. -1 with a
+ * message naming the values when one is outside its signal's range. */
+int cs_ident_encode_tick(const cs_ident_t *id, cm_can_tx_t *tx, const cm_sensor_t *s, const cm_operator_t *op,
+                         cm_can_frame_t f[CM_CAN_SIM_FRAMES], char *err, size_t err_len);
+
 /* The command to apply at tick s: *cmd, or the safe command while a
  * restarted controller is held (released by a fresh AUTO in op). */
 void cs_ident_apply(cs_ident_t *id, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd);

@@ -19,6 +19,7 @@
 
 #include "cablemgr/cablemgr.h"
 #include "cablesim/link.h"
+#include "cablesim/link_realtime.h"
 
 typedef struct {
     const char *image;         /* ELF; NULL: build/arm/pil-<board>/cablemgr.elf beside the program's build */
@@ -54,9 +55,7 @@ typedef struct {
     uint64_t step_ticks_sum;       /* SysTick counts at the board's clock (16 MHz microbit, 25 MHz mps2) */
     uint32_t step_ticks_max;
     double boot_ms; /* QEMU start to the image's first answer */
-    /* realtime */
-    uint64_t on_time, late, missing, overruns, future, expired;
-    double max_overrun_ms;
+    cs_realtime_stats_t rt; /* realtime */
 } cs_link_pil_stats_t;
 
 cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t err_len);

@@ -8,7 +8,7 @@ $(call area_includes,sim/src/link,$(SIM_INC) $(FW_INC) $(CMHOST_INC) $(CMPIL_INC
 # link (the firmware core linked in) once the core is in the tree.
 CS_LINK_SRCS := sim/src/link/quantize.c
 ifneq ($(wildcard firmware/include/cablemgr/cablemgr.h),)
-CS_LINK_SRCS += sim/src/link/link_inproc.c sim/src/link/link_ident.c
+CS_LINK_SRCS += sim/src/link/link_inproc.c sim/src/link/link_ident.c sim/src/link/link_realtime.c
 endif
 $(call static_lib,cablesim_link,$(CS_LINK_SRCS))
 

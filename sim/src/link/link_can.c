@@ -16,6 +16,7 @@
 #include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_can.h"
 #include "cablesim/link_ident.h"
+#include "cablesim/link_realtime.h"
 
 typedef struct {
     cs_link_t link;
@@ -26,11 +27,7 @@ typedef struct {
     cm_can_sim_rx_t rx;
     cs_link_can_stats_t st;
     cs_ident_t ident;
-    /* realtime */
-    int started;
-    int64_t t0_us;
-    int have_cmd;
-    cm_command_t latest;
+    cs_realtime_t rt;
     /* round trip of each lockstep exchange, us (only with rtt_out) */
     char *rtt_out;
     cm_rtt_log_t rtt;
@@ -61,12 +58,7 @@ static int sleep_until_us(link_can_t *l, uint32_t seq, int64_t t_us, char *err, 
 static int send_tick(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *op, char *err, size_t err_len)
 {
     cm_can_frame_t f[CM_CAN_SIM_FRAMES];
-    if (cm_can_encode_sim(&l->tx, s, op, l->ident.digest, f) != 0) {
-        snprintf(err, err_len,
-                 "seq %u: a sensor or operator value is outside its CAN signal's range "
-                 "(tension %d cN, scope %d mm, ship %d mm/s, depth %d cm, lateral %d dm, mode %u)",
-                 (unsigned)s->seq, (int)s->tension_cn, (int)s->scope_mm, (int)s->ship_speed_mmps,
-                 (int)s->vehicle_depth_cm, (int)s->lateral_offset_dm, op->mode_request);
+    if (cs_ident_encode_tick(&l->ident, &l->tx, s, op, f, err, err_len) != 0) {
         return -1;
     }
     for (unsigned i = 0; i < CM_CAN_SIM_FRAMES; i++) {
@@ -127,9 +119,10 @@ static int take(link_can_t *l, const cm_sensor_t *s, int timeout_ms, cm_command_
     return r == CM_CAN_RX_TICK ? 1 : 2;
 }
 
-static int exchange_lockstep(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
+static int exchange_lockstep(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
                              char *err, size_t err_len)
 {
+    link_can_t *l = ctx;
     const int64_t t0 = cm_clock_us();
     for (int attempt = 0; attempt <= l->opts.retries; attempt++) {
         int64_t deadline;
@@ -171,58 +164,36 @@ static int exchange_lockstep(link_can_t *l, const cm_sensor_t *s, const cm_opera
     return -1;
 }
 
-static void keep_newest(link_can_t *l, const cm_command_t *c)
-{
-    if (!l->have_cmd || c->seq > l->latest.seq) {
-        l->latest = *c;
-        l->have_cmd = 1;
-    }
-}
-
-/* Takes what is queued; answers to earlier ticks arriving now are late. */
+/* Takes what is queued before the tick goes out: answers to earlier ticks. */
 static int drain(link_can_t *l, const cm_sensor_t *s, char *err, size_t err_len)
 {
-    const uint32_t seq = s->seq;
     for (;;) {
         cm_command_t c;
         int r = take(l, s, 0, &c, err, err_len);
         if (r <= 0) {
             return r;
         }
-        if (r == 1 && c.seq >= seq) {
-            l->st.future++; /* tick seq is not even sent yet */
-        } else if (r == 1) {
-            l->st.late++;
-            keep_newest(l, &c);
+        if (r == 1) {
+            cs_realtime_note(&l->rt, &c, &l->st.rt);
         }
     }
 }
 
-static int exchange_realtime(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
+static int exchange_realtime(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
                              char *err, size_t err_len)
 {
-    const int64_t period_us = (int64_t)CM_PERIOD_MS * 1000;
-    int64_t due, answer_by;
-    int got = 0;
-    if (!l->started) {
-        l->started = 1;
-        l->t0_us = cm_clock_us() - (int64_t)s->seq * period_us;
-    }
-    due = l->t0_us + (int64_t)s->seq * period_us;
-    if (cm_clock_us() > due + 1000) {
-        double late_ms = (double)(cm_clock_us() - due) / 1000.0;
-        l->st.overruns++;
-        if (late_ms > l->st.max_overrun_ms) {
-            l->st.max_overrun_ms = late_ms;
-        }
-    } else if (sleep_until_us(l, s->seq, due, err, err_len) != 0) {
+    link_can_t *l = ctx;
+    const int64_t now_us = cm_clock_us();
+    const int64_t due = cs_realtime_begin(&l->rt, s->seq, now_us, &l->st.rt);
+    if (now_us <= due + 1000 && sleep_until_us(l, s->seq, due, err, err_len) != 0) {
         return -1;
     }
     if (drain(l, s, err, err_len) < 0 || send_tick(l, s, op, err, err_len) != 0) {
         return -1;
     }
-    answer_by = due + (int64_t)l->opts.answer_ms * 1000;
-    for (;;) {
+    cs_realtime_sent(&l->rt);
+    const int64_t answer_by = due + (int64_t)l->opts.answer_ms * 1000;
+    while (!cs_realtime_answered(&l->rt)) {
         cm_command_t c;
         int64_t left_us = answer_by - cm_clock_us();
         int r;
@@ -236,43 +207,14 @@ static int exchange_realtime(link_can_t *l, const cm_sensor_t *s, const cm_opera
         if (r < 0) {
             return -1;
         }
-        if (r == 1 && c.seq > s->seq) {
-            l->st.future++;
-        } else if (r == 1) {
-            keep_newest(l, &c);
-            if (c.seq == s->seq) {
-                got = 1;
-                break;
-            }
-            l->st.late++;
+        if (r == 1) {
+            cs_realtime_note(&l->rt, &c, &l->st.rt);
         }
     }
     l->st.ticks++;
-    if (got) {
-        l->st.on_time++;
-    } else {
-        l->st.missing++;
-    }
-    if (l->have_cmd && s->seq - l->latest.seq <= CS_LINK_CAN_MAX_AGE_TICKS) {
-        *cmd = l->latest;
-    } else {
-        /* No command yet, or the newest is too old: the safe state. */
-        if (l->have_cmd) {
-            l->st.expired++;
-        }
-        cm_safe_command(s, cmd);
-    }
-    cmd->seq = s->seq; /* the tick it is applied at */
+    cs_realtime_end(&l->rt, s, cmd, &l->st.rt);
     cs_ident_apply(&l->ident, s, op, cmd);
     return 0;
-}
-
-static int exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd, char *err,
-                    size_t err_len)
-{
-    link_can_t *l = ctx;
-    return l->opts.realtime ? exchange_realtime(l, s, op, cmd, err, err_len)
-                            : exchange_lockstep(l, s, op, cmd, err, err_len);
 }
 
 static void close_link(void *ctx)
@@ -305,8 +247,9 @@ static void close_link(void *ctx)
                 ", missing %" PRIu64 ", rejected frames %" PRIu64 "; overruns %" PRIu64
                 " (worst %.1f ms); future-seq commands %" PRIu64 ", ticks on the safe command after %d "
                 "periods without a newer one %" PRIu64 "\n",
-                st->ticks, CM_PERIOD_MS, st->on_time, st->late, st->missing, rejected, st->overruns,
-                st->max_overrun_ms, st->future, CS_LINK_CAN_MAX_AGE_TICKS, st->expired);
+                st->ticks, CM_PERIOD_MS, st->rt.on_time, st->rt.late, st->rt.missing, rejected,
+                st->rt.overruns, st->rt.max_overrun_ms, st->rt.future, CS_LINK_CAN_MAX_AGE_TICKS,
+                st->rt.expired);
     }
     if (l->rtt_out) {
         if (cm_rtt_write(&l->rtt, l->rtt_out) != 0) {
@@ -359,8 +302,9 @@ cs_link_t *cs_link_can_open(const char *ifname, const cs_link_can_opts_t *opts, 
     cm_can_tx_init(&l->tx);
     cm_can_sim_rx_init(&l->rx);
     cs_ident_init(&l->ident, opts ? opts->params : NULL, opts ? opts->params_source : NULL);
+    cs_realtime_init(&l->rt, CS_LINK_CAN_MAX_AGE_TICKS);
     l->link.ctx = l;
-    l->link.exchange = exchange;
+    l->link.exchange = l->opts.realtime ? exchange_realtime : exchange_lockstep;
     l->link.publish_state = NULL;
     l->link.close = close_link;
     return &l->link;

@@ -187,3 +187,16 @@ void cs_ident_apply(cs_ident_t *id, const cm_sensor_t *s, const cm_operator_t *o
     id->held_ticks++;
     cm_safe_command(s, cmd);
 }
+
+int cs_ident_encode_tick(const cs_ident_t *id, cm_can_tx_t *tx, const cm_sensor_t *s, const cm_operator_t *op,
+                         cm_can_frame_t f[CM_CAN_SIM_FRAMES], char *err, size_t err_len)
+{
+    if (cm_can_encode_sim(tx, s, op, id->digest, f) == 0)
+        return 0;
+    snprintf(err, err_len,
+             "seq %u: a sensor or operator value is outside its CAN signal's range "
+             "(tension %d cN, scope %d mm, ship %d mm/s, depth %d cm, lateral %d dm, mode %u)",
+             (unsigned)s->seq, (int)s->tension_cn, (int)s->scope_mm, (int)s->ship_speed_mmps,
+             (int)s->vehicle_depth_cm, (int)s->lateral_offset_dm, op->mode_request);
+    return -1;
+}

@@ -23,6 +23,7 @@
 
 #include "cablemgr/cm_can.h"
 #include "cablesim/link_ident.h"
+#include "cablesim/link_realtime.h"
 #include "cmhost/cm_clock.h"
 #include "cmpil/cm_pil_proto.h"
 #include "cmhost/cm_rtt.h"
@@ -50,11 +51,7 @@ typedef struct {
     size_t line_len;
     int line_overflow;
     int diag_seen; /* PilDiag since the last Status closed a tick */
-    /* realtime */
-    uint32_t cur_seq;
-    int started, have_latest;
-    int64_t t0_us;
-    cm_command_t latest;
+    cs_realtime_t rt;
     char *rtt_out;
     cm_rtt_log_t rtt;
 } link_pil_t;
@@ -213,14 +210,8 @@ static int send_tick(link_pil_t *l, const cm_sensor_t *s, const cm_operator_t *o
     cm_can_frame_t f[CM_CAN_SIM_FRAMES];
     char buf[CM_CAN_SIM_FRAMES * CM_SLCAN_FRAME_LEN];
     size_t n = 0;
-    if (cm_can_encode_sim(&l->tx, s, op, l->ident.digest, f) != 0) {
-        snprintf(err, err_len,
-                 "seq %u: a sensor or operator value is outside its CAN signal's range "
-                 "(tension %d cN, scope %d mm, ship %d mm/s, depth %d cm, lateral %d dm, mode %u)",
-                 (unsigned)s->seq, (int)s->tension_cn, (int)s->scope_mm, (int)s->ship_speed_mmps,
-                 (int)s->vehicle_depth_cm, (int)s->lateral_offset_dm, op->mode_request);
+    if (cs_ident_encode_tick(&l->ident, &l->tx, s, op, f, err, err_len) != 0)
         return -1;
-    }
     for (unsigned i = 0; i < CM_CAN_SIM_FRAMES; i++)
         n += cm_slcan_format(&f[i], buf + n);
     if (write_all(l, buf, n, s->seq, err, err_len) != 0)
@@ -277,24 +268,6 @@ static int take_line(link_pil_t *l, cm_command_t *cmd)
     return 0;
 }
 
-/* Real time: the newest valid answer is held; one for a tick not yet sent
- * is refused, one for an earlier tick is late. */
-static void note_answer(link_pil_t *l, const cm_command_t *c)
-{
-    if (!l->opts.realtime)
-        return;
-    if (c->seq > l->cur_seq) {
-        l->st.future++;
-        return;
-    }
-    if (c->seq < l->cur_seq)
-        l->st.late++;
-    if (!l->have_latest || c->seq > l->latest.seq) {
-        l->latest = *c;
-        l->have_latest = 1;
-    }
-}
-
 /* Reads what the image sent within timeout_ms. 1 when a line completed the
  * answer to seq (Status(seq) and the PilDiag after it), 2 when it read bytes
  * without that, 0 on timeout, -1 on a closed UART (message in err). */
@@ -333,7 +306,8 @@ static int take(link_pil_t *l, uint32_t seq, int timeout_ms, int *have_cmd, cm_c
                 *cmd = c2;
                 *have_cmd = 1;
             }
-            note_answer(l, &c2);
+            if (l->opts.realtime)
+                cs_realtime_note(&l->rt, &c2, &l->st.rt);
         }
         l->line_len = 0;
         l->line_overflow = 0;
@@ -356,9 +330,10 @@ static int stopped(const link_pil_t *l, uint32_t seq, char *err, size_t err_len)
     return 1;
 }
 
-static int exchange_lockstep(link_pil_t *l, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
+static int exchange_lockstep(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
                              char *err, size_t err_len)
 {
+    link_pil_t *l = ctx;
     const int64_t t0 = cm_clock_us();
     int have = 0;
     cm_command_t got;
@@ -402,25 +377,14 @@ static int exchange_lockstep(link_pil_t *l, const cm_sensor_t *s, const cm_opera
 /* Tick k goes out at t0 + k * period on the wall clock; the image steps on
  * its own SysTick with the newest tick it holds. The command applied is the
  * newest valid answer, while it is at most CS_LINK_PIL_MAX_AGE_TICKS old. */
-static int exchange_realtime(link_pil_t *l, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
+static int exchange_realtime(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd,
                              char *err, size_t err_len)
 {
-    const int64_t period_us = (int64_t)CM_PERIOD_MS * 1000;
+    link_pil_t *l = ctx;
     int have = 0;
     cm_command_t got;
-    if (!l->started) {
-        l->started = 1;
-        l->t0_us = cm_clock_us() - (int64_t)s->seq * period_us;
-    }
-    const int64_t due = l->t0_us + (int64_t)s->seq * period_us;
-    l->cur_seq = s->seq;
+    const int64_t due = cs_realtime_begin(&l->rt, s->seq, cm_clock_us(), &l->st.rt);
     l->cur = s;
-    if (cm_clock_us() > due + 1000) {
-        double late_ms = (double)(cm_clock_us() - due) / 1000.0;
-        l->st.overruns++;
-        if (late_ms > l->st.max_overrun_ms)
-            l->st.max_overrun_ms = late_ms;
-    }
     for (int64_t left; (left = due - cm_clock_us()) > 0;) {
         if (stopped(l, s->seq, err, err_len))
             return -1;
@@ -433,8 +397,9 @@ static int exchange_realtime(link_pil_t *l, const cm_sensor_t *s, const cm_opera
     have = 0;
     if (send_tick(l, s, op, err, err_len) != 0)
         return -1;
+    cs_realtime_sent(&l->rt);
     const int64_t answer_by = due + (int64_t)l->opts.answer_ms * 1000;
-    while (!(l->have_latest && l->latest.seq == s->seq)) {
+    while (!cs_realtime_answered(&l->rt)) {
         int64_t left = answer_by - cm_clock_us();
         if (stopped(l, s->seq, err, err_len))
             return -1;
@@ -444,28 +409,9 @@ static int exchange_realtime(link_pil_t *l, const cm_sensor_t *s, const cm_opera
             return -1;
     }
     l->st.ticks++;
-    if (l->have_latest && l->latest.seq == s->seq)
-        l->st.on_time++;
-    else
-        l->st.missing++;
-    if (l->have_latest && s->seq - l->latest.seq <= CS_LINK_PIL_MAX_AGE_TICKS) {
-        *cmd = l->latest;
-    } else {
-        if (l->have_latest)
-            l->st.expired++;
-        cm_safe_command(s, cmd);
-    }
-    cmd->seq = s->seq; /* the tick it is applied at */
+    cs_realtime_end(&l->rt, s, cmd, &l->st.rt);
     cs_ident_apply(&l->ident, s, op, cmd);
     return 0;
-}
-
-static int exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *cmd, char *err,
-                    size_t err_len)
-{
-    link_pil_t *l = ctx;
-    return l->opts.realtime ? exchange_realtime(l, s, op, cmd, err, err_len)
-                            : exchange_lockstep(l, s, op, cmd, err, err_len);
 }
 
 static int cmp_u32(const void *a, const void *b)
@@ -527,8 +473,8 @@ static void report(link_pil_t *l)
             ", future-seq %" PRIu64 "; overruns %" PRIu64
             " (worst %.1f ms); ticks on the safe command after %d periods without a newer answer %" PRIu64
             ".\n",
-            st->ticks, CM_PERIOD_MS, st->on_time, st->late, st->missing, st->future, st->overruns,
-            st->max_overrun_ms, CS_LINK_PIL_MAX_AGE_TICKS, st->expired);
+            st->ticks, CM_PERIOD_MS, st->rt.on_time, st->rt.late, st->rt.missing, st->rt.future,
+            st->rt.overruns, st->rt.max_overrun_ms, CS_LINK_PIL_MAX_AGE_TICKS, st->rt.expired);
     }
     fprintf(stderr, "cablesim: %s", text);
     if (!l->report_dir[0])
@@ -555,8 +501,8 @@ static void report(link_pil_t *l)
                 ", \"expired\": %" PRIu64 ", \"overruns\": %" PRIu64 "}\n",
                 l->machine, st->ticks, st->boot_ms, rtt_med, rtt_p99, mean_insns, max_insns, share1,
                 st->steps_timed, st->retransmissions, rejected, st->bad_lines, st->peer_line_rejects,
-                st->peer_watchdog_episodes, l->opts.realtime ? "true" : "false", st->on_time, st->late,
-                st->missing, st->expired, st->overruns);
+                st->peer_watchdog_episodes, l->opts.realtime ? "true" : "false", st->rt.on_time, st->rt.late,
+                st->rt.missing, st->rt.expired, st->rt.overruns);
         fclose(f);
     }
 }
@@ -780,6 +726,7 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     l->fd = l->listen_fd = -1;
     l->qemu = -1;
     cs_ident_init(&l->ident, opts->params, opts->params_source);
+    cs_realtime_init(&l->rt, CS_LINK_PIL_MAX_AGE_TICKS);
     l->opts = *opts;
     l->opts.timeout_ms = opts->timeout_ms > 0 ? opts->timeout_ms : CS_LINK_PIL_TIMEOUT_MS_DEFAULT;
     l->opts.retries = opts->retries >= 0 ? opts->retries : CS_LINK_PIL_RETRIES_DEFAULT;
@@ -832,7 +779,7 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     cm_can_tx_init(&l->tx);
     cm_can_sim_rx_init(&l->rx);
     l->link.ctx = l;
-    l->link.exchange = exchange;
+    l->link.exchange = l->opts.realtime ? exchange_realtime : exchange_lockstep;
     l->link.publish_state = NULL;
     l->link.close = close_link;
     return &l->link;
