@@ -116,6 +116,13 @@ include $(sort $(wildcard $(addsuffix /build.mk,lcmtypes firmware sim tools test
 .PHONY: gen-headers
 gen-headers: $(GEN_HEADERS)
 
+# No file under firmware/ or sim/ includes a header its area may not see
+# (areas, public and internal headers: tools/check_includes.py).
+.PHONY: test-includes
+test-includes:
+	python3 tools/check_includes.py
+TEST_GOALS += test-includes
+
 # ---- top-level goals --------------------------------------------------------
 .PHONY: all test test-unit run bench lint clean arm compile-commands
 all: $(HOST_PROGRAMS) $(UNIT_TESTS_rel) $(UNIT_TESTS_san) $(BUILD)/compile_commands.json
