@@ -59,10 +59,10 @@ typedef struct {
 
 typedef struct {
     uint64_t ticks, frames_sent, frames_received, retransmissions;
-    uint64_t rejects[6];     /* received frames rejected, by enum cm_can_reject */
-    uint64_t error_frames;   /* CAN error frames seen */
-    uint64_t watchdog_cmds;  /* commands flagged Watchdog (never an answer) */
-    uint8_t peer_rejects[6]; /* the controller's own counts, from its heartbeat */
+    uint64_t rejects[6];           /* received frames rejected, by enum cm_can_reject */
+    uint64_t error_frames;         /* CAN error frames seen */
+    uint64_t watchdog_cmds;        /* commands flagged Watchdog (never an answer) */
+    uint8_t peer_rejects[6];       /* the controller's own counts, from its heartbeat */
     uint64_t restarts, held_ticks; /* controller restarts; ticks held on the safe command after one */
     cs_realtime_stats_t rt;        /* realtime */
 } cs_link_can_stats_t;

@@ -54,7 +54,7 @@ typedef struct {
     uint64_t steps_timed;          /* PilDiag frames with a cm_step cost */
     uint64_t step_ticks_sum;       /* SysTick counts at the board's clock (16 MHz microbit, 25 MHz mps2) */
     uint32_t step_ticks_max;
-    double boot_ms; /* QEMU start to the image's first answer */
+    double boot_ms;         /* QEMU start to the image's first answer */
     cs_realtime_stats_t rt; /* realtime */
 } cs_link_pil_stats_t;
 
