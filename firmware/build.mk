@@ -10,7 +10,7 @@ $(call static_lib,cablemgr,$(FW_CORE_SRCS))
 $(call objs,rel,$(FW_CORE_SRCS)) $(call objs,san,$(FW_CORE_SRCS)): CSTD := $(FW_CORE_STD) -mgeneral-regs-only
 
 # Host-only configuration (libinih): users link `cablemgr_host cablemgr` and -linih.
-FW_HOST_SRCS := firmware/port/host/cm_config.c
+FW_HOST_SRCS := firmware/port/host/cm_config.c firmware/port/host/cm_ini.c
 $(call static_lib,cablemgr_host,$(FW_HOST_SRCS))
 
 include firmware/port/cortex-m/arm.mk

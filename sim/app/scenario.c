@@ -1,7 +1,7 @@
-/* Scenario files (INI, libinih). Table-driven: every simulator key has a type,
- * a range and a place in cs_scenario_t, so validation and "missing required
- * key" checks are uniform. A counting line reader gives the handler the
- * current line, because Debian's libinih is built without INI_HANDLER_LINENO. */
+/* Scenario files (INI), read once by the host programs' line reader
+ * (cm_ini.h, around libinih), which gives each key its line. Table-driven:
+ * every simulator key has a type, a range and a place in cs_scenario_t, so
+ * validation and "missing required key" checks are uniform. */
 #include "cablesim/scenario.h"
 
 #include <ctype.h>
@@ -12,11 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <sys/stat.h>
-
-#include <ini.h>
 
 #include "cablemgr/cm_io.h"
+#include "cm_ini.h"
 
 enum key_type { K_DOUBLE, K_INT, K_VEC3, K_INITIAL, K_SOLVER, K_INTEGRATOR };
 
@@ -111,153 +109,40 @@ const char *const *cs_scenario_sections(void)
     return list;
 }
 
-/* Sections that belong to the controller's config. */
-static const char *const FOREIGN_SECTIONS[] = {"controller", "goal_table"};
-
-typedef struct {
-    FILE *f;
-    int line;
-    int too_long; /* first line that did not fit inih's buffer, 0 = none */
-    size_t too_long_len;
-    int nul_line; /* first line holding a NUL byte, 0 = none */
-    int read_errno;
-    char *buf; /* getline's */
-    size_t cap;
-    char section[INI_MAX_LINE]; /* of the last header read */
-    int section_header_line;
-} line_reader_t;
+/* Every section a scenario file may have, for the line reader: the
+ * simulator's, and the controller's config (handed to the hook). */
+static const char *const ALL_SECTIONS[] = {OWN_SECTION_NAMES, "controller", "goal_table", NULL};
+static const char *const LIST_SECTIONS[] = {"goal_table", NULL};
 
 typedef struct {
     const char *path;
     cs_scenario_t *sc;
     cs_foreign_key_fn foreign;
     void *foreign_ctx;
-    line_reader_t rd;
+    int line;         /* of the item being read; then of the key a whole-file rule names */
     int seen[N_KEYS]; /* line where each key was given, 0 = not given */
     int section_line[sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]]; /* last line seen in each section */
     int failed;
-    int fail_line;
-    char *err;
-    size_t err_len;
+    char msg[512]; /* the first error, without FILE:LINE: */
 } parse_t;
 
 static int fail(parse_t *p, const char *section, const char *key, const char *fmt, ...);
 static int in_list(const char *s, const char *const *list, size_t n);
 
-/* Edit distance of two short names, ignoring case (enough to say "did you
- * mean" for a typo or a capital). */
-static int name_distance(const char *a, const char *b)
-{
-    size_t la = strlen(a), lb = strlen(b);
-    if (la > 31 || lb > 31)
-        return 99;
-    int d[32][32];
-    for (size_t i = 0; i <= la; i++)
-        d[i][0] = (int)i;
-    for (size_t j = 0; j <= lb; j++)
-        d[0][j] = (int)j;
-    for (size_t i = 1; i <= la; i++)
-        for (size_t j = 1; j <= lb; j++) {
-            int c = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
-            int v = d[i - 1][j - 1] + c;
-            if (d[i - 1][j] + 1 < v)
-                v = d[i - 1][j] + 1;
-            if (d[i][j - 1] + 1 < v)
-                v = d[i][j - 1] + 1;
-            d[i][j] = v;
-        }
-    return d[la][lb];
-}
-
-/* A section header names a section someone reads: the simulator's, or the
- * controller's (handed to the hook). Checked on the header line itself, so
- * an empty or misspelled section is caught too. */
-static void check_section(parse_t *p, const char *name)
-{
-    const size_t n_own = sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0];
-    const size_t n_foreign = sizeof FOREIGN_SECTIONS / sizeof FOREIGN_SECTIONS[0];
-    if (in_list(name, OWN_SECTIONS, n_own) >= 0 || in_list(name, FOREIGN_SECTIONS, n_foreign) >= 0)
-        return;
-    const char *best = NULL;
-    int best_d = 3;
-    for (size_t i = 0; i < n_own + n_foreign; i++) {
-        const char *cand = i < n_own ? OWN_SECTIONS[i] : FOREIGN_SECTIONS[i - n_own];
-        int d = name_distance(name, cand);
-        if (d < best_d)
-            best_d = d, best = cand;
-    }
-    char hint[96] = "";
-    if (best)
-        snprintf(hint, sizeof hint, " (did you mean [%s]?%s)", best,
-                 strcasecmp(best, name) ? "" : " section names are case-sensitive");
-    fail(p, name, "", "unknown section [%s]%s", name, hint);
-}
-
-/* inih's reader: one line per call, counted; NUL bytes and lines longer than
- * inih's buffer are refused (inih would read a NUL as the end of the line and
- * the rest of a long line as a new one). */
-static char *count_lines(char *buf, int size, void *stream)
-{
-    parse_t *p = stream;
-    line_reader_t *rd = &p->rd;
-    if (p->failed)
-        return NULL;
-    errno = 0;
-    ssize_t n = getline(&rd->buf, &rd->cap, rd->f);
-    if (n < 0) {
-        if (ferror(rd->f))
-            rd->read_errno = errno ? errno : EIO;
-        return NULL;
-    }
-    rd->line++;
-    if (memchr(rd->buf, '\0', (size_t)n)) {
-        rd->nul_line = rd->line;
-        return NULL;
-    }
-    size_t len = (size_t)n;
-    if (len > 0 && rd->buf[len - 1] == '\n')
-        len--;
-    if (len > 0 && rd->buf[len - 1] == '\r')
-        len--;
-    if (len + 1 > (size_t)size) {
-        rd->too_long = rd->line;
-        rd->too_long_len = len;
-        return NULL;
-    }
-    memcpy(buf, rd->buf, len);
-    buf[len] = '\0';
-    const char *s = buf;
-    while (isspace((unsigned char)*s))
-        s++;
-    if (*s == '[') {
-        const char *end = strchr(s + 1, ']');
-        if (end && (size_t)(end - s - 1) < sizeof rd->section) {
-            memcpy(rd->section, s + 1, (size_t)(end - s - 1));
-            rd->section[end - s - 1] = '\0';
-            rd->section_header_line = rd->line;
-            check_section(p, rd->section);
-            int own = in_list(rd->section, OWN_SECTIONS, sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]);
-            if (own >= 0)
-                p->section_line[own] = rd->line;
-            if (p->failed)
-                return NULL;
-        }
-    }
-    return buf;
-}
-
+/* The scenario parser's one error convention: the first error of the file,
+ * "[section] key: reason" (or the reason alone when key is ""), kept with the
+ * line p->line for the FILE:LINE: prefix; returns 0, the value every parse
+ * function here returns on an error (1 = taken). Later errors are dropped. */
 static int fail(parse_t *p, const char *section, const char *key, const char *fmt, ...)
 {
     if (p->failed)
         return 0;
     p->failed = 1;
-    p->fail_line = p->rd.line;
-    int k = key[0] ? snprintf(p->err, p->err_len, "%s:%d: [%s] %s: ", p->path, p->rd.line, section, key)
-                   : snprintf(p->err, p->err_len, "%s:%d: ", p->path, p->rd.line);
-    if (k >= 0 && (size_t)k < p->err_len) {
+    int k = key[0] ? snprintf(p->msg, sizeof p->msg, "[%s] %s: ", section, key) : 0;
+    if (k >= 0 && (size_t)k < sizeof p->msg) {
         va_list ap;
         va_start(ap, fmt);
-        vsnprintf(p->err + k, p->err_len - (size_t)k, fmt, ap);
+        vsnprintf(p->msg + k, sizeof p->msg - (size_t)k, fmt, ap);
         va_end(ap);
     }
     return 0;
@@ -568,7 +453,7 @@ static int add_command(parse_t *p, const char *key, const char *value)
         return fail(p, "commands", "at", "more than %d command lines", CS_SCENARIO_MAX_EVENTS);
     cs_op_event_t *ev = &sc->events[sc->n_events];
     memset(ev, 0, sizeof *ev);
-    ev->line = p->rd.line;
+    ev->line = p->line;
     char buf[256];
     if (strlen(value) >= sizeof buf)
         return fail(p, "commands", "at", "line too long");
@@ -603,52 +488,68 @@ static int in_list(const char *s, const char *const *list, size_t n)
     return -1;
 }
 
-static int handler(void *user, const char *section, const char *key, const char *value)
+/* The controller's sections: to the hook, with the line (and the header
+ * lines, where a cross-key error of an empty section is named). */
+static int foreign_item(parse_t *p, const cm_ini_item_t *it)
+{
+    if (!p->foreign)
+        return it->key ? fail(p, it->section, it->key, "controller sections are not read by this program")
+                       : 1;
+    char why[512] = "";
+    int r = p->foreign(p->foreign_ctx, it->section, it->key, it->value, it->line, it->continuation, why,
+                       sizeof why);
+    if (r == 0 || !it->key)
+        return r == 0 ? 1 : fail(p, it->section, "", "%s", why[0] ? why : "refused");
+    if (r == 1)
+        return fail(p, it->section, it->key, "unknown key");
+    /* the hook's message may already start with "[section] key: " */
+    const char *reason = why[0] ? why : "bad value";
+    char prefix[160];
+    snprintf(prefix, sizeof prefix, "[%s] %s: ", it->section, it->key);
+    if (!strncmp(reason, prefix, strlen(prefix)))
+        reason += strlen(prefix);
+    return fail(p, it->section, it->key, "%s", reason);
+}
+
+/* One item from the line reader (cm_ini_fn): 0 taken, -1 with the error. */
+static int handler(void *user, const cm_ini_item_t *it, char *why, size_t why_len)
 {
     parse_t *p = user;
-    if (p->failed)
-        return 0;
+    p->line = it->line;
+    const char *section = it->section, *key = it->key;
     int own = in_list(section, OWN_SECTIONS, sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]);
-    if (own >= 0) {
-        p->section_line[own] = p->rd.line;
-        if (!strcmp(section, "current")) {
-            if (strcmp(key, "point"))
-                return fail(p, section, key, "unknown key (each line is 'point = <depth_m> <vx> <vy> <vz>')");
-            return add_current_point(p, value);
+    int ok;
+    if (own < 0)
+        ok = foreign_item(p, it); /* the reader passes only the sections it was given */
+    else if ((p->section_line[own] = it->line), !key)
+        ok = 1;
+    else if (it->continuation)
+        ok = fail(p, section, key,
+                  "an indented line continues this key's value, and only [goal_table] lists continue "
+                  "(remove the indentation)");
+    else if (!strcmp(section, "current"))
+        ok = strcmp(key, "point")
+                 ? fail(p, section, key, "unknown key (each line is 'point = <depth_m> <vx> <vy> <vz>')")
+                 : add_current_point(p, it->value);
+    else if (!strcmp(section, "commands"))
+        ok = add_command(p, key, it->value);
+    else {
+        size_t i = 0;
+        while (i < N_KEYS && (strcmp(KEYS[i].section, section) || strcmp(KEYS[i].key, key)))
+            i++;
+        if (i == N_KEYS)
+            ok = fail(p, section, key, "unknown key");
+        else if (p->seen[i])
+            ok = fail(p, section, key, "given twice (first at line %d)", p->seen[i]);
+        else {
+            p->seen[i] = it->line;
+            ok = set_key(p, &KEYS[i], it->value);
         }
-        if (!strcmp(section, "commands"))
-            return add_command(p, key, value);
-        for (size_t i = 0; i < N_KEYS; i++) {
-            if (strcmp(KEYS[i].section, section) || strcmp(KEYS[i].key, key))
-                continue;
-            if (p->seen[i])
-                return fail(p, section, key, "given twice");
-            p->seen[i] = p->rd.line;
-            return set_key(p, &KEYS[i], value);
-        }
-        return fail(p, section, key, "unknown key");
     }
-    if (in_list(section, FOREIGN_SECTIONS, sizeof FOREIGN_SECTIONS / sizeof FOREIGN_SECTIONS[0]) >= 0) {
-        if (!p->foreign)
-            return fail(p, section, key, "controller sections are not read by this program");
-        char why[200] = "";
-        int r = p->foreign(p->foreign_ctx, section, key, value, why, sizeof why);
-        if (r == 1)
-            return fail(p, section, key, "unknown key");
-        if (r != 0) {
-            /* the hook's message may already start with "[section] key: " */
-            const char *reason = why[0] ? why : "bad value";
-            char prefix[160];
-            snprintf(prefix, sizeof prefix, "[%s] %s: ", section, key);
-            if (!strncmp(reason, prefix, strlen(prefix)))
-                reason += strlen(prefix);
-            return fail(p, section, key, "%s", reason);
-        }
-        return 1;
-    }
-    if (section[0] == '\0')
-        return fail(p, "", key, "key outside any section");
-    return fail(p, section, key, "unknown section [%s]", section);
+    if (ok)
+        return 0;
+    snprintf(why, why_len, "%s", p->msg);
+    return -1;
 }
 
 /* The physical parameters default to sim/PARAMETERS.md; a scenario overrides
@@ -677,7 +578,7 @@ static int check_whole(parse_t *p)
         if (KEYS[i].required && !p->seen[i]) {
             int own = in_list(KEYS[i].section, OWN_SECTIONS, sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]);
             if (p->section_line[own]) {
-                p->rd.line = p->section_line[own];
+                p->line = p->section_line[own];
                 return fail(p, KEYS[i].section, KEYS[i].key, "missing required key");
             }
             /* no such section: named at the end of the file, where it would go */
@@ -686,13 +587,13 @@ static int check_whole(parse_t *p)
         }
     }
     /* within its bounds, and the control period a whole number of steps */
-    p->rd.line = p->seen[key_index("dt_s")];
+    p->line = p->seen[key_index("dt_s")];
     char dterr[200];
     if (cs_system_dt_check(sc->model.dt_s, &sc->model.dt_s, dterr, sizeof dterr) != 0)
         return fail(p, "run", "dt_s", "%s", dterr);
     double snaps = sc->snapshot_interval_s / 0.1;
     if (p->seen[key_index("snapshot_interval_s")])
-        p->rd.line = p->seen[key_index("snapshot_interval_s")];
+        p->line = p->seen[key_index("snapshot_interval_s")];
     if (fabs(snaps - floor(snaps + 0.5)) > 1e-9 * snaps)
         return fail(p, "run", "snapshot_interval_s", "%.9g s is not a multiple of the 0.1 s control period",
                     sc->snapshot_interval_s);
@@ -702,7 +603,7 @@ static int check_whole(parse_t *p)
         size_t i = key_index("initial_dir");
         double *d = sc->initial_dir;
         if (!p->seen[i] || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < 1e-12) {
-            p->rd.line = p->seen[i] ? p->seen[i] : initial_line;
+            p->line = p->seen[i] ? p->seen[i] : initial_line;
             return fail(p, "run", "initial_dir",
                         "a straight start (initial = straight, line %d) needs a nonzero direction",
                         initial_line);
@@ -710,7 +611,7 @@ static int check_whole(parse_t *p)
     } else {
         size_t i = key_index("initial_tension_n");
         if (!p->seen[i]) {
-            p->rd.line = p->section_line[run] ? p->section_line[run] : p->rd.line;
+            p->line = p->section_line[run] ? p->section_line[run] : p->line;
             return fail(p, "run", "initial_tension_n",
                         "a steady start (initial = steady, line %d) needs the tension it is relaxed for",
                         initial_line);
@@ -719,7 +620,7 @@ static int check_whole(parse_t *p)
     /* a command after the end of the run would silently never act */
     for (int i = 0; i < sc->n_events; i++)
         if (sc->events[i].t_s > sc->duration_s + 1e-9) {
-            p->rd.line = sc->events[i].line;
+            p->line = sc->events[i].line;
             return fail(
                 p, "commands", "at",
                 "time %.9g s is after the end of the run ([run] duration_s = %.9g s, line %d): the command "
@@ -738,50 +639,20 @@ int cs_scenario_load(const char *path, cs_scenario_t *sc, cs_foreign_key_fn fore
     p.sc = sc;
     p.foreign = foreign;
     p.foreign_ctx = foreign_ctx;
-    p.err = err;
-    p.err_len = err_len;
     defaults(sc);
-    p.rd.f = fopen(path, "r");
-    if (!p.rd.f) {
-        snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+    const cm_ini_reader_t reader = {ALL_SECTIONS, LIST_SECTIONS, "a scenario file", handler, &p};
+    const int lines = cm_ini_read(path, &reader, err, err_len);
+    if (lines < 0)
         return -1;
-    }
-    struct stat st;
-    if (fstat(fileno(p.rd.f), &st) == 0 && S_ISDIR(st.st_mode)) {
-        snprintf(err, err_len, "%s: is a directory, not a scenario file", path);
-        fclose(p.rd.f);
-        return -1;
-    }
-    int r = ini_parse_stream(count_lines, &p, handler, &p);
-    fclose(p.rd.f);
-    free(p.rd.buf);
-    if (p.rd.read_errno) {
-        snprintf(err, err_len, "%s:%d: cannot read: %s", path, p.rd.line + 1, strerror(p.rd.read_errno));
-        return -1;
-    }
-    if (p.rd.nul_line) {
-        snprintf(err, err_len, "%s:%d: the line holds a NUL byte (not a text file?)", path, p.rd.nul_line);
-        return -1;
-    }
-    if (p.rd.too_long) {
-        snprintf(err, err_len, "%s:%d: line of %zu characters is longer than %d characters", path,
-                 p.rd.too_long, p.rd.too_long_len, INI_MAX_LINE - 1);
-        return -1;
-    }
-    if (p.failed && (r == 0 || r >= p.fail_line))
-        return -1;
-    if (r != 0) {
-        snprintf(err, err_len,
-                 "%s:%d: syntax error (expected [section] or key = value, at most %d characters)", path, r,
-                 INI_MAX_LINE - 1);
-        return -1;
-    }
-    if (p.rd.line == 0) {
+    if (lines == 0) {
         snprintf(err, err_len, "%s: the file is empty (a scenario needs at least [run], [ship] and [uuv])",
                  path);
         return -1;
     }
-    if (!check_whole(&p))
+    p.line = lines; /* a rule that names no key is reported at the end of the file */
+    if (!check_whole(&p)) {
+        snprintf(err, err_len, "%s:%d: %s", path, p.line, p.msg);
         return -1;
+    }
     return 0;
 }

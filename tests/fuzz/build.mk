@@ -14,8 +14,8 @@ FUZZ_SRCS_can_sim_rx := $(FW_CORE_SRCS)
 FUZZ_SRCS_core := $(FW_CORE_SRCS)
 FUZZ_SRCS_lcm_node := $(FW_CORE_SRCS) firmware/port/host/cm_lcm.c firmware/port/host/node_core.c $(LCM_GEN_C)
 FUZZ_SRCS_lcm_sim := $(FW_CORE_SRCS) firmware/port/host/cm_lcm.c sim/src/link/quantize.c $(LCM_GEN_C)
-FUZZ_SRCS_ini_config := $(FW_CORE_SRCS) firmware/port/host/cm_config.c
-FUZZ_SRCS_ini_scenario := $(FW_CORE_SRCS) firmware/port/host/cm_config.c sim/app/scenario.c sim/app/scenario_ctrl.c \
+FUZZ_SRCS_ini_config := $(FW_CORE_SRCS) $(FW_HOST_SRCS)
+FUZZ_SRCS_ini_scenario := $(FW_CORE_SRCS) $(FW_HOST_SRCS) sim/app/scenario.c sim/app/scenario_ctrl.c \
   $(SIM_SYS_SRCS) $(CABLE_SRCS)
 FUZZ_LIBS_can_ctrl_rx := cablemgr
 FUZZ_LIBS_can_sim_rx := cablemgr

@@ -1,6 +1,6 @@
 /* The simulator's scenario loader on any file, as cablesim reads one
- * (cs_scenario_load_all: its own sections by sim/app/scenario.c, the
- * controller's by cm_config_load). Oracles: an error starts with FILE:LINE:
+ * (cs_scenario_load_all: one read, its own sections by sim/app/scenario.c,
+ * the controller's by the node's config reader through the hook). Oracles: an error starts with FILE:LINE:
  * naming a line of the file; an accepted scenario has no NUL byte, values inside the
  * ranges scenario.c documents, and parameters cm_params_check accepts. */
 #include <math.h>

@@ -1,7 +1,8 @@
-/* Scenario files read whole (cs_scenario_load_all, as cablesim does): the
- * controller's sections go through the firmware's own config code, so unknown
- * controller keys and bad values are refused with file:line and key, and the
- * shipped scenarios load and pass cm_init. */
+/* Scenario files read whole (cs_scenario_load_all, as cablesim does), once:
+ * the controller's sections go through the node's own config reader by the
+ * scenario parser's hook, so unknown controller keys and bad values are
+ * refused with file:line and key, the first error in the file is the one
+ * reported, and the shipped scenarios load and pass cm_init. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -80,6 +81,79 @@ static void test_bad_controller_keys(void **state)
     check_controller_line("kv_per_s = 5", "kv_per_s", "outside");
 }
 
+static char tmp_path[64];
+
+static int load_text(const char *text, cm_params_t *p, char *err, size_t err_len)
+{
+    strcpy(tmp_path, "/tmp/test_scenario_ctrl_XXXXXX");
+    int fd = mkstemp(tmp_path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    fputs(text, f);
+    fclose(f);
+    int r = cs_scenario_load_all(tmp_path, &sc, p, err, err_len);
+    unlink(tmp_path);
+    return r;
+}
+
+static void expect_load_error(const char *text, int line, const char *reason)
+{
+    cm_params_t p;
+    char err[512], where[96];
+    assert_int_equal(load_text(text, &p, err, sizeof err), -1);
+    snprintf(where, sizeof where, "%s:%d: ", tmp_path, line);
+    if (strncmp(err, where, strlen(where)) || !strstr(err, reason))
+        fail_msg("error '%s' is not '%s...%s'", err, where, reason);
+    /* one error, once: no second FILE:LINE: in the message */
+    if (strstr(err + strlen(where), tmp_path))
+        fail_msg("error '%s' names the file twice", err);
+}
+
+#define MINIMAL                                                                                              \
+    "[run]\nn = 5\nduration_s = 10\ninitial = straight\ninitial_scope_m = 400\ninitial_dir = 1 0 1\n"        \
+    "[ship]\nspeed_cmd_mps = 1\n[uuv]\ndepth_cmd_m = 50\n"
+
+/* One read: the controller's keys are judged where they stand, in file
+ * order with the simulator's, with the node reader's own messages. */
+static void test_one_read(void **state)
+{
+    (void)state;
+    cm_params_t p;
+    char err[512];
+    /* the controller's values arrive; a list continues on indented lines */
+    assert_int_equal(load_text(MINIMAL "[controller]\nkv_per_s = 0.03\n[goal_table]\n"
+                                       "speed_mps = 1\ndepth_m = 50\nscope_m = 450\ntension_n = 300\n",
+                               &p, err, sizeof err),
+                     0);
+    assert_int_equal(p.kv_uhz, 30000);
+    assert_int_equal(p.goal.scope_mm[0], 450000);
+    assert_int_equal(load_text(MINIMAL "[goal_table]\nspeed_mps = 1,\n  2\ndepth_m = 50\n"
+                                       "scope_m = 450,\n  460\ntension_n = 300, 310\n",
+                               &p, err, sizeof err),
+                     0);
+    assert_int_equal(p.goal.n_speed, 2);
+    assert_int_equal(p.goal.scope_mm[1], 460000);
+    /* the first error in the file wins, whoever reads its section: a bad
+     * controller value before a bad simulator value */
+    expect_load_error("[controller]\nkv_per_s = 5\n" MINIMAL "[cable]\ndiameter_m = -1\n", 2,
+                      "[controller] kv_per_s: 5 outside (0, 1]");
+    expect_load_error(MINIMAL "[cable]\ndiameter_m = -1\n[controller]\nkv_per_s = 5\n", 12,
+                      "[cable] diameter_m: -1 is out of range");
+    /* the node reader's rules through the hook: twice, a list item, a
+     * continuation of a single value */
+    expect_load_error(MINIMAL "[controller]\nkv_per_s = 0.02\nkv_per_s = 0.03\n", 13,
+                      "[controller] kv_per_s: given twice (first at line 12)");
+    expect_load_error(MINIMAL "[goal_table]\nscope_m = 450,\n  x\n", 13, "[goal_table] scope_m: item 2 'x'");
+    expect_load_error(MINIMAL "[controller]\nkv_per_s = 0.02\n  0.03\n", 13,
+                      "[controller] kv_per_s: continuation line on a single value");
+    /* a cross-key rule, checked once the file is read, at the key's line */
+    expect_load_error(MINIMAL "[controller]\nrender_n = 1000\nrender_hysteresis_n = 1000\n", 13,
+                      "[controller] render_hysteresis_n");
+    /* an indented line in the simulator's sections is not a second key */
+    expect_load_error(MINIMAL "[cable]\ndiameter_m = 0.01\n  0.02\n", 13,
+                      "[cable] diameter_m: an indented line continues this key's value");
+}
+
 /* The controller's loader skips exactly the simulator's sections: a section
  * one program reads is never an unknown section to the other. */
 static void test_section_lists_agree(void **state)
@@ -99,6 +173,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_shipped_scenarios_load),
         cmocka_unit_test(test_bad_controller_keys),
+        cmocka_unit_test(test_one_read),
         cmocka_unit_test(test_section_lists_agree),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

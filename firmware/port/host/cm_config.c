@@ -1,19 +1,20 @@
 /* INI configuration of the controller (host only). */
 #include "cm_config.h"
 
-#include <ctype.h>
-#include <errno.h>
-#include <ini.h>
+#include "cm_ini.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
-#include <sys/stat.h>
-#include <sys/types.h>
 
-static int fail(char *err, size_t err_len, const char *fmt, ...)
+/* The node config's one error convention: the message into err (err may be
+ * NULL or err_len 0: none wanted), and -1, the value every function here
+ * returns on an error. */
+static int config_error(char *err, size_t err_len, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static int config_error(char *err, size_t err_len, const char *fmt, ...)
 {
     if (err && err_len) {
         va_list ap;
@@ -74,17 +75,17 @@ static int set_scalar(cm_params_t *p, const scalar_key_t *k, const char *value, 
 {
     double x;
     if (!parse_number(value, &x))
-        return fail(err, err_len, "[controller] %s: '%s' is not a finite number", k->key, value);
+        return config_error(err, err_len, "[controller] %s: '%s' is not a finite number", k->key, value);
     if ((k->lo_open ? x <= k->lo : x < k->lo) || (k->hi_open ? x >= k->hi : x > k->hi))
-        return fail(err, err_len, "[controller] %s: %g outside %c%g, %g%c", k->key, x, k->lo_open ? '(' : '[',
-                    k->lo, k->hi, k->hi_open ? ')' : ']');
+        return config_error(err, err_len, "[controller] %s: %g outside %c%g, %g%c", k->key, x,
+                            k->lo_open ? '(' : '[', k->lo, k->hi, k->hi_open ? ')' : ']');
     if (k->integer && x != floor(x))
-        return fail(err, err_len, "[controller] %s: %g is not a whole number", k->key, x);
+        return config_error(err, err_len, "[controller] %s: %g is not a whole number", k->key, x);
     long long v = llround(x * k->scale);
     /* a value the user wrote as non-zero must not arrive as 0 */
     if ((k->lo_open || x != 0) && v == 0)
-        return fail(err, err_len, "[controller] %s: %g rounds to 0 at the firmware's resolution (%g)", k->key,
-                    x, 1.0 / k->scale);
+        return config_error(err, err_len, "[controller] %s: %g rounds to 0 at the firmware's resolution (%g)",
+                            k->key, x, 1.0 / k->scale);
     char *base = (char *)p;
     if (k->is_u16) {
         uint16_t u = (uint16_t)v;
@@ -143,7 +144,7 @@ static int set_list(cm_params_t *p, unsigned which, const char *value, int appen
     memcpy(tmp, vals, sizeof tmp[0] * (n < k->max_n ? n : k->max_n));
     char buf[1024];
     if (strlen(value) >= sizeof buf)
-        return fail(err, err_len, "[goal_table] %s: value too long", k->key);
+        return config_error(err, err_len, "[goal_table] %s: value too long", k->key);
     strcpy(buf, value);
     char *save = NULL;
     unsigned items = 0;
@@ -153,21 +154,21 @@ static int set_list(cm_params_t *p, unsigned which, const char *value, int appen
         for (char *e = tok + strlen(tok); e > tok && (e[-1] == ' ' || e[-1] == '\t');)
             *--e = 0;
         if (!*tok)
-            return fail(err, err_len, "[goal_table] %s: empty item in '%s'", k->key, value);
+            return config_error(err, err_len, "[goal_table] %s: empty item in '%s'", k->key, value);
         double x;
         if (!parse_number(tok, &x))
-            return fail(err, err_len, "[goal_table] %s: item %u '%s' is not a finite number", k->key, n + 1,
-                        tok);
+            return config_error(err, err_len, "[goal_table] %s: item %u '%s' is not a finite number", k->key,
+                                n + 1, tok);
         if (x < k->lo || x > k->hi)
-            return fail(err, err_len, "[goal_table] %s: item %u = %g outside [%g, %g]", k->key, n + 1, x,
-                        k->lo, k->hi);
+            return config_error(err, err_len, "[goal_table] %s: item %u = %g outside [%g, %g]", k->key, n + 1,
+                                x, k->lo, k->hi);
         if (n >= k->max_n)
-            return fail(err, err_len, "[goal_table] %s: more than %u values", k->key, k->max_n);
+            return config_error(err, err_len, "[goal_table] %s: more than %u values", k->key, k->max_n);
         long long v = llround(x * k->scale);
         if (x != 0 && v == 0)
-            return fail(err, err_len,
-                        "[goal_table] %s: item %u = %g rounds to 0 at the firmware's resolution (%g)", k->key,
-                        n + 1, x, 1.0 / k->scale);
+            return config_error(err, err_len,
+                                "[goal_table] %s: item %u = %g rounds to 0 at the firmware's resolution (%g)",
+                                k->key, n + 1, x, 1.0 / k->scale);
         tmp[n++] = (int32_t)v;
         items++;
     }
@@ -181,7 +182,7 @@ static int set_list(cm_params_t *p, unsigned which, const char *value, int appen
         e--;
     size_t trailing = (e > value && e[-1] == ',') ? 1 : 0;
     if (items == 0 || commas + 1 - trailing != items)
-        return fail(err, err_len, "[goal_table] %s: empty item in '%s'", k->key, value);
+        return config_error(err, err_len, "[goal_table] %s: empty item in '%s'", k->key, value);
     memcpy(vals, tmp, sizeof tmp[0] * n);
     *count = (uint8_t)n;
     return 0;
@@ -191,23 +192,24 @@ static int config_apply(cm_params_t *p, const char *section, const char *key, co
                         char *err, size_t err_len)
 {
     if (!p || !section || !key || !value)
-        return fail(err, err_len, "missing argument");
+        return config_error(err, err_len, "missing argument");
     if (strcmp(section, "controller") == 0) {
         for (size_t i = 0; i < sizeof controller_keys / sizeof controller_keys[0]; i++) {
             if (strcmp(key, controller_keys[i].key) == 0) {
                 if (cont)
-                    return fail(err, err_len, "[controller] %s: continuation line on a single value", key);
+                    return config_error(err, err_len, "[controller] %s: continuation line on a single value",
+                                        key);
                 return set_scalar(p, &controller_keys[i], value, err, err_len);
             }
         }
-        return fail(err, err_len, "[controller] %s: unknown key", key);
+        return config_error(err, err_len, "[controller] %s: unknown key", key);
     }
     if (strcmp(section, "goal_table") == 0) {
         for (unsigned i = 0; i < sizeof table_keys / sizeof table_keys[0]; i++) {
             if (strcmp(key, table_keys[i].key) == 0)
                 return set_list(p, i, value, cont, err, err_len);
         }
-        return fail(err, err_len, "[goal_table] %s: unknown key", key);
+        return config_error(err, err_len, "[goal_table] %s: unknown key", key);
     }
     return 1;
 }
@@ -218,12 +220,14 @@ int cm_config_set(cm_params_t *p, const char *section, const char *key, const ch
     return config_apply(p, section, key, value, 0, err, err_len);
 }
 
-/* ---- file loading: a line-counting reader around inih ------------------- */
+/* ---- files: each key at its line, then the cross-key rules -------------- */
 
 /* The simulator's sections of a scenario file (sim/app/scenario.c): read by
  * cablesim, skipped here. Any other section is a mistake in the file. */
-static const char *const SCENARIO_SECTIONS[] = {"run",     "cable",      "ship",     "uuv", "winch",
-                                                "current", "constraint", "commands", NULL};
+static const char *const KNOWN_SECTIONS[] = {"controller", "goal_table", "run",   "cable",
+                                             "ship",       "uuv",        "winch", "current",
+                                             "constraint", "commands",   NULL};
+#define SCENARIO_SECTIONS (KNOWN_SECTIONS + 2)
 
 const char *const *cm_config_scenario_sections(void)
 {
@@ -232,180 +236,51 @@ const char *const *cm_config_scenario_sections(void)
 
 #define N_CTRL_KEYS (sizeof controller_keys / sizeof controller_keys[0])
 #define N_TABLE_KEYS (sizeof table_keys / sizeof table_keys[0])
+_Static_assert(N_CTRL_KEYS + N_TABLE_KEYS <= CM_CONFIG_MAX_KEYS, "cm_config_file_t.key_line is too short");
 
-typedef struct {
-    FILE *f;
-    int line;          /* number of the line last handed to inih */
-    int line_indented; /* it began with whitespace (a continuation) */
-    int too_long;
-    size_t too_long_len;
-    int nul_line;
-    int read_errno;
-    char *buf; /* getline's */
-    size_t cap;
-    cm_params_t *p;
-    char msg[256];
-    int err_line;
-    int ctrl_line[N_CTRL_KEYS]; /* where each key was given, 0 = not */
-    int table_line[N_TABLE_KEYS];
-    int ctrl_header, table_header; /* last [controller] / [goal_table] header line */
-} load_t;
-
-static int in_names(const char *s, const char *const *names)
+/* The key's index in key_line: the [controller] keys, then the [goal_table] ones; -1 if unknown. */
+static int key_index(const char *section, const char *key)
 {
-    for (; *names; names++)
-        if (!strcmp(s, *names))
-            return 1;
-    return 0;
+    if (!strcmp(section, "controller")) {
+        for (size_t i = 0; i < N_CTRL_KEYS; i++)
+            if (!strcmp(controller_keys[i].key, key))
+                return (int)i;
+    } else if (!strcmp(section, "goal_table")) {
+        for (size_t i = 0; i < N_TABLE_KEYS; i++)
+            if (!strcmp(table_keys[i].key, key))
+                return (int)(N_CTRL_KEYS + i);
+    }
+    return -1;
 }
 
-/* Edit distance ignoring case, for "did you mean". */
-static int name_distance(const char *a, const char *b)
+void cm_config_file_begin(cm_config_file_t *f, const cm_params_t *p)
 {
-    size_t la = strlen(a), lb = strlen(b);
-    if (la > 31 || lb > 31)
-        return 99;
-    int d[32][32];
-    for (size_t i = 0; i <= la; i++)
-        d[i][0] = (int)i;
-    for (size_t j = 0; j <= lb; j++)
-        d[0][j] = (int)j;
-    for (size_t i = 1; i <= la; i++)
-        for (size_t j = 1; j <= lb; j++) {
-            int c = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
-            int v = d[i - 1][j - 1] + c;
-            if (d[i - 1][j] + 1 < v)
-                v = d[i - 1][j] + 1;
-            if (d[i][j - 1] + 1 < v)
-                v = d[i][j - 1] + 1;
-            d[i][j] = v;
-        }
-    return d[la][lb];
+    memset(f, 0, sizeof *f);
+    f->params = *p;
 }
 
-/* A header line: ours, the simulator's, or an error naming the likely one.
- * Checked here, not in the handler, so an empty misspelled section is caught. */
-static void check_section(load_t *ld, const char *name)
+int cm_config_file_item(cm_config_file_t *f, const char *section, const char *key, const char *value,
+                        int line, int continuation, char *why, size_t why_len)
 {
-    static const char *const OURS[] = {"controller", "goal_table", NULL};
-    if (!strcmp(name, "controller"))
-        ld->ctrl_header = ld->line;
-    if (!strcmp(name, "goal_table"))
-        ld->table_header = ld->line;
-    if (in_names(name, OURS) || in_names(name, SCENARIO_SECTIONS))
-        return;
-    const char *best = NULL;
-    int best_d = 3;
-    for (int k = 0; k < 2; k++)
-        for (const char *const *c = k ? SCENARIO_SECTIONS : OURS; *c; c++) {
-            int d = name_distance(name, *c);
-            if (d < best_d)
-                best_d = d, best = *c;
-        }
-    char hint[96] = "";
-    if (best)
-        snprintf(hint, sizeof hint, " (did you mean [%s]?%s)", best,
-                 strcasecmp(best, name) ? "" : " section names are case-sensitive");
-    snprintf(ld->msg, sizeof ld->msg, "unknown section [%.100s]%s", name, hint);
-    ld->err_line = ld->line;
-}
-
-static char *reader(char *str, int num, void *stream)
-{
-    load_t *ld = stream;
-    if (ld->err_line)
-        return NULL;
-    errno = 0;
-    ssize_t n = getline(&ld->buf, &ld->cap, ld->f);
-    if (n < 0) {
-        if (ferror(ld->f))
-            ld->read_errno = errno ? errno : EIO;
-        return NULL;
-    }
-    ld->line++;
-    if (memchr(ld->buf, '\0', (size_t)n)) {
-        ld->nul_line = ld->line;
-        return NULL;
-    }
-    size_t len = (size_t)n;
-    if (len > 0 && ld->buf[len - 1] == '\n')
-        len--;
-    if (len > 0 && ld->buf[len - 1] == '\r')
-        len--;
-    if (len + 1 > (size_t)num) {
-        ld->too_long = ld->line;
-        ld->too_long_len = len;
-        return NULL;
-    }
-    memcpy(str, ld->buf, len);
-    str[len] = '\0';
-    ld->line_indented = str[0] == ' ' || str[0] == '\t';
-    const char *s = str;
-    while (*s == ' ' || *s == '\t')
-        s++;
-    if (*s == '[') {
-        const char *end = strchr(s + 1, ']');
-        char name[INI_MAX_LINE];
-        if (end && (size_t)(end - s - 1) < sizeof name) {
-            memcpy(name, s + 1, (size_t)(end - s - 1));
-            name[end - s - 1] = '\0';
-            check_section(ld, name);
-            if (ld->err_line)
-                return NULL;
-        }
-    }
-    return str;
-}
-
-/* A key given twice in our sections is an error (a list continues on
- * indented lines, which are not a second key). */
-static int duplicate(load_t *ld, const char *section, const char *name, int cont)
-{
-    int *lines = NULL;
-    size_t n = 0;
-    const char *key_of = NULL;
-    if (!strcmp(section, "controller"))
-        lines = ld->ctrl_line, n = N_CTRL_KEYS;
-    else if (!strcmp(section, "goal_table"))
-        lines = ld->table_line, n = N_TABLE_KEYS;
-    for (size_t i = 0; lines && i < n; i++) {
-        key_of = lines == ld->ctrl_line ? controller_keys[i].key : table_keys[i].key;
-        if (strcmp(key_of, name))
-            continue;
-        if (cont)
-            return 0;
-        if (lines[i]) {
-            snprintf(ld->msg, sizeof ld->msg, "[%s] %.100s: given twice (first at line %d)", section, name,
-                     lines[i]);
-            return 1;
-        }
-        lines[i] = ld->line;
+    const int ours = !strcmp(section, "controller") ? 0 : !strcmp(section, "goal_table") ? 1 : -1;
+    if (ours < 0)
+        return 1;
+    if (line > f->last_line)
+        f->last_line = line;
+    if (!key) {
+        f->header_line[ours] = line;
         return 0;
     }
-    return 0;
-}
-
-static int handler(void *user, const char *section, const char *name, const char *value)
-{
-    load_t *ld = user;
-    if (ld->err_line)
-        return 1; /* keep only the first error */
-    int cont = ld->line_indented;
-    if (!section[0]) {
-        snprintf(ld->msg, sizeof ld->msg, "%s: key outside any section", name);
-        ld->err_line = ld->line;
-        return 0;
+    /* a key given twice is an error; a list continues on indented lines,
+     * which are not a second key */
+    const int k = key_index(section, key);
+    if (k >= 0 && !continuation) {
+        if (f->key_line[k])
+            return config_error(why, why_len, "[%s] %.100s: given twice (first at line %d)", section, key,
+                                f->key_line[k]);
+        f->key_line[k] = line;
     }
-    if (duplicate(ld, section, name, cont)) {
-        ld->err_line = ld->line;
-        return 0;
-    }
-    int r = config_apply(ld->p, section, name, value, cont, ld->msg, sizeof ld->msg);
-    if (r < 0) {
-        ld->err_line = ld->line;
-        return 0;
-    }
-    return 1;
+    return config_apply(&f->params, section, key, value, continuation, why, why_len);
 }
 
 /* The keys whose values a cross-key error involves (the first names the
@@ -437,33 +312,30 @@ static const struct {
     {CM_E_GOAL_COUNT, {"scope_m", "tension_n", "speed_mps", "depth_m"}},
 };
 
-static int key_line(const load_t *ld, const char *key)
+static int key_line(const cm_config_file_t *f, const char *key)
 {
-    for (size_t i = 0; i < N_CTRL_KEYS; i++)
-        if (!strcmp(controller_keys[i].key, key))
-            return ld->ctrl_line[i];
-    for (size_t i = 0; i < N_TABLE_KEYS; i++)
-        if (!strcmp(table_keys[i].key, key))
-            return ld->table_line[i];
-    return 0;
+    int k = key_index("controller", key);
+    if (k < 0)
+        k = key_index("goal_table", key);
+    return k >= 0 ? f->key_line[k] : 0;
 }
 
 /* The line a cross-key error is reported at: the last given of its keys, or
  * the section's header; 0 if the file set none of them. */
-static int err_line_of(const load_t *ld, int e)
+static int err_line_of(const cm_config_file_t *f, int e)
 {
     int line = 0;
     for (size_t i = 0; i < sizeof ERR_KEYS / sizeof ERR_KEYS[0]; i++) {
         if (ERR_KEYS[i].e != e)
             continue;
         for (int k = 0; k < 4 && ERR_KEYS[i].keys[k]; k++) {
-            int l = key_line(ld, ERR_KEYS[i].keys[k]);
+            int l = key_line(f, ERR_KEYS[i].keys[k]);
             if (l > line)
                 line = l;
         }
     }
     if (!line)
-        line = e <= CM_E_GOAL_DIMS ? ld->table_header : ld->ctrl_header;
+        line = f->header_line[e <= CM_E_GOAL_DIMS ? 1 : 0];
     return line;
 }
 
@@ -512,48 +384,44 @@ static const char *err_key(int e)
     }
 }
 
-int cm_config_load(const char *path, cm_params_t *p, char *err, size_t err_len)
+int cm_config_file_end(cm_config_file_t *f, const char *path, int last_line, cm_params_t *p, char *err,
+                       size_t err_len)
 {
-    if (!path || !p)
-        return fail(err, err_len, "missing argument");
-    load_t ld;
-    memset(&ld, 0, sizeof ld);
-    ld.f = fopen(path, "r");
-    if (!ld.f)
-        return fail(err, err_len, "%s: cannot open: %s", path, strerror(errno));
-    struct stat st;
-    if (fstat(fileno(ld.f), &st) == 0 && S_ISDIR(st.st_mode)) {
-        fclose(ld.f);
-        return fail(err, err_len, "%s: is a directory, not a scenario file", path);
-    }
-    cm_params_t work = *p;
-    ld.p = &work;
-    int r = ini_parse_stream(reader, &ld, handler, &ld);
-    fclose(ld.f);
-    free(ld.buf);
-    ld.buf = NULL;
-    if (ld.read_errno)
-        return fail(err, err_len, "%s:%d: cannot read: %s", path, ld.line + 1, strerror(ld.read_errno));
-    if (ld.nul_line)
-        return fail(err, err_len, "%s:%d: the line holds a NUL byte (not a text file?)", path, ld.nul_line);
-    if (ld.too_long)
-        return fail(err, err_len,
-                    "%s:%d: line of %zu characters is longer than %d characters (continue a list on an "
-                    "indented line)",
-                    path, ld.too_long, ld.too_long_len, INI_MAX_LINE - 1);
-    /* the first error in the file: inih goes on past a syntax error */
-    if (ld.err_line && (r == 0 || r >= ld.err_line))
-        return fail(err, err_len, "%s:%d: %s", path, ld.err_line, ld.msg);
-    if (r != 0)
-        return fail(err, err_len, "%s:%d: INI syntax error", path, r);
-    int e = cm_params_check(&work);
+    int e = cm_params_check(&f->params);
     if (e != CM_OK) {
         /* none of its keys nor a section header on record (a continuation
          * line inih joined to a header's trailing text): the last line read,
          * so the message still starts FILE:LINE: */
-        int line = err_line_of(&ld, e);
-        return fail(err, err_len, "%s:%d: %s: %s", path, line ? line : ld.line, err_key(e), cm_strerror(e));
+        int line = err_line_of(f, e);
+        if (!line)
+            line = last_line > f->last_line ? last_line : f->last_line;
+        return config_error(err, err_len, "%s:%d: %s: %s", path, line > 0 ? line : 1, err_key(e),
+                            cm_strerror(e));
     }
-    *p = work;
+    *p = f->params;
     return 0;
+}
+
+/* cm_config_load's reader: the controller's items to the file, the
+ * simulator's skipped. */
+static int load_item(void *ctx, const cm_ini_item_t *item, char *why, size_t why_len)
+{
+    return cm_config_file_item(ctx, item->section, item->key, item->value, item->line, item->continuation,
+                               why, why_len) < 0
+               ? -1
+               : 0;
+}
+
+int cm_config_load(const char *path, cm_params_t *p, char *err, size_t err_len)
+{
+    if (!path || !p)
+        return config_error(err, err_len, "missing argument");
+    static const char *const LISTS[] = {"goal_table", NULL};
+    cm_config_file_t f;
+    cm_config_file_begin(&f, p);
+    const cm_ini_reader_t r = {KNOWN_SECTIONS, LISTS, "a scenario file", load_item, &f};
+    const int lines = cm_ini_read(path, &r, err, err_len);
+    if (lines < 0)
+        return -1;
+    return cm_config_file_end(&f, path, lines, p, err, err_len);
 }

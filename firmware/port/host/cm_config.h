@@ -23,7 +23,11 @@
  *   scope_m               L_c, row-major: speed slowest, then depth, then lateral
  *   tension_n             T_c, same order
  * Cross-key rules (axis order, counts, ranges against the limits) are checked
- * by cm_params_check at the end of cm_config_load. */
+ * by cm_params_check once the whole file is read (cm_config_file_end).
+ *
+ * A file is read once, by the host programs' one line reader (cm_ini.h):
+ * cm_config_load for the node's config, cablesim's scenario reader (whose
+ * hook hands these sections to cm_config_file_item) for a scenario. */
 #ifndef CABLEMGR_CM_CONFIG_H
 #define CABLEMGR_CM_CONFIG_H
 
@@ -36,6 +40,34 @@
  * key replaces the whole list (cm_config_load joins continuation lines). */
 int cm_config_set(cm_params_t *p, const char *section, const char *key, const char *value, char *err,
                   size_t err_len);
+
+/* A file being read item by item: each key's line, for "given twice" and for
+ * naming the line of a cross-key error. */
+#define CM_CONFIG_MAX_KEYS 24
+typedef struct {
+    cm_params_t params;               /* the keys so far, over the caller's defaults */
+    int key_line[CM_CONFIG_MAX_KEYS]; /* where each key was given, 0 = not */
+    int header_line[2];               /* the last [controller], [goal_table] header */
+    int last_line;                    /* the last line handed over */
+} cm_config_file_t;
+
+/* Starts a file over p (cm_params_default, or what the caller has). */
+void cm_config_file_begin(cm_config_file_t *f, const cm_params_t *p);
+
+/* One item of the file at its line: a section header (key NULL) or a key
+ * (continuation: an indented line continuing the key's list). Returns 0 if
+ * taken, 1 if section is not ours, -1 with "[section] key: reason" in why: a
+ * key given twice, a continuation of a single value, or what cm_config_set
+ * refuses. */
+int cm_config_file_item(cm_config_file_t *f, const char *section, const char *key, const char *value,
+                        int line, int continuation, char *why, size_t why_len);
+
+/* The file is read (last_line: its line count): 0 with the parameters in p if
+ * they pass cm_params_check, else -1 with "path:line: [section] key: reason"
+ * in err (the line of the key involved given last, else its section's
+ * header), p unchanged. */
+int cm_config_file_end(cm_config_file_t *f, const char *path, int last_line, cm_params_t *p, char *err,
+                       size_t err_len);
 
 /* Reads [controller] and [goal_table] of the INI file at path into p (which
  * should hold defaults first, cm_params_default), skipping the simulator's

@@ -1,11 +1,13 @@
 /* A scenario file: the system model, the run settings and the operator's
- * commands over time, read from an INI file with libinih. Every value is
- * range-checked; the first error stops the parse and names file, line, key
- * and reason. Keys of the sections the simulator does not own ([controller],
- * [goal_table]) are handed to a caller-supplied hook. cablesim's hook
- * (scenario_ctrl.c) accepts every one of them: cs_scenario_load_all then reads
- * the file a second time with cm_config_load, which alone decides what those
- * keys mean and reports their errors. */
+ * commands over time, read once from an INI file by the host programs' line
+ * reader (cm_ini.h, around libinih). Every value is range-checked; the first
+ * error in the file stops the parse and names file, line, key and reason.
+ * The keys and header lines of the sections the simulator does not own
+ * ([controller], [goal_table]) are handed, with their lines, to a
+ * caller-supplied hook. cablesim's hook (scenario_ctrl.c) is the controller's
+ * config reader, cm_config_file_item: it alone decides what those keys mean,
+ * and its refusal is this parse's error at that line; its cross-key rules are
+ * checked once the file is read (cs_scenario_load_all). */
 #ifndef CABLESIM_SCENARIO_H
 #define CABLESIM_SCENARIO_H
 
@@ -65,10 +67,13 @@ typedef struct {
     cs_op_event_t events[CS_SCENARIO_MAX_EVENTS];
 } cs_scenario_t;
 
-/* Keys of sections the simulator does not own: 0 ok, 1 not mine, -1 bad value
- * (reason in err). The signature of cm_config_set, minus the params. */
-typedef int (*cs_foreign_key_fn)(void *ctx, const char *section, const char *key, const char *value,
-                                 char *err, size_t err_len);
+/* An item of a section the simulator does not own, at its line: a key
+ * (continuation: an indented line continuing the key's list) or, with key
+ * NULL, the section's header line. 0 taken, 1 not mine (an unknown key), -1
+ * refused (reason in err). The signature of cm_config_file_item, minus its
+ * file. */
+typedef int (*cs_foreign_key_fn)(void *ctx, const char *section, const char *key, const char *value, int line,
+                                 int continuation, char *err, size_t err_len);
 
 /* 0 ok; -1 with "FILE:LINE: [section] key: reason" in err. foreign may be
  * NULL (then every non-simulator section is an error). */

@@ -1,6 +1,8 @@
-/* A scenario file read whole: the simulator's sections by cs_scenario_load,
- * the controller's ([controller], [goal_table]) by the firmware's own
- * cm_config_load, exactly as the controller process reads the same file. */
+/* A scenario file read whole, once: the simulator's sections by
+ * cs_scenario_load, the controller's ([controller], [goal_table]) handed by
+ * its hook to the node's own config reader (cm_config_file_item), so they
+ * mean exactly what they mean to the controller process reading the same
+ * file with cm_config_load. */
 #ifndef CABLESIM_SCENARIO_CTRL_H
 #define CABLESIM_SCENARIO_CTRL_H
 
