@@ -1,6 +1,6 @@
 # cablesim: the simulator program. Its parts (scenario parser, run log,
 # summary, loop) are a library so the tests link the same code.
-$(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c runlog.c outdir.c summary.c summary_json.c loop.c goal_check.c envelope.c))
+$(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c runlog.c outdir.c summary.c summary_json.c loop.c goal_check.c envelope.c cli.c))
 
 # The program needs the firmware core and the system library; until both are
 # in the tree only the parts above are built.

@@ -14,6 +14,7 @@
 
 #include "cablesim/scenario_ctrl.h"
 #include "cablesim/sys_parts.h"
+#include "cli.h"
 #include "cm_config.h"
 
 #define FT_M 0.3048
@@ -245,21 +246,7 @@ static void usage(FILE *f)
             CS_STEADY_MIN_SHIP_ANGLE_DEG);
 }
 
-static int bad(const char *fmt, const char *arg)
-{
-    fprintf(stderr, "cablesim envelope: ");
-    fprintf(stderr, fmt, arg);
-    fprintf(stderr, "\n(cablesim envelope --help for usage)\n");
-    return 2;
-}
-
-static int parse_num(const char *s, double *v)
-{
-    char *e;
-    errno = 0;
-    *v = strtod(s, &e);
-    return e == s || *e || errno || !isfinite(*v) ? -1 : 0;
-}
+#define PROG "cablesim envelope"
 
 static int parse_list(const char *s, double *out, int max, int *n)
 {
@@ -270,7 +257,7 @@ static int parse_list(const char *s, double *out, int max, int *n)
     *n = 0;
     char *save = NULL;
     for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-        if (*n >= max || parse_num(t, &out[*n]))
+        if (*n >= max || cs_cli_number(t, &out[*n]))
             return -1;
         if (*n > 0 && !(out[*n] > out[*n - 1]))
             return -1;
@@ -401,89 +388,124 @@ int cs_envelope_main(int argc, char **argv)
     const double dd[5] = {10, 25, 50, 75, 90};
     memcpy(depths, dd, sizeof dd);
     cs_envelope_policy_t pol = {.thrust_margin = 0.13, .min_ship_angle_deg = CS_STEADY_MIN_SHIP_ANGLE_DEG};
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+    enum {
+        O_OUT = 256,
+        O_SPEEDS,
+        O_DEPTHS,
+        O_TENSION,
+        O_TENSION_CAP,
+        O_MARGIN,
+        O_SCOPE,
+        O_STANDOFF,
+        O_MIN_ANGLE,
+        O_NO_PLOT,
+        O_HELP
+    };
+    static const struct option longopts[] = {
+        {"out", required_argument, NULL, O_OUT},
+        {"speeds", required_argument, NULL, O_SPEEDS},
+        {"depths", required_argument, NULL, O_DEPTHS},
+        {"tension", required_argument, NULL, O_TENSION},
+        {"tension-cap", required_argument, NULL, O_TENSION_CAP},
+        {"thrust-margin", required_argument, NULL, O_MARGIN},
+        {"scope", required_argument, NULL, O_SCOPE},
+        {"standoff", required_argument, NULL, O_STANDOFF},
+        {"min-ship-angle", required_argument, NULL, O_MIN_ANGLE},
+        {"no-plot", no_argument, NULL, O_NO_PLOT},
+        {"help", no_argument, NULL, O_HELP},
+        {NULL, 0, NULL, 0},
+    };
+    /* "-": operands in place (code 1); ":": a missing value is its own error */
+    opterr = 0;
+    optind = 1;
+    int c;
+    while ((c = getopt_long(argc, argv, "-:h", longopts, NULL)) != -1) {
+        const char *v = optarg;
+        double x;
+        switch (c) {
+        case 1:
+            if (scenario)
+                return cs_cli_bad(PROG, "more than one scenario given ('%s')", v);
+            scenario = v;
+            break;
+        case 'h':
+        case O_HELP:
             usage(stdout);
             return 0;
-        }
-        if (!strcmp(a, "--no-plot")) {
+        case O_NO_PLOT:
             no_plot = 1;
-            continue;
-        }
-        if (a[0] != '-') {
-            if (scenario)
-                return bad("more than one scenario given ('%s')", a);
-            scenario = a;
-            continue;
-        }
-        if (i + 1 >= argc)
-            return bad("option '%s' needs a value", a);
-        const char *v = argv[++i];
-        double x;
-        if (!strcmp(a, "--out"))
+            break;
+        case O_OUT:
             out = v;
-        else if (!strcmp(a, "--speeds")) {
+            break;
+        case O_SPEEDS:
             if (parse_list(v, speeds, 16, &ns))
-                return bad("--speeds '%s' is not a strictly increasing list of speeds in m/s", v);
-        } else if (!strcmp(a, "--depths")) {
+                return cs_cli_bad(PROG, "--speeds '%s' is not a strictly increasing list of speeds in m/s",
+                                  v);
+            break;
+        case O_DEPTHS:
             if (parse_list(v, depths, 16, &nd) || depths[0] < 0 || depths[nd - 1] > 655.35)
-                return bad("--depths '%s' is not a strictly increasing list of depths in m in [0, 655.35]",
-                           v);
-        } else if (!strcmp(a, "--tension")) {
-            if (parse_num(v, &x) || !(x > 0 && x <= 167772.15))
-                return bad("--tension '%s' is not a tension in N in (0, 167772.15]", v);
+                return cs_cli_bad(
+                    PROG, "--depths '%s' is not a strictly increasing list of depths in m in [0, 655.35]", v);
+            break;
+        case O_TENSION:
+            if (cs_cli_number(v, &x) || !(x > 0 && x <= 167772.15))
+                return cs_cli_bad(PROG, "--tension '%s' is not a tension in N in (0, 167772.15]", v);
             pol.fixed_tension = 1;
             pol.tension_n = x;
             have_tension = 1;
-        } else if (!strcmp(a, "--tension-cap")) {
-            if (parse_num(v, &x) || !(x > 0 && x <= 167772.15))
-                return bad("--tension-cap '%s' is not a tension in N in (0, 167772.15]", v);
+            break;
+        case O_TENSION_CAP:
+            if (cs_cli_number(v, &x) || !(x > 0 && x <= 167772.15))
+                return cs_cli_bad(PROG, "--tension-cap '%s' is not a tension in N in (0, 167772.15]", v);
             pol.tension_cap_n = x;
-        } else if (!strcmp(a, "--thrust-margin")) {
-            if (parse_num(v, &x) || !(x >= 0 && x <= 0.9))
-                return bad("--thrust-margin '%s' is not a fraction in [0, 0.9]", v);
+            break;
+        case O_MARGIN:
+            if (cs_cli_number(v, &x) || !(x >= 0 && x <= 0.9))
+                return cs_cli_bad(PROG, "--thrust-margin '%s' is not a fraction in [0, 0.9]", v);
             pol.thrust_margin = x;
             have_margin = 1;
-        } else if (!strcmp(a, "--scope")) {
-            if (parse_num(v, &x) || !(x > 0 && x <= 8388.607))
-                return bad("--scope '%s' is not a scope in m in (0, 8388.607]", v);
+            break;
+        case O_SCOPE:
+            if (cs_cli_number(v, &x) || !(x > 0 && x <= 8388.607))
+                return cs_cli_bad(PROG, "--scope '%s' is not a scope in m in (0, 8388.607]", v);
             pol.fixed_scope = 1;
             pol.scope_m = x;
             have_scope = 1;
-        } else if (!strcmp(a, "--standoff")) {
-            if (parse_num(v, &x) || !(x > 0 && x <= 8000))
-                return bad("--standoff '%s' is not a stand-off in m in (0, 8000]", v);
+            break;
+        case O_STANDOFF:
+            if (cs_cli_number(v, &x) || !(x > 0 && x <= 8000))
+                return cs_cli_bad(PROG, "--standoff '%s' is not a stand-off in m in (0, 8000]", v);
             pol.standoff_m = x;
             have_standoff = 1;
-        } else if (!strcmp(a, "--min-ship-angle")) {
-            if (parse_num(v, &x) || !(x > 0 && x < 90))
-                return bad("--min-ship-angle '%s' is not an angle in deg in (0, 90)", v);
+            break;
+        case O_MIN_ANGLE:
+            if (cs_cli_number(v, &x) || !(x > 0 && x < 90))
+                return cs_cli_bad(PROG, "--min-ship-angle '%s' is not an angle in deg in (0, 90)", v);
             pol.min_ship_angle_deg = x;
-        } else
-            return bad("unknown option '%s'", a);
+            break;
+        default:
+            return cs_cli_option_error(PROG, c, argv, longopts);
+        }
     }
     if (!scenario)
-        return bad("no scenario file given%s", "");
+        return cs_cli_bad(PROG, "no scenario file given");
     if (!out)
-        return bad("no output directory given (--out DIR)%s", "");
+        return cs_cli_bad(PROG, "no output directory given (--out DIR)");
     if (have_scope && have_standoff)
-        return bad("--scope and --standoff are two scope policies: give one%s", "");
+        return cs_cli_bad(PROG, "--scope and --standoff are two scope policies: give one");
     if (have_tension && !have_margin)
         pol.thrust_margin = 0.0;
     if (have_tension && pol.tension_cap_n > 0.0)
-        return bad("--tension-cap goes with the thrust-margin policy, not --tension%s", "");
+        return cs_cli_bad(PROG, "--tension-cap goes with the thrust-margin policy, not --tension");
     if (ns > CM_GOAL_MAX_AXIS || nd > CM_GOAL_MAX_AXIS || ns * nd > CM_GOAL_MAX_POINTS) {
-        fprintf(
-            stderr,
-            "cablesim envelope: %d speeds x %d depths: the controller's table holds at most %d per axis and "
-            "%d points\n",
-            ns, nd, CM_GOAL_MAX_AXIS, CM_GOAL_MAX_POINTS);
-        return 2;
+        return cs_cli_bad(
+            PROG, "%d speeds x %d depths: the controller's table holds at most %d per axis and %d points", ns,
+            nd, CM_GOAL_MAX_AXIS, CM_GOAL_MAX_POINTS);
     }
     for (int i = 0; i < ns; i++)
         if (fabs(speeds[i]) > 32.767)
-            return bad("--speeds: %s has a speed outside the sensor's +-32.767 m/s", "the list");
+            return cs_cli_bad(PROG, "--speeds: the list has a speed outside the sensor's +-32.767 m/s");
 
     static cs_scenario_t sc;
     cm_params_t params;

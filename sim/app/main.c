@@ -10,6 +10,7 @@
 #include "cablesim/loop.h"
 #include "cablesim/scenario_ctrl.h"
 #include "cablesim/summary.h"
+#include "cli.h"
 #include "transport.h"
 
 static volatile sig_atomic_t stop_signal;
@@ -61,22 +62,59 @@ static void usage(FILE *f)
                "4 summary not written (its text on stderr), 130/143 stopped by SIGINT/SIGTERM.\n");
 }
 
-static int bad_usage(const char *fmt, const char *arg)
-{
-    fprintf(stderr, "cablesim: ");
-    fprintf(stderr, fmt, arg);
-    fprintf(stderr, "\n(cablesim --help for usage)\n");
-    return 2;
-}
+#define PROG "cablesim"
 
-static int parse_double(const char *s, double *out)
+/* The long options of `cablesim run`: its own, then every transport's value
+ * flags (checked against the chosen transport once all are read). */
+enum {
+    OPT_OUT = 256,
+    OPT_FORCE,
+    OPT_STRICT,
+    OPT_EXPECT,
+    OPT_QUIET,
+    OPT_REALTIME,
+    OPT_TRANSPORT,
+    OPT_N,
+    OPT_DT,
+    OPT_INTEGRATOR,
+    OPT_DURATION,
+    OPT_HELP,
+    OPT_TRANSPORT_FLAG
+};
+#define N_RUN_OPTS 12
+#define MAX_TRANSPORT_FLAGS 32
+
+static void run_options(struct option *o, const char **flag_of)
 {
-    char *e;
-    double v = strtod(s, &e);
-    if (e == s || *e || v != v)
-        return -1;
-    *out = v;
-    return 0;
+    static const struct option own[N_RUN_OPTS] = {
+        {"out", required_argument, NULL, OPT_OUT},
+        {"force", no_argument, NULL, OPT_FORCE},
+        {"strict", no_argument, NULL, OPT_STRICT},
+        {"expect", required_argument, NULL, OPT_EXPECT},
+        {"quiet", no_argument, NULL, OPT_QUIET},
+        {"realtime", no_argument, NULL, OPT_REALTIME},
+        {"transport", required_argument, NULL, OPT_TRANSPORT},
+        {"n", required_argument, NULL, OPT_N},
+        {"dt", required_argument, NULL, OPT_DT},
+        {"integrator", required_argument, NULL, OPT_INTEGRATOR},
+        {"duration", required_argument, NULL, OPT_DURATION},
+        {"help", no_argument, NULL, OPT_HELP},
+    };
+    memcpy(o, own, sizeof own);
+    int k = N_RUN_OPTS, f = 0;
+    for (int t = 0; t < CS_N_TRANSPORTS; t++)
+        for (int j = 0; CS_TRANSPORTS[t].flags[j] && f < MAX_TRANSPORT_FLAGS; j++) {
+            const char *flag = CS_TRANSPORTS[t].flags[j];
+            int seen = 0; /* a flag two transports share is one option */
+            for (int i = 0; i < f; i++)
+                seen |= !strcmp(flag_of[i], flag);
+            if (seen)
+                continue;
+            flag_of[f] = flag;
+            o[k++] = (struct option){flag + 2, required_argument, NULL, OPT_TRANSPORT_FLAG + f};
+            f++;
+        }
+    o[k] = (struct option){NULL, 0, NULL, 0};
 }
 
 int main(int argc, char **argv)
@@ -86,11 +124,11 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc < 2)
-        return bad_usage("no command given (expected 'run' or 'envelope')%s", "");
+        return cs_cli_bad(PROG, "no command given (expected 'run' or 'envelope')");
     if (!strcmp(argv[1], "envelope"))
         return cs_envelope_main(argc - 1, argv + 1);
     if (strcmp(argv[1], "run"))
-        return bad_usage("unknown command '%s' (expected 'run' or 'envelope')", argv[1]);
+        return cs_cli_bad(PROG, "unknown command '%s' (expected 'run' or 'envelope')", argv[1]);
 
     const char *scenario_path = NULL, *out_dir = NULL, *transport_name = "inproc";
     const char *n_arg = NULL, *duration_arg = NULL, *dt_arg = NULL, *integrator_arg = NULL;
@@ -100,88 +138,87 @@ int main(int argc, char **argv)
     const char *expect = NULL;
     cs_transport_args_t targs;
     memset(&targs, 0, sizeof targs);
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+    struct option longopts[N_RUN_OPTS + MAX_TRANSPORT_FLAGS + 1];
+    const char *flag_of[MAX_TRANSPORT_FLAGS];
+    run_options(longopts, flag_of);
+    /* "-": operands in place (code 1), so "more than one scenario" names the
+     * second; ":": a missing value is told from an unknown option */
+    opterr = 0;
+    optind = 2;
+    int c;
+    while ((c = getopt_long(argc, argv, "-:h", longopts, NULL)) != -1) {
+        switch (c) {
+        case 1:
+            if (scenario_path)
+                return cs_cli_bad(PROG, "more than one scenario given ('%s')", optarg);
+            scenario_path = optarg;
+            break;
+        case 'h':
+        case OPT_HELP:
             usage(stdout);
             return 0;
-        }
-        if (!strcmp(a, "--quiet")) {
+        case OPT_QUIET:
             quiet = 1;
-            continue;
-        }
-        /* output and verdict flags */
-        if (!strcmp(a, "--force") || !strcmp(a, "--strict")) {
-            *(a[2] == 'f' ? &force : &strict) = 1;
-            continue;
-        }
-        if (!strcmp(a, "--expect")) {
-            if (i + 1 >= argc)
-                return bad_usage("option '%s' needs a value", a);
-            expect = argv[++i];
+            break;
+        case OPT_FORCE:
+            force = 1;
+            break;
+        case OPT_STRICT:
+            strict = 1;
+            break;
+        case OPT_EXPECT:
+            expect = optarg;
             if (cs_verdict_parse(expect) < 0)
-                return bad_usage("--expect '%s' is not a verdict (settled, not_settled, never_auto, "
-                                 "command_rejected, fault)",
-                                 expect);
-            continue;
-        }
-        if (!strcmp(a, "--realtime")) {
-            /* A transport option without a value (only the CAN link paces). */
+                return cs_cli_bad(PROG,
+                                  "--expect '%s' is not a verdict (settled, not_settled, never_auto, "
+                                  "command_rejected, fault)",
+                                  expect);
+            break;
+        case OPT_OUT:
+            out_dir = optarg;
+            break;
+        case OPT_TRANSPORT:
+            transport_name = optarg;
+            break;
+        case OPT_N:
+            n_arg = optarg;
+            break;
+        case OPT_DT:
+            dt_arg = optarg;
+            break;
+        case OPT_INTEGRATOR:
+            integrator_arg = optarg;
+            break;
+        case OPT_DURATION:
+            duration_arg = optarg;
+            break;
+        case OPT_REALTIME: /* a transport option without a value (only the CAN and PIL links pace) */
+        default:
+            if (c != OPT_REALTIME &&
+                (c < OPT_TRANSPORT_FLAG || c >= OPT_TRANSPORT_FLAG + MAX_TRANSPORT_FLAGS))
+                return cs_cli_option_error(PROG, c, argv, longopts);
             if (targs.n_opts >= CS_TRANSPORT_MAX_OPTS)
-                return bad_usage("too many transport options at '%s'", a);
-            targs.opt_name[targs.n_opts] = a;
-            targs.opt_value[targs.n_opts++] = "1";
-            continue;
+                return cs_cli_bad(PROG, "too many transport options at '%s'", argv[optind - 1]);
+            targs.opt_name[targs.n_opts] = c == OPT_REALTIME ? "--realtime" : flag_of[c - OPT_TRANSPORT_FLAG];
+            targs.opt_value[targs.n_opts++] = c == OPT_REALTIME ? "1" : optarg;
+            break;
         }
-        if (a[0] != '-') {
-            if (scenario_path)
-                return bad_usage("more than one scenario given ('%s')", a);
-            scenario_path = a;
-            continue;
-        }
-        const char **slot = NULL;
-        if (!strcmp(a, "--out"))
-            slot = &out_dir;
-        else if (!strcmp(a, "--transport"))
-            slot = &transport_name;
-        else if (!strcmp(a, "--n"))
-            slot = &n_arg;
-        else if (!strcmp(a, "--duration"))
-            slot = &duration_arg;
-        else if (!strcmp(a, "--dt"))
-            slot = &dt_arg;
-        else if (!strcmp(a, "--integrator"))
-            slot = &integrator_arg;
-        else {
-            int known = 0;
-            for (int t = 0; t < CS_N_TRANSPORTS && !known; t++)
-                for (int j = 0; CS_TRANSPORTS[t].flags[j]; j++)
-                    known |= !strcmp(CS_TRANSPORTS[t].flags[j], a);
-            if (!known)
-                return bad_usage("unknown option '%s'", a);
-            if (targs.n_opts >= CS_TRANSPORT_MAX_OPTS)
-                return bad_usage("too many transport options at '%s'", a);
-            targs.opt_name[targs.n_opts] = a;
-            slot = &targs.opt_value[targs.n_opts++];
-        }
-        if (i + 1 >= argc)
-            return bad_usage("option '%s' needs a value", a);
-        *slot = argv[++i];
     }
     if (!scenario_path)
-        return bad_usage("no scenario file given%s", "");
+        return cs_cli_bad(PROG, "no scenario file given");
     if (!out_dir)
-        return bad_usage("no output directory given (--out DIR)%s", "");
+        return cs_cli_bad(PROG, "no output directory given (--out DIR)");
     const cs_transport_t *tr = cs_transport_find(transport_name);
     if (!tr)
-        return bad_usage("unknown transport '%s'", transport_name);
+        return cs_cli_bad(PROG, "unknown transport '%s'", transport_name);
     for (int i = 0; i < targs.n_opts; i++) {
         int ok = !strcmp(targs.opt_name[i], "--realtime") &&
                  (!strcmp(tr->name, "can") || !strcmp(tr->name, "pil"));
         for (int j = 0; tr->flags[j]; j++)
             ok |= !strcmp(tr->flags[j], targs.opt_name[i]);
         if (!ok)
-            return bad_usage("option '%s' does not apply to this transport", targs.opt_name[i]);
+            return cs_cli_bad(PROG, "option '%s' does not apply to --transport %s", targs.opt_name[i],
+                              tr->name);
     }
 
     static cs_scenario_t sc;
@@ -194,29 +231,27 @@ int main(int argc, char **argv)
     double v;
     if (n_arg) {
         /* range first: converting an out-of-range double to int is undefined */
-        if (parse_double(n_arg, &v) || !(v >= 1 && v <= 1000) || v != (int)v)
-            return bad_usage("--n '%s' is not an integer in 1..1000", n_arg);
+        if (cs_cli_number(n_arg, &v) || !(v >= 1 && v <= 1000) || v != (int)v)
+            return cs_cli_bad(PROG, "--n '%s' is not an integer in 1..1000", n_arg);
         sc.model.cable.n = (int)v;
     }
     if (dt_arg) {
         char dterr[200];
-        if (parse_double(dt_arg, &v))
-            return bad_usage("--dt '%s' is not a time in s", dt_arg);
-        if (cs_system_dt_check(v, &sc.model.dt_s, dterr, sizeof dterr) != 0) {
-            fprintf(stderr, "cablesim: --dt: %s\n(cablesim --help for usage)\n", dterr);
-            return 2;
-        }
+        if (cs_cli_number(dt_arg, &v))
+            return cs_cli_bad(PROG, "--dt '%s' is not a time in s", dt_arg);
+        if (cs_system_dt_check(v, &sc.model.dt_s, dterr, sizeof dterr) != 0)
+            return cs_cli_bad(PROG, "--dt: %s", dterr);
     }
     if (integrator_arg) {
         int ig = cs_integrator_from_name(integrator_arg);
         if (ig < 0)
-            return bad_usage("--integrator '%s' is not one of extrapolated, semi-implicit, rk4",
-                             integrator_arg);
+            return cs_cli_bad(PROG, "--integrator '%s' is not one of extrapolated, semi-implicit, rk4",
+                              integrator_arg);
         sc.model.integrator = ig;
     }
     if (duration_arg) {
-        if (parse_double(duration_arg, &v) || !(v > 0 && v <= 1e6))
-            return bad_usage("--duration '%s' is not a time in s in (0, 1e6]", duration_arg);
+        if (cs_cli_number(duration_arg, &v) || !(v > 0 && v <= 1e6))
+            return cs_cli_bad(PROG, "--duration '%s' is not a time in s in (0, 1e6]", duration_arg);
         sc.duration_s = v;
     }
     /* goals the controller will reject: warnings, errors under --strict */

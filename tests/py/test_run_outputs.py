@@ -275,3 +275,25 @@ def test_commands_cut_off_by_duration_are_counted(tmp_path):
     assert r.returncode == 0, r.stderr
     text, js = summary(tmp_path / "o")
     assert js["commands_unused"] == 1 and "1 [commands] line(s) after the end of the run were not used" in text
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--out"], "option '--out' needs a value"),
+    (["--out", "O", "--frob"], "unknown option '--frob'"),
+    (["--out", "O", "--lcm"], "option '--lcm' is ambiguous (--lcm-url, --lcm-timeout-ms, --lcm-silence-ms, "
+                              "--lcm-rtt-out)"),
+    (["--out", "O", "--quiet=1"], "option '--quiet' takes no value ('--quiet=1')"),
+    (["--out", "O", "--lcm-url", "udpm://239.255.76.67:7667"], "option '--lcm-url' does not apply to "
+                                                               "--transport inproc"),
+    (["--out", "O", "--n", "0"], "--n '0' is not an integer in 1..1000"),
+    (["--out", "O", "--duration", "inf"], "--duration 'inf' is not a time in s in (0, 1e6]"),
+    ([str(DEPLOY), "--out", "O"], f"more than one scenario given ('{DEPLOY}')"),
+])
+def test_command_line_errors(tmp_path, args, message):
+    """getopt_long's cases, each with its own message and exit 2, before the
+    scenario is read or anything is written."""
+    args = [str(tmp_path / "o") if a == "O" else a for a in args]
+    r = cablesim(DEPLOY, *args)
+    assert r.returncode == 2, r.stderr
+    assert r.stderr == f"cablesim: {message}\n(cablesim --help for usage)\n", r.stderr
+    assert not (tmp_path / "o").exists()
