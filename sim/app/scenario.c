@@ -126,17 +126,19 @@ typedef struct {
     char msg[512]; /* the first error, without FILE:LINE: */
 } parse_t;
 
-static int fail(parse_t *p, const char *section, const char *key, const char *fmt, ...);
+static int parse_error(parse_t *p, const char *section, const char *key, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
 static int in_list(const char *s, const char *const *list, size_t n);
 
 /* The scenario parser's one error convention: the first error of the file,
  * "[section] key: reason" (or the reason alone when key is ""), kept with the
- * line p->line for the FILE:LINE: prefix; returns 0, the value every parse
- * function here returns on an error (1 = taken). Later errors are dropped. */
-static int fail(parse_t *p, const char *section, const char *key, const char *fmt, ...)
+ * line p->line for the FILE:LINE: prefix; returns -1, the value every parse
+ * function here returns on an error (0 = taken), as the line reader's
+ * cm_ini_fn and the host code do. Later errors are dropped. */
+static int parse_error(parse_t *p, const char *section, const char *key, const char *fmt, ...)
 {
     if (p->failed)
-        return 0;
+        return -1;
     p->failed = 1;
     int k = key[0] ? snprintf(p->msg, sizeof p->msg, "[%s] %s: ", section, key) : 0;
     if (k >= 0 && (size_t)k < sizeof p->msg) {
@@ -145,7 +147,7 @@ static int fail(parse_t *p, const char *section, const char *key, const char *fm
         vsnprintf(p->msg + k, sizeof p->msg - (size_t)k, fmt, ap);
         va_end(ap);
     }
-    return 0;
+    return -1;
 }
 
 /* strtod that rejects empty input, trailing garbage, NaN and infinities. */
@@ -171,9 +173,9 @@ static int parse_number(const char *s, double *out, const char **end)
 static int check_range(parse_t *p, const key_spec_t *k, double v)
 {
     if ((k->min_open ? v <= k->min : v < k->min) || v > k->max)
-        return fail(p, k->section, k->key, "%.9g is out of range %s%.9g, %.9g]", v, k->min_open ? "(" : "[",
-                    k->min, k->max);
-    return 1;
+        return parse_error(p, k->section, k->key, "%.9g is out of range %s%.9g, %.9g]", v,
+                           k->min_open ? "(" : "[", k->min, k->max);
+    return 0;
 }
 
 static void set_int(unsigned char *base, int v)
@@ -204,13 +206,13 @@ static int set_named(parse_t *p, const key_spec_t *k, unsigned char *base, const
     for (const named_t *n = names; n->name; n++) {
         if (!strcmp(value, n->name)) {
             set_int(base, n->value);
-            return 1;
+            return 0;
         }
         int w = snprintf(list + len, sizeof list - len, "%s%s", len ? ", " : "", n->name);
         if (w > 0 && (size_t)w < sizeof list - len)
             len += (size_t)w;
     }
-    return fail(p, k->section, k->key, "'%s' is not one of %s", value, list);
+    return parse_error(p, k->section, k->key, "'%s' is not one of %s", value, list);
 }
 
 static int set_key(parse_t *p, const key_spec_t *k, const char *value)
@@ -220,44 +222,44 @@ static int set_key(parse_t *p, const key_spec_t *k, const char *value)
     switch (k->type) {
     case K_DOUBLE:
         if (parse_number(value, &v, NULL))
-            return fail(p, k->section, k->key, "'%s' is not a number", value);
-        if (!check_range(p, k, v))
-            return 0;
+            return parse_error(p, k->section, k->key, "'%s' is not a number", value);
+        if (check_range(p, k, v) < 0)
+            return -1;
         memcpy(base, &v, sizeof v);
-        return 1;
+        return 0;
     case K_INT:
         if (parse_number(value, &v, NULL) || v != floor(v))
-            return fail(p, k->section, k->key, "'%s' is not an integer", value);
-        if (!check_range(p, k, v))
-            return 0;
+            return parse_error(p, k->section, k->key, "'%s' is not an integer", value);
+        if (check_range(p, k, v) < 0)
+            return -1;
         int iv = (int)v;
         memcpy(base, &iv, sizeof iv);
-        return 1;
+        return 0;
     case K_VEC3: {
         const char *s = value;
         double out[3];
         for (int i = 0; i < 3; i++) {
             const char *e;
             if (parse_number(s, &v, &e))
-                return fail(p, k->section, k->key, "'%s' is not three numbers", value);
-            if (!check_range(p, k, v))
-                return 0;
+                return parse_error(p, k->section, k->key, "'%s' is not three numbers", value);
+            if (check_range(p, k, v) < 0)
+                return -1;
             out[i] = v;
             s = e;
         }
         while (isspace((unsigned char)*s))
             s++;
         if (*s)
-            return fail(p, k->section, k->key, "'%s' is not three numbers", value);
+            return parse_error(p, k->section, k->key, "'%s' is not three numbers", value);
         memcpy(base, out, sizeof out);
-        return 1;
+        return 0;
     }
     case K_INITIAL:
     case K_SOLVER:
     case K_INTEGRATOR:
         return set_named(p, k, base, NAMES_OF_TYPE[k->type], value);
     }
-    return 0;
+    return -1;
 }
 
 /* [current] point = <depth_m> <vx_mps> <vy_mps> <vz_mps>, depths increasing. */
@@ -265,31 +267,33 @@ static int add_current_point(parse_t *p, const char *value)
 {
     cs_current_model_t *c = &p->sc->model.current;
     if (c->n_points >= 16)
-        return fail(p, "current", "point", "more than 16 points");
+        return parse_error(p, "current", "point", "more than 16 points");
     double v[4];
     const char *s = value;
     for (int i = 0; i < 4; i++) {
         const char *e;
         if (parse_number(s, &v[i], &e))
-            return fail(p, "current", "point", "'%s' is not <depth_m> <vx_mps> <vy_mps> <vz_mps>", value);
+            return parse_error(p, "current", "point", "'%s' is not <depth_m> <vx_mps> <vy_mps> <vz_mps>",
+                               value);
         s = e;
     }
     while (isspace((unsigned char)*s))
         s++;
     if (*s)
-        return fail(p, "current", "point", "'%s' is not <depth_m> <vx_mps> <vy_mps> <vz_mps>", value);
+        return parse_error(p, "current", "point", "'%s' is not <depth_m> <vx_mps> <vy_mps> <vz_mps>", value);
     if (v[0] < 0 || v[0] > 1e4)
-        return fail(p, "current", "point", "depth %.9g is out of range [0, 10000]", v[0]);
+        return parse_error(p, "current", "point", "depth %.9g is out of range [0, 10000]", v[0]);
     if (c->n_points > 0 && v[0] <= c->depth_m[c->n_points - 1])
-        return fail(p, "current", "point", "depth %.9g is not greater than the previous point's", v[0]);
+        return parse_error(p, "current", "point", "depth %.9g is not greater than the previous point's",
+                           v[0]);
     for (int i = 1; i < 4; i++)
         if (fabs(v[i]) > 10)
-            return fail(p, "current", "point", "velocity %.9g is out of range [-10, 10]", v[i]);
+            return parse_error(p, "current", "point", "velocity %.9g is out of range [-10, 10]", v[i]);
     c->depth_m[c->n_points] = v[0];
     for (int i = 0; i < 3; i++)
         c->vel_mps[c->n_points][i] = v[i + 1];
     c->n_points++;
-    return 1;
+    return 0;
 }
 
 /* [commands]: one row per command an "at" line can give. Adding a command is
@@ -350,11 +354,12 @@ static int cmd_number(parse_t *p, const cmd_spec_t *c, cs_op_event_t *ev, const 
 {
     double v;
     if (parse_number(val, &v, NULL))
-        return fail(p, "commands", "at", "%s='%s' is not a number", c->name, val);
+        return parse_error(p, "commands", "at", "%s='%s' is not a number", c->name, val);
     if (v < c->lo || v > c->hi)
-        return fail(p, "commands", "at", "%s=%.9g is out of range [%.9g, %.9g]", c->name, v, c->lo, c->hi);
+        return parse_error(p, "commands", "at", "%s=%.9g is out of range [%.9g, %.9g]", c->name, v, c->lo,
+                           c->hi);
     memcpy((unsigned char *)ev + c->field, &v, sizeof v);
-    return 1;
+    return 0;
 }
 
 /* One assignment of a [commands] line. */
@@ -367,7 +372,7 @@ static int cmd_assign(parse_t *p, cs_op_event_t *ev, const char *name, const cha
     if (!c) {
         char names[256];
         join_names(NULL, names, sizeof names);
-        return fail(p, "commands", "at", "unknown command '%s' (%s)", name, names);
+        return parse_error(p, "commands", "at", "unknown command '%s' (%s)", name, names);
     }
     switch (c->kind) {
     case CMD_WORD:
@@ -375,26 +380,26 @@ static int cmd_assign(parse_t *p, cs_op_event_t *ev, const char *name, const cha
             if (!strcmp(val, c->words[i])) {
                 ev->have |= c->have;
                 set_field_int(ev, c->field, i);
-                return 1;
+                return 0;
             }
         char words[128];
         join_names(c->words, words, sizeof words);
-        return fail(p, "commands", "at", "%s='%s' is not one of %s", c->name, val, words);
+        return parse_error(p, "commands", "at", "%s='%s' is not one of %s", c->name, val, words);
     case CMD_GOAL:
         ev->have |= c->have;
         set_field_int(ev, c->override_field, strcmp(val, "table") != 0);
-        return strcmp(val, "table") ? cmd_number(p, c, ev, val) : 1;
+        return strcmp(val, "table") ? cmd_number(p, c, ev, val) : 0;
     case CMD_NUMBER:
         ev->have |= c->have;
         return cmd_number(p, c, ev, val);
     case CMD_ONCE:
         if (strcmp(val, "1"))
-            return fail(p, "commands", "at", "%s='%s': only 1 is meaningful", c->name, val);
+            return parse_error(p, "commands", "at", "%s='%s': only 1 is meaningful", c->name, val);
         ev->have |= c->have;
         set_field_int(ev, c->field, 1);
-        return 1;
+        return 0;
     }
-    return 0;
+    return -1;
 }
 
 size_t cs_op_event_format(const cs_op_event_t *ev, unsigned mask, char *buf, size_t len)
@@ -447,37 +452,37 @@ size_t cs_op_event_format(const cs_op_event_t *ev, unsigned mask, char *buf, siz
 static int add_command(parse_t *p, const char *key, const char *value)
 {
     if (strcmp(key, "at"))
-        return fail(p, "commands", key, "unknown key (each line is 'at = <t_s> name=value ...')");
+        return parse_error(p, "commands", key, "unknown key (each line is 'at = <t_s> name=value ...')");
     cs_scenario_t *sc = p->sc;
     if (sc->n_events >= CS_SCENARIO_MAX_EVENTS)
-        return fail(p, "commands", "at", "more than %d command lines", CS_SCENARIO_MAX_EVENTS);
+        return parse_error(p, "commands", "at", "more than %d command lines", CS_SCENARIO_MAX_EVENTS);
     cs_op_event_t *ev = &sc->events[sc->n_events];
     memset(ev, 0, sizeof *ev);
     ev->line = p->line;
     char buf[256];
     if (strlen(value) >= sizeof buf)
-        return fail(p, "commands", "at", "line too long");
+        return parse_error(p, "commands", "at", "line too long");
     strcpy(buf, value);
     char *save = NULL;
     char *tok = strtok_r(buf, " \t", &save);
     if (!tok || parse_number(tok, &ev->t_s, NULL) || ev->t_s < 0 || ev->t_s > 1e6)
-        return fail(p, "commands", "at", "'%s' does not start with a time in s in [0, 1e6]", value);
+        return parse_error(p, "commands", "at", "'%s' does not start with a time in s in [0, 1e6]", value);
     if (sc->n_events > 0 && ev->t_s < sc->events[sc->n_events - 1].t_s)
-        return fail(p, "commands", "at", "time %.9g s is before the previous line's", ev->t_s);
+        return parse_error(p, "commands", "at", "time %.9g s is before the previous line's", ev->t_s);
     int n = 0;
     while ((tok = strtok_r(NULL, " \t", &save))) {
         char *eq = strchr(tok, '=');
         if (!eq || eq == tok || !eq[1])
-            return fail(p, "commands", "at", "'%s' is not name=value", tok);
+            return parse_error(p, "commands", "at", "'%s' is not name=value", tok);
         *eq = '\0';
-        if (!cmd_assign(p, ev, tok, eq + 1))
-            return 0;
+        if (cmd_assign(p, ev, tok, eq + 1) < 0)
+            return -1;
         n++;
     }
     if (n == 0)
-        return fail(p, "commands", "at", "'%s' changes nothing", value);
+        return parse_error(p, "commands", "at", "'%s' changes nothing", value);
     sc->n_events++;
-    return 1;
+    return 0;
 }
 
 static int in_list(const char *s, const char *const *list, size_t n)
@@ -493,22 +498,39 @@ static int in_list(const char *s, const char *const *list, size_t n)
 static int foreign_item(parse_t *p, const cm_ini_item_t *it)
 {
     if (!p->foreign)
-        return it->key ? fail(p, it->section, it->key, "controller sections are not read by this program")
-                       : 1;
+        return it->key
+                   ? parse_error(p, it->section, it->key, "controller sections are not read by this program")
+                   : 0;
     char why[512] = "";
     int r = p->foreign(p->foreign_ctx, it->section, it->key, it->value, it->line, it->continuation, why,
                        sizeof why);
-    if (r == 0 || !it->key)
-        return r == 0 ? 1 : fail(p, it->section, "", "%s", why[0] ? why : "refused");
+    if (r == 0)
+        return 0;
+    if (!it->key)
+        return parse_error(p, it->section, "", "%s", why[0] ? why : "refused");
     if (r == 1)
-        return fail(p, it->section, it->key, "unknown key");
+        return parse_error(p, it->section, it->key, "unknown key");
     /* the hook's message may already start with "[section] key: " */
     const char *reason = why[0] ? why : "bad value";
     char prefix[160];
     snprintf(prefix, sizeof prefix, "[%s] %s: ", it->section, it->key);
     if (!strncmp(reason, prefix, strlen(prefix)))
         reason += strlen(prefix);
-    return fail(p, it->section, it->key, "%s", reason);
+    return parse_error(p, it->section, it->key, "%s", reason);
+}
+
+/* A key of the simulator's tables. */
+static int own_key(parse_t *p, const char *section, const char *key, const char *value)
+{
+    size_t i = 0;
+    while (i < N_KEYS && (strcmp(KEYS[i].section, section) || strcmp(KEYS[i].key, key)))
+        i++;
+    if (i == N_KEYS)
+        return parse_error(p, section, key, "unknown key");
+    if (p->seen[i])
+        return parse_error(p, section, key, "given twice (first at line %d)", p->seen[i]);
+    p->seen[i] = p->line;
+    return set_key(p, &KEYS[i], value);
 }
 
 /* One item from the line reader (cm_ini_fn): 0 taken, -1 with the error. */
@@ -518,35 +540,25 @@ static int handler(void *user, const cm_ini_item_t *it, char *why, size_t why_le
     p->line = it->line;
     const char *section = it->section, *key = it->key;
     int own = in_list(section, OWN_SECTIONS, sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]);
-    int ok;
+    int rc = 0;
     if (own < 0)
-        ok = foreign_item(p, it); /* the reader passes only the sections it was given */
+        rc = foreign_item(p, it); /* the reader passes only the sections it was given */
     else if ((p->section_line[own] = it->line), !key)
-        ok = 1;
+        rc = 0;
     else if (it->continuation)
-        ok = fail(p, section, key,
-                  "an indented line continues this key's value, and only [goal_table] lists continue "
-                  "(remove the indentation)");
+        rc = parse_error(p, section, key,
+                         "an indented line continues this key's value, and only [goal_table] lists continue "
+                         "(remove the indentation)");
     else if (!strcmp(section, "current"))
-        ok = strcmp(key, "point")
-                 ? fail(p, section, key, "unknown key (each line is 'point = <depth_m> <vx> <vy> <vz>')")
+        rc = strcmp(key, "point")
+                 ? parse_error(p, section, key,
+                               "unknown key (each line is 'point = <depth_m> <vx> <vy> <vz>')")
                  : add_current_point(p, it->value);
     else if (!strcmp(section, "commands"))
-        ok = add_command(p, key, it->value);
-    else {
-        size_t i = 0;
-        while (i < N_KEYS && (strcmp(KEYS[i].section, section) || strcmp(KEYS[i].key, key)))
-            i++;
-        if (i == N_KEYS)
-            ok = fail(p, section, key, "unknown key");
-        else if (p->seen[i])
-            ok = fail(p, section, key, "given twice (first at line %d)", p->seen[i]);
-        else {
-            p->seen[i] = it->line;
-            ok = set_key(p, &KEYS[i], it->value);
-        }
-    }
-    if (ok)
+        rc = add_command(p, key, it->value);
+    else
+        rc = own_key(p, section, key, it->value);
+    if (rc == 0)
         return 0;
     snprintf(why, why_len, "%s", p->msg);
     return -1;
@@ -579,24 +591,24 @@ static int check_whole(parse_t *p)
             int own = in_list(KEYS[i].section, OWN_SECTIONS, sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]);
             if (p->section_line[own]) {
                 p->line = p->section_line[own];
-                return fail(p, KEYS[i].section, KEYS[i].key, "missing required key");
+                return parse_error(p, KEYS[i].section, KEYS[i].key, "missing required key");
             }
             /* no such section: named at the end of the file, where it would go */
-            return fail(p, KEYS[i].section, KEYS[i].key,
-                        "missing required key (the file has no [%s] section)", KEYS[i].section);
+            return parse_error(p, KEYS[i].section, KEYS[i].key,
+                               "missing required key (the file has no [%s] section)", KEYS[i].section);
         }
     }
     /* within its bounds, and the control period a whole number of steps */
     p->line = p->seen[key_index("dt_s")];
     char dterr[200];
     if (cs_system_dt_check(sc->model.dt_s, &sc->model.dt_s, dterr, sizeof dterr) != 0)
-        return fail(p, "run", "dt_s", "%s", dterr);
+        return parse_error(p, "run", "dt_s", "%s", dterr);
     double snaps = sc->snapshot_interval_s / 0.1;
     if (p->seen[key_index("snapshot_interval_s")])
         p->line = p->seen[key_index("snapshot_interval_s")];
     if (fabs(snaps - floor(snaps + 0.5)) > 1e-9 * snaps)
-        return fail(p, "run", "snapshot_interval_s", "%.9g s is not a multiple of the 0.1 s control period",
-                    sc->snapshot_interval_s);
+        return parse_error(p, "run", "snapshot_interval_s",
+                           "%.9g s is not a multiple of the 0.1 s control period", sc->snapshot_interval_s);
     int run = 0;
     const int initial_line = p->seen[key_index("initial")];
     if (sc->initial == CS_INITIAL_STRAIGHT) {
@@ -604,30 +616,31 @@ static int check_whole(parse_t *p)
         double *d = sc->initial_dir;
         if (!p->seen[i] || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < 1e-12) {
             p->line = p->seen[i] ? p->seen[i] : initial_line;
-            return fail(p, "run", "initial_dir",
-                        "a straight start (initial = straight, line %d) needs a nonzero direction",
-                        initial_line);
+            return parse_error(p, "run", "initial_dir",
+                               "a straight start (initial = straight, line %d) needs a nonzero direction",
+                               initial_line);
         }
     } else {
         size_t i = key_index("initial_tension_n");
         if (!p->seen[i]) {
             p->line = p->section_line[run] ? p->section_line[run] : p->line;
-            return fail(p, "run", "initial_tension_n",
-                        "a steady start (initial = steady, line %d) needs the tension it is relaxed for",
-                        initial_line);
+            return parse_error(
+                p, "run", "initial_tension_n",
+                "a steady start (initial = steady, line %d) needs the tension it is relaxed for",
+                initial_line);
         }
     }
     /* a command after the end of the run would silently never act */
     for (int i = 0; i < sc->n_events; i++)
         if (sc->events[i].t_s > sc->duration_s + 1e-9) {
             p->line = sc->events[i].line;
-            return fail(
+            return parse_error(
                 p, "commands", "at",
                 "time %.9g s is after the end of the run ([run] duration_s = %.9g s, line %d): the command "
                 "would never be given",
                 sc->events[i].t_s, sc->duration_s, p->seen[key_index("duration_s")]);
         }
-    return 1;
+    return 0;
 }
 
 int cs_scenario_load(const char *path, cs_scenario_t *sc, cs_foreign_key_fn foreign, void *foreign_ctx,
@@ -650,7 +663,7 @@ int cs_scenario_load(const char *path, cs_scenario_t *sc, cs_foreign_key_fn fore
         return -1;
     }
     p.line = lines; /* a rule that names no key is reported at the end of the file */
-    if (!check_whole(&p)) {
+    if (check_whole(&p) < 0) {
         snprintf(err, err_len, "%s:%d: %s", path, p.line, p.msg);
         return -1;
     }

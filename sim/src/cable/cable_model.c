@@ -9,7 +9,9 @@
 
 const double cs__tow_frame[3][3] = {{0.0, -1.0, 0.0}, {-1.0, 0.0, 0.0}, {0.0, 0.0, -1.0}};
 
-static int fail(char *err, size_t err_len, const char *field, const char *why)
+/* The cable layer's one error convention: "cable model: FIELD WHY" into err
+ * (err may be NULL or err_len 0: none wanted), and -1. */
+static int model_error(char *err, size_t err_len, const char *field, const char *why)
 {
     if (err && err_len)
         snprintf(err, err_len, "cable model: %s %s", field, why);
@@ -53,9 +55,9 @@ double *cs__block_alloc(double **const slots[], const size_t lens[], size_t coun
 int cs_cable_model_check(const cs_cable_model_t *m, char *err, size_t err_len)
 {
     if (!m)
-        return fail(err, err_len, "model", "is NULL");
+        return model_error(err, err_len, "model", "is NULL");
     if (m->n < 1 || m->n > 1000)
-        return fail(err, err_len, "n", "must be 1..1000");
+        return model_error(err, err_len, "n", "must be 1..1000");
     struct {
         const char *name;
         double v;
@@ -73,12 +75,12 @@ int cs_cable_model_check(const cs_cable_model_t *m, char *err, size_t err_len)
     };
     for (size_t i = 0; i < sizeof f / sizeof f[0]; i++) {
         if (!isfinite(f[i].v))
-            return fail(err, err_len, f[i].name, "must be finite");
+            return model_error(err, err_len, f[i].name, "must be finite");
         if (f[i].positive ? !(f[i].v > 0.0) : !(f[i].v >= 0.0))
-            return fail(err, err_len, f[i].name, f[i].positive ? "must be > 0" : "must be >= 0");
+            return model_error(err, err_len, f[i].name, f[i].positive ? "must be > 0" : "must be >= 0");
     }
     if (m->flags & ~CS_CABLE_FLAGS_ALL)
-        return fail(err, err_len, "flags", "has unknown bits");
+        return model_error(err, err_len, "flags", "has unknown bits");
     return 0;
 }
 

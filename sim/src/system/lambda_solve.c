@@ -61,7 +61,9 @@ static void residual(const double G[3], const double H[9], const double kterm[3]
         F[i] = G[i] + H[3 * i] * l[0] + H[3 * i + 1] * l[1] + H[3 * i + 2] * l[2] - a[i] + kterm[i];
 }
 
-static int fail(cs_lambda_result_t *res, const char *why)
+/* The lambda solve gave up: res says so and why (a static string); -1, its
+ * functions' failure value (the system layer's messages are set_err's). */
+static int not_converged(cs_lambda_result_t *res, const char *why)
 {
     res->converged = 0;
     res->why = why;
@@ -80,10 +82,10 @@ static int solve_newton(const cs_constraint_model_t *c, const double G[3], const
         for (int i = 0; i < 3; i++)
             J[4 * i] -= da[i];
         if (cs_solve3(J, F, d) != 0)
-            return fail(res, "singular");
+            return not_converged(res, "singular");
         double dn = norm3(d);
         if (!isfinite(dn))
-            return fail(res, "non-finite");
+            return not_converged(res, "non-finite");
         /* |J^-1 F| is the force by which lambda misses the solution of the
          * local linear model: the convergence measure in newtons. */
         res->residual_n = dn;
@@ -121,7 +123,7 @@ static int solve_newton(const cs_constraint_model_t *c, const double G[3], const
         memcpy(da, dan, sizeof dan);
         memcpy(F, Fn, sizeof Fn);
     }
-    return fail(res, "max_iter");
+    return not_converged(res, "max_iter");
 }
 
 static int solve_eq33(const cs_constraint_model_t *c, const double G[3], const double H[9],
@@ -137,13 +139,13 @@ static int solve_eq33(const cs_constraint_model_t *c, const double G[3], const d
         for (int i = 0; i < 3; i++)
             b[i] = a[i] - G[i] - kterm[i];
         if (cs_solve3(H, b, ln) != 0)
-            return fail(res, "singular");
+            return not_converged(res, "singular");
         res->iterations++;
         double step[3] = {ln[0] - l[0], ln[1] - l[1], ln[2] - l[2]};
         double sn = norm3(step);
         memcpy(l, ln, sizeof ln);
         if (!isfinite(sn))
-            return fail(res, "non-finite");
+            return not_converged(res, "non-finite");
         res->residual_n = sn;
         if (sn <= c->tol_n) {
             res->converged = 1;
@@ -152,9 +154,9 @@ static int solve_eq33(const cs_constraint_model_t *c, const double G[3], const d
         }
         /* A tip force of a million tonnes is no tension any cable carries. */
         if (norm3(l) > 1e10)
-            return fail(res, "diverged");
+            return not_converged(res, "diverged");
     }
-    return fail(res, "max_iter");
+    return not_converged(res, "max_iter");
 }
 
 int cs_lambda_solve(const cs_constraint_model_t *c, const double G[3], const double H[9],

@@ -63,7 +63,9 @@ struct cs_system {
 int cs__system_eval_here(cs_system_t *s);
 void cs__system_current_at(void *ctx, const double pos[3], double t_s, double vel[3]);
 
-/* A message into err (err may be NULL or len 0: none wanted). */
+/* The system layer's error convention: a message into err (err may be NULL
+ * or len 0: none wanted) with set_err, and -1 returned by the caller;
+ * system.c's CHECK(cond, ...) is the two in one. */
 static inline void set_err(char *err, size_t len, const char *fmt, ...)
 {
     if (!err || !len)
