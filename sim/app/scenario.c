@@ -14,7 +14,7 @@
 #include <strings.h>
 
 #include "cablemgr/cm_io.h"
-#include "cm_ini.h"
+#include "cmhost/cm_ini.h"
 
 enum key_type { K_DOUBLE, K_INT, K_VEC3, K_INITIAL, K_SOLVER, K_INTEGRATOR };
 

@@ -3,7 +3,7 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "cm_config.h"
+#include "cmhost/cm_config.h"
 
 /* The hook: the controller's sections to its config reader. */
 static int controller_item(void *ctx, const char *section, const char *key, const char *value, int line,

@@ -1,7 +1,7 @@
 /* INI configuration of the controller (host only). */
-#include "cm_config.h"
+#include "cmhost/cm_config.h"
 
-#include "cm_ini.h"
+#include "cmhost/cm_ini.h"
 
 #include <math.h>
 #include <stdarg.h>

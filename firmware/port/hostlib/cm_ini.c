@@ -1,5 +1,5 @@
 /* The host programs' INI line reader around libinih (cm_ini.h). */
-#include "cm_ini.h"
+#include "cmhost/cm_ini.h"
 
 #include <ctype.h>
 #include <errno.h>
