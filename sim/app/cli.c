@@ -20,12 +20,9 @@ int cs_cli_bad(const char *prog, const char *fmt, ...)
 
 int cs_cli_option_error(const char *prog, int c, char *const argv[], const struct option *longopts)
 {
-    if (optopt > 0 && optopt < 256) /* a short option */
-        return c == ':' ? cs_cli_bad(prog, "option '-%c' needs a value", optopt)
-                        : cs_cli_bad(prog, "unknown option '-%c'", optopt);
     const char *arg = argv[optind - 1];
-    if (strncmp(arg, "--", 2) != 0)
-        return cs_cli_bad(prog, "unknown option '%s'", arg);
+    if (strncmp(arg, "--", 2) != 0) /* a short option: optopt, arg may be its cluster */
+        return cs_cli_bad(prog, "unknown option '-%c'", optopt > 0 && optopt < 256 ? optopt : '?');
     const char *name = arg + 2;
     const size_t len = strcspn(name, "=");
     /* the long options this one names exactly or abbreviates */
@@ -52,6 +49,45 @@ int cs_cli_option_error(const char *prog, int c, char *const argv[], const struc
     if (c == ':' || match->has_arg == required_argument)
         return cs_cli_bad(prog, "option '--%s' needs a value", match->name);
     return cs_cli_bad(prog, "option '--%s' takes no value ('%s')", match->name, arg);
+}
+
+void cs_cli_begin(cs_cli_t *cli, int first)
+{
+    cli->operand = cli->out = NULL;
+    cli->status = 0;
+    opterr = 0;
+    optind = first;
+}
+
+int cs_cli_next(cs_cli_t *cli, int argc, char **argv)
+{
+    /* "-": operands in place (code 1), so "more than one scenario" names the
+     * second; ":": a missing value is told from an unknown option */
+    for (;;) {
+        const int c = getopt_long(argc, argv, "-:h", cli->longopts, NULL);
+        if (c == -1 && !cli->operand)
+            cli->status = cs_cli_bad(cli->prog, "no scenario file given");
+        else if (c == -1 && !cli->out)
+            cli->status = cs_cli_bad(cli->prog, "no output directory given (--out DIR)");
+        else if (c == -1)
+            return CS_CLI_END;
+        else if (c == 1 && !cli->operand) {
+            cli->operand = optarg;
+            continue;
+        } else if (c == 'o') {
+            cli->out = optarg;
+            continue;
+        } else if (c == 1)
+            cli->status = cs_cli_bad(cli->prog, "more than one scenario given ('%s')", optarg);
+        else if (c == 'h') {
+            cli->usage(stdout);
+            cli->status = 0;
+        } else if (c == '?' || c == ':')
+            cli->status = cs_cli_option_error(cli->prog, c, argv, cli->longopts);
+        else
+            return c;
+        return CS_CLI_EXIT;
+    }
 }
 
 int cs_cli_number(const char *s, double *out)

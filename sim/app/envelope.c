@@ -3,6 +3,7 @@
 #include "cablesim/envelope.h"
 
 #include <errno.h>
+#include <stddef.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -12,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cablesim/runlog.h"
 #include "cablesim/scenario_ctrl.h"
 #include "cablesim/sys_parts.h"
 #include "cli.h"
@@ -317,33 +319,6 @@ static int plot(const char *csv, const char *png, char *err, size_t err_len)
     return 0;
 }
 
-/* The output folder and its missing parents. */
-static int mkdir_p(const char *dir)
-{
-    char p[PATH_MAX];
-    if (snprintf(p, sizeof p, "%s", dir) >= (int)sizeof p) {
-        errno = ENAMETOOLONG;
-        return -1;
-    }
-    for (char *c = p + 1; *c; c++)
-        if (*c == '/') {
-            *c = '\0';
-            if (mkdir(p, 0777) != 0 && errno != EEXIST)
-                return -1;
-            *c = '/';
-        }
-    if (mkdir(p, 0777) != 0 && errno != EEXIST)
-        return -1;
-    struct stat st;
-    if (stat(p, &st) != 0)
-        return -1;
-    if (!S_ISDIR(st.st_mode)) {
-        errno = ENOTDIR;
-        return -1;
-    }
-    return 0;
-}
-
 static void write_list(FILE *f, const char *key, const double *v, int n, const char *fmt)
 {
     fprintf(f, "%s = ", key);
@@ -378,120 +353,87 @@ static void csv_text(FILE *f, const char *s)
     fputc('"', f);
 }
 
+/* The policy's number flags: one row each (its range, what it is for the
+ * message, its field). Adding one is a row here and a line in usage(). */
+enum { F_TENSION, F_TENSION_CAP, F_MARGIN, F_SCOPE, F_STANDOFF, F_MIN_ANGLE, N_NUM_FLAGS };
+static const struct {
+    const char *name;
+    double lo, hi;
+    char lo_bracket, hi_bracket; /* '(' / ')': the bound itself is outside */
+    const char *what;
+    size_t field; /* a double of cs_envelope_policy_t */
+} NUM_FLAGS[N_NUM_FLAGS] = {
+    [F_TENSION] = {"tension", 0, 167772.15, '(', ']', "a tension in N",
+                   offsetof(cs_envelope_policy_t, tension_n)},
+    [F_TENSION_CAP] = {"tension-cap", 0, 167772.15, '(', ']', "a tension in N",
+                       offsetof(cs_envelope_policy_t, tension_cap_n)},
+    [F_MARGIN] = {"thrust-margin", 0, 0.9, '[', ']', "a fraction",
+                  offsetof(cs_envelope_policy_t, thrust_margin)},
+    [F_SCOPE] = {"scope", 0, 8388.607, '(', ']', "a scope in m", offsetof(cs_envelope_policy_t, scope_m)},
+    [F_STANDOFF] = {"standoff", 0, 8000, '(', ']', "a stand-off in m",
+                    offsetof(cs_envelope_policy_t, standoff_m)},
+    [F_MIN_ANGLE] = {"min-ship-angle", 0, 90, '(', ')', "an angle in deg",
+                     offsetof(cs_envelope_policy_t, min_ship_angle_deg)},
+};
+enum { O_SPEEDS = 256 /* above every character getopt returns */, O_DEPTHS, O_NO_PLOT, O_NUM };
+
+/* A number flag's value into the policy; 0, or the exit status of a bad command line. */
+static int set_num_flag(int f, const char *v, cs_envelope_policy_t *pol)
+{
+    double x;
+    const double lo = NUM_FLAGS[f].lo, hi = NUM_FLAGS[f].hi;
+    const int lo_ok = NUM_FLAGS[f].lo_bracket == '[', hi_ok = NUM_FLAGS[f].hi_bracket == ']';
+    if (cs_cli_number(v, &x) || !(lo_ok ? x >= lo : x > lo) || !(hi_ok ? x <= hi : x < hi))
+        return cs_cli_bad(PROG, "--%s '%s' is not %s in %c%.9g, %.9g%c", NUM_FLAGS[f].name, v,
+                          NUM_FLAGS[f].what, NUM_FLAGS[f].lo_bracket, lo, hi, NUM_FLAGS[f].hi_bracket);
+    memcpy((unsigned char *)pol + NUM_FLAGS[f].field, &x, sizeof x);
+    return 0;
+}
+
 int cs_envelope_main(int argc, char **argv)
 {
-    const char *scenario = NULL, *out = NULL;
     double speeds[16], depths[16];
-    int ns = 7, nd = 5, no_plot = 0, have_tension = 0, have_margin = 0, have_scope = 0, have_standoff = 0;
+    int ns = 7, nd = 5, no_plot = 0, given[N_NUM_FLAGS] = {0};
     for (int i = 0; i < ns; i++)
         speeds[i] = (2 + i) * FT_M;
     const double dd[5] = {10, 25, 50, 75, 90};
     memcpy(depths, dd, sizeof dd);
     cs_envelope_policy_t pol = {.thrust_margin = 0.13, .min_ship_angle_deg = CS_STEADY_MIN_SHIP_ANGLE_DEG};
-    enum {
-        O_OUT = 256,
-        O_SPEEDS,
-        O_DEPTHS,
-        O_TENSION,
-        O_TENSION_CAP,
-        O_MARGIN,
-        O_SCOPE,
-        O_STANDOFF,
-        O_MIN_ANGLE,
-        O_NO_PLOT,
-        O_HELP
-    };
-    static const struct option longopts[] = {
-        {"out", required_argument, NULL, O_OUT},
+    struct option longopts[N_NUM_FLAGS + 6] = {
+        {"out", required_argument, NULL, 'o'},
         {"speeds", required_argument, NULL, O_SPEEDS},
         {"depths", required_argument, NULL, O_DEPTHS},
-        {"tension", required_argument, NULL, O_TENSION},
-        {"tension-cap", required_argument, NULL, O_TENSION_CAP},
-        {"thrust-margin", required_argument, NULL, O_MARGIN},
-        {"scope", required_argument, NULL, O_SCOPE},
-        {"standoff", required_argument, NULL, O_STANDOFF},
-        {"min-ship-angle", required_argument, NULL, O_MIN_ANGLE},
         {"no-plot", no_argument, NULL, O_NO_PLOT},
-        {"help", no_argument, NULL, O_HELP},
-        {NULL, 0, NULL, 0},
+        {"help", no_argument, NULL, 'h'},
     };
-    /* "-": operands in place (code 1); ":": a missing value is its own error */
-    opterr = 0;
-    optind = 1;
+    for (int f = 0; f < N_NUM_FLAGS; f++)
+        longopts[5 + f] = (struct option){NUM_FLAGS[f].name, required_argument, NULL, O_NUM + f};
+    cs_cli_t cli = {.prog = PROG, .longopts = longopts, .usage = usage};
+    cs_cli_begin(&cli, 1);
     int c;
-    while ((c = getopt_long(argc, argv, "-:h", longopts, NULL)) != -1) {
+    while ((c = cs_cli_next(&cli, argc, argv)) != CS_CLI_END) {
         const char *v = optarg;
-        double x;
-        switch (c) {
-        case 1:
-            if (scenario)
-                return cs_cli_bad(PROG, "more than one scenario given ('%s')", v);
-            scenario = v;
-            break;
-        case 'h':
-        case O_HELP:
-            usage(stdout);
-            return 0;
-        case O_NO_PLOT:
+        if (c == CS_CLI_EXIT)
+            return cli.status;
+        if (c == O_NO_PLOT)
             no_plot = 1;
-            break;
-        case O_OUT:
-            out = v;
-            break;
-        case O_SPEEDS:
-            if (parse_list(v, speeds, 16, &ns))
-                return cs_cli_bad(PROG, "--speeds '%s' is not a strictly increasing list of speeds in m/s",
-                                  v);
-            break;
-        case O_DEPTHS:
-            if (parse_list(v, depths, 16, &nd) || depths[0] < 0 || depths[nd - 1] > 655.35)
-                return cs_cli_bad(
-                    PROG, "--depths '%s' is not a strictly increasing list of depths in m in [0, 655.35]", v);
-            break;
-        case O_TENSION:
-            if (cs_cli_number(v, &x) || !(x > 0 && x <= 167772.15))
-                return cs_cli_bad(PROG, "--tension '%s' is not a tension in N in (0, 167772.15]", v);
-            pol.fixed_tension = 1;
-            pol.tension_n = x;
-            have_tension = 1;
-            break;
-        case O_TENSION_CAP:
-            if (cs_cli_number(v, &x) || !(x > 0 && x <= 167772.15))
-                return cs_cli_bad(PROG, "--tension-cap '%s' is not a tension in N in (0, 167772.15]", v);
-            pol.tension_cap_n = x;
-            break;
-        case O_MARGIN:
-            if (cs_cli_number(v, &x) || !(x >= 0 && x <= 0.9))
-                return cs_cli_bad(PROG, "--thrust-margin '%s' is not a fraction in [0, 0.9]", v);
-            pol.thrust_margin = x;
-            have_margin = 1;
-            break;
-        case O_SCOPE:
-            if (cs_cli_number(v, &x) || !(x > 0 && x <= 8388.607))
-                return cs_cli_bad(PROG, "--scope '%s' is not a scope in m in (0, 8388.607]", v);
-            pol.fixed_scope = 1;
-            pol.scope_m = x;
-            have_scope = 1;
-            break;
-        case O_STANDOFF:
-            if (cs_cli_number(v, &x) || !(x > 0 && x <= 8000))
-                return cs_cli_bad(PROG, "--standoff '%s' is not a stand-off in m in (0, 8000]", v);
-            pol.standoff_m = x;
-            have_standoff = 1;
-            break;
-        case O_MIN_ANGLE:
-            if (cs_cli_number(v, &x) || !(x > 0 && x < 90))
-                return cs_cli_bad(PROG, "--min-ship-angle '%s' is not an angle in deg in (0, 90)", v);
-            pol.min_ship_angle_deg = x;
-            break;
-        default:
-            return cs_cli_option_error(PROG, c, argv, longopts);
+        else if (c == O_SPEEDS && parse_list(v, speeds, 16, &ns))
+            return cs_cli_bad(PROG, "--speeds '%s' is not a strictly increasing list of speeds in m/s", v);
+        else if (c == O_DEPTHS &&
+                 (parse_list(v, depths, 16, &nd) || depths[0] < 0 || depths[nd - 1] > 655.35))
+            return cs_cli_bad(
+                PROG, "--depths '%s' is not a strictly increasing list of depths in m in [0, 655.35]", v);
+        else if (c >= O_NUM && c < O_NUM + N_NUM_FLAGS) {
+            if (set_num_flag(c - O_NUM, v, &pol))
+                return 2;
+            given[c - O_NUM] = 1;
         }
     }
-    if (!scenario)
-        return cs_cli_bad(PROG, "no scenario file given");
-    if (!out)
-        return cs_cli_bad(PROG, "no output directory given (--out DIR)");
+    const int have_tension = given[F_TENSION], have_margin = given[F_MARGIN], have_scope = given[F_SCOPE],
+              have_standoff = given[F_STANDOFF];
+    pol.fixed_tension = have_tension;
+    pol.fixed_scope = have_scope;
+    const char *scenario = cli.operand, *out = cli.out;
     if (have_scope && have_standoff)
         return cs_cli_bad(PROG, "--scope and --standoff are two scope policies: give one");
     if (have_tension && !have_margin)
@@ -522,7 +464,7 @@ int cs_envelope_main(int argc, char **argv)
     pol.tension_max_n = (params.render_cn - params.render_hyst_cn - 1) * 0.01;
     const double smin = params.scope_min_mm * 1e-3, smax = params.scope_max_mm * 1e-3;
 
-    if (mkdir_p(out) != 0) {
+    if (cs_mkdir_p(out) != 0) {
         fprintf(stderr, "cablesim envelope: %s: cannot create: %s\n", out, strerror(errno));
         return 1;
     }

@@ -67,8 +67,7 @@ static void usage(FILE *f)
 /* The long options of `cablesim run`: its own, then every transport's value
  * flags (checked against the chosen transport once all are read). */
 enum {
-    OPT_OUT = 256,
-    OPT_FORCE,
+    OPT_FORCE = 256, /* above every character getopt returns */
     OPT_STRICT,
     OPT_EXPECT,
     OPT_QUIET,
@@ -78,7 +77,6 @@ enum {
     OPT_DT,
     OPT_INTEGRATOR,
     OPT_DURATION,
-    OPT_HELP,
     OPT_TRANSPORT_FLAG
 };
 #define N_RUN_OPTS 12
@@ -87,7 +85,7 @@ enum {
 static void run_options(struct option *o, const char **flag_of)
 {
     static const struct option own[N_RUN_OPTS] = {
-        {"out", required_argument, NULL, OPT_OUT},
+        {"out", required_argument, NULL, 'o'},
         {"force", no_argument, NULL, OPT_FORCE},
         {"strict", no_argument, NULL, OPT_STRICT},
         {"expect", required_argument, NULL, OPT_EXPECT},
@@ -98,7 +96,7 @@ static void run_options(struct option *o, const char **flag_of)
         {"dt", required_argument, NULL, OPT_DT},
         {"integrator", required_argument, NULL, OPT_INTEGRATOR},
         {"duration", required_argument, NULL, OPT_DURATION},
-        {"help", no_argument, NULL, OPT_HELP},
+        {"help", no_argument, NULL, 'h'},
     };
     memcpy(o, own, sizeof own);
     int k = N_RUN_OPTS, f = 0;
@@ -130,7 +128,7 @@ int main(int argc, char **argv)
     if (strcmp(argv[1], "run"))
         return cs_cli_bad(PROG, "unknown command '%s' (expected 'run' or 'envelope')", argv[1]);
 
-    const char *scenario_path = NULL, *out_dir = NULL, *transport_name = "inproc";
+    const char *transport_name = "inproc";
     const char *n_arg = NULL, *duration_arg = NULL, *dt_arg = NULL, *integrator_arg = NULL;
     int quiet = 0;
     /* output and verdict flags */
@@ -141,22 +139,13 @@ int main(int argc, char **argv)
     struct option longopts[N_RUN_OPTS + MAX_TRANSPORT_FLAGS + 1];
     const char *flag_of[MAX_TRANSPORT_FLAGS];
     run_options(longopts, flag_of);
-    /* "-": operands in place (code 1), so "more than one scenario" names the
-     * second; ":": a missing value is told from an unknown option */
-    opterr = 0;
-    optind = 2;
+    cs_cli_t cli = {.prog = PROG, .longopts = longopts, .usage = usage};
+    cs_cli_begin(&cli, 2);
     int c;
-    while ((c = getopt_long(argc, argv, "-:h", longopts, NULL)) != -1) {
+    while ((c = cs_cli_next(&cli, argc, argv)) != CS_CLI_END) {
         switch (c) {
-        case 1:
-            if (scenario_path)
-                return cs_cli_bad(PROG, "more than one scenario given ('%s')", optarg);
-            scenario_path = optarg;
-            break;
-        case 'h':
-        case OPT_HELP:
-            usage(stdout);
-            return 0;
+        case CS_CLI_EXIT:
+            return cli.status;
         case OPT_QUIET:
             quiet = 1;
             break;
@@ -174,9 +163,6 @@ int main(int argc, char **argv)
                                   "command_rejected, fault)",
                                   expect);
             break;
-        case OPT_OUT:
-            out_dir = optarg;
-            break;
         case OPT_TRANSPORT:
             transport_name = optarg;
             break;
@@ -193,10 +179,7 @@ int main(int argc, char **argv)
             duration_arg = optarg;
             break;
         case OPT_REALTIME: /* a transport option without a value (only the CAN and PIL links pace) */
-        default:
-            if (c != OPT_REALTIME &&
-                (c < OPT_TRANSPORT_FLAG || c >= OPT_TRANSPORT_FLAG + MAX_TRANSPORT_FLAGS))
-                return cs_cli_option_error(PROG, c, argv, longopts);
+        default:           /* a transport's value flag */
             if (targs.n_opts >= CS_TRANSPORT_MAX_OPTS)
                 return cs_cli_bad(PROG, "too many transport options at '%s'", argv[optind - 1]);
             targs.opt_name[targs.n_opts] = c == OPT_REALTIME ? "--realtime" : flag_of[c - OPT_TRANSPORT_FLAG];
@@ -204,10 +187,7 @@ int main(int argc, char **argv)
             break;
         }
     }
-    if (!scenario_path)
-        return cs_cli_bad(PROG, "no scenario file given");
-    if (!out_dir)
-        return cs_cli_bad(PROG, "no output directory given (--out DIR)");
+    const char *scenario_path = cli.operand, *out_dir = cli.out;
     const cs_transport_t *tr = cs_transport_find(transport_name);
     if (!tr)
         return cs_cli_bad(PROG, "unknown transport '%s'", transport_name);

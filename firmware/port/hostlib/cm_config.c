@@ -339,49 +339,21 @@ static int err_line_of(const cm_config_file_t *f, int e)
     return line;
 }
 
-/* The INI key that sets the parameter an error code names. */
-static const char *err_key(int e)
+/* "[section] key" of the parameter an error code names: the first of its
+ * keys; a rule of the whole table ([goal_table] dimensions, counts) names the
+ * section alone. */
+static void err_key(int e, char *buf, size_t len)
 {
-    switch (e) {
-    case CM_E_KT:
-        return "[controller] kt_mps_per_n";
-    case CM_E_KI:
-        return "[controller] ki_mps_per_ns";
-    case CM_E_INT_LIMIT:
-        return "[controller] integrator_limit_mps";
-    case CM_E_RATE_MAX:
-        return "[controller] rate_max_mps";
-    case CM_E_KV:
-        return "[controller] kv_per_s";
-    case CM_E_SPEED_LIMIT:
-        return "[controller] speed_limit_mps";
-    case CM_E_RENDER:
-        return "[controller] render_n";
-    case CM_E_RENDER_HYST:
-        return "[controller] render_hysteresis_n";
-    case CM_E_SCOPE_MIN:
-        return "[controller] scope_min_m";
-    case CM_E_SCOPE_MAX:
-        return "[controller] scope_max_m";
-    case CM_E_SCOPE_JUMP:
-        return "[controller] scope_jump_max_m";
-    case CM_E_STALE:
-        return "[controller] stale_periods";
-    case CM_E_CLEAR:
-        return "[controller] clear_periods";
-    case CM_E_GOAL_SPEED:
-        return "[goal_table] speed_mps";
-    case CM_E_GOAL_DEPTH:
-        return "[goal_table] depth_m";
-    case CM_E_GOAL_LATERAL:
-        return "[goal_table] lateral_m";
-    case CM_E_GOAL_SCOPE:
-        return "[goal_table] scope_m";
-    case CM_E_GOAL_TENSION:
-        return "[goal_table] tension_n";
-    default:
-        return "[goal_table]";
-    }
+    snprintf(buf, len, "[goal_table]");
+    if (e == CM_E_GOAL_DIMS || e == CM_E_GOAL_COUNT)
+        return;
+    for (size_t i = 0; i < sizeof ERR_KEYS / sizeof ERR_KEYS[0]; i++)
+        if (ERR_KEYS[i].e == e) {
+            const char *key = ERR_KEYS[i].keys[0];
+            snprintf(buf, len, "[%s] %s", key_index("controller", key) >= 0 ? "controller" : "goal_table",
+                     key);
+            return;
+        }
 }
 
 int cm_config_file_end(cm_config_file_t *f, const char *path, int last_line, cm_params_t *p, char *err,
@@ -395,8 +367,9 @@ int cm_config_file_end(cm_config_file_t *f, const char *path, int last_line, cm_
         int line = err_line_of(f, e);
         if (!line)
             line = last_line > f->last_line ? last_line : f->last_line;
-        return config_error(err, err_len, "%s:%d: %s: %s", path, line > 0 ? line : 1, err_key(e),
-                            cm_strerror(e));
+        char key[64];
+        err_key(e, key, sizeof key);
+        return config_error(err, err_len, "%s:%d: %s: %s", path, line > 0 ? line : 1, key, cm_strerror(e));
     }
     *p = f->params;
     return 0;
