@@ -3,6 +3,7 @@
  * file; a file it accepts gives parameters cm_params_check accepts, that
  * cm_init takes, and nothing outside the loader's own sections changes them.
  */
+#include "cablemgr/cm_digest.h"
 #include "cmhost/cm_config.h"
 #include "fuzz_ini.h"
 
@@ -18,7 +19,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fuzz_ini_check_error(err, path, data, size);
         cm_params_t d;
         cm_params_default(&d);
-        FUZZ_CHECK(memcmp(&d, &p, sizeof p) == 0, "a refused file changed the parameters");
+        /* compared in their canonical form: the defaults' assignment leaves
+         * the struct's padding bytes unspecified */
+        FUZZ_CHECK(cm_params_digest(&d) == cm_params_digest(&p), "a refused file changed the parameters");
         return 0;
     }
     fuzz_ini_check_accepted(data, size);

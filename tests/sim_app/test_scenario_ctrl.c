@@ -149,6 +149,12 @@ static void test_one_read(void **state)
     /* a cross-key rule, checked once the file is read, at the key's line */
     expect_load_error(MINIMAL "[controller]\nrender_n = 1000\nrender_hysteresis_n = 1000\n", 13,
                       "[controller] render_hysteresis_n");
+    /* an indented first key of a section is a key (inih continues only a key) */
+    assert_int_equal(load_text(MINIMAL "[cable]\n  diameter_m = 0.01\n[controller]\n  kv_per_s = 0.04\n", &p,
+                               err, sizeof err),
+                     0);
+    assert_true(sc.model.cable.diameter_m == 0.01);
+    assert_int_equal(p.kv_uhz, 40000);
     /* an indented line in the simulator's sections is not a second key */
     expect_load_error(MINIMAL "[cable]\ndiameter_m = 0.01\n  0.02\n", 13,
                       "[cable] diameter_m: an indented line continues this key's value");

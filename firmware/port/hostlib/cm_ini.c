@@ -14,10 +14,11 @@
 typedef struct {
     const cm_ini_reader_t *r;
     FILE *f;
-    int line;                   /* of the line last handed to inih */
-    int line_indented;          /* it began with whitespace (a continuation) */
-    char section[INI_MAX_LINE]; /* of the last header read */
-    int too_long;               /* first line that did not fit inih's buffer, 0 = none */
+    int line;                    /* of the line last handed to inih */
+    int line_indented;           /* it began with whitespace (a continuation) */
+    char section[INI_MAX_LINE];  /* of the last header read */
+    char prev_key[INI_MAX_LINE]; /* the last key since that header, "" = none */
+    int too_long;                /* first line that did not fit inih's buffer, 0 = none */
     size_t too_long_len;
     int nul_line; /* first line holding a NUL byte, 0 = none */
     int read_errno;
@@ -78,6 +79,7 @@ static int deliver(read_t *rd, const cm_ini_item_t *item)
 static void header(read_t *rd, const char *name)
 {
     snprintf(rd->section, sizeof rd->section, "%s", name);
+    rd->prev_key[0] = '\0'; /* inih starts no continuation after a header */
     const char *const *known = rd->r->sections;
     if (!in_names(name, known)) {
         const char *best = NULL;
@@ -157,7 +159,11 @@ static int on_key(void *user, const char *section, const char *key, const char *
         rd->err_line = rd->line;
         return 0;
     }
-    const cm_ini_item_t item = {section, key, value, rd->line, rd->line_indented};
+    /* inih's multi-line value: an indented line after a key of this section
+     * comes again under that key (an indented first key is a key) */
+    const int continuation = rd->line_indented && rd->prev_key[0] && !strcmp(key, rd->prev_key);
+    snprintf(rd->prev_key, sizeof rd->prev_key, "%s", key);
+    const cm_ini_item_t item = {section, key, value, rd->line, continuation};
     return deliver(rd, &item) == 0;
 }
 

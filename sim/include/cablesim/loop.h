@@ -1,6 +1,9 @@
-/* The closed loop of one run: every 100 ms control tick, observe the system,
- * quantize the sample, exchange it with the controller over a link, convert
- * the command back to SI, hold it while the system steps, log the tick. */
+/* The closed loop of one run. Every 100 ms control tick runs four named
+ * phases (loop.c): schedule (the [commands] lines due), exchange (the system
+ * observed and quantized, the sample out over the link, the command in, back
+ * in SI, held), log (the row, the shape, the summary's statistics, the
+ * published state), then step (the physics to the next tick under the held
+ * command; not after the last tick). */
 #ifndef CABLESIM_LOOP_H
 #define CABLESIM_LOOP_H
 
