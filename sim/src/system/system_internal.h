@@ -106,7 +106,9 @@ int cs__formation_advance(cs_system_t *s);
 /* the vehicle's signed distance from the formation's line (+ to port) */
 double cs__formation_lateral(const cs_system_t *s, const double pos[3]);
 
-/* A message into err (err may be NULL or len 0: none wanted). */
+/* The system layer's error convention: a message into err (err may be NULL
+ * or len 0: none wanted) with set_err, and -1 returned by the caller;
+ * system.c's CHECK(cond, ...) is the two in one. */
 static inline void set_err(char *err, size_t len, const char *fmt, ...)
 {
     if (!err || !len)
