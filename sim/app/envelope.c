@@ -3,6 +3,7 @@
 #include "cablesim/envelope.h"
 
 #include <errno.h>
+#include <stddef.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -12,8 +13,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cablesim/runlog.h"
 #include "cablesim/scenario_ctrl.h"
 #include "cablesim/sys_parts.h"
+#include "cli.h"
 #include "cmhost/cm_config.h"
 
 #define FT_M 0.3048
@@ -245,21 +248,7 @@ static void usage(FILE *f)
             CS_STEADY_MIN_SHIP_ANGLE_DEG);
 }
 
-static int bad(const char *fmt, const char *arg)
-{
-    fprintf(stderr, "cablesim envelope: ");
-    fprintf(stderr, fmt, arg);
-    fprintf(stderr, "\n(cablesim envelope --help for usage)\n");
-    return 2;
-}
-
-static int parse_num(const char *s, double *v)
-{
-    char *e;
-    errno = 0;
-    *v = strtod(s, &e);
-    return e == s || *e || errno || !isfinite(*v) ? -1 : 0;
-}
+#define PROG "cablesim envelope"
 
 static int parse_list(const char *s, double *out, int max, int *n)
 {
@@ -270,7 +259,7 @@ static int parse_list(const char *s, double *out, int max, int *n)
     *n = 0;
     char *save = NULL;
     for (char *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-        if (*n >= max || parse_num(t, &out[*n]))
+        if (*n >= max || cs_cli_number(t, &out[*n]))
             return -1;
         if (*n > 0 && !(out[*n] > out[*n - 1]))
             return -1;
@@ -330,33 +319,6 @@ static int plot(const char *csv, const char *png, char *err, size_t err_len)
     return 0;
 }
 
-/* The output folder and its missing parents. */
-static int mkdir_p(const char *dir)
-{
-    char p[PATH_MAX];
-    if (snprintf(p, sizeof p, "%s", dir) >= (int)sizeof p) {
-        errno = ENAMETOOLONG;
-        return -1;
-    }
-    for (char *c = p + 1; *c; c++)
-        if (*c == '/') {
-            *c = '\0';
-            if (mkdir(p, 0777) != 0 && errno != EEXIST)
-                return -1;
-            *c = '/';
-        }
-    if (mkdir(p, 0777) != 0 && errno != EEXIST)
-        return -1;
-    struct stat st;
-    if (stat(p, &st) != 0)
-        return -1;
-    if (!S_ISDIR(st.st_mode)) {
-        errno = ENOTDIR;
-        return -1;
-    }
-    return 0;
-}
-
 static void write_list(FILE *f, const char *key, const double *v, int n, const char *fmt)
 {
     fprintf(f, "%s = ", key);
@@ -391,99 +353,101 @@ static void csv_text(FILE *f, const char *s)
     fputc('"', f);
 }
 
+/* The policy's number flags: one row each (its range, what it is for the
+ * message, its field). Adding one is a row here and a line in usage(). */
+enum { F_TENSION, F_TENSION_CAP, F_MARGIN, F_SCOPE, F_STANDOFF, F_MIN_ANGLE, N_NUM_FLAGS };
+static const struct {
+    const char *name;
+    double lo, hi;
+    char lo_bracket, hi_bracket; /* '(' / ')': the bound itself is outside */
+    const char *what;
+    size_t field; /* a double of cs_envelope_policy_t */
+} NUM_FLAGS[N_NUM_FLAGS] = {
+    [F_TENSION] = {"tension", 0, 167772.15, '(', ']', "a tension in N",
+                   offsetof(cs_envelope_policy_t, tension_n)},
+    [F_TENSION_CAP] = {"tension-cap", 0, 167772.15, '(', ']', "a tension in N",
+                       offsetof(cs_envelope_policy_t, tension_cap_n)},
+    [F_MARGIN] = {"thrust-margin", 0, 0.9, '[', ']', "a fraction",
+                  offsetof(cs_envelope_policy_t, thrust_margin)},
+    [F_SCOPE] = {"scope", 0, 8388.607, '(', ']', "a scope in m", offsetof(cs_envelope_policy_t, scope_m)},
+    [F_STANDOFF] = {"standoff", 0, 8000, '(', ']', "a stand-off in m",
+                    offsetof(cs_envelope_policy_t, standoff_m)},
+    [F_MIN_ANGLE] = {"min-ship-angle", 0, 90, '(', ')', "an angle in deg",
+                     offsetof(cs_envelope_policy_t, min_ship_angle_deg)},
+};
+enum { O_SPEEDS = 256 /* above every character getopt returns */, O_DEPTHS, O_NO_PLOT, O_NUM };
+
+/* A number flag's value into the policy; 0, or the exit status of a bad command line. */
+static int set_num_flag(int f, const char *v, cs_envelope_policy_t *pol)
+{
+    double x;
+    const double lo = NUM_FLAGS[f].lo, hi = NUM_FLAGS[f].hi;
+    const int lo_ok = NUM_FLAGS[f].lo_bracket == '[', hi_ok = NUM_FLAGS[f].hi_bracket == ']';
+    if (cs_cli_number(v, &x) || !(lo_ok ? x >= lo : x > lo) || !(hi_ok ? x <= hi : x < hi))
+        return cs_cli_bad(PROG, "--%s '%s' is not %s in %c%.9g, %.9g%c", NUM_FLAGS[f].name, v,
+                          NUM_FLAGS[f].what, NUM_FLAGS[f].lo_bracket, lo, hi, NUM_FLAGS[f].hi_bracket);
+    memcpy((unsigned char *)pol + NUM_FLAGS[f].field, &x, sizeof x);
+    return 0;
+}
+
 int cs_envelope_main(int argc, char **argv)
 {
-    const char *scenario = NULL, *out = NULL;
     double speeds[16], depths[16];
-    int ns = 7, nd = 5, no_plot = 0, have_tension = 0, have_margin = 0, have_scope = 0, have_standoff = 0;
+    int ns = 7, nd = 5, no_plot = 0, given[N_NUM_FLAGS] = {0};
     for (int i = 0; i < ns; i++)
         speeds[i] = (2 + i) * FT_M;
     const double dd[5] = {10, 25, 50, 75, 90};
     memcpy(depths, dd, sizeof dd);
     cs_envelope_policy_t pol = {.thrust_margin = 0.13, .min_ship_angle_deg = CS_STEADY_MIN_SHIP_ANGLE_DEG};
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
-            return 0;
-        }
-        if (!strcmp(a, "--no-plot")) {
+    struct option longopts[N_NUM_FLAGS + 6] = {
+        {"out", required_argument, NULL, 'o'},
+        {"speeds", required_argument, NULL, O_SPEEDS},
+        {"depths", required_argument, NULL, O_DEPTHS},
+        {"no-plot", no_argument, NULL, O_NO_PLOT},
+        {"help", no_argument, NULL, 'h'},
+    };
+    for (int f = 0; f < N_NUM_FLAGS; f++)
+        longopts[5 + f] = (struct option){NUM_FLAGS[f].name, required_argument, NULL, O_NUM + f};
+    cs_cli_t cli = {.prog = PROG, .longopts = longopts, .usage = usage};
+    cs_cli_begin(&cli, 1);
+    int c;
+    while ((c = cs_cli_next(&cli, argc, argv)) != CS_CLI_END) {
+        const char *v = optarg;
+        if (c == CS_CLI_EXIT)
+            return cli.status;
+        if (c == O_NO_PLOT)
             no_plot = 1;
-            continue;
+        else if (c == O_SPEEDS && parse_list(v, speeds, 16, &ns))
+            return cs_cli_bad(PROG, "--speeds '%s' is not a strictly increasing list of speeds in m/s", v);
+        else if (c == O_DEPTHS &&
+                 (parse_list(v, depths, 16, &nd) || depths[0] < 0 || depths[nd - 1] > 655.35))
+            return cs_cli_bad(
+                PROG, "--depths '%s' is not a strictly increasing list of depths in m in [0, 655.35]", v);
+        else if (c >= O_NUM && c < O_NUM + N_NUM_FLAGS) {
+            if (set_num_flag(c - O_NUM, v, &pol))
+                return 2;
+            given[c - O_NUM] = 1;
         }
-        if (a[0] != '-') {
-            if (scenario)
-                return bad("more than one scenario given ('%s')", a);
-            scenario = a;
-            continue;
-        }
-        if (i + 1 >= argc)
-            return bad("option '%s' needs a value", a);
-        const char *v = argv[++i];
-        double x;
-        if (!strcmp(a, "--out"))
-            out = v;
-        else if (!strcmp(a, "--speeds")) {
-            if (parse_list(v, speeds, 16, &ns))
-                return bad("--speeds '%s' is not a strictly increasing list of speeds in m/s", v);
-        } else if (!strcmp(a, "--depths")) {
-            if (parse_list(v, depths, 16, &nd) || depths[0] < 0 || depths[nd - 1] > 655.35)
-                return bad("--depths '%s' is not a strictly increasing list of depths in m in [0, 655.35]",
-                           v);
-        } else if (!strcmp(a, "--tension")) {
-            if (parse_num(v, &x) || !(x > 0 && x <= 167772.15))
-                return bad("--tension '%s' is not a tension in N in (0, 167772.15]", v);
-            pol.fixed_tension = 1;
-            pol.tension_n = x;
-            have_tension = 1;
-        } else if (!strcmp(a, "--tension-cap")) {
-            if (parse_num(v, &x) || !(x > 0 && x <= 167772.15))
-                return bad("--tension-cap '%s' is not a tension in N in (0, 167772.15]", v);
-            pol.tension_cap_n = x;
-        } else if (!strcmp(a, "--thrust-margin")) {
-            if (parse_num(v, &x) || !(x >= 0 && x <= 0.9))
-                return bad("--thrust-margin '%s' is not a fraction in [0, 0.9]", v);
-            pol.thrust_margin = x;
-            have_margin = 1;
-        } else if (!strcmp(a, "--scope")) {
-            if (parse_num(v, &x) || !(x > 0 && x <= 8388.607))
-                return bad("--scope '%s' is not a scope in m in (0, 8388.607]", v);
-            pol.fixed_scope = 1;
-            pol.scope_m = x;
-            have_scope = 1;
-        } else if (!strcmp(a, "--standoff")) {
-            if (parse_num(v, &x) || !(x > 0 && x <= 8000))
-                return bad("--standoff '%s' is not a stand-off in m in (0, 8000]", v);
-            pol.standoff_m = x;
-            have_standoff = 1;
-        } else if (!strcmp(a, "--min-ship-angle")) {
-            if (parse_num(v, &x) || !(x > 0 && x < 90))
-                return bad("--min-ship-angle '%s' is not an angle in deg in (0, 90)", v);
-            pol.min_ship_angle_deg = x;
-        } else
-            return bad("unknown option '%s'", a);
     }
-    if (!scenario)
-        return bad("no scenario file given%s", "");
-    if (!out)
-        return bad("no output directory given (--out DIR)%s", "");
+    const int have_tension = given[F_TENSION], have_margin = given[F_MARGIN], have_scope = given[F_SCOPE],
+              have_standoff = given[F_STANDOFF];
+    pol.fixed_tension = have_tension;
+    pol.fixed_scope = have_scope;
+    const char *scenario = cli.operand, *out = cli.out;
     if (have_scope && have_standoff)
-        return bad("--scope and --standoff are two scope policies: give one%s", "");
+        return cs_cli_bad(PROG, "--scope and --standoff are two scope policies: give one");
     if (have_tension && !have_margin)
         pol.thrust_margin = 0.0;
     if (have_tension && pol.tension_cap_n > 0.0)
-        return bad("--tension-cap goes with the thrust-margin policy, not --tension%s", "");
+        return cs_cli_bad(PROG, "--tension-cap goes with the thrust-margin policy, not --tension");
     if (ns > CM_GOAL_MAX_AXIS || nd > CM_GOAL_MAX_AXIS || ns * nd > CM_GOAL_MAX_POINTS) {
-        fprintf(
-            stderr,
-            "cablesim envelope: %d speeds x %d depths: the controller's table holds at most %d per axis and "
-            "%d points\n",
-            ns, nd, CM_GOAL_MAX_AXIS, CM_GOAL_MAX_POINTS);
-        return 2;
+        return cs_cli_bad(
+            PROG, "%d speeds x %d depths: the controller's table holds at most %d per axis and %d points", ns,
+            nd, CM_GOAL_MAX_AXIS, CM_GOAL_MAX_POINTS);
     }
     for (int i = 0; i < ns; i++)
         if (fabs(speeds[i]) > 32.767)
-            return bad("--speeds: %s has a speed outside the sensor's +-32.767 m/s", "the list");
+            return cs_cli_bad(PROG, "--speeds: the list has a speed outside the sensor's +-32.767 m/s");
 
     static cs_scenario_t sc;
     cm_params_t params;
@@ -500,7 +464,7 @@ int cs_envelope_main(int argc, char **argv)
     pol.tension_max_n = (params.render_cn - params.render_hyst_cn - 1) * 0.01;
     const double smin = params.scope_min_mm * 1e-3, smax = params.scope_max_mm * 1e-3;
 
-    if (mkdir_p(out) != 0) {
+    if (cs_mkdir_p(out) != 0) {
         fprintf(stderr, "cablesim envelope: %s: cannot create: %s\n", out, strerror(errno));
         return 1;
     }

@@ -1,7 +1,7 @@
-/* Scenario files (INI, libinih). Table-driven: every simulator key has a type,
- * a range and a place in cs_scenario_t, so validation and "missing required
- * key" checks are uniform. A counting line reader gives the handler the
- * current line, because Debian's libinih is built without INI_HANDLER_LINENO. */
+/* Scenario files (INI), read once by the host programs' line reader
+ * (cm_ini.h, around libinih), which gives each key its line. Table-driven:
+ * every simulator key has a type, a range and a place in cs_scenario_t, so
+ * validation and "missing required key" checks are uniform. */
 #include "cablesim/scenario.h"
 
 #include <ctype.h>
@@ -12,11 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <sys/stat.h>
-
-#include <ini.h>
 
 #include "cablemgr/cm_io.h"
+#include "cmhost/cm_ini.h"
 
 enum key_type { K_DOUBLE, K_INT, K_VEC3, K_INITIAL, K_SOLVER, K_INTEGRATOR };
 
@@ -111,156 +109,45 @@ const char *const *cs_scenario_sections(void)
     return list;
 }
 
-/* Sections that belong to the controller's config. */
-static const char *const FOREIGN_SECTIONS[] = {"controller", "goal_table"};
-
-typedef struct {
-    FILE *f;
-    int line;
-    int too_long; /* first line that did not fit inih's buffer, 0 = none */
-    size_t too_long_len;
-    int nul_line; /* first line holding a NUL byte, 0 = none */
-    int read_errno;
-    char *buf; /* getline's */
-    size_t cap;
-    char section[INI_MAX_LINE]; /* of the last header read */
-    int section_header_line;
-} line_reader_t;
+/* Every section a scenario file may have, for the line reader: the
+ * simulator's, and the controller's config (handed to the hook). */
+static const char *const ALL_SECTIONS[] = {OWN_SECTION_NAMES, "controller", "goal_table", NULL};
+static const char *const LIST_SECTIONS[] = {"goal_table", NULL};
 
 typedef struct {
     const char *path;
     cs_scenario_t *sc;
     cs_foreign_key_fn foreign;
     void *foreign_ctx;
-    line_reader_t rd;
+    int line;         /* of the item being read; then of the key a whole-file rule names */
     int seen[N_KEYS]; /* line where each key was given, 0 = not given */
     int section_line[sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]]; /* last line seen in each section */
     int failed;
-    int fail_line;
-    char *err;
-    size_t err_len;
+    char msg[512]; /* the first error, without FILE:LINE: */
 } parse_t;
 
-static int fail(parse_t *p, const char *section, const char *key, const char *fmt, ...);
+static int parse_error(parse_t *p, const char *section, const char *key, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
 static int in_list(const char *s, const char *const *list, size_t n);
 
-/* Edit distance of two short names, ignoring case (enough to say "did you
- * mean" for a typo or a capital). */
-static int name_distance(const char *a, const char *b)
-{
-    size_t la = strlen(a), lb = strlen(b);
-    if (la > 31 || lb > 31)
-        return 99;
-    int d[32][32];
-    for (size_t i = 0; i <= la; i++)
-        d[i][0] = (int)i;
-    for (size_t j = 0; j <= lb; j++)
-        d[0][j] = (int)j;
-    for (size_t i = 1; i <= la; i++)
-        for (size_t j = 1; j <= lb; j++) {
-            int c = tolower((unsigned char)a[i - 1]) != tolower((unsigned char)b[j - 1]);
-            int v = d[i - 1][j - 1] + c;
-            if (d[i - 1][j] + 1 < v)
-                v = d[i - 1][j] + 1;
-            if (d[i][j - 1] + 1 < v)
-                v = d[i][j - 1] + 1;
-            d[i][j] = v;
-        }
-    return d[la][lb];
-}
-
-/* A section header names a section someone reads: the simulator's, or the
- * controller's (handed to the hook). Checked on the header line itself, so
- * an empty or misspelled section is caught too. */
-static void check_section(parse_t *p, const char *name)
-{
-    const size_t n_own = sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0];
-    const size_t n_foreign = sizeof FOREIGN_SECTIONS / sizeof FOREIGN_SECTIONS[0];
-    if (in_list(name, OWN_SECTIONS, n_own) >= 0 || in_list(name, FOREIGN_SECTIONS, n_foreign) >= 0)
-        return;
-    const char *best = NULL;
-    int best_d = 3;
-    for (size_t i = 0; i < n_own + n_foreign; i++) {
-        const char *cand = i < n_own ? OWN_SECTIONS[i] : FOREIGN_SECTIONS[i - n_own];
-        int d = name_distance(name, cand);
-        if (d < best_d)
-            best_d = d, best = cand;
-    }
-    char hint[96] = "";
-    if (best)
-        snprintf(hint, sizeof hint, " (did you mean [%s]?%s)", best,
-                 strcasecmp(best, name) ? "" : " section names are case-sensitive");
-    fail(p, name, "", "unknown section [%s]%s", name, hint);
-}
-
-/* inih's reader: one line per call, counted; NUL bytes and lines longer than
- * inih's buffer are refused (inih would read a NUL as the end of the line and
- * the rest of a long line as a new one). */
-static char *count_lines(char *buf, int size, void *stream)
-{
-    parse_t *p = stream;
-    line_reader_t *rd = &p->rd;
-    if (p->failed)
-        return NULL;
-    errno = 0;
-    ssize_t n = getline(&rd->buf, &rd->cap, rd->f);
-    if (n < 0) {
-        if (ferror(rd->f))
-            rd->read_errno = errno ? errno : EIO;
-        return NULL;
-    }
-    rd->line++;
-    if (memchr(rd->buf, '\0', (size_t)n)) {
-        rd->nul_line = rd->line;
-        return NULL;
-    }
-    size_t len = (size_t)n;
-    if (len > 0 && rd->buf[len - 1] == '\n')
-        len--;
-    if (len > 0 && rd->buf[len - 1] == '\r')
-        len--;
-    if (len + 1 > (size_t)size) {
-        rd->too_long = rd->line;
-        rd->too_long_len = len;
-        return NULL;
-    }
-    memcpy(buf, rd->buf, len);
-    buf[len] = '\0';
-    const char *s = buf;
-    while (isspace((unsigned char)*s))
-        s++;
-    if (*s == '[') {
-        const char *end = strchr(s + 1, ']');
-        if (end && (size_t)(end - s - 1) < sizeof rd->section) {
-            memcpy(rd->section, s + 1, (size_t)(end - s - 1));
-            rd->section[end - s - 1] = '\0';
-            rd->section_header_line = rd->line;
-            check_section(p, rd->section);
-            int own = in_list(rd->section, OWN_SECTIONS, sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]);
-            if (own >= 0)
-                p->section_line[own] = rd->line;
-            if (p->failed)
-                return NULL;
-        }
-    }
-    return buf;
-}
-
-static int fail(parse_t *p, const char *section, const char *key, const char *fmt, ...)
+/* The scenario parser's one error convention: the first error of the file,
+ * "[section] key: reason" (or the reason alone when key is ""), kept with the
+ * line p->line for the FILE:LINE: prefix; returns -1, the value every parse
+ * function here returns on an error (0 = taken), as the line reader's
+ * cm_ini_fn and the host code do. Later errors are dropped. */
+static int parse_error(parse_t *p, const char *section, const char *key, const char *fmt, ...)
 {
     if (p->failed)
-        return 0;
+        return -1;
     p->failed = 1;
-    p->fail_line = p->rd.line;
-    int k = key[0] ? snprintf(p->err, p->err_len, "%s:%d: [%s] %s: ", p->path, p->rd.line, section, key)
-                   : snprintf(p->err, p->err_len, "%s:%d: ", p->path, p->rd.line);
-    if (k >= 0 && (size_t)k < p->err_len) {
+    int k = key[0] ? snprintf(p->msg, sizeof p->msg, "[%s] %s: ", section, key) : 0;
+    if (k >= 0 && (size_t)k < sizeof p->msg) {
         va_list ap;
         va_start(ap, fmt);
-        vsnprintf(p->err + k, p->err_len - (size_t)k, fmt, ap);
+        vsnprintf(p->msg + k, sizeof p->msg - (size_t)k, fmt, ap);
         va_end(ap);
     }
-    return 0;
+    return -1;
 }
 
 /* strtod that rejects empty input, trailing garbage, NaN and infinities. */
@@ -286,9 +173,9 @@ static int parse_number(const char *s, double *out, const char **end)
 static int check_range(parse_t *p, const key_spec_t *k, double v)
 {
     if ((k->min_open ? v <= k->min : v < k->min) || v > k->max)
-        return fail(p, k->section, k->key, "%.9g is out of range %s%.9g, %.9g]", v, k->min_open ? "(" : "[",
-                    k->min, k->max);
-    return 1;
+        return parse_error(p, k->section, k->key, "%.9g is out of range %s%.9g, %.9g]", v,
+                           k->min_open ? "(" : "[", k->min, k->max);
+    return 0;
 }
 
 static void set_int(unsigned char *base, int v)
@@ -319,13 +206,13 @@ static int set_named(parse_t *p, const key_spec_t *k, unsigned char *base, const
     for (const named_t *n = names; n->name; n++) {
         if (!strcmp(value, n->name)) {
             set_int(base, n->value);
-            return 1;
+            return 0;
         }
         int w = snprintf(list + len, sizeof list - len, "%s%s", len ? ", " : "", n->name);
         if (w > 0 && (size_t)w < sizeof list - len)
             len += (size_t)w;
     }
-    return fail(p, k->section, k->key, "'%s' is not one of %s", value, list);
+    return parse_error(p, k->section, k->key, "'%s' is not one of %s", value, list);
 }
 
 static int set_key(parse_t *p, const key_spec_t *k, const char *value)
@@ -335,44 +222,44 @@ static int set_key(parse_t *p, const key_spec_t *k, const char *value)
     switch (k->type) {
     case K_DOUBLE:
         if (parse_number(value, &v, NULL))
-            return fail(p, k->section, k->key, "'%s' is not a number", value);
-        if (!check_range(p, k, v))
-            return 0;
+            return parse_error(p, k->section, k->key, "'%s' is not a number", value);
+        if (check_range(p, k, v) < 0)
+            return -1;
         memcpy(base, &v, sizeof v);
-        return 1;
+        return 0;
     case K_INT:
         if (parse_number(value, &v, NULL) || v != floor(v))
-            return fail(p, k->section, k->key, "'%s' is not an integer", value);
-        if (!check_range(p, k, v))
-            return 0;
+            return parse_error(p, k->section, k->key, "'%s' is not an integer", value);
+        if (check_range(p, k, v) < 0)
+            return -1;
         int iv = (int)v;
         memcpy(base, &iv, sizeof iv);
-        return 1;
+        return 0;
     case K_VEC3: {
         const char *s = value;
         double out[3];
         for (int i = 0; i < 3; i++) {
             const char *e;
             if (parse_number(s, &v, &e))
-                return fail(p, k->section, k->key, "'%s' is not three numbers", value);
-            if (!check_range(p, k, v))
-                return 0;
+                return parse_error(p, k->section, k->key, "'%s' is not three numbers", value);
+            if (check_range(p, k, v) < 0)
+                return -1;
             out[i] = v;
             s = e;
         }
         while (isspace((unsigned char)*s))
             s++;
         if (*s)
-            return fail(p, k->section, k->key, "'%s' is not three numbers", value);
+            return parse_error(p, k->section, k->key, "'%s' is not three numbers", value);
         memcpy(base, out, sizeof out);
-        return 1;
+        return 0;
     }
     case K_INITIAL:
     case K_SOLVER:
     case K_INTEGRATOR:
         return set_named(p, k, base, NAMES_OF_TYPE[k->type], value);
     }
-    return 0;
+    return -1;
 }
 
 /* [current] point = <depth_m> <vx_mps> <vy_mps> <vz_mps>, depths increasing. */
@@ -380,31 +267,33 @@ static int add_current_point(parse_t *p, const char *value)
 {
     cs_current_model_t *c = &p->sc->model.current;
     if (c->n_points >= 16)
-        return fail(p, "current", "point", "more than 16 points");
+        return parse_error(p, "current", "point", "more than 16 points");
     double v[4];
     const char *s = value;
     for (int i = 0; i < 4; i++) {
         const char *e;
         if (parse_number(s, &v[i], &e))
-            return fail(p, "current", "point", "'%s' is not <depth_m> <vx_mps> <vy_mps> <vz_mps>", value);
+            return parse_error(p, "current", "point", "'%s' is not <depth_m> <vx_mps> <vy_mps> <vz_mps>",
+                               value);
         s = e;
     }
     while (isspace((unsigned char)*s))
         s++;
     if (*s)
-        return fail(p, "current", "point", "'%s' is not <depth_m> <vx_mps> <vy_mps> <vz_mps>", value);
+        return parse_error(p, "current", "point", "'%s' is not <depth_m> <vx_mps> <vy_mps> <vz_mps>", value);
     if (v[0] < 0 || v[0] > 1e4)
-        return fail(p, "current", "point", "depth %.9g is out of range [0, 10000]", v[0]);
+        return parse_error(p, "current", "point", "depth %.9g is out of range [0, 10000]", v[0]);
     if (c->n_points > 0 && v[0] <= c->depth_m[c->n_points - 1])
-        return fail(p, "current", "point", "depth %.9g is not greater than the previous point's", v[0]);
+        return parse_error(p, "current", "point", "depth %.9g is not greater than the previous point's",
+                           v[0]);
     for (int i = 1; i < 4; i++)
         if (fabs(v[i]) > 10)
-            return fail(p, "current", "point", "velocity %.9g is out of range [-10, 10]", v[i]);
+            return parse_error(p, "current", "point", "velocity %.9g is out of range [-10, 10]", v[i]);
     c->depth_m[c->n_points] = v[0];
     for (int i = 0; i < 3; i++)
         c->vel_mps[c->n_points][i] = v[i + 1];
     c->n_points++;
-    return 1;
+    return 0;
 }
 
 /* [commands]: one row per command an "at" line can give. Adding a command is
@@ -465,11 +354,12 @@ static int cmd_number(parse_t *p, const cmd_spec_t *c, cs_op_event_t *ev, const 
 {
     double v;
     if (parse_number(val, &v, NULL))
-        return fail(p, "commands", "at", "%s='%s' is not a number", c->name, val);
+        return parse_error(p, "commands", "at", "%s='%s' is not a number", c->name, val);
     if (v < c->lo || v > c->hi)
-        return fail(p, "commands", "at", "%s=%.9g is out of range [%.9g, %.9g]", c->name, v, c->lo, c->hi);
+        return parse_error(p, "commands", "at", "%s=%.9g is out of range [%.9g, %.9g]", c->name, v, c->lo,
+                           c->hi);
     memcpy((unsigned char *)ev + c->field, &v, sizeof v);
-    return 1;
+    return 0;
 }
 
 /* One assignment of a [commands] line. */
@@ -482,7 +372,7 @@ static int cmd_assign(parse_t *p, cs_op_event_t *ev, const char *name, const cha
     if (!c) {
         char names[256];
         join_names(NULL, names, sizeof names);
-        return fail(p, "commands", "at", "unknown command '%s' (%s)", name, names);
+        return parse_error(p, "commands", "at", "unknown command '%s' (%s)", name, names);
     }
     switch (c->kind) {
     case CMD_WORD:
@@ -490,26 +380,26 @@ static int cmd_assign(parse_t *p, cs_op_event_t *ev, const char *name, const cha
             if (!strcmp(val, c->words[i])) {
                 ev->have |= c->have;
                 set_field_int(ev, c->field, i);
-                return 1;
+                return 0;
             }
         char words[128];
         join_names(c->words, words, sizeof words);
-        return fail(p, "commands", "at", "%s='%s' is not one of %s", c->name, val, words);
+        return parse_error(p, "commands", "at", "%s='%s' is not one of %s", c->name, val, words);
     case CMD_GOAL:
         ev->have |= c->have;
         set_field_int(ev, c->override_field, strcmp(val, "table") != 0);
-        return strcmp(val, "table") ? cmd_number(p, c, ev, val) : 1;
+        return strcmp(val, "table") ? cmd_number(p, c, ev, val) : 0;
     case CMD_NUMBER:
         ev->have |= c->have;
         return cmd_number(p, c, ev, val);
     case CMD_ONCE:
         if (strcmp(val, "1"))
-            return fail(p, "commands", "at", "%s='%s': only 1 is meaningful", c->name, val);
+            return parse_error(p, "commands", "at", "%s='%s': only 1 is meaningful", c->name, val);
         ev->have |= c->have;
         set_field_int(ev, c->field, 1);
-        return 1;
+        return 0;
     }
-    return 0;
+    return -1;
 }
 
 size_t cs_op_event_format(const cs_op_event_t *ev, unsigned mask, char *buf, size_t len)
@@ -562,37 +452,37 @@ size_t cs_op_event_format(const cs_op_event_t *ev, unsigned mask, char *buf, siz
 static int add_command(parse_t *p, const char *key, const char *value)
 {
     if (strcmp(key, "at"))
-        return fail(p, "commands", key, "unknown key (each line is 'at = <t_s> name=value ...')");
+        return parse_error(p, "commands", key, "unknown key (each line is 'at = <t_s> name=value ...')");
     cs_scenario_t *sc = p->sc;
     if (sc->n_events >= CS_SCENARIO_MAX_EVENTS)
-        return fail(p, "commands", "at", "more than %d command lines", CS_SCENARIO_MAX_EVENTS);
+        return parse_error(p, "commands", "at", "more than %d command lines", CS_SCENARIO_MAX_EVENTS);
     cs_op_event_t *ev = &sc->events[sc->n_events];
     memset(ev, 0, sizeof *ev);
-    ev->line = p->rd.line;
+    ev->line = p->line;
     char buf[256];
     if (strlen(value) >= sizeof buf)
-        return fail(p, "commands", "at", "line too long");
+        return parse_error(p, "commands", "at", "line too long");
     strcpy(buf, value);
     char *save = NULL;
     char *tok = strtok_r(buf, " \t", &save);
     if (!tok || parse_number(tok, &ev->t_s, NULL) || ev->t_s < 0 || ev->t_s > 1e6)
-        return fail(p, "commands", "at", "'%s' does not start with a time in s in [0, 1e6]", value);
+        return parse_error(p, "commands", "at", "'%s' does not start with a time in s in [0, 1e6]", value);
     if (sc->n_events > 0 && ev->t_s < sc->events[sc->n_events - 1].t_s)
-        return fail(p, "commands", "at", "time %.9g s is before the previous line's", ev->t_s);
+        return parse_error(p, "commands", "at", "time %.9g s is before the previous line's", ev->t_s);
     int n = 0;
     while ((tok = strtok_r(NULL, " \t", &save))) {
         char *eq = strchr(tok, '=');
         if (!eq || eq == tok || !eq[1])
-            return fail(p, "commands", "at", "'%s' is not name=value", tok);
+            return parse_error(p, "commands", "at", "'%s' is not name=value", tok);
         *eq = '\0';
-        if (!cmd_assign(p, ev, tok, eq + 1))
-            return 0;
+        if (cmd_assign(p, ev, tok, eq + 1) < 0)
+            return -1;
         n++;
     }
     if (n == 0)
-        return fail(p, "commands", "at", "'%s' changes nothing", value);
+        return parse_error(p, "commands", "at", "'%s' changes nothing", value);
     sc->n_events++;
-    return 1;
+    return 0;
 }
 
 static int in_list(const char *s, const char *const *list, size_t n)
@@ -603,52 +493,75 @@ static int in_list(const char *s, const char *const *list, size_t n)
     return -1;
 }
 
-static int handler(void *user, const char *section, const char *key, const char *value)
+/* The controller's sections: to the hook, with the line (and the header
+ * lines, where a cross-key error of an empty section is named). */
+static int foreign_item(parse_t *p, const cm_ini_item_t *it)
+{
+    if (!p->foreign)
+        return it->key
+                   ? parse_error(p, it->section, it->key, "controller sections are not read by this program")
+                   : 0;
+    char why[512] = "";
+    int r = p->foreign(p->foreign_ctx, it->section, it->key, it->value, it->line, it->continuation, why,
+                       sizeof why);
+    if (r == 0)
+        return 0;
+    if (!it->key)
+        return parse_error(p, it->section, "", "%s", why[0] ? why : "refused");
+    if (r == 1)
+        return parse_error(p, it->section, it->key, "unknown key");
+    /* the hook's message may already start with "[section] key: " */
+    const char *reason = why[0] ? why : "bad value";
+    char prefix[160];
+    snprintf(prefix, sizeof prefix, "[%s] %s: ", it->section, it->key);
+    if (!strncmp(reason, prefix, strlen(prefix)))
+        reason += strlen(prefix);
+    return parse_error(p, it->section, it->key, "%s", reason);
+}
+
+/* A key of the simulator's tables. */
+static int own_key(parse_t *p, const char *section, const char *key, const char *value)
+{
+    size_t i = 0;
+    while (i < N_KEYS && (strcmp(KEYS[i].section, section) || strcmp(KEYS[i].key, key)))
+        i++;
+    if (i == N_KEYS)
+        return parse_error(p, section, key, "unknown key");
+    if (p->seen[i])
+        return parse_error(p, section, key, "given twice (first at line %d)", p->seen[i]);
+    p->seen[i] = p->line;
+    return set_key(p, &KEYS[i], value);
+}
+
+/* One item from the line reader (cm_ini_fn): 0 taken, -1 with the error. */
+static int handler(void *user, const cm_ini_item_t *it, char *why, size_t why_len)
 {
     parse_t *p = user;
-    if (p->failed)
-        return 0;
+    p->line = it->line;
+    const char *section = it->section, *key = it->key;
     int own = in_list(section, OWN_SECTIONS, sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]);
-    if (own >= 0) {
-        p->section_line[own] = p->rd.line;
-        if (!strcmp(section, "current")) {
-            if (strcmp(key, "point"))
-                return fail(p, section, key, "unknown key (each line is 'point = <depth_m> <vx> <vy> <vz>')");
-            return add_current_point(p, value);
-        }
-        if (!strcmp(section, "commands"))
-            return add_command(p, key, value);
-        for (size_t i = 0; i < N_KEYS; i++) {
-            if (strcmp(KEYS[i].section, section) || strcmp(KEYS[i].key, key))
-                continue;
-            if (p->seen[i])
-                return fail(p, section, key, "given twice");
-            p->seen[i] = p->rd.line;
-            return set_key(p, &KEYS[i], value);
-        }
-        return fail(p, section, key, "unknown key");
-    }
-    if (in_list(section, FOREIGN_SECTIONS, sizeof FOREIGN_SECTIONS / sizeof FOREIGN_SECTIONS[0]) >= 0) {
-        if (!p->foreign)
-            return fail(p, section, key, "controller sections are not read by this program");
-        char why[200] = "";
-        int r = p->foreign(p->foreign_ctx, section, key, value, why, sizeof why);
-        if (r == 1)
-            return fail(p, section, key, "unknown key");
-        if (r != 0) {
-            /* the hook's message may already start with "[section] key: " */
-            const char *reason = why[0] ? why : "bad value";
-            char prefix[160];
-            snprintf(prefix, sizeof prefix, "[%s] %s: ", section, key);
-            if (!strncmp(reason, prefix, strlen(prefix)))
-                reason += strlen(prefix);
-            return fail(p, section, key, "%s", reason);
-        }
-        return 1;
-    }
-    if (section[0] == '\0')
-        return fail(p, "", key, "key outside any section");
-    return fail(p, section, key, "unknown section [%s]", section);
+    int rc = 0;
+    if (own < 0)
+        rc = foreign_item(p, it); /* the reader passes only the sections it was given */
+    else if ((p->section_line[own] = it->line), !key)
+        rc = 0;
+    else if (it->continuation)
+        rc = parse_error(p, section, key,
+                         "an indented line continues this key's value, and only [goal_table] lists continue "
+                         "(remove the indentation)");
+    else if (!strcmp(section, "current"))
+        rc = strcmp(key, "point")
+                 ? parse_error(p, section, key,
+                               "unknown key (each line is 'point = <depth_m> <vx> <vy> <vz>')")
+                 : add_current_point(p, it->value);
+    else if (!strcmp(section, "commands"))
+        rc = add_command(p, key, it->value);
+    else
+        rc = own_key(p, section, key, it->value);
+    if (rc == 0)
+        return 0;
+    snprintf(why, why_len, "%s", p->msg);
+    return -1;
 }
 
 /* The physical parameters default to sim/PARAMETERS.md; a scenario overrides
@@ -677,56 +590,57 @@ static int check_whole(parse_t *p)
         if (KEYS[i].required && !p->seen[i]) {
             int own = in_list(KEYS[i].section, OWN_SECTIONS, sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]);
             if (p->section_line[own]) {
-                p->rd.line = p->section_line[own];
-                return fail(p, KEYS[i].section, KEYS[i].key, "missing required key");
+                p->line = p->section_line[own];
+                return parse_error(p, KEYS[i].section, KEYS[i].key, "missing required key");
             }
             /* no such section: named at the end of the file, where it would go */
-            return fail(p, KEYS[i].section, KEYS[i].key,
-                        "missing required key (the file has no [%s] section)", KEYS[i].section);
+            return parse_error(p, KEYS[i].section, KEYS[i].key,
+                               "missing required key (the file has no [%s] section)", KEYS[i].section);
         }
     }
     /* within its bounds, and the control period a whole number of steps */
-    p->rd.line = p->seen[key_index("dt_s")];
+    p->line = p->seen[key_index("dt_s")];
     char dterr[200];
     if (cs_system_dt_check(sc->model.dt_s, &sc->model.dt_s, dterr, sizeof dterr) != 0)
-        return fail(p, "run", "dt_s", "%s", dterr);
+        return parse_error(p, "run", "dt_s", "%s", dterr);
     double snaps = sc->snapshot_interval_s / 0.1;
     if (p->seen[key_index("snapshot_interval_s")])
-        p->rd.line = p->seen[key_index("snapshot_interval_s")];
+        p->line = p->seen[key_index("snapshot_interval_s")];
     if (fabs(snaps - floor(snaps + 0.5)) > 1e-9 * snaps)
-        return fail(p, "run", "snapshot_interval_s", "%.9g s is not a multiple of the 0.1 s control period",
-                    sc->snapshot_interval_s);
+        return parse_error(p, "run", "snapshot_interval_s",
+                           "%.9g s is not a multiple of the 0.1 s control period", sc->snapshot_interval_s);
     int run = 0;
     const int initial_line = p->seen[key_index("initial")];
     if (sc->initial == CS_INITIAL_STRAIGHT) {
         size_t i = key_index("initial_dir");
         double *d = sc->initial_dir;
         if (!p->seen[i] || d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < 1e-12) {
-            p->rd.line = p->seen[i] ? p->seen[i] : initial_line;
-            return fail(p, "run", "initial_dir",
-                        "a straight start (initial = straight, line %d) needs a nonzero direction",
-                        initial_line);
+            p->line = p->seen[i] ? p->seen[i] : initial_line;
+            return parse_error(p, "run", "initial_dir",
+                               "a straight start (initial = straight, line %d) needs a nonzero direction",
+                               initial_line);
         }
     } else {
         size_t i = key_index("initial_tension_n");
         if (!p->seen[i]) {
-            p->rd.line = p->section_line[run] ? p->section_line[run] : p->rd.line;
-            return fail(p, "run", "initial_tension_n",
-                        "a steady start (initial = steady, line %d) needs the tension it is relaxed for",
-                        initial_line);
+            p->line = p->section_line[run] ? p->section_line[run] : p->line;
+            return parse_error(
+                p, "run", "initial_tension_n",
+                "a steady start (initial = steady, line %d) needs the tension it is relaxed for",
+                initial_line);
         }
     }
     /* a command after the end of the run would silently never act */
     for (int i = 0; i < sc->n_events; i++)
         if (sc->events[i].t_s > sc->duration_s + 1e-9) {
-            p->rd.line = sc->events[i].line;
-            return fail(
+            p->line = sc->events[i].line;
+            return parse_error(
                 p, "commands", "at",
                 "time %.9g s is after the end of the run ([run] duration_s = %.9g s, line %d): the command "
                 "would never be given",
                 sc->events[i].t_s, sc->duration_s, p->seen[key_index("duration_s")]);
         }
-    return 1;
+    return 0;
 }
 
 int cs_scenario_load(const char *path, cs_scenario_t *sc, cs_foreign_key_fn foreign, void *foreign_ctx,
@@ -738,50 +652,20 @@ int cs_scenario_load(const char *path, cs_scenario_t *sc, cs_foreign_key_fn fore
     p.sc = sc;
     p.foreign = foreign;
     p.foreign_ctx = foreign_ctx;
-    p.err = err;
-    p.err_len = err_len;
     defaults(sc);
-    p.rd.f = fopen(path, "r");
-    if (!p.rd.f) {
-        snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
+    const cm_ini_reader_t reader = {ALL_SECTIONS, LIST_SECTIONS, "a scenario file", handler, &p};
+    const int lines = cm_ini_read(path, &reader, err, err_len);
+    if (lines < 0)
         return -1;
-    }
-    struct stat st;
-    if (fstat(fileno(p.rd.f), &st) == 0 && S_ISDIR(st.st_mode)) {
-        snprintf(err, err_len, "%s: is a directory, not a scenario file", path);
-        fclose(p.rd.f);
-        return -1;
-    }
-    int r = ini_parse_stream(count_lines, &p, handler, &p);
-    fclose(p.rd.f);
-    free(p.rd.buf);
-    if (p.rd.read_errno) {
-        snprintf(err, err_len, "%s:%d: cannot read: %s", path, p.rd.line + 1, strerror(p.rd.read_errno));
-        return -1;
-    }
-    if (p.rd.nul_line) {
-        snprintf(err, err_len, "%s:%d: the line holds a NUL byte (not a text file?)", path, p.rd.nul_line);
-        return -1;
-    }
-    if (p.rd.too_long) {
-        snprintf(err, err_len, "%s:%d: line of %zu characters is longer than %d characters", path,
-                 p.rd.too_long, p.rd.too_long_len, INI_MAX_LINE - 1);
-        return -1;
-    }
-    if (p.failed && (r == 0 || r >= p.fail_line))
-        return -1;
-    if (r != 0) {
-        snprintf(err, err_len,
-                 "%s:%d: syntax error (expected [section] or key = value, at most %d characters)", path, r,
-                 INI_MAX_LINE - 1);
-        return -1;
-    }
-    if (p.rd.line == 0) {
+    if (lines == 0) {
         snprintf(err, err_len, "%s: the file is empty (a scenario needs at least [run], [ship] and [uuv])",
                  path);
         return -1;
     }
-    if (!check_whole(&p))
+    p.line = lines; /* a rule that names no key is reported at the end of the file */
+    if (check_whole(&p) < 0) {
+        snprintf(err, err_len, "%s:%d: %s", path, p.line, p.msg);
         return -1;
+    }
     return 0;
 }

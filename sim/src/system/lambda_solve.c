@@ -61,7 +61,9 @@ static void residual(const double G[3], const double H[9], const double kterm[3]
         F[i] = G[i] + H[3 * i] * l[0] + H[3 * i + 1] * l[1] + H[3 * i + 2] * l[2] - a[i] + kterm[i];
 }
 
-static int fail(cs_lambda_result_t *res, const char *why)
+/* The lambda solve gave up: res says so and why (a static string); -1, its
+ * functions' failure value (the system layer's messages are set_err's). */
+static int not_converged(cs_lambda_result_t *res, const char *why)
 {
     res->converged = 0;
     res->why = why;
@@ -72,18 +74,17 @@ static int solve_newton(const cs_constraint_model_t *c, const double G[3], const
                         const double kterm[3], cs_tip_accel_fn accel, void *ctx, double l[3],
                         cs_lambda_result_t *res)
 {
-    double a[3], da[3], F[3], J[9], d[3];
+    double a[3], da[9], F[3], J[9], d[3];
     accel(ctx, l, a, da);
     residual(G, H, kterm, a, l, F);
     for (int it = 0; it <= c->max_iter; it++) {
-        memcpy(J, H, sizeof J);
-        for (int i = 0; i < 3; i++)
-            J[4 * i] -= da[i];
+        for (int i = 0; i < 9; i++)
+            J[i] = H[i] - da[i];
         if (cs_solve3(J, F, d) != 0)
-            return fail(res, "singular");
+            return not_converged(res, "singular");
         double dn = norm3(d);
         if (!isfinite(dn))
-            return fail(res, "non-finite");
+            return not_converged(res, "non-finite");
         /* |J^-1 F| is the force by which lambda misses the solution of the
          * local linear model: the convergence measure in newtons. */
         res->residual_n = dn;
@@ -106,7 +107,7 @@ static int solve_newton(const cs_constraint_model_t *c, const double G[3], const
         res->iterations++;
         /* Backtracking on |F|: the holder's Jacobian is piecewise constant,
          * and a full step across a limiter can overshoot. */
-        double f0 = norm3(F), t = 1.0, ln[3], an[3], dan[3], Fn[3];
+        double f0 = norm3(F), t = 1.0, ln[3], an[3], dan[9], Fn[3];
         for (int k = 0; k < 30; k++) {
             for (int i = 0; i < 3; i++)
                 ln[i] = l[i] - t * d[i];
@@ -121,7 +122,7 @@ static int solve_newton(const cs_constraint_model_t *c, const double G[3], const
         memcpy(da, dan, sizeof dan);
         memcpy(F, Fn, sizeof Fn);
     }
-    return fail(res, "max_iter");
+    return not_converged(res, "max_iter");
 }
 
 static int solve_eq33(const cs_constraint_model_t *c, const double G[3], const double H[9],
@@ -130,20 +131,20 @@ static int solve_eq33(const cs_constraint_model_t *c, const double G[3], const d
 {
     /* Started, as in the paper, from the holder's acceleration with the
      * (unknown) cable force neglected. */
-    double a[3], da[3], b[3], ln[3];
+    double a[3], da[9], b[3], ln[3];
     l[0] = l[1] = l[2] = 0.0;
     for (int it = 0; it < c->max_iter; it++) {
         accel(ctx, l, a, da);
         for (int i = 0; i < 3; i++)
             b[i] = a[i] - G[i] - kterm[i];
         if (cs_solve3(H, b, ln) != 0)
-            return fail(res, "singular");
+            return not_converged(res, "singular");
         res->iterations++;
         double step[3] = {ln[0] - l[0], ln[1] - l[1], ln[2] - l[2]};
         double sn = norm3(step);
         memcpy(l, ln, sizeof ln);
         if (!isfinite(sn))
-            return fail(res, "non-finite");
+            return not_converged(res, "non-finite");
         res->residual_n = sn;
         if (sn <= c->tol_n) {
             res->converged = 1;
@@ -152,9 +153,9 @@ static int solve_eq33(const cs_constraint_model_t *c, const double G[3], const d
         }
         /* A tip force of a million tonnes is no tension any cable carries. */
         if (norm3(l) > 1e10)
-            return fail(res, "diverged");
+            return not_converged(res, "diverged");
     }
-    return fail(res, "max_iter");
+    return not_converged(res, "max_iter");
 }
 
 int cs_lambda_solve(const cs_constraint_model_t *c, const double G[3], const double H[9],
