@@ -1,5 +1,5 @@
 /* The cable's energy balance through the product's integrators: a ship
- * speeding up in a cross current, the tip held at a fixed point behind it
+ * speeding up or turning in a cross current, the tip held at a fixed offset
  * (CS_TIP_HELD), at a fixed scope and paying out. The work done by the tow
  * point and the tip, integrated along the run, must equal the cable's change in
  * energy plus what drag and the hinge dampers dissipated plus the payout's
@@ -23,11 +23,11 @@
 static char err[256];
 
 /* The held point: accelerates with the tow point, no compliance. */
-static void held_accel(void *ctx, const double lambda_n[3], double acc[3], double dacc[3])
+static void held_accel(void *ctx, const double lambda_n[3], double acc[3], double dacc_dlambda[9])
 {
     (void)lambda_n;
     memcpy(acc, ctx, 3 * sizeof(double));
-    dacc[0] = dacc[1] = dacc[2] = 0.0;
+    memset(dacc_dlambda, 0, 9 * sizeof(double));
 }
 
 typedef struct {
@@ -78,12 +78,17 @@ static void balance_now(cs_system_t *s, const double offset[3], cs_cable_work_t 
 typedef struct {
     double residual_j; /* max |E - E0 - W| along the run */
     double tow_j, tip_j, loss_j, current_j, payout_j, dE_j;
+    double heading_end_rad;
 } balance_run_t;
 
-static void run(int integrator, double dt, int payout, balance_run_t *out)
+/* payout: 0.5 m/s commanded; turn: the ship at a steady 1.5 m/s is told to
+ * turn 90 deg to port (it turns where the held tip was, README "Turns"), the
+ * tow point swinging round on the hull's lever arm; else it speeds up from 1
+ * to 2 m/s. */
+static void run(int integrator, double dt, int payout, int turn, balance_run_t *out)
 {
     const int n = 10;
-    const double S = 100.0, V0 = 1.0, duration = 60.0;
+    const double S = 100.0, V0 = turn ? 1.5 : 1.0, duration = turn ? 150.0 : 60.0;
     cs_system_model_t m;
     cs_system_model_default(&m, n);
     m.constraint.tip_mode = CS_TIP_HELD;
@@ -103,7 +108,11 @@ static void run(int integrator, double dt, int payout, balance_run_t *out)
     cs_system_t *s = cs_system_new(&m, err, sizeof err);
     assert_non_null(s);
     assert_int_equal(cs_system_init_shape(s, S, V0, dir), 0);
-    cs_system_cmd_t cmd = {.ship_speed_cmd_mps = 2.0, .payout_rate_cmd_mps = payout ? 0.5 : 0.0};
+    cs_system_cmd_t cmd = {.ship_speed_cmd_mps = turn ? V0 : 2.0,
+                           .payout_rate_cmd_mps = payout ? 0.5 : 0.0,
+                           .vehicle_speed_cmd_mps = V0,
+                           .vehicle_depth_cmd_m = 30.0,
+                           .ship_heading_cmd_rad = turn ? 0.5 * 3.14159265358979323846 : 0.0};
     cs_system_set_cmd(s, &cmd);
     cs_system_obs_t o;
     cs_system_observe(s, &o);
@@ -134,6 +143,8 @@ static void run(int integrator, double dt, int payout, balance_run_t *out)
         prev = b;
     }
     out->dE_j = b.E_j - b0.E_j;
+    cs_system_observe(s, &o);
+    out->heading_end_rad = o.ship_heading_rad;
     cs_cable_work_free(w);
     cs_system_free(s);
 }
@@ -143,22 +154,25 @@ static void run(int integrator, double dt, int payout, balance_run_t *out)
  * 25, 12.5 and 6.25 ms, and be below 1e-4 of the energy dissipated at every
  * step. Measured: first order 4.0e-2, 2.1e-2, 1.1e-2 J (ratios 1.92, 1.93) of
  * 2385 J lost; extrapolated 1.05e-2, 3.0e-3, 7.8e-4 J (3.51, 3.85), paying out
- * 1.06e-2, 3.1e-3, 8.0e-4 J (3.46, 3.82). At the product's 0.1 s tick the
+ * 1.06e-2, 3.1e-3, 8.0e-4 J (3.46, 3.82), through the 90 deg turn (the tow
+ * point swinging on the lever arm; a wrong centripetal or tangential term in
+ * its acceleration would leave a residual that does not shrink) 1.9e-2,
+ * 5.3e-3, 1.4e-3 J (3.58, 3.88) of 15.7 kJ lost. At the product's 0.1 s tick the
  * balance closes to 6.3e-5 (first order) and 3.4e-5 (extrapolated) of the
  * loss, but the extrapolated step is not yet in its asymptotic range there
  * (ratio 2.5 from 0.1 to 0.05 s), hence the finer steps for the order. */
-static void check(int integrator, int payout, int order)
+static void check(int integrator, int payout, int turn, int order)
 {
     const double dts[3] = {0.025, 0.0125, 0.00625};
     balance_run_t b[3];
     for (int i = 0; i < 3; i++)
-        run(integrator, dts[i], payout, &b[i]);
+        run(integrator, dts[i], payout, turn, &b[i]);
     const balance_run_t *x = &b[2];
     printf(
-        "  %s, %s, 60 s: tow work %.1f J, tip %.1f J, current %.1f J, lost %.1f J, payout terms %.1f J, dE "
+        "  %s, %s%s, %s: tow work %.1f J, tip %.1f J, current %.1f J, lost %.1f J, payout terms %.1f J, dE "
         "%.1f J\n",
-        cs_integrator_name(integrator), payout ? "paying out" : "fixed scope", x->tow_j, x->tip_j,
-        x->current_j, x->loss_j, x->payout_j, x->dE_j);
+        cs_integrator_name(integrator), payout ? "paying out" : "fixed scope", turn ? ", 90 deg turn" : "",
+        turn ? "150 s" : "60 s", x->tow_j, x->tip_j, x->current_j, x->loss_j, x->payout_j, x->dE_j);
     for (int i = 0; i < 3; i++)
         printf("    dt %.5f s: max |E - E0 - W| %.4e J (%.2e of the loss)\n", dts[i], b[i].residual_j,
                b[i].residual_j / x->loss_j);
@@ -173,24 +187,34 @@ static void check(int integrator, int payout, int order)
     assert_true(x->loss_j > 10.0 && fabs(x->tow_j) > 10.0 && fabs(x->tip_j) > 10.0);
     if (payout)
         assert_true(fabs(x->payout_j) > 10.0);
+    if (turn) {
+        printf("    heading at the end %.1f deg\n", x->heading_end_rad * 180.0 / 3.14159265358979323846);
+        assert_true(x->heading_end_rad > 1.2); /* it did turn */
+    }
 }
 
 static void test_energy_semi_implicit_fixed(void **st)
 {
     (void)st;
-    check(CS_INTEGRATOR_SEMI_IMPLICIT, 0, 1);
+    check(CS_INTEGRATOR_SEMI_IMPLICIT, 0, 0, 1);
 }
 
 static void test_energy_extrapolated_fixed(void **st)
 {
     (void)st;
-    check(CS_INTEGRATOR_EXTRAPOLATED, 0, 2);
+    check(CS_INTEGRATOR_EXTRAPOLATED, 0, 0, 2);
 }
 
 static void test_energy_extrapolated_payout(void **st)
 {
     (void)st;
-    check(CS_INTEGRATOR_EXTRAPOLATED, 1, 2);
+    check(CS_INTEGRATOR_EXTRAPOLATED, 1, 0, 2);
+}
+
+static void test_energy_extrapolated_turn(void **st)
+{
+    (void)st;
+    check(CS_INTEGRATOR_EXTRAPOLATED, 0, 1, 2);
 }
 
 int main(void)
@@ -199,6 +223,7 @@ int main(void)
         cmocka_unit_test(test_energy_semi_implicit_fixed),
         cmocka_unit_test(test_energy_extrapolated_fixed),
         cmocka_unit_test(test_energy_extrapolated_payout),
+        cmocka_unit_test(test_energy_extrapolated_turn),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
