@@ -1,0 +1,2 @@
+# The sea state (JONSWAP realisation, the ship's response at the tow point).
+$(call cmocka_test,test_waves,tests/sim_waves/test_waves.c,cablesim_sys)
