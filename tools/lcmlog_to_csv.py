@@ -21,11 +21,14 @@ import lcm
 HEADER = (
     "t_s,scope_m,scope_cmd_m,tension_n,tension_cmd_n,payout_rate_mps,payout_rate_cmd_mps,ship_x_m,"
     "ship_speed_mps,uuv_x_m,uuv_y_m,uuv_z_m,uuv_speed_mps,vehicle_speed_cmd_mps,constraint_error_m,"
-    "lambda_iterations,mode,status"
+    "lambda_iterations,mode,status,ship_y_m,ship_heading_deg,uuv_heading_deg,cross_track_m,tow_x_m,tow_y_m,"
+    "tow_z_m,wave_elevation_m,tow_tension_n"
 )
 STATE = "CABLEMGR_STATE"
-# The double columns of HEADER, in order, as state_t fields of the same name.
+# The double columns of HEADER, in order, as state_t fields of the same name:
+# the planar model's 15, the three integers, then the 3-D ones.
 DOUBLE_COLUMNS = HEADER.split(",")[:15]
+DOUBLE_COLUMNS_3D = HEADER.split(",")[18:]
 
 
 def g(x):
@@ -67,7 +70,8 @@ def read_log(path, cm):
 
 def timeseries_line(st):
     return ",".join([*(g(getattr(st, c)) for c in DOUBLE_COLUMNS),
-                     str(st.lambda_iterations), str(st.mode), str(st.status)])
+                     str(st.lambda_iterations), str(st.mode), str(st.status),
+                     *(g(getattr(st, c)) for c in DOUBLE_COLUMNS_3D)])
 
 
 def shape_lines(st):

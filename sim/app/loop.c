@@ -246,24 +246,15 @@ int cs_run_loop(const cs_loop_args_t *a)
                                       depth_m};
         cs_system_set_cmd(sys, &scmd);
 
-        const cs_row_t row = {obs.t_s,
-                              obs.scope_m,
-                              si.scope_goal_m,
-                              obs.tension_n,
-                              si.tension_goal_n,
-                              obs.payout_rate_mps,
-                              si.payout_rate_cmd_mps,
-                              obs.ship_pos_m[0],
-                              obs.ship_speed_mps,
-                              obs.uuv_pos_m[0],
-                              obs.uuv_pos_m[1],
-                              obs.uuv_pos_m[2],
-                              obs.uuv_vel_mps[0],
-                              si.vehicle_speed_cmd_mps,
-                              obs.constraint_error_m,
-                              obs.lambda_iterations,
-                              cmd.mode,
-                              cmd.status};
+        const cs_row_t row = {
+            obs.t_s, obs.scope_m, si.scope_goal_m, obs.tension_n, si.tension_goal_n, obs.payout_rate_mps,
+            si.payout_rate_cmd_mps, obs.ship_pos_m[0], obs.ship_speed_mps, obs.uuv_pos_m[0], obs.uuv_pos_m[1],
+            obs.uuv_pos_m[2], obs.uuv_vel_mps[0], si.vehicle_speed_cmd_mps, obs.constraint_error_m,
+            obs.lambda_iterations, cmd.mode, cmd.status, .ship_y_m = obs.ship_pos_m[1],
+            /* the heading is held along +x and the track is y = 0 */
+            .ship_heading_deg = 0.0, .uuv_heading_deg = 0.0, .cross_track_m = obs.uuv_pos_m[1],
+            .tow_x_m = obs.tow_pos_m[0], .tow_y_m = obs.tow_pos_m[1], .tow_z_m = obs.tow_pos_m[2],
+            .wave_elevation_m = obs.wave_elevation_m, .tow_tension_n = obs.tow_tension_n};
         /* the summary counts exactly the ticks whose rows are in the CSV */
         const int row_written = cs_runlog_row(&log, &row) == 0;
         const int written = row_written && (k % snap_every != 0 ||

@@ -98,12 +98,15 @@ int cs_runlog_open(cs_runlog_t *log, const char *dir, char *err, size_t err_len)
 int cs_runlog_row(cs_runlog_t *log, const cs_row_t *r)
 {
     char line[1024];
-    int k = snprintf(line, sizeof line,
-                     "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%u\n",
-                     r->t_s, r->scope_m, r->scope_cmd_m, r->tension_n, r->tension_cmd_n, r->payout_rate_mps,
-                     r->payout_rate_cmd_mps, r->ship_x_m, r->ship_speed_mps, r->uuv_x_m, r->uuv_y_m,
-                     r->uuv_z_m, r->uuv_speed_mps, r->vehicle_speed_cmd_mps, r->constraint_error_m,
-                     r->lambda_iterations, r->mode, r->status);
+    int k =
+        snprintf(line, sizeof line,
+                 "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%u,"
+                 "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                 r->t_s, r->scope_m, r->scope_cmd_m, r->tension_n, r->tension_cmd_n, r->payout_rate_mps,
+                 r->payout_rate_cmd_mps, r->ship_x_m, r->ship_speed_mps, r->uuv_x_m, r->uuv_y_m, r->uuv_z_m,
+                 r->uuv_speed_mps, r->vehicle_speed_cmd_mps, r->constraint_error_m, r->lambda_iterations,
+                 r->mode, r->status, r->ship_y_m, r->ship_heading_deg, r->uuv_heading_deg, r->cross_track_m,
+                 r->tow_x_m, r->tow_y_m, r->tow_z_m, r->wave_elevation_m, r->tow_tension_n);
     if (k < 0 || (size_t)k >= sizeof line) {
         snprintf(log->err, sizeof log->err, "%s: a row does not fit its buffer", log->timeseries.path);
         errno = EOVERFLOW;

@@ -99,11 +99,22 @@ static const key_spec_t KEYS[] = {
     {"constraint", "solver", K_SOLVER, SC(model.constraint.solver), 0, 0, CLOSED, OPT},
     {"constraint", "tol_n", K_DOUBLE, SC(model.constraint.tol_n), 0, 1e3, OPEN, OPT},
     {"constraint", "max_iter", K_INT, SC(model.constraint.max_iter), 1, 1000, CLOSED, OPT},
+
+    /* the sea state (cablesim/waves.h; cross-checks in cs_waves_model_check) */
+    {"waves", "hs_m", K_DOUBLE, SC(model.waves.hs_m), 0, 20, CLOSED, OPT},
+    {"waves", "tp_s", K_DOUBLE, SC(model.waves.tp_s), 1, 30, CLOSED, OPT},
+    {"waves", "gamma", K_DOUBLE, SC(model.waves.gamma), 1, 7, CLOSED, OPT},
+    {"waves", "heading_deg", K_DOUBLE, SC(waves_heading_deg), -720, 720, CLOSED, OPT},
+    {"waves", "seed", K_INT, SC(waves_seed), 0, 2147483647, CLOSED, OPT},
+    {"waves", "components", K_INT, SC(model.waves.n_components), 1, CS_WAVES_MAX_COMPONENTS, CLOSED, OPT},
+    {"waves", "ship_length_m", K_DOUBLE, SC(model.waves.ship_length_m), 0, 500, OPEN, OPT},
+    {"waves", "ship_beam_m", K_DOUBLE, SC(model.waves.ship_beam_m), 0, 100, OPEN, OPT},
+    {"waves", "ramp_s", K_DOUBLE, SC(model.waves.ramp_s), 0, 1e4, CLOSED, OPT},
 };
 #define N_KEYS (sizeof KEYS / sizeof KEYS[0])
 
 /* Sections handled here beyond the table: repeated keys. */
-#define OWN_SECTION_NAMES "run", "cable", "ship", "uuv", "winch", "current", "constraint", "commands"
+#define OWN_SECTION_NAMES "run", "cable", "ship", "uuv", "winch", "current", "constraint", "commands", "waves"
 static const char *const OWN_SECTIONS[] = {OWN_SECTION_NAMES};
 const char *const *cs_scenario_sections(void)
 {
@@ -569,6 +580,8 @@ static void defaults(cs_scenario_t *sc)
     cs_system_model_default(&sc->model, 1);
     sc->snapshot_interval_s = 10.0;
     sc->transient_s = 0.0;
+    sc->waves_heading_deg = sc->model.waves.heading_rad * (180.0 / 3.14159265358979323846);
+    sc->waves_seed = (int)sc->model.waves.seed;
 }
 
 static size_t key_index(const char *key)
@@ -625,6 +638,15 @@ static int check_whole(parse_t *p)
                         "a steady start (initial = steady, line %d) needs the tension it is relaxed for",
                         initial_line);
         }
+    }
+    /* the sea state as a whole (its steepness: Hs against Tp) */
+    sc->model.waves.heading_rad = sc->waves_heading_deg * (3.14159265358979323846 / 180.0);
+    sc->model.waves.seed = (uint64_t)sc->waves_seed;
+    char werr[240];
+    if (cs_waves_model_check(&sc->model.waves, werr, sizeof werr) != 0) {
+        const size_t hs = key_index("hs_m");
+        p->rd.line = p->seen[hs] ? p->seen[hs] : p->rd.line;
+        return fail(p, "waves", "hs_m", "%s", werr);
     }
     /* a command after the end of the run would silently never act */
     for (int i = 0; i < sc->n_events; i++)

@@ -39,11 +39,19 @@ def lcm_url():
 SCENARIOS = ROOT / "sim" / "scenarios"
 CABLESIM = BIN / "cablesim"
 NODE = BIN / "cablemgr-node"
-TIMESERIES_HEADER = (
+# The planar model's 18 columns, then the 3-D ones (ship track and heading,
+# vehicle heading and cross-track error, the tow point, the sea surface, the
+# tension at the tow point), always appended after them.
+PLANAR_HEADER = (
     "t_s,scope_m,scope_cmd_m,tension_n,tension_cmd_n,payout_rate_mps,payout_rate_cmd_mps,ship_x_m,"
     "ship_speed_mps,uuv_x_m,uuv_y_m,uuv_z_m,uuv_speed_mps,vehicle_speed_cmd_mps,constraint_error_m,"
     "lambda_iterations,mode,status"
 )
+COLUMNS_3D = (
+    "ship_y_m,ship_heading_deg,uuv_heading_deg,cross_track_m,tow_x_m,tow_y_m,tow_z_m,"
+    "wave_elevation_m,tow_tension_n"
+)
+TIMESERIES_HEADER = PLANAR_HEADER + "," + COLUMNS_3D
 
 
 def need_programs():
@@ -156,7 +164,7 @@ def read_timeseries(path):
 
 # The columns every run has written since the planar model: a refactor, or a
 # feature that only adds columns, leaves them byte-identical.
-PLANAR_COLUMNS = TIMESERIES_HEADER.split(",")
+PLANAR_COLUMNS = PLANAR_HEADER.split(",")
 
 
 def planar_sha256(path):

@@ -223,7 +223,7 @@ def test_sigterm_to_the_simulator(tmp_path, procs, lcm_url):
     m = re.search(r"INTERRUPTED by SIGTERM at t = ([0-9.]+) s", (out / "summary.txt").read_text())
     assert m, (out / "summary.txt").read_text()
     rows = csv_rows(out)
-    assert len(rows) == round(float(m[1]) / 0.1) + 1 and all(len(r.split(",")) == 18 for r in rows)
+    assert len(rows) == round(float(m[1]) / 0.1) + 1 and all(len(r.split(",")) == len(TIMESERIES_HEADER.split(",")) for r in rows)
     assert wait_for_text(node.log, "(winch held)", 5, node), node.log.read_text()
     node.terminate()
     assert node.wait(timeout=5) == 0

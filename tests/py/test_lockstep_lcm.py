@@ -120,7 +120,7 @@ def test_controller_killed_mid_run(tmp_path, procs, lcm_url):
     assert lines[0] == TIMESERIES_HEADER and lines[-1] == ""
     rows = lines[1:-1]
     assert len(rows) == seq
-    assert all(len(r.split(",")) == 18 for r in rows)
+    assert all(len(r.split(",")) == len(TIMESERIES_HEADER.split(",")) for r in rows)
     assert float(rows[-1].split(",")[0]) == pytest.approx((seq - 1) * 0.1)
 
 
@@ -354,6 +354,6 @@ def test_sigint_while_waiting_for_a_paused_controller(tmp_path, procs, lcm_url):
     assert lines[0] == TIMESERIES_HEADER and lines[-1] == ""
     rows = lines[1:-1]
     assert len(rows) > 5
-    assert all(len(r.split(",")) == 18 for r in rows)
+    assert all(len(r.split(",")) == len(TIMESERIES_HEADER.split(",")) for r in rows)
     assert float(rows[-1].split(",")[0]) == pytest.approx(float(m[1]), abs=0.05)
     assert len(rows) == round(float(m[1]) / 0.1) + 1

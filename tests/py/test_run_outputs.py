@@ -15,7 +15,7 @@ import time
 
 import pytest
 
-from conftest import CABLESIM, NODE, ROOT, SCENARIOS, need_programs, wait_for_text
+from conftest import CABLESIM, NODE, ROOT, SCENARIOS, TIMESERIES_HEADER, need_programs, wait_for_text
 
 DEPLOY = SCENARIOS / "deploy.ini"
 STATIONKEEP = SCENARIOS / "stationkeep.ini"
@@ -110,7 +110,7 @@ def test_settled_and_the_json_contract(tmp_path):
     assert js["scope_error_m"] == pytest.approx(js["final_scope_m"] - js["scope_goal_m"])
     assert js["tension_min_n"] <= js["final_tension_n"] <= js["tension_max_n"]
     assert js["events"][0] == {"t_s": 0, "kind": "mode", "detail": "AUTO at the first tick"}
-    ts = complete_rows(out / "timeseries.csv", 18)
+    ts = complete_rows(out / "timeseries.csv", len(TIMESERIES_HEADER.split(",")))
     assert len(ts) == js["ticks"] == 401
     assert not list(out.glob("*.tmp"))
     # the same run under a mode the controller is never in: never_auto
@@ -185,7 +185,7 @@ def test_disk_full_on_a_64k_tmpfs(tmp_path):
     text, js = summary(keep)
     assert "STOPPED BY AN ERROR" in text and "No space left on device" in text, text
     assert js["verdict"] == "failed" and js["exit_status"] == 1 and m.group(1) in js["error"]
-    rows = complete_rows(keep / "timeseries.csv", 18)
+    rows = complete_rows(keep / "timeseries.csv", len(TIMESERIES_HEADER.split(",")))
     assert len(rows) == js["ticks"] and len(rows) > 10
     assert float(rows[-1].split(",")[0]) == pytest.approx(js["end_t_s"])
     complete_rows(keep / "shapes.csv", 5)

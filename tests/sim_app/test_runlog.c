@@ -28,7 +28,9 @@
 static const char *const CONTRACT_HEADER = "t_s,scope_m,scope_cmd_m,tension_n,tension_cmd_n,payout_rate_mps,"
                                            "payout_rate_cmd_mps,ship_x_m,ship_speed_mps,"
                                            "uuv_x_m,uuv_y_m,uuv_z_m,uuv_speed_mps,vehicle_speed_cmd_mps,"
-                                           "constraint_error_m,lambda_iterations,mode,status";
+                                           "constraint_error_m,lambda_iterations,mode,status,"
+                                           "ship_y_m,ship_heading_deg,uuv_heading_deg,cross_track_m,"
+                                           "tow_x_m,tow_y_m,tow_z_m,wave_elevation_m,tow_tension_n";
 
 static char dir[64];
 
@@ -72,6 +74,9 @@ static void test_files(void **state)
     r.lambda_iterations = 3;
     r.mode = 1;
     r.status = 65535;
+    r.ship_heading_deg = 90.0;
+    r.tow_z_m = -0.25;
+    r.tow_tension_n = 2.0 / 3.0;
     assert_int_equal(cs_runlog_row(&log, &r), 0);
     const double nodes[6] = {0, 0, 0, 1.5, -2, -1e-10};
     assert_int_equal(cs_runlog_shape(&log, 10, 2, nodes), 0);
@@ -83,8 +88,10 @@ static void test_files(void **state)
     strcpy(dir, sub);
     read_file("timeseries.csv", buf, sizeof buf);
     char expect[1024];
-    snprintf(expect, sizeof expect, "%s\n0.1,487.680001,0,0.333333333,0,0,0,0,0,0,0,0,0,0,0,3,1,65535\n",
-             CONTRACT_HEADER);
+    snprintf(
+        expect, sizeof expect,
+        "%s\n0.1,487.680001,0,0.333333333,0,0,0,0,0,0,0,0,0,0,0,3,1,65535,0,90,0,0,0,0,-0.25,0,0.666666667\n",
+        CONTRACT_HEADER);
     assert_string_equal(buf, expect);
     read_file("shapes.csv", buf, sizeof buf);
     assert_string_equal(buf, "t_s,node,x_m,y_m,z_m\n10,0,0,0,0\n10,1,1.5,-2,-1e-10\n");

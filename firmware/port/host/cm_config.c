@@ -222,8 +222,8 @@ int cm_config_set(cm_params_t *p, const char *section, const char *key, const ch
 
 /* The simulator's sections of a scenario file (sim/app/scenario.c): read by
  * cablesim, skipped here. Any other section is a mistake in the file. */
-static const char *const SCENARIO_SECTIONS[] = {"run",     "cable",      "ship",     "uuv", "winch",
-                                                "current", "constraint", "commands", NULL};
+static const char *const SCENARIO_SECTIONS[] = {"run",     "cable",      "ship",     "uuv",   "winch",
+                                                "current", "constraint", "commands", "waves", NULL};
 
 const char *const *cm_config_scenario_sections(void)
 {

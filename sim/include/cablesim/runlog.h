@@ -13,7 +13,8 @@
     "t_s,scope_m,scope_cmd_m,tension_n,tension_cmd_n,payout_rate_mps,payout_rate_cmd_mps,ship_x_m,ship_"     \
     "speed_"                                                                                                 \
     "mps,uuv_x_m,uuv_y_m,uuv_z_m,uuv_speed_mps,vehicle_speed_cmd_mps,constraint_error_m,lambda_iterations,"  \
-    "mode,status"
+    "mode,status,ship_y_m,ship_heading_deg,uuv_heading_deg,cross_track_m,tow_x_m,tow_y_m,tow_z_m,"           \
+    "wave_elevation_m,tow_tension_n"
 #define CS_SHAPES_HEADER "t_s,node,x_m,y_m,z_m"
 
 typedef struct {
@@ -28,6 +29,12 @@ typedef struct {
     int lambda_iterations;
     int mode;
     unsigned status;
+    /* 3-D (after the planar columns, whose bytes they never change) */
+    double ship_y_m, ship_heading_deg, uuv_heading_deg;
+    double cross_track_m;             /* the vehicle from its commanded track, + to port */
+    double tow_x_m, tow_y_m, tow_z_m; /* the tow point, wave motion included */
+    double wave_elevation_m;          /* the sea at the ship's reference point */
+    double tow_tension_n;             /* |force of the ship on the cable| at the tow point */
 } cs_row_t;
 
 typedef struct {

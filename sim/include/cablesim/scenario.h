@@ -57,6 +57,9 @@ typedef struct {
     /* initial commands, held until a [commands] line changes them */
     double ship_speed_cmd_mps;  /* [ship] speed_cmd_mps */
     double vehicle_depth_cmd_m; /* [uuv] depth_cmd_m */
+    /* [waves] heading_deg and seed as given (model.waves takes them in rad, uint64) */
+    double waves_heading_deg;
+    int waves_seed;
     int n_events;
     cs_op_event_t events[CS_SCENARIO_MAX_EVENTS];
 } cs_scenario_t;

@@ -11,6 +11,7 @@
 #include <stddef.h>
 
 #include "cablesim/cable.h"
+#include "cablesim/waves.h"
 
 typedef struct {
     double speed_time_constant_s; /* first-order response of speed to its command (Fig. 4) */
@@ -118,11 +119,12 @@ typedef struct {
     cs_winch_model_t winch;
     cs_current_model_t current;
     cs_constraint_model_t constraint;
-    double dt_s;        /* fixed integration step, CS_DT_MIN_S..CS_DT_MAX_S */
-    int integrator;     /* enum cs_integrator */
-    double min_scope_m; /* the run fails below this scope (winch emptied) */
-    int dense_oracle;   /* 1: G, H and the hinge accelerations from the dense O(n^3) oracle
-                           (benchmarks and cross-checks; the tow tension is then not observed) */
+    double dt_s;            /* fixed integration step, CS_DT_MIN_S..CS_DT_MAX_S */
+    int integrator;         /* enum cs_integrator */
+    double min_scope_m;     /* the run fails below this scope (winch emptied) */
+    int dense_oracle;       /* 1: G, H and the hinge accelerations from the dense O(n^3) oracle
+                               (benchmarks and cross-checks; the tow tension is then not observed) */
+    cs_waves_model_t waves; /* the sea state moving the tow point (hs_m = 0: calm, nothing changes) */
 } cs_system_model_t;
 
 /* Fills m with the documented defaults (sim/PARAMETERS.md) for n rods. */
@@ -155,7 +157,9 @@ typedef struct {
                             stable below 2.785 (see PARAMETERS.md); the semi-implicit step at any */
     long stiff_steps;    /* cumulative RK4 steps with drag_rate_dt above 2.785 (0 semi-implicit) */
     int n_nodes;
-    const double *node_pos_m; /* 3 * n_nodes, valid until the next step */
+    const double *node_pos_m;            /* 3 * n_nodes, valid until the next step */
+    double tow_pos_m[3], tow_vel_mps[3]; /* the tow point (inertial), wave motion included */
+    double wave_elevation_m;             /* the sea surface at the ship's reference point */
 } cs_system_obs_t;
 
 typedef struct cs_system cs_system_t;

@@ -196,6 +196,15 @@ static void lcm_publish_state(void *ctx, const cs_link_state_t *st)
         .vehicle_speed_cmd_mps = r->vehicle_speed_cmd_mps,
         .mode = r->mode,
         .status = (int32_t)r->status,
+        .ship_y_m = r->ship_y_m,
+        .ship_heading_deg = r->ship_heading_deg,
+        .uuv_heading_deg = r->uuv_heading_deg,
+        .cross_track_m = r->cross_track_m,
+        .tow_x_m = r->tow_x_m,
+        .tow_y_m = r->tow_y_m,
+        .tow_z_m = r->tow_z_m,
+        .wave_elevation_m = r->wave_elevation_m,
+        .tow_tension_n = r->tow_tension_n,
     };
     cablemgr_state_t_publish(l->lcm, CM_LCM_STATE_CHANNEL, &m);
 }

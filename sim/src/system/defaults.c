@@ -49,4 +49,5 @@ void cs_system_model_default(cs_system_model_t *m, int n)
     m->dt_s = 0.1;
     m->integrator = CS_INTEGRATOR_EXTRAPOLATED;
     m->min_scope_m = 5.0;
+    cs_waves_model_default(&m->waves);
 }

@@ -125,6 +125,21 @@ static double rel_kinetic(const cs_system_t *s)
  * static equilibrium in the ship's frame; the path is not physical, the end
  * point is. keep_offset: the mooring point is already in tip_offset. */
 static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int keep_offset, char *err,
+                      size_t err_len);
+
+/* The relaxation finds the calm-water rest state (the waves ramp in from
+ * the run's t = 0 on, waves.h). */
+static int relax_calm(cs_system_t *s, double max_time_s, double vel_tol_mps, int keep_offset, char *err,
+                      size_t err_len)
+{
+    const int paused = s->waves_paused;
+    s->waves_paused = 1;
+    const int rc = relax_core(s, max_time_s, vel_tol_mps, keep_offset, err, err_len);
+    s->waves_paused = paused;
+    return rc;
+}
+
+static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int keep_offset, char *err,
                       size_t err_len)
 {
     const int n = s->n;
@@ -207,7 +222,7 @@ void cs_system_set_cancel(cs_system_t *s, volatile sig_atomic_t *cancel)
 
 int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char *err, size_t err_len)
 {
-    return relax_core(s, max_time_s, vel_tol_mps, 0, err, err_len);
+    return relax_calm(s, max_time_s, vel_tol_mps, 0, err, err_len);
 }
 
 static void progress(cs_system_t *s, const char *phase, double frac)
@@ -363,7 +378,7 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
     double J[2][2] = {{0.0, 0.0}, {0.0, tension_n / scope_m}}, F_prev[2] = {0, 0}, x_prev[2] = {0, 0};
     for (int it = 0; rc == 0 && it < 20; it++) {
         progress(s, "relaxing on the rods", 0.3 + 0.03 * it);
-        if (relax_core(s, 3000.0, 1e-4, 1, err, err_len) < 0) {
+        if (relax_calm(s, 3000.0, 1e-4, 1, err, err_len) < 0) {
             rc = -1;
             break;
         }

@@ -130,7 +130,7 @@ static int model_check(const cs_system_model_t *m, char *err, size_t err_len)
     CHECK(k->max_iter >= 1 && k->max_iter <= 10000, "constraint.max_iter must be 1..10000, got %d",
           k->max_iter);
     CHECK(k->tip_mode >= CS_TIP_VEHICLE && k->tip_mode <= CS_TIP_FREE, "constraint.tip_mode must be 0..2");
-    return 0;
+    return cs_waves_model_check(&m->waves, err, err_len);
 }
 
 /* ---- integrators ---------------------------------------------------------- */
@@ -201,6 +201,10 @@ cs_system_t *cs_system_new(const cs_system_model_t *m, char *err, size_t err_len
         return NULL;
     }
     s->m = *m;
+    if (cs_waves_realise(&m->waves, &s->waves, err, err_len) != 0) {
+        free(s);
+        return NULL;
+    }
     s->n = m->cable.n;
     s->nx = NX(s->n);
     s->tip_mode = m->constraint.tip_mode;
@@ -288,6 +292,31 @@ static void cable_views(const cs_system_t *s, double *x, cs_cable_state_t *cs, d
     cs->scope_acc_mps2 = *scope_acc;
 }
 
+/* The sea's motion of the tow point (waves.h), rotated from the ship's frame
+ * (heading along +x) into the inertial one; nothing in calm water or while
+ * relaxing to the initial state. */
+static void add_waves(const cs_system_t *s, const double *x, double t, cs_cable_env_t *env,
+                      double *elevation_m)
+{
+    if (!cs_waves_active(&s->waves) || s->waves_paused)
+        return;
+    const double pos[2] = {x[IX_SHIP_X], 0.0}, vel[2] = {x[IX_SHIP_V], 0.0}, heading = 0.0;
+    cs_wave_motion_t w;
+    cs_waves_tow_motion(&s->waves, t, pos, vel, heading, s->m.ship.tow_point_m, &w);
+    const double c = cos(heading), sn = sin(heading);
+    env->tow_pos_m[0] += c * w.disp_m[0];
+    env->tow_pos_m[1] += sn * w.disp_m[0];
+    env->tow_pos_m[2] += w.disp_m[2];
+    env->tow_vel_mps[0] += c * w.vel_mps[0];
+    env->tow_vel_mps[1] += sn * w.vel_mps[0];
+    env->tow_vel_mps[2] += w.vel_mps[2];
+    env->tow_acc_mps2[0] += c * w.acc_mps2[0];
+    env->tow_acc_mps2[1] += sn * w.acc_mps2[0];
+    env->tow_acc_mps2[2] += w.acc_mps2[2];
+    if (elevation_m)
+        *elevation_m = w.elevation_m;
+}
+
 static void make_env(const cs_system_t *s, const double *x, double t, double ship_acc, cs_cable_env_t *env)
 {
     const double *tp = s->m.ship.tow_point_m;
@@ -301,6 +330,7 @@ static void make_env(const cs_system_t *s, const double *x, double t, double shi
     env->tow_acc_mps2[1] = env->tow_acc_mps2[2] = 0.0;
     env->current = s->m.current.n_points > 0 ? cs__system_current_at : NULL;
     env->current_ctx = (void *)&s->m.current;
+    add_waves(s, x, t, env, NULL);
 }
 
 /* dx = f(t, x). Fills lambda, e and (if uo) the vehicle's outputs; with uo
@@ -779,4 +809,15 @@ void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
     o->uuv_vertical_force_n = s->uuv.vertical_force_n;
     o->n_nodes = n + 1;
     o->node_pos_m = s->node_pos;
+    /* the tow point as the cable's root sees it (make_env's, at the state) */
+    cs_cable_env_t env;
+    memset(&env, 0, sizeof env);
+    const double *tp = s->m.ship.tow_point_m;
+    env.tow_pos_m[0] = s->x[IX_SHIP_X] + tp[0];
+    env.tow_pos_m[1] = tp[1];
+    env.tow_pos_m[2] = tp[2];
+    env.tow_vel_mps[0] = s->x[IX_SHIP_V];
+    add_waves(s, s->x, s->t, &env, &o->wave_elevation_m);
+    memcpy(o->tow_pos_m, env.tow_pos_m, sizeof o->tow_pos_m);
+    memcpy(o->tow_vel_mps, env.tow_vel_mps, sizeof o->tow_vel_mps);
 }

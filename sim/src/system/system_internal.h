@@ -56,6 +56,8 @@ struct cs_system {
     cs_progress_fn progress;       /* NULL, or told how the steady start goes */
     void *progress_ctx;
     cs_cable_state_t cview; /* cable view of x for callers */
+    cs_waves_t waves;       /* the model's sea state, realised once */
+    int waves_paused;       /* 1 while relaxing to the initial state (calm water) */
 };
 
 /* Evaluates the derivative at the current state and keeps it as the next
