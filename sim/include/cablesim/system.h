@@ -119,12 +119,13 @@ typedef struct {
     cs_winch_model_t winch;
     cs_current_model_t current;
     cs_constraint_model_t constraint;
-    double dt_s;            /* fixed integration step, CS_DT_MIN_S..CS_DT_MAX_S */
-    int integrator;         /* enum cs_integrator */
-    double min_scope_m;     /* the run fails below this scope (winch emptied) */
-    int dense_oracle;       /* 1: G, H and the hinge accelerations from the dense O(n^3) oracle
-                               (benchmarks and cross-checks; the tow tension is then not observed) */
-    cs_waves_model_t waves; /* the sea state moving the tow point (hs_m = 0: calm, nothing changes) */
+    double dt_s;        /* fixed integration step, CS_DT_MIN_S..CS_DT_MAX_S */
+    int integrator;     /* enum cs_integrator */
+    double min_scope_m; /* the run fails below this scope (winch emptied) */
+    int dense_oracle;   /* 1: G, H and the hinge accelerations from the dense O(n^3) oracle
+                           (benchmarks and cross-checks; the tow tension is then not observed) */
+    /* the sea state moving the tow point (hs_m = 0: calm, nothing changes) */
+    cs_waves_model_t waves;
 } cs_system_model_t;
 
 /* Fills m with the documented defaults (sim/PARAMETERS.md) for n rods. */
@@ -157,9 +158,11 @@ typedef struct {
                             stable below 2.785 (see PARAMETERS.md); the semi-implicit step at any */
     long stiff_steps;    /* cumulative RK4 steps with drag_rate_dt above 2.785 (0 semi-implicit) */
     int n_nodes;
-    const double *node_pos_m;            /* 3 * n_nodes, valid until the next step */
-    double tow_pos_m[3], tow_vel_mps[3]; /* the tow point (inertial), wave motion included */
-    double wave_elevation_m;             /* the sea surface at the ship's reference point */
+    const double *node_pos_m; /* 3 * n_nodes, valid until the next step */
+    /* the tow point (inertial), wave motion included */
+    double tow_pos_m[3], tow_vel_mps[3];
+    /* the sea surface at the ship's reference point */
+    double wave_elevation_m;
 } cs_system_obs_t;
 
 typedef struct cs_system cs_system_t;
