@@ -6,6 +6,7 @@
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cablemgr/cm_io.h"
@@ -23,6 +24,73 @@ void cs_summary_init(cs_summary_t *s, double transient_s)
     s->stiff_onset_t_s = -1;
     s->first_auto_t_s = -1;
     s->mode = -1;
+}
+
+/* Welford's mean and variance, and the waves about the goal. */
+static void add_tension_stat(cs_summary_t *s, double t_s, double tension_n, double goal_n)
+{
+    const double excess = tension_n - goal_n;
+    if (s->stat_ticks == 0) {
+        s->stat_from_t_s = t_s;
+        s->stat_max_n = tension_n;
+    } else if (s->prev_excess_n < 0.0 && excess >= 0.0) {
+        if (s->in_wave) {
+            if (s->n_peaks < CS_SUMMARY_MAX_PEAKS)
+                s->peaks_n[s->n_peaks++] = s->wave_peak_n;
+            else
+                s->peaks_dropped++;
+        }
+        s->in_wave = 1;
+        s->wave_peak_n = tension_n;
+    }
+    if (s->in_wave && tension_n > s->wave_peak_n)
+        s->wave_peak_n = tension_n;
+    if (tension_n > s->stat_max_n)
+        s->stat_max_n = tension_n;
+    s->prev_excess_n = excess;
+    s->stat_ticks++;
+    const double d = tension_n - s->stat_mean_n;
+    s->stat_mean_n += d / (double)s->stat_ticks;
+    s->stat_m2_n2 += d * (tension_n - s->stat_mean_n);
+}
+
+void cs_summary_add_track(cs_summary_t *s, double t_s, double cross_track_m)
+{
+    const double a = fabs(cross_track_m);
+    if (a > s->cross_track_abs_max_all_m)
+        s->cross_track_abs_max_all_m = a;
+    if (t_s >= CS_CROSS_TRACK_FROM_S - 1e-9) {
+        if (s->cross_track_ticks == 0 || a > s->cross_track_max_m)
+            s->cross_track_max_m = a;
+        s->cross_track_ticks++;
+    }
+}
+
+static int descending(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x < y) - (x > y);
+}
+
+double cs_summary_significant_tension(const cs_summary_t *s, int *n_waves)
+{
+    if (n_waves)
+        *n_waves = s->n_peaks;
+    const int third = s->n_peaks / 3;
+    if (third == 0)
+        return NAN;
+    double p[CS_SUMMARY_MAX_PEAKS];
+    memcpy(p, s->peaks_n, (size_t)s->n_peaks * sizeof p[0]);
+    qsort(p, (size_t)s->n_peaks, sizeof p[0], descending);
+    double sum = 0.0;
+    for (int i = 0; i < third; i++)
+        sum += p[i];
+    return sum / third;
+}
+
+double cs_summary_tension_std(const cs_summary_t *s)
+{
+    return s->stat_ticks > 0 ? sqrt(s->stat_m2_n2 / (double)s->stat_ticks) : NAN;
 }
 
 void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_goal_m, double tension_n,
@@ -48,6 +116,8 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
     if (s->ticks == 1 || tension_n > s->tension_max_n)
         s->tension_max_n = tension_n;
     s->tension_sq_error_sum_n2 += (tension_n - tension_goal_n) * (tension_n - tension_goal_n);
+    if (t_s >= s->transient_s)
+        add_tension_stat(s, t_s, tension_n, tension_goal_n);
     int in_band = fabs(scope_m - scope_goal_m) <= CS_SETTLE_SCOPE_FRAC * fabs(scope_goal_m) &&
                   fabs(tension_n - tension_goal_n) <= CS_SETTLE_TENSION_FRAC * fabs(tension_goal_n);
     if (!in_band) {
@@ -353,6 +423,21 @@ void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *
                 100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC);
         put(&o, "Tension %.1f..%.1f N, RMS error %.2f N. ", s->tension_min_n, s->tension_max_n,
             sqrt(s->tension_sq_error_sum_n2 / s->ticks));
+        if (s->stat_ticks > 0) {
+            int waves = 0;
+            const double sig = cs_summary_significant_tension(s, &waves);
+            put(&o, "Tension from t = %.1f s: mean %.1f N, standard deviation %.2f N, maximum %.1f N",
+                s->stat_from_t_s, s->stat_mean_n, cs_summary_tension_std(s), s->stat_max_n);
+            if (isfinite(sig))
+                put(&o, ", significant %.1f N (mean of the highest third of %d wave peaks%s)", sig, waves,
+                    s->peaks_dropped ? ", later waves not kept" : "");
+            else
+                put(&o, ", significant: none (%d wave(s) about the goal, fewer than 3)", waves);
+            put(&o, ". ");
+        }
+        if (s->cross_track_ticks > 0)
+            put(&o, "Cross-track error after t = %.0f s: at most %.2f m. ", CS_CROSS_TRACK_FROM_S,
+                s->cross_track_max_m);
         double step = fabs(s->step_goal_m - s->step_start_scope_m);
         put(&o, "Scope overshoot %.3f m", s->overshoot_m);
         if (step > 1.0)

@@ -134,6 +134,19 @@ size_t cs_summary_json(const cs_summary_t *s, const cs_summary_meta_t *m, int ex
     num(&j, "tension_min_n", s->tension_min_n, values);
     num(&j, "tension_max_n", s->tension_max_n, values);
     num(&j, "tension_rms_error_n", ticks ? sqrt(s->tension_sq_error_sum_n2 / s->ticks) : 0, values);
+    /* the tension statistics over the ticks from transient_s on (README: "3-D runs") */
+    const int stats = values && s->stat_ticks > 0;
+    int waves = 0;
+    const double sig = cs_summary_significant_tension(s, &waves);
+    num(&j, "tension_stats_from_t_s", s->stat_from_t_s, stats);
+    num(&j, "tension_mean_n", s->stat_mean_n, stats);
+    num(&j, "tension_std_n", cs_summary_tension_std(s), stats);
+    num(&j, "tension_stats_max_n", s->stat_max_n, stats);
+    num(&j, "tension_significant_n", sig, stats);
+    integer(&j, "tension_waves", waves);
+    integer(&j, "tension_waves_not_kept", s->peaks_dropped);
+    num(&j, "cross_track_max_after_120s_m", s->cross_track_max_m, values && s->cross_track_ticks > 0);
+    num(&j, "cross_track_abs_max_m", s->cross_track_abs_max_all_m, values);
     num(&j, "constraint_error_max_m", s->peak_constraint_error_m,
         values && s->peak_constraint_error_t_s >= 0);
     num(&j, "constraint_error_max_t_s", s->peak_constraint_error_t_s,

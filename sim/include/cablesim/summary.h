@@ -24,6 +24,13 @@ typedef struct {
 
 #define CS_SUMMARY_MAX_EVENTS 48
 
+/* Tension waves kept for the significant tension (at Tp ~ 9 s, 10 h of a
+ * sea state); later waves are counted, not kept. */
+#define CS_SUMMARY_MAX_PEAKS 4096
+/* The cross-track error is judged from this time on (issue: "below 5 m
+ * after 120 s"). */
+#define CS_CROSS_TRACK_FROM_S 120.0
+
 typedef struct {
     double transient_s;
     int ticks;
@@ -50,6 +57,21 @@ typedef struct {
     double bounded_drag_rate_per_s;
     /* tension over every tick */
     double tension_min_n, tension_max_n, tension_sq_error_sum_n2;
+    /* tension statistics over the ticks from transient_s on (cs_summary_add):
+     * mean and variance (Welford), and the waves: a wave runs from one
+     * up-crossing of the tension goal by the tension to the next, its peak
+     * is the largest tension in it (the last, unfinished wave not counted) */
+    long stat_ticks;
+    double stat_from_t_s, stat_mean_n, stat_m2_n2, stat_max_n;
+    double prev_excess_n; /* tension - goal at the previous tick of the window */
+    int in_wave;
+    double wave_peak_n;
+    int n_peaks, peaks_dropped;
+    double peaks_n[CS_SUMMARY_MAX_PEAKS];
+    /* the vehicle's cross-track error (cs_summary_add_track) */
+    double cross_track_max_m;         /* largest |error| from CS_CROSS_TRACK_FROM_S on */
+    int cross_track_ticks;            /* ticks from then on */
+    double cross_track_abs_max_all_m; /* largest |error| over the run */
     /* the controller (cs_summary_add_controller) */
     int ctrl_ticks;
     int mode;              /* at the last tick (enum cm_mode) */
@@ -77,6 +99,16 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
  * what it was asked. Changes of mode and of those bits become events. */
 void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int on_goal,
                                const char *last_command);
+
+/* Per tick: the vehicle's signed distance from its commanded track (m). */
+void cs_summary_add_track(cs_summary_t *s, double t_s, double cross_track_m);
+
+/* The significant tension: the mean of the highest third of the waves'
+ * peaks (as H1/3 of a wave record; the waves as in cs_summary_t), or NAN
+ * with fewer than three waves. n_waves (if not NULL): the waves it is over. */
+double cs_summary_significant_tension(const cs_summary_t *s, int *n_waves);
+/* The tension's standard deviation over the window (NAN: no tick in it). */
+double cs_summary_tension_std(const cs_summary_t *s);
 
 /* Per tick, from the observation: drag_rate_dt and stiff_steps of
  * cs_system_obs_t, dt the model's step. */
