@@ -3,3 +3,10 @@
 bench-sweep: all
 	@$(PY) tools/bench_sweep.py
 BENCH_GOALS += bench-sweep
+
+# A 3-D case over LCM with its figures (default the 90-degree turn;
+# make run-3d RUN3D_SCENARIO=sim/scenarios/seastate4.ini for another).
+RUN3D_SCENARIO ?= sim/scenarios/turn90.ini
+.PHONY: run-3d
+run-3d: all | $(STAMP)
+	@bash tools/run_3d.sh $(RUN3D_SCENARIO)
