@@ -116,7 +116,8 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
     if (s->ticks == 1 || tension_n > s->tension_max_n)
         s->tension_max_n = tension_n;
     s->tension_sq_error_sum_n2 += (tension_n - tension_goal_n) * (tension_n - tension_goal_n);
-    if (t_s >= s->transient_s)
+    /* t_s is a sum of steps: the tick at transient_s may print a hair below it */
+    if (t_s >= s->transient_s - 1e-6)
         add_tension_stat(s, t_s, tension_n, tension_goal_n);
     int in_band = fabs(scope_m - scope_goal_m) <= CS_SETTLE_SCOPE_FRAC * fabs(scope_goal_m) &&
                   fabs(tension_n - tension_goal_n) <= CS_SETTLE_TENSION_FRAC * fabs(tension_goal_n);
