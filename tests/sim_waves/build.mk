@@ -1,2 +1,3 @@
 # The sea state (JONSWAP realisation, the ship's response at the tow point).
+$(call area_includes,tests/sim_waves,$(SIM_INC))
 $(call cmocka_test,test_waves,tests/sim_waves/test_waves.c,cablesim_sys)
