@@ -32,6 +32,15 @@ static inline cs_link_state_t cs_link_state_from_row(const cs_row_t *row, int n_
         .vehicle_speed_cmd_mps = row->vehicle_speed_cmd_mps,
         .mode = row->mode,
         .status = row->status,
+        .ship_y_m = row->ship_y_m,
+        .ship_heading_deg = row->ship_heading_deg,
+        .uuv_heading_deg = row->uuv_heading_deg,
+        .cross_track_m = row->cross_track_m,
+        .tow_x_m = row->tow_x_m,
+        .tow_y_m = row->tow_y_m,
+        .tow_z_m = row->tow_z_m,
+        .wave_elevation_m = row->wave_elevation_m,
+        .tow_tension_n = row->tow_tension_n,
     };
     return st;
 }

@@ -16,6 +16,8 @@
 #include "cablesim/system.h"
 #include "link_state.h"
 
+#define DEG_PER_RAD (180.0 / 3.14159265358979323846)
+
 static double clock_s(clockid_t id)
 {
     struct timespec ts;
@@ -208,24 +210,35 @@ static phase_t phase_log(run_t *r, const tick_t *t)
 {
     const cs_system_obs_t *obs = &t->obs;
     const cs_command_si_t *si = &t->si;
-    const cs_row_t row = {obs->t_s,
-                          obs->scope_m,
-                          si->scope_goal_m,
-                          obs->tension_n,
-                          si->tension_goal_n,
-                          obs->payout_rate_mps,
-                          si->payout_rate_cmd_mps,
-                          obs->ship_pos_m[0],
-                          obs->ship_speed_mps,
-                          obs->uuv_pos_m[0],
-                          obs->uuv_pos_m[1],
-                          obs->uuv_pos_m[2],
-                          obs->uuv_vel_mps[0],
-                          si->vehicle_speed_cmd_mps,
-                          obs->constraint_error_m,
-                          obs->lambda_iterations,
-                          t->cmd.mode,
-                          t->cmd.status};
+    const cs_row_t row = {
+        obs->t_s,
+        obs->scope_m,
+        si->scope_goal_m,
+        obs->tension_n,
+        si->tension_goal_n,
+        obs->payout_rate_mps,
+        si->payout_rate_cmd_mps,
+        obs->ship_pos_m[0],
+        obs->ship_speed_mps,
+        obs->uuv_pos_m[0],
+        obs->uuv_pos_m[1],
+        obs->uuv_pos_m[2],
+        obs->uuv_vel_mps[0],
+        si->vehicle_speed_cmd_mps,
+        obs->constraint_error_m,
+        obs->lambda_iterations,
+        t->cmd.mode,
+        t->cmd.status,
+        .ship_y_m = obs->ship_pos_m[1],
+        .ship_heading_deg = obs->ship_heading_rad * DEG_PER_RAD,
+        .uuv_heading_deg = obs->uuv_heading_rad * DEG_PER_RAD,
+        .cross_track_m = obs->cross_track_m,
+        .tow_x_m = obs->tow_pos_m[0],
+        .tow_y_m = obs->tow_pos_m[1],
+        .tow_z_m = obs->tow_pos_m[2],
+        .wave_elevation_m = obs->wave_elevation_m,
+        .tow_tension_n = obs->tow_tension_n,
+    };
     const int row_written = cs_runlog_row(&r->log, &row) == 0;
     const int written =
         row_written &&
@@ -236,6 +249,7 @@ static phase_t phase_log(run_t *r, const tick_t *t)
         cs_summary_add_controller(&r->sum, t->cmd.mode, t->cmd.status, on_given_goal(&r->op, &t->cmd),
                                   r->last_command[0] ? r->last_command : NULL);
         cs_summary_add_stiffness(&r->sum, r->sc->model.dt_s, obs->drag_rate_dt, obs->stiff_steps);
+        cs_summary_add_track(&r->sum, obs->t_s, row.cross_track_m);
     }
     if (!written) {
         snprintf(r->err, sizeof r->err, "%s", r->log.err);

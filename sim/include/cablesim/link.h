@@ -30,6 +30,8 @@ typedef struct {
     double vehicle_speed_cmd_mps;
     int mode;
     unsigned status;
+    double ship_y_m, ship_heading_deg, uuv_heading_deg, cross_track_m;
+    double tow_x_m, tow_y_m, tow_z_m, wave_elevation_m, tow_tension_n;
 } cs_link_state_t;
 
 struct cs_link {

@@ -14,6 +14,7 @@
 #include <stddef.h>
 
 #include "cablesim/cable.h"
+#include "cablesim/waves.h"
 
 /* The ship moves over ground at its speed along its heading. Yaw: the yaw rate
  * follows the autopilot's rate command through a first-order lag (a first-order
@@ -145,6 +146,8 @@ typedef struct {
     double min_scope_m; /* the run fails below this scope (winch emptied) */
     int dense_oracle;   /* 1: G, H and the hinge accelerations from the dense O(n^3) oracle
                            (benchmarks and cross-checks; the tow tension is then not observed) */
+    /* the sea state moving the tow point (hs_m = 0: calm, nothing changes) */
+    cs_waves_model_t waves;
 } cs_system_model_t;
 
 /* Fills m with the documented defaults (sim/PARAMETERS.md) for n rods. */
@@ -185,8 +188,10 @@ typedef struct {
     double uuv_heading_rad;
     double cross_track_m;    /* the vehicle's signed distance from its commanded track, + to port */
     double lateral_offset_m; /* ... from the formation's track (the line the ship follows), + to port */
-    double tow_pos_m[3], tow_vel_mps[3]; /* the tow point (inertial) */
+    double tow_pos_m[3], tow_vel_mps[3]; /* the tow point (inertial), wave motion included */
     double uuv_sway_force_n; /* sway actuator output after saturation (+ to port of the heading) */
+    /* the sea surface at the ship's reference point */
+    double wave_elevation_m;
 } cs_system_obs_t;
 
 typedef struct cs_system cs_system_t;
