@@ -32,8 +32,9 @@ static double now_s(void)
 
 /* Apply one [commands] line to the operator message and the held
  * ship/vehicle set points. op_seq moves only when the operator message changes. */
-static void apply_event(const cs_op_event_t *ev, cm_operator_t *op, double *ship_speed_mps, double *depth_m)
+static void apply_event(const cs_op_event_t *ev, cm_operator_t *op, cs_system_cmd_t *plant)
 {
+    const double deg = 3.14159265358979323846 / 180.0;
     if (ev->have & CS_OP_MODE)
         op->mode_request = (uint8_t)ev->mode;
     if (ev->have & CS_OP_SCOPE_GOAL) {
@@ -53,9 +54,15 @@ static void apply_event(const cs_op_event_t *ev, cm_operator_t *op, double *ship
         op->op_seq++;
     }
     if (ev->have & CS_OP_SHIP_SPEED)
-        *ship_speed_mps = ev->ship_speed_mps;
+        plant->ship_speed_cmd_mps = ev->ship_speed_mps;
     if (ev->have & CS_OP_VEHICLE_DEPTH)
-        *depth_m = ev->vehicle_depth_m;
+        plant->vehicle_depth_cmd_m = ev->vehicle_depth_m;
+    if (ev->have & CS_OP_SHIP_HEADING)
+        plant->ship_heading_cmd_rad = ev->ship_heading_deg * deg;
+    if (ev->have & CS_OP_SHIP_TURN_RATE)
+        plant->ship_turn_rate_max_rps = ev->ship_turn_rate_dps * deg;
+    if (ev->have & CS_OP_VEHICLE_OFFSET)
+        plant->vehicle_offset_cmd_m = ev->vehicle_offset_m;
 }
 
 /* The steady start's progress on a terminal: one line, rewritten. */
@@ -171,7 +178,7 @@ static void phase_schedule(run_t *r, double t_s)
     const cs_scenario_t *sc = r->sc;
     while (r->next_event < sc->n_events && sc->events[r->next_event].t_s <= t_s + 1e-9) {
         const cs_op_event_t *ev = &sc->events[r->next_event++];
-        apply_event(ev, &r->op, &r->plant.ship_speed_cmd_mps, &r->plant.vehicle_depth_cmd_m);
+        apply_event(ev, &r->op, &r->plant);
         if (ev->have & CS_OP_TO_CONTROLLER)
             describe_event(ev, r->last_command, sizeof r->last_command);
     }
@@ -345,6 +352,8 @@ int cs_run_loop(const cs_loop_args_t *a)
     r->progress = !a->quiet && isatty(STDERR_FILENO);
     r->plant.ship_speed_cmd_mps = sc->ship_speed_cmd_mps;
     r->plant.vehicle_depth_cmd_m = sc->vehicle_depth_cmd_m;
+    r->plant.ship_heading_cmd_rad = sc->model.ship.heading0_rad;
+    r->plant.ship_turn_rate_max_rps = sc->model.ship.max_turn_rate_rps;
     r->t0_wall = now_s();
     r->last_progress = r->t0_wall;
     const double t0_cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID);

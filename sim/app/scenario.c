@@ -16,7 +16,8 @@
 #include "cablemgr/cm_io.h"
 #include "cmhost/cm_ini.h"
 
-enum key_type { K_DOUBLE, K_INT, K_VEC3, K_INITIAL, K_SOLVER, K_INTEGRATOR };
+/* K_DEG: given in degrees (or degrees per second), bounds in degrees, stored in radians */
+enum key_type { K_DOUBLE, K_INT, K_VEC3, K_INITIAL, K_SOLVER, K_INTEGRATOR, K_DEG };
 
 typedef struct {
     const char *section;
@@ -64,6 +65,12 @@ static const key_spec_t KEYS[] = {
     {"ship", "tow_point_m", K_VEC3, SC(model.ship.tow_point_m), -1e3, 1e3, CLOSED, OPT},
     /* the ship speed sensor's range (cm_io.h: +-32767 mm/s) */
     {"ship", "speed_cmd_mps", K_DOUBLE, SC(ship_speed_cmd_mps), -32.767, 32.767, CLOSED, REQ},
+    /* yaw (sim/src/system/README.md "Ship and vehicle in 3-D"); headings from
+     * +x, positive toward +y (port), not wrapped */
+    {"ship", "heading_deg", K_DEG, SC(model.ship.heading0_rad), -720, 720, CLOSED, OPT},
+    {"ship", "yaw_time_constant_s", K_DOUBLE, SC(model.ship.yaw_time_constant_s), 0, 1e3, OPEN, OPT},
+    {"ship", "max_turn_rate_dps", K_DEG, SC(model.ship.max_turn_rate_rps), 0, 30, OPEN, OPT},
+    {"ship", "heading_gain_per_s", K_DOUBLE, SC(model.ship.heading_gain_per_s), 0, 100, OPEN, OPT},
 
     {"uuv", "mass_kg", K_DOUBLE, SC(model.uuv.mass_kg), 0, 1e6, OPEN, OPT},
     {"uuv", "added_mass_kg", K_DOUBLE, SC(model.uuv.added_mass_kg), 0, 1e6, CLOSED, OPT},
@@ -84,6 +91,14 @@ static const key_spec_t KEYS[] = {
      CLOSED, OPT},
     /* the depth sensor's range (cm_io.h: 0..65535 cm) */
     {"uuv", "depth_cmd_m", K_DOUBLE, SC(vehicle_depth_cmd_m), 0, 655.35, CLOSED, REQ},
+    {"uuv", "max_sway_force_n", K_DOUBLE, SC(model.uuv.max_sway_force_n), 0, 1e6, OPEN, OPT},
+    {"uuv", "sway_kp", K_DOUBLE, SC(model.uuv.sway_kp), 0, 1e7, CLOSED, OPT},
+    {"uuv", "sway_kd", K_DOUBLE, SC(model.uuv.sway_kd), 0, 1e7, CLOSED, OPT},
+    {"uuv", "sway_ki", K_DOUBLE, SC(model.uuv.sway_ki), 0, 1e7, CLOSED, OPT},
+    {"uuv", "heading_gain_per_s", K_DOUBLE, SC(model.uuv.heading_gain_per_s), 0, 100, OPEN, OPT},
+    {"uuv", "max_turn_rate_dps", K_DEG, SC(model.uuv.max_turn_rate_rps), 0, 90, OPEN, OPT},
+    {"uuv", "max_crab_deg", K_DEG, SC(model.uuv.max_crab_rad), 0, 89, CLOSED, OPT},
+    {"uuv", "los_lookahead_m", K_DOUBLE, SC(model.uuv.los_lookahead_m), 0, 1e5, OPEN, OPT},
 
     {"winch", "max_rate_mps", K_DOUBLE, SC(model.winch.max_rate_mps), 0, 8.388607, OPEN, OPT},
     {"winch", "max_accel_mps2", K_DOUBLE, SC(model.winch.max_accel_mps2), 0, 100, OPEN, OPT},
@@ -232,10 +247,13 @@ static int set_key(parse_t *p, const key_spec_t *k, const char *value)
     double v;
     switch (k->type) {
     case K_DOUBLE:
+    case K_DEG:
         if (parse_number(value, &v, NULL))
             return parse_error(p, k->section, k->key, "'%s' is not a number", value);
         if (check_range(p, k, v) < 0)
             return -1;
+        if (k->type == K_DEG)
+            v *= 3.14159265358979323846 / 180.0;
         memcpy(base, &v, sizeof v);
         return 0;
     case K_INT:
@@ -340,6 +358,13 @@ static const cmd_spec_t COMMANDS[] = {
     {"fault_reset", CMD_ONCE, 0, 0, CS_OP_FAULT_RESET, EV(fault_reset), 0, NULL},
     {"ship_speed_mps", CMD_NUMBER, -32.767, 32.767, CS_OP_SHIP_SPEED, EV(ship_speed_mps), 0, NULL},
     {"vehicle_depth_m", CMD_NUMBER, 0, 655.35, CS_OP_VEHICLE_DEPTH, EV(vehicle_depth_m), 0, NULL},
+    /* the formation's heading (not wrapped: the sign of the change is the
+     * side of the turn), the ship's turn-rate limit for it (checked against
+     * [ship] max_turn_rate_dps once the file is read), the vehicle's track
+     * offset to port (the lateral offset sensor's range, cm_io.h) */
+    {"ship_heading_deg", CMD_NUMBER, -720, 720, CS_OP_SHIP_HEADING, EV(ship_heading_deg), 0, NULL},
+    {"ship_turn_rate_dps", CMD_NUMBER, 0, 30, CS_OP_SHIP_TURN_RATE, EV(ship_turn_rate_dps), 0, NULL},
+    {"vehicle_offset_m", CMD_NUMBER, -3276.8, 3276.7, CS_OP_VEHICLE_OFFSET, EV(vehicle_offset_m), 0, NULL},
 };
 #define N_COMMANDS (sizeof COMMANDS / sizeof COMMANDS[0])
 
@@ -651,6 +676,19 @@ static int check_whole(parse_t *p)
         const size_t hs = key_index("hs_m");
         p->line = p->seen[hs] ? p->seen[hs] : p->line;
         return parse_error(p, "waves", "hs_m", "%s", werr);
+    }
+    /* a turn rate the ship cannot give, or none at all */
+    for (int i = 0; i < sc->n_events; i++) {
+        const cs_op_event_t *ev = &sc->events[i];
+        const double max_dps = sc->model.ship.max_turn_rate_rps * 180.0 / 3.14159265358979323846;
+        if ((ev->have & CS_OP_SHIP_TURN_RATE) &&
+            !(ev->ship_turn_rate_dps > 0.0 && ev->ship_turn_rate_dps <= max_dps * (1.0 + 1e-12))) {
+            p->line = ev->line;
+            return parse_error(p, "commands", "at",
+                               "ship_turn_rate_dps=%.9g must be > 0 and at most the ship's limit ([ship] "
+                               "max_turn_rate_dps = %.9g)",
+                               ev->ship_turn_rate_dps, max_dps);
+        }
     }
     /* a command after the end of the run would silently never act */
     for (int i = 0; i < sc->n_events; i++)

@@ -22,6 +22,7 @@ static cs_system_obs_t nominal(void)
     o.uuv_pos_m[2] = -100.004;
     o.uuv_pos_m[1] = 2.26;
     o.ship_pos_m[1] = 0.1;
+    o.lateral_offset_m = 2.16; /* the vehicle's offset from the formation's track (system.h) */
     return o;
 }
 

@@ -325,7 +325,7 @@ static void test_commands(void **state)
     expect_error(
         line, "at",
         "unknown command 'speed' (mode, scope_goal_m, tension_goal_n, manual_payout_mps, fault_reset, "
-        "ship_speed_mps, vehicle_depth_m)");
+        "ship_speed_mps, vehicle_depth_m, ship_heading_deg, ship_turn_rate_dps, vehicle_offset_m)");
     assert_int_equal(load_variant(line, "at = 40 mode=fast", NULL), -1);
     expect_error(line, "at", "mode='fast' is not one of off, auto, manual, estop");
     assert_int_equal(load_variant(line, "at = 40 fault_reset=2", NULL), -1);
@@ -340,6 +340,51 @@ static void test_commands(void **state)
     expect_error(line, "at", "changes nothing");
     assert_int_equal(load_variant(line, "when = 40 mode=off", NULL), -1);
     expect_error(line, "when", "unknown key");
+}
+
+/* The 3-D operations' keys (degrees in the file, radians in the model) and
+ * commands, each bound named in its error. */
+static void test_3d_keys_and_commands(void **state)
+{
+    (void)state;
+    const double deg = 3.14159265358979323846 / 180.0;
+    int ship = line_of("speed_cmd_mps = 1.8288"), line = line_of("at = 40 tension_goal_n=table");
+    assert_int_equal(load_variant(ship,
+                                  "speed_cmd_mps = 1.8288\nheading_deg = -30\nmax_turn_rate_dps = 2\n"
+                                  "yaw_time_constant_s = 8\nheading_gain_per_s = 0.05",
+                                  "at = 50 ship_heading_deg=60 ship_turn_rate_dps=1.5 vehicle_offset_m=-100"),
+                     0);
+    assert_true(fabs(sc.model.ship.heading0_rad + 30 * deg) < 1e-15);
+    assert_true(fabs(sc.model.ship.max_turn_rate_rps - 2 * deg) < 1e-15);
+    assert_true(sc.model.ship.yaw_time_constant_s == 8 && sc.model.ship.heading_gain_per_s == 0.05);
+    const cs_op_event_t *ev = &sc.events[3];
+    assert_int_equal(ev->have, CS_OP_SHIP_HEADING | CS_OP_SHIP_TURN_RATE | CS_OP_VEHICLE_OFFSET);
+    assert_true(ev->ship_heading_deg == 60 && ev->ship_turn_rate_dps == 1.5 && ev->vehicle_offset_m == -100);
+    int uuv = line_of("depth_cmd_m = 100");
+    assert_int_equal(load_variant(uuv,
+                                  "depth_cmd_m = 100\nmax_sway_force_n = 300\nsway_kp = 30\nsway_kd = 200\n"
+                                  "sway_ki = 0.5\nheading_gain_per_s = 0.4\nmax_turn_rate_dps = 4\n"
+                                  "max_crab_deg = 25\nlos_lookahead_m = 80",
+                                  NULL),
+                     0);
+    const cs_uuv_model_t *u = &sc.model.uuv;
+    assert_true(u->max_sway_force_n == 300 && u->sway_kp == 30 && u->sway_kd == 200 && u->sway_ki == 0.5);
+    assert_true(u->heading_gain_per_s == 0.4 && u->los_lookahead_m == 80);
+    assert_true(fabs(u->max_turn_rate_rps - 4 * deg) < 1e-15 && fabs(u->max_crab_rad - 25 * deg) < 1e-15);
+    /* bounds */
+    assert_int_equal(load_variant(ship, "speed_cmd_mps = 1.8288\nmax_turn_rate_dps = 0", NULL), -1);
+    expect_error(ship + 1, "max_turn_rate_dps", "out of range");
+    assert_int_equal(load_variant(uuv, "depth_cmd_m = 100\nmax_crab_deg = 90", NULL), -1);
+    expect_error(uuv + 1, "max_crab_deg", "out of range");
+    assert_int_equal(load_variant(line, "at = 40 ship_heading_deg=800", NULL), -1);
+    expect_error(line, "at", "ship_heading_deg=800 is out of range [-720, 720]");
+    assert_int_equal(load_variant(line, "at = 40 vehicle_offset_m=5000", NULL), -1);
+    expect_error(line, "at", "vehicle_offset_m=5000 is out of range");
+    assert_int_equal(load_variant(line, "at = 40 ship_turn_rate_dps=0", NULL), -1);
+    expect_error(line, "at", "ship_turn_rate_dps=0 must be > 0 and at most the ship's limit");
+    /* the default limit is 1 deg/s */
+    assert_int_equal(load_variant(line, "at = 40 ship_turn_rate_dps=1.5", NULL), -1);
+    expect_error(line, "at", "max_turn_rate_dps = 1");
 }
 
 /* Every command of a line lands in its field, and is written back in the
@@ -405,6 +450,7 @@ int main(void)
         cmocka_unit_test(test_missing_required),
         cmocka_unit_test(test_commands),
         cmocka_unit_test(test_command_fields),
+        cmocka_unit_test(test_3d_keys_and_commands),
         cmocka_unit_test(test_reader_edges),
         cmocka_unit_test(test_syntax_and_missing_file),
     };

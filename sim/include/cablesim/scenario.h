@@ -27,6 +27,9 @@ enum {
     CS_OP_FAULT_RESET = 1u << 4,
     CS_OP_SHIP_SPEED = 1u << 5,
     CS_OP_VEHICLE_DEPTH = 1u << 6,
+    CS_OP_SHIP_HEADING = 1u << 7,
+    CS_OP_SHIP_TURN_RATE = 1u << 8,
+    CS_OP_VEHICLE_OFFSET = 1u << 9,
 };
 /* The commands that go to the controller in the operator message; the others
  * are the ship's and the vehicle's set points. */
@@ -45,7 +48,10 @@ typedef struct {
     int fault_reset;
     double ship_speed_mps;
     double vehicle_depth_m;
-    int line; /* where it was written, for messages */
+    double ship_heading_deg;   /* the formation's heading (sim/src/system/README.md, "Turns") */
+    double ship_turn_rate_dps; /* > 0, at most [ship] max_turn_rate_dps */
+    double vehicle_offset_m;   /* the vehicle's track, to port of the formation's */
+    int line;                  /* where it was written, for messages */
 } cs_op_event_t;
 
 #define CS_SCENARIO_MAX_EVENTS 64

@@ -40,8 +40,8 @@ int cs_quantize_sensor(const cs_system_obs_t *obs, uint32_t seq, cm_sensor_t *s,
     if (field("scope", obs->scope_m, 0.001, 0, 8388607, &s->scope_mm, err, err_len) ||
         field("ship speed", obs->ship_speed_mps, 0.001, -32768, 32767, &s->ship_speed_mmps, err, err_len) ||
         field("vehicle depth", -obs->uuv_pos_m[2], 0.01, 0, 65535, &s->vehicle_depth_cm, err, err_len) ||
-        field("lateral offset", obs->uuv_pos_m[1] - obs->ship_pos_m[1], 0.1, -32768, 32767,
-              &s->lateral_offset_dm, err, err_len))
+        field("lateral offset", obs->lateral_offset_m, 0.1, -32768, 32767, &s->lateral_offset_dm, err,
+              err_len))
         return -1;
     return 0;
 }
