@@ -382,9 +382,9 @@ static void test_3d_keys_and_commands(void **state)
     expect_error(line, "at", "vehicle_offset_m=5000 is out of range");
     assert_int_equal(load_variant(line, "at = 40 ship_turn_rate_dps=0", NULL), -1);
     expect_error(line, "at", "ship_turn_rate_dps=0 must be > 0 and at most the ship's limit");
-    /* the default limit is 1 deg/s */
-    assert_int_equal(load_variant(line, "at = 40 ship_turn_rate_dps=1.5", NULL), -1);
-    expect_error(line, "at", "max_turn_rate_dps = 1");
+    /* the default limit is 0.2 deg/s (sim/PARAMETERS.md) */
+    assert_int_equal(load_variant(line, "at = 40 ship_turn_rate_dps=0.5", NULL), -1);
+    expect_error(line, "at", "max_turn_rate_dps = 0.2)");
 }
 
 /* Every command of a line lands in its field, and is written back in the

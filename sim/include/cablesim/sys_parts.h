@@ -35,9 +35,13 @@ void cs_ship_tow_kinematics(const cs_ship_model_t *m, const cs_ship_state_t *s, 
 /* Where a turn takes the ship: from a steady heading heading_from_rad at a
  * steady speed, the displacement (x, y) of its reference point until the
  * heading has settled on heading_to_rad (the yaw model integrated in small
- * steps). 0, or -1 if it did not settle (displacement so far). */
+ * steps). With path (3 max_samples doubles, max_samples >= 2): the path
+ * itself, at most max_samples points (x, y, heading) from (0, 0) to the
+ * settled point, evenly in time, their number in n_samples. 0, or -1 if it
+ * did not settle (displacement so far). */
 int cs_ship_turn_path(const cs_ship_model_t *m, double speed_mps, double heading_from_rad,
-                      double heading_to_rad, double turn_limit_rps, double disp_m[2]);
+                      double heading_to_rad, double turn_limit_rps, double disp_m[2], double *path,
+                      int max_samples, int *n_samples);
 
 /* Winch: payout acceleration for the current rate and command; the command is
  * limited to the rate limit, the lag's output to the acceleration limit. */

@@ -15,7 +15,7 @@ void cs_system_model_default(cs_system_model_t *m, int n)
     m->ship = (cs_ship_model_t){.speed_time_constant_s = 30.0,
                                 .tow_point_m = {-30.0, 0.0, 0.0},
                                 .yaw_time_constant_s = 10.0,
-                                .max_turn_rate_rps = 1.0 * DEG_RAD,
+                                .max_turn_rate_rps = 0.2 * DEG_RAD,
                                 .heading_gain_per_s = 1.0 / 40.0,
                                 .heading0_rad = 0.0};
 

@@ -1,9 +1,9 @@
 /* The formation's two references through a turn (sim/src/system/README.md,
- * "Turns"): the vehicle, ahead, turns onto the new line at once; the ship
- * holds its heading until it reaches the point where the vehicle turned and
- * turns there. The new line is where the ship's own turn from that point
- * will bring it (its yaw model, at its present speed and turn-rate limit),
- * so that the ship, following the vehicle's line, ends up on it. */
+ * "Turns"): the vehicle, ahead, turns at once onto the path the ship's own
+ * turn will take from the vehicle's place (the ship's yaw model, at its
+ * present speed and turn-rate limit), then the new line; the ship holds its
+ * heading until it reaches that turn point and turns there, so it follows
+ * the vehicle's path. */
 #include <math.h>
 #include <string.h>
 
@@ -21,10 +21,54 @@ void cs__formation_reset(cs_system_t *s)
     f->ship_heading_cmd_rad = f->heading_rad;
 }
 
-double cs__formation_lateral(const cs_system_t *s, const double pos[3])
+/* Distance to the ray from q along heading h (dir = +1 ahead of q, -1
+ * behind it), with the signed lateral distance; the nearest point of a
+ * ray behind/ahead is q itself past its end. */
+static double ray_dist(const double q[2], double h, double dir, const double p[2], double *lat)
+{
+    const double c = cos(h), sn = sin(h), dx = p[0] - q[0], dy = p[1] - q[1];
+    const double along = c * dx + sn * dy;
+    *lat = -sn * dx + c * dy;
+    return along * dir >= 0.0 ? fabs(*lat) : sqrt(dx * dx + dy * dy);
+}
+
+double cs__formation_lateral(const cs_system_t *s, const double pos[3], double *heading_rad)
 {
     const cs_formation_t *f = &s->form;
-    return -sin(f->heading_rad) * (pos[0] - f->origin_m[0]) + cos(f->heading_rad) * (pos[1] - f->origin_m[1]);
+    double lat;
+    if (f->n_path < 2) {
+        ray_dist(f->origin_m, f->heading_rad, 1.0, pos, &lat);
+        if (heading_rad)
+            *heading_rad = f->heading_rad;
+        return lat;
+    }
+    /* the line left (up to the turn point), the path, the new line */
+    const double *path = f->path, *end = path + 3 * (f->n_path - 1);
+    double best = ray_dist(path, f->from_rad, -1.0, pos, &lat), best_h = f->from_rad, l;
+    double d = ray_dist(end, end[2], 1.0, pos, &l);
+    if (d < best) {
+        best = d;
+        lat = l;
+        best_h = end[2];
+    }
+    for (int i = 0; i + 1 < f->n_path; i++) {
+        const double *a = path + 3 * i, *b = a + 3;
+        const double ex = b[0] - a[0], ey = b[1] - a[1], len2 = ex * ex + ey * ey;
+        if (!(len2 > 0.0))
+            continue;
+        const double dx = pos[0] - a[0], dy = pos[1] - a[1];
+        double t = (ex * dx + ey * dy) / len2;
+        t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+        const double rx = dx - t * ex, ry = dy - t * ey, dd = sqrt(rx * rx + ry * ry);
+        if (dd < best) {
+            best = dd;
+            lat = (ex * dy - ey * dx) / sqrt(len2);
+            best_h = a[2] + t * (b[2] - a[2]);
+        }
+    }
+    if (heading_rad)
+        *heading_rad = best_h;
+    return lat;
 }
 
 void cs__formation_command(cs_system_t *s, const cs_system_cmd_t *cmd)
@@ -34,15 +78,23 @@ void cs__formation_command(cs_system_t *s, const cs_system_cmd_t *cmd)
         return;
     const int n = s->n;
     const double *pv = s->x + IX_UPOS(n);
-    const double c = cos(f->heading_rad), sn = sin(f->heading_rad);
-    /* the turn point: the vehicle's place on the line it leaves */
-    const double along = c * (pv[0] - f->origin_m[0]) + sn * (pv[1] - f->origin_m[1]);
-    cs_turn_t t = {.point_m = {f->origin_m[0] + along * c, f->origin_m[1] + along * sn},
-                   .from_rad = f->heading_rad,
+    /* the turn point: the vehicle's place on the track it leaves (less its
+     * offset), the track's heading there */
+    double from, lat = cs__formation_lateral(s, pv, &from);
+    cs_turn_t t = {.point_m = {pv[0] + sin(from) * lat, pv[1] - cos(from) * lat},
+                   .from_rad = from,
                    .to_rad = cmd->ship_heading_cmd_rad};
     double d[2];
+    int np = 0;
     (void)cs_ship_turn_path(&s->m.ship, s->x[IX_SHIP_V], t.from_rad, t.to_rad,
-                            cs_ship_turn_limit(&s->m.ship, cmd->ship_turn_rate_max_rps), d);
+                            cs_ship_turn_limit(&s->m.ship, cmd->ship_turn_rate_max_rps), d, f->path,
+                            CS_TURN_PATH_MAX, &np);
+    for (int i = 0; i < np; i++) {
+        f->path[3 * i] += t.point_m[0];
+        f->path[3 * i + 1] += t.point_m[1];
+    }
+    f->n_path = np;
+    f->from_rad = from;
     f->origin_m[0] = t.point_m[0] + d[0];
     f->origin_m[1] = t.point_m[1] + d[1];
     f->heading_rad = t.to_rad;

@@ -51,28 +51,60 @@ void cs_ship_tow_kinematics(const cs_ship_model_t *m, const cs_ship_state_t *s, 
     acc[2] = 0.0;
 }
 
-int cs_ship_turn_path(const cs_ship_model_t *m, double speed_mps, double heading_from_rad,
-                      double heading_to_rad, double turn_limit_rps, double disp_m[2])
+/* The yaw model from a steady heading at a steady speed, in small steps of
+ * its explicit Euler (0.01 of the faster of the lag and the loop), until the
+ * heading has settled (10 microradians, and its rate times the lag). Returns
+ * the steps taken, -1 if it did not settle; with path, samples every
+ * `every` steps (x, y, heading). */
+static long turn_walk(const cs_ship_model_t *m, double speed_mps, double from, double to, double limit,
+                      long every, double *path, int max_samples, int *n_samples, double disp[2])
 {
-    /* The yaw model from a steady heading, at a steady speed, integrated
-     * until the heading has settled (10 microradians and their rate over
-     * the lag); small steps of the lag's explicit Euler (0.01 T). */
     const double h = 0.01 * fmin(m->yaw_time_constant_s, 0.25 / m->heading_gain_per_s);
-    double psi = heading_from_rad, r = 0.0, x = 0.0, y = 0.0;
-    const double t_max = 10.0 * (fabs(heading_to_rad - heading_from_rad) / turn_limit_rps +
-                                 m->yaw_time_constant_s + 1.0 / m->heading_gain_per_s);
-    for (double t = 0.0; t < t_max; t += h) {
-        r += h * cs_ship_yaw_accel(m, psi, r, heading_to_rad, turn_limit_rps);
+    const double t_max =
+        10.0 * (fabs(to - from) / limit + m->yaw_time_constant_s + 1.0 / m->heading_gain_per_s);
+    double psi = from, r = 0.0, x = 0.0, y = 0.0;
+    int ns = 0;
+    long k = 0;
+    for (; k * h < t_max; k++) {
+        if (path && k % every == 0 && ns < max_samples) {
+            path[3 * ns] = x;
+            path[3 * ns + 1] = y;
+            path[3 * ns + 2] = psi;
+            ns++;
+        }
+        if (fabs(psi - to) < 1e-5 && fabs(r) * m->yaw_time_constant_s < 1e-5)
+            break;
+        r += h * cs_ship_yaw_accel(m, psi, r, to, limit);
         psi += h * r;
         x += h * speed_mps * cos(psi);
         y += h * speed_mps * sin(psi);
-        if (fabs(psi - heading_to_rad) < 1e-5 && fabs(r) * m->yaw_time_constant_s < 1e-5) {
-            disp_m[0] = x;
-            disp_m[1] = y;
-            return 0;
-        }
     }
-    disp_m[0] = x;
-    disp_m[1] = y;
-    return -1;
+    if (path && ns < max_samples) {
+        path[3 * ns] = x;
+        path[3 * ns + 1] = y;
+        path[3 * ns + 2] = psi;
+        ns++;
+    }
+    if (n_samples)
+        *n_samples = ns;
+    disp[0] = x;
+    disp[1] = y;
+    return k * h < t_max ? k : -1;
+}
+
+int cs_ship_turn_path(const cs_ship_model_t *m, double speed_mps, double heading_from_rad,
+                      double heading_to_rad, double turn_limit_rps, double disp_m[2], double *path,
+                      int max_samples, int *n_samples)
+{
+    const long steps =
+        turn_walk(m, speed_mps, heading_from_rad, heading_to_rad, turn_limit_rps, 1, NULL, 0, NULL, disp_m);
+    if (path && max_samples >= 2) {
+        const long total = steps > 0 ? steps : 1;
+        const long every = (total + max_samples - 2) / (max_samples - 1);
+        turn_walk(m, speed_mps, heading_from_rad, heading_to_rad, turn_limit_rps, every > 0 ? every : 1, path,
+                  max_samples, n_samples, disp_m);
+    } else if (n_samples) {
+        *n_samples = 0;
+    }
+    return steps >= 0 ? 0 : -1;
 }

@@ -380,8 +380,8 @@ void cs__system_uuv_at(const cs_system_t *s, const double *x, double t, cs_uuv_s
     u->sway_int_ms = x[IX_YINT(n)];
     r->speed_cmd_mps = s->cmd.vehicle_speed_cmd_mps;
     r->depth_cmd_m = s->cmd.vehicle_depth_cmd_m;
-    r->track_heading_rad = s->form.heading_rad;
-    r->cross_track_m = cs__formation_lateral(s, u->pos_m) - s->cmd.vehicle_offset_cmd_m;
+    r->cross_track_m =
+        cs__formation_lateral(s, u->pos_m, &r->track_heading_rad) - s->cmd.vehicle_offset_cmd_m;
     r->current_mps[0] = r->current_mps[1] = r->current_mps[2] = 0.0;
     if (s->m.current.n_points > 0)
         cs__system_current_at((void *)&s->m.current, u->pos_m, t, r->current_mps);
@@ -889,7 +889,7 @@ void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
     o->ship_heading_rad = s->x[IX_SHIP_PSI(n)];
     o->ship_yaw_rate_rps = s->x[IX_SHIP_R(n)];
     o->uuv_heading_rad = s->x[IX_UPSI(n)];
-    o->lateral_offset_m = cs__formation_lateral(s, o->uuv_pos_m);
+    o->lateral_offset_m = cs__formation_lateral(s, o->uuv_pos_m, NULL);
     o->cross_track_m = o->lateral_offset_m - s->cmd.vehicle_offset_cmd_m;
     o->uuv_sway_force_n = s->uuv.sway_force_n;
     cs_ship_state_t sh;

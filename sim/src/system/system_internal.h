@@ -44,14 +44,21 @@ enum { IX_SHIP_X = 0, IX_SHIP_V = 1, IX_SCOPE = 2, IX_RATE = 3, IX_Q = 4 };
  * heading_rad) shifted by the commanded offset; the ship holds its heading
  * command until it reaches each pending turn point, then turns. */
 #define CS_MAX_PENDING_TURNS 16
+#define CS_TURN_PATH_MAX 256
 typedef struct {
     double point_m[2];       /* where the vehicle turned (on the line it left) */
     double from_rad, to_rad; /* the ship's heading before and after */
 } cs_turn_t;
 typedef struct {
-    double origin_m[2], heading_rad; /* the formation's line */
-    double heading_cmd_rad;          /* the last heading command seen */
-    double ship_heading_cmd_rad;     /* what the ship's autopilot holds now */
+    double origin_m[2], heading_rad; /* the formation's line (after its latest turn) */
+    /* the latest turn's path (the ship's own, predicted), from the turn
+     * point: x, y, heading; the reference runs along the line it left up to
+     * there, then this, then the line above. n_path 0: the line alone. */
+    int n_path;
+    double path[3 * CS_TURN_PATH_MAX];
+    double from_rad;
+    double heading_cmd_rad;      /* the last heading command seen */
+    double ship_heading_cmd_rad; /* what the ship's autopilot holds now */
     int n_pending;
     cs_turn_t pending[CS_MAX_PENDING_TURNS];
 } cs_formation_t;
@@ -105,8 +112,9 @@ void cs__formation_command(cs_system_t *s, const cs_system_cmd_t *cmd);
 /* at a step's start: the ship turns at each turn point it has reached;
  * 1 when its heading command changed */
 int cs__formation_advance(cs_system_t *s);
-/* the vehicle's signed distance from the formation's line (+ to port) */
-double cs__formation_lateral(const cs_system_t *s, const double pos[3]);
+/* the vehicle's signed distance (+ to port) from the formation's track (its
+ * line, or the path through its latest turn), and the track's heading there */
+double cs__formation_lateral(const cs_system_t *s, const double pos[3], double *heading_rad);
 
 /* The system layer's error convention: a message into err (err may be NULL
  * or len 0: none wanted) with set_err, and -1 returned by the caller;
