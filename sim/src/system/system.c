@@ -312,16 +312,33 @@ static void cable_views(const cs_system_t *s, double *x, cs_cable_state_t *cs, d
     cs->scope_acc_mps2 = *scope_acc;
 }
 
-/* The sea's motion of the tow point (waves.h): the ship's frame rotated by
- * its heading into the inertial one; nothing in calm water or while relaxing
- * to the initial state. */
+/* The ship at x and its speed and yaw accelerations under the commands. */
+static void ship_at(const cs_system_t *s, const double *x, cs_ship_state_t *sh, double *speed_acc,
+                    double *yaw_acc)
+{
+    const int n = s->n;
+    sh->pos_m[0] = x[IX_SHIP_X];
+    sh->pos_m[1] = x[IX_SHIP_Y(n)];
+    sh->heading_rad = x[IX_SHIP_PSI(n)];
+    sh->yaw_rate_rps = x[IX_SHIP_R(n)];
+    sh->speed_mps = x[IX_SHIP_V];
+    *speed_acc = cs_ship_accel(&s->m.ship, x[IX_SHIP_V], s->cmd.ship_speed_cmd_mps);
+    *yaw_acc = cs_ship_yaw_accel(&s->m.ship, sh->heading_rad, sh->yaw_rate_rps, s->form.ship_heading_cmd_rad,
+                                 cs_ship_turn_limit(&s->m.ship, s->cmd.ship_turn_rate_max_rps));
+}
+
+/* The sea's motion of the tow point (waves.h), rotated from the ship's frame
+ * (surge along its heading) into the inertial one; nothing in calm water or
+ * while relaxing to the initial state. The wave motion is small against the
+ * lever arm: its part of the rotating frame's terms is left out. */
 static void add_waves(const cs_system_t *s, const double *x, double t, cs_cable_env_t *env,
                       double *elevation_m)
 {
     if (!cs_waves_active(&s->waves) || s->waves_paused)
         return;
     const int n = s->n;
-    const double heading = x[IX_SHIP_PSI(n)], c = cos(heading), sn = sin(heading);
+    const double heading = x[IX_SHIP_PSI(n)];
+    const double c = cos(heading), sn = sin(heading);
     const double pos[2] = {x[IX_SHIP_X], x[IX_SHIP_Y(n)]}, vel[2] = {x[IX_SHIP_V] * c, x[IX_SHIP_V] * sn};
     cs_wave_motion_t w;
     cs_waves_tow_motion(&s->waves, t, pos, vel, heading, s->m.ship.tow_point_m, &w);
@@ -336,21 +353,6 @@ static void add_waves(const cs_system_t *s, const double *x, double t, cs_cable_
     env->tow_acc_mps2[2] += w.acc_mps2[2];
     if (elevation_m)
         *elevation_m = w.elevation_m;
-}
-
-/* The ship at x and its speed and yaw accelerations under the commands. */
-static void ship_at(const cs_system_t *s, const double *x, cs_ship_state_t *sh, double *speed_acc,
-                    double *yaw_acc)
-{
-    const int n = s->n;
-    sh->pos_m[0] = x[IX_SHIP_X];
-    sh->pos_m[1] = x[IX_SHIP_Y(n)];
-    sh->heading_rad = x[IX_SHIP_PSI(n)];
-    sh->yaw_rate_rps = x[IX_SHIP_R(n)];
-    sh->speed_mps = x[IX_SHIP_V];
-    *speed_acc = cs_ship_accel(&s->m.ship, x[IX_SHIP_V], s->cmd.ship_speed_cmd_mps);
-    *yaw_acc = cs_ship_yaw_accel(&s->m.ship, sh->heading_rad, sh->yaw_rate_rps, s->form.ship_heading_cmd_rad,
-                                 cs_ship_turn_limit(&s->m.ship, s->cmd.ship_turn_rate_max_rps));
 }
 
 static void make_env(const cs_system_t *s, const double *x, double t, cs_cable_env_t *env)
@@ -378,8 +380,8 @@ void cs__system_uuv_at(const cs_system_t *s, const double *x, double t, cs_uuv_s
     u->sway_int_ms = x[IX_YINT(n)];
     r->speed_cmd_mps = s->cmd.vehicle_speed_cmd_mps;
     r->depth_cmd_m = s->cmd.vehicle_depth_cmd_m;
-    r->track_heading_rad = s->form.heading_rad;
-    r->cross_track_m = cs__formation_lateral(s, u->pos_m) - s->cmd.vehicle_offset_cmd_m;
+    r->cross_track_m =
+        cs__formation_lateral(s, u->pos_m, &r->track_heading_rad) - s->cmd.vehicle_offset_cmd_m;
     r->current_mps[0] = r->current_mps[1] = r->current_mps[2] = 0.0;
     if (s->m.current.n_points > 0)
         cs__system_current_at((void *)&s->m.current, u->pos_m, t, r->current_mps);
@@ -887,7 +889,7 @@ void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
     o->ship_heading_rad = s->x[IX_SHIP_PSI(n)];
     o->ship_yaw_rate_rps = s->x[IX_SHIP_R(n)];
     o->uuv_heading_rad = s->x[IX_UPSI(n)];
-    o->lateral_offset_m = cs__formation_lateral(s, o->uuv_pos_m);
+    o->lateral_offset_m = cs__formation_lateral(s, o->uuv_pos_m, NULL);
     o->cross_track_m = o->lateral_offset_m - s->cmd.vehicle_offset_cmd_m;
     o->uuv_sway_force_n = s->uuv.sway_force_n;
     cs_ship_state_t sh;
