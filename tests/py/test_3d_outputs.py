@@ -148,6 +148,32 @@ def test_seeded_sea_byte_identical_in_process_and_over_lcm(seastate_run, tmp_pat
     assert np.abs(a - b).max() > 0.1
 
 
+def test_turn_over_lcm_byte_identical_and_plotted(tmp_path):
+    """The first 300 s of the 90-degree turn: the vehicle turns first (its
+    heading toward 90 deg, the ship's still 0 while the vehicle has not reached
+    its turn point), the same bytes in process and over LCM, and the plan view."""
+    sc = short_copy(SCENARIOS / "turn90.ini", tmp_path / "turn90_short.ini", 300)
+    r = run(sc, tmp_path / "inproc")
+    assert r.returncode == 0, r.stderr
+    r = subprocess.run([str(ROOT / "tools" / "lockstep_lcm.sh"), str(sc), str(tmp_path / "lcm"), "--quiet"],
+                       capture_output=True, text=True, timeout=180)
+    assert r.returncode == 0, r.stderr
+    for f in ("timeseries.csv", "shapes.csv"):
+        assert (tmp_path / "lcm" / f).read_bytes() == (tmp_path / "inproc" / f).read_bytes(), f
+    ts = read_timeseries(tmp_path / "inproc" / "timeseries.csv")
+    t = ts["t_s"]
+    assert np.all(ts["ship_heading_deg"][t <= 60] == 0.0) and np.all(ts["uuv_heading_deg"][t <= 60] == 0.0)
+    assert ts["uuv_heading_deg"][-1] > 20.0  # turning toward +y (to port)
+    assert ts["uuv_y_m"][-1] > 10.0
+    js = json.loads((tmp_path / "inproc" / "summary.json").read_text())
+    assert js["cross_track_max_after_120s_m"] == pytest.approx(np.abs(ts["cross_track_m"][t >= 120 - 1e-9]).max(),
+                                                               rel=1e-8)
+    r = subprocess.run([sys.executable, ROOT / "tools" / "plot_3d.py", tmp_path / "inproc"], capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert mpimg.imread(tmp_path / "inproc" / "plan.png").shape[0] > 300
+
+
 def test_calm_sea_changes_nothing(tmp_path):
     """hs_m = 0 (or no [waves] section) leaves every column as it was."""
     deploy = SCENARIOS / "deploy.ini"
