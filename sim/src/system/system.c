@@ -149,7 +149,7 @@ static int model_check(const cs_system_model_t *m, char *err, size_t err_len)
     CHECK(k->max_iter >= 1 && k->max_iter <= 10000, "constraint.max_iter must be 1..10000, got %d",
           k->max_iter);
     CHECK(k->tip_mode >= CS_TIP_VEHICLE && k->tip_mode <= CS_TIP_FREE, "constraint.tip_mode must be 0..2");
-    return 0;
+    return cs_waves_model_check(&m->waves, err, err_len);
 }
 
 /* ---- integrators ---------------------------------------------------------- */
@@ -220,6 +220,10 @@ cs_system_t *cs_system_new(const cs_system_model_t *m, char *err, size_t err_len
         return NULL;
     }
     s->m = *m;
+    if (cs_waves_realise(&m->waves, &s->waves, err, err_len) != 0) {
+        free(s);
+        return NULL;
+    }
     s->n = m->cable.n;
     s->nx = NX(s->n);
     s->tip_mode = m->constraint.tip_mode;
@@ -323,6 +327,34 @@ static void ship_at(const cs_system_t *s, const double *x, cs_ship_state_t *sh, 
                                  cs_ship_turn_limit(&s->m.ship, s->cmd.ship_turn_rate_max_rps));
 }
 
+/* The sea's motion of the tow point (waves.h), rotated from the ship's frame
+ * (surge along its heading) into the inertial one; nothing in calm water or
+ * while relaxing to the initial state. The wave motion is small against the
+ * lever arm: its part of the rotating frame's terms is left out. */
+static void add_waves(const cs_system_t *s, const double *x, double t, cs_cable_env_t *env,
+                      double *elevation_m)
+{
+    if (!cs_waves_active(&s->waves) || s->waves_paused)
+        return;
+    const int n = s->n;
+    const double heading = x[IX_SHIP_PSI(n)];
+    const double c = cos(heading), sn = sin(heading);
+    const double pos[2] = {x[IX_SHIP_X], x[IX_SHIP_Y(n)]}, vel[2] = {x[IX_SHIP_V] * c, x[IX_SHIP_V] * sn};
+    cs_wave_motion_t w;
+    cs_waves_tow_motion(&s->waves, t, pos, vel, heading, s->m.ship.tow_point_m, &w);
+    env->tow_pos_m[0] += c * w.disp_m[0];
+    env->tow_pos_m[1] += sn * w.disp_m[0];
+    env->tow_pos_m[2] += w.disp_m[2];
+    env->tow_vel_mps[0] += c * w.vel_mps[0];
+    env->tow_vel_mps[1] += sn * w.vel_mps[0];
+    env->tow_vel_mps[2] += w.vel_mps[2];
+    env->tow_acc_mps2[0] += c * w.acc_mps2[0];
+    env->tow_acc_mps2[1] += sn * w.acc_mps2[0];
+    env->tow_acc_mps2[2] += w.acc_mps2[2];
+    if (elevation_m)
+        *elevation_m = w.elevation_m;
+}
+
 static void make_env(const cs_system_t *s, const double *x, double t, cs_cable_env_t *env)
 {
     cs_ship_state_t sh;
@@ -333,6 +365,7 @@ static void make_env(const cs_system_t *s, const double *x, double t, cs_cable_e
                            env->tow_acc_mps2);
     env->current = s->m.current.n_points > 0 ? cs__system_current_at : NULL;
     env->current_ctx = (void *)&s->m.current;
+    add_waves(s, x, t, env, NULL);
 }
 
 /* The vehicle's state and references at x. */
@@ -347,8 +380,8 @@ void cs__system_uuv_at(const cs_system_t *s, const double *x, double t, cs_uuv_s
     u->sway_int_ms = x[IX_YINT(n)];
     r->speed_cmd_mps = s->cmd.vehicle_speed_cmd_mps;
     r->depth_cmd_m = s->cmd.vehicle_depth_cmd_m;
-    r->track_heading_rad = s->form.heading_rad;
-    r->cross_track_m = cs__formation_lateral(s, u->pos_m) - s->cmd.vehicle_offset_cmd_m;
+    r->cross_track_m =
+        cs__formation_lateral(s, u->pos_m, &r->track_heading_rad) - s->cmd.vehicle_offset_cmd_m;
     r->current_mps[0] = r->current_mps[1] = r->current_mps[2] = 0.0;
     if (s->m.current.n_points > 0)
         cs__system_current_at((void *)&s->m.current, u->pos_m, t, r->current_mps);
@@ -856,11 +889,17 @@ void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
     o->ship_heading_rad = s->x[IX_SHIP_PSI(n)];
     o->ship_yaw_rate_rps = s->x[IX_SHIP_R(n)];
     o->uuv_heading_rad = s->x[IX_UPSI(n)];
-    o->lateral_offset_m = cs__formation_lateral(s, o->uuv_pos_m);
+    o->lateral_offset_m = cs__formation_lateral(s, o->uuv_pos_m, NULL);
     o->cross_track_m = o->lateral_offset_m - s->cmd.vehicle_offset_cmd_m;
     o->uuv_sway_force_n = s->uuv.sway_force_n;
     cs_ship_state_t sh;
     double speed_acc, yaw_acc, tow_acc[3];
     ship_at(s, s->x, &sh, &speed_acc, &yaw_acc);
-    cs_ship_tow_kinematics(&s->m.ship, &sh, speed_acc, yaw_acc, o->tow_pos_m, o->tow_vel_mps, tow_acc);
+    /* the tow point as the cable's root sees it (make_env's, at the state) */
+    cs_cable_env_t env;
+    memset(&env, 0, sizeof env);
+    cs_ship_tow_kinematics(&s->m.ship, &sh, speed_acc, yaw_acc, env.tow_pos_m, env.tow_vel_mps, tow_acc);
+    add_waves(s, s->x, s->t, &env, &o->wave_elevation_m);
+    memcpy(o->tow_pos_m, env.tow_pos_m, sizeof o->tow_pos_m);
+    memcpy(o->tow_vel_mps, env.tow_vel_mps, sizeof o->tow_vel_mps);
 }
