@@ -11,3 +11,9 @@ endif
 ifneq ($(wildcard sim/src/cable/build.mk),)
 $(call cmocka_test,test_envelope_matrix,tests/sim_system/test_envelope_matrix.c,cablesim_sys cablesim_cable)
 endif
+
+# The 3-D operations (ship yaw, tow point, sway channel, mirror, Galilean
+# invariance, turn sequencing); needs the cable library.
+ifneq ($(wildcard sim/src/cable/build.mk),)
+$(call cmocka_test,test_3d_ops,tests/sim_system/test_3d_ops.c,cablesim_sys cablesim_cable)
+endif
