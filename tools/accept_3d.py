@@ -4,7 +4,8 @@
 
 - through a turn, the tension at the vehicle stays within +-20 % of its goal
   and the scope within 2 % of its goal: the worst relative deviation of each
-  from the first heading command to the end of the run (or from --from-s);
+  from the first heading command to the end of the run (judged_from_s; or
+  from --from-s);
 - in a cross current, the cross-track error stays below 5 m after 120 s: the
   largest |cross_track_m| from t = 120 s on (or from --after-s).
 
@@ -33,26 +34,33 @@ def read_rows(run_dir):
     return rows
 
 
-def first_heading_command_s(scenario):
-    """Time of the first [commands] line that sets ship_heading_deg, or None."""
+def judged_from_s(scenario):
+    """Where a scenario's manoeuvre starts: its first [commands] line that sets
+    ship_heading_deg (a turn) or vehicle_offset_m (a track change), else its
+    [run] transient_s, else 0 (None without a scenario)."""
     if scenario is None:
         return None
-    in_cmds = False
+    section, transient = None, 0.0
     for line in Path(scenario).read_text().splitlines():
         s = line.split(";", 1)[0].strip()
         if s.startswith("["):
-            in_cmds = s == "[commands]"
+            section = s
             continue
-        m = re.match(r"at\s*=\s*([0-9.eE+-]+)\s+(.*)", s) if in_cmds else None
-        if m and "ship_heading_deg=" in m.group(2):
-            return float(m.group(1))
-    return None
+        if section == "[run]":
+            m = re.match(r"transient_s\s*=\s*([0-9.eE+-]+)", s)
+            if m:
+                transient = float(m.group(1))
+        if section == "[commands]":
+            m = re.match(r"at\s*=\s*([0-9.eE+-]+)\s+(.*)", s)
+            if m and ("ship_heading_deg=" in m.group(2) or "vehicle_offset_m=" in m.group(2)):
+                return float(m.group(1))
+    return transient
 
 
 def metrics(run_dir, scenario=None, from_s=None, after_s=CROSS_TRACK_AFTER_S):
     rows = read_rows(run_dir)
     t = [float(r["t_s"]) for r in rows]
-    start = from_s if from_s is not None else first_heading_command_s(scenario)
+    start = from_s if from_s is not None else judged_from_s(scenario)
     if start is None:
         start = 0.0
     tension_dev = scope_dev = 0.0

@@ -1,59 +1,97 @@
 #!/usr/bin/env bash
 # bench_3d.sh [OUT_MD]: issue 13's acceptance numbers from full runs of the 3-D
-# scenarios, in process: through the 90 and 180 deg turns the worst tension
-# deviation from its goal (limit +-20 %) and scope deviation (limit 2 %) from
-# the turn command on; in the cross current (and the offset track) the largest
-# cross-track error after 120 s (limit 5 m); the sea state's tension
-# statistics. Prints one table and writes it (with the command and date) to
-# OUT_MD (default build/bench/3d/acceptance.md). Exits 1 when a limit is missed.
+# scenarios, in process (tools/accept_3d.py measures them):
+# - turn90, turn180: the worst tension deviation from its goal (limit 20 %)
+#   and scope deviation (limit 2 %) from the heading command on;
+# - crosscurrent: the largest cross-track error after 120 s (limit 5 m);
+# - offset100, seastate4: the same numbers, reported (no limit in the issue);
+# - variants that show where the limits lie: turn90 at faster ship turn rates
+#   than the default 0.2 deg/s, and crosscurrent without the vehicle's lateral
+#   control (no sway force, no crab, no line of sight).
+# Prints one table and writes it, with the command and date, to OUT_MD
+# (default build/bench/3d/acceptance.md). Exits 1 when a scenario misses a limit
+# (the variants are reported, not judged).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-root=$here/..
+root=$(cd "$here/.." && pwd)
 build=${BUILD:-build}
 bin=$root/$build/bin
 py=${PY:-$root/.venv/bin/python}
 work=$root/$build/bench/3d
 out_md=${1:-$work/acceptance.md}
-rm -rf "$work/runs"
-mkdir -p "$work/runs" "$(dirname "$out_md")"
+rm -rf "$work/runs" "$work/variants"
+mkdir -p "$work/runs" "$work/variants" "$(dirname "$out_md")"
+sc=$root/sim/scenarios
+
+# variant NAME BASE KEYS...: BASE.ini with KEYS (one "section.key = value" each) added
+variant() {
+    local name=$1 base=$2 out=$work/variants/$1.ini
+    shift 2
+    cp "$sc/$base.ini" "$out"
+    for kv in "$@"; do
+        local section=${kv%%.*} line=${kv#*.}
+        awk -v s="[$section]" -v l="$line" '{ print } $0 == s { print l }' "$out" >"$out.tmp"
+        grep -qxF "[$section]" "$out" || printf '\n[%s]\n%s\n' "$section" "$line" >>"$out.tmp"
+        mv "$out.tmp" "$out"
+    done
+    echo "$out"
+}
+
+rows=()
+for name in turn90 turn180 crosscurrent offset100 seastate4; do
+    rows+=("$name|$sc/$name.ini|$name|judge")
+done
+for r in 0.25 0.3 0.4 0.8; do
+    rows+=("turn90, ship turn rate $r deg/s|$(variant "turn90_rate$r" turn90 "ship.max_turn_rate_dps = $r")|turn90|report")
+done
+rows+=("crosscurrent, no lateral control|$(variant crosscurrent_nolateral crosscurrent "uuv.sway_kp = 0" \
+    "uuv.sway_kd = 0" "uuv.sway_ki = 0" "uuv.max_crab_deg = 0" "uuv.los_lookahead_m = 100000")|crosscurrent|report")
 
 fail=0
 {
-    echo "\`make bench-3d\` (tools/bench_3d.sh), $(date -u +%Y-%m-%d), full runs in process:"
+    echo "\`make bench-3d\` (tools/bench_3d.sh), $(date -u +%Y-%m-%d), full runs in process, judged from the"
+    echo "manoeuvre's command (or transient_s) to the end:"
     echo
-    echo "| scenario | duration | tension: worst deviation from goal (limit 20 %) | scope: worst deviation (limit 2 %) | cross-track max after 120 s (limit 5 m) | verdict |"
+    echo "| run | duration | tension: worst deviation from goal (limit 20 %) | scope: worst deviation (limit 2 %) | cross-track max after 120 s (limit 5 m) | verdict |"
     echo "|---|---:|---:|---:|---:|:---:|"
 } >"$out_md.tmp"
-for name in turn90 turn180 crosscurrent offset100 seastate4; do
-    ini=$root/sim/scenarios/$name.ini
+for row in "${rows[@]}"; do
+    IFS='|' read -r label ini kind mode <<<"$row"
     if [ ! -f "$ini" ]; then
-        echo "| $name | - | - | - | - | missing |" >>"$out_md.tmp"
+        echo "| $label | - | - | - | - | missing |" >>"$out_md.tmp"
         fail=1
         continue
     fi
-    run=$work/runs/$name
-    if ! "$bin/cablesim" run "$ini" --out "$run" --quiet >"$work/runs/$name.log" 2>&1; then
-        # a goal not met is still a run; a run that did not finish is not
-        [ -f "$run/timeseries.csv" ] || { echo "| $name | - | - | - | - | run failed |" >>"$out_md.tmp"; fail=1; continue; }
+    tag=$(basename "$ini" .ini)
+    run=$work/runs/$tag
+    # a goal not met is still a run (its exit status says so); a run without rows is not
+    "$bin/cablesim" run "$ini" --out "$run" --quiet >"$work/runs/$tag.log" 2>&1 || true
+    if [ ! -s "$run/timeseries.csv" ]; then
+        echo "| $label | - | - | - | - | run failed ($work/runs/$tag.log) |" >>"$out_md.tmp"
+        fail=1
+        continue
     fi
-    "$py" - "$here" "$run" "$ini" "$name" >>"$out_md.tmp" <<'PY' || fail=1
+    "$py" - "$here" "$run" "$ini" "$label" "$kind" "$mode" >>"$out_md.tmp" <<'PY' || fail=1
 import sys
 sys.path.insert(0, sys.argv[1])
 from accept_3d import metrics, TENSION_BAND, SCOPE_BAND, CROSS_TRACK_LIMIT_M
-run, ini, name = sys.argv[2:5]
+run, ini, label, kind, mode = sys.argv[2:7]
 m = metrics(run, ini)
 checks = []
-if name.startswith("turn"):
+if kind.startswith("turn"):
     checks += [m["tension_dev_max_frac"] <= TENSION_BAND, m["scope_dev_max_frac"] <= SCOPE_BAND]
-if name in ("crosscurrent", "offset100"):
-    checks.append(m.get("cross_track_max_after_m") is not None and m["cross_track_max_after_m"] < CROSS_TRACK_LIMIT_M)
+if kind == "crosscurrent":
+    ct = m.get("cross_track_max_after_m")
+    checks.append(ct is not None and ct < CROSS_TRACK_LIMIT_M)
 ok = all(checks)
 ct = m.get("cross_track_max_after_m")
 ct = "-" if ct is None else f"{ct:.2f} m"
-print(f"| {name} | {m['end_s']:.0f} s | {100 * m['tension_dev_max_frac']:.1f} % (at {m['tension_dev_max_at_s']:.1f} s) "
-      f"| {100 * m['scope_dev_max_frac']:.2f} % (at {m['scope_dev_max_at_s']:.1f} s) | {ct} "
-      f"| {'pass' if ok else ('FAIL' if checks else 'reported')} |")
-sys.exit(0 if ok else 1)
+verdict = ("pass" if ok else "FAIL") if checks else "-"
+if mode == "report" and checks:
+    verdict = "(within)" if ok else "(outside)"
+print(f"| {label} | {m['end_s']:.0f} s | {100 * m['tension_dev_max_frac']:.1f} % (at {m['tension_dev_max_at_s']:.1f} s) "
+      f"| {100 * m['scope_dev_max_frac']:.2f} % (at {m['scope_dev_max_at_s']:.1f} s) | {ct} | {verdict} |")
+sys.exit(0 if ok or mode == "report" else 1)
 PY
 done
 mv "$out_md.tmp" "$out_md"

@@ -79,6 +79,8 @@ typedef struct {
     double residual_j; /* max |E - E0 - W| along the run */
     double tow_j, tip_j, loss_j, current_j, payout_j, dE_j;
     double heading_end_rad;
+    double turn_residual_j; /* max |R(t) - R(t_turn)| once the ship turns (R = E - E0 - W) */
+    double turn_start_s;
 } balance_run_t;
 
 /* payout: 0.5 m/s commanded; turn: the ship at a steady 1.5 m/s is told to
@@ -94,6 +96,9 @@ static void run(int integrator, double dt, int payout, int turn, balance_run_t *
     m.constraint.tip_mode = CS_TIP_HELD;
     m.integrator = integrator;
     m.dt_s = dt;
+    /* a sharp turn (the default limit is a towing turn's 0.2 deg/s): the test
+     * is of the tow point's kinematics on the hull, not of operations */
+    m.ship.max_turn_rate_rps = 2.0 * 3.14159265358979323846 / 180.0;
     /* start: the still-water steady tow at V0 */
     double dir[3 * 10];
     cs_steady_req_t rq = {
@@ -126,7 +131,8 @@ static void run(int integrator, double dt, int payout, int turn, balance_run_t *
     balance_now(s, offset, w, qdd, &b0);
     prev = b0;
     memset(out, 0, sizeof *out);
-    double W = 0.0;
+    double W = 0.0, R_turn = 0.0;
+    int turning = 0;
     const int steps = (int)lround(duration / dt);
     for (int k = 1; k <= steps; k++) {
         if (cs_system_step(s, err, sizeof err) != 0)
@@ -139,7 +145,18 @@ static void run(int integrator, double dt, int payout, int turn, balance_run_t *
         out->loss_j += 0.5 * dt * (prev.loss_w + b.loss_w);
         out->current_j += 0.5 * dt * (prev.current_w + b.current_w);
         out->payout_j += 0.5 * dt * (prev.payout_w + b.payout_w);
-        out->residual_j = fmax(out->residual_j, fabs(b.E_j - b0.E_j - W));
+        const double R = b.E_j - b0.E_j - W;
+        out->residual_j = fmax(out->residual_j, fabs(R));
+        if (turn) {
+            cs_system_observe(s, &o);
+            if (turning == 0 && fabs(o.ship_yaw_rate_rps) > 0.0) {
+                turning = 1;
+                R_turn = R;
+                out->turn_start_s = k * dt;
+            }
+            if (turning)
+                out->turn_residual_j = fmax(out->turn_residual_j, fabs(R - R_turn));
+        }
         prev = b;
     }
     out->dE_j = b.E_j - b0.E_j;
@@ -157,7 +174,8 @@ static void run(int integrator, double dt, int payout, int turn, balance_run_t *
  * 1.06e-2, 3.1e-3, 8.0e-4 J (3.46, 3.82), through the 90 deg turn (the tow
  * point swinging on the lever arm; a wrong centripetal or tangential term in
  * its acceleration would leave a residual that does not shrink) 1.9e-2,
- * 5.3e-3, 1.4e-3 J (3.58, 3.88) of 15.7 kJ lost. At the product's 0.1 s tick the
+ * 5.3e-3, 1.4e-3 J (3.58, 3.88) of 25.4 kJ lost, of which from the turn's
+ * start on 6.1e-3, 1.2e-3, 2.2e-4 J (5.1, 5.4). At the product's 0.1 s tick the
  * balance closes to 6.3e-5 (first order) and 3.4e-5 (extrapolated) of the
  * loss, but the extrapolated step is not yet in its asymptotic range there
  * (ratio 2.5 from 0.1 to 0.05 s), hence the finer steps for the order. */
@@ -188,8 +206,17 @@ static void check(int integrator, int payout, int turn, int order)
     if (payout)
         assert_true(fabs(x->payout_j) > 10.0);
     if (turn) {
-        printf("    heading at the end %.1f deg\n", x->heading_end_rad * 180.0 / 3.14159265358979323846);
-        assert_true(x->heading_end_rad > 1.2); /* it did turn */
+        printf("    heading at the end %.1f deg; from the turn's start (%.1f s) on: %.3e, %.3e, %.3e J\n",
+               x->heading_end_rad * 180.0 / 3.14159265358979323846, x->turn_start_s, b[0].turn_residual_j,
+               b[1].turn_residual_j, b[2].turn_residual_j);
+        assert_true(x->heading_end_rad > 1.4); /* it did turn */
+        for (int i = 0; i < 2; i++) {
+            const double ratio = b[i].turn_residual_j / b[i + 1].turn_residual_j;
+            printf("    ratio through the turn %.2f\n", ratio);
+            /* at least second order; measured 5.1, 5.4 here and 4.1 from 6.25
+             * to 3.125 ms: the asymptotic 4 approached from above */
+            assert_true(ratio > 3.0 && ratio < 6.5);
+        }
     }
 }
 
