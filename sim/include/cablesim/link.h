@@ -11,6 +11,25 @@
 
 typedef struct cs_link cs_link_t;
 
+/* The tick's values the published state carries besides the cable's, each a
+ * double named as its timeseries.csv column (and as its state_t.lcm field):
+ * X(name) for each, so the struct, the app's copy from its row and a link's
+ * message are written from this one list. */
+#define CS_LINK_STATE_VALUES(X)                                                                              \
+    X(scope_m)                                                                                               \
+    X(scope_cmd_m)                                                                                           \
+    X(tension_n)                                                                                             \
+    X(tension_cmd_n)                                                                                         \
+    X(payout_rate_mps)                                                                                       \
+    X(payout_rate_cmd_mps)                                                                                   \
+    X(ship_x_m)                                                                                              \
+    X(ship_speed_mps)                                                                                        \
+    X(uuv_x_m)                                                                                               \
+    X(uuv_y_m)                                                                                               \
+    X(uuv_z_m)                                                                                               \
+    X(uuv_speed_mps)                                                                                         \
+    X(vehicle_speed_cmd_mps)
+
 /* Simulator state published once per tick for viewers and loggers (optional):
  * the cable's nodes and tip force, and the tick's values exactly as the run
  * writes them to timeseries.csv (the app fills them from its row, so a log of
@@ -22,12 +41,9 @@ typedef struct {
     double lambda_n[3];       /* tip force of the vehicle on the cable */
     double constraint_error_m;
     int lambda_iterations;
-    double scope_m, scope_cmd_m;
-    double tension_n, tension_cmd_n;
-    double payout_rate_mps, payout_rate_cmd_mps;
-    double ship_x_m, ship_speed_mps;
-    double uuv_x_m, uuv_y_m, uuv_z_m, uuv_speed_mps;
-    double vehicle_speed_cmd_mps;
+#define CS_LINK_STATE_FIELD(name) double name;
+    CS_LINK_STATE_VALUES(CS_LINK_STATE_FIELD)
+#undef CS_LINK_STATE_FIELD
     int mode;
     unsigned status;
 } cs_link_state_t;

@@ -180,22 +180,12 @@ static void lcm_publish_state(void *ctx, const cs_link_state_t *st)
         .lambda_n = {st->lambda_n[0], st->lambda_n[1], st->lambda_n[2]},
         .constraint_error_m = st->constraint_error_m,
         .lambda_iterations = st->lambda_iterations,
-        .scope_m = st->scope_m,
-        .scope_cmd_m = st->scope_cmd_m,
-        .tension_n = st->tension_n,
-        .tension_cmd_n = st->tension_cmd_n,
-        .payout_rate_mps = st->payout_rate_mps,
-        .payout_rate_cmd_mps = st->payout_rate_cmd_mps,
-        .ship_x_m = st->ship_x_m,
-        .ship_speed_mps = st->ship_speed_mps,
-        .uuv_x_m = st->uuv_x_m,
-        .uuv_y_m = st->uuv_y_m,
-        .uuv_z_m = st->uuv_z_m,
-        .uuv_speed_mps = st->uuv_speed_mps,
-        .vehicle_speed_cmd_mps = st->vehicle_speed_cmd_mps,
         .mode = st->mode,
         .status = (int32_t)st->status,
     };
+#define CS_STATE_TO_MSG(name) m.name = st->name;
+    CS_LINK_STATE_VALUES(CS_STATE_TO_MSG)
+#undef CS_STATE_TO_MSG
     cablemgr_state_t_publish(l->lcm, CM_LCM_STATE_CHANNEL, &m);
 }
 
