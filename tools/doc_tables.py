@@ -1,0 +1,371 @@
+#!/usr/bin/env python3
+"""The measured tables of the docs, kept honest.
+
+A measured table (or paragraph of measured numbers) in a doc sits between markers:
+
+    <!-- bench:NAME begin -->          written by `make bench` (the bench's own output)
+    <!-- measured:NAME begin -->       written by hand from a run, stamped
+    <!-- derived:NAME begin from=PATH -->   generated from a committed artefact PATH
+    ...
+    <!-- NAME end -->
+
+Every block starts with its stamp, one line naming the command that produced it and the
+date: "Measured by `COMMAND`, YYYY-MM-DD ...". Usage:
+
+    doc_tables.py capture NAME --cmd 'make bench-x' [--table K] [--input FILE]
+        writes the K-th (default 1st) Markdown table of the bench's output (FILE, or stdin,
+        echoed), stamped, into every doc's bench:NAME block.
+    doc_tables.py derive NAME      rewrites the derived:NAME blocks from their artefact.
+    doc_tables.py csv-from-sweep RESULTS.parquet OUT.csv COLUMN...   (a study's artefact)
+    doc_tables.py check            every block well formed and stamped (command, date), the
+        commands' make targets and files exist, blocks of one name identical in every doc,
+        derived blocks equal to what their artefact gives. Exit 1 with one line per problem.
+"""
+
+import argparse
+import csv
+import datetime
+import os
+import re
+import subprocess
+import sys
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+
+# The docs that carry measured numbers (relative to the root); globs are expanded.
+DOCS = [
+    "README.md",
+    "firmware/README.md",
+    "firmware/can/README.md",
+    "firmware/port/cortex-m/README.md",
+    "sim/app/README.md",
+    "sim/src/*/README.md",
+    "sim/PARAMETERS.md",
+    "sim/scenarios/README.md",
+    "sim/studies/README.md",
+    "lcmtypes/README.md",
+]
+
+KINDS = ("bench", "measured", "derived")
+BEGIN_RE = re.compile(r"^<!-- (?P<kind>[a-z]+):(?P<name>[A-Za-z0-9_.-]+) begin(?: from=(?P<src>\S+))? -->$")
+END_RE = re.compile(r"^<!-- (?P<name>[A-Za-z0-9_.-]+) end -->$")
+ANY_MARK_RE = re.compile(r"<!-- [^>]*\b(begin|end)\b[^>]*-->")
+STAMP_RE = re.compile(r"^Measured by `(?P<cmd>[^`]+)`, (?P<date>\d{4}-\d{2}-\d{2})\b")
+
+
+def doc_paths(root=ROOT):
+    import glob
+
+    out = []
+    for pattern in DOCS:
+        hits = sorted(glob.glob(os.path.join(root, pattern)))
+        out += [os.path.relpath(h, root) for h in hits]
+    return out
+
+
+class Block:
+    def __init__(self, doc, kind, name, src, begin, end, lines):
+        self.doc, self.kind, self.name, self.src = doc, kind, name, src
+        self.begin, self.end = begin, end  # line indexes of the markers
+        self.lines = lines  # the lines between them
+
+    @property
+    def where(self):
+        return f"{self.doc}:{self.begin + 1}"
+
+    def stamp(self):
+        for line in self.lines:
+            if line.strip():
+                return STAMP_RE.match(line.strip())
+        return None
+
+
+def parse(doc, text):
+    """The blocks of one doc and the problems of its markers."""
+    blocks, problems = [], []
+    lines = text.split("\n")
+    open_ = None
+    for i, line in enumerate(lines):
+        s = line.strip()
+        if not ANY_MARK_RE.search(s):
+            continue
+        m = BEGIN_RE.match(s)
+        if m:
+            if m["kind"] not in KINDS:
+                problems.append(f"{doc}:{i + 1}: unknown block kind {m['kind']!r} (one of {', '.join(KINDS)})")
+                continue
+            if open_:
+                problems.append(f"{doc}:{i + 1}: block {m['name']} begins inside {open_[1]} (from line {open_[0] + 1})")
+            if (m["kind"] == "derived") != bool(m["src"]):
+                problems.append(f"{doc}:{i + 1}: a derived block, and only that, names its artefact (from=PATH)")
+            open_ = (i, m["name"], m["kind"], m["src"])
+            continue
+        m = END_RE.match(s)
+        if m:
+            if not open_ or open_[1] != m["name"]:
+                problems.append(f"{doc}:{i + 1}: end of {m['name']} without its begin")
+                open_ = None
+                continue
+            blocks.append(Block(doc, open_[2], open_[1], open_[3], open_[0], i, lines[open_[0] + 1 : i]))
+            open_ = None
+            continue
+        problems.append(f"{doc}:{i + 1}: malformed marker {s!r}")
+    if open_:
+        problems.append(f"{doc}:{open_[0] + 1}: block {open_[1]} has no end marker")
+    return blocks, problems
+
+
+def first_tables(text):
+    """The Markdown tables in text, each a list of lines."""
+    tables, cur = [], []
+    for line in text.split("\n"):
+        if line.startswith("|"):
+            cur.append(line.rstrip())
+        else:
+            if len(cur) >= 2:
+                tables.append(cur)
+            cur = []
+    if len(cur) >= 2:
+        tables.append(cur)
+    return tables
+
+
+def make_targets(root=ROOT):
+    import glob
+
+    targets = set()
+    files = [os.path.join(root, "Makefile")] + glob.glob(os.path.join(root, "**", "build.mk"), recursive=True)
+    for f in files:
+        if "/build/" in f or "/.venv/" in f:
+            continue
+        with open(f, encoding="utf-8") as fh:
+            for line in fh:
+                m = re.match(r"^([A-Za-z0-9_.-]+(?:\s+[A-Za-z0-9_.-]+)*)\s*:(?!=)", line)
+                if m:
+                    targets.update(m.group(1).split())
+    return targets
+
+
+def check_command(cmd, targets, root=ROOT):
+    """Problems with a stamp's command: an unknown make target or a file that is not there."""
+    problems = []
+    words = cmd.split()
+    if not words:
+        return ["empty command"]
+    if words[0] == "make":
+        for w in words[1:]:
+            if "=" in w or w.startswith("-"):
+                continue
+            if w not in targets:
+                problems.append(f"`make {w}`: no such make target")
+    for w in words:
+        if re.search(r"\.(ini|toml|sh|py|csv|lcm|dbc)$", w) and "NAME" not in w and "*" not in w:
+            path = w if os.path.isabs(w) else os.path.join(root, w)
+            if not os.path.exists(path):
+                problems.append(f"{w}: no such file")
+    return problems
+
+
+# ---- derived tables: one generator per name, from its committed artefact ---------------------
+
+
+def derive_winch_boundary(path):
+    """The winch boundary bisection (sim/studies/winch_boundary.toml) at the paper's K_T: the
+    tension's peak-to-peak over the last 100 s for each tau, one column per rod count."""
+    with open(path, newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+
+    def fmt(p2p):
+        if p2p < 0.01:
+            return "< 0.01 N"
+        return f"{p2p:.1f} N" if p2p >= 10 else f"{p2p:.2f} N"
+
+    ns = sorted({int(float(r["run.n"])) for r in rows})
+    taus = sorted({float(r["winch.time_constant_s"]) for r in rows})
+    cell = {(float(r["winch.time_constant_s"]), int(float(r["run.n"]))): fmt(float(r["tension_p2p_tail_n"])) for r in rows}
+    head = "| winch τ | " + " | ".join(f"n = {n}" for n in ns) + " |"
+    sep = "|---:|" + "---:|" * len(ns)
+    body = [f"| {t:g} s | " + " | ".join(cell.get((t, n), "–") for n in ns) + " |" for t in taus]
+    return [head, sep] + body
+
+
+DERIVED = {"winch-boundary": derive_winch_boundary}
+
+
+def table_of(block):
+    tables = first_tables("\n".join(block.lines))
+    return tables[0] if tables else None
+
+
+# ---- commands ---------------------------------------------------------------------------------
+
+
+def read(path):
+    with open(path, encoding="utf-8") as fh:
+        return fh.read()
+
+
+def write_block(root, name, kind, table, stamp):
+    """Replace the body of every KIND:NAME block with the stamp and table; the docs written."""
+    written = []
+    for doc in doc_paths(root):
+        path = os.path.join(root, doc)
+        text = read(path)
+        blocks, problems = parse(doc, text)
+        if problems:
+            raise SystemExit("doc_tables: " + "; ".join(problems))
+        hits = [b for b in blocks if b.name == name and b.kind == kind]
+        if not hits:
+            continue
+        lines = text.split("\n")
+        for b in reversed(hits):
+            lines[b.begin + 1 : b.end] = [stamp, ""] + table
+        tmp = path + ".tmp"
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write("\n".join(lines))
+        os.replace(tmp, path)
+        written.append(doc)
+    return written
+
+
+def load_average():
+    try:
+        return os.getloadavg()[0]
+    except OSError:
+        return None
+
+
+def cmd_capture(args):
+    if args.input:
+        out = read(args.input)
+    else:
+        out = sys.stdin.read()
+        sys.stdout.write(out)
+        sys.stdout.flush()
+    tables = first_tables(out)
+    if len(tables) < args.table:
+        print(f"doc_tables: {args.name}: the output has {len(tables)} tables, not {args.table}", file=sys.stderr)
+        return 1
+    la = load_average()
+    today = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")
+    stamp = f"Measured by `{args.cmd}`, {today}" + (f" (load average {la:.1f})." if la is not None else ".")
+    written = write_block(args.root, args.name, "bench", tables[args.table - 1], stamp)
+    if written:
+        print(f"doc_tables: table {args.name} written into {', '.join(written)}")
+    else:
+        print(f"doc_tables: no doc has a bench:{args.name} block", file=sys.stderr)
+    return 0
+
+
+def cmd_derive(args):
+    for doc in doc_paths(args.root):
+        path = os.path.join(args.root, doc)
+        blocks, problems = parse(doc, read(path))
+        for b in blocks:
+            if b.kind == "derived" and b.name == args.name:
+                table = DERIVED[b.name](os.path.join(args.root, b.src))
+                stamp = b.lines[0] if b.lines and STAMP_RE.match(b.lines[0].strip()) else None
+                if stamp is None:
+                    print(f"doc_tables: {b.where}: no stamp to keep", file=sys.stderr)
+                    return 1
+                write_block(args.root, b.name, "derived", table, stamp)
+                print(f"doc_tables: {b.name} rewritten from {b.src}")
+                return 0
+    print(f"doc_tables: no derived:{args.name} block", file=sys.stderr)
+    return 1
+
+
+def cmd_csv_from_sweep(args):
+    import pyarrow.parquet as pq
+
+    rows = pq.read_table(args.results).to_pylist()
+    rows.sort(key=lambda r: tuple(r[c] for c in args.columns[:2]))
+    with open(args.out, "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(args.columns)
+        for r in rows:
+            w.writerow([f"{r[c]:.6g}" if isinstance(r[c], float) else r[c] for c in args.columns])
+    return 0
+
+
+def check(root=ROOT, today=None):
+    """Every problem of the docs' measured blocks, one line each."""
+    today = today or datetime.date.today()
+    problems, by_name = [], {}
+    targets = make_targets(root)
+    for doc in doc_paths(root):
+        blocks, p = parse(doc, read(os.path.join(root, doc)))
+        problems += p
+        for b in blocks:
+            m = b.stamp()
+            if not m:
+                problems.append(f"{b.where}: {b.kind}:{b.name} has no stamp (first line: Measured by `COMMAND`, YYYY-MM-DD)")
+            else:
+                try:
+                    d = datetime.date.fromisoformat(m["date"])
+                    if d > today:
+                        problems.append(f"{b.where}: {b.name}: the stamp's date {d} is in the future")
+                except ValueError:
+                    problems.append(f"{b.where}: {b.name}: {m['date']} is not a date")
+                problems += [f"{b.where}: {b.name}: {e}" for e in check_command(m["cmd"], targets, root)]
+                if b.kind == "bench" and not m["cmd"].startswith("make bench"):
+                    problems.append(f"{b.where}: {b.name}: a bench block is written by a `make bench...` target")
+            if b.kind in ("bench", "derived") and table_of(b) is None:
+                problems.append(f"{b.where}: {b.name}: no table in the block")
+            if b.kind == "derived":
+                gen = DERIVED.get(b.name)
+                src = os.path.join(root, b.src or "")
+                if gen is None:
+                    problems.append(f"{b.where}: {b.name}: no generator for this derived table")
+                elif not os.path.exists(src):
+                    problems.append(f"{b.where}: {b.name}: its artefact {b.src} does not exist")
+                elif table_of(b) != gen(src):
+                    problems.append(
+                        f"{b.where}: {b.name}: the table differs from {b.src} (tools/doc_tables.py derive {b.name})"
+                    )
+            by_name.setdefault(b.name, []).append(b)
+    for name, bs in by_name.items():
+        for b in bs[1:]:
+            if b.kind != bs[0].kind or b.lines != bs[0].lines:
+                problems.append(f"{b.where}: {name} differs from the block of the same name at {bs[0].where}")
+    return problems
+
+
+def cmd_check(args):
+    problems = check(args.root)
+    for p in problems:
+        print(p)
+    if problems:
+        print(f"doc_tables: {len(problems)} problem(s) in the docs' measured tables", file=sys.stderr)
+        return 1
+    n = sum(len(parse(d, read(os.path.join(args.root, d)))[0]) for d in doc_paths(args.root))
+    print(f"doc_tables: {n} measured blocks, each stamped; derived ones match their artefacts")
+    return 0
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
+    ap.add_argument("--root", default=ROOT, help=argparse.SUPPRESS)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    c = sub.add_parser("capture")
+    c.add_argument("name")
+    c.add_argument("--cmd", required=True)
+    c.add_argument("--table", type=int, default=1)
+    c.add_argument("--input", help="the bench's saved output (default: stdin, echoed)")
+    c.set_defaults(func=cmd_capture)
+    d = sub.add_parser("derive")
+    d.add_argument("name")
+    d.set_defaults(func=cmd_derive)
+    s = sub.add_parser("csv-from-sweep")
+    s.add_argument("results")
+    s.add_argument("out")
+    s.add_argument("columns", nargs="+")
+    s.set_defaults(func=cmd_csv_from_sweep)
+    k = sub.add_parser("check")
+    k.set_defaults(func=cmd_check)
+    args = ap.parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
