@@ -12,9 +12,10 @@ A measured table (or paragraph of measured numbers) in a doc sits between marker
 Every block starts with its stamp, one line naming the command that produced it and the
 date: "Measured by `COMMAND`, YYYY-MM-DD ...". Usage:
 
-    doc_tables.py capture NAME --cmd 'make bench-x' [--table K] [--input FILE]
+    doc_tables.py capture --cmd 'make bench-x' [--input FILE] NAME[:K][^][+]...
         writes the K-th (default 1st) Markdown table of the bench's output (FILE, or stdin,
-        echoed), stamped, into every doc's bench:NAME block.
+        echoed; with ^ / +, and the paragraph before / after it), stamped, into every doc's bench:NAME
+        block. tools/bench_doc.sh runs a bench and does this when it succeeds.
     doc_tables.py derive NAME      rewrites the derived:NAME blocks from their artefact.
     doc_tables.py csv-from-sweep RESULTS.parquet OUT.csv COLUMN...   (a study's artefact)
     doc_tables.py check            every block well formed and stamped (command, date), the
@@ -131,16 +132,18 @@ def first_tables(text):
 
 
 def make_targets(root=ROOT):
-    import glob
-
+    """The targets named in the Makefile and the areas' fragments (*.mk)."""
+    files = [os.path.join(root, "Makefile")]
+    for d, subdirs, names in os.walk(root):
+        subdirs[:] = [x for x in subdirs if x not in ("build", "runs", ".venv", ".git") and not x.startswith(".")]
+        files += [os.path.join(d, n) for n in names if n.endswith(".mk")]
     targets = set()
-    files = [os.path.join(root, "Makefile")] + glob.glob(os.path.join(root, "**", "build.mk"), recursive=True)
     for f in files:
-        if "/build/" in f or "/.venv/" in f:
+        if not os.path.exists(f):
             continue
         with open(f, encoding="utf-8") as fh:
             for line in fh:
-                m = re.match(r"^([A-Za-z0-9_.-]+(?:\s+[A-Za-z0-9_.-]+)*)\s*:(?!=)", line)
+                m = re.match(r"^([A-Za-z0-9_.-]+(?:[ \t]+[A-Za-z0-9_.-]+)*)[ \t]*:(?!=)", line)
                 if m:
                     targets.update(m.group(1).split())
     return targets
@@ -207,13 +210,17 @@ def read(path):
 
 def write_block(root, name, kind, table, stamp):
     """Replace the body of every KIND:NAME block with the stamp and table; the docs written."""
-    written = []
+    parsed, problems = [], []
     for doc in doc_paths(root):
+        text = read(os.path.join(root, doc))
+        blocks, p = parse(doc, text)
+        parsed.append((doc, text, blocks))
+        problems += p
+    if problems:  # before any doc is touched
+        raise SystemExit("doc_tables: nothing written: " + "; ".join(problems))
+    written = []
+    for doc, text, blocks in parsed:
         path = os.path.join(root, doc)
-        text = read(path)
-        blocks, problems = parse(doc, text)
-        if problems:
-            raise SystemExit("doc_tables: " + "; ".join(problems))
         hits = [b for b in blocks if b.name == name and b.kind == kind]
         if not hits:
             continue
@@ -235,6 +242,42 @@ def load_average():
         return None
 
 
+def pick(out, spec):
+    """NAME, lines for a capture spec NAME[:K][^][+]: the K-th table of out (default the 1st);
+    with ^, also the paragraph just before it (a bench's caption line), with +, the paragraph
+    just after it (the bench's fitted exponents, goals)."""
+    m = re.fullmatch(r"([A-Za-z0-9_.-]+)(?::(\d+))?(\^?)(\+?)", spec)
+    if not m:
+        raise SystemExit(f"doc_tables: {spec!r}: not NAME[:K][^][+]")
+    name, k, before, after = m[1], int(m[2] or 1), bool(m[3]), bool(m[4])
+    lines = out.split("\n")
+
+    def paragraph(j, step):
+        while 0 <= j < len(lines) and not lines[j].strip():
+            j += step
+        text = []
+        while 0 <= j < len(lines) and lines[j].strip() and not lines[j].startswith("|"):
+            text.append(lines[j].rstrip())
+            j += step
+        return text if step > 0 else text[::-1]
+
+    count = 0
+    for i, line in enumerate(lines):
+        if line.startswith("|") and (i == 0 or not lines[i - 1].startswith("|")):
+            count += 1
+            if count == k:
+                j = i
+                while j < len(lines) and lines[j].startswith("|"):
+                    j += 1
+                block = [x.rstrip() for x in lines[i:j]]
+                if before and paragraph(i - 1, -1):
+                    block = paragraph(i - 1, -1) + [""] + block
+                if after and paragraph(j, 1):
+                    block += [""] + paragraph(j, 1)
+                return name, block
+    raise SystemExit(f"doc_tables: {name}: the output has {count} tables, not {k}")
+
+
 def cmd_capture(args):
     if args.input:
         out = read(args.input)
@@ -242,19 +285,19 @@ def cmd_capture(args):
         out = sys.stdin.read()
         sys.stdout.write(out)
         sys.stdout.flush()
-    tables = first_tables(out)
-    if len(tables) < args.table:
-        print(f"doc_tables: {args.name}: the output has {len(tables)} tables, not {args.table}", file=sys.stderr)
-        return 1
     la = load_average()
     today = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d")
     stamp = f"Measured by `{args.cmd}`, {today}" + (f" (load average {la:.1f})." if la is not None else ".")
-    written = write_block(args.root, args.name, "bench", tables[args.table - 1], stamp)
-    if written:
-        print(f"doc_tables: table {args.name} written into {', '.join(written)}")
-    else:
-        print(f"doc_tables: no doc has a bench:{args.name} block", file=sys.stderr)
-    return 0
+    status = 0
+    for spec in args.names:
+        name, table = pick(out, spec)
+        written = write_block(args.root, name, "bench", table, stamp)
+        if written:
+            print(f"doc_tables: table {name} written into {', '.join(written)}")
+        else:
+            print(f"doc_tables: no doc has a bench:{name} block", file=sys.stderr)
+            status = 1
+    return status
 
 
 def cmd_derive(args):
@@ -348,9 +391,8 @@ def main(argv=None):
     ap.add_argument("--root", default=ROOT, help=argparse.SUPPRESS)
     sub = ap.add_subparsers(dest="cmd", required=True)
     c = sub.add_parser("capture")
-    c.add_argument("name")
+    c.add_argument("names", nargs="+", metavar="NAME[:K][^][+]")
     c.add_argument("--cmd", required=True)
-    c.add_argument("--table", type=int, default=1)
     c.add_argument("--input", help="the bench's saved output (default: stdin, echoed)")
     c.set_defaults(func=cmd_capture)
     d = sub.add_parser("derive")

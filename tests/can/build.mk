@@ -41,5 +41,5 @@ TEST_GOALS += test-can
 # Benchmark: lockstep round trip over vcan0 (inside the emulated guest here).
 .PHONY: bench-can
 bench-can: all
-	@tools/bench_can.sh
+	@tools/bench_doc.sh 'make bench-can' can -- tools/bench_can.sh
 BENCH_GOALS += bench-can

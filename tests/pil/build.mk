@@ -19,5 +19,5 @@ TEST_GOALS += test-pil
 run-pil: all $(PIL_IMAGE)
 	@tools/run_pil.sh runs/pil
 bench-pil: all $(PIL_IMAGE)
-	@tools/run_pil.sh $(BUILD)/bench/pil
+	@tools/bench_doc.sh 'make bench-pil' pil+ -- tools/run_pil.sh $(BUILD)/bench/pil
 BENCH_GOALS += bench-pil

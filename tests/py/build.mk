@@ -26,5 +26,5 @@ TEST_GOALS += test-py
 # beside the in-process run.
 .PHONY: bench-lcm
 bench-lcm: all
-	@tools/bench_lcm.sh
+	@tools/bench_doc.sh 'make bench-lcm' lcm -- tools/bench_lcm.sh
 BENCH_GOALS += bench-lcm

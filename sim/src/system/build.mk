@@ -7,8 +7,8 @@ ifneq ($(wildcard sim/src/cable/build.mk),)
 $(call host_program,bench-system,sim/src/system/bench_system.c,cablesim_sys cablesim_cable)
 BENCH_GOALS += bench-system
 .PHONY: bench-system
-bench-system: $(BIN)/bench-system
-	$(BIN)/bench-system
+bench-system: $(BIN)/bench-system | $(STAMP)
+	@tools/bench_doc.sh 'make bench-system' system-stiff:1+ system-payout:2^ system-rk4:3+ -- $(BIN)/bench-system
 endif
 
 # The integrators on the in-process deployment (side by side in one run), and
@@ -17,9 +17,9 @@ ifneq ($(wildcard sim/app/build.mk),)
 BENCH_GOALS += bench-integrators
 .PHONY: bench-integrators bench-accuracy
 bench-integrators: $(BIN)/cablesim | $(STAMP)
-	BIN=$(BIN) bash tools/bench_integrators.sh
+	@BIN=$(BIN) tools/bench_doc.sh 'make bench-integrators' integrators -- bash tools/bench_integrators.sh
 bench-accuracy: $(BIN)/cablesim | $(STAMP)
-	BIN=$(BIN) bash tools/bench_accuracy.sh
+	@BIN=$(BIN) tools/bench_doc.sh 'make bench-accuracy' accuracy -- bash tools/bench_accuracy.sh
 endif
 
 # The steady start's benchmark.
@@ -27,6 +27,6 @@ ifneq ($(wildcard sim/src/cable/build.mk),)
 $(call host_program,bench-steady,sim/src/system/bench_steady.c,cablesim_sys cablesim_cable)
 BENCH_GOALS += bench-steady
 .PHONY: bench-steady
-bench-steady: $(BIN)/bench-steady
-	$(BIN)/bench-steady
+bench-steady: $(BIN)/bench-steady | $(STAMP)
+	@tools/bench_doc.sh 'make bench-steady' steady^ -- $(BIN)/bench-steady
 endif
