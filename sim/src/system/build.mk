@@ -19,7 +19,7 @@ BENCH_GOALS += bench-integrators
 bench-integrators: $(BIN)/cablesim | $(STAMP)
 	@BIN=$(BIN) tools/bench_doc.sh 'make bench-integrators' integrators -- bash tools/bench_integrators.sh
 bench-accuracy: $(BIN)/cablesim | $(STAMP)
-	@BIN=$(BIN) tools/bench_doc.sh 'make bench-accuracy' accuracy -- bash tools/bench_accuracy.sh
+	@BIN=$(BIN) tools/bench_doc.sh 'make bench-accuracy' accuracy accuracy-stationkeep:2^ -- bash tools/bench_accuracy.sh
 endif
 
 # The steady start's benchmark.
