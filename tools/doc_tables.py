@@ -50,7 +50,7 @@ DOCS = [
 KINDS = ("bench", "measured", "derived")
 BEGIN_RE = re.compile(r"^<!-- (?P<kind>[a-z]+):(?P<name>[A-Za-z0-9_.-]+) begin(?: from=(?P<src>\S+))? -->$")
 END_RE = re.compile(r"^<!-- (?P<name>[A-Za-z0-9_.-]+) end -->$")
-ANY_MARK_RE = re.compile(r"<!-- [^>]*\b(begin|end)\b[^>]*-->")
+ANY_MARK_RE = re.compile(r"<!--.*(\b(begin|end|begn|bgin)\b|[a-z]+:[A-Za-z0-9_.-]+)")  # anything meant as a marker
 STAMP_RE = re.compile(r"^Measured by `(?P<cmd>[^`]+)`, (?P<date>\d{4}-\d{2}-\d{2})\b")
 
 
@@ -88,7 +88,7 @@ def parse(doc, text):
     open_ = None
     for i, line in enumerate(lines):
         s = line.strip()
-        if not ANY_MARK_RE.search(s):
+        if not (s.startswith("<!--") and ANY_MARK_RE.search(s)):  # a marker is a line of its own
             continue
         m = BEGIN_RE.match(s)
         if m:

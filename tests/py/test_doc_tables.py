@@ -69,6 +69,12 @@ def test_broken_markers_fail(tmp_path):
     assert any("block z has no end marker" in p for p in problems)
 
 
+@pytest.mark.parametrize("line", ["<!-- bench:x begn -->", "<!--bench:x begin-->", "<!-- bench:x begin from=y.csv -->", "<!-- table:x begin -->"])
+def test_a_mistyped_marker_fails(tmp_path, line):
+    problems = doc_tables.check(tree(tmp_path, f"{line}\n{STAMP}\n\n{TABLE}\n<!-- x end -->\n"))
+    assert problems, line
+
+
 def test_blocks_of_one_name_must_agree(tmp_path):
     other = block(f"{STAMP}\n\n{TABLE.replace('2.9', '3.1')}")
     problems = doc_tables.check(tree(tmp_path, block(f"{STAMP}\n\n{TABLE}"), other))
