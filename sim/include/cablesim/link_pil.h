@@ -1,7 +1,7 @@
 /* cs_link_t to the controller image on an emulated MCU (processor in the
  * loop): qemu-system-arm runs the PIL image (make arm-pil) with its UART on a
  * unix-socket chardev; the frames of firmware/can/cablemgr.dbc (E2E counter
- * and CRC) travel as SLCAN lines (firmware/port/cortex-m/cm_pil_proto.h).
+ * and CRC) travel as SLCAN lines (firmware/port/cortex-m/include/cmpil/cm_pil_proto.h).
  * Lockstep: tick k's seven frames out, the answer (WinchVehicleCmd,
  * GoalsInForce, Status(k), Heartbeat, PilDiag) back; the image steps once.
  * Before the first tick the image must name itself (SLCAN "N" -> "NCMPL")
@@ -19,6 +19,7 @@
 
 #include "cablemgr/cablemgr.h"
 #include "cablesim/link.h"
+#include "cablesim/link_realtime.h"
 
 typedef struct {
     const char *image;         /* ELF; NULL: build/arm/pil-<board>/cablemgr.elf beside the program's build */
@@ -53,10 +54,8 @@ typedef struct {
     uint64_t steps_timed;          /* PilDiag frames with a cm_step cost */
     uint64_t step_ticks_sum;       /* SysTick counts at the board's clock (16 MHz microbit, 25 MHz mps2) */
     uint32_t step_ticks_max;
-    double boot_ms; /* QEMU start to the image's first answer */
-    /* realtime */
-    uint64_t on_time, late, missing, overruns, future, expired;
-    double max_overrun_ms;
+    double boot_ms;         /* QEMU start to the image's first answer */
+    cs_realtime_stats_t rt; /* realtime */
 } cs_link_pil_stats_t;
 
 cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t err_len);
