@@ -210,6 +210,17 @@ static void strict_loader(void **state)
     assert_int_equal(load(ini, &p, err, sizeof err), 0);
     assert_int_equal(p.kv_uhz, 20000);
 
+    /* an indented first key of a section is a key, not a continuation (inih's rule) */
+    assert_int_equal(load("[controller]\n  kv_per_s = 0.03\n", &p, err, sizeof err), 0);
+    assert_int_equal(p.kv_uhz, 30000);
+    /* a long line is told to continue on an indented line only where lists continue */
+    char longkey[300] = "[controller]\nkv_per_s = 0.02";
+    memset(longkey + strlen(longkey), ' ', 210);
+    strcpy(longkey + 13 + 13 + 210, "\n");
+    assert_int_equal(load(longkey, &p, err, sizeof err), -1);
+    if (!strstr(err, ":2: line of 223 characters is longer than 199 characters") || strstr(err, "indented"))
+        fail_msg("%s", err);
+
     /* a directory: an error, never the defaults */
     assert_int_equal(cm_config_load("/tmp", &p, err, sizeof err), -1);
     assert_string_equal(err, "/tmp: is a directory, not a scenario file");
