@@ -6,9 +6,11 @@ $(call area_includes,firmware/port/hostlib,$(FW_INC) $(CMHOST_INC))
 # cablemgr_hostutil: the monotonic clock and the round-trip log (cm_clock.h, cm_rtt.h).
 $(call static_lib,cablemgr_hostutil,firmware/port/hostlib/cm_clock.c firmware/port/hostlib/cm_rtt.c)
 
-# cablemgr_host: the controller's INI configuration (cm_config.h, libinih):
-# users link `cablemgr_host cablemgr` and -linih.
-$(call static_lib,cablemgr_host,firmware/port/hostlib/cm_config.c)
+# cablemgr_host: the controller's INI configuration (cm_config.h) and the INI
+# line reader it shares with cablesim's scenario parser (cm_ini.h), on
+# libinih: users link `cablemgr_host cablemgr` and -linih.
+CMHOST_CONFIG_SRCS := firmware/port/hostlib/cm_config.c firmware/port/hostlib/cm_ini.c
+$(call static_lib,cablemgr_host,$(CMHOST_CONFIG_SRCS))
 
 # cablemgr_lcmwire: the LCM wire mapping (cm_lcm.h) on the generated types
 # (link cablemgr_lcm and liblcm after it).
