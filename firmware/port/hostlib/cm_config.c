@@ -224,9 +224,9 @@ int cm_config_set(cm_params_t *p, const char *section, const char *key, const ch
 
 /* The simulator's sections of a scenario file (sim/app/scenario.c): read by
  * cablesim, skipped here. Any other section is a mistake in the file. */
-static const char *const KNOWN_SECTIONS[] = {"controller", "goal_table", "run",   "cable",  "ship",
-                                             "uuv",        "winch",      "current", "constraint", "commands",
-                                             "waves",      NULL};
+static const char *const KNOWN_SECTIONS[] = {"controller", "goal_table", "run",   "cable",
+                                             "ship",       "uuv",        "winch", "current",
+                                             "constraint", "commands",   "waves", NULL};
 #define SCENARIO_SECTIONS (KNOWN_SECTIONS + 2)
 
 const char *const *cm_config_scenario_sections(void)
