@@ -221,8 +221,8 @@ static void test_rao_limits(void **st)
                                 .seed = 9,
                                 .n_components = 64,
                                 .gravity_mps2 = 9.81,
-                                .ship_length_m = 70.0,
-                                .ship_beam_m = 14.0,
+                                .ship_length_m = 60.0,
+                                .ship_beam_m = 12.0,
                                 .ramp_s = 0.0},
             &W);
     const double stern[3] = {-30.0, 0.0, -2.0};
@@ -235,7 +235,7 @@ static void test_rao_limits(void **st)
         if (fabs(mo.pitch_rad) > max_pitch)
             max_pitch = fabs(mo.pitch_rad);
     }
-    /* sea state 4 pitches a 70 m hull by degrees, not by tens of degrees */
+    /* sea state 4 pitches a 60 m hull by degrees, not by tens of degrees */
     assert_true(max_pitch > 0.2 * M_PI / 180 && max_pitch < 10 * M_PI / 180);
 }
 

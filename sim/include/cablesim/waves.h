@@ -51,8 +51,8 @@
 #define CS_WAVES_MAX_COMPONENTS 512
 #define CS_WAVES_DEFAULT_COMPONENTS 200
 #define CS_WAVES_DEFAULT_GAMMA 3.3
-#define CS_WAVES_DEFAULT_SHIP_LENGTH_M 70.0
-#define CS_WAVES_DEFAULT_SHIP_BEAM_M 14.0
+#define CS_WAVES_DEFAULT_SHIP_LENGTH_M 60.0
+#define CS_WAVES_DEFAULT_SHIP_BEAM_M 12.0
 #define CS_WAVES_DEFAULT_RAMP_S 30.0
 
 typedef struct {
@@ -89,7 +89,7 @@ typedef struct {
 } cs_wave_motion_t;
 
 /* Defaults: calm (hs_m = 0), tp 8.8 s, gamma 3.3, head seas (heading pi),
- * seed 1, 200 components, g 9.81, ship 70 m x 14 m, ramp 30 s. */
+ * seed 1, 200 components, g 9.81, ship 60 m x 12 m (sim/PARAMETERS.md), ramp 30 s. */
 void cs_waves_model_default(cs_waves_model_t *m);
 
 /* 0 and the model valid, or -1 and a message naming the field. */
