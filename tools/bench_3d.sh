@@ -8,9 +8,9 @@
 # - variants that show where the limits lie: turn90 at faster ship turn rates
 #   than the default 0.2 deg/s, and crosscurrent without the vehicle's lateral
 #   control (no sway force, no crab, no line of sight).
-# Prints one table and writes it, with the command and date, to OUT_MD
-# (default build/bench/3d/acceptance.md). Exits 1 when a scenario misses a limit
-# (the variants are reported, not judged).
+# Prints one table and writes it to OUT_MD (default build/bench/3d/acceptance.md;
+# make bench-3d also stamps it into the docs' bench:accept-3d blocks). Exits 1
+# when a scenario misses a limit (the variants are reported, not judged).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/.." && pwd)
@@ -49,8 +49,8 @@ rows+=("crosscurrent, no lateral control|$(variant crosscurrent_nolateral crossc
 
 fail=0
 {
-    echo "\`make bench-3d\` (tools/bench_3d.sh), $(date -u +%Y-%m-%d), full runs in process, judged from the"
-    echo "manoeuvre's command (or transient_s) to the end:"
+    echo "Full runs of the scenarios in process (tools/bench_3d.sh), judged by tools/accept_3d.py from the"
+    echo "manoeuvre's command (or transient_s) to the end; variants reported, not judged:"
     echo
     echo "| run | duration | tension: worst deviation from goal (limit 20 %) | scope: worst deviation (limit 2 %) | cross-track max after 120 s (limit 5 m) | verdict |"
     echo "|---|---:|---:|---:|---:|:---:|"

@@ -45,6 +45,7 @@ DOCS = [
     "sim/scenarios/README.md",
     "sim/studies/README.md",
     "lcmtypes/README.md",
+    "tests/sim_3d/README.md",
 ]
 
 KINDS = ("bench", "measured", "derived")

@@ -11,5 +11,5 @@ endif
 # The 3-D acceptance numbers from full runs of the scenarios (tools/bench_3d.sh).
 .PHONY: bench-3d
 bench-3d: all | $(STAMP)
-	@PY=$(PY) tools/bench_3d.sh
+	@PY=$(PY) tools/bench_doc.sh 'make bench-3d' accept-3d^ -- bash tools/bench_3d.sh
 BENCH_GOALS += bench-3d
