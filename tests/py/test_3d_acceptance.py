@@ -69,3 +69,31 @@ def test_cross_current_needs_the_lateral_control(tmp_path):
     m = metrics(out, ini)
     print(m)
     assert m["cross_track_max_after_m"] > 10 * CROSS_TRACK_LIMIT_M, m
+
+
+def test_accept_3d_measures_from_the_manoeuvre(tmp_path):
+    """The measure itself, on a hand-made run: deviations before the heading
+    command do not count, the worst after it does, with its time; the
+    cross-track maximum is taken from 120 s on."""
+    ini = tmp_path / "s.ini"
+    ini.write_text("[run]\ntransient_s = 5\n\n[commands]\nat = 0 mode=auto ; ship_heading_deg=1 in a comment\n"
+                   "at = 50 ship_heading_deg=90\n")
+    rows = ["t_s,scope_m,scope_cmd_m,tension_n,tension_cmd_n,cross_track_m,ship_heading_deg"]
+    for k in range(0, 201):
+        t = float(k)
+        tension = 500.0 if t < 50 else (330.0 if t == 70 else 300.0)   # +10 % at 70 s
+        scope = 400.0 if t < 50 else (404.0 if t == 90 else 400.0)     # +1 % at 90 s
+        ct = 9.0 if t == 100 else (3.0 if t == 150 else 0.5)           # 9 m before 120 s, 3 m after
+        rows.append(f"{t},{scope},400,{tension},300,{ct},{min(90.0, max(0.0, t - 50))}")
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    (run_dir / "timeseries.csv").write_text("\n".join(rows) + "\n")
+    m = metrics(run_dir, ini)
+    assert m["from_s"] == 50.0
+    assert m["tension_dev_max_frac"] == pytest.approx(0.10) and m["tension_dev_max_at_s"] == 70.0
+    assert m["scope_dev_max_frac"] == pytest.approx(0.01) and m["scope_dev_max_at_s"] == 90.0
+    assert m["cross_track_max_after_m"] == 3.0
+    assert (m["ship_heading_start_deg"], m["ship_heading_end_deg"]) == (0.0, 90.0)
+    # no manoeuvre: from transient_s
+    ini.write_text("[run]\ntransient_s = 5\n\n[commands]\nat = 0 mode=auto\n")
+    assert metrics(run_dir, ini)["from_s"] == 5.0
