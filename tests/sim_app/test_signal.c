@@ -20,7 +20,7 @@
 #ifndef CABLESIM
 #define CABLESIM "build/bin/cablesim"
 #endif
-#define N_COLUMNS 18
+#define N_COLUMNS 18 /* the planar columns; the 3-D ones follow */
 
 static char dir[64];
 static char out[96]; /* the run's folder inside dir, beside stderr.txt (cablesim wants a fresh one) */
@@ -101,16 +101,23 @@ static void check_interrupted(int sig, int expect_status, const char *signame)
     /* the last row is complete: ends with a newline and has every column */
     FILE *f = fopen(ts, "r");
     assert_non_null(f);
-    char line[1024], last[1024] = "";
-    while (fgets(line, sizeof line, f))
+    char line[1024], last[1024] = "", header[1024] = "";
+    while (fgets(line, sizeof line, f)) {
+        if (!header[0])
+            strcpy(header, line);
         strcpy(last, line);
+    }
     fclose(f);
     size_t len = strlen(last);
     assert_true(len > 0 && last[len - 1] == '\n');
-    int commas = 0;
+    int commas = 0, header_commas = 0;
     for (size_t i = 0; i < len; i++)
         commas += last[i] == ',';
-    assert_int_equal(commas, N_COLUMNS - 1);
+    for (size_t i = 0; header[i]; i++)
+        header_commas += header[i] == ',';
+    /* every column of the header (the planar 18 and the 3-D ones after them) */
+    assert_true(header_commas >= N_COLUMNS - 1);
+    assert_int_equal(commas, header_commas);
 
     f = fopen(summary, "r");
     assert_non_null(f);

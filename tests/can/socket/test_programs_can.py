@@ -140,8 +140,10 @@ def test_sigint_while_waiting_for_a_paused_controller(canif, tmp_path):
     assert m, summary
     rows = (out / "timeseries.csv").read_text().split("\n")
     assert rows[-1] == ""
+    columns = len(rows[0].split(","))  # the planar 18 and the 3-D ones after them
+    assert columns >= 18
     rows = rows[1:-1]
-    assert all(len(r.split(",")) == 18 for r in rows)
+    assert all(len(r.split(",")) == columns for r in rows)
     assert len(rows) == round(float(m.group(1)) / 0.1) + 1
 
 
