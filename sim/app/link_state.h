@@ -19,15 +19,6 @@ static inline cs_link_state_t cs_link_state_from_row(const cs_row_t *row, int n_
         .lambda_iterations = row->lambda_iterations,
         .mode = row->mode,
         .status = row->status,
-        .ship_y_m = row->ship_y_m,
-        .ship_heading_deg = row->ship_heading_deg,
-        .uuv_heading_deg = row->uuv_heading_deg,
-        .cross_track_m = row->cross_track_m,
-        .tow_x_m = row->tow_x_m,
-        .tow_y_m = row->tow_y_m,
-        .tow_z_m = row->tow_z_m,
-        .wave_elevation_m = row->wave_elevation_m,
-        .tow_tension_n = row->tow_tension_n,
     };
 #define CS_COPY_COLUMN(name) st.name = row->name;
     CS_LINK_STATE_VALUES(CS_COPY_COLUMN)

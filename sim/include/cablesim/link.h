@@ -28,7 +28,16 @@ typedef struct cs_link cs_link_t;
     X(uuv_y_m)                                                                                               \
     X(uuv_z_m)                                                                                               \
     X(uuv_speed_mps)                                                                                         \
-    X(vehicle_speed_cmd_mps)
+    X(vehicle_speed_cmd_mps)                                                                                 \
+    X(ship_y_m)                                                                                              \
+    X(ship_heading_deg)                                                                                      \
+    X(uuv_heading_deg)                                                                                       \
+    X(cross_track_m)                                                                                         \
+    X(tow_x_m)                                                                                               \
+    X(tow_y_m)                                                                                               \
+    X(tow_z_m)                                                                                               \
+    X(wave_elevation_m)                                                                                      \
+    X(tow_tension_n)
 
 /* Simulator state published once per tick for viewers and loggers (optional):
  * the cable's nodes and tip force, and the tick's values exactly as the run
@@ -46,8 +55,6 @@ typedef struct {
 #undef CS_LINK_STATE_FIELD
     int mode;
     unsigned status;
-    double ship_y_m, ship_heading_deg, uuv_heading_deg, cross_track_m;
-    double tow_x_m, tow_y_m, tow_z_m, wave_elevation_m, tow_tension_n;
 } cs_link_state_t;
 
 struct cs_link {

@@ -182,15 +182,6 @@ static void lcm_publish_state(void *ctx, const cs_link_state_t *st)
         .lambda_iterations = st->lambda_iterations,
         .mode = st->mode,
         .status = (int32_t)st->status,
-        .ship_y_m = st->ship_y_m,
-        .ship_heading_deg = st->ship_heading_deg,
-        .uuv_heading_deg = st->uuv_heading_deg,
-        .cross_track_m = st->cross_track_m,
-        .tow_x_m = st->tow_x_m,
-        .tow_y_m = st->tow_y_m,
-        .tow_z_m = st->tow_z_m,
-        .wave_elevation_m = st->wave_elevation_m,
-        .tow_tension_n = st->tow_tension_n,
     };
 #define CS_STATE_TO_MSG(name) m.name = st->name;
     CS_LINK_STATE_VALUES(CS_STATE_TO_MSG)
