@@ -167,12 +167,18 @@ static void test_steady_cross_current_same_rods(void **st)
         "    node error %.2e m, |lambda - solver| %.2e N, tow tension error %.2e N; node speed %.1e m/s, |e| "
         "%.1e m\n",
         ep, el, et, h.node_speed_mps, h.e_m);
-    /* the case is 3-D: the cross current moves the vehicle well off the track */
-    assert_true(r.lateral_m > 20.0);
-    assert_true(fabs(r.lambda_n[1]) == 0.0); /* the solver's vehicle is not pulled sideways */
+    /* the case is 3-D: the default vehicle holds its track against the
+     * current (on it, pulling the cable's tip against the current, toward
+     * -y), the cable bowed across between ship and vehicle */
+    assert_true(r.holds_track);
+    assert_true(fabs(r.lateral_m) < 1e-6 * S);
+    assert_true(r.lambda_n[1] < -0.05 * T0);
+    double bow = 0.0;
+    for (int j = 0; j <= n; j++)
+        bow = fmax(bow, ref[3 * j + 1]);
+    assert_true(bow > 5.0);
     assert_true(ep < 1e-4);
     assert_true(el < 1e-4 && et < 1e-4);
-    assert_true(fabs(h.lambda_n[1]) < 1e-4);
 }
 
 /* Against the continuum: the n-rod model loads each rod at its midpoint, a
@@ -219,11 +225,90 @@ static void test_steady_cross_current_continuum(void **st)
     free(dirf);
 }
 
+/* The track-holding vehicle itself (not a held tip): from the still-water
+ * planar steady shape at rest, in the cross current, with constant commands
+ * (scope fixed; the vehicle told the speed along its heading that keeps pace
+ * with the ship, V cos(crab), the solver's crab), the time-domain system
+ * crabs, closes its track and comes to rest in the ship's frame. Its
+ * stand-off is neutral under these commands (the speed loop holds any), so
+ * the solver is asked at the tension the run settled on. Every node, lambda,
+ * the tow tension and the vehicle's thrust and sway force must be the
+ * solver's, on the same rods, within what is left of the settling after
+ * 2 SETTLE_S (node speeds ~1e-8 m/s) and the hinge springs the solver leaves
+ * out (measured: 7e-7 m, 4e-7 N on lambda, 1e-6 N on the tow tension):
+ * 1e-5 m on every node, 1e-5 N on lambda, the tow tension and the vehicle's
+ * thrust and sway force, the vehicle within 1e-5 m of its track. */
+static void test_steady_cross_current_vehicle(void **st)
+{
+    (void)st;
+    const int n = 20;
+    cs_system_model_t m;
+    cs_system_model_default(&m, n);
+    double dirp[3 * 20];
+    cs_steady_result_t rp, r0;
+    solve(&m, n, dirp, &rp);
+    cross_current(&m, 0.3);
+    solve(&m, n, NULL, &r0);
+    const double crab = r0.heading_deg * M_PI / 180.0;
+    cs_system_t *s = cs_system_new(&m, err, sizeof err);
+    assert_non_null(s);
+    assert_int_equal(cs_system_init_shape(s, S, V, dirp), 0);
+    cs_system_cmd_t cmd = {.ship_speed_cmd_mps = V,
+                           .vehicle_speed_cmd_mps = V * cos(crab),
+                           .vehicle_depth_cmd_m = depth,
+                           .ship_turn_rate_max_rps = m.ship.max_turn_rate_rps};
+    cs_system_set_cmd(s, &cmd);
+    const int steps = (int)lround(2.0 * SETTLE_S / m.dt_s);
+    for (int i = 1; i <= steps; i++)
+        if (cs_system_step(s, err, sizeof err) != 0)
+            fail_msg("step %d: %s", i, err);
+    cs_system_obs_t o;
+    cs_system_observe(s, &o);
+    cs_system_tip_t tip;
+    cs_system_tip_state(s, &tip);
+    double node[3 * 21], vel[3 * 21], speed = 0.0;
+    cs_cable_kinematics(&cs_system_model(s)->cable, cs_system_cable_state(s), &tip.env, NULL, vel);
+    for (int j = 0; j <= n; j++) {
+        double v2 = 0.0;
+        for (int k = 0; k < 3; k++) {
+            node[3 * j + k] = o.node_pos_m[3 * j + k] - tip.env.tow_pos_m[k];
+            v2 += pow(vel[3 * j + k] - tip.env.tow_vel_mps[k], 2);
+        }
+        speed = fmax(speed, sqrt(v2));
+    }
+    cs_steady_req_t rq = {
+        .ship_speed_mps = V, .depth_m = -o.uuv_pos_m[2], .scope_m = S, .tension_n = o.tension_n, .n_rods = n};
+    double dir[3 * 20], ref[3 * 21];
+    rq.rod_dir = dir;
+    cs_steady_result_t r;
+    assert_int_equal(cs_steady_solve(&m, &rq, &r), 0);
+    if (!r.feasible)
+        fail_msg("steady solve: %s", r.reason);
+    nodes_of(n, dir, 1, ref);
+    const double ep = max_node_err(n, node, ref), el = dist3(o.lambda_n, r.lambda_n);
+    const double et = fabs(o.tow_tension_n - r.tow_tension_n);
+    printf("  vehicle on its track, 0.3 m/s across: tension %.4f N, cross-track %.2e m, heading %.4f deg "
+           "(solver "
+           "%.4f), sway %.3f N (solver %.3f), thrust %.3f N (solver %.3f)\n",
+           o.tension_n, o.cross_track_m, o.uuv_heading_rad * 180.0 / M_PI, r.heading_deg, o.uuv_sway_force_n,
+           r.sway_force_n, o.uuv_thrust_n, r.thrust_n);
+    printf("    node error %.2e m, |lambda - solver| %.2e N, tow tension error %.2e N; node speed %.1e m/s\n",
+           ep, el, et, speed);
+    cs_system_free(s);
+    assert_true(r.holds_track && fabs(r.lambda_n[1]) > 0.05 * o.tension_n);
+    assert_true(fabs(o.cross_track_m) < 1e-5);
+    assert_true(ep < 1e-5);
+    assert_true(el < 1e-5 && et < 1e-5);
+    assert_true(fabs(o.uuv_sway_force_n - r.sway_force_n) < 1e-5);
+    assert_true(fabs(o.uuv_thrust_n - r.thrust_n) < 1e-5);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_steady_cross_current_same_rods),
         cmocka_unit_test(test_steady_cross_current_continuum),
+        cmocka_unit_test(test_steady_cross_current_vehicle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -155,9 +155,13 @@ int cs_steady_tow_shape(const cs_cable_model_t *cm, double scope_m, double water
  * rest, the vehicle moves with the ship at the given depth and pulls the cable
  * with tension_n; drag (with the model's current profile), wet weight and
  * tension balance on every rod (sim/src/system/README.md, "Initial
- * conditions"). The vehicle's lateral position is an output: it has no
- * lateral control, so the cable cannot pull it sideways at rest and a cross
- * current moves it to wherever the steady tow puts it. */
+ * conditions"). The vehicle is modelled as the time-domain one in steady
+ * state: with lateral control (uuv.max_sway_force_n > 0 and a cross-track
+ * loop) it sits on its track at lateral_offset_m, crabbed into the current at
+ * its depth, its sway force carrying the cable's lateral pull and the hull's
+ * drag through the water (within max_sway_force_n, else no steady state);
+ * without, the cable cannot pull it sideways at rest (lambda_y = 0) and a
+ * cross current moves it to wherever the steady tow puts it. */
 #define CS_STEADY_MIN_SHIP_ANGLE_DEG                                                                         \
     5.0 /* clearance: the cable leaves the tow point at least this far                                       \
            below the horizontal (forward: the keel; aft: the propellers) */
@@ -170,21 +174,31 @@ typedef struct {
      * angle) to start from instead of the scan over every tip angle */
     const double *rod_guess;
     double tip_angle_guess_deg;
+    double lateral_angle_guess_deg; /* with rod_guess: the nearby answer's lateral_angle_deg */
+    double lateral_offset_m;        /* the vehicle's track, to port of the ship's (with lateral control) */
 } cs_steady_req_t;
 
 typedef struct {
-    int exists;       /* a steady state exists and the vehicle can hold it (thrust, vertical force) */
+    int exists;       /* a steady state exists and the vehicle can hold it (thrust, vertical, sway) */
     int feasible;     /* exists and clears the ship (min_ship_angle_deg) */
     char reason[240]; /* why not, in physical terms; "" when feasible */
     double standoff_m, lateral_m; /* vehicle relative to the tow point: x ahead, y to port */
     double vehicle_rel_m[3];
     double tip_angle_deg;       /* tip force direction: cable rising this much toward the ship */
+    double lateral_angle_deg;   /* and turned this much to port: lambda_y = T0 sin of it */
     double ship_angle_deg;      /* at the tow point, from the forward horizontal down (past 90: aft) */
     double ship_depression_deg; /* at the tow point, below the horizontal */
     double tow_tension_n;
     double thrust_n, vertical_force_n; /* what the vehicle must deliver */
+    double sway_force_n;               /* across its heading, + to port (0 without lateral control) */
+    double heading_deg;                /* the vehicle's heading (its crab), from the ship's track */
+    int holds_track;                   /* the vehicle has lateral control: on its track */
     double lambda_n[3];                /* force of the vehicle on the cable */
 } cs_steady_result_t;
+
+/* Whether the vehicle holds its track sideways (a sway actuator and a loop
+ * on the cross-track error): then the steady tow has it on its track. */
+int cs_uuv_holds_track(const cs_uuv_model_t *m);
 
 /* 0 with the answer in r (r->exists / r->feasible, r->reason); -1 on bad
  * input (reason in r->reason). */

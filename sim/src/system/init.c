@@ -387,6 +387,7 @@ static int continuum_shape(cs_system_t *s, double scope_m, double ship_speed_mps
     rq.rod_dir = s->rod_dir;
     rq.rod_guess = fine;
     rq.tip_angle_guess_deg = rd.tip_angle_deg;
+    rq.lateral_angle_guess_deg = rd.lateral_angle_deg;
     if (cs_steady_solve(m, &rq, &rd) == 0 && rd.exists &&
         fabs(rd.standoff_m - r.standoff_m) + fabs(rd.lateral_m - r.lateral_m) < 0.05 * scope_m) {
         memcpy(lambda, rd.lambda_n, 3 * sizeof(double));
@@ -450,10 +451,11 @@ static int steady_core(cs_system_t *s, double scope_m, double ship_speed_mps, do
     s->cmd.vehicle_depth_cmd_m = depth_m;
     /* Where the rods' own equilibrium was not found directly: a secant
      * (Broyden) on the holder's offset until the tension is the one asked
-     * and, with the vehicle, the cable does not pull it sideways (lambda_y =
-     * 0; the start has no cross-track current, below). The first step probes
-     * the stand-off: more stand-off, more tension. */
-    const int lateral = mode == CS_TIP_VEHICLE;
+     * and, with the vehicle, it is on its track (lateral control: the start
+     * has the whole current, below) or the cable does not pull it sideways
+     * (lambda_y = 0; the start has no cross-track current). The first step
+     * probes the stand-off: more stand-off, more tension. */
+    const int lateral = mode == CS_TIP_VEHICLE, on_track = lateral && cs_uuv_holds_track(&m->uuv);
     /* Coarse rods: a rod whose drag across it (at full incidence) is more
      * than half the tension cannot follow the continuum's curve. */
     const cs_cable_model_t *cm = &m->cable;
@@ -466,22 +468,29 @@ static int steady_core(cs_system_t *s, double scope_m, double ship_speed_mps, do
             advice, sizeof advice,
             "; rods of %.1f m carry up to %.0f N of drag across them against %.0f N of tension: use n >= %d",
             scope_m / n, qn * scope_m / n, tension_n, n_fine);
-    double J[2][2] = {{0.0, 0.0}, {0.0, tension_n / scope_m}}, F_prev[2] = {0, 0}, x_prev[2] = {0, 0};
+    /* on the track: the vehicle's y (the ship on y = 0, its track), which
+     * follows the holder's nearly one to one */
+    double J[2][2] = {{0.0, 0.0}, {0.0, on_track ? 1.0 : tension_n / scope_m}}, F_prev[2] = {0, 0},
+           x_prev[2] = {0, 0};
+    const double lat_tol = on_track ? 1e-5 * scope_m : 1e-3 * tension_n;
     for (int it = 0; rc == 0 && it < 20; it++) {
         progress(s, "relaxing on the rods", 0.3 + 0.03 * it);
         if (relax_calm(s, 3000.0, 1e-4, 1, err, err_len) < 0) {
             rc = -1;
             break;
         }
-        double T = norm3(s->lambda_static), F[2] = {T - tension_n, lateral ? s->lambda_static[1] : 0.0};
+        double T = norm3(s->lambda_static),
+               F[2] = {T - tension_n,
+                       on_track ? s->x[IX_UPOS(n) + 1] : (lateral ? s->lambda_static[1] : 0.0)};
         double x[2] = {s->tip_offset[0], s->tip_offset[1]};
-        if (fabs(F[0]) <= 1e-3 * tension_n && fabs(F[1]) <= 1e-3 * tension_n)
+        if (fabs(F[0]) <= 1e-3 * tension_n && fabs(F[1]) <= lat_tol)
             break;
         if (it == 19) {
             set_err(err, err_len,
                     "init_steady: the %d-rod model has no rest state next to the steady tow (tension %.2f N, "
-                    "wanted %.2f N, lateral pull %.2f N after %d relaxations)%s",
-                    n, T, tension_n, F[1], it + 1, advice);
+                    "wanted %.2f N, %s %.2f %s after %d relaxations)%s",
+                    n, T, tension_n, on_track ? "off the track by" : "lateral pull", F[1],
+                    on_track ? "m" : "N", it + 1, advice);
             rc = -1;
             break;
         }
@@ -558,15 +567,16 @@ static int steady_core(cs_system_t *s, double scope_m, double ship_speed_mps, do
     return 0;
 }
 
-/* The steady starts are found without the current's cross-track part: the
- * vehicle holds its track (its sway channel), and the tow with its cable
- * bowed across by the current, the tip held on the track, has no planar
- * continuum to start from (the relaxation from a guessed bow met the hinge
- * chart's singularity next to the tip, 200 rods in 0.25 m/s). The start is
- * the tow in the along-track current; the cross-track part acts from t = 0
- * and bows the cable in the first minutes (sim/src/system/README.md). */
-static void along_track_only(cs_current_model_t *c)
+/* The steady starts of a vehicle that holds its track are the steady tow
+ * in the whole current: the solver's shape, bowed across by the current, the
+ * vehicle on its track, its sway force carrying the cable's lateral pull.
+ * Any other tip (held, or a vehicle without lateral control, which the cable
+ * would pull across to wherever it drifts) starts in the along-track current
+ * alone; the cross-track part acts from t = 0 (sim/src/system/README.md). */
+static void along_track_only(const cs_system_t *s, cs_current_model_t *c)
 {
+    if (s->m.constraint.tip_mode == CS_TIP_VEHICLE && cs_uuv_holds_track(&s->m.uuv))
+        return;
     for (int i = 0; i < c->n_points; i++)
         c->vel_mps[i][1] = 0.0;
 }
@@ -576,7 +586,7 @@ int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_m
 {
     const cs_current_model_t saved = s->m.current;
     turn_current(&s->m.current, -s->m.ship.heading0_rad);
-    along_track_only(&s->m.current);
+    along_track_only(s, &s->m.current);
     int rc = continuum_core(s, scope_m, ship_speed_mps, depth_m, tension_n, err, err_len);
     s->m.current = saved;
     if (rc == 0 && turn_onto_heading0(s) != 0) {
@@ -591,7 +601,7 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
 {
     const cs_current_model_t saved = s->m.current;
     turn_current(&s->m.current, -s->m.ship.heading0_rad);
-    along_track_only(&s->m.current);
+    along_track_only(s, &s->m.current);
     int rc = steady_core(s, scope_m, ship_speed_mps, depth_m, tension_n, err, err_len);
     s->m.current = saved;
     if (rc == 0 && turn_onto_heading0(s) != 0) {

@@ -8,13 +8,19 @@
  * moment balance about the inner hinge puts it along F_out + R/2, and the
  * force passed on is F_out + R.
  *
- * The only unknown is the direction of the tip force: the vehicle has no
- * lateral control and its hull drag acts on its speed over ground, so at rest
- * in the ship's frame the cable cannot pull it sideways (lambda_y = 0) and the
- * tip force lies in the x-z plane at an angle psi. psi is scanned over the
- * whole circle (every branch reachable: the cable may return to the tow point
- * from behind, ship-end angle past 90 deg) for the first root of "tow point at
- * the right height" coming up from straight down, then refined. */
+ * The unknown is the direction of the tip force, T0 (cos psi cos phi, sin
+ * phi, -sin psi cos phi). The vehicle that holds its track (a sway channel,
+ * as the time-domain model's in steady state) sits on it, at its commanded
+ * lateral offset, its sway force carrying the cable's lateral pull and the
+ * current's on its hull: phi is then found by a secant (bracketed once the
+ * sign changes) for "vehicle on its track". A vehicle without lateral control
+ * cannot be pulled sideways at rest (phi = 0, lambda_y = 0, its lateral
+ * position an output; its hull's lateral drag in a cross current is left out).
+ * For each phi, psi is scanned over the whole circle (every branch reachable:
+ * the cable may return to the tow point from behind, ship-end angle past 90
+ * deg) for the first root of "tow point at the right height" coming up from
+ * straight down, then refined. Without a current across the track the first
+ * phi = 0 already has the vehicle on it. */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -38,6 +44,7 @@ typedef struct {
     double vehicle_z;                  /* absolute z of the vehicle (-depth) */
     double ka, kn, w;                  /* per length: 1/2 rho pi D C_f, 1/2 rho D C_dn, wet weight */
     const double *guess;               /* NULL, or each rod's direction to start from (tow point first) */
+    double phi;                        /* the tip force's lateral angle */
 } tow_t;
 
 static void tow_init(tow_t *p, const cs_cable_model_t *cm, const cs_current_model_t *cur, double speed,
@@ -46,6 +53,7 @@ static void tow_init(tow_t *p, const cs_cable_model_t *cm, const cs_current_mode
     const double D = cm->diameter_m, rw = cm->water_density_kgpm3, area = M_PI * D * D / 4.0;
     p->current = cur && cur->n_points > 0 ? cur : NULL;
     p->guess = NULL;
+    p->phi = 0.0;
     p->speed = speed;
     p->vehicle_z = vehicle_z;
     int drag = !(cm->flags & CS_CABLE_NO_DRAG);
@@ -208,13 +216,15 @@ typedef struct {
     double tow_force[3]; /* the cable's pull on the tow point, along the cable (tow -> tip) */
 } shot_t;
 
-/* From the vehicle over N rods with the tip force lambda = T0 (cos psi, 0,
- * -sin psi). rods (if not NULL) get each rod's direction, tow point's rod
- * first (3 N). 0 ok, -1 if a rod found no rest direction. */
+/* From the vehicle over N rods with the tip force lambda = T0 (cos psi cos
+ * phi, sin phi, -sin psi cos phi) (phi = p->phi). rods (if not NULL) get each rod's direction, tow point's
+ * rod first (3 N). 0 ok, -1 if a rod found no rest direction. */
 static int shoot(const tow_t *p, double S, double T0, double psi, int N, shot_t *o, double *rods)
 {
     const double L = S / N;
-    double F[3] = {T0 * cos(psi), 0.0, -T0 * sin(psi)}, pos[3] = {0.0, 0.0, 0.0}, u[3] = {0, 0, 0};
+    const double cp = cos(p->phi);
+    double F[3] = {T0 * cos(psi) * cp, T0 * sin(p->phi), -T0 * sin(psi) * cp}, pos[3] = {0.0, 0.0, 0.0},
+           u[3] = {0, 0, 0};
     for (int k = 0; k < N; k++) {
         if (p->guess) {
             /* long rods have other rest directions too (streaming back with
@@ -343,6 +353,117 @@ static int find_tip_angle(const tow_t *p, double S, double T0, double below, int
     return -1;
 }
 
+/* The shape at the lateral angle phi: its tip angle (*psi the guess with
+ * p->guess, the answer), the shot, and g: how far the tow point is to port of
+ * where the vehicle on its track puts it (tow_y, relative to the vehicle). */
+static int at_phi(tow_t *p, double phi, double S, double T0, double below, int N, double tow_y, double *psi,
+                  shot_t *sh, double *reach, double *g)
+{
+    p->phi = phi;
+    double ps = *psi;
+    if (find_tip_angle(p, S, T0, below, N, &ps, sh, reach) != 0)
+        return -1;
+    *psi = ps;
+    *g = sh->tow_rel[1] - tow_y;
+    return 0;
+}
+
+/* The vehicle on its track: the lateral angle phi (from p->phi, whose shape
+ * *psi, *sh already hold, g0 its miss) that puts the tow point at tow_y from
+ * the vehicle. A secant until the miss changes sign (the tow point moves
+ * about -S dphi sideways: the first step), then regula falsi (Illinois) in
+ * the bracket. 0 with p->phi, *psi, *sh; -1 if no shape holds the vehicle on
+ * its track. */
+static int hold_track(tow_t *p, double S, double T0, double below, int N, double tow_y, double g0,
+                      double *psi, shot_t *sh, double *reach)
+{
+    const double tol = 1e-10 * S, big = 0.3, lim = 0.5 * M_PI - 1e-6;
+    double x0 = p->phi, x1 = NAN, g1 = NAN, psi1 = *psi;
+    shot_t s1;
+    if (fabs(g0) <= tol)
+        return 0;
+    double step = fmax(-big, fmin(big, g0 / S));
+    for (int k = 0; k < 30 && !isfinite(x1); k++, step *= 0.5) {
+        double x = fmax(-lim, fmin(lim, x0 + step)), ps = *psi, g;
+        if (at_phi(p, x, S, T0, below, N, tow_y, &ps, &s1, reach, &g) == 0) {
+            x1 = x;
+            g1 = g;
+            psi1 = ps;
+        }
+    }
+    if (!isfinite(x1))
+        return -1;
+    double psi0 = *psi;
+    shot_t s0 = *sh;
+    int side = 0;
+    for (int it = 0; it < 100; it++) {
+        if (fabs(g1) <= tol) {
+            p->phi = x1;
+            *psi = psi1;
+            *sh = s1;
+            return 0;
+        }
+        const int bracket = (g0 < 0.0) != (g1 < 0.0);
+        double x = x1 - g1 * (x1 - x0) / (g1 - g0);
+        if (bracket) {
+            if (!(x > fmin(x0, x1) && x < fmax(x0, x1)))
+                x = 0.5 * (x0 + x1);
+        } else if (!isfinite(x) || fabs(x - x1) > big) {
+            x = x1 + (x - x1 > 0.0 ? big : -big);
+        }
+        x = fmax(-lim, fmin(lim, x));
+        if (!bracket && x == x1)
+            return -1;
+        double ps = psi1, g;
+        shot_t sx;
+        if (at_phi(p, x, S, T0, below, N, tow_y, &ps, &sx, reach, &g) != 0)
+            return -1;
+        if (!bracket) {
+            x0 = x1;
+            g0 = g1;
+            psi0 = psi1;
+            s0 = s1;
+            x1 = x;
+            g1 = g;
+            psi1 = ps;
+            s1 = sx;
+            continue;
+        }
+        /* keep the bracket: x replaces the end of its own sign */
+        if ((g < 0.0) == (g1 < 0.0)) {
+            x1 = x;
+            g1 = g;
+            psi1 = ps;
+            s1 = sx;
+            if (side == 1)
+                g0 *= 0.5;
+            side = 1;
+        } else {
+            x0 = x;
+            g0 = g;
+            psi0 = ps;
+            s0 = sx;
+            if (side == -1)
+                g1 *= 0.5;
+            side = -1;
+        }
+        if (fabs(g0) < fabs(g1) && fabs(g0) <= tol) {
+            p->phi = x0;
+            *psi = psi0;
+            *sh = s0;
+            return 0;
+        }
+        if (fabs(x1 - x0) < 1e-15)
+            break;
+    }
+    return -1;
+}
+
+int cs_uuv_holds_track(const cs_uuv_model_t *u)
+{
+    return u->max_sway_force_n > 0.0 && (u->sway_kp > 0.0 || u->sway_ki > 0.0);
+}
+
 static void say(cs_steady_result_t *r, const char *fmt, ...)
 {
     va_list ap;
@@ -374,9 +495,24 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
         return -1;
     }
     p.guess = rq->rod_guess;
-    double psi = rq->tip_angle_guess_deg * M_PI / 180.0, reach = 0.0;
+    const cs_uuv_model_t *u = &m->uuv;
+    const int track = cs_uuv_holds_track(u);
+    /* on the track: the vehicle at its offset from the ship's track, the tow
+     * point at tow_y from it */
+    const double tow_y = m->ship.tow_point_m[1] - rq->lateral_offset_m;
+    double psi = rq->tip_angle_guess_deg * M_PI / 180.0, reach = 0.0, miss = 0.0;
     shot_t sh;
-    if (find_tip_angle(&p, S, T0, below, N, &psi, &sh, &reach) != 0) {
+    int found = at_phi(&p, track ? rq->lateral_angle_guess_deg * M_PI / 180.0 : 0.0, S, T0, below, N, tow_y,
+                       &psi, &sh, &reach, &miss) == 0;
+    if (found && track && fabs(miss) > 1e-10 * S &&
+        hold_track(&p, S, T0, below, N, tow_y, miss, &psi, &sh, &reach) != 0) {
+        say(r,
+            "no steady tow shape holds the vehicle on its track: with %.1f N at the vehicle, %.1f m of cable "
+            "and the current across the track, the cable cannot reach the tow point %.1f m below",
+            T0, S, below);
+        return 0;
+    }
+    if (!found) {
         if (isfinite(reach))
             say(r,
                 "no steady tow shape: with %.1f N at the vehicle and %.3f m/s through the water, %.1f m of "
@@ -391,13 +527,15 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
         return 0;
     }
     r->tip_angle_deg = psi * 180.0 / M_PI;
+    r->lateral_angle_deg = p.phi * 180.0 / M_PI;
+    r->holds_track = track;
     for (int i = 0; i < 3; i++)
         r->vehicle_rel_m[i] = -sh.tow_rel[i];
     r->standoff_m = r->vehicle_rel_m[0];
     r->lateral_m = r->vehicle_rel_m[1];
-    r->lambda_n[0] = T0 * cos(psi);
-    r->lambda_n[1] = 0.0;
-    r->lambda_n[2] = -T0 * sin(psi);
+    r->lambda_n[0] = T0 * cos(psi) * cos(p.phi);
+    r->lambda_n[1] = T0 * sin(p.phi);
+    r->lambda_n[2] = -T0 * sin(psi) * cos(p.phi);
     r->tow_tension_n = sqrt(sh.tow_force[0] * sh.tow_force[0] + sh.tow_force[1] * sh.tow_force[1] +
                             sh.tow_force[2] * sh.tow_force[2]);
     /* The tangent at the tow point is along the force there (the first rod's
@@ -407,13 +545,45 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
         d[i] = sh.tow_force[i] / r->tow_tension_n; /* from the tow point into the water */
     r->ship_angle_deg = atan2(-d[2], d[0]) * 180.0 / M_PI;
     r->ship_depression_deg = asin(fmax(-1.0, fmin(1.0, -d[2]))) * 180.0 / M_PI;
-    /* The vehicle at rest in the ship's frame: thrust against hull drag at
-     * the ship's speed plus the cable's pull; the depth channel carries the
-     * cable's vertical pull. */
-    const cs_uuv_model_t *u = &m->uuv;
-    r->thrust_n = u->drag_coeff_n_per_mps2 * V * fabs(V) + r->lambda_n[0];
-    r->vertical_force_n = r->lambda_n[2];
+    /* The vehicle at rest in the ship's frame. On its track: as the
+     * time-domain vehicle in steady state (cs_uuv_trim), heading on the track
+     * plus its crab into the current at the vehicle, thrust and sway force
+     * against the hull's drag through the water and the cable's pull, the
+     * depth channel carrying the cable's vertical pull. Without lateral
+     * control: thrust against hull drag at the ship's speed plus the cable's
+     * pull. */
     const double FT = 0.3048;
+    double water[3] = {0.0, 0.0, 0.0};
+    if (p.current) {
+        double pos[3] = {0.0, 0.0, -depth};
+        cs__system_current_at((void *)p.current, pos, 0.0, water);
+    }
+    if (track) {
+        cs_uuv_state_t us = {.pos_m = {0.0, rq->lateral_offset_m, -depth}, .vel_mps = {V, 0.0, 0.0}};
+        cs_uuv_ref_t ur = {.speed_cmd_mps = V, .depth_cmd_m = depth, .track_heading_rad = 0.0};
+        memcpy(ur.current_mps, water, sizeof water);
+        /* the speed loop's integral action makes its measure, the ground
+         * speed along the heading, equal to the command in steady state: the
+         * crab and the command that keeps pace with the ship, V cos(crab),
+         * together (a fixed point, contracting: 0 without a cross current) */
+        us.heading_rad = cs_uuv_heading_ref(u, &ur);
+        for (int k = 0; k < 100; k++) {
+            ur.speed_cmd_mps = V * cos(us.heading_rad);
+            const double h = cs_uuv_heading_ref(u, &ur), dh = h - us.heading_rad;
+            us.heading_rad = h;
+            if (fabs(dh) < 1e-15)
+                break;
+        }
+        double f[3];
+        (void)cs_uuv_trim(u, &us, &ur, r->lambda_n, f);
+        r->thrust_n = f[0];
+        r->sway_force_n = f[1];
+        r->vertical_force_n = f[2];
+        r->heading_deg = us.heading_rad * 180.0 / M_PI;
+    } else {
+        r->thrust_n = u->drag_coeff_n_per_mps2 * V * fabs(V) + r->lambda_n[0];
+        r->vertical_force_n = r->lambda_n[2];
+    }
     if (r->thrust_n > u->max_thrust_n) {
         say(r, "holding %.1f N at %.3f m/s (%.2f ft/s) needs %.1f N of thrust; the vehicle has %.1f N", T0, V,
             V / FT, r->thrust_n, u->max_thrust_n);
@@ -429,6 +599,20 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
             "holding %.1f N with the cable %.1f deg from the horizontal at the vehicle needs %.1f N of "
             "vertical force; the vehicle has %.1f N",
             T0, r->tip_angle_deg, fabs(r->vertical_force_n), u->max_vertical_force_n);
+        return 0;
+    }
+    if (track && fabs(r->sway_force_n) > u->max_sway_force_n) {
+        say(r,
+            "holding the track against a %.2f m/s cross current needs %.1f N of sway force (the cable pulls "
+            "%.1f N across it); the vehicle has %.1f N",
+            fabs(water[1]), fabs(r->sway_force_n), fabs(r->lambda_n[1]), u->max_sway_force_n);
+        return 0;
+    }
+    if (track && r->sway_force_n != 0.0 && !(u->sway_ki > 0.0)) {
+        say(r,
+            "holding the track against a %.2f m/s cross current takes a steady %.1f N of sway force: it "
+            "needs integral action (uuv.sway_ki > 0)",
+            fabs(water[1]), fabs(r->sway_force_n));
         return 0;
     }
     r->exists = 1;
