@@ -11,7 +11,8 @@
 int cs_goals_in_auto(const cs_scenario_t *sc, const cm_params_t *p, cs_goal_use_t *out, int max)
 {
     int mode = CM_MODE_OFF, ovs = 0, ovt = 0, count = 0;
-    double scope = 0.0, tension = 0.0, speed = sc->ship_speed_cmd_mps, depth = sc->vehicle_depth_cmd_m;
+    double scope = 0.0, tension = 0.0, speed = sc->ship_speed_cmd_mps, depth = sc->vehicle_depth_cmd_m,
+           offset = 0.0;
     for (int i = 0; i < sc->n_events; i++) {
         const cs_op_event_t *ev = &sc->events[i];
         if (ev->have & CS_OP_MODE)
@@ -28,14 +29,20 @@ int cs_goals_in_auto(const cs_scenario_t *sc, const cm_params_t *p, cs_goal_use_
             speed = ev->ship_speed_mps;
         if (ev->have & CS_OP_VEHICLE_DEPTH)
             depth = ev->vehicle_depth_m;
+        if (ev->have & CS_OP_VEHICLE_OFFSET)
+            offset = ev->vehicle_offset_m;
         /* the state after the last line of this instant */
         if (i + 1 < sc->n_events && sc->events[i + 1].t_s <= ev->t_s + 1e-9)
             continue;
         if (mode != CM_MODE_AUTO)
             continue;
-        cs_goal_use_t g = {.t_s = ev->t_s, .line = ev->line, .ship_speed_mps = speed, .depth_m = depth};
-        cm_goal_t tg =
-            cm_goal_lookup(&p->goal, (int32_t)lround(speed * 1000.0), (int32_t)lround(depth * 100.0), 0);
+        cs_goal_use_t g = {.t_s = ev->t_s,
+                           .line = ev->line,
+                           .ship_speed_mps = speed,
+                           .depth_m = depth,
+                           .lateral_offset_m = offset};
+        cm_goal_t tg = cm_goal_lookup(&p->goal, (int32_t)lround(speed * 1000.0),
+                                      (int32_t)lround(depth * 100.0), (int32_t)lround(offset * 10.0));
         g.scope_from_table = !ovs;
         g.tension_from_table = !ovt;
         g.scope_goal_m = ovs ? scope : tg.scope_mm * 1e-3;
@@ -43,7 +50,8 @@ int cs_goals_in_auto(const cs_scenario_t *sc, const cm_params_t *p, cs_goal_use_
         int dup = 0;
         for (int k = 0; k < count && k < max && !dup; k++)
             dup = out[k].ship_speed_mps == g.ship_speed_mps && out[k].depth_m == g.depth_m &&
-                  out[k].scope_goal_m == g.scope_goal_m && out[k].tension_goal_n == g.tension_goal_n;
+                  out[k].lateral_offset_m == g.lateral_offset_m && out[k].scope_goal_m == g.scope_goal_m &&
+                  out[k].tension_goal_n == g.tension_goal_n;
         if (dup)
             continue;
         if (count < max)
@@ -62,7 +70,8 @@ int cs_goals_check(const char *path, const cs_scenario_t *sc, const cm_params_t 
         cs_steady_req_t rq = {.ship_speed_mps = g[i].ship_speed_mps,
                               .depth_m = g[i].depth_m,
                               .scope_m = g[i].scope_goal_m,
-                              .tension_n = g[i].tension_goal_n};
+                              .tension_n = g[i].tension_goal_n,
+                              .lateral_offset_m = g[i].lateral_offset_m};
         cs_steady_result_t r;
         if (cs_steady_solve(&sc->model, &rq, &r) == 0 && r.feasible)
             continue;

@@ -4,12 +4,12 @@
  * least once, the all-low and all-high corners included. Each case either
  * starts (cs_system_init_steady), runs a few simulated seconds of the whole
  * model at the steady commands and keeps the tip constraint error below 1 mm
- * with no lambda failure, the tension at the start within 0.2 % of the one
- * asked and the vehicle where the continuum steady tow puts it; or is refused
+ * with no lambda failure, the tension at the start and at the end within
+ * 0.2 % of the one asked and the vehicle where the continuum steady tow puts it; or is refused
  * before any stepping, with the continuum solver's physical reason. The
- * vehicle holds its track (its sway channel): the start is the steady tow
- * without the current's cross-track part (init.c), which then acts for the
- * run's seconds; the continuum is asked the same.
+ * vehicle holds its track (its sway channel): the start is the steady tow in
+ * the whole current, the cable bowed across, the vehicle on its track
+ * (init.c), and the continuum is asked the same.
  * The verdict (start or refuse) comes from the continuum solve, the
  * checks from the discrete model: the two are different computations. */
 #include <math.h>
@@ -66,9 +66,7 @@ static void run_case(const case_t *c, int *started, int *refused)
     const double V = c->speed_ftps * FT_M, T = c->tension_lb * LBF_N;
     cs_steady_req_t rq = {.ship_speed_mps = V, .depth_m = c->depth_m, .scope_m = c->scope_m, .tension_n = T};
     cs_steady_result_t r;
-    cs_system_model_t along = m;
-    along.current.vel_mps[0][1] = 0.0;
-    assert_int_equal(cs_steady_solve(&along, &rq, &r), 0);
+    assert_int_equal(cs_steady_solve(&m, &rq, &r), 0);
     char err[512] = "";
     cs_system_t *s = cs_system_new(&m, err, sizeof err);
     assert_non_null(s);
@@ -100,10 +98,7 @@ static void run_case(const case_t *c, int *started, int *refused)
     cs_system_obs_t o;
     cs_system_observe(s, &o);
     const double T0 = o.tension_n;
-    /* (in a cross current the first evaluation already carries its load: the
-     * cable's cross-flow drag and the hull's reach the tip at once, +32 % on
-     * 10 rods in 0.25 m/s; the start's own tension is the along-track tow's) */
-    if (c->cross_mps == 0.0 && !(fabs(T0 - T) < 2e-3 * T))
+    if (!(fabs(T0 - T) < 2e-3 * T))
         fail_msg("tension at the start %.2f N, asked %.2f N", T0, T);
     const int nn = o.n_nodes - 1;
     const double *tip = o.node_pos_m + 3 * nn, *tow = o.node_pos_m;
@@ -126,18 +121,20 @@ static void run_case(const case_t *c, int *started, int *refused)
            "-> %.2f N\n",
            tip[0] - tow[0], r.standoff_m, o.cross_track_m, c->run_s, emax, T0, o.tension_n);
     assert_int_equal(o.lambda_failures, 0);
-    /* a cross current sets in at t = 0 as a step load on the cable:
-     * measured 1.44 mm at 200 rods, 0.5 m/s, 20 ms; 3.14 mm at 200 rods,
-     * 800 m, 0.25 m/s, 0.1 s */
-    assert_true(emax < (c->cross_mps == 0.0 ? 1e-3 : 5e-3));
+    /* the cross current no longer a step load at t = 0 (it was: 3.14 mm at
+     * 200 rods, 800 m, 0.25 m/s, 0.1 s, with the along-track start) */
+    assert_true(emax < 1e-3);
+    /* and the start is at rest under its own commands, with or without the
+     * cross current: the tension after the run's seconds is the start's */
+    if (!(fabs(o.tension_n - T) < 2e-3 * T))
+        fail_msg("tension %.2f N after %.1f s, asked %.2f N", o.tension_n, c->run_s, T);
     (*started)++;
     cs_system_free(s);
 }
 
 /* One rod in a cross current used to be refused with advice (its rest
- * shape drifting with the current); the start is now the tow without the
- * current's cross-track part (the vehicle holds its track), and one and two
- * rods start at the operating point with and without it. The coarse-rod
+ * shape drifting with the current); the vehicle now holds its track, and one
+ * and two rods start at the operating point with and without it. The coarse-rod
  * refusal stays covered by the matrix (2 rods, 150 m deep). */
 static void test_coarse_rods_in_a_cross_current(void **st)
 {

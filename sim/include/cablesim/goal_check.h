@@ -15,6 +15,7 @@ typedef struct {
     double t_s;
     int line; /* the [commands] line it takes effect at (0: the scenario's initial commands) */
     double ship_speed_mps, depth_m;
+    double lateral_offset_m; /* the vehicle's track, to port of the ship's */
     double scope_goal_m, tension_goal_n;
     int scope_from_table, tension_from_table;
 } cs_goal_use_t;
