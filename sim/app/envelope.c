@@ -242,8 +242,9 @@ static void usage(FILE *f)
             "                     (forward: under the keel; aft: the propellers), default %.1f\n"
             "  --no-plot          no envelope.png\n"
             "\n"
-            "The vehicle has no lateral control, so its lateral offset is an output of the steady tow\n"
-            "(envelope.csv, lateral_offset_m) and the table has one lateral point.\n"
+            "The vehicle holds its track with its sway force (within [uuv] max_sway_force_n): the steady\n"
+            "tow has it on the ship's track, crabbed into the current (envelope.csv, lateral_offset_m:\n"
+            "0; without a cross-track loop, where the current puts it). The table has one lateral point.\n"
             "Exit status: 0 written (infeasible points are listed on stderr), 1 error, 2 bad command line.\n",
             CS_STEADY_MIN_SHIP_ANGLE_DEG);
 }
