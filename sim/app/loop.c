@@ -6,7 +6,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cablesim/outdir.h"
@@ -14,21 +13,10 @@
 #include "cablesim/runlog.h"
 #include "cablesim/summary.h"
 #include "cablesim/system.h"
+#include "cmhost/cm_clock.h"
 #include "link_state.h"
 
 #define DEG_PER_RAD (180.0 / 3.14159265358979323846)
-
-static double clock_s(clockid_t id)
-{
-    struct timespec ts;
-    clock_gettime(id, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static double now_s(void)
-{
-    return clock_s(CLOCK_MONOTONIC);
-}
 
 /* Apply one [commands] line to the operator message and the held
  * ship/vehicle set points. op_seq moves only when the operator message changes. */
@@ -268,7 +256,7 @@ static phase_t phase_log(run_t *r, const tick_t *t)
         link->publish_state(link->ctx, &st);
     }
     if (r->progress) {
-        double w = now_s();
+        double w = cm_clock_s();
         if (w - r->last_progress >= 0.25 || t->k == r->n_ticks) {
             r->last_progress = w;
             fprintf(stderr, "\rt %7.1f/%.1f s  scope %8.2f m  tension %7.1f N  RTF %6.1fx  ", obs->t_s,
@@ -327,7 +315,7 @@ int cs_run_loop(const cs_loop_args_t *a)
     r->a = a;
     r->sc = sc;
     int failed = 0;
-    const double t_init_wall = now_s();
+    const double t_init_wall = cm_clock_s();
     /* the folder first: nothing else is worth doing if the run cannot be kept */
     cs_summary_files_t files;
     if (cs_outdir_prepare(a->out_dir, a->force, r->err, sizeof r->err) != 0 ||
@@ -354,9 +342,9 @@ int cs_run_loop(const cs_loop_args_t *a)
     r->plant.vehicle_depth_cmd_m = sc->vehicle_depth_cmd_m;
     r->plant.ship_heading_cmd_rad = sc->model.ship.heading0_rad;
     r->plant.ship_turn_rate_max_rps = sc->model.ship.max_turn_rate_rps;
-    r->t0_wall = now_s();
+    r->t0_wall = cm_clock_s();
     r->last_progress = r->t0_wall;
-    const double t0_cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    const double t0_cpu = cm_clock_cpu_s();
 
     /* each tick: schedule, exchange, log, then step to the next tick (the
      * last tick is logged and not stepped from) */
@@ -377,7 +365,7 @@ int cs_run_loop(const cs_loop_args_t *a)
     }
     if (r->progress)
         fputc('\n', stderr);
-    const double wall_s = now_s() - r->t0_wall, cpu_s = clock_s(CLOCK_PROCESS_CPUTIME_ID) - t0_cpu;
+    const double wall_s = cm_clock_s() - r->t0_wall, cpu_s = cm_clock_cpu_s() - t0_cpu;
     if (cs_runlog_close(&r->log) != 0 && !failed) {
         snprintf(r->err, sizeof r->err, "%s", r->log.err);
         failed = 1;

@@ -11,10 +11,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cablesim/link_can.h"
 #include "can_node_io.h"
+#include "cmhost/cm_clock.h"
+#include "cmhost/cm_rtt.h"
 
 static void test_law(const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *c)
 {
@@ -65,16 +66,9 @@ static void print_line(const cm_sensor_t *s, const cm_command_t *c)
            c->status, c->scope_goal_mm, c->tension_goal_cn);
 }
 
-static double mono_us(void)
+static int cmp_u32(const void *a, const void *b)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e6 + (double)ts.tv_nsec / 1e3;
-}
-
-static int cmp_d(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
+    uint32_t x = *(const uint32_t *)a, y = *(const uint32_t *)b;
     return (x > y) - (x < y);
 }
 
@@ -131,27 +125,24 @@ static int run_sim(const char *ifname, uint32_t ticks, int bench, const cs_link_
     cm_sensor_t s;
     cm_operator_t op;
     cm_command_t c = {0};
-    double *rtt = NULL;
+    cm_rtt_log_t rtt = {0};
     if (ifname && (link = cs_link_can_open(ifname, opts, err, sizeof err)) == NULL) {
         fprintf(stderr, "can_loop_peer: %s\n", err);
         return 1;
-    }
-    if (bench) {
-        rtt = calloc(ticks ? ticks : 1, sizeof *rtt);
     }
     memset(&s, 0, sizeof s);
     for (uint32_t k = 0; k < ticks; k++) {
         cm_command_t prev = c;
         plant(k, &prev, &s, &op);
         if (ifname) {
-            double t0 = mono_us();
+            const int64_t t0_us = cm_clock_us();
             if (link->exchange(link->ctx, &s, &op, &c, err, sizeof err) != 0) {
                 fprintf(stderr, "can_loop_peer: %s\n", err);
                 fflush(stdout);
                 return 1;
             }
-            if (rtt) {
-                rtt[k] = mono_us() - t0;
+            if (bench) {
+                cm_rtt_record(&rtt, cm_clock_us() - t0_us);
             }
         } else {
             test_law(&s, &op, &c);
@@ -169,12 +160,13 @@ static int run_sim(const char *ifname, uint32_t ticks, int bench, const cs_link_
                 st.frames_sent, st.frames_received, st.retransmissions, st.error_frames);
         link->close(link->ctx);
     }
-    if (rtt && ticks) {
-        qsort(rtt, ticks, sizeof *rtt, cmp_d);
-        printf("ticks=%u median_us=%.1f p99_us=%.1f max_us=%.1f\n", (unsigned)ticks, rtt[ticks / 2],
-               rtt[(size_t)((ticks - 1) * 0.99)], rtt[ticks - 1]);
+    if (rtt.n) {
+        const size_t n = rtt.n;
+        qsort(rtt.us, n, sizeof *rtt.us, cmp_u32);
+        printf("ticks=%zu median_us=%.1f p99_us=%.1f max_us=%.1f\n", n, (double)rtt.us[n / 2],
+               (double)rtt.us[(size_t)((n - 1) * 0.99)], (double)rtt.us[n - 1]);
     }
-    free(rtt);
+    cm_rtt_free(&rtt);
     return 0;
 }
 

@@ -9,5 +9,10 @@
 int64_t cm_clock_ms(void);
 /* CLOCK_MONOTONIC in microseconds (truncated). */
 int64_t cm_clock_us(void);
+/* CLOCK_MONOTONIC in seconds: wall durations of runs and phases. */
+double cm_clock_s(void);
+/* CLOCK_PROCESS_CPUTIME_ID in seconds: the CPU a run spent (a real-time
+ * factor on a loaded machine). */
+double cm_clock_cpu_s(void);
 
 #endif
