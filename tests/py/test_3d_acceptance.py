@@ -1,0 +1,99 @@
+"""Issue 13's acceptance numbers on the 3-D scenarios, in process, by the same
+measure as `make bench-3d` (tools/accept_3d.py):
+
+- through the 90 and 180 deg turns the tension at the vehicle stays within
+  +-20 % of its goal and the scope within 2 % of its goal, from the heading
+  command to the end of the run;
+- in the 0.3 m/s cross current the cross-track error stays below 5 m from
+  120 s on.
+
+The scenarios are run whole: at n = 50 and the 0.1 s tick each costs about
+1 s of CPU (turn180, 1800 s: 1.6 s), so no shortened variant is needed.
+`make bench-3d` prints the same numbers in a table, with the turn-rate
+variants that show where the scope band is lost. The cross current is also
+run without the vehicle's lateral control, to show that the limit is the
+control's doing (the vehicle then drifts off by more than a hundred
+metres)."""
+import subprocess
+import sys
+
+import pytest
+
+from conftest import CABLESIM, ROOT, SCENARIOS, need_programs
+
+sys.path.insert(0, str(ROOT / "tools"))
+from accept_3d import CROSS_TRACK_AFTER_S, CROSS_TRACK_LIMIT_M, SCOPE_BAND, TENSION_BAND, metrics  # noqa: E402
+
+
+def run(tmp_path, name, *extra, ini=None):
+    need_programs()
+    ini = ini or SCENARIOS / f"{name}.ini"
+    assert ini.exists(), f"{ini} is missing"
+    out = tmp_path / (name + "_run")
+    p = subprocess.run([str(CABLESIM), "run", str(ini), "--out", str(out), "--quiet", *map(str, extra)],
+                       capture_output=True, text=True, timeout=120)
+    assert (out / "timeseries.csv").exists(), p.stdout + p.stderr
+    return ini, out
+
+
+@pytest.mark.parametrize("name", ["turn90", "turn180"])
+def test_turn_tension_and_scope(tmp_path, name):
+    ini, out = run(tmp_path, name)
+    m = metrics(out, ini)
+    print(name, m)
+    assert m["from_s"] > 0.0, "the scenario has no ship_heading_deg command"
+    turned = abs(m["ship_heading_end_deg"] - m["ship_heading_start_deg"])
+    assert turned > (80.0 if name == "turn90" else 170.0), m
+    assert m["tension_dev_max_frac"] <= TENSION_BAND, m
+    assert m["scope_dev_max_frac"] <= SCOPE_BAND, m
+
+
+def test_cross_current_cross_track(tmp_path):
+    ini, out = run(tmp_path, "crosscurrent")
+    m = metrics(out, ini)
+    print(m)
+    assert m["end_s"] > CROSS_TRACK_AFTER_S + 60.0, m
+    assert m["cross_track_max_after_m"] < CROSS_TRACK_LIMIT_M, m
+
+
+def test_cross_current_needs_the_lateral_control(tmp_path):
+    """The same run with the vehicle's sway force, crab and line of sight off
+    leaves the track by far more than the limit: the criterion measures the
+    control, not a calm case."""
+    text = (SCENARIOS / "crosscurrent.ini").read_text()
+    assert "\n[uuv]\n" in text
+    off = "sway_kp = 0\nsway_kd = 0\nsway_ki = 0\nmax_crab_deg = 0\nlos_lookahead_m = 100000\n"
+    ini = tmp_path / "crosscurrent_nolateral.ini"
+    ini.write_text(text.replace("\n[uuv]\n", "\n[uuv]\n" + off, 1))
+    _, out = run(tmp_path, "crosscurrent_nolateral", ini=ini)
+    m = metrics(out, ini)
+    print(m)
+    assert m["cross_track_max_after_m"] > 10 * CROSS_TRACK_LIMIT_M, m
+
+
+def test_accept_3d_measures_from_the_manoeuvre(tmp_path):
+    """The measure itself, on a hand-made run: deviations before the heading
+    command do not count, the worst after it does, with its time; the
+    cross-track maximum is taken from 120 s on."""
+    ini = tmp_path / "s.ini"
+    ini.write_text("[run]\ntransient_s = 5\n\n[commands]\nat = 0 mode=auto ; ship_heading_deg=1 in a comment\n"
+                   "at = 50 ship_heading_deg=90\n")
+    rows = ["t_s,scope_m,scope_cmd_m,tension_n,tension_cmd_n,cross_track_m,ship_heading_deg"]
+    for k in range(0, 201):
+        t = float(k)
+        tension = 500.0 if t < 50 else (330.0 if t == 70 else 300.0)   # +10 % at 70 s
+        scope = 400.0 if t < 50 else (404.0 if t == 90 else 400.0)     # +1 % at 90 s
+        ct = 9.0 if t == 100 else (3.0 if t == 150 else 0.5)           # 9 m before 120 s, 3 m after
+        rows.append(f"{t},{scope},400,{tension},300,{ct},{min(90.0, max(0.0, t - 50))}")
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    (run_dir / "timeseries.csv").write_text("\n".join(rows) + "\n")
+    m = metrics(run_dir, ini)
+    assert m["from_s"] == 50.0
+    assert m["tension_dev_max_frac"] == pytest.approx(0.10) and m["tension_dev_max_at_s"] == 70.0
+    assert m["scope_dev_max_frac"] == pytest.approx(0.01) and m["scope_dev_max_at_s"] == 90.0
+    assert m["cross_track_max_after_m"] == 3.0
+    assert (m["ship_heading_start_deg"], m["ship_heading_end_deg"]) == (0.0, 90.0)
+    # no manoeuvre: from transient_s
+    ini.write_text("[run]\ntransient_s = 5\n\n[commands]\nat = 0 mode=auto\n")
+    assert metrics(run_dir, ini)["from_s"] == 5.0
