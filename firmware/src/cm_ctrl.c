@@ -33,8 +33,8 @@ static uint16_t inc16(uint16_t x)
     return x == UINT16_MAX ? x : (uint16_t)(x + 1u);
 }
 
-/* The ship's speed as a vehicle command. The input range (+-32.767 m/s) is
- * wider than the output's (+-8.388607 m/s): the clamp is flagged. */
+/* The ship's speed as a vehicle command. The input range (cm_signals.h) is
+ * wider than the output's: the clamp is flagged. */
 static int32_t ship_umps(int32_t ship_mmps, uint16_t *st)
 {
     int32_t v = cm_sat32((int64_t)ship_mmps * 1000);
@@ -56,7 +56,7 @@ static int op_valid(const cm_params_t *p, const cm_operator_t *op)
     if (op->override_tension &&
         (op->tension_goal_cn < 1 || op->tension_goal_cn >= p->render_cn - p->render_hyst_cn))
         return 0;
-    if (op->manual_payout_umps < CM_RATE_MIN_UMPS || op->manual_payout_umps > CM_RATE_MAX_UMPS)
+    if (op->manual_payout_umps < CM_MANUAL_PAYOUT_MIN_UMPS || op->manual_payout_umps > CM_MANUAL_PAYOUT_MAX_UMPS)
         return 0;
     return 1;
 }
@@ -68,7 +68,7 @@ static int supervise_tension(cm_ctrl_t *c, const cm_sensor_t *s)
     if (s->tension_fresh) {
         c->stale_count = 0;
         /* both flags are 0/1; anything else is a corrupt sample */
-        if (s->tension_valid != 1 || s->tension_fresh != 1 || s->tension_cn < 0 ||
+        if (s->tension_valid != 1 || s->tension_fresh != 1 || s->tension_cn < CM_TENSION_MIN_CN ||
             s->tension_cn > CM_TENSION_MAX_CN) {
             c->faults |= CM_ST_TENSION_INVALID;
             c->good_count = 0;
@@ -91,10 +91,11 @@ static int supervise_tension(cm_ctrl_t *c, const cm_sensor_t *s)
 static int supervise_scope(cm_ctrl_t *c, const cm_sensor_t *s, int reset)
 {
     const cm_params_t *p = c->p;
-    int bad = s->scope_mm < 0 || s->scope_mm > CM_SCOPE_MAX_MM;
+    int in_range = s->scope_mm >= CM_SCOPE_MIN_MM && s->scope_mm <= CM_SCOPE_MAX_MM;
+    int bad = !in_range;
     if (!bad && c->have_scope && cm_abs32(cm_sub32(s->scope_mm, c->prev_scope_mm)) > p->scope_jump_max_mm)
         bad = 1;
-    if (s->scope_mm >= 0 && s->scope_mm <= CM_SCOPE_MAX_MM) {
+    if (in_range) {
         /* the next jump is judged against this reading */
         c->prev_scope_mm = s->scope_mm;
         c->have_scope = 1;
@@ -226,7 +227,7 @@ void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_com
     int scope_ok = supervise_scope(c, s, reset);
 
     int aux_ok = s->ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS &&
-                 s->ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS && s->vehicle_depth_cm >= 0 &&
+                 s->ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS && s->vehicle_depth_cm >= CM_DEPTH_MIN_CM &&
                  s->vehicle_depth_cm <= CM_DEPTH_MAX_CM && s->lateral_offset_dm >= CM_LATERAL_MIN_DM &&
                  s->lateral_offset_dm <= CM_LATERAL_MAX_DM;
     if (aux_ok) {

@@ -27,7 +27,7 @@ int cm_goal_check(const cm_goal_table_t *t, int32_t scope_min_mm, int32_t scope_
         return CM_E_GOAL_COUNT;
     if (!axis_ok(t->speed_mmps, ns, CM_SHIP_SPEED_MIN_MMPS, CM_SHIP_SPEED_MAX_MMPS))
         return CM_E_GOAL_SPEED;
-    if (!axis_ok(t->depth_cm, nd, 0, CM_DEPTH_MAX_CM))
+    if (!axis_ok(t->depth_cm, nd, CM_DEPTH_MIN_CM, CM_DEPTH_MAX_CM))
         return CM_E_GOAL_DEPTH;
     if (!axis_ok(t->lateral_dm, nl, CM_LATERAL_MIN_DM, CM_LATERAL_MAX_DM))
         return CM_E_GOAL_LATERAL;

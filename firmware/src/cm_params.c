@@ -21,7 +21,7 @@ int cm_params_check(const cm_params_t *p)
         return CM_E_KT;
     if (!in_range(p->ki_pmps_per_ns, 0, 2000000000))
         return CM_E_KI;
-    if (!in_range(p->rate_max_umps, 1, CM_RATE_MAX_UMPS))
+    if (!in_range(p->rate_max_umps, 1, CM_PAYOUT_RATE_MAX_UMPS))
         return CM_E_RATE_MAX;
     if (!in_range(p->int_limit_umps, 0, p->rate_max_umps))
         return CM_E_INT_LIMIT;
@@ -63,21 +63,21 @@ const char *cm_strerror(int err)
     case CM_E_INT_LIMIT:
         return "int_limit_umps out of range 0..rate_max_umps";
     case CM_E_RATE_MAX:
-        return "rate_max_umps out of range 1..8388607";
+        return "rate_max_umps out of range 1.." CM_SIG_MAX_STR(CM_SIG_PAYOUT_RATE_CMD_UMPS);
     case CM_E_KV:
         return "kv_uhz out of range 1..1e6";
     case CM_E_SPEED_LIMIT:
-        return "speed_limit_umps out of range 1..8388607";
+        return "speed_limit_umps out of range 1.." CM_SIG_MAX_STR(CM_SIG_VEHICLE_SPEED_CMD_UMPS);
     case CM_E_RENDER:
-        return "render_cn out of range 1..16777215";
+        return "render_cn out of range 1.." CM_SIG_MAX_STR(CM_SIG_TENSION_CN);
     case CM_E_RENDER_HYST:
         return "render_hyst_cn out of range 0..render_cn-1";
     case CM_E_SCOPE_MIN:
         return "scope_min_mm out of range 0..scope_max_mm-1";
     case CM_E_SCOPE_MAX:
-        return "scope_max_mm out of range 1..8388607";
+        return "scope_max_mm out of range 1.." CM_SIG_MAX_STR(CM_SIG_SCOPE_MM);
     case CM_E_SCOPE_JUMP:
-        return "scope_jump_max_mm below one period of winch travel + 1 mm, or above 8388607";
+        return "scope_jump_max_mm below one period of winch travel + 1 mm, or above " CM_SIG_MAX_STR(CM_SIG_SCOPE_MM);
     case CM_E_STALE:
         return "stale_periods out of range 1..1000";
     case CM_E_CLEAR:
@@ -87,11 +87,11 @@ const char *cm_strerror(int err)
     case CM_E_GOAL_COUNT:
         return "goal table value count differs from the grid size";
     case CM_E_GOAL_SPEED:
-        return "goal table speed axis not strictly increasing or out of -32768..32767 mm/s";
+        return "goal table speed axis not strictly increasing or out of " CM_SIG_RANGE_STR(CM_SIG_SHIP_SPEED_MMPS) " mm/s";
     case CM_E_GOAL_DEPTH:
-        return "goal table depth axis not strictly increasing or out of 0..65535 cm";
+        return "goal table depth axis not strictly increasing or out of " CM_SIG_RANGE_STR(CM_SIG_VEHICLE_DEPTH_CM) " cm";
     case CM_E_GOAL_LATERAL:
-        return "goal table lateral axis not strictly increasing or out of -32768..32767 dm";
+        return "goal table lateral axis not strictly increasing or out of " CM_SIG_RANGE_STR(CM_SIG_LATERAL_OFFSET_DM) " dm";
     case CM_E_GOAL_SCOPE:
         return "goal table scope value outside scope_min..scope_max";
     case CM_E_GOAL_TENSION:

@@ -8,7 +8,7 @@ void cm_safe_command(const cm_sensor_t *s, cm_command_t *out)
     uint16_t st = CM_ST_SAFE_HOLD;
     int32_t v = 0;
     if (s && s->ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS && s->ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS) {
-        /* the ship speed input (+-32.767 m/s) is wider than the output: the clamp is flagged */
+        /* the ship speed input is wider than the output (cm_signals.h): the clamp is flagged */
         int32_t ship = cm_sat32((int64_t)s->ship_speed_mmps * 1000);
         v = cm_clamp32(ship, CM_VEHICLE_SPEED_MIN_UMPS, CM_VEHICLE_SPEED_MAX_UMPS);
         if (v != ship) {

@@ -20,11 +20,11 @@ static void test_law(const cm_sensor_t *s, const cm_operator_t *op, cm_command_t
 {
     int64_t p =
         ((int64_t)s->tension_cn - op->tension_goal_cn) * 20 + ((int64_t)op->scope_goal_mm - s->scope_mm) * 3;
-    if (p > CM_CAN_S24_MAX) {
-        p = CM_CAN_S24_MAX;
+    if (p > CM_SIG_MAX(CM_SIG_PAYOUT_RATE_CMD_UMPS)) {
+        p = CM_SIG_MAX(CM_SIG_PAYOUT_RATE_CMD_UMPS);
     }
-    if (p < CM_CAN_S24_MIN) {
-        p = CM_CAN_S24_MIN;
+    if (p < CM_SIG_MIN(CM_SIG_PAYOUT_RATE_CMD_UMPS)) {
+        p = CM_SIG_MIN(CM_SIG_PAYOUT_RATE_CMD_UMPS);
     }
     memset(c, 0, sizeof *c);
     c->seq = s->seq;
@@ -46,7 +46,7 @@ static void plant(uint32_t k, const cm_command_t *prev, cm_sensor_t *s, cm_opera
     op->scope_goal_mm = k < 100 ? 670560 : 304800;
     op->tension_goal_cn = 31138;
     s->seq = k;
-    s->scope_mm = scope < 0 ? 0 : scope > CM_CAN_U23_MAX ? CM_CAN_U23_MAX : scope;
+    s->scope_mm = scope < 0 ? 0 : scope > CM_SIG_MAX(CM_SIG_SCOPE_MM) ? CM_SIG_MAX(CM_SIG_SCOPE_MM) : scope;
     s->tension_cn = 31138 + (int32_t)((k * 7919u) % 2001u) - 1000 + (s->scope_mm - 487680) / 100;
     if (s->tension_cn < 0) {
         s->tension_cn = 0;

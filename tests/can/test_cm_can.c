@@ -17,14 +17,27 @@ static const cm_can_ident_t ID = {0x89ABCDEFu, 0x01234567u};
 
 static cm_sensor_t sensor_max(uint32_t seq)
 {
-    cm_sensor_t s = {seq,           CM_CAN_U24_MAX, 1, 1, CM_CAN_U23_MAX, CM_CAN_S16_MAX, CM_CAN_U16_MAX,
-                     CM_CAN_S16_MIN};
+    cm_sensor_t s = {seq,
+                     CM_SIG_MAX(CM_SIG_TENSION_CN),
+                     1,
+                     1,
+                     CM_SIG_MAX(CM_SIG_SCOPE_MM),
+                     CM_SIG_MAX(CM_SIG_SHIP_SPEED_MMPS),
+                     CM_SIG_MAX(CM_SIG_VEHICLE_DEPTH_CM),
+                     CM_SIG_MIN(CM_SIG_LATERAL_OFFSET_DM)};
     return s;
 }
 
 static cm_operator_t op_edge(void)
 {
-    cm_operator_t op = {0xFFFFFFFFu, CM_MODE_ESTOP, 1, 0, 1, CM_CAN_U23_MAX, CM_CAN_U24_MAX, CM_CAN_S24_MIN};
+    cm_operator_t op = {0xFFFFFFFFu,
+                        CM_MODE_ESTOP,
+                        1,
+                        0,
+                        1,
+                        CM_SIG_MAX(CM_SIG_OP_SCOPE_GOAL_MM),
+                        CM_SIG_MAX(CM_SIG_OP_TENSION_GOAL_CN),
+                        CM_SIG_MIN(CM_SIG_MANUAL_PAYOUT_UMPS)};
     return op;
 }
 
@@ -80,12 +93,12 @@ static void test_bits_sign_extension(void **state)
 {
     uint8_t d[8] = {0};
     (void)state;
-    cm_can_put_bits(d, 40, 24, (uint32_t)CM_CAN_S24_MIN);
-    assert_int_equal(cm_can_get_sbits(d, 40, 24), CM_CAN_S24_MIN);
+    cm_can_put_bits(d, 40, 24, (uint32_t)-(INT32_C(1) << 23));
+    assert_int_equal(cm_can_get_sbits(d, 40, 24), -(INT32_C(1) << 23));
     cm_can_put_bits(d, 40, 24, (uint32_t)-1);
     assert_int_equal(cm_can_get_sbits(d, 40, 24), -1);
-    cm_can_put_bits(d, 40, 24, (uint32_t)CM_CAN_S24_MAX);
-    assert_int_equal(cm_can_get_sbits(d, 40, 24), CM_CAN_S24_MAX);
+    cm_can_put_bits(d, 40, 24, (uint32_t)((INT32_C(1) << 23) - 1));
+    assert_int_equal(cm_can_get_sbits(d, 40, 24), (INT32_C(1) << 23) - 1);
     assert_int_equal(d[0], 0);
     assert_int_equal(d[4], 0);
 }
@@ -97,8 +110,8 @@ static void test_sim_round_trip_edges(void **state)
     cm_can_frame_t f[CM_CAN_SIM_FRAMES];
     cm_sensor_t s_in = sensor_max(0xFFFFFFFFu), s_out;
     cm_operator_t op_in = op_edge(), op_out;
-    cm_sensor_t s_min = {0, 0, 0, 0, 0, CM_CAN_S16_MIN, 0, CM_CAN_S16_MAX};
-    cm_operator_t op_min = {0, 0, 0, 0, 0, 0, 0, CM_CAN_S24_MAX};
+    cm_sensor_t s_min = {0, 0, 0, 0, 0, CM_SIG_MIN(CM_SIG_SHIP_SPEED_MMPS), 0, CM_SIG_MAX(CM_SIG_LATERAL_OFFSET_DM)};
+    cm_operator_t op_min = {0, 0, 0, 0, 0, 0, 0, CM_SIG_MAX(CM_SIG_MANUAL_PAYOUT_UMPS)};
     (void)state;
     cm_can_tx_init(&tx);
     cm_can_ctrl_rx_init(&rx);
@@ -123,7 +136,8 @@ static void test_ctrl_round_trip_and_heartbeat(void **state)
     cm_can_tx_t tx;
     cm_can_sim_rx_t rx;
     cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
-    cm_command_t in = {70000u, CM_CAN_S24_MIN, CM_CAN_S24_MAX, CM_MODE_MANUAL, 0xFFFF, CM_CAN_U23_MAX, 0};
+    cm_command_t in = {70000u,         CM_SIG_MIN(CM_SIG_PAYOUT_RATE_CMD_UMPS), CM_SIG_MAX(CM_SIG_VEHICLE_SPEED_CMD_UMPS),
+                       CM_MODE_MANUAL, 0xFFFF, CM_SIG_MAX(CM_SIG_CMD_SCOPE_GOAL_MM), 0};
     cm_command_t out;
     uint32_t rej[CM_CAN_REJ_KINDS] = {0, 1, 254, 255, 256, 100000};
     (void)state;
@@ -160,11 +174,11 @@ static void test_encode_rejects_out_of_range(void **state)
     cm_can_frame_t c[CM_CAN_CTRL_FRAMES];
     cm_sensor_t s = sensor_max(1);
     cm_operator_t op = op_edge();
-    cm_command_t cmd = {1, 0, CM_CAN_S24_MAX + 1, 0, 0, 0, 0};
+    cm_command_t cmd = {1, 0, CM_SIG_MAX(CM_SIG_VEHICLE_SPEED_CMD_UMPS) + 1, 0, 0, 0, 0};
     uint32_t rej[CM_CAN_REJ_KINDS] = {0};
     (void)state;
     cm_can_tx_init(&tx);
-    s.scope_mm = CM_CAN_U23_MAX + 1;
+    s.scope_mm = CM_SIG_MAX(CM_SIG_SCOPE_MM) + 1;
     assert_int_equal(cm_can_encode_sim(&tx, &s, &op, SIM_DIGEST, f), -1);
     s = sensor_max(1);
     s.tension_cn = -1;
@@ -235,7 +249,7 @@ static void test_reject_crc_and_value_not_used(void **state)
     tick1(&rx, &tx, f, &s1);
     f[0].data[3] ^= 0x10; /* corrupt the tension */
     expect_reject(&rx, &f[0], CM_CAN_REJ_CRC);
-    assert_int_equal(rx.sensor.tension_cn, CM_CAN_U24_MAX); /* still the last good value */
+    assert_int_equal(rx.sensor.tension_cn, CM_SIG_MAX(CM_SIG_TENSION_CN)); /* still the last good value */
     /* A frame moved to another ID fails the CRC too (the ID is protected). */
     f[1].id = CM_CAN_ID_SENSOR_VEHICLE;
     expect_reject(&rx, &f[1], CM_CAN_REJ_CRC);
@@ -273,10 +287,10 @@ static void test_reject_range_and_reserved(void **state)
     (void)state;
     tick1(&rx, &tx, f, &s1);
     g = f[1];
-    cm_can_put_bits(g.data, 16, 24, (uint32_t)CM_CAN_U23_MAX + 1u); /* scope beyond its range */
+    cm_can_put_bits(g.data, 16, 24, (uint32_t)CM_SIG_MAX(CM_SIG_SCOPE_MM) + 1u); /* scope beyond its range */
     reseal(&g);
     expect_reject(&rx, &g, CM_CAN_REJ_RANGE);
-    assert_int_equal(rx.sensor.scope_mm, CM_CAN_U23_MAX);
+    assert_int_equal(rx.sensor.scope_mm, CM_SIG_MAX(CM_SIG_SCOPE_MM));
     g = f[3];
     cm_can_put_bits(g.data, 48, 4, 4); /* mode 4 does not exist */
     reseal(&g);
@@ -387,8 +401,13 @@ static void test_instance_id_zero_refused(void **state)
  * +-2^31 um/s, mode 200 and negative goals). */
 static void test_command_check(void **state)
 {
-    const cm_command_t good = {1,      CM_CAN_S24_MIN, CM_CAN_S24_MAX, CM_MODE_ESTOP,
-                               0xFFFF, CM_CAN_U23_MAX, CM_CAN_U24_MAX};
+    const cm_command_t good = {1,
+                               CM_SIG_MIN(CM_SIG_PAYOUT_RATE_CMD_UMPS),
+                               CM_SIG_MAX(CM_SIG_VEHICLE_SPEED_CMD_UMPS),
+                               CM_MODE_ESTOP,
+                               0xFFFF,
+                               CM_SIG_MAX(CM_SIG_CMD_SCOPE_GOAL_MM),
+                               CM_SIG_MAX(CM_SIG_CMD_TENSION_GOAL_CN)};
     cm_command_t c;
     const char *field = "x";
     (void)state;

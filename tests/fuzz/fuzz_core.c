@@ -44,7 +44,7 @@ static void fuzz_params(fuzz_in_t *in, cm_params_t *p)
     cm_params_default(p);
     p->kt_nmps_per_n = pick(in, p->kt_nmps_per_n, 1, 1000000000);
     p->ki_pmps_per_ns = pick(in, p->ki_pmps_per_ns, 0, 2000000000);
-    p->rate_max_umps = pick(in, p->rate_max_umps, 1, CM_RATE_MAX_UMPS);
+    p->rate_max_umps = pick(in, p->rate_max_umps, 1, CM_PAYOUT_RATE_MAX_UMPS);
     int32_t rmax = p->rate_max_umps >= 0 ? p->rate_max_umps : 0;
     p->int_limit_umps = pick(in, p->int_limit_umps, 0, rmax);
     p->kv_uhz = pick(in, p->kv_uhz, 1, 1000000);

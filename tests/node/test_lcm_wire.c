@@ -44,7 +44,7 @@ static void test_sensor_round_trip_at_range_ends(void **state)
                             .fault_reset = (uint8_t)end,
                             .scope_goal_mm = end ? CM_SCOPE_MAX_MM : 0,
                             .tension_goal_cn = end ? CM_TENSION_MAX_CN : 0,
-                            .manual_payout_umps = end ? CM_RATE_MAX_UMPS : CM_RATE_MIN_UMPS};
+                            .manual_payout_umps = end ? CM_MANUAL_PAYOUT_MAX_UMPS : CM_MANUAL_PAYOUT_MIN_UMPS};
         cablemgr_sensor_t m, back;
         cm_lcm_sensor_to_msg(UINT64_MAX - (uint64_t)end, end ? UINT32_MAX : 0u, &s, &op, &m);
         wire_sensor(&m, &back);
@@ -106,7 +106,7 @@ static void test_command_round_trip_and_rejects(void **state)
 {
     (void)state;
     cm_command_t c = {.seq = UINT32_MAX,
-                      .payout_rate_cmd_umps = CM_RATE_MIN_UMPS,
+                      .payout_rate_cmd_umps = CM_PAYOUT_RATE_MIN_UMPS,
                       .vehicle_speed_cmd_umps = CM_VEHICLE_SPEED_MAX_UMPS,
                       .mode = CM_MODE_MANUAL,
                       .status = UINT16_MAX,
@@ -177,7 +177,7 @@ static void test_out_of_range_commands_refused_like_can(void **state)
     bad[2].field = "vehicle_speed_cmd_umps";
     bad[2].m.vehicle_speed_cmd_umps = INT32_MIN;
     bad[3].field = "vehicle_speed_cmd_umps";
-    bad[3].m.vehicle_speed_cmd_umps = CM_CAN_S24_MAX + 1;
+    bad[3].m.vehicle_speed_cmd_umps = CM_SIG_MAX(CM_SIG_VEHICLE_SPEED_CMD_UMPS) + 1;
     bad[4].field = "mode";
     bad[4].m.mode = 200;
     bad[5].field = "scope_goal_mm";
@@ -185,7 +185,7 @@ static void test_out_of_range_commands_refused_like_can(void **state)
     bad[6].field = "tension_goal_cn";
     bad[6].m.tension_goal_cn = -31138;
     bad[7].field = "scope_goal_mm";
-    bad[7].m.scope_goal_mm = CM_CAN_U23_MAX + 1;
+    bad[7].m.scope_goal_mm = CM_SIG_MAX(CM_SIG_CMD_SCOPE_GOAL_MM) + 1;
     for (int i = 0; i < 8; i++) {
         cm_command_t out = {.seq = 99};
         cm_can_ident_t id2;

@@ -17,13 +17,14 @@
  *   payout command               LSB 1e-6 m/s,    |u| <= rate_max_umps
  *   scope error L_c - L          LSB 1e-5 m,      |.| <= 838860700
  *   scope-loop correction        LSB 1e-6 m/s,    |.| <= speed_limit_umps
- *   vehicle speed command        LSB 1e-6 m/s,    -8388608..8388607 (saturates)
+ *   vehicle speed command        LSB 1e-6 m/s,    its signal's range (saturates)
  */
 #ifndef CABLEMGR_CABLEMGR_H
 #define CABLEMGR_CABLEMGR_H
 
 #include <stdint.h>
 #include "cablemgr/cm_io.h"
+#include "cablemgr/cm_signals.h"
 #include "cablemgr/cm_params.h"
 #include "cablemgr/cm_status.h"
 #include "cablemgr/cm_goal.h"
@@ -37,20 +38,25 @@
  * constant. */
 #define CM_PERIOD_MS 100
 
-/* Sensor/output ranges of cm_io.h, as used by the validation. */
-#define CM_TENSION_MAX_CN 16777215
-#define CM_SCOPE_MAX_MM 8388607
-#define CM_RATE_MAX_UMPS 8388607
-#define CM_RATE_MIN_UMPS (-8388608)
-/* The vehicle speed command's range (cm_io.h); equal to the payout rate's
- * today, but a separate signal. */
-#define CM_VEHICLE_SPEED_MAX_UMPS 8388607
-#define CM_VEHICLE_SPEED_MIN_UMPS (-8388608)
-#define CM_SHIP_SPEED_MIN_MMPS (-32768)
-#define CM_SHIP_SPEED_MAX_MMPS 32767
-#define CM_DEPTH_MAX_CM 65535
-#define CM_LATERAL_MIN_DM (-32768)
-#define CM_LATERAL_MAX_DM 32767
+/* The ranges of cm_io.h the validation uses, from the signal table
+ * (cm_signals.h). The vehicle speed command has its own row: equal to the
+ * payout rate's today, but a separate signal. */
+#define CM_TENSION_MIN_CN CM_SIG_MIN(CM_SIG_TENSION_CN)
+#define CM_TENSION_MAX_CN CM_SIG_MAX(CM_SIG_TENSION_CN)
+#define CM_SCOPE_MIN_MM CM_SIG_MIN(CM_SIG_SCOPE_MM)
+#define CM_SCOPE_MAX_MM CM_SIG_MAX(CM_SIG_SCOPE_MM)
+#define CM_PAYOUT_RATE_MIN_UMPS CM_SIG_MIN(CM_SIG_PAYOUT_RATE_CMD_UMPS)
+#define CM_PAYOUT_RATE_MAX_UMPS CM_SIG_MAX(CM_SIG_PAYOUT_RATE_CMD_UMPS)
+#define CM_MANUAL_PAYOUT_MIN_UMPS CM_SIG_MIN(CM_SIG_MANUAL_PAYOUT_UMPS)
+#define CM_MANUAL_PAYOUT_MAX_UMPS CM_SIG_MAX(CM_SIG_MANUAL_PAYOUT_UMPS)
+#define CM_VEHICLE_SPEED_MIN_UMPS CM_SIG_MIN(CM_SIG_VEHICLE_SPEED_CMD_UMPS)
+#define CM_VEHICLE_SPEED_MAX_UMPS CM_SIG_MAX(CM_SIG_VEHICLE_SPEED_CMD_UMPS)
+#define CM_SHIP_SPEED_MIN_MMPS CM_SIG_MIN(CM_SIG_SHIP_SPEED_MMPS)
+#define CM_SHIP_SPEED_MAX_MMPS CM_SIG_MAX(CM_SIG_SHIP_SPEED_MMPS)
+#define CM_DEPTH_MIN_CM CM_SIG_MIN(CM_SIG_VEHICLE_DEPTH_CM)
+#define CM_DEPTH_MAX_CM CM_SIG_MAX(CM_SIG_VEHICLE_DEPTH_CM)
+#define CM_LATERAL_MIN_DM CM_SIG_MIN(CM_SIG_LATERAL_OFFSET_DM)
+#define CM_LATERAL_MAX_DM CM_SIG_MAX(CM_SIG_LATERAL_OFFSET_DM)
 
 /* Controller state (the data). Treat as opaque; read through the accessors. */
 typedef struct {

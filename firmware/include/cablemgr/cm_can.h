@@ -9,7 +9,8 @@
  *               Mode and Watchdog in Status; 0 in Sync and Heartbeat
  *   bits 16..63 the signals
  * Raw signal values are the integer fields of cm_io.h unchanged, so a run over
- * CAN is bit-identical to one in process.
+ * CAN is bit-identical to one in process; which field rides in which signal,
+ * and its range, is the signal table (cm_signals.h).
  *
  * Tick k: the ship side sends the seven data frames (the last one, SimParams,
  * carries the digest of its controller parameters, cm_digest.h) then Sync(k);
@@ -24,6 +25,7 @@
 #include <stdint.h>
 
 #include "cablemgr/cm_io.h"
+#include "cablemgr/cm_signals.h"
 
 enum cm_can_id {
     CM_CAN_ID_SYNC = 0x100,
@@ -51,15 +53,7 @@ enum cm_can_id {
 #define CM_CAN_ID_RANGE_BASE 0x100u
 #define CM_CAN_ID_RANGE_MASK 0x700u /* 0x100..0x1FF */
 
-/* Signal ranges of the DBC (raw), beyond the field widths. */
-#define CM_CAN_U24_MAX 16777215
-#define CM_CAN_U23_MAX 8388607 /* scope and scope goals, in a 24-bit field */
-#define CM_CAN_S24_MIN (-8388608)
-#define CM_CAN_S24_MAX 8388607
-#define CM_CAN_S16_MIN (-32768)
-#define CM_CAN_S16_MAX 32767
-#define CM_CAN_U16_MAX 65535
-#define CM_CAN_MODE_MAX 3
+/* The signals' ranges: the signal table, cm_signals.h. */
 
 typedef struct {
     uint16_t id; /* 11-bit identifier */
@@ -148,10 +142,10 @@ int cm_can_encode_sim(cm_can_tx_t *tx, const cm_sensor_t *s, const cm_operator_t
 int cm_can_encode_ctrl(cm_can_tx_t *tx, const cm_command_t *cmd, int watchdog, const cm_can_ident_t *ident,
                        const uint32_t rejects[CM_CAN_REJ_KINDS], cm_can_frame_t out[CM_CAN_CTRL_FRAMES]);
 
-/* The command value ranges of the CAN signals, for every link that carries a
- * cm_command_t (LCM checks received commands with it): 0 if every field fits
- * (speeds s24, goals 0..8388607 mm / 0..16777215 cN, mode 0..3), else -1 with
- * the first offending field's name in *field (when non-NULL). */
+/* The command's ranges (the signal table, cm_signals.h), for every link that
+ * carries a cm_command_t (LCM checks received commands with it): 0 if every
+ * field is in its signal's range, else -1 with the first offending field's
+ * name in *field (when non-NULL). */
 int cm_can_command_check(const cm_command_t *c, const char **field);
 
 /* Controller side: one received frame. CM_CAN_RX_TICK when a valid Sync closes

@@ -8,7 +8,7 @@ ARM_DIR  := $(BUILD)/arm
 CM_PORT  := firmware/port/cortex-m
 ARM_CFLAGS := -std=c99 -ffreestanding -Os -g -Wall -Wextra -Werror -Wpedantic -Wshadow \
   -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -MMD -MP \
-  -Ifirmware/include -I$(CM_PORT)
+  -Ifirmware/include -I$(CM_PORT) -I$(BUILD)/gen/can
 ARM_LDFLAGS := -nostdlib -nostartfiles -Wl,--gc-sections -Wl,--no-warn-rwx-segments -L$(CM_PORT)
 CPU_m0plus := -mcpu=cortex-m0plus -mthumb -mfloat-abi=soft
 CPU_m4f    := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
@@ -37,6 +37,8 @@ $(call arm_image,test-an385,m3,mps2.ld,FW_TEST_SRCS,-DCM_CPU_HZ=25000000u)
 $(call arm_image,test-an386,m4f,mps2.ld,FW_TEST_SRCS,-DCM_CPU_HZ=25000000u)
 
 ARM_IMAGES := $(ARM_DIR)/m0plus/cablemgr.elf $(ARM_DIR)/m4f/cablemgr.elf
+# the codec includes the generated cm_dbc.h (firmware/build.mk)
+$(foreach c,m0plus m4f test-microbit test-an385 test-an386,$(ARM_DIR)/$(c)/firmware/src/can/cm_can_codec.o): $(CAN_GEN_H)
 
 # The processor-in-the-loop images: a shipped image's very core objects
 # (build/arm/<shipped>/firmware/src/) with the PIL port (SLCAN over a UART,
@@ -97,7 +99,7 @@ arm: $(ARM_IMAGES) $(PIL_IMAGES) $(ARM_DIR)/compile_commands.json
 	  [ $$worst -le $$block ] || { echo "$$elf: worst stack $$worst B exceeds the reserved $$block B" >&2; exit 1; }; \
 	done
 	@for p in pil-microbit:m0plus pil-an386:m4f; do \
-	  cfg=$${p%%:*}; core=$${p##*:}; elf=$(ARM_DIR)/$$cfg/cablemgr.elf; dirs=$(ARM_DIR)/$$cfg:$(ARM_DIR)/$$core/firmware/src; \
+	  cfg=$${p%%:*}; core=$${p##*:}; elf=$(ARM_DIR)/$$cfg/cablemgr.elf; dirs=$(ARM_DIR)/$$cfg:$(ARM_DIR)/$$core/firmware/src:$(ARM_DIR)/$$core/$(CAN_GEN_DIR); \
 	  echo "== $$elf (the core objects of build/arm/$$core)"; $(ARM_SIZE) $$elf; \
 	  python3 $(CM_PORT)/stack_depth.py $(PIL_INDIRECT) $$dirs $$elf Reset_Handler SysTick_Handler cm_pil_uart_irq || exit 1; \
 	  worst=$$(python3 $(CM_PORT)/stack_depth.py --total $(PIL_INDIRECT) $$dirs $$elf Reset_Handler SysTick_Handler cm_pil_uart_irq); \

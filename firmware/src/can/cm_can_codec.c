@@ -1,261 +1,278 @@
-/* Pack and unpack the lockstep loop's frames (firmware/can/cablemgr.dbc) with
- * the E2E layer. Every unpack is checked by packing the decoded values again:
- * a frame that does not come back bit for bit (a raw value out of range, a
- * reserved bit set) is rejected. */
+/* The lockstep loop's frames (firmware/can/cablemgr.dbc) with the E2E layer.
+ * Pack and unpack are cantools' code generated from the DBC at build time
+ * (cm_dbc.h, tools/gen_can_codec.py); the cm_io.h fields go to and from its
+ * signals by the signal table (cm_signals.h), which also gives the ranges.
+ * Written here: the E2E layer (CRC, rolling counter, SeqLo, tick assembly)
+ * and the signals that are not cm_io.h fields (digests, identity, watchdog,
+ * reject counts). Every unpack is checked by packing the decoded values
+ * again: a frame that does not come back bit for bit (a reserved bit set), or
+ * whose values leave the table's ranges, is rejected. */
 #include "cablemgr/cm_can.h"
+#include "cablemgr/cm_signals.h"
+#include "cm_dbc.h"
 
 #define SEQLO(seq) ((uint8_t)((seq)&0x0Fu))
 #define NO_SEQLO 0xFFu
 
-static int in_range(int32_t v, int32_t lo, int32_t hi)
+/* cm_can.h's identifiers are the DBC's (a renamed message fails to compile). */
+typedef char cm_can_ids_are_the_dbcs
+    [(CM_CAN_ID_SYNC == CM_DBC_SYNC_FRAME_ID && CM_CAN_ID_SENSOR_TENSION == CM_DBC_SENSOR_TENSION_FRAME_ID &&
+      CM_CAN_ID_SENSOR_WINCH == CM_DBC_SENSOR_WINCH_FRAME_ID &&
+      CM_CAN_ID_SENSOR_VEHICLE == CM_DBC_SENSOR_VEHICLE_FRAME_ID &&
+      CM_CAN_ID_OPERATOR_MODE == CM_DBC_OPERATOR_MODE_FRAME_ID &&
+      CM_CAN_ID_OPERATOR_GOALS == CM_DBC_OPERATOR_GOALS_FRAME_ID &&
+      CM_CAN_ID_OPERATOR_MANUAL == CM_DBC_OPERATOR_MANUAL_FRAME_ID &&
+      CM_CAN_ID_SIM_PARAMS == CM_DBC_SIM_PARAMS_FRAME_ID &&
+      CM_CAN_ID_WINCH_VEHICLE_CMD == CM_DBC_WINCH_VEHICLE_CMD_FRAME_ID &&
+      CM_CAN_ID_GOALS_IN_FORCE == CM_DBC_GOALS_IN_FORCE_FRAME_ID && CM_CAN_ID_IDENTITY == CM_DBC_IDENTITY_FRAME_ID &&
+      CM_CAN_ID_NODE_PARAMS == CM_DBC_NODE_PARAMS_FRAME_ID && CM_CAN_ID_STATUS == CM_DBC_STATUS_FRAME_ID &&
+      CM_CAN_ID_HEARTBEAT == CM_DBC_HEARTBEAT_FRAME_ID)
+         ? 1
+         : -1];
+
+/* int64 parameters: one check serves every field width (and no comparison
+ * of an unsigned field with 0 is written out). */
+static int in_range(int64_t v, int64_t lo, int64_t hi)
 {
     return v >= lo && v <= hi;
 }
 
-static void clear8(uint8_t d[8])
-{
-    unsigned i;
-    for (i = 0; i < 8u; i++) {
-        d[i] = 0;
-    }
-}
-
-/* ---- the ship's frames, bits 12..63 (index order = sending order) ---------- */
+/* ---- the table's fields <-> the generated messages -------------------------- */
+/* The ship's frames (index order = sending order). */
 enum { SIM_TENSION, SIM_WINCH, SIM_VEHICLE, SIM_OP_MODE, SIM_OP_GOALS, SIM_OP_MANUAL, SIM_PARAMS, SIM_SYNC };
 static const uint16_t sim_ids[CM_CAN_SIM_FRAMES] = {
-    CM_CAN_ID_SENSOR_TENSION, CM_CAN_ID_SENSOR_WINCH,    CM_CAN_ID_SENSOR_VEHICLE, CM_CAN_ID_OPERATOR_MODE,
-    CM_CAN_ID_OPERATOR_GOALS, CM_CAN_ID_OPERATOR_MANUAL, CM_CAN_ID_SIM_PARAMS,     CM_CAN_ID_SYNC,
+    CM_DBC_SENSOR_TENSION_FRAME_ID, CM_DBC_SENSOR_WINCH_FRAME_ID,    CM_DBC_SENSOR_VEHICLE_FRAME_ID,
+    CM_DBC_OPERATOR_MODE_FRAME_ID,  CM_DBC_OPERATOR_GOALS_FRAME_ID,  CM_DBC_OPERATOR_MANUAL_FRAME_ID,
+    CM_DBC_SIM_PARAMS_FRAME_ID,     CM_DBC_SYNC_FRAME_ID,
 };
 /* the answer's data frames first (index = have_seqlo slot), then Status */
 enum { CTRL_CMD, CTRL_GOALS, CTRL_IDENT, CTRL_NODE_PARAMS, CTRL_STATUS, CTRL_HEARTBEAT };
 static const uint16_t ctrl_ids[CM_CAN_CTRL_FRAMES] = {
-    CM_CAN_ID_WINCH_VEHICLE_CMD, CM_CAN_ID_GOALS_IN_FORCE, CM_CAN_ID_IDENTITY,
-    CM_CAN_ID_NODE_PARAMS,       CM_CAN_ID_STATUS,         CM_CAN_ID_HEARTBEAT,
+    CM_DBC_WINCH_VEHICLE_CMD_FRAME_ID, CM_DBC_GOALS_IN_FORCE_FRAME_ID, CM_DBC_IDENTITY_FRAME_ID,
+    CM_DBC_NODE_PARAMS_FRAME_ID,       CM_DBC_STATUS_FRAME_ID,         CM_DBC_HEARTBEAT_FRAME_ID,
 };
 
-static int flag_ok(uint8_t v)
+/* One side's messages, named as the table's message column names them. */
+typedef struct {
+    struct cm_dbc_sensor_tension_t sensor_tension;
+    struct cm_dbc_sensor_winch_t sensor_winch;
+    struct cm_dbc_sensor_vehicle_t sensor_vehicle;
+    struct cm_dbc_operator_mode_t operator_mode;
+    struct cm_dbc_operator_goals_t operator_goals;
+    struct cm_dbc_operator_manual_t operator_manual;
+    struct cm_dbc_sim_params_t sim_params;
+    struct cm_dbc_sync_t sync;
+} sim_msgs_t;
+typedef struct {
+    struct cm_dbc_winch_vehicle_cmd_t winch_vehicle_cmd;
+    struct cm_dbc_goals_in_force_t goals_in_force;
+    struct cm_dbc_identity_t identity;
+    struct cm_dbc_node_params_t node_params;
+    struct cm_dbc_status_t status;
+    struct cm_dbc_heartbeat_t heartbeat;
+} ctrl_msgs_t;
+
+/* X-macros over the table rows (cm_signals.h): struct k's field f <-> message
+ * m's signal s. The struct pointers are named after the struct column. */
+#define TO_MSG(k, f, m, s, n, d, u, lo, hi) msgs->m.s = k##_p->f;
+#define FROM_MSG(k, f, m, s, n, d, u, lo, hi) k##_p->f = msgs->m.s;
+#define IN_RANGE(k, f, m, s, n, d, u, lo, hi) &&in_range(k##_p->f, lo, hi)
+#define FIRST_BAD(k, f, m, s, n, d, u, lo, hi)                                                               \
+    if (!bad && !in_range(k##_p->f, lo, hi))                                                                 \
+        bad = #f;
+
+static int sim_in_range(const cm_sensor_t *sensor_p, const cm_operator_t *operator_p)
 {
-    return v <= 1u;
+    return 1 CM_SENSOR_SIGNALS(IN_RANGE) CM_OPERATOR_SIGNALS(IN_RANGE);
 }
 
-/* Packs the part of (s, op, digest) carried by sim frame idx; seq gives SeqLo/Seq. */
-static int pack_sim(unsigned idx, const cm_sensor_t *s, const cm_operator_t *op, uint32_t digest,
-                    uint8_t d[8])
+static void sim_to_msgs(const cm_sensor_t *sensor_p, const cm_operator_t *operator_p, uint32_t digest,
+                        sim_msgs_t *msgs)
 {
-    uint8_t seqlo = SEQLO(s->seq);
-    clear8(d);
-    if (idx != SIM_SYNC) {
-        cm_can_put_bits(d, 12, 4, seqlo);
-    }
-    switch (idx) {
-    case SIM_TENSION:
-        if (!in_range(s->tension_cn, 0, CM_CAN_U24_MAX) || !flag_ok(s->tension_valid) ||
-            !flag_ok(s->tension_fresh)) {
-            return -1;
-        }
-        cm_can_put_bits(d, 16, 24, (uint32_t)s->tension_cn);
-        cm_can_put_bits(d, 40, 1, s->tension_valid);
-        cm_can_put_bits(d, 41, 1, s->tension_fresh);
-        return 0;
-    case SIM_WINCH:
-        if (!in_range(s->scope_mm, 0, CM_CAN_U23_MAX) ||
-            !in_range(s->ship_speed_mmps, CM_CAN_S16_MIN, CM_CAN_S16_MAX)) {
-            return -1;
-        }
-        cm_can_put_bits(d, 16, 24, (uint32_t)s->scope_mm);
-        cm_can_put_bits(d, 40, 16, (uint32_t)s->ship_speed_mmps);
-        return 0;
-    case SIM_VEHICLE:
-        if (!in_range(s->vehicle_depth_cm, 0, CM_CAN_U16_MAX) ||
-            !in_range(s->lateral_offset_dm, CM_CAN_S16_MIN, CM_CAN_S16_MAX)) {
-            return -1;
-        }
-        cm_can_put_bits(d, 16, 16, (uint32_t)s->vehicle_depth_cm);
-        cm_can_put_bits(d, 32, 16, (uint32_t)s->lateral_offset_dm);
-        return 0;
-    case SIM_OP_MODE:
-        if (op->mode_request > CM_CAN_MODE_MAX || !flag_ok(op->override_scope) ||
-            !flag_ok(op->override_tension) || !flag_ok(op->fault_reset)) {
-            return -1;
-        }
-        cm_can_put_bits(d, 16, 32, op->op_seq);
-        cm_can_put_bits(d, 48, 4, op->mode_request);
-        cm_can_put_bits(d, 52, 1, op->override_scope);
-        cm_can_put_bits(d, 53, 1, op->override_tension);
-        cm_can_put_bits(d, 54, 1, op->fault_reset);
-        return 0;
-    case SIM_OP_GOALS:
-        if (!in_range(op->scope_goal_mm, 0, CM_CAN_U23_MAX) ||
-            !in_range(op->tension_goal_cn, 0, CM_CAN_U24_MAX)) {
-            return -1;
-        }
-        cm_can_put_bits(d, 16, 24, (uint32_t)op->scope_goal_mm);
-        cm_can_put_bits(d, 40, 24, (uint32_t)op->tension_goal_cn);
-        return 0;
-    case SIM_OP_MANUAL:
-        if (!in_range(op->manual_payout_umps, CM_CAN_S24_MIN, CM_CAN_S24_MAX)) {
-            return -1;
-        }
-        cm_can_put_bits(d, 16, 24, (uint32_t)op->manual_payout_umps);
-        return 0;
-    case SIM_PARAMS:
-        cm_can_put_bits(d, 16, 32, digest);
-        return 0;
-    default: /* SIM_SYNC */
-        cm_can_put_bits(d, 16, 32, s->seq);
-        return 0;
-    }
+    static const sim_msgs_t zero;
+    *msgs = zero;
+    CM_SENSOR_SIGNALS(TO_MSG)
+    CM_OPERATOR_SIGNALS(TO_MSG)
+    msgs->sim_params.sim_params_digest = digest;
 }
 
-/* Decodes sim frame idx into (s, op, digest); fields of other frames are untouched. */
-static void unpack_sim(unsigned idx, const uint8_t d[8], cm_sensor_t *s, cm_operator_t *op, uint32_t *digest)
+static void sim_from_msgs(const sim_msgs_t *msgs, cm_sensor_t *sensor_p, cm_operator_t *operator_p,
+                          uint32_t *digest)
 {
-    switch (idx) {
-    case SIM_TENSION:
-        s->tension_cn = (int32_t)cm_can_get_bits(d, 16, 24);
-        s->tension_valid = (uint8_t)cm_can_get_bits(d, 40, 1);
-        s->tension_fresh = (uint8_t)cm_can_get_bits(d, 41, 1);
-        break;
-    case SIM_WINCH:
-        s->scope_mm = (int32_t)cm_can_get_bits(d, 16, 24);
-        s->ship_speed_mmps = cm_can_get_sbits(d, 40, 16);
-        break;
-    case SIM_VEHICLE:
-        s->vehicle_depth_cm = (int32_t)cm_can_get_bits(d, 16, 16);
-        s->lateral_offset_dm = cm_can_get_sbits(d, 32, 16);
-        break;
-    case SIM_OP_MODE:
-        op->op_seq = cm_can_get_bits(d, 16, 32);
-        op->mode_request = (uint8_t)cm_can_get_bits(d, 48, 4);
-        op->override_scope = (uint8_t)cm_can_get_bits(d, 52, 1);
-        op->override_tension = (uint8_t)cm_can_get_bits(d, 53, 1);
-        op->fault_reset = (uint8_t)cm_can_get_bits(d, 54, 1);
-        break;
-    case SIM_OP_GOALS:
-        op->scope_goal_mm = (int32_t)cm_can_get_bits(d, 16, 24);
-        op->tension_goal_cn = (int32_t)cm_can_get_bits(d, 40, 24);
-        break;
-    case SIM_OP_MANUAL:
-        op->manual_payout_umps = cm_can_get_sbits(d, 16, 24);
-        break;
-    case SIM_PARAMS:
-        *digest = cm_can_get_bits(d, 16, 32);
-        break;
-    default:
-        s->seq = cm_can_get_bits(d, 16, 32);
-        break;
-    }
+    CM_SENSOR_SIGNALS(FROM_MSG)
+    CM_OPERATOR_SIGNALS(FROM_MSG)
+    *digest = msgs->sim_params.sim_params_digest;
 }
 
-/* ---- the controller's frames ----------------------------------------------- */
-static uint8_t sat8(uint32_t v)
-{
-    return v > 255u ? 255u : (uint8_t)v;
-}
-
-int cm_can_command_check(const cm_command_t *c, const char **field)
+int cm_can_command_check(const cm_command_t *command_p, const char **field)
 {
     const char *bad = 0;
-    if (!in_range(c->payout_rate_cmd_umps, CM_CAN_S24_MIN, CM_CAN_S24_MAX)) {
-        bad = "payout_rate_cmd_umps";
-    } else if (!in_range(c->vehicle_speed_cmd_umps, CM_CAN_S24_MIN, CM_CAN_S24_MAX)) {
-        bad = "vehicle_speed_cmd_umps";
-    } else if (!in_range(c->scope_goal_mm, 0, CM_CAN_U23_MAX)) {
-        bad = "scope_goal_mm";
-    } else if (!in_range(c->tension_goal_cn, 0, CM_CAN_U24_MAX)) {
-        bad = "tension_goal_cn";
-    } else if (c->mode > CM_CAN_MODE_MAX) {
-        bad = "mode";
-    }
+    CM_COMMAND_SIGNALS(FIRST_BAD)
     if (field) {
         *field = bad;
     }
     return bad ? -1 : 0;
 }
 
-static int pack_ctrl(unsigned idx, const cm_command_t *c, uint8_t watchdog, const cm_can_ident_t *id,
-                     const uint8_t rej[CM_CAN_REJ_KINDS], uint8_t d[8])
+static void ctrl_to_msgs(const cm_command_t *command_p, uint8_t watchdog, const cm_can_ident_t *id,
+                         const uint8_t rej[CM_CAN_REJ_KINDS], ctrl_msgs_t *msgs)
 {
-    unsigned k;
-    clear8(d);
+    static const ctrl_msgs_t zero;
+    *msgs = zero;
+    CM_COMMAND_SIGNALS(TO_MSG)
+    msgs->status.watchdog = watchdog;
+    msgs->identity.instance_id = id->instance_id;
+    msgs->node_params.node_params_digest = id->params_digest;
+    msgs->heartbeat.rej_dlc = rej[CM_CAN_REJ_DLC];
+    msgs->heartbeat.rej_crc = rej[CM_CAN_REJ_CRC];
+    msgs->heartbeat.rej_counter = rej[CM_CAN_REJ_COUNTER];
+    msgs->heartbeat.rej_range = rej[CM_CAN_REJ_RANGE];
+    msgs->heartbeat.rej_stale = rej[CM_CAN_REJ_STALE];
+    msgs->heartbeat.rej_unknown = rej[CM_CAN_REJ_UNKNOWN];
+}
+
+static void ctrl_from_msgs(const ctrl_msgs_t *msgs, cm_command_t *command_p, uint8_t *watchdog, cm_can_ident_t *id,
+                           uint8_t rej[CM_CAN_REJ_KINDS])
+{
+    CM_COMMAND_SIGNALS(FROM_MSG)
+    *watchdog = msgs->status.watchdog;
+    id->instance_id = msgs->identity.instance_id;
+    id->params_digest = msgs->node_params.node_params_digest;
+    rej[CM_CAN_REJ_DLC] = msgs->heartbeat.rej_dlc;
+    rej[CM_CAN_REJ_CRC] = msgs->heartbeat.rej_crc;
+    rej[CM_CAN_REJ_COUNTER] = msgs->heartbeat.rej_counter;
+    rej[CM_CAN_REJ_RANGE] = msgs->heartbeat.rej_range;
+    rej[CM_CAN_REJ_STALE] = msgs->heartbeat.rej_stale;
+    rej[CM_CAN_REJ_UNKNOWN] = msgs->heartbeat.rej_unknown;
+}
+
+/* ---- one frame: the generated pack/unpack ----------------------------------- */
+/* Bits 12..15 of the data frames: SeqLo, the E2E layer's. */
+static void put_seqlo(uint8_t d[8], uint32_t seq)
+{
+    cm_can_put_bits(d, 12, 4, SEQLO(seq));
+}
+
+static int pack_sim(unsigned idx, const sim_msgs_t *m, uint8_t d[8])
+{
+    int n;
     switch (idx) {
-    case CTRL_CMD:
-        if (!in_range(c->payout_rate_cmd_umps, CM_CAN_S24_MIN, CM_CAN_S24_MAX) ||
-            !in_range(c->vehicle_speed_cmd_umps, CM_CAN_S24_MIN, CM_CAN_S24_MAX)) {
-            return -1;
-        }
-        cm_can_put_bits(d, 12, 4, SEQLO(c->seq));
-        cm_can_put_bits(d, 16, 24, (uint32_t)c->payout_rate_cmd_umps);
-        cm_can_put_bits(d, 40, 24, (uint32_t)c->vehicle_speed_cmd_umps);
-        return 0;
-    case CTRL_GOALS:
-        if (!in_range(c->scope_goal_mm, 0, CM_CAN_U23_MAX) ||
-            !in_range(c->tension_goal_cn, 0, CM_CAN_U24_MAX)) {
-            return -1;
-        }
-        cm_can_put_bits(d, 12, 4, SEQLO(c->seq));
-        cm_can_put_bits(d, 16, 24, (uint32_t)c->scope_goal_mm);
-        cm_can_put_bits(d, 40, 24, (uint32_t)c->tension_goal_cn);
-        return 0;
-    case CTRL_IDENT:
-        if (id->instance_id == 0u) {
-            return -1;
-        }
-        cm_can_put_bits(d, 12, 4, SEQLO(c->seq));
-        cm_can_put_bits(d, 16, 32, id->instance_id);
-        return 0;
-    case CTRL_NODE_PARAMS:
-        cm_can_put_bits(d, 12, 4, SEQLO(c->seq));
-        cm_can_put_bits(d, 16, 32, id->params_digest);
-        return 0;
-    case CTRL_STATUS:
-        if (c->mode > CM_CAN_MODE_MAX || watchdog > 1u) {
-            return -1;
-        }
-        cm_can_put_bits(d, 12, 2, c->mode);
-        cm_can_put_bits(d, 14, 1, watchdog);
-        cm_can_put_bits(d, 16, 32, c->seq);
-        cm_can_put_bits(d, 48, 16, c->status);
-        return 0;
-    default: /* CTRL_HEARTBEAT */
-        for (k = 0; k < CM_CAN_REJ_KINDS; k++) {
-            cm_can_put_bits(d, 16u + 8u * k, 8, rej[k]);
-        }
-        return 0;
+    case SIM_TENSION:
+        n = cm_dbc_sensor_tension_pack(d, &m->sensor_tension, CM_CAN_DLC);
+        break;
+    case SIM_WINCH:
+        n = cm_dbc_sensor_winch_pack(d, &m->sensor_winch, CM_CAN_DLC);
+        break;
+    case SIM_VEHICLE:
+        n = cm_dbc_sensor_vehicle_pack(d, &m->sensor_vehicle, CM_CAN_DLC);
+        break;
+    case SIM_OP_MODE:
+        n = cm_dbc_operator_mode_pack(d, &m->operator_mode, CM_CAN_DLC);
+        break;
+    case SIM_OP_GOALS:
+        n = cm_dbc_operator_goals_pack(d, &m->operator_goals, CM_CAN_DLC);
+        break;
+    case SIM_OP_MANUAL:
+        n = cm_dbc_operator_manual_pack(d, &m->operator_manual, CM_CAN_DLC);
+        break;
+    case SIM_PARAMS:
+        n = cm_dbc_sim_params_pack(d, &m->sim_params, CM_CAN_DLC);
+        break;
+    default:
+        n = cm_dbc_sync_pack(d, &m->sync, CM_CAN_DLC);
+        break;
+    }
+    return n == (int)CM_CAN_DLC ? 0 : -1;
+}
+
+static void unpack_sim(unsigned idx, const uint8_t d[8], sim_msgs_t *m)
+{
+    switch (idx) {
+    case SIM_TENSION:
+        (void)cm_dbc_sensor_tension_unpack(&m->sensor_tension, d, CM_CAN_DLC);
+        break;
+    case SIM_WINCH:
+        (void)cm_dbc_sensor_winch_unpack(&m->sensor_winch, d, CM_CAN_DLC);
+        break;
+    case SIM_VEHICLE:
+        (void)cm_dbc_sensor_vehicle_unpack(&m->sensor_vehicle, d, CM_CAN_DLC);
+        break;
+    case SIM_OP_MODE:
+        (void)cm_dbc_operator_mode_unpack(&m->operator_mode, d, CM_CAN_DLC);
+        break;
+    case SIM_OP_GOALS:
+        (void)cm_dbc_operator_goals_unpack(&m->operator_goals, d, CM_CAN_DLC);
+        break;
+    case SIM_OP_MANUAL:
+        (void)cm_dbc_operator_manual_unpack(&m->operator_manual, d, CM_CAN_DLC);
+        break;
+    case SIM_PARAMS:
+        (void)cm_dbc_sim_params_unpack(&m->sim_params, d, CM_CAN_DLC);
+        break;
+    default:
+        (void)cm_dbc_sync_unpack(&m->sync, d, CM_CAN_DLC);
+        break;
     }
 }
 
-static void unpack_ctrl(unsigned idx, const uint8_t d[8], cm_command_t *c, uint8_t *watchdog,
-                        cm_can_ident_t *id, uint8_t rej[CM_CAN_REJ_KINDS])
+/* -1 also for a value the DBC's range refuses that is not a table field (an
+ * instance id of 0). */
+static int pack_ctrl(unsigned idx, const ctrl_msgs_t *m, uint8_t d[8])
 {
-    unsigned k;
+    int n;
     switch (idx) {
-    case CTRL_IDENT:
-        id->instance_id = cm_can_get_bits(d, 16, 32);
-        break;
-    case CTRL_NODE_PARAMS:
-        id->params_digest = cm_can_get_bits(d, 16, 32);
-        break;
     case CTRL_CMD:
-        c->payout_rate_cmd_umps = cm_can_get_sbits(d, 16, 24);
-        c->vehicle_speed_cmd_umps = cm_can_get_sbits(d, 40, 24);
+        n = cm_dbc_winch_vehicle_cmd_pack(d, &m->winch_vehicle_cmd, CM_CAN_DLC);
         break;
     case CTRL_GOALS:
-        c->scope_goal_mm = (int32_t)cm_can_get_bits(d, 16, 24);
-        c->tension_goal_cn = (int32_t)cm_can_get_bits(d, 40, 24);
+        n = cm_dbc_goals_in_force_pack(d, &m->goals_in_force, CM_CAN_DLC);
+        break;
+    case CTRL_IDENT:
+        if (!cm_dbc_identity_instance_id_is_in_range(m->identity.instance_id)) {
+            return -1;
+        }
+        n = cm_dbc_identity_pack(d, &m->identity, CM_CAN_DLC);
+        break;
+    case CTRL_NODE_PARAMS:
+        n = cm_dbc_node_params_pack(d, &m->node_params, CM_CAN_DLC);
         break;
     case CTRL_STATUS:
-        c->mode = (uint8_t)cm_can_get_bits(d, 12, 2);
-        *watchdog = (uint8_t)cm_can_get_bits(d, 14, 1);
-        c->seq = cm_can_get_bits(d, 16, 32);
-        c->status = (uint16_t)cm_can_get_bits(d, 48, 16);
+        n = cm_dbc_status_pack(d, &m->status, CM_CAN_DLC);
         break;
     default:
-        for (k = 0; k < CM_CAN_REJ_KINDS; k++) {
-            rej[k] = (uint8_t)cm_can_get_bits(d, 16u + 8u * k, 8);
-        }
+        n = cm_dbc_heartbeat_pack(d, &m->heartbeat, CM_CAN_DLC);
         break;
     }
+    return n == (int)CM_CAN_DLC ? 0 : -1;
+}
+
+static void unpack_ctrl(unsigned idx, const uint8_t d[8], ctrl_msgs_t *m)
+{
+    switch (idx) {
+    case CTRL_CMD:
+        (void)cm_dbc_winch_vehicle_cmd_unpack(&m->winch_vehicle_cmd, d, CM_CAN_DLC);
+        break;
+    case CTRL_GOALS:
+        (void)cm_dbc_goals_in_force_unpack(&m->goals_in_force, d, CM_CAN_DLC);
+        break;
+    case CTRL_IDENT:
+        (void)cm_dbc_identity_unpack(&m->identity, d, CM_CAN_DLC);
+        break;
+    case CTRL_NODE_PARAMS:
+        (void)cm_dbc_node_params_unpack(&m->node_params, d, CM_CAN_DLC);
+        break;
+    case CTRL_STATUS:
+        (void)cm_dbc_status_unpack(&m->status, d, CM_CAN_DLC);
+        break;
+    default:
+        (void)cm_dbc_heartbeat_unpack(&m->heartbeat, d, CM_CAN_DLC);
+        break;
+    }
+}
+
+static uint8_t sat8(uint32_t v)
+{
+    return v > 255u ? 255u : (uint8_t)v;
 }
 
 /* ---- E2E --------------------------------------------------------------------- */
@@ -351,10 +368,18 @@ void cm_can_sim_rx_init(cm_can_sim_rx_t *rx)
 int cm_can_encode_sim(cm_can_tx_t *tx, const cm_sensor_t *s, const cm_operator_t *op, uint32_t params_digest,
                       cm_can_frame_t out[CM_CAN_SIM_FRAMES])
 {
+    sim_msgs_t m;
     unsigned i;
+    if (!sim_in_range(s, op)) {
+        return -1;
+    }
+    sim_to_msgs(s, op, params_digest, &m);
     for (i = 0; i < CM_CAN_SIM_FRAMES; i++) {
-        if (pack_sim(i, s, op, params_digest, out[i].data) != 0) {
+        if (pack_sim(i, &m, out[i].data) != 0) {
             return -1;
+        }
+        if (i != SIM_SYNC) {
+            put_seqlo(out[i].data, s->seq);
         }
     }
     for (i = 0; i < CM_CAN_SIM_FRAMES; i++) {
@@ -367,14 +392,21 @@ int cm_can_encode_ctrl(cm_can_tx_t *tx, const cm_command_t *cmd, int watchdog, c
                        const uint32_t rejects[CM_CAN_REJ_KINDS], cm_can_frame_t out[CM_CAN_CTRL_FRAMES])
 {
     uint8_t rej[CM_CAN_REJ_KINDS];
+    ctrl_msgs_t m;
     unsigned i;
+    if (watchdog < 0 || watchdog > 1 || cm_can_command_check(cmd, 0) != 0) {
+        return -1;
+    }
     for (i = 0; i < CM_CAN_REJ_KINDS; i++) {
         rej[i] = sat8(rejects[i]);
     }
+    ctrl_to_msgs(cmd, (uint8_t)watchdog, ident, rej, &m);
     for (i = 0; i < CM_CAN_CTRL_FRAMES; i++) {
-        if (watchdog < 0 || watchdog > 1 ||
-            pack_ctrl(i, cmd, (uint8_t)watchdog, ident, rej, out[i].data) != 0) {
+        if (pack_ctrl(i, &m, out[i].data) != 0) {
             return -1;
+        }
+        if (i < CTRL_STATUS) {
+            put_seqlo(out[i].data, cmd->seq);
         }
     }
     for (i = 0; i < CM_CAN_CTRL_FRAMES; i++) {
@@ -397,9 +429,10 @@ static int index_of(const uint16_t *ids, unsigned n, uint16_t id)
 int cm_can_ctrl_rx(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, cm_sensor_t *s, cm_operator_t *op,
                    enum cm_can_reject *reason)
 {
-    cm_sensor_t ts = rx->sensor;
-    cm_operator_t to = rx->op;
-    uint32_t digest = rx->held_params_digest;
+    cm_sensor_t ts;
+    cm_operator_t to;
+    uint32_t digest;
+    sim_msgs_t m;
     uint8_t again[8];
     unsigned i;
     int e;
@@ -411,15 +444,17 @@ int cm_can_ctrl_rx(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, cm_sensor_t *s
     if (e) {
         return reject(rx->rejects, (enum cm_can_reject)(e - 1), reason);
     }
-    unpack_sim((unsigned)idx, f->data, &ts, &to, &digest);
-    if (idx != SIM_SYNC) {
-        ts.seq = cm_can_get_bits(f->data, 12, 4); /* only SeqLo matters for the repack */
-    }
-    if (pack_sim((unsigned)idx, &ts, &to, digest, again) != 0 || !same_payload(f->data, again)) {
+    /* The held fields (all in range) stand for the other frames' signals,
+     * so the tick's seq stays the held one until Sync brings its own. */
+    sim_to_msgs(&rx->sensor, &rx->op, rx->held_params_digest, &m);
+    unpack_sim((unsigned)idx, f->data, &m);
+    ts = rx->sensor;
+    to = rx->op;
+    sim_from_msgs(&m, &ts, &to, &digest);
+    if (!sim_in_range(&ts, &to) || pack_sim((unsigned)idx, &m, again) != 0 || !same_payload(f->data, again)) {
         return reject(rx->rejects, CM_CAN_REJ_RANGE, reason);
     }
     if (idx != SIM_SYNC) {
-        ts.seq = rx->sensor.seq;
         rx->sensor = ts;
         rx->op = to;
         rx->held_params_digest = digest;
@@ -447,9 +482,11 @@ int cm_can_ctrl_rx(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, cm_sensor_t *s
 
 int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cmd, enum cm_can_reject *reason)
 {
+    static const uint8_t no_rej[CM_CAN_REJ_KINDS];
     cm_command_t tc = rx->cmd;
     cm_can_ident_t tid = rx->held_ident;
     uint8_t rej[CM_CAN_REJ_KINDS];
+    ctrl_msgs_t m;
     uint8_t again[8];
     uint8_t watchdog = 0;
     unsigned i;
@@ -462,11 +499,12 @@ int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cm
     if (e) {
         return reject(rx->rejects, (enum cm_can_reject)(e - 1), reason);
     }
-    unpack_ctrl((unsigned)idx, f->data, &tc, &watchdog, &tid, rej);
-    if (idx < CTRL_STATUS) {
-        tc.seq = cm_can_get_bits(f->data, 12, 4);
-    }
-    if (pack_ctrl((unsigned)idx, &tc, watchdog, &tid, rej, again) != 0 || !same_payload(f->data, again)) {
+    /* as cm_can_ctrl_rx: the held answer stands for the other frames */
+    ctrl_to_msgs(&rx->cmd, 0, &rx->held_ident, no_rej, &m);
+    unpack_ctrl((unsigned)idx, f->data, &m);
+    ctrl_from_msgs(&m, &tc, &watchdog, &tid, rej);
+    if (cm_can_command_check(&tc, 0) != 0 || pack_ctrl((unsigned)idx, &m, again) != 0 ||
+        !same_payload(f->data, again)) {
         return reject(rx->rejects, CM_CAN_REJ_RANGE, reason);
     }
     switch (idx) {
@@ -474,7 +512,6 @@ int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cm
     case CTRL_GOALS:
     case CTRL_IDENT:
     case CTRL_NODE_PARAMS:
-        tc.seq = rx->cmd.seq;
         rx->cmd = tc;
         rx->held_ident = tid;
         rx->have_seqlo[idx] = (uint8_t)cm_can_get_bits(f->data, 12, 4);
