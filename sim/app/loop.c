@@ -38,15 +38,15 @@ static void apply_event(const cs_op_event_t *ev, cm_operator_t *op, double *ship
     if (ev->have & CS_OP_SCOPE_GOAL) {
         op->override_scope = (uint8_t)ev->scope_override;
         if (ev->scope_override)
-            cs_quantize(ev->scope_goal_m, 1e-3, 0, 8388607, &op->scope_goal_mm); /* range checked at parse */
+            CS_QUANTIZE(ev->scope_goal_m, CM_SIG_OP_SCOPE_GOAL_MM, &op->scope_goal_mm); /* range checked at parse */
     }
     if (ev->have & CS_OP_TENSION_GOAL) {
         op->override_tension = (uint8_t)ev->tension_override;
         if (ev->tension_override)
-            cs_quantize(ev->tension_goal_n, 1e-2, 0, 16777215, &op->tension_goal_cn);
+            CS_QUANTIZE(ev->tension_goal_n, CM_SIG_OP_TENSION_GOAL_CN, &op->tension_goal_cn);
     }
     if (ev->have & CS_OP_MANUAL_RATE)
-        cs_quantize(ev->manual_payout_mps, 1e-6, -8388608, 8388607, &op->manual_payout_umps);
+        CS_QUANTIZE(ev->manual_payout_mps, CM_SIG_MANUAL_PAYOUT_UMPS, &op->manual_payout_umps);
     if (ev->have & op_bits) {
         op->fault_reset = (uint8_t)((ev->have & CS_OP_FAULT_RESET) != 0);
         op->op_seq++;

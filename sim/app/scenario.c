@@ -16,7 +16,14 @@
 
 #include <ini.h>
 
+#include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_io.h"
+#include "cablemgr/cm_signals.h"
+
+/* The controller's period, and the ship speed commands' bound (the ship speed
+ * sensor's, cm_signals.h). */
+#define PERIOD_S (CM_PERIOD_MS / 1000.0)
+#define SHIP_SPEED_MAX_MPS CM_SIG_MAX_SI(CM_SIG_SHIP_SPEED_MMPS)
 
 enum key_type { K_DOUBLE, K_INT, K_VEC3, K_INITIAL, K_SOLVER, K_INTEGRATOR };
 
@@ -42,13 +49,14 @@ static const key_spec_t KEYS[] = {
     {"run", "dt_s", K_DOUBLE, SC(model.dt_s), 0, 1e6, OPEN, OPT},
     {"run", "integrator", K_INTEGRATOR, SC(model.integrator), 0, 0, CLOSED, OPT},
     {"run", "duration_s", K_DOUBLE, SC(duration_s), 0, 1e6, OPEN, REQ},
-    {"run", "snapshot_interval_s", K_DOUBLE, SC(snapshot_interval_s), 0.1, 1e6, CLOSED, OPT},
+    {"run", "snapshot_interval_s", K_DOUBLE, SC(snapshot_interval_s), PERIOD_S, 1e6, CLOSED, OPT},
     {"run", "transient_s", K_DOUBLE, SC(transient_s), 0, 1e6, CLOSED, OPT},
     {"run", "initial", K_INITIAL, SC(initial), 0, 0, CLOSED, REQ},
-    /* the payout counter's range (cm_io.h: 0..8388607 mm) */
-    {"run", "initial_scope_m", K_DOUBLE, SC(initial_scope_m), 0, 8388.607, OPEN, REQ},
+    /* the payout counter's range (cm_signals.h) */
+    {"run", "initial_scope_m", K_DOUBLE, SC(initial_scope_m), 0, CM_SIG_MAX_SI(CM_SIG_SCOPE_MM), OPEN, REQ},
     {"run", "initial_dir", K_VEC3, SC(initial_dir), -1e3, 1e3, CLOSED, OPT},
-    {"run", "initial_tension_n", K_DOUBLE, SC(initial_tension_n), 0, 167772.15, CLOSED, OPT},
+    {"run", "initial_tension_n", K_DOUBLE, SC(initial_tension_n), 0, CM_SIG_MAX_SI(CM_SIG_TENSION_CN), CLOSED,
+     OPT},
 
     {"cable", "diameter_m", K_DOUBLE, SC(model.cable.diameter_m), 0, 0.5, OPEN, OPT},
     {"cable", "density_kgpm3", K_DOUBLE, SC(model.cable.cable_density_kgpm3), 0, 2e4, OPEN, OPT},
@@ -64,8 +72,9 @@ static const key_spec_t KEYS[] = {
 
     {"ship", "speed_time_constant_s", K_DOUBLE, SC(model.ship.speed_time_constant_s), 0, 1e4, OPEN, OPT},
     {"ship", "tow_point_m", K_VEC3, SC(model.ship.tow_point_m), -1e3, 1e3, CLOSED, OPT},
-    /* the ship speed sensor's range (cm_io.h: +-32767 mm/s) */
-    {"ship", "speed_cmd_mps", K_DOUBLE, SC(ship_speed_cmd_mps), -32.767, 32.767, CLOSED, REQ},
+    /* symmetric inside the ship speed sensor's range (cm_signals.h) */
+    {"ship", "speed_cmd_mps", K_DOUBLE, SC(ship_speed_cmd_mps), -SHIP_SPEED_MAX_MPS, SHIP_SPEED_MAX_MPS, CLOSED,
+     REQ},
 
     {"uuv", "mass_kg", K_DOUBLE, SC(model.uuv.mass_kg), 0, 1e6, OPEN, OPT},
     {"uuv", "added_mass_kg", K_DOUBLE, SC(model.uuv.added_mass_kg), 0, 1e6, CLOSED, OPT},
@@ -84,14 +93,16 @@ static const key_spec_t KEYS[] = {
     {"uuv", "depth_ki", K_DOUBLE, SC(model.uuv.depth_ki), 0, 1e7, CLOSED, OPT},
     {"uuv", "vertical_drag_coeff_n_per_mps2", K_DOUBLE, SC(model.uuv.vertical_drag_coeff_n_per_mps2), 0, 1e6,
      CLOSED, OPT},
-    /* the depth sensor's range (cm_io.h: 0..65535 cm) */
-    {"uuv", "depth_cmd_m", K_DOUBLE, SC(vehicle_depth_cmd_m), 0, 655.35, CLOSED, REQ},
+    /* the depth sensor's range (cm_signals.h) */
+    {"uuv", "depth_cmd_m", K_DOUBLE, SC(vehicle_depth_cmd_m), CM_SIG_MIN_SI(CM_SIG_VEHICLE_DEPTH_CM),
+     CM_SIG_MAX_SI(CM_SIG_VEHICLE_DEPTH_CM), CLOSED, REQ},
 
-    {"winch", "max_rate_mps", K_DOUBLE, SC(model.winch.max_rate_mps), 0, 8.388607, OPEN, OPT},
+    {"winch", "max_rate_mps", K_DOUBLE, SC(model.winch.max_rate_mps), 0, CM_SIG_MAX_SI(CM_SIG_PAYOUT_RATE_CMD_UMPS),
+     OPEN, OPT},
     {"winch", "max_accel_mps2", K_DOUBLE, SC(model.winch.max_accel_mps2), 0, 100, OPEN, OPT},
     {"winch", "time_constant_s", K_DOUBLE, SC(model.winch.time_constant_s), 0, 100, CLOSED, OPT},
 
-    {"winch", "min_scope_m", K_DOUBLE, SC(model.min_scope_m), 0, 8388.607, CLOSED, OPT},
+    {"winch", "min_scope_m", K_DOUBLE, SC(model.min_scope_m), 0, CM_SIG_MAX_SI(CM_SIG_SCOPE_MM), CLOSED, OPT},
 
     {"constraint", "k1", K_DOUBLE, SC(model.constraint.k1), 0, 1e6, CLOSED, OPT},
     {"constraint", "k2", K_DOUBLE, SC(model.constraint.k2), 0, 1e6, CLOSED, OPT},
@@ -434,18 +445,21 @@ static int cmd_assign(parse_t *p, cs_op_event_t *ev, const char *name, const cha
         if (!strcmp(val, "table"))
             return ev->scope_override = 0, 1;
         ev->scope_override = 1;
-        return cmd_number(p, name, val, 0, 8388.607, &ev->scope_goal_m);
+        return cmd_number(p, name, val, CM_SIG_MIN_SI(CM_SIG_OP_SCOPE_GOAL_MM), CM_SIG_MAX_SI(CM_SIG_OP_SCOPE_GOAL_MM),
+                          &ev->scope_goal_m);
     }
     if (!strcmp(name, "tension_goal_n")) {
         ev->have |= CS_OP_TENSION_GOAL;
         if (!strcmp(val, "table"))
             return ev->tension_override = 0, 1;
         ev->tension_override = 1;
-        return cmd_number(p, name, val, 0, 167772.15, &ev->tension_goal_n);
+        return cmd_number(p, name, val, CM_SIG_MIN_SI(CM_SIG_OP_TENSION_GOAL_CN),
+                          CM_SIG_MAX_SI(CM_SIG_OP_TENSION_GOAL_CN), &ev->tension_goal_n);
     }
     if (!strcmp(name, "manual_payout_mps")) {
         ev->have |= CS_OP_MANUAL_RATE;
-        return cmd_number(p, name, val, -8.388608, 8.388607, &ev->manual_payout_mps);
+        return cmd_number(p, name, val, CM_SIG_MIN_SI(CM_SIG_MANUAL_PAYOUT_UMPS),
+                          CM_SIG_MAX_SI(CM_SIG_MANUAL_PAYOUT_UMPS), &ev->manual_payout_mps);
     }
     if (!strcmp(name, "fault_reset")) {
         if (strcmp(val, "1"))
@@ -456,11 +470,12 @@ static int cmd_assign(parse_t *p, cs_op_event_t *ev, const char *name, const cha
     }
     if (!strcmp(name, "ship_speed_mps")) {
         ev->have |= CS_OP_SHIP_SPEED;
-        return cmd_number(p, name, val, -32.767, 32.767, &ev->ship_speed_mps);
+        return cmd_number(p, name, val, -SHIP_SPEED_MAX_MPS, SHIP_SPEED_MAX_MPS, &ev->ship_speed_mps);
     }
     if (!strcmp(name, "vehicle_depth_m")) {
         ev->have |= CS_OP_VEHICLE_DEPTH;
-        return cmd_number(p, name, val, 0, 655.35, &ev->vehicle_depth_m);
+        return cmd_number(p, name, val, CM_SIG_MIN_SI(CM_SIG_VEHICLE_DEPTH_CM),
+                          CM_SIG_MAX_SI(CM_SIG_VEHICLE_DEPTH_CM), &ev->vehicle_depth_m);
     }
     return fail(p, "commands", "at",
                 "unknown command '%s' (mode, scope_goal_m, tension_goal_n, "
@@ -600,12 +615,12 @@ static int check_whole(parse_t *p)
     char dterr[200];
     if (cs_system_dt_check(sc->model.dt_s, &sc->model.dt_s, dterr, sizeof dterr) != 0)
         return fail(p, "run", "dt_s", "%s", dterr);
-    double snaps = sc->snapshot_interval_s / 0.1;
+    double snaps = sc->snapshot_interval_s / PERIOD_S;
     if (p->seen[key_index("snapshot_interval_s")])
         p->rd.line = p->seen[key_index("snapshot_interval_s")];
     if (fabs(snaps - floor(snaps + 0.5)) > 1e-9 * snaps)
-        return fail(p, "run", "snapshot_interval_s", "%.9g s is not a multiple of the 0.1 s control period",
-                    sc->snapshot_interval_s);
+        return fail(p, "run", "snapshot_interval_s", "%.9g s is not a multiple of the %g s control period",
+                    sc->snapshot_interval_s, PERIOD_S);
     int run = 0;
     const int initial_line = p->seen[key_index("initial")];
     if (sc->initial == CS_INITIAL_STRAIGHT) {

@@ -73,16 +73,18 @@
 #define CM_SIG_ROW(X, ...) CM_SIG_ROW_(X, __VA_ARGS__)
 #define CM_SIG_ROW_(X, ...) X(__VA_ARGS__)
 
-/* One column of a row: CM_SIG_MAX(CM_SIG_SCOPE_MM) is 8388607. */
-#define CM_SIG_MIN(row) CM_SIG_ROW(CM_SIG_COL_MIN_, row)
-#define CM_SIG_MAX(row) CM_SIG_ROW(CM_SIG_COL_MAX_, row)
-#define CM_SIG_LSB_NUM(row) CM_SIG_ROW(CM_SIG_COL_NUM_, row)
-#define CM_SIG_LSB_DEN(row) CM_SIG_ROW(CM_SIG_COL_DEN_, row)
-#define CM_SIG_UNIT(row) CM_SIG_ROW(CM_SIG_COL_UNIT_, row)
+/* One column of a row: CM_SIG_MAX(CM_SIG_SCOPE_MM) is 8388607. (Variadic so
+ * that a row already expanded to its columns, as a macro passes it on, works
+ * as well as its name.) */
+#define CM_SIG_MIN(...) CM_SIG_ROW(CM_SIG_COL_MIN_, __VA_ARGS__)
+#define CM_SIG_MAX(...) CM_SIG_ROW(CM_SIG_COL_MAX_, __VA_ARGS__)
+#define CM_SIG_LSB_NUM(...) CM_SIG_ROW(CM_SIG_COL_NUM_, __VA_ARGS__)
+#define CM_SIG_LSB_DEN(...) CM_SIG_ROW(CM_SIG_COL_DEN_, __VA_ARGS__)
+#define CM_SIG_UNIT(...) CM_SIG_ROW(CM_SIG_COL_UNIT_, __VA_ARGS__)
 /* As string literals for messages: "0..8388607", "0", "8388607". */
-#define CM_SIG_RANGE_STR(row) CM_SIG_ROW(CM_SIG_COL_RANGE_STR_, row)
-#define CM_SIG_MIN_STR(row) CM_SIG_ROW(CM_SIG_COL_MIN_STR_, row)
-#define CM_SIG_MAX_STR(row) CM_SIG_ROW(CM_SIG_COL_MAX_STR_, row)
+#define CM_SIG_RANGE_STR(...) CM_SIG_ROW(CM_SIG_COL_RANGE_STR_, __VA_ARGS__)
+#define CM_SIG_MIN_STR(...) CM_SIG_ROW(CM_SIG_COL_MIN_STR_, __VA_ARGS__)
+#define CM_SIG_MAX_STR(...) CM_SIG_ROW(CM_SIG_COL_MAX_STR_, __VA_ARGS__)
 
 #define CM_SIG_COL_MIN_(k, f, m, s, n, d, u, lo, hi) (lo)
 #define CM_SIG_COL_MAX_(k, f, m, s, n, d, u, lo, hi) (hi)
@@ -97,8 +99,8 @@
  * the LSB in its unit, and the range in that unit. Each is one correctly
  * rounded division of exact integers, so 1/1000 is the double 0.001 and
  * 8388607 * 1/1000 is the double 8388.607, as the literals were. */
-#define CM_SIG_LSB_SI(row) ((double)CM_SIG_LSB_NUM(row) / CM_SIG_LSB_DEN(row))
-#define CM_SIG_MIN_SI(row) ((double)CM_SIG_MIN(row) * CM_SIG_LSB_NUM(row) / CM_SIG_LSB_DEN(row))
-#define CM_SIG_MAX_SI(row) ((double)CM_SIG_MAX(row) * CM_SIG_LSB_NUM(row) / CM_SIG_LSB_DEN(row))
+#define CM_SIG_LSB_SI(...) ((double)CM_SIG_LSB_NUM(__VA_ARGS__) / CM_SIG_LSB_DEN(__VA_ARGS__))
+#define CM_SIG_MIN_SI(...) ((double)CM_SIG_MIN(__VA_ARGS__) * CM_SIG_LSB_NUM(__VA_ARGS__) / CM_SIG_LSB_DEN(__VA_ARGS__))
+#define CM_SIG_MAX_SI(...) ((double)CM_SIG_MAX(__VA_ARGS__) * CM_SIG_LSB_NUM(__VA_ARGS__) / CM_SIG_LSB_DEN(__VA_ARGS__))
 
 #endif

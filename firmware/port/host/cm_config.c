@@ -57,15 +57,15 @@ typedef struct {
 static const scalar_key_t controller_keys[] = {
     {"kt_mps_per_n", 1e9, 0, 1, 1, 0, 0, OFF(kt_nmps_per_n), 0},
     {"ki_mps_per_ns", 1e12, 0, 2e-3, 0, 0, 0, OFF(ki_pmps_per_ns), 0},
-    {"integrator_limit_mps", 1e6, 0, 8.388607, 0, 0, 0, OFF(int_limit_umps), 0},
-    {"rate_max_mps", 1e6, 0, 8.388607, 1, 0, 0, OFF(rate_max_umps), 0},
+    {"integrator_limit_mps", 1e6, 0, CM_SIG_MAX_SI(CM_SIG_PAYOUT_RATE_CMD_UMPS), 0, 0, 0, OFF(int_limit_umps), 0},
+    {"rate_max_mps", 1e6, 0, CM_SIG_MAX_SI(CM_SIG_PAYOUT_RATE_CMD_UMPS), 1, 0, 0, OFF(rate_max_umps), 0},
     {"kv_per_s", 1e6, 0, 1, 1, 0, 0, OFF(kv_uhz), 0},
-    {"speed_limit_mps", 1e6, 0, 8.388607, 1, 0, 0, OFF(speed_limit_umps), 0},
-    {"render_n", 100, 0, 167772.15, 1, 0, 0, OFF(render_cn), 0},
-    {"render_hysteresis_n", 100, 0, 167772.15, 0, 0, 0, OFF(render_hyst_cn), 0},
-    {"scope_min_m", 1000, 0, 8388.607, 0, 0, 0, OFF(scope_min_mm), 0},
-    {"scope_max_m", 1000, 0, 8388.607, 1, 0, 0, OFF(scope_max_mm), 0},
-    {"scope_jump_max_m", 1000, 0, 8388.607, 1, 0, 0, OFF(scope_jump_max_mm), 0},
+    {"speed_limit_mps", 1e6, 0, CM_SIG_MAX_SI(CM_SIG_VEHICLE_SPEED_CMD_UMPS), 1, 0, 0, OFF(speed_limit_umps), 0},
+    {"render_n", 100, 0, CM_SIG_MAX_SI(CM_SIG_TENSION_CN), 1, 0, 0, OFF(render_cn), 0},
+    {"render_hysteresis_n", 100, 0, CM_SIG_MAX_SI(CM_SIG_TENSION_CN), 0, 0, 0, OFF(render_hyst_cn), 0},
+    {"scope_min_m", 1000, 0, CM_SIG_MAX_SI(CM_SIG_SCOPE_MM), 0, 0, 0, OFF(scope_min_mm), 0},
+    {"scope_max_m", 1000, 0, CM_SIG_MAX_SI(CM_SIG_SCOPE_MM), 1, 0, 0, OFF(scope_max_mm), 0},
+    {"scope_jump_max_m", 1000, 0, CM_SIG_MAX_SI(CM_SIG_SCOPE_MM), 1, 0, 0, OFF(scope_jump_max_mm), 0},
     {"stale_periods", 1, 1, 1000, 0, 0, 1, OFF(stale_periods), 1},
     {"clear_periods", 1, 1, 1000, 0, 0, 1, OFF(clear_periods), 1},
 };
@@ -102,12 +102,15 @@ typedef struct {
     unsigned max_n;
 } list_key_t;
 
+/* scale, lo, hi of a list in the SI unit of its signal's row (cm_signals.h) */
+#define SIG_SCALE_LO_HI(row)                                                                                 \
+    (double)CM_SIG_LSB_DEN(row) / CM_SIG_LSB_NUM(row), CM_SIG_MIN_SI(row), CM_SIG_MAX_SI(row)
 static const list_key_t table_keys[] = {
-    {"speed_mps", 1000, -32.768, 32.767, CM_GOAL_MAX_AXIS},
-    {"depth_m", 100, 0, 655.35, CM_GOAL_MAX_AXIS},
-    {"lateral_m", 10, -3276.8, 3276.7, CM_GOAL_MAX_LATERAL},
-    {"scope_m", 1000, 0, 8388.607, CM_GOAL_MAX_POINTS},
-    {"tension_n", 100, 0, 167772.15, CM_GOAL_MAX_POINTS},
+    {"speed_mps", SIG_SCALE_LO_HI(CM_SIG_SHIP_SPEED_MMPS), CM_GOAL_MAX_AXIS},
+    {"depth_m", SIG_SCALE_LO_HI(CM_SIG_VEHICLE_DEPTH_CM), CM_GOAL_MAX_AXIS},
+    {"lateral_m", SIG_SCALE_LO_HI(CM_SIG_LATERAL_OFFSET_DM), CM_GOAL_MAX_LATERAL},
+    {"scope_m", SIG_SCALE_LO_HI(CM_SIG_SCOPE_MM), CM_GOAL_MAX_POINTS},
+    {"tension_n", SIG_SCALE_LO_HI(CM_SIG_TENSION_CN), CM_GOAL_MAX_POINTS},
 };
 
 static void list_target(cm_goal_table_t *g, unsigned which, int32_t **vals, uint8_t **count)

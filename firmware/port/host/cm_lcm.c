@@ -66,32 +66,16 @@ lcm_t *cm_lcm_open(const char *url, char *err, size_t err_len)
     return lcm;
 }
 
-/* The fields that cm_io.h and the LCM types share by name and LSB. One list
- * serves both directions, so encoder and decoder cannot drift apart; seq,
- * op_seq and status change width and are range checked on their own. */
-#define SENSOR_FIELDS(X, dst, src)                                                                           \
-    X(dst, src, tension_cn)                                                                                  \
-    X(dst, src, tension_valid)                                                                               \
-    X(dst, src, tension_fresh)                                                                               \
-    X(dst, src, scope_mm)                                                                                    \
-    X(dst, src, ship_speed_mmps)                                                                             \
-    X(dst, src, vehicle_depth_cm)                                                                            \
-    X(dst, src, lateral_offset_dm)
-#define OPERATOR_FIELDS(X, dst, src)                                                                         \
-    X(dst, src, mode_request)                                                                                \
-    X(dst, src, override_scope)                                                                              \
-    X(dst, src, override_tension)                                                                            \
-    X(dst, src, fault_reset)                                                                                 \
-    X(dst, src, scope_goal_mm)                                                                               \
-    X(dst, src, tension_goal_cn)                                                                             \
-    X(dst, src, manual_payout_umps)
-#define COMMAND_FIELDS(X, dst, src)                                                                          \
-    X(dst, src, payout_rate_cmd_umps)                                                                        \
-    X(dst, src, vehicle_speed_cmd_umps)                                                                      \
-    X(dst, src, mode)                                                                                        \
-    X(dst, src, scope_goal_mm)                                                                               \
-    X(dst, src, tension_goal_cn)
-#define COPY_FIELD(dst, src, f) (dst)->f = (src)->f;
+/* The fields that cm_io.h and the LCM types share by name and LSB: the signal
+ * table's rows (cm_signals.h), one list for both directions, so encoder and
+ * decoder cannot drift apart. seq, op_seq and status change width and are
+ * range checked on their own. */
+#define TO_MSG(k, f, ...) m->f = s->f;
+#define FROM_MSG(k, f, ...) s->f = m->f;
+#define OP_TO_MSG(k, f, ...) m->op.f = op->f;
+#define OP_FROM_MSG(k, f, ...) op->f = m->op.f;
+#define CMD_TO_MSG(k, f, ...) m->f = c->f;
+#define CMD_FROM_MSG(k, f, ...) t.f = m->f;
 
 void cm_lcm_sensor_to_msg(uint64_t run_id, uint32_t params_digest, const cm_sensor_t *s,
                           const cm_operator_t *op, cablemgr_sensor_t *m)
@@ -99,12 +83,10 @@ void cm_lcm_sensor_to_msg(uint64_t run_id, uint32_t params_digest, const cm_sens
     memset(m, 0, sizeof *m);
     m->run_id = (int64_t)run_id;
     m->params_digest = params_digest;
-    m->seq = s->seq;
+    CM_SENSOR_SIGNALS(TO_MSG)
     /* The simulator ticks at the control period: tick k is at k periods. */
     m->sim_time_us = (int64_t)s->seq * CM_PERIOD_MS * 1000;
-    SENSOR_FIELDS(COPY_FIELD, m, s)
-    m->op.op_seq = op->op_seq;
-    OPERATOR_FIELDS(COPY_FIELD, &m->op, op)
+    CM_OPERATOR_SIGNALS(OP_TO_MSG)
 }
 
 static int u32_ok(int64_t v)
@@ -129,10 +111,8 @@ int cm_lcm_sensor_from_msg(const cablemgr_sensor_t *m, uint64_t *run_id, uint32_
     *run_id = (uint64_t)m->run_id;
     /* Field values are the firmware's to judge (it rejects and reports);
      * here only what the cm_io types can hold is checked. */
-    s->seq = (uint32_t)m->seq;
-    SENSOR_FIELDS(COPY_FIELD, s, m)
-    op->op_seq = (uint32_t)m->op.op_seq;
-    OPERATOR_FIELDS(COPY_FIELD, op, &m->op)
+    CM_SENSOR_SIGNALS(FROM_MSG)
+    CM_OPERATOR_SIGNALS(OP_FROM_MSG)
     return 0;
 }
 
@@ -143,10 +123,8 @@ void cm_lcm_command_to_msg(uint64_t run_id, int watchdog, const cm_can_ident_t *
     m->run_id = (int64_t)run_id;
     m->instance_id = ident->instance_id;
     m->params_digest = ident->params_digest;
-    m->seq = c->seq;
     m->watchdog = watchdog ? 1 : 0;
-    COMMAND_FIELDS(COPY_FIELD, m, c)
-    m->status = c->status;
+    CM_COMMAND_SIGNALS(CMD_TO_MSG)
 }
 
 int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *watchdog,
@@ -163,9 +141,7 @@ int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *
                  (long long)m->params_digest);
         return -1;
     }
-    t.seq = (uint32_t)m->seq;
-    COMMAND_FIELDS(COPY_FIELD, &t, m)
-    t.status = (uint16_t)m->status;
+    CM_COMMAND_SIGNALS(CMD_FROM_MSG)
     /* The LCM integers are wider than cm_command_t's fields: check before the
      * narrowing copy, with the ranges the CAN path uses. */
     if (cm_can_command_check(&t, &field) != 0) {

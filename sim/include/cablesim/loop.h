@@ -6,10 +6,13 @@
 
 #include <signal.h>
 
+#include "cablemgr/cablemgr.h"
 #include "cablesim/link.h"
 #include "cablesim/scenario.h"
 
-#define CS_TICK_S 0.1 /* CM_PERIOD_MS of the controller */
+/* The control tick: the controller's period (100 ms / 1000.0 is the double
+ * 0.1 exactly as the literal was). */
+#define CS_TICK_S (CM_PERIOD_MS / 1000.0)
 
 typedef struct {
     const char *scenario_path;

@@ -10,11 +10,15 @@
 #include <stdint.h>
 
 #include "cablemgr/cm_io.h"
+#include "cablemgr/cm_signals.h"
 #include "cablesim/system.h"
 
 /* Round x / lsb to the nearest integer (half away from zero) and check it is
  * in [lo, hi]; 0 ok, -1 if x is not finite or out of range. */
 int cs_quantize(double x, double lsb, long lo, long hi, int32_t *out);
+/* cs_quantize with the LSB and range of a row of the signal table
+ * (cm_signals.h), e.g. CS_QUANTIZE(x_m, CM_SIG_SCOPE_MM, &mm). */
+#define CS_QUANTIZE(x, row, out) cs_quantize(x, CM_SIG_LSB_SI(row), CM_SIG_MIN(row), CM_SIG_MAX(row), out)
 
 /* Sensor sample of tick seq from an observation. A tension outside the load
  * cell's range is flagged invalid (tension_valid = 0, the value at the range

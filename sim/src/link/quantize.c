@@ -3,6 +3,8 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "cablemgr/cm_signals.h"
+
 int cs_quantize(double x, double lsb, long lo, long hi, int32_t *out)
 {
     if (!isfinite(x))
@@ -13,6 +15,10 @@ int cs_quantize(double x, double lsb, long lo, long hi, int32_t *out)
     *out = (int32_t)q;
     return 0;
 }
+
+/* Quantizes x into a field of the signal table's row (cm_signals.h). */
+#define FIELD(name, x, row, out, err, err_len)                                                               \
+    field(name, x, CM_SIG_LSB_SI(row), CM_SIG_MIN(row), CM_SIG_MAX(row), out, err, err_len)
 
 static int field(const char *name, double x, double lsb, long lo, long hi, int32_t *out, char *err,
                  size_t err_len)
@@ -33,14 +39,15 @@ int cs_quantize_sensor(const cs_system_obs_t *obs, uint32_t seq, cm_sensor_t *s,
         snprintf(err, err_len, "sensor tension: %.9g is not a number", obs->tension_n);
         return -1;
     }
-    if (cs_quantize(obs->tension_n, 0.01, 0, 16777215, &s->tension_cn) != 0) {
+    if (cs_quantize(obs->tension_n, CM_SIG_LSB_SI(CM_SIG_TENSION_CN), CM_SIG_MIN(CM_SIG_TENSION_CN),
+                    CM_SIG_MAX(CM_SIG_TENSION_CN), &s->tension_cn) != 0) {
         s->tension_valid = 0;
-        s->tension_cn = obs->tension_n < 0 ? 0 : 16777215;
+        s->tension_cn = obs->tension_n < 0 ? CM_SIG_MIN(CM_SIG_TENSION_CN) : CM_SIG_MAX(CM_SIG_TENSION_CN);
     }
-    if (field("scope", obs->scope_m, 0.001, 0, 8388607, &s->scope_mm, err, err_len) ||
-        field("ship speed", obs->ship_speed_mps, 0.001, -32768, 32767, &s->ship_speed_mmps, err, err_len) ||
-        field("vehicle depth", -obs->uuv_pos_m[2], 0.01, 0, 65535, &s->vehicle_depth_cm, err, err_len) ||
-        field("lateral offset", obs->uuv_pos_m[1] - obs->ship_pos_m[1], 0.1, -32768, 32767,
+    if (FIELD("scope", obs->scope_m, CM_SIG_SCOPE_MM, &s->scope_mm, err, err_len) ||
+        FIELD("ship speed", obs->ship_speed_mps, CM_SIG_SHIP_SPEED_MMPS, &s->ship_speed_mmps, err, err_len) ||
+        FIELD("vehicle depth", -obs->uuv_pos_m[2], CM_SIG_VEHICLE_DEPTH_CM, &s->vehicle_depth_cm, err, err_len) ||
+        FIELD("lateral offset", obs->uuv_pos_m[1] - obs->ship_pos_m[1], CM_SIG_LATERAL_OFFSET_DM,
               &s->lateral_offset_dm, err, err_len))
         return -1;
     return 0;
@@ -48,8 +55,8 @@ int cs_quantize_sensor(const cs_system_obs_t *obs, uint32_t seq, cm_sensor_t *s,
 
 void cs_command_to_si(const cm_command_t *c, cs_command_si_t *si)
 {
-    si->payout_rate_cmd_mps = c->payout_rate_cmd_umps * 1e-6;
-    si->vehicle_speed_cmd_mps = c->vehicle_speed_cmd_umps * 1e-6;
-    si->scope_goal_m = c->scope_goal_mm * 1e-3;
-    si->tension_goal_n = c->tension_goal_cn * 1e-2;
+    si->payout_rate_cmd_mps = c->payout_rate_cmd_umps * CM_SIG_LSB_SI(CM_SIG_PAYOUT_RATE_CMD_UMPS);
+    si->vehicle_speed_cmd_mps = c->vehicle_speed_cmd_umps * CM_SIG_LSB_SI(CM_SIG_VEHICLE_SPEED_CMD_UMPS);
+    si->scope_goal_m = c->scope_goal_mm * CM_SIG_LSB_SI(CM_SIG_CMD_SCOPE_GOAL_MM);
+    si->tension_goal_n = c->tension_goal_cn * CM_SIG_LSB_SI(CM_SIG_CMD_TENSION_GOAL_CN);
 }
