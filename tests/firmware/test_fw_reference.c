@@ -58,6 +58,9 @@ typedef struct {
     int int_ties;
 } ref_t;
 
+/* v in the raw range of a row of the signal table (cm_signals.h) */
+#define in_sig(v, row) ((v) >= CM_SIG_MIN(row) && (v) <= CM_SIG_MAX(row))
+
 static double clamp(double x, double lo, double hi)
 {
     return x < lo ? lo : (x > hi ? hi : x);
@@ -157,7 +160,8 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
             (!op->override_scope ||
              (op->scope_goal_mm * 1e-3 >= r->smin && op->scope_goal_mm * 1e-3 <= r->smax)) &&
             (!op->override_tension || (op->tension_goal_cn >= 1 && op->tension_goal_cn * 1e-2 < lim_hi)) &&
-            fabs(op->manual_payout_umps * 1e-6) <= 8.388608;
+            op->manual_payout_umps >= CM_SIG_MIN(CM_SIG_MANUAL_PAYOUT_UMPS) &&
+            op->manual_payout_umps <= CM_SIG_MAX(CM_SIG_MANUAL_PAYOUT_UMPS);
         if (ok) {
             r->op = *op;
             r->op_rejected = 0;
@@ -171,7 +175,8 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
     /* tension */
     if (s->tension_fresh) {
         r->stale_count = 0;
-        if (s->tension_valid != 1 || s->tension_fresh != 1 || s->tension_cn < 0 || s->tension_cn > 16777215) {
+        if (s->tension_valid != 1 || s->tension_fresh != 1 || s->tension_cn < CM_SIG_MIN(CM_SIG_TENSION_CN) ||
+            s->tension_cn > CM_SIG_MAX(CM_SIG_TENSION_CN)) {
             r->tinv = 1;
             r->good_count = 0;
         } else {
@@ -187,7 +192,7 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
     int t_ok = !r->tinv && !r->tstale;
     /* scope */
     double L = s->scope_mm * 1e-3;
-    int in_range = s->scope_mm >= 0 && s->scope_mm <= 8388607;
+    int in_range = s->scope_mm >= CM_SIG_MIN(CM_SIG_SCOPE_MM) && s->scope_mm <= CM_SIG_MAX(CM_SIG_SCOPE_MM);
     int bad = !in_range || (r->have_scope && fabs(L - r->prev_scope) > r->jump + 1e-9);
     if (in_range) {
         r->prev_scope = L;
@@ -199,8 +204,8 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
         r->scope_bad = 0;
     int s_ok = !r->scope_bad;
     /* operating point */
-    int aux = s->ship_speed_mmps >= -32768 && s->ship_speed_mmps <= 32767 && s->vehicle_depth_cm >= 0 &&
-              s->vehicle_depth_cm <= 65535 && s->lateral_offset_dm >= -32768 && s->lateral_offset_dm <= 32767;
+    int aux = in_sig(s->ship_speed_mmps, CM_SIG_SHIP_SPEED_MMPS) && in_sig(s->vehicle_depth_cm, CM_SIG_VEHICLE_DEPTH_CM) &&
+              in_sig(s->lateral_offset_dm, CM_SIG_LATERAL_OFFSET_DM);
     if (aux) {
         int cl;
         r->ship = s->ship_speed_mmps * 1e-3;

@@ -1,7 +1,8 @@
 /* The controller's inputs and outputs: the contract between the firmware core
  * and every HAL/transport (in-process, LCM, CAN). All fields are integers whose
- * LSB is in the name, chosen so that each fits its CAN signal exactly: a run is
- * then bit-identical whatever carries it.
+ * LSB is in the name; each field's LSB, unit, range and CAN signal are in the
+ * signal table (cm_signals.h), so that each fits its CAN signal exactly: a run
+ * is then bit-identical whatever carries it.
  *
  * Sign conventions: payout rate > 0 pays cable out; depth > 0 is below the
  * surface; speeds are along the ship's track, > 0 forward. */
@@ -21,13 +22,13 @@ enum cm_mode {
 /* Sensor sample of one control period. */
 typedef struct {
     uint32_t seq;              /* lockstep tick number, 0, 1, 2, ... */
-    int32_t tension_cn;        /* tension at the vehicle end, LSB 0.01 N, sensor range 0..16777215 */
+    int32_t tension_cn;        /* tension at the vehicle end, LSB 0.01 N */
     uint8_t tension_valid;     /* 1 if the sensor flags the sample good */
     uint8_t tension_fresh;     /* 1 if a new tension sample arrived since the last step */
-    int32_t scope_mm;          /* payout counter: deployed scope, LSB 1 mm, 0..8388607 */
-    int32_t ship_speed_mmps;   /* ship speed through the water, LSB 1 mm/s, -32768..32767 */
-    int32_t vehicle_depth_cm;  /* vehicle depth, LSB 0.01 m, 0..65535 */
-    int32_t lateral_offset_dm; /* vehicle lateral offset from the ship's track, LSB 0.1 m, -32768..32767 */
+    int32_t scope_mm;          /* payout counter: deployed scope, LSB 1 mm */
+    int32_t ship_speed_mmps;   /* ship speed through the water, LSB 1 mm/s */
+    int32_t vehicle_depth_cm;  /* vehicle depth, LSB 0.01 m */
+    int32_t lateral_offset_dm; /* vehicle lateral offset from the ship's track, LSB 0.1 m */
 } cm_sensor_t;
 
 /* Latest operator command; op_seq increments on every change. */
@@ -45,8 +46,8 @@ typedef struct {
 /* Controller output of one period. */
 typedef struct {
     uint32_t seq;                   /* echoes cm_sensor_t.seq */
-    int32_t payout_rate_cmd_umps;   /* winch payout rate command, LSB 1 um/s, -8388608..8388607 */
-    int32_t vehicle_speed_cmd_umps; /* vehicle speed command, LSB 1 um/s, -8388608..8388607 */
+    int32_t payout_rate_cmd_umps;   /* winch payout rate command, LSB 1 um/s */
+    int32_t vehicle_speed_cmd_umps; /* vehicle speed command, LSB 1 um/s */
     uint8_t mode;                   /* enum cm_mode actually in force */
     uint16_t status;                /* fault/limit bits, see cm_status.h */
     int32_t scope_goal_mm;          /* L_c in force, LSB 1 mm */
