@@ -1,49 +1,66 @@
 """The lockstep loop's CAN frames in Python: cantools against the DBC
 (firmware/can/cablemgr.dbc) plus the E2E layer (rolling counter, CRC-8
 SAE-J1850 over the ID and bytes 1..7). Field names are those of cm_io.h; raw
-signal values are those integers unchanged."""
+signal values are those integers unchanged. Which field rides in which
+signal is read from the signal table, firmware/include/cablemgr/cm_signals.h."""
 
 import os
+import re
 
 import cantools
+from cantools.database.can.c_source import camel_to_snake_case
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DBC_PATH = os.path.join(ROOT, "firmware", "can", "cablemgr.dbc")
 DB = cantools.database.load_file(DBC_PATH)
 
-# cm_io.h field -> (message, signal)
-SENSOR_SIGNALS = {
-    "tension_cn": ("SensorTension", "TensionCn"),
-    "tension_valid": ("SensorTension", "TensionValid"),
-    "tension_fresh": ("SensorTension", "TensionFresh"),
-    "scope_mm": ("SensorWinch", "ScopeMm"),
-    "ship_speed_mmps": ("SensorWinch", "ShipSpeedMmps"),
-    "vehicle_depth_cm": ("SensorVehicle", "VehicleDepthCm"),
-    "lateral_offset_dm": ("SensorVehicle", "LateralOffsetDm"),
-}
-OPERATOR_SIGNALS = {
-    "op_seq": ("OperatorMode", "OpSeq"),
-    "mode_request": ("OperatorMode", "ModeRequest"),
-    "override_scope": ("OperatorMode", "OverrideScope"),
-    "override_tension": ("OperatorMode", "OverrideTension"),
-    "fault_reset": ("OperatorMode", "FaultReset"),
-    "scope_goal_mm": ("OperatorGoals", "OpScopeGoalMm"),
-    "tension_goal_cn": ("OperatorGoals", "OpTensionGoalCn"),
-    "manual_payout_umps": ("OperatorManual", "ManualPayoutUmps"),
-}
-COMMAND_SIGNALS = {
-    "payout_rate_cmd_umps": ("WinchVehicleCmd", "PayoutRateCmdUmps"),
-    "vehicle_speed_cmd_umps": ("WinchVehicleCmd", "VehicleSpeedCmdUmps"),
-    "scope_goal_mm": ("GoalsInForce", "ScopeGoalMm"),
-    "tension_goal_cn": ("GoalsInForce", "TensionGoalCn"),
-    "mode": ("Status", "Mode"),
-    "status": ("Status", "StatusWord"),
-    "seq": ("Status", "Status_Seq"),
-}
+SIGNALS_H = os.path.join(ROOT, "firmware", "include", "cablemgr", "cm_signals.h")
+
+# The signal table's rows (cm_signals.h): one #define per row, all columns on
+# one line, message and signal named as cantools' C code names them.
+_ROW = re.compile(r'^#define CM_SIG_(\w+)\s+(sensor|operator|command),\s*(\w+),\s*(\w+),\s*(\w+),\s*(-?\d+),'
+                  r'\s*(-?\d+),\s*"([^"]*)",\s*(-?\d+),\s*(-?\d+)\s*$')
+
+
+def _table():
+    by_snake = {}
+    for m in DB.messages:
+        for sig in m.signals:
+            by_snake[(camel_to_snake_case(m.name), camel_to_snake_case(sig.name))] = (m.name, sig.name)
+    rows = []
+    with open(SIGNALS_H) as f:
+        for line in f:
+            m = _ROW.match(line)
+            if not m:
+                continue
+            row, struct, field, msg, sig, num, den, unit, lo, hi = m.groups()
+            if (msg, sig) not in by_snake:
+                raise ValueError("%s: row CM_SIG_%s names %s.%s, which the DBC does not have" %
+                                 (SIGNALS_H, row, msg, sig))
+            rows.append(dict(row=row, struct=struct, field=field, message=by_snake[(msg, sig)][0],
+                             signal=by_snake[(msg, sig)][1], lsb=(int(num), int(den)), unit=unit,
+                             min=int(lo), max=int(hi)))
+    if not rows:
+        raise ValueError("%s: no rows read" % SIGNALS_H)
+    return rows
+
+
+SIGNAL_TABLE = _table()
+
+
+def _signals(struct, skip=()):
+    return {r["field"]: (r["message"], r["signal"]) for r in SIGNAL_TABLE if r["struct"] == struct
+            and r["field"] not in skip}
+
+
+# cm_io.h field -> (message, signal), in cm_io.h order; the sensor's seq
+# (Sync_Seq) is kept apart, as the tick number.
+SENSOR_SIGNALS = _signals("sensor", skip=("seq",))
+OPERATOR_SIGNALS = _signals("operator")
+COMMAND_SIGNALS = _signals("command")
 SENSOR_FIELDS = ["seq"] + list(SENSOR_SIGNALS)
 OPERATOR_FIELDS = list(OPERATOR_SIGNALS)
-COMMAND_FIELDS = ["seq", "payout_rate_cmd_umps", "vehicle_speed_cmd_umps", "mode", "status",
-                  "scope_goal_mm", "tension_goal_cn"]
+COMMAND_FIELDS = list(COMMAND_SIGNALS)
 REJECT_KINDS = ["dlc", "crc", "counter", "range", "stale", "unknown"]
 HEARTBEAT_SIGNALS = ["RejDlc", "RejCrc", "RejCounter", "RejRange", "RejStale", "RejUnknown"]
 

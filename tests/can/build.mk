@@ -9,10 +9,11 @@ $(call host_program,can_loop_peer,tests/can/can_loop_peer.c,cmcanhost cablesim_l
 CAN_SOCKET_DEPS := $(BIN)/can_loop_peer $(BIN)/cm_can_codec_cli
 
 $(call cmocka_test,test_cm_can,tests/can/test_cm_can.c,cablemgr)
-# The DBC's layout as a C table (generated, never committed): the codec is
-# checked against it, so the DBC stays the single source of the layout.
+# The DBC's layout as a C table (generated, never committed): the codec and
+# the signal table (cm_signals.h) are checked against it, so the DBC stays the
+# single source of the layout and the table cannot drift from it.
 CAN_DBC_H := $(BUILD)/gen/c/cm_can_dbc.h
-$(CAN_DBC_H): firmware/can/cablemgr.dbc tools/gen_can_layout.py tools/cmcan.py | $(STAMP)
+$(CAN_DBC_H): firmware/can/cablemgr.dbc tools/gen_can_layout.py tools/cmcan.py firmware/include/cablemgr/cm_signals.h | $(STAMP)
 	@mkdir -p $(@D)
 	$(PY) tools/gen_can_layout.py $< $@
 GEN_HEADERS += $(CAN_DBC_H)

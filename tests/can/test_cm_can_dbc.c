@@ -1,8 +1,9 @@
-/* The firmware codec against the DBC's layout, generated at build time into
- * build/gen/c/cm_can_dbc.h by tools/gen_can_layout.py (cantools): every frame
- * ID and DLC, and every signal's start bit, length and signedness. A DBC edit
- * the hand-written codec does not follow fails here (or, for a renamed
- * message, fails to compile). */
+/* The firmware codec and the signal table (cm_signals.h) against the DBC's
+ * layout, generated at build time into build/gen/c/cm_can_dbc.h by
+ * tools/gen_can_layout.py (cantools): every frame ID and DLC, every signal's
+ * start bit, length and signedness as the codec writes it, and every table
+ * row's LSB, offset, range, unit, length and signedness as the DBC has them.
+ * A DBC edit the table does not follow (or the other way round) fails here. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -12,6 +13,7 @@
 #include <cmocka.h>
 
 #include "cablemgr/cm_can.h"
+#include "cablemgr/cm_signals.h"
 #include "cm_can_dbc.h"
 
 static const cm_sensor_t S = {.seq = 0x89ABCDEFu,
@@ -134,9 +136,79 @@ static void every_signal_where_the_dbc_puts_it(void **state)
     assert_true(checked >= 52);
 }
 
+
+/* The signal table's rows as data. */
+typedef struct {
+    const char *row, *snake, *unit;
+    int64_t num, den, lo, hi;
+} table_row_t;
+#define TABLE_ROW(k, f, m, s, n, d, u, lo, hi) {#k "." #f, #m "." #s, u, n, d, lo, hi},
+static const table_row_t table[] = {CM_SIGNALS(TABLE_ROW)};
+#define N_TABLE (sizeof table / sizeof table[0])
+
+/* The DBC's signals that carry no cm_io.h field: the E2E layer's, the
+ * digests and identity, the watchdog flag, the heartbeat's reject counts. */
+static int outside_the_table(const char *name)
+{
+    static const char *const other[] = {"SimParams.SimParamsDigest", "Identity.InstanceId",
+                                        "NodeParams.NodeParamsDigest", "Status.Watchdog", "Heartbeat.Rej"};
+    if (ends_with(name, "_CRC") || ends_with(name, "_Counter") || ends_with(name, "_SeqLo")) {
+        return 1;
+    }
+    for (unsigned i = 0; i < sizeof other / sizeof other[0]; i++) {
+        if (strncmp(name, other[i], strlen(other[i])) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static void the_table_and_the_dbc_agree(void **state)
+{
+    (void)state;
+    for (unsigned r = 0; r < N_TABLE; r++) {
+        const table_row_t *t = &table[r];
+        const cm_dbc_signal_t *g = NULL;
+        for (unsigned i = 0; i < CM_DBC_N_SIGNALS; i++) {
+            if (strcmp(cm_dbc_signals[i].snake, t->snake) == 0) {
+                g = &cm_dbc_signals[i];
+            }
+        }
+        print_message("%s -> %s\n", t->row, t->snake);
+        assert_non_null(g); /* the row's message.signal is in the DBC */
+        /* scale = LSB (exact fractions: num/den == scale_num/scale_den), offset 0 */
+        assert_int_equal(t->num * g->scale_den, g->scale_num * t->den);
+        assert_int_equal(g->offset_num, 0);
+        assert_string_equal(t->unit, g->unit);
+        /* the DBC's [min|max] is the row's raw range */
+        assert_int_equal(g->raw_min, t->lo);
+        assert_int_equal(g->raw_max, t->hi);
+        /* signed exactly when the range is, and the length holds the range */
+        assert_int_equal(g->is_signed, t->lo < 0);
+        assert_true(g->length >= 1 && g->length <= 32);
+        if (g->is_signed) {
+            assert_true(t->lo >= -((int64_t)1 << (g->length - 1)));
+            assert_true(t->hi <= ((int64_t)1 << (g->length - 1)) - 1);
+        } else {
+            assert_true(t->lo >= 0);
+            assert_true(t->hi <= ((int64_t)1 << g->length) - 1);
+        }
+    }
+    /* and every DBC signal that carries a field has its row */
+    for (unsigned i = 0; i < CM_DBC_N_SIGNALS; i++) {
+        unsigned rows = 0;
+        for (unsigned r = 0; r < N_TABLE; r++) {
+            rows += strcmp(cm_dbc_signals[i].snake, table[r].snake) == 0;
+        }
+        print_message("%s: %u row(s)\n", cm_dbc_signals[i].name, rows);
+        assert_int_equal(rows, outside_the_table(cm_dbc_signals[i].name) ? 0u : 1u);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(ids_and_dlcs_match_the_dbc),
-                                       cmocka_unit_test(every_signal_where_the_dbc_puts_it)};
+                                       cmocka_unit_test(every_signal_where_the_dbc_puts_it),
+                                       cmocka_unit_test(the_table_and_the_dbc_agree)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
