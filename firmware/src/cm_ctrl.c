@@ -197,6 +197,148 @@ static void step_safe(const cm_ctrl_t *c, const cm_sensor_t *s, cm_command_t *ou
         out->mode = CM_MODE_ESTOP;
 }
 
+/* What one period has decided so far, handed from phase to phase. */
+typedef struct {
+    int32_t scope_goal;   /* L_c in force, LSB 1e-5 m */
+    int32_t tension_goal; /* T_c in force, LSB 1e-4 N */
+    int32_t payout;       /* payout command, LSB 1e-6 m/s */
+    int32_t vehicle;      /* vehicle speed command, LSB 1e-6 m/s */
+    uint16_t st;          /* status bits of this period */
+    /* flags, 0 or 1 (bytes: cm_step's frame is on the M0+ image's 704 B stack) */
+    uint8_t reset;      /* a newly accepted operator command asks for a fault reset */
+    uint8_t tension_ok; /* c->tension_cn is usable */
+    uint8_t scope_ok;   /* the payout counter is trusted */
+    uint8_t aux_ok;     /* ship speed, depth and lateral offset in range */
+    uint8_t render;     /* render is latched (a trusted over-tension) */
+    uint8_t running;    /* the mode's own output is in force (not the safe hold) */
+    uint8_t rendering;  /* the mode is held by a fault but render pays out */
+    uint8_t law;        /* the auto law produced the payout command */
+} period_t;
+
+/* Intake: a new op_seq is validated once; fault_reset acts on that edge only. */
+static void intake(cm_ctrl_t *c, const cm_operator_t *op, period_t *t)
+{
+    if (op && op->op_seq != c->last_op_seq) {
+        c->last_op_seq = op->op_seq;
+        if (op_valid(c->p, op)) {
+            c->op = *op;
+            c->op_rejected = 0;
+            t->reset = op->fault_reset;
+        } else {
+            c->op_rejected = 1;
+        }
+    }
+    if (c->op_rejected)
+        t->st |= CM_ST_OP_REJECTED;
+}
+
+/* Supervise: the sensors' faults, the operating point's range, and render
+ * with hysteresis, only on a tension we trust. */
+static void supervise(cm_ctrl_t *c, const cm_sensor_t *s, period_t *t)
+{
+    const cm_params_t *p = c->p;
+    t->tension_ok = (uint8_t)supervise_tension(c, s);
+    t->scope_ok = (uint8_t)supervise_scope(c, s, t->reset);
+    t->aux_ok = (uint8_t)(s->ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS && s->ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS &&
+                s->vehicle_depth_cm >= CM_DEPTH_MIN_CM && s->vehicle_depth_cm <= CM_DEPTH_MAX_CM &&
+                s->lateral_offset_dm >= CM_LATERAL_MIN_DM && s->lateral_offset_dm <= CM_LATERAL_MAX_DM);
+    if (t->aux_ok)
+        c->ship_mmps = s->ship_speed_mmps;
+    else
+        t->st |= CM_ST_AUX_INVALID;
+    if (!t->tension_ok)
+        c->faults &= (uint16_t)~CM_ST_RENDER;
+    else if (c->tension_cn >= p->render_cn)
+        c->faults |= CM_ST_RENDER;
+    else if (c->tension_cn < p->render_cn - p->render_hyst_cn)
+        c->faults &= (uint16_t)~CM_ST_RENDER;
+    t->render = (uint8_t)((c->faults & CM_ST_RENDER) != 0);
+}
+
+/* Goals: the table's at an operating point in range (else the last ones),
+ * and the goals in force, with the table's two extra digits (overrides are
+ * exact). */
+static void goals(cm_ctrl_t *c, const cm_sensor_t *s, period_t *t)
+{
+    if (t->aux_ok) {
+        cm_goal_t g = cm_goal_lookup(&c->p->goal, s->ship_speed_mmps, s->vehicle_depth_cm, s->lateral_offset_dm);
+        c->scope_goal_10um = g.scope_10um;
+        c->tension_goal_100un = g.tension_100un;
+        if (g.clamped)
+            t->st |= CM_ST_GOAL_CLAMPED;
+    }
+    t->scope_goal = c->op.override_scope ? c->op.scope_goal_mm * 100 : c->scope_goal_10um;
+    t->tension_goal = c->op.override_tension ? c->op.tension_goal_cn * 100 : c->tension_goal_100un;
+    if (c->op.override_scope || c->op.override_tension)
+        t->st |= CM_ST_OVERRIDE;
+}
+
+/* Mode: the mode in force and its outputs. Not inlined: in cm_step's frame
+ * its locals (the auto law's) would sit under the goal lookup's call chain,
+ * the deepest of the image, and the M0+ image's 704 B stack would overflow
+ * (make arm measures it); in a frame of its own they never meet. */
+static __attribute__((noinline)) void mode(cm_ctrl_t *c, const cm_sensor_t *s, period_t *t)
+{
+    const cm_params_t *p = c->p;
+    c->mode = next_mode(c, t->reset);
+    if (c->mode == CM_MODE_AUTO && t->tension_ok && t->scope_ok && t->aux_ok) {
+        t->running = t->law = 1;
+        t->payout = auto_payout(c, t->tension_goal, t->render, s->scope_mm, &t->st);
+    } else if (c->mode == CM_MODE_MANUAL && t->aux_ok) {
+        /* the operator's fallback: runs on faulted sensors, with the
+         * protections whose sensor is still trusted */
+        t->running = 1;
+        uint8_t rate_held = 0;
+        int32_t u = cm_law_limit(c->op.manual_payout_umps, p->rate_max_umps, &rate_held);
+        if (rate_held)
+            t->st |= CM_ST_RATE_LIMIT;
+        t->payout = protect(p, u, t->render, t->scope_ok, s->scope_mm, &t->st);
+    } else if ((c->mode == CM_MODE_AUTO || c->mode == CM_MODE_MANUAL) && t->render) {
+        /* a trusted over-tension beats the faults that hold the mode (scope,
+         * aux): the cable is not allowed to part because a counter jumped */
+        t->rendering = 1;
+        t->payout = protect(p, 0, 1, t->scope_ok, s->scope_mm, &t->st);
+    }
+    if (t->running && t->scope_ok) {
+        uint8_t lim = 0, sat = 0;
+        t->vehicle = cm_law_vehicle_umps(p, c->ship_mmps, t->scope_goal, s->scope_mm, &lim, &sat);
+        if (lim)
+            t->st |= CM_ST_SPEED_LIMIT;
+        if (sat)
+            t->st |= CM_ST_OUTPUT_SAT;
+    } else {
+        t->vehicle = ship_umps(c->ship_mmps, &t->st);
+    }
+}
+
+/* Status: the period's status word and counts, the state the next period
+ * needs, and the command. */
+static void status(cm_ctrl_t *c, const cm_sensor_t *s, const period_t *t, cm_command_t *out)
+{
+    uint16_t st = t->st;
+    if ((t->running || t->rendering) && t->render)
+        st |= CM_ST_RENDER;
+    if (!t->running && !t->rendering && (c->mode == CM_MODE_AUTO || c->mode == CM_MODE_MANUAL))
+        st |= CM_ST_SAFE_HOLD;
+    st |= (uint16_t)(c->faults & (CM_ST_TENSION_INVALID | CM_ST_TENSION_STALE | CM_ST_SCOPE_IMPLAUSIBLE));
+
+    c->law_running = (uint8_t)t->law;
+    c->payout_umps = t->payout;
+    c->status = st;
+    for (unsigned b = 0; b < CM_STB_COUNT; b++) {
+        if ((st & CM_ST(b)) && c->count[b] != UINT32_MAX)
+            c->count[b]++;
+    }
+
+    out->seq = s->seq;
+    out->payout_rate_cmd_umps = t->payout;
+    out->vehicle_speed_cmd_umps = t->vehicle;
+    out->mode = c->mode;
+    out->status = st;
+    out->scope_goal_mm = cm_div_round32(t->scope_goal, 100);
+    out->tension_goal_cn = cm_div_round32(t->tension_goal, 100);
+}
+
 void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_command_t *out)
 {
     if (!out)
@@ -205,110 +347,10 @@ void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_com
         step_safe(c, s, out);
         return;
     }
-    const cm_params_t *p = c->p;
-    uint16_t st = 0;
-
-    /* operator: a new op_seq is validated once; fault_reset acts on that edge only */
-    int reset = 0;
-    if (op && op->op_seq != c->last_op_seq) {
-        c->last_op_seq = op->op_seq;
-        if (op_valid(p, op)) {
-            c->op = *op;
-            c->op_rejected = 0;
-            reset = op->fault_reset;
-        } else {
-            c->op_rejected = 1;
-        }
-    }
-    if (c->op_rejected)
-        st |= CM_ST_OP_REJECTED;
-
-    int tension_ok = supervise_tension(c, s);
-    int scope_ok = supervise_scope(c, s, reset);
-
-    int aux_ok = s->ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS &&
-                 s->ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS && s->vehicle_depth_cm >= CM_DEPTH_MIN_CM &&
-                 s->vehicle_depth_cm <= CM_DEPTH_MAX_CM && s->lateral_offset_dm >= CM_LATERAL_MIN_DM &&
-                 s->lateral_offset_dm <= CM_LATERAL_MAX_DM;
-    if (aux_ok) {
-        c->ship_mmps = s->ship_speed_mmps;
-        cm_goal_t g = cm_goal_lookup(&p->goal, s->ship_speed_mmps, s->vehicle_depth_cm, s->lateral_offset_dm);
-        c->scope_goal_10um = g.scope_10um;
-        c->tension_goal_100un = g.tension_100un;
-        if (g.clamped)
-            st |= CM_ST_GOAL_CLAMPED;
-    } else {
-        st |= CM_ST_AUX_INVALID;
-    }
-    /* goals in force, with the table's two extra digits (overrides are exact) */
-    int32_t scope_goal = c->op.override_scope ? c->op.scope_goal_mm * 100 : c->scope_goal_10um;
-    int32_t tension_goal = c->op.override_tension ? c->op.tension_goal_cn * 100 : c->tension_goal_100un;
-    if (c->op.override_scope || c->op.override_tension)
-        st |= CM_ST_OVERRIDE;
-
-    /* render with hysteresis, only on a tension we trust */
-    if (!tension_ok)
-        c->faults &= (uint16_t)~CM_ST_RENDER;
-    else if (c->tension_cn >= p->render_cn)
-        c->faults |= CM_ST_RENDER;
-    else if (c->tension_cn < p->render_cn - p->render_hyst_cn)
-        c->faults &= (uint16_t)~CM_ST_RENDER;
-    int render = (c->faults & CM_ST_RENDER) != 0;
-
-    c->mode = next_mode(c, reset);
-
-    int32_t payout = 0;
-    int running = 0; /* the mode's own output is in force (not the safe hold) */
-    int law = 0;
-    int rendering = 0; /* the mode is held by a fault but render pays out */
-    if (c->mode == CM_MODE_AUTO && tension_ok && scope_ok && aux_ok) {
-        running = law = 1;
-        payout = auto_payout(c, tension_goal, render, s->scope_mm, &st);
-    } else if (c->mode == CM_MODE_MANUAL && aux_ok) {
-        /* the operator's fallback: runs on faulted sensors, with the
-         * protections whose sensor is still trusted */
-        running = 1;
-        uint8_t rate_held = 0;
-        int32_t u = cm_law_limit(c->op.manual_payout_umps, p->rate_max_umps, &rate_held);
-        if (rate_held)
-            st |= CM_ST_RATE_LIMIT;
-        payout = protect(p, u, render, scope_ok, s->scope_mm, &st);
-    } else if ((c->mode == CM_MODE_AUTO || c->mode == CM_MODE_MANUAL) && render) {
-        /* a trusted over-tension beats the faults that hold the mode (scope,
-         * aux): the cable is not allowed to part because a counter jumped */
-        rendering = 1;
-        payout = protect(p, 0, 1, scope_ok, s->scope_mm, &st);
-    }
-    int32_t vehicle;
-    if (running && scope_ok) {
-        uint8_t lim = 0, sat = 0;
-        vehicle = cm_law_vehicle_umps(p, c->ship_mmps, scope_goal, s->scope_mm, &lim, &sat);
-        if (lim)
-            st |= CM_ST_SPEED_LIMIT;
-        if (sat)
-            st |= CM_ST_OUTPUT_SAT;
-    } else {
-        vehicle = ship_umps(c->ship_mmps, &st);
-    }
-    if ((running || rendering) && render)
-        st |= CM_ST_RENDER;
-    if (!running && !rendering && (c->mode == CM_MODE_AUTO || c->mode == CM_MODE_MANUAL))
-        st |= CM_ST_SAFE_HOLD;
-    st |= (uint16_t)(c->faults & (CM_ST_TENSION_INVALID | CM_ST_TENSION_STALE | CM_ST_SCOPE_IMPLAUSIBLE));
-
-    c->law_running = (uint8_t)law;
-    c->payout_umps = payout;
-    c->status = st;
-    for (unsigned b = 0; b < CM_STB_COUNT; b++) {
-        if ((st & CM_ST(b)) && c->count[b] != UINT32_MAX)
-            c->count[b]++;
-    }
-
-    out->seq = s->seq;
-    out->payout_rate_cmd_umps = payout;
-    out->vehicle_speed_cmd_umps = vehicle;
-    out->mode = c->mode;
-    out->status = st;
-    out->scope_goal_mm = cm_div_round32(scope_goal, 100);
-    out->tension_goal_cn = cm_div_round32(tension_goal, 100);
+    period_t t = {0};
+    intake(c, op, &t);
+    supervise(c, s, &t);
+    goals(c, s, &t);
+    mode(c, s, &t);
+    status(c, s, &t, out);
 }
