@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_io.h"
 #include "cablemgr/cm_status.h"
 
@@ -206,8 +207,8 @@ double cs_summary_settling_time(const cs_summary_t *s)
         return -1;
     if (!s->ever_out_of_band)
         return s->first_t_s;
-    /* the first tick after the last one outside the bands (0.1 s period) */
-    return s->last_out_of_band_s + 0.1;
+    /* the first tick after the last one outside the bands (one control period) */
+    return s->last_out_of_band_s + CM_PERIOD_MS / 1000.0;
 }
 
 typedef struct {

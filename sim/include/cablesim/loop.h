@@ -13,6 +13,8 @@
 /* The control tick: the controller's period (100 ms / 1000.0 is the double
  * 0.1 exactly as the literal was). */
 #define CS_TICK_S (CM_PERIOD_MS / 1000.0)
+/* The integration step's upper bound (system.h) is this period. */
+_Static_assert(CS_HOLD_PERIOD_MS == CM_PERIOD_MS, "the step bound CS_DT_MAX_S must be the control period");
 
 typedef struct {
     const char *scenario_path;

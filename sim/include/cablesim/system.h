@@ -88,9 +88,14 @@ int cs_integrator_from_name(const char *name);
 
 /* The step's bounds: at most the 0.1 s control period (a step never spans two
  * commands); at least 0.1 ms: RK4 is converged to 1e-3 N of tension at 2 ms on
- * the paper's cases, and below 0.1 ms a 900 s run is more than 10^7 steps. */
+ * the paper's cases, and below 0.1 ms a 900 s run is more than 10^7 steps.
+ * The upper bound is the control period itself, not a stability limit of the
+ * integrators: the period the physics sees, CS_HOLD_PERIOD_MS, must equal the
+ * controller's CM_PERIOD_MS (sim/app/loop.c asserts it at compile time; this
+ * library does not include the firmware's headers). */
+#define CS_HOLD_PERIOD_MS 100
 #define CS_DT_MIN_S 1e-4
-#define CS_DT_MAX_S 0.1
+#define CS_DT_MAX_S (CS_HOLD_PERIOD_MS / 1000.0)
 
 /* The rule every step must meet (scenario dt_s, --dt, a model): within
  * [CS_DT_MIN_S, CS_DT_MAX_S] and 0.1 s / dt a whole number of steps within
