@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +16,12 @@
 #include "cablesim/scenario_ctrl.h"
 #include "cablesim/sys_parts.h"
 #include "cm_config.h"
+
+/* The options' bounds: the signals' ranges (cm_signals.h). */
+#define DEPTH_MIN_M CM_SIG_MIN_SI(CM_SIG_VEHICLE_DEPTH_CM)
+#define DEPTH_MAX_M CM_SIG_MAX_SI(CM_SIG_VEHICLE_DEPTH_CM)
+#define TENSION_MAX_N CM_SIG_MAX_SI(CM_SIG_TENSION_CN)
+#define SCOPE_MAX_M CM_SIG_MAX_SI(CM_SIG_SCOPE_MM)
 
 #define FT_M 0.3048
 #define LBF_N 4.448222
@@ -245,10 +252,13 @@ static void usage(FILE *f)
             CS_STEADY_MIN_SHIP_ANGLE_DEG);
 }
 
-static int bad(const char *fmt, const char *arg)
+__attribute__((format(printf, 1, 2))) static int bad(const char *fmt, ...)
 {
+    va_list ap;
     fprintf(stderr, "cablesim envelope: ");
-    fprintf(stderr, fmt, arg);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
     fprintf(stderr, "\n(cablesim envelope --help for usage)\n");
     return 2;
 }
@@ -427,18 +437,18 @@ int cs_envelope_main(int argc, char **argv)
             if (parse_list(v, speeds, 16, &ns))
                 return bad("--speeds '%s' is not a strictly increasing list of speeds in m/s", v);
         } else if (!strcmp(a, "--depths")) {
-            if (parse_list(v, depths, 16, &nd) || depths[0] < 0 || depths[nd - 1] > 655.35)
-                return bad("--depths '%s' is not a strictly increasing list of depths in m in [0, 655.35]",
-                           v);
+            if (parse_list(v, depths, 16, &nd) || depths[0] < DEPTH_MIN_M || depths[nd - 1] > DEPTH_MAX_M)
+                return bad("--depths '%s' is not a strictly increasing list of depths in m in [%.9g, %.9g]", v,
+                           DEPTH_MIN_M, DEPTH_MAX_M);
         } else if (!strcmp(a, "--tension")) {
-            if (parse_num(v, &x) || !(x > 0 && x <= 167772.15))
-                return bad("--tension '%s' is not a tension in N in (0, 167772.15]", v);
+            if (parse_num(v, &x) || !(x > 0 && x <= TENSION_MAX_N))
+                return bad("--tension '%s' is not a tension in N in (0, %.9g]", v, TENSION_MAX_N);
             pol.fixed_tension = 1;
             pol.tension_n = x;
             have_tension = 1;
         } else if (!strcmp(a, "--tension-cap")) {
-            if (parse_num(v, &x) || !(x > 0 && x <= 167772.15))
-                return bad("--tension-cap '%s' is not a tension in N in (0, 167772.15]", v);
+            if (parse_num(v, &x) || !(x > 0 && x <= TENSION_MAX_N))
+                return bad("--tension-cap '%s' is not a tension in N in (0, %.9g]", v, TENSION_MAX_N);
             pol.tension_cap_n = x;
         } else if (!strcmp(a, "--thrust-margin")) {
             if (parse_num(v, &x) || !(x >= 0 && x <= 0.9))
@@ -446,8 +456,8 @@ int cs_envelope_main(int argc, char **argv)
             pol.thrust_margin = x;
             have_margin = 1;
         } else if (!strcmp(a, "--scope")) {
-            if (parse_num(v, &x) || !(x > 0 && x <= 8388.607))
-                return bad("--scope '%s' is not a scope in m in (0, 8388.607]", v);
+            if (parse_num(v, &x) || !(x > 0 && x <= SCOPE_MAX_M))
+                return bad("--scope '%s' is not a scope in m in (0, %.9g]", v, SCOPE_MAX_M);
             pol.fixed_scope = 1;
             pol.scope_m = x;
             have_scope = 1;

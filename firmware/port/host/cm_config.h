@@ -1,18 +1,20 @@
 /* Host-only controller configuration from INI scenario files (libinih; link
  * with -linih). Values are SI with the unit in the key name and are converted
- * to the firmware's integer LSBs (rounded to nearest) after validation.
+ * to the firmware's integer LSBs (rounded to nearest) after validation. The
+ * signals' ranges below, and the goal table axes', are the signal table's
+ * (cablemgr/cm_signals.h), in SI.
  *
  * [controller]
  *   kt_mps_per_n          K_T, (m/s)/N            (0, 1]
  *   ki_mps_per_ns         K_I, (m/s)/(N s)        [0, 2e-3]
  *   integrator_limit_mps  L_s, m/s                [0, rate_max_mps]
- *   rate_max_mps          max winch rate, m/s     (0, 8.388607]
+ *   rate_max_mps          max winch rate, m/s     (0, payout rate range]
  *   kv_per_s              K_V, 1/s                (0, 1]
- *   speed_limit_mps       scope limiter, m/s      (0, 8.388607]
- *   render_n              render threshold, N     (0, 167772.15]
+ *   speed_limit_mps       scope limiter, m/s      (0, vehicle speed range]
+ *   render_n              render threshold, N     (0, tension range]
  *   render_hysteresis_n   release below render, N [0, render_n)
  *   scope_min_m           no reel-in below, m     [0, scope_max_m)
- *   scope_max_m           no payout above, m      (0, 8388.607]
+ *   scope_max_m           no payout above, m      (0, scope range]
  *   scope_jump_max_m      payout counter plausibility per period, m
  *   stale_periods         integer 1..1000
  *   clear_periods         integer 1..1000
