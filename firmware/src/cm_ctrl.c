@@ -4,6 +4,14 @@
 #include "cablemgr/cm_fixed.h"
 #include "cablemgr/cm_law.h"
 
+/* The goals keep two more digits than the fields (LSB 1e-5 m, 1e-4 N) in
+ * int32: the signal table's ranges (cm_signals.h) must leave room for them. */
+typedef char cm_goal_digits_fit_int32[(CM_SCOPE_MAX_MM <= INT32_MAX / 100 && CM_TENSION_MAX_CN <= INT32_MAX / 100 &&
+                                       CM_SIG_MAX(CM_SIG_OP_SCOPE_GOAL_MM) <= INT32_MAX / 100 &&
+                                       CM_SIG_MAX(CM_SIG_OP_TENSION_GOAL_CN) <= INT32_MAX / 100)
+                                          ? 1
+                                          : -1];
+
 int cm_init(cm_ctrl_t *c, const cm_params_t *p)
 {
     if (!c)

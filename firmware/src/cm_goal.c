@@ -45,8 +45,21 @@ int cm_goal_check(const cm_goal_table_t *t, int32_t scope_min_mm, int32_t scope_
  * is clamped to its end (w1 = 0). */
 typedef struct {
     uint8_t i0, i1, clamped;
-    int32_t w0, w1, den; /* < 2^17: the axes lie in the 16-bit sensor ranges */
+    int32_t w0, w1, den; /* at most the span of the axis' sensor range */
 } bracket_t;
+
+/* The bounds bilinear() and lookup() rely on, from the signal table's ranges
+ * (cm_signals.h): a table value times the speed and depth spans, summed
+ * twice, and an interpolated value times the lateral span, stay in int64. A
+ * range widened beyond them fails to compile here instead of overflowing. */
+#define SPAN(lo, hi) ((int64_t)(hi) - (lo))
+typedef char cm_goal_products_fit_int64
+    [((int64_t)(CM_TENSION_MAX_CN > CM_SCOPE_MAX_MM ? CM_TENSION_MAX_CN : CM_SCOPE_MAX_MM) *
+              SPAN(CM_SHIP_SPEED_MIN_MMPS, CM_SHIP_SPEED_MAX_MMPS) * SPAN(CM_DEPTH_MIN_CM, CM_DEPTH_MAX_CM) <=
+          INT64_MAX / 4 &&
+      (int64_t)INT32_MAX * SPAN(CM_LATERAL_MIN_DM, CM_LATERAL_MAX_DM) <= INT64_MAX / 2)
+         ? 1
+         : -1];
 
 static bracket_t bracket(const int32_t *ax, unsigned n, int32_t x)
 {
@@ -74,8 +87,8 @@ static bracket_t bracket(const int32_t *ax, unsigned n, int32_t x)
 }
 
 /* Bilinear in (speed, depth) on lateral slice l, in 1/100 of the value's LSB
- * (one rounding). The products stay below 2^63: |value| < 2^24, each weight
- * < 2^17; the fine digits come from the remainder so nothing overflows. */
+ * (one rounding). The products stay below 2^63 (cm_goal_products_fit_int64);
+ * the fine digits come from the remainder so nothing overflows. */
 static int32_t bilinear(const cm_goal_table_t *t, const int32_t *v, const bracket_t *bs, const bracket_t *bd,
                         unsigned l)
 {

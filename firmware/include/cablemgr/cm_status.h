@@ -38,9 +38,10 @@ enum cm_status_bit {
     CM_STB_SPEED_LIMIT = 9,
     /* The operating point is outside the goal table; goals clamped at the edge. */
     CM_STB_GOAL_CLAMPED = 10,
-    /* The vehicle speed command saturated at the cm_io.h output range
-     * (+-8.388607 m/s), in every mode: the scope loop's sum, or a ship speed
-     * (accepted up to +-32.767 m/s) passed through by OFF, e-stop or a hold. */
+    /* The vehicle speed command saturated at its signal's range
+     * (cm_signals.h), in every mode: the scope loop's sum, or a ship speed
+     * (accepted over its wider sensor range) passed through by OFF, e-stop or
+     * a hold. */
     CM_STB_OUTPUT_SAT = 11,
     /* The outputs are the safe state (winch held, vehicle speed = ship speed)
      * because a fault prevents the requested mode from running (not while a
