@@ -133,7 +133,14 @@ static void rejects_bad_values(void **state)
     expect_error("[controller]\nscope_min_m =\n", "scope_min_m", "not a finite number");
     expect_error("[goal_table]\ndepth_m = 10,,100\n", ":2: [goal_table] depth_m", "empty item");
     expect_error("[goal_table]\ndepth_m = 10, x\n", "depth_m", "item 2 'x'");
-    expect_error("[goal_table]\ndepth_m = 10, 700\n", "depth_m", "outside [0, 655.35]");
+    {
+        /* just above the depth sensor's range (cm_signals.h) */
+        const double top = CM_SIG_MAX_SI(CM_SIG_VEHICLE_DEPTH_CM);
+        char ini[96], want[64];
+        snprintf(ini, sizeof ini, "[goal_table]\ndepth_m = 10, %.9g\n", top + 1);
+        snprintf(want, sizeof want, "outside [%g, %g]", CM_SIG_MIN_SI(CM_SIG_VEHICLE_DEPTH_CM), top);
+        expect_error(ini, "depth_m", want);
+    }
     expect_error("[goal_table]\nlateral_m = 1, 2, 3, 4, 5\n", "lateral_m", "more than 4 values");
     /* cross-key rules checked after the whole file */
     expect_error("[controller]\nintegrator_limit_mps = 1\n", ":2: [controller] integrator_limit_mps",
