@@ -37,41 +37,52 @@ static int in_range(int64_t v, int64_t lo, int64_t hi)
     return v >= lo && v <= hi;
 }
 
-/* ---- the table's fields <-> the generated messages -------------------------- */
-/* The ship's frames (index order = sending order). */
-enum { SIM_TENSION, SIM_WINCH, SIM_VEHICLE, SIM_OP_MODE, SIM_OP_GOALS, SIM_OP_MANUAL, SIM_PARAMS, SIM_SYNC };
-static const uint16_t sim_ids[CM_CAN_SIM_FRAMES] = {
-    CM_DBC_SENSOR_TENSION_FRAME_ID, CM_DBC_SENSOR_WINCH_FRAME_ID,    CM_DBC_SENSOR_VEHICLE_FRAME_ID,
-    CM_DBC_OPERATOR_MODE_FRAME_ID,  CM_DBC_OPERATOR_GOALS_FRAME_ID,  CM_DBC_OPERATOR_MANUAL_FRAME_ID,
-    CM_DBC_SIM_PARAMS_FRAME_ID,     CM_DBC_SYNC_FRAME_ID,
-};
-/* the answer's data frames first (index = have_seqlo slot), then Status */
-enum { CTRL_CMD, CTRL_GOALS, CTRL_IDENT, CTRL_NODE_PARAMS, CTRL_STATUS, CTRL_HEARTBEAT };
-static const uint16_t ctrl_ids[CM_CAN_CTRL_FRAMES] = {
-    CM_DBC_WINCH_VEHICLE_CMD_FRAME_ID, CM_DBC_GOALS_IN_FORCE_FRAME_ID, CM_DBC_IDENTITY_FRAME_ID,
-    CM_DBC_NODE_PARAMS_FRAME_ID,       CM_DBC_STATUS_FRAME_ID,         CM_DBC_HEARTBEAT_FRAME_ID,
-};
+/* ---- the frames: the generated messages -------------------------------------- */
+/* X(index, message as cantools' C code names it, its FRAME_ID prefix). The
+ * ship's frames in sending order; the controller's with the answer's data
+ * frames first (index = have_seqlo slot), then Status and Heartbeat. */
+/* clang-format off */
+#define SIM_MESSAGES(X)                                                                                      \
+    X(SIM_TENSION, sensor_tension, SENSOR_TENSION)                                                           \
+    X(SIM_WINCH, sensor_winch, SENSOR_WINCH)                                                                 \
+    X(SIM_VEHICLE, sensor_vehicle, SENSOR_VEHICLE)                                                           \
+    X(SIM_OP_MODE, operator_mode, OPERATOR_MODE)                                                             \
+    X(SIM_OP_GOALS, operator_goals, OPERATOR_GOALS)                                                          \
+    X(SIM_OP_MANUAL, operator_manual, OPERATOR_MANUAL)                                                       \
+    X(SIM_PARAMS, sim_params, SIM_PARAMS)                                                                    \
+    X(SIM_SYNC, sync, SYNC)
+#define CTRL_MESSAGES(X)                                                                                     \
+    X(CTRL_CMD, winch_vehicle_cmd, WINCH_VEHICLE_CMD)                                                        \
+    X(CTRL_GOALS, goals_in_force, GOALS_IN_FORCE)                                                            \
+    X(CTRL_IDENT, identity, IDENTITY)                                                                        \
+    X(CTRL_NODE_PARAMS, node_params, NODE_PARAMS)                                                            \
+    X(CTRL_STATUS, status, STATUS)                                                                           \
+    X(CTRL_HEARTBEAT, heartbeat, HEARTBEAT)
+/* clang-format on */
+#define MSG_INDEX(idx, name, NAME) idx,
+#define MSG_ID(idx, name, NAME) CM_DBC_##NAME##_FRAME_ID,
+#define MSG_MEMBER(idx, name, NAME) struct cm_dbc_##name##_t name;
+#define MSG_PACK(idx, name, NAME)                                                                            \
+    case CM_DBC_##NAME##_FRAME_ID:                                                                           \
+        return packed(cm_dbc_##name##_pack(d, &m->name, CM_CAN_DLC));
+#define MSG_UNPACK(idx, name, NAME)                                                                          \
+    case CM_DBC_##NAME##_FRAME_ID:                                                                           \
+        (void)cm_dbc_##name##_unpack(&m->name, d, CM_CAN_DLC);                                               \
+        break;
 
-/* One side's messages, named as the table's message column names them. */
-typedef struct {
-    struct cm_dbc_sensor_tension_t sensor_tension;
-    struct cm_dbc_sensor_winch_t sensor_winch;
-    struct cm_dbc_sensor_vehicle_t sensor_vehicle;
-    struct cm_dbc_operator_mode_t operator_mode;
-    struct cm_dbc_operator_goals_t operator_goals;
-    struct cm_dbc_operator_manual_t operator_manual;
-    struct cm_dbc_sim_params_t sim_params;
-    struct cm_dbc_sync_t sync;
-} sim_msgs_t;
-typedef struct {
-    struct cm_dbc_winch_vehicle_cmd_t winch_vehicle_cmd;
-    struct cm_dbc_goals_in_force_t goals_in_force;
-    struct cm_dbc_identity_t identity;
-    struct cm_dbc_node_params_t node_params;
-    struct cm_dbc_status_t status;
-    struct cm_dbc_heartbeat_t heartbeat;
-} ctrl_msgs_t;
+enum { SIM_MESSAGES(MSG_INDEX) SIM_N };
+enum { CTRL_MESSAGES(MSG_INDEX) CTRL_N };
+typedef char cm_can_frame_counts[(SIM_N == CM_CAN_SIM_FRAMES && CTRL_N == CM_CAN_CTRL_FRAMES) ? 1 : -1];
+static const uint16_t sim_ids[CM_CAN_SIM_FRAMES] = {SIM_MESSAGES(MSG_ID)};
+static const uint16_t ctrl_ids[CM_CAN_CTRL_FRAMES] = {CTRL_MESSAGES(MSG_ID)};
 
+/* The messages of both sides (each side fills its own). */
+typedef struct {
+    SIM_MESSAGES(MSG_MEMBER)
+    CTRL_MESSAGES(MSG_MEMBER)
+} msgs_t;
+
+/* ---- the table's fields <-> the messages ---------------------------------------- */
 /* X-macros over the table rows (cm_signals.h): struct k's field f <-> message
  * m's signal s. The struct pointers are named after the struct column. */
 #define TO_MSG(k, f, m, s, n, d, u, lo, hi) msgs->m.s = k##_p->f;
@@ -87,16 +98,16 @@ static int sim_in_range(const cm_sensor_t *sensor_p, const cm_operator_t *operat
 }
 
 static void sim_to_msgs(const cm_sensor_t *sensor_p, const cm_operator_t *operator_p, uint32_t digest,
-                        sim_msgs_t *msgs)
+                        msgs_t *msgs)
 {
-    static const sim_msgs_t zero;
+    static const msgs_t zero;
     *msgs = zero;
     CM_SENSOR_SIGNALS(TO_MSG)
     CM_OPERATOR_SIGNALS(TO_MSG)
     msgs->sim_params.sim_params_digest = digest;
 }
 
-static void sim_from_msgs(const sim_msgs_t *msgs, cm_sensor_t *sensor_p, cm_operator_t *operator_p,
+static void sim_from_msgs(const msgs_t *msgs, cm_sensor_t *sensor_p, cm_operator_t *operator_p,
                           uint32_t *digest)
 {
     CM_SENSOR_SIGNALS(FROM_MSG)
@@ -114,158 +125,74 @@ int cm_can_command_check(const cm_command_t *command_p, const char **field)
     return bad ? -1 : 0;
 }
 
+/* The heartbeat's count of each reject kind. */
+#define HEARTBEAT_SIGNALS(X)                                                                                 \
+    X(CM_CAN_REJ_DLC, rej_dlc)                                                                               \
+    X(CM_CAN_REJ_CRC, rej_crc)                                                                               \
+    X(CM_CAN_REJ_COUNTER, rej_counter)                                                                       \
+    X(CM_CAN_REJ_RANGE, rej_range)                                                                           \
+    X(CM_CAN_REJ_STALE, rej_stale)                                                                           \
+    X(CM_CAN_REJ_UNKNOWN, rej_unknown)
+#define REJ_TO_MSG(kind, sig) msgs->heartbeat.sig = rej[kind];
+#define REJ_FROM_MSG(kind, sig) rej[kind] = msgs->heartbeat.sig;
+
 static void ctrl_to_msgs(const cm_command_t *command_p, uint8_t watchdog, const cm_can_ident_t *id,
-                         const uint8_t rej[CM_CAN_REJ_KINDS], ctrl_msgs_t *msgs)
+                         const uint8_t rej[CM_CAN_REJ_KINDS], msgs_t *msgs)
 {
-    static const ctrl_msgs_t zero;
+    static const msgs_t zero;
     *msgs = zero;
     CM_COMMAND_SIGNALS(TO_MSG)
     msgs->status.watchdog = watchdog;
     msgs->identity.instance_id = id->instance_id;
     msgs->node_params.node_params_digest = id->params_digest;
-    msgs->heartbeat.rej_dlc = rej[CM_CAN_REJ_DLC];
-    msgs->heartbeat.rej_crc = rej[CM_CAN_REJ_CRC];
-    msgs->heartbeat.rej_counter = rej[CM_CAN_REJ_COUNTER];
-    msgs->heartbeat.rej_range = rej[CM_CAN_REJ_RANGE];
-    msgs->heartbeat.rej_stale = rej[CM_CAN_REJ_STALE];
-    msgs->heartbeat.rej_unknown = rej[CM_CAN_REJ_UNKNOWN];
+    HEARTBEAT_SIGNALS(REJ_TO_MSG)
 }
 
-static void ctrl_from_msgs(const ctrl_msgs_t *msgs, cm_command_t *command_p, uint8_t *watchdog, cm_can_ident_t *id,
+static void ctrl_from_msgs(const msgs_t *msgs, cm_command_t *command_p, uint8_t *watchdog, cm_can_ident_t *id,
                            uint8_t rej[CM_CAN_REJ_KINDS])
 {
     CM_COMMAND_SIGNALS(FROM_MSG)
     *watchdog = msgs->status.watchdog;
     id->instance_id = msgs->identity.instance_id;
     id->params_digest = msgs->node_params.node_params_digest;
-    rej[CM_CAN_REJ_DLC] = msgs->heartbeat.rej_dlc;
-    rej[CM_CAN_REJ_CRC] = msgs->heartbeat.rej_crc;
-    rej[CM_CAN_REJ_COUNTER] = msgs->heartbeat.rej_counter;
-    rej[CM_CAN_REJ_RANGE] = msgs->heartbeat.rej_range;
-    rej[CM_CAN_REJ_STALE] = msgs->heartbeat.rej_stale;
-    rej[CM_CAN_REJ_UNKNOWN] = msgs->heartbeat.rej_unknown;
+    HEARTBEAT_SIGNALS(REJ_FROM_MSG)
 }
 
-/* ---- one frame: the generated pack/unpack ----------------------------------- */
+/* ---- one frame: the generated pack/unpack ---------------------------------- */
 /* Bits 12..15 of the data frames: SeqLo, the E2E layer's. */
 static void put_seqlo(uint8_t d[8], uint32_t seq)
 {
     cm_can_put_bits(d, 12, 4, SEQLO(seq));
 }
 
-static int pack_sim(unsigned idx, const sim_msgs_t *m, uint8_t d[8])
+/* A generated pack's result: it returns the frame length. */
+static int packed(int n)
 {
-    int n;
-    switch (idx) {
-    case SIM_TENSION:
-        n = cm_dbc_sensor_tension_pack(d, &m->sensor_tension, CM_CAN_DLC);
-        break;
-    case SIM_WINCH:
-        n = cm_dbc_sensor_winch_pack(d, &m->sensor_winch, CM_CAN_DLC);
-        break;
-    case SIM_VEHICLE:
-        n = cm_dbc_sensor_vehicle_pack(d, &m->sensor_vehicle, CM_CAN_DLC);
-        break;
-    case SIM_OP_MODE:
-        n = cm_dbc_operator_mode_pack(d, &m->operator_mode, CM_CAN_DLC);
-        break;
-    case SIM_OP_GOALS:
-        n = cm_dbc_operator_goals_pack(d, &m->operator_goals, CM_CAN_DLC);
-        break;
-    case SIM_OP_MANUAL:
-        n = cm_dbc_operator_manual_pack(d, &m->operator_manual, CM_CAN_DLC);
-        break;
-    case SIM_PARAMS:
-        n = cm_dbc_sim_params_pack(d, &m->sim_params, CM_CAN_DLC);
-        break;
-    default:
-        n = cm_dbc_sync_pack(d, &m->sync, CM_CAN_DLC);
-        break;
-    }
     return n == (int)CM_CAN_DLC ? 0 : -1;
 }
 
-static void unpack_sim(unsigned idx, const uint8_t d[8], sim_msgs_t *m)
+/* Frame id from the messages m; -1 also for a value the DBC's range refuses
+ * that is not a table field (an instance id of 0). */
+static int pack(uint16_t id, const msgs_t *m, uint8_t d[8])
 {
-    switch (idx) {
-    case SIM_TENSION:
-        (void)cm_dbc_sensor_tension_unpack(&m->sensor_tension, d, CM_CAN_DLC);
-        break;
-    case SIM_WINCH:
-        (void)cm_dbc_sensor_winch_unpack(&m->sensor_winch, d, CM_CAN_DLC);
-        break;
-    case SIM_VEHICLE:
-        (void)cm_dbc_sensor_vehicle_unpack(&m->sensor_vehicle, d, CM_CAN_DLC);
-        break;
-    case SIM_OP_MODE:
-        (void)cm_dbc_operator_mode_unpack(&m->operator_mode, d, CM_CAN_DLC);
-        break;
-    case SIM_OP_GOALS:
-        (void)cm_dbc_operator_goals_unpack(&m->operator_goals, d, CM_CAN_DLC);
-        break;
-    case SIM_OP_MANUAL:
-        (void)cm_dbc_operator_manual_unpack(&m->operator_manual, d, CM_CAN_DLC);
-        break;
-    case SIM_PARAMS:
-        (void)cm_dbc_sim_params_unpack(&m->sim_params, d, CM_CAN_DLC);
-        break;
+    if (id == CM_DBC_IDENTITY_FRAME_ID && !cm_dbc_identity_instance_id_is_in_range(m->identity.instance_id)) {
+        return -1;
+    }
+    switch (id) {
+        SIM_MESSAGES(MSG_PACK)
+        CTRL_MESSAGES(MSG_PACK)
     default:
-        (void)cm_dbc_sync_unpack(&m->sync, d, CM_CAN_DLC);
-        break;
+        return -1;
     }
 }
 
-/* -1 also for a value the DBC's range refuses that is not a table field (an
- * instance id of 0). */
-static int pack_ctrl(unsigned idx, const ctrl_msgs_t *m, uint8_t d[8])
+/* Frame id into its message of m; the other messages are untouched. */
+static void unpack(uint16_t id, const uint8_t d[8], msgs_t *m)
 {
-    int n;
-    switch (idx) {
-    case CTRL_CMD:
-        n = cm_dbc_winch_vehicle_cmd_pack(d, &m->winch_vehicle_cmd, CM_CAN_DLC);
-        break;
-    case CTRL_GOALS:
-        n = cm_dbc_goals_in_force_pack(d, &m->goals_in_force, CM_CAN_DLC);
-        break;
-    case CTRL_IDENT:
-        if (!cm_dbc_identity_instance_id_is_in_range(m->identity.instance_id)) {
-            return -1;
-        }
-        n = cm_dbc_identity_pack(d, &m->identity, CM_CAN_DLC);
-        break;
-    case CTRL_NODE_PARAMS:
-        n = cm_dbc_node_params_pack(d, &m->node_params, CM_CAN_DLC);
-        break;
-    case CTRL_STATUS:
-        n = cm_dbc_status_pack(d, &m->status, CM_CAN_DLC);
-        break;
+    switch (id) {
+        SIM_MESSAGES(MSG_UNPACK)
+        CTRL_MESSAGES(MSG_UNPACK)
     default:
-        n = cm_dbc_heartbeat_pack(d, &m->heartbeat, CM_CAN_DLC);
-        break;
-    }
-    return n == (int)CM_CAN_DLC ? 0 : -1;
-}
-
-static void unpack_ctrl(unsigned idx, const uint8_t d[8], ctrl_msgs_t *m)
-{
-    switch (idx) {
-    case CTRL_CMD:
-        (void)cm_dbc_winch_vehicle_cmd_unpack(&m->winch_vehicle_cmd, d, CM_CAN_DLC);
-        break;
-    case CTRL_GOALS:
-        (void)cm_dbc_goals_in_force_unpack(&m->goals_in_force, d, CM_CAN_DLC);
-        break;
-    case CTRL_IDENT:
-        (void)cm_dbc_identity_unpack(&m->identity, d, CM_CAN_DLC);
-        break;
-    case CTRL_NODE_PARAMS:
-        (void)cm_dbc_node_params_unpack(&m->node_params, d, CM_CAN_DLC);
-        break;
-    case CTRL_STATUS:
-        (void)cm_dbc_status_unpack(&m->status, d, CM_CAN_DLC);
-        break;
-    default:
-        (void)cm_dbc_heartbeat_unpack(&m->heartbeat, d, CM_CAN_DLC);
         break;
     }
 }
@@ -368,14 +295,14 @@ void cm_can_sim_rx_init(cm_can_sim_rx_t *rx)
 int cm_can_encode_sim(cm_can_tx_t *tx, const cm_sensor_t *s, const cm_operator_t *op, uint32_t params_digest,
                       cm_can_frame_t out[CM_CAN_SIM_FRAMES])
 {
-    sim_msgs_t m;
+    msgs_t m;
     unsigned i;
     if (!sim_in_range(s, op)) {
         return -1;
     }
     sim_to_msgs(s, op, params_digest, &m);
     for (i = 0; i < CM_CAN_SIM_FRAMES; i++) {
-        if (pack_sim(i, &m, out[i].data) != 0) {
+        if (pack(sim_ids[i], &m, out[i].data) != 0) {
             return -1;
         }
         if (i != SIM_SYNC) {
@@ -392,7 +319,7 @@ int cm_can_encode_ctrl(cm_can_tx_t *tx, const cm_command_t *cmd, int watchdog, c
                        const uint32_t rejects[CM_CAN_REJ_KINDS], cm_can_frame_t out[CM_CAN_CTRL_FRAMES])
 {
     uint8_t rej[CM_CAN_REJ_KINDS];
-    ctrl_msgs_t m;
+    msgs_t m;
     unsigned i;
     if (watchdog < 0 || watchdog > 1 || cm_can_command_check(cmd, 0) != 0) {
         return -1;
@@ -402,7 +329,7 @@ int cm_can_encode_ctrl(cm_can_tx_t *tx, const cm_command_t *cmd, int watchdog, c
     }
     ctrl_to_msgs(cmd, (uint8_t)watchdog, ident, rej, &m);
     for (i = 0; i < CM_CAN_CTRL_FRAMES; i++) {
-        if (pack_ctrl(i, &m, out[i].data) != 0) {
+        if (pack(ctrl_ids[i], &m, out[i].data) != 0) {
             return -1;
         }
         if (i < CTRL_STATUS) {
@@ -432,7 +359,7 @@ int cm_can_ctrl_rx(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, cm_sensor_t *s
     cm_sensor_t ts;
     cm_operator_t to;
     uint32_t digest;
-    sim_msgs_t m;
+    msgs_t m;
     uint8_t again[8];
     unsigned i;
     int e;
@@ -447,11 +374,11 @@ int cm_can_ctrl_rx(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, cm_sensor_t *s
     /* The held fields (all in range) stand for the other frames' signals,
      * so the tick's seq stays the held one until Sync brings its own. */
     sim_to_msgs(&rx->sensor, &rx->op, rx->held_params_digest, &m);
-    unpack_sim((unsigned)idx, f->data, &m);
+    unpack(f->id, f->data, &m);
     ts = rx->sensor;
     to = rx->op;
     sim_from_msgs(&m, &ts, &to, &digest);
-    if (!sim_in_range(&ts, &to) || pack_sim((unsigned)idx, &m, again) != 0 || !same_payload(f->data, again)) {
+    if (!sim_in_range(&ts, &to) || pack(f->id, &m, again) != 0 || !same_payload(f->data, again)) {
         return reject(rx->rejects, CM_CAN_REJ_RANGE, reason);
     }
     if (idx != SIM_SYNC) {
@@ -486,7 +413,7 @@ int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cm
     cm_command_t tc = rx->cmd;
     cm_can_ident_t tid = rx->held_ident;
     uint8_t rej[CM_CAN_REJ_KINDS];
-    ctrl_msgs_t m;
+    msgs_t m;
     uint8_t again[8];
     uint8_t watchdog = 0;
     unsigned i;
@@ -501,9 +428,9 @@ int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cm
     }
     /* as cm_can_ctrl_rx: the held answer stands for the other frames */
     ctrl_to_msgs(&rx->cmd, 0, &rx->held_ident, no_rej, &m);
-    unpack_ctrl((unsigned)idx, f->data, &m);
+    unpack(f->id, f->data, &m);
     ctrl_from_msgs(&m, &tc, &watchdog, &tid, rej);
-    if (cm_can_command_check(&tc, 0) != 0 || pack_ctrl((unsigned)idx, &m, again) != 0 ||
+    if (cm_can_command_check(&tc, 0) != 0 || pack(f->id, &m, again) != 0 ||
         !same_payload(f->data, again)) {
         return reject(rx->rejects, CM_CAN_REJ_RANGE, reason);
     }
