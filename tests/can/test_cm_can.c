@@ -12,6 +12,8 @@
 #include "cablemgr/cm_digest.h"
 #include "cablemgr/cablemgr.h"
 
+#include "../common/test_io.h"
+
 static const uint32_t SIM_DIGEST = 0xA5A5F00Du;
 static const cm_can_ident_t ID = {0x89ABCDEFu, 0x01234567u};
 
@@ -39,30 +41,6 @@ static cm_operator_t op_edge(void)
                         CM_SIG_MAX(CM_SIG_OP_TENSION_GOAL_CN),
                         CM_SIG_MIN(CM_SIG_MANUAL_PAYOUT_UMPS)};
     return op;
-}
-
-static void assert_sensor_eq(const cm_sensor_t *a, const cm_sensor_t *b)
-{
-    assert_int_equal(a->seq, b->seq);
-    assert_int_equal(a->tension_cn, b->tension_cn);
-    assert_int_equal(a->tension_valid, b->tension_valid);
-    assert_int_equal(a->tension_fresh, b->tension_fresh);
-    assert_int_equal(a->scope_mm, b->scope_mm);
-    assert_int_equal(a->ship_speed_mmps, b->ship_speed_mmps);
-    assert_int_equal(a->vehicle_depth_cm, b->vehicle_depth_cm);
-    assert_int_equal(a->lateral_offset_dm, b->lateral_offset_dm);
-}
-
-static void assert_op_eq(const cm_operator_t *a, const cm_operator_t *b)
-{
-    assert_int_equal(a->op_seq, b->op_seq);
-    assert_int_equal(a->mode_request, b->mode_request);
-    assert_int_equal(a->override_scope, b->override_scope);
-    assert_int_equal(a->override_tension, b->override_tension);
-    assert_int_equal(a->fault_reset, b->fault_reset);
-    assert_int_equal(a->scope_goal_mm, b->scope_goal_mm);
-    assert_int_equal(a->tension_goal_cn, b->tension_goal_cn);
-    assert_int_equal(a->manual_payout_umps, b->manual_payout_umps);
 }
 
 /* Feeds frames; returns the result of the last one. */
@@ -118,14 +96,14 @@ static void test_sim_round_trip_edges(void **state)
     assert_int_equal(cm_can_encode_sim(&tx, &s_in, &op_in, SIM_DIGEST, f), 0);
     assert_int_equal(f[CM_CAN_SIM_FRAMES - 1].id, CM_CAN_ID_SYNC);
     assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &s_out, &op_out), CM_CAN_RX_TICK);
-    assert_sensor_eq(&s_in, &s_out);
-    assert_op_eq(&op_in, &op_out);
+    test_assert_sensor_equal(&s_in, &s_out);
+    test_assert_op_equal(&op_in, &op_out);
     assert_int_equal(rx.params_digest, SIM_DIGEST);
 
     assert_int_equal(cm_can_encode_sim(&tx, &s_min, &op_min, SIM_DIGEST, f), 0);
     assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &s_out, &op_out), CM_CAN_RX_TICK);
-    assert_sensor_eq(&s_min, &s_out);
-    assert_op_eq(&op_min, &op_out);
+    test_assert_sensor_equal(&s_min, &s_out);
+    test_assert_op_equal(&op_min, &op_out);
     for (unsigned k = 0; k < CM_CAN_REJ_KINDS; k++) {
         assert_int_equal(rx.rejects[k], 0);
     }
@@ -151,13 +129,7 @@ static void test_ctrl_round_trip_and_heartbeat(void **state)
     assert_int_equal(rx.ident.instance_id, ID.instance_id);
     assert_int_equal(rx.ident.params_digest, ID.params_digest);
     assert_int_equal(cm_can_sim_rx(&rx, &f[5], &out, NULL), CM_CAN_RX_ACCEPTED);
-    assert_int_equal(out.seq, in.seq);
-    assert_int_equal(out.payout_rate_cmd_umps, in.payout_rate_cmd_umps);
-    assert_int_equal(out.vehicle_speed_cmd_umps, in.vehicle_speed_cmd_umps);
-    assert_int_equal(out.mode, in.mode);
-    assert_int_equal(out.status, in.status);
-    assert_int_equal(out.scope_goal_mm, in.scope_goal_mm);
-    assert_int_equal(out.tension_goal_cn, in.tension_goal_cn);
+    test_assert_cmd_equal(&out, &in);
     assert_int_equal(rx.heartbeats, 1);
     assert_int_equal(rx.peer_rejects[0], 0);
     assert_int_equal(rx.peer_rejects[1], 1);
@@ -327,11 +299,11 @@ static void test_retransmission_delivers_same_tick(void **state)
     (void)state;
     tick1(&rx, &tx, f, &s1);
     assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
-    assert_sensor_eq(&s1, &out);
+    test_assert_sensor_equal(&s1, &out);
     /* The answer was lost; the ship sends tick 1 again with fresh counters. */
     assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, SIM_DIGEST, f), 0);
     assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
-    assert_sensor_eq(&s1, &out);
+    test_assert_sensor_equal(&s1, &out);
     /* A lone repeated Sync (no data frames) is not a tick. */
     f[CM_CAN_SIM_FRAMES - 1].data[1] = (uint8_t)((f[CM_CAN_SIM_FRAMES - 1].data[1] & 0xF0u) |
                                                  ((f[CM_CAN_SIM_FRAMES - 1].data[1] + 1u) & 0x0Fu));

@@ -166,22 +166,43 @@ def test_ctrl_frames_cantools_physical_to_c(codec, cmd):
     assert [int(x) for x in back[9:]] == rej
 
 
-def cmd_out_of_range_cases():
+def bits_range(msg, sig):
+    """What the signal's bits can hold, raw."""
+    sd = signal(msg, sig)
+    if sd.is_signed:
+        return -(1 << (sd.length - 1)), (1 << (sd.length - 1)) - 1
+    return 0, (1 << sd.length) - 1
+
+
+# cm_io.h fields whose C type is exactly their signal's width (uint32_t seq
+# and op_seq, uint16_t status): they cannot hold a value outside it.
+EXACT_WIDTH_FIELDS = ("seq", "op_seq", "status")
+
+
+def out_of_range(signals):
+    """(field, msg, sig, v, fits_bits) just outside each signal's range."""
     cases = []
-    for field, (msg, sig) in cmcan.COMMAND_SIGNALS.items():
+    for field, (msg, sig) in signals:
         lo, hi = raw_range(msg, sig)
-        sd = signal(msg, sig)
-        bits_lo = -(1 << (sd.length - 1)) if sd.is_signed else 0
-        bits_hi = (1 << (sd.length - (1 if sd.is_signed else 0))) - 1
-        if (lo, hi) == (bits_lo, bits_hi):
-            continue  # the range is the whole width: its cm_io.h field holds nothing outside it
+        bits_lo, bits_hi = bits_range(msg, sig)
+        if field in EXACT_WIDTH_FIELDS:
+            continue
         for v in (lo - 1, hi + 1):
             cases.append((field, msg, sig, v, bits_lo <= v <= bits_hi))
-    assert cases, "no command signal with a range narrower than its bits"
     return cases
 
 
-@pytest.mark.parametrize("field,msg,sig,v,fits_bits", cmd_out_of_range_cases())
+def tampered(frames, order, msg, sig, v, seq):
+    """frames with msg's signal sig set to v by a sender that ignores the DBC
+    range (the raw value fits the bits, not the range)."""
+    idx = order.index(msg)
+    bad = dict(cmcan.decode(*frames[idx]))
+    bad[sig] = v
+    frames[idx] = cmcan.encode(msg, bad, 0, seq=seq, strict=False)
+    return idx
+
+
+@pytest.mark.parametrize("field,msg,sig,v,fits_bits", out_of_range(cmcan.COMMAND_SIGNALS.items()))
 def test_cmd_out_of_range_refused_both_sides(codec, field, msg, sig, v, fits_bits):
     cmd = dict(CMD_DEFAULT, **{field: v})
     rej = [0] * 6
@@ -190,30 +211,14 @@ def test_cmd_out_of_range_refused_both_sides(codec, field, msg, sig, v, fits_bit
     with pytest.raises(Exception):
         cmcan.ctrl_tick_frames(cmcan.Tx(), cmd, rej)  # cantools strict encoding
     if fits_bits:
-        # A controller that ignores the DBC range: the ship's C receiver
-        # rejects the frame and delivers no command.
-        good = cmcan.ctrl_tick_frames(cmcan.Tx(), CMD_DEFAULT, rej)
-        idx = cmcan.CTRL_ORDER.index(msg)
-        bad = dict(cmcan.decode(*good[idx]))
-        bad[sig] = v
-        good[idx] = cmcan.encode(msg, bad, 0, seq=CMD_DEFAULT["seq"], strict=False)
-        assert codec.ask("UC " + fmt(good)) == ["REJ", "range", str(idx)]
+        # The ship's C receiver rejects the frame and delivers no command.
+        frames = cmcan.ctrl_tick_frames(cmcan.Tx(), CMD_DEFAULT, rej)
+        idx = tampered(frames, cmcan.CTRL_ORDER, msg, sig, v, CMD_DEFAULT["seq"])
+        assert codec.ask("UC " + fmt(frames)) == ["REJ", "range", str(idx)]
 
 
-def out_of_range_cases():
-    cases = []
-    for field, (msg, sig) in list(cmcan.SENSOR_SIGNALS.items()) + list(cmcan.OPERATOR_SIGNALS.items()):
-        lo, hi = raw_range(msg, sig)
-        sd = signal(msg, sig)
-        if sd.length == 32:
-            continue  # a uint32_t field cannot hold a value outside its signal
-        width_hi = (1 << (sd.length - (1 if sd.is_signed else 0))) - 1
-        for v in (lo - 1, hi + 1):
-            cases.append((field, msg, sig, v, v <= width_hi and v >= (-(width_hi + 1) if sd.is_signed else 0)))
-    return cases
-
-
-@pytest.mark.parametrize("field,msg,sig,v,fits_field", out_of_range_cases())
+@pytest.mark.parametrize("field,msg,sig,v,fits_field",
+                         out_of_range(list(cmcan.SENSOR_SIGNALS.items()) + list(cmcan.OPERATOR_SIGNALS.items())))
 def test_out_of_range_refused_both_sides(codec, field, msg, sig, v, fits_field):
     s, op = dict(SENSOR_DEFAULT), dict(OP_DEFAULT)
     (s if field in s else op)[field] = v
@@ -221,14 +226,10 @@ def test_out_of_range_refused_both_sides(codec, field, msg, sig, v, fits_field):
     with pytest.raises(Exception):
         cmcan.sim_tick_frames(cmcan.Tx(), s, op)  # cantools strict encoding
     if fits_field:
-        # A sender that ignores the DBC range: the raw value fits the bits but
-        # not the range; the C receiver rejects the frame and delivers no tick.
-        good = cmcan.sim_tick_frames(cmcan.Tx(), SENSOR_DEFAULT, OP_DEFAULT)
-        idx = cmcan.SIM_ORDER.index(msg)
-        bad = dict(cmcan.decode(*good[idx]))
-        bad[sig] = v
-        good[idx] = cmcan.encode(msg, bad, 0, seq=0, strict=False)
-        assert codec.ask("US " + fmt(good)) == ["REJ", "range", str(idx)]
+        # The C receiver rejects the frame and delivers no tick.
+        frames = cmcan.sim_tick_frames(cmcan.Tx(), SENSOR_DEFAULT, OP_DEFAULT)
+        idx = tampered(frames, cmcan.SIM_ORDER, msg, sig, v, 0)
+        assert codec.ask("US " + fmt(frames)) == ["REJ", "range", str(idx)]
 
 
 def test_corruptions_rejected_by_c(codec):

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cablemgr/cm_io.h"
+#include "cablemgr/cm_signals.h"
 
 static inline cm_sensor_t test_sensor_sample(uint32_t seq, int32_t tension_cn)
 {
@@ -22,16 +23,22 @@ static inline cm_sensor_t test_sensor_sample(uint32_t seq, int32_t tension_cn)
     return s;
 }
 
-/* Field by field: padding bytes carry no meaning. */
+/* Field by field over the signal table's rows (cm_signals.h): padding bytes
+ * carry no meaning, and a field the table gains is compared too. */
+#define TEST_IO_FIELD_EQ(k, f, ...) assert_int_equal(a->f, b->f);
 static inline void test_assert_cmd_equal(const cm_command_t *a, const cm_command_t *b)
 {
-    assert_int_equal(a->seq, b->seq);
-    assert_int_equal(a->payout_rate_cmd_umps, b->payout_rate_cmd_umps);
-    assert_int_equal(a->vehicle_speed_cmd_umps, b->vehicle_speed_cmd_umps);
-    assert_int_equal(a->mode, b->mode);
-    assert_int_equal(a->status, b->status);
-    assert_int_equal(a->scope_goal_mm, b->scope_goal_mm);
-    assert_int_equal(a->tension_goal_cn, b->tension_goal_cn);
+    CM_COMMAND_SIGNALS(TEST_IO_FIELD_EQ)
+}
+
+static inline void test_assert_sensor_equal(const cm_sensor_t *a, const cm_sensor_t *b)
+{
+    CM_SENSOR_SIGNALS(TEST_IO_FIELD_EQ)
+}
+
+static inline void test_assert_op_equal(const cm_operator_t *a, const cm_operator_t *b)
+{
+    CM_OPERATOR_SIGNALS(TEST_IO_FIELD_EQ)
 }
 
 #endif
