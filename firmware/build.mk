@@ -1,5 +1,6 @@
-# firmware: the controller core (C99 freestanding, integer only), its host
-# configuration library, and the Cortex-M images (make arm).
+# firmware: the controller core (C99 freestanding, integer only) and the
+# Cortex-M images (make arm). The host port (port/host/build.mk) and the
+# shared host library (port/hostlib/build.mk) have fragments of their own.
 
 # The CAN pack/unpack, generated from the DBC by cantools at build time
 # (never committed; tools/gen_can_codec.py says why it post-processes).
@@ -18,10 +19,12 @@ FW_CORE_SRCS := $(sort $(wildcard firmware/src/*.c firmware/src/*/*.c)) $(CAN_GE
 FW_CORE_STD := -std=c99 -ffreestanding -Wpedantic -Wshadow -Wstrict-prototypes
 $(call static_lib,cablemgr,$(FW_CORE_SRCS))
 # -mgeneral-regs-only: a float or double anywhere in the core fails the host build too
-$(call objs,rel,$(FW_CORE_SRCS)) $(call objs,san,$(FW_CORE_SRCS)): CSTD := $(FW_CORE_STD) -mgeneral-regs-only -I$(CAN_GEN_DIR)
-
-# Host-only configuration (libinih): users link `cablemgr_host cablemgr` and -linih.
-FW_HOST_SRCS := firmware/port/host/cm_config.c
-$(call static_lib,cablemgr_host,$(FW_HOST_SRCS))
+$(call objs,rel,$(FW_CORE_SRCS)) $(call objs,san,$(FW_CORE_SRCS)): CSTD := $(FW_CORE_STD) -mgeneral-regs-only
+# The core sees its own public headers only, on the host as on the target,
+# and the generated CAN code's header (the generated source finds it in its
+# own folder).
+CAN_GEN_INC := -I$(CAN_GEN_DIR)
+$(call area_includes,firmware/src,$(FW_INC) $(CAN_GEN_INC))
+$(call area_includes,$(CAN_GEN_DIR),$(FW_INC))
 
 include firmware/port/cortex-m/arm.mk

@@ -15,7 +15,7 @@
 
 #include "cablesim/scenario_ctrl.h"
 #include "cablesim/sys_parts.h"
-#include "cm_config.h"
+#include "cmhost/cm_config.h"
 
 /* The options' bounds: the signals' ranges (cm_signals.h). */
 #define DEPTH_MIN_M CM_SIG_MIN_SI(CM_SIG_VEHICLE_DEPTH_CM)
