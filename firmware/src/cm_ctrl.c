@@ -6,11 +6,12 @@
 
 /* The goals keep two more digits than the fields (LSB 1e-5 m, 1e-4 N) in
  * int32: the signal table's ranges (cm_signals.h) must leave room for them. */
-typedef char cm_goal_digits_fit_int32[(CM_SCOPE_MAX_MM <= INT32_MAX / 100 && CM_TENSION_MAX_CN <= INT32_MAX / 100 &&
-                                       CM_SIG_MAX(CM_SIG_OP_SCOPE_GOAL_MM) <= INT32_MAX / 100 &&
-                                       CM_SIG_MAX(CM_SIG_OP_TENSION_GOAL_CN) <= INT32_MAX / 100)
-                                          ? 1
-                                          : -1];
+typedef char
+    cm_goal_digits_fit_int32[(CM_SCOPE_MAX_MM <= INT32_MAX / 100 && CM_TENSION_MAX_CN <= INT32_MAX / 100 &&
+                              CM_SIG_MAX(CM_SIG_OP_SCOPE_GOAL_MM) <= INT32_MAX / 100 &&
+                              CM_SIG_MAX(CM_SIG_OP_TENSION_GOAL_CN) <= INT32_MAX / 100)
+                                 ? 1
+                                 : -1];
 
 int cm_init(cm_ctrl_t *c, const cm_params_t *p)
 {
@@ -64,7 +65,8 @@ static int op_valid(const cm_params_t *p, const cm_operator_t *op)
     if (op->override_tension &&
         (op->tension_goal_cn < 1 || op->tension_goal_cn >= p->render_cn - p->render_hyst_cn))
         return 0;
-    if (op->manual_payout_umps < CM_MANUAL_PAYOUT_MIN_UMPS || op->manual_payout_umps > CM_MANUAL_PAYOUT_MAX_UMPS)
+    if (op->manual_payout_umps < CM_MANUAL_PAYOUT_MIN_UMPS ||
+        op->manual_payout_umps > CM_MANUAL_PAYOUT_MAX_UMPS)
         return 0;
     return 1;
 }
@@ -247,9 +249,11 @@ static void supervise(cm_ctrl_t *c, const cm_sensor_t *s, period_t *t)
     const cm_params_t *p = c->p;
     t->tension_ok = (uint8_t)supervise_tension(c, s);
     t->scope_ok = (uint8_t)supervise_scope(c, s, t->reset);
-    t->aux_ok = (uint8_t)(s->ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS && s->ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS &&
-                s->vehicle_depth_cm >= CM_DEPTH_MIN_CM && s->vehicle_depth_cm <= CM_DEPTH_MAX_CM &&
-                s->lateral_offset_dm >= CM_LATERAL_MIN_DM && s->lateral_offset_dm <= CM_LATERAL_MAX_DM);
+    t->aux_ok =
+        (uint8_t)(s->ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS &&
+                  s->ship_speed_mmps <= CM_SHIP_SPEED_MAX_MMPS && s->vehicle_depth_cm >= CM_DEPTH_MIN_CM &&
+                  s->vehicle_depth_cm <= CM_DEPTH_MAX_CM && s->lateral_offset_dm >= CM_LATERAL_MIN_DM &&
+                  s->lateral_offset_dm <= CM_LATERAL_MAX_DM);
     if (t->aux_ok)
         c->ship_mmps = s->ship_speed_mmps;
     else
@@ -269,7 +273,8 @@ static void supervise(cm_ctrl_t *c, const cm_sensor_t *s, period_t *t)
 static void goals(cm_ctrl_t *c, const cm_sensor_t *s, period_t *t)
 {
     if (t->aux_ok) {
-        cm_goal_t g = cm_goal_lookup(&c->p->goal, s->ship_speed_mmps, s->vehicle_depth_cm, s->lateral_offset_dm);
+        cm_goal_t g =
+            cm_goal_lookup(&c->p->goal, s->ship_speed_mmps, s->vehicle_depth_cm, s->lateral_offset_dm);
         c->scope_goal_10um = g.scope_10um;
         c->tension_goal_100un = g.tension_100un;
         if (g.clamped)

@@ -77,7 +77,8 @@ const char *cm_strerror(int err)
     case CM_E_SCOPE_MAX:
         return "scope_max_mm out of range 1.." CM_SIG_MAX_STR(CM_SIG_SCOPE_MM);
     case CM_E_SCOPE_JUMP:
-        return "scope_jump_max_mm below one period of winch travel + 1 mm, or above " CM_SIG_MAX_STR(CM_SIG_SCOPE_MM);
+        return "scope_jump_max_mm below one period of winch travel + 1 mm, or above " CM_SIG_MAX_STR(
+            CM_SIG_SCOPE_MM);
     case CM_E_STALE:
         return "stale_periods out of range 1..1000";
     case CM_E_CLEAR:
@@ -87,11 +88,14 @@ const char *cm_strerror(int err)
     case CM_E_GOAL_COUNT:
         return "goal table value count differs from the grid size";
     case CM_E_GOAL_SPEED:
-        return "goal table speed axis not strictly increasing or out of " CM_SIG_RANGE_STR(CM_SIG_SHIP_SPEED_MMPS) " mm/s";
+        return "goal table speed axis not strictly increasing or out of " CM_SIG_RANGE_STR(
+            CM_SIG_SHIP_SPEED_MMPS) " mm/s";
     case CM_E_GOAL_DEPTH:
-        return "goal table depth axis not strictly increasing or out of " CM_SIG_RANGE_STR(CM_SIG_VEHICLE_DEPTH_CM) " cm";
+        return "goal table depth axis not strictly increasing or out of " CM_SIG_RANGE_STR(
+            CM_SIG_VEHICLE_DEPTH_CM) " cm";
     case CM_E_GOAL_LATERAL:
-        return "goal table lateral axis not strictly increasing or out of " CM_SIG_RANGE_STR(CM_SIG_LATERAL_OFFSET_DM) " dm";
+        return "goal table lateral axis not strictly increasing or out of " CM_SIG_RANGE_STR(
+            CM_SIG_LATERAL_OFFSET_DM) " dm";
     case CM_E_GOAL_SCOPE:
         return "goal table scope value outside scope_min..scope_max";
     case CM_E_GOAL_TENSION:

@@ -438,8 +438,8 @@ int cs_envelope_main(int argc, char **argv)
                 return bad("--speeds '%s' is not a strictly increasing list of speeds in m/s", v);
         } else if (!strcmp(a, "--depths")) {
             if (parse_list(v, depths, 16, &nd) || depths[0] < DEPTH_MIN_M || depths[nd - 1] > DEPTH_MAX_M)
-                return bad("--depths '%s' is not a strictly increasing list of depths in m in [%.9g, %.9g]", v,
-                           DEPTH_MIN_M, DEPTH_MAX_M);
+                return bad("--depths '%s' is not a strictly increasing list of depths in m in [%.9g, %.9g]",
+                           v, DEPTH_MIN_M, DEPTH_MAX_M);
         } else if (!strcmp(a, "--tension")) {
             if (parse_num(v, &x) || !(x > 0 && x <= TENSION_MAX_N))
                 return bad("--tension '%s' is not a tension in N in (0, %.9g]", v, TENSION_MAX_N);

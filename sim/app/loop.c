@@ -37,7 +37,8 @@ static void apply_event(const cs_op_event_t *ev, cm_operator_t *op, double *ship
     if (ev->have & CS_OP_SCOPE_GOAL) {
         op->override_scope = (uint8_t)ev->scope_override;
         if (ev->scope_override)
-            CS_QUANTIZE(ev->scope_goal_m, CM_SIG_OP_SCOPE_GOAL_MM, &op->scope_goal_mm); /* range checked at parse */
+            CS_QUANTIZE(ev->scope_goal_m, CM_SIG_OP_SCOPE_GOAL_MM,
+                        &op->scope_goal_mm); /* range checked at parse */
     }
     if (ev->have & CS_OP_TENSION_GOAL) {
         op->override_tension = (uint8_t)ev->tension_override;

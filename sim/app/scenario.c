@@ -73,8 +73,8 @@ static const key_spec_t KEYS[] = {
     {"ship", "speed_time_constant_s", K_DOUBLE, SC(model.ship.speed_time_constant_s), 0, 1e4, OPEN, OPT},
     {"ship", "tow_point_m", K_VEC3, SC(model.ship.tow_point_m), -1e3, 1e3, CLOSED, OPT},
     /* symmetric inside the ship speed sensor's range (cm_signals.h) */
-    {"ship", "speed_cmd_mps", K_DOUBLE, SC(ship_speed_cmd_mps), -SHIP_SPEED_MAX_MPS, SHIP_SPEED_MAX_MPS, CLOSED,
-     REQ},
+    {"ship", "speed_cmd_mps", K_DOUBLE, SC(ship_speed_cmd_mps), -SHIP_SPEED_MAX_MPS, SHIP_SPEED_MAX_MPS,
+     CLOSED, REQ},
 
     {"uuv", "mass_kg", K_DOUBLE, SC(model.uuv.mass_kg), 0, 1e6, OPEN, OPT},
     {"uuv", "added_mass_kg", K_DOUBLE, SC(model.uuv.added_mass_kg), 0, 1e6, CLOSED, OPT},
@@ -97,8 +97,8 @@ static const key_spec_t KEYS[] = {
     {"uuv", "depth_cmd_m", K_DOUBLE, SC(vehicle_depth_cmd_m), CM_SIG_MIN_SI(CM_SIG_VEHICLE_DEPTH_CM),
      CM_SIG_MAX_SI(CM_SIG_VEHICLE_DEPTH_CM), CLOSED, REQ},
 
-    {"winch", "max_rate_mps", K_DOUBLE, SC(model.winch.max_rate_mps), 0, CM_SIG_MAX_SI(CM_SIG_PAYOUT_RATE_CMD_UMPS),
-     OPEN, OPT},
+    {"winch", "max_rate_mps", K_DOUBLE, SC(model.winch.max_rate_mps), 0,
+     CM_SIG_MAX_SI(CM_SIG_PAYOUT_RATE_CMD_UMPS), OPEN, OPT},
     {"winch", "max_accel_mps2", K_DOUBLE, SC(model.winch.max_accel_mps2), 0, 100, OPEN, OPT},
     {"winch", "time_constant_s", K_DOUBLE, SC(model.winch.time_constant_s), 0, 100, CLOSED, OPT},
 
@@ -443,7 +443,7 @@ static const char *const MODE_WORDS[] = {"off", "auto", "manual", "estop", NULL}
 #define EV(f) offsetof(cs_op_event_t, f)
 static const cmd_spec_t COMMANDS[] = {
     {"mode", CMD_WORD, 0, 0, CS_OP_MODE, EV(mode), 0, MODE_WORDS},
-    /* the signals' ranges (cm_signals.h) */
+/* the signals' ranges (cm_signals.h) */
 #define SIG_LO_HI(row) CM_SIG_MIN_SI(row), CM_SIG_MAX_SI(row)
     {"scope_goal_m", CMD_GOAL, SIG_LO_HI(CM_SIG_OP_SCOPE_GOAL_MM), CS_OP_SCOPE_GOAL, EV(scope_goal_m),
      EV(scope_override), NULL},
@@ -452,10 +452,10 @@ static const cmd_spec_t COMMANDS[] = {
     {"manual_payout_mps", CMD_NUMBER, SIG_LO_HI(CM_SIG_MANUAL_PAYOUT_UMPS), CS_OP_MANUAL_RATE,
      EV(manual_payout_mps), 0, NULL},
     {"fault_reset", CMD_ONCE, 0, 0, CS_OP_FAULT_RESET, EV(fault_reset), 0, NULL},
-    {"ship_speed_mps", CMD_NUMBER, -SHIP_SPEED_MAX_MPS, SHIP_SPEED_MAX_MPS, CS_OP_SHIP_SPEED, EV(ship_speed_mps),
-     0, NULL},
-    {"vehicle_depth_m", CMD_NUMBER, SIG_LO_HI(CM_SIG_VEHICLE_DEPTH_CM), CS_OP_VEHICLE_DEPTH, EV(vehicle_depth_m), 0,
-     NULL},
+    {"ship_speed_mps", CMD_NUMBER, -SHIP_SPEED_MAX_MPS, SHIP_SPEED_MAX_MPS, CS_OP_SHIP_SPEED,
+     EV(ship_speed_mps), 0, NULL},
+    {"vehicle_depth_m", CMD_NUMBER, SIG_LO_HI(CM_SIG_VEHICLE_DEPTH_CM), CS_OP_VEHICLE_DEPTH,
+     EV(vehicle_depth_m), 0, NULL},
 #undef SIG_LO_HI
 };
 #define N_COMMANDS (sizeof COMMANDS / sizeof COMMANDS[0])

@@ -71,7 +71,7 @@ static void test_bits_sign_extension(void **state)
 {
     uint8_t d[8] = {0};
     (void)state;
-    cm_can_put_bits(d, 40, 24, (uint32_t)-(INT32_C(1) << 23));
+    cm_can_put_bits(d, 40, 24, (uint32_t) - (INT32_C(1) << 23));
     assert_int_equal(cm_can_get_sbits(d, 40, 24), -(INT32_C(1) << 23));
     cm_can_put_bits(d, 40, 24, (uint32_t)-1);
     assert_int_equal(cm_can_get_sbits(d, 40, 24), -1);
@@ -88,7 +88,8 @@ static void test_sim_round_trip_edges(void **state)
     cm_can_frame_t f[CM_CAN_SIM_FRAMES];
     cm_sensor_t s_in = sensor_max(0xFFFFFFFFu), s_out;
     cm_operator_t op_in = op_edge(), op_out;
-    cm_sensor_t s_min = {0, 0, 0, 0, 0, CM_SIG_MIN(CM_SIG_SHIP_SPEED_MMPS), 0, CM_SIG_MAX(CM_SIG_LATERAL_OFFSET_DM)};
+    cm_sensor_t s_min = {
+        0, 0, 0, 0, 0, CM_SIG_MIN(CM_SIG_SHIP_SPEED_MMPS), 0, CM_SIG_MAX(CM_SIG_LATERAL_OFFSET_DM)};
     cm_operator_t op_min = {0, 0, 0, 0, 0, 0, 0, CM_SIG_MAX(CM_SIG_MANUAL_PAYOUT_UMPS)};
     (void)state;
     cm_can_tx_init(&tx);
@@ -114,8 +115,13 @@ static void test_ctrl_round_trip_and_heartbeat(void **state)
     cm_can_tx_t tx;
     cm_can_sim_rx_t rx;
     cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
-    cm_command_t in = {70000u,         CM_SIG_MIN(CM_SIG_PAYOUT_RATE_CMD_UMPS), CM_SIG_MAX(CM_SIG_VEHICLE_SPEED_CMD_UMPS),
-                       CM_MODE_MANUAL, 0xFFFF, CM_SIG_MAX(CM_SIG_CMD_SCOPE_GOAL_MM), 0};
+    cm_command_t in = {70000u,
+                       CM_SIG_MIN(CM_SIG_PAYOUT_RATE_CMD_UMPS),
+                       CM_SIG_MAX(CM_SIG_VEHICLE_SPEED_CMD_UMPS),
+                       CM_MODE_MANUAL,
+                       0xFFFF,
+                       CM_SIG_MAX(CM_SIG_CMD_SCOPE_GOAL_MM),
+                       0};
     cm_command_t out;
     uint32_t rej[CM_CAN_REJ_KINDS] = {0, 1, 254, 255, 256, 100000};
     (void)state;

@@ -136,7 +136,6 @@ static void every_signal_where_the_dbc_puts_it(void **state)
     assert_true(checked >= 52);
 }
 
-
 /* The signal table's rows as data. */
 typedef struct {
     const char *row, *snake, *unit;

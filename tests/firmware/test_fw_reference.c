@@ -204,7 +204,8 @@ static uint16_t ref_step(ref_t *r, const cm_sensor_t *s, const cm_operator_t *op
         r->scope_bad = 0;
     int s_ok = !r->scope_bad;
     /* operating point */
-    int aux = in_sig(s->ship_speed_mmps, CM_SIG_SHIP_SPEED_MMPS) && in_sig(s->vehicle_depth_cm, CM_SIG_VEHICLE_DEPTH_CM) &&
+    int aux = in_sig(s->ship_speed_mmps, CM_SIG_SHIP_SPEED_MMPS) &&
+              in_sig(s->vehicle_depth_cm, CM_SIG_VEHICLE_DEPTH_CM) &&
               in_sig(s->lateral_offset_dm, CM_SIG_LATERAL_OFFSET_DM);
     if (aux) {
         int cl;

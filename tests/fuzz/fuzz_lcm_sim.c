@@ -47,7 +47,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                        m2.status == m.status && m2.scope_goal_mm == m.scope_goal_mm &&
                        m2.tension_goal_cn == m.tension_goal_cn,
                    "an accepted command_t does not map back to itself");
-        FUZZ_CHECK(c.payout_rate_cmd_umps >= CM_PAYOUT_RATE_MIN_UMPS && c.payout_rate_cmd_umps <= CM_PAYOUT_RATE_MAX_UMPS,
+        FUZZ_CHECK(c.payout_rate_cmd_umps >= CM_PAYOUT_RATE_MIN_UMPS &&
+                       c.payout_rate_cmd_umps <= CM_PAYOUT_RATE_MAX_UMPS,
                    "payout %d accepted", c.payout_rate_cmd_umps);
         FUZZ_CHECK(c.vehicle_speed_cmd_umps >= CM_VEHICLE_SPEED_MIN_UMPS &&
                        c.vehicle_speed_cmd_umps <= CM_VEHICLE_SPEED_MAX_UMPS,

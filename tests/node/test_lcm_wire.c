@@ -44,7 +44,8 @@ static void test_sensor_round_trip_at_range_ends(void **state)
                             .fault_reset = (uint8_t)end,
                             .scope_goal_mm = end ? CM_SCOPE_MAX_MM : 0,
                             .tension_goal_cn = end ? CM_TENSION_MAX_CN : 0,
-                            .manual_payout_umps = end ? CM_MANUAL_PAYOUT_MAX_UMPS : CM_MANUAL_PAYOUT_MIN_UMPS};
+                            .manual_payout_umps =
+                                end ? CM_MANUAL_PAYOUT_MAX_UMPS : CM_MANUAL_PAYOUT_MIN_UMPS};
         cablemgr_sensor_t m, back;
         cm_lcm_sensor_to_msg(UINT64_MAX - (uint64_t)end, end ? UINT32_MAX : 0u, &s, &op, &m);
         wire_sensor(&m, &back);

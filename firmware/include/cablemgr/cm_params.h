@@ -22,17 +22,18 @@
  * n_lateral = 1 makes the table independent of the lateral offset. Axes use the
  * sensor LSBs of cm_io.h so lookups need no conversion. */
 typedef struct {
-    uint8_t n_speed;                      /* 1..CM_GOAL_MAX_AXIS */
-    uint8_t n_depth;                      /* 1..CM_GOAL_MAX_AXIS */
-    uint8_t n_lateral;                    /* 1..CM_GOAL_MAX_LATERAL */
-    uint8_t n_scope;                      /* values given, must be the grid size */
-    uint8_t n_tension;                    /* values given, must be the grid size */
-    int32_t speed_mmps[CM_GOAL_MAX_AXIS]; /* ship speed, LSB 1 mm/s, its signal's range, strictly increasing */
-    int32_t depth_cm[CM_GOAL_MAX_AXIS];   /* vehicle depth, LSB 0.01 m, its signal's range, strictly increasing */
+    uint8_t n_speed;   /* 1..CM_GOAL_MAX_AXIS */
+    uint8_t n_depth;   /* 1..CM_GOAL_MAX_AXIS */
+    uint8_t n_lateral; /* 1..CM_GOAL_MAX_LATERAL */
+    uint8_t n_scope;   /* values given, must be the grid size */
+    uint8_t n_tension; /* values given, must be the grid size */
     int32_t
-        lateral_dm[CM_GOAL_MAX_LATERAL];  /* lateral offset, LSB 0.1 m, its signal's range, increasing */
-    int32_t scope_mm[CM_GOAL_MAX_POINTS]; /* L_c, LSB 1 mm, scope_min_mm..scope_max_mm */
-    int32_t tension_cn[CM_GOAL_MAX_POINTS]; /* T_c, LSB 0.01 N, 1..render_cn - render_hyst_cn - 1 */
+        speed_mmps[CM_GOAL_MAX_AXIS]; /* ship speed, LSB 1 mm/s, its signal's range, strictly increasing */
+    int32_t
+        depth_cm[CM_GOAL_MAX_AXIS]; /* vehicle depth, LSB 0.01 m, its signal's range, strictly increasing */
+    int32_t lateral_dm[CM_GOAL_MAX_LATERAL]; /* lateral offset, LSB 0.1 m, its signal's range, increasing */
+    int32_t scope_mm[CM_GOAL_MAX_POINTS];    /* L_c, LSB 1 mm, scope_min_mm..scope_max_mm */
+    int32_t tension_cn[CM_GOAL_MAX_POINTS];  /* T_c, LSB 0.01 N, 1..render_cn - render_hyst_cn - 1 */
 } cm_goal_table_t;
 
 typedef struct {

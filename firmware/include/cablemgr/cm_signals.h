@@ -100,7 +100,9 @@
  * rounded division of exact integers, so 1/1000 is the double 0.001 and
  * 8388607 * 1/1000 is the double 8388.607, as the literals were. */
 #define CM_SIG_LSB_SI(...) ((double)CM_SIG_LSB_NUM(__VA_ARGS__) / CM_SIG_LSB_DEN(__VA_ARGS__))
-#define CM_SIG_MIN_SI(...) ((double)CM_SIG_MIN(__VA_ARGS__) * CM_SIG_LSB_NUM(__VA_ARGS__) / CM_SIG_LSB_DEN(__VA_ARGS__))
-#define CM_SIG_MAX_SI(...) ((double)CM_SIG_MAX(__VA_ARGS__) * CM_SIG_LSB_NUM(__VA_ARGS__) / CM_SIG_LSB_DEN(__VA_ARGS__))
+#define CM_SIG_MIN_SI(...)                                                                                   \
+    ((double)CM_SIG_MIN(__VA_ARGS__) * CM_SIG_LSB_NUM(__VA_ARGS__) / CM_SIG_LSB_DEN(__VA_ARGS__))
+#define CM_SIG_MAX_SI(...)                                                                                   \
+    ((double)CM_SIG_MAX(__VA_ARGS__) * CM_SIG_LSB_NUM(__VA_ARGS__) / CM_SIG_LSB_DEN(__VA_ARGS__))
 
 #endif

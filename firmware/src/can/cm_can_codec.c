@@ -15,20 +15,22 @@
 #define NO_SEQLO 0xFFu
 
 /* cm_can.h's identifiers are the DBC's (a renamed message fails to compile). */
-typedef char cm_can_ids_are_the_dbcs
-    [(CM_CAN_ID_SYNC == CM_DBC_SYNC_FRAME_ID && CM_CAN_ID_SENSOR_TENSION == CM_DBC_SENSOR_TENSION_FRAME_ID &&
-      CM_CAN_ID_SENSOR_WINCH == CM_DBC_SENSOR_WINCH_FRAME_ID &&
-      CM_CAN_ID_SENSOR_VEHICLE == CM_DBC_SENSOR_VEHICLE_FRAME_ID &&
-      CM_CAN_ID_OPERATOR_MODE == CM_DBC_OPERATOR_MODE_FRAME_ID &&
-      CM_CAN_ID_OPERATOR_GOALS == CM_DBC_OPERATOR_GOALS_FRAME_ID &&
-      CM_CAN_ID_OPERATOR_MANUAL == CM_DBC_OPERATOR_MANUAL_FRAME_ID &&
-      CM_CAN_ID_SIM_PARAMS == CM_DBC_SIM_PARAMS_FRAME_ID &&
-      CM_CAN_ID_WINCH_VEHICLE_CMD == CM_DBC_WINCH_VEHICLE_CMD_FRAME_ID &&
-      CM_CAN_ID_GOALS_IN_FORCE == CM_DBC_GOALS_IN_FORCE_FRAME_ID && CM_CAN_ID_IDENTITY == CM_DBC_IDENTITY_FRAME_ID &&
-      CM_CAN_ID_NODE_PARAMS == CM_DBC_NODE_PARAMS_FRAME_ID && CM_CAN_ID_STATUS == CM_DBC_STATUS_FRAME_ID &&
-      CM_CAN_ID_HEARTBEAT == CM_DBC_HEARTBEAT_FRAME_ID)
-         ? 1
-         : -1];
+typedef char cm_can_ids_are_the_dbcs[(CM_CAN_ID_SYNC == CM_DBC_SYNC_FRAME_ID &&
+                                      CM_CAN_ID_SENSOR_TENSION == CM_DBC_SENSOR_TENSION_FRAME_ID &&
+                                      CM_CAN_ID_SENSOR_WINCH == CM_DBC_SENSOR_WINCH_FRAME_ID &&
+                                      CM_CAN_ID_SENSOR_VEHICLE == CM_DBC_SENSOR_VEHICLE_FRAME_ID &&
+                                      CM_CAN_ID_OPERATOR_MODE == CM_DBC_OPERATOR_MODE_FRAME_ID &&
+                                      CM_CAN_ID_OPERATOR_GOALS == CM_DBC_OPERATOR_GOALS_FRAME_ID &&
+                                      CM_CAN_ID_OPERATOR_MANUAL == CM_DBC_OPERATOR_MANUAL_FRAME_ID &&
+                                      CM_CAN_ID_SIM_PARAMS == CM_DBC_SIM_PARAMS_FRAME_ID &&
+                                      CM_CAN_ID_WINCH_VEHICLE_CMD == CM_DBC_WINCH_VEHICLE_CMD_FRAME_ID &&
+                                      CM_CAN_ID_GOALS_IN_FORCE == CM_DBC_GOALS_IN_FORCE_FRAME_ID &&
+                                      CM_CAN_ID_IDENTITY == CM_DBC_IDENTITY_FRAME_ID &&
+                                      CM_CAN_ID_NODE_PARAMS == CM_DBC_NODE_PARAMS_FRAME_ID &&
+                                      CM_CAN_ID_STATUS == CM_DBC_STATUS_FRAME_ID &&
+                                      CM_CAN_ID_HEARTBEAT == CM_DBC_HEARTBEAT_FRAME_ID)
+                                         ? 1
+                                         : -1];
 
 /* int64 parameters: one check serves every field width (and no comparison
  * of an unsigned field with 0 is written out). */
@@ -430,8 +432,7 @@ int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cm
     ctrl_to_msgs(&rx->cmd, 0, &rx->held_ident, no_rej, &m);
     unpack(f->id, f->data, &m);
     ctrl_from_msgs(&m, &tc, &watchdog, &tid, rej);
-    if (cm_can_command_check(&tc, 0) != 0 || pack(f->id, &m, again) != 0 ||
-        !same_payload(f->data, again)) {
+    if (cm_can_command_check(&tc, 0) != 0 || pack(f->id, &m, again) != 0 || !same_payload(f->data, again)) {
         return reject(rx->rejects, CM_CAN_REJ_RANGE, reason);
     }
     switch (idx) {

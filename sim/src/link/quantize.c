@@ -46,7 +46,8 @@ int cs_quantize_sensor(const cs_system_obs_t *obs, uint32_t seq, cm_sensor_t *s,
     }
     if (FIELD("scope", obs->scope_m, CM_SIG_SCOPE_MM, &s->scope_mm, err, err_len) ||
         FIELD("ship speed", obs->ship_speed_mps, CM_SIG_SHIP_SPEED_MMPS, &s->ship_speed_mmps, err, err_len) ||
-        FIELD("vehicle depth", -obs->uuv_pos_m[2], CM_SIG_VEHICLE_DEPTH_CM, &s->vehicle_depth_cm, err, err_len) ||
+        FIELD("vehicle depth", -obs->uuv_pos_m[2], CM_SIG_VEHICLE_DEPTH_CM, &s->vehicle_depth_cm, err,
+              err_len) ||
         FIELD("lateral offset", obs->uuv_pos_m[1] - obs->ship_pos_m[1], CM_SIG_LATERAL_OFFSET_DM,
               &s->lateral_offset_dm, err, err_len))
         return -1;
