@@ -12,6 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cablemgr/cm_signals.h"
 #include "cablesim/scenario.h"
 
 static const char *const BASE[] = {
@@ -332,8 +333,16 @@ static void test_commands(void **state)
     expect_error(line, "at", "fault_reset='2': only 1 is meaningful");
     assert_int_equal(load_variant(line, "at = 40 manual_payout_mps=fast", NULL), -1);
     expect_error(line, "at", "manual_payout_mps='fast' is not a number");
-    assert_int_equal(load_variant(line, "at = 40 vehicle_depth_m=700", NULL), -1);
-    expect_error(line, "at", "vehicle_depth_m=700 is out of range [0, 655.35]");
+    {
+        /* just above the depth sensor's range (cm_signals.h) */
+        const double top = CM_SIG_MAX_SI(CM_SIG_VEHICLE_DEPTH_CM);
+        char cmd[64], want[96];
+        snprintf(cmd, sizeof cmd, "at = 40 vehicle_depth_m=%.9g", top + 1);
+        snprintf(want, sizeof want, "vehicle_depth_m=%.9g is out of range [%.9g, %.9g]", top + 1,
+                 CM_SIG_MIN_SI(CM_SIG_VEHICLE_DEPTH_CM), top);
+        assert_int_equal(load_variant(line, cmd, NULL), -1);
+        expect_error(line, "at", want);
+    }
     assert_int_equal(load_variant(line, "at = 40 scope_goal_m=-1", NULL), -1);
     expect_error(line, "at", "out of range");
     assert_int_equal(load_variant(line, "at = 40", NULL), -1);
