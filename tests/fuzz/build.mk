@@ -36,7 +36,8 @@ FUZZ_LDLIBS_ini_scenario := -linih
 # ---- libFuzzer (clang): build/fuzz/bin/fuzz_NAME ---------------------------
 FUZZ_CC ?= clang
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
-FUZZ_CFLAGS := -g -O1 -MMD -MP -fno-omit-frame-pointer $(FUZZ_SAN) -fsanitize=fuzzer-no-link -Wall -Wextra $(FUZZ_INCLUDES)
+FUZZ_CFLAGS := -g -O1 -MMD -MP -fno-omit-frame-pointer $(FUZZ_SAN) -fsanitize=fuzzer-no-link -Wall -Wextra $(FUZZ_INCLUDES) \
+  $(CAN_GEN_INC)
 FUZZ_DIR := $(BUILD)/fuzz
 $(FUZZ_DIR)/obj/%.o: %.c | $(STAMP) gen-headers
 	@mkdir -p $(@D)

@@ -32,6 +32,18 @@ static uint8_t ref_crc8(const uint8_t *b, size_t n)
     return (uint8_t)(c ^ 0xFF);
 }
 
+/* Every field of a struct in its signal's raw range (the signal table,
+ * cm_signals.h): X over CM_SENSOR_SIGNALS / CM_OPERATOR_SIGNALS /
+ * CM_COMMAND_SIGNALS, the struct named <struct column>_p. The value goes
+ * through int64 so one check serves every field width. */
+static inline int64_t fuzz_i64(int64_t v)
+{
+    return v;
+}
+#define FUZZ_IN_SIGNAL_RANGE(k, f, m, s, n, d, u, lo, hi)                                                    \
+    FUZZ_CHECK(fuzz_i64(k##_p->f) >= (lo) && fuzz_i64(k##_p->f) <= (hi),                                     \
+               #k "." #f " %lld outside " #lo ".." #hi, (long long)k##_p->f);
+
 static int ref_crc_ok(const cm_can_frame_t *f)
 {
     uint8_t b[9] = {(uint8_t)(f->id & 0xFF), (uint8_t)(f->id >> 8)};

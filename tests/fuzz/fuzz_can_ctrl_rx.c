@@ -25,34 +25,10 @@ static void check_tick(const cm_sensor_t *s, const cm_operator_t *op, uint32_t d
     uint32_t seq = (uint32_t)sync->data[2] | (uint32_t)sync->data[3] << 8 | (uint32_t)sync->data[4] << 16 |
                    (uint32_t)sync->data[5] << 24;
     FUZZ_CHECK(s->seq == seq, "tick seq %u, Sync carries %u", s->seq, seq);
-    FUZZ_CHECK(s->tension_cn >= CM_SIG_MIN(CM_SIG_TENSION_CN) &&
-                   s->tension_cn <= CM_SIG_MAX(CM_SIG_TENSION_CN),
-               "tension %d", s->tension_cn);
-    FUZZ_CHECK(s->tension_valid <= 1 && s->tension_fresh <= 1, "flags %u %u", s->tension_valid,
-               s->tension_fresh);
-    FUZZ_CHECK(s->scope_mm >= CM_SIG_MIN(CM_SIG_SCOPE_MM) && s->scope_mm <= CM_SIG_MAX(CM_SIG_SCOPE_MM),
-               "scope %d", s->scope_mm);
-    FUZZ_CHECK(s->ship_speed_mmps >= CM_SIG_MIN(CM_SIG_SHIP_SPEED_MMPS) &&
-                   s->ship_speed_mmps <= CM_SIG_MAX(CM_SIG_SHIP_SPEED_MMPS),
-               "ship %d", s->ship_speed_mmps);
-    FUZZ_CHECK(s->vehicle_depth_cm >= CM_SIG_MIN(CM_SIG_VEHICLE_DEPTH_CM) &&
-                   s->vehicle_depth_cm <= CM_SIG_MAX(CM_SIG_VEHICLE_DEPTH_CM),
-               "depth %d", s->vehicle_depth_cm);
-    FUZZ_CHECK(s->lateral_offset_dm >= CM_SIG_MIN(CM_SIG_LATERAL_OFFSET_DM) &&
-                   s->lateral_offset_dm <= CM_SIG_MAX(CM_SIG_LATERAL_OFFSET_DM),
-               "lateral %d", s->lateral_offset_dm);
-    FUZZ_CHECK(op->mode_request <= CM_SIG_MAX(CM_SIG_MODE_REQUEST) && op->override_scope <= 1 &&
-                   op->override_tension <= 1 && op->fault_reset <= 1,
-               "operator mode %u flags", op->mode_request);
-    FUZZ_CHECK(op->scope_goal_mm >= CM_SIG_MIN(CM_SIG_OP_SCOPE_GOAL_MM) &&
-                   op->scope_goal_mm <= CM_SIG_MAX(CM_SIG_OP_SCOPE_GOAL_MM),
-               "scope goal %d", op->scope_goal_mm);
-    FUZZ_CHECK(op->tension_goal_cn >= CM_SIG_MIN(CM_SIG_OP_TENSION_GOAL_CN) &&
-                   op->tension_goal_cn <= CM_SIG_MAX(CM_SIG_OP_TENSION_GOAL_CN),
-               "tension goal %d", op->tension_goal_cn);
-    FUZZ_CHECK(op->manual_payout_umps >= CM_SIG_MIN(CM_SIG_MANUAL_PAYOUT_UMPS) &&
-                   op->manual_payout_umps <= CM_SIG_MAX(CM_SIG_MANUAL_PAYOUT_UMPS),
-               "manual %d", op->manual_payout_umps);
+    const cm_sensor_t *sensor_p = s;
+    const cm_operator_t *operator_p = op;
+    CM_SENSOR_SIGNALS(FUZZ_IN_SIGNAL_RANGE)
+    CM_OPERATOR_SIGNALS(FUZZ_IN_SIGNAL_RANGE)
     /* the values, packed again, are the accepted frames bit for bit */
     cm_can_tx_t tx;
     cm_can_tx_init(&tx);

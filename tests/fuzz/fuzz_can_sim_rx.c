@@ -24,19 +24,8 @@ static int index_of(uint16_t id)
 static void check_answer(const cm_command_t *c, const cm_can_ident_t *ident, int watchdog,
                          const cm_can_frame_t *status, const cm_can_frame_t held[N_DATA])
 {
-    FUZZ_CHECK(c->payout_rate_cmd_umps >= CM_SIG_MIN(CM_SIG_PAYOUT_RATE_CMD_UMPS) &&
-                   c->payout_rate_cmd_umps <= CM_SIG_MAX(CM_SIG_PAYOUT_RATE_CMD_UMPS),
-               "payout %d", c->payout_rate_cmd_umps);
-    FUZZ_CHECK(c->vehicle_speed_cmd_umps >= CM_SIG_MIN(CM_SIG_VEHICLE_SPEED_CMD_UMPS) &&
-                   c->vehicle_speed_cmd_umps <= CM_SIG_MAX(CM_SIG_VEHICLE_SPEED_CMD_UMPS),
-               "vehicle %d", c->vehicle_speed_cmd_umps);
-    FUZZ_CHECK(c->scope_goal_mm >= CM_SIG_MIN(CM_SIG_CMD_SCOPE_GOAL_MM) &&
-                   c->scope_goal_mm <= CM_SIG_MAX(CM_SIG_CMD_SCOPE_GOAL_MM),
-               "scope goal %d", c->scope_goal_mm);
-    FUZZ_CHECK(c->tension_goal_cn >= CM_SIG_MIN(CM_SIG_CMD_TENSION_GOAL_CN) &&
-                   c->tension_goal_cn <= CM_SIG_MAX(CM_SIG_CMD_TENSION_GOAL_CN),
-               "tension goal %d", c->tension_goal_cn);
-    FUZZ_CHECK(c->mode <= CM_SIG_MAX(CM_SIG_MODE), "mode %u", c->mode);
+    const cm_command_t *command_p = c;
+    CM_COMMAND_SIGNALS(FUZZ_IN_SIGNAL_RANGE)
     cm_can_tx_t tx;
     cm_can_tx_init(&tx);
     uint32_t rejects[CM_CAN_REJ_KINDS] = {0};
