@@ -173,20 +173,31 @@ static void test_encode_rejects_out_of_range(void **state)
     }
 }
 
-/* A good tick, then the frames of tick 1 with one of them tampered. */
-static void tick1(cm_can_ctrl_rx_t *rx, cm_can_tx_t *tx, cm_can_frame_t f[CM_CAN_SIM_FRAMES], cm_sensor_t *s1)
+/* A receiver that took a good tick, and the frames of tick 1 (sensor s1)
+ * for a test to tamper with. */
+typedef struct {
+    cm_can_ctrl_rx_t rx;
+    cm_can_tx_t tx;
+    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
+    cm_sensor_t s1, out;
+    cm_operator_t op, opo;
+} tick1_t;
+
+static void tick1(tick1_t *t)
 {
-    cm_sensor_t s0 = sensor_max(0), out;
-    cm_operator_t op = op_edge(), opo;
-    cm_can_tx_init(tx);
-    cm_can_ctrl_rx_init(rx);
-    assert_int_equal(cm_can_encode_sim(tx, &s0, &op, SIM_DIGEST, f), 0);
-    assert_int_equal(feed_ctrl(rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
-    *s1 = s0;
-    s1->seq = 1;
-    s1->tension_cn = 12345;
-    s1->scope_mm = 487680;
-    assert_int_equal(cm_can_encode_sim(tx, s1, &op, SIM_DIGEST, f), 0);
+    cm_sensor_t s0 = sensor_max(0);
+    memset(t, 0, sizeof *t);
+    t->op = op_edge();
+    cm_can_tx_init(&t->tx);
+    cm_can_ctrl_rx_init(&t->rx);
+    assert_int_equal(cm_can_encode_sim(&t->tx, &s0, &t->op, SIM_DIGEST, t->f), 0);
+    assert_int_equal(feed_ctrl(&t->rx, t->f, CM_CAN_SIM_FRAMES, &t->out, &t->opo), CM_CAN_RX_TICK);
+    t->s1 = s0;
+    t->s1.seq = 1;
+    t->s1.tension_cn = 12345;
+    t->s1.scope_mm = 487680;
+    assert_int_equal(cm_can_encode_sim(&t->tx, &t->s1, &t->op, SIM_DIGEST, t->f), 0);
+    t->out = (cm_sensor_t){0};
 }
 
 static void expect_reject(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, enum cm_can_reject why)
@@ -202,119 +213,96 @@ static void expect_reject(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, enum cm
 
 static void test_reject_dlc(void **state)
 {
-    cm_can_ctrl_rx_t rx;
-    cm_can_tx_t tx;
-    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
-    cm_sensor_t s1, out;
-    cm_operator_t op;
+    tick1_t t;
     (void)state;
-    tick1(&rx, &tx, f, &s1);
-    f[0].dlc = 7;
-    expect_reject(&rx, &f[0], CM_CAN_REJ_DLC);
+    tick1(&t);
+    t.f[0].dlc = 7;
+    expect_reject(&t.rx, &t.f[0], CM_CAN_REJ_DLC);
     /* The tick cannot complete without the tension frame: Sync is stale. */
-    assert_int_equal(feed_ctrl(&rx, &f[1], CM_CAN_SIM_FRAMES - 2, &out, &op), CM_CAN_RX_ACCEPTED);
-    expect_reject(&rx, &f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
+    assert_int_equal(feed_ctrl(&t.rx, &t.f[1], CM_CAN_SIM_FRAMES - 2, &t.out, &t.op), CM_CAN_RX_ACCEPTED);
+    expect_reject(&t.rx, &t.f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
 }
 
 static void test_reject_crc_and_value_not_used(void **state)
 {
-    cm_can_ctrl_rx_t rx;
-    cm_can_tx_t tx;
-    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
-    cm_sensor_t s1, out;
-    cm_operator_t op;
+    tick1_t t;
     (void)state;
-    tick1(&rx, &tx, f, &s1);
-    f[0].data[3] ^= 0x10; /* corrupt the tension */
-    expect_reject(&rx, &f[0], CM_CAN_REJ_CRC);
-    assert_int_equal(rx.sensor.tension_cn, CM_SIG_MAX(CM_SIG_TENSION_CN)); /* still the last good value */
+    tick1(&t);
+    t.f[0].data[3] ^= 0x10; /* corrupt the tension */
+    expect_reject(&t.rx, &t.f[0], CM_CAN_REJ_CRC);
+    assert_int_equal(t.rx.sensor.tension_cn, CM_SIG_MAX(CM_SIG_TENSION_CN)); /* still the last good value */
     /* A frame moved to another ID fails the CRC too (the ID is protected). */
-    f[1].id = CM_CAN_ID_SENSOR_VEHICLE;
-    expect_reject(&rx, &f[1], CM_CAN_REJ_CRC);
-    (void)out;
-    (void)op;
+    t.f[1].id = CM_CAN_ID_SENSOR_VEHICLE;
+    expect_reject(&t.rx, &t.f[1], CM_CAN_REJ_CRC);
 }
 
 static void test_reject_counter_repeat_and_skip(void **state)
 {
-    cm_can_ctrl_rx_t rx;
-    cm_can_tx_t tx;
-    cm_can_frame_t f[CM_CAN_SIM_FRAMES], g[CM_CAN_SIM_FRAMES];
-    cm_sensor_t s1, out;
-    cm_operator_t op = op_edge();
+    tick1_t t;
+    cm_can_frame_t g[CM_CAN_SIM_FRAMES];
     (void)state;
-    tick1(&rx, &tx, f, &s1);
-    assert_int_equal(cm_can_ctrl_rx(&rx, &f[0], &out, &op, NULL), CM_CAN_RX_ACCEPTED);
-    expect_reject(&rx, &f[0], CM_CAN_REJ_COUNTER); /* repeated */
+    tick1(&t);
+    assert_int_equal(cm_can_ctrl_rx(&t.rx, &t.f[0], &t.out, &t.op, NULL), CM_CAN_RX_ACCEPTED);
+    expect_reject(&t.rx, &t.f[0], CM_CAN_REJ_COUNTER); /* repeated */
     /* Skip: tick 2's winch frame without tick 1's. */
-    s1.seq = 2;
-    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, SIM_DIGEST, g), 0);
-    expect_reject(&rx, &g[1], CM_CAN_REJ_COUNTER);
+    t.s1.seq = 2;
+    assert_int_equal(cm_can_encode_sim(&t.tx, &t.s1, &t.op, SIM_DIGEST, g), 0);
+    expect_reject(&t.rx, &g[1], CM_CAN_REJ_COUNTER);
     /* Resynchronised: the next one of that ID is good again. */
-    s1.seq = 3;
-    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, SIM_DIGEST, g), 0);
-    assert_int_equal(cm_can_ctrl_rx(&rx, &g[1], &out, &op, NULL), CM_CAN_RX_ACCEPTED);
+    t.s1.seq = 3;
+    assert_int_equal(cm_can_encode_sim(&t.tx, &t.s1, &t.op, SIM_DIGEST, g), 0);
+    assert_int_equal(cm_can_ctrl_rx(&t.rx, &g[1], &t.out, &t.op, NULL), CM_CAN_RX_ACCEPTED);
 }
 
 static void test_reject_range_and_reserved(void **state)
 {
-    cm_can_ctrl_rx_t rx;
-    cm_can_tx_t tx;
-    cm_can_frame_t f[CM_CAN_SIM_FRAMES], g;
-    cm_sensor_t s1;
+    tick1_t t;
+    cm_can_frame_t g;
     (void)state;
-    tick1(&rx, &tx, f, &s1);
-    g = f[1];
+    tick1(&t);
+    g = t.f[1];
     cm_can_put_bits(g.data, 16, 24, (uint32_t)CM_SIG_MAX(CM_SIG_SCOPE_MM) + 1u); /* scope beyond its range */
     reseal(&g);
-    expect_reject(&rx, &g, CM_CAN_REJ_RANGE);
-    assert_int_equal(rx.sensor.scope_mm, CM_SIG_MAX(CM_SIG_SCOPE_MM));
-    g = f[3];
+    expect_reject(&t.rx, &g, CM_CAN_REJ_RANGE);
+    assert_int_equal(t.rx.sensor.scope_mm, CM_SIG_MAX(CM_SIG_SCOPE_MM));
+    g = t.f[3];
     cm_can_put_bits(g.data, 48, 4, 4); /* mode 4 does not exist */
     reseal(&g);
-    expect_reject(&rx, &g, CM_CAN_REJ_RANGE);
-    g = f[2];
+    expect_reject(&t.rx, &g, CM_CAN_REJ_RANGE);
+    g = t.f[2];
     g.data[7] |= 0x80; /* reserved bit */
     reseal(&g);
-    expect_reject(&rx, &g, CM_CAN_REJ_RANGE);
+    expect_reject(&t.rx, &g, CM_CAN_REJ_RANGE);
 }
 
 static void test_reject_stale_seqlo(void **state)
 {
-    cm_can_ctrl_rx_t rx;
-    cm_can_tx_t tx;
-    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
-    cm_sensor_t s1, out = {0};
-    cm_operator_t op;
+    tick1_t t;
     (void)state;
-    tick1(&rx, &tx, f, &s1);
-    cm_can_put_bits(f[2].data, 12, 4, 0); /* vehicle frame claims tick 0 */
-    reseal(&f[2]);
-    assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES - 1, &out, &op), CM_CAN_RX_ACCEPTED);
-    expect_reject(&rx, &f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
-    assert_int_equal(out.seq, 0); /* nothing delivered */
+    tick1(&t);
+    cm_can_put_bits(t.f[2].data, 12, 4, 0); /* vehicle frame claims tick 0 */
+    reseal(&t.f[2]);
+    assert_int_equal(feed_ctrl(&t.rx, t.f, CM_CAN_SIM_FRAMES - 1, &t.out, &t.op), CM_CAN_RX_ACCEPTED);
+    expect_reject(&t.rx, &t.f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
+    assert_int_equal(t.out.seq, 0); /* nothing delivered */
 }
 
 static void test_retransmission_delivers_same_tick(void **state)
 {
-    cm_can_ctrl_rx_t rx;
-    cm_can_tx_t tx;
-    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
-    cm_sensor_t s1, out;
-    cm_operator_t op = op_edge(), opo;
+    tick1_t t;
     (void)state;
-    tick1(&rx, &tx, f, &s1);
-    assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
-    test_assert_sensor_equal(&s1, &out);
+    tick1(&t);
+    assert_int_equal(feed_ctrl(&t.rx, t.f, CM_CAN_SIM_FRAMES, &t.out, &t.opo), CM_CAN_RX_TICK);
+    test_assert_sensor_equal(&t.s1, &t.out);
     /* The answer was lost; the ship sends tick 1 again with fresh counters. */
-    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, SIM_DIGEST, f), 0);
-    assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
-    test_assert_sensor_equal(&s1, &out);
+    assert_int_equal(cm_can_encode_sim(&t.tx, &t.s1, &t.op, SIM_DIGEST, t.f), 0);
+    assert_int_equal(feed_ctrl(&t.rx, t.f, CM_CAN_SIM_FRAMES, &t.out, &t.opo), CM_CAN_RX_TICK);
+    test_assert_sensor_equal(&t.s1, &t.out);
     /* A lone repeated Sync (no data frames) is not a tick. */
-    f[CM_CAN_SIM_FRAMES - 1].data[1] = (uint8_t)((f[CM_CAN_SIM_FRAMES - 1].data[1] & 0xF0u) |
-                                                 ((f[CM_CAN_SIM_FRAMES - 1].data[1] + 1u) & 0x0Fu));
-    reseal(&f[CM_CAN_SIM_FRAMES - 1]);
-    expect_reject(&rx, &f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
+    t.f[CM_CAN_SIM_FRAMES - 1].data[1] = (uint8_t)((t.f[CM_CAN_SIM_FRAMES - 1].data[1] & 0xF0u) |
+                                                   ((t.f[CM_CAN_SIM_FRAMES - 1].data[1] + 1u) & 0x0Fu));
+    reseal(&t.f[CM_CAN_SIM_FRAMES - 1]);
+    expect_reject(&t.rx, &t.f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
 }
 
 static void test_reject_unknown_id(void **state)
