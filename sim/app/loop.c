@@ -6,7 +6,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cablesim/outdir.h"
@@ -14,24 +13,16 @@
 #include "cablesim/runlog.h"
 #include "cablesim/summary.h"
 #include "cablesim/system.h"
+#include "cmhost/cm_clock.h"
 #include "link_state.h"
 
-static double clock_s(clockid_t id)
-{
-    struct timespec ts;
-    clock_gettime(id, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static double now_s(void)
-{
-    return clock_s(CLOCK_MONOTONIC);
-}
+#define DEG_PER_RAD (180.0 / 3.14159265358979323846)
 
 /* Apply one [commands] line to the operator message and the held
  * ship/vehicle set points. op_seq moves only when the operator message changes. */
-static void apply_event(const cs_op_event_t *ev, cm_operator_t *op, double *ship_speed_mps, double *depth_m)
+static void apply_event(const cs_op_event_t *ev, cm_operator_t *op, cs_system_cmd_t *plant)
 {
+    const double deg = 3.14159265358979323846 / 180.0;
     if (ev->have & CS_OP_MODE)
         op->mode_request = (uint8_t)ev->mode;
     if (ev->have & CS_OP_SCOPE_GOAL) {
@@ -52,9 +43,15 @@ static void apply_event(const cs_op_event_t *ev, cm_operator_t *op, double *ship
         op->op_seq++;
     }
     if (ev->have & CS_OP_SHIP_SPEED)
-        *ship_speed_mps = ev->ship_speed_mps;
+        plant->ship_speed_cmd_mps = ev->ship_speed_mps;
     if (ev->have & CS_OP_VEHICLE_DEPTH)
-        *depth_m = ev->vehicle_depth_m;
+        plant->vehicle_depth_cmd_m = ev->vehicle_depth_m;
+    if (ev->have & CS_OP_SHIP_HEADING)
+        plant->ship_heading_cmd_rad = ev->ship_heading_deg * deg;
+    if (ev->have & CS_OP_SHIP_TURN_RATE)
+        plant->ship_turn_rate_max_rps = ev->ship_turn_rate_dps * deg;
+    if (ev->have & CS_OP_VEHICLE_OFFSET)
+        plant->vehicle_offset_cmd_m = ev->vehicle_offset_m;
 }
 
 /* The steady start's progress on a terminal: one line, rewritten. */
@@ -170,7 +167,7 @@ static void phase_schedule(run_t *r, double t_s)
     const cs_scenario_t *sc = r->sc;
     while (r->next_event < sc->n_events && sc->events[r->next_event].t_s <= t_s + 1e-9) {
         const cs_op_event_t *ev = &sc->events[r->next_event++];
-        apply_event(ev, &r->op, &r->plant.ship_speed_cmd_mps, &r->plant.vehicle_depth_cmd_m);
+        apply_event(ev, &r->op, &r->plant);
         if (ev->have & CS_OP_TO_CONTROLLER)
             describe_event(ev, r->last_command, sizeof r->last_command);
     }
@@ -209,24 +206,35 @@ static phase_t phase_log(run_t *r, const tick_t *t)
 {
     const cs_system_obs_t *obs = &t->obs;
     const cs_command_si_t *si = &t->si;
-    const cs_row_t row = {obs->t_s,
-                          obs->scope_m,
-                          si->scope_goal_m,
-                          obs->tension_n,
-                          si->tension_goal_n,
-                          obs->payout_rate_mps,
-                          si->payout_rate_cmd_mps,
-                          obs->ship_pos_m[0],
-                          obs->ship_speed_mps,
-                          obs->uuv_pos_m[0],
-                          obs->uuv_pos_m[1],
-                          obs->uuv_pos_m[2],
-                          obs->uuv_vel_mps[0],
-                          si->vehicle_speed_cmd_mps,
-                          obs->constraint_error_m,
-                          obs->lambda_iterations,
-                          t->cmd.mode,
-                          t->cmd.status};
+    const cs_row_t row = {
+        obs->t_s,
+        obs->scope_m,
+        si->scope_goal_m,
+        obs->tension_n,
+        si->tension_goal_n,
+        obs->payout_rate_mps,
+        si->payout_rate_cmd_mps,
+        obs->ship_pos_m[0],
+        obs->ship_speed_mps,
+        obs->uuv_pos_m[0],
+        obs->uuv_pos_m[1],
+        obs->uuv_pos_m[2],
+        obs->uuv_vel_mps[0],
+        si->vehicle_speed_cmd_mps,
+        obs->constraint_error_m,
+        obs->lambda_iterations,
+        t->cmd.mode,
+        t->cmd.status,
+        .ship_y_m = obs->ship_pos_m[1],
+        .ship_heading_deg = obs->ship_heading_rad * DEG_PER_RAD,
+        .uuv_heading_deg = obs->uuv_heading_rad * DEG_PER_RAD,
+        .cross_track_m = obs->cross_track_m,
+        .tow_x_m = obs->tow_pos_m[0],
+        .tow_y_m = obs->tow_pos_m[1],
+        .tow_z_m = obs->tow_pos_m[2],
+        .wave_elevation_m = obs->wave_elevation_m,
+        .tow_tension_n = obs->tow_tension_n,
+    };
     const int row_written = cs_runlog_row(&r->log, &row) == 0;
     const int written =
         row_written &&
@@ -237,6 +245,7 @@ static phase_t phase_log(run_t *r, const tick_t *t)
         cs_summary_add_controller(&r->sum, t->cmd.mode, t->cmd.status, on_given_goal(&r->op, &t->cmd),
                                   r->last_command[0] ? r->last_command : NULL);
         cs_summary_add_stiffness(&r->sum, r->sc->model.dt_s, obs->drag_rate_dt, obs->stiff_steps);
+        cs_summary_add_track(&r->sum, obs->t_s, row.cross_track_m);
     }
     if (!written) {
         snprintf(r->err, sizeof r->err, "%s", r->log.err);
@@ -248,7 +257,7 @@ static phase_t phase_log(run_t *r, const tick_t *t)
         link->publish_state(link->ctx, &st);
     }
     if (r->progress) {
-        double w = now_s();
+        double w = cm_clock_s();
         if (w - r->last_progress >= 0.25 || t->k == r->n_ticks) {
             r->last_progress = w;
             fprintf(stderr, "\rt %7.1f/%.1f s  scope %8.2f m  tension %7.1f N  RTF %6.1fx  ", obs->t_s,
@@ -307,7 +316,7 @@ int cs_run_loop(const cs_loop_args_t *a)
     r->a = a;
     r->sc = sc;
     int failed = 0;
-    const double t_init_wall = now_s();
+    const double t_init_wall = cm_clock_s();
     /* the folder first: nothing else is worth doing if the run cannot be kept */
     cs_summary_files_t files;
     if (cs_outdir_prepare(a->out_dir, a->force, r->err, sizeof r->err) != 0 ||
@@ -332,9 +341,11 @@ int cs_run_loop(const cs_loop_args_t *a)
     r->progress = !a->quiet && isatty(STDERR_FILENO);
     r->plant.ship_speed_cmd_mps = sc->ship_speed_cmd_mps;
     r->plant.vehicle_depth_cmd_m = sc->vehicle_depth_cmd_m;
-    r->t0_wall = now_s();
+    r->plant.ship_heading_cmd_rad = sc->model.ship.heading0_rad;
+    r->plant.ship_turn_rate_max_rps = sc->model.ship.max_turn_rate_rps;
+    r->t0_wall = cm_clock_s();
     r->last_progress = r->t0_wall;
-    const double t0_cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    const double t0_cpu = cm_clock_cpu_s();
 
     /* each tick: schedule, exchange, log, then step to the next tick (the
      * last tick is logged and not stepped from) */
@@ -355,7 +366,7 @@ int cs_run_loop(const cs_loop_args_t *a)
     }
     if (r->progress)
         fputc('\n', stderr);
-    const double wall_s = now_s() - r->t0_wall, cpu_s = clock_s(CLOCK_PROCESS_CPUTIME_ID) - t0_cpu;
+    const double wall_s = cm_clock_s() - r->t0_wall, cpu_s = cm_clock_cpu_s() - t0_cpu;
     if (cs_runlog_close(&r->log) != 0 && !failed) {
         snprintf(r->err, sizeof r->err, "%s", r->log.err);
         failed = 1;

@@ -231,7 +231,7 @@ int cm_config_set(cm_params_t *p, const char *section, const char *key, const ch
  * cablesim, skipped here. Any other section is a mistake in the file. */
 static const char *const KNOWN_SECTIONS[] = {"controller", "goal_table", "run",   "cable",
                                              "ship",       "uuv",        "winch", "current",
-                                             "constraint", "commands",   NULL};
+                                             "constraint", "commands",   "waves", NULL};
 #define SCENARIO_SECTIONS (KNOWN_SECTIONS + 2)
 
 const char *const *cm_config_scenario_sections(void)

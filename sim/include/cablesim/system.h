@@ -14,6 +14,7 @@
 #include <stddef.h>
 
 #include "cablesim/cable.h"
+#include "cablesim/waves.h"
 
 /* The ship moves over ground at its speed along its heading. Yaw: the yaw rate
  * follows the autopilot's rate command through a first-order lag (a first-order
@@ -56,6 +57,7 @@ typedef struct {
     double heading_gain_per_s;        /* heading-rate command per rad of heading error */
     double max_turn_rate_rps;         /* heading-rate limit */
     double max_crab_rad;              /* limit of the crab angle the heading may take (< pi/2) */
+    double los_lookahead_m;           /* line-of-sight intercept: -atan(cross-track / this) (> 0) */
 } cs_uuv_model_t;
 
 typedef struct {
@@ -149,6 +151,8 @@ typedef struct {
     double min_scope_m; /* the run fails below this scope (winch emptied) */
     int dense_oracle;   /* 1: G, H and the hinge accelerations from the dense O(n^3) oracle
                            (benchmarks and cross-checks; the tow tension is then not observed) */
+    /* the sea state moving the tow point (hs_m = 0: calm, nothing changes) */
+    cs_waves_model_t waves;
 } cs_system_model_t;
 
 /* Fills m with the documented defaults (sim/PARAMETERS.md) for n rods. */
@@ -187,9 +191,12 @@ typedef struct {
     const double *node_pos_m;                   /* 3 * n_nodes, valid until the next step */
     double ship_heading_rad, ship_yaw_rate_rps; /* heading from +x, + toward +y (to port) */
     double uuv_heading_rad;
-    double cross_track_m; /* the vehicle's signed distance from its commanded track, + to port */
-    double tow_pos_m[3], tow_vel_mps[3]; /* the tow point (inertial) */
+    double cross_track_m;    /* the vehicle's signed distance from its commanded track, + to port */
+    double lateral_offset_m; /* ... from the formation's track (the line the ship follows), + to port */
+    double tow_pos_m[3], tow_vel_mps[3]; /* the tow point (inertial), wave motion included */
     double uuv_sway_force_n; /* sway actuator output after saturation (+ to port of the heading) */
+    /* the sea surface at the ship's reference point */
+    double wave_elevation_m;
 } cs_system_obs_t;
 
 typedef struct cs_system cs_system_t;
@@ -250,6 +257,8 @@ void cs_system_set_tip_offset(cs_system_t *s, const double offset_m[3]);
 typedef struct {
     cs_cable_env_t env;
     double uuv_pos_m[3], uuv_vel_mps[3], uuv_speed_int_m, uuv_depth_int_ms;
+    double uuv_heading_rad, uuv_sway_int_ms;
+    double track_heading_rad, cross_track_m, current_at_uuv_mps[3]; /* the vehicle's references */
     double e[3], edot[3], eint[3];
 } cs_system_tip_t;
 void cs_system_tip_state(cs_system_t *s, cs_system_tip_t *tip);

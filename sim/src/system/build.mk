@@ -1,6 +1,6 @@
 # Ship + winch + UUV + the tip constraint and the system integrator.
 $(call area_includes,sim/src/system,$(SIM_INC))
-SIM_SYS_SRCS := $(addprefix sim/src/system/,vehicles.c lambda_solve.c steady_shape.c defaults.c system.c init.c)
+SIM_SYS_SRCS := $(addprefix sim/src/system/,ship.c vehicles.c formation.c lambda_solve.c steady_shape.c defaults.c system.c init.c waves.c)
 $(call static_lib,cablesim_sys,$(SIM_SYS_SRCS))
 
 # The system step's benchmark (needs the cable library).

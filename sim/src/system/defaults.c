@@ -15,7 +15,7 @@ void cs_system_model_default(cs_system_model_t *m, int n)
     m->ship = (cs_ship_model_t){.speed_time_constant_s = 30.0,
                                 .tow_point_m = {-30.0, 0.0, 0.0},
                                 .yaw_time_constant_s = 10.0,
-                                .max_turn_rate_rps = 1.0 * DEG_RAD,
+                                .max_turn_rate_rps = 0.2 * DEG_RAD,
                                 .heading_gain_per_s = 1.0 / 40.0,
                                 .heading0_rad = 0.0};
 
@@ -44,6 +44,7 @@ void cs_system_model_default(cs_system_model_t *m, int n)
         .heading_gain_per_s = 0.5,
         .max_turn_rate_rps = 3.0 * DEG_RAD,
         .max_crab_rad = 30.0 * DEG_RAD,
+        .los_lookahead_m = 100.0,
     };
     m->winch = (cs_winch_model_t){.max_rate_mps = 2.5 * FT_M, .max_accel_mps2 = 0.15, .time_constant_s = 3.0};
     m->current.n_points = 0;
@@ -62,4 +63,5 @@ void cs_system_model_default(cs_system_model_t *m, int n)
     m->dt_s = 0.1;
     m->integrator = CS_INTEGRATOR_EXTRAPOLATED;
     m->min_scope_m = 5.0;
+    cs_waves_model_default(&m->waves);
 }
