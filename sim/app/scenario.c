@@ -13,8 +13,15 @@
 #include <string.h>
 #include <strings.h>
 
+#include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_io.h"
+#include "cablemgr/cm_signals.h"
 #include "cmhost/cm_ini.h"
+
+/* The controller's period, and the ship speed commands' bound (the ship speed
+ * sensor's, cm_signals.h). */
+#define PERIOD_S (CM_PERIOD_MS / 1000.0)
+#define SHIP_SPEED_MAX_MPS CM_SIG_MAX_SI(CM_SIG_SHIP_SPEED_MMPS)
 
 /* K_DEG: given in degrees (or degrees per second), bounds in degrees, stored in radians */
 enum key_type { K_DOUBLE, K_INT, K_VEC3, K_INITIAL, K_SOLVER, K_INTEGRATOR, K_DEG };
@@ -41,13 +48,14 @@ static const key_spec_t KEYS[] = {
     {"run", "dt_s", K_DOUBLE, SC(model.dt_s), 0, 1e6, OPEN, OPT},
     {"run", "integrator", K_INTEGRATOR, SC(model.integrator), 0, 0, CLOSED, OPT},
     {"run", "duration_s", K_DOUBLE, SC(duration_s), 0, 1e6, OPEN, REQ},
-    {"run", "snapshot_interval_s", K_DOUBLE, SC(snapshot_interval_s), 0.1, 1e6, CLOSED, OPT},
+    {"run", "snapshot_interval_s", K_DOUBLE, SC(snapshot_interval_s), PERIOD_S, 1e6, CLOSED, OPT},
     {"run", "transient_s", K_DOUBLE, SC(transient_s), 0, 1e6, CLOSED, OPT},
     {"run", "initial", K_INITIAL, SC(initial), 0, 0, CLOSED, REQ},
-    /* the payout counter's range (cm_io.h: 0..8388607 mm) */
-    {"run", "initial_scope_m", K_DOUBLE, SC(initial_scope_m), 0, 8388.607, OPEN, REQ},
+    /* the payout counter's range (cm_signals.h) */
+    {"run", "initial_scope_m", K_DOUBLE, SC(initial_scope_m), 0, CM_SIG_MAX_SI(CM_SIG_SCOPE_MM), OPEN, REQ},
     {"run", "initial_dir", K_VEC3, SC(initial_dir), -1e3, 1e3, CLOSED, OPT},
-    {"run", "initial_tension_n", K_DOUBLE, SC(initial_tension_n), 0, 167772.15, CLOSED, OPT},
+    {"run", "initial_tension_n", K_DOUBLE, SC(initial_tension_n), 0, CM_SIG_MAX_SI(CM_SIG_TENSION_CN), CLOSED,
+     OPT},
 
     {"cable", "diameter_m", K_DOUBLE, SC(model.cable.diameter_m), 0, 0.5, OPEN, OPT},
     {"cable", "density_kgpm3", K_DOUBLE, SC(model.cable.cable_density_kgpm3), 0, 2e4, OPEN, OPT},
@@ -63,8 +71,9 @@ static const key_spec_t KEYS[] = {
 
     {"ship", "speed_time_constant_s", K_DOUBLE, SC(model.ship.speed_time_constant_s), 0, 1e4, OPEN, OPT},
     {"ship", "tow_point_m", K_VEC3, SC(model.ship.tow_point_m), -1e3, 1e3, CLOSED, OPT},
-    /* the ship speed sensor's range (cm_io.h: +-32767 mm/s) */
-    {"ship", "speed_cmd_mps", K_DOUBLE, SC(ship_speed_cmd_mps), -32.767, 32.767, CLOSED, REQ},
+    /* symmetric inside the ship speed sensor's range (cm_signals.h) */
+    {"ship", "speed_cmd_mps", K_DOUBLE, SC(ship_speed_cmd_mps), -SHIP_SPEED_MAX_MPS, SHIP_SPEED_MAX_MPS,
+     CLOSED, REQ},
     /* yaw (sim/src/system/README.md "Ship and vehicle in 3-D"); headings from
      * +x, positive toward +y (port), not wrapped */
     {"ship", "heading_deg", K_DEG, SC(model.ship.heading0_rad), -720, 720, CLOSED, OPT},
@@ -89,8 +98,9 @@ static const key_spec_t KEYS[] = {
     {"uuv", "depth_ki", K_DOUBLE, SC(model.uuv.depth_ki), 0, 1e7, CLOSED, OPT},
     {"uuv", "vertical_drag_coeff_n_per_mps2", K_DOUBLE, SC(model.uuv.vertical_drag_coeff_n_per_mps2), 0, 1e6,
      CLOSED, OPT},
-    /* the depth sensor's range (cm_io.h: 0..65535 cm) */
-    {"uuv", "depth_cmd_m", K_DOUBLE, SC(vehicle_depth_cmd_m), 0, 655.35, CLOSED, REQ},
+    /* the depth sensor's range (cm_signals.h) */
+    {"uuv", "depth_cmd_m", K_DOUBLE, SC(vehicle_depth_cmd_m), CM_SIG_MIN_SI(CM_SIG_VEHICLE_DEPTH_CM),
+     CM_SIG_MAX_SI(CM_SIG_VEHICLE_DEPTH_CM), CLOSED, REQ},
     {"uuv", "max_sway_force_n", K_DOUBLE, SC(model.uuv.max_sway_force_n), 0, 1e6, OPEN, OPT},
     {"uuv", "sway_kp", K_DOUBLE, SC(model.uuv.sway_kp), 0, 1e7, CLOSED, OPT},
     {"uuv", "sway_kd", K_DOUBLE, SC(model.uuv.sway_kd), 0, 1e7, CLOSED, OPT},
@@ -100,11 +110,12 @@ static const key_spec_t KEYS[] = {
     {"uuv", "max_crab_deg", K_DEG, SC(model.uuv.max_crab_rad), 0, 89, CLOSED, OPT},
     {"uuv", "los_lookahead_m", K_DOUBLE, SC(model.uuv.los_lookahead_m), 0, 1e5, OPEN, OPT},
 
-    {"winch", "max_rate_mps", K_DOUBLE, SC(model.winch.max_rate_mps), 0, 8.388607, OPEN, OPT},
+    {"winch", "max_rate_mps", K_DOUBLE, SC(model.winch.max_rate_mps), 0,
+     CM_SIG_MAX_SI(CM_SIG_PAYOUT_RATE_CMD_UMPS), OPEN, OPT},
     {"winch", "max_accel_mps2", K_DOUBLE, SC(model.winch.max_accel_mps2), 0, 100, OPEN, OPT},
     {"winch", "time_constant_s", K_DOUBLE, SC(model.winch.time_constant_s), 0, 100, CLOSED, OPT},
 
-    {"winch", "min_scope_m", K_DOUBLE, SC(model.min_scope_m), 0, 8388.607, CLOSED, OPT},
+    {"winch", "min_scope_m", K_DOUBLE, SC(model.min_scope_m), 0, CM_SIG_MAX_SI(CM_SIG_SCOPE_MM), CLOSED, OPT},
 
     {"constraint", "k1", K_DOUBLE, SC(model.constraint.k1), 0, 1e6, CLOSED, OPT},
     {"constraint", "k2", K_DOUBLE, SC(model.constraint.k2), 0, 1e6, CLOSED, OPT},
@@ -350,21 +361,28 @@ static const char *const MODE_WORDS[] = {"off", "auto", "manual", "estop", NULL}
 #define EV(f) offsetof(cs_op_event_t, f)
 static const cmd_spec_t COMMANDS[] = {
     {"mode", CMD_WORD, 0, 0, CS_OP_MODE, EV(mode), 0, MODE_WORDS},
-    /* the payout counter's and the tension sensor's ranges (cm_io.h) */
-    {"scope_goal_m", CMD_GOAL, 0, 8388.607, CS_OP_SCOPE_GOAL, EV(scope_goal_m), EV(scope_override), NULL},
-    {"tension_goal_n", CMD_GOAL, 0, 167772.15, CS_OP_TENSION_GOAL, EV(tension_goal_n), EV(tension_override),
-     NULL},
-    {"manual_payout_mps", CMD_NUMBER, -8.388608, 8.388607, CS_OP_MANUAL_RATE, EV(manual_payout_mps), 0, NULL},
+/* the signals' ranges (cm_signals.h) */
+#define SIG_LO_HI(row) CM_SIG_MIN_SI(row), CM_SIG_MAX_SI(row)
+    {"scope_goal_m", CMD_GOAL, SIG_LO_HI(CM_SIG_OP_SCOPE_GOAL_MM), CS_OP_SCOPE_GOAL, EV(scope_goal_m),
+     EV(scope_override), NULL},
+    {"tension_goal_n", CMD_GOAL, SIG_LO_HI(CM_SIG_OP_TENSION_GOAL_CN), CS_OP_TENSION_GOAL, EV(tension_goal_n),
+     EV(tension_override), NULL},
+    {"manual_payout_mps", CMD_NUMBER, SIG_LO_HI(CM_SIG_MANUAL_PAYOUT_UMPS), CS_OP_MANUAL_RATE,
+     EV(manual_payout_mps), 0, NULL},
     {"fault_reset", CMD_ONCE, 0, 0, CS_OP_FAULT_RESET, EV(fault_reset), 0, NULL},
-    {"ship_speed_mps", CMD_NUMBER, -32.767, 32.767, CS_OP_SHIP_SPEED, EV(ship_speed_mps), 0, NULL},
-    {"vehicle_depth_m", CMD_NUMBER, 0, 655.35, CS_OP_VEHICLE_DEPTH, EV(vehicle_depth_m), 0, NULL},
+    {"ship_speed_mps", CMD_NUMBER, -SHIP_SPEED_MAX_MPS, SHIP_SPEED_MAX_MPS, CS_OP_SHIP_SPEED,
+     EV(ship_speed_mps), 0, NULL},
+    {"vehicle_depth_m", CMD_NUMBER, SIG_LO_HI(CM_SIG_VEHICLE_DEPTH_CM), CS_OP_VEHICLE_DEPTH,
+     EV(vehicle_depth_m), 0, NULL},
     /* the formation's heading (not wrapped: the sign of the change is the
      * side of the turn), the ship's turn-rate limit for it (checked against
      * [ship] max_turn_rate_dps once the file is read), the vehicle's track
-     * offset to port (the lateral offset sensor's range, cm_io.h) */
+     * offset to port (the lateral offset sensor's range, cm_signals.h) */
     {"ship_heading_deg", CMD_NUMBER, -720, 720, CS_OP_SHIP_HEADING, EV(ship_heading_deg), 0, NULL},
     {"ship_turn_rate_dps", CMD_NUMBER, 0, 30, CS_OP_SHIP_TURN_RATE, EV(ship_turn_rate_dps), 0, NULL},
-    {"vehicle_offset_m", CMD_NUMBER, -3276.8, 3276.7, CS_OP_VEHICLE_OFFSET, EV(vehicle_offset_m), 0, NULL},
+    {"vehicle_offset_m", CMD_NUMBER, SIG_LO_HI(CM_SIG_LATERAL_OFFSET_DM), CS_OP_VEHICLE_OFFSET,
+     EV(vehicle_offset_m), 0, NULL},
+#undef SIG_LO_HI
 };
 #define N_COMMANDS (sizeof COMMANDS / sizeof COMMANDS[0])
 
@@ -641,12 +659,13 @@ static int check_whole(parse_t *p)
     char dterr[200];
     if (cs_system_dt_check(sc->model.dt_s, &sc->model.dt_s, dterr, sizeof dterr) != 0)
         return parse_error(p, "run", "dt_s", "%s", dterr);
-    double snaps = sc->snapshot_interval_s / 0.1;
+    double snaps = sc->snapshot_interval_s / PERIOD_S;
     if (p->seen[key_index("snapshot_interval_s")])
         p->line = p->seen[key_index("snapshot_interval_s")];
     if (fabs(snaps - floor(snaps + 0.5)) > 1e-9 * snaps)
         return parse_error(p, "run", "snapshot_interval_s",
-                           "%.9g s is not a multiple of the 0.1 s control period", sc->snapshot_interval_s);
+                           "%.9g s is not a multiple of the %g s control period", sc->snapshot_interval_s,
+                           PERIOD_S);
     int run = 0;
     const int initial_line = p->seen[key_index("initial")];
     if (sc->initial == CS_INITIAL_STRAIGHT) {

@@ -24,15 +24,8 @@ static int index_of(uint16_t id)
 static void check_answer(const cm_command_t *c, const cm_can_ident_t *ident, int watchdog,
                          const cm_can_frame_t *status, const cm_can_frame_t held[N_DATA])
 {
-    FUZZ_CHECK(c->payout_rate_cmd_umps >= CM_CAN_S24_MIN && c->payout_rate_cmd_umps <= CM_CAN_S24_MAX,
-               "payout %d", c->payout_rate_cmd_umps);
-    FUZZ_CHECK(c->vehicle_speed_cmd_umps >= CM_CAN_S24_MIN && c->vehicle_speed_cmd_umps <= CM_CAN_S24_MAX,
-               "vehicle %d", c->vehicle_speed_cmd_umps);
-    FUZZ_CHECK(c->scope_goal_mm >= 0 && c->scope_goal_mm <= CM_CAN_U23_MAX, "scope goal %d",
-               c->scope_goal_mm);
-    FUZZ_CHECK(c->tension_goal_cn >= 0 && c->tension_goal_cn <= CM_CAN_U24_MAX, "tension goal %d",
-               c->tension_goal_cn);
-    FUZZ_CHECK(c->mode <= CM_CAN_MODE_MAX, "mode %u", c->mode);
+    const cm_command_t *command_p = c;
+    CM_COMMAND_SIGNALS(FUZZ_IN_SIGNAL_RANGE)
     cm_can_tx_t tx;
     cm_can_tx_init(&tx);
     uint32_t rejects[CM_CAN_REJ_KINDS] = {0};

@@ -28,7 +28,8 @@ $(call area_includes,$(CM_PORT),$(FW_INC) $(CMPIL_INC))
 # $(call arm_includes,CONFIG): the port's objects see ARM_PORT_INC, the core's FW_INC
 define arm_includes_tmpl
 $(ARM_DIR)/$(1)/%.o: ARM_INC := $(ARM_PORT_INC)
-$(ARM_DIR)/$(1)/firmware/src/%.o: ARM_INC := $(FW_INC)
+$(ARM_DIR)/$(1)/firmware/src/%.o: ARM_INC := $(FW_INC) $(CAN_GEN_INC)
+$(ARM_DIR)/$(1)/$(CAN_GEN_DIR)/%.o: ARM_INC := $(FW_INC)
 endef
 arm_includes = $(eval $(call arm_includes_tmpl,$(1)))
 
@@ -48,6 +49,8 @@ $(call arm_image,m0plus,m0plus,m0plus.ld,FW_IMAGE_SRCS,-DCM_CPU_HZ=16000000u)
 $(call arm_image,m4f,m4f,m4f.ld,FW_IMAGE_SRCS,-DCM_CPU_HZ=80000000u)
 
 ARM_IMAGES := $(ARM_DIR)/m0plus/cablemgr.elf $(ARM_DIR)/m4f/cablemgr.elf
+# the codec includes the generated cm_dbc.h (firmware/build.mk)
+$(foreach c,m0plus m4f test-microbit test-an385 test-an386,$(ARM_DIR)/$(c)/firmware/src/can/cm_can_codec.o): $(CAN_GEN_H)
 
 # The processor-in-the-loop images: a shipped image's very core objects
 # (build/arm/<shipped>/firmware/src/) with the PIL port (SLCAN over a UART,
@@ -109,7 +112,7 @@ arm: $(ARM_IMAGES) $(PIL_IMAGES) $(ARM_DIR)/compile_commands.json
 	  [ $$worst -le $$block ] || { echo "$$elf: worst stack $$worst B exceeds the reserved $$block B" >&2; exit 1; }; \
 	done
 	@for p in pil-microbit:m0plus pil-an386:m4f; do \
-	  cfg=$${p%%:*}; core=$${p##*:}; elf=$(ARM_DIR)/$$cfg/cablemgr.elf; dirs=$(ARM_DIR)/$$cfg:$(ARM_DIR)/$$core/firmware/src; \
+	  cfg=$${p%%:*}; core=$${p##*:}; elf=$(ARM_DIR)/$$cfg/cablemgr.elf; dirs=$(ARM_DIR)/$$cfg:$(ARM_DIR)/$$core/firmware/src:$(ARM_DIR)/$$core/$(CAN_GEN_DIR); \
 	  echo "== $$elf (the core objects of build/arm/$$core)"; $(ARM_SIZE) $$elf; \
 	  python3 $(CM_PORT)/stack_depth.py $(PIL_INDIRECT) $$dirs $$elf Reset_Handler SysTick_Handler cm_pil_uart_irq || exit 1; \
 	  worst=$$(python3 $(CM_PORT)/stack_depth.py --total $(PIL_INDIRECT) $$dirs $$elf Reset_Handler SysTick_Handler cm_pil_uart_irq); \

@@ -9,10 +9,15 @@
 
 #include <signal.h>
 
+#include "cablemgr/cablemgr.h"
 #include "cablesim/link.h"
 #include "cablesim/scenario.h"
 
-#define CS_TICK_S 0.1 /* CM_PERIOD_MS of the controller */
+/* The control tick: the controller's period (100 ms / 1000.0 is the double
+ * 0.1 exactly as the literal was). */
+#define CS_TICK_S (CM_PERIOD_MS / 1000.0)
+/* The integration step's upper bound (system.h) is this period. */
+_Static_assert(CS_HOLD_PERIOD_MS == CM_PERIOD_MS, "the step bound CS_DT_MAX_S must be the control period");
 
 typedef struct {
     const char *scenario_path;
