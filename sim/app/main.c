@@ -45,21 +45,23 @@ static void usage(FILE *f)
             fprintf(f, "                       %s %s\n", CS_TRANSPORTS[i].flags[j],
                     CS_TRANSPORTS[i].flag_help[j]);
     }
-    fprintf(f, "  --n N            number of cable rods, 1..1000 (overrides [run] n)\n"
-               "  --dt S           integration step in s, 0.0001..0.1, dividing the 0.1 s control period\n"
-               "                   (overrides [run] dt_s)\n"
-               "  --integrator I   extrapolated (default: stiff-stable at any n up to dt = 0.1 s, second\n"
-               "                   order), semi-implicit (its first-order step, 3x cheaper) or rk4 (the\n"
-               "                   explicit reference; needs dt <= 0.02 s) (overrides [run] integrator)\n"
-               "  --duration S     simulated time in s, > 0 (overrides [run] duration_s)\n"
-               "  --quiet          no progress line and no summary on stdout\n"
-               "  --realtime       (--transport can, pil) pace the run to the wall clock at the control\n"
-               "                   period, as a real winch controller on its own timer needs: use the\n"
-               "                   latest valid command at each tick; count late, missing and\n"
-               "                   rejected commands and overruns (on stderr at the end)\n"
-               "\n"
-               "Exit status: 0 done, 1 error, 2 bad command line, 3 not the --expect verdict,\n"
-               "4 summary not written (its text on stderr), 130/143 stopped by SIGINT/SIGTERM.\n");
+    fprintf(f,
+            "  --n N            number of cable rods, 1..1000 (overrides [run] n)\n"
+            "  --dt S           integration step in s, %g..%g, dividing the %g s control period\n"
+            "                   (overrides [run] dt_s)\n"
+            "  --integrator I   extrapolated (default: stiff-stable at any n up to dt = %g s, second\n"
+            "                   order), semi-implicit (its first-order step, 3x cheaper) or rk4 (the\n"
+            "                   explicit reference; needs dt <= 0.02 s) (overrides [run] integrator)\n"
+            "  --duration S     simulated time in s, > 0 (overrides [run] duration_s)\n"
+            "  --quiet          no progress line and no summary on stdout\n"
+            "  --realtime       (--transport can, pil) pace the run to the wall clock at the control\n"
+            "                   period, as a real winch controller on its own timer needs: use the\n"
+            "                   latest valid command at each tick; count late, missing and\n"
+            "                   rejected commands and overruns (on stderr at the end)\n"
+            "\n"
+            "Exit status: 0 done, 1 error, 2 bad command line, 3 not the --expect verdict,\n"
+            "4 summary not written (its text on stderr), 130/143 stopped by SIGINT/SIGTERM.\n",
+            CS_DT_MIN_S, CS_DT_MAX_S, CS_TICK_S, CS_DT_MAX_S);
 }
 
 #define PROG "cablesim"
