@@ -19,6 +19,13 @@
 #include "cli.h"
 #include "cmhost/cm_config.h"
 
+/* The options' bounds: the signals' ranges (cm_signals.h). */
+#define DEPTH_MIN_M CM_SIG_MIN_SI(CM_SIG_VEHICLE_DEPTH_CM)
+#define DEPTH_MAX_M CM_SIG_MAX_SI(CM_SIG_VEHICLE_DEPTH_CM)
+#define TENSION_MAX_N CM_SIG_MAX_SI(CM_SIG_TENSION_CN)
+#define SCOPE_MAX_M CM_SIG_MAX_SI(CM_SIG_SCOPE_MM)
+#define SHIP_SPEED_MAX_MPS CM_SIG_MAX_SI(CM_SIG_SHIP_SPEED_MMPS)
+
 #define FT_M 0.3048
 #define LBF_N 4.448222
 #define EDGE_BISECTIONS 6
@@ -364,13 +371,13 @@ static const struct {
     const char *what;
     size_t field; /* a double of cs_envelope_policy_t */
 } NUM_FLAGS[N_NUM_FLAGS] = {
-    [F_TENSION] = {"tension", 0, 167772.15, '(', ']', "a tension in N",
+    [F_TENSION] = {"tension", 0, TENSION_MAX_N, '(', ']', "a tension in N",
                    offsetof(cs_envelope_policy_t, tension_n)},
-    [F_TENSION_CAP] = {"tension-cap", 0, 167772.15, '(', ']', "a tension in N",
+    [F_TENSION_CAP] = {"tension-cap", 0, TENSION_MAX_N, '(', ']', "a tension in N",
                        offsetof(cs_envelope_policy_t, tension_cap_n)},
     [F_MARGIN] = {"thrust-margin", 0, 0.9, '[', ']', "a fraction",
                   offsetof(cs_envelope_policy_t, thrust_margin)},
-    [F_SCOPE] = {"scope", 0, 8388.607, '(', ']', "a scope in m", offsetof(cs_envelope_policy_t, scope_m)},
+    [F_SCOPE] = {"scope", 0, SCOPE_MAX_M, '(', ']', "a scope in m", offsetof(cs_envelope_policy_t, scope_m)},
     [F_STANDOFF] = {"standoff", 0, 8000, '(', ']', "a stand-off in m",
                     offsetof(cs_envelope_policy_t, standoff_m)},
     [F_MIN_ANGLE] = {"min-ship-angle", 0, 90, '(', ')', "an angle in deg",
@@ -421,9 +428,10 @@ int cs_envelope_main(int argc, char **argv)
         else if (c == O_SPEEDS && parse_list(v, speeds, 16, &ns))
             return cs_cli_bad(PROG, "--speeds '%s' is not a strictly increasing list of speeds in m/s", v);
         else if (c == O_DEPTHS &&
-                 (parse_list(v, depths, 16, &nd) || depths[0] < 0 || depths[nd - 1] > 655.35))
+                 (parse_list(v, depths, 16, &nd) || depths[0] < DEPTH_MIN_M || depths[nd - 1] > DEPTH_MAX_M))
             return cs_cli_bad(
-                PROG, "--depths '%s' is not a strictly increasing list of depths in m in [0, 655.35]", v);
+                PROG, "--depths '%s' is not a strictly increasing list of depths in m in [%.9g, %.9g]", v,
+                DEPTH_MIN_M, DEPTH_MAX_M);
         else if (c >= O_NUM && c < O_NUM + N_NUM_FLAGS) {
             if (set_num_flag(c - O_NUM, v, &pol))
                 return 2;
@@ -447,8 +455,9 @@ int cs_envelope_main(int argc, char **argv)
             nd, CM_GOAL_MAX_AXIS, CM_GOAL_MAX_POINTS);
     }
     for (int i = 0; i < ns; i++)
-        if (fabs(speeds[i]) > 32.767)
-            return cs_cli_bad(PROG, "--speeds: the list has a speed outside the sensor's +-32.767 m/s");
+        if (fabs(speeds[i]) > SHIP_SPEED_MAX_MPS)
+            return cs_cli_bad(PROG, "--speeds: the list has a speed outside the sensor's +-%.9g m/s",
+                              SHIP_SPEED_MAX_MPS);
 
     static cs_scenario_t sc;
     cm_params_t params;

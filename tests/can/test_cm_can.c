@@ -12,44 +12,35 @@
 #include "cablemgr/cm_digest.h"
 #include "cablemgr/cablemgr.h"
 
+#include "../common/test_io.h"
+
 static const uint32_t SIM_DIGEST = 0xA5A5F00Du;
 static const cm_can_ident_t ID = {0x89ABCDEFu, 0x01234567u};
 
 static cm_sensor_t sensor_max(uint32_t seq)
 {
-    cm_sensor_t s = {seq,           CM_CAN_U24_MAX, 1, 1, CM_CAN_U23_MAX, CM_CAN_S16_MAX, CM_CAN_U16_MAX,
-                     CM_CAN_S16_MIN};
+    cm_sensor_t s = {seq,
+                     CM_SIG_MAX(CM_SIG_TENSION_CN),
+                     1,
+                     1,
+                     CM_SIG_MAX(CM_SIG_SCOPE_MM),
+                     CM_SIG_MAX(CM_SIG_SHIP_SPEED_MMPS),
+                     CM_SIG_MAX(CM_SIG_VEHICLE_DEPTH_CM),
+                     CM_SIG_MIN(CM_SIG_LATERAL_OFFSET_DM)};
     return s;
 }
 
 static cm_operator_t op_edge(void)
 {
-    cm_operator_t op = {0xFFFFFFFFu, CM_MODE_ESTOP, 1, 0, 1, CM_CAN_U23_MAX, CM_CAN_U24_MAX, CM_CAN_S24_MIN};
+    cm_operator_t op = {0xFFFFFFFFu,
+                        CM_MODE_ESTOP,
+                        1,
+                        0,
+                        1,
+                        CM_SIG_MAX(CM_SIG_OP_SCOPE_GOAL_MM),
+                        CM_SIG_MAX(CM_SIG_OP_TENSION_GOAL_CN),
+                        CM_SIG_MIN(CM_SIG_MANUAL_PAYOUT_UMPS)};
     return op;
-}
-
-static void assert_sensor_eq(const cm_sensor_t *a, const cm_sensor_t *b)
-{
-    assert_int_equal(a->seq, b->seq);
-    assert_int_equal(a->tension_cn, b->tension_cn);
-    assert_int_equal(a->tension_valid, b->tension_valid);
-    assert_int_equal(a->tension_fresh, b->tension_fresh);
-    assert_int_equal(a->scope_mm, b->scope_mm);
-    assert_int_equal(a->ship_speed_mmps, b->ship_speed_mmps);
-    assert_int_equal(a->vehicle_depth_cm, b->vehicle_depth_cm);
-    assert_int_equal(a->lateral_offset_dm, b->lateral_offset_dm);
-}
-
-static void assert_op_eq(const cm_operator_t *a, const cm_operator_t *b)
-{
-    assert_int_equal(a->op_seq, b->op_seq);
-    assert_int_equal(a->mode_request, b->mode_request);
-    assert_int_equal(a->override_scope, b->override_scope);
-    assert_int_equal(a->override_tension, b->override_tension);
-    assert_int_equal(a->fault_reset, b->fault_reset);
-    assert_int_equal(a->scope_goal_mm, b->scope_goal_mm);
-    assert_int_equal(a->tension_goal_cn, b->tension_goal_cn);
-    assert_int_equal(a->manual_payout_umps, b->manual_payout_umps);
 }
 
 /* Feeds frames; returns the result of the last one. */
@@ -80,12 +71,12 @@ static void test_bits_sign_extension(void **state)
 {
     uint8_t d[8] = {0};
     (void)state;
-    cm_can_put_bits(d, 40, 24, (uint32_t)CM_CAN_S24_MIN);
-    assert_int_equal(cm_can_get_sbits(d, 40, 24), CM_CAN_S24_MIN);
+    cm_can_put_bits(d, 40, 24, (uint32_t) - (INT32_C(1) << 23));
+    assert_int_equal(cm_can_get_sbits(d, 40, 24), -(INT32_C(1) << 23));
     cm_can_put_bits(d, 40, 24, (uint32_t)-1);
     assert_int_equal(cm_can_get_sbits(d, 40, 24), -1);
-    cm_can_put_bits(d, 40, 24, (uint32_t)CM_CAN_S24_MAX);
-    assert_int_equal(cm_can_get_sbits(d, 40, 24), CM_CAN_S24_MAX);
+    cm_can_put_bits(d, 40, 24, (uint32_t)((INT32_C(1) << 23) - 1));
+    assert_int_equal(cm_can_get_sbits(d, 40, 24), (INT32_C(1) << 23) - 1);
     assert_int_equal(d[0], 0);
     assert_int_equal(d[4], 0);
 }
@@ -97,22 +88,23 @@ static void test_sim_round_trip_edges(void **state)
     cm_can_frame_t f[CM_CAN_SIM_FRAMES];
     cm_sensor_t s_in = sensor_max(0xFFFFFFFFu), s_out;
     cm_operator_t op_in = op_edge(), op_out;
-    cm_sensor_t s_min = {0, 0, 0, 0, 0, CM_CAN_S16_MIN, 0, CM_CAN_S16_MAX};
-    cm_operator_t op_min = {0, 0, 0, 0, 0, 0, 0, CM_CAN_S24_MAX};
+    cm_sensor_t s_min = {
+        0, 0, 0, 0, 0, CM_SIG_MIN(CM_SIG_SHIP_SPEED_MMPS), 0, CM_SIG_MAX(CM_SIG_LATERAL_OFFSET_DM)};
+    cm_operator_t op_min = {0, 0, 0, 0, 0, 0, 0, CM_SIG_MAX(CM_SIG_MANUAL_PAYOUT_UMPS)};
     (void)state;
     cm_can_tx_init(&tx);
     cm_can_ctrl_rx_init(&rx);
     assert_int_equal(cm_can_encode_sim(&tx, &s_in, &op_in, SIM_DIGEST, f), 0);
     assert_int_equal(f[CM_CAN_SIM_FRAMES - 1].id, CM_CAN_ID_SYNC);
     assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &s_out, &op_out), CM_CAN_RX_TICK);
-    assert_sensor_eq(&s_in, &s_out);
-    assert_op_eq(&op_in, &op_out);
+    test_assert_sensor_equal(&s_in, &s_out);
+    test_assert_op_equal(&op_in, &op_out);
     assert_int_equal(rx.params_digest, SIM_DIGEST);
 
     assert_int_equal(cm_can_encode_sim(&tx, &s_min, &op_min, SIM_DIGEST, f), 0);
     assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &s_out, &op_out), CM_CAN_RX_TICK);
-    assert_sensor_eq(&s_min, &s_out);
-    assert_op_eq(&op_min, &op_out);
+    test_assert_sensor_equal(&s_min, &s_out);
+    test_assert_op_equal(&op_min, &op_out);
     for (unsigned k = 0; k < CM_CAN_REJ_KINDS; k++) {
         assert_int_equal(rx.rejects[k], 0);
     }
@@ -123,7 +115,13 @@ static void test_ctrl_round_trip_and_heartbeat(void **state)
     cm_can_tx_t tx;
     cm_can_sim_rx_t rx;
     cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
-    cm_command_t in = {70000u, CM_CAN_S24_MIN, CM_CAN_S24_MAX, CM_MODE_MANUAL, 0xFFFF, CM_CAN_U23_MAX, 0};
+    cm_command_t in = {70000u,
+                       CM_SIG_MIN(CM_SIG_PAYOUT_RATE_CMD_UMPS),
+                       CM_SIG_MAX(CM_SIG_VEHICLE_SPEED_CMD_UMPS),
+                       CM_MODE_MANUAL,
+                       0xFFFF,
+                       CM_SIG_MAX(CM_SIG_CMD_SCOPE_GOAL_MM),
+                       0};
     cm_command_t out;
     uint32_t rej[CM_CAN_REJ_KINDS] = {0, 1, 254, 255, 256, 100000};
     (void)state;
@@ -137,13 +135,7 @@ static void test_ctrl_round_trip_and_heartbeat(void **state)
     assert_int_equal(rx.ident.instance_id, ID.instance_id);
     assert_int_equal(rx.ident.params_digest, ID.params_digest);
     assert_int_equal(cm_can_sim_rx(&rx, &f[5], &out, NULL), CM_CAN_RX_ACCEPTED);
-    assert_int_equal(out.seq, in.seq);
-    assert_int_equal(out.payout_rate_cmd_umps, in.payout_rate_cmd_umps);
-    assert_int_equal(out.vehicle_speed_cmd_umps, in.vehicle_speed_cmd_umps);
-    assert_int_equal(out.mode, in.mode);
-    assert_int_equal(out.status, in.status);
-    assert_int_equal(out.scope_goal_mm, in.scope_goal_mm);
-    assert_int_equal(out.tension_goal_cn, in.tension_goal_cn);
+    test_assert_cmd_equal(&out, &in);
     assert_int_equal(rx.heartbeats, 1);
     assert_int_equal(rx.peer_rejects[0], 0);
     assert_int_equal(rx.peer_rejects[1], 1);
@@ -160,11 +152,11 @@ static void test_encode_rejects_out_of_range(void **state)
     cm_can_frame_t c[CM_CAN_CTRL_FRAMES];
     cm_sensor_t s = sensor_max(1);
     cm_operator_t op = op_edge();
-    cm_command_t cmd = {1, 0, CM_CAN_S24_MAX + 1, 0, 0, 0, 0};
+    cm_command_t cmd = {1, 0, CM_SIG_MAX(CM_SIG_VEHICLE_SPEED_CMD_UMPS) + 1, 0, 0, 0, 0};
     uint32_t rej[CM_CAN_REJ_KINDS] = {0};
     (void)state;
     cm_can_tx_init(&tx);
-    s.scope_mm = CM_CAN_U23_MAX + 1;
+    s.scope_mm = CM_SIG_MAX(CM_SIG_SCOPE_MM) + 1;
     assert_int_equal(cm_can_encode_sim(&tx, &s, &op, SIM_DIGEST, f), -1);
     s = sensor_max(1);
     s.tension_cn = -1;
@@ -181,20 +173,31 @@ static void test_encode_rejects_out_of_range(void **state)
     }
 }
 
-/* A good tick, then the frames of tick 1 with one of them tampered. */
-static void tick1(cm_can_ctrl_rx_t *rx, cm_can_tx_t *tx, cm_can_frame_t f[CM_CAN_SIM_FRAMES], cm_sensor_t *s1)
+/* A receiver that took a good tick, and the frames of tick 1 (sensor s1)
+ * for a test to tamper with. */
+typedef struct {
+    cm_can_ctrl_rx_t rx;
+    cm_can_tx_t tx;
+    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
+    cm_sensor_t s1, out;
+    cm_operator_t op, opo;
+} tick1_t;
+
+static void tick1(tick1_t *t)
 {
-    cm_sensor_t s0 = sensor_max(0), out;
-    cm_operator_t op = op_edge(), opo;
-    cm_can_tx_init(tx);
-    cm_can_ctrl_rx_init(rx);
-    assert_int_equal(cm_can_encode_sim(tx, &s0, &op, SIM_DIGEST, f), 0);
-    assert_int_equal(feed_ctrl(rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
-    *s1 = s0;
-    s1->seq = 1;
-    s1->tension_cn = 12345;
-    s1->scope_mm = 487680;
-    assert_int_equal(cm_can_encode_sim(tx, s1, &op, SIM_DIGEST, f), 0);
+    cm_sensor_t s0 = sensor_max(0);
+    memset(t, 0, sizeof *t);
+    t->op = op_edge();
+    cm_can_tx_init(&t->tx);
+    cm_can_ctrl_rx_init(&t->rx);
+    assert_int_equal(cm_can_encode_sim(&t->tx, &s0, &t->op, SIM_DIGEST, t->f), 0);
+    assert_int_equal(feed_ctrl(&t->rx, t->f, CM_CAN_SIM_FRAMES, &t->out, &t->opo), CM_CAN_RX_TICK);
+    t->s1 = s0;
+    t->s1.seq = 1;
+    t->s1.tension_cn = 12345;
+    t->s1.scope_mm = 487680;
+    assert_int_equal(cm_can_encode_sim(&t->tx, &t->s1, &t->op, SIM_DIGEST, t->f), 0);
+    t->out = (cm_sensor_t){0};
 }
 
 static void expect_reject(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, enum cm_can_reject why)
@@ -210,119 +213,96 @@ static void expect_reject(cm_can_ctrl_rx_t *rx, const cm_can_frame_t *f, enum cm
 
 static void test_reject_dlc(void **state)
 {
-    cm_can_ctrl_rx_t rx;
-    cm_can_tx_t tx;
-    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
-    cm_sensor_t s1, out;
-    cm_operator_t op;
+    tick1_t t;
     (void)state;
-    tick1(&rx, &tx, f, &s1);
-    f[0].dlc = 7;
-    expect_reject(&rx, &f[0], CM_CAN_REJ_DLC);
+    tick1(&t);
+    t.f[0].dlc = 7;
+    expect_reject(&t.rx, &t.f[0], CM_CAN_REJ_DLC);
     /* The tick cannot complete without the tension frame: Sync is stale. */
-    assert_int_equal(feed_ctrl(&rx, &f[1], CM_CAN_SIM_FRAMES - 2, &out, &op), CM_CAN_RX_ACCEPTED);
-    expect_reject(&rx, &f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
+    assert_int_equal(feed_ctrl(&t.rx, &t.f[1], CM_CAN_SIM_FRAMES - 2, &t.out, &t.op), CM_CAN_RX_ACCEPTED);
+    expect_reject(&t.rx, &t.f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
 }
 
 static void test_reject_crc_and_value_not_used(void **state)
 {
-    cm_can_ctrl_rx_t rx;
-    cm_can_tx_t tx;
-    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
-    cm_sensor_t s1, out;
-    cm_operator_t op;
+    tick1_t t;
     (void)state;
-    tick1(&rx, &tx, f, &s1);
-    f[0].data[3] ^= 0x10; /* corrupt the tension */
-    expect_reject(&rx, &f[0], CM_CAN_REJ_CRC);
-    assert_int_equal(rx.sensor.tension_cn, CM_CAN_U24_MAX); /* still the last good value */
+    tick1(&t);
+    t.f[0].data[3] ^= 0x10; /* corrupt the tension */
+    expect_reject(&t.rx, &t.f[0], CM_CAN_REJ_CRC);
+    assert_int_equal(t.rx.sensor.tension_cn, CM_SIG_MAX(CM_SIG_TENSION_CN)); /* still the last good value */
     /* A frame moved to another ID fails the CRC too (the ID is protected). */
-    f[1].id = CM_CAN_ID_SENSOR_VEHICLE;
-    expect_reject(&rx, &f[1], CM_CAN_REJ_CRC);
-    (void)out;
-    (void)op;
+    t.f[1].id = CM_CAN_ID_SENSOR_VEHICLE;
+    expect_reject(&t.rx, &t.f[1], CM_CAN_REJ_CRC);
 }
 
 static void test_reject_counter_repeat_and_skip(void **state)
 {
-    cm_can_ctrl_rx_t rx;
-    cm_can_tx_t tx;
-    cm_can_frame_t f[CM_CAN_SIM_FRAMES], g[CM_CAN_SIM_FRAMES];
-    cm_sensor_t s1, out;
-    cm_operator_t op = op_edge();
+    tick1_t t;
+    cm_can_frame_t g[CM_CAN_SIM_FRAMES];
     (void)state;
-    tick1(&rx, &tx, f, &s1);
-    assert_int_equal(cm_can_ctrl_rx(&rx, &f[0], &out, &op, NULL), CM_CAN_RX_ACCEPTED);
-    expect_reject(&rx, &f[0], CM_CAN_REJ_COUNTER); /* repeated */
+    tick1(&t);
+    assert_int_equal(cm_can_ctrl_rx(&t.rx, &t.f[0], &t.out, &t.op, NULL), CM_CAN_RX_ACCEPTED);
+    expect_reject(&t.rx, &t.f[0], CM_CAN_REJ_COUNTER); /* repeated */
     /* Skip: tick 2's winch frame without tick 1's. */
-    s1.seq = 2;
-    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, SIM_DIGEST, g), 0);
-    expect_reject(&rx, &g[1], CM_CAN_REJ_COUNTER);
+    t.s1.seq = 2;
+    assert_int_equal(cm_can_encode_sim(&t.tx, &t.s1, &t.op, SIM_DIGEST, g), 0);
+    expect_reject(&t.rx, &g[1], CM_CAN_REJ_COUNTER);
     /* Resynchronised: the next one of that ID is good again. */
-    s1.seq = 3;
-    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, SIM_DIGEST, g), 0);
-    assert_int_equal(cm_can_ctrl_rx(&rx, &g[1], &out, &op, NULL), CM_CAN_RX_ACCEPTED);
+    t.s1.seq = 3;
+    assert_int_equal(cm_can_encode_sim(&t.tx, &t.s1, &t.op, SIM_DIGEST, g), 0);
+    assert_int_equal(cm_can_ctrl_rx(&t.rx, &g[1], &t.out, &t.op, NULL), CM_CAN_RX_ACCEPTED);
 }
 
 static void test_reject_range_and_reserved(void **state)
 {
-    cm_can_ctrl_rx_t rx;
-    cm_can_tx_t tx;
-    cm_can_frame_t f[CM_CAN_SIM_FRAMES], g;
-    cm_sensor_t s1;
+    tick1_t t;
+    cm_can_frame_t g;
     (void)state;
-    tick1(&rx, &tx, f, &s1);
-    g = f[1];
-    cm_can_put_bits(g.data, 16, 24, (uint32_t)CM_CAN_U23_MAX + 1u); /* scope beyond its range */
+    tick1(&t);
+    g = t.f[1];
+    cm_can_put_bits(g.data, 16, 24, (uint32_t)CM_SIG_MAX(CM_SIG_SCOPE_MM) + 1u); /* scope beyond its range */
     reseal(&g);
-    expect_reject(&rx, &g, CM_CAN_REJ_RANGE);
-    assert_int_equal(rx.sensor.scope_mm, CM_CAN_U23_MAX);
-    g = f[3];
+    expect_reject(&t.rx, &g, CM_CAN_REJ_RANGE);
+    assert_int_equal(t.rx.sensor.scope_mm, CM_SIG_MAX(CM_SIG_SCOPE_MM));
+    g = t.f[3];
     cm_can_put_bits(g.data, 48, 4, 4); /* mode 4 does not exist */
     reseal(&g);
-    expect_reject(&rx, &g, CM_CAN_REJ_RANGE);
-    g = f[2];
+    expect_reject(&t.rx, &g, CM_CAN_REJ_RANGE);
+    g = t.f[2];
     g.data[7] |= 0x80; /* reserved bit */
     reseal(&g);
-    expect_reject(&rx, &g, CM_CAN_REJ_RANGE);
+    expect_reject(&t.rx, &g, CM_CAN_REJ_RANGE);
 }
 
 static void test_reject_stale_seqlo(void **state)
 {
-    cm_can_ctrl_rx_t rx;
-    cm_can_tx_t tx;
-    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
-    cm_sensor_t s1, out = {0};
-    cm_operator_t op;
+    tick1_t t;
     (void)state;
-    tick1(&rx, &tx, f, &s1);
-    cm_can_put_bits(f[2].data, 12, 4, 0); /* vehicle frame claims tick 0 */
-    reseal(&f[2]);
-    assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES - 1, &out, &op), CM_CAN_RX_ACCEPTED);
-    expect_reject(&rx, &f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
-    assert_int_equal(out.seq, 0); /* nothing delivered */
+    tick1(&t);
+    cm_can_put_bits(t.f[2].data, 12, 4, 0); /* vehicle frame claims tick 0 */
+    reseal(&t.f[2]);
+    assert_int_equal(feed_ctrl(&t.rx, t.f, CM_CAN_SIM_FRAMES - 1, &t.out, &t.op), CM_CAN_RX_ACCEPTED);
+    expect_reject(&t.rx, &t.f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
+    assert_int_equal(t.out.seq, 0); /* nothing delivered */
 }
 
 static void test_retransmission_delivers_same_tick(void **state)
 {
-    cm_can_ctrl_rx_t rx;
-    cm_can_tx_t tx;
-    cm_can_frame_t f[CM_CAN_SIM_FRAMES];
-    cm_sensor_t s1, out;
-    cm_operator_t op = op_edge(), opo;
+    tick1_t t;
     (void)state;
-    tick1(&rx, &tx, f, &s1);
-    assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
-    assert_sensor_eq(&s1, &out);
+    tick1(&t);
+    assert_int_equal(feed_ctrl(&t.rx, t.f, CM_CAN_SIM_FRAMES, &t.out, &t.opo), CM_CAN_RX_TICK);
+    test_assert_sensor_equal(&t.s1, &t.out);
     /* The answer was lost; the ship sends tick 1 again with fresh counters. */
-    assert_int_equal(cm_can_encode_sim(&tx, &s1, &op, SIM_DIGEST, f), 0);
-    assert_int_equal(feed_ctrl(&rx, f, CM_CAN_SIM_FRAMES, &out, &opo), CM_CAN_RX_TICK);
-    assert_sensor_eq(&s1, &out);
+    assert_int_equal(cm_can_encode_sim(&t.tx, &t.s1, &t.op, SIM_DIGEST, t.f), 0);
+    assert_int_equal(feed_ctrl(&t.rx, t.f, CM_CAN_SIM_FRAMES, &t.out, &t.opo), CM_CAN_RX_TICK);
+    test_assert_sensor_equal(&t.s1, &t.out);
     /* A lone repeated Sync (no data frames) is not a tick. */
-    f[CM_CAN_SIM_FRAMES - 1].data[1] = (uint8_t)((f[CM_CAN_SIM_FRAMES - 1].data[1] & 0xF0u) |
-                                                 ((f[CM_CAN_SIM_FRAMES - 1].data[1] + 1u) & 0x0Fu));
-    reseal(&f[CM_CAN_SIM_FRAMES - 1]);
-    expect_reject(&rx, &f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
+    t.f[CM_CAN_SIM_FRAMES - 1].data[1] = (uint8_t)((t.f[CM_CAN_SIM_FRAMES - 1].data[1] & 0xF0u) |
+                                                   ((t.f[CM_CAN_SIM_FRAMES - 1].data[1] + 1u) & 0x0Fu));
+    reseal(&t.f[CM_CAN_SIM_FRAMES - 1]);
+    expect_reject(&t.rx, &t.f[CM_CAN_SIM_FRAMES - 1], CM_CAN_REJ_STALE);
 }
 
 static void test_reject_unknown_id(void **state)
@@ -387,8 +367,13 @@ static void test_instance_id_zero_refused(void **state)
  * +-2^31 um/s, mode 200 and negative goals). */
 static void test_command_check(void **state)
 {
-    const cm_command_t good = {1,      CM_CAN_S24_MIN, CM_CAN_S24_MAX, CM_MODE_ESTOP,
-                               0xFFFF, CM_CAN_U23_MAX, CM_CAN_U24_MAX};
+    const cm_command_t good = {1,
+                               CM_SIG_MIN(CM_SIG_PAYOUT_RATE_CMD_UMPS),
+                               CM_SIG_MAX(CM_SIG_VEHICLE_SPEED_CMD_UMPS),
+                               CM_MODE_ESTOP,
+                               0xFFFF,
+                               CM_SIG_MAX(CM_SIG_CMD_SCOPE_GOAL_MM),
+                               CM_SIG_MAX(CM_SIG_CMD_TENSION_GOAL_CN)};
     cm_command_t c;
     const char *field = "x";
     (void)state;
