@@ -507,9 +507,9 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
     if (found && track && fabs(miss) > 1e-10 * S &&
         hold_track(&p, S, T0, below, N, tow_y, miss, &psi, &sh, &reach) != 0) {
         say(r,
-            "no steady tow shape holds the vehicle on its track: with %.1f N at the vehicle, %.1f m of cable "
-            "and the current across the track, the cable cannot reach the tow point %.1f m below",
-            T0, S, below);
+            "no steady tow shape holds the vehicle on its track %.1f m below the tow point: %.1f m of cable "
+            "with %.1f N at the vehicle, bent by the current across the track",
+            below, S, T0);
         return 0;
     }
     if (!found) {
@@ -601,18 +601,20 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
             T0, r->tip_angle_deg, fabs(r->vertical_force_n), u->max_vertical_force_n);
         return 0;
     }
+    char what[80];
+    if (water[1] != 0.0 || rq->lateral_offset_m == 0.0)
+        snprintf(what, sizeof what, "holding the track against a %.2f m/s cross current", fabs(water[1]));
+    else
+        snprintf(what, sizeof what, "holding the track %.1f m to %s of the ship's",
+                 fabs(rq->lateral_offset_m), rq->lateral_offset_m > 0.0 ? "port" : "starboard");
     if (track && fabs(r->sway_force_n) > u->max_sway_force_n) {
-        say(r,
-            "holding the track against a %.2f m/s cross current needs %.1f N of sway force (the cable pulls "
-            "%.1f N across it); the vehicle has %.1f N",
-            fabs(water[1]), fabs(r->sway_force_n), fabs(r->lambda_n[1]), u->max_sway_force_n);
+        say(r, "%s needs %.1f N of sway force (the cable pulls %.1f N across it); the vehicle has %.1f N",
+            what, fabs(r->sway_force_n), fabs(r->lambda_n[1]), u->max_sway_force_n);
         return 0;
     }
     if (track && r->sway_force_n != 0.0 && !(u->sway_ki > 0.0)) {
-        say(r,
-            "holding the track against a %.2f m/s cross current takes a steady %.1f N of sway force: it "
-            "needs integral action (uuv.sway_ki > 0)",
-            fabs(water[1]), fabs(r->sway_force_n));
+        say(r, "%s takes a steady %.1f N of sway force: it needs integral action (uuv.sway_ki > 0)", what,
+            fabs(r->sway_force_n));
         return 0;
     }
     r->exists = 1;
