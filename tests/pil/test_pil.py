@@ -5,13 +5,18 @@ import os
 import re
 import signal
 import subprocess
+import sys
 import time
+from pathlib import Path
 
 import pytest
 
 from conftest import (CABLESIM, DIAG_ID, PIL_IMAGE, SCENARIOS, BUILD, Image, need_built, operator, sensor,
                       slcan, status_bit)
 import cmcan
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "common"))
+from short_scenarios import short_3d  # noqa: E402
 
 
 def command(ans):
@@ -42,6 +47,23 @@ def test_short_deployment_over_pil_is_byte_identical_to_in_process(tmp_path):
     assert rep["retransmissions"] == 0 and rep["rejected"] == 0 and rep["bad_lines"] == 0
     assert 0 < rep["step_insns_mean"] <= rep["step_insns_max"]
     assert "PIL:" in (tmp_path / "pil" / "summary.txt").read_text()
+
+
+@pytest.mark.parametrize("name", ["turn90", "seastate4"])
+def test_3d_runs_over_pil_are_byte_identical_to_in_process(tmp_path, name):
+    """A turn (headings, lateral offsets in the sensor frames) and a seeded sea
+    (the tension the waves make) through the M0+ image, as in process."""
+    need_built()
+    scen = short_3d(name, tmp_path)
+    args = ("--n", "10", "--duration", "10", "--quiet")
+    runs = {}
+    for kind, extra in (("inproc", ()), ("pil", ("--transport", "pil"))):
+        r = subprocess.run([str(CABLESIM), "run", str(scen), "--out", str(tmp_path / kind), *args, *extra],
+                           capture_output=True, text=True, timeout=120)
+        assert r.returncode == 0, r.stderr
+        runs[kind] = (tmp_path / kind / "timeseries.csv").read_bytes()
+    assert len(runs["inproc"].splitlines()) == 102  # header + ticks 0..100
+    assert runs["inproc"] == runs["pil"]
 
 
 def test_m4f_image_on_mps2_an386_is_byte_identical_too(tmp_path):

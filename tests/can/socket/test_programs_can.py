@@ -5,6 +5,7 @@ import os
 import re
 import signal
 import subprocess
+import sys
 import time
 
 import can
@@ -12,6 +13,9 @@ import can
 import cmcan
 
 from conftest import BIN, ROOT
+
+sys.path.insert(0, os.path.join(ROOT, "tests", "common"))
+from short_scenarios import short_3d  # noqa: E402
 
 CABLESIM = os.path.join(BIN, "cablesim")
 NODE = os.path.join(BIN, "cablemgr-node")
@@ -85,6 +89,25 @@ def test_cablesim_over_can_is_byte_identical_to_inproc(canif, tmp_path):
     assert "101 ticks received" in log, log
     assert re.search(r"rejected frames: dlc 0, crc 0, counter 0, range 0, stale 0, unknown 0", log), log
     assert "101 ticks" in r.stderr and "0 retransmissions" in r.stderr, r.stderr
+
+
+def test_3d_runs_over_can_are_byte_identical_to_inproc(canif, tmp_path):
+    """A turn (headings and lateral offsets in the sensor frames) and a seeded
+    sea (the tension the waves make) over SocketCAN, as in process."""
+    for name in ("turn90", "seastate4"):
+        scen = short_3d(name, tmp_path)
+        args = ["run", str(scen), "--quiet", *N_RODS, "--duration", SHORT_S]
+        r = subprocess.run([CABLESIM, *args, "--out", str(tmp_path / name / "inproc")], capture_output=True,
+                           text=True, timeout=400)
+        assert r.returncode == 0, r.stderr
+        node = start_node(canif)
+        try:
+            r = subprocess.run([CABLESIM, *args, "--out", str(tmp_path / name / "can"), "--transport", "can",
+                                "--can-if", canif], capture_output=True, text=True, timeout=400)
+            assert r.returncode == 0, r.stderr
+        finally:
+            stop_node(node)
+        assert sha(tmp_path / name / "can" / "timeseries.csv") == sha(tmp_path / name / "inproc" / "timeseries.csv")
 
 
 def test_controller_killed_mid_run(canif, tmp_path):
