@@ -227,8 +227,8 @@ static void test_steady_cross_current_continuum(void **st)
 
 /* The track-holding vehicle itself (not a held tip): from the still-water
  * planar steady shape at rest, in the cross current, with constant commands
- * (scope fixed; the vehicle told the speed along its heading that keeps pace
- * with the ship, V cos(crab), the solver's crab), the time-domain system
+ * (scope fixed; the vehicle told the ship's speed V, which its speed loop
+ * holds along its track, crabbed or not), the time-domain system
  * crabs, closes its track and comes to rest in the ship's frame. Its
  * stand-off is neutral under these commands (the speed loop holds any), so
  * the solver is asked at the tension the run settled on. Every node, lambda,
@@ -249,12 +249,11 @@ static void test_steady_cross_current_vehicle(void **st)
     solve(&m, n, dirp, &rp);
     cross_current(&m, 0.3);
     solve(&m, n, NULL, &r0);
-    const double crab = r0.heading_deg * M_PI / 180.0;
     cs_system_t *s = cs_system_new(&m, err, sizeof err);
     assert_non_null(s);
     assert_int_equal(cs_system_init_shape(s, S, V, dirp), 0);
     cs_system_cmd_t cmd = {.ship_speed_cmd_mps = V,
-                           .vehicle_speed_cmd_mps = V * cos(crab),
+                           .vehicle_speed_cmd_mps = V,
                            .vehicle_depth_cmd_m = depth,
                            .ship_turn_rate_max_rps = m.ship.max_turn_rate_rps};
     cs_system_set_cmd(s, &cmd);

@@ -57,7 +57,7 @@ typedef struct {
 
 /* What the vehicle is told and what it measures of its track. */
 typedef struct {
-    double speed_cmd_mps;     /* ground speed along its heading */
+    double speed_cmd_mps;     /* ground speed along its track (the path), not its heading */
     double depth_cmd_m;       /* > 0 below the surface */
     double track_heading_rad; /* its track's direction */
     double cross_track_m;     /* its signed distance from the track, + to port */
@@ -78,7 +78,8 @@ typedef struct {
 /* The vehicle's response to the cable force lambda (the force of the vehicle
  * on the cable; the vehicle feels -lambda). Horizontally it works in its own
  * axes: thrust along the heading (the speed channel, on the ground speed along
- * the heading), a sway force across it (the cross-track channel), hull drag
+ * the track at the vehicle, so that crabbed it keeps pace with the path), a
+ * sway force across it (the cross-track channel), hull drag
  * on its velocity through the water along and across the heading. */
 void cs_uuv_eval(const cs_uuv_model_t *m, const cs_uuv_state_t *s, const cs_uuv_ref_t *r,
                  const double lambda_n[3], cs_uuv_out_t *out);

@@ -162,19 +162,8 @@ static int trim_vehicle(cs_system_t *s, const double lambda[3], char *err, size_
     double f[3];
     head_vehicle(s);
     cs__system_uuv_at(s, s->x, s->t, &us, &r);
-    /* Crabbed into a current, the speed loop's measure (the ground speed
-     * along the heading) is V cos(crab) at rest in the ship's frame: that is
-     * the command of the steady state, and the crab is the one at that
-     * command (a fixed point, as the steady solver's). */
-    for (int k = 0; k < 100 && us.heading_rad != r.track_heading_rad; k++) {
-        const double ug = us.vel_mps[0] * cos(us.heading_rad) + us.vel_mps[1] * sin(us.heading_rad);
-        const double dv = ug - s->cmd.vehicle_speed_cmd_mps;
-        s->cmd.vehicle_speed_cmd_mps = ug;
-        head_vehicle(s);
-        cs__system_uuv_at(s, s->x, s->t, &us, &r);
-        if (fabs(dv) < 1e-15)
-            break;
-    }
+    /* The speed loop's measure is the ground speed along the track, V at
+     * rest in the ship's frame, crabbed or not: the command stays V. */
     switch (cs_uuv_trim(u, &us, &r, lambda, f)) {
     case 1:
         set_err(err, err_len, "the steady state needs %.1f N of thrust; the vehicle has %.1f..%.1f N", f[0],

@@ -562,18 +562,9 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
         cs_uuv_state_t us = {.pos_m = {0.0, rq->lateral_offset_m, -depth}, .vel_mps = {V, 0.0, 0.0}};
         cs_uuv_ref_t ur = {.speed_cmd_mps = V, .depth_cmd_m = depth, .track_heading_rad = 0.0};
         memcpy(ur.current_mps, water, sizeof water);
-        /* the speed loop's integral action makes its measure, the ground
-         * speed along the heading, equal to the command in steady state: the
-         * crab and the command that keeps pace with the ship, V cos(crab),
-         * together (a fixed point, contracting: 0 without a cross current) */
+        /* the speed loop's measure, the ground speed along the track, is V
+         * (the ship's pace) crabbed or not: the command V, its crab */
         us.heading_rad = cs_uuv_heading_ref(u, &ur);
-        for (int k = 0; k < 100; k++) {
-            ur.speed_cmd_mps = V * cos(us.heading_rad);
-            const double h = cs_uuv_heading_ref(u, &ur), dh = h - us.heading_rad;
-            us.heading_rad = h;
-            if (fabs(dh) < 1e-15)
-                break;
-        }
         double f[3];
         (void)cs_uuv_trim(u, &us, &ur, r->lambda_n, f);
         r->thrust_n = f[0];

@@ -16,12 +16,14 @@ double cs_winch_accel(const cs_winch_model_t *m, double rate_mps, double rate_cm
     return clamp((target - rate_mps) / m->time_constant_s, -m->max_accel_mps2, m->max_accel_mps2);
 }
 
-/* The vehicle's horizontal axes: e along its heading, n to port of it. */
+/* The vehicle's horizontal axes: e along its heading, n to port of it;
+ * t_track along its track (the formation's line or turn path at the
+ * vehicle), n_track to port of that. */
 typedef struct {
     double c, s;        /* cos, sin of the heading */
-    double sig, gam;    /* e . n_track, n . n_track */
+    double sig, gam;    /* e . n_track = -(n . t_track), e . t_track = n . n_track */
     double lu, ln;      /* lambda along e, n */
-    double ug;          /* ground velocity along e: the speed channel's measure */
+    double ug;          /* ground velocity along t_track: the speed channel's measure */
     double ur, wr;      /* velocity through the water along e, n */
     double ct_rate_mps; /* the cross-track error's rate (ground velocity across the track) */
 } axes_t;
@@ -36,7 +38,10 @@ static void axes(const cs_uuv_state_t *s, const cs_uuv_ref_t *r, const double l[
     a->gam = a->s * st + a->c * ct;
     a->lu = l[0] * a->c + l[1] * a->s;
     a->ln = -l[0] * a->s + l[1] * a->c;
-    a->ug = v[0] * a->c + v[1] * a->s;
+    /* The speed along the path, not along the heading: crabbed into a
+     * current the vehicle then keeps pace with the formation (on a track
+     * along +x, ct = 1 and st = 0 exactly, so this is v[0] as before). */
+    a->ug = v[0] * ct + v[1] * st;
     const double rx = v[0] - w[0], ry = v[1] - w[1];
     a->ur = rx * a->c + ry * a->s;
     a->wr = -rx * a->s + ry * a->c;
@@ -113,9 +118,11 @@ void cs_uuv_eval(const cs_uuv_model_t *m, const cs_uuv_state_t *s, const cs_uuv_
     const double fu = -a.lu, fn = -a.ln, fz = -lambda_n[2];
     const double *v = s->vel_mps;
 
-    /* Speed channel: PI on the ground speed along the heading, part of the
-     * measured cable pull fed forward, thrust saturated both ways; the hull's
-     * drag on its velocity through the water. */
+    /* Speed channel: PI on the ground speed along the track (the path), the
+     * thrust along the heading (crabbed, it takes 1/cos(crab) more for the
+     * same speed made good), part of the measured cable pull fed forward,
+     * thrust saturated both ways; the hull's drag on its velocity through
+     * the water. */
     double ev = r->speed_cmd_mps - a.ug;
     double u = speed_demand(m, s, r, &a);
     double thrust = clamp(u, -m->max_reverse_thrust_n, m->max_thrust_n);
@@ -193,13 +200,19 @@ void cs_uuv_eval_implicit(const cs_uuv_model_t *m, const cs_uuv_state_t *s, cons
     const double d0 = 2.0 * m->drag_coeff_n_per_mps2 * fabs(a.ur);
     const double d2 = 2.0 * m->vertical_drag_coeff_n_per_mps2 * fabs(v[2]);
     const double d1 = 2.0 * m->lateral_drag_coeff_n_per_mps2 * fabs(a.wr);
-    /* Surge first: its measure is along e alone. */
+    /* Surge first: its measure, the speed along the track, changes by
+     * gam a_u - sig a_n over the step; the part along e (gam > 0, the
+     * heading within 90 deg of the track) is taken at the step's end, the
+     * sway's part (sig, the crab's sine: small) explicitly, so the channel
+     * keeps the form of implicit_channel (gam = 1 on a straight track with
+     * no crab: the gain is speed_kp exactly). */
     double au, an;
-    implicit_channel(mass, u, m->speed_kp, -m->max_reverse_thrust_n, m->max_thrust_n,
+    const double gu = m->speed_kp * fmax(a.gam, 0.0);
+    implicit_channel(mass, u, gu, -m->max_reverse_thrust_n, m->max_thrust_n,
                      -m->drag_coeff_n_per_mps2 * a.ur * fabs(a.ur) - a.lu, d0, h_s, &au, &out->thrust_n,
                      &out->thrust_saturated);
-    const double A = -(1.0 - (out->thrust_saturated ? 0.0 : ff)) /
-                     (mass + ((out->thrust_saturated ? 0.0 : m->speed_kp) + d0) * h_s);
+    const double A =
+        -(1.0 - (out->thrust_saturated ? 0.0 : ff)) / (mass + ((out->thrust_saturated ? 0.0 : gu) + d0) * h_s);
     /* Sway: its damping acts on the rate across the track, sig a_u + gam a_n;
      * the surge's part is known, and only the part along n (gam > 0, the
      * heading within 90 deg of the track) is taken at the step's end, so the
