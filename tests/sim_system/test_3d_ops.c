@@ -1,7 +1,8 @@
 /* The 3-D operations against physics: the ship's yaw response and turn-rate
  * limit against the first-order solution, the tow point's kinematics on the
  * turning hull against finite differences, the vehicle's sway channel
- * (continuity of the implicit step across its limiter, anti-windup), a left
+ * (continuity of the implicit step across its limiter, anti-windup), its
+ * speed channel holding the speed along the path when crabbed, a left
  * turn mirroring a right turn, Galilean invariance in a uniform current, and
  * the sequencing of the two references through a turn. Small n, short runs. */
 #include <math.h>
@@ -222,6 +223,65 @@ static void test_sway_implicit_continuous(void **st)
     }
 }
 
+/* The speed channel acts along the path: the vehicle alone (no cable), on a
+ * track at 35 deg through the origin, in a current of 0.3 m/s across the
+ * track and 0.1 m/s against it, stepped as the system steps it
+ * (cs_uuv_eval_implicit, h = 0.1 s: the velocity at the step's end, then
+ * the position, the integrators and the heading). From rest it settles
+ * crabbed, on its track, making good the commanded speed along the track
+ * over ground (the speed along the heading is V cos(crab), 1.2 % less here:
+ * a loop on the heading's speed would settle 1.2 % fast), its heading the
+ * track's plus atan2(-w_n, V - w_t), the thrust along the heading against
+ * the hull's drag on the speed through the water, Cd ((V - w_t)^2 + w_n^2),
+ * and no sway force. Tolerances: 1e-6 of the speed, 1e-6 rad, 1e-6 m (the
+ * settling left after 1500 s; measured below 1e-9). */
+static void test_speed_along_path(void **st)
+{
+    (void)st;
+    cs_system_model_t m;
+    cs_system_model_default(&m, 1);
+    const cs_uuv_model_t *u = &m.uuv;
+    const double psi_t = 35.0 * DEG, ct = cos(psi_t), sn = sin(psi_t), V = 6 * FT_M, h = 0.1;
+    const double wt = -0.1, wn = 0.3;
+    cs_uuv_state_t s = {.pos_m = {0, 0, -50}, .heading_rad = psi_t};
+    cs_uuv_ref_t r = {.speed_cmd_mps = V,
+                      .depth_cmd_m = 50.0,
+                      .track_heading_rad = psi_t,
+                      .current_mps = {wt * ct - wn * sn, wt * sn + wn * ct, 0.0}};
+    s.depth_int_ms = 0.0;
+    const double l[3] = {0.0, 0.0, 0.0};
+    cs_uuv_out_t o;
+    for (int k = 0; k < 15000; k++) {
+        r.cross_track_m = -sn * s.pos_m[0] + ct * s.pos_m[1];
+        cs_uuv_eval_implicit(u, &s, &r, l, h, &o);
+        for (int i = 0; i < 3; i++) {
+            s.vel_mps[i] += h * o.acc_mps2[i];
+            s.pos_m[i] += h * s.vel_mps[i];
+        }
+        s.speed_int_m += h * o.speed_int_rate;
+        s.sway_int_ms += h * o.sway_int_rate;
+        s.depth_int_ms += h * o.depth_int_rate;
+        s.heading_rad += h * o.heading_rate_rps;
+    }
+    const double along = s.vel_mps[0] * ct + s.vel_mps[1] * sn,
+                 across = -s.vel_mps[0] * sn + s.vel_mps[1] * ct;
+    const double crab = atan2(-wn, V - wt);
+    const double on_heading = s.vel_mps[0] * cos(s.heading_rad) + s.vel_mps[1] * sin(s.heading_rad);
+    const double thrust = u->drag_coeff_n_per_mps2 * ((V - wt) * (V - wt) + wn * wn);
+    r.cross_track_m = -sn * s.pos_m[0] + ct * s.pos_m[1];
+    printf("  along the track %.9f m/s (command %.9f), along the heading %.6f m/s, crab %.4f deg "
+           "(atan2 %.4f), cross-track %.2e m, thrust %.4f N (drag %.4f N), sway %.2e N\n",
+           along, V, on_heading, (s.heading_rad - psi_t) / DEG, crab / DEG, r.cross_track_m, o.thrust_n,
+           thrust, o.sway_force_n);
+    assert_true(fabs(along - V) < 1e-6 * V);
+    assert_true(fabs(across) < 1e-6 * V);
+    assert_true(fabs(s.heading_rad - psi_t - crab) < 1e-6);
+    assert_true(fabs(r.cross_track_m) < 1e-6);
+    assert_true(fabs(o.thrust_n - thrust) < 1e-6 * thrust);
+    assert_true(fabs(o.sway_force_n) < 1e-6 * thrust);
+    assert_false(o.thrust_saturated);
+}
+
 /* The vehicle alone, 200 m off its track (the track along +x), heading held
  * along it: RK4 on position, velocity and the sway integral. */
 static double sway_run(const cs_uuv_model_t *u, double y0, double t_end, double *y_end)
@@ -437,7 +497,7 @@ int main(void)
         cmocka_unit_test(test_ship_yaw_first_order),     cmocka_unit_test(test_tow_point_kinematics),
         cmocka_unit_test(test_sway_implicit_continuous), cmocka_unit_test(test_sway_antiwindup),
         cmocka_unit_test(test_left_right_mirror),        cmocka_unit_test(test_galilean_invariance),
-        cmocka_unit_test(test_turn_sequencing),
+        cmocka_unit_test(test_turn_sequencing),          cmocka_unit_test(test_speed_along_path),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -30,12 +30,13 @@ typedef struct {
     double heading0_rad;          /* initial heading (the init functions start the run on it) */
 } cs_ship_model_t;
 
-/* Fig. 5: a speed channel along the track (x, heading held) and a depth channel
- * (z), each a PI(D) loop whose actuator saturates, with back-calculation
- * anti-reset windup; the cable force on the vehicle (-lambda) enters each channel
- * as a disturbance and, through tension_feedforward, the demand before the
- * limiter: that is what makes the vehicle's acceleration nonlinear in lambda. The
- * lateral channel (y) is uncontrolled (drag only). */
+/* Fig. 5: a speed channel on the ground speed along the vehicle's track (its
+ * path; the thrust along its heading) and a depth channel (z), each a PI(D)
+ * loop whose actuator saturates, with back-calculation anti-reset windup; the
+ * cable force on the vehicle (-lambda) enters each channel as a disturbance
+ * and, through tension_feedforward, the demand before the limiter: that is
+ * what makes the vehicle's acceleration nonlinear in lambda. The heading and
+ * sway (cross-track) channels below. */
 typedef struct {
     double mass_kg, added_mass_kg;       /* surge/heave/sway inertia = mass + added mass */
     double max_thrust_n;                 /* propulsion saturation (speed channel), forward */
@@ -162,7 +163,7 @@ void cs_system_model_default(cs_system_model_t *m, int n);
 typedef struct {
     double ship_speed_cmd_mps;
     double payout_rate_cmd_mps;
-    double vehicle_speed_cmd_mps;
+    double vehicle_speed_cmd_mps; /* ground speed along the vehicle's track (its path), not its heading */
     double vehicle_depth_cmd_m;
     double ship_heading_cmd_rad;   /* the formation's heading (see the sequencing in README.md) */
     double ship_turn_rate_max_rps; /* <= model ship.max_turn_rate_rps; 0: the model's limit */

@@ -211,8 +211,8 @@ void cs_uuv_eval_implicit(const cs_uuv_model_t *m, const cs_uuv_state_t *s, cons
     implicit_channel(mass, u, gu, -m->max_reverse_thrust_n, m->max_thrust_n,
                      -m->drag_coeff_n_per_mps2 * a.ur * fabs(a.ur) - a.lu, d0, h_s, &au, &out->thrust_n,
                      &out->thrust_saturated);
-    const double A =
-        -(1.0 - (out->thrust_saturated ? 0.0 : ff)) / (mass + ((out->thrust_saturated ? 0.0 : gu) + d0) * h_s);
+    const double A = -(1.0 - (out->thrust_saturated ? 0.0 : ff)) /
+                     (mass + ((out->thrust_saturated ? 0.0 : gu) + d0) * h_s);
     /* Sway: its damping acts on the rate across the track, sig a_u + gam a_n;
      * the surge's part is known, and only the part along n (gam > 0, the
      * heading within 90 deg of the track) is taken at the step's end, so the
