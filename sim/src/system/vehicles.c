@@ -119,10 +119,10 @@ void cs_uuv_eval(const cs_uuv_model_t *m, const cs_uuv_state_t *s, const cs_uuv_
     const double *v = s->vel_mps;
 
     /* Speed channel: PI on the ground speed along the track (the path), the
-     * thrust along the heading (crabbed, it takes 1/cos(crab) more for the
-     * same speed made good), part of the measured cable pull fed forward,
-     * thrust saturated both ways; the hull's drag on its velocity through
-     * the water. */
+     * thrust along the heading (crabbed, the speed through the water for the
+     * same speed made good is 1/cos(crab) more), part of the measured cable
+     * pull fed forward, thrust saturated both ways; the hull's drag on its
+     * velocity through the water. */
     double ev = r->speed_cmd_mps - a.ug;
     double u = speed_demand(m, s, r, &a);
     double thrust = clamp(u, -m->max_reverse_thrust_n, m->max_thrust_n);
