@@ -41,7 +41,7 @@ typedef struct {
     double mass_kg, added_mass_kg;       /* surge/heave/sway inertia = mass + added mass */
     double max_thrust_n;                 /* propulsion saturation (speed channel), forward */
     double max_reverse_thrust_n;         /* propulsion saturation, astern (>= 0) */
-    double drag_coeff_n_per_mps2;        /* quadratic hull drag along track */
+    double drag_coeff_n_per_mps2;        /* quadratic hull drag along the heading (surge) */
     double speed_kp, speed_ki;           /* speed loop (N per m/s, N per m) with anti-reset windup */
     double max_vertical_force_n;         /* depth channel saturation (symmetric) */
     double depth_kp, depth_kd, depth_ki; /* depth loop (N/m, N per m/s, N per m s) */
