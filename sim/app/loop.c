@@ -269,6 +269,7 @@ static phase_t phase_log(run_t *r, const tick_t *t)
 }
 
 /* step: the physics from this tick to the next, under the held command. */
+
 static phase_t phase_step(run_t *r)
 {
     for (long i = 0; i < r->steps_per_tick; i++)
@@ -280,6 +281,23 @@ static phase_t phase_step(run_t *r)
             cs_summary_count(&r->sum, obs.lambda_failures, obs.stiff_steps);
             return PHASE_FAIL;
         }
+    /* A sound run keeps the tip on the vehicle to within millimetres (the
+     * stabilized constraint: 1.2 mm at most in the scenarios' snap loads);
+     * beyond [run] diverged_constraint_m (1 m) the step has lost the dynamics
+     * (snap loads in a seaway at 0.1 s, say), and every number after it
+     * would be garbage reported as physics. */
+    cs_system_obs_t obs;
+    cs_system_observe(r->sys, &obs);
+    if (!(obs.constraint_error_m <= r->sc->diverged_constraint_m)) {
+        const cs_system_model_t *m = &r->sc->model;
+        snprintf(
+            r->err, sizeof r->err,
+            "the integration diverged at t = %.1f s: the tip constraint error reached %.3g m (a sound run "
+            "stays within millimetres); the step (%s, dt = %g s) is too large for this run's dynamics: try a "
+            "smaller [run] dt_s / --dt (dividing %g s, e.g. 0.01 or 0.005)",
+            obs.t_s, obs.constraint_error_m, cs_integrator_name(m->integrator), m->dt_s, CS_TICK_S);
+        return PHASE_FAIL;
+    }
     return PHASE_OK;
 }
 

@@ -50,6 +50,7 @@ static const key_spec_t KEYS[] = {
     {"run", "duration_s", K_DOUBLE, SC(duration_s), 0, 1e6, OPEN, REQ},
     {"run", "snapshot_interval_s", K_DOUBLE, SC(snapshot_interval_s), PERIOD_S, 1e6, CLOSED, OPT},
     {"run", "transient_s", K_DOUBLE, SC(transient_s), 0, 1e6, CLOSED, OPT},
+    {"run", "diverged_constraint_m", K_DOUBLE, SC(diverged_constraint_m), 0, 1e6, OPEN, OPT},
     {"run", "initial", K_INITIAL, SC(initial), 0, 0, CLOSED, REQ},
     /* the payout counter's range (cm_signals.h) */
     {"run", "initial_scope_m", K_DOUBLE, SC(initial_scope_m), 0, CM_SIG_MAX_SI(CM_SIG_SCOPE_MM), OPEN, REQ},
@@ -626,6 +627,7 @@ static void defaults(cs_scenario_t *sc)
     cs_system_model_default(&sc->model, 1);
     sc->snapshot_interval_s = 10.0;
     sc->transient_s = 0.0;
+    sc->diverged_constraint_m = 1.0;
     sc->waves_heading_deg = sc->model.waves.heading_rad * (180.0 / 3.14159265358979323846);
     sc->waves_seed = (int)sc->model.waves.seed;
 }

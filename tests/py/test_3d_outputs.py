@@ -203,3 +203,21 @@ def test_waves_keys_validated(tmp_path, line, key, reason):
     assert r.returncode != 0
     assert re.search(r"bad\.ini:\d+: \[waves\] %s: .*%s" % (key, reason), r.stderr), r.stderr
 
+
+
+def test_a_diverging_step_is_named_not_reported_as_physics(tmp_path):
+    """Sea state 4 at the default 0.1 s step loses the snap loads at 77 s (the
+    scenario runs at 5 ms for that reason): the run must stop there, say the
+    integration diverged and what to change, and keep every row up to it."""
+    sc = short_copy(SEASTATE, tmp_path / "seastate4_coarse.ini", 90)
+    out = tmp_path / "coarse"
+    r = run(sc, out, "--dt", "0.1")
+    assert r.returncode == 1, r.stderr
+    assert "the integration diverged at t = 77.2 s" in r.stderr, r.stderr
+    assert "try a smaller [run] dt_s / --dt" in r.stderr, r.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["verdict"] == "failed"
+    ts = read_timeseries(out / "timeseries.csv")
+    # the rows end at the last sound tick, and every row is whole
+    assert ts["t_s"][-1] == pytest.approx(77.1)
+    assert ts["constraint_error_m"].max() < 1.0

@@ -49,6 +49,8 @@ static char dir[64];
 static double dt_override_s;
 static int n_override;
 static int rk4_override;
+/* When > 0: [run] diverged_constraint_m instead of the scenario's. */
+static double diverged_override_m;
 
 static int run(recorder_t *r, double duration_s, int corrupt_at)
 {
@@ -60,6 +62,8 @@ static int run(recorder_t *r, double duration_s, int corrupt_at)
         sc.model.dt_s = dt_override_s;
     if (rk4_override)
         sc.model.integrator = CS_INTEGRATOR_RK4;
+    if (diverged_override_m > 0)
+        sc.diverged_constraint_m = diverged_override_m;
     sc.duration_s = duration_s;
     memset(r, 0, sizeof *r);
     r->inner = cs_link_inproc_open(&params, err, sizeof err);
@@ -169,6 +173,32 @@ static void test_failed_lambda_solve_is_counted(void **state)
     dt_override_s = 0.1;
     n_override = 50;
     rk4_override = 1;
+    /* past the divergence check, so the blow-up reaches the lambda solve */
+    diverged_override_m = 1e6;
+    int rc = run(&r, 6.0, -1);
+    dt_override_s = 0;
+    n_override = 0;
+    rk4_override = 0;
+    diverged_override_m = 0;
+    assert_int_equal(rc, 1);
+    char text[4096];
+    read_summary(text, sizeof text);
+    if (!strstr(text, "STOPPED BY AN ERROR") || !strstr(text, "lambda solve") ||
+        !strstr(text, ", 1 failures.") || !strstr(text, "DIVERGED"))
+        fail_msg("%s", text);
+    cleanup();
+}
+
+/* The same blow-up with the scenario's divergence limit (1 m): the run stops
+ * at the first tick whose tip is that far off, before any solve fails, and
+ * says the integration diverged. */
+static void test_divergence_stops_the_run(void **state)
+{
+    (void)state;
+    recorder_t r;
+    dt_override_s = 0.1;
+    n_override = 50;
+    rk4_override = 1;
     int rc = run(&r, 6.0, -1);
     dt_override_s = 0;
     n_override = 0;
@@ -176,8 +206,8 @@ static void test_failed_lambda_solve_is_counted(void **state)
     assert_int_equal(rc, 1);
     char text[4096];
     read_summary(text, sizeof text);
-    if (!strstr(text, "STOPPED BY AN ERROR") || !strstr(text, "lambda solve") ||
-        !strstr(text, ", 1 failures.") || !strstr(text, "DIVERGED"))
+    if (!strstr(text, "STOPPED BY AN ERROR") || !strstr(text, "the integration diverged at t = ") ||
+        !strstr(text, ", 0 failures."))
         fail_msg("%s", text);
     cleanup();
 }
@@ -188,6 +218,7 @@ int main(void)
         cmocka_unit_test(test_ticks_and_quantization),
         cmocka_unit_test(test_wrong_seq_stops),
         cmocka_unit_test(test_failed_lambda_solve_is_counted),
+        cmocka_unit_test(test_divergence_stops_the_run),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

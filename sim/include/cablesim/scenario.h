@@ -61,8 +61,9 @@ typedef struct {
     /* [run] */
     double duration_s;
     double snapshot_interval_s;
-    double transient_s; /* constraint error is judged after this */
-    int initial;        /* enum cs_initial */
+    double transient_s;           /* constraint error is judged after this */
+    double diverged_constraint_m; /* the run stops as diverged when the tip constraint error exceeds this */
+    int initial;                  /* enum cs_initial */
     double initial_scope_m;
     double initial_dir[3];    /* straight start: direction of the rods */
     double initial_tension_n; /* steady start: tension the shape is relaxed for */
