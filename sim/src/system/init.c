@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "system_internal.h"
-#include "vec3.h"
+#include "sys_math.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

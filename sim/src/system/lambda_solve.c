@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "cablesim/sys_parts.h"
-#include "vec3.h"
+#include "sys_math.h"
 
 int cs_solve3(const double A[9], const double b[3], double x[3])
 {

@@ -4,11 +4,7 @@
 #include <math.h>
 
 #include "cablesim/sys_parts.h"
-
-static double clamp(double x, double lo, double hi)
-{
-    return x < lo ? lo : (x > hi ? hi : x);
-}
+#include "sys_math.h"
 
 double cs_ship_accel(const cs_ship_model_t *m, double speed_mps, double speed_cmd_mps)
 {

@@ -2,10 +2,19 @@
 #include <math.h>
 
 #include "cablesim/sys_parts.h"
+#include "sys_math.h"
 
-static double clamp(double x, double lo, double hi)
+/* A channel's limiter with back-calculation anti-windup: the force, whether
+ * it saturated, and its integrator's rate: the error, plus while saturated the
+ * drive that brings the demand back to the limit (no reset windup); 0 for a
+ * channel without an integrator (ki = 0). */
+static double limit_channel(double demand, double lo, double hi, double err, double ki, double tau_s,
+                            int *saturated, double *int_rate)
 {
-    return x < lo ? lo : (x > hi ? hi : x);
+    const double force = clamp(demand, lo, hi);
+    *saturated = force != demand;
+    *int_rate = ki > 0.0 ? err + (force - demand) / (ki * tau_s) : 0.0;
+    return force;
 }
 
 double cs_winch_accel(const cs_winch_model_t *m, double rate_mps, double rate_cmd_mps)
@@ -125,36 +134,31 @@ void cs_uuv_eval(const cs_uuv_model_t *m, const cs_uuv_state_t *s, const cs_uuv_
      * velocity through the water. */
     double ev = r->speed_cmd_mps - a.ug;
     double u = speed_demand(m, s, r, &a);
-    double thrust = clamp(u, -m->max_reverse_thrust_n, m->max_thrust_n);
-    out->thrust_saturated = thrust != u;
+    const double thrust = limit_channel(u, -m->max_reverse_thrust_n, m->max_thrust_n, ev, m->speed_ki,
+                                        m->antiwindup_time_s, &out->thrust_saturated, &out->speed_int_rate);
     out->thrust_n = thrust;
     const double au = (thrust - m->drag_coeff_n_per_mps2 * a.ur * fabs(a.ur) + fu) / mass;
     const double A = -(1.0 - (out->thrust_saturated ? 0.0 : ff)) / mass;
-    /* Back-calculation: while saturated the integrator is driven toward the
-     * value that just brings the demand back to the limit (no reset windup). */
-    out->speed_int_rate = m->speed_ki > 0.0 ? ev + (thrust - u) / (m->speed_ki * m->antiwindup_time_s) : 0.0;
 
     /* Sway channel: PID on the cross-track error, a saturating force across
      * the heading, the same anti-windup. */
     double us = sway_demand(m, s, r, &a);
-    double fs = clamp(us, -m->max_sway_force_n, m->max_sway_force_n);
-    out->sway_saturated = fs != us;
+    const double fs =
+        limit_channel(us, -m->max_sway_force_n, m->max_sway_force_n, -r->cross_track_m, m->sway_ki,
+                      m->antiwindup_time_s, &out->sway_saturated, &out->sway_int_rate);
     out->sway_force_n = fs;
     const double an = (fs - m->lateral_drag_coeff_n_per_mps2 * a.wr * fabs(a.wr) + fn) / mass;
     const double B = -(1.0 - (out->sway_saturated ? 0.0 : ff)) / mass;
-    out->sway_int_rate =
-        m->sway_ki > 0.0 ? -r->cross_track_m + (fs - us) / (m->sway_ki * m->antiwindup_time_s) : 0.0;
     to_inertial(&a, au, an, out->acc_mps2);
 
     /* Depth channel: PID on depth (z = -depth), saturated vertical force. */
     double ez = -r->depth_cmd_m - s->pos_m[2];
     double uz = depth_demand(m, s, r, lambda_n);
-    double fv = clamp(uz, -m->max_vertical_force_n, m->max_vertical_force_n);
-    out->vertical_saturated = fv != uz;
+    const double fv = limit_channel(uz, -m->max_vertical_force_n, m->max_vertical_force_n, ez, m->depth_ki,
+                                    m->antiwindup_time_s, &out->vertical_saturated, &out->depth_int_rate);
     out->vertical_force_n = fv;
     out->acc_mps2[2] = (fv - m->vertical_drag_coeff_n_per_mps2 * v[2] * fabs(v[2]) + fz) / mass;
     const double dz = -(1.0 - (out->vertical_saturated ? 0.0 : ff)) / mass;
-    out->depth_int_rate = m->depth_ki > 0.0 ? ez + (fv - uz) / (m->depth_ki * m->antiwindup_time_s) : 0.0;
     jacobian_xy(&a, A, B, 0.0, dz, out->dacc_dlambda);
 
     /* Heading: toward the reference at a limited rate (no integrator to wind up). */
