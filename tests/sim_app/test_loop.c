@@ -166,46 +166,47 @@ static void read_summary(char *text, size_t len)
 /* A step far past RK4's stiffness limit (0.1 s with 50 rods) blows the state
  * up until the lambda solve fails: the run stops, and its summary counts
  * that failure and says the state diverged. */
-static void test_failed_lambda_solve_is_counted(void **state)
+/* The stationkeeping start at n = 50 under explicit RK4 at 0.1 s, far past
+ * its stiffness limit: the state blows up within seconds. diverged_m > 0
+ * replaces the scenario's divergence limit. The run must stop with an error;
+ * its summary goes to text. */
+static void run_rk4_blowup(double diverged_m, char *text, size_t text_len)
 {
-    (void)state;
     recorder_t r;
     dt_override_s = 0.1;
     n_override = 50;
     rk4_override = 1;
-    /* past the divergence check, so the blow-up reaches the lambda solve */
-    diverged_override_m = 1e6;
+    diverged_override_m = diverged_m;
     int rc = run(&r, 6.0, -1);
     dt_override_s = 0;
     n_override = 0;
     rk4_override = 0;
     diverged_override_m = 0;
     assert_int_equal(rc, 1);
+    read_summary(text, text_len);
+}
+
+/* Past the divergence check, the blow-up reaches the lambda solve, whose
+ * failure is counted. */
+static void test_failed_lambda_solve_is_counted(void **state)
+{
+    (void)state;
     char text[4096];
-    read_summary(text, sizeof text);
+    run_rk4_blowup(1e6, text, sizeof text);
     if (!strstr(text, "STOPPED BY AN ERROR") || !strstr(text, "lambda solve") ||
         !strstr(text, ", 1 failures.") || !strstr(text, "DIVERGED"))
         fail_msg("%s", text);
     cleanup();
 }
 
-/* The same blow-up with the scenario's divergence limit (1 m): the run stops
- * at the first tick whose tip is that far off, before any solve fails, and
- * says the integration diverged. */
+/* With the scenario's divergence limit (1 m) the run stops at the first tick
+ * whose tip is that far off, before any solve fails, and says the
+ * integration diverged. */
 static void test_divergence_stops_the_run(void **state)
 {
     (void)state;
-    recorder_t r;
-    dt_override_s = 0.1;
-    n_override = 50;
-    rk4_override = 1;
-    int rc = run(&r, 6.0, -1);
-    dt_override_s = 0;
-    n_override = 0;
-    rk4_override = 0;
-    assert_int_equal(rc, 1);
     char text[4096];
-    read_summary(text, sizeof text);
+    run_rk4_blowup(0, text, sizeof text);
     if (!strstr(text, "STOPPED BY AN ERROR") || !strstr(text, "the integration diverged at t = ") ||
         !strstr(text, ", 0 failures."))
         fail_msg("%s", text);
