@@ -26,7 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from plot_run import LBF_N, RunError, drop_partial_snapshot, read_csv, twin_y  # noqa: E402
+from plot_run import LBF_N, RunError, drop_partial_snapshot, read_csv, save_figures, twin_y  # noqa: E402
 
 TS_COLS = ("t_s", "tension_n", "tension_cmd_n", "ship_x_m", "ship_y_m", "uuv_x_m", "uuv_y_m", "tow_x_m",
            "tow_y_m", "tow_z_m")
@@ -186,12 +186,7 @@ def main(argv=None):
     except RunError as e:
         print(f"plot_3d: {e}", file=sys.stderr)
         return 1
-    out = Path(a.out or a.run_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    for name, fig in figs.items():
-        fig.savefig(out / name, dpi=110, bbox_inches="tight")
-        plt.close(fig)
-        print(out / name)
+    save_figures(figs, Path(a.out or a.run_dir))
     for n in notes:
         print(f"plot_3d: {n}", file=sys.stderr)
     return 0

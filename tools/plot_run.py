@@ -158,6 +158,15 @@ def make_figures(run_dir, notes=None):
     return figs
 
 
+def save_figures(figs, out):
+    """Writes each figure to out/NAME (created if missing) and prints its path."""
+    out.mkdir(parents=True, exist_ok=True)
+    for name, fig in figs.items():
+        fig.savefig(out / name, dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        print(out / name)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run_dir", help="a cablesim --out directory")
@@ -169,11 +178,7 @@ def main(argv=None):
         figs = make_figures(a.run_dir, notes)
         for n in notes:
             print(f"plot_run: note: {n}", file=sys.stderr)
-        out.mkdir(parents=True, exist_ok=True)
-        for name, fig in figs.items():
-            fig.savefig(out / name, dpi=110, bbox_inches="tight")
-            plt.close(fig)
-            print(out / name)
+        save_figures(figs, out)
     except RunError as e:
         for n in notes:
             print(f"plot_run: note: {n}", file=sys.stderr)
