@@ -173,12 +173,35 @@ static void phase_schedule(run_t *r, double t_s)
     }
 }
 
+/* A sound run keeps the tip on the vehicle to within millimetres (the
+ * stabilized constraint: 1.2 mm at most in the scenarios' snap loads); beyond
+ * [run] diverged_constraint_m (1 m) the step has lost the dynamics (snap loads
+ * in a seaway at 0.1 s, say), and every number after it would be garbage
+ * reported as physics. 1 (reason in r->err) when the stepped-to state obs is
+ * past that. */
+static int diverged(run_t *r, const cs_system_obs_t *obs)
+{
+    if (obs->constraint_error_m <= r->sc->diverged_constraint_m)
+        return 0;
+    const cs_system_model_t *m = &r->sc->model;
+    snprintf(
+        r->err, sizeof r->err,
+        "the integration diverged at t = %.1f s: the tip constraint error reached %.3g m (a sound run "
+        "stays within millimetres); the step (%s, dt = %g s) is too large for this run's dynamics: try a "
+        "smaller [run] dt_s / --dt (dividing %g s, e.g. 0.01 or 0.005)",
+        obs->t_s, obs->constraint_error_m, cs_integrator_name(m->integrator), m->dt_s, CS_TICK_S);
+    return 1;
+}
+
 /* exchange: the system observed and quantized into the sensor sample, the
  * sample and the operator message out over the link, the command in, and the
  * command (back in SI) held for the steps of this tick. */
 static phase_t phase_exchange(run_t *r, tick_t *t)
 {
     cs_system_observe(r->sys, &t->obs);
+    /* the state a step reached (tick 0 is the initial state, not stepped to) */
+    if (t->k > 0 && diverged(r, &t->obs))
+        return PHASE_FAIL;
     if (cs_quantize_sensor(&t->obs, (uint32_t)t->k, &t->sensor, r->err, sizeof r->err) != 0)
         return PHASE_FAIL;
     const cs_link_t *link = r->a->link;
@@ -281,23 +304,6 @@ static phase_t phase_step(run_t *r)
             cs_summary_count(&r->sum, obs.lambda_failures, obs.stiff_steps);
             return PHASE_FAIL;
         }
-    /* A sound run keeps the tip on the vehicle to within millimetres (the
-     * stabilized constraint: 1.2 mm at most in the scenarios' snap loads);
-     * beyond [run] diverged_constraint_m (1 m) the step has lost the dynamics
-     * (snap loads in a seaway at 0.1 s, say), and every number after it
-     * would be garbage reported as physics. */
-    cs_system_obs_t obs;
-    cs_system_observe(r->sys, &obs);
-    if (!(obs.constraint_error_m <= r->sc->diverged_constraint_m)) {
-        const cs_system_model_t *m = &r->sc->model;
-        snprintf(
-            r->err, sizeof r->err,
-            "the integration diverged at t = %.1f s: the tip constraint error reached %.3g m (a sound run "
-            "stays within millimetres); the step (%s, dt = %g s) is too large for this run's dynamics: try a "
-            "smaller [run] dt_s / --dt (dividing %g s, e.g. 0.01 or 0.005)",
-            obs.t_s, obs.constraint_error_m, cs_integrator_name(m->integrator), m->dt_s, CS_TICK_S);
-        return PHASE_FAIL;
-    }
     return PHASE_OK;
 }
 
