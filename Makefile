@@ -35,10 +35,12 @@ LCMGEN_INC := -I$(BUILD)/gen/c
 CMHOST_INC := -Ifirmware/port/hostlib/include $(LCMGEN_INC)
 CMPIL_INC  := -Ifirmware/port/cortex-m/include
 SIM_INC    := -Isim/include
+# The app's own headers (sim/app/*.h): its tests see them, nothing of the product does.
+CSAPP_INC  := -Isim/app
 INCLUDES   :=
 area_includes = $(foreach v,$(VARIANTS),$(eval $(BUILD)/$(v)/$(1)/%.o: INCLUDES := $(2)))
 # cppcheck reads every file of the tree at once: the union.
-LINT_INCLUDES := $(FW_INC) $(CMHOST_INC) $(CMPIL_INC) $(SIM_INC) -Ifirmware/port/host -Ifirmware/port/cortex-m
+LINT_INCLUDES := $(FW_INC) $(CMHOST_INC) $(CMPIL_INC) $(SIM_INC) $(CSAPP_INC) -Ifirmware/port/host -Ifirmware/port/cortex-m
 
 # $(call objs,VARIANT,SRCS): the object files of SRCS in VARIANT
 objs = $(patsubst %.c,$(BUILD)/$(1)/%.o,$(2))

@@ -1,6 +1,6 @@
 /* cablesim envelope: the steady tow over a (ship speed, vehicle depth) grid
  * and the goals a policy picks there, from the one steady-tow solver. */
-#include "cablesim/envelope.h"
+#include "envelope.h"
 
 #include <errno.h>
 #include <stddef.h>
@@ -13,8 +13,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "cablesim/runlog.h"
-#include "cablesim/scenario_ctrl.h"
+#include "runlog.h"
+#include "scenario_ctrl.h"
 #include "cablesim/sys_parts.h"
 #include "cli.h"
 #include "cmhost/cm_config.h"

@@ -1,4 +1,4 @@
-#include "cablesim/goal_check.h"
+#include "goal_check.h"
 
 #include <math.h>
 #include <string.h>

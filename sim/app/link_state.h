@@ -5,7 +5,7 @@
 #define CABLESIM_APP_LINK_STATE_H
 
 #include "cablesim/link.h"
-#include "cablesim/runlog.h"
+#include "runlog.h"
 
 static inline cs_link_state_t cs_link_state_from_row(const cs_row_t *row, int n_nodes,
                                                      const double *node_xyz_m, const double lambda_n[3])

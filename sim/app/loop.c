@@ -1,4 +1,4 @@
-#include "cablesim/loop.h"
+#include "loop.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -8,10 +8,10 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cablesim/outdir.h"
+#include "outdir.h"
 #include "cablesim/quantize.h"
-#include "cablesim/runlog.h"
-#include "cablesim/summary.h"
+#include "runlog.h"
+#include "summary.h"
 #include "cablesim/system.h"
 #include "cmhost/cm_clock.h"
 #include "link_state.h"

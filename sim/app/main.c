@@ -5,11 +5,11 @@
 #include <string.h>
 
 #include "cablemgr/cablemgr.h"
-#include "cablesim/envelope.h"
-#include "cablesim/goal_check.h"
-#include "cablesim/loop.h"
-#include "cablesim/scenario_ctrl.h"
-#include "cablesim/summary.h"
+#include "envelope.h"
+#include "goal_check.h"
+#include "loop.h"
+#include "scenario_ctrl.h"
+#include "summary.h"
 #include "cli.h"
 #include "transport.h"
 

@@ -1,5 +1,5 @@
 #define _XOPEN_SOURCE 700
-#include "cablesim/outdir.h"
+#include "outdir.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -10,7 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cablesim/runlog.h"
+#include "runlog.h"
 
 /* Files only cablesim writes: one of them marks a folder as a run's. */
 static const char *const RUN_FILES[] = {"timeseries.csv", "shapes.csv",      "summary.txt",

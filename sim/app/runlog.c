@@ -1,4 +1,4 @@
-#include "cablesim/runlog.h"
+#include "runlog.h"
 
 #include <errno.h>
 #include <fcntl.h>

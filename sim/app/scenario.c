@@ -2,7 +2,7 @@
  * (cm_ini.h, around libinih), which gives each key its line. Table-driven:
  * every simulator key has a type, a range and a place in cs_scenario_t, so
  * validation and "missing required key" checks are uniform. */
-#include "cablesim/scenario.h"
+#include "scenario.h"
 
 #include <ctype.h>
 #include <errno.h>

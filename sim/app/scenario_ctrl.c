@@ -1,4 +1,4 @@
-#include "cablesim/scenario_ctrl.h"
+#include "scenario_ctrl.h"
 
 #include <math.h>
 #include <stdio.h>

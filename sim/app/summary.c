@@ -1,4 +1,4 @@
-#include "cablesim/summary.h"
+#include "summary.h"
 #include "cablesim/system.h"
 
 #include <math.h>

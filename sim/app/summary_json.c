@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cablesim/summary.h"
+#include "summary.h"
 
 typedef struct {
     char *p;

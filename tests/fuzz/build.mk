@@ -2,7 +2,7 @@
 # libFuzzer harnesses (make fuzz), and their replay in make test. The
 # libFuzzer build compiles the code under test itself (with coverage), from
 # wherever it lives; the replay links the san variant's libraries.
-FUZZ_INCLUDES := $(FW_INC) $(CMHOST_INC) $(SIM_INC) -Ifirmware/port/host
+FUZZ_INCLUDES := $(FW_INC) $(CMHOST_INC) $(SIM_INC) $(CSAPP_INC) -Ifirmware/port/host
 $(call area_includes,tests/fuzz,$(FUZZ_INCLUDES))
 $(call cmocka_test,test_core_overflow,tests/fuzz/test_core_overflow.c,cablemgr_host cablemgr,-linih)
 

@@ -5,7 +5,7 @@
  * ranges scenario.c documents, and parameters cm_params_check accepts. */
 #include <math.h>
 
-#include "cablesim/scenario_ctrl.h"
+#include "scenario_ctrl.h"
 #include "fuzz_ini.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

@@ -16,6 +16,6 @@ BENCH_GOALS += bench-3d
 
 ifneq ($(CS_HAVE_PROGRAM),)
 # The goal check at load on the 3-D scenarios (the vehicle on its track).
-$(call area_includes,tests/sim_3d,$(SIM_INC) $(FW_INC) $(CMHOST_INC))
+$(call area_includes,tests/sim_3d,$(SIM_INC) $(CSAPP_INC) $(FW_INC) $(CMHOST_INC))
 $(call cmocka_test,test_sim_3d_goal,tests/sim_3d/test_goal_3d.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))
 endif

@@ -13,8 +13,8 @@
 
 #include <cmocka.h>
 
-#include "cablesim/goal_check.h"
-#include "cablesim/scenario_ctrl.h"
+#include "goal_check.h"
+#include "scenario_ctrl.h"
 
 static int check(const char *path, char *out, size_t len)
 {

@@ -17,9 +17,9 @@
 #include <cmocka.h>
 
 #include "cablemgr/cablemgr.h"
-#include "cablesim/envelope.h"
-#include "cablesim/goal_check.h"
-#include "cablesim/scenario_ctrl.h"
+#include "envelope.h"
+#include "goal_check.h"
+#include "scenario_ctrl.h"
 #include "cablesim/sys_parts.h"
 
 static void test_builtin_table_feasible(void **st)

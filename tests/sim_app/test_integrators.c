@@ -29,8 +29,8 @@
 
 #include "cablesim/link_inproc.h"
 #include "cablesim/quantize.h"
-#include "cablesim/scenario_ctrl.h"
-#include "cablesim/summary.h"
+#include "scenario_ctrl.h"
+#include "summary.h"
 #include "cablesim/system.h"
 
 #define TICK_S 0.1

@@ -15,8 +15,8 @@
 #include <unistd.h>
 
 #include "cablesim/link_inproc.h"
-#include "cablesim/loop.h"
-#include "cablesim/scenario_ctrl.h"
+#include "loop.h"
+#include "scenario_ctrl.h"
 
 #define MAX_TICKS 64
 

@@ -20,9 +20,9 @@
 
 #include "cablemgr/cm_io.h"
 #include "cablemgr/cm_status.h"
-#include "cablesim/outdir.h"
-#include "cablesim/runlog.h"
-#include "cablesim/summary.h"
+#include "outdir.h"
+#include "runlog.h"
+#include "summary.h"
 
 /* The contract, typed out independently of runlog.h. */
 static const char *const CONTRACT_HEADER = "t_s,scope_m,scope_cmd_m,tension_n,tension_cmd_n,payout_rate_mps,"

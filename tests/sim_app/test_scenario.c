@@ -13,7 +13,7 @@
 #include <unistd.h>
 
 #include "cablemgr/cm_signals.h"
-#include "cablesim/scenario.h"
+#include "scenario.h"
 
 static const char *const BASE[] = {
     "; a complete scenario",

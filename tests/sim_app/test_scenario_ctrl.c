@@ -15,7 +15,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cablesim/scenario_ctrl.h"
+#include "scenario_ctrl.h"
 #include "cmhost/cm_config.h"
 
 static cs_scenario_t sc;

@@ -10,7 +10,7 @@
 #include <stdio.h>
 
 #include "cablemgr/cablemgr.h"
-#include "cablesim/scenario.h"
+#include "scenario.h"
 
 /* params starts from cm_params_default. 0 ok; -1 with "FILE:LINE: ..." in err. */
 int cs_scenario_load_all(const char *path, cs_scenario_t *sc, cm_params_t *params, char *err, size_t err_len);

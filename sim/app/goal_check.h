@@ -9,7 +9,7 @@
 #include <stdio.h>
 
 #include "cablemgr/cablemgr.h"
-#include "cablesim/scenario.h"
+#include "scenario.h"
 
 typedef struct {
     double t_s;

@@ -11,7 +11,7 @@
 
 #include "cablemgr/cablemgr.h"
 #include "cablesim/link.h"
-#include "cablesim/scenario.h"
+#include "scenario.h"
 
 /* The control tick: the controller's period (100 ms / 1000.0 is the double
  * 0.1 exactly as the literal was). */
