@@ -193,7 +193,68 @@ def derive_winch_boundary(path):
     return [head, sep] + body
 
 
-DERIVED = {"winch-boundary": derive_winch_boundary}
+def split_columns(text):
+    """The comma-separated columns of a C table row (commas inside "..." or (...) kept)."""
+    cols, cur, depth, quoted = [], "", 0, False
+    for ch in text:
+        if ch == '"':
+            quoted = not quoted
+        elif not quoted and ch in "()":
+            depth += 1 if ch == "(" else -1
+        elif not quoted and depth == 0 and ch == ",":
+            cols.append(cur.strip())
+            cur = ""
+            continue
+        cur += ch
+    cols.append(cur.strip())
+    return cols
+
+
+def c_rows(path, prefix):
+    """{row name: columns} of the #define PREFIX... table rows of a header."""
+    rows = {}
+    with open(path, encoding="utf-8") as fh:
+        for line in fh:
+            m = re.match(rf"^#define ({prefix}[A-Z0-9_]+)\s+(\S.*,.*)$", line)
+            if m:
+                rows[m[1]] = split_columns(m[2])
+    return rows
+
+
+def derive_controller_params(path):
+    """The controller's parameters from their table (CM_PARAMS in cm_params.h; a signal's
+    bound from cm_signals.h beside it): field, [controller] key, LSB, range, rule, error."""
+    sigs = c_rows(os.path.join(os.path.dirname(path), "cm_signals.h"), "CM_SIG_")
+    rows = [c for name, c in c_rows(path, "CM_PAR_").items() if len(c) == 13]
+
+    def bound(tok):
+        m = re.fullmatch(r"CM_SIG_(MIN|MAX)_LIT\((CM_SIG_[A-Z0-9_]+)\)", tok)
+        if m:
+            return int(sigs[m[2]][7 if m[1] == "MIN" else 8])
+        return int(tok)
+
+    def num(x):
+        return f"{x:.10g}"
+
+    rules = {"ANY": "", "AT_MOST": "≤ `{}`", "BELOW": "< `{}`", "ABOVE_TRAVEL": "> one period of winch travel at `{}`"}
+    head = "| field | `[controller]` key | LSB | range (LSB) | key's range (SI) | and | default (SI) | error | meaning |"
+    sep = "|---|---|---|---|---|---|---:|---|---|"
+    body = []
+    for field, _type, dflt, key, n, den, unit, lo, hi, rule, on, err, doc in rows:
+        n, den, unit, lo, hi = int(n), int(den), unit.strip('"'), bound(lo), bound(hi)
+        count = n == den and not unit
+        lsb = "1" if count else f"{num(n / den)} {unit}"
+        lo_si = "(0" if lo == 1 and not count else f"[{num(lo * n / den)}"
+        si = f"{lo_si}, {num(hi * n / den)}]" + ("" if count else f" {unit}")
+        body.append(
+            f"| `{field}` | `{key.strip(chr(34))}` | {lsb} | {lo}..{hi} | {si} | {rules[rule].format(on)} | "
+            f"{num(int(dflt) * n / den)} | `{err}` | "
+            f"{doc.strip(chr(34))} |"
+        )
+    return [head, sep] + body
+
+
+DERIVED = {"winch-boundary": derive_winch_boundary, "controller-params": derive_controller_params}
 
 
 def table_of(block):

@@ -37,19 +37,9 @@ unsigned cm_params_visit(const cm_params_t *p, cm_params_visit_fn fn, void *ctx)
         fn(ctx, name, CM_PARAMS_SCALAR, (int32_t)(expr));                                                    \
         count++;                                                                                             \
     } while (0)
-    SCALAR("kt_nmps_per_n", p->kt_nmps_per_n);
-    SCALAR("ki_pmps_per_ns", p->ki_pmps_per_ns);
-    SCALAR("int_limit_umps", p->int_limit_umps);
-    SCALAR("rate_max_umps", p->rate_max_umps);
-    SCALAR("kv_uhz", p->kv_uhz);
-    SCALAR("speed_limit_umps", p->speed_limit_umps);
-    SCALAR("render_cn", p->render_cn);
-    SCALAR("render_hyst_cn", p->render_hyst_cn);
-    SCALAR("scope_min_mm", p->scope_min_mm);
-    SCALAR("scope_max_mm", p->scope_max_mm);
-    SCALAR("scope_jump_max_mm", p->scope_jump_max_mm);
-    SCALAR("stale_periods", p->stale_periods);
-    SCALAR("clear_periods", p->clear_periods);
+#define ROW(f, t, d, k, n, den, u, lo, hi, r, on, e, doc) SCALAR(#f, p->f);
+    CM_PARAMS(ROW) /* the table's rows, in its order */
+#undef ROW
     SCALAR("goal.n_speed", g->n_speed);
     SCALAR("goal.n_depth", g->n_depth);
     SCALAR("goal.n_lateral", g->n_lateral);

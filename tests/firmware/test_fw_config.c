@@ -276,6 +276,45 @@ static void rejects_values_that_round_to_zero(void **state)
     assert_int_equal(p.render_hyst_cn, 0);
 }
 
+/* The parameter table (CM_PARAMS) row by row, through the real config code
+ * and checks: each row's key sets its field (the default, written in SI,
+ * gives the default back), one LSB past its minimum and its maximum is
+ * refused by the key, and by cm_params_check with the row's own error; the
+ * row's message names its field. A row whose key or bounds do not reach its
+ * field fails here. */
+static void every_row_round_trips(void **state)
+{
+    (void)state;
+    unsigned rows = 0;
+#define ROW(f, t, d, key, n, den, u, lo, hi, rule, on, e, doc)                                               \
+    do {                                                                                                     \
+        cm_params_t p, q;                                                                                    \
+        char v[64], err[256] = "";                                                                           \
+        cm_params_default(&p);                                                                               \
+        assert_int_equal(p.f, d);                                                                            \
+        p.f = (t)(lo); /* another value, then back to the default */                                         \
+        snprintf(v, sizeof v, "%.17g", (double)(d) * (n) / (den));                                           \
+        if (cm_config_set(&p, "controller", key, v, err, sizeof err) != 0)                                   \
+            fail_msg("%s = %s: %s", key, v, err);                                                            \
+        assert_int_equal(p.f, d);                                                                            \
+        snprintf(v, sizeof v, "%.17g", ((double)(hi) + 1) * (n) / (den));                                    \
+        assert_int_equal(cm_config_set(&p, "controller", key, v, err, sizeof err), -1);                      \
+        assert_non_null(strstr(err, key));                                                                   \
+        snprintf(v, sizeof v, "%.17g", ((double)(lo)-1) * (n) / (den));                                      \
+        assert_int_equal(cm_config_set(&p, "controller", key, v, err, sizeof err), -1);                      \
+        cm_params_default(&q);                                                                               \
+        q.f = (t)((int64_t)(hi) + 1);                                                                        \
+        assert_int_equal(cm_params_check(&q), e);                                                            \
+        q.f = (t)((int64_t)(lo)-1);                                                                          \
+        assert_int_equal(cm_params_check(&q), e);                                                            \
+        assert_non_null(strstr(cm_strerror(e), #f));                                                         \
+        rows++;                                                                                              \
+    } while (0);
+    CM_PARAMS(ROW)
+#undef ROW
+    assert_int_equal(rows, CM_PARAMS_COUNT);
+}
+
 static void set_api(void **state)
 {
     (void)state;
@@ -307,6 +346,7 @@ int main(void)
         cmocka_unit_test(rejects_bad_values),
         cmocka_unit_test(rejects_values_that_round_to_zero),
         cmocka_unit_test(set_api),
+        cmocka_unit_test(every_row_round_trips),
         cmocka_unit_test(strict_loader),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

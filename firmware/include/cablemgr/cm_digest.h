@@ -3,8 +3,8 @@
  * that a mismatch can be explained key by key).
  *
  * Canonical form: every item below as a 32-bit two's-complement integer,
- * little-endian, in this order: the 13 scalars of cm_params_t in declaration
- * order, the five goal table counts, then the used entries of speed_mmps,
+ * little-endian, in this order: the rows of the parameter table (CM_PARAMS,
+ * cm_params.h) in its order, the five goal table counts, then the used entries of speed_mmps,
  * depth_cm, lateral_dm, scope_mm and tension_cn. Padding, unused table slots,
  * the compiler and the byte order of the machine do not enter it. The digest
  * is CRC-32 (IEEE 802.3: reflected polynomial 0xEDB88320, init and xor-out

@@ -1,13 +1,87 @@
-/* Controller parameters (the model): immutable after cm_init. Every field is
- * an integer with its LSB in the name; the SI value is LSB * field. Ranges are
- * the ones cm_init accepts (anything else is rejected with the error code in
- * brackets); "its signal's range", "tension max" etc. are the signal table's
- * (cm_signals.h). The goal table is held by value (fixed maximum size) so that a
- * cm_params_t is self-contained: no pointers, no storage owned elsewhere. */
+/* Controller parameters (the model): immutable after cm_init. Every scalar
+ * parameter is one row of the table below (CM_PARAMS), in the style of the
+ * signal table (cm_signals.h); everything else expands from it: the struct's
+ * fields and their defaults (cm_params_t, CM_PARAMS_DEFAULT), the checks and
+ * messages of cm_params_check / cm_strerror (cm_params.c), the [controller]
+ * keys of the host configuration (cmhost/cm_config.h), the canonical listing
+ * and digest both ends of a link compare (cm_digest.h), the PIL link's
+ * comparison with the image's defaults and the table in firmware/README.md
+ * (tools/doc_tables.py derives it from this file; make test fails when it
+ * differs). The goal table is held by value (fixed maximum size) so that a
+ * cm_params_t is self-contained: no pointers, no storage owned elsewhere.
+ *
+ * Adding a parameter takes its row here (with its error code in enum cm_err
+ * and its default) and its use (cm_ctrl.c, cm_law.c, ...). Rows are in
+ * declaration order, which is the digest's order: a new row goes last, or
+ * every digest pinned by a test moves.
+ *
+ * Columns of a row (one #define per row, all on one line so it reads as a
+ * table):
+ *   field    the cm_params_t field (its name carries the LSB)
+ *   type     int32_t or uint16_t
+ *   default  in LSB (CM_PARAMS_DEFAULT; their derivation is below the table)
+ *   key      its [controller] key in the INI configuration: SI, the unit in
+ *            the name, rounded to the nearest LSB
+ *   lsb      the LSB as a rational num, den (in unit), as in cm_signals.h; an
+ *            LSB of 1/1 with no unit is a count: its key takes whole numbers
+ *   unit     the SI unit of lsb
+ *   min max  the range in LSB; a signal's bound is CM_SIG_MIN_LIT/MAX_LIT of
+ *            its row. In SI the key takes [min, max] (min 1: (0, max], any
+ *            value that does not round to 0)
+ *   rule     a bound on another parameter, checked once the whole set is
+ *            known (cm_params_check; the INI key checks min..max alone):
+ *              ANY           none
+ *              AT_MOST       value <= on
+ *              BELOW         value < on
+ *              ABOVE_TRAVEL  value > one period of winch travel at rate on
+ *                            (rounded up, mm)
+ *   on       the parameter the rule reads (the row's own field for ANY). When
+ *            a value breaks its rule and on is itself out of its range, the
+ *            error names on: the cause, not the symptom
+ *   error    the enum cm_err code cm_params_check returns for this row
+ *   doc      one line for the docs (no '|': it becomes a Markdown table cell)
+ * Row names: CM_PAR_<FIELD>. */
 #ifndef CABLEMGR_CM_PARAMS_H
 #define CABLEMGR_CM_PARAMS_H
 
 #include <stdint.h>
+
+#include "cablemgr/cm_signals.h"
+
+/* clang-format off */
+/*      row                    field              type      default    key                     lsb                unit         min  max                                                rule          on                 error             doc */
+#define CM_PAR_KT              kt_nmps_per_n,     int32_t,  6852176,   "kt_mps_per_n",         1, 1000000000,     "(m/s)/N",   1,   1000000000,                                        ANY,          kt_nmps_per_n,     CM_E_KT,          "K_T, the tension loop's gain: payout = K_T (T - T_c) + I"
+#define CM_PAR_KI              ki_pmps_per_ns,    int32_t,  342608800, "ki_mps_per_ns",        1, 1000000000000,  "(m/s)/(N s)", 0,  2000000000,                                        ANY,          ki_pmps_per_ns,    CM_E_KI,          "K_I, the tension loop's integral gain: dI/dt = K_I (T - T_c)"
+#define CM_PAR_INT_LIMIT       int_limit_umps,    int32_t,  304800,    "integrator_limit_mps", 1, 1000000,        "m/s",       0,   CM_SIG_MAX_LIT(CM_SIG_PAYOUT_RATE_CMD_UMPS),       AT_MOST,      rate_max_umps,     CM_E_INT_LIMIT,   "L_s, the integrator's limit: I stays within +-L_s"
+#define CM_PAR_RATE_MAX        rate_max_umps,     int32_t,  762000,    "rate_max_mps",         1, 1000000,        "m/s",       1,   CM_SIG_MAX_LIT(CM_SIG_PAYOUT_RATE_CMD_UMPS),       ANY,          rate_max_umps,     CM_E_RATE_MAX,    "the winch's rate limit"
+#define CM_PAR_KV              kv_uhz,            int32_t,  10000,     "kv_per_s",             1, 1000000,        "1/s",       1,   1000000,                                           ANY,          kv_uhz,            CM_E_KV,          "K_V, the scope loop's gain: vehicle speed = ship speed + limit(K_V (L_c - L))"
+#define CM_PAR_SPEED_LIMIT     speed_limit_umps,  int32_t,  457200,    "speed_limit_mps",      1, 1000000,        "m/s",       1,   CM_SIG_MAX_LIT(CM_SIG_VEHICLE_SPEED_CMD_UMPS),     ANY,          speed_limit_umps,  CM_E_SPEED_LIMIT, "the scope loop's limiter on the vehicle speed correction"
+#define CM_PAR_RENDER          render_cn,         int32_t,  200000,    "render_n",             1, 100,            "N",         1,   CM_SIG_MAX_LIT(CM_SIG_TENSION_CN),                 ANY,          render_cn,         CM_E_RENDER,      "automatic render: above this tension the winch pays out"
+#define CM_PAR_RENDER_HYST     render_hyst_cn,    int32_t,  20000,     "render_hysteresis_n",  1, 100,            "N",         0,   CM_SIG_MAX_LIT(CM_SIG_TENSION_CN),                 BELOW,        render_cn,         CM_E_RENDER_HYST, "render releases this far below render_cn"
+#define CM_PAR_SCOPE_MIN       scope_min_mm,      int32_t,  250000,    "scope_min_m",          1, 1000,           "m",         0,   CM_SIG_MAX_LIT(CM_SIG_SCOPE_MM),                   BELOW,        scope_max_mm,      CM_E_SCOPE_MIN,   "no reel-in below this scope"
+#define CM_PAR_SCOPE_MAX       scope_max_mm,      int32_t,  800000,    "scope_max_m",          1, 1000,           "m",         1,   CM_SIG_MAX_LIT(CM_SIG_SCOPE_MM),                   ANY,          scope_max_mm,      CM_E_SCOPE_MAX,   "no payout above this scope"
+#define CM_PAR_SCOPE_JUMP_MAX  scope_jump_max_mm, int32_t,  150,       "scope_jump_max_m",     1, 1000,           "m",         1,   CM_SIG_MAX_LIT(CM_SIG_SCOPE_MM),                   ABOVE_TRAVEL, rate_max_umps,     CM_E_SCOPE_JUMP,  "the largest plausible payout-counter step in one period"
+#define CM_PAR_STALE_PERIODS   stale_periods,     uint16_t, 5,         "stale_periods",        1, 1,              "",          1,   1000,                                              ANY,          stale_periods,     CM_E_STALE,       "periods without a fresh tension sample before it is stale"
+#define CM_PAR_CLEAR_PERIODS   clear_periods,     uint16_t, 5,         "clear_periods",        1, 1,              "",          1,   1000,                                              ANY,          clear_periods,     CM_E_CLEAR,       "good fresh samples that clear an invalid-tension fault"
+
+/* The rows in declaration (and digest) order: X(field, type, default, key,
+ * lsb_num, lsb_den, unit, min, max, rule, on, error, doc) once per row. */
+#define CM_PARAMS(X)                                                                                         \
+    CM_PAR_ROW(X, CM_PAR_KT) CM_PAR_ROW(X, CM_PAR_KI) CM_PAR_ROW(X, CM_PAR_INT_LIMIT)                        \
+    CM_PAR_ROW(X, CM_PAR_RATE_MAX) CM_PAR_ROW(X, CM_PAR_KV) CM_PAR_ROW(X, CM_PAR_SPEED_LIMIT)                \
+    CM_PAR_ROW(X, CM_PAR_RENDER) CM_PAR_ROW(X, CM_PAR_RENDER_HYST) CM_PAR_ROW(X, CM_PAR_SCOPE_MIN)           \
+    CM_PAR_ROW(X, CM_PAR_SCOPE_MAX) CM_PAR_ROW(X, CM_PAR_SCOPE_JUMP_MAX) CM_PAR_ROW(X, CM_PAR_STALE_PERIODS) \
+    CM_PAR_ROW(X, CM_PAR_CLEAR_PERIODS)
+/* clang-format on */
+
+/* X applied to the columns of one row (the row name expands to its columns
+ * first; a macro of its own so that a row may use CM_SIG_... inside). */
+#define CM_PAR_ROW(X, ...) CM_PAR_ROW_(X, __VA_ARGS__)
+#define CM_PAR_ROW_(X, ...) X(__VA_ARGS__)
+
+/* The number of rows. */
+#define CM_PAR_ONE_(f, t, d, k, n, den, u, lo, hi, r, on, e, doc) +1
+#define CM_PARAMS_COUNT (0 CM_PARAMS(CM_PAR_ONE_))
 
 /* Goal table capacity: each axis holds up to CM_GOAL_MAX_AXIS points and the
  * whole grid up to CM_GOAL_MAX_POINTS: cm_params_t is 424 bytes (a target
@@ -36,29 +110,15 @@ typedef struct {
     int32_t tension_cn[CM_GOAL_MAX_POINTS];  /* T_c, LSB 0.01 N, 1..render_cn - render_hyst_cn - 1 */
 } cm_goal_table_t;
 
+#define CM_PAR_FIELD_(f, t, d, k, n, den, u, lo, hi, r, on, e, doc) t f;
 typedef struct {
-    /* Tension loop: payout = K_T (T - T_c) + I, dI/dt = K_I (T - T_c), |I| <= L_s */
-    int32_t kt_nmps_per_n;  /* K_T, LSB 1e-9 (m/s)/N, 1..1e9                 [CM_E_KT] */
-    int32_t ki_pmps_per_ns; /* K_I, LSB 1e-12 (m/s)/(N s), 0..2e9            [CM_E_KI] */
-    int32_t int_limit_umps; /* L_s, LSB 1e-6 m/s, 0..rate_max_umps            [CM_E_INT_LIMIT] */
-    int32_t rate_max_umps;  /* max winch rate, LSB 1e-6 m/s, 1..payout max  [CM_E_RATE_MAX] */
-    /* Scope loop: vehicle speed = ship speed + limit(K_V (L_c - L), +-limit) */
-    int32_t kv_uhz;           /* K_V, LSB 1e-6 1/s, 1..1e6                      [CM_E_KV] */
-    int32_t speed_limit_umps; /* scope limiter, LSB 1e-6 m/s, 1..vehicle max  [CM_E_SPEED_LIMIT] */
-    /* Supervision */
-    int32_t render_cn;         /* auto render threshold, LSB 0.01 N, 1..tension max [CM_E_RENDER] */
-    int32_t render_hyst_cn;    /* render release hysteresis, 0..render_cn-1      [CM_E_RENDER_HYST] */
-    int32_t scope_min_mm;      /* below: no reel-in, LSB 1 mm, 0..scope_max_mm-1 [CM_E_SCOPE_MIN] */
-    int32_t scope_max_mm;      /* above: no payout, LSB 1 mm, ..scope max        [CM_E_SCOPE_MAX] */
-    int32_t scope_jump_max_mm; /* largest plausible scope change in one period,
-                                  rate_max_umps * period + 1 mm .. scope max    [CM_E_SCOPE_JUMP] */
-    uint16_t stale_periods;    /* periods without a fresh tension -> stale, 1..1000 [CM_E_STALE] */
-    uint16_t clear_periods;    /* good samples that clear TENSION_INVALID, 1..1000 [CM_E_CLEAR] */
-    cm_goal_table_t goal;      /*                                   [CM_E_GOAL_*] */
+    CM_PARAMS(CM_PAR_FIELD_) /* the rows, in their order */
+    cm_goal_table_t goal;    /* the goal table: cm_goal.h, its own checks       [CM_E_GOAL_*] */
 } cm_params_t;
 
 /* The defaults, as a constant initializer so that a target can keep its
- * parameters in flash (static const cm_params_t p = CM_PARAMS_DEFAULT;).
+ * parameters in flash (static const cm_params_t p = CM_PARAMS_DEFAULT;): the
+ * rows' default column, then the goal table.
  * 1 ft = 0.3048 m, 1 lbf = 4.448222 N. The paper's values, converted:
  *   K_T  0.1 ft/s per lb       = 0.00685217599 (m/s)/N     -> 6852176 nm/s per N
  *   K_I  0.005 ft/s per lb s   = 3.42608800e-4 (m/s)/(N s) -> 342608800 pm/s per N s
@@ -83,13 +143,10 @@ typedef struct {
  * Every entry is a feasible steady tow (tests/sim_app/test_goal_table.c checks
  * them with the same solver); 8 ft/s at 100 m is not, so the depth axis ends
  * at 90 m. */
+#define CM_PAR_DEFAULT_(f, t, d, k, n, den, u, lo, hi, r, on, e, doc) .f = d,
 #define CM_PARAMS_DEFAULT                                                                                    \
     {                                                                                                        \
-        .kt_nmps_per_n = 6852176, .ki_pmps_per_ns = 342608800, .int_limit_umps = 304800,                     \
-        .rate_max_umps = 762000, .kv_uhz = 10000, .speed_limit_umps = 457200, .render_cn = 200000,           \
-        .render_hyst_cn = 20000, .scope_min_mm = 250000, .scope_max_mm = 800000, .scope_jump_max_mm = 150,   \
-        .stale_periods = 5, .clear_periods = 5,                                                              \
-        .goal = {                                                                                            \
+        CM_PARAMS(CM_PAR_DEFAULT_).goal = {                                                                  \
             .n_speed = 7,                                                                                    \
             .n_depth = 5,                                                                                    \
             .n_lateral = 1,                                                                                  \

@@ -86,6 +86,12 @@
 #define CM_SIG_MIN_STR(...) CM_SIG_ROW(CM_SIG_COL_MIN_STR_, __VA_ARGS__)
 #define CM_SIG_MAX_STR(...) CM_SIG_ROW(CM_SIG_COL_MAX_STR_, __VA_ARGS__)
 
+/* The bare literal (no parentheses), for a table that both computes with a
+ * bound and writes it into a message (cm_params.h): CM_SIG_MAX_LIT(row) is
+ * the token 8388607. */
+#define CM_SIG_MIN_LIT(...) CM_SIG_ROW(CM_SIG_COL_MIN_LIT_, __VA_ARGS__)
+#define CM_SIG_MAX_LIT(...) CM_SIG_ROW(CM_SIG_COL_MAX_LIT_, __VA_ARGS__)
+
 #define CM_SIG_COL_MIN_(k, f, m, s, n, d, u, lo, hi) (lo)
 #define CM_SIG_COL_MAX_(k, f, m, s, n, d, u, lo, hi) (hi)
 #define CM_SIG_COL_NUM_(k, f, m, s, n, d, u, lo, hi) (n)
@@ -94,6 +100,8 @@
 #define CM_SIG_COL_RANGE_STR_(k, f, m, s, n, d, u, lo, hi) #lo ".." #hi
 #define CM_SIG_COL_MIN_STR_(k, f, m, s, n, d, u, lo, hi) #lo
 #define CM_SIG_COL_MAX_STR_(k, f, m, s, n, d, u, lo, hi) #hi
+#define CM_SIG_COL_MIN_LIT_(k, f, m, s, n, d, u, lo, hi) lo
+#define CM_SIG_COL_MAX_LIT_(k, f, m, s, n, d, u, lo, hi) hi
 
 /* Host side only (double; the core is integer-only and never expands these):
  * the LSB in its unit, and the range in that unit. Each is one correctly

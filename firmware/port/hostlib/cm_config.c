@@ -44,43 +44,47 @@ static int parse_number(const char *s, double *out)
     return 1;
 }
 
+/* A [controller] key: one row of the parameter table (CM_PARAMS), in SI. */
 typedef struct {
     const char *key;
     double scale; /* LSBs per SI unit */
     double lo, hi;
-    int lo_open, hi_open; /* 1: bound excluded */
-    int integer;          /* the SI value must be a whole number */
-    size_t offset;        /* of the int32_t/uint16_t field in cm_params_t */
+    int lo_open;   /* 1: lo excluded */
+    int integer;   /* the SI value must be a whole number */
+    size_t offset; /* of the int32_t/uint16_t field in cm_params_t */
     int is_u16;
+    int err;          /* the row's cm_err code */
+    size_t on_offset; /* the field its rule reads (its own under ANY) */
 } scalar_key_t;
 
+/* From a row: an LSB of 1/1 without a unit is a count (whole numbers); a
+ * minimum of 1 LSB on any other row is "(0, ...": whatever does not round to
+ * 0, which set_scalar refuses on its own. */
 #define OFF(f) offsetof(cm_params_t, f)
-static const scalar_key_t controller_keys[] = {
-    {"kt_mps_per_n", 1e9, 0, 1, 1, 0, 0, OFF(kt_nmps_per_n), 0},
-    {"ki_mps_per_ns", 1e12, 0, 2e-3, 0, 0, 0, OFF(ki_pmps_per_ns), 0},
-    {"integrator_limit_mps", 1e6, 0, CM_SIG_MAX_SI(CM_SIG_PAYOUT_RATE_CMD_UMPS), 0, 0, 0, OFF(int_limit_umps),
-     0},
-    {"rate_max_mps", 1e6, 0, CM_SIG_MAX_SI(CM_SIG_PAYOUT_RATE_CMD_UMPS), 1, 0, 0, OFF(rate_max_umps), 0},
-    {"kv_per_s", 1e6, 0, 1, 1, 0, 0, OFF(kv_uhz), 0},
-    {"speed_limit_mps", 1e6, 0, CM_SIG_MAX_SI(CM_SIG_VEHICLE_SPEED_CMD_UMPS), 1, 0, 0, OFF(speed_limit_umps),
-     0},
-    {"render_n", 100, 0, CM_SIG_MAX_SI(CM_SIG_TENSION_CN), 1, 0, 0, OFF(render_cn), 0},
-    {"render_hysteresis_n", 100, 0, CM_SIG_MAX_SI(CM_SIG_TENSION_CN), 0, 0, 0, OFF(render_hyst_cn), 0},
-    {"scope_min_m", 1000, 0, CM_SIG_MAX_SI(CM_SIG_SCOPE_MM), 0, 0, 0, OFF(scope_min_mm), 0},
-    {"scope_max_m", 1000, 0, CM_SIG_MAX_SI(CM_SIG_SCOPE_MM), 1, 0, 0, OFF(scope_max_mm), 0},
-    {"scope_jump_max_m", 1000, 0, CM_SIG_MAX_SI(CM_SIG_SCOPE_MM), 1, 0, 0, OFF(scope_jump_max_mm), 0},
-    {"stale_periods", 1, 1, 1000, 0, 0, 1, OFF(stale_periods), 1},
-    {"clear_periods", 1, 1, 1000, 0, 0, 1, OFF(clear_periods), 1},
-};
+#define IS_COUNT(n, den, u) ((n) == (den) && sizeof(u) == 1)
+#define LO_OPEN(n, den, u, lo) (!IS_COUNT(n, den, u) && (lo) == 1)
+#define KEY_ROW(f, t, d, key, n, den, u, lo, hi, rule, on, e, doc)                                           \
+    {key,                                                                                                    \
+     (double)(den) / (n),                                                                                    \
+     LO_OPEN(n, den, u, lo) ? 0.0 : (double)(lo) * (n) / (den),                                              \
+     (double)(hi) * (n) / (den),                                                                             \
+     LO_OPEN(n, den, u, lo),                                                                                 \
+     IS_COUNT(n, den, u),                                                                                    \
+     OFF(f),                                                                                                 \
+     sizeof(((cm_params_t *)0)->f) == sizeof(uint16_t),                                                      \
+     e,                                                                                                      \
+     OFF(on)},
+static const scalar_key_t controller_keys[] = {CM_PARAMS(KEY_ROW)};
+#undef KEY_ROW
 
 static int set_scalar(cm_params_t *p, const scalar_key_t *k, const char *value, char *err, size_t err_len)
 {
     double x;
     if (!parse_number(value, &x))
         return config_error(err, err_len, "[controller] %s: '%s' is not a finite number", k->key, value);
-    if ((k->lo_open ? x <= k->lo : x < k->lo) || (k->hi_open ? x >= k->hi : x > k->hi))
-        return config_error(err, err_len, "[controller] %s: %g outside %c%g, %g%c", k->key, x,
-                            k->lo_open ? '(' : '[', k->lo, k->hi, k->hi_open ? ')' : ']');
+    if ((k->lo_open ? x <= k->lo : x < k->lo) || x > k->hi)
+        return config_error(err, err_len, "[controller] %s: %g outside %c%g, %g]", k->key, x,
+                            k->lo_open ? '(' : '[', k->lo, k->hi);
     if (k->integer && x != floor(x))
         return config_error(err, err_len, "[controller] %s: %g is not a whole number", k->key, x);
     long long v = llround(x * k->scale);
@@ -241,7 +245,7 @@ const char *const *cm_config_scenario_sections(void)
 
 #define N_CTRL_KEYS (sizeof controller_keys / sizeof controller_keys[0])
 #define N_TABLE_KEYS (sizeof table_keys / sizeof table_keys[0])
-_Static_assert(N_CTRL_KEYS + N_TABLE_KEYS <= CM_CONFIG_MAX_KEYS, "cm_config_file_t.key_line is too short");
+_Static_assert(N_CTRL_KEYS + N_TABLE_KEYS == CM_CONFIG_MAX_KEYS, "cm_config_file_t.key_line: one per key");
 
 /* The key's index in key_line: the [controller] keys, then the [goal_table] ones; -1 if unknown. */
 static int key_index(const char *section, const char *key)
@@ -288,26 +292,14 @@ int cm_config_file_item(cm_config_file_t *f, const char *section, const char *ke
     return config_apply(&f->params, section, key, value, continuation, why, why_len);
 }
 
-/* The keys whose values a cross-key error involves (the first names the
- * parameter the error code names): the message names the line of the one
- * given last. */
+/* The keys whose values a cross-key error of the goal table involves (the
+ * first names the parameter the error code names): the message names the
+ * line of the one given last. A row's error involves its key and its rule's
+ * (controller_keys). */
 static const struct {
     int e;
     const char *keys[4];
-} ERR_KEYS[] = {
-    {CM_E_KT, {"kt_mps_per_n"}},
-    {CM_E_KI, {"ki_mps_per_ns"}},
-    {CM_E_INT_LIMIT, {"integrator_limit_mps", "rate_max_mps"}},
-    {CM_E_RATE_MAX, {"rate_max_mps"}},
-    {CM_E_KV, {"kv_per_s"}},
-    {CM_E_SPEED_LIMIT, {"speed_limit_mps"}},
-    {CM_E_RENDER, {"render_n"}},
-    {CM_E_RENDER_HYST, {"render_hysteresis_n", "render_n"}},
-    {CM_E_SCOPE_MIN, {"scope_min_m", "scope_max_m"}},
-    {CM_E_SCOPE_MAX, {"scope_max_m"}},
-    {CM_E_SCOPE_JUMP, {"scope_jump_max_m", "rate_max_mps"}},
-    {CM_E_STALE, {"stale_periods"}},
-    {CM_E_CLEAR, {"clear_periods"}},
+} GOAL_ERR_KEYS[] = {
     {CM_E_GOAL_SPEED, {"speed_mps"}},
     {CM_E_GOAL_DEPTH, {"depth_m"}},
     {CM_E_GOAL_LATERAL, {"lateral_m"}},
@@ -317,8 +309,28 @@ static const struct {
     {CM_E_GOAL_COUNT, {"scope_m", "tension_n", "speed_mps", "depth_m"}},
 };
 
+/* The row whose error e is; NULL for the goal table's errors. */
+static const scalar_key_t *row_of_err(int e)
+{
+    for (size_t i = 0; i < N_CTRL_KEYS; i++)
+        if (controller_keys[i].err == e)
+            return &controller_keys[i];
+    return NULL;
+}
+
+/* The [controller] key of the field at offset. */
+static const char *key_at(size_t offset)
+{
+    for (size_t i = 0; i < N_CTRL_KEYS; i++)
+        if (controller_keys[i].offset == offset)
+            return controller_keys[i].key;
+    return NULL;
+}
+
 static int key_line(const cm_config_file_t *f, const char *key)
 {
+    if (!key)
+        return 0;
     int k = key_index("controller", key);
     if (k < 0)
         k = key_index("goal_table", key);
@@ -330,33 +342,43 @@ static int key_line(const cm_config_file_t *f, const char *key)
 static int err_line_of(const cm_config_file_t *f, int e)
 {
     int line = 0;
-    for (size_t i = 0; i < sizeof ERR_KEYS / sizeof ERR_KEYS[0]; i++) {
-        if (ERR_KEYS[i].e != e)
+    const scalar_key_t *row = row_of_err(e);
+    if (row) {
+        line = key_line(f, row->key);
+        int l = key_line(f, key_at(row->on_offset));
+        if (l > line)
+            line = l;
+    }
+    for (size_t i = 0; i < sizeof GOAL_ERR_KEYS / sizeof GOAL_ERR_KEYS[0]; i++) {
+        if (GOAL_ERR_KEYS[i].e != e)
             continue;
-        for (int k = 0; k < 4 && ERR_KEYS[i].keys[k]; k++) {
-            int l = key_line(f, ERR_KEYS[i].keys[k]);
+        for (int k = 0; k < 4 && GOAL_ERR_KEYS[i].keys[k]; k++) {
+            int l = key_line(f, GOAL_ERR_KEYS[i].keys[k]);
             if (l > line)
                 line = l;
         }
     }
     if (!line)
-        line = f->header_line[e <= CM_E_GOAL_DIMS ? 1 : 0];
+        line = f->header_line[row ? 0 : 1];
     return line;
 }
 
-/* "[section] key" of the parameter an error code names: the first of its
- * keys; a rule of the whole table ([goal_table] dimensions, counts) names the
- * section alone. */
+/* "[section] key" of the parameter an error code names: a row's key, or the
+ * first of a goal table error's keys; a rule of the whole table
+ * ([goal_table] dimensions, counts) names the section alone. */
 static void err_key(int e, char *buf, size_t len)
 {
+    const scalar_key_t *row = row_of_err(e);
+    if (row) {
+        snprintf(buf, len, "[controller] %s", row->key);
+        return;
+    }
     snprintf(buf, len, "[goal_table]");
     if (e == CM_E_GOAL_DIMS || e == CM_E_GOAL_COUNT)
         return;
-    for (size_t i = 0; i < sizeof ERR_KEYS / sizeof ERR_KEYS[0]; i++)
-        if (ERR_KEYS[i].e == e) {
-            const char *key = ERR_KEYS[i].keys[0];
-            snprintf(buf, len, "[%s] %s", key_index("controller", key) >= 0 ? "controller" : "goal_table",
-                     key);
+    for (size_t i = 0; i < sizeof GOAL_ERR_KEYS / sizeof GOAL_ERR_KEYS[0]; i++)
+        if (GOAL_ERR_KEYS[i].e == e) {
+            snprintf(buf, len, "[goal_table] %s", GOAL_ERR_KEYS[i].keys[0]);
             return;
         }
 }

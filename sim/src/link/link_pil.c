@@ -65,19 +65,9 @@ int cs_link_pil_params_equal(const cm_params_t *a, const cm_params_t *b, const c
             return -1;                                                                                       \
         }                                                                                                    \
     } while (0)
-    SAME(kt_nmps_per_n);
-    SAME(ki_pmps_per_ns);
-    SAME(int_limit_umps);
-    SAME(rate_max_umps);
-    SAME(kv_uhz);
-    SAME(speed_limit_umps);
-    SAME(render_cn);
-    SAME(render_hyst_cn);
-    SAME(scope_min_mm);
-    SAME(scope_max_mm);
-    SAME(scope_jump_max_mm);
-    SAME(stale_periods);
-    SAME(clear_periods);
+#define ROW(f, t, d, k, n, den, u, lo, hi, r, on, e, doc) SAME(f);
+    CM_PARAMS(ROW) /* the parameter table's rows, then the goal table */
+#undef ROW
     SAME(goal.n_speed);
     SAME(goal.n_depth);
     SAME(goal.n_lateral);

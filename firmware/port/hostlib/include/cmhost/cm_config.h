@@ -5,19 +5,10 @@
  * (cablemgr/cm_signals.h), in SI.
  *
  * [controller]
- *   kt_mps_per_n          K_T, (m/s)/N            (0, 1]
- *   ki_mps_per_ns         K_I, (m/s)/(N s)        [0, 2e-3]
- *   integrator_limit_mps  L_s, m/s                [0, rate_max_mps]
- *   rate_max_mps          max winch rate, m/s     (0, payout rate range]
- *   kv_per_s              K_V, 1/s                (0, 1]
- *   speed_limit_mps       scope limiter, m/s      (0, vehicle speed range]
- *   render_n              render threshold, N     (0, tension range]
- *   render_hysteresis_n   release below render, N [0, render_n)
- *   scope_min_m           no reel-in below, m     [0, scope_max_m)
- *   scope_max_m           no payout above, m      (0, scope range]
- *   scope_jump_max_m      payout counter plausibility per period, m
- *   stale_periods         integer 1..1000
- *   clear_periods         integer 1..1000
+ *   one key per row of the parameter table (CM_PARAMS in cablemgr/cm_params.h:
+ *   its key, LSB and range; the table in firmware/README.md is derived from
+ *   it). A key takes [min, max] of its row in SI ((0, max] where min is
+ *   1 LSB); the rows' rules between parameters are cross-key rules.
  * [goal_table]  (comma-separated lists; a long list may continue on indented lines)
  *   speed_mps             ship speed axis, strictly increasing
  *   depth_m               vehicle depth axis, strictly increasing
@@ -45,7 +36,8 @@ int cm_config_set(cm_params_t *p, const char *section, const char *key, const ch
 
 /* A file being read item by item: each key's line, for "given twice" and for
  * naming the line of a cross-key error. */
-#define CM_CONFIG_MAX_KEYS 24
+#define CM_CONFIG_GOAL_KEYS 5 /* speed_mps, depth_m, lateral_m, scope_m, tension_n */
+#define CM_CONFIG_MAX_KEYS (CM_PARAMS_COUNT + CM_CONFIG_GOAL_KEYS)
 typedef struct {
     cm_params_t params;               /* the keys so far, over the caller's defaults */
     int key_line[CM_CONFIG_MAX_KEYS]; /* where each key was given, 0 = not */
