@@ -427,9 +427,9 @@ static void test_params_digest(void **state)
         unsigned items = cm_params_visit(&a, count_items, &n);
         assert_int_equal(items, n);
     }
-    /* 18 scalars, then each array's used entries only */
-    assert_int_equal(n, 18u + a.goal.n_speed + a.goal.n_depth + a.goal.n_lateral + a.goal.n_scope +
-                            a.goal.n_tension);
+    /* the table's rows and the five counts, then each array's used entries only */
+    assert_int_equal(n, CM_PARAMS_COUNT + 5u + a.goal.n_speed + a.goal.n_depth + a.goal.n_lateral +
+                            a.goal.n_scope + a.goal.n_tension);
     b = a;
     b.kt_nmps_per_n++;
     assert_int_not_equal(cm_params_digest(&a), cm_params_digest(&b));
