@@ -18,9 +18,12 @@ date: "Measured by `COMMAND`, YYYY-MM-DD ...". Usage:
         block. tools/bench_doc.sh runs a bench and does this when it succeeds.
     doc_tables.py derive NAME      rewrites the derived:NAME blocks from their artefact.
     doc_tables.py csv-from-sweep RESULTS.parquet OUT.csv COLUMN...   (a study's artefact)
+    doc_tables.py params           prints the controller's parameters (their table in
+        firmware/include/cablemgr/cm_params.h) as a Markdown table.
     doc_tables.py check            every block well formed and stamped (command, date), the
         commands' make targets and files exist, blocks of one name identical in every doc,
-        derived blocks equal to what their artefact gives. Exit 1 with one line per problem.
+        derived blocks equal to what their artefact gives, every [controller] key a doc names
+        a row of the parameter table. Exit 1 with one line per problem.
 """
 
 import argparse
@@ -254,7 +257,30 @@ def derive_controller_params(path):
     return [head, sep] + body
 
 
-DERIVED = {"winch-boundary": derive_winch_boundary, "controller-params": derive_controller_params}
+DERIVED = {"winch-boundary": derive_winch_boundary}
+
+# The controller's parameters are documented by their own table (cm_params.h), which the docs
+# do not copy (a new parameter then costs its row and its use): `doc_tables.py params` prints
+# it as Markdown, and check fails on a doc naming a [controller] key the table does not have.
+PARAMS_H = "firmware/include/cablemgr/cm_params.h"
+CONTROLLER_KEY_RES = (re.compile(r"\[controller\] ([a-z][a-z0-9_]*)"), re.compile(r"\bcontroller\.([a-z][a-z0-9_]*)"))
+
+
+def controller_keys(root=ROOT):
+    return {c[3].strip('"') for c in c_rows(os.path.join(root, PARAMS_H), "CM_PAR_").values() if len(c) == 13}
+
+
+def check_controller_keys(root=ROOT):
+    if not os.path.exists(os.path.join(root, PARAMS_H)):
+        return []
+    keys, problems = controller_keys(root), []
+    for doc in doc_paths(root):
+        for i, line in enumerate(read(os.path.join(root, doc)).split("\n")):
+            for rx in CONTROLLER_KEY_RES:
+                for m in rx.finditer(line):
+                    if m[1] not in keys:
+                        problems.append(f"{doc}:{i + 1}: [controller] {m[1]}: no such key in {PARAMS_H}")
+    return problems
 
 
 def table_of(block):
@@ -429,11 +455,17 @@ def check(root=ROOT, today=None):
                         f"{b.where}: {b.name}: the table differs from {b.src} (tools/doc_tables.py derive {b.name})"
                     )
             by_name.setdefault(b.name, []).append(b)
+    problems += check_controller_keys(root)
     for name, bs in by_name.items():
         for b in bs[1:]:
             if b.kind != bs[0].kind or b.lines != bs[0].lines:
                 problems.append(f"{b.where}: {name} differs from the block of the same name at {bs[0].where}")
     return problems
+
+
+def cmd_params(args):
+    print("\n".join(derive_controller_params(os.path.join(args.root, PARAMS_H))))
+    return 0
 
 
 def cmd_check(args):
@@ -467,6 +499,8 @@ def main(argv=None):
     s.set_defaults(func=cmd_csv_from_sweep)
     k = sub.add_parser("check")
     k.set_defaults(func=cmd_check)
+    m = sub.add_parser("params")
+    m.set_defaults(func=cmd_params)
     args = ap.parse_args(argv)
     return args.func(args)
 

@@ -115,3 +115,26 @@ def test_capture_writes_the_table_stamped(tmp_path):
     assert "| other |" not in text and "old" not in text
     assert doc_tables.STAMP_RE.match(text.split("begin -->\n")[1])
     assert doc_tables.check(root) == []
+
+
+PARAMS_ROW = ('#define CM_PAR_KV  kv_uhz, int32_t, 10000, "kv_per_s", 1, 1000000, "1/s", 1, 1000000, ANY, kv_uhz, '
+              'CM_E_KV, "K_V, the scope loop\'s gain"\n')
+
+
+def test_a_doc_naming_a_controller_key_the_table_lacks_fails(tmp_path):
+    root = tree(tmp_path, "Set `[controller] kv_per_s` or `controller.kv_per_s`.\n")
+    inc = tmp_path / "firmware" / "include" / "cablemgr"
+    inc.mkdir(parents=True)
+    (inc / "cm_params.h").write_text(PARAMS_ROW)
+    (inc / "cm_signals.h").write_text("")
+    assert doc_tables.check(root) == []
+    (tmp_path / "README.md").write_text("Set `[controller] kv_per_sec` and `controller.kt_per_s`.\n")
+    problems = doc_tables.check(root)
+    assert len(problems) == 2 and "kv_per_sec" in problems[0] and "kt_per_s" in problems[1], problems
+
+
+def test_params_prints_the_real_table():
+    rows = doc_tables.derive_controller_params(os.path.join(ROOT, doc_tables.PARAMS_H))
+    keys = doc_tables.controller_keys(ROOT)
+    assert len(rows) == 2 + len(keys) and len(keys) >= 13
+    assert any("`kv_per_s` | 1e-06 1/s | 1..1000000 | (0, 1] 1/s |" in r for r in rows), rows

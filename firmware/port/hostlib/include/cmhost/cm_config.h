@@ -6,8 +6,7 @@
  *
  * [controller]
  *   one key per row of the parameter table (CM_PARAMS in cablemgr/cm_params.h:
- *   its key, LSB and range; the table in firmware/README.md is derived from
- *   it). A key takes [min, max] of its row in SI ((0, max] where min is
+ *   its key, LSB and range; tools/doc_tables.py params prints it). A key takes [min, max] of its row in SI ((0, max] where min is
  *   1 LSB); the rows' rules between parameters are cross-key rules.
  * [goal_table]  (comma-separated lists; a long list may continue on indented lines)
  *   speed_mps             ship speed axis, strictly increasing
