@@ -17,3 +17,11 @@ run-3d: all | $(STAMP)
 test-docs: | $(STAMP)
 	@$(PY) tools/doc_tables.py check
 TEST_GOALS += test-docs
+
+# Every external command the scripts, recipes and tools run is installed by
+# tools/bootstrap.sh (its packages and their dependencies) or is part of every
+# Debian system: what a fresh machine lacks fails here, not on its first run.
+.PHONY: test-packages
+test-packages:
+	@python3 tools/check_packages.py
+TEST_GOALS += test-packages

@@ -105,6 +105,22 @@ test-fuzz-replay: $(FUZZ_REPLAYS)
 	done
 TEST_GOALS += test-fuzz-replay
 
+# make test: every libFuzzer harness built with clang and run for a second
+# (FUZZ_SMOKE_SECONDS) from the committed inputs, so a missing compiler
+# runtime or a harness that no longer builds with clang fails the suite, not
+# the first make fuzz. New inputs go to a scratch folder, never the corpus.
+FUZZ_SMOKE_SECONDS ?= 1
+.PHONY: test-fuzz-smoke
+test-fuzz-smoke: $(FUZZ_BINS)
+	@fail=0; for h in $(FUZZ_HARNESSES); do \
+	  w=$(FUZZ_DIR)/smoke/$$h; rm -rf $$w; mkdir -p $$w/new $$w/artifacts; \
+	  TMPDIR=$(FUZZ_TMP) $(FUZZ_DIR)/bin/fuzz_$$h -max_total_time=$(FUZZ_SMOKE_SECONDS) -print_final_stats=1 \
+	    -artifact_prefix=$$w/artifacts/ $$w/new tests/fuzz/corpus/$$h tests/fuzz/regress/$$h > $$w/log 2>&1 \
+	    && echo "fuzz_$$h: $$(grep -o '^stat::number_of_executed_units: [0-9]*' $$w/log | grep -o '[0-9]*$$') executions" \
+	    || { tail -30 $$w/log; echo "FAILED: fuzz_$$h (log $$w/log)"; fail=1; }; \
+	done; [ $$fail -eq 0 ]
+TEST_GOALS += test-fuzz-smoke
+
 # The seeds made by the real encoders (committed; make fuzz-seeds rewrites them).
 $(call host_program,fuzz_gen_seeds,tests/fuzz/gen_seeds.c,cablemgr_lcmwire cablemgr_lcm cablemgr,$(LCM_LDLIBS))
 .PHONY: fuzz-seeds
