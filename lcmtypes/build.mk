@@ -12,10 +12,16 @@ ifndef LCM_LDLIBS
 LCM_LDLIBS := $(or $(shell pkg-config --libs lcm 2>/dev/null),-llcm)
 endif
 
-# One lcm-gen run writes a type's .c and .h (a grouped pattern rule).
-$(BUILD)/gen/c/cablemgr_%.c $(BUILD)/gen/c/cablemgr_%.h: lcmtypes/%.lcm | $(STAMP)
-	@mkdir -p $(@D)
-	$(LCMGEN) -c --c-cpath $(@D) --c-hpath $(@D) --use-quotes-for-includes $<
+# One lcm-gen run writes a type's .c and .h (a grouped pattern rule); the
+# decode is then bounded by the message's size and frees on an error
+# (tools/bound_lcm_decode.py says why; lcmtypes/README.md, "Decoding hostile
+# input"). The .c is written under a temporary name, so a failed edit leaves
+# no unbounded decode behind.
+$(BUILD)/gen/c/cablemgr_%.c $(BUILD)/gen/c/cablemgr_%.h: lcmtypes/%.lcm tools/bound_lcm_decode.py | $(STAMP)
+	@mkdir -p $(@D)/tmp-$*
+	$(LCMGEN) -c --c-cpath $(@D)/tmp-$* --c-hpath $(@D) --use-quotes-for-includes $<
+	python3 tools/bound_lcm_decode.py $(@D)/tmp-$*/cablemgr_$*.c
+	mv $(@D)/tmp-$*/cablemgr_$*.c $(@D)/cablemgr_$*.c && rmdir $(@D)/tmp-$*
 
 # Python: all types in one run so __init__.py lists every one of them.
 $(LCM_GEN_PY): $(LCM_TYPES) | $(STAMP)

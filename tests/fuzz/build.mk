@@ -6,7 +6,7 @@ FUZZ_INCLUDES := $(FW_INC) $(CMHOST_INC) $(SIM_INC) -Ifirmware/port/host
 $(call area_includes,tests/fuzz,$(FUZZ_INCLUDES))
 $(call cmocka_test,test_core_overflow,tests/fuzz/test_core_overflow.c,cablemgr_host cablemgr,-linih)
 
-FUZZ_HARNESSES := can_ctrl_rx can_sim_rx lcm_node lcm_sim ini_config ini_scenario core
+FUZZ_HARNESSES := can_ctrl_rx can_sim_rx lcm_node lcm_sim lcm_state ini_config ini_scenario core
 FUZZ_SECONDS ?= 60
 # The INI harnesses write each input to a file: on tmpfs that is ~30x faster.
 FUZZ_TMP := $(if $(wildcard /dev/shm/.),/dev/shm,$(CURDIR)/$(BUILD))
@@ -18,6 +18,7 @@ FUZZ_SRCS_can_sim_rx := $(FW_CORE_SRCS)
 FUZZ_SRCS_core := $(FW_CORE_SRCS)
 FUZZ_SRCS_lcm_node := $(FW_CORE_SRCS) firmware/port/hostlib/cm_lcm.c firmware/port/host/node_core.c $(LCM_GEN_C)
 FUZZ_SRCS_lcm_sim := $(FW_CORE_SRCS) firmware/port/hostlib/cm_lcm.c sim/src/link/quantize.c $(LCM_GEN_C)
+FUZZ_SRCS_lcm_state := $(LCM_GEN_C)
 FUZZ_SRCS_ini_config := $(FW_CORE_SRCS) $(CMHOST_CONFIG_SRCS)
 FUZZ_SRCS_ini_scenario := $(FW_CORE_SRCS) $(CMHOST_CONFIG_SRCS) sim/app/scenario.c sim/app/scenario_ctrl.c \
   $(SIM_SYS_SRCS) $(CABLE_SRCS)
@@ -26,10 +27,12 @@ FUZZ_LIBS_can_sim_rx := cablemgr
 FUZZ_LIBS_core := cablemgr
 FUZZ_LIBS_lcm_node := cablemgr_node cablemgr_lcmwire cablemgr_lcm cablemgr
 FUZZ_LIBS_lcm_sim := cablemgr_lcmwire cablemgr_lcm cablesim_link cablemgr
+FUZZ_LIBS_lcm_state := cablemgr_lcm
 FUZZ_LIBS_ini_config := cablemgr_host cablemgr
 FUZZ_LIBS_ini_scenario := cablesim_app cablemgr_host cablemgr cablesim_sys cablesim_cable
 FUZZ_LDLIBS_lcm_node := $(LCM_LDLIBS)
 FUZZ_LDLIBS_lcm_sim := $(LCM_LDLIBS)
+FUZZ_LDLIBS_lcm_state := $(LCM_LDLIBS)
 FUZZ_LDLIBS_ini_config := -linih
 FUZZ_LDLIBS_ini_scenario := -linih
 

@@ -12,13 +12,17 @@
 #include "cablemgr_sensor_t.h"
 #include "cablemgr_state_t.h"
 
-static int heard;
+static int heard, undecodable;
 
 static void on_sensor(const lcm_recv_buf_t *rbuf, const char *channel, const cablemgr_sensor_t *msg,
                       void *user)
 {
     (void)rbuf;
     (void)channel;
+    if (!msg) { /* does not decode (tools/bound_lcm_decode.py): counted, not echoed */
+        undecodable++;
+        return;
+    }
     cablemgr_sensor_t_publish(user, "INTEROP_SENSOR_ECHO", msg);
     heard++;
 }
@@ -28,6 +32,10 @@ static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, const ca
 {
     (void)rbuf;
     (void)channel;
+    if (!msg) { /* does not decode (tools/bound_lcm_decode.py): counted, not echoed */
+        undecodable++;
+        return;
+    }
     cablemgr_command_t_publish(user, "INTEROP_COMMAND_ECHO", msg);
     heard++;
 }
@@ -37,6 +45,10 @@ static void on_operator(const lcm_recv_buf_t *rbuf, const char *channel, const c
 {
     (void)rbuf;
     (void)channel;
+    if (!msg) { /* does not decode (tools/bound_lcm_decode.py): counted, not echoed */
+        undecodable++;
+        return;
+    }
     cablemgr_operator_t_publish(user, "INTEROP_OPERATOR_ECHO", msg);
     heard++;
 }
@@ -45,6 +57,10 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, const cabl
 {
     (void)rbuf;
     (void)channel;
+    if (!msg) { /* does not decode (tools/bound_lcm_decode.py): counted, not echoed */
+        undecodable++;
+        return;
+    }
     cablemgr_state_t_publish(user, "INTEROP_STATE_ECHO", msg);
     heard++;
 }
@@ -80,7 +96,8 @@ int main(int argc, char **argv)
         struct timeval tv = {timeout_ms / 1000, (timeout_ms % 1000) * 1000};
         int r = select(fd + 1, &fds, NULL, NULL, &tv);
         if (r <= 0) {
-            fprintf(stderr, "lcm_interop_echo: heard %d of %d messages before the timeout\n", heard, count);
+            fprintf(stderr, "lcm_interop_echo: heard %d of %d messages before the timeout (%d undecodable)\n",
+                    heard, count, undecodable);
             lcm_destroy(lcm);
             return 1;
         }

@@ -338,3 +338,41 @@ def test_far_future_seq_does_not_lock_out_the_simulator(tmp_path, procs, lcm_url
     nlog = node.log.read_text()
     assert re.search(r"dropping seq \d+: more than 64 ahead of the live run's seq \d+", nlog), nlog
     assert "beyond the seq window 1," in nlog, nlog
+
+
+def test_undecodable_datagrams_counted_and_logged_at_a_limited_rate(tmp_path, procs, lcm_url):
+    """Junk on both channels during a run (issue 21 item 5): datagrams of a
+    foreign type, cut-off messages and a state_t with a negative n_nodes.
+    Before: one stderr line per datagram from the generated handler. Now each
+    end counts them in its link statistics and logs the first and every
+    1000th; the run is byte-identical to the in-process one."""
+    duration_s = 300
+    ref = run_inproc(tmp_path, BASE, duration_s)
+    node = bare_node(procs, lcm_url, "--scenario", BASE)
+    out = tmp_path / "lcm"
+    sim = procs.sim(BASE, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s, nice=True)
+    lc = lcm.LCM(lcm_url)
+    s = cablemgr.sensor_t()
+    c = cablemgr.command_t()
+    st = bytearray(cablemgr.state_t().encode())
+    st[32:36] = (-256).to_bytes(4, "big", signed=True)
+    junk = [bytes(st), s.encode()[:20], c.encode()[:-3], b"\x00" * 7]
+    n = 2500
+    for i in range(n):
+        lc.publish("CABLEMGR_COMMAND", junk[i % len(junk)])
+        lc.publish("CABLEMGR_SENSOR", junk[(i + 1) % len(junk)])
+        if i % 100 == 99:
+            time.sleep(0.01)  # bursts the receive buffers hold
+    assert sim.wait(timeout=120) == 0, sim.log.read_text()
+    assert sha256(out / "timeseries.csv") == sha256(ref / "timeseries.csv")
+    node.terminate()
+    assert node.wait(timeout=5) == 0
+    for log, what, type_ in ((sim.log.read_text(), "cablesim", "command_t"),
+                             (node.log.read_text(), "cablemgr-node", "sensor_t")):
+        m = re.search(r"(\d+) undecodable datagrams", log)
+        assert m, log
+        got = int(m[1])
+        assert 1000 < got <= n, log
+        lines = re.findall(rf"{what}: a \d+-byte datagram on CABLEMGR_\w+ does not decode as {type_} \((\d+) so far",
+                           log)
+        assert [int(k) for k in lines] == [1] + list(range(1000, got + 1, 1000)), log

@@ -316,7 +316,10 @@ def test_second_simulator_on_the_same_bus_is_refused(tmp_path, procs, lcm_url):
     second = procs.sim(DEPLOY, tmp_path / "second", "--transport", "lcm", "--lcm-url", lcm_url,
                        "--lcm-silence-ms", 1000, log_name="second.log")
     assert second.wait(timeout=10) == 1
-    assert "no command for seq 0 from the controller" in second.log.read_text()
+    second_log = second.log.read_text()
+    assert "no command for seq 0 from the controller" in second_log
+    # named as a bus held by another run, not as a dead controller
+    assert re.search(r"the bus is held by another run: \d+ replies to run [0-9a-f]{16} heard", second_log), second_log
     assert first.wait(timeout=120) == 0, first.log.read_text()
     assert sha256(tmp_path / "first" / "timeseries.csv") == sha256(ref / "timeseries.csv")
     node.terminate()

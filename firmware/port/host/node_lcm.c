@@ -13,7 +13,7 @@
 typedef struct {
     node_core_t *nc;
     lcm_t *lcm;
-    uint64_t rejected;
+    uint64_t rejected, undecodable;
 } node_lcm_t;
 
 static void publish(node_lcm_t *nl, int watchdog, const cm_command_t *c)
@@ -28,9 +28,15 @@ static void publish(node_lcm_t *nl, int watchdog, const cm_command_t *c)
 static void on_sensor(const lcm_recv_buf_t *rbuf, const char *channel, const cablemgr_sensor_t *msg,
                       void *user)
 {
-    (void)rbuf;
-    (void)channel;
     node_lcm_t *nl = user;
+    if (!msg) {
+        if (cm_lcm_decode_error_due(&nl->undecodable))
+            fprintf(stderr,
+                    "cablemgr-node: a %d-byte datagram on %s does not decode as sensor_t (%" PRIu64
+                    " so far; logged at the first and every %dth)\n",
+                    (int)rbuf->data_size, channel, nl->undecodable, CM_LCM_DECODE_LOG_EVERY);
+        return;
+    }
     uint64_t run_id;
     uint32_t sim_digest;
     cm_sensor_t s;
@@ -98,8 +104,10 @@ int node_lcm_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *s
         if (node_core_poll(nc, cm_clock_ms(), &out))
             publish(&nl, 1, &out);
     }
-    if (nl.rejected)
-        fprintf(stderr, "cablemgr-node: %" PRIu64 " sensor messages rejected\n", nl.rejected);
+    if (nl.rejected || nl.undecodable)
+        fprintf(stderr,
+                "cablemgr-node: %" PRIu64 " sensor messages rejected, %" PRIu64 " undecodable datagrams\n",
+                nl.rejected, nl.undecodable);
     cablemgr_sensor_t_unsubscribe(nl.lcm, sub);
     lcm_destroy(nl.lcm);
     return rc;

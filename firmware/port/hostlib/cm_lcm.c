@@ -77,6 +77,12 @@ lcm_t *cm_lcm_open(const char *url, char *err, size_t err_len)
 #define CMD_TO_MSG(k, f, ...) m->f = c->f;
 #define CMD_FROM_MSG(k, f, ...) t.f = m->f;
 
+int cm_lcm_decode_error_due(uint64_t *count)
+{
+    ++*count;
+    return *count == 1 || *count % CM_LCM_DECODE_LOG_EVERY == 0;
+}
+
 void cm_lcm_sensor_to_msg(uint64_t run_id, uint32_t params_digest, const cm_sensor_t *s,
                           const cm_operator_t *op, cablemgr_sensor_t *m)
 {

@@ -33,7 +33,8 @@ typedef struct {
     int fatal; /* a reply that stops the run: message in fatal_err */
     char fatal_err[512];
     /* counters */
-    uint64_t retransmits, stale_replies, foreign_replies, watchdog_cmds, bad_replies;
+    uint64_t retransmits, stale_replies, foreign_replies, watchdog_cmds, bad_replies, undecodable;
+    uint64_t foreign_run_id; /* of the last reply to another run */
     /* state_t buffers */
     double *xyz[3];
     int cap_nodes;
@@ -45,9 +46,15 @@ typedef struct {
 static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, const cablemgr_command_t *msg,
                        void *user)
 {
-    (void)rbuf;
-    (void)channel;
     link_lcm_t *l = user;
+    if (!msg) {
+        if (cm_lcm_decode_error_due(&l->undecodable) && !l->o.quiet)
+            fprintf(stderr,
+                    "cablesim: a %d-byte datagram on %s does not decode as command_t (%" PRIu64
+                    " so far; logged at the first and every %dth)\n",
+                    (int)rbuf->data_size, channel, l->undecodable, CM_LCM_DECODE_LOG_EVERY);
+        return;
+    }
     uint64_t run_id;
     int watchdog;
     cm_can_ident_t ident;
@@ -62,6 +69,7 @@ static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, const ca
     }
     if (run_id != l->run_id) {
         l->foreign_replies++;
+        l->foreign_run_id = run_id;
         return;
     }
     if (l->have_sensor && !l->fatal &&
@@ -138,11 +146,19 @@ static int lcm_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
         return -1;
     }
     if (!l->got) {
+        /* A controller serving another run ignores this one: say so, it is
+         * a second simulator on the bus, not a dead controller. */
+        char held[200] = "";
+        if (l->foreign_replies)
+            snprintf(held, sizeof held,
+                     "; the bus is held by another run: %" PRIu64 " replies to run %016" PRIx64
+                     " heard (a second cablesim on this URL? stop it or use another --lcm-url)",
+                     l->foreign_replies, l->foreign_run_id);
         snprintf(err, err_len,
                  "no command for seq %" PRIu32 " from the controller (cablemgr-node on %s, channel %s) "
-                 "after %d tries %d ms apart%s%s",
+                 "after %d tries %d ms apart%s%s%s",
                  s->seq, l->url, CM_LCM_COMMAND_CHANNEL, l->o.max_retries + 1, l->o.timeout_ms,
-                 l->bad_replies ? "; rejected replies: " : "", l->bad_replies ? l->reject : "");
+                 l->bad_replies ? "; rejected replies: " : "", l->bad_replies ? l->reject : "", held);
         return -1;
     }
     if (l->o.rtt_out)
@@ -193,14 +209,15 @@ static void lcm_close(void *ctx)
 {
     link_lcm_t *l = ctx;
     if (!l->o.quiet && (l->retransmits || l->stale_replies || l->foreign_replies || l->watchdog_cmds ||
-                        l->bad_replies || l->ident.restarts))
+                        l->bad_replies || l->undecodable || l->ident.restarts))
         fprintf(stderr,
                 "cablesim: LCM link: %" PRIu64 " retransmissions, %" PRIu64
                 " stale/duplicate replies, %" PRIu64 " replies of other runs, %" PRIu64
                 " watchdog commands, %" PRIu64 " rejected replies, %" PRIu64
-                " controller restart(s), %" PRIu64 " ticks on the safe command after them\n",
+                " undecodable datagrams, %" PRIu64 " controller restart(s), %" PRIu64
+                " ticks on the safe command after them\n",
                 l->retransmits, l->stale_replies, l->foreign_replies, l->watchdog_cmds, l->bad_replies,
-                l->ident.restarts, l->ident.held_ticks);
+                l->undecodable, l->ident.restarts, l->ident.held_ticks);
     if (l->o.rtt_out) {
         if (cm_rtt_write(&l->rtt, l->o.rtt_out) != 0)
             fprintf(stderr, "cablesim: %s: cannot write the round-trip times\n", l->o.rtt_out);

@@ -33,6 +33,13 @@ const char *cm_lcm_resolve_url(const char *url);
  * (message in err). */
 lcm_t *cm_lcm_open(const char *url, char *err, size_t err_len);
 
+/* A datagram that does not decode as its channel's type reaches the handler
+ * as msg NULL (tools/bound_lcm_decode.py). Counted by the caller in *count;
+ * 1 when this one is to be logged: the first, then every 1000th, so junk on
+ * the bus cannot flood the log. */
+#define CM_LCM_DECODE_LOG_EVERY 1000
+int cm_lcm_decode_error_due(uint64_t *count);
+
 void cm_lcm_sensor_to_msg(uint64_t run_id, uint32_t params_digest, const cm_sensor_t *s,
                           const cm_operator_t *op, cablemgr_sensor_t *m);
 /* 0 ok; -1 if a field does not fit its cm_io type (message in err). */
