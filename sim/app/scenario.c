@@ -188,13 +188,17 @@ static int parse_error(parse_t *p, const char *section, const char *key, const c
     return -1;
 }
 
-/* strtod that rejects empty input, trailing garbage, NaN and infinities. */
+/* strtod that rejects empty input, trailing garbage, NaN and infinities:
+ * -1; a number too small (subnormal, or below even those) or too large for a
+ * double: -2 (number_problem says which). */
 static int parse_number(const char *s, double *out, const char **end)
 {
     errno = 0;
     char *e;
     double v = strtod(s, &e);
-    if (e == s || errno == ERANGE || !isfinite(v))
+    if (e != s && errno == ERANGE)
+        return -2;
+    if (e == s || !isfinite(v))
         return -1;
     *out = v;
     if (end)
@@ -206,6 +210,19 @@ static int parse_number(const char *s, double *out, const char **end)
             return -1;
     }
     return 0;
+}
+
+/* What is wrong with a value parse_number refused, as "'VALUE' is ...". */
+static const char *number_problem(const char *s)
+{
+    errno = 0;
+    double v = strtod(s, NULL);
+    if (errno != ERANGE)
+        return "is not a number";
+    if (fabs(v) > 1.0)
+        return "is too large for a double (beyond 1.8e308)";
+    return "is too small to be a normal double (below 2.2e-308, a subnormal or less): write 0 or a normal "
+           "number";
 }
 
 static int check_range(parse_t *p, const key_spec_t *k, double v)
@@ -261,7 +278,7 @@ static int set_key(parse_t *p, const key_spec_t *k, const char *value)
     case K_DOUBLE:
     case K_DEG:
         if (parse_number(value, &v, NULL))
-            return parse_error(p, k->section, k->key, "'%s' is not a number", value);
+            return parse_error(p, k->section, k->key, "'%s' %s", value, number_problem(value));
         if (check_range(p, k, v) < 0)
             return -1;
         if (k->type == K_DEG)
@@ -409,7 +426,7 @@ static int cmd_number(parse_t *p, const cmd_spec_t *c, cs_op_event_t *ev, const 
 {
     double v;
     if (parse_number(val, &v, NULL))
-        return parse_error(p, "commands", "at", "%s='%s' is not a number", c->name, val);
+        return parse_error(p, "commands", "at", "%s='%s' %s", c->name, val, number_problem(val));
     if (v < c->lo || v > c->hi)
         return parse_error(p, "commands", "at", "%s=%.9g is out of range [%.9g, %.9g]", c->name, v, c->lo,
                            c->hi);
@@ -688,6 +705,38 @@ static int check_whole(parse_t *p)
                 "a steady start (initial = steady, line %d) needs the tension it is relaxed for",
                 initial_line);
         }
+        /* a cable without tension at the vehicle has no steady tow shape: it hangs slack */
+        if (!(sc->initial_tension_n > 0.0)) {
+            p->line = p->seen[i];
+            return parse_error(
+                p, "run", "initial_tension_n",
+                "%.9g N: a steady start (initial = steady, line %d) needs a tension > 0 at the "
+                "vehicle: a cable without tension has no steady shape, it hangs slack",
+                sc->initial_tension_n, initial_line);
+        }
+        /* the steady solver's own bound, here with the keys' lines */
+        const double below_m = sc->vehicle_depth_cmd_m + sc->model.ship.tow_point_m[2];
+        if (sc->initial_scope_m <= below_m) {
+            p->line = p->seen[key_index("initial_scope_m")];
+            return parse_error(
+                p, "run", "initial_scope_m",
+                "%.9g m cannot reach the vehicle %.9g m below the tow point ([uuv] depth_cmd_m, "
+                "[ship] tow_point_m) for a steady start (initial = steady, line %d)",
+                sc->initial_scope_m, below_m, initial_line);
+        }
+    }
+    /* The rods are slender (drag and inertia of a thin rod): none may be
+     * shorter than the cable is thick. 1e-9 m over 50 rods passed the range
+     * and stopped the run at its start naming no key. */
+    const double rod_m = sc->initial_scope_m / sc->model.cable.n;
+    if (rod_m < sc->model.cable.diameter_m) {
+        p->line = p->seen[key_index("initial_scope_m")];
+        return parse_error(p, "run", "initial_scope_m",
+                           "%.9g m over n = %d rods makes rods of %.3g m, shorter than the cable's diameter "
+                           "%.9g m ([cable] diameter_m): the rods must be longer than the cable is thick, so "
+                           "the scope at least %.9g m",
+                           sc->initial_scope_m, sc->model.cable.n, rod_m, sc->model.cable.diameter_m,
+                           sc->model.cable.diameter_m * sc->model.cable.n);
     }
     /* the sea state as a whole (its steepness: Hs against Tp) */
     sc->model.waves.heading_rad = sc->waves_heading_deg * (3.14159265358979323846 / 180.0);
@@ -710,6 +759,15 @@ static int check_whole(parse_t *p)
                                "max_turn_rate_dps = %.9g)",
                                ev->ship_turn_rate_dps, max_dps);
         }
+    }
+    /* statistics and the verdict start at transient_s: at or after the end nothing is ever judged */
+    if (sc->transient_s >= sc->duration_s) {
+        const size_t i = key_index("transient_s");
+        p->line = p->seen[i] ? p->seen[i] : p->seen[key_index("duration_s")];
+        return parse_error(p, "run", "transient_s",
+                           "%.9g s is not before the end of the run ([run] duration_s = %.9g s, line %d): no "
+                           "tick would be judged; make it shorter than the run",
+                           sc->transient_s, sc->duration_s, p->seen[key_index("duration_s")]);
     }
     /* a command after the end of the run would silently never act */
     for (int i = 0; i < sc->n_events; i++)

@@ -23,6 +23,10 @@ def short_copy(src, dst, duration_s, transient_s=None, extra=""):
     text = src.read_text()
     text, n = re.subn(r"(?m)^duration_s = \S+", f"duration_s = {duration_s}", text)
     assert n == 1
+    if transient_s is None:  # the loader refuses a transient that is not before the end
+        m = re.search(r"(?m)^transient_s = (\S+)", text)
+        if m and float(m[1]) >= duration_s:
+            transient_s = duration_s / 2
     if transient_s is not None:
         text, n = re.subn(r"(?m)^transient_s = \S+", f"transient_s = {transient_s}", text)
         assert n == 1

@@ -92,7 +92,7 @@ def test_overrides_replace_append_and_add_sections():
 def test_point_file_is_what_cablesim_runs(tmp_path):
     """The override is in effect in the run (its simulated time and rods)."""
     need_programs()
-    spec = write_spec(tmp_path, f'base = "{SCENARIOS}/stationkeep.ini"\n[set]\n"run.n" = 5\n'
+    spec = write_spec(tmp_path, f'base = "{SCENARIOS}/stationkeep.ini"\n[set]\n"run.n" = 5\n"run.transient_s" = 1\n'
                       '[grid]\n"run.duration_s" = [3, 4.5]\n')
     p = sweep(spec, "--out", tmp_path / "o", "--workers", "1", check=0)  # the command itself, its own cluster
     assert "dashboard http" in p.stdout
@@ -210,7 +210,7 @@ def test_killed_worker_every_point_once(tmp_path):
 # ---- --resume, failed points as rows, the report --------------------------------------
 def test_resume_skips_done_points(tmp_path, capsys, scheduler):
     need_programs()
-    spec = write_spec(tmp_path, GOOD_HEAD + '[set]\n"run.n" = 5\n[grid]\n"run.duration_s" = [5, 6, 7]\n')
+    spec = write_spec(tmp_path, GOOD_HEAD + '[set]\n"run.n" = 5\n"run.transient_s" = 1\n[grid]\n"run.duration_s" = [5, 6, 7]\n')
     out = tmp_path / "o"
     assert run_main(spec, "--out", out, "--scheduler", scheduler) == 0
     first = {r["point_id"]: r["finished_unix_s"] for r in table(out)}
@@ -235,7 +235,7 @@ def test_resume_skips_done_points(tmp_path, capsys, scheduler):
 
 def test_failed_point_is_a_row_and_in_the_report(tmp_path, scheduler):
     need_programs()
-    spec = write_spec(tmp_path, GOOD_HEAD + 'timeout_s = 0.3\n[set]\n"run.n" = 10\n'
+    spec = write_spec(tmp_path, GOOD_HEAD + 'timeout_s = 0.3\n[set]\n"run.n" = 10\n"run.transient_s" = 1\n'
                       '[grid]\n"run.duration_s" = [2, 5000]\n')
     out = tmp_path / "o"
     assert run_main(spec, "--out", out, "--scheduler", scheduler) == 1
@@ -256,7 +256,7 @@ def test_missing_summary_json_is_a_failed_point(tmp_path, scheduler):
     fake = tmp_path / "cablesim"
     fake.write_text(f'#!/bin/sh\n"{CABLESIM}" "$@" && rm -f "$4/summary.json"\n')
     fake.chmod(0o755)
-    spec = write_spec(tmp_path, GOOD_HEAD + '[set]\n"run.n" = 5\n[grid]\n"run.duration_s" = [3]\n')
+    spec = write_spec(tmp_path, GOOD_HEAD + '[set]\n"run.n" = 5\n"run.transient_s" = 1\n[grid]\n"run.duration_s" = [3]\n')
     out = tmp_path / "o"
     assert run_main(spec, "--out", out, "--scheduler", scheduler, "--cablesim", fake) == 1
     (row,) = table(out)
@@ -270,7 +270,7 @@ def test_lcm_transport_matches_inproc(tmp_path, scheduler):
     need_programs()
     rows = {}
     for tr in ("inproc", "lcm"):
-        spec = write_spec(tmp_path, GOOD_HEAD + f'transport = "{tr}"\n[set]\n"run.n" = 5\n'
+        spec = write_spec(tmp_path, GOOD_HEAD + f'transport = "{tr}"\n[set]\n"run.n" = 5\n"run.transient_s" = 1\n'
                           '[grid]\n"run.duration_s" = [20, 30]\n', name=f"{tr}.toml")
         assert run_main(spec, "--out", tmp_path / tr, "--scheduler", scheduler) == 0
         rows[tr] = table(tmp_path / tr)
@@ -322,7 +322,7 @@ def test_cluster_started_elsewhere_gets_the_point_code(tmp_path, capsys):
         with Client(f"tcp://127.0.0.1:{port}", timeout="60s") as c:
             c.wait_for_workers(1, timeout=60)
             assert c.run(lambda: __import__("importlib").util.find_spec("cmsweep") is None)
-        spec = write_spec(tmp_path, GOOD_HEAD + '[set]\n"run.n" = 5\n[grid]\n"run.duration_s" = [4]\n')
+        spec = write_spec(tmp_path, GOOD_HEAD + '[set]\n"run.n" = 5\n"run.transient_s" = 1\n[grid]\n"run.duration_s" = [4]\n')
         assert run_main(spec, "--out", tmp_path / "o", "--scheduler", f"tcp://127.0.0.1:{port}") == 0, \
             capsys.readouterr()
         (row,) = table(tmp_path / "o")
