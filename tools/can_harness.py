@@ -5,9 +5,10 @@ against firmware/can/cablemgr.dbc).
   can_harness.py ship --can-if vcan0 --ticks N [--log run.log]
       play the ship side against a controller (cablemgr-node --transport can):
       send each tick's frames, print the controller's answers as CSV
-  can_harness.py controller --can-if vcan0 [--idle-s 3]
+  can_harness.py controller --can-if vcan0 [--idle-s 3] [--config FILE]
       play a simple controller against cablesim --transport can: hold the
-      winch, vehicle speed = ship speed, mode OFF
+      winch, vehicle speed = ship speed, mode OFF; its parameter digest
+      computed from FILE (without one it echoes the ship's)
   can_harness.py replay LOG [--can-if vcan0]
       decode a candump log (can-utils' `candump -L` format) and print it, or
       send it again on an interface
@@ -80,35 +81,65 @@ class Ship:
             pass
 
 
-def controller(channel, idle_s):
-    bus = open_bus(channel, cmcan.SIM_IDS)
-    tx = cmcan.Tx()
-    held = {}
-    n = 0
-    print("controller: ready on %s" % channel, file=sys.stderr, flush=True)
-    while True:
-        m = bus.recv(idle_s)
-        if m is None:
-            break
-        fid, data = m.arbitration_id, bytes(m.data)
+class Controller:
+    """A simple controller written from the DBC and firmware/can/README.md
+    alone: holds the winch, vehicle speed = ship speed, mode OFF. Its
+    NodeParamsDigest is computed from its own config file (cmcan.config_digest:
+    the README's canonical listing), never copied from SimParams; without a
+    config it echoes the ship's (a scripted peer, as older tests use).
+    order/omit: which answer frames it sends, in which order (the README's
+    tick order by default), to play a controller that breaks the handshake."""
+
+    def __init__(self, channel="vcan0", config=None, order=cmcan.CTRL_ORDER, omit=()):
+        self.bus = open_bus(channel, cmcan.SIM_IDS)
+        self.tx = cmcan.Tx()
+        self.digest = cmcan.config_digest(config) if config else None
+        self.order = [n for n in order if n not in omit]
+        self.answered = 0
+        self.sim_digests = set()
+
+    def on_frame(self, held, fid, data):
+        """Takes one received frame; answers when it closes a tick."""
         if not cmcan.e2e_ok(fid, data):
-            continue
+            return
         msg = cmcan.DB.get_message_by_frame_id(fid)
         held[msg.name] = cmcan.decode(fid, data)
         if msg.name != "Sync":
-            continue
+            return
         seq = held["Sync"]["Sync_Seq"]
-        ship = held.get("SensorWinch", {}).get("ShipSpeedMmps", 0)
-        cmd = dict(seq=seq, payout_rate_cmd_umps=0, vehicle_speed_cmd_umps=ship * 1000, mode=0, status=0,
-                   scope_goal_mm=held.get("SensorWinch", {}).get("ScopeMm", 0), tension_goal_cn=0)
-        # A scripted controller runs whatever the ship side says it runs: echo its digest.
-        digest = held.get("SimParams", {}).get("SimParamsDigest", 0)
-        for f in cmcan.ctrl_tick_frames(tx, cmd, params_digest=digest):
-            bus.send(to_msg(*f))
+        winch = held.get("SensorWinch", {})
+        cmd = dict(seq=seq, payout_rate_cmd_umps=0, vehicle_speed_cmd_umps=winch.get("ShipSpeedMmps", 0) * 1000,
+                   mode=0, status=0, scope_goal_mm=winch.get("ScopeMm", 0), tension_goal_cn=0)
+        sim_digest = held.get("SimParams", {}).get("SimParamsDigest", 0)
+        self.sim_digests.add(sim_digest)
+        digest = self.digest if self.digest is not None else sim_digest
+        frames = dict(zip(cmcan.CTRL_ORDER, cmcan.ctrl_tick_frames(self.tx, cmd, params_digest=digest)))
+        for name in self.order:
+            self.bus.send(to_msg(*frames[name]))
+        held.clear()
+        self.answered += 1
+
+    def run(self, idle_s, stop=None):
         held = {}
-        n += 1
-    bus.shutdown()
-    print("controller: answered %d ticks" % n, file=sys.stderr)
+        while stop is None or not stop.is_set():
+            m = self.bus.recv(idle_s)
+            if m is None:
+                if stop is None:
+                    break
+                continue
+            self.on_frame(held, m.arbitration_id, bytes(m.data))
+
+    def close(self):
+        self.bus.shutdown()
+
+
+def controller(channel, idle_s, config=None):
+    c = Controller(channel, config)
+    print("controller: ready on %s%s" % (channel, ", parameter digest %08x from %s" % (c.digest, config)
+                                         if config else ""), file=sys.stderr, flush=True)
+    c.run(idle_s)
+    c.close()
+    print("controller: answered %d ticks" % c.answered, file=sys.stderr)
 
 
 def replay(path, channel):
@@ -141,6 +172,8 @@ def main():
     p = sub.add_parser("controller")
     p.add_argument("--can-if", default="vcan0")
     p.add_argument("--idle-s", type=float, default=3.0)
+    p.add_argument("--config", default=None,
+                   help="the parameters this controller runs (a node config or scenario file): its digest")
     p = sub.add_parser("replay")
     p.add_argument("log")
     p.add_argument("--can-if", default=None)
@@ -159,7 +192,7 @@ def main():
             print(",".join(str(ans[0][f]) for f in cmcan.COMMAND_FIELDS))
         ship.close()
     elif a.cmd == "controller":
-        controller(a.can_if, a.idle_s)
+        controller(a.can_if, a.idle_s, a.config)
     else:
         replay(a.log, a.can_if)
 

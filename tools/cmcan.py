@@ -176,3 +176,125 @@ def command_from_frames(frames):
             if m == msg.name:
                 cmd[field] = sig[s]
     return cmd, hb
+
+
+# ---- the parameter digest (firmware/can/README.md, "Parameter digest") -----
+# The canonical listing: 13 scalars, 5 goal-table counts, then the used
+# entries of the five goal-table arrays, each a 32-bit two's-complement
+# little-endian integer; the digest is CRC-32/ISO-HDLC (zlib.crc32) over it.
+
+import math  # noqa: E402
+import struct  # noqa: E402
+import zlib  # noqa: E402
+
+PARAMS_H = os.path.join(ROOT, "firmware", "include", "cablemgr", "cm_params.h")
+# (config key, cm_params_t field, LSBs per SI unit), in canonical order
+PARAM_SCALARS = [
+    ("kt_mps_per_n", "kt_nmps_per_n", 1e9),
+    ("ki_mps_per_ns", "ki_pmps_per_ns", 1e12),
+    ("integrator_limit_mps", "int_limit_umps", 1e6),
+    ("rate_max_mps", "rate_max_umps", 1e6),
+    ("kv_per_s", "kv_uhz", 1e6),
+    ("speed_limit_mps", "speed_limit_umps", 1e6),
+    ("render_n", "render_cn", 100),
+    ("render_hysteresis_n", "render_hyst_cn", 100),
+    ("scope_min_m", "scope_min_mm", 1000),
+    ("scope_max_m", "scope_max_mm", 1000),
+    ("scope_jump_max_m", "scope_jump_max_mm", 1000),
+    ("stale_periods", "stale_periods", 1),
+    ("clear_periods", "clear_periods", 1),
+]
+# (config key in [goal_table], array field, its count field, LSBs per SI unit)
+PARAM_TABLES = [
+    ("speed_mps", "speed_mmps", "n_speed", 1000),
+    ("depth_m", "depth_cm", "n_depth", 100),
+    ("lateral_m", "lateral_dm", "n_lateral", 10),
+    ("scope_m", "scope_mm", "n_scope", 1000),
+    ("tension_n", "tension_cn", "n_tension", 100),
+]
+
+
+def default_params():
+    """CM_PARAMS_DEFAULT (cm_params.h) as {field: int or [ints]}."""
+    with open(PARAMS_H) as f:
+        text = f.read()
+    body = text[text.index("#define CM_PARAMS_DEFAULT"):].replace("\\\n", " ")
+    body = body[:body.index("\n")]
+    out = {}
+    for m in re.finditer(r"\.(\w+)\s*=\s*(\{[^{}]*\}|-?\d+)", body):
+        v = m[2]
+        out[m[1]] = [int(x) for x in v.strip("{}").split(",") if x.strip()] if v.startswith("{") else int(v)
+    return out
+
+
+def _llround(x):
+    return int(math.copysign(math.floor(abs(x) + 0.5), x))
+
+
+def params_from_config(path):
+    """The parameters a config or scenario file sets ([controller] and
+    [goal_table], the rest skipped), over the defaults, as cm_config_load reads
+    them: llround(value x LSBs per unit); a [goal_table] key replaces its list,
+    indented lines continue it. No range checks: cm_config_load refuses what
+    cm_params_check refuses."""
+    p = default_params()
+    scalars = {k: (f, s) for k, f, s in PARAM_SCALARS}
+    tables = {k: (f, n, s) for k, f, n, s in PARAM_TABLES}
+    section, last = None, None
+    with open(path) as f:
+        for raw in f:
+            line = re.sub(r"\s;.*$", "", raw.rstrip("\n"))  # inline comments: ' ;' (inih's default)
+            if not line.strip() or line.lstrip()[0] in ";#":
+                continue
+            if line[0] in " \t" and last:  # a continuation of the list before
+                field, _, scale = tables[last]
+                p[field] += [_llround(float(x) * scale) for x in line.split(",") if x.strip()]
+                continue
+            m = re.match(r"^\[(\w+)\]", line.strip())
+            if m:
+                section, last = m[1], None
+                continue
+            key, _, value = line.partition("=")
+            key, value = key.strip(), value.strip()
+            last = None
+            if section == "controller" and key in scalars:
+                field, scale = scalars[key]
+                p[field] = _llround(float(value) * scale)
+            elif section == "goal_table" and key in tables:
+                field, _, scale = tables[key]
+                p[field] = [_llround(float(x) * scale) for x in value.split(",") if x.strip()]
+                last = key
+    for _, field, count, _ in PARAM_TABLES:
+        p[count] = len(p[field])
+    return p
+
+
+def canonical_items(p):
+    """The canonical listing: [(name, index or None, value)] in digest order."""
+    items = [(f, None, p[f]) for _, f, _ in PARAM_SCALARS]
+    items += [("goal." + n, None, p[n]) for _, _, n, _ in PARAM_TABLES]
+    for _, f, n, _ in PARAM_TABLES:
+        items += [("goal." + f, i, v) for i, v in enumerate(p[f][:p[n]])]
+    return items
+
+
+def params_digest(p):
+    """CRC-32 (IEEE 802.3 / ISO-HDLC, as zlib.crc32) of the canonical listing."""
+    data = b"".join(struct.pack("<i", v) for _, _, v in canonical_items(p))
+    return zlib.crc32(data) & 0xFFFFFFFF
+
+
+def config_digest(path):
+    return params_digest(params_from_config(path))
+
+
+if __name__ == "__main__":
+    import sys
+
+    if len(sys.argv) == 3 and sys.argv[1] == "digest":
+        print("%08x" % config_digest(sys.argv[2]))
+    elif len(sys.argv) == 3 and sys.argv[1] == "listing":
+        for name, index, value in canonical_items(params_from_config(sys.argv[2])):
+            print(name if index is None else "%s[%d]" % (name, index), value)
+    else:
+        sys.exit("usage: cmcan.py digest|listing CONFIG_FILE (a node config or a scenario file)")

@@ -20,7 +20,7 @@ $(call cmocka_test,test_cm_can_dbc,tests/can/test_cm_can_dbc.c,cablemgr)
 $(call cmocka_test,test_can_socket,tests/can/test_can_socket.c,cablesim_link_can cablesim_link cablemgr_socketcan cablemgr_hostutil cablemgr)
 
 # Packs/unpacks frames over stdin/stdout for the cantools conformance test.
-$(call host_program,cm_can_codec_cli,tests/can/cm_can_codec_cli.c,cablemgr)
+$(call host_program,cm_can_codec_cli,tests/can/cm_can_codec_cli.c,cablemgr_host cablemgr,-linih)
 
 # ---- pytest: conformance on the host, SocketCAN tests where vcan0 exists ----
 CAN_PYTEST := $(PY) -m pytest -q -p no:cacheprovider

@@ -8,6 +8,8 @@
  *      -> "TICK <the 16 numbers of PS>" or "REJ <kind> <frame index>" or "NONE"
  *   UC ID:HEX ...   frames into a fresh ship receiver
  *      -> "TICK seq payout vehicle mode status sgoal tgoal HB r0..r5" or "REJ ..." or "NONE"
+ *   DG FILE         a node config or scenario file read by cm_config_load
+ *      -> "DIGEST xxxxxxxx" (cm_params_digest) or "ERR <the loader's message>"
  * A frame of another length is written ID:HEX with fewer or more bytes. */
 #include <inttypes.h>
 #include <stdio.h>
@@ -15,6 +17,8 @@
 #include <string.h>
 
 #include "cablemgr/cm_can.h"
+#include "cablemgr/cm_digest.h"
+#include "cmhost/cm_config.h"
 
 static const char *kind_name[CM_CAN_REJ_KINDS] = {"dlc", "crc", "counter", "range", "stale", "unknown"};
 
@@ -164,6 +168,15 @@ int main(void)
                 printf("\n");
             } else {
                 printf("NONE\n");
+            }
+        } else if (!strcmp(cmd, "DG")) {
+            char *path = strtok_r(NULL, "\n", &save);
+            cm_params_t p = CM_PARAMS_DEFAULT;
+            char err[512];
+            if (!path || cm_config_load(path, &p, err, sizeof err) != 0) {
+                printf("ERR %s\n", path ? err : "no file");
+            } else {
+                printf("DIGEST %08" PRIx32 "\n", cm_params_digest(&p));
             }
         } else {
             printf("ERR syntax\n");

@@ -3,6 +3,8 @@ writes decodes with cantools to the same raw and physical values, every frame
 cantools encodes decodes in C to the same values, over the signals' full
 ranges and edges; out-of-range values are refused on both sides."""
 
+import glob
+import os
 import random
 
 import pytest
@@ -253,3 +255,30 @@ def test_corruptions_rejected_by_c(codec):
     assert codec.ask("US " + fmt(good[1:])) == ["REJ", "stale", str(len(good) - 2)]
     # Repeated frame (same counter) is refused.
     assert codec.ask("US " + fmt([good[0], good[0]])) == ["REJ", "counter", "1"]
+
+
+# ---- the parameter digest: the README's canonical listing in Python against cm_params_digest ----
+DIGEST_CONFIGS = sorted(glob.glob(os.path.join(cmcan.ROOT, "sim", "scenarios", "*.ini"))) + [
+    os.path.join(cmcan.ROOT, "tests", "can", "data", "params_every_key.ini")]
+
+
+@pytest.mark.parametrize("path", DIGEST_CONFIGS, ids=os.path.basename)
+def test_digest_from_config_file_is_the_firmwares(codec, path):
+    """tools/cmcan.py computes, from a config file alone, the digest the
+    firmware computes for the parameters cm_config_load reads from it."""
+    assert codec.ask("DG " + path) == ["DIGEST", "%08x" % cmcan.config_digest(path)]
+
+
+def test_digest_test_vectors(codec, tmp_path):
+    """The README's test vectors; each item and the table's shape count."""
+    empty = tmp_path / "empty.ini"
+    empty.write_text("")
+    assert cmcan.config_digest(str(empty)) == 0x03C3D9D8  # the defaults (CM_PARAMS_DEFAULT)
+    assert codec.ask("DG %s" % empty) == ["DIGEST", "03c3d9d8"]
+    assert cmcan.config_digest(DIGEST_CONFIGS[-1]) == 0xBC112E13  # params_every_key.ini
+    items = cmcan.canonical_items(cmcan.params_from_config(str(empty)))
+    assert len(items) == 13 + 5 + 7 + 5 + 1 + 35 + 35
+    # one LSB in one item changes the digest (the C agrees)
+    one = tmp_path / "one.ini"
+    one.write_text("[controller]\nstale_periods = 6\n")
+    assert codec.ask("DG %s" % one) == ["DIGEST", "%08x" % cmcan.config_digest(str(one))] != ["DIGEST", "03c3d9d8"]

@@ -18,6 +18,21 @@
 #include "cablesim/link_ident.h"
 #include "cablesim/link_realtime.h"
 
+/* The controller's answer frames since its last Status, so that a broken
+ * handshake is named (firmware/can/README.md, "Tick order"): a Status is an
+ * answer only after WinchVehicleCmd, GoalsInForce, Identity and NodeParams
+ * of its tick. */
+enum { ANSWER_DATA_FRAMES = 4 };
+static const char *const ANSWER_DATA_NAMES[ANSWER_DATA_FRAMES] = {"WinchVehicleCmd", "GoalsInForce",
+                                                                  "Identity", "NodeParams"};
+typedef struct {
+    int seqlo[ANSWER_DATA_FRAMES]; /* of each accepted since the last Status; -1: none */
+    int stale_seqlo;               /* SeqLo of the last Status refused as stale; -1: none */
+    uint32_t stale_seq;
+    char lacks[240];   /* what that Status lacked */
+    int late_reported; /* a data frame after its Status was reported */
+} answer_watch_t;
+
 typedef struct {
     cs_link_t link;
     int fd;
@@ -28,6 +43,7 @@ typedef struct {
     cs_link_can_stats_t st;
     cs_ident_t ident;
     cs_realtime_t rt;
+    answer_watch_t aw;
     /* round trip of each lockstep exchange, us (only with rtt_out) */
     char *rtt_out;
     cm_rtt_log_t rtt;
@@ -70,6 +86,56 @@ static int send_tick(link_can_t *l, const cm_sensor_t *s, const cm_operator_t *o
     return 0;
 }
 
+static void watch_reset(answer_watch_t *w)
+{
+    for (unsigned i = 0; i < ANSWER_DATA_FRAMES; i++)
+        w->seqlo[i] = -1;
+}
+
+/* After the codec took or refused frame f (r, reason): what the handshake lacks. */
+static void watch_frame(link_can_t *l, const cm_can_frame_t *f, int r, enum cm_can_reject reason)
+{
+    answer_watch_t *w = &l->aw;
+    const int seqlo = (int)cm_can_get_bits(f->data, 12, 4);
+    if (f->id >= CM_CAN_ID_WINCH_VEHICLE_CMD && f->id <= CM_CAN_ID_NODE_PARAMS) {
+        if (r != CM_CAN_RX_ACCEPTED)
+            return;
+        const unsigned i = f->id - CM_CAN_ID_WINCH_VEHICLE_CMD;
+        w->seqlo[i] = seqlo;
+        if (seqlo == w->stale_seqlo && !w->late_reported) {
+            w->late_reported = 1;
+            fprintf(
+                stderr,
+                "cablesim: CAN %s: %s of seq %u came after its Status, which was refused as stale: the "
+                "controller must send WinchVehicleCmd, GoalsInForce, Identity and NodeParams before Status "
+                "(firmware/can/README.md, \"Tick order\"); each such tick costs a resend\n",
+                l->ifname, ANSWER_DATA_NAMES[i], (unsigned)w->stale_seq);
+        }
+        return;
+    }
+    if (f->id != CM_CAN_ID_STATUS)
+        return;
+    if (r == CM_CAN_RX_REJECTED && reason == CM_CAN_REJ_STALE) {
+        const uint32_t seq = cm_can_get_bits(f->data, 16, 32);
+        size_t n = 0;
+        w->lacks[0] = 0;
+        for (unsigned i = 0; i < ANSWER_DATA_FRAMES; i++) {
+            int k = 0;
+            if (w->seqlo[i] < 0)
+                k = snprintf(w->lacks + n, sizeof w->lacks - n, "%sno %s", n ? ", " : "",
+                             ANSWER_DATA_NAMES[i]);
+            else if (w->seqlo[i] != (int)(seq & 0x0Fu))
+                k = snprintf(w->lacks + n, sizeof w->lacks - n, "%s%s of SeqLo %d", n ? ", " : "",
+                             ANSWER_DATA_NAMES[i], w->seqlo[i]);
+            if (k > 0 && (size_t)k < sizeof w->lacks - n)
+                n += (size_t)k;
+        }
+        w->stale_seq = seq;
+        w->stale_seqlo = (int)(seq & 0x0Fu);
+    }
+    watch_reset(w);
+}
+
 /* One received frame into the assembler: 1 with a complete answer in *cmd, 2 a
  * frame taken without one, 0 nothing within timeout_ms, -1 on a fatal error
  * (socket, bus-off, a second controller, other parameters). s is the tick in
@@ -106,7 +172,9 @@ static int take(link_can_t *l, const cm_sensor_t *s, int timeout_ms, cm_command_
                              err, err_len) != 0) {
         return -1;
     }
-    r = cm_can_sim_rx(&l->rx, &f, cmd, NULL);
+    enum cm_can_reject reason = CM_CAN_REJ_DLC;
+    r = cm_can_sim_rx(&l->rx, &f, cmd, &reason);
+    watch_frame(l, &f, r, reason);
     for (unsigned k = 0; k < CM_CAN_REJ_KINDS; k++) {
         l->st.rejects[k] = l->rx.rejects[k];
         l->st.peer_rejects[k] = l->rx.peer_rejects[k];
@@ -159,8 +227,17 @@ static int exchange_lockstep(void *ctx, const cm_sensor_t *s, const cm_operator_
             /* An answer with another seq: late, to an earlier send; ignored. */
         }
     }
-    snprintf(err, err_len, "no command for seq %u from the controller on CAN %s after %d sends %d ms apart",
-             (unsigned)s->seq, l->ifname, l->opts.retries + 1, l->opts.timeout_ms);
+    if (l->aw.stale_seqlo >= 0 && l->aw.stale_seq == s->seq && l->aw.lacks[0])
+        snprintf(err, err_len,
+                 "no command for seq %u from the controller on CAN %s after %d sends %d ms apart: its Status "
+                 "came without the frames an answer needs before it (%s); a controller must send "
+                 "WinchVehicleCmd, GoalsInForce, Identity and NodeParams of the tick, then Status "
+                 "(firmware/can/README.md, \"Tick order\")",
+                 (unsigned)s->seq, l->ifname, l->opts.retries + 1, l->opts.timeout_ms, l->aw.lacks);
+    else
+        snprintf(err, err_len,
+                 "no command for seq %u from the controller on CAN %s after %d sends %d ms apart",
+                 (unsigned)s->seq, l->ifname, l->opts.retries + 1, l->opts.timeout_ms);
     return -1;
 }
 
@@ -301,6 +378,8 @@ cs_link_t *cs_link_can_open(const char *ifname, const cs_link_can_opts_t *opts, 
                             : CS_LINK_CAN_ANSWER_MS_DEFAULT;
     cm_can_tx_init(&l->tx);
     cm_can_sim_rx_init(&l->rx);
+    watch_reset(&l->aw);
+    l->aw.stale_seqlo = -1;
     cs_ident_init(&l->ident, opts ? opts->params : NULL, opts ? opts->params_source : NULL);
     cs_realtime_init(&l->rt, CS_LINK_CAN_MAX_AGE_TICKS);
     l->link.ctx = l;
