@@ -139,7 +139,10 @@ test-unit: $(UNIT_TESTS_rel) $(UNIT_TESTS_san)
 	@fail=0; for t in $^; do echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; done; \
 	  [ $$fail -eq 0 ] || { echo "test-unit: some unit tests failed"; exit 1; }
 
-test: test-unit $(TEST_GOALS)
+# make test: every suite runs, whatever another's result; the closing list
+# names each failed one (tools/run_suites.sh).
+test: | $(STAMP)
+	@MAKE="$(MAKE)" bash tools/run_suites.sh test-unit $(TEST_GOALS)
 # Integration suites start the real programs.
 $(TEST_GOALS): $(HOST_PROGRAMS)
 

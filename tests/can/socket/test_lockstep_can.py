@@ -42,7 +42,9 @@ def test_dead_controller_stops_the_run_naming_seq_and_peer(canif):
                          capture_output=True, text=True, timeout=30)
     assert run.returncode == 1
     assert "no command for seq 0" in run.stderr and canif in run.stderr, run.stderr
-    assert time.monotonic() - t0 < 5
+    # Promptness is the message's: "after 3 sends" (a hang is the timeout's);
+    # no wall-clock bound, which a busy machine would break.
+    assert "after 3 sends 100 ms apart" in run.stderr, run.stderr
 
 
 def test_missing_interface_is_a_clear_error():
