@@ -2,11 +2,11 @@
 # libFuzzer harnesses (make fuzz), and their replay in make test. The
 # libFuzzer build compiles the code under test itself (with coverage), from
 # wherever it lives; the replay links the san variant's libraries.
-FUZZ_INCLUDES := $(FW_INC) $(CMHOST_INC) $(SIM_INC) -Ifirmware/port/host
+FUZZ_INCLUDES := $(FW_INC) $(CMHOST_INC) $(SIM_INC) $(CMPIL_INC) -Ifirmware/port/host
 $(call area_includes,tests/fuzz,$(FUZZ_INCLUDES))
 $(call cmocka_test,test_core_overflow,tests/fuzz/test_core_overflow.c,cablemgr_host cablemgr,-linih)
 
-FUZZ_HARNESSES := can_ctrl_rx can_sim_rx lcm_node lcm_sim lcm_state ini_config ini_scenario core
+FUZZ_HARNESSES := can_ctrl_rx can_sim_rx pil_line lcm_node lcm_sim lcm_state ini_config ini_scenario core
 FUZZ_SECONDS ?= 60
 # The INI harnesses write each input to a file: on tmpfs that is ~30x faster.
 FUZZ_TMP := $(if $(wildcard /dev/shm/.),/dev/shm,$(CURDIR)/$(BUILD))
@@ -16,6 +16,7 @@ FUZZ_TMP := $(if $(wildcard /dev/shm/.),/dev/shm,$(CURDIR)/$(BUILD))
 FUZZ_SRCS_can_ctrl_rx := $(FW_CORE_SRCS)
 FUZZ_SRCS_can_sim_rx := $(FW_CORE_SRCS)
 FUZZ_SRCS_core := $(FW_CORE_SRCS)
+FUZZ_SRCS_pil_line := $(FW_CORE_SRCS) firmware/port/cortex-m/cm_pil_proto.c
 FUZZ_SRCS_lcm_node := $(FW_CORE_SRCS) firmware/port/hostlib/cm_lcm.c firmware/port/host/node_core.c $(LCM_GEN_C)
 FUZZ_SRCS_lcm_sim := $(FW_CORE_SRCS) firmware/port/hostlib/cm_lcm.c sim/src/link/quantize.c $(LCM_GEN_C)
 FUZZ_SRCS_lcm_state := $(LCM_GEN_C)
@@ -25,6 +26,7 @@ FUZZ_SRCS_ini_scenario := $(FW_CORE_SRCS) $(CMHOST_CONFIG_SRCS) sim/app/scenario
 FUZZ_LIBS_can_ctrl_rx := cablemgr
 FUZZ_LIBS_can_sim_rx := cablemgr
 FUZZ_LIBS_core := cablemgr
+FUZZ_LIBS_pil_line := cablemgr_pilproto cablemgr
 FUZZ_LIBS_lcm_node := cablemgr_node cablemgr_lcmwire cablemgr_lcm cablemgr
 FUZZ_LIBS_lcm_sim := cablemgr_lcmwire cablemgr_lcm cablesim_link cablemgr
 FUZZ_LIBS_lcm_state := cablemgr_lcm
