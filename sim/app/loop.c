@@ -8,6 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cablesim/outcome.h"
 #include "cablesim/outdir.h"
 #include "cablesim/quantize.h"
 #include "cablesim/runlog.h"
@@ -100,8 +101,7 @@ static int init_system(cs_system_t *sys, const cs_scenario_t *sc, char *err, siz
 /* The summary's two files, and the text on stdout. Returns the exit status:
  * rc, or CS_EXIT_NO_SUMMARY with the text on stderr when the files cannot be
  * written. */
-static int write_summary(cs_summary_files_t *files, const cs_summary_t *sum, const cs_summary_meta_t *meta,
-                         int rc, int quiet)
+static int write_summary(cs_summary_files_t *files, const cs_outcome_t *outcome, int rc, int quiet)
 {
     enum { TEXT_LEN = 8192, JSON_LEN = 4 * CS_SUMMARY_JSON_RESERVE };
     char *text = malloc(TEXT_LEN), *json = malloc(JSON_LEN);
@@ -112,8 +112,8 @@ static int write_summary(cs_summary_files_t *files, const cs_summary_t *sum, con
     if (!text || !json)
         snprintf(err, sizeof err, "%s: no memory for the summary", files->dir);
     else {
-        cs_summary_format(sum, meta, text, TEXT_LEN);
-        if (cs_summary_json(sum, meta, rc, json, JSON_LEN) >= JSON_LEN)
+        cs_outcome_text(outcome, text, TEXT_LEN);
+        if (cs_outcome_json(outcome, rc, json, JSON_LEN) >= JSON_LEN)
             snprintf(err, sizeof err, "%s/summary.json: the summary does not fit its buffer", files->dir);
         else
             written = cs_summary_files_commit(files, text, json, err, sizeof err) == 0;
@@ -407,13 +407,15 @@ int cs_run_loop(const cs_loop_args_t *a)
                                     .error = failed ? r->err : NULL,
                                     .commands_unused = failed || sig ? 0 : sc->n_events - r->next_event};
     int rc = failed ? 1 : sig ? 128 + sig : 0;
-    const cs_verdict_t verdict = cs_summary_verdict(&r->sum, &meta);
-    if (rc == 0 && a->expect && strcmp(a->expect, cs_verdict_name(verdict)) != 0) {
+    /* the outcome once: the --expect check and both summary files read it */
+    cs_outcome_t outcome;
+    cs_outcome_compute(&r->sum, &meta, &outcome);
+    if (rc == 0 && a->expect && strcmp(a->expect, cs_verdict_name(outcome.verdict)) != 0) {
         fprintf(stderr, "cablesim: expected the verdict %s, the run ended %s\n", a->expect,
-                cs_verdict_name(verdict));
+                cs_verdict_name(outcome.verdict));
         rc = CS_EXIT_UNEXPECTED;
     }
-    rc = write_summary(&files, &r->sum, &meta, rc, a->quiet);
+    rc = write_summary(&files, &outcome, rc, a->quiet);
     cs_system_free(r->sys);
     free(r);
     return rc;

@@ -11,6 +11,9 @@
 #define CABLESIM_SUMMARY_H
 
 #include <stddef.h>
+#include <stdint.h>
+
+#include "cablemgr/cm_status.h"
 
 #define CS_SETTLE_SCOPE_FRAC 0.005
 #define CS_SETTLE_TENSION_FRAC 0.05
@@ -122,6 +125,17 @@ void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double drag_rate_dt,
 /* The cumulative counters alone, from a failed step's observation (whose
  * state is not logged). */
 void cs_summary_count(cs_summary_t *s, int lambda_failures, long stiff_steps);
+
+/* The status bits that stop the law doing what it was asked (faults), and
+ * the bits whose changes become events, with the events' names. */
+#define CS_FAULT_BITS                                                                                        \
+    (CM_ST_TENSION_INVALID | CM_ST_TENSION_STALE | CM_ST_SCOPE_IMPLAUSIBLE | CM_ST_AUX_INVALID)
+typedef struct {
+    unsigned bit;
+    const char *name, *kind, *cleared;
+} cs_watched_bit_t;
+#define CS_N_WATCHED 6
+extern const cs_watched_bit_t CS_WATCHED[CS_N_WATCHED];
 
 /* Settling time, or < 0 if the run ends outside the bands. */
 double cs_summary_settling_time(const cs_summary_t *s);

@@ -1,0 +1,201 @@
+/* summary.txt: the outcome (cablesim/outcome.h) as one paragraph. */
+#include "cablesim/outcome.h"
+#include "cablesim/system.h"
+
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+
+#define M_PER_FT 0.3048
+#define N_PER_LBF 4.448222
+
+typedef struct {
+    char *p;
+    size_t left;
+} out_t;
+
+static void put(out_t *o, const char *fmt, ...)
+{
+    if (o->left <= 1)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    int k = vsnprintf(o->p, o->left, fmt, ap);
+    va_end(ap);
+    if (k < 0)
+        return;
+    size_t n = (size_t)k < o->left ? (size_t)k : o->left - 1;
+    o->p += n;
+    o->left -= n;
+}
+
+static void put_status_bits(out_t *o, unsigned status)
+{
+    int n = 0;
+    for (size_t i = 0; i < CS_N_WATCHED; i++)
+        if (status & CS_WATCHED[i].bit)
+            put(o, "%s%s", n++ ? ", " : "", CS_WATCHED[i].name);
+}
+
+static void put_verdict(out_t *o, const cs_summary_t *s, cs_verdict_t v)
+{
+    put(o, "Verdict: %s", cs_verdict_name(v));
+    switch (v) {
+    case CS_VERDICT_NOT_SETTLED:
+        put(o, " (the controller was in AUTO from t = %.1f s, but the run did not end settled)",
+            s->first_auto_t_s);
+        break;
+    case CS_VERDICT_NEVER_AUTO:
+        put(o, " (the controller was never in AUTO; it ended in %s)", cs_mode_name(s->mode));
+        break;
+    case CS_VERDICT_COMMAND_REJECTED:
+        put(o, " (the controller rejected the operator's last command at t = %.1f s and ended in %s%s)",
+            s->last_rejected_t_s, cs_mode_name(s->mode), s->first_auto_t_s < 0 ? ", never in AUTO" : "");
+        break;
+    case CS_VERDICT_FAULT:
+        put(o, " (at the end: ");
+        put_status_bits(o, s->status);
+        put(o, ", in %s)", cs_mode_name(s->mode));
+        break;
+    default:
+        break;
+    }
+    put(o, ". ");
+}
+
+#define TEXT_MAX_EVENTS 12
+
+static void put_events(out_t *o, const cs_summary_t *s)
+{
+    if (s->n_events == 0)
+        return;
+    put(o, "Controller: ");
+    int shown = s->n_events < TEXT_MAX_EVENTS ? s->n_events : TEXT_MAX_EVENTS;
+    for (int i = 0; i < shown; i++)
+        put(o, "%st = %.1f s %s: %s", i ? "; " : "", s->events[i].t_s, s->events[i].kind,
+            s->events[i].detail);
+    const int more = s->n_events - shown + s->events_dropped;
+    if (more > 0)
+        put(o, "; and %d more event(s)%s", more, s->n_events > shown ? " (in summary.json)" : "");
+    if (s->events_dropped)
+        put(o, " (%d not recorded: more than %d)", s->events_dropped, CS_SUMMARY_MAX_EVENTS);
+    put(o, ". ");
+}
+
+/* The final values against the goals, the settling and the statistics (a
+ * run that did not diverge). */
+static void put_values(out_t *w, const cs_outcome_t *o)
+{
+    const cs_summary_t *s = o->acc;
+    put(w,
+        "Final scope %.2f m (%.1f ft) vs goal %.2f m (%.1f ft), %+.3f %%; final tension %.1f N (%.2f lb) "
+        "vs goal %.1f N (%.2f lb), %+.2f %%. ",
+        s->scope_m, s->scope_m / M_PER_FT, s->scope_goal_m, s->scope_goal_m / M_PER_FT, o->scope_error_pct,
+        s->tension_n, s->tension_n / N_PER_LBF, s->tension_goal_n, s->tension_goal_n / N_PER_LBF,
+        o->tension_error_pct);
+    if (o->settle_s >= 0) {
+        put(w,
+            "Settled (scope within %.1f %%, tension within %.0f %%, in AUTO on the commanded goals) at t "
+            "= %.1f s",
+            100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC, o->settle_s);
+        if (o->goal_changed)
+            put(w, ", %.1f s after the scope goal changed at t = %.1f s", o->settle_s - s->step_t_s,
+                s->step_t_s);
+        put(w, ". ");
+    } else
+        put(w,
+            "Not settled (scope within %.1f %%, tension within %.0f %%, in AUTO on the commanded goals) "
+            "by the "
+            "end. ",
+            100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC);
+    put(w, "Tension %.1f..%.1f N, RMS error %.2f N. ", s->tension_min_n, s->tension_max_n,
+        o->tension_rms_error_n);
+    if (s->stat_ticks > 0) {
+        put(w, "Tension from t = %.1f s: mean %.1f N, standard deviation %.2f N, maximum %.1f N",
+            s->stat_from_t_s, s->stat_mean_n, o->tension_std_n, s->stat_max_n);
+        if (isfinite(o->tension_sig_n))
+            put(w, ", significant %.1f N (mean of the highest third of %d wave peaks%s)", o->tension_sig_n,
+                o->tension_waves, s->peaks_dropped ? ", later waves not kept" : "");
+        else
+            put(w, ", significant: none (%d wave(s) about the goal, fewer than 3)", o->tension_waves);
+        put(w, ". ");
+    }
+    if (s->cross_track_ticks > 0)
+        put(w, "Cross-track error after t = %.0f s: at most %.2f m. ", CS_CROSS_TRACK_FROM_S,
+            s->cross_track_max_m);
+    put(w, "Scope overshoot %.3f m", s->overshoot_m);
+    if (o->scope_step_m > 1.0)
+        put(w, " (%.2f %% of the %.1f m step)", o->overshoot_pct, o->scope_step_m);
+    put(w, ". ");
+    if (s->peak_constraint_error_t_s >= 0)
+        put(w, "Peak constraint error after t = %.1f s: %.3g mm (at t = %.1f s). ", s->transient_s,
+            1e3 * s->peak_constraint_error_m, s->peak_constraint_error_t_s);
+}
+
+/* The step went on past RK4's limit (RK4 may stay bounded for a while), so
+ * the user must be told that the numbers are not to be trusted. Only RK4
+ * counts stiff steps; the advice is a step the parser accepts (a divisor of
+ * 0.1 s that prints exactly), or none. */
+static void put_stiff_warning(out_t *w, const cs_outcome_t *o)
+{
+    const cs_summary_t *s = o->acc;
+    put(w,
+        "WARNING: %ld steps exceeded explicit RK4's drag-stiffness limit (%s drag rate %.1f /s x dt "
+        "%.4g s = %.2f > %.3f): results after them are not accurate and may diverge; ",
+        s->stiff_steps, o->diverged ? "peak before the blow-up," : "peak", o->advice_rate_per_s, s->dt_s,
+        o->advice_rate_per_s * s->dt_s, CS_RK4_STABLE_RATE_DT);
+    if (o->safe_dt_s > 0)
+        put(w, "use integrator = extrapolated (stable at any step), or RK4 with dt_s = %g s. ", o->safe_dt_s);
+    else
+        put(w, "use integrator = extrapolated (stable at any step): no RK4 step from %g s up is stable. ",
+            CS_DT_MIN_S);
+}
+
+void cs_outcome_text(const cs_outcome_t *o, char *buf, size_t len)
+{
+    const cs_summary_t *s = o->acc;
+    const cs_summary_meta_t *m = o->meta;
+    out_t out = {buf, len};
+    out_t *const w = &out;
+    buf[0] = '\0';
+    put(w, "%s: ", m->scenario);
+    if (m->error)
+        put(w, "STOPPED BY AN ERROR at t = %.1f s of %.1f s (%s). ", s->t_s, m->duration_s, m->error);
+    else if (m->interrupted_by)
+        put(w, "INTERRUPTED by %s at t = %.1f s of %.1f s. ",
+            m->interrupted_by == SIGINT ? "SIGINT" : "SIGTERM", s->t_s, m->duration_s);
+    else
+        put(w, "completed %.1f s. ", s->t_s);
+    put_verdict(w, s, o->verdict);
+    if (!o->has_ticks) {
+        put(w, "No control tick was completed. Wall time %.2f s.", m->wall_s);
+        return;
+    }
+    if (o->diverged)
+        put(w,
+            "DIVERGED: explicit RK4 went past its drag-stiffness limit at t = %.1f s and the state blew up "
+            "(last tension %.3g N): the values after t = %.1f s are not physical. ",
+            s->stiff_onset_t_s, s->tension_n, s->stiff_onset_t_s);
+    else
+        put_values(w, o);
+    put_events(w, s);
+    if (m->commands_unused > 0)
+        put(w, "%d [commands] line(s) after the end of the run were not used. ", m->commands_unused);
+    put(w, "Lambda solve: %ld iterations (%.2f per tick, max %d), %d failures. ", s->lambda_iterations,
+        o->lambda_per_tick, s->max_lambda_iterations, s->lambda_failures);
+    if (o->safe_dt_s >= 0)
+        put_stiff_warning(w, o);
+    put(w, "Wall time %.2f s (CPU %.2f s; initial state %.2f s before)", m->wall_s, m->cpu_s, m->init_wall_s);
+    if (o->rtf)
+        put(w, ", real-time factor %.1fx (%.1fx on CPU time).", o->rtf_wall, o->rtf_cpu);
+    else
+        put(w, " (too short to measure a real-time factor).");
+}
+
+void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *buf, size_t len)
+{
+    cs_outcome_t o;
+    cs_outcome_compute(s, m, &o);
+    cs_outcome_text(&o, buf, len);
+}
