@@ -269,6 +269,7 @@ static phase_t phase_log(run_t *r, const tick_t *t)
                                   r->last_command[0] ? r->last_command : NULL);
         cs_summary_add_stiffness(&r->sum, r->sc->model.dt_s, obs->drag_rate_dt, obs->stiff_steps);
         cs_summary_add_track(&r->sum, obs->t_s, row.cross_track_m);
+        cs_summary_add_tow(&r->sum, obs->tow_tension_n);
     }
     if (!written) {
         snprintf(r->err, sizeof r->err, "%s", r->log.err);
@@ -356,6 +357,11 @@ int cs_run_loop(const cs_loop_args_t *a)
         return 1;
     }
     cs_summary_init(&r->sum, sc->transient_s);
+    cm_params_t default_params;
+    cm_params_default(&default_params);
+    cs_summary_rule_t rule;
+    cs_outcome_rule(&sc->model, a->params ? a->params : &default_params, sc->duration_s, &rule);
+    cs_summary_set_rule(&r->sum, &rule);
     const int setup = setup_system(r);
     failed = setup < 0;
 

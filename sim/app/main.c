@@ -35,7 +35,7 @@ static void usage(FILE *f)
                "  --out DIR        output folder: created if missing, must be empty otherwise\n"
                "  --force          replace an earlier run's folder: its files are removed first\n"
                "  --expect V       exit 3 unless the run completes with the verdict V (settled,\n"
-               "                   not_settled, never_auto, command_rejected, fault)\n"
+               "                   not_settled, too_short, never_auto, command_rejected, fault)\n"
                "  --strict         goals the controller will reject, or that the vehicle cannot hold in\n"
                "                   a steady tow, are errors (nothing is run), not warnings\n"
                "  --transport T    how the controller is reached:\n");
@@ -160,10 +160,11 @@ int main(int argc, char **argv)
         case OPT_EXPECT:
             expect = optarg;
             if (cs_verdict_parse(expect) < 0)
-                return cs_cli_bad(PROG,
-                                  "--expect '%s' is not a verdict (settled, not_settled, never_auto, "
-                                  "command_rejected, fault)",
-                                  expect);
+                return cs_cli_bad(
+                    PROG,
+                    "--expect '%s' is not a verdict (settled, not_settled, too_short, never_auto, "
+                    "command_rejected, fault)",
+                    expect);
             break;
         case OPT_TRANSPORT:
             transport_name = optarg;
@@ -270,7 +271,8 @@ int main(int argc, char **argv)
     /* a file-size limit is an I/O error (EFBIG) that the run reports, not a kill */
     signal(SIGXFSZ, SIG_IGN);
 
-    const cs_loop_args_t args = {scenario_path, &sc, link, out_dir, quiet, &stop_signal, force, expect};
+    const cs_loop_args_t args = {scenario_path, &sc,   link,   out_dir, quiet,
+                                 &stop_signal,  force, expect, &params};
     int rc = cs_run_loop(&args);
     link->close(link->ctx);
     return rc;

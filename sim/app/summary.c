@@ -26,6 +26,60 @@ void cs_summary_init(cs_summary_t *s, double transient_s)
     s->stiff_onset_t_s = -1;
     s->first_auto_t_s = -1;
     s->mode = -1;
+    s->rule.judge_from_t_s = -INFINITY;
+}
+
+void cs_summary_set_rule(cs_summary_t *s, const cs_summary_rule_t *rule)
+{
+    s->rule = *rule;
+}
+
+/* t_s is a sum of steps: a tick at a round time may print a hair below it */
+static int in_window(const cs_summary_t *s, double t_s)
+{
+    return t_s >= s->rule.judge_from_t_s - 1e-6;
+}
+
+static double slack_level_n(const cs_summary_t *s)
+{
+    return s->rule.slack_frac * fabs(s->tension_goal_n);
+}
+
+/* The judged window's scope and tension statistics (Welford for the
+ * tension's variance). */
+static void add_window(cs_summary_t *s, double t_s, double scope_m, double tension_n)
+{
+    cs_window_t *w = &s->win;
+    if (w->ticks == 0) {
+        w->from_t_s = t_s;
+        w->scope_goal_m = s->scope_goal_m;
+        w->tension_goal_n = s->tension_goal_n;
+        w->tension_min_n = w->tension_max_n = tension_n;
+        w->first_render_t_s = w->first_slack_t_s = w->first_tow_slack_t_s = w->first_not_asked_t_s = -1;
+    } else if (s->scope_goal_m != w->scope_goal_m || s->tension_goal_n != w->tension_goal_n)
+        w->goal_changed = 1;
+    w->ticks++;
+    w->scope_sum_m += scope_m;
+    const double d = tension_n - w->tension_mean_n;
+    w->tension_mean_n += d / (double)w->ticks;
+    w->tension_m2_n2 += d * (tension_n - w->tension_mean_n);
+    if (tension_n < w->tension_min_n)
+        w->tension_min_n = tension_n;
+    if (tension_n > w->tension_max_n)
+        w->tension_max_n = tension_n;
+    if (tension_n < slack_level_n(s)) {
+        if (w->slack_ticks++ == 0)
+            w->first_slack_t_s = t_s;
+    }
+}
+
+void cs_summary_add_tow(cs_summary_t *s, double tow_tension_n)
+{
+    cs_window_t *w = &s->win;
+    if (in_window(s, s->t_s) && w->ticks > 0 && tow_tension_n < slack_level_n(s)) {
+        if (w->tow_slack_ticks++ == 0)
+            w->first_tow_slack_t_s = s->t_s;
+    }
 }
 
 /* Welford's mean and variance, and the waves about the goal. */
@@ -121,6 +175,8 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
     /* t_s is a sum of steps: the tick at transient_s may print a hair below it */
     if (t_s >= s->transient_s - 1e-6)
         add_tension_stat(s, t_s, tension_n, tension_goal_n);
+    if (in_window(s, t_s))
+        add_window(s, t_s, scope_m, tension_n);
     int in_band = fabs(scope_m - scope_goal_m) <= CS_SETTLE_SCOPE_FRAC * fabs(scope_goal_m) &&
                   fabs(tension_n - tension_goal_n) <= CS_SETTLE_TENSION_FRAC * fabs(tension_goal_n);
     if (!in_band) {
@@ -201,6 +257,19 @@ void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int o
     const int doing_as_asked =
         mode == CM_MODE_AUTO && on_goal &&
         !(status & (CS_FAULT_BITS | CM_ST_SAFE_HOLD | CM_ST_RENDER | CM_ST_OP_REJECTED));
+    cs_window_t *w = &s->win;
+    if (in_window(s, s->t_s) && w->ticks > 0) {
+        /* in a sea state an over-tension is judged as such (render), the
+         * rest as the controller not doing what it was asked */
+        if (status & CM_ST_RENDER) {
+            if (w->render_ticks++ == 0)
+                w->first_render_t_s = s->t_s;
+        }
+        const int asked_but_render = mode == CM_MODE_AUTO && on_goal &&
+                                     !(status & (CS_FAULT_BITS | CM_ST_SAFE_HOLD | CM_ST_OP_REJECTED));
+        if (!asked_but_render && w->not_asked_ticks++ == 0)
+            w->first_not_asked_t_s = s->t_s;
+    }
     if (!doing_as_asked) {
         s->last_out_of_band_s = s->t_s;
         s->ever_out_of_band = 1;

@@ -62,6 +62,14 @@ static void num(json_t *j, const char *k, double v, int present)
         raw(j, "null");
 }
 
+static void bare_num(json_t *j, double v)
+{
+    if (isfinite(v))
+        raw(j, "%.17g", v);
+    else
+        raw(j, "null");
+}
+
 static void integer(json_t *j, const char *k, long v)
 {
     key(j, k);
@@ -104,11 +112,47 @@ size_t cs_outcome_json(const cs_outcome_t *o, int exit_status, char *buf, size_t
     string_or_null(&j, "interrupted_by",
                    m->interrupted_by ? (m->interrupted_by == SIGINT ? "SIGINT" : "SIGTERM") : NULL);
     boolean(&j, "diverged", o->diverged);
-    num(&j, "settle_time_s", settle_s, settle_s >= 0);
-    num(&j, "settle_after_goal_change_s", settle_s - s->step_t_s, settle_s >= 0 && o->goal_changed);
+    /* a settling time only in calm water, for a stay long enough to show it
+     * (a sea state is judged on its statistics, not on a last entry into
+     * the bands); an interrupted run keeps the one it had */
+    const int settled_calm = o->verdict != CS_VERDICT_TOO_SHORT && !s->rule.sea && settle_s >= 0;
+    num(&j, "settle_time_s", settle_s, settled_calm);
+    num(&j, "settle_after_goal_change_s", settle_s - s->step_t_s, settled_calm && o->goal_changed);
     num(&j, "goal_change_t_s", s->step_t_s, o->goal_changed);
     num(&j, "settle_scope_band_pct", 100 * CS_SETTLE_SCOPE_FRAC, 1);
     num(&j, "settle_tension_band_pct", 100 * CS_SETTLE_TENSION_FRAC, 1);
+    /* the rule the verdict applied, and how the run met it */
+    num(&j, "in_bands_from_t_s", settle_s, !s->rule.sea && settle_s >= 0);
+    num(&j, "dwell_s", o->dwell_s, !s->rule.sea && settle_s >= 0);
+    num(&j, "rule_dwell_s", s->rule.dwell_s, 1);
+    num(&j, "rule_slowest_time_constant_s", s->rule.slowest_s, s->rule.slowest_s > 0);
+    string_or_null(&j, "rule_slowest_time_constant", s->rule.slowest_what[0] ? s->rule.slowest_what : NULL);
+    boolean(&j, "sea_state", s->rule.sea);
+    const int win = s->rule.sea && o->win_to_t_s > 0;
+    num(&j, "judged_from_t_s", s->win.from_t_s, win);
+    num(&j, "judged_scope_mean_m", o->win_scope_mean_m, win);
+    num(&j, "judged_tension_mean_n", o->win_tension_mean_n, win);
+    num(&j, "judged_tension_std_n", o->win_tension_std_n, win);
+    num(&j, "judged_tension_std_pct", 100 * o->win_tension_std_n / s->win.tension_goal_n, win);
+    num(&j, "judged_tension_min_n", s->win.tension_min_n, win);
+    num(&j, "judged_tension_max_n", s->win.tension_max_n, win);
+    num(&j, "judged_tension_std_limit_pct", 100 * s->rule.tension_std_max_frac, s->rule.sea);
+    num(&j, "slack_level_frac", s->rule.slack_frac, s->rule.slack_frac > 0);
+    key(&j, "criteria");
+    raw(&j, "[");
+    for (int i = 0; i < o->n_checks; i++) {
+        const cs_check_t *c = &o->checks[i];
+        raw(&j, "%s\n    {\"name\": ", i ? "," : "");
+        str(&j, c->name);
+        raw(&j, ", \"pass\": %s, \"value\": ", c->pass ? "true" : "false");
+        bare_num(&j, c->value);
+        raw(&j, ", \"limit\": ");
+        bare_num(&j, c->limit);
+        raw(&j, ", \"detail\": ");
+        str(&j, c->text);
+        raw(&j, "}");
+    }
+    raw(&j, "%s]", o->n_checks ? "\n  " : "");
     num(&j, "scope_step_m", o->scope_step_m, ticks);
     num(&j, "scope_overshoot_m", s->overshoot_m, values);
     num(&j, "scope_overshoot_pct", o->overshoot_pct, values && o->scope_step_m > 1.0);

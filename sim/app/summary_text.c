@@ -46,6 +46,9 @@ static void put_verdict(out_t *o, const cs_summary_t *s, cs_verdict_t v)
         put(o, " (the controller was in AUTO from t = %.1f s, but the run did not end settled)",
             s->first_auto_t_s);
         break;
+    case CS_VERDICT_TOO_SHORT:
+        put(o, " (the run ended before it could show the stay in the bands that settled needs)");
+        break;
     case CS_VERDICT_NEVER_AUTO:
         put(o, " (the controller was never in AUTO; it ended in %s)", cs_mode_name(s->mode));
         break;
@@ -83,6 +86,27 @@ static void put_events(out_t *o, const cs_summary_t *s)
     put(o, ". ");
 }
 
+/* A sea state's verdict: the judged window's criteria, each with its
+ * numbers, the failed ones named. */
+static void put_sea(out_t *w, const cs_outcome_t *o)
+{
+    const cs_summary_t *s = o->acc;
+    const cs_summary_rule_t *r = &s->rule;
+    if (o->win_to_t_s <= 0) {
+        for (int i = 0; i < o->n_checks; i++)
+            put(w, "Too short to judge a sea state: %s. ", o->checks[i].text);
+        return;
+    }
+    put(w,
+        "Judged statistically (a sea state) over t = %.1f..%.1f s, the last %.1f s (%d wave groups of %d "
+        "waves "
+        "at the peak period, or %s, whichever is longer): ",
+        s->win.from_t_s, o->win_to_t_s, r->dwell_s, CS_SEA_WAVE_GROUPS, CS_WAVES_PER_GROUP, r->slowest_what);
+    for (int i = 0; i < o->n_checks; i++)
+        put(w, "%s%s%s", i ? "; " : "", o->checks[i].text, o->checks[i].pass ? "" : " FAILED");
+    put(w, ". ");
+}
+
 /* The final values against the goals, the settling and the statistics (a
  * run that did not diverge). */
 static void put_values(out_t *w, const cs_outcome_t *o)
@@ -94,7 +118,9 @@ static void put_values(out_t *w, const cs_outcome_t *o)
         s->scope_m, s->scope_m / M_PER_FT, s->scope_goal_m, s->scope_goal_m / M_PER_FT, o->scope_error_pct,
         s->tension_n, s->tension_n / N_PER_LBF, s->tension_goal_n, s->tension_goal_n / N_PER_LBF,
         o->tension_error_pct);
-    if (o->settle_s >= 0) {
+    if (s->rule.sea)
+        put_sea(w, o);
+    else if (o->settle_s >= 0 && o->verdict != CS_VERDICT_TOO_SHORT) {
         put(w,
             "Settled (scope within %.1f %%, tension within %.0f %%, in AUTO on the commanded goals) at t "
             "= %.1f s",
@@ -102,13 +128,28 @@ static void put_values(out_t *w, const cs_outcome_t *o)
         if (o->goal_changed)
             put(w, ", %.1f s after the scope goal changed at t = %.1f s", o->settle_s - s->step_t_s,
                 s->step_t_s);
+        if (s->rule.dwell_s > 0 && o->verdict == CS_VERDICT_SETTLED)
+            put(w, "; held for the last %.1f s (the rule: at least %.1f s, %s)", o->dwell_s, s->rule.dwell_s,
+                s->rule.slowest_what);
         put(w, ". ");
-    } else
+    } else if (o->settle_s >= 0)
+        put(w,
+            "In the bands (scope within %.1f %%, tension within %.0f %%, in AUTO on the commanded goals) "
+            "from t "
+            "= %.1f s, only %.1f s before the end: settled needs them held for %.1f s (%s), to t = %.1f s at "
+            "least. ",
+            100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC, o->settle_s, o->dwell_s,
+            s->rule.dwell_s, s->rule.slowest_what, o->settle_s + s->rule.dwell_s);
+    else {
         put(w,
             "Not settled (scope within %.1f %%, tension within %.0f %%, in AUTO on the commanded goals) "
             "by the "
             "end. ",
             100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC);
+        if (o->verdict == CS_VERDICT_TOO_SHORT)
+            put(w, "The run is %.1f s; settled needs the bands held for %.1f s (%s). ", o->sim_s,
+                s->rule.dwell_s, s->rule.slowest_what);
+    }
     put(w, "Tension %.1f..%.1f N, RMS error %.2f N. ", s->tension_min_n, s->tension_max_n,
         o->tension_rms_error_n);
     if (s->stat_ticks > 0) {

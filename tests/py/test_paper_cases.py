@@ -14,6 +14,8 @@ FT_M = 0.3048
 SCOPE_BAND = 0.005
 TENSION_BAND = 0.05
 SETTLED_FOR_S = 60  # the bands must hold over at least the last minute
+# README, "The paper's three cases"
+SETTLE_TIME_S = {"deploy": 629.4, "retrieve": 648.7, "stationkeep": 13.7}
 
 
 def scenario_value(path, section, key):
@@ -64,3 +66,11 @@ def test_paper_case_output_pinned_in_process(tmp_path, name):
                        capture_output=True, text=True, timeout=240)
     assert r.returncode == 0, r.stderr
     assert planar_sha256(out / "timeseries.csv") == PAPER_CASE_SHA256[name]
+    # settled under the dwell rule (the bands held for at least the scope
+    # loop's 1/K_V = 100 s), at the settling times the README quotes
+    import json
+
+    js = json.loads((out / "summary.json").read_text())
+    assert js["verdict"] == "settled" and js["rule_dwell_s"] == pytest.approx(100.0)
+    assert js["settle_time_s"] == pytest.approx(SETTLE_TIME_S[name], abs=0.05)
+    assert js["dwell_s"] == pytest.approx(js["end_t_s"] - js["settle_time_s"]) and js["dwell_s"] >= 100

@@ -13,6 +13,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
 from conftest import CABLESIM, NODE, ROOT, SCENARIOS, TIMESERIES_HEADER, need_programs, wait_for_text
@@ -96,7 +97,8 @@ def test_settled_and_the_json_contract(tmp_path):
     summary.json holds the contract's keys with their types, and the same
     numbers as summary.txt."""
     out = tmp_path / "sk"
-    r = cablesim(STATIONKEEP, "--out", out, "--n", 10, "--duration", 40, "--quiet", "--expect", "settled")
+    # 120 s: the bands held from t = 13.5 s for more than the dwell rule's 100 s
+    r = cablesim(STATIONKEEP, "--out", out, "--n", 10, "--duration", 120, "--quiet", "--expect", "settled")
     assert r.returncode == 0, r.stderr
     text, js = summary(out)
     for k, t in CONTRACT_KEYS.items():
@@ -111,7 +113,8 @@ def test_settled_and_the_json_contract(tmp_path):
     assert js["tension_min_n"] <= js["final_tension_n"] <= js["tension_max_n"]
     assert js["events"][0] == {"t_s": 0, "kind": "mode", "detail": "AUTO at the first tick"}
     ts = complete_rows(out / "timeseries.csv", len(TIMESERIES_HEADER.split(",")))
-    assert len(ts) == js["ticks"] == 401
+    assert len(ts) == js["ticks"] == 1201
+    assert js["dwell_s"] >= js["rule_dwell_s"] == 100 and js["rule_slowest_time_constant"] == "the scope loop's 1/K_V"
     assert not list(out.glob("*.tmp"))
     # the same run under a mode the controller is never in: never_auto
     scen = tmp_path / "off.ini"
@@ -297,3 +300,59 @@ def test_command_line_errors(tmp_path, args, message):
     assert r.returncode == 2, r.stderr
     assert r.stderr == f"cablesim: {message}\n(cablesim --help for usage)\n", r.stderr
     assert not (tmp_path / "o").exists()
+
+
+SEASTATE = SCENARIOS / "seastate4.ini"
+SCOPE_GOAL_M, TENSION_GOAL_N = 487.68, 311.38
+
+
+def in_bands(scope_m, tension_n):
+    return abs(scope_m - SCOPE_GOAL_M) <= 0.005 * SCOPE_GOAL_M and abs(tension_n - TENSION_GOAL_N) <= 0.05 * TENSION_GOAL_N
+
+
+def test_sea_state_too_short_to_tell(tmp_path):
+    """Issue 21's reproducer: sea state 4 for 102.4 s said "settled at t =
+    102.4 s" with the tension at 29.9-860.4 N. A sea-state verdict needs the
+    60 s transient and then 30 peak periods (264 s): too short."""
+    out = tmp_path / "ss"
+    r = cablesim(SEASTATE, "--out", out, "--duration", 102.4, "--quiet")
+    assert r.returncode == 0, r.stderr
+    text, js = summary(out)
+    assert js["verdict"] == "too_short" and js["settled"] is False and js["settle_time_s"] is None, text
+    assert js["sea_state"] is True and js["rule_dwell_s"] == pytest.approx(30 * 8.8)
+    short = [c for c in js["criteria"] if c["name"] == "run_length"]
+    assert len(short) == 1 and short[0]["pass"] is False and short[0]["limit"] == pytest.approx(60 + 264)
+    assert "Verdict: too_short" in text and "Settled" not in text and "settled at" not in text, text
+    assert "a sea-state verdict needs the 60.0 s transient and then 264.0 s" in text, text
+    assert js["tension_min_n"] < 0.2 * TENSION_GOAL_N and js["tension_max_n"] > 2 * TENSION_GOAL_N
+
+
+@pytest.mark.parametrize("n,duration_s", [(1, 324.7), (10, 332.9)])
+def test_sea_state_ending_in_the_bands_is_judged_on_its_statistics(tmp_path, n, duration_s):
+    """Issue 21's reproducers `--n 1` (settled at 600.0 s) and `--duration
+    7200` (settled at 7199.9 s): a sea-state run whose last tick happens to
+    enter the bands was "settled". Shortened: each duration ends on the tick
+    the bands are entered (checked from the CSV), past the 324 s the window
+    needs. The verdict is now the window's statistics, and the tension's
+    standard deviation (above 25 % of the goal) fails it, recomputed here from
+    the CSV over the same window."""
+    out = tmp_path / "ss"
+    r = cablesim(SEASTATE, "--out", out, "--n", n, "--duration", duration_s, "--quiet", timeout=240)
+    assert r.returncode == 0, r.stderr
+    text, js = summary(out)
+    rows = [list(map(float, line.split(",")[:4])) for line in (out / "timeseries.csv").read_text().splitlines()[1:]]
+    t, scope, tension = (np.array([x[i] for x in rows]) for i in (0, 1, 3))
+    assert t[-1] == pytest.approx(duration_s)
+    # the old rule's "settled at t = end": the last tick in the bands, the one before not
+    assert in_bands(scope[-1], tension[-1]) and not in_bands(scope[-2], tension[-2])
+    assert js["verdict"] == "not_settled" and js["settle_time_s"] is None, text
+    window = t >= duration_s - 264 - 1e-6
+    assert js["judged_from_t_s"] == pytest.approx(t[window][0])
+    assert js["judged_tension_mean_n"] == pytest.approx(tension[window].mean(), rel=1e-8)
+    assert js["judged_tension_std_n"] == pytest.approx(tension[window].std(), rel=1e-6)
+    assert js["judged_scope_mean_m"] == pytest.approx(scope[window].mean(), rel=1e-8)
+    std_pct = 100 * tension[window].std() / TENSION_GOAL_N
+    assert std_pct > 25
+    failed = {c["name"] for c in js["criteria"] if not c["pass"]}
+    assert "tension_std" in failed, js["criteria"]
+    assert re.search(r"tension standard deviation [0-9.]+ N, %.1f %% of the goal \(limit 25 %%\) FAILED" % std_pct, text), text

@@ -75,7 +75,7 @@ static int run(recorder_t *r, double duration_s, int corrupt_at)
     assert_non_null(mkdtemp(dir));
     static volatile sig_atomic_t stop;
     stop = 0;
-    const cs_loop_args_t a = {"stationkeep.ini", &sc, &r->link, dir, 1, &stop, 0, NULL};
+    const cs_loop_args_t a = {"stationkeep.ini", &sc, &r->link, dir, 1, &stop, 0, NULL, NULL};
     int rc = cs_run_loop(&a);
     r->inner->close(r->inner->ctx);
     return rc;

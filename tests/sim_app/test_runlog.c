@@ -20,6 +20,7 @@
 
 #include "cablemgr/cm_io.h"
 #include "cablemgr/cm_status.h"
+#include "cablesim/outcome.h"
 #include "cablesim/outdir.h"
 #include "cablesim/runlog.h"
 #include "cablesim/summary.h"
@@ -443,6 +444,168 @@ static void test_verdicts(void **state)
     assert_int_equal(cs_verdict_parse("Settled"), -1);
 }
 
+/* The dwell rule's time constant from the law's gains and the winch: at the
+ * paper's gains the scope loop's 1/K_V = 100 s is the slowest (K_T/K_I is
+ * 0.1/0.005 = 20 s, the winch 5 s); a sea state adds 30 peak periods. */
+static void test_dwell_rule_from_the_gains(void **state)
+{
+    (void)state;
+    cs_system_model_t model;
+    memset(&model, 0, sizeof model);
+    model.winch.time_constant_s = 5;
+    cm_params_t p = CM_PARAMS_DEFAULT;
+    cs_summary_rule_t r;
+    cs_outcome_rule(&model, &p, 900, &r);
+    assert_true(fabs(r.dwell_s - 100.0) < 1e-9 && fabs(r.slowest_s - 100.0) < 1e-9);
+    assert_string_equal(r.slowest_what, "the scope loop's 1/K_V");
+    assert_true(fabs(r.judge_from_t_s - 800.0) < 1e-9 && !r.sea);
+    p.kv_uhz = 100000; /* 0.1 /s: now the integral time, 20 s, is the slowest */
+    cs_outcome_rule(&model, &p, 900, &r);
+    assert_true(fabs(r.dwell_s - 0.1 / 0.005) < 1e-6);
+    assert_string_equal(r.slowest_what, "the tension loop's integral time K_T/K_I");
+    model.winch.time_constant_s = 30;
+    cs_outcome_rule(&model, &p, 900, &r);
+    assert_true(fabs(r.dwell_s - 30) < 1e-9);
+    assert_string_equal(r.slowest_what, "the winch's rate lag");
+    p = (cm_params_t)CM_PARAMS_DEFAULT;
+    model.winch.time_constant_s = 5;
+    model.waves.hs_m = 1.9;
+    model.waves.tp_s = 8.8;
+    cs_outcome_rule(&model, &p, 600, &r);
+    assert_true(r.sea && fabs(r.dwell_s - 30 * 8.8) < 1e-9 && fabs(r.judge_from_t_s - (600 - 264)) < 1e-9);
+    assert_true(fabs(r.tension_std_max_frac - 0.25) < 1e-12 && fabs(r.slack_frac - 0.01) < 1e-12);
+}
+
+/* A calm run under the dwell rule: in the bands for the last 100 s is
+ * settled; entering them 99.9 s before the end is too short (the stay may be
+ * a crossing), and so is a run shorter than the dwell that never got there;
+ * a long run out of the bands is not settled. */
+static void test_dwell_rule_verdicts(void **state)
+{
+    (void)state;
+    cs_system_model_t model;
+    memset(&model, 0, sizeof model);
+    model.winch.time_constant_s = 5;
+    const cm_params_t p = CM_PARAMS_DEFAULT;
+    cs_summary_rule_t rule;
+    const cs_summary_meta_t m = {"x.ini", 300, 1.0, 0.5, 0.1, 0, NULL, 0};
+    char text[8192], json[32768];
+    cs_summary_t s;
+    /* {tick the bands are entered at, expected verdict} over 300 s */
+    const struct {
+        int enter_k;
+        cs_verdict_t v;
+    } cases[] = {{2000, CS_VERDICT_SETTLED}, {2001, CS_VERDICT_TOO_SHORT}, {3001, CS_VERDICT_NOT_SETTLED}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        cs_summary_init(&s, 0);
+        cs_outcome_rule(&model, &p, 300, &rule);
+        cs_summary_set_rule(&s, &rule);
+        for (int k = 0; k <= 3000; k++)
+            add_auto(&s, 0.1 * k, k < cases[c].enter_k ? 400 : 487.68, 487.68, 311.38, 311.38, 0, 1, 0);
+        cs_outcome_t o;
+        cs_outcome_compute(&s, &m, &o);
+        if (o.verdict != cases[c].v)
+            fail_msg("enter at tick %d: %s, expected %s", cases[c].enter_k, cs_verdict_name(o.verdict),
+                     cs_verdict_name(cases[c].v));
+        cs_outcome_text(&o, text, sizeof text);
+        assert_true(cs_outcome_json(&o, 0, json, sizeof json) < sizeof json);
+        if (c == 0 && (!strstr(text, "Settled (") ||
+                       !strstr(text, "at t = 200.0 s; held for the last 100.0 s "
+                                     "(the rule: at least 100.0 s, the scope "
+                                     "loop's 1/K_V)") ||
+                       !strstr(json, "\"settle_time_s\": 200") || !strstr(json, "\"rule_dwell_s\": 100,")))
+            fail_msg("%s\n%s", text, json);
+        if (c == 1 &&
+            (strstr(text, "Settled (") || !strstr(text, "Verdict: too_short") ||
+             !strstr(text, "from t = 200.1 s, only 99.9 s before the end: settled needs them held for "
+                           "100.0 s") ||
+             !strstr(json, "\"settle_time_s\": null") || !strstr(json, "\"in_bands_from_t_s\": 200.")))
+            fail_msg("%s\n%s", text, json);
+        if (c == 2 && (!strstr(text, "Not settled (") || !strstr(json, "\"verdict\": \"not_settled\"")))
+            fail_msg("%s\n%s", text, json);
+    }
+    /* 50 s out of the bands: too short to tell (the controller in AUTO) */
+    cs_summary_init(&s, 0);
+    cs_outcome_rule(&model, &p, 50, &rule);
+    cs_summary_set_rule(&s, &rule);
+    for (int k = 0; k <= 500; k++)
+        add_auto(&s, 0.1 * k, 400, 487.68, 311.38, 311.38, 0, 1, 0);
+    const cs_summary_meta_t m50 = {"x.ini", 50, 1.0, 0.5, 0.1, 0, NULL, 0};
+    assert_int_equal(cs_summary_verdict(&s, &m50), CS_VERDICT_TOO_SHORT);
+    cs_summary_format(&s, &m50, text, sizeof text);
+    if (!strstr(text, "The run is 50.0 s; settled needs the bands held for 100.0 s (the scope loop's 1/K_V)"))
+        fail_msg("%s", text);
+    assert_int_equal(cs_verdict_parse("too_short"), CS_VERDICT_TOO_SHORT);
+}
+
+/* A sea state is judged on the window's statistics, each criterion on its
+ * own: a tension swinging +-40 % about the goal (std 28 % > 25 %) fails on
+ * its standard deviation however the last tick sits; +-30 % (21 %) passes;
+ * one tick of slack at the ship end, or a render, fails on its own. */
+static void test_sea_state_verdict(void **state)
+{
+    (void)state;
+    cs_system_model_t model;
+    memset(&model, 0, sizeof model);
+    model.winch.time_constant_s = 5;
+    model.waves.hs_m = 1;
+    model.waves.tp_s = 5; /* 150 s of wave groups */
+    const cm_params_t p = CM_PARAMS_DEFAULT;
+    const cs_summary_meta_t m = {"x.ini", 300, 1.0, 0.5, 0.1, 0, NULL, 0};
+    const double goal_n = 311.38;
+    /* {amplitude as a fraction of the goal, ship-end slack tick, render tick, verdict, failed criterion} */
+    const struct {
+        double amp;
+        int slack_k, render_k;
+        cs_verdict_t v;
+        const char *failed;
+    } cases[] = {
+        {0.40, -1, -1, CS_VERDICT_NOT_SETTLED, "tension_std"},
+        {0.30, -1, -1, CS_VERDICT_SETTLED, NULL},
+        {0.30, 2500, -1, CS_VERDICT_NOT_SETTLED, "slack"},
+        {0.30, -1, 2600, CS_VERDICT_NOT_SETTLED, "over_tension"},
+    };
+    char json[32768], text[8192], want[128];
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        cs_summary_t s;
+        cs_summary_rule_t rule;
+        cs_summary_init(&s, 30);
+        cs_outcome_rule(&model, &p, 300, &rule);
+        cs_summary_set_rule(&s, &rule);
+        for (int k = 0; k <= 3000; k++) {
+            /* a 5 s sine: its std is amp / sqrt(2) of the goal; the last tick on the goal */
+            const double t = 0.1 * k,
+                         tension = goal_n * (1 + cases[c].amp * sin(2 * 3.14159265358979323846 * t / 5.0));
+            cs_summary_add(&s, t, 487.68, 487.68, tension, goal_n, 0, 1, 0);
+            cs_summary_add_controller(&s, 1, k == cases[c].render_k ? CM_ST_RENDER : 0, 1, NULL);
+            cs_summary_add_tow(&s, k == cases[c].slack_k ? 1.0 : tension);
+        }
+        cs_outcome_t o;
+        cs_outcome_compute(&s, &m, &o);
+        if (o.verdict != cases[c].v)
+            fail_msg("case %zu: %s", c, cs_verdict_name(o.verdict));
+        assert_true(fabs(o.win_tension_std_n - goal_n * cases[c].amp / sqrt(2)) < 0.01 * goal_n);
+        assert_true(fabs(s.win.from_t_s - 150.0) < 1e-6);
+        int failed = 0;
+        for (int i = 0; i < o.n_checks; i++)
+            if (!o.checks[i].pass) {
+                failed++;
+                assert_non_null(cases[c].failed);
+                assert_string_equal(o.checks[i].name, cases[c].failed);
+            }
+        assert_int_equal(failed, cases[c].failed ? 1 : 0);
+        assert_true(cs_outcome_json(&o, 0, json, sizeof json) < sizeof json);
+        cs_outcome_text(&o, text, sizeof text);
+        if (cases[c].failed) {
+            snprintf(want, sizeof want, "{\"name\": \"%s\", \"pass\": false", cases[c].failed);
+            if (!strstr(json, want) || !strstr(text, " FAILED") || !strstr(json, "\"settle_time_s\": null"))
+                fail_msg("%s\n%s", text, json);
+        } else if (strstr(text, "FAILED") || !strstr(text, "Judged statistically (a sea state) over t = "
+                                                           "150.0..300.0 s"))
+            fail_msg("%s", text);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -456,6 +619,9 @@ int main(void)
         cmocka_unit_test(test_rows_whole_when_the_disk_fills),
         cmocka_unit_test(test_output_folder),
         cmocka_unit_test(test_verdicts),
+        cmocka_unit_test(test_dwell_rule_from_the_gains),
+        cmocka_unit_test(test_dwell_rule_verdicts),
+        cmocka_unit_test(test_sea_state_verdict),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -28,6 +28,7 @@ typedef struct {
     volatile sig_atomic_t *stop_signal; /* set by a signal handler: finish the tick and stop */
     int force;                          /* replace a non-empty output folder (an earlier run's) */
     const char *expect;                 /* a verdict name (cs_verdict_name) the run must end with, or NULL */
+    const cm_params_t *params;          /* the controller's (the verdict's dwell rule); NULL: the defaults */
 } cs_loop_args_t;
 
 /* Exit statuses beyond 0 (done), 1 (error) and 128 + signal. */

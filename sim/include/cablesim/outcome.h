@@ -8,7 +8,43 @@
 
 #include <stddef.h>
 
+#include "cablemgr/cm_params.h"
 #include "cablesim/summary.h"
+#include "cablesim/system.h"
+
+/* The dwell rule (sim/app/README.md, "The verdict"). "Settled" needs the
+ * bands held, in AUTO on the given goals, continuously for the last
+ * dwell_s of the run, dwell_s being the loop's slowest time constant: the
+ * scope loop's 1/K_V, the tension loop's integral time K_T/K_I or the
+ * winch's rate lag, whichever is longest (100 s, 1/K_V, at the paper's
+ * gains). A stay shorter than that may be a crossing, not a settling. In a
+ * sea state the window also holds CS_SEA_WAVE_GROUPS groups of
+ * CS_WAVES_PER_GROUP waves at the peak period (30 Tp: 264 s at Tp 8.8 s)
+ * and the verdict is statistical over it: the mean scope and the mean
+ * tension within their bands, the tension's standard deviation at most
+ * CS_SEA_TENSION_STD_MAX_FRAC of the goal, no over-tension (RENDER) and no
+ * slack (below CS_SLACK_FRAC of the goal) at either end. */
+#define CS_SEA_WAVE_GROUPS 5
+#define CS_WAVES_PER_GROUP 6
+/* A Gaussian tension 4 standard deviations below its mean comes once in
+ * 3e4 ticks (an hour at 10 Hz): at 25 % of the goal the cable goes slack
+ * less often than that. */
+#define CS_SEA_TENSION_STD_MAX_FRAC 0.25
+/* Slack: the tension below 1 % of the goal in force (3.1 N at 70 lb). */
+#define CS_SLACK_FRAC 0.01
+
+/* The rule for a run of duration_s under these gains, winch and sea. */
+void cs_outcome_rule(const cs_system_model_t *model, const cm_params_t *params, double duration_s,
+                     cs_summary_rule_t *rule);
+
+/* One criterion of the verdict, judged. */
+typedef struct {
+    const char *name; /* summary.json's key: "dwell", "tension_std", ... */
+    int pass;
+    double value, limit; /* in the criterion's unit (NAN when it has none) */
+    char text[200];      /* what it says, with the numbers */
+} cs_check_t;
+#define CS_OUTCOME_MAX_CHECKS 12
 
 typedef struct {
     const cs_summary_t *acc;       /* what the ticks accumulated (final values, events, counters) */
@@ -32,6 +68,12 @@ typedef struct {
     double sim_s; /* simulated time of the ticks */
     int rtf;      /* the wall and CPU times are long enough for a real-time factor */
     double rtf_wall, rtf_cpu;
+    /* the verdict's criteria, judged (none for a run that did not complete) */
+    int n_checks;
+    cs_check_t checks[CS_OUTCOME_MAX_CHECKS];
+    double dwell_s; /* calm: how long the bands held at the end (< 0: not at the end) */
+    /* sea: the judged window's statistics */
+    double win_scope_mean_m, win_tension_mean_n, win_tension_std_n, win_to_t_s;
 } cs_outcome_t;
 
 void cs_outcome_compute(const cs_summary_t *s, const cs_summary_meta_t *m, cs_outcome_t *o);

@@ -34,8 +34,43 @@ typedef struct {
  * after 120 s"). */
 #define CS_CROSS_TRACK_FROM_S 120.0
 
+/* What "settled" must show (cablesim/outcome.h derives it from the law's
+ * gains, the winch and the sea): the bands held continuously for the last
+ * dwell_s of the run; in a sea state (sea), the statistics of the judged
+ * window (the last dwell_s of the planned run, from judge_from_t_s) within
+ * their limits. All zero (cs_summary_init): any stay in the bands to the end
+ * counts, as before the rule. */
+typedef struct {
+    double dwell_s;
+    double judge_from_t_s;
+    int sea;
+    double tension_std_max_frac; /* of the goal, in a sea state */
+    double slack_frac;           /* slack: tension below this fraction of the goal in force */
+    double slowest_s;            /* the loop's slowest time constant, and what it is */
+    char slowest_what[64];
+    double wave_groups_s; /* in a sea state: the wave groups the window must hold */
+} cs_summary_rule_t;
+
+/* The judged window's statistics (ticks from rule.judge_from_t_s on). */
+typedef struct {
+    long ticks;
+    double from_t_s;
+    double scope_sum_m;
+    double tension_mean_n, tension_m2_n2, tension_min_n, tension_max_n;
+    double scope_goal_m, tension_goal_n; /* at the window's first tick */
+    int goal_changed;                    /* a goal changed inside the window */
+    long render_ticks;                   /* over-tension: RENDER set */
+    double first_render_t_s;
+    long slack_ticks, tow_slack_ticks; /* at the vehicle, at the ship end */
+    double first_slack_t_s, first_tow_slack_t_s;
+    long not_asked_ticks; /* not in AUTO on the given goals, or a fault, hold or rejection */
+    double first_not_asked_t_s;
+} cs_window_t;
+
 typedef struct {
     double transient_s;
+    cs_summary_rule_t rule;
+    cs_window_t win;
     int ticks;
     double t_s, scope_m, scope_goal_m, tension_n, tension_goal_n;
     double last_out_of_band_s; /* < 0: never */
@@ -88,6 +123,8 @@ typedef struct {
 } cs_summary_t;
 
 void cs_summary_init(cs_summary_t *s, double transient_s);
+/* Before the first tick: the rule the verdict applies. */
+void cs_summary_set_rule(cs_summary_t *s, const cs_summary_rule_t *rule);
 void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_goal_m, double tension_n,
                     double tension_goal_n, double constraint_error_m, int lambda_iterations,
                     int lambda_failures);
@@ -102,6 +139,10 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
  * what it was asked. Changes of mode and of those bits become events. */
 void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int on_goal,
                                const char *last_command);
+
+/* Per tick, after cs_summary_add: the tension at the ship end (the tow
+ * point), for its slack. */
+void cs_summary_add_tow(cs_summary_t *s, double tow_tension_n);
 
 /* Per tick: the vehicle's signed distance from its commanded track (m). */
 void cs_summary_add_track(cs_summary_t *s, double t_s, double cross_track_m);
@@ -155,6 +196,7 @@ typedef struct {
 typedef enum {
     CS_VERDICT_SETTLED = 0,      /* in the bands, in AUTO on the given goals, to the end */
     CS_VERDICT_NOT_SETTLED,      /* in AUTO, but not (or no longer) in the bands at the end */
+    CS_VERDICT_TOO_SHORT,        /* in AUTO, and the run too short to show the dwell the rule needs */
     CS_VERDICT_NEVER_AUTO,       /* the controller was never in AUTO */
     CS_VERDICT_COMMAND_REJECTED, /* the operator's last command was rejected */
     CS_VERDICT_FAULT,            /* a status fault, safe hold or render at the end */
@@ -164,8 +206,8 @@ typedef enum {
 } cs_verdict_t;
 
 cs_verdict_t cs_summary_verdict(const cs_summary_t *s, const cs_summary_meta_t *m);
-/* "settled", "not_settled", "never_auto", "command_rejected", "fault",
- * "interrupted", "failed" (the words of summary.json and --expect). */
+/* "settled", "not_settled", "too_short", "never_auto", "command_rejected",
+ * "fault", "interrupted", "failed" (the words of summary.json and --expect). */
 const char *cs_verdict_name(cs_verdict_t v);
 /* The verdict named, or -1. */
 int cs_verdict_parse(const char *name);
