@@ -270,6 +270,8 @@ static phase_t phase_log(run_t *r, const tick_t *t)
         cs_summary_add_stiffness(&r->sum, r->sc->model.dt_s, obs->drag_rate_dt, obs->stiff_steps);
         cs_summary_add_track(&r->sum, obs->t_s, row.cross_track_m);
         cs_summary_add_tow(&r->sum, obs->tow_tension_n);
+        cs_summary_add_plant(&r->sum, obs->uuv_thrust_n, obs->uuv_vertical_force_n, obs->uuv_sway_force_n,
+                             obs->payout_rate_mps, &r->sc->model);
     }
     if (!written) {
         snprintf(r->err, sizeof r->err, "%s", r->log.err);

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cablemgr/cablemgr.h"
@@ -227,6 +228,49 @@ static cs_verdict_t judge(const cs_summary_t *s, const cs_summary_meta_t *m, cs_
     return s->rule.sea ? judge_sea(s, m, o) : judge_calm(s, o);
 }
 
+static int cause_order(const void *pa, const void *pb)
+{
+    const cs_cause_t *a = pa, *b = pb;
+    if (a->k->on != b->k->on)
+        return b->k->on - a->k->on;
+    if (a->k->on && a->k->since_t_s != b->k->since_t_s)
+        return a->k->since_t_s < b->k->since_t_s ? -1 : 1;
+    if (a->frac != b->frac)
+        return a->frac > b->frac ? -1 : 1;
+    return (int)a->lim - (int)b->lim;
+}
+
+/* Every limit or condition the run spent a tick in, with its times. */
+static void find_causes(const cs_summary_t *s, cs_outcome_t *o)
+{
+    for (int l = 0; l < CS_LIM_COUNT; l++) {
+        const cs_limit_track_t *k = &s->limits[l];
+        if (k->ticks == 0)
+            continue;
+        cs_cause_t *c = &o->causes[o->n_causes++];
+        c->lim = (cs_limit_t)l;
+        c->k = k;
+        c->frac = (double)k->ticks / s->ticks;
+    }
+    qsort(o->causes, (size_t)o->n_causes, sizeof o->causes[0], cause_order);
+    for (int i = 0; i < o->n_causes; i++) {
+        cs_cause_t *c = &o->causes[i];
+        const cs_limit_track_t *k = c->k;
+        int n = snprintf(c->text, sizeof c->text, "%s for %.1f %% of the run, from t = %.1f s",
+                         cs_limit_text(c->lim), 100 * c->frac, k->first_t_s);
+        if (n < 0 || (size_t)n >= sizeof c->text)
+            continue;
+        if (k->on && k->stretches == 1)
+            snprintf(c->text + n, sizeof c->text - n, " to the end");
+        else if (k->on)
+            snprintf(c->text + n, sizeof c->text - n,
+                     ", in %d stretches, the last from t = %.1f s to the end", k->stretches, k->since_t_s);
+        else
+            snprintf(c->text + n, sizeof c->text - n, "%s to t = %.1f s",
+                     k->stretches > 1 ? " in stretches" : "", k->last_t_s);
+    }
+}
+
 void cs_outcome_compute(const cs_summary_t *s, const cs_summary_meta_t *m, cs_outcome_t *o)
 {
     memset(o, 0, sizeof *o);
@@ -252,4 +296,6 @@ void cs_outcome_compute(const cs_summary_t *s, const cs_summary_meta_t *m, cs_ou
     o->rtf_wall = o->rtf ? o->sim_s / m->wall_s : 0;
     o->rtf_cpu = o->rtf ? o->sim_s / m->cpu_s : 0;
     o->verdict = judge(s, m, o);
+    if (o->verdict != CS_VERDICT_SETTLED && o->has_ticks)
+        find_causes(s, o);
 }

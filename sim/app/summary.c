@@ -29,6 +29,91 @@ void cs_summary_init(cs_summary_t *s, double transient_s)
     s->rule.judge_from_t_s = -INFINITY;
 }
 
+static const struct {
+    const char *name, *text;
+} LIMITS[CS_LIM_COUNT] = {
+    [CS_LIM_SCOPE_BAND] = {"scope_out_of_band", "the scope outside its band"},
+    [CS_LIM_TENSION_BAND] = {"tension_out_of_band", "the tension outside its band"},
+    [CS_LIM_NOT_AUTO] = {"not_auto", "the controller not in AUTO"},
+    [CS_LIM_OFF_GOAL] = {"off_goal", "the goals in force not the operator's"},
+    [CS_LIM_SCOPE_MIN] = {"scope_min", "the scope below its minimum, reel-in blocked (SCOPE_MIN)"},
+    [CS_LIM_SCOPE_MAX] = {"scope_max", "the scope above its maximum, payout blocked (SCOPE_MAX)"},
+    [CS_LIM_RATE_LIMIT] = {"payout_rate_limited",
+                           "the payout command at the controller's rate limit (RATE_LIMIT)"},
+    [CS_LIM_SPEED_LIMIT] = {"speed_limited", "the scope loop's speed limiter active (SPEED_LIMIT)"},
+    [CS_LIM_OUTPUT_SAT] = {"vehicle_speed_saturated", "the vehicle speed command saturated (OUTPUT_SAT)"},
+    [CS_LIM_INT_AT_LIMIT] = {"integrator_at_limit",
+                             "the tension loop's integrator at its limit (INT_AT_LIMIT)"},
+    [CS_LIM_INT_FROZEN] = {"integrator_frozen",
+                           "the tension loop's integrator frozen by a limit (INT_FROZEN)"},
+    [CS_LIM_GOAL_CLAMPED] = {"goal_clamped", "the operating point outside the goal table (GOAL_CLAMPED)"},
+    [CS_LIM_RENDER] = {"render", "over-tension: the winch rendering (RENDER)"},
+    [CS_LIM_SAFE_HOLD] = {"safe_hold", "the outputs held safe (SAFE_HOLD)"},
+    [CS_LIM_FAULT] = {"fault",
+                      "a sensor fault (TENSION_INVALID, TENSION_STALE, SCOPE_IMPLAUSIBLE or AUX_INVALID)"},
+    [CS_LIM_OP_REJECTED] = {"command_rejected", "the operator's command rejected (OP_REJECTED)"},
+    [CS_LIM_THRUST_MAX] = {"thrust_saturated", "the vehicle's thrust at its maximum"},
+    [CS_LIM_THRUST_REVERSE] = {"reverse_thrust_saturated", "the vehicle's astern thrust at its maximum"},
+    [CS_LIM_VERTICAL_SAT] = {"vertical_force_saturated", "the vehicle's vertical force at its limit"},
+    [CS_LIM_SWAY_SAT] = {"sway_force_saturated", "the vehicle's sway force at its limit"},
+    [CS_LIM_WINCH_RATE] = {"winch_rate_limited", "the winch at its rate limit"},
+    [CS_LIM_WINCH_ACCEL] = {"winch_accel_limited", "the winch at its acceleration limit"},
+};
+
+const char *cs_limit_name(cs_limit_t l)
+{
+    return l < CS_LIM_COUNT ? LIMITS[l].name : "unknown";
+}
+
+const char *cs_limit_text(cs_limit_t l)
+{
+    return l < CS_LIM_COUNT ? LIMITS[l].text : "unknown";
+}
+
+static void track(cs_summary_t *s, cs_limit_t l, int on)
+{
+    cs_limit_track_t *k = &s->limits[l];
+    if (on) {
+        if (!k->on) {
+            k->stretches++;
+            k->since_t_s = s->t_s;
+        }
+        if (k->ticks++ == 0)
+            k->first_t_s = s->t_s;
+        k->last_t_s = s->t_s;
+    }
+    k->on = on;
+}
+
+/* An actuator at its limit: the saturated output equals the limit (the
+ * limiter clamps exactly), within round-off. */
+static int at_limit(double x, double limit)
+{
+    return limit > 0 && x >= limit * (1 - 1e-9);
+}
+
+void cs_summary_add_plant(cs_summary_t *s, double thrust_n, double vertical_force_n, double sway_force_n,
+                          double payout_rate_mps, const cs_system_model_t *model)
+{
+    const cs_uuv_model_t *u = &model->uuv;
+    track(s, CS_LIM_THRUST_MAX, at_limit(thrust_n, u->max_thrust_n));
+    track(s, CS_LIM_THRUST_REVERSE, at_limit(-thrust_n, u->max_reverse_thrust_n));
+    track(s, CS_LIM_VERTICAL_SAT, at_limit(fabs(vertical_force_n), u->max_vertical_force_n));
+    track(s, CS_LIM_SWAY_SAT, at_limit(fabs(sway_force_n), u->max_sway_force_n));
+    /* the rate approaches its limit through the lag: 0.1 % short of it counts */
+    track(s, CS_LIM_WINCH_RATE, fabs(payout_rate_mps) >= (1 - 1e-3) * model->winch.max_rate_mps);
+    /* the acceleration over the tick (the state is sampled once a tick): at
+     * the limit when the rate changed by 99 % of what the limit allows */
+    const double dt_s = s->t_s - s->prev_plant_t_s;
+    const int accel =
+        s->plant_ticks > 0 && dt_s > 0 &&
+        fabs(payout_rate_mps - s->prev_payout_rate_mps) >= 0.99 * model->winch.max_accel_mps2 * dt_s;
+    track(s, CS_LIM_WINCH_ACCEL, accel);
+    s->prev_payout_rate_mps = payout_rate_mps;
+    s->prev_plant_t_s = s->t_s;
+    s->plant_ticks++;
+}
+
 void cs_summary_set_rule(cs_summary_t *s, const cs_summary_rule_t *rule)
 {
     s->rule = *rule;
@@ -177,8 +262,11 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
         add_tension_stat(s, t_s, tension_n, tension_goal_n);
     if (in_window(s, t_s))
         add_window(s, t_s, scope_m, tension_n);
-    int in_band = fabs(scope_m - scope_goal_m) <= CS_SETTLE_SCOPE_FRAC * fabs(scope_goal_m) &&
-                  fabs(tension_n - tension_goal_n) <= CS_SETTLE_TENSION_FRAC * fabs(tension_goal_n);
+    const int scope_in = fabs(scope_m - scope_goal_m) <= CS_SETTLE_SCOPE_FRAC * fabs(scope_goal_m);
+    const int tension_in = fabs(tension_n - tension_goal_n) <= CS_SETTLE_TENSION_FRAC * fabs(tension_goal_n);
+    const int in_band = scope_in && tension_in;
+    track(s, CS_LIM_SCOPE_BAND, !scope_in);
+    track(s, CS_LIM_TENSION_BAND, !tension_in);
     if (!in_band) {
         s->last_out_of_band_s = t_s;
         s->ever_out_of_band = 1;
@@ -257,6 +345,21 @@ void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int o
     const int doing_as_asked =
         mode == CM_MODE_AUTO && on_goal &&
         !(status & (CS_FAULT_BITS | CM_ST_SAFE_HOLD | CM_ST_RENDER | CM_ST_OP_REJECTED));
+    static const struct {
+        cs_limit_t lim;
+        unsigned bits;
+    } BITS[] = {
+        {CS_LIM_SCOPE_MIN, CM_ST_SCOPE_MIN},   {CS_LIM_SCOPE_MAX, CM_ST_SCOPE_MAX},
+        {CS_LIM_RATE_LIMIT, CM_ST_RATE_LIMIT}, {CS_LIM_SPEED_LIMIT, CM_ST_SPEED_LIMIT},
+        {CS_LIM_OUTPUT_SAT, CM_ST_OUTPUT_SAT}, {CS_LIM_INT_AT_LIMIT, CM_ST_INT_AT_LIMIT},
+        {CS_LIM_INT_FROZEN, CM_ST_INT_FROZEN}, {CS_LIM_GOAL_CLAMPED, CM_ST_GOAL_CLAMPED},
+        {CS_LIM_RENDER, CM_ST_RENDER},         {CS_LIM_SAFE_HOLD, CM_ST_SAFE_HOLD},
+        {CS_LIM_FAULT, CS_FAULT_BITS},         {CS_LIM_OP_REJECTED, CM_ST_OP_REJECTED},
+    };
+    for (size_t i = 0; i < sizeof BITS / sizeof BITS[0]; i++)
+        track(s, BITS[i].lim, (status & BITS[i].bits) != 0);
+    track(s, CS_LIM_NOT_AUTO, mode != CM_MODE_AUTO);
+    track(s, CS_LIM_OFF_GOAL, !on_goal);
     cs_window_t *w = &s->win;
     if (in_window(s, s->t_s) && w->ticks > 0) {
         /* in a sea state an over-tension is judged as such (render), the

@@ -210,16 +210,42 @@ size_t cs_outcome_json(const cs_outcome_t *o, int exit_status, char *buf, size_t
     integer(&j, "commands_rejected", s->commands_rejected);
     integer(&j, "commands_unused", m->commands_unused);
     integer(&j, "events_dropped", s->events_dropped);
+    key(&j, "causes");
+    raw(&j, "[");
+    for (int i = 0; i < o->n_causes; i++) {
+        const cs_cause_t *c = &o->causes[i];
+        raw(&j, "%s\n    {\"name\": ", i ? "," : "");
+        str(&j, cs_limit_name(c->lim));
+        raw(&j,
+            ", \"fraction\": %.17g, \"first_t_s\": %.17g, \"last_t_s\": %.17g, \"at_end\": %s, "
+            "\"since_t_s\": ",
+            c->frac, c->k->first_t_s, c->k->last_t_s, c->k->on ? "true" : "false");
+        bare_num(&j, c->k->on ? c->k->since_t_s : NAN);
+        raw(&j, ", \"stretches\": %d, \"detail\": ", c->k->stretches);
+        str(&j, c->text);
+        raw(&j, "}");
+    }
+    raw(&j, "%s]", o->n_causes ? "\n  " : "");
+    /* the controller's events, then each cause as an event at its start */
     key(&j, "events");
     raw(&j, "[");
-    for (int i = 0; i < s->n_events; i++) {
-        raw(&j, "%s\n    {\"t_s\": %.17g, \"kind\": ", i ? "," : "", s->events[i].t_s);
+    int n = 0;
+    for (int i = 0; i < s->n_events; i++, n++) {
+        raw(&j, "%s\n    {\"t_s\": %.17g, \"kind\": ", n ? "," : "", s->events[i].t_s);
         str(&j, s->events[i].kind);
         raw(&j, ", \"detail\": ");
         str(&j, s->events[i].detail);
         raw(&j, "}");
     }
-    raw(&j, "%s]\n}\n", s->n_events ? "\n  " : "");
+    for (int i = 0; i < o->n_causes; i++, n++) {
+        raw(&j, "%s\n    {\"t_s\": %.17g, \"kind\": \"cause\", \"name\": ", n ? "," : "",
+            o->causes[i].k->first_t_s);
+        str(&j, cs_limit_name(o->causes[i].lim));
+        raw(&j, ", \"detail\": ");
+        str(&j, o->causes[i].text);
+        raw(&j, "}");
+    }
+    raw(&j, "%s]\n}\n", n ? "\n  " : "");
     return j.total;
 }
 

@@ -107,6 +107,23 @@ static void put_sea(out_t *w, const cs_outcome_t *o)
     put(w, ". ");
 }
 
+#define TEXT_MAX_CAUSES 8
+
+/* Why the run did not settle: the limits and conditions, the ones set at
+ * the end first. */
+static void put_causes(out_t *w, const cs_outcome_t *o)
+{
+    if (o->n_causes == 0)
+        return;
+    put(w, "Causes: ");
+    const int shown = o->n_causes < TEXT_MAX_CAUSES ? o->n_causes : TEXT_MAX_CAUSES;
+    for (int i = 0; i < shown; i++)
+        put(w, "%s%s", i ? "; " : "", o->causes[i].text);
+    if (o->n_causes > shown)
+        put(w, "; and %d more (in summary.json)", o->n_causes - shown);
+    put(w, ". ");
+}
+
 /* The final values against the goals, the settling and the statistics (a
  * run that did not diverge). */
 static void put_values(out_t *w, const cs_outcome_t *o)
@@ -220,6 +237,7 @@ void cs_outcome_text(const cs_outcome_t *o, char *buf, size_t len)
             s->stiff_onset_t_s, s->tension_n, s->stiff_onset_t_s);
     else
         put_values(w, o);
+    put_causes(w, o);
     put_events(w, s);
     if (m->commands_unused > 0)
         put(w, "%d [commands] line(s) after the end of the run were not used. ", m->commands_unused);

@@ -356,3 +356,63 @@ def test_sea_state_ending_in_the_bands_is_judged_on_its_statistics(tmp_path, n, 
     failed = {c["name"] for c in js["criteria"] if not c["pass"]}
     assert "tension_std" in failed, js["criteria"]
     assert re.search(r"tension standard deviation [0-9.]+ N, %.1f %% of the goal \(limit 25 %%\) FAILED" % std_pct, text), text
+
+
+def status_bit_stretch(path, bit):
+    """From the CSV: the fraction of ticks with a status bit set, its first
+    tick, and the start of the stretch that runs to the end (None if clear
+    at the end)."""
+    rows = [line.split(",") for line in path.read_text().splitlines()[1:]]
+    t = np.array([float(r[0]) for r in rows])
+    on = np.array([(int(r[17]) >> bit) & 1 for r in rows], dtype=bool)
+    since = None
+    if on[-1]:
+        off = np.flatnonzero(~on)
+        since = t[off[-1] + 1] if len(off) else t[0]
+    return on.mean(), t[np.argmax(on)], since, t
+
+
+@pytest.mark.parametrize("case", ["90lb", "6mm"])
+def test_a_failed_run_names_its_causes(tmp_path, case):
+    """Issue 21's reproducers of a run that said only not_settled. 90 lb at
+    6 ft/s (infeasible: the vehicle lacks the thrust) reels the scope in
+    below the 250 m minimum, SCOPE_MIN set (the issue's 1800 s run, cut to
+    1300 s: SCOPE_MIN is set from t = 1246.3 s); a 6 mm cable at 2.57 m/s
+    held to 100 N runs the scope out past the 800 m maximum to 803 m,
+    SCOPE_MAX set (900 s). The summary names the limit as a cause set to the
+    end, with its fraction and start as the CSV's status column has them,
+    and the vehicle's thrust or the scope loop behind it; summary.json
+    carries each cause, also as an event."""
+    base = DEPLOY.read_text()
+    if case == "90lb":
+        text = base.replace("scope_goal_m=670.56 tension_goal_n=311.38", "scope_goal_m=487.68 tension_goal_n=400.34")
+        duration, bit, name, limit_ok = 1300, 5, "scope_min", lambda s: s < 250
+        also = "thrust_saturated"
+    else:
+        text = (base.replace("scope_goal_m=670.56 tension_goal_n=311.38", "scope_goal_m=487.68 tension_goal_n=100")
+                .replace("speed_cmd_mps = 1.8288", "speed_cmd_mps = 2.57")
+                .replace("initial_tension_n = 311.38", "initial_tension_n = 200")
+                .replace("[run]", "[cable]\ndiameter_m = 0.006\n\n[run]", 1))
+        duration, bit, name, limit_ok = 900, 6, "scope_max", lambda s: s > 800
+        also = "speed_limited"
+    assert text != base
+    scen = tmp_path / f"{case}.ini"
+    scen.write_text(text)
+    out = tmp_path / "run"
+    r = cablesim(scen, "--out", out, "--duration", duration, "--quiet")
+    assert r.returncode == 0, r.stderr
+    txt, js = summary(out)
+    assert js["verdict"] == "not_settled" and limit_ok(js["final_scope_m"]), (js["final_scope_m"], txt)
+    frac, first, since, t = status_bit_stretch(out / "timeseries.csv", bit)
+    assert since is not None and frac > 0.02
+    causes = {c["name"]: c for c in js["causes"]}
+    c = causes[name]
+    assert c["at_end"] is True and c["fraction"] == pytest.approx(frac, abs=1e-12)
+    assert c["first_t_s"] == pytest.approx(first) and c["since_t_s"] == pytest.approx(since)
+    assert causes[also]["at_end"] is True
+    m = re.search(r"Causes: (.*?)\. Controller:", txt)
+    assert m, txt
+    want = "(%s) for %.1f %% of the run, from t = %.1f s" % ("SCOPE_MIN" if bit == 5 else "SCOPE_MAX", 100 * frac, first)
+    assert want in m.group(1), m.group(1)
+    events = [e for e in js["events"] if e["kind"] == "cause" and e.get("name") == name]
+    assert len(events) == 1 and events[0]["t_s"] == pytest.approx(first) and events[0]["detail"] == c["detail"]

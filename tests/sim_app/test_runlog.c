@@ -606,6 +606,77 @@ static void test_sea_state_verdict(void **state)
     }
 }
 
+/* The causes of a verdict other than settled: the plant's limits (thrust,
+ * winch rate and acceleration) and the controller's bits, each with its
+ * share of the ticks and its times, the ones set at the end first; none for
+ * a settled run. */
+static void test_causes(void **state)
+{
+    (void)state;
+    cs_system_model_t model;
+    memset(&model, 0, sizeof model);
+    model.uuv.max_thrust_n = 489.1;
+    model.uuv.max_reverse_thrust_n = 100;
+    model.uuv.max_vertical_force_n = 500;
+    model.uuv.max_sway_force_n = 400;
+    model.winch.max_rate_mps = 0.762;
+    model.winch.max_accel_mps2 = 0.15;
+    const cs_summary_meta_t m = {"x.ini", 100, 1.0, 0.5, 0.1, 0, NULL, 0};
+    cs_summary_t s;
+    cs_summary_init(&s, 0);
+    double rate = 0;
+    for (int k = 0; k <= 1000; k++) {
+        const double t = 0.1 * k;
+        /* the scope leaves its band at t = 40 s for good; SCOPE_MIN from t = 60 s; the winch accelerates
+         * at its limit (0.015 m/s a tick) from t = 10 s until it reaches its rate limit */
+        cs_summary_add(&s, t, k < 400 ? 487.68 : 400, 487.68, 311.38, 311.38, 0, 1, 0);
+        cs_summary_add_controller(&s, CM_MODE_AUTO, k >= 600 ? CM_ST_SCOPE_MIN : 0, 1, NULL);
+        if (k > 100)
+            rate = fmin(rate + 0.15 * 0.1, 0.762);
+        cs_summary_add_plant(&s, k >= 250 ? 489.1 : 300, 0, 0, -rate, &model);
+    }
+    cs_outcome_t o;
+    cs_outcome_compute(&s, &m, &o);
+    assert_int_equal(o.verdict, CS_VERDICT_NOT_SETTLED);
+    /* set at the end, longest-standing first: the winch rate (from t = 15.1 s: 0.762 / 0.015 = 50.8 ticks
+     * after t = 10 s), thrust (25 s), scope band (40 s), SCOPE_MIN (60 s); then the acceleration (t = 10.1
+     * to 15.0 s), which stopped */
+    const cs_limit_t order[] = {CS_LIM_WINCH_RATE, CS_LIM_THRUST_MAX, CS_LIM_SCOPE_BAND, CS_LIM_SCOPE_MIN,
+                                CS_LIM_WINCH_ACCEL};
+    assert_int_equal(o.n_causes, 5);
+    for (int i = 0; i < 5; i++)
+        if (o.causes[i].lim != order[i])
+            fail_msg("cause %d: %s", i, cs_limit_name(o.causes[i].lim));
+    assert_true(fabs(o.causes[1].frac - 751.0 / 1001) < 1e-12);
+    assert_true(fabs(o.causes[0].k->since_t_s - 15.1) < 1e-9);
+    assert_true(fabs(o.causes[4].k->first_t_s - 10.1) < 1e-9 && !o.causes[4].k->on);
+    char text[8192], json[32768];
+    cs_outcome_text(&o, text, sizeof text);
+    if (!strstr(text,
+                "Causes: the winch at its rate limit for 84.9 % of the run, from t = 15.1 s to the end; "
+                "the vehicle's thrust at its maximum for 75.0 % of the run, from t = 25.0 s to the "
+                "end; the scope outside its band for 60.0 % of the run, from t = 40.0 s to the end;") ||
+        !strstr(text,
+                "the scope below its minimum, reel-in blocked (SCOPE_MIN) for 40.1 % of the run, from t = "
+                "60.0 s to the end") ||
+        !strstr(text,
+                "the winch at its acceleration limit for 5.0 % of the run, from t = 10.1 s to t = 15.0 s"))
+        fail_msg("%s", text);
+    assert_true(cs_outcome_json(&o, 0, json, sizeof json) < sizeof json);
+    if (!strstr(json, "{\"name\": \"scope_min\", \"fraction\": 0.40") ||
+        !strstr(json, "\"kind\": \"cause\", \"name\": \"thrust_saturated\""))
+        fail_msg("%s", json);
+    /* settled: no causes */
+    cs_summary_init(&s, 0);
+    for (int k = 0; k < 10; k++) {
+        add_auto(&s, 0.1 * k, 487.68, 487.68, 311.38, 311.38, 0, 1, 0);
+        cs_summary_add_plant(&s, 489.1, 0, 0, 0, &model);
+    }
+    cs_outcome_compute(&s, &m, &o);
+    assert_int_equal(o.verdict, CS_VERDICT_SETTLED);
+    assert_int_equal(o.n_causes, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -622,6 +693,7 @@ int main(void)
         cmocka_unit_test(test_dwell_rule_from_the_gains),
         cmocka_unit_test(test_dwell_rule_verdicts),
         cmocka_unit_test(test_sea_state_verdict),
+        cmocka_unit_test(test_causes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

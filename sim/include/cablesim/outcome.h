@@ -46,6 +46,15 @@ typedef struct {
 } cs_check_t;
 #define CS_OUTCOME_MAX_CHECKS 12
 
+/* A cause of a verdict other than settled: a limit or condition the run
+ * spent time in, with its share of the ticks and its times. */
+typedef struct {
+    cs_limit_t lim;
+    double frac; /* of the run's ticks */
+    const cs_limit_track_t *k;
+    char text[240]; /* summary.txt's words, with the times */
+} cs_cause_t;
+
 typedef struct {
     const cs_summary_t *acc;       /* what the ticks accumulated (final values, events, counters) */
     const cs_summary_meta_t *meta; /* how the run ended */
@@ -74,6 +83,10 @@ typedef struct {
     double dwell_s; /* calm: how long the bands held at the end (< 0: not at the end) */
     /* sea: the judged window's statistics */
     double win_scope_mean_m, win_tension_mean_n, win_tension_std_n, win_to_t_s;
+    /* the causes (a verdict other than settled): the limits set at the end
+     * first, longest-standing first, then the others by their share */
+    int n_causes;
+    cs_cause_t causes[CS_LIM_COUNT];
 } cs_outcome_t;
 
 void cs_outcome_compute(const cs_summary_t *s, const cs_summary_meta_t *m, cs_outcome_t *o);

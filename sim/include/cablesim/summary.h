@@ -14,6 +14,7 @@
 #include <stdint.h>
 
 #include "cablemgr/cm_status.h"
+#include "cablesim/system.h"
 
 #define CS_SETTLE_SCOPE_FRAC 0.005
 #define CS_SETTLE_TENSION_FRAC 0.05
@@ -67,9 +68,55 @@ typedef struct {
     double first_not_asked_t_s;
 } cs_window_t;
 
+/* The limits and conditions a run may spend time in: the controller's
+ * status bits (cm_status.h) and mode, the plant's saturations, the bands.
+ * Each is counted tick by tick (cs_limit_track_t) so that a verdict other
+ * than settled can name its causes with their times and fractions. */
+typedef enum {
+    CS_LIM_SCOPE_BAND = 0, /* scope outside its band about the goal */
+    CS_LIM_TENSION_BAND,   /* tension outside its band */
+    CS_LIM_NOT_AUTO,       /* the controller not in AUTO */
+    CS_LIM_OFF_GOAL,       /* the goals in force not the operator's */
+    CS_LIM_SCOPE_MIN,      /* controller bits, as cm_status.h */
+    CS_LIM_SCOPE_MAX,
+    CS_LIM_RATE_LIMIT,
+    CS_LIM_SPEED_LIMIT,
+    CS_LIM_OUTPUT_SAT,
+    CS_LIM_INT_AT_LIMIT,
+    CS_LIM_INT_FROZEN,
+    CS_LIM_GOAL_CLAMPED,
+    CS_LIM_RENDER,
+    CS_LIM_SAFE_HOLD,
+    CS_LIM_FAULT, /* any of CS_FAULT_BITS */
+    CS_LIM_OP_REJECTED,
+    CS_LIM_THRUST_MAX, /* the plant: the vehicle's actuators at their saturation */
+    CS_LIM_THRUST_REVERSE,
+    CS_LIM_VERTICAL_SAT,
+    CS_LIM_SWAY_SAT,
+    CS_LIM_WINCH_RATE,  /* the winch at its rate limit */
+    CS_LIM_WINCH_ACCEL, /* the winch at its acceleration limit over the whole tick */
+    CS_LIM_COUNT
+} cs_limit_t;
+
+typedef struct {
+    long ticks;
+    double first_t_s, last_t_s;
+    double since_t_s; /* start of the current stretch (while on) */
+    int on;           /* at the last tick */
+    int stretches;
+} cs_limit_track_t;
+
+/* summary.json's name ("scope_min", "thrust_saturated", ...) and the words
+ * of summary.txt for a limit. */
+const char *cs_limit_name(cs_limit_t l);
+const char *cs_limit_text(cs_limit_t l);
+
 typedef struct {
     double transient_s;
     cs_summary_rule_t rule;
+    cs_limit_track_t limits[CS_LIM_COUNT];
+    double prev_payout_rate_mps, prev_plant_t_s; /* the winch's acceleration over a tick */
+    int plant_ticks;
     cs_window_t win;
     int ticks;
     double t_s, scope_m, scope_goal_m, tension_n, tension_goal_n;
@@ -143,6 +190,12 @@ void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int o
 /* Per tick, after cs_summary_add: the tension at the ship end (the tow
  * point), for its slack. */
 void cs_summary_add_tow(cs_summary_t *s, double tow_tension_n);
+
+/* Per tick, after cs_summary_add: the plant's actuators against their
+ * limits (the vehicle's thrust, vertical and sway force after saturation,
+ * the winch's rate and its change over the tick). */
+void cs_summary_add_plant(cs_summary_t *s, double thrust_n, double vertical_force_n, double sway_force_n,
+                          double payout_rate_mps, const cs_system_model_t *model);
 
 /* Per tick: the vehicle's signed distance from its commanded track (m). */
 void cs_summary_add_track(cs_summary_t *s, double t_s, double cross_track_m);
