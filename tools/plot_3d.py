@@ -6,7 +6,8 @@ and writes PNGs (into RUN_DIR unless --out is given):
   plan.png               plan view: the x-y tracks of ship, tow point and
                          vehicle, and the cable's snapshots seen from above
   shapes3d.png           the cable's snapshots in 3-D (z up, depth below the surface)
-  tension_spectrum.png   the tension at the vehicle end over time with its goal, and
+  tension_spectrum.png   the tension at the vehicle end over time with its goal (and
+                         the slack intervals and snap loads of summary.json), and
                          its power spectral density (Welch: Hann windows, half
                          overlapping, mean removed, one-sided) with the tow point's
                          heave for comparison
@@ -26,7 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from plot_run import LBF_N, RunError, drop_partial_snapshot, read_csv, save_figures, twin_y  # noqa: E402
+from plot_run import LBF_N, RunError, drop_partial_snapshot, mark_slack, read_csv, save_figures, twin_y  # noqa: E402
 
 TS_COLS = ("t_s", "tension_n", "tension_cmd_n", "ship_x_m", "ship_y_m", "uuv_x_m", "uuv_y_m", "tow_x_m",
            "tow_y_m", "tow_z_m")
@@ -106,13 +107,14 @@ def fig_shapes3d(sh, title):
     return fig
 
 
-def fig_tension_spectrum(ts, title, from_s):
+def fig_tension_spectrum(ts, title, from_s, summary=None):
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 7.5))
     t = ts["t_s"]
     a1.plot(t, ts["tension_n"], lw=0.7, label="tension at the vehicle")
     a1.plot(t, ts["tension_cmd_n"], "--", color="k", lw=0.8, label="goal")
     if from_s > t[0]:
         a1.axvline(from_s, color="0.5", lw=0.8, ls=":", label=f"statistics from {from_s:.0f} s")
+    mark_slack(a1, summary)
     a1.set_xlabel("t (s)")
     a1.set_ylabel("tension (N)")
     twin_y(a1, LBF_N, "tension (lbf)")
@@ -149,14 +151,16 @@ def make_figures(run_dir, from_s=None, notes=None):
     ts = read_csv(run_dir / "timeseries.csv", TS_COLS, notes)
     if len(ts["t_s"]) < 2:
         raise RunError(f"{run_dir / 'timeseries.csv'}: fewer than two complete rows")
+    js = None
+    try:
+        js = json.loads((run_dir / "summary.json").read_text())
+    except (OSError, ValueError):
+        notes.append("no readable summary.json: no slack marks" + ("" if from_s is not None else
+                                                                     ", and the spectrum is over the whole run"))
     if from_s is None:
         from_s = float(ts["t_s"][0])
-        try:
-            js = json.loads((run_dir / "summary.json").read_text())
-            if js.get("tension_stats_from_t_s") is not None:
-                from_s = float(js["tension_stats_from_t_s"])
-        except (OSError, ValueError):
-            notes.append("no readable summary.json: the spectrum is over the whole run")
+        if js and js.get("tension_stats_from_t_s") is not None:
+            from_s = float(js["tension_stats_from_t_s"])
     if np.count_nonzero(ts["t_s"] >= from_s - 1e-9) < 8:
         from_s = float(ts["t_s"][0])
     sh = None
@@ -166,7 +170,7 @@ def make_figures(run_dir, from_s=None, notes=None):
         if len(sh["t_s"]) == 0:
             sh = None
     title = run_dir.name
-    figs = {"plan.png": fig_plan(ts, sh, title), "tension_spectrum.png": fig_tension_spectrum(ts, title, from_s)}
+    figs = {"plan.png": fig_plan(ts, sh, title), "tension_spectrum.png": fig_tension_spectrum(ts, title, from_s, js)}
     if sh is not None:
         figs["shapes3d.png"] = fig_shapes3d(sh, title)
     else:

@@ -7,12 +7,15 @@ in ft or lbf. It plots whatever a run wrote: an incomplete last row (a run
 killed mid-write, a full disk) is left out with a note on stderr, and a
 missing or empty shapes.csv only drops shapes.png.
   scope.png        cable length vs time (Figs. 7a, 8a, 9a)
-  tension.png      tension at the vehicle end vs time (Figs. 7b, 8b, 9b)
+  tension.png      tension at the vehicle end vs time (Figs. 7b, 8b, 9b), with
+                   the slack intervals at the vehicle and at the ship end shaded
+                   and the snap load that ended each marked (from summary.json)
   constraint.png   constraint error norm vs time (Figs. 7c, 8c)
   shapes.png       cable shapes at several instants (Fig. 7d)
 """
 import argparse
 import csv
+import json
 import sys
 from pathlib import Path
 
@@ -113,6 +116,34 @@ def fig_series(ts, title, col, label, unit_si, factor, unit_us, what, cmd_col=No
     return fig
 
 
+SLACK_ENDS = (("slack_vehicle", "the vehicle", "tab:red"), ("slack_ship", "the ship end", "tab:orange"))
+
+
+def read_summary(run_dir, notes):
+    """summary.json as a dict, or None (with a note) when it cannot be read."""
+    try:
+        return json.loads((Path(run_dir) / "summary.json").read_text())
+    except (OSError, ValueError) as e:
+        notes.append(f"no readable summary.json ({e}): no slack marks")
+        return None
+
+
+def mark_slack(ax, summary):
+    """Shades each slack interval of summary.json (at the vehicle and at the
+    ship end) and marks the snap load that ended it; returns how many
+    intervals were shaded."""
+    n = 0
+    for prefix, where, color in SLACK_ENDS:
+        events = (summary or {}).get(f"{prefix}_events") or []
+        for i, e in enumerate(events):
+            ax.axvspan(e["t_s"], e["t_s"] + max(e["duration_s"], 0.1), color=color, alpha=0.3, lw=0,
+                       label=f"slack at {where}" if i == 0 else None)
+            ax.plot([e["snap_t_s"]], [e["snap_n"]], "v", color=color, ms=5,
+                    label=f"snap load at {where}" if i == 0 else None)
+            n += 1
+    return n
+
+
 def fig_shapes(sh, title, n_instants=6):
     """The cable at up to n_instants snapshot times spread evenly over the run,
     in the vertical plane along the track, measured from the tow point (the
@@ -142,11 +173,14 @@ def make_figures(run_dir, notes=None):
     run_dir = Path(run_dir)
     ts = read_csv(run_dir / "timeseries.csv", TIMESERIES_COLS, notes)
     title = run_dir.resolve().name
+    tension = fig_series(ts, title, "tension_n", "tension at the vehicle", "N", LBF_N, "lbf", "cable tension",
+                         "tension_cmd_n")
+    if mark_slack(tension.axes[0], read_summary(run_dir, notes)):
+        tension.axes[0].legend(fontsize=8)
     figs = {
         "scope.png": fig_series(ts, title, "scope_m", "cable length", "m", FT_M, "ft", "cable length",
                                 "scope_cmd_m"),
-        "tension.png": fig_series(ts, title, "tension_n", "tension at the vehicle", "N", LBF_N, "lbf",
-                                  "cable tension", "tension_cmd_n"),
+        "tension.png": tension,
         "constraint.png": fig_series(ts, title, "constraint_error_m", "constraint error norm", "m", FT_M, "ft",
                                      "constraint error norm"),
     }

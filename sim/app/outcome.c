@@ -288,6 +288,8 @@ void cs_outcome_compute(const cs_summary_t *s, const cs_summary_meta_t *m, cs_ou
     o->tension_rms_error_n = o->has_ticks ? sqrt(s->tension_sq_error_sum_n2 / s->ticks) : 0;
     o->tension_std_n = cs_summary_tension_std(s);
     o->tension_sig_n = cs_summary_significant_tension(s, &o->tension_waves);
+    o->tow_std_n = cs_tension_stats_std(&s->tow_stat);
+    o->tow_sig_n = cs_tension_stats_significant(&s->tow_stat, &o->tow_waves);
     o->safe_dt_s = cs_summary_safe_dt_s(s, m);
     o->advice_rate_per_s = o->diverged ? s->bounded_drag_rate_per_s : s->peak_drag_rate_per_s;
     o->lambda_per_tick = o->has_ticks ? (double)s->lambda_iterations / s->ticks : 0;

@@ -27,6 +27,9 @@ void cs_summary_init(cs_summary_t *s, double transient_s)
     s->first_auto_t_s = -1;
     s->mode = -1;
     s->rule.judge_from_t_s = -INFINITY;
+    s->rule.slack_frac = CS_SLACK_FRAC;
+    s->slack.max_snap_n = s->tow_slack.max_snap_n = -1;
+    s->slack.snap_idx = s->tow_slack.snap_idx = -1;
 }
 
 static const struct {
@@ -119,6 +122,9 @@ void cs_summary_set_rule(cs_summary_t *s, const cs_summary_rule_t *rule)
     s->rule = *rule;
 }
 
+static void add_stat(cs_tension_stats_t *st, double t_s, double tension_n, double ref_n);
+static void add_slack(cs_slack_track_t *k, double t_s, double tension_n, double level_n);
+
 /* t_s is a sum of steps: a tick at a round time may print a hair below it */
 static int in_window(const cs_summary_t *s, double t_s)
 {
@@ -160,6 +166,9 @@ static void add_window(cs_summary_t *s, double t_s, double scope_m, double tensi
 
 void cs_summary_add_tow(cs_summary_t *s, double tow_tension_n)
 {
+    if (s->t_s >= s->transient_s - 1e-6)
+        add_stat(&s->tow_stat, s->t_s, tow_tension_n, s->tow_stat.ticks ? s->tow_stat.mean_n : tow_tension_n);
+    add_slack(&s->tow_slack, s->t_s, tow_tension_n, slack_level_n(s));
     cs_window_t *w = &s->win;
     if (in_window(s, s->t_s) && w->ticks > 0 && tow_tension_n < slack_level_n(s)) {
         if (w->tow_slack_ticks++ == 0)
@@ -167,32 +176,83 @@ void cs_summary_add_tow(cs_summary_t *s, double tow_tension_n)
     }
 }
 
-/* Welford's mean and variance, and the waves about the goal. */
-static void add_tension_stat(cs_summary_t *s, double t_s, double tension_n, double goal_n)
+/* Welford's mean and variance, and the waves about the reference. */
+static void add_stat(cs_tension_stats_t *st, double t_s, double tension_n, double ref_n)
 {
-    const double excess = tension_n - goal_n;
-    if (s->stat_ticks == 0) {
-        s->stat_from_t_s = t_s;
-        s->stat_max_n = tension_n;
-    } else if (s->prev_excess_n < 0.0 && excess >= 0.0) {
-        if (s->in_wave) {
-            if (s->n_peaks < CS_SUMMARY_MAX_PEAKS)
-                s->peaks_n[s->n_peaks++] = s->wave_peak_n;
+    const double excess = tension_n - ref_n;
+    if (st->ticks == 0) {
+        st->from_t_s = t_s;
+        st->max_n = tension_n;
+    } else if (st->prev_excess_n < 0.0 && excess >= 0.0) {
+        if (st->in_wave) {
+            if (st->n_peaks < CS_SUMMARY_MAX_PEAKS)
+                st->peaks_n[st->n_peaks++] = st->wave_peak_n;
             else
-                s->peaks_dropped++;
+                st->peaks_dropped++;
         }
-        s->in_wave = 1;
-        s->wave_peak_n = tension_n;
+        st->in_wave = 1;
+        st->wave_peak_n = tension_n;
     }
-    if (s->in_wave && tension_n > s->wave_peak_n)
-        s->wave_peak_n = tension_n;
-    if (tension_n > s->stat_max_n)
-        s->stat_max_n = tension_n;
-    s->prev_excess_n = excess;
-    s->stat_ticks++;
-    const double d = tension_n - s->stat_mean_n;
-    s->stat_mean_n += d / (double)s->stat_ticks;
-    s->stat_m2_n2 += d * (tension_n - s->stat_mean_n);
+    if (st->in_wave && tension_n > st->wave_peak_n)
+        st->wave_peak_n = tension_n;
+    if (tension_n > st->max_n)
+        st->max_n = tension_n;
+    st->prev_excess_n = excess;
+    st->ticks++;
+    const double d = tension_n - st->mean_n;
+    st->mean_n += d / (double)st->ticks;
+    st->m2_n2 += d * (tension_n - st->mean_n);
+}
+
+/* One tick of an end's slack intervals and snap loads. */
+static void add_slack(cs_slack_track_t *k, double t_s, double tension_n, double level_n)
+{
+    if (k->snap_open) {
+        if (t_s <= k->snap_until_t_s + 1e-6) {
+            if (tension_n > k->cur_snap_n) {
+                k->cur_snap_n = tension_n;
+                if (k->snap_idx >= 0) {
+                    k->ev[k->snap_idx].snap_n = tension_n;
+                    k->ev[k->snap_idx].snap_t_s = t_s;
+                }
+                if (tension_n > k->max_snap_n) {
+                    k->max_snap_n = tension_n;
+                    k->max_snap_t_s = t_s;
+                }
+            }
+        } else
+            k->snap_open = 0;
+    }
+    if (tension_n < level_n) {
+        if (!k->in_slack) {
+            k->in_slack = 1;
+            k->start_t_s = t_s;
+            k->snap_open = 0; /* a new interval ends the last one's window */
+        }
+        return;
+    }
+    if (!k->in_slack)
+        return;
+    k->in_slack = 0;
+    const double d = t_s - k->start_t_s;
+    k->total_s += d;
+    if (d > k->longest_s) {
+        k->longest_s = d;
+        k->longest_t_s = k->start_t_s;
+    }
+    k->snap_idx = -1;
+    if (k->n < CS_SLACK_MAX_EVENTS) {
+        k->snap_idx = k->n++;
+        k->ev[k->snap_idx] = (cs_slack_event_t){k->start_t_s, d, tension_n, t_s};
+    } else
+        k->not_kept++;
+    k->snap_open = 1;
+    k->snap_until_t_s = t_s + CS_SNAP_WINDOW_S;
+    k->cur_snap_n = tension_n;
+    if (tension_n > k->max_snap_n) {
+        k->max_snap_n = tension_n;
+        k->max_snap_t_s = t_s;
+    }
 }
 
 void cs_summary_add_track(cs_summary_t *s, double t_s, double cross_track_m)
@@ -213,25 +273,35 @@ static int descending(const void *a, const void *b)
     return (x < y) - (x > y);
 }
 
-double cs_summary_significant_tension(const cs_summary_t *s, int *n_waves)
+double cs_tension_stats_significant(const cs_tension_stats_t *st, int *n_waves)
 {
     if (n_waves)
-        *n_waves = s->n_peaks;
-    const int third = s->n_peaks / 3;
+        *n_waves = st->n_peaks;
+    const int third = st->n_peaks / 3;
     if (third == 0)
         return NAN;
     double p[CS_SUMMARY_MAX_PEAKS];
-    memcpy(p, s->peaks_n, (size_t)s->n_peaks * sizeof p[0]);
-    qsort(p, (size_t)s->n_peaks, sizeof p[0], descending);
+    memcpy(p, st->peaks_n, (size_t)st->n_peaks * sizeof p[0]);
+    qsort(p, (size_t)st->n_peaks, sizeof p[0], descending);
     double sum = 0.0;
     for (int i = 0; i < third; i++)
         sum += p[i];
     return sum / third;
 }
 
+double cs_tension_stats_std(const cs_tension_stats_t *st)
+{
+    return st->ticks > 0 ? sqrt(st->m2_n2 / (double)st->ticks) : NAN;
+}
+
+double cs_summary_significant_tension(const cs_summary_t *s, int *n_waves)
+{
+    return cs_tension_stats_significant(&s->stat, n_waves);
+}
+
 double cs_summary_tension_std(const cs_summary_t *s)
 {
-    return s->stat_ticks > 0 ? sqrt(s->stat_m2_n2 / (double)s->stat_ticks) : NAN;
+    return cs_tension_stats_std(&s->stat);
 }
 
 void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_goal_m, double tension_n,
@@ -259,7 +329,8 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
     s->tension_sq_error_sum_n2 += (tension_n - tension_goal_n) * (tension_n - tension_goal_n);
     /* t_s is a sum of steps: the tick at transient_s may print a hair below it */
     if (t_s >= s->transient_s - 1e-6)
-        add_tension_stat(s, t_s, tension_n, tension_goal_n);
+        add_stat(&s->stat, t_s, tension_n, tension_goal_n);
+    add_slack(&s->slack, t_s, tension_n, slack_level_n(s));
     if (in_window(s, t_s))
         add_window(s, t_s, scope_m, tension_n);
     const int scope_in = fabs(scope_m - scope_goal_m) <= CS_SETTLE_SCOPE_FRAC * fabs(scope_goal_m);

@@ -91,6 +91,30 @@ static void string_or_null(json_t *j, const char *k, const char *v)
         raw(j, "null");
 }
 
+/* PREFIX_intervals, _total_s, _longest_s, _longest_t_s, _max_snap_n,
+ * _max_snap_t_s, _not_kept, _at_end_since_t_s and PREFIX_events: a list of
+ * {"t_s", "duration_s", "snap_n", "snap_t_s"}. */
+static void slack(json_t *j, const char *prefix, const cs_slack_track_t *k)
+{
+    char name[64];
+#define SLACK_KEY(suffix) (snprintf(name, sizeof name, "%s_%s", prefix, suffix), name)
+    integer(j, SLACK_KEY("intervals"), k->n + k->not_kept);
+    num(j, SLACK_KEY("total_s"), k->total_s, 1);
+    num(j, SLACK_KEY("longest_s"), k->longest_s, k->n + k->not_kept > 0);
+    num(j, SLACK_KEY("longest_t_s"), k->longest_t_s, k->n + k->not_kept > 0);
+    num(j, SLACK_KEY("max_snap_n"), k->max_snap_n, k->max_snap_n >= 0);
+    num(j, SLACK_KEY("max_snap_t_s"), k->max_snap_t_s, k->max_snap_n >= 0);
+    integer(j, SLACK_KEY("not_kept"), k->not_kept);
+    num(j, SLACK_KEY("at_end_since_t_s"), k->start_t_s, k->in_slack);
+    key(j, SLACK_KEY("events"));
+#undef SLACK_KEY
+    raw(j, "[");
+    for (int i = 0; i < k->n; i++)
+        raw(j, "%s{\"t_s\": %.17g, \"duration_s\": %.17g, \"snap_n\": %.17g, \"snap_t_s\": %.17g}",
+            i ? ", " : "", k->ev[i].t_s, k->ev[i].duration_s, k->ev[i].snap_n, k->ev[i].snap_t_s);
+    raw(j, "]");
+}
+
 size_t cs_outcome_json(const cs_outcome_t *o, int exit_status, char *buf, size_t len)
 {
     const cs_summary_t *s = o->acc;
@@ -168,14 +192,25 @@ size_t cs_outcome_json(const cs_outcome_t *o, int exit_status, char *buf, size_t
     num(&j, "tension_max_n", s->tension_max_n, values);
     num(&j, "tension_rms_error_n", o->tension_rms_error_n, values);
     /* the tension statistics over the ticks from transient_s on (README: "3-D runs") */
-    const int stats = values && s->stat_ticks > 0;
-    num(&j, "tension_stats_from_t_s", s->stat_from_t_s, stats);
-    num(&j, "tension_mean_n", s->stat_mean_n, stats);
+    const int stats = values && s->stat.ticks > 0;
+    num(&j, "tension_stats_from_t_s", s->stat.from_t_s, stats);
+    num(&j, "tension_mean_n", s->stat.mean_n, stats);
     num(&j, "tension_std_n", o->tension_std_n, stats);
-    num(&j, "tension_stats_max_n", s->stat_max_n, stats);
+    num(&j, "tension_stats_max_n", s->stat.max_n, stats);
     num(&j, "tension_significant_n", o->tension_sig_n, stats);
     integer(&j, "tension_waves", o->tension_waves);
-    integer(&j, "tension_waves_not_kept", s->peaks_dropped);
+    integer(&j, "tension_waves_not_kept", s->stat.peaks_dropped);
+    /* the ship end's (the tow point's) statistics, as the vehicle's */
+    const int tow = values && s->tow_stat.ticks > 0;
+    num(&j, "tow_tension_mean_n", s->tow_stat.mean_n, tow);
+    num(&j, "tow_tension_std_n", o->tow_std_n, tow);
+    num(&j, "tow_tension_stats_max_n", s->tow_stat.max_n, tow);
+    num(&j, "tow_tension_significant_n", o->tow_sig_n, tow);
+    integer(&j, "tow_tension_waves", o->tow_waves);
+    /* slack intervals and their snap loads, at each end */
+    num(&j, "slack_snap_window_s", CS_SNAP_WINDOW_S, 1);
+    slack(&j, "slack_vehicle", &s->slack);
+    slack(&j, "slack_ship", &s->tow_slack);
     num(&j, "cross_track_max_after_120s_m", s->cross_track_max_m, values && s->cross_track_ticks > 0);
     num(&j, "cross_track_abs_max_m", s->cross_track_abs_max_all_m, values);
     num(&j, "constraint_error_max_m", s->peak_constraint_error_m,

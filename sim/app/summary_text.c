@@ -124,6 +124,48 @@ static void put_causes(out_t *w, const cs_outcome_t *o)
     put(w, ". ");
 }
 
+/* A tension's statistics from transient_s on. */
+static void put_stats(out_t *w, const char *where, const cs_tension_stats_t *st, double std_n, double sig_n,
+                      int waves, const char *about)
+{
+    put(w, "%s from t = %.1f s: mean %.1f N, standard deviation %.2f N, maximum %.1f N", where, st->from_t_s,
+        st->mean_n, std_n, st->max_n);
+    if (isfinite(sig_n))
+        put(w, ", significant %.1f N (mean of the highest third of %d wave peaks%s)", sig_n, waves,
+            st->peaks_dropped ? ", later waves not kept" : "");
+    else
+        put(w, ", significant: none (%d wave(s) about %s, fewer than 3)", waves, about);
+    put(w, ". ");
+}
+
+#define TEXT_MAX_SLACK 5
+
+/* An end's slack intervals and the snap loads that ended them (nothing
+ * when the cable never went slack there). */
+static void put_slack(out_t *w, const char *where, const cs_slack_track_t *k)
+{
+    const int n = k->n + k->not_kept;
+    if (n == 0 && !k->in_slack)
+        return;
+    put(w,
+        "Slack at %s (tension below %.0f %% of the goal): %d interval(s), %.1f s in all, the longest %.1f s "
+        "from "
+        "t = %.1f s",
+        where, 100 * CS_SLACK_FRAC, n, k->total_s, k->longest_s, k->longest_t_s);
+    if (k->max_snap_n >= 0)
+        put(w, ", the largest snap load %.1f N at t = %.1f s (the peak within %.0f s after a slack ends)",
+            k->max_snap_n, k->max_snap_t_s, CS_SNAP_WINDOW_S);
+    const int shown = k->n < TEXT_MAX_SLACK ? k->n : TEXT_MAX_SLACK;
+    for (int i = 0; i < shown; i++)
+        put(w, "%s t = %.1f s for %.1f s, snap %.1f N", i ? ";" : ":", k->ev[i].t_s, k->ev[i].duration_s,
+            k->ev[i].snap_n);
+    if (n > shown)
+        put(w, "; and %d more%s", n - shown, k->n > shown ? " (in summary.json)" : "");
+    if (k->in_slack)
+        put(w, "; slack at the end, from t = %.1f s", k->start_t_s);
+    put(w, ". ");
+}
+
 /* The final values against the goals, the settling and the statistics (a
  * run that did not diverge). */
 static void put_values(out_t *w, const cs_outcome_t *o)
@@ -169,16 +211,13 @@ static void put_values(out_t *w, const cs_outcome_t *o)
     }
     put(w, "Tension %.1f..%.1f N, RMS error %.2f N. ", s->tension_min_n, s->tension_max_n,
         o->tension_rms_error_n);
-    if (s->stat_ticks > 0) {
-        put(w, "Tension from t = %.1f s: mean %.1f N, standard deviation %.2f N, maximum %.1f N",
-            s->stat_from_t_s, s->stat_mean_n, o->tension_std_n, s->stat_max_n);
-        if (isfinite(o->tension_sig_n))
-            put(w, ", significant %.1f N (mean of the highest third of %d wave peaks%s)", o->tension_sig_n,
-                o->tension_waves, s->peaks_dropped ? ", later waves not kept" : "");
-        else
-            put(w, ", significant: none (%d wave(s) about the goal, fewer than 3)", o->tension_waves);
-        put(w, ". ");
-    }
+    if (s->stat.ticks > 0)
+        put_stats(w, "Tension", &s->stat, o->tension_std_n, o->tension_sig_n, o->tension_waves, "the goal");
+    if (s->tow_stat.ticks > 0 && s->rule.sea)
+        put_stats(w, "At the ship end (the tow point)", &s->tow_stat, o->tow_std_n, o->tow_sig_n,
+                  o->tow_waves, "its running mean");
+    put_slack(w, "the vehicle", &s->slack);
+    put_slack(w, "the ship end", &s->tow_slack);
     if (s->cross_track_ticks > 0)
         put(w, "Cross-track error after t = %.0f s: at most %.2f m. ", CS_CROSS_TRACK_FROM_S,
             s->cross_track_max_m);

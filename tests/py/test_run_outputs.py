@@ -356,6 +356,58 @@ def test_sea_state_ending_in_the_bands_is_judged_on_its_statistics(tmp_path, n, 
     failed = {c["name"] for c in js["criteria"] if not c["pass"]}
     assert "tension_std" in failed, js["criteria"]
     assert re.search(r"tension standard deviation [0-9.]+ N, %.1f %% of the goal \(limit 25 %%\) FAILED" % std_pct, text), text
+    # slack and snap at both ends, and the ship end's statistics, recomputed from the CSV
+    cols = [line.split(",") for line in (out / "timeseries.csv").read_text().splitlines()[1:]]
+    tow = np.array([float(c[26]) for c in cols])
+    for prefix, x in (("slack_vehicle", tension), ("slack_ship", tow)):
+        want = slack_intervals(t, x, 0.01 * TENSION_GOAL_N, 2.0)
+        assert js[f"{prefix}_intervals"] == len(want), prefix
+        got = js[f"{prefix}_events"]
+        assert len(got) == min(len(want), 64)
+        for g, w in zip(got, want):
+            assert g["t_s"] == pytest.approx(w[0]) and g["duration_s"] == pytest.approx(w[1])
+            assert g["snap_n"] == pytest.approx(w[2], rel=1e-8) and g["snap_t_s"] == pytest.approx(w[3])
+    if n == 10:  # at n = 10 the sea slackens the cable at the tow point (at n = 1 it does not)
+        assert js["slack_ship_intervals"] > 0 and js["slack_ship_max_snap_n"] > TENSION_GOAL_N
+    stats = t >= 60 - 1e-9
+    assert js["tow_tension_mean_n"] == pytest.approx(tow[stats].mean(), rel=1e-8)
+    assert js["tow_tension_std_n"] == pytest.approx(tow[stats].std(), rel=1e-6)
+    assert js["tow_tension_stats_max_n"] == pytest.approx(tow[stats].max(), rel=1e-8)
+    assert "At the ship end (the tow point) from t = 60.0 s: mean" in text
+    assert ("Slack at the ship end" in text) == (js["slack_ship_intervals"] > 0)
+    # the figure shades each interval and marks its snap load
+    import plot_run
+
+    ax = plot_run.make_figures(out)["tension.png"].axes[0]
+    assert len(ax.patches) == len(js["slack_vehicle_events"]) + len(js["slack_ship_events"])
+    if js["slack_ship_events"]:
+        labels = ax.get_legend_handles_labels()[1]
+        assert "slack at the ship end" in labels and "snap load at the ship end" in labels
+
+
+def slack_intervals(t, x, level_n, window_s):
+    """(start, duration, snap load, its time) of each stretch below level_n:
+    from its first tick to the first tick at or above it again, the snap the
+    peak from that tick through window_s after it (cut by the next slack)."""
+    out, i, n = [], 0, len(t)
+    while i < n:
+        if x[i] >= level_n:
+            i += 1
+            continue
+        j = i
+        while j < n and x[j] < level_n:
+            j += 1
+        if j == n:
+            break  # slack at the end: no snap
+        k = j
+        best = j
+        while k < n and t[k] <= t[j] + window_s + 1e-6 and x[k] >= level_n:
+            if x[k] > x[best]:
+                best = k
+            k += 1
+        out.append((t[i], t[j] - t[i], x[best], t[best]))
+        i = j
+    return out
 
 
 def status_bit_stretch(path, bit):

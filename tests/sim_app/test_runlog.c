@@ -677,6 +677,59 @@ static void test_causes(void **state)
     assert_int_equal(o.n_causes, 0);
 }
 
+/* Slack intervals at each end and the snap loads that end them: an interval
+ * runs from the first tick below 1 % of the goal to the first tick back above
+ * it, its snap load is the peak within the next 2 s (not a peak after them);
+ * an interval open at the end has no snap. */
+static void test_slack_and_snap(void **state)
+{
+    (void)state;
+    cs_summary_t s;
+    cs_summary_init(&s, 0);
+    const double goal_n = 311.38; /* slack below 3.1138 N */
+    for (int k = 0; k <= 400; k++) {
+        const double t = 0.1 * k;
+        double v = goal_n, ship = goal_n;
+        if (k >= 100 && k < 103) /* 0.3 s slack at the vehicle, then 900 N at t = 11.5 s, 2000 N at 13.0 s */
+            v = 1.0;
+        else if (k == 105)
+            v = 900;
+        else if (k == 130)
+            v = 2000;
+        if (k >= 200 &&
+            k < 205) /* ship end: 0.5 s, snap at t = 20.5 s; then slack from t = 39.8 s to the end */
+            ship = 0;
+        else if (k == 205)
+            ship = 700;
+        else if (k >= 398)
+            ship = 2.0;
+        cs_summary_add(&s, t, 487.68, 487.68, v, goal_n, 0, 1, 0);
+        cs_summary_add_tow(&s, ship);
+    }
+    assert_int_equal(s.slack.n, 1);
+    assert_true(fabs(s.slack.ev[0].t_s - 10.0) < 1e-9 && fabs(s.slack.ev[0].duration_s - 0.3) < 1e-9);
+    assert_true(s.slack.ev[0].snap_n == 900 && fabs(s.slack.ev[0].snap_t_s - 10.5) < 1e-9);
+    assert_true(s.slack.max_snap_n == 900 && !s.slack.in_slack);
+    assert_int_equal(s.tow_slack.n, 1);
+    assert_true(fabs(s.tow_slack.ev[0].duration_s - 0.5) < 1e-9 && s.tow_slack.ev[0].snap_n == 700);
+    assert_true(s.tow_slack.in_slack && fabs(s.tow_slack.start_t_s - 39.8) < 1e-9);
+    const cs_summary_meta_t m = {"x.ini", 40, 1.0, 0.5, 0.1, 0, NULL, 0};
+    char text[8192], json[32768];
+    cs_summary_format(&s, &m, text, sizeof text);
+    if (!strstr(text,
+                "Slack at the vehicle (tension below 1 % of the goal): 1 interval(s), 0.3 s in all, the "
+                "longest 0.3 s from t = 10.0 s, the largest snap load 900.0 N at t = 10.5 s") ||
+        !strstr(text, "Slack at the ship end (tension below 1 % of the goal): 1 interval(s), 0.5 s in all") ||
+        !strstr(text, "slack at the end, from t = 39.8 s"))
+        fail_msg("%s", text);
+    assert_true(cs_summary_json(&s, &m, 0, json, sizeof json) < sizeof json);
+    if (!strstr(json, "\"slack_vehicle_intervals\": 1,") ||
+        !strstr(json, "\"slack_vehicle_events\": [{\"t_s\": 10, \"duration_s\": 0.3") ||
+        !strstr(json, "\"slack_ship_max_snap_n\": 700,") ||
+        !strstr(json, "\"slack_ship_at_end_since_t_s\": 39.8"))
+        fail_msg("%s", json);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -694,6 +747,7 @@ int main(void)
         cmocka_unit_test(test_dwell_rule_verdicts),
         cmocka_unit_test(test_sea_state_verdict),
         cmocka_unit_test(test_causes),
+        cmocka_unit_test(test_slack_and_snap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

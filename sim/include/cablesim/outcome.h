@@ -68,9 +68,11 @@ typedef struct {
     double overshoot_pct; /* of the step, when the step is > 1 m */
     double scope_error_pct, tension_error_pct;
     double tension_rms_error_n;
-    double tension_std_n;     /* over the statistics window (NAN: no tick in it) */
-    double tension_sig_n;     /* significant tension (NAN: fewer than three waves) */
-    int tension_waves;        /* waves the significant tension is over */
+    double tension_std_n;        /* over the statistics window (NAN: no tick in it) */
+    double tension_sig_n;        /* significant tension (NAN: fewer than three waves) */
+    int tension_waves;           /* waves the significant tension is over */
+    double tow_std_n, tow_sig_n; /* the same at the ship end */
+    int tow_waves;
     double safe_dt_s;         /* cs_summary_safe_dt_s */
     double advice_rate_per_s; /* the drag rate the step advice is for */
     double lambda_per_tick;

@@ -35,6 +35,52 @@ typedef struct {
  * after 120 s"). */
 #define CS_CROSS_TRACK_FROM_S 120.0
 
+/* A tension's statistics over the ticks from transient_s on: mean and
+ * variance (Welford), and the waves: a wave runs from one up-crossing of the
+ * reference (the goal, or the running mean) by the tension to the next, its
+ * peak is the largest tension in it (the last, unfinished wave not
+ * counted). */
+typedef struct {
+    long ticks;
+    double from_t_s, mean_n, m2_n2, max_n;
+    double prev_excess_n; /* tension - reference at the previous tick */
+    int in_wave;
+    double wave_peak_n;
+    int n_peaks, peaks_dropped;
+    double peaks_n[CS_SUMMARY_MAX_PEAKS];
+} cs_tension_stats_t;
+
+/* The significant tension: the mean of the highest third of the waves'
+ * peaks (as H1/3 of a wave record), or NAN with fewer than three waves.
+ * n_waves (if not NULL): the waves it is over. */
+double cs_tension_stats_significant(const cs_tension_stats_t *st, int *n_waves);
+/* The standard deviation (NAN: no tick). */
+double cs_tension_stats_std(const cs_tension_stats_t *st);
+
+/* Slack: the tension below the slack level (CS_SLACK_FRAC of the goal in
+ * force, cablesim/outcome.h). An interval runs from the first tick below it
+ * to the first tick back at or above it; its snap load is the largest
+ * tension from that tick through the next CS_SNAP_WINDOW_S (the load that
+ * ends the slack when the cable comes taut). */
+#define CS_SNAP_WINDOW_S 2.0
+#define CS_SLACK_MAX_EVENTS 64
+typedef struct {
+    double t_s, duration_s; /* start, and the time to the first tick taut again */
+    double snap_n, snap_t_s;
+} cs_slack_event_t;
+typedef struct {
+    int in_slack; /* at the last tick */
+    double start_t_s;
+    int snap_open; /* within CS_SNAP_WINDOW_S after an interval ended */
+    double snap_until_t_s;
+    int snap_idx;    /* the event the window belongs to (-1: not kept) */
+    int n, not_kept; /* intervals kept (the first CS_SLACK_MAX_EVENTS) and counted beyond */
+    double total_s, longest_s, longest_t_s;
+    double max_snap_n, max_snap_t_s; /* the largest snap load (< 0: none) */
+    double cur_snap_n;               /* of the open window */
+    cs_slack_event_t ev[CS_SLACK_MAX_EVENTS];
+} cs_slack_track_t;
+
 /* What "settled" must show (cablesim/outcome.h derives it from the law's
  * gains, the winch and the sea): the bands held continuously for the last
  * dwell_s of the run; in a sea state (sea), the statistics of the judged
@@ -142,17 +188,11 @@ typedef struct {
     double bounded_drag_rate_per_s;
     /* tension over every tick */
     double tension_min_n, tension_max_n, tension_sq_error_sum_n2;
-    /* tension statistics over the ticks from transient_s on (cs_summary_add):
-     * mean and variance (Welford), and the waves: a wave runs from one
-     * up-crossing of the tension goal by the tension to the next, its peak
-     * is the largest tension in it (the last, unfinished wave not counted) */
-    long stat_ticks;
-    double stat_from_t_s, stat_mean_n, stat_m2_n2, stat_max_n;
-    double prev_excess_n; /* tension - goal at the previous tick of the window */
-    int in_wave;
-    double wave_peak_n;
-    int n_peaks, peaks_dropped;
-    double peaks_n[CS_SUMMARY_MAX_PEAKS];
+    /* the tension's statistics from transient_s on, at the vehicle (waves
+     * about the goal) and at the ship end (waves about its running mean) */
+    cs_tension_stats_t stat, tow_stat;
+    /* slack intervals at the vehicle and at the ship end, over the run */
+    cs_slack_track_t slack, tow_slack;
     /* the vehicle's cross-track error (cs_summary_add_track) */
     double cross_track_max_m;         /* largest |error| from CS_CROSS_TRACK_FROM_S on */
     int cross_track_ticks;            /* ticks from then on */
