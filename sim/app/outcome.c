@@ -1,7 +1,7 @@
 /* The run's outcome, computed once: every view (summary.txt, summary.json,
  * --expect) reads the verdict, the settling time, the divergence and the
  * step advice from here. */
-#include "cablesim/outcome.h"
+#include "outcome.h"
 #include "cablesim/system.h"
 
 #include <math.h>

@@ -1,5 +1,5 @@
-#include "cablesim/summary.h"
-#include "cablesim/outcome.h"
+#include "summary.h"
+#include "outcome.h"
 #include "cablesim/system.h"
 
 #include <math.h>

@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cablesim/outcome.h"
+#include "outcome.h"
 
 typedef struct {
     char *p;

@@ -1,5 +1,5 @@
-/* summary.txt: the outcome (cablesim/outcome.h) as one paragraph. */
-#include "cablesim/outcome.h"
+/* summary.txt: the outcome (outcome.h) as one paragraph. */
+#include "outcome.h"
 #include "cablesim/system.h"
 
 #include <math.h>

@@ -58,7 +58,7 @@ double cs_tension_stats_significant(const cs_tension_stats_t *st, int *n_waves);
 double cs_tension_stats_std(const cs_tension_stats_t *st);
 
 /* Slack: the tension below the slack level (CS_SLACK_FRAC of the goal in
- * force, cablesim/outcome.h). An interval runs from the first tick below it
+ * force, outcome.h). An interval runs from the first tick below it
  * to the first tick back at or above it; its snap load is the largest
  * tension from that tick through the next CS_SNAP_WINDOW_S (the load that
  * ends the slack when the cable comes taut). */
@@ -81,7 +81,7 @@ typedef struct {
     cs_slack_event_t ev[CS_SLACK_MAX_EVENTS];
 } cs_slack_track_t;
 
-/* What "settled" must show (cablesim/outcome.h derives it from the law's
+/* What "settled" must show (outcome.h derives it from the law's
  * gains, the winch and the sea): the bands held continuously for the last
  * dwell_s of the run; in a sea state (sea), the statistics of the judged
  * window (the last dwell_s of the planned run, from judge_from_t_s) within

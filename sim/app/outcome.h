@@ -1,5 +1,5 @@
 /* The run's outcome, computed once at the end from what the summary
- * accumulated tick by tick (cablesim/summary.h): the verdict, the settling
+ * accumulated tick by tick (summary.h): the verdict, the settling
  * time, the statistics, whether the run diverged and the step it needed.
  * summary.txt (cs_outcome_text) and summary.json (cs_outcome_json) are two
  * views of this one record: neither asks for a number again. */
@@ -9,7 +9,7 @@
 #include <stddef.h>
 
 #include "cablemgr/cm_params.h"
-#include "cablesim/summary.h"
+#include "summary.h"
 #include "cablesim/system.h"
 
 /* The dwell rule (sim/app/README.md, "The verdict"). "Settled" needs the
