@@ -13,6 +13,7 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import pytest
 
 from conftest import CABLESIM, NODE, ROOT, SCENARIOS, TIMESERIES_HEADER, need_programs, wait_for_text
@@ -96,7 +97,8 @@ def test_settled_and_the_json_contract(tmp_path):
     summary.json holds the contract's keys with their types, and the same
     numbers as summary.txt."""
     out = tmp_path / "sk"
-    r = cablesim(STATIONKEEP, "--out", out, "--n", 10, "--duration", 40, "--quiet", "--expect", "settled")
+    # 120 s: the bands held from t = 13.5 s for more than the dwell rule's 100 s
+    r = cablesim(STATIONKEEP, "--out", out, "--n", 10, "--duration", 120, "--quiet", "--expect", "settled")
     assert r.returncode == 0, r.stderr
     text, js = summary(out)
     for k, t in CONTRACT_KEYS.items():
@@ -111,7 +113,8 @@ def test_settled_and_the_json_contract(tmp_path):
     assert js["tension_min_n"] <= js["final_tension_n"] <= js["tension_max_n"]
     assert js["events"][0] == {"t_s": 0, "kind": "mode", "detail": "AUTO at the first tick"}
     ts = complete_rows(out / "timeseries.csv", len(TIMESERIES_HEADER.split(",")))
-    assert len(ts) == js["ticks"] == 401
+    assert len(ts) == js["ticks"] == 1201
+    assert js["dwell_s"] >= js["rule_dwell_s"] == 100 and js["rule_slowest_time_constant"] == "the scope loop's 1/K_V"
     assert not list(out.glob("*.tmp"))
     # the same run under a mode the controller is never in: never_auto
     scen = tmp_path / "off.ini"
@@ -297,3 +300,171 @@ def test_command_line_errors(tmp_path, args, message):
     assert r.returncode == 2, r.stderr
     assert r.stderr == f"cablesim: {message}\n(cablesim --help for usage)\n", r.stderr
     assert not (tmp_path / "o").exists()
+
+
+SEASTATE = SCENARIOS / "seastate4.ini"
+SCOPE_GOAL_M, TENSION_GOAL_N = 487.68, 311.38
+
+
+def in_bands(scope_m, tension_n):
+    return abs(scope_m - SCOPE_GOAL_M) <= 0.005 * SCOPE_GOAL_M and abs(tension_n - TENSION_GOAL_N) <= 0.05 * TENSION_GOAL_N
+
+
+def test_sea_state_too_short_to_tell(tmp_path):
+    """Issue 21's reproducer: sea state 4 for 102.4 s said "settled at t =
+    102.4 s" with the tension at 29.9-860.4 N. A sea-state verdict needs the
+    60 s transient and then 30 peak periods (264 s): too short."""
+    out = tmp_path / "ss"
+    r = cablesim(SEASTATE, "--out", out, "--duration", 102.4, "--quiet")
+    assert r.returncode == 0, r.stderr
+    text, js = summary(out)
+    assert js["verdict"] == "too_short" and js["settled"] is False and js["settle_time_s"] is None, text
+    assert js["sea_state"] is True and js["rule_dwell_s"] == pytest.approx(30 * 8.8)
+    short = [c for c in js["criteria"] if c["name"] == "run_length"]
+    assert len(short) == 1 and short[0]["pass"] is False and short[0]["limit"] == pytest.approx(60 + 264)
+    assert "Verdict: too_short" in text and "Settled" not in text and "settled at" not in text, text
+    assert "a sea-state verdict needs the 60.0 s transient and then 264.0 s" in text, text
+    assert js["tension_min_n"] < 0.2 * TENSION_GOAL_N and js["tension_max_n"] > 2 * TENSION_GOAL_N
+
+
+@pytest.mark.parametrize("n,duration_s", [(1, 324.7), (10, 332.9)])
+def test_sea_state_ending_in_the_bands_is_judged_on_its_statistics(tmp_path, n, duration_s):
+    """Issue 21's reproducers `--n 1` (settled at 600.0 s) and `--duration
+    7200` (settled at 7199.9 s): a sea-state run whose last tick happens to
+    enter the bands was "settled". Shortened: each duration ends on the tick
+    the bands are entered (checked from the CSV), past the 324 s the window
+    needs. The verdict is now the window's statistics, and the tension's
+    standard deviation (above 25 % of the goal) fails it, recomputed here from
+    the CSV over the same window."""
+    out = tmp_path / "ss"
+    r = cablesim(SEASTATE, "--out", out, "--n", n, "--duration", duration_s, "--quiet", timeout=240)
+    assert r.returncode == 0, r.stderr
+    text, js = summary(out)
+    rows = [list(map(float, line.split(",")[:4])) for line in (out / "timeseries.csv").read_text().splitlines()[1:]]
+    t, scope, tension = (np.array([x[i] for x in rows]) for i in (0, 1, 3))
+    assert t[-1] == pytest.approx(duration_s)
+    # the old rule's "settled at t = end": the last tick in the bands, the one before not
+    assert in_bands(scope[-1], tension[-1]) and not in_bands(scope[-2], tension[-2])
+    assert js["verdict"] == "not_settled" and js["settle_time_s"] is None, text
+    window = t >= duration_s - 264 - 1e-6
+    assert js["judged_from_t_s"] == pytest.approx(t[window][0])
+    assert js["judged_tension_mean_n"] == pytest.approx(tension[window].mean(), rel=1e-8)
+    assert js["judged_tension_std_n"] == pytest.approx(tension[window].std(), rel=1e-6)
+    assert js["judged_scope_mean_m"] == pytest.approx(scope[window].mean(), rel=1e-8)
+    std_pct = 100 * tension[window].std() / TENSION_GOAL_N
+    assert std_pct > 25
+    failed = {c["name"] for c in js["criteria"] if not c["pass"]}
+    assert "tension_std" in failed, js["criteria"]
+    assert re.search(r"tension standard deviation [0-9.]+ N, %.1f %% of the goal \(limit 25 %%\) FAILED" % std_pct, text), text
+    # slack and snap at both ends, and the ship end's statistics, recomputed from the CSV
+    cols = [line.split(",") for line in (out / "timeseries.csv").read_text().splitlines()[1:]]
+    tow = np.array([float(c[26]) for c in cols])
+    for prefix, x in (("slack_vehicle", tension), ("slack_ship", tow)):
+        want = slack_intervals(t, x, 0.01 * TENSION_GOAL_N, 2.0)
+        assert js[f"{prefix}_intervals"] == len(want), prefix
+        got = js[f"{prefix}_events"]
+        assert len(got) == min(len(want), 64)
+        for g, w in zip(got, want):
+            assert g["t_s"] == pytest.approx(w[0]) and g["duration_s"] == pytest.approx(w[1])
+            assert g["snap_n"] == pytest.approx(w[2], rel=1e-8) and g["snap_t_s"] == pytest.approx(w[3])
+    if n == 10:  # at n = 10 the sea slackens the cable at the tow point (at n = 1 it does not)
+        assert js["slack_ship_intervals"] > 0 and js["slack_ship_max_snap_n"] > TENSION_GOAL_N
+    stats = t >= 60 - 1e-9
+    assert js["tow_tension_mean_n"] == pytest.approx(tow[stats].mean(), rel=1e-8)
+    assert js["tow_tension_std_n"] == pytest.approx(tow[stats].std(), rel=1e-6)
+    assert js["tow_tension_stats_max_n"] == pytest.approx(tow[stats].max(), rel=1e-8)
+    assert "At the ship end (the tow point) from t = 60.0 s: mean" in text
+    assert ("Slack at the ship end" in text) == (js["slack_ship_intervals"] > 0)
+    # the figure shades each interval and marks its snap load
+    import plot_run
+
+    ax = plot_run.make_figures(out)["tension.png"].axes[0]
+    assert len(ax.patches) == len(js["slack_vehicle_events"]) + len(js["slack_ship_events"])
+    if js["slack_ship_events"]:
+        labels = ax.get_legend_handles_labels()[1]
+        assert "slack at the ship end" in labels and "snap load at the ship end" in labels
+
+
+def slack_intervals(t, x, level_n, window_s):
+    """(start, duration, snap load, its time) of each stretch below level_n:
+    from its first tick to the first tick at or above it again, the snap the
+    peak from that tick through window_s after it (cut by the next slack)."""
+    out, i, n = [], 0, len(t)
+    while i < n:
+        if x[i] >= level_n:
+            i += 1
+            continue
+        j = i
+        while j < n and x[j] < level_n:
+            j += 1
+        if j == n:
+            break  # slack at the end: no snap
+        k = j
+        best = j
+        while k < n and t[k] <= t[j] + window_s + 1e-6 and x[k] >= level_n:
+            if x[k] > x[best]:
+                best = k
+            k += 1
+        out.append((t[i], t[j] - t[i], x[best], t[best]))
+        i = j
+    return out
+
+
+def status_bit_stretch(path, bit):
+    """From the CSV: the fraction of ticks with a status bit set, its first
+    tick, and the start of the stretch that runs to the end (None if clear
+    at the end)."""
+    rows = [line.split(",") for line in path.read_text().splitlines()[1:]]
+    t = np.array([float(r[0]) for r in rows])
+    on = np.array([(int(r[17]) >> bit) & 1 for r in rows], dtype=bool)
+    since = None
+    if on[-1]:
+        off = np.flatnonzero(~on)
+        since = t[off[-1] + 1] if len(off) else t[0]
+    return on.mean(), t[np.argmax(on)], since, t
+
+
+@pytest.mark.parametrize("case", ["90lb", "6mm"])
+def test_a_failed_run_names_its_causes(tmp_path, case):
+    """Issue 21's reproducers of a run that said only not_settled. 90 lb at
+    6 ft/s (infeasible: the vehicle lacks the thrust) reels the scope in
+    below the 250 m minimum, SCOPE_MIN set (the issue's 1800 s run, cut to
+    1300 s: SCOPE_MIN is set from t = 1246.3 s); a 6 mm cable at 2.57 m/s
+    held to 100 N runs the scope out past the 800 m maximum to 803 m,
+    SCOPE_MAX set (900 s). The summary names the limit as a cause set to the
+    end, with its fraction and start as the CSV's status column has them,
+    and the vehicle's thrust or the scope loop behind it; summary.json
+    carries each cause, also as an event."""
+    base = DEPLOY.read_text()
+    if case == "90lb":
+        text = base.replace("scope_goal_m=670.56 tension_goal_n=311.38", "scope_goal_m=487.68 tension_goal_n=400.34")
+        duration, bit, name, limit_ok = 1300, 5, "scope_min", lambda s: s < 250
+        also = "thrust_saturated"
+    else:
+        text = (base.replace("scope_goal_m=670.56 tension_goal_n=311.38", "scope_goal_m=487.68 tension_goal_n=100")
+                .replace("speed_cmd_mps = 1.8288", "speed_cmd_mps = 2.57")
+                .replace("initial_tension_n = 311.38", "initial_tension_n = 200")
+                .replace("[run]", "[cable]\ndiameter_m = 0.006\n\n[run]", 1))
+        duration, bit, name, limit_ok = 900, 6, "scope_max", lambda s: s > 800
+        also = "speed_limited"
+    assert text != base
+    scen = tmp_path / f"{case}.ini"
+    scen.write_text(text)
+    out = tmp_path / "run"
+    r = cablesim(scen, "--out", out, "--duration", duration, "--quiet")
+    assert r.returncode == 0, r.stderr
+    txt, js = summary(out)
+    assert js["verdict"] == "not_settled" and limit_ok(js["final_scope_m"]), (js["final_scope_m"], txt)
+    frac, first, since, t = status_bit_stretch(out / "timeseries.csv", bit)
+    assert since is not None and frac > 0.02
+    causes = {c["name"]: c for c in js["causes"]}
+    c = causes[name]
+    assert c["at_end"] is True and c["fraction"] == pytest.approx(frac, abs=1e-12)
+    assert c["first_t_s"] == pytest.approx(first) and c["since_t_s"] == pytest.approx(since)
+    assert causes[also]["at_end"] is True
+    m = re.search(r"Causes: (.*?)\. Controller:", txt)
+    assert m, txt
+    want = "(%s) for %.1f %% of the run, from t = %.1f s" % ("SCOPE_MIN" if bit == 5 else "SCOPE_MAX", 100 * frac, first)
+    assert want in m.group(1), m.group(1)
+    events = [e for e in js["events"] if e["kind"] == "cause" and e.get("name") == name]
+    assert len(events) == 1 and events[0]["t_s"] == pytest.approx(first) and events[0]["detail"] == c["detail"]
