@@ -67,7 +67,7 @@ int cs_cli_next(cs_cli_t *cli, int argc, char **argv)
         const int c = getopt_long(argc, argv, "-:h", cli->longopts, NULL);
         if (c == -1 && !cli->operand)
             cli->status = cs_cli_bad(cli->prog, "no scenario file given");
-        else if (c == -1 && !cli->out)
+        else if (c == -1 && !cli->out && !cli->no_out)
             cli->status = cs_cli_bad(cli->prog, "no output directory given (--out DIR)");
         else if (c == -1)
             return CS_CLI_END;

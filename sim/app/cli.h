@@ -18,7 +18,8 @@ int cs_cli_bad(const char *prog, const char *fmt, ...) __attribute__((format(pri
 int cs_cli_option_error(const char *prog, int c, char *const argv[], const struct option *longopts);
 
 /* One command line being read: getopt_long over argv from first, the one
- * operand (SCENARIO) and --out DIR (longopts' val 'o'), both required,
+ * operand (SCENARIO) and --out DIR (longopts' val 'o'), both required (--out
+ * unless no_out),
  * collected, --help/-h (val 'h') and every bad option answered. */
 typedef struct {
     const char *prog;
@@ -26,6 +27,7 @@ typedef struct {
     void (*usage)(FILE *f);
     const char *operand; /* the scenario */
     const char *out;     /* --out DIR */
+    int no_out;          /* 1: the command takes no --out */
     int status;          /* with CS_CLI_EXIT: the exit status (0 after --help, 2 after an error) */
 } cs_cli_t;
 

@@ -228,7 +228,7 @@ static void usage(FILE *f)
             "usage: cablesim envelope SCENARIO --out DIR [--speeds V,V,...] [--depths D,D,...]\n"
             "                         [--tension N | --thrust-margin F [--tension-cap N]]\n"
             "                         [--scope M | --standoff M]\n"
-            "                         [--min-ship-angle DEG] [--no-plot]\n"
+            "                         [--min-ship-angle DEG] [--no-plot] [--strict]\n"
             "\n"
             "The steady tow at every (ship speed, vehicle depth) of the grid, from the scenario's cable,\n"
             "vehicle, ship and current (the solver of the steady start), and the goals a policy picks.\n"
@@ -248,11 +248,15 @@ static void usage(FILE *f)
             "  --min-ship-angle D the cable must leave the tow point at least D deg below the horizontal\n"
             "                     (forward: under the keel; aft: the propellers), default %.1f\n"
             "  --no-plot          no envelope.png\n"
+            "  --strict           exit 3 when a point is infeasible (the files are still written)\n"
             "\n"
             "The vehicle holds its track with its sway force (within [uuv] max_sway_force_n): the steady\n"
             "tow has it on the ship's track, crabbed into the current (envelope.csv, lateral_offset_m:\n"
             "0; without a cross-track loop, where the current puts it). The table has one lateral point.\n"
-            "Exit status: 0 written (infeasible points are listed on stderr), 1 error, 2 bad command line.\n",
+            "goal_table.ini holds feasible goals only: the largest block of contiguous speeds and depths\n"
+            "whose every point is feasible (none for an infeasible point; envelope.csv has every point).\n"
+            "Exit status: 0 written (infeasible points are listed on stderr), 1 error or no point feasible,\n"
+            "2 bad command line, 3 (--strict) written, and a point is infeasible.\n",
             CS_STEADY_MIN_SHIP_ANGLE_DEG);
 }
 
@@ -336,18 +340,44 @@ static void write_list(FILE *f, const char *key, const double *v, int n, const c
     }
 }
 
-/* Row-major, speed slowest: one line per speed (inih lines hold 199 characters). */
-static void write_grid(FILE *f, const char *key, const cs_envelope_point_t *pts, int ns, int nd, int tension)
+/* Row-major, speed slowest: one line per speed (inih lines hold 199
+ * characters); speeds s0..s1, depths d0..d1 of the nd-wide grid. */
+static void write_grid(FILE *f, const char *key, const cs_envelope_point_t *pts, int nd, int s0, int s1,
+                       int d0, int d1, int tension)
 {
     fprintf(f, "%s =", key);
-    for (int i = 0; i < ns; i++) {
-        fputs(i ? "    " : " ", f);
-        for (int j = 0; j < nd; j++) {
+    for (int i = s0; i <= s1; i++) {
+        fputs(i > s0 ? "    " : " ", f);
+        for (int j = d0; j <= d1; j++) {
             const cs_envelope_point_t *p = &pts[i * nd + j];
             fprintf(f, tension ? "%.2f" : "%.3f", tension ? p->tension_goal_n : p->scope_goal_m);
-            fputs(j + 1 < nd ? ", " : (i + 1 < ns ? ",\n" : "\n"), f);
+            fputs(j < d1 ? ", " : (i < s1 ? ",\n" : "\n"), f);
         }
     }
+}
+
+/* The table the controller may be given: the largest block of contiguous
+ * speeds x contiguous depths whose every point is feasible (the controller
+ * interpolates between neighbours and holds the edge's goal beyond the grid,
+ * so a left-out row inside the block would still command it). 0 if none. */
+static int feasible_block(const cs_envelope_point_t *pts, int ns, int nd, int *s0, int *s1, int *d0, int *d1)
+{
+    int best = 0;
+    for (int a = 0; a < ns; a++)
+        for (int b = a; b < ns; b++)
+            for (int c = 0; c < nd; c++)
+                for (int d = c; d < nd; d++) {
+                    const int area = (b - a + 1) * (d - c + 1);
+                    if (area <= best)
+                        continue;
+                    int ok = 1;
+                    for (int i = a; i <= b && ok; i++)
+                        for (int j = c; j <= d && ok; j++)
+                            ok = pts[i * nd + j].feasible;
+                    if (ok)
+                        best = area, *s0 = a, *s1 = b, *d0 = c, *d1 = d;
+                }
+    return best;
 }
 
 static void csv_text(FILE *f, const char *s)
@@ -383,7 +413,7 @@ static const struct {
     [F_MIN_ANGLE] = {"min-ship-angle", 0, 90, '(', ')', "an angle in deg",
                      offsetof(cs_envelope_policy_t, min_ship_angle_deg)},
 };
-enum { O_SPEEDS = 256 /* above every character getopt returns */, O_DEPTHS, O_NO_PLOT, O_NUM };
+enum { O_SPEEDS = 256 /* above every character getopt returns */, O_DEPTHS, O_NO_PLOT, O_STRICT, O_NUM };
 
 /* A number flag's value into the policy; 0, or the exit status of a bad command line. */
 static int set_num_flag(int f, const char *v, cs_envelope_policy_t *pol)
@@ -401,21 +431,19 @@ static int set_num_flag(int f, const char *v, cs_envelope_policy_t *pol)
 int cs_envelope_main(int argc, char **argv)
 {
     double speeds[16], depths[16];
-    int ns = 7, nd = 5, no_plot = 0, given[N_NUM_FLAGS] = {0};
+    int ns = 7, nd = 5, no_plot = 0, strict = 0, given[N_NUM_FLAGS] = {0};
     for (int i = 0; i < ns; i++)
         speeds[i] = (2 + i) * FT_M;
     const double dd[5] = {10, 25, 50, 75, 90};
     memcpy(depths, dd, sizeof dd);
     cs_envelope_policy_t pol = {.thrust_margin = 0.13, .min_ship_angle_deg = CS_STEADY_MIN_SHIP_ANGLE_DEG};
-    struct option longopts[N_NUM_FLAGS + 6] = {
-        {"out", required_argument, NULL, 'o'},
-        {"speeds", required_argument, NULL, O_SPEEDS},
-        {"depths", required_argument, NULL, O_DEPTHS},
-        {"no-plot", no_argument, NULL, O_NO_PLOT},
-        {"help", no_argument, NULL, 'h'},
+    struct option longopts[N_NUM_FLAGS + 7] = {
+        {"out", required_argument, NULL, 'o'},         {"speeds", required_argument, NULL, O_SPEEDS},
+        {"depths", required_argument, NULL, O_DEPTHS}, {"no-plot", no_argument, NULL, O_NO_PLOT},
+        {"strict", no_argument, NULL, O_STRICT},       {"help", no_argument, NULL, 'h'},
     };
     for (int f = 0; f < N_NUM_FLAGS; f++)
-        longopts[5 + f] = (struct option){NUM_FLAGS[f].name, required_argument, NULL, O_NUM + f};
+        longopts[6 + f] = (struct option){NUM_FLAGS[f].name, required_argument, NULL, O_NUM + f};
     cs_cli_t cli = {.prog = PROG, .longopts = longopts, .usage = usage};
     cs_cli_begin(&cli, 1);
     int c;
@@ -425,6 +453,8 @@ int cs_envelope_main(int argc, char **argv)
             return cli.status;
         if (c == O_NO_PLOT)
             no_plot = 1;
+        else if (c == O_STRICT)
+            strict = 1;
         else if (c == O_SPEEDS && parse_list(v, speeds, 16, &ns))
             return cs_cli_bad(PROG, "--speeds '%s' is not a strictly increasing list of speeds in m/s", v);
         else if (c == O_DEPTHS &&
@@ -534,8 +564,16 @@ int cs_envelope_main(int argc, char **argv)
         return 1;
     }
 
+    /* Only feasible points go into the table: the largest block of them. */
     char ini[PATH_MAX];
     snprintf(ini, sizeof ini, "%s/goal_table.ini", out);
+    int s0 = 0, s1 = -1, d0 = 0, d1 = -1;
+    if (!feasible_block(pts, ns, nd, &s0, &s1, &d0, &d1)) {
+        fprintf(stderr,
+                "cablesim envelope: no point is feasible: no goal table written (%s has the reasons)\n",
+                path);
+        return 1;
+    }
     f = fopen(ini, "w");
     if (!f) {
         fprintf(stderr, "cablesim envelope: %s: cannot write: %s\n", ini, strerror(errno));
@@ -563,15 +601,25 @@ int cs_envelope_main(int argc, char **argv)
         fprintf(f, ", the scope for a %.1f m stand-off", pol.standoff_m);
     fprintf(f, ";\n; clearance: the cable leaves the tow point at least %.1f deg below the horizontal.\n",
             pol.min_ship_angle_deg);
-    for (int k = 0; k < ns * nd; k++)
-        if (!pts[k].feasible)
-            fprintf(f, "; INFEASIBLE at %.3f m/s, %.1f m (envelope.csv has the reason)\n",
-                    pts[k].ship_speed_mps, pts[k].depth_m);
+    const int kept = (s1 - s0 + 1) * (d1 - d0 + 1);
+    if (kept < ns * nd) {
+        fprintf(f,
+                "; Only feasible goals are written: the speeds %.3f..%.3f m/s and depths %.2f..%.2f m of the "
+                "grid\n; (%d of %d points). Left out: %d infeasible, %d feasible outside the block",
+                speeds[s0], speeds[s1], depths[d0], depths[d1], kept, ns * nd, infeasible,
+                ns * nd - kept - infeasible);
+        fprintf(f, ".\n; Beyond the table the controller holds its edge's goal: envelope.csv has each "
+                   "point's reason.\n");
+        fprintf(stderr,
+                "cablesim envelope: goal_table.ini holds the feasible block %.3f..%.3f m/s x %.2f..%.2f m "
+                "(%d of %d points); no goal is written for an infeasible point\n",
+                speeds[s0], speeds[s1], depths[d0], depths[d1], kept, ns * nd);
+    }
     fprintf(f, "[goal_table]\n");
-    write_list(f, "speed_mps", speeds, ns, "%.3f");
-    write_list(f, "depth_m", depths, nd, "%.2f");
-    write_grid(f, "scope_m", pts, ns, nd, 0);
-    write_grid(f, "tension_n", pts, ns, nd, 1);
+    write_list(f, "speed_mps", speeds + s0, s1 - s0 + 1, "%.3f");
+    write_list(f, "depth_m", depths + d0, d1 - d0 + 1, "%.2f");
+    write_grid(f, "scope_m", pts, nd, s0, s1, d0, d1, 0);
+    write_grid(f, "tension_n", pts, nd, s0, s1, d0, d1, 1);
     if (fclose(f) != 0) {
         fprintf(stderr, "cablesim envelope: %s: cannot write: %s\n", ini, strerror(errno));
         return 1;
@@ -592,5 +640,10 @@ int cs_envelope_main(int argc, char **argv)
     }
     printf("cablesim envelope: %d of %d points feasible; wrote %s, %s%s\n", ns * nd - infeasible, ns * nd,
            path, ini, no_plot ? "" : " and envelope.png");
+    if (strict && infeasible) {
+        fprintf(stderr, "cablesim envelope: %d infeasible point%s (--strict)\n", infeasible,
+                infeasible == 1 ? "" : "s");
+        return 3;
+    }
     return 0;
 }

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cablesim/sys_parts.h"
+#include "cablesim/feasible.h"
 
 #define FT_M 0.3048
 #define LBF_N 4.448222
@@ -76,14 +77,24 @@ int cs_goals_check(const char *path, const cs_scenario_t *sc, const cm_params_t 
         if (cs_steady_solve(&sc->model, &rq, &r) == 0 && r.feasible)
             continue;
         bad++;
-        if (f)
-            fprintf(f,
-                    "%s%s:%d: goal %.2f m (%.1f ft)%s and %.2f N (%.2f lb)%s at %.3f m/s (%.2f ft/s), "
-                    "%.1f m deep, in AUTO from t = %.1f s: %s\n",
-                    prefix, path, g[i].line, g[i].scope_goal_m, g[i].scope_goal_m / FT_M,
-                    g[i].scope_from_table ? " [table]" : "", g[i].tension_goal_n, g[i].tension_goal_n / LBF_N,
-                    g[i].tension_from_table ? " [table]" : "", g[i].ship_speed_mps,
-                    g[i].ship_speed_mps / FT_M, g[i].depth_m, g[i].t_s, r.reason);
+        if (!f)
+            continue;
+        fprintf(f,
+                "%s%s:%d: goal %.2f m (%.1f ft)%s and %.2f N (%.2f lb)%s at %.3f m/s (%.2f ft/s), "
+                "%.1f m deep, in AUTO from t = %.1f s: %s\n",
+                prefix, path, g[i].line, g[i].scope_goal_m, g[i].scope_goal_m / FT_M,
+                g[i].scope_from_table ? " [table]" : "", g[i].tension_goal_n, g[i].tension_goal_n / LBF_N,
+                g[i].tension_from_table ? " [table]" : "", g[i].ship_speed_mps, g[i].ship_speed_mps / FT_M,
+                g[i].depth_m, g[i].t_s, r.reason);
+        /* and the nearest goals that hold, on the next line */
+        cs_feasible_limits_t lim;
+        cs_feasible_limits_from(p, &lim);
+        cs_feasible_answer_t a;
+        char what[768];
+        if (cs_feasible_nearest(&sc->model, &rq, &lim, &a) == 0 && !a.feasible) {
+            cs_feasible_format(&a, &rq, what, sizeof what);
+            fprintf(f, "    %s:%d: %s\n", path, g[i].line, what);
+        }
     }
     return bad;
 }

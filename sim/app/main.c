@@ -11,6 +11,7 @@
 #include "cablesim/scenario_ctrl.h"
 #include "cablesim/summary.h"
 #include "cli.h"
+#include "cablesim/feasible.h"
 #include "transport.h"
 
 static volatile sig_atomic_t stop_signal;
@@ -26,6 +27,7 @@ static void usage(FILE *f)
                "                    [--transport NAME] [--n N] [--dt S] [--integrator NAME] [--duration S]\n"
                "                    [--quiet] [--realtime]\n"
                "       cablesim envelope SCENARIO --out DIR [options]   (cablesim envelope --help)\n"
+               "       cablesim feasible SCENARIO   what would make each goal feasible (--help)\n"
                "       cablesim --help\n"
                "\n"
                "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
@@ -124,11 +126,13 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc < 2)
-        return cs_cli_bad(PROG, "no command given (expected 'run' or 'envelope')");
+        return cs_cli_bad(PROG, "no command given (expected 'run', 'envelope' or 'feasible')");
     if (!strcmp(argv[1], "envelope"))
         return cs_envelope_main(argc - 1, argv + 1);
+    if (!strcmp(argv[1], "feasible"))
+        return cs_feasible_main(argc - 1, argv + 1);
     if (strcmp(argv[1], "run"))
-        return cs_cli_bad(PROG, "unknown command '%s' (expected 'run' or 'envelope')", argv[1]);
+        return cs_cli_bad(PROG, "unknown command '%s' (expected 'run', 'envelope' or 'feasible')", argv[1]);
 
     const char *transport_name = "inproc";
     const char *n_arg = NULL, *duration_arg = NULL, *dt_arg = NULL, *integrator_arg = NULL;

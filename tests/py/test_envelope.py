@@ -81,7 +81,44 @@ def table_goal(rows, speed_ftps, depth_m):
     raise KeyError((speed_ftps, depth_m))
 
 
-@pytest.mark.parametrize("speed_ftps,depth_m", [(2, 10), (6, 50), (8, 50), (5, 100)])
+def table_axes(text):
+    """The goal table's speeds and depths, as written."""
+    axes = {}
+    for key in ("speed_mps", "depth_m"):
+        m = re.search(rf"(?m)^{key} = (.*)$", text)
+        axes[key] = [float(v) for v in m.group(1).split(",")]
+    return axes
+
+
+def test_table_holds_no_infeasible_goal(wide):
+    """An infeasible point gets no goal: the table is the largest block of
+    feasible points, and says what it left out."""
+    out, r, rows = wide
+    text = (out / "goal_table.ini").read_text()
+    axes = table_axes(text)
+    written = {(round(v, 3), round(d, 2)) for v in axes["speed_mps"] for d in axes["depth_m"]}
+    feasible = {(round(float(x["ship_speed_mps"]), 3), round(float(x["depth_m"]), 2)) for x in rows
+                if x["feasible"] == "1"}
+    assert written and written <= feasible
+    assert len(written) < len(rows)  # 7 ft/s at 150 m and 8 ft/s at 100 and 150 m are infeasible
+    assert "Only feasible goals are written" in text
+    assert "no goal is written for an infeasible point" in r.stderr
+
+
+def test_strict_and_none_feasible(tmp_path):
+    # 8 ft/s at 100 and 150 m: nothing holds; --strict or not, no table
+    r = envelope(tmp_path / "none", "--speeds", "2.4384", "--depths", "100,150", "--no-plot")
+    assert r.returncode == 1 and "no point is feasible" in r.stderr
+    assert not (tmp_path / "none" / "goal_table.ini").exists()
+    # one infeasible point: written, and --strict exits 3
+    r = envelope(tmp_path / "some", "--speeds", "2.4384", "--depths", "50,100", "--no-plot", "--strict")
+    assert r.returncode == 3 and "1 infeasible point (--strict)" in r.stderr, r.stderr
+    assert table_axes((tmp_path / "some" / "goal_table.ini").read_text())["depth_m"] == [50.0]
+    r = envelope(tmp_path / "all", "--speeds", "1.8288", "--depths", "50", "--no-plot", "--strict")
+    assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("speed_ftps,depth_m", [(2, 10), (6, 50), (6, 150), (5, 100)])
 def test_table_settles_at_grid_points(wide, tmp_path, speed_ftps, depth_m):
     out, _, rows = wide
     x = table_goal(rows, speed_ftps, depth_m)

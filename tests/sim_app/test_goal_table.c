@@ -21,6 +21,7 @@
 #include "cablesim/goal_check.h"
 #include "cablesim/scenario_ctrl.h"
 #include "cablesim/sys_parts.h"
+#include "cablesim/feasible.h"
 
 static void test_builtin_table_feasible(void **st)
 {
@@ -146,6 +147,82 @@ static void test_goals_checked_at_load(void **st)
               sizeof out),
         1);
     assert_non_null(strstr(out, "cannot reach"));
+    /* each infeasible goal is followed by what would work */
+    assert_int_equal(check("at = 0 mode=auto scope_goal_m=487.68 tension_goal_n=400.34\n", out, sizeof out),
+                     1);
+    assert_non_null(
+        strstr(out, ":12: what would work at 1.829 m/s (6.00 ft/s), 50.0 m deep: a tension goal of"));
+    assert_non_null(strstr(out, "a ship speed of at most"));
+    assert_non_null(strstr(out, "or a vehicle with "));
+}
+
+/* One steady tow of the default model at n = 50 rods' continuum. */
+static int holds(const cs_system_model_t *m, cs_steady_req_t rq, double thrust_limit_n)
+{
+    cs_steady_result_t r;
+    assert_int_equal(cs_steady_solve(m, &rq, &r), 0);
+    return r.feasible && r.thrust_n <= thrust_limit_n;
+}
+
+/* The answers are edges of the feasible set, checked against the solver
+ * itself: each answer holds, and 0.5 % past it (toward the goal) does not. */
+static void test_what_would_work_is_the_edge(void **st)
+{
+    (void)st;
+    cs_system_model_t m;
+    cs_system_model_default(&m, 50);
+    cm_params_t p;
+    cm_params_default(&p);
+    cs_feasible_limits_t lim;
+    cs_feasible_limits_from(&p, &lim);
+    const double max_thrust = m.uuv.max_thrust_n;
+    /* 90 lb at 6 ft/s on 1600 ft, 50 m deep: more thrust than the vehicle has */
+    const cs_steady_req_t g = {
+        .ship_speed_mps = 1.8288, .depth_m = 50, .scope_m = 487.68, .tension_n = 400.34};
+    cs_feasible_answer_t a;
+    assert_int_equal(cs_feasible_nearest(&m, &g, &lim, &a), 0);
+    assert_false(a.feasible);
+    assert_true(a.have_thrust && a.have_tension && a.have_speed);
+    printf("90 lb at 6 ft/s: tensions %.2f..%.2f N, speed <= %.4f m/s, thrust needed %.1f N\n",
+           a.tension_lo_n, a.tension_hi_n, a.speed_max_mps, a.thrust_needed_n);
+    assert_true(a.thrust_needed_n > max_thrust);
+    cs_steady_req_t q = g;
+    q.tension_n = a.tension_hi_n;
+    assert_true(holds(&m, q, max_thrust));
+    q.tension_n = a.tension_hi_n * 1.005;
+    assert_false(holds(&m, q, max_thrust));
+    q.tension_n = a.tension_lo_n;
+    assert_true(holds(&m, q, max_thrust));
+    if (a.tension_lo_n > 1.0) {
+        q.tension_n = a.tension_lo_n * 0.995;
+        assert_false(holds(&m, q, max_thrust));
+    }
+    q = g;
+    q.ship_speed_mps = a.speed_max_mps;
+    assert_true(holds(&m, q, max_thrust));
+    q.ship_speed_mps = a.speed_max_mps * 1.005;
+    assert_false(holds(&m, q, max_thrust));
+    /* with the thrust it needs, the goal holds */
+    m.uuv.max_thrust_n = a.thrust_needed_n + 0.1;
+    assert_true(holds(&m, g, m.uuv.max_thrust_n));
+    m.uuv.max_thrust_n = max_thrust;
+
+    /* 200 m deep on 1600 ft at 6 ft/s and 70 lb: the cable does not reach; a longer one does */
+    const cs_steady_req_t d = {
+        .ship_speed_mps = 1.8288, .depth_m = 200, .scope_m = 487.68, .tension_n = 311.38};
+    assert_int_equal(cs_feasible_nearest(&m, &d, &lim, &a), 0);
+    assert_false(a.feasible);
+    assert_true(a.have_scope);
+    printf("200 m at 6 ft/s, 70 lb: shortest scope %.2f m\n", a.scope_m);
+    assert_true(a.scope_m > d.scope_m);
+    q = d;
+    q.scope_m = a.scope_m;
+    assert_true(holds(&m, q, max_thrust));
+    q.scope_m = a.scope_m * 0.995;
+    assert_false(holds(&m, q, max_thrust));
+    char line[768];
+    cs_feasible_format(&a, &d, line, sizeof line);
+    assert_non_null(strstr(line, "a scope of at least"));
 }
 
 int main(void)
@@ -154,6 +231,7 @@ int main(void)
         cmocka_unit_test(test_builtin_table_feasible),
         cmocka_unit_test(test_builtin_table_is_the_envelope),
         cmocka_unit_test(test_goals_checked_at_load),
+        cmocka_unit_test(test_what_would_work_is_the_edge),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
