@@ -574,6 +574,55 @@ static int foreign_item(parse_t *p, const cm_ini_item_t *it)
     return parse_error(p, it->section, it->key, "%s", reason);
 }
 
+/* Edit distance (insert, delete, substitute) of two short names, at most
+ * cap (the search only wants near misses). */
+static int name_distance(const char *a, const char *b, int cap)
+{
+    const size_t la = strlen(a), lb = strlen(b);
+    if (la > 63 || lb > 63)
+        return cap;
+    int row[64];
+    for (size_t j = 0; j <= lb; j++)
+        row[j] = (int)j;
+    for (size_t i = 1; i <= la; i++) {
+        int diag = row[0];
+        row[0] = (int)i;
+        for (size_t j = 1; j <= lb; j++) {
+            const int up = row[j];
+            const int sub = diag + (a[i - 1] != b[j - 1]);
+            row[j] = sub < up + 1 ? sub : up + 1;
+            if (row[j - 1] + 1 < row[j])
+                row[j] = row[j - 1] + 1;
+            diag = up;
+        }
+    }
+    return row[lb] < cap ? row[lb] : cap;
+}
+
+/* "unknown key", with the key probably meant: the same name in another
+ * section, or the nearest name of this section (at most 3 edits, and fewer
+ * than half the name, so short typos do not suggest unrelated keys). */
+static int unknown_key(parse_t *p, const char *section, const char *key)
+{
+    for (size_t i = 0; i < N_KEYS; i++)
+        if (!strcmp(KEYS[i].key, key))
+            return parse_error(p, section, key, "unknown key (did you mean [%s] %s? it belongs in [%s])",
+                               KEYS[i].section, key, KEYS[i].section);
+    const char *best = NULL;
+    int best_d = 4;
+    const int half = (int)(strlen(key) + 1) / 2;
+    for (size_t i = 0; i < N_KEYS; i++) {
+        if (strcmp(KEYS[i].section, section))
+            continue;
+        const int d = name_distance(key, KEYS[i].key, best_d);
+        if (d < best_d && d < half)
+            best_d = d, best = KEYS[i].key;
+    }
+    if (best)
+        return parse_error(p, section, key, "unknown key (did you mean %s?)", best);
+    return parse_error(p, section, key, "unknown key");
+}
+
 /* A key of the simulator's tables. */
 static int own_key(parse_t *p, const char *section, const char *key, const char *value)
 {
@@ -581,7 +630,7 @@ static int own_key(parse_t *p, const char *section, const char *key, const char 
     while (i < N_KEYS && (strcmp(KEYS[i].section, section) || strcmp(KEYS[i].key, key)))
         i++;
     if (i == N_KEYS)
-        return parse_error(p, section, key, "unknown key");
+        return unknown_key(p, section, key);
     if (p->seen[i])
         return parse_error(p, section, key, "given twice (first at line %d)", p->seen[i]);
     p->seen[i] = p->line;

@@ -200,6 +200,18 @@ static void test_unknown_key_and_section(void **state)
     int line = line_of("density_kgpm3 = 1800");
     assert_int_equal(load_variant(line, "colour = red", NULL), -1);
     expect_error(line, "colour", "unknown key");
+    /* a near miss is named with the key meant (the names of its section); a
+     * key of another section with the section it belongs in */
+    assert_int_equal(load_variant(line, "normal_drag_coef = 1.5", NULL), -1);
+    expect_error(line, "normal_drag_coef", "unknown key (did you mean normal_drag_coeff?)");
+    assert_int_equal(load_variant(line, "max_thrust_n = 500", NULL), -1);
+    expect_error(line, "max_thrust_n", "unknown key (did you mean [uuv] max_thrust_n? it belongs in [uuv])");
+    assert_int_equal(load_variant(line, "colr = red", NULL), -1);
+    expect_error(line, "colr", "unknown key");
+    assert_null(strstr(err, "did you mean"));
+    line = line_of("depth_cmd_m = 100");
+    assert_int_equal(load_variant(line, "depth_cmd_ft = 164", NULL), -1);
+    expect_error(line, "depth_cmd_ft", "unknown key (did you mean depth_cmd_m?)");
     /* named at the header, with the section meant (issue 10: a misspelled [Controller]) */
     assert_int_equal(load_variant(0, NULL, "[boat]\nlength_m = 3"), -1);
     expect_error(N_BASE + 1, "", "unknown section [boat]");
