@@ -10,6 +10,7 @@
 #include "cablesim/loop.h"
 #include "cablesim/scenario_ctrl.h"
 #include "cablesim/summary.h"
+#include "cablesim/template.h"
 #include "cli.h"
 #include "cablesim/feasible.h"
 #include "transport.h"
@@ -28,6 +29,8 @@ static void usage(FILE *f)
                "                    [--quiet] [--realtime]\n"
                "       cablesim envelope SCENARIO --out DIR [options]   (cablesim envelope --help)\n"
                "       cablesim feasible SCENARIO   what would make each goal feasible (--help)\n"
+               "       cablesim template            the template scenario, every key with its unit,\n"
+               "                                    range and default, to stdout\n"
                "       cablesim --help\n"
                "\n"
                "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
@@ -126,13 +129,25 @@ int main(int argc, char **argv)
         return 0;
     }
     if (argc < 2)
-        return cs_cli_bad(PROG, "no command given (expected 'run', 'envelope' or 'feasible')");
+        return cs_cli_bad(PROG, "no command given (expected 'run', 'envelope', 'feasible' or 'template')");
     if (!strcmp(argv[1], "envelope"))
         return cs_envelope_main(argc - 1, argv + 1);
     if (!strcmp(argv[1], "feasible"))
         return cs_feasible_main(argc - 1, argv + 1);
+    if (!strcmp(argv[1], "template")) {
+        if (argc > 2)
+            return cs_cli_bad(PROG,
+                              "template takes no arguments (it writes the template scenario to stdout)");
+        const char *sec, *key;
+        if (cs_template_undocumented(&sec, &key))
+            fprintf(stderr, "cablesim: warning: [%s] %s has no unit and meaning in sim/app/template.c\n", sec,
+                    key);
+        cs_template_write(stdout);
+        return fflush(stdout) == 0 && !ferror(stdout) ? 0 : 1;
+    }
     if (strcmp(argv[1], "run"))
-        return cs_cli_bad(PROG, "unknown command '%s' (expected 'run', 'envelope' or 'feasible')", argv[1]);
+        return cs_cli_bad(PROG, "unknown command '%s' (expected 'run', 'envelope', 'feasible' or 'template')",
+                          argv[1]);
 
     const char *transport_name = "inproc";
     const char *n_arg = NULL, *duration_arg = NULL, *dt_arg = NULL, *integrator_arg = NULL;

@@ -773,6 +773,65 @@ static int check_whole(parse_t *p)
     return 0;
 }
 
+int cs_scenario_key(size_t i, cs_scenario_key_t *k)
+{
+    if (i >= N_KEYS)
+        return -1;
+    static cs_scenario_t def; /* the defaults, as the parser starts from them */
+    defaults(&def);
+    const key_spec_t *s = &KEYS[i];
+    memset(k, 0, sizeof *k);
+    k->section = s->section;
+    k->key = s->key;
+    k->min = s->min;
+    k->max = s->max;
+    k->min_open = s->min_open;
+    k->required = s->required;
+    k->is_number = s->type == K_DOUBLE || s->type == K_DEG || s->type == K_INT || s->type == K_VEC3;
+    const unsigned char *base = (const unsigned char *)&def + s->offset;
+    double v[3];
+    int iv;
+    static char words[4][96];
+    switch (s->type) {
+    case K_DOUBLE:
+    case K_DEG:
+        memcpy(v, base, sizeof v[0]);
+        if (s->type == K_DEG)
+            v[0] *= 180.0 / 3.14159265358979323846;
+        k->takes = "a number";
+        snprintf(k->default_text, sizeof k->default_text, "%.9g", v[0]);
+        break;
+    case K_INT:
+        memcpy(&iv, base, sizeof iv);
+        k->takes = "an integer";
+        snprintf(k->default_text, sizeof k->default_text, "%d", iv);
+        break;
+    case K_VEC3:
+        memcpy(v, base, sizeof v);
+        k->takes = "three numbers";
+        snprintf(k->default_text, sizeof k->default_text, "%.9g %.9g %.9g", v[0], v[1], v[2]);
+        break;
+    case K_INITIAL:
+    case K_SOLVER:
+    case K_INTEGRATOR: {
+        memcpy(&iv, base, sizeof iv);
+        char *w = words[s->type - K_INITIAL];
+        size_t n = (size_t)snprintf(w, sizeof words[0], "one of ");
+        for (const named_t *nm = NAMES_OF_TYPE[s->type]; nm->name; nm++) {
+            n += (size_t)snprintf(w + n, sizeof words[0] - n, "%s%s",
+                                  nm == NAMES_OF_TYPE[s->type] ? "" : ", ", nm->name);
+            if (nm->value == iv)
+                snprintf(k->default_text, sizeof k->default_text, "%s", nm->name);
+        }
+        k->takes = w;
+        break;
+    }
+    }
+    if (s->required)
+        k->default_text[0] = '\0';
+    return 0;
+}
+
 int cs_scenario_load(const char *path, cs_scenario_t *sc, cs_foreign_key_fn foreign, void *foreign_ctx,
                      char *err, size_t err_len)
 {

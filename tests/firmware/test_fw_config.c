@@ -300,6 +300,54 @@ static void set_api(void **state)
     assert_int_equal(cm_config_set(NULL, "controller", "kv_per_s", "0.02", err, sizeof err), -1);
 }
 
+/* [controller] goal_table = FILE: the table from a file beside the config,
+ * the same as the section pasted in; its own errors name its lines. */
+static void goal_table_from_a_file(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/fw_config_dir_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char table[96], cfg[96];
+    snprintf(table, sizeof table, "%s/table.ini", dir);
+    snprintf(cfg, sizeof cfg, "%s/run.ini", dir);
+    const char *body = "[goal_table]\nspeed_mps = 1.0, 2.0\ndepth_m = 50\nscope_m = 500, 600\n"
+                       "tension_n = 300, 250\n";
+    FILE *f = fopen(table, "w");
+    fprintf(f, "; written by an envelope\n%s", body);
+    fclose(f);
+    f = fopen(cfg, "w");
+    fprintf(f, "[controller]\nkv_per_s = 0.02\ngoal_table = table.ini\n");
+    fclose(f);
+    cm_params_t p, pasted;
+    char err[512] = "";
+    cm_params_default(&p);
+    assert_int_equal(cm_config_load(cfg, &p, err, sizeof err), 0);
+    assert_int_equal(load(body, &pasted, err, sizeof err), 0);
+    assert_memory_equal(&p.goal, &pasted.goal, sizeof p.goal);
+    assert_int_equal(p.goal.n_speed, 2);
+    assert_int_equal(p.goal.tension_cn[1], 25000);
+    /* the table's own error, at its line, behind the config's key */
+    f = fopen(table, "w");
+    fprintf(f, "[goal_table]\nspeed_mps = 1.0, 2.0\ndepth_m = 50\nscope_m = 500\ntension_n = 300, 250\n");
+    fclose(f);
+    cm_params_default(&p);
+    assert_int_equal(cm_config_load(cfg, &p, err, sizeof err), -1);
+    assert_non_null(strstr(err, "run.ini:3: [controller] goal_table: "));
+    assert_non_null(strstr(err, "table.ini:"));
+    /* a missing file, and the table given twice */
+    unlink(table);
+    assert_int_equal(cm_config_load(cfg, &p, err, sizeof err), -1);
+    assert_non_null(strstr(err, "run.ini:3: [controller] goal_table: "));
+    assert_non_null(strstr(err, "No such file"));
+    f = fopen(cfg, "w");
+    fprintf(f, "[controller]\ngoal_table = table.ini\n%s", body);
+    fclose(f);
+    assert_int_equal(cm_config_load(cfg, &p, err, sizeof err), -1);
+    assert_non_null(strstr(err, "give the table once"));
+    unlink(cfg);
+    rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -308,6 +356,7 @@ int main(void)
         cmocka_unit_test(rejects_values_that_round_to_zero),
         cmocka_unit_test(set_api),
         cmocka_unit_test(strict_loader),
+        cmocka_unit_test(goal_table_from_a_file),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

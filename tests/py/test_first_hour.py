@@ -77,3 +77,96 @@ def test_feasible_paper_case_and_bad_command_line(tmp_path):
     assert r.returncode == 0 and "1 of 1 goals feasible" in r.stdout
     assert cablesim("feasible").returncode == 2
     assert cablesim("feasible", SCENARIOS / "deploy.ini", "--bogus").returncode == 2
+
+
+TEMPLATE = SCENARIOS / "template.ini"
+
+
+def test_template_is_the_key_table():
+    """sim/scenarios/template.ini is what `cablesim template` writes from the
+    key table: a key added, removed or re-defaulted without regenerating it
+    fails here, and every key has its unit and meaning."""
+    r = cablesim("template")
+    assert r.returncode == 0
+    assert r.stderr == "", r.stderr  # "[section] key has no unit and meaning"
+    assert TEMPLATE.read_text() == r.stdout, \
+        "regenerate: build/bin/cablesim template > sim/scenarios/template.ini"
+    keys = re.findall(r"(?m)^([a-z_0-9]+) = ", r.stdout)
+    assert len(keys) >= 60 and all(len(x) < 200 for x in r.stdout.splitlines())
+    # each comment line above a key gives its range and its default (or says required)
+    for block in re.findall(r"(?m)^; (.*)\n[a-z_0-9]+ = ", r.stdout[:r.stdout.index("\n[current]")]):
+        assert ("Range: " in block or "Takes one of" in block) and ("Default: " in block or "Required." in block)
+
+
+def test_parameters_md_names_every_key():
+    text = (SCENARIOS.parent / "PARAMETERS.md").read_text()
+    sections = ("cable", "ship", "uuv", "winch", "constraint", "waves")  # the physical ones
+    missing = []
+    section = None
+    for line in TEMPLATE.read_text().splitlines():
+        m = re.match(r"^\[([a-z_]+)\]$", line)
+        if m:
+            section = m.group(1)
+        m = re.match(r"^([a-z_0-9]+) = ", line)
+        if m and section in sections and f"`{m.group(1)}`" not in text and f"] {m.group(1)}`" not in text:
+            missing.append(f"[{section}] {m.group(1)}")
+    assert not missing, f"sim/PARAMETERS.md does not name {missing}"
+
+
+def user_scenario(tmp_path, name, diameter_m, speed_mps, tension_n):
+    """A new user's scenario: the template copied, their cable and goal entered."""
+    text = TEMPLATE.read_text()
+    text = re.sub(r"(?m)^diameter_m = .*$", f"diameter_m = {diameter_m}", text)
+    text = re.sub(r"(?m)^speed_cmd_mps = .*$", f"speed_cmd_mps = {speed_mps}", text)
+    text = re.sub(r"(?m)^at = 0 mode=auto .*$",
+                  f"at = 0 mode=auto scope_goal_m=670.56 tension_goal_n={tension_n}", text)
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_a_new_user_gets_a_settled_run_or_what_would_work(tmp_path):
+    """Issue 21's "done when": a 6 mm cable at 400 N and 2.57 m/s (which once
+    ran the scope out to 803 m) stops before running, with what would work;
+    the same cable at 300 N and 1.4 m/s settles, each in one command."""
+    bad = user_scenario(tmp_path, "mine.ini", 0.006, 2.57, 400)
+    r = cablesim("run", bad, "--out", tmp_path / "bad", "--strict", "--expect", "settled")
+    assert r.returncode == 1 and "nothing run (--strict)" in r.stderr
+    assert "needs 624.2 N of thrust; the vehicle has 489.1 N" in r.stderr
+    m = re.search(r"what would work at 2.570 m/s .*a ship speed of at most ([\d.]+) m/s", r.stderr)
+    assert m and 1.0 < float(m.group(1)) < 2.57, r.stderr
+    assert "or a vehicle with 624.2 N of thrust" in r.stderr
+    good = user_scenario(tmp_path, "mine2.ini", 0.006, 1.4, 300)
+    r = cablesim("run", good, "--out", tmp_path / "good", "--strict", "--expect", "settled", "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert "Verdict: settled" in (tmp_path / "good" / "summary.txt").read_text()
+
+
+def test_goal_table_by_file(tmp_path):
+    """`[controller] goal_table = FILE`, relative to the scenario: the table
+    `cablesim envelope` wrote, referenced rather than pasted, gives the run its
+    goals."""
+    env = tmp_path / "envelope"
+    r = cablesim("envelope", SCENARIOS / "deploy.ini", "--out", env, "--speeds", "1.5240,1.8288",
+                 "--depths", "25,50", "--no-plot")
+    assert r.returncode == 0, r.stderr
+    rows = (env / "envelope.csv").read_text().splitlines()
+    goal = [x.split(",") for x in rows[1:] if x.startswith("1.8288,50.00,")][0]
+    tension = float(goal[5])
+    text = (SCENARIOS / "deploy.ini").read_text()
+    text = text.replace("[controller]\n", "[controller]\ngoal_table = envelope/goal_table.ini\n")
+    text = re.sub(r"(?m)^at = 0 mode=auto .*$", "at = 0 mode=auto scope_goal_m=table tension_goal_n=table", text)
+    text = re.sub(r"(?m)^duration_s = .*$", "duration_s = 2", text)
+    scenario = tmp_path / "by_file.ini"
+    scenario.write_text(text)
+    r = cablesim("feasible", scenario)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert f"and {tension:.2f} N [table] at 1.829 m/s, 50.0 m deep" in r.stdout
+    r = cablesim("run", scenario, "--out", tmp_path / "run", "--quiet", "--strict")
+    assert r.returncode == 0, r.stderr
+    last = (tmp_path / "run" / "timeseries.csv").read_text().splitlines()[-1].split(",")
+    assert abs(float(last[4]) - tension) < 0.01  # tension_cmd_n: the table's goal in force
+    # the file missing: named at the key's line
+    (env / "goal_table.ini").unlink()
+    r = cablesim("feasible", scenario)
+    assert r.returncode == 1 and "[controller] goal_table: " in r.stderr and "No such file" in r.stderr

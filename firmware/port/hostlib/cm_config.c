@@ -276,6 +276,17 @@ int cm_config_file_item(cm_config_file_t *f, const char *section, const char *ke
         f->header_line[ours] = line;
         return 0;
     }
+    if (!ours && !strcmp(key, "goal_table")) { /* the table in a file of its own */
+        if (f->table_file_line)
+            return config_error(why, why_len, "[controller] goal_table: given twice (first at line %d)",
+                                f->table_file_line);
+        if (continuation || !value || !*value || strlen(value) >= sizeof f->table_file)
+            return config_error(why, why_len, "[controller] goal_table: '%s' is not a file name",
+                                value ? value : "");
+        snprintf(f->table_file, sizeof f->table_file, "%s", value);
+        f->table_file_line = line;
+        return 0;
+    }
     /* a key given twice is an error; a list continues on indented lines,
      * which are not a second key */
     const int k = key_index(section, key);
@@ -361,9 +372,45 @@ static void err_key(int e, char *buf, size_t len)
         }
 }
 
+static int load_item(void *ctx, const cm_ini_item_t *item, char *why, size_t why_len);
+
+/* [controller] goal_table = FILE: the file's [goal_table] over f's parameters,
+ * checked as a file of its own (its errors name its lines). */
+static int load_table_file(cm_config_file_t *f, const char *path, char *err, size_t err_len)
+{
+    for (size_t i = N_CTRL_KEYS; i < N_CTRL_KEYS + N_TABLE_KEYS; i++)
+        if (f->key_line[i])
+            return config_error(err, err_len,
+                                "%s:%d: [controller] goal_table: the file also has a [goal_table] (line %d): "
+                                "give the table once",
+                                path, f->table_file_line, f->key_line[i]);
+    char table[768];
+    const char *slash = strrchr(path, '/');
+    if (f->table_file[0] == '/' || !slash)
+        snprintf(table, sizeof table, "%s", f->table_file);
+    else
+        snprintf(table, sizeof table, "%.*s/%s", (int)(slash - path), path, f->table_file);
+    static const char *const SECTIONS[] = {"goal_table", NULL};
+    cm_config_file_t t;
+    cm_config_file_begin(&t, &f->params);
+    const cm_ini_reader_t r = {SECTIONS, SECTIONS, "a goal table file", load_item, &t};
+    char why[512];
+    const int lines = cm_ini_read(table, &r, why, sizeof why);
+    if (lines >= 0 && !t.key_line[N_CTRL_KEYS])
+        snprintf(why, sizeof why, "%.400s: no [goal_table] speed_mps in it", table);
+    if (lines < 0 || !t.key_line[N_CTRL_KEYS] ||
+        cm_config_file_end(&t, table, lines, &t.params, why, sizeof why))
+        return config_error(err, err_len, "%s:%d: [controller] goal_table: %s", path, f->table_file_line,
+                            why);
+    f->params.goal = t.params.goal;
+    return 0;
+}
+
 int cm_config_file_end(cm_config_file_t *f, const char *path, int last_line, cm_params_t *p, char *err,
                        size_t err_len)
 {
+    if (f->table_file_line && load_table_file(f, path, err, err_len) != 0)
+        return -1;
     int e = cm_params_check(&f->params);
     if (e != CM_OK) {
         /* none of its keys nor a section header on record (a continuation

@@ -99,4 +99,17 @@ size_t cs_op_event_format(const cs_op_event_t *ev, unsigned mask, char *buf, siz
  * skips exactly these; a test keeps the two lists equal). */
 const char *const *cs_scenario_sections(void);
 
+/* One key of the simulator's table, for documents generated from it (the
+ * template scenario): its place, what it takes and its default. */
+typedef struct {
+    const char *section, *key;
+    const char *takes; /* "a number", "an integer", "three numbers" or "one of a, b, c" */
+    double min, max;
+    int min_open, required, is_number; /* is_number: min..max applies (also to each of three numbers) */
+    char default_text[96];             /* as a scenario would write it; "" when required */
+} cs_scenario_key_t;
+
+/* The i-th key (0..) into k; 0, or -1 past the last. */
+int cs_scenario_key(size_t i, cs_scenario_key_t *k);
+
 #endif

@@ -51,6 +51,8 @@ typedef struct {
     int key_line[CM_CONFIG_MAX_KEYS]; /* where each key was given, 0 = not */
     int header_line[2];               /* the last [controller], [goal_table] header */
     int last_line;                    /* the last line handed over */
+    char table_file[256];             /* [controller] goal_table = FILE: the table read at the end */
+    int table_file_line;
 } cm_config_file_t;
 
 /* Starts a file over p (cm_params_default, or what the caller has). */
@@ -63,6 +65,11 @@ void cm_config_file_begin(cm_config_file_t *f, const cm_params_t *p);
  * refuses. */
 int cm_config_file_item(cm_config_file_t *f, const char *section, const char *key, const char *value,
                         int line, int continuation, char *why, size_t why_len);
+
+/* [controller] goal_table = FILE names a file holding the [goal_table] (as
+ * `cablesim envelope` writes it), its path relative to the file's folder; it
+ * is read when the file ends, and a [goal_table] section beside it is an
+ * error. */
 
 /* The file is read (last_line: its line count): 0 with the parameters in p if
  * they pass cm_params_check, else -1 with "path:line: [section] key: reason"
