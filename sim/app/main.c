@@ -292,5 +292,12 @@ int main(int argc, char **argv)
     const cs_loop_args_t args = {scenario_path, &sc, link, out_dir, quiet, &stop_signal, force, expect};
     int rc = cs_run_loop(&args);
     link->close(link->ctx);
+    /* stopped by the user: where the partial run is (stderr: after the
+     * summary on stdout, the last thing a terminal shows) */
+    if (rc == 128 + SIGINT || rc == 128 + SIGTERM)
+        fprintf(stderr,
+                "cablesim: stopped by %s: the partial results are in %s/ (timeseries.csv and shapes.csv "
+                "up to the last tick, summary.txt and summary.json say where it stopped)\n",
+                rc == 128 + SIGINT ? "SIGINT" : "SIGTERM", out_dir);
     return rc;
 }

@@ -4,6 +4,7 @@ well under a second or two."""
 import glob
 import json
 import os
+import re
 import signal
 import subprocess
 import threading
@@ -331,3 +332,38 @@ def test_cluster_started_elsewhere_gets_the_point_code(tmp_path, capsys):
         for p in reversed(procs):
             p.terminate()
             p.wait(timeout=30)
+
+
+# ---- Ctrl-C ----------------------------------------------------------------------------
+def test_sigint_stops_cleanly_with_a_count_that_matches_the_files(tmp_path):
+    """A real SIGINT to the sweep's whole process group (what Ctrl-C at a
+    terminal sends, the workers included) once the first point is written: no
+    traceback, exit 130, the count said is the rows on disk and the folders
+    named as points, and the hint's command finishes the study."""
+    need_programs()
+    spec = write_spec(tmp_path, f'base = "{SCENARIOS}/deploy.ini"\n[set]\n"run.n" = 50\n'
+                      '[grid]\n"run.duration_s" = [300, 310, 320, 330, 340, 350, 360, 370]\n')
+    out = tmp_path / "o"
+    p = subprocess.Popen([str(SWEEP), str(spec), "--out", str(out), "--workers", "2"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, start_new_session=True)
+    parts = out / "results.parquet"
+    deadline = time.monotonic() + 240
+    while not glob.glob(str(parts / "part-*.parquet")) and p.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    os.killpg(p.pid, signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=120)
+    assert p.returncode == 130, stdout + stderr
+    assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
+    m = re.search(r"interrupted: (\d+) of 8 points kept", stderr)
+    assert m, stderr
+    kept = int(m.group(1))
+    files = glob.glob(str(parts / "part-*.parquet"))
+    points = [d for d in os.listdir(out / "runs") if ".run-" not in d]
+    assert 1 <= kept < 8 and len(files) == kept and len(points) == kept, (kept, files, points)
+    assert f"{kept} of 8 points in" in stdout
+    hint = re.search(r"(?m)^  (tools/sweep .* --resume)$", stderr).group(1)
+    assert hint == f"tools/sweep {spec} --out {out} --resume"
+    r = subprocess.run([str(SWEEP), str(spec), "--out", str(out), "--resume"], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert f"({kept} done before)" in r.stdout and len(table(out)) == 8

@@ -26,6 +26,28 @@ Exit status: 0 every point ran, 1 some points failed (their rows say why),
 
 
 def main(argv=None):
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        # a Ctrl-C before the points run (the cluster starting) or after
+        # (the report): nothing half-written, say so without a traceback
+        print("\nsweep: interrupted (the finished points are kept; --resume goes on)", file=sys.stderr)
+        return 130
+
+
+def _unrecorded_aside(out):
+    """After a stop: a point folder in DIR/runs/ whose row was not written (the
+    point ended on its worker after the stop) is renamed as an attempt
+    (<id>.run-stopped-*), so the folders named as points are exactly the rows
+    on disk; --resume runs that point again in a fresh folder."""
+    done = results.done_ids(out)
+    runs = os.path.join(out, "runs")
+    for name in sorted(os.listdir(runs)) if os.path.isdir(runs) else []:
+        if ".run-" not in name and name not in done and os.path.isdir(os.path.join(runs, name)):
+            os.rename(os.path.join(runs, name), os.path.join(runs, f"{name}.run-stopped-{os.urandom(4).hex()}"))
+
+
+def _main(argv=None):
     ap = argparse.ArgumentParser(
         prog="tools/sweep",
         description="Design studies of cablesim: parameter grids and Monte Carlo on Dask.",
@@ -120,6 +142,8 @@ def main(argv=None):
             client.close()
             if cluster is not None:
                 cluster.close()
+    if interrupted:
+        _unrecorded_aside(out)
     table = results.read(out, schema)
     report.write(spec, out, schema, table)
     failed = sum(1 for s in table.column("status").to_pylist() if s != "ok")
@@ -128,7 +152,13 @@ def main(argv=None):
         f"({table.num_rows - failed} ok, {failed} failed); report {os.path.join(out, 'report.html')}"
     )
     if interrupted:
-        print("sweep: interrupted; the finished points are kept, --resume runs the rest", file=sys.stderr)
+        left = len(points) - table.num_rows
+        print(
+            f"sweep: interrupted: {table.num_rows} of {len(points)} points kept (a file each in "
+            f"{results.results_dir(out)}); the other {left} run with:\n"
+            f"  tools/sweep {a.spec} --out {a.out} --resume",
+            file=sys.stderr,
+        )
         return 130
     return 1 if failed else 0
 

@@ -93,14 +93,22 @@ def open_client(scheduler, workers):
         client = Client(scheduler, timeout="30s")
         _upload_point_code(client)
         return client, None
-    cluster = LocalCluster(
-        n_workers=workers,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address="127.0.0.1:0",
-        silence_logs=logging.ERROR,
-        memory_limit=0,
-    )
+    # The workers ignore SIGINT (the disposition is inherited, and Python
+    # keeps an ignored SIGINT): Ctrl-C at a terminal goes to the whole process
+    # group, and only this process should act on it (stop, keep the finished
+    # points), not every worker with a KeyboardInterrupt traceback.
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        cluster = LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address="127.0.0.1:0",
+            silence_logs=logging.ERROR,
+            memory_limit=0,
+        )
+    finally:
+        signal.signal(signal.SIGINT, old)
     return Client(cluster), cluster
 
 
@@ -122,6 +130,27 @@ def run(spec, points, tasks, out_dir, schema, client, progress_stream=sys.stderr
     def stop(sig, frame):
         interrupted.append(sig)
 
+    def collect(f):
+        t = futures[f]
+        try:
+            row = f.result()
+        except Exception as e:  # KilledWorker, a lost scheduler, a bug in the worker
+            row = {k: None for k in schema.names}
+            row.update(t["inputs"])
+            row.update(
+                point_id=t["point_id"],
+                point_index=t["point_index"],
+                status="failed",
+                error=f"{type(e).__name__}: {e}",
+                finished_unix_s=time.time(),
+            )
+        results.write_row(out_dir, schema, row)
+        if row["status"] == "ok":
+            prog.done += 1
+        else:
+            prog.failed += 1
+        f.release()
+
     signal.signal(signal.SIGINT, stop)
     signal.signal(signal.SIGTERM, stop)
     try:
@@ -134,26 +163,13 @@ def run(spec, points, tasks, out_dir, schema, client, progress_stream=sys.stderr
             except TimeoutError:
                 done = set()
             for f in done:
-                t = futures[f]
-                try:
-                    row = f.result()
-                except Exception as e:  # KilledWorker, a lost scheduler, a bug in the worker
-                    row = {k: None for k in schema.names}
-                    row.update(t["inputs"])
-                    row.update(
-                        point_id=t["point_id"],
-                        point_index=t["point_index"],
-                        status="failed",
-                        error=f"{type(e).__name__}: {e}",
-                        finished_unix_s=time.time(),
-                    )
-                results.write_row(out_dir, schema, row)
-                if row["status"] == "ok":
-                    prog.done += 1
-                else:
-                    prog.failed += 1
-                f.release()
+                collect(f)
             prog.show(_running(client, {f.key for f in pending}))
+        # stopped: the points that finished meanwhile are kept too, so the
+        # count said is the rows on disk
+        for f in [f for f in pending if f.status == "finished"]:
+            pending.discard(f)
+            collect(f)
     finally:
         signal.signal(signal.SIGINT, old)
         signal.signal(signal.SIGTERM, signal.SIG_DFL)
