@@ -1,14 +1,14 @@
 /* What would work for an infeasible goal: one-variable searches on the
  * steady-tow solver, each bracketing the feasible set from the goal and
  * bisecting its edge. */
-#include "cablesim/feasible.h"
+#include "feasible.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "cablesim/goal_check.h"
-#include "cablesim/scenario_ctrl.h"
+#include "goal_check.h"
+#include "scenario_ctrl.h"
 #include "cablemgr/cm_signals.h"
 #include "cli.h"
 

@@ -1,10 +1,10 @@
-#include "cablesim/goal_check.h"
+#include "goal_check.h"
 
 #include <math.h>
 #include <string.h>
 
 #include "cablesim/sys_parts.h"
-#include "cablesim/feasible.h"
+#include "feasible.h"
 
 #define FT_M 0.3048
 #define LBF_N 4.448222

@@ -5,14 +5,14 @@
 #include <string.h>
 
 #include "cablemgr/cablemgr.h"
-#include "cablesim/envelope.h"
-#include "cablesim/goal_check.h"
-#include "cablesim/loop.h"
-#include "cablesim/scenario_ctrl.h"
-#include "cablesim/summary.h"
-#include "cablesim/template.h"
+#include "envelope.h"
+#include "goal_check.h"
+#include "loop.h"
+#include "scenario_ctrl.h"
+#include "summary.h"
+#include "template.h"
 #include "cli.h"
-#include "cablesim/feasible.h"
+#include "feasible.h"
 #include "transport.h"
 
 static volatile sig_atomic_t stop_signal;

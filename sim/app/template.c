@@ -6,8 +6,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cablesim/scenario.h"
-#include "cablesim/template.h"
+#include "scenario.h"
+#include "template.h"
 
 typedef struct {
     const char *section, *key;

@@ -17,11 +17,11 @@
 #include <cmocka.h>
 
 #include "cablemgr/cablemgr.h"
-#include "cablesim/envelope.h"
-#include "cablesim/goal_check.h"
-#include "cablesim/scenario_ctrl.h"
+#include "envelope.h"
+#include "goal_check.h"
+#include "scenario_ctrl.h"
 #include "cablesim/sys_parts.h"
-#include "cablesim/feasible.h"
+#include "feasible.h"
 
 static void test_builtin_table_feasible(void **st)
 {

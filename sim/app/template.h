@@ -1,7 +1,7 @@
 /* The template scenario (`cablesim template`, sim/scenarios/template.ini):
  * every key of the scenario table with its unit, range and default. */
-#ifndef CABLESIM_TEMPLATE_H
-#define CABLESIM_TEMPLATE_H
+#ifndef CABLESIM_APP_TEMPLATE_H
+#define CABLESIM_APP_TEMPLATE_H
 
 #include <stdio.h>
 

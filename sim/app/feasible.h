@@ -4,8 +4,8 @@
  * highest speed at the goal's tension; the thrust the goal needs; the
  * scope nearest the goal's at its tension. `cablesim feasible SCENARIO` asks it
  * of every goal a run commands in AUTO. */
-#ifndef CABLESIM_FEASIBLE_H
-#define CABLESIM_FEASIBLE_H
+#ifndef CABLESIM_APP_FEASIBLE_H
+#define CABLESIM_APP_FEASIBLE_H
 
 #include <stddef.h>
 
