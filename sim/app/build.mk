@@ -13,6 +13,19 @@ CS_APP_LIBS := cablesim_app cablesim_link_pil cablesim_link_lcm cablesim_link_ca
 ifneq ($(and $(CS_HAVE_FW),$(CS_HAVE_SYS)),)
 CS_HAVE_PROGRAM := 1
 $(call host_program,cablesim,sim/app/main.c sim/app/transport.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))
+$(call objs,rel,sim/app/main.c) $(call objs,san,sim/app/main.c): $(BUILD)/commit.stamp
+$(call objs,rel,sim/app/main.c) $(call objs,san,sim/app/main.c): CSTD = $(HOST_STD) -DCS_COMMIT='"$(CS_COMMIT)"'
+endif
+
+# The commit the programs are built from, for their --version (cablesim, and
+# cablemgr-node: firmware/port/host/build.mk): "-dirty" with uncommitted
+# changes, "unknown" outside a git tree. The stamp changes only with it, so
+# only the two mains are rebuilt when it does.
+CS_COMMIT := $(shell git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)$(shell git diff --quiet HEAD -- 2>/dev/null || echo -dirty)
+.PHONY: cs-commit-force
+$(BUILD)/commit.stamp: cs-commit-force
+	@mkdir -p $(@D); echo '$(CS_COMMIT)' | cmp -s - $@ || echo '$(CS_COMMIT)' > $@
+ifneq ($(CS_HAVE_PROGRAM),)
 
 # Real-time factor of the deployment case at n = 50, in process.
 .PHONY: bench-app

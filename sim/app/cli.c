@@ -55,6 +55,7 @@ void cs_cli_begin(cs_cli_t *cli, int first)
 {
     cli->operand = cli->out = NULL;
     cli->status = 0;
+    memset(cli->seen, 0, sizeof cli->seen);
     opterr = 0;
     optind = first;
 }
@@ -65,16 +66,29 @@ int cs_cli_next(cs_cli_t *cli, int argc, char **argv)
      * second; ":": a missing value is told from an unknown option */
     for (;;) {
         const int c = getopt_long(argc, argv, "-:h", cli->longopts, NULL);
+        /* the later of two values would silently win */
+        if (c > 1 && c != '?' && c != ':' && c != 'h' && c < CS_CLI_MAX_CODE && cli->seen[c]++) {
+            const char *name = "?";
+            for (const struct option *o = cli->longopts; o->name; o++)
+                if (o->val == c)
+                    name = o->name;
+            cli->status = cs_cli_bad(cli->prog, "option '--%s' given twice (give each once)", name);
+            return CS_CLI_EXIT;
+        }
         if (c == -1 && !cli->operand)
             cli->status = cs_cli_bad(cli->prog, "no scenario file given");
         else if (c == -1 && !cli->out && !cli->no_out)
             cli->status = cs_cli_bad(cli->prog, "no output directory given (--out DIR)");
         else if (c == -1)
             return CS_CLI_END;
+        else if (c == 1 && !cli->operand && !*optarg)
+            cli->status = cs_cli_bad(cli->prog, "the scenario file name is empty");
         else if (c == 1 && !cli->operand) {
             cli->operand = optarg;
             continue;
-        } else if (c == 'o') {
+        } else if (c == 'o' && !*optarg)
+            cli->status = cs_cli_bad(cli->prog, "--out needs a folder name (it is empty)");
+        else if (c == 'o') {
             cli->out = optarg;
             continue;
         } else if (c == 1)

@@ -20,7 +20,9 @@ int cs_cli_option_error(const char *prog, int c, char *const argv[], const struc
 /* One command line being read: getopt_long over argv from first, the one
  * operand (SCENARIO) and --out DIR (longopts' val 'o'), both required (--out
  * unless no_out),
- * collected, --help/-h (val 'h') and every bad option answered. */
+ * collected, --help/-h (val 'h') and every bad option answered; an option
+ * given twice (--n 20 --n 30) and an empty --out are refused. */
+#define CS_CLI_MAX_CODE 512 /* option codes (getopt's val) are below it */
 typedef struct {
     const char *prog;
     const struct option *longopts;
@@ -29,6 +31,7 @@ typedef struct {
     const char *out;     /* --out DIR */
     int no_out;          /* 1: the command takes no --out */
     int status;          /* with CS_CLI_EXIT: the exit status (0 after --help, 2 after an error) */
+    unsigned char seen[CS_CLI_MAX_CODE]; /* each option's code given once: a repeat is an error */
 } cs_cli_t;
 
 enum { CS_CLI_END = -1, CS_CLI_EXIT = -2 };

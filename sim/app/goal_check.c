@@ -98,3 +98,51 @@ int cs_goals_check(const char *path, const cs_scenario_t *sc, const cm_params_t 
     }
     return bad;
 }
+
+int cs_turns_check(const char *path, const cs_scenario_t *sc, const cm_params_t *p, FILE *f,
+                   const char *prefix)
+{
+    const double deg = 180.0 / 3.14159265358979323846;
+    double speed = sc->ship_speed_cmd_mps, depth = sc->vehicle_depth_cmd_m, scope = 0.0, tension = 0.0;
+    double rate_dps = sc->model.ship.max_turn_rate_rps * deg, heading = sc->model.ship.heading0_rad * deg;
+    int ovs = 0, ovt = 0, warned = 0;
+    for (int i = 0; i < sc->n_events; i++) {
+        const cs_op_event_t *ev = &sc->events[i];
+        if (ev->have & CS_OP_SCOPE_GOAL)
+            ovs = ev->scope_override, scope = ev->scope_goal_m;
+        if (ev->have & CS_OP_TENSION_GOAL)
+            ovt = ev->tension_override, tension = ev->tension_goal_n;
+        if (ev->have & CS_OP_SHIP_SPEED)
+            speed = ev->ship_speed_mps;
+        if (ev->have & CS_OP_VEHICLE_DEPTH)
+            depth = ev->vehicle_depth_m;
+        if (ev->have & CS_OP_SHIP_TURN_RATE)
+            rate_dps = ev->ship_turn_rate_dps;
+        if (!(ev->have & CS_OP_SHIP_HEADING) || ev->ship_heading_deg == heading)
+            continue;
+        heading = ev->ship_heading_deg;
+        /* the turn's radius against the vehicle's distance ahead of the tow
+         * point in the steady tow on the goals in force */
+        const cm_goal_t tg =
+            cm_goal_lookup(&p->goal, (int32_t)lround(speed * 1000.0), (int32_t)lround(depth * 100.0), 0);
+        cs_steady_req_t rq = {.ship_speed_mps = speed,
+                              .depth_m = depth,
+                              .scope_m = ovs ? scope : tg.scope_mm * 1e-3,
+                              .tension_n = ovt ? tension : tg.tension_cn * 1e-2};
+        cs_steady_result_t r;
+        const double radius_m = fabs(speed) / (rate_dps / deg);
+        if (cs_steady_solve(&sc->model, &rq, &r) != 0 || !r.exists || !(radius_m < r.standoff_m))
+            continue;
+        warned++;
+        if (f)
+            fprintf(
+                f,
+                "%s%s:%d: a turn at %.3g deg/s and %.3f m/s has a radius of %.1f m, inside the vehicle's "
+                "%.1f m stand-off: the vehicle cuts across the ship's turn and the tension swings; %.3g "
+                "deg/s or less keeps the radius beyond it ([ship] max_turn_rate_dps, or ship_turn_rate_dps= "
+                "on the line)\n",
+                prefix, path, ev->line, rate_dps, speed, radius_m, r.standoff_m,
+                fabs(speed) / r.standoff_m * deg);
+    }
+    return warned;
+}

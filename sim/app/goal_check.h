@@ -30,4 +30,11 @@ int cs_goals_in_auto(const cs_scenario_t *sc, const cm_params_t *p, cs_goal_use_
 int cs_goals_check(const char *path, const cs_scenario_t *sc, const cm_params_t *p, FILE *f,
                    const char *prefix);
 
+/* Each heading change whose turn (at the ship's turn rate in force) has a
+ * radius below the vehicle's stand-off in the steady tow: one warning line
+ * on f each ("PATH:LINE: a turn at ..."), prefixed by prefix. Returns how
+ * many. */
+int cs_turns_check(const char *path, const cs_scenario_t *sc, const cm_params_t *p, FILE *f,
+                   const char *prefix);
+
 #endif

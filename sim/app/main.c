@@ -1,10 +1,12 @@
 /* cablesim: command line, scenario, transport; the loop lives in loop.c. */
 #include <signal.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cablemgr/cablemgr.h"
+#include "cablemgr/cm_digest.h"
 #include "envelope.h"
 #include "goal_check.h"
 #include "loop.h"
@@ -31,7 +33,7 @@ static void usage(FILE *f)
                "       cablesim feasible SCENARIO   what would make each goal feasible (--help)\n"
                "       cablesim template            the template scenario, every key with its unit,\n"
                "                                    range and default, to stdout\n"
-               "       cablesim --help\n"
+               "       cablesim --help | --version\n"
                "\n"
                "Simulates ship, winch, cable and vehicle with the cable management controller in the loop.\n"
                "Writes DIR/timeseries.csv, DIR/shapes.csv, DIR/summary.txt and DIR/summary.json.\n"
@@ -71,42 +73,49 @@ static void usage(FILE *f)
 
 #define PROG "cablesim"
 
-/* The long options of `cablesim run`: its own, then every transport's value
- * flags (checked against the chosen transport once all are read). */
-enum {
-    OPT_FORCE = 256, /* above every character getopt returns */
-    OPT_STRICT,
-    OPT_EXPECT,
-    OPT_QUIET,
-    OPT_REALTIME,
-    OPT_TRANSPORT,
-    OPT_N,
-    OPT_DT,
-    OPT_INTEGRATOR,
-    OPT_DURATION,
-    OPT_TRANSPORT_FLAG
+/* `cablesim run`'s command line, read into one place. */
+typedef struct {
+    const char *scenario, *out;
+    const char *transport, *n, *dt, *integrator, *duration, *expect; /* NULL: not given */
+    int quiet, force, strict;
+    cs_transport_args_t targs; /* the transport's own flags, checked once the transport is known */
+} run_args_t;
+
+/* The run's own options, one row each: a string value or a flag (offsets
+ * into run_args_t; NONE for the other). Adding one is a row here, a field
+ * above and a line in usage(). --out and --help are cs_cli's. */
+#define NONE ((size_t)-1)
+static const struct {
+    const char *name;
+    size_t value, flag;
+} RUN_OPTS[] = {
+    {"force", NONE, offsetof(run_args_t, force)},
+    {"strict", NONE, offsetof(run_args_t, strict)},
+    {"quiet", NONE, offsetof(run_args_t, quiet)},
+    {"expect", offsetof(run_args_t, expect), NONE},
+    {"transport", offsetof(run_args_t, transport), NONE},
+    {"n", offsetof(run_args_t, n), NONE},
+    {"dt", offsetof(run_args_t, dt), NONE},
+    {"integrator", offsetof(run_args_t, integrator), NONE},
+    {"duration", offsetof(run_args_t, duration), NONE},
 };
-#define N_RUN_OPTS 12
+#define N_OWN (sizeof RUN_OPTS / sizeof RUN_OPTS[0])
+/* codes above every character getopt returns: the rows above, --realtime
+ * (a transport flag without a value), then the transports' value flags */
+enum { OPT_OWN = 256, OPT_REALTIME = OPT_OWN + (int)N_OWN, OPT_TRANSPORT_FLAG };
 #define MAX_TRANSPORT_FLAGS 32
+#define MAX_RUN_OPTS (N_OWN + 3 + MAX_TRANSPORT_FLAGS + 1)
 
 static void run_options(struct option *o, const char **flag_of)
 {
-    static const struct option own[N_RUN_OPTS] = {
-        {"out", required_argument, NULL, 'o'},
-        {"force", no_argument, NULL, OPT_FORCE},
-        {"strict", no_argument, NULL, OPT_STRICT},
-        {"expect", required_argument, NULL, OPT_EXPECT},
-        {"quiet", no_argument, NULL, OPT_QUIET},
-        {"realtime", no_argument, NULL, OPT_REALTIME},
-        {"transport", required_argument, NULL, OPT_TRANSPORT},
-        {"n", required_argument, NULL, OPT_N},
-        {"dt", required_argument, NULL, OPT_DT},
-        {"integrator", required_argument, NULL, OPT_INTEGRATOR},
-        {"duration", required_argument, NULL, OPT_DURATION},
-        {"help", no_argument, NULL, 'h'},
-    };
-    memcpy(o, own, sizeof own);
-    int k = N_RUN_OPTS, f = 0;
+    int k = 0, f = 0;
+    o[k++] = (struct option){"out", required_argument, NULL, 'o'};
+    o[k++] = (struct option){"help", no_argument, NULL, 'h'};
+    o[k++] = (struct option){"realtime", no_argument, NULL, OPT_REALTIME};
+    for (size_t i = 0; i < N_OWN; i++)
+        o[k++] =
+            (struct option){RUN_OPTS[i].name, RUN_OPTS[i].value != NONE ? required_argument : no_argument,
+                            NULL, OPT_OWN + (int)i};
     for (int t = 0; t < CS_N_TRANSPORTS; t++)
         for (int j = 0; CS_TRANSPORTS[t].flags[j] && f < MAX_TRANSPORT_FLAGS; j++) {
             const char *flag = CS_TRANSPORTS[t].flags[j];
@@ -122,12 +131,149 @@ static void run_options(struct option *o, const char **flag_of)
     o[k] = (struct option){NULL, 0, NULL, 0};
 }
 
+/* argv into ra; 0, or the exit status (after --help or a bad command line). */
+static int parse_run(int argc, char **argv, run_args_t *ra)
+{
+    memset(ra, 0, sizeof *ra);
+    ra->transport = "inproc";
+    struct option longopts[MAX_RUN_OPTS];
+    const char *flag_of[MAX_TRANSPORT_FLAGS];
+    run_options(longopts, flag_of);
+    cs_cli_t cli = {.prog = PROG, .longopts = longopts, .usage = usage};
+    cs_cli_begin(&cli, 2);
+    int c;
+    while ((c = cs_cli_next(&cli, argc, argv)) != CS_CLI_END) {
+        if (c == CS_CLI_EXIT)
+            return cli.status ? cli.status : -1;
+        if (c >= OPT_OWN && c < OPT_REALTIME) {
+            unsigned char *base = (unsigned char *)ra;
+            const size_t i = (size_t)(c - OPT_OWN);
+            if (RUN_OPTS[i].value != NONE)
+                memcpy(base + RUN_OPTS[i].value, &optarg, sizeof optarg);
+            else
+                memcpy(base + RUN_OPTS[i].flag, &(int){1}, sizeof(int));
+            continue;
+        }
+        /* --realtime or a transport's value flag */
+        cs_transport_args_t *t = &ra->targs;
+        if (t->n_opts >= CS_TRANSPORT_MAX_OPTS)
+            return cs_cli_bad(PROG, "too many transport options at '%s'", argv[optind - 1]);
+        t->opt_name[t->n_opts] = c == OPT_REALTIME ? "--realtime" : flag_of[c - OPT_TRANSPORT_FLAG];
+        t->opt_value[t->n_opts++] = c == OPT_REALTIME ? "1" : optarg;
+    }
+    ra->scenario = cli.operand;
+    ra->out = cli.out;
+    if (ra->expect && cs_verdict_parse(ra->expect) < 0)
+        return cs_cli_bad(
+            PROG,
+            "--expect '%s' is not a verdict (settled, not_settled, never_auto, command_rejected, "
+            "fault)",
+            ra->expect);
+    return 0;
+}
+
+/* The transport named, with only its own flags given; NULL after the message (exit 2). */
+static const cs_transport_t *chosen_transport(const run_args_t *ra)
+{
+    const cs_transport_t *tr = cs_transport_find(ra->transport);
+    if (!tr) {
+        char names[128];
+        cs_transport_names(names, sizeof names);
+        cs_cli_bad(PROG, "unknown transport '%s' (one of %s)", ra->transport, names);
+        return NULL;
+    }
+    for (int i = 0; i < ra->targs.n_opts; i++) {
+        const char *name = ra->targs.opt_name[i];
+        int ok = !strcmp(name, "--realtime") && (!strcmp(tr->name, "can") || !strcmp(tr->name, "pil"));
+        for (int j = 0; tr->flags[j]; j++)
+            ok |= !strcmp(tr->flags[j], name);
+        if (!ok) {
+            cs_cli_bad(PROG, "option '%s' does not apply to --transport %s", name, tr->name);
+            return NULL;
+        }
+    }
+    return tr;
+}
+
+/* --n, --dt, --integrator, --duration over the scenario's; 0 or 2. */
+static int apply_overrides(const run_args_t *ra, cs_scenario_t *sc)
+{
+    double v;
+    char why[200];
+    if (ra->n) {
+        /* range first: converting an out-of-range double to int is undefined */
+        if (cs_cli_number(ra->n, &v) || !(v >= 1 && v <= 1000) || v != (int)v)
+            return cs_cli_bad(PROG, "--n '%s' is not an integer in 1..1000", ra->n);
+        sc->model.cable.n = (int)v;
+    }
+    if (ra->dt) {
+        if (cs_cli_number(ra->dt, &v))
+            return cs_cli_bad(PROG, "--dt '%s' is not a time in s", ra->dt);
+        if (cs_system_dt_check(v, &sc->model.dt_s, why, sizeof why) != 0)
+            return cs_cli_bad(PROG, "--dt: %s", why);
+    }
+    if (ra->integrator) {
+        int ig = cs_integrator_from_name(ra->integrator);
+        if (ig < 0)
+            return cs_cli_bad(PROG, "--integrator '%s' is not one of extrapolated, semi-implicit, rk4",
+                              ra->integrator);
+        sc->model.integrator = ig;
+    }
+    if (ra->duration) {
+        if (cs_cli_number(ra->duration, &v) || !(v > 0 && v <= 1e6))
+            return cs_cli_bad(PROG, "--duration '%s' is not a time in s in (0, 1e6]", ra->duration);
+        if (cs_duration_check(v, why, sizeof why) != 0)
+            return cs_cli_bad(PROG, "--duration: %s", why);
+        sc->duration_s = v;
+    }
+    return 0;
+}
+
+/* The load-time checks of the goals and turns: 0 go on, 1 stop (--strict). */
+static int check_goals(const run_args_t *ra, const cs_scenario_t *sc, const cm_params_t *params)
+{
+    char err[512];
+    /* goals the controller will reject: warnings, errors under --strict */
+    if (cs_scenario_check_goals(ra->scenario, sc, params, ra->strict, stderr, err, sizeof err) < 0) {
+        fprintf(stderr, "cablesim: %s\n", err);
+        return 1;
+    }
+    /* every goal the run will command in AUTO, against the steady tow */
+    if (cs_goals_check(ra->scenario, sc, params, stderr,
+                       ra->strict ? "cablesim: error: infeasible goal: "
+                                  : "cablesim: warning: infeasible goal: ") > 0 &&
+        ra->strict) {
+        fprintf(stderr, "cablesim: nothing run (--strict)\n");
+        return 1;
+    }
+    /* a turn tighter than the vehicle's distance: a warning (the run shows what it does) */
+    cs_turns_check(ra->scenario, sc, params, stderr, "cablesim: warning: ");
+    return 0;
+}
+
+#ifndef CS_COMMIT
+#define CS_COMMIT "unknown"
+#endif
+
+/* The build's commit and the digest of the controller parameters it runs
+ * by default (a scenario's own: its summary and the link's handshake). */
+static int version(void)
+{
+    cm_params_t p;
+    cm_params_default(&p);
+    printf("cablesim %s; controller parameters (defaults) digest 0x%08x\n", CS_COMMIT,
+           (unsigned)cm_params_digest(&p));
+    return fflush(stdout) == 0 ? 0 : 1;
+}
+
 int main(int argc, char **argv)
 {
     if (argc >= 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
         usage(stdout);
         return 0;
     }
+    if (argc == 2 && !strcmp(argv[1], "--version"))
+        return version();
     if (argc < 2)
         return cs_cli_bad(PROG, "no command given (expected 'run', 'envelope', 'feasible' or 'template')");
     if (!strcmp(argv[1], "envelope"))
@@ -149,132 +295,31 @@ int main(int argc, char **argv)
         return cs_cli_bad(PROG, "unknown command '%s' (expected 'run', 'envelope', 'feasible' or 'template')",
                           argv[1]);
 
-    const char *transport_name = "inproc";
-    const char *n_arg = NULL, *duration_arg = NULL, *dt_arg = NULL, *integrator_arg = NULL;
-    int quiet = 0;
-    /* output and verdict flags */
-    int force = 0, strict = 0;
-    const char *expect = NULL;
-    cs_transport_args_t targs;
-    memset(&targs, 0, sizeof targs);
-    struct option longopts[N_RUN_OPTS + MAX_TRANSPORT_FLAGS + 1];
-    const char *flag_of[MAX_TRANSPORT_FLAGS];
-    run_options(longopts, flag_of);
-    cs_cli_t cli = {.prog = PROG, .longopts = longopts, .usage = usage};
-    cs_cli_begin(&cli, 2);
-    int c;
-    while ((c = cs_cli_next(&cli, argc, argv)) != CS_CLI_END) {
-        switch (c) {
-        case CS_CLI_EXIT:
-            return cli.status;
-        case OPT_QUIET:
-            quiet = 1;
-            break;
-        case OPT_FORCE:
-            force = 1;
-            break;
-        case OPT_STRICT:
-            strict = 1;
-            break;
-        case OPT_EXPECT:
-            expect = optarg;
-            if (cs_verdict_parse(expect) < 0)
-                return cs_cli_bad(PROG,
-                                  "--expect '%s' is not a verdict (settled, not_settled, never_auto, "
-                                  "command_rejected, fault)",
-                                  expect);
-            break;
-        case OPT_TRANSPORT:
-            transport_name = optarg;
-            break;
-        case OPT_N:
-            n_arg = optarg;
-            break;
-        case OPT_DT:
-            dt_arg = optarg;
-            break;
-        case OPT_INTEGRATOR:
-            integrator_arg = optarg;
-            break;
-        case OPT_DURATION:
-            duration_arg = optarg;
-            break;
-        case OPT_REALTIME: /* a transport option without a value (only the CAN and PIL links pace) */
-        default:           /* a transport's value flag */
-            if (targs.n_opts >= CS_TRANSPORT_MAX_OPTS)
-                return cs_cli_bad(PROG, "too many transport options at '%s'", argv[optind - 1]);
-            targs.opt_name[targs.n_opts] = c == OPT_REALTIME ? "--realtime" : flag_of[c - OPT_TRANSPORT_FLAG];
-            targs.opt_value[targs.n_opts++] = c == OPT_REALTIME ? "1" : optarg;
-            break;
-        }
-    }
-    const char *scenario_path = cli.operand, *out_dir = cli.out;
-    const cs_transport_t *tr = cs_transport_find(transport_name);
+    static run_args_t ra;
+    int rc = parse_run(argc, argv, &ra);
+    if (rc)
+        return rc < 0 ? 0 : rc;
+    const cs_transport_t *tr = chosen_transport(&ra);
     if (!tr)
-        return cs_cli_bad(PROG, "unknown transport '%s'", transport_name);
-    for (int i = 0; i < targs.n_opts; i++) {
-        int ok = !strcmp(targs.opt_name[i], "--realtime") &&
-                 (!strcmp(tr->name, "can") || !strcmp(tr->name, "pil"));
-        for (int j = 0; tr->flags[j]; j++)
-            ok |= !strcmp(tr->flags[j], targs.opt_name[i]);
-        if (!ok)
-            return cs_cli_bad(PROG, "option '%s' does not apply to --transport %s", targs.opt_name[i],
-                              tr->name);
-    }
-
+        return 2;
     static cs_scenario_t sc;
     cm_params_t params;
     char err[512];
-    if (cs_scenario_load_all(scenario_path, &sc, &params, err, sizeof err) != 0) {
+    if (cs_scenario_load_all(ra.scenario, &sc, &params, err, sizeof err) != 0) {
         fprintf(stderr, "cablesim: %s\n", err);
         return 1;
     }
-    double v;
-    if (n_arg) {
-        /* range first: converting an out-of-range double to int is undefined */
-        if (cs_cli_number(n_arg, &v) || !(v >= 1 && v <= 1000) || v != (int)v)
-            return cs_cli_bad(PROG, "--n '%s' is not an integer in 1..1000", n_arg);
-        sc.model.cable.n = (int)v;
-    }
-    if (dt_arg) {
-        char dterr[200];
-        if (cs_cli_number(dt_arg, &v))
-            return cs_cli_bad(PROG, "--dt '%s' is not a time in s", dt_arg);
-        if (cs_system_dt_check(v, &sc.model.dt_s, dterr, sizeof dterr) != 0)
-            return cs_cli_bad(PROG, "--dt: %s", dterr);
-    }
-    if (integrator_arg) {
-        int ig = cs_integrator_from_name(integrator_arg);
-        if (ig < 0)
-            return cs_cli_bad(PROG, "--integrator '%s' is not one of extrapolated, semi-implicit, rk4",
-                              integrator_arg);
-        sc.model.integrator = ig;
-    }
-    if (duration_arg) {
-        if (cs_cli_number(duration_arg, &v) || !(v > 0 && v <= 1e6))
-            return cs_cli_bad(PROG, "--duration '%s' is not a time in s in (0, 1e6]", duration_arg);
-        sc.duration_s = v;
-    }
-    /* goals the controller will reject: warnings, errors under --strict */
-    if (cs_scenario_check_goals(scenario_path, &sc, &params, strict, stderr, err, sizeof err) < 0) {
-        fprintf(stderr, "cablesim: %s\n", err);
+    if ((rc = apply_overrides(&ra, &sc)) != 0)
+        return rc;
+    if (check_goals(&ra, &sc, &params))
         return 1;
-    }
 
-    /* Every goal the run will command in AUTO, against the steady tow. */
-    if (cs_goals_check(scenario_path, &sc, &params, stderr,
-                       strict ? "cablesim: error: infeasible goal: "
-                              : "cablesim: warning: infeasible goal: ") > 0 &&
-        strict) {
-        fprintf(stderr, "cablesim: nothing run (--strict)\n");
-        return 1;
-    }
-
-    targs.params = &params;
-    targs.params_source = scenario_path;
-    targs.stop = &stop_signal;
-    targs.out_dir = out_dir;
-    cs_link_t *link = tr->open(&targs, err, sizeof err);
+    cs_transport_args_t *targs = &ra.targs;
+    targs->params = &params;
+    targs->params_source = ra.scenario;
+    targs->stop = &stop_signal;
+    targs->out_dir = ra.out;
+    cs_link_t *link = tr->open(targs, err, sizeof err);
     if (!link) {
         fprintf(stderr, "cablesim: transport %s: %s\n", tr->name, err);
         return 1;
@@ -289,8 +334,8 @@ int main(int argc, char **argv)
     /* a file-size limit is an I/O error (EFBIG) that the run reports, not a kill */
     signal(SIGXFSZ, SIG_IGN);
 
-    const cs_loop_args_t args = {scenario_path, &sc, link, out_dir, quiet, &stop_signal, force, expect};
-    int rc = cs_run_loop(&args);
+    const cs_loop_args_t args = {ra.scenario, &sc, link, ra.out, ra.quiet, &stop_signal, ra.force, ra.expect};
+    rc = cs_run_loop(&args);
     link->close(link->ctx);
     /* stopped by the user: where the partial run is (stderr: after the
      * summary on stdout, the last thing a terminal shows) */
@@ -298,6 +343,6 @@ int main(int argc, char **argv)
         fprintf(stderr,
                 "cablesim: stopped by %s: the partial results are in %s/ (timeseries.csv and shapes.csv "
                 "up to the last tick, summary.txt and summary.json say where it stopped)\n",
-                rc == 128 + SIGINT ? "SIGINT" : "SIGTERM", out_dir);
+                rc == 128 + SIGINT ? "SIGINT" : "SIGTERM", ra.out);
     return rc;
 }

@@ -689,6 +689,22 @@ static size_t key_index(const char *key)
     return i;
 }
 
+int cs_duration_check(double duration_s, char *err, size_t err_len)
+{
+    /* a run is whole control ticks: 0.05 s would silently be one 0.1 s tick */
+    const double ticks = duration_s / PERIOD_S, whole = floor(ticks + 0.5);
+    if (fabs(ticks - whole) <= 1e-9 * ticks)
+        return 0;
+    const double below = floor(ticks) * PERIOD_S, above = ceil(ticks) * PERIOD_S;
+    if (below > 0)
+        snprintf(err, err_len, "%.9g s is not a whole number of %g s control ticks (%.9g s or %.9g s are)",
+                 duration_s, PERIOD_S, below, above);
+    else
+        snprintf(err, err_len, "%.9g s is less than one %g s control tick (%.9g s is one)", duration_s,
+                 PERIOD_S, above);
+    return -1;
+}
+
 /* Cross-key rules, checked once the whole file is read. */
 static int check_whole(parse_t *p)
 {
@@ -710,6 +726,11 @@ static int check_whole(parse_t *p)
     char dterr[200];
     if (cs_system_dt_check(sc->model.dt_s, &sc->model.dt_s, dterr, sizeof dterr) != 0)
         return parse_error(p, "run", "dt_s", "%s", dterr);
+    char durerr[200];
+    if (cs_duration_check(sc->duration_s, durerr, sizeof durerr) != 0) {
+        p->line = p->seen[key_index("duration_s")];
+        return parse_error(p, "run", "duration_s", "%s", durerr);
+    }
     double snaps = sc->snapshot_interval_s / PERIOD_S;
     if (p->seen[key_index("snapshot_interval_s")])
         p->line = p->seen[key_index("snapshot_interval_s")];

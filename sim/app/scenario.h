@@ -99,6 +99,10 @@ size_t cs_op_event_format(const cs_op_event_t *ev, unsigned mask, char *buf, siz
  * skips exactly these; a test keeps the two lists equal). */
 const char *const *cs_scenario_sections(void);
 
+/* 0 if duration_s is a whole number of control ticks, else -1 with the
+ * nearest that are in err. */
+int cs_duration_check(double duration_s, char *err, size_t err_len);
+
 /* One key of the simulator's table, for documents generated from it (the
  * template scenario): its place, what it takes and its default. */
 typedef struct {

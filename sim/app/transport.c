@@ -149,6 +149,18 @@ const cs_transport_t *cs_transport_find(const char *name)
     return NULL;
 }
 
+void cs_transport_names(char *buf, size_t len)
+{
+    size_t n = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < CS_N_TRANSPORTS; i++) {
+        int w = snprintf(buf + n, len - n, "%s%s", i ? ", " : "", CS_TRANSPORTS[i].name);
+        if (w < 0 || (size_t)w >= len - n)
+            return;
+        n += (size_t)w;
+    }
+}
+
 const char *cs_transport_opt(const cs_transport_args_t *a, const char *flag)
 {
     for (int i = 0; i < a->n_opts; i++)

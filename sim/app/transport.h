@@ -38,4 +38,7 @@ extern const int CS_N_TRANSPORTS;
 
 const cs_transport_t *cs_transport_find(const char *name);
 
+/* "inproc, lcm, can, pil": the table's names, for messages. */
+void cs_transport_names(char *buf, size_t len);
+
 #endif

@@ -170,3 +170,53 @@ def test_goal_table_by_file(tmp_path):
     (env / "goal_table.ini").unlink()
     r = cablesim("feasible", scenario)
     assert r.returncode == 1 and "[controller] goal_table: " in r.stderr and "No such file" in r.stderr
+
+
+def test_minor_command_line_items(tmp_path):
+    """Issue 21 item 11: each refused with the rule, nothing silently changed."""
+    deploy = SCENARIOS / "deploy.ini"
+    r = cablesim("run", deploy, "--out", tmp_path / "a", "--duration", "0.05")
+    assert r.returncode == 2 and "less than one 0.1 s control tick" in r.stderr
+    r = cablesim("run", deploy, "--out", tmp_path / "a", "--duration", "2.25")
+    assert r.returncode == 2 and "(2.2 s or 2.3 s are)" in r.stderr
+    text = re.sub(r"(?m)^duration_s = .*$", "duration_s = 0.05", deploy.read_text())
+    (tmp_path / "d.ini").write_text(text)
+    r = cablesim("run", tmp_path / "d.ini", "--out", tmp_path / "a")
+    line = text.split("\n").index("duration_s = 0.05") + 1
+    assert r.returncode == 1 and f"d.ini:{line}: [run] duration_s: 0.05 s is less than one" in r.stderr
+    r = cablesim("run", deploy, "--out", tmp_path / "a", "--n", "20", "--n", "30")
+    assert r.returncode == 2 and "option '--n' given twice" in r.stderr
+    r = cablesim("run", deploy, "--out", "")
+    assert r.returncode == 2 and "--out needs a folder name" in r.stderr
+    r = cablesim("run", deploy, "--out", tmp_path / "a", "--transport", "lcmx")
+    assert r.returncode == 2 and "unknown transport 'lcmx' (one of inproc, lcm, can, pil)" in r.stderr
+    assert not (tmp_path / "a").exists()
+
+
+def test_version_of_both_programs():
+    from conftest import NODE
+    out = [subprocess.run([str(p), "--version"], capture_output=True, text=True, timeout=30) for p in (CABLESIM, NODE)]
+    digests = []
+    for r, name in zip(out, ("cablesim", "cablemgr-node")):
+        assert r.returncode == 0, r.stderr
+        m = re.fullmatch(rf"{name} ([0-9a-f]{{12}}(-dirty)?|unknown); controller parameters \(defaults\) digest "
+                         r"(0x[0-9a-f]{8})\n", r.stdout)
+        assert m, r.stdout
+        digests.append(m.group(3))
+    assert digests[0] == digests[1]
+    head = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], capture_output=True, text=True, cwd=SCENARIOS)
+    if head.returncode == 0:  # built from this tree: its commit (the build may be a commit behind a new one)
+        assert out[0].stdout.split()[1][:12] == out[1].stdout.split()[1][:12]
+
+
+def test_turn_inside_the_stand_off_is_warned(tmp_path):
+    """1 deg/s at 6 ft/s is a 105 m radius against a 484 m stand-off."""
+    text = (SCENARIOS / "turn90.ini").read_text().replace("[ship]\n", "[ship]\nmax_turn_rate_dps = 1\n", 1)
+    (tmp_path / "t.ini").write_text(text)
+    r = cablesim("run", tmp_path / "t.ini", "--out", tmp_path / "o", "--duration", "1", "--quiet")
+    assert r.returncode == 0
+    assert re.search(r"t.ini:\d+: a turn at 1 deg/s and 1.829 m/s has a radius of 104.8 m, inside the vehicle's "
+                     r"484.\d m stand-off", r.stderr), r.stderr
+    assert "0.216 deg/s or less" in r.stderr
+    r = cablesim("run", SCENARIOS / "turn90.ini", "--out", tmp_path / "o2", "--duration", "1", "--quiet")
+    assert "a turn at" not in r.stderr  # 0.2 deg/s: 524 m

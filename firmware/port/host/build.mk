@@ -14,4 +14,10 @@ CM_NODE_LIB_SRCS := $(addprefix firmware/port/host/,node_core.c node_lcm.c node_
 $(call static_lib,cablemgr_node,$(CM_NODE_LIB_SRCS))
 CM_NODE_LIBS := cablemgr_node cablemgr_lcmwire cablemgr_lcm cablemgr_socketcan cablemgr_hostutil cablemgr_host cablemgr
 $(call host_program,cablemgr-node,firmware/port/host/node_main.c,$(CM_NODE_LIBS),-linih $(LCM_LDLIBS))
+
+# --version: the commit it was built from (sim/app/build.mk defines CS_COMMIT and its stamp)
+$(call objs,rel,firmware/port/host/node_main.c) $(call objs,san,firmware/port/host/node_main.c): \
+  $(BUILD)/commit.stamp
+$(call objs,rel,firmware/port/host/node_main.c) $(call objs,san,firmware/port/host/node_main.c): \
+  CSTD = $(HOST_STD) -DCS_COMMIT='"$(CS_COMMIT)"'
 endif

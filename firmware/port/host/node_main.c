@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cablemgr/cm_digest.h"
 #include "cmhost/cm_config.h"
 #include "node_transport.h"
 
@@ -35,7 +36,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: cablemgr-node [--scenario FILE] [--transport lcm|can] [--lcm-url URL] [--can-if IF]\n"
-            "                     [--free-run] [--stale-ms MS]\n"
+            "                     [--free-run] [--stale-ms MS] | --version\n"
             "\n"
             "Runs the cable management controller and answers sensor samples with commands in\n"
             "lockstep (a repeated sample gets the same reply). Stops on SIGINT/SIGTERM.\n"
@@ -68,13 +69,22 @@ static int parse_ms(const char *s, long *out)
     return 0;
 }
 
+#ifndef CS_COMMIT
+#define CS_COMMIT "unknown"
+#endif
+
 int main(int argc, char **argv)
 {
     static const struct option longopts[] = {
-        {"scenario", required_argument, NULL, 's'}, {"transport", required_argument, NULL, 't'},
-        {"lcm-url", required_argument, NULL, 'u'},  {"stale-ms", required_argument, NULL, 'w'},
-        {"can-if", required_argument, NULL, 'c'},   {"free-run", no_argument, NULL, 'f'},
-        {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0},
+        {"scenario", required_argument, NULL, 's'},
+        {"transport", required_argument, NULL, 't'},
+        {"lcm-url", required_argument, NULL, 'u'},
+        {"stale-ms", required_argument, NULL, 'w'},
+        {"can-if", required_argument, NULL, 'c'},
+        {"free-run", no_argument, NULL, 'f'},
+        {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
+        {NULL, 0, NULL, 0},
     };
     const char *scenario = NULL, *transport = "lcm";
     node_opts_t opts = {0};
@@ -115,6 +125,13 @@ int main(int argc, char **argv)
         case 'h':
             usage(stdout);
             return 0;
+        case 'V': { /* the build's commit and the default parameters' digest */
+            cm_params_t dp;
+            cm_params_default(&dp);
+            printf("cablemgr-node %s; controller parameters (defaults) digest 0x%08x\n", CS_COMMIT,
+                   (unsigned)cm_params_digest(&dp));
+            return 0;
+        }
         default:
             fprintf(stderr, "cablemgr-node: unknown or incomplete option '%s' (see --help)\n",
                     argv[optind - 1]);
