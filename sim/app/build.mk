@@ -2,7 +2,7 @@
 # summary, loop) are a library so the tests link the same code. The app links
 # the firmware (in process, and its configuration): it sees its public headers.
 $(call area_includes,sim/app,$(SIM_INC) $(FW_INC) $(CMHOST_INC))
-$(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c runlog.c outdir.c summary.c summary_json.c loop.c goal_check.c feasible.c envelope.c template.c cli.c))
+$(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c runlog.c outdir.c summary.c summary_json.c loop.c goal_check.c feasible.c step_rule.c envelope.c template.c cli.c))
 
 # The program needs the firmware core and the system library; until both are
 # in the tree only the parts above are built.

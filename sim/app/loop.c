@@ -325,7 +325,16 @@ static int setup_system(run_t *r)
         return 0;
     if (*a->stop_signal)
         return 1;
-    snprintf(r->err, sizeof r->err, "%s: initial condition: %s", a->scenario_path, why);
+    /* the explicit reference blown up in the start's relaxation: name the step */
+    const double dt = r->sc->model.dt_s;
+    if (r->sc->model.integrator == CS_INTEGRATOR_RK4)
+        snprintf(
+            r->err, sizeof r->err,
+            "%s: initial condition: %.300s (the explicit RK4 reference at dt = %g s on %d rods: a smaller "
+            "step, dt %g s, or integrator extrapolated, stable at any step)",
+            a->scenario_path, why, dt, r->sc->model.cable.n, dt / 2);
+    else
+        snprintf(r->err, sizeof r->err, "%s: initial condition: %s", a->scenario_path, why);
     return -1;
 }
 

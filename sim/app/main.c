@@ -12,6 +12,7 @@
 #include "loop.h"
 #include "scenario_ctrl.h"
 #include "summary.h"
+#include "step_rule.h"
 #include "template.h"
 #include "cli.h"
 #include "feasible.h"
@@ -58,7 +59,9 @@ static void usage(FILE *f)
             "                   (overrides [run] dt_s)\n"
             "  --integrator I   extrapolated (default: stiff-stable at any n up to dt = %g s, second\n"
             "                   order), semi-implicit (its first-order step, 3x cheaper) or rk4 (the\n"
-            "                   explicit reference; needs dt <= 0.02 s) (overrides [run] integrator)\n"
+            "                   explicit reference; needs dt <= 0.02 s and dt <= 0.7 L/c, L the rods'\n"
+            "                   length and c the cable's wave speed: checked, the bound named)\n"
+            "                   (overrides [run] integrator)\n"
             "  --duration S     simulated time in s, > 0 (overrides [run] duration_s)\n"
             "  --quiet          no progress line and no summary on stdout\n"
             "  --realtime       (--transport can, pil) pace the run to the wall clock at the control\n"
@@ -311,6 +314,13 @@ int main(int argc, char **argv)
     }
     if ((rc = apply_overrides(&ra, &sc)) != 0)
         return rc;
+    /* the integrator's step rule, on the step and rods in force */
+    if (cs_step_rule_check(&sc, &params, err, sizeof err) != 0) {
+        if (ra.n || ra.dt || ra.integrator)
+            return cs_cli_bad(PROG, "%s", err);
+        fprintf(stderr, "cablesim: %s: [run] %s\n", ra.scenario, err);
+        return 1;
+    }
     if (check_goals(&ra, &sc, &params))
         return 1;
 

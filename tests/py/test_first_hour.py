@@ -220,3 +220,40 @@ def test_turn_inside_the_stand_off_is_warned(tmp_path):
     assert "0.216 deg/s or less" in r.stderr
     r = cablesim("run", SCENARIOS / "turn90.ini", "--out", tmp_path / "o2", "--duration", "1", "--quiet")
     assert "a turn at" not in r.stderr  # 0.2 deg/s: 524 m
+
+
+def test_rk4_step_rule_is_enforced_and_its_advice_runs(tmp_path):
+    """The explicit reference's step rule (sim/PARAMETERS.md): refused before
+    the run with the bound, and the step and rod count it names run past the
+    0.6 s where 20 ms on 200 rods diverged, without a failed lambda solve."""
+    import json
+    deploy = SCENARIOS / "deploy.ini"
+    r = cablesim("run", deploy, "--out", tmp_path / "x", "--n", "50", "--integrator", "rk4", "--dt", "0.05")
+    assert r.returncode == 2 and "needs dt <= 0.02 s (the drag relaxation" in r.stderr
+    r = cablesim("run", deploy, "--out", tmp_path / "x", "--n", "200", "--integrator", "rk4", "--dt", "0.02")
+    assert r.returncode == 2
+    assert "needs dt <= 0.0165 s here: rods of 2.44 m" in r.stderr and "under 311.4 N" in r.stderr
+    m = re.search(r"use dt ([\d.]+) s, n <= (\d+), or integrator extrapolated", r.stderr)
+    assert m, r.stderr
+    assert not (tmp_path / "x").exists()
+    for i, args in enumerate((("--n", "200", "--dt", m.group(1)), ("--n", m.group(2), "--dt", "0.02"))):
+        out = tmp_path / f"ok{i}"
+        r = cablesim("run", deploy, "--out", out, "--integrator", "rk4", *args, "--duration", "2", "--quiet")
+        assert r.returncode == 0, r.stderr
+        s = json.loads((out / "summary.json").read_text())
+        assert s["lambda_failures"] == 0 and s["stiff_steps"] == 0 and not s["diverged"], s
+
+
+def test_rk4_start_failure_names_the_step(tmp_path):
+    """A 0.3 m/s cross current with RK4 at 20 ms (inside the rule) blows up in
+    the start's relaxation: the error names the step and half of it, which
+    runs."""
+    cc = SCENARIOS / "crosscurrent.ini"
+    r = cablesim("run", cc, "--out", tmp_path / "a", "--integrator", "rk4", "--dt", "0.02", "--duration", "1")
+    assert r.returncode == 1
+    assert "initial condition:" in r.stderr
+    assert "(the explicit RK4 reference at dt = 0.02 s on 50 rods: a smaller step, dt 0.01 s, or integrator " \
+           "extrapolated" in r.stderr
+    r = cablesim("run", cc, "--out", tmp_path / "b", "--integrator", "rk4", "--dt", "0.01", "--duration", "1",
+                 "--quiet")
+    assert r.returncode == 0, r.stderr
