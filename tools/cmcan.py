@@ -179,7 +179,7 @@ def command_from_frames(frames):
 
 
 # ---- the parameter digest (firmware/can/README.md, "Parameter digest") -----
-# The canonical listing: 13 scalars, 5 goal-table counts, then the used
+# The canonical listing: the scalar rows of CM_PARAMS, 5 goal-table counts, then the used
 # entries of the five goal-table arrays, each a 32-bit two's-complement
 # little-endian integer; the digest is CRC-32/ISO-HDLC (zlib.crc32) over it.
 
@@ -188,22 +188,28 @@ import struct  # noqa: E402
 import zlib  # noqa: E402
 
 PARAMS_H = os.path.join(ROOT, "firmware", "include", "cablemgr", "cm_params.h")
+
+
+def _param_rows():
+    """The scalar rows of CM_PARAMS (cm_params.h) in declaration order, which
+    is the digest's: [(config key, cm_params_t field, LSBs per SI unit,
+    default in LSB)]. Read from the table itself, so a new row needs no edit
+    here."""
+    with open(PARAMS_H) as f:
+        text = f.read()
+    rows = {}
+    for m in re.finditer(r"^#define (CM_PAR_\w+)\s+(\w+),\s*\w+,\s*(-?\d+),\s*\"(\w+)\",\s*(\d+),\s*(\d+),",
+                         text, re.M):
+        rows[m[1]] = (m[4], m[2], int(m[6]) / int(m[5]), int(m[3]))
+    body = text[text.index("#define CM_PARAMS(X)"):]
+    body = body[:body.index("/* clang-format on */")]
+    order = re.findall(r"CM_PAR_ROW\(X,\s*(CM_PAR_\w+)\)", body)
+    return [rows[r] for r in order]
+
+
 # (config key, cm_params_t field, LSBs per SI unit), in canonical order
-PARAM_SCALARS = [
-    ("kt_mps_per_n", "kt_nmps_per_n", 1e9),
-    ("ki_mps_per_ns", "ki_pmps_per_ns", 1e12),
-    ("integrator_limit_mps", "int_limit_umps", 1e6),
-    ("rate_max_mps", "rate_max_umps", 1e6),
-    ("kv_per_s", "kv_uhz", 1e6),
-    ("speed_limit_mps", "speed_limit_umps", 1e6),
-    ("render_n", "render_cn", 100),
-    ("render_hysteresis_n", "render_hyst_cn", 100),
-    ("scope_min_m", "scope_min_mm", 1000),
-    ("scope_max_m", "scope_max_mm", 1000),
-    ("scope_jump_max_m", "scope_jump_max_mm", 1000),
-    ("stale_periods", "stale_periods", 1),
-    ("clear_periods", "clear_periods", 1),
-]
+PARAM_SCALARS = [(k, f, s) for k, f, s, _ in _param_rows()]
+
 # (config key in [goal_table], array field, its count field, LSBs per SI unit)
 PARAM_TABLES = [
     ("speed_mps", "speed_mmps", "n_speed", 1000),
@@ -224,6 +230,7 @@ def default_params():
     for m in re.finditer(r"\.(\w+)\s*=\s*(\{[^{}]*\}|-?\d+)", body):
         v = m[2]
         out[m[1]] = [int(x) for x in v.strip("{}").split(",") if x.strip()] if v.startswith("{") else int(v)
+    out.update({f: d for _, f, _, d in _param_rows()})
     return out
 
 
