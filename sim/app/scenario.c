@@ -18,13 +18,16 @@
 #include "cablemgr/cm_signals.h"
 #include "cmhost/cm_ini.h"
 
+#include "cablesim/sys_part.h"
+
 /* The controller's period, and the ship speed commands' bound (the ship speed
  * sensor's, cm_signals.h). */
 #define PERIOD_S (CM_PERIOD_MS / 1000.0)
 #define SHIP_SPEED_MAX_MPS CM_SIG_MAX_SI(CM_SIG_SHIP_SPEED_MMPS)
 
 /* K_DEG: given in degrees (or degrees per second), bounds in degrees, stored in radians */
-enum key_type { K_DOUBLE, K_INT, K_VEC3, K_INITIAL, K_SOLVER, K_INTEGRATOR, K_DEG };
+/* K_PART: the name of a registered part of a role (sys_part.h), the role in min */
+enum key_type { K_DOUBLE, K_INT, K_VEC3, K_INITIAL, K_SOLVER, K_INTEGRATOR, K_DEG, K_PART };
 
 typedef struct {
     const char *section;
@@ -70,52 +73,14 @@ static const key_spec_t KEYS[] = {
     {"cable", "hinge_damping_nms_per_rad", K_DOUBLE, SC(model.cable.hinge_damping_nms_per_rad), 0, 1e6,
      CLOSED, OPT},
 
-    {"ship", "speed_time_constant_s", K_DOUBLE, SC(model.ship.speed_time_constant_s), 0, 1e4, OPEN, OPT},
-    {"ship", "tow_point_m", K_VEC3, SC(model.ship.tow_point_m), -1e3, 1e3, CLOSED, OPT},
+    /* the parts' own keys ([ship], [uuv], [winch], ...: their rows in
+     * sim/src/system/part_*.c) follow this table (part_key) */
     /* symmetric inside the ship speed sensor's range (cm_signals.h) */
     {"ship", "speed_cmd_mps", K_DOUBLE, SC(ship_speed_cmd_mps), -SHIP_SPEED_MAX_MPS, SHIP_SPEED_MAX_MPS,
      CLOSED, REQ},
-    /* yaw (sim/src/system/README.md "Ship and vehicle in 3-D"); headings from
-     * +x, positive toward +y (port), not wrapped */
-    {"ship", "heading_deg", K_DEG, SC(model.ship.heading0_rad), -720, 720, CLOSED, OPT},
-    {"ship", "yaw_time_constant_s", K_DOUBLE, SC(model.ship.yaw_time_constant_s), 0, 1e3, OPEN, OPT},
-    {"ship", "max_turn_rate_dps", K_DEG, SC(model.ship.max_turn_rate_rps), 0, 30, OPEN, OPT},
-    {"ship", "heading_gain_per_s", K_DOUBLE, SC(model.ship.heading_gain_per_s), 0, 100, OPEN, OPT},
-
-    {"uuv", "mass_kg", K_DOUBLE, SC(model.uuv.mass_kg), 0, 1e6, OPEN, OPT},
-    {"uuv", "added_mass_kg", K_DOUBLE, SC(model.uuv.added_mass_kg), 0, 1e6, CLOSED, OPT},
-    {"uuv", "max_thrust_n", K_DOUBLE, SC(model.uuv.max_thrust_n), 0, 1e6, OPEN, OPT},
-    {"uuv", "max_reverse_thrust_n", K_DOUBLE, SC(model.uuv.max_reverse_thrust_n), 0, 1e6, CLOSED, OPT},
-    {"uuv", "lateral_drag_coeff_n_per_mps2", K_DOUBLE, SC(model.uuv.lateral_drag_coeff_n_per_mps2), 0, 1e6,
-     CLOSED, OPT},
-    {"uuv", "tension_feedforward", K_DOUBLE, SC(model.uuv.tension_feedforward), 0, 1, CLOSED, OPT},
-    {"uuv", "antiwindup_time_s", K_DOUBLE, SC(model.uuv.antiwindup_time_s), 0, 1e4, OPEN, OPT},
-    {"uuv", "drag_coeff_n_per_mps2", K_DOUBLE, SC(model.uuv.drag_coeff_n_per_mps2), 0, 1e6, OPEN, OPT},
-    {"uuv", "speed_kp", K_DOUBLE, SC(model.uuv.speed_kp), 0, 1e7, CLOSED, OPT},
-    {"uuv", "speed_ki", K_DOUBLE, SC(model.uuv.speed_ki), 0, 1e7, CLOSED, OPT},
-    {"uuv", "max_vertical_force_n", K_DOUBLE, SC(model.uuv.max_vertical_force_n), 0, 1e6, OPEN, OPT},
-    {"uuv", "depth_kp", K_DOUBLE, SC(model.uuv.depth_kp), 0, 1e7, CLOSED, OPT},
-    {"uuv", "depth_kd", K_DOUBLE, SC(model.uuv.depth_kd), 0, 1e7, CLOSED, OPT},
-    {"uuv", "depth_ki", K_DOUBLE, SC(model.uuv.depth_ki), 0, 1e7, CLOSED, OPT},
-    {"uuv", "vertical_drag_coeff_n_per_mps2", K_DOUBLE, SC(model.uuv.vertical_drag_coeff_n_per_mps2), 0, 1e6,
-     CLOSED, OPT},
     /* the depth sensor's range (cm_signals.h) */
     {"uuv", "depth_cmd_m", K_DOUBLE, SC(vehicle_depth_cmd_m), CM_SIG_MIN_SI(CM_SIG_VEHICLE_DEPTH_CM),
      CM_SIG_MAX_SI(CM_SIG_VEHICLE_DEPTH_CM), CLOSED, REQ},
-    {"uuv", "max_sway_force_n", K_DOUBLE, SC(model.uuv.max_sway_force_n), 0, 1e6, OPEN, OPT},
-    {"uuv", "sway_kp", K_DOUBLE, SC(model.uuv.sway_kp), 0, 1e7, CLOSED, OPT},
-    {"uuv", "sway_kd", K_DOUBLE, SC(model.uuv.sway_kd), 0, 1e7, CLOSED, OPT},
-    {"uuv", "sway_ki", K_DOUBLE, SC(model.uuv.sway_ki), 0, 1e7, CLOSED, OPT},
-    {"uuv", "heading_gain_per_s", K_DOUBLE, SC(model.uuv.heading_gain_per_s), 0, 100, OPEN, OPT},
-    {"uuv", "max_turn_rate_dps", K_DEG, SC(model.uuv.max_turn_rate_rps), 0, 90, OPEN, OPT},
-    {"uuv", "max_crab_deg", K_DEG, SC(model.uuv.max_crab_rad), 0, 89, CLOSED, OPT},
-    {"uuv", "los_lookahead_m", K_DOUBLE, SC(model.uuv.los_lookahead_m), 0, 1e5, OPEN, OPT},
-
-    {"winch", "max_rate_mps", K_DOUBLE, SC(model.winch.max_rate_mps), 0,
-     CM_SIG_MAX_SI(CM_SIG_PAYOUT_RATE_CMD_UMPS), OPEN, OPT},
-    {"winch", "max_accel_mps2", K_DOUBLE, SC(model.winch.max_accel_mps2), 0, 100, OPEN, OPT},
-    {"winch", "time_constant_s", K_DOUBLE, SC(model.winch.time_constant_s), 0, 100, CLOSED, OPT},
-
     {"winch", "min_scope_m", K_DOUBLE, SC(model.min_scope_m), 0, CM_SIG_MAX_SI(CM_SIG_SCOPE_MM), CLOSED, OPT},
 
     {"constraint", "k1", K_DOUBLE, SC(model.constraint.k1), 0, 1e6, CLOSED, OPT},
@@ -137,8 +102,11 @@ static const key_spec_t KEYS[] = {
     {"waves", "ramp_s", K_DOUBLE, SC(model.waves.ramp_s), 0, 1e4, CLOSED, OPT},
 };
 #define N_KEYS (sizeof KEYS / sizeof KEYS[0])
+#define MAX_PART_KEYS 256 /* the parts' rows together (part_key refuses more) */
 
-/* Sections handled here beyond the table: repeated keys. */
+/* Sections handled here beyond the table: repeated keys. The parts' rows
+ * (sys_part.h) are in [ship], [uuv] and [winch], their roles' sections (the
+ * controller's loader skips exactly these: cm_config_scenario_sections). */
 #define OWN_SECTION_NAMES "run", "cable", "ship", "uuv", "winch", "current", "constraint", "commands", "waves"
 static const char *const OWN_SECTIONS[] = {OWN_SECTION_NAMES};
 const char *const *cs_scenario_sections(void)
@@ -157,8 +125,9 @@ typedef struct {
     cs_scenario_t *sc;
     cs_foreign_key_fn foreign;
     void *foreign_ctx;
-    int line;         /* of the item being read; then of the key a whole-file rule names */
-    int seen[N_KEYS]; /* line where each key was given, 0 = not given */
+    int line; /* of the item being read; then of the key a whole-file rule names */
+    int seen[N_KEYS +
+             MAX_PART_KEYS]; /* line where each key was given (the parts' after the table's), 0 = not */
     int section_line[sizeof OWN_SECTIONS / sizeof OWN_SECTIONS[0]]; /* last line seen in each section */
     int failed;
     char msg[512]; /* the first error, without FILE:LINE: */
@@ -233,7 +202,7 @@ static const named_t INTEGRATOR_NAMES[] = {{"semi-implicit", CS_INTEGRATOR_SEMI_
                                            {"extrapolated", CS_INTEGRATOR_EXTRAPOLATED},
                                            {"rk4", CS_INTEGRATOR_RK4},
                                            {NULL, 0}};
-static const named_t *const NAMES_OF_TYPE[] = {
+static const named_t *const NAMES_OF_TYPE[K_PART + 1] = {
     [K_INITIAL] = INITIAL_NAMES, [K_SOLVER] = SOLVER_NAMES, [K_INTEGRATOR] = INTEGRATOR_NAMES};
 
 static int set_named(parse_t *p, const key_spec_t *k, unsigned char *base, const named_t *names,
@@ -299,6 +268,15 @@ static int set_key(parse_t *p, const key_spec_t *k, const char *value)
     case K_SOLVER:
     case K_INTEGRATOR:
         return set_named(p, k, base, NAMES_OF_TYPE[k->type], value);
+    case K_PART: {
+        /* the registered parts of the role, by name */
+        named_t names[16];
+        int n = 0;
+        for (const cs_part_t *pt; n < 15 && (pt = cs_part_of_role((int)k->min, n)) != NULL; n++)
+            names[n] = (named_t){pt->name, n};
+        names[n] = (named_t){NULL, 0};
+        return set_named(p, k, base, names, value);
+    }
     }
     return -1;
 }
@@ -574,18 +552,76 @@ static int foreign_item(parse_t *p, const cm_ini_item_t *it)
     return parse_error(p, it->section, it->key, "%s", reason);
 }
 
-/* A key of the simulator's tables. */
+/* A part's row (sys_part.h) as a row of this table: its value in
+ * cs_scenario_t's model; a winch's rate limit within the payout rate
+ * command's range (the controller's signal, which the system library does
+ * not see). */
+static key_spec_t part_spec(const cs_key_row_t *r, int role)
+{
+    static const enum key_type TYPE[] = {[CS_KEY_DOUBLE] = K_DOUBLE,
+                                         [CS_KEY_INT] = K_INT,
+                                         [CS_KEY_VEC3] = K_VEC3,
+                                         [CS_KEY_DEG] = K_DEG,
+                                         [CS_KEY_PART] = K_PART};
+    /* K_PART: the role in min (a name has no range) */
+    key_spec_t k = {r->section,
+                    r->key,
+                    TYPE[r->kind],
+                    SC(model) + r->offset,
+                    r->kind == CS_KEY_PART ? r->role : r->min,
+                    r->max,
+                    r->min_open,
+                    OPT};
+    const double rate_max = CM_SIG_MAX_SI(CM_SIG_PAYOUT_RATE_CMD_UMPS);
+    if (role == CS_PART_WINCH && !strcmp(r->key, "max_rate_mps") && k.max > rate_max)
+        k.max = rate_max;
+    return k;
+}
+
+/* The parts' rows in one numbering after the table's: the registry's
+ * [section] model rows, then each part's own; 0 past the last. */
+static int part_key(size_t j, key_spec_t *k)
+{
+    const cs_key_row_t *rows;
+    const size_t n_model = cs_parts_model_rows(&rows);
+    if (j < n_model) {
+        *k = part_spec(&rows[j], -1);
+        return 1;
+    }
+    j -= n_model;
+    for (size_t i = 0; i < cs_parts_count(); i++) {
+        const cs_part_t *pt = cs_parts_at(i);
+        if (j < pt->n_keys) {
+            *k = part_spec(&pt->keys[j], pt->role);
+            return 1;
+        }
+        j -= pt->n_keys;
+    }
+    return 0;
+}
+
+/* A key of the simulator's tables (its own, then the parts'). */
 static int own_key(parse_t *p, const char *section, const char *key, const char *value)
 {
     size_t i = 0;
+    key_spec_t k;
     while (i < N_KEYS && (strcmp(KEYS[i].section, section) || strcmp(KEYS[i].key, key)))
         i++;
-    if (i == N_KEYS)
-        return parse_error(p, section, key, "unknown key");
+    if (i < N_KEYS)
+        k = KEYS[i];
+    else
+        for (size_t j = 0;; j++) {
+            if (!part_key(j, &k) || j >= MAX_PART_KEYS)
+                return parse_error(p, section, key, "unknown key");
+            if (!strcmp(k.section, section) && !strcmp(k.key, key)) {
+                i = N_KEYS + j;
+                break;
+            }
+        }
     if (p->seen[i])
         return parse_error(p, section, key, "given twice (first at line %d)", p->seen[i]);
     p->seen[i] = p->line;
-    return set_key(p, &KEYS[i], value);
+    return set_key(p, &k, value);
 }
 
 /* One item from the line reader (cm_ini_fn): 0 taken, -1 with the error. */

@@ -140,11 +140,18 @@ static inline double cs_system_dt_advice(double dt_max_s)
     return best;
 }
 
-typedef struct {
+#include "cablesim/sys_part_list.h"
+
+typedef struct cs_system_model {
     cs_cable_model_t cable;
-    cs_ship_model_t ship;
-    cs_uuv_model_t uuv;
-    cs_winch_model_t winch;
+    /* each registered part's parameters (sys_part_list.h): ship, uuv, winch, ... */
+#define CS_PART_MEMBER(name, role, type, section) type name;
+    CS_PARTS(CS_PART_MEMBER)
+#undef CS_PART_MEMBER
+    /* which registered part plays each role (enum cs_part_role): its index
+     * among that role's parts, in the list's order; 0, the first, by default
+     * ([ship|uuv|winch] model) */
+    int part_model[CS_PART_ROLES];
     cs_current_model_t current;
     cs_constraint_model_t constraint;
     double dt_s;        /* fixed integration step, CS_DT_MIN_S..CS_DT_MAX_S */

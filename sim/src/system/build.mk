@@ -1,6 +1,11 @@
 # Ship + winch + UUV + the tip constraint and the system integrator.
 $(call area_includes,sim/src/system,$(SIM_INC))
-SIM_SYS_SRCS := $(addprefix sim/src/system/,ship.c vehicles.c formation.c lambda_solve.c steady_shape.c defaults.c system.c init.c waves.c)
+# The parts (sys_part.h) are every part_*.c: adding one is its source, its
+# header and its line in sim/include/cablesim/sys_part_list.h, which fails
+# to link without the source.
+SIM_SYS_SRCS := $(addprefix sim/src/system/,ship.c vehicles.c guidance.c parts.c lambda_solve.c steady_shape.c \
+                  defaults.c system_model.c system.c system_step.c init.c waves.c) \
+                $(sort $(wildcard sim/src/system/part_*.c))
 $(call static_lib,cablesim_sys,$(SIM_SYS_SRCS))
 
 # The system step's benchmark (needs the cable library).

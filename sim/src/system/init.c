@@ -14,11 +14,12 @@
 #define M_PI 3.14159265358979323846
 #endif
 
+/* The tow point in calm water at the current state. */
 static void tow_pos(const cs_system_t *s, double p[3])
 {
-    p[0] = s->x[IX_SHIP_X] + s->m.ship.tow_point_m[0];
-    p[1] = s->m.ship.tow_point_m[1];
-    p[2] = s->m.ship.tow_point_m[2];
+    cs_part_io_t io;
+    cs__system_load(s, &io);
+    memcpy(p, io.tow_pos_m, sizeof io.tow_pos_m);
 }
 
 /* A new initial state starts the statistics and the integrator afresh. */
@@ -51,15 +52,18 @@ static void turn_xy(double v[2], double ca, double sa)
     v[1] = sa * x + ca * y;
 }
 
-/* The vehicle heads for its reference (the crab in a current) from the
- * start. */
-static void head_vehicle(cs_system_t *s)
+/* The vehicle part's trim on a fresh guidance: it heads for its reference
+ * (the crab in a current) from the start; with lambda every channel in
+ * equilibrium carrying it. */
+static int trim_vehicle(cs_system_t *s, double ship_speed_mps, const double *lambda, char *err,
+                        size_t err_len)
 {
     cs_uuv_state_t u;
     cs_uuv_ref_t r;
-    cs__formation_reset(s);
-    cs__system_uuv_at(s, s->x, s->t, &u, &r);
-    s->x[IX_UPSI(s->n)] = cs_uuv_heading_ref(&s->m.uuv, &r);
+    cs__system_guidance_reset(s);
+    cs__system_uuv_at(s, s->t, &u, &r);
+    const cs_part_trim_t t = {.ship_speed_mps = ship_speed_mps, .lambda_n = lambda, .uuv_ref = &r};
+    return cs__system_trim(s, CS_PART_VEHICLE, &t, err, err_len);
 }
 
 static int turn_onto_heading0(cs_system_t *s)
@@ -77,20 +81,21 @@ static int turn_onto_heading0(cs_system_t *s)
         /* the hinge angles are inertial (cable.h): the turned shape, at rest
          * relative to the ship as the start is */
         cs_cable_set_shape(&s->m.cable, cs_system_cable_state(s), rod);
-        double ship[2] = {s->x[IX_SHIP_X], s->x[IX_SHIP_Y(n)]};
-        turn_xy(ship, ca, sa);
-        s->x[IX_SHIP_X] = ship[0];
-        s->x[IX_SHIP_Y(n)] = ship[1];
-        s->x[IX_SHIP_PSI(n)] += psi;
-        s->x[IX_UPSI(n)] += psi;
-        turn_xy(s->x + IX_UPOS(n), ca, sa);
-        turn_xy(s->x + IX_UVEL(n), ca, sa);
-        turn_xy(s->x + IX_EINT(n), ca, sa);
+        cs_part_io_t io;
+        cs__system_load(s, &io);
+        turn_xy(io.ship.pos_m, ca, sa);
+        io.ship.heading_rad += psi;
+        io.uuv.heading_rad += psi;
+        turn_xy(io.uuv.pos_m, ca, sa);
+        turn_xy(io.uuv.vel_mps, ca, sa);
+        cs__system_store(s, CS_PART_SHIP, &io);
+        cs__system_store(s, CS_PART_VEHICLE, &io);
+        turn_xy(cs__system_eint(s), ca, sa);
         turn_xy(s->tip_offset, ca, sa);
         turn_xy(s->lambda_warm, ca, sa);
         turn_xy(s->lambda_static, ca, sa);
     }
-    cs__formation_reset(s);
+    cs__system_guidance_reset(s);
     s->cmd.ship_heading_cmd_rad = psi;
     s->have_k1 = 0;
     return cs__system_eval_here(s);
@@ -101,10 +106,12 @@ static int init_shape_core(cs_system_t *s, double scope_m, double ship_speed_mps
     const int n = s->n;
     if (!(scope_m > 0.0) || !isfinite(scope_m) || !isfinite(ship_speed_mps))
         return -1;
-    memset(s->x, 0, (size_t)s->nx * sizeof(double));
+    cs__system_clear_state(s);
     s->t = 0.0;
-    s->x[IX_SHIP_V] = ship_speed_mps;
-    s->x[IX_SCOPE] = scope_m;
+    const cs_part_trim_t start = {.ship_speed_mps = ship_speed_mps, .scope_m = scope_m};
+    if (cs__system_trim(s, CS_PART_SHIP, &start, NULL, 0) != 0 ||
+        cs__system_trim(s, CS_PART_WINCH, &start, NULL, 0) != 0)
+        return -1;
     s->tip_mode = s->m.constraint.tip_mode;
     cs_cable_set_shape(&s->m.cable, cs_system_cable_state(s), rod_dir);
 
@@ -113,14 +120,9 @@ static int init_shape_core(cs_system_t *s, double scope_m, double ship_speed_mps
     env.tow_vel_mps[0] = ship_speed_mps;
     cs_cable_kinematics(&s->m.cable, cs_system_cable_state(s), &env, s->node_pos, s->node_vel);
     const double *P = s->node_pos + 3 * n;
-    memcpy(s->x + IX_UPOS(n), P, 3 * sizeof(double));
-    memcpy(s->x + IX_UVEL(n), s->node_vel + 3 * n, 3 * sizeof(double));
+    cs__system_vehicle_on_tip(s);
     for (int i = 0; i < 3; i++)
         s->tip_offset[i] = P[i] - env.tow_pos_m[i];
-    /* Thrust balancing hull drag at the ship's speed, the cable not yet felt. */
-    const cs_uuv_model_t *u = &s->m.uuv;
-    if (u->speed_ki > 0.0)
-        s->x[IX_SINT(n)] = u->drag_coeff_n_per_mps2 * ship_speed_mps * fabs(ship_speed_mps) / u->speed_ki;
     s->cmd = (cs_system_cmd_t){.ship_speed_cmd_mps = ship_speed_mps,
                                .payout_rate_cmd_mps = 0.0,
                                .vehicle_speed_cmd_mps = ship_speed_mps,
@@ -131,7 +133,9 @@ static int init_shape_core(cs_system_t *s, double scope_m, double ship_speed_mps
     memset(s->lambda_warm, 0, sizeof s->lambda_warm);
     s->iters_step = 0;
     restart_counters(s);
-    head_vehicle(s);
+    /* the vehicle trimmed for the ship's speed, the cable not yet felt */
+    if (trim_vehicle(s, ship_speed_mps, NULL, NULL, 0) != 0)
+        return -1;
     return cs__system_eval_here(s);
 }
 
@@ -151,61 +155,20 @@ int cs_system_init_straight(cs_system_t *s, double scope_m, double ship_speed_mp
     return cs_system_init_shape(s, scope_m, ship_speed_mps, s->rod_dir);
 }
 
-/* Sets the vehicle's integrators so that, at the current lambda and with the
- * vehicle riding on the tip, every channel is in equilibrium. */
-static int trim_vehicle(cs_system_t *s, const double lambda[3], char *err, size_t err_len)
-{
-    const int n = s->n;
-    const cs_uuv_model_t *u = &s->m.uuv;
-    cs_uuv_state_t us;
-    cs_uuv_ref_t r;
-    double f[3];
-    head_vehicle(s);
-    cs__system_uuv_at(s, s->x, s->t, &us, &r);
-    /* The speed loop's measure is the ground speed along the track, V at
-     * rest in the ship's frame, crabbed or not: the command stays V. */
-    switch (cs_uuv_trim(u, &us, &r, lambda, f)) {
-    case 1:
-        set_err(err, err_len, "the steady state needs %.1f N of thrust; the vehicle has %.1f..%.1f N", f[0],
-                -u->max_reverse_thrust_n, u->max_thrust_n);
-        return -1;
-    case 2:
-        set_err(err, err_len, "the steady state needs %.1f N of vertical force; the vehicle has %.1f N", f[2],
-                u->max_vertical_force_n);
-        return -1;
-    case 3:
-        set_err(err, err_len,
-                "the steady state needs %.1f N of sway force to hold the track; the vehicle has %.1f N", f[1],
-                u->max_sway_force_n);
-        return -1;
-    case 4:
-        set_err(err, err_len, "a steady state needs integral action (uuv.speed_ki, uuv.depth_ki > 0)");
-        return -1;
-    case 5:
-        set_err(err, err_len,
-                "holding the track takes a steady %.1f N of sway force: it needs uuv.sway_ki > 0", f[1]);
-        return -1;
-    default:
-        break;
-    }
-    s->x[IX_SINT(n)] = us.speed_int_m;
-    s->x[IX_DINT(n)] = us.depth_int_ms;
-    s->x[IX_YINT(n)] = us.sway_int_ms;
-    return 0;
-}
-
 static double rel_kinetic(const cs_system_t *s)
 {
     /* Sum of squared node speeds relative to the tow point (and the holder's,
      * when moored): a kinetic-energy proxy, enough to find its peaks. */
-    const double psi = s->x[IX_SHIP_PSI(s->n)];
-    double k = 0.0, vt = s->x[IX_SHIP_V] * cos(psi), vy = s->x[IX_SHIP_V] * sin(psi);
+    cs_part_io_t io;
+    cs__system_load(s, &io);
+    const double psi = io.ship.heading_rad, V = io.ship.speed_mps;
+    double k = 0.0, vt = V * cos(psi), vy = V * sin(psi);
     for (int i = 1; i <= s->n; i++) {
         const double *v = s->node_vel + 3 * i;
         k += (v[0] - vt) * (v[0] - vt) + (v[1] - vy) * (v[1] - vy) + v[2] * v[2];
     }
     if (s->tip_mode == CS_TIP_MOORED_) {
-        const double *v = s->x + IX_UVEL(s->n);
+        const double *v = io.uuv.vel_mps;
         k += (v[0] - vt) * (v[0] - vt) + (v[1] - vy) * (v[1] - vy) + v[2] * v[2];
     }
     return k;
@@ -239,8 +202,10 @@ static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int
         if (!keep_offset) {
             double tp[3];
             tow_pos(s, tp);
+            cs_part_io_t io;
+            cs__system_load(s, &io);
             for (int i = 0; i < 3; i++)
-                s->tip_offset[i] = s->x[IX_UPOS(n) + i] - tp[i];
+                s->tip_offset[i] = io.uuv.pos_m[i] - tp[i];
         }
         s->tip_mode = CS_TIP_MOORED_;
         s->have_k1 = 0;
@@ -260,12 +225,15 @@ static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int
         steps++;
         double k = rel_kinetic(s);
         if (k < kprev) {
-            memset(s->x + IX_QD(n), 0, 2 * (size_t)n * sizeof(double));
+            cs__system_cable_stop(s);
             if (s->tip_mode == CS_TIP_MOORED_) {
-                const double psi = s->x[IX_SHIP_PSI(n)];
-                s->x[IX_UVEL(n)] = s->x[IX_SHIP_V] * cos(psi);
-                s->x[IX_UVEL(n) + 1] = s->x[IX_SHIP_V] * sin(psi);
-                s->x[IX_UVEL(n) + 2] = 0.0;
+                cs_part_io_t io;
+                cs__system_load(s, &io);
+                const double psi = io.ship.heading_rad;
+                io.uuv.vel_mps[0] = io.ship.speed_mps * cos(psi);
+                io.uuv.vel_mps[1] = io.ship.speed_mps * sin(psi);
+                io.uuv.vel_mps[2] = 0.0;
+                cs__system_store(s, CS_PART_VEHICLE, &io);
             }
             s->have_k1 = 0;
             if (cs__system_eval_here(s) != 0) {
@@ -289,7 +257,7 @@ static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int
     memcpy(s->lambda_static, s->lambda, sizeof s->lambda_static);
     if (was_vehicle) {
         s->tip_mode = CS_TIP_VEHICLE;
-        memset(s->x + IX_EINT(n), 0, 3 * sizeof(double));
+        memset(cs__system_eint(s), 0, 3 * sizeof(double));
         s->have_k1 = 0;
         if (rc == 0 && cs__system_eval_here(s) != 0) {
             set_err(err, err_len, "%s", s->fail_msg);
@@ -298,7 +266,7 @@ static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int
         /* A relaxation the caller asked for leaves the vehicle trimmed; inside
          * init_steady the trim waits for the final stand-off. */
         if (rc == 0 && !keep_offset)
-            rc = trim_vehicle(s, s->lambda_static, err, err_len);
+            rc = trim_vehicle(s, 0.0, s->lambda_static, err, err_len);
         s->have_k1 = 0;
         if (rc == 0 && cs__system_eval_here(s) != 0) {
             set_err(err, err_len, "%s", s->fail_msg);
@@ -405,7 +373,7 @@ static int continuum_shape(cs_system_t *s, double scope_m, double ship_speed_mps
  * already carries the tip force: the start is then at rest. */
 static void moor_for(cs_system_t *s, const double lambda[3])
 {
-    const double mass = s->m.uuv.mass_kg + s->m.uuv.added_mass_kg, w0 = CS_MOOR_OMEGA_RADPS;
+    const double mass = s->part[CS_PART_VEHICLE]->inertia_kg(&s->m), w0 = CS_MOOR_OMEGA_RADPS;
     for (int i = 0; i < 3; i++)
         s->tip_offset[i] += lambda[i] / (mass * w0 * w0);
 }
@@ -413,7 +381,6 @@ static void moor_for(cs_system_t *s, const double lambda[3])
 static int continuum_core(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
                           double tension_n, char *err, size_t err_len)
 {
-    const int n = s->n;
     double lambda[3];
     if (continuum_shape(s, scope_m, ship_speed_mps, depth_m, tension_n, lambda, err, err_len) != 0)
         return -1;
@@ -421,9 +388,11 @@ static int continuum_core(cs_system_t *s, double scope_m, double ship_speed_mps,
         set_err(err, err_len, "init_continuum: %s", s->fail_msg);
         return -1;
     }
-    s->cmd.vehicle_depth_cmd_m = -s->x[IX_UPOS(n) + 2];
+    cs_part_io_t io;
+    cs__system_load(s, &io);
+    s->cmd.vehicle_depth_cmd_m = -io.uuv.pos_m[2];
     memcpy(s->lambda_warm, lambda, sizeof s->lambda_warm);
-    if (s->tip_mode == CS_TIP_VEHICLE && trim_vehicle(s, lambda, err, err_len) != 0)
+    if (s->tip_mode == CS_TIP_VEHICLE && trim_vehicle(s, ship_speed_mps, lambda, err, err_len) != 0)
         return -1;
     restart_counters(s);
     if (cs__system_eval_here(s) != 0) {
@@ -457,7 +426,8 @@ static int steady_core(cs_system_t *s, double scope_m, double ship_speed_mps, do
      * has the whole current, below) or the cable does not pull it sideways
      * (lambda_y = 0; the start has no cross-track current). The first step
      * probes the stand-off: more stand-off, more tension. */
-    const int lateral = mode == CS_TIP_VEHICLE, on_track = lateral && cs_uuv_holds_track(&m->uuv);
+    const int lateral = mode == CS_TIP_VEHICLE,
+              on_track = lateral && s->part[CS_PART_VEHICLE]->holds_track(m);
     /* Coarse rods: a rod whose drag across it (at full incidence) is more
      * than half the tension cannot follow the continuum's curve. */
     const cs_cable_model_t *cm = &m->cable;
@@ -481,9 +451,10 @@ static int steady_core(cs_system_t *s, double scope_m, double ship_speed_mps, do
             rc = -1;
             break;
         }
+        cs_part_io_t io;
+        cs__system_load(s, &io);
         double T = norm3(s->lambda_static),
-               F[2] = {T - tension_n,
-                       on_track ? s->x[IX_UPOS(n) + 1] : (lateral ? s->lambda_static[1] : 0.0)};
+               F[2] = {T - tension_n, on_track ? io.uuv.pos_m[1] : (lateral ? s->lambda_static[1] : 0.0)};
         double x[2] = {s->tip_offset[0], s->tip_offset[1]};
         if (fabs(F[0]) <= 1e-3 * tension_n && fabs(F[1]) <= lat_tol)
             break;
@@ -544,9 +515,13 @@ static int steady_core(cs_system_t *s, double scope_m, double ship_speed_mps, do
         return -1;
 
     /* Ship back to the origin, clock to zero, vehicle on the tip and trimmed. */
-    double shift = s->x[IX_SHIP_X];
-    s->x[IX_SHIP_X] = 0.0;
-    s->x[IX_UPOS(n)] -= shift;
+    cs_part_io_t io;
+    cs__system_load(s, &io);
+    double shift = io.ship.pos_m[0];
+    io.ship.pos_m[0] = 0.0;
+    io.uuv.pos_m[0] -= shift;
+    cs__system_store(s, CS_PART_SHIP, &io);
+    cs__system_store(s, CS_PART_VEHICLE, &io);
     s->t = 0.0;
     s->tip_mode = mode;
     s->have_k1 = 0;
@@ -554,11 +529,10 @@ static int steady_core(cs_system_t *s, double scope_m, double ship_speed_mps, do
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
         return -1;
     }
-    memcpy(s->x + IX_UPOS(n), s->node_pos + 3 * n, 3 * sizeof(double));
-    memcpy(s->x + IX_UVEL(n), s->node_vel + 3 * n, 3 * sizeof(double));
-    memset(s->x + IX_EINT(n), 0, 3 * sizeof(double));
-    s->cmd.vehicle_depth_cmd_m = -s->x[IX_UPOS(n) + 2];
-    if (mode == CS_TIP_VEHICLE && trim_vehicle(s, s->lambda_static, err, err_len) != 0)
+    cs__system_vehicle_on_tip(s);
+    memset(cs__system_eint(s), 0, 3 * sizeof(double));
+    s->cmd.vehicle_depth_cmd_m = -s->node_pos[3 * n + 2];
+    if (mode == CS_TIP_VEHICLE && trim_vehicle(s, ship_speed_mps, s->lambda_static, err, err_len) != 0)
         return -1;
     restart_counters(s);
     if (cs__system_eval_here(s) != 0) {
@@ -577,7 +551,7 @@ static int steady_core(cs_system_t *s, double scope_m, double ship_speed_mps, do
  * alone; the cross-track part acts from t = 0 (sim/src/system/README.md). */
 static void along_track_only(const cs_system_t *s, cs_current_model_t *c)
 {
-    if (s->m.constraint.tip_mode == CS_TIP_VEHICLE && cs_uuv_holds_track(&s->m.uuv))
+    if (s->m.constraint.tip_mode == CS_TIP_VEHICLE && cs_part_of(&s->m, CS_PART_VEHICLE)->holds_track(&s->m))
         return;
     for (int i = 0; i < c->n_points; i++)
         c->vel_mps[i][1] = 0.0;

@@ -459,18 +459,8 @@ static int hold_track(tow_t *p, double S, double T0, double below, int N, double
     return -1;
 }
 
-int cs_uuv_holds_track(const cs_uuv_model_t *u)
-{
-    return u->max_sway_force_n > 0.0 && (u->sway_kp > 0.0 || u->sway_ki > 0.0);
-}
-
-static void say(cs_steady_result_t *r, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(r->reason, sizeof r->reason, fmt, ap);
-    va_end(ap);
-}
+/* the reason a steady state does not exist, in the result (sys_err.h) */
+#define say(r, ...) set_err((r)->reason, sizeof(r)->reason, __VA_ARGS__)
 
 int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_steady_result_t *r)
 {
@@ -483,7 +473,10 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
             S, T0, V, depth);
         return -1;
     }
-    const double below = depth + m->ship.tow_point_m[2];
+    const cs_part_t *ship = cs_part_of(m, CS_PART_SHIP), *vehicle = cs_part_of(m, CS_PART_VEHICLE);
+    double tow_point[3];
+    ship->tow_point(m, tow_point);
+    const double below = depth + tow_point[2];
     if (below >= S) {
         say(r, "a scope of %.1f m cannot reach the vehicle %.1f m below the tow point", S, below);
         return 0;
@@ -495,11 +488,10 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
         return -1;
     }
     p.guess = rq->rod_guess;
-    const cs_uuv_model_t *u = &m->uuv;
-    const int track = cs_uuv_holds_track(u);
+    const int track = vehicle->holds_track(m);
     /* on the track: the vehicle at its offset from the ship's track, the tow
      * point at tow_y from it */
-    const double tow_y = m->ship.tow_point_m[1] - rq->lateral_offset_m;
+    const double tow_y = tow_point[1] - rq->lateral_offset_m;
     double psi = rq->tip_angle_guess_deg * M_PI / 180.0, reach = 0.0, miss = 0.0;
     shot_t sh;
     int found = at_phi(&p, track ? rq->lateral_angle_guess_deg * M_PI / 180.0 : 0.0, S, T0, below, N, tow_y,
@@ -528,7 +520,6 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
     }
     r->tip_angle_deg = psi * 180.0 / M_PI;
     r->lateral_angle_deg = p.phi * 180.0 / M_PI;
-    r->holds_track = track;
     for (int i = 0; i < 3; i++)
         r->vehicle_rel_m[i] = -sh.tow_rel[i];
     r->standoff_m = r->vehicle_rel_m[0];
@@ -545,69 +536,16 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
         d[i] = sh.tow_force[i] / r->tow_tension_n; /* from the tow point into the water */
     r->ship_angle_deg = atan2(-d[2], d[0]) * 180.0 / M_PI;
     r->ship_depression_deg = asin(fmax(-1.0, fmin(1.0, -d[2]))) * 180.0 / M_PI;
-    /* The vehicle at rest in the ship's frame. On its track: as the
-     * time-domain vehicle in steady state (cs_uuv_trim), heading on the track
-     * plus its crab into the current at the vehicle, thrust and sway force
-     * against the hull's drag through the water and the cable's pull, the
-     * depth channel carrying the cable's vertical pull. Without lateral
-     * control: thrust against hull drag at the ship's speed plus the cable's
-     * pull. */
-    const double FT = 0.3048;
-    double water[3] = {0.0, 0.0, 0.0};
+    /* The vehicle at rest in the ship's frame, in the water at its depth:
+     * what that takes, and whether it has it (its part's steady). */
+    cs_part_steady_t in = {
+        .ship_speed_mps = V, .depth_m = depth, .lateral_offset_m = rq->lateral_offset_m, .tension_n = T0};
     if (p.current) {
         double pos[3] = {0.0, 0.0, -depth};
-        cs__system_current_at((void *)p.current, pos, 0.0, water);
+        cs__system_current_at((void *)p.current, pos, 0.0, in.water_mps);
     }
-    if (track) {
-        cs_uuv_state_t us = {.pos_m = {0.0, rq->lateral_offset_m, -depth}, .vel_mps = {V, 0.0, 0.0}};
-        cs_uuv_ref_t ur = {.speed_cmd_mps = V, .depth_cmd_m = depth, .track_heading_rad = 0.0};
-        memcpy(ur.current_mps, water, sizeof water);
-        /* the speed loop's measure, the ground speed along the track, is V
-         * (the ship's pace) crabbed or not: the command V, its crab */
-        us.heading_rad = cs_uuv_heading_ref(u, &ur);
-        double f[3];
-        (void)cs_uuv_trim(u, &us, &ur, r->lambda_n, f);
-        r->thrust_n = f[0];
-        r->sway_force_n = f[1];
-        r->vertical_force_n = f[2];
-        r->heading_deg = us.heading_rad * 180.0 / M_PI;
-    } else {
-        r->thrust_n = u->drag_coeff_n_per_mps2 * V * fabs(V) + r->lambda_n[0];
-        r->vertical_force_n = r->lambda_n[2];
-    }
-    if (r->thrust_n > u->max_thrust_n) {
-        say(r, "holding %.1f N at %.3f m/s (%.2f ft/s) needs %.1f N of thrust; the vehicle has %.1f N", T0, V,
-            V / FT, r->thrust_n, u->max_thrust_n);
+    if (vehicle->steady(m, &in, r) != 0)
         return 0;
-    }
-    if (r->thrust_n < -u->max_reverse_thrust_n) {
-        say(r, "holding %.1f N at %.3f m/s needs %.1f N of reverse thrust; the vehicle has %.1f N", T0, V,
-            -r->thrust_n, u->max_reverse_thrust_n);
-        return 0;
-    }
-    if (fabs(r->vertical_force_n) > u->max_vertical_force_n) {
-        say(r,
-            "holding %.1f N with the cable %.1f deg from the horizontal at the vehicle needs %.1f N of "
-            "vertical force; the vehicle has %.1f N",
-            T0, r->tip_angle_deg, fabs(r->vertical_force_n), u->max_vertical_force_n);
-        return 0;
-    }
-    char what[80];
-    if (water[1] != 0.0 || rq->lateral_offset_m == 0.0)
-        snprintf(what, sizeof what, "holding the track against a %.2f m/s cross current", fabs(water[1]));
-    else
-        snprintf(what, sizeof what, "holding the track %.1f m to %s of the ship's",
-                 fabs(rq->lateral_offset_m), rq->lateral_offset_m > 0.0 ? "port" : "starboard");
-    if (track && fabs(r->sway_force_n) > u->max_sway_force_n) {
-        say(r, "%s needs %.1f N of sway force (the cable pulls %.1f N across it); the vehicle has %.1f N",
-            what, fabs(r->sway_force_n), fabs(r->lambda_n[1]), u->max_sway_force_n);
-        return 0;
-    }
-    if (track && r->sway_force_n != 0.0 && !(u->sway_ki > 0.0)) {
-        say(r, "%s takes a steady %.1f N of sway force: it needs integral action (uuv.sway_ki > 0)", what,
-            fabs(r->sway_force_n));
-        return 0;
-    }
     r->exists = 1;
     const double amin = rq->min_ship_angle_deg > 0.0 ? rq->min_ship_angle_deg : CS_STEADY_MIN_SHIP_ANGLE_DEG;
     if (r->ship_depression_deg < amin) {

@@ -1,13 +1,8 @@
-/* Ship + winch + cable + UUV: one flat state vector, one derivative function,
- * three fixed-step integrators (README.md derives them).
- * - extrapolated (default): the semi-implicit step Richardson-extrapolated.
- * - semi-implicit: one linearly implicit Euler step, the cable's
- *   drag Jacobian and geometric stiffness in the recursion, the tip constraint
- *   discretised for the step; one cable evaluation per step.
- * - rk4: classical RK4 with the lambda solve in every stage; the derivative at
- *   the end of a step is kept as the first stage of the next one (and gives the
- *   observation its lambda, constraint error and node positions), so a step
- *   costs four cable evaluations. */
+/* Ship + winch + cable + UUV composed: the one file that knows the state
+ * layout. Each part (sys_part.h) has its slice, the cable its own
+ * (cable_slice), the tip constraint the integral of its error; the parts
+ * exchange the rest through cs_part_io_t in each evaluation of the
+ * derivative. The steps over this: system_step.c. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,204 +10,75 @@
 
 #include "system_internal.h"
 
-/* ---- current profile ------------------------------------------------------ */
+/* ---- the layout ----------------------------------------------------------- */
 
-void cs__system_current_at(void *ctx, const double pos[3], double t_s, double vel[3])
+/* The cable's slice: its 2n hinge angles, then their rates. The one place
+ * that sizes and lays it out; its views (cable_views) and its update in the
+ * linearly implicit step (cable_advance) below. */
+static int cable_slice(int n)
 {
-    (void)t_s;
-    const cs_current_model_t *c = ctx;
-    double d = -pos[2];
-    int k = c->n_points;
-    if (k == 1 || d <= c->depth_m[0]) {
-        memcpy(vel, c->vel_mps[0], 3 * sizeof(double));
-        return;
-    }
-    if (d >= c->depth_m[k - 1]) {
-        memcpy(vel, c->vel_mps[k - 1], 3 * sizeof(double));
-        return;
-    }
-    int i = 0;
-    while (d > c->depth_m[i + 1])
-        i++;
-    double f = (d - c->depth_m[i]) / (c->depth_m[i + 1] - c->depth_m[i]);
-    for (int j = 0; j < 3; j++)
-        vel[j] = (1 - f) * c->vel_mps[i][j] + f * c->vel_mps[i + 1][j];
+    return 4 * n;
 }
 
-/* ---- validation ----------------------------------------------------------- */
-
-#define CHECK(cond, ...)                                                                                     \
-    do {                                                                                                     \
-        if (!(cond)) {                                                                                       \
-            set_err(err, err_len, __VA_ARGS__);                                                              \
-            return -1;                                                                                       \
-        }                                                                                                    \
-    } while (0)
-
-static int pos_finite(double v)
+/* The slices in order: the ship, the winch, the cable, the vehicle, the
+ * constraint's integral. */
+static void layout(const cs_system_t *s, cs_layout_t *l)
 {
-    return isfinite(v) && v > 0.0;
+    int at = 0;
+    l->part[CS_PART_SHIP] = at;
+    at += s->part[CS_PART_SHIP]->n_states(&s->m);
+    l->part[CS_PART_WINCH] = at;
+    at += s->part[CS_PART_WINCH]->n_states(&s->m);
+    l->cable = at;
+    at += cable_slice(s->n);
+    l->part[CS_PART_VEHICLE] = at;
+    at += s->part[CS_PART_VEHICLE]->n_states(&s->m);
+    l->eint = at;
+    at += 3;
+    l->nx = at;
 }
 
-static int nonneg_finite(double v)
+static void cable_views(const cs_system_t *s, double *x, const cs_part_io_t *io, cs_cable_state_t *cs)
 {
-    return isfinite(v) && v >= 0.0;
+    cs->q_rad = x + s->lay.cable;
+    cs->qd_radps = x + s->lay.cable + 2 * s->n;
+    cs->scope_m = io->scope_m;
+    cs->scope_rate_mps = io->scope_rate_mps;
+    cs->scope_acc_mps2 = io->scope_acc_mps2;
 }
 
-static int model_check(const cs_system_model_t *m, char *err, size_t err_len)
+/* the rates first, the angles from the new rates */
+static void cable_advance(const cs_system_t *s, double *x, const double *dx, double h)
 {
-    char cerr[200];
-    if (cs_cable_model_check(&m->cable, cerr, sizeof cerr) != 0) {
-        set_err(err, err_len, "cable: %s", cerr);
-        return -1;
-    }
-    CHECK(isfinite(m->dt_s) && m->dt_s >= CS_DT_MIN_S * (1.0 - 1e-9),
-          "dt_s must be at least %g s (the lower bound: finer steps gain nothing measurable), "
-          "got %g",
-          CS_DT_MIN_S, m->dt_s);
-    CHECK(m->dt_s <= CS_DT_MAX_S * (1.0 + 1e-9),
-          "dt_s must be at most %g s (the upper bound: the control period), got %g", CS_DT_MAX_S, m->dt_s);
-    CHECK(cs_integrator_name(m->integrator) != NULL,
-          "integrator must be %d (semi-implicit), %d (rk4) or %d (extrapolated), got %d",
-          CS_INTEGRATOR_SEMI_IMPLICIT, CS_INTEGRATOR_RK4, CS_INTEGRATOR_EXTRAPOLATED, m->integrator);
-    CHECK(!m->dense_oracle || m->integrator == CS_INTEGRATOR_RK4,
-          "dense_oracle evaluates plain accelerations: it needs integrator rk4");
-    CHECK(nonneg_finite(m->min_scope_m), "min_scope_m must be >= 0, got %g", m->min_scope_m);
-    CHECK(pos_finite(m->ship.speed_time_constant_s), "ship.speed_time_constant_s must be > 0, got %g",
-          m->ship.speed_time_constant_s);
-    for (int i = 0; i < 3; i++)
-        CHECK(isfinite(m->ship.tow_point_m[i]), "ship.tow_point_m[%d] is not finite", i);
-    CHECK(m->ship.tow_point_m[2] <= 0.0, "ship.tow_point_m[2] must be <= 0 (the cable is all submerged)");
-    CHECK(pos_finite(m->ship.yaw_time_constant_s), "ship.yaw_time_constant_s must be > 0, got %g",
-          m->ship.yaw_time_constant_s);
-    CHECK(pos_finite(m->ship.max_turn_rate_rps), "ship.max_turn_rate_rps must be > 0, got %g",
-          m->ship.max_turn_rate_rps);
-    CHECK(pos_finite(m->ship.heading_gain_per_s), "ship.heading_gain_per_s must be > 0, got %g",
-          m->ship.heading_gain_per_s);
-    CHECK(isfinite(m->ship.heading0_rad) && fabs(m->ship.heading0_rad) <= 4.0 * M_PI,
-          "ship.heading0_rad must be finite and within +-4 pi, got %g", m->ship.heading0_rad);
-    const cs_uuv_model_t *u = &m->uuv;
-    CHECK(pos_finite(u->mass_kg), "uuv.mass_kg must be > 0, got %g", u->mass_kg);
-    CHECK(nonneg_finite(u->added_mass_kg), "uuv.added_mass_kg must be >= 0, got %g", u->added_mass_kg);
-    CHECK(pos_finite(u->max_thrust_n), "uuv.max_thrust_n must be > 0, got %g", u->max_thrust_n);
-    CHECK(nonneg_finite(u->max_reverse_thrust_n), "uuv.max_reverse_thrust_n must be >= 0, got %g",
-          u->max_reverse_thrust_n);
-    CHECK(pos_finite(u->drag_coeff_n_per_mps2), "uuv.drag_coeff_n_per_mps2 must be > 0, got %g",
-          u->drag_coeff_n_per_mps2);
-    CHECK(nonneg_finite(u->speed_kp), "uuv.speed_kp must be >= 0, got %g", u->speed_kp);
-    CHECK(nonneg_finite(u->speed_ki), "uuv.speed_ki must be >= 0, got %g", u->speed_ki);
-    CHECK(pos_finite(u->max_vertical_force_n), "uuv.max_vertical_force_n must be > 0, got %g",
-          u->max_vertical_force_n);
-    CHECK(nonneg_finite(u->depth_kp), "uuv.depth_kp must be >= 0, got %g", u->depth_kp);
-    CHECK(nonneg_finite(u->depth_kd), "uuv.depth_kd must be >= 0, got %g", u->depth_kd);
-    CHECK(nonneg_finite(u->depth_ki), "uuv.depth_ki must be >= 0, got %g", u->depth_ki);
-    CHECK(nonneg_finite(u->vertical_drag_coeff_n_per_mps2),
-          "uuv.vertical_drag_coeff_n_per_mps2 must be >= 0");
-    CHECK(nonneg_finite(u->lateral_drag_coeff_n_per_mps2), "uuv.lateral_drag_coeff_n_per_mps2 must be >= 0");
-    CHECK(isfinite(u->tension_feedforward) && u->tension_feedforward >= 0.0 && u->tension_feedforward < 1.0,
-          "uuv.tension_feedforward must be in [0, 1) (1 makes the vehicle rigid and lambda indeterminate "
-          "on a straight cable), got %g",
-          u->tension_feedforward);
-    CHECK(pos_finite(u->antiwindup_time_s), "uuv.antiwindup_time_s must be > 0, got %g",
-          u->antiwindup_time_s);
-    CHECK(pos_finite(u->max_sway_force_n), "uuv.max_sway_force_n must be > 0, got %g", u->max_sway_force_n);
-    CHECK(nonneg_finite(u->sway_kp), "uuv.sway_kp must be >= 0, got %g", u->sway_kp);
-    CHECK(nonneg_finite(u->sway_kd), "uuv.sway_kd must be >= 0, got %g", u->sway_kd);
-    CHECK(nonneg_finite(u->sway_ki), "uuv.sway_ki must be >= 0, got %g", u->sway_ki);
-    CHECK(pos_finite(u->heading_gain_per_s), "uuv.heading_gain_per_s must be > 0, got %g",
-          u->heading_gain_per_s);
-    CHECK(pos_finite(u->max_turn_rate_rps), "uuv.max_turn_rate_rps must be > 0, got %g",
-          u->max_turn_rate_rps);
-    CHECK(nonneg_finite(u->max_crab_rad) && u->max_crab_rad < 0.5 * M_PI,
-          "uuv.max_crab_rad must be in [0, pi/2), got %g", u->max_crab_rad);
-    CHECK(pos_finite(u->los_lookahead_m), "uuv.los_lookahead_m must be > 0, got %g", u->los_lookahead_m);
-    const cs_winch_model_t *wm = &m->winch;
-    CHECK(pos_finite(wm->max_rate_mps), "winch.max_rate_mps must be > 0, got %g", wm->max_rate_mps);
-    CHECK(pos_finite(wm->max_accel_mps2), "winch.max_accel_mps2 must be > 0, got %g", wm->max_accel_mps2);
-    CHECK(pos_finite(wm->time_constant_s), "winch.time_constant_s must be > 0, got %g", wm->time_constant_s);
-    const cs_current_model_t *c = &m->current;
-    CHECK(c->n_points >= 0 && c->n_points <= 16, "current.n_points must be 0..16, got %d", c->n_points);
-    for (int i = 0; i < c->n_points; i++) {
-        CHECK(nonneg_finite(c->depth_m[i]), "current.depth_m[%d] must be >= 0", i);
-        CHECK(i == 0 || c->depth_m[i] > c->depth_m[i - 1], "current.depth_m must increase (point %d)", i);
-        for (int j = 0; j < 3; j++)
-            CHECK(isfinite(c->vel_mps[i][j]), "current.vel_mps[%d][%d] is not finite", i, j);
-    }
-    const cs_constraint_model_t *k = &m->constraint;
-    CHECK(nonneg_finite(k->k1) && nonneg_finite(k->k2) && nonneg_finite(k->k3),
-          "constraint.k1, k2, k3 must be >= 0");
-    /* Routh-Hurwitz for s^3 + k1 s^2 + k2 s + k3: the error must decay. */
-    CHECK(k->k1 > 0.0 && k->k2 > 0.0 && k->k1 * k->k2 > k->k3,
-          "constraint gains make e'' + k1 e' + k2 e + k3 int e = 0 unstable (need k1, k2 > 0, k1 k2 > k3)");
-    CHECK(k->solver == CS_LAMBDA_NEWTON || k->solver == CS_LAMBDA_EQ33, "constraint.solver must be 0 or 1");
-    CHECK(pos_finite(k->tol_n), "constraint.tol_n must be > 0, got %g", k->tol_n);
-    CHECK(k->max_iter >= 1 && k->max_iter <= 10000, "constraint.max_iter must be 1..10000, got %d",
-          k->max_iter);
-    CHECK(k->tip_mode >= CS_TIP_VEHICLE && k->tip_mode <= CS_TIP_FREE, "constraint.tip_mode must be 0..2");
-    return cs_waves_model_check(&m->waves, err, err_len);
-}
-
-/* ---- integrators ---------------------------------------------------------- */
-
-const char *cs_integrator_name(int integrator)
-{
-    switch (integrator) {
-    case CS_INTEGRATOR_SEMI_IMPLICIT:
-        return "semi-implicit";
-    case CS_INTEGRATOR_RK4:
-        return "rk4";
-    case CS_INTEGRATOR_EXTRAPOLATED:
-        return "extrapolated";
-    default:
-        return NULL;
+    const int nq = 2 * s->n;
+    double *q = x + s->lay.cable, *qd = q + nq;
+    const double *qdd = dx + s->lay.cable + nq;
+    for (int i = 0; i < nq; i++) {
+        qd[i] += h * qdd[i];
+        q[i] += h * qd[i];
     }
 }
 
-int cs_integrator_from_name(const char *name)
+void cs__system_cable_stop(cs_system_t *s)
 {
-    for (int i = CS_INTEGRATOR_SEMI_IMPLICIT; i <= CS_INTEGRATOR_EXTRAPOLATED; i++)
-        if (name && !strcmp(name, cs_integrator_name(i)))
-            return i;
-    return -1;
+    memset(s->x + s->lay.cable + 2 * s->n, 0, 2 * (size_t)s->n * sizeof(double));
 }
 
-int cs_system_dt_check(double dt_s, double *snapped_s, char *err, size_t err_len)
+double *cs__system_eint(cs_system_t *s)
 {
-    if (!isfinite(dt_s) || dt_s <= 0.0) {
-        set_err(err, err_len, "dt %g s is not a positive time", dt_s);
-        return -1;
-    }
-    if (dt_s < CS_DT_MIN_S * (1.0 - 1e-9)) {
-        set_err(err, err_len,
-                "dt %g s is below the lower bound %g s (a finer step gains nothing measurable here and "
-                "takes more than 10^7 steps for a 900 s run)",
-                dt_s, CS_DT_MIN_S);
-        return -1;
-    }
-    if (dt_s > CS_DT_MAX_S * (1.0 + 1e-9)) {
-        set_err(err, err_len, "dt %g s is above the upper bound %g s (the control period)", dt_s,
-                CS_DT_MAX_S);
-        return -1;
-    }
-    const double steps = CS_DT_MAX_S / dt_s, k = floor(steps + 0.5);
-    if (fabs(steps - k) > 1e-5 * steps) {
-        const double lo = floor(steps), hi = lo + 1.0;
-        set_err(
-            err, err_len,
-            "dt %.9g s does not divide the %g s control period; the nearest steps that do are %g s and %g s",
-            dt_s, CS_DT_MAX_S, CS_DT_MAX_S / hi, CS_DT_MAX_S / lo);
-        return -1;
-    }
-    if (snapped_s)
-        *snapped_s = CS_DT_MAX_S / k;
-    return 0;
+    return s->x + s->lay.eint;
+}
+
+void cs__system_clear_state(cs_system_t *s)
+{
+    memset(s->x, 0, (size_t)s->nx * sizeof(double));
 }
 
 /* ---- life cycle ----------------------------------------------------------- */
 
 cs_system_t *cs_system_new(const cs_system_model_t *m, char *err, size_t err_len)
 {
-    if (model_check(m, err, err_len) != 0)
+    if (cs__system_model_check(m, err, err_len) != 0)
         return NULL;
     cs_system_t *s = calloc(1, sizeof *s);
     if (!s) {
@@ -225,7 +91,10 @@ cs_system_t *cs_system_new(const cs_system_model_t *m, char *err, size_t err_len
         return NULL;
     }
     s->n = m->cable.n;
-    s->nx = NX(s->n);
+    for (int r = 0; r < CS_PART_ROLES; r++)
+        s->part[r] = cs_part_of(m, r);
+    layout(s, &s->lay);
+    s->nx = s->lay.nx;
     s->tip_mode = m->constraint.tip_mode;
     size_t nx = (size_t)s->nx, nn = 3 * (size_t)(s->n + 1);
     s->x = calloc(6 * nx + 2 * nn + 3 * (size_t)s->n, sizeof(double));
@@ -261,12 +130,129 @@ const cs_system_model_t *cs_system_model(const cs_system_t *s)
     return &s->m;
 }
 
+/* ---- the parts' exchange -------------------------------------------------- */
+
+/* |force of the ship on the cable| at the last observation (0 before one,
+ * or with the dense oracle, which does not give it). */
+static double line_tension(const cs_system_t *s)
+{
+    const double *f = s->tow_force, t = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+    return isfinite(t) ? t : 0.0;
+}
+
+/* with_sea 0: the parts' state alone is wanted (the sea's motion of the tow
+ * point, a sum over the spectrum's components, is left out). */
+static void io_begin(const cs_system_t *s, double t, int with_sea, cs_part_io_t *io)
+{
+    memset(io, 0, sizeof *io);
+    io->t_s = t;
+    io->cmd = &s->cmd;
+    io->ship_heading_cmd_rad = s->guide.ship_heading_cmd_rad;
+    io->line_tension_n = line_tension(s);
+    io->waves = with_sea && cs_waves_active(&s->waves) && !s->waves_paused ? &s->waves : NULL;
+}
+
+/* The vehicle's references: its commands, its track from the guidance, the
+ * current at it. */
+static void vehicle_refs(const cs_system_t *s, double t, const cs_uuv_state_t *u, cs_uuv_ref_t *r)
+{
+    r->speed_cmd_mps = s->cmd.vehicle_speed_cmd_mps;
+    r->depth_cmd_m = s->cmd.vehicle_depth_cmd_m;
+    r->cross_track_m =
+        cs__guidance_lateral(&s->guide, u->pos_m, &r->track_heading_rad) - s->cmd.vehicle_offset_cmd_m;
+    r->current_mps[0] = r->current_mps[1] = r->current_mps[2] = 0.0;
+    if (s->m.current.n_points > 0)
+        cs__system_current_at((void *)&s->m.current, u->pos_m, t, r->current_mps);
+}
+
+/* Every part's load at x, then the vehicle's references. */
+static void load_parts_sea(const cs_system_t *s, const double *x, double t, int with_sea, cs_part_io_t *io)
+{
+    io_begin(s, t, with_sea, io);
+    for (int r = 0; r < CS_PART_ROLES; r++)
+        s->part[r]->load(&s->m, x + s->lay.part[r], io);
+    vehicle_refs(s, t, &io->uuv, &io->uuv_ref);
+}
+
+static void load_parts(const cs_system_t *s, const double *x, double t, cs_part_io_t *io)
+{
+    load_parts_sea(s, x, t, 1, io);
+}
+
+/* the parts' state without the sea's motion of the tow point */
+static void load_state(const cs_system_t *s, cs_part_io_t *io)
+{
+    load_parts_sea(s, s->x, s->t, 0, io);
+}
+
+void cs__system_load(const cs_system_t *s, cs_part_io_t *io)
+{
+    load_state(s, io);
+}
+
+void cs__system_store(cs_system_t *s, int role, const cs_part_io_t *io)
+{
+    s->part[role]->store(&s->m, io, s->x + s->lay.part[role]);
+}
+
+int cs__system_trim(cs_system_t *s, int role, const cs_part_trim_t *t, char *err, size_t err_len)
+{
+    return s->part[role]->trim(&s->m, t, s->x + s->lay.part[role], err, err_len);
+}
+
+void cs__system_uuv_at(const cs_system_t *s, double t, cs_uuv_state_t *u, cs_uuv_ref_t *r)
+{
+    cs_part_io_t io;
+    load_parts_sea(s, s->x, t, 0, &io);
+    *u = io.uuv;
+    *r = io.uuv_ref;
+}
+
+void cs__system_guidance_reset(cs_system_t *s)
+{
+    cs_part_io_t io;
+    load_state(s, &io);
+    cs__guidance_reset(&s->guide, io.ship.pos_m, io.ship.heading_rad);
+}
+
+int cs__system_guidance_advance(cs_system_t *s)
+{
+    cs_part_io_t io;
+    load_state(s, &io);
+    return cs__guidance_advance(&s->guide, io.ship.pos_m);
+}
+
+/* The vehicle rides on the tip (node n of the last kinematics). */
+static void vehicle_to(cs_system_t *s, const double pos[3], const double vel[3])
+{
+    cs_part_io_t io;
+    load_state(s, &io);
+    memcpy(io.uuv.pos_m, pos, sizeof io.uuv.pos_m);
+    memcpy(io.uuv.vel_mps, vel, sizeof io.uuv.vel_mps);
+    cs__system_store(s, CS_PART_VEHICLE, &io);
+}
+
+void cs__system_vehicle_on_tip(cs_system_t *s)
+{
+    vehicle_to(s, s->node_pos + 3 * s->n, s->node_vel + 3 * s->n);
+}
+
+/* The cable's root and the water at the parts' state. */
+static void make_env(const cs_system_t *s, const cs_part_io_t *io, cs_cable_env_t *env)
+{
+    env->t_s = io->t_s;
+    memcpy(env->tow_pos_m, io->tow_pos_m, sizeof env->tow_pos_m);
+    memcpy(env->tow_vel_mps, io->tow_vel_mps, sizeof env->tow_vel_mps);
+    memcpy(env->tow_acc_mps2, io->tow_acc_mps2, sizeof env->tow_acc_mps2);
+    env->current = s->m.current.n_points > 0 ? cs__system_current_at : NULL;
+    env->current_ctx = (void *)&s->m.current;
+}
+
 /* ---- the derivative ------------------------------------------------------- */
 
 typedef struct {
     const cs_system_t *s;
-    const cs_uuv_state_t *u;
-    const cs_uuv_ref_t *ref;
+    const cs_part_io_t *io;
     const double *held_acc;       /* HELD: the target's acceleration */
     double moor_f[3], moor_inv_m; /* MOORED: spring-damper force and 1/mass */
     const double *tow_acc;
@@ -274,6 +260,8 @@ typedef struct {
     cs_uuv_out_t out;
 } tip_ctx_t;
 
+/* What holds the tip, as a function of lambda: the held point, the
+ * relaxation's moored mass, or the vehicle part (its Jacobian). */
 static void tip_accel(void *vctx, const double l[3], double a[3], double da[9])
 {
     tip_ctx_t *c = vctx;
@@ -294,97 +282,65 @@ static void tip_accel(void *vctx, const double l[3], double a[3], double da[9])
         memcpy(c->out.acc_mps2, a, 3 * sizeof(double));
         return;
     }
-    /* h > 0: the vehicle's own damping (drag, the loops' D terms) at the
-     * step's end, a = a(v + h a), each limiter on the branch of the step's end
-     * demand: a(lambda) stays continuous (deciding the branch at the start
-     * made it jump at the limit, where the Newton then had no root). */
-    cs_uuv_eval_implicit(&c->s->m.uuv, c->u, c->ref, l, c->h, &c->out);
+    c->s->part[CS_PART_VEHICLE]->tip_accel(&c->s->m, c->io, l, c->h, &c->out);
     memcpy(a, c->out.acc_mps2, 3 * sizeof(double));
     memcpy(da, c->out.dacc_dlambda, 9 * sizeof(double));
 }
 
-static void cable_views(const cs_system_t *s, double *x, cs_cable_state_t *cs, double *scope_acc)
+/* The cable's G, H (a_P = G + H lambda) and its tip's position and velocity
+ * at the parts' state; with observe, the node positions too. */
+static int cable_tip(cs_system_t *s, cs_cable_state_t *cs, const cs_cable_env_t *env, double h, int observe,
+                     double G[3], double H[9], double P[3], double vP[3])
 {
-    cs->q_rad = x + IX_Q;
-    cs->qd_radps = x + IX_QD(s->n);
-    cs->scope_m = x[IX_SCOPE];
-    cs->scope_rate_mps = x[IX_RATE];
-    cs->scope_acc_mps2 = *scope_acc;
+    const cs_system_model_t *m = &s->m;
+    const int n = s->n;
+    if (s->dense) {
+        /* The oracle's own tip acceleration (benchmarks, cross-checks). */
+        cs_cable_kinematics(&m->cable, cs, env, s->node_pos, s->node_vel);
+        memcpy(P, s->node_pos + 3 * n, 3 * sizeof(double));
+        memcpy(vP, s->node_vel + 3 * n, 3 * sizeof(double));
+        if (cs_cable_dense_tip(&m->cable, cs, env, s->dense, G, H) != 0) {
+            snprintf(s->fail_msg, sizeof s->fail_msg, "dense mass matrix not positive definite at t=%.4f s",
+                     env->t_s);
+            return -1;
+        }
+        return 0;
+    }
+    cs_cable_work_set_step(s->w, h);
+    if (cs_cable_aba(&m->cable, cs, env, s->w, G, H) != 0) {
+        snprintf(s->fail_msg, sizeof s->fail_msg,
+                 "cable recursion failed at t=%.4f s: hinge of rod %d at its chart's singularity", env->t_s,
+                 cs_cable_work_singular_rod(s->w) + 1);
+        return -1;
+    }
+    cs_cable_work_tip(s->w, P, vP);
+    /* the semi-implicit step observes its new state itself */
+    if (observe && !(h > 0.0))
+        cs_cable_kinematics(&m->cable, cs, env, s->node_pos, s->node_vel);
+    double rate_dt = cs_cable_work_drag_rate(s->w) * m->dt_s;
+    if (rate_dt > s->stiff_step)
+        s->stiff_step = rate_dt;
+    return 0;
 }
 
-/* The ship at x and its speed and yaw accelerations under the commands. */
-static void ship_at(const cs_system_t *s, const double *x, cs_ship_state_t *sh, double *speed_acc,
-                    double *yaw_acc)
+/* The cable's slice of dx: the angles' rates, the hinge accelerations for
+ * lambda. */
+static int cable_deriv(cs_system_t *s, cs_cable_state_t *cs, const cs_cable_env_t *env, const double *x,
+                       const double lambda[3], double *dx)
 {
     const int n = s->n;
-    sh->pos_m[0] = x[IX_SHIP_X];
-    sh->pos_m[1] = x[IX_SHIP_Y(n)];
-    sh->heading_rad = x[IX_SHIP_PSI(n)];
-    sh->yaw_rate_rps = x[IX_SHIP_R(n)];
-    sh->speed_mps = x[IX_SHIP_V];
-    *speed_acc = cs_ship_accel(&s->m.ship, x[IX_SHIP_V], s->cmd.ship_speed_cmd_mps);
-    *yaw_acc = cs_ship_yaw_accel(&s->m.ship, sh->heading_rad, sh->yaw_rate_rps, s->form.ship_heading_cmd_rad,
-                                 cs_ship_turn_limit(&s->m.ship, s->cmd.ship_turn_rate_max_rps));
-}
-
-/* The sea's motion of the tow point (waves.h), rotated from the ship's frame
- * (surge along its heading) into the inertial one; nothing in calm water or
- * while relaxing to the initial state. The wave motion is small against the
- * lever arm: its part of the rotating frame's terms is left out. */
-static void add_waves(const cs_system_t *s, const double *x, double t, cs_cable_env_t *env,
-                      double *elevation_m)
-{
-    if (!cs_waves_active(&s->waves) || s->waves_paused)
-        return;
-    const int n = s->n;
-    const double heading = x[IX_SHIP_PSI(n)];
-    const double c = cos(heading), sn = sin(heading);
-    const double pos[2] = {x[IX_SHIP_X], x[IX_SHIP_Y(n)]}, vel[2] = {x[IX_SHIP_V] * c, x[IX_SHIP_V] * sn};
-    cs_wave_motion_t w;
-    cs_waves_tow_motion(&s->waves, t, pos, vel, heading, s->m.ship.tow_point_m, &w);
-    env->tow_pos_m[0] += c * w.disp_m[0];
-    env->tow_pos_m[1] += sn * w.disp_m[0];
-    env->tow_pos_m[2] += w.disp_m[2];
-    env->tow_vel_mps[0] += c * w.vel_mps[0];
-    env->tow_vel_mps[1] += sn * w.vel_mps[0];
-    env->tow_vel_mps[2] += w.vel_mps[2];
-    env->tow_acc_mps2[0] += c * w.acc_mps2[0];
-    env->tow_acc_mps2[1] += sn * w.acc_mps2[0];
-    env->tow_acc_mps2[2] += w.acc_mps2[2];
-    if (elevation_m)
-        *elevation_m = w.elevation_m;
-}
-
-static void make_env(const cs_system_t *s, const double *x, double t, cs_cable_env_t *env)
-{
-    cs_ship_state_t sh;
-    double speed_acc, yaw_acc;
-    ship_at(s, x, &sh, &speed_acc, &yaw_acc);
-    env->t_s = t;
-    cs_ship_tow_kinematics(&s->m.ship, &sh, speed_acc, yaw_acc, env->tow_pos_m, env->tow_vel_mps,
-                           env->tow_acc_mps2);
-    env->current = s->m.current.n_points > 0 ? cs__system_current_at : NULL;
-    env->current_ctx = (void *)&s->m.current;
-    add_waves(s, x, t, env, NULL);
-}
-
-/* The vehicle's state and references at x. */
-void cs__system_uuv_at(const cs_system_t *s, const double *x, double t, cs_uuv_state_t *u, cs_uuv_ref_t *r)
-{
-    const int n = s->n;
-    memcpy(u->pos_m, x + IX_UPOS(n), sizeof u->pos_m);
-    memcpy(u->vel_mps, x + IX_UVEL(n), sizeof u->vel_mps);
-    u->speed_int_m = x[IX_SINT(n)];
-    u->depth_int_ms = x[IX_DINT(n)];
-    u->heading_rad = x[IX_UPSI(n)];
-    u->sway_int_ms = x[IX_YINT(n)];
-    r->speed_cmd_mps = s->cmd.vehicle_speed_cmd_mps;
-    r->depth_cmd_m = s->cmd.vehicle_depth_cmd_m;
-    r->cross_track_m =
-        cs__formation_lateral(s, u->pos_m, &r->track_heading_rad) - s->cmd.vehicle_offset_cmd_m;
-    r->current_mps[0] = r->current_mps[1] = r->current_mps[2] = 0.0;
-    if (s->m.current.n_points > 0)
-        cs__system_current_at((void *)&s->m.current, u->pos_m, t, r->current_mps);
+    double *dq = dx + s->lay.cable;
+    memcpy(dq, x + s->lay.cable + 2 * n, 2 * (size_t)n * sizeof(double));
+    if (s->dense) {
+        if (cs_cable_dense_qdd(&s->m.cable, cs, env, s->dense, lambda, dq + 2 * n) != 0) {
+            snprintf(s->fail_msg, sizeof s->fail_msg, "dense mass matrix not positive definite at t=%.4f s",
+                     env->t_s);
+            return -1;
+        }
+    } else {
+        cs_cable_aba_qdd(&s->m.cable, s->w, lambda, dq + 2 * n);
+    }
+    return 0;
 }
 
 /* dx = f(t, x). Fills lambda, e and (if uo) the vehicle's outputs; with uo
@@ -393,64 +349,34 @@ void cs__system_uuv_at(const cs_system_t *s, const double *x, double t, cs_uuv_s
  * dx are (v' - v)/h of the linearly implicit step and the constraint is met
  * at its end (README.md). -1 when the cable or the lambda solve fails
  * (message in s->fail_msg). */
-static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[3], double e[3], int *iters,
-                 cs_uuv_out_t *uo, double h)
+int cs__system_deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[3], double e[3],
+                     int *iters, cs_uuv_out_t *uo, double h)
 {
-    const int n = s->n;
     const cs_system_model_t *m = &s->m;
-    cs_ship_state_t sh;
-    double ship_acc, yaw_acc;
-    ship_at(s, x, &sh, &ship_acc, &yaw_acc);
-    double scope_acc = cs_winch_accel(&m->winch, x[IX_RATE], s->cmd.payout_rate_cmd_mps);
+    cs_part_io_t io;
+    load_parts(s, x, t, &io);
     cs_cable_state_t cs;
     cs_cable_env_t env;
-    cable_views(s, x, &cs, &scope_acc);
-    make_env(s, x, t, &env);
+    cable_views(s, x, &io, &cs);
+    make_env(s, &io, &env);
     double G[3], H[9], P[3], vP[3];
-    if (s->dense) {
-        /* The oracle's own tip acceleration (benchmarks, cross-checks). */
-        cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
-        memcpy(P, s->node_pos + 3 * n, sizeof P);
-        memcpy(vP, s->node_vel + 3 * n, sizeof vP);
-        if (cs_cable_dense_tip(&m->cable, &cs, &env, s->dense, G, H) != 0) {
-            snprintf(s->fail_msg, sizeof s->fail_msg, "dense mass matrix not positive definite at t=%.4f s",
-                     t);
-            return -1;
-        }
-    } else {
-        cs_cable_work_set_step(s->w, h);
-        if (cs_cable_aba(&m->cable, &cs, &env, s->w, G, H) != 0) {
-            snprintf(s->fail_msg, sizeof s->fail_msg,
-                     "cable recursion failed at t=%.4f s: hinge of rod %d at its chart's singularity", t,
-                     cs_cable_work_singular_rod(s->w) + 1);
-            return -1;
-        }
-        cs_cable_work_tip(s->w, P, vP);
-        /* the semi-implicit step observes its new state itself */
-        if (uo && !(h > 0.0))
-            cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
-        double rate_dt = cs_cable_work_drag_rate(s->w) * m->dt_s;
-        if (rate_dt > s->stiff_step)
-            s->stiff_step = rate_dt;
-    }
+    if (cable_tip(s, &cs, &env, h, uo != NULL, G, H, P, vP) != 0)
+        return -1;
 
-    cs_uuv_state_t u;
-    cs_uuv_ref_t uref;
-    cs__system_uuv_at(s, x, t, &u, &uref);
-    tip_ctx_t ctx = {.s = s, .u = &u, .ref = &uref, .held_acc = NULL, .h = h};
+    tip_ctx_t ctx = {.s = s, .io = &io, .held_acc = NULL, .h = h};
     memset(&ctx.out, 0, sizeof ctx.out);
-
+    const int on_vehicle = s->tip_mode == CS_TIP_VEHICLE || s->tip_mode == CS_TIP_MOORED_;
     double tgt[3], vtgt[3];
-    if (s->tip_mode == CS_TIP_VEHICLE || s->tip_mode == CS_TIP_MOORED_) {
-        memcpy(tgt, u.pos_m, sizeof tgt);
-        memcpy(vtgt, u.vel_mps, sizeof vtgt);
+    if (on_vehicle) {
+        memcpy(tgt, io.uuv.pos_m, sizeof tgt);
+        memcpy(vtgt, io.uuv.vel_mps, sizeof vtgt);
         if (s->tip_mode == CS_TIP_MOORED_) {
-            const double mass = m->uuv.mass_kg + m->uuv.added_mass_kg, w0 = CS_MOOR_OMEGA_RADPS;
+            const double mass = s->part[CS_PART_VEHICLE]->inertia_kg(m), w0 = CS_MOOR_OMEGA_RADPS;
             ctx.moor_inv_m = 1.0 / mass;
             ctx.tow_acc = env.tow_acc_mps2;
             for (int i = 0; i < 3; i++)
-                ctx.moor_f[i] = -mass * w0 * w0 * (u.pos_m[i] - env.tow_pos_m[i] - s->tip_offset[i]) -
-                                2.0 * mass * w0 * (u.vel_mps[i] - env.tow_vel_mps[i]);
+                ctx.moor_f[i] = -mass * w0 * w0 * (io.uuv.pos_m[i] - env.tow_pos_m[i] - s->tip_offset[i]) -
+                                2.0 * mass * w0 * (io.uuv.vel_mps[i] - env.tow_vel_mps[i]);
         }
     } else {
         for (int i = 0; i < 3; i++) {
@@ -459,7 +385,7 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
         }
         ctx.held_acc = env.tow_acc_mps2;
     }
-    const double *ei = x + IX_EINT(n);
+    const double *ei = x + s->lay.eint;
     const double k1 = m->constraint.k1, k2 = m->constraint.k2, k3 = m->constraint.k3;
     /* Semi-implicit: e'' + k1 e' + k2 e + k3 int e = 0 at the end of the
      * step, with e'_1 = e' + h e'', e_1 = e + h e'_1, (int e)_1 = int e + h e_1. */
@@ -509,40 +435,24 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     if (rc == 0 && !s->dense && (h > 0.0 || uo))
         cs_cable_work_keep_tension(s->w, lambda);
 
-    dx[IX_SHIP_X] = x[IX_SHIP_V] * cos(sh.heading_rad);
-    dx[IX_SHIP_Y(n)] = x[IX_SHIP_V] * sin(sh.heading_rad);
-    dx[IX_SHIP_V] = ship_acc;
-    dx[IX_SHIP_PSI(n)] = sh.yaw_rate_rps;
-    dx[IX_SHIP_R(n)] = yaw_acc;
-    dx[IX_SCOPE] = x[IX_RATE];
-    dx[IX_RATE] = scope_acc;
-    memcpy(dx + IX_Q, x + IX_QD(n), 2 * (size_t)n * sizeof(double));
-    if (s->dense) {
-        if (cs_cable_dense_qdd(&m->cable, &cs, &env, s->dense, lambda, dx + IX_QD(n)) != 0) {
-            snprintf(s->fail_msg, sizeof s->fail_msg, "dense mass matrix not positive definite at t=%.4f s",
-                     t);
-            return -1;
-        }
-    } else {
-        cs_cable_aba_qdd(&m->cable, s->w, lambda, dx + IX_QD(n));
+    /* the parts' slices; outside the vehicle modes the vehicle rides on the
+     * tip and has none */
+    io.uuv_out = ctx.out;
+    for (int r = 0; r < CS_PART_ROLES; r++) {
+        double *dxr = dx + s->lay.part[r];
+        if (r == CS_PART_VEHICLE && !on_vehicle)
+            memset(dxr, 0, (size_t)s->part[r]->n_states(m) * sizeof(double));
+        else
+            s->part[r]->deriv(m, x + s->lay.part[r], &io, dxr);
     }
+    if (cable_deriv(s, &cs, &env, x, lambda, dx) != 0)
+        return -1;
     if (uo && !s->dense)
         cs_cable_tow_force(s->w, lambda, s->tow_force);
     else if (uo)
         s->tow_force[0] = s->tow_force[1] = s->tow_force[2] = NAN;
-    if (s->tip_mode == CS_TIP_VEHICLE || s->tip_mode == CS_TIP_MOORED_) {
-        memcpy(dx + IX_UPOS(n), u.vel_mps, 3 * sizeof(double));
-        memcpy(dx + IX_UVEL(n), ctx.out.acc_mps2, 3 * sizeof(double));
-        dx[IX_SINT(n)] = ctx.out.speed_int_rate;
-        dx[IX_DINT(n)] = ctx.out.depth_int_rate;
-        dx[IX_UPSI(n)] = ctx.out.heading_rate_rps;
-        dx[IX_YINT(n)] = ctx.out.sway_int_rate;
-    } else {
-        memset(dx + IX_UPOS(n), 0, 8 * sizeof(double));
-        dx[IX_UPSI(n)] = dx[IX_YINT(n)] = 0.0;
-    }
     for (int i = 0; i < 3; i++)
-        dx[IX_EINT(n) + i] = s->tip_mode == CS_TIP_FREE ? 0.0 : e[i];
+        dx[s->lay.eint + i] = s->tip_mode == CS_TIP_FREE ? 0.0 : e[i];
     if (uo)
         *uo = ctx.out;
     return rc;
@@ -552,14 +462,12 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
 int cs__system_eval_here(cs_system_t *s)
 {
     int iters = 0;
-    int rc = deriv(s, s->t, s->x, s->k[0], s->lambda, s->e, &iters, &s->uuv, 0.0);
+    int rc = cs__system_deriv(s, s->t, s->x, s->k[0], s->lambda, s->e, &iters, &s->uuv, 0.0);
     s->iters_step += iters;
     s->have_k1 = rc == 0;
     /* Outside the vehicle mode the vehicle rides on the tip. */
-    if (s->tip_mode == CS_TIP_HELD || s->tip_mode == CS_TIP_FREE) {
-        memcpy(s->x + IX_UPOS(s->n), s->node_pos + 3 * s->n, 3 * sizeof(double));
-        memcpy(s->x + IX_UVEL(s->n), s->node_vel + 3 * s->n, 3 * sizeof(double));
-    }
+    if (s->tip_mode == CS_TIP_HELD || s->tip_mode == CS_TIP_FREE)
+        cs__system_vehicle_on_tip(s);
     return rc;
 }
 
@@ -573,10 +481,12 @@ int cs_system_eval(cs_system_t *s, char *err, size_t err_len)
     return 0;
 }
 
-static int check_after_step(cs_system_t *s, char *err, size_t err_len)
+int cs__system_check_after_step(cs_system_t *s, char *err, size_t err_len)
 {
-    if (s->x[IX_SCOPE] < s->m.min_scope_m || !(s->x[IX_SCOPE] > 0.0)) {
-        set_err(err, err_len, "scope %.3f m fell below the minimum %.3f m at t=%.3f s", s->x[IX_SCOPE],
+    cs_part_io_t io;
+    load_state(s, &io);
+    if (io.scope_m < s->m.min_scope_m || !(io.scope_m > 0.0)) {
+        set_err(err, err_len, "scope %.3f m fell below the minimum %.3f m at t=%.3f s", io.scope_m,
                 s->m.min_scope_m, s->t);
         return -1;
     }
@@ -588,64 +498,49 @@ static int check_after_step(cs_system_t *s, char *err, size_t err_len)
     return 0;
 }
 
-/* The observation at the current state x: node positions, the vehicle on
- * the tip outside the vehicle modes, the constraint error e. */
-static void observe_state(cs_system_t *s)
+void cs__system_observe_state(cs_system_t *s)
 {
-    const cs_system_model_t *m = &s->m;
     const int n = s->n;
-    double *x = s->x;
-    double scope_acc = cs_winch_accel(&m->winch, x[IX_RATE], s->cmd.payout_rate_cmd_mps);
+    cs_part_io_t io;
+    load_parts(s, s->x, s->t, &io);
     cs_cable_state_t cs;
     cs_cable_env_t env;
-    cable_views(s, x, &cs, &scope_acc);
-    make_env(s, x, s->t, &env);
-    cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
+    cable_views(s, s->x, &io, &cs);
+    make_env(s, &io, &env);
+    cs_cable_kinematics(&s->m.cable, &cs, &env, s->node_pos, s->node_vel);
     const double *P = s->node_pos + 3 * n;
-    if (s->tip_mode == CS_TIP_HELD || s->tip_mode == CS_TIP_FREE) {
-        memcpy(x + IX_UPOS(n), P, 3 * sizeof(double));
-        memcpy(x + IX_UVEL(n), s->node_vel + 3 * n, 3 * sizeof(double));
-    }
+    double tgt[3];
+    if (s->tip_mode == CS_TIP_HELD || s->tip_mode == CS_TIP_FREE)
+        cs__system_vehicle_on_tip(s);
+    else
+        memcpy(tgt, io.uuv.pos_m, sizeof tgt);
     for (int i = 0; i < 3; i++) {
-        double tgt = s->tip_mode == CS_TIP_HELD ? env.tow_pos_m[i] + s->tip_offset[i] : x[IX_UPOS(n) + i];
-        s->e[i] = s->tip_mode == CS_TIP_FREE ? 0.0 : P[i] - tgt;
+        if (s->tip_mode == CS_TIP_HELD)
+            tgt[i] = env.tow_pos_m[i] + s->tip_offset[i];
+        else if (s->tip_mode == CS_TIP_FREE)
+            tgt[i] = P[i];
+        s->e[i] = s->tip_mode == CS_TIP_FREE ? 0.0 : P[i] - tgt[i];
     }
 }
 
 /* One linearly implicit Euler step of length h (README.md, "The
  * semi-implicit step"): velocities v' = v + h a with a from the implicit
  * recursion and lambda met at the step's end, then positions x' = x + h v'
- * (symplectic order), the vehicle's integrators and int e with the
- * end-of-step rates. The step's lambda, e and vehicle outputs are the
- * observation's; the node positions are those of the new state. One cable
- * evaluation. -1 with s->fail_msg on a failed evaluation. */
-static int euler_substep(cs_system_t *s, double h)
+ * (symplectic order: each part's advance, cable_advance), the vehicle's
+ * integrators and int e with the end-of-step rates. The step's lambda, e and
+ * vehicle outputs are the observation's; the node positions are those of the
+ * new state. One cable evaluation. -1 with s->fail_msg on a failed
+ * evaluation. */
+int cs__system_euler_substep(cs_system_t *s, double h)
 {
-    const int n = s->n;
     double *x = s->x, *dx = s->k[1];
     double l[3], e[3];
     cs_uuv_out_t uo;
-    if (deriv(s, s->t, x, dx, l, e, &s->iters_step, &uo, h) != 0)
+    if (cs__system_deriv(s, s->t, x, dx, l, e, &s->iters_step, &uo, h) != 0)
         return -1;
-    /* velocity pairs (position index, velocity index, count) */
-    const int pairs[3][3] = {{IX_SCOPE, IX_RATE, 1}, {IX_Q, IX_QD(n), 2 * n}, {IX_UPOS(n), IX_UVEL(n), 3}};
-    /* the ship: its rates first, then heading and position from the new
-     * ones (as the pairs below) */
-    x[IX_SHIP_V] += h * dx[IX_SHIP_V];
-    x[IX_SHIP_R(n)] += h * dx[IX_SHIP_R(n)];
-    x[IX_SHIP_PSI(n)] += h * x[IX_SHIP_R(n)];
-    x[IX_SHIP_X] += h * (x[IX_SHIP_V] * cos(x[IX_SHIP_PSI(n)]));
-    x[IX_SHIP_Y(n)] += h * (x[IX_SHIP_V] * sin(x[IX_SHIP_PSI(n)]));
-    for (int p = 0; p < 3; p++)
-        for (int i = 0; i < pairs[p][2]; i++) {
-            const int ip = pairs[p][0] + i, iv = pairs[p][1] + i;
-            x[iv] += h * dx[iv];
-            x[ip] += h * x[iv];
-        }
-    x[IX_SINT(n)] += h * dx[IX_SINT(n)];
-    x[IX_DINT(n)] += h * dx[IX_DINT(n)];
-    x[IX_UPSI(n)] += h * dx[IX_UPSI(n)];
-    x[IX_YINT(n)] += h * dx[IX_YINT(n)];
+    for (int r = 0; r < CS_PART_ROLES; r++)
+        s->part[r]->advance(x + s->lay.part[r], dx + s->lay.part[r], h);
+    cable_advance(s, x, dx, h);
     s->t += h;
     memcpy(s->lambda, l, sizeof s->lambda);
     s->uuv = uo;
@@ -654,123 +549,15 @@ static int euler_substep(cs_system_t *s, double h)
      * the caller, for the observation) */
     if (s->tip_mode != CS_TIP_FREE)
         for (int i = 0; i < 3; i++)
-            x[IX_EINT(n) + i] += h * s->e_pred[i];
+            x[s->lay.eint + i] += h * s->e_pred[i];
     return 0;
 }
 
-/* The two stiff-stable steps start from a solved state (the geometric
- * stiffness needs its tensions) and end alike: observe, keep the step's
- * stiffness, drop the reusable stage. */
-static int stiff_step_begin(cs_system_t *s)
-{
-    s->iters_step = 0;
-    s->stiff_step = 0.0;
-    return !cs_cable_work_tension(s->w) && cs__system_eval_here(s) != 0 ? -1 : 0;
-}
-
-static int stiff_step_end(cs_system_t *s, int failed, char *err, size_t err_len)
-{
-    s->have_k1 = 0;
-    if (failed) {
-        set_err(err, err_len, "%s", s->fail_msg);
-        return -1;
-    }
-    observe_state(s);
-    s->last_stiff_step = s->stiff_step;
-    return check_after_step(s, err, err_len);
-}
-
-static int step_semi_implicit(cs_system_t *s, char *err, size_t err_len)
-{
-    const int failed = stiff_step_begin(s) != 0 || euler_substep(s, s->m.dt_s) != 0;
-    return stiff_step_end(s, failed, err, err_len);
-}
-
-/* Richardson extrapolation of the semi-implicit step (README.md): one step
- * of h and two of h/2 from the same state, x = 2 x_{h/2,h/2} - x_h, which
- * cancels the first-order error (the extrapolated linearly implicit Euler of
- * LIMEX/SEULEX, its second column). Stability function 2/(1 - z/2)^2 -
- * 1/(1 - z): below 1 in modulus on the left half-plane, 0 at infinity. Both
- * branches start from the same tensions (one W matrix per step size). Three
- * cable evaluations. */
-static int step_extrapolated(cs_system_t *s, char *err, size_t err_len)
-{
-    const double h = s->m.dt_s, t0 = s->t;
-    const int nx = s->nx, n = s->n;
-    double *x0 = s->xs, *xh = s->k[2], *T0 = s->k[3];
-    if (stiff_step_begin(s) != 0)
-        return stiff_step_end(s, 1, err, err_len);
-    memcpy(x0, s->x, (size_t)nx * sizeof(double));
-    memcpy(T0, cs_cable_work_tension(s->w), (size_t)n * sizeof(double));
-    double warm0[3], lh[3];
-    memcpy(warm0, s->lambda_warm, sizeof warm0);
-    if (euler_substep(s, h) != 0)
-        return stiff_step_end(s, 1, err, err_len);
-    memcpy(xh, s->x, (size_t)nx * sizeof(double));
-    memcpy(lh, s->lambda, sizeof lh);
-    memcpy(s->x, x0, (size_t)nx * sizeof(double));
-    s->t = t0;
-    memcpy(s->lambda_warm, warm0, sizeof warm0);
-    cs_cable_work_set_tension(s->w, T0);
-    if (euler_substep(s, 0.5 * h) != 0 || euler_substep(s, 0.5 * h) != 0)
-        return stiff_step_end(s, 1, err, err_len);
-    for (int i = 0; i < nx; i++)
-        s->x[i] = 2.0 * s->x[i] - xh[i];
-    for (int i = 0; i < 3; i++)
-        s->lambda[i] = 2.0 * s->lambda[i] - lh[i];
-    s->t = t0 + h;
-    return stiff_step_end(s, 0, err, err_len);
-}
-
-static int step_rk4(cs_system_t *s, char *err, size_t err_len)
-{
-    const double h = s->m.dt_s;
-    const int nx = s->nx;
-    double l[3], e[3];
-    s->iters_step = 0;
-    s->stiff_step = 0.0;
-    if (!s->have_k1 && cs__system_eval_here(s) != 0)
-        goto failed;
-    static const double c[3] = {0.5, 0.5, 1.0};
-    for (int st = 1; st < 4; st++) {
-        for (int i = 0; i < nx; i++)
-            s->xs[i] = s->x[i] + c[st - 1] * h * s->k[st - 1][i];
-        if (deriv(s, s->t + c[st - 1] * h, s->xs, s->k[st], l, e, &s->iters_step, NULL, 0.0) != 0)
-            goto failed;
-    }
-    for (int i = 0; i < nx; i++)
-        s->x[i] += h / 6.0 * (s->k[0][i] + 2.0 * (s->k[1][i] + s->k[2][i]) + s->k[3][i]);
-    s->t += h;
-    if (check_after_step(s, err, err_len) != 0)
-        return -1;
-    if (cs__system_eval_here(s) != 0)
-        goto failed;
-    /* RK4's real-axis stability bound: beyond it the drag relaxation of
-     * some rod is integrated unstably (reported, see PARAMETERS.md). */
-    s->last_stiff_step = s->stiff_step;
-    if (s->stiff_step > 2.785)
-        s->stiff_steps++;
-    return check_after_step(s, err, err_len);
-failed:
-    s->have_k1 = 0;
-    set_err(err, err_len, "%s", s->fail_msg);
-    return -1;
-}
-
-int cs_system_step(cs_system_t *s, char *err, size_t err_len)
-{
-    if (cs__formation_advance(s))
-        s->have_k1 = 0;
-    if (s->m.integrator == CS_INTEGRATOR_RK4)
-        return step_rk4(s, err, err_len);
-    if (s->m.integrator == CS_INTEGRATOR_EXTRAPOLATED)
-        return step_extrapolated(s, err, err_len);
-    return step_semi_implicit(s, err, err_len);
-}
+/* ---- state, commands, views ----------------------------------------------- */
 
 int cs_system_copy_state(cs_system_t *dst, const cs_system_t *src)
 {
-    if (dst->n != src->n)
+    if (dst->n != src->n || dst->nx != src->nx)
         return -1;
     memcpy(dst->x, src->x, (size_t)src->nx * sizeof(double));
     memcpy(dst->node_pos, src->node_pos, 3 * (size_t)(src->n + 1) * sizeof(double));
@@ -778,7 +565,7 @@ int cs_system_copy_state(cs_system_t *dst, const cs_system_t *src)
     dst->t = src->t;
     dst->tip_mode = src->tip_mode;
     dst->cmd = src->cmd;
-    dst->form = src->form;
+    dst->guide = src->guide;
     memcpy(dst->tip_offset, src->tip_offset, sizeof dst->tip_offset);
     memcpy(dst->lambda_warm, src->lambda_warm, sizeof dst->lambda_warm);
     memcpy(dst->lambda, src->lambda, sizeof dst->lambda);
@@ -802,15 +589,18 @@ void cs_system_set_cmd(cs_system_t *s, const cs_system_cmd_t *cmd)
 {
     if (memcmp(&s->cmd, cmd, sizeof *cmd) != 0)
         s->have_k1 = 0;
-    cs__formation_command(s, cmd);
+    cs_part_io_t io;
+    load_state(s, &io);
+    cs__guidance_command(&s->guide, &s->m.ship, io.ship.speed_mps, io.uuv.pos_m, cmd);
     s->cmd = *cmd;
 }
 
 cs_cable_state_t *cs_system_cable_state(cs_system_t *s)
 {
     /* The scope acceleration the winch has at this state and command. */
-    double acc = cs_winch_accel(&s->m.winch, s->x[IX_RATE], s->cmd.payout_rate_cmd_mps);
-    cable_views(s, s->x, &s->cview, &acc);
+    cs_part_io_t io;
+    load_parts(s, s->x, s->t, &io);
+    cable_views(s, s->x, &io, &s->cview);
     return &s->cview;
 }
 
@@ -823,31 +613,29 @@ void cs_system_set_tip_offset(cs_system_t *s, const double offset_m[3])
 void cs_system_tip_state(cs_system_t *s, cs_system_tip_t *tip)
 {
     const int n = s->n;
-    double scope_acc = cs_winch_accel(&s->m.winch, s->x[IX_RATE], s->cmd.payout_rate_cmd_mps);
+    cs_part_io_t io;
     cs_cable_state_t cs;
     memset(tip, 0, sizeof *tip);
-    cable_views(s, s->x, &cs, &scope_acc);
-    make_env(s, s->x, s->t, &tip->env);
+    load_parts(s, s->x, s->t, &io);
+    cable_views(s, s->x, &io, &cs);
+    make_env(s, &io, &tip->env);
     double *pos = malloc(6 * (size_t)(n + 1) * sizeof(double));
     if (!pos)
         return;
     cs_cable_kinematics(&s->m.cable, &cs, &tip->env, pos, pos + 3 * (n + 1));
-    memcpy(tip->uuv_pos_m, s->x + IX_UPOS(n), sizeof tip->uuv_pos_m);
-    memcpy(tip->uuv_vel_mps, s->x + IX_UVEL(n), sizeof tip->uuv_vel_mps);
-    tip->uuv_speed_int_m = s->x[IX_SINT(n)];
-    tip->uuv_depth_int_ms = s->x[IX_DINT(n)];
-    cs_uuv_state_t u;
-    cs_uuv_ref_t r;
-    cs__system_uuv_at(s, s->x, s->t, &u, &r);
-    tip->uuv_heading_rad = u.heading_rad;
-    tip->uuv_sway_int_ms = u.sway_int_ms;
-    tip->track_heading_rad = r.track_heading_rad;
-    tip->cross_track_m = r.cross_track_m;
-    memcpy(tip->current_at_uuv_mps, r.current_mps, sizeof r.current_mps);
+    memcpy(tip->uuv_pos_m, io.uuv.pos_m, sizeof tip->uuv_pos_m);
+    memcpy(tip->uuv_vel_mps, io.uuv.vel_mps, sizeof tip->uuv_vel_mps);
+    tip->uuv_speed_int_m = io.uuv.speed_int_m;
+    tip->uuv_depth_int_ms = io.uuv.depth_int_ms;
+    tip->uuv_heading_rad = io.uuv.heading_rad;
+    tip->uuv_sway_int_ms = io.uuv.sway_int_ms;
+    tip->track_heading_rad = io.uuv_ref.track_heading_rad;
+    tip->cross_track_m = io.uuv_ref.cross_track_m;
+    memcpy(tip->current_at_uuv_mps, io.uuv_ref.current_mps, sizeof io.uuv_ref.current_mps);
     for (int i = 0; i < 3; i++) {
         tip->e[i] = pos[3 * n + i] - tip->uuv_pos_m[i];
         tip->edot[i] = pos[3 * (n + 1) + 3 * n + i] - tip->uuv_vel_mps[i];
-        tip->eint[i] = s->x[IX_EINT(n) + i];
+        tip->eint[i] = s->x[s->lay.eint + i];
     }
     free(pos);
 }
@@ -861,17 +649,19 @@ void cs_system_set_solver(cs_system_t *s, int solver)
 void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
 {
     const int n = s->n;
+    cs_part_io_t io;
+    load_parts(s, s->x, s->t, &io);
     memset(o, 0, sizeof *o);
     o->t_s = s->t;
-    o->scope_m = s->x[IX_SCOPE];
-    o->payout_rate_mps = s->x[IX_RATE];
+    o->scope_m = io.scope_m;
+    o->payout_rate_mps = io.scope_rate_mps;
     memcpy(o->lambda_n, s->lambda, sizeof o->lambda_n);
     o->tension_n =
         sqrt(s->lambda[0] * s->lambda[0] + s->lambda[1] * s->lambda[1] + s->lambda[2] * s->lambda[2]);
-    o->ship_pos_m[0] = s->x[IX_SHIP_X];
-    o->ship_speed_mps = s->x[IX_SHIP_V];
-    memcpy(o->uuv_pos_m, s->x + IX_UPOS(n), sizeof o->uuv_pos_m);
-    memcpy(o->uuv_vel_mps, s->x + IX_UVEL(n), sizeof o->uuv_vel_mps);
+    o->ship_pos_m[0] = io.ship.pos_m[0];
+    o->ship_speed_mps = io.ship.speed_mps;
+    memcpy(o->uuv_pos_m, io.uuv.pos_m, sizeof o->uuv_pos_m);
+    memcpy(o->uuv_vel_mps, io.uuv.vel_mps, sizeof o->uuv_vel_mps);
     o->constraint_error_m = sqrt(s->e[0] * s->e[0] + s->e[1] * s->e[1] + s->e[2] * s->e[2]);
     o->lambda_iterations = s->iters_step;
     o->lambda_failures = s->failures;
@@ -885,21 +675,15 @@ void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
     o->uuv_vertical_force_n = s->uuv.vertical_force_n;
     o->n_nodes = n + 1;
     o->node_pos_m = s->node_pos;
-    o->ship_pos_m[1] = s->x[IX_SHIP_Y(n)];
-    o->ship_heading_rad = s->x[IX_SHIP_PSI(n)];
-    o->ship_yaw_rate_rps = s->x[IX_SHIP_R(n)];
-    o->uuv_heading_rad = s->x[IX_UPSI(n)];
-    o->lateral_offset_m = cs__formation_lateral(s, o->uuv_pos_m, NULL);
+    o->ship_pos_m[1] = io.ship.pos_m[1];
+    o->ship_heading_rad = io.ship.heading_rad;
+    o->ship_yaw_rate_rps = io.ship.yaw_rate_rps;
+    o->uuv_heading_rad = io.uuv.heading_rad;
+    o->lateral_offset_m = cs__guidance_lateral(&s->guide, o->uuv_pos_m, NULL);
     o->cross_track_m = o->lateral_offset_m - s->cmd.vehicle_offset_cmd_m;
     o->uuv_sway_force_n = s->uuv.sway_force_n;
-    cs_ship_state_t sh;
-    double speed_acc, yaw_acc, tow_acc[3];
-    ship_at(s, s->x, &sh, &speed_acc, &yaw_acc);
-    /* the tow point as the cable's root sees it (make_env's, at the state) */
-    cs_cable_env_t env;
-    memset(&env, 0, sizeof env);
-    cs_ship_tow_kinematics(&s->m.ship, &sh, speed_acc, yaw_acc, env.tow_pos_m, env.tow_vel_mps, tow_acc);
-    add_waves(s, s->x, s->t, &env, &o->wave_elevation_m);
-    memcpy(o->tow_pos_m, env.tow_pos_m, sizeof o->tow_pos_m);
-    memcpy(o->tow_vel_mps, env.tow_vel_mps, sizeof o->tow_vel_mps);
+    /* the tow point as the cable's root sees it, the sea surface */
+    memcpy(o->tow_pos_m, io.tow_pos_m, sizeof o->tow_pos_m);
+    memcpy(o->tow_vel_mps, io.tow_vel_mps, sizeof o->tow_vel_mps);
+    o->wave_elevation_m = io.wave_elevation_m;
 }

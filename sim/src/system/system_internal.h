@@ -1,70 +1,44 @@
-/* The system's internals shared by its files (step, initial conditions).
- * Functions shared between an area's files only are named cs__* (as in
- * sim/src/cable/cable_internal.h). */
+/* The system's internals shared by its files (the composer system.c, its
+ * steps system_step.c, the starts init.c). The state layout is system.c's
+ * alone: the others reach the parts' states through the parts' own
+ * structures (cs__system_load / cs__system_store) and the cable through its
+ * view. Functions shared between an area's files only are named cs__* (as
+ * in sim/src/cable/cable_internal.h). */
 #ifndef CABLESIM_SYSTEM_INTERNAL_H
 #define CABLESIM_SYSTEM_INTERNAL_H
 
-#include <stdarg.h>
 #include <stdio.h>
 
+#include "cablesim/sys_part.h"
 #include "cablesim/sys_parts.h"
 #include "cablesim/system.h"
+#include "guidance.h"
+#include "sys_err.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 
 /* Internal tip mode of the relaxation: the tip on a point mass with the
  * vehicle's inertia, moored by a spring-damper to a point moving with the
  * ship. A rigid hold of a taut cable leaves lambda along the cable
  * ill-conditioned (H nearly singular); the mass's compliance keeps the solve
  * as well conditioned as with the vehicle. */
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
-
 #define CS_TIP_MOORED_ 3
 #define CS_MOOR_OMEGA_RADPS 2.0
 
-/* State layout. */
-enum { IX_SHIP_X = 0, IX_SHIP_V = 1, IX_SCOPE = 2, IX_RATE = 3, IX_Q = 4 };
-#define IX_QD(n) (IX_Q + 2 * (n))
-#define IX_UPOS(n) (IX_Q + 4 * (n))
-#define IX_UVEL(n) (IX_UPOS(n) + 3)
-#define IX_SINT(n) (IX_UPOS(n) + 6)
-#define IX_DINT(n) (IX_UPOS(n) + 7)
-#define IX_EINT(n) (IX_UPOS(n) + 8)
-/* the 3-D operations' states after today's (ship y, heading, yaw rate; the
- * vehicle's heading and the integral of its cross-track error) */
-#define IX_SHIP_Y(n) (IX_UPOS(n) + 11)
-#define IX_SHIP_PSI(n) (IX_UPOS(n) + 12)
-#define IX_SHIP_R(n) (IX_UPOS(n) + 13)
-#define IX_UPSI(n) (IX_UPOS(n) + 14)
-#define IX_YINT(n) (IX_UPOS(n) + 15)
-#define NX(n) (IX_UPOS(n) + 16)
-
-/* The formation's references (formation.c, sim/src/system/README.md "Turns"):
- * the vehicle's track is the formation's current line (through origin_m along
- * heading_rad) shifted by the commanded offset; the ship holds its heading
- * command until it reaches each pending turn point, then turns. */
-#define CS_MAX_PENDING_TURNS 16
-#define CS_TURN_PATH_MAX 256
+/* Where each slice sits in the state vector (system.c's alone). */
 typedef struct {
-    double point_m[2];       /* where the vehicle turned (on the line it left) */
-    double from_rad, to_rad; /* the ship's heading before and after */
-} cs_turn_t;
-typedef struct {
-    double origin_m[2], heading_rad; /* the formation's line (after its latest turn) */
-    /* the latest turn's path (the ship's own, predicted), from the turn
-     * point: x, y, heading; the reference runs along the line it left up to
-     * there, then this, then the line above. n_path 0: the line alone. */
-    int n_path;
-    double path[3 * CS_TURN_PATH_MAX];
-    double from_rad;
-    double heading_cmd_rad;      /* the last heading command seen */
-    double ship_heading_cmd_rad; /* what the ship's autopilot holds now */
-    int n_pending;
-    cs_turn_t pending[CS_MAX_PENDING_TURNS];
-} cs_formation_t;
+    int part[CS_PART_ROLES]; /* each part's slice */
+    int cable;               /* the cable's slice (cable_slice in system.c) */
+    int eint;                /* the integral of the tip constraint's error, 3 */
+    int nx;
+} cs_layout_t;
 
 struct cs_system {
     cs_system_model_t m;
+    const cs_part_t *part[CS_PART_ROLES]; /* the parts in force */
+    cs_layout_t lay;
     int n, nx;
     int tip_mode; /* in force (relaxation switches VEHICLE to HELD) */
     double t;
@@ -76,7 +50,7 @@ struct cs_system {
     double stiff_step, last_stiff_step; /* max drag rate * dt over a step's evaluations */
     long stiff_steps;
     cs_system_cmd_t cmd;
-    cs_formation_t form;
+    cs_guidance_t guide; /* the vehicle's guidance (the formation's references) */
     double tip_offset[3];
     double lambda_warm[3];
     int have_k1;
@@ -96,37 +70,49 @@ struct cs_system {
     int waves_paused;       /* 1 while relaxing to the initial state (calm water) */
 };
 
+/* system_model.c: the model's check (the parts' included); the current. */
+int cs__system_model_check(const cs_system_model_t *m, char *err, size_t err_len);
+void cs__system_current_at(void *ctx, const double pos[3], double t_s, double vel[3]);
+
+/* system.c, the composer. */
+/* Every part's state at the current x (and what it gives the others), the
+ * vehicle's references included. */
+void cs__system_load(const cs_system_t *s, cs_part_io_t *io);
+/* io's state of the part playing `role` back into x. */
+void cs__system_store(cs_system_t *s, int role, const cs_part_io_t *io);
+/* The part playing `role` sets its slice for a start. */
+int cs__system_trim(cs_system_t *s, int role, const cs_part_trim_t *t, char *err, size_t err_len);
+/* The whole state zeroed; the cable's rates zeroed (at rest in the frame of
+ * its hinge angles); the integral of the constraint error. */
+void cs__system_clear_state(cs_system_t *s);
+void cs__system_cable_stop(cs_system_t *s);
+double *cs__system_eint(cs_system_t *s);
+/* The vehicle's state and references at the current x (time t: the current at it). */
+void cs__system_uuv_at(const cs_system_t *s, double t, cs_uuv_state_t *u, cs_uuv_ref_t *r);
+/* The vehicle placed on the cable's tip (node positions and velocities of
+ * the last observation). */
+void cs__system_vehicle_on_tip(cs_system_t *s);
+/* A fresh guidance on the ship's line and heading. */
+void cs__system_guidance_reset(cs_system_t *s);
 /* Evaluates the derivative at the current state and keeps it as the next
  * step's first stage; updates lambda, e, node positions. */
 int cs__system_eval_here(cs_system_t *s);
-void cs__system_current_at(void *ctx, const double pos[3], double t_s, double vel[3]);
 
-/* The vehicle's state and references at x (time t: the current at it). */
-void cs__system_uuv_at(const cs_system_t *s, const double *x, double t, cs_uuv_state_t *u, cs_uuv_ref_t *r);
-
-/* formation.c: a fresh formation on the ship's current line and heading */
-void cs__formation_reset(cs_system_t *s);
-/* a new command: a changed heading sets the vehicle's new line and queues
- * the ship's turn */
-void cs__formation_command(cs_system_t *s, const cs_system_cmd_t *cmd);
-/* at a step's start: the ship turns at each turn point it has reached;
- * 1 when its heading command changed */
-int cs__formation_advance(cs_system_t *s);
-/* the vehicle's signed distance (+ to port) from the formation's track (its
- * line, or the path through its latest turn), and the track's heading there */
-double cs__formation_lateral(const cs_system_t *s, const double pos[3], double *heading_rad);
-
-/* The system layer's error convention: a message into err (err may be NULL
- * or len 0: none wanted) with set_err, and -1 returned by the caller;
- * system.c's CHECK(cond, ...) is the two in one. */
-static inline void set_err(char *err, size_t len, const char *fmt, ...)
-{
-    if (!err || !len)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, len, fmt, ap);
-    va_end(ap);
-}
+/* system.c, for the steps (system_step.c). */
+/* dx = f(t, x); h > 0: the linearly implicit step of that length instead
+ * (system.c says how). -1 with s->fail_msg. */
+int cs__system_deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[3], double e[3],
+                     int *iters, cs_uuv_out_t *uo, double h);
+/* One linearly implicit Euler step of length h on s->x (-1 with s->fail_msg). */
+int cs__system_euler_substep(cs_system_t *s, double h);
+/* The observation at the current x: node positions, the vehicle on the tip
+ * outside the vehicle modes, the constraint error. */
+void cs__system_observe_state(cs_system_t *s);
+/* The run's end conditions after a step: the scope below its minimum, a
+ * non-finite state. */
+int cs__system_check_after_step(cs_system_t *s, char *err, size_t err_len);
+/* At a step's start: the ship's turns the guidance releases; 1 when its
+ * heading command changed. */
+int cs__system_guidance_advance(cs_system_t *s);
 
 #endif

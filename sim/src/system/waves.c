@@ -1,9 +1,9 @@
 /* JONSWAP realisation and the ship's quasi-static response at the tow point
  * (the formulas and their reasons: cablesim/waves.h). */
 #include "cablesim/waves.h"
+#include "sys_err.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -19,17 +19,6 @@
 /* The steepest sea accepted, 2 pi Hs / (g Tp^2): DNV-RP-C205's limit of the
  * average steepness of a wind sea (steeper seas break). */
 #define MAX_STEEPNESS (1.0 / 15.0)
-
-static int fail(char *err, size_t len, const char *fmt, ...)
-{
-    if (err && len) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, len, fmt, ap);
-        va_end(ap);
-    }
-    return -1;
-}
 
 uint64_t cs_splitmix64(uint64_t *state)
 {
@@ -62,31 +51,28 @@ void cs_waves_model_default(cs_waves_model_t *m)
 
 int cs_waves_model_check(const cs_waves_model_t *m, char *err, size_t err_len)
 {
-    if (!(isfinite(m->hs_m) && m->hs_m >= 0.0 && m->hs_m <= 20.0))
-        return fail(err, err_len, "waves.hs_m must be in [0, 20] m, got %g", m->hs_m);
-    if (!(isfinite(m->tp_s) && m->tp_s >= 1.0 && m->tp_s <= 30.0))
-        return fail(err, err_len, "waves.tp_s must be in [1, 30] s, got %g", m->tp_s);
-    if (!(isfinite(m->gamma) && m->gamma >= 1.0 && m->gamma <= 7.0))
-        return fail(err, err_len, "waves.gamma must be in [1, 7] (1: Pierson-Moskowitz), got %g", m->gamma);
-    if (!isfinite(m->heading_rad))
-        return fail(err, err_len, "waves.heading_rad is not finite");
-    if (m->n_components < 1 || m->n_components > CS_WAVES_MAX_COMPONENTS)
-        return fail(err, err_len, "waves.n_components must be 1..%d, got %d", CS_WAVES_MAX_COMPONENTS,
-                    m->n_components);
-    if (!(isfinite(m->gravity_mps2) && m->gravity_mps2 > 0.0))
-        return fail(err, err_len, "waves.gravity_mps2 must be > 0, got %g", m->gravity_mps2);
-    if (!(isfinite(m->ship_length_m) && m->ship_length_m > 0.0 && m->ship_length_m <= 500.0))
-        return fail(err, err_len, "waves.ship_length_m must be in (0, 500] m, got %g", m->ship_length_m);
-    if (!(isfinite(m->ship_beam_m) && m->ship_beam_m > 0.0 && m->ship_beam_m <= 100.0))
-        return fail(err, err_len, "waves.ship_beam_m must be in (0, 100] m, got %g", m->ship_beam_m);
-    if (!(isfinite(m->ramp_s) && m->ramp_s >= 0.0 && m->ramp_s <= 1e4))
-        return fail(err, err_len, "waves.ramp_s must be in [0, 10000] s, got %g", m->ramp_s);
+    CHECK(isfinite(m->hs_m) && m->hs_m >= 0.0 && m->hs_m <= 20.0, "waves.hs_m must be in [0, 20] m, got %g",
+          m->hs_m);
+    CHECK(isfinite(m->tp_s) && m->tp_s >= 1.0 && m->tp_s <= 30.0, "waves.tp_s must be in [1, 30] s, got %g",
+          m->tp_s);
+    CHECK(isfinite(m->gamma) && m->gamma >= 1.0 && m->gamma <= 7.0,
+          "waves.gamma must be in [1, 7] (1: Pierson-Moskowitz), got %g", m->gamma);
+    CHECK(isfinite(m->heading_rad), "waves.heading_rad is not finite");
+    CHECK(m->n_components >= 1 && m->n_components <= CS_WAVES_MAX_COMPONENTS,
+          "waves.n_components must be 1..%d, got %d", CS_WAVES_MAX_COMPONENTS, m->n_components);
+    CHECK(isfinite(m->gravity_mps2) && m->gravity_mps2 > 0.0, "waves.gravity_mps2 must be > 0, got %g",
+          m->gravity_mps2);
+    CHECK(isfinite(m->ship_length_m) && m->ship_length_m > 0.0 && m->ship_length_m <= 500.0,
+          "waves.ship_length_m must be in (0, 500] m, got %g", m->ship_length_m);
+    CHECK(isfinite(m->ship_beam_m) && m->ship_beam_m > 0.0 && m->ship_beam_m <= 100.0,
+          "waves.ship_beam_m must be in (0, 100] m, got %g", m->ship_beam_m);
+    CHECK(isfinite(m->ramp_s) && m->ramp_s >= 0.0 && m->ramp_s <= 1e4,
+          "waves.ramp_s must be in [0, 10000] s, got %g", m->ramp_s);
     const double steep = TWO_PI * m->hs_m / (m->gravity_mps2 * m->tp_s * m->tp_s);
-    if (steep > MAX_STEEPNESS)
-        return fail(err, err_len,
-                    "waves: hs_m = %g m at tp_s = %g s is a steepness 2 pi Hs / (g Tp^2) = %.3f above 1/15 "
-                    "(such a sea breaks; the largest Hs at this Tp is %.2f m)",
-                    m->hs_m, m->tp_s, steep, MAX_STEEPNESS * m->gravity_mps2 * m->tp_s * m->tp_s / TWO_PI);
+    CHECK(steep <= MAX_STEEPNESS,
+          "waves: hs_m = %g m at tp_s = %g s is a steepness 2 pi Hs / (g Tp^2) = %.3f above 1/15 "
+          "(such a sea breaks; the largest Hs at this Tp is %.2f m)",
+          m->hs_m, m->tp_s, steep, MAX_STEEPNESS * m->gravity_mps2 * m->tp_s * m->tp_s / TWO_PI);
     return 0;
 }
 
@@ -125,8 +111,7 @@ int cs_waves_realise(const cs_waves_model_t *m, cs_waves_t *w, char *err, size_t
         w->amp_m[i] = sqrt(2.0 * cs_waves_spectrum(m, om) * w->d_omega_radps);
         var += 0.5 * w->amp_m[i] * w->amp_m[i];
     }
-    if (!(var > 0.0))
-        return fail(err, err_len, "waves: the discretised spectrum has no energy (tp_s %g s)", m->tp_s);
+    CHECK(var > 0.0, "waves: the discretised spectrum has no energy (tp_s %g s)", m->tp_s);
     w->scale = sqrt(m->hs_m * m->hs_m / 16.0 / var);
     for (int i = 0; i < n; i++)
         w->amp_m[i] *= w->scale;

@@ -1,22 +1,16 @@
-/* The formation's two references through a turn (sim/src/system/README.md,
- * "Turns"): the vehicle, ahead, turns at once onto the path the ship's own
- * turn will take from the vehicle's place (the ship's yaw model, at its
- * present speed and turn-rate limit), then the new line; the ship holds its
- * heading until it reaches that turn point and turns there, so it follows
- * the vehicle's path. */
+/* The vehicle's guidance: the formation's two references through a turn
+ * (guidance.h; sim/src/system/README.md, "Turns"). */
 #include <math.h>
 #include <string.h>
 
-#include "system_internal.h"
+#include "guidance.h"
 
-void cs__formation_reset(cs_system_t *s)
+void cs__guidance_reset(cs_guidance_t *f, const double ship_pos_m[2], double heading_rad)
 {
-    cs_formation_t *f = &s->form;
-    const int n = s->n;
     memset(f, 0, sizeof *f);
-    f->origin_m[0] = s->x[IX_SHIP_X];
-    f->origin_m[1] = s->x[IX_SHIP_Y(n)];
-    f->heading_rad = s->x[IX_SHIP_PSI(n)];
+    f->origin_m[0] = ship_pos_m[0];
+    f->origin_m[1] = ship_pos_m[1];
+    f->heading_rad = heading_rad;
     f->heading_cmd_rad = f->heading_rad;
     f->ship_heading_cmd_rad = f->heading_rad;
 }
@@ -32,9 +26,8 @@ static double ray_dist(const double q[2], double h, double dir, const double p[2
     return along * dir >= 0.0 ? fabs(*lat) : sqrt(dx * dx + dy * dy);
 }
 
-double cs__formation_lateral(const cs_system_t *s, const double pos[3], double *heading_rad)
+double cs__guidance_lateral(const cs_guidance_t *f, const double pos[3], double *heading_rad)
 {
-    const cs_formation_t *f = &s->form;
     double lat;
     if (f->n_path < 2) {
         ray_dist(f->origin_m, f->heading_rad, 1.0, pos, &lat);
@@ -71,23 +64,22 @@ double cs__formation_lateral(const cs_system_t *s, const double pos[3], double *
     return lat;
 }
 
-void cs__formation_command(cs_system_t *s, const cs_system_cmd_t *cmd)
+void cs__guidance_command(cs_guidance_t *f, const cs_ship_model_t *ship, double ship_speed_mps,
+                          const double vehicle_pos_m[3], const cs_system_cmd_t *cmd)
 {
-    cs_formation_t *f = &s->form;
     if (cmd->ship_heading_cmd_rad == f->heading_cmd_rad)
         return;
-    const int n = s->n;
-    const double *pv = s->x + IX_UPOS(n);
+    const double *pv = vehicle_pos_m;
     /* the turn point: the vehicle's place on the track it leaves (less its
      * offset), the track's heading there */
-    double from, lat = cs__formation_lateral(s, pv, &from);
+    double from, lat = cs__guidance_lateral(f, pv, &from);
     cs_turn_t t = {.point_m = {pv[0] + sin(from) * lat, pv[1] - cos(from) * lat},
                    .from_rad = from,
                    .to_rad = cmd->ship_heading_cmd_rad};
     double d[2];
     int np = 0;
-    (void)cs_ship_turn_path(&s->m.ship, s->x[IX_SHIP_V], t.from_rad, t.to_rad,
-                            cs_ship_turn_limit(&s->m.ship, cmd->ship_turn_rate_max_rps), d, f->path,
+    (void)cs_ship_turn_path(ship, ship_speed_mps, t.from_rad, t.to_rad,
+                            cs_ship_turn_limit(ship, cmd->ship_turn_rate_max_rps), d, f->path,
                             CS_TURN_PATH_MAX, &np);
     for (int i = 0; i < np; i++) {
         f->path[3 * i] += t.point_m[0];
@@ -109,15 +101,13 @@ void cs__formation_command(cs_system_t *s, const cs_system_cmd_t *cmd)
     f->pending[f->n_pending++] = t;
 }
 
-int cs__formation_advance(cs_system_t *s)
+int cs__guidance_advance(cs_guidance_t *f, const double ship_pos_m[2])
 {
-    cs_formation_t *f = &s->form;
-    const int n = s->n;
     int changed = 0;
     while (f->n_pending > 0) {
         const cs_turn_t *t = &f->pending[0];
-        const double past = cos(t->from_rad) * (s->x[IX_SHIP_X] - t->point_m[0]) +
-                            sin(t->from_rad) * (s->x[IX_SHIP_Y(n)] - t->point_m[1]);
+        const double past = cos(t->from_rad) * (ship_pos_m[0] - t->point_m[0]) +
+                            sin(t->from_rad) * (ship_pos_m[1] - t->point_m[1]);
         if (past < 0.0)
             break;
         f->ship_heading_cmd_rad = t->to_rad;
