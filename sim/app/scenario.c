@@ -553,9 +553,9 @@ static int foreign_item(parse_t *p, const cm_ini_item_t *it)
 }
 
 /* A part's row (sys_part.h) as a row of this table: its value in
- * cs_scenario_t's model; a winch's rate limit within the payout rate
- * command's range (the controller's signal, which the system library does
- * not see). */
+ * cs_scenario_t's model; a winch's rate limit (its key ending in
+ * max_rate_mps) within the payout rate command's range (the controller's
+ * signal, which the system library does not see). */
 static key_spec_t part_spec(const cs_key_row_t *r, int role)
 {
     static const enum key_type TYPE[] = {[CS_KEY_DOUBLE] = K_DOUBLE,
@@ -573,7 +573,9 @@ static key_spec_t part_spec(const cs_key_row_t *r, int role)
                     r->min_open,
                     OPT};
     const double rate_max = CM_SIG_MAX_SI(CM_SIG_PAYOUT_RATE_CMD_UMPS);
-    if (role == CS_PART_WINCH && !strcmp(r->key, "max_rate_mps") && k.max > rate_max)
+    const size_t len = strlen(r->key), sfx = strlen("max_rate_mps");
+    if (role == CS_PART_WINCH && len >= sfx && !strcmp(r->key + len - sfx, "max_rate_mps") &&
+        k.max > rate_max)
         k.max = rate_max;
     return k;
 }

@@ -17,3 +17,7 @@ endif
 ifneq ($(wildcard sim/src/cable/build.mk),)
 $(call cmocka_test,test_3d_ops,tests/sim_system/test_3d_ops.c,cablesim_sys cablesim_cable)
 endif
+
+# The fast electric winch against the analytic first-order response, and as
+# a part of the system.
+$(call cmocka_test,test_winch_fast,tests/sim_system/test_winch_fast.c,cablesim_sys cablesim_cable)

@@ -1,0 +1,167 @@
+/* The fast electric winch (cablesim/winch_fast.h) against the analytic
+ * response of a first-order lag: the step inside the limits, the
+ * acceleration-limited ramp and its exponential tail, the rate limit, the
+ * power limit (T v = P) and the rate limit falling with tension; and the
+ * part in the system: chosen by the model's part_model, its payout rate
+ * through the semi-implicit step equal to that step's exact discrete lag. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "cablesim/sys_part.h"
+
+static cs_winch_fast_model_t fast(void)
+{
+    cs_system_model_t m;
+    cs_system_model_default(&m, 1);
+    return m.winch_fast;
+}
+
+/* RK4 on r' = a(r) (the rate under a constant command and tension). */
+static double run(const cs_winch_fast_model_t *w, double r, double cmd, double tension, double t_s, double h)
+{
+    const long steps = lround(t_s / h);
+    for (long i = 0; i < steps; i++) {
+        const double k1 = cs_winch_fast_accel(w, r, cmd, tension);
+        const double k2 = cs_winch_fast_accel(w, r + 0.5 * h * k1, cmd, tension);
+        const double k3 = cs_winch_fast_accel(w, r + 0.5 * h * k2, cmd, tension);
+        const double k4 = cs_winch_fast_accel(w, r + h * k3, cmd, tension);
+        r += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    return r;
+}
+
+/* Inside the limits (a step of 0.2 m/s: 0.2 / tau = 1.33 m/s^2 below the
+ * acceleration limit) the rate is c (1 - exp(-t / tau)). RK4 at 1 ms on
+ * tau = 0.15 s is exact to (h / tau)^4 / 120 ~ 1e-11 of c. */
+static void test_step_inside_limits(void **st)
+{
+    (void)st;
+    const cs_winch_fast_model_t w = fast();
+    assert_true(w.time_constant_s >= 0.1 && w.time_constant_s <= 0.2);
+    const double c = 0.2;
+    assert_true(c / w.time_constant_s < w.max_accel_mps2);
+    for (double t = 0.05; t <= 1.0; t += 0.05) {
+        const double r = run(&w, 0.0, c, 0.0, t, 1e-3);
+        assert_true(fabs(r - c * (1.0 - exp(-t / w.time_constant_s))) < 1e-9 * c);
+    }
+}
+
+/* A step to the rate limit from rest: the lag's demand (c - r) / tau starts
+ * above the acceleration limit a, so r = a t up to r1 = c - a tau (at t1 =
+ * r1 / a), then c - a tau exp(-(t - t1) / tau). Never above c. The kink at
+ * t1 costs RK4 its order there: 1e-7 of c at 0.1 ms. */
+static void test_acceleration_then_lag(void **st)
+{
+    (void)st;
+    const cs_winch_fast_model_t w = fast();
+    const double c = w.max_rate_mps, a = w.max_accel_mps2, tau = w.time_constant_s;
+    const double r1 = c - a * tau, t1 = r1 / a;
+    assert_true(r1 > 0.0);
+    for (double t = 0.1; t <= 3.0; t += 0.1) {
+        const double want = t <= t1 ? a * t : c - a * tau * exp(-(t - t1) / tau);
+        const double r = run(&w, 0.0, 10.0 * c, 0.0, t, 1e-4);
+        assert_true(fabs(r - want) < 1e-7 * c);
+        assert_true(r <= c * (1.0 + 1e-12));
+    }
+    /* the acceleration itself never beyond the limit, either way */
+    assert_true(fabs(cs_winch_fast_accel(&w, 0.0, 100.0, 0.0) - a) < 1e-12);
+    assert_true(fabs(cs_winch_fast_accel(&w, 0.0, -100.0, 0.0) + a) < 1e-12);
+}
+
+/* The rate limit is max_rate up to P / max_rate of tension, P / T above: the
+ * power T v at the limit never passes P, and equals it above the corner. */
+static void test_power_limit(void **st)
+{
+    (void)st;
+    const cs_winch_fast_model_t w = fast();
+    const double corner = w.max_power_w / w.max_rate_mps;
+    assert_true(fabs(cs_winch_fast_rate_limit(&w, 0.0) - w.max_rate_mps) < 1e-12);
+    assert_true(fabs(cs_winch_fast_rate_limit(&w, 0.5 * corner) - w.max_rate_mps) < 1e-12);
+    double prev = w.max_rate_mps;
+    for (double T = corner; T < 20.0 * corner; T *= 1.25) {
+        const double lim = cs_winch_fast_rate_limit(&w, T);
+        assert_true(fabs(T * lim - w.max_power_w) < 1e-9 * w.max_power_w);
+        assert_true(lim <= prev);
+        prev = lim;
+        /* the tension's sign does not matter (its magnitude is the load) */
+        assert_true(cs_winch_fast_rate_limit(&w, -T) == lim);
+    }
+    /* commanded full speed at 3 corners of tension: it settles on P / T, the
+     * lag's tail from there on the exact exponential (RK4 at 1 ms) */
+    const double T = 3.0 * corner, lim = w.max_power_w / T;
+    const double r = run(&w, 0.0, w.max_rate_mps, T, 3.0, 1e-3);
+    assert_true(fabs(r - lim) < 1e-6 * lim);
+    assert_true(r * T <= w.max_power_w * (1.0 + 1e-9));
+    /* paying out faster than the limit the tension allows now: the lag
+     * brings it down at no more than the acceleration limit */
+    assert_true(cs_winch_fast_accel(&w, w.max_rate_mps, w.max_rate_mps, T) == -w.max_accel_mps2);
+}
+
+/* The part in the system: the paper's winch by default, the fast one when
+ * chosen; through the semi-implicit step (the winch explicit in it: rate +=
+ * h a) a free hanging cable's payout rate after k steps of h is exactly the
+ * discrete lag c (1 - (1 - h / tau)^k), to round-off. */
+static void test_part_in_the_system(void **st)
+{
+    (void)st;
+    cs_system_model_t m;
+    cs_system_model_default(&m, 5);
+    assert_ptr_equal(cs_part_of(&m, CS_PART_WINCH), &cs_part_winch);
+    assert_ptr_equal(cs_part_of_role(CS_PART_WINCH, 1), &cs_part_winch_fast);
+    assert_string_equal(cs_part_winch_fast.name, "fast");
+    assert_null(cs_part_of_role(CS_PART_WINCH, 2));
+    m.part_model[CS_PART_WINCH] = 1;
+    m.constraint.tip_mode = CS_TIP_FREE;
+    m.integrator = CS_INTEGRATOR_SEMI_IMPLICIT;
+    m.dt_s = 0.01;
+    char err[256] = "";
+    cs_system_t *s = cs_system_new(&m, err, sizeof err);
+    assert_non_null(s);
+    const double down[3] = {0.0, 0.0, -1.0};
+    assert_int_equal(cs_system_init_straight(s, 100.0, 0.0, down), 0);
+    cs_system_cmd_t cmd = {.payout_rate_cmd_mps = 0.25, .vehicle_depth_cmd_m = 100.0};
+    cs_system_set_cmd(s, &cmd);
+    const double tau = m.winch_fast.time_constant_s, h = m.dt_s;
+    for (int k = 1; k <= 100; k++) {
+        assert_int_equal(cs_system_step(s, err, sizeof err), 0);
+        cs_system_obs_t o;
+        cs_system_observe(s, &o);
+        assert_true(fabs(o.payout_rate_mps - 0.25 * (1.0 - pow(1.0 - h / tau, k))) < 1e-13);
+    }
+    cs_system_free(s);
+    /* a model naming no registered winch is refused by name */
+    m.part_model[CS_PART_WINCH] = 7;
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "part_model[2]"));
+}
+
+static void test_bad_values_refused(void **st)
+{
+    (void)st;
+    cs_system_model_t m;
+    cs_system_model_default(&m, 5);
+    char err[256] = "";
+    m.winch_fast.max_power_w = 0.0;
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "winch_fast.max_power_w"));
+    cs_system_model_default(&m, 5);
+    m.winch_fast.time_constant_s = NAN;
+    assert_null(cs_system_new(&m, err, sizeof err));
+    assert_non_null(strstr(err, "winch_fast.time_constant_s"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_step_inside_limits), cmocka_unit_test(test_acceleration_then_lag),
+        cmocka_unit_test(test_power_limit),        cmocka_unit_test(test_part_in_the_system),
+        cmocka_unit_test(test_bad_values_refused),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
