@@ -165,24 +165,28 @@ static void vehicle_refs(const cs_system_t *s, double t, const cs_uuv_state_t *u
         cs__system_current_at((void *)&s->m.current, u->pos_m, t, r->current_mps);
 }
 
-/* Every part's load at x, then the vehicle's references. */
-static void load_parts_sea(const cs_system_t *s, const double *x, double t, int with_sea, cs_part_io_t *io)
+/* Every part's load at x; with_refs, then the vehicle's references (the
+ * guidance's nearest point of its track: a walk along a turn's path). */
+static void load_parts_sea(const cs_system_t *s, const double *x, double t, int with_sea, int with_refs,
+                           cs_part_io_t *io)
 {
     io_begin(s, t, with_sea, io);
     for (int r = 0; r < CS_PART_ROLES; r++)
         s->part[r]->load(&s->m, x + s->lay.part[r], io);
-    vehicle_refs(s, t, &io->uuv, &io->uuv_ref);
+    if (with_refs)
+        vehicle_refs(s, t, &io->uuv, &io->uuv_ref);
 }
 
+/* all an evaluation needs */
 static void load_parts(const cs_system_t *s, const double *x, double t, cs_part_io_t *io)
 {
-    load_parts_sea(s, x, t, 1, io);
+    load_parts_sea(s, x, t, 1, 1, io);
 }
 
-/* the parts' state without the sea's motion of the tow point */
+/* the parts' state alone at the current x: no sea, no references */
 static void load_state(const cs_system_t *s, cs_part_io_t *io)
 {
-    load_parts_sea(s, s->x, s->t, 0, io);
+    load_parts_sea(s, s->x, s->t, 0, 0, io);
 }
 
 void cs__system_load(const cs_system_t *s, cs_part_io_t *io)
@@ -203,7 +207,7 @@ int cs__system_trim(cs_system_t *s, int role, const cs_part_trim_t *t, char *err
 void cs__system_uuv_at(const cs_system_t *s, double t, cs_uuv_state_t *u, cs_uuv_ref_t *r)
 {
     cs_part_io_t io;
-    load_parts_sea(s, s->x, t, 0, &io);
+    load_parts_sea(s, s->x, t, 0, 1, &io);
     *u = io.uuv;
     *r = io.uuv_ref;
 }

@@ -75,8 +75,8 @@ int cs__system_model_check(const cs_system_model_t *m, char *err, size_t err_len
 void cs__system_current_at(void *ctx, const double pos[3], double t_s, double vel[3]);
 
 /* system.c, the composer. */
-/* Every part's state at the current x (and what it gives the others), the
- * vehicle's references included. */
+/* Every part's state at the current x (and what it gives the others, in
+ * calm water; the vehicle's references are cs__system_uuv_at's). */
 void cs__system_load(const cs_system_t *s, cs_part_io_t *io);
 /* io's state of the part playing `role` back into x. */
 void cs__system_store(cs_system_t *s, int role, const cs_part_io_t *io);
