@@ -18,9 +18,12 @@ date: "Measured by `COMMAND`, YYYY-MM-DD ...". Usage:
         block. tools/bench_doc.sh runs a bench and does this when it succeeds.
     doc_tables.py derive NAME      rewrites the derived:NAME blocks from their artefact.
     doc_tables.py csv-from-sweep RESULTS.parquet OUT.csv COLUMN...   (a study's artefact)
+    doc_tables.py params           prints the controller's parameters (their table in
+        firmware/include/cablemgr/cm_params.h) as a Markdown table.
     doc_tables.py check            every block well formed and stamped (command, date), the
         commands' make targets and files exist, blocks of one name identical in every doc,
-        derived blocks equal to what their artefact gives. Exit 1 with one line per problem.
+        derived blocks equal to what their artefact gives, every [controller] key a doc names
+        a row of the parameter table. Exit 1 with one line per problem.
 """
 
 import argparse
@@ -193,7 +196,91 @@ def derive_winch_boundary(path):
     return [head, sep] + body
 
 
+def split_columns(text):
+    """The comma-separated columns of a C table row (commas inside "..." or (...) kept)."""
+    cols, cur, depth, quoted = [], "", 0, False
+    for ch in text:
+        if ch == '"':
+            quoted = not quoted
+        elif not quoted and ch in "()":
+            depth += 1 if ch == "(" else -1
+        elif not quoted and depth == 0 and ch == ",":
+            cols.append(cur.strip())
+            cur = ""
+            continue
+        cur += ch
+    cols.append(cur.strip())
+    return cols
+
+
+def c_rows(path, prefix):
+    """{row name: columns} of the #define PREFIX... table rows of a header."""
+    rows = {}
+    with open(path, encoding="utf-8") as fh:
+        for line in fh:
+            m = re.match(rf"^#define ({prefix}[A-Z0-9_]+)\s+(\S.*,.*)$", line)
+            if m:
+                rows[m[1]] = split_columns(m[2])
+    return rows
+
+
+def derive_controller_params(path):
+    """The controller's parameters from their table (CM_PARAMS in cm_params.h; a signal's
+    bound from cm_signals.h beside it): field, [controller] key, LSB, range, rule, error."""
+    sigs = c_rows(os.path.join(os.path.dirname(path), "cm_signals.h"), "CM_SIG_")
+    rows = [c for name, c in c_rows(path, "CM_PAR_").items() if len(c) == 13]
+
+    def bound(tok):
+        m = re.fullmatch(r"CM_SIG_(MIN|MAX)_LIT\((CM_SIG_[A-Z0-9_]+)\)", tok)
+        if m:
+            return int(sigs[m[2]][7 if m[1] == "MIN" else 8])
+        return int(tok)
+
+    def num(x):
+        return f"{x:.10g}"
+
+    rules = {"ANY": "", "AT_MOST": "≤ `{}`", "BELOW": "< `{}`", "ABOVE_TRAVEL": "> one period of winch travel at `{}`"}
+    head = "| field | `[controller]` key | LSB | range (LSB) | key's range (SI) | and | default (SI) | error | meaning |"
+    sep = "|---|---|---|---|---|---|---:|---|---|"
+    body = []
+    for field, _type, dflt, key, n, den, unit, lo, hi, rule, on, err, doc in rows:
+        n, den, unit, lo, hi = int(n), int(den), unit.strip('"'), bound(lo), bound(hi)
+        count = n == den and not unit
+        lsb = "1" if count else f"{num(n / den)} {unit}"
+        lo_si = "(0" if lo == 1 and not count else f"[{num(lo * n / den)}"
+        si = f"{lo_si}, {num(hi * n / den)}]" + ("" if count else f" {unit}")
+        body.append(
+            f"| `{field}` | `{key.strip(chr(34))}` | {lsb} | {lo}..{hi} | {si} | {rules[rule].format(on)} | "
+            f"{num(int(dflt) * n / den)} | `{err}` | "
+            f"{doc.strip(chr(34))} |"
+        )
+    return [head, sep] + body
+
+
 DERIVED = {"winch-boundary": derive_winch_boundary}
+
+# The controller's parameters are documented by their own table (cm_params.h), which the docs
+# do not copy (a new parameter then costs its row and its use): `doc_tables.py params` prints
+# it as Markdown, and check fails on a doc naming a [controller] key the table does not have.
+PARAMS_H = "firmware/include/cablemgr/cm_params.h"
+CONTROLLER_KEY_RES = (re.compile(r"\[controller\] ([a-z][a-z0-9_]*)"), re.compile(r"\bcontroller\.([a-z][a-z0-9_]*)"))
+
+
+def controller_keys(root=ROOT):
+    return {c[3].strip('"') for c in c_rows(os.path.join(root, PARAMS_H), "CM_PAR_").values() if len(c) == 13}
+
+
+def check_controller_keys(root=ROOT):
+    if not os.path.exists(os.path.join(root, PARAMS_H)):
+        return []
+    keys, problems = controller_keys(root), []
+    for doc in doc_paths(root):
+        for i, line in enumerate(read(os.path.join(root, doc)).split("\n")):
+            for rx in CONTROLLER_KEY_RES:
+                for m in rx.finditer(line):
+                    if m[1] not in keys:
+                        problems.append(f"{doc}:{i + 1}: [controller] {m[1]}: no such key in {PARAMS_H}")
+    return problems
 
 
 def table_of(block):
@@ -368,11 +455,17 @@ def check(root=ROOT, today=None):
                         f"{b.where}: {b.name}: the table differs from {b.src} (tools/doc_tables.py derive {b.name})"
                     )
             by_name.setdefault(b.name, []).append(b)
+    problems += check_controller_keys(root)
     for name, bs in by_name.items():
         for b in bs[1:]:
             if b.kind != bs[0].kind or b.lines != bs[0].lines:
                 problems.append(f"{b.where}: {name} differs from the block of the same name at {bs[0].where}")
     return problems
+
+
+def cmd_params(args):
+    print("\n".join(derive_controller_params(os.path.join(args.root, PARAMS_H))))
+    return 0
 
 
 def cmd_check(args):
@@ -406,6 +499,8 @@ def main(argv=None):
     s.set_defaults(func=cmd_csv_from_sweep)
     k = sub.add_parser("check")
     k.set_defaults(func=cmd_check)
+    m = sub.add_parser("params")
+    m.set_defaults(func=cmd_params)
     args = ap.parse_args(argv)
     return args.func(args)
 
