@@ -24,21 +24,27 @@ LDFLAGS_rel :=
 LDFLAGS_san := -fsanitize=address,undefined,float-cast-overflow
 VARIANTS := rel san
 
-# ---- include folders: each fragment says what its objects may see ---------
-# The public include folders (an area's API); everything else of an area is
-# its own. An object sees no folder unless its fragment names it with
-# $(call area_includes,FOLDER,FLAGS): the sources under FOLDER (and its
-# subfolders) are compiled with FLAGS, the deepest FOLDER given winning. Its
-# own folder a source always sees through #include "...".
-FW_INC     := -Ifirmware/include
-LCMGEN_INC := -I$(BUILD)/gen/c
-CMHOST_INC := -Ifirmware/port/hostlib/include $(LCMGEN_INC)
-CMPIL_INC  := -Ifirmware/port/cortex-m/include
-SIM_INC    := -Isim/include
+# ---- include folders: the areas (tools/areas.mk) say what their objects see
+# The public include folders (an area's API) and the areas are declared once,
+# in tools/areas.mk, which tools/check_includes.py reads too. An object sees
+# no folder unless its area's row (or, for a test, its fragment with
+# $(call area_includes,FOLDER,FLAGS)) names it: the sources under FOLDER (and
+# its subfolders) are compiled with FLAGS, the deepest FOLDER given winning.
+# Its own folder a source always sees through #include "...".
+include tools/areas.mk
+# $(call inc_of,NAMES): -I flags of the public folders named in tools/areas.mk
+inc_of = $(foreach p,$(1),-I$(strip $(PUBLIC.$(p))))
+FW_INC     := $(call inc_of,fw)
+LCMGEN_INC := $(call inc_of,lcmgen)
+CMHOST_INC := $(call inc_of,cmhost lcmgen)
+CMPIL_INC  := $(call inc_of,cmpil)
+SIM_INC    := $(call inc_of,sim)
 # The app's own headers (sim/app/*.h): its tests see them, nothing of the product does.
 CSAPP_INC  := -Isim/app
 INCLUDES   :=
 area_includes = $(foreach v,$(VARIANTS),$(eval $(BUILD)/$(v)/$(1)/%.o: INCLUDES := $(2)))
+AREAS := $(sort $(patsubst AREA.%,%,$(filter AREA.%,$(.VARIABLES))))
+$(foreach a,$(AREAS),$(call area_includes,$(a),$(call inc_of,$(AREA.$(a)))))
 # cppcheck reads every file of the tree at once: the union.
 LINT_INCLUDES := $(FW_INC) $(CMHOST_INC) $(CMPIL_INC) $(SIM_INC) $(CSAPP_INC) -Ifirmware/port/host -Ifirmware/port/cortex-m
 

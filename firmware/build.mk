@@ -5,7 +5,7 @@
 # The CAN pack/unpack, generated from the DBC by cantools at build time
 # (never committed; tools/gen_can_codec.py says why it post-processes).
 # cm_dbc.h is a generated header: every compile waits for it (gen-headers).
-CAN_GEN_DIR := $(BUILD)/gen/can
+CAN_GEN_DIR := $(strip $(PUBLIC.cangen))
 CAN_GEN_H := $(CAN_GEN_DIR)/cm_dbc.h
 CAN_GEN_C := $(CAN_GEN_DIR)/cm_dbc.c
 $(CAN_GEN_H) $(CAN_GEN_C) &: firmware/can/cablemgr.dbc tools/gen_can_codec.py | $(STAMP)
@@ -21,10 +21,9 @@ $(call static_lib,cablemgr,$(FW_CORE_SRCS))
 # -mgeneral-regs-only: a float or double anywhere in the core fails the host build too
 $(call objs,rel,$(FW_CORE_SRCS)) $(call objs,san,$(FW_CORE_SRCS)): CSTD := $(FW_CORE_STD) -mgeneral-regs-only
 # The core sees its own public headers only, on the host as on the target,
-# and the generated CAN code's header (the generated source finds it in its
-# own folder).
+# and the generated CAN code's header (its row in tools/areas.mk); the
+# generated source finds that in its own folder.
 CAN_GEN_INC := -I$(CAN_GEN_DIR)
-$(call area_includes,firmware/src,$(FW_INC) $(CAN_GEN_INC))
 $(call area_includes,$(CAN_GEN_DIR),$(FW_INC))
 
 include firmware/port/cortex-m/arm.mk

@@ -1,17 +1,12 @@
 # cablesim: the simulator program. Its parts (scenario parser, run log,
 # summary, loop) are a library so the tests link the same code. The app links
-# the firmware (in process, and its configuration): it sees its public headers.
-$(call area_includes,sim/app,$(SIM_INC) $(FW_INC) $(CMHOST_INC))
+# the firmware (in process, and its configuration): it sees its public headers
+# (tools/areas.mk). Every file named here is required: a missing one fails the build.
 $(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c runlog.c outdir.c summary.c summary_json.c loop.c goal_check.c envelope.c cli.c))
 
-# The program needs the firmware core and the system library; until both are
-# in the tree only the parts above are built.
-CS_HAVE_FW := $(and $(wildcard firmware/include/cablemgr/cablemgr.h),$(wildcard firmware/port/hostlib/include/cmhost/cm_config.h))
-CS_HAVE_SYS := $(shell grep -rls --include=build.mk -e cablesim_sys sim/src 2>/dev/null)
+# The program: the app on the links, the host code, the firmware core, the system and the cable.
 CS_APP_LIBS := cablesim_app cablesim_link_pil cablesim_link_lcm cablesim_link_can cablesim_link cablemgr_pilproto \
   cablemgr_lcmwire cablemgr_lcm cablemgr_socketcan cablemgr_hostutil cablemgr_host cablemgr cablesim_sys cablesim_cable
-ifneq ($(and $(CS_HAVE_FW),$(CS_HAVE_SYS)),)
-CS_HAVE_PROGRAM := 1
 $(call host_program,cablesim,sim/app/main.c sim/app/transport.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))
 
 # Real-time factor of the deployment case at n = 50, in process.
@@ -23,13 +18,10 @@ bench-app: $(BIN)/cablesim
 	  rtf=$$(grep -o 'real-time factor [0-9.]*' $(BUILD)/bench/deploy/summary.txt | grep -o '[0-9.]*$$'); \
 	  awk -v r="$$rtf" 'BEGIN { printf "bench-app: goal >= 100x (wall clock): %s\n", (r >= 100 ? "met" : "NOT met (a loaded machine inflates wall time: see the CPU-time factor)") }'
 BENCH_GOALS += bench-app
-endif
 
-ifneq ($(CS_HAVE_PROGRAM),)
 # The envelope command on its default grid (7 speeds x 5 depths, the built-in table's), goal < 10 s.
 .PHONY: bench-envelope
 bench-envelope: $(BIN)/cablesim
 	@/usr/bin/env time -f 'bench-envelope: cablesim envelope deploy.ini, default grid: %e s wall, %U s CPU (goal < 10 s)' \
 	  $(BIN)/cablesim envelope sim/scenarios/deploy.ini --out $(BUILD)/bench/envelope
 BENCH_GOALS += bench-envelope
-endif

@@ -72,3 +72,19 @@ def test_each_violation_is_reported(tmp_path, rel, text, expect):
     r = run(tmp_path)
     assert r.returncode == 1, r.stdout
     assert expect in r.stdout, r.stdout
+
+
+def test_the_areas_come_from_the_trees_table(tmp_path):
+    """tools/areas.mk is the one declaration: an area it does not let see sim/include fails."""
+    plant(tmp_path, CLEAN)
+    with open(os.path.join(ROOT, "tools", "areas.mk")) as f:
+        table = f.read()
+    plant(tmp_path, {"tools/areas.mk": table})
+    assert run(tmp_path).returncode == 0
+    plant(tmp_path, {"tools/areas.mk": table.replace("AREA.sim/src/cable            := sim",
+                                                     "AREA.sim/src/cable            := fw")})
+    r = run(tmp_path)
+    assert r.returncode == 1 and "sim/src/cable/cable_internal.h" in r.stdout, r.stdout
+    plant(tmp_path, {"tools/areas.mk": table + "AREA.sim/src/x := nosuch\n"})
+    r = run(tmp_path)
+    assert r.returncode != 0 and "no PUBLIC.nosuch" in r.stdout + r.stderr, r.stdout + r.stderr

@@ -1,12 +1,8 @@
 # 3-D physics of the whole system: the steady tow in a cross current against the
 # steady solver, the energy balance through the product's integrators.
 $(call area_includes,tests/sim_3d,$(SIM_INC))
-ifneq ($(wildcard sim/src/cable/build.mk),)
 $(call cmocka_test,test_sim_3d,tests/sim_3d/test_steady_3d.c,cablesim_sys cablesim_cable)
-endif
-ifneq ($(wildcard sim/src/cable/build.mk),)
 $(call cmocka_test,test_sim_3d_energy,tests/sim_3d/test_energy_3d.c,cablesim_sys cablesim_cable)
-endif
 
 # The 3-D acceptance numbers from full runs of the scenarios (tools/bench_3d.sh).
 .PHONY: bench-3d
@@ -14,8 +10,6 @@ bench-3d: all | $(STAMP)
 	@PY=$(PY) tools/bench_doc.sh 'make bench-3d' accept-3d^ -- bash tools/bench_3d.sh
 BENCH_GOALS += bench-3d
 
-ifneq ($(CS_HAVE_PROGRAM),)
 # The goal check at load on the 3-D scenarios (the vehicle on its track).
 $(call area_includes,tests/sim_3d,$(SIM_INC) $(CSAPP_INC) $(FW_INC) $(CMHOST_INC))
 $(call cmocka_test,test_sim_3d_goal,tests/sim_3d/test_goal_3d.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))
-endif

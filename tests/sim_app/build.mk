@@ -4,11 +4,8 @@ $(call cmocka_test,test_sim_scenario,tests/sim_app/test_scenario.c,cablesim_app 
 $(call cmocka_test,test_sim_quantize,tests/sim_app/test_quantize.c,cablesim_link,)
 $(call cmocka_test,test_sim_runlog,tests/sim_app/test_runlog.c,cablesim_app,)
 
-ifneq ($(CS_HAVE_FW),)
 $(call cmocka_test,test_sim_link_inproc,tests/sim_app/test_link_inproc.c,cablesim_link cablemgr,)
-endif
 
-ifneq ($(CS_HAVE_PROGRAM),)
 # The controller's sections go through the firmware's own config code.
 $(call cmocka_test,test_sim_scenario_ctrl,tests/sim_app/test_scenario_ctrl.c,cablesim_app cablesim_sys cablesim_cable cablemgr_host cablemgr,-linih)
 # The loop with the real system and firmware core, in process.
@@ -21,9 +18,5 @@ $(BUILD)/rel/tests/test_sim_signal $(BUILD)/san/tests/test_sim_signal: $(BIN)/ca
 $(call objs,rel,tests/sim_app/test_signal.c) $(call objs,san,tests/sim_app/test_signal.c): \
   CSTD := $(HOST_STD) -DCABLESIM='"$(BIN)/cablesim"'
 
-endif
-
-ifneq ($(CS_HAVE_PROGRAM),)
 # The built-in goal table and the goals of a scenario against the steady-tow solver.
 $(call cmocka_test,test_sim_goal_table,tests/sim_app/test_goal_table.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))
-endif

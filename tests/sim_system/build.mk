@@ -3,17 +3,11 @@ $(call area_includes,tests/sim_system,$(SIM_INC))
 $(call cmocka_test,test_sys_parts,tests/sim_system/test_sys_parts.c,cablesim_sys cablesim_cable)
 
 # The whole system against physics; needs the cable library.
-ifneq ($(wildcard sim/src/cable/build.mk),)
 $(call cmocka_test,test_system,tests/sim_system/test_system.c,cablesim_sys cablesim_cable)
-endif
 
 # The operating envelope as a matrix of short runs (covering design).
-ifneq ($(wildcard sim/src/cable/build.mk),)
 $(call cmocka_test,test_envelope_matrix,tests/sim_system/test_envelope_matrix.c,cablesim_sys cablesim_cable)
-endif
 
 # The 3-D operations (ship yaw, tow point, sway channel, mirror, Galilean
 # invariance, turn sequencing); needs the cable library.
-ifneq ($(wildcard sim/src/cable/build.mk),)
 $(call cmocka_test,test_3d_ops,tests/sim_system/test_3d_ops.c,cablesim_sys cablesim_cable)
-endif

@@ -23,7 +23,6 @@ FW_IMAGE_SRCS := $(FW_CORE_SRCS) $(addprefix $(CM_PORT)/,startup.c main.c libc_m
 # The PIL wire codec (SLCAN lines, include/cmpil/cm_pil_proto.h) is the
 # image's and the simulator's PIL link's: the host build of it is a library.
 $(call static_lib,cablemgr_pilproto,$(CM_PORT)/cm_pil_proto.c)
-$(call area_includes,$(CM_PORT),$(FW_INC) $(CMPIL_INC))
 
 # $(call arm_includes,CONFIG): the port's objects see ARM_PORT_INC, the core's FW_INC
 define arm_includes_tmpl

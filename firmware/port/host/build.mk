@@ -1,10 +1,7 @@
 # cablemgr-node: the firmware core as a host process, reached over LCM or
 # SocketCAN. Its parts are a library (cablemgr_node) so the tests link the
 # same code; the shared host code is firmware/port/hostlib's.
-$(call area_includes,firmware/port/host,$(FW_INC) $(CMHOST_INC))
 
-CM_NODE_HAVE_FW := $(and $(wildcard firmware/include/cablemgr/cablemgr.h),$(wildcard firmware/port/hostlib/include/cmhost/cm_config.h))
-ifneq ($(CM_NODE_HAVE_FW),)
 # Debian's liblcm-dev 1.3.1 (pkg-config needs glib for its cflags). Defined
 # wherever first needed: fragments are read in path order.
 ifndef LCM_LDLIBS
@@ -14,4 +11,3 @@ CM_NODE_LIB_SRCS := $(addprefix firmware/port/host/,node_core.c node_lcm.c node_
 $(call static_lib,cablemgr_node,$(CM_NODE_LIB_SRCS))
 CM_NODE_LIBS := cablemgr_node cablemgr_lcmwire cablemgr_lcm cablemgr_socketcan cablemgr_hostutil cablemgr_host cablemgr
 $(call host_program,cablemgr-node,firmware/port/host/node_main.c,$(CM_NODE_LIBS),-linih $(LCM_LDLIBS))
-endif

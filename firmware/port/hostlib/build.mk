@@ -1,7 +1,7 @@
 # The host code both ends of the loop share (README.md): public headers in
 # include/cmhost/ ($(CMHOST_INC)), one library per dependency so a user links
-# only what it needs. All of them sit on the firmware's public headers.
-$(call area_includes,firmware/port/hostlib,$(FW_INC) $(CMHOST_INC))
+# only what it needs. All of them sit on the firmware's public headers
+# (what the objects see: tools/areas.mk).
 
 # cablemgr_hostutil: the monotonic clock and the round-trip log (cm_clock.h, cm_rtt.h).
 $(call static_lib,cablemgr_hostutil,firmware/port/hostlib/cm_clock.c firmware/port/hostlib/cm_rtt.c)

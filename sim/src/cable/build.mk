@@ -1,5 +1,4 @@
 # The cable dynamics: order-n recursion, dense oracle, benchmark.
-$(call area_includes,sim/src/cable,$(SIM_INC))
 CABLE_SRCS := sim/src/cable/cable_model.c sim/src/cable/cable_aba.c sim/src/cable/cable_dense.c \
   sim/src/cable/cable_energy.c
 $(call static_lib,cablesim_cable,$(CABLE_SRCS))

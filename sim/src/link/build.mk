@@ -2,14 +2,10 @@
 # speak the firmware's I/O contract (firmware/include), the in-process link
 # links the core itself, and the transports use the shared host code
 # (firmware/port/hostlib) and the PIL wire codec (firmware/port/cortex-m/include).
-$(call area_includes,sim/src/link,$(SIM_INC) $(FW_INC) $(CMHOST_INC) $(CMPIL_INC))
 
-# cablesim_link: quantization shared by every transport, and the in-process
-# link (the firmware core linked in) once the core is in the tree.
-CS_LINK_SRCS := sim/src/link/quantize.c
-ifneq ($(wildcard firmware/include/cablemgr/cablemgr.h),)
-CS_LINK_SRCS += sim/src/link/link_inproc.c sim/src/link/link_ident.c sim/src/link/link_realtime.c
-endif
+# cablesim_link: quantization shared by every transport, the in-process link
+# (the firmware core linked in), the links' identity and real-time rules.
+CS_LINK_SRCS := $(addprefix sim/src/link/,quantize.c link_inproc.c link_ident.c link_realtime.c)
 $(call static_lib,cablesim_link,$(CS_LINK_SRCS))
 
 # The LCM link (--transport lcm): a library of its own so that the other

@@ -1,33 +1,26 @@
 # Ship + winch + UUV + the tip constraint and the system integrator.
-$(call area_includes,sim/src/system,$(SIM_INC))
 SIM_SYS_SRCS := $(addprefix sim/src/system/,ship.c vehicles.c formation.c lambda_solve.c steady_shape.c defaults.c system.c init.c waves.c)
 $(call static_lib,cablesim_sys,$(SIM_SYS_SRCS))
 
 # The system step's benchmark (needs the cable library).
-ifneq ($(wildcard sim/src/cable/build.mk),)
 $(call host_program,bench-system,sim/src/system/bench_system.c,cablesim_sys cablesim_cable)
 BENCH_GOALS += bench-system
 .PHONY: bench-system
 bench-system: $(BIN)/bench-system | $(STAMP)
 	@tools/bench_doc.sh 'make bench-system' system-stiff:1+ system-payout:2^ system-rk4:3+ -- $(BIN)/bench-system
-endif
 
 # The integrators on the in-process deployment (side by side in one run), and
 # the accuracy of the paper cases against RK4 at 1 ms (slow: not in `bench`).
-ifneq ($(wildcard sim/app/build.mk),)
 BENCH_GOALS += bench-integrators
 .PHONY: bench-integrators bench-accuracy
 bench-integrators: $(BIN)/cablesim | $(STAMP)
 	@BIN=$(BIN) tools/bench_doc.sh 'make bench-integrators' integrators -- bash tools/bench_integrators.sh
 bench-accuracy: $(BIN)/cablesim | $(STAMP)
 	@BIN=$(BIN) tools/bench_doc.sh 'make bench-accuracy' accuracy accuracy-stationkeep:2^ -- bash tools/bench_accuracy.sh
-endif
 
 # The steady start's benchmark.
-ifneq ($(wildcard sim/src/cable/build.mk),)
 $(call host_program,bench-steady,sim/src/system/bench_steady.c,cablesim_sys cablesim_cable)
 BENCH_GOALS += bench-steady
 .PHONY: bench-steady
 bench-steady: $(BIN)/bench-steady | $(STAMP)
 	@tools/bench_doc.sh 'make bench-steady' steady^ -- $(BIN)/bench-steady
-endif
