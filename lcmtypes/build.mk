@@ -30,3 +30,11 @@ all: $(LCM_GEN_PY)
 .SECONDARY: $(LCM_GEN_C) $(LCM_GEN_H)
 GEN_HEADERS += $(LCM_GEN_H)
 $(call static_lib,cablemgr_lcm,$(LCM_GEN_C))
+
+# The .lcm files are a second schema of the cm_io.h fields: make test holds
+# sensor_t, operator_t and command_t to the signal table (names, ranges that
+# fit the LCM type, the table's order; tools/check_lcm_signals.py).
+.PHONY: test-lcm-signals
+test-lcm-signals:
+	python3 tools/check_lcm_signals.py
+TEST_GOALS += test-lcm-signals
