@@ -6,6 +6,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -47,8 +48,26 @@ static void full_queue_fails_at_deadline(void **state)
     close(sv[1]);
 }
 
+/* The one classification of an error frame both ends use: an error-active
+ * or -passive frame is reported and the loop goes on (err as it was); bus-off
+ * stops it, err naming the interface and the frame. */
+static void bus_off_alone_stops_the_loop(void **state)
+{
+    (void)state;
+    char err[160] = "CAN error frame 0x00000004 controller";
+    assert_int_equal(can_socket_error_frame("test", "vcan9", 0, err, sizeof err), 0);
+    assert_string_equal(err, "CAN error frame 0x00000004 controller");
+    snprintf(err, sizeof err, "CAN error frame 0x00000040 bus-off");
+    assert_int_equal(can_socket_error_frame("test", "vcan9", 1, err, sizeof err), -1);
+    assert_string_equal(err, "CAN vcan9: CAN error frame 0x00000040 bus-off, stopping");
+    char small[12] = "CAN error f";
+    assert_int_equal(can_socket_error_frame("test", "vcan9", 1, small, sizeof small), -1);
+    assert_int_equal(strlen(small), sizeof small - 1); /* truncated, terminated */
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(full_queue_fails_at_deadline)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(full_queue_fails_at_deadline),
+                                       cmocka_unit_test(bus_off_alone_stops_the_loop)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,5 +1,6 @@
 /* The controller end of the CAN loop: frames in, ticks out, answers back. */
 #include "can_node_io.h"
+#include "cmhost/cm_fail.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -12,8 +13,7 @@ int node_can_open(node_can_io_t *n, const char *ifname, char *err, size_t err_le
 {
     memset(n, 0, sizeof *n);
     if (strlen(ifname) >= sizeof n->ifname) {
-        snprintf(err, err_len, "CAN interface name too long: %s", ifname);
-        return -1;
+        return cm_fail(err, err_len, "CAN interface name too long: %s", ifname);
     }
     snprintf(n->ifname, sizeof n->ifname, "%s", ifname);
     cm_can_ctrl_rx_init(&n->rx);
@@ -44,13 +44,8 @@ int node_can_recv(node_can_io_t *n, int timeout_ms, cm_sensor_t *s, cm_operator_
         }
         if (r == 2) {
             n->error_frames++;
-            fprintf(stderr, "cablemgr-node: %s on %s\n", err, n->ifname);
-            if (bus_off) {
-                char what[160];
-                snprintf(what, sizeof what, "%s", err);
-                snprintf(err, err_len, "CAN %s: %s, stopping", n->ifname, what);
+            if (can_socket_error_frame("cablemgr-node", n->ifname, bus_off, err, err_len) != 0)
                 return -1;
-            }
             continue;
         }
         if (cm_can_ctrl_rx(&n->rx, &f, s, op, NULL) == CM_CAN_RX_TICK) {
@@ -64,12 +59,12 @@ int node_can_send(node_can_io_t *n, const cm_command_t *cmd, int watchdog, char 
 {
     cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
     if (cm_can_encode_ctrl(&n->tx, cmd, watchdog, &n->ident, n->rx.rejects, f) != 0) {
-        snprintf(err, err_len,
-                 "seq %u: a command value is outside its CAN signal's range (payout %d um/s, vehicle %d "
-                 "um/s, scope goal %d mm, tension goal %d cN)",
-                 (unsigned)cmd->seq, (int)cmd->payout_rate_cmd_umps, (int)cmd->vehicle_speed_cmd_umps,
-                 (int)cmd->scope_goal_mm, (int)cmd->tension_goal_cn);
-        return -1;
+        return cm_fail(
+            err, err_len,
+            "seq %u: a command value is outside its CAN signal's range (payout %d um/s, vehicle %d "
+            "um/s, scope goal %d mm, tension goal %d cN)",
+            (unsigned)cmd->seq, (int)cmd->payout_rate_cmd_umps, (int)cmd->vehicle_speed_cmd_umps,
+            (int)cmd->scope_goal_mm, (int)cmd->tension_goal_cn);
     }
     for (unsigned i = 0; i < CM_CAN_CTRL_FRAMES; i++) {
         if (can_socket_send(n->fd, &f[i], CM_CAN_NODE_SEND_TIMEOUT_MS, err, err_len) != 0) {

@@ -1,4 +1,5 @@
 #include "node_core.h"
+#include "cmhost/cm_fail.h"
 
 #include <inttypes.h>
 #include <stdarg.h>
@@ -9,6 +10,10 @@
 
 #include "cablemgr/cm_digest.h"
 
+/* The node's log: one line "cablemgr-node: MESSAGE" (formatted as printf
+ * does, no newline in fmt) into nc->log, flushed at once; nothing when the
+ * node has no log. For what the node does (runs, restarts, stale streams);
+ * an error a caller must act on goes into its err buffer (cm_fail) instead. */
 static void logf_line(const node_core_t *nc, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void logf_line(const node_core_t *nc, const char *fmt, ...)
 {
@@ -32,8 +37,7 @@ int node_core_init(node_core_t *nc, const cm_params_t *p, int64_t stale_ms, FILE
     nc->stale_ms = stale_ms;
     nc->log = log;
     if (cm_init(&nc->ctrl, &nc->params) < 0) {
-        snprintf(err, err_len, "the controller parameters are invalid (cm_init refused them)");
-        return -1;
+        return cm_fail(err, err_len, "the controller parameters are invalid (cm_init refused them)");
     }
     nc->params_digest = cm_params_digest(&nc->params);
     nc->params_source = "built-in defaults";

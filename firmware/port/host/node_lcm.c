@@ -55,14 +55,12 @@ int node_lcm_run(node_core_t *nc, const node_opts_t *o, volatile sig_atomic_t *s
     /* LCM run ids are the simulator's own: a different one while a run is
      * live is another simulator on this bus, not a restart. */
     nc->exclusive_runs = 1;
-    nl.lcm = cm_lcm_open(o->lcm_url, err, sizeof err);
+    cablemgr_sensor_t_subscription_t *sub;
+    nl.lcm = cm_lcm_open_sensor(o->lcm_url, CM_LCM_SENSOR_CHANNEL, on_sensor, &nl, &sub, err, sizeof err);
     if (!nl.lcm) {
         fprintf(stderr, "cablemgr-node: %s\n", err);
         return -1;
     }
-    cablemgr_sensor_t_subscription_t *sub =
-        cablemgr_sensor_t_subscribe(nl.lcm, CM_LCM_SENSOR_CHANNEL, on_sensor, &nl);
-    cablemgr_sensor_t_subscription_set_queue_capacity(sub, CM_LCM_QUEUE_CAPACITY);
     fprintf(stderr,
             "cablemgr-node: listening on %s channel %s, stale after %" PRId64 " ms; instance %08" PRIx32
             ", parameter digest %08" PRIx32 " (%s)\n",

@@ -1,5 +1,6 @@
 /* Raw SocketCAN I/O shared by cablemgr-node and cablesim. */
 #include "cmhost/can_socket.h"
+#include "cmhost/cm_fail.h"
 
 #include <errno.h>
 #include <net/if.h>
@@ -29,21 +30,20 @@ int can_socket_open(const char *ifname, char *err, size_t err_len)
 
     fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
     if (fd < 0) {
-        snprintf(err, err_len,
-                 "cannot open a CAN socket: %s (no SocketCAN in this kernel? try tools/vm_run.sh)",
-                 strerror(errno));
-        return -1;
+        return cm_fail(err, err_len,
+                       "cannot open a CAN socket: %s (no SocketCAN in this kernel? try tools/vm_run.sh)",
+                       strerror(errno));
     }
     ifindex = if_nametoindex(ifname);
     if (ifindex == 0) {
-        snprintf(err, err_len, "no CAN interface '%s': %s (ip link add dev %s type vcan)", ifname,
-                 strerror(errno), ifname);
+        cm_fail(err, err_len, "no CAN interface '%s': %s (ip link add dev %s type vcan)", ifname,
+                strerror(errno), ifname);
         close(fd);
         return -1;
     }
     if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, &filter, (socklen_t)sizeof filter) != 0 ||
         setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0) {
-        snprintf(err, err_len, "cannot set CAN filters on %s: %s", ifname, strerror(errno));
+        cm_fail(err, err_len, "cannot set CAN filters on %s: %s", ifname, strerror(errno));
         close(fd);
         return -1;
     }
@@ -51,7 +51,7 @@ int can_socket_open(const char *ifname, char *err, size_t err_len)
     addr.can_family = AF_CAN;
     addr.can_ifindex = (int)ifindex;
     if (bind(fd, (struct sockaddr *)&addr, sizeof addr) != 0) {
-        snprintf(err, err_len, "cannot bind to CAN interface %s: %s", ifname, strerror(errno));
+        cm_fail(err, err_len, "cannot bind to CAN interface %s: %s", ifname, strerror(errno));
         close(fd);
         return -1;
     }
@@ -83,30 +83,40 @@ int can_socket_send(int fd, const cm_can_frame_t *f, int timeout_ms, char *err, 
             const int64_t left = deadline - cm_clock_ms();
             struct pollfd p = {fd, POLLOUT, 0};
             if (left <= 0) {
-                snprintf(err, err_len,
-                         "CAN write of 0x%03X failed: transmit queue still full after %d ms (%s): "
-                         "bus overloaded, disconnected or no node acknowledging",
-                         f->id, timeout_ms, strerror(saved));
-                return -1;
+                return cm_fail(err, err_len,
+                               "CAN write of 0x%03X failed: transmit queue still full after %d ms (%s): "
+                               "bus overloaded, disconnected or no node acknowledging",
+                               f->id, timeout_ms, strerror(saved));
             }
             /* ENOBUFS does not wake poll when room appears: cap each wait. */
             if (poll(&p, 1, left < 10 ? (int)left : 10) >= 0 || errno == EINTR) {
                 continue;
             }
         }
-        snprintf(err, err_len, "CAN write of 0x%03X failed: %s", f->id,
-                 n < 0 ? strerror(errno) : "short write");
-        return -1;
+        return cm_fail(err, err_len, "CAN write of 0x%03X failed: %s", f->id,
+                       n < 0 ? strerror(errno) : "short write");
     }
 }
 
+/* An error frame in words ("CAN error frame 0x00000040 bus-off"), and whether
+ * it is bus-off: what can_socket_error_frame classifies. */
 static void describe_error(const struct can_frame *cf, int *bus_off, char *err, size_t err_len)
 {
     *bus_off = (cf->can_id & CAN_ERR_BUSOFF) != 0;
-    snprintf(err, err_len, "CAN error frame 0x%08X%s%s%s%s%s", (unsigned)(cf->can_id & CAN_ERR_MASK),
-             *bus_off ? " bus-off" : "", (cf->can_id & CAN_ERR_CRTL) ? " controller" : "",
-             (cf->can_id & CAN_ERR_PROT) ? " protocol" : "", (cf->can_id & CAN_ERR_ACK) ? " no-ack" : "",
-             (cf->can_id & CAN_ERR_TX_TIMEOUT) ? " tx-timeout" : "");
+    cm_fail(err, err_len, "CAN error frame 0x%08X%s%s%s%s%s", (unsigned)(cf->can_id & CAN_ERR_MASK),
+            *bus_off ? " bus-off" : "", (cf->can_id & CAN_ERR_CRTL) ? " controller" : "",
+            (cf->can_id & CAN_ERR_PROT) ? " protocol" : "", (cf->can_id & CAN_ERR_ACK) ? " no-ack" : "",
+            (cf->can_id & CAN_ERR_TX_TIMEOUT) ? " tx-timeout" : "");
+}
+
+int can_socket_error_frame(const char *prog, const char *ifname, int bus_off, char *err, size_t err_len)
+{
+    fprintf(stderr, "%s: %s on %s\n", prog, err, ifname);
+    if (!bus_off)
+        return 0;
+    char what[160];
+    snprintf(what, sizeof what, "%s", err);
+    return cm_fail(err, err_len, "CAN %s: %s, stopping", ifname, what);
 }
 
 int can_socket_recv(int fd, int timeout_ms, cm_can_frame_t *f, int *bus_off, char *err, size_t err_len)
@@ -123,8 +133,7 @@ int can_socket_recv(int fd, int timeout_ms, cm_can_frame_t *f, int *bus_off, cha
         return 0;
     }
     if (r < 0) {
-        snprintf(err, err_len, "poll on CAN socket: %s", strerror(errno));
-        return -1;
+        return cm_fail(err, err_len, "poll on CAN socket: %s", strerror(errno));
     }
     if (r == 0) {
         return 0;
@@ -134,12 +143,10 @@ int can_socket_recv(int fd, int timeout_ms, cm_can_frame_t *f, int *bus_off, cha
         if (errno == EINTR || errno == EAGAIN) {
             return 0;
         }
-        snprintf(err, err_len, "CAN read: %s", strerror(errno));
-        return -1;
+        return cm_fail(err, err_len, "CAN read: %s", strerror(errno));
     }
     if (n != (ssize_t)sizeof cf) {
-        snprintf(err, err_len, "CAN read: short frame (%zd bytes)", n);
-        return -1;
+        return cm_fail(err, err_len, "CAN read: short frame (%zd bytes)", n);
     }
     if (cf.can_id & CAN_ERR_FLAG) {
         describe_error(&cf, bus_off, err, err_len);

@@ -1,5 +1,6 @@
 /* INI configuration of the controller (host only). */
 #include "cmhost/cm_config.h"
+#include "cmhost/cm_fail.h"
 
 #include "cmhost/cm_ini.h"
 
@@ -8,22 +9,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* The node config's one error convention: the message into err (err may be
- * NULL or err_len 0: none wanted), and -1, the value every function here
- * returns on an error. */
-static int config_error(char *err, size_t err_len, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static int config_error(char *err, size_t err_len, const char *fmt, ...)
-{
-    if (err && err_len) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, err_len, fmt, ap);
-        va_end(ap);
-    }
-    return -1;
-}
 
 /* A whole-string finite decimal number. */
 static int parse_number(const char *s, double *out)
@@ -81,17 +66,17 @@ static int set_scalar(cm_params_t *p, const scalar_key_t *k, const char *value, 
 {
     double x;
     if (!parse_number(value, &x))
-        return config_error(err, err_len, "[controller] %s: '%s' is not a finite number", k->key, value);
+        return cm_fail(err, err_len, "[controller] %s: '%s' is not a finite number", k->key, value);
     if ((k->lo_open ? x <= k->lo : x < k->lo) || x > k->hi)
-        return config_error(err, err_len, "[controller] %s: %g outside %c%g, %g]", k->key, x,
-                            k->lo_open ? '(' : '[', k->lo, k->hi);
+        return cm_fail(err, err_len, "[controller] %s: %g outside %c%g, %g]", k->key, x,
+                       k->lo_open ? '(' : '[', k->lo, k->hi);
     if (k->integer && x != floor(x))
-        return config_error(err, err_len, "[controller] %s: %g is not a whole number", k->key, x);
+        return cm_fail(err, err_len, "[controller] %s: %g is not a whole number", k->key, x);
     long long v = llround(x * k->scale);
     /* a value the user wrote as non-zero must not arrive as 0 */
     if ((k->lo_open || x != 0) && v == 0)
-        return config_error(err, err_len, "[controller] %s: %g rounds to 0 at the firmware's resolution (%g)",
-                            k->key, x, 1.0 / k->scale);
+        return cm_fail(err, err_len, "[controller] %s: %g rounds to 0 at the firmware's resolution (%g)",
+                       k->key, x, 1.0 / k->scale);
     char *base = (char *)p;
     if (k->is_u16) {
         uint16_t u = (uint16_t)v;
@@ -153,7 +138,7 @@ static int set_list(cm_params_t *p, unsigned which, const char *value, int appen
     memcpy(tmp, vals, sizeof tmp[0] * (n < k->max_n ? n : k->max_n));
     char buf[1024];
     if (strlen(value) >= sizeof buf)
-        return config_error(err, err_len, "[goal_table] %s: value too long", k->key);
+        return cm_fail(err, err_len, "[goal_table] %s: value too long", k->key);
     strcpy(buf, value);
     char *save = NULL;
     unsigned items = 0;
@@ -163,21 +148,21 @@ static int set_list(cm_params_t *p, unsigned which, const char *value, int appen
         for (char *e = tok + strlen(tok); e > tok && (e[-1] == ' ' || e[-1] == '\t');)
             *--e = 0;
         if (!*tok)
-            return config_error(err, err_len, "[goal_table] %s: empty item in '%s'", k->key, value);
+            return cm_fail(err, err_len, "[goal_table] %s: empty item in '%s'", k->key, value);
         double x;
         if (!parse_number(tok, &x))
-            return config_error(err, err_len, "[goal_table] %s: item %u '%s' is not a finite number", k->key,
-                                n + 1, tok);
+            return cm_fail(err, err_len, "[goal_table] %s: item %u '%s' is not a finite number", k->key,
+                           n + 1, tok);
         if (x < k->lo || x > k->hi)
-            return config_error(err, err_len, "[goal_table] %s: item %u = %g outside [%g, %g]", k->key, n + 1,
-                                x, k->lo, k->hi);
+            return cm_fail(err, err_len, "[goal_table] %s: item %u = %g outside [%g, %g]", k->key, n + 1, x,
+                           k->lo, k->hi);
         if (n >= k->max_n)
-            return config_error(err, err_len, "[goal_table] %s: more than %u values", k->key, k->max_n);
+            return cm_fail(err, err_len, "[goal_table] %s: more than %u values", k->key, k->max_n);
         long long v = llround(x * k->scale);
         if (x != 0 && v == 0)
-            return config_error(err, err_len,
-                                "[goal_table] %s: item %u = %g rounds to 0 at the firmware's resolution (%g)",
-                                k->key, n + 1, x, 1.0 / k->scale);
+            return cm_fail(err, err_len,
+                           "[goal_table] %s: item %u = %g rounds to 0 at the firmware's resolution (%g)",
+                           k->key, n + 1, x, 1.0 / k->scale);
         tmp[n++] = (int32_t)v;
         items++;
     }
@@ -191,7 +176,7 @@ static int set_list(cm_params_t *p, unsigned which, const char *value, int appen
         e--;
     size_t trailing = (e > value && e[-1] == ',') ? 1 : 0;
     if (items == 0 || commas + 1 - trailing != items)
-        return config_error(err, err_len, "[goal_table] %s: empty item in '%s'", k->key, value);
+        return cm_fail(err, err_len, "[goal_table] %s: empty item in '%s'", k->key, value);
     memcpy(vals, tmp, sizeof tmp[0] * n);
     *count = (uint8_t)n;
     return 0;
@@ -201,24 +186,23 @@ static int config_apply(cm_params_t *p, const char *section, const char *key, co
                         char *err, size_t err_len)
 {
     if (!p || !section || !key || !value)
-        return config_error(err, err_len, "missing argument");
+        return cm_fail(err, err_len, "missing argument");
     if (strcmp(section, "controller") == 0) {
         for (size_t i = 0; i < sizeof controller_keys / sizeof controller_keys[0]; i++) {
             if (strcmp(key, controller_keys[i].key) == 0) {
                 if (cont)
-                    return config_error(err, err_len, "[controller] %s: continuation line on a single value",
-                                        key);
+                    return cm_fail(err, err_len, "[controller] %s: continuation line on a single value", key);
                 return set_scalar(p, &controller_keys[i], value, err, err_len);
             }
         }
-        return config_error(err, err_len, "[controller] %s: unknown key", key);
+        return cm_fail(err, err_len, "[controller] %s: unknown key", key);
     }
     if (strcmp(section, "goal_table") == 0) {
         for (unsigned i = 0; i < sizeof table_keys / sizeof table_keys[0]; i++) {
             if (strcmp(key, table_keys[i].key) == 0)
                 return set_list(p, i, value, cont, err, err_len);
         }
-        return config_error(err, err_len, "[goal_table] %s: unknown key", key);
+        return cm_fail(err, err_len, "[goal_table] %s: unknown key", key);
     }
     return 1;
 }
@@ -285,8 +269,8 @@ int cm_config_file_item(cm_config_file_t *f, const char *section, const char *ke
     const int k = key_index(section, key);
     if (k >= 0 && !continuation) {
         if (f->key_line[k])
-            return config_error(why, why_len, "[%s] %.100s: given twice (first at line %d)", section, key,
-                                f->key_line[k]);
+            return cm_fail(why, why_len, "[%s] %.100s: given twice (first at line %d)", section, key,
+                           f->key_line[k]);
         f->key_line[k] = line;
     }
     return config_apply(&f->params, section, key, value, continuation, why, why_len);
@@ -396,7 +380,7 @@ int cm_config_file_end(cm_config_file_t *f, const char *path, int last_line, cm_
             line = last_line > f->last_line ? last_line : f->last_line;
         char key[64];
         err_key(e, key, sizeof key);
-        return config_error(err, err_len, "%s:%d: %s: %s", path, line > 0 ? line : 1, key, cm_strerror(e));
+        return cm_fail(err, err_len, "%s:%d: %s: %s", path, line > 0 ? line : 1, key, cm_strerror(e));
     }
     *p = f->params;
     return 0;
@@ -415,7 +399,7 @@ static int load_item(void *ctx, const cm_ini_item_t *item, char *why, size_t why
 int cm_config_load(const char *path, cm_params_t *p, char *err, size_t err_len)
 {
     if (!path || !p)
-        return config_error(err, err_len, "missing argument");
+        return cm_fail(err, err_len, "missing argument");
     static const char *const LISTS[] = {"goal_table", NULL};
     cm_config_file_t f;
     cm_config_file_begin(&f, p);

@@ -1,5 +1,6 @@
 /* The host programs' INI line reader around libinih (cm_ini.h). */
 #include "cmhost/cm_ini.h"
+#include "cmhost/cm_fail.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -174,40 +175,35 @@ int cm_ini_read(const char *path, const cm_ini_reader_t *r, char *err, size_t er
     rd.r = r;
     rd.f = fopen(path, "r");
     if (!rd.f) {
-        snprintf(err, err_len, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
+        return cm_fail(err, err_len, "%s: cannot open: %s", path, strerror(errno));
     }
     struct stat st;
     if (fstat(fileno(rd.f), &st) == 0 && S_ISDIR(st.st_mode)) {
         fclose(rd.f);
-        snprintf(err, err_len, "%s: is a directory, not %s", path, r->what);
-        return -1;
+        return cm_fail(err, err_len, "%s: is a directory, not %s", path, r->what);
     }
     int syntax = ini_parse_stream(read_line, &rd, on_key, &rd);
     fclose(rd.f);
     free(rd.buf);
     if (rd.read_errno) {
-        snprintf(err, err_len, "%s:%d: cannot read: %s", path, rd.line + 1, strerror(rd.read_errno));
-        return -1;
+        return cm_fail(err, err_len, "%s:%d: cannot read: %s", path, rd.line + 1, strerror(rd.read_errno));
     }
     if (rd.nul_line) {
-        snprintf(err, err_len, "%s:%d: the line holds a NUL byte (not a text file?)", path, rd.nul_line);
-        return -1;
+        return cm_fail(err, err_len, "%s:%d: the line holds a NUL byte (not a text file?)", path,
+                       rd.nul_line);
     }
     if (rd.too_long) {
-        snprintf(err, err_len, "%s:%d: line of %zu characters is longer than %d characters%s", path,
-                 rd.too_long, rd.too_long_len, INI_MAX_LINE - 1,
-                 in_names(rd.section, r->list_sections) ? " (continue a list on an indented line)" : "");
-        return -1;
+        return cm_fail(err, err_len, "%s:%d: line of %zu characters is longer than %d characters%s", path,
+                       rd.too_long, rd.too_long_len, INI_MAX_LINE - 1,
+                       in_names(rd.section, r->list_sections) ? " (continue a list on an indented line)"
+                                                              : "");
     }
     /* the first error in the file: inih goes on past a syntax error */
     if (rd.err_line && (syntax == 0 || syntax >= rd.err_line)) {
-        snprintf(err, err_len, "%s:%d: %s", path, rd.err_line, rd.why);
-        return -1;
+        return cm_fail(err, err_len, "%s:%d: %s", path, rd.err_line, rd.why);
     }
     if (syntax != 0) {
-        snprintf(err, err_len, "%s:%d: syntax error (expected [section] or key = value)", path, syntax);
-        return -1;
+        return cm_fail(err, err_len, "%s:%d: syntax error (expected [section] or key = value)", path, syntax);
     }
     return rd.line;
 }

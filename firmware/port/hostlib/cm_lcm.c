@@ -1,4 +1,5 @@
 #include "cmhost/cm_lcm.h"
+#include "cmhost/cm_fail.h"
 
 #include <arpa/inet.h>
 #include <errno.h>
@@ -41,7 +42,7 @@ static int udpm_route_ok(const char *url, char *why, size_t why_len)
         return 1;
     int ok = connect(fd, (struct sockaddr *)&a, sizeof a) == 0;
     if (!ok)
-        snprintf(why, why_len, "%s", strerror(errno));
+        cm_fail(why, why_len, "%s", strerror(errno));
     close(fd);
     return ok;
 }
@@ -51,20 +52,44 @@ lcm_t *cm_lcm_open(const char *url, char *err, size_t err_len)
     url = cm_lcm_resolve_url(url);
     char why[128];
     if (!udpm_route_ok(url, why, sizeof why)) {
-        snprintf(err, err_len,
-                 "cannot use LCM URL %s: no route to its multicast group (%s). Run inside "
-                 "tools/netns_run.sh, or add a route: ip route add 224.0.0.0/4 dev lo",
-                 url, why);
+        cm_fail(err, err_len,
+                "cannot use LCM URL %s: no route to its multicast group (%s). Run inside "
+                "tools/netns_run.sh, or add a route: ip route add 224.0.0.0/4 dev lo",
+                url, why);
         return NULL;
     }
     lcm_t *lcm = lcm_create(url);
     if (!lcm)
-        snprintf(err, err_len,
-                 "cannot open LCM URL %s (bad URL, or no multicast route: run inside "
-                 "tools/netns_run.sh, or ip route add 224.0.0.0/4 dev lo)",
-                 url);
+        cm_fail(err, err_len,
+                "cannot open LCM URL %s (bad URL, or no multicast route: run inside "
+                "tools/netns_run.sh, or ip route add 224.0.0.0/4 dev lo)",
+                url);
     return lcm;
 }
+
+/* cm_lcm_open_sensor / cm_lcm_open_command: one body for the generated
+ * TYPE_subscribe and TYPE_subscription_set_queue_capacity of each type. */
+#define OPEN_SUBSCRIBED(TYPE, NAME)                                                                          \
+    lcm_t *NAME(const char *url, const char *channel, TYPE##_handler_t handler, void *ctx,                   \
+                TYPE##_subscription_t **sub, char *err, size_t err_len)                                      \
+    {                                                                                                        \
+        url = cm_lcm_resolve_url(url);                                                                       \
+        lcm_t *lcm = cm_lcm_open(url, err, err_len);                                                         \
+        *sub = NULL;                                                                                         \
+        if (!lcm)                                                                                            \
+            return NULL;                                                                                     \
+        *sub = TYPE##_subscribe(lcm, channel, handler, ctx);                                                 \
+        if (!*sub) {                                                                                         \
+            cm_fail(err, err_len, "cannot subscribe to %s on %s", channel, url);                             \
+            lcm_destroy(lcm);                                                                                \
+            return NULL;                                                                                     \
+        }                                                                                                    \
+        TYPE##_subscription_set_queue_capacity(*sub, CM_LCM_QUEUE_CAPACITY);                                 \
+        return lcm;                                                                                          \
+    }
+OPEN_SUBSCRIBED(cablemgr_sensor_t, cm_lcm_open_sensor)
+OPEN_SUBSCRIBED(cablemgr_command_t, cm_lcm_open_command)
+#undef OPEN_SUBSCRIBED
 
 /* The fields that cm_io.h and the LCM types share by name and LSB: the signal
  * table's rows (cm_signals.h), one list for both directions, so encoder and
@@ -98,15 +123,14 @@ int cm_lcm_sensor_from_msg(const cablemgr_sensor_t *m, uint64_t *run_id, uint32_
                            cm_sensor_t *s, cm_operator_t *op, char *err, size_t err_len)
 {
     if (!u32_ok(m->seq) || !u32_ok(m->op.op_seq) || !u32_ok(m->params_digest)) {
-        snprintf(err, err_len, "sensor_t seq %lld / op_seq %lld / params_digest %lld outside 0..4294967295",
-                 (long long)m->seq, (long long)m->op.op_seq, (long long)m->params_digest);
-        return -1;
+        return cm_fail(err, err_len,
+                       "sensor_t seq %lld / op_seq %lld / params_digest %lld outside 0..4294967295",
+                       (long long)m->seq, (long long)m->op.op_seq, (long long)m->params_digest);
     }
     *params_digest = (uint32_t)m->params_digest;
     if (m->sim_time_us != m->seq * CM_PERIOD_MS * 1000) {
-        snprintf(err, err_len, "sensor_t seq %lld: sim_time_us %lld is not seq * %d ms", (long long)m->seq,
-                 (long long)m->sim_time_us, CM_PERIOD_MS);
-        return -1;
+        return cm_fail(err, err_len, "sensor_t seq %lld: sim_time_us %lld is not seq * %d ms",
+                       (long long)m->seq, (long long)m->sim_time_us, CM_PERIOD_MS);
     }
     *run_id = (uint64_t)m->run_id;
     /* Field values are the firmware's to judge (it rejects and reports);
@@ -134,12 +158,12 @@ int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *
     cm_command_t t;
     if (!u32_ok(m->seq) || m->status < 0 || m->status > UINT16_MAX || m->watchdog > 1 ||
         !u32_ok(m->instance_id) || m->instance_id == 0 || !u32_ok(m->params_digest)) {
-        snprintf(err, err_len,
-                 "command_t seq %lld: seq, status %ld, watchdog %u, instance_id %lld or params_digest %lld "
-                 "out of range",
-                 (long long)m->seq, (long)m->status, m->watchdog, (long long)m->instance_id,
-                 (long long)m->params_digest);
-        return -1;
+        return cm_fail(
+            err, err_len,
+            "command_t seq %lld: seq, status %ld, watchdog %u, instance_id %lld or params_digest %lld "
+            "out of range",
+            (long long)m->seq, (long)m->status, m->watchdog, (long long)m->instance_id,
+            (long long)m->params_digest);
     }
     CM_COMMAND_SIGNALS(CMD_FROM_MSG)
     /* The LCM integers are wider than cm_command_t's fields: check before the

@@ -86,14 +86,7 @@ static int take(link_can_t *l, const cm_sensor_t *s, int timeout_ms, cm_command_
     }
     if (r == 2) {
         l->st.error_frames++;
-        fprintf(stderr, "cablesim: %s on %s\n", err, l->ifname);
-        if (bus_off) {
-            char what[160];
-            snprintf(what, sizeof what, "%s", err);
-            snprintf(err, err_len, "CAN %s: %s, stopping", l->ifname, what);
-            return -1;
-        }
-        return 2;
+        return can_socket_error_frame("cablesim", l->ifname, bus_off, err, err_len) != 0 ? -1 : 2;
     }
     l->st.frames_received++;
     /* Who sent it, even when the codec rejects it for its counter: two

@@ -249,21 +249,12 @@ cs_link_t *cs_link_lcm_open(const cs_link_lcm_opts_t *o, char *err, size_t err_l
         free(l);
         return NULL;
     }
-    l->lcm = cm_lcm_open(l->url, err, err_len);
+    l->lcm = cm_lcm_open_command(l->url, CM_LCM_COMMAND_CHANNEL, on_command, l, &l->sub, err, err_len);
     if (!l->lcm) {
         free((char *)l->o.rtt_out);
         free(l);
         return NULL;
     }
-    l->sub = cablemgr_command_t_subscribe(l->lcm, CM_LCM_COMMAND_CHANNEL, on_command, l);
-    if (!l->sub) {
-        snprintf(err, err_len, "cannot subscribe to %s on %s", CM_LCM_COMMAND_CHANNEL, l->url);
-        lcm_destroy(l->lcm);
-        free((char *)l->o.rtt_out);
-        free(l);
-        return NULL;
-    }
-    cablemgr_command_t_subscription_set_queue_capacity(l->sub, CM_LCM_QUEUE_CAPACITY);
     l->run_id = new_run_id();
     cs_ident_init(&l->ident, o->params, o->params_source);
     l->link.ctx = l;

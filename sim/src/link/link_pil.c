@@ -4,6 +4,7 @@
  * per write(), which over TCP without nodelay costs ~44 ms per exchange). */
 #define _GNU_SOURCE /* pipe2, PR_SET_PDEATHSIG */
 #include "cablesim/link_pil.h"
+#include "cmhost/cm_fail.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -171,9 +172,8 @@ static int uart_closed(link_pil_t *l, uint32_t seq, const char *when, char *err,
     }
     const char *how = qemu_state(l, st, sizeof st);
     qemu_log_line(l, log, sizeof log);
-    snprintf(err, err_len, "seq %u: the PIL image's UART closed %s: QEMU %s%s%s", (unsigned)seq, when, how,
-             log[0] ? ": " : "", log);
-    return -1;
+    return cm_fail(err, err_len, "seq %u: the PIL image's UART closed %s: QEMU %s%s%s", (unsigned)seq, when,
+                   how, log[0] ? ": " : "", log);
 }
 
 static int write_all(link_pil_t *l, const char *buf, size_t n, uint32_t seq, char *err, size_t err_len)
@@ -305,8 +305,7 @@ static int take(link_pil_t *l, uint32_t seq, int timeout_ms, int *have_cmd, cm_c
             done = 1;
     }
     if (l->ident_err) {
-        snprintf(err, err_len, "%s", l->ident_msg);
-        return -1;
+        return cm_fail(err, err_len, "%s", l->ident_msg);
     }
     return done;
 }
@@ -315,8 +314,8 @@ static int stopped(const link_pil_t *l, uint32_t seq, char *err, size_t err_len)
 {
     if (!l->opts.stop || !*l->opts.stop)
         return 0;
-    snprintf(err, err_len, "seq %u: stopped by signal %d while waiting for the PIL image", (unsigned)seq,
-             (int)*l->opts.stop);
+    cm_fail(err, err_len, "seq %u: stopped by signal %d while waiting for the PIL image", (unsigned)seq,
+            (int)*l->opts.stop);
     return 1;
 }
 
@@ -359,9 +358,9 @@ static int exchange_lockstep(void *ctx, const cm_sensor_t *s, const cm_operator_
             return 0;
         }
     }
-    snprintf(err, err_len, "no command for seq %u from the PIL image (QEMU %s) after %d sends %d ms apart",
-             (unsigned)s->seq, l->machine, l->opts.retries + 1, l->opts.timeout_ms);
-    return -1;
+    return cm_fail(err, err_len,
+                   "no command for seq %u from the PIL image (QEMU %s) after %d sends %d ms apart",
+                   (unsigned)s->seq, l->machine, l->opts.retries + 1, l->opts.timeout_ms);
 }
 
 /* Tick k goes out at t0 + k * period on the wall clock; the image steps on
@@ -531,15 +530,14 @@ static int check_elf(const char *path, char *err, size_t err_len)
     unsigned char h[20];
     FILE *f = fopen(path, "rb");
     if (!f) {
-        snprintf(err, err_len, "image %s: %s (make arm-pil builds the PIL image)", path, strerror(errno));
-        return -1;
+        return cm_fail(err, err_len, "image %s: %s (make arm-pil builds the PIL image)", path,
+                       strerror(errno));
     }
     size_t n = fread(h, 1, sizeof h, f);
     fclose(f);
     if (n < sizeof h || memcmp(h, "\177ELF", 4) != 0 || h[4] != 1 || h[5] != 1 || h[16] != 2 || h[18] != 40 ||
         h[19] != 0) {
-        snprintf(err, err_len, "image %s: not a 32-bit ARM ELF executable", path);
-        return -1;
+        return cm_fail(err, err_len, "image %s: not a 32-bit ARM ELF executable", path);
     }
     return 0;
 }
@@ -581,12 +579,11 @@ static pid_t spawn_qemu(link_pil_t *l, char *err, size_t err_len)
                     "-serial",    "chardev:uart", "-kernel",  l->image,     NULL};
     int ep[2];
     if (pipe2(ep, O_CLOEXEC) != 0) {
-        snprintf(err, err_len, "pipe: %s", strerror(errno));
-        return -1;
+        return cm_fail(err, err_len, "pipe: %s", strerror(errno));
     }
     pid_t pid = fork();
     if (pid < 0) {
-        snprintf(err, err_len, "fork: %s", strerror(errno));
+        cm_fail(err, err_len, "fork: %s", strerror(errno));
         close(ep[0]);
         close(ep[1]);
         return -1;
@@ -616,8 +613,8 @@ static pid_t spawn_qemu(link_pil_t *l, char *err, size_t err_len)
     close(ep[0]);
     if (r == (ssize_t)sizeof e) {
         waitpid(pid, NULL, 0);
-        snprintf(err, err_len, "cannot start %s: %s (Debian package qemu-system-arm)", qemu, strerror(e));
-        return -1;
+        return cm_fail(err, err_len, "cannot start %s: %s (Debian package qemu-system-arm)", qemu,
+                       strerror(e));
     }
     return pid;
 }
@@ -636,14 +633,12 @@ static int boot(link_pil_t *l, char *err, size_t err_len)
         const char *how = qemu_state(l, st, sizeof st);
         if (l->qemu < 0 || cm_clock_us() > deadline) {
             qemu_log_line(l, log, sizeof log);
-            snprintf(err, err_len, "QEMU -M %s with %s did not connect its UART (QEMU %s%s%s)", l->machine,
-                     l->image, how, log[0] ? ": " : "", log);
-            return -1;
+            return cm_fail(err, err_len, "QEMU -M %s with %s did not connect its UART (QEMU %s%s%s)",
+                           l->machine, l->image, how, log[0] ? ": " : "", log);
         }
     }
     if (l->fd < 0) {
-        snprintf(err, err_len, "accept: %s", strerror(errno));
-        return -1;
+        return cm_fail(err, err_len, "accept: %s", strerror(errno));
     }
     /* "N": the image's identity, sent until it answers (the UART starts
      * receiving only once the image has enabled it; bytes wait until then) */
@@ -659,9 +654,9 @@ static int boot(link_pil_t *l, char *err, size_t err_len)
         ssize_t r = recv(l->fd, &c, 1, 0);
         if (r <= 0) {
             qemu_log_line(l, log, sizeof log);
-            snprintf(err, err_len, "%s on QEMU -M %s closed its UART before naming itself (QEMU %s%s%s)",
-                     l->image, l->machine, qemu_state(l, st, sizeof st), log[0] ? ": " : "", log);
-            return -1;
+            return cm_fail(err, err_len,
+                           "%s on QEMU -M %s closed its UART before naming itself (QEMU %s%s%s)", l->image,
+                           l->machine, qemu_state(l, st, sizeof st), log[0] ? ": " : "", log);
         }
         if (c == '\r' || c == '\a') {
             got[n] = 0;
@@ -691,10 +686,10 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     memset(&dflt, 0, sizeof dflt);
     cm_params_default(&dflt);
     if (opts->params && cs_link_pil_params_equal(opts->params, &dflt, &field) != 0) {
-        snprintf(err, err_len,
-                 "the PIL image holds the firmware's default controller parameters in flash, and this "
-                 "scenario's differ (%s): run it in process, over LCM or CAN, or build an image with them",
-                 field);
+        cm_fail(err, err_len,
+                "the PIL image holds the firmware's default controller parameters in flash, and this "
+                "scenario's differ (%s): run it in process, over LCM or CAN, or build an image with them",
+                field);
         return NULL;
     }
     const char *machine = opts->machine ? opts->machine : "microbit";
@@ -710,7 +705,7 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     }
     link_pil_t *l = calloc(1, sizeof *l);
     if (!l) {
-        snprintf(err, err_len, "out of memory");
+        cm_fail(err, err_len, "out of memory");
         return NULL;
     }
     l->fd = l->listen_fd = -1;
@@ -732,7 +727,7 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
         snprintf(l->report_dir, sizeof l->report_dir, "%s", opts->report_dir);
     if (opts->rtt_out && (l->rtt_out = strdup(opts->rtt_out)) == NULL) {
         free(l);
-        snprintf(err, err_len, "out of memory");
+        cm_fail(err, err_len, "out of memory");
         return NULL;
     }
     if (check_elf(l->image, err, err_len) != 0)
@@ -740,7 +735,7 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     const char *tmp = getenv("TMPDIR");
     snprintf(l->dir, sizeof l->dir, "%s/cablesim-pil-XXXXXX", tmp && strlen(tmp) < 32 ? tmp : "/tmp");
     if (!mkdtemp(l->dir)) {
-        snprintf(err, err_len, "mkdtemp %s: %s", l->dir, strerror(errno));
+        cm_fail(err, err_len, "mkdtemp %s: %s", l->dir, strerror(errno));
         l->dir[0] = 0;
         goto fail;
     }
@@ -750,13 +745,13 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     memset(&a, 0, sizeof a);
     a.sun_family = AF_UNIX;
     if (snprintf(a.sun_path, sizeof a.sun_path, "%s", l->sock) >= (int)sizeof a.sun_path) {
-        snprintf(err, err_len, "socket path too long: %s (set TMPDIR to a shorter folder)", l->sock);
+        cm_fail(err, err_len, "socket path too long: %s (set TMPDIR to a shorter folder)", l->sock);
         goto fail;
     }
     l->listen_fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
     if (l->listen_fd < 0 || bind(l->listen_fd, (struct sockaddr *)&a, sizeof a) != 0 ||
         listen(l->listen_fd, 1) != 0) {
-        snprintf(err, err_len, "unix socket %s: %s", l->sock, strerror(errno));
+        cm_fail(err, err_len, "unix socket %s: %s", l->sock, strerror(errno));
         goto fail;
     }
     l->qemu = spawn_qemu(l, err, err_len);

@@ -20,5 +20,13 @@ int can_socket_send(int fd, const cm_can_frame_t *f, int timeout_ms, char *err, 
  * when the controller went bus-off); 0: timeout or a signal arrived; -1: error
  * with err. */
 int can_socket_recv(int fd, int timeout_ms, cm_can_frame_t *f, int *bus_off, char *err, size_t err_len);
+/* What an end of the loop does with the error frame can_socket_recv just
+ * returned (2, its description in err, bus_off as it set it): the one
+ * classification both ends share. Prints "PROG: DESCRIPTION on IFNAME" to
+ * stderr (an error frame is worth a line, never silence). Returns 0 when the
+ * loop goes on (error-active or error-passive: the controller still takes part
+ * in the bus), -1 when the controller went bus-off: it has left the bus, so
+ * the run cannot go on, and err says "CAN IFNAME: DESCRIPTION, stopping". */
+int can_socket_error_frame(const char *prog, const char *ifname, int bus_off, char *err, size_t err_len);
 
 #endif

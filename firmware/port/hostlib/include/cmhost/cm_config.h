@@ -6,16 +6,13 @@
  *
  * [controller]
  *   one key per row of the parameter table (CM_PARAMS in cablemgr/cm_params.h:
- *   its key, LSB and range; tools/doc_tables.py params prints it). A key takes [min, max] of its row in SI ((0, max] where min is
- *   1 LSB); the rows' rules between parameters are cross-key rules.
- * [goal_table]  (comma-separated lists; a long list may continue on indented lines)
- *   speed_mps             ship speed axis, strictly increasing
- *   depth_m               vehicle depth axis, strictly increasing
- *   lateral_m             lateral offset axis (optional, default one point 0)
- *   scope_m               L_c, row-major: speed slowest, then depth, then lateral
- *   tension_n             T_c, same order
- * Cross-key rules (axis order, counts, ranges against the limits) are checked
- * by cm_params_check once the whole file is read (cm_config_file_end).
+ *   its key, LSB and range; tools/doc_tables.py params prints it). A key takes [min, max] of its row in SI
+ * ((0, max] where min is 1 LSB); the rows' rules between parameters are cross-key rules. [goal_table]
+ * (comma-separated lists; a long list may continue on indented lines) speed_mps             ship speed axis,
+ * strictly increasing depth_m               vehicle depth axis, strictly increasing lateral_m lateral offset
+ * axis (optional, default one point 0) scope_m               L_c, row-major: speed slowest, then depth, then
+ * lateral tension_n             T_c, same order Cross-key rules (axis order, counts, ranges against the
+ * limits) are checked by cm_params_check once the whole file is read (cm_config_file_end).
  *
  * A file is read once, by the host programs' one line reader (cm_ini.h):
  * cm_config_load for the node's config, cablesim's scenario reader (whose

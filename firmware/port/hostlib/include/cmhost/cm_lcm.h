@@ -33,6 +33,17 @@ const char *cm_lcm_resolve_url(const char *url);
  * (message in err). */
 lcm_t *cm_lcm_open(const char *url, char *err, size_t err_len);
 
+/* Each end's LCM: cm_lcm_open(url), then handler subscribed to channel with
+ * the loop's receive queue (CM_LCM_QUEUE_CAPACITY), the subscription in *sub.
+ * The one way both ends open the loop (the node its sensor_t, the simulator's
+ * link its command_t); one definition (cm_lcm.c), one function per message
+ * type. NULL with nothing left open on an error: err says which URL could not
+ * be used, or "cannot subscribe to CHANNEL on URL". */
+lcm_t *cm_lcm_open_sensor(const char *url, const char *channel, cablemgr_sensor_t_handler_t handler,
+                          void *ctx, cablemgr_sensor_t_subscription_t **sub, char *err, size_t err_len);
+lcm_t *cm_lcm_open_command(const char *url, const char *channel, cablemgr_command_t_handler_t handler,
+                           void *ctx, cablemgr_command_t_subscription_t **sub, char *err, size_t err_len);
+
 void cm_lcm_sensor_to_msg(uint64_t run_id, uint32_t params_digest, const cm_sensor_t *s,
                           const cm_operator_t *op, cablemgr_sensor_t *m);
 /* 0 ok; -1 if a field does not fit its cm_io type (message in err). */
