@@ -119,7 +119,7 @@ endef
 host_program = $(eval $(call host_program_tmpl,$(1),$(2),$(3),$(4)))$(eval ALL_SRCS += $(2))
 
 # ---- the areas -------------------------------------------------------------
-include $(sort $(wildcard $(addsuffix /build.mk,lcmtypes firmware sim tools tests $(addprefix firmware/,src port port/*) $(addprefix sim/,src app) sim/src/* tests/*)))
+include $(sort $(wildcard $(addsuffix /build.mk,lcmtypes firmware sim tools tests $(addprefix firmware/,src hostio port port/*) $(addprefix sim/,src app) sim/src/* tests/*)))
 
 .PHONY: gen-headers
 gen-headers: $(GEN_HEADERS)

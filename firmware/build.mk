@@ -1,6 +1,6 @@
 # firmware: the controller core (C99 freestanding, integer only) and the
 # Cortex-M images (make arm). The host port (port/host/build.mk) and the
-# shared host library (port/hostlib/build.mk) have fragments of their own.
+# shared host library (hostio/build.mk) have fragments of their own.
 
 # The CAN pack/unpack, generated from the DBC by cantools at build time
 # (never committed; tools/gen_can_codec.py says why it post-processes).

@@ -10,7 +10,7 @@
 # The public include folders (an area's API), by name. The two under
 # $(BUILD) are generated at build time and never committed.
 PUBLIC.fw     := firmware/include                 # the firmware's API (cablemgr/)
-PUBLIC.cmhost := firmware/port/hostlib/include    # the shared host code (cmhost/)
+PUBLIC.cmhost := firmware/hostio/include    # the shared host code (cmhost/)
 PUBLIC.cmpil  := firmware/port/cortex-m/include   # the PIL wire codec (cmpil/)
 PUBLIC.sim    := sim/include                      # the simulator's libraries (cablesim/)
 PUBLIC.lcmgen := $(BUILD)/gen/c                   # the LCM types (lcm-gen)
@@ -19,7 +19,7 @@ PUBLIC.cangen := $(BUILD)/gen/can                 # the CAN codec's header cm_db
 # area folder                   the public include folders its objects see
 AREA.firmware/include         := fw               # headers only; C99 freestanding
 AREA.firmware/src             := fw cangen        # the core: C99 freestanding, integer only
-AREA.firmware/port/hostlib    := fw cmhost lcmgen
+AREA.firmware/hostio    := fw cmhost lcmgen
 AREA.firmware/port/host       := fw cmhost lcmgen
 AREA.firmware/port/cortex-m   := fw cmpil
 AREA.sim/include              := sim fw           # headers only (the links' include the firmware's API)

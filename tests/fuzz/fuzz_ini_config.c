@@ -1,4 +1,4 @@
-/* The controller's INI loader (cm_config_load, firmware/port/hostlib/cm_config.c)
+/* The controller's INI loader (cm_config_load, firmware/hostio/cm_config.c)
  * on any file. Oracles: an error starts with FILE:LINE: naming a line of the
  * file; a file it accepts gives parameters cm_params_check accepts, that
  * cm_init takes, and nothing outside the loader's own sections changes them.

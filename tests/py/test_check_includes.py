@@ -25,7 +25,7 @@ CLEAN = {
     "firmware/include/cablemgr/cm_io.h": "#include <stdint.h>\n",
     "firmware/src/cm_ctrl.c": '#include "cablemgr/cm_io.h"\n#include "ctrl_part.h"\n',
     "firmware/src/ctrl_part.h": "#include <stdint.h>\n",
-    "firmware/port/hostlib/include/cmhost/cm_lcm.h": '#include "cablemgr/cm_io.h"\n#include "cablemgr_sensor_t.h"\n',
+    "firmware/hostio/include/cmhost/cm_lcm.h": '#include "cablemgr/cm_io.h"\n#include "cablemgr_sensor_t.h"\n',
     "sim/include/cablesim/cable.h": "#include <stddef.h>\n",
     "sim/include/cablesim/link.h": '#include "cablemgr/cm_io.h"\n',
     "sim/src/cable/cable_internal.h": '#include "cablesim/cable.h"\n',

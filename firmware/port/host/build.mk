@@ -1,6 +1,6 @@
 # cablemgr-node: the firmware core as a host process, reached over LCM or
 # SocketCAN. Its parts are a library (cablemgr_node) so the tests link the
-# same code; the shared host code is firmware/port/hostlib's.
+# same code; the shared host code is firmware/hostio's.
 
 # Debian's liblcm-dev 1.3.1 (pkg-config needs glib for its cflags). Defined
 # wherever first needed: fragments are read in path order.

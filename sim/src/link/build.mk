@@ -1,7 +1,7 @@
 # The links: how the simulator reaches a controller (cablesim/link.h). They
 # speak the firmware's I/O contract (firmware/include), the in-process link
 # links the core itself, and the transports use the shared host code
-# (firmware/port/hostlib) and the PIL wire codec (firmware/port/cortex-m/include).
+# (firmware/hostio) and the PIL wire codec (firmware/port/cortex-m/include).
 
 # cablesim_link: quantization shared by every transport, the in-process link
 # (the firmware core linked in), the links' identity and real-time rules.
