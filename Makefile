@@ -119,7 +119,12 @@ endef
 host_program = $(eval $(call host_program_tmpl,$(1),$(2),$(3),$(4)))$(eval ALL_SRCS += $(2))
 
 # ---- the areas -------------------------------------------------------------
-include $(sort $(wildcard $(addsuffix /build.mk,lcmtypes firmware sim tools tests $(addprefix firmware/,src hostio port port/*) $(addprefix sim/,src app) sim/src/* tests/*)))
+# In this order, each folder's fragment after those of the libraries it links,
+# so that it may use their variables (e.g. the links' CS_TRANSPORT_LIBS in
+# sim/app); within one line, in path order.
+FRAGMENT_ORDER := firmware/build.mk firmware/*/build.mk firmware/port/*/build.mk lcmtypes/build.mk \
+  sim/build.mk sim/src/build.mk sim/src/*/build.mk sim/app/build.mk tests/build.mk tests/*/build.mk tools/build.mk
+include $(foreach p,$(FRAGMENT_ORDER),$(sort $(wildcard $(p))))
 
 .PHONY: gen-headers
 gen-headers: $(GEN_HEADERS)

@@ -5,7 +5,7 @@
 $(call static_lib,cablesim_app,$(addprefix sim/app/,scenario.c scenario_ctrl.c runlog.c outdir.c summary.c summary_json.c loop.c goal_check.c envelope.c cli.c))
 
 # The program: the app on the links, the host code, the firmware core, the system and the cable.
-CS_APP_LIBS := cablesim_app cablesim_link_pil cablesim_link_lcm cablesim_link_can cablesim_link cablemgr_pilproto \
+CS_APP_LIBS := cablesim_app $(CS_TRANSPORT_LIBS) cablesim_link cablemgr_pilproto \
   cablemgr_lcmwire cablemgr_lcm cablemgr_socketcan cablemgr_hostutil cablemgr_host cablemgr cablesim_sys cablesim_cable
 $(call host_program,cablesim,sim/app/main.c sim/app/transport.c,$(CS_APP_LIBS),-linih $(LCM_LDLIBS))
 
