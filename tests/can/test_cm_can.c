@@ -17,16 +17,30 @@
 static const uint32_t SIM_DIGEST = 0xA5A5F00Du;
 static const cm_can_ident_t ID = {0x89ABCDEFu, 0x01234567u};
 
+/* Every sensor field at an end of its row's range (from the signal table, so
+ * a new signal is covered too): the maximum, but the lateral offset at its
+ * minimum, so both ends of a signed signal cross the codec. */
 static cm_sensor_t sensor_max(uint32_t seq)
 {
-    cm_sensor_t s = {seq,
-                     CM_SIG_MAX(CM_SIG_TENSION_CN),
-                     1,
-                     1,
-                     CM_SIG_MAX(CM_SIG_SCOPE_MM),
-                     CM_SIG_MAX(CM_SIG_SHIP_SPEED_MMPS),
-                     CM_SIG_MAX(CM_SIG_VEHICLE_DEPTH_CM),
-                     CM_SIG_MIN(CM_SIG_LATERAL_OFFSET_DM)};
+    cm_sensor_t s;
+    memset(&s, 0, sizeof s);
+#define AT_MAX(k, f, m, sg, n, d, u, lo, hi) s.f = hi;
+    CM_SENSOR_SIGNALS(AT_MAX)
+#undef AT_MAX
+    s.seq = seq;
+    s.lateral_offset_dm = CM_SIG_MIN(CM_SIG_LATERAL_OFFSET_DM);
+    return s;
+}
+
+/* Every sensor field at its minimum, but the lateral offset at its maximum. */
+static cm_sensor_t sensor_min(void)
+{
+    cm_sensor_t s;
+    memset(&s, 0, sizeof s);
+#define AT_MIN(k, f, m, sg, n, d, u, lo, hi) s.f = lo;
+    CM_SENSOR_SIGNALS(AT_MIN)
+#undef AT_MIN
+    s.lateral_offset_dm = CM_SIG_MAX(CM_SIG_LATERAL_OFFSET_DM);
     return s;
 }
 
@@ -88,8 +102,7 @@ static void test_sim_round_trip_edges(void **state)
     cm_can_frame_t f[CM_CAN_SIM_FRAMES];
     cm_sensor_t s_in = sensor_max(0xFFFFFFFFu), s_out;
     cm_operator_t op_in = op_edge(), op_out;
-    cm_sensor_t s_min = {
-        0, 0, 0, 0, 0, CM_SIG_MIN(CM_SIG_SHIP_SPEED_MMPS), 0, CM_SIG_MAX(CM_SIG_LATERAL_OFFSET_DM)};
+    cm_sensor_t s_min = sensor_min();
     cm_operator_t op_min = {0, 0, 0, 0, 0, 0, 0, CM_SIG_MAX(CM_SIG_MANUAL_PAYOUT_UMPS)};
     (void)state;
     cm_can_tx_init(&tx);

@@ -26,7 +26,14 @@ static void test_core_and_links_share_one_safe_command(void **state)
     for (unsigned i = 0; i < sizeof ships / sizeof ships[0]; i++) {
         cm_ctrl_t c;
         cm_command_t core, safe;
-        cm_sensor_t s = {77, 31138, 1, 1, 487680, ships[i], 5000, 0};
+        cm_sensor_t s = {.seq = 77,
+                         .tension_cn = 31138,
+                         .tension_valid = 1,
+                         .tension_fresh = 1,
+                         .scope_mm = 487680,
+                         .ship_speed_mmps = ships[i],
+                         .vehicle_depth_cm = 5000,
+                         .lateral_offset_dm = 0};
         memset(&c, 0, sizeof c); /* no parameters: the core can only be safe */
         cm_step(&c, &s, NULL, &core);
         cm_safe_command(&s, &safe);
@@ -54,7 +61,14 @@ static void test_core_and_links_share_one_safe_command(void **state)
 
 static cm_sensor_t tick(uint32_t k)
 {
-    cm_sensor_t s = {k, 31138, 1, 1, 487680, 1829, 5000, 0};
+    cm_sensor_t s = {.seq = k,
+                     .tension_cn = 31138,
+                     .tension_valid = 1,
+                     .tension_fresh = 1,
+                     .scope_mm = 487680,
+                     .ship_speed_mmps = 1829,
+                     .vehicle_depth_cm = 5000,
+                     .lateral_offset_dm = 0};
     return s;
 }
 
