@@ -8,13 +8,23 @@
  *      -> "TICK <the 16 numbers of PS>" or "REJ <kind> <frame index>" or "NONE"
  *   UC ID:HEX ...   frames into a fresh ship receiver
  *      -> "TICK seq payout vehicle mode status sgoal tgoal HB r0..r5" or "REJ ..." or "NONE"
- * A frame of another length is written ID:HEX with fewer or more bytes. */
+ * A frame of another length is written ID:HEX with fewer or more bytes. The
+ * numbers are the signal table's fields in its order (cm_signals.h; the test's
+ * side is tools/cmcan.py's, read from the same table), so a new signal needs
+ * nothing here. */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cablemgr/cm_can.h"
+
+/* The number of rows of a struct's list, and one row's value in or out. */
+#define ONE(k, f, ...) +1
+#define N_SIM (0 CM_SENSOR_SIGNALS(ONE) CM_OPERATOR_SIGNALS(ONE))
+#define N_CMD (0 CM_COMMAND_SIGNALS(ONE))
+#define TAKE(k, f, ...) k##_p->f = (__typeof__(k##_p->f))v[n++];
+#define SHOW(k, f, ...) printf(" %lld", (long long)k##_p->f);
 
 static const char *kind_name[CM_CAN_REJ_KINDS] = {"dlc", "crc", "counter", "range", "stale", "unknown"};
 
@@ -73,24 +83,25 @@ int main(void)
     while (fgets(line, sizeof line, stdin)) {
         char *save;
         char *cmd = strtok_r(line, " \t\n", &save);
-        long long v[16];
+        long long v[N_SIM > N_CMD + CM_CAN_REJ_KINDS ? N_SIM : N_CMD + CM_CAN_REJ_KINDS];
         int n = 0;
         if (!cmd) {
             continue;
         }
         if (!strcmp(cmd, "PS") || !strcmp(cmd, "PC")) {
-            int want = !strcmp(cmd, "PS") ? 16 : 13;
+            int want = !strcmp(cmd, "PS") ? N_SIM : N_CMD + CM_CAN_REJ_KINDS;
             cm_can_tx_t tx;
             while (n < want && parse_ll(&save, &v[n]) == 0) {
                 n++;
             }
             if (n != want) {
                 printf("ERR syntax\n");
-            } else if (want == 16) {
-                cm_sensor_t s = {(uint32_t)v[0], (int32_t)v[1], (uint8_t)v[2], (uint8_t)v[3],
-                                 (int32_t)v[4],  (int32_t)v[5], (int32_t)v[6], (int32_t)v[7]};
-                cm_operator_t op = {(uint32_t)v[8], (uint8_t)v[9],  (uint8_t)v[10], (uint8_t)v[11],
-                                    (uint8_t)v[12], (int32_t)v[13], (int32_t)v[14], (int32_t)v[15]};
+            } else if (!strcmp(cmd, "PS")) {
+                cm_sensor_t s, *sensor_p = &s;
+                cm_operator_t op, *operator_p = &op;
+                n = 0;
+                CM_SENSOR_SIGNALS(TAKE)
+                CM_OPERATOR_SIGNALS(TAKE)
                 cm_can_frame_t f[CM_CAN_SIM_FRAMES];
                 cm_can_tx_init(&tx);
                 if (cm_can_encode_sim(&tx, &s, &op, 0u, f) != 0) {
@@ -99,14 +110,15 @@ int main(void)
                     print_frames(f, CM_CAN_SIM_FRAMES);
                 }
             } else {
-                cm_command_t c = {(uint32_t)v[0], (int32_t)v[1], (int32_t)v[2], (uint8_t)v[3],
-                                  (uint16_t)v[4], (int32_t)v[5], (int32_t)v[6]};
+                cm_command_t c, *command_p = &c;
+                n = 0;
+                CM_COMMAND_SIGNALS(TAKE)
                 uint32_t rej[CM_CAN_REJ_KINDS];
                 /* tools/cmcan.py's defaults for a scripted controller */
                 const cm_can_ident_t ident = {0x00C0FFEEu, 0u};
                 cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
                 for (int k = 0; k < CM_CAN_REJ_KINDS; k++) {
-                    rej[k] = (uint32_t)v[7 + k];
+                    rej[k] = (uint32_t)v[N_CMD + k];
                 }
                 cm_can_tx_init(&tx);
                 if (cm_can_encode_ctrl(&tx, &c, 0, &ident, rej, f) != 0) {
@@ -148,16 +160,17 @@ int main(void)
             } else if (result == CM_CAN_RX_REJECTED) {
                 printf("REJ %s %d\n", kind_name[why], idx);
             } else if (ctrl && result == CM_CAN_RX_TICK) {
-                printf("TICK %" PRIu32 " %" PRId32 " %u %u %" PRId32 " %" PRId32 " %" PRId32 " %" PRId32
-                       " %" PRIu32 " %u %u %u %u %" PRId32 " %" PRId32 " %" PRId32 "\n",
-                       s.seq, s.tension_cn, s.tension_valid, s.tension_fresh, s.scope_mm, s.ship_speed_mmps,
-                       s.vehicle_depth_cm, s.lateral_offset_dm, op.op_seq, op.mode_request, op.override_scope,
-                       op.override_tension, op.fault_reset, op.scope_goal_mm, op.tension_goal_cn,
-                       op.manual_payout_umps);
+                const cm_sensor_t *sensor_p = &s;
+                const cm_operator_t *operator_p = &op;
+                printf("TICK");
+                CM_SENSOR_SIGNALS(SHOW)
+                CM_OPERATOR_SIGNALS(SHOW)
+                printf("\n");
             } else if (!ctrl && got_cmd) {
-                printf("TICK %" PRIu32 " %" PRId32 " %" PRId32 " %u %u %" PRId32 " %" PRId32 " HB", c.seq,
-                       c.payout_rate_cmd_umps, c.vehicle_speed_cmd_umps, c.mode, c.status, c.scope_goal_mm,
-                       c.tension_goal_cn);
+                const cm_command_t *command_p = &c;
+                printf("TICK");
+                CM_COMMAND_SIGNALS(SHOW)
+                printf(" HB");
                 for (int k = 0; k < CM_CAN_REJ_KINDS; k++) {
                     printf(" %u", srx.peer_rejects[k]);
                 }
