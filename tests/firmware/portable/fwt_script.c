@@ -166,6 +166,8 @@ void fwt_script_next(fwt_script_t *sc, cm_sensor_t *s, cm_operator_t *op)
     /* the table's T_c at the operating point, approximately (the script
      * only needs to stay near it) */
     int32_t tc = 31138 + (ship - 1829) * 146 / 10;
+    const cm_sensor_t zero = {0}; /* a field the script does not drive stays 0 */
+    *s = zero;
     s->seq = k;
     s->tension_cn = tension >= 0 ? tension : tc + d;
     s->tension_valid = valid;
