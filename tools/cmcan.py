@@ -132,10 +132,11 @@ class Tx:
 
 
 def _group(fields, mapping):
+    """The signals of each message from a dict of cm_io.h fields; a field the dict does not
+    give is 0, as in a zeroed struct (so a caller written before a new signal still works)."""
     out = {}
     for field, (msg, sig) in mapping.items():
-        if field in fields:
-            out.setdefault(msg, {})[sig] = fields[field]
+        out.setdefault(msg, {})[sig] = fields.get(field, 0)
     return out
 
 

@@ -44,11 +44,12 @@ def edge_values(msg_name, sig_name, rng, n_random=3):
     return sorted(v for v in vals if lo <= v <= hi)
 
 
-SENSOR_DEFAULT = dict(seq=0, tension_cn=31138, tension_valid=1, tension_fresh=1, scope_mm=487680,
+# every field of the signal table (0 unless named here), so a new signal is covered too
+SENSOR_DEFAULT = dict({f: 0 for f in cmcan.SENSOR_FIELDS}, seq=0, tension_cn=31138, tension_valid=1, tension_fresh=1, scope_mm=487680,
                       ship_speed_mmps=2057, vehicle_depth_cm=15240, lateral_offset_dm=0)
-OP_DEFAULT = dict(op_seq=1, mode_request=1, override_scope=0, override_tension=0, fault_reset=0,
+OP_DEFAULT = dict({f: 0 for f in cmcan.OPERATOR_FIELDS}, op_seq=1, mode_request=1, override_scope=0, override_tension=0, fault_reset=0,
                   scope_goal_mm=670560, tension_goal_cn=31138, manual_payout_umps=0)
-CMD_DEFAULT = dict(seq=0, payout_rate_cmd_umps=250000, vehicle_speed_cmd_umps=2057000, mode=1, status=0,
+CMD_DEFAULT = dict({f: 0 for f in cmcan.COMMAND_FIELDS}, seq=0, payout_rate_cmd_umps=250000, vehicle_speed_cmd_umps=2057000, mode=1, status=0,
                    scope_goal_mm=670560, tension_goal_cn=31138)
 
 
