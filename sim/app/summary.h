@@ -11,6 +11,10 @@
 #define CABLESIM_SUMMARY_H
 
 #include <stddef.h>
+#include <stdint.h>
+
+#include "cablemgr/cm_status.h"
+#include "cablesim/system.h"
 
 #define CS_SETTLE_SCOPE_FRAC 0.005
 #define CS_SETTLE_TENSION_FRAC 0.05
@@ -31,8 +35,135 @@ typedef struct {
  * after 120 s"). */
 #define CS_CROSS_TRACK_FROM_S 120.0
 
+/* A tension's statistics over the ticks from transient_s on: mean and
+ * variance (Welford), and the waves: a wave runs from one up-crossing of the
+ * reference (the goal, or the running mean) by the tension to the next, its
+ * peak is the largest tension in it (the last, unfinished wave not
+ * counted). */
+typedef struct {
+    long ticks;
+    double from_t_s, mean_n, m2_n2, max_n;
+    double prev_excess_n; /* tension - reference at the previous tick */
+    int in_wave;
+    double wave_peak_n;
+    int n_peaks, peaks_dropped;
+    double peaks_n[CS_SUMMARY_MAX_PEAKS];
+} cs_tension_stats_t;
+
+/* The significant tension: the mean of the highest third of the waves'
+ * peaks (as H1/3 of a wave record), or NAN with fewer than three waves.
+ * n_waves (if not NULL): the waves it is over. */
+double cs_tension_stats_significant(const cs_tension_stats_t *st, int *n_waves);
+/* The standard deviation (NAN: no tick). */
+double cs_tension_stats_std(const cs_tension_stats_t *st);
+
+/* Slack: the tension below the slack level (CS_SLACK_FRAC of the goal in
+ * force, outcome.h). An interval runs from the first tick below it
+ * to the first tick back at or above it; its snap load is the largest
+ * tension from that tick through the next CS_SNAP_WINDOW_S (the load that
+ * ends the slack when the cable comes taut). */
+#define CS_SNAP_WINDOW_S 2.0
+#define CS_SLACK_MAX_EVENTS 64
+typedef struct {
+    double t_s, duration_s; /* start, and the time to the first tick taut again */
+    double snap_n, snap_t_s;
+} cs_slack_event_t;
+typedef struct {
+    int in_slack; /* at the last tick */
+    double start_t_s;
+    int snap_open; /* within CS_SNAP_WINDOW_S after an interval ended */
+    double snap_until_t_s;
+    int snap_idx;    /* the event the window belongs to (-1: not kept) */
+    int n, not_kept; /* intervals kept (the first CS_SLACK_MAX_EVENTS) and counted beyond */
+    double total_s, longest_s, longest_t_s;
+    double max_snap_n, max_snap_t_s; /* the largest snap load (< 0: none) */
+    double cur_snap_n;               /* of the open window */
+    cs_slack_event_t ev[CS_SLACK_MAX_EVENTS];
+} cs_slack_track_t;
+
+/* What "settled" must show (outcome.h derives it from the law's
+ * gains, the winch and the sea): the bands held continuously for the last
+ * dwell_s of the run; in a sea state (sea), the statistics of the judged
+ * window (the last dwell_s of the planned run, from judge_from_t_s) within
+ * their limits. All zero (cs_summary_init): any stay in the bands to the end
+ * counts, as before the rule. */
+typedef struct {
+    double dwell_s;
+    double judge_from_t_s;
+    int sea;
+    double tension_std_max_frac; /* of the goal, in a sea state */
+    double slack_frac;           /* slack: tension below this fraction of the goal in force */
+    double slowest_s;            /* the loop's slowest time constant, and what it is */
+    char slowest_what[64];
+    double wave_groups_s; /* in a sea state: the wave groups the window must hold */
+} cs_summary_rule_t;
+
+/* The judged window's statistics (ticks from rule.judge_from_t_s on). */
+typedef struct {
+    long ticks;
+    double from_t_s;
+    double scope_sum_m;
+    double tension_mean_n, tension_m2_n2, tension_min_n, tension_max_n;
+    double scope_goal_m, tension_goal_n; /* at the window's first tick */
+    int goal_changed;                    /* a goal changed inside the window */
+    long render_ticks;                   /* over-tension: RENDER set */
+    double first_render_t_s;
+    long slack_ticks, tow_slack_ticks; /* at the vehicle, at the ship end */
+    double first_slack_t_s, first_tow_slack_t_s;
+    long not_asked_ticks; /* not in AUTO on the given goals, or a fault, hold or rejection */
+    double first_not_asked_t_s;
+} cs_window_t;
+
+/* The limits and conditions a run may spend time in: the controller's
+ * status bits (cm_status.h) and mode, the plant's saturations, the bands.
+ * Each is counted tick by tick (cs_limit_track_t) so that a verdict other
+ * than settled can name its causes with their times and fractions. */
+typedef enum {
+    CS_LIM_SCOPE_BAND = 0, /* scope outside its band about the goal */
+    CS_LIM_TENSION_BAND,   /* tension outside its band */
+    CS_LIM_NOT_AUTO,       /* the controller not in AUTO */
+    CS_LIM_OFF_GOAL,       /* the goals in force not the operator's */
+    CS_LIM_SCOPE_MIN,      /* controller bits, as cm_status.h */
+    CS_LIM_SCOPE_MAX,
+    CS_LIM_RATE_LIMIT,
+    CS_LIM_SPEED_LIMIT,
+    CS_LIM_OUTPUT_SAT,
+    CS_LIM_INT_AT_LIMIT,
+    CS_LIM_INT_FROZEN,
+    CS_LIM_GOAL_CLAMPED,
+    CS_LIM_RENDER,
+    CS_LIM_SAFE_HOLD,
+    CS_LIM_FAULT, /* any of CS_FAULT_BITS */
+    CS_LIM_OP_REJECTED,
+    CS_LIM_THRUST_MAX, /* the plant: the vehicle's actuators at their saturation */
+    CS_LIM_THRUST_REVERSE,
+    CS_LIM_VERTICAL_SAT,
+    CS_LIM_SWAY_SAT,
+    CS_LIM_WINCH_RATE,  /* the winch at its rate limit */
+    CS_LIM_WINCH_ACCEL, /* the winch at its acceleration limit over the whole tick */
+    CS_LIM_COUNT
+} cs_limit_t;
+
+typedef struct {
+    long ticks;
+    double first_t_s, last_t_s;
+    double since_t_s; /* start of the current stretch (while on) */
+    int on;           /* at the last tick */
+    int stretches;
+} cs_limit_track_t;
+
+/* summary.json's name ("scope_min", "thrust_saturated", ...) and the words
+ * of summary.txt for a limit. */
+const char *cs_limit_name(cs_limit_t l);
+const char *cs_limit_text(cs_limit_t l);
+
 typedef struct {
     double transient_s;
+    cs_summary_rule_t rule;
+    cs_limit_track_t limits[CS_LIM_COUNT];
+    double prev_payout_rate_mps, prev_plant_t_s; /* the winch's acceleration over a tick */
+    int plant_ticks;
+    cs_window_t win;
     int ticks;
     double t_s, scope_m, scope_goal_m, tension_n, tension_goal_n;
     double last_out_of_band_s; /* < 0: never */
@@ -57,17 +188,11 @@ typedef struct {
     double bounded_drag_rate_per_s;
     /* tension over every tick */
     double tension_min_n, tension_max_n, tension_sq_error_sum_n2;
-    /* tension statistics over the ticks from transient_s on (cs_summary_add):
-     * mean and variance (Welford), and the waves: a wave runs from one
-     * up-crossing of the tension goal by the tension to the next, its peak
-     * is the largest tension in it (the last, unfinished wave not counted) */
-    long stat_ticks;
-    double stat_from_t_s, stat_mean_n, stat_m2_n2, stat_max_n;
-    double prev_excess_n; /* tension - goal at the previous tick of the window */
-    int in_wave;
-    double wave_peak_n;
-    int n_peaks, peaks_dropped;
-    double peaks_n[CS_SUMMARY_MAX_PEAKS];
+    /* the tension's statistics from transient_s on, at the vehicle (waves
+     * about the goal) and at the ship end (waves about its running mean) */
+    cs_tension_stats_t stat, tow_stat;
+    /* slack intervals at the vehicle and at the ship end, over the run */
+    cs_slack_track_t slack, tow_slack;
     /* the vehicle's cross-track error (cs_summary_add_track) */
     double cross_track_max_m;         /* largest |error| from CS_CROSS_TRACK_FROM_S on */
     int cross_track_ticks;            /* ticks from then on */
@@ -85,6 +210,8 @@ typedef struct {
 } cs_summary_t;
 
 void cs_summary_init(cs_summary_t *s, double transient_s);
+/* Before the first tick: the rule the verdict applies. */
+void cs_summary_set_rule(cs_summary_t *s, const cs_summary_rule_t *rule);
 void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_goal_m, double tension_n,
                     double tension_goal_n, double constraint_error_m, int lambda_iterations,
                     int lambda_failures);
@@ -99,6 +226,16 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
  * what it was asked. Changes of mode and of those bits become events. */
 void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int on_goal,
                                const char *last_command);
+
+/* Per tick, after cs_summary_add: the tension at the ship end (the tow
+ * point), for its slack. */
+void cs_summary_add_tow(cs_summary_t *s, double tow_tension_n);
+
+/* Per tick, after cs_summary_add: the plant's actuators against their
+ * limits (the vehicle's thrust, vertical and sway force after saturation,
+ * the winch's rate and its change over the tick). */
+void cs_summary_add_plant(cs_summary_t *s, double thrust_n, double vertical_force_n, double sway_force_n,
+                          double payout_rate_mps, const cs_system_model_t *model);
 
 /* Per tick: the vehicle's signed distance from its commanded track (m). */
 void cs_summary_add_track(cs_summary_t *s, double t_s, double cross_track_m);
@@ -123,6 +260,17 @@ void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double drag_rate_dt,
  * state is not logged). */
 void cs_summary_count(cs_summary_t *s, int lambda_failures, long stiff_steps);
 
+/* The status bits that stop the law doing what it was asked (faults), and
+ * the bits whose changes become events, with the events' names. */
+#define CS_FAULT_BITS                                                                                        \
+    (CM_ST_TENSION_INVALID | CM_ST_TENSION_STALE | CM_ST_SCOPE_IMPLAUSIBLE | CM_ST_AUX_INVALID)
+typedef struct {
+    unsigned bit;
+    const char *name, *kind, *cleared;
+} cs_watched_bit_t;
+#define CS_N_WATCHED 6
+extern const cs_watched_bit_t CS_WATCHED[CS_N_WATCHED];
+
 /* Settling time, or < 0 if the run ends outside the bands. */
 double cs_summary_settling_time(const cs_summary_t *s);
 
@@ -141,6 +289,7 @@ typedef struct {
 typedef enum {
     CS_VERDICT_SETTLED = 0,      /* in the bands, in AUTO on the given goals, to the end */
     CS_VERDICT_NOT_SETTLED,      /* in AUTO, but not (or no longer) in the bands at the end */
+    CS_VERDICT_TOO_SHORT,        /* in AUTO, and the run too short to show the dwell the rule needs */
     CS_VERDICT_NEVER_AUTO,       /* the controller was never in AUTO */
     CS_VERDICT_COMMAND_REJECTED, /* the operator's last command was rejected */
     CS_VERDICT_FAULT,            /* a status fault, safe hold or render at the end */
@@ -150,8 +299,8 @@ typedef enum {
 } cs_verdict_t;
 
 cs_verdict_t cs_summary_verdict(const cs_summary_t *s, const cs_summary_meta_t *m);
-/* "settled", "not_settled", "never_auto", "command_rejected", "fault",
- * "interrupted", "failed" (the words of summary.json and --expect). */
+/* "settled", "not_settled", "too_short", "never_auto", "command_rejected",
+ * "fault", "interrupted", "failed" (the words of summary.json and --expect). */
 const char *cs_verdict_name(cs_verdict_t v);
 /* The verdict named, or -1. */
 int cs_verdict_parse(const char *name);

@@ -8,6 +8,8 @@
  *      -> "TICK <the 16 numbers of PS>" or "REJ <kind> <frame index>" or "NONE"
  *   UC ID:HEX ...   frames into a fresh ship receiver
  *      -> "TICK seq payout vehicle mode status sgoal tgoal HB r0..r5" or "REJ ..." or "NONE"
+ *   DG FILE         a node config or scenario file read by cm_config_load
+ *      -> "DIGEST xxxxxxxx" (cm_params_digest) or "ERR <the loader's message>"
  * A frame of another length is written ID:HEX with fewer or more bytes. The
  * numbers are the signal table's fields in its order (cm_signals.h; the test's
  * side is tools/cmcan.py's, read from the same table), so a new signal needs
@@ -18,6 +20,8 @@
 #include <string.h>
 
 #include "cablemgr/cm_can.h"
+#include "cablemgr/cm_digest.h"
+#include "cmhost/cm_config.h"
 
 /* The number of rows of a struct's list, and one row's value in or out. */
 #define ONE(k, f, ...) +1
@@ -177,6 +181,15 @@ int main(void)
                 printf("\n");
             } else {
                 printf("NONE\n");
+            }
+        } else if (!strcmp(cmd, "DG")) {
+            char *path = strtok_r(NULL, "\n", &save);
+            cm_params_t p = CM_PARAMS_DEFAULT;
+            char err[512];
+            if (!path || cm_config_load(path, &p, err, sizeof err) != 0) {
+                printf("ERR %s\n", path ? err : "no file");
+            } else {
+                printf("DIGEST %08" PRIx32 "\n", cm_params_digest(&p));
             }
         } else {
             printf("ERR syntax\n");

@@ -2,11 +2,11 @@
 # libFuzzer harnesses (make fuzz), and their replay in make test. The
 # libFuzzer build compiles the code under test itself (with coverage), from
 # wherever it lives; the replay links the san variant's libraries.
-FUZZ_INCLUDES := $(FW_INC) $(CMHOST_INC) $(SIM_INC) $(CSAPP_INC) -Ifirmware/port/host
+FUZZ_INCLUDES := $(FW_INC) $(CMHOST_INC) $(SIM_INC) $(CSAPP_INC) $(CMPIL_INC) -Ifirmware/port/host
 $(call area_includes,tests/fuzz,$(FUZZ_INCLUDES))
 $(call cmocka_test,test_core_overflow,tests/fuzz/test_core_overflow.c,cablemgr_host cablemgr,-linih)
 
-FUZZ_HARNESSES := can_ctrl_rx can_sim_rx lcm_node lcm_sim ini_config ini_scenario core
+FUZZ_HARNESSES := can_ctrl_rx can_sim_rx pil_line lcm_node lcm_sim lcm_state ini_config ini_scenario core
 FUZZ_SECONDS ?= 60
 # The INI harnesses write each input to a file: on tmpfs that is ~30x faster.
 FUZZ_TMP := $(if $(wildcard /dev/shm/.),/dev/shm,$(CURDIR)/$(BUILD))
@@ -16,20 +16,25 @@ FUZZ_TMP := $(if $(wildcard /dev/shm/.),/dev/shm,$(CURDIR)/$(BUILD))
 FUZZ_SRCS_can_ctrl_rx := $(FW_CORE_SRCS)
 FUZZ_SRCS_can_sim_rx := $(FW_CORE_SRCS)
 FUZZ_SRCS_core := $(FW_CORE_SRCS)
+FUZZ_SRCS_pil_line := $(FW_CORE_SRCS) firmware/port/cortex-m/cm_pil_proto.c
 FUZZ_SRCS_lcm_node := $(FW_CORE_SRCS) firmware/hostio/cm_lcm.c firmware/port/host/node_core.c $(LCM_GEN_C)
 FUZZ_SRCS_lcm_sim := $(FW_CORE_SRCS) firmware/hostio/cm_lcm.c sim/src/link/quantize.c $(LCM_GEN_C)
+FUZZ_SRCS_lcm_state := $(LCM_GEN_C)
 FUZZ_SRCS_ini_config := $(FW_CORE_SRCS) $(CMHOST_CONFIG_SRCS)
 FUZZ_SRCS_ini_scenario := $(FW_CORE_SRCS) $(CMHOST_CONFIG_SRCS) sim/app/scenario.c sim/app/scenario_ctrl.c \
   $(SIM_SYS_SRCS) $(CABLE_SRCS)
 FUZZ_LIBS_can_ctrl_rx := cablemgr
 FUZZ_LIBS_can_sim_rx := cablemgr
 FUZZ_LIBS_core := cablemgr
+FUZZ_LIBS_pil_line := cablemgr_pilproto cablemgr
 FUZZ_LIBS_lcm_node := cablemgr_node cablemgr_lcmwire cablemgr_lcm cablemgr
 FUZZ_LIBS_lcm_sim := cablemgr_lcmwire cablemgr_lcm cablesim_link cablemgr
+FUZZ_LIBS_lcm_state := cablemgr_lcm
 FUZZ_LIBS_ini_config := cablemgr_host cablemgr
 FUZZ_LIBS_ini_scenario := cablesim_app cablemgr_host cablemgr cablesim_sys cablesim_cable
 FUZZ_LDLIBS_lcm_node := $(LCM_LDLIBS)
 FUZZ_LDLIBS_lcm_sim := $(LCM_LDLIBS)
+FUZZ_LDLIBS_lcm_state := $(LCM_LDLIBS)
 FUZZ_LDLIBS_ini_config := -linih
 FUZZ_LDLIBS_ini_scenario := -linih
 
@@ -104,6 +109,22 @@ test-fuzz-replay: $(FUZZ_REPLAYS)
 	    $(BUILD)/san/tests/fuzz_replay_$$h tests/fuzz/corpus/$$h tests/fuzz/regress/$$h; \
 	done
 TEST_GOALS += test-fuzz-replay
+
+# make test: every libFuzzer harness built with clang and run for a second
+# (FUZZ_SMOKE_SECONDS) from the committed inputs, so a missing compiler
+# runtime or a harness that no longer builds with clang fails the suite, not
+# the first make fuzz. New inputs go to a scratch folder, never the corpus.
+FUZZ_SMOKE_SECONDS ?= 1
+.PHONY: test-fuzz-smoke
+test-fuzz-smoke: $(FUZZ_BINS)
+	@fail=0; for h in $(FUZZ_HARNESSES); do \
+	  w=$(FUZZ_DIR)/smoke/$$h; rm -rf $$w; mkdir -p $$w/new $$w/artifacts; \
+	  TMPDIR=$(FUZZ_TMP) $(FUZZ_DIR)/bin/fuzz_$$h -max_total_time=$(FUZZ_SMOKE_SECONDS) -print_final_stats=1 \
+	    -artifact_prefix=$$w/artifacts/ $$w/new tests/fuzz/corpus/$$h tests/fuzz/regress/$$h > $$w/log 2>&1 \
+	    && echo "fuzz_$$h: $$(grep -o '^stat::number_of_executed_units: [0-9]*' $$w/log | grep -o '[0-9]*$$') executions" \
+	    || { tail -30 $$w/log; echo "FAILED: fuzz_$$h (log $$w/log)"; fail=1; }; \
+	done; [ $$fail -eq 0 ]
+TEST_GOALS += test-fuzz-smoke
 
 # The seeds made by the real encoders (committed; make fuzz-seeds rewrites them).
 $(call host_program,fuzz_gen_seeds,tests/fuzz/gen_seeds.c,cablemgr_lcmwire cablemgr_lcm cablemgr,$(LCM_LDLIBS))
