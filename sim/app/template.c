@@ -188,7 +188,7 @@ void cs_template_write(FILE *f)
           "; increasing, at most 16 (piecewise linear). None: still water. For example, 0.3 m/s across:\n"
           "; point = 0 0 0.3 0\n"
           "\n[controller]\n"
-          "; The controller's gains and limits (keys: firmware/port/hostlib/include/cmhost/cm_config.h);\n"
+          "; The controller's gains and limits (keys: firmware/hostio/include/cmhost/cm_config.h);\n"
           "; absent keys keep the paper's. A goal table written by `cablesim envelope` is referenced, not\n"
           "; pasted (its path relative to this file):\n"
           "; goal_table = runs/envelope/goal_table.ini\n"

@@ -1,10 +1,7 @@
 # cablemgr-node: the firmware core as a host process, reached over LCM or
 # SocketCAN. Its parts are a library (cablemgr_node) so the tests link the
-# same code; the shared host code is firmware/port/hostlib's.
-$(call area_includes,firmware/port/host,$(FW_INC) $(CMHOST_INC))
+# same code; the shared host code is firmware/hostio's.
 
-CM_NODE_HAVE_FW := $(and $(wildcard firmware/include/cablemgr/cablemgr.h),$(wildcard firmware/port/hostlib/include/cmhost/cm_config.h))
-ifneq ($(CM_NODE_HAVE_FW),)
 # Debian's liblcm-dev 1.3.1 (pkg-config needs glib for its cflags). Defined
 # wherever first needed: fragments are read in path order.
 ifndef LCM_LDLIBS
@@ -20,4 +17,3 @@ $(call objs,rel,firmware/port/host/node_main.c) $(call objs,san,firmware/port/ho
   $(BUILD)/commit.stamp
 $(call objs,rel,firmware/port/host/node_main.c) $(call objs,san,firmware/port/host/node_main.c): \
   CSTD = $(HOST_STD) -DCS_COMMIT='"$(CS_COMMIT)"'
-endif
