@@ -222,6 +222,16 @@ static phase_t phase_exchange(run_t *r, tick_t *t)
     return PHASE_OK;
 }
 
+/* The cable's angle below the horizontal as it leaves the tow point (node
+ * 0): its first rod's. */
+static double departure_deg(const cs_system_obs_t *obs)
+{
+    if (obs->n_nodes < 2)
+        return NAN;
+    const double *p = obs->node_pos_m;
+    return atan2(p[2] - p[5], hypot(p[3] - p[0], p[4] - p[1])) * DEG_PER_RAD;
+}
+
 /* log: the tick's row (and every snap_every ticks the cable's shape), the
  * summary's statistics of exactly the ticks whose rows are in the CSV, the
  * state published for a viewer, the progress line. */
@@ -270,6 +280,9 @@ static phase_t phase_log(run_t *r, const tick_t *t)
         cs_summary_add_stiffness(&r->sum, r->sc->model.dt_s, obs->drag_rate_dt, obs->stiff_steps);
         cs_summary_add_track(&r->sum, obs->t_s, row.cross_track_m);
         cs_summary_add_tow(&r->sum, obs->tow_tension_n);
+        cs_summary_add_geometry(
+            &r->sum, hypot(obs->uuv_pos_m[0] - obs->tow_pos_m[0], obs->uuv_pos_m[1] - obs->tow_pos_m[1]),
+            departure_deg(obs));
         cs_summary_add_plant(&r->sum, obs->uuv_thrust_n, obs->uuv_vertical_force_n, obs->uuv_sway_force_n,
                              obs->payout_rate_mps, &r->sc->model);
     }

@@ -112,6 +112,10 @@ void cs_summary_add_plant(cs_summary_t *s, double thrust_n, double vertical_forc
         s->plant_ticks > 0 && dt_s > 0 &&
         fabs(payout_rate_mps - s->prev_payout_rate_mps) >= 0.99 * model->winch.max_accel_mps2 * dt_s;
     track(s, CS_LIM_WINCH_ACCEL, accel);
+    s->thrust_n = thrust_n;
+    s->thrust_available_n = u->max_thrust_n;
+    if (fabs(thrust_n) > s->thrust_max_n)
+        s->thrust_max_n = fabs(thrust_n);
     s->prev_payout_rate_mps = payout_rate_mps;
     s->prev_plant_t_s = s->t_s;
     s->plant_ticks++;
@@ -164,8 +168,16 @@ static void add_window(cs_summary_t *s, double t_s, double scope_m, double tensi
     }
 }
 
+void cs_summary_add_geometry(cs_summary_t *s, double standoff_m, double departure_deg)
+{
+    s->standoff_m = standoff_m;
+    s->departure_deg = departure_deg;
+    s->geometry_ticks++;
+}
+
 void cs_summary_add_tow(cs_summary_t *s, double tow_tension_n)
 {
+    s->tow_tension_n = tow_tension_n;
     if (s->t_s >= s->transient_s - 1e-6)
         add_stat(&s->tow_stat, s->t_s, tow_tension_n, s->tow_stat.ticks ? s->tow_stat.mean_n : tow_tension_n);
     add_slack(&s->tow_slack, s->t_s, tow_tension_n, slack_level_n(s));

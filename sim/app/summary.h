@@ -162,6 +162,12 @@ typedef struct {
     cs_summary_rule_t rule;
     cs_limit_track_t limits[CS_LIM_COUNT];
     double prev_payout_rate_mps, prev_plant_t_s; /* the winch's acceleration over a tick */
+    /* the plant at the last tick: the vehicle's thrust and what it has, the
+     * ship end's tension, the stand-off and the cable's departure angle */
+    double thrust_n, thrust_available_n, thrust_max_n; /* thrust_max_n: the largest over the run */
+    double tow_tension_n;
+    double standoff_m, departure_deg;
+    int geometry_ticks;
     int plant_ticks;
     cs_window_t win;
     int ticks;
@@ -236,6 +242,11 @@ void cs_summary_add_tow(cs_summary_t *s, double tow_tension_n);
  * the winch's rate and its change over the tick). */
 void cs_summary_add_plant(cs_summary_t *s, double thrust_n, double vertical_force_n, double sway_force_n,
                           double payout_rate_mps, const cs_system_model_t *model);
+
+/* Per tick: the stand-off (the vehicle's horizontal distance from the tow
+ * point) and the cable's departure angle at the tow point (its first rod,
+ * degrees below the horizontal). */
+void cs_summary_add_geometry(cs_summary_t *s, double standoff_m, double departure_deg);
 
 /* Per tick: the vehicle's signed distance from its commanded track (m). */
 void cs_summary_add_track(cs_summary_t *s, double t_s, double cross_track_m);

@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cablemgr/cm_status.h"
 #include "outcome.h"
 
 typedef struct {
@@ -200,6 +201,19 @@ size_t cs_outcome_json(const cs_outcome_t *o, int exit_status, char *buf, size_t
     num(&j, "tension_significant_n", o->tension_sig_n, stats);
     integer(&j, "tension_waves", o->tension_waves);
     integer(&j, "tension_waves_not_kept", s->stat.peaks_dropped);
+    /* the plant at the end */
+    num(&j, "final_standoff_m", s->standoff_m, values && s->geometry_ticks > 0);
+    num(&j, "final_departure_angle_deg", s->departure_deg, values && s->geometry_ticks > 0);
+    num(&j, "final_tow_tension_n", s->tow_tension_n, values);
+    num(&j, "final_thrust_n", s->thrust_n, values && s->thrust_available_n > 0);
+    num(&j, "thrust_available_n", s->thrust_available_n, s->thrust_available_n > 0);
+    num(&j, "final_thrust_pct", s->thrust_available_n > 0 ? 100 * s->thrust_n / s->thrust_available_n : 0,
+        values && s->thrust_available_n > 0);
+    num(&j, "thrust_max_n", s->thrust_max_n, values && s->thrust_available_n > 0);
+    string_or_null(&j, "goals_in_force",
+                   !s->ctrl_ticks                 ? NULL
+                   : (s->status & CM_ST_OVERRIDE) ? "operator_override"
+                                                  : "goal_table");
     /* the ship end's (the tow point's) statistics, as the vehicle's */
     const int tow = values && s->tow_stat.ticks > 0;
     num(&j, "tow_tension_mean_n", s->tow_stat.mean_n, tow);

@@ -7,6 +7,8 @@
 #include <stdarg.h>
 #include <stdio.h>
 
+#include "cablemgr/cm_status.h"
+
 #define M_PER_FT 0.3048
 #define N_PER_LBF 4.448222
 
@@ -166,17 +168,57 @@ static void put_slack(out_t *w, const char *where, const cs_slack_track_t *k)
     put(w, ". ");
 }
 
+/* Whose goals the controller held at the end. */
+static const char *goals_source(const cs_summary_t *s)
+{
+    return s->ctrl_ticks && (s->status & CM_ST_OVERRIDE) ? "the operator's override" : "the goal table's";
+}
+
+/* The plant at the end: the geometry, the ship end's tension and the
+ * thrust used against the thrust available. */
+static void put_plant(out_t *w, const cs_summary_t *s)
+{
+    if (s->geometry_ticks > 0)
+        put(w,
+            "At the end: stand-off %.1f m, the cable leaving the tow point %.1f deg below the horizontal, ",
+            s->standoff_m, s->departure_deg);
+    else
+        put(w, "At the end: ");
+    put(w, "tension at the ship end %.1f N", s->tow_tension_n);
+    if (s->thrust_available_n > 0)
+        put(w, "; the vehicle's thrust %.1f N of the %.1f N it has (%.0f %%), at most %.1f N over the run",
+            s->thrust_n, s->thrust_available_n, 100 * s->thrust_n / s->thrust_available_n, s->thrust_max_n);
+    put(w, ". ");
+}
+
 /* The final values against the goals, the settling and the statistics (a
  * run that did not diverge). */
 static void put_values(out_t *w, const cs_outcome_t *o)
 {
     const cs_summary_t *s = o->acc;
-    put(w,
-        "Final scope %.2f m (%.1f ft) vs goal %.2f m (%.1f ft), %+.3f %%; final tension %.1f N (%.2f lb) "
-        "vs goal %.1f N (%.2f lb), %+.2f %%. ",
-        s->scope_m, s->scope_m / M_PER_FT, s->scope_goal_m, s->scope_goal_m / M_PER_FT, o->scope_error_pct,
-        s->tension_n, s->tension_n / N_PER_LBF, s->tension_goal_n, s->tension_goal_n / N_PER_LBF,
-        o->tension_error_pct);
+    const int rejected = o->verdict == CS_VERDICT_COMMAND_REJECTED;
+    if (rejected)
+        /* the goals in force are not the operator's: nothing to compare with */
+        put(w,
+            "Final scope %.2f m (%.1f ft), final tension %.1f N (%.2f lb); the goals in force (%.2f m, %.1f "
+            "N) "
+            "are not the operator's: the controller rejected the command. ",
+            s->scope_m, s->scope_m / M_PER_FT, s->tension_n, s->tension_n / N_PER_LBF, s->scope_goal_m,
+            s->tension_goal_n);
+    else
+        put(w,
+            "Final scope %.2f m (%.1f ft) vs goal %.2f m (%.1f ft), %+.3f %%; final tension %.1f N (%.2f lb) "
+            "vs goal %.1f N (%.2f lb), %+.2f %% (the goals in force: %s). ",
+            s->scope_m, s->scope_m / M_PER_FT, s->scope_goal_m, s->scope_goal_m / M_PER_FT,
+            o->scope_error_pct, s->tension_n, s->tension_n / N_PER_LBF, s->tension_goal_n,
+            s->tension_goal_n / N_PER_LBF, o->tension_error_pct, goals_source(s));
+    put_plant(w, s);
+    if (rejected) {
+        put(w, "Tension %.1f..%.1f N. ", s->tension_min_n, s->tension_max_n);
+        put_slack(w, "the vehicle", &s->slack);
+        put_slack(w, "the ship end", &s->tow_slack);
+        return;
+    }
     if (s->rule.sea)
         put_sea(w, o);
     else if (o->settle_s >= 0 && o->verdict != CS_VERDICT_TOO_SHORT) {
@@ -211,14 +253,16 @@ static void put_values(out_t *w, const cs_outcome_t *o)
     }
     put(w, "Tension %.1f..%.1f N, RMS error %.2f N. ", s->tension_min_n, s->tension_max_n,
         o->tension_rms_error_n);
-    if (s->stat.ticks > 0)
+    /* the wave statistics only where there are waves, the cross-track
+     * error only where the vehicle moved off the track's line */
+    if (s->stat.ticks > 0 && s->rule.sea)
         put_stats(w, "Tension", &s->stat, o->tension_std_n, o->tension_sig_n, o->tension_waves, "the goal");
     if (s->tow_stat.ticks > 0 && s->rule.sea)
         put_stats(w, "At the ship end (the tow point)", &s->tow_stat, o->tow_std_n, o->tow_sig_n,
                   o->tow_waves, "its running mean");
     put_slack(w, "the vehicle", &s->slack);
     put_slack(w, "the ship end", &s->tow_slack);
-    if (s->cross_track_ticks > 0)
+    if (s->cross_track_ticks > 0 && s->cross_track_abs_max_all_m > 0)
         put(w, "Cross-track error after t = %.0f s: at most %.2f m. ", CS_CROSS_TRACK_FROM_S,
             s->cross_track_max_m);
     put(w, "Scope overshoot %.3f m", s->overshoot_m);

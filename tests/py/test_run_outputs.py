@@ -74,6 +74,9 @@ def test_goal_outside_the_window_is_not_settled(tmp_path, goal_m, goal_ft):
                      rf"\({goal_ft}.0 ft\) is outside the controller's scope window \[250, 800\] m", r.stderr), r.stderr
     text, js = summary(out)
     assert "Verdict: command_rejected" in text and "Settled (" not in text, text
+    # no comparison with goals nobody commanded
+    assert " vs goal " not in text and "RMS error" not in text and "Not settled (" not in text, text
+    assert "the goals in force (487.68 m, 311.4 N) are not the operator's" in text, text
     assert js["verdict"] == "command_rejected" and js["settled"] is False and js["settle_time_s"] is None
     assert js["never_auto"] is True and js["final_mode"] == "OFF" and js["commands_rejected"] == 1
     rejected = [e for e in js["events"] if e["kind"] == "command_rejected"]
@@ -115,6 +118,33 @@ def test_settled_and_the_json_contract(tmp_path):
     ts = complete_rows(out / "timeseries.csv", len(TIMESERIES_HEADER.split(",")))
     assert len(ts) == js["ticks"] == 1201
     assert js["dwell_s"] >= js["rule_dwell_s"] == 100 and js["rule_slowest_time_constant"] == "the scope loop's 1/K_V"
+    # a planar calm run prints no wave statistics and no cross-track line (summary.json keeps the numbers)
+    assert "Tension from t" not in text and "Cross-track" not in text, text
+    # the straight start is slack at the vehicle for its first tick(s): the interval as the CSV has it
+    tcol = np.array([float(r.split(",")[0]) for r in ts])
+    tens = np.array([float(r.split(",")[3]) for r in ts])
+    want = slack_intervals(tcol, tens, 0.01 * 311.38, 2.0)
+    assert js["slack_vehicle_intervals"] == len(want) and ("Slack at the vehicle" in text) == bool(want)
+    assert js["tension_mean_n"] is not None and js["cross_track_abs_max_m"] == 0
+    # the plant at the end: stand-off and ship-end tension from the CSV, the departure angle from the last
+    # snapshot's first rod, the thrust against the vehicle's 489.1 N
+    last = ts[-1].split(",")
+    names = TIMESERIES_HEADER.split(",")
+    col = {n: float(last[i]) for i, n in enumerate(names)}
+    assert js["final_standoff_m"] == pytest.approx(
+        ((col["uuv_x_m"] - col["tow_x_m"]) ** 2 + (col["uuv_y_m"] - col["tow_y_m"]) ** 2) ** 0.5, abs=1e-6)
+    assert js["final_tow_tension_n"] == pytest.approx(col["tow_tension_n"], rel=1e-8)
+    nodes = [list(map(float, r.split(","))) for r in (out / "shapes.csv").read_text().splitlines()[1:]]
+    n0, n1 = [r for r in nodes if r[0] == 120 and r[1] in (0, 1)]
+    angle = np.degrees(np.arctan2(n0[4] - n1[4], np.hypot(n1[2] - n0[2], n1[3] - n0[3])))
+    assert js["final_departure_angle_deg"] == pytest.approx(angle, abs=1e-6)
+    assert js["thrust_available_n"] == pytest.approx(489.1, abs=0.05) and 0 < js["final_thrust_n"] <= js["thrust_max_n"]
+    assert js["final_thrust_pct"] == pytest.approx(100 * js["final_thrust_n"] / js["thrust_available_n"])
+    assert js["goals_in_force"] == "operator_override"
+    assert re.search(r"At the end: stand-off %.1f m, the cable leaving the tow point %.1f deg below the horizontal, "
+                     r"tension at the ship end %.1f N; the vehicle's thrust [0-9.]+ N of the 489.1 N it has"
+                     % (js["final_standoff_m"], js["final_departure_angle_deg"], js["final_tow_tension_n"]), text), text
+    assert "(the goals in force: the operator's override)" in text
     assert not list(out.glob("*.tmp"))
     # the same run under a mode the controller is never in: never_auto
     scen = tmp_path / "off.ini"

@@ -523,6 +523,9 @@ static void test_dwell_rule_verdicts(void **state)
             fail_msg("%s\n%s", text, json);
         if (c == 2 && (!strstr(text, "Not settled (") || !strstr(json, "\"verdict\": \"not_settled\"")))
             fail_msg("%s\n%s", text, json);
+        /* calm and on the track's line: no wave statistics, no cross-track line */
+        if (strstr(text, "Tension from t") || strstr(text, "Cross-track") || strstr(text, "Slack at"))
+            fail_msg("%s", text);
     }
     /* 50 s out of the bands: too short to tell (the controller in AUTO) */
     cs_summary_init(&s, 0);
@@ -600,8 +603,10 @@ static void test_sea_state_verdict(void **state)
             snprintf(want, sizeof want, "{\"name\": \"%s\", \"pass\": false", cases[c].failed);
             if (!strstr(json, want) || !strstr(text, " FAILED") || !strstr(json, "\"settle_time_s\": null"))
                 fail_msg("%s\n%s", text, json);
-        } else if (strstr(text, "FAILED") || !strstr(text, "Judged statistically (a sea state) over t = "
-                                                           "150.0..300.0 s"))
+        } else if (strstr(text, "FAILED") || !strstr(text, "Tension from t = 30.0 s: mean") ||
+                   !strstr(text, "At the ship end (the tow point) from t = 30.0 s: mean") ||
+                   !strstr(text, "Judged statistically (a sea state) over t = "
+                                 "150.0..300.0 s"))
             fail_msg("%s", text);
     }
 }
