@@ -132,6 +132,9 @@ static int write_summary(cs_summary_files_t *files, const cs_outcome_t *outcome,
     return rc;
 }
 
+/* How far run_open got: what run_close must undo. */
+enum { OPENED_NOTHING = 0, OPENED_FILES, OPENED_LOG };
+
 /* One run's state between ticks. */
 typedef struct {
     const cs_loop_args_t *a;
@@ -146,6 +149,10 @@ typedef struct {
     long n_ticks, steps_per_tick, snap_every;
     int progress; /* a progress line on the terminal */
     double t0_wall, last_progress;
+    double t_init_wall, t0_cpu; /* when the run started (before the initial state), CPU at the first tick */
+    cs_summary_files_t files;   /* summary.txt.tmp and summary.json.tmp, reserved */
+    int opened;                 /* OPENED_* */
+    int failed;                 /* stopped by an error (r->err) */
     char err[4600];
 } run_t;
 
@@ -345,32 +352,23 @@ static int setup_system(run_t *r)
     return -1;
 }
 
-int cs_run_loop(const cs_loop_args_t *a)
+/* open: the output folder, the summary files (reserved), the CSVs, the
+ * summary's rule and the system in its initial state. 0: the ticks may run;
+ * 1: stopped by a signal while finding the initial state; -1: failed
+ * (r->err). r->opened says how far it got, for run_close. */
+static int run_open(run_t *r)
 {
-    const cs_scenario_t *sc = a->scenario;
-    run_t *r = calloc(1, sizeof *r);
-    if (!r) {
-        fprintf(stderr, "cablesim: no memory for the run\n");
-        return 1;
-    }
-    r->a = a;
-    r->sc = sc;
-    int failed = 0;
-    const double t_init_wall = cm_clock_s();
+    const cs_loop_args_t *a = r->a;
+    const cs_scenario_t *sc = r->sc;
+    r->t_init_wall = cm_clock_s();
     /* the folder first: nothing else is worth doing if the run cannot be kept */
-    cs_summary_files_t files;
     if (cs_outdir_prepare(a->out_dir, a->force, r->err, sizeof r->err) != 0 ||
-        cs_summary_files_open(&files, a->out_dir, r->err, sizeof r->err) != 0) {
-        fprintf(stderr, "cablesim: %s\n", r->err);
-        free(r);
-        return 1;
-    }
-    if (cs_runlog_open(&r->log, a->out_dir, r->err, sizeof r->err) != 0) {
-        fprintf(stderr, "cablesim: %s\n", r->err);
-        cs_summary_files_discard(&files);
-        free(r);
-        return 1;
-    }
+        cs_summary_files_open(&r->files, a->out_dir, r->err, sizeof r->err) != 0)
+        return -1;
+    r->opened = OPENED_FILES;
+    if (cs_runlog_open(&r->log, a->out_dir, r->err, sizeof r->err) != 0)
+        return -1;
+    r->opened = OPENED_LOG;
     cs_summary_init(&r->sum, sc->transient_s);
     cm_params_t default_params;
     cm_params_default(&default_params);
@@ -378,7 +376,7 @@ int cs_run_loop(const cs_loop_args_t *a)
     cs_outcome_rule(&sc->model, a->params ? a->params : &default_params, sc->duration_s, &rule);
     cs_summary_set_rule(&r->sum, &rule);
     const int setup = setup_system(r);
-    failed = setup < 0;
+    r->failed = setup < 0;
 
     r->n_ticks = lround(sc->duration_s / CS_TICK_S);
     r->steps_per_tick = lround(CS_TICK_S / sc->model.dt_s);
@@ -390,32 +388,52 @@ int cs_run_loop(const cs_loop_args_t *a)
     r->plant.ship_turn_rate_max_rps = sc->model.ship.max_turn_rate_rps;
     r->t0_wall = cm_clock_s();
     r->last_progress = r->t0_wall;
-    const double t0_cpu = cm_clock_cpu_s();
+    r->t0_cpu = cm_clock_cpu_s();
+    return setup;
+}
 
-    /* each tick: schedule, exchange, log, then step to the next tick (the
-     * last tick is logged and not stepped from) */
-    for (long k = 0; setup == 0 && k <= r->n_ticks; k++) {
+/* run ticks: schedule, exchange, log, then step to the next tick (the last
+ * tick is logged and not stepped from), until the end, a stop or a failure. */
+static void run_ticks(run_t *r)
+{
+    for (long k = 0; k <= r->n_ticks; k++) {
         tick_t t = {.k = k};
         phase_schedule(r, k * CS_TICK_S);
         phase_t ph = phase_exchange(r, &t);
         if (ph == PHASE_OK)
             ph = phase_log(r, &t);
-        if (ph == PHASE_OK && !*a->stop_signal && k < r->n_ticks)
+        if (ph == PHASE_OK && !*r->a->stop_signal && k < r->n_ticks)
             ph = phase_step(r);
         else if (ph == PHASE_OK)
             ph = PHASE_STOP;
         if (ph != PHASE_OK) {
-            failed = ph == PHASE_FAIL;
-            break;
+            r->failed = ph == PHASE_FAIL;
+            return;
         }
+    }
+}
+
+/* close, the one way out: the CSVs closed, the outcome computed once, the
+ * summary files written (or, when the run never got its files, the reason on
+ * stderr and those opened removed). Returns the exit status. */
+static int run_close(run_t *r)
+{
+    const cs_loop_args_t *a = r->a;
+    const cs_scenario_t *sc = r->sc;
+    if (r->opened != OPENED_LOG) {
+        fprintf(stderr, "cablesim: %s\n", r->err);
+        if (r->opened == OPENED_FILES)
+            cs_summary_files_discard(&r->files);
+        return 1;
     }
     if (r->progress)
         fputc('\n', stderr);
-    const double wall_s = cm_clock_s() - r->t0_wall, cpu_s = cm_clock_cpu_s() - t0_cpu;
-    if (cs_runlog_close(&r->log) != 0 && !failed) {
+    const double wall_s = cm_clock_s() - r->t0_wall, cpu_s = cm_clock_cpu_s() - r->t0_cpu;
+    if (cs_runlog_close(&r->log) != 0 && !r->failed) {
         snprintf(r->err, sizeof r->err, "%s", r->log.err);
-        failed = 1;
+        r->failed = 1;
     }
+    const int failed = r->failed;
     if (failed)
         fprintf(stderr, "cablesim: %s\n", r->err);
     const int sig = *a->stop_signal;
@@ -423,7 +441,7 @@ int cs_run_loop(const cs_loop_args_t *a)
                                     .duration_s = sc->duration_s,
                                     .wall_s = wall_s,
                                     .cpu_s = cpu_s,
-                                    .init_wall_s = r->t0_wall - t_init_wall,
+                                    .init_wall_s = r->t0_wall - r->t_init_wall,
                                     .interrupted_by = failed ? 0 : sig,
                                     .error = failed ? r->err : NULL,
                                     .commands_unused = failed || sig ? 0 : sc->n_events - r->next_event};
@@ -436,7 +454,22 @@ int cs_run_loop(const cs_loop_args_t *a)
                 cs_verdict_name(outcome.verdict));
         rc = CS_EXIT_UNEXPECTED;
     }
-    rc = write_summary(&files, &outcome, rc, a->quiet);
+    return write_summary(&r->files, &outcome, rc, a->quiet);
+}
+
+/* open -> run ticks -> close, with one cleanup path. */
+int cs_run_loop(const cs_loop_args_t *a)
+{
+    run_t *r = calloc(1, sizeof *r);
+    if (!r) {
+        fprintf(stderr, "cablesim: no memory for the run\n");
+        return 1;
+    }
+    r->a = a;
+    r->sc = a->scenario;
+    if (run_open(r) == 0)
+        run_ticks(r);
+    const int rc = run_close(r);
     cs_system_free(r->sys);
     free(r);
     return rc;
