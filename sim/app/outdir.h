@@ -6,9 +6,11 @@
 
 #include <stddef.h>
 
-/* Space held for each summary file from the start of the run. */
+/* Space held for each summary file from the start of the run: above the
+ * largest summary a run can write (tests/sim_app/test_runlog.c,
+ * test_worst_case_summary_fits_its_reserve: 4.4 kB and 32.5 kB). */
 #define CS_SUMMARY_TXT_RESERVE 8192
-#define CS_SUMMARY_JSON_RESERVE 24576
+#define CS_SUMMARY_JSON_RESERVE 40960
 
 /* Makes dir (and its parents) if missing. An existing empty folder is used;
  * a non-empty one is refused unless force, which removes its contents first

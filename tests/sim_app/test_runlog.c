@@ -735,6 +735,58 @@ static void test_slack_and_snap(void **state)
         fail_msg("%s", json);
 }
 
+/* The largest summary a run can write fits the space reserved for it at the
+ * start (a full disk still gets it) and the text buffer: every event kept
+ * (48, the rest counted), every limit a cause, 64 slack intervals kept at
+ * each end, a sea state's criteria. */
+static void test_worst_case_summary_fits_its_reserve(void **state)
+{
+    (void)state;
+    cs_system_model_t model;
+    memset(&model, 0, sizeof model);
+    model.uuv.max_thrust_n = model.uuv.max_reverse_thrust_n = 100;
+    model.uuv.max_vertical_force_n = model.uuv.max_sway_force_n = 100;
+    model.winch.max_rate_mps = 0.762;
+    model.winch.max_accel_mps2 = 0.15;
+    model.winch.time_constant_s = 5;
+    model.waves.hs_m = 1;
+    model.waves.tp_s = 5;
+    const cm_params_t p = CM_PARAMS_DEFAULT;
+    cs_summary_t *s = malloc(sizeof *s);
+    assert_non_null(s);
+    cs_summary_rule_t rule;
+    cs_summary_init(s, 0);
+    cs_outcome_rule(&model, &p, 300, &rule);
+    cs_summary_set_rule(s, &rule);
+    char cmd[320];
+    memset(cmd, 'x', sizeof cmd - 1);
+    cmd[sizeof cmd - 1] = '\0';
+    for (int k = 0; k <= 3000; k++) {
+        const double t = 0.1 * k, tension = k % 20 < 2 ? 0 : 311.38 * (2 + (k % 7));
+        cs_summary_add(s, t, 300 + k % 3, 487.68, tension, 311.38, 0, 1, 0);
+        cs_summary_add_controller(s, k % 40 < 20 ? CM_MODE_AUTO : CM_MODE_MANUAL, k % 2 ? 0xffffu : 0, k % 3,
+                                  cmd);
+        cs_summary_add_tow(s, tension);
+        cs_summary_add_track(s, t, 1.0 * (k % 5));
+        cs_summary_add_geometry(s, 480, 12);
+        cs_summary_add_plant(s, k % 2 ? 100 : -100, 100, -100, k % 2 ? 0.762 : -0.762, &model);
+    }
+    const cs_summary_meta_t m = {"x.ini", 300, 1.0, 0.5, 0.1, 0, NULL, 3};
+    cs_outcome_t o;
+    cs_outcome_compute(s, &m, &o);
+    assert_int_equal(s->n_events, CS_SUMMARY_MAX_EVENTS);
+    assert_int_equal(s->slack.n, CS_SLACK_MAX_EVENTS);
+    assert_int_equal(o.n_causes, CS_LIM_COUNT);
+    static char text[4 * CS_SUMMARY_TXT_RESERVE], json[4 * CS_SUMMARY_JSON_RESERVE];
+    cs_outcome_text(&o, text, sizeof text);
+    const size_t json_len = cs_outcome_json(&o, 0, json, sizeof json);
+    print_message("worst case: summary.txt %zu B (reserve %d), summary.json %zu B (reserve %d)\n",
+                  strlen(text), CS_SUMMARY_TXT_RESERVE, json_len, CS_SUMMARY_JSON_RESERVE);
+    assert_true(strlen(text) < CS_SUMMARY_TXT_RESERVE);
+    assert_true(json_len < CS_SUMMARY_JSON_RESERVE);
+    free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -753,6 +805,7 @@ int main(void)
         cmocka_unit_test(test_sea_state_verdict),
         cmocka_unit_test(test_causes),
         cmocka_unit_test(test_slack_and_snap),
+        cmocka_unit_test(test_worst_case_summary_fits_its_reserve),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
