@@ -454,14 +454,15 @@ def status_bit_stretch(path, bit):
     return on.mean(), t[np.argmax(on)], since, t
 
 
-@pytest.mark.parametrize("case", ["90lb", "6mm"])
+@pytest.mark.parametrize("case", ["90lb", "6mm", "6mm_400N"])
 def test_a_failed_run_names_its_causes(tmp_path, case):
     """Issue 21's reproducers of a run that said only not_settled. 90 lb at
     6 ft/s (infeasible: the vehicle lacks the thrust) reels the scope in
     below the 250 m minimum, SCOPE_MIN set (the issue's 1800 s run, cut to
     1300 s: SCOPE_MIN is set from t = 1246.3 s); a 6 mm cable at 2.57 m/s
     held to 100 N runs the scope out past the 800 m maximum to 803 m,
-    SCOPE_MAX set (900 s). The summary names the limit as a cause set to the
+    SCOPE_MAX set (900 s); at the issue's 400 N the same cable's vehicle runs
+    out of thrust and the winch reels it in to SCOPE_MIN. The summary names the limit as a cause set to the
     end, with its fraction and start as the CSV's status column has them,
     and the vehicle's thrust or the scope loop behind it; summary.json
     carries each cause, also as an event."""
@@ -469,6 +470,14 @@ def test_a_failed_run_names_its_causes(tmp_path, case):
     if case == "90lb":
         text = base.replace("scope_goal_m=670.56 tension_goal_n=311.38", "scope_goal_m=487.68 tension_goal_n=400.34")
         duration, bit, name, limit_ok = 1300, 5, "scope_min", lambda s: s < 250
+        also = "thrust_saturated"
+    elif case == "6mm_400N":
+        # the issue's own goal for that cable: here the vehicle lacks the thrust and the winch reels in
+        text = (base.replace("scope_goal_m=670.56 tension_goal_n=311.38", "scope_goal_m=487.68 tension_goal_n=400")
+                .replace("speed_cmd_mps = 1.8288", "speed_cmd_mps = 2.57")
+                .replace("initial_tension_n = 311.38", "initial_tension_n = 200")
+                .replace("[run]", "[cable]\ndiameter_m = 0.006\n\n[run]", 1))
+        duration, bit, name, limit_ok = 900, 5, "scope_min", lambda s: s < 250
         also = "thrust_saturated"
     else:
         text = (base.replace("scope_goal_m=670.56 tension_goal_n=311.38", "scope_goal_m=487.68 tension_goal_n=100")
