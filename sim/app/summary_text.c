@@ -40,16 +40,28 @@ static void put_status_bits(out_t *o, unsigned status)
             put(o, "%s%s", n++ ? ", " : "", CS_WATCHED[i].name);
 }
 
-static void put_verdict(out_t *o, const cs_summary_t *s, cs_verdict_t v)
+static void put_verdict(out_t *o, const cs_outcome_t *oc)
 {
+    const cs_summary_t *s = oc->acc;
+    const cs_verdict_t v = oc->verdict;
     put(o, "Verdict: %s", cs_verdict_name(v));
     switch (v) {
     case CS_VERDICT_NOT_SETTLED:
-        put(o, " (the controller was in AUTO from t = %.1f s, but the run did not end settled)",
+        put(o, " (the controller was in AUTO from t = %.1f s, but the run did not end settled",
             s->first_auto_t_s);
+        if (s->rule.sea) {
+            /* the sea-state criteria that failed, by name (each with its numbers below) */
+            int n = 0;
+            for (int i = 0; i < oc->n_checks; i++)
+                if (!oc->checks[i].pass)
+                    put(o, "%s%s", n++ ? ", " : "; failed: ", oc->checks[i].name);
+        }
+        put(o, ")");
         break;
     case CS_VERDICT_TOO_SHORT:
-        put(o, " (the run ended before it could show the stay in the bands that settled needs)");
+        put(o, s->rule.sea
+                   ? " (the run ended before the window a sea-state verdict is judged over)"
+                   : " (the run ended before it could show the stay in the bands that settled needs)");
         break;
     case CS_VERDICT_NEVER_AUTO:
         put(o, " (the controller was never in AUTO; it ended in %s)", cs_mode_name(s->mode));
@@ -308,7 +320,7 @@ void cs_outcome_text(const cs_outcome_t *o, char *buf, size_t len)
             m->interrupted_by == SIGINT ? "SIGINT" : "SIGTERM", s->t_s, m->duration_s);
     else
         put(w, "completed %.1f s. ", s->t_s);
-    put_verdict(w, s, o->verdict);
+    put_verdict(w, o);
     if (!o->has_ticks) {
         put(w, "No control tick was completed. Wall time %.2f s.", m->wall_s);
         return;

@@ -385,6 +385,8 @@ def test_sea_state_ending_in_the_bands_is_judged_on_its_statistics(tmp_path, n, 
     assert std_pct > 25
     failed = {c["name"] for c in js["criteria"] if not c["pass"]}
     assert "tension_std" in failed, js["criteria"]
+    assert re.search(r"Verdict: not_settled \(the controller was in AUTO from t = 0\.0 s, but the run did not end "
+                     r"settled; failed: [a-z_, ]*tension_std", text), text
     assert re.search(r"tension standard deviation [0-9.]+ N, %.1f %% of the goal \(limit 25 %%\) FAILED" % std_pct, text), text
     # slack and snap at both ends, and the ship end's statistics, recomputed from the CSV
     cols = [line.split(",") for line in (out / "timeseries.csv").read_text().splitlines()[1:]]
