@@ -12,10 +12,14 @@ run-3d: all | $(STAMP)
 	@bash tools/run_3d.sh $(RUN3D_SCENARIO)
 
 # The docs' measured tables: every block stamped (command, date), blocks of one
-# name identical, derived tables equal to their committed artefacts. No runs.
+# name identical, derived tables equal to their committed artefacts; then the
+# cheap numbers derived again from what measures them (tools/doc_rederive.py:
+# the paper cases in process, the envelope, the ARM images, the robustness
+# study, the paper pin), failing on any the docs state otherwise.
 .PHONY: test-docs
-test-docs: | $(STAMP)
+test-docs: $(BIN)/cablesim $(ARM_IMAGES) | $(STAMP)
 	@$(PY) tools/doc_tables.py check
+	@$(PY) tools/doc_tables.py rederive
 TEST_GOALS += test-docs
 
 # Every external command the scripts, recipes and tools run is installed by

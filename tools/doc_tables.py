@@ -20,6 +20,9 @@ date: "Measured by `COMMAND`, YYYY-MM-DD ...". Usage:
     doc_tables.py csv-from-sweep RESULTS.parquet OUT.csv COLUMN...   (a study's artefact)
     doc_tables.py params           prints the controller's parameters (their table in
         firmware/include/cablemgr/cm_params.h) as a Markdown table.
+    doc_tables.py rederive [--only WHAT...]   the docs' cheap numbers derived again from what
+        measures them (quick runs, the ARM images, the envelope, a fast study, the paper pins:
+        tools/doc_rederive.py); exit 1 with one line per number that differs.
     doc_tables.py check            every block well formed and stamped (command, date), the
         commands' make targets and files exist, blocks of one name identical in every doc,
         derived blocks equal to what their artefact gives, every [controller] key a doc names
@@ -484,6 +487,24 @@ def cmd_check(args):
     return 0
 
 
+def cmd_rederive(args):
+    import doc_rederive
+
+    build = os.environ.get("BUILD", os.path.join(args.root, "build"))
+    if not os.path.isabs(build):
+        build = os.path.join(args.root, build)
+    problems = doc_rederive.rederive(args.root, build, args.only)
+    for p in problems:
+        print(p)
+    if problems:
+        print(f"doc_tables: {len(problems)} number(s) in the docs differ from what derives them now "
+              "(tools/doc_rederive.py)", file=sys.stderr)
+        return 1
+    n = len([r for r in doc_rederive.RULES if not args.only or any(o in r.what for o in args.only)])
+    print(f"doc_tables: {n} rules re-derived (paper cases, envelope, ARM images, PIL pin, robustness): the docs agree")
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
     ap.add_argument("--root", default=ROOT, help=argparse.SUPPRESS)
@@ -505,6 +526,9 @@ def main(argv=None):
     k.set_defaults(func=cmd_check)
     m = sub.add_parser("params")
     m.set_defaults(func=cmd_params)
+    r = sub.add_parser("rederive")
+    r.add_argument("--only", nargs="+", metavar="WHAT", help="only the rules whose subject contains WHAT")
+    r.set_defaults(func=cmd_rederive)
     args = ap.parse_args(argv)
     return args.func(args)
 

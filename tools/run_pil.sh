@@ -34,7 +34,9 @@ echo
 grep -o 'cm_step on the target.*period ([^)]*)' "$out/pil/pil.txt" || true
 grep -o 'boot [0-9]* ms' "$out/pil/pil.txt" | sed 's/^/QEMU start to the first answer: /' || true
 echo "round trips: $n ticks, median $med us, p99 $p99 us, max $max us"
-echo "timeseries.csv: in process $a, PIL $b ($rows ticks)"
+# the hash the paper-case pin and the docs quote: the planar columns (tools/planar_hash.py)
+planar=$(python3 tools/planar_hash.py "$out/pil/timeseries.csv" | cut -c1-16)
+echo "timeseries.csv: in process $a, PIL $b ($rows ticks, all columns); planar columns (the pinned hash) $planar"
 if [ "$a" != "$b" ]; then
     echo "run_pil: FAILED: the PIL run's timeseries.csv differs from the in-process run's" >&2
     exit 1

@@ -42,11 +42,8 @@ NODE = BIN / "cablemgr-node"
 # The planar model's 18 columns, then the 3-D ones (ship track and heading,
 # vehicle heading and cross-track error, the tow point, the sea surface, the
 # tension at the tow point), always appended after them.
-PLANAR_HEADER = (
-    "t_s,scope_m,scope_cmd_m,tension_n,tension_cmd_n,payout_rate_mps,payout_rate_cmd_mps,ship_x_m,"
-    "ship_speed_mps,uuv_x_m,uuv_y_m,uuv_z_m,uuv_speed_mps,vehicle_speed_cmd_mps,constraint_error_m,"
-    "lambda_iterations,mode,status"
-)
+from planar_hash import PLANAR_HEADER, planar_sha256  # noqa: E402  (tools/: one definition)
+
 COLUMNS_3D = (
     "ship_y_m,ship_heading_deg,uuv_heading_deg,cross_track_m,tow_x_m,tow_y_m,tow_z_m,"
     "wave_elevation_m,tow_tension_n"
@@ -163,21 +160,9 @@ def read_timeseries(path):
 
 
 # The columns every run has written since the planar model: a refactor, or a
-# feature that only adds columns, leaves them byte-identical.
+# feature that only adds columns, leaves them byte-identical (planar_sha256,
+# tools/planar_hash.py).
 PLANAR_COLUMNS = PLANAR_HEADER.split(",")
-
-
-def planar_sha256(path):
-    """sha256 of the time series restricted to PLANAR_COLUMNS, in that order,
-    one line per row ending in a newline: for a file with exactly those
-    columns it is the sha256 of the file itself."""
-    import hashlib
-
-    lines = Path(path).read_text().splitlines()
-    names = lines[0].split(",")
-    idx = [names.index(c) for c in PLANAR_COLUMNS]
-    out = "".join(",".join(f[i] for i in idx) + "\n" for f in (ln.split(",") for ln in lines))
-    return hashlib.sha256(out.encode()).hexdigest()
 
 
 # sha256 (planar_sha256) of the paper cases' timeseries.csv as `cablesim run`

@@ -138,3 +138,34 @@ def test_params_prints_the_real_table():
     keys = doc_tables.controller_keys(ROOT)
     assert len(rows) == 2 + len(keys) and len(keys) >= 13
     assert any("`kv_per_s` | 1e-06 1/s | 1..1000000 | (0, 1] 1/s |" in r for r in rows), rows
+
+
+# ---- rederive: the docs' cheap numbers derived again ------------------------------------------
+def rederive_tree(tmp_path, readme_edit):
+    """The repository's README with one edit, beside links to the rest of the tree."""
+    for name in ("sim", "tests", "tools", "firmware"):
+        os.symlink(os.path.join(ROOT, name), tmp_path / name)
+    text = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+    (tmp_path / "README.md").write_text(readme_edit(text))
+    return str(tmp_path)
+
+
+def test_rederive_finds_a_number_that_drifted(tmp_path):
+    import re
+
+    import doc_rederive
+    from conftest import BUILD, need_programs
+
+    need_programs()
+    root = rederive_tree(tmp_path, lambda t: re.sub(r"At 1600 ft: \d+ of these", "At 1600 ft: 31 of these", t))
+    problems = doc_rederive.rederive(root, str(BUILD), only=["envelope --depths"])
+    assert len(problems) == 1 and "README.md:" in problems[0], problems
+    assert "the doc says 31 / 35, derived now 32 / 35" in problems[0]  # PARAMETERS.md's, not edited, agrees
+
+
+def test_rederive_fails_when_the_text_it_reads_is_gone(tmp_path):
+    import doc_rederive
+
+    root = rederive_tree(tmp_path, lambda t: t.replace("pins: `", "pinned as `"))
+    problems = doc_rederive.rederive(root, "/nonexistent", only=["pinned sha256"])
+    assert len(problems) == 1 and "the text the rule reads is gone" in problems[0], problems

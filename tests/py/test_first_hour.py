@@ -156,7 +156,7 @@ def test_goal_table_by_file(tmp_path):
     text = (SCENARIOS / "deploy.ini").read_text()
     text = text.replace("[controller]\n", "[controller]\ngoal_table = envelope/goal_table.ini\n")
     text = re.sub(r"(?m)^at = 0 mode=auto .*$", "at = 0 mode=auto scope_goal_m=table tension_goal_n=table", text)
-    text = re.sub(r"(?m)^duration_s = .*$", "duration_s = 2", text)
+    text = re.sub(r"(?m)^duration_s = .*$", "duration_s = 40", text)  # past transient_s (30 s)
     scenario = tmp_path / "by_file.ini"
     scenario.write_text(text)
     r = cablesim("feasible", scenario)
