@@ -153,9 +153,16 @@ def paper_row_app(name):
     return derive
 
 
-def robustness_all_settle(ctx):
-    n, counts = ctx.study_verdicts("sim/studies/robustness.toml")
-    return (str(n), str(counts.get("settled", 0)), str(n - counts.get("settled", 0)))
+def study_verdicts(spec):
+    """A study's point count and its verdicts: settled, too_short, not_settled."""
+
+    def derive(ctx):
+        n, counts = ctx.study_verdicts(spec)
+        rest = n - sum(counts.get(v, 0) for v in ("settled", "too_short", "not_settled"))
+        return (str(n), str(counts.get("settled", 0)), str(counts.get("too_short", 0)),
+                str(counts.get("not_settled", 0)) + (f" (and {rest} other)" if rest else ""))
+
+    return derive
 
 
 NUM = r"([\d.]+)"
@@ -197,8 +204,11 @@ RULES = [
                         str(sum(int(x) for x in ctx.arm_size("m0plus")[1:]))), "ARM M0+ budget")
       for doc in ("README.md", "firmware/README.md")],
     # the robustness study's verdicts
-    Rule("README.md", r"Of the (\d+) samples, (\d+) settle and (\d+) end `not_settled`", robustness_all_settle,
-         "sim/studies/robustness.toml"),
+    Rule("README.md", r"Of the (\d+) samples, (\d+) settle, (\d+) end `too_short` and (\d+) `not_settled`",
+         study_verdicts("sim/studies/robustness.toml"), "sim/studies/robustness.toml"),
+    Rule("README.md", r"(?P<s>\d+) of the (?P<n>\d+) points settle, (\d+) end `too_short` and (\d+) `not_settled`",
+         lambda ctx: (lambda v: (v[1], v[0], v[2], v[3]))(study_verdicts("sim/studies/envelope.toml")(ctx)),
+         "sim/studies/envelope.toml"),
 ]
 
 
