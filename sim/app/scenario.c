@@ -591,31 +591,6 @@ static int foreign_item(parse_t *p, const cm_ini_item_t *it)
     return parse_error(p, it->section, it->key, "%s", reason);
 }
 
-/* Edit distance (insert, delete, substitute) of two short names, at most
- * cap (the search only wants near misses). */
-static int name_distance(const char *a, const char *b, int cap)
-{
-    const size_t la = strlen(a), lb = strlen(b);
-    if (la > 63 || lb > 63)
-        return cap;
-    int row[64];
-    for (size_t j = 0; j <= lb; j++)
-        row[j] = (int)j;
-    for (size_t i = 1; i <= la; i++) {
-        int diag = row[0];
-        row[0] = (int)i;
-        for (size_t j = 1; j <= lb; j++) {
-            const int up = row[j];
-            const int sub = diag + (a[i - 1] != b[j - 1]);
-            row[j] = sub < up + 1 ? sub : up + 1;
-            if (row[j - 1] + 1 < row[j])
-                row[j] = row[j - 1] + 1;
-            diag = up;
-        }
-    }
-    return row[lb] < cap ? row[lb] : cap;
-}
-
 /* "unknown key", with the key probably meant: the same name in another
  * section, or the nearest name of this section (at most 3 edits, and fewer
  * than half the name, so short typos do not suggest unrelated keys). */
@@ -631,7 +606,7 @@ static int unknown_key(parse_t *p, const char *section, const char *key)
     for (size_t i = 0; i < N_KEYS; i++) {
         if (strcmp(KEYS[i].section, section))
             continue;
-        const int d = name_distance(key, KEYS[i].key, best_d);
+        const int d = cm_ini_name_distance(key, KEYS[i].key);
         if (d < best_d && d < half)
             best_d = d, best = KEYS[i].key;
     }

@@ -385,6 +385,15 @@ static void goal_table_from_a_file(void **state)
     assert_non_null(strstr(err, "give the table once"));
     unlink(cfg);
     rmdir(dir);
+    /* a misspelt key names the one meant */
+    assert_int_equal(load("[controller]\nkt_mps_per_nn = 0.1\n", &p, err, sizeof err), -1);
+    assert_non_null(strstr(err, "[controller] kt_mps_per_nn: unknown key (did you mean kt_mps_per_n?)"));
+    assert_int_equal(load("[controller]\ngoal_tabel = t.ini\n", &p, err, sizeof err), -1);
+    assert_non_null(strstr(err, "(did you mean goal_table?)"));
+    assert_int_equal(load("[goal_table]\nspeeds_mps = 1\n", &p, err, sizeof err), -1);
+    assert_non_null(strstr(err, "(did you mean speed_mps?)"));
+    assert_int_equal(load("[controller]\nxyz = 1\n", &p, err, sizeof err), -1);
+    assert_null(strstr(err, "did you mean"));
 }
 
 int main(void)

@@ -197,6 +197,29 @@ static int set_list(cm_params_t *p, unsigned which, const char *value, int appen
     return 0;
 }
 
+/* "unknown key", with the nearest key of the section (at most 3 edits and
+ * fewer than half the name; [controller] also has goal_table). */
+static int unknown_key(const char *section, const char *key, char *err, size_t err_len)
+{
+    const char *best = NULL;
+    int best_d = 4;
+    const int half = (int)(strlen(key) + 1) / 2;
+    const int ctrl = !strcmp(section, "controller");
+    const size_t n = ctrl ? sizeof controller_keys / sizeof controller_keys[0] + 1
+                          : sizeof table_keys / sizeof table_keys[0];
+    for (size_t i = 0; i < n; i++) {
+        const char *name = !ctrl                                                    ? table_keys[i].key
+                           : i < sizeof controller_keys / sizeof controller_keys[0] ? controller_keys[i].key
+                                                                                    : "goal_table";
+        const int d = cm_ini_name_distance(key, name);
+        if (d < best_d && d < half)
+            best_d = d, best = name;
+    }
+    if (best)
+        return config_error(err, err_len, "[%s] %s: unknown key (did you mean %s?)", section, key, best);
+    return config_error(err, err_len, "[%s] %s: unknown key", section, key);
+}
+
 static int config_apply(cm_params_t *p, const char *section, const char *key, const char *value, int cont,
                         char *err, size_t err_len)
 {
@@ -211,14 +234,14 @@ static int config_apply(cm_params_t *p, const char *section, const char *key, co
                 return set_scalar(p, &controller_keys[i], value, err, err_len);
             }
         }
-        return config_error(err, err_len, "[controller] %s: unknown key", key);
+        return unknown_key("controller", key, err, err_len);
     }
     if (strcmp(section, "goal_table") == 0) {
         for (unsigned i = 0; i < sizeof table_keys / sizeof table_keys[0]; i++) {
             if (strcmp(key, table_keys[i].key) == 0)
                 return set_list(p, i, value, cont, err, err_len);
         }
-        return config_error(err, err_len, "[goal_table] %s: unknown key", key);
+        return unknown_key("goal_table", key, err, err_len);
     }
     return 1;
 }

@@ -38,7 +38,7 @@ static int in_names(const char *s, const char *const *names)
 
 /* Edit distance of two short names, ignoring case (enough to say "did you
  * mean" for a typo or a capital). */
-static int name_distance(const char *a, const char *b)
+int cm_ini_name_distance(const char *a, const char *b)
 {
     size_t la = strlen(a), lb = strlen(b);
     if (la > 31 || lb > 31)
@@ -85,7 +85,7 @@ static void header(read_t *rd, const char *name)
         const char *best = NULL;
         int best_d = 3;
         for (const char *const *c = known; c && *c; c++) {
-            int d = name_distance(name, *c);
+            int d = cm_ini_name_distance(name, *c);
             if (d < best_d)
                 best_d = d, best = *c;
         }

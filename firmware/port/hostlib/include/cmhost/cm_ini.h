@@ -44,4 +44,8 @@ typedef struct {
  * r->sections. */
 int cm_ini_read(const char *path, const cm_ini_reader_t *r, char *err, size_t err_len);
 
+/* Edit distance (insert, delete, substitute) of two names, ignoring case; 99
+ * past 31 characters. The readers' "did you mean" for sections and keys. */
+int cm_ini_name_distance(const char *a, const char *b);
+
 #endif
