@@ -501,7 +501,7 @@ def cmd_rederive(args):
               "(tools/doc_rederive.py)", file=sys.stderr)
         return 1
     n = len([r for r in doc_rederive.RULES if not args.only or any(o in r.what for o in args.only)])
-    print(f"doc_tables: {n} rules re-derived (paper cases, envelope, ARM images, PIL pin, robustness): the docs agree")
+    print(f"doc_tables: {n} rules re-derived (paper cases, envelope, ARM images, PIL pin, studies): the docs agree")
     return 0
 
 

@@ -2,7 +2,9 @@
 # The main job (make run): the paper's deployment case, 1600 ft -> 2200 ft at
 # 70 lb, with the simulator and the controller as two processes in lockstep
 # over LCM inside a private network namespace; CSV and PNG figures into
-# runs/deploy/.
+# runs/deploy/ (RUN_DEPLOY_OUT=DIR: elsewhere). One run at a time per folder
+# (the lock DIR.lock); an earlier run's folder is replaced by cablesim's
+# --force; Ctrl-C says where the partial results are.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD:-build}
