@@ -193,10 +193,81 @@ static int relax_calm(cs_system_t *s, double max_time_s, double vel_tol_mps, int
     return rc;
 }
 
+/* At a kinetic-energy peak: the cable stopped where it is, the holder moving
+ * with the ship. */
+static int stop_at_peak(cs_system_t *s, char *err, size_t err_len)
+{
+    cs__system_cable_stop(s);
+    if (s->tip_mode == CS_TIP_MOORED_) {
+        cs_part_io_t io;
+        cs__system_load(s, &io);
+        const double psi = io.ship.heading_rad;
+        io.uuv.vel_mps[0] = io.ship.speed_mps * cos(psi);
+        io.uuv.vel_mps[1] = io.ship.speed_mps * sin(psi);
+        io.uuv.vel_mps[2] = 0.0;
+        cs__system_store(s, CS_PART_VEHICLE, &io);
+    }
+    s->have_k1 = 0;
+    if (cs__system_eval_here(s) != 0) {
+        set_err(err, err_len, "%s", s->fail_msg);
+        return -1;
+    }
+    return 0;
+}
+
+/* Steps, stopping at every kinetic-energy peak, until a peak is below
+ * vel_tol_mps (rms over the nodes): the steps taken, or -1. */
+static int damp_to_rest(cs_system_t *s, double max_time_s, double vel_tol_mps, char *err, size_t err_len)
+{
+    double t0 = s->t, kprev = 0.0;
+    int steps = 0;
+    while (s->t - t0 < max_time_s) {
+        if (s->cancel && *s->cancel) {
+            set_err(err, err_len, "stopped while relaxing to the initial state at step %d", steps);
+            return -1;
+        }
+        if (cs_system_step(s, err, err_len) != 0)
+            return -1;
+        steps++;
+        double k = rel_kinetic(s);
+        if (k < kprev) {
+            if (stop_at_peak(s, err, err_len) != 0)
+                return -1;
+            if (sqrt(kprev / s->n) < vel_tol_mps)
+                return steps;
+            k = 0.0;
+        }
+        kprev = k;
+    }
+    set_err(err, err_len, "relaxation did not settle to %.3g m/s within %.1f s", vel_tol_mps, max_time_s);
+    return -1;
+}
+
+/* The vehicle back on the tip after a relaxation (rc its result so far):
+ * evaluated, trimmed unless inside init_steady (keep_offset: the trim waits
+ * for the final stand-off), evaluated again. */
+static int vehicle_back(cs_system_t *s, int rc, int keep_offset, char *err, size_t err_len)
+{
+    s->tip_mode = CS_TIP_VEHICLE;
+    memset(cs__system_eint(s), 0, 3 * sizeof(double));
+    s->have_k1 = 0;
+    if (rc == 0 && cs__system_eval_here(s) != 0) {
+        set_err(err, err_len, "%s", s->fail_msg);
+        rc = -1;
+    }
+    if (rc == 0 && !keep_offset)
+        rc = trim_vehicle(s, 0.0, s->lambda_static, err, err_len);
+    s->have_k1 = 0;
+    if (rc == 0 && cs__system_eval_here(s) != 0) {
+        set_err(err, err_len, "%s", s->fail_msg);
+        rc = -1;
+    }
+    return rc;
+}
+
 static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int keep_offset, char *err,
                       size_t err_len)
 {
-    const int n = s->n;
     const int was_vehicle = s->tip_mode == CS_TIP_VEHICLE;
     if (was_vehicle) {
         if (!keep_offset) {
@@ -210,69 +281,12 @@ static int relax_core(cs_system_t *s, double max_time_s, double vel_tol_mps, int
         s->tip_mode = CS_TIP_MOORED_;
         s->have_k1 = 0;
     }
-    double t0 = s->t, kprev = 0.0;
-    int steps = 0, done = 0, rc = 0;
-    while (s->t - t0 < max_time_s) {
-        if (s->cancel && *s->cancel) {
-            set_err(err, err_len, "stopped while relaxing to the initial state at step %d", steps);
-            rc = -1;
-            break;
-        }
-        if (cs_system_step(s, err, err_len) != 0) {
-            rc = -1;
-            break;
-        }
-        steps++;
-        double k = rel_kinetic(s);
-        if (k < kprev) {
-            cs__system_cable_stop(s);
-            if (s->tip_mode == CS_TIP_MOORED_) {
-                cs_part_io_t io;
-                cs__system_load(s, &io);
-                const double psi = io.ship.heading_rad;
-                io.uuv.vel_mps[0] = io.ship.speed_mps * cos(psi);
-                io.uuv.vel_mps[1] = io.ship.speed_mps * sin(psi);
-                io.uuv.vel_mps[2] = 0.0;
-                cs__system_store(s, CS_PART_VEHICLE, &io);
-            }
-            s->have_k1 = 0;
-            if (cs__system_eval_here(s) != 0) {
-                set_err(err, err_len, "%s", s->fail_msg);
-                rc = -1;
-                break;
-            }
-            if (sqrt(kprev / n) < vel_tol_mps) {
-                done = 1;
-                break;
-            }
-            k = 0.0;
-        }
-        kprev = k;
-    }
-    if (rc == 0 && !done) {
-        set_err(err, err_len, "relaxation did not settle to %.3g m/s within %.1f s", vel_tol_mps, max_time_s);
-        rc = -1;
-    }
+    const int steps = damp_to_rest(s, max_time_s, vel_tol_mps, err, err_len);
+    int rc = steps < 0 ? -1 : 0;
     /* The static equilibrium's tip force: the vehicle is trimmed to carry it. */
     memcpy(s->lambda_static, s->lambda, sizeof s->lambda_static);
-    if (was_vehicle) {
-        s->tip_mode = CS_TIP_VEHICLE;
-        memset(cs__system_eint(s), 0, 3 * sizeof(double));
-        s->have_k1 = 0;
-        if (rc == 0 && cs__system_eval_here(s) != 0) {
-            set_err(err, err_len, "%s", s->fail_msg);
-            rc = -1;
-        }
-        /* A relaxation the caller asked for leaves the vehicle trimmed; inside
-         * init_steady the trim waits for the final stand-off. */
-        if (rc == 0 && !keep_offset)
-            rc = trim_vehicle(s, 0.0, s->lambda_static, err, err_len);
-        s->have_k1 = 0;
-        if (rc == 0 && cs__system_eval_here(s) != 0) {
-            set_err(err, err_len, "%s", s->fail_msg);
-            rc = -1;
-        }
-    }
+    if (was_vehicle)
+        rc = vehicle_back(s, rc, keep_offset, err, err_len);
     return rc == 0 ? steps : -1;
 }
 
@@ -402,119 +416,124 @@ static int continuum_core(cs_system_t *s, double scope_m, double ship_speed_mps,
     return 0;
 }
 
-static int steady_core(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
-                       double tension_n, char *err, size_t err_len)
+/* Coarse rods: a rod whose drag across it (at full incidence) is more than
+ * half the tension cannot follow the continuum's curve; the advice an error
+ * then ends with ("" otherwise). */
+static void coarse_rod_advice(const cs_system_t *s, double scope_m, double ship_speed_mps, double tension_n,
+                              char *advice, size_t len)
 {
     const int n = s->n;
-    const cs_system_model_t *m = &s->m;
-    double lambda0[3];
-    if (continuum_shape(s, scope_m, ship_speed_mps, depth_m, tension_n, lambda0, err, err_len) != 0)
-        return -1;
-
-    const int mode = m->constraint.tip_mode;
-    /* The relaxation holds the tip on the moored mass (vehicle mode) or
-     * rigidly (held mode). */
-    int rc = init_shape_core(s, scope_m, ship_speed_mps, s->rod_dir);
-    if (rc != 0)
-        set_err(err, err_len, "init_steady: %s", s->fail_msg);
-    if (mode == CS_TIP_VEHICLE)
-        moor_for(s, lambda0);
-    s->cmd.vehicle_depth_cmd_m = depth_m;
-    /* Where the rods' own equilibrium was not found directly: a secant
-     * (Broyden) on the holder's offset until the tension is the one asked
-     * and, with the vehicle, it is on its track (lateral control: the start
-     * has the whole current, below) or the cable does not pull it sideways
-     * (lambda_y = 0; the start has no cross-track current). The first step
-     * probes the stand-off: more stand-off, more tension. */
-    const int lateral = mode == CS_TIP_VEHICLE,
-              on_track = lateral && s->part[CS_PART_VEHICLE]->holds_track(m);
-    /* Coarse rods: a rod whose drag across it (at full incidence) is more
-     * than half the tension cannot follow the continuum's curve. */
-    const cs_cable_model_t *cm = &m->cable;
+    const cs_cable_model_t *cm = &s->m.cable;
     const double qn = 0.5 * cm->water_density_kgpm3 * cm->diameter_m * cm->normal_drag_coeff *
                       ship_speed_mps * ship_speed_mps;
     const int n_fine = (int)ceil(2.0 * scope_m * qn / tension_n);
-    char advice[200] = "";
+    advice[0] = '\0';
     if (n < n_fine)
         snprintf(
-            advice, sizeof advice,
+            advice, len,
             "; rods of %.1f m carry up to %.0f N of drag across them against %.0f N of tension: use n >= %d",
             scope_m / n, qn * scope_m / n, tension_n, n_fine);
+}
+
+/* Broyden's secant on the holder's offset x (stand-off, lateral) for the
+ * residual F (tension, lateral). */
+typedef struct {
+    double J[2][2], F_prev[2], x_prev[2];
+} secant_t;
+
+/* The next step d after iteration it (0: the probe of the stand-off, more
+ * stand-off giving more tension), capped at 2 % of the scope; -1 when the
+ * tension does not grow with the stand-off (J[0][0] <= 0). */
+static int secant_step(secant_t *b, int it, int lateral, double scope_m, double T, double tension_n,
+                       const double F[2], const double x[2], double d[2])
+{
+    if (it == 0) {
+        d[0] = 1e-3 * scope_m * (T < tension_n ? 1.0 : -1.0);
+        d[1] = 0.0;
+    } else {
+        double(*J)[2] = b->J;
+        /* Broyden's update from the last step */
+        double dx[2] = {x[0] - b->x_prev[0], x[1] - b->x_prev[1]},
+               dF[2] = {F[0] - b->F_prev[0], F[1] - b->F_prev[1]};
+        double nn = dx[0] * dx[0] + dx[1] * dx[1];
+        if (it == 1 && dx[0] != 0.0) {
+            J[0][0] = dF[0] / dx[0];
+            J[1][0] = dF[1] / dx[0];
+        } else if (nn > 0.0) {
+            for (int r = 0; r < 2; r++) {
+                double res = dF[r] - J[r][0] * dx[0] - J[r][1] * dx[1];
+                J[r][0] += res * dx[0] / nn;
+                J[r][1] += res * dx[1] / nn;
+            }
+        }
+        if (!(J[0][0] > 0.0))
+            return -1;
+        double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+        if (!lateral || !(fabs(det) > 1e-12 * fabs(J[0][0] * J[1][1]))) {
+            d[0] = -F[0] / J[0][0];
+            d[1] = 0.0;
+        } else {
+            d[0] = -(J[1][1] * F[0] - J[0][1] * F[1]) / det;
+            d[1] = -(J[0][0] * F[1] - J[1][0] * F[0]) / det;
+        }
+        double cap = 0.02 * scope_m;
+        for (int i = 0; i < 2; i++)
+            d[i] = d[i] > cap ? cap : (d[i] < -cap ? -cap : d[i]);
+    }
+    memcpy(b->x_prev, x, sizeof b->x_prev);
+    memcpy(b->F_prev, F, sizeof b->F_prev);
+    return 0;
+}
+
+/* Where the rods' own equilibrium was not found directly: relaxations and a
+ * secant (Broyden) on the holder's offset until the tension is the one
+ * asked and, with the vehicle, it is on its track (lateral control: the
+ * start has the whole current) or the cable does not pull it sideways
+ * (lambda_y = 0; the start has no cross-track current). */
+static int rest_at_tension(cs_system_t *s, double scope_m, double tension_n, int lateral, int on_track,
+                           const char *advice, char *err, size_t err_len)
+{
+    const int n = s->n;
     /* on the track: the vehicle's y (the ship on y = 0, its track), which
      * follows the holder's nearly one to one */
-    double J[2][2] = {{0.0, 0.0}, {0.0, on_track ? 1.0 : tension_n / scope_m}}, F_prev[2] = {0, 0},
-           x_prev[2] = {0, 0};
+    secant_t b = {.J = {{0.0, 0.0}, {0.0, on_track ? 1.0 : tension_n / scope_m}}};
     const double lat_tol = on_track ? 1e-5 * scope_m : 1e-3 * tension_n;
-    for (int it = 0; rc == 0 && it < 20; it++) {
+    for (int it = 0; it < 20; it++) {
         progress(s, "relaxing on the rods", 0.3 + 0.03 * it);
-        if (relax_calm(s, 3000.0, 1e-4, 1, err, err_len) < 0) {
-            rc = -1;
-            break;
-        }
+        if (relax_calm(s, 3000.0, 1e-4, 1, err, err_len) < 0)
+            return -1;
         cs_part_io_t io;
         cs__system_load(s, &io);
         double T = norm3(s->lambda_static),
                F[2] = {T - tension_n, on_track ? io.uuv.pos_m[1] : (lateral ? s->lambda_static[1] : 0.0)};
         double x[2] = {s->tip_offset[0], s->tip_offset[1]};
         if (fabs(F[0]) <= 1e-3 * tension_n && fabs(F[1]) <= lat_tol)
-            break;
+            return 0;
         if (it == 19) {
             set_err(err, err_len,
                     "init_steady: the %d-rod model has no rest state next to the steady tow (tension %.2f N, "
                     "wanted %.2f N, %s %.2f %s after %d relaxations)%s",
                     n, T, tension_n, on_track ? "off the track by" : "lateral pull", F[1],
                     on_track ? "m" : "N", it + 1, advice);
-            rc = -1;
-            break;
+            return -1;
         }
         double d[2];
-        if (it == 0) {
-            d[0] = 1e-3 * scope_m * (T < tension_n ? 1.0 : -1.0);
-            d[1] = 0.0;
-        } else {
-            /* Broyden's update from the last step */
-            double dx[2] = {x[0] - x_prev[0], x[1] - x_prev[1]}, dF[2] = {F[0] - F_prev[0], F[1] - F_prev[1]};
-            double nn = dx[0] * dx[0] + dx[1] * dx[1];
-            if (it == 1 && dx[0] != 0.0) {
-                J[0][0] = dF[0] / dx[0];
-                J[1][0] = dF[1] / dx[0];
-            } else if (nn > 0.0) {
-                for (int r = 0; r < 2; r++) {
-                    double res = dF[r] - J[r][0] * dx[0] - J[r][1] * dx[1];
-                    J[r][0] += res * dx[0] / nn;
-                    J[r][1] += res * dx[1] / nn;
-                }
-            }
-            if (!(J[0][0] > 0.0)) {
-                set_err(
-                    err, err_len,
+        if (secant_step(&b, it, lateral, scope_m, T, tension_n, F, x, d) != 0) {
+            set_err(err, err_len,
                     "init_steady: the %d-rod model has no rest state next to the steady tow (tension does "
                     "not grow with stand-off there: %.3g N/m)%s",
-                    n, J[0][0], advice);
-                rc = -1;
-                break;
-            }
-            double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-            if (!lateral || !(fabs(det) > 1e-12 * fabs(J[0][0] * J[1][1]))) {
-                d[0] = -F[0] / J[0][0];
-                d[1] = 0.0;
-            } else {
-                d[0] = -(J[1][1] * F[0] - J[0][1] * F[1]) / det;
-                d[1] = -(J[0][0] * F[1] - J[1][0] * F[0]) / det;
-            }
-            double cap = 0.02 * scope_m;
-            for (int i = 0; i < 2; i++)
-                d[i] = d[i] > cap ? cap : (d[i] < -cap ? -cap : d[i]);
+                    n, b.J[0][0], advice);
+            return -1;
         }
-        memcpy(x_prev, x, sizeof x);
-        memcpy(F_prev, F, sizeof F);
         double off[3] = {x[0] + d[0], x[1] + d[1], s->tip_offset[2]};
         cs_system_set_tip_offset(s, off);
     }
-    if (rc != 0)
-        return -1;
+    return 0;
+}
 
-    /* Ship back to the origin, clock to zero, vehicle on the tip and trimmed. */
+/* Ship back to the origin, clock to zero, vehicle on the tip and trimmed. */
+static int start_at_origin(cs_system_t *s, int mode, double ship_speed_mps, char *err, size_t err_len)
+{
     cs_part_io_t io;
     cs__system_load(s, &io);
     double shift = io.ship.pos_m[0];
@@ -531,7 +550,7 @@ static int steady_core(cs_system_t *s, double scope_m, double ship_speed_mps, do
     }
     cs__system_vehicle_on_tip(s);
     memset(cs__system_eint(s), 0, 3 * sizeof(double));
-    s->cmd.vehicle_depth_cmd_m = -s->node_pos[3 * n + 2];
+    s->cmd.vehicle_depth_cmd_m = -s->node_pos[3 * s->n + 2];
     if (mode == CS_TIP_VEHICLE && trim_vehicle(s, ship_speed_mps, s->lambda_static, err, err_len) != 0)
         return -1;
     restart_counters(s);
@@ -539,6 +558,33 @@ static int steady_core(cs_system_t *s, double scope_m, double ship_speed_mps, do
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
         return -1;
     }
+    return 0;
+}
+
+/* The continuum's shape on the rods, relaxed (the tip on the moored mass in
+ * vehicle mode, rigidly held in held mode) to the tension asked, then the
+ * start at the origin. */
+static int steady_core(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
+                       double tension_n, char *err, size_t err_len)
+{
+    const cs_system_model_t *m = &s->m;
+    double lambda0[3];
+    if (continuum_shape(s, scope_m, ship_speed_mps, depth_m, tension_n, lambda0, err, err_len) != 0)
+        return -1;
+    const int mode = m->constraint.tip_mode;
+    int rc = init_shape_core(s, scope_m, ship_speed_mps, s->rod_dir);
+    if (rc != 0)
+        set_err(err, err_len, "init_steady: %s", s->fail_msg);
+    if (mode == CS_TIP_VEHICLE)
+        moor_for(s, lambda0);
+    s->cmd.vehicle_depth_cmd_m = depth_m;
+    const int lateral = mode == CS_TIP_VEHICLE,
+              on_track = lateral && s->part[CS_PART_VEHICLE]->holds_track(m);
+    char advice[200];
+    coarse_rod_advice(s, scope_m, ship_speed_mps, tension_n, advice, sizeof advice);
+    if (rc != 0 || rest_at_tension(s, scope_m, tension_n, lateral, on_track, advice, err, err_len) != 0 ||
+        start_at_origin(s, mode, ship_speed_mps, err, err_len) != 0)
+        return -1;
     progress(s, "steady state found", 1.0);
     return 0;
 }

@@ -1,14 +1,23 @@
 /* The paper's winch as a part (sys_part.h, Fig. 6): its slice [scope,
  * payout rate], the rate following its command through a first-order lag,
- * limited in rate and acceleration (cs_winch_accel, vehicles.c). */
+ * limited in rate and acceleration (cs_winch_accel). */
 #include <math.h>
 #include <stddef.h>
 
 #include "cablesim/sys_part.h"
 #include "sys_err.h"
+#include "sys_math.h"
 #include "winch_slice.h"
 
 #define FT_M 0.3048
+
+double cs_winch_accel(const cs_winch_model_t *m, double rate_mps, double rate_cmd_mps)
+{
+    /* The motor cannot run faster than its rate limit, whatever it is told; the
+     * lag's output is then the acceleration, limited by the motor's torque. */
+    double target = clamp(rate_cmd_mps, -m->max_rate_mps, m->max_rate_mps);
+    return clamp((target - rate_mps) / m->time_constant_s, -m->max_accel_mps2, m->max_accel_mps2);
+}
 
 #define P(f) offsetof(cs_system_model_t, winch.f)
 static const cs_key_row_t KEYS[] = {

@@ -22,7 +22,6 @@
  * straight down, then refined. Without a current across the track the first
  * phi = 0 already has the vehicle on it. */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -462,6 +461,66 @@ static int hold_track(tow_t *p, double S, double T0, double below, int N, double
 /* the reason a steady state does not exist, in the result (sys_err.h) */
 #define say(r, ...) set_err((r)->reason, sizeof(r)->reason, __VA_ARGS__)
 
+/* The shape of the steady tow: the tip angle psi (and p->phi) whose
+ * shooting has the vehicle below + at tow_y (on its track when track), the
+ * rods sampled into rq->rod_dir if asked. 1 found; 0 with the reason in r. */
+static int find_shape(tow_t *p, const cs_steady_req_t *rq, double below, double tow_y, int track, int N,
+                      double *psi, shot_t *sh, cs_steady_result_t *r)
+{
+    const double S = rq->scope_m, T0 = rq->tension_n, V = rq->ship_speed_mps;
+    double reach = 0.0, miss = 0.0;
+    *psi = rq->tip_angle_guess_deg * M_PI / 180.0;
+    int found = at_phi(p, track ? rq->lateral_angle_guess_deg * M_PI / 180.0 : 0.0, S, T0, below, N, tow_y,
+                       psi, sh, &reach, &miss) == 0;
+    if (found && track && fabs(miss) > 1e-10 * S &&
+        hold_track(p, S, T0, below, N, tow_y, miss, psi, sh, &reach) != 0) {
+        say(r,
+            "no steady tow shape holds the vehicle on its track %.1f m below the tow point: %.1f m of cable "
+            "with %.1f N at the vehicle, bent by the current across the track",
+            below, S, T0);
+        return 0;
+    }
+    if (!found) {
+        if (isfinite(reach))
+            say(r,
+                "no steady tow shape: with %.1f N at the vehicle and %.3f m/s through the water, %.1f m of "
+                "cable reaches at most %.1f m below the tow point (drag and weight bend it), %.1f m asked",
+                T0, V, S, reach, below);
+        else
+            say(r, "no steady tow shape with %.1f N at the vehicle on %.1f m of cable", T0, S);
+        return 0;
+    }
+    if (rq->rod_dir && shoot(p, S, T0, *psi, N, sh, rq->rod_dir) != 0) {
+        say(r, "the steady shape could not be sampled on %d rods", N);
+        return 0;
+    }
+    return 1;
+}
+
+/* The found shape's geometry: angles, the vehicle's place, lambda, the tow
+ * point's tension and the cable's direction there, d (from the tow point
+ * into the water: the tangent there is along the force, the first rod's
+ * direction being the tangent half a rod further in). */
+static void shape_result(const tow_t *p, double T0, double psi, const shot_t *sh, cs_steady_result_t *r,
+                         double d[3])
+{
+    r->tip_angle_deg = psi * 180.0 / M_PI;
+    r->lateral_angle_deg = p->phi * 180.0 / M_PI;
+    for (int i = 0; i < 3; i++)
+        r->vehicle_rel_m[i] = -sh->tow_rel[i];
+    r->standoff_m = r->vehicle_rel_m[0];
+    r->lateral_m = r->vehicle_rel_m[1];
+    r->lambda_n[0] = T0 * cos(psi) * cos(p->phi);
+    r->lambda_n[1] = T0 * sin(p->phi);
+    r->lambda_n[2] = -T0 * sin(psi) * cos(p->phi);
+    r->tow_tension_n = sqrt(sh->tow_force[0] * sh->tow_force[0] + sh->tow_force[1] * sh->tow_force[1] +
+                            sh->tow_force[2] * sh->tow_force[2]);
+    for (int i = 0; i < 3; i++)
+        d[i] = sh->tow_force[i] / r->tow_tension_n;
+    r->ship_angle_deg = atan2(-d[2], d[0]) * 180.0 / M_PI;
+    r->ship_depression_deg = asin(fmax(-1.0, fmin(1.0, -d[2]))) * 180.0 / M_PI;
+}
+
 int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_steady_result_t *r)
 {
     memset(r, 0, sizeof *r);
@@ -492,50 +551,11 @@ int cs_steady_solve(const cs_system_model_t *m, const cs_steady_req_t *rq, cs_st
     /* on the track: the vehicle at its offset from the ship's track, the tow
      * point at tow_y from it */
     const double tow_y = tow_point[1] - rq->lateral_offset_m;
-    double psi = rq->tip_angle_guess_deg * M_PI / 180.0, reach = 0.0, miss = 0.0;
+    double psi, d[3];
     shot_t sh;
-    int found = at_phi(&p, track ? rq->lateral_angle_guess_deg * M_PI / 180.0 : 0.0, S, T0, below, N, tow_y,
-                       &psi, &sh, &reach, &miss) == 0;
-    if (found && track && fabs(miss) > 1e-10 * S &&
-        hold_track(&p, S, T0, below, N, tow_y, miss, &psi, &sh, &reach) != 0) {
-        say(r,
-            "no steady tow shape holds the vehicle on its track %.1f m below the tow point: %.1f m of cable "
-            "with %.1f N at the vehicle, bent by the current across the track",
-            below, S, T0);
+    if (!find_shape(&p, rq, below, tow_y, track, N, &psi, &sh, r))
         return 0;
-    }
-    if (!found) {
-        if (isfinite(reach))
-            say(r,
-                "no steady tow shape: with %.1f N at the vehicle and %.3f m/s through the water, %.1f m of "
-                "cable reaches at most %.1f m below the tow point (drag and weight bend it), %.1f m asked",
-                T0, V, S, reach, below);
-        else
-            say(r, "no steady tow shape with %.1f N at the vehicle on %.1f m of cable", T0, S);
-        return 0;
-    }
-    if (rq->rod_dir && shoot(&p, S, T0, psi, N, &sh, rq->rod_dir) != 0) {
-        say(r, "the steady shape could not be sampled on %d rods", N);
-        return 0;
-    }
-    r->tip_angle_deg = psi * 180.0 / M_PI;
-    r->lateral_angle_deg = p.phi * 180.0 / M_PI;
-    for (int i = 0; i < 3; i++)
-        r->vehicle_rel_m[i] = -sh.tow_rel[i];
-    r->standoff_m = r->vehicle_rel_m[0];
-    r->lateral_m = r->vehicle_rel_m[1];
-    r->lambda_n[0] = T0 * cos(psi) * cos(p.phi);
-    r->lambda_n[1] = T0 * sin(p.phi);
-    r->lambda_n[2] = -T0 * sin(psi) * cos(p.phi);
-    r->tow_tension_n = sqrt(sh.tow_force[0] * sh.tow_force[0] + sh.tow_force[1] * sh.tow_force[1] +
-                            sh.tow_force[2] * sh.tow_force[2]);
-    /* The tangent at the tow point is along the force there (the first rod's
-     * direction is the tangent half a rod further in). */
-    double d[3];
-    for (int i = 0; i < 3; i++)
-        d[i] = sh.tow_force[i] / r->tow_tension_n; /* from the tow point into the water */
-    r->ship_angle_deg = atan2(-d[2], d[0]) * 180.0 / M_PI;
-    r->ship_depression_deg = asin(fmax(-1.0, fmin(1.0, -d[2]))) * 180.0 / M_PI;
+    shape_result(&p, T0, psi, &sh, r, d);
     /* The vehicle at rest in the ship's frame, in the water at its depth:
      * what that takes, and whether it has it (its part's steady). */
     cs_part_steady_t in = {

@@ -347,6 +347,92 @@ static int cable_deriv(cs_system_t *s, cs_cable_state_t *cs, const cs_cable_env_
     return 0;
 }
 
+/* What holds the tip: the vehicle (or the relaxation's moored mass, at the
+ * vehicle's state) or the held point at its offset from the tow point; its
+ * position and velocity, and ctx set for tip_accel. */
+static void tip_target(const cs_system_t *s, const cs_part_io_t *io, const cs_cable_env_t *env,
+                       tip_ctx_t *ctx, double tgt[3], double vtgt[3])
+{
+    if (s->tip_mode == CS_TIP_VEHICLE || s->tip_mode == CS_TIP_MOORED_) {
+        memcpy(tgt, io->uuv.pos_m, 3 * sizeof(double));
+        memcpy(vtgt, io->uuv.vel_mps, 3 * sizeof(double));
+        if (s->tip_mode == CS_TIP_MOORED_) {
+            const double mass = s->part[CS_PART_VEHICLE]->inertia_kg(&s->m), w0 = CS_MOOR_OMEGA_RADPS;
+            ctx->moor_inv_m = 1.0 / mass;
+            ctx->tow_acc = env->tow_acc_mps2;
+            for (int i = 0; i < 3; i++)
+                ctx->moor_f[i] = -mass * w0 * w0 * (io->uuv.pos_m[i] - env->tow_pos_m[i] - s->tip_offset[i]) -
+                                 2.0 * mass * w0 * (io->uuv.vel_mps[i] - env->tow_vel_mps[i]);
+        }
+    } else {
+        for (int i = 0; i < 3; i++) {
+            tgt[i] = env->tow_pos_m[i] + s->tip_offset[i];
+            vtgt[i] = env->tow_vel_mps[i];
+        }
+        ctx->held_acc = env->tow_acc_mps2;
+    }
+}
+
+/* The cable's tip against its target at one evaluation. */
+typedef struct {
+    const double *G, *H, *P, *vP; /* a_P = G + H lambda; the tip's position, velocity */
+    const double *tgt, *vtgt;     /* the target's */
+    const double *eint;           /* the integral of e (the state) */
+} tip_kin_t;
+
+/* The tip constraint's lambda (Eq. 30 stabilized; at the end of a linearly
+ * implicit step of h > 0), the error e, and the step's predicted e at its end;
+ * ctx->out the vehicle's response at the solution. 0, or -1 with s->fail_msg
+ * (counted). */
+static int solve_tip(cs_system_t *s, double t, const tip_kin_t *k, double h, tip_ctx_t *ctx, double lambda[3],
+                     double e[3], int *iters)
+{
+    const cs_system_model_t *m = &s->m;
+    const double *G = k->G, *H = k->H, *ei = k->eint;
+    const double k1 = m->constraint.k1, k2 = m->constraint.k2, k3 = m->constraint.k3;
+    /* Semi-implicit: e'' + k1 e' + k2 e + k3 int e = 0 at the end of the
+     * step, with e'_1 = e' + h e'', e_1 = e + h e'_1, (int e)_1 = int e + h e_1. */
+    const double kscale = h > 0.0 ? 1.0 / (1.0 + h * (k1 + h * (k2 + h * k3))) : 1.0;
+    double kterm[3], ed[3];
+    for (int i = 0; i < 3; i++) {
+        e[i] = k->P[i] - k->tgt[i];
+        ed[i] = k->vP[i] - k->vtgt[i];
+        kterm[i] = kscale * (k1 * ed[i] + k2 * (e[i] + h * ed[i]) + k3 * (ei[i] + h * (e[i] + h * ed[i])));
+    }
+    if (s->tip_mode == CS_TIP_FREE) {
+        lambda[0] = lambda[1] = lambda[2] = 0.0;
+        e[0] = e[1] = e[2] = 0.0;
+        memset(s->e_pred, 0, sizeof s->e_pred);
+        return 0;
+    }
+    cs_lambda_result_t res;
+    memcpy(lambda, s->lambda_warm, 3 * sizeof(double));
+    const int rc = cs_lambda_solve(&m->constraint, G, H, kterm, tip_accel, ctx, lambda, &res);
+    *iters += res.iterations;
+    s->solves++;
+    s->roundoff_solves += res.at_roundoff;
+    if (rc != 0) {
+        s->failures++;
+        snprintf(s->fail_msg, sizeof s->fail_msg,
+                 "lambda solve (%s) did not converge at t=%.4f s: %s after %d iterations, residual %.3g N",
+                 m->constraint.solver == CS_LAMBDA_EQ33 ? "Eq. 33" : "Newton", t, res.why, res.iterations,
+                 res.residual_n);
+    } else {
+        memcpy(s->lambda_warm, lambda, 3 * sizeof(double));
+    }
+    /* The vehicle's outputs at the solution (the solver's last evaluation
+     * may have been a trial point). */
+    double a[3], da[9];
+    tip_accel(ctx, lambda, a, da);
+    /* the semi-implicit step's e at its end, as the k-term assumed it:
+     * e_1 = e + h (e' + h e''), e'' = a_P - a_target */
+    for (int i = 0; i < 3; i++) {
+        const double aP = G[i] + H[3 * i] * lambda[0] + H[3 * i + 1] * lambda[1] + H[3 * i + 2] * lambda[2];
+        s->e_pred[i] = e[i] + h * (ed[i] + h * (aP - a[i]));
+    }
+    return rc;
+}
+
 /* dx = f(t, x). Fills lambda, e and (if uo) the vehicle's outputs; with uo
  * also the node positions (the observation), else only the tip is computed.
  * h > 0: the semi-implicit step of that length instead: the accelerations in
@@ -371,70 +457,10 @@ int cs__system_deriv(cs_system_t *s, double t, double *x, double *dx, double lam
     memset(&ctx.out, 0, sizeof ctx.out);
     const int on_vehicle = s->tip_mode == CS_TIP_VEHICLE || s->tip_mode == CS_TIP_MOORED_;
     double tgt[3], vtgt[3];
-    if (on_vehicle) {
-        memcpy(tgt, io.uuv.pos_m, sizeof tgt);
-        memcpy(vtgt, io.uuv.vel_mps, sizeof vtgt);
-        if (s->tip_mode == CS_TIP_MOORED_) {
-            const double mass = s->part[CS_PART_VEHICLE]->inertia_kg(m), w0 = CS_MOOR_OMEGA_RADPS;
-            ctx.moor_inv_m = 1.0 / mass;
-            ctx.tow_acc = env.tow_acc_mps2;
-            for (int i = 0; i < 3; i++)
-                ctx.moor_f[i] = -mass * w0 * w0 * (io.uuv.pos_m[i] - env.tow_pos_m[i] - s->tip_offset[i]) -
-                                2.0 * mass * w0 * (io.uuv.vel_mps[i] - env.tow_vel_mps[i]);
-        }
-    } else {
-        for (int i = 0; i < 3; i++) {
-            tgt[i] = env.tow_pos_m[i] + s->tip_offset[i];
-            vtgt[i] = env.tow_vel_mps[i];
-        }
-        ctx.held_acc = env.tow_acc_mps2;
-    }
-    const double *ei = x + s->lay.eint;
-    const double k1 = m->constraint.k1, k2 = m->constraint.k2, k3 = m->constraint.k3;
-    /* Semi-implicit: e'' + k1 e' + k2 e + k3 int e = 0 at the end of the
-     * step, with e'_1 = e' + h e'', e_1 = e + h e'_1, (int e)_1 = int e + h e_1. */
-    const double kscale = h > 0.0 ? 1.0 / (1.0 + h * (k1 + h * (k2 + h * k3))) : 1.0;
-    double kterm[3], ed[3];
-    for (int i = 0; i < 3; i++) {
-        e[i] = P[i] - tgt[i];
-        ed[i] = vP[i] - vtgt[i];
-        kterm[i] = kscale * (k1 * ed[i] + k2 * (e[i] + h * ed[i]) + k3 * (ei[i] + h * (e[i] + h * ed[i])));
-    }
-
-    int rc = 0;
-    if (s->tip_mode == CS_TIP_FREE) {
-        lambda[0] = lambda[1] = lambda[2] = 0.0;
-        e[0] = e[1] = e[2] = 0.0;
-        memset(s->e_pred, 0, sizeof s->e_pred);
-    } else {
-        cs_lambda_result_t res;
-        memcpy(lambda, s->lambda_warm, 3 * sizeof(double));
-        rc = cs_lambda_solve(&m->constraint, G, H, kterm, tip_accel, &ctx, lambda, &res);
-        *iters += res.iterations;
-        s->solves++;
-        s->roundoff_solves += res.at_roundoff;
-        if (rc != 0) {
-            s->failures++;
-            snprintf(
-                s->fail_msg, sizeof s->fail_msg,
-                "lambda solve (%s) did not converge at t=%.4f s: %s after %d iterations, residual %.3g N",
-                m->constraint.solver == CS_LAMBDA_EQ33 ? "Eq. 33" : "Newton", t, res.why, res.iterations,
-                res.residual_n);
-        } else {
-            memcpy(s->lambda_warm, lambda, 3 * sizeof(double));
-        }
-        /* The vehicle's outputs at the solution (the solver's last evaluation
-         * may have been a trial point). */
-        double a[3], da[9];
-        tip_accel(&ctx, lambda, a, da);
-        /* the semi-implicit step's e at its end, as the k-term assumed it:
-         * e_1 = e + h (e' + h e''), e'' = a_P - a_target */
-        for (int i = 0; i < 3; i++) {
-            const double aP =
-                G[i] + H[3 * i] * lambda[0] + H[3 * i + 1] * lambda[1] + H[3 * i + 2] * lambda[2];
-            s->e_pred[i] = e[i] + h * (ed[i] + h * (aP - a[i]));
-        }
-    }
+    tip_target(s, &io, &env, &ctx, tgt, vtgt);
+    const tip_kin_t kin = {
+        .G = G, .H = H, .P = P, .vP = vP, .tgt = tgt, .vtgt = vtgt, .eint = x + s->lay.eint};
+    const int rc = solve_tip(s, t, &kin, h, &ctx, lambda, e, iters);
     /* the geometric stiffness of the next semi-implicit step */
     if (rc == 0 && !s->dense && (h > 0.0 || uo))
         cs_cable_work_keep_tension(s->w, lambda);

@@ -1,4 +1,4 @@
-/* Winch (Fig. 6) and UUV (Fig. 5, with heading and sway) right-hand sides. */
+/* The UUV's (Fig. 5, with heading and sway) right-hand sides. */
 #include <math.h>
 
 #include "cablesim/sys_parts.h"
@@ -15,14 +15,6 @@ static double limit_channel(double demand, double lo, double hi, double err, dou
     *saturated = force != demand;
     *int_rate = ki > 0.0 ? err + (force - demand) / (ki * tau_s) : 0.0;
     return force;
-}
-
-double cs_winch_accel(const cs_winch_model_t *m, double rate_mps, double rate_cmd_mps)
-{
-    /* The motor cannot run faster than its rate limit, whatever it is told; the
-     * lag's output is then the acceleration, limited by the motor's torque. */
-    double target = clamp(rate_cmd_mps, -m->max_rate_mps, m->max_rate_mps);
-    return clamp((target - rate_mps) / m->time_constant_s, -m->max_accel_mps2, m->max_accel_mps2);
 }
 
 /* The vehicle's horizontal axes: e along its heading, n to port of it;
