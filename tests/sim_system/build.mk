@@ -21,3 +21,6 @@ endif
 # The fast electric winch against the analytic first-order response, and as
 # a part of the system.
 $(call cmocka_test,test_winch_fast,tests/sim_system/test_winch_fast.c,cablesim_sys cablesim_cable)
+
+# The part registry: hooks, key rows, defaults.
+$(call cmocka_test,test_parts,tests/sim_system/test_parts.c,cablesim_sys cablesim_cable)
