@@ -532,7 +532,7 @@ void cs__system_observe_state(cs_system_t *s)
 {
     const int n = s->n;
     cs_part_io_t io;
-    load_parts(s, s->x, s->t, &io);
+    load_parts_sea(s, s->x, s->t, 1, 0, &io);
     cs_cable_state_t cs;
     cs_cable_env_t env;
     cable_views(s, s->x, &io, &cs);
@@ -629,7 +629,7 @@ cs_cable_state_t *cs_system_cable_state(cs_system_t *s)
 {
     /* The scope acceleration the winch has at this state and command. */
     cs_part_io_t io;
-    load_parts(s, s->x, s->t, &io);
+    load_state(s, &io);
     cable_views(s, s->x, &io, &s->cview);
     return &s->cview;
 }
@@ -680,7 +680,7 @@ void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
 {
     const int n = s->n;
     cs_part_io_t io;
-    load_parts(s, s->x, s->t, &io);
+    load_parts_sea(s, s->x, s->t, 1, 0, &io);
     memset(o, 0, sizeof *o);
     o->t_s = s->t;
     o->scope_m = io.scope_m;
