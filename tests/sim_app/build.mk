@@ -1,6 +1,7 @@
 # Tests of the cablesim program's parts.
 $(call area_includes,tests/sim_app,$(SIM_INC) $(CSAPP_INC) $(FW_INC) $(CMHOST_INC))
 $(call cmocka_test,test_sim_scenario,tests/sim_app/test_scenario.c,cablesim_app cablemgr_host cablesim_sys cablesim_cable,-linih)
+$(call cmocka_test,test_sim_part_keys,tests/sim_app/test_part_keys.c,cablesim_app cablemgr_host cablesim_sys cablesim_cable,-linih)
 $(call cmocka_test,test_sim_quantize,tests/sim_app/test_quantize.c,cablesim_link,)
 $(call cmocka_test,test_sim_runlog,tests/sim_app/test_runlog.c,cablesim_app,)
 
