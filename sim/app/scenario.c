@@ -619,6 +619,67 @@ static int part_key(size_t j, key_spec_t *k)
     return 0;
 }
 
+/* Every key in one numbering: the table's, then the parts' (part_key); 0
+ * past the last. */
+static int key_at(size_t i, key_spec_t *k)
+{
+    if (i < N_KEYS) {
+        *k = KEYS[i];
+        return 1;
+    }
+    return i - N_KEYS < MAX_PART_KEYS && part_key(i - N_KEYS, k);
+}
+
+/* Edit distance (insert, delete, substitute) of two short names, at most
+ * cap (the search only wants near misses). */
+static int name_distance(const char *a, const char *b, int cap)
+{
+    const size_t la = strlen(a), lb = strlen(b);
+    if (la > 63 || lb > 63)
+        return cap;
+    int row[64];
+    for (size_t j = 0; j <= lb; j++)
+        row[j] = (int)j;
+    for (size_t i = 1; i <= la; i++) {
+        int diag = row[0];
+        row[0] = (int)i;
+        for (size_t j = 1; j <= lb; j++) {
+            const int up = row[j];
+            const int sub = diag + (a[i - 1] != b[j - 1]);
+            row[j] = sub < up + 1 ? sub : up + 1;
+            if (row[j - 1] + 1 < row[j])
+                row[j] = row[j - 1] + 1;
+            diag = up;
+        }
+    }
+    return row[lb] < cap ? row[lb] : cap;
+}
+
+/* "unknown key", with the key probably meant: the same name in another
+ * section, or the nearest name of this section (at most 3 edits, and fewer
+ * than half the name, so short typos do not suggest unrelated keys). */
+static int unknown_key(parse_t *p, const char *section, const char *key)
+{
+    key_spec_t k;
+    for (size_t i = 0; key_at(i, &k); i++)
+        if (!strcmp(k.key, key))
+            return parse_error(p, section, key, "unknown key (did you mean [%s] %s? it belongs in [%s])",
+                               k.section, key, k.section);
+    const char *best = NULL;
+    int best_d = 4;
+    const int half = (int)(strlen(key) + 1) / 2;
+    for (size_t i = 0; key_at(i, &k); i++) {
+        if (strcmp(k.section, section))
+            continue;
+        const int d = name_distance(key, k.key, best_d);
+        if (d < best_d && d < half)
+            best_d = d, best = k.key;
+    }
+    if (best)
+        return parse_error(p, section, key, "unknown key (did you mean %s?)", best);
+    return parse_error(p, section, key, "unknown key");
+}
+
 /* A key of the simulator's tables (its own, then the parts'). */
 static int own_key(parse_t *p, const char *section, const char *key, const char *value)
 {
@@ -631,7 +692,7 @@ static int own_key(parse_t *p, const char *section, const char *key, const char 
     else
         for (size_t j = 0;; j++) {
             if (!part_key(j, &k) || j >= MAX_PART_KEYS)
-                return parse_error(p, section, key, "unknown key");
+                return unknown_key(p, section, key);
             if (!strcmp(k.section, section) && !strcmp(k.key, key)) {
                 i = N_KEYS + j;
                 break;
@@ -695,6 +756,22 @@ static size_t key_index(const char *key)
     return i;
 }
 
+int cs_duration_check(double duration_s, char *err, size_t err_len)
+{
+    /* a run is whole control ticks: 0.05 s would silently be one 0.1 s tick */
+    const double ticks = duration_s / PERIOD_S, whole = floor(ticks + 0.5);
+    if (fabs(ticks - whole) <= 1e-9 * ticks)
+        return 0;
+    const double below = floor(ticks) * PERIOD_S, above = ceil(ticks) * PERIOD_S;
+    if (below > 0)
+        snprintf(err, err_len, "%.9g s is not a whole number of %g s control ticks (%.9g s or %.9g s are)",
+                 duration_s, PERIOD_S, below, above);
+    else
+        snprintf(err, err_len, "%.9g s is less than one %g s control tick (%.9g s is one)", duration_s,
+                 PERIOD_S, above);
+    return -1;
+}
+
 /* Cross-key rules, checked once the whole file is read. */
 static int check_whole(parse_t *p)
 {
@@ -716,6 +793,11 @@ static int check_whole(parse_t *p)
     char dterr[200];
     if (cs_system_dt_check(sc->model.dt_s, &sc->model.dt_s, dterr, sizeof dterr) != 0)
         return parse_error(p, "run", "dt_s", "%s", dterr);
+    char durerr[200];
+    if (cs_duration_check(sc->duration_s, durerr, sizeof durerr) != 0) {
+        p->line = p->seen[key_index("duration_s")];
+        return parse_error(p, "run", "duration_s", "%s", durerr);
+    }
     double snaps = sc->snapshot_interval_s / PERIOD_S;
     if (p->seen[key_index("snapshot_interval_s")])
         p->line = p->seen[key_index("snapshot_interval_s")];
@@ -817,6 +899,81 @@ static int check_whole(parse_t *p)
                 "would never be given",
                 sc->events[i].t_s, sc->duration_s, p->seen[key_index("duration_s")]);
         }
+    return 0;
+}
+
+int cs_scenario_key(size_t i, cs_scenario_key_t *k)
+{
+    key_spec_t spec;
+    if (!key_at(i, &spec))
+        return -1;
+    static cs_scenario_t def; /* the defaults, as the parser starts from them */
+    defaults(&def);
+    const key_spec_t *s = &spec;
+    memset(k, 0, sizeof *k);
+    k->section = s->section;
+    k->key = s->key;
+    k->min = s->min;
+    k->max = s->max;
+    k->min_open = s->min_open;
+    k->required = s->required;
+    k->is_number = s->type == K_DOUBLE || s->type == K_DEG || s->type == K_INT || s->type == K_VEC3;
+    const unsigned char *base = (const unsigned char *)&def + s->offset;
+    double v[3];
+    int iv;
+    static char words[4][96];
+    switch (s->type) {
+    case K_DOUBLE:
+    case K_DEG:
+        memcpy(v, base, sizeof v[0]);
+        if (s->type == K_DEG)
+            v[0] *= 180.0 / 3.14159265358979323846;
+        k->takes = "a number";
+        snprintf(k->default_text, sizeof k->default_text, "%.9g", v[0]);
+        break;
+    case K_INT:
+        memcpy(&iv, base, sizeof iv);
+        k->takes = "an integer";
+        snprintf(k->default_text, sizeof k->default_text, "%d", iv);
+        break;
+    case K_VEC3:
+        memcpy(v, base, sizeof v);
+        k->takes = "three numbers";
+        snprintf(k->default_text, sizeof k->default_text, "%.9g %.9g %.9g", v[0], v[1], v[2]);
+        break;
+    case K_INITIAL:
+    case K_SOLVER:
+    case K_INTEGRATOR: {
+        memcpy(&iv, base, sizeof iv);
+        char *w = words[s->type - K_INITIAL];
+        size_t n = (size_t)snprintf(w, sizeof words[0], "one of ");
+        for (const named_t *nm = NAMES_OF_TYPE[s->type]; nm->name; nm++) {
+            n += (size_t)snprintf(w + n, sizeof words[0] - n, "%s%s",
+                                  nm == NAMES_OF_TYPE[s->type] ? "" : ", ", nm->name);
+            if (nm->value == iv)
+                snprintf(k->default_text, sizeof k->default_text, "%s", nm->name);
+        }
+        k->takes = w;
+        break;
+    }
+    case K_PART: {
+        /* the registered parts of the role (min), by name; the value their index */
+        memcpy(&iv, base, sizeof iv);
+        char *w = words[3];
+        size_t n = (size_t)snprintf(w, sizeof words[0], "one of ");
+        const cs_part_t *pt;
+        for (int j = 0; (pt = cs_part_of_role((int)s->min, j)) != NULL; j++) {
+            n += (size_t)snprintf(w + n, sizeof words[0] - n, "%s%s", j ? ", " : "", pt->name);
+            if (j == iv)
+                snprintf(k->default_text, sizeof k->default_text, "%s", pt->name);
+        }
+        k->takes = w;
+        k->min = k->max = 0; /* a name has no range (min held the role) */
+        break;
+    }
+    }
+    if (s->required)
+        k->default_text[0] = '\0';
     return 0;
 }
 
