@@ -13,8 +13,11 @@
 /* ---- the layout ----------------------------------------------------------- */
 
 /* The cable's slice: its 2n hinge angles, then their rates. The one place
- * that sizes and lays it out; its views (cable_views) and its update in the
- * linearly implicit step (cable_advance) below. */
+ * that sizes it; the rest that knows its layout is here too: its view for
+ * the cable library (cable_views), its update in the linearly implicit step
+ * (cable_advance), its stop at a kinetic-energy peak (cs__system_cable_stop),
+ * and its derivative (cable_deriv, with the derivative below). A new cable
+ * degree of freedom changes these five. */
 static int cable_slice(int n)
 {
     return 4 * n;
