@@ -88,15 +88,16 @@ static const key_doc_t DOCS[] = {
      "the drive's rate response (below about 2.3 s the tension loop limit-cycles)", NULL, NULL},
     {"winch", "min_scope_m", "m", "the least scope the drum holds: the run fails below it", NULL, NULL},
     {"winch", "model", "",
-     "the winch model: paper (Fig. 6) or fast (an electric heave-compensation class drive)", NULL, NULL},
-    {"winch", "fast_max_rate_mps", "m/s", "the fast winch's payout rate limit (below P / T at high tension)",
+     "paper: the paper's hydraulic winch (the keys below); fast: the electric AHC-class drive (the fast_ "
+     "keys)",
      NULL, NULL},
-    {"winch", "fast_max_accel_mps2", "m/s^2", "the fast winch's payout acceleration limit", NULL, NULL},
-    {"winch", "fast_time_constant_s", "s", "the fast winch's rate loop lag", NULL, NULL},
-    {"winch", "fast_max_power_w", "W",
-     "the fast winch's drive power: the line pull times the rate stays below it", NULL, NULL},
-    {"ship", "model", "", "the ship model (Fig. 4)", NULL, NULL},
-    {"uuv", "model", "", "the vehicle model (Fig. 5)", NULL, NULL},
+    {"winch", "fast_max_rate_mps", "m/s", "fast winch: line speed limit", NULL, NULL},
+    {"winch", "fast_max_accel_mps2", "m/s^2", "fast winch: line acceleration limit", NULL, NULL},
+    {"winch", "fast_time_constant_s", "s", "fast winch: its rate loop's lag", NULL, NULL},
+    {"winch", "fast_max_power_w", "W", "fast winch: drive power (the rate limit falls as power / tension)",
+     NULL, NULL},
+    {"ship", "model", "", "the ship's model (sim/src/system/README.md, parts)", NULL, NULL},
+    {"uuv", "model", "", "the vehicle's model (sim/src/system/README.md, parts)", NULL, NULL},
     {"constraint", "k1", "1/s", "tip constraint error dynamics e'' + k1 e' + k2 e + k3 int(e) = 0", NULL,
      NULL},
     {"constraint", "k2", "1/s^2", "see k1", NULL, NULL},
@@ -188,7 +189,7 @@ void cs_template_write(FILE *f)
           "; increasing, at most 16 (piecewise linear). None: still water. For example, 0.3 m/s across:\n"
           "; point = 0 0 0.3 0\n"
           "\n[controller]\n"
-          "; The controller's gains and limits (keys: firmware/hostio/include/cmhost/cm_config.h);\n"
+          "; The controller's gains and limits (keys: firmware/port/hostlib/include/cmhost/cm_config.h);\n"
           "; absent keys keep the paper's. A goal table written by `cablesim envelope` is referenced, not\n"
           "; pasted (its path relative to this file):\n"
           "; goal_table = runs/envelope/goal_table.ini\n"
