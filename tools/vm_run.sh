@@ -10,7 +10,9 @@
 # worktree writable.
 #
 #   tools/vm_run.sh [--vm|--host] CMD...
-#   CM_VM_TIMEOUT_S  limit for the whole guest run (default 600)
+#   CM_VM_TIMEOUT_S  limit for the whole guest run (default 1200: the CAN suite took
+#                    322 s at load 8-12 before its handshake and chaos tests; 2x and more
+#                    left for them and for a busier machine, firmware/can/README.md)
 #   CM_VM_KERNEL     kernel image to boot (default: the newest /boot/vmlinuz-*)
 #   CM_VM_KVER       its release, naming /lib/modules/RELEASE (default: from the
 #                    file name vmlinuz-RELEASE)
@@ -127,12 +129,12 @@ EOF
 # stdin crashes it; QEMU reopens stdout/stderr with O_TRUNC, so they must be
 # pipes, not files.
 export PATH="$venv_bin:$PATH"
-timeout --kill-after=10 "${CM_VM_TIMEOUT_S:-600}" \
+timeout --kill-after=10 "${CM_VM_TIMEOUT_S:-1200}" \
     vng --run "$boot_image" --disable-kvm --user root --memory "${CM_VM_MEMORY:-1G}" --cpus 2 \
     --rwdir "$root" --append "module_blacklist=$blacklist" --exec "bash $guest" \
     </dev/null 2> >(cat >&2) | cat
 rc=${PIPESTATUS[0]}
 case $rc in
-124 | 137) echo "vm_run: guest timed out after ${CM_VM_TIMEOUT_S:-600} s" >&2 ;;
+124 | 137) echo "vm_run: guest timed out after ${CM_VM_TIMEOUT_S:-1200} s" >&2 ;;
 esac
 exit "$rc"

@@ -22,7 +22,7 @@ def test_short_seeded_fault_campaign(tmp_path):
     if os.environ.get("CM_IN_GUEST") != "1":
         pytest.skip("needs the guest kernel's netem and a private loopback (tools/vm_run.sh)")
     out = tmp_path / "chaos"
-    r = subprocess.run([sys.executable, CHAOS, "--seed", "7", "--sim-s", "120", "--restarts", "1", "--pauses", "2",
+    r = subprocess.run([sys.executable, CHAOS, "--seed", "7", "--sim-s", "60", "--restarts", "1", "--pauses", "2",
                         "--scenario", os.path.join(ROOT, "sim", "scenarios", "stationkeep.ini"), "--out", str(out),
                         "--deadline-s", "240", "--", "--n", "10"], capture_output=True, text=True, timeout=300)
     print(r.stdout)
@@ -32,4 +32,4 @@ def test_short_seeded_fault_campaign(tmp_path):
     assert rep["injected"] == {"restart": 1, "pause_node": 1, "pause_simulator": 1, "second_controller": 1}
     assert rep["survived"] == rep["injected"] and rep["problems"] == []
     assert rep["verdict"] == "failed" and rep["exit_status"] == 1  # the second controller stops it, by design
-    assert rep["sim_s"] >= 0.85 * 120
+    assert rep["sim_s"] >= 0.85 * 60

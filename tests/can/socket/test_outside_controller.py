@@ -45,22 +45,22 @@ def test_outside_controller_with_its_own_digest_completes_the_handshake(canif, t
     """The digest the controller computed from the scenario's parameters is
     the simulator's: every tick is answered at its first send, nothing
     rejected, the run completes."""
-    r, c = run_against(canif, tmp_path, 3, config=SCEN)
+    r, c = run_against(canif, tmp_path, 1, config=SCEN)
     assert r.returncode == 0, r.stderr
     assert c.digest == cmcan.config_digest(SCEN) and c.sim_digests == {c.digest}, (c.digest, c.sim_digests)
     m = REJECTS.search(r.stderr)
     assert m, r.stderr
     ticks, retransmissions, rejected, stale = map(int, m.groups())
-    assert ticks == 31 and rejected == 0 and stale == 0, r.stderr
+    assert ticks == 11 and rejected == 0 and stale == 0, r.stderr
     rows = (tmp_path / "out" / "timeseries.csv").read_text().splitlines()
-    assert len(rows) == 32
+    assert len(rows) == 12
 
 
 def test_outside_controller_with_other_parameters_is_refused(canif, tmp_path):
     """The same controller running other parameters (its digest computed from
     another file): the run stops at the first answer naming both digests. The
     digest is real: an echo could never be refused."""
-    r, c = run_against(canif, tmp_path, 3, config=OTHER)
+    r, c = run_against(canif, tmp_path, 1, config=OTHER)
     assert r.returncode == 1, r.stderr
     assert c.digest == cmcan.config_digest(OTHER) != cmcan.config_digest(SCEN)
     assert re.search(r"controller parameters differ at seq 0: cablesim runs \S+ \(digest %08x\).*\(digest %08x\)"
@@ -70,7 +70,7 @@ def test_outside_controller_with_other_parameters_is_refused(canif, tmp_path):
 def test_controller_without_identity_and_nodeparams_is_told_so(canif, tmp_path):
     """A controller that predates the handshake (answers without Identity and
     NodeParams): the error names the missing frames, not only 'no command'."""
-    r, c = run_against(canif, tmp_path, 3, FAST_GIVE_UP, config=SCEN, omit=("Identity", "NodeParams"))
+    r, c = run_against(canif, tmp_path, 1, FAST_GIVE_UP, config=SCEN, omit=("Identity", "NodeParams"))
     assert r.returncode == 1, r.stderr
     assert c.answered >= 2
     assert re.search(r"no command for seq 0 from the controller on CAN \S+ after \d+ sends \d+ ms apart: its Status "
