@@ -128,7 +128,9 @@ static int scope_nearest(const probe_t *p, double *s_out)
 {
     const double lo = fmax(p->rq.depth_m + p->m->ship.tow_point_m[2], 0.0) + 1.0;
     const double hi = CM_SIG_MAX_SI(CM_SIG_SCOPE_MM), f = 1.12;
-    double down = p->rq.scope_m, up = p->rq.scope_m;
+    /* both walks start at the goal's scope */
+    double down = p->rq.scope_m;
+    double up = down;
     while (down > lo || up < hi) {
         if (down > lo) {
             const double prev = down;
