@@ -20,7 +20,27 @@ void fx_init(fx_t *f, int n, double scope_m)
     fx_model_default(&f->m, n);
     f->s.q_rad = f->q;
     f->s.qd_radps = f->qd;
+    f->s.strain = f->eps;
+    f->s.strain_rate_ps = f->epsd;
     f->s.scope_m = scope_m;
+}
+
+void fx_elastic(fx_t *f, double ea_n, double damping_ns)
+{
+    f->m.ea_n = ea_n;
+    f->m.axial_damping_ns = damping_ns;
+}
+
+void fx_randomize_strain(fx_t *f, uint64_t *st, int kind)
+{
+    for (int j = 0; j < f->m.n; j++) {
+        const int taut = kind == 0 || (kind == 2 && (fx_rand_u64(st) & 1u));
+        f->eps[j] = taut ? fx_uniform(st, 2e-4, 3e-3) : fx_uniform(st, -3e-3, 1e-5);
+        /* a taut rod's rate stays small enough that N > 0; a slack one's may be anything */
+        f->epsd[j] = taut ? fx_uniform(st, -0.05, 0.05) * f->eps[j] : fx_uniform(st, -0.05, 0.05);
+        if (!taut && f->eps[j] > 0.0)
+            f->epsd[j] = -fabs(f->epsd[j]) - 1.0; /* a little stretched but going slack fast: N < 0 */
+    }
 }
 
 uint64_t fx_rand_u64(uint64_t *st)
@@ -83,36 +103,53 @@ static void at_stage(const fx_t *f, double tau, cs_cable_state_t *s, cs_cable_en
     s->scope_rate_mps += tau * f->s.scope_acc_mps2;
 }
 
-static void deriv(fx_t *f, cs_cable_work_t *w, const double lambda_n[3], double tau, const double *q,
-                  const double *qd, double *dq, double *dqd)
+/* y = (q, strain), yd = (qd, strain rate), packed: 2n, then n when elastic */
+static void deriv(fx_t *f, cs_cable_work_t *w, const double lambda_n[3], double tau, const double *y,
+                  const double *yd, int len, double *dy, double *dyd)
 {
-    const int N = 2 * f->m.n;
+    const int n = f->m.n;
     cs_cable_state_t s;
     cs_cable_env_t env;
     at_stage(f, tau, &s, &env);
-    s.q_rad = (double *)q;
-    s.qd_radps = (double *)qd;
+    s.q_rad = (double *)y;
+    s.qd_radps = (double *)yd;
+    s.strain = (double *)y + 2 * n;
+    s.strain_rate_ps = (double *)yd + 2 * n;
     double G[3], H[9];
     cs_cable_aba(&f->m, &s, &env, w, G, H);
-    cs_cable_aba_qdd(&f->m, w, lambda_n, dqd);
-    memcpy(dq, qd, sizeof(double) * (size_t)N);
+    cs_cable_aba_qdd(&f->m, w, lambda_n, dyd);
+    if (len > 2 * n)
+        cs_cable_aba_strain_acc(&f->m, w, lambda_n, dyd + 2 * n);
+    memcpy(dy, yd, sizeof(double) * (size_t)len);
 }
 
 void fx_rk4_step(fx_t *f, cs_cable_work_t *w, const double lambda_n[3], double dt_s)
 {
-    const int N = 2 * f->m.n;
-    double(*k)[2][2000] = f->rk_k, *tq = f->rk_q, *tqd = f->rk_qd;
+    const int n = f->m.n, N = (cs_cable_is_elastic(&f->m) ? 3 : 2) * n;
+    double(*k)[2][3000] = f->rk_k, *tq = f->rk_q, *tqd = f->rk_qd, *y = f->rk_y, *yd = f->rk_yd;
+    memcpy(y, f->q, sizeof(double) * (size_t)(2 * n));
+    memcpy(yd, f->qd, sizeof(double) * (size_t)(2 * n));
+    if (N > 2 * n) {
+        memcpy(y + 2 * n, f->eps, sizeof(double) * (size_t)n);
+        memcpy(yd + 2 * n, f->epsd, sizeof(double) * (size_t)n);
+    }
     const double c[4] = {0.0, 0.5, 0.5, 1.0};
     for (int stage = 0; stage < 4; stage++) {
         for (int i = 0; i < N; i++) {
-            tq[i] = f->q[i] + (stage ? c[stage] * dt_s * k[stage - 1][0][i] : 0.0);
-            tqd[i] = f->qd[i] + (stage ? c[stage] * dt_s * k[stage - 1][1][i] : 0.0);
+            tq[i] = y[i] + (stage ? c[stage] * dt_s * k[stage - 1][0][i] : 0.0);
+            tqd[i] = yd[i] + (stage ? c[stage] * dt_s * k[stage - 1][1][i] : 0.0);
         }
-        deriv(f, w, lambda_n, c[stage] * dt_s, tq, tqd, k[stage][0], k[stage][1]);
+        deriv(f, w, lambda_n, c[stage] * dt_s, tq, tqd, N, k[stage][0], k[stage][1]);
     }
     for (int i = 0; i < N; i++) {
-        f->q[i] += dt_s / 6.0 * (k[0][0][i] + 2.0 * k[1][0][i] + 2.0 * k[2][0][i] + k[3][0][i]);
-        f->qd[i] += dt_s / 6.0 * (k[0][1][i] + 2.0 * k[1][1][i] + 2.0 * k[2][1][i] + k[3][1][i]);
+        y[i] += dt_s / 6.0 * (k[0][0][i] + 2.0 * k[1][0][i] + 2.0 * k[2][0][i] + k[3][0][i]);
+        yd[i] += dt_s / 6.0 * (k[0][1][i] + 2.0 * k[1][1][i] + 2.0 * k[2][1][i] + k[3][1][i]);
+    }
+    memcpy(f->q, y, sizeof(double) * (size_t)(2 * n));
+    memcpy(f->qd, yd, sizeof(double) * (size_t)(2 * n));
+    if (N > 2 * n) {
+        memcpy(f->eps, y + 2 * n, sizeof(double) * (size_t)n);
+        memcpy(f->epsd, yd + 2 * n, sizeof(double) * (size_t)n);
     }
     cs_cable_state_t s;
     at_stage(f, dt_s, &s, &f->env);

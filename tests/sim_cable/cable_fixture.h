@@ -13,7 +13,8 @@ typedef struct {
     cs_cable_state_t s;
     cs_cable_env_t env;
     double q[2000], qd[2000];
-    double rk_k[4][2][2000], rk_q[2000], rk_qd[2000]; /* RK4 scratch */
+    double eps[1000], epsd[1000]; /* strains and rates: read only by an elastic model */
+    double rk_k[4][2][3000], rk_q[3000], rk_qd[3000], rk_y[3000], rk_yd[3000]; /* RK4 scratch */
 } fx_t;
 
 /* The product's default cable (cs_cable_model_default) made heavier, 8 mm and
@@ -33,12 +34,18 @@ typedef struct {
 } fx_current_t;
 void fx_current(void *ctx, const double pos_m[3], double t_s, double vel_mps[3]);
 
-/* One RK4 step of q, qd, tip force lambda (constant over the step). Each stage
- * sees its own time, tow point and scope: env.t_s advances, the tow point and
- * the scope move with their (constant) accelerations env.tow_acc_mps2 and
- * s.scope_acc_mps2, so a prescribed motion is integrated consistently. */
+/* One RK4 step of q, qd (and an elastic model's strains), tip force lambda (constant over the step). Each
+ * stage sees its own time, tow point and scope: env.t_s advances, the tow point and the scope move with their
+ * (constant) accelerations env.tow_acc_mps2 and s.scope_acc_mps2, so a prescribed motion is integrated
+ * consistently. */
 void fx_rk4_step(fx_t *f, cs_cable_work_t *w, const double lambda_n[3], double dt_s);
 
 double fx_rel_err(const double *a, const double *b, int len);
+
+/* Makes f's model elastic (EA, c_a) and gives every rod a random strain:
+ * kind 0 stretched (all taut), 1 slack (all compressed or going slack),
+ * 2 mixed. */
+void fx_elastic(fx_t *f, double ea_n, double damping_ns);
+void fx_randomize_strain(fx_t *f, uint64_t *st, int kind);
 
 #endif

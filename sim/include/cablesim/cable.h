@@ -43,7 +43,17 @@ typedef struct {
     double hinge_stiffness_nm_per_rad; /* soft rotational spring at each hinge (not the first) */
     double hinge_damping_nms_per_rad;  /* rotational damper at each hinge (not the first) */
     unsigned flags;                    /* CS_CABLE_NO_* */
+    /* Axial stiffness EA and damping c_a of the cable: each rod's axial force
+     * N = EA eps + c_a eps', clipped at 0 (a cable cannot push), eps its
+     * strain. INFINITY (cs_cable_model_default) is the inextensible cable:
+     * 2 hinge angles per rod and nothing else, the code path of before. */
+    double ea_n;
+    double axial_damping_ns;
 } cs_cable_model_t;
+
+/* 1 when the model stretches (ea_n finite): the state then carries a strain
+ * and its rate per rod. */
+int cs_cable_is_elastic(const cs_cable_model_t *m);
 
 /* Generalized coordinates: 2 hinge angles per rod, q[2j], q[2j+1] for rod j
  * (0-based), plus the scope and its rate and acceleration, which come from the
@@ -65,10 +75,23 @@ typedef struct {
 typedef struct {
     double *q_rad;         /* 2n */
     double *qd_radps;      /* 2n */
-    double scope_m;        /* total deployed length; L = scope_m / n */
-    double scope_rate_mps; /* > 0 paying out */
+    double scope_m;        /* total deployed length, unstretched; L = scope_m / n */
+    double scope_rate_mps; /* > 0 paying out (unstretched cable) */
     double scope_acc_mps2;
+    /* Elastic model only (n each; ignored, may be NULL, when inextensible):
+     * rod j's axial strain and its rate. Rod j spans L (1 + strain[j]): its
+     * mass, mu L, is that of its unstretched length (the winch pays out
+     * unstretched cable), carried on the outer L of the span (a prismatic
+     * joint along the rod after its two hinge rotations). */
+    double *strain;
+    double *strain_rate_ps;
 } cs_cable_state_t;
+
+/* The stretched length sum L (1 + strain): the scope for an inextensible model. */
+double cs_cable_stretched_length(const cs_cable_model_t *m, const cs_cable_state_t *s);
+/* Rod j's axial force N = EA strain + c_a strain rate, clipped at 0 (0 for the
+ * inextensible model, whose tension is a constraint force). */
+double cs_cable_axial_force(const cs_cable_model_t *m, const cs_cable_state_t *s, int j);
 
 /* Water velocity at a point (current profile), inertial. */
 typedef void (*cs_current_fn)(void *ctx, const double pos_m[3], double t_s, double vel_mps[3]);
@@ -112,6 +135,10 @@ int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_
                  cs_cable_work_t *w, double G[3], double H[9]);
 /* Hinge accelerations (2n) for a tip force lambda, after cs_cable_aba. */
 void cs_cable_aba_qdd(const cs_cable_model_t *m, cs_cable_work_t *w, const double lambda_n[3], double *qdd);
+/* Strain accelerations (n) for a tip force lambda, after cs_cable_aba, of an
+ * elastic model (zeros for an inextensible one). */
+void cs_cable_aba_strain_acc(const cs_cable_model_t *m, const cs_cable_work_t *w, const double lambda_n[3],
+                             double *strain_acc_ps2);
 /* Tip position and velocity of the state last passed to cs_cable_aba. */
 void cs_cable_work_tip(const cs_cable_work_t *w, double pos_m[3], double vel_mps[3]);
 /* Force of the ship on the cable at the tow point (hinge 1) for a tip force
@@ -152,9 +179,13 @@ void cs_cable_dense_free(cs_cable_dense_t *d);
  * the Jacobians, with the given rod tensions (n, NULL: none) in place of the
  * kept ones: the oracle for the implicit recursion. */
 void cs_cable_dense_set_step(cs_cable_dense_t *d, double h_s, const double *tension_n);
-/* 0 ok, -1 when the mass matrix is not positive definite. */
+/* 0 ok, -1 when the mass matrix is not positive definite. qdd: 2n hinge
+ * accelerations; an elastic model's strain accelerations (n) follow with
+ * cs_cable_dense_strain_acc. */
 int cs_cable_dense_qdd(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
                        cs_cable_dense_t *d, const double lambda_n[3], double *qdd);
+/* The strain accelerations (n) of the last cs_cable_dense_qdd (elastic model). */
+void cs_cable_dense_strain_acc(const cs_cable_dense_t *d, double *strain_acc_ps2);
 /* The tip's affine acceleration from the dense formulation: G = J_P M^-1 rhs0 +
  * a_P0 and H = J_P M^-1 J_P^T (the tip's inverse apparent mass), for checking
  * cs_cable_aba. 0 ok, -1 as above. */

@@ -7,7 +7,14 @@
  * Its equation about Q_j: f_j - X_{j+1}^T f_{j+1} + e_j = M_j A_j + c_j with
  * f_j the force/moment through hinge j and S_j^T f_j = tau_j. The backward pass
  * writes f_j = Mh_j A_j + bh_j + K_j lambda (K_{n-1} = -[I; L u~]); the forward
- * pass gives qdd_j = f1_j + c1_j lambda and the tip a_P = G + H lambda. */
+ * pass gives qdd_j = f1_j + c1_j lambda and the tip a_P = G + H lambda.
+ *
+ * The elastic model adds a prismatic joint along each rod after its two hinge
+ * rotations: body j's reference point is then O_j = Q_j + L eps_j u_j, the
+ * inner end of its mass, and the backward pass first reduces the prismatic
+ * joint (an axial force fixed by the state, the step's axial stiffness in its
+ * pivot) at O_j, shifts the result through the massless link to Q_j and then
+ * reduces the hinge as before (README.md derives it). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,6 +51,19 @@ struct cs_cable_work {
     /* hinge 1: f_0 = Mh_0 A_0 + bh_0 + K_0 lambda, A_0 = g_0 + h_0 lambda */
     double tow_M[6][6], tow_b[6], tow_K[6][3], tow_g[6], tow_h[6][3];
     int singular_rod;
+    /* the elastic model's prismatic joints (allocated only when elastic) */
+    int elastic;
+    double *dlen;  /* n   L eps_j: O_j = Q_j + dlen_j u_j */
+    double *zp;    /* 3n  velocity-product acceleration of O_j relative to the hinge's link */
+    double *taup;  /* n   generalized force on eps_j, -L N (the step's explicit part included) */
+    double *kp;    /* n   the step's axial stiffness and damping on eps_j, L (EA h^2 + c_a h) */
+    double *Up;    /* 6n  Mh_j s_j, s_j = (L u_j; 0) */
+    double *Dpi;   /* n   1 / (s^T Mh s + kp) */
+    double *rp;    /* n   taup - s^T (Mh zp + bh) */
+    double *sK;    /* 3n  s^T K */
+    double *f1e;   /* n   eps'' = f1e + c1e lambda */
+    double *c1e;   /* 3n */
+    double *axial; /* n   N_j of the last evaluation, clipped at 0 */
     void *block;
 };
 
@@ -54,12 +74,14 @@ cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m)
     cs_cable_work_t *w = calloc(1, sizeof *w);
     if (!w)
         return NULL;
-    const size_t n = (size_t)m->n;
-    double **const slots[] = {&w->u,    &w->ax,  &w->zeta, &w->bias, &w->tau, &w->U,
-                              &w->Dinv, &w->Stb, &w->StK,  &w->f1,   &w->c1,  &w->damp,
-                              &w->Mh3,  &w->bh3, &w->K3,   &w->Ag,   &w->Ah,  &w->tension};
-    const size_t lens[] = {3 * n, 6 * n, 6 * n, 6 * n,  2 * n, 12 * n, 4 * n, 2 * n,  6 * n,
-                           2 * n, 6 * n, 9 * n, 18 * n, 3 * n, 9 * n,  6 * n, 18 * n, n};
+    const size_t n = (size_t)m->n, ne = cs_cable_is_elastic(m) ? n : 0;
+    double **const slots[] = {&w->u,   &w->ax,      &w->zeta, &w->bias, &w->tau,  &w->U,   &w->Dinv, &w->Stb,
+                              &w->StK, &w->f1,      &w->c1,   &w->damp, &w->Mh3,  &w->bh3, &w->K3,   &w->Ag,
+                              &w->Ah,  &w->tension, &w->dlen, &w->zp,   &w->taup, &w->kp,  &w->Up,   &w->Dpi,
+                              &w->rp,  &w->sK,      &w->f1e,  &w->c1e,  &w->axial};
+    const size_t lens[] = {3 * n, 6 * n, 6 * n,  6 * n, 2 * n, 12 * n, 4 * n,  2 * n,  6 * n, 2 * n,
+                           6 * n, 9 * n, 18 * n, 3 * n, 9 * n, 6 * n,  18 * n, n,      ne,    3 * ne,
+                           ne,    ne,    6 * ne, ne,    ne,    3 * ne, ne,     3 * ne, ne};
     w->block = cs__block_alloc(slots, lens, sizeof lens / sizeof lens[0]);
     if (!w->block) {
         free(w);
@@ -67,6 +89,7 @@ cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m)
     }
     w->n = m->n;
     w->singular_rod = -1;
+    w->elastic = cs_cable_is_elastic(m);
     return w;
 }
 
@@ -188,6 +211,34 @@ static void shift_accel(const double a[6], const double u[3], double L, double o
     out[3] = a[3], out[4] = a[4], out[5] = a[5];
 }
 
+/* The elastic rod j's prismatic joint: moves pos/vel from Q_j to O_j =
+ * Q_j + d u (d = L eps, d' = L eps' + L' eps: the unstretched length L is
+ * paid out), keeps the velocity-product acceleration of O_j relative to the
+ * hinge's link, d omega x (omega x u) + 2 d' omega x u + (L'' eps + 2 L' eps') u,
+ * and the axial force. N = EA eps + c_a eps' > 0 is taut; with a step h the
+ * force is taken at the step's end, N + h EA eps' + (h^2 EA + h c_a) eps''
+ * (linearly implicit, like the drag), which moves (h^2 EA + h c_a) L into the
+ * joint's pivot. A slack rod (N <= 0) has no axial force and no stiffness. */
+static void prismatic_kinematics(const cs__cable_derived_t *d, const cs_cable_state_t *s, cs_cable_work_t *w,
+                                 int j, const double ou[3], const double oou[3], double pos[3], double vel[3])
+{
+    const double L = d->len_m, Ld = d->len_rate_mps, Ldd = d->len_acc_mps2, h = w->step_h;
+    const double e = s->strain[j], ed = s->strain_rate_ps[j], *u = w->u + 3 * j;
+    const double dl = L * e, dld = L * ed + Ld * e;
+    double *zp = w->zp + 3 * j;
+    w->dlen[j] = dl;
+    for (int i = 0; i < 3; i++) {
+        zp[i] = dl * oou[i] + 2.0 * dld * ou[i] + (Ldd * e + 2.0 * Ld * ed) * u[i];
+        pos[i] += dl * u[i];
+        vel[i] += dld * u[i] + dl * ou[i];
+    }
+    const double N = cs__axial_force_raw(d, e, ed);
+    const int taut = N > 0.0;
+    w->axial[j] = taut ? N : 0.0;
+    w->taup[j] = taut ? -L * (N + h * d->ea_n * ed) : 0.0;
+    w->kp[j] = taut ? L * (d->ea_n * h * h + d->axial_c_ns * h) : 0.0;
+}
+
 /* Forward kinematics, per-rod bias and external forces. */
 static void kinematic_pass(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
                            const cs__cable_derived_t *d, cs_cable_work_t *w)
@@ -219,6 +270,8 @@ static void kinematic_pass(const cs_cable_model_t *m, const cs_cable_state_t *s,
         double ou[3], oou[3];
         v3_cross(omega, u, ou);
         v3_cross(omega, ou, oou);
+        if (w->elastic)
+            prismatic_kinematics(d, s, w, j, ou, oou, pos, vel);
         /* point accelerations a(s) = a_Q - s u~ alpha + s wv, s = arc length */
         double wv[3];
         for (int i = 0; i < 3; i++)
@@ -368,20 +421,195 @@ int cs_cable_work_singular_rod(const cs_cable_work_t *w)
     return w->singular_rod;
 }
 
-int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
-                 cs_cable_work_t *w, double G[3], double H[9])
+/* X^T Ia X for X = [I, E; 0, I], E = -dl u~: a general articulated inertia
+ * moved from O_j = Q_j + dl u to Q_j through the prismatic joint's massless
+ * link. With Ia = [A, B; B^T, C]: [A, A E + B; E^T A + B^T, E^T A E + E^T B + B^T E + C]. */
+static void shift_inertia6(const double Ia[6][6], const double u[3], double dl, double out[6][6])
 {
-    w->singular_rod = -1;
-    const int n = m->n;
-    cs__cable_derived_t d;
-    cs__cable_derive(m, s, &d);
-    const double L = d.len_m;
-    w->len_m = L;
-    kinematic_pass(m, s, env, &d, w);
+    double E[3][3], AE[3][3], EB[3][3];
+    skew(u, -dl, E);
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++) {
+            AE[r][c] = Ia[r][0] * E[0][c] + Ia[r][1] * E[1][c] + Ia[r][2] * E[2][c];
+            EB[r][c] = E[0][r] * Ia[0][c + 3] + E[1][r] * Ia[1][c + 3] + E[2][r] * Ia[2][c + 3];
+        }
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++) {
+            out[r][c] = Ia[r][c];
+            out[r][c + 3] = AE[r][c] + Ia[r][c + 3];
+            out[c + 3][r] = out[r][c + 3];
+        }
+    for (int r = 0; r < 3; r++)
+        for (int c = r; c < 3; c++)
+            out[r + 3][c + 3] = out[c + 3][r + 3] = E[0][r] * AE[0][c] + E[1][r] * AE[1][c] +
+                                                    E[2][r] * AE[2][c] + EB[r][c] + EB[c][r] +
+                                                    Ia[r + 3][c + 3];
+}
 
-    /* backward pass */
+/* The prismatic joint of the elastic rod j in the backward pass: with the
+ * body's articulated (Mh, bh, K) at O_j and s = (L u; 0) the joint's axis,
+ * eps'' = (taup - s^T (Mh (X_d A_a + zp) + bh + K lambda)) / (s^T Mh s + kp),
+ * which leaves Ia = Mh - Up Up^T / Dp, ba = Mh zp + bh + Up rp / Dp and
+ * Ka = K - Up (s^T K) / Dp at O_j; moved to Q_j (X_d^T ... X_d) they are what
+ * the hinge sees. */
+static void prismatic_reduce(cs_cable_work_t *w, int j, double Mh[6][6], double bh[6], double K[6][3])
+{
+    const double L = w->len_m, *u = w->u + 3 * j, *zp = w->zp + 3 * j, dl = w->dlen[j];
+    double *Up = w->Up + 6 * j, *sK = w->sK + 3 * j;
+    for (int r = 0; r < 6; r++)
+        Up[r] = L * (Mh[r][0] * u[0] + Mh[r][1] * u[1] + Mh[r][2] * u[2]);
+    const double Dpi = 1.0 / (L * v3_dot(u, Up) + w->kp[j]);
+    w->Dpi[j] = Dpi;
+    double x[6];
+    for (int r = 0; r < 6; r++)
+        x[r] = bh[r] + Mh[r][0] * zp[0] + Mh[r][1] * zp[1] + Mh[r][2] * zp[2];
+    const double rp = w->taup[j] - L * v3_dot(u, x);
+    w->rp[j] = rp;
+    for (int c = 0; c < 3; c++)
+        sK[c] = L * (u[0] * K[0][c] + u[1] * K[1][c] + u[2] * K[2][c]);
+    double Ia[6][6], ba[6];
+    for (int r = 0; r < 6; r++) {
+        for (int c = 0; c < 6; c++)
+            Ia[r][c] = Mh[r][c] - Up[r] * Up[c] * Dpi;
+        ba[r] = x[r] + Up[r] * rp * Dpi;
+        for (int c = 0; c < 3; c++)
+            K[r][c] -= Up[r] * sK[c] * Dpi;
+    }
+    shift_inertia6(Ia, u, dl, Mh);
+    shift_force(ba, u, dl, bh);
+    for (int c = 0; c < 3; c++) {
+        double col[6], sc[6];
+        for (int r = 0; r < 6; r++)
+            col[r] = K[r][c];
+        shift_force(col, u, dl, sc);
+        for (int r = 0; r < 6; r++)
+            K[r][c] = sc[r];
+    }
+}
+
+/* The hinge of rod j in the backward pass: D = S^T Mh S, U = Mh S, the
+ * recovery data for the forward pass and the hinge forces; then, for j > 0,
+ * the articulated (Mh, bh, K) of body j-1 with what hangs from it, at its
+ * reference point. Returns 1 after the tow point's hinge (j = 0). */
+static int hinge_reduce(const cs__cable_derived_t *d, cs_cable_work_t *w, int j, double Mh[6][6],
+                        double bh[6], double K[6][3])
+{
+    const double L = d->len_m;
+    const double *a = w->ax + 6 * j; /* a1 = a[0..2], a2 = a[3..5] */
+    double *U = w->U + 12 * j, *Di = w->Dinv + 4 * j, *Stb = w->Stb + 2 * j, *StK = w->StK + 6 * j;
+    for (int r = 0; r < 6; r++)
+        for (int k = 0; k < 2; k++)
+            U[2 * r + k] = Mh[r][3] * a[3 * k] + Mh[r][4] * a[3 * k + 1] + Mh[r][5] * a[3 * k + 2];
+    double D[2][2];
+    for (int i = 0; i < 2; i++) {
+        for (int k = 0; k < 2; k++)
+            D[i][k] = a[3 * i] * U[6 + k] + a[3 * i + 1] * U[8 + k] + a[3 * i + 2] * U[10 + k];
+        Stb[i] = a[3 * i] * bh[3] + a[3 * i + 1] * bh[4] + a[3 * i + 2] * bh[5];
+        for (int c = 0; c < 3; c++)
+            StK[3 * i + c] = a[3 * i] * K[3][c] + a[3 * i + 1] * K[4][c] + a[3 * i + 2] * K[5][c];
+    }
+    /* D is singular exactly when the hinge axes, projected normal to the
+     * rod, are parallel: the chart's singularity */
+    const double trace = D[0][0] + D[1][1];
+    if (!(D[0][0] * D[1][1] - D[0][1] * D[1][0] > 1e-12 * trace * trace) && w->singular_rod < 0)
+        w->singular_rod = j;
+    inv2(D, Di);
+    {
+        double *M3 = w->Mh3 + 18 * j, *b3 = w->bh3 + 3 * j, *K3 = w->K3 + 9 * j;
+        for (int r = 0; r < 3; r++) {
+            b3[r] = bh[r];
+            for (int c = 0; c < 6; c++)
+                M3[6 * r + c] = Mh[r][c];
+            for (int c = 0; c < 3; c++)
+                K3[3 * r + c] = K[r][c];
+        }
+    }
+    if (j == 0) {
+        memcpy(w->tow_M, Mh, sizeof w->tow_M);
+        memcpy(w->tow_b, bh, sizeof w->tow_b);
+        memcpy(w->tow_K, K, sizeof w->tow_K);
+        return 1;
+    }
+
+    /* articulated quantities seen from Q_{j-1} */
+    const double *z = w->zeta + 6 * j, *tau = w->tau + 2 * j, *up = w->u + 3 * (j - 1);
+    double UD[6][2]; /* U Dinv */
+    for (int r = 0; r < 6; r++) {
+        UD[r][0] = U[2 * r] * Di[0] + U[2 * r + 1] * Di[2];
+        UD[r][1] = U[2 * r] * Di[1] + U[2 * r + 1] * Di[3];
+    }
+    /* Through hinge j the outboard chain acts on body j-1 like through a
+     * spherical joint: rod j has no inertia about its own axis, so the
+     * articulated inertia is purely translational, the tip-force map K a
+     * pure force, and the moment passed on is fixed by the hinge torques.
+     * These are exact identities; imposing them keeps round-off out of the
+     * null directions, where the recursion would otherwise amplify it
+     * (about x6 per rod in practice). */
+    double Ap[3][3];
+    for (int r = 0; r < 3; r++)
+        for (int c = r; c < 3; c++)
+            Ap[r][c] = Ap[c][r] = Mh[r][c] - UD[r][0] * U[2 * c] - UD[r][1] * U[2 * c + 1];
+    /* x = Mh zeta + bh;  y = x + U D^-1 (tau - S^T x) */
+    double x[6], y[6], Stx[2];
+    for (int r = 0; r < 6; r++) {
+        double acc = bh[r];
+        for (int c = 0; c < 6; c++)
+            acc += Mh[r][c] * z[c];
+        x[r] = acc;
+    }
+    for (int i = 0; i < 2; i++)
+        Stx[i] = tau[i] - (a[3 * i] * x[3] + a[3 * i + 1] * x[4] + a[3 * i + 2] * x[5]);
+    for (int r = 0; r < 3; r++)
+        y[r] = x[r] + UD[r][0] * Stx[0] + UD[r][1] * Stx[1];
+    {
+        /* moment: a1.y = tau1, a2.y = tau2, u.y = u.bh (dual basis of a1, a2, u) */
+        const double *uj = w->u + 3 * j;
+        const double t3 = v3_dot(uj, bh + 3);
+        double c23[3], c31[3], c12[3];
+        v3_cross(a + 3, uj, c23);
+        v3_cross(uj, a, c31);
+        v3_cross(a, a + 3, c12);
+        const double det = v3_dot(a, c23);
+        for (int i = 0; i < 3; i++)
+            y[3 + i] = (tau[0] * c23[i] + tau[1] * c31[i] + t3 * c12[i]) / det;
+    }
+    double Kp[6][3];
+    for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++) {
+            Kp[r][c] = K[r][c] - UD[r][0] * StK[c] - UD[r][1] * StK[3 + c];
+            Kp[r + 3][c] = 0.0;
+        }
+
+    /* body j-1 plus what hangs from it */
+    double Ms[6][6], by[6];
+    shift_inertia(Ap, up, L, Ms);
+    body_inertia(d, w, j - 1, Mh);
+    for (int r = 0; r < 6; r++)
+        for (int c = 0; c < 6; c++)
+            Mh[r][c] += Ms[r][c];
+    shift_force(y, up, L, by);
+    const double *bj = w->bias + 6 * (j - 1);
+    for (int r = 0; r < 6; r++)
+        bh[r] = bj[r] + by[r];
+    for (int c = 0; c < 3; c++) {
+        double col[6], sc[6];
+        for (int r = 0; r < 6; r++)
+            col[r] = Kp[r][c];
+        shift_force(col, up, L, sc);
+        for (int r = 0; r < 6; r++)
+            K[r][c] = sc[r];
+    }
+    return 0;
+}
+
+/* Backward pass (tip to base): the articulated inertia, bias and tip-force
+ * map of every body, starting from the tip rod, K_{n-1} = -[I; L u~]. */
+static void backward_pass(const cs__cable_derived_t *d, cs_cable_work_t *w)
+{
+    const int n = w->n;
+    const double L = d->len_m;
     double Mh[6][6], bh[6], K[6][3];
-    body_inertia(&d, w, n - 1, Mh);
+    body_inertia(d, w, n - 1, Mh);
     memcpy(bh, w->bias + 6 * (n - 1), sizeof bh);
     {
         double sk[3][3];
@@ -393,116 +621,64 @@ int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_
             }
     }
     for (int j = n - 1; j >= 0; j--) {
-        const double *a = w->ax + 6 * j; /* a1 = a[0..2], a2 = a[3..5] */
-        double *U = w->U + 12 * j, *Di = w->Dinv + 4 * j, *Stb = w->Stb + 2 * j, *StK = w->StK + 6 * j;
-        for (int r = 0; r < 6; r++)
-            for (int k = 0; k < 2; k++)
-                U[2 * r + k] = Mh[r][3] * a[3 * k] + Mh[r][4] * a[3 * k + 1] + Mh[r][5] * a[3 * k + 2];
-        double D[2][2];
-        for (int i = 0; i < 2; i++) {
-            for (int k = 0; k < 2; k++)
-                D[i][k] = a[3 * i] * U[6 + k] + a[3 * i + 1] * U[8 + k] + a[3 * i + 2] * U[10 + k];
-            Stb[i] = a[3 * i] * bh[3] + a[3 * i + 1] * bh[4] + a[3 * i + 2] * bh[5];
-            for (int c = 0; c < 3; c++)
-                StK[3 * i + c] = a[3 * i] * K[3][c] + a[3 * i + 1] * K[4][c] + a[3 * i + 2] * K[5][c];
-        }
-        /* D is singular exactly when the hinge axes, projected normal to the
-         * rod, are parallel: the chart's singularity */
-        const double trace = D[0][0] + D[1][1];
-        if (!(D[0][0] * D[1][1] - D[0][1] * D[1][0] > 1e-12 * trace * trace) && w->singular_rod < 0)
-            w->singular_rod = j;
-        inv2(D, Di);
-        {
-            double *M3 = w->Mh3 + 18 * j, *b3 = w->bh3 + 3 * j, *K3 = w->K3 + 9 * j;
-            for (int r = 0; r < 3; r++) {
-                b3[r] = bh[r];
-                for (int c = 0; c < 6; c++)
-                    M3[6 * r + c] = Mh[r][c];
-                for (int c = 0; c < 3; c++)
-                    K3[3 * r + c] = K[r][c];
-            }
-        }
-        if (j == 0) {
-            memcpy(w->tow_M, Mh, sizeof Mh);
-            memcpy(w->tow_b, bh, sizeof bh);
-            memcpy(w->tow_K, K, sizeof K);
+        if (w->elastic)
+            prismatic_reduce(w, j, Mh, bh, K);
+        if (hinge_reduce(d, w, j, Mh, bh, K))
             break;
-        }
-
-        /* articulated quantities seen from Q_{j-1} */
-        const double *z = w->zeta + 6 * j, *tau = w->tau + 2 * j, *up = w->u + 3 * (j - 1);
-        double UD[6][2]; /* U Dinv */
-        for (int r = 0; r < 6; r++) {
-            UD[r][0] = U[2 * r] * Di[0] + U[2 * r + 1] * Di[2];
-            UD[r][1] = U[2 * r] * Di[1] + U[2 * r + 1] * Di[3];
-        }
-        /* Through hinge j the outboard chain acts on body j-1 like through a
-         * spherical joint: rod j has no inertia about its own axis, so the
-         * articulated inertia is purely translational, the tip-force map K a
-         * pure force, and the moment passed on is fixed by the hinge torques.
-         * These are exact identities; imposing them keeps round-off out of the
-         * null directions, where the recursion would otherwise amplify it
-         * (about x6 per rod in practice). */
-        double Ap[3][3];
-        for (int r = 0; r < 3; r++)
-            for (int c = r; c < 3; c++)
-                Ap[r][c] = Ap[c][r] = Mh[r][c] - UD[r][0] * U[2 * c] - UD[r][1] * U[2 * c + 1];
-        /* x = Mh zeta + bh;  y = x + U D^-1 (tau - S^T x) */
-        double x[6], y[6], Stx[2];
-        for (int r = 0; r < 6; r++) {
-            double acc = bh[r];
-            for (int c = 0; c < 6; c++)
-                acc += Mh[r][c] * z[c];
-            x[r] = acc;
-        }
-        for (int i = 0; i < 2; i++)
-            Stx[i] = tau[i] - (a[3 * i] * x[3] + a[3 * i + 1] * x[4] + a[3 * i + 2] * x[5]);
-        for (int r = 0; r < 3; r++)
-            y[r] = x[r] + UD[r][0] * Stx[0] + UD[r][1] * Stx[1];
-        {
-            /* moment: a1.y = tau1, a2.y = tau2, u.y = u.bh (dual basis of a1, a2, u) */
-            const double *uj = w->u + 3 * j;
-            const double t3 = v3_dot(uj, bh + 3);
-            double c23[3], c31[3], c12[3];
-            v3_cross(a + 3, uj, c23);
-            v3_cross(uj, a, c31);
-            v3_cross(a, a + 3, c12);
-            const double det = v3_dot(a, c23);
-            for (int i = 0; i < 3; i++)
-                y[3 + i] = (tau[0] * c23[i] + tau[1] * c31[i] + t3 * c12[i]) / det;
-        }
-        double Kp[6][3];
-        for (int r = 0; r < 3; r++)
-            for (int c = 0; c < 3; c++) {
-                Kp[r][c] = K[r][c] - UD[r][0] * StK[c] - UD[r][1] * StK[3 + c];
-                Kp[r + 3][c] = 0.0;
-            }
-
-        /* body j-1 plus what hangs from it */
-        double Ms[6][6], by[6];
-        shift_inertia(Ap, up, L, Ms);
-        body_inertia(&d, w, j - 1, Mh);
-        for (int r = 0; r < 6; r++)
-            for (int c = 0; c < 6; c++)
-                Mh[r][c] += Ms[r][c];
-        shift_force(y, up, L, by);
-        const double *bj = w->bias + 6 * (j - 1);
-        for (int r = 0; r < 6; r++)
-            bh[r] = bj[r] + by[r];
-        for (int c = 0; c < 3; c++) {
-            double col[6], sc[6];
-            for (int r = 0; r < 6; r++)
-                col[r] = Kp[r][c];
-            shift_force(col, up, L, sc);
-            for (int r = 0; r < 6; r++)
-                K[r][c] = sc[r];
-        }
     }
+}
 
-    /* forward pass: A_j = g + h lambda */
-    double g[6] = {env->tow_acc_mps2[0], env->tow_acc_mps2[1], env->tow_acc_mps2[2], 0.0, 0.0, 0.0};
-    double h[6][3];
-    memset(h, 0, sizeof h);
+/* Elastic rod j in the forward pass: from the hinge link's A_a = ge + he
+ * lambda at Q_j to the body's at O_j, with eps'' = f1e + c1e lambda. */
+static void prismatic_forward(cs_cable_work_t *w, int j, double ge[6], double he[6][3])
+{
+    const double L = w->len_m, *u = w->u + 3 * j, *zp = w->zp + 3 * j, *Up = w->Up + 6 * j;
+    const double dl = w->dlen[j], Dpi = w->Dpi[j], *sK = w->sK + 3 * j;
+    double go[6], ho[6][3];
+    shift_accel(ge, u, dl, go);
+    for (int c = 0; c < 3; c++) {
+        double col[6], sc[6];
+        for (int r = 0; r < 6; r++)
+            col[r] = he[r][c];
+        shift_accel(col, u, dl, sc);
+        for (int r = 0; r < 6; r++)
+            ho[r][c] = sc[r];
+    }
+    /* rp holds s^T Mh zp already */
+    double f = w->rp[j];
+    for (int r = 0; r < 6; r++)
+        f -= Up[r] * go[r];
+    f *= Dpi;
+    for (int i = 0; i < 3; i++)
+        go[i] += zp[i];
+    w->f1e[j] = f;
+    for (int c = 0; c < 3; c++) {
+        double acc = sK[c];
+        for (int r = 0; r < 6; r++)
+            acc += Up[r] * ho[r][c];
+        w->c1e[3 * j + c] = -acc * Dpi;
+    }
+    for (int i = 0; i < 3; i++) {
+        go[i] += L * u[i] * f;
+        for (int c = 0; c < 3; c++)
+            ho[i][c] += L * u[i] * w->c1e[3 * j + c];
+    }
+    memcpy(ge, go, sizeof go);
+    memcpy(he, ho, sizeof ho);
+}
+
+/* Forward pass (base to tip) from the tow point's acceleration: every hinge's
+ * qdd = f1 + c1 lambda and every body's A = g + h lambda; leaves the tip
+ * body's in g, h. */
+static void forward_pass(const cs_cable_env_t *env, cs_cable_work_t *w, double g[6], double h[6][3])
+{
+    const int n = w->n;
+    const double L = w->len_m;
+    for (int i = 0; i < 3; i++) {
+        g[i] = env->tow_acc_mps2[i];
+        g[i + 3] = 0.0;
+    }
+    memset(h, 0, 18 * sizeof(double));
     for (int j = 0; j < n; j++) {
         const double *a = w->ax + 6 * j, *z = w->zeta + 6 * j, *U = w->U + 12 * j, *Di = w->Dinv + 4 * j;
         const double *tau = w->tau + 2 * j, *Stb = w->Stb + 2 * j, *StK = w->StK + 6 * j;
@@ -550,17 +726,25 @@ int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_
             for (int c = 0; c < 3; c++)
                 he[3 + i][c] += a[i] * c1[c] + a[3 + i] * c1[3 + c];
         }
-        memcpy(g, ge, sizeof g);
-        memcpy(h, he, sizeof h);
-        memcpy(w->Ag + 6 * j, g, sizeof g);
-        memcpy(w->Ah + 18 * j, h, sizeof h);
+        memcpy(w->Ag + 6 * j, ge, sizeof ge);
+        memcpy(w->Ah + 18 * j, he, sizeof he);
         if (j == 0) {
-            memcpy(w->tow_g, g, sizeof g);
-            memcpy(w->tow_h, h, sizeof h);
+            memcpy(w->tow_g, ge, sizeof ge);
+            memcpy(w->tow_h, he, sizeof he);
         }
+        if (w->elastic)
+            prismatic_forward(w, j, ge, he);
+        memcpy(g, ge, sizeof ge);
+        memcpy(h, he, sizeof he);
     }
-    /* tip P = Q_n: a_P = a_Q + L alpha x u + nu */
-    const double *un = w->u + 3 * (n - 1);
+}
+
+/* The tip P = end of rod n-1: a_P = a_O + L alpha x u + nu = G + H lambda.
+ * Returns 0, or -1 when the result is not finite. */
+static int tip_accel(const cs_cable_work_t *w, const double g[6], const double h[6][3], double G[3],
+                     double H[9])
+{
+    const double L = w->len_m, *un = w->u + 3 * (w->n - 1);
     double au[3];
     v3_cross(g + 3, un, au);
     for (int i = 0; i < 3; i++)
@@ -574,8 +758,22 @@ int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_
     int finite = 1;
     for (int i = 0; i < 9; i++)
         finite &= isfinite(H[i]) && (i >= 3 || isfinite(G[i]));
-    if (!finite && w->singular_rod < 0)
-        w->singular_rod = n - 1;
+    return finite ? 0 : -1;
+}
+
+int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
+                 cs_cable_work_t *w, double G[3], double H[9])
+{
+    w->singular_rod = -1;
+    cs__cable_derived_t d;
+    cs__cable_derive(m, s, &d);
+    w->len_m = d.len_m;
+    kinematic_pass(m, s, env, &d, w);
+    backward_pass(&d, w);
+    double g[6], h[6][3];
+    forward_pass(env, w, g, h);
+    if (tip_accel(w, g, h, G, H) != 0 && w->singular_rod < 0)
+        w->singular_rod = m->n - 1;
     return w->singular_rod < 0 ? 0 : -1;
 }
 
@@ -586,4 +784,13 @@ void cs_cable_aba_qdd(const cs_cable_model_t *m, cs_cable_work_t *w, const doubl
         qdd[2 * j] = f1[0] + c1[0] * lambda_n[0] + c1[1] * lambda_n[1] + c1[2] * lambda_n[2];
         qdd[2 * j + 1] = f1[1] + c1[3] * lambda_n[0] + c1[4] * lambda_n[1] + c1[5] * lambda_n[2];
     }
+}
+
+void cs_cable_aba_strain_acc(const cs_cable_model_t *m, const cs_cable_work_t *w, const double lambda_n[3],
+                             double *strain_acc_ps2)
+{
+    for (int j = 0; j < m->n; j++)
+        strain_acc_ps2[j] = w->elastic ? w->f1e[j] + w->c1e[3 * j] * lambda_n[0] +
+                                             w->c1e[3 * j + 1] * lambda_n[1] + w->c1e[3 * j + 2] * lambda_n[2]
+                                       : 0.0;
 }

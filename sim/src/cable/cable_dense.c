@@ -17,7 +17,13 @@
  * (h omega_j + h^2 (J_om qdd + alpha0_j)) with J_om the rod's angular-velocity
  * Jacobian (the hinge axes a1_k, a2_k, k <= j):
  *   M += h J_mid^T D J_mid + h^2 J_om^T K J_om,
- *   rhs -= h J_mid^T D a_mid0 + J_om^T K (h omega + h^2 alpha0). */
+ *   rhs -= h J_mid^T D a_mid0 + J_om^T K (h omega + h^2 alpha0).
+ *
+ * The elastic model has a third coordinate per rod, its strain eps_j (a
+ * prismatic joint along the rod after the hinge): rod j's mass lies on
+ * [O_j, O_j + L u_j], O_j = Q_j + L eps_j u_j, so every point outboard of joint k
+ * has d p / d eps'_k = L u_k; the generalized force on eps_j is -L N_j, and the
+ * step takes N at its end: M_jj += L (h^2 EA + h c_a), rhs -= L h EA eps'_j. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,7 +31,7 @@
 #include "cable_internal.h"
 
 struct cs_cable_dense {
-    int n, N;
+    int n, N, dof;                              /* dof per rod: 2, or 3 with the strain */
     double *M;                                  /* N x N, row-major; Cholesky factor in the lower triangle */
     double *rhs0;                               /* N: everything but the tip force */
     double *J;                                  /* 3 x N point Jacobian scratch */
@@ -34,8 +40,10 @@ struct cs_cable_dense {
     double *Y;                                  /* N x 3 scratch */
     double *a1, *a2, *u, *om, *al0, *ud, *udd0; /* 3n each */
     double *Q, *vQ, *aQ0;                       /* 3(n+1) each */
-    double *tension;                            /* n: the step's rod tensions */
-    double step_h;                              /* 0: plain accelerations */
+    double *O, *vO, *aO0; /* 3n each: inner end of rod j's mass (= Q when inextensible) */
+    double *qdd;          /* N: the last solve */
+    double *tension;      /* n: the step's rod tensions */
+    double step_h;        /* 0: plain accelerations */
     void *block;
 };
 
@@ -46,11 +54,14 @@ cs_cable_dense_t *cs_cable_dense_new(const cs_cable_model_t *m)
     cs_cable_dense_t *d = calloc(1, sizeof *d);
     if (!d)
         return NULL;
-    const size_t n = (size_t)m->n, N = 2 * n;
-    double **const slots[] = {&d->M,  &d->rhs0, &d->J,  &d->JP,   &d->B, &d->Y,  &d->a1,  &d->a2,     &d->u,
-                              &d->om, &d->al0,  &d->ud, &d->udd0, &d->Q, &d->vQ, &d->aQ0, &d->tension};
-    const size_t lens[] = {N * N, N,     3 * N, 3 * N, 3 * N,       3 * N,       3 * n,       3 * n, 3 * n,
-                           3 * n, 3 * n, 3 * n, 3 * n, 3 * (n + 1), 3 * (n + 1), 3 * (n + 1), n};
+    const int elastic = cs_cable_is_elastic(m);
+    const size_t n = (size_t)m->n, dof = elastic ? 3 : 2, N = dof * n, ne = elastic ? n : 0;
+    double **const slots[] = {&d->M,  &d->rhs0, &d->J,       &d->JP,  &d->B,  &d->Y,    &d->a1,
+                              &d->a2, &d->u,    &d->om,      &d->al0, &d->ud, &d->udd0, &d->Q,
+                              &d->vQ, &d->aQ0,  &d->tension, &d->O,   &d->vO, &d->aO0,  &d->qdd};
+    const size_t lens[] = {N * N,       N,           3 * N, 3 * N,  3 * N,  3 * N,  3 * n,
+                           3 * n,       3 * n,       3 * n, 3 * n,  3 * n,  3 * n,  3 * (n + 1),
+                           3 * (n + 1), 3 * (n + 1), n,     3 * ne, 3 * ne, 3 * ne, N};
     d->block = cs__block_alloc(slots, lens, sizeof lens / sizeof lens[0]);
     if (!d->block) {
         free(d);
@@ -58,6 +69,12 @@ cs_cable_dense_t *cs_cable_dense_new(const cs_cable_model_t *m)
     }
     d->n = m->n;
     d->N = (int)N;
+    d->dof = (int)dof;
+    if (!elastic) {
+        d->O = d->Q;
+        d->vO = d->vQ;
+        d->aO0 = d->aQ0;
+    }
     return d;
 }
 
@@ -135,24 +152,36 @@ static void dense_kinematics(const cs_cable_model_t *m, const cs_cable_state_t *
         for (int i = 0; i < 3; i++)
             udd[i] += t[i];
     }
-    /* hinge points: Q_{j+1} = Q_j + L u_j differentiated twice */
+    /* hinge points: Q_{j+1} = Q_j + L u_j differentiated twice (elastic:
+     * O_j = Q_j + L eps_j u_j, Q_{j+1} = O_j + L u_j, the strain's own
+     * acceleration left out: it is a coordinate's) */
     v3_copy(env->tow_pos_m, d->Q);
     v3_copy(env->tow_vel_mps, d->vQ);
     v3_copy(env->tow_acc_mps2, d->aQ0);
     for (int j = 0; j < n; j++) {
         const double *u = d->u + 3 * j, *ud = d->ud + 3 * j, *udd = d->udd0 + 3 * j;
+        if (dv->elastic) {
+            const double e = s->strain[j], ed = s->strain_rate_ps[j];
+            const double dl = L * e, dld = L * ed + Ld * e, ddl0 = Ldd * e + 2.0 * Ld * ed;
+            for (int i = 0; i < 3; i++) {
+                d->O[3 * j + i] = d->Q[3 * j + i] + dl * u[i];
+                d->vO[3 * j + i] = d->vQ[3 * j + i] + dld * u[i] + dl * ud[i];
+                d->aO0[3 * j + i] = d->aQ0[3 * j + i] + ddl0 * u[i] + 2.0 * dld * ud[i] + dl * udd[i];
+            }
+        }
         for (int i = 0; i < 3; i++) {
-            d->Q[3 * (j + 1) + i] = d->Q[3 * j + i] + L * u[i];
-            d->vQ[3 * (j + 1) + i] = d->vQ[3 * j + i] + Ld * u[i] + L * ud[i];
-            d->aQ0[3 * (j + 1) + i] = d->aQ0[3 * j + i] + Ldd * u[i] + 2.0 * Ld * ud[i] + L * udd[i];
+            d->Q[3 * (j + 1) + i] = d->O[3 * j + i] + L * u[i];
+            d->vQ[3 * (j + 1) + i] = d->vO[3 * j + i] + Ld * u[i] + L * ud[i];
+            d->aQ0[3 * (j + 1) + i] = d->aO0[3 * j + i] + Ldd * u[i] + 2.0 * Ld * ud[i] + L * udd[i];
         }
     }
 }
 
-/* Jacobian (3 x 2(j+1), row stride N) of the point p on rod j. */
-static void point_jacobian(const cs_cable_dense_t *d, int j, const double p[3], double *J)
+/* Jacobian (3 x dof (j+1), row stride N) of the point p on rod j; L the rod's
+ * unstretched length (the strain columns, L u_k). */
+static void point_jacobian(const cs_cable_dense_t *d, int j, const double p[3], double L, double *J)
 {
-    const int N = d->N;
+    const int N = d->N, f = d->dof;
     for (int k = 0; k <= j; k++) {
         double r[3], c1[3], c2[3];
         for (int i = 0; i < 3; i++)
@@ -160,8 +189,10 @@ static void point_jacobian(const cs_cable_dense_t *d, int j, const double p[3], 
         v3_cross(d->a1 + 3 * k, r, c1);
         v3_cross(d->a2 + 3 * k, r, c2);
         for (int i = 0; i < 3; i++) {
-            J[i * N + 2 * k] = c1[i];
-            J[i * N + 2 * k + 1] = c2[i];
+            J[i * N + f * k] = c1[i];
+            J[i * N + f * k + 1] = c2[i];
+            if (f == 3)
+                J[i * N + f * k + 2] = L * d->u[3 * k + i];
         }
     }
 }
@@ -169,7 +200,7 @@ static void point_jacobian(const cs_cable_dense_t *d, int j, const double p[3], 
 static void assemble(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
                      cs_cable_dense_t *d)
 {
-    const int n = m->n, N = d->N;
+    const int n = m->n, N = d->N, f = d->dof;
     cs__cable_derived_t dv;
     cs__cable_derive(m, s, &dv);
     const double L = dv.len_m, Ld = dv.len_rate_mps, Ldd = dv.len_acc_mps2;
@@ -178,22 +209,33 @@ static void assemble(const cs_cable_model_t *m, const cs_cable_state_t *s, const
     for (int j = 0; j < n; j++) {
         double tau[2];
         cs__hinge_torque(&dv, j, s->q_rad, s->qd_radps, tau);
-        d->rhs0[2 * j] = tau[0];
-        d->rhs0[2 * j + 1] = tau[1];
+        d->rhs0[f * j] = tau[0];
+        d->rhs0[f * j + 1] = tau[1];
+        if (f == 3) {
+            /* the axial force -L N on the strain, at the step's end when taut */
+            const double e = s->strain[j], ed = s->strain_rate_ps[j], Nax = cs__axial_force_raw(&dv, e, ed);
+            const double h = d->step_h;
+            if (Nax > 0.0) {
+                d->rhs0[f * j + 2] = -L * (Nax + h * dv.ea_n * ed);
+                d->M[(size_t)(f * j + 2) * N + f * j + 2] = L * (dv.ea_n * h * h + dv.axial_c_ns * h);
+            } else {
+                d->rhs0[f * j + 2] = 0.0;
+            }
+        }
     }
     const double gauss[2] = {0.5 - 0.5 / sqrt(3.0), 0.5 + 0.5 / sqrt(3.0)};
     for (int j = 0; j < n; j++) {
         const double *u = d->u + 3 * j, *ud = d->ud + 3 * j, *udd = d->udd0 + 3 * j;
-        const double *Qj = d->Q + 3 * j;
-        const int cols = 2 * (j + 1);
+        const double *Qj = d->O + 3 * j;
+        const int cols = f * (j + 1);
         for (int g = 0; g < 2; g++) {
             const double sg = gauss[g], wgt = 0.5 * L;
             double p[3], a0[3], la0[3];
             for (int i = 0; i < 3; i++) {
                 p[i] = Qj[i] + sg * L * u[i];
-                a0[i] = d->aQ0[3 * j + i] + sg * (Ldd * u[i] + 2.0 * Ld * ud[i] + L * udd[i]);
+                a0[i] = d->aO0[3 * j + i] + sg * (Ldd * u[i] + 2.0 * Ld * ud[i] + L * udd[i]);
             }
-            point_jacobian(d, j, p, d->J);
+            point_jacobian(d, j, p, L, d->J);
             for (int c = 0; c < cols; c++) {
                 const double col[3] = {d->J[c], d->J[N + c], d->J[2 * N + c]};
                 double lc[3];
@@ -213,18 +255,18 @@ static void assemble(const cs_cable_model_t *m, const cs_cable_state_t *s, const
         double pm[3], vm[3], F[3];
         for (int i = 0; i < 3; i++) {
             pm[i] = Qj[i] + 0.5 * L * u[i];
-            vm[i] = d->vQ[3 * j + i] + 0.5 * (Ld * u[i] + L * ud[i]);
+            vm[i] = d->vO[3 * j + i] + 0.5 * (Ld * u[i] + L * ud[i]);
         }
         const double h = d->step_h;
         double Dm[9];
         cs__rod_force(m, &dv, env, j, u, pm, vm, F, NULL, h > 0.0 ? Dm : NULL);
-        point_jacobian(d, j, pm, d->J);
+        point_jacobian(d, j, pm, L, d->J);
         for (int r = 0; r < cols; r++)
             d->rhs0[r] += d->J[r] * F[0] + d->J[N + r] * F[1] + d->J[2 * N + r] * F[2];
         if (h > 0.0) {
             double am0[3], dam[3];
             for (int i = 0; i < 3; i++)
-                am0[i] = d->aQ0[3 * j + i] + 0.5 * (Ldd * u[i] + 2.0 * Ld * ud[i] + L * udd[i]);
+                am0[i] = d->aO0[3 * j + i] + 0.5 * (Ldd * u[i] + 2.0 * Ld * ud[i] + L * udd[i]);
             for (int i = 0; i < 3; i++)
                 dam[i] = Dm[3 * i] * am0[0] + Dm[3 * i + 1] * am0[1] + Dm[3 * i + 2] * am0[2];
             for (int c = 0; c < cols; c++) {
@@ -252,11 +294,15 @@ static void assemble(const cs_cable_model_t *m, const cs_cable_state_t *s, const
                 for (int i = 0; i < 3; i++)
                     Kth[i] = kt * (th[i] - uth * u[i]) + h * cw * (al0[i] - ual * u[i]);
                 for (int r = 0; r < cols; r++) {
-                    const double *ar = (r % 2 == 0 ? d->a1 : d->a2) + 3 * (r / 2);
+                    if (r % f == 2)
+                        continue; /* a strain turns no rod */
+                    const double *ar = (r % f == 0 ? d->a1 : d->a2) + 3 * (r / f);
                     const double ua = v3_dot(u, ar);
                     double *Mr = d->M + (size_t)r * N;
                     for (int c = r; c < cols; c++) {
-                        const double *ac = (c % 2 == 0 ? d->a1 : d->a2) + 3 * (c / 2);
+                        if (c % f == 2)
+                            continue;
+                        const double *ac = (c % f == 0 ? d->a1 : d->a2) + 3 * (c / f);
                         Mr[c] += kq * (v3_dot(ar, ac) - ua * v3_dot(u, ac));
                     }
                     d->rhs0[r] -= v3_dot(ar, Kth);
@@ -267,7 +313,7 @@ static void assemble(const cs_cable_model_t *m, const cs_cable_state_t *s, const
     for (int r = 0; r < N; r++)
         for (int c = 0; c < r; c++)
             d->M[(size_t)r * N + c] = d->M[(size_t)c * N + r];
-    point_jacobian(d, n - 1, d->Q + 3 * n, d->JP);
+    point_jacobian(d, n - 1, d->Q + 3 * n, L, d->JP);
 }
 
 /* In-place Cholesky M = L L^T (lower triangle). */
@@ -314,14 +360,26 @@ int cs_cable_dense_qdd(const cs_cable_model_t *m, const cs_cable_state_t *s, con
                        cs_cable_dense_t *d, const double lambda_n[3], double *qdd)
 {
     assemble(m, s, env, d);
-    const int N = d->N;
+    const int N = d->N, f = d->dof;
+    double *x = f == 2 ? qdd : d->qdd;
     for (int r = 0; r < N; r++)
-        qdd[r] =
+        x[r] =
             d->rhs0[r] + d->JP[r] * lambda_n[0] + d->JP[N + r] * lambda_n[1] + d->JP[2 * N + r] * lambda_n[2];
     if (cholesky(d->M, N) != 0)
         return -1;
-    chol_solve(d->M, N, qdd);
+    chol_solve(d->M, N, x);
+    if (f == 3)
+        for (int j = 0; j < d->n; j++) {
+            qdd[2 * j] = x[3 * j];
+            qdd[2 * j + 1] = x[3 * j + 1];
+        }
     return 0;
+}
+
+void cs_cable_dense_strain_acc(const cs_cable_dense_t *d, double *strain_acc_ps2)
+{
+    for (int j = 0; j < d->n; j++)
+        strain_acc_ps2[j] = d->dof == 3 ? d->qdd[3 * j + 2] : 0.0;
 }
 
 int cs_cable_dense_tip(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,

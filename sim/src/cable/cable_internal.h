@@ -55,7 +55,20 @@ typedef struct {
     double mu_normal_kgpm;   /* inertia per length normal to the rod (cable + added) */
     double wet_weight_npm;   /* net downward force per length */
     double hinge_k, hinge_c; /* springs/dampers of hinges 2..n */
+    int elastic;             /* ea_n finite: a strain per rod */
+    double ea_n, axial_c_ns; /* EA, c_a */
 } cs__cable_derived_t;
+
+/* Rod j's axial force before the clip at 0, EA eps + c_a eps'. */
+static inline double cs__axial_force_raw(const cs__cable_derived_t *d, double strain, double strain_rate_ps)
+{
+    return d->ea_n * strain + d->axial_c_ns * strain_rate_ps;
+}
+
+/* The cable layer's one error convention: "PREFIX: MESSAGE" into err (err may
+ * be NULL or err_len 0: none wanted), and -1. */
+int cs__cable_error(char *err, size_t err_len, const char *prefix, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
 
 void cs__cable_derive(const cs_cable_model_t *m, const cs_cable_state_t *s, cs__cable_derived_t *d);
 

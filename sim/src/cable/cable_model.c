@@ -1,6 +1,7 @@
 /* Cable model: validation, derived quantities, hinge frames, external forces,
  * kinematics and energy. */
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,13 +10,29 @@
 
 const double cs__tow_frame[3][3] = {{0.0, -1.0, 0.0}, {-1.0, 0.0, 0.0}, {0.0, 0.0, -1.0}};
 
-/* The cable layer's one error convention: "cable model: FIELD WHY" into err
- * (err may be NULL or err_len 0: none wanted), and -1. */
+int cs__cable_error(char *err, size_t err_len, const char *prefix, const char *fmt, ...)
+{
+    if (err && err_len) {
+        int k = snprintf(err, err_len, "%s: ", prefix);
+        if (k >= 0 && (size_t)k < err_len) {
+            va_list ap;
+            va_start(ap, fmt);
+            vsnprintf(err + k, err_len - (size_t)k, fmt, ap);
+            va_end(ap);
+        }
+    }
+    return -1;
+}
+
+/* "cable model: FIELD WHY" */
 static int model_error(char *err, size_t err_len, const char *field, const char *why)
 {
-    if (err && err_len)
-        snprintf(err, err_len, "cable model: %s %s", field, why);
-    return -1;
+    return cs__cable_error(err, err_len, "cable model", "%s %s", field, why);
+}
+
+int cs_cable_is_elastic(const cs_cable_model_t *m)
+{
+    return m && isfinite(m->ea_n);
 }
 
 void cs_cable_model_default(cs_cable_model_t *m, int n)
@@ -33,6 +50,8 @@ void cs_cable_model_default(cs_cable_model_t *m, int n)
         .hinge_stiffness_nm_per_rad = 0.002,
         .hinge_damping_nms_per_rad = 0.05,
         .flags = 0,
+        .ea_n = INFINITY, /* inextensible; the system's default stretches (PARAMETERS.md) */
+        .axial_damping_ns = 0.0,
     };
 }
 
@@ -81,34 +100,52 @@ int cs_cable_model_check(const cs_cable_model_t *m, char *err, size_t err_len)
     }
     if (m->flags & ~CS_CABLE_FLAGS_ALL)
         return model_error(err, err_len, "flags", "has unknown bits");
+    if (isnan(m->ea_n) || !(m->ea_n > 0.0))
+        return model_error(err, err_len, "ea_n", "must be > 0 (INFINITY: inextensible)");
+    if (!isfinite(m->axial_damping_ns) || !(m->axial_damping_ns >= 0.0))
+        return model_error(err, err_len, "axial_damping_ns", "must be finite and >= 0");
     return 0;
 }
 
 int cs_cable_state_check(const cs_cable_model_t *m, const cs_cable_state_t *s, char *err, size_t err_len)
 {
-    if (!s || !s->q_rad || !s->qd_radps) {
-        if (err && err_len)
-            snprintf(err, err_len, "cable state: missing arrays");
-        return -1;
-    }
-    if (!isfinite(s->scope_m) || !(s->scope_m > 0.0)) {
-        if (err && err_len)
-            snprintf(err, err_len, "cable state: scope_m must be finite and > 0 (got %g)", s->scope_m);
-        return -1;
-    }
-    if (!isfinite(s->scope_rate_mps) || !isfinite(s->scope_acc_mps2)) {
-        if (err && err_len)
-            snprintf(err, err_len, "cable state: scope rate/acceleration must be finite");
-        return -1;
-    }
-    for (int i = 0; i < 2 * m->n; i++) {
-        if (!isfinite(s->q_rad[i]) || !isfinite(s->qd_radps[i])) {
-            if (err && err_len)
-                snprintf(err, err_len, "cable state: hinge coordinate %d is not finite", i);
-            return -1;
-        }
+    static const char who[] = "cable state";
+    if (!s || !s->q_rad || !s->qd_radps)
+        return cs__cable_error(err, err_len, who, "missing arrays");
+    if (!isfinite(s->scope_m) || !(s->scope_m > 0.0))
+        return cs__cable_error(err, err_len, who, "scope_m must be finite and > 0 (got %g)", s->scope_m);
+    if (!isfinite(s->scope_rate_mps) || !isfinite(s->scope_acc_mps2))
+        return cs__cable_error(err, err_len, who, "scope rate/acceleration must be finite");
+    for (int i = 0; i < 2 * m->n; i++)
+        if (!isfinite(s->q_rad[i]) || !isfinite(s->qd_radps[i]))
+            return cs__cable_error(err, err_len, who, "hinge coordinate %d is not finite", i);
+    if (cs_cable_is_elastic(m)) {
+        if (!s->strain || !s->strain_rate_ps)
+            return cs__cable_error(err, err_len, who, "an elastic model needs strain arrays");
+        for (int j = 0; j < m->n; j++)
+            if (!isfinite(s->strain[j]) || !isfinite(s->strain_rate_ps[j]) || !(s->strain[j] > -1.0))
+                return cs__cable_error(err, err_len, who, "strain %d must be finite and > -1 (got %g)", j,
+                                       s->strain[j]);
     }
     return 0;
+}
+
+double cs_cable_stretched_length(const cs_cable_model_t *m, const cs_cable_state_t *s)
+{
+    if (!cs_cable_is_elastic(m) || !s->strain)
+        return s->scope_m;
+    double sum = 0.0;
+    for (int j = 0; j < m->n; j++)
+        sum += s->strain[j];
+    return s->scope_m + s->scope_m / m->n * sum;
+}
+
+double cs_cable_axial_force(const cs_cable_model_t *m, const cs_cable_state_t *s, int j)
+{
+    if (!cs_cable_is_elastic(m) || !s->strain || j < 0 || j >= m->n)
+        return 0.0;
+    const double N = m->ea_n * s->strain[j] + m->axial_damping_ns * s->strain_rate_ps[j];
+    return N > 0.0 ? N : 0.0;
 }
 
 void cs__cable_derive(const cs_cable_model_t *m, const cs_cable_state_t *s, cs__cable_derived_t *d)
@@ -131,6 +168,9 @@ void cs__cable_derive(const cs_cable_model_t *m, const cs_cable_state_t *s, cs__
         d->wet_weight_npm = (m->cable_density_kgpm3 - m->water_density_kgpm3) * area * m->gravity_mps2;
     d->hinge_k = m->hinge_stiffness_nm_per_rad;
     d->hinge_c = m->hinge_damping_nms_per_rad;
+    d->elastic = cs_cable_is_elastic(m);
+    d->ea_n = d->elastic ? m->ea_n : 0.0;
+    d->axial_c_ns = m->axial_damping_ns;
 }
 
 void cs__hinge_frame(const double parent[3][3], double q1, double q2, double a1[3], double a2[3],
@@ -230,7 +270,23 @@ static void kin_rod(kin_cursor_t *k, const double *q, const double *qd, int j)
         k->omega[i] += a1[i] * qd[2 * j] + a2[i] * qd[2 * j + 1];
 }
 
-/* Moves from Q_j to Q_{j+1}; returns u_dot of rod j in udot. */
+/* Elastic model: moves from the hinge point Q_j to the inner end of rod j's
+ * mass, O_j = Q_j + L eps_j u_j (the prismatic joint). */
+static void kin_stretch(kin_cursor_t *k, const cs__cable_derived_t *d, const cs_cable_state_t *s, int j)
+{
+    if (!d->elastic)
+        return;
+    const double *u = k->frame[2], e = s->strain[j];
+    const double dl = d->len_m * e, dld = d->len_m * s->strain_rate_ps[j] + d->len_rate_mps * e;
+    double udot[3];
+    v3_cross(k->omega, u, udot);
+    for (int i = 0; i < 3; i++) {
+        k->pos[i] += dl * u[i];
+        k->vel[i] += dld * u[i] + dl * udot[i];
+    }
+}
+
+/* Moves from O_j (Q_j when inextensible) to Q_{j+1}; returns u_dot of rod j in udot. */
 static void kin_next(kin_cursor_t *k, const cs__cable_derived_t *d, double udot[3])
 {
     const double *u = k->frame[2];
@@ -257,6 +313,7 @@ void cs_cable_kinematics(const cs_cable_model_t *m, const cs_cable_state_t *s, c
             break;
         double udot[3];
         kin_rod(&k, s->q_rad, s->qd_radps, j);
+        kin_stretch(&k, &d, s, j);
         kin_next(&k, &d, udot);
     }
 }
@@ -294,6 +351,7 @@ double cs_cable_energy(const cs_cable_model_t *m, const cs_cable_state_t *s, con
     double kinetic = 0.0, potential = 0.0;
     for (int j = 0; j < m->n; j++) {
         kin_rod(&k, s->q_rad, s->qd_radps, j);
+        kin_stretch(&k, &d, s, j);
         const double *u = k.frame[2];
         double udot[3];
         v3_cross(k.omega, u, udot);
@@ -308,6 +366,8 @@ double cs_cable_energy(const cs_cable_model_t *m, const cs_cable_state_t *s, con
         if (j > 0)
             potential += 0.5 * d.hinge_k *
                          (s->q_rad[2 * j] * s->q_rad[2 * j] + s->q_rad[2 * j + 1] * s->q_rad[2 * j + 1]);
+        if (d.elastic && s->strain[j] > 0.0) /* the spring holds no energy slack */
+            potential += 0.5 * d.ea_n * d.len_m * s->strain[j] * s->strain[j];
         kin_next(&k, &d, udot);
     }
     return kinetic + potential;
