@@ -157,6 +157,19 @@ double cs_cable_work_drag_rate(const cs_cable_work_t *w);
  * each rod under the tension of cs_cable_work_keep_tension; both are per rod,
  * so the recursion stays O(n) (sim/src/system/README.md derives it). */
 void cs_cable_work_set_step(cs_cable_work_t *w, double h_s);
+/* The elastic model's clip N >= 0 in the semi-implicit step: the step takes
+ * each rod's axial force at its end, on the branch (taut or slack) the step's
+ * end predicted at eps'' = 0 is on. After cs_cable_aba and the lambda solve,
+ * this sets each rod's branch to that of the step's actual end and returns
+ * how many changed: the caller then evaluates again (an active-set iteration:
+ * the clipped spring is piecewise linear, so it ends in a few rounds at the
+ * implicit step's own solution; a wrong branch kept lets a slack rod fly into
+ * stretch unopposed within the step and pumps energy into the chain). 0 when
+ * inextensible or h = 0. cs_cable_work_set_step and
+ * cs_cable_work_reset_branches return to the predicted branches. */
+int cs_cable_work_axial_branches(const cs_cable_model_t *m, const cs_cable_state_t *s, cs_cable_work_t *w,
+                                 const double lambda_n[3]);
+void cs_cable_work_reset_branches(cs_cable_work_t *w);
 /* After cs_cable_aba, for the solved lambda: keeps each rod's tension (the
  * pull at its outboard end along it, >= 0) for the next implicit evaluation. */
 void cs_cable_work_keep_tension(cs_cable_work_t *w, const double lambda_n[3]);

@@ -64,6 +64,8 @@ struct cs_cable_work {
     double *f1e;   /* n   eps'' = f1e + c1e lambda */
     double *c1e;   /* 3n */
     double *axial; /* n   N_j of the last evaluation, clipped at 0 */
+    double *taut;  /* n   the clip's branch the step took: 1 taut, 0 slack */
+    double *fixed; /* n   1: the branch was fixed by cs_cable_work_axial_branches */
     void *block;
 };
 
@@ -75,13 +77,14 @@ cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m)
     if (!w)
         return NULL;
     const size_t n = (size_t)m->n, ne = cs_cable_is_elastic(m) ? n : 0;
-    double **const slots[] = {&w->u,   &w->ax,      &w->zeta, &w->bias, &w->tau,  &w->U,   &w->Dinv, &w->Stb,
-                              &w->StK, &w->f1,      &w->c1,   &w->damp, &w->Mh3,  &w->bh3, &w->K3,   &w->Ag,
-                              &w->Ah,  &w->tension, &w->dlen, &w->zp,   &w->taup, &w->kp,  &w->Up,   &w->Dpi,
-                              &w->rp,  &w->sK,      &w->f1e,  &w->c1e,  &w->axial};
-    const size_t lens[] = {3 * n, 6 * n, 6 * n,  6 * n, 2 * n, 12 * n, 4 * n,  2 * n,  6 * n, 2 * n,
-                           6 * n, 9 * n, 18 * n, 3 * n, 9 * n, 6 * n,  18 * n, n,      ne,    3 * ne,
-                           ne,    ne,    6 * ne, ne,    ne,    3 * ne, ne,     3 * ne, ne};
+    double **const slots[] = {&w->u,     &w->ax,   &w->zeta, &w->bias,    &w->tau,  &w->U,   &w->Dinv,
+                              &w->Stb,   &w->StK,  &w->f1,   &w->c1,      &w->damp, &w->Mh3, &w->bh3,
+                              &w->K3,    &w->Ag,   &w->Ah,   &w->tension, &w->dlen, &w->zp,  &w->taup,
+                              &w->kp,    &w->Up,   &w->Dpi,  &w->rp,      &w->sK,   &w->f1e, &w->c1e,
+                              &w->axial, &w->taut, &w->fixed};
+    const size_t lens[] = {3 * n,  6 * n,  6 * n, 6 * n,  2 * n, 12 * n, 4 * n, 2 * n, 6 * n,  2 * n, 6 * n,
+                           9 * n,  18 * n, 3 * n, 9 * n,  6 * n, 18 * n, n,     ne,    3 * ne, ne,    ne,
+                           6 * ne, ne,     ne,    3 * ne, ne,    3 * ne, ne,    ne,    ne};
     w->block = cs__block_alloc(slots, lens, sizeof lens / sizeof lens[0]);
     if (!w->block) {
         free(w);
@@ -218,7 +221,8 @@ static void shift_accel(const double a[6], const double u[3], double L, double o
  * and the axial force. N = EA eps + c_a eps' > 0 is taut; with a step h the
  * force is taken at the step's end, N + h EA eps' + (h^2 EA + h c_a) eps''
  * (linearly implicit, like the drag), which moves (h^2 EA + h c_a) L into the
- * joint's pivot. A slack rod (N <= 0) has no axial force and no stiffness. */
+ * joint's pivot. A slack rod (N + h EA eps' <= 0: at the step's end, predicted)
+ * has no axial force and no stiffness. */
 static void prismatic_kinematics(const cs__cable_derived_t *d, const cs_cable_state_t *s, cs_cable_work_t *w,
                                  int j, const double ou[3], const double oou[3], double pos[3], double vel[3])
 {
@@ -232,10 +236,15 @@ static void prismatic_kinematics(const cs__cable_derived_t *d, const cs_cable_st
         pos[i] += dl * u[i];
         vel[i] += dld * u[i] + dl * ou[i];
     }
-    const double N = cs__axial_force_raw(d, e, ed);
-    const int taut = N > 0.0;
-    w->axial[j] = taut ? N : 0.0;
-    w->taup[j] = taut ? -L * (N + h * d->ea_n * ed) : 0.0;
+    const double N = cs__axial_force_raw(d, e, ed), Npred = N + h * d->ea_n * ed;
+    /* the branch of the clip is the step's end's (predicted at eps'' = 0):
+     * deciding it at the start let a slack rod fly deep into stretch within
+     * one step and a taut one overshoot into compression, and the chain
+     * pumped energy through the clip */
+    const int taut = w->fixed[j] > 0.0 ? w->taut[j] > 0.0 : Npred > 0.0;
+    w->taut[j] = taut;
+    w->axial[j] = N > 0.0 ? N : 0.0;
+    w->taup[j] = taut ? -L * Npred : 0.0;
     w->kp[j] = taut ? L * (d->ea_n * h * h + d->axial_c_ns * h) : 0.0;
 }
 
@@ -348,6 +357,34 @@ void cs_cable_tow_force(const cs_cable_work_t *w, const double lambda_n[3], doub
 void cs_cable_work_set_step(cs_cable_work_t *w, double h_s)
 {
     w->step_h = h_s > 0.0 ? h_s : 0.0;
+    cs_cable_work_reset_branches(w);
+}
+
+void cs_cable_work_reset_branches(cs_cable_work_t *w)
+{
+    for (int j = 0; w->elastic && j < w->n; j++)
+        w->fixed[j] = 0.0;
+}
+
+int cs_cable_work_axial_branches(const cs_cable_model_t *m, const cs_cable_state_t *s, cs_cable_work_t *w,
+                                 const double lambda_n[3])
+{
+    if (!w->elastic || !(w->step_h > 0.0))
+        return 0;
+    const double h = w->step_h;
+    int changed = 0;
+    for (int j = 0; j < m->n; j++) {
+        const double edd = w->f1e[j] + w->c1e[3 * j] * lambda_n[0] + w->c1e[3 * j + 1] * lambda_n[1] +
+                           w->c1e[3 * j + 2] * lambda_n[2];
+        const double ed1 = s->strain_rate_ps[j] + h * edd, e1 = s->strain[j] + h * ed1;
+        const int want = m->ea_n * e1 + m->axial_damping_ns * ed1 > 0.0;
+        if (want != (w->taut[j] > 0.0)) {
+            w->taut[j] = want;
+            w->fixed[j] = 1.0;
+            changed++;
+        }
+    }
+    return changed;
 }
 
 void cs_cable_hinge_forces(const cs_cable_work_t *w, const double lambda_n[3], double *force_n)

@@ -213,10 +213,10 @@ static void assemble(const cs_cable_model_t *m, const cs_cable_state_t *s, const
         d->rhs0[f * j + 1] = tau[1];
         if (f == 3) {
             /* the axial force -L N on the strain, at the step's end when taut */
-            const double e = s->strain[j], ed = s->strain_rate_ps[j], Nax = cs__axial_force_raw(&dv, e, ed);
-            const double h = d->step_h;
-            if (Nax > 0.0) {
-                d->rhs0[f * j + 2] = -L * (Nax + h * dv.ea_n * ed);
+            const double e = s->strain[j], ed = s->strain_rate_ps[j], h = d->step_h;
+            const double Nend = cs__axial_force_raw(&dv, e, ed) + h * dv.ea_n * ed; /* predicted */
+            if (Nend > 0.0) {
+                d->rhs0[f * j + 2] = -L * Nend;
                 d->M[(size_t)(f * j + 2) * N + f * j + 2] = L * (dv.ea_n * h * h + dv.axial_c_ns * h);
             } else {
                 d->rhs0[f * j + 2] = 0.0;
