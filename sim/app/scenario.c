@@ -69,6 +69,9 @@ static const key_spec_t KEYS[] = {
      CLOSED, OPT},
     {"cable", "hinge_damping_nms_per_rad", K_DOUBLE, SC(model.cable.hinge_damping_nms_per_rad), 0, 1e6,
      CLOSED, OPT},
+    /* "inf" (the default): the inextensible cable */
+    {"cable", "ea_n", K_DOUBLE, SC(model.cable.ea_n), 0, INFINITY, OPEN, OPT},
+    {"cable", "axial_damping_ns", K_DOUBLE, SC(model.cable.axial_damping_ns), 0, 1e9, CLOSED, OPT},
 
     {"ship", "speed_time_constant_s", K_DOUBLE, SC(model.ship.speed_time_constant_s), 0, 1e4, OPEN, OPT},
     {"ship", "tow_point_m", K_VEC3, SC(model.ship.tow_point_m), -1e3, 1e3, CLOSED, OPT},
@@ -260,6 +263,11 @@ static int set_key(parse_t *p, const key_spec_t *k, const char *value)
     switch (k->type) {
     case K_DOUBLE:
     case K_DEG:
+        if (isinf(k->max) && strcmp(value, "inf") == 0) {
+            v = INFINITY;
+            memcpy(base, &v, sizeof v);
+            return 0;
+        }
         if (parse_number(value, &v, NULL))
             return parse_error(p, k->section, k->key, "'%s' is not a number", value);
         if (check_range(p, k, v) < 0)

@@ -184,10 +184,12 @@ typedef struct {
     long lambda_solves;        /* cumulative solves */
     long lambda_roundoff;      /* cumulative solves stopped at the round-off floor above tol_n */
     double uuv_thrust_n, uuv_vertical_force_n; /* actuator outputs after saturation */
-    double tow_tension_n;                      /* |force of the ship on the cable| at the tow point */
-    double drag_rate_dt; /* max over the last step of the cable's drag stiffness * dt; RK4 is
-                            stable below 2.785 (see PARAMETERS.md); the semi-implicit step at any */
-    long stiff_steps;    /* cumulative RK4 steps with drag_rate_dt above 2.785 (0 semi-implicit) */
+    double tow_tension_n;      /* |force of the ship on the cable| at the tow point; an elastic cable's
+                                  first rod's axial force (0 when it is slack) */
+    double stretched_length_m; /* the cable's stretched length (the scope is unstretched) */
+    double drag_rate_dt;       /* max over the last step of the cable's drag stiffness * dt; RK4 is
+                                  stable below 2.785 (see PARAMETERS.md); the semi-implicit step at any */
+    long stiff_steps;          /* cumulative RK4 steps with drag_rate_dt above 2.785 (0 semi-implicit) */
     int n_nodes;
     const double *node_pos_m;                   /* 3 * n_nodes, valid until the next step */
     double ship_heading_rad, ship_yaw_rate_rps; /* heading from +x, + toward +y (to port) */

@@ -111,7 +111,7 @@ static int init_shape_core(cs_system_t *s, double scope_m, double ship_speed_mps
     cs_cable_env_t env = {.t_s = 0.0};
     tow_pos(s, env.tow_pos_m);
     env.tow_vel_mps[0] = ship_speed_mps;
-    cs_cable_kinematics(&s->m.cable, cs_system_cable_state(s), &env, s->node_pos, s->node_vel);
+    cs_cable_kinematics(cs__system_cable(s), cs_system_cable_state(s), &env, s->node_pos, s->node_vel);
     const double *P = s->node_pos + 3 * n;
     memcpy(s->x + IX_UPOS(n), P, 3 * sizeof(double));
     memcpy(s->x + IX_UVEL(n), s->node_vel + 3 * n, 3 * sizeof(double));
@@ -135,13 +135,72 @@ static int init_shape_core(cs_system_t *s, double scope_m, double ship_speed_mps
     return cs__system_eval_here(s);
 }
 
+/* An elastic cable's initial state is found on the inextensible cable and
+ * then prestrained (cs__system_prestrain): the steady shapes, the shooting
+ * and the relaxation are the inextensible ones, and a cable started
+ * unstretched would start slack and snap. */
+static void elastic_begin(cs_system_t *s)
+{
+    s->rigid_init = s->elastic;
+    s->have_k1 = 0;
+}
+
+static int elastic_end(cs_system_t *s, int rc, char *err, size_t err_len)
+{
+    if (rc != 0 || !s->rigid_init) {
+        s->rigid_init = 0;
+        s->have_k1 = 0;
+        return rc;
+    }
+    if (cs__system_prestrain(s) != 0) {
+        set_err(err, err_len, "prestraining the elastic cable: %s", s->fail_msg);
+        return -1;
+    }
+    return 0;
+}
+
+int cs__system_prestrain(cs_system_t *s)
+{
+    const int n = s->n;
+    s->rigid_init = 1;
+    s->have_k1 = 0;
+    if (cs__system_eval_here(s) != 0)
+        return -1;
+    double *F = s->rod_dir, *T = s->k[3], d[3] = {0.0, 0.0, 0.0};
+    cs_cable_hinge_forces(s->w_rigid, s->lambda, F);
+    const double L = s->x[IX_SCOPE] / n, EA = s->m.cable.ea_n;
+    for (int j = 0; j < n; j++) {
+        const double *a = s->node_pos + 3 * j, *b = a + 3;
+        const double u[3] = {(b[0] - a[0]) / L, (b[1] - a[1]) / L, (b[2] - a[2]) / L};
+        T[j] = -(u[0] * F[3 * j] + u[1] * F[3 * j + 1] + u[2] * F[3 * j + 2]);
+        const double e = T[j] > 0.0 ? T[j] / EA : 0.0;
+        s->x[IX_EPS(n) + j] = e;
+        s->x[IX_EPSD(n) + j] = 0.0;
+        /* the rods keep their directions: the tip moves by sum L eps u */
+        for (int i = 0; i < 3; i++)
+            d[i] += L * e * u[i];
+    }
+    s->rigid_init = 0;
+    cs_cable_work_set_tension(s->w, T);
+    /* the vehicle (or the held point) onto the stretched cable's tip */
+    for (int i = 0; i < 3; i++) {
+        if (s->tip_mode == CS_TIP_HELD)
+            s->tip_offset[i] += d[i];
+        else
+            s->x[IX_UPOS(n) + i] += d[i];
+    }
+    s->have_k1 = 0;
+    return cs__system_eval_here(s);
+}
+
 int cs_system_init_shape(cs_system_t *s, double scope_m, double ship_speed_mps, const double *rod_dir)
 {
+    elastic_begin(s);
     const cs_current_model_t saved = s->m.current;
     turn_current(&s->m.current, -s->m.ship.heading0_rad);
     int rc = init_shape_core(s, scope_m, ship_speed_mps, rod_dir);
     s->m.current = saved;
-    return rc != 0 ? rc : turn_onto_heading0(s);
+    return elastic_end(s, rc != 0 ? rc : turn_onto_heading0(s), NULL, 0);
 }
 
 int cs_system_init_straight(cs_system_t *s, double scope_m, double ship_speed_mps, const double dir[3])
@@ -315,7 +374,9 @@ void cs_system_set_cancel(cs_system_t *s, volatile sig_atomic_t *cancel)
 
 int cs_system_relax(cs_system_t *s, double max_time_s, double vel_tol_mps, char *err, size_t err_len)
 {
-    return relax_calm(s, max_time_s, vel_tol_mps, 0, err, err_len);
+    elastic_begin(s);
+    const int steps = relax_calm(s, max_time_s, vel_tol_mps, 0, err, err_len);
+    return elastic_end(s, steps < 0 ? -1 : 0, err, err_len) != 0 ? -1 : steps;
 }
 
 static void progress(cs_system_t *s, const char *phase, double frac)
@@ -586,6 +647,7 @@ static void along_track_only(const cs_system_t *s, cs_current_model_t *c)
 int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
                              double tension_n, char *err, size_t err_len)
 {
+    elastic_begin(s);
     const cs_current_model_t saved = s->m.current;
     turn_current(&s->m.current, -s->m.ship.heading0_rad);
     along_track_only(s, &s->m.current);
@@ -595,12 +657,13 @@ int cs_system_init_continuum(cs_system_t *s, double scope_m, double ship_speed_m
         set_err(err, err_len, "init_continuum: %s", s->fail_msg);
         rc = -1;
     }
-    return rc;
+    return elastic_end(s, rc, err, err_len);
 }
 
 int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps, double depth_m,
                           double tension_n, char *err, size_t err_len)
 {
+    elastic_begin(s);
     const cs_current_model_t saved = s->m.current;
     turn_current(&s->m.current, -s->m.ship.heading0_rad);
     along_track_only(s, &s->m.current);
@@ -610,5 +673,5 @@ int cs_system_init_steady(cs_system_t *s, double scope_m, double ship_speed_mps,
         set_err(err, err_len, "init_steady: %s", s->fail_msg);
         rc = -1;
     }
-    return rc;
+    return elastic_end(s, rc, err, err_len);
 }

@@ -225,18 +225,25 @@ cs_system_t *cs_system_new(const cs_system_model_t *m, char *err, size_t err_len
         return NULL;
     }
     s->n = m->cable.n;
-    s->nx = NX(s->n);
+    s->elastic = cs_cable_is_elastic(&m->cable);
+    s->nx = NX(s->n) + (s->elastic ? 2 * s->n : 0);
     s->tip_mode = m->constraint.tip_mode;
     size_t nx = (size_t)s->nx, nn = 3 * (size_t)(s->n + 1);
-    s->x = calloc(6 * nx + 2 * nn + 3 * (size_t)s->n, sizeof(double));
+    s->x = calloc(6 * nx + 2 * nn + 4 * (size_t)s->n, sizeof(double));
     s->w = cs_cable_work_new(&m->cable);
     if (m->dense_oracle)
         s->dense = cs_cable_dense_new(&m->cable);
-    if (!s->x || !s->w || (m->dense_oracle && !s->dense)) {
+    if (s->elastic) {
+        s->m_rigid = m->cable;
+        s->m_rigid.ea_n = INFINITY;
+        s->w_rigid = cs_cable_work_new(&s->m_rigid);
+    }
+    if (!s->x || !s->w || (m->dense_oracle && !s->dense) || (s->elastic && !s->w_rigid)) {
         set_err(err, err_len, "out of memory");
         cs_system_free(s);
         return NULL;
     }
+    s->t_used = s->x + 6 * nx + 2 * nn + 3 * (size_t)s->n;
     s->xs = s->x + nx;
     for (int i = 0; i < 4; i++)
         s->k[i] = s->xs + (size_t)(i + 1) * nx;
@@ -251,6 +258,7 @@ void cs_system_free(cs_system_t *s)
     if (!s)
         return;
     cs_cable_work_free(s->w);
+    cs_cable_work_free(s->w_rigid);
     cs_cable_dense_free(s->dense);
     free(s->x);
     free(s);
@@ -310,6 +318,18 @@ static void cable_views(const cs_system_t *s, double *x, cs_cable_state_t *cs, d
     cs->scope_m = x[IX_SCOPE];
     cs->scope_rate_mps = x[IX_RATE];
     cs->scope_acc_mps2 = *scope_acc;
+    cs->strain = s->elastic ? x + IX_EPS(s->n) : NULL;
+    cs->strain_rate_ps = s->elastic ? x + IX_EPSD(s->n) : NULL;
+}
+
+const cs_cable_model_t *cs__system_cable(const cs_system_t *s)
+{
+    return s->rigid_init ? &s->m_rigid : &s->m.cable;
+}
+
+cs_cable_work_t *cs__system_work(const cs_system_t *s)
+{
+    return s->rigid_init ? s->w_rigid : s->w;
 }
 
 /* The ship at x and its speed and yaw accelerations under the commands. */
@@ -398,6 +418,8 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
 {
     const int n = s->n;
     const cs_system_model_t *m = &s->m;
+    const cs_cable_model_t *cm = cs__system_cable(s);
+    cs_cable_work_t *w = cs__system_work(s);
     cs_ship_state_t sh;
     double ship_acc, yaw_acc;
     ship_at(s, x, &sh, &ship_acc, &yaw_acc);
@@ -409,27 +431,27 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     double G[3], H[9], P[3], vP[3];
     if (s->dense) {
         /* The oracle's own tip acceleration (benchmarks, cross-checks). */
-        cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
+        cs_cable_kinematics(cm, &cs, &env, s->node_pos, s->node_vel);
         memcpy(P, s->node_pos + 3 * n, sizeof P);
         memcpy(vP, s->node_vel + 3 * n, sizeof vP);
-        if (cs_cable_dense_tip(&m->cable, &cs, &env, s->dense, G, H) != 0) {
+        if (cs_cable_dense_tip(cm, &cs, &env, s->dense, G, H) != 0) {
             snprintf(s->fail_msg, sizeof s->fail_msg, "dense mass matrix not positive definite at t=%.4f s",
                      t);
             return -1;
         }
     } else {
-        cs_cable_work_set_step(s->w, h);
-        if (cs_cable_aba(&m->cable, &cs, &env, s->w, G, H) != 0) {
+        cs_cable_work_set_step(w, h);
+        if (cs_cable_aba(cm, &cs, &env, w, G, H) != 0) {
             snprintf(s->fail_msg, sizeof s->fail_msg,
                      "cable recursion failed at t=%.4f s: hinge of rod %d at its chart's singularity", t,
-                     cs_cable_work_singular_rod(s->w) + 1);
+                     cs_cable_work_singular_rod(w) + 1);
             return -1;
         }
-        cs_cable_work_tip(s->w, P, vP);
+        cs_cable_work_tip(w, P, vP);
         /* the semi-implicit step observes its new state itself */
         if (uo && !(h > 0.0))
-            cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
-        double rate_dt = cs_cable_work_drag_rate(s->w) * m->dt_s;
+            cs_cable_kinematics(cm, &cs, &env, s->node_pos, s->node_vel);
+        double rate_dt = cs_cable_work_drag_rate(w) * m->dt_s;
         if (rate_dt > s->stiff_step)
             s->stiff_step = rate_dt;
     }
@@ -483,6 +505,23 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
         *iters += res.iterations;
         s->solves++;
         s->roundoff_solves += res.at_roundoff;
+        /* an elastic cable's clip N >= 0 on the branch of the step's end
+         * (cs_cable_work_axial_branches): evaluate again until no rod's
+         * branch changes (a few rounds at a snap, none while all stay taut) */
+        for (int round = 0; rc == 0 && h > 0.0 && !s->dense && round < 8 &&
+                            cs_cable_work_axial_branches(cm, &cs, w, lambda) > 0;
+             round++) {
+            if (cs_cable_aba(cm, &cs, &env, w, G, H) != 0) {
+                snprintf(s->fail_msg, sizeof s->fail_msg,
+                         "cable recursion failed at t=%.4f s: hinge of rod %d at its chart's singularity", t,
+                         cs_cable_work_singular_rod(w) + 1);
+                return -1;
+            }
+            rc = cs_lambda_solve(&m->constraint, G, H, kterm, tip_accel, &ctx, lambda, &res);
+            *iters += res.iterations;
+            s->solves++;
+            s->roundoff_solves += res.at_roundoff;
+        }
         if (rc != 0) {
             s->failures++;
             snprintf(
@@ -507,7 +546,7 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     }
     /* the geometric stiffness of the next semi-implicit step */
     if (rc == 0 && !s->dense && (h > 0.0 || uo))
-        cs_cable_work_keep_tension(s->w, lambda);
+        cs_cable_work_keep_tension(w, lambda);
 
     dx[IX_SHIP_X] = x[IX_SHIP_V] * cos(sh.heading_rad);
     dx[IX_SHIP_Y(n)] = x[IX_SHIP_V] * sin(sh.heading_rad);
@@ -518,16 +557,25 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     dx[IX_RATE] = scope_acc;
     memcpy(dx + IX_Q, x + IX_QD(n), 2 * (size_t)n * sizeof(double));
     if (s->dense) {
-        if (cs_cable_dense_qdd(&m->cable, &cs, &env, s->dense, lambda, dx + IX_QD(n)) != 0) {
+        if (cs_cable_dense_qdd(cm, &cs, &env, s->dense, lambda, dx + IX_QD(n)) != 0) {
             snprintf(s->fail_msg, sizeof s->fail_msg, "dense mass matrix not positive definite at t=%.4f s",
                      t);
             return -1;
         }
+        if (s->elastic)
+            cs_cable_dense_strain_acc(s->dense, dx + IX_EPSD(n));
     } else {
-        cs_cable_aba_qdd(&m->cable, s->w, lambda, dx + IX_QD(n));
+        cs_cable_aba_qdd(cm, w, lambda, dx + IX_QD(n));
+        if (s->elastic)
+            cs_cable_aba_strain_acc(cm, w, lambda, dx + IX_EPSD(n));
+    }
+    if (s->elastic) {
+        memcpy(dx + IX_EPS(n), x + IX_EPSD(n), (size_t)n * sizeof(double));
+        if (s->rigid_init) /* the strains wait for the prestrain */
+            memset(dx + IX_EPS(n), 0, 2 * (size_t)n * sizeof(double));
     }
     if (uo && !s->dense)
-        cs_cable_tow_force(s->w, lambda, s->tow_force);
+        cs_cable_tow_force(w, lambda, s->tow_force);
     else if (uo)
         s->tow_force[0] = s->tow_force[1] = s->tow_force[2] = NAN;
     if (s->tip_mode == CS_TIP_VEHICLE || s->tip_mode == CS_TIP_MOORED_) {
@@ -600,7 +648,7 @@ static void observe_state(cs_system_t *s)
     cs_cable_env_t env;
     cable_views(s, x, &cs, &scope_acc);
     make_env(s, x, s->t, &env);
-    cs_cable_kinematics(&m->cable, &cs, &env, s->node_pos, s->node_vel);
+    cs_cable_kinematics(cs__system_cable(s), &cs, &env, s->node_pos, s->node_vel);
     const double *P = s->node_pos + 3 * n;
     if (s->tip_mode == CS_TIP_HELD || s->tip_mode == CS_TIP_FREE) {
         memcpy(x + IX_UPOS(n), P, 3 * sizeof(double));
@@ -609,6 +657,55 @@ static void observe_state(cs_system_t *s)
     for (int i = 0; i < 3; i++) {
         double tgt = s->tip_mode == CS_TIP_HELD ? env.tow_pos_m[i] + s->tip_offset[i] : x[IX_UPOS(n) + i];
         s->e[i] = s->tip_mode == CS_TIP_FREE ? 0.0 : P[i] - tgt;
+    }
+}
+
+/* The largest rise, over the rods, of the geometric stiffness the step
+ * solved with against the step's own, h^2 (T_new - T_used) L, per the rod's
+ * angular inertia mu_n L^3 / 3. */
+static double stiffness_rise(const cs_system_t *s, const double *t_used, double h)
+{
+    const cs_cable_model_t *cm = &s->m.cable;
+    const double *t_new = cs_cable_work_tension(cs__system_work(s));
+    const double area = M_PI * cm->diameter_m * cm->diameter_m / 4.0;
+    const double added =
+        (cm->flags & CS_CABLE_NO_ADDED_MASS) ? 0.0 : cm->added_mass_coeff * cm->water_density_kgpm3;
+    const double mu_n = (cm->cable_density_kgpm3 + added) * area, L = s->x[IX_SCOPE] / s->n;
+    double rise = 0.0;
+    for (int j = 0; t_new && j < s->n; j++)
+        rise = fmax(rise, t_new[j] - t_used[j]);
+    return 3.0 * h * h * rise / (mu_n * L * L);
+}
+
+/* The step's evaluation, its geometric stiffness relinearized: it takes the
+ * rods' tensions of the last solve (a lagged Jacobian). When a rod's tension
+ * rises within the step so much that the stiffness the step folded falls short
+ * of the step's own by more than the rod's angular inertia, the step is
+ * evaluated again with the tensions it just solved (up to 3 times). Why: on a
+ * violent transient (the straight start of stationkeep.ini, its tension rising
+ * from 0 to 340 N in seconds) the under-folded rods' modes are integrated
+ * explicitly and the step diverged at n >= 90 on 0.1 s (README.md). A smooth
+ * run never triggers it: its lagged tensions are the step's to well within it
+ * (the paper cases: at most 0.51, at their first step; the straight start at
+ * n = 100 on 0.1 s: 2.2 to 3.4 in its first second). */
+#define CS_STIFFNESS_RISE_MAX 1.0
+static int deriv_relinearized(cs_system_t *s, double *x, double *dx, double l[3], double e[3],
+                              cs_uuv_out_t *uo, double h)
+{
+    double *t_used = s->t_used;
+    cs_cable_work_t *w = cs__system_work(s);
+    const double *kept = cs_cable_work_tension(w);
+    if (kept)
+        memcpy(t_used, kept, (size_t)s->n * sizeof(double));
+    const double warm[3] = {s->lambda_warm[0], s->lambda_warm[1], s->lambda_warm[2]};
+    for (int round = 0;; round++) {
+        if (deriv(s, s->t, x, dx, l, e, &s->iters_step, uo, h) != 0)
+            return -1;
+        if (!kept || round == 3 || s->dense || stiffness_rise(s, t_used, h) <= CS_STIFFNESS_RISE_MAX)
+            return 0;
+        memcpy(t_used, cs_cable_work_tension(w), (size_t)s->n * sizeof(double));
+        memcpy(s->lambda_warm, warm, sizeof warm);
+        s->relinearized++;
     }
 }
 
@@ -625,10 +722,13 @@ static int euler_substep(cs_system_t *s, double h)
     double *x = s->x, *dx = s->k[1];
     double l[3], e[3];
     cs_uuv_out_t uo;
-    if (deriv(s, s->t, x, dx, l, e, &s->iters_step, &uo, h) != 0)
+    if (deriv_relinearized(s, x, dx, l, e, &uo, h) != 0)
         return -1;
     /* velocity pairs (position index, velocity index, count) */
-    const int pairs[3][3] = {{IX_SCOPE, IX_RATE, 1}, {IX_Q, IX_QD(n), 2 * n}, {IX_UPOS(n), IX_UVEL(n), 3}};
+    const int pairs[4][3] = {{IX_SCOPE, IX_RATE, 1},
+                             {IX_Q, IX_QD(n), 2 * n},
+                             {IX_UPOS(n), IX_UVEL(n), 3},
+                             {IX_EPS(n), IX_EPSD(n), s->elastic ? n : 0}};
     /* the ship: its rates first, then heading and position from the new
      * ones (as the pairs below) */
     x[IX_SHIP_V] += h * dx[IX_SHIP_V];
@@ -636,7 +736,7 @@ static int euler_substep(cs_system_t *s, double h)
     x[IX_SHIP_PSI(n)] += h * x[IX_SHIP_R(n)];
     x[IX_SHIP_X] += h * (x[IX_SHIP_V] * cos(x[IX_SHIP_PSI(n)]));
     x[IX_SHIP_Y(n)] += h * (x[IX_SHIP_V] * sin(x[IX_SHIP_PSI(n)]));
-    for (int p = 0; p < 3; p++)
+    for (int p = 0; p < 4; p++)
         for (int i = 0; i < pairs[p][2]; i++) {
             const int ip = pairs[p][0] + i, iv = pairs[p][1] + i;
             x[iv] += h * dx[iv];
@@ -665,7 +765,7 @@ static int stiff_step_begin(cs_system_t *s)
 {
     s->iters_step = 0;
     s->stiff_step = 0.0;
-    return !cs_cable_work_tension(s->w) && cs__system_eval_here(s) != 0 ? -1 : 0;
+    return !cs_cable_work_tension(cs__system_work(s)) && cs__system_eval_here(s) != 0 ? -1 : 0;
 }
 
 static int stiff_step_end(cs_system_t *s, int failed, char *err, size_t err_len)
@@ -701,7 +801,7 @@ static int step_extrapolated(cs_system_t *s, char *err, size_t err_len)
     if (stiff_step_begin(s) != 0)
         return stiff_step_end(s, 1, err, err_len);
     memcpy(x0, s->x, (size_t)nx * sizeof(double));
-    memcpy(T0, cs_cable_work_tension(s->w), (size_t)n * sizeof(double));
+    memcpy(T0, cs_cable_work_tension(cs__system_work(s)), (size_t)n * sizeof(double));
     double warm0[3], lh[3];
     memcpy(warm0, s->lambda_warm, sizeof warm0);
     if (euler_substep(s, h) != 0)
@@ -711,7 +811,7 @@ static int step_extrapolated(cs_system_t *s, char *err, size_t err_len)
     memcpy(s->x, x0, (size_t)nx * sizeof(double));
     s->t = t0;
     memcpy(s->lambda_warm, warm0, sizeof warm0);
-    cs_cable_work_set_tension(s->w, T0);
+    cs_cable_work_set_tension(cs__system_work(s), T0);
     if (euler_substep(s, 0.5 * h) != 0 || euler_substep(s, 0.5 * h) != 0)
         return stiff_step_end(s, 1, err, err_len);
     for (int i = 0; i < nx; i++)
@@ -786,7 +886,8 @@ int cs_system_copy_state(cs_system_t *dst, const cs_system_t *src)
     memcpy(dst->lambda_static, src->lambda_static, sizeof dst->lambda_static);
     memcpy(dst->tow_force, src->tow_force, sizeof dst->tow_force);
     dst->uuv = src->uuv;
-    cs_cable_work_set_tension(dst->w, cs_cable_work_tension(src->w));
+    dst->rigid_init = src->rigid_init;
+    cs_cable_work_set_tension(cs__system_work(dst), cs_cable_work_tension(cs__system_work(src)));
     dst->have_k1 = 0;
     return 0;
 }
@@ -831,7 +932,7 @@ void cs_system_tip_state(cs_system_t *s, cs_system_tip_t *tip)
     double *pos = malloc(6 * (size_t)(n + 1) * sizeof(double));
     if (!pos)
         return;
-    cs_cable_kinematics(&s->m.cable, &cs, &tip->env, pos, pos + 3 * (n + 1));
+    cs_cable_kinematics(cs__system_cable(s), &cs, &tip->env, pos, pos + 3 * (n + 1));
     memcpy(tip->uuv_pos_m, s->x + IX_UPOS(n), sizeof tip->uuv_pos_m);
     memcpy(tip->uuv_vel_mps, s->x + IX_UVEL(n), sizeof tip->uuv_vel_mps);
     tip->uuv_speed_int_m = s->x[IX_SINT(n)];
@@ -879,6 +980,16 @@ void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
     o->lambda_roundoff = s->roundoff_solves;
     o->tow_tension_n = sqrt(s->tow_force[0] * s->tow_force[0] + s->tow_force[1] * s->tow_force[1] +
                             s->tow_force[2] * s->tow_force[2]);
+    o->stretched_length_m = s->x[IX_SCOPE];
+    if (s->elastic && !s->rigid_init) {
+        /* the ship end's tension is the first rod's axial force: a slack
+         * first rod holds nothing along it */
+        double acc = 0.0;
+        cs_cable_state_t cs;
+        cable_views(s, s->x, &cs, &acc);
+        o->tow_tension_n = cs_cable_axial_force(&s->m.cable, &cs, 0);
+        o->stretched_length_m = cs_cable_stretched_length(&s->m.cable, &cs);
+    }
     o->drag_rate_dt = s->last_stiff_step;
     o->stiff_steps = s->stiff_steps;
     o->uuv_thrust_n = s->uuv.thrust_n;

@@ -38,6 +38,10 @@ enum { IX_SHIP_X = 0, IX_SHIP_V = 1, IX_SCOPE = 2, IX_RATE = 3, IX_Q = 4 };
 #define IX_UPSI(n) (IX_UPOS(n) + 14)
 #define IX_YINT(n) (IX_UPOS(n) + 15)
 #define NX(n) (IX_UPOS(n) + 16)
+/* an elastic cable's strains and their rates after everything else, so that
+ * the inextensible layout is what it was */
+#define IX_EPS(n) NX(n)
+#define IX_EPSD(n) (NX(n) + (n))
 
 /* The formation's references (formation.c, sim/src/system/README.md "Turns"):
  * the vehicle's track is the formation's current line (through origin_m along
@@ -71,7 +75,14 @@ struct cs_system {
     double *x, *xs, *k[4];
     double *node_pos, *node_vel, *rod_dir;
     cs_cable_work_t *w;
-    cs_cable_dense_t *dense;            /* NULL unless model.dense_oracle */
+    cs_cable_dense_t *dense; /* NULL unless model.dense_oracle */
+    /* the elastic cable: the initial state is found on the inextensible one
+     * (m_rigid, w_rigid: rigid_init set) and then prestrained (init.c) */
+    int elastic, rigid_init;
+    cs_cable_model_t m_rigid;
+    cs_cable_work_t *w_rigid;
+    double *t_used;                     /* n: the tensions a step's geometric stiffness was folded with */
+    long relinearized;                  /* evaluations repeated with the step's own tensions */
     double tow_force[3];                /* ship on cable at the tow point, at x */
     double stiff_step, last_stiff_step; /* max drag rate * dt over a step's evaluations */
     long stiff_steps;
@@ -99,6 +110,15 @@ struct cs_system {
 /* Evaluates the derivative at the current state and keeps it as the next
  * step's first stage; updates lambda, e, node positions. */
 int cs__system_eval_here(cs_system_t *s);
+/* The cable model and work in force (the inextensible ones while an elastic
+ * cable's initial state is found). */
+const cs_cable_model_t *cs__system_cable(const cs_system_t *s);
+cs_cable_work_t *cs__system_work(const cs_system_t *s);
+/* An elastic cable: each rod's strain from the inextensible cable's rod
+ * tension at the current state and lambda, T_j / EA (rates 0), the vehicle (or
+ * the held point) moved onto the stretched cable's tip, and the elastic model
+ * in force again. 0, or -1 with s->fail_msg. */
+int cs__system_prestrain(cs_system_t *s);
 void cs__system_current_at(void *ctx, const double pos[3], double t_s, double vel[3]);
 
 /* The vehicle's state and references at x (time t: the current at it). */
