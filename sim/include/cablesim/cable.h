@@ -170,6 +170,8 @@ void cs_cable_work_set_step(cs_cable_work_t *w, double h_s);
 int cs_cable_work_axial_branches(const cs_cable_model_t *m, const cs_cable_state_t *s, cs_cable_work_t *w,
                                  const double lambda_n[3]);
 void cs_cable_work_reset_branches(cs_cable_work_t *w);
+/* How many rods the last cs_cable_aba took on the slack branch (0 when inextensible). */
+int cs_cable_work_slack_rods(const cs_cable_work_t *w);
 /* After cs_cable_aba, for the solved lambda: keeps each rod's tension (the
  * pull at its outboard end along it, >= 0) for the next implicit evaluation. */
 void cs_cable_work_keep_tension(cs_cable_work_t *w, const double lambda_n[3]);

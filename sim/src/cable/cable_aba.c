@@ -360,6 +360,14 @@ void cs_cable_work_set_step(cs_cable_work_t *w, double h_s)
     cs_cable_work_reset_branches(w);
 }
 
+int cs_cable_work_slack_rods(const cs_cable_work_t *w)
+{
+    int k = 0;
+    for (int j = 0; w->elastic && j < w->n; j++)
+        k += !(w->taut[j] > 0.0);
+    return k;
+}
+
 void cs_cable_work_reset_branches(cs_cable_work_t *w)
 {
     for (int j = 0; w->elastic && j < w->n; j++)

@@ -547,6 +547,8 @@ static int deriv(cs_system_t *s, double t, double *x, double *dx, double lambda[
     /* the geometric stiffness of the next semi-implicit step */
     if (rc == 0 && !s->dense && (h > 0.0 || uo))
         cs_cable_work_keep_tension(w, lambda);
+    if (!s->dense && h > 0.0)
+        s->slack_seen += cs_cable_work_slack_rods(w);
 
     dx[IX_SHIP_X] = x[IX_SHIP_V] * cos(sh.heading_rad);
     dx[IX_SHIP_Y(n)] = x[IX_SHIP_V] * sin(sh.heading_rad);
@@ -804,6 +806,7 @@ static int step_extrapolated(cs_system_t *s, char *err, size_t err_len)
     memcpy(T0, cs_cable_work_tension(cs__system_work(s)), (size_t)n * sizeof(double));
     double warm0[3], lh[3];
     memcpy(warm0, s->lambda_warm, sizeof warm0);
+    s->slack_seen = 0;
     if (euler_substep(s, h) != 0)
         return stiff_step_end(s, 1, err, err_len);
     memcpy(xh, s->x, (size_t)nx * sizeof(double));
@@ -814,10 +817,18 @@ static int step_extrapolated(cs_system_t *s, char *err, size_t err_len)
     cs_cable_work_set_tension(cs__system_work(s), T0);
     if (euler_substep(s, 0.5 * h) != 0 || euler_substep(s, 0.5 * h) != 0)
         return stiff_step_end(s, 1, err, err_len);
-    for (int i = 0; i < nx; i++)
-        s->x[i] = 2.0 * s->x[i] - xh[i];
-    for (int i = 0; i < 3; i++)
-        s->lambda[i] = 2.0 * s->lambda[i] - lh[i];
+    /* A slack rod in any of the three makes the step non-smooth (the clip's
+     * kink): the extrapolation's error cancellation needs a smooth step and
+     * doubles the branches' disagreement instead, so the step keeps the two
+     * half steps' result there (first order across the snap). */
+    if (s->slack_seen > 0) {
+        s->unextrapolated++;
+    } else {
+        for (int i = 0; i < nx; i++)
+            s->x[i] = 2.0 * s->x[i] - xh[i];
+        for (int i = 0; i < 3; i++)
+            s->lambda[i] = 2.0 * s->lambda[i] - lh[i];
+    }
     s->t = t0 + h;
     return stiff_step_end(s, 0, err, err_len);
 }

@@ -81,9 +81,11 @@ struct cs_system {
     int elastic, rigid_init;
     cs_cable_model_t m_rigid;
     cs_cable_work_t *w_rigid;
-    double *t_used;                     /* n: the tensions a step's geometric stiffness was folded with */
-    long relinearized;                  /* evaluations repeated with the step's own tensions */
-    double tow_force[3];                /* ship on cable at the tow point, at x */
+    double *t_used;      /* n: the tensions a step's geometric stiffness was folded with */
+    long relinearized;   /* evaluations repeated with the step's own tensions */
+    int slack_seen;      /* rods on the slack branch, summed over the step's evaluations */
+    long unextrapolated; /* extrapolated steps that kept their half steps' result (a slack rod) */
+    double tow_force[3]; /* ship on cable at the tow point, at x */
     double stiff_step, last_stiff_step; /* max drag rate * dt over a step's evaluations */
     long stiff_steps;
     cs_system_cmd_t cmd;
