@@ -64,7 +64,11 @@ def test_columns_after_the_planar_ones(seastate_run):
     # the tow point rides 30 m aft of the ship's reference point (surge from
     # pitch is zero at the waterline tow point)
     assert np.allclose(ts["tow_x_m"], ts["ship_x_m"] - 30.0, atol=1e-6)
-    assert np.all(ts["tow_tension_n"] > 0)
+    # the elastic cable's first rod goes slack in the deepest troughs (0 N
+    # exactly, 134 of 6001 ticks over the scenario's 600 s): never negative,
+    # taut nearly always
+    assert np.all(ts["tow_tension_n"] >= 0)
+    assert np.mean(ts["tow_tension_n"] > 0) > 0.9
 
 
 def significant(t, tension, goal, from_s):
@@ -206,10 +210,20 @@ def test_waves_keys_validated(tmp_path, line, key, reason):
 
 
 def test_a_diverging_step_is_named_not_reported_as_physics(tmp_path):
-    """Sea state 4 at the default 0.1 s step loses the snap loads at 77 s (the
-    scenario runs at 5 ms for that reason): the run must stop there, say the
-    integration diverged and what to change, and keep every row up to it."""
-    sc = short_copy(SEASTATE, tmp_path / "seastate4_coarse.ini", 90)
+    """Sea state 4 on the inextensible cable at 0.1 s loses the snap loads at
+    77.2 s: its tip constraint error jumps to 4.6 cm where a sound run stays
+    within millimetres (it ran away from there before the step relinearized
+    its geometric stiffness; the scenario's cable is now elastic). With the
+    divergence threshold at 4 cm the run must stop there, say the integration
+    diverged and what to change, and keep every row up to it."""
+    text = SEASTATE.read_text()
+    text, k = re.subn(r"(?m)^ea_n = \S+", "ea_n = inf", text)
+    assert k == 1
+    text, k = re.subn(r"(?m)^\[run\]$", "[run]\ndiverged_constraint_m = 0.04", text)
+    assert k == 1
+    inext = tmp_path / "seastate4_inextensible.ini"
+    inext.write_text(text)
+    sc = short_copy(inext, tmp_path / "seastate4_coarse.ini", 90)
     out = tmp_path / "coarse"
     r = run(sc, out, "--dt", "0.1")
     assert r.returncode == 1, r.stderr

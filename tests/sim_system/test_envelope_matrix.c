@@ -169,9 +169,65 @@ static void test_envelope_matrix(void **st)
     assert_true(refused >= 2);
 }
 
+/* A straight start like stationkeep.ini's (1600 ft straight ahead and down,
+ * 6 ft/s, the cable at rest in a 6 ft/s flow, the winch reeling in at its
+ * hardest) on the default step, 0.1 s, at n = 100, 200 and 1000, inextensible
+ * and elastic (EA 1 MN, c_a 1e4 N s): each runs its first 4 s (the tension
+ * rises from 0 to ~450-500 N) with no failed step or lambda solve, the tip
+ * constraint error below 1 cm and the tension below 2 kN. Without the
+ * controller this start does not reach the scenario's divergence (it passes
+ * with the step's two fixes removed, too); tests/py/test_elastic_runs.py runs
+ * the scenario itself, which diverged at 1.0-3.3 s before them. */
+static void test_straight_starts_at_the_control_step(void **st)
+{
+    (void)st;
+    static const int ns[3] = {100, 200, 1000};
+    for (int elastic = 0; elastic < 2; elastic++)
+        for (int k = 0; k < 3; k++) {
+            cs_system_model_t m;
+            cs_system_model_default(&m, ns[k]);
+            m.dt_s = 0.1;
+            m.winch.time_constant_s = 5.0;
+            if (elastic) {
+                m.cable.ea_n = 1.0e6;
+                m.cable.axial_damping_ns = 1.0e4;
+            }
+            char err[512] = "";
+            cs_system_t *s = cs_system_new(&m, err, sizeof err);
+            assert_non_null(s);
+            const double dir[3] = {1.0, 0.0, -0.1};
+            assert_int_equal(cs_system_init_straight(s, 487.68, 6 * FT_M, dir), 0);
+            /* the scenario's controller reels in hard while the tension is low
+             * (its payout command reaches -0.7 m/s in the first second) */
+            const cs_system_cmd_t cmd = {.ship_speed_cmd_mps = 6 * FT_M,
+                                         .payout_rate_cmd_mps = -0.7,
+                                         .vehicle_speed_cmd_mps = 6 * FT_M,
+                                         .vehicle_depth_cmd_m = 50.0};
+            cs_system_set_cmd(s, &cmd);
+            double emax = 0.0, tmax = 0.0;
+            cs_system_obs_t o;
+            for (int i = 0; i < 40; i++) {
+                if (cs_system_step(s, err, sizeof err) != 0)
+                    fail_msg("n = %d %s: step %d: %s", ns[k], elastic ? "elastic" : "inextensible", i, err);
+                cs_system_observe(s, &o);
+                emax = fmax(emax, o.constraint_error_m);
+                tmax = fmax(tmax, o.tension_n);
+            }
+            printf(
+                "straight start n = %4d %-12s at 0.1 s: 4 s, max |e| %.2e m, max tension %.1f N, stretched "
+                "%.3f m\n",
+                ns[k], elastic ? "elastic" : "inextensible", emax, tmax, o.stretched_length_m);
+            assert_int_equal(o.lambda_failures, 0);
+            assert_true(emax < 1e-2);
+            assert_true(tmax < 2000.0);
+            cs_system_free(s);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {cmocka_unit_test(test_envelope_matrix),
-                                       cmocka_unit_test(test_coarse_rods_in_a_cross_current)};
+                                       cmocka_unit_test(test_coarse_rods_in_a_cross_current),
+                                       cmocka_unit_test(test_straight_starts_at_the_control_step)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
