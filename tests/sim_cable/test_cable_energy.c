@@ -353,6 +353,11 @@ static void test_power_rejects_bad_input(void **state)
     bad.diameter_m = -1.0;
     assert_int_equal(cs_cable_power(&bad, &f->s, &f->env, qdd, lambda, &p), -1);
     assert_int_equal(cs_cable_energy_parts(&bad, &f->s, &f->env, &e), -1);
+    /* an elastic model: the balance is the inextensible rods' (refused, not wrong) */
+    bad = f->m;
+    bad.ea_n = 1.0e6;
+    assert_int_equal(cs_cable_power(&bad, &f->s, &f->env, qdd, lambda, &p), -1);
+    assert_int_equal(cs_cable_energy_parts(&bad, &f->s, &f->env, &e), -1);
     assert_int_equal(cs_cable_power(&f->m, NULL, &f->env, qdd, lambda, &p), -1);
     assert_int_equal(cs_cable_power(&f->m, &f->s, NULL, qdd, lambda, &p), -1);
     assert_int_equal(cs_cable_power(&f->m, &f->s, &f->env, NULL, lambda, &p), -1);

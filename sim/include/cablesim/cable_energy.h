@@ -28,7 +28,9 @@ typedef struct {
 } cs_cable_energy_t;
 
 /* 0, or -1 (out untouched) when the model or state is invalid (as
- * cs_cable_model_check / cs_cable_state_check) or the tow point not finite. */
+ * cs_cable_model_check / cs_cable_state_check), the tow point not finite, or
+ * the model elastic (the balance below is the inextensible rods'; an elastic
+ * cable's energy with its spring: cs_cable_energy). */
 int cs_cable_energy_parts(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_cable_env_t *env,
                           cs_cable_energy_t *out);
 

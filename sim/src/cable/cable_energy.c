@@ -66,6 +66,10 @@ static int inputs_ok(const cs_cable_model_t *m, const cs_cable_state_t *s, const
 {
     if (!m || !s || !env || cs_cable_model_check(m, NULL, 0) != 0 || cs_cable_state_check(m, s, NULL, 0) != 0)
         return -1;
+    /* the balance is derived for the inextensible rods (README.md): an
+     * elastic model is refused rather than given a wrong balance */
+    if (cs_cable_is_elastic(m))
+        return -1;
     for (int i = 0; i < 3; i++)
         if (!isfinite(env->tow_pos_m[i]) || !isfinite(env->tow_vel_mps[i]) || !isfinite(env->tow_acc_mps2[i]))
             return -1;
