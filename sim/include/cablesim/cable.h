@@ -155,7 +155,9 @@ double cs_cable_work_drag_rate(const cs_cable_work_t *w);
  * solving (M + h D + h^2 K) qdd = f + ...: D the Jacobian of each rod's drag
  * (normal and axial, relative to the current), K the geometric stiffness of
  * each rod under the tension of cs_cable_work_keep_tension; both are per rod,
- * so the recursion stays O(n) (sim/src/system/README.md derives it). */
+ * so the recursion stays O(n) (sim/src/system/README.md derives it). An
+ * elastic model's taut rods also take their axial force at the step's end:
+ * L (h^2 EA + h c_a) in each prismatic joint's pivot (exact, per joint). */
 void cs_cable_work_set_step(cs_cable_work_t *w, double h_s);
 /* The elastic model's clip N >= 0 in the semi-implicit step: the step takes
  * each rod's axial force at its end, on the branch (taut or slack) the step's
