@@ -20,6 +20,7 @@
 
 #include "cablemgr/cm_io.h"
 #include "cablemgr/cm_status.h"
+#include "outcome.h"
 #include "outdir.h"
 #include "runlog.h"
 #include "summary.h"
@@ -443,6 +444,292 @@ static void test_verdicts(void **state)
     assert_int_equal(cs_verdict_parse("Settled"), -1);
 }
 
+/* The dwell rule's time constant from the law's gains and the winch: at the
+ * paper's gains the scope loop's 1/K_V = 100 s is the slowest (K_T/K_I is
+ * 0.1/0.005 = 20 s, the winch 5 s); a sea state adds 30 peak periods. */
+static void test_dwell_rule_from_the_gains(void **state)
+{
+    (void)state;
+    cs_system_model_t model;
+    memset(&model, 0, sizeof model);
+    model.winch.time_constant_s = 5;
+    cm_params_t p = CM_PARAMS_DEFAULT;
+    cs_summary_rule_t r;
+    cs_outcome_rule(&model, &p, 900, &r);
+    assert_true(fabs(r.dwell_s - 100.0) < 1e-9 && fabs(r.slowest_s - 100.0) < 1e-9);
+    assert_string_equal(r.slowest_what, "the scope loop's 1/K_V");
+    assert_true(fabs(r.judge_from_t_s - 800.0) < 1e-9 && !r.sea);
+    p.kv_uhz = 100000; /* 0.1 /s: now the integral time, 20 s, is the slowest */
+    cs_outcome_rule(&model, &p, 900, &r);
+    assert_true(fabs(r.dwell_s - 0.1 / 0.005) < 1e-6);
+    assert_string_equal(r.slowest_what, "the tension loop's integral time K_T/K_I");
+    model.winch.time_constant_s = 30;
+    cs_outcome_rule(&model, &p, 900, &r);
+    assert_true(fabs(r.dwell_s - 30) < 1e-9);
+    assert_string_equal(r.slowest_what, "the winch's rate lag");
+    p = (cm_params_t)CM_PARAMS_DEFAULT;
+    model.winch.time_constant_s = 5;
+    model.waves.hs_m = 1.9;
+    model.waves.tp_s = 8.8;
+    cs_outcome_rule(&model, &p, 600, &r);
+    assert_true(r.sea && fabs(r.dwell_s - 30 * 8.8) < 1e-9 && fabs(r.judge_from_t_s - (600 - 264)) < 1e-9);
+    assert_true(fabs(r.tension_std_max_frac - 0.25) < 1e-12 && fabs(r.slack_frac - 0.01) < 1e-12);
+}
+
+/* A calm run under the dwell rule: in the bands for the last 100 s is
+ * settled; entering them 99.9 s before the end is too short (the stay may be
+ * a crossing), and so is a run shorter than the dwell that never got there;
+ * a long run out of the bands is not settled. */
+static void test_dwell_rule_verdicts(void **state)
+{
+    (void)state;
+    cs_system_model_t model;
+    memset(&model, 0, sizeof model);
+    model.winch.time_constant_s = 5;
+    const cm_params_t p = CM_PARAMS_DEFAULT;
+    cs_summary_rule_t rule;
+    const cs_summary_meta_t m = {"x.ini", 300, 1.0, 0.5, 0.1, 0, NULL, 0};
+    char text[8192], json[32768];
+    cs_summary_t s;
+    /* {tick the bands are entered at, expected verdict} over 300 s */
+    const struct {
+        int enter_k;
+        cs_verdict_t v;
+    } cases[] = {{2000, CS_VERDICT_SETTLED}, {2001, CS_VERDICT_TOO_SHORT}, {3001, CS_VERDICT_NOT_SETTLED}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        cs_summary_init(&s, 0);
+        cs_outcome_rule(&model, &p, 300, &rule);
+        cs_summary_set_rule(&s, &rule);
+        for (int k = 0; k <= 3000; k++)
+            add_auto(&s, 0.1 * k, k < cases[c].enter_k ? 400 : 487.68, 487.68, 311.38, 311.38, 0, 1, 0);
+        cs_outcome_t o;
+        cs_outcome_compute(&s, &m, &o);
+        if (o.verdict != cases[c].v)
+            fail_msg("enter at tick %d: %s, expected %s", cases[c].enter_k, cs_verdict_name(o.verdict),
+                     cs_verdict_name(cases[c].v));
+        cs_outcome_text(&o, text, sizeof text);
+        assert_true(cs_outcome_json(&o, 0, json, sizeof json) < sizeof json);
+        if (c == 0 && (!strstr(text, "Settled (") ||
+                       !strstr(text, "at t = 200.0 s; held for the last 100.0 s "
+                                     "(the rule: at least 100.0 s, the scope "
+                                     "loop's 1/K_V)") ||
+                       !strstr(json, "\"settle_time_s\": 200") || !strstr(json, "\"rule_dwell_s\": 100,")))
+            fail_msg("%s\n%s", text, json);
+        if (c == 1 &&
+            (strstr(text, "Settled (") || !strstr(text, "Verdict: too_short") ||
+             !strstr(text, "from t = 200.1 s, only 99.9 s before the end: settled needs them held for "
+                           "100.0 s") ||
+             !strstr(json, "\"settle_time_s\": null") || !strstr(json, "\"in_bands_from_t_s\": 200.")))
+            fail_msg("%s\n%s", text, json);
+        if (c == 2 && (!strstr(text, "Not settled (") || !strstr(json, "\"verdict\": \"not_settled\"")))
+            fail_msg("%s\n%s", text, json);
+    }
+    /* 50 s out of the bands: too short to tell (the controller in AUTO) */
+    cs_summary_init(&s, 0);
+    cs_outcome_rule(&model, &p, 50, &rule);
+    cs_summary_set_rule(&s, &rule);
+    for (int k = 0; k <= 500; k++)
+        add_auto(&s, 0.1 * k, 400, 487.68, 311.38, 311.38, 0, 1, 0);
+    const cs_summary_meta_t m50 = {"x.ini", 50, 1.0, 0.5, 0.1, 0, NULL, 0};
+    assert_int_equal(cs_summary_verdict(&s, &m50), CS_VERDICT_TOO_SHORT);
+    cs_summary_format(&s, &m50, text, sizeof text);
+    if (!strstr(text, "The run is 50.0 s; settled needs the bands held for 100.0 s (the scope loop's 1/K_V)"))
+        fail_msg("%s", text);
+    assert_int_equal(cs_verdict_parse("too_short"), CS_VERDICT_TOO_SHORT);
+}
+
+/* A sea state is judged on the window's statistics, each criterion on its
+ * own: a tension swinging +-40 % about the goal (std 28 % > 25 %) fails on
+ * its standard deviation however the last tick sits; +-30 % (21 %) passes;
+ * one tick of slack at the ship end, or a render, fails on its own. */
+static void test_sea_state_verdict(void **state)
+{
+    (void)state;
+    cs_system_model_t model;
+    memset(&model, 0, sizeof model);
+    model.winch.time_constant_s = 5;
+    model.waves.hs_m = 1;
+    model.waves.tp_s = 5; /* 150 s of wave groups */
+    const cm_params_t p = CM_PARAMS_DEFAULT;
+    const cs_summary_meta_t m = {"x.ini", 300, 1.0, 0.5, 0.1, 0, NULL, 0};
+    const double goal_n = 311.38;
+    /* {amplitude as a fraction of the goal, ship-end slack tick, render tick, verdict, failed criterion} */
+    const struct {
+        double amp;
+        int slack_k, render_k;
+        cs_verdict_t v;
+        const char *failed;
+    } cases[] = {
+        {0.40, -1, -1, CS_VERDICT_NOT_SETTLED, "tension_std"},
+        {0.30, -1, -1, CS_VERDICT_SETTLED, NULL},
+        {0.30, 2500, -1, CS_VERDICT_NOT_SETTLED, "slack"},
+        {0.30, -1, 2600, CS_VERDICT_NOT_SETTLED, "over_tension"},
+    };
+    char json[32768], text[8192], want[128];
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        cs_summary_t s;
+        cs_summary_rule_t rule;
+        cs_summary_init(&s, 30);
+        cs_outcome_rule(&model, &p, 300, &rule);
+        cs_summary_set_rule(&s, &rule);
+        for (int k = 0; k <= 3000; k++) {
+            /* a 5 s sine: its std is amp / sqrt(2) of the goal; the last tick on the goal */
+            const double t = 0.1 * k,
+                         tension = goal_n * (1 + cases[c].amp * sin(2 * 3.14159265358979323846 * t / 5.0));
+            cs_summary_add(&s, t, 487.68, 487.68, tension, goal_n, 0, 1, 0);
+            cs_summary_add_controller(&s, 1, k == cases[c].render_k ? CM_ST_RENDER : 0, 1, NULL);
+            cs_summary_add_tow(&s, k == cases[c].slack_k ? 1.0 : tension);
+        }
+        cs_outcome_t o;
+        cs_outcome_compute(&s, &m, &o);
+        if (o.verdict != cases[c].v)
+            fail_msg("case %zu: %s", c, cs_verdict_name(o.verdict));
+        assert_true(fabs(o.win_tension_std_n - goal_n * cases[c].amp / sqrt(2)) < 0.01 * goal_n);
+        assert_true(fabs(s.win.from_t_s - 150.0) < 1e-6);
+        int failed = 0;
+        for (int i = 0; i < o.n_checks; i++)
+            if (!o.checks[i].pass) {
+                failed++;
+                assert_non_null(cases[c].failed);
+                assert_string_equal(o.checks[i].name, cases[c].failed);
+            }
+        assert_int_equal(failed, cases[c].failed ? 1 : 0);
+        assert_true(cs_outcome_json(&o, 0, json, sizeof json) < sizeof json);
+        cs_outcome_text(&o, text, sizeof text);
+        if (cases[c].failed) {
+            snprintf(want, sizeof want, "{\"name\": \"%s\", \"pass\": false", cases[c].failed);
+            if (!strstr(json, want) || !strstr(text, " FAILED") || !strstr(json, "\"settle_time_s\": null"))
+                fail_msg("%s\n%s", text, json);
+        } else if (strstr(text, "FAILED") || !strstr(text, "Judged statistically (a sea state) over t = "
+                                                           "150.0..300.0 s"))
+            fail_msg("%s", text);
+    }
+}
+
+/* The causes of a verdict other than settled: the plant's limits (thrust,
+ * winch rate and acceleration) and the controller's bits, each with its
+ * share of the ticks and its times, the ones set at the end first; none for
+ * a settled run. */
+static void test_causes(void **state)
+{
+    (void)state;
+    cs_system_model_t model;
+    memset(&model, 0, sizeof model);
+    model.uuv.max_thrust_n = 489.1;
+    model.uuv.max_reverse_thrust_n = 100;
+    model.uuv.max_vertical_force_n = 500;
+    model.uuv.max_sway_force_n = 400;
+    model.winch.max_rate_mps = 0.762;
+    model.winch.max_accel_mps2 = 0.15;
+    const cs_summary_meta_t m = {"x.ini", 100, 1.0, 0.5, 0.1, 0, NULL, 0};
+    cs_summary_t s;
+    cs_summary_init(&s, 0);
+    double rate = 0;
+    for (int k = 0; k <= 1000; k++) {
+        const double t = 0.1 * k;
+        /* the scope leaves its band at t = 40 s for good; SCOPE_MIN from t = 60 s; the winch accelerates
+         * at its limit (0.015 m/s a tick) from t = 10 s until it reaches its rate limit */
+        cs_summary_add(&s, t, k < 400 ? 487.68 : 400, 487.68, 311.38, 311.38, 0, 1, 0);
+        cs_summary_add_controller(&s, CM_MODE_AUTO, k >= 600 ? CM_ST_SCOPE_MIN : 0, 1, NULL);
+        if (k > 100)
+            rate = fmin(rate + 0.15 * 0.1, 0.762);
+        cs_summary_add_plant(&s, k >= 250 ? 489.1 : 300, 0, 0, -rate, &model);
+    }
+    cs_outcome_t o;
+    cs_outcome_compute(&s, &m, &o);
+    assert_int_equal(o.verdict, CS_VERDICT_NOT_SETTLED);
+    /* set at the end, longest-standing first: the winch rate (from t = 15.1 s: 0.762 / 0.015 = 50.8 ticks
+     * after t = 10 s), thrust (25 s), scope band (40 s), SCOPE_MIN (60 s); then the acceleration (t = 10.1
+     * to 15.0 s), which stopped */
+    const cs_limit_t order[] = {CS_LIM_WINCH_RATE, CS_LIM_THRUST_MAX, CS_LIM_SCOPE_BAND, CS_LIM_SCOPE_MIN,
+                                CS_LIM_WINCH_ACCEL};
+    assert_int_equal(o.n_causes, 5);
+    for (int i = 0; i < 5; i++)
+        if (o.causes[i].lim != order[i])
+            fail_msg("cause %d: %s", i, cs_limit_name(o.causes[i].lim));
+    assert_true(fabs(o.causes[1].frac - 751.0 / 1001) < 1e-12);
+    assert_true(fabs(o.causes[0].k->since_t_s - 15.1) < 1e-9);
+    assert_true(fabs(o.causes[4].k->first_t_s - 10.1) < 1e-9 && !o.causes[4].k->on);
+    char text[8192], json[32768];
+    cs_outcome_text(&o, text, sizeof text);
+    if (!strstr(text,
+                "Causes: the winch at its rate limit for 84.9 % of the run, from t = 15.1 s to the end; "
+                "the vehicle's thrust at its maximum for 75.0 % of the run, from t = 25.0 s to the "
+                "end; the scope outside its band for 60.0 % of the run, from t = 40.0 s to the end;") ||
+        !strstr(text,
+                "the scope below its minimum, reel-in blocked (SCOPE_MIN) for 40.1 % of the run, from t = "
+                "60.0 s to the end") ||
+        !strstr(text,
+                "the winch at its acceleration limit for 5.0 % of the run, from t = 10.1 s to t = 15.0 s"))
+        fail_msg("%s", text);
+    assert_true(cs_outcome_json(&o, 0, json, sizeof json) < sizeof json);
+    if (!strstr(json, "{\"name\": \"scope_min\", \"fraction\": 0.40") ||
+        !strstr(json, "\"kind\": \"cause\", \"name\": \"thrust_saturated\""))
+        fail_msg("%s", json);
+    /* settled: no causes */
+    cs_summary_init(&s, 0);
+    for (int k = 0; k < 10; k++) {
+        add_auto(&s, 0.1 * k, 487.68, 487.68, 311.38, 311.38, 0, 1, 0);
+        cs_summary_add_plant(&s, 489.1, 0, 0, 0, &model);
+    }
+    cs_outcome_compute(&s, &m, &o);
+    assert_int_equal(o.verdict, CS_VERDICT_SETTLED);
+    assert_int_equal(o.n_causes, 0);
+}
+
+/* Slack intervals at each end and the snap loads that end them: an interval
+ * runs from the first tick below 1 % of the goal to the first tick back above
+ * it, its snap load is the peak within the next 2 s (not a peak after them);
+ * an interval open at the end has no snap. */
+static void test_slack_and_snap(void **state)
+{
+    (void)state;
+    cs_summary_t s;
+    cs_summary_init(&s, 0);
+    const double goal_n = 311.38; /* slack below 3.1138 N */
+    for (int k = 0; k <= 400; k++) {
+        const double t = 0.1 * k;
+        double v = goal_n, ship = goal_n;
+        if (k >= 100 && k < 103) /* 0.3 s slack at the vehicle, then 900 N at t = 11.5 s, 2000 N at 13.0 s */
+            v = 1.0;
+        else if (k == 105)
+            v = 900;
+        else if (k == 130)
+            v = 2000;
+        if (k >= 200 &&
+            k < 205) /* ship end: 0.5 s, snap at t = 20.5 s; then slack from t = 39.8 s to the end */
+            ship = 0;
+        else if (k == 205)
+            ship = 700;
+        else if (k >= 398)
+            ship = 2.0;
+        cs_summary_add(&s, t, 487.68, 487.68, v, goal_n, 0, 1, 0);
+        cs_summary_add_tow(&s, ship);
+    }
+    assert_int_equal(s.slack.n, 1);
+    assert_true(fabs(s.slack.ev[0].t_s - 10.0) < 1e-9 && fabs(s.slack.ev[0].duration_s - 0.3) < 1e-9);
+    assert_true(s.slack.ev[0].snap_n == 900 && fabs(s.slack.ev[0].snap_t_s - 10.5) < 1e-9);
+    assert_true(s.slack.max_snap_n == 900 && !s.slack.in_slack);
+    assert_int_equal(s.tow_slack.n, 1);
+    assert_true(fabs(s.tow_slack.ev[0].duration_s - 0.5) < 1e-9 && s.tow_slack.ev[0].snap_n == 700);
+    assert_true(s.tow_slack.in_slack && fabs(s.tow_slack.start_t_s - 39.8) < 1e-9);
+    const cs_summary_meta_t m = {"x.ini", 40, 1.0, 0.5, 0.1, 0, NULL, 0};
+    char text[8192], json[32768];
+    cs_summary_format(&s, &m, text, sizeof text);
+    if (!strstr(text,
+                "Slack at the vehicle (tension below 1 % of the goal): 1 interval(s), 0.3 s in all, the "
+                "longest 0.3 s from t = 10.0 s, the largest snap load 900.0 N at t = 10.5 s") ||
+        !strstr(text, "Slack at the ship end (tension below 1 % of the goal): 1 interval(s), 0.5 s in all") ||
+        !strstr(text, "slack at the end, from t = 39.8 s"))
+        fail_msg("%s", text);
+    assert_true(cs_summary_json(&s, &m, 0, json, sizeof json) < sizeof json);
+    if (!strstr(json, "\"slack_vehicle_intervals\": 1,") ||
+        !strstr(json, "\"slack_vehicle_events\": [{\"t_s\": 10, \"duration_s\": 0.3") ||
+        !strstr(json, "\"slack_ship_max_snap_n\": 700,") ||
+        !strstr(json, "\"slack_ship_at_end_since_t_s\": 39.8"))
+        fail_msg("%s", json);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -456,6 +743,11 @@ int main(void)
         cmocka_unit_test(test_rows_whole_when_the_disk_fills),
         cmocka_unit_test(test_output_folder),
         cmocka_unit_test(test_verdicts),
+        cmocka_unit_test(test_dwell_rule_from_the_gains),
+        cmocka_unit_test(test_dwell_rule_verdicts),
+        cmocka_unit_test(test_sea_state_verdict),
+        cmocka_unit_test(test_causes),
+        cmocka_unit_test(test_slack_and_snap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
