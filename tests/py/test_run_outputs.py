@@ -367,7 +367,15 @@ def test_sea_state_ending_in_the_bands_is_judged_on_its_statistics(tmp_path, n, 
     standard deviation (above 25 % of the goal) fails it, recomputed here from
     the CSV over the same window."""
     out = tmp_path / "ss"
-    r = cablesim(SEASTATE, "--out", out, "--n", n, "--duration", duration_s, "--quiet", timeout=240)
+    # the durations were found on the scenario's inextensible cable at 5 ms (its cable is
+    # elastic at 0.1 s since issue 20): the same run, its copy
+    text = SEASTATE.read_text()
+    text, k1 = re.subn(r"(?m)^ea_n = \S+", "ea_n = inf", text)
+    text, k2 = re.subn(r"(?m)^dt_s = \S+", "dt_s = 0.005", text)
+    assert k1 == 1 and k2 == 1
+    sea = tmp_path / "seastate4_inextensible.ini"
+    sea.write_text(text)
+    r = cablesim(sea, "--out", out, "--n", n, "--duration", duration_s, "--quiet", timeout=240)
     assert r.returncode == 0, r.stderr
     text, js = summary(out)
     rows = [list(map(float, line.split(",")[:4])) for line in (out / "timeseries.csv").read_text().splitlines()[1:]]

@@ -12,15 +12,16 @@
 
 /* ---- the layout ----------------------------------------------------------- */
 
-/* The cable's slice: its 2n hinge angles, then their rates. The one place
- * that sizes it; the rest that knows its layout is here too: its view for
- * the cable library (cable_views), its update in the linearly implicit step
- * (cable_advance), its stop at a kinetic-energy peak (cs__system_cable_stop),
- * and its derivative (cable_deriv, with the derivative below). A new cable
- * degree of freedom changes these five. */
-static int cable_slice(int n)
+/* The cable's slice: its 2n hinge angles, then their rates; an elastic
+ * cable's n strains and their rates after them. The one place that sizes it;
+ * the rest that knows its layout is here too: its view for the cable library
+ * (cable_views), its update in the linearly implicit step (cable_advance), its
+ * stop at a kinetic-energy peak (cs__system_cable_stop), and its derivative
+ * (cable_deriv, with the derivative below). A new cable degree of freedom
+ * changes these five. */
+static int cable_slice(int n, int elastic)
 {
-    return 4 * n;
+    return (elastic ? 6 : 4) * n;
 }
 
 /* The slices in order: the ship, the winch, the cable, the vehicle, the
@@ -33,7 +34,7 @@ static void layout(const cs_system_t *s, cs_layout_t *l)
     l->part[CS_PART_WINCH] = at;
     at += s->part[CS_PART_WINCH]->n_states(&s->m);
     l->cable = at;
-    at += cable_slice(s->n);
+    at += cable_slice(s->n, s->elastic);
     l->part[CS_PART_VEHICLE] = at;
     at += s->part[CS_PART_VEHICLE]->n_states(&s->m);
     l->eint = at;
@@ -48,9 +49,26 @@ static void cable_views(const cs_system_t *s, double *x, const cs_part_io_t *io,
     cs->scope_m = io->scope_m;
     cs->scope_rate_mps = io->scope_rate_mps;
     cs->scope_acc_mps2 = io->scope_acc_mps2;
+    cs->strain = s->elastic ? x + s->lay.cable + 4 * s->n : NULL;
+    cs->strain_rate_ps = s->elastic ? x + s->lay.cable + 5 * s->n : NULL;
 }
 
-/* the rates first, the angles from the new rates */
+const cs_cable_model_t *cs__system_cable(const cs_system_t *s)
+{
+    return s->rigid_init ? &s->m_rigid : &s->m.cable;
+}
+
+cs_cable_work_t *cs__system_work(const cs_system_t *s)
+{
+    return s->rigid_init ? s->w_rigid : s->w;
+}
+
+double *cs__system_strains(cs_system_t *s)
+{
+    return s->elastic ? s->x + s->lay.cable + 4 * s->n : NULL;
+}
+
+/* the rates first, the angles (and strains) from the new rates */
 static void cable_advance(const cs_system_t *s, double *x, const double *dx, double h)
 {
     const int nq = 2 * s->n;
@@ -59,6 +77,15 @@ static void cable_advance(const cs_system_t *s, double *x, const double *dx, dou
     for (int i = 0; i < nq; i++) {
         qd[i] += h * qdd[i];
         q[i] += h * qd[i];
+    }
+    if (s->elastic) {
+        const int ne = s->n;
+        double *e = x + s->lay.cable + 4 * ne, *ed = e + ne;
+        const double *edd = dx + s->lay.cable + 5 * ne;
+        for (int i = 0; i < ne; i++) {
+            ed[i] += h * edd[i];
+            e[i] += h * ed[i];
+        }
     }
 }
 
@@ -94,17 +121,23 @@ cs_system_t *cs_system_new(const cs_system_model_t *m, char *err, size_t err_len
         return NULL;
     }
     s->n = m->cable.n;
+    s->elastic = cs_cable_is_elastic(&m->cable);
     for (int r = 0; r < CS_PART_ROLES; r++)
         s->part[r] = cs_part_of(m, r);
     layout(s, &s->lay);
     s->nx = s->lay.nx;
     s->tip_mode = m->constraint.tip_mode;
     size_t nx = (size_t)s->nx, nn = 3 * (size_t)(s->n + 1);
-    s->x = calloc(6 * nx + 2 * nn + 3 * (size_t)s->n, sizeof(double));
+    s->x = calloc(6 * nx + 2 * nn + 4 * (size_t)s->n, sizeof(double));
     s->w = cs_cable_work_new(&m->cable);
     if (m->dense_oracle)
         s->dense = cs_cable_dense_new(&m->cable);
-    if (!s->x || !s->w || (m->dense_oracle && !s->dense)) {
+    if (s->elastic) {
+        s->m_rigid = m->cable;
+        s->m_rigid.ea_n = INFINITY;
+        s->w_rigid = cs_cable_work_new(&s->m_rigid);
+    }
+    if (!s->x || !s->w || (m->dense_oracle && !s->dense) || (s->elastic && !s->w_rigid)) {
         set_err(err, err_len, "out of memory");
         cs_system_free(s);
         return NULL;
@@ -115,6 +148,7 @@ cs_system_t *cs_system_new(const cs_system_model_t *m, char *err, size_t err_len
     s->node_pos = s->x + 6 * nx;
     s->node_vel = s->node_pos + nn;
     s->rod_dir = s->node_vel + nn;
+    s->t_used = s->rod_dir + 3 * (size_t)s->n;
     return s;
 }
 
@@ -123,6 +157,7 @@ void cs_system_free(cs_system_t *s)
     if (!s)
         return;
     cs_cable_work_free(s->w);
+    cs_cable_work_free(s->w_rigid);
     cs_cable_dense_free(s->dense);
     free(s->x);
     free(s);
@@ -300,52 +335,64 @@ static int cable_tip(cs_system_t *s, cs_cable_state_t *cs, const cs_cable_env_t 
                      double G[3], double H[9], double P[3], double vP[3])
 {
     const cs_system_model_t *m = &s->m;
+    const cs_cable_model_t *cm = cs__system_cable(s);
+    cs_cable_work_t *w = cs__system_work(s);
     const int n = s->n;
     if (s->dense) {
         /* The oracle's own tip acceleration (benchmarks, cross-checks). */
-        cs_cable_kinematics(&m->cable, cs, env, s->node_pos, s->node_vel);
+        cs_cable_kinematics(cm, cs, env, s->node_pos, s->node_vel);
         memcpy(P, s->node_pos + 3 * n, 3 * sizeof(double));
         memcpy(vP, s->node_vel + 3 * n, 3 * sizeof(double));
-        if (cs_cable_dense_tip(&m->cable, cs, env, s->dense, G, H) != 0) {
+        if (cs_cable_dense_tip(cm, cs, env, s->dense, G, H) != 0) {
             snprintf(s->fail_msg, sizeof s->fail_msg, "dense mass matrix not positive definite at t=%.4f s",
                      env->t_s);
             return -1;
         }
         return 0;
     }
-    cs_cable_work_set_step(s->w, h);
-    if (cs_cable_aba(&m->cable, cs, env, s->w, G, H) != 0) {
+    cs_cable_work_set_step(w, h);
+    if (cs_cable_aba(cm, cs, env, w, G, H) != 0) {
         snprintf(s->fail_msg, sizeof s->fail_msg,
                  "cable recursion failed at t=%.4f s: hinge of rod %d at its chart's singularity", env->t_s,
-                 cs_cable_work_singular_rod(s->w) + 1);
+                 cs_cable_work_singular_rod(w) + 1);
         return -1;
     }
-    cs_cable_work_tip(s->w, P, vP);
+    cs_cable_work_tip(w, P, vP);
     /* the semi-implicit step observes its new state itself */
     if (observe && !(h > 0.0))
-        cs_cable_kinematics(&m->cable, cs, env, s->node_pos, s->node_vel);
-    double rate_dt = cs_cable_work_drag_rate(s->w) * m->dt_s;
+        cs_cable_kinematics(cm, cs, env, s->node_pos, s->node_vel);
+    double rate_dt = cs_cable_work_drag_rate(w) * m->dt_s;
     if (rate_dt > s->stiff_step)
         s->stiff_step = rate_dt;
     return 0;
 }
 
 /* The cable's slice of dx: the angles' rates, the hinge accelerations for
- * lambda. */
+ * lambda (an elastic cable's strain rates and accelerations after them). */
 static int cable_deriv(cs_system_t *s, cs_cable_state_t *cs, const cs_cable_env_t *env, const double *x,
                        const double lambda[3], double *dx)
 {
     const int n = s->n;
+    const cs_cable_model_t *cm = cs__system_cable(s);
     double *dq = dx + s->lay.cable;
     memcpy(dq, x + s->lay.cable + 2 * n, 2 * (size_t)n * sizeof(double));
     if (s->dense) {
-        if (cs_cable_dense_qdd(&s->m.cable, cs, env, s->dense, lambda, dq + 2 * n) != 0) {
+        if (cs_cable_dense_qdd(cm, cs, env, s->dense, lambda, dq + 2 * n) != 0) {
             snprintf(s->fail_msg, sizeof s->fail_msg, "dense mass matrix not positive definite at t=%.4f s",
                      env->t_s);
             return -1;
         }
+        if (s->elastic)
+            cs_cable_dense_strain_acc(s->dense, dq + 5 * n);
     } else {
-        cs_cable_aba_qdd(&s->m.cable, s->w, lambda, dq + 2 * n);
+        cs_cable_aba_qdd(cm, cs__system_work(s), lambda, dq + 2 * n);
+        if (s->elastic)
+            cs_cable_aba_strain_acc(cm, cs__system_work(s), lambda, dq + 5 * n);
+    }
+    if (s->elastic) {
+        memcpy(dq + 4 * n, x + s->lay.cable + 5 * n, (size_t)n * sizeof(double));
+        if (s->rigid_init) /* the strains wait for the prestrain */
+            memset(dq + 4 * n, 0, 2 * (size_t)n * sizeof(double));
     }
     return 0;
 }
@@ -463,10 +510,27 @@ int cs__system_deriv(cs_system_t *s, double t, double *x, double *dx, double lam
     tip_target(s, &io, &env, &ctx, tgt, vtgt);
     const tip_kin_t kin = {
         .G = G, .H = H, .P = P, .vP = vP, .tgt = tgt, .vtgt = vtgt, .eint = x + s->lay.eint};
-    const int rc = solve_tip(s, t, &kin, h, &ctx, lambda, e, iters);
+    int rc = solve_tip(s, t, &kin, h, &ctx, lambda, e, iters);
+    /* an elastic cable's clip N >= 0 on the branch of the step's end
+     * (cs_cable_work_axial_branches): evaluate again until no rod's branch
+     * changes (a few rounds at a snap, none while all stay taut) */
+    for (int round = 0;
+         rc == 0 && h > 0.0 && !s->dense && round < 8 &&
+         cs_cable_work_axial_branches(cs__system_cable(s), &cs, cs__system_work(s), lambda) > 0;
+         round++) {
+        if (cs_cable_aba(cs__system_cable(s), &cs, &env, cs__system_work(s), G, H) != 0) {
+            snprintf(s->fail_msg, sizeof s->fail_msg,
+                     "cable recursion failed at t=%.4f s: hinge of rod %d at its chart's singularity", t,
+                     cs_cable_work_singular_rod(cs__system_work(s)) + 1);
+            return -1;
+        }
+        rc = solve_tip(s, t, &kin, h, &ctx, lambda, e, iters);
+    }
     /* the geometric stiffness of the next semi-implicit step */
     if (rc == 0 && !s->dense && (h > 0.0 || uo))
-        cs_cable_work_keep_tension(s->w, lambda);
+        cs_cable_work_keep_tension(cs__system_work(s), lambda);
+    if (!s->dense && h > 0.0)
+        s->slack_seen += cs_cable_work_slack_rods(cs__system_work(s));
 
     /* the parts' slices; outside the vehicle modes the vehicle rides on the
      * tip and has none */
@@ -481,7 +545,7 @@ int cs__system_deriv(cs_system_t *s, double t, double *x, double *dx, double lam
     if (cable_deriv(s, &cs, &env, x, lambda, dx) != 0)
         return -1;
     if (uo && !s->dense)
-        cs_cable_tow_force(s->w, lambda, s->tow_force);
+        cs_cable_tow_force(cs__system_work(s), lambda, s->tow_force);
     else if (uo)
         s->tow_force[0] = s->tow_force[1] = s->tow_force[2] = NAN;
     for (int i = 0; i < 3; i++)
@@ -540,7 +604,7 @@ void cs__system_observe_state(cs_system_t *s)
     cs_cable_env_t env;
     cable_views(s, s->x, &io, &cs);
     make_env(s, &io, &env);
-    cs_cable_kinematics(&s->m.cable, &cs, &env, s->node_pos, s->node_vel);
+    cs_cable_kinematics(cs__system_cable(s), &cs, &env, s->node_pos, s->node_vel);
     const double *P = s->node_pos + 3 * n;
     double tgt[3];
     if (s->tip_mode == CS_TIP_HELD || s->tip_mode == CS_TIP_FREE)
@@ -564,12 +628,64 @@ void cs__system_observe_state(cs_system_t *s)
  * vehicle outputs are the observation's; the node positions are those of the
  * new state. One cable evaluation. -1 with s->fail_msg on a failed
  * evaluation. */
+/* The largest rise, over the rods, of the geometric stiffness the step
+ * solved with against the step's own, h^2 (T_new - T_used) L, per the rod's
+ * angular inertia mu_n L^3 / 3. */
+static double stiffness_rise(const cs_system_t *s, const double *t_used, double h, double scope_m)
+{
+    const cs_cable_model_t *cm = &s->m.cable;
+    const double *t_new = cs_cable_work_tension(cs__system_work(s));
+    const double area = M_PI * cm->diameter_m * cm->diameter_m / 4.0;
+    const double added =
+        (cm->flags & CS_CABLE_NO_ADDED_MASS) ? 0.0 : cm->added_mass_coeff * cm->water_density_kgpm3;
+    const double mu_n = (cm->cable_density_kgpm3 + added) * area, L = scope_m / s->n;
+    double rise = 0.0;
+    for (int j = 0; t_new && j < s->n; j++)
+        rise = fmax(rise, t_new[j] - t_used[j]);
+    return 3.0 * h * h * rise / (mu_n * L * L);
+}
+
+/* The step's evaluation, its geometric stiffness relinearized: it takes the
+ * rods' tensions of the last solve (a lagged Jacobian). When a rod's tension
+ * rises within the step so much that the stiffness the step folded falls short
+ * of the step's own by more than the rod's angular inertia, the step is
+ * evaluated again with the tensions it just solved (up to 3 times). Why: on a
+ * violent transient (the straight start of stationkeep.ini, its tension rising
+ * from 0 to 340 N in seconds) the under-folded rods' modes are integrated
+ * explicitly and the step diverged at n >= 90 on 0.1 s (README.md). A smooth
+ * run never triggers it: its lagged tensions are the step's to well within it
+ * (the paper cases: at most 0.51, at their first step; the straight start at
+ * n = 100 on 0.1 s: 2.2 to 3.4 in its first second). */
+#define CS_STIFFNESS_RISE_MAX 1.0
+static int deriv_relinearized(cs_system_t *s, double *x, double *dx, double l[3], double e[3],
+                              cs_uuv_out_t *uo, double h)
+{
+    double *t_used = s->t_used;
+    cs_cable_work_t *w = cs__system_work(s);
+    const double *kept = cs_cable_work_tension(w);
+    if (kept)
+        memcpy(t_used, kept, (size_t)s->n * sizeof(double));
+    const double warm[3] = {s->lambda_warm[0], s->lambda_warm[1], s->lambda_warm[2]};
+    for (int round = 0;; round++) {
+        if (cs__system_deriv(s, s->t, x, dx, l, e, &s->iters_step, uo, h) != 0)
+            return -1;
+        cs_part_io_t io;
+        cs__system_load(s, &io);
+        if (!kept || round == 3 || s->dense ||
+            stiffness_rise(s, t_used, h, io.scope_m) <= CS_STIFFNESS_RISE_MAX)
+            return 0;
+        memcpy(t_used, cs_cable_work_tension(w), (size_t)s->n * sizeof(double));
+        memcpy(s->lambda_warm, warm, sizeof warm);
+        s->relinearized++;
+    }
+}
+
 int cs__system_euler_substep(cs_system_t *s, double h)
 {
     double *x = s->x, *dx = s->k[1];
     double l[3], e[3];
     cs_uuv_out_t uo;
-    if (cs__system_deriv(s, s->t, x, dx, l, e, &s->iters_step, &uo, h) != 0)
+    if (deriv_relinearized(s, x, dx, l, e, &uo, h) != 0)
         return -1;
     for (int r = 0; r < CS_PART_ROLES; r++)
         s->part[r]->advance(x + s->lay.part[r], dx + s->lay.part[r], h);
@@ -606,7 +722,8 @@ int cs_system_copy_state(cs_system_t *dst, const cs_system_t *src)
     memcpy(dst->lambda_static, src->lambda_static, sizeof dst->lambda_static);
     memcpy(dst->tow_force, src->tow_force, sizeof dst->tow_force);
     dst->uuv = src->uuv;
-    cs_cable_work_set_tension(dst->w, cs_cable_work_tension(src->w));
+    dst->rigid_init = src->rigid_init;
+    cs_cable_work_set_tension(cs__system_work(dst), cs_cable_work_tension(cs__system_work(src)));
     dst->have_k1 = 0;
     return 0;
 }
@@ -655,7 +772,7 @@ void cs_system_tip_state(cs_system_t *s, cs_system_tip_t *tip)
     double *pos = malloc(6 * (size_t)(n + 1) * sizeof(double));
     if (!pos)
         return;
-    cs_cable_kinematics(&s->m.cable, &cs, &tip->env, pos, pos + 3 * (n + 1));
+    cs_cable_kinematics(cs__system_cable(s), &cs, &tip->env, pos, pos + 3 * (n + 1));
     memcpy(tip->uuv_pos_m, io.uuv.pos_m, sizeof tip->uuv_pos_m);
     memcpy(tip->uuv_vel_mps, io.uuv.vel_mps, sizeof tip->uuv_vel_mps);
     tip->uuv_speed_int_m = io.uuv.speed_int_m;
@@ -702,6 +819,15 @@ void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
     o->lambda_roundoff = s->roundoff_solves;
     o->tow_tension_n = sqrt(s->tow_force[0] * s->tow_force[0] + s->tow_force[1] * s->tow_force[1] +
                             s->tow_force[2] * s->tow_force[2]);
+    o->stretched_length_m = io.scope_m;
+    if (s->elastic && !s->rigid_init) {
+        /* the ship end's tension is the first rod's axial force: a slack
+         * first rod holds nothing along it */
+        cs_cable_state_t cs;
+        cable_views(s, s->x, &io, &cs);
+        o->tow_tension_n = cs_cable_axial_force(&s->m.cable, &cs, 0);
+        o->stretched_length_m = cs_cable_stretched_length(&s->m.cable, &cs);
+    }
     o->drag_rate_dt = s->last_stiff_step;
     o->stiff_steps = s->stiff_steps;
     o->uuv_thrust_n = s->uuv.thrust_n;

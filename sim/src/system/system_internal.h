@@ -45,8 +45,17 @@ struct cs_system {
     double *x, *xs, *k[4];
     double *node_pos, *node_vel, *rod_dir;
     cs_cable_work_t *w;
-    cs_cable_dense_t *dense;            /* NULL unless model.dense_oracle */
-    double tow_force[3];                /* ship on cable at the tow point, at x */
+    cs_cable_dense_t *dense; /* NULL unless model.dense_oracle */
+    /* the elastic cable: the initial state is found on the inextensible one
+     * (m_rigid, w_rigid: rigid_init set) and then prestrained (init.c) */
+    int elastic, rigid_init;
+    cs_cable_model_t m_rigid;
+    cs_cable_work_t *w_rigid;
+    double *t_used;      /* n: the tensions a step's geometric stiffness was folded with */
+    long relinearized;   /* evaluations repeated with the step's own tensions */
+    int slack_seen;      /* rods on the slack branch, summed over the step's evaluations */
+    long unextrapolated; /* extrapolated steps that kept their half steps' result (a slack rod) */
+    double tow_force[3]; /* ship on cable at the tow point, at x */
     double stiff_step, last_stiff_step; /* max drag rate * dt over a step's evaluations */
     long stiff_steps;
     cs_system_cmd_t cmd;
@@ -97,6 +106,17 @@ void cs__system_guidance_reset(cs_system_t *s);
 /* Evaluates the derivative at the current state and keeps it as the next
  * step's first stage; updates lambda, e, node positions. */
 int cs__system_eval_here(cs_system_t *s);
+/* The cable model and work in force (the inextensible ones while an elastic
+ * cable's initial state is found); an elastic cable's strains in x (n, then
+ * their rates; NULL when inextensible). */
+const cs_cable_model_t *cs__system_cable(const cs_system_t *s);
+cs_cable_work_t *cs__system_work(const cs_system_t *s);
+double *cs__system_strains(cs_system_t *s);
+/* An elastic cable: each rod's strain from the inextensible cable's rod
+ * tension at the current state and lambda, T_j / EA (rates 0), the vehicle (or
+ * the held point) moved onto the stretched cable's tip, and the elastic model
+ * in force again. 0, or -1 with s->fail_msg. */
+int cs__system_prestrain(cs_system_t *s);
 
 /* system.c, for the steps (system_step.c). */
 /* dx = f(t, x); h > 0: the linearly implicit step of that length instead

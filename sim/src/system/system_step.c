@@ -20,7 +20,7 @@ static int stiff_step_begin(cs_system_t *s)
 {
     s->iters_step = 0;
     s->stiff_step = 0.0;
-    return !cs_cable_work_tension(s->w) && cs__system_eval_here(s) != 0 ? -1 : 0;
+    return !cs_cable_work_tension(cs__system_work(s)) && cs__system_eval_here(s) != 0 ? -1 : 0;
 }
 
 static int stiff_step_end(cs_system_t *s, int failed, char *err, size_t err_len)
@@ -56,9 +56,10 @@ static int step_extrapolated(cs_system_t *s, char *err, size_t err_len)
     if (stiff_step_begin(s) != 0)
         return stiff_step_end(s, 1, err, err_len);
     memcpy(x0, s->x, (size_t)nx * sizeof(double));
-    memcpy(T0, cs_cable_work_tension(s->w), (size_t)n * sizeof(double));
+    memcpy(T0, cs_cable_work_tension(cs__system_work(s)), (size_t)n * sizeof(double));
     double warm0[3], lh[3];
     memcpy(warm0, s->lambda_warm, sizeof warm0);
+    s->slack_seen = 0;
     if (cs__system_euler_substep(s, h) != 0)
         return stiff_step_end(s, 1, err, err_len);
     memcpy(xh, s->x, (size_t)nx * sizeof(double));
@@ -66,13 +67,21 @@ static int step_extrapolated(cs_system_t *s, char *err, size_t err_len)
     memcpy(s->x, x0, (size_t)nx * sizeof(double));
     s->t = t0;
     memcpy(s->lambda_warm, warm0, sizeof warm0);
-    cs_cable_work_set_tension(s->w, T0);
+    cs_cable_work_set_tension(cs__system_work(s), T0);
     if (cs__system_euler_substep(s, 0.5 * h) != 0 || cs__system_euler_substep(s, 0.5 * h) != 0)
         return stiff_step_end(s, 1, err, err_len);
-    for (int i = 0; i < nx; i++)
-        s->x[i] = 2.0 * s->x[i] - xh[i];
-    for (int i = 0; i < 3; i++)
-        s->lambda[i] = 2.0 * s->lambda[i] - lh[i];
+    /* A slack rod in any of the three makes the step non-smooth (the clip's
+     * kink): the extrapolation's error cancellation needs a smooth step and
+     * doubles the branches' disagreement instead, so the step keeps the two
+     * half steps' result there (first order across the snap). */
+    if (s->slack_seen > 0) {
+        s->unextrapolated++;
+    } else {
+        for (int i = 0; i < nx; i++)
+            s->x[i] = 2.0 * s->x[i] - xh[i];
+        for (int i = 0; i < 3; i++)
+            s->lambda[i] = 2.0 * s->lambda[i] - lh[i];
+    }
     s->t = t0 + h;
     return stiff_step_end(s, 0, err, err_len);
 }
