@@ -64,9 +64,9 @@ COMMAND_FIELDS = list(COMMAND_SIGNALS)
 REJECT_KINDS = ["dlc", "crc", "counter", "range", "stale", "unknown"]
 HEARTBEAT_SIGNALS = ["RejDlc", "RejCrc", "RejCounter", "RejRange", "RejStale", "RejUnknown"]
 
-SIM_ORDER = ["SensorTension", "SensorWinch", "SensorVehicle", "OperatorMode", "OperatorGoals",
+SIM_ORDER = ["SensorTension", "SensorWinch", "SensorVehicle", "SensorDrive", "OperatorMode", "OperatorGoals",
              "OperatorManual", "SimParams", "Sync"]
-CTRL_ORDER = ["WinchVehicleCmd", "GoalsInForce", "Identity", "NodeParams", "Status", "Heartbeat"]
+CTRL_ORDER = ["WinchVehicleCmd", "GoalsInForce", "Identity", "NodeParams", "DriveCmd", "Status", "Heartbeat"]
 # The controller's identity and parameter digest (not cm_io.h fields).
 IDENT_SIGNALS = {
     "instance_id": ("Identity", "InstanceId"),
@@ -140,12 +140,12 @@ def _group(fields, mapping):
 
 
 def sim_tick_frames(tx, sensor, op, params_digest=0):
-    """The 8 frames of tick sensor['seq'] in sending order (raw ints in)."""
+    """The 9 frames of tick sensor['seq'] in sending order (raw ints in)."""
     groups = _group(sensor, SENSOR_SIGNALS)
     groups.update(_group(op, OPERATOR_SIGNALS))
     groups["SimParams"] = {"SimParamsDigest": params_digest}
     groups["Sync"] = {"Sync_Seq": sensor["seq"]}
-    return [encode(n, groups[n], tx.next(n), seq=sensor["seq"]) for n in SIM_ORDER]
+    return [encode(n, groups.get(n, {}), tx.next(n), seq=sensor["seq"]) for n in SIM_ORDER]
 
 
 def ctrl_tick_frames(tx, cmd, rejects=(0,) * 6, instance_id=DEFAULT_INSTANCE_ID, params_digest=0):
@@ -153,7 +153,7 @@ def ctrl_tick_frames(tx, cmd, rejects=(0,) * 6, instance_id=DEFAULT_INSTANCE_ID,
     groups["Identity"] = {"InstanceId": instance_id}
     groups["NodeParams"] = {"NodeParamsDigest": params_digest}
     groups["Heartbeat"] = {s: min(r, 255) for s, r in zip(HEARTBEAT_SIGNALS, rejects)}
-    return [encode(n, groups[n], tx.next(n), seq=cmd["seq"]) for n in CTRL_ORDER]
+    return [encode(n, groups.get(n, {}), tx.next(n), seq=cmd["seq"]) for n in CTRL_ORDER]
 
 
 def command_from_frames(frames):

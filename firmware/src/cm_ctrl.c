@@ -20,7 +20,8 @@ int cm_init(cm_ctrl_t *c, const cm_params_t *p)
     cm_ctrl_t z = {0};
     *c = z;
     c->mode = CM_MODE_OFF;
-    c->faults = CM_ST_TENSION_STALE; /* no tension sample yet */
+    c->faults = CM_ST_TENSION_STALE;     /* no tension sample yet */
+    c->faults_ext = CM_STX_SHEAVE_STALE; /* nor a sheave sample */
     int err = cm_params_check(p);
     if (err != CM_OK)
         return err;
@@ -35,6 +36,13 @@ uint32_t cm_status_count(const cm_ctrl_t *c, unsigned bit)
     if (!c || bit >= CM_STB_COUNT)
         return 0;
     return c->count[bit];
+}
+
+uint32_t cm_status_ext_count(const cm_ctrl_t *c, unsigned bit)
+{
+    if (!c || bit >= CM_STXB_COUNT)
+        return 0;
+    return c->count_ext[bit];
 }
 
 static uint16_t inc16(uint16_t x)
@@ -117,6 +125,75 @@ static int supervise_scope(cm_ctrl_t *c, const cm_sensor_t *s, int reset)
     return !(c->faults & CM_ST_SCOPE_IMPLAUSIBLE);
 }
 
+/* The sheave's load cell, as the tension (invalid, stale), and stuck: at sea
+ * a load cell always moves, so a sample that has not changed by one LSB in
+ * sheave_stuck_periods fresh samples is a dead cell (judged only in tension
+ * mode: in calm water a steady tow may hold a reading). Every accepted
+ * sample feeds the running mean the set-point rides on. Returns 1 if
+ * c->sheave_dn is usable. */
+static int supervise_sheave(cm_ctrl_t *c, const cm_sensor_t *s)
+{
+    const cm_params_t *p = c->p;
+    if (s->sheave_tension_fresh) {
+        c->sheave_stale = 0;
+        if (s->sheave_tension_valid != 1 || s->sheave_tension_fresh != 1 ||
+            s->sheave_tension_dn < CM_SHEAVE_MIN_DN || s->sheave_tension_dn > CM_SHEAVE_MAX_DN) {
+            c->faults_ext |= CM_STX_SHEAVE_INVALID;
+            c->sheave_good = 0;
+        } else {
+            int moved = !c->have_sheave_mean || s->sheave_tension_dn != c->sheave_dn;
+            c->sheave_same = moved ? 0 : inc16(c->sheave_same);
+            if (p->tension_mode && c->sheave_same >= p->sheave_stuck_periods)
+                c->faults_ext |= CM_STX_SHEAVE_STUCK;
+            else
+                c->faults_ext &= (uint16_t)~CM_STX_SHEAVE_STUCK;
+            c->sheave_dn = s->sheave_tension_dn;
+            /* mean * N, N <= 1000 and the sample <= 2^20: fits int32 */
+            if (!c->have_sheave_mean)
+                c->sheave_sum_dn = c->sheave_dn * (int32_t)p->sheave_filter_periods;
+            else
+                c->sheave_sum_dn += c->sheave_dn - cm_div_round32(c->sheave_sum_dn, p->sheave_filter_periods);
+            c->have_sheave_mean = 1;
+            c->sheave_good = inc16(c->sheave_good);
+            c->faults_ext &= (uint16_t)~CM_STX_SHEAVE_STALE;
+            if (c->sheave_good >= p->clear_periods)
+                c->faults_ext &= (uint16_t)~CM_STX_SHEAVE_INVALID;
+        }
+    } else {
+        c->sheave_stale = inc16(c->sheave_stale);
+        if (c->sheave_stale >= p->stale_periods)
+            c->faults_ext |= CM_STX_SHEAVE_STALE;
+    }
+    return !(c->faults_ext & (CM_STX_SHEAVE_INVALID | CM_STX_SHEAVE_STALE | CM_STX_SHEAVE_STUCK));
+}
+
+/* The drive's rate and power: in range, or the last good ones stand and the
+ * tension mode falls back. Returns 1 if they are usable. */
+static int supervise_drive(cm_ctrl_t *c, const cm_sensor_t *s)
+{
+    if (s->drive_rate_umps < CM_SIG_MIN(CM_SIG_DRIVE_RATE_UMPS) ||
+        s->drive_rate_umps > CM_SIG_MAX(CM_SIG_DRIVE_RATE_UMPS) ||
+        s->drive_power_w < CM_SIG_MIN(CM_SIG_DRIVE_POWER_W) ||
+        s->drive_power_w > CM_SIG_MAX(CM_SIG_DRIVE_POWER_W))
+        return 0;
+    c->drive_rate_umps = s->drive_rate_umps;
+    c->drive_power_w = s->drive_power_w;
+    return 1;
+}
+
+/* The drive at one of its limits in tension mode (rate or power): +1 paying
+ * out, -1 hauling in, 0 free. The law's integrator then does not integrate
+ * further in that direction (the drive's limit is the law's limit). */
+static int drive_sat(const cm_ctrl_t *c)
+{
+    const cm_params_t *p = c->p;
+    if (!c->tension_mode_on)
+        return 0;
+    if (cm_abs32(c->drive_rate_umps) < p->rate_max_umps && cm_abs32(c->drive_power_w) < p->drive_power_max_w)
+        return 0;
+    return c->drive_rate_umps > 0 ? 1 : (c->drive_rate_umps < 0 ? -1 : 0);
+}
+
 static uint8_t next_mode(const cm_ctrl_t *c, int reset)
 {
     uint8_t req = c->op.op_seq ? c->op.mode_request : (uint8_t)CM_MODE_OFF;
@@ -150,7 +227,7 @@ static int32_t protect(const cm_params_t *p, int32_t u, int render, int scope_ok
 
 /* The auto law's payout command (tension loop, limits, protections,
  * conditional integration). */
-static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal_100un, int render, int32_t scope_mm,
+static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal_100un, int render, int32_t scope_mm, int sat,
                            uint16_t *st)
 {
     const cm_params_t *p = c->p;
@@ -188,8 +265,10 @@ static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal_100un, int render,
     /* Conditional integration: while a limit holds the output the integrator
      * is frozen if integrating would drive the law further into that limit;
      * it may unwind (integrate back toward the command in force). During
-     * render the law is overridden and I is frozen outright. */
-    int freeze = render || (payout < u_raw && e > 0) || (payout > u_raw && e < 0);
+     * render the law is overridden and I is frozen outright. In tension mode
+     * the drive's own limits (sat, drive_sat) count as the law's. */
+    int freeze = render || (payout < u_raw && e > 0) || (payout > u_raw && e < 0) || (sat > 0 && e > 0) ||
+                 (sat < 0 && e < 0);
     if (freeze)
         *st |= CM_ST_INT_FROZEN;
     else
@@ -223,6 +302,11 @@ typedef struct {
     uint8_t running;    /* the mode's own output is in force (not the safe hold) */
     uint8_t rendering;  /* the mode is held by a fault but render pays out */
     uint8_t law;        /* the auto law produced the payout command */
+    uint8_t sheave_ok;  /* c->sheave_dn is usable */
+    uint8_t drive_ok;   /* the drive's rate and power are in range */
+    uint8_t drive_mode; /* the drive holds the sheave tension at sheave_cmd */
+    uint16_t stx;       /* status_ext bits of this period */
+    int32_t sheave_cmd; /* sheave tension set-point, LSB 0.1 N */
 } period_t;
 
 /* Intake: a new op_seq is validated once; fault_reset acts on that edge only. */
@@ -248,6 +332,10 @@ static void supervise(cm_ctrl_t *c, const cm_sensor_t *s, period_t *t)
 {
     const cm_params_t *p = c->p;
     t->tension_ok = (uint8_t)supervise_tension(c, s);
+    t->sheave_ok = (uint8_t)supervise_sheave(c, s);
+    t->drive_ok = (uint8_t)supervise_drive(c, s);
+    if (!t->drive_ok)
+        t->stx |= CM_STX_DRIVE_INVALID;
     t->scope_ok = (uint8_t)supervise_scope(c, s, t->reset);
     t->aux_ok =
         (uint8_t)(s->ship_speed_mmps >= CM_SHIP_SPEED_MIN_MMPS &&
@@ -296,7 +384,10 @@ static __attribute__((noinline)) void mode(cm_ctrl_t *c, const cm_sensor_t *s, p
     c->mode = next_mode(c, t->reset);
     if (c->mode == CM_MODE_AUTO && t->tension_ok && t->scope_ok && t->aux_ok) {
         t->running = t->law = 1;
-        t->payout = auto_payout(c, t->tension_goal, t->render, s->scope_mm, &t->st);
+        int sat = drive_sat(c);
+        if (sat)
+            t->stx |= CM_STX_DRIVE_SAT;
+        t->payout = auto_payout(c, t->tension_goal, t->render, s->scope_mm, sat, &t->st);
     } else if (c->mode == CM_MODE_MANUAL && t->aux_ok) {
         /* the operator's fallback: runs on faulted sensors, with the
          * protections whose sensor is still trusted */
@@ -324,6 +415,47 @@ static __attribute__((noinline)) void mode(cm_ctrl_t *c, const cm_sensor_t *s, p
     }
 }
 
+/* The tension mode (firmware/README.md "At sea"): with the law running and
+ * no protection acting, the drive holds the sheave tension at
+ *   T_set = mean(T_sheave) - u / k,
+ * so that its own fast loop, payout = k (T_sheave - T_set), pays out
+ *   u + k (T_sheave - mean(T_sheave)):
+ * the law's command u at low frequency (the mean follows the sheave) and the
+ * sheave's tension held through the waves. A sheave or drive fault falls
+ * back to the paper's rate command (FALLBACK); render, the scope window,
+ * holds and e-stop are rate mode too. Leaving tension mode the rate command
+ * starts at the drive's measured rate and moves at most accel_max per
+ * second, so the drive sees no step. Not inlined: see mode(). */
+static __attribute__((noinline)) void sea(cm_ctrl_t *c, period_t *t)
+{
+    const cm_params_t *p = c->p;
+    if (!p->tension_mode)
+        return;
+    int protecting = t->render || (t->st & (CM_ST_SCOPE_MIN | CM_ST_SCOPE_MAX));
+    if (t->law && !protecting) {
+        if (t->sheave_ok && t->drive_ok && c->have_sheave_mean) {
+            /* u [1e-6 m/s] / k [1e-9 (m/s)/N] = u/k 1e3 N = u/k 1e4 dN */
+            int32_t mean_dn = cm_div_round32(c->sheave_sum_dn, p->sheave_filter_periods);
+            int32_t sp =
+                cm_sub32(mean_dn, cm_div_round32(cm_mul64(t->payout, 10000), p->drive_gain_nmps_per_n));
+            t->sheave_cmd = cm_clamp32(sp, 1, CM_SHEAVE_MAX_DN);
+            t->drive_mode = 1;
+            t->stx |= CM_STX_TENSION_MODE;
+            return;
+        }
+        t->stx |= CM_STX_FALLBACK;
+    }
+    if (t->running || t->rendering) {
+        /* the drive's rate moves by at most accel_max per second */
+        int32_t from = c->tension_mode_on ? c->drive_rate_umps : c->payout_umps;
+        int32_t dv = cm_div_round32((int64_t)p->accel_max_umps2 * CM_PERIOD_MS, 1000);
+        int32_t v = cm_clamp32(t->payout, cm_sub32(from, dv), cm_add32(from, dv));
+        if (v != t->payout)
+            t->st |= CM_ST_RATE_LIMIT;
+        t->payout = v;
+    }
+}
+
 /* Status: the period's status word and counts, the state the next period
  * needs, and the command. */
 static void status(cm_ctrl_t *c, const cm_sensor_t *s, const period_t *t, cm_command_t *out)
@@ -334,6 +466,18 @@ static void status(cm_ctrl_t *c, const cm_sensor_t *s, const period_t *t, cm_com
     if (!t->running && !t->rendering && (c->mode == CM_MODE_AUTO || c->mode == CM_MODE_MANUAL))
         st |= CM_ST_SAFE_HOLD;
     st |= (uint16_t)(c->faults & (CM_ST_TENSION_INVALID | CM_ST_TENSION_STALE | CM_ST_SCOPE_IMPLAUSIBLE));
+
+    uint16_t stx = (uint16_t)(t->stx | (c->faults_ext &
+                                        (CM_STX_SHEAVE_INVALID | CM_STX_SHEAVE_STALE | CM_STX_SHEAVE_STUCK)));
+    c->tension_mode_on = t->drive_mode;
+    c->status_ext = stx;
+    for (unsigned b = 0; b < CM_STXB_COUNT; b++) {
+        if ((stx & CM_STX(b)) && c->count_ext[b] != UINT32_MAX)
+            c->count_ext[b]++;
+    }
+    out->sheave_tension_cmd_dn = t->drive_mode ? t->sheave_cmd : 0;
+    out->drive_tension_mode = t->drive_mode;
+    out->status_ext = stx;
 
     c->law_running = (uint8_t)t->law;
     c->payout_umps = t->payout;
@@ -365,5 +509,6 @@ void cm_step(cm_ctrl_t *c, const cm_sensor_t *s, const cm_operator_t *op, cm_com
     supervise(c, s, &t);
     goals(c, s, &t);
     mode(c, s, &t);
+    sea(c, &t);
     status(c, s, &t, out);
 }

@@ -22,4 +22,7 @@ void cm_safe_command(const cm_sensor_t *s, cm_command_t *out)
     out->status = st;
     out->scope_goal_mm = 0;
     out->tension_goal_cn = 0;
+    out->sheave_tension_cmd_dn = 0; /* rate mode: the drive follows the held 0 */
+    out->drive_tension_mode = 0;
+    out->status_ext = 0;
 }

@@ -1,13 +1,15 @@
 /* The firmware CAN codec over stdin/stdout, one request per line, so a test in
- * another language can check it against the DBC:
- *   PS seq tension valid fresh scope ship depth lateral op_seq mode ovs ovt fr sgoal tgoal manual
- *      -> "OK ID:HEX ..." (the 7 frames of the tick) or "ERR range"
- *   PC seq payout vehicle mode status sgoal tgoal rej0..rej5
- *      -> "OK ID:HEX ..." (the 4 frames) or "ERR range"
+ * another language can check it against the DBC. The numbers are the cm_io.h
+ * fields in the signal table's order (cm_signals.h, tools/cmcan.py's
+ * SENSOR_FIELDS, OPERATOR_FIELDS, COMMAND_FIELDS):
+ *   PS <sensor fields> <operator fields>
+ *      -> "OK ID:HEX ..." (the frames of the tick) or "ERR range"
+ *   PC <command fields> rej0..rej5
+ *      -> "OK ID:HEX ..." (the controller's frames) or "ERR range"
  *   US ID:HEX ...   frames into a fresh controller receiver
- *      -> "TICK <the 16 numbers of PS>" or "REJ <kind> <frame index>" or "NONE"
+ *      -> "TICK <the numbers of PS>" or "REJ <kind> <frame index>" or "NONE"
  *   UC ID:HEX ...   frames into a fresh ship receiver
- *      -> "TICK seq payout vehicle mode status sgoal tgoal HB r0..r5" or "REJ ..." or "NONE"
+ *      -> "TICK <command fields> HB r0..r5" or "REJ ..." or "NONE"
  * A frame of another length is written ID:HEX with fewer or more bytes. */
 #include <inttypes.h>
 #include <stdio.h>
@@ -15,6 +17,23 @@
 #include <string.h>
 
 #include "cablemgr/cm_can.h"
+
+/* The fields by the signal table's rows: counts, parse (v[k++] into the
+ * field, with the field's own type), print (as long long). */
+#define ONE(...) +1
+#define N_SENSOR (0 CM_SENSOR_SIGNALS(ONE))
+#define N_OP (0 CM_OPERATOR_SIGNALS(ONE))
+#define N_CMD (0 CM_COMMAND_SIGNALS(ONE))
+#define N_PS (N_SENSOR + N_OP)
+#define N_PC (N_CMD + CM_CAN_REJ_KINDS)
+#define FROM_V(k_, f, ...) k_##_v(&s, &op)->f = (__typeof__(k_##_v(&s, &op)->f))v[k++];
+#define CMD_FROM_V(k_, f, ...) c.f = (__typeof__(c.f))v[k++];
+#define PRINT_S(k_, f, ...) printf(" %lld", (long long)s.f);
+#define PRINT_OP(k_, f, ...) printf(" %lld", (long long)op.f);
+#define PRINT_C(k_, f, ...) printf(" %lld", (long long)c.f);
+/* FROM_V's struct by the row's struct column */
+#define sensor_v(s, op) (s)
+#define operator_v(s, op) (op)
 
 static const char *kind_name[CM_CAN_REJ_KINDS] = {"dlc", "crc", "counter", "range", "stale", "unknown"};
 
@@ -73,24 +92,25 @@ int main(void)
     while (fgets(line, sizeof line, stdin)) {
         char *save;
         char *cmd = strtok_r(line, " \t\n", &save);
-        long long v[16];
+        long long v[N_PS > N_PC ? N_PS : N_PC];
         int n = 0;
         if (!cmd) {
             continue;
         }
         if (!strcmp(cmd, "PS") || !strcmp(cmd, "PC")) {
-            int want = !strcmp(cmd, "PS") ? 16 : 13;
+            int want = !strcmp(cmd, "PS") ? N_PS : N_PC;
             cm_can_tx_t tx;
             while (n < want && parse_ll(&save, &v[n]) == 0) {
                 n++;
             }
             if (n != want) {
                 printf("ERR syntax\n");
-            } else if (want == 16) {
-                cm_sensor_t s = {(uint32_t)v[0], (int32_t)v[1], (uint8_t)v[2], (uint8_t)v[3],
-                                 (int32_t)v[4],  (int32_t)v[5], (int32_t)v[6], (int32_t)v[7]};
-                cm_operator_t op = {(uint32_t)v[8], (uint8_t)v[9],  (uint8_t)v[10], (uint8_t)v[11],
-                                    (uint8_t)v[12], (int32_t)v[13], (int32_t)v[14], (int32_t)v[15]};
+            } else if (!strcmp(cmd, "PS")) {
+                cm_sensor_t s;
+                cm_operator_t op;
+                int k = 0;
+                CM_SENSOR_SIGNALS(FROM_V)
+                CM_OPERATOR_SIGNALS(FROM_V)
                 cm_can_frame_t f[CM_CAN_SIM_FRAMES];
                 cm_can_tx_init(&tx);
                 if (cm_can_encode_sim(&tx, &s, &op, 0u, f) != 0) {
@@ -99,14 +119,15 @@ int main(void)
                     print_frames(f, CM_CAN_SIM_FRAMES);
                 }
             } else {
-                cm_command_t c = {(uint32_t)v[0], (int32_t)v[1], (int32_t)v[2], (uint8_t)v[3],
-                                  (uint16_t)v[4], (int32_t)v[5], (int32_t)v[6]};
+                cm_command_t c;
+                int k = 0;
+                CM_COMMAND_SIGNALS(CMD_FROM_V)
                 uint32_t rej[CM_CAN_REJ_KINDS];
                 /* tools/cmcan.py's defaults for a scripted controller */
                 const cm_can_ident_t ident = {0x00C0FFEEu, 0u};
                 cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
-                for (int k = 0; k < CM_CAN_REJ_KINDS; k++) {
-                    rej[k] = (uint32_t)v[7 + k];
+                for (int r = 0; r < CM_CAN_REJ_KINDS; r++) {
+                    rej[r] = (uint32_t)v[N_CMD + r];
                 }
                 cm_can_tx_init(&tx);
                 if (cm_can_encode_ctrl(&tx, &c, 0, &ident, rej, f) != 0) {
@@ -148,16 +169,14 @@ int main(void)
             } else if (result == CM_CAN_RX_REJECTED) {
                 printf("REJ %s %d\n", kind_name[why], idx);
             } else if (ctrl && result == CM_CAN_RX_TICK) {
-                printf("TICK %" PRIu32 " %" PRId32 " %u %u %" PRId32 " %" PRId32 " %" PRId32 " %" PRId32
-                       " %" PRIu32 " %u %u %u %u %" PRId32 " %" PRId32 " %" PRId32 "\n",
-                       s.seq, s.tension_cn, s.tension_valid, s.tension_fresh, s.scope_mm, s.ship_speed_mmps,
-                       s.vehicle_depth_cm, s.lateral_offset_dm, op.op_seq, op.mode_request, op.override_scope,
-                       op.override_tension, op.fault_reset, op.scope_goal_mm, op.tension_goal_cn,
-                       op.manual_payout_umps);
+                printf("TICK");
+                CM_SENSOR_SIGNALS(PRINT_S)
+                CM_OPERATOR_SIGNALS(PRINT_OP)
+                printf("\n");
             } else if (!ctrl && got_cmd) {
-                printf("TICK %" PRIu32 " %" PRId32 " %" PRId32 " %u %u %" PRId32 " %" PRId32 " HB", c.seq,
-                       c.payout_rate_cmd_umps, c.vehicle_speed_cmd_umps, c.mode, c.status, c.scope_goal_mm,
-                       c.tension_goal_cn);
+                printf("TICK");
+                CM_COMMAND_SIGNALS(PRINT_C)
+                printf(" HB");
                 for (int k = 0; k < CM_CAN_REJ_KINDS; k++) {
                     printf(" %u", srx.peer_rejects[k]);
                 }

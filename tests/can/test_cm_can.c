@@ -26,7 +26,12 @@ static cm_sensor_t sensor_max(uint32_t seq)
                      CM_SIG_MAX(CM_SIG_SCOPE_MM),
                      CM_SIG_MAX(CM_SIG_SHIP_SPEED_MMPS),
                      CM_SIG_MAX(CM_SIG_VEHICLE_DEPTH_CM),
-                     CM_SIG_MIN(CM_SIG_LATERAL_OFFSET_DM)};
+                     CM_SIG_MIN(CM_SIG_LATERAL_OFFSET_DM),
+                     CM_SIG_MAX(CM_SIG_SHEAVE_TENSION_DN),
+                     1,
+                     1,
+                     CM_SIG_MIN(CM_SIG_DRIVE_RATE_UMPS),
+                     CM_SIG_MAX(CM_SIG_DRIVE_POWER_W)};
     return s;
 }
 
@@ -88,8 +93,19 @@ static void test_sim_round_trip_edges(void **state)
     cm_can_frame_t f[CM_CAN_SIM_FRAMES];
     cm_sensor_t s_in = sensor_max(0xFFFFFFFFu), s_out;
     cm_operator_t op_in = op_edge(), op_out;
-    cm_sensor_t s_min = {
-        0, 0, 0, 0, 0, CM_SIG_MIN(CM_SIG_SHIP_SPEED_MMPS), 0, CM_SIG_MAX(CM_SIG_LATERAL_OFFSET_DM)};
+    cm_sensor_t s_min = {0,
+                         0,
+                         0,
+                         0,
+                         0,
+                         CM_SIG_MIN(CM_SIG_SHIP_SPEED_MMPS),
+                         0,
+                         CM_SIG_MAX(CM_SIG_LATERAL_OFFSET_DM),
+                         0,
+                         0,
+                         0,
+                         CM_SIG_MAX(CM_SIG_DRIVE_RATE_UMPS),
+                         CM_SIG_MIN(CM_SIG_DRIVE_POWER_W)};
     cm_operator_t op_min = {0, 0, 0, 0, 0, 0, 0, CM_SIG_MAX(CM_SIG_MANUAL_PAYOUT_UMPS)};
     (void)state;
     cm_can_tx_init(&tx);
@@ -121,20 +137,23 @@ static void test_ctrl_round_trip_and_heartbeat(void **state)
                        CM_MODE_MANUAL,
                        0xFFFF,
                        CM_SIG_MAX(CM_SIG_CMD_SCOPE_GOAL_MM),
-                       0};
+                       0,
+                       CM_SIG_MAX(CM_SIG_SHEAVE_TENSION_CMD_DN),
+                       1,
+                       0xFFFF};
     cm_command_t out;
     uint32_t rej[CM_CAN_REJ_KINDS] = {0, 1, 254, 255, 256, 100000};
     (void)state;
     cm_can_tx_init(&tx);
     cm_can_sim_rx_init(&rx);
     assert_int_equal(cm_can_encode_ctrl(&tx, &in, 0, &ID, rej, f), 0);
-    for (unsigned i = 0; i < 4; i++) {
+    for (unsigned i = 0; i < CM_CAN_CTRL_FRAMES - 2; i++) {
         assert_int_equal(cm_can_sim_rx(&rx, &f[i], &out, NULL), CM_CAN_RX_ACCEPTED);
     }
-    assert_int_equal(cm_can_sim_rx(&rx, &f[4], &out, NULL), CM_CAN_RX_TICK);
+    assert_int_equal(cm_can_sim_rx(&rx, &f[CM_CAN_CTRL_FRAMES - 2], &out, NULL), CM_CAN_RX_TICK);
     assert_int_equal(rx.ident.instance_id, ID.instance_id);
     assert_int_equal(rx.ident.params_digest, ID.params_digest);
-    assert_int_equal(cm_can_sim_rx(&rx, &f[5], &out, NULL), CM_CAN_RX_ACCEPTED);
+    assert_int_equal(cm_can_sim_rx(&rx, &f[CM_CAN_CTRL_FRAMES - 1], &out, NULL), CM_CAN_RX_ACCEPTED);
     test_assert_cmd_equal(&out, &in);
     assert_int_equal(rx.heartbeats, 1);
     assert_int_equal(rx.peer_rejects[0], 0);
@@ -152,7 +171,7 @@ static void test_encode_rejects_out_of_range(void **state)
     cm_can_frame_t c[CM_CAN_CTRL_FRAMES];
     cm_sensor_t s = sensor_max(1);
     cm_operator_t op = op_edge();
-    cm_command_t cmd = {1, 0, CM_SIG_MAX(CM_SIG_VEHICLE_SPEED_CMD_UMPS) + 1, 0, 0, 0, 0};
+    cm_command_t cmd = {1, 0, CM_SIG_MAX(CM_SIG_VEHICLE_SPEED_CMD_UMPS) + 1, 0, 0, 0, 0, 0, 0, 0};
     uint32_t rej[CM_CAN_REJ_KINDS] = {0};
     (void)state;
     cm_can_tx_init(&tx);
@@ -265,7 +284,8 @@ static void test_reject_range_and_reserved(void **state)
     reseal(&g);
     expect_reject(&t.rx, &g, CM_CAN_REJ_RANGE);
     assert_int_equal(t.rx.sensor.scope_mm, CM_SIG_MAX(CM_SIG_SCOPE_MM));
-    g = t.f[3];
+    g = t.f[4]; /* OperatorMode */
+    assert_int_equal(g.id, CM_CAN_ID_OPERATOR_MODE);
     cm_can_put_bits(g.data, 48, 4, 4); /* mode 4 does not exist */
     reseal(&g);
     expect_reject(&t.rx, &g, CM_CAN_REJ_RANGE);
@@ -327,7 +347,7 @@ static void test_sim_rx_stale_status(void **state)
     cm_can_tx_t tx;
     cm_can_sim_rx_t rx;
     cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
-    cm_command_t in = {5, 100, -100, CM_MODE_AUTO, 3, 487680, 31138}, out = {0};
+    cm_command_t in = {5, 100, -100, CM_MODE_AUTO, 3, 487680, 31138, 3112, 1, 0x21}, out = {0};
     uint32_t rej[CM_CAN_REJ_KINDS] = {0};
     (void)state;
     cm_can_tx_init(&tx);
@@ -335,7 +355,7 @@ static void test_sim_rx_stale_status(void **state)
     assert_int_equal(cm_can_encode_ctrl(&tx, &in, 0, &ID, rej, f), 0);
     assert_int_equal(cm_can_sim_rx(&rx, &f[0], &out, NULL), CM_CAN_RX_ACCEPTED);
     /* GoalsInForce lost: Status alone does not complete the command. */
-    assert_int_equal(cm_can_sim_rx(&rx, &f[4], &out, NULL), CM_CAN_RX_REJECTED);
+    assert_int_equal(cm_can_sim_rx(&rx, &f[CM_CAN_CTRL_FRAMES - 2], &out, NULL), CM_CAN_RX_REJECTED);
     assert_int_equal(rx.rejects[CM_CAN_REJ_STALE], 1);
     assert_int_equal(out.seq, 0);
     /* Every data frame but Identity: no answer either (every answer names who gives it). */
@@ -355,7 +375,7 @@ static void test_instance_id_zero_refused(void **state)
 {
     cm_can_tx_t tx;
     cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
-    cm_command_t in = {5, 100, -100, CM_MODE_AUTO, 3, 487680, 31138};
+    cm_command_t in = {5, 100, -100, CM_MODE_AUTO, 3, 487680, 31138, 3112, 1, 0x21};
     cm_can_ident_t zero = {0u, 1u};
     uint32_t rej[CM_CAN_REJ_KINDS] = {0};
     (void)state;
@@ -373,7 +393,10 @@ static void test_command_check(void **state)
                                CM_MODE_ESTOP,
                                0xFFFF,
                                CM_SIG_MAX(CM_SIG_CMD_SCOPE_GOAL_MM),
-                               CM_SIG_MAX(CM_SIG_CMD_TENSION_GOAL_CN)};
+                               CM_SIG_MAX(CM_SIG_CMD_TENSION_GOAL_CN),
+                               CM_SIG_MAX(CM_SIG_SHEAVE_TENSION_CMD_DN),
+                               1,
+                               0xFFFF};
     cm_command_t c;
     const char *field = "x";
     (void)state;
@@ -446,7 +469,7 @@ static void test_watchdog_command_is_not_an_answer(void **state)
     cm_can_tx_t tx;
     cm_can_sim_rx_t rx;
     cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
-    cm_command_t in = {9, 0, 2057000, CM_MODE_AUTO, 0x40, 487680, 31138}, out = {0};
+    cm_command_t in = {9, 0, 2057000, CM_MODE_AUTO, 0x40, 487680, 31138, 0, 0, 0}, out = {0};
     uint32_t rej[CM_CAN_REJ_KINDS] = {0};
     (void)state;
     cm_can_tx_init(&tx);

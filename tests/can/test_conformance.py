@@ -45,11 +45,13 @@ def edge_values(msg_name, sig_name, rng, n_random=3):
 
 
 SENSOR_DEFAULT = dict(seq=0, tension_cn=31138, tension_valid=1, tension_fresh=1, scope_mm=487680,
-                      ship_speed_mmps=2057, vehicle_depth_cm=15240, lateral_offset_dm=0)
+                      ship_speed_mmps=2057, vehicle_depth_cm=15240, lateral_offset_dm=0, sheave_tension_dn=2950,
+                      sheave_tension_valid=1, sheave_tension_fresh=1, drive_rate_umps=-120000, drive_power_w=35)
 OP_DEFAULT = dict(op_seq=1, mode_request=1, override_scope=0, override_tension=0, fault_reset=0,
                   scope_goal_mm=670560, tension_goal_cn=31138, manual_payout_umps=0)
 CMD_DEFAULT = dict(seq=0, payout_rate_cmd_umps=250000, vehicle_speed_cmd_umps=2057000, mode=1, status=0,
-                   scope_goal_mm=670560, tension_goal_cn=31138)
+                   scope_goal_mm=670560, tension_goal_cn=31138, sheave_tension_cmd_dn=2950, drive_tension_mode=1,
+                   status_ext=0x20)
 
 
 def sim_cases():
@@ -138,8 +140,8 @@ def test_ctrl_frames_both_ways(codec, cmd):
     # cantools -> C
     back = codec.ask("UC " + fmt(cmcan.ctrl_tick_frames(cmcan.Tx(), cmd, rej)))
     assert back[0] == "TICK", back
-    assert [int(x) for x in back[1:8]] == [cmd[f] for f in cmcan.COMMAND_FIELDS]
-    assert [int(x) for x in back[9:]] == [min(r, 255) for r in rej]
+    assert [int(x) for x in back[1:1 + len(cmcan.COMMAND_FIELDS)]] == [cmd[f] for f in cmcan.COMMAND_FIELDS]
+    assert [int(x) for x in back[2 + len(cmcan.COMMAND_FIELDS):]] == [min(r, 255) for r in rej]
 
 
 @pytest.mark.parametrize("cmd", cmd_cases())
@@ -162,8 +164,8 @@ def test_ctrl_frames_cantools_physical_to_c(codec, cmd):
     assert frames == cmcan.ctrl_tick_frames(cmcan.Tx(), cmd, rej)
     back = codec.ask("UC " + fmt(frames))
     assert back[0] == "TICK", back
-    assert [int(x) for x in back[1:8]] == [cmd[f] for f in cmcan.COMMAND_FIELDS]
-    assert [int(x) for x in back[9:]] == rej
+    assert [int(x) for x in back[1:1 + len(cmcan.COMMAND_FIELDS)]] == [cmd[f] for f in cmcan.COMMAND_FIELDS]
+    assert [int(x) for x in back[2 + len(cmcan.COMMAND_FIELDS):]] == rej
 
 
 def bits_range(msg, sig):
@@ -175,8 +177,8 @@ def bits_range(msg, sig):
 
 
 # cm_io.h fields whose C type is exactly their signal's width (uint32_t seq
-# and op_seq, uint16_t status): they cannot hold a value outside it.
-EXACT_WIDTH_FIELDS = ("seq", "op_seq", "status")
+# and op_seq, uint16_t status and status_ext): they cannot hold a value outside it.
+EXACT_WIDTH_FIELDS = ("seq", "op_seq", "status", "status_ext")
 
 
 def out_of_range(signals):

@@ -26,7 +26,7 @@ static void test_core_and_links_share_one_safe_command(void **state)
     for (unsigned i = 0; i < sizeof ships / sizeof ships[0]; i++) {
         cm_ctrl_t c;
         cm_command_t core, safe;
-        cm_sensor_t s = {77, 31138, 1, 1, 487680, ships[i], 5000, 0};
+        cm_sensor_t s = {77, 31138, 1, 1, 487680, ships[i], 5000, 0, 3000, 1, 1, 0, 0};
         memset(&c, 0, sizeof c); /* no parameters: the core can only be safe */
         cm_step(&c, &s, NULL, &core);
         cm_safe_command(&s, &safe);
@@ -54,13 +54,13 @@ static void test_core_and_links_share_one_safe_command(void **state)
 
 static cm_sensor_t tick(uint32_t k)
 {
-    cm_sensor_t s = {k, 31138, 1, 1, 487680, 1829, 5000, 0};
+    cm_sensor_t s = {k, 31138, 1, 1, 487680, 1829, 5000, 0, 3000, 1, 1, 0, 0};
     return s;
 }
 
 static cm_command_t auto_cmd(uint32_t k)
 {
-    cm_command_t c = {k, 12345, 1900000, CM_MODE_AUTO, 0, 487680, 31138};
+    cm_command_t c = {k, 12345, 1900000, CM_MODE_AUTO, 0, 487680, 31138, 0, 0, 0};
     return c;
 }
 

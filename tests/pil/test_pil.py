@@ -290,12 +290,13 @@ def test_python_can_slcan_talks_to_the_image_over_a_pty():
                 bus.send(can.Message(arbitration_id=fid, data=data, is_extended_id=False))
             got = []
             deadline = time.monotonic() + 10
-            while len(got) < 7 and time.monotonic() < deadline:
+            n_ctrl = len(cmcan.CTRL_ORDER)
+            while len(got) < n_ctrl + 1 and time.monotonic() < deadline:
                 m = bus.recv(1.0)
                 if m is not None:
                     got.append((m.arbitration_id, bytes(m.data)))
-            assert [f for f, _ in got] == [0x180, 0x181, 0x182, 0x183, 0x190, 0x1F0, DIAG_ID]
-            cmd, hb = cmcan.command_from_frames(got[:6])
+            assert [f for f, _ in got] == [0x180, 0x181, 0x182, 0x183, 0x184, 0x190, 0x1F0, DIAG_ID]
+            cmd, hb = cmcan.command_from_frames(got[:n_ctrl])
             assert cmd["seq"] == 7 and cmd["watchdog"] == 0 and cmd["mode"] == 1
             assert hb == dict.fromkeys(cmcan.REJECT_KINDS, 0)
         finally:

@@ -131,6 +131,42 @@ static void test_tension_out_of_range_flagged(void **state)
     assert_int_equal(cs_quantize_sensor(&o, 0, &s, err, sizeof err), -1);
 }
 
+/* The sheave's load cell as the vehicle's (out of range or not a number:
+ * flagged invalid, at the range end); the drive's rate and power (> 0
+ * hauling in against the sheave's tension) saturate at their range. */
+static void test_sheave_and_drive(void **state)
+{
+    (void)state;
+    cs_system_obs_t o = nominal();
+    cm_sensor_t s;
+    char err[256];
+    o.tow_tension_n = 295.04;
+    o.payout_rate_mps = -0.25; /* hauling in: the drive works against 295 N */
+    assert_int_equal(cs_quantize_sensor(&o, 0, &s, err, sizeof err), 0);
+    assert_int_equal(s.sheave_tension_dn, 2950);
+    assert_int_equal(s.sheave_tension_valid, 1);
+    assert_int_equal(s.sheave_tension_fresh, 1);
+    assert_int_equal(s.drive_rate_umps, -250000);
+    assert_int_equal(s.drive_power_w, 74); /* 295.04 N * 0.25 m/s = 73.76 W */
+    o.payout_rate_mps = 0.5; /* paying out under tension: the cable drives the winch */
+    assert_int_equal(cs_quantize_sensor(&o, 0, &s, err, sizeof err), 0);
+    assert_int_equal(s.drive_power_w, -148);
+    o.tow_tension_n = 104857.56;
+    assert_int_equal(cs_quantize_sensor(&o, 0, &s, err, sizeof err), 0);
+    assert_int_equal(s.sheave_tension_valid, 0);
+    assert_int_equal(s.sheave_tension_dn, 1048575);
+    o.tow_tension_n = NAN;
+    assert_int_equal(cs_quantize_sensor(&o, 0, &s, err, sizeof err), 0);
+    assert_int_equal(s.sheave_tension_valid, 0);
+    assert_int_equal(s.sheave_tension_dn, 0);
+    assert_int_equal(s.drive_power_w, 0); /* not a number: no power known */
+    o.tow_tension_n = 300.0;
+    o.payout_rate_mps = 1e6;
+    assert_int_equal(cs_quantize_sensor(&o, 0, &s, err, sizeof err), 0);
+    assert_int_equal(s.drive_rate_umps, 8388607);
+    assert_int_equal(s.drive_power_w, -8388608);
+}
+
 static void test_command_to_si(void **state)
 {
     (void)state;
@@ -156,6 +192,7 @@ int main(void)
         cmocka_unit_test(test_sensor_fields),
         cmocka_unit_test(test_range_edges),
         cmocka_unit_test(test_tension_out_of_range_flagged),
+        cmocka_unit_test(test_sheave_and_drive),
         cmocka_unit_test(test_command_to_si),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -57,6 +57,8 @@
 #define CM_DEPTH_MAX_CM CM_SIG_MAX(CM_SIG_VEHICLE_DEPTH_CM)
 #define CM_LATERAL_MIN_DM CM_SIG_MIN(CM_SIG_LATERAL_OFFSET_DM)
 #define CM_LATERAL_MAX_DM CM_SIG_MAX(CM_SIG_LATERAL_OFFSET_DM)
+#define CM_SHEAVE_MIN_DN CM_SIG_MIN(CM_SIG_SHEAVE_TENSION_DN)
+#define CM_SHEAVE_MAX_DN CM_SIG_MAX(CM_SIG_SHEAVE_TENSION_DN)
 
 /* Controller state (the data). Treat as opaque; read through the accessors. */
 typedef struct {
@@ -82,6 +84,19 @@ typedef struct {
     uint8_t have_scope;           /* prev_scope_mm is valid */
     uint8_t op_rejected;          /* the latest operator command was rejected */
     uint32_t count[CM_STB_COUNT]; /* periods each status bit was set (saturating) */
+    /* The sheave's load cell and the drive (At sea, firmware/README.md). */
+    int32_t sheave_dn;                 /* last accepted sheave tension, LSB 0.1 N */
+    int32_t sheave_sum_dn;             /* running mean * sheave_filter_periods, LSB 0.1 N */
+    int32_t drive_rate_umps;           /* last in-range drive rate */
+    int32_t drive_power_w;             /* last in-range drive power */
+    uint16_t sheave_stale;             /* periods since the last fresh sheave sample */
+    uint16_t sheave_good;              /* consecutive good fresh sheave samples */
+    uint16_t sheave_same;              /* consecutive fresh sheave samples equal to the last */
+    uint16_t faults_ext;               /* status_ext fault bits kept between periods */
+    uint16_t status_ext;               /* status_ext of the last period */
+    uint8_t have_sheave_mean;          /* sheave_sum_dn holds a mean */
+    uint8_t tension_mode_on;           /* the drive was in tension mode last period */
+    uint32_t count_ext[CM_STXB_COUNT]; /* periods each status_ext bit was set (saturating) */
 } cm_ctrl_t;
 
 /* Periods over which a bumpless preload's excess beyond +-L_s fades out of
@@ -121,5 +136,9 @@ void cm_safe_command(const cm_sensor_t *s, cm_command_t *out);
 /* Periods in which status bit `bit` (enum cm_status_bit) was set since cm_init;
  * 0 for an unknown bit. */
 uint32_t cm_status_count(const cm_ctrl_t *c, unsigned bit);
+
+/* Periods in which status_ext bit `bit` (enum cm_status_ext_bit) was set since
+ * cm_init; 0 for an unknown bit. */
+uint32_t cm_status_ext_count(const cm_ctrl_t *c, unsigned bit);
 
 #endif

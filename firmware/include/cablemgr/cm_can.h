@@ -32,6 +32,7 @@ enum cm_can_id {
     CM_CAN_ID_SENSOR_TENSION = 0x110,
     CM_CAN_ID_SENSOR_WINCH = 0x111,
     CM_CAN_ID_SENSOR_VEHICLE = 0x112,
+    CM_CAN_ID_SENSOR_DRIVE = 0x113,
     CM_CAN_ID_OPERATOR_MODE = 0x120,
     CM_CAN_ID_OPERATOR_GOALS = 0x121,
     CM_CAN_ID_OPERATOR_MANUAL = 0x122,
@@ -40,13 +41,14 @@ enum cm_can_id {
     CM_CAN_ID_GOALS_IN_FORCE = 0x181,
     CM_CAN_ID_IDENTITY = 0x182,
     CM_CAN_ID_NODE_PARAMS = 0x183,
+    CM_CAN_ID_DRIVE_CMD = 0x184,
     CM_CAN_ID_STATUS = 0x190,
     CM_CAN_ID_HEARTBEAT = 0x1F0,
 };
 
 #define CM_CAN_DLC 8u
-#define CM_CAN_SIM_FRAMES 8u  /* frames the ship side sends per tick */
-#define CM_CAN_CTRL_FRAMES 6u /* frames the controller sends per tick */
+#define CM_CAN_SIM_FRAMES 9u  /* frames the ship side sends per tick */
+#define CM_CAN_CTRL_FRAMES 7u /* frames the controller sends per tick */
 /* The project's identifier range: both receive filters admit all of it, so a
  * frame of this range that a side does not receive (e.g. a second
  * controller's answers heard by a controller) is counted as unknown. */
@@ -109,7 +111,7 @@ typedef struct {
 /* Ship side: assembles the controller's answer. */
 typedef struct {
     cm_can_e2e_rx_t e2e[CM_CAN_CTRL_FRAMES];
-    uint8_t have_seqlo[4]; /* WinchVehicleCmd, GoalsInForce, Identity, NodeParams; 0xFF = none */
+    uint8_t have_seqlo[5]; /* WinchVehicleCmd, GoalsInForce, Identity, NodeParams, DriveCmd; 0xFF = none */
     cm_command_t cmd;
     cm_can_ident_t held_ident; /* from the held Identity and NodeParams */
     cm_can_ident_t ident;      /* of the last complete answer (or watchdog command) */

@@ -29,6 +29,16 @@ typedef struct {
     int32_t ship_speed_mmps;   /* ship speed through the water, LSB 1 mm/s */
     int32_t vehicle_depth_cm;  /* vehicle depth, LSB 0.01 m */
     int32_t lateral_offset_dm; /* vehicle lateral offset from the ship's track, LSB 0.1 m */
+    /* The sheave's load cell: the tension at the ship end, where the winch
+     * can act on it at wave frequencies (the vehicle's end lags the cable). */
+    int32_t sheave_tension_dn;    /* LSB 0.1 N */
+    uint8_t sheave_tension_valid; /* 1 if the load cell flags the sample good */
+    uint8_t sheave_tension_fresh; /* 1 if a new sheave sample arrived since the last step */
+    /* The winch drive's state: its measured payout rate (> 0 pays out) and
+     * the mechanical power it puts into the cable (> 0 hauling in against
+     * the tension, < 0 paying out under it). */
+    int32_t drive_rate_umps; /* LSB 1 um/s */
+    int32_t drive_power_w;   /* LSB 1 W */
 } cm_sensor_t;
 
 /* Latest operator command; op_seq increments on every change. */
@@ -52,6 +62,13 @@ typedef struct {
     uint16_t status;                /* fault/limit bits, see cm_status.h */
     int32_t scope_goal_mm;          /* L_c in force, LSB 1 mm */
     int32_t tension_goal_cn;        /* T_c in force, LSB 0.01 N */
+    /* The tension-regulating mode ([controller] tension_mode, firmware/README.md
+     * "At sea"): with drive_tension_mode = 1 the drive holds the sheave tension
+     * at sheave_tension_cmd_dn with its own fast loop; with 0 it follows
+     * payout_rate_cmd_umps (the paper's winch). */
+    int32_t sheave_tension_cmd_dn; /* sheave tension set-point, LSB 0.1 N (0 in rate mode) */
+    uint8_t drive_tension_mode;    /* 1: tension mode, 0: rate mode */
+    uint16_t status_ext;           /* the second status word, see cm_status.h */
 } cm_command_t;
 
 #endif

@@ -63,6 +63,12 @@
 #define CM_PAR_SCOPE_JUMP_MAX  scope_jump_max_mm, int32_t,  150,       "scope_jump_max_m",     1, 1000,           "m",         1,   CM_SIG_MAX_LIT(CM_SIG_SCOPE_MM),                   ABOVE_TRAVEL, rate_max_umps,     CM_E_SCOPE_JUMP,  "the largest plausible payout-counter step in one period"
 #define CM_PAR_STALE_PERIODS   stale_periods,     uint16_t, 5,         "stale_periods",        1, 1,              "",          1,   1000,                                              ANY,          stale_periods,     CM_E_STALE,       "periods without a fresh tension sample before it is stale"
 #define CM_PAR_CLEAR_PERIODS   clear_periods,     uint16_t, 5,         "clear_periods",        1, 1,              "",          1,   1000,                                              ANY,          clear_periods,     CM_E_CLEAR,       "good fresh samples that clear an invalid-tension fault"
+#define CM_PAR_TENSION_MODE    tension_mode,      uint16_t, 0,         "tension_mode",         1, 1,              "",          0,   1,                                                 ANY,          tension_mode,      CM_E_TENSION_MODE, "1: in AUTO the drive holds the sheave tension at the set-point the law gives it (firmware/README.md At sea); 0: the paper's rate command"
+#define CM_PAR_DRIVE_GAIN      drive_gain_nmps_per_n, int32_t, 30000000, "drive_gain_mps_per_n", 1, 1000000000,   "(m/s)/N",   1,   1000000000,                                        ANY,          drive_gain_nmps_per_n, CM_E_DRIVE_GAIN, "k, the drive's tension-mode gain: payout = k (T_sheave - T_set); stable while k (EA/L) T_drive < 2"
+#define CM_PAR_SHEAVE_FILTER   sheave_filter_periods, uint16_t, 200,     "sheave_filter_periods", 1, 1,             "",          1,   1000,                                              ANY,          sheave_filter_periods, CM_E_SHEAVE_FILTER, "periods of the sheave tension's running mean that the set-point rides on (several wave periods)"
+#define CM_PAR_SHEAVE_STUCK    sheave_stuck_periods, uint16_t, 50,       "sheave_stuck_periods", 1, 1,              "",          1,   1000,                                              ANY,          sheave_stuck_periods, CM_E_SHEAVE_STUCK, "fresh sheave samples without a change of one LSB before the load cell is stuck (tension mode only)"
+#define CM_PAR_ACCEL_MAX       accel_max_umps2,   int32_t,  500000,    "accel_max_mps2",       1, 1000000,        "m/s^2",     1,   100000000,                                         ANY,          accel_max_umps2,   CM_E_ACCEL_MAX,   "the drive's acceleration limit: leaving tension mode the rate command starts at the drive's rate and moves at most this fast"
+#define CM_PAR_DRIVE_POWER_MAX drive_power_max_w, int32_t,  8388607,   "drive_power_max_w",    1, 1,              "W",         1,   CM_SIG_MAX_LIT(CM_SIG_DRIVE_POWER_W),              ANY,          drive_power_max_w, CM_E_DRIVE_POWER, "the drive's power limit: at it (or at rate_max) the law's integrator does not wind into it"
 
 /* The rows in declaration (and digest) order: X(field, type, default, key,
  * lsb_num, lsb_den, unit, min, max, rule, on, error, doc) once per row. */
@@ -71,7 +77,9 @@
     CM_PAR_ROW(X, CM_PAR_RATE_MAX) CM_PAR_ROW(X, CM_PAR_KV) CM_PAR_ROW(X, CM_PAR_SPEED_LIMIT)                \
     CM_PAR_ROW(X, CM_PAR_RENDER) CM_PAR_ROW(X, CM_PAR_RENDER_HYST) CM_PAR_ROW(X, CM_PAR_SCOPE_MIN)           \
     CM_PAR_ROW(X, CM_PAR_SCOPE_MAX) CM_PAR_ROW(X, CM_PAR_SCOPE_JUMP_MAX) CM_PAR_ROW(X, CM_PAR_STALE_PERIODS) \
-    CM_PAR_ROW(X, CM_PAR_CLEAR_PERIODS)
+    CM_PAR_ROW(X, CM_PAR_CLEAR_PERIODS) CM_PAR_ROW(X, CM_PAR_TENSION_MODE) CM_PAR_ROW(X, CM_PAR_DRIVE_GAIN)   \
+    CM_PAR_ROW(X, CM_PAR_SHEAVE_FILTER) CM_PAR_ROW(X, CM_PAR_SHEAVE_STUCK) CM_PAR_ROW(X, CM_PAR_ACCEL_MAX)   \
+    CM_PAR_ROW(X, CM_PAR_DRIVE_POWER_MAX)
 /* clang-format on */
 
 /* X applied to the columns of one row (the row name expands to its columns
@@ -190,6 +198,12 @@ enum cm_err {
     CM_E_GOAL_LATERAL = -19, /* lateral axis not strictly increasing or out of range */
     CM_E_GOAL_SCOPE = -20,   /* a scope value outside scope_min_mm..scope_max_mm */
     CM_E_GOAL_TENSION = -21, /* a tension value <= 0 or not below the render release */
+    CM_E_TENSION_MODE = -22,
+    CM_E_DRIVE_GAIN = -23,
+    CM_E_SHEAVE_FILTER = -24,
+    CM_E_SHEAVE_STUCK = -25,
+    CM_E_ACCEL_MAX = -26,
+    CM_E_DRIVE_POWER = -27,
 };
 
 #endif

@@ -34,6 +34,11 @@
 #define CM_SIG_SHIP_SPEED_MMPS        sensor,   ship_speed_mmps,        sensor_winch,       ship_speed_mmps,          1, 1000,    "m/s",  -32768,    32767
 #define CM_SIG_VEHICLE_DEPTH_CM       sensor,   vehicle_depth_cm,       sensor_vehicle,     vehicle_depth_cm,         1, 100,     "m",    0,         65535
 #define CM_SIG_LATERAL_OFFSET_DM      sensor,   lateral_offset_dm,      sensor_vehicle,     lateral_offset_dm,        1, 10,      "m",    -32768,    32767
+#define CM_SIG_SHEAVE_TENSION_DN      sensor,   sheave_tension_dn,      sensor_tension,     sheave_tension_dn,        1, 10,      "N",    0,         1048575
+#define CM_SIG_SHEAVE_TENSION_VALID   sensor,   sheave_tension_valid,   sensor_tension,     sheave_tension_valid,     1, 1,       "",     0,         1
+#define CM_SIG_SHEAVE_TENSION_FRESH   sensor,   sheave_tension_fresh,   sensor_tension,     sheave_tension_fresh,     1, 1,       "",     0,         1
+#define CM_SIG_DRIVE_RATE_UMPS        sensor,   drive_rate_umps,        sensor_drive,       drive_rate_umps,          1, 1000000, "m/s",  -8388608,  8388607
+#define CM_SIG_DRIVE_POWER_W          sensor,   drive_power_w,          sensor_drive,       drive_power_w,            1, 1,       "W",    -8388608,  8388607
 #define CM_SIG_OP_SEQ                 operator, op_seq,                 operator_mode,      op_seq,                   1, 1,       "",     0,         4294967295
 #define CM_SIG_MODE_REQUEST           operator, mode_request,           operator_mode,      mode_request,             1, 1,       "",     0,         3
 #define CM_SIG_OVERRIDE_SCOPE         operator, override_scope,         operator_mode,      override_scope,           1, 1,       "",     0,         1
@@ -49,13 +54,19 @@
 #define CM_SIG_STATUS                 command,  status,                 status,             status_word,              1, 1,       "",     0,         65535
 #define CM_SIG_CMD_SCOPE_GOAL_MM      command,  scope_goal_mm,          goals_in_force,     scope_goal_mm,            1, 1000,    "m",    0,         8388607
 #define CM_SIG_CMD_TENSION_GOAL_CN    command,  tension_goal_cn,        goals_in_force,     tension_goal_cn,          1, 100,     "N",    0,         16777215
+#define CM_SIG_SHEAVE_TENSION_CMD_DN  command,  sheave_tension_cmd_dn,  drive_cmd,          sheave_tension_cmd_dn,    1, 10,      "N",    0,         1048575
+#define CM_SIG_DRIVE_TENSION_MODE     command,  drive_tension_mode,     drive_cmd,          drive_tension_mode,       1, 1,       "",     0,         1
+#define CM_SIG_STATUS_EXT             command,  status_ext,             drive_cmd,          status_ext,               1, 1,       "",     0,         65535
 
 /* The rows of each struct, in cm_io.h order: X(struct, field, message,
  * signal, lsb_num, lsb_den, unit, min, max) once per row. */
 #define CM_SENSOR_SIGNALS(X)                                                                                 \
     CM_SIG_ROW(X, CM_SIG_SEQ) CM_SIG_ROW(X, CM_SIG_TENSION_CN) CM_SIG_ROW(X, CM_SIG_TENSION_VALID)            \
     CM_SIG_ROW(X, CM_SIG_TENSION_FRESH) CM_SIG_ROW(X, CM_SIG_SCOPE_MM) CM_SIG_ROW(X, CM_SIG_SHIP_SPEED_MMPS)  \
-    CM_SIG_ROW(X, CM_SIG_VEHICLE_DEPTH_CM) CM_SIG_ROW(X, CM_SIG_LATERAL_OFFSET_DM)
+    CM_SIG_ROW(X, CM_SIG_VEHICLE_DEPTH_CM) CM_SIG_ROW(X, CM_SIG_LATERAL_OFFSET_DM)                            \
+    CM_SIG_ROW(X, CM_SIG_SHEAVE_TENSION_DN) CM_SIG_ROW(X, CM_SIG_SHEAVE_TENSION_VALID)                        \
+    CM_SIG_ROW(X, CM_SIG_SHEAVE_TENSION_FRESH) CM_SIG_ROW(X, CM_SIG_DRIVE_RATE_UMPS)                          \
+    CM_SIG_ROW(X, CM_SIG_DRIVE_POWER_W)
 #define CM_OPERATOR_SIGNALS(X)                                                                               \
     CM_SIG_ROW(X, CM_SIG_OP_SEQ) CM_SIG_ROW(X, CM_SIG_MODE_REQUEST) CM_SIG_ROW(X, CM_SIG_OVERRIDE_SCOPE)      \
     CM_SIG_ROW(X, CM_SIG_OVERRIDE_TENSION) CM_SIG_ROW(X, CM_SIG_FAULT_RESET)                                  \
@@ -64,7 +75,9 @@
 #define CM_COMMAND_SIGNALS(X)                                                                                \
     CM_SIG_ROW(X, CM_SIG_CMD_SEQ) CM_SIG_ROW(X, CM_SIG_PAYOUT_RATE_CMD_UMPS)                                  \
     CM_SIG_ROW(X, CM_SIG_VEHICLE_SPEED_CMD_UMPS) CM_SIG_ROW(X, CM_SIG_MODE) CM_SIG_ROW(X, CM_SIG_STATUS)      \
-    CM_SIG_ROW(X, CM_SIG_CMD_SCOPE_GOAL_MM) CM_SIG_ROW(X, CM_SIG_CMD_TENSION_GOAL_CN)
+    CM_SIG_ROW(X, CM_SIG_CMD_SCOPE_GOAL_MM) CM_SIG_ROW(X, CM_SIG_CMD_TENSION_GOAL_CN)                         \
+    CM_SIG_ROW(X, CM_SIG_SHEAVE_TENSION_CMD_DN) CM_SIG_ROW(X, CM_SIG_DRIVE_TENSION_MODE)                      \
+    CM_SIG_ROW(X, CM_SIG_STATUS_EXT)
 #define CM_SIGNALS(X) CM_SENSOR_SIGNALS(X) CM_OPERATOR_SIGNALS(X) CM_COMMAND_SIGNALS(X)
 /* clang-format on */
 

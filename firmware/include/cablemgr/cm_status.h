@@ -78,4 +78,44 @@ enum cm_status_bit {
 #define CM_ST_OVERRIDE CM_ST(CM_STB_OVERRIDE)
 #define CM_ST_INT_AT_LIMIT CM_ST(CM_STB_INT_AT_LIMIT)
 
+/* The second status word (cm_command_t.status_ext): the sheave's load cell,
+ * the drive's state and the tension-regulating mode ([controller]
+ * tension_mode, firmware/README.md "At sea"). All 16 bits of the first word
+ * are taken; this one has its own counters (cm_status_ext_count). */
+enum cm_status_ext_bit {
+    /* A fresh sheave sample flagged bad (sheave_tension_valid != 1 or
+     * sheave_tension_fresh > 1) or outside its signal's range. Clears after
+     * clear_periods consecutive good fresh samples. */
+    CM_STXB_SHEAVE_INVALID = 0,
+    /* No fresh sheave sample for stale_periods periods (also from reset until
+     * the first one). Clears on the next good fresh sample. */
+    CM_STXB_SHEAVE_STALE = 1,
+    /* The sheave sample has not changed by one LSB in sheave_stuck_periods
+     * fresh samples: a load cell at sea always moves. Only judged while the
+     * tension mode is configured. Clears with the first sample that moves. */
+    CM_STXB_SHEAVE_STUCK = 2,
+    /* The drive's rate or power outside its signal's range. Clears with the
+     * first sample in range. */
+    CM_STXB_DRIVE_INVALID = 3,
+    /* The tension mode is configured and AUTO runs, but a sheave or drive
+     * fault holds the drive in rate mode: the paper's law drives the winch
+     * alone. Clears with the fault (the law's state carries over: no step). */
+    CM_STXB_FALLBACK = 4,
+    /* The drive holds the sheave tension (drive_tension_mode = 1). */
+    CM_STXB_TENSION_MODE = 5,
+    /* The drive reports its rate at rate_max_umps: the outer loop's
+     * integrator does not integrate further into it. */
+    CM_STXB_DRIVE_SAT = 6,
+    CM_STXB_COUNT = 7
+};
+
+#define CM_STX(bit) ((uint16_t)(1u << (bit)))
+#define CM_STX_SHEAVE_INVALID CM_STX(CM_STXB_SHEAVE_INVALID)
+#define CM_STX_SHEAVE_STALE CM_STX(CM_STXB_SHEAVE_STALE)
+#define CM_STX_SHEAVE_STUCK CM_STX(CM_STXB_SHEAVE_STUCK)
+#define CM_STX_DRIVE_INVALID CM_STX(CM_STXB_DRIVE_INVALID)
+#define CM_STX_FALLBACK CM_STX(CM_STXB_FALLBACK)
+#define CM_STX_TENSION_MODE CM_STX(CM_STXB_TENSION_MODE)
+#define CM_STX_DRIVE_SAT CM_STX(CM_STXB_DRIVE_SAT)
+
 #endif

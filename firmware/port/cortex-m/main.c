@@ -46,11 +46,13 @@ int main(void)
         uint32_t seq = last_seq;
         if (cm_mbox_read(&cm_mailbox.in, &in, &seq, CM_MBOX_TRIES) != 0)
             seq = last_seq;
-        cm_sensor_t s = in.sensor;
-        s.tension_fresh = (uint8_t)(seq != last_seq);
+        /* in place: a second cm_sensor_t would cost the M0+ image's stack
+         * its size; both flags are set again every period */
+        in.sensor.tension_fresh = (uint8_t)(seq != last_seq);
+        in.sensor.sheave_tension_fresh = (uint8_t)(in.sensor.sheave_tension_fresh && seq != last_seq);
         last_seq = seq;
         cm_command_t out;
-        cm_step(&ctrl, &s, &in.op, &out);
+        cm_step(&ctrl, &in.sensor, &in.op, &out);
         uint32_t primask = cm_irq_save();
         cm_mailbox.command = out;
         cm_irq_restore(primask);

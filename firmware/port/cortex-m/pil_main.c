@@ -223,6 +223,7 @@ static void realtime_period(uint32_t *last_mseq, cm_mbox_sample_t *last, int *ha
         return;
     cm_sensor_t s = last->sensor;
     s.tension_fresh = 0;
+    s.sheave_tension_fresh = 0;
     send_answer(&out, 1, timed_step(&s, &last->op, &out));
 }
 
@@ -314,6 +315,7 @@ int main(void)
             cm_sensor_t s = last.sensor;
             next_watchdog += PERIOD_TICKS;
             s.tension_fresh = 0;
+            s.sheave_tension_fresh = 0;
             cm_step(&ctrl, &s, &last.op, &out);
             send_answer(&out, 1, 0);
         }

@@ -159,6 +159,7 @@ int node_core_poll(node_core_t *nc, int64_t now_ms, cm_command_t *out)
     }
     cm_sensor_t s = nc->last_sensor;
     s.tension_fresh = 0;
+    s.sheave_tension_fresh = 0;
     cm_step(&nc->ctrl, &s, &nc->last_op, out);
     nc->n.watchdog_steps++;
     nc->stale_periods++;

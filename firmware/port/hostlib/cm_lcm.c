@@ -68,7 +68,7 @@ lcm_t *cm_lcm_open(const char *url, char *err, size_t err_len)
 
 /* The fields that cm_io.h and the LCM types share by name and LSB: the signal
  * table's rows (cm_signals.h), one list for both directions, so encoder and
- * decoder cannot drift apart. seq, op_seq and status change width and are
+ * decoder cannot drift apart. seq, op_seq, status and status_ext change width and are
  * range checked on their own. */
 #define TO_MSG(k, f, ...) m->f = s->f;
 #define FROM_MSG(k, f, ...) s->f = m->f;
@@ -132,8 +132,9 @@ int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *
 {
     const char *field = NULL;
     cm_command_t t;
-    if (!u32_ok(m->seq) || m->status < 0 || m->status > UINT16_MAX || m->watchdog > 1 ||
-        !u32_ok(m->instance_id) || m->instance_id == 0 || !u32_ok(m->params_digest)) {
+    if (!u32_ok(m->seq) || m->status < 0 || m->status > UINT16_MAX || m->status_ext < 0 ||
+        m->status_ext > UINT16_MAX || m->watchdog > 1 || !u32_ok(m->instance_id) || m->instance_id == 0 ||
+        !u32_ok(m->params_digest)) {
         snprintf(err, err_len,
                  "command_t seq %lld: seq, status %ld, watchdog %u, instance_id %lld or params_digest %lld "
                  "out of range",

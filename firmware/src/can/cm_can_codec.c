@@ -19,6 +19,7 @@ typedef char cm_can_ids_are_the_dbcs[(CM_CAN_ID_SYNC == CM_DBC_SYNC_FRAME_ID &&
                                       CM_CAN_ID_SENSOR_TENSION == CM_DBC_SENSOR_TENSION_FRAME_ID &&
                                       CM_CAN_ID_SENSOR_WINCH == CM_DBC_SENSOR_WINCH_FRAME_ID &&
                                       CM_CAN_ID_SENSOR_VEHICLE == CM_DBC_SENSOR_VEHICLE_FRAME_ID &&
+                                      CM_CAN_ID_SENSOR_DRIVE == CM_DBC_SENSOR_DRIVE_FRAME_ID &&
                                       CM_CAN_ID_OPERATOR_MODE == CM_DBC_OPERATOR_MODE_FRAME_ID &&
                                       CM_CAN_ID_OPERATOR_GOALS == CM_DBC_OPERATOR_GOALS_FRAME_ID &&
                                       CM_CAN_ID_OPERATOR_MANUAL == CM_DBC_OPERATOR_MANUAL_FRAME_ID &&
@@ -27,6 +28,7 @@ typedef char cm_can_ids_are_the_dbcs[(CM_CAN_ID_SYNC == CM_DBC_SYNC_FRAME_ID &&
                                       CM_CAN_ID_GOALS_IN_FORCE == CM_DBC_GOALS_IN_FORCE_FRAME_ID &&
                                       CM_CAN_ID_IDENTITY == CM_DBC_IDENTITY_FRAME_ID &&
                                       CM_CAN_ID_NODE_PARAMS == CM_DBC_NODE_PARAMS_FRAME_ID &&
+                                      CM_CAN_ID_DRIVE_CMD == CM_DBC_DRIVE_CMD_FRAME_ID &&
                                       CM_CAN_ID_STATUS == CM_DBC_STATUS_FRAME_ID &&
                                       CM_CAN_ID_HEARTBEAT == CM_DBC_HEARTBEAT_FRAME_ID)
                                          ? 1
@@ -48,6 +50,7 @@ static int in_range(int64_t v, int64_t lo, int64_t hi)
     X(SIM_TENSION, sensor_tension, SENSOR_TENSION)                                                           \
     X(SIM_WINCH, sensor_winch, SENSOR_WINCH)                                                                 \
     X(SIM_VEHICLE, sensor_vehicle, SENSOR_VEHICLE)                                                           \
+    X(SIM_DRIVE, sensor_drive, SENSOR_DRIVE)                                                                 \
     X(SIM_OP_MODE, operator_mode, OPERATOR_MODE)                                                             \
     X(SIM_OP_GOALS, operator_goals, OPERATOR_GOALS)                                                          \
     X(SIM_OP_MANUAL, operator_manual, OPERATOR_MANUAL)                                                       \
@@ -58,6 +61,7 @@ static int in_range(int64_t v, int64_t lo, int64_t hi)
     X(CTRL_GOALS, goals_in_force, GOALS_IN_FORCE)                                                            \
     X(CTRL_IDENT, identity, IDENTITY)                                                                        \
     X(CTRL_NODE_PARAMS, node_params, NODE_PARAMS)                                                            \
+    X(CTRL_DRIVE, drive_cmd, DRIVE_CMD)                                                                      \
     X(CTRL_STATUS, status, STATUS)                                                                           \
     X(CTRL_HEARTBEAT, heartbeat, HEARTBEAT)
 /* clang-format on */
@@ -440,6 +444,7 @@ int cm_can_sim_rx(cm_can_sim_rx_t *rx, const cm_can_frame_t *f, cm_command_t *cm
     case CTRL_GOALS:
     case CTRL_IDENT:
     case CTRL_NODE_PARAMS:
+    case CTRL_DRIVE:
         rx->cmd = tc;
         rx->held_ident = tid;
         rx->have_seqlo[idx] = (uint8_t)cm_can_get_bits(f->data, 12, 4);

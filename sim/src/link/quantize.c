@@ -30,6 +30,18 @@ static int field(const char *name, double x, double lsb, long lo, long hi, int32
     return -1;
 }
 
+/* x quantized, at the nearer end of [lo, hi] when beyond it (0 if not a
+ * number). */
+static int32_t saturated(double x, double lsb, long lo, long hi)
+{
+    int32_t q;
+    if (cs_quantize(x, lsb, lo, hi, &q) == 0)
+        return q;
+    if (isnan(x))
+        return 0;
+    return (int32_t)(x < 0 ? lo : hi);
+}
+
 int cs_quantize_sensor(const cs_system_obs_t *obs, uint32_t seq, cm_sensor_t *s, char *err, size_t err_len)
 {
     s->seq = seq;
@@ -51,6 +63,25 @@ int cs_quantize_sensor(const cs_system_obs_t *obs, uint32_t seq, cm_sensor_t *s,
         FIELD("lateral offset", obs->lateral_offset_m, CM_SIG_LATERAL_OFFSET_DM, &s->lateral_offset_dm, err,
               err_len))
         return -1;
+    /* The sheave's load cell (the ship end), as the vehicle's: out of its
+     * range or not a number it flags the sample invalid. */
+    s->sheave_tension_fresh = 1;
+    s->sheave_tension_valid = 1;
+    if (CS_QUANTIZE(obs->tow_tension_n, CM_SIG_SHEAVE_TENSION_DN, &s->sheave_tension_dn) != 0) {
+        s->sheave_tension_valid = 0;
+        s->sheave_tension_dn = obs->tow_tension_n < 0 || !isfinite(obs->tow_tension_n)
+                                   ? CM_SIG_MIN(CM_SIG_SHEAVE_TENSION_DN)
+                                   : CM_SIG_MAX(CM_SIG_SHEAVE_TENSION_DN);
+    }
+    /* The drive: its measured payout rate and the power it puts into the
+     * cable (> 0 hauling in against the tension at the sheave). A drive's
+     * telemetry saturates at its range: a value beyond it (a run blowing up)
+     * is sent at the range end, and the run's own checks name the cause. */
+    double power_w = -obs->tow_tension_n * obs->payout_rate_mps;
+    s->drive_rate_umps = saturated(obs->payout_rate_mps, CM_SIG_LSB_SI(CM_SIG_DRIVE_RATE_UMPS),
+                                   CM_SIG_MIN(CM_SIG_DRIVE_RATE_UMPS), CM_SIG_MAX(CM_SIG_DRIVE_RATE_UMPS));
+    s->drive_power_w = saturated(power_w, CM_SIG_LSB_SI(CM_SIG_DRIVE_POWER_W),
+                                 CM_SIG_MIN(CM_SIG_DRIVE_POWER_W), CM_SIG_MAX(CM_SIG_DRIVE_POWER_W));
     return 0;
 }
 

@@ -138,7 +138,7 @@ static void t_params_invalid(fwt_t *t)
     FWT_EQ(t, cm_init(&c, (const cm_params_t *)0), CM_E_NULL);
     FWT_EQ(t, cm_init((cm_ctrl_t *)0, &d), CM_E_NULL);
     /* a controller that failed init emits the safe output */
-    cm_sensor_t s = {7, 31138, 1, 1, 487680, 1829, 5000, 0};
+    cm_sensor_t s = {7, 31138, 1, 1, 487680, 1829, 5000, 0, 3000, 1, 1, 0, 0};
     cm_operator_t op = {1, CM_MODE_AUTO, 0, 0, 0, 0, 0, 0};
     cm_command_t out;
     p = d;
@@ -376,7 +376,7 @@ static void rig_init(fwt_t *t, rig_t *r)
 {
     cm_params_default(&r->p);
     FWT_EQ(t, cm_init(&r->c, &r->p), CM_OK);
-    cm_sensor_t s = {0, 31138, 1, 1, 487680, 1829, 5000, 0};
+    cm_sensor_t s = {0, 31138, 1, 1, 487680, 1829, 5000, 0, 3000, 1, 1, 0, 0};
     cm_operator_t op = {0, 0, 0, 0, 0, 0, 0, 0};
     r->s = s;
     r->op = op;
