@@ -266,6 +266,10 @@ PARAMS_H = "firmware/include/cablemgr/cm_params.h"
 CONTROLLER_KEY_RES = (re.compile(r"\[controller\] ([a-z][a-z0-9_]*)"), re.compile(r"\bcontroller\.([a-z][a-z0-9_]*)"))
 
 
+# [controller] keys of the loader that are not parameters: goal_table = FILE (cm_config.c)
+LOADER_KEYS = {"goal_table"}
+
+
 def controller_keys(root=ROOT):
     return {c[3].strip('"') for c in c_rows(os.path.join(root, PARAMS_H), "CM_PAR_").values() if len(c) == 13}
 
@@ -273,7 +277,7 @@ def controller_keys(root=ROOT):
 def check_controller_keys(root=ROOT):
     if not os.path.exists(os.path.join(root, PARAMS_H)):
         return []
-    keys, problems = controller_keys(root), []
+    keys, problems = controller_keys(root) | LOADER_KEYS, []
     for doc in doc_paths(root):
         for i, line in enumerate(read(os.path.join(root, doc)).split("\n")):
             for rx in CONTROLLER_KEY_RES:

@@ -1,4 +1,5 @@
 #include "summary.h"
+#include "outcome.h"
 #include "cablesim/system.h"
 
 #include <math.h>
@@ -25,34 +26,233 @@ void cs_summary_init(cs_summary_t *s, double transient_s)
     s->stiff_onset_t_s = -1;
     s->first_auto_t_s = -1;
     s->mode = -1;
+    s->rule.judge_from_t_s = -INFINITY;
+    s->rule.slack_frac = CS_SLACK_FRAC;
+    s->slack.max_snap_n = s->tow_slack.max_snap_n = -1;
+    s->slack.snap_idx = s->tow_slack.snap_idx = -1;
 }
 
-/* Welford's mean and variance, and the waves about the goal. */
-static void add_tension_stat(cs_summary_t *s, double t_s, double tension_n, double goal_n)
+static const struct {
+    const char *name, *text;
+} LIMITS[CS_LIM_COUNT] = {
+    [CS_LIM_SCOPE_BAND] = {"scope_out_of_band", "the scope outside its band"},
+    [CS_LIM_TENSION_BAND] = {"tension_out_of_band", "the tension outside its band"},
+    [CS_LIM_NOT_AUTO] = {"not_auto", "the controller not in AUTO"},
+    [CS_LIM_OFF_GOAL] = {"off_goal", "the goals in force not the operator's"},
+    [CS_LIM_SCOPE_MIN] = {"scope_min", "the scope below its minimum, reel-in blocked (SCOPE_MIN)"},
+    [CS_LIM_SCOPE_MAX] = {"scope_max", "the scope above its maximum, payout blocked (SCOPE_MAX)"},
+    [CS_LIM_RATE_LIMIT] = {"payout_rate_limited",
+                           "the payout command at the controller's rate limit (RATE_LIMIT)"},
+    [CS_LIM_SPEED_LIMIT] = {"speed_limited", "the scope loop's speed limiter active (SPEED_LIMIT)"},
+    [CS_LIM_OUTPUT_SAT] = {"vehicle_speed_saturated", "the vehicle speed command saturated (OUTPUT_SAT)"},
+    [CS_LIM_INT_AT_LIMIT] = {"integrator_at_limit",
+                             "the tension loop's integrator at its limit (INT_AT_LIMIT)"},
+    [CS_LIM_INT_FROZEN] = {"integrator_frozen",
+                           "the tension loop's integrator frozen by a limit (INT_FROZEN)"},
+    [CS_LIM_GOAL_CLAMPED] = {"goal_clamped", "the operating point outside the goal table (GOAL_CLAMPED)"},
+    [CS_LIM_RENDER] = {"render", "over-tension: the winch rendering (RENDER)"},
+    [CS_LIM_SAFE_HOLD] = {"safe_hold", "the outputs held safe (SAFE_HOLD)"},
+    [CS_LIM_FAULT] = {"fault",
+                      "a sensor fault (TENSION_INVALID, TENSION_STALE, SCOPE_IMPLAUSIBLE or AUX_INVALID)"},
+    [CS_LIM_OP_REJECTED] = {"command_rejected", "the operator's command rejected (OP_REJECTED)"},
+    [CS_LIM_THRUST_MAX] = {"thrust_saturated", "the vehicle's thrust at its maximum"},
+    [CS_LIM_THRUST_REVERSE] = {"reverse_thrust_saturated", "the vehicle's astern thrust at its maximum"},
+    [CS_LIM_VERTICAL_SAT] = {"vertical_force_saturated", "the vehicle's vertical force at its limit"},
+    [CS_LIM_SWAY_SAT] = {"sway_force_saturated", "the vehicle's sway force at its limit"},
+    [CS_LIM_WINCH_RATE] = {"winch_rate_limited", "the winch at its rate limit"},
+    [CS_LIM_WINCH_ACCEL] = {"winch_accel_limited", "the winch at its acceleration limit"},
+};
+
+const char *cs_limit_name(cs_limit_t l)
 {
-    const double excess = tension_n - goal_n;
-    if (s->stat_ticks == 0) {
-        s->stat_from_t_s = t_s;
-        s->stat_max_n = tension_n;
-    } else if (s->prev_excess_n < 0.0 && excess >= 0.0) {
-        if (s->in_wave) {
-            if (s->n_peaks < CS_SUMMARY_MAX_PEAKS)
-                s->peaks_n[s->n_peaks++] = s->wave_peak_n;
-            else
-                s->peaks_dropped++;
+    return l < CS_LIM_COUNT ? LIMITS[l].name : "unknown";
+}
+
+const char *cs_limit_text(cs_limit_t l)
+{
+    return l < CS_LIM_COUNT ? LIMITS[l].text : "unknown";
+}
+
+static void track(cs_summary_t *s, cs_limit_t l, int on)
+{
+    cs_limit_track_t *k = &s->limits[l];
+    if (on) {
+        if (!k->on) {
+            k->stretches++;
+            k->since_t_s = s->t_s;
         }
-        s->in_wave = 1;
-        s->wave_peak_n = tension_n;
+        if (k->ticks++ == 0)
+            k->first_t_s = s->t_s;
+        k->last_t_s = s->t_s;
     }
-    if (s->in_wave && tension_n > s->wave_peak_n)
-        s->wave_peak_n = tension_n;
-    if (tension_n > s->stat_max_n)
-        s->stat_max_n = tension_n;
-    s->prev_excess_n = excess;
-    s->stat_ticks++;
-    const double d = tension_n - s->stat_mean_n;
-    s->stat_mean_n += d / (double)s->stat_ticks;
-    s->stat_m2_n2 += d * (tension_n - s->stat_mean_n);
+    k->on = on;
+}
+
+/* An actuator at its limit: the saturated output equals the limit (the
+ * limiter clamps exactly), within round-off. */
+static int at_limit(double x, double limit)
+{
+    return limit > 0 && x >= limit * (1 - 1e-9);
+}
+
+void cs_summary_add_plant(cs_summary_t *s, double thrust_n, double vertical_force_n, double sway_force_n,
+                          double payout_rate_mps, const cs_system_model_t *model)
+{
+    const cs_uuv_model_t *u = &model->uuv;
+    track(s, CS_LIM_THRUST_MAX, at_limit(thrust_n, u->max_thrust_n));
+    track(s, CS_LIM_THRUST_REVERSE, at_limit(-thrust_n, u->max_reverse_thrust_n));
+    track(s, CS_LIM_VERTICAL_SAT, at_limit(fabs(vertical_force_n), u->max_vertical_force_n));
+    track(s, CS_LIM_SWAY_SAT, at_limit(fabs(sway_force_n), u->max_sway_force_n));
+    /* the rate approaches its limit through the lag: 0.1 % short of it counts */
+    track(s, CS_LIM_WINCH_RATE, fabs(payout_rate_mps) >= (1 - 1e-3) * model->winch.max_rate_mps);
+    /* the acceleration over the tick (the state is sampled once a tick): at
+     * the limit when the rate changed by 99 % of what the limit allows */
+    const double dt_s = s->t_s - s->prev_plant_t_s;
+    const int accel =
+        s->plant_ticks > 0 && dt_s > 0 &&
+        fabs(payout_rate_mps - s->prev_payout_rate_mps) >= 0.99 * model->winch.max_accel_mps2 * dt_s;
+    track(s, CS_LIM_WINCH_ACCEL, accel);
+    s->prev_payout_rate_mps = payout_rate_mps;
+    s->prev_plant_t_s = s->t_s;
+    s->plant_ticks++;
+}
+
+void cs_summary_set_rule(cs_summary_t *s, const cs_summary_rule_t *rule)
+{
+    s->rule = *rule;
+}
+
+static void add_stat(cs_tension_stats_t *st, double t_s, double tension_n, double ref_n);
+static void add_slack(cs_slack_track_t *k, double t_s, double tension_n, double level_n);
+
+/* t_s is a sum of steps: a tick at a round time may print a hair below it */
+static int in_window(const cs_summary_t *s, double t_s)
+{
+    return t_s >= s->rule.judge_from_t_s - 1e-6;
+}
+
+static double slack_level_n(const cs_summary_t *s)
+{
+    return s->rule.slack_frac * fabs(s->tension_goal_n);
+}
+
+/* The judged window's scope and tension statistics (Welford for the
+ * tension's variance). */
+static void add_window(cs_summary_t *s, double t_s, double scope_m, double tension_n)
+{
+    cs_window_t *w = &s->win;
+    if (w->ticks == 0) {
+        w->from_t_s = t_s;
+        w->scope_goal_m = s->scope_goal_m;
+        w->tension_goal_n = s->tension_goal_n;
+        w->tension_min_n = w->tension_max_n = tension_n;
+        w->first_render_t_s = w->first_slack_t_s = w->first_tow_slack_t_s = w->first_not_asked_t_s = -1;
+    } else if (s->scope_goal_m != w->scope_goal_m || s->tension_goal_n != w->tension_goal_n)
+        w->goal_changed = 1;
+    w->ticks++;
+    w->scope_sum_m += scope_m;
+    const double d = tension_n - w->tension_mean_n;
+    w->tension_mean_n += d / (double)w->ticks;
+    w->tension_m2_n2 += d * (tension_n - w->tension_mean_n);
+    if (tension_n < w->tension_min_n)
+        w->tension_min_n = tension_n;
+    if (tension_n > w->tension_max_n)
+        w->tension_max_n = tension_n;
+    if (tension_n < slack_level_n(s)) {
+        if (w->slack_ticks++ == 0)
+            w->first_slack_t_s = t_s;
+    }
+}
+
+void cs_summary_add_tow(cs_summary_t *s, double tow_tension_n)
+{
+    if (s->t_s >= s->transient_s - 1e-6)
+        add_stat(&s->tow_stat, s->t_s, tow_tension_n, s->tow_stat.ticks ? s->tow_stat.mean_n : tow_tension_n);
+    add_slack(&s->tow_slack, s->t_s, tow_tension_n, slack_level_n(s));
+    cs_window_t *w = &s->win;
+    if (in_window(s, s->t_s) && w->ticks > 0 && tow_tension_n < slack_level_n(s)) {
+        if (w->tow_slack_ticks++ == 0)
+            w->first_tow_slack_t_s = s->t_s;
+    }
+}
+
+/* Welford's mean and variance, and the waves about the reference. */
+static void add_stat(cs_tension_stats_t *st, double t_s, double tension_n, double ref_n)
+{
+    const double excess = tension_n - ref_n;
+    if (st->ticks == 0) {
+        st->from_t_s = t_s;
+        st->max_n = tension_n;
+    } else if (st->prev_excess_n < 0.0 && excess >= 0.0) {
+        if (st->in_wave) {
+            if (st->n_peaks < CS_SUMMARY_MAX_PEAKS)
+                st->peaks_n[st->n_peaks++] = st->wave_peak_n;
+            else
+                st->peaks_dropped++;
+        }
+        st->in_wave = 1;
+        st->wave_peak_n = tension_n;
+    }
+    if (st->in_wave && tension_n > st->wave_peak_n)
+        st->wave_peak_n = tension_n;
+    if (tension_n > st->max_n)
+        st->max_n = tension_n;
+    st->prev_excess_n = excess;
+    st->ticks++;
+    const double d = tension_n - st->mean_n;
+    st->mean_n += d / (double)st->ticks;
+    st->m2_n2 += d * (tension_n - st->mean_n);
+}
+
+/* One tick of an end's slack intervals and snap loads. */
+static void add_slack(cs_slack_track_t *k, double t_s, double tension_n, double level_n)
+{
+    if (k->snap_open) {
+        if (t_s <= k->snap_until_t_s + 1e-6) {
+            if (tension_n > k->cur_snap_n) {
+                k->cur_snap_n = tension_n;
+                if (k->snap_idx >= 0) {
+                    k->ev[k->snap_idx].snap_n = tension_n;
+                    k->ev[k->snap_idx].snap_t_s = t_s;
+                }
+                if (tension_n > k->max_snap_n) {
+                    k->max_snap_n = tension_n;
+                    k->max_snap_t_s = t_s;
+                }
+            }
+        } else
+            k->snap_open = 0;
+    }
+    if (tension_n < level_n) {
+        if (!k->in_slack) {
+            k->in_slack = 1;
+            k->start_t_s = t_s;
+            k->snap_open = 0; /* a new interval ends the last one's window */
+        }
+        return;
+    }
+    if (!k->in_slack)
+        return;
+    k->in_slack = 0;
+    const double d = t_s - k->start_t_s;
+    k->total_s += d;
+    if (d > k->longest_s) {
+        k->longest_s = d;
+        k->longest_t_s = k->start_t_s;
+    }
+    k->snap_idx = -1;
+    if (k->n < CS_SLACK_MAX_EVENTS) {
+        k->snap_idx = k->n++;
+        k->ev[k->snap_idx] = (cs_slack_event_t){k->start_t_s, d, tension_n, t_s};
+    } else
+        k->not_kept++;
+    k->snap_open = 1;
+    k->snap_until_t_s = t_s + CS_SNAP_WINDOW_S;
+    k->cur_snap_n = tension_n;
+    if (tension_n > k->max_snap_n) {
+        k->max_snap_n = tension_n;
+        k->max_snap_t_s = t_s;
+    }
 }
 
 void cs_summary_add_track(cs_summary_t *s, double t_s, double cross_track_m)
@@ -73,25 +273,35 @@ static int descending(const void *a, const void *b)
     return (x < y) - (x > y);
 }
 
-double cs_summary_significant_tension(const cs_summary_t *s, int *n_waves)
+double cs_tension_stats_significant(const cs_tension_stats_t *st, int *n_waves)
 {
     if (n_waves)
-        *n_waves = s->n_peaks;
-    const int third = s->n_peaks / 3;
+        *n_waves = st->n_peaks;
+    const int third = st->n_peaks / 3;
     if (third == 0)
         return NAN;
     double p[CS_SUMMARY_MAX_PEAKS];
-    memcpy(p, s->peaks_n, (size_t)s->n_peaks * sizeof p[0]);
-    qsort(p, (size_t)s->n_peaks, sizeof p[0], descending);
+    memcpy(p, st->peaks_n, (size_t)st->n_peaks * sizeof p[0]);
+    qsort(p, (size_t)st->n_peaks, sizeof p[0], descending);
     double sum = 0.0;
     for (int i = 0; i < third; i++)
         sum += p[i];
     return sum / third;
 }
 
+double cs_tension_stats_std(const cs_tension_stats_t *st)
+{
+    return st->ticks > 0 ? sqrt(st->m2_n2 / (double)st->ticks) : NAN;
+}
+
+double cs_summary_significant_tension(const cs_summary_t *s, int *n_waves)
+{
+    return cs_tension_stats_significant(&s->stat, n_waves);
+}
+
 double cs_summary_tension_std(const cs_summary_t *s)
 {
-    return s->stat_ticks > 0 ? sqrt(s->stat_m2_n2 / (double)s->stat_ticks) : NAN;
+    return cs_tension_stats_std(&s->stat);
 }
 
 void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_goal_m, double tension_n,
@@ -119,9 +329,15 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
     s->tension_sq_error_sum_n2 += (tension_n - tension_goal_n) * (tension_n - tension_goal_n);
     /* t_s is a sum of steps: the tick at transient_s may print a hair below it */
     if (t_s >= s->transient_s - 1e-6)
-        add_tension_stat(s, t_s, tension_n, tension_goal_n);
-    int in_band = fabs(scope_m - scope_goal_m) <= CS_SETTLE_SCOPE_FRAC * fabs(scope_goal_m) &&
-                  fabs(tension_n - tension_goal_n) <= CS_SETTLE_TENSION_FRAC * fabs(tension_goal_n);
+        add_stat(&s->stat, t_s, tension_n, tension_goal_n);
+    add_slack(&s->slack, t_s, tension_n, slack_level_n(s));
+    if (in_window(s, t_s))
+        add_window(s, t_s, scope_m, tension_n);
+    const int scope_in = fabs(scope_m - scope_goal_m) <= CS_SETTLE_SCOPE_FRAC * fabs(scope_goal_m);
+    const int tension_in = fabs(tension_n - tension_goal_n) <= CS_SETTLE_TENSION_FRAC * fabs(tension_goal_n);
+    const int in_band = scope_in && tension_in;
+    track(s, CS_LIM_SCOPE_BAND, !scope_in);
+    track(s, CS_LIM_TENSION_BAND, !tension_in);
     if (!in_band) {
         s->last_out_of_band_s = t_s;
         s->ever_out_of_band = 1;
@@ -140,7 +356,7 @@ void cs_summary_add(cs_summary_t *s, double t_s, double scope_m, double scope_go
     s->lambda_failures = lambda_failures;
 }
 
-static const char *mode_name(int mode)
+const char *cs_mode_name(int mode)
 {
     static const char *const names[] = {"OFF", "AUTO", "MANUAL", "ESTOP"};
     return mode >= 0 && mode < 4 ? names[mode] : "UNKNOWN";
@@ -163,11 +379,7 @@ static void add_event(cs_summary_t *s, const char *kind, const char *fmt, ...)
 
 /* The status bits that stop the law doing what it was asked, and the names
  * the events give them. */
-#define FAULT_BITS (CM_ST_TENSION_INVALID | CM_ST_TENSION_STALE | CM_ST_SCOPE_IMPLAUSIBLE | CM_ST_AUX_INVALID)
-static const struct {
-    unsigned bit;
-    const char *name, *kind, *cleared;
-} WATCHED[] = {
+const cs_watched_bit_t CS_WATCHED[CS_N_WATCHED] = {
     {CM_ST_TENSION_INVALID, "TENSION_INVALID", "fault", "fault_cleared"},
     {CM_ST_TENSION_STALE, "TENSION_STALE", "fault", "fault_cleared"},
     {CM_ST_SCOPE_IMPLAUSIBLE, "SCOPE_IMPLAUSIBLE", "fault", "fault_cleared"},
@@ -181,9 +393,9 @@ void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int o
 {
     const unsigned prev = s->ctrl_ticks ? s->status : 0;
     if (s->ctrl_ticks == 0)
-        add_event(s, "mode", "%s at the first tick", mode_name(mode));
+        add_event(s, "mode", "%s at the first tick", cs_mode_name(mode));
     else if (mode != s->mode)
-        add_event(s, "mode", "%s -> %s", mode_name(s->mode), mode_name(mode));
+        add_event(s, "mode", "%s -> %s", cs_mode_name(s->mode), cs_mode_name(mode));
     if ((status & CM_ST_OP_REJECTED) && !(prev & CM_ST_OP_REJECTED)) {
         s->commands_rejected++;
         s->last_rejected_t_s = s->t_s;
@@ -192,17 +404,46 @@ void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int o
                   last_command ? " " : "", last_command ? last_command : "",
                   s->ctrl_ticks ? "the previous command stays" : "no command is");
     }
-    for (size_t i = 0; i < sizeof WATCHED / sizeof WATCHED[0]; i++) {
-        const unsigned b = WATCHED[i].bit;
+    for (size_t i = 0; i < CS_N_WATCHED; i++) {
+        const unsigned b = CS_WATCHED[i].bit;
         if ((status & b) && !(prev & b))
-            add_event(s, WATCHED[i].kind, "%s set", WATCHED[i].name);
+            add_event(s, CS_WATCHED[i].kind, "%s set", CS_WATCHED[i].name);
         else if (!(status & b) && (prev & b))
-            add_event(s, WATCHED[i].cleared, "%s cleared", WATCHED[i].name);
+            add_event(s, CS_WATCHED[i].cleared, "%s cleared", CS_WATCHED[i].name);
     }
     if (mode == CM_MODE_AUTO && s->first_auto_t_s < 0)
         s->first_auto_t_s = s->t_s;
-    const int doing_as_asked = mode == CM_MODE_AUTO && on_goal &&
-                               !(status & (FAULT_BITS | CM_ST_SAFE_HOLD | CM_ST_RENDER | CM_ST_OP_REJECTED));
+    const int doing_as_asked =
+        mode == CM_MODE_AUTO && on_goal &&
+        !(status & (CS_FAULT_BITS | CM_ST_SAFE_HOLD | CM_ST_RENDER | CM_ST_OP_REJECTED));
+    static const struct {
+        cs_limit_t lim;
+        unsigned bits;
+    } BITS[] = {
+        {CS_LIM_SCOPE_MIN, CM_ST_SCOPE_MIN},   {CS_LIM_SCOPE_MAX, CM_ST_SCOPE_MAX},
+        {CS_LIM_RATE_LIMIT, CM_ST_RATE_LIMIT}, {CS_LIM_SPEED_LIMIT, CM_ST_SPEED_LIMIT},
+        {CS_LIM_OUTPUT_SAT, CM_ST_OUTPUT_SAT}, {CS_LIM_INT_AT_LIMIT, CM_ST_INT_AT_LIMIT},
+        {CS_LIM_INT_FROZEN, CM_ST_INT_FROZEN}, {CS_LIM_GOAL_CLAMPED, CM_ST_GOAL_CLAMPED},
+        {CS_LIM_RENDER, CM_ST_RENDER},         {CS_LIM_SAFE_HOLD, CM_ST_SAFE_HOLD},
+        {CS_LIM_FAULT, CS_FAULT_BITS},         {CS_LIM_OP_REJECTED, CM_ST_OP_REJECTED},
+    };
+    for (size_t i = 0; i < sizeof BITS / sizeof BITS[0]; i++)
+        track(s, BITS[i].lim, (status & BITS[i].bits) != 0);
+    track(s, CS_LIM_NOT_AUTO, mode != CM_MODE_AUTO);
+    track(s, CS_LIM_OFF_GOAL, !on_goal);
+    cs_window_t *w = &s->win;
+    if (in_window(s, s->t_s) && w->ticks > 0) {
+        /* in a sea state an over-tension is judged as such (render), the
+         * rest as the controller not doing what it was asked */
+        if (status & CM_ST_RENDER) {
+            if (w->render_ticks++ == 0)
+                w->first_render_t_s = s->t_s;
+        }
+        const int asked_but_render = mode == CM_MODE_AUTO && on_goal &&
+                                     !(status & (CS_FAULT_BITS | CM_ST_SAFE_HOLD | CM_ST_OP_REJECTED));
+        if (!asked_but_render && w->not_asked_ticks++ == 0)
+            w->first_not_asked_t_s = s->t_s;
+    }
     if (!doing_as_asked) {
         s->last_out_of_band_s = s->t_s;
         s->ever_out_of_band = 1;
@@ -211,41 +452,6 @@ void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int o
     s->status = status;
     s->on_goal = on_goal;
     s->ctrl_ticks++;
-}
-
-cs_verdict_t cs_summary_verdict(const cs_summary_t *s, const cs_summary_meta_t *m)
-{
-    if (m->error)
-        return CS_VERDICT_FAILED;
-    if (m->interrupted_by)
-        return CS_VERDICT_INTERRUPTED;
-    if (s->ticks == 0)
-        return CS_VERDICT_FAILED;
-    if (cs_summary_settling_time(s) >= 0)
-        return CS_VERDICT_SETTLED;
-    if (s->ctrl_ticks && (s->status & CM_ST_OP_REJECTED))
-        return CS_VERDICT_COMMAND_REJECTED;
-    if (s->first_auto_t_s < 0)
-        return CS_VERDICT_NEVER_AUTO;
-    if (s->status & (FAULT_BITS | CM_ST_SAFE_HOLD | CM_ST_RENDER))
-        return CS_VERDICT_FAULT;
-    return CS_VERDICT_NOT_SETTLED;
-}
-
-static const char *const VERDICT_NAMES[CS_VERDICT_COUNT] = {
-    "settled", "not_settled", "never_auto", "command_rejected", "fault", "interrupted", "failed"};
-
-const char *cs_verdict_name(cs_verdict_t v)
-{
-    return v < CS_VERDICT_COUNT ? VERDICT_NAMES[v] : "unknown";
-}
-
-int cs_verdict_parse(const char *name)
-{
-    for (int i = 0; i < CS_VERDICT_COUNT; i++)
-        if (!strcmp(name, VERDICT_NAMES[i]))
-            return i;
-    return -1;
 }
 
 void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double drag_rate_dt, long stiff_steps)
@@ -260,226 +466,8 @@ void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double drag_rate_dt,
         s->bounded_drag_rate_per_s = drag_rate_dt / dt_s;
 }
 
-int cs_summary_diverged(const cs_summary_t *s, const cs_summary_meta_t *m)
-{
-    return m->error && s->stiff_onset_t_s >= 0;
-}
-
 void cs_summary_count(cs_summary_t *s, int lambda_failures, long stiff_steps)
 {
     s->lambda_failures = lambda_failures;
     s->stiff_steps = stiff_steps;
-}
-
-double cs_summary_settling_time(const cs_summary_t *s)
-{
-    /* never in AUTO: whatever the cable did, the controller did not do it */
-    if (s->ticks == 0 || s->first_auto_t_s < 0 || s->last_out_of_band_s >= s->t_s)
-        return -1;
-    if (!s->ever_out_of_band)
-        return s->first_t_s;
-    /* the first tick after the last one outside the bands (one control period) */
-    return s->last_out_of_band_s + CM_PERIOD_MS / 1000.0;
-}
-
-typedef struct {
-    char *p;
-    size_t left;
-} out_t;
-
-static void put(out_t *o, const char *fmt, ...)
-{
-    if (o->left <= 1)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    int k = vsnprintf(o->p, o->left, fmt, ap);
-    va_end(ap);
-    if (k < 0)
-        return;
-    size_t n = (size_t)k < o->left ? (size_t)k : o->left - 1;
-    o->p += n;
-    o->left -= n;
-}
-
-static double pct(double x, double ref)
-{
-    return ref != 0 ? 100.0 * (x - ref) / ref : 0.0;
-}
-
-double cs_summary_safe_dt_s(const cs_summary_t *s, const cs_summary_meta_t *m)
-{
-    /* after a blow-up only the rates before it tell the step needed */
-    const double rate_per_s =
-        cs_summary_diverged(s, m) ? s->bounded_drag_rate_per_s : s->peak_drag_rate_per_s;
-    if (s->stiff_steps <= 0 || rate_per_s <= 0)
-        return -1;
-    /* a step the parser accepts (a divisor of 0.1 s that prints exactly),
-     * 0 when none from CS_DT_MIN_S up is inside the limit */
-    return cs_system_dt_advice(CS_RK4_STABLE_RATE_DT / rate_per_s);
-}
-
-/* The drag rate the advice is for (after a blow-up, the rates before it). */
-static double advice_rate_per_s(const cs_summary_t *s, const cs_summary_meta_t *m)
-{
-    return cs_summary_diverged(s, m) ? s->bounded_drag_rate_per_s : s->peak_drag_rate_per_s;
-}
-
-static void put_status_bits(out_t *o, unsigned status)
-{
-    int n = 0;
-    for (size_t i = 0; i < sizeof WATCHED / sizeof WATCHED[0]; i++)
-        if (status & WATCHED[i].bit)
-            put(o, "%s%s", n++ ? ", " : "", WATCHED[i].name);
-}
-
-static void put_verdict(out_t *o, const cs_summary_t *s, cs_verdict_t v)
-{
-    put(o, "Verdict: %s", cs_verdict_name(v));
-    switch (v) {
-    case CS_VERDICT_NOT_SETTLED:
-        put(o, " (the controller was in AUTO from t = %.1f s, but the run did not end settled)",
-            s->first_auto_t_s);
-        break;
-    case CS_VERDICT_NEVER_AUTO:
-        put(o, " (the controller was never in AUTO; it ended in %s)", mode_name(s->mode));
-        break;
-    case CS_VERDICT_COMMAND_REJECTED:
-        put(o, " (the controller rejected the operator's last command at t = %.1f s and ended in %s%s)",
-            s->last_rejected_t_s, mode_name(s->mode), s->first_auto_t_s < 0 ? ", never in AUTO" : "");
-        break;
-    case CS_VERDICT_FAULT:
-        put(o, " (at the end: ");
-        put_status_bits(o, s->status);
-        put(o, ", in %s)", mode_name(s->mode));
-        break;
-    default:
-        break;
-    }
-    put(o, ". ");
-}
-
-#define TEXT_MAX_EVENTS 12
-
-static void put_events(out_t *o, const cs_summary_t *s)
-{
-    if (s->n_events == 0)
-        return;
-    put(o, "Controller: ");
-    int shown = s->n_events < TEXT_MAX_EVENTS ? s->n_events : TEXT_MAX_EVENTS;
-    for (int i = 0; i < shown; i++)
-        put(o, "%st = %.1f s %s: %s", i ? "; " : "", s->events[i].t_s, s->events[i].kind,
-            s->events[i].detail);
-    const int more = s->n_events - shown + s->events_dropped;
-    if (more > 0)
-        put(o, "; and %d more event(s)%s", more, s->n_events > shown ? " (in summary.json)" : "");
-    if (s->events_dropped)
-        put(o, " (%d not recorded: more than %d)", s->events_dropped, CS_SUMMARY_MAX_EVENTS);
-    put(o, ". ");
-}
-
-void cs_summary_format(const cs_summary_t *s, const cs_summary_meta_t *m, char *buf, size_t len)
-{
-    out_t o = {buf, len};
-    buf[0] = '\0';
-    put(&o, "%s: ", m->scenario);
-    if (m->error)
-        put(&o, "STOPPED BY AN ERROR at t = %.1f s of %.1f s (%s). ", s->t_s, m->duration_s, m->error);
-    else if (m->interrupted_by)
-        put(&o, "INTERRUPTED by %s at t = %.1f s of %.1f s. ",
-            m->interrupted_by == SIGINT ? "SIGINT" : "SIGTERM", s->t_s, m->duration_s);
-    else
-        put(&o, "completed %.1f s. ", s->t_s);
-    put_verdict(&o, s, cs_summary_verdict(s, m));
-    if (s->ticks == 0) {
-        put(&o, "No control tick was completed. Wall time %.2f s.", m->wall_s);
-        return;
-    }
-    const int diverged = cs_summary_diverged(s, m);
-    if (diverged)
-        put(&o,
-            "DIVERGED: explicit RK4 went past its drag-stiffness limit at t = %.1f s and the state blew up "
-            "(last tension %.3g N): the values after t = %.1f s are not physical. ",
-            s->stiff_onset_t_s, s->tension_n, s->stiff_onset_t_s);
-    else {
-        put(&o,
-            "Final scope %.2f m (%.1f ft) vs goal %.2f m (%.1f ft), %+.3f %%; final tension %.1f N (%.2f lb) "
-            "vs goal %.1f N (%.2f lb), %+.2f %%. ",
-            s->scope_m, s->scope_m / M_PER_FT, s->scope_goal_m, s->scope_goal_m / M_PER_FT,
-            pct(s->scope_m, s->scope_goal_m), s->tension_n, s->tension_n / N_PER_LBF, s->tension_goal_n,
-            s->tension_goal_n / N_PER_LBF, pct(s->tension_n, s->tension_goal_n));
-        double ts = cs_summary_settling_time(s);
-        if (ts >= 0) {
-            put(&o,
-                "Settled (scope within %.1f %%, tension within %.0f %%, in AUTO on the commanded goals) at t "
-                "= %.1f s",
-                100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC, ts);
-            if (s->step_t_s > s->first_t_s)
-                put(&o, ", %.1f s after the scope goal changed at t = %.1f s", ts - s->step_t_s, s->step_t_s);
-            put(&o, ". ");
-        } else
-            put(&o,
-                "Not settled (scope within %.1f %%, tension within %.0f %%, in AUTO on the commanded goals) "
-                "by the "
-                "end. ",
-                100 * CS_SETTLE_SCOPE_FRAC, 100 * CS_SETTLE_TENSION_FRAC);
-        put(&o, "Tension %.1f..%.1f N, RMS error %.2f N. ", s->tension_min_n, s->tension_max_n,
-            sqrt(s->tension_sq_error_sum_n2 / s->ticks));
-        if (s->stat_ticks > 0) {
-            int waves = 0;
-            const double sig = cs_summary_significant_tension(s, &waves);
-            put(&o, "Tension from t = %.1f s: mean %.1f N, standard deviation %.2f N, maximum %.1f N",
-                s->stat_from_t_s, s->stat_mean_n, cs_summary_tension_std(s), s->stat_max_n);
-            if (isfinite(sig))
-                put(&o, ", significant %.1f N (mean of the highest third of %d wave peaks%s)", sig, waves,
-                    s->peaks_dropped ? ", later waves not kept" : "");
-            else
-                put(&o, ", significant: none (%d wave(s) about the goal, fewer than 3)", waves);
-            put(&o, ". ");
-        }
-        if (s->cross_track_ticks > 0)
-            put(&o, "Cross-track error after t = %.0f s: at most %.2f m. ", CS_CROSS_TRACK_FROM_S,
-                s->cross_track_max_m);
-        double step = fabs(s->step_goal_m - s->step_start_scope_m);
-        put(&o, "Scope overshoot %.3f m", s->overshoot_m);
-        if (step > 1.0)
-            put(&o, " (%.2f %% of the %.1f m step)", 100 * s->overshoot_m / step, step);
-        put(&o, ". ");
-        if (s->peak_constraint_error_t_s >= 0)
-            put(&o, "Peak constraint error after t = %.1f s: %.3g mm (at t = %.1f s). ", s->transient_s,
-                1e3 * s->peak_constraint_error_m, s->peak_constraint_error_t_s);
-    }
-    put_events(&o, s);
-    if (m->commands_unused > 0)
-        put(&o, "%d [commands] line(s) after the end of the run were not used. ", m->commands_unused);
-    put(&o, "Lambda solve: %ld iterations (%.2f per tick, max %d), %d failures. ", s->lambda_iterations,
-        (double)s->lambda_iterations / s->ticks, s->max_lambda_iterations, s->lambda_failures);
-    const double safe_dt_s = cs_summary_safe_dt_s(s, m);
-    if (safe_dt_s >= 0) {
-        /* The step goes on past the limit (RK4 may stay bounded for a while),
-         * so the user must be told that the numbers are not to be trusted. */
-        /* Only RK4 counts stiff steps. The advice is a step the parser
-         * accepts (a divisor of 0.1 s that prints exactly), or none. */
-        const double rate_per_s = advice_rate_per_s(s, m);
-        const double advice_dt_s = safe_dt_s;
-        put(&o,
-            "WARNING: %ld steps exceeded explicit RK4's drag-stiffness limit (%s drag rate %.1f /s x dt "
-            "%.4g s = %.2f > %.3f): results after them are not accurate and may diverge; ",
-            s->stiff_steps, diverged ? "peak before the blow-up," : "peak", rate_per_s, s->dt_s,
-            rate_per_s * s->dt_s, CS_RK4_STABLE_RATE_DT);
-        if (advice_dt_s > 0)
-            put(&o, "use integrator = extrapolated (stable at any step), or RK4 with dt_s = %g s. ",
-                advice_dt_s);
-        else
-            put(&o,
-                "use integrator = extrapolated (stable at any step): no RK4 step from %g s up is stable. ",
-                CS_DT_MIN_S);
-    }
-    double sim_s = s->t_s - s->first_t_s;
-    put(&o, "Wall time %.2f s (CPU %.2f s; initial state %.2f s before)", m->wall_s, m->cpu_s,
-        m->init_wall_s);
-    if (m->wall_s >= CS_SUMMARY_MIN_WALL_S && m->cpu_s >= CS_SUMMARY_MIN_WALL_S)
-        put(&o, ", real-time factor %.1fx (%.1fx on CPU time).", sim_s / m->wall_s, sim_s / m->cpu_s);
-    else
-        put(&o, " (too short to measure a real-time factor).");
 }

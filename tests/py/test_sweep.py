@@ -4,6 +4,7 @@ well under a second or two."""
 import glob
 import json
 import os
+import re
 import signal
 import subprocess
 import threading
@@ -92,7 +93,7 @@ def test_overrides_replace_append_and_add_sections():
 def test_point_file_is_what_cablesim_runs(tmp_path):
     """The override is in effect in the run (its simulated time and rods)."""
     need_programs()
-    spec = write_spec(tmp_path, f'base = "{SCENARIOS}/stationkeep.ini"\n[set]\n"run.n" = 5\n'
+    spec = write_spec(tmp_path, f'base = "{SCENARIOS}/stationkeep.ini"\n[set]\n"run.n" = 5\n"run.transient_s" = 1\n'
                       '[grid]\n"run.duration_s" = [3, 4.5]\n')
     p = sweep(spec, "--out", tmp_path / "o", "--workers", "1", check=0)  # the command itself, its own cluster
     assert "dashboard http" in p.stdout
@@ -210,7 +211,7 @@ def test_killed_worker_every_point_once(tmp_path):
 # ---- --resume, failed points as rows, the report --------------------------------------
 def test_resume_skips_done_points(tmp_path, capsys, scheduler):
     need_programs()
-    spec = write_spec(tmp_path, GOOD_HEAD + '[set]\n"run.n" = 5\n[grid]\n"run.duration_s" = [5, 6, 7]\n')
+    spec = write_spec(tmp_path, GOOD_HEAD + '[set]\n"run.n" = 5\n"run.transient_s" = 1\n[grid]\n"run.duration_s" = [5, 6, 7]\n')
     out = tmp_path / "o"
     assert run_main(spec, "--out", out, "--scheduler", scheduler) == 0
     first = {r["point_id"]: r["finished_unix_s"] for r in table(out)}
@@ -235,7 +236,7 @@ def test_resume_skips_done_points(tmp_path, capsys, scheduler):
 
 def test_failed_point_is_a_row_and_in_the_report(tmp_path, scheduler):
     need_programs()
-    spec = write_spec(tmp_path, GOOD_HEAD + 'timeout_s = 0.3\n[set]\n"run.n" = 10\n'
+    spec = write_spec(tmp_path, GOOD_HEAD + 'timeout_s = 0.3\n[set]\n"run.n" = 10\n"run.transient_s" = 1\n'
                       '[grid]\n"run.duration_s" = [2, 5000]\n')
     out = tmp_path / "o"
     assert run_main(spec, "--out", out, "--scheduler", scheduler) == 1
@@ -256,7 +257,7 @@ def test_missing_summary_json_is_a_failed_point(tmp_path, scheduler):
     fake = tmp_path / "cablesim"
     fake.write_text(f'#!/bin/sh\n"{CABLESIM}" "$@" && rm -f "$4/summary.json"\n')
     fake.chmod(0o755)
-    spec = write_spec(tmp_path, GOOD_HEAD + '[set]\n"run.n" = 5\n[grid]\n"run.duration_s" = [3]\n')
+    spec = write_spec(tmp_path, GOOD_HEAD + '[set]\n"run.n" = 5\n"run.transient_s" = 1\n[grid]\n"run.duration_s" = [3]\n')
     out = tmp_path / "o"
     assert run_main(spec, "--out", out, "--scheduler", scheduler, "--cablesim", fake) == 1
     (row,) = table(out)
@@ -270,7 +271,7 @@ def test_lcm_transport_matches_inproc(tmp_path, scheduler):
     need_programs()
     rows = {}
     for tr in ("inproc", "lcm"):
-        spec = write_spec(tmp_path, GOOD_HEAD + f'transport = "{tr}"\n[set]\n"run.n" = 5\n'
+        spec = write_spec(tmp_path, GOOD_HEAD + f'transport = "{tr}"\n[set]\n"run.n" = 5\n"run.transient_s" = 1\n'
                           '[grid]\n"run.duration_s" = [20, 30]\n', name=f"{tr}.toml")
         assert run_main(spec, "--out", tmp_path / tr, "--scheduler", scheduler) == 0
         rows[tr] = table(tmp_path / tr)
@@ -322,7 +323,7 @@ def test_cluster_started_elsewhere_gets_the_point_code(tmp_path, capsys):
         with Client(f"tcp://127.0.0.1:{port}", timeout="60s") as c:
             c.wait_for_workers(1, timeout=60)
             assert c.run(lambda: __import__("importlib").util.find_spec("cmsweep") is None)
-        spec = write_spec(tmp_path, GOOD_HEAD + '[set]\n"run.n" = 5\n[grid]\n"run.duration_s" = [4]\n')
+        spec = write_spec(tmp_path, GOOD_HEAD + '[set]\n"run.n" = 5\n"run.transient_s" = 1\n[grid]\n"run.duration_s" = [4]\n')
         assert run_main(spec, "--out", tmp_path / "o", "--scheduler", f"tcp://127.0.0.1:{port}") == 0, \
             capsys.readouterr()
         (row,) = table(tmp_path / "o")
@@ -331,3 +332,38 @@ def test_cluster_started_elsewhere_gets_the_point_code(tmp_path, capsys):
         for p in reversed(procs):
             p.terminate()
             p.wait(timeout=30)
+
+
+# ---- Ctrl-C ----------------------------------------------------------------------------
+def test_sigint_stops_cleanly_with_a_count_that_matches_the_files(tmp_path):
+    """A real SIGINT to the sweep's whole process group (what Ctrl-C at a
+    terminal sends, the workers included) once the first point is written: no
+    traceback, exit 130, the count said is the rows on disk and the folders
+    named as points, and the hint's command finishes the study."""
+    need_programs()
+    spec = write_spec(tmp_path, f'base = "{SCENARIOS}/deploy.ini"\n[set]\n"run.n" = 50\n'
+                      '[grid]\n"run.duration_s" = [300, 310, 320, 330, 340, 350, 360, 370]\n')
+    out = tmp_path / "o"
+    p = subprocess.Popen([str(SWEEP), str(spec), "--out", str(out), "--workers", "2"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, start_new_session=True)
+    parts = out / "results.parquet"
+    deadline = time.monotonic() + 240
+    while not glob.glob(str(parts / "part-*.parquet")) and p.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    os.killpg(p.pid, signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=120)
+    assert p.returncode == 130, stdout + stderr
+    assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
+    m = re.search(r"interrupted: (\d+) of 8 points kept", stderr)
+    assert m, stderr
+    kept = int(m.group(1))
+    files = glob.glob(str(parts / "part-*.parquet"))
+    points = [d for d in os.listdir(out / "runs") if ".run-" not in d]
+    assert 1 <= kept < 8 and len(files) == kept and len(points) == kept, (kept, files, points)
+    assert f"{kept} of 8 points in" in stdout
+    hint = re.search(r"(?m)^  (tools/sweep .* --resume)$", stderr).group(1)
+    assert hint == f"tools/sweep {spec} --out {out} --resume"
+    r = subprocess.run([str(SWEEP), str(spec), "--out", str(out), "--resume"], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert f"({kept} done before)" in r.stdout and len(table(out)) == 8
