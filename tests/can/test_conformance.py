@@ -275,12 +275,12 @@ def test_digest_test_vectors(codec, tmp_path):
     """The README's test vectors; each item and the table's shape count."""
     empty = tmp_path / "empty.ini"
     empty.write_text("")
-    assert cmcan.config_digest(str(empty)) == 0x03C3D9D8  # the defaults (CM_PARAMS_DEFAULT)
-    assert codec.ask("DG %s" % empty) == ["DIGEST", "03c3d9d8"]
-    assert cmcan.config_digest(DIGEST_CONFIGS[-1]) == 0xBC112E13  # params_every_key.ini
+    assert cmcan.config_digest(str(empty)) == 0x80DE6482  # the defaults (CM_PARAMS_DEFAULT)
+    assert codec.ask("DG %s" % empty) == ["DIGEST", "80de6482"]
+    assert cmcan.config_digest(DIGEST_CONFIGS[-1]) == 0xFC5D4250  # params_every_key.ini
     items = cmcan.canonical_items(cmcan.params_from_config(str(empty)))
-    assert len(items) == 13 + 5 + 7 + 5 + 1 + 35 + 35
+    assert len(items) == 19 + 5 + 7 + 5 + 1 + 35 + 35
     # one LSB in one item changes the digest (the C agrees)
     one = tmp_path / "one.ini"
     one.write_text("[controller]\nstale_periods = 6\n")
-    assert codec.ask("DG %s" % one) == ["DIGEST", "%08x" % cmcan.config_digest(str(one))] != ["DIGEST", "03c3d9d8"]
+    assert codec.ask("DG %s" % one) == ["DIGEST", "%08x" % cmcan.config_digest(str(one))] != ["DIGEST", "80de6482"]
