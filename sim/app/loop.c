@@ -218,6 +218,8 @@ static phase_t phase_exchange(run_t *r, tick_t *t)
     cs_command_to_si(&t->cmd, &t->si);
     r->plant.payout_rate_cmd_mps = t->si.payout_rate_cmd_mps;
     r->plant.vehicle_speed_cmd_mps = t->si.vehicle_speed_cmd_mps;
+    r->plant.sheave_tension_cmd_n = t->si.sheave_tension_cmd_n;
+    r->plant.drive_tension_mode = t->si.drive_tension_mode;
     cs_system_set_cmd(r->sys, &r->plant);
     return PHASE_OK;
 }

@@ -141,6 +141,58 @@ static void test_part_in_the_system(void **st)
     assert_non_null(strstr(err, "part_model[2]"));
 }
 
+/* The drive's tension mode: its rate command is k (T_line - T_set), through
+ * the same lag and limits, and the rate mode's command is ignored. A cable
+ * hanging still from the winch (tension T0 at the top), the set-point 0.5 N
+ * below T0: one semi-implicit step of h from rest gives the discrete lag's
+ * first step, rate = c h / tau with c = k (T0 - T_set) (inside the
+ * acceleration limit), to round-off. (A closed loop on this hanging line
+ * would be unstable, as its tension grows with payout; on a tow the
+ * sheave's tension falls with payout.) */
+static void test_tension_mode_commands_k_times_the_error(void **st)
+{
+    (void)st;
+    cs_system_model_t m;
+    cs_system_model_default(&m, 5);
+    m.part_model[CS_PART_WINCH] = 1;
+    m.constraint.tip_mode = CS_TIP_FREE;
+    m.integrator = CS_INTEGRATOR_SEMI_IMPLICIT;
+    m.dt_s = 0.01;
+    char err[256] = "";
+    cs_system_t *s = cs_system_new(&m, err, sizeof err);
+    assert_non_null(s);
+    const double down[3] = {0.0, 0.0, -1.0};
+    assert_int_equal(cs_system_init_straight(s, 100.0, 0.0, down), 0);
+    cs_system_cmd_t hold = {.vehicle_depth_cmd_m = 100.0};
+    cs_system_set_cmd(s, &hold);
+    cs_system_obs_t o;
+    for (int k = 0; k < 100; k++) /* let it hang still */
+        assert_int_equal(cs_system_step(s, err, sizeof err), 0);
+    cs_system_observe(s, &o);
+    assert_true(fabs(o.payout_rate_mps) < 1e-12);
+    const double t0 = o.tow_tension_n;
+    assert_true(t0 > 1.0); /* 3.4 N: the cable's wet weight */
+    const cs_winch_fast_model_t *w = &m.winch_fast;
+    const double c = w->tension_gain_mps_per_n * 0.5;
+    assert_true(c / w->time_constant_s < w->max_accel_mps2);
+    cs_system_cmd_t cmd = {.payout_rate_cmd_mps = -0.25, /* ignored in tension mode */
+                           .vehicle_depth_cmd_m = 100.0,
+                           .sheave_tension_cmd_n = t0 - 0.5,
+                           .drive_tension_mode = 1};
+    cs_system_set_cmd(s, &cmd);
+    assert_int_equal(cs_system_step(s, err, sizeof err), 0);
+    cs_system_observe(s, &o);
+    assert_true(fabs(o.payout_rate_mps - c * m.dt_s / w->time_constant_s) < 1e-12);
+    /* rate mode again: the rate command acts, the set-point does not */
+    cmd.drive_tension_mode = 0;
+    cs_system_set_cmd(s, &cmd);
+    const double r1 = o.payout_rate_mps;
+    assert_int_equal(cs_system_step(s, err, sizeof err), 0);
+    cs_system_observe(s, &o);
+    assert_true(fabs(o.payout_rate_mps - (r1 + (-0.25 - r1) * m.dt_s / w->time_constant_s)) < 1e-12);
+    cs_system_free(s);
+}
+
 static void test_bad_values_refused(void **st)
 {
     (void)st;
@@ -159,8 +211,11 @@ static void test_bad_values_refused(void **st)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_step_inside_limits), cmocka_unit_test(test_acceleration_then_lag),
-        cmocka_unit_test(test_power_limit),        cmocka_unit_test(test_part_in_the_system),
+        cmocka_unit_test(test_step_inside_limits),
+        cmocka_unit_test(test_acceleration_then_lag),
+        cmocka_unit_test(test_power_limit),
+        cmocka_unit_test(test_part_in_the_system),
+        cmocka_unit_test(test_tension_mode_commands_k_times_the_error),
         cmocka_unit_test(test_bad_values_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

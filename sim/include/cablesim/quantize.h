@@ -31,6 +31,8 @@ typedef struct {
     double vehicle_speed_cmd_mps;
     double scope_goal_m;
     double tension_goal_n;
+    double sheave_tension_cmd_n; /* the drive's tension mode (drive_tension_mode = 1) */
+    int drive_tension_mode;
 } cs_command_si_t;
 
 void cs_command_to_si(const cm_command_t *c, cs_command_si_t *si);

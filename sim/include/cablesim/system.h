@@ -175,6 +175,11 @@ typedef struct {
     double ship_heading_cmd_rad;   /* the formation's heading (see the sequencing in README.md) */
     double ship_turn_rate_max_rps; /* <= model ship.max_turn_rate_rps; 0: the model's limit */
     double vehicle_offset_cmd_m;   /* the vehicle's track: this far to port of the formation's track */
+    /* The drive's tension mode (the fast winch; firmware/README.md "At sea"):
+     * with drive_tension_mode = 1 the drive pays out k (T_line - this) with
+     * its own loop instead of following payout_rate_cmd_mps. */
+    double sheave_tension_cmd_n;
+    int drive_tension_mode;
 } cs_system_cmd_t;
 
 /* What loggers and the controller's sensors see. */

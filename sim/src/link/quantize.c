@@ -91,4 +91,6 @@ void cs_command_to_si(const cm_command_t *c, cs_command_si_t *si)
     si->vehicle_speed_cmd_mps = c->vehicle_speed_cmd_umps * CM_SIG_LSB_SI(CM_SIG_VEHICLE_SPEED_CMD_UMPS);
     si->scope_goal_m = c->scope_goal_mm * CM_SIG_LSB_SI(CM_SIG_CMD_SCOPE_GOAL_MM);
     si->tension_goal_n = c->tension_goal_cn * CM_SIG_LSB_SI(CM_SIG_CMD_TENSION_GOAL_CN);
+    si->sheave_tension_cmd_n = c->sheave_tension_cmd_dn * CM_SIG_LSB_SI(CM_SIG_SHEAVE_TENSION_CMD_DN);
+    si->drive_tension_mode = c->drive_tension_mode;
 }

@@ -31,13 +31,17 @@ static const cs_key_row_t KEYS[] = {
     {"winch", "fast_max_accel_mps2", CS_KEY_DOUBLE, P(max_accel_mps2), 0, 100, 1, 0},
     {"winch", "fast_time_constant_s", CS_KEY_DOUBLE, P(time_constant_s), 0, 100, 1, 0},
     {"winch", "fast_max_power_w", CS_KEY_DOUBLE, P(max_power_w), 0, 1e8, 1, 0},
+    {"winch", "fast_tension_gain_mps_per_n", CS_KEY_DOUBLE, P(tension_gain_mps_per_n), 0, 1, 1, 0},
 };
 #undef P
 
 static void defaults(cs_system_model_t *m)
 {
-    m->winch_fast = (cs_winch_fast_model_t){
-        .max_rate_mps = 2.0, .max_accel_mps2 = 2.0, .time_constant_s = 0.15, .max_power_w = 3000.0};
+    m->winch_fast = (cs_winch_fast_model_t){.max_rate_mps = 2.0,
+                                            .max_accel_mps2 = 2.0,
+                                            .time_constant_s = 0.15,
+                                            .max_power_w = 3000.0,
+                                            .tension_gain_mps_per_n = 0.03};
 }
 
 static int check(const cs_system_model_t *m, char *err, size_t err_len)
@@ -51,14 +55,20 @@ static int check(const cs_system_model_t *m, char *err, size_t err_len)
           "winch_fast.time_constant_s must be > 0, got %g", w->time_constant_s);
     CHECK(isfinite(w->max_power_w) && w->max_power_w > 0.0, "winch_fast.max_power_w must be > 0, got %g",
           w->max_power_w);
+    CHECK(isfinite(w->tension_gain_mps_per_n) && w->tension_gain_mps_per_n > 0.0,
+          "winch_fast.tension_gain_mps_per_n must be > 0, got %g", w->tension_gain_mps_per_n);
     return 0;
 }
 
 static void load(const cs_system_model_t *m, const double *x, cs_part_io_t *io)
 {
     cs__winch_slice_load(x, io);
-    io->scope_acc_mps2 = cs_winch_fast_accel(&m->winch_fast, io->scope_rate_mps, io->cmd->payout_rate_cmd_mps,
-                                             io->line_tension_n);
+    /* in tension mode the drive's own loop sets its rate command from the
+     * line's tension: the same lag and limits then act on it */
+    const double cmd = io->cmd->drive_tension_mode ? m->winch_fast.tension_gain_mps_per_n *
+                                                         (io->line_tension_n - io->cmd->sheave_tension_cmd_n)
+                                                   : io->cmd->payout_rate_cmd_mps;
+    io->scope_acc_mps2 = cs_winch_fast_accel(&m->winch_fast, io->scope_rate_mps, cmd, io->line_tension_n);
 }
 
 /* the power at the line, T v (W), as last observed */
