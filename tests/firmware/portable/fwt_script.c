@@ -174,6 +174,13 @@ void fwt_script_next(fwt_script_t *sc, cm_sensor_t *s, cm_operator_t *op)
     s->ship_speed_mmps = ship;
     s->vehicle_depth_cm = depth;
     s->lateral_offset_dm = lateral;
+    /* the sheave a little below the vehicle's tension, moving every period
+     * (0.1 N), with the vehicle's flags; the drive at the script's rate */
+    s->sheave_tension_dn = s->tension_cn / 10 - 150 + (int32_t)(k % 3u);
+    s->sheave_tension_valid = valid;
+    s->sheave_tension_fresh = fresh;
+    s->drive_rate_umps = rate_mmps * 1000;
+    s->drive_power_w = -(s->tension_cn / 100) * rate_mmps / 1000;
     *op = sc->op;
 }
 

@@ -12,11 +12,14 @@
 #error "CM_CPU_HZ: the emulated board's SysTick clock"
 #endif
 
-static void timing(void)
+/* tension_mode: 0 the paper's law, 1 the tension mode (firmware/README.md
+ * "At sea") over the same script. */
+static void timing(int tension_mode)
 {
     static cm_params_t p;
     static cm_ctrl_t c;
     fwt_script_params(&p);
+    p.tension_mode = (uint16_t)tension_mode;
     if (cm_init(&c, &p) != CM_OK)
         return;
     fwt_script_t sc;
@@ -38,7 +41,7 @@ static void timing(void)
     }
     /* ticks at CM_CPU_HZ -> ns of virtual time = instructions under -icount 0 */
     char num[24];
-    sh_print("timing: cm_step mean ");
+    sh_print(tension_mode ? "timing: cm_step (tension mode) mean " : "timing: cm_step mean ");
     sh_print(fwt_fmt_i64(num, (int64_t)(total * 1000000000ull / CM_CPU_HZ / FWT_SCRIPT_STEPS)));
     sh_print(" insns, worst ");
     sh_print(fwt_fmt_i64(num, (int64_t)((uint64_t)worst * 1000000000ull / CM_CPU_HZ)));
@@ -50,6 +53,7 @@ static void timing(void)
 int main(void)
 {
     unsigned failed = fwt_run_all(sh_print);
-    timing();
+    timing(0);
+    timing(1);
     return failed ? 1 : 0;
 }
