@@ -148,7 +148,7 @@ static void test_sheave_and_drive(void **state)
     assert_int_equal(s.sheave_tension_fresh, 1);
     assert_int_equal(s.drive_rate_umps, -250000);
     assert_int_equal(s.drive_power_w, 74); /* 295.04 N * 0.25 m/s = 73.76 W */
-    o.payout_rate_mps = 0.5; /* paying out under tension: the cable drives the winch */
+    o.payout_rate_mps = 0.5;               /* paying out under tension: the cable drives the winch */
     assert_int_equal(cs_quantize_sensor(&o, 0, &s, err, sizeof err), 0);
     assert_int_equal(s.drive_power_w, -148);
     o.tow_tension_n = 104857.56;
