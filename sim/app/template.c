@@ -87,6 +87,8 @@ static const key_doc_t DOCS[] = {
     {"winch", "time_constant_s", "s",
      "the drive's rate response (below about 2.3 s the tension loop limit-cycles)", NULL, NULL},
     {"winch", "min_scope_m", "m", "the least scope the drum holds: the run fails below it", NULL, NULL},
+    {"winch", "fast_tension_gain_mps_per_n", "(m/s)/N",
+     "the fast drive's tension mode: rate k (T_line - T_set), [controller] tension_mode", NULL, NULL},
     {"constraint", "k1", "1/s", "tip constraint error dynamics e'' + k1 e' + k2 e + k3 int(e) = 0", NULL,
      NULL},
     {"constraint", "k2", "1/s^2", "see k1", NULL, NULL},
