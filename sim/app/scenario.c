@@ -630,31 +630,6 @@ static int key_at(size_t i, key_spec_t *k)
     return i - N_KEYS < MAX_PART_KEYS && part_key(i - N_KEYS, k);
 }
 
-/* Edit distance (insert, delete, substitute) of two short names, at most
- * cap (the search only wants near misses). */
-static int name_distance(const char *a, const char *b, int cap)
-{
-    const size_t la = strlen(a), lb = strlen(b);
-    if (la > 63 || lb > 63)
-        return cap;
-    int row[64];
-    for (size_t j = 0; j <= lb; j++)
-        row[j] = (int)j;
-    for (size_t i = 1; i <= la; i++) {
-        int diag = row[0];
-        row[0] = (int)i;
-        for (size_t j = 1; j <= lb; j++) {
-            const int up = row[j];
-            const int sub = diag + (a[i - 1] != b[j - 1]);
-            row[j] = sub < up + 1 ? sub : up + 1;
-            if (row[j - 1] + 1 < row[j])
-                row[j] = row[j - 1] + 1;
-            diag = up;
-        }
-    }
-    return row[lb] < cap ? row[lb] : cap;
-}
-
 /* "unknown key", with the key probably meant: the same name in another
  * section, or the nearest name of this section (at most 3 edits, and fewer
  * than half the name, so short typos do not suggest unrelated keys). */
@@ -671,7 +646,7 @@ static int unknown_key(parse_t *p, const char *section, const char *key)
     for (size_t i = 0; key_at(i, &k); i++) {
         if (strcmp(k.section, section))
             continue;
-        const int d = name_distance(key, k.key, best_d);
+        const int d = cm_ini_name_distance(key, k.key);
         if (d < best_d && d < half)
             best_d = d, best = k.key;
     }

@@ -12,7 +12,10 @@
  *      -> "TICK <command fields> HB r0..r5" or "REJ ..." or "NONE"
  *   DG FILE         a node config or scenario file read by cm_config_load
  *      -> "DIGEST xxxxxxxx" (cm_params_digest) or "ERR <the loader's message>"
- * A frame of another length is written ID:HEX with fewer or more bytes. */
+ * A frame of another length is written ID:HEX with fewer or more bytes. The
+ * numbers are the signal table's fields in its order (cm_signals.h; the test's
+ * side is tools/cmcan.py's, read from the same table), so a new signal needs
+ * nothing here. */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,22 +25,12 @@
 #include "cablemgr/cm_digest.h"
 #include "cmhost/cm_config.h"
 
-/* The fields by the signal table's rows: counts, parse (v[k++] into the
- * field, with the field's own type), print (as long long). */
-#define ONE(...) +1
-#define N_SENSOR (0 CM_SENSOR_SIGNALS(ONE))
-#define N_OP (0 CM_OPERATOR_SIGNALS(ONE))
+/* The number of rows of a struct's list, and one row's value in or out. */
+#define ONE(k, f, ...) +1
+#define N_SIM (0 CM_SENSOR_SIGNALS(ONE) CM_OPERATOR_SIGNALS(ONE))
 #define N_CMD (0 CM_COMMAND_SIGNALS(ONE))
-#define N_PS (N_SENSOR + N_OP)
-#define N_PC (N_CMD + CM_CAN_REJ_KINDS)
-#define FROM_V(k_, f, ...) k_##_v(&s, &op)->f = (__typeof__(k_##_v(&s, &op)->f))v[k++];
-#define CMD_FROM_V(k_, f, ...) c.f = (__typeof__(c.f))v[k++];
-#define PRINT_S(k_, f, ...) printf(" %lld", (long long)s.f);
-#define PRINT_OP(k_, f, ...) printf(" %lld", (long long)op.f);
-#define PRINT_C(k_, f, ...) printf(" %lld", (long long)c.f);
-/* FROM_V's struct by the row's struct column */
-#define sensor_v(s, op) (s)
-#define operator_v(s, op) (op)
+#define TAKE(k, f, ...) k##_p->f = (__typeof__(k##_p->f))v[n++];
+#define SHOW(k, f, ...) printf(" %lld", (long long)k##_p->f);
 
 static const char *kind_name[CM_CAN_REJ_KINDS] = {"dlc", "crc", "counter", "range", "stale", "unknown"};
 
@@ -96,13 +89,13 @@ int main(void)
     while (fgets(line, sizeof line, stdin)) {
         char *save;
         char *cmd = strtok_r(line, " \t\n", &save);
-        long long v[N_PS > N_PC ? N_PS : N_PC];
+        long long v[N_SIM > N_CMD + CM_CAN_REJ_KINDS ? N_SIM : N_CMD + CM_CAN_REJ_KINDS];
         int n = 0;
         if (!cmd) {
             continue;
         }
         if (!strcmp(cmd, "PS") || !strcmp(cmd, "PC")) {
-            int want = !strcmp(cmd, "PS") ? N_PS : N_PC;
+            int want = !strcmp(cmd, "PS") ? N_SIM : N_CMD + CM_CAN_REJ_KINDS;
             cm_can_tx_t tx;
             while (n < want && parse_ll(&save, &v[n]) == 0) {
                 n++;
@@ -110,11 +103,11 @@ int main(void)
             if (n != want) {
                 printf("ERR syntax\n");
             } else if (!strcmp(cmd, "PS")) {
-                cm_sensor_t s;
-                cm_operator_t op;
-                int k = 0;
-                CM_SENSOR_SIGNALS(FROM_V)
-                CM_OPERATOR_SIGNALS(FROM_V)
+                cm_sensor_t s, *sensor_p = &s;
+                cm_operator_t op, *operator_p = &op;
+                n = 0;
+                CM_SENSOR_SIGNALS(TAKE)
+                CM_OPERATOR_SIGNALS(TAKE)
                 cm_can_frame_t f[CM_CAN_SIM_FRAMES];
                 cm_can_tx_init(&tx);
                 if (cm_can_encode_sim(&tx, &s, &op, 0u, f) != 0) {
@@ -123,15 +116,15 @@ int main(void)
                     print_frames(f, CM_CAN_SIM_FRAMES);
                 }
             } else {
-                cm_command_t c;
-                int k = 0;
-                CM_COMMAND_SIGNALS(CMD_FROM_V)
+                cm_command_t c, *command_p = &c;
+                n = 0;
+                CM_COMMAND_SIGNALS(TAKE)
                 uint32_t rej[CM_CAN_REJ_KINDS];
                 /* tools/cmcan.py's defaults for a scripted controller */
                 const cm_can_ident_t ident = {0x00C0FFEEu, 0u};
                 cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
-                for (int r = 0; r < CM_CAN_REJ_KINDS; r++) {
-                    rej[r] = (uint32_t)v[N_CMD + r];
+                for (int k = 0; k < CM_CAN_REJ_KINDS; k++) {
+                    rej[k] = (uint32_t)v[N_CMD + k];
                 }
                 cm_can_tx_init(&tx);
                 if (cm_can_encode_ctrl(&tx, &c, 0, &ident, rej, f) != 0) {
@@ -173,13 +166,16 @@ int main(void)
             } else if (result == CM_CAN_RX_REJECTED) {
                 printf("REJ %s %d\n", kind_name[why], idx);
             } else if (ctrl && result == CM_CAN_RX_TICK) {
+                const cm_sensor_t *sensor_p = &s;
+                const cm_operator_t *operator_p = &op;
                 printf("TICK");
-                CM_SENSOR_SIGNALS(PRINT_S)
-                CM_OPERATOR_SIGNALS(PRINT_OP)
+                CM_SENSOR_SIGNALS(SHOW)
+                CM_OPERATOR_SIGNALS(SHOW)
                 printf("\n");
             } else if (!ctrl && got_cmd) {
+                const cm_command_t *command_p = &c;
                 printf("TICK");
-                CM_COMMAND_SIGNALS(PRINT_C)
+                CM_COMMAND_SIGNALS(SHOW)
                 printf(" HB");
                 for (int k = 0; k < CM_CAN_REJ_KINDS; k++) {
                     printf(" %u", srx.peer_rejects[k]);

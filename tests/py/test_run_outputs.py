@@ -74,6 +74,9 @@ def test_goal_outside_the_window_is_not_settled(tmp_path, goal_m, goal_ft):
                      rf"\({goal_ft}.0 ft\) is outside the controller's scope window \[250, 800\] m", r.stderr), r.stderr
     text, js = summary(out)
     assert "Verdict: command_rejected" in text and "Settled (" not in text, text
+    # no comparison with goals nobody commanded
+    assert " vs goal " not in text and "RMS error" not in text and "Not settled (" not in text, text
+    assert "the goals in force (487.68 m, 311.4 N) are not the operator's" in text, text
     assert js["verdict"] == "command_rejected" and js["settled"] is False and js["settle_time_s"] is None
     assert js["never_auto"] is True and js["final_mode"] == "OFF" and js["commands_rejected"] == 1
     rejected = [e for e in js["events"] if e["kind"] == "command_rejected"]
@@ -115,6 +118,33 @@ def test_settled_and_the_json_contract(tmp_path):
     ts = complete_rows(out / "timeseries.csv", len(TIMESERIES_HEADER.split(",")))
     assert len(ts) == js["ticks"] == 1201
     assert js["dwell_s"] >= js["rule_dwell_s"] == 100 and js["rule_slowest_time_constant"] == "the scope loop's 1/K_V"
+    # a planar calm run prints no wave statistics and no cross-track line (summary.json keeps the numbers)
+    assert "Tension from t" not in text and "Cross-track" not in text, text
+    # the straight start is slack at the vehicle for its first tick(s): the interval as the CSV has it
+    tcol = np.array([float(r.split(",")[0]) for r in ts])
+    tens = np.array([float(r.split(",")[3]) for r in ts])
+    want = slack_intervals(tcol, tens, 0.01 * 311.38, 2.0)
+    assert js["slack_vehicle_intervals"] == len(want) and ("Slack at the vehicle" in text) == bool(want)
+    assert js["tension_mean_n"] is not None and js["cross_track_abs_max_m"] == 0
+    # the plant at the end: stand-off and ship-end tension from the CSV, the departure angle from the last
+    # snapshot's first rod, the thrust against the vehicle's 489.1 N
+    last = ts[-1].split(",")
+    names = TIMESERIES_HEADER.split(",")
+    col = {n: float(last[i]) for i, n in enumerate(names)}
+    assert js["final_standoff_m"] == pytest.approx(
+        ((col["uuv_x_m"] - col["tow_x_m"]) ** 2 + (col["uuv_y_m"] - col["tow_y_m"]) ** 2) ** 0.5, abs=1e-6)
+    assert js["final_tow_tension_n"] == pytest.approx(col["tow_tension_n"], rel=1e-8)
+    nodes = [list(map(float, r.split(","))) for r in (out / "shapes.csv").read_text().splitlines()[1:]]
+    n0, n1 = [r for r in nodes if r[0] == 120 and r[1] in (0, 1)]
+    angle = np.degrees(np.arctan2(n0[4] - n1[4], np.hypot(n1[2] - n0[2], n1[3] - n0[3])))
+    assert js["final_departure_angle_deg"] == pytest.approx(angle, abs=1e-6)
+    assert js["thrust_available_n"] == pytest.approx(489.1, abs=0.05) and 0 < js["final_thrust_n"] <= js["thrust_max_n"]
+    assert js["final_thrust_pct"] == pytest.approx(100 * js["final_thrust_n"] / js["thrust_available_n"])
+    assert js["goals_in_force"] == "operator_override"
+    assert re.search(r"At the end: stand-off %.1f m, the cable leaving the tow point %.1f deg below the horizontal, "
+                     r"tension at the ship end %.1f N; the vehicle's thrust [0-9.]+ N of the 489.1 N it has"
+                     % (js["final_standoff_m"], js["final_departure_angle_deg"], js["final_tow_tension_n"]), text), text
+    assert "(the goals in force: the operator's override)" in text
     assert not list(out.glob("*.tmp"))
     # the same run under a mode the controller is never in: never_auto
     scen = tmp_path / "off.ini"
@@ -355,6 +385,8 @@ def test_sea_state_ending_in_the_bands_is_judged_on_its_statistics(tmp_path, n, 
     assert std_pct > 25
     failed = {c["name"] for c in js["criteria"] if not c["pass"]}
     assert "tension_std" in failed, js["criteria"]
+    assert re.search(r"Verdict: not_settled \(the controller was in AUTO from t = 0\.0 s, but the run did not end "
+                     r"settled; failed: [a-z_, ]*tension_std", text), text
     assert re.search(r"tension standard deviation [0-9.]+ N, %.1f %% of the goal \(limit 25 %%\) FAILED" % std_pct, text), text
     # slack and snap at both ends, and the ship end's statistics, recomputed from the CSV
     cols = [line.split(",") for line in (out / "timeseries.csv").read_text().splitlines()[1:]]
@@ -424,14 +456,15 @@ def status_bit_stretch(path, bit):
     return on.mean(), t[np.argmax(on)], since, t
 
 
-@pytest.mark.parametrize("case", ["90lb", "6mm"])
+@pytest.mark.parametrize("case", ["90lb", "6mm", "6mm_400N"])
 def test_a_failed_run_names_its_causes(tmp_path, case):
     """Issue 21's reproducers of a run that said only not_settled. 90 lb at
     6 ft/s (infeasible: the vehicle lacks the thrust) reels the scope in
     below the 250 m minimum, SCOPE_MIN set (the issue's 1800 s run, cut to
     1300 s: SCOPE_MIN is set from t = 1246.3 s); a 6 mm cable at 2.57 m/s
     held to 100 N runs the scope out past the 800 m maximum to 803 m,
-    SCOPE_MAX set (900 s). The summary names the limit as a cause set to the
+    SCOPE_MAX set (900 s); at the issue's 400 N the same cable's vehicle runs
+    out of thrust and the winch reels it in to SCOPE_MIN. The summary names the limit as a cause set to the
     end, with its fraction and start as the CSV's status column has them,
     and the vehicle's thrust or the scope loop behind it; summary.json
     carries each cause, also as an event."""
@@ -439,6 +472,14 @@ def test_a_failed_run_names_its_causes(tmp_path, case):
     if case == "90lb":
         text = base.replace("scope_goal_m=670.56 tension_goal_n=311.38", "scope_goal_m=487.68 tension_goal_n=400.34")
         duration, bit, name, limit_ok = 1300, 5, "scope_min", lambda s: s < 250
+        also = "thrust_saturated"
+    elif case == "6mm_400N":
+        # the issue's own goal for that cable: here the vehicle lacks the thrust and the winch reels in
+        text = (base.replace("scope_goal_m=670.56 tension_goal_n=311.38", "scope_goal_m=487.68 tension_goal_n=400")
+                .replace("speed_cmd_mps = 1.8288", "speed_cmd_mps = 2.57")
+                .replace("initial_tension_n = 311.38", "initial_tension_n = 200")
+                .replace("[run]", "[cable]\ndiameter_m = 0.006\n\n[run]", 1))
+        duration, bit, name, limit_ok = 900, 5, "scope_min", lambda s: s < 250
         also = "thrust_saturated"
     else:
         text = (base.replace("scope_goal_m=670.56 tension_goal_n=311.38", "scope_goal_m=487.68 tension_goal_n=100")
