@@ -93,7 +93,7 @@ OPEN_SUBSCRIBED(cablemgr_command_t, cm_lcm_open_command)
 
 /* The fields that cm_io.h and the LCM types share by name and LSB: the signal
  * table's rows (cm_signals.h), one list for both directions, so encoder and
- * decoder cannot drift apart. seq, op_seq and status change width and are
+ * decoder cannot drift apart. seq, op_seq, status and status_ext change width and are
  * range checked on their own. */
 #define TO_MSG(k, f, ...) m->f = s->f;
 #define FROM_MSG(k, f, ...) s->f = m->f;
@@ -162,14 +162,15 @@ int cm_lcm_command_from_msg(const cablemgr_command_t *m, uint64_t *run_id, int *
 {
     const char *field = NULL;
     cm_command_t t;
-    if (!u32_ok(m->seq) || m->status < 0 || m->status > UINT16_MAX || m->watchdog > 1 ||
-        !u32_ok(m->instance_id) || m->instance_id == 0 || !u32_ok(m->params_digest)) {
-        return cm_fail(
-            err, err_len,
-            "command_t seq %lld: seq, status %ld, watchdog %u, instance_id %lld or params_digest %lld "
-            "out of range",
-            (long long)m->seq, (long)m->status, m->watchdog, (long long)m->instance_id,
-            (long long)m->params_digest);
+    if (!u32_ok(m->seq) || m->status < 0 || m->status > UINT16_MAX || m->status_ext < 0 ||
+        m->status_ext > UINT16_MAX || m->watchdog > 1 || !u32_ok(m->instance_id) || m->instance_id == 0 ||
+        !u32_ok(m->params_digest)) {
+        snprintf(err, err_len,
+                 "command_t seq %lld: seq, status %ld, watchdog %u, instance_id %lld or params_digest %lld "
+                 "out of range",
+                 (long long)m->seq, (long)m->status, m->watchdog, (long long)m->instance_id,
+                 (long long)m->params_digest);
+        return -1;
     }
     CM_COMMAND_SIGNALS(CMD_FROM_MSG)
     /* The LCM integers are wider than cm_command_t's fields: check before the

@@ -98,6 +98,8 @@ static const key_doc_t DOCS[] = {
      NULL, NULL},
     {"ship", "model", "", "the ship's model (sim/src/system/README.md, parts)", NULL, NULL},
     {"uuv", "model", "", "the vehicle's model (sim/src/system/README.md, parts)", NULL, NULL},
+    {"winch", "fast_tension_gain_mps_per_n", "(m/s)/N",
+     "the fast drive's tension mode: rate k (T_line - T_set), [controller] tension_mode", NULL, NULL},
     {"constraint", "k1", "1/s", "tip constraint error dynamics e'' + k1 e' + k2 e + k3 int(e) = 0", NULL,
      NULL},
     {"constraint", "k2", "1/s^2", "see k1", NULL, NULL},

@@ -1,13 +1,15 @@
 /* The firmware CAN codec over stdin/stdout, one request per line, so a test in
- * another language can check it against the DBC:
- *   PS seq tension valid fresh scope ship depth lateral op_seq mode ovs ovt fr sgoal tgoal manual
- *      -> "OK ID:HEX ..." (the 7 frames of the tick) or "ERR range"
- *   PC seq payout vehicle mode status sgoal tgoal rej0..rej5
- *      -> "OK ID:HEX ..." (the 4 frames) or "ERR range"
+ * another language can check it against the DBC. The numbers are the cm_io.h
+ * fields in the signal table's order (cm_signals.h, tools/cmcan.py's
+ * SENSOR_FIELDS, OPERATOR_FIELDS, COMMAND_FIELDS):
+ *   PS <sensor fields> <operator fields>
+ *      -> "OK ID:HEX ..." (the frames of the tick) or "ERR range"
+ *   PC <command fields> rej0..rej5
+ *      -> "OK ID:HEX ..." (the controller's frames) or "ERR range"
  *   US ID:HEX ...   frames into a fresh controller receiver
- *      -> "TICK <the 16 numbers of PS>" or "REJ <kind> <frame index>" or "NONE"
+ *      -> "TICK <the numbers of PS>" or "REJ <kind> <frame index>" or "NONE"
  *   UC ID:HEX ...   frames into a fresh ship receiver
- *      -> "TICK seq payout vehicle mode status sgoal tgoal HB r0..r5" or "REJ ..." or "NONE"
+ *      -> "TICK <command fields> HB r0..r5" or "REJ ..." or "NONE"
  *   DG FILE         a node config or scenario file read by cm_config_load
  *      -> "DIGEST xxxxxxxx" (cm_params_digest) or "ERR <the loader's message>"
  * A frame of another length is written ID:HEX with fewer or more bytes. The

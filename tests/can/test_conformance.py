@@ -141,8 +141,8 @@ def test_ctrl_frames_both_ways(codec, cmd):
     # cantools -> C
     back = codec.ask("UC " + fmt(cmcan.ctrl_tick_frames(cmcan.Tx(), cmd, rej)))
     assert back[0] == "TICK", back
-    assert [int(x) for x in back[1:8]] == [cmd[f] for f in cmcan.COMMAND_FIELDS]
-    assert [int(x) for x in back[9:]] == [min(r, 255) for r in rej]
+    assert [int(x) for x in back[1:1 + len(cmcan.COMMAND_FIELDS)]] == [cmd[f] for f in cmcan.COMMAND_FIELDS]
+    assert [int(x) for x in back[2 + len(cmcan.COMMAND_FIELDS):]] == [min(r, 255) for r in rej]
 
 
 @pytest.mark.parametrize("cmd", cmd_cases())
@@ -165,8 +165,8 @@ def test_ctrl_frames_cantools_physical_to_c(codec, cmd):
     assert frames == cmcan.ctrl_tick_frames(cmcan.Tx(), cmd, rej)
     back = codec.ask("UC " + fmt(frames))
     assert back[0] == "TICK", back
-    assert [int(x) for x in back[1:8]] == [cmd[f] for f in cmcan.COMMAND_FIELDS]
-    assert [int(x) for x in back[9:]] == rej
+    assert [int(x) for x in back[1:1 + len(cmcan.COMMAND_FIELDS)]] == [cmd[f] for f in cmcan.COMMAND_FIELDS]
+    assert [int(x) for x in back[2 + len(cmcan.COMMAND_FIELDS):]] == rej
 
 
 def bits_range(msg, sig):
@@ -178,8 +178,8 @@ def bits_range(msg, sig):
 
 
 # cm_io.h fields whose C type is exactly their signal's width (uint32_t seq
-# and op_seq, uint16_t status): they cannot hold a value outside it.
-EXACT_WIDTH_FIELDS = ("seq", "op_seq", "status")
+# and op_seq, uint16_t status and status_ext): they cannot hold a value outside it.
+EXACT_WIDTH_FIELDS = ("seq", "op_seq", "status", "status_ext")
 
 
 def out_of_range(signals):
@@ -274,12 +274,12 @@ def test_digest_test_vectors(codec, tmp_path):
     """The README's test vectors; each item and the table's shape count."""
     empty = tmp_path / "empty.ini"
     empty.write_text("")
-    assert cmcan.config_digest(str(empty)) == 0x03C3D9D8  # the defaults (CM_PARAMS_DEFAULT)
-    assert codec.ask("DG %s" % empty) == ["DIGEST", "03c3d9d8"]
-    assert cmcan.config_digest(DIGEST_CONFIGS[-1]) == 0xBC112E13  # params_every_key.ini
+    assert cmcan.config_digest(str(empty)) == 0x80DE6482  # the defaults (CM_PARAMS_DEFAULT)
+    assert codec.ask("DG %s" % empty) == ["DIGEST", "80de6482"]
+    assert cmcan.config_digest(DIGEST_CONFIGS[-1]) == 0xFC5D4250  # params_every_key.ini
     items = cmcan.canonical_items(cmcan.params_from_config(str(empty)))
-    assert len(items) == 13 + 5 + 7 + 5 + 1 + 35 + 35
+    assert len(items) == 19 + 5 + 7 + 5 + 1 + 35 + 35
     # one LSB in one item changes the digest (the C agrees)
     one = tmp_path / "one.ini"
     one.write_text("[controller]\nstale_periods = 6\n")
-    assert codec.ask("DG %s" % one) == ["DIGEST", "%08x" % cmcan.config_digest(str(one))] != ["DIGEST", "03c3d9d8"]
+    assert codec.ask("DG %s" % one) == ["DIGEST", "%08x" % cmcan.config_digest(str(one))] != ["DIGEST", "80de6482"]

@@ -74,7 +74,7 @@ static cm_sensor_t tick(uint32_t k)
 
 static cm_command_t auto_cmd(uint32_t k)
 {
-    cm_command_t c = {k, 12345, 1900000, CM_MODE_AUTO, 0, 487680, 31138};
+    cm_command_t c = {k, 12345, 1900000, CM_MODE_AUTO, 0, 487680, 31138, 0, 0, 0};
     return c;
 }
 
