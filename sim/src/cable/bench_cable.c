@@ -112,7 +112,8 @@ int main(void)
             qd[2 * j] = 0.01 * sin(1.1 * j);
             qd[2 * j + 1] = 0.01 * cos(0.7 * j);
         }
-        cs_cable_state_t s = {q, qd, 490.0, 0.5, 0.05};
+        cs_cable_state_t s = {
+            .q_rad = q, .qd_radps = qd, .scope_m = 490.0, .scope_rate_mps = 0.5, .scope_acc_mps2 = 0.05};
         cs_cable_env_t env = {.t_s = 0.0,
                               .tow_vel_mps = {1.83, 0.0, 0.0},
                               .tow_acc_mps2 = {0.01, 0.0, 0.0},
