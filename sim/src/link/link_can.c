@@ -28,6 +28,7 @@ static const char *const ANSWER_DATA_NAMES[ANSWER_DATA_FRAMES] = {"WinchVehicleC
 typedef struct {
     int seqlo[ANSWER_DATA_FRAMES]; /* of each accepted since the last Status; -1: none */
     int stale_seqlo;               /* SeqLo of the last Status refused as stale; -1: none */
+    int late_seqlo; /* that SeqLo until the next Status: a data frame of it came after its Status */
     uint32_t stale_seq;
     char lacks[240];   /* what that Status lacked */
     int late_reported; /* a data frame after its Status was reported */
@@ -102,7 +103,7 @@ static void watch_frame(link_can_t *l, const cm_can_frame_t *f, int r, enum cm_c
             return;
         const unsigned i = f->id - CM_CAN_ID_WINCH_VEHICLE_CMD;
         w->seqlo[i] = seqlo;
-        if (seqlo == w->stale_seqlo && !w->late_reported) {
+        if (seqlo == w->late_seqlo && !w->late_reported) {
             w->late_reported = 1;
             fprintf(
                 stderr,
@@ -132,6 +133,9 @@ static void watch_frame(link_can_t *l, const cm_can_frame_t *f, int r, enum cm_c
         }
         w->stale_seq = seq;
         w->stale_seqlo = (int)(seq & 0x0Fu);
+        w->late_seqlo = w->stale_seqlo;
+    } else {
+        w->late_seqlo = -1; /* a later tick with the same SeqLo is not late */
     }
     watch_reset(w);
 }
@@ -380,6 +384,7 @@ cs_link_t *cs_link_can_open(const char *ifname, const cs_link_can_opts_t *opts, 
     cm_can_sim_rx_init(&l->rx);
     watch_reset(&l->aw);
     l->aw.stale_seqlo = -1;
+    l->aw.late_seqlo = -1;
     cs_ident_init(&l->ident, opts ? opts->params : NULL, opts ? opts->params_source : NULL);
     cs_realtime_init(&l->rt, CS_LINK_CAN_MAX_AGE_TICKS);
     l->link.ctx = l;

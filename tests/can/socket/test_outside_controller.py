@@ -63,7 +63,7 @@ def test_outside_controller_with_other_parameters_is_refused(canif, tmp_path):
     r, c = run_against(canif, tmp_path, 1, config=OTHER)
     assert r.returncode == 1, r.stderr
     assert c.digest == cmcan.config_digest(OTHER) != cmcan.config_digest(SCEN)
-    assert re.search(r"controller parameters differ at seq 0: cablesim runs \S+ \(digest %08x\).*\(digest %08x\)"
+    assert re.search(r"controller parameters differ at seq 0: cablesim runs \S+ \(digest %08x\).*\(digest %08x[;)]"
                      % (cmcan.config_digest(SCEN), c.digest), r.stderr), r.stderr
 
 

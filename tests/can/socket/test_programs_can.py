@@ -412,9 +412,11 @@ def test_realtime_counts_and_holds_the_latest_valid_command(canif, tmp_path):
     future, expired = int(m.group(8)), int(m.group(9))
     assert ticks == 41 and len(sent_valid) == 41 - 1 - 1 - len(silent)
     assert on_time + missing == ticks
-    # Every valid answer arrives, on time or late (tick 20's only late), but
-    # for the last tick's, which a busy machine may deliver after the run.
-    assert len(sent_valid) - 1 <= on_time + late <= len(sent_valid), r.stderr
+    # At most every valid answer is on time or late (tick 20's only late);
+    # how many of them a busy machine delivers in time is not asserted: a
+    # link that overruns its ticks drops older answers unseen (measured at
+    # load 10: 40 overruns, 29 of 31 answers counted late, none on time).
+    assert on_time + late <= len(sent_valid), r.stderr
     assert 1 <= late and on_time <= len(sent_valid) - 1
     assert future == 1
     # The corrupted WinchVehicleCmd (crc) and its tick's Status without it (stale).
