@@ -34,9 +34,16 @@ SYSTEM_PATH = "/usr/sbin:/usr/bin:/sbin:/bin"
 PY_CALL = re.compile(r"subprocess\.(?:run|Popen|call|check_call|check_output)\(\s*\[\s*[\"']([A-Za-z][\w.+-]*)[\"']")
 
 
+SKIP_DIRS = {".git", ".venv", "build", "runs", "__pycache__", "corpus", "regress"}
+
+
 def tracked_files():
-    out = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
-    return out.split()
+    """The project's files (a clone or an unpacked tree: no git needed)."""
+    out = []
+    for dirpath, dirnames, filenames in os.walk(ROOT):
+        dirnames[:] = sorted(d for d in dirnames if d not in SKIP_DIRS)
+        out += [os.path.relpath(os.path.join(dirpath, f), ROOT) for f in sorted(filenames)]
+    return out
 
 
 def shell_commands(line):
