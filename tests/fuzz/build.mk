@@ -106,7 +106,7 @@ fuzz-merge: $(FUZZ_BINS)
 test-fuzz-replay: $(FUZZ_REPLAYS)
 	@set -e; for h in $(FUZZ_HARNESSES); do \
 	  TMPDIR=$(FUZZ_TMP) ASAN_OPTIONS=abort_on_error=1 UBSAN_OPTIONS=abort_on_error=1:print_stacktrace=1 \
-	    $(BUILD)/san/tests/fuzz_replay_$$h tests/fuzz/corpus/$$h tests/fuzz/regress/$$h; \
+	    $(BUILD)/san/tests/fuzz_replay_$$h tests/fuzz/corpus/$$h $$(ls -d tests/fuzz/regress/$$h 2>/dev/null); \
 	done
 TEST_GOALS += test-fuzz-replay
 
@@ -120,7 +120,8 @@ test-fuzz-smoke: $(FUZZ_BINS)
 	@fail=0; for h in $(FUZZ_HARNESSES); do \
 	  w=$(FUZZ_DIR)/smoke/$$h; rm -rf $$w; mkdir -p $$w/new $$w/artifacts; \
 	  TMPDIR=$(FUZZ_TMP) $(FUZZ_DIR)/bin/fuzz_$$h -max_total_time=$(FUZZ_SMOKE_SECONDS) -print_final_stats=1 \
-	    -artifact_prefix=$$w/artifacts/ $$w/new tests/fuzz/corpus/$$h tests/fuzz/regress/$$h > $$w/log 2>&1 \
+	    -artifact_prefix=$$w/artifacts/ $$w/new tests/fuzz/corpus/$$h $$(ls -d tests/fuzz/regress/$$h 2>/dev/null) \
+	    > $$w/log 2>&1 \
 	    && echo "fuzz_$$h: $$(grep -o '^stat::number_of_executed_units: [0-9]*' $$w/log | grep -o '[0-9]*$$') executions" \
 	    || { tail -30 $$w/log; echo "FAILED: fuzz_$$h (log $$w/log)"; fail=1; }; \
 	done; [ $$fail -eq 0 ]
