@@ -3,12 +3,14 @@
  * acceleration-limited ramp and its exponential tail, the rate limit, the
  * power limit (T v = P) and the rate limit falling with tension; and the
  * part in the system: chosen by the model's part_model, its payout rate
- * through the semi-implicit step equal to that step's exact discrete lag. */
+ * through the semi-implicit step equal to that step's exact discrete lag;
+ * and in a towed run under each integrator, its discrete lag exactly. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -193,6 +195,89 @@ static void test_tension_mode_commands_k_times_the_error(void **st)
     cs_system_free(s);
 }
 
+/* A towed run (the vehicle's tip constrained, the steady tow of the
+ * paper's operating point on the inextensible cable) with the rate command
+ * held: the cable's tension answers the drum (hauling in pulls the vehicle),
+ * but inside the limits nothing of the towed path may touch the rate. Its
+ * error to the command then decays by each integrator's stability function
+ * R(z), z = h / tau, per step, to round-off: the payout rate after k steps is
+ * c (1 - R(z)^k), within the integrator's error of the analytic
+ * c (1 - exp(-t / tau)), and the scope within its error of
+ * L0 + c (t - tau (1 - exp(-t / tau))). (A closed loop with the paper's
+ * tension law around this drive limit-cycles on this cable, sim/PARAMETERS.md
+ * "The fast winch": that is the loop's, not the winch's; here no loop.) */
+static double stability(int integrator, double z)
+{
+    if (integrator == CS_INTEGRATOR_SEMI_IMPLICIT) /* the winch explicit in the step */
+        return 1.0 - z;
+    if (integrator == CS_INTEGRATOR_EXTRAPOLATED) /* 2 (1 - z/2)^2 - (1 - z) */
+        return 1.0 - z + 0.5 * z * z;
+    return 1.0 - z + z * z / 2.0 - z * z * z / 6.0 + z * z * z * z / 24.0;
+}
+
+static void test_towed_run_follows_the_rate_command(void **st)
+{
+    (void)st;
+    static const struct {
+        int integrator;
+        const char *name;
+        double rate_tol, scope_tol_m; /* of |c| against the analytic lag; metres */
+    } cases[] = {
+        {CS_INTEGRATOR_SEMI_IMPLICIT, "semi-implicit", 0.02, 2e-3},
+        {CS_INTEGRATOR_EXTRAPOLATED, "extrapolated", 1e-3, 2e-4},
+        {CS_INTEGRATOR_RK4, "rk4", 1e-6, 1e-6},
+    };
+    const double scope0 = 487.68, speed = 1.8288, depth = 50.0, tension = 311.38;
+    const double c = -0.1; /* hauling in; |c| / tau = 0.67 m/s^2, inside the acceleration limit */
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        cs_system_model_t m;
+        cs_system_model_default(&m, 20);
+        m.part_model[CS_PART_WINCH] = 1;
+        m.integrator = cases[i].integrator;
+        m.dt_s = 0.01;
+        const cs_winch_fast_model_t *w = &m.winch_fast;
+        assert_true(fabs(c) / w->time_constant_s < w->max_accel_mps2);
+        char err[256] = "";
+        cs_system_t *s = cs_system_new(&m, err, sizeof err);
+        assert_non_null(s);
+        int rc = cs_system_init_steady(s, scope0, speed, depth, tension, err, sizeof err);
+        if (rc != 0)
+            fprintf(stderr, "init_steady: %s\n", err);
+        assert_int_equal(rc, 0);
+        cs_system_obs_t o;
+        cs_system_observe(s, &o);
+        const double l0 = o.scope_m, t_start = o.tow_tension_n;
+        assert_true(fabs(o.payout_rate_mps) < 1e-12);
+        const cs_system_cmd_t cmd = {.ship_speed_cmd_mps = speed,
+                                     .payout_rate_cmd_mps = c,
+                                     .vehicle_speed_cmd_mps = speed,
+                                     .vehicle_depth_cmd_m = depth};
+        cs_system_set_cmd(s, &cmd);
+        const double tau = w->time_constant_s, h = m.dt_s, r = stability(m.integrator, h / tau);
+        double t_max = 0.0, e_max = 0.0;
+        for (int k = 1; k <= 300; k++) {
+            rc = cs_system_step(s, err, sizeof err);
+            if (rc != 0)
+                fprintf(stderr, "step %d: %s\n", k, err);
+            assert_int_equal(rc, 0);
+            cs_system_observe(s, &o);
+            const double t = k * h, lag = exp(-t / tau);
+            e_max = fmax(e_max, fabs(o.payout_rate_mps - c * (1.0 - lag)));
+            assert_true(fabs(o.payout_rate_mps - c * (1.0 - pow(r, k))) < 1e-12);
+            assert_true(fabs(o.scope_m - (l0 + c * (t - tau * (1.0 - lag)))) < cases[i].scope_tol_m);
+            t_max = fmax(t_max, o.tow_tension_n);
+            /* below the power limit's corner: the rate limit is max_rate, far above |c| */
+            assert_true(o.tow_tension_n * w->max_rate_mps < w->max_power_w);
+        }
+        printf("%s: rate within %.3g of |c| of the analytic lag, tow tension %.1f -> max %.1f N\n",
+               cases[i].name, e_max / fabs(c), t_start, t_max);
+        assert_true(e_max < cases[i].rate_tol * fabs(c));
+        /* the towed path: the vehicle felt the drum's pull */
+        assert_true(t_max > t_start + 50.0);
+        cs_system_free(s);
+    }
+}
+
 static void test_bad_values_refused(void **st)
 {
     (void)st;
@@ -216,6 +301,7 @@ int main(void)
         cmocka_unit_test(test_power_limit),
         cmocka_unit_test(test_part_in_the_system),
         cmocka_unit_test(test_tension_mode_commands_k_times_the_error),
+        cmocka_unit_test(test_towed_run_follows_the_rate_command),
         cmocka_unit_test(test_bad_values_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
