@@ -1,15 +1,19 @@
 /* The controller's CAN receive path (cm_can_ctrl_rx): any frame sequence.
  * Oracles: a wrong DLC, a bad CRC or a broken counter is rejected, with that
- * reason and one count; a tick is assembled only from the seven data frames of
+ * reason and one count; a tick is assembled only from the eight data frames of
  * that tick (their SeqLo equal to the Sync's); the tick's values are in their
  * signals' ranges, and packed again they give the accepted frames' bits. */
 #include "fuzz_can.h"
 
-static const uint16_t ids[CM_CAN_SIM_FRAMES] = {
-    CM_CAN_ID_SENSOR_TENSION, CM_CAN_ID_SENSOR_WINCH,    CM_CAN_ID_SENSOR_VEHICLE, CM_CAN_ID_OPERATOR_MODE,
-    CM_CAN_ID_OPERATOR_GOALS, CM_CAN_ID_OPERATOR_MANUAL, CM_CAN_ID_SIM_PARAMS,     CM_CAN_ID_SYNC,
+static const uint16_t ids[] = {
+    CM_CAN_ID_SENSOR_TENSION,  CM_CAN_ID_SENSOR_WINCH,  CM_CAN_ID_SENSOR_VEHICLE,
+    CM_CAN_ID_SENSOR_DRIVE,    CM_CAN_ID_OPERATOR_MODE, CM_CAN_ID_OPERATOR_GOALS,
+    CM_CAN_ID_OPERATOR_MANUAL, CM_CAN_ID_SIM_PARAMS,    CM_CAN_ID_SYNC,
 };
 #define SYNC (CM_CAN_SIM_FRAMES - 1u)
+/* one identifier per frame the codec sends: a zero left over means a frame
+ * of the codec this list lacks */
+typedef char fuzz_ids_are_the_codecs[sizeof ids / sizeof ids[0] == CM_CAN_SIM_FRAMES ? 1 : -1];
 
 static int index_of(uint16_t id)
 {

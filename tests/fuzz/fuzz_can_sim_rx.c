@@ -7,11 +7,13 @@
 #include "fuzz_can.h"
 
 /* the answer's data frames first (WinchVehicleCmd, GoalsInForce, Identity,
- * NodeParams), then Status and Heartbeat, as the codec sends them */
-enum { N_DATA = 4, STATUS = 4, HEARTBEAT = 5, N_IDS = 6 };
-static const uint16_t ids[N_IDS] = {
-    CM_CAN_ID_WINCH_VEHICLE_CMD, CM_CAN_ID_GOALS_IN_FORCE, CM_CAN_ID_IDENTITY,
-    CM_CAN_ID_NODE_PARAMS,       CM_CAN_ID_STATUS,         CM_CAN_ID_HEARTBEAT};
+ * NodeParams, DriveCmd), then Status and Heartbeat, as the codec sends them */
+enum { N_DATA = 5, STATUS = 5, HEARTBEAT = 6, N_IDS = 7 };
+static const uint16_t ids[N_IDS] = {CM_CAN_ID_WINCH_VEHICLE_CMD, CM_CAN_ID_GOALS_IN_FORCE, CM_CAN_ID_IDENTITY,
+                                    CM_CAN_ID_NODE_PARAMS,       CM_CAN_ID_DRIVE_CMD,      CM_CAN_ID_STATUS,
+                                    CM_CAN_ID_HEARTBEAT};
+/* the codec's frame lists and these must not drift apart again */
+typedef char fuzz_ids_are_the_codecs[N_IDS == CM_CAN_CTRL_FRAMES ? 1 : -1];
 
 static int index_of(uint16_t id)
 {
