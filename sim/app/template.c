@@ -47,6 +47,12 @@ static const key_doc_t DOCS[] = {
     {"cable", "added_mass_coeff", "", "added-mass coefficient C_m (a cylinder: 1)", NULL, NULL},
     {"cable", "hinge_stiffness_nm_per_rad", "N m/rad", "bending spring between rods", NULL, NULL},
     {"cable", "hinge_damping_nms_per_rad", "N m s/rad", "bending damper between rods", NULL, NULL},
+    {"cable", "ea_n", "N",
+     "axial stiffness EA: inf is the inextensible cable; the 4 mm aramid tether about 1e6 "
+     "(sim/PARAMETERS.md)",
+     NULL, NULL},
+    {"cable", "axial_damping_ns", "N s", "axial damper c_a per unit strain rate (with a finite ea_n)", NULL,
+     NULL},
     {"ship", "speed_cmd_mps", "m/s", "ship speed, held until a command changes it", "1.8288", NULL},
     {"ship", "speed_time_constant_s", "s", "first-order lag of the ship's speed", NULL, NULL},
     {"ship", "tow_point_m", "m", "the tow point x y z in the ship's frame (x forward, y to port, z up)", NULL,
