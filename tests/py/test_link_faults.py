@@ -357,12 +357,16 @@ def test_undecodable_datagrams_counted_and_logged_at_a_limited_rate(tmp_path, pr
     st = bytearray(cablemgr.state_t().encode())
     st[32:36] = (-256).to_bytes(4, "big", signed=True)
     junk = [bytes(st), s.encode()[:20], c.encode()[:-3], b"\x00" * 7]
-    n = 2500
+    n = 3000
     for i in range(n):
         lc.publish("CABLEMGR_COMMAND", junk[i % len(junk)])
         lc.publish("CABLEMGR_SENSOR", junk[(i + 1) % len(junk)])
-        if i % 100 == 99:
-            time.sleep(0.01)  # bursts the receive buffers hold
+        if i % 20 == 19:
+            # bursts the receive buffers hold even when the receiver is not
+            # scheduled for a while (each datagram costs its socket ~2 KB of
+            # the default 208 KiB): on a busy machine 100-datagram bursts lost
+            # a fifth of them
+            time.sleep(0.005)
     assert sim.wait(timeout=120) == 0, sim.log.read_text()
     assert sha256(out / "timeseries.csv") == sha256(ref / "timeseries.csv")
     node.terminate()
