@@ -20,11 +20,17 @@
 
 /* The controller's answer frames since its last Status, so that a broken
  * handshake is named (firmware/can/README.md, "Tick order"): a Status is an
- * answer only after WinchVehicleCmd, GoalsInForce, Identity and NodeParams
- * of its tick. */
-enum { ANSWER_DATA_FRAMES = 4 };
+ * answer only after WinchVehicleCmd, GoalsInForce, Identity, NodeParams and
+ * DriveCmd of its tick (the codec's answer frames before Status, in their
+ * identifiers' order). */
+enum { ANSWER_DATA_FRAMES = 5 };
 static const char *const ANSWER_DATA_NAMES[ANSWER_DATA_FRAMES] = {"WinchVehicleCmd", "GoalsInForce",
-                                                                  "Identity", "NodeParams"};
+                                                                  "Identity", "NodeParams", "DriveCmd"};
+typedef char answer_frames_are_the_codecs[CM_CAN_ID_DRIVE_CMD - CM_CAN_ID_WINCH_VEHICLE_CMD + 1 ==
+                                                      ANSWER_DATA_FRAMES &&
+                                                  ANSWER_DATA_FRAMES == CM_CAN_CTRL_FRAMES - 2
+                                              ? 1
+                                              : -1];
 typedef struct {
     int seqlo[ANSWER_DATA_FRAMES]; /* of each accepted since the last Status; -1: none */
     int stale_seqlo;               /* SeqLo of the last Status refused as stale; -1: none */
@@ -98,19 +104,18 @@ static void watch_frame(link_can_t *l, const cm_can_frame_t *f, int r, enum cm_c
 {
     answer_watch_t *w = &l->aw;
     const int seqlo = (int)cm_can_get_bits(f->data, 12, 4);
-    if (f->id >= CM_CAN_ID_WINCH_VEHICLE_CMD && f->id <= CM_CAN_ID_NODE_PARAMS) {
+    if (f->id >= CM_CAN_ID_WINCH_VEHICLE_CMD && f->id <= CM_CAN_ID_DRIVE_CMD) {
         if (r != CM_CAN_RX_ACCEPTED)
             return;
         const unsigned i = f->id - CM_CAN_ID_WINCH_VEHICLE_CMD;
         w->seqlo[i] = seqlo;
         if (seqlo == w->late_seqlo && !w->late_reported) {
             w->late_reported = 1;
-            fprintf(
-                stderr,
-                "cablesim: CAN %s: %s of seq %u came after its Status, which was refused as stale: the "
-                "controller must send WinchVehicleCmd, GoalsInForce, Identity and NodeParams before Status "
-                "(firmware/can/README.md, \"Tick order\"); each such tick costs a resend\n",
-                l->ifname, ANSWER_DATA_NAMES[i], (unsigned)w->stale_seq);
+            fprintf(stderr,
+                    "cablesim: CAN %s: %s of seq %u came after its Status, which was refused as stale: the "
+                    "controller must send WinchVehicleCmd, GoalsInForce, Identity, NodeParams and DriveCmd "
+                    "before Status (firmware/can/README.md, \"Tick order\"); each such tick costs a resend\n",
+                    l->ifname, ANSWER_DATA_NAMES[i], (unsigned)w->stale_seq);
         }
         return;
     }

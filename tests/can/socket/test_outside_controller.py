@@ -82,11 +82,11 @@ def test_identity_after_status_is_named_once(canif, tmp_path):
     """Identity and NodeParams sent after Status: each tick's first answer is
     stale and only the resend completes it. The run completes, and the log
     says once what the controller does wrong."""
-    order = ["WinchVehicleCmd", "GoalsInForce", "Status", "Identity", "NodeParams", "Heartbeat"]
+    order = ["WinchVehicleCmd", "GoalsInForce", "DriveCmd", "Status", "Identity", "NodeParams", "Heartbeat"]
     r, c = run_against(canif, tmp_path, 1, ("--can-timeout-ms", "300"), config=SCEN, order=order)
     assert r.returncode == 0, r.stderr
     assert len(re.findall(r"came after its Status", r.stderr)) == 1, r.stderr
     assert re.search(r"Identity of seq 0 came after its Status, which was refused as stale: the controller must "
-                     r"send WinchVehicleCmd, GoalsInForce, Identity and NodeParams before Status", r.stderr), r.stderr
+                     r"send WinchVehicleCmd, GoalsInForce, Identity, NodeParams and DriveCmd before Status", r.stderr), r.stderr
     m = REJECTS.search(r.stderr)
     assert m and int(m[1]) == 11 and int(m[2]) >= 11 and int(m[4]) >= 11, r.stderr
