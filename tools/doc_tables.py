@@ -17,7 +17,8 @@ date: "Measured by `COMMAND`, YYYY-MM-DD ...". Usage:
         echoed; with ^ / +, and the paragraph before / after it), stamped, into every doc's bench:NAME
         block. tools/bench_doc.sh runs a bench and does this when it succeeds.
     doc_tables.py derive NAME      rewrites the derived:NAME blocks from their artefact.
-    doc_tables.py csv-from-sweep RESULTS.parquet OUT.csv COLUMN...   (a study's artefact)
+    doc_tables.py csv-from-sweep RESULTS.parquet OUT.csv COLUMN... [--keys K]   (a study's
+        artefact; rows sorted by the first K columns, default 2)
     doc_tables.py params           prints the controller's parameters (their table in
         firmware/include/cablemgr/cm_params.h) as a Markdown table.
     doc_tables.py rederive [--only WHAT...]   the docs' cheap numbers derived again from what
@@ -417,7 +418,7 @@ def cmd_csv_from_sweep(args):
     import pyarrow.parquet as pq
 
     rows = pq.read_table(args.results).to_pylist()
-    rows.sort(key=lambda r: tuple(r[c] for c in args.columns[:2]))
+    rows.sort(key=lambda r: tuple(r[c] for c in args.columns[: args.keys]))
     with open(args.out, "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh, lineterminator="\n")
         w.writerow(args.columns)
@@ -521,6 +522,7 @@ def main(argv=None):
     s.add_argument("results")
     s.add_argument("out")
     s.add_argument("columns", nargs="+")
+    s.add_argument("--keys", type=int, default=2, help="sort the rows by the first KEYS columns (default 2)")
     s.set_defaults(func=cmd_csv_from_sweep)
     k = sub.add_parser("check")
     k.set_defaults(func=cmd_check)
