@@ -4,11 +4,18 @@
 #   tools/run_suites.sh GOAL...   (MAKE: the make to call, as make passes it)
 set -uo pipefail
 make=${MAKE:-make}
+# Builds use every core (a suite's own recipe still runs its tests one after
+# the other): on this project's 2-core machines the serial build was a third
+# of make test. The host programs and unit tests are built first, as a step of
+# their own, so that a broken build is named as such.
+jobs=-j$(nproc 2>/dev/null || echo 2)
 passed=() failed=() times=()
-for goal in "$@"; do
+for goal in build "$@"; do
     echo "== make test: $goal"
     t0=$(date +%s)
-    if $make --no-print-directory "$goal"; then
+    target=$goal
+    [ "$goal" = build ] && target=all
+    if $make $jobs --no-print-directory "$target"; then
         passed+=("$goal")
         r=passed
     else
@@ -17,7 +24,7 @@ for goal in "$@"; do
     fi
     times+=("$(printf '%-24s %-6s %4d s' "$goal" "$r" $(($(date +%s) - t0)))")
 done
-echo "== make test: ${#passed[@]} of $# suites passed"
+echo "== make test: ${#passed[@]} of $(($# + 1)) steps passed (the build and $# suites)"
 printf '   %s\n' "${times[@]}"
 if ((${#failed[@]})); then
     echo "make test: FAILED: ${failed[*]}" >&2
