@@ -666,25 +666,16 @@ static int unknown_key(parse_t *p, const char *section, const char *key)
 /* A key of the simulator's tables (its own, then the parts'). */
 static int own_key(parse_t *p, const char *section, const char *key, const char *value)
 {
-    size_t i = 0;
     key_spec_t k;
-    while (i < N_KEYS && (strcmp(KEYS[i].section, section) || strcmp(KEYS[i].key, key)))
-        i++;
-    if (i < N_KEYS)
-        k = KEYS[i];
-    else
-        for (size_t j = 0;; j++) {
-            if (!part_key(j, &k) || j >= MAX_PART_KEYS)
-                return unknown_key(p, section, key);
-            if (!strcmp(k.section, section) && !strcmp(k.key, key)) {
-                i = N_KEYS + j;
-                break;
-            }
-        }
-    if (p->seen[i])
-        return parse_error(p, section, key, "given twice (first at line %d)", p->seen[i]);
-    p->seen[i] = p->line;
-    return set_key(p, &k, value);
+    for (size_t i = 0; key_at(i, &k); i++) {
+        if (strcmp(k.section, section) || strcmp(k.key, key))
+            continue;
+        if (p->seen[i])
+            return parse_error(p, section, key, "given twice (first at line %d)", p->seen[i]);
+        p->seen[i] = p->line;
+        return set_key(p, &k, value);
+    }
+    return unknown_key(p, section, key);
 }
 
 /* One item from the line reader (cm_ini_fn): 0 taken, -1 with the error. */
