@@ -2,6 +2,9 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
+
+#include "cablesim/sys_part.h"
 
 #include "cablesim/system.h"
 #include "goal_check.h"
@@ -49,8 +52,41 @@ void cs_rk4_step_rule(const cs_scenario_t *sc, const cm_params_t *p, cs_step_rul
     r->n_max = (int)floor(RK4_WAVE_RULE * scope / (r->wave_speed_mps * sc->model.dt_s));
 }
 
+/* The fast winch's tension mode is the drive's own loop, k (T_line -
+ * T_set), and the simulator samples it at its step (the winch is explicit in
+ * it): a sampled integrator on the cable's spring EA/L, stable only while
+ * k (EA/L) dt < 2 (firmware/README.md, "At sea"). At k = 0.03 on 1600 ft of
+ * the 1 MN tether that is dt < 32.5 ms; at dt 0.1 s the drive swung the
+ * tension 2..870 N within 3 s and the run faulted. The least scope of the
+ * run is the stiffest. */
+static int drive_rule_check(const cs_scenario_t *sc, const cm_params_t *p, char *err, size_t err_len)
+{
+    const cs_system_model_t *m = &sc->model;
+    const cs_part_t *w = cs_part_of(m, CS_PART_WINCH);
+    if (!p->tension_mode || !w || strcmp(w->name, "fast") != 0 || !isfinite(m->cable.ea_n))
+        return 0;
+    double scope = sc->initial_scope_m;
+    cs_goal_use_t g[CS_SCENARIO_MAX_EVENTS];
+    const int n = cs_goals_in_auto(sc, p, g, CS_SCENARIO_MAX_EVENTS);
+    for (int i = 0; i < n && i < CS_SCENARIO_MAX_EVENTS; i++)
+        scope = fmin(scope, g[i].scope_goal_m);
+    const double k = m->winch_fast.tension_gain_mps_per_n, gain = k * m->cable.ea_n / scope * m->dt_s;
+    if (gain < DRIVE_LOOP_RULE)
+        return 0;
+    snprintf(
+        err, err_len,
+        "[winch] model = fast in tension mode at dt = %g s: the drive's loop k (T - T_set) is sampled at "
+        "the step, and k (EA/L) dt = %.3g x %.3g N / %.1f m x %g s = %.2f must stay below %.1f (stable "
+        "below 2, firmware/README.md \"At sea\"): use dt <= %.3g s (dividing 0.1 s, e.g. 0.02)",
+        m->dt_s, k, m->cable.ea_n, scope, m->dt_s, gain, DRIVE_LOOP_RULE,
+        DRIVE_LOOP_RULE * scope / (k * m->cable.ea_n));
+    return -1;
+}
+
 int cs_step_rule_check(const cs_scenario_t *sc, const cm_params_t *p, char *err, size_t err_len)
 {
+    if (drive_rule_check(sc, p, err, err_len) != 0)
+        return -1;
     if (sc->model.integrator != CS_INTEGRATOR_RK4)
         return 0; /* stable at any step the parser accepts */
     cs_step_rule_t r;

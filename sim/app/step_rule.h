@@ -18,6 +18,9 @@
 
 #define RK4_DRAG_DT_MAX_S 0.02
 #define RK4_WAVE_RULE 0.70
+/* the fast winch's tension mode: k (EA/L) dt below it (2 is the bound: a
+ * margin for the lag and the tension's spread at sea) */
+#define DRIVE_LOOP_RULE 1.5
 
 typedef struct {
     double rod_m, tension_n, wave_speed_mps;

@@ -94,8 +94,8 @@ static const key_doc_t DOCS[] = {
      "the drive's rate response (below about 2.3 s the tension loop limit-cycles)", NULL, NULL},
     {"winch", "min_scope_m", "m", "the least scope the drum holds: the run fails below it", NULL, NULL},
     {"winch", "model", "",
-     "paper: the paper's hydraulic winch (the keys below); fast: the electric AHC-class drive (the fast_ "
-     "keys)",
+     "paper: the paper's hydraulic winch (the keys below); fast: the electric AHC-class drive (fast_); "
+     "ideal: the floor at sea (ideal_)",
      NULL, NULL},
     {"winch", "fast_max_rate_mps", "m/s", "fast winch: line speed limit", NULL, NULL},
     {"winch", "fast_max_accel_mps2", "m/s^2", "fast winch: line acceleration limit", NULL, NULL},
@@ -106,6 +106,8 @@ static const key_doc_t DOCS[] = {
     {"uuv", "model", "", "the vehicle's model (sim/src/system/README.md, parts)", NULL, NULL},
     {"winch", "fast_tension_gain_mps_per_n", "(m/s)/N",
      "the fast drive's tension mode: rate k (T_line - T_set), [controller] tension_mode", NULL, NULL},
+    {"winch", "ideal_drum_mass_kg", "kg",
+     "ideal winch: its torque drum's inertia at the line, M L'' = T_line - T_set", NULL, NULL},
     {"constraint", "k1", "1/s", "tip constraint error dynamics e'' + k1 e' + k2 e + k3 int(e) = 0", NULL,
      NULL},
     {"constraint", "k2", "1/s^2", "see k1", NULL, NULL},

@@ -83,7 +83,7 @@ static void test_errors_name_line_key_reason(void **st)
     (void)st;
     /* MINIMAL is 10 lines: [winch] is line 11 */
     assert_int_equal(load("[winch]\nmodel = drum\n"), -1);
-    expect_error(12, "[winch] model: 'drum' is not one of paper, fast");
+    expect_error(12, "[winch] model: 'drum' is not one of paper, fast, ideal");
     assert_int_equal(load("[winch]\nfast_max_rate_mps = 9\n"), -1);
     expect_error(12, "[winch] fast_max_rate_mps: 9 is out of range (0, 8.388607]");
     assert_int_equal(load("[winch]\nmax_rate_mps = 9\n"), -1);

@@ -18,3 +18,7 @@ $(call cmocka_test,test_winch_fast,tests/sim_system/test_winch_fast.c,cablesim_s
 
 # The part registry: hooks, key rows, defaults.
 $(call cmocka_test,test_parts,tests/sim_system/test_parts.c,cablesim_sys cablesim_cable)
+
+# The ideal tension-regulating winch (the floor at sea): rate mode, its drum
+# law, and the sheave's tension held at the set-point on a tow.
+$(call cmocka_test,test_winch_ideal,tests/sim_system/test_winch_ideal.c,cablesim_sys cablesim_cable)

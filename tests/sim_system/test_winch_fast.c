@@ -117,7 +117,8 @@ static void test_part_in_the_system(void **st)
     assert_ptr_equal(cs_part_of(&m, CS_PART_WINCH), &cs_part_winch);
     assert_ptr_equal(cs_part_of_role(CS_PART_WINCH, 1), &cs_part_winch_fast);
     assert_string_equal(cs_part_winch_fast.name, "fast");
-    assert_null(cs_part_of_role(CS_PART_WINCH, 2));
+    assert_non_null(cs_part_of_role(CS_PART_WINCH, 2)); /* the ideal winch */
+    assert_null(cs_part_of_role(CS_PART_WINCH, 3));
     m.part_model[CS_PART_WINCH] = 1;
     m.constraint.tip_mode = CS_TIP_FREE;
     m.integrator = CS_INTEGRATOR_SEMI_IMPLICIT;

@@ -15,11 +15,13 @@
 enum cs_part_role { CS_PART_SHIP = 0, CS_PART_VEHICLE = 1, CS_PART_WINCH = 2, CS_PART_ROLES = 3 };
 
 #include "cablesim/winch_fast.h"
+#include "cablesim/winch_ideal.h"
 
 #define CS_PARTS(X)                                                                                          \
     X(ship, CS_PART_SHIP, cs_ship_model_t, "ship")                                                           \
     X(uuv, CS_PART_VEHICLE, cs_uuv_model_t, "uuv")                                                           \
     X(winch, CS_PART_WINCH, cs_winch_model_t, "winch")                                                       \
-    X(winch_fast, CS_PART_WINCH, cs_winch_fast_model_t, "winch")
+    X(winch_fast, CS_PART_WINCH, cs_winch_fast_model_t, "winch")                                             \
+    X(winch_ideal, CS_PART_WINCH, cs_winch_ideal_model_t, "winch")
 
 #endif
