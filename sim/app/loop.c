@@ -144,6 +144,7 @@ typedef struct {
     cs_summary_t sum;
     cm_operator_t op;       /* the operator message, as the [commands] lines left it */
     cs_system_cmd_t plant;  /* the set points held while the system steps */
+    int sheave_failed;      /* [commands] sheave_sensor=fail: its samples flagged invalid */
     int next_event;         /* the first [commands] line not yet given */
     char last_command[320]; /* the last one given to the controller, described */
     long n_ticks, steps_per_tick, snap_every;
@@ -175,6 +176,8 @@ static void phase_schedule(run_t *r, double t_s)
     while (r->next_event < sc->n_events && sc->events[r->next_event].t_s <= t_s + 1e-9) {
         const cs_op_event_t *ev = &sc->events[r->next_event++];
         apply_event(ev, &r->op, &r->plant);
+        if (ev->have & CS_OP_SHEAVE_SENSOR)
+            r->sheave_failed = ev->sheave_sensor;
         if (ev->have & CS_OP_TO_CONTROLLER)
             describe_event(ev, r->last_command, sizeof r->last_command);
     }
@@ -211,6 +214,8 @@ static phase_t phase_exchange(run_t *r, tick_t *t)
         return PHASE_FAIL;
     if (cs_quantize_sensor(&t->obs, (uint32_t)t->k, &t->sensor, r->err, sizeof r->err) != 0)
         return PHASE_FAIL;
+    if (r->sheave_failed)
+        t->sensor.sheave_tension_valid = 0; /* a failed load cell, as its interface reports one */
     const cs_link_t *link = r->a->link;
     if (link->exchange(link->ctx, &t->sensor, &r->op, &t->cmd, r->err, sizeof r->err) != 0)
         /* a link gives up its wait when a stop is requested: that is the
@@ -276,6 +281,9 @@ static phase_t phase_log(run_t *r, const tick_t *t)
         .tow_z_m = obs->tow_pos_m[2],
         .wave_elevation_m = obs->wave_elevation_m,
         .tow_tension_n = obs->tow_tension_n,
+        .sheave_tension_cmd_n = si->sheave_tension_cmd_n,
+        .drive_tension_mode = si->drive_tension_mode,
+        .status_ext = t->cmd.status_ext,
     };
     const int row_written = cs_runlog_row(&r->log, &row) == 0;
     const int written =
@@ -377,12 +385,13 @@ static int run_open(run_t *r)
         cs_summary_files_open(&r->files, a->out_dir, r->err, sizeof r->err) != 0)
         return -1;
     r->opened = OPENED_FILES;
-    if (cs_runlog_open(&r->log, a->out_dir, r->err, sizeof r->err) != 0)
+    cm_params_t default_params;
+    cm_params_default(&default_params);
+    const int drive_columns = (a->params ? a->params : &default_params)->tension_mode != 0;
+    if (cs_runlog_open_cols(&r->log, a->out_dir, drive_columns, r->err, sizeof r->err) != 0)
         return -1;
     r->opened = OPENED_LOG;
     cs_summary_init(&r->sum, sc->transient_s);
-    cm_params_t default_params;
-    cm_params_default(&default_params);
     cs_summary_rule_t rule;
     cs_outcome_rule(&sc->model, a->params ? a->params : &default_params, sc->duration_s, &rule);
     cs_summary_set_rule(&r->sum, &rule);

@@ -15,6 +15,10 @@
     "mps,uuv_x_m,uuv_y_m,uuv_z_m,uuv_speed_mps,vehicle_speed_cmd_mps,constraint_error_m,lambda_iterations,"  \
     "mode,status,ship_y_m,ship_heading_deg,uuv_heading_deg,cross_track_m,tow_x_m,tow_y_m,tow_z_m,"           \
     "wave_elevation_m,tow_tension_n"
+/* appended when the run's controller has its tension mode configured
+ * ([controller] tension_mode = 1): the drive's command and the second
+ * status word (firmware/README.md, "At sea"); other runs keep their bytes */
+#define CS_TIMESERIES_DRIVE_HEADER ",sheave_tension_cmd_n,drive_tension_mode,status_ext"
 #define CS_SHAPES_HEADER "t_s,node,x_m,y_m,z_m"
 
 typedef struct {
@@ -35,6 +39,10 @@ typedef struct {
     double tow_x_m, tow_y_m, tow_z_m; /* the tow point, wave motion included */
     double wave_elevation_m;          /* the sea at the ship's reference point */
     double tow_tension_n;             /* |force of the ship on the cable| at the tow point */
+    /* the drive's columns (CS_TIMESERIES_DRIVE_HEADER) */
+    double sheave_tension_cmd_n;
+    int drive_tension_mode;
+    unsigned status_ext;
 } cs_row_t;
 
 typedef struct {
@@ -45,13 +53,16 @@ typedef struct {
 
 typedef struct {
     cs_csv_t timeseries, shapes;
-    char *buf; /* one snapshot's rows */
+    int drive_columns; /* the rows carry CS_TIMESERIES_DRIVE_HEADER's columns */
+    char *buf;         /* one snapshot's rows */
     size_t buf_len;
     char err[4400]; /* "PATH: cannot write: errno text" of the last failure */
 } cs_runlog_t;
 
 /* Creates dir (and its parents) if needed and both files with their headers. */
 int cs_runlog_open(cs_runlog_t *log, const char *dir, char *err, size_t err_len);
+/* The same, the rows with the drive's columns when drive_columns. */
+int cs_runlog_open_cols(cs_runlog_t *log, const char *dir, int drive_columns, char *err, size_t err_len);
 /* 0 ok, -1 on a write error (message with the path in log->err, errno kept). */
 int cs_runlog_row(cs_runlog_t *log, const cs_row_t *row);
 int cs_runlog_shape(cs_runlog_t *log, double t_s, int n_nodes, const double *node_pos_m);

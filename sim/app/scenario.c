@@ -103,6 +103,7 @@ static const key_spec_t KEYS[] = {
     {"waves", "ship_length_m", K_DOUBLE, SC(model.waves.ship_length_m), 0, 500, OPEN, OPT},
     {"waves", "ship_beam_m", K_DOUBLE, SC(model.waves.ship_beam_m), 0, 100, OPEN, OPT},
     {"waves", "ramp_s", K_DOUBLE, SC(model.waves.ramp_s), 0, 1e4, CLOSED, OPT},
+    {"waves", "regular", K_INT, SC(model.waves.regular), 0, 1, CLOSED, OPT},
 };
 #define N_KEYS (sizeof KEYS / sizeof KEYS[0])
 #define MAX_PART_KEYS 256 /* the parts' rows together (part_key refuses more) */
@@ -361,6 +362,7 @@ typedef struct {
 } cmd_spec_t;
 
 static const char *const MODE_WORDS[] = {"off", "auto", "manual", "estop", NULL}; /* enum cm_mode */
+static const char *const SENSOR_WORDS[] = {"ok", "fail", NULL};
 
 #define EV(f) offsetof(cs_op_event_t, f)
 static const cmd_spec_t COMMANDS[] = {
@@ -386,6 +388,8 @@ static const cmd_spec_t COMMANDS[] = {
     {"ship_turn_rate_dps", CMD_NUMBER, 0, 30, CS_OP_SHIP_TURN_RATE, EV(ship_turn_rate_dps), 0, NULL},
     {"vehicle_offset_m", CMD_NUMBER, SIG_LO_HI(CM_SIG_LATERAL_OFFSET_DM), CS_OP_VEHICLE_OFFSET,
      EV(vehicle_offset_m), 0, NULL},
+    /* a fault of the plant's sheave load cell (the tension mode's fallback) */
+    {"sheave_sensor", CMD_WORD, 0, 0, CS_OP_SHEAVE_SENSOR, EV(sheave_sensor), 0, SENSOR_WORDS},
 #undef SIG_LO_HI
 };
 #define N_COMMANDS (sizeof COMMANDS / sizeof COMMANDS[0])

@@ -30,6 +30,7 @@ enum {
     CS_OP_SHIP_HEADING = 1u << 7,
     CS_OP_SHIP_TURN_RATE = 1u << 8,
     CS_OP_VEHICLE_OFFSET = 1u << 9,
+    CS_OP_SHEAVE_SENSOR = 1u << 10, /* the simulated sheave load cell fails or is repaired */
 };
 /* The commands that go to the controller in the operator message; the others
  * are the ship's and the vehicle's set points. */
@@ -51,6 +52,7 @@ typedef struct {
     double ship_heading_deg;   /* the formation's heading (sim/src/system/README.md, "Turns") */
     double ship_turn_rate_dps; /* > 0, at most [ship] max_turn_rate_dps */
     double vehicle_offset_m;   /* the vehicle's track, to port of the formation's */
+    int sheave_sensor;         /* 0 ok, 1 failed: its samples then arrive flagged invalid */
     int line;                  /* where it was written, for messages */
 } cs_op_event_t;
 

@@ -125,6 +125,8 @@ static const key_doc_t DOCS[] = {
     {"waves", "ship_length_m", "m", "the waterplane the hull averages the sea over", NULL, NULL},
     {"waves", "ship_beam_m", "m", "and its beam", NULL, NULL},
     {"waves", "ramp_s", "s", "the motion ramps in over", NULL, NULL},
+    {"waves", "regular", "", "1: one regular wave of height hs_m and period tp_s instead of the spectrum",
+     NULL, NULL},
 };
 #define N_DOCS (sizeof DOCS / sizeof DOCS[0])
 

@@ -338,7 +338,7 @@ static void test_commands(void **state)
     expect_error(
         line, "at",
         "unknown command 'speed' (mode, scope_goal_m, tension_goal_n, manual_payout_mps, fault_reset, "
-        "ship_speed_mps, vehicle_depth_m, ship_heading_deg, ship_turn_rate_dps, vehicle_offset_m)");
+        "ship_speed_mps, vehicle_depth_m, ship_heading_deg, ship_turn_rate_dps, vehicle_offset_m, sheave_sensor)");
     assert_int_equal(load_variant(line, "at = 40 mode=fast", NULL), -1);
     expect_error(line, "at", "mode='fast' is not one of off, auto, manual, estop");
     assert_int_equal(load_variant(line, "at = 40 fault_reset=2", NULL), -1);

@@ -66,6 +66,9 @@ typedef struct {
     double ship_length_m; /* RAO: waterplane length (averaging of short waves) */
     double ship_beam_m;   /* RAO: waterplane beam */
     double ramp_s;        /* the motion ramps in over this time from t = 0 (>= 0) */
+    /* 1: one regular wave instead of the spectrum, of height hs_m (crest to
+     * trough) and period tp_s, phase 0 (the seed and gamma unused) */
+    int regular;
 } cs_waves_model_t;
 
 /* The realisation: derived once from the model, read-only afterwards. */

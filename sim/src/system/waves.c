@@ -58,6 +58,7 @@ int cs_waves_model_check(const cs_waves_model_t *m, char *err, size_t err_len)
     CHECK(isfinite(m->gamma) && m->gamma >= 1.0 && m->gamma <= 7.0,
           "waves.gamma must be in [1, 7] (1: Pierson-Moskowitz), got %g", m->gamma);
     CHECK(isfinite(m->heading_rad), "waves.heading_rad is not finite");
+    CHECK(m->regular == 0 || m->regular == 1, "waves.regular must be 0 or 1, got %d", m->regular);
     CHECK(m->n_components >= 1 && m->n_components <= CS_WAVES_MAX_COMPONENTS,
           "waves.n_components must be 1..%d, got %d", CS_WAVES_MAX_COMPONENTS, m->n_components);
     CHECK(isfinite(m->gravity_mps2) && m->gravity_mps2 > 0.0, "waves.gravity_mps2 must be > 0, got %g",
@@ -95,6 +96,17 @@ int cs_waves_realise(const cs_waves_model_t *m, cs_waves_t *w, char *err, size_t
     w->m = *m;
     if (m->hs_m == 0.0)
         return 0;
+    if (m->regular) {
+        /* a regular wave of height H: amplitude H / 2, variance H^2 / 8 */
+        const double om = TWO_PI / m->tp_s;
+        w->omega_radps[0] = om;
+        w->k_radpm[0] = om * om / m->gravity_mps2;
+        w->amp_m[0] = 0.5 * m->hs_m;
+        w->phase_rad[0] = 0.0;
+        w->scale = 1.0;
+        w->n = 1;
+        return 0;
+    }
     const int n = m->n_components;
     const double wp = TWO_PI / m->tp_s, lo = BAND_LO * wp;
     w->d_omega_radps = (BAND_HI - BAND_LO) * wp / n;
