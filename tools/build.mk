@@ -42,3 +42,10 @@ CHAOS_SIM_S ?= 3700
 chaos: all | $(STAMP)
 	CM_VM_TIMEOUT_S=$${CM_VM_TIMEOUT_S:-3600} tools/vm_run.sh --vm $(PY) tools/chaos.py --seed $(CHAOS_SEED) \
 	  --sim-s $(CHAOS_SIM_S) --out $(CURDIR)/$(BUILD)/chaos --deadline-s 3300
+
+# The tension mode at sea (README "At sea"): sea state 4 four ways (the paper's
+# law on the paper's and on the fast winch, the tension mode on the fast winch,
+# the floor), one table and one figure in build/sea.
+.PHONY: run-sea
+run-sea: $(BIN)/cablesim | $(STAMP)
+	@$(PY) tools/run_sea.py --out build/sea
