@@ -207,13 +207,14 @@ def test_sea_case_over_lcm_is_byte_identical(tmp_path, procs, lcm_url):
 
 def copy_runs(tmp_path):
     """The paper's law in rate mode on the ideal winch (its command paid out
-    exactly, no lag, no limit), 300 s of sea state 4 at 10 ms: without the
+    exactly, no lag, no limit), 300 s of sea state 4 at 20 ms (at 10 ms the
+    same within 5 %: 18.40, 2.66, 45.52 N): without the
     copy, with the along-cable copy -v_sheave . u (u 16.5 deg below the
     horizontal toward the vehicle: the steady tow's departure angle, the run's
     summary) and with the vertical-lift copy (u straight down: the heave
     alone). Vehicle tension std, max and the sheave's std from 60 s."""
     subs = [(r"^model = fast\b.*$", "model = ideal"), (r"^tension_mode = 1\b.*$", "tension_mode = 0"),
-            (r"^duration_s = 600$", "duration_s = 300"), (r"^dt_s = \S+.*$", "dt_s = 0.01")]
+            (r"^duration_s = 600$", "duration_s = 300")]
     res = {}
     for name, extra in (("law", ""), ("along", "\nideal_copy_motion = 1\nideal_copy_angle_deg = 16.5"),
                         ("heave", "\nideal_copy_motion = 1\nideal_copy_angle_deg = 90")):
@@ -231,18 +232,28 @@ def copies(tmp_path_factory):
     return copy_runs(tmp_path_factory.mktemp("copy"))
 
 
-def test_copying_the_sheave_motion_what_it_does(copies):
-    """What copying the sheave's motion does in this simulator, asserted as
-    measured (2026-12-25: vehicle std 18.40 N with the law alone, 2.66 N with
-    the along-cable copy; see the next test): on the ideal winch the
-    along-cable copy removes most of the law's swing, and copying the heave
-    alone (u straight down) does less well than copying along the cable."""
+def test_copying_the_heave_raises_the_tension_std(copies):
+    """The wrong design that fails here: the vertical lift's heave
+    compensation, paying out the sheave's heave (u straight down), on the
+    paper's law and the ideal winch raises the vehicle's tension std (asserted
+    by more than 1.5x; measured 2026-12-25 18.42 -> 45.57 N, 2.5x) and its
+    peak (382.9 -> 454.1 N): the cable leaves the sheave 16.5 deg below the
+    horizontal, and most of the heave lies across it."""
+    assert copies["heave"][0] > 1.5 * copies["law"][0]
+    assert copies["heave"][1] > copies["law"][1]
+
+
+def test_copying_the_along_cable_motion_what_it_does(copies):
+    """The along-cable copy, asserted as measured (vehicle std 18.42 ->
+    2.78 N; the next test is issue 22's expectation, which it contradicts):
+    on the ideal winch it removes most of the law's swing; the tension mode
+    on the fast winch does as well without knowing the cable's angle (1.94 N,
+    README "At sea")."""
     assert copies["along"][0] < 0.5 * copies["law"][0]
-    assert copies["heave"][0] > copies["along"][0]
 
 
 @pytest.mark.xfail(strict=True, reason="issue 22's lumped-mass replay found the along-cable copy 2.8x worse; "
-                   "this simulator finds it 6.9x better (vehicle tension std 18.40 -> 2.66 N, paper's law on "
+                   "this simulator finds it 6.6x better (vehicle tension std 18.42 -> 2.78 N, paper's law on "
                    "the ideal winch, sea state 4, 300 s): not met")
 def test_copying_the_sheave_motion_raises_the_tension_std(copies):
     """The target (issue 22, item 6): paying out the sheave's along-cable
