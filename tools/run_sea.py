@@ -182,7 +182,7 @@ def figure(dirs, out_png):
             f, amp = spectrum(t[m], ts[col][m])
             a.semilogy(f[1:], np.maximum(amp[1:], 1e-4), color=c, lw=0.8, label=label)
         heave_v = np.gradient(ts["tow_z_m"], t)
-        ax[2, 0].plot(heave_v[m], ts["payout_rate_mps"][m], ".", color=c, ms=1.5, alpha=0.5, label=label)
+        ax[2, 0].plot(heave_v[m][::2], ts["payout_rate_mps"][m][::2], ".", color=c, ms=1.5, alpha=0.5, label=label)
     # the slack and snap events of the paper's winch (the only row that has them in sea state 4),
     # on their own panel with its vehicle and sheave tensions
     notes = []
@@ -215,7 +215,7 @@ def figure(dirs, out_png):
         a.legend(fontsize=7, loc="upper right", markerscale=4 if a is ax[2, 0] else 1)
     fig.suptitle("Sea state 4 (Hs 1.9 m, Tp 8.8 s, head seas), 1600 ft at 70 lb, 6 ft/s: four winch rows")
     fig.tight_layout()
-    fig.savefig(out_png, dpi=110)
+    fig.savefig(out_png, dpi=80)
     plt.close(fig)
 
 
