@@ -310,6 +310,33 @@ static void test_rejects(void **st)
     expect_reject(m, "steepness");
 }
 
+/* A regular wave (regular = 1): height H = hs_m crest to trough, period
+ * tp_s; the elevation at a fixed point is (H / 2) cos(w t - k (d . x)) with
+ * w = 2 pi / T, k = w^2 / g, exactly one component; its variance H^2 / 8;
+ * the seed does not matter. Head seas (toward -x) seen at x = 100 m. */
+static void test_regular_wave(void **st)
+{
+    (void)st;
+    cs_waves_model_t m = sea4();
+    m.regular = 1;
+    m.hs_m = 2.0;
+    m.tp_s = 8.0;
+    m.heading_rad = 3.14159265358979323846;
+    realise(&m, &W);
+    assert_int_equal(W.n, 1);
+    const double w = 2.0 * 3.14159265358979323846 / 8.0, k = w * w / m.gravity_mps2;
+    assert_true(fabs(cs_waves_variance_m2(&W) - 0.5) < 1e-15);
+    for (double t = 0.0; t < 40.0; t += 0.37)
+        assert_true(fabs(cs_waves_elevation(&W, t, 100.0, 0.0) - cos(w * t + k * 100.0)) < 1e-12);
+    m.seed = 99;
+    realise(&m, &W2);
+    assert_true(cs_waves_elevation(&W2, 3.3, 100.0, 0.0) == cs_waves_elevation(&W, 3.3, 100.0, 0.0));
+    m.regular = 2;
+    char err[256] = "";
+    assert_int_equal(cs_waves_realise(&m, &W2, err, sizeof err), -1);
+    assert_non_null(strstr(err, "waves.regular"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -321,6 +348,7 @@ int main(void)
         cmocka_unit_test(test_rao_limits),
         cmocka_unit_test(test_seed),
         cmocka_unit_test(test_rejects),
+        cmocka_unit_test(test_regular_wave),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
