@@ -96,9 +96,35 @@ static void test_errors_name_line_key_reason(void **st)
     expect_error(12, "[ship] heading_deg: 900 is out of range [-720, 720]");
 }
 
+/* The ideal winch by name with its keys (the copy's angle in degrees, kept
+ * in radians); the regular wave and the sheave sensor's command; a bad
+ * value named with its line. */
+static void test_ideal_winch_and_sea_keys(void **st)
+{
+    (void)st;
+    assert_int_equal(
+        load("[winch]\nmodel = ideal\nideal_drum_mass_kg = 2\nideal_copy_motion = 1\n"
+             "ideal_copy_angle_deg = 90\n[waves]\nhs_m = 2\ntp_s = 8\nregular = 1\n"
+             "[commands]\nat = 0 mode=auto\nat = 5 sheave_sensor=fail\nat = 8 sheave_sensor=ok\n"),
+        0);
+    assert_ptr_equal(cs_part_of(&sc.model, CS_PART_WINCH), &cs_part_winch_ideal);
+    assert_true(sc.model.winch_ideal.drum_mass_kg == 2.0);
+    assert_int_equal(sc.model.winch_ideal.copy_motion, 1);
+    assert_true(fabs(sc.model.winch_ideal.copy_angle_rad - 1.5707963267948966) < 1e-15);
+    assert_int_equal(sc.model.waves.regular, 1);
+    assert_int_equal(sc.n_events, 3);
+    assert_true((sc.events[1].have & CS_OP_SHEAVE_SENSOR) && sc.events[1].sheave_sensor == 1);
+    assert_true((sc.events[2].have & CS_OP_SHEAVE_SENSOR) && sc.events[2].sheave_sensor == 0);
+    assert_int_equal(load("[winch]\nmodel = ideal\nideal_drum_mass_kg = 0\n"), -1);
+    expect_error(13, "[winch] ideal_drum_mass_kg: 0 is out of range (0, 10000]");
+    assert_int_equal(load("[commands]\nat = 0 sheave_sensor=broken\n"), -1);
+    expect_error(12, "sheave_sensor='broken' is not one of ok, fail");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_ideal_winch_and_sea_keys),
         cmocka_unit_test(test_winch_model_chosen),
         cmocka_unit_test(test_rows_of_every_kind),
         cmocka_unit_test(test_errors_name_line_key_reason),

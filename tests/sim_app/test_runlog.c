@@ -103,6 +103,37 @@ static void test_files(void **state)
     rmdir(dir);
 }
 
+/* With the drive's columns (a run whose controller has its tension mode):
+ * the contract's header and row, then the set-point, the drive's mode and
+ * status_ext; without them the bytes of test_files. */
+static void test_drive_columns(void **state)
+{
+    (void)state;
+    strcpy(dir, "/tmp/test_runlog_XXXXXX");
+    assert_non_null(mkdtemp(dir));
+    char err[256];
+    cs_runlog_t log;
+    assert_int_equal(cs_runlog_open_cols(&log, dir, 1, err, sizeof err), 0);
+    cs_row_t r;
+    memset(&r, 0, sizeof r);
+    r.t_s = 0.1;
+    r.mode = 1;
+    r.sheave_tension_cmd_n = 281.9;
+    r.drive_tension_mode = 1;
+    r.status_ext = 96;
+    assert_int_equal(cs_runlog_row(&log, &r), 0);
+    assert_int_equal(cs_runlog_close(&log), 0);
+    char buf[4096], expect[1024];
+    read_file("timeseries.csv", buf, sizeof buf);
+    snprintf(expect, sizeof expect,
+             "%s,sheave_tension_cmd_n,drive_tension_mode,status_ext\n"
+             "0.1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1,0,0,0,0,0,0,0,0,0,0,281.9,1,96\n",
+             CONTRACT_HEADER);
+    assert_string_equal(buf, expect);
+    read_file("shapes.csv", buf, sizeof buf);
+    rmdir(dir);
+}
+
 static void test_unwritable_dir(void **state)
 {
     (void)state;
@@ -791,6 +822,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_files),
+        cmocka_unit_test(test_drive_columns),
         cmocka_unit_test(test_unwritable_dir),
         cmocka_unit_test(test_summary_settling),
         cmocka_unit_test(test_summary_not_settled),
