@@ -247,9 +247,9 @@ static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal_100un, int render,
         c->integ_rem = 0;
         c->bump_e8 = want_e8 - c->integ;
         int64_t mag = c->bump_e8 < 0 ? -c->bump_e8 : c->bump_e8;
-        /* rounded up; in int64 because the core already needs the 64-bit
-         * division (an M0+ would otherwise link a second one, ~460 B) */
-        c->bump_step_e8 = (int32_t)((mag + CM_BUMP_PERIODS - 1) / CM_BUMP_PERIODS);
+        /* rounded up; in unsigned 64 bits because the core already needs
+         * that division (an M0+ would otherwise link a second one, ~460 B) */
+        c->bump_step_e8 = (int32_t)(((uint64_t)mag + CM_BUMP_PERIODS - 1) / CM_BUMP_PERIODS);
     }
     int32_t u_raw = cm_div_round32((int64_t)cm_law_p_e8(p, e) + c->integ + c->bump_e8, 100);
     /* the excess fades toward 0 */

@@ -49,14 +49,15 @@ typedef struct {
 } bracket_t;
 
 /* The bounds bilinear() and lookup() rely on, from the signal table's ranges
- * (cm_signals.h): a table value times the speed and depth spans, summed
- * twice, and an interpolated value times the lateral span, stay in int64. A
- * range widened beyond them fails to compile here instead of overflowing. */
+ * (cm_signals.h): a table value times the speed and depth spans, times the
+ * 100 of the two extra digits, and an interpolated value times the lateral
+ * span, stay in int64. A range widened beyond them fails to compile here
+ * instead of overflowing. */
 #define SPAN(lo, hi) ((int64_t)(hi) - (lo))
 typedef char cm_goal_products_fit_int64
     [((int64_t)(CM_TENSION_MAX_CN > CM_SCOPE_MAX_MM ? CM_TENSION_MAX_CN : CM_SCOPE_MAX_MM) *
               SPAN(CM_SHIP_SPEED_MIN_MMPS, CM_SHIP_SPEED_MAX_MMPS) * SPAN(CM_DEPTH_MIN_CM, CM_DEPTH_MAX_CM) <=
-          INT64_MAX / 4 &&
+          INT64_MAX / 100 &&
       (int64_t)INT32_MAX * SPAN(CM_LATERAL_MIN_DM, CM_LATERAL_MAX_DM) <= INT64_MAX / 2)
          ? 1
          : -1];
@@ -87,8 +88,10 @@ static bracket_t bracket(const int32_t *ax, unsigned n, int32_t x)
 }
 
 /* Bilinear in (speed, depth) on lateral slice l, in 1/100 of the value's LSB
- * (one rounding). The products stay below 2^63 (cm_goal_products_fit_int64);
- * the fine digits come from the remainder so nothing overflows. */
+ * (one rounding, half up). num >= 0 (table values and weights are) and
+ * num * 100 < 2^63 (cm_goal_products_fit_int64), so one unsigned division
+ * rounds it, here rather than in cm_div_round64: this is the image's deepest
+ * call chain, and a frame less in it keeps the M0+ stack's margin. */
 static int32_t bilinear(const cm_goal_table_t *t, const int32_t *v, const bracket_t *bs, const bracket_t *bd,
                         unsigned l)
 {
@@ -97,9 +100,9 @@ static int32_t bilinear(const cm_goal_table_t *t, const int32_t *v, const bracke
     int64_t num = (V(bs->i0, bd->i0) * bs->w0 + V(bs->i1, bd->i0) * bs->w1) * bd->w0 +
                   (V(bs->i0, bd->i1) * bs->w0 + V(bs->i1, bd->i1) * bs->w1) * bd->w1;
 #undef V
-    int64_t den = (int64_t)bs->den * bd->den;
-    int64_t q = num / den;
-    return cm_sat32(q * 100 + cm_div_round64((num - q * den) * 100, den));
+    uint64_t x = (uint64_t)num * 100, den = (uint64_t)bs->den * (uint64_t)bd->den;
+    uint64_t q = x / den, r = x % den;
+    return cm_sat32((int64_t)(q + (r >= den - r)));
 }
 
 static int32_t lookup(const cm_goal_table_t *t, const int32_t *v, const bracket_t *bs, const bracket_t *bd,

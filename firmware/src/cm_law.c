@@ -20,7 +20,7 @@ typedef char cm_period_is_a_multiple_of_100ms[(CM_PERIOD_MS % 100 == 0 && CM_PER
 void cm_law_integrate(const cm_params_t *p, int32_t *integ_e8, int32_t *rem, int32_t e_100un)
 {
     int64_t acc = cm_add64(cm_mul64(cm_mul64(p->ki_pmps_per_ns, e_100un), CM_PERIOD_MS / 100), *rem);
-    int64_t q = acc / REM_PER_LSB;
+    int64_t q = cm_div_trunc64(acc, REM_PER_LSB);
     int32_t r = (int32_t)(acc - q * REM_PER_LSB);
     int32_t lim = cm_sat32((int64_t)p->int_limit_umps * 100);
     int64_t i = (int64_t)*integ_e8 + q;

@@ -1,6 +1,7 @@
 /* Default parameters (the paper's, in SI) and their validation, both
  * expanded from the parameter table (CM_PARAMS, cm_params.h). */
 #include "cablemgr/cablemgr.h"
+#include "cablemgr/cm_fixed.h"
 
 /* The values and their derivation are in cm_params.h (CM_PARAMS_DEFAULT). */
 void cm_params_default(cm_params_t *p)
@@ -15,10 +16,11 @@ static int in_range(int32_t x, int32_t lo, int32_t hi)
 }
 
 /* One period of winch travel at rate_umps, rounded up to whole mm: the
- * payout-counter step the winch at full speed makes. */
+ * payout-counter step the winch at full speed makes (cm_div_trunc64: the
+ * core's one 64-bit division, cm_fixed.h). */
 static int32_t travel_mm(int32_t rate_umps)
 {
-    return (int32_t)(((int64_t)rate_umps * CM_PERIOD_MS + 999999) / 1000000);
+    return (int32_t)cm_div_trunc64((int64_t)rate_umps * CM_PERIOD_MS + 999999, 1000000);
 }
 
 /* The rules of the table's rule column: x the row's value, v the value of

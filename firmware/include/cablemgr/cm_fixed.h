@@ -56,21 +56,41 @@ static inline int64_t cm_mul64(int64_t a, int64_t b)
 
 /* n / d rounded to nearest, halves away from zero, saturating. A zero divisor
  * is guarded (it is a programming error the callers exclude by validation):
- * it returns the saturated sign of n, never traps. */
+ * it returns the saturated sign of n, never traps. The division is done on
+ * the magnitudes, so that a target without a 64-bit divider (the M0+) links
+ * one helper, libgcc's unsigned one: its signed one wraps the unsigned in two
+ * more calls, 24 B more stack at the deepest point of the image. Truncating
+ * the magnitudes and restoring the sign is C's signed division exactly. */
+static inline uint64_t cm_mag64(int64_t x)
+{
+    return x < 0 ? (uint64_t)0 - (uint64_t)x : (uint64_t)x;
+}
+
+/* The magnitude q <= 2^63 with the sign neg, saturating at the int64 range. */
+static inline int64_t cm_signed64(uint64_t q, int neg)
+{
+    if (neg)
+        return q > (uint64_t)INT64_MAX ? INT64_MIN : -(int64_t)q;
+    return q > (uint64_t)INT64_MAX ? INT64_MAX : (int64_t)q;
+}
+
 static inline int64_t cm_div_round64(int64_t n, int64_t d)
 {
     if (d == 0)
         return n > 0 ? INT64_MAX : (n < 0 ? INT64_MIN : 0);
-    if (d == -1)
-        return n == INT64_MIN ? INT64_MAX : -n;
-    int64_t q = n / d;
-    int64_t r = n % d;
-    /* |r| < |d|; compare 2|r| >= |d| without overflowing */
-    uint64_t ar = r < 0 ? (uint64_t)0 - (uint64_t)r : (uint64_t)r;
-    uint64_t ad = d < 0 ? (uint64_t)0 - (uint64_t)d : (uint64_t)d;
-    if (ar >= ad - ar)
-        q += ((n < 0) != (d < 0)) ? -1 : 1;
-    return q;
+    uint64_t an = cm_mag64(n), ad = cm_mag64(d);
+    uint64_t q = an / ad, r = an % ad;
+    /* r < ad; compare 2r >= ad without overflowing */
+    if (r >= ad - r)
+        q++;
+    return cm_signed64(q, (n < 0) != (d < 0));
+}
+
+/* n / d truncated toward zero (C's division) on the magnitudes, as above;
+ * d != 0. */
+static inline int64_t cm_div_trunc64(int64_t n, int64_t d)
+{
+    return cm_signed64(cm_mag64(n) / cm_mag64(d), (n < 0) != (d < 0));
 }
 
 /* n / d rounded to nearest into int32, saturating. */

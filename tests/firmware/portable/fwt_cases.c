@@ -60,6 +60,18 @@ static void t_fixed_division(fwt_t *t)
     FWT_CHECK(t, cm_div_round64(INT64_MIN, 2) == INT64_MIN / 2);
     FWT_EQ(t, cm_div_round32(INT64_MAX, 1), INT32_MAX);
     FWT_EQ(t, cm_div_round32((int64_t)INT32_MIN * 4, 4), INT32_MIN);
+    FWT_CHECK(t, cm_div_round64(INT64_MIN, 1) == INT64_MIN);
+    FWT_CHECK(t, cm_div_round64(INT64_MIN, INT64_MIN) == 1);
+    FWT_CHECK(t, cm_div_round64(INT64_MAX, INT64_MIN) == -1);
+    /* truncation is C's division on every sign; its one overflow saturates */
+    FWT_EQ(t, cm_div_trunc64(7, 2), 3);
+    FWT_EQ(t, cm_div_trunc64(-7, 2), -3);
+    FWT_EQ(t, cm_div_trunc64(7, -2), -3);
+    FWT_EQ(t, cm_div_trunc64(-7, -2), 3);
+    FWT_EQ(t, cm_div_trunc64(-1999999999, 1000000000), -1);
+    FWT_CHECK(t, cm_div_trunc64(INT64_MIN, 1) == INT64_MIN);
+    FWT_CHECK(t, cm_div_trunc64(INT64_MIN, -1) == INT64_MAX);
+    FWT_CHECK(t, cm_div_trunc64(INT64_MIN, 3) == INT64_MIN / 3);
 }
 
 /* ---- parameters ------------------------------------------------------------ */
