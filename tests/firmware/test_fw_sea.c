@@ -27,7 +27,7 @@ static void rig_init(rig_t *r, int tension_mode)
     cm_params_default(&r->p);
     r->p.tension_mode = (uint16_t)tension_mode;
     assert_int_equal(cm_init(&r->c, &r->p), CM_OK);
-    cm_sensor_t s = {0, 31138, 1, 1, 487680, 1829, 5000, 0, 3000, 1, 1, 0, 0};
+    cm_sensor_t s = {0, 31138, 1, 1, 487680, 1829, 5000, 0, 3000, 1, 1, 0, 0, 0};
     cm_operator_t op = {1, CM_MODE_AUTO, 0, 0, 0, 0, 0, 0};
     r->s = s;
     r->op = op;

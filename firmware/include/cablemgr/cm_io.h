@@ -39,6 +39,9 @@ typedef struct {
      * the tension, < 0 paying out under it). */
     int32_t drive_rate_umps; /* LSB 1 um/s */
     int32_t drive_power_w;   /* LSB 1 W */
+    /* The formation's bend in a turn: the vehicle's heading less the ship's,
+     * wrapped to -180..180 deg, > 0 to port (firmware/README.md "Turns"). */
+    int32_t vehicle_bend_cdeg; /* LSB 0.01 deg */
 } cm_sensor_t;
 
 /* Latest operator command; op_seq increments on every change. */

@@ -39,6 +39,7 @@
 #define CM_SIG_SHEAVE_TENSION_FRESH   sensor,   sheave_tension_fresh,   sensor_tension,     sheave_tension_fresh,     1, 1,       "",     0,         1
 #define CM_SIG_DRIVE_RATE_UMPS        sensor,   drive_rate_umps,        sensor_drive,       drive_rate_umps,          1, 1000000, "m/s",  -8388608,  8388607
 #define CM_SIG_DRIVE_POWER_W          sensor,   drive_power_w,          sensor_drive,       drive_power_w,            1, 1,       "W",    -8388608,  8388607
+#define CM_SIG_VEHICLE_BEND_CDEG      sensor,   vehicle_bend_cdeg,      sensor_vehicle,     vehicle_bend_cdeg,        1, 100,     "deg",  -18000,    18000
 #define CM_SIG_OP_SEQ                 operator, op_seq,                 operator_mode,      op_seq,                   1, 1,       "",     0,         4294967295
 #define CM_SIG_MODE_REQUEST           operator, mode_request,           operator_mode,      mode_request,             1, 1,       "",     0,         3
 #define CM_SIG_OVERRIDE_SCOPE         operator, override_scope,         operator_mode,      override_scope,           1, 1,       "",     0,         1
@@ -66,7 +67,7 @@
     CM_SIG_ROW(X, CM_SIG_VEHICLE_DEPTH_CM) CM_SIG_ROW(X, CM_SIG_LATERAL_OFFSET_DM)                            \
     CM_SIG_ROW(X, CM_SIG_SHEAVE_TENSION_DN) CM_SIG_ROW(X, CM_SIG_SHEAVE_TENSION_VALID)                        \
     CM_SIG_ROW(X, CM_SIG_SHEAVE_TENSION_FRESH) CM_SIG_ROW(X, CM_SIG_DRIVE_RATE_UMPS)                          \
-    CM_SIG_ROW(X, CM_SIG_DRIVE_POWER_W)
+    CM_SIG_ROW(X, CM_SIG_DRIVE_POWER_W) CM_SIG_ROW(X, CM_SIG_VEHICLE_BEND_CDEG)
 #define CM_OPERATOR_SIGNALS(X)                                                                               \
     CM_SIG_ROW(X, CM_SIG_OP_SEQ) CM_SIG_ROW(X, CM_SIG_MODE_REQUEST) CM_SIG_ROW(X, CM_SIG_OVERRIDE_SCOPE)      \
     CM_SIG_ROW(X, CM_SIG_OVERRIDE_TENSION) CM_SIG_ROW(X, CM_SIG_FAULT_RESET)                                  \

@@ -82,6 +82,11 @@ int cs_quantize_sensor(const cs_system_obs_t *obs, uint32_t seq, cm_sensor_t *s,
                                    CM_SIG_MIN(CM_SIG_DRIVE_RATE_UMPS), CM_SIG_MAX(CM_SIG_DRIVE_RATE_UMPS));
     s->drive_power_w = saturated(power_w, CM_SIG_LSB_SI(CM_SIG_DRIVE_POWER_W),
                                  CM_SIG_MIN(CM_SIG_DRIVE_POWER_W), CM_SIG_MAX(CM_SIG_DRIVE_POWER_W));
+    /* The vehicle's heading less the ship's, wrapped to [-180, 180] deg. */
+    const double pi = 3.14159265358979323846;
+    double bend_deg = remainder(obs->uuv_heading_rad - obs->ship_heading_rad, 2.0 * pi) * (180.0 / pi);
+    if (FIELD("vehicle bend", bend_deg, CM_SIG_VEHICLE_BEND_CDEG, &s->vehicle_bend_cdeg, err, err_len))
+        return -1;
     return 0;
 }
 
