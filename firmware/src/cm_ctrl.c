@@ -225,10 +225,10 @@ static int32_t protect(const cm_params_t *p, int32_t u, int render, int scope_ok
     return v;
 }
 
-/* The auto law's payout command (tension loop, limits, protections,
- * conditional integration). */
+/* The auto law's payout command (tension loop, the turn feed-forward ff,
+ * limits, protections, conditional integration). */
 static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal_100un, int render, int32_t scope_mm, int sat,
-                           uint16_t *st)
+                           int32_t ff_umps, uint16_t *st)
 {
     const cm_params_t *p = c->p;
     int32_t e = cm_sat32((int64_t)c->tension_cn * 100 - tension_goal_100un); /* LSB 1e-4 N */
@@ -251,7 +251,10 @@ static int32_t auto_payout(cm_ctrl_t *c, int32_t tension_goal_100un, int render,
          * that division (an M0+ would otherwise link a second one, ~460 B) */
         c->bump_step_e8 = (int32_t)(((uint64_t)mag + CM_BUMP_PERIODS - 1) / CM_BUMP_PERIODS);
     }
-    int32_t u_raw = cm_div_round32((int64_t)cm_law_p_e8(p, e) + c->integ + c->bump_e8, 100);
+    /* the turn feed-forward joins before the limits, so that they, the
+     * protections and the conditional integration see it as the law's */
+    int32_t u_raw =
+        cm_add32(cm_div_round32((int64_t)cm_law_p_e8(p, e) + c->integ + c->bump_e8, 100), ff_umps);
     /* the excess fades toward 0 */
     if (c->bump_e8 > 0)
         c->bump_e8 = c->bump_e8 > c->bump_step_e8 ? c->bump_e8 - c->bump_step_e8 : 0;
@@ -387,7 +390,11 @@ static __attribute__((noinline)) void mode(cm_ctrl_t *c, const cm_sensor_t *s, p
         int sat = drive_sat(c);
         if (sat)
             t->stx |= CM_STX_DRIVE_SAT;
-        t->payout = auto_payout(c, t->tension_goal, t->render, s->scope_mm, sat, &t->st);
+        /* the turn feed-forward (0 unless turn_ff_gain is set) */
+        int32_t ff = p->turn_ff_permille ? cm_law_turn_ff_umps(p, c->ship_mmps, s->vehicle_bend_cdeg,
+                                                               t->scope_goal, &c->turn_x_mm)
+                                         : 0;
+        t->payout = auto_payout(c, t->tension_goal, t->render, s->scope_mm, sat, ff, &t->st);
     } else if (c->mode == CM_MODE_MANUAL && t->aux_ok) {
         /* the operator's fallback: runs on faulted sensors, with the
          * protections whose sensor is still trusted */

@@ -61,3 +61,49 @@ int32_t cm_law_vehicle_umps(const cm_params_t *p, int32_t ship_mmps, int32_t sco
     *saturated = (uint8_t)(out != v);
     return out;
 }
+
+/* n / d rounded half up, n >= 0, d > 0, in unsigned 64 bits: the turn
+ * feed-forward's bounds (below) need no saturation, so none is paid for. */
+static uint64_t udiv_round(uint64_t n, uint64_t d)
+{
+    return (n + d / 2) / d;
+}
+
+/* 1 - cos(phi) = 2 sin^2(phi / 2) in Q15 (0..65536), phi in 0.01 deg
+ * (|phi| <= 180 deg), with Bhaskara's sine, sin t = 4 t (180 - t) /
+ * (40500 - t (180 - t)) for t in degrees in [0, 180] (within 0.0017):
+ * integer only, no table. */
+static uint32_t one_minus_cos_q15(int32_t bend_cdeg)
+{
+    uint32_t t = (uint32_t)cm_abs32(bend_cdeg) / 2; /* phi / 2, 0..9000 cdeg */
+    uint32_t q = t * (18000u - t);                  /* <= 8.1e7 cdeg^2 */
+    uint32_t sin_q15 = (uint32_t)udiv_round((uint64_t)q * 4 * 32768, 405000000u - q); /* <= 32768 */
+    return (sin_q15 * sin_q15) >> 14;                                                 /* 2 sin^2, <= 2^16 */
+}
+
+/* c' [1e-6 m/s] = V [1e-3 m/s] 1000 (1 - cos phi) [2^-15] (b - a) / s
+ *              = V (1 - cos phi) |b - a| 125 / (4096 s), the sign of b - a:
+ * V (1 - cos phi) <= 32767 * 2^16 < 2^31, times |b - a| <= s < 2^23 and 125
+ * stays below 2^61; c' <= 2000 V <= 6.6e7, times g <= 2000 below 2^37. */
+int32_t cm_law_turn_ff_umps(const cm_params_t *p, int32_t ship_mmps, int32_t bend_cdeg,
+                            int32_t scope_goal_10um, int32_t *x_mm)
+{
+    int32_t s_mm = cm_div_round32(scope_goal_10um, 100);
+    if (s_mm < 1 || bend_cdeg < CM_SIG_MIN(CM_SIG_VEHICLE_BEND_CDEG) ||
+        bend_cdeg > CM_SIG_MAX(CM_SIG_VEHICLE_BEND_CDEG) || cm_abs32(bend_cdeg) < CM_TURN_BEND_MIN_CDEG) {
+        *x_mm = -s_mm; /* no bend: the next one starts with the vehicle at its corner */
+        return 0;
+    }
+    /* a falls and b grows at the ship's speed: b - a by 2 V T per period */
+    uint32_t v_mmps = (uint32_t)cm_abs32(ship_mmps);
+    if (v_mmps > (uint32_t)CM_SIG_MAX(CM_SIG_SHIP_SPEED_MMPS))
+        v_mmps = (uint32_t)CM_SIG_MAX(CM_SIG_SHIP_SPEED_MMPS);
+    *x_mm = cm_clamp32(cm_add32(*x_mm, (int32_t)udiv_round((uint64_t)v_mmps * 2 * CM_PERIOD_MS, 1000)), -s_mm,
+                       s_mm);
+    uint32_t x_mag = (uint32_t)cm_abs32(*x_mm);
+    uint64_t cdot_umps =
+        udiv_round((uint64_t)(v_mmps * one_minus_cos_q15(bend_cdeg)) * x_mag * 125, (uint64_t)s_mm * 4096);
+    int32_t ff = (int32_t)udiv_round(cdot_umps * p->turn_ff_permille, 1000);
+    ff = cm_clamp32(ff, 0, p->rate_max_umps);
+    return *x_mm < 0 ? -ff : ff;
+}

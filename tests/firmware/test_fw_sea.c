@@ -9,8 +9,10 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <cmocka.h>
+#include <math.h>
 
 #include "cablemgr/cablemgr.h"
+#include "cablemgr/cm_law.h"
 
 typedef struct {
     cm_params_t p;
@@ -310,6 +312,70 @@ static void mode_off_changes_nothing(void **state)
     }
 }
 
+/* The turn feed-forward against its formula in double (firmware/README.md
+ * "Turns"): -g V (1 - cos phi) (b - a) / s, with b - a from -s growing by
+ * 2 V T per period; Bhaskara's sine (within 0.0017) holds 1 - cos phi
+ * within 0.007. */
+static void turn_ff_by_hand(void **state)
+{
+    cm_params_t p;
+    (void)state;
+    cm_params_default(&p);
+    p.turn_ff_permille = 100; /* g = 0.1: below the speed limiter */
+    int32_t x = 12345, goal_10um = 48768000, s_mm = 487680;
+    assert_int_equal(cm_law_turn_ff_umps(&p, 1829, 50, goal_10um, &x), 0); /* below 1 deg: off */
+    assert_int_equal(x, -s_mm);
+    const int32_t bends[] = {9000, -9000, 4500, 17000, -18000};
+    for (unsigned k = 0; k < sizeof bends / sizeof bends[0]; k++) {
+        int32_t ff = cm_law_turn_ff_umps(&p, 1829, bends[k], goal_10um, &x);
+        double phi = bends[k] * 1e-2 * 3.14159265358979323846 / 180.0;
+        double want = 0.1 * 1829e3 * (1.0 - cos(phi)) * x / s_mm;
+        assert_int_equal(x, -s_mm + (int32_t)(k + 1) * 366); /* 2 V T = 365.8 mm */
+        if (!(fabs(ff - want) <= 0.007 * 0.1 * 1829e3 + 1.0))
+            print_error("bend %d: ff %d, want %.1f um/s\n", (int)bends[k], (int)ff, want);
+        assert_true(fabs(ff - want) <= 0.007 * 0.1 * 1829e3 + 1.0);
+        assert_true(ff < 0); /* the vehicle at its corner (b < a): the chord shortens, reel in */
+    }
+    /* b - a stops at +s (the ship at the corner): the chord lengthens, pay out */
+    for (int k = 0; k < 3000; k++)
+        cm_law_turn_ff_umps(&p, 1829, 9000, goal_10um, &x);
+    assert_int_equal(x, s_mm);
+    assert_true(fabs(cm_law_turn_ff_umps(&p, 1829, 9000, goal_10um, &x) - 0.1 * 1829e3) <=
+                0.004 * 1829e3 * 0.1);
+    /* the limiter, and a bend out of its range is no bend */
+    p.turn_ff_permille = 2000;
+    assert_int_equal(cm_law_turn_ff_umps(&p, 1829, 9000, goal_10um, &x), p.rate_max_umps);
+    assert_int_equal(cm_law_turn_ff_umps(&p, 1829, 18001, goal_10um, &x), 0);
+    assert_int_equal(x, -s_mm);
+}
+
+/* With turn_ff_gain 0 (the default) a bend changes no output; with it on,
+ * the payout command moves and the vehicle's does not. */
+static void turn_ff_off_changes_nothing(void **state)
+{
+    rig_t a, b, c;
+    (void)state;
+    rig_init(&a, 0);
+    rig_init(&b, 0);
+    rig_init(&c, 0);
+    c.p.turn_ff_permille = 1000;
+    assert_int_equal(cm_init(&c.c, &c.p), CM_OK);
+    b.s.vehicle_bend_cdeg = c.s.vehicle_bend_cdeg = 9000;
+    int moved = 0;
+    for (int k = 0; k < 100; k++) {
+        rig_step(&a);
+        rig_step(&b);
+        rig_step(&c);
+        assert_int_equal(b.out.vehicle_speed_cmd_umps, a.out.vehicle_speed_cmd_umps);
+        assert_int_equal(b.out.payout_rate_cmd_umps, a.out.payout_rate_cmd_umps);
+        assert_int_equal(b.out.status, a.out.status);
+        assert_int_equal(b.out.status_ext, a.out.status_ext);
+        assert_int_equal(c.out.vehicle_speed_cmd_umps, a.out.vehicle_speed_cmd_umps);
+        moved |= c.out.payout_rate_cmd_umps != a.out.payout_rate_cmd_umps;
+    }
+    assert_true(moved);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -322,6 +388,8 @@ int main(void)
         cmocka_unit_test(protections_in_rate_mode),
         cmocka_unit_test(drive_limit_freezes_the_law),
         cmocka_unit_test(mode_off_changes_nothing),
+        cmocka_unit_test(turn_ff_by_hand),
+        cmocka_unit_test(turn_ff_off_changes_nothing),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -97,3 +97,75 @@ def test_accept_3d_measures_from_the_manoeuvre(tmp_path):
     # no manoeuvre: from transient_s
     ini.write_text("[run]\ntransient_s = 5\n\n[commands]\nat = 0 mode=auto\n")
     assert metrics(run_dir, ini)["from_s"] == 5.0
+
+
+# ---- the turn feed-forward (firmware/README.md "Turns", [controller] turn_ff_gain) ----
+# The 90 deg turn at 0.5 and 1 deg/s (radius 210 m and 105 m, inside the 484 m
+# stand-off), with the feed-forward off (the paper's law) and on at g = 0.5.
+TURN_FF_GAIN = 0.5
+TURN_TARGET_SCOPE, TURN_TARGET_TENSION = 0.02, 0.10
+
+
+def turn_copy(tmp_path, rate_dps, gain):
+    text = (SCENARIOS / "turn90.ini").read_text()
+    for old, new in [("\nspeed_cmd_mps = 1.8288", f"\nmax_turn_rate_dps = {rate_dps}\nspeed_cmd_mps = 1.8288"),
+                     ("\n[controller]\n", f"\n[controller]\nturn_ff_gain = {gain}\n"),
+                     ("at = 60 ship_heading_deg=90", f"at = 60 ship_heading_deg=90 ship_turn_rate_dps={rate_dps}")]:
+        assert old in text, old
+        text = text.replace(old, new, 1)
+    ini = tmp_path / f"turn90_{rate_dps}_ff{gain}.ini"
+    ini.write_text(text)
+    return ini
+
+
+@pytest.fixture(scope="module")
+def turn_runs(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("turn_ff")
+    out = {}
+    for rate in (0.5, 1.0):
+        for gain in (0.0, TURN_FF_GAIN):
+            ini = turn_copy(tmp, rate, gain)
+            _, run_dir = run(tmp, ini.stem, ini=ini)
+            m = metrics(run_dir, ini)
+            m["payout_max_mps"] = max(float(r["payout_rate_cmd_mps"]) for r in accept_rows(run_dir))
+            out[rate, gain] = m
+    return out
+
+
+def accept_rows(run_dir):
+    import csv
+    with open(run_dir / "timeseries.csv", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_turn_feed_forward_halves_the_tension_swing_at_half_a_degree(turn_runs):
+    """At 0.5 deg/s the chord's predicted rate fed into the payout takes the
+    tension's worst deviation from 22 % of the goal to 12 % (at most 0.6 of
+    the paper law's), and leaves the scope's as it was (within half a point)."""
+    off, on = turn_runs[0.5, 0.0], turn_runs[0.5, TURN_FF_GAIN]
+    print("off", off, "\non", on)
+    assert on["tension_dev_max_frac"] <= 0.6 * off["tension_dev_max_frac"], (off, on)
+    assert on["scope_dev_max_frac"] <= off["scope_dev_max_frac"] + 0.005, (off, on)
+
+
+def test_turn_feed_forward_at_one_degree_is_held_by_the_winch_rate(turn_runs):
+    """At 1 deg/s the chord lengthens through the ship's turn faster than the
+    paper's winch pays out (0.762 m/s): the command sits at the rate limit with
+    the feed-forward on as off, and the tension's worst deviation moves by
+    less than two points of the goal."""
+    off, on = turn_runs[1.0, 0.0], turn_runs[1.0, TURN_FF_GAIN]
+    print("off", off, "\non", on)
+    assert on["payout_max_mps"] == pytest.approx(0.762, abs=1e-6)
+    assert off["payout_max_mps"] == pytest.approx(0.762, abs=1e-6)
+    assert abs(on["tension_dev_max_frac"] - off["tension_dev_max_frac"]) < 0.02, (off, on)
+
+
+@pytest.mark.xfail(strict=True, reason="not met (measured 2026-12-25, g = 0.5): 0.5 deg/s scope 8.8 %, "
+                   "tension 12.2 %; 1 deg/s scope 10.2 %, tension 48.5 %. In this turn sequencing the "
+                   "chord falls 11-15 % below the stand-off; the scope cannot stay within 2 % unless the "
+                   "cable takes that up as sag, which drops the tension far beyond 10 %, and at 1 deg/s "
+                   "the winch is at its rate limit (firmware/README.md, Turns)")
+@pytest.mark.parametrize("rate", [0.5, 1.0])
+def test_turn_target_with_the_feed_forward(turn_runs, rate):
+    m = turn_runs[rate, TURN_FF_GAIN]
+    assert m["scope_dev_max_frac"] <= TURN_TARGET_SCOPE and m["tension_dev_max_frac"] <= TURN_TARGET_TENSION, m

@@ -67,6 +67,7 @@ typedef struct {
     cm_operator_t op;        /* last accepted operator command */
     int32_t integ;           /* I, LSB 1e-8 m/s */
     int32_t integ_rem;       /* integration remainder, LSB 1e-17 m/s, |.| < 1e9 */
+    int32_t turn_x_mm;       /* the turn feed-forward's b - a (cm_law_turn_ff_umps), LSB 1 mm */
     int64_t bump_e8;         /* preload excess beyond +-L_s still in the output, LSB 1e-8 m/s, |.| < 2^32 */
     int32_t bump_step_e8;    /* its decrement per period (it fades in CM_BUMP_PERIODS), < 2^29 */
     int32_t tension_cn;      /* last accepted tension sample */

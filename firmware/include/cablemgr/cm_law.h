@@ -26,4 +26,14 @@ int32_t cm_law_limit(int32_t x, int32_t lim, uint8_t *held);
 int32_t cm_law_vehicle_umps(const cm_params_t *p, int32_t ship_mmps, int32_t scope_goal_10um,
                             int32_t scope_mm, uint8_t *limited, uint8_t *saturated);
 
+/* The turn feed-forward (firmware/README.md "Turns"): the chord rate the
+ * formation's bend predicts, c' = V (1 - cos phi) (b - a) / s, times the
+ * gain g: a payout rate (> 0 out as the chord lengthens), LSB 1e-6 m/s,
+ * limited to +-rate_max. *x_mm carries b - a (LSB 1 mm) from period to
+ * period: -s while the bend is below CM_TURN_BEND_MIN_CDEG, then growing by
+ * 2 V T per period up to +s. s (the stand-off) is the scope goal, LSB 1e-5 m. */
+#define CM_TURN_BEND_MIN_CDEG 100
+int32_t cm_law_turn_ff_umps(const cm_params_t *p, int32_t ship_mmps, int32_t bend_cdeg,
+                            int32_t scope_goal_10um, int32_t *x_mm);
+
 #endif

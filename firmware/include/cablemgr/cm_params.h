@@ -69,6 +69,7 @@
 #define CM_PAR_SHEAVE_STUCK    sheave_stuck_periods, uint16_t, 50,       "sheave_stuck_periods", 1, 1,              "",          1,   1000,                                              ANY,          sheave_stuck_periods, CM_E_SHEAVE_STUCK, "fresh sheave samples without a change of one LSB before the load cell is stuck (tension mode only)"
 #define CM_PAR_ACCEL_MAX       accel_max_umps2,   int32_t,  500000,    "accel_max_mps2",       1, 1000000,        "m/s^2",     1,   100000000,                                         ANY,          accel_max_umps2,   CM_E_ACCEL_MAX,   "the drive's acceleration limit: leaving tension mode the rate command starts at the drive's rate and moves at most this fast"
 #define CM_PAR_DRIVE_POWER_MAX drive_power_max_w, int32_t,  8388607,   "drive_power_max_w",    1, 1,              "W",         1,   CM_SIG_MAX_LIT(CM_SIG_DRIVE_POWER_W),              ANY,          drive_power_max_w, CM_E_DRIVE_POWER, "the drive's power limit: at it (or at rate_max) the law's integrator does not wind into it"
+#define CM_PAR_TURN_FF         turn_ff_permille,  uint16_t, 0,         "turn_ff_gain",         1, 1000,           "",          0,   2000,                                              ANY,          turn_ff_permille,  CM_E_TURN_FF,     "g, the turn feed-forward: the law's payout plus g times the chord rate the formation's bend predicts (firmware/README.md Turns); 0: off, the paper's law"
 
 /* The rows in declaration (and digest) order: X(field, type, default, key,
  * lsb_num, lsb_den, unit, min, max, rule, on, error, doc) once per row. */
@@ -79,7 +80,7 @@
     CM_PAR_ROW(X, CM_PAR_SCOPE_MAX) CM_PAR_ROW(X, CM_PAR_SCOPE_JUMP_MAX) CM_PAR_ROW(X, CM_PAR_STALE_PERIODS) \
     CM_PAR_ROW(X, CM_PAR_CLEAR_PERIODS) CM_PAR_ROW(X, CM_PAR_TENSION_MODE) CM_PAR_ROW(X, CM_PAR_DRIVE_GAIN)   \
     CM_PAR_ROW(X, CM_PAR_SHEAVE_FILTER) CM_PAR_ROW(X, CM_PAR_SHEAVE_STUCK) CM_PAR_ROW(X, CM_PAR_ACCEL_MAX)   \
-    CM_PAR_ROW(X, CM_PAR_DRIVE_POWER_MAX)
+    CM_PAR_ROW(X, CM_PAR_DRIVE_POWER_MAX) CM_PAR_ROW(X, CM_PAR_TURN_FF)
 /* clang-format on */
 
 /* X applied to the columns of one row (the row name expands to its columns
@@ -204,6 +205,7 @@ enum cm_err {
     CM_E_SHEAVE_STUCK = -25,
     CM_E_ACCEL_MAX = -26,
     CM_E_DRIVE_POWER = -27,
+    CM_E_TURN_FF = -28,
 };
 
 #endif
