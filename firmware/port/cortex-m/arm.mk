@@ -74,11 +74,17 @@ endef
 pil_image = $(eval $(call pil_image_tmpl,$(1),$(2),$(3),$(4),$(5)))
 $(call pil_image,pil-microbit,m0plus,m0plus,microbit.ld,-DCM_CPU_HZ=16000000u)
 $(call pil_image,pil-an386,m4f,m4f,mps2.ld,-DCM_CPU_HZ=25000000u -DCM_PIL_CMSDK)
+# The same with the tension mode on in their parameters (pil_main.c,
+# CM_PIL_TENSION_MODE): the link picks them for a scenario whose parameters
+# are the defaults but for tension_mode = 1.
+$(call pil_image,pil-microbit-sea,m0plus,m0plus,microbit.ld,-DCM_CPU_HZ=16000000u -DCM_PIL_TENSION_MODE)
+$(call pil_image,pil-an386-sea,m4f,m4f,mps2.ld,-DCM_CPU_HZ=25000000u -DCM_PIL_CMSDK -DCM_PIL_TENSION_MODE)
 PIL_IMAGE := $(ARM_DIR)/pil-microbit/cablemgr.elf
 # The PIL images compute their parameter digest (NodeParams) at boot:
 # cm_params_digest hands cm_params_visit one callback, crc_item.
 PIL_INDIRECT := --indirect cm_params_visit,visit_array=crc_item
-PIL_IMAGES := $(PIL_IMAGE) $(ARM_DIR)/pil-an386/cablemgr.elf
+PIL_IMAGES := $(PIL_IMAGE) $(ARM_DIR)/pil-an386/cablemgr.elf $(ARM_DIR)/pil-microbit-sea/cablemgr.elf \
+  $(ARM_DIR)/pil-an386-sea/cablemgr.elf
 .PHONY: arm-pil
 arm-pil: $(PIL_IMAGES)
 
@@ -110,7 +116,7 @@ arm: $(ARM_IMAGES) $(PIL_IMAGES) $(ARM_DIR)/compile_commands.json
 	  echo "stack: reserved $$block B"; \
 	  [ $$worst -le $$block ] || { echo "$$elf: worst stack $$worst B exceeds the reserved $$block B" >&2; exit 1; }; \
 	done
-	@for p in pil-microbit:m0plus pil-an386:m4f; do \
+	@for p in pil-microbit:m0plus pil-an386:m4f pil-microbit-sea:m0plus pil-an386-sea:m4f; do \
 	  cfg=$${p%%:*}; core=$${p##*:}; elf=$(ARM_DIR)/$$cfg/cablemgr.elf; dirs=$(ARM_DIR)/$$cfg:$(ARM_DIR)/$$core/firmware/src:$(ARM_DIR)/$$core/$(CAN_GEN_DIR); \
 	  echo "== $$elf (the core objects of build/arm/$$core)"; $(ARM_SIZE) $$elf; \
 	  python3 $(CM_PORT)/stack_depth.py $(PIL_INDIRECT) $$dirs $$elf Reset_Handler SysTick_Handler cm_pil_uart_irq || exit 1; \

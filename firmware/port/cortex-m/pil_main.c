@@ -52,7 +52,22 @@
 #define STALE_TICKS (CM_PIL_STALE_MS / SYSTICK_MS)
 #define PERIOD_TICKS (CM_PERIOD_MS / SYSTICK_MS)
 
+#ifdef CM_PIL_TENSION_MODE
+/* The tension-mode PIL images (pil-microbit-sea, pil-an386-sea): the
+ * defaults with [controller] tension_mode = 1, so that the mode runs in the
+ * loop. Filled at boot (a RAM copy: the PIL boards have the room; the
+ * constant initializer cannot override one field without -Woverride-init),
+ * and announced by its digest in NodeParams like the defaults. */
+static cm_params_t params;
+static void params_init(void)
+{
+    cm_params_default(&params);
+    params.tension_mode = 1;
+}
+#else
 static const cm_params_t params = CM_PARAMS_DEFAULT;
+static void params_init(void) {}
+#endif
 
 /* Interrupt side: written only by cm_pil_uart_irq. */
 static struct {
@@ -251,6 +266,7 @@ static int requests_pending(void)
 
 int main(void)
 {
+    params_init();
     if (cm_init(&ctrl, &params) != CM_OK)
         return 1;
     cm_can_ctrl_rx_init(&isr.rx);

@@ -542,13 +542,14 @@ static int check_elf(const char *path, char *err, size_t err_len)
     return 0;
 }
 
-/* The boards with a PIL port: QEMU machine, image folder under build/arm, clock. */
+/* The boards with a PIL port: QEMU machine, image folders under build/arm
+ * (the defaults' and the tension mode's, pil_main.c), clock. */
 static const struct {
-    const char *machine, *config;
+    const char *machine, *config, *sea_config;
     uint32_t cpu_hz;
 } boards[] = {
-    {"microbit", "pil-microbit", 16000000u}, /* nRF51 (Cortex-M0), the M0+ image's core objects */
-    {"mps2-an386", "pil-an386", 25000000u},  /* Cortex-M4, the M4F image's core objects */
+    {"microbit", "pil-microbit", "pil-microbit-sea", 16000000u}, /* nRF51 (Cortex-M0), the M0+ core objects */
+    {"mps2-an386", "pil-an386", "pil-an386-sea", 25000000u},     /* Cortex-M4, the M4F image's core objects */
 };
 
 static void default_image(const char *config, char *out, size_t len)
@@ -682,15 +683,26 @@ static int boot(link_pil_t *l, char *err, size_t err_len)
 cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t err_len)
 {
     const char *field = NULL;
-    cm_params_t dflt;
+    cm_params_t dflt, sea;
     memset(&dflt, 0, sizeof dflt);
     cm_params_default(&dflt);
+    sea = dflt;
+    sea.tension_mode = 1;
+    /* Two images per board: the defaults, and the defaults with the tension
+     * mode on; the image's NodeParams digest is checked against the
+     * scenario's all the same. */
+    int tension_mode = 0;
     if (opts->params && cs_link_pil_params_equal(opts->params, &dflt, &field) != 0) {
-        cm_fail(err, err_len,
-                "the PIL image holds the firmware's default controller parameters in flash, and this "
-                "scenario's differ (%s): run it in process, over LCM or CAN, or build an image with them",
-                field);
-        return NULL;
+        const char *sea_field = NULL;
+        if (cs_link_pil_params_equal(opts->params, &sea, &sea_field) != 0) {
+            cm_fail(err, err_len,
+                    "the PIL images hold the firmware's default controller parameters (one with "
+                    "tension_mode = 1), and this scenario's differ (%s): run it in process, over LCM or CAN, "
+                    "or build an image with them",
+                    field);
+            return NULL;
+        }
+        tension_mode = 1;
     }
     const char *machine = opts->machine ? opts->machine : "microbit";
     unsigned b = 0;
@@ -722,7 +734,7 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     if (opts->image)
         snprintf(l->image, sizeof l->image, "%s", opts->image);
     else
-        default_image(boards[b].config, l->image, sizeof l->image);
+        default_image(tension_mode ? boards[b].sea_config : boards[b].config, l->image, sizeof l->image);
     if (opts->report_dir)
         snprintf(l->report_dir, sizeof l->report_dir, "%s", opts->report_dir);
     if (opts->rtt_out && (l->rtt_out = strdup(opts->rtt_out)) == NULL) {
