@@ -84,6 +84,28 @@ static void test_sensor_fields(void **state)
     assert_int_equal(s.lateral_offset_dm, 22);   /* relative to the ship's track */
 }
 
+/* The formation's bend: the vehicle's heading less the ship's, wrapped to
+ * [-180, 180] deg whatever turns either heading has accumulated. */
+static void test_vehicle_bend(void **state)
+{
+    (void)state;
+    const double deg = 3.14159265358979323846 / 180.0;
+    const struct {
+        double uuv_deg, ship_deg;
+        int32_t want_cdeg;
+    } cases[] = {{0, 0, 0},       {90, 0, 9000},       {0, 90, -9000},    {350, 10, -2000},
+                 {10, 350, 2000}, {720 + 45, 0, 4500}, {-170, 170, 2000}, {12.345, 0, 1235}};
+    for (unsigned k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        cs_system_obs_t o = nominal();
+        cm_sensor_t s;
+        char err[256];
+        o.uuv_heading_rad = cases[k].uuv_deg * deg;
+        o.ship_heading_rad = cases[k].ship_deg * deg;
+        assert_int_equal(cs_quantize_sensor(&o, 0, &s, err, sizeof err), 0);
+        assert_int_equal(s.vehicle_bend_cdeg, cases[k].want_cdeg);
+    }
+}
+
 static void test_range_edges(void **state)
 {
     (void)state;
@@ -187,13 +209,10 @@ static void test_command_to_si(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_round_to_nearest),
-        cmocka_unit_test(test_round_trip),
-        cmocka_unit_test(test_sensor_fields),
-        cmocka_unit_test(test_range_edges),
-        cmocka_unit_test(test_tension_out_of_range_flagged),
-        cmocka_unit_test(test_sheave_and_drive),
-        cmocka_unit_test(test_command_to_si),
+        cmocka_unit_test(test_round_to_nearest), cmocka_unit_test(test_round_trip),
+        cmocka_unit_test(test_sensor_fields),    cmocka_unit_test(test_vehicle_bend),
+        cmocka_unit_test(test_range_edges),      cmocka_unit_test(test_tension_out_of_range_flagged),
+        cmocka_unit_test(test_sheave_and_drive), cmocka_unit_test(test_command_to_si),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
