@@ -10,11 +10,13 @@
  * pass gives qdd_j = f1_j + c1_j lambda and the tip a_P = G + H lambda.
  *
  * The elastic model adds a prismatic joint along each rod after its two hinge
- * rotations: body j's reference point is then O_j = Q_j + L eps_j u_j, the
- * inner end of its mass, and the backward pass first reduces the prismatic
- * joint (an axial force fixed by the state, the step's axial stiffness in its
- * pivot) at O_j, shifts the result through the massless link to Q_j and then
- * reduces the hinge as before (README.md derives it). */
+ * rotations: rod j's mass then starts at O_j = Q_j + L eps_j u_j. Body j stays
+ * referred to its hinge point Q_j (its inertia and bias about Q_j, the shifts
+ * to the next hinge by L (1 + eps_j)), where the prismatic axis (L u; 0) is
+ * what it is anywhere, so the backward pass reduces the prismatic joint (an
+ * axial force fixed by the state, the step's axial stiffness in its pivot) at
+ * Q_j and then the hinge as before, with no shift through the joint's link
+ * (README.md derives it). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -119,21 +121,23 @@ static void skew(const double u[3], double s, double out[3][3])
     out[2][0] = -s * u[1], out[2][1] = s * u[0], out[2][2] = 0.0;
 }
 
-/* Spatial inertia of rod j about its hinge point, with the apparent mass
+/* Spatial inertia of rod j about its reference point, with the apparent mass
  * Lambda = mu_axial u u^T + mu_normal (I - u u^T) per length:
- * [L Lambda, -(L^2/2) mu_n u~; (L^2/2) mu_n u~, (L^3/3) mu_n (I - u u^T)]. */
-static void rod_inertia(const cs__cable_derived_t *d, const double u[3], double M[6][6])
+ * [L Lambda, -m1 mu_n u~; m1 mu_n u~, m2 mu_n (I - u u^T)], m1 and m2 the
+ * first and second moments of the rod's length about that point, L^2/2 and
+ * L^3/3 about its inner end (the hinge point; an elastic rod's is given). */
+static void rod_inertia(const cs__cable_derived_t *d, const double u[3], double m1, double m2, double M[6][6])
 {
     const double L = d->len_m, mn = d->mu_normal_kgpm, ma = d->mu_axial_kgpm;
     double sk[3][3];
-    skew(u, 0.5 * L * L * mn, sk);
+    skew(u, m1 * mn, sk);
     for (int r = 0; r < 3; r++) {
         for (int c = 0; c < 3; c++) {
             const double uu = u[r] * u[c], id = (r == c) ? 1.0 : 0.0;
             M[r][c] = L * (mn * (id - uu) + ma * uu);
             M[r][c + 3] = -sk[r][c];
             M[r + 3][c] = sk[r][c];
-            M[r + 3][c + 3] = L * L * L / 3.0 * mn * (id - uu);
+            M[r + 3][c + 3] = m2 * mn * (id - uu);
         }
     }
 }
@@ -145,15 +149,27 @@ static void rod_inertia(const cs__cable_derived_t *d, const double u[3], double 
  * dtheta (geometric stiffness), dtheta = h (omega + h alpha): + h^2 T L (I - u u^T)
  * on the angular block; and the hinge dampers' fold, + h 4 c (I - u u^T)
  * (CS__HINGE_DAMP_FOLD). Both annihilate rotation about u, as the rod's own
- * inertia does, so the recursion's spherical-joint identities still hold. */
+ * inertia does, so the recursion's spherical-joint identities still hold.
+ * An elastic rod's reference point is its hinge point Q_j, a = L eps_j short of
+ * its mass's inner end: the moments of its length become L^2/2 + a L and
+ * L^3/3 + a L^2 + a^2 L, and the midpoint's arm in B is a + L/2; the angular
+ * terms do not move (README.md, "The recursion"). */
 static void body_inertia(const cs__cable_derived_t *d, const cs_cable_work_t *w, int j, double M[6][6])
 {
-    const double *u = w->u + 3 * j;
-    rod_inertia(d, u, M);
+    const double *u = w->u + 3 * j, L = d->len_m;
+    const double a = w->elastic ? w->dlen[j] : 0.0;
+    if (w->elastic)
+        rod_inertia(d, u, L * (0.5 * L + a), L * (L * L / 3.0 + a * (L + a)), M);
+    else
+        rod_inertia(d, u, 0.5 * L * L, L * L * L / 3.0, M);
     const double h = w->step_h;
     if (!(h > 0.0))
         return;
-    const double L = d->len_m, *D = w->damp + 9 * j;
+    const double *D = w->damp + 9 * j;
+    /* h c, h c^2 with c the midpoint's arm (the inextensible rod's written
+     * as they always were: its results stay bit for bit) */
+    const double hc = w->elastic ? h * (0.5 * L + a) : 0.5 * h * L;
+    const double hcc = w->elastic ? hc * (0.5 * L + a) : 0.25 * h * L * L;
     double uk[3][3], DU[3][3], UD[3][3];
     skew(u, 1.0, uk);
     for (int r = 0; r < 3; r++)
@@ -167,9 +183,9 @@ static void body_inertia(const cs__cable_derived_t *d, const cs_cable_work_t *w,
         for (int c = 0; c < 3; c++) {
             const double uDu = UD[r][0] * uk[0][c] + UD[r][1] * uk[1][c] + UD[r][2] * uk[2][c];
             M[r][c] += h * D[3 * r + c];
-            M[r][c + 3] += -0.5 * h * L * DU[r][c];
-            M[r + 3][c] += 0.5 * h * L * UD[r][c];
-            M[r + 3][c + 3] += -0.25 * h * L * L * uDu + kt * ((r == c ? 1.0 : 0.0) - u[r] * u[c]);
+            M[r][c + 3] += -hc * DU[r][c];
+            M[r + 3][c] += hc * UD[r][c];
+            M[r + 3][c + 3] += -hcc * uDu + kt * ((r == c ? 1.0 : 0.0) - u[r] * u[c]);
         }
 }
 
@@ -212,6 +228,13 @@ static void shift_accel(const double a[6], const double u[3], double L, double o
     v3_cross(a + 3, u, au);
     out[0] = a[0] + L * au[0], out[1] = a[1] + L * au[1], out[2] = a[2] + L * au[2];
     out[3] = a[3], out[4] = a[4], out[5] = a[5];
+}
+
+/* The arm from rod j's reference point to the next hinge (or the tip): L,
+ * and L (1 + eps_j) for an elastic rod, whose reference point is its hinge. */
+static inline double rod_arm(const cs_cable_work_t *w, int j)
+{
+    return w->elastic ? w->len_m + w->dlen[j] : w->len_m;
 }
 
 /* The elastic rod j's prismatic joint: moves pos/vel from Q_j to O_j =
@@ -317,6 +340,8 @@ static void kinematic_pass(const cs_cable_model_t *m, const cs_cable_state_t *s,
                 b[3 + i] += 0.5 * L * ug[i] + kt * (omega[i] - uo * u[i]);
             }
         }
+        if (w->elastic) /* about the elastic rod's reference point Q_j = O_j - L eps_j u */
+            shift_force(b, u, w->dlen[j], b);
         cs__hinge_torque(d, j, q, qd, w->tau + 2 * j);
         /* on to Q_{j+1} */
         for (int i = 0; i < 3; i++) {
@@ -466,69 +491,36 @@ int cs_cable_work_singular_rod(const cs_cable_work_t *w)
     return w->singular_rod;
 }
 
-/* X^T Ia X for X = [I, E; 0, I], E = -dl u~: a general articulated inertia
- * moved from O_j = Q_j + dl u to Q_j through the prismatic joint's massless
- * link. With Ia = [A, B; B^T, C]: [A, A E + B; E^T A + B^T, E^T A E + E^T B + B^T E + C]. */
-static void shift_inertia6(const double Ia[6][6], const double u[3], double dl, double out[6][6])
-{
-    double E[3][3], AE[3][3], EB[3][3];
-    skew(u, -dl, E);
-    for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++) {
-            AE[r][c] = Ia[r][0] * E[0][c] + Ia[r][1] * E[1][c] + Ia[r][2] * E[2][c];
-            EB[r][c] = E[0][r] * Ia[0][c + 3] + E[1][r] * Ia[1][c + 3] + E[2][r] * Ia[2][c + 3];
-        }
-    for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++) {
-            out[r][c] = Ia[r][c];
-            out[r][c + 3] = AE[r][c] + Ia[r][c + 3];
-            out[c + 3][r] = out[r][c + 3];
-        }
-    for (int r = 0; r < 3; r++)
-        for (int c = r; c < 3; c++)
-            out[r + 3][c + 3] = out[c + 3][r + 3] = E[0][r] * AE[0][c] + E[1][r] * AE[1][c] +
-                                                    E[2][r] * AE[2][c] + EB[r][c] + EB[c][r] +
-                                                    Ia[r + 3][c + 3];
-}
-
-/* The prismatic joint of the elastic rod j in the backward pass: with the
- * body's articulated (Mh, bh, K) at O_j and s = (L u; 0) the joint's axis,
- * eps'' = (taup - s^T (Mh (X_d A_a + zp) + bh + K lambda)) / (s^T Mh s + kp),
- * which leaves Ia = Mh - Up Up^T / Dp, ba = Mh zp + bh + Up rp / Dp and
- * Ka = K - Up (s^T K) / Dp at O_j; moved to Q_j (X_d^T ... X_d) they are what
- * the hinge sees. */
+/* The prismatic joint of the elastic rod j in the backward pass. Body j's
+ * articulated (Mh, bh, K) is taken about its hinge point Q_j, where the
+ * joint's axis is s = (L u; 0) as anywhere (a translation), so
+ * eps'' = (taup - s^T (Mh (A_a + zp) + bh + K lambda)) / (s^T Mh s + kp)
+ * leaves, in place, Ia = Mh - Up Up^T / Dp, ba = Mh zp + bh + Up rp / Dp and
+ * Ka = K - Up (s^T K) / Dp at Q_j: what the hinge sees, with no shift through
+ * the joint's link (README.md, "The recursion"). */
 static void prismatic_reduce(cs_cable_work_t *w, int j, double Mh[6][6], double bh[6], double K[6][3])
 {
-    const double L = w->len_m, *u = w->u + 3 * j, *zp = w->zp + 3 * j, dl = w->dlen[j];
+    const double L = w->len_m, *u = w->u + 3 * j, *zp = w->zp + 3 * j;
     double *Up = w->Up + 6 * j, *sK = w->sK + 3 * j;
     for (int r = 0; r < 6; r++)
         Up[r] = L * (Mh[r][0] * u[0] + Mh[r][1] * u[1] + Mh[r][2] * u[2]);
     const double Dpi = 1.0 / (L * v3_dot(u, Up) + w->kp[j]);
     w->Dpi[j] = Dpi;
-    double x[6];
     for (int r = 0; r < 6; r++)
-        x[r] = bh[r] + Mh[r][0] * zp[0] + Mh[r][1] * zp[1] + Mh[r][2] * zp[2];
-    const double rp = w->taup[j] - L * v3_dot(u, x);
+        bh[r] += Mh[r][0] * zp[0] + Mh[r][1] * zp[1] + Mh[r][2] * zp[2];
+    const double rp = w->taup[j] - L * v3_dot(u, bh);
     w->rp[j] = rp;
     for (int c = 0; c < 3; c++)
         sK[c] = L * (u[0] * K[0][c] + u[1] * K[1][c] + u[2] * K[2][c]);
-    double Ia[6][6], ba[6];
+    double UpD[6];
+    for (int r = 0; r < 6; r++)
+        UpD[r] = Up[r] * Dpi;
     for (int r = 0; r < 6; r++) {
-        for (int c = 0; c < 6; c++)
-            Ia[r][c] = Mh[r][c] - Up[r] * Up[c] * Dpi;
-        ba[r] = x[r] + Up[r] * rp * Dpi;
+        for (int c = r; c < 6; c++)
+            Mh[r][c] = Mh[c][r] = Mh[r][c] - UpD[r] * Up[c];
+        bh[r] += UpD[r] * rp;
         for (int c = 0; c < 3; c++)
-            K[r][c] -= Up[r] * sK[c] * Dpi;
-    }
-    shift_inertia6(Ia, u, dl, Mh);
-    shift_force(ba, u, dl, bh);
-    for (int c = 0; c < 3; c++) {
-        double col[6], sc[6];
-        for (int r = 0; r < 6; r++)
-            col[r] = K[r][c];
-        shift_force(col, u, dl, sc);
-        for (int r = 0; r < 6; r++)
-            K[r][c] = sc[r];
+            K[r][c] -= UpD[r] * sK[c];
     }
 }
 
@@ -539,7 +531,6 @@ static void prismatic_reduce(cs_cable_work_t *w, int j, double Mh[6][6], double 
 static int hinge_reduce(const cs__cable_derived_t *d, cs_cable_work_t *w, int j, double Mh[6][6],
                         double bh[6], double K[6][3])
 {
-    const double L = d->len_m;
     const double *a = w->ax + 6 * j; /* a1 = a[0..2], a2 = a[3..5] */
     double *U = w->U + 12 * j, *Di = w->Dinv + 4 * j, *Stb = w->Stb + 2 * j, *StK = w->StK + 6 * j;
     for (int r = 0; r < 6; r++)
@@ -627,12 +618,13 @@ static int hinge_reduce(const cs__cable_derived_t *d, cs_cable_work_t *w, int j,
 
     /* body j-1 plus what hangs from it */
     double Ms[6][6], by[6];
-    shift_inertia(Ap, up, L, Ms);
+    const double arm = rod_arm(w, j - 1);
+    shift_inertia(Ap, up, arm, Ms);
     body_inertia(d, w, j - 1, Mh);
     for (int r = 0; r < 6; r++)
         for (int c = 0; c < 6; c++)
             Mh[r][c] += Ms[r][c];
-    shift_force(y, up, L, by);
+    shift_force(y, up, arm, by);
     const double *bj = w->bias + 6 * (j - 1);
     for (int r = 0; r < 6; r++)
         bh[r] = bj[r] + by[r];
@@ -640,7 +632,7 @@ static int hinge_reduce(const cs__cable_derived_t *d, cs_cable_work_t *w, int j,
         double col[6], sc[6];
         for (int r = 0; r < 6; r++)
             col[r] = Kp[r][c];
-        shift_force(col, up, L, sc);
+        shift_force(col, up, arm, sc);
         for (int r = 0; r < 6; r++)
             K[r][c] = sc[r];
     }
@@ -652,13 +644,12 @@ static int hinge_reduce(const cs__cable_derived_t *d, cs_cable_work_t *w, int j,
 static void backward_pass(const cs__cable_derived_t *d, cs_cable_work_t *w)
 {
     const int n = w->n;
-    const double L = d->len_m;
     double Mh[6][6], bh[6], K[6][3];
     body_inertia(d, w, n - 1, Mh);
     memcpy(bh, w->bias + 6 * (n - 1), sizeof bh);
     {
         double sk[3][3];
-        skew(w->u + 3 * (n - 1), -L, sk);
+        skew(w->u + 3 * (n - 1), -rod_arm(w, n - 1), sk);
         for (int r = 0; r < 3; r++)
             for (int c = 0; c < 3; c++) {
                 K[r][c] = (r == c) ? -1.0 : 0.0;
@@ -674,42 +665,30 @@ static void backward_pass(const cs__cable_derived_t *d, cs_cable_work_t *w)
 }
 
 /* Elastic rod j in the forward pass: from the hinge link's A_a = ge + he
- * lambda at Q_j to the body's at O_j, with eps'' = f1e + c1e lambda. */
+ * lambda to the body's, both about Q_j: A = A_a + zp + s eps'' with
+ * eps'' = f1e + c1e lambda. */
 static void prismatic_forward(cs_cable_work_t *w, int j, double ge[6], double he[6][3])
 {
     const double L = w->len_m, *u = w->u + 3 * j, *zp = w->zp + 3 * j, *Up = w->Up + 6 * j;
-    const double dl = w->dlen[j], Dpi = w->Dpi[j], *sK = w->sK + 3 * j;
-    double go[6], ho[6][3];
-    shift_accel(ge, u, dl, go);
-    for (int c = 0; c < 3; c++) {
-        double col[6], sc[6];
-        for (int r = 0; r < 6; r++)
-            col[r] = he[r][c];
-        shift_accel(col, u, dl, sc);
-        for (int r = 0; r < 6; r++)
-            ho[r][c] = sc[r];
-    }
+    const double Dpi = w->Dpi[j], *sK = w->sK + 3 * j;
     /* rp holds s^T Mh zp already */
     double f = w->rp[j];
     for (int r = 0; r < 6; r++)
-        f -= Up[r] * go[r];
+        f -= Up[r] * ge[r];
     f *= Dpi;
-    for (int i = 0; i < 3; i++)
-        go[i] += zp[i];
     w->f1e[j] = f;
+    double *c1e = w->c1e + 3 * j;
     for (int c = 0; c < 3; c++) {
         double acc = sK[c];
         for (int r = 0; r < 6; r++)
-            acc += Up[r] * ho[r][c];
-        w->c1e[3 * j + c] = -acc * Dpi;
+            acc += Up[r] * he[r][c];
+        c1e[c] = -acc * Dpi;
     }
     for (int i = 0; i < 3; i++) {
-        go[i] += L * u[i] * f;
+        ge[i] += zp[i] + L * u[i] * f;
         for (int c = 0; c < 3; c++)
-            ho[i][c] += L * u[i] * w->c1e[3 * j + c];
+            he[i][c] += L * u[i] * c1e[c];
     }
-    memcpy(ge, go, sizeof go);
-    memcpy(he, ho, sizeof ho);
 }
 
 /* Forward pass (base to tip) from the tow point's acceleration: every hinge's
@@ -718,7 +697,6 @@ static void prismatic_forward(cs_cable_work_t *w, int j, double ge[6], double he
 static void forward_pass(const cs_cable_env_t *env, cs_cable_work_t *w, double g[6], double h[6][3])
 {
     const int n = w->n;
-    const double L = w->len_m;
     for (int i = 0; i < 3; i++) {
         g[i] = env->tow_acc_mps2[i];
         g[i + 3] = 0.0;
@@ -732,13 +710,13 @@ static void forward_pass(const cs_cable_env_t *env, cs_cable_work_t *w, double g
             memcpy(ge, g, sizeof ge);
             memcpy(he, h, sizeof he);
         } else {
-            const double *up = w->u + 3 * (j - 1);
-            shift_accel(g, up, L, ge);
+            const double *up = w->u + 3 * (j - 1), arm = rod_arm(w, j - 1);
+            shift_accel(g, up, arm, ge);
             for (int c = 0; c < 3; c++) {
                 double col[6], sc[6];
                 for (int r = 0; r < 6; r++)
                     col[r] = h[r][c];
-                shift_accel(col, up, L, sc);
+                shift_accel(col, up, arm, sc);
                 for (int r = 0; r < 6; r++)
                     he[r][c] = sc[r];
             }
@@ -789,7 +767,7 @@ static void forward_pass(const cs_cable_env_t *env, cs_cable_work_t *w, double g
 static int tip_accel(const cs_cable_work_t *w, const double g[6], const double h[6][3], double G[3],
                      double H[9])
 {
-    const double L = w->len_m, *un = w->u + 3 * (w->n - 1);
+    const double L = rod_arm(w, w->n - 1), *un = w->u + 3 * (w->n - 1);
     double au[3];
     v3_cross(g + 3, un, au);
     for (int i = 0; i < 3; i++)
