@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # bench_elastic.sh: the elastic cable's cost beside the inextensible one's,
 # side by side in one run (`cablesim run`, the firmware in the loop, in
-# process): real-time factor on CPU time from each summary, and the whole
-# step's cost exponent in n. Goals (issue 20): deployment n = 50 elastic at
+# process): real-time factor on CPU time from each summary, the best of
+# REPS runs of each case (default 3: on a shared machine a single run's CPU
+# time varies by 10-20 % with the load), and the whole step's cost exponent
+# in n. Goals (issue 20): deployment n = 50 elastic at
 # 0.1 s >= 1000x; sea state 4 elastic at 0.1 s >= 500x (beside the
 # inextensible cable at the 5 ms it needed); n = 1000 at 1600 ft elastic >= 30x;
 # exponent <= 1.1. Not a test.
@@ -17,19 +19,23 @@ cat sim/scenarios/deploy.ini >"$out/deploy.ini"
 { cat sim/scenarios/deploy.ini; printf '%s' "$ELASTIC"; } >"$out/deploy_el.ini"
 sed 's/^ea_n = .*/ea_n = inf/' sim/scenarios/seastate4.ini >"$out/sea_inext.ini"
 cp sim/scenarios/seastate4.ini "$out/sea_el.ini"
-run() { # name, scenario, args...
-    local name=$1 sc=$2
+REPS=${REPS:-3}
+run() { # name, scenario, args...: REPS runs, in name.1 .. name.REPS
+    local name=$1 sc=$2 k
     shift 2
-    "$BIN/cablesim" run "$out/$sc" --out "$out/$name" --quiet "$@" >/dev/null
+    for k in $(seq "$REPS"); do
+        "$BIN/cablesim" run "$out/$sc" --out "$out/$name.$k" --quiet "$@" >/dev/null
+    done
 }
-cpu_rtf() { grep -o '[0-9.]*x on CPU time' "$out/$1/summary.txt" | grep -o '^[0-9.]*'; }
-cpu_s() { grep -o 'CPU [0-9.]* s' "$out/$1/summary.txt" | head -1 | grep -o '[0-9.]*'; }
+# the best of the runs: the largest real-time factor, the least CPU seconds
+cpu_rtf() { cat "$out/$1".*/summary.txt | grep -o '[0-9.]*x on CPU time' | grep -o '^[0-9.]*' | sort -g | tail -1; }
+cpu_s() { for f in "$out/$1".*/summary.txt; do grep -o 'CPU [0-9.]* s' "$f" | head -1 | grep -o '[0-9.]*'; done | sort -g | head -1; }
 run dep_in deploy.ini
 run dep_el deploy_el.ini
 run sea_in sea_inext.ini --dt 0.005 --duration 300
 run sea_el sea_el.ini --duration 300
 run long_el sea_el.ini --n 1000 --duration 60
-echo "Elastic (EA 1 MN, c_a 1e4 N s) beside inextensible, in process, one run each (real-time factor on CPU time):"
+echo "Elastic (EA 1 MN, c_a 1e4 N s) beside inextensible, in process, the best of $REPS runs each (real-time factor on CPU time):"
 echo
 echo "| case | inextensible | elastic | elastic / inextensible | goal (elastic) |"
 echo "|---|---:|---:|---:|---|"

@@ -500,19 +500,19 @@ int cs_cable_work_singular_rod(const cs_cable_work_t *w)
  * the joint's link (README.md, "The recursion"). */
 static void prismatic_reduce(cs_cable_work_t *w, int j, double Mh[6][6], double bh[6], double K[6][3])
 {
-    const double L = w->len_m, *u = w->u + 3 * j, *zp = w->zp + 3 * j;
-    double *Up = w->Up + 6 * j, *sK = w->sK + 3 * j;
-    for (int r = 0; r < 6; r++)
-        Up[r] = L * (Mh[r][0] * u[0] + Mh[r][1] * u[1] + Mh[r][2] * u[2]);
-    const double Dpi = 1.0 / (L * v3_dot(u, Up) + w->kp[j]);
-    w->Dpi[j] = Dpi;
-    for (int r = 0; r < 6; r++)
-        bh[r] += Mh[r][0] * zp[0] + Mh[r][1] * zp[1] + Mh[r][2] * zp[2];
-    const double rp = w->taup[j] - L * v3_dot(u, bh);
-    w->rp[j] = rp;
+    /* locals, stored once at the end: the work arrays could alias Mh for
+     * all the compiler knows, and every store made it load Mh again */
+    const double L = w->len_m, u0 = w->u[3 * j], u1 = w->u[3 * j + 1], u2 = w->u[3 * j + 2];
+    const double *zp = w->zp + 3 * j, z0 = zp[0], z1 = zp[1], z2 = zp[2];
+    double Up[6], sK[3], UpD[6];
+    for (int r = 0; r < 6; r++) {
+        Up[r] = L * (Mh[r][0] * u0 + Mh[r][1] * u1 + Mh[r][2] * u2);
+        bh[r] += Mh[r][0] * z0 + Mh[r][1] * z1 + Mh[r][2] * z2;
+    }
+    const double Dpi = 1.0 / (L * (u0 * Up[0] + u1 * Up[1] + u2 * Up[2]) + w->kp[j]);
+    const double rp = w->taup[j] - L * (u0 * bh[0] + u1 * bh[1] + u2 * bh[2]);
     for (int c = 0; c < 3; c++)
-        sK[c] = L * (u[0] * K[0][c] + u[1] * K[1][c] + u[2] * K[2][c]);
-    double UpD[6];
+        sK[c] = L * (u0 * K[0][c] + u1 * K[1][c] + u2 * K[2][c]);
     for (int r = 0; r < 6; r++)
         UpD[r] = Up[r] * Dpi;
     for (int r = 0; r < 6; r++) {
@@ -522,6 +522,10 @@ static void prismatic_reduce(cs_cable_work_t *w, int j, double Mh[6][6], double 
         for (int c = 0; c < 3; c++)
             K[r][c] -= UpD[r] * sK[c];
     }
+    memcpy(w->Up + 6 * j, Up, sizeof Up);
+    memcpy(w->sK + 3 * j, sK, sizeof sK);
+    w->Dpi[j] = Dpi;
+    w->rp[j] = rp;
 }
 
 /* The hinge of rod j in the backward pass: D = S^T Mh S, U = Mh S, the
