@@ -276,6 +276,7 @@ static phase_t phase_log(run_t *r, const tick_t *t)
         .tow_z_m = obs->tow_pos_m[2],
         .wave_elevation_m = obs->wave_elevation_m,
         .tow_tension_n = obs->tow_tension_n,
+        .stretched_length_m = obs->stretched_length_m,
     };
     const int row_written = cs_runlog_row(&r->log, &row) == 0;
     const int written =
@@ -289,6 +290,8 @@ static phase_t phase_log(run_t *r, const tick_t *t)
         cs_summary_add_stiffness(&r->sum, r->sc->model.dt_s, obs->drag_rate_dt, obs->stiff_steps);
         cs_summary_add_track(&r->sum, obs->t_s, row.cross_track_m);
         cs_summary_add_tow(&r->sum, obs->tow_tension_n);
+        if (r->log.elastic)
+            cs_summary_add_stretch(&r->sum, obs->stretched_length_m);
         cs_summary_add_geometry(
             &r->sum, hypot(obs->uuv_pos_m[0] - obs->tow_pos_m[0], obs->uuv_pos_m[1] - obs->tow_pos_m[1]),
             departure_deg(obs));
@@ -377,7 +380,8 @@ static int run_open(run_t *r)
         cs_summary_files_open(&r->files, a->out_dir, r->err, sizeof r->err) != 0)
         return -1;
     r->opened = OPENED_FILES;
-    if (cs_runlog_open(&r->log, a->out_dir, r->err, sizeof r->err) != 0)
+    if (cs_runlog_open(&r->log, a->out_dir, cs_cable_is_elastic(&sc->model.cable), r->err, sizeof r->err) !=
+        0)
         return -1;
     r->opened = OPENED_LOG;
     cs_summary_init(&r->sum, sc->transient_s);

@@ -75,17 +75,20 @@ static int csv_write(cs_runlog_t *log, cs_csv_t *c, const char *data, size_t n)
     return 0;
 }
 
-int cs_runlog_open(cs_runlog_t *log, const char *dir, char *err, size_t err_len)
+int cs_runlog_open(cs_runlog_t *log, const char *dir, int elastic, char *err, size_t err_len)
 {
     memset(log, 0, sizeof *log);
     log->timeseries.fd = log->shapes.fd = -1;
+    log->elastic = elastic;
+    const char *header =
+        elastic ? CS_TIMESERIES_HEADER CS_TIMESERIES_ELASTIC_COLUMNS "\n" : CS_TIMESERIES_HEADER "\n";
     if (cs_mkdir_p(dir) != 0) {
         snprintf(err, err_len, "%s: cannot create the output directory: %s", dir, strerror(errno));
         return -1;
     }
     if (csv_open(&log->timeseries, dir, "timeseries.csv", err, err_len) != 0 ||
         csv_open(&log->shapes, dir, "shapes.csv", err, err_len) != 0 ||
-        csv_write(log, &log->timeseries, CS_TIMESERIES_HEADER "\n", strlen(CS_TIMESERIES_HEADER "\n")) != 0 ||
+        csv_write(log, &log->timeseries, header, strlen(header)) != 0 ||
         csv_write(log, &log->shapes, CS_SHAPES_HEADER "\n", strlen(CS_SHAPES_HEADER "\n")) != 0) {
         if (log->err[0])
             snprintf(err, err_len, "%s", log->err);
@@ -107,6 +110,11 @@ int cs_runlog_row(cs_runlog_t *log, const cs_row_t *r)
                  r->uuv_speed_mps, r->vehicle_speed_cmd_mps, r->constraint_error_m, r->lambda_iterations,
                  r->mode, r->status, r->ship_y_m, r->ship_heading_deg, r->uuv_heading_deg, r->cross_track_m,
                  r->tow_x_m, r->tow_y_m, r->tow_z_m, r->wave_elevation_m, r->tow_tension_n);
+    if (log->elastic && k > 0 &&
+        (size_t)k < sizeof line) { /* the elastic cable's columns, then the newline */
+        const int e = snprintf(line + k - 1, sizeof line - (size_t)(k - 1), ",%.9g\n", r->stretched_length_m);
+        k = e < 0 ? -1 : k - 1 + e;
+    }
     if (k < 0 || (size_t)k >= sizeof line) {
         snprintf(log->err, sizeof log->err, "%s: a row does not fit its buffer", log->timeseries.path);
         errno = EOVERFLOW;

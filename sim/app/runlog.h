@@ -15,6 +15,8 @@
     "mps,uuv_x_m,uuv_y_m,uuv_z_m,uuv_speed_mps,vehicle_speed_cmd_mps,constraint_error_m,lambda_iterations,"  \
     "mode,status,ship_y_m,ship_heading_deg,uuv_heading_deg,cross_track_m,tow_x_m,tow_y_m,tow_z_m,"           \
     "wave_elevation_m,tow_tension_n"
+/* after them, an elastic cable's run only (the inextensible files keep their bytes) */
+#define CS_TIMESERIES_ELASTIC_COLUMNS ",stretched_length_m"
 #define CS_SHAPES_HEADER "t_s,node,x_m,y_m,z_m"
 
 typedef struct {
@@ -35,6 +37,7 @@ typedef struct {
     double tow_x_m, tow_y_m, tow_z_m; /* the tow point, wave motion included */
     double wave_elevation_m;          /* the sea at the ship's reference point */
     double tow_tension_n;             /* |force of the ship on the cable| at the tow point */
+    double stretched_length_m;        /* the cable's stretched length (elastic: its own column) */
 } cs_row_t;
 
 typedef struct {
@@ -48,10 +51,12 @@ typedef struct {
     char *buf; /* one snapshot's rows */
     size_t buf_len;
     char err[4400]; /* "PATH: cannot write: errno text" of the last failure */
+    int elastic;    /* the elastic cable's columns are written */
 } cs_runlog_t;
 
-/* Creates dir (and its parents) if needed and both files with their headers. */
-int cs_runlog_open(cs_runlog_t *log, const char *dir, char *err, size_t err_len);
+/* Creates dir (and its parents) if needed and both files with their headers;
+ * elastic: timeseries.csv gets CS_TIMESERIES_ELASTIC_COLUMNS too. */
+int cs_runlog_open(cs_runlog_t *log, const char *dir, int elastic, char *err, size_t err_len);
 /* 0 ok, -1 on a write error (message with the path in log->err, errno kept). */
 int cs_runlog_row(cs_runlog_t *log, const cs_row_t *row);
 int cs_runlog_shape(cs_runlog_t *log, double t_s, int n_nodes, const double *node_pos_m);

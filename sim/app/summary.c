@@ -188,6 +188,16 @@ void cs_summary_add_tow(cs_summary_t *s, double tow_tension_n)
     }
 }
 
+void cs_summary_add_stretch(cs_summary_t *s, double stretched_length_m)
+{
+    s->stretched_length_m = stretched_length_m;
+    s->stretch_m = stretched_length_m - s->scope_m;
+    if (s->stretch_ticks++ == 0 || s->stretch_m > s->stretch_max_m) {
+        s->stretch_max_m = s->stretch_m;
+        s->stretch_max_t_s = s->t_s;
+    }
+}
+
 /* Welford's mean and variance, and the waves about the reference. */
 static void add_stat(cs_tension_stats_t *st, double t_s, double tension_n, double ref_n)
 {

@@ -166,6 +166,11 @@ typedef struct {
      * ship end's tension, the stand-off and the cable's departure angle */
     double thrust_n, thrust_available_n, thrust_max_n; /* thrust_max_n: the largest over the run */
     double tow_tension_n;
+    /* an elastic cable's stretch (cs_summary_add_stretch): its stretched
+     * length at the last tick, the stretch over the unstretched scope then
+     * and at its largest */
+    int stretch_ticks;
+    double stretched_length_m, stretch_m, stretch_max_m, stretch_max_t_s;
     double standoff_m, departure_deg;
     int geometry_ticks;
     int plant_ticks;
@@ -236,6 +241,10 @@ void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int o
 /* Per tick, after cs_summary_add: the tension at the ship end (the tow
  * point), for its slack. */
 void cs_summary_add_tow(cs_summary_t *s, double tow_tension_n);
+
+/* Per tick, after cs_summary_add, for an elastic cable only: its stretched
+ * length (the tick's scope is the unstretched length). */
+void cs_summary_add_stretch(cs_summary_t *s, double stretched_length_m);
 
 /* Per tick, after cs_summary_add: the plant's actuators against their
  * limits (the vehicle's thrust, vertical and sway force after saturation,

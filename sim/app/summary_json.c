@@ -205,6 +205,12 @@ size_t cs_outcome_json(const cs_outcome_t *o, int exit_status, char *buf, size_t
     num(&j, "final_standoff_m", s->standoff_m, values && s->geometry_ticks > 0);
     num(&j, "final_departure_angle_deg", s->departure_deg, values && s->geometry_ticks > 0);
     num(&j, "final_tow_tension_n", s->tow_tension_n, values);
+    if (s->stretch_ticks > 0) { /* an elastic cable's only: the inextensible summary keeps its keys */
+        num(&j, "final_stretched_length_m", s->stretched_length_m, values);
+        num(&j, "final_stretch_m", s->stretch_m, values);
+        num(&j, "stretch_max_m", s->stretch_max_m, values);
+        num(&j, "stretch_max_t_s", s->stretch_max_t_s, values);
+    }
     num(&j, "final_thrust_n", s->thrust_n, values && s->thrust_available_n > 0);
     num(&j, "thrust_available_n", s->thrust_available_n, s->thrust_available_n > 0);
     num(&j, "final_thrust_pct", s->thrust_available_n > 0 ? 100 * s->thrust_n / s->thrust_available_n : 0,

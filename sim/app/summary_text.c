@@ -197,6 +197,12 @@ static void put_plant(out_t *w, const cs_summary_t *s)
     else
         put(w, "At the end: ");
     put(w, "tension at the ship end %.1f N", s->tow_tension_n);
+    if (s->stretch_ticks > 0)
+        put(w,
+            "; the elastic cable stretched to %.3f m, %.3f m (%.3f %%) over its unstretched scope, "
+            "at most %.3f m (t = %.1f s)",
+            s->stretched_length_m, s->stretch_m, 100 * s->stretch_m / s->scope_m, s->stretch_max_m,
+            s->stretch_max_t_s);
     if (s->thrust_available_n > 0)
         put(w, "; the vehicle's thrust %.1f N of the %.1f N it has (%.0f %%), at most %.1f N over the run",
             s->thrust_n, s->thrust_available_n, 100 * s->thrust_n / s->thrust_available_n, s->thrust_max_n);

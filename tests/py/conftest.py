@@ -49,6 +49,8 @@ COLUMNS_3D = (
     "wave_elevation_m,tow_tension_n"
 )
 TIMESERIES_HEADER = PLANAR_HEADER + "," + COLUMNS_3D
+# after them, in an elastic cable's run only
+ELASTIC_COLUMNS = "stretched_length_m"
 
 
 def need_programs():
@@ -153,7 +155,7 @@ def read_timeseries(path):
     import numpy as np
 
     lines = Path(path).read_text().splitlines()
-    assert lines[0] == TIMESERIES_HEADER
+    assert lines[0] in (TIMESERIES_HEADER, TIMESERIES_HEADER + "," + ELASTIC_COLUMNS)
     names = lines[0].split(",")
     data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
     return {n: data[:, i] for i, n in enumerate(names)}

@@ -12,8 +12,8 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
-from conftest import (CABLESIM, PLANAR_HEADER, ROOT, SCENARIOS, TIMESERIES_HEADER, need_programs,
-                      planar_sha256, read_timeseries, sha256)
+from conftest import (CABLESIM, ELASTIC_COLUMNS, PLANAR_HEADER, ROOT, SCENARIOS, TIMESERIES_HEADER,
+                      need_programs, planar_sha256, read_timeseries, sha256)
 
 SEASTATE = SCENARIOS / "seastate4.ini"
 SHORT_S = 120  # ramp 30 s, statistics from 40 s: about ten encounter periods
@@ -54,7 +54,7 @@ def seastate_run(tmp_path_factory):
 def test_columns_after_the_planar_ones(seastate_run):
     _, out = seastate_run
     header = (out / "timeseries.csv").read_text().split("\n", 1)[0]
-    assert header == TIMESERIES_HEADER
+    assert header == TIMESERIES_HEADER + "," + ELASTIC_COLUMNS  # seastate4's cable is elastic
     assert header.startswith(PLANAR_HEADER + ",")
     assert header.split(",")[18:25] == ["ship_y_m", "ship_heading_deg", "uuv_heading_deg", "cross_track_m",
                                         "tow_x_m", "tow_y_m", "tow_z_m"]

@@ -85,3 +85,32 @@ def test_higher_seas_run_at_the_control_step(tmp_path, hs):
     ts = read_timeseries(tmp_path / "out" / "timeseries.csv")
     assert ts["t_s"][-1] == pytest.approx(150.0)
     assert ts["constraint_error_m"][ts["t_s"] >= 40].max() < 0.2
+
+
+def test_stretched_length_reported(tmp_path):
+    """An elastic cable's run reports its stretched length beside the
+    unstretched scope: the column stretched_length_m (its last row equal to
+    summary.json's final_stretched_length_m) and the summary's line. The
+    towed cable's stretch is the static one, S (T_ship + T_vehicle) / (2 EA),
+    the tension's mean along it taken as that of its two ends: within 2 %
+    (the tension is not linear along a towed cable; measured -0.6 % at 20 s
+    of deploy.ini). The inextensible run has neither column nor keys."""
+    src = (SCENARIOS / "deploy.ini").read_text()
+    (tmp_path / "el.ini").write_text(src + ELASTIC)
+    (tmp_path / "in.ini").write_text(src)
+    for name in ("el", "in"):
+        r = run(tmp_path / f"{name}.ini", tmp_path / name, "--duration", 20)
+        assert r.returncode == 0, r.stderr
+    ts = read_timeseries(tmp_path / "el" / "timeseries.csv")
+    js = json.loads((tmp_path / "el" / "summary.json").read_text())
+    assert js["final_stretched_length_m"] == pytest.approx(ts["stretched_length_m"][-1], rel=1e-8)
+    stretch = js["final_stretched_length_m"] - ts["scope_m"][-1]
+    assert js["final_stretch_m"] == pytest.approx(stretch, abs=2e-6)  # the CSV's 9 digits of ~500 m
+    expected = ts["scope_m"][-1] * (ts["tow_tension_n"][-1] + ts["tension_n"][-1]) / 2 / 1.0e6
+    assert stretch == pytest.approx(expected, rel=0.02)
+    assert js["stretch_max_m"] >= js["final_stretch_m"]
+    assert "the elastic cable stretched to" in (tmp_path / "el" / "summary.txt").read_text()
+    header = (tmp_path / "in" / "timeseries.csv").read_text().split("\n", 1)[0]
+    assert "stretched_length_m" not in header
+    js_in = json.loads((tmp_path / "in" / "summary.json").read_text())
+    assert not any(k.startswith(("final_stretch", "stretch_max")) for k in js_in)

@@ -66,7 +66,7 @@ static void test_files(void **state)
     snprintf(sub, sizeof sub, "%s/a/b", dir);
     char err[256];
     cs_runlog_t log;
-    assert_int_equal(cs_runlog_open(&log, sub, err, sizeof err), 0); /* parents are created */
+    assert_int_equal(cs_runlog_open(&log, sub, 0, err, sizeof err), 0); /* parents are created */
     cs_row_t r;
     memset(&r, 0, sizeof r);
     r.t_s = 0.1;
@@ -108,7 +108,7 @@ static void test_unwritable_dir(void **state)
     (void)state;
     cs_runlog_t log;
     char err[256];
-    assert_int_equal(cs_runlog_open(&log, "/proc/no/such/dir", err, sizeof err), -1);
+    assert_int_equal(cs_runlog_open(&log, "/proc/no/such/dir", 0, err, sizeof err), -1);
     assert_non_null(strstr(err, "/proc/no/such/dir"));
 }
 
@@ -262,7 +262,7 @@ static void test_rows_whole_when_the_disk_fills(void **state)
     assert_non_null(mkdtemp(dir));
     cs_runlog_t log;
     char err[512], ts[128], sh[128];
-    assert_int_equal(cs_runlog_open(&log, dir, err, sizeof err), 0);
+    assert_int_equal(cs_runlog_open(&log, dir, 0, err, sizeof err), 0);
     snprintf(ts, sizeof ts, "%s/timeseries.csv", dir);
     snprintf(sh, sizeof sh, "%s/shapes.csv", dir);
     cs_row_t r;
