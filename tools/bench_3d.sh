@@ -4,7 +4,9 @@
 # - turn90, turn180: the worst tension deviation from its goal (limit 20 %)
 #   and scope deviation (limit 2 %) from the heading command on;
 # - crosscurrent: the largest cross-track error after 120 s (limit 5 m);
-# - offset100, seastate4: the same numbers, reported (no limit in the issue);
+# - offset100, seastate4: the same numbers, reported (no limit in the issue;
+#   seastate4 is the elastic cable at the 0.1 s control step since issue 20,
+#   its tension deviation the sea's and its snaps', not a step error);
 # - variants that show where the limits lie: turn90 at faster ship turn rates
 #   than the default 0.2 deg/s, and crosscurrent without the vehicle's lateral
 #   control (no sway force, no crab, no line of sight).
