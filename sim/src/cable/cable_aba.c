@@ -170,22 +170,27 @@ static void body_inertia(const cs__cable_derived_t *d, const cs_cable_work_t *w,
      * as they always were: its results stay bit for bit) */
     const double hc = w->elastic ? h * (0.5 * L + a) : 0.5 * h * L;
     const double hcc = w->elastic ? hc * (0.5 * L + a) : 0.25 * h * L * L;
-    double uk[3][3], DU[3][3], UD[3][3];
-    skew(u, 1.0, uk);
+    /* D u~ row by row (D_r x u), u~ D column by column (u x D_c) and
+     * (u~ D) u~: the products with u~ as cross products, the terms of u~'s
+     * zeros left out */
+    double DU[3][3], UD[3][3], uDu[3][3];
+    for (int r = 0; r < 3; r++) {
+        const double col[3] = {D[r], D[3 + r], D[6 + r]};
+        double uc[3];
+        v3_cross(D + 3 * r, u, DU[r]);
+        v3_cross(u, col, uc);
+        UD[0][r] = uc[0], UD[1][r] = uc[1], UD[2][r] = uc[2];
+    }
     for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++) {
-            DU[r][c] = D[3 * r] * uk[0][c] + D[3 * r + 1] * uk[1][c] + D[3 * r + 2] * uk[2][c];
-            UD[r][c] = uk[r][0] * D[c] + uk[r][1] * D[3 + c] + uk[r][2] * D[6 + c];
-        }
+        v3_cross(UD[r], u, uDu[r]);
     const double kt =
         (w->have_tension ? h * h * w->tension[j] * L : 0.0) + h * CS__HINGE_DAMP_FOLD * d->hinge_c;
     for (int r = 0; r < 3; r++)
         for (int c = 0; c < 3; c++) {
-            const double uDu = UD[r][0] * uk[0][c] + UD[r][1] * uk[1][c] + UD[r][2] * uk[2][c];
             M[r][c] += h * D[3 * r + c];
             M[r][c + 3] += -hc * DU[r][c];
             M[r + 3][c] += hc * UD[r][c];
-            M[r + 3][c + 3] += -hcc * uDu + kt * ((r == c ? 1.0 : 0.0) - u[r] * u[c]);
+            M[r + 3][c + 3] += -hcc * uDu[r][c] + kt * ((r == c ? 1.0 : 0.0) - u[r] * u[c]);
         }
 }
 
