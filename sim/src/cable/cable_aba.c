@@ -199,11 +199,16 @@ static void body_inertia(const cs__cable_derived_t *d, const cs_cable_work_t *w,
  * [A, A E; E^T A, E^T A E]. */
 static void shift_inertia(const double A[3][3], const double u[3], double L, double out[6][6])
 {
-    double E[3][3], AE[3][3];
-    skew(u, -L, E);
+    /* E = e~ with e = -L u: the products with it as cross products, A_r x e
+     * for the rows of A E and w x e for the columns w of E^T (A E) */
+    const double e[3] = {-L * u[0], -L * u[1], -L * u[2]};
+    double AE[3][3], EAE[3][3];
     for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++)
-            AE[r][c] = A[r][0] * E[0][c] + A[r][1] * E[1][c] + A[r][2] * E[2][c];
+        v3_cross(A[r], e, AE[r]);
+    for (int c = 0; c < 3; c++) {
+        const double w[3] = {AE[0][c], AE[1][c], AE[2][c]};
+        v3_cross(w, e, EAE[c]); /* EAE[c][r] = (E^T A E)[r][c] */
+    }
     for (int r = 0; r < 3; r++) {
         for (int c = 0; c < 3; c++) {
             out[r][c] = A[r][c];
@@ -213,8 +218,7 @@ static void shift_inertia(const double A[3][3], const double u[3], double L, dou
     }
     for (int r = 0; r < 3; r++)
         for (int c = r; c < 3; c++)
-            out[r + 3][c + 3] = out[c + 3][r + 3] =
-                E[0][r] * AE[0][c] + E[1][r] * AE[1][c] + E[2][r] * AE[2][c];
+            out[r + 3][c + 3] = out[c + 3][r + 3] = EAE[c][r];
 }
 
 /* X^T v for the 6-vector (F, T): (F, T + L u x F). */
