@@ -281,6 +281,7 @@ static phase_t phase_log(run_t *r, const tick_t *t)
         .tow_z_m = obs->tow_pos_m[2],
         .wave_elevation_m = obs->wave_elevation_m,
         .tow_tension_n = obs->tow_tension_n,
+        .stretched_length_m = obs->stretched_length_m,
         .sheave_tension_cmd_n = si->sheave_tension_cmd_n,
         .drive_tension_mode = si->drive_tension_mode,
         .status_ext = t->cmd.status_ext,
@@ -297,6 +298,8 @@ static phase_t phase_log(run_t *r, const tick_t *t)
         cs_summary_add_stiffness(&r->sum, r->sc->model.dt_s, obs->drag_rate_dt, obs->stiff_steps);
         cs_summary_add_track(&r->sum, obs->t_s, row.cross_track_m);
         cs_summary_add_tow(&r->sum, obs->tow_tension_n);
+        if (r->log.elastic)
+            cs_summary_add_stretch(&r->sum, obs->stretched_length_m);
         cs_summary_add_geometry(
             &r->sum, hypot(obs->uuv_pos_m[0] - obs->tow_pos_m[0], obs->uuv_pos_m[1] - obs->tow_pos_m[1]),
             departure_deg(obs));
@@ -387,8 +390,10 @@ static int run_open(run_t *r)
     r->opened = OPENED_FILES;
     cm_params_t default_params;
     cm_params_default(&default_params);
-    const int drive_columns = (a->params ? a->params : &default_params)->tension_mode != 0;
-    if (cs_runlog_open_cols(&r->log, a->out_dir, drive_columns, r->err, sizeof r->err) != 0)
+    const unsigned columns =
+        (cs_cable_is_elastic(&sc->model.cable) ? CS_RUNLOG_COLS_ELASTIC : 0u) |
+        ((a->params ? a->params : &default_params)->tension_mode ? CS_RUNLOG_COLS_DRIVE : 0u);
+    if (cs_runlog_open(&r->log, a->out_dir, columns, r->err, sizeof r->err) != 0)
         return -1;
     r->opened = OPENED_LOG;
     cs_summary_init(&r->sum, sc->transient_s);
