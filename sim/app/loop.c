@@ -298,7 +298,7 @@ static phase_t phase_log(run_t *r, const tick_t *t)
         cs_summary_add_stiffness(&r->sum, r->sc->model.dt_s, obs->drag_rate_dt, obs->stiff_steps);
         cs_summary_add_track(&r->sum, obs->t_s, row.cross_track_m);
         cs_summary_add_tow(&r->sum, obs->tow_tension_n);
-        if (r->log.elastic)
+        if (r->log.columns & CS_RUNLOG_COLS_ELASTIC)
             cs_summary_add_stretch(&r->sum, obs->stretched_length_m);
         cs_summary_add_geometry(
             &r->sum, hypot(obs->uuv_pos_m[0] - obs->tow_pos_m[0], obs->uuv_pos_m[1] - obs->tow_pos_m[1]),
