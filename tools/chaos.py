@@ -71,7 +71,9 @@ def plan(rng, sim_s, restarts, pauses):
     """The faults at simulated times: each restart in its own stretch of the
     first three quarters, re-armed by an AUTO command within that stretch;
     node and simulator pauses in turn anywhere before the end; the second
-    controller last (it stops the run, by design)."""
+    controller last (it stops the run, by design), within the last 90 s of a
+    long run (after 3610 s of the default 3700 s) and in the last 15 % of a
+    short one."""
     faults = []
     start, width = 0.1 * sim_s, 0.65 * sim_s / max(restarts, 1)
     rearm_after = min(REARM_AFTER_S, width / 2)
@@ -83,7 +85,11 @@ def plan(rng, sim_s, restarts, pauses):
         who = "node" if i % 2 == 0 else "simulator"
         faults.append(dict(kind="pause_" + who, t_s=round(rng.uniform(0.05 * sim_s, 0.8 * sim_s), 1),
                            pause_s=round(rng.uniform(0.5, 3.0), 2)))
-    faults.append(dict(kind="second_controller", t_s=round(rng.uniform(0.85, 0.95) * sim_s, 1)))
+    # Last, and in a long campaign after its first hour, so that the hour of
+    # deployment the campaign promises is all simulated before the run stops.
+    lo = max(0.85 * sim_s, sim_s - 90.0)
+    hi = max(lo, 0.95 * sim_s, sim_s - 10.0)
+    faults.append(dict(kind="second_controller", t_s=round(rng.uniform(lo, hi), 1)))
     return sorted(faults, key=lambda f: f["t_s"])
 
 
