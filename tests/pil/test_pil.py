@@ -66,57 +66,63 @@ def test_3d_runs_over_pil_are_byte_identical_to_in_process(tmp_path, name):
     assert runs["inproc"] == runs["pil"]
 
 
-def tension_mode_sea(tmp_path):
-    """Sea state 4 with the tension mode on: the defaults but for
-    tension_mode = 1 (what pil-microbit-sea holds), the fast winch held below
-    the payout counter's plausible step (1.5 m/s) so that the mode runs the
-    whole run (AUTO, no hold)."""
-    text = (SCENARIOS / "seastate4.ini").read_text()
-    for old, new in [("\n[controller]\n", "\n[controller]\ntension_mode = 1\n"),
-                     ("\n[winch]\n", "\n[winch]\nmodel = fast\nfast_max_rate_mps = 0.76\n")]:
-        assert old in text, old
-        text = text.replace(old, new, 1)
-    sc = tmp_path / "seastate4_tension_mode.ini"
-    sc.write_text(text)
-    return sc
+# The sea case: the sea, the fast winch, the tension mode on; the -sea PIL
+# images hold its [controller] values (cmpil/cm_pil_sea.h).
+SEA = SCENARIOS / "seastate4_ahc.ini"
 
 
-def test_tension_mode_over_pil_is_byte_identical_and_within_its_budget(tmp_path):
-    """The tension mode on the M0+ in the loop (pil-microbit-sea, chosen for a
-    scenario whose parameters are the defaults but for tension_mode = 1; the
-    image's NodeParams digest is checked against the scenario's as for the
-    defaults): 120 s of sea state 4 byte-identical to in process, the mode in
-    AUTO throughout, and cm_step at most 2 % of the 100 ms period at 16 MHz
-    (32 000 instructions, one cycle each) at its worst."""
+def test_sea_case_parameters_are_the_sea_images(tmp_path):
+    """seastate4_ahc.ini's parameters are those of the -sea images: the link
+    gets past its parameter check to the image (missing here), where it
+    would refuse the scenario naming the field that differs."""
+    need_built()
+    line, _ = one_error(tmp_path, "--image", str(tmp_path / "nope.elf"), scenario=SEA)
+    assert "nope.elf: No such file or directory" in line
+
+
+def test_sea_case_over_pil_is_byte_identical_and_within_its_budget(tmp_path):
+    """The sea case itself (seastate4_ahc.ini, 60 s: the waves ramped in, the
+    drive in tension mode, the set-point moving) on the M0+ in the loop
+    (pil-microbit-sea, chosen for its parameters; the image's NodeParams
+    digest is checked against the scenario's as for the defaults),
+    byte-identical to in process in timeseries.csv and shapes.csv, the mode
+    in AUTO throughout, and cm_step at most 2 % of the 100 ms period at
+    16 MHz (32 000 instructions, one cycle each) at its worst."""
     need_built()
     if not (BUILD / "arm" / "pil-microbit-sea" / "cablemgr.elf").exists():
         pytest.skip("make arm-pil builds the tension-mode PIL image")
-    sc = tension_mode_sea(tmp_path)
-    args = ("--duration", "120", "--quiet")
+    args = ("--duration", "60", "--quiet")
     runs = {}
     for kind, extra in (("inproc", ()), ("pil", ("--transport", "pil"))):
-        r = subprocess.run([str(CABLESIM), "run", str(sc), "--out", str(tmp_path / kind), *args, *extra],
+        r = subprocess.run([str(CABLESIM), "run", str(SEA), "--out", str(tmp_path / kind), *args, *extra],
                            capture_output=True, text=True, timeout=300)
         assert r.returncode == 0, r.stderr
         runs[kind] = (tmp_path / kind / "timeseries.csv").read_bytes()
-    assert len(runs["inproc"].splitlines()) == 1202  # header + ticks 0..1200
+    assert len(runs["inproc"].splitlines()) == 602  # header + ticks 0..600 (the 100 ms period)
     assert runs["inproc"] == runs["pil"]
+    shapes = (tmp_path / "inproc" / "shapes.csv").read_bytes()
+    assert shapes and shapes == (tmp_path / "pil" / "shapes.csv").read_bytes()
     assert "pil-microbit-sea" in (tmp_path / "pil" / "summary.txt").read_text()
     rows = runs["pil"].decode().splitlines()
     head = rows[0].split(",")
     mode, status = head.index("mode"), head.index("status")
     hold = status_bit("SAFE_HOLD")
     assert all(r.split(",")[mode] == "1" and not int(float(r.split(",")[status])) & hold for r in rows[1:])
+    # the drive in tension mode from the first second on (the first sheave samples)
+    t_s, drive = head.index("t_s"), head.index("drive_tension_mode")
+    assert all(r.split(",")[drive] == "1" for r in rows[1:] if float(r.split(",")[t_s]) > 1.0)
     rep = json.loads((tmp_path / "pil" / "pil.json").read_text())
     print("tension mode on the M0+ (PIL):", rep["step_insns_mean"], rep["step_insns_max"])
-    assert rep["steps_timed"] == rep["ticks"] == 1201
+    assert rep["steps_timed"] == rep["ticks"] == 601  # one controller period each 100 ms
     assert 0 < rep["step_insns_mean"] <= rep["step_insns_max"] <= 32000
 
 
-def test_another_parameter_beside_the_tension_mode_is_refused(tmp_path):
+def test_another_parameter_beside_the_sea_images_is_refused(tmp_path):
     need_built()
-    sc = tension_mode_sea(tmp_path)
-    sc.write_text(sc.read_text().replace("tension_mode = 1\n", "tension_mode = 1\nscope_jump_max_m = 0.3\n"))
+    sc = tmp_path / "seastate4_ahc_jump.ini"
+    text = SEA.read_text()
+    assert "\nscope_jump_max_m = 0.3\n" in text
+    sc.write_text(text.replace("\nscope_jump_max_m = 0.3\n", "\nscope_jump_max_m = 0.25\n"))
     line, _ = one_error(tmp_path, scenario=sc)
     assert "default controller parameters" in line and "scope_jump_max_mm" in line
 

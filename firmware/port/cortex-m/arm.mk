@@ -74,9 +74,10 @@ endef
 pil_image = $(eval $(call pil_image_tmpl,$(1),$(2),$(3),$(4),$(5)))
 $(call pil_image,pil-microbit,m0plus,m0plus,microbit.ld,-DCM_CPU_HZ=16000000u)
 $(call pil_image,pil-an386,m4f,m4f,mps2.ld,-DCM_CPU_HZ=25000000u -DCM_PIL_CMSDK)
-# The same with the tension mode on in their parameters (pil_main.c,
-# CM_PIL_TENSION_MODE): the link picks them for a scenario whose parameters
-# are the defaults but for tension_mode = 1.
+# The same with sim/scenarios/seastate4_ahc.ini's [controller] values in
+# their parameters (pil_main.c, CM_PIL_TENSION_MODE; the values in
+# include/cmpil/cm_pil_sea.h, which the link shares): the link picks them
+# for a scenario whose parameters are those.
 $(call pil_image,pil-microbit-sea,m0plus,m0plus,microbit.ld,-DCM_CPU_HZ=16000000u -DCM_PIL_TENSION_MODE)
 $(call pil_image,pil-an386-sea,m4f,m4f,mps2.ld,-DCM_CPU_HZ=25000000u -DCM_PIL_CMSDK -DCM_PIL_TENSION_MODE)
 PIL_IMAGE := $(ARM_DIR)/pil-microbit/cablemgr.elf

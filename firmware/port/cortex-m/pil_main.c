@@ -32,6 +32,7 @@
 #include "cablemgr/cm_can.h"
 #include "cablemgr/cm_digest.h"
 #include "cmpil/cm_pil_proto.h"
+#include "cmpil/cm_pil_sea.h"
 #include "cm_target.h"
 #ifdef CM_PIL_CMSDK
 #include "cmsdk_uart.h"
@@ -54,15 +55,16 @@
 
 #ifdef CM_PIL_TENSION_MODE
 /* The tension-mode PIL images (pil-microbit-sea, pil-an386-sea): the
- * defaults with [controller] tension_mode = 1, so that the mode runs in the
- * loop. Filled at boot (a RAM copy: the PIL boards have the room; the
- * constant initializer cannot override one field without -Woverride-init),
- * and announced by its digest in NodeParams like the defaults. */
+ * defaults with seastate4_ahc.ini's [controller] section
+ * (cmpil/cm_pil_sea.h), so that the mode runs in the loop on that sea.
+ * Filled at boot (a RAM copy: the PIL boards have the room; the constant
+ * initializer cannot override fields without -Woverride-init), and
+ * announced by its digest in NodeParams like the defaults. */
 static cm_params_t params;
 static void params_init(void)
 {
     cm_params_default(&params);
-    params.tension_mode = 1;
+    cm_pil_sea_params(&params);
 }
 #else
 static const cm_params_t params = CM_PARAMS_DEFAULT;

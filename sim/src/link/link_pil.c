@@ -27,6 +27,7 @@
 #include "cablesim/link_realtime.h"
 #include "cmhost/cm_clock.h"
 #include "cmpil/cm_pil_proto.h"
+#include "cmpil/cm_pil_sea.h"
 #include "cmhost/cm_rtt.h"
 
 typedef struct {
@@ -687,19 +688,20 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     memset(&dflt, 0, sizeof dflt);
     cm_params_default(&dflt);
     sea = dflt;
-    sea.tension_mode = 1;
-    /* Two images per board: the defaults, and the defaults with the tension
-     * mode on; the image's NodeParams digest is checked against the
-     * scenario's all the same. */
+    cm_pil_sea_params(&sea);
+    /* Two images per board: the defaults, and seastate4_ahc.ini's
+     * (cmpil/cm_pil_sea.h: the tension mode on, the fast winch's limits);
+     * the image's NodeParams digest is checked against the scenario's all
+     * the same. */
     int tension_mode = 0;
     if (opts->params && cs_link_pil_params_equal(opts->params, &dflt, &field) != 0) {
         const char *sea_field = NULL;
         if (cs_link_pil_params_equal(opts->params, &sea, &sea_field) != 0) {
             cm_fail(err, err_len,
-                    "the PIL images hold the firmware's default controller parameters (one with "
-                    "tension_mode = 1), and this scenario's differ (%s): run it in process, over LCM or CAN, "
-                    "or build an image with them",
-                    field);
+                    "the PIL images hold the firmware's default controller parameters (one "
+                    "seastate4_ahc.ini's, with tension_mode = 1), and this scenario's differ (%s): run it in "
+                    "process, over LCM or CAN, or build an image with them",
+                    opts->params->tension_mode ? sea_field : field);
             return NULL;
         }
         tension_mode = 1;
