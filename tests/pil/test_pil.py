@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import (CABLESIM, DIAG_ID, PIL_IMAGE, SCENARIOS, BUILD, Image, need_built, operator, sensor,
+from conftest import (CABLESIM, DIAG_ID, PIL_IMAGE, ROOT, SCENARIOS, BUILD, Image, need_built, operator, sensor,
                       slcan, status_bit)
 import cmcan
 
@@ -213,7 +213,6 @@ def test_a_retransmitted_tick_gets_the_cached_answer(image):
 
 def one_error(tmp_path, *extra, scenario=None):
     out = tmp_path / "out"
-    t0 = time.monotonic()
     r = subprocess.run([str(CABLESIM), "run", str(scenario or SCENARIOS / "deploy.ini"), "--out", str(out),
                         "--quiet", "--n", "10", "--duration", "5", "--transport", "pil", *extra],
                        capture_output=True, text=True, timeout=60)
@@ -221,7 +220,7 @@ def one_error(tmp_path, *extra, scenario=None):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1, r.stderr
     assert not (out / "timeseries.csv").exists()  # before the run starts
-    return lines[0], time.monotonic() - t0
+    return lines[0], r
 
 
 def test_missing_image_is_one_error_before_the_run(tmp_path):
@@ -249,10 +248,18 @@ def test_an_image_without_the_pil_port_is_one_error_before_the_run(tmp_path, oth
     other = BUILD / "arm" / other / "cablemgr.elf"
     if not other.exists():
         pytest.skip(f"not built: {other}")
-    line, took = one_error(tmp_path, "--image", str(other))
-    # it dies (semihosting off: a lockup) or keeps silent; either way, named
-    assert re.search(r"closed its UART before naming itself|did not answer as the cablemgr PIL image", line)
-    assert took < 20
+    line, _ = one_error(tmp_path, "--image", str(other))
+    # It dies (semihosting off: a lockup) or keeps silent; either way it is
+    # named, and by the link's own boot check: the UART closed, or no
+    # identity within the link's boot limit (CS_LINK_PIL_BOOT_MS, named in the
+    # error), not by a tick's timeout or the run's, which would
+    # have written the CSV (one_error: none) or hit the subprocess's timeout.
+    m = re.search(r"closed its UART before naming itself|did not answer as the cablemgr PIL image "
+                  r'\(SLCAN "N" -> "[^"]+"\) within (\d+) ms', line)
+    assert m, line
+    boot_ms = re.search(r"#define CS_LINK_PIL_BOOT_MS (\d+)",
+                        (ROOT / "sim" / "include" / "cablesim" / "link_pil.h").read_text())
+    assert m[1] is None or int(m[1]) == int(boot_ms[1]), line
 
 
 def test_unported_machine_and_other_parameters_are_refused(tmp_path):
