@@ -2,13 +2,13 @@
  * control tick) against RK4 at a small step, with the real controller in the
  * loop (each run its own firmware core), both from one initial state, on
  * shortened paper cases at n = 50:
- * - the deployment's first 60 s (payout and the tension's answer): the
- *   accuracy targets of sim/src/system/README.md, tension RMS difference
- *   <= 0.5 % of 311.38 N, stand-off within 0.05 % over the run, the scope
- *   within 1 cm;
+ * - the deployment's first 60 s (payout and the tension's answer) against
+ *   RK4 at 20 ms: the accuracy targets of sim/src/system/README.md, tension
+ *   RMS difference <= 0.5 % of 311.38 N, stand-off within 0.05 % over the
+ *   run, the scope within 1 cm;
  * - station keeping's first 20 s, from its straight start across the flow
  *   through its settling, at the scenario's step (5 ms: the violent start
- *   needs it) against RK4 at 1 ms: the same targets and the same settle
+ *   needs it) against RK4 at 2.5 ms: the same targets and the same settle
  *   tick; and at 0.1 s the measured misses asserted as bounds (why the
  *   scenario does not use one step per tick; README.md);
  * - a tension limit cycle (tests/sim_app/data/limit_cycle.ini: n = 20, a 1 s
@@ -17,6 +17,14 @@
  *   lambda solve converges at every step (it failed at 5.6 s when the
  *   implicit step decided the thrust limiter at the step's start), the
  *   constraint holds, the tension follows RK4's.
+ * The references are RK4 at the largest step whose own error is far below
+ * the tolerance (the reference step sets most of this test's cost): measured
+ * against RK4 at half or less of it over the same spans, RK4 at 2.5 ms is
+ * within 9.3e-7 N RMS of RK4 at 1 ms on station keeping, RK4 at 20 ms within
+ * 1.3e-4 N RMS of RK4 at 10 ms on the deployment, both with the same settle
+ * tick, stand-off and scope to 1e-10: 10^4 times and more below the 1.56 N
+ * tolerance, so the differences asserted are the integrator's, as they were
+ * against RK4 at 1 ms and 10 ms (the same 0.083 N and 0.035 N RMS).
  * The full cases are measured by `make bench-accuracy`. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -190,7 +198,7 @@ static void test_deploy_start(void **state)
 {
     (void)state;
     diff_t d;
-    run_case("sim/scenarios/deploy.ini", 60.0, 0.01, 0.1, &d);
+    run_case("sim/scenarios/deploy.ini", 60.0, 0.02, 0.1, &d);
     assert_accurate(&d);
     assert_true(d.final_scope_m > 495.0); /* it paid out */
     assert_true(d.dscope_m <= 0.01);
@@ -202,12 +210,12 @@ static void test_stationkeep_start(void **state)
 {
     (void)state;
     diff_t d;
-    /* the scenario's own step: the targets against RK4 at 1 ms */
+    /* the scenario's own step: the targets against RK4 at 2.5 ms */
     if (cs_scenario_load_all("sim/scenarios/stationkeep.ini", &sc, &params, err, sizeof err) != 0)
         fail_msg("%s", err);
     const double dt_s = sc.model.dt_s;
     assert_true(fabs(dt_s - 0.005) < 1e-12);
-    run_case("sim/scenarios/stationkeep.ini", 20.0, 0.001, dt_s, &d);
+    run_case("sim/scenarios/stationkeep.ini", 20.0, 0.0025, dt_s, &d);
     assert_accurate(&d); /* measured 0.083 N RMS (0.027 %) over these 20 s */
     assert_true(d.dscope_m <= 0.01);
     assert_true(d.settle_ref_s > 13.0 && d.settle_ref_s < 15.0);
@@ -215,7 +223,7 @@ static void test_stationkeep_start(void **state)
 #ifndef __SANITIZE_ADDRESS__ /* the sanitized build checks memory; the numbers once are enough */
     /* one step per tick misses here: tension RMS over these 20 s and the
      * settle time are bounded by what was measured (README.md) */
-    run_case("sim/scenarios/stationkeep.ini", 20.0, 0.001, 0.1, &d);
+    run_case("sim/scenarios/stationkeep.ini", 20.0, 0.0025, 0.1, &d);
     assert_true(d.tension_moved_n > 5.0);
     assert_true(d.tension_rms_n > 0.005 * 311.38); /* a miss: measured 2.9 % over these 20 s */
     assert_true(d.tension_rms_n <= 0.04 * 311.38);
