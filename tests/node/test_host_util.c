@@ -20,12 +20,13 @@ static void clock_is_monotonic_and_units_agree(void **state)
     const int64_t us0 = cm_clock_us(), ms0 = cm_clock_ms();
     const struct timespec nap = {0, 20 * 1000 * 1000};
     nanosleep(&nap, NULL);
-    const int64_t us1 = cm_clock_us(), ms1 = cm_clock_ms();
+    const int64_t us1 = cm_clock_us(), ms1 = cm_clock_ms(), us2 = cm_clock_us();
     assert_true(us1 - us0 >= 20000); /* slept at least 20 ms */
     assert_true(ms1 - ms0 >= 19);    /* truncation to ms loses under 1 ms each end */
-    /* ms and us read the same clock (read later, ms1 is not behind us1; a
-     * different clock would be off by far more than a second) */
-    assert_true(ms1 >= us1 / 1000 && ms1 - us1 / 1000 < 1000);
+    /* ms and us read the same clock: ms1, read between us1 and us2, lies
+     * between them however long the thread waited for the CPU in between (a
+     * different clock would be off by far more) */
+    assert_true(ms1 >= us1 / 1000 && ms1 <= us2 / 1000);
 }
 
 static void rtt_log_grows_saturates_and_writes(void **state)
