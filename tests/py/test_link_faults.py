@@ -168,15 +168,24 @@ def test_two_nodes_stop_the_run(tmp_path, procs, lcm_url):
 def test_node_paused_5_s_the_run_goes_on_identical(tmp_path, procs, lcm_url):
     """A controller paused for 5 s (below the 6 s silence tolerance): the
     simulator retransmits, the node answers from where it was, and the run is
-    byte-identical to the in-process one."""
-    duration_s = 300
+    byte-identical to the in-process one. The pause comes once the run has
+    sent 20 ticks of its 600, whatever the machine's speed (the lockstep run
+    waits for the paused node, so it is mid-run however fast the rest is)."""
+    duration_s = 60
     ref = run_inproc(tmp_path, BASE, duration_s)
     node = bare_node(procs, lcm_url, "--scenario", BASE)
+    lc = lcm.LCM(lcm_url)
+    seen = []
+    lc.subscribe("CABLEMGR_SENSOR", lambda ch, data: seen.append(1))
     out = tmp_path / "lcm"
     sim = procs.sim(BASE, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s, nice=True)
-    time.sleep(0.5)
-    assert sim.poll() is None, sim.log.read_text()
+    deadline = time.monotonic() + 30
+    while len(seen) < 20 and time.monotonic() < deadline:
+        if select.select([lc.fileno()], [], [], 0.05)[0]:
+            lc.handle()
+    assert len(seen) >= 20, sim.log.read_text()
     node.send_signal(signal.SIGSTOP)
+    assert sim.poll() is None, sim.log.read_text()
     time.sleep(5.0)
     node.send_signal(signal.SIGCONT)
     assert sim.wait(timeout=120) == 0, sim.log.read_text()
