@@ -111,17 +111,34 @@ def test_node_killed_and_restarted_is_held_safe_until_rearmed(tmp_path, procs, l
     """Reproducer: kill the node mid-run and start another. Before: the new one
     took over silently with a fresh controller. Now: the restart is reported
     with its time, the safe command applies (winch held, mode OFF, SAFE_HOLD)
-    until the next AUTO command re-arms the loop at t = 500 s."""
-    rearm_s = 500
+    until the next AUTO command re-arms the loop at t = 60 s (of a 100 s
+    run; the node is killed once the run has sent 20 ticks)."""
+    rearm_s, duration_s = 60, 100
     scen = scenario(tmp_path, "rearm.ini",
                     commands=f"at = {rearm_s} mode=auto scope_goal_m=487.68 tension_goal_n=311.38\n")
     first = bare_node(procs, lcm_url, "--scenario", scen, log_name="first.log")
+    lc = lcm.LCM(lcm_url)
+    seqs = []
+    lc.subscribe("CABLEMGR_SENSOR", lambda ch, data: seqs.append(cablemgr.sensor_t.decode(data).seq))
     out = tmp_path / "lcm"
-    sim = procs.sim(scen, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 600, nice=True)
-    time.sleep(0.6)
-    assert sim.poll() is None, sim.log.read_text()
+    sim = procs.sim(scen, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s, nice=True)
+    deadline = time.monotonic() + 30
+    while len(seqs) < 20 and time.monotonic() < deadline:
+        if select.select([lc.fileno()], [], [], 0.05)[0]:
+            lc.handle()
+    assert len(seqs) >= 20 and sim.poll() is None, sim.log.read_text()
     first.kill()
     first.wait()
+    # The second node starts once the simulator has sent a tick again (a
+    # retransmission: the first node's silence seen by the simulator itself,
+    # 250 ms by its own clock). Started sooner, on a busy machine, it could
+    # answer before the simulator had even read the first node's last reply:
+    # that is two controllers by the rule (a restart follows a silence).
+    deadline = time.monotonic() + 30
+    while len(seqs) == len(set(seqs)) and time.monotonic() < deadline:
+        if select.select([lc.fileno()], [], [], 0.05)[0]:
+            lc.handle()
+    assert len(seqs) > len(set(seqs)), sim.log.read_text()
     bare_node(procs, lcm_url, "--scenario", scen, log_name="second.log")
     assert sim.wait(timeout=120) == 0, sim.log.read_text()
     log = sim.log.read_text()
@@ -135,7 +152,7 @@ def test_node_killed_and_restarted_is_held_safe_until_rearmed(tmp_path, procs, l
     assert re.search(rf"controller {m[5]} re-armed at t = {rearm_s}\.0 s \(seq {rearm_s * 10}\) by AUTO command 2",
                      log), log
     ts = read_timeseries(out / "timeseries.csv")
-    assert len(ts["t_s"]) == 6001
+    assert len(ts["t_s"]) == duration_s * 10 + 1
     held = (ts["t_s"] >= t_restart - 1e-9) & (ts["t_s"] < rearm_s - 1e-9)
     assert held.sum() == rearm_s * 10 - k_restart
     assert (ts["payout_rate_cmd_mps"][held] == 0).all()
