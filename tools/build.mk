@@ -32,13 +32,15 @@ TEST_GOALS += test-packages
 
 # make chaos [CHAOS_SEED=N] [CHAOS_SIM_S=S]: the seeded fault campaign
 # (tools/chaos.py, README "Reliability"): one run of S simulated seconds
-# (default 3700: over an hour) over LCM with netem loss, delay and reordering
+# (default 4250: the second controller, which stops the run, comes after
+# 85 % of it, so every seed runs more than an hour before it; seed 1 of 3700 s
+# stopped at 3414 s) over LCM with netem loss, delay and reordering
 # on the loopback, controller restarts, SIGSTOP pauses and a second
 # controller, in the guest kernel (this host has no netem); report and run in
 # build/chaos/. Not part of make test (its short variant is, in the CAN suite).
 CHAOS_SEED ?= 1
-CHAOS_SIM_S ?= 3700
+CHAOS_SIM_S ?= 4250
 .PHONY: chaos
 chaos: all | $(STAMP)
-	CM_VM_TIMEOUT_S=$${CM_VM_TIMEOUT_S:-3600} tools/vm_run.sh --vm $(PY) tools/chaos.py --seed $(CHAOS_SEED) \
-	  --sim-s $(CHAOS_SIM_S) --out $(CURDIR)/$(BUILD)/chaos --deadline-s 3300
+	CM_VM_TIMEOUT_S=$${CM_VM_TIMEOUT_S:-4100} tools/vm_run.sh --vm $(PY) tools/chaos.py --seed $(CHAOS_SEED) \
+	  --sim-s $(CHAOS_SIM_S) --out $(CURDIR)/$(BUILD)/chaos --deadline-s 3800

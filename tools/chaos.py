@@ -21,7 +21,7 @@ all at simulated times drawn from the seed. Then it checks the invariants:
 and reports the faults injected and survived, as counts (stdout and
 OUT/chaos.json). Exit 0 when every invariant held.
 
-  tools/vm_run.sh .venv/bin/python tools/chaos.py --seed 1 --sim-s 3700   # make chaos
+  tools/vm_run.sh .venv/bin/python tools/chaos.py --seed 1 --sim-s 4250   # make chaos
   chaos.py --seed 7 --sim-s 120 --scenario sim/scenarios/stationkeep.ini --n 10   # the short variant
 """
 import argparse
@@ -278,7 +278,7 @@ def check(a, faults, pending, hang, rc, node_rcs, wall_s, link, run, sim_log):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--sim-s", type=float, default=3700.0, help="simulated seconds of the one run")
+    ap.add_argument("--sim-s", type=float, default=4250.0, help="simulated seconds of the one run")
     ap.add_argument("--scenario", default=os.path.join(ROOT, "sim", "scenarios", "deploy.ini"))
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "chaos"))
     ap.add_argument("--restarts", type=int, default=3)
