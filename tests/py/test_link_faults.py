@@ -357,7 +357,8 @@ def test_far_future_seq_does_not_lock_out_the_simulator(tmp_path, procs, lcm_url
     bad.seq += 1000
     bad.sim_time_us = bad.seq * 100000
     lc.publish("CABLEMGR_SENSOR", bad.encode())
-    assert sim.wait(timeout=120) == 0, sim.log.read_text()
+    # a hang guard only: a 300 s run at nice 19 took over 120 s at load 13
+    assert sim.wait(timeout=600) == 0, sim.log.read_text()
     assert sha256(out / "timeseries.csv") == sha256(ref / "timeseries.csv")
     node.terminate()
     assert node.wait(timeout=5) == 0
@@ -393,7 +394,8 @@ def test_undecodable_datagrams_counted_and_logged_at_a_limited_rate(tmp_path, pr
             # the default 208 KiB): on a busy machine 100-datagram bursts lost
             # a fifth of them
             time.sleep(0.005)
-    assert sim.wait(timeout=120) == 0, sim.log.read_text()
+    # a hang guard only: a 300 s run at nice 19 took over 120 s at load 13
+    assert sim.wait(timeout=600) == 0, sim.log.read_text()
     assert sha256(out / "timeseries.csv") == sha256(ref / "timeseries.csv")
     node.terminate()
     assert node.wait(timeout=5) == 0

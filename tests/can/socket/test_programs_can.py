@@ -177,12 +177,14 @@ def test_simulator_stops_node_holds_winch(canif, tmp_path):
     """Samples stop (the simulator is killed): after stale_ms the node sends
     watchdog commands (flagged, never taken for an answer) every period, and
     within STALE_PERIODS of them the winch is held (payout 0, stale and
-    safe-hold bits) and stays held."""
+    safe-hold bits) and stays held. Times are the kernel's receive stamps of
+    the frames on the bus (SO_TIMESTAMP), not when this test got to read
+    them: a test descheduled on a busy machine reads a backlog at once."""
     stale_ms = 300
     node = start_node(canif, "--stale-ms", str(stale_ms))
     bus = can.Bus(interface="socketcan", channel=canif,
                   can_filters=[{"can_id": cmcan.DB.get_message_by_name(n).frame_id, "can_mask": 0x7FF,
-                                "extended": False} for n in cmcan.CTRL_ORDER])
+                                "extended": False} for n in cmcan.CTRL_ORDER + cmcan.SIM_ORDER])
     p = sim_bg(tmp_path / "k", "--duration", "600", "--transport", "can", "--can-if", canif,
                stderr=subprocess.DEVNULL)
     try:
@@ -191,7 +193,7 @@ def test_simulator_stops_node_holds_winch(canif, tmp_path):
         p.kill()
         p.wait()
         t_quiet = time.monotonic()
-        frames, watchdog = [], []
+        frames, watchdog, last_sample_ts = [], [], None
         # Until enough watchdog commands came, not for a fixed time: a busy
         # machine delays them, it must not fail the test (the limit only
         # ends a test whose node never sends them).
@@ -199,18 +201,23 @@ def test_simulator_stops_node_holds_winch(canif, tmp_path):
             m = bus.recv(0.2)
             if m is None:
                 continue
+            if m.arbitration_id in cmcan.SIM_IDS:
+                last_sample_ts = m.timestamp  # the simulator's last frame on the bus
+                continue
             frames.append((m.arbitration_id, bytes(m.data)))
             if cmcan.DB.get_message_by_frame_id(m.arbitration_id).name == "Status":
                 cmd, _ = cmcan.command_from_frames(frames[-(len(cmcan.CTRL_ORDER) - 1):])
                 if cmd["watchdog"]:
-                    watchdog.append((time.monotonic() - t_quiet, cmd))
+                    watchdog.append((m.timestamp, cmd))
     finally:
         p.kill()
         p.wait()
         bus.shutdown()
         log = stop_node(node)
     assert len(watchdog) >= STALE_PERIODS + 2, log
-    assert watchdog[0][0] >= stale_ms / 1000 - 0.15  # never before stale_ms (load only delays it)
+    # never before stale_ms after the last sample (load only delays it)
+    assert last_sample_ts is not None
+    assert watchdog[0][0] - last_sample_ts >= stale_ms / 1000 - 0.15, watchdog[0][0] - last_sample_ts
     held = [i for i, (_, c) in enumerate(watchdog) if c["payout_rate_cmd_umps"] == 0
             and c["status"] & CM_ST_SAFE_HOLD and c["status"] & CM_ST_TENSION_STALE]
     assert held and held[0] < STALE_PERIODS, [(c["payout_rate_cmd_umps"], hex(c["status"])) for _, c in watchdog]
