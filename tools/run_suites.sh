@@ -55,7 +55,7 @@ prereqs() {
 run() {
     local goal=$1 lane=$2 t0 l0 r child
     t0=$(date +%s) l0=$(load)
-    [ "$lanes" -gt 1 ] && echo "== make test: $goal started (lane $lane, load $l0)"
+    [ "$lanes" -gt 1 ] && [ "$goal" != build ] && echo "== make test: $goal started (lane $lane, load $l0)"
     if [ "$goal" = build ]; then
         mapfile -t need < <(prereqs "${suites[@]}")
         $make $jobs --no-print-directory all "${need[@]}" >"$logs/$goal.log" 2>&1 &
@@ -70,7 +70,8 @@ run() {
     {
         flock 9
         echo "== make test: $goal"
-        cat "$logs/$goal.log"
+        # (make's word on each file named that was already built says nothing)
+        grep -vE "^make(\[[0-9]+\])?: ('.*' is up to date|Nothing to be done for '.*')\.$" "$logs/$goal.log"
         echo "== make test: $(cat "$logs/$goal.row")"
     } 9>"$logs/.print.lock"
 }
