@@ -152,8 +152,9 @@ test-unit: $(UNIT_TESTS_rel) $(UNIT_TESTS_san)
 	@fail=0; for t in $^; do echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; done; \
 	  [ $$fail -eq 0 ] || { echo "test-unit: some unit tests failed"; exit 1; }
 
-# make test: every suite runs, whatever another's result; the closing list
-# names each failed one (tools/run_suites.sh).
+# make test: the build, then every suite, whatever another's result, in two
+# lanes (CM_TEST_LANES=1: one after the other); the closing list gives each
+# one's result and time and names each failed one (tools/run_suites.sh).
 test: | $(STAMP)
 	@MAKE="$(MAKE)" bash tools/run_suites.sh test-unit $(TEST_GOALS)
 # Integration suites start the real programs.
