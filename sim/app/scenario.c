@@ -184,12 +184,19 @@ static int parse_number(const char *s, double *out, const char **end)
     return 0;
 }
 
-/* What is wrong with a value parse_number refused, as "'VALUE' is ...". */
+/* What is wrong with a value parse_number refused, as "'VALUE' is ...":
+ * out of a double's range only when strtod reads the whole value (trailing
+ * spaces allowed, as parse_number), else not a number ("6e432 x" is not a
+ * number, whatever its first word). */
 static const char *number_problem(const char *s)
 {
+    char *e;
     errno = 0;
-    double v = strtod(s, NULL);
-    if (errno != ERANGE)
+    double v = strtod(s, &e);
+    const int range = errno == ERANGE;
+    while (isspace((unsigned char)*e))
+        e++;
+    if (e == s || *e || !range)
         return "is not a number";
     if (fabs(v) > 1.0)
         return "is too large for a double (beyond 1.8e308)";

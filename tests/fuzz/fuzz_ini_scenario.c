@@ -22,11 +22,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_CHECK(r == -1, "result %d", r);
         fuzz_ini_check_error(err, path, data, size);
         /* a value strtod reads whole, only out of a double's range, is named as such (issue 23) */
-        const char *nan_msg = strstr(err, "' is not a number");
-        const char *q = nan_msg;
-        while (q && q > err && q[-1] != '\'')
-            q--;
-        if (q && q > err) {
+        /* the loader's own words end the message (the last match), and the
+         * value is quoted from the message's first quote: a value may hold
+         * quotes, even "' is not a number" itself */
+        const char *nan_msg = NULL;
+        for (const char *m = strstr(err, "' is not a number"); m; m = strstr(m + 1, "' is not a number"))
+            nan_msg = m;
+        const char *q = nan_msg ? strchr(err, '\'') : NULL;
+        if (q && q < nan_msg) {
+            q++;
             char value[256];
             size_t len = (size_t)(nan_msg - q) < sizeof value - 1 ? (size_t)(nan_msg - q) : sizeof value - 1;
             memcpy(value, q, len);
