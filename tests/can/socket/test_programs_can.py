@@ -514,15 +514,30 @@ def test_node_restarted_is_held_safe_until_rearmed(canif, tmp_path):
     p = subprocess.Popen([CABLESIM, "run", str(scen), "--out", str(out), "--quiet", *N_RODS, "--duration", "12",
                           "--transport", "can", "--can-if", canif], stderr=subprocess.PIPE, text=True)
     second = None
+    syncs = can.Bus(interface="socketcan", channel=canif,
+                    can_filters=[{"can_id": cmcan.DB.get_message_by_name("Sync").frame_id, "can_mask": 0x7FF,
+                                  "extended": False}])
     try:
         wait_rows(out / "timeseries.csv", 20)
         first.kill()
         first.wait()
+        # The second node starts once the simulator has sent a tick again (a
+        # Sync of the same seq: the first node's silence seen by the
+        # simulator itself). Sooner, a starved simulator could read the first
+        # node's last answer after the second had answered: two controllers
+        # by the rule (a restart follows a silence).
+        seqs, t0 = [], time.monotonic()
+        while len(seqs) == len(set(seqs)) and time.monotonic() - t0 < 60:
+            m = syncs.recv(0.2)
+            if m is not None:
+                seqs.append(cmcan.decode(m.arbitration_id, m.data)["Sync_Seq"])
+        assert len(seqs) > len(set(seqs)), "no tick sent again within 60 s of the kill"
         second = start_node(canif, "--scenario", str(scen))
         _, err = p.communicate(timeout=300)
     finally:
         p.kill()
         p.wait()
+        syncs.shutdown()
         if second:
             stop_node(second)
     assert p.returncode == 0, err
