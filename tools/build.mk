@@ -32,7 +32,8 @@ TEST_GOALS += test-packages
 
 # make chaos [CHAOS_SEED=N] [CHAOS_SIM_S=S]: the seeded fault campaign
 # (tools/chaos.py, README "Reliability"): one run of S simulated seconds
-# (default 3700: over an hour) over LCM with netem loss, delay and reordering
+# (default 3700: the second controller, which stops the run, comes in its
+# last 90 s, so every seed runs more than an hour before it) over LCM with netem loss, delay and reordering
 # on the loopback, controller restarts, SIGSTOP pauses and a second
 # controller, in the guest kernel (this host has no netem); report and run in
 # build/chaos/. Not part of make test (its short variant is, in the CAN suite).

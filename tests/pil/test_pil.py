@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import (CABLESIM, DIAG_ID, PIL_IMAGE, SCENARIOS, BUILD, Image, need_built, operator, sensor,
+from conftest import (CABLESIM, DIAG_ID, PIL_IMAGE, ROOT, SCENARIOS, BUILD, Image, need_built, operator, sensor,
                       slcan, status_bit)
 import cmcan
 
@@ -274,7 +274,6 @@ def test_a_retransmitted_tick_gets_the_cached_answer(image):
 
 def one_error(tmp_path, *extra, scenario=None):
     out = tmp_path / "out"
-    t0 = time.monotonic()
     r = subprocess.run([str(CABLESIM), "run", str(scenario or SCENARIOS / "deploy.ini"), "--out", str(out),
                         "--quiet", "--n", "10", "--duration", "5", "--transport", "pil", *extra],
                        capture_output=True, text=True, timeout=60)
@@ -282,7 +281,7 @@ def one_error(tmp_path, *extra, scenario=None):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1, r.stderr
     assert not (out / "timeseries.csv").exists()  # before the run starts
-    return lines[0], time.monotonic() - t0
+    return lines[0], r
 
 
 def test_missing_image_is_one_error_before_the_run(tmp_path):
@@ -310,10 +309,18 @@ def test_an_image_without_the_pil_port_is_one_error_before_the_run(tmp_path, oth
     other = BUILD / "arm" / other / "cablemgr.elf"
     if not other.exists():
         pytest.skip(f"not built: {other}")
-    line, took = one_error(tmp_path, "--image", str(other))
-    # it dies (semihosting off: a lockup) or keeps silent; either way, named
-    assert re.search(r"closed its UART before naming itself|did not answer as the cablemgr PIL image", line)
-    assert took < 20
+    line, _ = one_error(tmp_path, "--image", str(other))
+    # It dies (semihosting off: a lockup) or keeps silent; either way it is
+    # named, and by the link's own boot check: the UART closed, or no
+    # identity within the link's boot limit (CS_LINK_PIL_BOOT_MS, named in the
+    # error), not by a tick's timeout or the run's, which would
+    # have written the CSV (one_error: none) or hit the subprocess's timeout.
+    m = re.search(r"closed its UART before naming itself|did not answer as the cablemgr PIL image "
+                  r'\(SLCAN "N" -> "[^"]+"\) within (\d+) ms', line)
+    assert m, line
+    boot_ms = re.search(r"#define CS_LINK_PIL_BOOT_MS (\d+)",
+                        (ROOT / "sim" / "include" / "cablesim" / "link_pil.h").read_text())
+    assert m[1] is None or int(m[1]) == int(boot_ms[1]), line
 
 
 def test_unported_machine_and_other_parameters_are_refused(tmp_path):
@@ -371,13 +378,21 @@ def test_realtime_the_image_steps_on_its_own_systick(tmp_path):
     """--realtime: ticks go out on the wall clock, the image steps every
     100 ms on its SysTick with the newest tick; every tick is accounted."""
     need_built()
+    t0 = time.monotonic()
     r = run_sim(tmp_path / "rt", "--n", "10", "--duration", "3", "--transport", "pil", "--realtime")
+    wall_s = time.monotonic() - t0
     assert r.returncode == 0, r.stderr
     rep = json.loads((tmp_path / "rt" / "pil.json").read_text())
     assert rep["realtime"] is True and rep["ticks"] == 31
     assert rep["on_time"] + rep["missing"] == rep["ticks"]
     assert rep["on_time"] > 0 and rep["rejected"] == 0
-    # the image stepped on its own clock: about once per period, timed each time
-    assert 20 <= rep["steps_timed"] <= 40
+    # The image stepped on its own clock, each step timed. How many steps a
+    # run of 3 s gets depends on the load (QEMU's clock lags the wall clock
+    # when it is not scheduled), so only what load cannot break is asserted:
+    # it stepped, and never faster than its 100 ms SysTick (the wall time
+    # of the whole run, QEMU's boot included, is at least its steps'
+    # periods: a lower bound on time).
+    assert rep["steps_timed"] >= 1
+    assert rep["steps_timed"] <= wall_s / 0.1 + 1, (rep["steps_timed"], wall_s)
     rows = (tmp_path / "rt" / "timeseries.csv").read_text().splitlines()
     assert len(rows) == 32

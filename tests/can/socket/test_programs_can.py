@@ -185,12 +185,14 @@ def test_simulator_stops_node_holds_winch(canif, tmp_path):
     """Samples stop (the simulator is killed): after stale_ms the node sends
     watchdog commands (flagged, never taken for an answer) every period, and
     within STALE_PERIODS of them the winch is held (payout 0, stale and
-    safe-hold bits) and stays held."""
+    safe-hold bits) and stays held. Times are the kernel's receive stamps of
+    the frames on the bus (SO_TIMESTAMP), not when this test got to read
+    them: a test descheduled on a busy machine reads a backlog at once."""
     stale_ms = 300
     node = start_node(canif, "--stale-ms", str(stale_ms))
     bus = can.Bus(interface="socketcan", channel=canif,
                   can_filters=[{"can_id": cmcan.DB.get_message_by_name(n).frame_id, "can_mask": 0x7FF,
-                                "extended": False} for n in cmcan.CTRL_ORDER])
+                                "extended": False} for n in cmcan.CTRL_ORDER + cmcan.SIM_ORDER])
     p = sim_bg(tmp_path / "k", "--duration", "600", "--transport", "can", "--can-if", canif,
                stderr=subprocess.DEVNULL)
     try:
@@ -199,7 +201,7 @@ def test_simulator_stops_node_holds_winch(canif, tmp_path):
         p.kill()
         p.wait()
         t_quiet = time.monotonic()
-        frames, watchdog = [], []
+        frames, watchdog, last_sample_ts = [], [], None
         # Until enough watchdog commands came, not for a fixed time: a busy
         # machine delays them, it must not fail the test (the limit only
         # ends a test whose node never sends them).
@@ -207,18 +209,23 @@ def test_simulator_stops_node_holds_winch(canif, tmp_path):
             m = bus.recv(0.2)
             if m is None:
                 continue
+            if m.arbitration_id in cmcan.SIM_IDS:
+                last_sample_ts = m.timestamp  # the simulator's last frame on the bus
+                continue
             frames.append((m.arbitration_id, bytes(m.data)))
             if cmcan.DB.get_message_by_frame_id(m.arbitration_id).name == "Status":
                 cmd, _ = cmcan.command_from_frames(frames[-(len(cmcan.CTRL_ORDER) - 1):])
                 if cmd["watchdog"]:
-                    watchdog.append((time.monotonic() - t_quiet, cmd))
+                    watchdog.append((m.timestamp, cmd))
     finally:
         p.kill()
         p.wait()
         bus.shutdown()
         log = stop_node(node)
     assert len(watchdog) >= STALE_PERIODS + 2, log
-    assert watchdog[0][0] >= stale_ms / 1000 - 0.15  # never before stale_ms (load only delays it)
+    # never before stale_ms after the last sample (load only delays it)
+    assert last_sample_ts is not None
+    assert watchdog[0][0] - last_sample_ts >= stale_ms / 1000 - 0.15, watchdog[0][0] - last_sample_ts
     held = [i for i, (_, c) in enumerate(watchdog) if c["payout_rate_cmd_umps"] == 0
             and c["status"] & CM_ST_SAFE_HOLD and c["status"] & CM_ST_TENSION_STALE]
     assert held and held[0] < STALE_PERIODS, [(c["payout_rate_cmd_umps"], hex(c["status"])) for _, c in watchdog]
@@ -515,15 +522,30 @@ def test_node_restarted_is_held_safe_until_rearmed(canif, tmp_path):
     p = subprocess.Popen([CABLESIM, "run", str(scen), "--out", str(out), "--quiet", *N_RODS, "--duration", "12",
                           "--transport", "can", "--can-if", canif], stderr=subprocess.PIPE, text=True)
     second = None
+    syncs = can.Bus(interface="socketcan", channel=canif,
+                    can_filters=[{"can_id": cmcan.DB.get_message_by_name("Sync").frame_id, "can_mask": 0x7FF,
+                                  "extended": False}])
     try:
         wait_rows(out / "timeseries.csv", 20)
         first.kill()
         first.wait()
+        # The second node starts once the simulator has sent a tick again (a
+        # Sync of the same seq: the first node's silence seen by the
+        # simulator itself). Sooner, a starved simulator could read the first
+        # node's last answer after the second had answered: two controllers
+        # by the rule (a restart follows a silence).
+        seqs, t0 = [], time.monotonic()
+        while len(seqs) == len(set(seqs)) and time.monotonic() - t0 < 60:
+            m = syncs.recv(0.2)
+            if m is not None:
+                seqs.append(cmcan.decode(m.arbitration_id, m.data)["Sync_Seq"])
+        assert len(seqs) > len(set(seqs)), "no tick sent again within 60 s of the kill"
         second = start_node(canif, "--scenario", str(scen))
         _, err = p.communicate(timeout=300)
     finally:
         p.kill()
         p.wait()
+        syncs.shutdown()
         if second:
             stop_node(second)
     assert p.returncode == 0, err
