@@ -3,8 +3,10 @@
 
 The fields of cm_sensor_t, cm_operator_t and cm_command_t are declared once, in
 the signal table (firmware/include/cablemgr/cm_signals.h); the LCM types
-sensor_t, operator_t and command_t (lcmtypes/*.lcm) are a second schema of the
-same fields, so this check holds them to it:
+sensor_t, operator_t and command_t are written from it at build time
+(tools/gen_lcm_types.py, into build/gen/lcm). This check reads what came out
+with a reader of its own and holds it to the table, so that a generator (or
+template) error cannot pass unseen:
   - every row of struct S has a field of the same name in S_t, of an LCM type
     that holds the row's raw range (min..max in LSB);
   - the rows' fields come in the table's order (the table is the schema's order);
@@ -12,7 +14,8 @@ same fields, so this check holds them to it:
     controller identity, time, digest, the nested operator command), which are
     not cm_io.h fields and have no row.
 
-Usage: check_lcm_signals.py [--root DIR]   (exit 1 and one line per problem)
+Usage: check_lcm_signals.py [--root DIR] [--lcm-dir DIR]   (exit 1 and one line per problem;
+       DIR defaults to ROOT/build/gen/lcm)
 """
 import argparse
 import os
@@ -20,7 +23,7 @@ import re
 import sys
 
 SIGNALS_H = "firmware/include/cablemgr/cm_signals.h"
-LCMTYPES = "lcmtypes"
+LCMTYPES = "build/gen/lcm"
 STRUCT_OF = {"sensor": "sensor_t", "operator": "operator_t", "command": "command_t"}
 # S_t fields that are the loop's, not cm_io.h's (lcmtypes/README.md says what each does)
 ENVELOPE = {
@@ -38,7 +41,7 @@ LCM_RANGE = {
     "int64_t": (-(2**63), 2**63 - 1),
 }
 ROW = re.compile(r"^#define CM_SIG_(\w+)\s+(sensor|operator|command),\s*(\w+),\s*\w+,\s*\w+,\s*-?\d+,\s*-?\d+,"
-                 r'\s*"[^"]*",\s*(-?\d+),\s*(-?\d+)\s*$')
+                 r'\s*"[^"]*",\s*(-?\d+),\s*(-?\d+),\s*\w+,\s*"[^"]*"\s*$')
 STRUCT = re.compile(r"^\s*struct\s+(\w+)\s*$")
 FIELD = re.compile(r"^\s*(\w+)\s+(\w+)\s*(\[[^\]]*\])?\s*;")
 
@@ -53,10 +56,9 @@ def table_rows(root):
     return rows
 
 
-def lcm_fields(root):
-    """{struct name: [(field, type, file:line)]} of every .lcm file."""
+def lcm_fields(d):
+    """{struct name: [(field, type, file:line)]} of every .lcm file in folder d."""
     structs = {}
-    d = os.path.join(root, LCMTYPES)
     for fn in sorted(os.listdir(d)):
         if not fn.endswith(".lcm"):
             continue
@@ -70,19 +72,21 @@ def lcm_fields(root):
                     continue
                 m = FIELD.match(line)
                 if m and cur is not None and m[1] != "package":
-                    cur.append((m[2], m[1], f"{LCMTYPES}/{fn}:{n}"))
+                    cur.append((m[2], m[1], f"{os.path.join(d, fn)}:{n}"))
     return structs
 
 
-def check(root):
+def check(root, lcm_dir):
     problems = []
     rows = table_rows(root)
     if not rows:
         return [f"{SIGNALS_H}: no rows read"]
-    structs = lcm_fields(root)
+    if not os.path.isdir(lcm_dir):
+        return [f"{lcm_dir}: no such folder (make lcm-types writes it)"]
+    structs = lcm_fields(lcm_dir)
     for name in sorted(set(STRUCT_OF.values())):
         if name not in structs:
-            problems.append(f"{LCMTYPES}/: no struct {name}")
+            problems.append(f"{lcm_dir}/: no struct {name}")
             continue
         fields = {f: (t, where) for f, t, where in structs[name]}
         mine = [r for r in rows if r["struct"] == name]
@@ -97,7 +101,7 @@ def check(root):
                                 f"{r['min']}..{r['max']} (CM_SIG_{r['row']})")
         order = [f for f, _, _ in structs[name] if any(r["field"] == f for r in mine)]
         if order != [r["field"] for r in mine if r["field"] in fields]:
-            problems.append(f"{LCMTYPES}: {name}: the signal fields are not in the table's order "
+            problems.append(f"{lcm_dir}: {name}: the signal fields are not in the table's order "
                             f"({', '.join(order)})")
         for f, _, where in structs[name]:
             if f not in ENVELOPE[name] and not any(r["field"] == f for r in mine):
@@ -109,8 +113,10 @@ def check(root):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--root", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+    ap.add_argument("--lcm-dir", help="the generated .lcm files (default ROOT/build/gen/lcm)")
     args = ap.parse_args()
-    problems = check(os.path.abspath(args.root))
+    root = os.path.abspath(args.root)
+    problems = check(root, os.path.abspath(args.lcm_dir or os.path.join(root, LCMTYPES)))
     for p in problems:
         print(p)
     if problems:

@@ -19,7 +19,7 @@ SIGNALS_H = os.path.join(ROOT, "firmware", "include", "cablemgr", "cm_signals.h"
 # The signal table's rows (cm_signals.h): one #define per row, all columns on
 # one line, message and signal named as cantools' C code names them.
 _ROW = re.compile(r'^#define CM_SIG_(\w+)\s+(sensor|operator|command),\s*(\w+),\s*(\w+),\s*(\w+),\s*(-?\d+),'
-                  r'\s*(-?\d+),\s*"([^"]*)",\s*(-?\d+),\s*(-?\d+)\s*$')
+                  r'\s*(-?\d+),\s*"([^"]*)",\s*(-?\d+),\s*(-?\d+),\s*\w+,\s*"[^"]*"\s*$')
 
 
 def _table():

@@ -25,7 +25,7 @@ static cm_sensor_t sensor_max(uint32_t seq)
 {
     cm_sensor_t s;
     memset(&s, 0, sizeof s);
-#define AT_MAX(k, f, m, sg, n, d, u, lo, hi) s.f = hi;
+#define AT_MAX(k, f, m, sg, n, d, u, lo, hi, t, doc) s.f = hi;
     CM_SENSOR_SIGNALS(AT_MAX)
 #undef AT_MAX
     s.seq = seq;
@@ -38,7 +38,7 @@ static cm_sensor_t sensor_min(void)
 {
     cm_sensor_t s;
     memset(&s, 0, sizeof s);
-#define AT_MIN(k, f, m, sg, n, d, u, lo, hi) s.f = lo;
+#define AT_MIN(k, f, m, sg, n, d, u, lo, hi, t, doc) s.f = lo;
     CM_SENSOR_SIGNALS(AT_MIN)
 #undef AT_MIN
     s.lateral_offset_dm = CM_SIG_MAX(CM_SIG_LATERAL_OFFSET_DM);

@@ -141,7 +141,7 @@ typedef struct {
     const char *row, *snake, *unit;
     int64_t num, den, lo, hi;
 } table_row_t;
-#define TABLE_ROW(k, f, m, s, n, d, u, lo, hi) {#k "." #f, #m "." #s, u, n, d, lo, hi},
+#define TABLE_ROW(k, f, m, s, n, d, u, lo, hi, t, doc) {#k "." #f, #m "." #s, u, n, d, lo, hi},
 static const table_row_t table[] = {CM_SIGNALS(TABLE_ROW)};
 #define N_TABLE (sizeof table / sizeof table[0])
 

@@ -40,7 +40,7 @@ static inline int64_t fuzz_i64(int64_t v)
 {
     return v;
 }
-#define FUZZ_IN_SIGNAL_RANGE(k, f, m, s, n, d, u, lo, hi)                                                    \
+#define FUZZ_IN_SIGNAL_RANGE(k, f, m, s, n, d, u, lo, hi, t, doc)                                            \
     FUZZ_CHECK(fuzz_i64(k##_p->f) >= (lo) && fuzz_i64(k##_p->f) <= (hi),                                     \
                #k "." #f " %lld outside " #lo ".." #hi, (long long)k##_p->f);
 

@@ -8,7 +8,7 @@ LCM131_DIR    := $(BUILD)/gen/c131
 LCM131_C      := $(patsubst %,$(LCM131_DIR)/cablemgr_%.c,$(LCM_NAMES))
 INTEROP_ECHO  := $(BUILD)/tests/lcm_interop_echo
 
-$(LCM131_DIR)/cablemgr_%.c $(LCM131_DIR)/cablemgr_%.h: lcmtypes/%.lcm tools/bound_lcm_decode.py | $(STAMP)
+$(LCM131_DIR)/cablemgr_%.c $(LCM131_DIR)/cablemgr_%.h: $(LCM_GEN_DIR)/%.lcm tools/bound_lcm_decode.py | $(STAMP)
 	@mkdir -p $(@D)
 	cd $(@D) && $(LCM131_GEN) -c $(abspath $<)
 	python3 tools/bound_lcm_decode.py $(LCM131_DIR)/cablemgr_$*.c || { rm -f $(LCM131_DIR)/cablemgr_$*.c; exit 1; }

@@ -91,10 +91,10 @@ typedef struct {
 /* ---- the table's fields <-> the messages ---------------------------------------- */
 /* X-macros over the table rows (cm_signals.h): struct k's field f <-> message
  * m's signal s. The struct pointers are named after the struct column. */
-#define TO_MSG(k, f, m, s, n, d, u, lo, hi) msgs->m.s = k##_p->f;
-#define FROM_MSG(k, f, m, s, n, d, u, lo, hi) k##_p->f = msgs->m.s;
-#define IN_RANGE(k, f, m, s, n, d, u, lo, hi) &&in_range(k##_p->f, lo, hi)
-#define FIRST_BAD(k, f, m, s, n, d, u, lo, hi)                                                               \
+#define TO_MSG(k, f, m, s, n, d, u, lo, hi, t, doc) msgs->m.s = k##_p->f;
+#define FROM_MSG(k, f, m, s, n, d, u, lo, hi, t, doc) k##_p->f = msgs->m.s;
+#define IN_RANGE(k, f, m, s, n, d, u, lo, hi, t, doc) &&in_range(k##_p->f, lo, hi)
+#define FIRST_BAD(k, f, m, s, n, d, u, lo, hi, t, doc)                                                       \
     if (!bad && !in_range(k##_p->f, lo, hi))                                                                 \
         bad = #f;
 
