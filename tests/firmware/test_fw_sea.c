@@ -27,8 +27,17 @@ static void rig_init(rig_t *r, int tension_mode)
     cm_params_default(&r->p);
     r->p.tension_mode = (uint16_t)tension_mode;
     assert_int_equal(cm_init(&r->c, &r->p), CM_OK);
-    cm_sensor_t s = {0, 31138, 1, 1, 487680, 1829, 5000, 0, 3000, 1, 1, 0, 0};
-    cm_operator_t op = {1, CM_MODE_AUTO, 0, 0, 0, 0, 0, 0};
+    /* By name, so that a new signal (a field more) leaves the rig as it is. */
+    cm_sensor_t s = {.tension_cn = 31138,
+                     .tension_valid = 1,
+                     .tension_fresh = 1,
+                     .scope_mm = 487680,
+                     .ship_speed_mmps = 1829,
+                     .vehicle_depth_cm = 5000,
+                     .sheave_tension_dn = 3000,
+                     .sheave_tension_valid = 1,
+                     .sheave_tension_fresh = 1};
+    cm_operator_t op = {.op_seq = 1, .mode_request = CM_MODE_AUTO};
     r->s = s;
     r->op = op;
 }
