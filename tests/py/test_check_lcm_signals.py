@@ -58,14 +58,16 @@ def test_generated_types_pass(tmp_path):
 
 
 def test_generated_fields_are_the_wire_order(tmp_path):
-    """sensor_t's fields, as the loop has always sent them (the envelope between seq and the rows)."""
+    """sensor_t's fields as the loop has always sent them (the envelope between seq and the
+    rows), then any row added since, then op."""
     text = lcm(copy_tree(tmp_path), "sensor_t")
     fields = [ln.split("//")[0].split()[1].rstrip(";") for ln in text.splitlines()
               if ln.startswith("    ") and ";" in ln.split("//")[0]]
-    assert fields == ["run_id", "seq", "sim_time_us", "params_digest", "tension_cn", "tension_valid",
-                      "tension_fresh", "scope_mm", "ship_speed_mmps", "vehicle_depth_cm", "lateral_offset_dm",
-                      "sheave_tension_dn", "sheave_tension_valid", "sheave_tension_fresh", "drive_rate_umps",
-                      "drive_power_w", "op"]
+    assert fields[:16] == ["run_id", "seq", "sim_time_us", "params_digest", "tension_cn", "tension_valid",
+                           "tension_fresh", "scope_mm", "ship_speed_mmps", "vehicle_depth_cm",
+                           "lateral_offset_dm", "sheave_tension_dn", "sheave_tension_valid",
+                           "sheave_tension_fresh", "drive_rate_umps", "drive_power_w"]
+    assert fields[-1] == "op"
     assert "    int64_t seq;" in text and "    byte    tension_valid;" in text
 
 
