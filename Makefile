@@ -123,7 +123,7 @@ host_program = $(eval $(call host_program_tmpl,$(1),$(2),$(3),$(4)))$(eval ALL_S
 # so that it may use their variables (e.g. the links' CS_TRANSPORT_LIBS in
 # sim/app); within one line, in path order.
 FRAGMENT_ORDER := firmware/build.mk firmware/*/build.mk firmware/port/*/build.mk lcmtypes/build.mk \
-  sim/build.mk sim/src/build.mk sim/src/*/build.mk sim/app/build.mk tests/build.mk tests/*/build.mk tools/build.mk
+  sim/build.mk sim/src/build.mk sim/src/*/build.mk sim/app/build.mk sim/bench/build.mk tests/build.mk tests/*/build.mk tools/build.mk
 include $(foreach p,$(FRAGMENT_ORDER),$(sort $(wildcard $(p))))
 
 .PHONY: gen-headers

@@ -27,3 +27,4 @@ AREA.sim/src/cable            := sim
 AREA.sim/src/system           := sim
 AREA.sim/src/link             := sim fw cmhost lcmgen cmpil
 AREA.sim/app                  := sim fw cmhost lcmgen
+AREA.sim/bench                := sim              # the benchmark programs: the libraries' API only

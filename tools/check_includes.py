@@ -3,7 +3,8 @@
 
 An *area* is a folder with one job and one build fragment (the firmware core,
 its API, the node, the shared host code, the Cortex-M port, the simulator's
-API, the cable, the system, the links, the app). The areas and the public
+API, the cable, the system, the links, the app, the
+benchmark programs). The areas and the public
 include folders each sees are declared once, in tools/areas.mk, which the
 top Makefile reads too (so the build's -I flags and this check cannot
 disagree). A file belongs to the area of the deepest area folder holding it.

@@ -7,13 +7,8 @@ SIM_SYS_SRCS := $(addprefix sim/src/system/,ship.c vehicles.c guidance.c parts.c
                 $(sort $(wildcard sim/src/system/part_*.c))
 $(call static_lib,cablesim_sys,$(SIM_SYS_SRCS))
 
-# The system step's benchmark (needs the cable library).
-$(call host_program,bench-system,sim/src/system/bench_system.c,cablesim_sys cablesim_cable)
-BENCH_GOALS += bench-system
-.PHONY: bench-system
-bench-system: $(BIN)/bench-system | $(STAMP)
-	@tools/bench_doc.sh 'make bench-system' system-stiff:1+ system-payout:2^ system-rk4:3+ -- $(BIN)/bench-system
-
+# The benchmark programs of the cable, the system step and the steady start are
+# in sim/bench/; the goals below time cablesim itself.
 # The integrators on the in-process deployment (side by side in one run), and
 # the accuracy of the paper cases against RK4 at 1 ms (slow: not in `bench`).
 BENCH_GOALS += bench-integrators
@@ -27,10 +22,3 @@ bench-elastic: $(BIN)/cablesim | $(STAMP)
 	@BIN=$(BIN) tools/bench_doc.sh 'make bench-elastic' elastic:1+ -- bash tools/bench_elastic.sh
 bench-accuracy: $(BIN)/cablesim | $(STAMP)
 	@BIN=$(BIN) tools/bench_doc.sh 'make bench-accuracy' accuracy accuracy-stationkeep:2^ -- bash tools/bench_accuracy.sh
-
-# The steady start's benchmark.
-$(call host_program,bench-steady,sim/src/system/bench_steady.c,cablesim_sys cablesim_cable)
-BENCH_GOALS += bench-steady
-.PHONY: bench-steady
-bench-steady: $(BIN)/bench-steady | $(STAMP)
-	@tools/bench_doc.sh 'make bench-steady' steady^ -- $(BIN)/bench-steady
