@@ -51,6 +51,8 @@ def table_rows(root):
     with open(os.path.join(root, SIGNALS_H), encoding="utf-8") as f:
         for line in f:
             m = ROW.match(line)
+            if not m and re.match(r"#define CM_SIG_\w+\s+(sensor|operator|command)\b", line):
+                raise SystemExit(f"{SIGNALS_H}: {line.split()[1]}: not a row of the signal table's 11 columns")
             if m:
                 rows.append(dict(row=m[1], struct=STRUCT_OF[m[2]], field=m[3], min=int(m[4]), max=int(m[5])))
     return rows

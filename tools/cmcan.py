@@ -32,6 +32,9 @@ def _table():
         for line in f:
             m = _ROW.match(line)
             if not m:
+                if re.match(r"#define CM_SIG_\w+\s+(sensor|operator|command)\b", line):
+                    raise ValueError("%s: %s: not a row of the signal table's 11 columns" %
+                                     (SIGNALS_H, line.split()[1]))
                 continue
             row, struct, field, msg, sig, num, den, unit, lo, hi = m.groups()
             if (msg, sig) not in by_snake:
