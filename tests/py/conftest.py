@@ -49,6 +49,9 @@ COLUMNS_3D = (
     "wave_elevation_m,tow_tension_n"
 )
 TIMESERIES_HEADER = PLANAR_HEADER + "," + COLUMNS_3D
+# after them, in an elastic cable's run only
+ELASTIC_COLUMNS = "stretched_length_m"
+DRIVE_COLUMNS = "sheave_tension_cmd_n,drive_tension_mode,status_ext"
 
 
 def need_programs():
@@ -153,7 +156,9 @@ def read_timeseries(path):
     import numpy as np
 
     lines = Path(path).read_text().splitlines()
-    assert lines[0] == TIMESERIES_HEADER
+    # the contract's columns, then an elastic cable's, then the drive's (a
+    # controller with its tension mode): sim/app/runlog.h
+    assert lines[0] in (TIMESERIES_HEADER + e + d for e in ("", "," + ELASTIC_COLUMNS) for d in ("", "," + DRIVE_COLUMNS))
     names = lines[0].split(",")
     data = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
     return {n: data[:, i] for i, n in enumerate(names)}

@@ -66,7 +66,7 @@ static void test_files(void **state)
     snprintf(sub, sizeof sub, "%s/a/b", dir);
     char err[256];
     cs_runlog_t log;
-    assert_int_equal(cs_runlog_open(&log, sub, err, sizeof err), 0); /* parents are created */
+    assert_int_equal(cs_runlog_open(&log, sub, 0, err, sizeof err), 0); /* parents are created */
     cs_row_t r;
     memset(&r, 0, sizeof r);
     r.t_s = 0.1;
@@ -103,12 +103,43 @@ static void test_files(void **state)
     rmdir(dir);
 }
 
+/* With the drive's columns (a run whose controller has its tension mode):
+ * the contract's header and row, then the set-point, the drive's mode and
+ * status_ext; without them the bytes of test_files. */
+static void test_drive_columns(void **state)
+{
+    (void)state;
+    strcpy(dir, "/tmp/test_runlog_XXXXXX");
+    assert_non_null(mkdtemp(dir));
+    char err[256];
+    cs_runlog_t log;
+    assert_int_equal(cs_runlog_open(&log, dir, CS_RUNLOG_COLS_DRIVE, err, sizeof err), 0);
+    cs_row_t r;
+    memset(&r, 0, sizeof r);
+    r.t_s = 0.1;
+    r.mode = 1;
+    r.sheave_tension_cmd_n = 281.9;
+    r.drive_tension_mode = 1;
+    r.status_ext = 96;
+    assert_int_equal(cs_runlog_row(&log, &r), 0);
+    assert_int_equal(cs_runlog_close(&log), 0);
+    char buf[4096], expect[1024];
+    read_file("timeseries.csv", buf, sizeof buf);
+    snprintf(expect, sizeof expect,
+             "%s,sheave_tension_cmd_n,drive_tension_mode,status_ext\n"
+             "0.1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1,0,0,0,0,0,0,0,0,0,0,281.9,1,96\n",
+             CONTRACT_HEADER);
+    assert_string_equal(buf, expect);
+    read_file("shapes.csv", buf, sizeof buf);
+    rmdir(dir);
+}
+
 static void test_unwritable_dir(void **state)
 {
     (void)state;
     cs_runlog_t log;
     char err[256];
-    assert_int_equal(cs_runlog_open(&log, "/proc/no/such/dir", err, sizeof err), -1);
+    assert_int_equal(cs_runlog_open(&log, "/proc/no/such/dir", 0, err, sizeof err), -1);
     assert_non_null(strstr(err, "/proc/no/such/dir"));
 }
 
@@ -262,7 +293,7 @@ static void test_rows_whole_when_the_disk_fills(void **state)
     assert_non_null(mkdtemp(dir));
     cs_runlog_t log;
     char err[512], ts[128], sh[128];
-    assert_int_equal(cs_runlog_open(&log, dir, err, sizeof err), 0);
+    assert_int_equal(cs_runlog_open(&log, dir, 0, err, sizeof err), 0);
     snprintf(ts, sizeof ts, "%s/timeseries.csv", dir);
     snprintf(sh, sizeof sh, "%s/shapes.csv", dir);
     cs_row_t r;
@@ -791,6 +822,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_files),
+        cmocka_unit_test(test_drive_columns),
         cmocka_unit_test(test_unwritable_dir),
         cmocka_unit_test(test_summary_settling),
         cmocka_unit_test(test_summary_not_settled),

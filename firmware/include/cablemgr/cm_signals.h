@@ -51,6 +51,7 @@
 #define CM_SIG_SHEAVE_TENSION_FRESH   sensor,   sheave_tension_fresh,   sensor_tension,     sheave_tension_fresh,     1, 1,       "",     0,         1,          uint8_t,  "1 if a new sheave sample arrived since the last step"
 #define CM_SIG_DRIVE_RATE_UMPS        sensor,   drive_rate_umps,        sensor_drive,       drive_rate_umps,          1, 1000000, "m/s",  -8388608,  8388607,    int32_t,  "the winch drive's measured payout rate"
 #define CM_SIG_DRIVE_POWER_W          sensor,   drive_power_w,          sensor_drive,       drive_power_w,            1, 1,       "W",    -8388608,  8388607,    int32_t,  "power the drive puts into the cable (> 0 hauling in)"
+#define CM_SIG_VEHICLE_BEND_CDEG      sensor,   vehicle_bend_cdeg,      sensor_vehicle,     vehicle_bend_cdeg,        1, 100,     "deg",  -18000,    18000,      int32_t,  "the formation's bend in a turn: the vehicle's heading less the ship's, wrapped, > 0 to port"
 #define CM_SIG_OP_SEQ                 operator, op_seq,                 operator_mode,      op_seq,                   1, 1,       "",     0,         4294967295, uint32_t, "0 = no operator command yet"
 #define CM_SIG_MODE_REQUEST           operator, mode_request,           operator_mode,      mode_request,             1, 1,       "",     0,         3,          uint8_t,  "enum cm_mode"
 #define CM_SIG_OVERRIDE_SCOPE         operator, override_scope,         operator_mode,      override_scope,           1, 1,       "",     0,         1,          uint8_t,  "1: scope_goal_mm replaces the table's L_c"
@@ -78,7 +79,7 @@
     CM_SIG_ROW(X, CM_SIG_VEHICLE_DEPTH_CM) CM_SIG_ROW(X, CM_SIG_LATERAL_OFFSET_DM)                            \
     CM_SIG_ROW(X, CM_SIG_SHEAVE_TENSION_DN) CM_SIG_ROW(X, CM_SIG_SHEAVE_TENSION_VALID)                        \
     CM_SIG_ROW(X, CM_SIG_SHEAVE_TENSION_FRESH) CM_SIG_ROW(X, CM_SIG_DRIVE_RATE_UMPS)                          \
-    CM_SIG_ROW(X, CM_SIG_DRIVE_POWER_W)
+    CM_SIG_ROW(X, CM_SIG_DRIVE_POWER_W) CM_SIG_ROW(X, CM_SIG_VEHICLE_BEND_CDEG)
 #define CM_OPERATOR_SIGNALS(X)                                                                               \
     CM_SIG_ROW(X, CM_SIG_OP_SEQ) CM_SIG_ROW(X, CM_SIG_MODE_REQUEST) CM_SIG_ROW(X, CM_SIG_OVERRIDE_SCOPE)      \
     CM_SIG_ROW(X, CM_SIG_OVERRIDE_TENSION) CM_SIG_ROW(X, CM_SIG_FAULT_RESET)                                  \
