@@ -26,7 +26,7 @@ VARIANTS := rel san
 
 # ---- include folders: the areas (tools/areas.mk) say what their objects see
 # The public include folders (an area's API) and the areas are declared once,
-# in tools/areas.mk, which tools/check_includes.py reads too. An object sees
+# in tools/areas.mk, which tools/check/check_includes.py reads too. An object sees
 # no folder unless its area's row (or, for a test, its fragment with
 # $(call area_includes,FOLDER,FLAGS)) names it: the sources under FOLDER (and
 # its subfolders) are compiled with FLAGS, the deepest FOLDER given winning.
@@ -130,10 +130,10 @@ include $(foreach p,$(FRAGMENT_ORDER),$(sort $(wildcard $(p))))
 gen-headers: $(GEN_HEADERS)
 
 # No file under firmware/ or sim/ includes a header its area may not see
-# (areas, public and internal headers: tools/check_includes.py).
+# (areas, public and internal headers: tools/check/check_includes.py).
 .PHONY: test-includes
 test-includes:
-	python3 tools/check_includes.py
+	python3 tools/check/check_includes.py
 TEST_GOALS += test-includes
 
 # ---- top-level goals --------------------------------------------------------
@@ -153,9 +153,9 @@ test-unit: $(UNIT_TESTS_rel) $(UNIT_TESTS_san)
 	  [ $$fail -eq 0 ] || { echo "test-unit: some unit tests failed"; exit 1; }
 
 # make test: every suite runs, whatever another's result; the closing list
-# names each failed one (tools/run_suites.sh).
+# names each failed one (tools/run/run_suites.sh).
 test: | $(STAMP)
-	@MAKE="$(MAKE)" bash tools/run_suites.sh test-unit $(TEST_GOALS)
+	@MAKE="$(MAKE)" bash tools/run/run_suites.sh test-unit $(TEST_GOALS)
 # Integration suites start the real programs.
 $(TEST_GOALS): $(HOST_PROGRAMS)
 
@@ -168,7 +168,7 @@ lint: | $(STAMP)
 
 # The main job: a deployment run that writes CSV and plots to runs/deploy/.
 run: all | $(STAMP)
-	@bash tools/run_deploy.sh
+	@bash tools/run/run_deploy.sh
 
 clean:
 	rm -rf $(BUILD)

@@ -3,13 +3,13 @@
 # shared host library (hostio/build.mk) have fragments of their own.
 
 # The CAN pack/unpack, generated from the DBC by cantools at build time
-# (never committed; tools/gen_can_codec.py says why it post-processes).
+# (never committed; tools/gen/gen_can_codec.py says why it post-processes).
 # cm_dbc.h is a generated header: every compile waits for it (gen-headers).
 CAN_GEN_DIR := $(strip $(PUBLIC.cangen))
 CAN_GEN_H := $(CAN_GEN_DIR)/cm_dbc.h
 CAN_GEN_C := $(CAN_GEN_DIR)/cm_dbc.c
-$(CAN_GEN_H) $(CAN_GEN_C) &: firmware/can/cablemgr.dbc tools/gen_can_codec.py | $(STAMP)
-	$(PY) tools/gen_can_codec.py $< $(CAN_GEN_DIR)
+$(CAN_GEN_H) $(CAN_GEN_C) &: firmware/can/cablemgr.dbc tools/gen/gen_can_codec.py | $(STAMP)
+	$(PY) tools/gen/gen_can_codec.py $< $(CAN_GEN_DIR)
 GEN_HEADERS += $(CAN_GEN_H)
 
 # Every .c under firmware/src (one level of subfolders too, e.g. the CAN

@@ -1,7 +1,7 @@
 # LCM message types of the lockstep loop (package cablemgr). sensor_t,
 # operator_t and command_t mirror the signal table (cm_signals.h): their .lcm
 # files are written from it and their templates (lcmtypes/NAME.lcm.in,
-# tools/gen_lcm_types.py); state_t.lcm is written by hand. All of them land in
+# tools/gen/gen_lcm_types.py); state_t.lcm is written by hand. All of them land in
 # $(LCM_GEN_DIR), the one folder to give lcm-gen for other languages. C and
 # Python are generated into $(BUILD)/gen by the venv's lcm-gen (1.5.3: its C
 # is clean under -Wextra); generated files are never committed.
@@ -16,8 +16,8 @@ SIGNAL_TABLE := firmware/include/cablemgr/cm_signals.h
 
 # A template and the table give a type; a hand-written type is copied (make
 # takes the first of the two rules whose source exists).
-$(LCM_GEN_DIR)/%.lcm: lcmtypes/%.lcm.in tools/gen_lcm_types.py $(SIGNAL_TABLE)
-	python3 tools/gen_lcm_types.py $< $@ --signals $(SIGNAL_TABLE)
+$(LCM_GEN_DIR)/%.lcm: lcmtypes/%.lcm.in tools/gen/gen_lcm_types.py $(SIGNAL_TABLE)
+	python3 tools/gen/gen_lcm_types.py $< $@ --signals $(SIGNAL_TABLE)
 $(LCM_GEN_DIR)/%.lcm: lcmtypes/%.lcm
 	@mkdir -p $(@D)
 	cp $< $@
@@ -32,13 +32,13 @@ endif
 
 # One lcm-gen run writes a type's .c and .h (a grouped pattern rule); the
 # decode is then bounded by the message's size and frees on an error
-# (tools/bound_lcm_decode.py says why; lcmtypes/README.md, "Decoding hostile
+# (tools/gen/bound_lcm_decode.py says why; lcmtypes/README.md, "Decoding hostile
 # input"). The .c is written under a temporary name, so a failed edit leaves
 # no unbounded decode behind.
-$(BUILD)/gen/c/cablemgr_%.c $(BUILD)/gen/c/cablemgr_%.h: $(LCM_GEN_DIR)/%.lcm tools/bound_lcm_decode.py | $(STAMP)
+$(BUILD)/gen/c/cablemgr_%.c $(BUILD)/gen/c/cablemgr_%.h: $(LCM_GEN_DIR)/%.lcm tools/gen/bound_lcm_decode.py | $(STAMP)
 	@mkdir -p $(@D)/tmp-$*
 	$(LCMGEN) -c --c-cpath $(@D)/tmp-$* --c-hpath $(@D) --use-quotes-for-includes $<
-	python3 tools/bound_lcm_decode.py $(@D)/tmp-$*/cablemgr_$*.c
+	python3 tools/gen/bound_lcm_decode.py $(@D)/tmp-$*/cablemgr_$*.c
 	mv $(@D)/tmp-$*/cablemgr_$*.c $(@D)/cablemgr_$*.c && rmdir $(@D)/tmp-$*
 
 # Python: all types in one run so __init__.py lists every one of them.
@@ -57,8 +57,8 @@ $(call static_lib,cablemgr_lcm,$(LCM_GEN_C))
 
 # The generated types are checked against the table by a reader of their own
 # (names, ranges that fit the LCM type, the table's order, no stray field;
-# tools/check_lcm_signals.py), so a generator bug cannot pass unseen.
+# tools/check/check_lcm_signals.py), so a generator bug cannot pass unseen.
 .PHONY: test-lcm-signals
 test-lcm-signals: $(LCM_TYPES)
-	python3 tools/check_lcm_signals.py --lcm-dir $(LCM_GEN_DIR)
+	python3 tools/check/check_lcm_signals.py --lcm-dir $(LCM_GEN_DIR)
 TEST_GOALS += test-lcm-signals

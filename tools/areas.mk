@@ -1,7 +1,7 @@
 # The product's areas, declared once. An area is a folder with one job: the
 # top Makefile compiles the sources under AREA.FOLDER (and its subfolders, the
 # deepest area winning) with exactly the public include folders its row names,
-# and tools/check_includes.py (make test) fails on an include that reaches any
+# and tools/check/check_includes.py (make test) fails on an include that reaches any
 # other folder. Tests are not areas: their fragments name their own folders.
 #
 # Both read this file: make as make, the checker line by line, so keep to the

@@ -1,7 +1,7 @@
-# Design studies (tools/sweep): parallel efficiency and per-point overhead.
+# Design studies (tools/studies/sweep): parallel efficiency and per-point overhead.
 .PHONY: bench-sweep
 bench-sweep: all
-	@$(PY) tools/bench_sweep.py
+	@$(PY) tools/bench/bench_sweep.py
 BENCH_GOALS += bench-sweep
 
 # A 3-D case over LCM with its figures (default the 90-degree turn;
@@ -9,17 +9,17 @@ BENCH_GOALS += bench-sweep
 RUN3D_SCENARIO ?= sim/scenarios/turn90.ini
 .PHONY: run-3d
 run-3d: all | $(STAMP)
-	@bash tools/run_3d.sh $(RUN3D_SCENARIO)
+	@bash tools/run/run_3d.sh $(RUN3D_SCENARIO)
 
 # The docs' measured tables: every block stamped (command, date), blocks of one
 # name identical, derived tables equal to their committed artefacts; then the
-# cheap numbers derived again from what measures them (tools/doc_rederive.py:
+# cheap numbers derived again from what measures them (tools/docs/doc_rederive.py:
 # the paper cases in process, the envelope, the ARM images, the robustness
 # study, the paper pin), failing on any the docs state otherwise.
 .PHONY: test-docs
 test-docs: $(BIN)/cablesim $(ARM_IMAGES) | $(STAMP)
-	@$(PY) tools/doc_tables.py check
-	@$(PY) tools/doc_tables.py rederive
+	@$(PY) tools/docs/doc_tables.py check
+	@$(PY) tools/docs/doc_tables.py rederive
 TEST_GOALS += test-docs
 
 # Every external command the scripts, recipes and tools run is installed by
@@ -27,11 +27,11 @@ TEST_GOALS += test-docs
 # Debian system: what a fresh machine lacks fails here, not on its first run.
 .PHONY: test-packages
 test-packages:
-	@python3 tools/check_packages.py
+	@python3 tools/check/check_packages.py
 TEST_GOALS += test-packages
 
 # make chaos [CHAOS_SEED=N] [CHAOS_SIM_S=S]: the seeded fault campaign
-# (tools/chaos.py, README "Reliability"): one run of S simulated seconds
+# (tools/run/chaos.py, README "Reliability"): one run of S simulated seconds
 # (default 3700: over an hour) over LCM with netem loss, delay and reordering
 # on the loopback, controller restarts, SIGSTOP pauses and a second
 # controller, in the guest kernel (this host has no netem); report and run in
@@ -40,7 +40,7 @@ CHAOS_SEED ?= 1
 CHAOS_SIM_S ?= 3700
 .PHONY: chaos
 chaos: all | $(STAMP)
-	CM_VM_TIMEOUT_S=$${CM_VM_TIMEOUT_S:-3600} tools/vm_run.sh --vm $(PY) tools/chaos.py --seed $(CHAOS_SEED) \
+	CM_VM_TIMEOUT_S=$${CM_VM_TIMEOUT_S:-3600} tools/can/vm_run.sh --vm $(PY) tools/run/chaos.py --seed $(CHAOS_SEED) \
 	  --sim-s $(CHAOS_SIM_S) --out $(CURDIR)/$(BUILD)/chaos --deadline-s 3300
 
 # The tension mode at sea (README "At sea"): sea state 4 four ways (the paper's
@@ -48,4 +48,12 @@ chaos: all | $(STAMP)
 # the floor), one table and one figure in build/sea.
 .PHONY: run-sea
 run-sea: $(BIN)/cablesim | $(STAMP)
-	@$(PY) tools/run_sea.py --out build/sea
+	@$(PY) tools/run/run_sea.py --out build/sea
+
+# tools/ keeps its files in sub-folders by job (tools/README.md); a file
+# directly in tools/ that is not one of the few allowed there fails
+# (tools/check/check_tools_layout.py).
+.PHONY: test-tools-layout
+test-tools-layout:
+	@python3 tools/check/check_tools_layout.py
+TEST_GOALS += test-tools-layout

@@ -31,7 +31,7 @@ int can_socket_open(const char *ifname, char *err, size_t err_len)
     fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
     if (fd < 0) {
         return cm_fail(err, err_len,
-                       "cannot open a CAN socket: %s (no SocketCAN in this kernel? try tools/vm_run.sh)",
+                       "cannot open a CAN socket: %s (no SocketCAN in this kernel? try tools/can/vm_run.sh)",
                        strerror(errno));
     }
     ifindex = if_nametoindex(ifname);

@@ -54,7 +54,7 @@ lcm_t *cm_lcm_open(const char *url, char *err, size_t err_len)
     if (!udpm_route_ok(url, why, sizeof why)) {
         cm_fail(err, err_len,
                 "cannot use LCM URL %s: no route to its multicast group (%s). Run inside "
-                "tools/netns_run.sh, or add a route: ip route add 224.0.0.0/4 dev lo",
+                "tools/run/netns_run.sh, or add a route: ip route add 224.0.0.0/4 dev lo",
                 url, why);
         return NULL;
     }
@@ -62,7 +62,7 @@ lcm_t *cm_lcm_open(const char *url, char *err, size_t err_len)
     if (!lcm)
         cm_fail(err, err_len,
                 "cannot open LCM URL %s (bad URL, or no multicast route: run inside "
-                "tools/netns_run.sh, or ip route add 224.0.0.0/4 dev lo)",
+                "tools/run/netns_run.sh, or ip route add 224.0.0.0/4 dev lo)",
                 url);
     return lcm;
 }

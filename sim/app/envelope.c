@@ -233,7 +233,7 @@ static void usage(FILE *f)
             "The steady tow at every (ship speed, vehicle depth) of the grid, from the scenario's cable,\n"
             "vehicle, ship and current (the solver of the steady start), and the goals a policy picks.\n"
             "Writes DIR/envelope.csv, DIR/goal_table.ini (a [goal_table] the controller loads as it is)\n"
-            "and DIR/envelope.png (tools/plot_envelope.py).\n"
+            "and DIR/envelope.png (tools/plot/plot_envelope.py).\n"
             "\n"
             "  --speeds LIST      ship speeds, m/s (default 2..8 ft/s in 1 ft/s steps)\n"
             "  --depths LIST      vehicle depths, m (default 10,25,50,75,90: the built-in table's grid)\n"
@@ -280,7 +280,7 @@ static int parse_list(const char *s, double *out, int max, int *n)
     return *n > 0 ? 0 : -1;
 }
 
-/* tools/plot_envelope.py next to the program's tree (build/bin/../../tools),
+/* tools/plot/plot_envelope.py next to the program's tree (build/bin/../../tools),
  * with the tree's venv Python when there is one. */
 static int plot(const char *csv, const char *png, char *err, size_t err_len)
 {
@@ -297,7 +297,7 @@ static int plot(const char *csv, const char *png, char *err, size_t err_len)
         if (sl)
             *sl = '\0';
     }
-    snprintf(script, sizeof script, "%s/tools/plot_envelope.py", root);
+    snprintf(script, sizeof script, "%s/tools/plot/plot_envelope.py", root);
     snprintf(py, sizeof py, "%s/.venv/bin/python", root);
     const char *python = getenv("CABLESIM_PYTHON");
     if (!python)

@@ -3,7 +3,7 @@
  * current (cs_steady_solve, the solver of the steady start), each point's
  * feasible tension range, and the goals a policy picks: DIR/envelope.csv,
  * DIR/goal_table.ini (a [goal_table] the controller loads as it is) and
- * DIR/envelope.png (tools/plot_envelope.py). */
+ * DIR/envelope.png (tools/plot/plot_envelope.py). */
 #ifndef CABLESIM_ENVELOPE_H
 #define CABLESIM_ENVELOPE_H
 

@@ -12,9 +12,9 @@ $(call cmocka_test,test_cm_can,tests/can/test_cm_can.c,cablemgr)
 # the signal table (cm_signals.h) are checked against it, so the DBC stays the
 # single source of the layout and the table cannot drift from it.
 CAN_DBC_H := $(BUILD)/gen/c/cm_can_dbc.h
-$(CAN_DBC_H): firmware/can/cablemgr.dbc tools/gen_can_layout.py tools/cmcan.py firmware/include/cablemgr/cm_signals.h | $(STAMP)
+$(CAN_DBC_H): firmware/can/cablemgr.dbc tools/gen/gen_can_layout.py tools/can/cmcan.py firmware/include/cablemgr/cm_signals.h | $(STAMP)
 	@mkdir -p $(@D)
-	$(PY) tools/gen_can_layout.py $< $@
+	$(PY) tools/gen/gen_can_layout.py $< $@
 GEN_HEADERS += $(CAN_DBC_H)
 $(call cmocka_test,test_cm_can_dbc,tests/can/test_cm_can_dbc.c,cablemgr)
 $(call cmocka_test,test_can_socket,tests/can/test_can_socket.c,cablesim_link_can cablesim_link cablemgr_socketcan cablemgr_hostutil cablemgr)
@@ -28,11 +28,11 @@ CAN_PYTEST := $(PY) -m pytest -q -p no:cacheprovider
 test-can-conformance: $(BIN)/cm_can_codec_cli | $(STAMP)
 	$(CAN_PYTEST) tests/can/test_conformance.py
 
-# One guest boot for the whole SocketCAN suite (tools/vm_run.sh runs on the host
+# One guest boot for the whole SocketCAN suite (tools/can/vm_run.sh runs on the host
 # kernel instead where it has vcan). The guest prints its kernel version and
 # the pytest summary, so the log shows the tests ran on real SocketCAN.
 test-can-socket: all | $(STAMP)
-	tools/vm_run.sh bash tests/can/run_socket_suite.sh --ok-rc 42; rc=$$?; \
+	tools/can/vm_run.sh bash tests/can/run_socket_suite.sh --ok-rc 42; rc=$$?; \
 	if [ $$rc -ne 42 ]; then echo "test-can-socket: failed (exit code $$rc; 42 = suite passed and the exit code came back)" >&2; exit 1; fi
 
 test-can: test-can-conformance test-can-socket
@@ -41,5 +41,5 @@ TEST_GOALS += test-can
 # Benchmark: lockstep round trip over vcan0 (inside the emulated guest here).
 .PHONY: bench-can
 bench-can: all
-	@tools/bench_doc.sh 'make bench-can' can -- tools/bench_can.sh
+	@tools/bench/bench_doc.sh 'make bench-can' can -- tools/bench/bench_can.sh
 BENCH_GOALS += bench-can

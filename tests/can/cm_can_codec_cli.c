@@ -1,6 +1,6 @@
 /* The firmware CAN codec over stdin/stdout, one request per line, so a test in
  * another language can check it against the DBC. The numbers are the cm_io.h
- * fields in the signal table's order (cm_signals.h, tools/cmcan.py's
+ * fields in the signal table's order (cm_signals.h, tools/can/cmcan.py's
  * SENSOR_FIELDS, OPERATOR_FIELDS, COMMAND_FIELDS):
  *   PS <sensor fields> <operator fields>
  *      -> "OK ID:HEX ..." (the frames of the tick) or "ERR range"
@@ -14,7 +14,7 @@
  *      -> "DIGEST xxxxxxxx" (cm_params_digest) or "ERR <the loader's message>"
  * A frame of another length is written ID:HEX with fewer or more bytes. The
  * numbers are the signal table's fields in its order (cm_signals.h; the test's
- * side is tools/cmcan.py's, read from the same table), so a new signal needs
+ * side is tools/can/cmcan.py's, read from the same table), so a new signal needs
  * nothing here. */
 #include <inttypes.h>
 #include <stdio.h>
@@ -120,7 +120,7 @@ int main(void)
                 n = 0;
                 CM_COMMAND_SIGNALS(TAKE)
                 uint32_t rej[CM_CAN_REJ_KINDS];
-                /* tools/cmcan.py's defaults for a scripted controller */
+                /* tools/can/cmcan.py's defaults for a scripted controller */
                 const cm_can_ident_t ident = {0x00C0FFEEu, 0u};
                 cm_can_frame_t f[CM_CAN_CTRL_FRAMES];
                 for (int k = 0; k < CM_CAN_REJ_KINDS; k++) {

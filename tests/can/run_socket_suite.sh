@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The SocketCAN suite, run where vcan0 is up (inside the guest kernel started by
-# tools/vm_run.sh). Prints the kernel and the pytest summary for the CI log.
+# tools/can/vm_run.sh). Prints the kernel and the pytest summary for the CI log.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 # --ok-rc N: exit N (not 0) when the suite passes, so the caller can check that
-# tools/vm_run.sh hands back a non-zero exit code from inside the guest (a
+# tools/can/vm_run.sh hands back a non-zero exit code from inside the guest (a
 # runner that always said 0 would otherwise pass every suite).
 ok_rc=0
 if [ "${1:-}" = --ok-rc ]; then

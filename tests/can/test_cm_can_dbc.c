@@ -1,6 +1,6 @@
 /* The firmware codec and the signal table (cm_signals.h) against the DBC's
  * layout, generated at build time into build/gen/c/cm_can_dbc.h by
- * tools/gen_can_layout.py (cantools): every frame ID and DLC, every signal's
+ * tools/gen/gen_can_layout.py (cantools): every frame ID and DLC, every signal's
  * start bit, length and signedness as the codec writes it, and every table
  * row's LSB, offset, range, unit, length and signedness as the DBC has them.
  * A DBC edit the table does not follow (or the other way round) fails here. */

@@ -265,7 +265,7 @@ DIGEST_CONFIGS = sorted(glob.glob(os.path.join(cmcan.ROOT, "sim", "scenarios", "
 
 @pytest.mark.parametrize("path", DIGEST_CONFIGS, ids=os.path.basename)
 def test_digest_from_config_file_is_the_firmwares(codec, path):
-    """tools/cmcan.py computes, from a config file alone, the digest the
+    """tools/can/cmcan.py computes, from a config file alone, the digest the
     firmware computes for the parameters cm_config_load reads from it."""
     assert codec.ask("DG " + path) == ["DIGEST", "%08x" % cmcan.config_digest(path)]
 

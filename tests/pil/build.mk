@@ -17,7 +17,7 @@ TEST_GOALS += test-pil
 # against the in-process run, with its round trip and cm_step cost.
 .PHONY: run-pil bench-pil
 run-pil: all $(PIL_IMAGE)
-	@tools/run_pil.sh runs/pil
+	@tools/run/run_pil.sh runs/pil
 bench-pil: all $(PIL_IMAGE)
-	@tools/bench_doc.sh 'make bench-pil' pil+ -- tools/run_pil.sh $(BUILD)/bench/pil
+	@tools/bench/bench_doc.sh 'make bench-pil' pil+ -- tools/run/run_pil.sh $(BUILD)/bench/pil
 BENCH_GOALS += bench-pil

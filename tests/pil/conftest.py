@@ -1,6 +1,6 @@
 """Processor in the loop: the PIL image on QEMU microbit, driven either by
 cablesim --transport pil or, for the fault cases, by a Python ship side
-written from the DBC (tools/cmcan.py) over the same unix-socket UART."""
+written from the DBC (tools/can/cmcan.py) over the same unix-socket UART."""
 import os
 import socket
 import subprocess
@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[2]
 BUILD = Path(os.environ.get("BUILD", ROOT / "build"))
 if not BUILD.is_absolute():
     BUILD = ROOT / BUILD
-sys.path.insert(0, str(ROOT / "tools"))
+sys.path.insert(0, str(ROOT / "tools" / "can"))
 import cmcan  # noqa: E402
 
 CABLESIM = BUILD / "bin" / "cablesim"

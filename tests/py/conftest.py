@@ -14,7 +14,8 @@ if not BUILD.is_absolute():
 BIN = BUILD / "bin"
 GEN_PY = BUILD / "gen" / "py"
 sys.path.insert(0, str(GEN_PY))
-sys.path.insert(0, str(ROOT / "tools"))
+for _sub in ("check", "plot", "studies", "docs", "lcm", "run"):  # the tools the tests import
+    sys.path.insert(0, str(ROOT / "tools" / _sub))
 
 _ports = itertools.count(17000 + (os.getpid() % 500) * 8)
 
@@ -22,7 +23,7 @@ _ports = itertools.count(17000 + (os.getpid() % 500) * 8)
 def pytest_configure(config):
     if os.environ.get("CABLEMGR_IN_NETNS") != "1":
         pytest.exit(
-            "these tests send UDP multicast: run them through tools/netns_run.sh "
+            "these tests send UDP multicast: run them through tools/run/netns_run.sh "
             "(make test-py does), so nothing leaves the machine",
             returncode=2,
         )
@@ -166,7 +167,7 @@ def read_timeseries(path):
 
 # The columns every run has written since the planar model: a refactor, or a
 # feature that only adds columns, leaves them byte-identical (planar_sha256,
-# tools/planar_hash.py).
+# tools/check/planar_hash.py).
 PLANAR_COLUMNS = PLANAR_HEADER.split(",")
 
 

@@ -19,7 +19,7 @@ static void on_sensor(const lcm_recv_buf_t *rbuf, const char *channel, const cab
 {
     (void)rbuf;
     (void)channel;
-    if (!msg) { /* does not decode (tools/bound_lcm_decode.py): counted, not echoed */
+    if (!msg) { /* does not decode (tools/gen/bound_lcm_decode.py): counted, not echoed */
         undecodable++;
         return;
     }
@@ -32,7 +32,7 @@ static void on_command(const lcm_recv_buf_t *rbuf, const char *channel, const ca
 {
     (void)rbuf;
     (void)channel;
-    if (!msg) { /* does not decode (tools/bound_lcm_decode.py): counted, not echoed */
+    if (!msg) { /* does not decode (tools/gen/bound_lcm_decode.py): counted, not echoed */
         undecodable++;
         return;
     }
@@ -45,7 +45,7 @@ static void on_operator(const lcm_recv_buf_t *rbuf, const char *channel, const c
 {
     (void)rbuf;
     (void)channel;
-    if (!msg) { /* does not decode (tools/bound_lcm_decode.py): counted, not echoed */
+    if (!msg) { /* does not decode (tools/gen/bound_lcm_decode.py): counted, not echoed */
         undecodable++;
         return;
     }
@@ -57,7 +57,7 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, const cabl
 {
     (void)rbuf;
     (void)channel;
-    if (!msg) { /* does not decode (tools/bound_lcm_decode.py): counted, not echoed */
+    if (!msg) { /* does not decode (tools/gen/bound_lcm_decode.py): counted, not echoed */
         undecodable++;
         return;
     }

@@ -1,5 +1,5 @@
 """Issue 13's acceptance numbers on the 3-D scenarios, in process, by the same
-measure as `make bench-3d` (tools/accept_3d.py):
+measure as `make bench-3d` (tools/check/accept_3d.py):
 
 - through the 90 and 180 deg turns the tension at the vehicle stays within
   +-20 % of its goal and the scope within 2 % of its goal, from the heading
@@ -21,7 +21,7 @@ import pytest
 
 from conftest import CABLESIM, ROOT, SCENARIOS, need_programs
 
-sys.path.insert(0, str(ROOT / "tools"))
+sys.path.insert(0, str(ROOT / "tools" / "check"))
 from accept_3d import CROSS_TRACK_AFTER_S, CROSS_TRACK_LIMIT_M, SCOPE_BAND, TENSION_BAND, metrics  # noqa: E402
 
 

@@ -113,7 +113,7 @@ def test_tension_statistics(seastate_run):
 
 def test_figures(seastate_run, tmp_path):
     _, out = seastate_run
-    r = subprocess.run([sys.executable, ROOT / "tools" / "plot_3d.py", out, "--out", tmp_path],
+    r = subprocess.run([sys.executable, ROOT / "tools" / "plot" / "plot_3d.py", out, "--out", tmp_path],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     for name in ("plan.png", "shapes3d.png", "tension_spectrum.png"):
@@ -141,7 +141,7 @@ def test_seeded_sea_byte_identical_in_process_and_over_lcm(seastate_run, tmp_pat
     assert r.returncode == 0, r.stderr
     assert sha256(again / "timeseries.csv") == sha256(out / "timeseries.csv")
     lcm = tmp_path / "lcm"
-    r = subprocess.run([str(ROOT / "tools" / "lockstep_lcm.sh"), str(sc), str(lcm), "--quiet"],
+    r = subprocess.run([str(ROOT / "tools" / "run" / "lockstep_lcm.sh"), str(sc), str(lcm), "--quiet"],
                        capture_output=True, text=True, timeout=180)
     assert r.returncode == 0, r.stderr
     assert (lcm / "timeseries.csv").read_bytes() == (out / "timeseries.csv").read_bytes()
@@ -163,7 +163,7 @@ def test_turn_over_lcm_byte_identical_and_plotted(tmp_path):
     sc = short_copy(SCENARIOS / "turn90.ini", tmp_path / "turn90_short.ini", 300)
     r = run(sc, tmp_path / "inproc")
     assert r.returncode == 0, r.stderr
-    r = subprocess.run([str(ROOT / "tools" / "lockstep_lcm.sh"), str(sc), str(tmp_path / "lcm"), "--quiet"],
+    r = subprocess.run([str(ROOT / "tools" / "run" / "lockstep_lcm.sh"), str(sc), str(tmp_path / "lcm"), "--quiet"],
                        capture_output=True, text=True, timeout=180)
     assert r.returncode == 0, r.stderr
     for f in ("timeseries.csv", "shapes.csv"):
@@ -176,7 +176,7 @@ def test_turn_over_lcm_byte_identical_and_plotted(tmp_path):
     js = json.loads((tmp_path / "inproc" / "summary.json").read_text())
     assert js["cross_track_max_after_120s_m"] == pytest.approx(np.abs(ts["cross_track_m"][t >= 120 - 1e-9]).max(),
                                                                rel=1e-8)
-    r = subprocess.run([sys.executable, ROOT / "tools" / "plot_3d.py", tmp_path / "inproc"], capture_output=True,
+    r = subprocess.run([sys.executable, ROOT / "tools" / "plot" / "plot_3d.py", tmp_path / "inproc"], capture_output=True,
                        text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert mpimg.imread(tmp_path / "inproc" / "plan.png").shape[0] > 300

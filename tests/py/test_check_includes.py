@@ -1,4 +1,4 @@
-"""tools/check_includes.py: the tree passes, and each kind of reach past an
+"""tools/check/check_includes.py: the tree passes, and each kind of reach past an
 area's boundary in a small planted tree is reported (so the check can fail)."""
 import os
 import subprocess
@@ -7,7 +7,7 @@ import sys
 import pytest
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
-CHECK = os.path.join(ROOT, "tools", "check_includes.py")
+CHECK = os.path.join(ROOT, "tools", "check", "check_includes.py")
 
 
 def run(root):

@@ -1,7 +1,7 @@
-"""The LCM types that mirror the signal table: tools/gen_lcm_types.py writes them from
+"""The LCM types that mirror the signal table: tools/gen/gen_lcm_types.py writes them from
 the table and their templates (a new row lands in its message, in the table's order;
 a template or row it cannot honour fails, naming the line), and
-tools/check_lcm_signals.py, a reader of its own, passes what it wrote and reports each
+tools/check/check_lcm_signals.py, a reader of its own, passes what it wrote and reports each
 kind of drift planted in a copy (so the check can fail)."""
 import os
 import shutil
@@ -11,8 +11,8 @@ import sys
 import pytest
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
-CHECK = os.path.join(ROOT, "tools", "check_lcm_signals.py")
-GEN = os.path.join(ROOT, "tools", "gen_lcm_types.py")
+CHECK = os.path.join(ROOT, "tools", "check", "check_lcm_signals.py")
+GEN = os.path.join(ROOT, "tools", "gen", "gen_lcm_types.py")
 SIGNALS_H = "firmware/include/cablemgr/cm_signals.h"
 TYPES = ("sensor_t", "operator_t", "command_t")
 # the row the recipe adds (README.md, "Recipes": a sensor signal), in SensorVehicle's spare bits

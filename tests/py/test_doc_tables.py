@@ -1,4 +1,4 @@
-"""tools/doc_tables.py: the docs' measured blocks are stamped, agree and match their artefacts,
+"""tools/docs/doc_tables.py: the docs' measured blocks are stamped, agree and match their artefacts,
 and a bench's table is written into its blocks."""
 
 import os
@@ -8,7 +8,7 @@ import sys
 import pytest
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(__file__), "..", ".."))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
+sys.path.insert(0, os.path.join(ROOT, "tools", "docs"))
 import doc_tables  # noqa: E402
 
 STAMP = "Measured by `make bench-x`, 2026-12-01 (load average 1.0)."
@@ -48,7 +48,7 @@ def test_a_stamped_block_passes(tmp_path):
         (f"Measured by `make bench-x`.\n\n{TABLE}", "has no stamp"),
         (f"Measured by `make bench-x`, 2999-01-01.\n\n{TABLE}", "in the future"),
         (f"Measured by `make bench-y`, 2026-12-01.\n\n{TABLE}", "no such make target"),
-        (f"Measured by `tools/sweep sim/studies/gone.toml`, 2026-12-01.\n\n{TABLE}", "no such file"),
+        (f"Measured by `tools/studies/sweep sim/studies/gone.toml`, 2026-12-01.\n\n{TABLE}", "no such file"),
         (STAMP, "no table"),
     ],
 )
@@ -91,7 +91,7 @@ def test_a_derived_table_must_match_its_artefact(tmp_path):
     root = tree(tmp_path, "", csv=CSV)
     table = "\n".join(doc_tables.derive_winch_boundary(os.path.join(root, "results.csv")))
     assert "| 2.2 s | 99.4 N |" in table and "| 2.3 s | < 0.01 N |" in table
-    stamp = "Measured by `tools/sweep x.toml --out DIR`, 2026-12-01."
+    stamp = "Measured by `tools/studies/sweep x.toml --out DIR`, 2026-12-01."
     (tmp_path / "x.toml").write_text("")
     good = block(f"{stamp}\n\n{table}", kind="derived", name="winch-boundary", src="results.csv")
     (tmp_path / "README.md").write_text(good)
@@ -105,7 +105,7 @@ def test_capture_writes_the_table_stamped(tmp_path):
     out = tmp_path / "bench.out"
     out.write_text(f"caption\n{TABLE}\n\nFitted exponent 1.00\n\n| other |\n|---|\n| 1 |\n")
     r = subprocess.run(
-        [sys.executable, os.path.join(ROOT, "tools", "doc_tables.py"), "--root", root, "capture",
+        [sys.executable, os.path.join(ROOT, "tools", "docs", "doc_tables.py"), "--root", root, "capture",
          "--cmd", "make bench-x", "--input", str(out), "x:1+"],
         capture_output=True, text=True,
     )

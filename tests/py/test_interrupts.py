@@ -1,5 +1,5 @@
 """Concurrency and interrupts of the programs and scripts a user starts by
-hand: `make run` (tools/run_deploy.sh) refuses a second run into its folder,
+hand: `make run` (tools/run/run_deploy.sh) refuses a second run into its folder,
 replaces an earlier run only through cablesim's --force (never a folder that
 holds anything else), and a Ctrl-C (SIGINT to the whole process group, as a
 terminal sends it) says where the partial results are. The sweep's Ctrl-C:
@@ -12,7 +12,7 @@ import time
 
 from conftest import CABLESIM, ROOT, SCENARIOS, need_programs
 
-RUN_DEPLOY = ROOT / "tools" / "run_deploy.sh"
+RUN_DEPLOY = ROOT / "tools" / "run" / "run_deploy.sh"
 
 
 def run_deploy(out, **kw):

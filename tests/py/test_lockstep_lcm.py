@@ -190,7 +190,7 @@ def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
     logger missed are left out and reported, never invented."""
     node = procs.node(lcm_url, DEPLOY)
     logfile = tmp_path / "run.lcmlog"
-    logger = procs.start([sys.executable, ROOT / "tools" / "lcm_record.py", "--lcm-url", lcm_url, "-f", logfile],
+    logger = procs.start([sys.executable, ROOT / "tools" / "lcm" / "lcm_record.py", "--lcm-url", lcm_url, "-f", logfile],
                          "logger.log")
     assert wait_for_text(logger.log, "lcm_record: recording", 10, logger), logger.log.read_text()
     out = tmp_path / "lcm"
@@ -203,7 +203,7 @@ def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
     ini = configparser.ConfigParser(inline_comment_prefixes=(";", "#"))
     ini.read(DEPLOY)
     snap_s = float(next(sec["snapshot_interval_s"] for sec in ini.values() if "snapshot_interval_s" in sec))
-    r = subprocess.run([sys.executable, ROOT / "tools" / "lcmlog_to_csv.py", logfile, back,
+    r = subprocess.run([sys.executable, ROOT / "tools" / "lcm" / "lcmlog_to_csv.py", logfile, back,
                         "--snapshot-interval", str(snap_s)], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     m = re.search(r"run [0-9a-f]{16}: (\d+) ticks \(seq 0\.\.(\d+)\)", r.stdout)
@@ -246,7 +246,7 @@ def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
             dst.write_event(ev.timestamp, ev.channel, ev.data)
     src.close()
     dst.close()
-    r = subprocess.run([sys.executable, ROOT / "tools" / "lcmlog_to_csv.py", holed, tmp_path / "holed",
+    r = subprocess.run([sys.executable, ROOT / "tools" / "lcm" / "lcmlog_to_csv.py", holed, tmp_path / "holed",
                         "--snapshot-interval", str(snap_s)], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     assert f"{n_logged - 3} ticks (seq 0..{last})" in r.stdout, r.stdout
@@ -280,7 +280,7 @@ def test_no_multicast_route_is_one_clear_message(tmp_path, lcm_url):
                  [CABLESIM, "run", DEPLOY, "--out", tmp_path / "o", "--transport", "lcm", "--lcm-url", lcm_url]):
         r = subprocess.run(["unshare", "-n", *map(str, argv)], capture_output=True, text=True, timeout=20)
         assert r.returncode == 1, r.stderr
-        assert "no route to its multicast group" in r.stderr and "tools/netns_run.sh" in r.stderr, r.stderr
+        assert "no route to its multicast group" in r.stderr and "tools/run/netns_run.sh" in r.stderr, r.stderr
         assert "LCM requires a valid multicast route" not in r.stderr
 
 

@@ -1,4 +1,4 @@
-"""tools/plot_run.py on a synthetic run made from known functions: the
+"""tools/plot/plot_run.py on a synthetic run made from known functions: the
 figures plot exactly the input data, with SI and ft/lbf axes, and the PNGs
 are real images."""
 import subprocess
@@ -74,7 +74,7 @@ def test_figures_plot_the_data_with_twin_units(tmp_path):
 def test_cli_writes_real_pngs(tmp_path):
     synthetic_run(tmp_path)
     out = tmp_path / "png"
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "plot_run.py"), str(tmp_path), "--out", str(out)],
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "plot" / "plot_run.py"), str(tmp_path), "--out", str(out)],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     for name in ("scope.png", "tension.png", "constraint.png", "shapes.png"):
@@ -90,11 +90,11 @@ def test_cli_writes_real_pngs(tmp_path):
 def test_cli_reports_bad_input(tmp_path):
     (tmp_path / "timeseries.csv").write_text("t_s,scope_m\n0,1\n")
     (tmp_path / "shapes.csv").write_text("t_s,node,x_m,y_m,z_m\n0,0,0,0,0\n")
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "plot_run.py"), str(tmp_path)],
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "plot" / "plot_run.py"), str(tmp_path)],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 1
     assert "missing column(s) scope_cmd_m" in r.stderr
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "plot_run.py"), str(tmp_path / "nope")],
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "plot" / "plot_run.py"), str(tmp_path / "nope")],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 1 and "No such file" in r.stderr
 
@@ -108,7 +108,7 @@ def test_plots_what_a_cut_run_wrote(tmp_path):
     ts.write_text(ts.read_text() + "300.1,670.5,670.56,311")  # cut mid-row, no newline
     sh = tmp_path / "shapes.csv"
     sh.write_text(sh.read_text() + "350,0,1,0,-1\n350,1,2,0,-2\n")  # 2 of 21 nodes
-    r = subprocess.run([sys.executable, str(ROOT / "tools" / "plot_run.py"), str(tmp_path), "--out",
+    r = subprocess.run([sys.executable, str(ROOT / "tools" / "plot" / "plot_run.py"), str(tmp_path), "--out",
                         str(tmp_path / "png")], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     n_rows = len(cols["t_s"])

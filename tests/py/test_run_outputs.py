@@ -223,7 +223,7 @@ def test_disk_full_on_a_64k_tmpfs(tmp_path):
     assert float(rows[-1].split(",")[0]) == pytest.approx(js["end_t_s"])
     complete_rows(keep / "shapes.csv", 5)
     assert not list(keep.glob("*.tmp"))
-    p = subprocess.run([sys.executable, str(ROOT / "tools" / "plot_run.py"), str(keep)], capture_output=True,
+    p = subprocess.run([sys.executable, str(ROOT / "tools" / "plot" / "plot_run.py"), str(keep)], capture_output=True,
                        text=True, timeout=120)
     assert p.returncode == 0, p.stderr
 

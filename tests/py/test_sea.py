@@ -3,7 +3,7 @@ winch against the paper's law and the floor (the ideal winch) in sea state 4
 on the elastic tether, regular waves, a saturated drive, a failed sheave
 sensor, the run over LCM, and the wrong design (copying the sheave's motion).
 
-Shortened against `make run-sea`'s 600 s (tools/run_sea.py): 300 s, the
+Shortened against `make run-sea`'s 600 s (tools/run/run_sea.py): 300 s, the
 statistics from t = 60 s (the waves ramp in over 30 s): 240 s, about 27 waves
 at the peak period; the 600 s numbers are README "At sea"'s table, which these
 bounds keep with the margins stated per test."""
@@ -16,7 +16,7 @@ import pytest
 
 from conftest import CABLESIM, ROOT, SCENARIOS, need_programs, sha256
 
-sys.path.insert(0, str(ROOT / "tools"))
+sys.path.insert(0, str(ROOT / "tools" / "run"))
 import run_sea  # noqa: E402
 
 AHC = SCENARIOS / "seastate4_ahc.ini"

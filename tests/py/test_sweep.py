@@ -1,4 +1,4 @@
-"""tools/sweep: design studies on Dask with the real cablesim. Tiny scenarios
+"""tools/studies/sweep: design studies on Dask with the real cablesim. Tiny scenarios
 (n = 5..10 rods, tens to a few hundred simulated seconds) keep each point
 well under a second or two."""
 import glob
@@ -20,7 +20,7 @@ from cmsweep.__main__ import main as sweep_main
 from cmsweep.scenario import apply_overrides
 from cmsweep.spec import Spec
 
-SWEEP = ROOT / "tools" / "sweep"
+SWEEP = ROOT / "tools" / "studies" / "sweep"
 
 
 def write_spec(tmp_path, body, name="study.toml"):
@@ -39,7 +39,7 @@ def sweep(*args, check=None):
 @pytest.fixture(scope="module")
 def scheduler():
     """One 2-worker LocalCluster for the studies of this module (starting one
-    costs seconds); tools/sweep reaches it with --scheduler."""
+    costs seconds); tools/studies/sweep reaches it with --scheduler."""
     from distributed import LocalCluster
 
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
@@ -306,7 +306,7 @@ def test_boundary_is_where_the_metric_stays_below_the_level():
 
 def test_cluster_started_elsewhere_gets_the_point_code(tmp_path, capsys):
     """`dask scheduler` and `dask worker` from the venv, without this project's
-    tools/ on their path: tools/sweep sends what a point needs."""
+    tools/ on their path: tools/studies/sweep sends what a point needs."""
     need_programs()
     dask = ROOT / ".venv" / "bin" / "dask"
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
@@ -361,8 +361,8 @@ def test_sigint_stops_cleanly_with_a_count_that_matches_the_files(tmp_path):
     points = [d for d in os.listdir(out / "runs") if ".run-" not in d]
     assert 1 <= kept < 8 and len(files) == kept and len(points) == kept, (kept, files, points)
     assert f"{kept} of 8 points in" in stdout
-    hint = re.search(r"(?m)^  (tools/sweep .* --resume)$", stderr).group(1)
-    assert hint == f"tools/sweep {spec} --out {out} --resume"
+    hint = re.search(r"(?m)^  (tools/studies/sweep .* --resume)$", stderr).group(1)
+    assert hint == f"tools/studies/sweep {spec} --out {out} --resume"
     r = subprocess.run([str(SWEEP), str(spec), "--out", str(out), "--resume"], capture_output=True, text=True,
                        timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr

@@ -5,7 +5,7 @@
  * messages of cm_params_check / cm_strerror (cm_params.c), the [controller]
  * keys of the host configuration (cmhost/cm_config.h), the canonical listing
  * and digest both ends of a link compare (cm_digest.h), the PIL link's
- * comparison with the image's defaults; `tools/doc_tables.py params` prints
+ * comparison with the image's defaults; `tools/docs/doc_tables.py params` prints
  * it for the docs (which name its keys, never copy it: make test fails on a
  * doc naming a key that is not here). The goal table is held by value (fixed maximum size) so that a
  * cm_params_t is self-contained: no pointers, no storage owned elsewhere.

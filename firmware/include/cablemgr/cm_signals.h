@@ -2,10 +2,10 @@
  * and cm_command_t that crosses a link, with the CAN signal that carries it,
  * its LSB, unit, range and C type. Everything else expands from it: the
  * structs' fields (cm_io.h), the LCM types sensor_t, operator_t and command_t
- * (generated at build time from lcmtypes/NAME.lcm.in, tools/gen_lcm_types.py),
+ * (generated at build time from lcmtypes/NAME.lcm.in, tools/gen/gen_lcm_types.py),
  * the firmware's validation (cm_ctrl.c), the CAN codec (generated from the
  * DBC, firmware/src/can/), the LCM mapping, the simulator's quantization and
- * the scenario and configuration bounds; tools/cmcan.py reads the field <->
+ * the scenario and configuration bounds; tools/can/cmcan.py reads the field <->
  * signal map from this file. tests/can/test_cm_can_dbc.c fails when a row and
  * its DBC signal disagree (scale = LSB, offset 0, [min|max] = the raw range,
  * the length and signedness hold it, unit).

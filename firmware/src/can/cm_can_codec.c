@@ -1,6 +1,6 @@
 /* The lockstep loop's frames (firmware/can/cablemgr.dbc) with the E2E layer.
  * Pack and unpack are cantools' code generated from the DBC at build time
- * (cm_dbc.h, tools/gen_can_codec.py); the cm_io.h fields go to and from its
+ * (cm_dbc.h, tools/gen/gen_can_codec.py); the cm_io.h fields go to and from its
  * signals by the signal table (cm_signals.h), which also gives the ranges.
  * Written here: the E2E layer (CRC, rolling counter, SeqLo, tick assembly)
  * and the signals that are not cm_io.h fields (digests, identity, watchdog,

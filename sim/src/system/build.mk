@@ -14,11 +14,11 @@ $(call static_lib,cablesim_sys,$(SIM_SYS_SRCS))
 BENCH_GOALS += bench-integrators
 .PHONY: bench-integrators bench-accuracy
 bench-integrators: $(BIN)/cablesim | $(STAMP)
-	@BIN=$(BIN) tools/bench_doc.sh 'make bench-integrators' integrators -- bash tools/bench_integrators.sh
+	@BIN=$(BIN) tools/bench/bench_doc.sh 'make bench-integrators' integrators -- bash tools/bench/bench_integrators.sh
 # The elastic cable beside the inextensible one (issue 20's goals), in `bench`.
 BENCH_GOALS += bench-elastic
 .PHONY: bench-elastic
 bench-elastic: $(BIN)/cablesim | $(STAMP)
-	@BIN=$(BIN) tools/bench_doc.sh 'make bench-elastic' elastic:1+ -- bash tools/bench_elastic.sh
+	@BIN=$(BIN) tools/bench/bench_doc.sh 'make bench-elastic' elastic:1+ -- bash tools/bench/bench_elastic.sh
 bench-accuracy: $(BIN)/cablesim | $(STAMP)
-	@BIN=$(BIN) tools/bench_doc.sh 'make bench-accuracy' accuracy accuracy-stationkeep:2^ -- bash tools/bench_accuracy.sh
+	@BIN=$(BIN) tools/bench/bench_doc.sh 'make bench-accuracy' accuracy accuracy-stationkeep:2^ -- bash tools/bench/bench_accuracy.sh

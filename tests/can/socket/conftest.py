@@ -5,7 +5,7 @@ import sys
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-sys.path.insert(0, os.path.join(ROOT, "tools"))
+sys.path.insert(0, os.path.join(ROOT, "tools", "can"))
 BIN = os.path.join(ROOT, "build", "bin")
 IF = os.environ.get("CM_CAN_IF", "vcan0")
 
@@ -13,7 +13,7 @@ IF = os.environ.get("CM_CAN_IF", "vcan0")
 @pytest.fixture(scope="session")
 def canif():
     if not os.path.exists("/sys/class/net/%s" % IF):
-        pytest.fail("no %s: run through tools/vm_run.sh (make test-can)" % IF)
+        pytest.fail("no %s: run through tools/can/vm_run.sh (make test-can)" % IF)
     return IF
 
 

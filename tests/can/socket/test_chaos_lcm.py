@@ -1,4 +1,4 @@
-"""The short seeded variant of the fault campaign (tools/chaos.py; make chaos
+"""The short seeded variant of the fault campaign (tools/run/chaos.py; make chaos
 runs the hour): in this guest kernel, whose loopback netem loses, delays and
 reorders datagrams, one run over LCM with a controller restart, a node and
 a simulator pause and a second controller at the end. chaos.py checks every
@@ -15,12 +15,12 @@ import pytest
 
 from conftest import ROOT
 
-CHAOS = os.path.join(ROOT, "tools", "chaos.py")
+CHAOS = os.path.join(ROOT, "tools", "run", "chaos.py")
 
 
 def test_short_seeded_fault_campaign(tmp_path):
     if os.environ.get("CM_IN_GUEST") != "1":
-        pytest.skip("needs the guest kernel's netem and a private loopback (tools/vm_run.sh)")
+        pytest.skip("needs the guest kernel's netem and a private loopback (tools/can/vm_run.sh)")
     out = tmp_path / "chaos"
     r = subprocess.run([sys.executable, CHAOS, "--seed", "7", "--sim-s", "60", "--restarts", "1", "--pauses", "2",
                         "--scenario", os.path.join(ROOT, "sim", "scenarios", "stationkeep.ini"), "--out", str(out),

@@ -1,4 +1,4 @@
-"""tools/can_harness.py drives the controller end (node_can + the firmware
+"""tools/can/can_harness.py drives the controller end (node_can + the firmware
 codec) with scripted frames: corrupted, stale, repeated, out of order."""
 
 import time

@@ -103,7 +103,7 @@ def test_candump_record_and_python_can_replay(peer_ctrl, canif, tmp_path):
 
 
 def test_harness_as_controller_against_the_ship_link(canif, capsys):
-    """tools/can_harness.py's controller (run in this process: a second Python
+    """tools/can/can_harness.py's controller (run in this process: a second Python
     would spend most of the test importing python-can and cantools over 9p)."""
     import threading
 

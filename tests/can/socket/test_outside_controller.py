@@ -1,5 +1,5 @@
 """A controller built only from the DBC and firmware/can/README.md (the Python
-harness, tools/can_harness.py Controller, not the C node) against the real
+harness, tools/can/can_harness.py Controller, not the C node) against the real
 cablesim over SocketCAN: the handshake with a parameter digest it computes
 itself from its config file (the README's canonical listing, never echoed),
 and the errors that name a broken handshake (issue 23)."""

@@ -459,7 +459,7 @@ def test_can_equals_lcm_equals_inproc(canif, tmp_path):
     """The same scenario with the same arguments in process, over LCM (UDP
     multicast on loopback) and over CAN: three identical timeseries.csv."""
     if os.environ.get("CM_IN_GUEST") == "1":
-        # Our own guest: loopback multicast as tools/netns_run.sh sets it up.
+        # Our own guest: loopback multicast as tools/run/netns_run.sh sets it up.
         for cmd in (["ip", "link", "set", "lo", "up"], ["ip", "link", "set", "lo", "multicast", "on"],
                     ["ip", "route", "replace", "224.0.0.0/4", "dev", "lo"]):
             subprocess.run(cmd, check=True)

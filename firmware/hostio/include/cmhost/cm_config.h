@@ -6,8 +6,8 @@
  *
  * [controller]
  *   one key per row of the parameter table (CM_PARAMS in cablemgr/cm_params.h:
- *   its key, LSB and range; tools/doc_tables.py params prints it). A key takes [min, max] of its row in SI
- * ((0, max] where min is 1 LSB); the rows' rules between parameters are cross-key rules. [goal_table]
+ *   its key, LSB and range; tools/docs/doc_tables.py params prints it). A key takes [min, max] of its row
+ * in SI ((0, max] where min is 1 LSB); the rows' rules between parameters are cross-key rules. [goal_table]
  * (comma-separated lists; a long list may continue on indented lines) speed_mps             ship speed axis,
  * strictly increasing depth_m               vehicle depth axis, strictly increasing lateral_m lateral offset
  * axis (optional, default one point 0) scope_m               L_c, row-major: speed slowest, then depth, then

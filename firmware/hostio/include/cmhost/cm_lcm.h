@@ -45,7 +45,7 @@ lcm_t *cm_lcm_open_command(const char *url, const char *channel, cablemgr_comman
                            void *ctx, cablemgr_command_t_subscription_t **sub, char *err, size_t err_len);
 
 /* A datagram that does not decode as its channel's type reaches the handler
- * as msg NULL (tools/bound_lcm_decode.py). Counted by the caller in *count;
+ * as msg NULL (tools/gen/bound_lcm_decode.py). Counted by the caller in *count;
  * 1 when this one is to be logged: the first, then every 1000th, so junk on
  * the bus cannot flood the log. */
 #define CM_LCM_DECODE_LOG_EVERY 1000
