@@ -26,7 +26,7 @@ VARIANTS := rel san
 
 # ---- include folders: the areas (tools/areas.mk) say what their objects see
 # The public include folders (an area's API) and the areas are declared once,
-# in tools/areas.mk, which tools/check_includes.py reads too. An object sees
+# in tools/areas.mk, which tools/check/check_includes.py reads too. An object sees
 # no folder unless its area's row (or, for a test, its fragment with
 # $(call area_includes,FOLDER,FLAGS)) names it: the sources under FOLDER (and
 # its subfolders) are compiled with FLAGS, the deepest FOLDER given winning.
@@ -123,17 +123,17 @@ host_program = $(eval $(call host_program_tmpl,$(1),$(2),$(3),$(4)))$(eval ALL_S
 # so that it may use their variables (e.g. the links' CS_TRANSPORT_LIBS in
 # sim/app); within one line, in path order.
 FRAGMENT_ORDER := firmware/build.mk firmware/*/build.mk firmware/port/*/build.mk lcmtypes/build.mk \
-  sim/build.mk sim/src/build.mk sim/src/*/build.mk sim/app/build.mk tests/build.mk tests/*/build.mk tools/build.mk
+  sim/build.mk sim/src/build.mk sim/src/*/build.mk sim/app/build.mk sim/bench/build.mk tests/build.mk tests/*/build.mk tools/build.mk
 include $(foreach p,$(FRAGMENT_ORDER),$(sort $(wildcard $(p))))
 
 .PHONY: gen-headers
 gen-headers: $(GEN_HEADERS)
 
 # No file under firmware/ or sim/ includes a header its area may not see
-# (areas, public and internal headers: tools/check_includes.py).
+# (areas, public and internal headers: tools/check/check_includes.py).
 .PHONY: test-includes
 test-includes:
-	python3 tools/check_includes.py
+	python3 tools/check/check_includes.py
 TEST_GOALS += test-includes
 
 # ---- top-level goals --------------------------------------------------------
@@ -154,9 +154,9 @@ test-unit: $(UNIT_TESTS_rel) $(UNIT_TESTS_san)
 
 # make test: the build, then every suite, whatever another's result, in two
 # lanes (CM_TEST_LANES=1: one after the other); the closing list gives each
-# one's result and time and names each failed one (tools/run_suites.sh).
+# one's result and time and names each failed one (tools/run/run_suites.sh).
 test: | $(STAMP)
-	@MAKE="$(MAKE)" bash tools/run_suites.sh test-unit $(TEST_GOALS)
+	@MAKE="$(MAKE)" bash tools/run/run_suites.sh test-unit $(TEST_GOALS)
 # Integration suites start the real programs.
 $(TEST_GOALS): $(HOST_PROGRAMS)
 
@@ -169,7 +169,7 @@ lint: | $(STAMP)
 
 # The main job: a deployment run that writes CSV and plots to runs/deploy/.
 run: all | $(STAMP)
-	@bash tools/run_deploy.sh
+	@bash tools/run/run_deploy.sh
 
 clean:
 	rm -rf $(BUILD)

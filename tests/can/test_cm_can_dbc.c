@@ -1,6 +1,6 @@
 /* The firmware codec and the signal table (cm_signals.h) against the DBC's
  * layout, generated at build time into build/gen/c/cm_can_dbc.h by
- * tools/gen_can_layout.py (cantools): every frame ID and DLC, every signal's
+ * tools/gen/gen_can_layout.py (cantools): every frame ID and DLC, every signal's
  * start bit, length and signedness as the codec writes it, and every table
  * row's LSB, offset, range, unit, length and signedness as the DBC has them.
  * A DBC edit the table does not follow (or the other way round) fails here. */
@@ -141,7 +141,7 @@ typedef struct {
     const char *row, *snake, *unit;
     int64_t num, den, lo, hi;
 } table_row_t;
-#define TABLE_ROW(k, f, m, s, n, d, u, lo, hi) {#k "." #f, #m "." #s, u, n, d, lo, hi},
+#define TABLE_ROW(k, f, m, s, n, d, u, lo, hi, t, doc) {#k "." #f, #m "." #s, u, n, d, lo, hi},
 static const table_row_t table[] = {CM_SIGNALS(TABLE_ROW)};
 #define N_TABLE (sizeof table / sizeof table[0])
 
