@@ -18,10 +18,17 @@ int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile
 
 static atomic_long live_allocs;
 static atomic_size_t largest_alloc;
+/* The hooks see every thread's allocations, libFuzzer's own background
+ * threads' too (its RSS watcher wakes once a second), so only this thread's,
+ * while it decodes, are counted: otherwise a stranger's malloc between the two
+ * readings is "left behind" by the decode. */
+static _Thread_local int counting;
 
 static void on_malloc(const volatile void *p, size_t size)
 {
     (void)p;
+    if (!counting)
+        return;
     atomic_fetch_add(&live_allocs, 1);
     size_t seen = atomic_load(&largest_alloc);
     while (size > seen && !atomic_compare_exchange_weak(&largest_alloc, &seen, size)) {
@@ -30,7 +37,7 @@ static void on_malloc(const volatile void *p, size_t size)
 
 static void on_free(const volatile void *p)
 {
-    if (p)
+    if (p && counting)
         atomic_fetch_sub(&live_allocs, 1);
 }
 
@@ -47,7 +54,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memset(&m, 0, sizeof m); /* as the generated subscription's handler does */
     atomic_store(&largest_alloc, 0);
     long before = atomic_load(&live_allocs);
+    counting = 1;
     int r = cablemgr_state_t_decode(data, 0, (int)size, &m);
+    counting = 0;
     size_t largest = atomic_load(&largest_alloc);
     FUZZ_CHECK(largest <= size, "a %zu-byte message made the decode allocate %zu bytes (n_nodes %d)", size,
                largest, (int)m.n_nodes);
@@ -65,7 +74,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FUZZ_CHECK(cablemgr_state_t_encode(again, 0, n, &m) == n, "an accepted state_t does not encode");
     FUZZ_CHECK(memcmp(again, data, (size_t)n) == 0, "an accepted state_t does not encode back to its bytes");
     free(again);
+    counting = 1;
     cablemgr_state_t_decode_cleanup(&m);
+    counting = 0;
     FUZZ_CHECK(atomic_load(&live_allocs) == before, "the cleanup left %ld allocation(s) behind",
                atomic_load(&live_allocs) - before);
     return 0;
