@@ -71,13 +71,7 @@ static void load(const cs_system_model_t *m, const double *x, cs_part_io_t *io)
     io->scope_acc_mps2 = cs_winch_fast_accel(&m->winch_fast, io->scope_rate_mps, cmd, io->line_tension_n);
 }
 
-/* the power at the line, T v (W), as last observed */
-static double power_w(const cs_system_model_t *m, const cs_system_obs_t *o)
-{
-    (void)m;
-    return o->tow_tension_n * fabs(o->payout_rate_mps);
-}
-static const cs_part_column_t COLUMNS[] = {{"winch_power_w", power_w}};
+static const cs_part_column_t COLUMNS[] = {{"winch_power_w", cs__winch_slice_power_w}};
 
 const cs_part_t cs_part_winch_fast = {
     .name = "fast",

@@ -71,13 +71,7 @@ static void load(const cs_system_model_t *m, const double *x, cs_part_io_t *io)
                              io->cmd->sheave_tension_cmd_n, io->scope_rate_mps, cmd, m->dt_s);
 }
 
-/* the power at the line, T v (W), as last observed: what a real drive would need */
-static double power_w(const cs_system_model_t *m, const cs_system_obs_t *o)
-{
-    (void)m;
-    return o->tow_tension_n * fabs(o->payout_rate_mps);
-}
-static const cs_part_column_t COLUMNS[] = {{"winch_power_w", power_w}};
+static const cs_part_column_t COLUMNS[] = {{"winch_power_w", cs__winch_slice_power_w}};
 
 const cs_part_t cs_part_winch_ideal = {
     .name = "ideal",

@@ -4,6 +4,8 @@
 #ifndef CABLESIM_SYSTEM_WINCH_SLICE_H
 #define CABLESIM_SYSTEM_WINCH_SLICE_H
 
+#include <math.h>
+
 #include "cablesim/sys_part.h"
 
 enum { CS_WINCH_SCOPE_M, CS_WINCH_RATE_MPS, CS_WINCH_N_STATES };
@@ -52,6 +54,14 @@ static inline int cs__winch_slice_trim(const cs_system_model_t *m, const cs_part
     x[CS_WINCH_SCOPE_M] = t->scope_m;
     x[CS_WINCH_RATE_MPS] = 0.0;
     return 0;
+}
+
+/* the power at the line, T v (W), as last observed: what a real drive would
+ * need (the column of the winch models that have a power rating) */
+static inline double cs__winch_slice_power_w(const cs_system_model_t *m, const cs_system_obs_t *o)
+{
+    (void)m;
+    return o->tow_tension_n * fabs(o->payout_rate_mps);
 }
 
 #endif
