@@ -180,7 +180,19 @@ def test_simulator_stops_node_holds_winch(tmp_path, procs, lcm_url, how):
         assert sha256(out / "timeseries.csv") == sha256(ref / "timeseries.csv")
     node.terminate()
     assert node.wait(timeout=5) == 0
-    assert re.search(r"stale episodes 1, watchdog steps [1-9]", node.log.read_text())
+    log = node.log.read_text()
+    # One stale episode while the simulator was stopped. Once a resumed run has
+    # ended, the node waits for a next run and goes stale again if the
+    # terminate comes later than stale_ms after the last tick (a busy machine):
+    # that one follows the run's last seq, and is counted like any other.
+    stale_after = [int(s) for s in re.findall(r"stale sensors: no sample for \d+ ms after seq (\d+)", log)]
+    last_seq = round(duration_s / 0.1)
+    assert stale_after and stale_after[0] < last_seq, log
+    assert all(s == last_seq for s in stale_after[1:]), log
+    if how == "kill":
+        assert len(stale_after) == 1, log
+    m = re.search(r"stale episodes (\d+), watchdog steps (\d+)", log)
+    assert m and int(m[1]) == len(stale_after) and int(m[2]) >= 1, log
 
 
 def test_state_published_each_tick_and_lcmlog_to_csv(tmp_path, procs, lcm_url):
