@@ -3,7 +3,7 @@
 # sim/scenarios/turn90.ini) with the simulator and the controller as two
 # processes in lockstep over LCM inside a private network namespace; CSV, the
 # paper's figures (tools/plot/plot_run.py) and the 3-D ones (tools/plot/plot_3d.py) into
-# runs/NAME/ (replaced on each run).
+# runs/NAME/ (an earlier run's folder is replaced; any other content is refused).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${BUILD:-build}
@@ -20,12 +20,12 @@ fi
 
 name=$(basename "$scenario" .ini)
 out=runs/$name
-rm -rf "$out"
-mkdir -p "$out"
+source tools/run/run_dir.sh
+prepare_run_dir "$out"
 echo "run_3d: $scenario: cablesim and cablemgr-node in lockstep over LCM"
 start=$(date +%s.%N)
 rc=0
-tools/run/lockstep_lcm.sh "$scenario" "$out" --quiet || rc=$?
+tools/run/lockstep_lcm.sh "$scenario" "$out" --quiet "${RUN_FORCE[@]}" || rc=$?
 wall=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')
 # the figures of whatever the run wrote, also when it did not end settled
 .venv/bin/python tools/plot/plot_run.py "$out" >/dev/null

@@ -14,8 +14,9 @@ source tools/bench/bench_lib.sh
 for p in "$build/bin/cablesim" "$build/arm/pil-microbit/cablemgr.elf"; do
     [ -e "$p" ] || { echo "run_pil: $p missing (make all arm-pil)" >&2; exit 1; }
 done
-rm -rf "$out"
-mkdir -p "$out"
+# OUT_DIR is the user's: replaced only when it holds nothing but an earlier run's
+source tools/run/run_dir.sh
+prepare_run_dir "$out" inproc pil pil.log
 echo "run_pil: deployment 1600 ft -> 2200 ft at 70 lb, in process and with the PIL image in the loop"
 "$build/bin/cablesim" run sim/scenarios/deploy.ini --out "$out/inproc" --quiet "$@"
 # shellcheck disable=SC2086
