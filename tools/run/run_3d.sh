@@ -27,6 +27,8 @@ start=$(date +%s.%N)
 rc=0
 tools/run/lockstep_lcm.sh "$scenario" "$out" --quiet "${RUN_FORCE[@]}" || rc=$?
 wall=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')
+# nothing to draw when the run never started (a refused folder, a bad scenario)
+[ -e "$out/timeseries.csv" ] || exit $((rc ? rc : 1))
 # the figures of whatever the run wrote, also when it did not end settled
 .venv/bin/python tools/plot/plot_run.py "$out" >/dev/null
 .venv/bin/python tools/plot/plot_3d.py "$out" >/dev/null
