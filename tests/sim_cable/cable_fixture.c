@@ -1,6 +1,8 @@
 #include "cable_fixture.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 void fx_model_default(cs_cable_model_t *m, int n)
@@ -12,6 +14,17 @@ void fx_model_default(cs_cable_model_t *m, int n)
      * the momentum balance at n = 1000. */
     m->diameter_m = 0.008;
     m->cable_density_kgpm3 = 2200.0;
+}
+
+fx_t *fx_new(int n, double scope_m)
+{
+    fx_t *f = calloc(1, sizeof *f);
+    if (!f) {
+        fprintf(stderr, "cable fixture: out of memory for a %zu-byte fixture\n", sizeof *f);
+        exit(1);
+    }
+    fx_init(f, n, scope_m);
+    return f;
 }
 
 void fx_init(fx_t *f, int n, double scope_m)

@@ -22,6 +22,10 @@ typedef struct {
 void fx_model_default(cs_cable_model_t *m, int n);
 /* Binds s to fx's arrays, straight cable at q0 (rad) from the vertical, at rest. */
 void fx_init(fx_t *f, int n, double scope_m);
+/* fx_init on the heap (fx_t holds ~150 kB of arrays: too big for a test's
+ * stack); exits the test program with a message when out of memory. Free
+ * with free(). */
+fx_t *fx_new(int n, double scope_m);
 
 uint64_t fx_rand_u64(uint64_t *st);
 double fx_uniform(uint64_t *st, double lo, double hi);

@@ -17,14 +17,6 @@ static double v3norm2(const double v[3])
     return v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
 }
 
-static fx_t *fx_new(int n, double scope_m)
-{
-    fx_t *f = calloc(1, sizeof *f);
-    assert_non_null(f);
-    fx_init(f, n, scope_m);
-    return f;
-}
-
 /* The recursion and the dense Kane's equations give the same hinge
  * accelerations, tip bias G and tip mobility H, every force on. */
 static void test_aba_matches_dense(void **state)

@@ -16,14 +16,6 @@
 #include "cable_fixture.h"
 #include "cablesim/cable_energy.h"
 
-static fx_t *fx_new(int n, double scope_m)
-{
-    fx_t *f = calloc(1, sizeof *f);
-    assert_non_null(f);
-    fx_init(f, n, scope_m);
-    return f;
-}
-
 /* The recursion with its prismatic joints and the dense Kane's equations with
  * the strain coordinates agree for stretched, slack and mixed states, on plain
  * accelerations and on the semi-implicit step (with the axial stiffness and

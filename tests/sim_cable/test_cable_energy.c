@@ -16,14 +16,6 @@
 #include "cable_fixture.h"
 #include "cablesim/cable_energy.h"
 
-static fx_t *fx_new(int n, double scope_m)
-{
-    fx_t *f = calloc(1, sizeof *f);
-    assert_non_null(f);
-    fx_init(f, n, scope_m);
-    return f;
-}
-
 static double energy_of(const fx_t *f)
 {
     cs_cable_energy_t e;
