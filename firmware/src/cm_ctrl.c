@@ -308,6 +308,7 @@ typedef struct {
     uint8_t sheave_ok;  /* c->sheave_dn is usable */
     uint8_t drive_ok;   /* the drive's rate and power are in range */
     uint8_t drive_mode; /* the drive holds the sheave tension at sheave_cmd */
+    uint8_t turning;    /* the turn mode set the payout and the vehicle (a padding byte before stx) */
     uint16_t stx;       /* status_ext bits of this period */
     int32_t sheave_cmd; /* sheave tension set-point, LSB 0.1 N */
 } period_t;
@@ -377,6 +378,49 @@ static void goals(cm_ctrl_t *c, const cm_sensor_t *s, period_t *t)
         t->st |= CM_ST_OVERRIDE;
 }
 
+/* base + add held to the vehicle command's range, OUTPUT_SAT when held;
+ * |base + add| < 2^26 for every caller (the ship's speed below 2^15 mm/s,
+ * the turn mode's term within [-|V|, +margin]). */
+static __attribute__((noinline)) int32_t vehicle_plus(int32_t base_umps, int32_t add_umps, uint16_t *st)
+{
+    int32_t v = base_umps + add_umps;
+    int32_t out = cm_clamp32(v, CM_VEHICLE_SPEED_MIN_UMPS, CM_VEHICLE_SPEED_MAX_UMPS);
+    if (out != v)
+        *st |= CM_ST_OUTPUT_SAT;
+    return out;
+}
+
+/* The turn mode (firmware/README.md "Turns"), in AUTO with the law's
+ * sensors good: while the formation bends by CM_TURN_BEND_MIN_CDEG or more
+ * (in the signal's range) the winch holds the scope and the vehicle the
+ * tension, and the payout is not the tension law's (t->law = 0), so that the
+ * law re-enters bumpless (its I preloaded) when the bend is gone. Returns 1
+ * if it set the payout and the vehicle. Not inlined: see mode(). */
+static __attribute__((noinline)) int turn(cm_ctrl_t *c, const cm_sensor_t *s, period_t *t)
+{
+    const cm_params_t *p = c->p;
+    /* the bend + 180 deg in unsigned arithmetic (no overflow for any int32):
+     * above 36000 the bend is out of its range, 17901..18099 is |bend| < 1 deg */
+    uint32_t b = (uint32_t)s->vehicle_bend_cdeg + 18000u;
+    if (b > 36000u || b - (18000u - CM_TURN_BEND_MIN_CDEG + 1u) < 2u * CM_TURN_BEND_MIN_CDEG - 1u)
+        return 0;
+    uint8_t held = 0;
+    int32_t u = cm_law_turn_winch_umps(p, t->scope_goal, s->scope_mm, &held);
+    if (held)
+        t->st |= CM_ST_RATE_LIMIT;
+    t->payout = protect(p, u, t->render, 1, s->scope_mm, &t->st);
+    /* T_c - T in 1e-4 N: both within 0..16777215 cN * 100 < 2^31 */
+    int32_t slack = t->tension_goal - c->tension_cn * 100;
+    uint8_t lim = 0;
+    int32_t term = cm_law_turn_term_umps(p, c->ship_mmps, slack, &c->turn.i_umps, &lim);
+    if (lim)
+        t->st |= CM_ST_SPEED_LIMIT;
+    t->vehicle = vehicle_plus(c->ship_mmps * 1000, term, &t->st);
+    t->law = 0;
+    t->turning = 1;
+    return 1;
+}
+
 /* Mode: the mode in force and its outputs. Not inlined: in cm_step's frame
  * its locals (the auto law's) would sit under the goal lookup's call chain,
  * the deepest of the image, and the M0+ image's 704 B stack would overflow
@@ -390,11 +434,14 @@ static __attribute__((noinline)) void mode(cm_ctrl_t *c, const cm_sensor_t *s, p
         int sat = drive_sat(c);
         if (sat)
             t->stx |= CM_STX_DRIVE_SAT;
-        /* the turn feed-forward (0 unless turn_ff_gain is set) */
-        int32_t ff = p->turn_ff_permille ? cm_law_turn_ff_umps(p, c->ship_mmps, s->vehicle_bend_cdeg,
-                                                               t->scope_goal, &c->turn_x_mm)
-                                         : 0;
-        t->payout = auto_payout(c, t->tension_goal, t->render, s->scope_mm, sat, ff, &t->st);
+        if (!(p->turn_margin_mmps && turn(c, s, t))) {
+            /* the turn feed-forward (0 unless turn_ff_gain is set and the turn mode is not) */
+            int32_t ff =
+                p->turn_ff_permille && !p->turn_margin_mmps
+                    ? cm_law_turn_ff_umps(p, c->ship_mmps, s->vehicle_bend_cdeg, t->scope_goal, &c->turn.x_mm)
+                    : 0;
+            t->payout = auto_payout(c, t->tension_goal, t->render, s->scope_mm, sat, ff, &t->st);
+        }
     } else if (c->mode == CM_MODE_MANUAL && t->aux_ok) {
         /* the operator's fallback: runs on faulted sensors, with the
          * protections whose sensor is still trusted */
@@ -410,9 +457,19 @@ static __attribute__((noinline)) void mode(cm_ctrl_t *c, const cm_sensor_t *s, p
         t->rendering = 1;
         t->payout = protect(p, 0, 1, t->scope_ok, s->scope_mm, &t->st);
     }
-    if (t->running && t->scope_ok) {
+    if (p->turn_margin_mmps && !t->law && !t->turning)
+        c->turn.i_umps = 0; /* a hold or manual ends the turn mode's term */
+    if (t->turning) {
+        /* turn() set the vehicle's speed */
+    } else if (t->running && t->scope_ok) {
         uint8_t lim = 0, sat = 0;
         t->vehicle = cm_law_vehicle_umps(p, c->ship_mmps, t->scope_goal, s->scope_mm, &lim, &sat);
+        int32_t f = p->turn_margin_mmps ? c->turn.i_umps : 0;
+        if (f) {
+            /* after a turn its term fades out on top of the scope loop */
+            t->vehicle = vehicle_plus(t->vehicle, f, &t->st);
+            c->turn.i_umps = cm_clamp32(0, f - CM_TURN_FADE_UMPS, f + CM_TURN_FADE_UMPS);
+        }
         if (lim)
             t->st |= CM_ST_SPEED_LIMIT;
         if (sat)

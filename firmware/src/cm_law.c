@@ -3,6 +3,11 @@
 #include "cablemgr/cm_fixed.h"
 #include "cablemgr/cm_law.h"
 
+int32_t cm_div_round32(int64_t n, int64_t d)
+{
+    return cm_sat32(cm_div_round64(n, d));
+}
+
 /* The tension error arrives in 1e-4 N (the goal's fine LSB, cm_goal.h):
  * kt [1e-9 (m/s)/N] * e [1e-4 N] = 1e-13 m/s; /1e5 -> 1e-8 m/s.
  * |kt e| <= 1e9 * 3.4e9 fits int64. */
@@ -106,4 +111,43 @@ int32_t cm_law_turn_ff_umps(const cm_params_t *p, int32_t ship_mmps, int32_t ben
     int32_t ff = (int32_t)udiv_round(cdot_umps * p->turn_ff_permille, 1000);
     ff = cm_clamp32(ff, 0, p->rate_max_umps);
     return *x_mm < 0 ? -ff : ff;
+}
+
+/* The turn mode (firmware/README.md "Turns"): while the formation bends, the
+ * winch holds the scope and the vehicle the tension. Its gains are powers of
+ * two, so that it needs no division (an M0+ has none; the core's 64-bit one
+ * costs an inlined call per use and the flash is at its budget). */
+
+/* x / 2^k rounded half away from zero, on the magnitude (>> of a negative
+ * value is implementation-defined in C); |x| < 2^31 - 2^(k-1). */
+static int32_t shr_round(int32_t x, unsigned k)
+{
+    uint32_t m = ((x < 0 ? 0u - (uint32_t)x : (uint32_t)x) + (1u << (k - 1))) >> k;
+    return x < 0 ? -(int32_t)m : (int32_t)m;
+}
+
+/* K_L = 0.05 /s: 1e-5 m * 0.05 /s = 0.5e-6 m/s, the error halved. Both
+ * L_c (1e-5 m) and L * 100 are below 2^23 * 100 < 2^30, so their
+ * difference fits an int32. */
+int32_t cm_law_turn_winch_umps(const cm_params_t *p, int32_t scope_goal_10um, int32_t scope_mm, uint8_t *held)
+{
+    return cm_law_limit(shr_round(scope_goal_10um - scope_mm * 100, 1), p->rate_max_umps, held);
+}
+
+/* e [1e-4 N] is held to +-2^24 (+-1677.7 N, 6x the 70 lb goal), so that
+ * e * CM_PERIOD_MS < 2^31:
+ *   K_TV e = e / 8 [1e-6 m/s]           K_TV = 1.25e-3 (m/s)/N
+ *   K_TI e T = e T_ms / 4096 [1e-6 m/s]  K_TI = 2.44e-3 (m/s)/(N s)
+ * I and the term stay within [-|V| * 1000, margin * 1000], |V| <= 32767
+ * mm/s: every sum is below 2^26. */
+int32_t cm_law_turn_term_umps(const cm_params_t *p, int32_t ship_mmps, int32_t slack_100un, int32_t *i_umps,
+                              uint8_t *limited)
+{
+    int32_t lo = (ship_mmps < 0 ? ship_mmps : -ship_mmps) * 1000, hi = (int32_t)p->turn_margin_mmps * 1000;
+    int32_t e = cm_clamp32(slack_100un, -(1 << 24), 1 << 24);
+    *i_umps = cm_clamp32(*i_umps + shr_round(e * CM_PERIOD_MS, 12), lo, hi);
+    int32_t x = *i_umps + shr_round(e, 3);
+    int32_t term = cm_clamp32(x, lo, hi);
+    *limited = (uint8_t)(term != x);
+    return term;
 }

@@ -274,12 +274,12 @@ def test_digest_test_vectors(codec, tmp_path):
     """The README's test vectors; each item and the table's shape count."""
     empty = tmp_path / "empty.ini"
     empty.write_text("")
-    assert cmcan.config_digest(str(empty)) == 0xD8BD6A16  # the defaults (CM_PARAMS_DEFAULT)
-    assert codec.ask("DG %s" % empty) == ["DIGEST", "d8bd6a16"]
-    assert cmcan.config_digest(DIGEST_CONFIGS[-1]) == 0xEBB8D96A  # params_every_key.ini
+    assert cmcan.config_digest(str(empty)) == 0xCB61D04D  # the defaults (CM_PARAMS_DEFAULT)
+    assert codec.ask("DG %s" % empty) == ["DIGEST", "cb61d04d"]
+    assert cmcan.config_digest(DIGEST_CONFIGS[-1]) == 0x580CC991  # params_every_key.ini
     items = cmcan.canonical_items(cmcan.params_from_config(str(empty)))
-    assert len(items) == 20 + 5 + 7 + 5 + 1 + 35 + 35
+    assert len(items) == 21 + 5 + 7 + 5 + 1 + 35 + 35
     # one LSB in one item changes the digest (the C agrees)
     one = tmp_path / "one.ini"
     one.write_text("[controller]\nstale_periods = 6\n")
-    assert codec.ask("DG %s" % one) == ["DIGEST", "%08x" % cmcan.config_digest(str(one))] != ["DIGEST", "d8bd6a16"]
+    assert codec.ask("DG %s" % one) == ["DIGEST", "%08x" % cmcan.config_digest(str(one))] != ["DIGEST", "cb61d04d"]

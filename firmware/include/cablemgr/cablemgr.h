@@ -62,12 +62,15 @@
 
 /* Controller state (the data). Treat as opaque; read through the accessors. */
 typedef struct {
-    const cm_params_t *p;    /* the model; must outlive the controller, unchanged */
-    uint32_t last_op_seq;    /* op_seq of the last operator command seen */
-    cm_operator_t op;        /* last accepted operator command */
-    int32_t integ;           /* I, LSB 1e-8 m/s */
-    int32_t integ_rem;       /* integration remainder, LSB 1e-17 m/s, |.| < 1e9 */
-    int32_t turn_x_mm;       /* the turn feed-forward's b - a (cm_law_turn_ff_umps), LSB 1 mm */
+    const cm_params_t *p; /* the model; must outlive the controller, unchanged */
+    uint32_t last_op_seq; /* op_seq of the last operator command seen */
+    cm_operator_t op;     /* last accepted operator command */
+    int32_t integ;        /* I, LSB 1e-8 m/s */
+    int32_t integ_rem;    /* integration remainder, LSB 1e-17 m/s, |.| < 1e9 */
+    union {               /* one of the two turn designs runs (turn_speed_margin_mps set or not): */
+        int32_t x_mm;     /*   the feed-forward's b - a (cm_law_turn_ff_umps), LSB 1 mm */
+        int32_t i_umps;   /*   the turn mode's vehicle integral, then its fading term, LSB 1e-6 m/s */
+    } turn;
     int64_t bump_e8;         /* preload excess beyond +-L_s still in the output, LSB 1e-8 m/s, |.| < 2^32 */
     int32_t bump_step_e8;    /* its decrement per period (it fades in CM_BUMP_PERIODS), < 2^29 */
     int32_t tension_cn;      /* last accepted tension sample */

@@ -93,10 +93,9 @@ static inline int64_t cm_div_trunc64(int64_t n, int64_t d)
     return cm_signed64(cm_mag64(n) / cm_mag64(d), (n < 0) != (d < 0));
 }
 
-/* n / d rounded to nearest into int32, saturating. */
-static inline int32_t cm_div_round32(int64_t n, int64_t d)
-{
-    return cm_sat32(cm_div_round64(n, d));
-}
+/* n / d rounded to nearest into int32, saturating. One copy for the core
+ * (cm_law.c): as a static inline each file kept its own out-of-line copy,
+ * 150-180 B each on the M0+, whose flash is at its budget. */
+int32_t cm_div_round32(int64_t n, int64_t d);
 
 #endif

@@ -36,4 +36,27 @@ int32_t cm_law_vehicle_umps(const cm_params_t *p, int32_t ship_mmps, int32_t sco
 int32_t cm_law_turn_ff_umps(const cm_params_t *p, int32_t ship_mmps, int32_t bend_cdeg,
                             int32_t scope_goal_10um, int32_t *x_mm);
 
+/* The turn mode (firmware/README.md "Turns"; turn_margin_mmps > 0). While
+ * the bend is CM_TURN_BEND_MIN_CDEG or more either way the winch holds the
+ * scope, payout = K_L (L_c - L), K_L = 0.05 /s (a 20 s time constant: fast
+ * against the turn's minutes, slow against the winch's 5 s lag), and the
+ * vehicle holds the tension, speed = V + K_TV e + I, I <- I + K_TI e T,
+ * e = T_c - T, K_TV = 1.25e-3 (m/s)/N, K_TI = 2.44e-3 (m/s)/(N s): against
+ * the vehicle's speed loop (600 N per m/s, sim/PARAMETERS.md) the integral's
+ * loop closes at about 1.5 /s, 15 % of the control rate. I and the term stay
+ * within [-|V|, +margin]: the vehicle is never asked astern, nor faster than
+ * the margin above the ship. When the bend falls below the threshold the
+ * tension law re-enters bumpless and the term fades out at CM_TURN_FADE_UMPS
+ * a period (5 mm/s^2: 0.5 m/s in 100 s) on top of the scope loop. */
+#define CM_TURN_FADE_UMPS 500
+/* The winch's payout in the turn, LSB 1e-6 m/s, limited to +-rate_max
+ * (*held = 1 then). L_c in 1e-5 m, L in 1 mm. */
+int32_t cm_law_turn_winch_umps(const cm_params_t *p, int32_t scope_goal_10um, int32_t scope_mm,
+                               uint8_t *held);
+/* The vehicle's term in the turn (added to the ship's speed), LSB 1e-6 m/s;
+ * slack = T_c - T in 1e-4 N; *i_umps carries I; *limited = 1 if the term
+ * is held at -|V| or +margin. */
+int32_t cm_law_turn_term_umps(const cm_params_t *p, int32_t ship_mmps, int32_t slack_100un, int32_t *i_umps,
+                              uint8_t *limited);
+
 #endif

@@ -70,6 +70,7 @@
 #define CM_PAR_ACCEL_MAX       accel_max_umps2,   int32_t,  500000,    "accel_max_mps2",       1, 1000000,        "m/s^2",     1,   100000000,                                         ANY,          accel_max_umps2,   CM_E_ACCEL_MAX,   "the drive's acceleration limit: leaving tension mode the rate command starts at the drive's rate and moves at most this fast"
 #define CM_PAR_DRIVE_POWER_MAX drive_power_max_w, int32_t,  8388607,   "drive_power_max_w",    1, 1,              "W",         1,   CM_SIG_MAX_LIT(CM_SIG_DRIVE_POWER_W),              ANY,          drive_power_max_w, CM_E_DRIVE_POWER, "the drive's power limit: at it (or at rate_max) the law's integrator does not wind into it"
 #define CM_PAR_TURN_FF         turn_ff_permille,  uint16_t, 0,         "turn_ff_gain",         1, 1000,           "",          0,   2000,                                              ANY,          turn_ff_permille,  CM_E_TURN_FF,     "g, the turn feed-forward: the law's payout plus g times the chord rate the formation's bend predicts (firmware/README.md Turns); 0: off, the paper's law"
+#define CM_PAR_TURN_MARGIN     turn_margin_mmps,  uint16_t, 0,         "turn_speed_margin_mps", 1, 1000,          "m/s",       0,   8388,                                              ANY,          turn_margin_mmps,  CM_E_TURN_MARGIN, "the turn mode: while the bend is 1 deg or more the vehicle holds the tension (its speed at most this far above the ship's) and the winch the scope (firmware/README.md Turns); turn_ff_gain is not used then; 0: off, the paper's law"
 
 /* The rows in declaration (and digest) order: X(field, type, default, key,
  * lsb_num, lsb_den, unit, min, max, rule, on, error, doc) once per row. */
@@ -80,7 +81,8 @@
     CM_PAR_ROW(X, CM_PAR_SCOPE_MAX) CM_PAR_ROW(X, CM_PAR_SCOPE_JUMP_MAX) CM_PAR_ROW(X, CM_PAR_STALE_PERIODS) \
     CM_PAR_ROW(X, CM_PAR_CLEAR_PERIODS) CM_PAR_ROW(X, CM_PAR_TENSION_MODE) CM_PAR_ROW(X, CM_PAR_DRIVE_GAIN)   \
     CM_PAR_ROW(X, CM_PAR_SHEAVE_FILTER) CM_PAR_ROW(X, CM_PAR_SHEAVE_STUCK) CM_PAR_ROW(X, CM_PAR_ACCEL_MAX)   \
-    CM_PAR_ROW(X, CM_PAR_DRIVE_POWER_MAX) CM_PAR_ROW(X, CM_PAR_TURN_FF)
+    CM_PAR_ROW(X, CM_PAR_DRIVE_POWER_MAX) CM_PAR_ROW(X, CM_PAR_TURN_FF)       \
+    CM_PAR_ROW(X, CM_PAR_TURN_MARGIN)
 /* clang-format on */
 
 /* X applied to the columns of one row (the row name expands to its columns
@@ -206,6 +208,7 @@ enum cm_err {
     CM_E_ACCEL_MAX = -26,
     CM_E_DRIVE_POWER = -27,
     CM_E_TURN_FF = -28,
+    CM_E_TURN_MARGIN = -29,
 };
 
 #endif
