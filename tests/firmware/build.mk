@@ -8,6 +8,7 @@ $(call cmocka_test,fw_portable,tests/firmware/test_fw_portable.c $(FWT_PORTABLE_
 $(call cmocka_test,fw_reference,tests/firmware/test_fw_reference.c tests/firmware/portable/fwt_script.c,cablemgr)
 $(call cmocka_test,fw_config,tests/firmware/test_fw_config.c,cablemgr_host cablemgr,-linih)
 $(call cmocka_test,fw_sea,tests/firmware/test_fw_sea.c,cablemgr)
+$(call cmocka_test,fw_turn,tests/firmware/test_fw_turn.c,cablemgr_host cablemgr,-linih)
 
 # The host run of the portable cases, compared with the MCUs' output.
 FWT_HOST_RUNNER := $(BUILD)/rel/tests/fw_portable_host
