@@ -160,12 +160,91 @@ def test_turn_feed_forward_at_one_degree_is_held_by_the_winch_rate(turn_runs):
     assert abs(on["tension_dev_max_frac"] - off["tension_dev_max_frac"]) < 0.02, (off, on)
 
 
-@pytest.mark.xfail(strict=True, reason="not met (measured 2026-12-25, g = 0.5): 0.5 deg/s scope 8.8 %, "
-                   "tension 12.2 %; 1 deg/s scope 10.2 %, tension 48.5 %. In this turn sequencing the "
-                   "chord falls 11-15 % below the stand-off; the scope cannot stay within 2 % unless the "
-                   "cable takes that up as sag, which drops the tension far beyond 10 %, and at 1 deg/s "
-                   "the winch is at its rate limit (firmware/README.md, Turns)")
+@pytest.mark.xfail(strict=True, reason="not met by the payout feed-forward (measured 2026-12-25, g = 0.5): "
+                   "0.5 deg/s scope 8.8 %, tension 12.2 %; 1 deg/s scope 10.2 %, tension 48.5 %. The chord falls "
+                   "11-15 % below the stand-off; paying that change out through the winch moves the scope by "
+                   "definition, and at 1 deg/s the winch is at its rate limit. The turn mode below holds the chord "
+                   "by the vehicle instead (firmware/README.md, Turns)")
 @pytest.mark.parametrize("rate", [0.5, 1.0])
 def test_turn_target_with_the_feed_forward(turn_runs, rate):
     m = turn_runs[rate, TURN_FF_GAIN]
     assert m["scope_dev_max_frac"] <= TURN_TARGET_SCOPE and m["tension_dev_max_frac"] <= TURN_TARGET_TENSION, m
+
+
+# ---- the turn mode (firmware/README.md "Turns", [controller] turn_speed_margin_mps) ----
+# While the formation bends the winch holds the scope and the vehicle the
+# tension, its speed at most the margin above the ship's. 0.7 m/s is what
+# the simulated vehicle can add at 90 % of the 70 lb goal (its 489.1 N of
+# thrust against 34 U^2 of hull drag: 2.48 m/s, sim/PARAMETERS.md).
+TURN_MARGIN_MPS = 0.7
+BIG_THRUST_N, BIG_MARGIN_MPS = 5000, 3.0
+
+
+def turn_mode_copy(tmp_path, rate_dps, margin_mps, thrust_n=None):
+    ini = turn_copy(tmp_path, rate_dps, 0.0)
+    text = ini.read_text().replace("\n[controller]\n", f"\n[controller]\nturn_speed_margin_mps = {margin_mps}\n", 1)
+    if thrust_n is not None:
+        assert "\n[uuv]\n" in text
+        text = text.replace("\n[uuv]\n", f"\n[uuv]\nmax_thrust_n = {thrust_n}\n", 1)
+    out = tmp_path / f"turn90_{rate_dps}_margin{margin_mps}_thrust{thrust_n}.ini"
+    out.write_text(text)
+    return out
+
+
+def ground_speed_range_mps(run_dir):
+    """The vehicle's ground speed over 1 s (10 rows) from its positions."""
+    import math
+    rows = accept_rows(run_dir)
+    p = [(float(r["uuv_x_m"]), float(r["uuv_y_m"])) for r in rows]
+    t = [float(r["t_s"]) for r in rows]
+    v = [math.hypot(p[k + 10][0] - p[k][0], p[k + 10][1] - p[k][1]) / (t[k + 10] - t[k]) for k in range(len(p) - 10)]
+    return min(v), max(v)
+
+
+@pytest.fixture(scope="module")
+def turn_mode_runs(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("turn_mode")
+    out = {}
+    for key, (rate, margin, thrust) in {(0.5, "vehicle"): (0.5, TURN_MARGIN_MPS, None),
+                                        (1.0, "vehicle"): (1.0, TURN_MARGIN_MPS, None),
+                                        (1.0, "big"): (1.0, BIG_MARGIN_MPS, BIG_THRUST_N)}.items():
+        ini = turn_mode_copy(tmp, rate, margin, thrust)
+        _, run_dir = run(tmp, ini.stem, ini=ini)
+        m = metrics(run_dir, ini)
+        rows = accept_rows(run_dir)
+        m["vehicle_speed_cmd_max_mps"] = max(float(r["vehicle_speed_cmd_mps"]) for r in rows)
+        m["ground_speed_min_mps"], m["ground_speed_max_mps"] = ground_speed_range_mps(run_dir)
+        m["speed_limit_ticks"] = sum(1 for r in rows if int(r["status"]) & (1 << 9))  # CM_STB_SPEED_LIMIT
+        out[key] = m
+    return out
+
+
+@pytest.mark.parametrize("rate", [
+    0.5,
+    pytest.param(1.0, marks=pytest.mark.xfail(strict=True, reason=(
+        "not met (measured 2026-12-25, margin 0.7 m/s): tension 44.5 %, scope 3.0 %. The vehicle's thrust "
+        "holds it: rounding its corner it must outrun the chord's shortening at about 2.76 m/s over ground "
+        "with the tension near its goal (the same law with 5000 N of thrust: tension 7.2 %, scope 1.3 %, "
+        "test_turn_mode_at_one_degree_is_held_by_the_vehicle_thrust); its 489.1 N reach 2.29 m/s at 311 N "
+        "(measured at most 2.54 m/s as the tension falls), so the tension falls to 173 N (-44 %) "
+        "(firmware/README.md, Turns)"))),
+])
+def test_turn_target_with_the_turn_mode(turn_mode_runs, rate):
+    """Issue 22's turn target: a 90 deg turn keeps the scope within 2 % and
+    the tension within 10 % of their goals, from the heading command on."""
+    m = turn_mode_runs[rate, "vehicle"]
+    print(m)
+    assert m["scope_dev_max_frac"] <= TURN_TARGET_SCOPE and m["tension_dev_max_frac"] <= TURN_TARGET_TENSION, m
+
+
+def test_turn_mode_at_one_degree_is_held_by_the_vehicle_thrust(turn_mode_runs):
+    """At 1 deg/s the limit is the vehicle, not the law: the same law with a
+    vehicle of 5000 N of thrust (and a 3 m/s margin) meets the target, its
+    ground speed reaching more than the 2.54 m/s the real vehicle makes,
+    while the real vehicle's command sits at its margin (SPEED_LIMIT)."""
+    real, big = turn_mode_runs[1.0, "vehicle"], turn_mode_runs[1.0, "big"]
+    print("real", real, "\nbig", big)
+    assert big["scope_dev_max_frac"] <= TURN_TARGET_SCOPE and big["tension_dev_max_frac"] <= TURN_TARGET_TENSION, big
+    assert big["ground_speed_max_mps"] > real["ground_speed_max_mps"] + 0.15, (real, big)
+    assert real["vehicle_speed_cmd_max_mps"] == pytest.approx(1.829 + TURN_MARGIN_MPS, abs=1e-6)
+    assert real["speed_limit_ticks"] > 100, real
