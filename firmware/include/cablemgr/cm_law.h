@@ -43,7 +43,7 @@ int32_t cm_law_turn_ff_umps(const cm_params_t *p, int32_t ship_mmps, int32_t ben
  * vehicle holds the tension, speed = V + K_TV e + I, I <- I + K_TI e T,
  * e = T_c - T, K_TV = 1.25e-3 (m/s)/N, K_TI = 2.44e-3 (m/s)/(N s): against
  * the vehicle's speed loop (600 N per m/s, sim/PARAMETERS.md) the integral's
- * loop closes at about 1.5 /s, 15 % of the control rate. I and the term stay
+ * loop gain is about 1.5 /s, 0.15 a period. I and the term stay
  * within [-|V|, +margin]: the vehicle is never asked astern, nor faster than
  * the margin above the ship. When the bend falls below the threshold the
  * tension law re-enters bumpless and the term fades out at CM_TURN_FADE_UMPS
