@@ -1024,6 +1024,43 @@ static void t_sup_tension_flags(fwt_t *t)
 }
 
 /* ---- the vector run ------------------------------------------------------- */
+/* The turn mode (firmware/README.md "Turns"): the same arithmetic on every
+ * target as on the host (shifts on magnitudes, no division): the bend's
+ * threshold, the winch on the scope and the vehicle on the tension, the
+ * term at its margin, and the bumpless way back with the term fading. */
+static void t_sup_turn_mode(fwt_t *t)
+{
+    rig_t r;
+    rig_init(t, &r);
+    r.p.turn_margin_mmps = 700;
+    FWT_EQ(t, cm_init(&r.c, &r.p), CM_OK);
+    rig_cmd(&r, CM_MODE_AUTO);
+    r.s.tension_cn = 30000;       /* 11.38 N slack */
+    r.s.scope_mm = 487680 - 1000; /* 1 m short */
+    r.s.vehicle_bend_cdeg = -99;  /* below the threshold: the paper's law */
+    rig_step(&r);
+    FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 1829000 + 10000);
+    r.s.vehicle_bend_cdeg = -100; /* the turn mode */
+    rig_step(&r);
+    FWT_EQ(t, r.out.payout_rate_cmd_umps, 50000);
+    FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 1829000 + 2778 + 14225);
+    r.s.tension_cn = 28000; /* 31.38 N slack: the term to its margin */
+    for (int k = 0; k < 100; k++)
+        rig_step(&r);
+    FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 1829000 + 700000);
+    FWT_CHECK(t, r.out.status & CM_ST_SPEED_LIMIT);
+    r.s.tension_cn = 31138;
+    rig_step(&r);
+    int32_t last = r.out.payout_rate_cmd_umps;
+    FWT_EQ(t, last, 50000);
+    r.s.vehicle_bend_cdeg = 0; /* the bend is gone */
+    rig_step(&r);
+    FWT_EQ(t, r.out.payout_rate_cmd_umps, last);
+    FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 1829000 + 10000 + 700000);
+    rig_step(&r);
+    FWT_EQ(t, r.out.vehicle_speed_cmd_umps, 1829000 + 10000 + 699500);
+}
+
 static uint32_t crc32_add(uint32_t crc, uint32_t w)
 {
     for (int b = 0; b < 4; b++) {
@@ -1086,5 +1123,6 @@ const fwt_case_t fwt_cases[] = {
     {"sup_output_sat_ship", t_sup_output_sat_ship},
     {"sup_int_at_limit", t_sup_int_at_limit},
     {"sup_tension_flags", t_sup_tension_flags},
+    {"sup_turn_mode", t_sup_turn_mode},
 };
 const unsigned fwt_n_cases = sizeof fwt_cases / sizeof fwt_cases[0];

@@ -12,14 +12,18 @@
 #error "CM_CPU_HZ: the emulated board's SysTick clock"
 #endif
 
-/* tension_mode: 0 the paper's law, 1 the tension mode (firmware/README.md
- * "At sea") over the same script. */
-static void timing(int tension_mode)
+/* mode: 0 the paper's law, 1 the tension mode (firmware/README.md "At
+ * sea"), 2 the turn mode (margin 0.7 m/s, "Turns") with the formation bent
+ * by 45 deg throughout, over the same script. */
+static void timing(int mode)
 {
     static cm_params_t p;
     static cm_ctrl_t c;
+    static const char *const name[] = {"timing: cm_step mean ", "timing: cm_step (tension mode) mean ",
+                                       "timing: cm_step (turn mode) mean "};
     fwt_script_params(&p);
-    p.tension_mode = (uint16_t)tension_mode;
+    p.tension_mode = (uint16_t)(mode == 1);
+    p.turn_margin_mmps = (uint16_t)(mode == 2 ? 700 : 0);
     if (cm_init(&c, &p) != CM_OK)
         return;
     fwt_script_t sc;
@@ -32,6 +36,8 @@ static void timing(int tension_mode)
         cm_operator_t op;
         cm_command_t out;
         fwt_script_next(&sc, &s, &op);
+        if (mode == 2)
+            s.vehicle_bend_cdeg = 4500;
         uint32_t t0 = cm_systick_now();
         cm_step(&c, &s, &op, &out);
         uint32_t dt = (t0 - cm_systick_now()) & 0xFFFFFFu;
@@ -41,7 +47,7 @@ static void timing(int tension_mode)
     }
     /* ticks at CM_CPU_HZ -> ns of virtual time = instructions under -icount 0 */
     char num[24];
-    sh_print(tension_mode ? "timing: cm_step (tension mode) mean " : "timing: cm_step mean ");
+    sh_print(name[mode]);
     sh_print(fwt_fmt_i64(num, (int64_t)(total * 1000000000ull / CM_CPU_HZ / FWT_SCRIPT_STEPS)));
     sh_print(" insns, worst ");
     sh_print(fwt_fmt_i64(num, (int64_t)((uint64_t)worst * 1000000000ull / CM_CPU_HZ)));
@@ -55,5 +61,6 @@ int main(void)
     unsigned failed = fwt_run_all(sh_print);
     timing(0);
     timing(1);
+    timing(2);
     return failed ? 1 : 0;
 }
