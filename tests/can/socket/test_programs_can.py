@@ -110,12 +110,9 @@ def test_3d_runs_over_can_are_byte_identical_to_inproc(canif, tmp_path):
         assert sha(tmp_path / name / "can" / "timeseries.csv") == sha(tmp_path / name / "inproc" / "timeseries.csv")
 
 
-# The sea case (seastate4_ahc.ini, --duration 60, n = 50, the node holding
-# its parameters) over vcan0 is byte-identical to in process in
-# timeseries.csv and shapes.csv, but its test took 68.8 s in the emulated
-# guest (load average 4.5, 2026-12-25): left out of this suite. Its identity
-# is tested in process against LCM (tests/py/test_sea.py) and PIL on the M0+
-# (tests/pil/test_pil.py).
+# The sea case with the tension mode (seastate4_ahc.ini, n = 50, the node
+# holding its parameters) over SocketCAN: test_sea_can.py, 15 s of it (60 s
+# took 68.8 s in the emulated guest).
 
 
 def test_controller_killed_mid_run(canif, tmp_path):
