@@ -13,6 +13,7 @@ tensions over time and their spectra, the payout rate against the sheave's heave
 slack and snap events). Statistics from t = [run] transient_s (60 s) on, as the runs' summaries.
 """
 import argparse
+import configparser
 import datetime
 import json
 import os
@@ -83,21 +84,44 @@ def run_all(out, cablesim, duration_s=None):
     return dirs
 
 
+def winch_limits(scenario_text):
+    """The winch's model and limits as the scenario sets them: its [winch]
+    keys (sim/scenarios/README.md) over their defaults, which
+    sim/scenarios/template.ini holds (`cablesim template`'s text, kept equal
+    to it by tests/py/test_first_hour.py). Returns (model, rate m/s, accel
+    m/s^2, power W or None)."""
+    cp = configparser.ConfigParser(inline_comment_prefixes=(";",), strict=False, interpolation=None)
+    cp.read(SCENARIOS / "template.ini")
+    cp.read_string(scenario_text)
+    w = cp["winch"]
+
+    def num(key):
+        return float(w[key].split()[0])
+
+    model = w["model"].split()[0]
+    if model == "fast":
+        return model, num("fast_max_rate_mps"), num("fast_max_accel_mps2"), num("fast_max_power_w")
+    if model == "paper":
+        return model, num("max_rate_mps"), num("max_accel_mps2"), None
+    return model, None, None, None
+
+
 def limits(name, ts, scenario_text):
-    """Which limit held: the share of ticks (from T0) at each winch limit."""
+    """Which limit held: the share of ticks (from T0) at each winch limit,
+    the limits read from the row's scenario (winch_limits)."""
     m = ts["t_s"] >= T0_S - 1e-9
     rate, tow = np.abs(ts["payout_rate_mps"][m]), ts["tow_tension_n"][m]
-    if name == "floor":
+    _, rate_max, acc_max, power_max = winch_limits(scenario_text)
+    if rate_max is None:
         return "none (no limits)", 0.0
-    if name == "paper/paper":
-        lim = 0.762 * np.ones_like(rate)
-        label = "rate 0.762 m/s"
+    if power_max is None:
+        lim = rate_max * np.ones_like(rate)
+        label = f"rate {rate_max:g} m/s"
     else:
-        lim = np.minimum(2.0, 3000.0 / np.maximum(tow, 1e-9))
-        label = "rate 2 m/s or power 3 kW"
+        lim = np.minimum(rate_max, power_max / np.maximum(tow, 1e-9))
+        label = f"rate {rate_max:g} m/s or power {power_max / 1000:g} kW"
     frac = float(np.mean(rate >= 0.99 * lim))
     # the acceleration limit, where a whole tick's change of rate is at it
-    acc_max = 0.15 if name == "paper/paper" else 2.0
     acc = np.abs(np.diff(ts["payout_rate_mps"])) / np.diff(ts["t_s"])
     acc_frac = float(np.mean(acc[m[1:]] >= 0.99 * acc_max))
     label += f": {100 * frac:.1f} %, acceleration {acc_max:g} m/s^2: {100 * acc_frac:.1f} %"
