@@ -167,7 +167,7 @@ static int supervise_sheave(cm_ctrl_t *c, const cm_sensor_t *s)
     return !(c->faults_ext & (CM_STX_SHEAVE_INVALID | CM_STX_SHEAVE_STALE | CM_STX_SHEAVE_STUCK));
 }
 
-/* The drive's rate and power: in range, or the last good ones stand and the
+/* The drive's rate and power: in range, or the last good rate stands and the
  * tension mode falls back. Returns 1 if they are usable. */
 static int supervise_drive(cm_ctrl_t *c, const cm_sensor_t *s)
 {
@@ -177,21 +177,33 @@ static int supervise_drive(cm_ctrl_t *c, const cm_sensor_t *s)
         s->drive_power_w > CM_SIG_MAX(CM_SIG_DRIVE_POWER_W))
         return 0;
     c->drive_rate_umps = s->drive_rate_umps;
-    c->drive_power_w = s->drive_power_w;
     return 1;
 }
 
-/* The drive at one of its limits in tension mode (rate or power): +1 paying
- * out, -1 hauling in, 0 free. The law's integrator then does not integrate
- * further in that direction (the drive's limit is the law's limit). */
+/* The drive at one of its limits in tension mode: +1 paying out, -1 hauling
+ * in, 0 free. The law's integrator then does not integrate further in that
+ * direction (the drive's limit is the law's limit). At a limit means the
+ * limit clips the drive's rate command, k (T_sheave - T_set) with the
+ * set-point in force (last period's) and this period's sheave tension: beyond
+ * rate_max, or beyond the power limit's drive_power_max_w / T_sheave (what a
+ * drive's "limit active" reports). The measured rate or power would not do:
+ * through the drive's lag they only approach the limit, never reach it. */
 static int drive_sat(const cm_ctrl_t *c)
 {
     const cm_params_t *p = c->p;
     if (!c->tension_mode_on)
         return 0;
-    if (cm_abs32(c->drive_rate_umps) < p->rate_max_umps && cm_abs32(c->drive_power_w) < p->drive_power_max_w)
+    /* Exact, and without a division (on the M0+ a 64-bit one costs ~560
+     * instructions a period): k [1e-9 (m/s)/N] x dT [0.1 N] in 1e-10 m/s,
+     * |k dT| < 2^30 x 2^21; the power |k dT| T in 1e-11 W, tested only
+     * below rate_max (|k dT| <= 2^24 x 10^4 < 2^38) so that with T < 2^20
+     * it fits int64, as drive_power_max_w x 10^11 < 2^23 x 2^37 does. */
+    int64_t want = (int64_t)p->drive_gain_nmps_per_n * (c->sheave_dn - c->sheave_cmd_dn);
+    int64_t mag = want < 0 ? -want : want;
+    if (mag <= (int64_t)p->rate_max_umps * 10000 &&
+        mag * c->sheave_dn <= (int64_t)p->drive_power_max_w * 100000000000)
         return 0;
-    return c->drive_rate_umps > 0 ? 1 : (c->drive_rate_umps < 0 ? -1 : 0);
+    return want > 0 ? 1 : -1;
 }
 
 static uint8_t next_mode(const cm_ctrl_t *c, int reset)
@@ -477,6 +489,7 @@ static void status(cm_ctrl_t *c, const cm_sensor_t *s, const period_t *t, cm_com
     uint16_t stx = (uint16_t)(t->stx | (c->faults_ext &
                                         (CM_STX_SHEAVE_INVALID | CM_STX_SHEAVE_STALE | CM_STX_SHEAVE_STUCK)));
     c->tension_mode_on = t->drive_mode;
+    c->sheave_cmd_dn = t->drive_mode ? t->sheave_cmd : 0;
     c->status_ext = stx;
     for (unsigned b = 0; b < CM_STXB_COUNT; b++) {
         if ((stx & CM_STX(b)) && c->count_ext[b] != UINT32_MAX)

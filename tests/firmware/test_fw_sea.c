@@ -253,37 +253,85 @@ static void protections_in_rate_mode(void **state)
     assert_int_equal(r.out.payout_rate_cmd_umps, 0); /* e-stop is not slewed */
 }
 
-/* The drive at its rate or power limit in tension mode: the law's
- * integrator does not integrate further into it (DRIVE_SAT), and does
- * again once the drive is free. */
+/* One period in tension mode with the sheave at d (0.1 N) from the
+ * set-point in force; returns the drive's rate command k (T_sheave - T_set)
+ * in m/s, as the drive computes it. */
+static double step_at(rig_t *r, int32_t d)
+{
+    int32_t t_set = r->out.sheave_tension_cmd_dn;
+    assert_true(t_set > 0);
+    r->s.sheave_tension_dn = t_set + d;
+    cm_step(&r->c, &r->s, &r->op, &r->out);
+    r->s.seq++;
+    assert_true(r->out.status_ext & CM_STX_TENSION_MODE);
+    return r->p.drive_gain_nmps_per_n * 1e-9 * d * 0.1;
+}
+
+/* DRIVE_SAT is set when, and only when, the drive's rate or power limit
+ * clips its rate command k (T_sheave - T_set) (the drive's own rule,
+ * cablesim/winch_fast.h: |command| > min(rate_max, P_max / T_sheave)), in
+ * the command's direction: swept across both limits, with the measured rate
+ * at the limit when the command is not clipped and below it when it is (a
+ * lagging drive); the law's integrator frozen into the limit, free again
+ * once it clears. */
 static void drive_limit_freezes_the_law(void **state)
 {
     rig_t r;
     (void)state;
     rig_init(&r, 1);
-    r.p.drive_power_max_w = 500;
+    r.p.rate_max_umps = 2000000; /* the fast winch's 2 m/s */
+    r.p.drive_power_max_w = 500; /* below 2 m/s x 300 N: the power limit acts first here */
+    r.p.scope_jump_max_mm = 300; /* above 2 m/s x 0.1 s, as cm_params_check wants */
     assert_int_equal(cm_init(&r.c, &r.p), CM_OK);
     rig_step(&r);
-    r.s.tension_cn = 31138 + 3000; /* 30 N over: the law wants to pay out */
+    rig_step(&r);
+    unsigned sat = 0, free = 0;
+    for (int32_t d = -1200; d <= 1200; d += 3) {
+        r.s.drive_rate_umps = 0;
+        double want = step_at(&r, d);
+        double t = 0.1 * r.s.sheave_tension_dn;
+        double lim = 2.0 < 500.0 / t ? 2.0 : 500.0 / t;
+        /* within the command's 1 um/s rounding of the limit either answer is right */
+        if (want > lim + 1e-6 || want < -lim - 1e-6) {
+            assert_true(r.out.status_ext & CM_STX_DRIVE_SAT);
+            sat++;
+        } else if (want < lim - 1e-6 && want > -lim + 1e-6) {
+            assert_int_equal(r.out.status_ext & CM_STX_DRIVE_SAT, 0);
+            free++;
+        }
+    }
+    assert_true(sat > 100 && free > 100);
+    /* the rate limit alone: 3 kW, 2 m/s at 300 N is 600 W */
+    r.p.drive_power_max_w = 3000;
+    step_at(&r, 0);
+    step_at(&r, 666); /* 1.998 m/s */
+    assert_int_equal(r.out.status_ext & CM_STX_DRIVE_SAT, 0);
+    step_at(&r, 667); /* 2.001 m/s */
+    assert_true(r.out.status_ext & CM_STX_DRIVE_SAT);
+    step_at(&r, -667);
+    assert_true(r.out.status_ext & CM_STX_DRIVE_SAT);
+    /* the measured rate is not the criterion: at the limit, the command free */
     r.s.drive_rate_umps = r.p.rate_max_umps;
-    rig_step(&r);
-    rig_step(&r);
+    step_at(&r, 300);
+    assert_int_equal(r.out.status_ext & CM_STX_DRIVE_SAT, 0);
+    /* 30 N over at the vehicle: the law wants to pay out, and a paying-out
+     * command clipped freezes its integrator */
+    r.s.tension_cn = 31138 + 3000;
+    step_at(&r, 0);
+    step_at(&r, 700);
     assert_true(r.out.status_ext & CM_STX_DRIVE_SAT);
     assert_true(r.out.status & CM_ST_INT_FROZEN);
     int32_t i0 = r.c.integ;
     for (int k = 0; k < 20; k++)
-        rig_step(&r);
+        step_at(&r, 700);
     assert_int_equal(r.c.integ, i0);
-    /* the power limit acts the same */
-    r.s.drive_rate_umps = 300000;
-    r.s.drive_power_w = -500;
-    rig_step(&r);
+    /* hauling in at the limit does not hold the law back from paying out */
+    step_at(&r, -700);
     assert_true(r.out.status_ext & CM_STX_DRIVE_SAT);
-    assert_int_equal(r.c.integ, i0);
+    assert_true(r.c.integ > i0);
     /* free: it integrates again */
-    r.s.drive_power_w = -100;
-    rig_step(&r);
-    rig_step(&r);
+    i0 = r.c.integ;
+    step_at(&r, 0);
     assert_int_equal(r.out.status_ext & CM_STX_DRIVE_SAT, 0);
     assert_true(r.c.integ > i0);
 }

@@ -130,37 +130,47 @@ def test_regular_waves(tmp_path):
 
 
 def test_saturation(tmp_path):
-    """Hs 4 m on a drive of 1.2 m/s (the firmware told 99 % of it, 1.188 m/s) where
-    the sea asks up to 1.6 m/s: the rate limit is reached; the status reports
-    it (DRIVE_SAT at every tick the rate is at the limit but the first of a
-    stretch, whose sample is a tick old); neither loop winds up: after each
-    stretch at the limit ends, the sheave's tension is back within 3 standard
-    deviations of its set-point's error (of the ticks away from the limit)
-    within one peak period (8.8 s), and the set-point's mean over the run
-    stays within 2 % of the unsaturated sheave tension (no integrator run
+    """Hs 4 m on a drive of 1.2 m/s (the firmware told the same 1.2 m/s)
+    where the sea asks up to 1.6 m/s: the rate limit clips the drive's
+    command; the status reports it (DRIVE_SAT) at exactly the ticks where
+    the drive's limit min(1.2 m/s, 3 kW / T) clips its rate command
+    k (T_sheave - T_set), T_set the set-point in force (the previous tick's):
+    31 of 3001 ticks measured, none amiss, where the measured rate, through the
+    drive's lag, never quite reaches the limit; neither loop winds up: after
+    each stretch at the limit ends, the sheave's tension is back within 3
+    standard deviations of its set-point's error (of the ticks away from the
+    limit) within one peak period (8.8 s), and the set-point's mean over the
+    run stays within 2 % of the unsaturated sheave tension (no integrator run
     away); the mode never falls back."""
     subs = ((r"^hs_m = 1\.9\b.*$", "hs_m = 4.0"), (r"^duration_s = 600$", "duration_s = 300"),
             (r"^model = fast\b.*$", "model = fast\nfast_max_rate_mps = 1.2"),
-            (r"^rate_max_mps = 1\.98$", "rate_max_mps = 1.188"))
+            (r"^rate_max_mps = 2$", "rate_max_mps = 1.2"))
     ts = run(variant(tmp_path, "hs4", AHC, subs), tmp_path / "hs4")
     t, rate, se = ts["t_s"], np.abs(ts["payout_rate_mps"]), ts["status_ext"].astype(int)
-    err = ts["tow_tension_n"] - ts["sheave_tension_cmd_n"]
+    tow, cmd = ts["tow_tension_n"], ts["sheave_tension_cmd_n"]
+    err = tow - cmd
     m = t >= T0_S - 1e-9
-    at = (rate >= 1.188) & m
-    assert at.sum() >= 5, "the rate limit was not reached"
-    held = at & np.r_[False, at[:-1]]
-    assert np.all(se[held] & DRIVE_SAT), "DRIVE_SAT missing where the drive sat at its limit"
+    want = 0.03 * (tow[1:] - cmd[:-1])  # the drive's command at each tick but the first
+    lim = np.minimum(1.2, 3000.0 / np.abs(tow[1:]))
+    at = np.r_[False, np.abs(want) > lim]
+    # within the sheave sample's 0.05 N rounding (k x 0.05 N = 1.5 mm/s) of the limit either answer is right
+    sure = np.r_[False, np.abs(np.abs(want) - lim) > 0.03 * 0.05 + 1e-6]
+    sat = (se & DRIVE_SAT) != 0
+    assert at[m].sum() >= 5, "the rate limit was not reached"
+    assert rate.max() > 0.99 * 1.2 and rate.max() <= 1.2 + 1e-9
+    amiss = np.flatnonzero(sure & (sat != at))
+    assert amiss.size == 0, f"DRIVE_SAT where no limit clips, or missing where one does: t = {t[amiss]}"
     assert not np.any(se[m] & FALLBACK)
     assert np.all(se[m] & TENSION_MODE)
     free = m & ~at
     band = 3.0 * err[free].std()
     ends = np.flatnonzero(at[:-1] & ~at[1:]) + 1
-    print(f"{at.sum()} ticks at the limit in {len(ends)} stretches, error std off the limit "
-          f"{err[free].std():.2f} N, sheave std {ts['tow_tension_n'][m].std():.2f} N")
+    print(f"{at.sum()} ticks at the limit in {len(ends)} stretches, DRIVE_SAT at {sat.sum()}, error std off the "
+          f"limit {err[free].std():.2f} N, sheave std {tow[m].std():.2f} N")
     for k in ends:
         w = (t >= t[k]) & (t <= t[k] + 8.8)
         assert np.any(np.abs(err[w]) <= band), f"no recovery within a period after t = {t[k]:.1f} s"
-    assert abs(ts["sheave_tension_cmd_n"][m].mean() - ts["tow_tension_n"][m].mean()) < 0.02 * 281.9
+    assert abs(cmd[m].mean() - tow[m].mean()) < 0.02 * 281.9
 
 
 def test_sheave_sensor_fault(tmp_path):

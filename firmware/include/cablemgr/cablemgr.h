@@ -89,7 +89,7 @@ typedef struct {
     int32_t sheave_dn;                 /* last accepted sheave tension, LSB 0.1 N */
     int32_t sheave_sum_dn;             /* running mean * sheave_filter_periods, LSB 0.1 N */
     int32_t drive_rate_umps;           /* last in-range drive rate */
-    int32_t drive_power_w;             /* last in-range drive power */
+    int32_t sheave_cmd_dn;             /* the sheave set-point sent last period (0: rate mode), LSB 0.1 N */
     uint16_t sheave_stale;             /* periods since the last fresh sheave sample */
     uint16_t sheave_good;              /* consecutive good fresh sheave samples */
     uint16_t sheave_same;              /* consecutive fresh sheave samples equal to the last */

@@ -16,8 +16,8 @@ static inline void cm_pil_sea_params(cm_params_t *p)
 {
     p->tension_mode = 1;                 /* tension_mode = 1 */
     p->drive_gain_nmps_per_n = 30000000; /* drive_gain_mps_per_n = 0.03 (the default) */
-    p->rate_max_umps = 1980000;          /* rate_max_mps = 1.98 */
-    p->drive_power_max_w = 2970;         /* drive_power_max_w = 2970 */
+    p->rate_max_umps = 2000000;          /* rate_max_mps = 2 */
+    p->drive_power_max_w = 3000;         /* drive_power_max_w = 3000 */
     p->scope_jump_max_mm = 300;          /* scope_jump_max_m = 0.3 */
 }
 
