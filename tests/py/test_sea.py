@@ -152,7 +152,8 @@ def test_saturation(tmp_path):
     m = t >= T0_S - 1e-9
     want = 0.03 * (tow[1:] - cmd[:-1])  # the drive's command at each tick but the first
     lim = np.minimum(1.2, 3000.0 / np.abs(tow[1:]))
-    at = np.r_[False, np.abs(want) > lim]
+    # in tension mode at the tick before (in rate mode no set-point is in force)
+    at = np.r_[False, (np.abs(want) > lim) & (ts["drive_tension_mode"][:-1] == 1)]
     # within the sheave sample's 0.05 N rounding (k x 0.05 N = 1.5 mm/s) of the limit either answer is right
     sure = np.r_[False, np.abs(np.abs(want) - lim) > 0.03 * 0.05 + 1e-6]
     sat = (se & DRIVE_SAT) != 0

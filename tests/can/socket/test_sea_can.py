@@ -18,7 +18,8 @@ AHC = os.path.join(ROOT, "sim", "scenarios", "seastate4_ahc.ini")
 # 15 s of the 600: 151 ticks (0..15 s), the drive in tension mode from the first one
 # and the waves ramping in (ramp_s = 30), so the sheave's tension, the
 # set-point and the payout rate already move with them; all n = 50 rods (the
-# drive's loop is the scenario's). The 60 s run took 68.8 s in the guest.
+# drive's loop is the scenario's). The 60 s run took 68.8 s in the guest; these
+# 15 s take 10-19 s there (12.3 s in the whole suite at load 4.5, 2026-12-25).
 DURATION = "15"
 TENSION_MODE = 1 << 5  # status_ext (cm_status.h)
 ZERO_REJECTS = "dlc 0, crc 0, counter 0, range 0, stale 0, unknown 0"
