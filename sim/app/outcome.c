@@ -292,6 +292,7 @@ void cs_outcome_compute(const cs_summary_t *s, const cs_summary_meta_t *m, cs_ou
     o->tow_sig_n = cs_tension_stats_significant(&s->tow_stat, &o->tow_waves);
     o->safe_dt_s = cs_summary_safe_dt_s(s, m);
     o->advice_rate_per_s = o->diverged ? s->bounded_drag_rate_per_s : s->peak_drag_rate_per_s;
+    o->advice_axial = o->diverged ? s->bounded_axial : s->peak_axial;
     o->lambda_per_tick = o->has_ticks ? (double)s->lambda_iterations / s->ticks : 0;
     o->sim_s = o->has_ticks ? s->t_s - s->first_t_s : 0;
     o->rtf = m->wall_s >= CS_SUMMARY_MIN_WALL_S && m->cpu_s >= CS_SUMMARY_MIN_WALL_S;

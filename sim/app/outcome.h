@@ -74,7 +74,8 @@ typedef struct {
     double tow_std_n, tow_sig_n; /* the same at the ship end */
     int tow_waves;
     double safe_dt_s;         /* cs_summary_safe_dt_s */
-    double advice_rate_per_s; /* the drag rate the step advice is for */
+    double advice_rate_per_s; /* the stiffness rate the step advice is for */
+    int advice_axial;         /* 1: that rate is the elastic cable's axial one, 0: the drag's */
     double lambda_per_tick;
     double sim_s; /* simulated time of the ticks */
     int rtf;      /* the wall and CPU times are long enough for a real-time factor */

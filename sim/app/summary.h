@@ -197,6 +197,9 @@ typedef struct {
      * blown-up state's rate says nothing about the step the physics needs */
     double stiff_onset_t_s;
     double bounded_drag_rate_per_s;
+    /* 1: the elastic cable's axial rate, not the drag, set the peak (and
+     * the bounded peak): the warning names the limit */
+    int peak_axial, bounded_axial;
     /* tension over every tick */
     double tension_min_n, tension_max_n, tension_sq_error_sum_n2;
     /* the tension's statistics from transient_s on, at the vehicle (waves
@@ -270,6 +273,9 @@ double cs_summary_tension_std(const cs_summary_t *s);
 /* Per tick, from the observation: drag_rate_dt and stiff_steps of
  * cs_system_obs_t, dt the model's step. */
 void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double drag_rate_dt, long stiff_steps);
+/* The same, with the observation's stiff_axial: 1 when the rate is the
+ * elastic cable's axial one. */
+void cs_summary_add_stiffness_of(cs_summary_t *s, double dt_s, double rate_dt, int axial, long stiff_steps);
 /* RK4's real-axis stability bound: a step is stiff when drag_rate_dt exceeds it. */
 #define CS_RK4_STABLE_RATE_DT 2.785
 /* Four times the bound: an RK4 step amplifies such a mode by > 100, so a

@@ -299,11 +299,14 @@ static void put_values(out_t *w, const cs_outcome_t *o)
 static void put_stiff_warning(out_t *w, const cs_outcome_t *o)
 {
     const cs_summary_t *s = o->acc;
+    /* which rate bound it: the drag's, or the elastic cable's highest axial
+     * mode (sim/src/cable/README.md, "The elastic cable's axial modes") */
+    const char *what = o->advice_axial ? "axial" : "drag";
     put(w,
-        "WARNING: %ld steps exceeded explicit RK4's drag-stiffness limit (%s drag rate %.1f /s x dt "
+        "WARNING: %ld steps exceeded explicit RK4's %s-stiffness limit (%s %s rate %.1f /s x dt "
         "%.4g s = %.2f > %.3f): results after them are not accurate and may diverge; ",
-        s->stiff_steps, o->diverged ? "peak before the blow-up," : "peak", o->advice_rate_per_s, s->dt_s,
-        o->advice_rate_per_s * s->dt_s, CS_RK4_STABLE_RATE_DT);
+        s->stiff_steps, what, o->diverged ? "peak before the blow-up," : "peak", what, o->advice_rate_per_s,
+        s->dt_s, o->advice_rate_per_s * s->dt_s, CS_RK4_STABLE_RATE_DT);
     if (o->safe_dt_s > 0)
         put(w, "use integrator = extrapolated (stable at any step), or RK4 with dt_s = %g s. ", o->safe_dt_s);
     else
@@ -333,9 +336,9 @@ void cs_outcome_text(const cs_outcome_t *o, char *buf, size_t len)
     }
     if (o->diverged)
         put(w,
-            "DIVERGED: explicit RK4 went past its drag-stiffness limit at t = %.1f s and the state blew up "
+            "DIVERGED: explicit RK4 went past its %s-stiffness limit at t = %.1f s and the state blew up "
             "(last tension %.3g N): the values after t = %.1f s are not physical. ",
-            s->stiff_onset_t_s, s->tension_n, s->stiff_onset_t_s);
+            o->advice_axial ? "axial" : "drag", s->stiff_onset_t_s, s->tension_n, s->stiff_onset_t_s);
     else
         put_values(w, o);
     put_causes(w, o);

@@ -149,6 +149,19 @@ void cs_cable_tow_force(const cs_cable_work_t *w, const double lambda_n[3], doub
  * a light cable is what limits an explicit step: RK4 is stable for
  * dt < ~2.8 / rate (2.785 is its real-axis stability bound). */
 double cs_cable_work_drag_rate(const cs_cable_work_t *w);
+/* The elastic cable's axial stiffness in the last cs_cable_aba, 1/s, on the
+ * same scale (RK4 stable while rate * dt <= 2.785): the highest axial mode of
+ * the rods' chain, its damper's real rate and its spring's frequency tested
+ * against RK4's stability region (README.md, "The elastic cable's axial
+ * modes"). 0 when inextensible or when every rod is slack. Computed when
+ * asked (the work keeps it for one rod length), hence the non-const work. */
+double cs_cable_work_axial_rate(cs_cable_work_t *w);
+/* The explicit step's stiffness rate: the larger of the drag rate and the
+ * axial rate; *axial (may be NULL) is 1 when the axial rate is the larger. */
+double cs_cable_work_stiffness_rate(cs_cable_work_t *w, int *axial);
+/* The axial rate of an elastic model's n rods of length rod_len_m, all taut
+ * (cs_cable_work_axial_rate's formula; 0 when inextensible). */
+double cs_cable_axial_rate(const cs_cable_model_t *m, double rod_len_m);
 /* The linearly implicit (semi-implicit Euler) step of length h_s > 0, or 0
  * (the default) for plain accelerations. With h > 0, cs_cable_aba and
  * cs_cable_aba_qdd return the step's accelerations (qd' - qd)/h, a_P likewise,

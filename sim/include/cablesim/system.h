@@ -199,8 +199,10 @@ typedef struct {
     double tow_tension_n;      /* |force of the ship on the cable| at the tow point; an elastic cable's
                                   first rod's axial force (0 when it is slack) */
     double stretched_length_m; /* the cable's stretched length (the scope is unstretched) */
-    double drag_rate_dt;       /* max over the last step of the cable's drag stiffness * dt; RK4 is
-                                  stable below 2.785 (see PARAMETERS.md); the semi-implicit step at any */
+    double drag_rate_dt;       /* max over the last step of the cable's stiffness rate * dt: its drag
+                                  rate and, with RK4, an elastic cable's axial rate; RK4 is stable
+                                  below 2.785 (see PARAMETERS.md); the semi-implicit step at any */
+    int stiff_axial;           /* 1: the axial rate set drag_rate_dt (RK4 on an elastic cable) */
     long stiff_steps;          /* cumulative RK4 steps with drag_rate_dt above 2.785 (0 semi-implicit) */
     int n_nodes;
     const double *node_pos_m;                   /* 3 * n_nodes, valid until the next step */

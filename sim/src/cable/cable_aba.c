@@ -50,6 +50,10 @@ struct cs_cable_work {
     double tip_pos[3], tip_vel[3], tip_nu[3];
     double len_m;
     double drag_rate_per_s;
+    /* the elastic model's axial rate (cs_cable_work_axial_rate): its inputs
+     * of the last evaluation, computed only when asked and kept for one L */
+    double axial_mu_kgpm, axial_ea_n, axial_c_ns;
+    double axial_key[4], axial_rate_per_s; /* L, mu_a, EA, c_a it was computed for */
     /* hinge 1: f_0 = Mh_0 A_0 + bh_0 + K_0 lambda, A_0 = g_0 + h_0 lambda */
     double tow_M[6][6], tow_b[6], tow_K[6][3], tow_g[6], tow_h[6][3];
     int singular_rod;
@@ -95,6 +99,7 @@ cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m)
     w->n = m->n;
     w->singular_rod = -1;
     w->elastic = cs_cable_is_elastic(m);
+    w->axial_key[0] = -1.0;
     return w;
 }
 
@@ -495,6 +500,32 @@ double cs_cable_work_drag_rate(const cs_cable_work_t *w)
     return w->drag_rate_per_s;
 }
 
+double cs_cable_work_axial_rate(cs_cable_work_t *w)
+{
+    /* only a taut rod has an axial force law to linearize: N = EA eps +
+     * c_a eps' clipped at 0 has neither spring nor damper on the slack
+     * branch (README.md, "The elastic cable's axial modes") */
+    int taut = 0;
+    for (int j = 0; w->elastic && j < w->n && !taut; j++)
+        taut = w->axial[j] > 0.0;
+    if (!taut)
+        return 0.0;
+    const double key[4] = {w->len_m, w->axial_mu_kgpm, w->axial_ea_n, w->axial_c_ns};
+    if (memcmp(key, w->axial_key, sizeof key) != 0) {
+        w->axial_rate_per_s = cs__axial_rate(w->n, key[0], key[1], key[2], key[3]);
+        memcpy(w->axial_key, key, sizeof key);
+    }
+    return w->axial_rate_per_s;
+}
+
+double cs_cable_work_stiffness_rate(cs_cable_work_t *w, int *axial)
+{
+    const double drag = w->drag_rate_per_s, ax = cs_cable_work_axial_rate(w);
+    if (axial)
+        *axial = ax > drag;
+    return ax > drag ? ax : drag;
+}
+
 int cs_cable_work_singular_rod(const cs_cable_work_t *w)
 {
     return w->singular_rod;
@@ -804,6 +835,7 @@ int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_
     cs__cable_derived_t d;
     cs__cable_derive(m, s, &d);
     w->len_m = d.len_m;
+    w->axial_mu_kgpm = d.mu_axial_kgpm, w->axial_ea_n = d.ea_n, w->axial_c_ns = d.axial_c_ns;
     kinematic_pass(m, s, env, &d, w);
     backward_pass(&d, w);
     double g[6], h[6][3];

@@ -128,4 +128,14 @@ static inline void cs__hinge_torque(const cs__cable_derived_t *d, int j, const d
     tau[1] = -d->hinge_k * q[2 * j + 1] - d->hinge_c * qd[2 * j + 1];
 }
 
+/* RK4's real-axis stability bound, the scale of every rate the work
+ * reports (rate dt <= 2.785: stable); the system and the app compare
+ * against the same 2.785. */
+#define CS__RK4_REAL_LIMIT 2.785
+
+/* The highest axial mode's rate of a uniform chain of n elastic rods of
+ * length len_m, as the real rate RK4 bounds at the same step (README.md, "The
+ * elastic cable's axial modes"); 0 for EA infinite or not positive. */
+double cs__axial_rate(int n, double len_m, double mu_axial_kgpm, double ea_n, double c_ns);
+
 #endif

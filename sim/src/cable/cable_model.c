@@ -372,3 +372,69 @@ double cs_cable_energy(const cs_cable_model_t *m, const cs_cable_state_t *s, con
     }
     return kinetic + potential;
 }
+
+/* |R(z)|^2 - 1 for RK4's stability function R(z) = 1 + z + z^2/2 + z^3/6 +
+ * z^4/24 at z = r (c + i s): written as 2 Re w + |w|^2 with R = 1 + w, so the
+ * sign is right near the origin, where |R| is 1 to within r^4. */
+static double rk4_excess(double r, double c, double s)
+{
+    const double x = r * c, y = r * s;
+    /* z^k by complex products */
+    const double x2 = x * x - y * y, y2 = 2.0 * x * y;
+    const double x3 = x2 * x - y2 * y, y3 = x2 * y + y2 * x;
+    const double x4 = x3 * x - y3 * y, y4 = x3 * y + y3 * x;
+    const double wr = x + x2 / 2.0 + x3 / 6.0 + x4 / 24.0, wi = y + y2 / 2.0 + y3 / 6.0 + y4 / 24.0;
+    return 2.0 * wr + wr * wr + wi * wi;
+}
+
+/* The first radius along the unit direction (c, s), c <= 0, where z leaves
+ * RK4's stability region: 2.785 on the negative real axis, 2 sqrt 2 on the
+ * imaginary one, between 2.62 (about 120 deg) and 2.95 (100 deg) elsewhere.
+ * A scan in steps of 0.05 (the region is star-shaped along these rays, no
+ * thinner feature) and bisection to 1e-12. */
+static double rk4_radius(double c, double s)
+{
+    double lo = 0.0, hi = 0.05;
+    while (hi < 4.0 && rk4_excess(hi, c, s) <= 0.0)
+        lo = hi, hi += 0.05;
+    for (int i = 0; i < 50 && hi - lo > 1e-12; i++) {
+        const double mid = 0.5 * (lo + hi);
+        if (rk4_excess(mid, c, s) <= 0.0)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+double cs__axial_rate(int n, double len_m, double mu_axial_kgpm, double ea_n, double c_ns)
+{
+    if (n < 1 || !(len_m > 0.0) || !(mu_axial_kgpm > 0.0) || !isfinite(ea_n) || !(ea_n > 0.0))
+        return 0.0;
+    /* the highest mode of the uniform fixed-free chain (README.md, "The
+     * elastic cable's axial modes"): omega^2 = 4 k/m sin^2((2n-1) pi / (2 (2n+1))),
+     * k = EA/L, m = mu_a L; the damper c_a/L in parallel with each spring is
+     * proportional to it, so the mode keeps its shape and its damper rate is
+     * beta = (c_a/EA) omega^2: s^2 + beta s + omega^2 = 0 */
+    const double sn = sin((2.0 * n - 1.0) * CS_PI / (2.0 * (2.0 * n + 1.0)));
+    const double w2 = 4.0 * ea_n / (mu_axial_kgpm * len_m * len_m) * sn * sn;
+    const double b = (c_ns > 0.0 ? c_ns : 0.0) / ea_n * w2, disc = 0.25 * b * b - w2;
+    const double re = disc >= 0.0 ? -(0.5 * b + sqrt(disc)) : -0.5 * b, im = disc >= 0.0 ? 0.0 : sqrt(-disc);
+    const double mag = hypot(re, im);
+    if (!(mag > 0.0) || !isfinite(mag))
+        return 0.0;
+    /* the real rate RK4 bounds at the same step: stable while rate dt <= 2.785 */
+    return CS__RK4_REAL_LIMIT * mag / rk4_radius(re / mag, im / mag);
+}
+
+double cs_cable_axial_rate(const cs_cable_model_t *m, double rod_len_m)
+{
+    if (!cs_cable_is_elastic(m))
+        return 0.0;
+    const double area = CS_PI * m->diameter_m * m->diameter_m / 4.0;
+    const double added =
+        (m->flags & CS_CABLE_NO_ADDED_MASS) ? 0.0 : m->added_mass_coeff * m->water_density_kgpm3 * area;
+    const double mu_a =
+        m->cable_density_kgpm3 * area + ((m->flags & CS_CABLE_ISOTROPIC_ADDED_MASS) ? added : 0.0);
+    return cs__axial_rate(m->n, rod_len_m, mu_a, m->ea_n, m->axial_damping_ns);
+}

@@ -361,9 +361,17 @@ static int cable_tip(cs_system_t *s, cs_cable_state_t *cs, const cs_cable_env_t 
     /* the semi-implicit step observes its new state itself */
     if (observe && !(h > 0.0))
         cs_cable_kinematics(cm, cs, env, s->node_pos, s->node_vel);
-    double rate_dt = cs_cable_work_drag_rate(w) * m->dt_s;
-    if (rate_dt > s->stiff_step)
+    /* Explicit RK4 sees the elastic cable's axial modes as well as the drag;
+     * the stiff-stable steps take the axial joint at the step's end exactly
+     * (cs_cable_work_set_step), so only the drag rate is theirs to report. */
+    int axial = 0;
+    const double rate = m->integrator == CS_INTEGRATOR_RK4 ? cs_cable_work_stiffness_rate(w, &axial)
+                                                           : cs_cable_work_drag_rate(w);
+    double rate_dt = rate * m->dt_s;
+    if (rate_dt > s->stiff_step) {
         s->stiff_step = rate_dt;
+        s->stiff_axial = axial;
+    }
     return 0;
 }
 
@@ -829,6 +837,7 @@ void cs_system_observe(const cs_system_t *s, cs_system_obs_t *o)
         o->stretched_length_m = cs_cable_stretched_length(&s->m.cable, &cs);
     }
     o->drag_rate_dt = s->last_stiff_step;
+    o->stiff_axial = s->last_stiff_axial;
     o->stiff_steps = s->stiff_steps;
     o->uuv_thrust_n = s->uuv.thrust_n;
     o->uuv_vertical_force_n = s->uuv.vertical_force_n;

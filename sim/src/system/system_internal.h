@@ -56,7 +56,8 @@ struct cs_system {
     int slack_seen;      /* rods on the slack branch, summed over the step's evaluations */
     long unextrapolated; /* extrapolated steps that kept their half steps' result (a slack rod) */
     double tow_force[3]; /* ship on cable at the tow point, at x */
-    double stiff_step, last_stiff_step; /* max drag rate * dt over a step's evaluations */
+    double stiff_step, last_stiff_step; /* max stiffness rate * dt over a step's evaluations */
+    int stiff_axial, last_stiff_axial;  /* the elastic cable's axial rate set it (RK4) */
     long stiff_steps;
     cs_system_cmd_t cmd;
     cs_guidance_t guide; /* the vehicle's guidance (the formation's references) */

@@ -20,6 +20,7 @@ static int stiff_step_begin(cs_system_t *s)
 {
     s->iters_step = 0;
     s->stiff_step = 0.0;
+    s->stiff_axial = 0;
     return !cs_cable_work_tension(cs__system_work(s)) && cs__system_eval_here(s) != 0 ? -1 : 0;
 }
 
@@ -32,6 +33,7 @@ static int stiff_step_end(cs_system_t *s, int failed, char *err, size_t err_len)
     }
     cs__system_observe_state(s);
     s->last_stiff_step = s->stiff_step;
+    s->last_stiff_axial = s->stiff_axial;
     return cs__system_check_after_step(s, err, err_len);
 }
 
@@ -93,6 +95,7 @@ static int step_rk4(cs_system_t *s, char *err, size_t err_len)
     double l[3], e[3];
     s->iters_step = 0;
     s->stiff_step = 0.0;
+    s->stiff_axial = 0;
     if (!s->have_k1 && cs__system_eval_here(s) != 0)
         goto failed;
     static const double c[3] = {0.5, 0.5, 1.0};
@@ -110,8 +113,10 @@ static int step_rk4(cs_system_t *s, char *err, size_t err_len)
     if (cs__system_eval_here(s) != 0)
         goto failed;
     /* RK4's real-axis stability bound: beyond it the drag relaxation of
-     * some rod is integrated unstably (reported, see PARAMETERS.md). */
+     * some rod, or an elastic cable's highest axial mode, is integrated
+     * unstably (reported, see PARAMETERS.md). */
     s->last_stiff_step = s->stiff_step;
+    s->last_stiff_axial = s->stiff_axial;
     if (s->stiff_step > 2.785)
         s->stiff_steps++;
     return cs__system_check_after_step(s, err, err_len);
