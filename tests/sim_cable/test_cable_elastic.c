@@ -556,6 +556,157 @@ static void test_stiff_limit(void **state)
     free(fi);
 }
 
+/* The strain accelerations' Jacobian of a straight, taut, weightless cable at
+ * rest in still water (free tip, a constant pull lambda): eps'' = Je eps + Jd
+ * eps' + const, by central differences of the recursion (exact: the axial
+ * motion of a straight chain at rest is linear). */
+static void axial_jacobian(fx_t *f, cs_cable_work_t *w, const double lambda[3], double *Je, double *Jd)
+{
+    const int n = f->m.n;
+    static double ap[1000], am[1000];
+    double G[3], H[9];
+    for (int k = 0; k < 2 * n; k++) {
+        double *x = k < n ? f->eps + k : f->epsd + k - n, x0 = *x;
+        const double dx = 1e-6;
+        *x = x0 + dx;
+        assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+        cs_cable_aba_strain_acc(&f->m, w, lambda, ap);
+        *x = x0 - dx;
+        assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+        cs_cable_aba_strain_acc(&f->m, w, lambda, am);
+        *x = x0;
+        for (int i = 0; i < n; i++)
+            (k < n ? Je : Jd)[n * i + k % n] = (ap[i] - am[i]) / (2.0 * dx);
+    }
+}
+
+/* One RK4 step of the linear system (eps, eps')' = (eps', Je eps + Jd eps'). */
+static void rk4_linear(int n, const double *Je, const double *Jd, double h, double *x)
+{
+    static double k[4][2000], xs[2000];
+    for (int st = 0; st < 4; st++) {
+        const double c = st == 0 ? 0.0 : st == 3 ? 1.0 : 0.5;
+        for (int i = 0; i < 2 * n; i++)
+            xs[i] = x[i] + (st ? c * h * k[st - 1][i] : 0.0);
+        for (int i = 0; i < n; i++) {
+            double a = 0.0;
+            for (int j = 0; j < n; j++)
+                a += Je[n * i + j] * xs[j] + Jd[n * i + j] * xs[n + j];
+            k[st][i] = xs[n + i];
+            k[st][n + i] = a;
+        }
+    }
+    for (int i = 0; i < 2 * n; i++)
+        x[i] += h / 6.0 * (k[0][i] + 2.0 * (k[1][i] + k[2][i]) + k[3][i]);
+}
+
+/* The spectral radius of that RK4 step: the growth of a generic vector per
+ * step over steps 2000..4000 (the top mode dominates by then). */
+static double rk4_linear_radius(int n, const double *Je, const double *Jd, double h)
+{
+    static double x[2000];
+    for (int i = 0; i < 2 * n; i++)
+        x[i] = sin(1.0 + 7.3 * i);
+    double log_growth = 0.0;
+    for (int s = 1; s <= 4000; s++) {
+        rk4_linear(n, Je, Jd, h, x);
+        double nrm = 0.0;
+        for (int i = 0; i < 2 * n; i++)
+            nrm += x[i] * x[i];
+        nrm = sqrt(nrm);
+        if (s > 2000)
+            log_growth += log(nrm);
+        for (int i = 0; i < 2 * n; i++)
+            x[i] /= nrm;
+    }
+    return exp(log_growth / 2000.0);
+}
+
+/* The axial rate (cs_cable_work_axial_rate) against the chain's own
+ * dynamics: on a straight taut cable (n = 10, 100 m, EA = 1 MN) the strain
+ * Jacobian's highest mode (power iteration on -Je) is the uniform fixed-free
+ * spring-mass chain's analytic omega_max^2 = 4 (EA/L)/(mu L) sin^2((2n-1) pi
+ * / (2 (2n+1))) (1e-6) and the damper's Jd = (c_a/EA) Je (1e-6); and the
+ * rate's step limit 2.785/rate is where RK4 on that linear system becomes
+ * unstable: its spectral radius is below 1 at 0.97 of the limit and above 1
+ * at 1.03, for c_a = 0 (the spring's frequency: the imaginary axis), 1700 N s
+ * (damping ratio 0.5: the ray at 120 deg, where RK4's region is narrowest) and 1e4 N s (the
+ * tether's: the damper's real rate). Slack rods and the inextensible cable
+ * report 0. */
+static void test_axial_rate_highest_mode(void **state)
+{
+    (void)state;
+    const int n = 10;
+    const double S = 100.0, EA = 1.0e6, L = S / n, lambda[3] = {0.0, 0.0, -500.0};
+    static const double damping[3] = {0.0, 1700.0, 1.0e4};
+    static double Je[100], Jd[100], v[10], tmp[10];
+    for (int c = 0; c < 3; c++) {
+        fx_t *f = fx_new(n, S);
+        fx_elastic(f, EA, damping[c]);
+        f->m.flags = CS_CABLE_NO_DRAG | CS_CABLE_NO_WEIGHT | CS_CABLE_NO_MASS_FLUX;
+        for (int j = 0; j < n; j++)
+            f->eps[j] = 500.0 / EA;
+        cs_cable_work_t *w = cs_cable_work_new(&f->m);
+        assert_non_null(w);
+        axial_jacobian(f, w, lambda, Je, Jd);
+        /* highest mode of -Je by power iteration (the next is 0.92 of it) */
+        for (int i = 0; i < n; i++)
+            v[i] = 1.0 + 0.1 * i;
+        double w2 = 0.0;
+        for (int it = 0; it < 2000; it++) {
+            double nrm = 0.0;
+            for (int i = 0; i < n; i++) {
+                tmp[i] = 0.0;
+                for (int j = 0; j < n; j++)
+                    tmp[i] -= Je[n * i + j] * v[j];
+                nrm += tmp[i] * tmp[i];
+            }
+            nrm = sqrt(nrm);
+            double vv = 0.0, vt = 0.0;
+            for (int i = 0; i < n; i++)
+                vv += v[i] * v[i], vt += v[i] * tmp[i];
+            w2 = vt / vv;
+            for (int i = 0; i < n; i++)
+                v[i] = tmp[i] / nrm;
+        }
+        const double mu = apparent_axial_mass_kgpm(&f->m);
+        const double sn = sin((2.0 * n - 1.0) * 3.14159265358979323846 / (2.0 * (2.0 * n + 1.0)));
+        const double w2_chain = 4.0 * (EA / L) / (mu * L) * sn * sn;
+        double dmax = 0.0;
+        for (int i = 0; i < n * n; i++)
+            dmax = fmax(dmax, fabs(Jd[i] - damping[c] / EA * Je[i]));
+        /* the accessor, after an evaluation at the unperturbed state */
+        double G[3], H[9];
+        assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+        const double rate = cs_cable_work_axial_rate(w), dt_lim = 2.785 / rate;
+        int axial = 0;
+        assert_true(cs_cable_work_stiffness_rate(w, &axial) == rate && axial);
+        assert_true(rate == cs_cable_axial_rate(&f->m, L));
+        const double rho_lo = rk4_linear_radius(n, Je, Jd, 0.97 * dt_lim);
+        const double rho_hi = rk4_linear_radius(n, Je, Jd, 1.03 * dt_lim);
+        const double beta = damping[c] / EA * w2, zeta = beta / (2.0 * sqrt(w2));
+        printf("  c_a %g N s: omega_max %.2f rad/s, chain's %.2f (%.1e), damper rate %.1f /s (damping ratio "
+               "%.3f), |Jd - (c_a/EA) Je| %.1e; axial rate %.1f /s, limit %.5f ms; RK4's radius %.5f at 0.97 "
+               "of it, %.5f at 1.03\n",
+               damping[c], sqrt(w2), sqrt(w2_chain), w2 / w2_chain - 1.0, beta, zeta, dmax, rate,
+               1e3 * dt_lim, rho_lo, rho_hi);
+        assert_true(fabs(w2 / w2_chain - 1.0) < 1e-6);
+        assert_true(dmax <= 1e-6 * fabs(damping[c] / EA * w2) + 1e-9);
+        assert_true(rho_lo < 1.0);
+        assert_true(rho_hi > 1.0);
+        /* every rod slack: no axial force law to linearize */
+        for (int j = 0; j < n; j++)
+            f->eps[j] = -1e-3;
+        assert_int_equal(cs_cable_aba(&f->m, &f->s, &f->env, w, G, H), 0);
+        assert_true(cs_cable_work_axial_rate(w) == 0.0);
+        cs_cable_work_free(w);
+        free(f);
+    }
+    cs_cable_model_t mi;
+    cs_cable_model_default(&mi, n);
+    assert_true(cs_cable_axial_rate(&mi, L) == 0.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -566,6 +717,7 @@ int main(void)
         cmocka_unit_test(test_snap_momentum),
         cmocka_unit_test(test_energy_balance_elastic),
         cmocka_unit_test(test_stiff_limit),
+        cmocka_unit_test(test_axial_rate_highest_mode),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
