@@ -954,12 +954,88 @@ static void test_short_rods_small_steps(void **st)
         }
 }
 
+/* RK4 on a short elastic tow (n = 5, 100 m, the tether's EA 1 MN and c_a
+ * 1e4 N s, 6 ft/s, 20 m deep, 311 N) for 0.5 s at dt: whether the axial
+ * modes diverged (a step-to-step jump of the ship end's tension above 1 N, or
+ * the step failing: the steady tow itself moves it by < 1e-3 N a step), the
+ * stiff steps and whether the axial rate set them. */
+static int axial_rk4_run(double dt_s, long *stiff_steps, int *axial, double *rate_dt)
+{
+    const int n = 5;
+    cs_system_model_t m;
+    cs_system_model_default(&m, n);
+    m.cable.ea_n = 1.0e6;
+    m.cable.axial_damping_ns = 1.0e4;
+    m.integrator = CS_INTEGRATOR_RK4;
+    m.dt_s = dt_s;
+    cs_system_t *s = make(&m);
+    const double speed = 6 * FT_M, depth = 20.0;
+    assert_int_equal(cs_system_init_steady(s, 100.0, speed, depth, 70 * LBF_N, err, sizeof err), 0);
+    const cs_system_cmd_t cmd = {
+        .ship_speed_cmd_mps = speed, .vehicle_speed_cmd_mps = speed, .vehicle_depth_cmd_m = depth};
+    cs_system_set_cmd(s, &cmd);
+    cs_system_obs_t o;
+    cs_system_observe(s, &o);
+    double prev = o.tow_tension_n, jump = 0.0;
+    int diverged = 0;
+    *rate_dt = 0.0;
+    *axial = 0;
+    while (o.t_s < 0.5 && !diverged) {
+        if (cs_system_step(s, err, sizeof err) != 0) {
+            diverged = 1;
+            break;
+        }
+        cs_system_observe(s, &o);
+        jump = fmax(jump, fabs(o.tow_tension_n - prev));
+        diverged = !(jump < 1.0);
+        prev = o.tow_tension_n;
+        if (o.drag_rate_dt > *rate_dt)
+            *rate_dt = o.drag_rate_dt, *axial = o.stiff_axial;
+    }
+    *stiff_steps = o.stiff_steps;
+    printf(
+        "  RK4 at %.5f ms: %s at t = %.3f s (largest tension jump %.3g N), stiff steps %ld, rate x dt %.4f "
+        "(%s)\n",
+        1e3 * dt_s, diverged ? "diverged" : "held", o.t_s, jump, *stiff_steps, *rate_dt,
+        *axial ? "axial" : "drag");
+    cs_system_free(s);
+    return diverged;
+}
+
+/* The stiffness report of explicit RK4 on an elastic cable: its limit
+ * 2.785 / cs_cable_axial_rate (the highest axial mode of 20 m rods: the
+ * damper's rate, about 5600 /s, far above the drag's) is where RK4 does
+ * diverge: at 1.03 of it the run diverges and every step is counted stiff,
+ * the axial rate named; at 0.97 it holds with no stiff step. The tolerance,
+ * 3 %, is the test's; the measured divergence step of seastate4.ini agrees
+ * to 0.06 % (sim/PARAMETERS.md, "The elastic cable"). */
+static void test_rk4_axial_limit(void **st)
+{
+    (void)st;
+    cs_cable_model_t c;
+    cs_cable_model_default(&c, 5);
+    c.ea_n = 1.0e6;
+    c.axial_damping_ns = 1.0e4;
+    const double dt_lim = 2.785 / cs_cable_axial_rate(&c, 100.0 / 5);
+    printf("predicted RK4 limit %.5f ms\n", 1e3 * dt_lim);
+    long stiff;
+    int axial;
+    double rate_dt;
+    assert_true(axial_rk4_run(1.03 * dt_lim, &stiff, &axial, &rate_dt));
+    assert_true(stiff > 0 && axial);
+    assert_true(fabs(rate_dt / 1.03 / 2.785 - 1.0) < 1e-3);
+    assert_false(axial_rk4_run(0.97 * dt_lim, &stiff, &axial, &rate_dt));
+    assert_int_equal(stiff, 0);
+    assert_true(axial && rate_dt < 2.785);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_model_rejected),
         cmocka_unit_test(test_dt_rule),
         cmocka_unit_test(test_short_rods_small_steps),
+        cmocka_unit_test(test_rk4_axial_limit),
         cmocka_unit_test(test_init_steady_errors),
         cmocka_unit_test(test_catenary),
         cmocka_unit_test(test_critical_angle),
