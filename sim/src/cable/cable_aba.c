@@ -50,10 +50,6 @@ struct cs_cable_work {
     double tip_pos[3], tip_vel[3], tip_nu[3];
     double len_m;
     double drag_rate_per_s;
-    /* the elastic model's axial rate (cs_cable_work_axial_rate): its inputs
-     * of the last evaluation, computed only when asked and kept for one L */
-    double axial_mu_kgpm, axial_ea_n, axial_c_ns;
-    double axial_key[4], axial_rate_per_s; /* L, mu_a, EA, c_a it was computed for */
     /* hinge 1: f_0 = Mh_0 A_0 + bh_0 + K_0 lambda, A_0 = g_0 + h_0 lambda */
     double tow_M[6][6], tow_b[6], tow_K[6][3], tow_g[6], tow_h[6][3];
     int singular_rod;
@@ -73,6 +69,11 @@ struct cs_cable_work {
     double *taut;  /* n   the clip's branch the step took: 1 taut, 0 slack */
     double *fixed; /* n   1: the branch was fixed by cs_cable_work_axial_branches */
     void *block;
+    /* the elastic model's axial rate (cs_cable_work_axial_rate): its inputs
+     * of the last evaluation, computed only when asked and kept for one L
+     * (last: the fields above keep their places) */
+    double axial_mu_kgpm, axial_ea_n, axial_c_ns;
+    double axial_key[4], axial_rate_per_s; /* L, mu_a, EA, c_a it was computed for */
 };
 
 cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m)

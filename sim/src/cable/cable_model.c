@@ -423,8 +423,11 @@ double cs__axial_rate(int n, double len_m, double mu_axial_kgpm, double ea_n, do
     const double mag = hypot(re, im);
     if (!(mag > 0.0) || !isfinite(mag))
         return 0.0;
-    /* the real rate RK4 bounds at the same step: stable while rate dt <= 2.785 */
-    return CS__RK4_REAL_LIMIT * mag / rk4_radius(re / mag, im / mag);
+    /* the real rate RK4 bounds at the same step: stable while rate dt <= 2.785;
+     * an overdamped mode lies on the real axis, where the boundary is the
+     * root of R(-r) = -1 (the scan is for the complex modes) */
+    const double r = im == 0.0 ? 2.785293563405282 : rk4_radius(re / mag, im / mag);
+    return CS__RK4_REAL_LIMIT * mag / r;
 }
 
 double cs_cable_axial_rate(const cs_cable_model_t *m, double rod_len_m)
