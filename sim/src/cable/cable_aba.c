@@ -69,6 +69,11 @@ struct cs_cable_work {
     double *taut;  /* n   the clip's branch the step took: 1 taut, 0 slack */
     double *fixed; /* n   1: the branch was fixed by cs_cable_work_axial_branches */
     void *block;
+    /* the elastic model's axial rate (cs_cable_work_axial_rate): its inputs
+     * of the last evaluation, computed only when asked and kept for one L
+     * (last: the fields above keep their places) */
+    double axial_mu_kgpm, axial_ea_n, axial_c_ns;
+    double axial_key[4], axial_rate_per_s; /* L, mu_a, EA, c_a it was computed for */
 };
 
 cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m)
@@ -95,6 +100,7 @@ cs_cable_work_t *cs_cable_work_new(const cs_cable_model_t *m)
     w->n = m->n;
     w->singular_rod = -1;
     w->elastic = cs_cable_is_elastic(m);
+    w->axial_key[0] = -1.0;
     return w;
 }
 
@@ -495,6 +501,32 @@ double cs_cable_work_drag_rate(const cs_cable_work_t *w)
     return w->drag_rate_per_s;
 }
 
+double cs_cable_work_axial_rate(cs_cable_work_t *w)
+{
+    /* only a taut rod has an axial force law to linearize: N = EA eps +
+     * c_a eps' clipped at 0 has neither spring nor damper on the slack
+     * branch (README.md, "The elastic cable's axial modes") */
+    int taut = 0;
+    for (int j = 0; w->elastic && j < w->n && !taut; j++)
+        taut = w->axial[j] > 0.0;
+    if (!taut)
+        return 0.0;
+    const double key[4] = {w->len_m, w->axial_mu_kgpm, w->axial_ea_n, w->axial_c_ns};
+    if (memcmp(key, w->axial_key, sizeof key) != 0) {
+        w->axial_rate_per_s = cs__axial_rate(w->n, key[0], key[1], key[2], key[3]);
+        memcpy(w->axial_key, key, sizeof key);
+    }
+    return w->axial_rate_per_s;
+}
+
+double cs_cable_work_stiffness_rate(cs_cable_work_t *w, int *axial)
+{
+    const double drag = w->drag_rate_per_s, ax = cs_cable_work_axial_rate(w);
+    if (axial)
+        *axial = ax > drag;
+    return ax > drag ? ax : drag;
+}
+
 int cs_cable_work_singular_rod(const cs_cable_work_t *w)
 {
     return w->singular_rod;
@@ -804,6 +836,7 @@ int cs_cable_aba(const cs_cable_model_t *m, const cs_cable_state_t *s, const cs_
     cs__cable_derived_t d;
     cs__cable_derive(m, s, &d);
     w->len_m = d.len_m;
+    w->axial_mu_kgpm = d.mu_axial_kgpm, w->axial_ea_n = d.ea_n, w->axial_c_ns = d.axial_c_ns;
     kinematic_pass(m, s, env, &d, w);
     backward_pass(&d, w);
     double g[6], h[6][3];
