@@ -1,7 +1,7 @@
 /* Both ends of the CAN lockstep loop around a small integer test law, to
  * exercise the real SocketCAN links (sim/src/link/link_can.c,
  * firmware/port/host/node_can.c) without the simulator's physics:
- *   can_loop_peer ctrl --can-if IF [--idle-exit-ms MS]
+ *   can_loop_peer ctrl --can-if IF [--idle-exit-ms MS] [--start-wait-ms MS]
  *   can_loop_peer sim --can-if IF --ticks N [--bench] [--timeout-ms MS --retries R]
  *   can_loop_peer inproc --ticks N
  * sim and inproc print one CSV line per tick; over CAN they must be
@@ -72,7 +72,7 @@ static int cmp_u32(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static int run_ctrl(const char *ifname, int idle_exit_ms)
+static int run_ctrl(const char *ifname, int idle_exit_ms, int start_wait_ms)
 {
     node_can_io_t n;
     char err[256];
@@ -89,7 +89,7 @@ static int run_ctrl(const char *ifname, int idle_exit_ms)
     for (;;) {
         cm_sensor_t s;
         cm_operator_t op;
-        int r = node_can_recv(&n, idle_exit_ms, &s, &op, err, sizeof err);
+        int r = node_can_recv(&n, have ? idle_exit_ms : start_wait_ms, &s, &op, err, sizeof err);
         if (r < 0) {
             fprintf(stderr, "can_loop_peer: %s\n", err);
             return 1;
@@ -174,7 +174,7 @@ int main(int argc, char **argv)
 {
     const char *ifname = NULL;
     uint32_t ticks = 200;
-    int bench = 0, idle_exit_ms = 3000;
+    int bench = 0, idle_exit_ms = 3000, start_wait_ms = -1;
     cs_link_can_opts_t opts = {CS_LINK_CAN_TIMEOUT_MS_DEFAULT,
                                CS_LINK_CAN_RETRIES_DEFAULT,
                                0,
@@ -194,6 +194,8 @@ int main(int argc, char **argv)
             ticks = (uint32_t)strtoul(argv[++i], NULL, 10);
         } else if (!strcmp(argv[i], "--idle-exit-ms") && i + 1 < argc) {
             idle_exit_ms = atoi(argv[++i]);
+        } else if (!strcmp(argv[i], "--start-wait-ms") && i + 1 < argc) {
+            start_wait_ms = atoi(argv[++i]);
         } else if (!strcmp(argv[i], "--timeout-ms") && i + 1 < argc) {
             opts.timeout_ms = atoi(argv[++i]);
         } else if (!strcmp(argv[i], "--retries") && i + 1 < argc) {
@@ -206,7 +208,7 @@ int main(int argc, char **argv)
         }
     }
     if (!strcmp(argv[1], "ctrl")) {
-        return ifname ? run_ctrl(ifname, idle_exit_ms) : 2;
+        return ifname ? run_ctrl(ifname, idle_exit_ms, start_wait_ms < 0 ? idle_exit_ms : start_wait_ms) : 2;
     }
     if (!strcmp(argv[1], "sim")) {
         return ifname ? run_sim(ifname, ticks, bench, &opts) : 2;

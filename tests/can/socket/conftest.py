@@ -23,7 +23,11 @@ def peer_ctrl(canif):
     procs = []
 
     def start(*args):
-        p = subprocess.Popen([os.path.join(BIN, "can_loop_peer"), "ctrl", "--can-if", canif, *args],
+        # Its first tick may come late: the simulator process is started after
+        # it, which a busy guest can take seconds to do (the idle exit then
+        # only ends a run, never a run not yet begun).
+        p = subprocess.Popen([os.path.join(BIN, "can_loop_peer"), "ctrl", "--can-if", canif,
+                              "--start-wait-ms", "60000", *args],
                              stderr=subprocess.PIPE, text=True)
         procs.append(p)
         line = p.stderr.readline()  # its socket is bound: nothing sent from now on is lost
