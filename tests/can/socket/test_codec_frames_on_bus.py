@@ -1,11 +1,21 @@
 """Frames on the real bus carry the DLC and IDs of the DBC (candump view)."""
 
+import signal
+import socket
+import struct
 import subprocess
+import threading
 import time
 
 import cmcan
 
 from conftest import BIN
+
+# The test's own marker frames, outside the DBC: candump printing START proves
+# it receives (every later frame reaches it); END, sent once both peers have
+# exited, proves it took everything they sent.
+START, END = 0x7FF, 0x7FE
+TICKS = 6
 
 
 def dbc_id(name):
@@ -13,46 +23,113 @@ def dbc_id(name):
     return "%03X" % cmcan.DB.get_message_by_name(name).frame_id
 
 
-def receivers(canif):
-    """How many sockets receive every frame on canif (the kernel's list), or
-    None where the kernel does not show it."""
-    try:
-        with open("/proc/net/can/rcvlist_all") as f:
-            return sum(1 for ln in f if ln.split()[:1] == [canif])
-    except OSError:
-        return None
+class Dump:
+    """candump -L on canif, its frames (ID, data hex) collected as it prints them
+    (it flushes each line)."""
+
+    def __init__(self, canif):
+        self.canif = canif
+        self.proc = subprocess.Popen(["candump", "-L", canif], stdout=subprocess.PIPE, text=True)
+        self.frames = []
+        self.cv = threading.Condition()
+        self.reader = threading.Thread(target=self._read, daemon=True)
+        self.reader.start()
+        self.tx = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
+        self.tx.bind((canif,))
+
+    def _read(self):
+        for ln in self.proc.stdout:
+            fid, _, data = ln.split()[2].partition("#")
+            with self.cv:
+                self.frames.append((fid, data))
+                self.cv.notify_all()
+
+    def mark(self, frame_id, limit_s=60):
+        """Sends marker frame_id (again every 0.2 s) until candump printed it."""
+        want = "%03X" % frame_id
+        t0 = time.monotonic()
+        with self.cv:
+            while not any(f == want for f, _ in self.frames):
+                assert self.proc.poll() is None, "candump exited"
+                assert time.monotonic() - t0 < limit_s, "candump printed no 0x%s within %d s" % (want, limit_s)
+                self.tx.send(struct.pack("=IB3x8s", frame_id, 0, b""))
+                self.cv.wait(0.2)
+
+    def stop(self):
+        self.tx.close()
+        self.proc.send_signal(signal.SIGINT)
+        self.proc.wait(timeout=30)
+        self.reader.join(timeout=30)
+        return list(self.frames)
+
+
+def groups(frames, names, seq_of):
+    """One side's frames cut into ticks of len(names): [(seq, [ids])]; each
+    frame's SeqLo (where it has one) checked against the tick's seq."""
+    out = []
+    for i in range(0, len(frames), len(names)):
+        tick = frames[i:i + len(names)]
+        seq = seq_of(tick)
+        for fid, sig in tick:
+            lo = [v for k, v in sig.items() if k.endswith("_SeqLo")]
+            assert lo in ([], [seq & 0x0F]), "frame %s of tick %d has SeqLo %s" % (fid, seq, lo)
+        out.append((seq, [fid for fid, _ in tick]))
+    return out
 
 
 def test_candump_sees_dbc_frames(peer_ctrl, canif):
-    n_frames = 2 * (len(cmcan.SIM_ORDER) + len(cmcan.CTRL_ORDER))  # two ticks, both sides
-    before = receivers(canif)
-    dump = subprocess.Popen(["candump", "-n", str(n_frames), "-L", canif], stdout=subprocess.PIPE, text=True)
-    # The ticks go out once candump receives (its socket in the kernel's
-    # list), not after a fixed sleep: under load candump took more than
-    # 0.5 s to start in the guest, missed the first frames and waited for
-    # them until its timeout.
-    t0 = time.monotonic()
-    while before is not None and receivers(canif) <= before and time.monotonic() - t0 < 30:
-        assert dump.poll() is None, "candump exited"
-        time.sleep(0.05)
-    if before is None:
-        time.sleep(0.5)
-    assert before is None or receivers(canif) > before, "candump not receiving within 30 s"
-    # a generous idle exit: under load the sim process can take over a second to start in the guest
-    ctrl = peer_ctrl("--idle-exit-ms", "3000")
-    run = subprocess.run([BIN + "/can_loop_peer", "sim", "--can-if", canif, "--ticks", "2"], capture_output=True,
-                         text=True, timeout=30)
-    assert run.returncode == 0, run.stderr
-    out, _ = dump.communicate(timeout=10)
-    ctrl.wait(timeout=10)
-    ids = [ln.split()[2].split("#")[0] for ln in out.splitlines()]
-    # Each side's frames in the DBC's order (the ship may start tick 1 on
-    # Status, before the controller's Heartbeat of tick 0 is out).
+    """Every frame on the bus between the markers has a DBC ID, the DBC's DLC
+    and a good E2E CRC; each side's frames come in the DBC's order, whole
+    ticks, every tick from 0 to the last, a resend repeating its tick whole;
+    each answer follows its tick's Sync. No exact count: a resend (a busy
+    machine) adds ticks, it must not break the test."""
+    dump = Dump(canif)
+    try:
+        # Not the kernel's receive list: the first CAN socket of the guest loads
+        # can.ko and can_raw.ko, /proc/net/can appears only then, and the
+        # fixed sleep taken without it was too short under load.
+        dump.mark(START)
+        ctrl = peer_ctrl("--idle-exit-ms", "3000")
+        run = subprocess.run([BIN + "/can_loop_peer", "sim", "--can-if", canif, "--ticks", str(TICKS)],
+                             capture_output=True, text=True, timeout=120)
+        assert run.returncode == 0, run.stderr
+        ctrl.wait(timeout=120)  # its last Heartbeat is out
+        dump.mark(END)
+    finally:
+        seen = dump.stop()
+    ids = [f for f, _ in seen]
+    start, end = "%03X" % START, "%03X" % END
+    first = max(i for i, f in enumerate(ids) if f == start) + 1
+    last = ids.index(end)
+    # Only markers outside them: every frame the peers sent is checked below.
+    assert set(ids[:first]) == {start} and set(ids[last:]) == {end}, ids
+    body = seen[first:last]
+
+    dbc = {dbc_id(n): cmcan.DB.get_message_by_name(n) for n in cmcan.SIM_ORDER + cmcan.CTRL_ORDER}
+    for fid, data in body:
+        assert fid in dbc, "frame %s is not in the DBC" % fid
+        assert len(data) == 2 * dbc[fid].length, "frame %s has DLC %d" % (fid, len(data) // 2)
+        assert cmcan.e2e_ok(int(fid, 16), bytes.fromhex(data)), "frame %s#%s: bad CRC" % (fid, data)
+    sig = [(fid, cmcan.decode(int(fid, 16), bytes.fromhex(data))) for fid, data in body]
     sim_ids = [dbc_id(n) for n in cmcan.SIM_ORDER]
     ctrl_ids = [dbc_id(n) for n in cmcan.CTRL_ORDER]
-    assert sim_ids[-1] == dbc_id("Sync") and dbc_id("Status") in ctrl_ids
-    assert [i for i in ids if i in sim_ids] == sim_ids * 2
-    assert [i for i in ids if i in ctrl_ids] == ctrl_ids * 2
-    assert ids.index(dbc_id("Status")) > ids.index(dbc_id("Sync")) and ids[:len(sim_ids)] == sim_ids
-    dlc = {dbc_id(n): cmcan.DB.get_message_by_name(n).length for n in cmcan.SIM_ORDER + cmcan.CTRL_ORDER}
-    assert all(len(ln.split("#")[1]) == 2 * dlc[ln.split()[2].split("#")[0]] for ln in out.splitlines())
+    sim = [f for f in sig if f[0] in sim_ids]
+    ctrl_frames = [f for f in sig if f[0] in ctrl_ids]
+    assert len(sim) % len(sim_ids) == 0 and len(ctrl_frames) % len(ctrl_ids) == 0, ids[first:]
+    sim_ticks = groups(sim, sim_ids, lambda t: t[-1][1]["Sync_Seq"])
+    status = cmcan.CTRL_ORDER.index("Status")
+    ctrl_ticks = groups(ctrl_frames, ctrl_ids, lambda t: t[status][1]["Status_Seq"])
+    for side, ticks, order in (("ship", sim_ticks, sim_ids), ("controller", ctrl_ticks, ctrl_ids)):
+        assert all(t == order for _, t in ticks), (side, ticks)
+        seqs = [s for s, _ in ticks]
+        assert seqs[0] == 0 and seqs[-1] == TICKS - 1, (side, seqs)
+        assert all(b - a in (0, 1) for a, b in zip(seqs, seqs[1:])), (side, seqs)  # a resend repeats its tick
+    # The ship speaks first, and each answer comes after its tick's Sync.
+    assert [f for f, _ in body[:len(sim_ids)]] == sim_ids, ids[first:]
+    synced, answers = set(), iter(ctrl_ticks)
+    for fid, s in sig:
+        if fid == dbc_id("Sync"):
+            synced.add(s["Sync_Seq"])
+        elif fid == ctrl_ids[0]:
+            seq = next(answers)[0]
+            assert seq in synced, "the answer to tick %d came before its Sync: %s" % (seq, ids[first:])
