@@ -1,66 +1,17 @@
 """Frames on the real bus carry the DLC and IDs of the DBC (candump view)."""
 
-import signal
-import socket
-import struct
 import subprocess
-import threading
-import time
 
 import cmcan
 
-from conftest import BIN
+from conftest import BIN, END, START, Dump
 
-# The test's own marker frames, outside the DBC: candump printing START proves
-# it receives (every later frame reaches it); END, sent once both peers have
-# exited, proves it took everything they sent.
-START, END = 0x7FF, 0x7FE
 TICKS = 6
 
 
 def dbc_id(name):
     """The frame's ID as candump -L prints it (3 hex digits), from the DBC."""
     return "%03X" % cmcan.DB.get_message_by_name(name).frame_id
-
-
-class Dump:
-    """candump -L on canif, its frames (ID, data hex) collected as it prints them
-    (it flushes each line)."""
-
-    def __init__(self, canif):
-        self.canif = canif
-        self.proc = subprocess.Popen(["candump", "-L", canif], stdout=subprocess.PIPE, text=True)
-        self.frames = []
-        self.cv = threading.Condition()
-        self.reader = threading.Thread(target=self._read, daemon=True)
-        self.reader.start()
-        self.tx = socket.socket(socket.AF_CAN, socket.SOCK_RAW, socket.CAN_RAW)
-        self.tx.bind((canif,))
-
-    def _read(self):
-        for ln in self.proc.stdout:
-            fid, _, data = ln.split()[2].partition("#")
-            with self.cv:
-                self.frames.append((fid, data))
-                self.cv.notify_all()
-
-    def mark(self, frame_id, limit_s=60):
-        """Sends marker frame_id (again every 0.2 s) until candump printed it."""
-        want = "%03X" % frame_id
-        t0 = time.monotonic()
-        with self.cv:
-            while not any(f == want for f, _ in self.frames):
-                assert self.proc.poll() is None, "candump exited"
-                assert time.monotonic() - t0 < limit_s, "candump printed no 0x%s within %d s" % (want, limit_s)
-                self.tx.send(struct.pack("=IB3x8s", frame_id, 0, b""))
-                self.cv.wait(0.2)
-
-    def stop(self):
-        self.tx.close()
-        self.proc.send_signal(signal.SIGINT)
-        self.proc.wait(timeout=30)
-        self.reader.join(timeout=30)
-        return list(self.frames)
 
 
 def groups(frames, names, seq_of):
@@ -97,12 +48,8 @@ def test_candump_sees_dbc_frames(peer_ctrl, canif):
         dump.mark(END)
     finally:
         seen = dump.stop()
+    first, last = dump.between()
     ids = [f for f, _ in seen]
-    start, end = "%03X" % START, "%03X" % END
-    first = max(i for i, f in enumerate(ids) if f == start) + 1
-    last = ids.index(end)
-    # Only markers outside them: every frame the peers sent is checked below.
-    assert set(ids[:first]) == {start} and set(ids[last:]) == {end}, ids
     body = seen[first:last]
 
     dbc = {dbc_id(n): cmcan.DB.get_message_by_name(n) for n in cmcan.SIM_ORDER + cmcan.CTRL_ORDER}
