@@ -86,9 +86,13 @@ def test_cablesim_over_can_is_byte_identical_to_inproc(canif, tmp_path):
         log = stop_node(node)
     assert sha(out / "timeseries.csv") == sha(ref / "timeseries.csv")
     assert sha(out / "shapes.csv") == sha(ref / "shapes.csv")
-    assert "101 ticks received" in log, log
+    # Each send of a tick reaches the node whole: a resend (an answer later
+    # than the timeout, which a busy guest causes) is one more tick received,
+    # answered from the node's cache; nothing is rejected either way.
+    m = re.search(r"CAN \S+: 101 ticks, \d+ frames sent, \d+ received, (\d+) retransmissions, 0 rejected", r.stderr)
+    assert m, r.stderr
+    assert "%d ticks received" % (101 + int(m[1])) in log, log
     assert re.search(r"rejected frames: dlc 0, crc 0, counter 0, range 0, stale 0, unknown 0", log), log
-    assert "101 ticks" in r.stderr and "0 retransmissions" in r.stderr, r.stderr
 
 
 def test_3d_runs_over_can_are_byte_identical_to_inproc(canif, tmp_path):
@@ -357,9 +361,13 @@ def test_realtime_counts_and_holds_the_latest_valid_command(canif, tmp_path):
     def payout(k):
         return (k + 1) * 1000
 
+    # Open before the run starts (a real-time run does not wait for it), and
+    # read until the run's last Sync is taken, not for a fixed time after it.
+    bus = can.Bus(interface="socketcan", channel=canif,
+                  can_filters=[{"can_id": i, "can_mask": 0x7FF, "extended": False} for i in cmcan.SIM_IDS])
+    last_taken = threading.Event()
+
     def controller():
-        bus = can.Bus(interface="socketcan", channel=canif,
-                      can_filters=[{"can_id": i, "can_mask": 0x7FF, "extended": False} for i in cmcan.SIM_IDS])
         tx = cmcan.Tx()
         held, pending = {}, None
 
@@ -379,6 +387,8 @@ def test_realtime_counts_and_holds_the_latest_valid_command(canif, tmp_path):
                 if msg.name != "Sync":
                     continue
                 k = held["Sync"]["Sync_Seq"]
+                if k == 40:
+                    last_taken.set()
                 w = held.get("SensorWinch", {})
                 cmd = dict(seq=k, payout_rate_cmd_umps=payout(k), vehicle_speed_cmd_umps=w.get("ShipSpeedMmps", 0) * 1000,
                            mode=0, status=0, scope_goal_mm=w.get("ScopeMm", 0), tension_goal_cn=0)
@@ -409,11 +419,11 @@ def test_realtime_counts_and_holds_the_latest_valid_command(canif, tmp_path):
 
     th = threading.Thread(target=controller, daemon=True)
     th.start()
-    time.sleep(0.5)
+    r = None
     try:
         r = sim(tmp_path / "rtc", "--duration", "4", "--transport", "can", "--can-if", canif, "--realtime")
     finally:
-        time.sleep(0.3)
+        last_taken.wait(60 if r is not None and r.returncode == 0 else 0)
         stop.set()
         th.join(timeout=5)
     assert r.returncode == 0, r.stderr
