@@ -79,6 +79,25 @@ def wait_for_text(path, text, timeout_s, proc=None):
     return False
 
 
+def wait_rows(csv, n, proc, timeout_s=120):
+    """Waits until the run wrote n rows, not for a fixed time (a busy machine
+    starts and runs it later); False if proc ended first or on the timeout,
+    which only ends a test whose run never gets there."""
+    import time
+
+    def rows():
+        return len(csv.read_text().splitlines()) - 1 if csv.exists() else 0
+
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if rows() >= n:
+            return True
+        if proc.poll() is not None:
+            return rows() >= n
+        time.sleep(0.02)
+    return False
+
+
 class Procs:
     """Processes a test starts; all stopped at teardown."""
 
@@ -96,7 +115,9 @@ class Procs:
                               *map(str, extra)], stdout=subprocess.DEVNULL, stderr=f)
         f.close()
         self.procs.append(p)
-        assert wait_for_text(log, "listening on", 5, p), log.read_text()
+        # a hang guard (it returns once the line is there): a busy machine
+        # can take seconds to start a process
+        assert wait_for_text(log, "listening on", 30, p), log.read_text()
         p.log = log
         return p
 

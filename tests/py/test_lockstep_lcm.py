@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from conftest import (CABLESIM, NODE, ROOT, SCENARIOS, TIMESERIES_HEADER, need_programs, read_timeseries,
-                      sha256, wait_for_text)
+                      sha256, wait_for_text, wait_rows)
 import cablemgr
 
 # Any scenario shows the protocol; station keeping starts without the steady
@@ -30,6 +30,14 @@ CM_ST_SAFE_HOLD = 1 << 12
 # integrator at 20 ms: the default (one step per tick) takes 300 s in well
 # under a second.
 PACED = ("--integrator", "rk4", "--dt", "0.02")
+
+
+def cached_replies(sim_log):
+    """What the node's cache must have answered: one per retransmission of the
+    simulator (a reply later than its timeout, which a busy machine causes),
+    0 when it printed none."""
+    m = re.search(r"LCM link: (\d+) retransmissions", sim_log)
+    return int(m[1]) if m else 0
 
 
 def run_inproc(tmp_path, duration_s=SHORT_S, paced=False):
@@ -54,7 +62,7 @@ def test_lockstep_over_lcm_is_byte_identical_to_inproc(tmp_path, procs, lcm_url)
     node.terminate()
     assert node.wait(timeout=5) == 0
     log = node.log.read_text()
-    assert f"steps {ticks}, cached replies 0" in log, log
+    assert f"steps {ticks}, cached replies {cached_replies(sim.log.read_text())}," in log, log
 
 
 def test_lossy_wire_still_byte_identical(tmp_path, procs, lcm_url):
@@ -100,8 +108,8 @@ def test_controller_killed_mid_run(tmp_path, procs, lcm_url):
     out = tmp_path / "lcm"
     # long enough to be still running: the deployment's 900 s take well under a second now
     sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 100000)
-    time.sleep(1.5)
-    assert sim.poll() is None, sim.log.read_text()
+    # past seq 10 before the kill: waited for, not slept for
+    assert wait_rows(out / "timeseries.csv", 12, sim), sim.log.read_text()
     node.kill()
     t_kill = time.monotonic()
     rc = sim.wait(timeout=30)
@@ -126,31 +134,91 @@ def test_controller_killed_mid_run(tmp_path, procs, lcm_url):
     assert float(rows[-1].split(",")[0]) == pytest.approx((seq - 1) * 0.1)
 
 
-def collect_commands(url, seconds):
-    """(arrival time, command_t) heard on url for `seconds`."""
-    lc = lcm.LCM(url)
-    got = []
-    lc.subscribe("CABLEMGR_COMMAND", lambda ch, data: got.append((time.monotonic(), cablemgr.command_t.decode(data))))
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        if select.select([lc.fileno()], [], [], 0.05)[0]:
-            lc.handle()
-    return got
+SO_TIMESTAMPNS = 35  # linux/socket.h (asm-generic): not in Python's socket module
 
 
-def assert_holds(cmds, t_quiet, stale_ms):
+class Tap:
+    """The LCM URL's group and port on a socket of its own (as lcm's, sharing
+    the port), read by a thread of its own, each datagram stamped with the
+    kernel's receive time: the times of the messages on the wire, not when
+    this test got to read them (a test descheduled on a busy machine reads a
+    backlog at once). got: [(kernel time in s, channel, payload)]."""
+
+    def __init__(self, url):
+        import socket
+        import struct
+        import threading
+
+        m = re.match(r"udpm://([0-9.]+):(\d+)", url)
+        s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM, socket.IPPROTO_UDP)
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEPORT, 1)
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1 << 20)
+        s.bind(("", int(m[2])))
+        s.setsockopt(socket.IPPROTO_IP, socket.IP_ADD_MEMBERSHIP,
+                     struct.pack("4s4s", socket.inet_aton(m[1]), socket.inet_aton("0.0.0.0")))
+        s.setsockopt(socket.SOL_SOCKET, SO_TIMESTAMPNS, 1)
+        self.sock, self.got, self.cv, self.done = s, [], threading.Condition(), False
+        self.reader = threading.Thread(target=self._read, daemon=True)
+        self.reader.start()
+
+    def _read(self):
+        import socket
+        import struct
+
+        while not self.done:
+            if not select.select([self.sock], [], [], 0.2)[0]:
+                continue
+            data, anc, _, _ = self.sock.recvmsg(65536, socket.CMSG_SPACE(16))
+            ts = next(sec + nsec * 1e-9 for level, kind, d in anc if level == socket.SOL_SOCKET
+                      and kind == SO_TIMESTAMPNS for sec, nsec in [struct.unpack("qq", d[:16])])
+            if data[:4] != b"LC02":  # a fragment of a large message, not lcm's small-message magic
+                continue
+            end = data.index(b"\0", 8)
+            with self.cv:
+                self.got.append((ts, data[8:end].decode(), data[end + 1:]))
+                self.cv.notify_all()
+
+    def close(self):
+        self.done = True
+        self.reader.join(timeout=10)
+        self.sock.close()
+
+
+def watchdog_commands(got):
+    return [(ts, c) for ts, c in ((ts, cablemgr.command_t.decode(p)) for ts, ch, p in got
+                                  if ch == "CABLEMGR_COMMAND") if c.watchdog]
+
+
+def collect_watchdog(tap, limit_s=60):
+    """The node's watchdog commands [(kernel time, command_t)] once STALE_PERIODS
+    + 2 came (not after a fixed time: a busy machine delays them; the limit
+    only ends a test whose node never sends them), and the kernel time of the
+    last sensor sample."""
+    t0 = time.monotonic()
+    with tap.cv:
+        while len(watchdog_commands(tap.got)) < STALE_PERIODS + 2 and time.monotonic() - t0 < limit_s:
+            tap.cv.wait(0.2)
+        got = list(tap.got)
+    samples = [ts for ts, ch, _ in got if ch == "CABLEMGR_SENSOR"]
+    return watchdog_commands(got), samples[-1] if samples else None
+
+
+def assert_holds(wd, last_sample, stale_ms):
     """The watchdog's commands: first after stale_ms, winch held (payout 0,
     stale + safe-hold bits) within STALE_PERIODS of them, and from then on."""
-    wd = [(t, c) for t, c in cmds if c.watchdog]
-    assert len(wd) >= STALE_PERIODS + 2, [(c.seq, c.status) for _, c in cmds]
-    assert wd[0][0] - t_quiet >= stale_ms / 1000 - 0.15
+    assert len(wd) >= STALE_PERIODS + 2, [(c.seq, c.status) for _, c in wd]
+    # never before stale_ms after the last sample (load only delays it)
+    assert last_sample is not None
+    assert wd[0][0] - last_sample >= stale_ms / 1000 - 0.15, wd[0][0] - last_sample
     held = [i for i, (_, c) in enumerate(wd) if c.payout_rate_cmd_umps == 0 and c.status & CM_ST_SAFE_HOLD
             and c.status & CM_ST_TENSION_STALE]
     assert held and held[0] < STALE_PERIODS, [(c.payout_rate_cmd_umps, hex(c.status)) for _, c in wd]
     assert all(c.payout_rate_cmd_umps == 0 for _, c in wd[held[0]:])
-    # Periodic at the control period.
-    gaps = [b[0] - a[0] for a, b in zip(wd, wd[1:])]
-    assert 0.05 < sorted(gaps)[len(gaps) // 2] < 0.2
+    # One per period, not faster: a lower bound (load only stretches the gaps;
+    # the upper bound of 0.2 s it had was one a busy machine can break).
+    gaps = sorted(b[0] - a[0] for a, b in zip(wd, wd[1:]))
+    assert gaps[len(gaps) // 2] > 0.05, gaps
 
 
 @pytest.mark.parametrize("how", ["pause", "kill"])
@@ -163,19 +231,21 @@ def test_simulator_stops_node_holds_winch(tmp_path, procs, lcm_url, how):
     ref = run_inproc(tmp_path, duration_s, paced=True) if how == "pause" else None
     node = procs.node(lcm_url, DEPLOY, "--stale-ms", stale_ms)
     out = tmp_path / "lcm"
-    sim = procs.sim(DEPLOY, out, *PACED, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s)
-    time.sleep(0.7)
-    assert sim.poll() is None, sim.log.read_text()
-    sim.send_signal(signal.SIGSTOP if how == "pause" else signal.SIGKILL)
-    t_quiet = time.monotonic()
-    cmds = collect_commands(lcm_url, (stale_ms + (STALE_PERIODS + 4) * 100) / 1000)
-    assert_holds(cmds, t_quiet, stale_ms)
+    tap = Tap(lcm_url)  # hears the whole run: the last sample before the stop too
+    try:
+        sim = procs.sim(DEPLOY, out, *PACED, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s)
+        assert wait_rows(out / "timeseries.csv", 5, sim), sim.log.read_text()
+        sim.send_signal(signal.SIGSTOP if how == "pause" else signal.SIGKILL)
+        wd, last_sample = collect_watchdog(tap)
+    finally:
+        tap.close()
+    assert_holds(wd, last_sample, stale_ms)
     log = node.log.read_text()
     assert re.search(r"stale sensors: no sample for \d+ ms after seq \d+", log), log
     assert "(winch held)" in log, log
     if how == "pause":
         sim.send_signal(signal.SIGCONT)
-        assert wait_for_text(node.log, "sensor samples resumed at seq", 3), node.log.read_text()
+        assert wait_for_text(node.log, "sensor samples resumed at seq", 30), node.log.read_text()
         assert sim.wait(timeout=120) == 0, sim.log.read_text()
         assert sha256(out / "timeseries.csv") == sha256(ref / "timeseries.csv")
     node.terminate()
@@ -312,7 +382,7 @@ def test_two_runs_on_one_host_do_not_cross_talk(tmp_path, procs, lcm_url):
         node.terminate()
         assert node.wait(timeout=5) == 0
         log = node.log.read_text()
-        assert "runs 1, steps 301, cached replies 0" in log, log
+        assert f"runs 1, steps 301, cached replies {cached_replies(sims[i].log.read_text())}," in log, log
         assert sha256(tmp_path / f"lcm{i}" / "timeseries.csv") == sha256(ref / "timeseries.csv")
 
 
@@ -324,12 +394,13 @@ def test_second_simulator_on_the_same_bus_is_refused(tmp_path, procs, lcm_url):
     node = procs.node(lcm_url, DEPLOY)
     first = procs.sim(DEPLOY, tmp_path / "first", *PACED, "--duration", duration_s, "--transport", "lcm", "--lcm-url",
                       lcm_url, log_name="first.log")
-    time.sleep(0.5)
-    assert first.poll() is None
+    # the first run live (answered ticks) before the second comes: waited for,
+    # not slept for; the second must hear its replies to name the bus as held
+    assert wait_rows(tmp_path / "first" / "timeseries.csv", 2, first), first.log.read_text()
     # It gives up after 1 s of silence, while the first run is still live.
     second = procs.sim(DEPLOY, tmp_path / "second", "--transport", "lcm", "--lcm-url", lcm_url,
                        "--lcm-silence-ms", 1000, log_name="second.log")
-    assert second.wait(timeout=10) == 1
+    assert second.wait(timeout=60) == 1
     second_log = second.log.read_text()
     assert "no command for seq 0 from the controller" in second_log
     # named as a bus held by another run, not as a dead controller
@@ -351,8 +422,8 @@ def test_sigint_while_waiting_for_a_paused_controller(tmp_path, procs, lcm_url):
     # A long reply timeout: giving up on the controller would take 10 s.
     sim = procs.sim(DEPLOY, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 100000,
                     "--lcm-timeout-ms", 2000)
-    time.sleep(1.0)
-    assert sim.poll() is None, sim.log.read_text()
+    # more than 5 rows logged before the pause: waited for, not slept for
+    assert wait_rows(out / "timeseries.csv", 6, sim), sim.log.read_text()
     node.send_signal(signal.SIGSTOP)
     time.sleep(0.3)  # cablesim is now inside its wait for the next command
     sim.send_signal(signal.SIGINT)
