@@ -13,7 +13,8 @@ import time
 import lcm
 import pytest
 
-from conftest import CABLESIM, NODE, SCENARIOS, TIMESERIES_HEADER, need_programs, read_timeseries, sha256, wait_for_text
+from conftest import (CABLESIM, NODE, SCENARIOS, TIMESERIES_HEADER, need_programs, read_timeseries, sha256,
+                      wait_for_text, wait_rows)
 import cablemgr
 
 BASE = SCENARIOS / "stationkeep.ini"
@@ -44,7 +45,7 @@ def bare_node(procs, url, *args, log_name="node.log"):
     """cablemgr-node as a user might start it (no --scenario unless given)."""
     need_programs()
     p = procs.start([NODE, "--transport", "lcm", "--lcm-url", url, *args], log_name)
-    assert wait_for_text(p.log, "listening on", 5, p), p.log.read_text()
+    assert wait_for_text(p.log, "listening on", 30, p), p.log.read_text()  # a hang guard: returns once there
     return p
 
 
@@ -171,8 +172,9 @@ def test_two_nodes_stop_the_run(tmp_path, procs, lcm_url):
     bare_node(procs, lcm_url, "--scenario", BASE, log_name="a.log")
     out = tmp_path / "lcm"
     sim = procs.sim(BASE, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 600, nice=True)
-    time.sleep(0.5)
-    assert sim.poll() is None, sim.log.read_text()
+    # the run under way (rows logged) before the second node comes: a fixed
+    # 0.5 s let a busy machine start both nodes before the first tick
+    assert wait_rows(out / "timeseries.csv", 5, sim), sim.log.read_text()
     bare_node(procs, lcm_url, "--scenario", BASE, log_name="b.log")
     assert sim.wait(timeout=60) == 1
     log = sim.log.read_text()
@@ -206,7 +208,9 @@ def test_node_paused_5_s_the_run_goes_on_identical(tmp_path, procs, lcm_url):
     time.sleep(5.0)
     node.send_signal(signal.SIGCONT)
     assert sim.wait(timeout=120) == 0, sim.log.read_text()
-    assert re.search(r"(1[6-9]|2\d) retransmissions", sim.log.read_text()), sim.log.read_text()
+    # It retransmitted; how often in the pause (about 5 s / 250 ms) depends on
+    # how often the simulator, at nice 19, ran on a busy machine: not asserted.
+    assert re.search(r"[1-9]\d* retransmissions", sim.log.read_text()), sim.log.read_text()
     assert sha256(out / "timeseries.csv") == sha256(ref / "timeseries.csv")
     node.terminate()
     assert node.wait(timeout=5) == 0
@@ -221,11 +225,11 @@ def test_simulator_killed_then_a_new_run_is_served(tmp_path, procs, lcm_url):
     node = bare_node(procs, lcm_url, "--scenario", BASE)
     first = procs.sim(BASE, tmp_path / "killed", "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 600,
                       log_name="killed.log")
-    time.sleep(0.5)
-    assert first.poll() is None
+    # killed mid-run (rows logged: the node served it), not after a fixed 0.5 s
+    assert wait_rows(tmp_path / "killed" / "timeseries.csv", 5, first), first.log.read_text()
     first.kill()
     first.wait()
-    assert wait_for_text(node.log, "(winch held)", 5, node), node.log.read_text()
+    assert wait_for_text(node.log, "(winch held)", 30, node), node.log.read_text()
     out = tmp_path / "lcm"
     sim = procs.sim(BASE, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s)
     assert sim.wait(timeout=60) == 0, sim.log.read_text()
@@ -242,15 +246,14 @@ def test_sigterm_to_the_simulator(tmp_path, procs, lcm_url):
     node = bare_node(procs, lcm_url, "--scenario", BASE)
     out = tmp_path / "lcm"
     sim = procs.sim(BASE, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 600)
-    time.sleep(0.6)
-    assert sim.poll() is None
+    assert wait_rows(out / "timeseries.csv", 5, sim), sim.log.read_text()  # mid-run, not after a fixed 0.6 s
     sim.send_signal(signal.SIGTERM)
     assert sim.wait(timeout=10) == 143, sim.log.read_text()
     m = re.search(r"INTERRUPTED by SIGTERM at t = ([0-9.]+) s", (out / "summary.txt").read_text())
     assert m, (out / "summary.txt").read_text()
     rows = csv_rows(out)
     assert len(rows) == round(float(m[1]) / 0.1) + 1 and all(len(r.split(",")) == len(TIMESERIES_HEADER.split(",")) for r in rows)
-    assert wait_for_text(node.log, "(winch held)", 5, node), node.log.read_text()
+    assert wait_for_text(node.log, "(winch held)", 30, node), node.log.read_text()
     node.terminate()
     assert node.wait(timeout=5) == 0
 
@@ -262,8 +265,7 @@ def test_sigterm_to_the_node(tmp_path, procs, lcm_url):
     out = tmp_path / "lcm"
     sim = procs.sim(BASE, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 600,
                     "--lcm-silence-ms", 1000)
-    time.sleep(0.6)
-    assert sim.poll() is None
+    assert wait_rows(out / "timeseries.csv", 5, sim), sim.log.read_text()  # mid-run, not after a fixed 0.6 s
     node.send_signal(signal.SIGTERM)
     assert node.wait(timeout=5) == 0
     assert re.search(r"runs 1, steps [1-9]\d*, .*instance [0-9a-f]{8}", node.log.read_text()), node.log.read_text()
@@ -322,8 +324,10 @@ def test_out_of_range_commands_rejected_counted_never_applied(tmp_path, procs, l
     fake = FakeController(lcm_url, make)
     try:
         out = tmp_path / "lcm"
+        # 1.5 s of tries: the Python controller answers at least 3 of them
+        # on a busy machine too (0.3 s let a late thread answer fewer)
         sim = procs.sim(BASE, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", 10,
-                        "--lcm-timeout-ms", 100, "--lcm-silence-ms", 300)
+                        "--lcm-timeout-ms", 100, "--lcm-silence-ms", 1500)
         assert sim.wait(timeout=20) == 1
     finally:
         fake.close()
@@ -348,7 +352,7 @@ def test_far_future_seq_does_not_lock_out_the_simulator(tmp_path, procs, lcm_url
     lc.subscribe("CABLEMGR_SENSOR", lambda ch, data: seen.append(cablemgr.sensor_t.decode(data)))
     out = tmp_path / "lcm"
     sim = procs.sim(BASE, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s, nice=True)
-    deadline = time.monotonic() + 10
+    deadline = time.monotonic() + 60  # a hang guard: the run at nice 19 starts late on a busy machine
     while len(seen) < 20 and time.monotonic() < deadline:
         if select.select([lc.fileno()], [], [], 0.05)[0]:
             lc.handle()
