@@ -8,6 +8,10 @@ import pytest
 import can_harness
 import cmcan
 
+# The wait for an answer that must come: a hang guard (tick() returns on the
+# answer); the harness's 2 s default is short for a busy guest. The 0.5 s waits
+# for answers that must not come stay: a late one is told apart by its seq.
+ANSWER_S = 30
 OP = dict(op_seq=1, mode_request=1, override_scope=0, override_tension=0, fault_reset=0, scope_goal_mm=670560,
           tension_goal_cn=31138, manual_payout_umps=0)
 
@@ -32,7 +36,7 @@ def ship(peer_ctrl, canif):
 def test_good_ticks_answered(ship):
     sh, _ = ship
     for k in range(3):
-        cmd, hb = sh.tick(sensor(k), OP)
+        cmd, hb = sh.tick(sensor(k), OP, timeout=ANSWER_S)
         assert cmd["seq"] == k and cmd["mode"] == 1
         assert cmd["scope_goal_mm"] == 670560 and cmd["tension_goal_cn"] == 31138
         assert cmd["payout_rate_cmd_umps"] == k * 20 + (670560 - 487680) * 3
@@ -41,7 +45,7 @@ def test_good_ticks_answered(ship):
 
 def test_rejected_frames_are_counted_and_never_acted_on(ship):
     sh, _ = ship
-    assert sh.tick(sensor(0), OP) is not None
+    assert sh.tick(sensor(0), OP, timeout=ANSWER_S) is not None
 
     # Corrupted tension frame: CRC reject, the tick is incomplete: no answer.
     f = sh.frames(sensor(1, tension_cn=99999), OP)
@@ -73,7 +77,7 @@ def test_rejected_frames_are_counted_and_never_acted_on(ship):
     assert sh.answer(4, timeout=0.5) is None
 
     # A good tick again: the corrupted value never reached the controller.
-    cmd, hb = sh.tick(sensor(5), OP)
+    cmd, hb = sh.tick(sensor(5), OP, timeout=ANSWER_S)
     assert cmd["payout_rate_cmd_umps"] == 5 * 20 + (670560 - 487680) * 3
     assert hb["crc"] == 1
     assert hb["dlc"] == 1
@@ -85,19 +89,19 @@ def test_rejected_frames_are_counted_and_never_acted_on(ship):
 
 def test_retransmitted_tick_answers_the_cached_command(ship, peer_ctrl):
     sh, ctrl = ship
-    a = sh.tick(sensor(0), OP)
-    b = sh.tick(sensor(0, tension_cn=1), OP)  # same seq, other values: not stepped again
+    a = sh.tick(sensor(0), OP, timeout=ANSWER_S)
+    b = sh.tick(sensor(0, tension_cn=1), OP, timeout=ANSWER_S)  # same seq, other values: not stepped again
     assert a[0] == b[0]
 
 
 def test_out_of_order_tick_frames(ship):
     sh, _ = ship
-    assert sh.tick(sensor(0), OP) is not None
+    assert sh.tick(sensor(0), OP, timeout=ANSWER_S) is not None
     f = sh.frames(sensor(1), OP)
     # Sync first, data after it: the tick is incomplete at Sync time.
     sh.send([f[-1]] + f[:-1])
     assert sh.answer(1, timeout=0.5) is None
-    cmd, hb = sh.tick(sensor(2), OP)
+    cmd, hb = sh.tick(sensor(2), OP, timeout=ANSWER_S)
     assert cmd["seq"] == 2 and hb["stale"] == 1
 
 
@@ -126,7 +130,7 @@ def test_real_node_never_acts_on_rejected_frames(canif):
     node = real_node(canif)
     sh = can_harness.Ship(canif)
     try:
-        a0 = sh.tick(sensor(0), OP)
+        a0 = sh.tick(sensor(0), OP, timeout=ANSWER_S)
         assert a0 is not None and a0[0]["seq"] == 0
         f = sh.frames(sensor(1, tension_cn=99999, scope_mm=600000), OP)
         fid, data = f[0]
@@ -149,7 +153,7 @@ def test_real_node_never_acts_on_rejected_frames(canif):
         f[1] = cmcan.encode("SensorWinch", bad, bad["SensorWinch_Counter"], seq=4, strict=False)
         sh.send(f)
         assert sh.answer(4, timeout=0.5) is None
-        a5 = sh.tick(sensor(5), OP)
+        a5 = sh.tick(sensor(5), OP, timeout=ANSWER_S)
         assert a5 is not None, "the controller did not recover"
     finally:
         sh.close()
@@ -165,8 +169,8 @@ def test_real_node_never_acts_on_rejected_frames(canif):
     node = real_node(canif)
     sh = can_harness.Ship(canif)
     try:
-        b0 = sh.tick(sensor(0), OP)
-        b5 = sh.tick(sensor(5), OP)
+        b0 = sh.tick(sensor(0), OP, timeout=ANSWER_S)
+        b5 = sh.tick(sensor(5), OP, timeout=ANSWER_S)
     finally:
         sh.close()
         stop(node)
