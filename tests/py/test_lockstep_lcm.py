@@ -158,7 +158,7 @@ class Tap:
         s.setsockopt(socket.IPPROTO_IP, socket.IP_ADD_MEMBERSHIP,
                      struct.pack("4s4s", socket.inet_aton(m[1]), socket.inet_aton("0.0.0.0")))
         s.setsockopt(socket.SOL_SOCKET, SO_TIMESTAMPNS, 1)
-        self.sock, self.got, self.cv, self.done = s, [], threading.Condition(), False
+        self.sock, self.got, self.cv, self.done, self.empty_at = s, [], threading.Condition(), False, 0.0
         self.reader = threading.Thread(target=self._read, daemon=True)
         self.reader.start()
 
@@ -167,8 +167,12 @@ class Tap:
         import struct
 
         while not self.done:
-            if not select.select([self.sock], [], [], 0.2)[0]:
-                continue
+            if not select.select([self.sock], [], [], 0)[0]:
+                with self.cv:
+                    self.empty_at = time.monotonic()  # all that came before is in got
+                    self.cv.notify_all()
+                if not select.select([self.sock], [], [], 0.2)[0]:
+                    continue
             data, anc, _, _ = self.sock.recvmsg(65536, socket.CMSG_SPACE(16))
             ts = next(sec + nsec * 1e-9 for level, kind, d in anc if level == socket.SOL_SOCKET
                       and kind == SO_TIMESTAMPNS for sec, nsec in [struct.unpack("qq", d[:16])])
@@ -190,18 +194,31 @@ def watchdog_commands(got):
                                   if ch == "CABLEMGR_COMMAND") if c.watchdog]
 
 
-def collect_watchdog(tap, limit_s=60):
-    """The node's watchdog commands [(kernel time, command_t)] once STALE_PERIODS
-    + 2 came (not after a fixed time: a busy machine delays them; the limit
-    only ends a test whose node never sends them), and the kernel time of the
-    last sensor sample."""
+def after_last_sample(got):
+    """The watchdog commands after the last sensor sample in got, and that
+    sample's kernel time. Watchdog commands before it answered a stall of the
+    running simulator longer than stale_ms (a busy machine), which the node
+    must meet the same way; the properties asserted are of the silence after
+    the last sample."""
+    last = max((i for i, (_, ch, _) in enumerate(got) if ch == "CABLEMGR_SENSOR"), default=-1)
+    if last < 0:
+        return watchdog_commands(got), None, None
+    return watchdog_commands(got[last + 1:]), got[last][0], cablemgr.sensor_t.decode(got[last][2]).seq
+
+
+def collect_watchdog(tap, t_stop, limit_s=60):
+    """The node's watchdog commands [(kernel time, command_t)] after the last
+    sensor sample once STALE_PERIODS + 2 came (not after a fixed time: a busy
+    machine delays them; the limit only ends a test whose node never sends
+    them) and the tap has read all that came before t_stop (the signal),
+    the kernel time of the last sample and its seq."""
     t0 = time.monotonic()
     with tap.cv:
-        while len(watchdog_commands(tap.got)) < STALE_PERIODS + 2 and time.monotonic() - t0 < limit_s:
+        while (tap.empty_at <= t_stop or len(after_last_sample(tap.got)[0]) < STALE_PERIODS + 2) \
+                and time.monotonic() - t0 < limit_s:
             tap.cv.wait(0.2)
         got = list(tap.got)
-    samples = [ts for ts, ch, _ in got if ch == "CABLEMGR_SENSOR"]
-    return watchdog_commands(got), samples[-1] if samples else None
+    return after_last_sample(got)
 
 
 def assert_holds(wd, last_sample, stale_ms):
@@ -236,7 +253,7 @@ def test_simulator_stops_node_holds_winch(tmp_path, procs, lcm_url, how):
         sim = procs.sim(DEPLOY, out, *PACED, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s)
         assert wait_rows(out / "timeseries.csv", 5, sim), sim.log.read_text()
         sim.send_signal(signal.SIGSTOP if how == "pause" else signal.SIGKILL)
-        wd, last_sample = collect_watchdog(tap)
+        wd, last_sample, stop_seq = collect_watchdog(tap, time.monotonic())
     finally:
         tap.close()
     assert_holds(wd, last_sample, stale_ms)
@@ -255,12 +272,14 @@ def test_simulator_stops_node_holds_winch(tmp_path, procs, lcm_url, how):
     # ended, the node waits for a next run and goes stale again if the
     # terminate comes later than stale_ms after the last tick (a busy machine):
     # that one follows the run's last seq, and is counted like any other.
+    # A running simulator stalled longer than stale_ms (a busy machine) is an
+    # episode too, after an earlier seq; one after the last sample before the
+    # stop is the stop's.
     stale_after = [int(s) for s in re.findall(r"stale sensors: no sample for \d+ ms after seq (\d+)", log)]
     last_seq = round(duration_s / 0.1)
-    assert stale_after and stale_after[0] < last_seq, log
-    assert all(s == last_seq for s in stale_after[1:]), log
-    if how == "kill":
-        assert len(stale_after) == 1, log
+    assert stop_seq in stale_after and stop_seq < last_seq, (stop_seq, log)
+    if how == "kill":  # nothing after the stop's: the run is gone
+        assert all(s < stop_seq for s in stale_after if s != stop_seq), log
     m = re.search(r"stale episodes (\d+), watchdog steps (\d+)", log)
     assert m and int(m[1]) == len(stale_after) and int(m[2]) >= 1, log
 
