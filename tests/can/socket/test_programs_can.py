@@ -204,17 +204,24 @@ def test_simulator_stops_node_holds_winch(canif, tmp_path):
         assert p.poll() is None
         p.kill()
         p.wait()
-        t_quiet = time.monotonic()
-        frames, watchdog, last_sample_ts = [], [], None
-        # Until enough watchdog commands came, not for a fixed time: a busy
-        # machine delays them, it must not fail the test (the limit only
-        # ends a test whose node never sends them).
-        while len(watchdog) < STALE_PERIODS + 2 and time.monotonic() - t_quiet < 60:
+        t_quiet, t_gone = time.monotonic(), time.time()  # the kernel's stamps are wall-clock time
+        frames, watchdog, last_sample_ts, past_kill = [], [], None, False
+        # Until enough watchdog commands came after the kill, not for a fixed
+        # time: a busy machine delays them, it must not fail the test (the limit
+        # only ends a test whose node never sends them).
+        while (len(watchdog) < STALE_PERIODS + 2 or not past_kill) and time.monotonic() - t_quiet < 60:
             m = bus.recv(0.2)
             if m is None:
                 continue
+            past_kill = past_kill or m.timestamp > t_gone
             if m.arbitration_id in cmcan.SIM_IDS:
-                last_sample_ts = m.timestamp  # the simulator's last frame on the bus
+                # The simulator's last frame so far (the bus was read from the
+                # start, in order): watchdog commands before it answered a stall
+                # of the running simulator longer than stale_ms (a busy guest:
+                # 1.9 s, seen), which the node must meet the same way; the
+                # properties below are of the silence after its last frame.
+                last_sample_ts = m.timestamp
+                watchdog = []
                 continue
             frames.append((m.arbitration_id, bytes(m.data)))
             if cmcan.DB.get_message_by_frame_id(m.arbitration_id).name == "Status":
