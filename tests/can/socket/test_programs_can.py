@@ -86,9 +86,13 @@ def test_cablesim_over_can_is_byte_identical_to_inproc(canif, tmp_path):
         log = stop_node(node)
     assert sha(out / "timeseries.csv") == sha(ref / "timeseries.csv")
     assert sha(out / "shapes.csv") == sha(ref / "shapes.csv")
-    assert "101 ticks received" in log, log
+    # Each send of a tick reaches the node whole: a resend (an answer later
+    # than the timeout, which a busy guest causes) is one more tick received,
+    # answered from the node's cache; nothing is rejected either way.
+    m = re.search(r"CAN \S+: 101 ticks, \d+ frames sent, \d+ received, (\d+) retransmissions, 0 rejected", r.stderr)
+    assert m, r.stderr
+    assert "%d ticks received" % (101 + int(m[1])) in log, log
     assert re.search(r"rejected frames: dlc 0, crc 0, counter 0, range 0, stale 0, unknown 0", log), log
-    assert "101 ticks" in r.stderr and "0 retransmissions" in r.stderr, r.stderr
 
 
 def test_3d_runs_over_can_are_byte_identical_to_inproc(canif, tmp_path):
@@ -197,17 +201,24 @@ def test_simulator_stops_node_holds_winch(canif, tmp_path):
         assert p.poll() is None
         p.kill()
         p.wait()
-        t_quiet = time.monotonic()
-        frames, watchdog, last_sample_ts = [], [], None
-        # Until enough watchdog commands came, not for a fixed time: a busy
-        # machine delays them, it must not fail the test (the limit only
-        # ends a test whose node never sends them).
-        while len(watchdog) < STALE_PERIODS + 2 and time.monotonic() - t_quiet < 60:
+        t_quiet, t_gone = time.monotonic(), time.time()  # the kernel's stamps are wall-clock time
+        frames, watchdog, last_sample_ts, past_kill = [], [], None, False
+        # Until enough watchdog commands came after the kill, not for a fixed
+        # time: a busy machine delays them, it must not fail the test (the limit
+        # only ends a test whose node never sends them).
+        while (len(watchdog) < STALE_PERIODS + 2 or not past_kill) and time.monotonic() - t_quiet < 60:
             m = bus.recv(0.2)
             if m is None:
                 continue
+            past_kill = past_kill or m.timestamp > t_gone
             if m.arbitration_id in cmcan.SIM_IDS:
-                last_sample_ts = m.timestamp  # the simulator's last frame on the bus
+                # The simulator's last frame so far (the bus was read from the
+                # start, in order): watchdog commands before it answered a stall
+                # of the running simulator longer than stale_ms (a busy guest:
+                # 1.9 s, seen), which the node must meet the same way; the
+                # properties below are of the silence after its last frame.
+                last_sample_ts = m.timestamp
+                watchdog = []
                 continue
             frames.append((m.arbitration_id, bytes(m.data)))
             if cmcan.DB.get_message_by_frame_id(m.arbitration_id).name == "Status":
@@ -354,9 +365,13 @@ def test_realtime_counts_and_holds_the_latest_valid_command(canif, tmp_path):
     def payout(k):
         return (k + 1) * 1000
 
+    # Open before the run starts (a real-time run does not wait for it), and
+    # read until the run's last Sync is taken, not for a fixed time after it.
+    bus = can.Bus(interface="socketcan", channel=canif,
+                  can_filters=[{"can_id": i, "can_mask": 0x7FF, "extended": False} for i in cmcan.SIM_IDS])
+    last_taken = threading.Event()
+
     def controller():
-        bus = can.Bus(interface="socketcan", channel=canif,
-                      can_filters=[{"can_id": i, "can_mask": 0x7FF, "extended": False} for i in cmcan.SIM_IDS])
         tx = cmcan.Tx()
         held, pending = {}, None
 
@@ -376,6 +391,8 @@ def test_realtime_counts_and_holds_the_latest_valid_command(canif, tmp_path):
                 if msg.name != "Sync":
                     continue
                 k = held["Sync"]["Sync_Seq"]
+                if k == 40:
+                    last_taken.set()
                 w = held.get("SensorWinch", {})
                 cmd = dict(seq=k, payout_rate_cmd_umps=payout(k), vehicle_speed_cmd_umps=w.get("ShipSpeedMmps", 0) * 1000,
                            mode=0, status=0, scope_goal_mm=w.get("ScopeMm", 0), tension_goal_cn=0)
@@ -406,11 +423,11 @@ def test_realtime_counts_and_holds_the_latest_valid_command(canif, tmp_path):
 
     th = threading.Thread(target=controller, daemon=True)
     th.start()
-    time.sleep(0.5)
+    r = None
     try:
         r = sim(tmp_path / "rtc", "--duration", "4", "--transport", "can", "--can-if", canif, "--realtime")
     finally:
-        time.sleep(0.3)
+        last_taken.wait(60 if r is not None and r.returncode == 0 else 0)
         stop.set()
         th.join(timeout=5)
     assert r.returncode == 0, r.stderr
