@@ -152,11 +152,20 @@ test-unit: $(UNIT_TESTS_rel) $(UNIT_TESTS_san)
 	@fail=0; for t in $^; do echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; done; \
 	  [ $$fail -eq 0 ] || { echo "test-unit: some unit tests failed"; exit 1; }
 
+# make test runs the two halves as suites of their own, so that the lanes
+# can balance the long sanitized half against the guest suite.
+.PHONY: test-unit-plain test-unit-san
+test-unit-plain: $(UNIT_TESTS_rel)
+test-unit-san: $(UNIT_TESTS_san)
+test-unit-plain test-unit-san:
+	@fail=0; for t in $^; do echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; done; \
+	  [ $$fail -eq 0 ] || { echo "$@: some unit tests failed"; exit 1; }
+
 # make test: the build, then every suite, whatever another's result, in two
 # lanes (CM_TEST_LANES=1: one after the other); the closing list gives each
 # one's result and time and names each failed one (tools/run/run_suites.sh).
 test: | $(STAMP)
-	@MAKE="$(MAKE)" bash tools/run/run_suites.sh test-unit $(TEST_GOALS)
+	@MAKE="$(MAKE)" bash tools/run/run_suites.sh test-unit-san test-unit-plain $(TEST_GOALS)
 # Integration suites start the real programs.
 $(TEST_GOALS): $(HOST_PROGRAMS)
 

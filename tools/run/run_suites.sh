@@ -95,7 +95,7 @@ run build 0
 grep -q '^build *passed' "$logs/build.row" || lanes=1
 # the queue: the guest suite first, then the longest host suites, then the rest
 # in the order given
-first=(test-can test-py test-unit)
+first=(test-can test-py test-unit-san test-unit-plain)
 : >"$logs/.queue"
 for g in "${first[@]}"; do
     printf '%s\n' "${suites[@]}" | grep -qx -- "$g" && echo "$g" >>"$logs/.queue"
