@@ -148,9 +148,10 @@ compile-commands: $(BUILD)/compile_commands.json
 
 # Every unit test runs plain and sanitized; a failure anywhere fails the goal,
 # but all of them run so the summary is complete.
+run_unit_tests = @fail=0; for t in $^; do echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; done; \
+	  [ $$fail -eq 0 ] || { echo "$@: some unit tests failed"; exit 1; }
 test-unit: $(UNIT_TESTS_rel) $(UNIT_TESTS_san)
-	@fail=0; for t in $^; do echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; done; \
-	  [ $$fail -eq 0 ] || { echo "test-unit: some unit tests failed"; exit 1; }
+	$(run_unit_tests)
 
 # make test runs the two halves as suites of their own, so that the lanes
 # can balance the long sanitized half against the guest suite.
@@ -158,8 +159,7 @@ test-unit: $(UNIT_TESTS_rel) $(UNIT_TESTS_san)
 test-unit-plain: $(UNIT_TESTS_rel)
 test-unit-san: $(UNIT_TESTS_san)
 test-unit-plain test-unit-san:
-	@fail=0; for t in $^; do echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; done; \
-	  [ $$fail -eq 0 ] || { echo "$@: some unit tests failed"; exit 1; }
+	$(run_unit_tests)
 
 # make test: the build, then every suite, whatever another's result, in two
 # lanes (CM_TEST_LANES=1: one after the other); the closing list gives each
