@@ -114,6 +114,22 @@ blacklist+=,ahci,libahci,libata,iTCO_wdt,intel_pmc_bxt,iTCO_vendor_support,psmou
 blacklist+=,i2c_i801,pcspkr,serio_raw,i6300esb,lpc_ich,button,qemu_fw_cfg,drm,bochs,joydev
 blacklist+=,intel_rapl_msr,intel_rapl_common,snd,soundcore,floppy,parport_pc,ppdev,mousedev
 
+# The host's programs, libraries and venv, read-only a second time over 9p, but
+# with the guest's page cache (cache=loose): virtme-ng mounts the root with
+# none, so every Python start and import reads each file again from the host
+# through QEMU (python -c 'import pytest' about 2x slower). These files do not
+# change while the guest runs: the build is done before it starts.
+venv_real=$(cd "$root/.venv" && pwd -P) || exit 2
+cache_mnt=/run/cm-hostcache
+mount_cached="mkdir -p $cache_mnt
+if mount -t 9p -o version=9p2000.L,trans=virtio,access=any,msize=524288,cache=loose,ro cmhostcache $cache_mnt; then
+    for d in $(printf '%q ' /usr "$venv_real" "$root/build/bin"); do"'
+        mount --bind "'"$cache_mnt"'$d" "$d" || echo "vm_run: $d stays uncached" >&2
+    done
+else
+    echo "vm_run: no cached mount of the host: reads stay uncached" >&2
+fi'
+
 guest=$(mktemp "$vmdir/guest.XXXXXX.sh")
 trap 'rm -f "$guest"' EXIT
 cat >"$guest" <<EOF
@@ -121,6 +137,7 @@ export PATH="$venv_bin:/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/
 export HOME=/tmp PYTHONDONTWRITEBYTECODE=1 CM_IN_GUEST=1
 echo "vm_run: guest kernel \$(uname -r) (QEMU TCG, virtme-ng)" >&2
 $setup_vcan
+$mount_cached
 cd "$root" || exit 97
 $cmd
 EOF
@@ -132,6 +149,7 @@ export PATH="$venv_bin:$PATH"
 timeout --kill-after=10 "${CM_VM_TIMEOUT_S:-1200}" \
     vng --run "$boot_image" --disable-kvm --user root --memory "${CM_VM_MEMORY:-1G}" --cpus 2 \
     --rwdir "$root" --append "module_blacklist=$blacklist" --exec "bash $guest" \
+    --qemu-opts="-fsdev local,id=cmhostcache,path=/,security_model=none,readonly=on,multidevs=remap -device virtio-9p-pci,fsdev=cmhostcache,mount_tag=cmhostcache" \
     </dev/null 2> >(cat >&2) | cat
 rc=${PIPESTATUS[0]}
 case $rc in
