@@ -155,19 +155,24 @@ run_unit_tests = @fail=0; for t in $^; do echo "== $$t"; $$t || { echo "FAILED: 
 test-unit: $(UNIT_TESTS_rel) $(UNIT_TESTS_san)
 	$(run_unit_tests)
 
-# make test runs the two halves as suites of their own, so that the lanes
-# can balance the long sanitized half against the guest suite.
-.PHONY: test-unit-plain test-unit-san
+# make test runs the plain half and the sanitized half, the latter in two
+# parts of about the same time (the cable and 3-D physics, the rest), as
+# suites of their own, so that the lanes can balance them against the guest
+# suite and the pytest suite.
+UNIT_TESTS_san_cable := $(filter $(BUILD)/san/tests/test_sim_cable% $(BUILD)/san/tests/test_sim_3d%,$(UNIT_TESTS_san))
+.PHONY: test-unit-plain test-unit-san test-unit-san-cable test-unit-san-other
 test-unit-plain: $(UNIT_TESTS_rel)
 test-unit-san: $(UNIT_TESTS_san)
-test-unit-plain test-unit-san:
+test-unit-san-cable: $(UNIT_TESTS_san_cable)
+test-unit-san-other: $(filter-out $(UNIT_TESTS_san_cable),$(UNIT_TESTS_san))
+test-unit-plain test-unit-san test-unit-san-cable test-unit-san-other:
 	$(run_unit_tests)
 
 # make test: the build, then every suite, whatever another's result, in two
 # lanes (CM_TEST_LANES=1: one after the other); the closing list gives each
 # one's result and time and names each failed one (tools/run/run_suites.sh).
 test: | $(STAMP)
-	@MAKE="$(MAKE)" bash tools/run/run_suites.sh test-unit-san test-unit-plain $(TEST_GOALS)
+	@MAKE="$(MAKE)" bash tools/run/run_suites.sh test-unit-san-cable test-unit-san-other test-unit-plain $(TEST_GOALS)
 # Integration suites start the real programs.
 $(TEST_GOALS): $(HOST_PROGRAMS)
 

@@ -93,9 +93,12 @@ lane() {
 suites=("$@")
 run build 0
 grep -q '^build *passed' "$logs/build.row" || lanes=1
-# the queue: the guest suite first, then the longest host suites, then the rest
-# in the order given
-first=(test-can test-py test-unit-san test-unit-plain)
+# the queue: the guest suite first, then the host suites longest first (on a
+# quiet machine: test-py 270 s, the two sanitized halves about 60 s each,
+# test-docs 35 s, test-unit-plain 20 s, test-fuzz-smoke 20 s, test-pil 15 s),
+# so that the short ones at the end even the lanes out; then the rest in the
+# order given
+first=(test-can test-py test-unit-san-cable test-unit-san-other test-docs test-unit-plain test-fuzz-smoke test-pil)
 : >"$logs/.queue"
 for g in "${first[@]}"; do
     printf '%s\n' "${suites[@]}" | grep -qx -- "$g" && echo "$g" >>"$logs/.queue"
