@@ -179,38 +179,47 @@ static void run(int integrator, double dt, int payout, int turn, balance_run_t *
  * balance closes to 6.3e-5 (first order) and 3.4e-5 (extrapolated) of the
  * loss, but the extrapolated step is not yet in its asymptotic range there
  * (ratio 2.5 from 0.1 to 0.05 s), hence the finer steps for the order. */
+#ifdef __SANITIZE_ADDRESS__
+/* The sanitized build checks memory and UB: the two coarser steps run the same
+ * code (4/7 less time) and one ratio is asserted; the plain build runs all three. */
+#define N_DT 2
+#else
+#define N_DT 3
+#endif
 static void check(int integrator, int payout, int turn, int order)
 {
     const double dts[3] = {0.025, 0.0125, 0.00625};
     balance_run_t b[3];
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < N_DT; i++)
         run(integrator, dts[i], payout, turn, &b[i]);
-    const balance_run_t *x = &b[2];
+    const balance_run_t *x = &b[N_DT - 1];
     printf(
         "  %s, %s%s, %s: tow work %.1f J, tip %.1f J, current %.1f J, lost %.1f J, payout terms %.1f J, dE "
         "%.1f J\n",
         cs_integrator_name(integrator), payout ? "paying out" : "fixed scope", turn ? ", 90 deg turn" : "",
         turn ? "150 s" : "60 s", x->tow_j, x->tip_j, x->current_j, x->loss_j, x->payout_j, x->dE_j);
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < N_DT; i++)
         printf("    dt %.5f s: max |E - E0 - W| %.4e J (%.2e of the loss)\n", dts[i], b[i].residual_j,
                b[i].residual_j / x->loss_j);
     const double want = (double)(1 << order);
-    for (int i = 0; i < 2; i++) {
+    for (int i = 0; i < N_DT - 1; i++) {
         const double ratio = b[i].residual_j / b[i + 1].residual_j;
         printf("    ratio %.2f (order %d: %.0f)\n", ratio, order, want);
         assert_true(ratio > want / 1.35 && ratio < want * 1.35);
     }
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < N_DT; i++)
         assert_true(b[i].residual_j < 1e-4 * x->loss_j);
     assert_true(x->loss_j > 10.0 && fabs(x->tow_j) > 10.0 && fabs(x->tip_j) > 10.0);
     if (payout)
         assert_true(fabs(x->payout_j) > 10.0);
     if (turn) {
-        printf("    heading at the end %.1f deg; from the turn's start (%.1f s) on: %.3e, %.3e, %.3e J\n",
-               x->heading_end_rad * 180.0 / 3.14159265358979323846, x->turn_start_s, b[0].turn_residual_j,
-               b[1].turn_residual_j, b[2].turn_residual_j);
+        printf("    heading at the end %.1f deg; from the turn's start (%.1f s) on:",
+               x->heading_end_rad * 180.0 / 3.14159265358979323846, x->turn_start_s);
+        for (int i = 0; i < N_DT; i++)
+            printf(" %.3e J", b[i].turn_residual_j);
+        printf("\n");
         assert_true(x->heading_end_rad > 1.4); /* it did turn */
-        for (int i = 0; i < 2; i++) {
+        for (int i = 0; i < N_DT - 1; i++) {
             const double ratio = b[i].turn_residual_j / b[i + 1].turn_residual_j;
             printf("    ratio through the turn %.2f\n", ratio);
             /* at least second order; measured 5.1, 5.4 here and 4.1 from 6.25
