@@ -94,8 +94,9 @@ suites=("$@")
 run build 0
 grep -q '^build *passed' "$logs/build.row" || lanes=1
 # the queue: the guest suite first, then the host suites longest first (on a
-# quiet machine: test-py 270 s, the two sanitized halves about 60 s each,
-# test-docs 35 s, test-unit-plain 20 s, test-fuzz-smoke 20 s, test-pil 15 s),
+# quiet machine: test-py 200 s beside the guest's 180 s, the two sanitized
+# halves about 40 s each, test-docs 30 s, test-unit-plain, test-fuzz-smoke
+# 20 s each, test-pil 15 s),
 # so that the short ones at the end even the lanes out; then the rest in the
 # order given
 first=(test-can test-py test-unit-san-cable test-unit-san-other test-docs test-unit-plain test-fuzz-smoke test-pil)
