@@ -115,6 +115,7 @@ class Tether:
         self.vehicle = free_vehicle
         self.tension = np.zeros(self.x.shape[:2][:1] + (self.n,))
         self.int_speed = self.int_depth = None
+        self.lcp_unconverged = 0
 
     def trim_vehicle(self, speed_cmd, tension_n, thrust_mode):
         """The loops' integrators (or the constant thrust) that hold the vehicle where it is,
@@ -213,9 +214,12 @@ class Tether:
         i = np.arange(n)
         rhs0 = k * (ln - l0) - c * l0dot + g * estar
         # T >= 0 and, where T = 0, the would-be tension <= 0: a linear complementarity problem
-        # whose matrix I - diag(g h) G is a P-matrix (diag(g) times the SPD J B J'), solved by
-        # principal pivoting (all violations swapped at once, then one at a time: Murty's rule,
-        # which cannot cycle). Removing slack segments only, never adding one back, left
+        # whose matrix A = I + diag(g h) J B J' is a P-matrix (diag(g h) times an SPD matrix), so
+        # it has one solution. While neighbouring segments point the same way A is also an
+        # M-matrix, and adding the segments whose would-be tension is positive, starting from
+        # those stretched, reaches it in at most N solves (Chandrasekaran's method); where the
+        # slack cable folds, Murty's least-index rule (one flip at a time, finite for any
+        # P-matrix) finishes. Removing slack segments only, never adding one back, left
         # alternate segments chattering taut and slack from step to step after a slack event.
         full = np.zeros((c_cases, n, n))
         full[:, i, i] = 1.0 - g * h * diag
@@ -224,20 +228,22 @@ class Tether:
         eye_n = np.eye(n, dtype=bool)[None]
         taut = rhs0 > 0.0
         tol = 1e-9 * (np.abs(rhs0).max(axis=1, keepdims=True) + 1.0)
-        for it in range(4 * n + 20):
+        for it in range(40 * n):
             a = np.where(taut[:, :, None], full, eye_n)
             ten = np.linalg.solve(a, np.where(taut, rhs0, 0.0)[..., None])[..., 0]
             would = rhs0 - np.einsum("cij,cj->ci", full - eye_n, ten)
-            bad = (taut & (ten < -tol)) | (~taut & (would > tol))
+            add = ~taut & (would > tol)
+            neg = taut & (ten < -tol)
+            if it < n and add.any():
+                taut |= add
+                continue
+            bad = add | neg
             if not bad.any():
                 break
-            if it >= 10:  # Murty: the first violated index of each case only
-                hit, first = bad.any(axis=1), np.argmax(bad, axis=1)
-                bad = np.zeros_like(bad)
-                bad[np.flatnonzero(hit), first[hit]] = True
-            taut ^= bad
+            hit, first = bad.any(axis=1), np.argmax(bad, axis=1)
+            taut[np.flatnonzero(hit), first[hit]] ^= True
         else:
-            raise RuntimeError("axial tensions: the complementarity problem did not converge")
+            self.lcp_unconverged += 1  # counted and reported; the tensions then clipped at 0
         ten = np.where(taut, np.maximum(ten, 0.0), 0.0)
         fax = np.zeros_like(x)
         fax[:, :-1] += ten[..., None] * t
@@ -340,7 +346,7 @@ def ramp(t, t0, ramp_s):
     return x**3 * (10 - 15 * x + 6 * x**2)
 
 
-def replay(run_dir, t0, t1, cases=CASES, dt=0.005, tip="prescribed", payout="recorded", law=Law(),
+def replay(run_dir, t0, t1, cases=CASES, dt=0.01, tip="prescribed", payout="recorded", law=Law(),
            ramp_s=10.0, cable=Cable(), vehicle=Vehicle()):
     """Replays [t0, t1] of a run from its snapshot at t0, the cases at once; each case's change
     to the ends ramps in over ramp_s (from the recorded state at t0). tip: 'prescribed' (the
@@ -428,6 +434,9 @@ def replay(run_dir, t0, t1, cases=CASES, dt=0.005, tip="prescribed", payout="rec
         vx[:, kk] = teth.x[:, -1, 0] - np.interp(tk + 0.1, t, ts["ship_x_m"])
     if not np.all(np.isfinite(veh)):
         raise SystemExit(f"replay of {run_dir} went non-finite at dt {dt}")
+    if teth.lcp_unconverged:
+        print(f"replay of {run_dir} {tip}/{payout}: the slack segments' solve did not converge in "
+              f"{teth.lcp_unconverged} steps (tensions clipped there)", file=sys.stderr)
     return t0 + 0.1 * np.arange(1, n_ticks + 1), veh, shv, vx
 
 
@@ -477,7 +486,7 @@ def window_stats(t, x, a, b):
 
 # ---- the physics checks ----
 
-def check_steady(cablesim, out, dt=0.005, duration_s=30.0):
+def check_steady(cablesim, out, dt=0.01, duration_s=30.0):
     """The calm steady tow (seastate4.ini with hs_m = 0): the coupled run's ends replayed for
     duration_s from its steady start; the lumped tether's end tensions at the end against the
     coupled simulator's (cs_steady_solve's start: 311.38 N at the vehicle, 282.0 N at the
@@ -523,3 +532,124 @@ def check_axial_wave(length_m=100.0, n=50, pretension_n=300.0, cable=Cable(), dt
     discrete = np.pi * (length_m / n) / (c * np.sin(np.pi / (2 * n)))
     return {"period_s": period, "continuum_s": 2.0 * length_m / c, "discrete_s": float(discrete),
             "wave_speed_mps": float(c), "measured_speed_mps": float(2.0 * length_m / period)}
+
+
+# ---- the study ----
+
+VARIANTS = (  # (tip, payout): how much of the loop the replay keeps
+    ("prescribed", "recorded"),
+    ("loops", "recorded"),
+    ("prescribed", "law"),
+    ("loops", "law"),
+)
+VARIANT_TEXT = {
+    ("prescribed", "recorded"): "vehicle prescribed, payout recorded (issue 22's replay)",
+    ("loops", "recorded"): "vehicle free, payout recorded",
+    ("prescribed", "law"): "vehicle prescribed, the law pays out",
+    ("loops", "law"): "vehicle free, the law pays out (the loops closed)",
+}
+
+
+def replay_stats(run_dir, t0, t1, stats_from, cases, dt, tip, payout, law):
+    tq, veh, shv, _ = replay(run_dir, t0, t1, cases=cases, dt=dt, tip=tip, payout=payout, law=law)
+    return {c: {"vehicle": window_stats(tq, veh[i], stats_from, t1), "sheave": window_stats(tq, shv[i], stats_from, t1)}
+            for i, c in enumerate(cases)}
+
+
+def coupled_stats(run_dir, a, b):
+    ts, _, _ = read_run(run_dir)
+    return {"vehicle": window_stats(ts["t_s"], ts["tension_n"], a, b),
+            "sheave": window_stats(ts["t_s"], ts["tow_tension_n"], a, b)}
+
+
+def study(cablesim, out, dt=0.01, quick=False, log=print):
+    """The checks, the coupled runs and the replays; returns every number as one dict."""
+    out = Path(out)
+    res = {"dt_s": dt, "checks": {}}
+    res["checks"]["axial_wave"] = check_axial_wave()
+    log(f"axial wave: {res['checks']['axial_wave']}")
+    res["checks"]["steady"] = check_steady(cablesim, out / "checks", dt=dt, duration_s=20.0 if quick else 30.0)
+    log(f"steady tow: {res['checks']['steady']}")
+    # the runs and windows: issue 22's (seastate4.ini, 420..600 s) and tests/py/test_sea.py's
+    # (the law on the ideal winch, 300 s: its last 180 s), the first 10 s of each replay the
+    # copy's ramp, left out of the statistics
+    specs = [("paper", 600.0, 420.0, 600.0, Law(winch_tau_s=5.0)), ("law", 300.0, 120.0, 300.0, Law())]
+    if quick:
+        specs = [("law", 150.0, 120.0, 150.0, Law())]
+    res["runs"] = {}
+    for name, dur, t0, t1, law in specs:
+        run_dir = run_cablesim(cablesim, name, dur, out / "runs")
+        a = t0 + 10.0
+        r = {"window_s": [a, t1], "replay_from_s": t0, "coupled": {"none": coupled_stats(run_dir, a, t1)}}
+        if name == "law":
+            for copy, cname in (("along", "law_along"), ("heave", "law_heave")):
+                r["coupled"][copy] = coupled_stats(run_cablesim(cablesim, cname, dur, out / "runs"), a, t1)
+        cases = ("none", "along", "heave") if quick else CASES
+        r["replays"] = {}
+        for tip, payout in (VARIANTS[::3] if quick else VARIANTS):
+            vc = cases if (tip, payout) == VARIANTS[0] else ("none", "along", "heave")
+            r["replays"][f"{tip}/{payout}"] = replay_stats(run_dir, t0, t1, a, vc, dt, tip, payout, law)
+            log(f"{name} {tip}/{payout}: " + ", ".join(
+                f"{c} {v['vehicle']['std']:.2f}" for c, v in r["replays"][f"{tip}/{payout}"].items()))
+        res["runs"][name] = r
+    return res
+
+
+def tables(res):
+    """The study's tables in Markdown."""
+    lines = []
+    ck = res["checks"]
+    aw, st = ck["axial_wave"], ck["steady"]
+    lines += ["Checks:", "",
+              f"- axial wave: first mode of a taut 100 m tether between fixed ends {aw['period_s'] * 1e3:.4f} ms, "
+              f"2 L / c = {aw['continuum_s'] * 1e3:.4f} ms (c = sqrt(EA/mu) = {aw['wave_speed_mps']:.0f} m/s; "
+              f"measured {aw['measured_speed_mps']:.0f} m/s)",
+              f"- steady tow (calm, the coupled run's ends): vehicle {st['lumped_vehicle_n']:.2f} N against "
+              f"{st['coupled_vehicle_n']:.2f} N, sheave {st['lumped_sheave_n']:.2f} N against {st['coupled_sheave_n']:.2f} N",
+              ""]
+    for name, r in res["runs"].items():
+        a, b = r["window_s"]
+        title = {"paper": "seastate4.ini (the paper's law, the paper's winch)",
+                 "law": "the paper's law on the ideal winch (tests/py/test_sea.py's runs)"}[name]
+        lines += [f"{title}, {a:g}..{b:g} s, vehicle prescribed, payout recorded (issue 22's replay):", "",
+                  "| case | vehicle std / max | sheave std / max |", "|---|---:|---:|"]
+        c0 = r["coupled"]["none"]
+        lines.append(f"| the coupled run itself | {c0['vehicle']['std']:.2f} / {c0['vehicle']['max']:.1f} N | "
+                     f"{c0['sheave']['std']:.2f} / {c0['sheave']['max']:.1f} N |")
+        for c, v in r["replays"]["prescribed/recorded"].items():
+            lines.append(f"| {CASE_TEXT[c]} | {v['vehicle']['std']:.2f} / {v['vehicle']['max']:.1f} N | "
+                         f"{v['sheave']['std']:.2f} / {v['sheave']['max']:.1f} N |")
+        lines += ["", f"{title}, {a:g}..{b:g} s, vehicle tension std (max) by how much of the loop the replay keeps:",
+                  "", "| replay | no copy | along-cable copy | heave copy | along / none |", "|---|---:|---:|---:|---:|"]
+        rows = [(VARIANT_TEXT[tuple(k.split("/"))], v) for k, v in r["replays"].items()]
+        if len(r["coupled"]) == 3:
+            rows.append(("the coupled simulator", r["coupled"]))
+        for label, v in rows:
+            cell = [f"{v[c]['vehicle']['std']:.2f} ({v[c]['vehicle']['max']:.0f}) N" for c in ("none", "along", "heave")]
+            lines.append(f"| {label} | {' | '.join(cell)} | {v['along']['vehicle']['std'] / v['none']['vehicle']['std']:.2f} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    ap.add_argument("--cablesim", default=str(ROOT / "build" / "bin" / "cablesim"), help="the simulator (default %(default)s)")
+    ap.add_argument("--out", default=str(ROOT / "build" / "lumped_replay"), help="the runs' folder (default %(default)s)")
+    ap.add_argument("--dt", type=float, default=0.01, help="the replay's step, dividing 0.1 s (default %(default)s s)")
+    ap.add_argument("--quick", action="store_true", help="the short version: the law's run, 30 s, three cases")
+    ap.add_argument("--json", help="also write every number into this file")
+    args = ap.parse_args(argv)
+    if not (0.0 < args.dt <= 0.1) or abs(0.1 / args.dt - round(0.1 / args.dt)) > 1e-9:
+        ap.error(f"--dt {args.dt}: must divide 0.1 s")
+    if not Path(args.cablesim).exists():
+        ap.error(f"--cablesim {args.cablesim}: not found (make build/bin/cablesim)")
+    res = study(args.cablesim, args.out, dt=args.dt, quick=args.quick, log=lambda s: print(s, file=sys.stderr))
+    print(tables(res))
+    if args.json:
+        Path(args.json).write_text(json.dumps(res, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
