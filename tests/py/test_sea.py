@@ -263,9 +263,11 @@ def test_copying_the_along_cable_motion_what_it_does(copies):
     assert copies["along"][0] < 0.5 * copies["law"][0]
 
 
-@pytest.mark.xfail(strict=True, reason="issue 22's lumped-mass replay found the along-cable copy 2.8x worse; "
-                   "this simulator finds it 6.6x better (vehicle tension std 18.42 -> 2.78 N, paper's law on "
-                   "the ideal winch, sea state 4, 300 s): not met")
+@pytest.mark.xfail(strict=True, reason="issue 22's lumped-mass replay found the along-cable copy 2.8x worse "
+                   "with the vehicle's motion and the payout prescribed from a run without the copy; an "
+                   "independent replay (tools/studies/lumped_replay.py, tests/py/test_lumped_replay.py) finds "
+                   "it worse only so and better with those loops closed, as this simulator does (vehicle "
+                   "tension std 18.42 -> 2.78 N, paper's law on the ideal winch, sea state 4, 300 s): not met")
 def test_copying_the_sheave_motion_raises_the_tension_std(copies):
     """The target (issue 22, item 6): paying out the sheave's along-cable
     motion raises the vehicle's tension std on this geometry. Compared: the

@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
-"""An independent lumped-mass tether that replays a cablesim run's two ends (issue 22, "the
-wrong design"): does paying out the sheave's motion raise the vehicle's tension swing?
+"""An independent lumped-mass tether that replays a cablesim run's ends and payout.
+
+Issue 22's "wrong design": does paying out the sheave's motion raise the vehicle's tension
+swing, and why does a replay with the ends prescribed say so where the coupled simulator does
+not?
 
 The tether: N point masses joined by N axial spring-dampers (EA/l0, c_a/l0, no push: a slack
 segment carries nothing), the cable's wet weight, its added mass across the cable, Morison
@@ -18,7 +21,16 @@ the slack segments, because at EA 1 MN the damper alone (rate (c_a/EA) omega^2 =
 9.75 m segments) would hold an explicit step below 0.08 ms. The drag is implicit with frozen
 coefficients (a dissipative Picard step, stable at any step; explicit it would need h < 2 /
 (168 /s per m/s of normal speed)). Bending (transverse waves, c = sqrt(T/mu) ~ 100 m/s, about
-20 rad/s per segment) and the vehicle's loops stay explicit: stable far above the 5 ms used.
+20 rad/s per segment) and the vehicle's loops stay explicit: stable far above the 10 ms used
+(10, 5 and 2.5 ms give the same tension statistics within 0.1 %).
+
+The cases: the sea's displacement of the tow point split along the copy's direction u (16.5 deg
+below the horizontal toward the vehicle, tests/py/test_sea.py's) and across it; "none", "heave"
+(the heave paid out), "along" (-dsp . u paid out), "across" (the sheave's along-u part removed,
+no payout) and "along_only" (its across part removed). Each case's change ramps in over 10 s
+from the recorded state. How much of the loop the replay keeps: the vehicle prescribed or free,
+the payout recorded or the paper's law on the replay's own vehicle tension (on the ideal winch
+or the paper's).
 
 Usage: lumped_replay.py [--cablesim PATH] [--out DIR] [--dt S] [--quick] [--json FILE]
 (runs the coupled cases with cablesim into DIR, then the checks and the replays; prints the
@@ -115,7 +127,7 @@ class Tether:
         self.vehicle = free_vehicle
         self.tension = np.zeros(self.x.shape[:2][:1] + (self.n,))
         self.int_speed = self.int_depth = None
-        self.lcp_unconverged = 0
+        self.lcp_unconverged = self.lcp_pivots = 0
 
     def trim_vehicle(self, speed_cmd, tension_n, thrust_mode):
         """The loops' integrators (or the constant thrust) that hold the vehicle where it is,
@@ -228,7 +240,7 @@ class Tether:
         eye_n = np.eye(n, dtype=bool)[None]
         taut = rhs0 > 0.0
         tol = 1e-9 * (np.abs(rhs0).max(axis=1, keepdims=True) + 1.0)
-        for it in range(40 * n):
+        for it in range(4 * n):
             a = np.where(taut[:, :, None], full, eye_n)
             ten = np.linalg.solve(a, np.where(taut, rhs0, 0.0)[..., None])[..., 0]
             would = rhs0 - np.einsum("cij,cj->ci", full - eye_n, ten)
@@ -242,6 +254,7 @@ class Tether:
                 break
             hit, first = bad.any(axis=1), np.argmax(bad, axis=1)
             taut[np.flatnonzero(hit), first[hit]] ^= True
+            self.lcp_pivots += 1
         else:
             self.lcp_unconverged += 1  # counted and reported; the tensions then clipped at 0
         ten = np.where(taut, np.maximum(ten, 0.0), 0.0)
@@ -588,6 +601,12 @@ def study(cablesim, out, dt=0.01, quick=False, log=print):
         r["replays"] = {}
         for tip, payout in (VARIANTS[::3] if quick else VARIANTS):
             vc = cases if (tip, payout) == VARIANTS[0] else ("none", "along", "heave")
+            if name == "paper" and (tip, payout) == ("loops", "law"):
+                # the heave copy on the paper's winch with the loops closed pays out metres of
+                # slack that the slow winch takes back late: this model did not resolve it (its
+                # slack segments' solve failed to converge at 2598 steps and the tension
+                # diverged), so that cell stays empty
+                vc = ("none", "along")
             r["replays"][f"{tip}/{payout}"] = replay_stats(run_dir, t0, t1, a, vc, dt, tip, payout, law)
             log(f"{name} {tip}/{payout}: " + ", ".join(
                 f"{c} {v['vehicle']['std']:.2f}" for c, v in r["replays"][f"{tip}/{payout}"].items()))
@@ -605,7 +624,8 @@ def tables(res):
               f"2 L / c = {aw['continuum_s'] * 1e3:.4f} ms (c = sqrt(EA/mu) = {aw['wave_speed_mps']:.0f} m/s; "
               f"measured {aw['measured_speed_mps']:.0f} m/s)",
               f"- steady tow (calm, the coupled run's ends): vehicle {st['lumped_vehicle_n']:.2f} N against "
-              f"{st['coupled_vehicle_n']:.2f} N, sheave {st['lumped_sheave_n']:.2f} N against {st['coupled_sheave_n']:.2f} N",
+              f"{st['coupled_vehicle_n']:.2f} N, sheave {st['lumped_sheave_n']:.2f} N against "
+              f"{st['coupled_sheave_n']:.2f} N",
               ""]
     for name, r in res["runs"].items():
         a, b = r["window_s"]
@@ -620,13 +640,16 @@ def tables(res):
             lines.append(f"| {CASE_TEXT[c]} | {v['vehicle']['std']:.2f} / {v['vehicle']['max']:.1f} N | "
                          f"{v['sheave']['std']:.2f} / {v['sheave']['max']:.1f} N |")
         lines += ["", f"{title}, {a:g}..{b:g} s, vehicle tension std (max) by how much of the loop the replay keeps:",
-                  "", "| replay | no copy | along-cable copy | heave copy | along / none |", "|---|---:|---:|---:|---:|"]
+                  "", "| replay | no copy | along-cable copy | heave copy | along / none |",
+                  "|---|---:|---:|---:|---:|"]
         rows = [(VARIANT_TEXT[tuple(k.split("/"))], v) for k, v in r["replays"].items()]
         if len(r["coupled"]) == 3:
             rows.append(("the coupled simulator", r["coupled"]))
         for label, v in rows:
-            cell = [f"{v[c]['vehicle']['std']:.2f} ({v[c]['vehicle']['max']:.0f}) N" for c in ("none", "along", "heave")]
-            lines.append(f"| {label} | {' | '.join(cell)} | {v['along']['vehicle']['std'] / v['none']['vehicle']['std']:.2f} |")
+            cell = [f"{v[c]['vehicle']['std']:.2f} ({v[c]['vehicle']['max']:.0f}) N" if c in v else "not resolved"
+                    for c in ("none", "along", "heave")]
+            ratio = v["along"]["vehicle"]["std"] / v["none"]["vehicle"]["std"]
+            lines.append(f"| {label} | {' | '.join(cell)} | {ratio:.2f} |")
         lines.append("")
     return "\n".join(lines)
 
@@ -634,9 +657,12 @@ def tables(res):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
-    ap.add_argument("--cablesim", default=str(ROOT / "build" / "bin" / "cablesim"), help="the simulator (default %(default)s)")
-    ap.add_argument("--out", default=str(ROOT / "build" / "lumped_replay"), help="the runs' folder (default %(default)s)")
-    ap.add_argument("--dt", type=float, default=0.01, help="the replay's step, dividing 0.1 s (default %(default)s s)")
+    ap.add_argument("--cablesim", default=str(ROOT / "build" / "bin" / "cablesim"),
+                    help="the simulator (default %(default)s)")
+    ap.add_argument("--out", default=str(ROOT / "build" / "lumped_replay"),
+                    help="the runs' folder (default %(default)s)")
+    ap.add_argument("--dt", type=float, default=0.01,
+                    help="the replay's step, dividing 0.1 s (default %(default)s s)")
     ap.add_argument("--quick", action="store_true", help="the short version: the law's run, 30 s, three cases")
     ap.add_argument("--json", help="also write every number into this file")
     args = ap.parse_args(argv)
