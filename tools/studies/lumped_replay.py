@@ -564,15 +564,33 @@ VARIANT_TEXT = {
 
 
 def replay_stats(run_dir, t0, t1, stats_from, cases, dt, tip, payout, law):
+    """The cases' tension statistics; for "none" also its correlation with the coupled run's
+    vehicle tension and the RMS difference."""
     tq, veh, shv, _ = replay(run_dir, t0, t1, cases=cases, dt=dt, tip=tip, payout=payout, law=law)
-    return {c: {"vehicle": window_stats(tq, veh[i], stats_from, t1), "sheave": window_stats(tq, shv[i], stats_from, t1)}
-            for i, c in enumerate(cases)}
+    out = {c: {"vehicle": window_stats(tq, veh[i], stats_from, t1),
+               "sheave": window_stats(tq, shv[i], stats_from, t1)} for i, c in enumerate(cases)}
+    ts, _, _ = read_run(run_dir)
+    m = tq >= stats_from - 1e-9
+    rec = np.interp(tq[m], ts["t_s"], ts["tension_n"])
+    out["none"]["corr_coupled"] = float(np.corrcoef(veh[0][m], rec)[0, 1])
+    out["none"]["rms_diff_n"] = float(np.sqrt(np.mean((veh[0][m] - rec) ** 2)))
+    return out
 
 
 def coupled_stats(run_dir, a, b):
+    """The run's tension statistics, and what its loops do with the sheave's along-cable
+    motion: the payout rate's least-squares slope on the along-cable copy's rate and their
+    correlation, and the vehicle's surge (its x from the ship's) std."""
     ts, _, _ = read_run(run_dir)
-    return {"vehicle": window_stats(ts["t_s"], ts["tension_n"], a, b),
-            "sheave": window_stats(ts["t_s"], ts["tow_tension_n"], a, b)}
+    t = ts["t_s"]
+    m = (t >= a - 1e-9) & (t <= b + 1e-9)
+    cr = np.gradient(case_ends(ts, "along")[1], t)[m]
+    pr = ts["payout_rate_mps"][m]
+    cr0, pr0 = cr - cr.mean(), pr - pr.mean()
+    return {"vehicle": window_stats(t, ts["tension_n"], a, b), "sheave": window_stats(t, ts["tow_tension_n"], a, b),
+            "payout_on_copy_slope": float(np.dot(pr0, cr0) / np.dot(cr0, cr0)),
+            "payout_copy_corr": float(np.corrcoef(pr, cr)[0, 1]),
+            "vehicle_surge_std_m": float((ts["uuv_x_m"] - ts["ship_x_m"])[m].std())}
 
 
 def study(cablesim, out, dt=0.01, quick=False, log=print):
@@ -634,6 +652,12 @@ def tables(res):
         lines += [f"{title}, {a:g}..{b:g} s, vehicle prescribed, payout recorded (issue 22's replay):", "",
                   "| case | vehicle std / max | sheave std / max |", "|---|---:|---:|"]
         c0 = r["coupled"]["none"]
+        fr = r["replays"]["prescribed/recorded"]["none"]
+        lines[-2:-2] = [f"(the run's payout rate on the along-cable copy's rate: slope "
+                        f"{c0['payout_on_copy_slope']:.3f}, "
+                        f"correlation {c0['payout_copy_corr']:.3f}; the vehicle's surge std "
+                        f"{c0['vehicle_surge_std_m']:.3f} m; the replay without a copy against the run: correlation "
+                        f"{fr['corr_coupled']:.3f}, RMS difference {fr['rms_diff_n']:.2f} N)", ""]
         lines.append(f"| the coupled run itself | {c0['vehicle']['std']:.2f} / {c0['vehicle']['max']:.1f} N | "
                      f"{c0['sheave']['std']:.2f} / {c0['sheave']['max']:.1f} N |")
         for c, v in r["replays"]["prescribed/recorded"].items():
