@@ -1,5 +1,5 @@
-"""The independent lumped-mass replay (tools/studies/lumped_replay.py, README "At sea", "Why the
-lumped-mass replay disagrees"): its physics checks, and the answer to why issue 22's replay and
+"""The independent lumped-mass replay (tools/studies/lumped_replay.py, README "At sea", "Why a
+replay finds the along-cable copy worse"): its physics checks, and the answer to why issue 22's replay and
 this simulator disagree about copying the sheave's along-cable motion.
 
 Shortened against the study's 180 s windows: the paper's law on the ideal winch (the runs of
@@ -19,7 +19,7 @@ STATS_FROM = T0 + 10.0
 
 def test_axial_wave_speed():
     """A taut 100 m tether between fixed ends (no weight, drag or damper) started in its first
-    axial mode oscillates with the period 2 L / c, c = sqrt(EA / mu) = 7824 m/s (measured 0.013 %
+    axial mode oscillates with the period 2 L / c, c = sqrt(EA / mu) = 7824 m/s (measured 0.010 %
     off; asserted within 0.2 %, and within 0.1 % of the 50-segment chain's own pi l / (c sin(pi /
     2N)), which is 0.016 % from the continuum)."""
     r = lr.check_axial_wave()
@@ -51,31 +51,35 @@ def std_of(run_dir, tip, payout, cases=("none", "along")):
     return {c: float(veh[i][m].std()) for i, c in enumerate(cases)}, tq[m], veh[:, m]
 
 
-def test_the_replay_reproduces_the_coupled_run(runs):
+@pytest.fixture(scope="module")
+def frozen(runs):
+    """Issue 22's replay: both ends and the payout recorded from the run without the copy."""
+    return std_of(runs[1]["law"], "prescribed", "recorded")
+
+
+def test_the_replay_reproduces_the_coupled_run(runs, frozen):
     """Without a copy, the replay with both ends prescribed and the recorded payout follows the
     coupled run's vehicle tension (correlation above 0.95, measured 0.98 over 180 s): the model
     is the same physics, so what follows is the loops, not the model."""
-    _, dirs = runs
-    ts, _, _ = lr.read_run(dirs["law"])
-    _, tq, veh = std_of(dirs["law"], "prescribed", "recorded", ("none",))
+    ts, _, _ = lr.read_run(runs[1]["law"])
+    _, tq, veh = frozen
     rec = np.interp(tq, ts["t_s"], ts["tension_n"])
     assert np.corrcoef(veh[0], rec)[0, 1] > 0.95
 
 
-def test_the_copy_hurts_only_with_the_loops_frozen(runs):
+def test_the_copy_hurts_only_with_the_loops_frozen(runs, frozen):
     """Issue 22's replay prescribes the vehicle's motion and the payout from a run without the
     copy. Done so here, the along-cable copy raises the vehicle's tension std (asserted by more
-    than 2x; 13.8 -> 228.6 N over 130..300 s in the study): the recorded payout is the law's
-    answer to the waves and already pays out the along-cable heave, so the copy pays it twice.
-    With the loops closed (the vehicle free on its own speed and depth loops, the law paying
-    out on the replay's own tension) the same model finds what the coupled simulator finds: the
-    copy lowers the std (asserted below 0.5x; the coupled simulator here 15.7 -> 1.96 N)."""
-    _, dirs = runs
-    frozen, _, _ = std_of(dirs["law"], "prescribed", "recorded")
-    closed, _, _ = std_of(dirs["law"], "loops", "law")
-    ts, _, _ = lr.read_run(dirs["law_along"])
+    than 2x; 13.8 -> 228.5 N over 130..300 s in the study, 9.0 -> 154.8 N here): the recorded
+    payout is the law's answer to the waves and already pays out the along-cable heave (0.88 of
+    its rate), so the copy pays it twice. With the loops closed (the vehicle free on its own
+    speed and depth loops, the law paying out on the replay's own tension) the same model finds
+    what the coupled simulator finds: the copy lowers the std (asserted below 0.5x; 9.3 -> 1.0 N
+    here, the coupled simulator 1.16 N)."""
+    closed, _, _ = std_of(runs[1]["law"], "loops", "law")
+    ts, _, _ = lr.read_run(runs[1]["law_along"])
     m = ts["t_s"] >= STATS_FROM - 1e-9
-    print({"frozen": frozen, "closed": closed, "coupled_along": float(ts["tension_n"][m].std())})
-    assert frozen["along"] > 2.0 * frozen["none"]
+    print({"frozen": frozen[0], "closed": closed, "coupled_along": float(ts["tension_n"][m].std())})
+    assert frozen[0]["along"] > 2.0 * frozen[0]["none"]
     assert closed["along"] < 0.5 * closed["none"]
     assert ts["tension_n"][m].std() < 0.5 * closed["none"]

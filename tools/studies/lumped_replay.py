@@ -34,7 +34,7 @@ or the paper's).
 
 Usage: lumped_replay.py [--cablesim PATH] [--out DIR] [--dt S] [--quick] [--json FILE]
 (runs the coupled cases with cablesim into DIR, then the checks and the replays; prints the
-tables; README "At sea", "Why the lumped-mass replay disagrees").
+tables; README "At sea", "Why a replay finds the along-cable copy worse").
 """
 import argparse
 import json
@@ -519,7 +519,7 @@ def check_steady(cablesim, out, dt=0.01, duration_s=30.0):
             "coupled_vehicle_n": float(ts["tension_n"][-1]), "coupled_sheave_n": float(ts["tow_tension_n"][-1])}
 
 
-def check_axial_wave(length_m=100.0, n=50, pretension_n=300.0, cable=Cable(), dt=2e-5):
+def check_axial_wave(length_m=100.0, n=50, pretension_n=300.0, cable=Cable(), dt=4e-5, periods=2):
     """A straight, taut tether between fixed ends, no weight, no drag, no damper, started in its
     first axial mode: its period against the continuum's 2 L / c, c = sqrt(EA / mu), and the
     discrete chain's pi l / (c sin(pi / 2N)), l = L / N."""
@@ -532,7 +532,7 @@ def check_axial_wave(length_m=100.0, n=50, pretension_n=300.0, cable=Cable(), dt
     x[0, :, 0] = s + amp * np.sin(np.pi * s / length_m)
     teth = Tether(cb, x, np.zeros_like(x), l0)
     mid = n // 2
-    steps = int(3.0 * 2 * length_m / np.sqrt(cb.ea_n / cb.mass_kgpm) / dt)
+    steps = int((periods + 0.5) * 2 * length_m / np.sqrt(cb.ea_n / cb.mass_kgpm) / dt)
     disp = np.empty(steps)
     for k in range(steps):
         teth.step(dt, np.zeros(3), np.zeros(3), l0[0], 0.0, np.array([[length_m, 0.0, 0.0]]), np.zeros((1, 3)))
