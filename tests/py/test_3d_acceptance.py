@@ -178,17 +178,33 @@ def test_turn_target_with_the_feed_forward(turn_runs, rate):
 # thrust against 34 U^2 of hull drag: 2.48 m/s, sim/PARAMETERS.md).
 TURN_MARGIN_MPS = 0.7
 BIG_THRUST_N, BIG_MARGIN_MPS = 5000, 3.0
+# The vehicle's guidance that holds the chord to the ship in turns tighter
+# than half the stand-off ([uuv] chord_radius_ratio; sim/src/system/README.md,
+# "Holding the chord"), at its default turn rate of the chord (1.1 V).
+CHORD_RADIUS_RATIO = 0.5
 
 
-def turn_mode_copy(tmp_path, rate_dps, margin_mps, thrust_n=None):
+def turn_mode_copy(tmp_path, rate_dps, margin_mps, thrust_n=None, chord_radius_ratio=None):
     ini = turn_copy(tmp_path, rate_dps, 0.0)
     text = ini.read_text().replace("\n[controller]\n", f"\n[controller]\nturn_speed_margin_mps = {margin_mps}\n", 1)
+    assert "\n[uuv]\n" in text
     if thrust_n is not None:
-        assert "\n[uuv]\n" in text
         text = text.replace("\n[uuv]\n", f"\n[uuv]\nmax_thrust_n = {thrust_n}\n", 1)
-    out = tmp_path / f"turn90_{rate_dps}_margin{margin_mps}_thrust{thrust_n}.ini"
+    if chord_radius_ratio is not None:
+        text = text.replace("\n[uuv]\n", f"\n[uuv]\nchord_radius_ratio = {chord_radius_ratio}\n", 1)
+    out = tmp_path / f"turn90_{rate_dps}_margin{margin_mps}_thrust{thrust_n}_chord{chord_radius_ratio}.ini"
     out.write_text(text)
     return out
+
+
+def chord_range(run_dir, from_s):
+    """The horizontal distance from the ship's reference point to the vehicle
+    from from_s on, as fractions of its value at from_s: (min, max)."""
+    import math
+    rows = [r for r in accept_rows(run_dir) if float(r["t_s"]) >= from_s]
+    c = [math.hypot(float(r["uuv_x_m"]) - float(r["ship_x_m"]), float(r["uuv_y_m"]) - float(r["ship_y_m"]))
+         for r in rows]
+    return min(c) / c[0], max(c) / c[0]
 
 
 def ground_speed_range_mps(run_dir):
@@ -205,16 +221,20 @@ def ground_speed_range_mps(run_dir):
 def turn_mode_runs(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("turn_mode")
     out = {}
-    for key, (rate, margin, thrust) in {(0.5, "vehicle"): (0.5, TURN_MARGIN_MPS, None),
-                                        (1.0, "vehicle"): (1.0, TURN_MARGIN_MPS, None),
-                                        (1.0, "big"): (1.0, BIG_MARGIN_MPS, BIG_THRUST_N)}.items():
-        ini = turn_mode_copy(tmp, rate, margin, thrust)
+    for key, (rate, margin, thrust, chord) in {(0.5, "vehicle"): (0.5, TURN_MARGIN_MPS, None, None),
+                                               (1.0, "vehicle"): (1.0, TURN_MARGIN_MPS, None, None),
+                                               (1.0, "big"): (1.0, BIG_MARGIN_MPS, BIG_THRUST_N, None),
+                                               (0.5, "chord"): (0.5, TURN_MARGIN_MPS, None, CHORD_RADIUS_RATIO),
+                                               (1.0, "chord"): (1.0, TURN_MARGIN_MPS, None, CHORD_RADIUS_RATIO)
+                                               }.items():
+        ini = turn_mode_copy(tmp, rate, margin, thrust, chord)
         _, run_dir = run(tmp, ini.stem, ini=ini)
         m = metrics(run_dir, ini)
         rows = accept_rows(run_dir)
         m["vehicle_speed_cmd_max_mps"] = max(float(r["vehicle_speed_cmd_mps"]) for r in rows)
         m["ground_speed_min_mps"], m["ground_speed_max_mps"] = ground_speed_range_mps(run_dir)
         m["speed_limit_ticks"] = sum(1 for r in rows if int(r["status"]) & (1 << 9))  # CM_STB_SPEED_LIMIT
+        m["chord_min_frac"], m["chord_max_frac"] = chord_range(run_dir, m["from_s"])
         out[key] = m
     return out
 
@@ -227,7 +247,8 @@ def turn_mode_runs(tmp_path_factory):
         "with the tension near its goal (the same law with 5000 N of thrust: tension 7.2 %, scope 1.3 %, "
         "test_turn_mode_at_one_degree_is_held_by_the_vehicle_thrust); its 489.1 N reach 2.29 m/s at 311 N "
         "(measured at most 2.54 m/s as the tension falls), so the tension falls to 173 N (-44 %) "
-        "(firmware/README.md, Turns)"))),
+        "(firmware/README.md, Turns). The vehicle that holds the chord instead of the path meets it: "
+        "test_turn_target_holding_the_chord"))),
 ])
 def test_turn_target_with_the_turn_mode(turn_mode_runs, rate):
     """Issue 22's turn target: a 90 deg turn keeps the scope within 2 % and
@@ -248,3 +269,47 @@ def test_turn_mode_at_one_degree_is_held_by_the_vehicle_thrust(turn_mode_runs):
     assert big["ground_speed_max_mps"] > real["ground_speed_max_mps"] + 0.15, (real, big)
     assert real["vehicle_speed_cmd_max_mps"] == pytest.approx(1.829 + TURN_MARGIN_MPS, abs=1e-6)
     assert real["speed_limit_ticks"] > 100, real
+
+
+# ---- the turn mode with the vehicle holding the chord ([uuv] chord_radius_ratio) ----
+
+@pytest.mark.parametrize("rate", [0.5, 1.0])
+def test_turn_target_holding_the_chord(turn_mode_runs, rate):
+    """Issue 22's turn target met at 0.5 and 1 deg/s by the turn mode when the
+    vehicle's guidance holds the chord to the ship through the turn instead of
+    following the ship's path (measured 2026-12-25: 0.5 deg/s tension 4.0 %,
+    scope 0.03 %; 1 deg/s tension 7.1 %, scope 0.08 %), with the vehicle's
+    own 489.1 N of thrust."""
+    m = turn_mode_runs[rate, "chord"]
+    print(m)
+    assert m["scope_dev_max_frac"] <= TURN_TARGET_SCOPE and m["tension_dev_max_frac"] <= TURN_TARGET_TENSION, m
+
+
+def test_holding_the_chord_keeps_the_stand_off(turn_mode_runs):
+    """The guidance does what it says: through the 1 deg/s turn the distance
+    from the ship to the vehicle stays within 5 % of its value at the command
+    (measured 0.966..1.000; held by the turn mode's speed loop on the
+    tension, the guidance turning it at the rate a ground speed of 1.1 x the
+    ship's allows), while on the ship's path, under the same law, it falls
+    below 0.92 (measured 0.907: two points a stand-off apart on a 105 m arc
+    are closer than on the line). And the turn mode is still what holds the
+    tension: the vehicle's command leaves the ship's speed."""
+    chord, path = turn_mode_runs[1.0, "chord"], turn_mode_runs[1.0, "vehicle"]
+    print("chord", chord, "\npath", path)
+    assert chord["chord_min_frac"] >= 0.95 and chord["chord_max_frac"] <= 1.05, chord
+    assert path["chord_min_frac"] < 0.92, path
+    assert chord["vehicle_speed_cmd_max_mps"] > 1.829 + 0.2, chord
+
+
+def test_chord_keys_are_checked(tmp_path):
+    """The guidance's keys are validated at load with the file and line."""
+    need_programs()
+    text = (SCENARIOS / "turn90.ini").read_text()
+    for key, value, why in [("chord_speed_ratio", "1", "(1, 2]"), ("chord_radius_ratio", "-0.1", "[0, 10]")]:
+        ini = tmp_path / f"bad_{key}.ini"
+        ini.write_text(text.replace("\n[uuv]\n", f"\n[uuv]\n{key} = {value}\n", 1))
+        line = ini.read_text().splitlines().index(f"{key} = {value}") + 1
+        p = subprocess.run([str(CABLESIM), "run", str(ini), "--out", str(tmp_path / key), "--quiet"],
+                           capture_output=True, text=True, timeout=60)
+        assert p.returncode != 0, p.stdout
+        assert f"{ini}:{line}: [uuv] {key}" in p.stderr and why in p.stderr, p.stderr

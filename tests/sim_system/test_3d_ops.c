@@ -4,7 +4,8 @@
  * (continuity of the implicit step across its limiter, anti-windup), its
  * speed channel holding the speed along the path when crabbed, a left
  * turn mirroring a right turn, Galilean invariance in a uniform current, and
- * the sequencing of the two references through a turn. Small n, short runs. */
+ * the sequencing of the two references through a turn, the chord held
+ * through a tight turn at the speed its geometry asks. Small n, short runs. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -491,6 +492,63 @@ static void test_turn_sequencing(void **st)
     cs_system_free(s);
 }
 
+/* Holding the chord (README "Holding the chord"): the track's heading is
+ * the direction of v = V e_psi + c th' n_th with th' chosen so that |v| =
+ * k V, so a vehicle that makes good k V along it keeps its distance c from
+ * the ship while the chord turns. A 90 deg turn at 1 deg/s (radius 105 m,
+ * inside the 454 m from the ship's reference point), 10 rods, the vehicle's
+ * speed command held at k V: between 40 s after the command (the rate's
+ * 30 s ramp and the vehicle's own heading and speed response done) and
+ * 150 s, the chord turns by more than 15 deg (measured 18.8) and its length
+ * changes by less than 1 % (measured -0.70 %: the vehicle's heading lags the
+ * track's, which turns at about 0.35 deg/s against the heading gain 0.5 /s,
+ * by about 0.7 deg); commanded k V / 1.1 instead, the chord shortens by more
+ * than 3 % over the same window (measured 4.27 %): the speed the geometry
+ * asks is what holds it. */
+static double chord_window(double speed_ratio_cmd, double *turned_rad)
+{
+    cs_system_model_t m;
+    cs_system_model_default(&m, 10);
+    m.ship.max_turn_rate_rps = 1.0 * DEG;
+    m.uuv.chord_radius_ratio = 0.5;
+    const double V = 6 * FT_M, k = m.uuv.chord_speed_ratio;
+    cs_system_t *s = tow(&m);
+    cs_system_cmd_t cmd = {.ship_speed_cmd_mps = V,
+                           .vehicle_speed_cmd_mps = V,
+                           .vehicle_depth_cmd_m = 50.0,
+                           .ship_heading_cmd_rad = 90 * DEG};
+    cs_system_set_cmd(s, &cmd);
+    cmd.vehicle_speed_cmd_mps = speed_ratio_cmd * k * V;
+    cs_system_set_cmd(s, &cmd);
+    cs_system_obs_t o;
+    double c0 = 0.0, th0 = 0.0, c = 0.0, th = 0.0;
+    for (int i = 1; i <= 1500; i++) {
+        step(s);
+        cs_system_observe(s, &o);
+        const double dx = o.uuv_pos_m[0] - o.ship_pos_m[0], dy = o.uuv_pos_m[1] - o.ship_pos_m[1];
+        c = hypot(dx, dy);
+        th = atan2(dy, dx);
+        if (i == 400)
+            c0 = c, th0 = th;
+    }
+    cs_system_free(s);
+    *turned_rad = th - th0;
+    printf("holding the chord, the vehicle at %.3f x k V: from 40 s to 150 s the chord %.2f -> %.2f m (%+.3f "
+           "%%), turned %.1f deg\n",
+           speed_ratio_cmd, c0, c, 100.0 * (c - c0) / c0, (th - th0) / DEG);
+    return (c - c0) / c0;
+}
+
+static void test_chord_held_at_its_speed(void **st)
+{
+    (void)st;
+    double turned, turned_slow;
+    const double held = chord_window(1.0, &turned), slow = chord_window(1.0 / 1.1, &turned_slow);
+    assert_true(turned > 15 * DEG && turned_slow > 10 * DEG);
+    assert_true(fabs(held) < 0.01);
+    assert_true(slow < -0.03);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -498,6 +556,7 @@ int main(void)
         cmocka_unit_test(test_sway_implicit_continuous), cmocka_unit_test(test_sway_antiwindup),
         cmocka_unit_test(test_left_right_mirror),        cmocka_unit_test(test_galilean_invariance),
         cmocka_unit_test(test_turn_sequencing),          cmocka_unit_test(test_speed_along_path),
+        cmocka_unit_test(test_chord_held_at_its_speed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

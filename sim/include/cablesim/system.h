@@ -59,6 +59,13 @@ typedef struct {
     double max_turn_rate_rps;         /* heading-rate limit */
     double max_crab_rad;              /* limit of the crab angle the heading may take (< pi/2) */
     double los_lookahead_m;           /* line-of-sight intercept: -atan(cross-track / this) (> 0) */
+    /* Its track through a turn (sim/src/system/README.md, "Holding the
+     * chord"): in a turn whose radius (ship's speed / turn rate) is below
+     * chord_radius_ratio x the stand-off the chord to the ship is held, turned
+     * at the rate a ground speed of chord_speed_ratio x the ship's allows;
+     * otherwise (and with 0, the default) the ship's path is followed. */
+    double chord_radius_ratio; /* [0, 10] */
+    double chord_speed_ratio;  /* (1, 2] */
 } cs_uuv_model_t;
 
 typedef struct {

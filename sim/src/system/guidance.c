@@ -5,9 +5,16 @@
 
 #include "guidance.h"
 
-void cs__guidance_reset(cs_guidance_t *f, const double ship_pos_m[2], double heading_rad)
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+void cs__guidance_reset(cs_guidance_t *f, const cs_uuv_model_t *uuv, const double ship_pos_m[2],
+                        double heading_rad)
 {
     memset(f, 0, sizeof *f);
+    f->chord_radius_ratio = uuv->chord_radius_ratio;
+    f->chord_speed_ratio = uuv->chord_speed_ratio;
     f->origin_m[0] = ship_pos_m[0];
     f->origin_m[1] = ship_pos_m[1];
     f->heading_rad = heading_rad;
@@ -65,7 +72,8 @@ double cs__guidance_lateral(const cs_guidance_t *f, const double pos[3], double 
 }
 
 void cs__guidance_command(cs_guidance_t *f, const cs_ship_model_t *ship, double ship_speed_mps,
-                          const double vehicle_pos_m[3], const cs_system_cmd_t *cmd)
+                          const double ship_pos_m[2], const double vehicle_pos_m[3],
+                          const cs_system_cmd_t *cmd, double t_s)
 {
     if (cmd->ship_heading_cmd_rad == f->heading_cmd_rad)
         return;
@@ -99,10 +107,72 @@ void cs__guidance_command(cs_guidance_t *f, const cs_ship_model_t *ship, double 
         f->n_pending--;
     }
     f->pending[f->n_pending++] = t;
+    /* a turn tighter than the ratio of the stand-off: the chord held */
+    const double dx = pv[0] - ship_pos_m[0], dy = pv[1] - ship_pos_m[1];
+    const double rate = cs_ship_turn_limit(ship, cmd->ship_turn_rate_max_rps);
+    if (f->chord_radius_ratio > 0.0 && rate > 0.0 &&
+        fabs(ship_speed_mps) / rate < f->chord_radius_ratio * sqrt(dx * dx + dy * dy)) {
+        if (!f->chord_active) {
+            f->chord_dir_rad = from; /* the vehicle ahead on the line it leaves */
+            f->chord_since_s = t_s;
+        }
+        f->chord_active = 1;
+        f->chord_to_rad = t.to_rad;
+    }
 }
 
-int cs__guidance_advance(cs_guidance_t *f, const double ship_pos_m[2])
+static double wrap_pi(double a)
 {
+    return a - 2.0 * M_PI * floor((a + M_PI) / (2.0 * M_PI));
+}
+
+/* The chord's direction, ship to vehicle, unwrapped near the last step's. */
+static double chord_dir(const cs_guidance_t *f, const double ship_pos_m[2], const double pos[3],
+                        double *chord_m)
+{
+    const double dx = pos[0] - ship_pos_m[0], dy = pos[1] - ship_pos_m[1];
+    *chord_m = sqrt(dx * dx + dy * dy);
+    return f->chord_dir_rad + wrap_pi(atan2(dy, dx) - f->chord_dir_rad);
+}
+
+/* The chord c at direction th, the ship at V along psi: the vehicle at
+ * ship + c (cos th, sin th) moves at v = V e_psi + c th' n_th (c held), so
+ * |v|^2 = V^2 + c^2 th'^2 + 2 V c th' sin(psi - th); |v| = k V at
+ * c th' / V = s + sqrt(s^2 + k^2 - 1), s = sin(th - psi) toward the turn's
+ * side: turning the chord ahead of the ship's heading costs less speed. The
+ * rate rises over the first CHORD_RAMP_S (the track's heading does not jump
+ * at the command) and falls in proportion to what is left of the turn over
+ * its last CHORD_SETTLE_S (the vehicle's velocity comes back to the ship's
+ * gently: it has to reverse its run across the chord). Both measured on the
+ * 90 deg turns at 0.5 and 1 deg/s (README "Holding the chord"). */
+#define CHORD_RAMP_S 30.0
+#define CHORD_SETTLE_S 90.0
+double cs__guidance_vehicle_track(const cs_guidance_t *f, double t_s, const cs_ship_state_t *ship,
+                                  const double pos[3], double offset_m, double *heading_rad)
+{
+    if (!f->chord_active)
+        return cs__guidance_lateral(f, pos, heading_rad) - offset_m;
+    double c;
+    const double th = chord_dir(f, ship->pos_m, pos, &c), left = f->chord_to_rad - th;
+    const double side = left >= 0.0 ? 1.0 : -1.0, V = fabs(ship->speed_mps), k = f->chord_speed_ratio;
+    const double sn = side * sin(th - ship->heading_rad);
+    double rate = c > 0.0 ? V / c * (sn + sqrt(sn * sn + k * k - 1.0)) : 0.0;
+    rate *= fmin(1.0, (t_s - f->chord_since_s) / CHORD_RAMP_S);
+    rate = fmin(rate, fabs(left) / CHORD_SETTLE_S);
+    /* the velocity in the chord's axes: along it the ship's, across it the
+     * ship's plus the turn's */
+    const double along = V * cos(ship->heading_rad - th);
+    const double across = V * sin(ship->heading_rad - th) + side * c * rate;
+    *heading_rad = th + atan2(across, along);
+    return 0.0;
+}
+
+/* a held chord ends within this of the new heading (ship and chord) */
+#define CHORD_DONE_RAD (0.1 * M_PI / 180.0)
+#define CHORD_STALL_RAD (30.0 * M_PI / 180.0)
+int cs__guidance_advance(cs_guidance_t *f, const cs_ship_state_t *ship, const double vehicle_pos_m[3])
+{
+    const double *ship_pos_m = ship->pos_m;
     int changed = 0;
     while (f->n_pending > 0) {
         const cs_turn_t *t = &f->pending[0];
@@ -114,6 +184,20 @@ int cs__guidance_advance(cs_guidance_t *f, const double ship_pos_m[2])
         memmove(f->pending, f->pending + 1, (size_t)(f->n_pending - 1) * sizeof f->pending[0]);
         f->n_pending--;
         changed = 1;
+    }
+    if (f->chord_active) {
+        double c;
+        f->chord_dir_rad = chord_dir(f, ship_pos_m, vehicle_pos_m, &c);
+        const double side = f->chord_to_rad >= f->chord_dir_rad ? 1.0 : -1.0;
+        const int done = f->n_pending == 0 && fabs(ship->heading_rad - f->chord_to_rad) < CHORD_DONE_RAD &&
+                         fabs(f->chord_dir_rad - f->chord_to_rad) < CHORD_DONE_RAD;
+        /* the ship's heading far past the chord's: the chord turns at
+         * (k - 1) V / c at best from there (it stalls), the path is better */
+        const int stalled = side * (ship->heading_rad - f->chord_dir_rad) > CHORD_STALL_RAD;
+        if (done || stalled) {
+            f->chord_active = 0;
+            changed = 1;
+        }
     }
     return changed;
 }

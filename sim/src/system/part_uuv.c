@@ -43,6 +43,8 @@ static const cs_key_row_t KEYS[] = {
     {"uuv", "max_turn_rate_dps", CS_KEY_DEG, P(max_turn_rate_rps), 0, 90, 1, 0},
     {"uuv", "max_crab_deg", CS_KEY_DEG, P(max_crab_rad), 0, 89, 0, 0},
     {"uuv", "los_lookahead_m", CS_KEY_DOUBLE, P(los_lookahead_m), 0, 1e5, 1, 0},
+    {"uuv", "chord_radius_ratio", CS_KEY_DOUBLE, P(chord_radius_ratio), 0, 10, 0, 0},
+    {"uuv", "chord_speed_ratio", CS_KEY_DOUBLE, P(chord_speed_ratio), 1, 2, 1, 0},
 };
 #undef P
 
@@ -74,6 +76,8 @@ static void defaults(cs_system_model_t *m)
         .max_turn_rate_rps = 3.0 * DEG_RAD,
         .max_crab_rad = 30.0 * DEG_RAD,
         .los_lookahead_m = 100.0,
+        .chord_radius_ratio = 0.0,
+        .chord_speed_ratio = 1.1,
     };
 }
 
@@ -124,6 +128,10 @@ static int check(const cs_system_model_t *m, char *err, size_t err_len)
     CHECK(nonneg_finite(u->max_crab_rad) && u->max_crab_rad < 0.5 * 3.14159265358979323846,
           "uuv.max_crab_rad must be in [0, pi/2), got %g", u->max_crab_rad);
     CHECK(pos_finite(u->los_lookahead_m), "uuv.los_lookahead_m must be > 0, got %g", u->los_lookahead_m);
+    CHECK(isfinite(u->chord_radius_ratio) && u->chord_radius_ratio >= 0.0 && u->chord_radius_ratio <= 10.0,
+          "uuv.chord_radius_ratio must be in [0, 10], got %g", u->chord_radius_ratio);
+    CHECK(isfinite(u->chord_speed_ratio) && u->chord_speed_ratio > 1.0 && u->chord_speed_ratio <= 2.0,
+          "uuv.chord_speed_ratio must be in (1, 2], got %g", u->chord_speed_ratio);
     return 0;
 }
 

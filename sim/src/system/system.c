@@ -192,12 +192,13 @@ static void io_begin(const cs_system_t *s, double t, int with_sea, cs_part_io_t 
 
 /* The vehicle's references: its commands, its track from the guidance, the
  * current at it. */
-static void vehicle_refs(const cs_system_t *s, double t, const cs_uuv_state_t *u, cs_uuv_ref_t *r)
+static void vehicle_refs(const cs_system_t *s, double t, const cs_ship_state_t *ship, const cs_uuv_state_t *u,
+                         cs_uuv_ref_t *r)
 {
     r->speed_cmd_mps = s->cmd.vehicle_speed_cmd_mps;
     r->depth_cmd_m = s->cmd.vehicle_depth_cmd_m;
-    r->cross_track_m =
-        cs__guidance_lateral(&s->guide, u->pos_m, &r->track_heading_rad) - s->cmd.vehicle_offset_cmd_m;
+    r->cross_track_m = cs__guidance_vehicle_track(&s->guide, t, ship, u->pos_m, s->cmd.vehicle_offset_cmd_m,
+                                                  &r->track_heading_rad);
     r->current_mps[0] = r->current_mps[1] = r->current_mps[2] = 0.0;
     if (s->m.current.n_points > 0)
         cs__system_current_at((void *)&s->m.current, u->pos_m, t, r->current_mps);
@@ -212,7 +213,7 @@ static void load_parts_sea(const cs_system_t *s, const double *x, double t, int 
     for (int r = 0; r < CS_PART_ROLES; r++)
         s->part[r]->load(&s->m, x + s->lay.part[r], io);
     if (with_refs)
-        vehicle_refs(s, t, &io->uuv, &io->uuv_ref);
+        vehicle_refs(s, t, &io->ship, &io->uuv, &io->uuv_ref);
 }
 
 /* all an evaluation needs */
@@ -254,14 +255,14 @@ void cs__system_guidance_reset(cs_system_t *s)
 {
     cs_part_io_t io;
     load_state(s, &io);
-    cs__guidance_reset(&s->guide, io.ship.pos_m, io.ship.heading_rad);
+    cs__guidance_reset(&s->guide, &s->m.uuv, io.ship.pos_m, io.ship.heading_rad);
 }
 
 int cs__system_guidance_advance(cs_system_t *s)
 {
     cs_part_io_t io;
     load_state(s, &io);
-    return cs__guidance_advance(&s->guide, io.ship.pos_m);
+    return cs__guidance_advance(&s->guide, &io.ship, io.uuv.pos_m);
 }
 
 /* The vehicle rides on the tip (node n of the last kinematics). */
@@ -749,7 +750,7 @@ void cs_system_set_cmd(cs_system_t *s, const cs_system_cmd_t *cmd)
         s->have_k1 = 0;
     cs_part_io_t io;
     load_state(s, &io);
-    cs__guidance_command(&s->guide, &s->m.ship, io.ship.speed_mps, io.uuv.pos_m, cmd);
+    cs__guidance_command(&s->guide, &s->m.ship, io.ship.speed_mps, io.ship.pos_m, io.uuv.pos_m, cmd, s->t);
     s->cmd = *cmd;
 }
 
