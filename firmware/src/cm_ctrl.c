@@ -308,7 +308,7 @@ typedef struct {
     int32_t payout;       /* payout command, LSB 1e-6 m/s */
     int32_t vehicle;      /* vehicle speed command, LSB 1e-6 m/s */
     uint16_t st;          /* status bits of this period */
-    /* flags, 0 or 1 (bytes: cm_step's frame is on the M0+ image's 704 B stack) */
+    /* flags, 0 or 1 (bytes: cm_step's frame is on the M0+ image's 696 B stack) */
     uint8_t reset;      /* a newly accepted operator command asks for a fault reset */
     uint8_t tension_ok; /* c->tension_cn is usable */
     uint8_t scope_ok;   /* the payout counter is trusted */
@@ -430,12 +430,13 @@ static __attribute__((noinline)) int turn(cm_ctrl_t *c, const cm_sensor_t *s, pe
     t->vehicle = vehicle_plus(c->ship_mmps * 1000, term, &t->st);
     t->law = 0;
     t->turning = 1;
+    t->stx |= CM_STX_TURN_MODE;
     return 1;
 }
 
 /* Mode: the mode in force and its outputs. Not inlined: in cm_step's frame
  * its locals (the auto law's) would sit under the goal lookup's call chain,
- * the deepest of the image, and the M0+ image's 704 B stack would overflow
+ * the deepest of the image, and the M0+ image's 696 B stack would overflow
  * (make arm measures it); in a frame of its own they never meet. */
 static __attribute__((noinline)) void mode(cm_ctrl_t *c, const cm_sensor_t *s, period_t *t)
 {

@@ -143,6 +143,7 @@ static void bend_threshold_and_range(void **state)
         /* the paper's law: it reels in, the vehicle at the ship's speed */
         assert_true(r.out.payout_rate_cmd_umps < 0);
         assert_int_equal(r.out.vehicle_speed_cmd_umps, 1829000);
+        assert_int_equal(r.out.status_ext & CM_STX_TURN_MODE, 0);
     }
     for (unsigned k = 0; k < sizeof on / sizeof on[0]; k++) {
         rig_t r;
@@ -155,6 +156,8 @@ static void bend_threshold_and_range(void **state)
         /* e = 11.38 N = 113800: I = 113800 * 100 / 4096 = 2778.3, P = 14225 */
         assert_int_equal(r.out.vehicle_speed_cmd_umps, 1829000 + 2778 + 14225);
         assert_int_equal(r.out.mode, CM_MODE_AUTO);
+        assert_true(r.out.status_ext & CM_STX_TURN_MODE);
+        assert_int_equal(cm_status_ext_count(&r.c, CM_STXB_TURN_MODE), 1);
     }
 }
 
@@ -189,10 +192,12 @@ static void way_back_is_bumpless(void **state)
     assert_int_equal(last, 100000);
     int32_t term = r.out.vehicle_speed_cmd_umps - 1829000;
     assert_int_equal(term, 700000);
-    /* the bend is gone */
+    assert_true(r.out.status_ext & CM_STX_TURN_MODE);
+    /* the bend is gone: so is TURN_MODE, while the term still fades */
     r.s.vehicle_bend_cdeg = 0;
     rig_step(&r);
     assert_int_equal(r.out.payout_rate_cmd_umps, last);
+    assert_int_equal(r.out.status_ext & CM_STX_TURN_MODE, 0);
     /* scope loop: 1829000 + K_V * 2 m = 1829000 + 20000, plus the term */
     assert_int_equal(r.out.vehicle_speed_cmd_umps, 1849000 + 700000);
     rig_step(&r);
@@ -223,6 +228,7 @@ static void hold_ends_the_term(void **state)
     for (int k = 0; k < 6; k++)
         rig_step(&r);
     assert_true(r.out.status & CM_ST_SAFE_HOLD);
+    assert_int_equal(r.out.status_ext & CM_STX_TURN_MODE, 0); /* a hold is not the turn mode */
     assert_int_equal(r.out.vehicle_speed_cmd_umps, 1829000);
     assert_int_equal(r.out.payout_rate_cmd_umps, 0);
     assert_int_equal(r.c.turn.i_umps, 0);

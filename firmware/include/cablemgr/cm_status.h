@@ -80,7 +80,7 @@ enum cm_status_bit {
 
 /* The second status word (cm_command_t.status_ext): the sheave's load cell,
  * the drive's state and the tension-regulating mode ([controller]
- * tension_mode, firmware/README.md "At sea"). All 16 bits of the first word
+ * tension_mode, firmware/README.md "At sea"), and the turn mode. All 16 bits of the first word
  * are taken; this one has its own counters (cm_status_ext_count). */
 enum cm_status_ext_bit {
     /* A fresh sheave sample flagged bad (sheave_tension_valid != 1 or
@@ -106,7 +106,11 @@ enum cm_status_ext_bit {
     /* The drive reports its rate at rate_max_umps: the outer loop's
      * integrator does not integrate further into it. */
     CM_STXB_DRIVE_SAT = 6,
-    CM_STXB_COUNT = 7
+    /* The turn mode ([controller] turn_speed_margin_mps, firmware/README.md
+     * "Turns") holds the formation: the winch the scope, the vehicle's speed
+     * the tension. Clears when the bend is gone, or the law stops. */
+    CM_STXB_TURN_MODE = 7,
+    CM_STXB_COUNT = 8
 };
 
 #define CM_STX(bit) ((uint16_t)(1u << (bit)))
@@ -117,5 +121,6 @@ enum cm_status_ext_bit {
 #define CM_STX_FALLBACK CM_STX(CM_STXB_FALLBACK)
 #define CM_STX_TENSION_MODE CM_STX(CM_STXB_TENSION_MODE)
 #define CM_STX_DRIVE_SAT CM_STX(CM_STXB_DRIVE_SAT)
+#define CM_STX_TURN_MODE CM_STX(CM_STXB_TURN_MODE)
 
 #endif
