@@ -140,7 +140,8 @@ int cs_turns_check(const char *path, const cs_scenario_t *sc, const cm_params_t 
                 "%s%s:%d: a turn at %.3g deg/s and %.3f m/s has a radius of %.1f m, inside the vehicle's "
                 "%.1f m stand-off: the vehicle cuts across the ship's turn and the tension swings; %.3g "
                 "deg/s or less keeps the radius beyond it ([ship] max_turn_rate_dps, or ship_turn_rate_dps= "
-                "on the line)\n",
+                "on the line), or the vehicle holds the chord through it ([uuv] chord_radius_ratio, with "
+                "[controller] turn_speed_margin_mps)\n",
                 prefix, path, ev->line, rate_dps, speed, radius_m, r.standoff_m,
                 fabs(speed) / r.standoff_m * deg);
     }

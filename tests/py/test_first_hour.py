@@ -217,7 +217,7 @@ def test_turn_inside_the_stand_off_is_warned(tmp_path):
     assert r.returncode == 0
     assert re.search(r"t.ini:\d+: a turn at 1 deg/s and 1.829 m/s has a radius of 104.8 m, inside the vehicle's "
                      r"484.\d m stand-off", r.stderr), r.stderr
-    assert "0.216 deg/s or less" in r.stderr
+    assert "0.216 deg/s or less" in r.stderr and "[uuv] chord_radius_ratio" in r.stderr
     r = cablesim("run", SCENARIOS / "turn90.ini", "--out", tmp_path / "o2", "--duration", "1", "--quiet")
     assert "a turn at" not in r.stderr  # 0.2 deg/s: 524 m
 
