@@ -11,41 +11,25 @@
 #include <cmocka.h>
 
 #include "cablemgr/cablemgr.h"
+#include "portable/fw_rig.h"
 
-typedef struct {
-    cm_params_t p;
-    cm_ctrl_t c;
-    cm_sensor_t s;
-    cm_operator_t op;
-    cm_command_t out;
-} rig_t;
+typedef fw_rig_t rig_t;
 
-/* At the table's goal (1829 mm/s, 50 m: 311.38 N, 487.68 m), the sheave at
- * 300.0 N, the drive at rest. */
+/* At the table's goal (1829 mm/s, 50 m: 311.38 N, 487.68 m), AUTO, the
+ * sheave at 300.0 N, the drive at rest. */
 static void rig_init(rig_t *r, int tension_mode)
 {
     cm_params_default(&r->p);
     r->p.tension_mode = (uint16_t)tension_mode;
-    assert_int_equal(cm_init(&r->c, &r->p), CM_OK);
-    /* By name, so that a new signal (a field more) leaves the rig as it is. */
-    cm_sensor_t s = {.tension_cn = 31138,
-                     .tension_valid = 1,
-                     .tension_fresh = 1,
-                     .scope_mm = 487680,
-                     .ship_speed_mmps = 1829,
-                     .vehicle_depth_cm = 5000,
-                     .sheave_tension_dn = 3000,
-                     .sheave_tension_valid = 1,
-                     .sheave_tension_fresh = 1};
-    cm_operator_t op = {.op_seq = 1, .mode_request = CM_MODE_AUTO};
-    r->s = s;
-    r->op = op;
+    assert_int_equal(fw_rig_start(r, CM_MODE_AUTO), CM_OK);
+    r->s.sheave_tension_dn = 3000;
+    r->s.sheave_tension_valid = 1;
+    r->s.sheave_tension_fresh = 1;
 }
 
 static void rig_step(rig_t *r)
 {
-    cm_step(&r->c, &r->s, &r->op, &r->out);
-    r->s.seq++;
+    fw_rig_step(r);
     /* a load cell at sea moves: +-0.1 N about the set value */
     r->s.sheave_tension_dn += (r->s.seq & 1u) ? 1 : -1;
 }

@@ -17,36 +17,21 @@
 #include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_law.h"
 #include "cmhost/cm_config.h"
+#include "portable/fw_rig.h"
 
-typedef struct {
-    cm_params_t p;
-    cm_ctrl_t c;
-    cm_sensor_t s;
-    cm_operator_t op;
-    cm_command_t out;
-} rig_t;
+typedef fw_rig_t rig_t;
 
 /* At the table's goal (1829 mm/s, 50 m: 311.38 N, 487.68 m), AUTO. */
 static void rig_init(rig_t *r, int margin_mmps)
 {
     cm_params_default(&r->p);
     r->p.turn_margin_mmps = (uint16_t)margin_mmps;
-    assert_int_equal(cm_init(&r->c, &r->p), CM_OK);
-    cm_sensor_t s = {.tension_cn = 31138,
-                     .tension_valid = 1,
-                     .tension_fresh = 1,
-                     .scope_mm = 487680,
-                     .ship_speed_mmps = 1829,
-                     .vehicle_depth_cm = 5000};
-    cm_operator_t op = {.op_seq = 1, .mode_request = CM_MODE_AUTO};
-    r->s = s;
-    r->op = op;
+    assert_int_equal(fw_rig_start(r, CM_MODE_AUTO), CM_OK);
 }
 
 static void rig_step(rig_t *r)
 {
-    cm_step(&r->c, &r->s, &r->op, &r->out);
-    r->s.seq++;
+    fw_rig_step(r);
 }
 
 /* K_L = 0.05 /s: the error in 1e-5 m halved, rounded half away from zero,

@@ -3,6 +3,7 @@
  * out from the law and the scaling by hand (see the comments). */
 #include "fwt.h"
 #include "fwt_script.h"
+#include "fw_rig.h"
 #include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_fixed.h"
 #include "cablemgr/cm_law.h"
@@ -383,35 +384,18 @@ static void t_law_integrator(fwt_t *t)
 }
 
 /* ---- supervisor ------------------------------------------------------------ */
-typedef struct {
-    cm_params_t p;
-    cm_ctrl_t c;
-    cm_sensor_t s;
-    cm_operator_t op;
-    cm_command_t out;
-} rig_t;
+typedef fw_rig_t rig_t;
 
+/* the paper's parameters, the operator silent (OFF) */
 static void rig_init(fwt_t *t, rig_t *r)
 {
     cm_params_default(&r->p);
-    FWT_EQ(t, cm_init(&r->c, &r->p), CM_OK);
-    cm_sensor_t s = {.seq = 0,
-                     .tension_cn = 31138,
-                     .tension_valid = 1,
-                     .tension_fresh = 1,
-                     .scope_mm = 487680,
-                     .ship_speed_mmps = 1829,
-                     .vehicle_depth_cm = 5000,
-                     .lateral_offset_dm = 0};
-    cm_operator_t op = {0, 0, 0, 0, 0, 0, 0, 0};
-    r->s = s;
-    r->op = op;
+    FWT_EQ(t, fw_rig_start(r, CM_MODE_OFF), CM_OK);
 }
 
 static void rig_step(rig_t *r)
 {
-    cm_step(&r->c, &r->s, &r->op, &r->out);
-    r->s.seq++;
+    fw_rig_step(r);
 }
 
 static void rig_cmd(rig_t *r, uint8_t mode)
