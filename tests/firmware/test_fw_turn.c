@@ -17,36 +17,21 @@
 #include "cablemgr/cablemgr.h"
 #include "cablemgr/cm_law.h"
 #include "cmhost/cm_config.h"
+#include "portable/fw_rig.h"
 
-typedef struct {
-    cm_params_t p;
-    cm_ctrl_t c;
-    cm_sensor_t s;
-    cm_operator_t op;
-    cm_command_t out;
-} rig_t;
+typedef fw_rig_t rig_t;
 
 /* At the table's goal (1829 mm/s, 50 m: 311.38 N, 487.68 m), AUTO. */
 static void rig_init(rig_t *r, int margin_mmps)
 {
     cm_params_default(&r->p);
     r->p.turn_margin_mmps = (uint16_t)margin_mmps;
-    assert_int_equal(cm_init(&r->c, &r->p), CM_OK);
-    cm_sensor_t s = {.tension_cn = 31138,
-                     .tension_valid = 1,
-                     .tension_fresh = 1,
-                     .scope_mm = 487680,
-                     .ship_speed_mmps = 1829,
-                     .vehicle_depth_cm = 5000};
-    cm_operator_t op = {.op_seq = 1, .mode_request = CM_MODE_AUTO};
-    r->s = s;
-    r->op = op;
+    assert_int_equal(fw_rig_start(r, CM_MODE_AUTO), CM_OK);
 }
 
 static void rig_step(rig_t *r)
 {
-    cm_step(&r->c, &r->s, &r->op, &r->out);
-    r->s.seq++;
+    fw_rig_step(r);
 }
 
 /* K_L = 0.05 /s: the error in 1e-5 m halved, rounded half away from zero,
@@ -143,6 +128,7 @@ static void bend_threshold_and_range(void **state)
         /* the paper's law: it reels in, the vehicle at the ship's speed */
         assert_true(r.out.payout_rate_cmd_umps < 0);
         assert_int_equal(r.out.vehicle_speed_cmd_umps, 1829000);
+        assert_int_equal(r.out.status_ext & CM_STX_TURN_MODE, 0);
     }
     for (unsigned k = 0; k < sizeof on / sizeof on[0]; k++) {
         rig_t r;
@@ -155,6 +141,8 @@ static void bend_threshold_and_range(void **state)
         /* e = 11.38 N = 113800: I = 113800 * 100 / 4096 = 2778.3, P = 14225 */
         assert_int_equal(r.out.vehicle_speed_cmd_umps, 1829000 + 2778 + 14225);
         assert_int_equal(r.out.mode, CM_MODE_AUTO);
+        assert_true(r.out.status_ext & CM_STX_TURN_MODE);
+        assert_int_equal(cm_status_ext_count(&r.c, CM_STXB_TURN_MODE), 1);
     }
 }
 
@@ -189,10 +177,12 @@ static void way_back_is_bumpless(void **state)
     assert_int_equal(last, 100000);
     int32_t term = r.out.vehicle_speed_cmd_umps - 1829000;
     assert_int_equal(term, 700000);
-    /* the bend is gone */
+    assert_true(r.out.status_ext & CM_STX_TURN_MODE);
+    /* the bend is gone: so is TURN_MODE, while the term still fades */
     r.s.vehicle_bend_cdeg = 0;
     rig_step(&r);
     assert_int_equal(r.out.payout_rate_cmd_umps, last);
+    assert_int_equal(r.out.status_ext & CM_STX_TURN_MODE, 0);
     /* scope loop: 1829000 + K_V * 2 m = 1829000 + 20000, plus the term */
     assert_int_equal(r.out.vehicle_speed_cmd_umps, 1849000 + 700000);
     rig_step(&r);
@@ -223,6 +213,7 @@ static void hold_ends_the_term(void **state)
     for (int k = 0; k < 6; k++)
         rig_step(&r);
     assert_true(r.out.status & CM_ST_SAFE_HOLD);
+    assert_int_equal(r.out.status_ext & CM_STX_TURN_MODE, 0); /* a hold is not the turn mode */
     assert_int_equal(r.out.vehicle_speed_cmd_umps, 1829000);
     assert_int_equal(r.out.payout_rate_cmd_umps, 0);
     assert_int_equal(r.c.turn.i_umps, 0);
