@@ -449,7 +449,8 @@ def replay(run_dir, t0, t1, cases=CASES, dt=0.01, tip="prescribed", payout="reco
         raise SystemExit(f"replay of {run_dir} went non-finite at dt {dt}")
     if teth.lcp_unconverged:
         print(f"replay of {run_dir} {tip}/{payout}: the slack segments' solve did not converge in "
-              f"{teth.lcp_unconverged} steps (tensions clipped there)", file=sys.stderr)
+              f"{teth.lcp_unconverged} steps (tensions clipped there; {teth.lcp_pivots} single pivots in all)",
+              file=sys.stderr)
     return t0 + 0.1 * np.arange(1, n_ticks + 1), veh, shv, vx
 
 
