@@ -570,11 +570,12 @@ def replay_stats(run_dir, t0, t1, stats_from, cases, dt, tip, payout, law):
     tq, veh, shv, _ = replay(run_dir, t0, t1, cases=cases, dt=dt, tip=tip, payout=payout, law=law)
     out = {c: {"vehicle": window_stats(tq, veh[i], stats_from, t1),
                "sheave": window_stats(tq, shv[i], stats_from, t1)} for i, c in enumerate(cases)}
-    ts, _, _ = read_run(run_dir)
-    m = tq >= stats_from - 1e-9
-    rec = np.interp(tq[m], ts["t_s"], ts["tension_n"])
-    out["none"]["corr_coupled"] = float(np.corrcoef(veh[0][m], rec)[0, 1])
-    out["none"]["rms_diff_n"] = float(np.sqrt(np.mean((veh[0][m] - rec) ** 2)))
+    if "none" in cases:
+        ts, _, _ = read_run(run_dir)
+        m, k = tq >= stats_from - 1e-9, list(cases).index("none")
+        rec = np.interp(tq[m], ts["t_s"], ts["tension_n"])
+        out["none"]["corr_coupled"] = float(np.corrcoef(veh[k][m], rec)[0, 1])
+        out["none"]["rms_diff_n"] = float(np.sqrt(np.mean((veh[k][m] - rec) ** 2)))
     return out
 
 
