@@ -6,6 +6,7 @@ terminal sends it) says where the partial results are. The sweep's Ctrl-C:
 tests/py/test_sweep.py."""
 import fcntl
 import os
+import re
 import signal
 import subprocess
 import time
@@ -47,24 +48,59 @@ def test_a_folder_that_is_not_a_run_is_not_removed(tmp_path):
     assert "--force replaces only an earlier run's folder" in stderr and "not removing it" in stderr, stderr
 
 
-def sigint_after(p, seconds):
-    time.sleep(seconds)
-    os.killpg(p.pid, signal.SIGINT)
-    return p.communicate(timeout=120)
+def csv_lines(path):
+    try:
+        return path.read_text().splitlines()
+    except FileNotFoundError:
+        return []
+
+
+def interrupt_mid_run(p, out, hang_s=60):
+    """Ctrl-C (SIGINT to the whole process group) that lands mid-run by
+    construction, however fast or slow the machine: once the run has written
+    its first rows the group is paused (SIGSTOP), so it cannot end before the
+    signal; the run is seen not to have ended (no summary, fewer rows than the
+    whole run), then SIGINT and SIGCONT: the signal is taken as the run goes on."""
+    csv = out / "timeseries.csv"
+    t0 = time.monotonic()
+    while len(csv_lines(csv)) < 3:  # the header and two rows: the loop runs
+        assert p.poll() is None, p.communicate()
+        assert time.monotonic() - t0 < hang_s, "no rows in %s after %d s (a hang guard)" % (csv, hang_s)
+        time.sleep(0.01)
+    os.killpg(p.pid, signal.SIGSTOP)
+    try:
+        rows_at_pause = len(csv_lines(csv)) - 1
+        assert not (out / "summary.txt").exists(), "the run ended before it was paused"
+    finally:
+        os.killpg(p.pid, signal.SIGINT)
+        os.killpg(p.pid, signal.SIGCONT)
+    stdout, stderr = p.communicate(timeout=120)  # a hang guard
+    return rows_at_pause, stdout, stderr
+
+
+def assert_rows_flushed_to_the_stop(out, rows_at_pause):
+    """Flushed on the signal: every row whole, 0.1 s apart from t = 0, at
+    least as many as when the signal was sent, and the last one at the time
+    the summary says the run was interrupted (before the run's end)."""
+    lines = csv_lines(out / "timeseries.csv")
+    header, rows = lines[0].split(","), [ln.split(",") for ln in lines[1:]]
+    assert all(len(r) == len(header) for r in rows)
+    t = [float(r[header.index("t_s")]) for r in rows]
+    assert len(t) >= rows_at_pause >= 2 and all(abs(b - a - 0.1) < 1e-6 for a, b in zip(t, t[1:])) and t[0] == 0, t
+    m = re.search(r"INTERRUPTED by SIGINT at t = ([\d.]+) s of ([\d.]+) s\.", (out / "summary.txt").read_text())
+    assert m and float(m[1]) < float(m[2]), (out / "summary.txt").read_text()
+    assert "%.1f" % t[-1] == m[1], (t[-1], m[0])
 
 
 def test_ctrl_c_of_make_run_says_where_the_partial_results_are(tmp_path):
     need_programs()
     out = tmp_path / "deploy"
     p = run_deploy(out, start_new_session=True)
-    deadline = time.monotonic() + 60
-    while not (out / "timeseries.csv").exists() and p.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.05)
-    stdout, stderr = sigint_after(p, 0.5)
+    rows_at_pause, stdout, stderr = interrupt_mid_run(p, out)
     assert p.returncode == 130, stdout + stderr
     assert f"cablesim: stopped by SIGINT: the partial results are in {out}/" in stderr
     assert f"run_deploy: stopped: the partial results are in {out}/" in stderr
-    assert "INTERRUPTED by SIGINT" in (out / "summary.txt").read_text()
+    assert_rows_flushed_to_the_stop(out, rows_at_pause)
 
 
 def test_ctrl_c_of_cablesim_run_says_where(tmp_path):
@@ -72,10 +108,7 @@ def test_ctrl_c_of_cablesim_run_says_where(tmp_path):
     p = subprocess.Popen([str(CABLESIM), "run", str(SCENARIOS / "deploy.ini"), "--out", str(out), "--n", "200",
                           "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          start_new_session=True)
-    deadline = time.monotonic() + 60
-    while not (out / "timeseries.csv").exists() and p.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.05)
-    stdout, stderr = sigint_after(p, 0.3)
-    assert p.returncode == 130
+    rows_at_pause, stdout, stderr = interrupt_mid_run(p, out)
+    assert p.returncode == 130, stderr
     assert f"cablesim: stopped by SIGINT: the partial results are in {out}/" in stderr
-    assert (out / "timeseries.csv").stat().st_size > 0
+    assert_rows_flushed_to_the_stop(out, rows_at_pause)
