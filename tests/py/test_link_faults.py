@@ -3,9 +3,11 @@ inputs): a node with other parameters, a node killed and restarted, two
 nodes, a paused node, a killed simulator, SIGTERM to each program, commands
 outside their range and a sample from far in the future. Real programs, real
 udpm on the namespace's loopback."""
+import os
 import re
 import select
 import signal
+import socket
 import subprocess
 import threading
 import time
@@ -371,33 +373,92 @@ def test_far_future_seq_does_not_lock_out_the_simulator(tmp_path, procs, lcm_url
     assert "beyond the seq window 1," in nlog, nlog
 
 
+def udp_queues(pids):
+    """Each process's UDP sockets as the kernel counts them (this network
+    namespace's /proc/net/udp): {pid: (bytes queued unread, datagrams
+    dropped)}, summed over the process's sockets."""
+    inodes = {}
+    for pid in pids:
+        for fd in os.listdir(f"/proc/{pid}/fd"):
+            try:
+                link = os.readlink(f"/proc/{pid}/fd/{fd}")
+            except FileNotFoundError:
+                continue
+            if link.startswith("socket:["):
+                inodes[link[8:-1]] = pid
+    got = {pid: [0, 0] for pid in pids}
+    with open("/proc/net/udp") as f:
+        for line in f.readlines()[1:]:
+            fields = line.split()
+            if fields[9] in inodes:
+                q = got[inodes[fields[9]]]
+                q[0] += int(fields[4].split(":")[1], 16)
+                q[1] += int(fields[12])
+    return {pid: tuple(q) for pid, q in got.items()}
+
+
+def datagram_cost():
+    """What one junk datagram costs a socket's receive buffer here (the
+    kernel's truesize, measured on a socket of our own) and that buffer's
+    size (the default a receiver gets; LCM leaves it)."""
+    rx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try:
+        rx.bind(("127.0.0.1", 0))
+        tx.sendto(b"\x00" * 1024, rx.getsockname())
+        select.select([rx], [], [], 10)
+        ino = str(os.fstat(rx.fileno()).st_ino)
+        with open("/proc/net/udp") as f:
+            queued = [int(ln.split()[4].split(":")[1], 16) for ln in f.readlines()[1:] if ln.split()[9] == ino]
+        return queued[0], rx.getsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF)
+    finally:
+        rx.close()
+        tx.close()
+
+
 def test_undecodable_datagrams_counted_and_logged_at_a_limited_rate(tmp_path, procs, lcm_url):
     """Junk on both channels during a run (issue 21 item 5): datagrams of a
     foreign type, cut-off messages and a state_t with a negative n_nodes.
     Before: one stderr line per datagram from the generated handler. Now each
     end counts them in its link statistics and logs the first and every
-    1000th; the run is byte-identical to the in-process one."""
+    1000th; the run is byte-identical to the in-process one. The junk goes
+    out in bursts that fit the receivers' socket buffers, each once both
+    have read the last (the kernel's own queue counts), so none is lost
+    whatever the buffer size or the load: each end counts every one."""
     duration_s = 300
     ref = run_inproc(tmp_path, BASE, duration_s)
     node = bare_node(procs, lcm_url, "--scenario", BASE)
     out = tmp_path / "lcm"
     sim = procs.sim(BASE, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s, nice=True)
+    # a hang guard: the run has started (its socket subscribed) once it writes rows
+    assert wait_rows(out / "timeseries.csv", 2, sim), sim.log.read_text()
     lc = lcm.LCM(lcm_url)
     s = cablemgr.sensor_t()
     c = cablemgr.command_t()
     st = bytearray(cablemgr.state_t().encode())
     st[32:36] = (-256).to_bytes(4, "big", signed=True)
     junk = [bytes(st), s.encode()[:20], c.encode()[:-3], b"\x00" * 7]
+    cost, rcvbuf = datagram_cost()
+    # both channels reach every socket of the group: a burst of k pairs is
+    # 2k datagrams, kept to a quarter of the buffer (the run's own beside it)
+    burst = max(1, rcvbuf // (4 * 2 * cost))
     n = 3000
+
+    def drained():
+        t0 = time.monotonic()
+        while any(q for q, _ in udp_queues([sim.pid, node.pid]).values()):
+            assert sim.poll() is None, "the run ended before it read the junk: " + sim.log.read_text()
+            assert time.monotonic() - t0 < 60, "junk unread after 60 s (a hang guard)"
+            time.sleep(0.001)
+
     for i in range(n):
+        if i % burst == 0:
+            drained()
         lc.publish("CABLEMGR_COMMAND", junk[i % len(junk)])
         lc.publish("CABLEMGR_SENSOR", junk[(i + 1) % len(junk)])
-        if i % 20 == 19:
-            # bursts the receive buffers hold even when the receiver is not
-            # scheduled for a while (each datagram costs its socket ~2 KB of
-            # the default 208 KiB): on a busy machine 100-datagram bursts lost
-            # a fifth of them
-            time.sleep(0.005)
+    drained()
+    drops = udp_queues([sim.pid, node.pid])
+    assert all(d == 0 for _, d in drops.values()), ("datagrams dropped by the kernel", drops, burst, cost, rcvbuf)
     # a hang guard only: a 300 s run at nice 19 took over 120 s at load 13
     assert sim.wait(timeout=600) == 0, sim.log.read_text()
     assert sha256(out / "timeseries.csv") == sha256(ref / "timeseries.csv")
@@ -408,7 +469,7 @@ def test_undecodable_datagrams_counted_and_logged_at_a_limited_rate(tmp_path, pr
         m = re.search(r"(\d+) undecodable datagrams", log)
         assert m, log
         got = int(m[1])
-        assert 1000 < got <= n, log
+        assert got == n, log
         lines = re.findall(rf"{what}: a \d+-byte datagram on CABLEMGR_\w+ does not decode as {type_} \((\d+) so far",
                            log)
         assert [int(k) for k in lines] == [1] + list(range(1000, got + 1, 1000)), log
