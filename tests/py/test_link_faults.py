@@ -373,10 +373,9 @@ def test_far_future_seq_does_not_lock_out_the_simulator(tmp_path, procs, lcm_url
     assert "beyond the seq window 1," in nlog, nlog
 
 
-def udp_queues(pids):
-    """Each process's UDP sockets as the kernel counts them (this network
-    namespace's /proc/net/udp): {pid: (bytes queued unread, datagrams
-    dropped)}, summed over the process's sockets."""
+def udp_drops(pids):
+    """The datagrams the kernel dropped at each process's UDP sockets (this
+    network namespace's /proc/net/udp): {pid: count}."""
     inodes = {}
     for pid in pids:
         for fd in os.listdir(f"/proc/{pid}/fd"):
@@ -386,15 +385,13 @@ def udp_queues(pids):
                 continue
             if link.startswith("socket:["):
                 inodes[link[8:-1]] = pid
-    got = {pid: [0, 0] for pid in pids}
+    drops = dict.fromkeys(pids, 0)
     with open("/proc/net/udp") as f:
         for line in f.readlines()[1:]:
             fields = line.split()
             if fields[9] in inodes:
-                q = got[inodes[fields[9]]]
-                q[0] += int(fields[4].split(":")[1], 16)
-                q[1] += int(fields[12])
-    return {pid: tuple(q) for pid, q in got.items()}
+                drops[inodes[fields[9]]] += int(fields[12])
+    return drops
 
 
 def datagram_cost():
@@ -423,8 +420,10 @@ def test_undecodable_datagrams_counted_and_logged_at_a_limited_rate(tmp_path, pr
     end counts them in its link statistics and logs the first and every
     1000th; the run is byte-identical to the in-process one. The junk goes
     out in bursts that fit the receivers' socket buffers, each once both
-    have read the last (the kernel's own queue counts), so none is lost
-    whatever the buffer size or the load: each end counts every one."""
+    have handled the last (two more rows: the simulator handles what came
+    before the command it waits for, the node what came before the next
+    sample), so none is lost whatever the buffer size or the load (the
+    kernel's count of drops says so) and each end counts every one."""
     duration_s = 300
     ref = run_inproc(tmp_path, BASE, duration_s)
     node = bare_node(procs, lcm_url, "--scenario", BASE)
@@ -440,25 +439,33 @@ def test_undecodable_datagrams_counted_and_logged_at_a_limited_rate(tmp_path, pr
     junk = [bytes(st), s.encode()[:20], c.encode()[:-3], b"\x00" * 7]
     cost, rcvbuf = datagram_cost()
     # both channels reach every socket of the group: a burst of k pairs is
-    # 2k datagrams, kept to a quarter of the buffer (the run's own beside it)
-    burst = max(1, rcvbuf // (4 * 2 * cost))
+    # 2k datagrams, kept to half the buffer (the run's own are a few beside it)
+    burst = max(1, rcvbuf // (4 * cost))
     n = 3000
+    csv = open(out / "timeseries.csv", "rb")
+    rows = [-1]  # the header's line
 
-    def drained():
-        t0 = time.monotonic()
-        while any(q for q, _ in udp_queues([sim.pid, node.pid]).values()):
-            assert sim.poll() is None, "the run ended before it read the junk: " + sim.log.read_text()
-            assert time.monotonic() - t0 < 60, "junk unread after 60 s (a hang guard)"
+    def handled():
+        # rows written after this read follow the junk sent before it: the
+        # second one needed a command the node sent after it took the junk,
+        # and the simulator takes what came before that command
+        rows[0] += csv.read().count(b"\n")
+        want, t0 = rows[0] + 2, time.monotonic()
+        while rows[0] < want:
+            assert sim.poll() is None, "the run ended before it handled the junk"
+            assert time.monotonic() - t0 < 60, "no rows for 60 s (a hang guard)"
             time.sleep(0.001)
+            rows[0] += csv.read().count(b"\n")
 
     for i in range(n):
         if i % burst == 0:
-            drained()
+            handled()
         lc.publish("CABLEMGR_COMMAND", junk[i % len(junk)])
         lc.publish("CABLEMGR_SENSOR", junk[(i + 1) % len(junk)])
-    drained()
-    drops = udp_queues([sim.pid, node.pid])
-    assert all(d == 0 for _, d in drops.values()), ("datagrams dropped by the kernel", drops, burst, cost, rcvbuf)
+    handled()
+    csv.close()
+    drops = udp_drops([sim.pid, node.pid])
+    assert set(drops.values()) == {0}, ("datagrams dropped by the kernel", drops, burst, cost, rcvbuf)
     # a hang guard only: a 300 s run at nice 19 took over 120 s at load 13
     assert sim.wait(timeout=600) == 0, sim.log.read_text()
     assert sha256(out / "timeseries.csv") == sha256(ref / "timeseries.csv")
