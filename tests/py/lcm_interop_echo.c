@@ -1,7 +1,8 @@
 /* Interop peer built from the C types of Debian's lcm-gen (1.3.1): prints the
  * fingerprint of every type, then decodes each message it hears on
  * INTEROP_<type> and republishes it, re-encoded from the decoded struct, on
- * INTEROP_<type>_ECHO. Exits after `count` messages or `timeout_ms` of quiet.
+ * INTEROP_<type>_ECHO. Exits after `count` messages or `timeout_ms` of quiet,
+ * saying how many it heard and how many did not decode.
  * usage: lcm_interop_echo URL COUNT TIMEOUT_MS */
 #include <stdio.h>
 #include <stdlib.h>
@@ -86,9 +87,16 @@ int main(int argc, char **argv)
     printf("command_t %016llx\n", (unsigned long long)__cablemgr_command_t_get_hash());
     printf("operator_t %016llx\n", (unsigned long long)__cablemgr_operator_t_get_hash());
     printf("state_t %016llx\n", (unsigned long long)__cablemgr_state_t_get_hash());
+    /* the receive socket is set up (bound, in the group) before "ready":
+     * whatever is published after it is heard */
+    int fd = lcm_get_fileno(lcm);
+    if (fd < 0) {
+        fprintf(stderr, "lcm_interop_echo: no receive socket on %s\n", argv[1]);
+        lcm_destroy(lcm);
+        return 1;
+    }
     printf("ready\n");
     fflush(stdout);
-    int fd = lcm_get_fileno(lcm);
     while (heard < count) {
         fd_set fds;
         FD_ZERO(&fds);
@@ -103,6 +111,8 @@ int main(int argc, char **argv)
         }
         lcm_handle(lcm);
     }
+    fprintf(stderr, "lcm_interop_echo: heard %d of %d messages (%d undecodable)\n", heard, count,
+            undecodable);
     lcm_destroy(lcm);
     return 0;
 }

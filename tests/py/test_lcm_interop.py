@@ -83,7 +83,7 @@ def test_fingerprints_and_round_trip(lcm_url):
         lc.subscribe(f"INTEROP_{name.upper()[:-2]}_ECHO", on_echo)
 
     peer = subprocess.Popen(
-        [str(ECHO), lcm_url, str(len(msgs)), "5000"],
+        [str(ECHO), lcm_url, str(len(msgs)), "60000"],  # it exits on the last message: a hang guard
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -100,14 +100,15 @@ def test_fingerprints_and_round_trip(lcm_url):
             py_hash = int.from_bytes(type(msg)._get_packed_fingerprint(), "big")
             assert c_hashes[name] == py_hash, name
 
-        time.sleep(0.1)  # the peer subscribed before printing "ready"; let its socket settle
+        # the peer's socket is in the group before it prints "ready"
         for name, msg in msgs.items():
             lc.publish(f"INTEROP_{name.upper()[:-2]}", msg.encode())
-        deadline = time.monotonic() + 5
-        while len(echoed) < len(msgs) and time.monotonic() < deadline:
+        t0 = time.monotonic()
+        while len(echoed) < len(msgs):  # every echo, however late: 60 s is a hang guard
+            assert time.monotonic() - t0 < 60, (sorted(echoed), peer.poll())
             if select.select([lc.fileno()], [], [], 0.2)[0]:
                 lc.handle()
-        assert peer.wait(timeout=5) == 0, peer.stderr.read()
+        assert peer.wait(timeout=60) == 0, peer.stderr.read()
     finally:
         if peer.poll() is None:
             peer.kill()
@@ -131,20 +132,21 @@ def test_fingerprints_and_round_trip(lcm_url):
 
 def test_c_peer_rejects_corrupt_fingerprint(lcm_url):
     """A message whose fingerprint does not match is not delivered to the C
-    handler (the peer times out having heard nothing)."""
+    handler: it is counted as undecodable, and the good message sent after
+    it (which ends the peer's wait, not a timeout) is the one it heard."""
     lc = lcm.LCM(lcm_url)
-    peer = subprocess.Popen([str(ECHO), lcm_url, "1", "700"], stdout=subprocess.PIPE,
+    peer = subprocess.Popen([str(ECHO), lcm_url, "1", "60000"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     try:
         for line in peer.stdout:
             if line.strip() == "ready":
                 break
-        time.sleep(0.1)
         data = bytearray(sample_messages()["sensor_t"].encode())
         data[0] ^= 0xFF
         lc.publish("INTEROP_SENSOR", bytes(data))
-        assert peer.wait(timeout=5) == 1
-        assert "heard 0 of 1" in peer.stderr.read()
+        lc.publish("INTEROP_COMMAND", sample_messages()["command_t"].encode())  # after it on the one socket
+        assert peer.wait(timeout=60) == 0  # a hang guard: it exits on the good message
+        assert "heard 1 of 1 messages (1 undecodable)" in peer.stderr.read()
     finally:
         if peer.poll() is None:
             peer.kill()
