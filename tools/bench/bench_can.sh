@@ -48,9 +48,8 @@ wait $peer ||
 read -r n med p99 max < <(rtt_stats "$work/rtt_us.txt")
 bmed=$(sed -n 's/.*median_us=\([0-9.]*\).*/\1/p' <<<"$bare")
 bp99=$(sed -n 's/.*p99_us=\([0-9.]*\).*/\1/p' <<<"$bare")
-same=no
-cmp -s "$work/inproc/timeseries.csv" "$work/can/timeseries.csv" && same=yes
-ticks=$(($(wc -l <"$work/inproc/timeseries.csv") - 1))
+same_ticks=$(same_run "$work/inproc" "$work/can")
+read -r same ticks <<<"$same_ticks"
 
 echo "bench-can: $(basename "$scenario"), $duration s, $ticks ticks, lockstep over SocketCAN vcan0, measured on the $where"
 table_header

@@ -22,9 +22,8 @@ mkdir -p "$work"
 
 . "$here/bench_lib.sh"
 read -r n med p99 max < <(rtt_stats "$work/rtt_us.txt")
-same=no
-cmp -s "$work/inproc/timeseries.csv" "$work/lcm/timeseries.csv" && same=yes
-ticks=$(($(wc -l <"$work/inproc/timeseries.csv") - 1))
+same_ticks=$(same_run "$work/inproc" "$work/lcm")
+read -r same ticks <<<"$same_ticks"
 
 echo "bench-lcm: $(basename "$scenario"), $ticks ticks, lockstep over LCM (udpm, loopback, private netns)"
 table_header

@@ -11,6 +11,19 @@ rtt_stats() {
         m = a[int((NR + 1) / 2)]; p = a[int(NR * 0.99 + 0.999999)]; printf "%d %d %d %d\n", NR, m, p, a[NR] }'
 }
 
+# same_run INPROC_DIR LINK_DIR: "SAME TICKS": whether the link's run wrote the
+# in-process run's timeseries.csv byte for byte (yes or no), and the ticks of
+# the in-process run (its rows, the header not counted). Fails when either
+# file is missing.
+same_run() {
+    local f same=no
+    for f in "$1/timeseries.csv" "$2/timeseries.csv"; do
+        [ -r "$f" ] || { echo "bench: $f missing" >&2; return 1; }
+    done
+    cmp -s "$1/timeseries.csv" "$2/timeseries.csv" && same=yes
+    echo "$same $(($(wc -l <"$1/timeseries.csv") - 1))"
+}
+
 table_header() {
     printf '| %-34s | %12s | %12s | %10s | %16s |\n' "run" "RTT median" "RTT p99" "wall [s]" "real-time factor"
     printf '|%s|%s|%s|%s|%s|\n' "------------------------------------" "--------------" "--------------" \
