@@ -182,9 +182,19 @@ static void test_sigint_during_initial_state(void **state)
     assert_int_equal(system(cmd0), 0);
     char *const argv[] = {CABLESIM, "run", slow, "--n", "3", "--out", out, "--quiet", NULL};
     pid_t pid = spawn(argv, errpath);
-    sleep_ms(300);
-    assert_true(count_lines(ts) <= 1); /* still finding the initial state: the header at most */
+    /* The header is written once the signal handlers are in place and before
+     * the initial state is sought (a fixed 300 ms could land before the
+     * handlers on a busy machine, which the signal then kills); paused there,
+     * the search cannot end before the signal, whatever the machine's speed. */
+    for (int waited = 0; count_lines(ts) < 1 && waited < 60000; waited += 10)
+        sleep_ms(10);
+    assert_int_equal(kill(pid, SIGSTOP), 0);
+    const long lines_at_signal = count_lines(ts);
+    const int summary_at_signal = access(summary, F_OK) == 0;
     assert_int_equal(kill(pid, SIGINT), 0);
+    assert_int_equal(kill(pid, SIGCONT), 0);
+    assert_int_equal(lines_at_signal, 1); /* the header: the search was under way */
+    assert_false(summary_at_signal);      /* and had not ended */
     assert_int_equal(wait_exit(pid, 10000), 130);
     assert_int_equal(count_lines(ts), 1); /* the header, no tick */
     FILE *f = fopen(summary, "r");
