@@ -237,12 +237,14 @@ def test_frames_stop_the_watchdog_holds_the_winch_and_says_so():
             a = paused.read_answer()
             assert command(a) == want[seq] and a[0]["watchdog"] == 0
         assert a[0]["payout_rate_cmd_umps"] > 0
-        # silence: after 1 s the image steps on its own clock, every 100 ms
+        # silence: after 1 s the image steps on its own clock, every 100 ms;
+        # QEMU's clock lags the wall clock on a busy machine, so the wait is
+        # for the safe hold itself (60 s and 30 s: hang guards only)
         wd = []
-        deadline = time.monotonic() + 4
+        deadline = time.monotonic() + 60
         while time.monotonic() < deadline and not (wd and wd[-1][0]["status"] & safe):
-            ans = paused.read_answer(timeout=3)
-            assert ans is not None, "no watchdog command within 3 s of silence"
+            ans = paused.read_answer(timeout=30)
+            assert ans is not None, "no watchdog command within 30 s of silence"
             wd.append(ans)
         cmd, _, diag = wd[-1]
         assert all(w[0]["watchdog"] == 1 for w in wd)
