@@ -236,15 +236,17 @@ def test_resume_skips_done_points(tmp_path, capsys, scheduler):
 
 def test_failed_point_is_a_row_and_in_the_report(tmp_path, scheduler):
     need_programs()
-    spec = write_spec(tmp_path, GOOD_HEAD + 'timeout_s = 0.3\n[set]\n"run.n" = 10\n"run.transient_s" = 1\n'
-                      '[grid]\n"run.duration_s" = [2, 5000]\n')
+    # the 2 s point (milliseconds of work) has 3 s, on a busy machine too;
+    # the 50000 s one needs 200 s of CPU here, out of reach of the limit
+    spec = write_spec(tmp_path, GOOD_HEAD + 'timeout_s = 3\n[set]\n"run.n" = 10\n"run.transient_s" = 1\n'
+                      '[grid]\n"run.duration_s" = [2, 50000]\n')
     out = tmp_path / "o"
     assert run_main(spec, "--out", out, "--scheduler", scheduler) == 1
     rows = table(out)
     assert [r["status"] for r in rows] == ["ok", "failed"]
-    assert "timed out after 0.3 s" in rows[1]["error"]
+    assert "timed out after 3 s" in rows[1]["error"]
     html = (out / "report.html").read_text()
-    assert "Failed points (1)" in html and "timed out after 0.3 s" in html
+    assert "Failed points (1)" in html and "timed out after 3 s" in html
     for f in glob.glob(str(out / "*.png")):
         assert open(f, "rb").read(8) == b"\x89PNG\r\n\x1a\n"
     assert glob.glob(str(out / "line_*.png"))
