@@ -41,12 +41,14 @@ fi
 "$bin/cablemgr-node" --scenario "$scenario" --transport lcm --lcm-url "$url" 2>"$nodelog" &
 node=$!
 trap 'kill -TERM $node 2>/dev/null || true; wait $node 2>/dev/null || true; keep_node_log' EXIT
-for _ in $(seq 100); do
+# ready once it says so; 60 s is a hang guard (a busy machine can take seconds
+# to start a process)
+for _ in $(seq 1200); do
     grep -q 'listening on' "$nodelog" && break
     kill -0 $node 2>/dev/null || { echo "lockstep_lcm: cablemgr-node did not start:" >&2; cat "$nodelog" >&2; exit 1; }
     sleep 0.05
 done
-grep -q 'listening on' "$nodelog" || { echo "lockstep_lcm: cablemgr-node not ready after 5 s" >&2; exit 1; }
+grep -q 'listening on' "$nodelog" || { echo "lockstep_lcm: cablemgr-node not ready after 60 s" >&2; exit 1; }
 
 rc=0
 "$bin/cablesim" run "$scenario" --out "$out" --transport lcm --lcm-url "$url" "$@" || rc=$?
