@@ -159,12 +159,61 @@ static void test_second_controller_and_restart(void **state)
     assert_int_equal(id.restarts, 2);
 }
 
+/* In lockstep the bound controller is live until the simulator has had to
+ * send a tick again since its last reply: the simulator's own judgement of a
+ * silence, not the time between its handling of two replies, which a stall of
+ * a busy simulator stretches. Before, a 5 s stall between the two
+ * controllers' replies to one tick made the second a restart. */
+static void test_lockstep_liveness_is_the_simulators_resends(void **state)
+{
+    cm_params_t p;
+    cs_ident_t id;
+    char err[512];
+    (void)state;
+    cm_params_default(&p);
+    cm_can_ident_t a = {0xAu, cm_params_digest(&p)}, b = {0xBu, a.params_digest};
+    cm_sensor_t s = tick(10);
+    /* the clock's rule (real time), for contrast: the stall reads as a silence */
+    cs_ident_init(&id, &p, "s.ini");
+    assert_int_equal(cs_ident_on_reply(&id, &a, &s, 1000, 250, err, sizeof err), 0);
+    assert_int_equal(cs_ident_on_reply(&id, &b, &s, 6000, 250, err, sizeof err), 0);
+    assert_int_equal(id.restarts, 1);
+    /* lockstep: the same replies, no resend between them: two controllers */
+    cs_ident_init(&id, &p, "s.ini");
+    id.by_resends = 1;
+    assert_int_equal(cs_ident_on_reply(&id, &a, &s, 1000, 250, err, sizeof err), 0);
+    assert_int_equal(cs_ident_on_reply(&id, &b, &s, 6000, 250, err, sizeof err), -1);
+    assert_non_null(strstr(err, "answers while instance 0000000a is live"));
+    assert_int_equal(id.restarts, 0);
+    /* a's answer to the resend (its cached reply) keeps it live */
+    cs_ident_init(&id, &p, "s.ini");
+    id.by_resends = 1;
+    assert_int_equal(cs_ident_on_reply(&id, &a, &s, 1000, 250, err, sizeof err), 0);
+    cs_ident_on_resend(&id);
+    assert_int_equal(cs_ident_on_reply(&id, &a, &s, 1300, 250, err, sizeof err), 0);
+    assert_int_equal(cs_ident_on_reply(&id, &b, &s, 9000, 250, err, sizeof err), -1);
+    /* a resend since a's last reply: a silence, so b is a restart, however
+     * soon by the clock the simulator handles b's reply */
+    cs_ident_init(&id, &p, "s.ini");
+    id.by_resends = 1;
+    assert_int_equal(cs_ident_on_reply(&id, &a, &s, 1000, 250, err, sizeof err), 0);
+    s = tick(11);
+    cs_ident_on_resend(&id);
+    assert_int_equal(cs_ident_on_reply(&id, &b, &s, 1001, 250, err, sizeof err), 0);
+    assert_int_equal(id.bound, 0xBu);
+    assert_int_equal(id.restarts, 1);
+    /* and a answering again after that is still two controllers */
+    assert_int_equal(cs_ident_on_reply(&id, &a, &s, 1002, 250, err, sizeof err), -1);
+    assert_non_null(strstr(err, "answers again"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_core_and_links_share_one_safe_command),
         cmocka_unit_test(test_digest_mismatch_names_both_and_the_keys),
         cmocka_unit_test(test_second_controller_and_restart),
+        cmocka_unit_test(test_lockstep_liveness_is_the_simulators_resends),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -6,9 +6,13 @@
  *  - A reply whose digest differs from the simulator's stops the run with an
  *    error naming both sources (the simulator lists its parameters on stderr,
  *    the node its own in its log).
- *  - A reply from another instance while the bound one is live (it answered
- *    within live_ms), or from an instance bound before, is a second
- *    controller: the run stops with an error naming both ids.
+ *  - A reply from another instance while the bound one is live, or from an
+ *    instance bound before, is a second controller: the run stops with an
+ *    error naming both ids. Live, in lockstep (by_resends): the simulator has
+ *    not had to send a tick again since the bound one's last reply, its own
+ *    judgement of a silence, which a stall of the simulator between two
+ *    controllers' replies to one tick does not change; in real time (no
+ *    resends): it replied within live_ms.
  *  - A reply from a new instance after the bound one fell silent is a
  *    restarted controller: reported on stderr with its time; the link then
  *    applies the one safe command (cm_safe_command) instead of its commands
@@ -35,6 +39,8 @@ typedef struct {
     const cm_params_t *params;
     uint32_t bound; /* instance id in force, 0 before the first reply */
     int64_t bound_last_ms;
+    int by_resends;         /* lockstep: live until a resend (set by the link after init) */
+    unsigned resends_since; /* ticks sent again since the bound instance's last reply */
     uint32_t retired[CS_IDENT_RETIRED_MAX];
     unsigned n_retired;
     int hold; /* restarted: safe command until a fresh AUTO */
@@ -51,6 +57,9 @@ void cs_ident_init(cs_ident_t *id, const cm_params_t *params, const char *source
  * so); -1: stop the run (message in err). */
 int cs_ident_on_reply(cs_ident_t *id, const cm_can_ident_t *ident, const cm_sensor_t *s, int64_t now_ms,
                       int64_t live_ms, char *err, size_t err_len);
+
+/* The link sent a tick again (its timeout passed without the answer). */
+void cs_ident_on_resend(cs_ident_t *id);
 
 /* The instance check alone, for a transport that sees the instance id apart
  * from a complete answer (a CAN Identity frame with a good CRC). */

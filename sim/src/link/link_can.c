@@ -198,6 +198,7 @@ static int exchange_lockstep(void *ctx, const cm_sensor_t *s, const cm_operator_
         int64_t deadline;
         if (attempt > 0) {
             l->st.retransmissions++;
+            cs_ident_on_resend(&l->ident);
         }
         if (send_tick(l, s, op, err, err_len) != 0) {
             return -1;
@@ -384,6 +385,7 @@ cs_link_t *cs_link_can_open(const char *ifname, const cs_link_can_opts_t *opts, 
     l->aw.stale_seqlo = -1;
     l->aw.late_seqlo = -1;
     cs_ident_init(&l->ident, opts ? opts->params : NULL, opts ? opts->params_source : NULL);
+    l->ident.by_resends = !l->opts.realtime; /* real time sends each tick once */
     cs_realtime_init(&l->rt, CS_LINK_CAN_MAX_AGE_TICKS);
     l->link.ctx = l;
     l->link.exchange = l->opts.realtime ? exchange_realtime : exchange_lockstep;

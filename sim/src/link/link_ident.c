@@ -124,18 +124,20 @@ int cs_ident_on_reply(cs_ident_t *id, const cm_can_ident_t *ident, const cm_sens
     return cs_ident_on_instance(id, ident->instance_id, s, now_ms, live_ms, err, err_len);
 }
 
+void cs_ident_on_resend(cs_ident_t *id)
+{
+    id->resends_since++;
+}
+
 int cs_ident_on_instance(cs_ident_t *id, uint32_t instance_id, const cm_sensor_t *s, int64_t now_ms,
                          int64_t live_ms, char *err, size_t err_len)
 {
     const cm_can_ident_t one = {instance_id, 0};
     const cm_can_ident_t *ident = &one;
-    if (id->bound == 0) {
+    if (id->bound == 0 || ident->instance_id == id->bound) {
         id->bound = ident->instance_id;
         id->bound_last_ms = now_ms;
-        return 0;
-    }
-    if (ident->instance_id == id->bound) {
-        id->bound_last_ms = now_ms;
+        id->resends_since = 0;
         return 0;
     }
     for (unsigned i = 0; i < id->n_retired; i++) {
@@ -147,7 +149,7 @@ int cs_ident_on_instance(cs_ident_t *id, uint32_t instance_id, const cm_sensor_t
             return -1;
         }
     }
-    if (now_ms - id->bound_last_ms < live_ms) {
+    if (id->by_resends ? id->resends_since == 0 : now_ms - id->bound_last_ms < live_ms) {
         snprintf(err, err_len,
                  "two controllers at seq %" PRIu32 " (t = %.1f s): instance %08" PRIx32
                  " answers while instance %08" PRIx32 " is live (its last reply %" PRId64
@@ -164,6 +166,7 @@ int cs_ident_on_instance(cs_ident_t *id, uint32_t instance_id, const cm_sensor_t
             tick_s(s), s->seq, id->bound, now_ms - id->bound_last_ms, ident->instance_id);
     id->bound = ident->instance_id;
     id->bound_last_ms = now_ms;
+    id->resends_since = 0;
     id->hold = 1;
     id->hold_op_seq = 0xFFFFFFFFu; /* set from the first tick's operator command in cs_ident_apply */
     id->restarts++;

@@ -105,8 +105,10 @@ static int lcm_exchange(void *ctx, const cm_sensor_t *s, const cm_operator_t *op
     int fd = lcm_get_fileno(l->lcm);
     const int64_t t0_us = cm_clock_us();
     for (int attempt = 0; attempt <= l->o.max_retries && !l->got && !l->fatal; attempt++) {
-        if (attempt > 0)
+        if (attempt > 0) {
             l->retransmits++;
+            cs_ident_on_resend(&l->ident);
+        }
         if (cablemgr_sensor_t_publish(l->lcm, CM_LCM_SENSOR_CHANNEL, &m) != 0) {
             snprintf(err, err_len, "seq %" PRIu32 ": cannot publish on %s channel %s", s->seq, l->url,
                      CM_LCM_SENSOR_CHANNEL);
@@ -274,6 +276,7 @@ cs_link_t *cs_link_lcm_open(const cs_link_lcm_opts_t *o, char *err, size_t err_l
     }
     l->run_id = new_run_id();
     cs_ident_init(&l->ident, o->params, o->params_source);
+    l->ident.by_resends = 1;
     l->link.ctx = l;
     l->link.exchange = lcm_exchange;
     l->link.publish_state = lcm_publish_state;

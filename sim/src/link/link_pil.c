@@ -329,8 +329,10 @@ static int exchange_lockstep(void *ctx, const cm_sensor_t *s, const cm_operator_
     cm_command_t got;
     l->cur = s;
     for (int attempt = 0; attempt <= l->opts.retries; attempt++) {
-        if (attempt > 0)
+        if (attempt > 0) {
             l->st.retransmissions++;
+            cs_ident_on_resend(&l->ident);
+        }
         if (send_tick(l, s, op, err, err_len) != 0)
             return -1;
         const int64_t deadline = cm_clock_us() + (int64_t)l->opts.timeout_ms * 1000;
@@ -725,6 +727,7 @@ cs_link_t *cs_link_pil_open(const cs_link_pil_opts_t *opts, char *err, size_t er
     l->fd = l->listen_fd = -1;
     l->qemu = -1;
     cs_ident_init(&l->ident, opts->params, opts->params_source);
+    l->ident.by_resends = !opts->realtime; /* real time sends each tick once */
     cs_realtime_init(&l->rt, CS_LINK_PIL_MAX_AGE_TICKS);
     l->opts = *opts;
     l->opts.timeout_ms = opts->timeout_ms > 0 ? opts->timeout_ms : CS_LINK_PIL_TIMEOUT_MS_DEFAULT;
