@@ -136,7 +136,13 @@ def test_node_killed_and_restarted_is_held_safe_until_rearmed(tmp_path, procs, l
     # retransmission: the first node's silence seen by the simulator itself,
     # 250 ms by its own clock). Started sooner, on a busy machine, it could
     # answer before the simulator had even read the first node's last reply:
-    # that is two controllers by the rule (a restart follows a silence).
+    # that is two controllers by the rule (a restart follows a silence). Only
+    # samples sent after the kill count: what came before it is taken first
+    # and dropped (a retransmission before the kill, which a busy machine
+    # causes, is not the first node's silence).
+    while select.select([lc.fileno()], [], [], 0)[0]:
+        lc.handle()
+    seqs.clear()
     deadline = time.monotonic() + 30
     while len(seqs) == len(set(seqs)) and time.monotonic() < deadline:
         if select.select([lc.fileno()], [], [], 0.05)[0]:
@@ -187,8 +193,10 @@ def test_two_nodes_stop_the_run(tmp_path, procs, lcm_url):
 
 
 def test_node_paused_5_s_the_run_goes_on_identical(tmp_path, procs, lcm_url):
-    """A controller paused for 5 s (below the 6 s silence tolerance): the
-    simulator retransmits, the node answers from where it was, and the run is
+    """A controller paused for 5 s (below the silence tolerance, here 30 s: the
+    default 6 s left the pause 1 s of margin, which a test process scheduled
+    late after its sleep on a busy machine could use up): the simulator
+    retransmits, the node answers from where it was, and the run is
     byte-identical to the in-process one. The pause comes once the run has
     sent 20 ticks of its 600, whatever the machine's speed (the lockstep run
     waits for the paused node, so it is mid-run however fast the rest is)."""
@@ -199,7 +207,8 @@ def test_node_paused_5_s_the_run_goes_on_identical(tmp_path, procs, lcm_url):
     seen = []
     lc.subscribe("CABLEMGR_SENSOR", lambda ch, data: seen.append(1))
     out = tmp_path / "lcm"
-    sim = procs.sim(BASE, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s, nice=True)
+    sim = procs.sim(BASE, out, "--transport", "lcm", "--lcm-url", lcm_url, "--duration", duration_s,
+                    "--lcm-silence-ms", 30000, nice=True)
     deadline = time.monotonic() + 30
     while len(seen) < 20 and time.monotonic() < deadline:
         if select.select([lc.fileno()], [], [], 0.05)[0]:
