@@ -24,7 +24,8 @@ def test_short_seeded_fault_campaign(tmp_path):
     out = tmp_path / "chaos"
     r = subprocess.run([sys.executable, CHAOS, "--seed", "7", "--sim-s", "60", "--restarts", "1", "--pauses", "2",
                         "--scenario", os.path.join(ROOT, "sim", "scenarios", "stationkeep.ini"), "--out", str(out),
-                        "--deadline-s", "240", "--", "--n", "10"], capture_output=True, text=True, timeout=300)
+                        # hang guards only: the run took 139 s at load 10 beside a second guest
+                        "--deadline-s", "600", "--", "--n", "10"], capture_output=True, text=True, timeout=660)
     print(r.stdout)
     assert r.returncode == 0, r.stdout + r.stderr
     rep = json.loads((out / "chaos.json").read_text())
