@@ -541,19 +541,25 @@ def test_node_restarted_is_held_safe_until_rearmed(canif, tmp_path):
                                   "extended": False}])
     try:
         wait_rows(out / "timeseries.csv", 20)
+        t_kill = time.time()  # the clock of the frames' kernel receive stamps
         first.kill()
         first.wait()
-        # The second node starts once the simulator has sent a tick again (a
-        # Sync of the same seq: the first node's silence seen by the
-        # simulator itself). Sooner, a starved simulator could read the first
-        # node's last answer after the second had answered: two controllers
-        # by the rule (a restart follows a silence).
-        seqs, t0 = [], time.monotonic()
-        while len(seqs) == len(set(seqs)) and time.monotonic() - t0 < 60:
+        # The second node starts once the simulator has sent a tick again
+        # after the kill (a Sync received after it, of a seq already sent: the
+        # first node's silence seen by the simulator itself). Sooner, a
+        # starved simulator could read the first node's last answer after the
+        # second had answered: two controllers by the rule (a restart follows
+        # a silence). The listener was open before the run, so its queue also
+        # holds resends from before the kill (a loaded machine makes them),
+        # which must not count: each frame is judged by its receive stamp.
+        seen, resent, t0 = set(), False, time.monotonic()
+        while not resent and time.monotonic() - t0 < 60:
             m = syncs.recv(0.2)
             if m is not None:
-                seqs.append(cmcan.decode(m.arbitration_id, m.data)["Sync_Seq"])
-        assert len(seqs) > len(set(seqs)), "no tick sent again within 60 s of the kill"
+                seq = cmcan.decode(m.arbitration_id, m.data)["Sync_Seq"]
+                resent = seq in seen and m.timestamp > t_kill
+                seen.add(seq)
+        assert resent, "no tick sent again within 60 s of the kill"
         second = start_node(canif, "--scenario", str(scen))
         _, err = p.communicate(timeout=300)
     finally:
