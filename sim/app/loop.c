@@ -295,8 +295,8 @@ static phase_t phase_log(run_t *r, const tick_t *t)
                        obs->constraint_error_m, obs->lambda_iterations, obs->lambda_failures);
         cs_summary_add_controller(&r->sum, t->cmd.mode, t->cmd.status, on_given_goal(&r->op, &t->cmd),
                                   r->last_command[0] ? r->last_command : NULL);
-        cs_summary_add_stiffness_of(&r->sum, r->sc->model.dt_s, obs->drag_rate_dt, obs->stiff_axial,
-                                    obs->stiff_steps);
+        cs_summary_add_stiffness(&r->sum, r->sc->model.dt_s, obs->drag_rate_dt, obs->stiff_axial,
+                                 obs->stiff_steps);
         cs_summary_add_track(&r->sum, obs->t_s, row.cross_track_m);
         cs_summary_add_tow(&r->sum, obs->tow_tension_n);
         if (r->log.columns & CS_RUNLOG_COLS_ELASTIC)

@@ -476,7 +476,7 @@ void cs_summary_add_controller(cs_summary_t *s, int mode, unsigned status, int o
     s->ctrl_ticks++;
 }
 
-void cs_summary_add_stiffness_of(cs_summary_t *s, double dt_s, double rate_dt, int axial, long stiff_steps)
+void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double rate_dt, int axial, long stiff_steps)
 {
     s->dt_s = dt_s;
     if (dt_s > 0 && rate_dt / dt_s > s->peak_drag_rate_per_s) {
@@ -490,11 +490,6 @@ void cs_summary_add_stiffness_of(cs_summary_t *s, double dt_s, double rate_dt, i
         s->bounded_drag_rate_per_s = rate_dt / dt_s;
         s->bounded_axial = axial;
     }
-}
-
-void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double drag_rate_dt, long stiff_steps)
-{
-    cs_summary_add_stiffness_of(s, dt_s, drag_rate_dt, 0, stiff_steps);
 }
 
 void cs_summary_count(cs_summary_t *s, int lambda_failures, long stiff_steps)

@@ -270,12 +270,10 @@ double cs_summary_significant_tension(const cs_summary_t *s, int *n_waves);
 /* The tension's standard deviation over the window (NAN: no tick in it). */
 double cs_summary_tension_std(const cs_summary_t *s);
 
-/* Per tick, from the observation: drag_rate_dt and stiff_steps of
- * cs_system_obs_t, dt the model's step. */
-void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double drag_rate_dt, long stiff_steps);
-/* The same, with the observation's stiff_axial: 1 when the rate is the
- * elastic cable's axial one. */
-void cs_summary_add_stiffness_of(cs_summary_t *s, double dt_s, double rate_dt, int axial, long stiff_steps);
+/* Per tick, from the observation: drag_rate_dt, stiff_axial (1 when that
+ * rate is the elastic cable's axial one) and stiff_steps of cs_system_obs_t,
+ * dt the model's step. */
+void cs_summary_add_stiffness(cs_summary_t *s, double dt_s, double rate_dt, int axial, long stiff_steps);
 /* RK4's real-axis stability bound: a step is stiff when drag_rate_dt exceeds it. */
 #define CS_RK4_STABLE_RATE_DT 2.785
 /* Four times the bound: an RK4 step amplifies such a mode by > 100, so a

@@ -188,16 +188,16 @@ static void test_summary_stiffness_warning(void **state)
     char text[4096];
     for (int k = 0; k < 10; k++) {
         add_auto(&s, 0.1 * k, 100, 100, 70, 70, 0, 1, 0);
-        cs_summary_add_stiffness(&s, 0.02, 1.6, 0); /* within RK4's limit: no warning */
+        cs_summary_add_stiffness(&s, 0.02, 1.6, 0, 0); /* within RK4's limit: no warning */
     }
     cs_summary_format(&s, &m, text, sizeof text);
     assert_null(strstr(text, "WARNING"));
     /* a drag rate of 200 /s at dt = 20 ms is 4.0 > 2.785: dt must be <= 2.785 / 200 = 13.9 ms, and
      * the largest divisor of 0.1 s below that which prints exactly (so the parser accepts it) is 12.5 ms */
     add_auto(&s, 1.0, 100, 100, 70, 70, 0, 1, 0);
-    cs_summary_add_stiffness(&s, 0.02, 4.0, 3);
+    cs_summary_add_stiffness(&s, 0.02, 4.0, 0, 3);
     add_auto(&s, 1.1, 100, 100, 70, 70, 0, 1, 0);
-    cs_summary_add_stiffness(&s, 0.02, 2.0, 3);
+    cs_summary_add_stiffness(&s, 0.02, 2.0, 0, 3);
     cs_summary_format(&s, &m, text, sizeof text);
     if (!strstr(text,
                 "WARNING: 3 steps exceeded explicit RK4's drag-stiffness limit (peak drag rate 200.0 /s") ||
@@ -205,7 +205,7 @@ static void test_summary_stiffness_warning(void **state)
         fail_msg("%s", text);
     /* beyond any accepted RK4 step, only the other integrator is advised */
     cs_summary_add(&s, 1.2, 100, 100, 70, 70, 0, 1, 0);
-    cs_summary_add_stiffness(&s, 0.02, 2.785 * 0.02 / 5e-5, 4);
+    cs_summary_add_stiffness(&s, 0.02, 2.785 * 0.02 / 5e-5, 0, 4);
     cs_summary_format(&s, &m, text, sizeof text);
     if (!strstr(text, "no RK4 step from 0.0001 s up is stable"))
         fail_msg("%s", text);
@@ -226,7 +226,7 @@ static void test_summary_diverged(void **state)
         add_auto(&s, 0.1 * k, 100, 100, tension_n, 70, 0, 1, 0);
         /* 200 /s x 20 ms = 4.0 from tick 5 on, then the blow-up (rate x dt 40, 400, ...) */
         const double rate_dt = k < 5 ? 1.6 : k < 7 ? 4.0 : 4.0 * pow(10, k - 6);
-        cs_summary_add_stiffness(&s, 0.02, rate_dt, k < 5 ? 0 : 5 * (k - 4));
+        cs_summary_add_stiffness(&s, 0.02, rate_dt, 0, k < 5 ? 0 : 5 * (k - 4));
         tension_n = k < 7 ? 70 : tension_n * 1e6;
     }
     assert_true(cs_summary_diverged(&s, &m));

@@ -432,12 +432,10 @@ double cs__axial_rate(int n, double len_m, double mu_axial_kgpm, double ea_n, do
 
 double cs_cable_axial_rate(const cs_cable_model_t *m, double rod_len_m)
 {
-    if (!cs_cable_is_elastic(m))
-        return 0.0;
-    const double area = CS_PI * m->diameter_m * m->diameter_m / 4.0;
-    const double added =
-        (m->flags & CS_CABLE_NO_ADDED_MASS) ? 0.0 : m->added_mass_coeff * m->water_density_kgpm3 * area;
-    const double mu_a =
-        m->cable_density_kgpm3 * area + ((m->flags & CS_CABLE_ISOTROPIC_ADDED_MASS) ? added : 0.0);
-    return cs__axial_rate(m->n, rod_len_m, mu_a, m->ea_n, m->axial_damping_ns);
+    /* the axial inertia, EA and damper as the step derives them (only the
+     * scope is read from the state) */
+    const cs_cable_state_t s = {.scope_m = rod_len_m * m->n};
+    cs__cable_derived_t d;
+    cs__cable_derive(m, &s, &d);
+    return cs__axial_rate(m->n, rod_len_m, d.mu_axial_kgpm, d.ea_n, d.axial_c_ns);
 }
