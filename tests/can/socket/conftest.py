@@ -1,3 +1,4 @@
+import hashlib
 import os
 import signal
 import socket
@@ -13,6 +14,30 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.a
 sys.path.insert(0, os.path.join(ROOT, "tools", "can"))
 BIN = os.path.join(ROOT, "build", "bin")
 IF = os.environ.get("CM_CAN_IF", "vcan0")
+CABLESIM = os.path.join(BIN, "cablesim")
+NODE = os.path.join(BIN, "cablemgr-node")
+
+
+def sha(path):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def start_node(canif, *args):
+    """cablemgr-node over CAN on canif, once its socket is bound (its first
+    line): nothing sent from then on is lost."""
+    p = subprocess.Popen([NODE, "--transport", "can", "--can-if", canif, *args], stderr=subprocess.PIPE, text=True)
+    line = p.stderr.readline()
+    assert "listening on CAN" in line, line
+    return p
+
+
+def stop_node(p):
+    """SIGTERM if it still runs; its whole log."""
+    if p.poll() is None:
+        p.send_signal(signal.SIGTERM)
+    p.wait(timeout=10)
+    return p.stderr.read()
 
 
 @pytest.fixture(scope="session")

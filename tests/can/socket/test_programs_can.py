@@ -1,6 +1,5 @@
 """cablesim and cablemgr-node as two real processes over real SocketCAN."""
 
-import hashlib
 import os
 import re
 import signal
@@ -12,13 +11,11 @@ import can
 
 import cmcan
 
-from conftest import BIN, ROOT
+from conftest import CABLESIM, NODE, ROOT, sha, start_node, stop_node
 
 sys.path.insert(0, os.path.join(ROOT, "tests", "common"))
 from short_scenarios import short_3d  # noqa: E402
 
-CABLESIM = os.path.join(BIN, "cablesim")
-NODE = os.path.join(BIN, "cablemgr-node")
 # Station keeping starts from a straight cable, not from the steady-state
 # relaxation the deployment case runs first (2 s on the host at n = 10, many
 # times that in the emulated guest): every property tested here (lockstep,
@@ -28,25 +25,6 @@ SHORT_S = "10"  # simulated seconds: 101 ticks
 STALE_PERIODS = 5  # the firmware's default stale_periods (cm_params_default)
 CM_ST_TENSION_STALE = 1 << 1  # cm_status.h
 CM_ST_SAFE_HOLD = 1 << 12
-
-
-def sha(path):
-    with open(path, "rb") as f:
-        return hashlib.sha256(f.read()).hexdigest()
-
-
-def start_node(canif, *args):
-    p = subprocess.Popen([NODE, "--transport", "can", "--can-if", canif, *args], stderr=subprocess.PIPE, text=True)
-    line = p.stderr.readline()
-    assert "listening on CAN" in line, line
-    return p
-
-
-def stop_node(p):
-    if p.poll() is None:
-        p.send_signal(signal.SIGTERM)
-    p.wait(timeout=10)
-    return p.stderr.read()
 
 
 # n = 10 rods: the property under test does not depend on n, and each step

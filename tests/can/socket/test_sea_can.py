@@ -4,16 +4,12 @@ SocketCAN: issue 22's identity of the same sea in process, over LCM
 (tests/pil/test_pil.py)."""
 
 import csv
-import hashlib
 import os
 import re
-import signal
 import subprocess
 
-from conftest import BIN, ROOT
+from conftest import CABLESIM, ROOT, sha, start_node, stop_node
 
-CABLESIM = os.path.join(BIN, "cablesim")
-NODE = os.path.join(BIN, "cablemgr-node")
 AHC = os.path.join(ROOT, "sim", "scenarios", "seastate4_ahc.ini")
 # 15 s of the 600: 151 ticks (0..15 s), the drive in tension mode from the first one
 # and the waves ramping in (ramp_s = 30), so the sheave's tension, the
@@ -23,11 +19,6 @@ AHC = os.path.join(ROOT, "sim", "scenarios", "seastate4_ahc.ini")
 DURATION = "15"
 TENSION_MODE = 1 << 5  # status_ext (cm_status.h)
 ZERO_REJECTS = "dlc 0, crc 0, counter 0, range 0, stale 0, unknown 0"
-
-
-def sha(path):
-    with open(path, "rb") as f:
-        return hashlib.sha256(f.read()).hexdigest()
 
 
 def scenario(tmp_path):
@@ -70,19 +61,13 @@ def test_sea_case_over_can_is_byte_identical_to_inproc(canif, tmp_path):
     ref = tmp_path / "inproc"
     r = run(sc, ref)
     assert r.returncode == 0, r.stderr
-    node = subprocess.Popen([NODE, "--scenario", str(sc), "--transport", "can", "--can-if", canif],
-                            stderr=subprocess.PIPE, text=True)
+    node = start_node(canif, "--scenario", str(sc))
     try:
-        line = node.stderr.readline()
-        assert "listening on CAN" in line, line
         out = tmp_path / "can"
         r = run(sc, out, "--transport", "can", "--can-if", canif)
         assert r.returncode == 0, r.stderr
     finally:
-        if node.poll() is None:
-            node.send_signal(signal.SIGTERM)
-        node.wait(timeout=10)
-        log = node.stderr.read()
+        log = stop_node(node)
     assert sha(out / "timeseries.csv") == sha(ref / "timeseries.csv")
     assert sha(out / "shapes.csv") == sha(ref / "shapes.csv")
     assert "151 ticks received, rejected frames: " + ZERO_REJECTS in log, log
