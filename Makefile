@@ -153,7 +153,6 @@ compile-commands: $(BUILD)/compile_commands.json
 run_unit_tests = @fail=0; for t in $^; do echo "== $$t"; $$t || { echo "FAILED: $$t"; fail=1; }; done; \
 	  [ $$fail -eq 0 ] || { echo "$@: some unit tests failed"; exit 1; }
 test-unit: $(UNIT_TESTS_rel) $(UNIT_TESTS_san)
-	$(run_unit_tests)
 
 # make test runs the plain half and the sanitized half, the latter in two
 # parts of about the same time (the cable and 3-D physics, the rest), as
@@ -165,7 +164,7 @@ test-unit-plain: $(UNIT_TESTS_rel)
 test-unit-san: $(UNIT_TESTS_san)
 test-unit-san-cable: $(UNIT_TESTS_san_cable)
 test-unit-san-other: $(filter-out $(UNIT_TESTS_san_cable),$(UNIT_TESTS_san))
-test-unit-plain test-unit-san test-unit-san-cable test-unit-san-other:
+test-unit test-unit-plain test-unit-san test-unit-san-cable test-unit-san-other:
 	$(run_unit_tests)
 
 # make test: the build, then every suite, whatever another's result, in two
