@@ -197,20 +197,21 @@ def turn_mode_copy(tmp_path, rate_dps, margin_mps, thrust_n=None, chord_radius_r
     return out
 
 
-def chord_range(run_dir, from_s):
+def chord_range(rows, from_s):
     """The horizontal distance from the ship's reference point to the vehicle
-    from from_s on, as fractions of its value at from_s: (min, max)."""
+    from from_s on (rows: accept_rows of the run), as fractions of its value
+    at from_s: (min, max)."""
     import math
-    rows = [r for r in accept_rows(run_dir) if float(r["t_s"]) >= from_s]
+    rows = [r for r in rows if float(r["t_s"]) >= from_s]
     c = [math.hypot(float(r["uuv_x_m"]) - float(r["ship_x_m"]), float(r["uuv_y_m"]) - float(r["ship_y_m"]))
          for r in rows]
     return min(c) / c[0], max(c) / c[0]
 
 
-def ground_speed_range_mps(run_dir):
-    """The vehicle's ground speed over 1 s (10 rows) from its positions."""
+def ground_speed_range_mps(rows):
+    """The vehicle's ground speed over 1 s (10 rows) from its positions
+    (rows: accept_rows of the run)."""
     import math
-    rows = accept_rows(run_dir)
     p = [(float(r["uuv_x_m"]), float(r["uuv_y_m"])) for r in rows]
     t = [float(r["t_s"]) for r in rows]
     v = [math.hypot(p[k + 10][0] - p[k][0], p[k + 10][1] - p[k][1]) / (t[k + 10] - t[k]) for k in range(len(p) - 10)]
@@ -221,20 +222,19 @@ def ground_speed_range_mps(run_dir):
 def turn_mode_runs(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("turn_mode")
     out = {}
-    for key, (rate, margin, thrust, chord) in {(0.5, "vehicle"): (0.5, TURN_MARGIN_MPS, None, None),
-                                               (1.0, "vehicle"): (1.0, TURN_MARGIN_MPS, None, None),
-                                               (1.0, "big"): (1.0, BIG_MARGIN_MPS, BIG_THRUST_N, None),
-                                               (0.5, "chord"): (0.5, TURN_MARGIN_MPS, None, CHORD_RADIUS_RATIO),
-                                               (1.0, "chord"): (1.0, TURN_MARGIN_MPS, None, CHORD_RADIUS_RATIO)
-                                               }.items():
-        ini = turn_mode_copy(tmp, rate, margin, thrust, chord)
+    for key, (margin, thrust, chord) in {(0.5, "vehicle"): (TURN_MARGIN_MPS, None, None),
+                                         (1.0, "vehicle"): (TURN_MARGIN_MPS, None, None),
+                                         (1.0, "big"): (BIG_MARGIN_MPS, BIG_THRUST_N, None),
+                                         (0.5, "chord"): (TURN_MARGIN_MPS, None, CHORD_RADIUS_RATIO),
+                                         (1.0, "chord"): (TURN_MARGIN_MPS, None, CHORD_RADIUS_RATIO)}.items():
+        ini = turn_mode_copy(tmp, key[0], margin, thrust, chord)
         _, run_dir = run(tmp, ini.stem, ini=ini)
         m = metrics(run_dir, ini)
         rows = accept_rows(run_dir)
         m["vehicle_speed_cmd_max_mps"] = max(float(r["vehicle_speed_cmd_mps"]) for r in rows)
-        m["ground_speed_min_mps"], m["ground_speed_max_mps"] = ground_speed_range_mps(run_dir)
+        m["ground_speed_min_mps"], m["ground_speed_max_mps"] = ground_speed_range_mps(rows)
         m["speed_limit_ticks"] = sum(1 for r in rows if int(r["status"]) & (1 << 9))  # CM_STB_SPEED_LIMIT
-        m["chord_min_frac"], m["chord_max_frac"] = chord_range(run_dir, m["from_s"])
+        m["chord_min_frac"], m["chord_max_frac"] = chord_range(rows, m["from_s"])
         out[key] = m
     return out
 

@@ -9,9 +9,8 @@ import os
 import re
 import signal
 import subprocess
-import time
 
-from conftest import CABLESIM, ROOT, SCENARIOS, need_programs
+from conftest import CABLESIM, ROOT, SCENARIOS, need_programs, wait_rows
 
 RUN_DEPLOY = ROOT / "tools" / "run" / "run_deploy.sh"
 
@@ -62,11 +61,8 @@ def interrupt_mid_run(p, out, hang_s=60):
     signal; the run is seen not to have ended (no summary, fewer rows than the
     whole run), then SIGINT and SIGCONT: the signal is taken as the run goes on."""
     csv = out / "timeseries.csv"
-    t0 = time.monotonic()
-    while len(csv_lines(csv)) < 3:  # the header and two rows: the loop runs
-        assert p.poll() is None, p.communicate()
-        assert time.monotonic() - t0 < hang_s, "no rows in %s after %d s (a hang guard)" % (csv, hang_s)
-        time.sleep(0.01)
+    # two rows: the loop runs (hang_s only a hang guard)
+    assert wait_rows(csv, 2, p, hang_s) and p.poll() is None, "no rows in %s (exit %s)" % (csv, p.poll())
     os.killpg(p.pid, signal.SIGSTOP)
     try:
         rows_at_pause = len(csv_lines(csv)) - 1

@@ -2,14 +2,12 @@
 the rows' scenarios ([winch] over sim/scenarios/template.ini's defaults), so
 that it stays true when a scenario changes."""
 import subprocess
-import sys
 
 import numpy as np
 
-from conftest import CABLESIM, ROOT, need_programs
+from conftest import CABLESIM, need_programs
 
-sys.path.insert(0, str(ROOT / "tools" / "run"))
-import run_sea  # noqa: E402
+import run_sea
 
 
 def series(rate_mps, tow_n=300.0):
@@ -23,7 +21,7 @@ def test_the_shipped_rows_limits():
     assert run_sea.winch_limits(texts["mode/fast"]) == ("fast", 2.0, 2.0, 3000.0)
     assert run_sea.winch_limits(texts["paper/fast"]) == ("fast", 2.0, 2.0, 3000.0)
     assert run_sea.winch_limits(texts["floor"])[1:] == (None, None, None)
-    label, frac = run_sea.limits("floor", series(1.0), texts["floor"])
+    label, frac = run_sea.limits(series(1.0), texts["floor"])
     assert label == "none (no limits)" and frac == 0.0
 
 
@@ -34,18 +32,18 @@ def test_a_changed_scenario_changes_the_column():
     0.7."""
     texts = run_sea.scenario_texts()
     ahc = texts["mode/fast"]
-    label, frac = run_sea.limits("mode/fast", series(1.19), ahc)
+    label, frac = run_sea.limits(series(1.19), ahc)
     assert label.startswith("rate 2 m/s or power 3 kW: 0.0 %") and frac == 0.0
     slow = run_sea.substitute(ahc, r"^model = fast\b.*$", "model = fast\nfast_max_rate_mps = 1.2")
-    label, frac = run_sea.limits("mode/fast", series(1.19), slow)
+    label, frac = run_sea.limits(series(1.19), slow)
     assert label.startswith("rate 1.2 m/s or power 3 kW: 100.0 %") and frac == 1.0
     weak = run_sea.substitute(ahc, r"^model = fast\b.*$", "model = fast\nfast_max_power_w = 357 ; W")
-    label, frac = run_sea.limits("mode/fast", series(1.19), weak)
+    label, frac = run_sea.limits(series(1.19), weak)
     assert label.startswith("rate 2 m/s or power 0.357 kW: 100.0 %") and frac == 1.0
     # the paper winch at 0.7 m/s: free under its 0.762 m/s, at a 0.7 m/s limit
-    assert run_sea.limits("paper/paper", series(0.7), texts["paper/paper"])[1] == 0.0
+    assert run_sea.limits(series(0.7), texts["paper/paper"])[1] == 0.0
     paper = run_sea.substitute(texts["paper/paper"], r"^\[winch\]$", "[winch]\nmax_rate_mps = 0.7")
-    label, frac = run_sea.limits("paper/paper", series(0.7), paper)
+    label, frac = run_sea.limits(series(0.7), paper)
     assert label.startswith("rate 0.7 m/s: 100.0 %, acceleration 0.15 m/s^2") and frac == 1.0
 
 

@@ -106,7 +106,7 @@ def winch_limits(scenario_text):
     return model, None, None, None
 
 
-def limits(name, ts, scenario_text):
+def limits(ts, scenario_text):
     """Which limit held: the share of ticks (from T0) at each winch limit,
     the limits read from the row's scenario (winch_limits)."""
     m = ts["t_s"] >= T0_S - 1e-9
@@ -141,7 +141,7 @@ def row_stats(name, run_dir, scenario_text):
     goal = js.get("scope_goal_m") or ts["scope_cmd_m"][-1]
     scope_err = float(np.max(np.abs(ts["scope_m"][m] - goal)) / goal)
     rate = ts["payout_rate_mps"][m]
-    held, frac = limits(name, ts, scenario_text)
+    held, frac = limits(ts, scenario_text)
     return {
         "name": name,
         "vehicle": {k: float(js[f"tension_{s}"]) for k, s in
