@@ -6,7 +6,6 @@ Shortened against the study's 180 s windows: the paper's law on the ideal winch 
 tests/py/test_sea.py's copies), 150 s of sea state 4, replayed over its last 30 s (the first 10 s
 the copy's ramp, the statistics over 130..150 s, about 2.5 waves at the peak period); the effects
 asserted are a factor 10 and more in the study, the margins stated per test."""
-import numpy as np
 import pytest
 
 from conftest import CABLESIM, need_programs
@@ -46,9 +45,10 @@ def test_steady_tow_against_the_coupled_simulator(runs):
 
 
 def std_of(run_dir, tip, payout, cases=("none", "along")):
-    tq, veh, _, _ = lr.replay(run_dir, T0, T1, cases=cases, tip=tip, payout=payout)
-    m = tq >= STATS_FROM - 1e-9
-    return {c: float(veh[i][m].std()) for i, c in enumerate(cases)}, tq[m], veh[:, m]
+    """The replay's vehicle tension std per case over STATS_FROM..T1, and lr.replay_stats's
+    whole answer (with "none"'s correlation with the coupled run)."""
+    r = lr.replay_stats(run_dir, T0, T1, STATS_FROM, cases, 0.01, tip, payout, lr.Law())
+    return {c: r[c]["vehicle"]["std"] for c in cases}, r
 
 
 @pytest.fixture(scope="module")
@@ -61,10 +61,8 @@ def test_the_replay_reproduces_the_coupled_run(runs, frozen):
     """Without a copy, the replay with both ends prescribed and the recorded payout follows the
     coupled run's vehicle tension (correlation above 0.95, measured 0.98 over 180 s): the model
     is the same physics, so what follows is the loops, not the model."""
-    ts, _, _ = lr.read_run(runs[1]["law"])
-    _, tq, veh = frozen
-    rec = np.interp(tq, ts["t_s"], ts["tension_n"])
-    assert np.corrcoef(veh[0], rec)[0, 1] > 0.95
+    _, r = frozen
+    assert r["none"]["corr_coupled"] > 0.95
 
 
 def test_the_copy_hurts_only_with_the_loops_frozen(runs, frozen):
@@ -76,10 +74,10 @@ def test_the_copy_hurts_only_with_the_loops_frozen(runs, frozen):
     speed and depth loops, the law paying out on the replay's own tension) the same model finds
     what the coupled simulator finds: the copy lowers the std (asserted below 0.5x; 9.3 -> 1.0 N
     here, the coupled simulator 1.16 N)."""
-    closed, _, _ = std_of(runs[1]["law"], "loops", "law")
+    closed, _ = std_of(runs[1]["law"], "loops", "law")
     ts, _, _ = lr.read_run(runs[1]["law_along"])
-    m = ts["t_s"] >= STATS_FROM - 1e-9
-    print({"frozen": frozen[0], "closed": closed, "coupled_along": float(ts["tension_n"][m].std())})
+    coupled_along = lr.window_stats(ts["t_s"], ts["tension_n"], STATS_FROM, T1)["std"]
+    print({"frozen": frozen[0], "closed": closed, "coupled_along": coupled_along})
     assert frozen[0]["along"] > 2.0 * frozen[0]["none"]
     assert closed["along"] < 0.5 * closed["none"]
-    assert ts["tension_n"][m].std() < 0.5 * closed["none"]
+    assert coupled_along < 0.5 * closed["none"]

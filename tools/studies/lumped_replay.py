@@ -37,6 +37,7 @@ Usage: lumped_replay.py [--cablesim PATH] [--out DIR] [--dt S] [--quick] [--json
 tables; README "At sea", "Why a replay finds the along-cable copy worse").
 """
 import argparse
+import functools
 import json
 import re
 import subprocess
@@ -125,7 +126,7 @@ class Tether:
         self.v = np.array(v0, dtype=float)
         self.l0 = np.array(l0_m, dtype=float)  # (N,) the rest of the segments, unstretched
         self.vehicle = free_vehicle
-        self.tension = np.zeros(self.x.shape[:2][:1] + (self.n,))
+        self.tension = np.zeros((self.x.shape[0], self.n))
         self.int_speed = self.int_depth = None
         self.lcp_unconverged = self.lcp_pivots = 0
 
@@ -272,12 +273,21 @@ class Tether:
 
 def read_run(run_dir):
     """A cablesim run's timeseries.csv (a dict of columns) and shapes.csv (the snapshot times
-    and the nodes (K, n+1, 3))."""
+    and the nodes (K, n+1, 3)). Each folder is read once (cached on its resolved path; run_text
+    clears the cache when it runs cablesim), so the arrays are shared between callers and
+    read-only: copy before changing one, and leave the dict alone."""
+    return _read_run(str(Path(run_dir).resolve()))
+
+
+@functools.lru_cache(maxsize=None)
+def _read_run(run_dir):
     ts = np.genfromtxt(Path(run_dir) / "timeseries.csv", delimiter=",", names=True)
     cols = {k: ts[k] for k in ts.dtype.names}
     sh = np.loadtxt(Path(run_dir) / "shapes.csv", delimiter=",", skiprows=1)
     times = np.unique(sh[:, 0])
     nodes = sh[:, 2:5].reshape(len(times), -1, 3)
+    for a in (*cols.values(), times, nodes):
+        a.flags.writeable = False
     return cols, times, nodes
 
 
@@ -422,10 +432,11 @@ def replay(run_dir, t0, t1, cases=CASES, dt=0.01, tip="prescribed", payout="reco
         cmd = np.clip(law.kt * e + integ, -law.rate_max, law.rate_max)
         frozen = (np.abs(cmd) >= law.rate_max) & (np.sign(e) == np.sign(cmd))
         integ = np.where(frozen, integ, np.clip(integ + law.ki * e * 0.1, -law.int_limit, law.int_limit))
-        speed_cmd = ts["ship_speed_mps"][i_row] + np.clip(law.kv * (ts["scope_cmd_m"][i_row] - scope),
-                                                          -law.speed_limit, law.speed_limit)
         if payout == "recorded":
             speed_cmd = np.full(nc, ts["vehicle_speed_cmd_mps"][i_row])
+        else:
+            speed_cmd = ts["ship_speed_mps"][i_row] + np.clip(law.kv * (ts["scope_cmd_m"][i_row] - scope),
+                                                              -law.speed_limit, law.speed_limit)
         for ss in range(steps_per_tick):
             s = kk * steps_per_tick + ss
             if payout == "law":
@@ -481,16 +492,23 @@ def sub(text, pattern, repl):
     return out
 
 
-def run_cablesim(cablesim, name, duration_s, out, extra=""):
+def run_text(cablesim, name, text, out):
+    """Writes the scenario text as out/name.ini and runs it into out/name (replacing a run
+    there, whose cached read_run is dropped); returns that folder."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     ini = out / f"{name}.ini"
-    ini.write_text(scenario_text(name, duration_s) + extra)
+    ini.write_text(text)
+    _read_run.cache_clear()
     r = subprocess.run([str(cablesim), "run", str(ini), "--out", str(out / name), "--quiet", "--force"],
                        capture_output=True, text=True)
     if r.returncode != 0:
         raise SystemExit(f"cablesim {ini}: {r.stderr}")
     return out / name
+
+
+def run_cablesim(cablesim, name, duration_s, out):
+    return run_text(cablesim, name, scenario_text(name, duration_s), out)
 
 
 def window_stats(t, x, a, b):
@@ -507,15 +525,9 @@ def check_steady(cablesim, out, dt=0.01, duration_s=30.0):
     sheave)."""
     text = sub(scenario_text("paper", duration_s), r"^hs_m = 1\.9\b.*$", "hs_m = 0")
     text = sub(text, r"^transient_s = 60\b", "transient_s = 0")
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "calm.ini").write_text(text)
-    r = subprocess.run([str(cablesim), "run", str(out / "calm.ini"), "--out", str(out / "calm"), "--quiet",
-                        "--force"], capture_output=True, text=True)
-    if r.returncode != 0:
-        raise SystemExit(r.stderr)
-    ts, _, _ = read_run(out / "calm")
-    tq, veh, shv, _ = replay(out / "calm", 0.0, duration_s, cases=("none",), dt=dt)
+    calm = run_text(cablesim, "calm", text, out)
+    ts, _, _ = read_run(calm)
+    tq, veh, shv, _ = replay(calm, 0.0, duration_s, cases=("none",), dt=dt)
     return {"lumped_vehicle_n": float(veh[0, -1]), "lumped_sheave_n": float(shv[0, -1]),
             "coupled_vehicle_n": float(ts["tension_n"][-1]), "coupled_sheave_n": float(ts["tow_tension_n"][-1])}
 
@@ -550,18 +562,13 @@ def check_axial_wave(length_m=100.0, n=50, pretension_n=300.0, cable=Cable(), dt
 
 # ---- the study ----
 
-VARIANTS = (  # (tip, payout): how much of the loop the replay keeps
-    ("prescribed", "recorded"),
-    ("loops", "recorded"),
-    ("prescribed", "law"),
-    ("loops", "law"),
-)
-VARIANT_TEXT = {
+VARIANT_TEXT = {  # (tip, payout): how much of the loop the replay keeps
     ("prescribed", "recorded"): "vehicle prescribed, payout recorded (issue 22's replay)",
     ("loops", "recorded"): "vehicle free, payout recorded",
     ("prescribed", "law"): "vehicle prescribed, the law pays out",
     ("loops", "law"): "vehicle free, the law pays out (the loops closed)",
 }
+VARIANTS = tuple(VARIANT_TEXT)
 
 
 def replay_stats(run_dir, t0, t1, stats_from, cases, dt, tip, payout, law):
